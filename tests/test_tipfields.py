@@ -212,17 +212,37 @@ def test_fig5_slow_crack_model(pe, faces):
     assert np.abs(ax.sigma22 - s22).max() <= 0.02 * 4.0
 
 
-@pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
-def test_fig5_at_pe_1_the_1d_model_is_only_approximate(faces):
-    """At Pe = 1 (l_ss = h) the 1D model misses mu at x1 = h by 5-6.5 % of |mu_inf| (measured);
-    sigma22 stays within 2 %.  Recorded so that a change shows up."""
-    result, _ = solved(1.0, faces)
-    x = np.geomspace(1.0, 39.9, 300)
+def _slow_model_misfit(result, pe):
+    """Largest misfit of mu to (C.1) over x1 >= h in units of |mu_inf|, and of sigma22 to
+    (C.2) in units of 4 G eps_inf."""
+    a = result.discretization.length * max(1.0, 1 / pe)
+    x = np.geomspace(1.0, 0.999 * a, 300)
     ax = tf.sample_axis(result, x)
-    err_mu = np.abs(ax.mu - asy.slow_chemical_potential(x, peclet=1.0, poisson_ratio=NU)) / 2.0
-    err_s = np.abs(ax.sigma22 - asy.slow_opening_stress(x, peclet=1.0, poisson_ratio=NU)) / 4.0
-    assert 0.03 < err_mu.max() < 0.08
-    assert err_s.max() < 0.02
+    err_mu = np.abs(ax.mu - asy.slow_chemical_potential(x, peclet=pe, poisson_ratio=NU)).max() / 2.0
+    err_s = np.abs(ax.sigma22 - asy.slow_opening_stress(x, peclet=pe, poisson_ratio=NU)).max() / 4.0
+    return err_mu, err_s
+
+
+@pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
+def test_fig5_the_1d_model_misses_mu_by_order_pe(faces):
+    """(C.1) is the leading term for h << l_ss: its misfit to the 2D mu is O(h/l_ss) = O(Pe),
+    a property of the model, not of the discretisation (order 5 and order 8 with a strip
+    twice as long agree to 4 digits).  Measured misfit/Pe for Pe = 0.01, 0.1, 0.3: 0.090,
+    0.091, 0.086 immersed; 0.13, 0.128, 0.120 not immersed; at Pe = 1 (l_ss = h) 0.050 and
+    0.065.  So the 2 % of Fig. 5 holds for Pe <= 0.2 immersed (1.8 %) and Pe <= 0.15 not
+    immersed, and no correct solution can bring (C.1) within 2 % at Pe = 1."""
+    ratios = []
+    for pe in (0.01, 0.1, 0.3):
+        result, _ = solved(pe, faces)
+        err_mu, err_s = _slow_model_misfit(result, pe)
+        ratios.append(err_mu / pe)
+        assert err_s < 0.012  # sigma22 within 1.2 % of 4 G eps_inf
+    assert max(ratios) / min(ratios) < 1.15  # proportional to Pe
+    result, _ = solved(1.0, faces)
+    at_one = _slow_model_misfit(result, 1.0)[0]
+    assert 0.03 < at_one < 0.08  # 5.0 % / 6.5 % of |mu_inf|
+    reference, _ = solved(1.0, faces, order=8, length=80.0)
+    assert _slow_model_misfit(reference, 1.0)[0] == pytest.approx(at_one, rel=1e-3)
 
 
 # -- Fig. 7 without the cohesive zone ----------------------------------------------------------
