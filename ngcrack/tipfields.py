@@ -50,6 +50,13 @@ fits need small r/l_ss (mu_tip at Pe = 1e5 moved from 0.39 to 0.21 between
 [1e-3, 1e-2] L and [1e-2, 1e-1] L), so they use [1e-3, 1e-2] L.  These assume the
 default tip refinement (innermost elements below 1e-3 L, Discretization.tip_depth)."""
 
+ZONE_CLEARANCE = {"opening": 10.0, "T": 10.0, "c1": 10.0, "mu": 100.0}
+"""With a cohesive zone each annulus starts at least this many l_c from the tip.  The
+permeable zone draws solvent from the bulk and disturbs mu farther out than the
+stresses: at Pe = 10, l_c/h = 1e-5, kappa fitted on [10, 100] l_c is 3.25, on
+[30, 300] l_c 3.09, on [100, 1000] l_c 3.02 (2.96 without the zone), and only the last
+leaves (4.7) within 0.3 % of mu at r = 100 l_c (Fig. 7; 5.6 % with the first)."""
+
 TIP_NORMALISATION = {
     "KI": "K_I / (G eps_inf sqrt(h))",
     "T": "T / (G eps_inf)",
@@ -203,7 +210,9 @@ def tip_annulus(problem, quantity: str = "opening", *, cohesive_length: float | 
     ``bounds`` (default ``TIP_ANNULUS[quantity]``) times L = min(h, l_ss).
 
     The asymptotic forms hold for r << min(h, l_ss) up to o(r/l_ss), and outside a
-    cohesive zone, r >> l_c: with a cohesive length r_min >= 10 l_c is enforced.
+    cohesive zone, r >> l_c: with a cohesive length r_min >= ``ZONE_CLEARANCE`` l_c
+    (10 l_c, 100 l_c for mu) is enforced; when that passes r_max, the annulus becomes
+    the decade above r_min, up to 0.1 L.
     """
     if bounds is None:
         if quantity not in TIP_ANNULUS:
@@ -214,10 +223,13 @@ def tip_annulus(problem, quantity: str = "opening", *, cohesive_length: float | 
     if cohesive_length is not None:
         if not cohesive_length > 0:
             raise ValueError(f"cohesive_length = {cohesive_length!r} must be > 0")
-        lo = max(lo, 10.0 * cohesive_length)
+        clearance = ZONE_CLEARANCE.get(quantity, 10.0)
+        lo = max(lo, clearance * cohesive_length)
+        if lo >= hi:  # a decade beyond the clearance, while the asymptotic forms still hold
+            hi = min(10.0 * lo, 0.1 * L)
         if not lo < hi:
-            raise ValueError(f"no annulus for {quantity} between 10 l_c = {10 * cohesive_length:g} "
-                             f"and {bounds[1]:g} min(h, l_ss) = {hi:g}")
+            raise ValueError(f"no annulus for {quantity} between {clearance:g} l_c = "
+                             f"{clearance * cohesive_length:g} and {bounds[1]:g} min(h, l_ss) = {hi:g}")
     return lo, hi
 
 
@@ -248,17 +260,29 @@ Pe = 10 its T moved by 0.25 G eps_inf between orders 5 and 8, against 0.02 on th
 other two angles (README, "Crack-tip fields")."""
 
 
-def fit_t_stress(result, annulus, *, n: int = 40, angles=T_ANGLES) -> Fit:
+def fit_t_stress(result, annulus, *, n: int = 40, angles=T_ANGLES, zone: bool | None = None) -> Fit:
     """T/(G eps) from sigma11 - sigma22 = T + b_k r^(1/2) + c_k r on the angles theta_k,
     T common to all of them (4.1); on theta = pi this is sigma11 alone (sigma22 = 0 on
-    the traction-free face)."""
+    the traction-free face).
+
+    Outside a cohesive zone (``zone``; default: whether the problem has one) the field
+    also holds the Williams terms r^-1 and r^(-3/2) that a crack without a process zone
+    cannot have; they are fitted too.  Measured at Pe = 10, l_c/h = 1e-5 on
+    [100, 1000] l_c: T = -0.58 (residual 4e-2) without them, -1.09 (residual 1.2e-3)
+    with them, against -1.03 to -1.09 without the zone.
+    """
+    if zone is None:
+        zone = getattr(result.problem, "cohesive_length", None) is not None
     r = np.geomspace(*annulus, n)
+    columns = [np.sqrt(r), r] + ([1.0 / r, r ** -1.5] if zone else [])
+    m = len(columns)
     blocks, data = [], []
     for k, theta in enumerate(angles):
         v = evaluate(result, ["sigma11", "sigma22"], r, theta)
         data.append(v["sigma11"] - v["sigma22"])
-        nuisance = np.zeros((n, 2 * len(angles)))
-        nuisance[:, 2 * k], nuisance[:, 2 * k + 1] = np.sqrt(r), r
+        nuisance = np.zeros((n, m * len(angles)))
+        for j, column in enumerate(columns):
+            nuisance[:, m * k + j] = column
         blocks.append(np.column_stack([np.ones_like(r), nuisance]))
     A = np.vstack(blocks)
     coef, residual = _lstsq(list(A.T), np.concatenate(data))
@@ -314,11 +338,14 @@ def fit_tip_parameters(result, *, cohesive_length: float | None = None,
     """All crack-tip parameters of a strip result with a live solution.
 
     Each fit uses its annulus :func:`tip_annulus`; ``annulus`` (r_min, r_max)/h
-    overrides all of them (for studies).
+    overrides all of them (for studies).  ``cohesive_length`` defaults to the
+    problem's (``None`` without a zone).
     """
     from .materials import PoroelasticLaw
 
     p = result.problem
+    if cohesive_length is None:
+        cohesive_length = getattr(p, "cohesive_length", None)
 
     def ann(quantity):
         return annulus if annulus is not None else tip_annulus(p, quantity,

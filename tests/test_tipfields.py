@@ -249,13 +249,39 @@ def test_fig5_the_1d_model_misses_mu_by_order_pe(faces):
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_fig7_angular_fields_match_the_asymptotic_forms(faces):
     """Pe = 10, r/h = 1e-3 (= 1e-2 l_ss): each field within 2 % of its largest magnitude on
-    the half circle (measured at most 1.0 %, Omega c).  With the zone: not yet (see README)."""
+    the half circle (measured at most 1.0 %, Omega c).  With the zone: the next test."""
     result, tip = solved(10.0, faces)
     a = tf.sample_angular(result, 1e-3, tip=tip)
     assert a.theta[0] == 0.0 and a.theta[-1] == pytest.approx(math.pi)
     for key in tf.ANGULAR_FIELDS:
         scale = np.abs(a.values[key]).max()
         assert np.abs(a.values[key] - a.asymptotic[key]).max() < 0.02 * scale, key
+
+
+# -- Fig. 7 with the cohesive zone -------------------------------------------------------------
+@pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
+def test_fig7_with_the_cohesive_zone(faces):
+    """Pe = 10, l_c/h = 1e-5, r/h = 1e-3 = 100 l_c (Fig. 7a): the fields match (4.1), (4.6),
+    (4.7) within 2 %: c and mu of their own largest magnitude on the half circle, the
+    stresses of the largest stress there (~ K_I/sqrt(2 pi r)).  Measured: sigma11, sigma22
+    1.0 %, sigma12 2.0 % of its own maximum (0.8 % of the stress scale: the zone's r^-1,
+    r^-3/2 terms, absent from (4.1)), Omega c 0.7 %, mu 0.3 % immersed / 1.5 % not immersed.
+    T (fitted with the zone's terms, see fit_t_stress) stays within 0.1 G eps_inf of T
+    without the zone (-1.09 against -1.03 on the same annulus, immersed)."""
+    problem = nc.StripProblem(peclet=10.0, faces=faces, poisson_ratio=NU, cohesive_length=1e-5)
+    result = nc.solve(problem, snapshot=False)
+    tip = tf.fit_tip_parameters(result)
+    mu_fit = tip.kappa if faces == "immersed" else tip.mu_tip
+    assert mu_fit.r_min >= 100 * 1e-5 * (1 - 1e-12)  # mu is fitted outside the solvent layer of the zone
+    a = tf.sample_angular(result, 1e-3, tip=tip)
+    stresses = ("sigma11", "sigma22", "sigma12")
+    stress_scale = max(np.abs(a.values[k]).max() for k in stresses)
+    for key in tf.ANGULAR_FIELDS:
+        scale = stress_scale if key in stresses else np.abs(a.values[key]).max()
+        assert np.abs(a.values[key] - a.asymptotic[key]).max() < 0.02 * scale, key
+    no_zone, tip0 = solved(10.0, faces)
+    T0 = tf.fit_t_stress(no_zone, (tip.T.r_min, tip.T.r_max)).value
+    assert abs(tip.T.value - T0) < 0.1
 
 
 # -- annulus, store, CLI -------------------------------------------------------------------
