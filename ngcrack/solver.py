@@ -54,23 +54,36 @@ def solve_linear(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
                  inverse: str = "auto") -> dict:
     """Solve a(u, v) = f(v) for ``gfu`` whose Dirichlet values are already set.
 
-    Returns diagnostics (inverse used, relative residual).  Raises
+    With ``a.condense`` the element-interior dofs are eliminated element by element
+    (static condensation) and only the coupling dofs go to the direct solver.  Returns
+    diagnostics (inverse used, relative residual of the whole system).  Raises
     :class:`SolveError` if the factorisation fails or the solution is not finite.
     """
     kind = choose_inverse(inverse)
     fes = gfu.space
     free = fes.FreeDofs()
     residual = f.vec.CreateVector()
-    residual.data = f.vec - a.mat * gfu.vec
+    _residual(a, f, gfu, residual)
     rhs_norm = max(_free_norm(residual, free), 1e-300)
     try:
-        inv = a.mat.Inverse(fes.FreeDofs(), inverse=kind)
+        inv = a.mat.Inverse(fes.FreeDofs(a.condense), inverse=kind)
     except Exception as exc:  # singular matrix, solver failure
         raise SolveError(f"direct solver {kind!r} failed: {exc}", {"inverse": kind}) from exc
-    gfu.vec.data += inv * residual
-    residual.data = f.vec - a.mat * gfu.vec
+    if a.condense:  # as ngsolve.solvers.BVP: the interior dofs follow from the coupling ones
+        rhs = f.vec.CreateVector()
+        rhs.data = f.vec
+        rhs.data += a.harmonic_extension_trans * rhs
+        interior = fes.FreeDofs(False) & ~fes.FreeDofs(True)
+        ngs.Projector(interior, False).Project(gfu.vec)
+        rhs.data -= a.mat * gfu.vec
+        gfu.vec.data += inv * rhs
+        gfu.vec.data += a.harmonic_extension * gfu.vec
+        gfu.vec.data += a.inner_solve * rhs
+    else:
+        gfu.vec.data += inv * residual
+    _residual(a, f, gfu, residual)
     # residual on free dofs only (Dirichlet rows carry the reaction forces)
-    diagnostics = {"inverse": kind,
+    diagnostics = {"inverse": kind, "condensed": bool(a.condense),
                    "relative_residual": _free_norm(residual, free) / rhs_norm}
     values = gfu.vec.FV().NumPy()
     if not all(map(math.isfinite, (values.min(), values.max()))):
@@ -79,6 +92,15 @@ def solve_linear(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
         raise SolveError(f"linear solve left a relative residual of {diagnostics['relative_residual']:.2e} "
                          "(> 1e-8): the system is singular or badly conditioned", diagnostics)
     return diagnostics
+
+
+def _residual(a, f, gfu, out) -> None:
+    """out = f - A u for the whole system (a.mat is only the Schur complement when condensed)."""
+    if a.condense:
+        a.Apply(gfu.vec, out)
+        out.data = f.vec - out
+    else:
+        out.data = f.vec - a.mat * gfu.vec
 
 
 def _free_norm(vec, free) -> float:
@@ -98,7 +120,7 @@ def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "
     kind = choose_inverse(inverse)
     history: list[float] = []
     with ngs.TaskManager():
-        status, iterations = Newton(a, gfu, freedofs=gfu.space.FreeDofs(), inverse=kind,
+        status, iterations = Newton(a, gfu, freedofs=gfu.space.FreeDofs(a.condense), inverse=kind,
                                     maxit=maxit, maxerr=maxerr, dampfactor=dampfactor,
                                     printing=False, callback=lambda it, err: history.append(float(err)))
     diagnostics = {"inverse": kind, "newton_iterations": int(iterations),
