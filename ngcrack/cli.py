@@ -33,6 +33,8 @@ OPTION_NAMES = {
     "length": "--length",
     "inverse": "--inverse",
     "wake": "--wake",
+    "ligament_layers": "--ligament-layers",
+    "displacement_offset": "--displacement-offset",
     "radius": "--radius",
     "cohesive_length": "--lc",
     "zone": "--zone",
@@ -137,7 +139,8 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-DISCRETISATION_OPTIONS = ("order", "tip_levels", "length", "maxh", "inverse", "wake")
+DISCRETISATION_OPTIONS = ("order", "tip_levels", "length", "maxh", "inverse", "wake", "ligament_layers",
+                          "displacement_offset")
 """Discretization fields that ``run`` and ``sweep`` set from the command line."""
 
 
@@ -145,7 +148,8 @@ def _add_discretisation_options(parser) -> None:
     """The discretisation options, shared by ``run`` and ``sweep``."""
     num = parser.add_argument_group("discretisation (defaults: ngcrack.Discretization)")
     num.add_argument("--order", type=_number(int), default=None,
-                     help="polynomial order p of mu, 1..10; displacements p + 1")
+                     help="polynomial order p of mu, 1..10; displacements p + 1 (p + 2 with a "
+                          "cohesive zone, see --displacement-offset)")
     num.add_argument("--tip-levels", type=_number(int), default=None, metavar="N",
                      help="geometric refinement levels at the tip (default: from the problem)")
     num.add_argument("--length", type=_number(float), default=None, metavar="L",
@@ -157,6 +161,11 @@ def _add_discretisation_options(parser) -> None:
     num.add_argument("--wake", choices=["auto", "on", "off"], default=None,
                      help="geometric layers along the crack faces for a fast crack (default: "
                           "auto = on in plane strain only)")
+    num.add_argument("--ligament-layers", dest="ligament_layers", choices=["auto", "on", "off"], default=None,
+                     help="the same layers along the ligament (default: auto = on for the "
+                          "solvent-permeable cohesive zone when l_ss < h)")
+    num.add_argument("--displacement-offset", dest="displacement_offset", type=_number(int), default=None,
+                     metavar="K", help="displacement order = p + K, K = 1 or 2 (default: 1, 2 with a cohesive zone)")
 
 
 def _discretisation_kwargs(args) -> dict:

@@ -28,7 +28,15 @@ class Discretization:
     ----------
     order
         Polynomial order p of the chemical potential (H1); the displacement has
-        order p + 1.  1 <= p <= 10.
+        order p + ``displacement_offset``.  1 <= p <= 10.
+    displacement_offset
+        Displacement order minus ``order``, 1 or 2; ``None`` takes 1 without a
+        cohesive zone and 2 with one.  The zone's J*_tip comes from the opening at one
+        point (5.8), (5.10), which converges more slowly in order than the domain J*:
+        measured at Pe = 1e4, immersed, l_c/h = 1e-5, orders 4 -> 5 -> 6 moved
+        J*_tip/J_e by 2.3e-4, 3.3e-5 with offset 1 and by 2.9e-4, 1.1e-5 with offset 2
+        (with the ligament layers; 2.0e-5, 3e-7 with the crack-face layers too), for
+        1.3x the dofs of offset 1 at the same order.
     maxh
         Element size in the unstretched core around the tip, in units of h.
     tip_maxh
@@ -53,10 +61,21 @@ class Discretization:
         crack; only made when l_ss < h.  ``"auto"`` makes them in plane strain,
         where they are needed (measured at Pe = 1e5, immersed: J* path dependence
         1e-5 without, 5e-7 with, and the error in J*/J_e from 2.7e-4 to 8e-5), and
-        not in plane stress, where they change J*/J_e by less than 5e-5 at twice
+        with a cohesive zone, whose J*_tip from one point of the opening they make
+        converge in order (Pe = 1e4, immersed, l_c/h = 1e-5: successive orders 5 ->
+        6 -> 7 within 3e-7 with them, wandering by 1e-5 without), but not in plane
+        stress without a zone, where they change J*/J_e by less than 5e-5 at twice
         the cost.  ``"on"``/``"off"`` force them.
     wake_depth
         See ``wake``.
+    ligament_layers
+        The same geometric layers on the ligament ahead of the tip (over the length
+        ``ahead`` of ``geometry/strip.toml``, down to ``wake_depth * l_ss``), for the
+        layer of solvent that a solvent-permeable cohesive zone draws from the bulk
+        along the ligament (thickness ~ sqrt(l_ss x1)).  ``"auto"`` makes them for the
+        permeable zone when l_ss < h: measured at Pe = 1e6, l_c/h = 1e-5, order 5,
+        J*/J_e is 1.2e-4 off without them and 1e-5 with them.  ``"on"``/``"off"``
+        force them.
     length
         Each end of the strip lies ``length * max(h, l_ss)`` from the tip.
     jintegral_radii
@@ -70,6 +89,7 @@ class Discretization:
     """
 
     order: int = 5
+    displacement_offset: int | None = None
     maxh: float = 0.5
     tip_maxh: float | None = 0.05
     tip_levels: int | None = None
@@ -77,6 +97,7 @@ class Discretization:
     tip_factor: float = 0.3
     wake: str = "auto"
     wake_depth: float = 0.1
+    ligament_layers: str = "auto"
     length: float = 40.0
     jintegral_radii: tuple[float, ...] = (0.3, 0.5, 0.8)
     supg: bool = True
@@ -84,6 +105,8 @@ class Discretization:
 
     def __post_init__(self):
         check_range("order", self.order, low=1, high=10, integer=True)
+        if self.displacement_offset is not None:
+            check_range("displacement_offset", self.displacement_offset, low=1, high=2, integer=True)
         check_range("maxh", self.maxh, low=0, high=1, low_open=True)
         if self.tip_maxh is not None:
             check_range("tip_maxh", self.tip_maxh, low=0, high=self.maxh, low_open=True)
@@ -93,6 +116,7 @@ class Discretization:
         check_range("tip_factor", self.tip_factor, low=0.01, high=0.9)
         check_choice("wake", self.wake, ("auto", "on", "off"))
         check_range("wake_depth", self.wake_depth, low=0, high=1, low_open=True)
+        check_choice("ligament_layers", self.ligament_layers, ("auto", "on", "off"))
         check_range("length", self.length, low=2, high=1e4)
         radii = tuple(float(r) for r in self.jintegral_radii)
         if len(radii) < 2:
@@ -118,9 +142,23 @@ class Discretization:
         """Element size at the tip before the geometric refinement."""
         return self.maxh if self.tip_maxh is None else self.tip_maxh
 
-    def resolved_wake_levels(self, diffusion_length: float, condition: str) -> int:
+    def resolved_wake_levels(self, diffusion_length: float, condition: str, zone: str | None = None) -> int:
         """Layers along the crack face: down to wake_depth * l_ss; none when l_ss >= h."""
-        wanted = self.wake == "on" or (self.wake == "auto" and condition == "strain")
+        wanted = self.wake == "on" or (self.wake == "auto" and (condition == "strain" or zone is not None))
+        if not wanted or diffusion_length >= 1.0:
+            return 0
+        target = self.wake_depth * diffusion_length
+        return max(1, math.ceil(math.log(target / self.tip_size) / math.log(self.tip_factor)))
+
+    def resolved_displacement_offset(self, zone: str | None) -> int:
+        """Displacement order minus ``order`` (see ``displacement_offset``)."""
+        if self.displacement_offset is not None:
+            return self.displacement_offset
+        return 1 if zone is None else 2
+
+    def resolved_ligament_levels(self, diffusion_length: float, zone: str | None) -> int:
+        """Layers along the ligament (see ``ligament_layers``); none when l_ss >= h."""
+        wanted = self.ligament_layers == "on" or (self.ligament_layers == "auto" and zone == "permeable")
         if not wanted or diffusion_length >= 1.0:
             return 0
         target = self.wake_depth * diffusion_length
@@ -129,6 +167,8 @@ class Discretization:
     def to_dict(self) -> dict:
         d = asdict(self)
         d["jintegral_radii"] = list(self.jintegral_radii)
+        if "zone_jintegral_radii" in d:
+            d["zone_jintegral_radii"] = list(self.zone_jintegral_radii)
         return d
 
 
@@ -145,7 +185,11 @@ class TipDiscretization:
     ----------
     order
         Polynomial order p of the chemical potential (H1); the displacement has
-        order p + 1.  1 <= p <= 10.
+        order p + ``displacement_offset``.  1 <= p <= 10.
+    displacement_offset
+        Displacement order minus ``order``, 1 or 2; ``None`` takes 1 (with or without
+        the zone: unlike the strip's, the tip model's default was not changed to 2,
+        which costs 1.3x the dofs, because its zone results were measured with 1).
     radius
         Disc radius R / l_ss where the K-field is imposed.  Truncating the disc is a
         discretisation error that falls like l_ss/R (benchmarks/tip_radius.py:
@@ -163,6 +207,12 @@ class TipDiscretization:
         Radii r1 / l_ss of the J* weights q = (1 - r^2/r1^2)^4; at least two, each
         below radius/2.  Circles of these radii are added to the mesh.  ``None``:
         (0.5, 2, 8) for radius >= 32, else radius * (1/64, 1/16, 1/4).
+    zone_jintegral_radii
+        The J* radii / l_c used instead when a cohesive zone is longer than l_ss
+        (l_c/l_ss > 1): beyond a few l_c the domains cross the thin solvent layers along
+        the zone and the faces, which the mesh does not resolve (measured at l_c/l_ss =
+        1e3, order 4: radii (0.5, 2, 8) l_c gave domain J*/J_e 0.0191, 0.0146, -0.0233
+        against J*_tip 0.0191; (1/64, 1/16, 1/4) l_c agree with J*_tip to 5e-6).
     supg
         Streamline-upwind Petrov-Galerkin stabilisation of the diffusion equation.
     inverse
@@ -170,17 +220,33 @@ class TipDiscretization:
     """
 
     order: int = 5
+    displacement_offset: int | None = None
     radius: float = 1000.0
     ring_ratio: float = 2.0
     size_ratio: float = 0.5
     tip_levels: int = 10
     tip_factor: float = 0.2
     jintegral_radii: tuple[float, ...] | None = None
+    zone_jintegral_radii: tuple[float, ...] = (1 / 64, 1 / 16, 1 / 4)
     supg: bool = True
     inverse: str = "auto"
 
+    def jintegral_radii_for(self, problem) -> tuple[float, ...]:
+        """The J* radii in the model's length unit: ``zone_jintegral_radii`` (times l_c)
+        when a cohesive zone is longer than l_ss, else ``jintegral_radii``."""
+        lc = getattr(problem, "lc_over_lss", None)
+        return self.zone_jintegral_radii if lc is not None and lc > 1.0 else self.jintegral_radii
+
     def __post_init__(self):
         check_range("order", self.order, low=1, high=10, integer=True)
+        radii = tuple(float(r) for r in self.zone_jintegral_radii)
+        if len(radii) < 2:
+            raise ValueError(f"zone_jintegral_radii = {self.zone_jintegral_radii!r}: give at least two radii")
+        for r in radii:
+            check_range("zone_jintegral_radii", r, low=0, high=self.radius / 2, low_open=True, high_open=True)
+        object.__setattr__(self, "zone_jintegral_radii", radii)
+        if self.displacement_offset is not None:
+            check_range("displacement_offset", self.displacement_offset, low=1, high=2, integer=True)
         check_range("radius", self.radius, low=4, high=1e8)
         check_range("ring_ratio", self.ring_ratio, low=1.2, high=8)
         check_range("size_ratio", self.size_ratio, low=0.05, high=2)
@@ -202,6 +268,10 @@ class TipDiscretization:
             raise TypeError(f"supg must be True or False, got {self.supg!r}")
         check_choice("inverse", self.inverse, INVERSES)
 
+    def resolved_displacement_offset(self, zone: str | None = None) -> int:
+        """Displacement order minus ``order`` (see ``displacement_offset``)."""
+        return 1 if self.displacement_offset is None else self.displacement_offset
+
     def resolved_tip_levels(self, smallest_length: float = 1.0) -> int:
         """The tip refinement levels (given explicitly here)."""
         return self.tip_levels
@@ -209,4 +279,6 @@ class TipDiscretization:
     def to_dict(self) -> dict:
         d = asdict(self)
         d["jintegral_radii"] = list(self.jintegral_radii)
+        if "zone_jintegral_radii" in d:
+            d["zone_jintegral_radii"] = list(self.zone_jintegral_radii)
         return d

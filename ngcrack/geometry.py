@@ -44,7 +44,8 @@ def _inverse_stretch(x: float, *, core: float, stretch: float) -> float:
 
 def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_levels: int,
                tip_factor: float, core: float, stretch: float, arcs=(), wake: float = 0.0,
-               wake_levels: int = 0, tip_maxh: float | None = None):
+               wake_levels: int = 0, tip_maxh: float | None = None, ahead: float = 0.0,
+               ahead_levels: int = 0):
     """Mesh of the upper half strip [-length_left, length_right] x [0, 1].
 
     Boundaries are named as in ``geometry/strip.toml``; the tip vertex is named
@@ -57,6 +58,10 @@ def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_leve
     along the faces.  The mesh is generated on a computational strip and its
     vertices are mapped by :func:`stretch_map`; the refinement is applied after
     the map (it only touches the unmapped core), so hp-elements stay consistent.
+    ``ahead`` > 0 does the same on the ligament over 0 < x1 < ahead with
+    ``ahead_levels`` layers: the solvent-permeable cohesive zone draws solvent from
+    the bulk along the whole ligament, and the layer it leaves in the bulk has the
+    same sqrt(l_ss x1) thickness.
 
     Returns an ``ngsolve.Mesh``.
     """
@@ -72,8 +77,19 @@ def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_leve
         wake = _inverse_stretch(wake, core=core, stretch=stretch)
         if not wake < xl - maxh:
             raise ValueError(f"wake = {wake!r} must end at least one element before the left end")
+        if any(abs(wake - r) < 1e-6 for r in arcs):
+            raise ValueError(f"wake = {wake!r} must not coincide with a J* arc radius {tuple(arcs)}")
         outline.insert(1, (-wake, 0.0))
         names.insert(0, names[0])
+    if ahead > 0 and ahead_levels > 0:  # a vertex on the ligament ends the refined segment
+        ahead = _inverse_stretch(ahead, core=core, stretch=stretch)
+        if not ahead < xr - maxh:
+            raise ValueError(f"ahead = {ahead!r} must end at least one element before the right end")
+        if any(abs(ahead - r) < 1e-6 for r in arcs):  # the arc's own vertex is there already
+            raise ValueError(f"ahead = {ahead!r} must not coincide with a J* arc radius {tuple(arcs)}")
+        at = outline.index((0.0, 0.0))
+        outline.insert(at + 1, (ahead, 0.0))
+        names.insert(at + 1, "ligament")
     wp = WorkPlane()
     wp.MoveTo(*outline[0])
     for point, name in zip(outline[1:] + outline[:1], names):
@@ -94,6 +110,10 @@ def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_leve
             if min(a.x, b.x) >= -wake - 1e-12:
                 # RefineHP reads hpref as the fraction of the levels spent on this edge
                 edge.hpref = min(1.0, wake_levels / max(tip_levels, 1))
+        elif ahead > 0 and ahead_levels > 0 and edge.name == "ligament":
+            a, b = (v.p for v in edge.vertices)
+            if max(a.x, b.x) <= ahead + 1e-12:
+                edge.hpref = min(1.0, ahead_levels / max(tip_levels, 1))
     for vertex in shape.vertices:
         if abs(vertex.p.x) < 1e-12 and abs(vertex.p.y) < 1e-12:
             vertex.name = "tip"

@@ -139,3 +139,36 @@ def test_zone_result_file_round_trip(tmp_path):
     assert back.newton_iterations == r.newton_iterations
     assert back.J_domain_over_Je == r.J_domain_over_Je
     np.testing.assert_array_equal(back.profiles.traction, r.profiles.traction)
+
+
+def test_zone_discretisation_defaults():
+    """With a cohesive zone the displacement is one order higher (offset 2) and the permeable
+    zone gets ligament layers when l_ss < h; either can be forced."""
+    d = nc.Discretization()
+    assert d.resolved_displacement_offset(None) == 1
+    assert d.resolved_displacement_offset("permeable") == d.resolved_displacement_offset("impermeable") == 2
+    assert nc.Discretization(displacement_offset=1).resolved_displacement_offset("permeable") == 1
+    assert d.resolved_ligament_levels(1e-4, "permeable") > 0
+    assert d.resolved_ligament_levels(1e-4, "impermeable") == 0
+    assert d.resolved_ligament_levels(2.0, "permeable") == 0  # l_ss >= h: no layer to resolve
+    assert nc.Discretization(ligament_layers="on").resolved_ligament_levels(1e-4, None) > 0
+    with pytest.raises(ValueError, match="displacement_offset"):
+        nc.Discretization(displacement_offset=3)
+    with pytest.raises(ValueError, match="ligament_layers"):
+        nc.Discretization(ligament_layers="yes")
+
+
+@pytest.mark.slow
+def test_order_convergence_of_the_tip_opening_pe1e4():
+    """Issue 3: at Pe = 1e4, immersed, l_c/h = 1e-5, successive orders of J*_tip (from the
+    opening, (5.8)) within 1e-5 by order 5.  Measured on the default discretisation
+    (displacement order p + 2, crack-face and ligament layers): J*_tip/J_e 0.78511716,
+    0.78509728, 0.78509700 at p = 4, 5, 6 (steps 2.0e-5, 2.7e-7); with the displacement
+    order p + 1 and no layers the steps were 2.3e-4 and 3.3e-5."""
+    problem = nc.StripProblem(peclet=1e4, faces="immersed", cohesive_length=1e-5)
+    r = {p: nc.solve(problem, nc.Discretization(order=p), keep_solution=False, snapshot=False)
+         for p in (4, 5, 6)}
+    assert abs(r[6].J_over_Je - r[5].J_over_Je) < 1e-5
+    assert abs(r[5].J_over_Je - r[4].J_over_Je) < 5e-5
+    for p in (5, 6):
+        assert abs(r[p].J_over_Je - r[p].J_domain_over_Je) < 1e-5

@@ -120,13 +120,15 @@ def test_grid_product_and_mapping():
 def test_point_key_is_stable():
     # every value explicit, so that a change of a default does not change this key; a
     # change here (the hash, or a new parameter that is not None by default) makes every
-    # existing store recompute its points
+    # existing store recompute its points (last change: displacement_offset and
+    # ligament_layers, with which the defaults for a cohesive zone changed)
     p = nc.StripProblem(peclet=10.0, poisson_ratio=0.2414, applied_strain=1e-3,
                         condition="stress", faces="immersed")
     d = nc.Discretization(order=2, maxh=0.5, tip_maxh=None, tip_levels=None, tip_depth=1e-3,
                           tip_factor=0.2, wake="auto", wake_depth=0.1, length=40.0,
-                          jintegral_radii=(0.3, 0.5, 0.8), supg=True, inverse="auto")
-    assert point_key(p, d) == "7e937274d23a2286da600a9a"
+                          jintegral_radii=(0.3, 0.5, 0.8), supg=True, inverse="auto",
+                          displacement_offset=None, ligament_layers="auto")
+    assert point_key(p, d) == "ed5a24062083f67cf2bfaefb"
     assert point_key(nc.StripProblem(peclet=10), d) == point_key(p, d)  # int 10 is 10.0
     assert point_key(p, dataclasses.replace(d, order=3)) != point_key(p, d)
     assert point_key(nc.StripProblem(peclet=10.0, faces="not-immersed"), d) != point_key(p, d)

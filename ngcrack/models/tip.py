@@ -92,7 +92,7 @@ def k_field(condition: str, stress_intensity: float) -> dict:
             "mu": -mu_factor * stress_intensity * c / ngs.sqrt(2 * math.pi * r)}
 
 
-def mesh_rings(disc: TipDiscretization, *, shortest: float = 1.0) -> list[float]:
+def mesh_rings(disc: TipDiscretization, *, shortest: float = 1.0, jintegral_radii=None) -> list[float]:
     """Radii of the half circles of the mesh: the geometric grading and the J* domains.
 
     In units of max(l_ss, l_c): the grading starts at ``innermost_ring * shortest``
@@ -105,7 +105,7 @@ def mesh_rings(disc: TipDiscretization, *, shortest: float = 1.0) -> list[float]
     while r < radius / disc.ring_ratio ** 0.5:  # no sliver annulus just inside R
         rings.append(r)
         r *= disc.ring_ratio
-    rings.extend(disc.jintegral_radii)
+    rings.extend(disc.jintegral_radii if jintegral_radii is None else jintegral_radii)
     merged = []
     for r in sorted(rings):  # drop circles closer than 1 % to a neighbour
         if not merged or r > 1.01 * merged[-1]:
@@ -139,9 +139,11 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     s = problem.largest_length
     shortest = problem.shortest_length / s
     radius = disc.radius
-    mesh = disc_mesh(radius=radius, rings=mesh_rings(disc, shortest=shortest),
+    pu = p + disc.resolved_displacement_offset(problem.zone)  # the displacement order
+    jradii = disc.jintegral_radii_for(problem)
+    mesh = disc_mesh(radius=radius, rings=mesh_rings(disc, shortest=shortest, jintegral_radii=jradii),
                      size_ratio=disc.size_ratio, tip_levels=disc.tip_levels,
-                     tip_factor=disc.tip_factor, curve_order=p + 1)
+                     tip_factor=disc.tip_factor, curve_order=pu)
     timings["mesh_s"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -150,13 +152,13 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     zone = problem.zone
     lc = None if problem.l_c is None else problem.l_c / s  # l_c'
     adot = problem.crack_speed * s  # adot / (D / L) = L / l_ss
-    V1 = ngs.H1(mesh, order=p + 1, dirichlet="arc")
-    V2 = ngs.H1(mesh, order=p + 1, dirichlet="arc" if zone else "arc|ligament")
+    V1 = ngs.H1(mesh, order=pu, dirichlet="arc")
+    V2 = ngs.H1(mesh, order=pu, dirichlet="arc" if zone else "arc|ligament")
     Q = ngs.H1(mesh, order=p, dirichlet="arc|crack")
     fes = V1 * V2 * Q
     (u1, u2, mu), (v1, v2, w) = fes.TnT()
 
-    a = ngs.BilinearForm(fes)
+    a = ngs.BilinearForm(fes, condense=True)  # static condensation: see solver.solve_linear
     a += bulk_mechanics(law, (u1, u2), mu, (v1, v2)) * ngs.dx
     a += diffusion_galerkin(law, adot, (u1, u2), mu, w) * ngs.dx
     if disc.supg:
@@ -184,9 +186,9 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
 
     t0 = time.perf_counter()
     U1, U2, MU = gfu.components
-    intorder = 2 * (p + 1) + 4
+    intorder = 2 * pu + 4
     J_e = K_e ** 2 / undrained_e_tilde(problem.condition)
-    J, J_domain_mean, spread = j_domains(law, mesh, (U1, U2), MU, disc.jintegral_radii,
+    J, J_domain_mean, spread = j_domains(law, mesh, (U1, U2), MU, jradii,
                                          order=intorder, zone=zone, cohesive_length=lc)
     J, J_domain_mean = J / J_e, J_domain_mean / J_e
     delta_tip = None
@@ -206,8 +208,8 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         # snapshot (its mesh file and vertex values) is taken on the straight-sided mesh,
         # then the live mesh is curved again.
         mesh.Curve(1)
-        fields = field_snapshot(mesh, law, gfu, K_e, (p + 1, p))
-        mesh.Curve(p + 1)
+        fields = field_snapshot(mesh, law, gfu, K_e, (pu, p))
+        mesh.Curve(pu)
         if s != 1.0:  # to the model's unit (the mesh file and coefficients stay in L)
             fields.points = fields.points * s
             for key in fields.values:
@@ -226,7 +228,7 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         flags.append("J* is not finite")
 
     return Result(problem=problem, discretization=disc, J_over_Je=J_star, KI_over_Ke=KI_over_Ke,
-                  J_domains=J, jintegral_radii=disc.jintegral_radii, J_spread=spread,
+                  J_domains=J, jintegral_radii=jradii, J_spread=spread,
                   ndof=fes.ndof, timings=timings, profiles=profiles, fields=fields,
                   diagnostics=diagnostics, flags=flags,
                   J_domain_over_Je=J_domain_mean if zone else None,
