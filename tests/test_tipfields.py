@@ -266,8 +266,7 @@ def test_fig7_with_the_cohesive_zone(faces):
     stresses of the largest stress there (~ K_I/sqrt(2 pi r)).  Measured: sigma11, sigma22
     1.0 %, sigma12 2.0 % of its own maximum (0.8 % of the stress scale: the zone's r^-1,
     r^-3/2 terms, absent from (4.1)), Omega c 0.7 %, mu 0.3 % immersed / 1.5 % not immersed.
-    T (fitted with the zone's terms, see fit_t_stress) stays within 0.1 G eps_inf of T
-    without the zone (-1.09 against -1.03 on the same annulus, immersed)."""
+    T: see the next test."""
     problem = nc.StripProblem(peclet=10.0, faces=faces, poisson_ratio=NU, cohesive_length=1e-5)
     result = nc.solve(problem, snapshot=False)
     tip = tf.fit_tip_parameters(result)
@@ -279,9 +278,22 @@ def test_fig7_with_the_cohesive_zone(faces):
     for key in tf.ANGULAR_FIELDS:
         scale = stress_scale if key in stresses else np.abs(a.values[key]).max()
         assert np.abs(a.values[key] - a.asymptotic[key]).max() < 0.02 * scale, key
-    no_zone, tip0 = solved(10.0, faces)
-    T0 = tf.fit_t_stress(no_zone, (tip.T.r_min, tip.T.r_max)).value
-    assert abs(tip.T.value - T0) < 0.1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
+def test_t_stress_with_the_cohesive_zone(faces):
+    """T fitted with the zone's r^-1, r^-3/2 terms (fit_t_stress) on [1e-3, 1e-2] h at
+    Pe = 10, l_c/h = 1e-5 is the T of the crack without the zone, once the stresses are
+    resolved: at order 7 -1.129 / -1.095 (immersed / not) against -1.091 / -1.064 without
+    the zone.  The extra terms make the fit sensitive to stress errors: at the default
+    order 5 it gave -0.80 / -1.26 (-1.03 / -1.00 without the zone)."""
+    with_zone = nc.solve(nc.StripProblem(peclet=10.0, faces=faces, poisson_ratio=NU, cohesive_length=1e-5),
+                         nc.Discretization(order=7), snapshot=False)
+    without, _ = solved(10.0, faces, order=7)
+    T = tf.fit_t_stress(with_zone, (1e-3, 1e-2))
+    assert T.residual < 1e-2
+    assert abs(T.value - tf.fit_t_stress(without, (1e-3, 1e-2)).value) < 0.1
 
 
 # -- annulus, store, CLI -------------------------------------------------------------------
@@ -331,3 +343,20 @@ def test_cli_json_has_tip_keys(capsys):
     assert main(["run", "--Pe", "10", "--order", "3", "--json", "-q", "--no-tip-fields"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert not set(TIP_KEYS) & set(out)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
+def test_t_stress_is_negative_at_pe_1e3_with_a_resolved_tip(faces):
+    """Section 6.1: T < 0 also for a fast crack.  At Pe = 1e3 the default order 5 does not
+    resolve the stresses at r ~ 1e-2 l_ss well enough for T (residual 0.14); orders 7 and 8
+    with the tip refined to 1e-5 / 1e-6 l_ss do (residual < 1e-2): measured T = -1.135 /
+    -0.948 immersed, -1.307 / -1.120 not immersed on [1e-2, 1e-1] l_ss."""
+    values = []
+    for order, depth in ((7, 1e-5), (8, 1e-6)):
+        result, _ = solved(1e3, faces, order=order, tip_depth=depth)
+        fit = tf.fit_t_stress(result, (1e-5, 1e-4))
+        assert fit.residual < 2e-2
+        values.append(fit.value)
+    assert max(values) < -0.5
+    assert abs(values[0] - values[1]) < 0.3
