@@ -13,6 +13,8 @@ The public API::
     nc.save_result("run.h5", result); nc.load_result("run.h5")
     nc.sweep(nc.grid(faces="both", Pe="1e-3:1e6:4"), store="fig6.h5", workers=2)
     nc.sweep_table("fig6.h5")["J_over_Je"]
+    nc.plot_tip_fields(result)          # contours of mu, c, sigma22 near the tip (matplotlib)
+    nc.export_vtk(result, "run")        # run.vtu for ParaView
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ from .sweep import grid, load_sweep, sweep, sweep_table
 
 __all__ = ["StripProblem", "TipProblem", "Discretization", "TipDiscretization", "Result", "Profiles", "FieldSnapshot",
            "SolveError", "solve", "closed_form", "save_result", "load_result", "__version__",
-           "grid", "sweep", "load_sweep", "sweep_table", "traction_separation"]
+           "grid", "sweep", "load_sweep", "sweep_table", "traction_separation", "plot_tip_fields", "export_vtk"]
 
 
 def solve(problem, discretization: Discretization | TipDiscretization | None = None, *, keep_solution: bool = True,
@@ -66,3 +68,21 @@ def traction_separation(result: Result):
     from .models.strip import traction_separation as along_zone
 
     return along_zone(result)
+
+
+def plot_tip_fields(result: Result, names=("mu", "c", "sigma22"), **options):
+    """Contours of mu/(Omega G eps_inf), Omega(c - c0)/eps_inf (2.9) and sigma22/(G eps_inf)
+    (2.10) near the tip, on (log10 r, theta) (the paper's log scale in r) or on (x1, x2),
+    with the support circles of the J* domains (3.6); returns a matplotlib Figure.  The
+    options are those of :func:`ngcrack.fieldplots.plot_tip_fields`."""
+    from .fieldplots import plot_tip_fields as plot
+
+    return plot(result, names, **options)
+
+
+def export_vtk(result: Result, path, *, subdivision: int | None = None):
+    """Write u, mu, c, sigma_ab and the J* (3.6) integrand of ``result`` to ``path.vtu``
+    for ParaView (:func:`ngcrack.fieldplots.export_vtk`); returns the path written."""
+    from .fieldplots import export_vtk as export
+
+    return export(result, path, subdivision=subdivision)

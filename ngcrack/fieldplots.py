@@ -1,0 +1,279 @@
+"""Pictures of the fields near the crack tip with matplotlib, and VTK export for ParaView.
+
+::
+
+    import ngcrack as nc
+    result = nc.solve(nc.StripProblem(peclet=10.0))          # keep_solution=True (default)
+    fig = nc.plot_tip_fields(result)                         # mu, c, sigma22 on (log10 r, theta)
+    fig = nc.plot_tip_fields(result, log_r=False, r_max=1.0, mesh=True)   # (x1, x2) near the tip
+    nc.export_vtk(result, "pe10")                            # pe10.vtu for ParaView
+
+The fields are evaluated from the high-order solution (``result.solution``, kept by
+:func:`ngcrack.solve`; a result read from a file is rebuilt with
+:func:`ngcrack.store.restore_solution`), normalised as
+:data:`ngcrack.result.FIELD_NORMALISATION` says: mu/(Omega G eps_inf),
+Omega (c - c0)/eps_inf (2.9), sigma_ab/(G eps_inf) (2.10) for the strip (by K_e for the
+crack-tip model, :data:`ngcrack.result.TIP_FIELD_NORMALISATION`).
+
+The log-r map follows the paper's near-tip plots (Figs. 4, 5, 7: log scale in r): the
+upper half plane 0 <= theta <= pi (the fields of mode I are symmetric about the crack
+line) drawn over (log10 r, theta), so that the singular and boundary-layer structure
+at r << h and the far field at r ~ h are seen at once.  The J* domains are drawn as the
+support circles r = r1 of the weights q = (1 - r^2/r1^2)^4 of the domain integral (3.6)
+(:mod:`ngcrack.jintegral`; radii ``result.jintegral_radii``).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["FIELD_LABELS", "sample_polar", "sample_cartesian", "plot_tip_fields", "export_vtk",
+           "VTK_FIELDS"]
+
+FIELD_LABELS = {
+    "u1": r"$u_1/(h\varepsilon_\infty)$",
+    "u2": r"$u_2/(h\varepsilon_\infty)$",
+    "mu": r"$\mu/(\Omega G\varepsilon_\infty)$",
+    "c": r"$\Omega(c-c_0)/\varepsilon_\infty$",
+    "sigma11": r"$\sigma_{11}/(G\varepsilon_\infty)$",
+    "sigma22": r"$\sigma_{22}/(G\varepsilon_\infty)$",
+    "sigma12": r"$\sigma_{12}/(G\varepsilon_\infty)$",
+}
+"""Axis labels of the strip's normalised fields (:data:`ngcrack.result.FIELD_NORMALISATION`)."""
+
+VTK_FIELDS = ("u", "mu", "c", "sigma11", "sigma22", "sigma12", "J_density")
+"""The point fields :func:`export_vtk` writes (u a 2-vector; all normalised by eps_inf, or
+K_e for the crack-tip model; ``J_density`` is the integrand of the J* domain integral (3.6)
+with the weight of the smallest J* domain, normalised by J_e)."""
+
+_NUDGE = 1e-9
+SINGULAR = ("c", "sigma11", "sigma22", "sigma12")
+"""Fields singular like r^(-1/2) at the tip, (4.1), (4.6)."""
+
+
+def _solution(result) -> dict:
+    """The live solution of ``result``, rebuilt from its field snapshot when it has none."""
+    sol = result.solution
+    if isinstance(sol, dict) and sol.get("gfu") is not None and sol.get("mesh") is not None:
+        return sol
+    if result.fields is not None and result.fields.mesh_vol:
+        from .store import restore_solution
+
+        result.solution = restore_solution(result)
+        return result.solution
+    raise ValueError("the result carries neither a live solution nor a field snapshot: solve with "
+                     "keep_solution=True (the default) or snapshot=True")
+
+
+def _scale(result) -> float:
+    from .store import _field_scale
+
+    return _field_scale(result.problem)
+
+
+def _cfs(sol) -> dict:
+    from .tipfields import _field_functions
+
+    return _field_functions(sol)
+
+
+def _default_r_max(result) -> float:
+    if result.problem.model == "tip":
+        return 0.9 * result.discretization.radius
+    return 0.95  # inside the strip (the top grip is at x2 = h = 1)
+
+
+def _default_r_min(result) -> float:
+    """The depth of the geometric tip refinement: below it the mesh no longer resolves r."""
+    depth = getattr(result.discretization, "tip_depth", 1e-3)
+    if result.problem.model == "tip":
+        return depth
+    return depth * min(1.0, result.problem.diffusion_length)
+
+
+def _evaluate(result, names, x, y) -> dict:
+    from .tipfields import _locate
+
+    sol = _solution(result)
+    cfs = _cfs(sol)
+    unknown = [n for n in names if n not in cfs]
+    if unknown:
+        raise ValueError(f"unknown field {unknown[0]!r}; choose from {', '.join(cfs)}")
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    pts = _locate(sol["mesh"], x.ravel(), y.ravel())
+    scale = _scale(result)
+    return {n: cfs[n](pts).ravel().reshape(x.shape) / scale for n in names}
+
+
+def sample_polar(result, names=("mu", "c", "sigma22"), *, r_min=None, r_max=None, n_r: int = 90,
+                 n_theta: int = 61) -> dict:
+    """Fields on a polar grid around the tip: ``r`` log-spaced from ``r_min`` to ``r_max``
+    (in h; l_ss for the crack-tip model), ``theta`` from 0 (ligament) to pi (crack face).
+
+    Returns ``{"r": (n_r,), "theta": (n_theta,), name: (n_theta, n_r), ...}``, normalised
+    as the module docstring says.
+    """
+    r_min = _default_r_min(result) if r_min is None else float(r_min)
+    r_max = _default_r_max(result) if r_max is None else float(r_max)
+    if not 0 < r_min < r_max:
+        raise ValueError(f"need 0 < r_min < r_max, got r_min = {r_min!r}, r_max = {r_max!r}")
+    r = np.geomspace(r_min, r_max, n_r)
+    theta = np.linspace(0.0, math.pi, n_theta)
+    th = np.clip(theta, _NUDGE, math.pi - _NUDGE)
+    R, T = np.meshgrid(r, th)
+    out = {"r": r, "theta": theta}
+    out.update(_evaluate(result, names, R * np.cos(T), R * np.sin(T)))
+    return out
+
+
+def sample_cartesian(result, names=("mu", "c", "sigma22"), *, r_max=None, n: int = 121) -> dict:
+    """Fields on the square -r_max <= x1, x2 <= r_max around the tip (x2 < 0 by the mode-I
+    symmetry: u2, sigma12 change sign, the other fields are even in x2).
+
+    Returns ``{"x1": (n,), "x2": (n,), name: (n, n), ...}``.
+    """
+    r_max = _default_r_max(result) if r_max is None else float(r_max)
+    x1 = np.linspace(-r_max, r_max, n)
+    x2 = np.linspace(-r_max, r_max, n)
+    X, Y = np.meshgrid(x1, x2)
+    upper = np.maximum(np.abs(Y), _NUDGE * r_max)
+    values = _evaluate(result, names, X, upper)
+    odd = {"u2", "sigma12"}
+    for name in names:
+        if name in odd:
+            values[name] = np.where(Y < 0, -values[name], values[name])
+    out = {"x1": x1, "x2": x2}
+    out.update(values)
+    return out
+
+
+def _levels(values, n):
+    """Contour levels over the 1st-99th percentile (singular fields would swamp the rest)."""
+    finite = values[np.isfinite(values)]
+    lo, hi = np.percentile(finite, [1, 99])
+    if not hi > lo:
+        lo, hi = float(finite.min()), float(finite.max()) + 1e-12
+    return np.linspace(lo, hi, n)
+
+
+def _label(result, name):
+    label = FIELD_LABELS.get(name, name)
+    if result.problem.model == "tip":
+        label = label.replace(r"\varepsilon_\infty", "K_e").replace("h", r"l_{ss}")
+    return label
+
+
+def plot_tip_fields(result, names=("mu", "c", "sigma22"), *, log_r: bool = True, r_min=None, r_max=None,
+                    jdomains: bool = True, mesh: bool = False, levels: int = 21, n: int = 90,
+                    cmap: str = "viridis", singular_weight: bool | None = None):
+    """Contours of ``names`` (default mu, c, sigma22) near the tip, one panel each.
+
+    ``log_r=True`` (the default): a map over (log10 r, theta/pi), r from ``r_min`` to
+    ``r_max`` (defaults: the tip refinement depth, 1e-3 min(h, l_ss), and 0.95 h), the paper's log scale in r;
+    ``log_r=False``: the plane (x1, x2) within ``r_max`` of the tip, with the crack face
+    drawn and, with ``mesh=True``, the mesh edges.  ``jdomains`` draws the support circles
+    r = r1 of the J* weights (3.6) (``result.jintegral_radii``).  Colour levels span the
+    1st to 99th percentile of each field (the singular sigma22 and c would swamp the rest),
+    values beyond are drawn in the end colours.  ``singular_weight`` (default: on the log-r
+    map) multiplies the fields that are singular like r^(-1/2) at the tip (c (4.6) and the
+    stresses (4.1)) by sqrt(2 pi r/h), so that the map shows their angular functions
+    (sqrt(2 pi r) sigma22 -> K_I f22(theta), (4.2)-(4.4)) instead of the singularity.
+    Returns the matplotlib ``Figure``.
+    """
+    import matplotlib.pyplot as plt
+
+    names = tuple(names)
+    fig, axes = plt.subplots(1, len(names), figsize=(4.3 * len(names), 3.6), squeeze=False)
+    axes = axes.ravel()
+    radii = [r for r in result.jintegral_radii] if jdomains else []
+    unit = "l_{ss}" if result.problem.model == "tip" else "h"
+    if log_r:
+        data = sample_polar(result, names, r_min=r_min, r_max=r_max, n_r=n, n_theta=max(31, 2 * (n // 3) + 1))
+        lr, th = np.log10(data["r"]), data["theta"] / math.pi
+        weight = True if singular_weight is None else singular_weight
+        for ax, name in zip(axes, names):
+            values, label = data[name], _label(result, name)
+            if weight and name in SINGULAR:
+                values = values * np.sqrt(2 * math.pi * data["r"])[None, :]
+                label = rf"$\sqrt{{2\pi r/{unit}}}\,$" + label
+            cs = ax.contourf(lr, th, values, levels=_levels(values, levels), cmap=cmap, extend="both")
+            fig.colorbar(cs, ax=ax, shrink=0.9)
+            for r1 in radii:
+                if data["r"][0] <= r1 <= data["r"][-1]:
+                    ax.axvline(math.log10(r1), color="w", ls="--", lw=1.0)
+            ax.set_xlabel(rf"$\log_{{10}}(r/{unit})$")
+            ax.set_ylabel(r"$\theta/\pi$ (0: ligament, 1: crack face)")
+            ax.set_title(label, fontsize=10)
+    else:
+        data = sample_cartesian(result, names, r_max=r_max, n=n)
+        X, Y = np.meshgrid(data["x1"], data["x2"])
+        rm = data["x1"][-1]
+        for ax, name in zip(axes, names):
+            cs = ax.contourf(X, Y, data[name], levels=_levels(data[name], levels), cmap=cmap, extend="both")
+            fig.colorbar(cs, ax=ax, shrink=0.9)
+            if mesh and result.fields is not None:
+                pts, tri = result.fields.points, result.fields.triangles
+                near = np.all(np.abs(pts[tri]).max(axis=2) < 1.2 * rm, axis=1)
+                for sign in (1, -1):
+                    ax.triplot(pts[:, 0], sign * pts[:, 1], tri[near], color="k", lw=0.2, alpha=0.5)
+            ax.plot([-rm, 0], [0, 0], color="r", lw=2.0)  # the crack
+            for r1 in radii:
+                if r1 <= rm * 1.5:
+                    t = np.linspace(0, 2 * math.pi, 200)
+                    ax.plot(r1 * np.cos(t), r1 * np.sin(t), color="w", ls="--", lw=1.0)
+            ax.set_xlim(-rm, rm)
+            ax.set_ylim(-rm, rm)
+            ax.set_aspect("equal")
+            ax.set_xlabel(rf"$x_1/{unit}$")
+            ax.set_ylabel(rf"$x_2/{unit}$")
+            ax.set_title(_label(result, name), fontsize=10)
+    problem = result.problem
+    what = (f"Pe = {problem.peclet:g}, {problem.faces}" if problem.model == "strip"
+            else f"crack-tip model, {problem.faces}")
+    fig.suptitle(f"{what}, plane {problem.condition}"
+                 + (f"; dashed: J* domains (3.6), r1 = {', '.join(f'{r:g}' for r in radii)}" if radii else ""),
+                 fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
+    """Write the fields of ``result`` to a VTK file (``PATH.vtu``) for ParaView.
+
+    Point fields :data:`VTK_FIELDS`: the displacement ``u`` (vector), ``mu``, ``c``,
+    ``sigma11``, ``sigma22``, ``sigma12`` (normalised as :data:`ngcrack.result.FIELD_NORMALISATION`,
+    i.e. by eps_inf; by K_e for the crack-tip model) and ``J_density``, the integrand of
+    the domain J* (3.6) with the weight q of the smallest J* domain, divided by J_e.
+    NGSolve's ``VTKOutput`` stores vertex values only, so each element is subdivided
+    ``subdivision`` times (default: 2 for order >= 3, else 1) to show the high-order
+    solution.  A ``.vtu`` suffix of ``path`` is optional; returns the path written.
+    """
+    import ngsolve as ngs
+
+    from .jintegral import j_integrand, weight
+
+    sol = _solution(result)
+    cfs = _cfs(sol)
+    scale = _scale(result)
+    path = Path(path)
+    stem = path.with_suffix("") if path.suffix == ".vtu" else path
+    if subdivision is None:
+        subdivision = 2 if result.discretization.order >= 3 else 1
+    u1, u2, mu = sol["gfu"].components
+    coefs = [ngs.CF((cfs["u1"], cfs["u2"])) / scale] + [cfs[k] / scale for k in VTK_FIELDS[1:-1]]
+    q, gq = weight(min(result.jintegral_radii))
+    J_e = 4.0 * scale ** 2 if result.problem.model == "strip" else 1.0
+    if result.problem.model == "tip":  # J_e = K_e^2 / E~_undrained, plane stress E~ = 3G
+        J_e = scale ** 2 / (3.0 if result.problem.condition == "stress" else 4.0)
+    coefs.append(2.0 * j_integrand(sol["law"], (u1, u2), mu, q, gq) / J_e)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    vtk = ngs.VTKOutput(ma=sol["mesh"], coefs=coefs, names=list(VTK_FIELDS), filename=str(stem),
+                        subdivision=int(subdivision))
+    vtk.Do()
+    written = stem.with_name(stem.name + ".vtu")
+    if not written.exists():
+        raise OSError(f"VTKOutput did not write {written}")
+    return written

@@ -1,0 +1,74 @@
+"""ngcrack.plot_tip_fields: contours of mu, c, sigma22 near the tip (log-r and Cartesian),
+with the J* domains drawn, from a live solution or a result file."""
+
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np
+import pytest
+
+import ngcrack as nc
+from ngcrack import asymptotics
+from ngcrack.fieldplots import sample_cartesian, sample_polar
+
+
+@pytest.fixture(scope="module")
+def result():
+    return nc.solve(nc.StripProblem(peclet=10.0), nc.Discretization(order=3))
+
+
+def test_polar_samples_are_finite_and_physical(result):
+    data = sample_polar(result, ("mu", "c", "sigma22"), n_r=30, n_theta=13)
+    assert data["r"][0] == pytest.approx(1e-3 * 0.1)  # the tip refinement depth, l_ss = 0.1 h
+    assert data["mu"].shape == (13, 30)
+    for name in ("mu", "c", "sigma22"):
+        assert np.all(np.isfinite(data[name])), name
+    # immersed faces: mu = 0 on the crack face (theta = pi), below 0 ahead of the tip
+    np.testing.assert_allclose(data["mu"][-1], 0.0, atol=1e-6)
+    assert np.all(data["mu"][0] < 0)
+    # near the tip sigma22 on the ligament follows the K-field K_I/sqrt(2 pi r) (4.1), K_I from J*
+    K = result.KI_over_Ke * 2 * math.sqrt(3)
+    r = data["r"]
+    near = (r > 3e-4) & (r < 3e-3)
+    ratio = data["sigma22"][0, near] * np.sqrt(2 * math.pi * r[near]) / (K * asymptotics.f22(0.0))
+    np.testing.assert_allclose(ratio, 1.0, atol=0.1)
+
+
+def test_cartesian_samples_are_symmetric(result):
+    data = sample_cartesian(result, ("mu", "u2"), r_max=0.5, n=20)  # even n: no row on x2 = 0
+    assert np.all(np.isfinite(data["mu"]))
+    np.testing.assert_allclose(data["mu"], data["mu"][::-1], atol=1e-12)  # even in x2
+    np.testing.assert_allclose(data["u2"], -data["u2"][::-1], atol=1e-12)  # odd in x2
+
+
+@pytest.mark.parametrize("log_r", [True, False])
+def test_plot_tip_fields_draws_fields_and_j_domains(result, log_r, tmp_path):
+    fig = nc.plot_tip_fields(result, log_r=log_r, mesh=not log_r, n=40)
+    axes = [ax for ax in fig.axes if ax.get_label() != "<colorbar>"]
+    assert len(axes) == 3
+    assert "J* domains" in fig._suptitle.get_text()
+    for ax in axes:
+        # one dashed line (log r) or circle (x1, x2) per J* domain
+        dashed = [line for line in ax.get_lines() if line.get_linestyle() == "--"]
+        assert len(dashed) == len(result.jintegral_radii)
+    fig.savefig(tmp_path / "f.png")
+    assert (tmp_path / "f.png").stat().st_size > 10000
+
+
+def test_plot_from_result_file(result, tmp_path):
+    nc.save_result(tmp_path / "r.h5", result)
+    again = nc.load_result(tmp_path / "r.h5")
+    a = sample_polar(again, ("sigma22",), n_r=8, n_theta=5)
+    b = sample_polar(result, ("sigma22",), n_r=8, n_theta=5)
+    np.testing.assert_allclose(a["sigma22"], b["sigma22"], rtol=1e-9, atol=1e-9)
+
+
+def test_no_solution_is_an_error(result):
+    import dataclasses
+
+    bare = dataclasses.replace(result, solution=None, fields=None)
+    with pytest.raises(ValueError, match="neither a live solution"):
+        sample_polar(bare, ("mu",))
