@@ -117,6 +117,8 @@ def build_parser() -> argparse.ArgumentParser:
     out = run.add_argument_group("output")
     out.add_argument("--output", "-o", metavar="FILE.h5", default=None,
                      help="write the full result (HDF5, see ngcrack.store)")
+    out.add_argument("--vtk", metavar="PATH", default=None,
+                     help="write the fields to PATH.vtu for ParaView (ngcrack.export_vtk)")
     out.add_argument("--json", action="store_true",
                      help="print one JSON object on stdout and nothing else")
     out.add_argument("--quiet", "-q", action="store_true",
@@ -391,8 +393,8 @@ def _run(args) -> int:
         if args.quiet:
             ngsolve.ngsglobals.msg_level = 0
         try:
-            result = solve(problem, disc, keep_solution=args.output is not None or args.tip_fields,
-                           snapshot=args.output is not None)
+            keep = args.output is not None or args.tip_fields or args.vtk is not None
+            result = solve(problem, disc, keep_solution=keep, snapshot=args.output is not None)
             if args.error_estimate:
                 from .convergence import estimate_error
 
@@ -416,6 +418,15 @@ def _run(args) -> int:
                       file=sys.stderr)
                 return 1
             log(f"wrote {output}")
+        if args.vtk is not None:
+            from .fieldplots import export_vtk
+
+            try:
+                vtk = str(export_vtk(result, args.vtk))
+            except OSError as exc:
+                print(f"{PROG}: error: --vtk = {args.vtk!r} could not be written: {exc}", file=sys.stderr)
+                return 1
+            log(f"wrote {vtk}")
         if result.flags:
             print(f"{PROG}: warning: {'; '.join(result.flags)}", file=sys.stderr)
 
@@ -427,6 +438,8 @@ def _run(args) -> int:
             summary.update(_tip_summary(result))
         if output:
             summary["output"] = output
+        if args.vtk is not None:
+            summary["vtk"] = vtk
         summary = {k: _finite_or_none(v) for k, v in summary.items()}
         print(json.dumps(summary, allow_nan=False))
     else:
@@ -655,6 +668,8 @@ def _convergence(args) -> int:
     with _stdout_to_stderr():
         if getattr(args, "error_estimate", False):
             raise InputError("--error-estimate applies to run and sweep (a study has its own errors)")
+        if getattr(args, "vtk", None) is not None:
+            raise InputError("--vtk applies to run (one solution), not to a study")
         problem, disc = _build(args)
         try:
             values = _convergence_values(args, problem)

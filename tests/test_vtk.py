@@ -1,0 +1,92 @@
+"""ngcrack.export_vtk and ``ngcrack run --vtk``: a .vtu file that ParaView can read, with
+the named fields and the right values (read back here with a small VTU reader)."""
+
+import json
+import re
+import struct
+
+import numpy as np
+import pytest
+
+import ngcrack as nc
+from ngcrack.cli import main
+from ngcrack.fieldplots import VTK_FIELDS, export_vtk
+
+
+def read_vtu(path) -> dict:
+    """Points and point data of a VTU file written by NGSolve's VTKOutput (appended raw
+    data, UInt32 block sizes): {"Points": (n, 3), name: (n,) or (n, k)}."""
+    data = path.read_bytes()
+    head, _, appended = data.partition(b'<AppendedData encoding="raw">')
+    assert appended, "no appended data block"
+    blob = appended[appended.index(b"_") + 1:]
+    text = head.decode()
+    assert text.startswith("<?xml") and 'type="UnstructuredGrid"' in text
+    n_points = int(re.search(r'NumberOfPoints="(\d+)"', text).group(1))
+    out = {}
+    for attrs in re.findall(r"<DataArray([^>]*)>", text):
+        get = dict(re.findall(r'(\w+)="([^"]*)"', attrs))
+        offset = int(get["offset"])
+        size = struct.unpack("<I", blob[offset:offset + 4])[0]
+        dtype = {"Float64": "<f8", "Float32": "<f4", "Int32": "<i4", "UInt8": "u1"}[get["type"]]
+        values = np.frombuffer(blob[offset + 4:offset + 4 + size], dtype=dtype)
+        k = int(get.get("NumberOfComponents", 1))
+        if len(values) == n_points * k:
+            values = values.reshape(n_points, k) if k > 1 else values
+        out[get["Name"]] = values
+    return out
+
+
+@pytest.fixture(scope="module")
+def result():
+    return nc.solve(nc.StripProblem(peclet=10.0), nc.Discretization(order=2))
+
+
+def _check(fields, *, faces="immersed"):
+    for name in VTK_FIELDS:
+        assert name in fields, name
+        assert np.all(np.isfinite(fields[name])), name
+    x = fields["Points"]
+    assert x.shape[1] == 3
+    right = np.isclose(x[:, 0], x[:, 0].max())
+    top = np.isclose(x[:, 1], 1.0)
+    face = (x[:, 0] < -1e-3) & np.isclose(x[:, 1], 0.0)
+    # the boundary data, normalised by eps_inf: mu_inf = -2 at the right end, u2 = h at the top
+    np.testing.assert_allclose(fields["mu"][right], -2.0, atol=1e-8)
+    np.testing.assert_allclose(fields["u"][top, 1], 1.0, atol=1e-8)
+    if faces == "immersed":
+        np.testing.assert_allclose(fields["mu"][face], 0.0, atol=1e-8)
+    far = x[:, 0] > 0.9 * x[:, 0].max()
+    np.testing.assert_allclose(fields["sigma22"][far], 4.0, atol=1e-3)  # undrained far field 4 G eps
+
+
+def test_export_vtk_writes_named_fields(result, tmp_path):
+    path = export_vtk(result, tmp_path / "sub" / "pe10.vtu")
+    assert path == tmp_path / "sub" / "pe10.vtu"
+    fields = read_vtu(path)
+    _check(fields)
+    # subdivided: more points than mesh vertices (order 2: one subdivision)
+    assert len(fields["Points"]) > len(result.fields.points)
+
+
+def test_export_vtk_from_a_result_file(result, tmp_path):
+    """A result read back from HDF5 has no live solution: it is rebuilt from the snapshot."""
+    nc.save_result(tmp_path / "r.h5", result)
+    again = nc.load_result(tmp_path / "r.h5")
+    assert again.solution is None
+    fields = read_vtu(export_vtk(again, tmp_path / "again"))
+    _check(fields)
+
+
+def test_cli_run_vtk(tmp_path, capsys):
+    target = tmp_path / "run"
+    assert main(["run", "--Pe", "1", "--faces", "not-immersed", "--order", "2", "--vtk", str(target),
+                 "--json", "--quiet", "--no-tip-fields"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["vtk"] == str(target) + ".vtu"
+    _check(read_vtu(tmp_path / "run.vtu"), faces="not-immersed")
+
+
+def test_cli_convergence_refuses_vtk(tmp_path, capsys):
+    assert main(["convergence", "--Pe", "1", "--orders", "1:2", "--vtk", str(tmp_path / "x")]) == 2
+    assert "--vtk applies to run" in capsys.readouterr().err
