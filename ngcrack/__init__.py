@@ -64,7 +64,8 @@ def solve(problem, discretization: Discretization | TipDiscretization | None = N
 
 def traction_separation(result: Result):
     """(delta/(h eps_inf), sigma_c/(G eps_inf)) along the cohesive zone of a strip result,
-    the rate-dependent traction-separation relation of Fig. 16d."""
+    the rate-dependent traction-separation relation of Fig. 16d: sigma_c = k delta - mu/Omega
+    (5.2) in a permeable zone, k delta in an impermeable one, delta = 2 u2."""
     from .models.strip import traction_separation as along_zone
 
     return along_zone(result)

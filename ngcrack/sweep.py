@@ -628,7 +628,8 @@ def sweep_table(source) -> dict[str, np.ndarray]:
     """Columns for plotting: ``{name: numpy array}`` over the points of a store path,
     or of a list of rows (:func:`load_sweep`, ``SweepReport.rows``).  Numbers are
     float arrays (NaN where missing, e.g. failed points), ``ndof``/``order`` integer
-    arrays when complete, everything else object arrays."""
+    arrays when complete, everything else object arrays.  ``J_over_Je`` is J*/J_e, the
+    domain integral (3.6) (with a zone J*_tip, (5.8)/(5.10)), ``KI_over_Ke`` K_I/K_e by (4.9)."""
     rows = load_sweep(source) if isinstance(source, (str, os.PathLike)) else list(source)
     names = []
     for row in rows:
