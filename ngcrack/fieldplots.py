@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["FIELD_LABELS", "sample_polar", "sample_cartesian", "plot_tip_fields", "export_vtk",
+__all__ = ["FIELD_LABELS", "TIP_FIELD_LABELS", "sample_polar", "sample_cartesian", "plot_tip_fields", "export_vtk",
            "VTK_FIELDS"]
 
 FIELD_LABELS = {
@@ -159,11 +159,29 @@ def _levels(values, n):
     return np.linspace(lo, hi, n)
 
 
+TIP_FIELD_LABELS = {
+    "u1": r"$u_1 G/(K_e\sqrt{l})$",
+    "u2": r"$u_2 G/(K_e\sqrt{l})$",
+    "mu": r"$\mu\sqrt{l}/(\Omega K_e)$",
+    "c": r"$\Omega(c-c_0)G\sqrt{l}/K_e$",
+    "sigma11": r"$\sigma_{11}\sqrt{l}/K_e$",
+    "sigma22": r"$\sigma_{22}\sqrt{l}/K_e$",
+    "sigma12": r"$\sigma_{12}\sqrt{l}/K_e$",
+}
+"""Labels of the crack-tip model's fields (:data:`ngcrack.result.TIP_FIELD_NORMALISATION`),
+l = l_ss (l_c with a cohesive zone)."""
+
+
+def _unit(result) -> str:
+    if result.problem.model != "tip":
+        return "h"
+    return "l_c" if getattr(result.problem, "lc_over_lss", None) is not None else "l_{ss}"
+
+
 def _label(result, name):
-    label = FIELD_LABELS.get(name, name)
     if result.problem.model == "tip":
-        label = label.replace(r"\varepsilon_\infty", "K_e").replace("h", r"l_{ss}")
-    return label
+        return TIP_FIELD_LABELS.get(name, name).replace("{l}", "{" + _unit(result) + "}")
+    return FIELD_LABELS.get(name, name)
 
 
 def plot_tip_fields(result, names=("mu", "c", "sigma22"), *, log_r: bool = True, r_min=None, r_max=None,
@@ -189,7 +207,7 @@ def plot_tip_fields(result, names=("mu", "c", "sigma22"), *, log_r: bool = True,
     fig, axes = plt.subplots(1, len(names), figsize=(4.3 * len(names), 3.6), squeeze=False)
     axes = axes.ravel()
     radii = [r for r in result.jintegral_radii] if jdomains else []
-    unit = "l_{ss}" if result.problem.model == "tip" else "h"
+    unit = _unit(result)
     if log_r:
         data = sample_polar(result, names, r_min=r_min, r_max=r_max, n_r=n, n_theta=max(31, 2 * (n // 3) + 1))
         lr, th = np.log10(data["r"]), data["theta"] / math.pi

@@ -72,3 +72,22 @@ def test_no_solution_is_an_error(result):
     bare = dataclasses.replace(result, solution=None, fields=None)
     with pytest.raises(ValueError, match="neither a live solution"):
         sample_polar(bare, ("mu",))
+
+
+def test_crack_tip_model_fields_and_vtk(tmp_path):
+    """The crack-tip model (Appendix B): lengths in l_ss, fields by K_e; sigma22 near the
+    tip follows K_I f22/sqrt(2 pi r) with K_I/K_e from J* (4.9)."""
+    from ngcrack.fieldplots import export_vtk
+
+    from test_vtk import read_vtu
+
+    res = nc.solve(nc.TipProblem(), nc.TipDiscretization(order=2, radius=50.0))
+    data = sample_polar(res, ("mu", "sigma22"), r_min=1e-2, r_max=0.1, n_r=5, n_theta=3)
+    assert np.all(np.isfinite(data["mu"])) and np.all(np.isfinite(data["sigma22"]))
+    ratio = data["sigma22"][0] * np.sqrt(2 * math.pi * data["r"]) / res.KI_over_Ke
+    np.testing.assert_allclose(ratio, 1.0, atol=0.1)
+    fig = nc.plot_tip_fields(res, n=20)
+    assert "l_{ss}" in fig.axes[0].get_xlabel()
+    fields = read_vtu(export_vtk(res, tmp_path / "tip"))
+    assert set(fields) >= {"u", "mu", "sigma22", "J_density"}
+    assert np.all(np.isfinite(fields["mu"]))
