@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from .problems import check_choice, check_range
+from .validation import check, check_bool, check_choice, check_radii, check_range
 
 __all__ = ["Discretization", "TipDiscretization", "INVERSES"]
 
@@ -83,25 +83,20 @@ class Discretization:
     inverse: str = "auto"
 
     def __post_init__(self):
-        check_range("order", self.order, low=1, high=10, integer=True)
-        check_range("maxh", self.maxh, low=0, high=1, low_open=True)
+        check("order", self.order)
+        check("maxh", self.maxh)
         if self.tip_maxh is not None:
-            check_range("tip_maxh", self.tip_maxh, low=0, high=self.maxh, low_open=True)
+            check("tip_maxh", self.tip_maxh, key="maxh", high=self.maxh)
         if self.tip_levels is not None:
-            check_range("tip_levels", self.tip_levels, low=0, high=40, integer=True)
-        check_range("tip_depth", self.tip_depth, low=0, high=1, low_open=True)
-        check_range("tip_factor", self.tip_factor, low=0.01, high=0.9)
+            check("tip_levels", self.tip_levels)
+        check("tip_depth", self.tip_depth)
+        check("tip_factor", self.tip_factor)
         check_choice("wake", self.wake, ("auto", "on", "off"))
-        check_range("wake_depth", self.wake_depth, low=0, high=1, low_open=True)
-        check_range("length", self.length, low=2, high=1e4)
-        radii = tuple(float(r) for r in self.jintegral_radii)
-        if len(radii) < 2:
-            raise ValueError(f"jintegral_radii = {self.jintegral_radii!r}: give at least two radii in (0, 1)")
-        for r in radii:
-            check_range("jintegral_radii", r, low=0, high=1, low_open=True, high_open=True)
+        check("wake_depth", self.wake_depth)
+        check("length", self.length)
+        radii = check_radii("jintegral_radii", self.jintegral_radii, high=1, what="(0, 1)")
         object.__setattr__(self, "jintegral_radii", radii)
-        if not isinstance(self.supg, bool):
-            raise TypeError(f"supg must be True or False, got {self.supg!r}")
+        check_bool("supg", self.supg)
         check_choice("inverse", self.inverse, INVERSES)
 
     def resolved_tip_levels(self, smallest_length: float) -> int:
@@ -180,26 +175,20 @@ class TipDiscretization:
     inverse: str = "auto"
 
     def __post_init__(self):
-        check_range("order", self.order, low=1, high=10, integer=True)
-        check_range("radius", self.radius, low=4, high=1e8)
-        check_range("ring_ratio", self.ring_ratio, low=1.2, high=8)
-        check_range("size_ratio", self.size_ratio, low=0.05, high=2)
-        check_range("tip_levels", self.tip_levels, low=0, high=40, integer=True)
-        check_range("tip_factor", self.tip_factor, low=0.01, high=0.9)
+        check("order", self.order)
+        check("radius", self.radius)
+        check("ring_ratio", self.ring_ratio)
+        check("size_ratio", self.size_ratio)
+        check("tip_levels", self.tip_levels)
+        check("tip_factor", self.tip_factor)
         if self.jintegral_radii is None:
             scale = 1.0 if self.radius >= 32 else self.radius / 32
             object.__setattr__(self, "jintegral_radii", tuple(scale * r for r in (0.5, 2.0, 8.0)))
-        radii = tuple(float(r) for r in self.jintegral_radii)
-        if len(radii) < 2:
-            raise ValueError(f"jintegral_radii = {self.jintegral_radii!r}: give at least two radii "
-                             f"in (0, radius/2)")
-        for r in radii:
-            check_range("jintegral_radii", r, low=0, high=self.radius / 2, low_open=True,
-                        high_open=True)
+        radii = check_radii("jintegral_radii", self.jintegral_radii, high=self.radius / 2,
+                            what="(0, radius/2)")
         object.__setattr__(self, "jintegral_radii", radii)
         object.__setattr__(self, "radius", float(self.radius))
-        if not isinstance(self.supg, bool):
-            raise TypeError(f"supg must be True or False, got {self.supg!r}")
+        check_bool("supg", self.supg)
         check_choice("inverse", self.inverse, INVERSES)
 
     def resolved_tip_levels(self, smallest_length: float = 1.0) -> int:

@@ -15,6 +15,8 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+from .validation import RANGES, check, check_choice, check_range  # noqa: F401  (check_range: re-exported)
+
 __all__ = ["CONDITIONS", "FACES", "ZONES", "StripProblem", "TipProblem", "check_choice", "check_range"]
 
 CONDITIONS = ("stress", "strain")
@@ -26,35 +28,6 @@ FACES = ("immersed", "not-immersed")
 ZONES = ("permeable", "impermeable")
 """Cohesive zones of Section 5: solvent-permeable (sigma_c = k delta - mu/Omega, solvent
 stored and diffusing in the zone; nonlinear) or impermeable (sigma_c = k delta; linear)."""
-
-
-def check_range(name: str, value, *, low=None, high=None, low_open=False, high_open=False,
-                integer=False) -> None:
-    """Raise ``TypeError``/``ValueError`` naming ``name``, ``value`` and the allowed range.
-
-    ``low``/``high`` are inclusive unless ``low_open``/``high_open``.  NaN and
-    infinities are always refused.
-    """
-    if integer:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise TypeError(f"{name} must be an integer, got {value!r}")
-    elif isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
-    lo = "-inf" if low is None else f"{low:g}"
-    hi = "inf" if high is None else f"{high:g}"
-    allowed = f"{'(' if low_open or low is None else '['}{lo}, {hi}{')' if high_open or high is None else ']'}"
-    if not math.isfinite(value):
-        raise ValueError(f"{name} = {value!r} is not finite; allowed range {allowed}")
-    bad = (low is not None and (value < low or (low_open and value == low))) or \
-          (high is not None and (value > high or (high_open and value == high)))
-    if bad:
-        raise ValueError(f"{name} = {value!r} is outside the allowed range {allowed}")
-
-
-def check_choice(name: str, value, choices) -> None:
-    """Raise ``ValueError`` naming ``name`` and the allowed values."""
-    if value not in choices:
-        raise ValueError(f"{name} = {value!r} is not one of {', '.join(map(repr, choices))}")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -98,11 +71,13 @@ class StripProblem:
     zone: str | None = None
 
     def __post_init__(self):
-        check_range("peclet", self.peclet, low=0, low_open=True)
-        check_range("poisson_ratio", self.poisson_ratio, low=0, high=0.5, high_open=True)
-        check_range("applied_strain", self.applied_strain, low=0, low_open=True)
+        check("peclet", self.peclet)
+        check("poisson_ratio", self.poisson_ratio)
+        check("applied_strain", self.applied_strain)
         check_choice("condition", self.condition, CONDITIONS)
         check_choice("faces", self.faces, FACES)
+        if self.condition == "strain":
+            check("peclet", self.peclet, key="peclet_plane_strain")
         # normalise ints to floats so that equal problems compare and hash equal
         for name in ("peclet", "poisson_ratio", "applied_strain"):
             object.__setattr__(self, name, float(getattr(self, name)))
@@ -110,7 +85,7 @@ class StripProblem:
             if self.zone is not None:
                 raise ValueError(f"zone = {self.zone!r} needs a cohesive_length (l_c/h in (0, 10])")
         else:
-            check_range("cohesive_length", self.cohesive_length, low=0, high=10, low_open=True)
+            check("cohesive_length", self.cohesive_length)
             object.__setattr__(self, "cohesive_length", float(self.cohesive_length))
             if self.zone is None:
                 object.__setattr__(self, "zone", "permeable" if self.faces == "immersed" else "impermeable")
@@ -147,7 +122,7 @@ class StripProblem:
         return {"model": self.model, **asdict(self)}
 
 
-LC_OVER_LSS_RANGE = (1e-4, 1e6)
+LC_OVER_LSS_RANGE = (RANGES["lc_over_lss"].low, RANGES["lc_over_lss"].high)
 """Allowed l_c / l_ss of the crack-tip model with a cohesive zone (the paper's Fig. 10 spans
 1e-3 to 1e5)."""
 
@@ -198,8 +173,8 @@ class TipProblem:
     lc_over_lss: float | None = None
 
     def __post_init__(self):
-        check_range("stress_intensity", self.stress_intensity, low=0, low_open=True)
-        check_range("poisson_ratio", self.poisson_ratio, low=0, high=0.5, high_open=True)
+        check("stress_intensity", self.stress_intensity)
+        check("poisson_ratio", self.poisson_ratio)
         check_choice("condition", self.condition, CONDITIONS)
         check_choice("faces", self.faces, FACES)
         if self.faces != "immersed":
@@ -210,8 +185,7 @@ class TipProblem:
         for name in ("stress_intensity", "poisson_ratio"):
             object.__setattr__(self, name, float(getattr(self, name)))
         if self.lc_over_lss is not None:
-            check_range("lc_over_lss", self.lc_over_lss, low=LC_OVER_LSS_RANGE[0],
-                        high=LC_OVER_LSS_RANGE[1])
+            check("lc_over_lss", self.lc_over_lss)
             object.__setattr__(self, "lc_over_lss", float(self.lc_over_lss))
 
     model = "tip"

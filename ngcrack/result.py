@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .checks import flag_codes
+
 __all__ = ["Profiles", "FieldSnapshot", "Result", "PROFILE_NORMALISATION", "FIELD_NORMALISATION",
            "TIP_PROFILE_NORMALISATION", "TIP_FIELD_NORMALISATION"]
 
@@ -91,7 +93,7 @@ class Result:
     (an independent check).  ``J_domains`` are the domain values, ``J_spread`` is
     (max - min)/|mean| over them, the path dependence.  ``delta_tip_norm`` is
     delta_f/(h eps_inf) with a zone.  ``flags`` lists failed plausibility checks (empty when all
-    passed); ``diagnostics`` holds solver details.  ``J_error`` is the a-posteriori error
+    passed), each ``"code: text"`` with a code of :data:`ngcrack.checks.FLAGS`; ``diagnostics`` holds solver details.  ``J_error`` is the a-posteriori error
     bar of J*/J_e when one was asked for (:func:`ngcrack.convergence.estimate_error`:
     3 |J*(p+1, deeper tip grading) - J*(p)|/J_e), else ``None``.
     """
@@ -150,6 +152,7 @@ class Result:
             "ndof": self.ndof,
             "wall_s": self.wall_s,
             "flags": list(self.flags),
+            "flag_codes": flag_codes(self.flags),  # ngcrack.checks.FLAGS
         })
         out.update({f"{k}": v for k, v in self.timings.items() if k != "wall_s"})
         return out

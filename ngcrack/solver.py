@@ -6,12 +6,13 @@ nonsymmetric systems, and SUPG makes every system here nonsymmetric.
 
 from __future__ import annotations
 
-import math
 from functools import lru_cache
 
 import ngsolve as ngs
 from ngsolve.solvers import Newton
 import numpy as np
+
+from .checks import check_finite
 
 __all__ = ["SolveError", "choose_inverse", "solve_linear", "solve_newton", "solve_steady"]
 
@@ -66,16 +67,21 @@ def solve_linear(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
     try:
         inv = a.mat.Inverse(fes.FreeDofs(), inverse=kind)
     except Exception as exc:  # singular matrix, solver failure
-        raise SolveError(f"direct solver {kind!r} failed: {exc}", {"inverse": kind}) from exc
+        raise SolveError(f"direct solver {kind!r} failed (singular matrix or solver failure): {exc}",
+                         {"inverse": kind, "check": "factorisation"}) from exc
     gfu.vec.data += inv * residual
     residual.data = f.vec - a.mat * gfu.vec
     # residual on free dofs only (Dirichlet rows carry the reaction forces)
     diagnostics = {"inverse": kind,
                    "relative_residual": _free_norm(residual, free) / rhs_norm}
-    values = gfu.vec.FV().NumPy()
-    if not all(map(math.isfinite, (values.min(), values.max()))):
-        raise SolveError("the solution contains NaN or Inf (singular or ill-posed system)", diagnostics)
-    if diagnostics["relative_residual"] > 1e-8:
+    try:
+        check_finite(gfu)
+    except SolveError as exc:
+        diagnostics.update(exc.diagnostics)
+        raise SolveError(f"the solution contains NaN or Inf (singular or ill-posed system): {exc}",
+                         diagnostics) from None
+    if not diagnostics["relative_residual"] <= 1e-8:  # NaN too
+        diagnostics["check"] = "linear_residual"
         raise SolveError(f"linear solve left a relative residual of {diagnostics['relative_residual']:.2e} "
                          "(> 1e-8): the system is singular or badly conditioned", diagnostics)
     return diagnostics
@@ -103,11 +109,17 @@ def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "
                                     printing=False, callback=lambda it, err: history.append(float(err)))
     diagnostics = {"inverse": kind, "newton_iterations": int(iterations),
                    "newton_history": history, "newton_status": int(status)}
-    values = gfu.vec.FV().NumPy()
-    finite = bool(np.all(np.isfinite(values)))
+    try:
+        check_finite(gfu)
+        finite, nonfinite = True, ""
+    except SolveError as exc:
+        finite, nonfinite = False, str(exc)
+        diagnostics.update(exc.diagnostics)
     if status != 0 or not finite:
+        diagnostics["check"] = "newton_converged" if finite else "fields_finite"
         trail = ", ".join(f"{e:.2e}" for e in history[-8:])
-        why = "the solution is not finite" if not finite else f"no convergence in {iterations} iterations"
+        why = f"the solution is not finite ({nonfinite})" if not finite else \
+            f"no convergence in {iterations} iterations"
         raise SolveError(f"Newton failed: {why} (error measure, last iterations: {trail}; "
                          f"tolerance {maxerr:.1e})", diagnostics)
     return diagnostics

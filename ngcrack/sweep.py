@@ -600,6 +600,7 @@ def record_row(rec: PointRecord) -> dict:
     else:
         row.update({k: None for k in _RESULT_KEYS})
         row["flags"] = []
+        row["flag_codes"] = []
     row.update({"status": rec.status, "error": rec.error, "key": rec.key,
                 "computations": rec.computations})
     row.update({k: v for k, v in rec.provenance.items() if k in ("ngcrack_version", "git_commit",

@@ -27,6 +27,7 @@ import time
 import ngsolve as ngs
 import numpy as np
 
+from ..checks import result_flags
 from ..discretization import Discretization
 from ..fem import element_extents, field_snapshot, locate_on_axis
 from ..forms import (IDENTITY, bulk_mechanics, cohesive_traction, diffusion_galerkin, strain,
@@ -134,16 +135,8 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
     timings["post_s"] = time.perf_counter() - t0
     timings["wall_s"] = time.perf_counter() - t_start
 
-    flags = []
-    if spread > 1e-3:
-        flags.append(f"J* path dependence {spread:.1e} exceeds 1e-3")
-    if zone is not None and abs(J_star - J_domain_mean) > 1e-3 * abs(J_star):
-        flags.append(f"J*_tip/J_e = {J_star:.6f} and the domain J*/J_e = {J_domain_mean:.6f} "
-                     "differ by more than 1e-3")
-    if J_star > 1.0 + 1e-6:
-        flags.append(f"J*/J_e = {J_star:.6f} exceeds the applied energy release rate")
-    if not (all(np.isfinite(J)) and math.isfinite(J_star)):
-        flags.append("J* is not finite")
+    flags = result_flags(J_domains=J, J_star=J_star, J_domain_mean=J_domain_mean, spread=spread,
+                         zone=zone, problem=problem)  # ngcrack.checks: SolveError if J* is not finite
 
     return Result(problem=problem, discretization=disc, J_over_Je=J_star, KI_over_Ke=KI_over_Ke,
                   J_domains=J, jintegral_radii=disc.jintegral_radii, J_spread=spread,

@@ -46,6 +46,7 @@ import time
 import ngsolve as ngs
 import numpy as np
 
+from ..checks import result_flags
 from ..discretization import Discretization, TipDiscretization
 from ..fem import element_extents, field_snapshot, locate_on_axis
 from ..forms import (IDENTITY, bulk_mechanics, cohesive_traction, diffusion_galerkin, strain,
@@ -216,14 +217,8 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     timings["post_s"] = time.perf_counter() - t0
     timings["wall_s"] = time.perf_counter() - t_start
 
-    flags = []
-    if spread > 1e-3:
-        flags.append(f"J* path dependence {spread:.1e} exceeds 1e-3")
-    if zone and abs(J_star - J_domain_mean) > 1e-3 * abs(J_star):
-        flags.append(f"J*_tip/J_e = {J_star:.6f} and the domain J*/J_e = {J_domain_mean:.6f} "
-                     "differ by more than 1e-3")
-    if not (all(np.isfinite(J)) and math.isfinite(J_star)):
-        flags.append("J* is not finite")
+    flags = result_flags(J_domains=J, J_star=J_star, J_domain_mean=J_domain_mean, spread=spread,
+                         zone=zone or None)  # ngcrack.checks: SolveError if J* is not finite
 
     return Result(problem=problem, discretization=disc, J_over_Je=J_star, KI_over_Ke=KI_over_Ke,
                   J_domains=J, jintegral_radii=disc.jintegral_radii, J_spread=spread,

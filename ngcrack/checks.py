@@ -1,0 +1,138 @@
+"""Checks of every solve: what raises, what flags the result.
+
+Raised (:class:`ngcrack.solver.SolveError`, with ``diagnostics``): a failed factorisation or
+a singular matrix, a linear residual above 1e-8, Newton without convergence (with its
+residual history), NaN or Inf in a field (named: u1, u2, mu) -- :mod:`ngcrack.solver` -- and
+a J* that is not finite (:func:`result_flags`).  A non-finite number is never returned.
+
+Flagged (``Result.flags``, the result is returned): plausibility checks that a converged,
+finite solution can still fail.  Each flag is one string ``"code: text"``; the codes are the
+keys of :data:`FLAGS` (:func:`flag_code` reads the code back).  Flags travel with the result
+into its HDF5 file, ``ngcrack run --json`` (``flags``, and ``flag_codes``), the sweep store
+and :func:`ngcrack.sweep_table`; the command line prints them as ``ngcrack: warning: ...``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["FLAGS", "SPREAD_TOLERANCE", "ZONE_TOLERANCE", "APPLIED_TOLERANCE", "LIMIT_TOLERANCE", "flag",
+           "flag_code", "flag_codes", "result_flags", "check_finite"]
+
+SPREAD_TOLERANCE = 1e-3
+"""Largest path dependence (max - min)/|mean| of J* over its domains that passes.  The
+default discretisation gives 1e-7 to 5e-6 (benchmarks/defaults.py); order 1 at Pe = 10 gives
+1.4e-3 and is flagged."""
+
+ZONE_TOLERANCE = 1e-3
+"""Largest relative difference between J*_tip (from the tip opening) and the domain J* with
+the zone terms that passes (measured: 5e-5 at order 5)."""
+
+APPLIED_TOLERANCE = 1e-6
+"""How far J*/J_e may exceed 1.  The energy balance of steady growth says J_e = J*_tip + the
+solvent dissipation in the bulk (+ in a permeable zone), all >= 0: J* <= J_e with and without
+a cohesive zone (with the layer in series even J* <= J_a = J_e/(1 + 2 l_c/h) < J_e,
+impermeable).  Near nu = 1/2 both limits tend to 1; measured at nu = 0.4999999999: J*/J_e =
+1 + 1.2e-7 (discretisation error)."""
+
+FLAGS = {
+    "J_path_dependence": f"the spread of J* over its domains exceeds {SPREAD_TOLERANCE:g}: the "
+                         "discretisation does not resolve the fields (raise the order or the tip "
+                         "refinement)",
+    "J_tip_domain_mismatch": f"J*_tip from the tip opening and the domain J* with the zone terms "
+                             f"differ by more than {ZONE_TOLERANCE:g} (relative)",
+    "J_above_applied": f"J*/J_e exceeds 1 + {APPLIED_TOLERANCE:g}: the crack tip cannot receive "
+                       "more than the applied energy release rate",
+    "J_negative": "J* < 0: the crack tip cannot give energy back",
+    "J_off_limit": "a strip without a cohesive zone at Pe <= 1e-4 (>= 1e8) is more than "
+                   "1e-3 off the closed-form slow (fast) limit",
+}
+"""Flag codes and what they mean."""
+
+
+def flag(code: str, text: str) -> str:
+    """The flag string ``"code: text"`` (``code`` one of :data:`FLAGS`)."""
+    if code not in FLAGS:
+        raise ValueError(f"unknown flag code {code!r}")
+    return f"{code}: {text}"
+
+
+def flag_code(text: str) -> str:
+    """The code of a flag string (``"other"`` for a flag not written by :func:`flag`)."""
+    code = text.split(":", 1)[0].strip()
+    return code if code in FLAGS else "other"
+
+
+def flag_codes(flags) -> list[str]:
+    """The codes of a list of flag strings."""
+    return [flag_code(f) for f in flags]
+
+
+LIMIT_TOLERANCE = 1e-3
+"""How far J*/J_e of a strip without a zone may lie from the closed-form limit at Pe <= 1e-4
+(slow) or Pe >= 1e8 (fast).  Measured (benchmarks/edge_values.py, default discretisation):
+at most 1.5e-5 (slow, 1e-10 <= Pe <= 1e-4) and 1.6e-4 (fast, plane strain, Pe = 1e12)."""
+SLOW_PECLET, FAST_PECLET = 1e-4, 1e8
+
+
+def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: float,
+                 zone: str | None, problem=None) -> list[str]:
+    """The plausibility flags of a solve (see the module docstring); ``SolveError`` when J*
+    is not finite.  Values are J*/J_e; ``problem`` (a strip) adds the limit check."""
+    from .solver import SolveError
+
+    J_domains = np.asarray(J_domains, dtype=float)
+    values = {"J*/J_e": J_star, "domain J*/J_e": J_domain_mean}
+    bad = [name for name, v in values.items() if not math.isfinite(v)]
+    if not np.all(np.isfinite(J_domains)):
+        bad.append("J*/J_e on the domains " + ", ".join(f"{v:g}" for v in J_domains))
+    if bad:
+        raise SolveError("J* is not finite (" + "; ".join(bad) + "): the solution is not usable",
+                         {"check": "J_finite", "J_domains": J_domains.tolist()})
+    flags = []
+    if not spread <= SPREAD_TOLERANCE:  # also NaN
+        flags.append(flag("J_path_dependence", f"J* path dependence {spread:.1e} exceeds "
+                                               f"{SPREAD_TOLERANCE:g}"))
+    if zone is not None and abs(J_star - J_domain_mean) > ZONE_TOLERANCE * abs(J_star):
+        flags.append(flag("J_tip_domain_mismatch",
+                          f"J*_tip/J_e = {J_star:.6f} and the domain J*/J_e = {J_domain_mean:.6f} "
+                          f"differ by more than {ZONE_TOLERANCE:g}"))
+    if J_star > 1.0 + APPLIED_TOLERANCE:
+        flags.append(flag("J_above_applied", f"J*/J_e = {J_star:.6f} exceeds the applied energy "
+                                             "release rate"))
+    if J_star < 0:
+        flags.append(flag("J_negative", f"J*/J_e = {J_star:.6g} is negative"))
+    if problem is not None and getattr(problem, "model", None) == "strip" and zone is None:
+        from .limits import fast_limit, slow_limit
+
+        pe = problem.peclet
+        kind, limit = (("slow", slow_limit(problem.poisson_ratio, problem.condition)) if pe <= SLOW_PECLET
+                       else ("fast", fast_limit(problem.poisson_ratio, problem.condition))
+                       if pe >= FAST_PECLET else (None, None))
+        if kind is not None and abs(J_star - limit) > LIMIT_TOLERANCE:
+            flags.append(flag("J_off_limit", f"J*/J_e = {J_star:.6f} at Pe = {pe:g} is "
+                                             f"{J_star - limit:+.1e} off the {kind} limit {limit:.6f}"))
+    return flags
+
+
+def check_finite(gfu, names=("u1", "u2", "mu")) -> None:
+    """``SolveError`` naming the fields of ``gfu`` (a compound GridFunction) that hold NaN or
+    Inf, and how many coefficients."""
+    from .solver import SolveError
+
+    components = gfu.components if len(gfu.components) else (gfu,)
+    bad = {}
+    for name, comp in zip(names, components):
+        values = np.asarray(comp.vec.FV().NumPy())
+        count = int(np.count_nonzero(~np.isfinite(values)))
+        if count:
+            bad[name] = count
+    whole = gfu.vec.FV().NumPy()
+    if not bad and not np.all(np.isfinite(whole)):
+        bad["solution"] = int(np.count_nonzero(~np.isfinite(whole)))
+    if bad:
+        text = ", ".join(f"{name} ({n} coefficients)" for name, n in bad.items())
+        raise SolveError(f"NaN or Inf in the field {text}", {"check": "fields_finite",
+                                                             "nonfinite": bad})
