@@ -49,6 +49,14 @@ def solve(problem, discretization: Discretization | TipDiscretization | None = N
     A :class:`StripProblem` takes a :class:`Discretization`, a :class:`TipProblem`
     (the crack-tip model of Appendix B) a :class:`TipDiscretization`.
     """
+    from .validation import check_bool
+
+    check_bool("keep_solution", keep_solution)
+    check_bool("snapshot", snapshot)
+    wanted = {StripProblem: Discretization, TipProblem: TipDiscretization}.get(type(problem))
+    if wanted is not None and discretization is not None and type(discretization) is not wanted:
+        raise TypeError(f"discretization must be a {wanted.__name__} for a {type(problem).__name__}, "
+                        f"got {type(discretization).__name__}")
     if isinstance(problem, StripProblem):
         from .models.strip import solve_strip
 

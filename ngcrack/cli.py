@@ -3,7 +3,8 @@ convergence ...`` and ``ngcrack figure ...`` (also ``python -m ngcrack.cli ...``
 
 Exit status: 0 success, 1 the solve failed (:class:`ngcrack.solver.SolveError`) or the
 result file could not be written (``sweep``: a point failed), 2 bad input (one line on
-stderr naming the option), 130 interrupted (Ctrl-C).
+stderr naming the option), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM, which stops
+like Ctrl-C: a sweep saves its finished points first).
 """
 
 import os
@@ -593,7 +594,7 @@ def _sweep(args) -> int:
             print(_sweep_row_text(row))
     sys.stdout.flush()
     if interrupted:
-        return 130
+        return 143 if _TERMINATED else 130  # SIGTERM stops like Ctrl-C
     return 0 if report.ok else 1
 
 
@@ -769,11 +770,23 @@ def _figure(args) -> int:
         if not args.quiet:
             print(f"{PROG}: {message}", file=sys.stderr, flush=True)
 
+    if os.path.exists(store) or os.path.exists(store + ".journal"):
+        from .sweepstore import read_records
+
+        try:  # a store that is not one (truncated, foreign, newer) is bad input, before any solve
+            read_records(store)
+        except ValueError as exc:
+            raise InputError(f"--store = {store!r}: {' '.join(str(exc).split())}") from None
     t0 = time.perf_counter()
     with _stdout_to_stderr():
         numbers = list(FIGURES) if args.all else [args.number]
-        out = make_all(store=store, outdir=args.outdir, workers=args.workers, quick=args.quick,
-                       numbers=numbers, log=log)
+        from .sweepstore import StoreLockedError
+
+        try:
+            out = make_all(store=store, outdir=args.outdir, workers=args.workers, quick=args.quick,
+                           numbers=numbers, log=log)
+        except StoreLockedError as exc:
+            raise InputError(str(exc)) from None
     for paths in out.values():
         for path in paths:
             print(path)
@@ -781,8 +794,38 @@ def _figure(args) -> int:
     return 0
 
 
+_TERMINATED = []
+"""Set when SIGTERM arrived: it stops like Ctrl-C (finished sweep points saved), exit 143."""
+
+
+def _on_sigterm(signum, frame):
+    import signal
+
+    _TERMINATED.append(signum)
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:  # no Ctrl-C path: die as by default
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        signal.raise_signal(signal.SIGTERM)
+    signal.raise_signal(signal.SIGINT)  # through the Ctrl-C path (deferred inside a commit)
+
+
 def main(argv=None) -> int:
     """Entry point of the ``ngcrack`` console script; returns the exit status."""
+    import signal
+    import threading
+
+    _TERMINATED.clear()
+    own = threading.current_thread() is threading.main_thread() and \
+        signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+    if own:
+        signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        return _main(argv)
+    finally:
+        if own:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def _main(argv) -> int:
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
@@ -803,8 +846,8 @@ def main(argv=None) -> int:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"{PROG}: interrupted", file=sys.stderr)
-        return 130
+        print(f"{PROG}: {'terminated' if _TERMINATED else 'interrupted'}", file=sys.stderr)
+        return 143 if _TERMINATED else 130
     except SystemExit as exc:  # --help, --version
         return exc.code if isinstance(exc.code, int) else 0
 

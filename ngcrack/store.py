@@ -419,6 +419,9 @@ def load_result(path) -> Result:
     Raises ``FileNotFoundError`` for a missing file and ``ValueError`` naming the
     file for anything that is not a complete ngcrack result file.
     """
+    from .validation import check_path
+
+    check_path("path", path)
     h5 = _open(path)
     try:
         return _read(h5)

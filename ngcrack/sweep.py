@@ -453,6 +453,17 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
     """
     if discretization is not None and not hasattr(discretization, "to_dict"):
         raise TypeError(f"discretization must be a Discretization, got {type(discretization).__name__}")
+    from .validation import check, check_bool
+
+    for name, value in (("retry_failed", retry_failed), ("error_estimate", error_estimate)):
+        check_bool(name, value)
+    if progress is not None:
+        check_bool("progress", progress)
+    if workers is not None:
+        check("workers", workers)
+    check("consolidate_every", consolidate_every)
+    if isinstance(points, (str, bytes)) or not hasattr(points, "__iter__"):
+        raise TypeError(f"points must be an iterable of problems, got {type(points).__name__}")
     if sum(x is not None for x in (executor, workers, scheduler)) > 1:
         raise ValueError("give at most one of executor, workers and scheduler")
     unique = {}
@@ -630,7 +641,13 @@ def sweep_table(source) -> dict[str, np.ndarray]:
     or of a list of rows (:func:`load_sweep`, ``SweepReport.rows``).  Numbers are
     float arrays (NaN where missing, e.g. failed points), ``ndof``/``order`` integer
     arrays when complete, everything else object arrays."""
-    rows = load_sweep(source) if isinstance(source, (str, os.PathLike)) else list(source)
+    if isinstance(source, (str, os.PathLike)):
+        rows = load_sweep(source)
+    elif isinstance(source, (list, tuple)) and all(isinstance(row, dict) for row in source):
+        rows = list(source)
+    else:
+        raise TypeError(f"source must be a sweep store path or a list of rows (dicts), got "
+                        f"{type(source).__name__}")
     names = []
     for row in rows:
         names.extend(k for k in row if k not in names and k != "result")

@@ -269,6 +269,9 @@ def read_records(path) -> dict[str, PointRecord]:
     ``FileNotFoundError`` when neither the store nor its journal exists and
     ``ValueError`` naming the file for a file that is not an ngcrack sweep store.
     """
+    from .validation import check_path
+
+    check_path("path", path)
     path = Path(path)
     journal = _read_journal(_journal_path(path))  # first: see the module docstring
     if not path.exists() and not _journal_path(path).exists():
@@ -338,6 +341,10 @@ class SweepStore:
     """
 
     def __init__(self, path, *, consolidate_every: float = 30.0):
+        from .validation import check, check_path
+
+        check_path("path", path)
+        check("consolidate_every", consolidate_every)
         self.path = Path(path)
         self.journal_path = _journal_path(self.path)
         self.lock_path = _lock_path(self.path)

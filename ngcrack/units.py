@@ -215,6 +215,9 @@ def load_material(path) -> tuple[Material, Specimen]:
             data = tomllib.load(fh)
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{path}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:  # tomllib decodes UTF-8 itself: a binary file
+        raise ValueError(f"{path}: not a TOML text file (not UTF-8: {exc.reason} at byte "
+                         f"{exc.start})") from None
     unknown = sorted(set(data) - set(MATERIAL_KEYS))
     if unknown:
         raise ValueError(f"{path}: unknown key {unknown[0]!r} (known: {', '.join(MATERIAL_KEYS)})")

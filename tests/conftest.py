@@ -54,3 +54,28 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if "slow" in item.keywords:
             item.add_marker(skip)
+
+
+# -- reliability figures (issue 10): inputs tried, faults injected, results lost ---------------
+_RELIABILITY: dict[str, int] = {}
+
+
+@pytest.fixture(scope="session")
+def reliability():
+    """A session-wide tally ``{name: count}`` that the reliability tests add to
+    (``inputs tried: ...``, ``faults injected: ...``, ``results lost``); printed at the end
+    of the run and, with ``NGCRACK_RELIABILITY_REPORT=FILE``, written to FILE as JSON."""
+    return _RELIABILITY
+
+
+def pytest_terminal_summary(terminalreporter):
+    if not _RELIABILITY:
+        return
+    terminalreporter.section("reliability (issue 10)")
+    for name in sorted(_RELIABILITY):
+        terminalreporter.write_line(f"{name}: {_RELIABILITY[name]}")
+    target = os.environ.get("NGCRACK_RELIABILITY_REPORT")
+    if target:
+        import json
+
+        Path(target).write_text(json.dumps(dict(sorted(_RELIABILITY.items())), indent=1) + "\n")

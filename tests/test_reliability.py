@@ -1,0 +1,291 @@
+"""Issue 10: checks after every solve (by fault injection), the range table, API types, and
+files that are not what they claim (truncated, empty, foreign, newer, not HDF5).
+
+Each injected fault is counted in the ``reliability`` tally (printed at the end of the run).
+Solves are at order 1-2 (well under a second each).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import h5py
+import numpy as np
+import pytest
+
+import ngcrack as nc
+import ngcrack.models.strip as strip
+from ngcrack.checks import FLAGS, flag_code, flag_codes
+from ngcrack.cli import main
+from ngcrack.solver import SolveError, choose_inverse
+from ngcrack.validation import RANGES
+
+FAST = nc.Discretization(order=1)
+
+
+def _count(reliability, kind):
+    reliability[f"faults injected: {kind}"] = reliability.get(f"faults injected: {kind}", 0) + 1
+
+
+# -- fault injection: every check raises or flags ------------------------------------------------
+def test_nan_boundary_datum_raises_naming_the_field(monkeypatch, reliability):
+    real = strip.far_field
+    monkeypatch.setattr(strip, "far_field", lambda problem: {**real(problem), "mu": math.nan})
+    with pytest.raises(SolveError, match=r"NaN or Inf in the field .*mu") as info:
+        nc.solve(nc.StripProblem(peclet=1.0), FAST, snapshot=False)
+    assert info.value.diagnostics["check"] == "fields_finite"
+    assert "mu" in info.value.diagnostics["nonfinite"]
+    _count(reliability, "NaN in a field")
+
+
+def test_singular_matrix_raises(monkeypatch, reliability):
+    # no stiffness: the displacement block of the matrix is zero, the system singular
+    monkeypatch.setattr(strip, "bulk_mechanics", lambda law, u, mu, v: 0 * u[0] * v[0])
+    with pytest.raises(SolveError, match="singular") as info:
+        nc.solve(nc.StripProblem(peclet=1.0), FAST, snapshot=False)
+    assert info.value.diagnostics["check"] in ("factorisation", "fields_finite", "linear_residual")
+    _count(reliability, "singular matrix")
+
+
+def test_newton_failure_raises_with_history(monkeypatch, reliability):
+    monkeypatch.setattr(strip, "NEWTON_MAXIT", 1)
+    with pytest.raises(SolveError, match="Newton failed: no convergence in 1 iterations") as info:
+        nc.solve(nc.StripProblem(peclet=1e4, cohesive_length=1e-5), FAST, snapshot=False)
+    d = info.value.diagnostics
+    assert d["check"] == "newton_converged" and d["newton_status"] != 0 and d["newton_history"]
+    _count(reliability, "Newton failure")
+
+
+def _scaled_j(monkeypatch, factors):
+    real = strip.j_domains
+
+    def j_domains(*args, **kwargs):
+        values, mean, spread = real(*args, **kwargs)
+        values = values * np.asarray(factors, dtype=float)
+        mean = float(values.mean())
+        return values, mean, float((values.max() - values.min()) / abs(mean))
+
+    monkeypatch.setattr(strip, "j_domains", j_domains)
+
+
+@pytest.mark.parametrize("factors, code", [
+    ((1.0, 1.01, 0.99), "J_path_dependence"),
+    ((1.5, 1.5, 1.5), "J_above_applied"),
+    ((-1.0, -1.0, -1.0), "J_negative"),
+])
+def test_j_faults_are_flagged_and_stored(monkeypatch, tmp_path, capsys, reliability, factors, code):
+    _scaled_j(monkeypatch, factors)
+    r = nc.solve(nc.StripProblem(peclet=1.0), nc.Discretization(order=2), snapshot=False)
+    assert code in flag_codes(r.flags), r.flags
+    back = nc.load_result(nc.save_result(tmp_path / "r.h5", r))  # in the HDF5 file
+    assert back.flags == r.flags
+    assert r.summary()["flag_codes"] == flag_codes(r.flags)
+    report = nc.sweep([nc.StripProblem(peclet=1.0)], store=tmp_path / "s.h5",
+                      discretization=nc.Discretization(order=2))
+    assert report.rows[0]["status"] == "ok" and code in report.rows[0]["flag_codes"]
+    table = nc.sweep_table(tmp_path / "s.h5")  # in the sweep table
+    assert code in table["flag_codes"][0] and table["flags"][0] == report.rows[0]["flags"]
+    _count(reliability, f"J* fault ({code})")
+
+
+def test_j_off_limit_is_flagged(monkeypatch, reliability):
+    _scaled_j(monkeypatch, (1.01, 1.01, 1.01))
+    r = nc.solve(nc.StripProblem(peclet=1e-4), nc.Discretization(order=2), snapshot=False)
+    assert "J_off_limit" in flag_codes(r.flags), r.flags
+    _count(reliability, "J* fault (J_off_limit)")
+
+
+def test_nonfinite_j_raises(monkeypatch, reliability):
+    _scaled_j(monkeypatch, (1.0, math.nan, 1.0))
+    with pytest.raises(SolveError, match="J\\* is not finite"):
+        nc.solve(nc.StripProblem(peclet=1.0), FAST, snapshot=False)
+    _count(reliability, "J* not finite")
+
+
+def test_zone_tip_domain_mismatch_is_flagged(monkeypatch, reliability):
+    _scaled_j(monkeypatch, (1.1, 1.1, 1.1))  # the domain J* no longer matches J*_tip
+    r = nc.solve(nc.StripProblem(peclet=1e4, cohesive_length=1e-5, faces="not-immersed"),
+                 nc.Discretization(order=2), snapshot=False)
+    assert "J_tip_domain_mismatch" in flag_codes(r.flags), r.flags
+    _count(reliability, "J* fault (J_tip_domain_mismatch)")
+
+
+def test_cli_prints_flags_and_json_codes(monkeypatch, capsys, reliability):
+    _scaled_j(monkeypatch, (1.0, 1.01, 0.99))
+    rc = main(["run", "--Pe", "1", "--order", "2", "--json", "--quiet", "--no-tip-fields"])
+    out, err = capsys.readouterr()
+    import json
+
+    obj = json.loads(out)
+    assert rc == 0 and obj["flag_codes"] == ["J_path_dependence"]
+    assert obj["flags"][0].startswith("J_path_dependence: ")
+    assert err.startswith("ngcrack: warning: J_path_dependence: ")
+    _count(reliability, "J* fault via the CLI")
+
+
+def test_unflagged_default_solve():
+    r = nc.solve(nc.StripProblem(peclet=1.0), nc.Discretization(order=3), snapshot=False)
+    assert r.flags == [] and r.summary()["flag_codes"] == []
+
+
+def test_flag_codes():
+    assert flag_code("J_above_applied: J*/J_e = 1.5 exceeds ...") == "J_above_applied"
+    assert flag_code("something else") == "other"
+    assert set(FLAGS) >= {"J_path_dependence", "J_above_applied", "J_tip_domain_mismatch"}
+
+
+# -- no inverse that returns wrong answers on nonsymmetric systems ---------------------------------
+@pytest.mark.parametrize("name", ["sparsecholesky", "masterinverse", "", None, 3])
+def test_only_lu_inverses(name):
+    with pytest.raises((ValueError, TypeError)):
+        choose_inverse(name)
+    with pytest.raises((ValueError, TypeError), match="inverse"):
+        nc.Discretization(inverse=name)
+
+
+def test_every_inverse_call_goes_through_choose_inverse():
+    """Source check: each ``.Inverse(`` and each ``inverse=`` in the package takes a value that
+    choose_inverse returned (no literal inverse type), and nothing names sparsecholesky but
+    the refusals."""
+    from pathlib import Path
+
+    root = Path(nc.__file__).parent
+    for path in root.rglob("*.py"):
+        text = path.read_text()
+        for m in re.finditer(r"\.Inverse\(", text):
+            depth, end = 1, m.end()
+            while depth:  # the call's arguments, to the matching parenthesis
+                depth += {"(": 1, ")": -1}.get(text[end], 0)
+                end += 1
+            args = text[m.end():end - 1]
+            assert re.search(r"inverse=(kind|['\"]pardiso['\"])", args), f"{path.name}: {args}"
+        for m in re.finditer(r"inverse=(['\"])(\w+)\1", text):
+            assert m.group(2) in ("pardiso", "umfpack", "auto"), f"{path.name}: {m.group(0)}"
+
+
+# -- ranges and types -------------------------------------------------------------------------------
+def test_range_messages_name_parameter_value_range_and_reason():
+    with pytest.raises(ValueError) as info:
+        nc.StripProblem(peclet=1e14)
+    text = str(info.value)
+    assert text.startswith("peclet = 100000000000000.0 is outside the allowed range [1e-10, 1e+12]")
+    assert "linear solve fails" in text
+    with pytest.raises(ValueError, match=r"peclet = 1e-06 .*\[0.0001, 1e\+12\] \(in plane strain"):
+        nc.StripProblem(peclet=1e-6, condition="strain")
+    nc.StripProblem(peclet=1e-6)  # plane stress: measured to work
+
+
+@pytest.mark.parametrize("cls, kwargs", [
+    (nc.StripProblem, {"peclet": "10"}),
+    (nc.StripProblem, {"peclet": True}),
+    (nc.StripProblem, {"peclet": None}),
+    (nc.StripProblem, {"peclet": 1.0, "faces": 1}),
+    (nc.StripProblem, {"peclet": 1.0, "condition": None}),
+    (nc.StripProblem, {"peclet": 1.0, "cohesive_length": "1e-3"}),
+    (nc.Discretization, {"order": True}),
+    (nc.Discretization, {"order": 2.0}),
+    (nc.Discretization, {"order": np.bool_(True)}),
+    (nc.Discretization, {"jintegral_radii": "0.3"}),
+    (nc.Discretization, {"jintegral_radii": None}),
+    (nc.Discretization, {"jintegral_radii": ("a", 0.5)}),
+    (nc.Discretization, {"supg": 1}),
+    (nc.TipDiscretization, {"tip_levels": 3.0}),
+    (nc.TipProblem, {"stress_intensity": [1.0]}),
+])
+def test_wrong_types_are_type_errors(cls, kwargs):
+    name = list(kwargs)[-1]  # the wrong one
+    with pytest.raises(TypeError, match=name):
+        cls(**kwargs)
+
+
+def test_numpy_scalars_are_numbers():
+    p = nc.StripProblem(peclet=np.float64(10.0), poisson_ratio=np.float32(0.25))
+    assert p.peclet == 10.0 and isinstance(p.peclet, float)
+    assert nc.Discretization(order=np.int64(3)).order == 3
+
+
+def test_solve_refuses_mismatched_discretization():
+    with pytest.raises(TypeError, match="TipDiscretization"):
+        nc.solve(nc.TipProblem(), nc.Discretization())
+    with pytest.raises(TypeError, match="snapshot"):
+        nc.solve(nc.StripProblem(peclet=1.0), FAST, snapshot="no")
+    with pytest.raises(TypeError, match="problem"):
+        nc.solve({"peclet": 1.0})
+
+
+def test_sweep_api_arguments(tmp_path):
+    with pytest.raises(TypeError, match="points"):
+        nc.sweep(nc.StripProblem(peclet=1.0), store=tmp_path / "s.h5")
+    with pytest.raises(ValueError, match="workers"):
+        nc.sweep([], store=tmp_path / "s.h5", workers=0)
+    with pytest.raises(ValueError, match="consolidate_every"):
+        nc.sweep([], store=tmp_path / "s.h5", consolidate_every=math.nan)
+    with pytest.raises(TypeError, match="retry_failed"):
+        nc.sweep([], store=tmp_path / "s.h5", retry_failed="yes")
+    with pytest.raises(TypeError, match="source"):
+        nc.sweep_table(3)
+    with pytest.raises(ValueError, match="is not a sweep parameter"):
+        nc.grid(Pe=1.0, speed=2.0)
+    with pytest.raises(ValueError, match="peclet"):
+        nc.grid(Pe="1e13:1e15:1")
+
+
+def test_ranges_table_is_consistent():
+    for name, r in RANGES.items():
+        assert r.low is None or r.high is None or r.low <= r.high, name
+
+
+# -- files that are not what they claim -----------------------------------------------------------
+def _bad_files(tmp_path, good_result, good_store):
+    files = {}
+    files["empty"] = tmp_path / "empty.h5"
+    files["empty"].write_bytes(b"")
+    files["text"] = tmp_path / "text.h5"
+    files["text"].write_text("J_over_Je = 0.8\n")
+    files["binary"] = tmp_path / "binary.h5"
+    files["binary"].write_bytes(bytes(range(256)) * 8)
+    files["foreign"] = tmp_path / "foreign.h5"
+    with h5py.File(files["foreign"], "w") as h5:
+        h5["data"] = np.arange(3)
+    files["empty-hdf5"] = tmp_path / "empty-hdf5.h5"
+    h5py.File(files["empty-hdf5"], "w").close()
+    for label, good in (("result", good_result), ("store", good_store)):
+        data = good.read_bytes()
+        files[f"truncated-{label}"] = tmp_path / f"truncated-{label}.h5"
+        files[f"truncated-{label}"].write_bytes(data[: len(data) // 2])
+        files[f"newer-{label}"] = tmp_path / f"newer-{label}.h5"
+        files[f"newer-{label}"].write_bytes(data)
+        with h5py.File(files[f"newer-{label}"], "a") as h5:
+            h5.attrs["format_version"] = 99
+    files["directory"] = tmp_path / "adir.h5"
+    files["directory"].mkdir()
+    return files
+
+
+@pytest.fixture(scope="module")
+def good_files(tmp_path_factory):
+    d = tmp_path_factory.mktemp("good")
+    r = nc.solve(nc.StripProblem(peclet=1.0), FAST, keep_solution=False, snapshot=False)
+    result = nc.save_result(d / "r.h5", r)
+    nc.sweep([nc.StripProblem(peclet=1.0)], store=d / "s.h5", discretization=FAST)
+    return result, d / "s.h5"
+
+
+def test_bad_files_give_a_clear_error(tmp_path, good_files, capsys, reliability):
+    files = _bad_files(tmp_path, *good_files)
+    for kind, path in files.items():
+        for reader in (nc.load_result, nc.load_sweep, nc.sweep_table):
+            with pytest.raises(ValueError) as info:
+                reader(path)
+            assert str(path) in str(info.value), (kind, reader.__name__, info.value)
+        for argv in (["figure", "6", "--quick", "--store", str(path), "--outdir", str(tmp_path / "fig")],
+                     ["sweep", "--Pe", "1", "--order", "1", "--store", str(path)],
+                     ["toughness", "--data", str(path), "--material", str(path)]):
+            rc = main(argv)
+            out, err = capsys.readouterr()
+            assert rc == 2, (kind, argv, err)
+            assert err.count("\n") == 1 and err.startswith("ngcrack: error: ") and str(path) in err, \
+                (kind, argv, err)
+        _count(reliability, "bad file")
+    assert not (tmp_path / "fig").exists()  # refused before drawing or solving
