@@ -1,0 +1,235 @@
+"""Issue 10: kill ``ngcrack run --output`` and ``ngcrack sweep --store`` at random moments with
+SIGKILL, SIGTERM and SIGINT (seeded random delays), then read everything back.
+
+``run``: the result file is replaced atomically, so after any kill it holds either the
+previous result or the new one, complete; a run that exited 0 wrote its result.
+``sweep``: every point a reader saw committed before the signal is still there, the store
+opens, and running the sweep again finishes it without solving a committed point twice.
+SIGINT goes to the whole process group, as a terminal sends Ctrl-C; SIGINT and SIGTERM stop a
+sweep cleanly (exit 130 / 143, no traceback, the journal folded in).
+
+Counts go to the ``reliability`` tally: faults injected (kills by signal) and results lost
+(must stay 0).  A few trials here (about a minute on 2 busy cores); ``--runslow`` runs more.
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import pytest
+
+import ngcrack as nc
+from ngcrack.sweep import grid, load_sweep, sweep
+from ngcrack.sweepstore import SweepStore, read_records
+
+ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT)
+PE = [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0]
+
+
+def _tally(reliability, name, n=1):
+    reliability[name] = reliability.get(name, 0) + n
+
+
+def _start(*args, cwd):
+    # a session of its own: the signal can go to the whole group, as from a terminal
+    return subprocess.Popen([sys.executable, "-m", "ngcrack.cli", *map(str, args)], cwd=cwd,
+                            env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+
+
+def _signal_group(proc, sig):
+    try:
+        os.killpg(proc.pid, sig)
+    except ProcessLookupError:  # finished meanwhile
+        pass
+
+
+def _committed_keys(path) -> set:
+    try:
+        return set(read_records(path))
+    except (FileNotFoundError, ValueError):  # ValueError: not created yet
+        return set()
+
+
+# -- ngcrack run --output ------------------------------------------------------------------------
+def _run_trials(tmp_path, reliability, trials, seed):
+    rng = random.Random(seed)
+    target = tmp_path / "run.h5"
+    first = _start("run", "--Pe", 1.0, "--order", 1, "--no-tip-fields", "--quiet", "--output",
+                   target, cwd=tmp_path)
+    _, err = first.communicate(timeout=300)
+    assert first.returncode == 0, err
+    previous = nc.load_result(target).problem.peclet
+    lost = 0
+    for trial in range(trials):
+        sig = SIGNALS[trial % len(SIGNALS)]
+        pe = 2.0 + trial
+        proc = _start("run", "--Pe", pe, "--order", 1, "--no-tip-fields", "--quiet", "--output",
+                      target, cwd=tmp_path)
+        time.sleep(rng.uniform(0.5, 4.0))  # import, mesh, solve, write: a random moment
+        _signal_group(proc, sig)
+        _, err = proc.communicate(timeout=120)
+        _tally(reliability, f"faults injected: kill ngcrack run ({signal.Signals(sig).name})")
+        if proc.returncode != 0:
+            _tally(reliability, "kills that stopped a run before it finished")
+        assert "Traceback" not in err, err
+        try:
+            back = nc.load_result(target)
+        except (ValueError, OSError):
+            back = None
+        expected = {previous, pe} if proc.returncode != 0 else {pe}
+        if back is None or back.problem.peclet not in expected:
+            lost += 1
+            continue
+        assert back.fields is not None and len(back.fields.coefficients) == back.ndof
+        if proc.returncode == 0:
+            assert back.problem.peclet == pe
+        else:
+            assert proc.returncode in (-signal.SIGKILL, 130, 143, -signal.SIGTERM, -signal.SIGINT), \
+                (proc.returncode, err)
+        previous = back.problem.peclet
+        # a kill inside save_result may leave its temporary file; never a second result file
+        assert {p.name for p in tmp_path.iterdir() if not p.name.endswith(".tmp")} == {"run.h5"}
+    _tally(reliability, "results lost", lost)
+    assert lost == 0
+
+
+_TRAPPED_SAVE = r"""
+import signal, sys, time
+import ngcrack as nc
+import ngcrack.store as st
+
+r = nc.solve(nc.StripProblem(peclet=2.0), nc.Discretization(order=1))
+real = st._write
+
+
+def trapped(h5, result, provenance_attrs=None):  # the new file half written, then stopped
+    real(h5, result, provenance_attrs)
+    h5.flush()
+    print("TRAP", flush=True)
+    time.sleep(120)
+
+
+st._write = trapped
+nc.save_result(sys.argv[1], r)
+"""
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
+def test_kill_inside_save_result_keeps_the_old_file(tmp_path, reliability, sig):
+    """Deterministic: the signal arrives while the new result is being written."""
+    target = tmp_path / "run.h5"
+    nc.save_result(target, nc.solve(nc.StripProblem(peclet=1.0), nc.Discretization(order=1)))
+    proc = subprocess.Popen([sys.executable, "-c", _TRAPPED_SAVE, str(target)], cwd=tmp_path,
+                            env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "TRAP", proc.stderr.read()
+    temporaries = list(tmp_path.glob(".run.h5.*.tmp"))
+    assert len(temporaries) == 1 and temporaries[0].stat().st_size > 0  # really mid-write
+    proc.send_signal(sig)
+    proc.communicate(timeout=60)
+    _tally(reliability, f"faults injected: kill inside save_result ({signal.Signals(sig).name})")
+    back = nc.load_result(target)
+    lost = int(back.problem.peclet != 1.0)
+    _tally(reliability, "results lost", lost)
+    assert not lost
+    left = list(tmp_path.glob(".run.h5.*.tmp"))
+    assert left == (temporaries if sig == signal.SIGKILL else [])  # SIGINT cleans up
+
+
+def test_kill_run_at_random_moments(tmp_path, reliability):
+    _run_trials(tmp_path, reliability, trials=3, seed=10)
+
+
+@pytest.mark.slow
+def test_kill_run_at_random_moments_many(tmp_path, reliability):
+    _run_trials(tmp_path, reliability, trials=15, seed=11)
+
+
+# -- ngcrack sweep --store ----------------------------------------------------------------------
+def _sweep_trials(tmp_path, reliability, trials, seed, workers=None):
+    rng = random.Random(seed)
+    path = tmp_path / "s.h5"
+    extra = ["--workers", workers] if workers else []
+    seen_before = set()
+    lost = 0
+    for trial in range(trials):
+        sig = SIGNALS[trial % len(SIGNALS)]
+        proc = _start("sweep", "--Pe", ",".join(map(str, PE)), "--faces", "both", "--order", 1,
+                      "--quiet", "--store", path, *extra, cwd=tmp_path)
+        deadline = time.monotonic() + rng.uniform(1.0, 6.0)
+        seen = set(seen_before)
+        while time.monotonic() < deadline and proc.poll() is None:
+            seen |= _committed_keys(path)  # what a reader saw committed before the signal
+            time.sleep(0.05)
+        _signal_group(proc, sig)
+        _, err = proc.communicate(timeout=120)
+        _tally(reliability, f"faults injected: kill ngcrack sweep ({signal.Signals(sig).name}"
+                            f"{', pool' if workers else ''})")
+        assert "Traceback" not in err, err
+        if proc.returncode != 0:
+            _tally(reliability, "kills that stopped a sweep before it finished")
+        if proc.returncode not in (0, -signal.SIGKILL):  # 0: it finished before the signal
+            assert proc.returncode == (130 if sig == signal.SIGINT else 143), (proc.returncode, err)
+            assert not (tmp_path / "s.h5.journal").read_bytes()  # a clean stop folds the journal
+        records = read_records(path)  # no writer now: consistent and complete
+        lost += len(seen - set(records))
+        with h5py.File(path, "r") as h5:
+            assert h5.attrs["format"] == "ngcrack-sweep"
+        for rec in records.values():
+            assert rec.status == "ok" and rec.computations == 1, rec  # nothing solved twice
+        seen_before = set(records)
+        if len(records) == 2 * len(PE):  # finished: start again from an empty store
+            for p in tmp_path.glob("s.h5*"):
+                p.unlink()
+            seen_before = set()
+    # the last store resumes to the full set
+    report = sweep(grid(faces="both", Pe=PE), store=path, discretization=nc.Discretization(order=1))
+    assert report.skipped == len(seen_before) and len(report.rows) == 2 * len(PE)
+    assert all(r["computations"] == 1 for r in load_sweep(path))
+    with SweepStore(path):  # the lock is free
+        pass
+    _tally(reliability, "results lost", lost)
+    assert lost == 0
+
+
+def test_kill_sweep_at_random_moments(tmp_path, reliability):
+    _sweep_trials(tmp_path, reliability, trials=3, seed=20)
+
+
+def test_ctrl_c_to_the_process_group_of_a_pool_sweep(tmp_path, reliability):
+    """SIGINT to the group reaches the workers too (they ignore it); the sweep exits 130."""
+    path = tmp_path / "s.h5"
+    proc = _start("sweep", "--Pe", ",".join(map(str, PE)), "--order", 1, "--workers", 2,
+                  "--store", path, cwd=tmp_path)
+    deadline = time.monotonic() + 180
+    seen = set()
+    while len(seen) < 2 and time.monotonic() < deadline and proc.poll() is None:
+        seen |= _committed_keys(path)
+        time.sleep(0.05)
+    assert len(seen) >= 2, proc.communicate()[1]
+    _signal_group(proc, signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    _tally(reliability, "faults injected: kill ngcrack sweep (SIGINT to the group, pool)")
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err and "KeyboardInterrupt" not in err, err
+    records = read_records(path)
+    _tally(reliability, "results lost", len(seen - set(records)))
+    assert seen <= set(records)
+    assert not (tmp_path / "s.h5.journal").read_bytes()
+
+
+@pytest.mark.slow
+def test_kill_sweep_at_random_moments_many(tmp_path, reliability):
+    _sweep_trials(tmp_path, reliability, trials=12, seed=21)
+
+
+@pytest.mark.slow
+def test_kill_pool_sweep_at_random_moments_many(tmp_path, reliability):
+    _sweep_trials(tmp_path, reliability, trials=6, seed=22, workers=2)
