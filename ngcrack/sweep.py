@@ -200,6 +200,10 @@ def grid(model: str = "strip", *, faces="immersed", condition="stress", **ranges
             if param is not None and param.per_lss:
                 if "peclet" not in kwargs:
                     raise ValueError(f"{name} needs Pe (l_ss = h/Pe)")
+                from .validation import check, check_range
+
+                check("peclet", kwargs["peclet"])  # before dividing by it (Pe = 0: no traceback)
+                check_range(name, value, low=0, low_open=True)
                 kwargs[param.field] = value / kwargs["peclet"]
         points.append(cls(**kwargs))
     return points
