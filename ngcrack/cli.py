@@ -93,17 +93,18 @@ def build_parser() -> argparse.ArgumentParser:
     phys.add_argument("--faces", choices=["immersed", "not-immersed"], default="immersed",
                       help="crack faces at mu = 0 or impermeable (default: %(default)s)")
     phys.add_argument("--Pe", type=_number(float), default=None, metavar="PE",
-                      help="Peclet number adot h / D, > 0 (required for --model strip)")
+                      help="Peclet number adot h / D in [1e-10, 1e12], plane strain [1e-4, 1e12] "
+                           "(required for --model strip; ngcrack.validation.RANGES)")
     phys.add_argument("--nu", type=_number(float), default=0.2414,
                       help="drained Poisson ratio in [0, 0.5) (default: %(default)s)")
     phys.add_argument("--lc", type=_number(float), default=None, metavar="LC",
-                      help="cohesive length l_c/h of a cohesive zone on the ligament, in (0, 10] "
+                      help="cohesive length l_c/h of a cohesive zone on the ligament, in [1e-10, 10] "
                            "(default: no zone)")
     phys.add_argument("--zone", choices=["permeable", "impermeable"], default=None,
                       help="cohesive zone type (default: permeable for immersed faces, "
                            "impermeable for not-immersed, as in the paper)")
     phys.add_argument("--strain", type=_number(float), default=1e-3, metavar="EPS",
-                      help="applied strain eps_inf = Delta/h, > 0 (default: %(default)s)")
+                      help="applied strain eps_inf = Delta/h in [1e-12, 1] (default: %(default)s)")
     _add_discretisation_options(run)
     tip = run.add_argument_group("crack-tip model (--model tip; defaults: ngcrack.TipDiscretization)")
     tip.add_argument("--radius", type=_number(float), default=None, metavar="R",

@@ -66,10 +66,10 @@ class SweepParameter:
 
 
 PARAMETERS = (
-    SweepParameter("Pe", "--Pe", "peclet", "Peclet number adot h / D, > 0"),
-    SweepParameter("strain", "--strain", "applied_strain", "applied strain eps_inf = Delta/h, > 0"),
+    SweepParameter("Pe", "--Pe", "peclet", "Peclet number adot h / D in [1e-10, 1e12] (plane strain [1e-4, 1e12])"),
+    SweepParameter("strain", "--strain", "applied_strain", "applied strain eps_inf = Delta/h in [1e-12, 1]"),
     SweepParameter("nu", "--nu", "poisson_ratio", "drained Poisson ratio in [0, 0.5)"),
-    SweepParameter("lc", "--lc", "cohesive_length", "cohesive length l_c/h (default: no zone)"),
+    SweepParameter("lc", "--lc", "cohesive_length", "cohesive length l_c/h in [1e-10, 10] (default: no zone)"),
     SweepParameter("lc_over_lss", "--lc-over-lss", "cohesive_length",
                    "cohesive length in units of l_ss, l_c/l_ss = l_c Pe / h", per_lss=True),
 )

@@ -67,8 +67,7 @@ RANGES: dict[str, Range] = {
         "= 0.0476 against J_a/J_e = 1/21); beyond 10 the zone is longer than the strip is "
         "wide and the model of Section 5 does not apply")),
     # -- TipProblem ----------------------------------------------------------------------
-    "stress_intensity": Range(0.0, 1e6, low_open=True, why=(
-        "K_e/(G sqrt(l)); without a zone it only scales the fields")),
+    "stress_intensity": Range(0.0, None, low_open=True),  # K_e/(G sqrt(l)); not studied at edges
     "lc_over_lss": Range(1e-4, 1e6, why="the paper's Fig. 10 spans 1e-3 to 1e5"),
     # -- Discretization / TipDiscretization -------------------------------------------------
     "order": Range(1, 10, integer=True, why=(
@@ -83,8 +82,8 @@ RANGES: dict[str, Range] = {
     "ring_ratio": Range(1.2, 8.0),
     "size_ratio": Range(0.05, 2.0),
     # -- sweeps ----------------------------------------------------------------------------
-    "consolidate_every": Range(0.0, 1e6),
-    "workers": Range(1, 4096, integer=True),
+    "consolidate_every": Range(0.0, None),
+    "workers": Range(1, None, integer=True),
 }
 """Every numeric input with its allowed range (see the module docstring)."""
 
