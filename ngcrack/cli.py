@@ -576,8 +576,8 @@ def _sweep(args) -> int:
                    f"{report.computed} computed, {report.skipped} from the store, "
                    f"{report.failed} failed ({elapsed:.1f} s)")
         if interrupted:
-            print(f"{PROG}: interrupted: {summary}; run the same command again to resume",
-                  file=sys.stderr)
+            print(f"{PROG}: {'terminated' if _TERMINATED else 'interrupted'}: {summary}; run the "
+                  "same command again to resume", file=sys.stderr)
         else:
             log(summary)
         if report.failed and not interrupted:
@@ -803,9 +803,8 @@ def _on_sigterm(signum, frame):
     import signal
 
     _TERMINATED.append(signum)
-    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:  # no Ctrl-C path: die as by default
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        signal.raise_signal(signal.SIGTERM)
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:  # started with SIGINT ignored (&, nohup)
+        raise KeyboardInterrupt  # commits are safe against it (ngcrack.sweepstore._sigint_deferred)
     signal.raise_signal(signal.SIGINT)  # through the Ctrl-C path (deferred inside a commit)
 
 

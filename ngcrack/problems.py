@@ -42,11 +42,12 @@ class StripProblem:
     Parameters
     ----------
     peclet
-        Pe = adot h / D (3.3), in (0, inf).
+        Pe = adot h / D (3.3), in [1e-10, 1e12]; in plane strain [1e-4, 1e12] (measured
+        limits: :data:`ngcrack.validation.RANGES`).
     poisson_ratio
         Drained Poisson ratio nu in [0, 0.5); the undrained ratio is 1/2.
     applied_strain
-        eps_inf = Delta/h > 0.  Without a cohesive zone the problem is linear and
+        eps_inf = Delta/h in [1e-12, 1].  Without a cohesive zone the problem is linear and
         the normalised results do not depend on it.
     condition
         ``"stress"`` (the paper's case) or ``"strain"``.
@@ -55,7 +56,7 @@ class StripProblem:
         (zero flux).
     cohesive_length
         l_c / h = G / (k h) of the cohesive zone on the ligament (5.11), in
-        (0, 10]; ``None`` (default): no zone, the ligament is a symmetry plane.
+        [1e-10, 10]; ``None`` (default): no zone, the ligament is a symmetry plane.
     zone
         ``"permeable"`` or ``"impermeable"``; ``None`` takes the paper's pairing:
         permeable for immersed faces, impermeable for not-immersed ones.  Only
@@ -83,7 +84,7 @@ class StripProblem:
             object.__setattr__(self, name, float(getattr(self, name)))
         if self.cohesive_length is None:
             if self.zone is not None:
-                raise ValueError(f"zone = {self.zone!r} needs a cohesive_length (l_c/h in (0, 10])")
+                raise ValueError(f"zone = {self.zone!r} needs a cohesive_length (l_c/h in [1e-10, 10])")
         else:
             check("cohesive_length", self.cohesive_length)
             object.__setattr__(self, "cohesive_length", float(self.cohesive_length))

@@ -8,6 +8,11 @@ opens, and running the sweep again finishes it without solving a committed point
 SIGINT goes to the whole process group, as a terminal sends Ctrl-C; SIGINT and SIGTERM stop a
 sweep cleanly (exit 130 / 143, no traceback, the journal folded in).
 
+Signals are sent once ``main`` runs (a run has printed its first line, a sweep holds its
+store): during Python's own start-up (importing ngcrack, before ``main``) a signal gets
+Python's default behaviour (a KeyboardInterrupt traceback, death by SIGTERM), and nothing
+has been written yet.
+
 Counts go to the ``reliability`` tally: faults injected (kills by signal) and results lost
 (must stay 0).  A few trials here (about a minute on 2 busy cores); ``--runslow`` runs more.
 """
@@ -37,11 +42,21 @@ def _tally(reliability, name, n=1):
     reliability[name] = reliability.get(name, 0) + n
 
 
-def _start(*args, cwd):
+def _default_sigint():
+    # a shell without job control starts background commands with SIGINT ignored, and
+    # children inherit that: give the child Ctrl-C as a terminal would
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def _ignore_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _start(*args, cwd, preexec=_default_sigint):
     # a session of its own: the signal can go to the whole group, as from a terminal
     return subprocess.Popen([sys.executable, "-m", "ngcrack.cli", *map(str, args)], cwd=cwd,
                             env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=preexec)
 
 
 def _signal_group(proc, sig):
@@ -49,6 +64,13 @@ def _signal_group(proc, sig):
         os.killpg(proc.pid, sig)
     except ProcessLookupError:  # finished meanwhile
         pass
+
+
+def _lock_holder(lock) -> int | None:
+    try:
+        return int(lock.read_text().split()[0])
+    except (OSError, IndexError, ValueError):
+        return None
 
 
 def _committed_keys(path) -> set:
@@ -67,18 +89,21 @@ def _run_trials(tmp_path, reliability, trials, seed):
     _, err = first.communicate(timeout=300)
     assert first.returncode == 0, err
     previous = nc.load_result(target).problem.peclet
-    lost = 0
+    lost = stopped = 0
     for trial in range(trials):
         sig = SIGNALS[trial % len(SIGNALS)]
         pe = 2.0 + trial
-        proc = _start("run", "--Pe", pe, "--order", 1, "--no-tip-fields", "--quiet", "--output",
-                      target, cwd=tmp_path)
-        time.sleep(rng.uniform(0.5, 4.0))  # import, mesh, solve, write: a random moment
+        proc = _start("run", "--Pe", pe, "--order", 3, "--no-tip-fields", "--output", target,
+                      cwd=tmp_path)
+        started = proc.stderr.readline()  # main() runs: past Python's start-up (see below)
+        assert started.startswith("ngcrack: solving"), started + proc.stderr.read()
+        time.sleep(rng.uniform(0.0, 1.5))  # mesh, solve (about 1 s), write: a random moment
         _signal_group(proc, sig)
         _, err = proc.communicate(timeout=120)
         _tally(reliability, f"faults injected: kill ngcrack run ({signal.Signals(sig).name})")
         if proc.returncode != 0:
             _tally(reliability, "kills that stopped a run before it finished")
+            stopped += 1
         assert "Traceback" not in err, err
         try:
             back = nc.load_result(target)
@@ -99,6 +124,7 @@ def _run_trials(tmp_path, reliability, trials, seed):
         assert {p.name for p in tmp_path.iterdir() if not p.name.endswith(".tmp")} == {"run.h5"}
     _tally(reliability, "results lost", lost)
     assert lost == 0
+    assert stopped, "no signal arrived before a run finished: the trials tested nothing"
 
 
 _TRAPPED_SAVE = r"""
@@ -128,7 +154,8 @@ def test_kill_inside_save_result_keeps_the_old_file(tmp_path, reliability, sig):
     target = tmp_path / "run.h5"
     nc.save_result(target, nc.solve(nc.StripProblem(peclet=1.0), nc.Discretization(order=1)))
     proc = subprocess.Popen([sys.executable, "-c", _TRAPPED_SAVE, str(target)], cwd=tmp_path,
-                            env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_default_sigint)
     assert proc.stdout.readline().strip() == "TRAP", proc.stderr.read()
     temporaries = list(tmp_path.glob(".run.h5.*.tmp"))
     assert len(temporaries) == 1 and temporaries[0].stat().st_size > 0  # really mid-write
@@ -158,12 +185,14 @@ def _sweep_trials(tmp_path, reliability, trials, seed, workers=None):
     path = tmp_path / "s.h5"
     extra = ["--workers", workers] if workers else []
     seen_before = set()
-    lost = 0
+    lost = stopped = 0
     for trial in range(trials):
         sig = SIGNALS[trial % len(SIGNALS)]
         proc = _start("sweep", "--Pe", ",".join(map(str, PE)), "--faces", "both", "--order", 1,
                       "--quiet", "--store", path, *extra, cwd=tmp_path)
-        deadline = time.monotonic() + rng.uniform(1.0, 6.0)
+        while _lock_holder(tmp_path / "s.h5.lock") != proc.pid and proc.poll() is None:
+            time.sleep(0.02)  # until main() runs and holds the store
+        deadline = time.monotonic() + rng.uniform(0.0, 5.0)
         seen = set(seen_before)
         while time.monotonic() < deadline and proc.poll() is None:
             seen |= _committed_keys(path)  # what a reader saw committed before the signal
@@ -175,6 +204,7 @@ def _sweep_trials(tmp_path, reliability, trials, seed, workers=None):
         assert "Traceback" not in err, err
         if proc.returncode != 0:
             _tally(reliability, "kills that stopped a sweep before it finished")
+            stopped += 1
         if proc.returncode not in (0, -signal.SIGKILL):  # 0: it finished before the signal
             assert proc.returncode == (130 if sig == signal.SIGINT else 143), (proc.returncode, err)
             assert not (tmp_path / "s.h5.journal").read_bytes()  # a clean stop folds the journal
@@ -197,6 +227,7 @@ def _sweep_trials(tmp_path, reliability, trials, seed, workers=None):
         pass
     _tally(reliability, "results lost", lost)
     assert lost == 0
+    assert stopped, "no signal arrived before a sweep finished: the trials tested nothing"
 
 
 def test_kill_sweep_at_random_moments(tmp_path, reliability):
@@ -223,6 +254,27 @@ def test_ctrl_c_to_the_process_group_of_a_pool_sweep(tmp_path, reliability):
     _tally(reliability, "results lost", len(seen - set(records)))
     assert seen <= set(records)
     assert not (tmp_path / "s.h5.journal").read_bytes()
+
+
+def test_sigterm_with_sigint_ignored_stops_a_sweep_cleanly(tmp_path, reliability):
+    """Started with SIGINT ignored (``nohup``, ``&`` without job control): SIGTERM still stops
+    the sweep after saving what finished, exit 143."""
+    path = tmp_path / "s.h5"
+    proc = _start("sweep", "--Pe", ",".join(map(str, PE)), "--order", 1, "--store", path,
+                  cwd=tmp_path, preexec=_ignore_sigint)
+    seen = set()
+    deadline = time.monotonic() + 180
+    while len(seen) < 2 and time.monotonic() < deadline and proc.poll() is None:
+        seen |= _committed_keys(path)
+        time.sleep(0.05)
+    assert len(seen) >= 2, proc.communicate()[1]
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    _tally(reliability, "faults injected: kill ngcrack sweep (SIGTERM, SIGINT ignored)")
+    assert proc.returncode == 143 and "terminated" in err and "Traceback" not in err, err
+    records = read_records(path)
+    _tally(reliability, "results lost", len(seen - set(records)))
+    assert seen <= set(records) and not (tmp_path / "s.h5.journal").read_bytes()
 
 
 @pytest.mark.slow

@@ -59,8 +59,11 @@ def _python(code: str, *args, cwd) -> subprocess.Popen:
 
 
 def _cli(*args, cwd) -> subprocess.Popen:
+    # SIGINT as from a terminal, even when pytest was started with it ignored (a background
+    # job of a shell without job control): children inherit an ignored SIGINT
     return subprocess.Popen([sys.executable, "-m", "ngcrack.cli", *map(str, args)], cwd=cwd,
-                            env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 @pytest.fixture(scope="module")
