@@ -229,6 +229,24 @@ class InlineExecutor(cf.Executor):
         return future
 
 
+@contextlib.contextmanager
+def _sigint_blocked(active: bool):
+    """Block SIGINT and SIGTERM in this thread while our process pool may start workers: they
+    inherit the blocked signals, so Ctrl-C (or SIGTERM) to the process group during their
+    start-up (before :func:`_init_worker` ignores them) neither prints a KeyboardInterrupt
+    traceback from a worker nor breaks the pool.  A signal meanwhile stays pending here and
+    arrives when the block ends."""
+    if not active or threading.current_thread() is not threading.main_thread() or \
+            not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
 def _exit_with_parent(parent: int) -> None:
     """End this worker once its parent has gone (killed with SIGKILL, say): its task
     queue never reports the end, so an idle worker would wait forever."""
@@ -238,9 +256,10 @@ def _exit_with_parent(parent: int) -> None:
 
 
 def _init_worker(threads: int, parent: int) -> None:
-    """Process pool initializer: Ctrl-C is the parent's business; NGSolve threads, quiet;
-    exit with the parent."""
+    """Process pool initializer: Ctrl-C and SIGTERM are the parent's business (it stops the
+    workers itself, see :func:`_shutdown`); NGSolve threads, quiet; exit with the parent."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     os.environ["OPENBLAS_NUM_THREADS"] = "1"
     threading.Thread(target=_exit_with_parent, args=(parent,), daemon=True,
                      name="ngcrack-parent-watch").start()
@@ -324,7 +343,7 @@ def _shutdown(executor, *, interrupted: bool) -> None:
     processes = list(procs.values()) if isinstance(procs, dict) else []
     for proc in processes:  # our own pool: its running points are abandoned
         with contextlib.suppress(Exception):
-            proc.terminate()
+            proc.kill()  # the workers ignore SIGTERM (_init_worker)
     for proc in processes:
         with contextlib.suppress(Exception):
             proc.join(5)
@@ -510,7 +529,9 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
                             break
                         key, (problem, disc) = item
                         try:
-                            pending[executor.submit(solve_point, problem, disc, threads, error_estimate)] = item
+                            with _sigint_blocked(own_executor and workers is not None):
+                                pending[executor.submit(solve_point, problem, disc, threads,
+                                                        error_estimate)] = item
                         except cf.BrokenExecutor as exc:  # e.g. a worker process died
                             report.error = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
                             remaining = iter(())
@@ -529,7 +550,9 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
             for future in pending:
                 future.cancel()
             for future, (key, (problem, disc)) in pending.items():  # finished meanwhile
-                if future.done() and not future.cancelled():
+                # not a point whose worker died with the interruption (SIGTERM to the group):
+                # it is not failed, only unfinished
+                if future.done() and not future.cancelled() and future.exception() is None:
                     _commit(st, future, key, problem, disc, report, computed_keys)
         finally:
             if own_executor and executor is not None:

@@ -207,7 +207,8 @@ def _sweep_trials(tmp_path, reliability, trials, seed, workers=None):
             stopped += 1
         if proc.returncode not in (0, -signal.SIGKILL):  # 0: it finished before the signal
             assert proc.returncode == (130 if sig == signal.SIGINT else 143), (proc.returncode, err)
-            assert not (tmp_path / "s.h5.journal").read_bytes()  # a clean stop folds the journal
+            journal = tmp_path / "s.h5.journal"  # absent: stopped while opening the store
+            assert not journal.exists() or not journal.read_bytes()  # a clean stop folds it in
         records = read_records(path)  # no writer now: consistent and complete
         lost += len(seen - set(records))
         with h5py.File(path, "r") as h5:
