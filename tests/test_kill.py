@@ -97,7 +97,9 @@ def _run_trials(tmp_path, reliability, trials, seed):
                       cwd=tmp_path)
         started = proc.stderr.readline()  # main() runs: past Python's start-up (see below)
         assert started.startswith("ngcrack: solving"), started + proc.stderr.read()
-        time.sleep(rng.uniform(0.0, 1.5))  # mesh, solve (about 1 s), write: a random moment
+        # mesh, solve (about 1 s), write: a random moment (the first trial at once, so that at
+        # least one signal surely arrives before the run ends)
+        time.sleep(rng.uniform(0.0, 1.5) if trial else 0.0)
         _signal_group(proc, sig)
         _, err = proc.communicate(timeout=120)
         _tally(reliability, f"faults injected: kill ngcrack run ({signal.Signals(sig).name})")
@@ -112,6 +114,8 @@ def _run_trials(tmp_path, reliability, trials, seed):
         expected = {previous, pe} if proc.returncode != 0 else {pe}
         if back is None or back.problem.peclet not in expected:
             lost += 1
+            print(f"lost: trial {trial}, {signal.Signals(sig).name}, rc {proc.returncode}, "
+                  f"found {None if back is None else back.problem.peclet}, expected {expected}")
             continue
         assert back.fields is not None and len(back.fields.coefficients) == back.ndof
         if proc.returncode == 0:
