@@ -43,10 +43,9 @@ RANGES: dict[str, Range] = {
     # -- StripProblem --------------------------------------------------------------------
     "peclet": Range(1e-10, 1e12, why=(
         "measured (benchmarks/edge_values.py): from 1e-10 to 1e12 J*/J_e is within 5e-5 of "
-        "the closed-form slow/fast limits; at Pe = 1e14 the diffusion boundary layer "
-        "l_ss/h = 1/Pe is so thin that the tip refinement (to 1e-3 l_ss) reaches 1e-17 h, "
-        "below double-precision resolution of the coordinates, and the linear solve fails "
-        "(relative residual 0.1)")),
+        "the closed-form slow/fast limits; at Pe = 1e14 the tip refinement, which follows the "
+        "diffusion length l_ss/h = 1/Pe down to 1e-3 l_ss, makes elements from h down to "
+        "1e-17 h, and the linear solve fails (relative residual 0.1, ill-conditioned)")),
     "peclet_plane_strain": Range(1e-4, 1e12, why=(
         "in plane strain: measured (benchmarks/edge_values.py), below Pe = 1e-4 J*/J_e depends "
         "on the strip length and the mesh (Pe = 1e-6: 0.73, 0.88, 0.96 for length 40, 160 and "

@@ -145,9 +145,8 @@ def test_only_lu_inverses(name):
 
 
 def test_every_inverse_call_goes_through_choose_inverse():
-    """Source check: each ``.Inverse(`` and each ``inverse=`` in the package takes a value that
-    choose_inverse returned (no literal inverse type), and nothing names sparsecholesky but
-    the refusals."""
+    """Source check: each ``.Inverse(`` call in the package takes ``inverse=kind`` (a value of
+    choose_inverse) or the pardiso probe, and every literal ``inverse="..."`` is an LU type."""
     from pathlib import Path
 
     root = Path(nc.__file__).parent
