@@ -288,3 +288,14 @@ def test_bad_files_give_a_clear_error(tmp_path, good_files, capsys, reliability)
                 (kind, argv, err)
         _count(reliability, "bad file")
     assert not (tmp_path / "fig").exists()  # refused before drawing or solving
+
+
+def test_figure_refuses_a_store_another_sweep_writes(tmp_path, capsys):
+    from ngcrack.sweepstore import SweepStore
+
+    path = tmp_path / "figures.h5"
+    with SweepStore(path):  # this process holds the writer lock
+        rc = main(["figure", "6", "--quick", "--store", str(path), "--outdir", str(tmp_path)])
+    out, err = capsys.readouterr()
+    assert rc == 2, err
+    assert err.count("\n") == 1 and "is being written by another sweep" in err, err
