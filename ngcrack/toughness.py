@@ -88,11 +88,22 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
         sources = np.where((pe >= lo) & (pe <= hi), "table", "limit")
         return table(faces, pe, poisson_ratio), sources
     from . import StripProblem, solve
+    from .validation import RANGES
 
-    values = np.array([solve(StripProblem(peclet=float(p), poisson_ratio=poisson_ratio, faces=faces,
-                                          condition=condition), _discretization(),
-                             keep_solution=False, snapshot=False).J_over_Je for p in pe])
-    return values, np.full(pe.shape, "solve")
+    # beyond the Pe the strip is measured to solve (ngcrack.validation), the closed-form limits
+    allowed = RANGES["peclet_plane_strain" if condition == "strain" else "peclet"]
+    slow, fast = limits(poisson_ratio, condition)
+    values, sources = [], []
+    for p in pe:
+        if allowed.low <= p <= allowed.high:
+            values.append(solve(StripProblem(peclet=float(p), poisson_ratio=poisson_ratio,
+                                             faces=faces, condition=condition), _discretization(),
+                                keep_solution=False, snapshot=False).J_over_Je)
+            sources.append("solve")
+        else:
+            values.append(slow if p < allowed.low else fast)
+            sources.append("limit")
+    return np.array(values), np.array(sources)
 
 
 def _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition):

@@ -299,3 +299,15 @@ def test_figure_refuses_a_store_another_sweep_writes(tmp_path, capsys):
     out, err = capsys.readouterr()
     assert rc == 2, err
     assert err.count("\n") == 1 and "is being written by another sweep" in err, err
+
+
+def test_lambda_beyond_the_solvable_range_takes_the_limits():
+    """nu outside the tables: direct solves, but not where the strip is refused (plane strain
+    below Pe = 1e-4, Pe > 1e12): there the closed-form limits, as beyond the tables."""
+    from ngcrack.limits import fast_limit, slow_limit
+    from ngcrack.toughness import lambda_no_zone
+
+    values, sources = lambda_no_zone([1e-6, 1e13], 0.48, faces="immersed", condition="strain")
+    assert list(sources) == ["limit", "limit"]
+    assert values[0] == pytest.approx(slow_limit(0.48, "strain"))
+    assert values[1] == pytest.approx(fast_limit(0.48, "strain"))
