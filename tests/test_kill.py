@@ -196,10 +196,14 @@ def _sweep_trials(tmp_path, reliability, trials, seed, workers=None):
                       "--quiet", "--store", path, *extra, cwd=tmp_path)
         while _lock_holder(tmp_path / "s.h5.lock") != proc.pid and proc.poll() is None:
             time.sleep(0.02)  # until main() runs and holds the store
-        deadline = time.monotonic() + rng.uniform(0.0, 5.0)
+        # a random moment; the first trial right after its first new commit, so that at least
+        # one signal surely arrives mid-sweep (14 points of about 0.4 s)
+        deadline = time.monotonic() + (rng.uniform(0.0, 3.0) if trial else 600.0)
         seen = set(seen_before)
         while time.monotonic() < deadline and proc.poll() is None:
             seen |= _committed_keys(path)  # what a reader saw committed before the signal
+            if not trial and len(seen) > len(seen_before):
+                break
             time.sleep(0.05)
         _signal_group(proc, sig)
         _, err = proc.communicate(timeout=120)
