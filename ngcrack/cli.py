@@ -3,7 +3,8 @@ convergence ...`` and ``ngcrack figure ...`` (also ``python -m ngcrack.cli ...``
 
 Exit status: 0 success, 1 the solve failed (:class:`ngcrack.solver.SolveError`) or the
 result file could not be written (``sweep``: a point failed), 2 bad input (one line on
-stderr naming the option), 130 interrupted (Ctrl-C).
+stderr naming the option), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM, which stops
+like Ctrl-C: a sweep saves its finished points first).
 """
 
 import os
@@ -94,17 +95,18 @@ def build_parser() -> argparse.ArgumentParser:
     phys.add_argument("--faces", choices=["immersed", "not-immersed"], default="immersed",
                       help="crack faces at mu = 0 or impermeable (default: %(default)s)")
     phys.add_argument("--Pe", type=_number(float), default=None, metavar="PE",
-                      help="Peclet number adot h / D, > 0 (required for --model strip)")
+                      help="Peclet number adot h / D in [1e-10, 1e12], plane strain [1e-4, 1e12] "
+                           "(required for --model strip; ngcrack.validation.RANGES)")
     phys.add_argument("--nu", type=_number(float), default=0.2414,
                       help="drained Poisson ratio in [0, 0.5) (default: %(default)s)")
     phys.add_argument("--lc", type=_number(float), default=None, metavar="LC",
-                      help="cohesive length l_c/h of a cohesive zone on the ligament, in (0, 10] "
+                      help="cohesive length l_c/h of a cohesive zone on the ligament, in [1e-10, 10] "
                            "(default: no zone)")
     phys.add_argument("--zone", choices=["permeable", "impermeable"], default=None,
                       help="cohesive zone type (default: permeable for immersed faces, "
                            "impermeable for not-immersed, as in the paper)")
     phys.add_argument("--strain", type=_number(float), default=1e-3, metavar="EPS",
-                      help="applied strain eps_inf = Delta/h, > 0 (default: %(default)s)")
+                      help="applied strain eps_inf = Delta/h in [1e-12, 1] (default: %(default)s)")
     _add_discretisation_options(run)
     tip = run.add_argument_group("crack-tip model (--model tip; defaults: ngcrack.TipDiscretization)")
     tip.add_argument("--radius", type=_number(float), default=None, metavar="R",
@@ -596,8 +598,8 @@ def _sweep(args) -> int:
                    f"{report.computed} computed, {report.skipped} from the store, "
                    f"{report.failed} failed ({elapsed:.1f} s)")
         if interrupted:
-            print(f"{PROG}: interrupted: {summary}; run the same command again to resume",
-                  file=sys.stderr)
+            print(f"{PROG}: {'terminated' if _TERMINATED else 'interrupted'}: {summary}; run the "
+                  "same command again to resume", file=sys.stderr)
         else:
             log(summary)
         if report.failed and not interrupted:
@@ -615,7 +617,7 @@ def _sweep(args) -> int:
             print(_sweep_row_text(row))
     sys.stdout.flush()
     if interrupted:
-        return 130
+        return 143 if _TERMINATED else 130  # SIGTERM stops like Ctrl-C
     return 0 if report.ok else 1
 
 
@@ -793,11 +795,23 @@ def _figure(args) -> int:
         if not args.quiet:
             print(f"{PROG}: {message}", file=sys.stderr, flush=True)
 
+    if os.path.exists(store) or os.path.exists(store + ".journal"):
+        from .sweepstore import read_records
+
+        try:  # a store that is not one (truncated, foreign, newer) is bad input, before any solve
+            read_records(store)
+        except ValueError as exc:
+            raise InputError(f"--store = {store!r}: {' '.join(str(exc).split())}") from None
     t0 = time.perf_counter()
     with _stdout_to_stderr():
         numbers = list(FIGURES) if args.all else [args.number]
-        out = make_all(store=store, outdir=args.outdir, workers=args.workers, quick=args.quick,
-                       numbers=numbers, log=log)
+        from .sweepstore import StoreLockedError
+
+        try:
+            out = make_all(store=store, outdir=args.outdir, workers=args.workers, quick=args.quick,
+                           numbers=numbers, log=log)
+        except StoreLockedError as exc:
+            raise InputError(str(exc)) from None
     for paths in out.values():
         for path in paths:
             print(path)
@@ -805,8 +819,37 @@ def _figure(args) -> int:
     return 0
 
 
+_TERMINATED = []
+"""Set when SIGTERM arrived: it stops like Ctrl-C (finished sweep points saved), exit 143."""
+
+
+def _on_sigterm(signum, frame):
+    import signal
+
+    _TERMINATED.append(signum)
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:  # started with SIGINT ignored (&, nohup)
+        raise KeyboardInterrupt  # commits are safe against it (ngcrack.sweepstore._sigint_deferred)
+    signal.raise_signal(signal.SIGINT)  # through the Ctrl-C path (deferred inside a commit)
+
+
 def main(argv=None) -> int:
     """Entry point of the ``ngcrack`` console script; returns the exit status."""
+    import signal
+    import threading
+
+    _TERMINATED.clear()
+    own = threading.current_thread() is threading.main_thread() and \
+        signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+    if own:
+        signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        return _main(argv)
+    finally:
+        if own:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def _main(argv) -> int:
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
@@ -827,8 +870,8 @@ def main(argv=None) -> int:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"{PROG}: interrupted", file=sys.stderr)
-        return 130
+        print(f"{PROG}: {'terminated' if _TERMINATED else 'interrupted'}", file=sys.stderr)
+        return 143 if _TERMINATED else 130
     except SystemExit as exc:  # --help, --version
         return exc.code if isinstance(exc.code, int) else 0
 

@@ -66,10 +66,10 @@ class SweepParameter:
 
 
 PARAMETERS = (
-    SweepParameter("Pe", "--Pe", "peclet", "Peclet number adot h / D, > 0"),
-    SweepParameter("strain", "--strain", "applied_strain", "applied strain eps_inf = Delta/h, > 0"),
+    SweepParameter("Pe", "--Pe", "peclet", "Peclet number adot h / D in [1e-10, 1e12] (plane strain [1e-4, 1e12])"),
+    SweepParameter("strain", "--strain", "applied_strain", "applied strain eps_inf = Delta/h in [1e-12, 1]"),
     SweepParameter("nu", "--nu", "poisson_ratio", "drained Poisson ratio in [0, 0.5)"),
-    SweepParameter("lc", "--lc", "cohesive_length", "cohesive length l_c/h (default: no zone)"),
+    SweepParameter("lc", "--lc", "cohesive_length", "cohesive length l_c/h in [1e-10, 10] (default: no zone)"),
     SweepParameter("lc_over_lss", "--lc-over-lss", "cohesive_length",
                    "cohesive length in units of l_ss, l_c/l_ss = l_c Pe / h", per_lss=True),
 )
@@ -200,6 +200,10 @@ def grid(model: str = "strip", *, faces="immersed", condition="stress", **ranges
             if param is not None and param.per_lss:
                 if "peclet" not in kwargs:
                     raise ValueError(f"{name} needs Pe (l_ss = h/Pe)")
+                from .validation import check, check_range
+
+                check("peclet", kwargs["peclet"])  # before dividing by it (Pe = 0: no traceback)
+                check_range(name, value, low=0, low_open=True)
                 kwargs[param.field] = value / kwargs["peclet"]
         points.append(cls(**kwargs))
     return points
@@ -225,6 +229,24 @@ class InlineExecutor(cf.Executor):
         return future
 
 
+@contextlib.contextmanager
+def _sigint_blocked(active: bool):
+    """Block SIGINT and SIGTERM in this thread while our process pool may start workers: they
+    inherit the blocked signals, so Ctrl-C (or SIGTERM) to the process group during their
+    start-up (before :func:`_init_worker` ignores them) neither prints a KeyboardInterrupt
+    traceback from a worker nor breaks the pool.  A signal meanwhile stays pending here and
+    arrives when the block ends."""
+    if not active or threading.current_thread() is not threading.main_thread() or \
+            not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
 def _exit_with_parent(parent: int) -> None:
     """End this worker once its parent has gone (killed with SIGKILL, say): its task
     queue never reports the end, so an idle worker would wait forever."""
@@ -234,9 +256,10 @@ def _exit_with_parent(parent: int) -> None:
 
 
 def _init_worker(threads: int, parent: int) -> None:
-    """Process pool initializer: Ctrl-C is the parent's business; NGSolve threads, quiet;
-    exit with the parent."""
+    """Process pool initializer: Ctrl-C and SIGTERM are the parent's business (it stops the
+    workers itself, see :func:`_shutdown`); NGSolve threads, quiet; exit with the parent."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     os.environ["OPENBLAS_NUM_THREADS"] = "1"
     threading.Thread(target=_exit_with_parent, args=(parent,), daemon=True,
                      name="ngcrack-parent-watch").start()
@@ -320,7 +343,7 @@ def _shutdown(executor, *, interrupted: bool) -> None:
     processes = list(procs.values()) if isinstance(procs, dict) else []
     for proc in processes:  # our own pool: its running points are abandoned
         with contextlib.suppress(Exception):
-            proc.terminate()
+            proc.kill()  # the workers ignore SIGTERM (_init_worker)
     for proc in processes:
         with contextlib.suppress(Exception):
             proc.join(5)
@@ -453,6 +476,17 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
     """
     if discretization is not None and not hasattr(discretization, "to_dict"):
         raise TypeError(f"discretization must be a Discretization, got {type(discretization).__name__}")
+    from .validation import check, check_bool
+
+    for name, value in (("retry_failed", retry_failed), ("error_estimate", error_estimate)):
+        check_bool(name, value)
+    if progress is not None:
+        check_bool("progress", progress)
+    if workers is not None:
+        check("workers", workers)
+    check("consolidate_every", consolidate_every)
+    if isinstance(points, (str, bytes)) or not hasattr(points, "__iter__"):
+        raise TypeError(f"points must be an iterable of problems, got {type(points).__name__}")
     if sum(x is not None for x in (executor, workers, scheduler)) > 1:
         raise ValueError("give at most one of executor, workers and scheduler")
     unique = {}
@@ -495,7 +529,9 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
                             break
                         key, (problem, disc) = item
                         try:
-                            pending[executor.submit(solve_point, problem, disc, threads, error_estimate)] = item
+                            with _sigint_blocked(own_executor and workers is not None):
+                                pending[executor.submit(solve_point, problem, disc, threads,
+                                                        error_estimate)] = item
                         except cf.BrokenExecutor as exc:  # e.g. a worker process died
                             report.error = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
                             remaining = iter(())
@@ -514,7 +550,9 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
             for future in pending:
                 future.cancel()
             for future, (key, (problem, disc)) in pending.items():  # finished meanwhile
-                if future.done() and not future.cancelled():
+                # not a point whose worker died with the interruption (SIGTERM to the group):
+                # it is not failed, only unfinished
+                if future.done() and not future.cancelled() and future.exception() is None:
                     _commit(st, future, key, problem, disc, report, computed_keys)
         finally:
             if own_executor and executor is not None:
@@ -600,6 +638,7 @@ def record_row(rec: PointRecord) -> dict:
     else:
         row.update({k: None for k in _RESULT_KEYS})
         row["flags"] = []
+        row["flag_codes"] = []
     row.update({"status": rec.status, "error": rec.error, "key": rec.key,
                 "computations": rec.computations})
     row.update({k: v for k, v in rec.provenance.items() if k in ("ngcrack_version", "git_commit",
@@ -630,7 +669,13 @@ def sweep_table(source) -> dict[str, np.ndarray]:
     float arrays (NaN where missing, e.g. failed points), ``ndof``/``order`` integer
     arrays when complete, everything else object arrays.  ``J_over_Je`` is J*/J_e, the
     domain integral (3.6) (with a zone J*_tip, (5.8)/(5.10)), ``KI_over_Ke`` K_I/K_e by (4.9)."""
-    rows = load_sweep(source) if isinstance(source, (str, os.PathLike)) else list(source)
+    if isinstance(source, (str, os.PathLike)):
+        rows = load_sweep(source)
+    elif isinstance(source, (list, tuple)) and all(isinstance(row, dict) for row in source):
+        rows = list(source)
+    else:
+        raise TypeError(f"source must be a sweep store path or a list of rows (dicts), got "
+                        f"{type(source).__name__}")
     names = []
     for row in rows:
         names.extend(k for k in row if k not in names and k != "result")
