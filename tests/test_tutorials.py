@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-import ipykernel  # noqa: F401  -- the kernel; all three come with the test extra  # noqa: F401 (the kernel the notebooks run on)
+import ipykernel  # noqa: F401  -- the kernel; all three come with the test extra
 import nbclient
 import nbformat
 import pytest
