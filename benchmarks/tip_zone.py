@@ -9,19 +9,27 @@ mapped by l_c/l_ss = 1e-5 Pe.  Radius study: R = 100 and 1e3 max(l_c, l_ss), and
     OPENBLAS_NUM_THREADS=1 python benchmarks/tip_zone.py --quick    # Fig. 10a only
 
 Measured (this machine, loaded, order 5, R = 1e3 max(l_c, l_ss), 10 tip levels; the fast
-limit without a zone is 2(1+nu)/3 = 0.827600):
+limit without a zone is 2(1+nu)/3 = 0.827600; J* domains (0.5, 2, 8) max(l_c, l_ss), and
+(1/64, 1/16, 1/4) l_c for l_c/l_ss > 1, with no grading circle within 20 % of them):
 
-| l_c/l_ss | J*/J_e (5.8) | domain J*/J_e | spread  | delta_f/(K_e sqrt(l_c)) | Newton | size 0.25 |
-|----------|--------------|---------------|---------|-------------------------|--------|-----------|
-| 1e-3     | 0.825718     | 0.825736      | 6.6e-05 | 0.7419                  | 3      | 0.826480  |
-| 1e-2     | 0.820923     | 0.820923      | 9e-11   | 0.7398                  | 3      |           |
-| 1e-1     | 0.783309     | 0.783309      | 1e-10   | 0.7226                  | 4      |           |
-| 1        | 0.607506     | 0.607506      | 3e-09   | 0.6364                  | 4      | 0.607509  |
-| 10       | 0.274412     | 0.274412      | 1.5e-09 | 0.4277                  | 5      |           |
-| 1e2      | 0.075086     | 0.075086      | 2.3e-07 | 0.2237                  | 6      | 0.074755  |
-| 1e3      | 0.0183       | -0.035        | 4.3     | 0.1105                  | 6      |           |
-| 1e4      | 0.005454     | 0.005452      | 3.4e-04 | 0.0603                  | 6      |           |
-| 1e5      | 0.002428     | 0.002419      | 6.5e-04 | 0.0402                  | 6      |           |
+| l_c/l_ss | J*/J_e (5.8) | domain J*/J_e | spread  | Newton |
+|----------|--------------|---------------|---------|--------|
+| 1e-3     | 0.826505     | 0.826505      | 1.8e-09 | 3      |
+| 1e-2     | 0.820923     | 0.820923      | 8.8e-11 | 3      |
+| 1e-1     | 0.783309     | 0.783309      | 1.1e-10 | 4      |
+| 1        | 0.607506     | 0.607506      | 3.1e-09 | 4      |
+| 10       | 0.274400     | 0.274400      | 3.5e-11 | 5      |
+| 1e2      | 0.075098     | 0.075098      | 2.3e-09 | 6      |
+| 1e3      | 0.018813     | 0.018813      | 9.7e-07 | 6      |
+| 1e4      | 0.005966     | 0.005966      | 7.4e-06 | 6      |
+| 1e5      | 0.002528     | 0.002526      | 1.1e-03 | 6      |
+
+For l_c/l_ss >= 1e2 the two J* agree but move with the order: 1e2: 0.07577, 0.07510,
+0.07478 at p = 4, 5, 6; 1e3: 0.0200, 0.0188, 0.0180, 0.0175 at p = 4..7 (the zone's
+solvent layers, of thickness ~ sqrt(l_ss x1) along the zone, converge only
+algebraically): about 0.5 % and 6 % discretisation error at order 5.  Before the J*
+domains shrank, at 1e3 the domain J* failed (spread 4.3) because (0.5, 2, 8) l_c crossed
+those layers.
 
 Fig. 10b (strip at the default Discretization; tip as above):
 

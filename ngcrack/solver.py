@@ -125,10 +125,16 @@ def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "
     """
     kind = choose_inverse(inverse)
     history: list[float] = []
-    with ngs.TaskManager():
-        status, iterations = Newton(a, gfu, freedofs=gfu.space.FreeDofs(a.condense), inverse=kind,
-                                    maxit=maxit, maxerr=maxerr, dampfactor=dampfactor,
-                                    printing=False, callback=lambda it, err: history.append(float(err)))
+    try:
+        with ngs.TaskManager():
+            status, iterations = Newton(a, gfu, freedofs=gfu.space.FreeDofs(a.condense), inverse=kind,
+                                        maxit=maxit, maxerr=maxerr, dampfactor=dampfactor, printing=False,
+                                        callback=lambda it, err: history.append(float(err)))
+    except Exception as exc:  # a singular linearisation (element or global)
+        trail = ", ".join(f"{e:.2e}" for e in history[-8:])
+        raise SolveError(f"Newton failed: the linearisation is singular or could not be factorised "
+                         f"({exc}; error measure so far: {trail or 'none'})",
+                         {"inverse": kind, "check": "newton_converged", "newton_history": history}) from exc
     diagnostics = {"inverse": kind, "newton_iterations": int(iterations),
                    "newton_history": history, "newton_status": int(status)}
     try:
@@ -160,9 +166,13 @@ def solve_steady(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
     import time
 
     t0 = time.perf_counter()
-    with ngs.TaskManager():
-        a.Assemble()
-        f.Assemble()
+    try:
+        with ngs.TaskManager():
+            a.Assemble()
+            f.Assemble()
+    except Exception as exc:  # static condensation inverts each element's interior block
+        raise SolveError(f"assembly failed (singular element matrix or bad coefficients): {exc}",
+                         {"check": "factorisation"}) from exc
     times = {"assemble_s": time.perf_counter() - t0}
     t0 = time.perf_counter()
     with ngs.TaskManager():

@@ -106,9 +106,11 @@ def mesh_rings(disc: TipDiscretization, *, shortest: float = 1.0, jintegral_radi
     while r < radius / disc.ring_ratio ** 0.5:  # no sliver annulus just inside R
         rings.append(r)
         r *= disc.ring_ratio
-    rings.extend(disc.jintegral_radii if jintegral_radii is None else jintegral_radii)
+    jradii = disc.jintegral_radii if jintegral_radii is None else jintegral_radii
+    # a grading circle within 20 % of a J* circle would leave a sliver annulus: drop it
+    rings = [r for r in rings if all(abs(math.log(r / j)) > math.log(1.2) for j in jradii)]
     merged = []
-    for r in sorted(rings):  # drop circles closer than 1 % to a neighbour
+    for r in sorted(rings + list(jradii)):  # drop circles closer than 1 % to a neighbour
         if not merged or r > 1.01 * merged[-1]:
             merged.append(r)
     return merged
