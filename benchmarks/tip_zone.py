@@ -35,17 +35,16 @@ Fig. 10b (strip at the default Discretization; tip as above):
 
 | Pe   | l_c/l_ss | strip J*/J_e | tip J*/J_e | tip/strip - 1 |
 |------|----------|--------------|------------|---------------|
-| 1e4  | 0.1      | 0.785148     | 0.783309   | -0.23 %       |
-| 1e5  | 1        | 0.609305     | 0.607506   | -0.30 %       |
-| 1e6  | 10       | 0.275275     | 0.274412   | -0.31 %       |
+| 1e4  | 0.1      | 0.785097     | 0.783309   | -0.23 %       |
+| 1e5  | 1        | 0.609294     | 0.607506   | -0.29 %       |
+| 1e6  | 10       | 0.275207     | 0.274400   | -0.29 %       |
 
-Radius: at l_c/l_ss = 1e-3, R = 100 gives 0.822869 against 0.825718 at R = 1e3 (a change
-of 2.8e-3, falling like 1/R as without a zone, so about 3e-4 remains at R = 1e3); at
-l_c/l_ss = 1e2, 0.074517 against 0.075086 (7.6e-3 relative).  At l_c/l_ss >= 1e2 the
-mesh, not R, dominates: size ratio 0.25 moves J*/J_e by 0.44 % at 1e2.  At 1e3 the
-domain J* fails (spread 4.3, an unresolved solvent boundary layer of thickness
-~ sqrt(l_ss x1) along the zone) and J*_tip is unconfirmed; 1e4 agrees again to 3.4e-4 but
-and 1e5 (Pe = 1e10) to 0.4 %, neither checked on a finer mesh.
+Radius (measured before the J* domains with a zone changed): at l_c/l_ss = 1e-3, R = 100
+gives 0.822869 against 0.825718 at R = 1e3 (a change of 2.8e-3, falling like 1/R as
+without a zone, so about 3e-4 remains at R = 1e3); at l_c/l_ss = 1e2, 0.074517 against
+0.075086 (7.6e-3 relative).  At l_c/l_ss >= 1e2 the mesh, not R, dominates: size ratio
+0.25 moves J*/J_e by 0.44 % at 1e2.  1e5 (Pe = 1e10) agrees to 1.1e-3 between the two J*
+and is flagged for path dependence (spread 1.1e-3 > 1e-3).
 """
 
 from __future__ import annotations
