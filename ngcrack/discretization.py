@@ -140,10 +140,7 @@ class Discretization:
     def resolved_wake_levels(self, diffusion_length: float, condition: str, zone: str | None = None) -> int:
         """Layers along the crack face: down to wake_depth * l_ss; none when l_ss >= h."""
         wanted = self.wake == "on" or (self.wake == "auto" and (condition == "strain" or zone is not None))
-        if not wanted or diffusion_length >= 1.0:
-            return 0
-        target = self.wake_depth * diffusion_length
-        return max(1, math.ceil(math.log(target / self.tip_size) / math.log(self.tip_factor)))
+        return self._layer_levels(diffusion_length) if wanted else 0
 
     def resolved_displacement_offset(self, zone: str | None) -> int:
         """Displacement order minus ``order`` (see ``displacement_offset``)."""
@@ -154,7 +151,11 @@ class Discretization:
     def resolved_ligament_levels(self, diffusion_length: float, zone: str | None) -> int:
         """Layers along the ligament (see ``ligament_layers``); none when l_ss >= h."""
         wanted = self.ligament_layers == "on" or (self.ligament_layers == "auto" and zone == "permeable")
-        if not wanted or diffusion_length >= 1.0:
+        return self._layer_levels(diffusion_length) if wanted else 0
+
+    def _layer_levels(self, diffusion_length: float) -> int:
+        """Geometric layers from the tip size down to wake_depth * l_ss; none when l_ss >= h."""
+        if diffusion_length >= 1.0:
             return 0
         target = self.wake_depth * diffusion_length
         return max(1, math.ceil(math.log(target / self.tip_size) / math.log(self.tip_factor)))
