@@ -42,6 +42,19 @@ def _inverse_stretch(x: float, *, core: float, stretch: float) -> float:
     return core + stretch * math.log1p((x - core) / stretch)
 
 
+def _layer_end(name: str, x: float, end: float, *, core: float, stretch: float, maxh: float,
+               arcs) -> float:
+    """The computational coordinate of the vertex that ends a layered segment of the faces
+    (|x1| = x from the tip), checked to lie an element inside the strip's end ``end`` and
+    off the J* arcs (whose own vertices are there already)."""
+    x = _inverse_stretch(x, core=core, stretch=stretch)
+    if not x < end - maxh:
+        raise ValueError(f"{name} = {x!r} must end at least one element before the strip's end")
+    if any(abs(x - r) < 1e-6 for r in arcs):
+        raise ValueError(f"{name} = {x!r} must not coincide with a J* arc radius {tuple(arcs)}")
+    return x
+
+
 def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_levels: int,
                tip_factor: float, core: float, stretch: float, arcs=(), wake: float = 0.0,
                wake_levels: int = 0, tip_maxh: float | None = None, ahead: float = 0.0,
@@ -74,19 +87,11 @@ def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_leve
     xr = _inverse_stretch(length_right, core=core, stretch=stretch)
     outline = [(-xl, 0.0), (0.0, 0.0), (xr, 0.0), (xr, 1.0), (-xl, 1.0)]
     if wake > 0 and wake_levels > 0:  # a vertex on the crack face ends the refined segment
-        wake = _inverse_stretch(wake, core=core, stretch=stretch)
-        if not wake < xl - maxh:
-            raise ValueError(f"wake = {wake!r} must end at least one element before the left end")
-        if any(abs(wake - r) < 1e-6 for r in arcs):
-            raise ValueError(f"wake = {wake!r} must not coincide with a J* arc radius {tuple(arcs)}")
+        wake = _layer_end("wake", wake, xl, core=core, stretch=stretch, maxh=maxh, arcs=arcs)
         outline.insert(1, (-wake, 0.0))
         names.insert(0, names[0])
     if ahead > 0 and ahead_levels > 0:  # a vertex on the ligament ends the refined segment
-        ahead = _inverse_stretch(ahead, core=core, stretch=stretch)
-        if not ahead < xr - maxh:
-            raise ValueError(f"ahead = {ahead!r} must end at least one element before the right end")
-        if any(abs(ahead - r) < 1e-6 for r in arcs):  # the arc's own vertex is there already
-            raise ValueError(f"ahead = {ahead!r} must not coincide with a J* arc radius {tuple(arcs)}")
+        ahead = _layer_end("ahead", ahead, xr, core=core, stretch=stretch, maxh=maxh, arcs=arcs)
         at = outline.index((0.0, 0.0))
         outline.insert(at + 1, (ahead, 0.0))
         names.insert(at + 1, "ligament")
