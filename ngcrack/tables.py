@@ -19,6 +19,14 @@ closed-form limits take over: the slow limit 1/(2(1-nu)) (C.3) below the grid an
 fast limit (6.2) above it; the table ends (1e-3, 1e7) already agree with them to
 about 6e-5.  The measured accuracy is stated in :data:`ACCURACY` and checked by
 ``tests/test_toughness.py`` (an off-grid point against a direct solve).
+
+With the cohesive zone (Section 5) Lambda = J*_tip/J_e and the tip opening
+g = delta_f/(h eps_inf) (6.7) depend on (Pe, eps_inf, l_c/h, nu) (5.12): :class:`ZoneTable`
+holds them per face case at nu = 0.2414 in plane stress (:data:`ZONE_GRIDS`), in
+``ngcrack/data/lambda_zone_stress_<faces>.npz``, with the accuracy :data:`ZONE_ACCURACY`
+measured by ``benchmarks/zone_table.py``.  Generate::
+
+    OPENBLAS_NUM_THREADS=1 python -m ngcrack.tables --zone immersed --store /tmp/zone.h5
 """
 
 from __future__ import annotations
@@ -35,7 +43,9 @@ import numpy as np
 from .limits import fast_limit, slow_limit
 from .problems import CONDITIONS, FACES, check_choice
 
-__all__ = ["LambdaTable", "lambda_table", "Lambda", "generate", "ACCURACY", "PE_GRID", "NU_GRID"]
+__all__ = ["LambdaTable", "lambda_table", "Lambda", "generate", "ACCURACY", "PE_GRID", "NU_GRID",
+           "ZoneTable", "zone_table", "generate_zone", "ZONE_GRIDS", "ZONE_ACCURACY",
+           "ZONE_POISSON_RATIO"]
 
 PE_GRID = "1e-3:1e7:4"
 """Pe of the tables: 1e-3 to 1e7, 4 points per decade (41 values)."""
@@ -214,25 +224,288 @@ def generate(*, condition: str, store, pe=PE_GRID, nu=NU_GRID, workers: int = 2,
     return LambdaTable(pes, nus, values, condition=condition, meta=meta, spread=spread)
 
 
+# -- with the cohesive zone ---------------------------------------------------------------
+ZONE_POISSON_RATIO = 0.2414
+"""The Poisson ratio of the zone tables (the paper's; other values are solved directly)."""
+
+ZONE_GRIDS = {
+    "immersed": {"Pe": "1e2:1e7:2", "lc": "1e-6:1e-2:2", "strain": "1e-4:1e-1:2"},
+    "not-immersed": {"Pe": "1e2:1e7:4", "lc": "1e-6:1e-2:4"},
+}
+"""Grids of the zone tables (log ranges, points per decade), per face case.  The immersed
+faces carry the solvent-permeable zone, nonlinear, so Lambda depends on eps_inf (5.12);
+the not-immersed faces the impermeable, linear zone, where Lambda and delta_f/(h eps_inf)
+do not depend on eps_inf (solved at eps_inf = 1e-3, the table holds for every strain)."""
+
+ZONE_STRAIN = 1e-3
+"""The applied strain of the linear (impermeable) zone table's solves."""
+
+ZONE_ACCURACY = {"immersed": None, "not-immersed": None}
+"""Stated relative accuracy of the interpolated zone tables (Lambda and the tip opening),
+per face case: see :data:`ZONE_ACCURACY_NOTE`."""
+
+ZONE_ACCURACY_NOTE = ""
+
+ZONE_SLOPE_ACCURACY = {"immersed": 1e-2, "not-immersed": 1e-2}
+"""Absolute accuracy of d ln Lambda/d ln Pe from the zone tables (central difference over
++-0.1 in ln Pe, as :func:`ngcrack.toughness.predict` takes it), measured against direct
+solves by ``benchmarks/zone_table.py``; below it ``predict`` calls a state neutral."""
+
+ZONE_METHOD = "cubic"
+"""The spline degree of the zone tables' interpolation (``"cubic"`` or ``"quintic"``; chosen
+by ``benchmarks/zone_table.py``, which measures both)."""
+
+ZONE_AXES = ("Pe", "lc", "strain")
+"""The axes of a zone table, in the order of its arrays (the linear zone has no strain)."""
+
+
+class ZoneTable:
+    """Lambda = J*_tip/J_e and g = delta_f/(h eps_inf) with the paper's cohesive zone, at one
+    Poisson ratio and face case, interpolated over (Pe, l_c/h[, eps_inf]).
+
+    Interpolation: a tensor-product cubic spline (not-a-knot, scipy's
+    ``RegularGridInterpolator(method="cubic")``, fitted by a direct sparse solve) of ln Lambda
+    and ln g in log10 of every axis;
+    Lambda falls by two decades across l_c/l_ss = (l_c/h) Pe ~ 1, which the logarithm keeps
+    smooth.  :meth:`covers` says where the table holds; outside it the strip is solved.
+    """
+
+    def __init__(self, axes: dict, values: dict, *, faces: str, condition: str, poisson_ratio: float,
+                 meta: dict | None = None, method: str | None = None):
+        from scipy.interpolate import RegularGridInterpolator
+        from scipy.sparse.linalg import spsolve
+
+        check_choice("faces", faces, FACES)
+        self.faces, self.condition, self.poisson_ratio = faces, condition, float(poisson_ratio)
+        self.axes = {name: np.asarray(axes[name], dtype=float) for name in ZONE_AXES if name in axes}
+        self.values = {k: np.asarray(v, dtype=float) for k, v in values.items()}
+        self.meta = meta or {}
+        self.method = method or ZONE_METHOD
+        check_choice("method", self.method, ("cubic", "quintic"))
+        shape = tuple(len(a) for a in self.axes.values())
+        for name in ("J_over_Je", "delta_tip_norm"):
+            v = self.values[name]
+            if v.shape != shape or not np.all(np.isfinite(v)) or np.any(v <= 0):
+                raise ValueError(f"zone table {name}: expected finite positive values of shape {shape}")
+        coords = tuple(np.log10(a) for a in self.axes.values())
+        # spsolve: the default iterative solver fits the spline only to about 1e-6
+        self._interp = {name: RegularGridInterpolator(coords, np.log(self.values[name]), method=self.method,
+                                                      solver=spsolve)
+                        for name in ("J_over_Je", "delta_tip_norm")}
+
+    @property
+    def linear(self) -> bool:
+        """Whether the zone is linear (no strain axis: the impermeable zone)."""
+        return "strain" not in self.axes
+
+    def range(self, name: str) -> tuple[float, float]:
+        a = self.axes[name]
+        return float(a[0]), float(a[-1])
+
+    def covers(self, peclet, strain, lc_over_h, poisson_ratio) -> bool:
+        """Whether (Pe, eps_inf, l_c/h, nu) lies inside the table."""
+        if abs(poisson_ratio - self.poisson_ratio) > 1e-9:
+            return False
+        given = {"Pe": peclet, "lc": lc_over_h, "strain": strain}
+        for name in self.axes:
+            lo, hi = self.range(name)
+            if not lo * (1 - 1e-12) <= given[name] <= hi * (1 + 1e-12):
+                return False
+        return True
+
+    def _point(self, peclet, strain, lc_over_h):
+        given = {"Pe": peclet, "lc": lc_over_h, "strain": strain}
+        pts = []
+        for name in self.axes:
+            lo, hi = self.range(name)
+            pts.append(np.clip(np.log10(given[name]), np.log10(lo), np.log10(hi)))
+        return np.array(pts)
+
+    def __call__(self, peclet, strain, lc_over_h) -> tuple[float, float]:
+        """``(Lambda, g)`` at one point inside the table (``ValueError`` outside)."""
+        if not self.covers(peclet, strain, lc_over_h, self.poisson_ratio):
+            raise ValueError(f"(Pe = {peclet:g}, eps_inf = {strain:g}, l_c/h = {lc_over_h:g}) is outside "
+                             f"the {self.faces} zone table ({self.describe()})")
+        x = self._point(peclet, strain, lc_over_h)
+        return (float(np.exp(self._interp["J_over_Je"](x)[0])),
+                float(np.exp(self._interp["delta_tip_norm"](x)[0])))
+
+    def opening_range(self, peclet, strain) -> tuple[float, float]:
+        """g = delta_f/(h eps_inf) at the table's smallest and largest l_c/h."""
+        lo, hi = self.range("lc")
+        return self(peclet, strain, lo)[1], self(peclet, strain, hi)[1]
+
+    def cohesive_length(self, peclet, strain, opening_norm) -> float | None:
+        """The l_c/h whose g = delta_f/(h eps_inf) is ``opening_norm`` (6.7), inverted on the
+        table (g grows with l_c, Fig. 14); ``None`` when it lies outside the table's l_c/h."""
+        from scipy.optimize import brentq
+
+        g_lo, g_hi = self.opening_range(peclet, strain)
+        if not g_lo <= opening_norm <= g_hi:
+            return None
+        lo, hi = (np.log10(v) for v in self.range("lc"))
+        target = np.log(opening_norm)
+        f = lambda y: np.log(self(peclet, strain, 10.0 ** y)[1]) - target  # noqa: E731
+        if f(lo) == 0.0:
+            return 10.0 ** lo
+        return float(10.0 ** brentq(f, lo, hi, xtol=1e-12, rtol=1e-12))
+
+    def describe(self) -> str:
+        parts = [f"{name} in [{lo:g}, {hi:g}]" for name, (lo, hi) in
+                 ((n, self.range(n)) for n in self.axes)]
+        return ", ".join(parts) + f", nu = {self.poisson_ratio:g}"
+
+    def save(self, path) -> Path:
+        path = Path(path)
+        arrays = {f"axis_{name}": a for name, a in self.axes.items()}
+        arrays.update(self.values)
+        arrays["meta"] = np.array(json.dumps({"faces": self.faces, "condition": self.condition,
+                                              "poisson_ratio": self.poisson_ratio, **self.meta}))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(".tmp.npz")
+        np.savez_compressed(tmp, **arrays)
+        tmp.replace(path)
+        return path
+
+    def with_method(self, method: str) -> "ZoneTable":
+        """The same table interpolated with another spline degree."""
+        return ZoneTable(self.axes, self.values, faces=self.faces, condition=self.condition,
+                         poisson_ratio=self.poisson_ratio, meta=self.meta, method=method)
+
+    @classmethod
+    def load(cls, source) -> "ZoneTable":
+        with np.load(source, allow_pickle=False) as data:
+            meta = json.loads(str(data["meta"]))
+            axes = {name: data[f"axis_{name}"] for name in ZONE_AXES if f"axis_{name}" in data}
+            values = {k: data[k] for k in ("J_over_Je", "delta_tip_norm", "J_spread") if k in data}
+        faces, condition, nu = meta.pop("faces"), meta.pop("condition"), meta.pop("poisson_ratio")
+        return cls(axes, values, faces=faces, condition=condition, poisson_ratio=nu, meta=meta)
+
+
+def zone_table_name(faces: str, condition: str = "stress") -> str:
+    return f"lambda_zone_{condition}_{faces.replace('-', '_')}.npz"
+
+
+@lru_cache(maxsize=None)
+def zone_table(faces: str = "immersed", condition: str = "stress") -> ZoneTable:
+    """The shipped zone table of ``faces`` and ``condition``; ``FileNotFoundError`` when none
+    ships (plane strain: none does; those rows are solved directly)."""
+    check_choice("faces", faces, FACES)
+    check_choice("condition", condition, CONDITIONS)
+    name = zone_table_name(faces, condition)
+    ref = resources.files(DATA_PACKAGE).joinpath(name)
+    if not ref.is_file():
+        raise FileNotFoundError(f"no zone table for {faces} faces in plane {condition} ships with "
+                                f"this ngcrack ({name}); generate it with python -m ngcrack.tables "
+                                f"--zone {faces} --condition {condition}")
+    with resources.as_file(ref) as path:
+        return ZoneTable.load(path)
+
+
+def generate_zone(*, faces: str, condition: str = "stress", store, grid_spec: dict | None = None,
+                  poisson_ratio: float = ZONE_POISSON_RATIO, workers: int | None = 2,
+                  discretization=None, progress=None) -> ZoneTable:
+    """Sweep the strip with the default cohesive zone of ``faces`` over ``grid_spec``
+    (default :data:`ZONE_GRIDS`) into ``store`` and return the zone table (resumable;
+    ``workers=None`` solves nothing and builds the table from the store)."""
+    from . import __version__
+    from .discretization import Discretization
+    from .provenance import provenance
+    from .sweep import grid, load_sweep, parse_values, sweep
+
+    check_choice("faces", faces, FACES)
+    spec = dict(grid_spec or ZONE_GRIDS[faces])
+    disc = discretization or Discretization()
+    axes = {name: parse_values(spec[name], name=name) if isinstance(spec[name], str)
+            else [float(v) for v in spec[name]] for name in ZONE_AXES if name in spec}
+    strains = axes.get("strain", [ZONE_STRAIN])
+    if workers is not None:
+        points = grid(faces=faces, condition=condition, nu=[poisson_ratio], strain=strains,
+                      Pe=axes["Pe"], lc=axes["lc"])
+        sweep(points, store=store, discretization=disc, workers=workers, progress=progress)
+    rows = {}
+    for r in load_sweep(store):
+        if (r["status"] == "ok" and r["condition"] == condition and r["faces"] == faces
+                and r["nu"] == poisson_ratio and r.get("lc") is not None and r["order"] == disc.order):
+            rows[(r["Pe"], r["lc"], r["strain"])] = r
+    shape = tuple(len(a) for a in axes.values())
+    values = {k: np.full(shape, np.nan) for k in ("J_over_Je", "delta_tip_norm", "J_spread")}
+    for index in np.ndindex(*shape):
+        at = {name: axes[name][i] for name, i in zip(axes, index)}
+        row = rows.get((at["Pe"], at["lc"], at.get("strain", ZONE_STRAIN)))
+        if row is not None:
+            for k in values:
+                values[k][index] = row[k]
+    missing = int(np.isnan(values["J_over_Je"]).sum())
+    if missing:
+        raise RuntimeError(f"{missing} points of the {faces} zone table failed or are missing; "
+                           "run again to retry them")
+    meta = {"discretization": disc.to_dict(), "grid": spec, "ngcrack_version": __version__,
+            "provenance": provenance(), "max_J_spread": float(np.nanmax(values["J_spread"]))}
+    return ZoneTable(axes, values, faces=faces, condition=condition, poisson_ratio=poisson_ratio,
+                     meta=meta)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m ngcrack.tables",
-                                     description="Generate the shipped Lambda(Pe, nu) tables.")
+                                     description="Generate the shipped Lambda tables: Lambda(Pe, nu) "
+                                                 "without a zone, or with --zone FACES the cohesive "
+                                                 "zone's Lambda and tip opening over (Pe, l_c/h[, eps_inf]).")
     parser.add_argument("--condition", choices=CONDITIONS, default="stress")
+    parser.add_argument("--zone", choices=FACES, default=None,
+                        help="the zone table of these faces (immersed: permeable zone over Pe, l_c/h, "
+                             "eps_inf; not-immersed: impermeable zone over Pe, l_c/h)")
     parser.add_argument("--store", required=True, help="sweep store (resumable)")
-    parser.add_argument("--Pe", default=PE_GRID)
-    parser.add_argument("--nu", default=",".join(f"{v:g}" for v in NU_GRID))
+    parser.add_argument("--Pe", default=None, help=f"Pe values (default {PE_GRID}; with --zone "
+                                                    "that of ZONE_GRIDS)")
+    parser.add_argument("--nu", default=None,
+                        help="Poisson ratios (default " + ",".join(f"{v:g}" for v in NU_GRID)
+                             + f"; with --zone one value, default {ZONE_POISSON_RATIO:g})")
+    parser.add_argument("--lc", default=None, help="with --zone: l_c/h values")
+    parser.add_argument("--strain", default=None, help="with --zone immersed: eps_inf values")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--order", type=int, default=None,
+                        help="element order of the solves (default: that of Discretization())")
     parser.add_argument("--from-store", action="store_true",
                         help="solve nothing: build the table from the points the store holds")
     parser.add_argument("--output", default=None,
-                        help="table file (default: ngcrack/data/lambda_<condition>.npz of the source)")
+                        help="table file (default: the shipped file in ngcrack/data/ of the source)")
     args = parser.parse_args(argv)
-    table = generate(condition=args.condition, store=args.store, pe=args.Pe,
-                     nu=[float(v) for v in args.nu.split(",")],
-                     workers=None if args.from_store else args.workers)
-    out = args.output or Path(__file__).resolve().parent / "data" / f"lambda_{args.condition}.npz"
+    workers = None if args.from_store else args.workers
+    data = Path(__file__).resolve().parent / "data"
+    try:
+        table, out = _generate_from_args(parser, args, workers, data)
+    except RuntimeError as exc:
+        print(f"{parser.prog}: error: {exc}", file=sys.stderr)
+        return 1
     print(f"wrote {table.save(out)} (max J* spread {table.meta['max_J_spread']:.1e})", file=sys.stderr)
     return 0
+
+
+def _generate_from_args(parser, args, workers, data):
+    from .discretization import Discretization
+
+    disc = Discretization() if args.order is None else Discretization(order=args.order)
+    if args.zone is None:
+        if args.lc is not None or args.strain is not None:
+            parser.error("--lc and --strain need --zone")
+        table = generate(condition=args.condition, store=args.store, pe=args.Pe or PE_GRID,
+                         nu=[float(v) for v in (args.nu or ",".join(map(str, NU_GRID))).split(",")],
+                         workers=workers, discretization=disc)
+        out = args.output or data / f"lambda_{args.condition}.npz"
+    else:
+        spec = dict(ZONE_GRIDS[args.zone])
+        for name, value in (("Pe", args.Pe), ("lc", args.lc), ("strain", args.strain)):
+            if value is not None:
+                if name == "strain" and args.zone == "not-immersed":
+                    parser.error("--strain: the not-immersed (impermeable) zone is linear, its table "
+                                 "has no strain axis")
+                spec[name] = value
+        nu = float(args.nu) if args.nu is not None else ZONE_POISSON_RATIO
+        table = generate_zone(faces=args.zone, condition=args.condition, store=args.store,
+                              grid_spec=spec, poisson_ratio=nu, workers=workers, discretization=disc)
+        out = args.output or data / zone_table_name(args.zone, args.condition)
+    return table, out
 
 
 if __name__ == "__main__":

@@ -12,9 +12,10 @@ with Lambda = J*/J_e of the strip without a cohesive zone, read from the shipped
 (:mod:`ngcrack.tables`).  With a cohesive zone (Section 5) Lambda also depends on
 eps_inf and l_c/h (5.12); a measured crack-tip opening delta_f fixes l_c/h through
 (6.7), delta_f = h eps_inf g(Pe, eps_inf, l_c/h, nu), g = ``Result.delta_tip_norm``,
-and then (6.8) Gamma_ss = k delta_f^2/2 = G delta_f^2/(2 l_c).  No table covers the
-zone (four parameters): those rows are solved with the strip model directly, a few
-nonlinear solves each (seconds per row).
+and then (6.8) Gamma_ss = k delta_f^2/2 = G delta_f^2/(2 l_c).  Zone tables
+(:func:`ngcrack.tables.zone_table`, plane stress, nu = 0.2414, Pe 1e2-1e7, l_c/h
+1e-6-1e-2, eps_inf 1e-4-0.1) give Lambda and g in milliseconds; outside them a row is
+solved with the strip model directly (a few nonlinear solves, seconds to a minute).
 
 :func:`predict` runs the other way (Fig. 15b): for a toughness Gamma_ss(adot) it gives
 the strain and J_e needed at each speed, and whether that steady state is stable.
@@ -26,11 +27,12 @@ criterion implemented is therefore
 
     stable  <=>  d J*/d ln adot |_{eps_inf} < d Gamma_ss / d ln adot,
 
-with d J*/d ln adot = J_e d Lambda/d ln Pe (no zone: from the table; with a zone: a
-central difference of two direct solves at Pe e^{+-0.1}).  A constant Gamma_ss makes it
+with d J*/d ln adot = J_e d Lambda/d ln Pe, a central difference at Pe e^{+-0.1} (of
+the tables, or of two direct solves outside them).  A constant Gamma_ss makes it
 the sign of d Lambda/d Pe, the paper's reading of Figs. 6 and 9 (not immersed:
 unstable everywhere; immersed: stable for Pe > ~100 where J*/J_e decreases).  Where
-|d ln J*/d ln adot - d ln Gamma/d ln adot| < :data:`NEUTRAL_SLOPE` the tables cannot
+|d ln J*/d ln adot - d ln Gamma/d ln adot| < :data:`NEUTRAL_SLOPE` (with a zone, read
+from the zone tables: :data:`ngcrack.tables.ZONE_SLOPE_ACCURACY`) the tables cannot
 resolve the sign and the state is reported ``"neutral"`` (e.g. the fast limit, where
 Lambda is constant).
 """
@@ -47,6 +49,7 @@ from .problems import CONDITIONS, FACES, check_choice
 from .units import Experiment
 
 __all__ = ["MAX_STRAIN", "NEUTRAL_SLOPE", "Measurement", "lambda_no_zone", "lambda_zone",
+           "ZoneResponse", "zone_response",
            "intrinsic_toughness", "fit_cohesive_length", "predict", "ToughnessTable"]
 
 MAX_STRAIN = 0.1
@@ -115,9 +118,44 @@ def _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition):
     return result
 
 
-def lambda_zone(peclet, strain, lc_over_h, poisson_ratio, *, faces, condition) -> float:
-    """Lambda(Pe, eps_inf, l_c/h, nu) = J*_tip/J_e with the paper's cohesive zone (direct solve)."""
-    return _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition).J_over_Je
+def _zone_table(faces, condition):
+    from .tables import zone_table
+
+    try:
+        return zone_table(faces, condition)
+    except FileNotFoundError:
+        return None
+
+
+@dataclass(frozen=True)
+class ZoneResponse:
+    """The strip with the paper's cohesive zone at one (Pe, eps_inf, l_c/h, nu):
+    ``Lambda`` = J*_tip/J_e, ``opening_norm`` = delta_f/(h eps_inf) (6.7) and where they
+    came from, ``"table"`` (:func:`ngcrack.tables.zone_table`) or ``"solve"``."""
+
+    Lambda: float
+    opening_norm: float
+    source: str
+
+
+def zone_response(peclet, strain, lc_over_h, poisson_ratio, *, faces, condition,
+                  use_table: bool = True) -> ZoneResponse:
+    """Lambda and delta_f/(h eps_inf) with the cohesive zone: from the shipped zone table
+    where it covers the point (seconds for a whole data file), else by a direct solve."""
+    table = _zone_table(faces, condition) if use_table else None
+    if table is not None and table.covers(peclet, strain, lc_over_h, poisson_ratio):
+        lam, g = table(peclet, strain, lc_over_h)
+        return ZoneResponse(lam, g, "table")
+    result = _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition)
+    return ZoneResponse(result.J_over_Je, result.delta_tip_norm, "solve")
+
+
+def lambda_zone(peclet, strain, lc_over_h, poisson_ratio, *, faces, condition,
+                use_table: bool = True) -> float:
+    """Lambda(Pe, eps_inf, l_c/h, nu) = J*_tip/J_e with the paper's cohesive zone (the zone
+    table where it covers the point, else a direct solve)."""
+    return zone_response(peclet, strain, lc_over_h, poisson_ratio, faces=faces, condition=condition,
+                         use_table=use_table).Lambda
 
 
 LC_RANGE = (1e-8, 10.0)
@@ -125,14 +163,24 @@ LC_RANGE = (1e-8, 10.0)
 
 
 def fit_cohesive_length(peclet, strain, opening_norm, poisson_ratio, *, faces, condition,
-                        rtol: float = 1e-4, maxit: int = 12) -> tuple[float, object]:
+                        rtol: float = 1e-4, maxit: int = 12,
+                        use_table: bool = True) -> tuple[float, ZoneResponse]:
     """Invert (6.7): the l_c/h whose strip gives delta_f/(h eps_inf) = ``opening_norm``.
 
-    Starts from the small-zone estimate delta_f = sqrt(2 l_c J*/G) with J* = J_e Lambda
-    (no zone), i.e. l_c/h = g^2 / (8 Lambda), then iterates the secant method in
-    (ln l_c, ln g) (g grows with l_c, Fig. 14; about sqrt(l_c) for small zones).  Returns
-    ``(l_c/h, result)``; ``ValueError`` when no l_c/h in :data:`LC_RANGE` fits.
+    Inside the zone table (Pe, eps_inf and the opening within its range): a root of the
+    interpolated g(l_c/h) (milliseconds).  Otherwise by direct solves: starts from the
+    small-zone estimate delta_f = sqrt(2 l_c J*/G) with J* = J_e Lambda (no zone), i.e.
+    l_c/h = g^2 / (8 Lambda), then iterates the secant method in (ln l_c, ln g) (g grows
+    with l_c, Fig. 14; about sqrt(l_c) for small zones).  Returns ``(l_c/h, response)``
+    with Lambda = J*_tip/J_e at that l_c/h; ``ValueError`` when no l_c/h in
+    :data:`LC_RANGE` fits.
     """
+    table = _zone_table(faces, condition) if use_table else None
+    if table is not None and table.covers(peclet, strain, table.range("lc")[0], poisson_ratio):
+        lc = table.cohesive_length(peclet, strain, opening_norm)
+        if lc is not None:
+            lam, g = table(peclet, strain, lc)
+            return lc, ZoneResponse(lam, g, "table")
     lam, _ = lambda_no_zone(peclet, poisson_ratio, faces=faces, condition=condition)
     x = math.log(min(max(opening_norm ** 2 / (8.0 * float(lam[0])), LC_RANGE[0]), LC_RANGE[1]))
     target = math.log(opening_norm)
@@ -144,7 +192,7 @@ def fit_cohesive_length(peclet, strain, opening_norm, poisson_ratio, *, faces, c
             raise ValueError(f"the strip with l_c/h = {math.exp(x):.3g} gave no tip opening")
         y = math.log(g)
         if abs(y - target) < rtol:
-            return math.exp(x), result
+            return math.exp(x), ZoneResponse(result.J_over_Je, g, "solve")
         history.append((x, y))
         if len(history) >= 2 and history[-1][1] != history[-2][1]:
             (x0, y0), (x1, y1) = history[-2], history[-1]
@@ -182,14 +230,15 @@ def _check_measurement(m: Measurement, index) -> None:
 
 
 def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "immersed",
-                        rows=None) -> list[dict]:
+                        rows=None, use_table: bool = True) -> list[dict]:
     """Gamma_ss for each measurement, one dict per row (SI units).
 
     Without openings and without a material cohesive length: (6.6) from the tables.  With
     ``tip_opening``: l_c/h from (6.7) and Gamma_ss = G delta_f^2/(2 l_c) (6.8).  Without
     openings but with the material's ``cohesive_length``: Gamma_ss = J_e Lambda(Pe, eps_inf,
-    l_c/h, nu) by a direct solve.  ``rows`` numbers the measurements in error messages
-    (default 1, 2, ...).
+    l_c/h, nu) from the zone table (:func:`ngcrack.tables.zone_table`) or, outside it
+    (``use_table=False``: always), by a direct solve.  ``rows`` numbers the measurements in
+    error messages (default 1, 2, ...).  Each row's ``source`` says which.
     """
     check_choice("faces", faces, FACES)
     ms = list(measurements)
@@ -213,19 +262,20 @@ def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "i
         elif m.tip_opening is not None:
             g = m.tip_opening / (h * m.applied_strain)
             try:
-                lc, result = fit_cohesive_length(float(pe[i]), m.applied_strain, g, nu, faces=faces,
-                                                 condition=cond)
+                lc, response = fit_cohesive_length(float(pe[i]), m.applied_strain, g, nu,
+                                                   faces=faces, condition=cond, use_table=use_table)
             except ValueError as exc:
                 raise ValueError(f"{_where(rows[i])}, column tip_opening: {exc}") from None
             gamma = G * m.tip_opening ** 2 / (2.0 * lc * h)  # (6.8), k = G/l_c
             row.update({"Lambda": gamma / J_e, "toughness": gamma, "lc_over_h": lc,
-                        "cohesive_length": lc * h, "source": "solve (6.7)",
-                        "Lambda_check": result.J_over_Je})
+                        "cohesive_length": lc * h, "source": f"{response.source} (6.7)",
+                        "Lambda_check": response.Lambda})
         else:
             lc = experiment.lc_over_h()
-            lam = lambda_zone(float(pe[i]), m.applied_strain, lc, nu, faces=faces, condition=cond)
-            row.update({"Lambda": lam, "toughness": J_e * lam, "lc_over_h": lc,
-                        "cohesive_length": lc * h, "source": "solve"})
+            response = zone_response(float(pe[i]), m.applied_strain, lc, nu, faces=faces,
+                                     condition=cond, use_table=use_table)
+            row.update({"Lambda": response.Lambda, "toughness": J_e * response.Lambda,
+                        "lc_over_h": lc, "cohesive_length": lc * h, "source": response.source})
         out.append(row)
     return out
 
@@ -261,12 +311,14 @@ class ToughnessTable:
 
 
 def predict(experiment: Experiment, toughness: ToughnessTable, speeds, *, faces: str = "immersed",
-            step: float = 0.1) -> list[dict]:
+            step: float = 0.1, use_table: bool = True) -> list[dict]:
     """The applied strain and J_e for steady growth at each speed (Fig. 15b), and stability.
 
     No cohesive zone: J_e = Gamma_ss / Lambda(Pe, nu).  With the material's cohesive
     length: eps_inf is iterated, eps <- eps sqrt(Gamma_ss / J*(eps)), with direct solves
-    until J* = Gamma_ss to 1e-4 (Lambda depends on eps_inf there, Fig. 15a).
+    until J* = Gamma_ss to 1e-6 (1e-4 by direct solves; Lambda depends on eps_inf there,
+    Fig. 15a), from the zone
+    table where it covers the point, else by direct solves (``use_table=False``: always).
     """
     check_choice("faces", faces, FACES)
     nu, cond = experiment.material.poisson_ratio, experiment.condition
@@ -286,24 +338,32 @@ def predict(experiment: Experiment, toughness: ToughnessTable, speeds, *, faces:
             strain = experiment.strain_for(J_e)
             source = str(sources[1])
         else:
+            def zone(p, e):
+                return zone_response(p, e, lc, nu, faces=faces, condition=cond, use_table=use_table)
+
             strain = experiment.strain_for(gamma / float(lambda_no_zone(pe, nu, faces=faces,
                                                                          condition=cond)[0][0]))
-            for _ in range(20):
-                lam = lambda_zone(pe, strain, lc, nu, faces=faces, condition=cond)
-                J_star = experiment.applied_J(strain) * lam
-                if abs(J_star / gamma - 1) < 1e-4:
+            for _ in range(30):
+                response = zone(pe, strain)
+                J_star = experiment.applied_J(strain) * response.Lambda
+                # a table answers in microseconds; a direct solve is good to ~1e-5 anyway
+                if abs(J_star / gamma - 1) < (1e-6 if response.source == "table" else 1e-4):
                     break
                 strain *= math.sqrt(gamma / J_star)
             else:
                 raise ValueError(f"speed {index}: the strain for Gamma_ss = {gamma:g} J/m^2 did not "
                                  "converge")
-            J_e = experiment.applied_J(strain)
-            lam_lo = lambda_zone(pe * math.exp(-step), strain, lc, nu, faces=faces, condition=cond)
-            lam_hi = lambda_zone(pe * math.exp(step), strain, lc, nu, faces=faces, condition=cond)
+            lam, J_e = response.Lambda, experiment.applied_J(strain)
+            lam_lo, lam_hi = zone(pe * math.exp(-step), strain).Lambda, zone(pe * math.exp(step), strain).Lambda
             dlnJ = (math.log(lam_hi) - math.log(lam_lo)) / (2 * step)
-            source = "solve"
+            source = response.source
         margin = dlnJ - toughness.dlog(speed)
-        state = "neutral" if abs(margin) < NEUTRAL_SLOPE else ("stable" if margin < 0 else "unstable")
+        neutral = NEUTRAL_SLOPE
+        if lc is not None and source == "table":  # the zone tables' slope is coarser (measured)
+            from .tables import ZONE_SLOPE_ACCURACY
+
+            neutral = max(neutral, ZONE_SLOPE_ACCURACY[faces])
+        state = "neutral" if abs(margin) < neutral else ("stable" if margin < 0 else "unstable")
         row = {"crack_speed": speed, "peclet": pe, "toughness": gamma, "Lambda": lam,
                "applied_strain": strain, "J_e": J_e, "dlnJ_dlnv": dlnJ,
                "dlnGamma_dlnv": toughness.dlog(speed), "stability": state, "source": source}

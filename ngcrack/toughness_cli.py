@@ -64,6 +64,10 @@ def add_parsers(sub) -> None:
         p.add_argument("--condition", choices=["stress", "strain"], default="stress",
                        help="plane stress (thin sheets, the paper's case) or plane strain; the "
                             "diffusivity is that of this condition (default: %(default)s)")
+        p.add_argument("--no-table", action="store_true",
+                       help="with a cohesive zone: solve every row with the strip model instead of "
+                            "reading the shipped zone tables (minutes instead of seconds; the "
+                            "tables' stated accuracy is ngcrack.tables.ZONE_ACCURACY)")
         p.add_argument("--output", "-o", metavar="OUT.csv", default=None, help="write a CSV table")
         p.add_argument("--plot", metavar="OUT.png", default=None,
                        help="plot Gamma_ss and J_e against the crack speed")
@@ -264,7 +268,8 @@ def _compute(args):
         path, data = read_measurements(args.data)
         try:
             rows = intrinsic_toughness(experiment, [m for _, m in data], faces=args.faces,
-                                       rows=[f"{path} row {n} (line {n + 1})" for n, _ in data])
+                                       rows=[f"{path} row {n} (line {n + 1})" for n, _ in data],
+                                       use_table=not args.no_table)
         except ValueError as exc:
             raise _Bad(str(exc)) from None
         columns = CSV_COLUMNS
@@ -272,7 +277,7 @@ def _compute(args):
         table = read_toughness(args.toughness)
         speeds = parse_speeds(args.speeds)
         try:
-            rows = predict(experiment, table, speeds, faces=args.faces)
+            rows = predict(experiment, table, speeds, faces=args.faces, use_table=not args.no_table)
         except ValueError as exc:
             raise _Bad(str(exc)) from None
         columns = PREDICT_COLUMNS
