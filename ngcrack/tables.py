@@ -240,13 +240,22 @@ do not depend on eps_inf (solved at eps_inf = 1e-3, the table holds for every st
 ZONE_STRAIN = 1e-3
 """The applied strain of the linear (impermeable) zone table's solves."""
 
-ZONE_ACCURACY = {"immersed": None, "not-immersed": None}
-"""Stated relative accuracy of the interpolated zone tables (Lambda and the tip opening),
-per face case: see :data:`ZONE_ACCURACY_NOTE`."""
+ZONE_ACCURACY = {"immersed": 5e-3, "not-immersed": 5e-5}
+"""Stated relative accuracy of the interpolated zone tables (Lambda and the tip opening g),
+per face case.
 
-ZONE_ACCURACY_NOTE = ""
+Measured (``benchmarks/zone_table.py``, ``benchmarks/results/zone_table_<faces>.csv``)
+against direct solves at the centres of every 16th (immersed) / 8th (not immersed) table
+cell and the midpoints of the same cells' edges along each axis alone, 120 points each.
+Immersed (permeable zone, 2 points per decade in Pe, l_c/h and eps_inf): Lambda largest
+3.0e-3, median 1.0e-4; g largest 1.5e-3, median 5e-5; the largest errors at
+l_c/l_ss = 0.1-10, where Lambda turns from the no-zone value to its fall (Fig. 10a); a
+quintic spline gave 2.5e-3.  Not immersed (impermeable zone, 4 points per decade): Lambda
+largest 2.8e-5, median 1e-6; g 1.4e-5.  The solves themselves: J* path dependence at most
+3.7e-4 (immersed, at l_c/l_ss >= 1e3, where the order-5 J*_tip moves by ~1e-2 with the
+order, see the README) and 3.5e-7 (not immersed)."""
 
-ZONE_SLOPE_ACCURACY = {"immersed": 1e-2, "not-immersed": 1e-2}
+ZONE_SLOPE_ACCURACY = {"immersed": 5e-3, "not-immersed": 5e-5}
 """Absolute accuracy of d ln Lambda/d ln Pe from the zone tables (central difference over
 +-0.1 in ln Pe, as :func:`ngcrack.toughness.predict` takes it), measured against direct
 solves by ``benchmarks/zone_table.py``; below it ``predict`` calls a state neutral."""

@@ -1,1 +1,1 @@
-"""Data shipped with ngcrack: the Lambda(Pe, nu) tables of ngcrack.tables."""
+"""Data shipped with ngcrack: the Lambda(Pe, nu) tables and the cohesive-zone tables of ngcrack.tables."""
