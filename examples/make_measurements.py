@@ -1,4 +1,5 @@
-"""Make examples/measurements.csv: synthetic pure-shear measurements of the gel in gel.toml.
+"""Make examples/measurements.csv (and measurements_zone.csv): synthetic pure-shear
+measurements of the gel in gel.toml.
 
 The "true" intrinsic toughness is Gamma_ss(v) = 1 J/m^2 (v / 1 mm/s)^0.05 (a mildly
 rate-dependent fracture process).  For each speed the strip is solved directly (immersed
@@ -7,9 +8,20 @@ eps_inf = sqrt(Gamma_ss / (4 G h Lambda)), written with 4 significant digits as 
 measurement would be.  ``ngcrack toughness --data measurements.csv --material gel.toml``
 should give Gamma_ss back.
 
-    OPENBLAS_NUM_THREADS=1 python examples/make_measurements.py
+measurements_zone.csv: the same gel with a solvent-permeable cohesive zone of l_c =
+ZONE_LENGTH (immersed faces; Section 5) and the same Gamma_ss(v); for each speed the
+strain with J*_tip = Gamma_ss is found by direct solves (from the zone table's estimate,
+then eps <- eps sqrt(Gamma_ss / J*_tip) until J*_tip = Gamma_ss to 1e-6), and the
+crack-tip opening delta_f of that solve is written as ``tip_opening`` (4 digits, um).
+``ngcrack toughness --data measurements_zone.csv --material gel.toml`` should give
+Gamma_ss and l_c back from the openings alone (6.7, 6.8).
+
+    OPENBLAS_NUM_THREADS=1 python examples/make_measurements.py [--zone-only]
 """
 
+import dataclasses
+import math
+import sys
 from pathlib import Path
 
 import ngcrack as nc
@@ -17,6 +29,7 @@ from ngcrack.units import Experiment, load_material
 
 HERE = Path(__file__).resolve().parent
 SPEEDS_MM_S = (0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0)
+ZONE_LENGTH = 0.1e-6  # l_c = G/k (m) of measurements_zone.csv (gel.toml's comment): l_c/h = 1e-5
 
 
 def gamma(speed):
@@ -24,7 +37,40 @@ def gamma(speed):
     return 1.0 * (speed / 1e-3) ** 0.05
 
 
+def zone_measurements():
+    """measurements_zone.csv: strains and tip openings with the permeable cohesive zone."""
+    from ngcrack.toughness import ToughnessTable, predict
+
+    material, specimen = load_material(HERE / "gel.toml")
+    e = Experiment(dataclasses.replace(material, cohesive_length=ZONE_LENGTH), specimen)
+    lc = e.lc_over_h()
+    lines = ["crack_speed,applied_strain,tip_opening"]
+    for v_mm in SPEEDS_MM_S:
+        v = v_mm * 1e-3
+        (row,) = predict(e, ToughnessTable(constant=gamma(v)), [v], faces="immersed")
+        strain = row["applied_strain"]
+        for _ in range(10):
+            r = nc.solve(nc.StripProblem(peclet=e.peclet(v), poisson_ratio=material.poisson_ratio,
+                                         applied_strain=strain, cohesive_length=lc),
+                         keep_solution=False, snapshot=False)
+            j_star = r.J_over_Je * e.applied_J(strain)
+            if abs(j_star / gamma(v) - 1) < 1e-6:
+                break
+            strain *= math.sqrt(gamma(v) / j_star)
+        opening = r.delta_tip_norm * e.h * strain
+        lines.append(f"{v_mm:g} mm/s,{strain:.4g},{opening * 1e6:.4g} um")
+        print(f"{v_mm:g} mm/s  Pe = {e.peclet(v):.3g}  J*_tip/J_e = {r.J_over_Je:.5f}  Gamma = "
+              f"{gamma(v):.4f} J/m^2  strain = {strain:.4g}  opening = {opening * 1e6:.4g} um", flush=True)
+    (HERE / "measurements_zone.csv").write_text("\n".join(lines) + "\n")
+
+
 def main():
+    if "--zone-only" not in sys.argv:
+        no_zone_measurements()
+    zone_measurements()
+
+
+def no_zone_measurements():
     e = Experiment(*load_material(HERE / "gel.toml"))
     lines = ["crack_speed,applied_strain"]
     for v_mm in SPEEDS_MM_S:

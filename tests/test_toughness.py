@@ -12,7 +12,7 @@ import pytest
 
 import ngcrack as nc
 from ngcrack.cli import main
-from ngcrack.tables import ACCURACY as ACCURACIES, lambda_table
+from ngcrack.tables import ACCURACY as ACCURACIES, lambda_table, zone_table
 from ngcrack.toughness import Measurement, ToughnessTable, intrinsic_toughness, predict
 from ngcrack.units import Experiment, Material, Specimen, load_material, parse_quantity
 
@@ -152,9 +152,10 @@ def test_round_trip_without_zone(gamma, direct_lambda, gel, tmp_path, capsys):
         assert row["applied_strain"] == pytest.approx(strain, rel=ACCURACY)
 
 
-def test_round_trip_with_zone():
-    """(6.7), (6.8): an opening from the forward model with a permeable zone gives back
-    l_c/h and Gamma_ss = k delta_f^2/2 within 1 %."""
+def test_round_trip_with_zone_outside_the_tables():
+    """(6.7), (6.8) by direct solves (Pe = 10 lies below the zone table): an opening from
+    the forward model with a permeable zone gives back l_c/h and Gamma_ss = k delta_f^2/2
+    within 1 %."""
     e = _experiment()
     speed, strain, lc = 1e-8, 1e-3, 1e-2  # Pe = 10
     forward = nc.solve(nc.StripProblem(peclet=e.peclet(speed), applied_strain=strain, cohesive_length=lc),
@@ -162,9 +163,62 @@ def test_round_trip_with_zone():
     gamma = forward.J_over_Je * e.applied_J(strain)
     opening = forward.delta_tip_norm * H * strain
     (row,) = intrinsic_toughness(e, [Measurement(speed, strain, opening)])
+    assert row["source"] == "solve (6.7)"
     assert row["lc_over_h"] == pytest.approx(lc, rel=1e-2)
     assert row["toughness"] == pytest.approx(gamma, rel=1e-2)
     assert row["toughness"] < row["J_e"] * row["Lambda_no_zone"] * 1.2
+
+
+LC = 2e-5  # l_c/h of the zone round trips: l_c = 0.2 um in the 10 mm strip, between table nodes
+
+
+@pytest.fixture(scope="module")
+def zone_gel(tmp_path_factory):
+    path = tmp_path_factory.mktemp("zone_gel") / "gel.toml"
+    path.write_text(GEL + 'cohesive_length = "0.2 um"\n')
+    return path
+
+
+@pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
+@pytest.mark.parametrize("gamma", [lambda v: 0.8, lambda v: 0.4 * (v / 1e-6) ** 0.1],
+                         ids=["constant", "speed-dependent"])
+def test_round_trip_with_zone(faces, gamma, gel, zone_gel, tmp_path, capsys):
+    """Section 6.3 with the cohesive zone, through the zone tables: for a known Gamma_ss(adot)
+    ``predict`` gives the strains; the forward model (direct solves) at those strains gives
+    J*_tip and delta_f; ``toughness`` gives Gamma_ss back within 1 % from the strains (material
+    with l_c) and from the openings (l_c/h by (6.7), Gamma_ss by (6.8))."""
+    from ngcrack.tables import ZONE_ACCURACY
+
+    acc = ZONE_ACCURACY[faces]
+    e = Experiment(Material(shear_modulus=G, poisson_ratio=NU, diffusivity=D, cohesive_length=LC * H),
+                   Specimen(half_width=H))
+    predicted = predict(e, ToughnessTable(SPEEDS, [gamma(v) for v in SPEEDS]), SPEEDS, faces=faces)
+    assert [r["source"] for r in predicted] == ["table"] * 3
+    strains = [r["applied_strain"] for r in predicted]
+    forward = [_direct(e.peclet(v), faces, applied_strain=s, cohesive_length=LC) for v, s in zip(SPEEDS, strains)]
+    truth = [f.J_over_Je * e.applied_J(s) for f, s in zip(forward, strains)]  # J*_tip = Gamma_ss
+    for t, v in zip(truth, SPEEDS):  # predict's strains hold J*_tip at Gamma_ss to the table's accuracy
+        assert t == pytest.approx(gamma(v), rel=acc)
+    openings = [f.delta_tip_norm * H * s for f, s in zip(forward, strains)]
+    # from openings the table's error in g is amplified by 1/(d ln g/d ln l_c) (l_c from (6.7),
+    # Gamma_ss = G delta_f^2/(2 l_c)); the slope, from the table, is 0.5 for small zones
+    table = zone_table(faces)
+    slopes = [np.log(table(e.peclet(v), s, LC * 1.01)[1] / table(e.peclet(v), s, LC / 1.01)[1])
+              / np.log(1.01 ** 2) for v, s in zip(SPEEDS, strains)]
+    for material, data, tols in (
+            (zone_gel, _measurements(tmp_path / "m.csv", SPEEDS, strains), [acc] * 3),
+            (gel, _measurements(tmp_path / "o.csv", SPEEDS, strains, openings),
+             [acc * (1 + 1 / k) for k in slopes])):
+        rc = main(["toughness", "--data", str(data), "--material", str(material), "--faces", faces,
+                   "--json"])
+        out, err = capsys.readouterr()
+        assert rc == 0, err
+        rows = json.loads(out)
+        for row, t, tol in zip(rows, truth, tols):
+            assert row["source"] in ("table", "table (6.7)")
+            assert row["toughness"] == pytest.approx(t, rel=1e-2)
+            assert row["toughness"] == pytest.approx(t, rel=tol)
+            assert row["lc_over_h"] == pytest.approx(LC, rel=tol)
 
 
 def test_predict_stability():
