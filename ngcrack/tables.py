@@ -163,14 +163,19 @@ class LambdaTable:
 def lambda_table(condition: str = "stress") -> LambdaTable:
     """The shipped table of ``condition``; ``FileNotFoundError`` when none ships."""
     check_choice("condition", condition, CONDITIONS)
-    name = f"lambda_{condition}.npz"
+    return _load_shipped(f"lambda_{condition}.npz", LambdaTable.load,
+                         what=f"Lambda table for plane {condition}", options=f"--condition {condition}")
+
+
+def _load_shipped(name: str, load, *, what: str, options: str):
+    """Load the data file ``name`` of ngcrack.data with ``load``; ``FileNotFoundError``
+    saying how to generate it when it does not ship."""
     ref = resources.files(DATA_PACKAGE).joinpath(name)
     if not ref.is_file():
-        raise FileNotFoundError(f"no Lambda table for plane {condition} ships with this ngcrack "
-                                f"({name}); generate it with python -m ngcrack.tables "
-                                f"--condition {condition}")
+        raise FileNotFoundError(f"no {what} ships with this ngcrack ({name}); generate it with "
+                                f"python -m ngcrack.tables {options}")
     with resources.as_file(ref) as path:
-        return LambdaTable.load(path)
+        return load(path)
 
 
 def Lambda(peclet, poisson_ratio: float = 0.2414, *, faces: str = "immersed",
@@ -401,14 +406,9 @@ def zone_table(faces: str = "immersed", condition: str = "stress") -> ZoneTable:
     ships (plane strain: none does; those rows are solved directly)."""
     check_choice("faces", faces, FACES)
     check_choice("condition", condition, CONDITIONS)
-    name = zone_table_name(faces, condition)
-    ref = resources.files(DATA_PACKAGE).joinpath(name)
-    if not ref.is_file():
-        raise FileNotFoundError(f"no zone table for {faces} faces in plane {condition} ships with "
-                                f"this ngcrack ({name}); generate it with python -m ngcrack.tables "
-                                f"--zone {faces} --condition {condition}")
-    with resources.as_file(ref) as path:
-        return ZoneTable.load(path)
+    return _load_shipped(zone_table_name(faces, condition), ZoneTable.load,
+                         what=f"zone table for {faces} faces in plane {condition}",
+                         options=f"--zone {faces} --condition {condition}")
 
 
 def generate_zone(*, faces: str, condition: str = "stress", store, grid_spec: dict | None = None,
