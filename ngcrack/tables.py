@@ -131,18 +131,13 @@ class LambdaTable:
         return out if np.ndim(peclet) else out[:1].reshape(())
 
     def save(self, path) -> Path:
-        path = Path(path)
         arrays = {"Pe": self.peclet, "nu": self.poisson_ratio,
                   "meta": np.array(json.dumps({"condition": self.condition, **self.meta}))}
         for faces, v in self.values.items():
             arrays[f"J_over_Je_{faces.replace('-', '_')}"] = v
             if faces in self.spread:
                 arrays[f"J_spread_{faces.replace('-', '_')}"] = self.spread[faces]
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(".tmp.npz")
-        np.savez_compressed(tmp, **arrays)
-        tmp.replace(path)
-        return path
+        return _save_npz(path, arrays)
 
     @classmethod
     def load(cls, source) -> "LambdaTable":
@@ -157,6 +152,17 @@ class LambdaTable:
                         spread[faces] = data[f"J_spread_{key}"]
             condition = meta.pop("condition")
             return cls(data["Pe"], data["nu"], values, condition=condition, meta=meta, spread=spread)
+
+
+def _save_npz(path, arrays: dict) -> Path:
+    """Write ``arrays`` to ``path`` (.npz, compressed) through a temporary file, so a table
+    being written is never half there."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp.npz")
+    np.savez_compressed(tmp, **arrays)
+    tmp.replace(path)
+    return path
 
 
 @lru_cache(maxsize=None)
@@ -370,16 +376,11 @@ class ZoneTable:
         return ", ".join(parts) + f", nu = {self.poisson_ratio:g}"
 
     def save(self, path) -> Path:
-        path = Path(path)
         arrays = {f"axis_{name}": a for name, a in self.axes.items()}
         arrays.update(self.values)
         arrays["meta"] = np.array(json.dumps({"faces": self.faces, "condition": self.condition,
                                               "poisson_ratio": self.poisson_ratio, **self.meta}))
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(".tmp.npz")
-        np.savez_compressed(tmp, **arrays)
-        tmp.replace(path)
-        return path
+        return _save_npz(path, arrays)
 
     def with_method(self, method: str) -> "ZoneTable":
         """The same table interpolated with another spline degree."""
