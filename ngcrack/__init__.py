@@ -90,8 +90,8 @@ def plot_tip_fields(result: Result, names=("mu", "c", "sigma22"), **options):
 
 
 def export_vtk(result: Result, path, *, subdivision: int | None = None):
-    """Write u, mu, c, sigma_ab and the J* (3.6) integrand of ``result`` to ``path.vtu``
-    for ParaView (:func:`ngcrack.fieldplots.export_vtk`); returns the path written."""
+    """Write u (3 components, u3 = 0), mu, c, sigma_ab and the J* (3.6) integrand of
+    ``result`` to ``path.vtu`` for ParaView (:func:`ngcrack.fieldplots.export_vtk`); returns the path written."""
     from .fieldplots import export_vtk as export
 
     return export(result, path, subdivision=subdivision)

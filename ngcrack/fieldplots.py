@@ -45,7 +45,8 @@ FIELD_LABELS = {
 """Axis labels of the strip's normalised fields (:data:`ngcrack.result.FIELD_NORMALISATION`)."""
 
 VTK_FIELDS = ("u", "mu", "c", "sigma11", "sigma22", "sigma12", "J_density")
-"""The point fields :func:`export_vtk` writes (u a 2-vector; all normalised by eps_inf, or
+"""The point fields :func:`export_vtk` writes (u a 3-vector (u1, u2, 0), so that ParaView's
+Warp By Vector and Glyph filters take it as a vector; all normalised by eps_inf, or
 K_e for the crack-tip model; ``J_density`` is the integrand of the J* domain integral (3.6)
 with the weight of the smallest J* domain, normalised by J_e)."""
 
@@ -261,7 +262,9 @@ def plot_tip_fields(result, names=("mu", "c", "sigma22"), *, log_r: bool = True,
 def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     """Write the fields of ``result`` to a VTK file (``PATH.vtu``) for ParaView.
 
-    Point fields :data:`VTK_FIELDS`: the displacement ``u`` (vector), ``mu``, ``c``,
+    Point fields :data:`VTK_FIELDS`: the displacement ``u`` (a 3-component vector with
+    u3 = 0 in the 2D models: ParaView's Warp By Vector and Glyph filters take only
+    3-component arrays as vectors), ``mu``, ``c``,
     ``sigma11``, ``sigma22``, ``sigma12`` (normalised as :data:`ngcrack.result.FIELD_NORMALISATION`,
     i.e. by eps_inf; by K_e for the crack-tip model) and ``J_density``, the integrand of
     the domain J* (3.6) with the weight q of the smallest J* domain, divided by J_e.
@@ -281,7 +284,7 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     if subdivision is None:
         subdivision = 2 if result.discretization.order >= 3 else 1
     u1, u2, mu = sol["gfu"].components
-    coefs = [ngs.CF((cfs["u1"], cfs["u2"])) / scale] + [cfs[k] / scale for k in VTK_FIELDS[1:-1]]
+    coefs = [ngs.CF((cfs["u1"], cfs["u2"], 0.0)) / scale] + [cfs[k] / scale for k in VTK_FIELDS[1:-1]]
     q, gq = weight(min(result.jintegral_radii))
     J_e = 4.0 * scale ** 2 if result.problem.model == "strip" else 1.0
     if result.problem.model == "tip":  # J_e = K_e^2 / E~_undrained, plane stress E~ = 3G

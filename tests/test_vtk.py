@@ -48,6 +48,10 @@ def _check(fields, *, faces="immersed"):
         assert np.all(np.isfinite(fields[name])), name
     x = fields["Points"]
     assert x.shape[1] == 3
+    # ParaView takes only 3-component arrays as vectors (Warp By Vector, Glyph): u = (u1, u2, 0)
+    assert fields["u"].shape == (len(x), 3), fields["u"].shape
+    np.testing.assert_array_equal(fields["u"][:, 2], 0.0)
+    assert np.abs(fields["u"][:, :2]).max() > 0.5  # the in-plane components are the solution's
     right = np.isclose(x[:, 0], x[:, 0].max())
     top = np.isclose(x[:, 1], 1.0)
     face = (x[:, 0] < -1e-3) & np.isclose(x[:, 1], 0.0)
