@@ -469,10 +469,13 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         the cost).  Points
         already in the store are not solved again and keep what they have.
 
-    Returns a :class:`SweepReport`.  A point whose solve raises is stored as failed
-    and counted in ``report.failed``; the sweep goes on.  Ctrl-C stops it: the
-    finished points stay in the store, pending ones are cancelled, the store is
-    closed, and :class:`SweepInterrupted` (a ``KeyboardInterrupt``) is raised.
+    Returns
+    -------
+    SweepReport
+        A point whose solve raises is stored as failed
+        and counted in ``report.failed``; the sweep goes on.  Ctrl-C stops it: the
+        finished points stay in the store, pending ones are cancelled, the store is
+        closed, and :class:`SweepInterrupted` (a ``KeyboardInterrupt``) is raised.
     """
     if discretization is not None and not hasattr(discretization, "to_dict"):
         raise TypeError(f"discretization must be a Discretization, got {type(discretization).__name__}")
