@@ -578,6 +578,25 @@ class CommandOutput(SphinxDirective):
         return [block]
 
 
+class EvalOutput(SphinxDirective):
+    """``ngcrack-eval``: evaluate one Python expression per line (``nc`` is ``ngcrack``) and
+    show each with its value, so that quoted values come from the code."""
+
+    has_content = True
+
+    def run(self):
+        import ngcrack as nc
+
+        lines = []
+        for expr in (line.strip() for line in self.content):
+            if expr:
+                value = eval(expr, {"nc": nc})  # the docs' own expressions only
+                lines.append(f">>> {expr}\n{value!r}")
+        block = nodes.literal_block("\n".join(lines), "\n".join(lines))
+        block["language"] = "python"
+        return [block]
+
+
 def generate(app) -> None:
     force = os.environ.get("NGCRACK_DOCS_FORCE") == "1"
     mathjax_source()  # fail early, with the install command
@@ -600,6 +619,7 @@ def generate(app) -> None:
 def setup(app):
     app.connect("builder-inited", generate)
     app.add_directive("ngcrack-command", CommandOutput)
+    app.add_directive("ngcrack-eval", EvalOutput)
     app.connect("autodoc-process-docstring", escape_docstring)
     app.connect("build-finished", copy_mathjax)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}
