@@ -59,3 +59,4 @@ html_title = f"ngcrack {release}"
 html_static_path = ["_static"]
 html_show_sourcelink = False
 suppress_warnings = ["mystnb.unknown_mime_type"]
+html_css_files = ["ngcrack.css"]

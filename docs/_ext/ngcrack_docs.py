@@ -224,6 +224,11 @@ def _plots() -> None:
         pe = [float(r["Pe"]) for r in sel]
         axes[0].semilogx(pe, [float(r["J_over_Je"]) for r in sel], "o-", ms=4, label=f"{key[0]}, {key[1]}")
         axes[1].loglog(pe, [max(abs(float(r["error"])), 1e-16) for r in sel], "o-", ms=4, label=f"{key[0]}, {key[1]}")
+    import ngcrack as nc
+
+    nu = 0.2414  # the benchmark's Poisson ratio (benchmarks/defaults.py)
+    axes[0].axhline(nc.closed_form("J_slow", nu), color="k", ls=":", lw=1, label="slow limit (C.3)")
+    axes[0].axhline(nc.closed_form("J_fast", nu), color="k", ls="--", lw=1, label="fast limit (6.2), plane stress")
     axes[0].set_ylabel(r"$J^*/J_e$")
     axes[1].set_ylabel("|error| against the richer reference")
     for ax in axes:
@@ -566,7 +571,9 @@ class CommandOutput(SphinxDirective):
             text = cache.read_text()
         else:
             env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
-            proc = subprocess.run([sys.executable, "-m", "ngcrack", *argv[1:]], capture_output=True,
+            # -P: the repository root (the cwd, for the example files) must not shadow the
+            # installed ngcrack, whose specimen files exist only in an installed copy
+            proc = subprocess.run([sys.executable, "-P", "-m", "ngcrack", *argv[1:]], capture_output=True,
                                   text=True, env=env, cwd=str(ROOT), timeout=600)
             if proc.returncode != 0:
                 raise self.error(f"{' '.join(argv)} exited with {proc.returncode}: {proc.stderr[-2000:]}")

@@ -1,0 +1,125 @@
+"""The documentation site (docs/): ``sphinx-build -W`` (warnings are errors) passes, and the
+pages show what the code and benchmarks/results/* say, so a broken page fails CI.
+
+The build executes the five tutorials in quick mode unless docs/_generated holds their
+outputs for the current notebooks and package (docs/_ext/ngcrack_docs.py).  It needs the
+docs extra (``pip install ".[docs]"``, which .ci/run installs); without it the test is
+skipped, except under CI (``CI`` set), where a missing extra is a failure.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+DOCS = ROOT / "docs"
+EXTRA = ("sphinx", "myst_nb", "furo", "sphinxarg", "mathjax")
+PAGES = ["index", "getting-started", "tutorials", "theory", "verification", "architecture",
+         "reference/cli", "reference/api", "reference/files", "reference/json",
+         "guide/single-runs", "guide/cohesive-zone", "guide/crack-tip-model", "guide/sweeps",
+         "guide/figures", "guide/convergence", "guide/toughness", "guide/fields-paraview"]
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    missing = [m for m in EXTRA if importlib.util.find_spec(m) is None]
+    if missing:
+        if os.environ.get("CI"):
+            pytest.fail(f"the docs extra is not installed (missing {missing}): pip install '.[docs]'")
+        pytest.skip(f"the docs extra is not installed (missing {missing}): pip install '.[docs]'")
+    out = tmp_path_factory.mktemp("docs")
+    t0 = time.perf_counter()
+    # run from outside the repository so that the source folder does not shadow the installed ngcrack
+    proc = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-b", "html",
+                           "-d", str(out / "doctrees"), str(DOCS), str(out / "html")],
+                          cwd=str(out), capture_output=True, text=True,
+                          env=dict(os.environ, OPENBLAS_NUM_THREADS="1"), timeout=1800)
+    seconds = time.perf_counter() - t0
+    assert proc.returncode == 0, f"sphinx-build -W failed after {seconds:.0f} s:\n{proc.stderr[-6000:]}"
+    print(f"docs built in {seconds:.1f} s")
+    return out / "html"
+
+
+def _text(site, page):
+    return (site / f"{page}.html").read_text()
+
+
+def test_every_page_is_built(site):
+    for page in PAGES:
+        assert (site / f"{page}.html").exists(), page
+    tutorials = sorted((site / "_generated" / "tutorials").glob("*.html"))
+    assert [p.stem[:2] for p in tutorials] == ["01", "02", "03", "04", "05"], tutorials
+
+
+def test_maths_render_offline(site):
+    """MathJax comes from the build (no CDN): the script tag points into _static/mathjax."""
+    theory = _text(site, "theory")
+    scripts = re.findall(r'<script[^>]*src="([^"]*mathjax[^"]*)"', theory, flags=re.I)
+    assert scripts and all(not s.startswith(("http:", "https:", "//")) for s in scripts), scripts
+    assert (site / "_static" / "mathjax" / "tex-chtml.js").exists()
+    assert (site / "_static" / "mathjax" / "output" / "chtml" / "fonts" / "woff-v2").is_dir()
+    assert r"\tag{2.10}" in theory and r"\tag{A.2}" in theory
+
+
+def test_tutorials_show_their_outputs_and_pictures(site):
+    for page in sorted((site / "_generated" / "tutorials").glob("*.html")):
+        html = page.read_text()
+        assert "cell_output" in html, f"{page.name} shows no outputs"
+        assert re.search(r'<img[^>]+src="[^"]+\.png"', html), f"{page.name} shows no picture"
+        assert "Traceback (most recent call last)" not in html, f"{page.name} shows an error"
+    first = (site / "_generated" / "tutorials" / "01_first_crack.html").read_text()
+    assert "J*/J_e = 0.8153" in first  # the printed result of the run, Pe = 10 (tutorial 1's check)
+
+
+def test_verification_tables_come_from_the_results(site):
+    html = _text(site, "verification")
+    with open(ROOT / "benchmarks" / "results" / "defaults.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:  # every value of the file is on the page, in the page's format
+        assert f"{float(r['J_over_Je']):.7f}" in html, r
+        assert f"{float(r['error']):.1e}" in html, r
+    for image in ("defaults.png", "convergence.png"):
+        assert image in html
+    assert "faults injected" in html  # the reliability tallies
+
+
+def test_cli_reference_lists_every_subcommand_and_option(site):
+    import argparse
+
+    from ngcrack.cli import build_parser
+
+    html = _text(site, "reference/cli")
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, subparser in sub.choices.items():
+        assert f">{name}<" in html or f"ngcrack {name}" in html, name
+        for action in subparser._actions:
+            if isinstance(action, argparse._HelpAction):
+                continue  # sphinx-argparse leaves out -h/--help
+            for option in action.option_strings:
+                assert option in html, f"{name} {option}"
+
+
+def test_api_reference_documents_the_facade(site):
+    import ngcrack as nc
+
+    html = _text(site, "reference/api")
+    for name in nc.__all__:
+        if not name.startswith("__"):
+            assert f'id="ngcrack.{name}"' in html, name
+
+
+def test_equation_table_names_code_that_exists(site):
+    html = _text(site, "theory")
+    for name in ("ngcrack.jintegral.j_domains", "ngcrack.forms.diffusion_galerkin", "ngcrack.limits.slow_limit"):
+        assert name in html, name
+    assert "0.6591" in html  # closed_form("J_slow") evaluated at build time
