@@ -60,3 +60,4 @@ html_static_path = ["_static"]
 html_show_sourcelink = False
 suppress_warnings = ["mystnb.unknown_mime_type"]
 html_css_files = ["ngcrack.css"]
+smartquotes = False  # "--model" in the CLI help texts must stay two hyphens

@@ -401,8 +401,11 @@ def gen_module_map() -> None:
                     pkg = package.split(".")
                     pkg = pkg[:len(pkg) - node.level + 1]
                     target = ".".join(pkg + ([node.module] if node.module else []))
-                    if node.module is None:
-                        imports.update(f"{target}.{a.name}" for a in node.names)
+                    if node.module is None:  # from . import name: a module, or a name of the package
+                        for a in node.names:
+                            sub = base.joinpath(*f"{target}.{a.name}".split(".")[1:])
+                            is_module = sub.with_suffix(".py").exists() or (sub / "__init__.py").exists()
+                            imports.add(f"{target}.{a.name}" if is_module else target)
                     else:
                         imports.add(target)
                 elif node.module and node.module.startswith("ngcrack"):
