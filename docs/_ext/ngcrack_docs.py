@@ -309,20 +309,29 @@ def gen_layouts(workdir: Path) -> None:
     import ngcrack as nc
 
     problem = nc.StripProblem(peclet=10.0)
-    disc = nc.Discretization(order=1)
+    disc = nc.Discretization(order=2)
     result = nc.solve(problem, disc)
     nc.save_result(workdir / "run.h5", result)
     _write_if_changed(GEN / "layout_result.md.inc", md_table(
         ["path", "kind", "type", "attributes"], _walk_h5(workdir / "run.h5"))
         + "\n(Walked from the file `nc.save_result` writes for `StripProblem(peclet=10.0)` at "
-          "`Discretization(order=1)`, at build time.)\n")
+          "`Discretization(order=2)`, at build time.)\n")
 
-    summary = result.summary()
+    import subprocess
+
+    argv = ["run", "--Pe", "10", "--order", "2", "--json", "--quiet", "--output", str(workdir / "cli.h5")]
+    proc = subprocess.run([sys.executable, "-P", "-m", "ngcrack", *argv], capture_output=True, text=True,
+                          cwd=str(workdir), env=dict(os.environ, OPENBLAS_NUM_THREADS="1"), timeout=600)
+    if proc.returncode != 0:
+        raise RuntimeError(f"ngcrack {' '.join(argv)} failed: {proc.stderr[-2000:]}")
+    printed = json.loads(proc.stdout)
+    summary = set(result.summary())
     _write_if_changed(GEN / "summary_keys.md.inc", md_table(
-        ["key", "type", "example (Pe = 10, order 1)"],
-        [[f"`{k}`", type(v).__name__, _short(v)] for k, v in summary.items()])
-        + "\n(The keys of `Result.summary()` for a strip run, at build time; `ngcrack run --json` "
-          "adds `J_domains`, `inverse`, and `output` / `vtk` when those were written.)\n")
+        ["key", "in `Result.summary()`", "type", "example"],
+        [[f"`{k}`", "yes" if k in summary else "", type(v).__name__ if v is not None else "null",
+          _short(v) if k != "output" else "`cli.h5`"] for k, v in printed.items()])
+        + "\n(The object `ngcrack run --Pe 10 --order 2 --json --output cli.h5` printed when these "
+          "pages were built; `vtk` is added with `--vtk`.)\n")
 
     fields = [[f"`{f.name}`", str(f.type).replace("|", "\\|")] for f in dataclasses.fields(nc.Result)]
     _write_if_changed(GEN / "result_fields.md.inc", md_table(["field", "type"], fields)
@@ -339,7 +348,7 @@ def gen_layouts(workdir: Path) -> None:
     _write_if_changed(GEN / "layout_store.md.inc", md_table(
         ["path", "kind", "type", "attributes"], _walk_h5(store))
         + "\n(Walked from the store `nc.sweep(nc.grid(Pe=[10.0]), store=..., "
-          "discretization=Discretization(order=1))` writes, at build time.)\n")
+          "discretization=Discretization(order=2))` writes, at build time.)\n")
     table = nc.sweep_table(store)
     cols = list(table.keys()) if hasattr(table, "keys") else list(table.dtype.names)
     _write_if_changed(GEN / "sweep_columns.md.inc", ", ".join(f"`{c}`" for c in cols) + "\n")
@@ -616,8 +625,8 @@ def generate(app) -> None:
     gen_api()
     gen_equations()
     gen_module_map()
-    stamp = GEN / "layouts.key"
-    key = _package_hash()
+    stamp = GEN / "layouts.key"  # made again when the package or this extension changes
+    key = _package_hash() + hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:16]
     if force or not stamp.exists() or stamp.read_text() != key:
         with tempfile.TemporaryDirectory() as tmp:
             gen_layouts(Path(tmp))
