@@ -51,6 +51,9 @@ def render(vtu: str, png: str) -> None:  # runs inside pvpython
     bar.Title = "mu / (Omega G eps)"
     bar.ComponentTitle = ""
     bar.TitleColor = bar.LabelColor = [0, 0, 0]
+    bar.TitleFontSize = 22
+    bar.LabelFontSize = 20
+    bar.ScalarBarLength = 0.6
     glyph = pv.Glyph(Input=warp, GlyphType="Arrow")
     glyph.OrientationArray = ["POINTS", "u"]
     glyph.ScaleArray = ["POINTS", "No scale array"]
@@ -63,7 +66,7 @@ def render(vtu: str, png: str) -> None:  # runs inside pvpython
     text = pv.Text(Text="ngcrack export_vtk, Pe = 10, immersed: Warp By Vector (u, x0.15), Glyph (u), colour mu")
     t = pv.Show(text, view)
     t.Color = [0, 0, 0]
-    t.FontSize = 14
+    t.FontSize = 26
     t.WindowLocation = "Upper Center"
     pv.Render(view)  # the first render resets the camera: set it afterwards
     view.CameraPosition = [0.15, 0.5, 5.0]
