@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
 EXTRA = ("sphinx", "myst_nb", "furo", "sphinxarg", "mathjax")
 PAGES = ["index", "getting-started", "tutorials", "theory", "verification", "architecture",
-         "reference/cli", "reference/api", "reference/files", "reference/json",
+         "reference/cli", "reference/api", "reference/files", "reference/json", "reference/ranges",
          "guide/single-runs", "guide/cohesive-zone", "guide/crack-tip-model", "guide/sweeps",
          "guide/figures", "guide/convergence", "guide/toughness", "guide/fields-paraview"]
 
@@ -116,6 +116,15 @@ def test_api_reference_documents_the_facade(site):
     for name in nc.__all__:
         if not name.startswith("__"):
             assert f'id="ngcrack.{name}"' in html, name
+
+
+def test_ranges_and_flags_come_from_the_code(site):
+    from ngcrack.checks import FLAGS
+    from ngcrack.validation import RANGES
+
+    html = _text(site, "reference/ranges")
+    for name in list(RANGES) + list(FLAGS):
+        assert f">{name}<" in html, name
 
 
 def test_equation_table_names_code_that_exists(site):

@@ -361,6 +361,27 @@ def _short(v) -> str:
     return f"`{text[:60]}`".replace("|", "\\|")
 
 
+def gen_ranges() -> None:
+    """The allowed ranges (ngcrack.validation.RANGES) and the flag codes (ngcrack.checks.FLAGS)."""
+    from ngcrack.checks import FLAGS
+    from ngcrack.validation import RANGES
+
+    def interval(r) -> str:
+        lo = "-inf" if r.low is None else f"{r.low:g}"
+        hi = "inf" if r.high is None else f"{r.high:g}"
+        left = "(" if r.low_open or r.low is None else "["
+        right = ")" if r.high_open or r.high is None else "]"
+        text = f"{left}{lo}, {hi}{right}"
+        return text + (", integer" if r.integer else "")
+
+    rows = [[f"`{name}`", f"`{interval(r)}`", r.why.replace("|", "\\|")] for name, r in RANGES.items()]
+    _write_if_changed(GEN / "ranges.md.inc", md_table(["parameter", "allowed", "where the limit comes from"], rows)
+                      + "\n(From `ngcrack.validation.RANGES`.)\n")
+    _write_if_changed(GEN / "flags.md.inc", md_table(["flag code", "meaning"],
+                                                     [[f"`{k}`", v] for k, v in FLAGS.items()])
+                      + "\n(From `ngcrack.checks.FLAGS`.)\n")
+
+
 def gen_equations() -> None:
     """The single equation -> function table (docs/equations.toml), each name imported."""
     import tomllib
@@ -624,6 +645,7 @@ def generate(app) -> None:
     gen_verification()
     gen_api()
     gen_equations()
+    gen_ranges()
     gen_module_map()
     stamp = GEN / "layouts.key"  # made again when the package or this extension changes
     key = _package_hash() + hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:16]
