@@ -89,7 +89,7 @@ def _fmt(value, spec: str | None) -> str:
     if x is None:
         return str(value).replace("|", "\\|")
     if math.isnan(x):
-        return "nan"
+        return ""  # not computed (e.g. no error bar for the paper-like family)
     return format(x, spec)
 
 
@@ -140,7 +140,7 @@ def gen_verification() -> None:
                       f"Pe = {float(worst['Pe']):g}); largest path-dependence spread: "
                       f"{max(float(r['spread']) for r in rows):.1e}.\n")
 
-    conv_cols = {"Pe": "g", "faces": None, "family": None, "order": None, "ndof": ".0f", "wall_s": ".2f",
+    conv_cols = {"faces": None, "family": None, "order": None, "ndof": ".0f", "wall_s": ".2f",
                  "J_over_Je": ".8f", "error": ".1e", "J_error": ".1e", "J_spread": ".1e"}
     for name in ("dofs_to_accuracy.csv", "dofs_to_accuracy_pe1e4.csv"):
         _write_if_changed(GEN / (Path(name).stem + ".md.inc"), csv_table(name, conv_cols))
@@ -197,22 +197,29 @@ def _plots() -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    # convergence: error against ndof, per Pe and family
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    for ax, name in zip(axes, ("dofs_to_accuracy.csv", "dofs_to_accuracy_pe1e4.csv")):
-        rows = _read_csv(name)
-        for (faces, family) in sorted({(r["faces"], r["family"]) for r in rows}):
-            sel = [r for r in rows if r["faces"] == faces and r["family"] == family]
+    # convergence: error against ndof, one panel per (file, faces), one colour per family;
+    # solid: the true error, dashed: the a-posteriori bar J_error (where computed)
+    panels = [(name, faces) for name in ("dofs_to_accuracy.csv", "dofs_to_accuracy_pe1e4.csv")
+              for faces in sorted({r["faces"] for r in _read_csv(name)})]
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 4), constrained_layout=True,
+                             squeeze=False)
+    colours = {}
+    for ax, (name, faces) in zip(axes[0], panels):
+        rows = [r for r in _read_csv(name) if r["faces"] == faces]
+        for family in sorted({r["family"] for r in rows}):
+            sel = [r for r in rows if r["family"] == family]
+            colour = colours.setdefault(family, f"C{len(colours)}")
             n = [float(r["ndof"]) for r in sel]
-            e = [abs(float(r["error"])) for r in sel]
-            ax.loglog(n, e, "o-", ms=4, label=f"{family}, {faces}: |error|")
-            if all(_num(r.get("J_error")) is not None for r in sel):
-                ax.loglog(n, [float(r["J_error"]) for r in sel], "x--", ms=4, label=f"{family}, {faces}: J_error bar")
+            ax.loglog(n, [abs(float(r["error"])) for r in sel], "o-", ms=3.5, color=colour,
+                      label=f"{family}: |error|")
+            bars = [_num(r.get("J_error")) for r in sel]
+            if all(b is not None and math.isfinite(b) for b in bars):
+                ax.loglog(n, bars, "x--", ms=3.5, color=colour, lw=0.9, label=f"{family}: J_error")
         ax.set_xlabel("degrees of freedom")
-        ax.set_ylabel(r"$|J^*/J_e - \mathrm{reference}|$")
-        ax.set_title(f"{name}: Pe = {float(rows[0]['Pe']):g}")
+        ax.set_title(f"Pe = {float(rows[0]['Pe']):g}, {faces}", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
+    axes[0][0].set_ylabel(r"$|J^*/J_e - \mathrm{reference}|$")
     _save(fig, GEN / "convergence.png")
     plt.close(fig)
 
