@@ -1,9 +1,12 @@
 """ngcrack.export_vtk and ``ngcrack run --vtk``: a .vtu file that ParaView can read, with
-the named fields and the right values (read back here with a small VTU reader)."""
+the named fields and the right values (read back here with a small VTU reader), and, where
+ParaView's pvpython is installed, a file that ParaView itself takes u of as a vector."""
 
 import json
 import re
+import shutil
 import struct
+import subprocess
 
 import numpy as np
 import pytest
@@ -94,3 +97,32 @@ def test_cli_run_vtk(tmp_path, capsys):
 def test_cli_convergence_refuses_vtk(tmp_path, capsys):
     assert main(["convergence", "--Pe", "1", "--orders", "1:2", "--vtk", str(tmp_path / "x")]) == 2
     assert "--vtk applies to run" in capsys.readouterr().err
+
+
+PARAVIEW_CHECK = """
+import sys
+from paraview import simple as pv
+reader = pv.XMLUnstructuredGridReader(FileName=[sys.argv[1]])
+reader.UpdatePipeline()
+u = reader.PointData["u"]
+warp = pv.WarpByVector(Input=reader, Vectors=["POINTS", "u"], ScaleFactor=0.5)
+warp.UpdatePipeline()
+print(u.GetNumberOfComponents(), reader.GetDataInformation().GetBounds()[3],
+      warp.GetDataInformation().GetBounds()[3])
+"""
+
+
+@pytest.mark.skipif(shutil.which("pvpython") is None, reason="ParaView's pvpython is not installed")
+def test_paraview_takes_u_as_a_vector(result, tmp_path):
+    """ParaView itself (pvpython) reads u as a 3-component array and Warp By Vector moves
+    the top edge x2 = h by the scale factor times u2 = h (normalised by eps_inf)."""
+    vtu = export_vtk(result, tmp_path / "pv")
+    script = tmp_path / "check.py"
+    script.write_text(PARAVIEW_CHECK)
+    proc = subprocess.run(["pvpython", "--force-offscreen-rendering", str(script), str(vtu)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    components, top, warped_top = proc.stdout.split()[-3:]
+    assert int(components) == 3
+    assert float(top) == pytest.approx(1.0)
+    assert float(warped_top) == pytest.approx(1.0 + 0.5 * 1.0, abs=1e-6)
