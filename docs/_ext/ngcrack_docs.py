@@ -536,8 +536,14 @@ def copy_mathjax(app, exception) -> None:
     target = Path(app.outdir) / "_static" / "mathjax"
     if (target / "tex-chtml.js").exists():
         return
-    # speech (sre) is 4 MB and not loaded by tex-chtml.js without the explorer
-    shutil.copytree(mathjax_source(), target, ignore=shutil.ignore_patterns("sre", "*.map"))
+    # what tex-chtml.js loads: the TeX extensions on demand (autoload), the CHTML fonts, the
+    # menu and its accessibility parts; not the other combined components (15 MB) nor
+    # speech (sre, 4 MB, loaded only when a reader turns the explorer on in the menu)
+    source = mathjax_source()
+    target.mkdir(parents=True)
+    shutil.copy2(source / "tex-chtml.js", target / "tex-chtml.js")
+    for part in ("input/tex/extensions", "output/chtml", "a11y", "ui"):
+        shutil.copytree(source / part, target / part, ignore=shutil.ignore_patterns("*.map"))
 
 
 # ---------------------------------------------------------------------------------------------
