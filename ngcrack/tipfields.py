@@ -174,18 +174,80 @@ def _field_functions(sol):
 
 
 def _locate(mesh, x, y):
-    """Mesh points at (x, y); points the search misses are nudged to larger x2."""
+    """Mesh points at (x, y).
+
+    Netgen's point search misses a few per cent of the points in the smallest elements
+    of a deep tip grading (measured at Pe = 1e7, r < 1e-8 h: 15 %, at any angle), so the
+    points it misses are located here instead (:func:`_locate_by_hand`); a point on the
+    crack face or the ligament that lies outside every element is moved to x2 = 1e-12 r.
+    """
     x = np.asarray(x, dtype=float)
     y = np.array(y, dtype=float)
+    y = np.where(y <= 0, 1e-12 * np.hypot(x, y), y)
     pts = mesh(x, y)
-    for _ in range(4):
-        missing = pts["nr"] < 0
-        if not missing.any():
-            return pts
-        scale = np.maximum(np.hypot(x[missing], y[missing]), 1e-300)
-        y[missing] = np.where(y[missing] <= 0, 1e-12 * scale, 10 * y[missing])
-        pts = mesh(x, y)
-    raise RuntimeError(f"points not found in the mesh: {np.column_stack([x, y])[pts['nr'] < 0]}")
+    missing = np.flatnonzero(pts["nr"] < 0)
+    if missing.size:
+        pts = _locate_by_hand(mesh, x, y, pts, missing)
+    return pts
+
+
+_TRIG_REF = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]])  # NGSolve's reference vertices
+
+
+def _locate_by_hand(mesh, x, y, pts, missing):
+    """Fill the entries ``missing`` of the MeshPoint array ``pts`` (element number and
+    reference coordinates) by searching the straight triangles and quadrilaterals near each
+    point; RuntimeError for a point outside the mesh."""
+    coords = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
+    nodes = mesh.ngmesh.Elements2D().NumPy()["nodes"].astype(np.int64) - 1  # -1: no 4th vertex
+    corner = coords[np.maximum(nodes, 0)]
+    corner[nodes[:, 3] < 0, 3] = corner[nodes[:, 3] < 0, 2]
+    centre = corner[0, :3].mean(axis=0)  # a point Netgen finds, as the template of the others
+    template = mesh(np.array([centre[0]]), np.array([centre[1]]))[0]
+    if template["nr"] < 0:
+        raise RuntimeError("the mesh search finds no point")
+    lo, hi = corner.min(axis=1), corner.max(axis=1)
+    pts = pts.copy()
+    for i in missing:
+        p = np.array([x[i], y[i]])
+        pad = 1e-9 * max(np.hypot(*p), 1e-300)
+        cands = np.flatnonzero(np.all((lo - pad <= p) & (p <= hi + pad), axis=1))
+        for el in cands:
+            ref = _reference_coordinates(corner[el], p, quad=nodes[el, 3] >= 0)
+            if ref is not None:
+                pts[i] = template
+                pts[i]["x"], pts[i]["y"], pts[i]["z"] = ref[0], ref[1], 0.0
+                pts[i]["nr"] = el
+                break
+        else:
+            raise RuntimeError(f"point ({x[i]:.6g}, {y[i]:.6g}) not found in the mesh")
+    return pts
+
+
+def _reference_coordinates(corner, p, *, quad: bool, tol: float = 1e-9):
+    """Reference coordinates of ``p`` in the straight element with vertices ``corner``
+    (NGSolve's reference triangle (1,0), (0,1), (0,0), the unit square for a quad), or
+    ``None`` when p lies outside."""
+    if not quad:
+        v = corner[:3]
+        A = np.column_stack([v[0] - v[2], v[1] - v[2]])
+        lam = np.linalg.solve(A, p - v[2])
+        ok = lam.min() >= -tol and lam.sum() <= 1 + tol
+        return lam if ok else None
+    v = corner
+    xi = np.array([0.5, 0.5])
+    for _ in range(20):  # Newton on the bilinear map
+        a, b = xi
+        shape = np.array([(1 - a) * (1 - b), a * (1 - b), a * b, (1 - a) * b])
+        dshape = np.array([[-(1 - b), -(1 - a)], [1 - b, -a], [b, a], [-b, 1 - a]])
+        F = shape @ v - p
+        J = v.T @ dshape
+        step = np.linalg.solve(J, F)
+        xi = xi - step
+        if np.abs(step).max() < 1e-14:
+            break
+    ok = xi.min() >= -tol and xi.max() <= 1 + tol
+    return xi if ok else None
 
 
 def evaluate(result, names, r, theta) -> dict:
