@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-__all__ = ["FLAGS", "SPREAD_TOLERANCE", "ZONE_TOLERANCE", "APPLIED_TOLERANCE", "LIMIT_TOLERANCE", "flag",
+__all__ = ["FLAGS", "TIP_FLAGS", "SPREAD_TOLERANCE", "ZONE_TOLERANCE", "APPLIED_TOLERANCE", "LIMIT_TOLERANCE", "flag",
            "flag_code", "flag_codes", "result_flags", "check_finite"]
 
 SPREAD_TOLERANCE = 1e-3
@@ -50,6 +50,15 @@ FLAGS = {
                    "1e-3 off the closed-form slow (fast) limit",
 }
 """Flag codes and what they mean."""
+
+TIP_FLAGS = {"KI_opening": "KI_opening_unresolved", "T": "T_unresolved", "kappa": "kappa_unresolved",
+             "mu_tip": "mu_tip_unresolved", "c1": "c1_unresolved"}
+"""The flag of each crack-tip fit (:data:`ngcrack.tipfields.TIP_FITS`) that the mesh does not
+resolve: its value and error bar are ``None`` in JSON (NaN in the result file)."""
+FLAGS.update({code: f"the crack-tip fit of {name} is unresolved: the mesh and the asymptotic "
+                    "region leave no fit window, or its error bar exceeds "
+                    "ngcrack.tipfields.UNRESOLVED_ABOVE (raise the order or the tip refinement)"
+              for name, code in TIP_FLAGS.items()})
 
 
 def flag(code: str, text: str) -> str:

@@ -29,13 +29,14 @@ discretisation-polluted elements; it reports its relative residual and the annul
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
 from . import asymptotics as asy
 
-__all__ = ["Fit", "TipParameters", "AngularFields", "AxisFields", "TipFields", "TIP_ANNULUS",
+__all__ = ["Fit", "TipParameters", "TIP_FITS", "MESH_CLEARANCE", "ASYMPTOTIC_LIMIT", "UNRESOLVED_ABOVE",
+           "innermost_element_size", "fit_windows", "error_bar", "add_tip_flags", "AngularFields", "AxisFields", "TipFields", "TIP_ANNULUS",
            "T_ANGLES", "tip_fields", "tip_annulus", "evaluate", "fit_tip_parameters", "sample_angular", "sample_axis",
            "TIP_NORMALISATION"]
 
@@ -71,13 +72,26 @@ _NUDGE = 1e-9  # angles this close to 0 or pi are moved inside the domain (relat
 @dataclass(frozen=True)
 class Fit:
     """One least-squares fit: the parameter, its relative residual
-    ||f - model|| / ||f|| over the ``npoints`` sampled values, and the annulus."""
+    ||f - model|| / ||f|| over the ``npoints`` sampled values, and the annulus.
+
+    ``error`` is the error bar of ``value`` (:func:`error_bar`: the spread over the
+    neighbouring annuli and the residual bound, whichever is larger; NaN when not
+    estimated); ``resolved`` is False when the mesh and the asymptotic region leave no
+    annulus for the fit or the error bar exceeds :data:`UNRESOLVED_ABOVE`: then
+    ``value`` is NaN and ``fitted`` keeps the least-squares number (for studies only).
+    ``bound`` is ||f - model|| times the norm of the row of the pseudo-inverse that
+    gives the parameter: how far the parameter moves if the misfit were data error.
+    """
 
     value: float
     residual: float
     r_min: float
     r_max: float
     npoints: int
+    bound: float = float("nan")
+    error: float = float("nan")
+    resolved: bool = True
+    fitted: float = float("nan")
 
 
 @dataclass
@@ -98,6 +112,7 @@ class TipParameters:
     mu_tip: Fit | None
     c1: Fit
     c1_from_4_8: float
+    KI_error: float = float("nan")
 
     @property
     def kappa_value(self) -> float:
@@ -107,22 +122,59 @@ class TipParameters:
     def mu_tip_value(self) -> float:
         return self.mu_tip.value if self.mu_tip is not None else 0.0
 
+    def fits(self) -> dict:
+        """The fitted parameters by their JSON names (:data:`TIP_FITS`), without the
+        imposed one (kappa = 3 not immersed, mu_tip = 0 immersed)."""
+        out = {"KI_opening": self.KI_opening, "T": self.T, "c1": self.c1}
+        out.update({"kappa": self.kappa} if self.kappa is not None else {"mu_tip": self.mu_tip})
+        return out
+
+    def unresolved(self) -> list[str]:
+        """Names (keys of :data:`TIP_FITS`) of the fits reported as unresolved."""
+        return [name for name, fit in self.fits().items() if not fit.resolved]
+
     def summary(self) -> dict:
-        """The keys added to ``ngcrack run --json``."""
+        """The keys added to ``ngcrack run --json`` (and to ``Result.summary()`` when the
+        result carries tip fields).  An unresolved parameter and its error bar are
+        ``None``; the error bars are NaN (``None`` in JSON) where none was estimated."""
+
+        def value(fit):
+            return fit.value if fit.resolved else None
+
+        def error(fit):
+            return fit.error if fit.resolved else None
+
+        mu_fit = self.kappa or self.mu_tip
         out = {
             "KI_norm": self.KI,
-            "KI_opening_norm": self.KI_opening.value,
+            "KI_norm_error": self.KI_error,
+            "KI_opening_norm": value(self.KI_opening),
+            "KI_opening_norm_error": error(self.KI_opening),
             "KI_opening_residual": self.KI_opening.residual,
-            "T_norm": self.T.value,
+            "T_norm": value(self.T),
+            "T_norm_error": error(self.T),
             "T_residual": self.T.residual,
-            "kappa": self.kappa.value if self.kappa is not None else None,
+            "kappa": value(self.kappa) if self.kappa is not None else None,
+            "kappa_error": error(self.kappa) if self.kappa is not None else None,
             "kappa_residual": self.kappa.residual if self.kappa is not None else None,
-            "mu_tip_norm": self.mu_tip_value,
+            "mu_tip_norm": value(self.mu_tip) if self.mu_tip is not None else 0.0,
+            "mu_tip_norm_error": error(self.mu_tip) if self.mu_tip is not None else 0.0,
             "mu_tip_residual": self.mu_tip.residual if self.mu_tip is not None else None,
+            "c1_norm": value(self.c1),
+            "c1_norm_error": error(self.c1),
+            "c1_from_4_8_norm": self.c1_from_4_8 if math.isfinite(self.c1_from_4_8) else None,
             "tip_annulus": [self.T.r_min, self.T.r_max],
-            "mu_annulus": [(self.kappa or self.mu_tip).r_min, (self.kappa or self.mu_tip).r_max],
+            "mu_annulus": [mu_fit.r_min, mu_fit.r_max],
+            "tip_unresolved": self.unresolved(),
         }
         return out
+
+
+TIP_FITS = {"KI_opening": "KI_opening_norm", "T": "T_norm", "kappa": "kappa",
+            "mu_tip": "mu_tip_norm", "c1": "c1_norm"}
+"""The fitted crack-tip parameters and their JSON keys; each has ``<key>_error`` (the
+error bar, ``kappa_error`` for kappa) and, when unresolved, the flag
+``<name>_unresolved`` (:data:`ngcrack.checks.FLAGS`)."""
 
 
 @dataclass
@@ -296,12 +348,16 @@ def tip_annulus(problem, quantity: str = "opening", *, cohesive_length: float | 
 
 
 # -- fits -----------------------------------------------------------------------------------
-def _lstsq(columns, values):
+def _lstsq(columns, values, *, bound: bool = False):
     A = np.column_stack(columns)
     coef, *_ = np.linalg.lstsq(A, values, rcond=None)
     norm = np.linalg.norm(values)
-    residual = float(np.linalg.norm(values - A @ coef) / norm) if norm > 0 else 0.0
-    return coef, residual
+    misfit = float(np.linalg.norm(values - A @ coef))
+    residual = misfit / norm if norm > 0 else 0.0
+    if not bound:
+        return coef, residual
+    row = np.linalg.pinv(A)[0]  # the first coefficient is the fitted parameter
+    return coef, residual, misfit * float(np.linalg.norm(row))
 
 
 def fit_opening(result, annulus, *, n: int = 40) -> Fit:
@@ -309,9 +365,9 @@ def fit_opening(result, annulus, *, n: int = 40) -> Fit:
     p = result.problem
     r = np.geomspace(*annulus, n)
     u2 = evaluate(result, ["u2"], r, math.pi)["u2"]
-    coef, residual = _lstsq([np.sqrt(r), r ** 1.5], u2)
-    K = coef[0] * asy.e_tilde(p.poisson_ratio, p.condition) * math.sqrt(2 * math.pi) / 4
-    return Fit(float(K), residual, *annulus, n)
+    coef, residual, bound = _lstsq([np.sqrt(r), r ** 1.5], u2, bound=True)
+    factor = asy.e_tilde(p.poisson_ratio, p.condition) * math.sqrt(2 * math.pi) / 4
+    return Fit(float(coef[0] * factor), residual, *annulus, n, bound=bound * factor)
 
 
 T_ANGLES = (2 * math.pi / 3, math.pi)
@@ -347,8 +403,8 @@ def fit_t_stress(result, annulus, *, n: int = 40, angles=T_ANGLES, zone: bool | 
             nuisance[:, m * k + j] = column
         blocks.append(np.column_stack([np.ones_like(r), nuisance]))
     A = np.vstack(blocks)
-    coef, residual = _lstsq(list(A.T), np.concatenate(data))
-    return Fit(float(coef[0]), residual, *annulus, A.shape[0])
+    coef, residual, bound = _lstsq(list(A.T), np.concatenate(data), bound=True)
+    return Fit(float(coef[0]), residual, *annulus, A.shape[0], bound=bound)
 
 
 def _polar_grid(annulus, n_r, n_theta):
@@ -379,11 +435,11 @@ def fit_chemical_potential(result, annulus, *, K: float, n_r: int = 16, n_theta:
         column, rhs = np.ones_like(r), mu + A * sq * (np.cos(1.5 * theta) + 3 * np.cos(theta / 2))
     per_radius = (column * rhs).sum(axis=1) / (column * column).sum(axis=1)
     radii = r[:, 0]
-    (p0, p1), _ = _lstsq([np.ones_like(radii), radii], per_radius)
+    (p0, p1), _, bound = _lstsq([np.ones_like(radii), radii], per_radius, bound=True)
     fitted = (p0 + p1 * radii)[:, None]
     model = (fitted * column if p.immersed else fitted) + (mu - rhs)
     residual = float(np.linalg.norm(mu - model) / np.linalg.norm(mu))
-    return Fit(float(p0), residual, *annulus, mu.size)
+    return Fit(float(p0), residual, *annulus, mu.size, bound=bound)
 
 
 def fit_concentration_constant(result, annulus, *, n: int = 40) -> Fit:
@@ -391,39 +447,160 @@ def fit_concentration_constant(result, annulus, *, n: int = 40) -> Fit:
     (proportional to cos(theta/2)) vanishes: Omega (c - c0) = c1 + b r^(1/2) + c r."""
     r = np.geomspace(*annulus, n)
     c = evaluate(result, ["c"], r, math.pi)["c"]
-    coef, residual = _lstsq([np.ones_like(r), np.sqrt(r), r], c)
-    return Fit(float(coef[0]), residual, *annulus, n)
+    coef, residual, bound = _lstsq([np.ones_like(r), np.sqrt(r), r], c, bound=True)
+    return Fit(float(coef[0]), residual, *annulus, n, bound=bound)
+
+
+MESH_CLEARANCE = {"opening": 2.0, "T": 5.0, "c1": 5.0, "mu": 3.0}
+"""No fit window starts closer to the tip than this many innermost element sizes s0
+(:func:`innermost_element_size`).  The stresses (T, c1) and the opening fitted within
+a few s0 of the tip carry the pollution of the singular element (measured at Pe = 10,
+order 5: T = -4.3, -1.49, -1.08, -1.03 on the decades starting at 1, 3, 9, 27 s0); mu
+is continuous and converges much faster (kappa 2.948, 2.964, 2.969, 2.970)."""
+
+ASYMPTOTIC_LIMIT = {"opening": 0.1, "T": 0.1, "c1": 0.1, "mu": 0.1}
+"""No fit window ends farther from the tip than this times L = min(h, l_ss), where the
+o(r/l_ss) corrections of (4.1)-(4.7) set in (mu_tip at Pe = 1e5 on an order-7 mesh
+refined to 1e-5 l_ss: 0.396 on the decades starting at 2e-5-2e-4 l_ss, 0.381 at 2e-3,
+0.32 at 5e-3, 0.01 at 1.6e-2 l_ss), nor farther than the size ``Discretization.tip_size``
+of the elements where the geometric grading starts: beyond it the elements are larger
+than r (at Pe = 1e-3, order 5, T fitted on [1e-2, 1e-1] h is -0.95 against -1.20 on a
+mesh graded to 1e-5 h)."""
+
+UNRESOLVED_ABOVE = {"opening": 1e-2, "T": 0.2, "c1": 0.1, "kappa": 0.05, "mu_tip": 0.05}
+"""A fit whose error bar exceeds this is reported as unresolved (``None`` in JSON, a
+flag ``<name>_unresolved``): relative for the opening's K_I, absolute in the units of
+:data:`TIP_NORMALISATION` otherwise."""
+
+WINDOW = 10.0
+"""Each fit runs over one decade, r_max = 10 r_min."""
+SHIFT = 3.0
+"""The neighbouring windows of the error bar are shifted by this factor (one grading layer
+of the default tip_factor 0.3)."""
+
+
+def innermost_element_size(result) -> float:
+    """s0 / h: the distance from the tip to its nearest mesh vertex, the size of the
+    innermost elements of the geometric tip grading (about tip_size * tip_factor^levels)."""
+    mesh = _live(result)["mesh"]
+    xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
+    d = np.hypot(xy[:, 0], xy[:, 1])
+    return float(d[d > 0].min())
+
+
+def fit_windows(result, quantity: str, *, cohesive_length: float | None = None,
+                tip_element: float | None = None):
+    """The fit window and its neighbours for ``quantity`` (a key of :data:`TIP_ANNULUS`),
+    chosen from what the mesh resolves and where the asymptotic forms hold.
+
+    The allowed region is r_lo <= r <= r_hi with r_lo = :data:`MESH_CLEARANCE` s0 (s0 =
+    :func:`innermost_element_size`), with a cohesive zone also >= :data:`ZONE_CLEARANCE`
+    l_c, and r_hi = min(:data:`ASYMPTOTIC_LIMIT` L, ``tip_size``), L = min(h, l_ss).  The
+    stress and opening fits take the outermost decade [r_hi/10, r_hi] (the pollution of the
+    tip elements decays outward) and compare it with the decade shifted inward by
+    :data:`SHIFT`; the mu fits take the innermost decade [r_lo, 10 r_lo] (they need small
+    r/l_ss) and compare with the decade shifted outward.
+
+    Returns ``(base, others, ok)``: ``ok`` is False when the region is too narrow for the
+    base window and one neighbour (then the parameter is unresolved and ``base`` is the
+    window the fit would take).
+    """
+    p = result.problem
+    if cohesive_length is None:
+        cohesive_length = getattr(p, "cohesive_length", None)
+    s0 = innermost_element_size(result) if tip_element is None else tip_element
+    L = min(1.0, p.diffusion_length)
+    tip_size = getattr(result.discretization, "tip_size", 1.0)
+    lo = MESH_CLEARANCE[quantity] * s0
+    if cohesive_length is not None:
+        lo = max(lo, ZONE_CLEARANCE.get(quantity, 10.0) * cohesive_length)
+    hi = min(ASYMPTOTIC_LIMIT[quantity] * L, tip_size)
+    span = WINDOW * SHIFT
+    if quantity == "mu":
+        base = (lo, WINDOW * lo)
+        others = [(SHIFT * lo, SHIFT * WINDOW * lo)]
+    else:
+        base = (hi / WINDOW, hi)
+        others = [(hi / span, hi / SHIFT)]
+    return base, others, hi >= span * lo * (1 - 1e-12)
+
+
+SPREAD_FACTOR = 2.0
+"""The error bar is this times the spread over the neighbouring windows.  The fitted values
+drift monotonically as the window moves away from the polluted tip elements, each step
+of :data:`SHIFT` smaller than the one before by a ratio q (measured at Pe = 10, order 5,
+windows starting at 3, 9, 27, 81 s0: q = 0.44, 0.67 for c1; 0.14, 1.0 for T): the error
+left after the base window, a geometric tail, is q/(1 - q) <= 2 times the last step for
+q <= 2/3.  The coverage is measured by ``benchmarks/tip_fit_errors.py`` (README)."""
+
+
+def error_bar(fits, *, ok: bool, threshold: float, relative: bool = False) -> Fit:
+    """The first of ``fits`` (the base window) with its error bar: :data:`SPREAD_FACTOR`
+    times the largest difference to the others (the spread over the neighbouring windows)
+    or its residual bound (:class:`Fit`), whichever is larger; unresolved (``value`` NaN)
+    when ``ok`` is False or the bar exceeds ``threshold`` (relative to |value| with
+    ``relative``)."""
+    base = fits[0]
+    spread = max((abs(f.value - base.value) for f in fits[1:]), default=float("inf"))
+    error = max(SPREAD_FACTOR * spread, base.bound if math.isfinite(base.bound) else 0.0)
+    limit = threshold * abs(base.value) if relative else threshold
+    resolved = bool(ok and math.isfinite(error) and error <= limit)
+    return replace(base, value=base.value if resolved else float("nan"), error=float(error),
+                   resolved=resolved, fitted=base.value)
 
 
 def fit_tip_parameters(result, *, cohesive_length: float | None = None,
                        annulus: tuple[float, float] | None = None) -> TipParameters:
-    """All crack-tip parameters of a strip result with a live solution.
+    """All crack-tip parameters of a strip result with a live solution, with error bars.
 
-    Each fit uses its annulus :func:`tip_annulus`; ``annulus`` (r_min, r_max)/h
-    overrides all of them (for studies).  ``cohesive_length`` defaults to the
-    problem's (``None`` without a zone).
+    Each fit uses the windows of :func:`fit_windows` and :func:`error_bar`; ``annulus``
+    (r_min, r_max)/h overrides all of them (for studies: then no error bar, and every fit
+    counts as resolved).  ``cohesive_length`` defaults to the problem's (``None`` without a
+    zone).
     """
     from .materials import PoroelasticLaw
 
     p = result.problem
     if cohesive_length is None:
         cohesive_length = getattr(p, "cohesive_length", None)
-
-    def ann(quantity):
-        return annulus if annulus is not None else tip_annulus(p, quantity,
-                                                               cohesive_length=cohesive_length)
-
     law = PoroelasticLaw(poisson_ratio=p.poisson_ratio, condition=p.condition)
     K = result.KI_over_Ke * law.k_elastic
-    opening = fit_opening(result, ann("opening"))
-    T = fit_t_stress(result, ann("T"))
-    mufit = fit_chemical_potential(result, ann("mu"), K=K)
+    mu_name = "kappa" if p.immersed else "mu_tip"
+    fitters = {"opening": fit_opening, "T": fit_t_stress, "c1": fit_concentration_constant,
+               "mu": lambda res, ann: fit_chemical_potential(res, ann, K=K)}
+    fits = {}
+    s0 = innermost_element_size(result) if annulus is None else None
+    for quantity, fitter in fitters.items():
+        if annulus is not None:
+            f = fitter(result, annulus)
+            fits[quantity] = replace(f, fitted=f.value)
+            continue
+        base, others, ok = fit_windows(result, quantity, cohesive_length=cohesive_length,
+                                       tip_element=s0)
+        name = mu_name if quantity == "mu" else quantity
+        fits[quantity] = error_bar([fitter(result, w) for w in [base] + others], ok=ok,
+                                   threshold=UNRESOLVED_ABOVE[name], relative=quantity == "opening")
+    mufit = fits["mu"]
     kappa, mu_tip = (mufit, None) if p.immersed else (None, mufit)
-    c1 = fit_concentration_constant(result, ann("c1"))
+    T = fits["T"]
     c1_link = asy.concentration_constant(T=T.value, mu_tip=mu_tip.value if mu_tip else 0.0,
                                          poisson_ratio=p.poisson_ratio, condition=p.condition)
-    return TipParameters(faces=p.faces, KI=K, KI_opening=opening, T=T, kappa=kappa, mu_tip=mu_tip,
-                         c1=c1, c1_from_4_8=c1_link)
+    return TipParameters(faces=p.faces, KI=K, KI_opening=fits["opening"], T=T, kappa=kappa,
+                         mu_tip=mu_tip, c1=fits["c1"], c1_from_4_8=c1_link,
+                         KI_error=_ki_error(result, K, fits["opening"]))
+
+
+def _ki_error(result, K: float, opening: Fit) -> float:
+    """Error bar of K_I from J* (4.9): the difference to the independent K_I of the opening
+    fit (with that fit's own bar), or K J_error/(2 J*) when ``--error-estimate`` gave one,
+    whichever is larger; NaN when neither is known."""
+    parts = []
+    if opening.resolved and math.isfinite(opening.error):
+        parts.append(abs(opening.value - K) + opening.error)
+    J, J_error = result.J_over_Je, getattr(result, "J_error", None)
+    if J_error is not None and J > 0:
+        parts.append(K * J_error / (2 * J))
+    return float(max(parts)) if parts else float("nan")
 
 
 # -- sampling -------------------------------------------------------------------------------
@@ -477,9 +654,23 @@ def tip_fields(result, *, radii=(), axis_x1=None, cohesive_length: float | None 
     if cohesive_length is None:
         cohesive_length = getattr(result.problem, "cohesive_length", None)
     tip = fit_tip_parameters(result, cohesive_length=cohesive_length)
+    add_tip_flags(result, tip)
     angular = [sample_angular(result, float(r), tip=tip) for r in radii]
     axis = sample_axis(result, axis_x1) if axis_x1 is not None else None
     return TipFields(parameters=tip, angular=angular, axis=axis)
+
+
+def add_tip_flags(result, tip: TipParameters) -> None:
+    """Replace the ``*_unresolved`` flags of ``result.flags`` by those of ``tip``."""
+    from .checks import TIP_FLAGS, flag, flag_code
+
+    kept = [f for f in result.flags if flag_code(f) not in TIP_FLAGS.values()]
+    for name in tip.unresolved():
+        fit = tip.fits()[name]
+        kept.append(flag(TIP_FLAGS[name], f"{name} is not resolved by the mesh: fitted "
+                                          f"{fit.fitted:.4g} on [{fit.r_min:.2g}, {fit.r_max:.2g}] h, "
+                                          f"error bar {fit.error:.2g}"))
+    result.flags[:] = kept
 
 
 def as_dict(obj) -> dict:
