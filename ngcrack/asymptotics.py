@@ -32,7 +32,8 @@ from .problems import CONDITIONS, check_choice
 __all__ = ["f11", "f22", "f12", "angular_functions", "e_tilde", "h1", "h2",
            "stress_field", "opening", "concentration_constant", "concentration",
            "chemical_potential", "energy_release_rate", "elastic_chemical_potential",
-           "k_field_crossing", "slow_decay_length", "slow_chemical_potential", "slow_opening_stress"]
+           "k_field_crossing", "slow_decay_length", "slow_chemical_potential", "slow_opening_stress",
+           "point_force_field", "T_INTERACTION_FACTOR"]
 
 
 # -- (4.1)-(4.4): the LEFM angular functions ------------------------------------------------
@@ -189,3 +190,43 @@ def slow_opening_stress(x1, *, peclet: float, poisson_ratio: float, strain: floa
     nu = poisson_ratio
     length = slow_decay_length(peclet=peclet, poisson_ratio=nu, condition=condition)
     return 4.0 * strain * (1 - (1 - 2 * nu) / (2 * (1 - nu)) * np.exp(-x1 / length))
+
+
+# -- the T-stress from an interaction integral (Kfouri 1986) --------------------------------
+def point_force_field(x, y, *, lam: float, e_tilde: float, force: float = 1.0) -> dict:
+    """The auxiliary field of the T-stress interaction integral: a point force ``force`` (per
+    unit thickness) in the x1 direction at the tip of a semi-infinite crack in a drained
+    elastic plane (Flamant's radial field, Kfouri, Int. J. Fract. 30, 1986):
+
+        sigma_rr = A cos(theta)/r, sigma_rtheta = sigma_thetatheta = 0, A = -force/pi,
+
+    traction free on both crack faces theta = +-pi.  In Cartesian components sigma11 =
+    A x1^3/r^4, sigma22 = A x1 x2^2/r^4, sigma12 = A x1^2 x2/r^4; the strains follow from the
+    in-plane law sigma = 2 G eps + lam tr(eps) I (G = 1, ``lam`` of
+    :meth:`ngcrack.materials.PoroelasticLaw.stress_coefficients`), and the rotation from the
+    displacements u_r = (A/E)[cos(theta) ln r + (1-nu)/2 theta sin(theta)], u_theta =
+    -(A/E)[nu sin(theta) + sin(theta) ln r + (1-nu)/2 (sin(theta) - theta cos(theta))]
+    (E, nu plane stress; E' = E~, nu/(1-nu) plane strain): omega = (u2,1 - u1,2)/2 =
+    -(A/E~) x2/r^2.
+
+    Returns ``sigma11``, ``sigma22``, ``sigma12``, ``du1`` = (u1,1, u2,1) (the displacement
+    gradient along x1), ``dtr1`` = d tr(eps)/dx1.  Plain arithmetic: numpy arrays or NGSolve
+    CoefficientFunctions.
+    """
+    A = -force / math.pi
+    r2 = x * x + y * y
+    s11, s22, s12 = A * x ** 3 / r2 ** 2, A * x * y ** 2 / r2 ** 2, A * x ** 2 * y / r2 ** 2
+    k = lam / (2 + 2 * lam)
+    tr = A * x / r2  # sigma11 + sigma22
+    e11, e12 = (s11 - k * tr) / 2, s12 / 2
+    omega = -(A / e_tilde) * y / r2
+    return {"sigma11": s11, "sigma22": s22, "sigma12": s12, "du1": (e11, e12 + omega),
+            "dtr1": A / (2 + 2 * lam) * (y * y - x * x) / r2 ** 2}
+
+
+T_INTERACTION_FACTOR = "M = force T / E~"
+"""The interaction integral M of the crack-tip field with :func:`point_force_field` is
+force T / E~ (Kfouri): the K_I term and the higher terms of (4.1) give nothing as the
+contour shrinks to the tip, and neither does a uniform mu_tip (its part of the integrand
+integrates to zero around the tip).  Checked in tests/test_tipfields.py on the uniform
+field sigma = T e1 e1."""

@@ -354,7 +354,10 @@ def _text_summary(result, output) -> str:
 
 
 TIP_KEYS = ("KI_norm", "KI_opening_norm", "KI_opening_residual", "T_norm", "T_residual", "kappa",
-            "kappa_residual", "mu_tip_norm", "mu_tip_residual", "tip_annulus", "mu_annulus")
+            "kappa_residual", "mu_tip_norm", "mu_tip_residual", "tip_annulus", "mu_annulus",
+            "KI_norm_error", "KI_opening_norm_error", "T_norm_error", "T_method", "kappa_error",
+            "mu_tip_norm_error", "c1_norm", "c1_norm_error", "c1_from_4_8_norm", "T_domains",
+            "tip_unresolved")
 """JSON keys of the crack-tip fits (:meth:`ngcrack.tipfields.TipParameters.summary`)."""
 
 
@@ -377,12 +380,22 @@ def _tip_summary(result) -> dict:
     return tf.parameters.summary()
 
 
+def _with_bar(fit, fmt: str) -> str:
+    """``value +- error`` of a crack-tip fit, or ``unresolved``: never a bare number."""
+    if not fit.resolved:
+        return "unresolved"
+    bar = f" +- {fit.error:.1e}" if math.isfinite(fit.error) else " (no error bar)"
+    return f"{fit.value:{fmt}}{bar}"
+
+
 def _tip_text(tp) -> str:
-    free = (f"kappa = {tp.kappa.value:.4f} (res {tp.kappa.residual:.0e})" if tp.kappa is not None
-            else f"mu_tip/(Omega G eps_inf) = {tp.mu_tip.value:+.4f} (res {tp.mu_tip.residual:.0e})")
-    return (f"  tip      : K_I/(G eps_inf sqrt h) = {tp.KI:.5f} (J*), {tp.KI_opening.value:.5f} "
-            f"(opening, res {tp.KI_opening.residual:.0e}); T/(G eps_inf) = {tp.T.value:+.4f} "
-            f"(res {tp.T.residual:.0e}); {free}")
+    free = (f"kappa = {_with_bar(tp.kappa, '.4f')}" if tp.kappa is not None
+            else f"mu_tip/(Omega G eps_inf) = {_with_bar(tp.mu_tip, '+.4f')}")
+    KI_bar = f" +- {tp.KI_error:.1e}" if math.isfinite(tp.KI_error) else " (no error bar)"
+    return (f"  tip      : K_I/(G eps_inf sqrt h) = {tp.KI:.5f}{KI_bar} (J*), "
+            f"{_with_bar(tp.KI_opening, '.5f')} (opening); T/(G eps_inf) = {_with_bar(tp.T, '+.4f')} "
+            f"({'interaction integral' if tp.T_method == 'interaction' else 'fit'}); {free}; "
+            f"Omega c1/eps_inf = {_with_bar(tp.c1, '+.4f')}")
 
 
 def _run(args) -> int:

@@ -155,4 +155,6 @@ class Result:
             "flag_codes": flag_codes(self.flags),  # ngcrack.checks.FLAGS
         })
         out.update({f"{k}": v for k, v in self.timings.items() if k != "wall_s"})
+        if self.tipfields is not None:  # the crack-tip fits with their error bars (ngcrack.tipfields)
+            out.update(self.tipfields.parameters.summary())
         return out

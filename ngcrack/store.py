@@ -20,8 +20,11 @@ Layout (``format = "ngcrack-result"``, ``format_version = 1``)::
                      bytes), coefficients (attribute ``numbering``), orders
 
     /tipfields       optional (``Result.tipfields``, :mod:`ngcrack.tipfields`): KI,
-                     c1_from_4_8, one subgroup per fit (KI_opening, T, kappa or mu_tip,
-                     c1) with value, residual, r_min, r_max, npoints; ``angular/<i>``
+                     KI_error, c1_from_4_8, attribute T_method (``interaction`` or
+                     ``fit``), one subgroup per fit (KI_opening, T, kappa or mu_tip,
+                     c1) with value, residual, r_min, r_max, npoints, bound, error,
+                     resolved, fitted (an unresolved fit: value NaN, error its too large
+                     bar, resolved False, its flag ``<name>_unresolved`` in /scalars flags); ``angular/<i>``
                      (attribute r; theta, ``values/<name>``, ``asymptotic/<name>``);
                      ``axis`` (x1, opening, sigma11, sigma22, mu, c); attributes faces
                      and normalisation (JSON)
@@ -274,7 +277,9 @@ def _write_tipfields(g, tf) -> None:
     g.attrs["faces"] = tp.faces
     g.attrs["normalisation"] = _dumps(TIP_NORMALISATION)
     g.create_dataset("KI", data=float(tp.KI))
+    g.create_dataset("KI_error", data=float(tp.KI_error))
     g.create_dataset("c1_from_4_8", data=float(tp.c1_from_4_8))
+    g.attrs["T_method"] = tp.T_method
     for name in _FITS:
         fit = getattr(tp, name)
         if fit is None:
@@ -300,8 +305,13 @@ def _read_tipfields(g):
 
     fits = {name: (Fit(**{k: g[name][k][()].item() for k in g[name]}) if name in g else None)
             for name in _FITS}
+    extra = {}  # written since the error bars (files before them load unchanged)
+    if "KI_error" in g:
+        extra["KI_error"] = float(g["KI_error"][()])
+    if "T_method" in g.attrs:
+        extra["T_method"] = _attr_str(g.attrs["T_method"])
     tp = TipParameters(faces=_attr_str(g.attrs["faces"]), KI=float(g["KI"][()]),
-                       c1_from_4_8=float(g["c1_from_4_8"][()]), **fits)
+                       c1_from_4_8=float(g["c1_from_4_8"][()]), **fits, **extra)
     angular = []
     if "angular" in g:
         for key in sorted(g["angular"], key=int):

@@ -36,7 +36,8 @@ import numpy as np
 from . import asymptotics as asy
 
 __all__ = ["Fit", "TipParameters", "TIP_FITS", "MESH_CLEARANCE", "ASYMPTOTIC_LIMIT", "UNRESOLVED_ABOVE",
-           "innermost_element_size", "fit_windows", "error_bar", "add_tip_flags", "AngularFields", "AxisFields", "TipFields", "TIP_ANNULUS",
+           "innermost_element_size", "fit_windows", "error_bar", "add_tip_flags", "t_interaction",
+           "fit_t_interaction", "T_SMALL_DOMAINS", "AngularFields", "AxisFields", "TipFields", "TIP_ANNULUS",
            "T_ANGLES", "tip_fields", "tip_annulus", "evaluate", "fit_tip_parameters", "sample_angular", "sample_axis",
            "TIP_NORMALISATION"]
 
@@ -113,6 +114,7 @@ class TipParameters:
     c1: Fit
     c1_from_4_8: float
     KI_error: float = float("nan")
+    T_method: str = "fit"
 
     @property
     def kappa_value(self) -> float:
@@ -154,6 +156,7 @@ class TipParameters:
             "T_norm": value(self.T),
             "T_norm_error": error(self.T),
             "T_residual": self.T.residual,
+            "T_method": self.T_method,
             "kappa": value(self.kappa) if self.kappa is not None else None,
             "kappa_error": error(self.kappa) if self.kappa is not None else None,
             "kappa_residual": self.kappa.residual if self.kappa is not None else None,
@@ -163,7 +166,8 @@ class TipParameters:
             "c1_norm": value(self.c1),
             "c1_norm_error": error(self.c1),
             "c1_from_4_8_norm": self.c1_from_4_8 if math.isfinite(self.c1_from_4_8) else None,
-            "tip_annulus": [self.T.r_min, self.T.r_max],
+            "tip_annulus": [self.KI_opening.r_min, self.KI_opening.r_max],
+            "T_domains": [self.T.r_min, self.T.r_max],
             "mu_annulus": [mu_fit.r_min, mu_fit.r_max],
             "tip_unresolved": self.unresolved(),
         }
@@ -407,6 +411,84 @@ def fit_t_stress(result, annulus, *, n: int = 40, angles=T_ANGLES, zone: bool | 
     return Fit(float(coef[0]), residual, *annulus, A.shape[0], bound=bound)
 
 
+def t_interaction(result, radii) -> np.ndarray:
+    """T/(G eps_inf) from the interaction integral of the solution with the point-force
+    field of :func:`ngcrack.asymptotics.point_force_field` (Kfouri), over the domains of
+    the J* weights q = (1 - r^2/r1^2)^4 of radii ``radii`` / h (one value per radius).
+
+    The law sigma = C eps - beta mu I is the drained elastic one with mu in the role of a
+    temperature, so with P_b = sigma_ab u'_a,1 + sigma'_ab u_a,1 - sigma'_ac eps_ac delta_1b
+    (primes: the auxiliary field, sigma' = C eps') div P = -beta mu dtr(eps')/dx1, and
+
+        M = int_A P_b dq/dx_b dA - int_A q beta (mu - mu(0)) dtr(eps')/dx1 dA  = T / E~,
+
+    over the upper half, doubled (the faces are traction free for both fields, and on the
+    ligament sigma12 = u2 = sigma'12 = sigma'22 = u'2 = 0).  mu(0), the tip value, can be
+    taken out because dtr(eps')/dx1 ~ cos(2 theta)/r^2 integrates to zero over each half
+    circle; what is left is integrable (~ r^-1/2).  No cohesive zone: there the tip field
+    is not (4.1).
+    """
+    import ngsolve as ngs
+
+    from .forms import IDENTITY, strain
+    from .jintegral import weight
+
+    sol = _live(result)
+    law, mesh = sol["law"], sol["mesh"]
+    u1, u2, mu = sol["gfu"].components
+    lam, beta = law.stress_coefficients()
+    aux = asy.point_force_field(ngs.x, ngs.y, lam=lam, e_tilde=law.e_tilde)
+    eps = strain(u1, u2)
+    sigma = law.stress(eps, mu, IDENTITY)
+    du1 = ngs.CF((ngs.grad(u1)[0], ngs.grad(u2)[0]))
+    s11, s22, s12 = aux["sigma11"], aux["sigma22"], aux["sigma12"]
+    sigma_aux = ngs.CF((s11, s12, s12, s22), dims=(2, 2))
+    flux = sigma * ngs.CF(aux["du1"]) + sigma_aux * du1
+    energy = s11 * eps[0, 0] + s22 * eps[1, 1] + 2 * s12 * eps[0, 1]
+    mu0 = mu(mesh(0.0, 0.0))
+    order = 2 * sol["gfu"].components[0].space.globalorder + 4
+    values = []
+    with ngs.TaskManager():
+        for radius in radii:
+            q, gq = weight(float(radius))
+            integrand = ngs.InnerProduct(flux, gq) - energy * gq[0] - q * beta * (mu - mu0) * aux["dtr1"]
+            values.append(2.0 * ngs.Integrate(integrand, mesh, order=order))
+    return np.asarray(values) * law.e_tilde / result.problem.applied_strain
+
+
+T_SMALL_DOMAINS = (3.0, 1.0, 0.3, 0.1, 0.03)
+"""Radii r1 / L (L = min(h, l_ss)) of the small domains whose spread gives the error bar of
+T from the interaction integral, those between :data:`T_DOMAIN_CLEARANCE` s0 and half the
+smallest J* radius.  The large J* domains agree to 1e-5 even where T is off by 1 (the
+error sits in mu near the tip, r ~ l_ss, inside all of them); the small ones move through
+that region: measured at Pe = 1e5, immersed, T on r1 = 3, 1, 0.3, 0.1, 0.03 l_ss: order 5
+-1.119 to -1.404 (0.5 h: -1.120), order 7 graded to 1e-5 l_ss -0.979 to -1.025 (-1.006),
+order 8 graded to 1e-6 l_ss -1.002 to -1.016 (-1.000)."""
+T_DOMAIN_CLEARANCE = 30.0
+"""No small domain is narrower than this many innermost element sizes s0."""
+
+
+def fit_t_interaction(result, *, tip_element: float | None = None) -> Fit:
+    """T/(G eps) from :func:`t_interaction`: the mean over the J* domains
+    (``result.jintegral_radii``; ``residual`` is their spread (max - min)/|mean|), and the
+    values on the small domains of :data:`T_SMALL_DOMAINS` for the error bar
+    (:func:`error_bar`; unresolved with fewer than two small domains).  ``r_min``, ``r_max``
+    are the smallest and largest domain radii, ``npoints`` the number of domains."""
+    p = result.problem
+    s0 = innermost_element_size(result) if tip_element is None else tip_element
+    L = min(1.0, p.diffusion_length)
+    big = tuple(result.jintegral_radii)
+    small = [f * L for f in T_SMALL_DOMAINS if T_DOMAIN_CLEARANCE * s0 <= f * L <= 0.5 * min(big)]
+    values = t_interaction(result, big + tuple(small))
+    T_big, T_small = values[:len(big)], values[len(big):]
+    mean = float(T_big.mean())
+    spread = float((T_big.max() - T_big.min()) / abs(mean)) if mean != 0 else math.inf
+    radii = big + tuple(small)
+    base = Fit(mean, spread, float(min(radii)), float(max(radii)), len(radii))
+    others = [Fit(float(v), spread, r, r, 1) for v, r in zip(T_small, small)]
+    return error_bar([base] + others, ok=len(small) >= 2, threshold=UNRESOLVED_ABOVE["T"])
+
+
 def _polar_grid(annulus, n_r, n_theta):
     r = np.geomspace(*annulus, n_r)
     theta = np.linspace(0.0, math.pi, n_theta)
@@ -451,7 +533,7 @@ def fit_concentration_constant(result, annulus, *, n: int = 40) -> Fit:
     return Fit(float(coef[0]), residual, *annulus, n, bound=bound)
 
 
-MESH_CLEARANCE = {"opening": 2.0, "T": 5.0, "c1": 5.0, "mu": 3.0}
+MESH_CLEARANCE = {"opening": 2.0, "T": 5.0, "c1": 5.0, "mu": 2.5}
 """No fit window starts closer to the tip than this many innermost element sizes s0
 (:func:`innermost_element_size`).  The stresses (T, c1) and the opening fitted within
 a few s0 of the tip carry the pollution of the singular element (measured at Pe = 10,
@@ -570,6 +652,10 @@ def fit_tip_parameters(result, *, cohesive_length: float | None = None,
                "mu": lambda res, ann: fit_chemical_potential(res, ann, K=K)}
     fits = {}
     s0 = innermost_element_size(result) if annulus is None else None
+    interaction = annulus is None and cohesive_length is None
+    if interaction:  # T from the interaction integral, not the pointwise fit
+        fits["T"] = fit_t_interaction(result, tip_element=s0)
+        del fitters["T"]
     for quantity, fitter in fitters.items():
         if annulus is not None:
             f = fitter(result, annulus)
@@ -587,7 +673,8 @@ def fit_tip_parameters(result, *, cohesive_length: float | None = None,
                                          poisson_ratio=p.poisson_ratio, condition=p.condition)
     return TipParameters(faces=p.faces, KI=K, KI_opening=fits["opening"], T=T, kappa=kappa,
                          mu_tip=mu_tip, c1=fits["c1"], c1_from_4_8=c1_link,
-                         KI_error=_ki_error(result, K, fits["opening"]))
+                         KI_error=_ki_error(result, K, fits["opening"]),
+                         T_method="interaction" if interaction else "fit")
 
 
 def _ki_error(result, K: float, opening: Fit) -> float:
@@ -611,18 +698,22 @@ def sample_angular(result, r: float, *, tip: TipParameters | None = None,
                    n_theta: int = 91) -> AngularFields:
     """sigma_ij, Omega(c - c0) and mu on the half circle of radius r (Fig. 7), with the
     asymptotic forms (4.1), (4.6), (4.7) at the fitted parameters ``tip`` (fitted here
-    when ``None``)."""
+    when ``None``).  An unresolved T enters the curves with its least-squares number
+    (``Fit.fitted``); it is still reported unresolved."""
     p = result.problem
     tip = tip if tip is not None else fit_tip_parameters(result)
     theta = np.linspace(0.0, math.pi, n_theta)
     values = evaluate(result, ANGULAR_FIELDS, r, theta)
     nu, cond = p.poisson_ratio, p.condition
-    c1 = asy.concentration_constant(T=tip.T.value, mu_tip=tip.mu_tip_value, poisson_ratio=nu,
-                                    condition=cond)
-    model = asy.stress_field(r, theta, K=tip.KI, T=tip.T.value)
+    def drawn(fit, imposed):  # the curves are drawn with the fitted number either way
+        return imposed if fit is None else fit.value if fit.resolved else fit.fitted
+
+    T, kappa, mu_tip = drawn(tip.T, None), drawn(tip.kappa, 3.0), drawn(tip.mu_tip, 0.0)
+    c1 = asy.concentration_constant(T=T, mu_tip=mu_tip, poisson_ratio=nu, condition=cond)
+    model = asy.stress_field(r, theta, K=tip.KI, T=T)
     model["c"] = asy.concentration(r, theta, K=tip.KI, c1=c1, poisson_ratio=nu, condition=cond)
-    model["mu"] = asy.chemical_potential(r, theta, K=tip.KI, kappa=tip.kappa_value,
-                                         mu_tip=tip.mu_tip_value, peclet=p.peclet,
+    model["mu"] = asy.chemical_potential(r, theta, K=tip.KI, kappa=kappa,
+                                         mu_tip=mu_tip, peclet=p.peclet,
                                          poisson_ratio=nu, condition=cond)
     model = {k: np.broadcast_to(np.asarray(v, dtype=float), theta.shape).copy() for k, v in model.items()}
     return AngularFields(r=float(r), theta=theta, values=values, asymptotic=model)
@@ -667,9 +758,9 @@ def add_tip_flags(result, tip: TipParameters) -> None:
     kept = [f for f in result.flags if flag_code(f) not in TIP_FLAGS.values()]
     for name in tip.unresolved():
         fit = tip.fits()[name]
-        kept.append(flag(TIP_FLAGS[name], f"{name} is not resolved by the mesh: fitted "
-                                          f"{fit.fitted:.4g} on [{fit.r_min:.2g}, {fit.r_max:.2g}] h, "
-                                          f"error bar {fit.error:.2g}"))
+        kept.append(flag(TIP_FLAGS[name], f"{name} is not resolved by the mesh: "
+                                          f"{fit.fitted:.4g} from r in [{fit.r_min:.2g}, {fit.r_max:.2g}] h "
+                                          f"with the error bar {fit.error:.2g}"))
     result.flags[:] = kept
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from functools import lru_cache
 
 import numpy as np
@@ -14,6 +15,7 @@ import pytest
 import ngcrack as nc
 from ngcrack import asymptotics as asy
 from ngcrack import tipfields as tf
+from ngcrack.checks import flag_codes
 from ngcrack.materials import PoroelasticLaw
 
 NU = 0.2414
@@ -139,10 +141,16 @@ def test_kappa_above_3_slow_below_3_fast():
 
 
 def test_mu_tip_negative_slow_positive_fast():
+    """mu_tip < 0 slow, > 0 fast.  At Pe = 1e5 the default mesh does not resolve mu_tip
+    (0.35 against 0.396 on a deeper one: benchmarks/tip_fit_errors.py) and says so; graded
+    to 1e-5 l_ss at order 7 it does (error bar 5e-4)."""
     for pe in (1e-2, 1.0):
         assert solved(pe, "not-immersed")[1].mu_tip.value < 0, pe
-    for pe in (1e3, 1e5):
-        assert solved(pe, "not-immersed")[1].mu_tip.value > 0, pe
+    assert solved(1e3, "not-immersed")[1].mu_tip.value > 0
+    default = solved(1e5, "not-immersed")[1].mu_tip
+    assert not default.resolved and math.isnan(default.value) and default.fitted > 0
+    fine = solved(1e5, "not-immersed", order=7, tip_depth=1e-5)[1].mu_tip
+    assert fine.resolved and fine.value - fine.error > 0.3
     assert solved(1.0)[1].mu_tip is None and solved(1.0)[1].mu_tip_value == 0.0
 
 
@@ -325,7 +333,8 @@ def test_tipfields_round_trip(tmp_path):
     finally:
         tipfields, result.tipfields = result.tipfields, None
     back = nc.load_result(path).tipfields
-    assert back.parameters == tipfields.parameters
+    np.testing.assert_equal(tf.as_dict(back.parameters), tf.as_dict(tipfields.parameters))  # NaN == NaN
+    assert back.parameters.T.resolved and back.parameters.T.error > 0 and back.parameters.T_method == "interaction"
     np.testing.assert_array_equal(back.angular[0].values["mu"], tipfields.angular[0].values["mu"])
     np.testing.assert_array_equal(back.angular[0].asymptotic["c"], tipfields.angular[0].asymptotic["c"])
     np.testing.assert_array_equal(back.axis.sigma11, tipfields.axis.sigma11)
@@ -360,3 +369,117 @@ def test_t_stress_is_negative_at_pe_1e3_with_a_resolved_tip(faces):
         values.append(fit.value)
     assert max(values) < -0.5
     assert abs(values[0] - values[1]) < 0.3
+
+
+def test_unresolved_fit_round_trips_with_its_flag(tmp_path):
+    """An unresolved parameter is NaN in the file, None in the summary, and its flag is stored."""
+    result, _ = solved(1e5, "not-immersed")
+    result.tipfields = tf.tip_fields(result)
+    flags = list(result.flags)
+    try:
+        path = nc.save_result(tmp_path / "tip.h5", result)
+    finally:
+        result.tipfields = None
+        result.flags[:] = [f for f in result.flags if not f.split(":")[0].endswith("_unresolved")]
+    back = nc.load_result(path)
+    assert "mu_tip_unresolved" in flag_codes(back.flags) and back.flags == flags
+    fit = back.tipfields.parameters.mu_tip
+    assert not fit.resolved and math.isnan(fit.value) and fit.fitted > 0 and fit.error > tf.UNRESOLVED_ABOVE["mu_tip"]
+    summary = back.summary()
+    assert summary["mu_tip_norm"] is None and summary["mu_tip_norm_error"] is None
+    assert "mu_tip" in summary["tip_unresolved"] and "mu_tip_unresolved" in summary["flag_codes"]
+
+
+# -- T from the interaction integral, error bars ------------------------------------------------
+@pytest.mark.parametrize("condition", ["stress", "strain"])
+def test_point_force_field_is_traction_free_in_equilibrium_and_gives_T_over_E(condition):
+    """The auxiliary field of t_interaction: div sigma' = 0, sigma' = C eps' with eps' the
+    symmetric part of the displacement gradient, sigma'.n = 0 on the faces, a resultant
+    balancing the unit force, and the contour integral with a uniform sigma = T e1 e1 (and
+    a uniform mu, which must drop out) equal to T / E~ (Kfouri)."""
+    law = PoroelasticLaw(poisson_ratio=NU, condition=condition)
+    lam, beta = law.stress_coefficients()
+
+    def aux(x, y):
+        return asy.point_force_field(np.asarray(x, float), np.asarray(y, float), lam=lam, e_tilde=law.e_tilde)
+
+    x, y, d = 0.3, 0.2, 1e-6
+    a = aux(x, y)
+    ds11 = (aux(x + d, y)["sigma11"] - aux(x - d, y)["sigma11"]) / (2 * d)
+    ds12y = (aux(x, y + d)["sigma12"] - aux(x, y - d)["sigma12"]) / (2 * d)
+    ds12x = (aux(x + d, y)["sigma12"] - aux(x - d, y)["sigma12"]) / (2 * d)
+    ds22 = (aux(x, y + d)["sigma22"] - aux(x, y - d)["sigma22"]) / (2 * d)
+    assert abs(ds11 + ds12y) < 1e-6 and abs(ds12x + ds22) < 1e-6
+    e11, u21 = a["du1"]
+    tr_eps = (a["sigma11"] + a["sigma22"]) / (2 + 2 * lam)
+    assert a["sigma11"] == pytest.approx(2 * e11 + lam * tr_eps, rel=1e-12)
+    dtr = (aux(x + d, y)["sigma11"] + aux(x + d, y)["sigma22"] - aux(x - d, y)["sigma11"]
+           - aux(x - d, y)["sigma22"]) / (2 * d) / (2 + 2 * lam)
+    assert a["dtr1"] == pytest.approx(dtr, rel=1e-6)
+    for th in (math.pi, -math.pi):  # the faces
+        f = aux(math.cos(th), math.sin(th) + 0.0)
+        assert abs(f["sigma22"]) < 1e-14 and abs(f["sigma12"]) < 1e-14
+    th = np.linspace(-math.pi, math.pi, 40001)[:-1]
+    f = aux(np.cos(th), np.sin(th))
+    n1, n2 = np.cos(th), np.sin(th)
+    assert (f["sigma11"] * n1 + f["sigma12"] * n2).mean() * 2 * math.pi == pytest.approx(-1.0, rel=1e-9)
+    # uniform T and mu_tip: sigma0 = T e1 e1, eps0 = C^-1 (sigma0 + beta mu_tip I)
+    T, mu_tip = -1.3, 0.7
+    k = lam / (2 + 2 * lam)
+    s0 = np.array([[T + beta * mu_tip, 0.0], [0.0, beta * mu_tip]])
+    e0 = (s0 - k * np.trace(s0) * np.eye(2)) / 2
+    e11a, u21a = f["du1"]
+    P1 = T * e11a + f["sigma11"] * e0[0, 0] - (f["sigma11"] * e0[0, 0] + f["sigma22"] * e0[1, 1])
+    P2 = f["sigma12"] * e0[0, 0]
+    M = -(P1 * n1 + P2 * n2).mean() * 2 * math.pi
+    assert M == pytest.approx(T / law.e_tilde, rel=1e-9)
+
+
+def test_t_interaction_is_path_independent_and_converges_in_order():
+    """Pe = 1e-2: T on the J* domains within 1e-5 of each other (measured 4e-6), order 5 and
+    order 7 graded 100x deeper within 1e-4 (measured 7e-6); the pointwise fit on the deep
+    mesh on [5e-3, 5e-2] h agrees within its truncation (measured -1.2118 against -1.2088)."""
+    T5 = tf.t_interaction(solved(1e-2)[0], (0.3, 0.5, 0.8))
+    fine, tip7 = solved(1e-2, order=7, tip_depth=1e-5)
+    T7 = tf.t_interaction(fine, (0.3, 0.5, 0.8))
+    assert np.ptp(T5) < 1e-5 * abs(T5.mean()) and np.ptp(T7) < 1e-5 * abs(T7.mean())
+    assert T5.mean() == pytest.approx(T7.mean(), abs=1e-4)
+    assert tip7.T_method == "interaction" and tip7.T.value == pytest.approx(T7.mean(), rel=1e-12)
+    assert tf.fit_t_stress(fine, (5e-3, 5e-2)).value == pytest.approx(T7.mean(), abs=5e-3)
+
+
+@pytest.mark.parametrize("pe, faces", [(10.0, "immersed"), (1e3, "not-immersed")])
+def test_error_bars_cover_a_resolved_reference(pe, faces):
+    """Every parameter resolved at the default discretisation and on the reference (order 7,
+    the tip graded 100x deeper) lies within its error bar of the reference (the benchmark
+    over 1e-3 <= Pe <= 1e7 and both faces: benchmarks/tip_fit_errors.py); at these two
+    points that is all of K_I, K_I (opening), T, c1 (Pe = 10) and kappa / mu_tip."""
+    _, tip = solved(pe, faces)
+    _, ref = solved(pe, faces, order=7, tip_depth=1e-5)
+    checked = []
+    for name, fit in tip.fits().items():
+        other = ref.fits()[name]
+        if fit.resolved and other.resolved:
+            assert abs(fit.value - other.value) <= fit.error, (name, fit, other)
+            checked.append(name)
+    assert abs(tip.KI - ref.KI) <= tip.KI_error
+    assert {"T", "KI_opening", "kappa" if faces == "immersed" else "mu_tip"} <= set(checked)
+    assert tip.T.error < 0.05  # resolved, not vacuous
+
+
+def test_unresolved_is_null_and_flagged_in_json_and_unresolved_in_text(capsys):
+    """Pe = 1e7: T is not resolved by the default mesh (interaction integral -2.1 against
+    -1.07 on a deeper mesh; the pointwise fit gave +8.3), nor c1; kappa is (2.990 +- 0.012)."""
+    from ngcrack.cli import main
+
+    assert main(["run", "--Pe", "1e7", "--json", "-q"]) == 0
+    captured = capsys.readouterr()
+    out = json.loads(captured.out)
+    assert out["T_norm"] is None and out["T_norm_error"] is None
+    assert {"T_unresolved", "c1_unresolved"} <= set(out["flag_codes"]) and "T" in out["tip_unresolved"]
+    assert abs(out["kappa"] - 3) <= out["kappa_error"] + 0.01 and out["kappa_error"] < 0.05
+    assert "T_unresolved" in captured.err
+    assert main(["run", "--Pe", "1e7", "-q"]) == 0
+    text = capsys.readouterr().out
+    assert "T/(G eps_inf) = unresolved" in text and "Omega c1/eps_inf = unresolved" in text
+    assert re.search(r"kappa = 2\.9\d{3} \+- \d\.\de-0[23];", text), text
