@@ -1,4 +1,4 @@
-"""Do the error bars of the crack-tip fits contain the error?  Coverage over Pe and faces.
+"""Do the error bars of the crack-tip parameters contain the error?  Coverage over Pe and faces.
 
 For each face case and Peclet number: one solve at the default discretisation and one
 reference solve (order 7, the tip graded 100x deeper: tip_depth 1e-5), both fitted by
@@ -9,6 +9,10 @@ row per face case, Pe and parameter; NaN where unresolved) and prints the covera
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/tip_fit_errors.py
     OPENBLAS_NUM_THREADS=1 python benchmarks/tip_fit_errors.py --pe 10 1e5 --faces immersed
+    OPENBLAS_NUM_THREADS=1 python benchmarks/tip_fit_errors.py --tier fine   # order 7 vs order 8
+
+``--tier fine`` tests order 7 graded to tip_depth 1e-5 against order 8 graded to 1e-6
+(results/tip_fit_errors_fine.csv), for the fast cracks where the default leaves T unresolved.
 """
 
 from __future__ import annotations
@@ -26,7 +30,11 @@ import ngcrack as nc  # noqa: E402
 from ngcrack import tipfields as tf  # noqa: E402
 
 PECLET = [1e-3, 1e-2, 1e-1, 1.0, 10.0, 1e2, 1e3, 1e4, 1e5, 1e7]
-REFERENCE = {"order": 7, "tip_depth": 1e-5}
+TIERS = {  # tested discretisation, reference, default Pe values, output file
+    "default": ({}, {"order": 7, "tip_depth": 1e-5}, PECLET, "tip_fit_errors.csv"),
+    "fine": ({"order": 7, "tip_depth": 1e-5}, {"order": 8, "tip_depth": 1e-6},
+             [1e3, 1e4, 1e5, 1e6, 1e7], "tip_fit_errors_fine.csv"),
+}
 
 
 def parameters(tip) -> dict:
@@ -39,10 +47,16 @@ def parameters(tip) -> dict:
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--pe", type=float, nargs="+", default=PECLET)
+    parser.add_argument("--tier", choices=list(TIERS), default="default",
+                        help="default: the default discretisation against order 7 graded to 1e-5 L; "
+                             "fine: that one against order 8 graded to 1e-6 L, for the fast cracks")
+    parser.add_argument("--pe", type=float, nargs="+", default=None)
     parser.add_argument("--faces", nargs="+", default=["immersed", "not-immersed"])
-    parser.add_argument("--output", default=str(Path(__file__).parent / "results" / "tip_fit_errors.csv"))
+    parser.add_argument("--output", default=None)
     args = parser.parse_args()
+    tested, reference, peclet, name = TIERS[args.tier]
+    args.pe = args.pe or peclet
+    args.output = args.output or str(Path(__file__).parent / "results" / name)
     import ngsolve
 
     ngsolve.ngsglobals.msg_level = 0
@@ -52,8 +66,8 @@ def main():
         for pe in args.pe:
             problem = nc.StripProblem(peclet=pe, faces=faces)
             fitted = {}
-            for label, disc in (("default", nc.Discretization()),
-                                ("reference", nc.Discretization(**REFERENCE))):
+            for label, disc in (("default", nc.Discretization(**tested)),
+                                ("reference", nc.Discretization(**reference))):
                 result = nc.solve(problem, disc, snapshot=False)
                 fitted[label] = parameters(tf.fit_tip_parameters(result))
             for name, (value, error, ok) in fitted["default"].items():
