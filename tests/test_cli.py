@@ -185,7 +185,8 @@ def test_flags_give_a_warning(monkeypatch, capsys):
         return result
 
     monkeypatch.setattr(ngcrack, "solve", flagged)
-    rc = main(["run", "--Pe", "1", "--json", "--quiet", *FAST])
+    # without the tip fits, whose *_unresolved flags order 2 would add (tests/test_tipfields.py)
+    rc = main(["run", "--Pe", "1", "--json", "--quiet", "--no-tip-fields", *FAST])
     out, err = capsys.readouterr()
     assert rc == 0
     assert json.loads(out)["flags"] == ["J* path dependence 1e-2 exceeds 1e-3"]
