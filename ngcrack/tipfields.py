@@ -12,18 +12,26 @@ The fits (Section 4 of the paper, formulas in :mod:`ngcrack.asymptotics`):
   fit of the upper-face displacement u2(r, pi) = A r^(1/2) + B r^(3/2): (4.5) and its
   first correction (the r^1 term vanishes on the face: T and mu_tip give uniform
   strains, hence no u2 there).
-- T from sigma11 - sigma22 on the angles where the singular parts cancel exactly
-  (f11 = f22 at theta = 0, 2 pi/3, pi): a fit T + b r^(1/2) + c r with T common to
-  the angles; by default 2 pi/3 and pi, because the ligament stress (theta = 0) is
-  the least accurate part of the discrete solution (see :data:`T_ANGLES`).
+- T from the interaction integral with Kfouri's point-force field (:func:`t_interaction`),
+  path independent, with the error bar from small domains near the tip
+  (:func:`fit_t_interaction`); with a cohesive zone (whose tip field is not (4.1)) from
+  sigma11 - sigma22 on the angles where the singular parts cancel exactly (f11 = f22 at
+  theta = 0, 2 pi/3, pi): a fit T + b r^(1/2) + c r with T common to the angles; by default
+  2 pi/3 and pi, because the ligament stress (theta = 0) is the least accurate part of the
+  discrete solution (see :data:`T_ANGLES`).
 - kappa (immersed faces, mu_tip = 0) and mu_tip (not immersed, kappa = 3): linear
   least squares of (4.7) on several angles per radius, with K_I from J*, then
   extrapolated to r -> 0 over the annulus (see :func:`fit_chemical_potential`).
 - Omega c1 of (4.6) on the crack face, to check the link (4.8).
 
-Each fit runs over an annulus r_min <= r <= r_max (:func:`tip_annulus`) placed
-inside the asymptotic region r << L = min(h, l_ss[, l_c]) and outside the innermost,
-discretisation-polluted elements; it reports its relative residual and the annulus.
+Each fit runs over a window r_min <= r <= r_max (:func:`fit_windows`) chosen from what the
+mesh resolves (a few innermost element sizes out, :data:`MESH_CLEARANCE`) and inside the
+asymptotic region r << L = min(h, l_ss) (:data:`ASYMPTOTIC_LIMIT`), and outside a cohesive
+zone; it reports its relative residual, the window and an error bar (:func:`error_bar`:
+the spread over the neighbouring window, or the residual bound).  A parameter the mesh
+does not resolve is marked (``Fit.resolved`` False, value NaN, the flag
+``<name>_unresolved`` of :data:`ngcrack.checks.TIP_FLAGS`).  The coverage of the error
+bars is measured by ``benchmarks/tip_fit_errors.py``.
 """
 
 from __future__ import annotations
@@ -43,8 +51,9 @@ __all__ = ["Fit", "TipParameters", "TIP_FITS", "MESH_CLEARANCE", "ASYMPTOTIC_LIM
 
 TIP_ANNULUS = {"opening": (1e-2, 1e-1), "T": (1e-2, 1e-1), "c1": (1e-2, 1e-1),
                "mu": (1e-3, 1e-2)}
-"""Default annuli (r_min/L, r_max/L) of each fit, L = min(h, l_ss): see
-:func:`tip_annulus` and the study ``benchmarks/tip_annulus.py`` (README).  The
+"""Annuli (r_min/L, r_max/L) of each fit, L = min(h, l_ss), of :func:`tip_annulus`, for
+studies with a fixed annulus (``benchmarks/tip_annulus.py``); :func:`fit_tip_parameters`
+chooses its windows from the mesh instead (:func:`fit_windows`).  Measured with them:  The
 stress-based fits (T, c1) need r >= 1e-2 L: closer in, the discrete stresses carry
 the pollution of the innermost elements (T moved by 0.1-0.3 G eps_inf between orders 5
 and 7 on [1e-3, 1e-2] L).  mu converges much faster than the stresses, and the mu
