@@ -620,7 +620,7 @@ SPREAD_FACTOR = 2.0
 """The error bar is this times the spread over the neighbouring windows.  The fitted values
 drift monotonically as the window moves away from the polluted tip elements, each step
 of :data:`SHIFT` smaller than the one before by a ratio q (measured at Pe = 10, order 5,
-windows starting at 3, 9, 27, 81 s0: q = 0.44, 0.67 for c1; 0.14, 1.0 for T): the error
+windows starting at 3, 9, 27, 81 s0: q = 0.44, 0.69 for c1; 0.14, 0.10 for T): the error
 left after the base window, a geometric tail, is q/(1 - q) <= 2 times the last step for
 q <= 2/3.  The coverage is measured by ``benchmarks/tip_fit_errors.py`` (README)."""
 

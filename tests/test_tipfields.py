@@ -483,3 +483,36 @@ def test_unresolved_is_null_and_flagged_in_json_and_unresolved_in_text(capsys):
     text = capsys.readouterr().out
     assert "T/(G eps_inf) = unresolved" in text and "Omega c1/eps_inf = unresolved" in text
     assert re.search(r"kappa = 2\.9\d{3} \+- \d\.\de-0[23];", text), text
+
+
+def test_fit_windows_follow_the_mesh_and_the_asymptotic_region():
+    """The windows scale with the innermost element size s0, stop at min(0.1 L, tip_size),
+    and a mesh too coarse for a window and its neighbour leaves the parameter unresolved."""
+    result, tip = solved(10.0)
+    s0 = tf.innermost_element_size(result)
+    disc = result.discretization
+    assert disc.tip_size * disc.tip_factor ** 7 < s0 < disc.tip_size * disc.tip_factor ** 5  # 6 levels
+    L = 0.1
+    base, others, ok = tf.fit_windows(result, "mu", tip_element=s0)
+    assert ok and base == pytest.approx((2.5 * s0, 25 * s0)) and others[0] == pytest.approx((7.5 * s0, 75 * s0))
+    assert (tip.kappa.r_min, tip.kappa.r_max) == pytest.approx(base)
+    base, others, ok = tf.fit_windows(result, "opening", tip_element=s0)
+    assert ok and base == pytest.approx((0.1 * L / 10, 0.1 * L)) and others[0][0] >= 2 * s0
+    half = tf.fit_windows(result, "mu", tip_element=s0 / 2)[0]
+    assert half == pytest.approx((1.25 * s0, 12.5 * s0))  # a deeper grading moves mu inward
+    assert not tf.fit_windows(result, "mu", tip_element=1e-3)[2]  # 75 s0 > 0.1 L
+    assert not tf.fit_windows(result, "T", tip_element=2e-4)[2]  # 5 s0 > r_hi / 30
+    base, _, _ = tf.fit_windows(result, "T", cohesive_length=1e-5, tip_element=s0)
+    assert base[0] >= 10 * 1e-5  # and outside a cohesive zone
+
+
+def test_error_bar_marks_what_it_cannot_bound():
+    fit = tf.Fit(1.0, 1e-3, 1e-3, 1e-2, 10, bound=0.01)
+    near, far = tf.Fit(1.02, 0, 0, 0, 1), tf.Fit(1.5, 0, 0, 0, 1)
+    good = tf.error_bar([fit, near], ok=True, threshold=0.1)
+    assert good.resolved and good.value == 1.0 and good.error == pytest.approx(tf.SPREAD_FACTOR * 0.02)
+    assert tf.error_bar([fit, tf.Fit(1.001, 0, 0, 0, 1)], ok=True, threshold=0.1).error == 0.01  # the bound
+    bad = tf.error_bar([fit, far], ok=True, threshold=0.1)
+    assert not bad.resolved and math.isnan(bad.value) and bad.fitted == 1.0
+    assert not tf.error_bar([fit, near], ok=False, threshold=0.1).resolved
+    assert not tf.error_bar([fit], ok=True, threshold=0.1).resolved  # no neighbour, no bar
