@@ -340,7 +340,8 @@ def _text_summary(result, output) -> str:
     if result.delta_tip_norm is not None:
         lines += [
             f"  zone     : {p.zone}, l_c/h = {p.cohesive_length:g}; delta_f/(h eps_inf) = "
-            f"{result.delta_tip_norm:.6f}; J* from the tip opening, domain J*/J_e = "
+            f"{result.delta_tip_norm:.6f} (g = delta_f/(2 h eps_inf) = {result.g:.6f}, (6.7)); "
+            f"J* from the tip opening, domain J*/J_e = "
             f"{result.J_domain_over_Je:.6f}; Newton iterations {result.newton_iterations}",
         ]
     lines += [

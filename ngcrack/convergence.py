@@ -107,7 +107,8 @@ class ConvergenceTable:
 
     ``error`` is |J*_i - J*_last|/J_e against the finest (last) entry (0 there);
     ``difference`` is |J*_i - J*_{i-1}|/J_e (NaN for the first).  ``KI_over_Ke`` and
-    ``delta_tip_norm`` (NaN without a cohesive zone) are the other results;
+    ``delta_tip_norm`` (NaN without a cohesive zone) are the other results, with
+    :attr:`g` = delta_tip_norm/2 = delta_f/(2 h eps_inf), the paper's (6.7), on the strip;
     ``J_spread`` the path dependence of each; ``wall_s`` the solve time.
     """
 
@@ -129,7 +130,7 @@ class ConvergenceTable:
     delta_error: np.ndarray = field(init=False)
 
     COLUMNS = ("study", "parameter", "value", "order", "ndof", "wall_s", "J_over_Je", "difference",
-               "error", "J_spread", "KI_over_Ke", "KI_error", "delta_tip_norm", "delta_error")
+               "error", "J_spread", "KI_over_Ke", "KI_error", "delta_tip_norm", "delta_error", "g")
 
     def __post_init__(self):
         j = np.asarray(self.J_over_Je, dtype=float)
@@ -140,6 +141,15 @@ class ConvergenceTable:
         d = np.asarray(self.delta_tip_norm, dtype=float)
         self.delta_error = np.abs(d - d[-1]) if len(d) else d.copy()
 
+    @property
+    def g(self) -> np.ndarray:
+        """delta_f/(2 h eps_inf), the paper's g of (6.7) (NaN without a zone and for the
+        crack-tip model, whose opening is normalised by K_e)."""
+        d = np.asarray(self.delta_tip_norm, dtype=float)
+        if getattr(self.problem, "model", "strip") != "strip":
+            return np.full_like(d, np.nan)
+        return 0.5 * d
+
     def rows(self) -> list[dict]:
         """One flat dict per entry (the CSV columns; NaN as ``None``)."""
         out = []
@@ -147,7 +157,7 @@ class ConvergenceTable:
             row = {"study": self.study, "parameter": self.parameter, "value": _py(self.values[i]),
                    "order": int(self.orders[i]), "ndof": int(self.ndof[i])}
             for name in ("wall_s", "J_over_Je", "difference", "error", "J_spread", "KI_over_Ke",
-                         "KI_error", "delta_tip_norm", "delta_error"):
+                         "KI_error", "delta_tip_norm", "delta_error", "g"):
                 v = float(getattr(self, name)[i])
                 row[name] = None if not math.isfinite(v) else v
             out.append(row)
@@ -188,7 +198,8 @@ class ConvergenceTable:
                     h5.attrs["discretization"] = json.dumps(self.discretization.to_dict(), sort_keys=True)
                 g = h5.create_group("convergence")
                 for name in ("values", "orders", "ndof", "wall_s", "J_over_Je", "difference", "error",
-                             "J_spread", "KI_over_Ke", "KI_error", "delta_tip_norm", "delta_error"):
+                             "J_spread", "KI_over_Ke", "KI_error", "delta_tip_norm", "delta_error",
+                             "g"):
                     g.create_dataset(name, data=np.asarray(getattr(self, name)))
             os.replace(tmp, path)
         except BaseException:

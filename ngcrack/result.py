@@ -91,8 +91,11 @@ class Result:
     ``jintegral_radii``; with one J*_tip from the tip opening (5.8), (5.10), and
     the domain integral with the zone terms of (5.7), (5.9) is ``J_domain_over_Je``
     (an independent check).  ``J_domains`` are the domain values, ``J_spread`` is
-    (max - min)/|mean| over them, the path dependence.  ``delta_tip_norm`` is
-    delta_f/(h eps_inf) with a zone.  ``flags`` lists failed plausibility checks (empty when all
+    (max - min)/|mean| over them, the path dependence.  With a cohesive zone the tip
+    opening delta_f is reported twice: ``delta_tip_norm`` = delta_f/(h eps_inf) on the strip
+    (delta_f/(K_e sqrt(l_c)/G) in the crack-tip model), and :attr:`g` = delta_f/(2 h eps_inf),
+    the paper's g of (6.7), delta_f = 2 h eps_inf g(Pe, l_c/h, eps_inf, nu) (strip only: the
+    crack-tip model has no h).  ``flags`` lists failed plausibility checks (empty when all
     passed), each ``"code: text"`` with a code of :data:`ngcrack.checks.FLAGS`; ``diagnostics`` holds solver details.  ``J_error`` is the a-posteriori error
     bar of J*/J_e when one was asked for (:func:`ngcrack.convergence.estimate_error`:
     3 |J*(p+1, deeper tip grading) - J*(p)|/J_e), else ``None``.
@@ -124,6 +127,15 @@ class Result:
         return state
 
     @property
+    def g(self) -> float | None:
+        """The paper's g = delta_f/(2 h eps_inf) of (6.7), i.e. ``delta_tip_norm / 2``, on the
+        strip with a cohesive zone; ``None`` without a zone and for the crack-tip model
+        (whose opening is normalised by K_e, not by h eps_inf)."""
+        if self.delta_tip_norm is None or getattr(self.problem, "model", None) != "strip":
+            return None
+        return 0.5 * self.delta_tip_norm
+
+    @property
     def wall_s(self) -> float:
         return self.timings.get("wall_s", float("nan"))
 
@@ -144,7 +156,8 @@ class Result:
         out.update({
             "J_over_Je": self.J_over_Je,
             "J_domain_over_Je": self.J_over_Je if self.J_domain_over_Je is None else self.J_domain_over_Je,
-            "delta_tip_norm": self.delta_tip_norm,
+            "delta_tip_norm": self.delta_tip_norm,  # delta_f/(h eps_inf) (tip model: by K_e)
+            "g": self.g,  # delta_f/(2 h eps_inf), the paper's (6.7)
             "newton_iterations": self.newton_iterations,
             "J_error": self.J_error,
             "KI_over_Ke": self.KI_over_Ke,

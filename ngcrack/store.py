@@ -10,7 +10,10 @@ Layout (``format = "ngcrack-result"``, ``format_version = 1``)::
                      the JSON), ``tip_levels_resolved``
     /scalars         J_over_Je, KI_over_Ke, J_spread, ndof; subgroup ``timings``;
                      attributes ``flags`` and ``diagnostics`` (JSON); optional scalars
-                     J_domain_over_Je, delta_tip_norm, newton_iterations (cohesive
+                     J_domain_over_Je, delta_tip_norm (delta_f/(h eps_inf); crack-tip
+                     model: delta_f/(K_e sqrt(l_c)/G)), g (delta_f/(2 h eps_inf), the
+                     paper's (6.7), strip only; derived from delta_tip_norm, written for
+                     readers of the file, not read back), newton_iterations (cohesive
                      zone) and J_error (the error bar of ``--error-estimate``)
     /jintegral       radii, J_over_Je (one value per J* domain)
     /profiles        x1, opening, sigma22, mu (attribute ``normalisation``)
@@ -210,6 +213,8 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
     for key, kind in _OPTIONAL_SCALARS.items():
         if getattr(result, key, None) is not None:
             s.create_dataset(key, data=kind(getattr(result, key)))
+    if result.g is not None:  # derived (Result.g); for readers of the file, not read back
+        s.create_dataset("g", data=float(result.g))
     s.create_dataset("ndof", data=int(result.ndof))
     t = s.create_group("timings", track_order=True)
     for key, value in result.timings.items():

@@ -21,7 +21,7 @@ about 6e-5.  The measured accuracy is stated in :data:`ACCURACY` and checked by
 ``tests/test_toughness.py`` (an off-grid point against a direct solve).
 
 With the cohesive zone (Section 5) Lambda = J*_tip/J_e and the tip opening
-g = delta_f/(h eps_inf) (6.7) depend on (Pe, eps_inf, l_c/h, nu) (5.12): :class:`ZoneTable`
+delta_f/(h eps_inf) = 2 g, g of the paper's (6.7), depend on (Pe, eps_inf, l_c/h, nu) (5.12): :class:`ZoneTable`
 holds them per face case at nu = 0.2414 in plane stress (:data:`ZONE_GRIDS`), in
 ``ngcrack/data/lambda_zone_stress_<faces>.npz``, with the accuracy :data:`ZONE_ACCURACY`
 measured by ``benchmarks/zone_table.py``.  Generate::
@@ -252,7 +252,8 @@ ZONE_STRAIN = 1e-3
 """The applied strain of the linear (impermeable) zone table's solves."""
 
 ZONE_ACCURACY = {"immersed": 5e-3, "not-immersed": 5e-5}
-"""Stated relative accuracy of the interpolated zone tables (Lambda and the tip opening g),
+"""Stated relative accuracy of the interpolated zone tables (Lambda and the tip opening g of
+(6.7); relative errors of g and of delta_f/(h eps_inf) = 2 g are the same),
 per face case.
 
 Measured (``benchmarks/zone_table.py``, ``benchmarks/results/zone_table_<faces>.csv``)
@@ -280,12 +281,14 @@ ZONE_AXES = ("Pe", "lc", "strain")
 
 
 class ZoneTable:
-    """Lambda = J*_tip/J_e and g = delta_f/(h eps_inf) with the paper's cohesive zone, at one
-    Poisson ratio and face case, interpolated over (Pe, l_c/h[, eps_inf]).
+    """Lambda = J*_tip/J_e and the tip opening delta_f/(h eps_inf) = 2 g (g of (6.7)) with the
+    paper's cohesive zone, at one Poisson ratio and face case, interpolated over (Pe, l_c/h[,
+    eps_inf]).  The opening is stored and returned in the ``delta_tip_norm`` normalisation
+    (the data files' key ``delta_tip_norm``), not as g.
 
     Interpolation: a tensor-product cubic spline (not-a-knot, scipy's
     ``RegularGridInterpolator(method="cubic")``, fitted by a direct sparse solve) of ln Lambda
-    and ln g in log10 of every axis;
+    and ln delta_tip_norm in log10 of every axis;
     Lambda falls by two decades across l_c/l_ss = (l_c/h) Pe ~ 1, which the logarithm keeps
     smooth.  :meth:`covers` says where the table holds; outside it the strip is solved.
     """
@@ -342,7 +345,8 @@ class ZoneTable:
         return np.array(pts)
 
     def __call__(self, peclet, strain, lc_over_h) -> tuple[float, float]:
-        """``(Lambda, g)`` at one point inside the table (``ValueError`` outside)."""
+        """``(Lambda, delta_f/(h eps_inf))`` at one point inside the table (``ValueError``
+        outside); the paper's g (6.7) is half the second."""
         if not self.covers(peclet, strain, lc_over_h, self.poisson_ratio):
             raise ValueError(f"(Pe = {peclet:g}, eps_inf = {strain:g}, l_c/h = {lc_over_h:g}) is outside "
                              f"the {self.faces} zone table ({self.describe()})")
@@ -351,17 +355,18 @@ class ZoneTable:
                 float(np.exp(self._interp["delta_tip_norm"](x)[0])))
 
     def opening_range(self, peclet, strain) -> tuple[float, float]:
-        """g = delta_f/(h eps_inf) at the table's smallest and largest l_c/h."""
+        """delta_f/(h eps_inf) (= 2 g) at the table's smallest and largest l_c/h."""
         lo, hi = self.range("lc")
         return self(peclet, strain, lo)[1], self(peclet, strain, hi)[1]
 
     def cohesive_length(self, peclet, strain, opening_norm) -> float | None:
-        """The l_c/h whose g = delta_f/(h eps_inf) is ``opening_norm`` (6.7), inverted on the
-        table (g grows with l_c, Fig. 14); ``None`` when it lies outside the table's l_c/h."""
+        """The l_c/h whose delta_f/(h eps_inf) (= 2 g, (6.7)) is ``opening_norm``, inverted on
+        the table (the opening grows with l_c, Fig. 14); ``None`` when it lies outside the
+        table's l_c/h."""
         from scipy.optimize import brentq
 
-        g_lo, g_hi = self.opening_range(peclet, strain)
-        if not g_lo <= opening_norm <= g_hi:
+        lowest, highest = self.opening_range(peclet, strain)
+        if not lowest <= opening_norm <= highest:
             return None
         lo, hi = (np.log10(v) for v in self.range("lc"))
         target = np.log(opening_norm)

@@ -11,10 +11,13 @@ means J* = Gamma_ss, the intrinsic toughness, so (6.6)
 with Lambda = J*/J_e of the strip without a cohesive zone, read from the shipped tables
 (:mod:`ngcrack.tables`).  With a cohesive zone (Section 5) Lambda also depends on
 eps_inf and l_c/h (5.12); a measured crack-tip opening delta_f fixes l_c/h through
-(6.7), delta_f = h eps_inf g(Pe, eps_inf, l_c/h, nu), g = ``Result.delta_tip_norm``,
-and then (6.8) Gamma_ss = k delta_f^2/2 = G delta_f^2/(2 l_c).  Zone tables
+(6.7), delta_f = 2 h eps_inf g(Pe, eps_inf, l_c/h, nu), i.e. delta_f/(h eps_inf) = 2 g =
+``Result.delta_tip_norm`` (``Result.g`` is g itself), and then (6.8) Gamma_ss = k delta_f^2/2 =
+G delta_f^2/(2 l_c).  The functions below take and return the opening as
+delta_f/(h eps_inf) (``opening_norm``, the ``delta_tip_norm`` normalisation); the rows of
+:func:`intrinsic_toughness` and :func:`predict` also carry ``g``.  Zone tables
 (:func:`ngcrack.tables.zone_table`, plane stress, nu = 0.2414, Pe 1e2-1e7, l_c/h
-1e-6-1e-2, eps_inf 1e-4-0.1) give Lambda and g in milliseconds; outside them a row is
+1e-6-1e-2, eps_inf 1e-4-0.1) give Lambda and the opening in milliseconds; outside them a row is
 solved with the strip model directly (a few nonlinear solves, seconds to a minute).
 
 :func:`predict` runs the other way (Fig. 15b): for a toughness Gamma_ss(adot) it gives
@@ -130,12 +133,17 @@ def _zone_table(faces, condition):
 @dataclass(frozen=True)
 class ZoneResponse:
     """The strip with the paper's cohesive zone at one (Pe, eps_inf, l_c/h, nu):
-    ``Lambda`` = J*_tip/J_e, ``opening_norm`` = delta_f/(h eps_inf) (6.7) and where they
-    came from, ``"table"`` (:func:`ngcrack.tables.zone_table`) or ``"solve"``."""
+    ``Lambda`` = J*_tip/J_e, ``opening_norm`` = delta_f/(h eps_inf) = 2 g (6.7) and where
+    they came from, ``"table"`` (:func:`ngcrack.tables.zone_table`) or ``"solve"``."""
 
     Lambda: float
     opening_norm: float
     source: str
+
+    @property
+    def g(self) -> float:
+        """The paper's g = delta_f/(2 h eps_inf) of (6.7)."""
+        return 0.5 * self.opening_norm
 
 
 def zone_response(peclet, strain, lc_over_h, poisson_ratio, *, faces, condition,
@@ -144,8 +152,8 @@ def zone_response(peclet, strain, lc_over_h, poisson_ratio, *, faces, condition,
     where it covers the point (seconds for a whole data file), else by a direct solve."""
     table = _zone_table(faces, condition) if use_table else None
     if table is not None and table.covers(peclet, strain, lc_over_h, poisson_ratio):
-        lam, g = table(peclet, strain, lc_over_h)
-        return ZoneResponse(lam, g, "table")
+        lam, opening = table(peclet, strain, lc_over_h)
+        return ZoneResponse(lam, opening, "table")
     result = _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition)
     return ZoneResponse(result.J_over_Je, result.delta_tip_norm, "solve")
 
@@ -168,9 +176,10 @@ def fit_cohesive_length(peclet, strain, opening_norm, poisson_ratio, *, faces, c
     """Invert (6.7): the l_c/h whose strip gives delta_f/(h eps_inf) = ``opening_norm``.
 
     Inside the zone table (Pe, eps_inf and the opening within its range): a root of the
-    interpolated g(l_c/h) (milliseconds).  Otherwise by direct solves: starts from the
+    interpolated opening(l_c/h) (milliseconds).  Otherwise by direct solves: starts from the
     small-zone estimate delta_f = sqrt(2 l_c J*/G) with J* = J_e Lambda (no zone), i.e.
-    l_c/h = g^2 / (8 Lambda), then iterates the secant method in (ln l_c, ln g) (g grows
+    l_c/h = o^2 / (8 Lambda) with o = ``opening_norm`` = delta_f/(h eps_inf) = 2 g, then
+    iterates the secant method in (ln l_c, ln o) (the opening grows
     with l_c, Fig. 14; about sqrt(l_c) for small zones).  Returns ``(l_c/h, response)``
     with Lambda = J*_tip/J_e at that l_c/h; ``ValueError`` when no l_c/h in
     :data:`LC_RANGE` fits.
@@ -179,20 +188,20 @@ def fit_cohesive_length(peclet, strain, opening_norm, poisson_ratio, *, faces, c
     if table is not None and table.covers(peclet, strain, table.range("lc")[0], poisson_ratio):
         lc = table.cohesive_length(peclet, strain, opening_norm)
         if lc is not None:
-            lam, g = table(peclet, strain, lc)
-            return lc, ZoneResponse(lam, g, "table")
+            lam, opening = table(peclet, strain, lc)
+            return lc, ZoneResponse(lam, opening, "table")
     lam, _ = lambda_no_zone(peclet, poisson_ratio, faces=faces, condition=condition)
     x = math.log(min(max(opening_norm ** 2 / (8.0 * float(lam[0])), LC_RANGE[0]), LC_RANGE[1]))
     target = math.log(opening_norm)
     history = []
     for _ in range(maxit):
         result = _zone_solve(peclet, strain, math.exp(x), poisson_ratio, faces, condition)
-        g = result.delta_tip_norm
-        if g is None or not g > 0:
+        opening = result.delta_tip_norm
+        if opening is None or not opening > 0:
             raise ValueError(f"the strip with l_c/h = {math.exp(x):.3g} gave no tip opening")
-        y = math.log(g)
+        y = math.log(opening)
         if abs(y - target) < rtol:
-            return math.exp(x), ZoneResponse(result.J_over_Je, g, "solve")
+            return math.exp(x), ZoneResponse(result.J_over_Je, opening, "solve")
         history.append((x, y))
         if len(history) >= 2 and history[-1][1] != history[-2][1]:
             (x0, y0), (x1, y1) = history[-2], history[-1]
@@ -238,7 +247,9 @@ def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "i
     openings but with the material's ``cohesive_length``: Gamma_ss = J_e Lambda(Pe, eps_inf,
     l_c/h, nu) from the zone table (:func:`ngcrack.tables.zone_table`) or, outside it
     (``use_table=False``: always), by a direct solve.  ``rows`` numbers the measurements in
-    error messages (default 1, 2, ...).  Each row's ``source`` says which.
+    error messages (default 1, 2, ...).  Each row's ``source`` says which.  ``g`` is the
+    paper's g = delta_f/(2 h eps_inf) (6.7): measured with ``tip_opening``, the model's with a
+    material cohesive length, ``None`` without a zone.
     """
     check_choice("faces", faces, FACES)
     ms = list(measurements)
@@ -258,24 +269,26 @@ def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "i
                "Lambda_no_zone": float(lam0[i])}
         if m.tip_opening is None and experiment.material.cohesive_length is None:
             row.update({"Lambda": float(lam0[i]), "toughness": J_e * float(lam0[i]),
-                        "lc_over_h": None, "cohesive_length": None, "source": str(sources[i])})
+                        "lc_over_h": None, "cohesive_length": None, "source": str(sources[i]),
+                        "g": None})
         elif m.tip_opening is not None:
-            g = m.tip_opening / (h * m.applied_strain)
+            opening = m.tip_opening / (h * m.applied_strain)  # delta_f/(h eps_inf) = 2 g
             try:
-                lc, response = fit_cohesive_length(float(pe[i]), m.applied_strain, g, nu,
+                lc, response = fit_cohesive_length(float(pe[i]), m.applied_strain, opening, nu,
                                                    faces=faces, condition=cond, use_table=use_table)
             except ValueError as exc:
                 raise ValueError(f"{_where(rows[i])}, column tip_opening: {exc}") from None
             gamma = G * m.tip_opening ** 2 / (2.0 * lc * h)  # (6.8), k = G/l_c
             row.update({"Lambda": gamma / J_e, "toughness": gamma, "lc_over_h": lc,
                         "cohesive_length": lc * h, "source": f"{response.source} (6.7)",
-                        "Lambda_check": response.Lambda})
+                        "Lambda_check": response.Lambda, "g": 0.5 * opening})
         else:
             lc = experiment.lc_over_h()
             response = zone_response(float(pe[i]), m.applied_strain, lc, nu, faces=faces,
                                      condition=cond, use_table=use_table)
             row.update({"Lambda": response.Lambda, "toughness": J_e * response.Lambda,
-                        "lc_over_h": lc, "cohesive_length": lc * h, "source": response.source})
+                        "lc_over_h": lc, "cohesive_length": lc * h, "source": response.source,
+                        "g": response.g})
         out.append(row)
     return out
 
@@ -319,6 +332,8 @@ def predict(experiment: Experiment, toughness: ToughnessTable, speeds, *, faces:
     until J* = Gamma_ss to 1e-6 (1e-4 by direct solves; Lambda depends on eps_inf there,
     Fig. 15a), from the zone
     table where it covers the point, else by direct solves (``use_table=False``: always).
+    With a zone each row's ``g`` is the paper's g = delta_f/(2 h eps_inf) (6.7) of that steady
+    state (``None`` without one).
     """
     check_choice("faces", faces, FACES)
     nu, cond = experiment.material.poisson_ratio, experiment.condition
@@ -329,6 +344,7 @@ def predict(experiment: Experiment, toughness: ToughnessTable, speeds, *, faces:
             raise ValueError(f"speed {index}: {speed!r} must be a finite speed > 0 (m/s)")
         pe = experiment.peclet(speed)
         gamma = toughness(speed)
+        opening_g = None
         if lc is None:
             lam_all, sources = lambda_no_zone([pe * math.exp(-step), pe, pe * math.exp(step)], nu,
                                               faces=faces, condition=cond)
@@ -357,6 +373,7 @@ def predict(experiment: Experiment, toughness: ToughnessTable, speeds, *, faces:
             lam_lo, lam_hi = zone(pe * math.exp(-step), strain).Lambda, zone(pe * math.exp(step), strain).Lambda
             dlnJ = (math.log(lam_hi) - math.log(lam_lo)) / (2 * step)
             source = response.source
+            opening_g = response.g
         margin = dlnJ - toughness.dlog(speed)
         neutral = NEUTRAL_SLOPE
         if lc is not None and source == "table":  # the zone tables' slope is coarser (measured)
@@ -366,7 +383,8 @@ def predict(experiment: Experiment, toughness: ToughnessTable, speeds, *, faces:
         state = "neutral" if abs(margin) < neutral else ("stable" if margin < 0 else "unstable")
         row = {"crack_speed": speed, "peclet": pe, "toughness": gamma, "Lambda": lam,
                "applied_strain": strain, "J_e": J_e, "dlnJ_dlnv": dlnJ,
-               "dlnGamma_dlnv": toughness.dlog(speed), "stability": state, "source": source}
+               "dlnGamma_dlnv": toughness.dlog(speed), "stability": state, "source": source,
+               "g": opening_g}
         if strain > MAX_STRAIN:
             row["warning"] = (f"applied strain {strain:.3g} exceeds {MAX_STRAIN:g}: beyond the reach "
                               "of the linear theory")

@@ -24,9 +24,12 @@ TOUGHNESS_COLUMNS = ("crack_speed", "toughness")
 
 CSV_COLUMNS = ("crack_speed", "applied_strain", "tip_opening", "peclet", "diffusion_length",
                "Lambda", "Lambda_no_zone", "J_e", "toughness", "lc_over_h", "cohesive_length",
-               "source")
+               "source", "g")
+"""Columns of ``toughness --output``; ``g`` = delta_f/(2 h eps_inf), the paper's (6.7) (empty
+without a cohesive zone)."""
 PREDICT_COLUMNS = ("crack_speed", "peclet", "toughness", "Lambda", "applied_strain", "J_e",
-                   "dlnJ_dlnv", "dlnGamma_dlnv", "stability", "source")
+                   "dlnJ_dlnv", "dlnGamma_dlnv", "stability", "source", "g")
+"""Columns of ``predict --output`` (``g``: the tip opening of the steady state, with a zone)."""
 
 
 class _Bad(Exception):

@@ -172,3 +172,32 @@ def test_order_convergence_of_the_tip_opening_pe1e4():
     assert abs(r[5].J_over_Je - r[4].J_over_Je) < 5e-5
     for p in (5, 6):
         assert abs(r[p].J_over_Je - r[p].J_domain_over_Je) < 1e-5
+
+
+def test_g_is_the_papers_opening_in_json_and_result_file(tmp_path, capsys):
+    """(6.7): delta_f = 2 h eps_inf g.  With the impermeable zone J*_tip = k delta_f^2/2 (5.10),
+    k = G/l_c, J_e = 4 G eps_inf^2 h, so g = sqrt(2 (l_c/h) J*_tip/J_e) exactly: a factor 2
+    wrong in g (the key ``delta_tip_norm`` is 2g) fails by 100 %.  The same g in
+    ``ngcrack run --json``, the HDF5 result file (/scalars/g) and ``Result.g``."""
+    import json
+
+    import h5py
+
+    from ngcrack.cli import main
+
+    lc = 1e-3
+    path = tmp_path / "zone.h5"
+    rc = main(["run", "--Pe", "10", "--faces", "not-immersed", "--lc", str(lc), "--order", "2",
+               "--json", "-q", "--no-tip-fields", "-o", str(path)])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    obj = json.loads(out)
+    assert obj["g"] == pytest.approx(np.sqrt(2.0 * lc * obj["J_over_Je"]), rel=1e-9)
+    assert obj["delta_tip_norm"] == pytest.approx(2.0 * obj["g"], rel=1e-12)
+    with h5py.File(path, "r") as h5:
+        assert float(h5["scalars/g"][()]) == obj["g"]
+    assert nc.load_result(path).g == obj["g"]
+    # without a zone there is no opening: null, not 0
+    rc = main(["run", "--Pe", "10", "--order", "1", "--json", "-q", "--no-tip-fields"])
+    out, _ = capsys.readouterr()
+    assert rc == 0 and json.loads(out)["g"] is None

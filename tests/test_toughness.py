@@ -199,6 +199,8 @@ def test_round_trip_with_zone(faces, gamma, gel, zone_gel, tmp_path, capsys):
     truth = [f.J_over_Je * e.applied_J(s) for f, s in zip(forward, strains)]  # J*_tip = Gamma_ss
     for t, v in zip(truth, SPEEDS):  # predict's strains hold J*_tip at Gamma_ss to the table's accuracy
         assert t == pytest.approx(gamma(v), rel=acc)
+    for r, f in zip(predicted, forward):  # g of (6.7), from the table, against the direct solves
+        assert r["g"] == pytest.approx(f.g, rel=acc)
     openings = [f.delta_tip_norm * H * s for f, s in zip(forward, strains)]
     # from openings the table's error in g is amplified by 1/(d ln g/d ln l_c) (l_c from (6.7),
     # Gamma_ss = G delta_f^2/(2 l_c)); the slope, from the table, is 0.5 for small zones
@@ -214,7 +216,9 @@ def test_round_trip_with_zone(faces, gamma, gel, zone_gel, tmp_path, capsys):
         out, err = capsys.readouterr()
         assert rc == 0, err
         rows = json.loads(out)
-        for row, t, tol in zip(rows, truth, tols):
+        for row, t, tol, f in zip(rows, truth, tols, forward):
+            # g = delta_f/(2 h eps_inf) (6.7): measured (from the openings) or the table's
+            assert row["g"] == pytest.approx(f.g, rel=1e-6 if material is gel else acc)
             assert row["source"] in ("table", "table (6.7)")
             assert row["toughness"] == pytest.approx(t, rel=1e-2)
             assert row["toughness"] == pytest.approx(t, rel=tol)
