@@ -1,4 +1,4 @@
-"""The strip length as part of the discretisation error (issue: a = 10 max(h, l_ss) is not enough).
+"""The strip length as part of the discretisation error (a = 10 max(h, l_ss) is not enough).
 
 J*/J_e against the half-length a = L max(h, l_ss) for L = 10 ... 320 at Pe = 1e-2, 1
 and 1e2, both face cases, plane stress, default order and mesh.  The reference is the

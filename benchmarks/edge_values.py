@@ -1,5 +1,5 @@
 """Edge values of the inputs: does ``ngcrack run`` give a correct, finite, checked result, or
-refuse with the reason?  (issue 10; the README's "Reliability" table)
+refuse with the reason?  (the README's "Reliability" table)
 
 Each case runs the command line in a subprocess (``ngcrack run --json ...``, a timeout of
 ``--timeout`` s) and records the exit status, J*/J_e, the spread of J* over its domains, the

@@ -251,6 +251,17 @@ def _check_solver_and_output(args, disc) -> None:
             check_writable(args.output)
         except ValueError as exc:
             raise InputError(f"--output = {args.output!r} cannot be written: {exc}") from None
+    if getattr(args, "vtk", None) is not None:  # like --output: no folders are created
+        from pathlib import Path
+
+        from .store import check_writable
+
+        stem = Path(args.vtk)
+        stem = stem.with_suffix("") if stem.suffix == ".vtu" else stem
+        try:
+            check_writable(stem.with_name(stem.name + ".vtu"))
+        except ValueError as exc:
+            raise InputError(f"--vtk = {args.vtk!r} cannot be written: {exc}") from None
 
 
 def _build_tip(args):

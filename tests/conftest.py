@@ -56,7 +56,7 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(skip)
 
 
-# -- reliability figures (issue 10): inputs tried, faults injected, results lost ---------------
+# -- reliability figures: inputs tried, faults injected, results lost ---------------
 _RELIABILITY: dict[str, int] = {}
 
 
@@ -71,7 +71,7 @@ def reliability():
 def pytest_terminal_summary(terminalreporter):
     if not _RELIABILITY:
         return
-    terminalreporter.section("reliability (issue 10)")
+    terminalreporter.section("reliability: inputs tried, faults injected, results lost")
     for name in sorted(_RELIABILITY):
         terminalreporter.write_line(f"{name}: {_RELIABILITY[name]}")
     target = os.environ.get("NGCRACK_RELIABILITY_REPORT")

@@ -56,7 +56,7 @@ def test_not_immersed_approaches_the_applied_energy_release_rate():
         r = solve(1e3, "not-immersed", lc=lc)
         ja = 1.0 / (1.0 + 2.0 * lc)
         gaps.append((ja - r.J_over_Je) / ja)
-    assert 0 < gaps[0] < 0.015       # measured 1.0 % (issue: "1 % below it at l_c/h = 0.1")
+    assert 0 < gaps[0] < 0.015       # measured 1.0 % (Fig. 13b: about 1 % below J_a at l_c/h = 0.1)
     assert 0 < gaps[1] < 0.003       # measured 0.15 %
     assert gaps[1] < gaps[0] / 3
 
@@ -160,7 +160,7 @@ def test_zone_discretisation_defaults():
 
 @pytest.mark.slow
 def test_order_convergence_of_the_tip_opening_pe1e4():
-    """Issue 3: at Pe = 1e4, immersed, l_c/h = 1e-5, successive orders of J*_tip (from the
+    """Convergence of the zone in the order: at Pe = 1e4, immersed, l_c/h = 1e-5, successive orders of J*_tip (from the
     opening, (5.8)) within 1e-5 by order 5.  Measured on the default discretisation
     (displacement order p + 2, crack-face and ligament layers): J*_tip/J_e 0.78511716,
     0.78509728, 0.78509700 at p = 4, 5, 6 (steps 2.0e-5, 2.7e-7); with the displacement

@@ -1,4 +1,4 @@
-"""Issue 10: kill ``ngcrack run --output`` and ``ngcrack sweep --store`` at random moments with
+"""Kill ``ngcrack run --output`` and ``ngcrack sweep --store`` at random moments with
 SIGKILL, SIGTERM and SIGINT (seeded random delays), then read everything back.
 
 ``run``: the result file is replaced atomically, so after any kill it holds either the

@@ -1,4 +1,4 @@
-"""Issue 10: checks after every solve (by fault injection), the range table, API types, and
+"""Reliability: checks after every solve (by fault injection), the range table, API types, and
 files that are not what they claim (truncated, empty, foreign, newer, not HDF5).
 
 Each injected fault is counted in the ``reliability`` tally (printed at the end of the run).

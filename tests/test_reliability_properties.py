@@ -1,4 +1,4 @@
-"""Issue 10: property-based tests (hypothesis) over command lines and API parameters.
+"""Property-based tests (hypothesis) over command lines and API parameters.
 
 The property: every input either is refused -- ``ngcrack run``/``sweep`` with exit status 2
 and one line ``ngcrack: error: ...`` naming the option, the dataclasses with a ``TypeError``

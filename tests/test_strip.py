@@ -18,7 +18,7 @@ def solve(pe, faces="immersed", condition="stress", **disc):
 
 
 # -- closed forms (formulation Section 10) ------------------------------------------------------
-# (condition, faces, Pe, limit, tolerance): tolerances as the issue states them; the measured
+# (condition, faces, Pe, limit, tolerance): tolerances as stated for the defaults; the measured
 # errors at the default discretisation are 3e-5 (slow) and below 5e-4 (fast), see README.
 CLOSED_FORMS = [
     ("stress", "immersed", 1e-3, "slow", 2e-4),        # (C.3)

@@ -82,3 +82,27 @@ def test_notebook_runs_in_quick_mode(path, kernel_path, tmp_path, monkeypatch):
                  if o.output_type == "display_data" and "image/png" in o.get("data", {}))
     assert images >= 1, f"{path.name} drew no picture"
     print(f"{path.name}: {elapsed:.1f} s, {images} pictures")
+
+
+def test_readme_figure_script_leaves_the_tracked_picture_alone(tmp_path):
+    """``make_readme_figure.py`` writes by default outside the tracked files (an ignored
+    folder), and to a named ``--output``; the README's own picture changes only when named."""
+    import importlib.util
+    import subprocess
+
+    spec = importlib.util.spec_from_file_location("make_readme_figure",
+                                                  TUTORIALS / "make_readme_figure.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    assert script.DEFAULT != script.README_FIGURE
+    rel = script.DEFAULT.relative_to(TUTORIALS.parent)
+    ignored = subprocess.run(["git", "check-ignore", "-q", str(rel)], cwd=TUTORIALS.parent)
+    if ignored.returncode == 128:
+        pytest.skip("not in a git work tree")
+    assert ignored.returncode == 0, f"{rel} is not ignored by git"
+    before = script.README_FIGURE.read_bytes()
+    out = tmp_path / "fig.png"
+    assert script.main(["--output", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 10_000
+    assert script.README_FIGURE.read_bytes() == before
+    assert script.main(["--output", str(tmp_path / "missing" / "fig.png")]) == 2

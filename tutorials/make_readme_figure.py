@@ -1,32 +1,55 @@
-"""Make tutorials/figures/first_crack.png, the README's first result.
+"""Draw the README's first result: mu, c and sigma22 near the tip at Pe = 10.
 
 The run of ``ngcrack run --Pe 10 --faces immersed`` (default discretisation): mu, c and
 sigma22 near the tip on the paper's log scale in r, with the J* domains, as
 tutorials/01_first_crack.ipynb draws them.
 
-    OPENBLAS_NUM_THREADS=1 python tutorials/make_readme_figure.py
+By default the picture goes to ``tutorials/outputs/first_crack.png`` (ignored by git), so that
+running the script does not change a tracked file.  The README's picture is regenerated
+deliberately, by naming it::
+
+    OPENBLAS_NUM_THREADS=1 python tutorials/make_readme_figure.py                # a copy to look at
+    OPENBLAS_NUM_THREADS=1 python tutorials/make_readme_figure.py --output tutorials/figures/first_crack.png
 """
 
+import argparse
+import sys
 from pathlib import Path
 
-import ngcrack as nc
+HERE = Path(__file__).resolve().parent
+DEFAULT = HERE / "outputs" / "first_crack.png"
+README_FIGURE = HERE / "figures" / "first_crack.png"
+"""The tracked picture the README shows (written only when named with ``--output``)."""
 
-OUT = Path(__file__).resolve().parent / "figures" / "first_crack.png"
 
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description="Draw the README's first result (Pe = 10, immersed).")
+    parser.add_argument("--output", "-o", metavar="FILE.png", default=str(DEFAULT),
+                        help=f"where to write the picture (default: {DEFAULT.relative_to(HERE.parent)}, "
+                             f"ignored by git; the README's is {README_FIGURE.relative_to(HERE.parent)})")
+    args = parser.parse_args(argv)
+    out = Path(args.output)
+    if out == DEFAULT:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    elif not out.resolve().parent.is_dir():
+        print(f"make_readme_figure.py: error: --output = {args.output!r}: the directory "
+              f"{out.resolve().parent} does not exist", file=sys.stderr)
+        return 2
 
-def main():
     import matplotlib
 
     matplotlib.use("Agg")
+    import ngcrack as nc
+
     result = nc.solve(nc.StripProblem(peclet=10.0, faces="immersed"))
     fig = nc.plot_tip_fields(result, n=80)
     fig.suptitle(f"ngcrack run --Pe 10 --faces immersed: J*/J_e = {result.J_over_Je:.6f} "
                  f"(spread {result.J_spread:.0e}); dashed: the J* domains r1 = 0.3, 0.5, 0.8 h",
                  fontsize=9)
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(OUT, dpi=80)
-    print(f"{OUT}: {OUT.stat().st_size // 1024} KiB")
+    fig.savefig(out, dpi=80)
+    print(f"{out}: {out.stat().st_size // 1024} KiB")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
