@@ -1,0 +1,466 @@
+"""Every number the README quotes from a run is checked against a run (or against the result
+file the run wrote), so that it cannot drift from what the code prints.
+
+How it works.  :data:`QUOTES` is a table of quotes.  Each quote is a piece of the README's text
+(a sentence, a table row) written as a template: literal text with placeholders
+``{key:format}`` where the README shows a number.  The template is searched in the
+documentation (:data:`DOCS`: README.md, and ``docs/**/*.md`` once there is a docs site), with
+any run of white space matching any other; the numbers found at the placeholders are then
+compared with ``key`` of the quote's source:
+
+- :class:`Run`: the JSON that a command line prints (``ngcrack run ... --json``, ``ngcrack
+  toughness ... --json``), run once per session and shared by every quote that names it;
+- :class:`CsvRow`, :class:`JsonFile`: a row of a CSV file or a value of a JSON file in
+  ``benchmarks/results/`` (numbers measured by a benchmark or by the test suite itself);
+- :class:`ClosedForm`: the closed forms of ``ngcrack.limits`` that the CLI prints beside a run.
+
+A quoted number passes when it equals the source's value rounded to the digits the README
+shows (half a unit of its last digit, plus the quote's ``slack`` for numbers that depend on the
+machine).  ``{key!unresolved}`` stands for the word "unresolved": the source must report the
+value as unresolved (``null``, or a fit residual ``<key>_residual`` above
+:data:`UNRESOLVED_RESIDUAL`).  ``{key!any}`` matches any number without checking it (wall
+times).  A quote that is not found in the documentation fails: delete or move the entry with
+its text, so that no entry silently checks nothing.
+
+To regenerate the quoted numbers after a change of the code (e.g. new crack-tip fits)::
+
+    OPENBLAS_NUM_THREADS=1 python tests/test_readme_numbers.py           # print every quote, current values
+    OPENBLAS_NUM_THREADS=1 python tests/test_readme_numbers.py --write   # and rewrite them in README.md
+
+A new number quoted from a run gets a new entry here.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import json
+import math
+import re
+import sys
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+DOCS = [ROOT / "README.md"]
+"""Where quotes are looked for (plus ``docs/**/*.md`` when the folder exists)."""
+
+UNRESOLVED_RESIDUAL = 0.1
+"""A crack-tip fit whose relative residual is above this is unresolved: the README states T
+resolved for residuals <= 2e-2 (Pe <= 10) and unresolved at 0.2-0.9 (Pe >= 1e3)."""
+
+NUMBER = r"[−+\-]?(?:\d+\.?\d*|\.\d+)(?:[eE][−+\-]?\d+)?"
+
+
+# -- sources ------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Run:
+    """The JSON printed by ``ngcrack ARGV --json --quiet`` (in this process); ``row`` picks an
+    object of a JSON list (``toughness``, ``predict``); ``cwd`` relative to the repository."""
+
+    argv: tuple[str, ...]
+    select: tuple[str, str] | None = None  # (key, text): the row whose key formatted :g is text
+    cwd: str = "."
+
+    def values(self) -> dict:
+        out = _run_json(self.argv, self.cwd)
+        if self.select is None:
+            return out
+        key, text = self.select
+        rows = [r for r in out if format(r[key], "g") == text]
+        if len(rows) != 1:
+            raise LookupError(f"{self.describe()}: {len(rows)} rows with {key} = {text} (need 1)")
+        return rows[0]
+
+    def describe(self) -> str:
+        return ("ngcrack " + " ".join(self.argv) + " --json"
+                + (f" (the row with {self.select[0]} = {self.select[1]})" if self.select else ""))
+
+
+@dataclass(frozen=True)
+class CsvRow:
+    """The row of a CSV file (relative to the repository) whose columns equal ``where``."""
+
+    path: str
+    where: tuple[tuple[str, str], ...]
+
+    def values(self) -> dict:
+        rows = [r for r in _csv(self.path) if all(r.get(k) == v for k, v in self.where)]
+        if len(rows) != 1:
+            raise LookupError(f"{self.path}: {len(rows)} rows with {dict(self.where)} (need 1)")
+        return {k: _maybe_float(v) for k, v in rows[0].items()}
+
+    def describe(self) -> str:
+        return f"{self.path} row {dict(self.where)}"
+
+
+@dataclass(frozen=True)
+class JsonFile:
+    """A JSON object of a file (relative to the repository), ``section`` a top-level key."""
+
+    path: str
+    section: str | None = None
+
+    def values(self) -> dict:
+        data = json.loads((ROOT / self.path).read_text())
+        return data[self.section] if self.section is not None else data
+
+    def describe(self) -> str:
+        return self.path + (f" [{self.section!r}]" if self.section else "")
+
+
+@dataclass(frozen=True)
+class ClosedForm:
+    """``ngcrack.limits.closed_form(name, nu, condition)`` for the names used as keys."""
+
+    poisson_ratio: float = 0.2414
+    condition: str = "stress"
+
+    def values(self) -> dict:
+        from ngcrack.limits import closed_form
+
+        return {name: closed_form(name, self.poisson_ratio, self.condition)
+                for name in ("J_slow", "J_fast", "KI_slow", "KI_fast")}
+
+    def describe(self) -> str:
+        return f"ngcrack.limits.closed_form(nu = {self.poisson_ratio}, plane {self.condition})"
+
+
+@lru_cache(maxsize=None)
+def _run_json_cached(argv: tuple[str, ...], cwd: str) -> str:
+    import os
+
+    from ngcrack.cli import main
+
+    buf, err = io.StringIO(), io.StringIO()
+    here = os.getcwd()
+    os.chdir(ROOT / cwd)
+    try:
+        with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(err):
+            rc = main([*argv, "--json"] + (["--quiet"] if argv[0] in ("run", "sweep", "convergence") else []))
+    finally:
+        os.chdir(here)
+    if rc != 0:
+        raise RuntimeError(f"ngcrack {' '.join(argv)} exited {rc}: {err.getvalue().strip()}")
+    return buf.getvalue()
+
+
+def _run_json(argv, cwd):
+    return json.loads(_run_json_cached(tuple(argv), cwd))
+
+
+@lru_cache(maxsize=None)
+def _csv(path: str) -> tuple[dict, ...]:
+    with open(ROOT / path, newline="") as fh:
+        return tuple(csv.DictReader(fh))
+
+
+def _maybe_float(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return text
+
+
+# -- quotes -------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Quote:
+    """A README text with placeholders ``{key:format}``, ``{key!unresolved}``, ``{key!any}``,
+    checked against ``source``; ``slack`` (absolute) is added to the rounding tolerance."""
+
+    name: str
+    template: str
+    source: object
+    slack: float = 0.0
+    minus: str = "-"  # how the README writes a minus sign ("−" in the prose tables)
+
+    def parts(self):
+        """``[(literal, None) | (key, kind, format)]`` of the template."""
+        out, pos = [], 0
+        for m in re.finditer(r"\{([A-Za-z_][A-Za-z0-9_]*)(?:!(unresolved|any)|:([^}]*))?\}", self.template):
+            out.append(("text", self.template[pos:m.start()]))
+            out.append(("value", m.group(1), m.group(2) or "number", m.group(3) or "g"))
+            pos = m.end()
+        out.append(("text", self.template[pos:]))
+        return out
+
+    def regex(self) -> re.Pattern:
+        pattern = ""
+        for part in self.parts():
+            if part[0] == "text":  # any run of white space matches any other
+                pattern += "".join(r"\s+" if t.isspace() else re.escape(t)
+                                   for t in re.split(r"(\s+)", part[1]) if t)
+            elif part[2] == "unresolved":
+                pattern += "(unresolved)"
+            else:
+                pattern += f"({NUMBER})"
+        return re.compile(pattern)
+
+    def fill(self, values: dict) -> str:
+        text = ""
+        for part in self.parts():
+            if part[0] == "text":
+                text += part[1]
+            elif part[2] == "unresolved":
+                text += "unresolved"
+            else:
+                v = values.get(part[1])
+                text += "unresolved" if v is None else format(v, part[3]).replace("-", self.minus)
+        return text
+
+
+def _doc_files() -> list[Path]:
+    docs = ROOT / "docs"
+    return DOCS + (sorted(docs.rglob("*.md")) if docs.is_dir() else [])
+
+
+def find(quote: Quote):
+    """``(path, match)`` of the quote in the documentation, or ``None``."""
+    rx = quote.regex()
+    for path in _doc_files():
+        m = rx.search(path.read_text(encoding="utf-8"))
+        if m:
+            return path, m
+    return None
+
+
+def quoted_precision(text: str) -> float:
+    """Half a unit of the last digit of a number as written (``0.8153`` -> 5e-5, ``2e-7`` ->
+    5e-8, ``21343`` -> 0.5)."""
+    t = text.replace("−", "-").lstrip("+-")
+    mantissa, _, exponent = t.lower().partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    return 0.5 * 10.0 ** (-decimals + (int(exponent) if exponent else 0))
+
+
+def unresolved(values: dict, key: str) -> bool:
+    if values.get(key) is None:
+        return True
+    base = key[:-5] if key.endswith("_norm") else key
+    residual = values.get(f"{base}_residual")
+    return residual is not None and residual > UNRESOLVED_RESIDUAL
+
+
+def check(quote: Quote) -> list[str]:
+    """What is wrong with ``quote`` (empty: it holds)."""
+    found = find(quote)
+    if found is None:
+        return [f"{quote.name}: the text is not in {', '.join(str(p.relative_to(ROOT)) for p in _doc_files())} "
+                f"(template {quote.template!r}); remove or update the entry"]
+    path, m = found
+    values = quote.source.values()
+    problems = []
+    placeholders = [p for p in quote.parts() if p[0] == "value"]
+    for (_, key, kind, fmt), text in zip(placeholders, m.groups()):
+        if kind == "any":
+            continue
+        if kind == "unresolved":
+            if not unresolved(values, key):
+                problems.append(f"{quote.name}: {key} is quoted as unresolved, but {quote.source.describe()} "
+                                f"gives {values.get(key)!r} (residual within {UNRESOLVED_RESIDUAL})")
+            continue
+        if key not in values:
+            problems.append(f"{quote.name}: {quote.source.describe()} has no key {key!r}")
+            continue
+        actual = values[key]
+        if actual is None or (key in _RESIDUAL_CHECKED and unresolved(values, key)):
+            problems.append(f"{quote.name}: {key} is quoted as {text} but {quote.source.describe()} gives "
+                            f"it as unresolved ({actual!r}, residual {values.get(key[:-5] + '_residual' if key.endswith('_norm') else key + '_residual')!r})")
+            continue
+        quoted = float(text.replace("−", "-"))
+        tol = quoted_precision(text) * (1 + 1e-9) + quote.slack
+        if not abs(quoted - float(actual)) <= tol:
+            problems.append(f"{quote.name}: {path.name} quotes {key} = {text}, {quote.source.describe()} gives "
+                            f"{format(float(actual), fmt)} ({actual!r}; allowed +-{tol:.1g})")
+    return problems
+
+
+_RESIDUAL_CHECKED = {"T_norm", "kappa", "mu_tip_norm", "KI_opening_norm"}
+"""Crack-tip fits quoted as numbers must also be resolved (their residual in range)."""
+
+
+# -- the quotes ---------------------------------------------------------------------------------
+PE10 = Run(("run", "--Pe", "10", "--faces", "immersed"))
+
+
+def _tip_run(pe: str, faces: str) -> Run:
+    return Run(("run", "--Pe", pe, "--faces", faces))
+
+
+TIP_TABLE_ROWS = [  # the crack-tip table: (faces as written, faces option, Pe as written, T, kappa/mu)
+    ("immersed", "immersed", "1e-2", "{T_norm:.3f}", "κ {kappa:.3f}"),
+    ("immersed", "immersed", "1", "{T_norm:.3f}", "κ {kappa:.3f}"),
+    ("immersed", "immersed", "10", "{T_norm:.3f}", "κ {kappa:.3f}"),
+    ("immersed", "immersed", "1e3", "{T_norm!unresolved}", "κ {kappa:.3f}"),
+    ("immersed", "immersed", "1e5", "{T_norm!unresolved}", "κ {kappa:.3f}"),
+    ("not immersed", "not-immersed", "1e-2", "{T_norm:.3f}", "μ_tip {mu_tip_norm:+.4f}"),
+    ("not immersed", "not-immersed", "1", "{T_norm:.3f}", "μ_tip {mu_tip_norm:+.3f}"),
+    ("not immersed", "not-immersed", "10", "{T_norm:.3f}", "μ_tip {mu_tip_norm:+.4f}"),
+    ("not immersed", "not-immersed", "1e3", "{T_norm!unresolved}", "μ_tip {mu_tip_norm:+.3f}"),
+    ("not immersed", "not-immersed", "1e5", "{T_norm!unresolved}", "μ_tip {mu_tip_norm:+.2f}"),
+]
+
+QUOTES: list[Quote] = [
+    # "A first result": the command of "Install and first run"
+    Quote("first result: J*/J_e and spread",
+          "At Pe = 10 with immersed crack faces the tip receives J*/J_e = {J_over_Je:.6f} of the applied energy\n"
+          "release rate (spread over the three J* domains {J_spread:.0e};", PE10),
+    Quote("first result: the converged value",
+          "the converged value is {J_reference:.7f}",
+          CsvRow("benchmarks/results/defaults.csv", (("condition", "stress"), ("faces", "immersed"), ("Pe", "10.0")))),
+    Quote("first result: the limits",
+          "slow and fast limits are {J_slow:.6f} and {J_fast:.6f}", ClosedForm()),
+]
+QUOTES += [
+    Quote(f"crack-tip table: {faces}, Pe = {pe}",
+          f"| {faces} | {pe} | {{KI_norm:.5f}} | {{KI_opening_norm:.5f}} | {t} | {free} |",
+          _tip_run(pe, option), minus="−")
+    for faces, option, pe, t, free in TIP_TABLE_ROWS
+]
+
+
+def _defaults_rows():
+    """The long-strip accuracy table against ``benchmarks/results/defaults.csv`` (wall times are
+    of another, idle run: not checked)."""
+    out = []
+    for r in _csv("benchmarks/results/defaults.csv"):
+        pe = f"{float(r['Pe']):.0e}"
+        out.append(Quote(f"defaults table: {r['condition']}, {r['faces']}, Pe = {pe}",
+                         f"| {r['condition']} | {r['faces']} | {pe} | {{J_over_Je:.7f}} | {{J_reference:.7f}} "
+                         f"| {{error:.1e}} | {{spread:.0e}} | {{ndof:.0f}} | {{wall_s!any}} |",
+                         CsvRow("benchmarks/results/defaults.csv", (("condition", r["condition"]),
+                                                                    ("faces", r["faces"]), ("Pe", r["Pe"])))))
+    return out
+
+
+QUOTES += _defaults_rows()
+
+TOUGHNESS_ZONE = Run(("toughness", "--data", "measurements_zone.csv", "--material", "gel.toml"), cwd="examples")
+QUOTES += [
+    Quote(f"toughness with the zone, {speed} m/s",
+          f"\n {speed}   {{applied_strain:.4g}}  {{peclet:.4g}}  {{Lambda:.5f}}  {{J_e:.5g}}  "
+          f"{{toughness:.5g}}  {{lc_over_h:.3g}}  table (6.7)",
+          Run(TOUGHNESS_ZONE.argv, select=("crack_speed", speed), cwd="examples"))
+    for speed in ("1e-06", "1e-05", "0.0001", "0.001", "0.01")
+]
+
+RELIABILITY = JsonFile("benchmarks/results/reliability.json",
+                       "default test suite (OPENBLAS_NUM_THREADS=1 python -m pytest -q)")
+
+
+class _Tallies:
+    """The reliability report under short keys."""
+
+    def __init__(self, source):
+        self.source = source
+
+    def values(self) -> dict:
+        v = self.source.values()
+        it = "inputs tried: "
+        return {"run": v[it + "ngcrack run command lines"],
+                "run_refused": v.get(it + "ngcrack run command lines, refused", 0),
+                "run_solved": v.get(it + "ngcrack run command lines, solved", 0)
+                + v.get(it + "ngcrack run command lines, flagged", 0),
+                "sweep": v[it + "ngcrack sweep command lines"],
+                "sweep_refused": v.get(it + "ngcrack sweep command lines, refused", 0),
+                "inputs": sum(n for k, n in v.items() if k.startswith(it) and "," not in k[len(it):]),
+                "lost": v["results lost"]}
+
+    def describe(self) -> str:
+        return self.source.describe()
+
+
+QUOTES += [
+    Quote("reliability: inputs tried",
+          "| inputs tried (hypothesis, derandomised) | {inputs:d}: {run:d} `run` command lines ({run_refused:d} refused, "
+          "{run_solved:d} solved, none unflagged non-finite), {sweep:d} `sweep` command lines ({sweep_refused:d} refused)",
+          _Tallies(RELIABILITY)),
+]
+
+
+# -- the tests ----------------------------------------------------------------------------------
+def _ids():
+    return [q.name for q in QUOTES]
+
+
+def pytest_generate_tests(metafunc):  # pragma: no cover - pytest hook
+    if "quote" in metafunc.fixturenames:
+        metafunc.parametrize("quote", QUOTES, ids=_ids())
+
+
+def test_quote_holds(quote):
+    problems = check(quote)
+    assert not problems, "\n".join(problems)
+
+
+def test_the_checker_fails_on_a_drifted_number():
+    """The checker is not vacuous: a quote whose number differs from the source in the last
+    quoted digit fails, one that differs below it passes, a missing text fails, and a value
+    quoted as unresolved that is resolved fails."""
+
+    class Fixed:
+        def __init__(self, **v):
+            self.v = v
+
+        def values(self):
+            return self.v
+
+        def describe(self):
+            return "fixed"
+
+    text = ROOT / "README.md"
+    snippet = "At Pe = 10 with immersed crack faces the tip receives J*/J_e = "
+    assert snippet in text.read_text()
+    q = Quote("t", snippet + "{J_over_Je:.6f}", Fixed(J_over_Je=0.0))
+    number = float(find(q)[1].group(1))
+    assert not check(Quote("t", q.template, Fixed(J_over_Je=number + 4e-7)))
+    assert check(Quote("t", q.template, Fixed(J_over_Je=number + 6e-7)))
+    assert check(Quote("t", "no such text {J_over_Je:.6f} in the README", Fixed(J_over_Je=1.0)))
+    assert check(Quote("t", "| immersed | 1e3 | {KI_norm:.5f} | {KI_opening_norm:.5f} | {T_norm!unresolved}",
+                       Fixed(KI_norm=9.0, KI_opening_norm=9.0, T_norm=-1.0, T_residual=1e-3)))
+    assert quoted_precision("0.8153") == 5e-5 and quoted_precision("2e-7") == 5e-8
+    assert quoted_precision("1.0e-07") == 5e-9 and quoted_precision("21343") == 0.5
+    assert quoted_precision("−1.058") == 5e-4
+
+
+# -- regeneration -------------------------------------------------------------------------------
+def main(argv=None) -> int:
+    import argparse
+
+    parser = argparse.ArgumentParser(description="Print (and with --write rewrite) the README's quoted "
+                                                 "numbers from current runs and result files.")
+    parser.add_argument("--write", action="store_true", help="rewrite the quotes in place")
+    args = parser.parse_args(argv)
+    edits: dict[Path, list] = {}
+    failed = 0
+    for q in QUOTES:
+        new = q.fill(q.source.values())
+        problems = check(q)
+        found = find(q)
+        print(("ok   " if not problems else "DIFF ") + q.name + "\n     " + new.replace("\n", "\n     "))
+        for p in problems:
+            print("     " + p)
+        failed += bool(problems)
+        if found is not None and problems:  # replace the numbers only, keep the layout
+            values = q.source.values()
+            m = found[1]
+            for i, (_, key, kind, fmt) in enumerate((p for p in q.parts() if p[0] == "value"), start=1):
+                if kind == "number" and values.get(key) is not None:
+                    edits.setdefault(found[0], []).append(
+                        (m.start(i), m.end(i), format(values[key], fmt).replace("-", q.minus)))
+    if args.write:
+        for path, spans in edits.items():
+            text = path.read_text(encoding="utf-8")
+            for start, end, new in sorted(spans, reverse=True):
+                text = text[:start] + new + text[end:]
+            path.write_text(text, encoding="utf-8")
+            print(f"rewrote {len(spans)} quotes in {path}")
+    print(f"{len(QUOTES) - failed} of {len(QUOTES)} quotes hold")
+    return 1 if failed and not args.write else 0
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(ROOT))
+    sys.exit(main())
