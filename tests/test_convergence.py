@@ -147,7 +147,15 @@ def test_run_error_estimate_json_and_file(capsys, tmp_path):
     out, err = capsys.readouterr()
     assert rc == 0, err
     obj = json.loads(out)
-    assert obj["J_error"] > 0
+    # the bar covers the true error (converged J*/J_e at Pe = 1, immersed: 0.6993802, the
+    # reference of benchmarks/results/defaults.csv), and is not vacuous: measured
+    # |error| = 9.8e-5 against J_error = 2.6e-4 (ratio 0.37) at order 2
+    true_error = abs(obj["J_over_Je"] - 0.6993802)
+    assert true_error <= obj["J_error"] <= 10 * true_error, (true_error, obj["J_error"])
+    # the CLI reports what the API computes for the same inputs
+    problem, disc = nc.StripProblem(peclet=1.0), nc.Discretization(order=2)
+    api = estimate_error(problem, disc, nc.solve(problem, disc, keep_solution=False, snapshot=False))[0]
+    assert obj["J_error"] == pytest.approx(api, rel=1e-9)
     again = nc.load_result(path)
     assert again.J_error == pytest.approx(obj["J_error"], rel=0, abs=0)
     rc = main(["run", "--Pe", "1", "--order", "2", "--json", "-q", "--no-tip-fields"])
@@ -160,7 +168,11 @@ def test_sweep_error_estimate_in_table(tmp_path):
     nc.sweep(nc.grid(Pe="1"), store=store, discretization=nc.Discretization(order=2),
              error_estimate=True, progress=False)
     table = nc.sweep_table(store)
-    assert table["J_error"].shape == (1,) and table["J_error"][0] > 0
+    # the same bar as one run of the same point (order 2, Pe = 1: 2.6e-4, see above)
+    problem, disc = nc.StripProblem(peclet=1.0), nc.Discretization(order=2)
+    direct = estimate_error(problem, disc, nc.solve(problem, disc, keep_solution=False, snapshot=False))[0]
+    assert table["J_error"].shape == (1,)
+    assert table["J_error"][0] == pytest.approx(direct, rel=1e-9) and direct > 1e-5
 
 
 def test_error_bar_covers_the_true_error():

@@ -230,9 +230,68 @@ def test_sweep_api_arguments(tmp_path):
         nc.grid(Pe="1e13:1e15:1")
 
 
-def test_ranges_table_is_consistent():
-    for name, r in RANGES.items():
-        assert r.low is None or r.high is None or r.low <= r.high, name
+def _builders(tmp_path):
+    """Per RANGES key: (parameter name in messages, a function that builds the owner with a value)."""
+    out = {
+        "peclet": ("peclet", lambda v: nc.StripProblem(peclet=v)),
+        "peclet_plane_strain": ("peclet", lambda v: nc.StripProblem(peclet=v, condition="strain")),
+        "poisson_ratio": ("poisson_ratio", lambda v: nc.StripProblem(peclet=1.0, poisson_ratio=v)),
+        "applied_strain": ("applied_strain", lambda v: nc.StripProblem(peclet=1.0, applied_strain=v)),
+        "cohesive_length": ("cohesive_length", lambda v: nc.StripProblem(peclet=1.0, cohesive_length=v)),
+        "stress_intensity": ("stress_intensity", lambda v: nc.TipProblem(stress_intensity=v)),
+        "lc_over_lss": ("lc_over_lss", lambda v: nc.TipProblem(lc_over_lss=v)),
+        "radius": ("radius", lambda v: nc.TipDiscretization(radius=v)),
+        "ring_ratio": ("ring_ratio", lambda v: nc.TipDiscretization(ring_ratio=v)),
+        "size_ratio": ("size_ratio", lambda v: nc.TipDiscretization(size_ratio=v)),
+        "workers": ("workers", lambda v: nc.sweep([], store=tmp_path / "w.h5", workers=v, progress=False)),
+        "consolidate_every": ("consolidate_every",
+                              lambda v: nc.sweep([], store=tmp_path / "c.h5", consolidate_every=v,
+                                                 progress=False)),
+    }
+    for name in ("order", "maxh", "tip_levels", "tip_depth", "tip_factor", "wake_depth",
+                 "displacement_offset", "length"):
+        out[name] = (name, lambda v, name=name: nc.Discretization(**{name: v}))
+    return out
+
+
+def _outside(value, r, direction):
+    """The nearest value beyond an edge (the edge itself when it is open)."""
+    if (direction < 0 and r.low_open) or (direction > 0 and r.high_open):
+        return value
+    if r.integer:
+        return value + direction
+    return value + direction * max(abs(value), 1.0) * 1e-9
+
+
+def test_every_range_is_enforced_at_its_edges(tmp_path):
+    """Each limit of the RANGES table is what the dataclasses (and sweep) enforce: a closed edge
+    is accepted, the nearest value beyond it (the edge itself when open) is refused with a
+    ValueError that names the parameter and the allowed range as the table writes it.  Fails
+    if a range is written down but not enforced, enforced elsewhere with other limits, or its
+    message does not say it."""
+    from ngcrack.validation import range_text
+
+    builders = _builders(tmp_path)
+    assert set(builders) == set(RANGES), set(RANGES) ^ set(builders)
+    checked = 0
+    for key, r in RANGES.items():
+        name, build = builders[key]
+        allowed = range_text(r.low, r.high, r.low_open, r.high_open)
+        for edge, direction in ((r.low, -1), (r.high, +1)):
+            if edge is None:
+                continue
+            if not ((direction < 0 and r.low_open) or (direction > 0 and r.high_open)):
+                build(edge)  # a closed edge is allowed
+            with pytest.raises(ValueError) as info:
+                build(_outside(edge, r, direction))
+            message = str(info.value)
+            texts = [allowed]
+            if key == "peclet_plane_strain" and direction > 0:  # the same high edge as "peclet",
+                p = RANGES["peclet"]                           # which is checked first
+                texts.append(range_text(p.low, p.high, p.low_open, p.high_open))
+            assert name in message and any(t in message for t in texts), (key, message)
+            checked += 1
+    assert checked >= 30, checked
 
 
 # -- files that are not what they claim -----------------------------------------------------------

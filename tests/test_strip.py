@@ -98,11 +98,20 @@ def test_profiles_reach_the_far_fields():
     assert np.allclose(p.opening[p.x1 > 0], 0.0, atol=1e-9)  # u2 = 0 on the ligament
 
 
-def test_ki_from_j_by_4_9():
-    r = solve(1.0, "immersed")
+@pytest.mark.parametrize("pe, faces", [(1.0, "immersed"), (10.0, "immersed"), (1.0, "not-immersed")])
+def test_ki_from_j_agrees_with_ki_from_the_opening(pe, faces):
+    """K_I/K_e comes from J* by (4.9), K_I = sqrt(J* E~) with the undrained E~ of the tip; the
+    crack opening near the tip, fitted to (4.5) (u2 = A r^1/2 + B r^3/2, ngcrack.tipfields),
+    gives K_I independently of J*.  Measured (default discretisation): relative differences
+    5.0e-4, 1.9e-4 (immersed, Pe = 1, 10) and 4.9e-4 (not immersed, Pe = 1); a wrong modulus
+    in (4.9) (e.g. plane strain's E~ in plane stress) is off by 3 %."""
+    from ngcrack.tipfields import fit_tip_parameters
+
+    r = solve(pe, faces)
     law = nc.materials.PoroelasticLaw(poisson_ratio=NU, condition="stress")
-    J = r.J_over_Je * 4.0  # J*/(G eps^2 h)
-    assert r.KI_over_Ke == pytest.approx(np.sqrt(J * law.e_tilde) / law.k_elastic, rel=1e-12)
+    ki_from_j = r.KI_over_Ke * law.k_elastic  # K_I/(G eps_inf sqrt h)
+    ki_opening = fit_tip_parameters(r).KI_opening.value
+    assert ki_from_j == pytest.approx(ki_opening, rel=1e-3)
 
 
 def test_result_pickles_without_live_objects():
