@@ -26,14 +26,21 @@ def _one_json_object(text: str) -> dict:
     return obj
 
 
-def _check_summary(obj: dict, **inputs):
+def _check_summary(obj: dict, problem=None, **inputs):
+    """The keys, their types, the inputs echoed, and (given the ``problem``) the numbers of the
+    API's solve of the same problem at the same order (``FAST``)."""
     assert REQUIRED_KEYS <= set(obj), REQUIRED_KEYS - set(obj)
     for key in ("J_over_Je", "KI_over_Ke", "wall_s", "J_spread"):
         assert isinstance(obj[key], float) and math.isfinite(obj[key]), (key, obj[key])
     assert isinstance(obj["ndof"], int) and obj["ndof"] > 0
-    assert 0.5 < obj["J_over_Je"] < 1.0
     for key, value in inputs.items():
         assert obj[key] == value, (key, obj[key], value)
+    if problem is not None:
+        direct = ngcrack.solve(problem, ngcrack.Discretization(order=2), keep_solution=False,
+                               snapshot=False)
+        for key in ("J_over_Je", "KI_over_Ke", "J_spread"):
+            assert obj[key] == pytest.approx(getattr(direct, key), rel=1e-10), key
+        assert obj["ndof"] == direct.ndof
 
 
 def test_run_json_in_process(capsys):
@@ -41,8 +48,8 @@ def test_run_json_in_process(capsys):
     out, err = capsys.readouterr()
     assert rc == 0, err
     obj = _one_json_object(out)
-    _check_summary(obj, model="strip", condition="stress", faces="not-immersed", Pe=10.0,
-                   nu=0.2414, strain=1e-3, order=2)
+    _check_summary(obj, ngcrack.StripProblem(peclet=10.0, faces="not-immersed"), model="strip",
+                   condition="stress", faces="not-immersed", Pe=10.0, nu=0.2414, strain=1e-3, order=2)
     assert "output" not in obj
     assert "Traceback" not in err
 
@@ -54,7 +61,8 @@ def test_run_json_subprocess_stdout_is_clean(tmp_path):
                           cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     obj = _one_json_object(proc.stdout)
-    _check_summary(obj, condition="strain", faces="immersed", Pe=1.0, nu=0.3, order=2)
+    _check_summary(obj, ngcrack.StripProblem(peclet=1.0, condition="strain", poisson_ratio=0.3),
+                   condition="strain", faces="immersed", Pe=1.0, nu=0.3, order=2)
 
 
 def test_cpp_output_on_fd1_goes_to_stderr(capfd, monkeypatch):
@@ -80,6 +88,11 @@ def test_run_text_summary(capsys):
     assert rc == 0, err
     assert "J*/J_e" in out and "K_I/K_e" in out and "ndof" in out and "slow" in out
     assert 3 <= len(out.strip().splitlines()) <= 8
+    # the numbers printed: the solve's J*/J_e and the closed-form limits (C.3), (6.2)
+    direct = ngcrack.solve(ngcrack.StripProblem(peclet=10.0), ngcrack.Discretization(order=2),
+                           keep_solution=False, snapshot=False)
+    assert f"J*/J_e   = {direct.J_over_Je:.6f}" in out, out
+    assert f"J*/J_e slow {1 / (2 * (1 - 0.2414)):.6f}, fast {2 * (1 + 0.2414) / 3:.6f}" in out, out
 
 
 def test_output_file_is_loadable(tmp_path, capsys):

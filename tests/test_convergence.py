@@ -88,10 +88,19 @@ def test_table_files_and_plot(tmp_path):
 
 
 def test_length_study_of_the_tip_model_varies_the_radius():
+    """The length study of the crack-tip model varies the radius R; the truncation error falls
+    like l_ss/R: against R = 160, error(10)/error(40) = 5 for an exact 1/R law (measured 4.70 at
+    order 2, 4.63 at order 3), and the 1/R extrapolation to R = inf meets the closed form
+    J*/J_e = 2(1+nu)/3 of the undrained K-field far away (6.2), (B.3) (measured 2.5e-4 off)."""
+    from ngcrack.limits import fast_limit
+
     table = convergence(nc.TipProblem(), nc.TipDiscretization(order=2), study="length",
-                        values=[10.0, 40.0])
-    assert table.parameter == "radius"
-    assert table.error[0] > 0  # the truncation error falls like l_ss/R
+                        values=[10.0, 40.0, 160.0])
+    assert table.parameter == "radius" and list(table.values) == [10.0, 40.0, 160.0]
+    assert 4.0 < table.error[0] / table.error[1] < 5.5, table.error
+    j40, j160 = table.J_over_Je[1], table.J_over_Je[2]
+    extrapolated = j160 + (j160 - j40) / 3.0  # J(R) = J_inf - c/R
+    assert extrapolated == pytest.approx(fast_limit(0.2414, "stress"), abs=1e-3)
 
 
 def test_parse_int_range():
@@ -110,10 +119,20 @@ def test_cli_convergence_json(capsys, tmp_path):
     assert out.count("\n") == 1
     rows = json.loads(out)
     assert [r["order"] for r in rows] == [1, 2]
-    for r in rows:
+    for r in rows:  # each entry is the solve at that order, as the API gives it
         assert {"order", "ndof", "J_over_Je", "wall_s", "error", "difference"} <= set(r)
-        assert 0.6 < r["J_over_Je"] < 0.8
-    assert (tmp_path / "c.csv").exists() and (tmp_path / "c.h5").exists()
+        direct = nc.solve(nc.StripProblem(peclet=1.0), nc.Discretization(order=r["order"]),
+                          keep_solution=False, snapshot=False)
+        assert r["J_over_Je"] == pytest.approx(direct.J_over_Je, rel=1e-12) and r["ndof"] == direct.ndof
+    assert rows[0]["error"] == pytest.approx(abs(rows[0]["J_over_Je"] - rows[1]["J_over_Je"]), rel=1e-12)
+    import csv
+
+    import h5py
+
+    with open(tmp_path / "c.csv", newline="") as fh:
+        assert [float(r["J_over_Je"]) for r in csv.DictReader(fh)] == [r["J_over_Je"] for r in rows]
+    with h5py.File(tmp_path / "c.h5") as h5:
+        assert h5["convergence/J_over_Je"][()].tolist() == [r["J_over_Je"] for r in rows]
 
 
 def test_cli_convergence_table(capsys):
