@@ -247,7 +247,11 @@ def test_predict_cli(gel, capsys):
     assert rc == 0, err
     rows = json.loads(out)
     assert [r["peclet"] for r in rows] == pytest.approx([1e3, 1e6, 1e7])
-    assert all(r["toughness"] == 2.0 and r["J_e"] > 2.0 for r in rows)
+    for r in rows:  # J_e = Gamma_ss / Lambda with Lambda of a direct solve, eps = sqrt(J_e/(4 G h))
+        lam = _direct(r["peclet"]).J_over_Je
+        assert r["toughness"] == 2.0 and r["g"] is None
+        assert r["J_e"] == pytest.approx(2.0 / lam, rel=ACCURACY)
+        assert r["applied_strain"] == pytest.approx(math.sqrt(2.0 / lam / (4 * G * H)), rel=ACCURACY)
 
 
 # -- bad input -------------------------------------------------------------------------------
@@ -296,4 +300,12 @@ def test_predict_with_zone_round_trip():
     gamma = forward.J_over_Je * e.applied_J(strain)
     (row,) = predict(e, ToughnessTable(constant=gamma), [speed])
     assert row["applied_strain"] == pytest.approx(strain, rel=1e-3)
-    assert row["stability"] in ("stable", "unstable", "neutral")
+    assert row["g"] == pytest.approx(forward.g, rel=1e-3)
+    # constant Gamma_ss: stable iff J* falls with speed at this strain; the slope from two
+    # solves of our own, a factor 2 in speed apart, decides (Lambda rises with Pe here)
+    lam = [nc.solve(nc.StripProblem(peclet=e.peclet(v), applied_strain=row["applied_strain"],
+                                    cohesive_length=lc), keep_solution=False, snapshot=False).J_over_Je
+           for v in (speed / 2 ** 0.5, speed * 2 ** 0.5)]
+    slope = math.log(lam[1] / lam[0]) / math.log(2.0)
+    assert row["dlnJ_dlnv"] == pytest.approx(slope, rel=0.1)
+    assert row["stability"] == ("unstable" if slope > 1e-3 else "stable" if slope < -1e-3 else "neutral")

@@ -1,5 +1,5 @@
-"""The zone tables of ngcrack.tables: Lambda(Pe, eps_inf, l_c/h) and the tip opening g with
-the paper's cohesive zone, their interpolation and inversion, their generation through the
+"""The zone tables of ngcrack.tables: Lambda(Pe, eps_inf, l_c/h) and the tip opening
+delta_f/(h eps_inf) (= 2 g of (6.7); ``g`` below is that stored opening) with the paper's cohesive zone, their interpolation and inversion, their generation through the
 sweep engine, and the shipped tables against direct solves off the grid."""
 
 from __future__ import annotations
@@ -142,6 +142,7 @@ def test_impermeable_zone_does_not_depend_on_the_strain():
 def test_shipped_zone_table_against_a_direct_solve(faces, pe, lc, eps):
     direct = nc.solve(nc.StripProblem(peclet=pe, cohesive_length=lc, faces=faces, applied_strain=eps),
                       keep_solution=False, snapshot=False)
-    lam, g = zone_table(faces)(pe, eps, lc)
+    lam, opening = zone_table(faces)(pe, eps, lc)
     assert lam == pytest.approx(direct.J_over_Je, rel=ZONE_ACCURACY[faces])
-    assert g == pytest.approx(direct.delta_tip_norm, rel=ZONE_ACCURACY[faces])
+    assert opening == pytest.approx(direct.delta_tip_norm, rel=ZONE_ACCURACY[faces])
+    assert opening / 2 == pytest.approx(direct.g, rel=ZONE_ACCURACY[faces])  # the paper's g (6.7)
