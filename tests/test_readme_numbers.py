@@ -207,7 +207,7 @@ class Quote:
                 text += "unresolved"
             else:
                 v = values.get(part[1])
-                text += "unresolved" if v is None else format(v, part[3]).replace("-", self.minus)
+                text += "unresolved" if v is None else _format(v, part[3]).replace("-", self.minus)
         return text
 
 
@@ -273,8 +273,15 @@ def check(quote: Quote) -> list[str]:
         tol = quoted_precision(text) * (1 + 1e-9) + quote.slack
         if not abs(quoted - float(actual)) <= tol:
             problems.append(f"{quote.name}: {path.name} quotes {key} = {text}, {quote.source.describe()} gives "
-                            f"{format(float(actual), fmt)} ({actual!r}; allowed +-{tol:.1g})")
+                            f"{_format(actual, fmt)} ({actual!r}; allowed +-{tol:.1g})")
     return problems
+
+
+def _format(value, fmt: str) -> str:
+    try:
+        return format(value, fmt)
+    except (TypeError, ValueError):  # e.g. an integer format for a float read from a CSV
+        return format(float(value), "g")
 
 
 _RESIDUAL_CHECKED = {"T_norm", "kappa", "mu_tip_norm", "KI_opening_norm"}
@@ -359,12 +366,21 @@ class _Tallies:
     def values(self) -> dict:
         v = self.source.values()
         it = "inputs tried: "
+        api = [v.get(f"{it}{cls}(...), accepted", 0)
+               for cls in ("StripProblem", "TipProblem", "Discretization", "TipDiscretization")]
+        solves = f"{it}solve(StripProblem(...)) at order 1"
         return {"run": v[it + "ngcrack run command lines"],
                 "run_refused": v.get(it + "ngcrack run command lines, refused", 0),
                 "run_solved": v.get(it + "ngcrack run command lines, solved", 0)
                 + v.get(it + "ngcrack run command lines, flagged", 0),
+                "run_flagged": v.get(it + "ngcrack run command lines, flagged", 0),
                 "sweep": v[it + "ngcrack sweep command lines"],
                 "sweep_refused": v.get(it + "ngcrack sweep command lines, refused", 0),
+                "api_accepted_min": min(api), "api_accepted_max": max(api),
+                "solves": v[solves], "solves_clean": v.get(solves + ", solved", 0),
+                "solves_flagged": v.get(solves + ", flagged", 0),
+                "solves_failed": v.get(solves + ", solve failed", 0),
+                "solves_refused": v.get(solves + ", refused", 0),
                 "inputs": sum(n for k, n in v.items() if k.startswith(it) and "," not in k[len(it):]),
                 "lost": v["results lost"]}
 
@@ -375,7 +391,11 @@ class _Tallies:
 QUOTES += [
     Quote("reliability: inputs tried",
           "| inputs tried (hypothesis, derandomised) | {inputs:d}: {run:d} `run` command lines ({run_refused:d} refused, "
-          "{run_solved:d} solved, none unflagged non-finite), {sweep:d} `sweep` command lines ({sweep_refused:d} refused)",
+          "{run_solved:d} solved ({run_flagged:d} flagged), none unflagged non-finite), {sweep:d} `sweep` command lines "
+          "({sweep_refused:d} refused), 400 each of `StripProblem`, `TipProblem`, `Discretization`, "
+          "`TipDiscretization` keyword sets ({api_accepted_min:d}-{api_accepted_max:d} accepted, the rest refused "
+          "naming a parameter), {solves:d} solves at order 1 over edge values ({solves_clean:d} clean, "
+          "{solves_flagged:d} flagged, {solves_failed:d} `SolveError`, {solves_refused:d} refused)",
           _Tallies(RELIABILITY)),
 ]
 
@@ -449,14 +469,14 @@ def main(argv=None) -> int:
             for i, (_, key, kind, fmt) in enumerate((p for p in q.parts() if p[0] == "value"), start=1):
                 if kind == "number" and values.get(key) is not None:
                     edits.setdefault(found[0], []).append(
-                        (m.start(i), m.end(i), format(values[key], fmt).replace("-", q.minus)))
+                        (m.start(i), m.end(i), _format(values[key], fmt).replace("-", q.minus)))
     if args.write:
         for path, spans in edits.items():
             text = path.read_text(encoding="utf-8")
             for start, end, new in sorted(spans, reverse=True):
                 text = text[:start] + new + text[end:]
             path.write_text(text, encoding="utf-8")
-            print(f"rewrote {len(spans)} quotes in {path}")
+            print(f"rewrote {len(spans)} numbers in {path}")
     print(f"{len(QUOTES) - failed} of {len(QUOTES)} quotes hold")
     return 1 if failed and not args.write else 0
 

@@ -300,3 +300,27 @@ def test_api_solves_are_finite_or_flagged(peclet, nu, condition, faces, lc, reli
     assert finite or r.flags
     _tally(reliability, "inputs tried: solve(StripProblem(...)) at order 1, "
                         + ("flagged" if r.flags else "solved"))
+
+
+def test_tallies_match_the_stored_report(reliability):
+    """The README quotes the tallies of the property tests above from
+    benchmarks/results/reliability.json (checked by tests/test_readme_numbers.py); the
+    examples are derandomised, so this run must give the stored numbers (two runs on
+    2026-12-15 gave identical tallies).  When the code changes what is accepted, regenerate:
+    ``NGCRACK_RELIABILITY_REPORT=/tmp/r.json python -m pytest -q tests/test_reliability_properties.py``
+    and copy its "inputs tried" entries into the file's "default test suite" section."""
+    import json
+    from pathlib import Path
+
+    mine = {k: v for k, v in reliability.items() if k.startswith("inputs tried: ")}
+    producers = ("ngcrack run command lines", "ngcrack sweep command lines", "StripProblem(...)",
+                 "TipProblem(...)", "Discretization(...)", "TipDiscretization(...)",
+                 "solve(StripProblem(...)) at order 1")
+    missing = [p for p in producers if f"inputs tried: {p}" not in mine]
+    if missing:
+        pytest.skip(f"not every property test ran in this session (missing: {', '.join(missing)})")
+    report = Path(__file__).resolve().parent.parent / "benchmarks" / "results" / "reliability.json"
+    stored = json.loads(report.read_text())["default test suite (OPENBLAS_NUM_THREADS=1 python -m pytest -q)"]
+    stored = {k: v for k, v in stored.items() if k.startswith("inputs tried: ")}
+    assert mine == stored, {k: (mine.get(k), stored.get(k)) for k in set(mine) | set(stored)
+                            if mine.get(k) != stored.get(k)}
