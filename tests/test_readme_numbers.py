@@ -97,6 +97,37 @@ class CsvRow:
 
 
 @dataclass(frozen=True)
+class Merged:
+    """Several sources in one quote (a table row whose cells come from several rows of a file):
+    the keys of each prefixed, ``{prefix}_{key}``."""
+
+    sources: tuple[tuple[str, object], ...]
+
+    def values(self) -> dict:
+        return {f"{prefix}_{k}": v for prefix, source in self.sources for k, v in source.values().items()}
+
+    def describe(self) -> str:
+        return "; ".join(f"{prefix}: {source.describe()}" for prefix, source in self.sources)
+
+
+@dataclass(frozen=True)
+class Derived:
+    """``source``'s values plus ``{name: f(values)}`` (e.g. a product of two of them)."""
+
+    source: object
+    name: str
+    f: object
+
+    def values(self) -> dict:
+        v = dict(self.source.values())
+        v[self.name] = self.f(v)
+        return v
+
+    def describe(self) -> str:
+        return self.source.describe()
+
+
+@dataclass(frozen=True)
 class JsonFile:
     """A JSON object of a file (relative to the repository), ``section`` a top-level key."""
 
@@ -343,6 +374,33 @@ def _defaults_rows():
 
 
 QUOTES += _defaults_rows()
+
+def _tip_radius_rows():
+    """The crack-tip model's truncation table against ``benchmarks/results/tip_radius.csv``."""
+    out = []
+    for condition, nu in [(c, n) for c in ("stress", "strain") for n in ("0", "0.25", "0.45")]:
+        cells = tuple((f"r{i}", CsvRow("benchmarks/results/tip_radius.csv",
+                                       (("condition", condition), ("nu", str(float(nu))), ("radius", radius))))
+                      for i, radius in enumerate(("10.0", "100.0", "1000.0", "10000.0")))
+        source = Derived(Merged(cells), "errR", lambda v: v["r2_err"] * 1e3)
+        out.append(Quote(f"tip radius table: {condition}, nu = {nu}",
+                         f"| {condition:<9} | {nu:<4} | {{r0_err:.2e}} | {{r1_err:.2e}} | {{r2_err:.2e}}     "
+                         f"| {{r3_err:.1e}} | {{errR:.2f}}     |", source))
+    return out
+
+
+QUOTES += _tip_radius_rows()
+
+TIP_ZONE = "benchmarks/results/tip_zone.csv"
+QUOTES += [
+    Quote("tip model with a zone: J*/J_e against l_c/l_ss",
+          "| l_c/l_ss | " + " | ".join(f"{{c{i}_lc_over_lss:.0e}}" + " " * 2 for i in range(9)) + "|\n"
+          "|----------|--------|--------|--------|--------|--------|--------|--------|--------|--------|\n"
+          "| J*/J_e   | " + " | ".join(f"{{c{i}_J_over_Je:.4f}}" for i in range(9)) + " |",
+          Merged(tuple((f"c{i}", CsvRow(TIP_ZONE, (("lc_over_lss", lc),)))
+                       for i, lc in enumerate(["0.001", "0.01", "0.1", "1.0", "10.0", "100.0", "1000.0",
+                                               "10000.0", "100000.0"])))),
+]
 
 TOUGHNESS_ZONE = Run(("toughness", "--data", "measurements_zone.csv", "--material", "gel.toml"), cwd="examples")
 QUOTES += [
