@@ -375,6 +375,21 @@ def _defaults_rows():
 
 QUOTES += _defaults_rows()
 
+
+def _defaults(faces, pe):
+    return CsvRow("benchmarks/results/defaults.csv", (("condition", "stress"), ("faces", faces), ("Pe", pe)))
+
+
+QUOTES += [
+    Quote("long strip: the closed forms against the default discretisation",
+          "plane stress Pe = 10⁻³ gives {a_J_over_Je:.6f} (immersed) and {b_J_over_Je:.6f} (not immersed) against\n"
+          "1/(2(1−ν)) = {c_J_slow:.6f}; Pe = 10⁵ gives {d_J_over_Je:.5f} and {e_J_over_Je:.5f} against 2(1+ν)/3 = "
+          "{c_J_fast:.5f}.",
+          Merged((("a", _defaults("immersed", "0.001")), ("b", _defaults("not-immersed", "0.001")),
+                  ("c", ClosedForm()), ("d", _defaults("immersed", "100000.0")),
+                  ("e", _defaults("not-immersed", "100000.0"))))),
+]
+
 def _tip_radius_rows():
     """The crack-tip model's truncation table against ``benchmarks/results/tip_radius.csv``."""
     out = []
