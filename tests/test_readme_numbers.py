@@ -36,10 +36,9 @@ import contextlib
 import csv
 import io
 import json
-import math
 import re
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
@@ -474,13 +473,9 @@ QUOTES += [
 
 
 # -- the tests ----------------------------------------------------------------------------------
-def _ids():
-    return [q.name for q in QUOTES]
-
-
-def pytest_generate_tests(metafunc):  # pragma: no cover - pytest hook
+def pytest_generate_tests(metafunc):
     if "quote" in metafunc.fixturenames:
-        metafunc.parametrize("quote", QUOTES, ids=_ids())
+        metafunc.parametrize("quote", QUOTES, ids=[q.name for q in QUOTES])
 
 
 def test_quote_holds(quote):

@@ -309,7 +309,6 @@ def test_tallies_match_the_stored_report(reliability):
     2026-12-15 gave identical tallies).  When the code changes what is accepted, regenerate:
     ``NGCRACK_RELIABILITY_REPORT=/tmp/r.json python -m pytest -q tests/test_reliability_properties.py``
     and copy its "inputs tried" entries into the file's "default test suite" section."""
-    import json
     from pathlib import Path
 
     mine = {k: v for k, v in reliability.items() if k.startswith("inputs tried: ")}
