@@ -251,6 +251,17 @@ def _check_solver_and_output(args, disc) -> None:
             check_writable(args.output)
         except ValueError as exc:
             raise InputError(f"--output = {args.output!r} cannot be written: {exc}") from None
+    if getattr(args, "vtk", None) is not None:  # like --output: no folders are created
+        from pathlib import Path
+
+        from .store import check_writable
+
+        stem = Path(args.vtk)
+        stem = stem.with_suffix("") if stem.suffix == ".vtu" else stem
+        try:
+            check_writable(stem.with_name(stem.name + ".vtu"))
+        except ValueError as exc:
+            raise InputError(f"--vtk = {args.vtk!r} cannot be written: {exc}") from None
 
 
 def _build_tip(args):
@@ -340,7 +351,8 @@ def _text_summary(result, output) -> str:
     if result.delta_tip_norm is not None:
         lines += [
             f"  zone     : {p.zone}, l_c/h = {p.cohesive_length:g}; delta_f/(h eps_inf) = "
-            f"{result.delta_tip_norm:.6f}; J* from the tip opening, domain J*/J_e = "
+            f"{result.delta_tip_norm:.6f} (g = delta_f/(2 h eps_inf) = {result.g:.6f}, (6.7)); "
+            f"J* from the tip opening, domain J*/J_e = "
             f"{result.J_domain_over_Je:.6f}; Newton iterations {result.newton_iterations}",
         ]
     lines += [

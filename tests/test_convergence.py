@@ -88,10 +88,19 @@ def test_table_files_and_plot(tmp_path):
 
 
 def test_length_study_of_the_tip_model_varies_the_radius():
+    """The length study of the crack-tip model varies the radius R; the truncation error falls
+    like l_ss/R: against R = 160, error(10)/error(40) = 5 for an exact 1/R law (measured 4.70 at
+    order 2, 4.63 at order 3), and the 1/R extrapolation to R = inf meets the closed form
+    J*/J_e = 2(1+nu)/3 of the undrained K-field far away (6.2), (B.3) (measured 2.5e-4 off)."""
+    from ngcrack.limits import fast_limit
+
     table = convergence(nc.TipProblem(), nc.TipDiscretization(order=2), study="length",
-                        values=[10.0, 40.0])
-    assert table.parameter == "radius"
-    assert table.error[0] > 0  # the truncation error falls like l_ss/R
+                        values=[10.0, 40.0, 160.0])
+    assert table.parameter == "radius" and list(table.values) == [10.0, 40.0, 160.0]
+    assert 4.0 < table.error[0] / table.error[1] < 5.5, table.error
+    j40, j160 = table.J_over_Je[1], table.J_over_Je[2]
+    extrapolated = j160 + (j160 - j40) / 3.0  # J(R) = J_inf - c/R
+    assert extrapolated == pytest.approx(fast_limit(0.2414, "stress"), abs=1e-3)
 
 
 def test_parse_int_range():
@@ -110,10 +119,20 @@ def test_cli_convergence_json(capsys, tmp_path):
     assert out.count("\n") == 1
     rows = json.loads(out)
     assert [r["order"] for r in rows] == [1, 2]
-    for r in rows:
+    for r in rows:  # each entry is the solve at that order, as the API gives it
         assert {"order", "ndof", "J_over_Je", "wall_s", "error", "difference"} <= set(r)
-        assert 0.6 < r["J_over_Je"] < 0.8
-    assert (tmp_path / "c.csv").exists() and (tmp_path / "c.h5").exists()
+        direct = nc.solve(nc.StripProblem(peclet=1.0), nc.Discretization(order=r["order"]),
+                          keep_solution=False, snapshot=False)
+        assert r["J_over_Je"] == pytest.approx(direct.J_over_Je, rel=1e-12) and r["ndof"] == direct.ndof
+    assert rows[0]["error"] == pytest.approx(abs(rows[0]["J_over_Je"] - rows[1]["J_over_Je"]), rel=1e-12)
+    import csv
+
+    import h5py
+
+    with open(tmp_path / "c.csv", newline="") as fh:
+        assert [float(r["J_over_Je"]) for r in csv.DictReader(fh)] == [r["J_over_Je"] for r in rows]
+    with h5py.File(tmp_path / "c.h5") as h5:
+        assert h5["convergence/J_over_Je"][()].tolist() == [r["J_over_Je"] for r in rows]
 
 
 def test_cli_convergence_table(capsys):
@@ -147,7 +166,15 @@ def test_run_error_estimate_json_and_file(capsys, tmp_path):
     out, err = capsys.readouterr()
     assert rc == 0, err
     obj = json.loads(out)
-    assert obj["J_error"] > 0
+    # the bar covers the true error (converged J*/J_e at Pe = 1, immersed: 0.6993802, the
+    # reference of benchmarks/results/defaults.csv), and is not vacuous: measured
+    # |error| = 9.8e-5 against J_error = 2.6e-4 (ratio 0.37) at order 2
+    true_error = abs(obj["J_over_Je"] - 0.6993802)
+    assert true_error <= obj["J_error"] <= 10 * true_error, (true_error, obj["J_error"])
+    # the CLI reports what the API computes for the same inputs
+    problem, disc = nc.StripProblem(peclet=1.0), nc.Discretization(order=2)
+    api = estimate_error(problem, disc, nc.solve(problem, disc, keep_solution=False, snapshot=False))[0]
+    assert obj["J_error"] == pytest.approx(api, rel=1e-9)
     again = nc.load_result(path)
     assert again.J_error == pytest.approx(obj["J_error"], rel=0, abs=0)
     rc = main(["run", "--Pe", "1", "--order", "2", "--json", "-q", "--no-tip-fields"])
@@ -160,7 +187,11 @@ def test_sweep_error_estimate_in_table(tmp_path):
     nc.sweep(nc.grid(Pe="1"), store=store, discretization=nc.Discretization(order=2),
              error_estimate=True, progress=False)
     table = nc.sweep_table(store)
-    assert table["J_error"].shape == (1,) and table["J_error"][0] > 0
+    # the same bar as one run of the same point (order 2, Pe = 1: 2.6e-4, see above)
+    problem, disc = nc.StripProblem(peclet=1.0), nc.Discretization(order=2)
+    direct = estimate_error(problem, disc, nc.solve(problem, disc, keep_solution=False, snapshot=False))[0]
+    assert table["J_error"].shape == (1,)
+    assert table["J_error"][0] == pytest.approx(direct, rel=1e-9) and direct > 1e-5
 
 
 def test_error_bar_covers_the_true_error():

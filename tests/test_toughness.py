@@ -199,6 +199,8 @@ def test_round_trip_with_zone(faces, gamma, gel, zone_gel, tmp_path, capsys):
     truth = [f.J_over_Je * e.applied_J(s) for f, s in zip(forward, strains)]  # J*_tip = Gamma_ss
     for t, v in zip(truth, SPEEDS):  # predict's strains hold J*_tip at Gamma_ss to the table's accuracy
         assert t == pytest.approx(gamma(v), rel=acc)
+    for r, f in zip(predicted, forward):  # g of (6.7), from the table, against the direct solves
+        assert r["g"] == pytest.approx(f.g, rel=acc)
     openings = [f.delta_tip_norm * H * s for f, s in zip(forward, strains)]
     # from openings the table's error in g is amplified by 1/(d ln g/d ln l_c) (l_c from (6.7),
     # Gamma_ss = G delta_f^2/(2 l_c)); the slope, from the table, is 0.5 for small zones
@@ -214,7 +216,9 @@ def test_round_trip_with_zone(faces, gamma, gel, zone_gel, tmp_path, capsys):
         out, err = capsys.readouterr()
         assert rc == 0, err
         rows = json.loads(out)
-        for row, t, tol in zip(rows, truth, tols):
+        for row, t, tol, f in zip(rows, truth, tols, forward):
+            # g = delta_f/(2 h eps_inf) (6.7): measured (from the openings) or the table's
+            assert row["g"] == pytest.approx(f.g, rel=1e-6 if material is gel else acc)
             assert row["source"] in ("table", "table (6.7)")
             assert row["toughness"] == pytest.approx(t, rel=1e-2)
             assert row["toughness"] == pytest.approx(t, rel=tol)
@@ -243,7 +247,11 @@ def test_predict_cli(gel, capsys):
     assert rc == 0, err
     rows = json.loads(out)
     assert [r["peclet"] for r in rows] == pytest.approx([1e3, 1e6, 1e7])
-    assert all(r["toughness"] == 2.0 and r["J_e"] > 2.0 for r in rows)
+    for r in rows:  # J_e = Gamma_ss / Lambda with Lambda of a direct solve, eps = sqrt(J_e/(4 G h))
+        lam = _direct(r["peclet"]).J_over_Je
+        assert r["toughness"] == 2.0 and r["g"] is None
+        assert r["J_e"] == pytest.approx(2.0 / lam, rel=ACCURACY)
+        assert r["applied_strain"] == pytest.approx(math.sqrt(2.0 / lam / (4 * G * H)), rel=ACCURACY)
 
 
 # -- bad input -------------------------------------------------------------------------------
@@ -292,4 +300,12 @@ def test_predict_with_zone_round_trip():
     gamma = forward.J_over_Je * e.applied_J(strain)
     (row,) = predict(e, ToughnessTable(constant=gamma), [speed])
     assert row["applied_strain"] == pytest.approx(strain, rel=1e-3)
-    assert row["stability"] in ("stable", "unstable", "neutral")
+    assert row["g"] == pytest.approx(forward.g, rel=1e-3)
+    # constant Gamma_ss: stable iff J* falls with speed at this strain; the slope from two
+    # solves of our own, a factor 2 in speed apart, decides (Lambda rises with Pe here)
+    lam = [nc.solve(nc.StripProblem(peclet=e.peclet(v), applied_strain=row["applied_strain"],
+                                    cohesive_length=lc), keep_solution=False, snapshot=False).J_over_Je
+           for v in (speed / 2 ** 0.5, speed * 2 ** 0.5)]
+    slope = math.log(lam[1] / lam[0]) / math.log(2.0)
+    assert row["dlnJ_dlnv"] == pytest.approx(slope, rel=0.1)
+    assert row["stability"] == ("unstable" if slope > 1e-3 else "stable" if slope < -1e-3 else "neutral")
