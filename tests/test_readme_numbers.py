@@ -330,13 +330,13 @@ TIP_TABLE_ROWS = [  # the crack-tip table: (faces as written, faces option, Pe a
     ("immersed", "immersed", "1e-2", "{T_norm:.3f}", "κ {kappa:.3f}"),
     ("immersed", "immersed", "1", "{T_norm:.3f}", "κ {kappa:.3f}"),
     ("immersed", "immersed", "10", "{T_norm:.3f}", "κ {kappa:.3f}"),
-    ("immersed", "immersed", "1e3", "{T_norm!unresolved}", "κ {kappa:.3f}"),
+    ("immersed", "immersed", "1e3", "{T_norm:.3f}", "κ {kappa:.3f}"),
     ("immersed", "immersed", "1e5", "{T_norm!unresolved}", "κ {kappa:.3f}"),
     ("not immersed", "not-immersed", "1e-2", "{T_norm:.3f}", "μ_tip {mu_tip_norm:+.4f}"),
     ("not immersed", "not-immersed", "1", "{T_norm:.3f}", "μ_tip {mu_tip_norm:+.3f}"),
     ("not immersed", "not-immersed", "10", "{T_norm:.3f}", "μ_tip {mu_tip_norm:+.4f}"),
-    ("not immersed", "not-immersed", "1e3", "{T_norm!unresolved}", "μ_tip {mu_tip_norm:+.3f}"),
-    ("not immersed", "not-immersed", "1e5", "{T_norm!unresolved}", "μ_tip {mu_tip_norm:+.2f}"),
+    ("not immersed", "not-immersed", "1e3", "{T_norm:.3f}", "μ_tip {mu_tip_norm:+.3f}"),
+    ("not immersed", "not-immersed", "1e5", "{T_norm!unresolved}", "{mu_tip_norm!unresolved}"),
 ]
 
 QUOTES: list[Quote] = [
