@@ -60,7 +60,8 @@ from .result import (FIELD_NORMALISATION, PROFILE_NORMALISATION, TIP_FIELD_NORMA
                      TIP_PROFILE_NORMALISATION, FieldSnapshot, Profiles, Result)
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "save_result", "load_result", "restore_solution",
-           "check_writable", "write_result_group", "read_result_group"]
+           "check_writable", "write_result_group", "read_result_group", "open_checked",
+           "jsonable", "json_dumps", "attr_str"]
 
 FORMAT = "ngcrack-result"
 FORMAT_VERSION = 1
@@ -87,25 +88,32 @@ _OPTIONAL_SCALARS = {"J_domain_over_Je": float, "delta_tip_norm": float, "newton
 
 
 # -- helpers -------------------------------------------------------------------------
-def _jsonable(obj):
+def jsonable(obj):
     """Plain Python types for json (numpy scalars and arrays, tuples)."""
     if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
+        return {str(k): jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
+        return [jsonable(v) for v in obj]
     if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
+        return jsonable(obj.tolist())
     if isinstance(obj, np.generic):
         return obj.item()
     return obj
 
 
-def _dumps(obj) -> str:
-    return json.dumps(_jsonable(obj), sort_keys=True)
+def json_dumps(obj) -> str:
+    """``obj`` as JSON text with sorted keys (numpy values made plain by :func:`jsonable`):
+    the form of the JSON attributes of a result file and of a sweep store."""
+    return json.dumps(jsonable(obj), sort_keys=True)
 
 
-def _attr_str(value) -> str:
+def attr_str(value) -> str:
+    """An HDF5 string attribute as ``str`` (h5py gives ``bytes`` for some writers)."""
     return value.decode() if isinstance(value, bytes) else str(value)
+
+
+# this module's own short names (other modules use the public ones above)
+_jsonable, _dumps, _attr_str = jsonable, json_dumps, attr_str
 
 
 def check_writable(path) -> Path:

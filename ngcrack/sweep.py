@@ -39,12 +39,12 @@ import numpy as np
 
 from .discretization import Discretization
 from .store import PROBLEMS
-from .sweepstore import (PointRecord, SweepStore, _sigint_deferred, discretization_class, point_key,
-                         point_provenance, read_records)
+from .sweepstore import (PointRecord, SweepStore, discretization_class, point_key, point_provenance,
+                         read_records, sigint_deferred)
 
-__all__ = ["PARAMETERS", "SweepParameter", "SweepReport", "SweepInterrupted", "InlineExecutor",
-           "grid", "parse_values", "log_range", "sweep", "load_sweep", "sweep_table",
-           "process_pool", "dask_executor"]
+__all__ = ["PARAMETERS", "TABLE_AXES", "SweepParameter", "SweepReport", "SweepInterrupted",
+           "InlineExecutor", "grid", "parse_values", "log_range", "sweep", "load_sweep",
+           "sweep_table", "process_pool", "dask_executor"]
 
 
 # -- parameters --------------------------------------------------------------------------
@@ -462,7 +462,9 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
     retry_failed
         Solve again points stored as failed (the default); finished points never are.
     consolidate_every
-        Seconds between rewrites of the HDF5 store from its journal.
+        Seconds between checkpoints of the store's write-ahead log into its database
+        file (:class:`~ngcrack.sweepstore.SweepStore`); each point is durable when
+        committed, whatever this is.
     error_estimate
         Give each solved point the error bar ``J_error`` (one more solve at order p + 1
         with a deeper tip grading, :func:`ngcrack.convergence.estimate_error`; about 2.5x
@@ -573,7 +575,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
 
 def _commit(st, future, key, problem, disc, report, computed_keys) -> None:
     record = _record(future, key, problem, disc, st)
-    with _sigint_deferred():  # the store and the report agree even if Ctrl-C comes now
+    with sigint_deferred():  # the store and the report agree even if Ctrl-C comes now
         st.commit(record)
         computed_keys.add(key)
         report.computed += 1
@@ -590,7 +592,7 @@ def _progress_bar(progress, *, total, initial):
 
 
 def _report_rows(path, unique, computed_keys) -> list[dict]:
-    records = read_records(path)
+    records = read_records(path, profiles=False)
     rows = []
     for key in unique:
         rec = records.get(key)
@@ -655,7 +657,7 @@ def load_sweep(path, *, results: bool = False) -> list[dict]:
     store, ``ValueError`` naming the file for one that is not a sweep store.
     """
     rows = []
-    for rec in read_records(path).values():
+    for rec in read_records(path, profiles=results).values():
         row = record_row(rec)
         if results:
             row["result"] = rec.result
@@ -663,12 +665,46 @@ def load_sweep(path, *, results: bool = False) -> list[dict]:
     return rows
 
 
-def sweep_table(source) -> dict[str, np.ndarray]:
+TABLE_AXES = ("model", "faces", "condition", "zone", "order", "radius", "stress_intensity", "nu",
+              "strain", "Pe", "lc", "lc_over_lss")
+"""The columns :func:`sweep_table` sorts its rows by, the first varying slowest: the
+choices (``faces`` and ``condition`` in the order of :data:`CHOICES`, others
+alphabetically; missing values first), the order, then the numbers ascending, with Pe
+and the cohesive length last, the usual abscissae of a plot.  Rows equal in all of them
+keep the store's order (commit order)."""
+
+
+def _table_order(row) -> tuple:
+    key = []
+    for name in TABLE_AXES:
+        value = row.get(name)
+        if value is None:
+            key.append((0, 0.0, ""))
+        elif isinstance(value, str):
+            choices = CHOICES.get(name, ())
+            key.append((2, float(choices.index(value) if value in choices else len(choices)), value))
+        elif isinstance(value, (int, float)) and not isinstance(value, bool):
+            key.append((1, float(value), ""))
+        else:
+            key.append((3, 0.0, str(value)))
+    return tuple(key)
+
+
+def sweep_table(source, *, sort: bool = True) -> dict[str, np.ndarray]:
     """Columns for plotting: ``{name: numpy array}`` over the points of a store path,
     or of a list of rows (:func:`load_sweep`, ``SweepReport.rows``).  Numbers are
     float arrays (NaN where missing, e.g. failed points), ``ndof``/``order`` integer
     arrays when complete, everything else object arrays.  ``J_over_Je`` is J*/J_e, the
-    domain integral (3.6) (with a zone J*_tip, (5.8)/(5.10)), ``KI_over_Ke`` K_I/K_e by (4.9)."""
+    domain integral (3.6) (with a zone J*_tip, (5.8)/(5.10)), ``KI_over_Ke`` K_I/K_e by (4.9).
+
+    The rows are sorted ascending along their axes (:data:`TABLE_AXES`): ``--Pe 10,0.1,1``
+    gives Pe = [0.1, 1, 10], and fixing every axis but one (a mask) leaves that one
+    ascending, so a curve drawn from the table does not zigzag.  ``sort=False`` keeps the
+    order of the store (commit order) or of the list.
+    """
+    from .validation import check_bool
+
+    check_bool("sort", sort)
     if isinstance(source, (str, os.PathLike)):
         rows = load_sweep(source)
     elif isinstance(source, (list, tuple)) and all(isinstance(row, dict) for row in source):
@@ -676,6 +712,8 @@ def sweep_table(source) -> dict[str, np.ndarray]:
     else:
         raise TypeError(f"source must be a sweep store path or a list of rows (dicts), got "
                         f"{type(source).__name__}")
+    if sort:
+        rows.sort(key=_table_order)  # stable: ties keep their order
     names = []
     for row in rows:
         names.extend(k for k in row if k not in names and k != "result")

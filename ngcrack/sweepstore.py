@@ -1,38 +1,48 @@
-"""The store of a sweep: one HDF5 file, one writer, no finished point lost to a kill.
+"""The store of a sweep: one SQLite file, one writer, no committed point lost to a kill.
 
-Three files per store ``FILE.h5``:
+The store ``FILE.h5`` (any name; the suffix is kept from the HDF5 stores of before) is a
+SQLite database (``format = "ngcrack-sweep"``, ``format_version = 2``) in WAL mode::
 
-``FILE.h5``
-    The consolidated store, HDF5 (``format = "ngcrack-sweep"``, ``format_version = 1``)::
+    meta      name, value: format, format_version, created (UTC, ISO 8601)
+    points    one row per point, in commit order (rowid): key, status ("ok" | "failed"),
+              computations (how often the point was solved and committed), committed
+              (UTC), problem, discretization and provenance (JSON: ngcrack, ngsolve and
+              netgen versions, git commit, created, host, Python, platform, of the
+              process that solved it), error (failed points), result (JSON: every
+              field of the Result but the inputs, the profiles and the field snapshot)
+              and profiles (the profile arrays, float64 little-endian, one after the
+              other; their lengths are in result["profile_lengths"])
 
-        /                 format, format_version, created, updated (UTC, ISO 8601)
-        /points           one group per point, named by its key, in commit order
-        /points/KEY       attributes key, status ("ok" | "failed"), computations (how
-                          often the point was solved and committed), error (failed
-                          points), problem and discretization (JSON), provenance (JSON:
-                          ngcrack, ngsolve and netgen versions, git commit, created,
-                          host, Python, platform, of the process that solved it);
-                          an "ok" point also holds the layout of a result file
-                          (:mod:`ngcrack.store`) without /fields.
+A point is committed by one SQLite transaction (``BEGIN IMMEDIATE`` ... ``COMMIT``,
+``synchronous = FULL``: the write-ahead log is fsynced before ``COMMIT`` returns).  SQLite
+guarantees that a kill at any moment leaves every committed transaction and no part of
+an unfinished one; its WAL frames carry checksums, so a torn write is recognised and
+ignored.  A commit writes the pages of one row and fsyncs the log: its cost does not grow
+with the store (``benchmarks/sweep_store.py``).  The log is folded into the database file
+by SQLite (every 1000 pages), by :meth:`SweepStore.consolidate` every ``consolidate_every``
+seconds, and when the last connection closes, which also removes the ``FILE.h5-wal`` and
+``FILE.h5-shm`` files.  Readers (:func:`read_records`) need no lock and see the store as of
+their last committed point while a sweep writes (one read transaction per read).
 
-    It is only ever replaced whole: written to a temporary file beside it, fsynced,
-    then ``os.replace``-d.  A reader therefore always sees a complete file.
-``FILE.h5.journal``
-    Points committed since the last consolidation, one JSON object per line.  A
-    point is committed by appending its line with a single ``write`` and an
-    ``fsync``; a kill during the write leaves at most an incomplete last line,
-    which readers ignore and the next writer cuts off.
-``FILE.h5.lock``
-    The writer's lock (``fcntl.flock``, exclusive, non-blocking) and its pid.  It is
-    left in place: removing a lock file races with a process about to lock it.
+One writer at a time: :class:`SweepStore` holds an exclusive ``flock`` on ``FILE.h5.lock``
+(with its pid and host, for the message a second writer gets).  The lock file is removed
+when the writer closes; it is kept only after a kill (a stale file that the next writer
+takes over), and taking it checks that the file locked is still the one at that path, so
+removing it does not race with a process about to lock it.
 
-A writer (:class:`SweepStore`) consolidates the journal into ``FILE.h5`` when it
-opens the store, every ``consolidate_every`` seconds and when it closes, then
-replaces the journal by an empty one.  A kill between the two steps leaves
-points in both; a point carries its own ``computations`` count, so folding it in
-again is idempotent.  :func:`read_records` reads the journal *before* the HDF5
-file and lets the journal win, which gives every committed point whatever the
-writer does meanwhile.
+HDF5: :func:`export_hdf5` writes a store in one call to the HDF5 layout of the stores of
+before (``format_version = 1``), readable with h5py::
+
+    /                 format, format_version, created, updated (UTC, ISO 8601)
+    /points           one group per point, named by its key, in commit order
+    /points/KEY       attributes key, status, computations, error (failed points),
+                      problem and discretization (JSON), provenance (JSON); an "ok"
+                      point also holds the layout of a result file (:mod:`ngcrack.store`)
+                      without /fields.
+
+Such a file, and a store of before (HDF5 with its ``FILE.h5.journal``), is read by
+:func:`read_records` as it is; a writer opening it converts it to SQLite first (written
+beside it, checked, then renamed over it; the old journal is removed afterwards).
 
 Points are keyed by :func:`point_key`: a hash of the problem and discretisation
 parameters (the ngcrack version is provenance, not part of the key).
@@ -48,12 +58,13 @@ import fcntl
 import hashlib
 import json
 import os
-import shutil
 import signal
 import socket
+import sqlite3
 import tempfile
 import threading
 import time
+import urllib.parse
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -61,15 +72,41 @@ import numpy as np
 
 from .provenance import provenance
 from .result import Profiles, Result
-from .store import (DISCRETIZATIONS, PROBLEMS, _attr_str, _dumps, _jsonable, open_checked,
+from .store import (DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, open_checked,
                     read_result_group, write_result_group)
 
-__all__ = ["FORMAT", "FORMAT_VERSION", "PointRecord", "SweepStore", "StoreLockedError",
-           "discretization_class", "point_key", "point_provenance", "read_records"]
+__all__ = ["FORMAT", "FORMAT_VERSION", "HDF5_FORMAT_VERSION", "PointRecord", "SweepStore",
+           "StoreLockedError", "discretization_class", "export_hdf5", "point_key",
+           "point_provenance", "read_records", "sigint_deferred"]
 
 FORMAT = "ngcrack-sweep"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+"""Version of the SQLite store."""
+HDF5_FORMAT_VERSION = 1
+"""Version of the HDF5 layout (the stores of before, and what :func:`export_hdf5` writes)."""
 STATUSES = ("ok", "failed")
+
+_SQLITE_MAGIC = b"SQLite format 3\x00"
+_HDF5_MAGIC = b"\x89HDF\r\n\x1a\n"
+_SCHEMA = """
+CREATE TABLE meta (name TEXT PRIMARY KEY NOT NULL, value TEXT NOT NULL);
+CREATE TABLE points (
+    key TEXT PRIMARY KEY NOT NULL,
+    status TEXT NOT NULL CHECK (status IN ('ok', 'failed')),
+    computations INTEGER NOT NULL,
+    committed TEXT NOT NULL,
+    problem TEXT NOT NULL,
+    discretization TEXT NOT NULL,
+    provenance TEXT NOT NULL,
+    error TEXT,
+    result TEXT,
+    profiles BLOB
+);
+"""
+_COLUMNS = ("key", "status", "computations", "committed", "problem", "discretization",
+            "provenance", "error", "result", "profiles")
+_INSERT = (f"INSERT OR REPLACE INTO points ({', '.join(_COLUMNS)}) "
+           f"VALUES ({', '.join('?' * len(_COLUMNS))})")  # a replaced row moves to the end
 
 
 class StoreLockedError(RuntimeError):
@@ -87,8 +124,8 @@ def point_key(problem, discretization) -> str:
     def present(d):
         return {k: v for k, v in d.items() if v is not None}
 
-    text = _dumps({"problem": present(problem.to_dict()),
-                   "discretization": present(discretization.to_dict())})
+    text = json_dumps({"problem": present(problem.to_dict()),
+                       "discretization": present(discretization.to_dict())})
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
@@ -118,7 +155,6 @@ class PointRecord:
             raise ValueError("an 'ok' point has a result and a 'failed' one has none")
 
 
-# -- records <-> JSON (journal) and HDF5 (store) ------------------------------------------
 def discretization_class(model: str):
     """The discretisation dataclass of a model (``Discretization`` for the strip,
     ``TipDiscretization`` for the crack-tip model), from :data:`ngcrack.store.DISCRETIZATIONS`."""
@@ -135,85 +171,84 @@ def _problem_from_dict(d: dict):
     return PROBLEMS[model](**d)
 
 
-_NOT_IN_JOURNAL = ("problem", "discretization", "fields", "solution")
+def _now() -> str:
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
 
 
-def _result_to_dict(r: Result) -> dict:
-    """Every field of a :class:`Result` but the inputs, the snapshot and the live solution
-    (sweeps keep no field snapshots); generic, so new result fields are journalled too."""
-    out = {f.name: getattr(r, f.name) for f in dataclasses.fields(Result)
-           if f.name not in _NOT_IN_JOURNAL}
-    out["profiles"] = {f.name: getattr(r.profiles, f.name) for f in dataclasses.fields(Profiles)}
-    return out
+# -- records <-> rows -------------------------------------------------------------------
+_NOT_IN_ROW = ("problem", "discretization", "fields", "solution", "profiles", "tipfields")
+_PROFILES = tuple(f.name for f in dataclasses.fields(Profiles))
 
 
-def _result_from_dict(d: dict, problem, disc) -> Result:
-    names = {f.name for f in dataclasses.fields(Result)} - set(_NOT_IN_JOURNAL)
+def _record_to_row(rec: PointRecord) -> tuple:
+    result = blob = None
+    if rec.result is not None:
+        r = rec.result
+        if getattr(r, "tipfields", None) is not None:
+            raise ValueError(f"point {rec.key}: a sweep store keeps no crack-tip fields "
+                             "(Result.tipfields); save the result with ngcrack.save_result")
+        fields = {f.name: getattr(r, f.name) for f in dataclasses.fields(Result)
+                  if f.name not in _NOT_IN_ROW}  # generic: new result fields are stored too
+        arrays = {name: getattr(r.profiles, name) for name in _PROFILES}
+        arrays = {k: None if v is None else np.ascontiguousarray(v, dtype="<f8").ravel()
+                  for k, v in arrays.items()}
+        fields["profile_lengths"] = {k: None if v is None else len(v) for k, v in arrays.items()}
+        # json writes NaN/Infinity (not strict JSON, read back by json.loads): the row is internal
+        result = json.dumps(jsonable(fields), sort_keys=True, separators=(",", ":"))
+        blob = b"".join(v.tobytes() for v in arrays.values() if v is not None)
+    return (rec.key, rec.status, int(rec.computations), _now(), json_dumps(rec.problem.to_dict()),
+            json_dumps(rec.discretization.to_dict()), json_dumps(rec.provenance), rec.error,
+            result, blob)
+
+
+def _result_from_row(d: dict, blob, problem, disc) -> Result:
+    names = {f.name for f in dataclasses.fields(Result)} - set(_NOT_IN_ROW)
     kwargs = {k: v for k, v in d.items() if k in names}
     kwargs["J_domains"] = np.asarray(d["J_domains"], dtype=float)
     kwargs["jintegral_radii"] = tuple(float(r) for r in d["jintegral_radii"])
     kwargs["timings"] = {k: float(v) for k, v in d["timings"].items()}
-    kwargs["profiles"] = Profiles(**{k: None if v is None else np.asarray(v, dtype=float)
-                                     for k, v in d["profiles"].items()})
-    return Result(problem=problem, discretization=disc, fields=None, **kwargs)
+    profiles = None
+    if blob is not None:
+        data = np.frombuffer(blob, dtype="<f8")
+        arrays, start = {}, 0
+        for name, n in d["profile_lengths"].items():
+            if n is not None:
+                arrays[name], start = data[start:start + n].astype(float), start + n
+            else:
+                arrays[name] = None
+        if start != len(data):
+            raise ValueError(f"{len(data)} profile values for {start}")
+        profiles = Profiles(**arrays)
+    return Result(problem=problem, discretization=disc, fields=None, profiles=profiles, **kwargs)
 
 
-def _record_to_line(rec: PointRecord) -> bytes:
-    obj = {"format": FORMAT, "key": rec.key, "status": rec.status,
-           "problem": rec.problem.to_dict(), "discretization": rec.discretization.to_dict(),
-           "provenance": rec.provenance, "computations": rec.computations, "error": rec.error,
-           "result": None if rec.result is None else _result_to_dict(rec.result)}
-    # json writes NaN/Infinity (not strict JSON, read back by json.loads): a journal is internal
-    text = json.dumps(_jsonable(obj), sort_keys=True, separators=(",", ":"))
-    if "\n" in text:  # json.dumps escapes newlines in strings; this guards the line format
-        raise ValueError("a journal line must not contain a newline")
-    return (text + "\n").encode()
+class _Decoder:
+    """Rows to records; problems and discretisations (frozen) are built once per text."""
+
+    def __init__(self):
+        self._problems, self._discs = {}, {}
+
+    def _problem(self, text):
+        if text not in self._problems:
+            self._problems[text] = _problem_from_dict(json.loads(text))
+        return self._problems[text]
+
+    def _disc(self, model, text):
+        if (model, text) not in self._discs:
+            self._discs[model, text] = discretization_class(model)(**json.loads(text))
+        return self._discs[model, text]
+
+    def __call__(self, row) -> PointRecord:
+        key, status, computations, problem, disc, prov, error, result, blob = row
+        problem = self._problem(problem)
+        disc = self._disc(problem.model, disc)
+        res = None if result is None else _result_from_row(json.loads(result), blob, problem, disc)
+        return PointRecord(key=key, status=status, problem=problem, discretization=disc,
+                           provenance=json.loads(prov), computations=int(computations),
+                           result=res, error=error)
 
 
-def _record_from_line(line: bytes) -> PointRecord:
-    obj = json.loads(line)
-    if obj.get("format") != FORMAT:
-        raise ValueError(f"not an ngcrack sweep journal line (format = {obj.get('format')!r})")
-    problem = _problem_from_dict(obj["problem"])
-    disc = discretization_class(problem.model)(**obj["discretization"])
-    result = None if obj["result"] is None else _result_from_dict(obj["result"], problem, disc)
-    return PointRecord(key=obj["key"], status=obj["status"], problem=problem,
-                       discretization=disc, provenance=obj["provenance"],
-                       computations=int(obj["computations"]), result=result, error=obj["error"])
-
-
-def _write_record(group, rec: PointRecord) -> None:
-    if rec.result is not None:
-        write_result_group(group, rec.result, provenance_attrs=rec.provenance)
-    else:
-        for key, value in rec.provenance.items():
-            group.attrs[key] = value
-        group.attrs["problem"] = _dumps(rec.problem.to_dict())
-        group.attrs["discretization"] = _dumps(rec.discretization.to_dict())
-    group.attrs["key"] = rec.key
-    group.attrs["status"] = rec.status
-    group.attrs["computations"] = rec.computations
-    group.attrs["provenance"] = _dumps(rec.provenance)
-    if rec.error is not None:
-        group.attrs["error"] = rec.error
-
-
-def _read_record(group) -> PointRecord:
-    status = _attr_str(group.attrs["status"])
-    error = _attr_str(group.attrs["error"]) if "error" in group.attrs else None
-    common = {"key": _attr_str(group.attrs["key"]), "status": status, "error": error,
-              "computations": int(group.attrs["computations"]),
-              "provenance": json.loads(_attr_str(group.attrs["provenance"]))}
-    if status == "ok":
-        result = read_result_group(group)
-        return PointRecord(problem=result.problem, discretization=result.discretization,
-                           result=result, **common)
-    problem = _problem_from_dict(json.loads(_attr_str(group.attrs["problem"])))
-    disc = discretization_class(problem.model)(**json.loads(_attr_str(group.attrs["discretization"])))
-    return PointRecord(problem=problem, discretization=disc, **common)
-
-
-# -- reading ---------------------------------------------------------------------------
+# -- the stores of before: HDF5 and its journal (read, convert, export) ---------------------
 def _journal_path(path: Path) -> Path:
     return path.with_name(path.name + ".journal")
 
@@ -222,15 +257,32 @@ def _lock_path(path: Path) -> Path:
     return path.with_name(path.name + ".lock")
 
 
+def _record_from_line(line: bytes) -> PointRecord:
+    obj = json.loads(line)
+    if obj.get("format") != FORMAT:
+        raise ValueError(f"not an ngcrack sweep journal line (format = {obj.get('format')!r})")
+    problem = _problem_from_dict(obj["problem"])
+    disc = discretization_class(problem.model)(**obj["discretization"])
+    result = None
+    if obj["result"] is not None:
+        d = dict(obj["result"])
+        profiles = d.pop("profiles")
+        result = _result_from_row(d, None, problem, disc)
+        result.profiles = Profiles(**{k: None if v is None else np.asarray(v, dtype=float)
+                                      for k, v in profiles.items()})
+    return PointRecord(key=obj["key"], status=obj["status"], problem=problem,
+                       discretization=disc, provenance=obj["provenance"],
+                       computations=int(obj["computations"]), result=result, error=obj["error"])
+
+
 def _read_journal(path: Path) -> list[PointRecord]:
-    """Complete lines of the journal; an incomplete last line (a kill mid-write) is ignored."""
+    """Complete lines of an old journal; an incomplete last line (a kill mid-write) is ignored."""
     try:
         data = path.read_bytes()
     except FileNotFoundError:
         return []
-    lines = data.split(b"\n")[:-1]  # the piece after the last newline is incomplete or empty
     records = []
-    for number, line in enumerate(lines, 1):
+    for number, line in enumerate(data.split(b"\n")[:-1], 1):
         try:
             records.append(_record_from_line(line))
         except (ValueError, KeyError, TypeError) as exc:
@@ -238,52 +290,209 @@ def _read_journal(path: Path) -> list[PointRecord]:
     return records
 
 
-def _open_h5(path: Path):
-    return open_checked(path, FORMAT, FORMAT_VERSION, "ngcrack sweep store")
+def _write_record(group, rec: PointRecord) -> None:
+    if rec.result is not None:
+        write_result_group(group, rec.result, provenance_attrs=rec.provenance)
+    else:
+        for key, value in rec.provenance.items():
+            group.attrs[key] = value
+        group.attrs["problem"] = json_dumps(rec.problem.to_dict())
+        group.attrs["discretization"] = json_dumps(rec.discretization.to_dict())
+    group.attrs["key"] = rec.key
+    group.attrs["status"] = rec.status
+    group.attrs["computations"] = rec.computations
+    group.attrs["provenance"] = json_dumps(rec.provenance)
+    if rec.error is not None:
+        group.attrs["error"] = rec.error
 
 
-def _read_h5(path: Path, *, index_only: bool = False) -> dict:
-    """``{key: PointRecord}`` (or ``{key: (status, computations)}`` with ``index_only``)."""
-    try:
-        h5 = _open_h5(path)
-    except FileNotFoundError:
-        return {}
-    try:
-        out = {}
-        for key, group in h5["points"].items():
-            if index_only:
-                out[key] = (_attr_str(group.attrs["status"]), int(group.attrs["computations"]))
-            else:
-                out[key] = _read_record(group)
-        return out
-    except (KeyError, ValueError, TypeError, OSError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{path}: incomplete or damaged ngcrack sweep store ({exc})") from None
-    finally:
-        h5.close()
+def _read_record(group) -> PointRecord:
+    status = attr_str(group.attrs["status"])
+    error = attr_str(group.attrs["error"]) if "error" in group.attrs else None
+    common = {"key": attr_str(group.attrs["key"]), "status": status, "error": error,
+              "computations": int(group.attrs["computations"]),
+              "provenance": json.loads(attr_str(group.attrs["provenance"]))}
+    if status == "ok":
+        result = read_result_group(group)
+        return PointRecord(problem=result.problem, discretization=result.discretization,
+                           result=result, **common)
+    problem = _problem_from_dict(json.loads(attr_str(group.attrs["problem"])))
+    disc = discretization_class(problem.model)(**json.loads(attr_str(group.attrs["discretization"])))
+    return PointRecord(problem=problem, discretization=disc, **common)
 
 
-def read_records(path) -> dict[str, PointRecord]:
-    """Every committed point of the store ``path``: ``{key: PointRecord}``, in commit order.
-
-    Needs no lock and may run while a sweep writes the store.  Raises
-    ``FileNotFoundError`` when neither the store nor its journal exists and
-    ``ValueError`` naming the file for a file that is not an ngcrack sweep store.
-    """
-    from .validation import check_path
-
-    check_path("path", path)
-    path = Path(path)
-    journal = _read_journal(_journal_path(path))  # first: see the module docstring
-    if not path.exists() and not _journal_path(path).exists():
-        raise FileNotFoundError(f"{path}: no such sweep store")
-    records = _read_h5(path)
+def _read_hdf5(path: Path) -> dict[str, PointRecord]:
+    """An HDF5 store of before (or an export) and its journal: ``{key: PointRecord}``."""
+    journal = _read_journal(_journal_path(path))  # first: a writer of before folds it in
+    records = {}
+    if path.exists():
+        h5 = open_checked(path, FORMAT, HDF5_FORMAT_VERSION, "ngcrack sweep store")
+        try:
+            records = {key: _read_record(group) for key, group in h5["points"].items()}
+        except (KeyError, ValueError, TypeError, OSError, json.JSONDecodeError) as exc:
+            raise ValueError(f"{path}: incomplete or damaged ngcrack sweep store ({exc})") from None
+        finally:
+            h5.close()
     for rec in journal:
         records.pop(rec.key, None)
         records[rec.key] = rec
     return records
 
 
-# -- writing ---------------------------------------------------------------------------
+# -- the SQLite store ---------------------------------------------------------------------
+def _kind(path: Path) -> str:
+    """``"sqlite"``, ``"hdf5"`` or ``"journal"`` (a store of before that has only its journal);
+    ``FileNotFoundError`` or ``ValueError`` naming the file otherwise."""
+    if not path.exists():
+        if _journal_path(path).exists():
+            return "journal"
+        raise FileNotFoundError(f"{path}: no such sweep store")
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(100)
+    except OSError as exc:
+        raise ValueError(f"{path}: not a readable ngcrack sweep store "
+                         f"({exc.strerror or exc})") from None
+    if head.startswith(_HDF5_MAGIC):
+        return "hdf5"
+    if not head.startswith(_SQLITE_MAGIC) or len(head) < 100:
+        raise ValueError(f"{path}: not an ngcrack sweep store (neither SQLite nor HDF5"
+                         f"{': an empty file' if not head else ''})")
+    wal = path.with_name(path.name + "-wal")
+    if not wal.exists() or wal.stat().st_size == 0:  # else pages may still be in the log
+        page = int.from_bytes(head[16:18], "big")
+        page = 65536 if page == 1 else page
+        pages = int.from_bytes(head[28:32], "big")
+        if head[24:28] == head[92:96] and path.stat().st_size < pages * page:
+            raise ValueError(f"{path}: truncated ngcrack sweep store ({path.stat().st_size} "
+                             f"bytes of {pages * page})")
+    return "sqlite"
+
+
+def _connect(path: Path, *, write: bool = False) -> sqlite3.Connection:
+    """A connection to an existing SQLite store (never creates one).  A reader opens it
+    read-write too, so that the last connection to close folds the log in and removes it;
+    read-only when that is all it may."""
+    uri = "file:" + urllib.parse.quote(str(path.absolute()))
+    modes = ("rw",) if write else ("rw", "ro")
+    for mode in modes:
+        try:
+            conn = sqlite3.connect(f"{uri}?mode={mode}", uri=True, timeout=60.0,
+                                   isolation_level=None, check_same_thread=False)
+            conn.execute("PRAGMA synchronous = FULL")
+            return conn
+        except sqlite3.OperationalError as exc:
+            if mode == modes[-1]:
+                raise ValueError(f"{path}: cannot open the sweep store ({exc})") from None
+    raise AssertionError("unreachable")
+
+
+def _check_meta(conn, path: Path) -> dict:
+    try:
+        meta = dict(conn.execute("SELECT name, value FROM meta"))
+    except sqlite3.DatabaseError as exc:
+        raise ValueError(f"{path}: not an ngcrack sweep store ({exc})") from None
+    if meta.get("format") != FORMAT:
+        raise ValueError(f"{path}: not an ngcrack sweep store (format = "
+                         f"{meta.get('format')!r}, expected {FORMAT!r})")
+    try:
+        version = int(meta.get("format_version", -1))
+    except ValueError:
+        version = -1
+    if not 2 <= version <= FORMAT_VERSION:
+        raise ValueError(f"{path}: ngcrack sweep store format_version {meta.get('format_version')} "
+                         f"is not supported (this ngcrack reads 1 to {FORMAT_VERSION})")
+    return meta
+
+
+def _iter_sqlite(path: Path, *, profiles: bool = True):
+    conn = _connect(path)
+    try:
+        _check_meta(conn, path)
+        columns = "key, status, computations, problem, discretization, provenance, error, result"
+        columns += ", profiles" if profiles else ", NULL"
+        decode = _Decoder()
+        for row in conn.execute(f"SELECT {columns} FROM points ORDER BY rowid"):
+            yield decode(row)
+    except sqlite3.DatabaseError as exc:
+        raise ValueError(f"{path}: incomplete or damaged ngcrack sweep store ({exc})") from None
+    except (KeyError, TypeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{path}: damaged ngcrack sweep store ({type(exc).__name__}: {exc})") from None
+    finally:
+        conn.close()
+
+
+def _iter_records(path: Path, *, profiles: bool = True):
+    if _kind(path) == "sqlite":
+        yield from _iter_sqlite(path, profiles=profiles)
+    else:
+        yield from _read_hdf5(path).values()
+
+
+def read_records(path, *, profiles: bool = True) -> dict[str, PointRecord]:
+    """Every committed point of the store ``path``: ``{key: PointRecord}``, in commit order.
+
+    Reads a SQLite store, an HDF5 store of before (with its journal) and an export
+    (:func:`export_hdf5`).  Needs no lock and may run while a sweep writes the store.
+    ``profiles=False`` skips the profile arrays of a SQLite store (``result.profiles``
+    is then ``None``), which is what a table needs.  Raises ``FileNotFoundError`` when
+    the store does not exist and ``ValueError`` naming the file for a file that is not
+    an ngcrack sweep store.
+    """
+    from .validation import check_path
+
+    check_path("path", path)
+    return {rec.key: rec for rec in _iter_records(Path(path), profiles=profiles)}
+
+
+def export_hdf5(path, target) -> Path:
+    """Write the store ``path`` to the HDF5 file ``target`` in the layout of the module
+    docstring (``format_version = 1``, readable with h5py and by :func:`read_records`),
+    atomically; returns ``target``.  May run while a sweep writes the store."""
+    import h5py
+
+    from .validation import check_path
+
+    check_path("path", path)
+    check_path("target", target)
+    path, target = Path(path), Path(target)
+    if target.exists() and path.exists() and os.path.samefile(path, target):
+        raise ValueError(f"target = {str(target)!r} is the store itself")
+    created = None
+    if _kind(path) == "sqlite":
+        conn = _connect(path)
+        try:
+            created = _check_meta(conn, path).get("created")
+        finally:
+            conn.close()
+    directory = target.parent if str(target.parent) else Path(".")
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        with h5py.File(tmp, "w") as h5:
+            h5.attrs["format"] = FORMAT
+            h5.attrs["format_version"] = HDF5_FORMAT_VERSION
+            h5.attrs["created"] = created or _now()
+            h5.attrs["updated"] = _now()
+            points = h5.create_group("points", track_order=True)
+            for rec in _iter_records(path):
+                _write_record(points.create_group(rec.key), rec)
+        _fsync_file(tmp)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+    return target
+
+
+# -- writing -------------------------------------------------------------------------------
+def _fsync_file(name) -> None:
+    with open(name, "rb+") as fh:
+        os.fsync(fh.fileno())
+
+
 def _fsync_dir(directory: Path) -> None:
     with contextlib.suppress(OSError):
         fd = os.open(directory, os.O_RDONLY)
@@ -299,12 +508,8 @@ def _umask() -> int:
     return mask
 
 
-def _now() -> str:
-    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-
-
 @contextlib.contextmanager
-def _sigint_deferred():
+def sigint_deferred():
     """Hold back SIGINT (Ctrl-C) while a commit runs; raise it afterwards.
 
     Only possible in the main thread; elsewhere the commit runs unprotected (it is
@@ -322,22 +527,34 @@ def _sigint_deferred():
             signal.raise_signal(signal.SIGINT)
 
 
+def _insert(conn, rows) -> None:
+    """One transaction: every row or none (``COMMIT`` returns once the log is fsynced)."""
+    conn.execute("BEGIN IMMEDIATE")
+    try:
+        conn.executemany(_INSERT, rows)
+        conn.execute("COMMIT")
+    except BaseException:
+        with contextlib.suppress(sqlite3.Error):
+            conn.execute("ROLLBACK")
+        raise
+
+
 class SweepStore:
     """The writer of a sweep store (see the module docstring for the files).
 
     Opening takes the writer lock (``StoreLockedError`` naming the file and the
-    holder's pid when another process has it), cuts off an incomplete last journal
-    line and folds the journal into the HDF5 file.  Use as a context manager or
-    call :meth:`close`.
+    holder's pid when another process has it), creates a missing store and converts
+    an HDF5 store of before.  Use as a context manager or call :meth:`close`.
 
     Parameters
     ----------
     path
-        The store ``FILE.h5``; created on the first consolidation if missing.
+        The store ``FILE.h5``; created if missing (an existing file must be a store).
     consolidate_every
-        Seconds between consolidations of the journal into the HDF5 file while
-        points are committed (0: after every point).  A point is durable as soon
-        as :meth:`commit` returns, whatever this is.
+        Seconds between checkpoints that fold the write-ahead log into the database
+        file while points are committed (0: after every point; SQLite also folds it
+        in every 1000 pages).  A point is durable as soon as :meth:`commit` returns,
+        whatever this is.
     """
 
     def __init__(self, path, *, consolidate_every: float = 30.0):
@@ -346,87 +563,110 @@ class SweepStore:
         check_path("path", path)
         check("consolidate_every", consolidate_every)
         self.path = Path(path)
-        self.journal_path = _journal_path(self.path)
         self.lock_path = _lock_path(self.path)
         self.consolidate_every = float(consolidate_every)
         self._lock_fd = None
-        self._journal_fd = None
-        self._pending: dict[str, PointRecord] = {}
+        self._conn = None
         self._index: dict[str, tuple[str, int]] = {}
         self._lock()
         try:
             self._remove_stale_temporaries()
-            self._index = _read_h5(self.path, index_only=True)
-            self._repair_journal()
-            for rec in _read_journal(self.journal_path):
-                self._pending[rec.key] = rec
-                self._index[rec.key] = (rec.status, rec.computations)
-            self._open_journal()
+            kind = _kind(self.path) if self.path.exists() or _journal_path(self.path).exists() \
+                else None
+            if kind is None:
+                self._create([])
+            elif kind in ("hdf5", "journal"):
+                self._create(list(_read_hdf5(self.path).values()))
+            self._conn = _connect(self.path, write=True)
+            _check_meta(self._conn, self.path)
+            self._conn.execute("PRAGMA journal_mode = WAL")
+            self._index = {key: (status, int(n)) for key, status, n in self._conn.execute(
+                "SELECT key, status, computations FROM points ORDER BY rowid")}
+            with contextlib.suppress(FileNotFoundError):  # a store of before, converted
+                _journal_path(self.path).unlink()
             self._last = time.monotonic()
-            if self._pending or not self.path.exists():
-                self.consolidate(force=True)
+        except sqlite3.DatabaseError as exc:
+            self._release()
+            raise ValueError(f"{self.path}: incomplete or damaged ngcrack sweep store ({exc})") \
+                from None
         except BaseException:
             self._release()
             raise
 
     # lock ------------------------------------------------------------------------
     def _lock(self) -> None:
-        fd = os.open(self.lock_path, os.O_RDWR | os.O_CREAT, 0o666)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError as exc:
-            if exc.errno not in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
+        while True:
+            fd = os.open(self.lock_path, os.O_RDWR | os.O_CREAT, 0o666)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError as exc:
+                if exc.errno not in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
+                    os.close(fd)
+                    raise
+                holder = os.pread(fd, 200, 0).decode(errors="replace").split()
                 os.close(fd)
-                raise
-            holder = os.pread(fd, 200, 0).decode(errors="replace").split()
+                pid = holder[0] if holder else "unknown"
+                host = f" on {holder[1]}" if len(holder) > 1 else ""
+                raise StoreLockedError(
+                    f"{self.path} is being written by another sweep (pid {pid}{host}, lock "
+                    f"{self.lock_path}); wait for it to finish or stop it") from None
+            try:  # still the file at that path? (a closing writer removes it, then unlocks)
+                same = os.path.samestat(os.fstat(fd), os.stat(self.lock_path))
+            except FileNotFoundError:
+                same = False
+            if same:
+                break
             os.close(fd)
-            pid = holder[0] if holder else "unknown"
-            host = f" on {holder[1]}" if len(holder) > 1 else ""
-            raise StoreLockedError(
-                f"{self.path} is being written by another sweep (pid {pid}{host}, lock "
-                f"{self.lock_path}); wait for it to finish or stop it") from None
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{os.getpid()} {socket.gethostname()}\n".encode(), 0)
         self._lock_fd = fd
 
     def _release(self) -> None:
-        if self._journal_fd is not None:
-            os.close(self._journal_fd)
-            self._journal_fd = None
+        if self._conn is not None:
+            self._conn.close()  # the last connection folds the log in and removes it
+            self._conn = None
         if self._lock_fd is not None:
             with contextlib.suppress(OSError):
-                os.ftruncate(self._lock_fd, 0)
+                os.unlink(self.lock_path)  # while locked: see _lock
             os.close(self._lock_fd)  # closing the descriptor releases the flock
             self._lock_fd = None
 
     # files -----------------------------------------------------------------------
-    def _temporary(self, suffix: str) -> str:
-        fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.name}.",
-                                   suffix=suffix)
-        os.close(fd)
-        return tmp
-
     def _remove_stale_temporaries(self) -> None:
-        # left by a writer killed mid-consolidation; ours to remove, we hold the lock
-        for suffix in (".sweep-tmp", ".journal-tmp"):
-            for tmp in self.path.parent.glob(f".{self.path.name}.*{suffix}"):
-                with contextlib.suppress(FileNotFoundError):
-                    tmp.unlink()
+        # left by a writer killed while creating or converting the store; ours, we hold the lock
+        for tmp in self.path.parent.glob(f".{self.path.name}.*.sweep-tmp*"):
+            with contextlib.suppress(FileNotFoundError):
+                tmp.unlink()
 
-    def _repair_journal(self) -> None:
-        """Cut an incomplete last line (a writer killed mid-append)."""
+    def _create(self, records) -> None:
+        """Write a store holding ``records`` beside ``path``, check it, rename it over ``path``."""
+        fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.name}.",
+                                   suffix=".sweep-tmp")
+        os.close(fd)
+        tmp = Path(tmp)
         try:
-            data = self.journal_path.read_bytes()
-        except FileNotFoundError:
-            return
-        if data and not data.endswith(b"\n"):
-            with open(self.journal_path, "rb+") as fh:
-                fh.truncate(data.rfind(b"\n") + 1)
-                os.fsync(fh.fileno())
-
-    def _open_journal(self) -> None:
-        self._journal_fd = os.open(self.journal_path, os.O_WRONLY | os.O_APPEND | os.O_CREAT,
-                                   0o666 & ~_umask())
+            conn = _connect(tmp, write=True)
+            try:
+                conn.executescript(_SCHEMA)
+                conn.executemany("INSERT INTO meta VALUES (?, ?)", [
+                    ("format", FORMAT), ("format_version", str(FORMAT_VERSION)),
+                    ("created", _now())])
+                _insert(conn, (_record_to_row(rec) for rec in records))
+                keys = [k for (k,) in conn.execute("SELECT key FROM points ORDER BY rowid")]
+                if keys != [rec.key for rec in records]:
+                    raise ValueError(f"{self.path}: converting the store lost points")
+                conn.execute("PRAGMA journal_mode = WAL")
+            finally:
+                conn.close()
+            _fsync_file(tmp)
+            os.chmod(tmp, 0o666 & ~_umask())
+            os.replace(tmp, self.path)
+        except BaseException:
+            for name in (tmp, *tmp.parent.glob(tmp.name + "-*")):
+                with contextlib.suppress(FileNotFoundError):
+                    os.unlink(name)
+            raise
+        _fsync_dir(self.path.parent)
 
     # API -------------------------------------------------------------------------
     def __enter__(self):
@@ -456,76 +696,35 @@ class SweepStore:
         return 0 if entry is None else entry[1]
 
     def commit(self, record: PointRecord) -> None:
-        """Make ``record`` durable: one journal line, written and fsynced.
+        """Make ``record`` durable: one SQLite transaction, its log fsynced.
 
         When this returns, the point survives a kill of this process at any moment.
+        A point already in the store is replaced and moves to the end of the commit order.
         """
         if self.closed:
             raise ValueError(f"{self.path}: the store is closed")
-        line = _record_to_line(record)
-        with _sigint_deferred():
-            written = os.write(self._journal_fd, line)
-            if written != len(line):  # a short write to a regular file: disk full
-                raise OSError(f"{self.journal_path}: short write ({written} of {len(line)} bytes)")
-            os.fsync(self._journal_fd)
-            self._pending[record.key] = record
+        row = _record_to_row(record)
+        with sigint_deferred():
+            _insert(self._conn, [row])
+            self._index.pop(record.key, None)
             self._index[record.key] = (record.status, record.computations)
         if time.monotonic() - self._last >= self.consolidate_every:
             self.consolidate()
 
     def consolidate(self, *, force: bool = False) -> None:
-        """Fold the journal into the HDF5 file (atomically replaced), then empty it."""
-        import h5py
-
+        """Fold the write-ahead log into the database file (a SQLite checkpoint; its cost
+        is that of the pages written since the last one, not of the store).  ``force`` is
+        kept for callers of before: a checkpoint is always run."""
         if self.closed:
             raise ValueError(f"{self.path}: the store is closed")
-        if not self._pending and not force:
-            return
-        with _sigint_deferred():
-            tmp = self._temporary(".sweep-tmp")
-            try:
-                if self.path.exists():
-                    _open_h5(self.path).close()  # refuse to build on a file that is not a store
-                    shutil.copyfile(self.path, tmp)
-                    mode = "r+"
-                else:
-                    mode = "w"
-                with h5py.File(tmp, mode) as h5:
-                    if mode == "w":
-                        h5.attrs["format"] = FORMAT
-                        h5.attrs["format_version"] = FORMAT_VERSION
-                        h5.attrs["created"] = _now()
-                        h5.create_group("points", track_order=True)
-                    h5.attrs["updated"] = _now()
-                    points = h5["points"]
-                    for rec in self._pending.values():
-                        if rec.key in points:
-                            del points[rec.key]
-                        _write_record(points.create_group(rec.key), rec)
-                with open(tmp, "rb+") as fh:
-                    os.fsync(fh.fileno())
-                os.chmod(tmp, 0o666 & ~_umask())
-                os.replace(tmp, self.path)
-            except BaseException:
-                with contextlib.suppress(FileNotFoundError):
-                    os.unlink(tmp)
-                raise
-            _fsync_dir(self.path.parent)
-            # the HDF5 file now holds every pending point: start an empty journal
-            empty = self._temporary(".journal-tmp")
-            os.chmod(empty, 0o666 & ~_umask())
-            os.replace(empty, self.journal_path)
-            os.close(self._journal_fd)
-            self._open_journal()
-            _fsync_dir(self.path.parent)
-            self._pending.clear()
-            self._last = time.monotonic()
+        with sigint_deferred():
+            self._conn.execute("PRAGMA wal_checkpoint(PASSIVE)")
+        self._last = time.monotonic()
 
     def close(self) -> None:
-        """Consolidate and release the lock (idempotent)."""
+        """Close the store (the log is folded in and removed) and release the lock
+        (idempotent)."""
         if self.closed:
             return
-        try:
-            self.consolidate()
-        finally:
+        with sigint_deferred():
             self._release()
