@@ -11,7 +11,7 @@ SQLite database (``format = "ngcrack-sweep"``, ``format_version = 2``) in WAL mo
               process that solved it), error (failed points), result (JSON: every
               field of the Result but the inputs, the profiles and the field snapshot)
               and profiles (the profile arrays, float64 little-endian, one after the
-              other; their lengths are in result["profile_lengths"])
+              other, in the order and with the lengths of result["profile_lengths"])
 
 A point is committed by one SQLite transaction (``BEGIN IMMEDIATE`` ... ``COMMIT``,
 ``synchronous = FULL``: the write-ahead log is fsynced before ``COMMIT`` returns).  SQLite
@@ -192,7 +192,8 @@ def _record_to_row(rec: PointRecord) -> tuple:
         arrays = {name: getattr(r.profiles, name) for name in _PROFILES}
         arrays = {k: None if v is None else np.ascontiguousarray(v, dtype="<f8").ravel()
                   for k, v in arrays.items()}
-        fields["profile_lengths"] = {k: None if v is None else len(v) for k, v in arrays.items()}
+        # [name, length] pairs in the order of the blob (JSON objects get their keys sorted)
+        fields["profile_lengths"] = [[k, None if v is None else len(v)] for k, v in arrays.items()]
         # json writes NaN/Infinity (not strict JSON, read back by json.loads): the row is internal
         result = json.dumps(jsonable(fields), sort_keys=True, separators=(",", ":"))
         blob = b"".join(v.tobytes() for v in arrays.values() if v is not None)
@@ -211,7 +212,7 @@ def _result_from_row(d: dict, blob, problem, disc) -> Result:
     if blob is not None:
         data = np.frombuffer(blob, dtype="<f8")
         arrays, start = {}, 0
-        for name, n in d["profile_lengths"].items():
+        for name, n in d["profile_lengths"]:
             if n is not None:
                 arrays[name], start = data[start:start + n].astype(float), start + n
             else:

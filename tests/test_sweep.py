@@ -1,4 +1,5 @@
-"""Sweeps and sweep stores: resume, kill safety, one writer, executors, Ctrl-C, the CLI.
+"""Sweeps and sweep stores: resume, kill safety, one writer, executors, Ctrl-C, the CLI, the
+sorted table, stores of before (HDF5 and journal) and the HDF5 export.
 
 Fast: order 1 (a solve takes about 0.4 s here) and few points.  Subprocesses are
 polled through the store, never timed by sleeping.
@@ -24,12 +25,21 @@ import ngcrack as nc
 from ngcrack.cli import main
 from ngcrack.solver import SolveError
 from ngcrack.sweep import grid, load_sweep, log_range, parse_values, sweep, sweep_table
-from ngcrack.sweepstore import StoreLockedError, SweepStore, point_key, read_records
+from ngcrack.sweepstore import (StoreLockedError, SweepStore, export_hdf5, point_key,
+                                 read_records)
 
 FAST = nc.Discretization(order=1)
 ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1")
 RESULT_KEYS = {"J_over_Je", "KI_over_Ke", "ndof", "wall_s", "model", "condition", "faces",
                "Pe", "nu", "strain", "order", "J_spread", "flags"}
+
+
+DATA = os.path.join(os.path.dirname(__file__), "data")
+
+
+def _beside(path) -> list[str]:
+    """Files the store ``path`` left beside itself (log, lock, temporaries)."""
+    return sorted(p.name for p in path.parent.iterdir() if path.name in p.name and p != path)
 
 
 def _committed(path) -> int:
@@ -149,21 +159,30 @@ def test_resume_skips_stored_points(tmp_path, serial):
     assert len(rows) == 3 and all(r["computations"] == 1 for r in rows)
     # the same points with another discretisation are other points
     other = sweep(grid(Pe=[0.1]), store=path, discretization=nc.Discretization(order=2))
-    assert other.computed == 1 and len(load_sweep(path)) == 4
-    table = sweep_table(path)
+    rows = load_sweep(path)
+    assert other.computed == 1 and len(rows) == 4
+    assert [r["Pe"] for r in rows] == [0.1, 10.0, 1.0, 0.1]  # load_sweep: commit order
+    table = sweep_table(path)  # sorted along its axes: order, then Pe
     assert table["Pe"].dtype == float and table["order"].tolist() == [1, 1, 1, 2]
+    assert table["Pe"].tolist() == [0.1, 1.0, 10.0, 0.1]
+    assert sweep_table(path, sort=False)["Pe"].tolist() == [0.1, 10.0, 1.0, 0.1]
     assert np.all(np.isfinite(table["J_over_Je"]))
     ref = serial[("immersed", 10.0)]
     # the reference comes from another process with another NGSolve thread count, whose
     # sums run in another order: equal to rounding, not bit for bit
-    assert table["J_over_Je"][1] == pytest.approx(ref["J_over_Je"], rel=1e-12)
+    assert table["J_over_Je"][2] == pytest.approx(ref["J_over_Je"], rel=1e-12)
+    assert _beside(path) == []  # no log, lock or temporary left after a clean sweep
     # provenance on every point; results come back with profiles
     row = load_sweep(path, results=True)[0]
     assert row["ngcrack_version"] == nc.__version__ and row["host"] and row["created"]
     assert len(row["result"].profiles.x1) > 100 and row["result"].fields is None
-    with h5py.File(path, "r") as h5:
+    with h5py.File(export_hdf5(path, tmp_path / "export.h5"), "r") as h5:  # the HDF5 layout
+        assert h5.attrs["format"] == "ngcrack-sweep" and h5.attrs["format_version"] == 1
+        assert list(h5["points"]) == [r["key"] for r in rows]  # in commit order
         g = h5["points"][row["key"]]
         assert g.attrs["status"] == "ok" and "ngsolve_version" in g.attrs and "git_commit" in g.attrs
+        assert g["scalars/J_over_Je"][()] == row["J_over_Je"] and len(g["profiles/x1"]) > 100
+    assert load_sweep(tmp_path / "export.h5") == rows  # an export is a store too
 
 
 def test_failed_point_is_recorded_and_retried(tmp_path, monkeypatch):
@@ -187,6 +206,130 @@ def test_failed_point_is_recorded_and_retried(tmp_path, monkeypatch):
     rows = {r["Pe"]: r for r in load_sweep(path)}
     assert rows[1.0]["status"] == "ok" and rows[1.0]["computations"] == 2
     assert rows[0.1]["computations"] == 1
+
+
+def _synthetic(pe, *, faces="immersed", nu=0.2414, n=800, status="ok"):
+    """A point as a sweep stores it, without solving (the store is what is tested)."""
+    from ngcrack.result import Profiles, Result
+    from ngcrack.sweepstore import PointRecord, point_provenance
+
+    problem = nc.StripProblem(peclet=pe, faces=faces, poisson_ratio=nu)
+    key = point_key(problem, FAST)
+    if status == "failed":
+        return PointRecord(key=key, status="failed", problem=problem, discretization=FAST,
+                           provenance=point_provenance(), error="SolveError: x")
+    x = np.linspace(-1.0, 1.0, n) * pe
+    result = Result(problem=problem, discretization=FAST, J_over_Je=0.6 + 0.01 * math.log10(pe),
+                    KI_over_Ke=0.8, J_domains=np.array([0.6, 0.6]), jintegral_radii=(0.3, 0.5),
+                    J_spread=0.0, ndof=10, timings={"wall_s": 0.1},
+                    profiles=Profiles(x1=x, opening=x ** 2, sigma22=-x, mu=x / 3), fields=None)
+    return PointRecord(key=key, status="ok", problem=problem, discretization=FAST,
+                       provenance=point_provenance(), result=result)
+
+
+def test_sweep_table_is_sorted_along_its_axes(tmp_path):
+    """Issue 15: ``--Pe 10,0.1,1`` gave the table Pe = [10, 0.1, 1].  Committed in a shuffled
+    order over faces x nu x Pe, the table comes back sorted (faces, nu, then Pe), every
+    one-axis cut ascending; ``sort=False`` keeps the commit order."""
+    path = tmp_path / "s.h5"
+    points = [(faces, nu, pe) for faces in ("not-immersed", "immersed") for nu in (0.3, 0.0)
+              for pe in (10.0, 0.1, 1.0)]
+    random.Random(15).shuffle(points)
+    with SweepStore(path) as store:
+        for faces, nu, pe in points:
+            store.commit(_synthetic(pe, faces=faces, nu=nu, status="failed" if pe == 1.0 and nu else "ok"))
+    table = sweep_table(path)
+    assert table["Pe"].tolist() == [0.1, 1.0, 10.0] * 4
+    assert table["nu"].tolist() == [0.0] * 3 + [0.3] * 3 + [0.0] * 3 + [0.3] * 3
+    assert table["faces"].tolist() == ["immersed"] * 6 + ["not-immersed"] * 6  # CHOICES order
+    assert table["status"].tolist().count("failed") == 2 and math.isnan(table["J_over_Je"][4])
+    for faces in ("immersed", "not-immersed"):
+        for nu in (0.0, 0.3):
+            cut = (table["faces"] == faces) & (table["nu"] == nu)
+            assert np.all(np.diff(table["Pe"][cut]) > 0)
+            ok = cut & (table["status"] == "ok")
+            assert np.all(np.diff(table["J_over_Je"][ok]) > 0)  # J rises with Pe here: no zigzag
+    unsorted = sweep_table(path, sort=False)
+    assert [(f, n, p) for f, n, p in zip(unsorted["faces"], unsorted["nu"], unsorted["Pe"])] == points
+    rows = load_sweep(path)  # lists of rows are sorted the same way; the rows stay as given
+    assert sweep_table(rows[::-1])["key"].tolist() == table["key"].tolist()
+    assert [r["Pe"] for r in rows] == [p for _, _, p in points]
+    with pytest.raises(TypeError, match="sort"):
+        sweep_table(path, sort="yes")
+
+
+def test_store_of_before_is_read_and_converted(tmp_path):
+    """A store written by the HDF5-and-journal store of before (tests/data/sweep_store_v1.h5:
+    two points in the HDF5 file, two more lines in its journal, as a killed writer left it,
+    made by tests/data/make_sweep_store_v1.py) is read as it is; a writer converts it to
+    SQLite with every point unchanged, and export_hdf5 gives the HDF5 layout back."""
+    import shutil
+
+    path = tmp_path / "old.h5"
+    for suffix in ("", ".journal"):
+        shutil.copyfile(os.path.join(DATA, "sweep_store_v1.h5" + suffix), f"{path}{suffix}")
+    before = read_records(path)
+    assert [(r.problem.peclet, r.status, r.computations) for r in before.values()] == \
+        [(1.0, "ok", 1), (3.0, "ok", 1), (2.0, "ok", 2)]  # the journal's lines win, in order
+    assert before[next(iter(before))].result.J_error == 1e-4
+    table = sweep_table(path)
+    assert table["Pe"].tolist() == [1.0, 2.0, 3.0] and table["faces"][2] == "not-immersed"
+    with SweepStore(path) as store:  # converts
+        assert len(store) == 3 and store.computations(list(before)[2]) == 2
+    assert _beside(path) == []  # the journal is gone with the conversion
+    assert open(path, "rb").read(16) == b"SQLite format 3\x00"
+    after = read_records(path)
+    assert list(after) == list(before)
+
+    def same(a, b):
+        assert (a.key, a.status, a.computations, a.error, a.provenance, a.problem,
+                a.discretization) == (b.key, b.status, b.computations, b.error, b.provenance,
+                                      b.problem, b.discretization)
+        assert a.result.summary() == b.result.summary()
+        np.testing.assert_array_equal(a.result.J_domains, b.result.J_domains)
+        for name in ("x1", "opening", "sigma22", "mu"):
+            np.testing.assert_array_equal(getattr(a.result.profiles, name),
+                                          getattr(b.result.profiles, name))
+
+    for key in before:
+        same(after[key], before[key])
+    exported = export_hdf5(path, tmp_path / "export.h5")
+    for key, rec in read_records(exported).items():
+        same(rec, before[key])
+    with h5py.File(exported, "r") as h5, h5py.File(os.path.join(DATA, "sweep_store_v1.h5"), "r") as old:
+        assert set(old["points"]) <= set(h5["points"])
+        for key in old["points"]:  # the same layout: every attribute and dataset of before
+            a, b = old["points"][key], h5["points"][key]
+            if a.attrs["status"] != b.attrs["status"]:
+                continue  # the point the journal replaced
+            assert set(a.attrs) == set(b.attrs)
+            names_a, names_b = [], []
+            a.visit(names_a.append)
+            b.visit(names_b.append)
+            assert names_a == names_b
+    with pytest.raises(ValueError, match="is the store itself"):
+        export_hdf5(path, path)
+
+
+def test_commit_cost_does_not_grow_with_the_store(tmp_path):
+    """Pages one commit writes (SQLite's log frames, which its checkpoint copies once) at
+    20 and at 1000 points: the same (the benchmark benchmarks/sweep_store.py times it)."""
+    from ngcrack import sweepstore as ss
+
+    path = tmp_path / "s.h5"
+    frames = {}
+    with SweepStore(path, consolidate_every=3600) as store:
+        for size in (20, 1000):
+            ss._insert(store._conn, [ss._record_to_row(_synthetic(1.0 + i * 1e-3))
+                                     for i in range(len(store), size)])
+            counts = []
+            for i in range(size, size + 5):
+                store._conn.execute("PRAGMA wal_checkpoint(TRUNCATE)")  # an empty log
+                store.commit(_synthetic(1.0 + i * 1e-3))
+                counts.append(store._conn.execute("PRAGMA wal_checkpoint(PASSIVE)").fetchone()[1])
+            frames[size] = sorted(counts)[2]
+    assert frames[20] >= 7  # 25.6 kB of profiles: at least 7 pages of 4 kB
+    assert frames[1000] <= frames[20] + 1, frames
 
 
 def test_cli_failed_point_exit_1(tmp_path, monkeypatch, capsys):
@@ -289,7 +432,7 @@ with SweepStore(path, consolidate_every=0) as store:
 
 
 def test_sigkill_at_random_moments_loses_no_committed_point(tmp_path):
-    """A writer that commits and consolidates after every point, killed at random moments:
+    """A writer that commits and checkpoints after every point, killed at random moments:
     every point it reported committed is readable, and the next writer opens the store."""
     path = tmp_path / "s.h5"
     rng = random.Random(6)
@@ -309,13 +452,10 @@ def test_sigkill_at_random_moments_loses_no_committed_point(tmp_path):
         committed += reported
         records = read_records(path)  # no writer: consistent and complete
         assert set(committed) <= set(records)
-        with h5py.File(path, "r") as h5:
-            assert h5.attrs["format"] == "ngcrack-sweep"
-    with SweepStore(path) as store:  # the kill released the lock; the journal folds in
+    with SweepStore(path) as store:  # the kill released the lock
         assert len(store) == len(read_records(path))
-    assert not (tmp_path / "s.h5.journal").read_bytes()
+    assert _beside(path) == []  # the log folded in, the stale lock file removed
     assert set(committed) <= set(read_records(path))
-    assert not list(tmp_path.glob(".s.h5.*"))  # no temporary left behind
 
 
 _TRAPPED_WRITER = r"""
@@ -340,50 +480,40 @@ def record(i):
                           discretization=disc, provenance=ss.point_provenance(), result=result)
 
 
-def trap():
+def trap(*args):
     print("TRAP", flush=True)
     time.sleep(120)
 
 
-store = ss.SweepStore(path, consolidate_every=0)
+real_replace = os.replace
+if stage == "create":  # the new store written beside its path, not yet renamed
+    os.replace = lambda src, dst: trap() if str(dst) == path else real_replace(src, dst)
+store = ss.SweepStore(path, consolidate_every=0 if stage == "checkpoint" else 3600)
 for i in range(2):
     rec = record(i)
     store.commit(rec)
-    print(rec.key, flush=True)
-real_write, real_replace, real_write_record = os.write, os.replace, ss._write_record
-if stage == "journal":  # half a line written, then killed
-    def write(fd, data):
-        if fd == store._journal_fd:
-            real_write(fd, data[: len(data) // 2])
-            trap()
-        return real_write(fd, data)
-    os.write = write
-elif stage == "hdf5":  # the temporary HDF5 file half written
-    def write_record(group, rec):
-        real_write_record(group, rec)
-        group.file.flush()
+    print(rec.key, os.path.getsize(path + "-wal"), flush=True)
+
+
+def trace(statement):  # SQLite calls this as it starts each statement
+    if (stage == "commit" and statement == "COMMIT") or \
+            (stage == "checkpoint" and statement.startswith("PRAGMA wal_checkpoint")):
         trap()
-    ss._write_record = write_record
-elif stage in ("replace", "reset"):  # just before replacing the store / emptying the journal
-    target = path if stage == "replace" else path + ".journal"
-    def replace(src, dst):
-        if str(dst) == target:
-            trap()
-        return real_replace(src, dst)
-    os.replace = replace
+
+
+store._conn.set_trace_callback(trace)
 rec = record(2)
 print("THIRD", rec.key, flush=True)
 store.commit(rec)
-print("COMMITTED", rec.key, flush=True)
+print("COMMITTED", rec.key, os.path.getsize(path + "-wal"), flush=True)
+if stage == "torn":
+    trap()
 """
 
 
-@pytest.mark.parametrize("stage", ["journal", "hdf5", "replace", "reset"])
-def test_sigkill_inside_each_write_step(tmp_path, stage):
-    """Killed mid journal line, mid HDF5 write, before the store's replace and before the
-    journal reset: committed points survive, the next writer repairs and goes on."""
-    path = tmp_path / "s.h5"
-    proc = _python(_TRAPPED_WRITER, path, stage, cwd=tmp_path)
+def _trapped(path, stage, cwd):
+    """Start the trapped writer, read its lines up to TRAP, SIGKILL it; its lines."""
+    proc = _python(_TRAPPED_WRITER, path, stage, cwd=cwd)
     lines = []
     while not lines or lines[-1] != "TRAP":
         line = proc.stdout.readline()
@@ -391,22 +521,45 @@ def test_sigkill_inside_each_write_step(tmp_path, stage):
         lines.append(line.strip())
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    committed, third = lines[:2], lines[2].split()[1]
+    return lines
+
+
+@pytest.mark.parametrize("stage", ["commit", "checkpoint", "torn"])
+def test_sigkill_inside_each_write_step(tmp_path, stage):
+    """Killed as SQLite starts the commit of the third point, as it starts the checkpoint
+    after it, and with the log torn inside the third point's frames (a kill mid-write):
+    the committed points survive, the third is there exactly when its COMMIT ran whole, and
+    the next writer opens the store and leaves nothing beside it."""
+    path = tmp_path / "s.h5"
+    lines = _trapped(path, stage, tmp_path)
+    committed, third = [line.split()[0] for line in lines[:2]], lines[2].split()[1]
+    if stage == "torn":  # cut the log inside the frames the third commit appended
+        before, after = int(lines[1].split()[1]), int(lines[3].split()[2])
+        assert after > before + 4096
+        with open(f"{path}-wal", "rb+") as fh:
+            fh.truncate((before + after) // 2)
+    assert (tmp_path / "s.h5-wal").stat().st_size > 0 and (tmp_path / "s.h5.lock").exists()
     records = read_records(path)
     assert set(committed) <= set(records)
-    # the third point's journal line was complete (and fsynced) unless killed inside it
-    assert (third in records) == (stage != "journal")
-    journal = (tmp_path / "s.h5.journal").read_bytes()
-    if stage == "journal":
-        assert journal and not journal.endswith(b"\n")  # the incomplete line is really there
-    if stage in ("hdf5", "replace"):
-        assert list(tmp_path.glob(".s.h5.*.sweep-tmp"))  # so is the half-made store
-    with SweepStore(path) as store:  # repairs: cuts the line, removes temporaries, folds in
+    assert (third in records) == (stage == "checkpoint")
+    with SweepStore(path) as store:  # takes over the stale lock, recovers the log
         assert len(store) == len(records)
-    assert not (tmp_path / "s.h5.journal").read_bytes() and not list(tmp_path.glob(".s.h5.*"))
+        store.commit(next(iter(records.values())))  # and goes on writing
+    assert _beside(path) == []
     assert set(read_records(path)) == set(records)
-    with h5py.File(path, "r") as h5:
-        assert set(h5["points"]) == set(records)
+
+
+def test_sigkill_while_creating_the_store(tmp_path):
+    """Killed before the new store is renamed to its path: no store, a temporary that the
+    next writer removes."""
+    path = tmp_path / "s.h5"
+    _trapped(path, "create", tmp_path)
+    assert not path.exists() and len(list(tmp_path.glob(".s.h5.*.sweep-tmp"))) == 1
+    with pytest.raises(FileNotFoundError):
+        read_records(path)
+    with SweepStore(path) as store:
+        assert len(store) == 0
+    assert _beside(path) == [] and read_records(path) == {}
 
 
 _SWEEP_SCRIPT = r"""
@@ -480,9 +633,7 @@ def test_sigint_stops_cleanly_exit_130(tmp_path, workers):
     assert "interrupted" in err and "Traceback" not in err
     rows = load_sweep(path)
     assert 2 <= len(rows) < 9
-    assert not (tmp_path / "s.h5.journal").read_bytes()  # closed: everything is in the HDF5 file
-    with h5py.File(path, "r") as h5:
-        assert len(h5["points"]) == len(rows)
+    assert _beside(path) == []  # closed: the log folded in, the lock removed
     printed = json.loads(out)  # the finished points, still one JSON list
     assert {r["key"] for r in printed} <= {r["key"] for r in rows}
     with SweepStore(path):  # lock released
