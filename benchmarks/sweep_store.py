@@ -24,7 +24,8 @@ the store then holds N.  Three implementations:
     fsynced, renamed, folder fsynced; the table reads every file.
 
 ``read_table_s`` is ``ngcrack.sweep_table`` of the whole store (the old store read with its
-own ``read_records``), warm page cache.
+own ``read_records``), warm page cache; ``store_mb`` the size of the store's files (SQLite:
+the database file, without its log, which is reused and removed at close).
 """
 
 from __future__ import annotations
@@ -114,8 +115,8 @@ class SQLiteStore:
     def table(self):
         return sweep_table(self.path)
 
-    def size_mb(self):
-        return _size_mb([self.path, self.path.with_name("s.h5-wal")])
+    def size_mb(self):  # the database file; its log (s.h5-wal) is reused, and removed at close
+        return _size_mb([self.path])
 
     def close(self):
         self.store.close()

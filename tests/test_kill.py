@@ -6,7 +6,8 @@ previous result or the new one, complete; a run that exited 0 wrote its result.
 ``sweep``: every point a reader saw committed before the signal is still there, the store
 opens, and running the sweep again finishes it without solving a committed point twice.
 SIGINT goes to the whole process group, as a terminal sends Ctrl-C; SIGINT and SIGTERM stop a
-sweep cleanly (exit 130 / 143, no traceback, the journal folded in).
+sweep cleanly (exit 130 / 143, no traceback, no file left beside the store: its SQLite log
+folded in, its lock file removed).
 
 Signals are sent once ``main`` runs (a run has printed its first line, a sweep holds its
 store): during Python's own start-up (importing ngcrack, before ``main``) a signal gets
@@ -31,7 +32,7 @@ import pytest
 
 import ngcrack as nc
 from ngcrack.sweep import grid, load_sweep, sweep
-from ngcrack.sweepstore import SweepStore, read_records
+from ngcrack.sweepstore import SweepStore, export_hdf5, read_records
 
 ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1")
 SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT)
@@ -71,6 +72,11 @@ def _lock_holder(lock) -> int | None:
         return int(lock.read_text().split()[0])
     except (OSError, IndexError, ValueError):
         return None
+
+
+def _beside(path) -> list[str]:
+    """Files the store ``path`` left beside itself (log, lock, temporaries)."""
+    return sorted(p.name for p in path.parent.iterdir() if path.name in p.name and p != path)
 
 
 def _committed_keys(path) -> set:
@@ -213,14 +219,13 @@ def _sweep_trials(tmp_path, reliability, trials, seed, workers=None):
         if proc.returncode != 0:
             _tally(reliability, "kills that stopped a sweep before it finished")
             stopped += 1
-        if proc.returncode not in (0, -signal.SIGKILL):  # 0: it finished before the signal
-            assert proc.returncode == (130 if sig == signal.SIGINT else 143), (proc.returncode, err)
-            journal = tmp_path / "s.h5.journal"  # absent: stopped while opening the store
-            assert not journal.exists() or not journal.read_bytes()  # a clean stop folds it in
+        if proc.returncode != -signal.SIGKILL:  # 0: it finished before the signal
+            assert proc.returncode in (0, 130 if sig == signal.SIGINT else 143), (proc.returncode, err)
+            assert _beside(path) == []  # a clean stop folds the log in and removes the lock
         records = read_records(path)  # no writer now: consistent and complete
         lost += len(seen - set(records))
-        with h5py.File(path, "r") as h5:
-            assert h5.attrs["format"] == "ngcrack-sweep"
+        with h5py.File(export_hdf5(path, tmp_path / "export.h5"), "r") as h5:
+            assert h5.attrs["format"] == "ngcrack-sweep" and len(h5["points"]) == len(records)
         for rec in records.values():
             assert rec.status == "ok" and rec.computations == 1, rec  # nothing solved twice
         seen_before = set(records)
@@ -234,6 +239,7 @@ def _sweep_trials(tmp_path, reliability, trials, seed, workers=None):
     assert all(r["computations"] == 1 for r in load_sweep(path))
     with SweepStore(path):  # the lock is free
         pass
+    assert _beside(path) == []
     _tally(reliability, "results lost", lost)
     assert lost == 0
     assert stopped, "no signal arrived before a sweep finished: the trials tested nothing"
@@ -262,7 +268,7 @@ def test_ctrl_c_to_the_process_group_of_a_pool_sweep(tmp_path, reliability):
     records = read_records(path)
     _tally(reliability, "results lost", len(seen - set(records)))
     assert seen <= set(records)
-    assert not (tmp_path / "s.h5.journal").read_bytes()
+    assert _beside(path) == []
 
 
 def test_sigterm_with_sigint_ignored_stops_a_sweep_cleanly(tmp_path, reliability):
@@ -283,7 +289,7 @@ def test_sigterm_with_sigint_ignored_stops_a_sweep_cleanly(tmp_path, reliability
     assert proc.returncode == 143 and "terminated" in err and "Traceback" not in err, err
     records = read_records(path)
     _tally(reliability, "results lost", len(seen - set(records)))
-    assert seen <= set(records) and not (tmp_path / "s.h5.journal").read_bytes()
+    assert seen <= set(records) and _beside(path) == []
 
 
 @pytest.mark.slow

@@ -7,6 +7,7 @@ Solves are at order 1-2 (well under a second each).
 
 from __future__ import annotations
 
+import contextlib
 import math
 import re
 
@@ -255,6 +256,12 @@ def _bad_files(tmp_path, good_result, good_store):
         files[f"truncated-{label}"].write_bytes(data[: len(data) // 2])
         files[f"newer-{label}"] = tmp_path / f"newer-{label}.h5"
         files[f"newer-{label}"].write_bytes(data)
+        if label == "store":  # a SQLite file (ngcrack.sweepstore)
+            import sqlite3
+
+            with contextlib.closing(sqlite3.connect(files["newer-store"])) as db, db:
+                db.execute("UPDATE meta SET value = '99' WHERE name = 'format_version'")
+            continue
         with h5py.File(files[f"newer-{label}"], "a") as h5:
             h5.attrs["format_version"] = 99
     files["directory"] = tmp_path / "adir.h5"
