@@ -49,7 +49,7 @@ from pathlib import Path
 import h5py
 
 import ngcrack as nc
-from ngcrack import sweepstore as new
+from ngcrack import sweeprecord, sweepstore as new
 from ngcrack.sweep import record_row, sweep_table
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -104,7 +104,8 @@ class SQLiteStore:
         self.points = Points(new)
 
     def fill(self, start, stop):
-        new._insert(self.store._conn, (new._record_to_row(self.points(i)) for i in range(start, stop)))
+        rows = (sweeprecord.record_to_row(self.points(i), "now") for i in range(start, stop))
+        new._insert(self.store._conn, rows)  # one transaction
 
     def commit(self, i):
         self.store.commit(self.points(i))
@@ -165,7 +166,7 @@ class PerPointFiles:
     def _write(self, rec, *, durable):
         tmp = self.dir / f".{rec.key}.tmp"
         with h5py.File(tmp, "w") as h5:
-            new._write_record(h5, rec)
+            sweeprecord.write_hdf5_record(h5, rec)
         if durable:
             new._fsync_file(tmp)
         os.replace(tmp, self.dir / f"{rec.key}.h5")
@@ -187,7 +188,7 @@ class PerPointFiles:
         rows = []
         for path in sorted(self.dir.glob("*.h5")):
             with h5py.File(path, "r") as h5:
-                rows.append(record_row(new._read_record(h5)))
+                rows.append(record_row(sweeprecord.read_hdf5_record(h5)))
         return sweep_table(rows)
 
     def size_mb(self):

@@ -828,7 +828,7 @@ def _on_sigterm(signum, frame):
 
     _TERMINATED.append(signum)
     if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:  # started with SIGINT ignored (&, nohup)
-        raise KeyboardInterrupt  # commits are safe against it (ngcrack.sweepstore._sigint_deferred)
+        raise KeyboardInterrupt  # commits are safe against it (ngcrack.sweepstore.sigint_deferred)
     signal.raise_signal(signal.SIGINT)  # through the Ctrl-C path (deferred inside a commit)
 
 

@@ -45,17 +45,16 @@ Such a file, and a store of before (HDF5 with its ``FILE.h5.journal``), is read 
 beside it, checked, then renamed over it; the old journal is removed afterwards).
 
 Points are keyed by :func:`point_key`: a hash of the problem and discretisation
-parameters (the ngcrack version is provenance, not part of the key).
+parameters (the ngcrack version is provenance, not part of the key).  A point and its
+encodings (row, HDF5 group, journal line) are in :mod:`ngcrack.sweeprecord`.
 """
 
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import datetime as _dt
 import errno
 import fcntl
-import hashlib
 import json
 import os
 import signal
@@ -65,26 +64,21 @@ import tempfile
 import threading
 import time
 import urllib.parse
-from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
+from .store import open_checked
+from .sweeprecord import (FORMAT, STATUSES, PointRecord, RowDecoder, discretization_class,
+                          point_key, point_provenance, read_hdf5_record, record_from_journal_line,
+                          record_to_row, write_hdf5_record)
 
-from .provenance import provenance
-from .result import Profiles, Result
-from .store import (DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, open_checked,
-                    read_result_group, write_result_group)
-
-__all__ = ["FORMAT", "FORMAT_VERSION", "HDF5_FORMAT_VERSION", "PointRecord", "SweepStore",
+__all__ = ["FORMAT", "FORMAT_VERSION", "HDF5_FORMAT_VERSION", "STATUSES", "PointRecord", "SweepStore",
            "StoreLockedError", "discretization_class", "export_hdf5", "point_key",
            "point_provenance", "read_records", "sigint_deferred"]
 
-FORMAT = "ngcrack-sweep"
 FORMAT_VERSION = 2
 """Version of the SQLite store."""
 HDF5_FORMAT_VERSION = 1
 """Version of the HDF5 layout (the stores of before, and what :func:`export_hdf5` writes)."""
-STATUSES = ("ok", "failed")
 
 _SQLITE_MAGIC = b"SQLite format 3\x00"
 _HDF5_MAGIC = b"\x89HDF\r\n\x1a\n"
@@ -113,140 +107,8 @@ class StoreLockedError(RuntimeError):
     """Another process holds the store's writer lock."""
 
 
-def point_key(problem, discretization) -> str:
-    """Stable key of a point: a SHA-256 of its problem and discretisation parameters.
-
-    Parameters that are ``None`` (a feature switched off: no cohesive zone, tip
-    levels chosen from the problem) are left out, so that adding such a parameter
-    to a dataclass does not change the keys of the points already stored.
-    Floats enter through ``repr``, which is exact.
-    """
-    def present(d):
-        return {k: v for k, v in d.items() if v is not None}
-
-    text = json_dumps({"problem": present(problem.to_dict()),
-                       "discretization": present(discretization.to_dict())})
-    return hashlib.sha256(text.encode()).hexdigest()[:24]
-
-
-def point_provenance() -> dict[str, str]:
-    """Provenance of a point, taken in the process that solves it: that of a result
-    file (:func:`ngcrack.provenance.provenance`) and the host name."""
-    return {**provenance(), "host": socket.gethostname()}
-
-
-@dataclass
-class PointRecord:
-    """One point of a sweep as stored: its inputs, a result or an error, provenance."""
-
-    key: str
-    status: str
-    problem: object
-    discretization: object
-    provenance: dict = field(default_factory=dict)
-    computations: int = 1
-    result: Result | None = None
-    error: str | None = None
-
-    def __post_init__(self):
-        if self.status not in STATUSES:
-            raise ValueError(f"status = {self.status!r} is not one of {STATUSES}")
-        if (self.status == "ok") != (self.result is not None):
-            raise ValueError("an 'ok' point has a result and a 'failed' one has none")
-
-
-def discretization_class(model: str):
-    """The discretisation dataclass of a model (``Discretization`` for the strip,
-    ``TipDiscretization`` for the crack-tip model), from :data:`ngcrack.store.DISCRETIZATIONS`."""
-    if model not in DISCRETIZATIONS:
-        raise ValueError(f"unknown model {model!r}")
-    return DISCRETIZATIONS[model]
-
-
-def _problem_from_dict(d: dict):
-    d = dict(d)
-    model = d.pop("model", "strip")
-    if model not in PROBLEMS:
-        raise ValueError(f"unknown model {model!r}")
-    return PROBLEMS[model](**d)
-
-
 def _now() -> str:
     return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-
-
-# -- records <-> rows -------------------------------------------------------------------
-_NOT_IN_ROW = ("problem", "discretization", "fields", "solution", "profiles", "tipfields")
-_PROFILES = tuple(f.name for f in dataclasses.fields(Profiles))
-
-
-def _record_to_row(rec: PointRecord) -> tuple:
-    result = blob = None
-    if rec.result is not None:
-        r = rec.result
-        if getattr(r, "tipfields", None) is not None:
-            raise ValueError(f"point {rec.key}: a sweep store keeps no crack-tip fields "
-                             "(Result.tipfields); save the result with ngcrack.save_result")
-        fields = {f.name: getattr(r, f.name) for f in dataclasses.fields(Result)
-                  if f.name not in _NOT_IN_ROW}  # generic: new result fields are stored too
-        arrays = {name: getattr(r.profiles, name) for name in _PROFILES}
-        arrays = {k: None if v is None else np.ascontiguousarray(v, dtype="<f8").ravel()
-                  for k, v in arrays.items()}
-        # [name, length] pairs in the order of the blob (JSON objects get their keys sorted)
-        fields["profile_lengths"] = [[k, None if v is None else len(v)] for k, v in arrays.items()]
-        # json writes NaN/Infinity (not strict JSON, read back by json.loads): the row is internal
-        result = json.dumps(jsonable(fields), sort_keys=True, separators=(",", ":"))
-        blob = b"".join(v.tobytes() for v in arrays.values() if v is not None)
-    return (rec.key, rec.status, int(rec.computations), _now(), json_dumps(rec.problem.to_dict()),
-            json_dumps(rec.discretization.to_dict()), json_dumps(rec.provenance), rec.error,
-            result, blob)
-
-
-def _result_from_row(d: dict, blob, problem, disc) -> Result:
-    names = {f.name for f in dataclasses.fields(Result)} - set(_NOT_IN_ROW)
-    kwargs = {k: v for k, v in d.items() if k in names}
-    kwargs["J_domains"] = np.asarray(d["J_domains"], dtype=float)
-    kwargs["jintegral_radii"] = tuple(float(r) for r in d["jintegral_radii"])
-    kwargs["timings"] = {k: float(v) for k, v in d["timings"].items()}
-    profiles = None
-    if blob is not None:
-        data = np.frombuffer(blob, dtype="<f8")
-        arrays, start = {}, 0
-        for name, n in d["profile_lengths"]:
-            if n is not None:
-                arrays[name], start = data[start:start + n].astype(float), start + n
-            else:
-                arrays[name] = None
-        if start != len(data):
-            raise ValueError(f"{len(data)} profile values for {start}")
-        profiles = Profiles(**arrays)
-    return Result(problem=problem, discretization=disc, fields=None, profiles=profiles, **kwargs)
-
-
-class _Decoder:
-    """Rows to records; problems and discretisations (frozen) are built once per text."""
-
-    def __init__(self):
-        self._problems, self._discs = {}, {}
-
-    def _problem(self, text):
-        if text not in self._problems:
-            self._problems[text] = _problem_from_dict(json.loads(text))
-        return self._problems[text]
-
-    def _disc(self, model, text):
-        if (model, text) not in self._discs:
-            self._discs[model, text] = discretization_class(model)(**json.loads(text))
-        return self._discs[model, text]
-
-    def __call__(self, row) -> PointRecord:
-        key, status, computations, problem, disc, prov, error, result, blob = row
-        problem = self._problem(problem)
-        disc = self._disc(problem.model, disc)
-        res = None if result is None else _result_from_row(json.loads(result), blob, problem, disc)
-        return PointRecord(key=key, status=status, problem=problem, discretization=disc,
-                           provenance=json.loads(prov), computations=int(computations),
-                           result=res, error=error)
 
 
 # -- the stores of before: HDF5 and its journal (read, convert, export) ---------------------
@@ -258,24 +120,6 @@ def _lock_path(path: Path) -> Path:
     return path.with_name(path.name + ".lock")
 
 
-def _record_from_line(line: bytes) -> PointRecord:
-    obj = json.loads(line)
-    if obj.get("format") != FORMAT:
-        raise ValueError(f"not an ngcrack sweep journal line (format = {obj.get('format')!r})")
-    problem = _problem_from_dict(obj["problem"])
-    disc = discretization_class(problem.model)(**obj["discretization"])
-    result = None
-    if obj["result"] is not None:
-        d = dict(obj["result"])
-        profiles = d.pop("profiles")
-        result = _result_from_row(d, None, problem, disc)
-        result.profiles = Profiles(**{k: None if v is None else np.asarray(v, dtype=float)
-                                      for k, v in profiles.items()})
-    return PointRecord(key=obj["key"], status=obj["status"], problem=problem,
-                       discretization=disc, provenance=obj["provenance"],
-                       computations=int(obj["computations"]), result=result, error=obj["error"])
-
-
 def _read_journal(path: Path) -> list[PointRecord]:
     """Complete lines of an old journal; an incomplete last line (a kill mid-write) is ignored."""
     try:
@@ -285,41 +129,10 @@ def _read_journal(path: Path) -> list[PointRecord]:
     records = []
     for number, line in enumerate(data.split(b"\n")[:-1], 1):
         try:
-            records.append(_record_from_line(line))
+            records.append(record_from_journal_line(line))
         except (ValueError, KeyError, TypeError) as exc:
             raise ValueError(f"{path}, line {number}: damaged sweep journal ({exc})") from None
     return records
-
-
-def _write_record(group, rec: PointRecord) -> None:
-    if rec.result is not None:
-        write_result_group(group, rec.result, provenance_attrs=rec.provenance)
-    else:
-        for key, value in rec.provenance.items():
-            group.attrs[key] = value
-        group.attrs["problem"] = json_dumps(rec.problem.to_dict())
-        group.attrs["discretization"] = json_dumps(rec.discretization.to_dict())
-    group.attrs["key"] = rec.key
-    group.attrs["status"] = rec.status
-    group.attrs["computations"] = rec.computations
-    group.attrs["provenance"] = json_dumps(rec.provenance)
-    if rec.error is not None:
-        group.attrs["error"] = rec.error
-
-
-def _read_record(group) -> PointRecord:
-    status = attr_str(group.attrs["status"])
-    error = attr_str(group.attrs["error"]) if "error" in group.attrs else None
-    common = {"key": attr_str(group.attrs["key"]), "status": status, "error": error,
-              "computations": int(group.attrs["computations"]),
-              "provenance": json.loads(attr_str(group.attrs["provenance"]))}
-    if status == "ok":
-        result = read_result_group(group)
-        return PointRecord(problem=result.problem, discretization=result.discretization,
-                           result=result, **common)
-    problem = _problem_from_dict(json.loads(attr_str(group.attrs["problem"])))
-    disc = discretization_class(problem.model)(**json.loads(attr_str(group.attrs["discretization"])))
-    return PointRecord(problem=problem, discretization=disc, **common)
 
 
 def _read_hdf5(path: Path) -> dict[str, PointRecord]:
@@ -329,7 +142,7 @@ def _read_hdf5(path: Path) -> dict[str, PointRecord]:
     if path.exists():
         h5 = open_checked(path, FORMAT, HDF5_FORMAT_VERSION, "ngcrack sweep store")
         try:
-            records = {key: _read_record(group) for key, group in h5["points"].items()}
+            records = {key: read_hdf5_record(group) for key, group in h5["points"].items()}
         except (KeyError, ValueError, TypeError, OSError, json.JSONDecodeError) as exc:
             raise ValueError(f"{path}: incomplete or damaged ngcrack sweep store ({exc})") from None
         finally:
@@ -412,7 +225,7 @@ def _iter_sqlite(path: Path, *, profiles: bool = True):
         _check_meta(conn, path)
         columns = "key, status, computations, problem, discretization, provenance, error, result"
         columns += ", profiles" if profiles else ", NULL"
-        decode = _Decoder()
+        decode = RowDecoder()
         for row in conn.execute(f"SELECT {columns} FROM points ORDER BY rowid"):
             yield decode(row)
     except sqlite3.DatabaseError as exc:
@@ -477,7 +290,7 @@ def export_hdf5(path, target) -> Path:
             h5.attrs["updated"] = _now()
             points = h5.create_group("points", track_order=True)
             for rec in _iter_records(path):
-                _write_record(points.create_group(rec.key), rec)
+                write_hdf5_record(points.create_group(rec.key), rec)
         _fsync_file(tmp)
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, target)
@@ -652,7 +465,7 @@ class SweepStore:
                 conn.executemany("INSERT INTO meta VALUES (?, ?)", [
                     ("format", FORMAT), ("format_version", str(FORMAT_VERSION)),
                     ("created", _now())])
-                _insert(conn, (_record_to_row(rec) for rec in records))
+                _insert(conn, (record_to_row(rec, _now()) for rec in records))
                 keys = [k for (k,) in conn.execute("SELECT key FROM points ORDER BY rowid")]
                 if keys != [rec.key for rec in records]:
                     raise ValueError(f"{self.path}: converting the store lost points")
@@ -704,7 +517,7 @@ class SweepStore:
         """
         if self.closed:
             raise ValueError(f"{self.path}: the store is closed")
-        row = _record_to_row(record)
+        row = record_to_row(record, _now())
         with sigint_deferred():
             _insert(self._conn, [row])
             self._index.pop(record.key, None)

@@ -315,12 +315,13 @@ def test_commit_cost_does_not_grow_with_the_store(tmp_path):
     """Pages one commit writes (SQLite's log frames, which its checkpoint copies once) at
     20 and at 1000 points: the same (the benchmark benchmarks/sweep_store.py times it)."""
     from ngcrack import sweepstore as ss
+    from ngcrack.sweeprecord import record_to_row
 
     path = tmp_path / "s.h5"
     frames = {}
     with SweepStore(path, consolidate_every=3600) as store:
         for size in (20, 1000):
-            ss._insert(store._conn, [ss._record_to_row(_synthetic(1.0 + i * 1e-3))
+            ss._insert(store._conn, [record_to_row(_synthetic(1.0 + i * 1e-3), "now")
                                      for i in range(len(store), size)])
             counts = []
             for i in range(size, size + 5):

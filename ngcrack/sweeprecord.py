@@ -1,0 +1,215 @@
+"""A point of a sweep as a store keeps it: :class:`PointRecord`, its key and provenance, and
+its encodings (a row of the SQLite store, a group of the HDF5 layout, a journal line of the
+stores of before).  The store itself is :mod:`ngcrack.sweepstore`."""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import socket
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .provenance import provenance
+from .result import Profiles, Result
+from .store import (DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group,
+                    write_result_group)
+
+__all__ = ["FORMAT", "STATUSES", "PointRecord", "RowDecoder", "discretization_class",
+           "point_key", "point_provenance", "problem_from_dict", "read_hdf5_record",
+           "record_from_journal_line", "record_to_row", "result_from_row", "write_hdf5_record"]
+
+FORMAT = "ngcrack-sweep"
+"""The ``format`` of a sweep store, in SQLite (its ``meta`` table) and in HDF5 (root attribute)."""
+STATUSES = ("ok", "failed")
+
+
+def point_key(problem, discretization) -> str:
+    """Stable key of a point: a SHA-256 of its problem and discretisation parameters.
+
+    Parameters that are ``None`` (a feature switched off: no cohesive zone, tip
+    levels chosen from the problem) are left out, so that adding such a parameter
+    to a dataclass does not change the keys of the points already stored.
+    Floats enter through ``repr``, which is exact.
+    """
+    def present(d):
+        return {k: v for k, v in d.items() if v is not None}
+
+    text = json_dumps({"problem": present(problem.to_dict()),
+                       "discretization": present(discretization.to_dict())})
+    return hashlib.sha256(text.encode()).hexdigest()[:24]
+
+
+def point_provenance() -> dict[str, str]:
+    """Provenance of a point, taken in the process that solves it: that of a result
+    file (:func:`ngcrack.provenance.provenance`) and the host name."""
+    return {**provenance(), "host": socket.gethostname()}
+
+
+@dataclass
+class PointRecord:
+    """One point of a sweep as stored: its inputs, a result or an error, provenance."""
+
+    key: str
+    status: str
+    problem: object
+    discretization: object
+    provenance: dict = field(default_factory=dict)
+    computations: int = 1
+    result: Result | None = None
+    error: str | None = None
+
+    def __post_init__(self):
+        if self.status not in STATUSES:
+            raise ValueError(f"status = {self.status!r} is not one of {STATUSES}")
+        if (self.status == "ok") != (self.result is not None):
+            raise ValueError("an 'ok' point has a result and a 'failed' one has none")
+
+
+def discretization_class(model: str):
+    """The discretisation dataclass of a model (``Discretization`` for the strip,
+    ``TipDiscretization`` for the crack-tip model), from :data:`ngcrack.store.DISCRETIZATIONS`."""
+    if model not in DISCRETIZATIONS:
+        raise ValueError(f"unknown model {model!r}")
+    return DISCRETIZATIONS[model]
+
+
+def problem_from_dict(d: dict):
+    """The problem of ``problem.to_dict()``."""
+    d = dict(d)
+    model = d.pop("model", "strip")
+    if model not in PROBLEMS:
+        raise ValueError(f"unknown model {model!r}")
+    return PROBLEMS[model](**d)
+
+
+# -- rows of the SQLite store -----------------------------------------------------------
+_NOT_IN_ROW = ("problem", "discretization", "fields", "solution", "profiles", "tipfields")
+_PROFILES = tuple(f.name for f in dataclasses.fields(Profiles))
+
+
+def record_to_row(rec: PointRecord, committed: str) -> tuple:
+    """The row of ``rec`` in the columns of the SQLite store (:mod:`ngcrack.sweepstore`)."""
+    result = blob = None
+    if rec.result is not None:
+        r = rec.result
+        if getattr(r, "tipfields", None) is not None:
+            raise ValueError(f"point {rec.key}: a sweep store keeps no crack-tip fields "
+                             "(Result.tipfields); save the result with ngcrack.save_result")
+        fields = {f.name: getattr(r, f.name) for f in dataclasses.fields(Result)
+                  if f.name not in _NOT_IN_ROW}  # generic: new result fields are stored too
+        arrays = {name: getattr(r.profiles, name) for name in _PROFILES}
+        arrays = {k: None if v is None else np.ascontiguousarray(v, dtype="<f8").ravel()
+                  for k, v in arrays.items()}
+        # [name, length] pairs in the order of the blob (JSON objects get their keys sorted)
+        fields["profile_lengths"] = [[k, None if v is None else len(v)] for k, v in arrays.items()]
+        # json writes NaN/Infinity (not strict JSON, read back by json.loads): the row is internal
+        result = json.dumps(jsonable(fields), sort_keys=True, separators=(",", ":"))
+        blob = b"".join(v.tobytes() for v in arrays.values() if v is not None)
+    return (rec.key, rec.status, int(rec.computations), committed, json_dumps(rec.problem.to_dict()),
+            json_dumps(rec.discretization.to_dict()), json_dumps(rec.provenance), rec.error,
+            result, blob)
+
+
+def result_from_row(d: dict, blob, problem, disc) -> Result:
+    """The :class:`Result` of a row's ``result`` (JSON, decoded) and ``profiles`` (bytes or
+    ``None``: then ``result.profiles`` is ``None``)."""
+    names = {f.name for f in dataclasses.fields(Result)} - set(_NOT_IN_ROW)
+    kwargs = {k: v for k, v in d.items() if k in names}
+    kwargs["J_domains"] = np.asarray(d["J_domains"], dtype=float)
+    kwargs["jintegral_radii"] = tuple(float(r) for r in d["jintegral_radii"])
+    kwargs["timings"] = {k: float(v) for k, v in d["timings"].items()}
+    profiles = None
+    if blob is not None:
+        data = np.frombuffer(blob, dtype="<f8")
+        arrays, start = {}, 0
+        for name, n in d["profile_lengths"]:
+            if n is not None:
+                arrays[name], start = data[start:start + n].astype(float), start + n
+            else:
+                arrays[name] = None
+        if start != len(data):
+            raise ValueError(f"{len(data)} profile values for {start}")
+        profiles = Profiles(**arrays)
+    return Result(problem=problem, discretization=disc, fields=None, profiles=profiles, **kwargs)
+
+
+class RowDecoder:
+    """Rows to records; problems and discretisations (frozen) are built once per text."""
+
+    def __init__(self):
+        self._problems, self._discs = {}, {}
+
+    def _problem(self, text):
+        if text not in self._problems:
+            self._problems[text] = problem_from_dict(json.loads(text))
+        return self._problems[text]
+
+    def _disc(self, model, text):
+        if (model, text) not in self._discs:
+            self._discs[model, text] = discretization_class(model)(**json.loads(text))
+        return self._discs[model, text]
+
+    def __call__(self, row) -> PointRecord:
+        key, status, computations, problem, disc, prov, error, result, blob = row
+        problem = self._problem(problem)
+        disc = self._disc(problem.model, disc)
+        res = None if result is None else result_from_row(json.loads(result), blob, problem, disc)
+        return PointRecord(key=key, status=status, problem=problem, discretization=disc,
+                           provenance=json.loads(prov), computations=int(computations),
+                           result=res, error=error)
+
+
+# -- the journal of the stores of before, and the HDF5 layout ------------------------------
+def record_from_journal_line(line: bytes) -> PointRecord:
+    """A line of the journal ``FILE.h5.journal`` of the stores of before."""
+    obj = json.loads(line)
+    if obj.get("format") != FORMAT:
+        raise ValueError(f"not an ngcrack sweep journal line (format = {obj.get('format')!r})")
+    problem = problem_from_dict(obj["problem"])
+    disc = discretization_class(problem.model)(**obj["discretization"])
+    result = None
+    if obj["result"] is not None:
+        d = dict(obj["result"])
+        profiles = d.pop("profiles")
+        result = result_from_row(d, None, problem, disc)
+        result.profiles = Profiles(**{k: None if v is None else np.asarray(v, dtype=float)
+                                      for k, v in profiles.items()})
+    return PointRecord(key=obj["key"], status=obj["status"], problem=problem,
+                       discretization=disc, provenance=obj["provenance"],
+                       computations=int(obj["computations"]), result=result, error=obj["error"])
+
+
+def write_hdf5_record(group, rec: PointRecord) -> None:
+    """``rec`` into the h5py group ``/points/KEY`` of the HDF5 layout (:mod:`ngcrack.sweepstore`)."""
+    if rec.result is not None:
+        write_result_group(group, rec.result, provenance_attrs=rec.provenance)
+    else:
+        for key, value in rec.provenance.items():
+            group.attrs[key] = value
+        group.attrs["problem"] = json_dumps(rec.problem.to_dict())
+        group.attrs["discretization"] = json_dumps(rec.discretization.to_dict())
+    group.attrs["key"] = rec.key
+    group.attrs["status"] = rec.status
+    group.attrs["computations"] = rec.computations
+    group.attrs["provenance"] = json_dumps(rec.provenance)
+    if rec.error is not None:
+        group.attrs["error"] = rec.error
+
+
+def read_hdf5_record(group) -> PointRecord:
+    """The record of an h5py group written by :func:`write_hdf5_record`."""
+    status = attr_str(group.attrs["status"])
+    error = attr_str(group.attrs["error"]) if "error" in group.attrs else None
+    common = {"key": attr_str(group.attrs["key"]), "status": status, "error": error,
+              "computations": int(group.attrs["computations"]),
+              "provenance": json.loads(attr_str(group.attrs["provenance"]))}
+    if status == "ok":
+        result = read_result_group(group)
+        return PointRecord(problem=result.problem, discretization=result.discretization,
+                           result=result, **common)
+    problem = problem_from_dict(json.loads(attr_str(group.attrs["problem"])))
+    disc = discretization_class(problem.model)(**json.loads(attr_str(group.attrs["discretization"])))
+    return PointRecord(problem=problem, discretization=disc, **common)
