@@ -190,13 +190,17 @@ def _connect(path: Path, *, write: bool = False) -> sqlite3.Connection:
     uri = "file:" + urllib.parse.quote(str(path.absolute()))
     modes = ("rw",) if write else ("rw", "ro")
     for mode in modes:
+        conn = None
         try:
             conn = sqlite3.connect(f"{uri}?mode={mode}", uri=True, timeout=60.0,
                                    isolation_level=None, check_same_thread=False)
             conn.execute("PRAGMA synchronous = FULL")
+            conn.execute("PRAGMA schema_version").fetchone()  # opens the log: may it?
             return conn
-        except sqlite3.OperationalError as exc:
-            if mode == modes[-1]:
+        except sqlite3.DatabaseError as exc:
+            if conn is not None:
+                conn.close()
+            if mode == modes[-1] or not isinstance(exc, sqlite3.OperationalError):
                 raise ValueError(f"{path}: cannot open the sweep store ({exc})") from None
     raise AssertionError("unreachable")
 

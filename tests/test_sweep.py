@@ -7,11 +7,13 @@ polled through the store, never timed by sleeping.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
 import os
 import random
+import re
 import signal
 import subprocess
 import sys
@@ -388,6 +390,28 @@ def test_cli_store_that_is_not_a_sweep_store(tmp_path, capsys):
     rc = main(["sweep", "--Pe", "1", "--store", str(path)])
     _, err = capsys.readouterr()
     assert rc == 2 and err.count("\n") == 1 and "not an ngcrack sweep store" in err
+
+
+def test_damaged_or_foreign_sqlite_file_is_refused(tmp_path):
+    """A SQLite file that is not a store, or whose header is damaged: a ValueError naming the
+    file from readers and writers, and nothing created beside it."""
+    import sqlite3
+
+    foreign = tmp_path / "foreign.h5"
+    with contextlib.closing(sqlite3.connect(foreign)) as db, db:
+        db.execute("CREATE TABLE t (x)")
+    damaged = tmp_path / "damaged.h5"
+    header = bytearray(b"SQLite format 3\x00" + bytes(300))
+    header[16:18] = (4096).to_bytes(2, "big")
+    damaged.write_bytes(bytes(header))
+    for path, message in ((foreign, "not an ngcrack sweep store"),
+                          (damaged, "cannot open the sweep store")):
+        for reader in (read_records, load_sweep, sweep_table):
+            with pytest.raises(ValueError, match=f"{re.escape(str(path))}: {message}"):
+                reader(path)
+        with pytest.raises(ValueError, match=re.escape(str(path))):
+            SweepStore(path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["damaged.h5", "foreign.h5"]
 
 
 # -- one writer --------------------------------------------------------------------------------
