@@ -103,9 +103,11 @@ class SQLiteStore:
         self.store = new.SweepStore(self.path, consolidate_every=1e9)
         self.points = Points(new)
 
-    def fill(self, start, stop):
-        rows = (sweeprecord.record_to_row(self.points(i), "now") for i in range(start, stop))
-        new._insert(self.store._conn, rows)  # one transaction
+    def fill(self, start, stop):  # transactions of 200 points: the log stays small, as in a sweep
+        for first in range(start, stop, 200):
+            rows = [sweeprecord.record_to_row(self.points(i), "now")
+                    for i in range(first, min(first + 200, stop))]
+            new._insert(self.store._conn, rows)
 
     def commit(self, i):
         self.store.commit(self.points(i))
@@ -176,7 +178,6 @@ class PerPointFiles:
     def fill(self, start, stop):
         for i in range(start, stop):
             self._write(self.points(i), durable=False)
-        os.sync()
 
     def commit(self, i):
         self._write(self.points(i), durable=True)
