@@ -430,6 +430,36 @@ def test_second_writer_is_refused(tmp_path):
         pass
 
 
+def test_lock_file_removed_on_close_without_a_race(tmp_path, monkeypatch):
+    """The lock file goes when the writer closes.  A writer that opened the lock file just
+    before the previous one removed it locks a file no longer at the path: it must notice
+    and lock the file that is there, or a third writer would lock that one too."""
+    import fcntl
+
+    from ngcrack import sweepstore as ss
+
+    path, lock = tmp_path / "s.h5", tmp_path / "s.h5.lock"
+    with SweepStore(path):
+        assert lock.exists()
+    assert _beside(path) == []
+    real, calls = fcntl.flock, []
+
+    def flock(fd, operation):  # the previous writer removes the file between open and flock
+        calls.append(fd)
+        if len(calls) == 1:
+            os.unlink(lock)
+        return real(fd, operation)
+
+    monkeypatch.setattr(ss.fcntl, "flock", flock)
+    with SweepStore(path) as store:
+        assert len(calls) == 2  # the first lock was on a removed file: taken again
+        assert os.path.samestat(os.fstat(store._lock_fd), os.stat(lock))
+        monkeypatch.setattr(ss.fcntl, "flock", real)
+        with pytest.raises(StoreLockedError, match=f"pid {os.getpid()}"):
+            SweepStore(path)
+    assert _beside(path) == []
+
+
 # -- kill safety -------------------------------------------------------------------------------
 _FAKE_WRITER = r"""
 import sys
