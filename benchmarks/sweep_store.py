@@ -23,6 +23,8 @@ the store then holds N.  Three implementations:
     a prototype: one small HDF5 file per point in a folder, written to a temporary file,
     fsynced, renamed, folder fsynced; the table reads every file.
 
+``close_s`` and ``open_s`` close the writer and open it again (what every sweep pays once:
+the store of before folds its journal in at close, and reads its index at open).
 ``read_table_s`` is ``ngcrack.sweep_table`` of the whole store (the old store read with its
 own ``read_records``), warm page cache; ``store_mb`` the size of the store's files (SQLite:
 the database file, without its log, which is reused and removed at close).
@@ -124,6 +126,9 @@ class SQLiteStore:
     def close(self):
         self.store.close()
 
+    def reopen(self):
+        self.store = new.SweepStore(self.path, consolidate_every=1e9)
+
 
 class OldStore:
     name = "hdf5-journal"
@@ -155,6 +160,9 @@ class OldStore:
 
     def close(self):
         self.store.close()
+
+    def reopen(self):
+        self.store = self.old.SweepStore(self.path, consolidate_every=1e9)
 
 
 class PerPointFiles:
@@ -198,6 +206,9 @@ class PerPointFiles:
     def close(self):
         pass
 
+    def reopen(self):
+        self.index = {p.stem for p in self.dir.glob("*.h5")}  # what a writer must know
+
 
 IMPLEMENTATIONS = {cls.name: cls for cls in (SQLiteStore, OldStore, PerPointFiles)}
 
@@ -222,12 +233,19 @@ def measure(cls, directory, sizes):
             table = store.table()
             read = time.perf_counter() - t
             assert len(table["Pe"]) == size, (cls.name, size, len(table["Pe"]))
+            t = time.perf_counter()
+            store.close()
+            close = time.perf_counter() - t
+            t = time.perf_counter()
+            store.reopen()
+            reopen = time.perf_counter() - t
             n = size
             row = {"implementation": cls.name, "points": size,
                    "commit_ms_median": 1e3 * statistics.median(times),
                    "commit_ms_mean": 1e3 * statistics.fmean(times),
                    "commit_ms_max": 1e3 * max(times),
                    "consolidate_ms": 1e3 * consolidate, "read_table_s": read,
+                   "close_s": close, "open_s": reopen,
                    "store_mb": store.size_mb()}
             print(", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
                             for k, v in row.items()), flush=True)
