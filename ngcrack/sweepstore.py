@@ -230,12 +230,14 @@ def _iter_sqlite(path: Path, *, profiles: bool = True):
         columns = "key, status, computations, problem, discretization, provenance, error, result"
         columns += ", profiles" if profiles else ", NULL"
         decode = RowDecoder()
-        for row in conn.execute(f"SELECT {columns} FROM points ORDER BY rowid"):
-            yield decode(row)
-    except sqlite3.DatabaseError as exc:
-        raise ValueError(f"{path}: incomplete or damaged ngcrack sweep store ({exc})") from None
-    except (KeyError, TypeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{path}: damaged ngcrack sweep store ({type(exc).__name__}: {exc})") from None
+        try:  # one statement: one read transaction, a consistent snapshot
+            for row in conn.execute(f"SELECT {columns} FROM points ORDER BY rowid"):
+                yield decode(row)
+        except sqlite3.DatabaseError as exc:
+            raise ValueError(f"{path}: incomplete or damaged ngcrack sweep store ({exc})") from None
+        except (KeyError, TypeError, ValueError) as exc:  # json.JSONDecodeError is a ValueError
+            raise ValueError(f"{path}: damaged ngcrack sweep store "
+                             f"({type(exc).__name__}: {exc})") from None
     finally:
         conn.close()
 
