@@ -499,7 +499,8 @@ def _add_sweep_parser(sub) -> None:
     _add_discretisation_options(sw)
     out = sw.add_argument_group("execution and output")
     out.add_argument("--store", metavar="FILE.h5", required=True,
-                     help="the sweep store (HDF5; created if missing, resumed if present)")
+                     help="the sweep store (SQLite, ngcrack.sweepstore; created if missing, resumed if "
+                          "present; an HDF5 store of before is converted)")
     where = out.add_mutually_exclusive_group()
     where.add_argument("--workers", type=_number(int), default=None, metavar="N",
                        help="solve in N local processes (default: one after the other, here)")

@@ -366,6 +366,7 @@ def test_cli_json_shape(tmp_path, capsys):
     out, err = capsys.readouterr()
     assert rc == 0, err
     assert [r["computed"] for r in json.loads(out)] == [False, True, False]
+    assert _beside(tmp_path / "s.h5") == []  # issue 15: no .journal, .lock (or log) left
 
 
 @pytest.mark.parametrize("args, message", [
