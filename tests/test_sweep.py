@@ -315,7 +315,7 @@ def test_store_of_before_is_read_and_converted(tmp_path):
 
 def test_commit_cost_does_not_grow_with_the_store(tmp_path):
     """Pages one commit writes (SQLite's log frames, which its checkpoint copies once) at
-    20 and at 1000 points: the same (the benchmark benchmarks/sweep_store.py times it)."""
+    20 and at 1000 points: the same, 10 frames of 4 kB (benchmarks/sweep_store.py times it)."""
     from ngcrack import sweepstore as ss
     from ngcrack.sweeprecord import record_to_row
 
