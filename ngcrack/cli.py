@@ -136,6 +136,10 @@ def build_parser() -> argparse.ArgumentParser:
                           "(ngcrack.convergence.estimate_error)")
     _add_sweep_parser(sub)
     _add_convergence_parser(sub, run)
+    # after convergence copied run's options: its own --plot draws the study, not the fields
+    out.add_argument("--plot", metavar="FILE.png", default=None,
+                     help="draw mu, c and sigma22 near the tip over (log10 r, theta) to FILE "
+                          "(ngcrack.plot_tip_fields; any format matplotlib writes, by its suffix)")
     _add_figure_parser(sub)
     from .toughness_cli import add_parsers as _add_toughness_parsers
 
@@ -262,6 +266,13 @@ def _check_solver_and_output(args, disc) -> None:
             check_writable(stem.with_name(stem.name + ".vtu"))
         except ValueError as exc:
             raise InputError(f"--vtk = {args.vtk!r} cannot be written: {exc}") from None
+    if getattr(args, "plot", None) is not None:
+        from .store import check_writable
+
+        try:
+            check_writable(args.plot)
+        except ValueError as exc:
+            raise InputError(f"--plot = {args.plot!r} cannot be written: {exc}") from None
 
 
 def _build_tip(args):
@@ -429,7 +440,7 @@ def _run(args) -> int:
         if args.quiet:
             ngsolve.ngsglobals.msg_level = 0
         try:
-            keep = args.output is not None or args.tip_fields or args.vtk is not None
+            keep = args.output is not None or args.tip_fields or args.vtk is not None or args.plot is not None
             result = solve(problem, disc, keep_solution=keep, snapshot=args.output is not None)
             if args.error_estimate:
                 from .convergence import estimate_error
@@ -463,6 +474,14 @@ def _run(args) -> int:
                 print(f"{PROG}: error: --vtk = {args.vtk!r} could not be written: {exc}", file=sys.stderr)
                 return 1
             log(f"wrote {vtk}")
+        plot = None
+        if args.plot is not None:
+            try:
+                plot = _write_plot(result, args.plot)
+            except OSError as exc:
+                print(f"{PROG}: error: --plot = {args.plot!r} could not be written: {exc}", file=sys.stderr)
+                return 1
+            log(f"wrote {plot}")
         if result.flags:
             print(f"{PROG}: warning: {'; '.join(result.flags)}", file=sys.stderr)
 
@@ -476,6 +495,8 @@ def _run(args) -> int:
             summary["output"] = output
         if args.vtk is not None:
             summary["vtk"] = vtk
+        if plot is not None:
+            summary["plot"] = plot
         summary = {k: _finite_or_none(v) for k, v in summary.items()}
         print(json.dumps(summary, allow_nan=False))
     else:
@@ -487,6 +508,22 @@ def _run(args) -> int:
             print(_tip_text(result.tipfields.parameters))
     sys.stdout.flush()
     return 0
+
+
+def _write_plot(result, path) -> str:
+    """Draw the tip fields of ``result`` (ngcrack.plot_tip_fields) to ``path``; the figure is
+    closed again, and matplotlib's backend is left as it is (no display is needed: the
+    figure is rendered by its own canvas)."""
+    import matplotlib.pyplot as plt
+
+    from .fieldplots import plot_tip_fields
+
+    fig = plot_tip_fields(result)
+    try:
+        fig.savefig(path, dpi=150)
+    finally:
+        plt.close(fig)
+    return str(path)
 
 
 # -- ngcrack sweep ---------------------------------------------------------------------

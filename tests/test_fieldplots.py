@@ -91,3 +91,30 @@ def test_crack_tip_model_fields_and_vtk(tmp_path):
     fields = read_vtu(export_vtk(res, tmp_path / "tip"))
     assert set(fields) >= {"u", "mu", "sigma22", "J_density"}
     assert np.all(np.isfinite(fields["mu"]))
+
+
+def test_cli_run_plot_writes_the_tip_fields(tmp_path, capsys):
+    """``ngcrack run --plot FILE.png`` draws the tip fields of the solution it printed: a PNG of
+    the size plot_tip_fields makes (three panels at 150 dpi), named in the JSON as ``plot``."""
+    import json
+
+    from ngcrack.cli import main
+
+    target = tmp_path / "tip.png"
+    assert main(["run", "--Pe", "10", "--order", "2", "--plot", str(target), "--json", "--quiet",
+                 "--no-tip-fields"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["plot"] == str(target)
+    header = target.read_bytes()[:24]
+    assert header[:8] == b"\x89PNG\r\n\x1a\n"
+    width, height = int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")
+    assert (width, height) == (round(3 * 4.3 * 150), round(3.6 * 150))
+
+
+def test_cli_run_plot_into_a_missing_folder_is_refused(tmp_path, capsys):
+    from ngcrack.cli import main
+
+    target = tmp_path / "no" / "tip.png"
+    assert main(["run", "--Pe", "10", "--order", "1", "--plot", str(target), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "--plot" in err and "does not exist" in err and not target.parent.exists()
