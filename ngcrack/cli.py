@@ -760,12 +760,18 @@ def _convergence(args) -> int:
 
 # -- ngcrack figure --------------------------------------------------------------------
 def _add_figure_parser(sub) -> None:
+    from .figures import DESCRIPTIONS
+
     fg = sub.add_parser(
         "figure", help="draw a figure of the paper (Figs. 3-17) from a sweep store",
-        description="Draw Fig. N of Yu, Landis & Huang (2020) as PNG and PDF, solving the points "
-                    "the sweep store lacks (ngcrack.figures).")
+        description="Draw Fig. N of Yu, Landis & Huang (2020) as PNG and PDF, with its points as "
+                    "figNN.json, solving the points the sweep store lacks (ngcrack.figures).  A "
+                    "progress bar on stderr follows each figure's solves in a terminal; otherwise "
+                    "one line per figure.",
+        epilog="figures:\n" + "\n".join(f"  {n:2d}: {text}" for n, text in DESCRIPTIONS.items()),
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     fg.add_argument("number", nargs="?", type=_number(int), default=None, metavar="N",
-                    help="figure number, 3..17")
+                    help="figure number, 3..17 (listed below)")
     fg.add_argument("--all", action="store_true", help="every figure, 3..17")
     fg.add_argument("--store", metavar="FILE.h5", default=None,
                     help="the sweep store (default: OUTDIR/figures.h5, or figures-quick.h5 with --quick)")
@@ -809,7 +815,7 @@ def _figure(args) -> int:
 
         try:
             out = make_all(store=store, outdir=args.outdir, workers=args.workers, quick=args.quick,
-                           numbers=numbers, log=log)
+                           numbers=numbers, log=log, progress=False if args.quiet else None)
         except StoreLockedError as exc:
             raise InputError(str(exc)) from None
     for paths in out.values():
