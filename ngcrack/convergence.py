@@ -218,10 +218,11 @@ class ConvergenceTable:
         ax.set_yscale("log")
         if self.study != "order":
             ax.set_xscale("log")
+        _readable_ndof_ticks(ax, self.ndof)
         for x, y, v in zip(self.ndof[mask], self.error[mask], self.values[mask]):
             ax.annotate(f"{_py(v):g}", (x, y), textcoords="offset points", xytext=(3, 3), fontsize=7)
         ax.set_xlabel("ndof")
-        ax.set_ylabel("error in J*/J_e")
+        ax.set_ylabel("error in $J^*/J_e$")
         ax.set_title(f"{self.parameter} study", fontsize=9)
         ax.legend(fontsize=7)
         if path is not None:
@@ -230,6 +231,24 @@ class ConvergenceTable:
             if fig is not None:
                 plt.close(fig)
         return ax
+
+
+def _readable_ndof_ticks(ax, ndof) -> None:
+    """x ticks whose labels do not overlap: at most five on the linear ndof axis of the
+    order study (matplotlib's default put eight labels of five digits on 5 inches); on a
+    log axis, labelled decades only, or 1-2-5 steps when the dofs span less than two
+    decades."""
+    from matplotlib.ticker import LogFormatterSciNotation, LogLocator, MaxNLocator, NullFormatter
+
+    if ax.get_xscale() == "log":
+        n = np.asarray(ndof, dtype=float)
+        n = n[np.isfinite(n) & (n > 0)]
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        if n.size and np.log10(n.max() / n.min()) < 2:
+            ax.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+            ax.xaxis.set_major_formatter(LogFormatterSciNotation(labelOnlyBase=False))
+    else:
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
 
 
 def _py(v):
