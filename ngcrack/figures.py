@@ -969,6 +969,24 @@ def _jsonable(values):
     return [None if not math.isfinite(v) else v for v in values]
 
 
+def _limits_without_data(fig, series) -> None:
+    """Limits for the axes of a panel that has no finite point (every solve of it failed,
+    or every value was left out), which matplotlib cannot put on a log scale: x over the
+    panel's drawn x values, y (1, 10) on a log scale."""
+    for k, ax in enumerate(fig.axes):
+        lim = ax.dataLim
+        if not np.all(np.isfinite(lim.intervalx)):
+            xs = np.array([v for s in series if s.panel == k for v in s.x], dtype=float)
+            xs = xs[np.isfinite(xs) & ((xs > 0) if ax.get_xscale() == "log" else True)]
+            if xs.size:
+                lo, hi = xs.min(), xs.max()
+                ax.set_xlim(*((lo / 2, hi * 2) if ax.get_xscale() == "log" else (lo - 0.5, hi + 0.5)))
+            elif ax.get_xscale() == "log":
+                ax.set_xlim(1, 10)
+        if not np.all(np.isfinite(lim.intervaly)) and ax.get_yscale() == "log":
+            ax.set_ylim(1, 10)
+
+
 def make_figure(number: int, *, store, outdir=".", workers: int | None = None, quick: bool = False,
                 ctx: FigureContext | None = None, progress: bool | None = None) -> list[Path]:
     """Draw Fig. ``number`` (3-17) into ``outdir/figNN.png`` and ``.pdf``; returns the paths.
@@ -987,6 +1005,7 @@ def make_figure(number: int, *, store, outdir=".", workers: int | None = None, q
         ctx.begin(number)
         fig = FIGURES[number](ctx)
         ctx.end()
+        _limits_without_data(fig, ctx.series)
         fig.tight_layout()
         place_legends(fig)
         overlaps = legend_overlaps(fig)

@@ -161,6 +161,25 @@ def test_figure_store_is_reused(tmp_path, monkeypatch):
         ctx.close()
 
 
+def test_figure_with_failed_solves_says_so(tmp_path, monkeypatch):
+    """Every solve failing still draws the figure, and its data say so (the smoke test above
+    fails on ``failed``)."""
+    import importlib
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("broken solver")
+
+    monkeypatch.setattr(importlib.import_module("ngcrack.sweep"), "solve_point", broken)
+    ctx = figures.FigureContext(store=tmp_path / "broken.h5", quick=True)
+    try:
+        paths = figures.make_figure(6, store=ctx.store, outdir=tmp_path, ctx=ctx)
+    finally:
+        ctx.close()
+    data = json.loads((tmp_path / "fig06.json").read_text())
+    assert paths[0].exists() and data["solved"] == 4 and data["failed"] == 4
+    assert all(v is None for s in data["series"] for v in s["y"])
+
+
 # -- drawing rules, without solves ---------------------------------------------------------
 def _axes():
     fig, ax = figures._figure()
