@@ -114,8 +114,8 @@ class Series:
 
 
 class _CountingExecutor(cf.Executor):
-    """Runs the tasks on ``inner`` (``None``: in the calling thread) and advances the
-    figure's progress bar as each finishes."""
+    """Runs the tasks on ``inner`` (``None``: in the calling thread), counts them in
+    ``ctx.solved`` and advances the figure's progress bar as each finishes."""
 
     def __init__(self, inner, ctx):
         from .sweep import InlineExecutor
@@ -126,7 +126,8 @@ class _CountingExecutor(cf.Executor):
 
     def submit(self, fn, /, *args, **kwargs):
         future = self._inner.submit(fn, *args, **kwargs)
-        future.add_done_callback(lambda _: self._ctx._solved_one())
+        self._ctx.solved += 1  # here, not in the callback: that may run after the sweep returned
+        future.add_done_callback(lambda _: self._ctx._advance())
         return future
 
     def shutdown(self, wait=True, *, cancel_futures=False):  # the inner executor is the context's
@@ -213,10 +214,10 @@ class FigureContext:
             self._bar.total += n
             self._bar.refresh()
 
-    def _solved_one(self) -> None:
-        self.solved += 1
-        if self._bar is not None:
-            self._bar.update(1)
+    def _advance(self) -> None:
+        bar = self._bar
+        if bar is not None:
+            bar.update(1)
 
     def _count_failed(self, keys) -> None:
         self._failed_keys.update(keys)
