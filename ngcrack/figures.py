@@ -373,7 +373,9 @@ def _finish(ax, *, xlabel=None, ylabel=None, xlog=True, ylog=False, legend=True)
         ax.set_xscale("log")
     if ylog:
         ax.set_yscale("log")
-    ax._ngcrack_legend = legend  # drawn by place_legends once the layout is final
+    ax._ngcrack_legend = legend  # placed off the data by place_legends once the layout is final
+    if legend and ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
     ax.grid(True, which="major", alpha=0.3)
 
 
