@@ -864,7 +864,8 @@ def figure_14(ctx):
 
 
 def _toughness_strains(ctx):
-    """{Pe: (strains, J*_tip/(G h), strain at J*_tip = Gamma_ss, flagged)} for Fig. 15."""
+    """{Pe: (strains, J*_tip/(G h), strain at J*_tip = Gamma_ss, flagged, error bar of
+    J*_tip/(G h) from J_error)} for Figs. 15 and 16."""
     strains = np.array(_strains(ctx))
     out = {}
     for p in _fig15_pe(ctx):
@@ -880,7 +881,7 @@ def _toughness_strains(ctx):
             i = [0, 1] if GAMMA_SS < jtip[ok].min() else [-2, -1]
             slope = (lj[i[1]] - lj[i[0]]) / (le[i[1]] - le[i[0]])
             e_ss = float(np.exp(le[i[0]] + (math.log(GAMMA_SS) - lj[i[0]]) / slope))
-        out[p] = (strains, jtip, e_ss, flagged)
+        out[p] = (strains, jtip, e_ss, flagged, _column(rows, "J_error") * 4 * strains ** 2)
     return out
 
 
@@ -897,8 +898,8 @@ def figure_15(ctx):
     """(a) J*_tip vs eps_inf at several Pe; (b) J_e needed for Gamma_ss = 1e-4 G h vs Pe."""
     data = _toughness_strains(ctx)
     fig, ax = _figure(1, 2, size=(9.0, 3.6))
-    for p, (strains, jtip, _, flagged) in data.items():
-        _draw(ctx, ax[0], strains, jtip, "o-", ms=3, label=f"Pe = {p:g}", flagged=flagged)
+    for p, (strains, jtip, _, flagged, jtip_err) in data.items():
+        _draw(ctx, ax[0], strains, jtip, "o-", ms=3, label=f"Pe = {p:g}", flagged=flagged, yerr=jtip_err)
     ax[0].axhline(GAMMA_SS, color="k", ls=":", label=r"$\Gamma_{ss} = 10^{-4}Gh$")
     _finish(ax[0], xlabel=r"$\varepsilon_\infty$", ylabel="$J^*_{tip}/(Gh)$", ylog=True)
     pe = np.array(list(data))
