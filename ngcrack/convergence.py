@@ -211,7 +211,7 @@ class ConvergenceTable:
         if ax is None:
             fig, ax = plt.subplots(figsize=(5, 3.6))
         mask = self.error > 0
-        ax.plot(self.ndof[mask], self.error[mask], "o-", label="|J* - J*(finest)|/J_e")
+        ax.plot(self.ndof[mask], self.error[mask], "o-", label=r"$|J^* - J^*_{finest}|/J_e$")
         mask_d = np.isfinite(self.difference) & (self.difference > 0)
         ax.plot(self.ndof[mask_d], self.difference[mask_d], "s--", label="successive difference",
                 alpha=0.7)
