@@ -317,9 +317,13 @@ def _live_results(ctx, problems, *, radii=()) -> list:
     todo = [i for i, path in enumerate(paths) if not path.exists()]
     ctx._will_solve(len(todo))
     ex = ctx.counting_executor()
-    futures = {i: ex.submit(_solve_live, problems[i], disc, radii) for i in todo}
-    for i, future in futures.items():
-        save_result(paths[i], future.result())
+    if ctx.executor() is None:  # one at a time: each saved before the next (and its mesh) exists
+        for i in todo:
+            save_result(paths[i], ex.submit(_solve_live, problems[i], disc, radii).result())
+    else:
+        futures = {ex.submit(_solve_live, problems[i], disc, radii): i for i in todo}
+        for future in cf.as_completed(futures):
+            save_result(paths[futures[future]], future.result())
     return [load_result(path) for path in paths]
 
 
