@@ -264,9 +264,17 @@ def _column(rows, name) -> np.ndarray:
     return np.array([_value(r, name) for r in rows])
 
 
+def _flags_values(flags) -> bool:
+    """Whether ``flags`` put the result's values in doubt: any flag but those that mark one
+    crack-tip parameter unresolved (code ``<name>_unresolved``), which concern only that
+    parameter (Fig. 3 leaves it out)."""
+    return any(not flag.split(":", 1)[0].strip().endswith("_unresolved") for flag in flags or ())
+
+
 def _flagged(rows) -> np.ndarray:
-    """Which rows carry plausibility flags (``ngcrack.checks.FLAGS``)."""
-    return np.array([row.get("status") == "ok" and bool(row.get("flags")) for row in rows], dtype=bool)
+    """Which rows carry plausibility flags (``ngcrack.checks.FLAGS``) on their values."""
+    return np.array([row.get("status") == "ok" and _flags_values(row.get("flags")) for row in rows],
+                    dtype=bool)
 
 
 def _g_column(rows) -> np.ndarray:
@@ -550,9 +558,8 @@ def _tip_point(summary: dict, codes, key: str) -> tuple[float, float]:
 
 
 def _tip_column(results, key):
-    from .checks import flag_codes
-
-    pts = [_tip_point(r.tipfields.parameters.summary(), flag_codes(r.flags), key) for r in results]
+    pts = [_tip_point(r.tipfields.parameters.summary(), [f.split(":", 1)[0].strip() for f in r.flags], key)
+           for r in results]
     return np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
 
 
@@ -563,7 +570,7 @@ def figure_3(ctx):
     left_out = {}
     for faces in FACES:
         results = _live_results(ctx, [StripProblem(peclet=p, poisson_ratio=NU, faces=faces) for p in pe])
-        flagged = np.array([bool(r.flags) for r in results])
+        flagged = np.array([_flags_values(r.flags) for r in results])
         style = MARKERS[faces]
         ki, ki_err = _tip_column(results, "KI_norm")
         if np.all(np.isnan(ki_err)):  # K_I from J* (4.9): dK/K = dJ/(2J) where J_error exists

@@ -200,6 +200,14 @@ def test_flagged_points_are_hollow_and_out_of_the_line(tmp_path):
     assert ctx.series[0].flagged == [False, True, False]
 
 
+def test_an_unresolved_tip_parameter_does_not_flag_the_values():
+    """A flag that marks one crack-tip parameter unresolved leaves J*/J_e drawn as a value."""
+    rows = [{"status": "ok", "flags": ["T_unresolved: the T fit is not resolved"]},
+            {"status": "ok", "flags": ["J_path_dependence: spread 2e-3"]},
+            {"status": "ok", "flags": []}, {"status": "failed", "flags": []}]
+    assert figures._flagged(rows).tolist() == [False, True, False, False]
+
+
 def test_legend_check_sees_a_legend_over_data_and_placement_clears_it():
     fig, ax = _axes()
     x = np.linspace(0, 1, 50)
