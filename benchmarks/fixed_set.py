@@ -1,6 +1,6 @@
 """The fixed set: J*/J_e of a few cases at fixed discretisations, recorded before a restructuring.
 
-A restructuring of the code (issue 16: one assembly for every model) must not change a single
+A restructuring of the code (one assembly for every model, a new layout) must not change a single
 number: ``tests/test_fixed_set.py`` solves each case again and asks for the recorded J*/J_e
 (and, with a zone, J*_tip) to 1e-12 relative.  The cases cover every model and branch of the
 assembly: the strip and the crack-tip model, both faces, both conditions, without a zone and with

@@ -20,6 +20,7 @@ and copies the offline MathJax (the ``django-static-mathjax`` wheel, MathJax 3.2
 from __future__ import annotations
 
 import ast
+import contextlib
 import csv
 import functools
 import hashlib
@@ -352,10 +353,21 @@ def gen_layouts(workdir: Path) -> None:
 
     store = workdir / "sweep.h5"
     nc.sweep(nc.grid(Pe=[10.0]), store=store, discretization=disc, progress=False)
+    import sqlite3
+
+    from ngcrack.sweepstore import export_hdf5
+
+    with contextlib.closing(sqlite3.connect(f"file:{store}?mode=ro", uri=True)) as conn:
+        tables = [[f"`{name}`", ", ".join(f"`{c[1]}` ({c[2] or 'any'})"
+                                          for c in conn.execute(f"PRAGMA table_info({name})"))]
+                  for (name,) in conn.execute("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name")]
+    _write_if_changed(GEN / "layout_store_sqlite.md.inc", md_table(["table", "columns (type)"], tables)
+                      + "\n(Read with `PRAGMA table_info` from the store that `nc.sweep(nc.grid(Pe=[10.0]), "
+                        "store=..., discretization=Discretization(order=2))` writes, at build time.)\n")
+    exported = export_hdf5(store, workdir / "sweep-export.h5")
     _write_if_changed(GEN / "layout_store.md.inc", md_table(
-        ["path", "kind", "type", "attributes"], _walk_h5(store))
-        + "\n(Walked from the store `nc.sweep(nc.grid(Pe=[10.0]), store=..., "
-          "discretization=Discretization(order=2))` writes, at build time.)\n")
+        ["path", "kind", "type", "attributes"], _walk_h5(exported))
+        + "\n(Walked from `ngcrack.sweepstore.export_hdf5` of that store, at build time.)\n")
     table = nc.sweep_table(store)
     cols = list(table.keys()) if hasattr(table, "keys") else list(table.dtype.names)
     _write_if_changed(GEN / "sweep_columns.md.inc", ", ".join(f"`{c}`" for c in cols) + "\n")
