@@ -77,7 +77,9 @@ class Discretization:
         J*/J_e is 1.2e-4 off without them and 1e-5 with them.  ``"on"``/``"off"``
         force them.
     length
-        Each end of the strip lies ``length * max(h, l_ss)`` from the tip.
+        Each end of the strip lies ``length * max(h, l_ss)`` from the tip, except the left
+        end behind impermeable faces without a permeable zone, which lies ``length * h``
+        behind it (the wake is drained there: ``ngcrack.models.strip.drained_wake``).
     jintegral_radii
         Radii r1/h of the J* weights q = (1 - r^2/r1^2)^4; at least two, each
         inside the strip (r1 < h), so that every result carries the spread of J*

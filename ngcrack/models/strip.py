@@ -10,6 +10,9 @@ Boundary conditions on the upper half (formulation of Section 6):
   solvent exchange with the zone (5.5) -- the interface terms of (A.1), (A.2);
 - ends x1 = -a, +a: u1 = 0, t2 = 0; mu(-a) = 0, mu(+a) = mu_inf = -2 G Omega eps_s, with
   eps_s = eps_inf, or the strip strain of the cohesive layer in series (footnote 4).
+  The right end lies at a = length max(h, l_ss); the left end too, except behind
+  impermeable faces without a permeable zone, where it lies length h behind the tip
+  (:func:`drained_wake`: the long wake of a slow crack was too badly conditioned).
 
 Plane strain (footnote 3): the undrained, incompressible far field needs
 eps11 = -eps_inf, which u1 = 0 on the top and the right end forbids.  ngcrack relaxes
@@ -39,7 +42,7 @@ from ..problems import StripProblem
 from ..result import Profiles, Result
 from ..solver import choose_inverse, solve_steady
 
-__all__ = ["solve_strip", "far_field", "traction_separation"]
+__all__ = ["solve_strip", "far_field", "traction_separation", "strip_ends", "drained_wake"]
 
 
 def far_field(problem: StripProblem) -> dict:
@@ -49,13 +52,44 @@ def far_field(problem: StripProblem) -> dict:
     return {"mu": -2.0 * s, "sigma22": 4.0 * s, "strain": s}
 
 
+def drained_wake(problem: StripProblem) -> bool:
+    """Whether the infinite strip's wake holds mu = 0, c = c0 to within e^(-pi |x1|/h) a few h
+    behind the tip, so that the strip's left end (mu = 0) can lie ``length`` h behind the tip
+    instead of ``length`` max(h, l_ss).
+
+    True for impermeable crack faces without a solvent-permeable zone: the total solvent flux
+    through a cross-section, -Pe int Omega(c - c0) dx2 - M0 int dmu/dx1 dx2, is the same at every
+    x1 (zero flux on the top, the faces and the ligament); far ahead it is 0 (undrained, c =
+    c0), so far behind c = c0, and the wake is unloaded (a rigid translation by the grip), so
+    mu = 0 there.  Behind a slow crack the only slowly varying mode of the wake,
+    exp(-x1/(2(1-nu) l_ss)), grows toward the left end, i.e. it is a layer at the end that the
+    infinite solution (already 0 there) does not excite.  The long wake is what went wrong: at
+    Pe = 1e-6 a wake of 40 l_ss = 4e7 h is meshed with elements ~1e7 h long and 0.5 h high; the
+    level of mu in the wake is then carried to the tip only by the axial coupling of those
+    elements, 1e-14 of their transverse coupling, i.e. below the rounding of the assembled matrix
+    (J*/J_e = 0.6471 against 0.659109, and 0.9519 at 1e-8; the residual check passes).  With the
+    short wake: within 1e-7 of the slow limit for 1e-10 <= Pe <= 1e-5 (benchmarks/edge_study.py).
+    Immersed faces hold mu = 0 on the whole face, which pins the long wake (measured fine); a
+    permeable zone with impermeable faces leaves solvent in the wake (c != c0), so both keep it.
+    """
+    return problem.faces == "not-immersed" and problem.zone != "permeable"
+
+
+def strip_ends(problem: StripProblem, disc: Discretization) -> tuple[float, float]:
+    """Distances (left, right) of the strip's ends from the tip, in units of h: ``length``
+    max(h, l_ss) ahead, the same behind except for a drained wake (:func:`drained_wake`),
+    which ends ``length`` h behind the tip."""
+    far = disc.length * max(1.0, problem.diffusion_length)
+    return (disc.length if drained_wake(problem) else far), far
+
+
 def build_mesh(problem: StripProblem, disc: Discretization):
     spec = load_specimen("strip")["mesh"]
-    a = disc.length * max(1.0, problem.diffusion_length)
+    left, right = strip_ends(problem, disc)
     wake_levels = disc.resolved_wake_levels(problem.diffusion_length, problem.condition, problem.zone)
     ahead_levels = disc.resolved_ligament_levels(problem.diffusion_length, problem.zone)
     tip_levels = max(disc.resolved_tip_levels(problem.smallest_length), wake_levels, ahead_levels)
-    return strip_mesh(length_left=a, length_right=a, maxh=disc.maxh, tip_levels=tip_levels,
+    return strip_mesh(length_left=left, length_right=right, maxh=disc.maxh, tip_levels=tip_levels,
                       tip_factor=disc.tip_factor, core=spec["core"], stretch=spec["stretch"],
                       arcs=disc.jintegral_radii, wake=spec["wake"] if wake_levels else 0.0,
                       wake_levels=wake_levels, tip_maxh=disc.tip_maxh,
@@ -131,8 +165,8 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
         J_tip = 0.5 * delta_tip ** 2 / lc - (delta_tip * mu_tip if zone == "permeable" else 0.0)
         J_star = J_tip / J_e
     KI_over_Ke = math.sqrt(max(J_star, 0.0) * law.e_tilde) * 2.0 / law.k_elastic  # (4.9): K = sqrt(J* E~)
-    length = disc.length * max(1.0, problem.diffusion_length)
-    profiles = sample_profiles(mesh, law, (U1, U2), MU, eps, length=length, zone=zone,
+    left, right = strip_ends(problem, disc)
+    profiles = sample_profiles(mesh, law, (U1, U2), MU, eps, length=right, length_left=left, zone=zone,
                                cohesive_length=lc, nearest=min(1e-8, 1e-3 * problem.smallest_length))
     fields = field_snapshot(mesh, law, gfu, eps, (pu, p)) if snapshot else None
     timings["post_s"] = time.perf_counter() - t0
@@ -160,13 +194,17 @@ NEWTON_MAXIT = 25
 1e-2 <= Pe <= 1e7, 1e-4 <= eps_inf <= 1e-2)."""
 
 
-def sample_profiles(mesh, law, u, mu, eps, *, length, zone=None, cohesive_length=None,
-                    nearest=1e-8) -> Profiles:
+def sample_profiles(mesh, law, u, mu, eps, *, length, length_left=None, zone=None,
+                    cohesive_length=None, nearest=1e-8) -> Profiles:
     """Opening, sigma22, mu (and the cohesive traction) along x2 = 0, log-spaced toward
-    the tip on both sides, from ``nearest`` to ``length``."""
+    the tip on both sides, from ``nearest`` to ``length`` ahead (``length_left`` behind,
+    default ``length``), 400 points on each side."""
     r = np.geomspace(nearest, length * (1 - 1e-9), 400)
-    pts, kept = locate_on_axis(mesh, np.concatenate([-r[::-1], r]), drop_missing=True)
-    x1 = np.concatenate([-r[::-1], r])[kept]
+    rl = r if length_left is None else np.geomspace(min(nearest, 1e-3 * length_left),
+                                                    length_left * (1 - 1e-9), 400)
+    x1 = np.concatenate([-rl[::-1], r])
+    pts, kept = locate_on_axis(mesh, x1, drop_missing=True)
+    x1 = x1[kept]
     u1, u2 = u
     sigma = law.stress(strain(u1, u2), mu, IDENTITY)
     u2v = u2(pts).ravel()
