@@ -6,11 +6,12 @@ with a cohesive zone (l_c/h = 1e-5, eps_inf = 1e-3, the paper's pairing of zone 
 plus the slow not-immersed corner that was wrong before (plane stress, Pe = 1e-5, 1e-6, 1e-8)
 and the inputs just outside the ranges (refusals, with their message).
 
-Each accepted case is solved twice with ``ngcrack run --json`` in a subprocess: at the default
-discretisation and at a converged reference (``--order 7 --length 80``: two orders higher and a
-strip twice as long).  Every reported number is compared: J*/J_e (with a zone J*_tip),
-J_domain/J_e, K_I/K_e and, with a zone, delta_tip_norm (relative); without a zone J*/J_e also
-against the closed-form limit -- the slow limit 1/(2(1-nu)) (C.3) at the slow end, the fast
+Each accepted case is solved with ``ngcrack run --json`` in a subprocess at the default
+discretisation; with a zone (no closed form) also at a converged reference (``--order 7
+--length 80``: two orders higher and a strip twice as long).  Every reported number is
+compared: J*/J_e (with a zone J*_tip), J_domain/J_e, K_I/K_e and, with a zone, delta_tip_norm
+(relative) against the reference; without a zone J*/J_e (= J_domain/J_e) against the
+closed-form limit -- the slow limit 1/(2(1-nu)) (C.3) at the slow end, the fast
 limit 2(1+nu)/3 (6.2) in plane stress or 1/(2(1-nu)) in plane strain at the fast end -- which
 holds there up to the physical O(Pe) (slow) or O(Pe^-1/2) (fast) departure, so that that
 column is an upper bound of the error.  ``largest_error`` is the largest of the absolute
@@ -42,6 +43,7 @@ RESULTS = HERE / "results"
 NUS = (0.0, 0.2414, 0.45)
 REFERENCE = ["--order", "7", "--length", "80"]
 LOW = {"stress": 1e-10, "strain": 1e-4}
+LOW_PERMEABLE = 1e-5  # RANGES["peclet_permeable_zone"]: the permeable zone's slow end
 HIGH = 1e12
 ZONE = ["--lc", "1e-5", "--strain", "1e-3"]
 
@@ -60,7 +62,8 @@ def cases():
     for condition in ("stress", "strain"):
         for faces in ("immersed", "not-immersed"):
             for zone in (False, True):
-                for end, pe in (("slow", LOW[condition]), ("fast", HIGH)):
+                low = LOW[condition] if not zone or faces == "not-immersed" else max(LOW[condition], LOW_PERMEABLE)
+                for end, pe in (("slow", low), ("fast", HIGH)):
                     for nu in NUS:
                         args = ["--Pe", f"{pe:g}", "--nu", f"{nu:g}", "--condition", condition,
                                 "--faces", faces] + (ZONE if zone else [])
@@ -83,6 +86,8 @@ def cases():
         ["--nu", "-0.1", "--Pe", "1"],
         ["--lc", "1e-11", "--Pe", "1"],
         ["--lc", "11", "--Pe", "1"],
+        ["--Pe", "1e-6", "--lc", "1e-5"],
+        ["--Pe", "1e-6", "--lc", "1e-5", "--faces", "not-immersed", "--zone", "permeable"],
     ]
     for args in refusals:
         out.append(("refusal", "refusal " + " ".join(args), args, None, False))
@@ -213,7 +218,7 @@ def main(argv=None):
             continue
         rec = runs[key]
         ref = None
-        if rec["rc"] == 0 and group != "refusal":
+        if rec["rc"] == 0 and group != "refusal" and (closed is None or not holds):
             rkey = " ".join(cli + REFERENCE)
             if selected and rkey not in runs and time.monotonic() < t_end:
                 run(cli + REFERENCE, runs, runs_path, args.timeout)

@@ -91,6 +91,8 @@ class StripProblem:
             if self.zone is None:
                 object.__setattr__(self, "zone", "permeable" if self.faces == "immersed" else "impermeable")
             check_choice("zone", self.zone, ZONES)
+            if self.zone == "permeable":
+                check("peclet", self.peclet, key="peclet_permeable_zone")
 
     model = "strip"
 

@@ -53,6 +53,12 @@ RANGES: dict[str, Range] = {
         "long, slides under its grip and is held in x1 only at its left end: the system is too "
         "badly conditioned for the direct solver, although its residual passes; at 1e-4 the "
         "results agree to 4e-5")),
+    "peclet_permeable_zone": Range(1e-5, 1e12, why=(
+        "with a solvent-permeable cohesive zone: measured (benchmarks/edge_study.py, l_c/h = "
+        "1e-5), below Pe = 1e-6 the solve of the strip, 40 l_ss = 40 h/Pe long with the zone on "
+        "the whole ligament, is too badly conditioned: at 5e-7 J*_tip/J_e = 0.6555 against the "
+        "domain J*/J_e = 0.6591, from 1e-7 to 1e-10 Newton stalls at an error 1e2 to 1e6 times "
+        "its tolerance; the range starts a decade above the last Pe that converged (1e-6)")),
     "poisson_ratio": Range(0.0, 0.5, high_open=True, why=(
         "the drained Poisson ratio of the gel; 0.5 (drained = undrained) makes the "
         "diffusivity D = G M Omega^2/(1 - 2 nu) infinite; measured up to 0.4999999999999 "
