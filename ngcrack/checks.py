@@ -18,7 +18,8 @@ import math
 
 import numpy as np
 
-__all__ = ["FLAGS", "SPREAD_TOLERANCE", "ZONE_TOLERANCE", "APPLIED_TOLERANCE", "LIMIT_TOLERANCE", "flag",
+__all__ = ["FLAGS", "SPREAD_TOLERANCE", "ZONE_TOLERANCE", "APPLIED_TOLERANCE", "LIMIT_TOLERANCE",
+           "SLOW_LIMIT_TOLERANCE", "flag",
            "flag_code", "flag_codes", "result_flags", "check_finite"]
 
 SPREAD_TOLERANCE = 1e-3
@@ -47,7 +48,7 @@ FLAGS = {
                        "more than the applied energy release rate",
     "J_negative": "J* < 0: the crack tip cannot give energy back",
     "J_off_limit": "a strip without a cohesive zone at Pe <= 1e-4 (>= 1e8) is more than "
-                   "1e-3 off the closed-form slow (fast) limit",
+                   "1e-4 (1e-3) off the closed-form slow (fast) limit",
 }
 """Flag codes and what they mean."""
 
@@ -71,9 +72,15 @@ def flag_codes(flags) -> list[str]:
 
 
 LIMIT_TOLERANCE = 1e-3
-"""How far J*/J_e of a strip without a zone may lie from the closed-form limit at Pe <= 1e-4
-(slow) or Pe >= 1e8 (fast).  Measured (benchmarks/edge_values.py, default discretisation):
-at most 1.5e-5 (slow, 1e-10 <= Pe <= 1e-4) and 1.6e-4 (fast, plane strain, Pe = 1e12)."""
+"""How far J*/J_e of a strip without a zone may lie from the closed-form fast limit at Pe >= 1e8.
+Measured (benchmarks/edge_values.py, edge_study.py, default discretisation): at most 1.6e-4
+(plane strain, Pe = 1e12; the shipped tables: 1.7e-4 at Pe = 1e7, nu = 0.45)."""
+SLOW_LIMIT_TOLERANCE = 1e-4
+"""The same for the slow limit at Pe <= 1e-4.  Measured (benchmarks/edge_study.py, default
+discretisation, both faces, both conditions, 0 <= nu <= 0.45): at most 1e-5 for
+1e-10 <= Pe <= 1e-4, of which the physical O(Pe) departure is below 7e-6 (6.3e-5 at Pe = 1e-3,
+the shipped tables).  It was 1e-3, which let the not-immersed strip at Pe = 1e-5 pass 7.9e-4
+off (issue 15, fixed: ngcrack.models.strip.drained_wake)."""
 SLOW_PECLET, FAST_PECLET = 1e-4, 1e8
 
 
@@ -111,9 +118,11 @@ def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: floa
         kind, limit = (("slow", slow_limit(problem.poisson_ratio, problem.condition)) if pe <= SLOW_PECLET
                        else ("fast", fast_limit(problem.poisson_ratio, problem.condition))
                        if pe >= FAST_PECLET else (None, None))
-        if kind is not None and abs(J_star - limit) > LIMIT_TOLERANCE:
+        tolerance = SLOW_LIMIT_TOLERANCE if kind == "slow" else LIMIT_TOLERANCE
+        if kind is not None and abs(J_star - limit) > tolerance:
             flags.append(flag("J_off_limit", f"J*/J_e = {J_star:.6f} at Pe = {pe:g} is "
-                                             f"{J_star - limit:+.1e} off the {kind} limit {limit:.6f}"))
+                                             f"{J_star - limit:+.1e} off the {kind} limit {limit:.6f} "
+                                             f"(more than {tolerance:g})"))
     return flags
 
 

@@ -96,6 +96,21 @@ def test_j_off_limit_is_flagged(monkeypatch, reliability):
     _count(reliability, "J* fault (J_off_limit)")
 
 
+@pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
+def test_j_off_the_slow_limit_by_3e_4_is_flagged(monkeypatch, faces, reliability):
+    """Issue 15: the slow tolerance is 1e-4 (measured errors <= 1e-5 at Pe <= 1e-4); an error
+    of the size that passed before (7.9e-4 at Pe = 1e-5, not immersed, tolerance 1e-3) is flagged."""
+    from ngcrack.limits import slow_limit
+
+    factor = 1.0 + 3e-4 / slow_limit(0.2414)
+    _scaled_j(monkeypatch, (factor,) * 3)
+    r = nc.solve(nc.StripProblem(peclet=1e-5, faces=faces), nc.Discretization(order=3), snapshot=False,
+                 keep_solution=False)
+    assert abs(r.J_over_Je - slow_limit(0.2414) - 3e-4) < 2e-5, r.J_over_Je
+    assert "J_off_limit" in flag_codes(r.flags), r.flags
+    _count(reliability, "J* fault (J_off_limit, 3e-4)")
+
+
 def test_nonfinite_j_raises(monkeypatch, reliability):
     _scaled_j(monkeypatch, (1.0, math.nan, 1.0))
     with pytest.raises(SolveError, match="J\\* is not finite"):
@@ -173,6 +188,29 @@ def test_range_messages_name_parameter_value_range_and_reason():
     with pytest.raises(ValueError, match=r"peclet = 1e-06 .*\[0.0001, 1e\+12\] \(in plane strain"):
         nc.StripProblem(peclet=1e-6, condition="strain")
     nc.StripProblem(peclet=1e-6)  # plane stress: measured to work
+    # the permeable zone below Pe = 1e-5 (issue 15: Newton stalls, J*_tip off), both faces
+    for faces in ("immersed", "not-immersed"):
+        with pytest.raises(ValueError, match=r"peclet = 1e-06 .*\[1e-05, 1e\+12\] \(with a solvent-permeable"):
+            nc.StripProblem(peclet=1e-6, cohesive_length=1e-5, faces=faces, zone="permeable")
+    nc.StripProblem(peclet=1e-6, cohesive_length=1e-5, faces="not-immersed")  # impermeable: linear
+
+
+@pytest.mark.parametrize("args, reason", [
+    (["--Pe", "1e-5", "--condition", "strain"], "in plane strain"),
+    (["--Pe", "1e-6", "--lc", "1e-5"], "with a solvent-permeable cohesive zone"),
+    (["--Pe", "1e-6", "--lc", "1e-5", "--faces", "not-immersed", "--zone", "permeable"],
+     "with a solvent-permeable cohesive zone"),
+    (["--Pe", "1e-11", "--faces", "not-immersed"], "measured"),
+])
+def test_cli_refuses_the_unsolvable_corners(args, reason, capsys):
+    """Issue 15: the corners that cannot be solved right are refused: exit 2, one line naming
+    the option, the value, the range and the reason."""
+    rc = main(["run", *args, "--json", "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == 2, err
+    line = [x for x in err.splitlines() if x.startswith("ngcrack: error:")]
+    assert len(line) == 1 and line[0].startswith("ngcrack: error: --Pe = ") and "allowed range" in line[0]
+    assert reason in line[0], line[0]
 
 
 @pytest.mark.parametrize("cls, kwargs", [
