@@ -104,7 +104,7 @@ def test_j_off_the_slow_limit_by_3e_4_is_flagged(monkeypatch, faces, reliability
 
     factor = 1.0 + 3e-4 / slow_limit(0.2414)
     _scaled_j(monkeypatch, (factor,) * 3)
-    r = nc.solve(nc.StripProblem(peclet=1e-5, faces=faces), nc.Discretization(order=3), snapshot=False,
+    r = nc.solve(nc.StripProblem(peclet=1e-5, faces=faces), nc.Discretization(), snapshot=False,
                  keep_solution=False)
     assert abs(r.J_over_Je - slow_limit(0.2414) - 3e-4) < 2e-5, r.J_over_Je
     assert "J_off_limit" in flag_codes(r.flags), r.flags
