@@ -157,7 +157,8 @@ def _add_discretisation_options(parser) -> None:
     num.add_argument("--tip-levels", type=_number(int), default=None, metavar="N",
                      help="geometric refinement levels at the tip (default: from the problem)")
     num.add_argument("--length", type=_number(float), default=None, metavar="L",
-                     help="strip ends at L max(h, l_ss) from the tip")
+                     help="strip ends at L max(h, l_ss) from the tip (behind impermeable faces "
+                          "without a permeable zone: L h)")
     num.add_argument("--maxh", type=_number(float), default=None, metavar="H",
                      help="element size in the core, in units of h")
     num.add_argument("--inverse", choices=["auto", "umfpack", "pardiso"], default=None,

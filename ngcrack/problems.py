@@ -42,8 +42,8 @@ class StripProblem:
     Parameters
     ----------
     peclet
-        Pe = adot h / D (3.3), in [1e-10, 1e12]; in plane strain [1e-4, 1e12] (measured
-        limits: :data:`ngcrack.validation.RANGES`).
+        Pe = adot h / D (3.3), in [1e-10, 1e12]; in plane strain [1e-4, 1e12], with a
+        solvent-permeable zone [1e-5, 1e12] (measured limits: :data:`ngcrack.validation.RANGES`).
     poisson_ratio
         Drained Poisson ratio nu in [0, 0.5); the undrained ratio is 1/2.
     applied_strain
