@@ -42,8 +42,9 @@ class Range:
 RANGES: dict[str, Range] = {
     # -- StripProblem --------------------------------------------------------------------
     "peclet": Range(1e-10, 1e12, why=(
-        "measured (benchmarks/edge_values.py): from 1e-10 to 1e12 J*/J_e is within 5e-5 of "
-        "the closed-form slow/fast limits; at Pe = 1e14 the tip refinement, which follows the "
+        "measured (benchmarks/edge_values.py, edge_study.py): from 1e-10 to 1e12 J*/J_e is "
+        "within 1.2e-4 of the closed-form slow/fast limits, both faces, 0 <= nu <= 0.45 (the "
+        "largest at Pe = 1e12, nu = 0; at the slow end within 1e-5); at Pe = 1e14 the tip refinement, which follows the "
         "diffusion length l_ss/h = 1/Pe down to 1e-3 l_ss, makes elements from h down to "
         "1e-17 h, and the linear solve fails (relative residual 0.1, ill-conditioned)")),
     "peclet_plane_strain": Range(1e-4, 1e12, why=(
@@ -52,8 +53,9 @@ RANGES: dict[str, Range] = {
         "maxh 0.25, slow limit 0.659; Pe = 1e-5: off by 4e-3) because the strip, 40 l_ss = 40 h/Pe "
         "long, slides under its grip and is held in x1 only at its left end: the system is too "
         "badly conditioned for the direct solver, although its residual passes; at 1e-4 the "
-        "results agree to 4e-5")),
-    "peclet_permeable_zone": Range(1e-5, 1e12, why=(
+        "results agree to 4e-5; the short drained wake that cured plane stress does not cure "
+        "it (at 3e-5 the default and order 7 with a strip twice as long differ by 1.7e-4)")),
+    "peclet_permeable_zone": Range(1e-5, 1e10, why=(
         "with a solvent-permeable cohesive zone: measured (benchmarks/edge_study.py, l_c/h = "
         "1e-5), below Pe = 1e-6 the solve of the strip, 40 l_ss = 40 h/Pe long with the zone on "
         "the whole ligament, is too badly conditioned: at 5e-7 J*_tip/J_e = 0.6555 against the "
