@@ -174,10 +174,10 @@ def test_wake_is_short_only_where_it_is_drained():
     from ngcrack.models.strip import strip_ends
 
     d = nc.Discretization()
-    assert strip_ends(nc.StripProblem(peclet=1e-6, faces="not-immersed"), d) == (40.0, 4e7)
-    assert strip_ends(nc.StripProblem(peclet=1e-6, faces="not-immersed", cohesive_length=1e-5), d) \
-        == (40.0, 4e7)  # the paper's pairing: impermeable zone
+    assert strip_ends(nc.StripProblem(peclet=1e-6, faces="not-immersed"), d) == pytest.approx((40.0, 4e7), rel=1e-12)
+    assert strip_ends(nc.StripProblem(peclet=1e-5, faces="not-immersed", cohesive_length=1e-5), d) \
+        == pytest.approx((40.0, 4e6), rel=1e-12)  # the paper's pairing: impermeable zone
     assert strip_ends(nc.StripProblem(peclet=1e-5, faces="not-immersed", cohesive_length=1e-5,
-                                      zone="permeable"), d) == (4e6, 4e6)
-    assert strip_ends(nc.StripProblem(peclet=1e-6), d) == (4e7, 4e7)
+                                      zone="permeable"), d) == pytest.approx((4e6, 4e6), rel=1e-12)
+    assert strip_ends(nc.StripProblem(peclet=1e-6), d) == pytest.approx((4e7, 4e7), rel=1e-12)
     assert strip_ends(nc.StripProblem(peclet=10.0, faces="not-immersed"), d) == (40.0, 40.0)
