@@ -1,7 +1,7 @@
 """Edge study of the strip (issue 15): every accepted input right or refused.
 
 Pe at both ends of its range (plane stress [1e-10, 1e12], plane strain [1e-4, 1e12]; with a
-zone from 1e-5, the permeable one up to 1e7) x faces
+zone [1e-5, 1e7]) x faces
 {immersed, not-immersed} x condition {stress, strain} x nu in {0, 0.2414, 0.45} x without /
 with a cohesive zone (l_c/h = 1e-5, eps_inf = 1e-3, the paper's pairing of zone and faces),
 plus the slow not-immersed corner that was wrong before (plane stress, Pe = 1e-5, 1e-6, 1e-8)
@@ -44,8 +44,7 @@ RESULTS = HERE / "results"
 NUS = (0.0, 0.2414, 0.45)
 REFERENCE = ["--order", "7", "--length", "80"]
 LOW = {"stress": 1e-10, "strain": 1e-4}
-LOW_ZONE = 1e-5  # RANGES["peclet_zone"], ["peclet_permeable_zone"]: the zones' slow end
-HIGH_PERMEABLE = 1e7  # RANGES["peclet_permeable_zone"]: the permeable zone's fast end
+LOW_ZONE, HIGH_ZONE = 1e-5, 1e7  # RANGES["peclet_zone"]: the zones' range
 HIGH = 1e12
 ZONE = ["--lc", "1e-5", "--strain", "1e-3"]
 
@@ -65,7 +64,7 @@ def cases():
         for faces in ("immersed", "not-immersed"):
             for zone in (False, True):
                 low = max(LOW[condition], LOW_ZONE) if zone else LOW[condition]
-                high = HIGH_PERMEABLE if zone and faces == "immersed" else HIGH
+                high = HIGH_ZONE if zone else HIGH
                 for end, pe in (("slow", low), ("fast", high)):
                     for nu in NUS:
                         args = ["--Pe", f"{pe:g}", "--nu", f"{nu:g}", "--condition", condition,
@@ -93,6 +92,7 @@ def cases():
         ["--Pe", "1e-6", "--lc", "1e-5", "--faces", "not-immersed", "--zone", "permeable"],
         ["--Pe", "1e-10", "--lc", "1e-5", "--faces", "not-immersed"],
         ["--Pe", "1e8", "--lc", "1e-5"],
+        ["--Pe", "1e12", "--lc", "1e-5", "--faces", "not-immersed"],
     ]
     for args in refusals:
         out.append(("refusal", "refusal " + " ".join(args), args, None, False))

@@ -55,19 +55,15 @@ RANGES: dict[str, Range] = {
         "badly conditioned for the direct solver, although its residual passes; at 1e-4 the "
         "results agree to 4e-5; the short drained wake that cured plane stress does not cure "
         "it (at 3e-5 the default and order 7 with a strip twice as long differ by 1.7e-4)")),
-    "peclet_zone": Range(1e-5, 1e12, why=(
-        "with a cohesive zone: measured (benchmarks/edge_study.py, l_c/h = 1e-5): at Pe = 1e-10 "
-        "J*_tip from the tip opening is 1.7e-3 to 3.4e-3 off the domain J* (impermeable zone, "
-        "nu = 0 ... 0.45; flagged), with the permeable zone Newton stalls from 1e-7 on (the "
-        "strip, 40 l_ss = 40 h/Pe long with the zone on the whole ligament, is too badly "
-        "conditioned); at 1e-5 both zones give J*_tip within 1.5e-4 of the domain J*")),
-    "peclet_permeable_zone": Range(1e-5, 1e7, why=(
-        "with a solvent-permeable cohesive zone: measured (benchmarks/edge_study.py, l_c/h = "
-        "1e-5): below Pe = 1e-6 the strip is too badly conditioned (at 5e-7 J*_tip/J_e = 0.6555 "
-        "against the domain J*/J_e = 0.6591; from 1e-7 to 1e-10 Newton stalls at an error 1e2 to "
-        "1e6 times its tolerance), so the range starts a decade above the last Pe that converged; "
-        "above 1e7 (the fastest Pe tested to converge in a few iterations) Newton did not finish "
-        "within 400 s at 1e10 and 1e12 (and failed at 1e12 with l_c/h = 1e-8)")),
+    "peclet_zone": Range(1e-5, 1e7, why=(
+        "with a cohesive zone: measured (benchmarks/edge_study.py, l_c/h = 1e-5, nu = 0 ... 0.45): "
+        "at the slow end the strip, 40 l_ss = 40 h/Pe long with the zone on the whole ligament, "
+        "is too badly conditioned: at Pe = 1e-10 J*_tip from the tip opening is 1.7e-3 to 3.4e-3 "
+        "off the domain J* (impermeable zone), with the permeable zone J*_tip is 5e-3 off at 5e-7 "
+        "and Newton stalls from 1e-7 on; at the fast end, Pe = 1e12, the impermeable zone gives "
+        "J*_tip/J_e = 1.0003, above J_a/J_e = 1/(1 + 2 l_c/h), and Newton does not finish for the "
+        "permeable one at 1e10 and 1e12 (within 400 s; it failed at 1e12 with l_c/h = 1e-8); "
+        "the range is where the study and the zone tables (Pe 1e2 ... 5.6e6) measured it")),
     "poisson_ratio": Range(0.0, 0.5, high_open=True, why=(
         "the drained Poisson ratio of the gel; 0.5 (drained = undrained) makes the "
         "diffusivity D = G M Omega^2/(1 - 2 nu) infinite; measured up to 0.4999999999999 "

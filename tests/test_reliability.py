@@ -188,27 +188,30 @@ def test_range_messages_name_parameter_value_range_and_reason():
     with pytest.raises(ValueError, match=r"peclet = 1e-06 .*\[0.0001, 1e\+12\] \(in plane strain"):
         nc.StripProblem(peclet=1e-6, condition="strain")
     nc.StripProblem(peclet=1e-6)  # plane stress: measured to work
-    # the permeable zone below Pe = 1e-5 (issue 15: Newton stalls, J*_tip off), both faces
+    # a zone outside 1e-5 <= Pe <= 1e7 (issue 15: Newton stalls, J*_tip off), both faces
     for faces in ("immersed", "not-immersed"):
-        with pytest.raises(ValueError, match=r"peclet = 1e-06 .*\[1e-05, 1e\+07\] \(with a solvent-permeable"):
+        with pytest.raises(ValueError, match=r"peclet = 1e-06 .*\[1e-05, 1e\+07\] \(with a cohesive zone"):
             nc.StripProblem(peclet=1e-6, cohesive_length=1e-5, faces=faces, zone="permeable")
-    with pytest.raises(ValueError, match=r"peclet = 100000000.0 .*\[1e-05, 1e\+07\] \(with a solvent-permeable"):
+    with pytest.raises(ValueError, match=r"peclet = 100000000.0 .*\[1e-05, 1e\+07\] \(with a cohesive zone"):
         nc.StripProblem(peclet=1e8, cohesive_length=1e-5)
+    with pytest.raises(ValueError, match=r"J_a/J_e"):  # impermeable at 1e12: J*_tip above J_a
+        nc.StripProblem(peclet=1e12, cohesive_length=1e-5, faces="not-immersed")
     # any zone below Pe = 1e-5 (J*_tip from the opening off by 2e-3 at 1e-10, impermeable)
-    with pytest.raises(ValueError, match=r"peclet = 1e-06 .*\[1e-05, 1e\+12\] \(with a cohesive zone"):
+    with pytest.raises(ValueError, match=r"peclet = 1e-06 .*\[1e-05, 1e\+07\] \(with a cohesive zone"):
         nc.StripProblem(peclet=1e-6, cohesive_length=1e-5, faces="not-immersed")
-    nc.StripProblem(peclet=1e12, cohesive_length=1e-5, faces="not-immersed")
+    nc.StripProblem(peclet=1e7, cohesive_length=1e-5, faces="not-immersed")
     nc.StripProblem(peclet=1e-5, cohesive_length=1e-5)
 
 
 @pytest.mark.parametrize("args, reason", [
     (["--Pe", "1e-5", "--condition", "strain"], "in plane strain"),
-    (["--Pe", "1e-6", "--lc", "1e-5"], "with a solvent-permeable cohesive zone"),
+    (["--Pe", "1e-6", "--lc", "1e-5"], "with a cohesive zone"),
     (["--Pe", "1e-6", "--lc", "1e-5", "--faces", "not-immersed", "--zone", "permeable"],
-     "with a solvent-permeable cohesive zone"),
+     "with a cohesive zone"),
     (["--Pe", "1e-11", "--faces", "not-immersed"], "measured"),
     (["--Pe", "1e-10", "--lc", "1e-5", "--faces", "not-immersed"], "with a cohesive zone"),
-    (["--Pe", "1e8", "--lc", "1e-5"], "with a solvent-permeable cohesive zone"),
+    (["--Pe", "1e8", "--lc", "1e-5"], "with a cohesive zone"),
+    (["--Pe", "1e12", "--lc", "1e-5", "--faces", "not-immersed"], "with a cohesive zone"),
 ])
 def test_cli_refuses_the_unsolvable_corners(args, reason, capsys):
     """Issue 15: the corners that cannot be solved right are refused: exit 2, one line naming
