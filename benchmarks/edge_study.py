@@ -58,26 +58,14 @@ def fast(nu, condition):
 
 
 def cases():
-    """(group, name, arguments, closed form or None, whether the closed form holds to 1e-6)."""
-    out = []
-    for condition in ("stress", "strain"):
-        for faces in ("immersed", "not-immersed"):
-            for zone in (False, True):
-                low = max(LOW[condition], LOW_ZONE) if zone else LOW[condition]
-                high = HIGH_ZONE if zone else HIGH
-                for end, pe in (("slow", low), ("fast", high)):
-                    for nu in NUS:
-                        args = ["--Pe", f"{pe:g}", "--nu", f"{nu:g}", "--condition", condition,
-                                "--faces", faces] + (ZONE if zone else [])
-                        closed = None if zone else (slow(nu) if end == "slow" else fast(nu, condition))
-                        holds = closed is not None and not (end == "slow" and pe > 1e-5)
-                        group = f"{condition} {faces} {'zone' if zone else 'no zone'} {end}"
-                        out.append((group, f"{group} Pe={pe:g} nu={nu:g}", args, closed, holds))
+    """(group, name, arguments, closed form or None, whether the closed form holds to 1e-6):
+    the refusals and the corner of issue 15 first (cheap), then the grid."""
+    first = []
     for pe in (1e-5, 1e-6, 1e-8):  # the corner of issue 15
         for nu in NUS:
             args = ["--Pe", f"{pe:g}", "--nu", f"{nu:g}", "--faces", "not-immersed"]
             group = "stress not-immersed no zone corner"
-            out.append((group, f"{group} Pe={pe:g} nu={nu:g}", args, slow(nu), True))
+            first.append((group, f"{group} Pe={pe:g} nu={nu:g}", args, slow(nu), True))
     refusals = [
         ["--Pe", "1e-5", "--condition", "strain"],
         ["--Pe", "1e-5", "--condition", "strain", "--faces", "not-immersed"],
@@ -95,8 +83,22 @@ def cases():
         ["--Pe", "1e12", "--lc", "1e-5", "--faces", "not-immersed"],
     ]
     for args in refusals:
-        out.append(("refusal", "refusal " + " ".join(args), args, None, False))
-    return out
+        first.append(("refusal", "refusal " + " ".join(args), args, None, False))
+    out = []
+    for condition in ("stress", "strain"):
+        for faces in ("immersed", "not-immersed"):
+            for zone in (False, True):
+                low = max(LOW[condition], LOW_ZONE) if zone else LOW[condition]
+                high = HIGH_ZONE if zone else HIGH
+                for end, pe in (("slow", low), ("fast", high)):
+                    for nu in NUS:
+                        args = ["--Pe", f"{pe:g}", "--nu", f"{nu:g}", "--condition", condition,
+                                "--faces", faces] + (ZONE if zone else [])
+                        closed = None if zone else (slow(nu) if end == "slow" else fast(nu, condition))
+                        holds = closed is not None and not (end == "slow" and pe > 1e-5)
+                        group = f"{condition} {faces} {'zone' if zone else 'no zone'} {end}"
+                        out.append((group, f"{group} Pe={pe:g} nu={nu:g}", args, closed, holds))
+    return first + out
 
 
 def load_runs(path):
@@ -207,6 +209,8 @@ def main(argv=None):
     ap.add_argument("--only", default=None, help="run only cases whose name contains this text")
     ap.add_argument("--timeout", type=float, default=400.0)
     ap.add_argument("--runs", default=str(RESULTS / "edge_study_runs.jsonl"))
+    ap.add_argument("--prune", action="store_true",
+                    help="drop the kept runs of command lines that are no longer cases")
     args = ap.parse_args(argv)
     runs_path = Path(args.runs)
     runs_path.parent.mkdir(parents=True, exist_ok=True)
@@ -235,6 +239,11 @@ def main(argv=None):
         print(f"{name:60s} {row['outcome']:8s} J={fmt(row['J_over_Je'], '.8f')} "
               f"err={fmt(row['largest_error'])} closed={fmt(row['deviation_from_closed_form'])} "
               f"{row['flags'] or row['message'][:200]}", flush=True)
+    if args.prune:
+        used = {" ".join(c[2]) for c in cases()} | {" ".join(c[2] + REFERENCE) for c in cases()}
+        kept = [rec for key, rec in runs.items() if key in used]
+        runs_path.write_text("".join(json.dumps(rec) + "\n" for rec in kept))
+        print(f"pruned {len(runs) - len(kept)} runs")
     if rows:
         write_rows(RESULTS / "edge_study.csv", rows)
         (RESULTS / "edge_study_summary.md").write_text(summary(rows))
