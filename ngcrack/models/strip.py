@@ -68,7 +68,9 @@ def drained_wake(problem: StripProblem) -> bool:
     level of mu in the wake is then carried to the tip only by the axial coupling of those
     elements, 1e-14 of their transverse coupling, i.e. below the rounding of the assembled matrix
     (J*/J_e = 0.6471 against 0.659109, and 0.9519 at 1e-8; the residual check passes).  With the
-    short wake: within 1e-7 of the slow limit for 1e-10 <= Pe <= 1e-5 (benchmarks/edge_study.py).
+    short wake (benchmarks/edge_study.py, nu = 0 ... 0.45): within 7.4e-7 of the slow limit for
+    1e-6 <= Pe <= 1e-5, 2.8e-6 at 1e-8, 1.2e-5 at 1e-10 (there the ahead, 4e11 h long, is the
+    same kind of ill-conditioned).
     Immersed faces hold mu = 0 on the whole face, which pins the long wake (measured fine); a
     permeable zone with impermeable faces leaves solvent in the wake (c != c0), so both keep it.
     """
