@@ -171,6 +171,11 @@ def fmt(v, spec=".1e"):
     return "" if v is None else format(v, spec)
 
 
+def _short(message, n=230):
+    """A refusal's message up to the start of its reason (the range), shortened."""
+    return message if len(message) <= n else message[:n] + " ..."
+
+
 def summary(rows) -> str:
     lines = ["# Edge study of the strip (benchmarks/edge_study.py)", "",
              "Default discretisation against a converged reference (`--order 7 --length 80`) and, "
@@ -200,8 +205,12 @@ def summary(rows) -> str:
         lines += ["", "Accepted inputs that did not give a clean result:", ""]
         lines += [f"- `{r['arguments']}`: {r['outcome']} {r['flags'] or r['message']}" for r in bad]
     lines += ["", "Refusals (exit status 2 expected):", ""]
-    lines += [f"- `{r['arguments']}`: exit {r['exit_status']}: {r['message']}" for r in rows
+    lines += [f"- `{r['arguments']}`: exit {r['exit_status']}: {_short(r['message'])}" for r in rows
               if r["group"] == "refusal"]
+    lines += ["", "Notes: at plane strain's slow end (Pe = 1e-4) the closed form holds only to its "
+              "O(Pe) departure and the reference, a strip twice as long, is itself affected by the "
+              "conditioning that sets the range there, so both columns are upper bounds.  Runs not "
+              "yet made are missing from the table (the study runs in pieces, see the docstring)."]
     return "\n".join(lines) + "\n"
 
 
