@@ -1,7 +1,7 @@
 """Edge study of the strip (issue 15): every accepted input right or refused.
 
 Pe at both ends of its range (plane stress [1e-10, 1e12], plane strain [1e-4, 1e12]; with a
-zone [1e-5, 1e7], in plane strain [1e-3, 1e7]) x faces
+zone [1e-5, 1e7], in plane strain [1e-3, 1e6]) x faces
 {immersed, not-immersed} x condition {stress, strain} x nu in {0, 0.2414, 0.45} x without /
 with a cohesive zone (l_c/h = 1e-5, eps_inf = 1e-3, the paper's pairing of zone and faces),
 plus the slow not-immersed corner that was wrong before (plane stress, Pe = 1e-5, 1e-6, 1e-8)
@@ -45,7 +45,7 @@ NUS = (0.0, 0.2414, 0.45)
 REFERENCE = ["--order", "7", "--length", "80"]
 LOW = {"stress": 1e-10, "strain": 1e-4}
 LOW_ZONE = {"stress": 1e-5, "strain": 1e-3}  # RANGES["peclet_zone"], ["peclet_zone_plane_strain"]
-HIGH_ZONE = 1e7
+HIGH_ZONE = {"stress": 1e7, "strain": 1e6}
 HIGH = 1e12
 ZONE = ["--lc", "1e-5", "--strain", "1e-3"]
 
@@ -83,6 +83,7 @@ def cases():
         ["--Pe", "1e8", "--lc", "1e-5"],
         ["--Pe", "1e12", "--lc", "1e-5", "--faces", "not-immersed"],
         ["--Pe", "1e-4", "--lc", "1e-5", "--condition", "strain"],
+        ["--Pe", "1e7", "--lc", "1e-5", "--condition", "strain"],
     ]
     for args in refusals:
         first.append(("refusal", "refusal " + " ".join(args), args, None, False))
@@ -91,7 +92,7 @@ def cases():
         for faces in ("immersed", "not-immersed"):
             for zone in (False, True):
                 low = max(LOW[condition], LOW_ZONE[condition]) if zone else LOW[condition]
-                high = HIGH_ZONE if zone else HIGH
+                high = HIGH_ZONE[condition] if zone else HIGH
                 for end, pe in (("slow", low), ("fast", high)):
                     for nu in NUS:
                         args = ["--Pe", f"{pe:g}", "--nu", f"{nu:g}", "--condition", condition,

@@ -96,7 +96,7 @@ def build_parser() -> argparse.ArgumentParser:
                       help="crack faces at mu = 0 or impermeable (default: %(default)s)")
     phys.add_argument("--Pe", type=_number(float), default=None, metavar="PE",
                       help="Peclet number adot h / D in [1e-10, 1e12], plane strain [1e-4, 1e12], "
-                           "with a cohesive zone [1e-5, 1e7] (plane strain [1e-3, 1e7]) "
+                           "with a cohesive zone [1e-5, 1e7] (plane strain [1e-3, 1e6]) "
                            "(required for --model strip; ngcrack.validation.RANGES)")
     phys.add_argument("--nu", type=_number(float), default=0.2414,
                       help="drained Poisson ratio in [0, 0.5) (default: %(default)s)")

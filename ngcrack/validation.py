@@ -64,12 +64,14 @@ RANGES: dict[str, Range] = {
         "J*_tip/J_e = 1.0003, above J_a/J_e = 1/(1 + 2 l_c/h), and Newton does not finish for the "
         "permeable one at 1e10 and 1e12 (within 400 s; it failed at 1e12 with l_c/h = 1e-8); "
         "the range is where the study and the zone tables (Pe 1e2 ... 5.6e6) measured it")),
-    "peclet_zone_plane_strain": Range(1e-3, 1e7, why=(
+    "peclet_zone_plane_strain": Range(1e-3, 1e6, why=(
         "with a cohesive zone in plane strain: measured (benchmarks/edge_study.py, l_c/h = 1e-5, "
         "permeable zone): at Pe = 1e-4 Newton stalls at an error of 1.3e-11 to 2e-11 against its "
         "tolerance 1e-11 (nu = 0.2414; the plane-strain strip, held in x1 at one end only, is "
         "badly conditioned, see the plane-strain range); at 1e-3 it converges in 2 iterations "
-        "and J*_tip is within 3e-5 of the domain J*")),
+        "and J*_tip is within 3e-5 of the domain J*; at 1e7 (nu = 0.2414) J*_tip/J_e = 0.0246 "
+        "against the domain J*/J_e = 0.0522 (path dependence 1.7e-2, flagged), at 1e6 they "
+        "agree to 3.4e-6")),
     "poisson_ratio": Range(0.0, 0.5, high_open=True, why=(
         "the drained Poisson ratio of the gel; 0.5 (drained = undrained) makes the "
         "diffusivity D = G M Omega^2/(1 - 2 nu) infinite; measured up to 0.4999999999999 "

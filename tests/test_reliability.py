@@ -213,6 +213,7 @@ def test_range_messages_name_parameter_value_range_and_reason():
     (["--Pe", "1e8", "--lc", "1e-5"], "with a cohesive zone"),
     (["--Pe", "1e12", "--lc", "1e-5", "--faces", "not-immersed"], "with a cohesive zone"),
     (["--Pe", "1e-4", "--lc", "1e-5", "--condition", "strain"], "with a cohesive zone in plane strain"),
+    (["--Pe", "1e7", "--lc", "1e-5", "--condition", "strain"], "with a cohesive zone in plane strain"),
 ])
 def test_cli_refuses_the_unsolvable_corners(args, reason, capsys):
     """Issue 15: the corners that cannot be solved right are refused: exit 2, one line naming
