@@ -73,8 +73,9 @@ def flag_codes(flags) -> list[str]:
 
 LIMIT_TOLERANCE = 1e-3
 """How far J*/J_e of a strip without a zone may lie from the closed-form fast limit at Pe >= 1e8.
-Measured (benchmarks/edge_values.py, edge_study.py, default discretisation): at most 1.6e-4
-(plane strain, Pe = 1e12; the shipped tables: 1.7e-4 at Pe = 1e7, nu = 0.45)."""
+Measured (benchmarks/edge_study.py, default discretisation, both faces, 0 <= nu <= 0.45): at
+most 1.1e-4 in plane stress and 5.1e-4 in plane strain (Pe = 1e12, immersed, nu = 0.2414; the
+shipped tables: 1.7e-4 at Pe = 1e7, nu = 0.45)."""
 SLOW_LIMIT_TOLERANCE = 1e-4
 """The same for the slow limit at Pe <= 1e-4.  Measured (benchmarks/edge_study.py, default
 discretisation, both faces, both conditions, 0 <= nu <= 0.45): at most 1e-5 for

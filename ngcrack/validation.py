@@ -42,9 +42,10 @@ class Range:
 RANGES: dict[str, Range] = {
     # -- StripProblem --------------------------------------------------------------------
     "peclet": Range(1e-10, 1e12, why=(
-        "measured (benchmarks/edge_values.py, edge_study.py): from 1e-10 to 1e12 J*/J_e is "
-        "within 1.2e-4 of the closed-form slow/fast limits, both faces, 0 <= nu <= 0.45 (the "
-        "largest at Pe = 1e12, nu = 0; at the slow end within 1e-5); at Pe = 1e14 the tip refinement, which follows the "
+        "measured (benchmarks/edge_values.py, edge_study.py; both faces, 0 <= nu <= 0.45): from "
+        "1e-10 to 1e12 J*/J_e is within 1.2e-4 of the closed-form slow/fast limits in plane "
+        "stress (1.2e-5 at the slow end; the largest at Pe = 1e12, nu = 0), in plane strain "
+        "within 5.1e-4 at Pe = 1e12; at Pe = 1e14 the tip refinement, which follows the "
         "diffusion length l_ss/h = 1/Pe down to 1e-3 l_ss, makes elements from h down to "
         "1e-17 h, and the linear solve fails (relative residual 0.1, ill-conditioned)")),
     "peclet_plane_strain": Range(1e-4, 1e12, why=(
