@@ -211,7 +211,9 @@ def summary(rows) -> str:
     lines += ["", "Notes: at plane strain's slow end (Pe = 1e-4) the closed form holds only to its "
               "O(Pe) departure and the reference, a strip twice as long, is itself affected by the "
               "conditioning that sets the range there, so both columns are upper bounds.  Runs not "
-              "yet made are missing from the table (the study runs in pieces, see the docstring)."]
+              "yet made are missing from the table (the study runs in pieces, see the docstring).  The "
+              "runs that set the zone's Pe ranges (before the refusals) are in "
+              "`edge_study_refused_zone_runs.md`."]
     return "\n".join(lines) + "\n"
 
 
