@@ -95,7 +95,8 @@ def build_parser() -> argparse.ArgumentParser:
     phys.add_argument("--faces", choices=["immersed", "not-immersed"], default="immersed",
                       help="crack faces at mu = 0 or impermeable (default: %(default)s)")
     phys.add_argument("--Pe", type=_number(float), default=None, metavar="PE",
-                      help="Peclet number adot h / D in [1e-10, 1e12], plane strain [1e-4, 1e12] "
+                      help="Peclet number adot h / D in [1e-10, 1e12], plane strain [1e-4, 1e12], "
+                           "with a cohesive zone [1e-5, 1e7] (plane strain [1e-3, 1e6]) "
                            "(required for --model strip; ngcrack.validation.RANGES)")
     phys.add_argument("--nu", type=_number(float), default=0.2414,
                       help="drained Poisson ratio in [0, 0.5) (default: %(default)s)")
@@ -161,7 +162,8 @@ def _add_discretisation_options(parser) -> None:
     num.add_argument("--tip-levels", type=_number(int), default=None, metavar="N",
                      help="geometric refinement levels at the tip (default: from the problem)")
     num.add_argument("--length", type=_number(float), default=None, metavar="L",
-                     help="strip ends at L max(h, l_ss) from the tip")
+                     help="strip ends at L max(h, l_ss) from the tip (behind impermeable faces "
+                          "without a permeable zone: L h)")
     num.add_argument("--maxh", type=_number(float), default=None, metavar="H",
                      help="element size in the core, in units of h")
     num.add_argument("--inverse", choices=["auto", "umfpack", "pardiso"], default=None,

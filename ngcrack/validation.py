@@ -42,8 +42,10 @@ class Range:
 RANGES: dict[str, Range] = {
     # -- StripProblem --------------------------------------------------------------------
     "peclet": Range(1e-10, 1e12, why=(
-        "measured (benchmarks/edge_values.py): from 1e-10 to 1e12 J*/J_e is within 5e-5 of "
-        "the closed-form slow/fast limits; at Pe = 1e14 the tip refinement, which follows the "
+        "measured (benchmarks/edge_values.py, edge_study.py; both faces, 0 <= nu <= 0.45): from "
+        "1e-10 to 1e12 J*/J_e is within 1.2e-4 of the closed-form slow/fast limits in plane "
+        "stress (1.2e-5 at the slow end; the largest at Pe = 1e12, nu = 0), in plane strain "
+        "within 5.1e-4 at Pe = 1e12; at Pe = 1e14 the tip refinement, which follows the "
         "diffusion length l_ss/h = 1/Pe down to 1e-3 l_ss, makes elements from h down to "
         "1e-17 h, and the linear solve fails (relative residual 0.1, ill-conditioned)")),
     "peclet_plane_strain": Range(1e-4, 1e12, why=(
@@ -52,7 +54,25 @@ RANGES: dict[str, Range] = {
         "maxh 0.25, slow limit 0.659; Pe = 1e-5: off by 4e-3) because the strip, 40 l_ss = 40 h/Pe "
         "long, slides under its grip and is held in x1 only at its left end: the system is too "
         "badly conditioned for the direct solver, although its residual passes; at 1e-4 the "
-        "results agree to 4e-5")),
+        "results agree to 4e-5; the short drained wake that cured plane stress does not cure "
+        "it (at 3e-5 the default and order 7 with a strip twice as long differ by 1.7e-4)")),
+    "peclet_zone": Range(1e-5, 1e7, why=(
+        "with a cohesive zone: measured (benchmarks/edge_study.py, l_c/h = 1e-5, nu = 0 ... 0.45): "
+        "at the slow end the strip, 40 l_ss = 40 h/Pe long with the zone on the whole ligament, "
+        "is too badly conditioned: at Pe = 1e-10 J*_tip from the tip opening is 1.7e-3 to 3.4e-3 "
+        "off the domain J* (impermeable zone), with the permeable zone J*_tip is 5e-3 off at 5e-7 "
+        "and Newton stalls from 1e-7 on; at the fast end, Pe = 1e12, the impermeable zone gives "
+        "J*_tip/J_e = 1.0003, above J_a/J_e = 1/(1 + 2 l_c/h), and Newton does not finish for the "
+        "permeable one at 1e10 and 1e12 (within 400 s; it failed at 1e12 with l_c/h = 1e-8); "
+        "the range is where the study and the zone tables (Pe 1e2 ... 5.6e6) measured it")),
+    "peclet_zone_plane_strain": Range(1e-3, 1e6, why=(
+        "with a cohesive zone in plane strain: measured (benchmarks/edge_study.py, l_c/h = 1e-5, "
+        "permeable zone): at Pe = 1e-4 Newton stalls at an error of 1.3e-11 to 2e-11 against its "
+        "tolerance 1e-11 (nu = 0.2414; the plane-strain strip, held in x1 at one end only, is "
+        "badly conditioned, see the plane-strain range); at 1e-3 it converges in 2 iterations "
+        "and J*_tip is within 3e-5 of the domain J*; at 1e7 (nu = 0.2414) J*_tip/J_e = 0.0246 "
+        "against the domain J*/J_e = 0.0522 (path dependence 1.7e-2, flagged), at 1e6 they "
+        "agree to 3.4e-6")),
     "poisson_ratio": Range(0.0, 0.5, high_open=True, why=(
         "the drained Poisson ratio of the gel; 0.5 (drained = undrained) makes the "
         "diffusivity D = G M Omega^2/(1 - 2 nu) infinite; measured up to 0.4999999999999 "
