@@ -833,7 +833,9 @@ def _add_figure_parser(sub) -> None:
                     "figNN.json, solving the points the sweep store lacks (ngcrack.figures).  A "
                     "progress bar on stderr follows each figure's solves in a terminal; otherwise "
                     "one line per figure.",
-        epilog="figures:\n" + "\n".join(f"  {n:2d}: {text}" for n, text in DESCRIPTIONS.items()),
+        # one indent for every line (the numbers padded on the right), so that the list is also
+        # a valid reStructuredText block for the generated CLI reference
+        epilog="figures:\n\n" + "\n".join(f"  {str(n) + ':':<4}{text}" for n, text in DESCRIPTIONS.items()),
         formatter_class=argparse.RawDescriptionHelpFormatter)
     fg.add_argument("number", nargs="?", type=_number(int), default=None, metavar="N",
                     help="figure number, 3..17 (listed below)")
