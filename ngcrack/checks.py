@@ -46,6 +46,9 @@ FLAGS = {
     "J_above_applied": f"J*/J_e exceeds 1 + {APPLIED_TOLERANCE:g}: the crack tip cannot receive "
                        "more than the applied energy release rate",
     "J_negative": "J* < 0: the crack tip cannot give energy back",
+    "J_radius_unresolved": "crack-tip model with a cohesive zone: the error bar of the "
+                           "extrapolation of J* to an infinite disc exceeds 1e-3 of J* (the "
+                           "flag text gives it)",
     "J_off_limit": "a strip without a cohesive zone at Pe <= 1e-4 (>= 1e8) is more than "
                    "1e-3 off the closed-form slow (fast) limit",
 }

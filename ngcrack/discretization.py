@@ -224,8 +224,34 @@ class TipDiscretization:
     tip_factor: float = 0.2
     jintegral_radii: tuple[float, ...] | None = None
     zone_jintegral_radii: tuple[float, ...] = (1 / 64, 1 / 16, 1 / 4)
+    face_layers: str = "auto"
+    face_layer_depth: float = 0.25
+    face_layer_radius: float = 4.0
+    radius_extrapolation: str = "auto"
+    extrapolation_ratio: float = 10.0
     supg: bool = True
     inverse: str = "auto"
+
+    def face_layer_levels(self, problem) -> int:
+        """Geometric layers toward x2 = 0 along the whole crack face and ligament (RefineHP
+        levels; 0: none).  As many as make the thinnest layer at r = ``face_layer_radius``
+        max(l_ss, l_c) at most ``face_layer_depth * sqrt(l_ss r)``, the thickness of the
+        solvent layer along the zone and the faces there; the same number on every face
+        segment (where it changes RefineHP leaves hanging nodes).  ``face_layers``:
+        ``"auto"`` makes them with a cohesive zone."""
+        if self.face_layers == "off" or (self.face_layers == "auto" and not getattr(problem, "cohesive", False)):
+            return 0
+        unit = problem.largest_length
+        lss, r = problem.l_ss / unit, self.face_layer_radius
+        thinnest = self.face_layer_depth * math.sqrt(lss * r)
+        return int(min(40, max(1, math.ceil(math.log(thinnest / (self.size_ratio * r)) / math.log(self.tip_factor)))))
+
+    def resolved_extrapolation_ratio(self, problem) -> float | None:
+        """R / R_inner of the Richardson extrapolation R -> infinity (``None``: off);
+        ``radius_extrapolation = "auto"`` extrapolates with a cohesive zone."""
+        on = self.radius_extrapolation == "on" or (self.radius_extrapolation == "auto"
+                                                   and getattr(problem, "cohesive", False))
+        return self.extrapolation_ratio if on else None
 
     def jintegral_radii_for(self, problem) -> tuple[float, ...]:
         """The J* radii in the model's length unit: ``zone_jintegral_radii`` (times l_c)
@@ -242,6 +268,11 @@ class TipDiscretization:
         check("size_ratio", self.size_ratio)
         check("tip_levels", self.tip_levels)
         check("tip_factor", self.tip_factor)
+        check_choice("face_layers", self.face_layers, ("auto", "on", "off"))
+        check_range("face_layer_depth", self.face_layer_depth, low=0, high=10, low_open=True)
+        check_choice("radius_extrapolation", self.radius_extrapolation, ("auto", "on", "off"))
+        check_range("extrapolation_ratio", self.extrapolation_ratio, low=2, high=100)
+        check_range("face_layer_radius", self.face_layer_radius, low=0, high=self.radius, low_open=True)
         object.__setattr__(self, "zone_jintegral_radii",
                            check_radii("zone_jintegral_radii", self.zone_jintegral_radii,
                                        high=self.radius / 2, what="(0, radius/2)"))

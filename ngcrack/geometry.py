@@ -13,7 +13,7 @@ from importlib import resources
 
 import numpy as np
 
-__all__ = ["load_specimen", "stretch_map", "strip_mesh", "disc_mesh"]
+__all__ = ["load_specimen", "stretch_map", "strip_mesh", "disc_mesh", "NonconformingMeshError"]
 
 
 @lru_cache(maxsize=None)
@@ -135,7 +135,7 @@ def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_leve
 
 
 def disc_mesh(*, radius: float, rings, size_ratio: float, tip_levels: int, tip_factor: float,
-              curve_order: int):
+              curve_order: int, layer_levels: int = 0):
     """Mesh of the upper half disc r <= ``radius`` around the crack tip (``geometry/tip.toml``).
 
     The crack face (theta = pi) is named ``"crack"``, the ligament (theta = 0)
@@ -145,7 +145,11 @@ def disc_mesh(*, radius: float, rings, size_ratio: float, tip_levels: int, tip_f
     of size ``size_ratio`` times its outer radius (Netgen's local maxh of the face);
     the tip vertex (named ``"tip"``) is refined ``tip_levels`` times by ``tip_factor``
     (``Mesh.RefineHP``), and the mesh is curved to ``curve_order`` so that the arcs are
-    circles to the accuracy of the elements.
+    circles to the accuracy of the elements.  ``layer_levels`` > 0 adds that many
+    geometric layers toward x2 = 0 along the whole crack face and ligament (anisotropic
+    elements, thinnest ``tip_factor ** layer_levels`` times the local element size), for
+    the solvent layers along a cohesive zone; every face segment gets the same number,
+    because RefineHP leaves hanging nodes (and unused vertices) where it changes.
 
     Returns an ``ngsolve.Mesh``.
     """
@@ -165,6 +169,7 @@ def disc_mesh(*, radius: float, rings, size_ratio: float, tip_levels: int, tip_f
     def outer(item):
         return max(math.hypot(v.p.x, v.p.y) for v in item.vertices)
 
+    levels = max(tip_levels, layer_levels)  # RefineHP runs as many levels as the deeper of the two
     for edge in shape.edges:
         if abs(edge.center.y) < tol:  # straight edges on x2 = 0 (an arc's centre of mass lies above)
             edge.name = "crack" if edge.center.x < 0 else "ligament"
@@ -172,13 +177,44 @@ def disc_mesh(*, radius: float, rings, size_ratio: float, tip_levels: int, tip_f
             edge.name = "arc" if abs(outer(edge) - radius) < tol else "ring"
     for face in shape.faces:
         face.maxh = size_ratio * outer(face)
+    if layer_levels > 0:
+        for edge in shape.edges:
+            if edge.name in ("crack", "ligament"):
+                # RefineHP reads hpref as the fraction of the levels spent on this edge
+                edge.hpref = layer_levels / levels
     for vertex in shape.vertices:
         if abs(vertex.p.x) < tol and abs(vertex.p.y) < tol:
             vertex.name = "tip"
-            vertex.hpref = 1
+            vertex.hpref = tip_levels / levels if levels > 0 else 1
     mesh = ngs.Mesh(OCCGeometry(shape, dim=2).GenerateMesh(maxh=size_ratio * radius))
-    if tip_levels > 0:
-        mesh.RefineHP(levels=tip_levels, factor=tip_factor)
+    if levels > 0:
+        mesh.RefineHP(levels=levels, factor=tip_factor)
+    if layer_levels > 0:
+        _check_conforming(mesh)
     if curve_order > 1:
         mesh.Curve(curve_order)
     return mesh
+
+
+class NonconformingMeshError(ValueError):
+    """The refined mesh has hanging nodes or unused vertices (RefineHP's face layers)."""
+
+
+def _check_conforming(mesh) -> None:
+    """Raise :class:`NonconformingMeshError` when an interior edge belongs to one element
+    only, or a vertex to none.  Measured: RefineHP's face layers do that where the number
+    of layers changes along a face, and on discs of 1e4 max(l_c, l_ss) at l_c/l_ss = 1e5,
+    where the thinnest layers next to the tip are ~1e-14 R thin; a solve on such a mesh is
+    singular or its J* is wrong."""
+    import ngsolve as ngs
+
+    boundary = {e.nr for el in mesh.Elements(ngs.BND) for e in el.edges}
+    count, used = {}, set()
+    for el in mesh.Elements(ngs.VOL):
+        used.update(v.nr for v in el.vertices)
+        for e in el.edges:
+            count[e.nr] = count.get(e.nr, 0) + 1
+    hanging = sum(1 for e, c in count.items() if c == 1 and e not in boundary)
+    if hanging or len(used) < mesh.nv:
+        raise NonconformingMeshError(f"the refined disc mesh is not conforming ({hanging} hanging "
+                                     f"edges, {mesh.nv - len(used)} unused vertices)")

@@ -46,12 +46,12 @@ import time
 import ngsolve as ngs
 import numpy as np
 
-from ..checks import result_flags
+from ..checks import flag, result_flags
 from ..discretization import Discretization, TipDiscretization
 from ..fem import element_extents, field_snapshot, locate_on_axis
 from ..forms import (IDENTITY, bulk_mechanics, cohesive_traction, diffusion_galerkin, strain,
                      supg_stabilisation, supg_tau, zone_diffusion)
-from ..geometry import disc_mesh, load_specimen
+from ..geometry import NonconformingMeshError, disc_mesh, load_specimen
 from ..jintegral import j_domains
 from ..materials import PoroelasticLaw
 from ..problems import TipProblem
@@ -66,6 +66,15 @@ NEWTON_TOLERANCE = 1e-10
 """Newton (with a cohesive zone) stops when its error measure sqrt(|r . du|) falls below
 this times K_e sqrt(R) (the scale of the energy of the K-field in the disc)."""
 NEWTON_MAXIT = 25
+EXTRAPOLATION_SAFETY = 0.5
+"""Error bar of the extrapolation R -> infinity over its correction, from (R, 10 R):
+measured at l_c/l_ss = 1e3, order 4, the extrapolant from R = 1e3, 1e4 max(l_c, l_ss) is
+5e-6 off that from 1e4, 1e5, 0.14 of its correction 3.6e-5."""
+EXTRAPOLATION_FALLBACK = 1.0
+"""The same from (R/10, R), when the disc of 10 R cannot be meshed: measured at l_c/l_ss =
+1e3, the extrapolant from 1e2, 1e3 is 1.35e-4 off, 0.58 of its correction 2.3e-4."""
+RADIUS_TOLERANCE = 1e-3
+"""Largest relative error bar of the extrapolation R -> infinity that passes unflagged."""
 
 
 def undrained_e_tilde(condition: str) -> float:
@@ -93,14 +102,35 @@ def k_field(condition: str, stress_intensity: float) -> dict:
             "mu": -mu_factor * stress_intensity * c / ngs.sqrt(2 * math.pi * r)}
 
 
-def mesh_rings(disc: TipDiscretization, *, shortest: float = 1.0, jintegral_radii=None) -> list[float]:
+def zone_opening_correction(condition: str, stress_intensity: float, cohesive_length: float,
+                            radius: float):
+    """The zone's half opening at the arc, spread over the arc: (delta_R/2) cos^2(theta/2).
+
+    Far from the tip (r >> l_c, l_ss) the zone is a thin elastic layer in the undrained
+    K-field: sigma_c = k delta - mu = sigma22, so k delta = sigma22 + mu =
+    (1 - m) K_e/sqrt(2 pi r) on theta = 0, m = 2/3 in plane stress, 1 in plane strain
+    ((6.1)).  The bare K-field has u2 = 0 there, so imposing it on the arc clamps the zone
+    at r = R; the mismatch is a corner singularity that pollutes the whole solution and
+    makes J*_tip converge only algebraically in the element order.  Adding this term to
+    u2 on the arc makes the data match the zone's opening at the corner (to O(l_c/R)).
+    """
+    m = 2.0 / 3.0 if condition == "stress" else 1.0
+    delta_r = cohesive_length * (1 - m) * stress_intensity / math.sqrt(2 * math.pi * radius)
+    x, y = ngs.x, ngs.y
+    r = ngs.sqrt(x * x + y * y)
+    return 0.5 * delta_r * (r + x) / (2 * r)
+
+
+def mesh_rings(disc: TipDiscretization, *, shortest: float = 1.0, jintegral_radii=None,
+               radius: float | None = None) -> list[float]:
     """Radii of the half circles of the mesh: the geometric grading and the J* domains.
 
     In units of max(l_ss, l_c): the grading starts at ``innermost_ring * shortest``
-    (``shortest`` = min(l_ss, l_c) / max(l_ss, l_c)) and ends below ``disc.radius``.
+    (``shortest`` = min(l_ss, l_c) / max(l_ss, l_c)) and ends below ``radius``
+    (default ``disc.radius``).
     """
     r0 = load_specimen("tip")["mesh"]["innermost_ring"] * shortest
-    radius = disc.radius
+    radius = disc.radius if radius is None else radius
     rings = []
     r = r0
     while r < radius / disc.ring_ratio ** 0.5:  # no sliver annulus just inside R
@@ -132,8 +162,87 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         raise TypeError("the crack-tip model takes a TipDiscretization (lengths in l_ss, a disc "
                         "radius); a Discretization describes the strip")
     disc = discretization or TipDiscretization()
+    t_start = time.perf_counter()
+    radius = disc.radius
+    ratio = disc.resolved_extrapolation_ratio(problem)
+    inner = sol = None
+    if ratio:  # the same problem on a disc ratio times larger, for R -> infinity below
+        try:
+            sol = _solve_disc(problem, disc, ratio * radius, keep=keep_solution, snapshot=snapshot)
+            inner = _solve_disc(problem, disc, radius, keep=False, snapshot=False)
+        except NonconformingMeshError:
+            # the larger disc cannot be meshed (l_c/l_ss ~ 1e5): extrapolate from
+            # radius/ratio and radius instead, a rougher extrapolation that is flagged
+            sol = None
+    if sol is None or inner is None:
+        sol = _solve_disc(problem, disc, radius, keep=keep_solution, snapshot=snapshot)
+        if ratio:
+            inner = _solve_disc(problem, disc, radius / ratio, keep=False, snapshot=False)
+    timings = sol["timings"]
+    J, J_domain_mean, J_star, delta_tip = sol["J"], sol["J_domain"], sol["J_star"], sol["delta_tip"]
+    diagnostics = sol["diagnostics"]
+    ndof = sol["ndof"]
+    law = sol["law"]
+    if inner is not None:
+        # The K-field on the arc is the leading term of the far field only: the zone makes
+        # the tip region look like a K-field about a shifted origin, whose r^(-1/2) term
+        # the arc data leave out, an error in J*/J_e ~ 0.4 l_c/R (measured at l_c/l_ss =
+        # 1e3: 2.1e-3, 3.3e-4, 3.7e-5 between R = 1e2, 1e3, 1e4, 1e5 max(l_c, l_ss)), far
+        # more than 1e-3 of J*/J_e at l_c/l_ss >= 1e2.  Richardson in 1/R removes it.
+        def extrapolate(outer, near):
+            return outer + (outer - near) / (ratio - 1)
+        J_radius = {"radii": [inner["radius"], sol["radius"]], "J_over_Je": [inner["J_star"], J_star],
+                    "J_domain_over_Je": [inner["J_domain"], J_domain_mean],
+                    "delta_tip": [inner["delta_tip"], delta_tip]}
+        J = extrapolate(J, inner["J"])
+        J_domain_mean = float(np.mean(J))
+        delta_outer, delta_tip = delta_tip, extrapolate(delta_tip, inner["delta_tip"])
+        # (5.8) with mu_tip = 0 (immersed faces): J*_tip scales with delta_f^2
+        J_star = J_star * (delta_tip / delta_outer) ** 2
+        J_radius["correction"] = J_star - J_radius["J_over_Je"][1]
+        fallback = sol["radius"] <= radius  # the larger disc could not be meshed
+        J_radius["error"] = (EXTRAPOLATION_FALLBACK if fallback else EXTRAPOLATION_SAFETY) \
+            * abs(J_radius["correction"])
+        diagnostics = dict(diagnostics, radius_extrapolation=J_radius)
+        for key in ("mesh_s", "assemble_s", "solve_s", "post_s"):
+            timings[key] += inner["timings"][key]
+        ndof = sol["ndof"] + inner["ndof"]
+    spread = float((J.max() - J.min()) / abs(J_domain_mean)) if J_domain_mean != 0 else math.inf
+    K_e = problem.stress_intensity
+    J_e = K_e ** 2 / undrained_e_tilde(problem.condition)
+    KI_over_Ke = math.sqrt(max(J_star, 0.0) * J_e * law.e_tilde) / K_e  # (4.9): K = sqrt(J* E~)
+    timings["wall_s"] = time.perf_counter() - t_start
+    zone = problem.zone
+    jradii = sol["jradii"]
+    profiles, fields = sol["profiles"], sol["fields"]
+    mesh, gfu = sol["mesh"], sol["gfu"]
+    s = problem.largest_length
+
+    flags = result_flags(J_domains=J, J_star=J_star, J_domain_mean=J_domain_mean, spread=spread,
+                         zone=zone or None)  # ngcrack.checks: SolveError if J* is not finite
+    extrapolation = diagnostics.get("radius_extrapolation")
+    if extrapolation and extrapolation["error"] > RADIUS_TOLERANCE * abs(J_star):
+        flags.append(flag("J_radius_unresolved",
+                          f"the disc truncation leaves J*/J_e = {J_star:.6g} +- {extrapolation['error']:.1e} "
+                          f"(extrapolated from R = {extrapolation['radii'][0]:g} and "
+                          f"{extrapolation['radii'][1]:g} max(l_c, l_ss))"))
+
+    return Result(problem=problem, discretization=disc, J_over_Je=J_star, KI_over_Ke=KI_over_Ke,
+                  J_domains=J, jintegral_radii=jradii, J_spread=spread,
+                  ndof=ndof, timings=timings, profiles=profiles, fields=fields,
+                  diagnostics=diagnostics, flags=flags,
+                  J_domain_over_Je=J_domain_mean if zone else None,
+                  delta_tip_norm=None if delta_tip is None else delta_tip / K_e * s,
+                  newton_iterations=diagnostics["newton_iterations"],
+                  solution={"mesh": mesh, "gfu": gfu, "law": law} if keep_solution else None)
+
+
+def _solve_disc(problem: TipProblem, disc: TipDiscretization, radius: float, *, keep: bool,
+                snapshot: bool) -> dict:
+    """One solve on the disc of radius ``radius`` (units of max(l_ss, l_c)): J*, the
+    domain J*, delta_f, profiles, the field snapshot (with ``snapshot``)."""
     timings = {}
-    t_start = t0 = time.perf_counter()
+    t0 = time.perf_counter()
     p = disc.order
     # The solve runs in units of L = max(l_ss, l_c) (s = L in the model's unit): OCC fails
     # to triangulate discs of radius beyond about 1e5 (measured: 1e5 meshes, 1e6 does not,
@@ -141,14 +250,13 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     # quantities are in units of L; the results are converted back to the model's unit.
     s = problem.largest_length
     shortest = problem.shortest_length / s
-    radius = disc.radius
     pu = p + disc.resolved_displacement_offset(problem.zone)  # the displacement order
     jradii = disc.jintegral_radii_for(problem)
-    mesh = disc_mesh(radius=radius, rings=mesh_rings(disc, shortest=shortest, jintegral_radii=jradii),
-                     size_ratio=disc.size_ratio, tip_levels=disc.tip_levels,
-                     tip_factor=disc.tip_factor, curve_order=pu)
+    rings = mesh_rings(disc, shortest=shortest, jintegral_radii=jradii, radius=radius)
+    layer_levels = disc.face_layer_levels(problem)
+    mesh = disc_mesh(radius=radius, rings=rings, size_ratio=disc.size_ratio, tip_levels=disc.tip_levels,
+                     tip_factor=disc.tip_factor, curve_order=pu, layer_levels=layer_levels)
     timings["mesh_s"] = time.perf_counter() - t0
-
     t0 = time.perf_counter()
     inverse = choose_inverse(disc.inverse)  # outside the TaskManager: the probe meshes
     law = PoroelasticLaw(poisson_ratio=problem.poisson_ratio, condition=problem.condition)
@@ -174,6 +282,8 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
 
     K_e = problem.stress_intensity / math.sqrt(s)  # K_e / (G sqrt(L))
     far = k_field(problem.condition, K_e)
+    if zone:  # the zone's opening at the corner of arc and ligament (see the function)
+        far["u2"] = far["u2"] + zone_opening_correction(problem.condition, K_e, lc, radius)
     gfu = ngs.GridFunction(fes)
     arc = mesh.Boundaries("arc")
     for component, key in zip(gfu.components, ("u1", "u2", "mu")):
@@ -202,7 +312,6 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         J_star = (0.5 * delta_tip ** 2 / lc - delta_tip * MU(tip)) / J_e
     else:
         J_star = J_domain_mean
-    KI_over_Ke = math.sqrt(max(J_star, 0.0) * J_e * law.e_tilde) / K_e  # (4.9): K = sqrt(J* E~)
     profiles = sample_profiles(mesh, law, (U1, U2), MU, K_e, radius=radius,
                                nearest=1e-6 * shortest, cohesive_length=lc, length_scale=s)
     fields = None
@@ -219,19 +328,11 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
                 fields.values[key] = fields.values[key] * (math.sqrt(s) if key in ("u1", "u2")
                                                            else 1 / math.sqrt(s))
     timings["post_s"] = time.perf_counter() - t0
-    timings["wall_s"] = time.perf_counter() - t_start
 
-    flags = result_flags(J_domains=J, J_star=J_star, J_domain_mean=J_domain_mean, spread=spread,
-                         zone=zone or None)  # ngcrack.checks: SolveError if J* is not finite
-
-    return Result(problem=problem, discretization=disc, J_over_Je=J_star, KI_over_Ke=KI_over_Ke,
-                  J_domains=J, jintegral_radii=jradii, J_spread=spread,
-                  ndof=fes.ndof, timings=timings, profiles=profiles, fields=fields,
-                  diagnostics=diagnostics, flags=flags,
-                  J_domain_over_Je=J_domain_mean if zone else None,
-                  delta_tip_norm=None if delta_tip is None else delta_tip / K_e * math.sqrt(s),
-                  newton_iterations=diagnostics["newton_iterations"],
-                  solution={"mesh": mesh, "gfu": gfu, "law": law} if keep_solution else None)
+    return {"J": J, "J_domain": J_domain_mean, "J_star": J_star, "delta_tip": delta_tip, "radius": radius,
+            "spread": spread, "ndof": fes.ndof, "timings": timings, "profiles": profiles,
+            "fields": fields, "diagnostics": diagnostics, "law": law, "jradii": jradii,
+            "mesh": mesh if keep else None, "gfu": gfu if keep else None}
 
 
 def sample_profiles(mesh, law, u, mu, stress_intensity, *, radius, nearest=1e-6,
