@@ -346,9 +346,12 @@ def estimate_error(problem, discretization=None, result=None) -> tuple[float, ob
     an error ratio up to 2/3 between the two (2 was not enough at Pe = 1e4, plane
     stress, p = 5, where one more order with the wake layers only halves the error:
     benchmarks/dofs_to_accuracy.py --Pe 1e4); the extra tip levels put the
-    tip-grading error in the bar too.  Not in it: the truncation of the strip
-    (``length``) or of the disc (``radius``, the dominant error of the crack-tip model:
-    see the ``length`` study) and the core element size ``maxh``.
+    tip-grading error in the bar too.  The crack-tip model with a cohesive zone extrapolates
+    J* to an infinite disc (:func:`ngcrack.models.tip.solve_tip`); the error bar of that
+    extrapolation (``diagnostics["radius_extrapolation"]["error"]``) is added.  Not in it:
+    the truncation of the strip (``length``) or of the disc without a zone (``radius``, the
+    dominant error of the crack-tip model without a zone: see the ``length`` study) and
+    the core element size ``maxh``.
 
     ``result`` is the solve with ``discretization`` when the caller has it (else it is
     solved here).  Returns ``(J_error, other)``, ``other`` the
@@ -358,4 +361,8 @@ def estimate_error(problem, discretization=None, result=None) -> tuple[float, ob
     if result is None:
         result = _solve(problem, disc)
     other = _solve(problem, richer_discretization(problem, disc))
-    return ESTIMATE_SAFETY * abs(other.J_over_Je - result.J_over_Je), other
+    bar = ESTIMATE_SAFETY * abs(other.J_over_Je - result.J_over_Je)
+    extrapolation = (result.diagnostics or {}).get("radius_extrapolation")
+    if extrapolation:  # the crack-tip model with a zone: the bar of its R -> infinity too
+        bar += extrapolation["error"]
+    return bar, other

@@ -226,7 +226,7 @@ class TipDiscretization:
     zone_jintegral_radii: tuple[float, ...] = (1 / 64, 1 / 16, 1 / 4)
     face_layers: str = "auto"
     face_layer_depth: float = 0.25
-    face_layer_radius: float = 4.0
+    face_layer_radius: float = 1.0
     radius_extrapolation: str = "auto"
     extrapolation_ratio: float = 10.0
     supg: bool = True

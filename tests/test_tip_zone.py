@@ -5,6 +5,7 @@ result file and the command line.  Numbers from benchmarks/tip_zone.py."""
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -130,3 +131,67 @@ def test_fig10b_strip_and_tip_agree(pe):
     tip = nc.solve(nc.TipProblem(stress_intensity=ke, lc_over_lss=1e-5 * pe),
                    snapshot=False, keep_solution=False)
     assert tip.J_over_Je == pytest.approx(strip.J_over_Je, rel=2e-2)
+
+
+def _zone_mesh(lc_over_lss, **disc):
+    """The disc mesh of the crack-tip model with a zone, built as solve_tip builds it."""
+    from ngcrack.geometry import disc_mesh
+    from ngcrack.models.tip import mesh_rings
+
+    problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)
+    d = nc.TipDiscretization(**disc)
+    rings = mesh_rings(d, shortest=problem.shortest_length / problem.largest_length,
+                       jintegral_radii=d.jintegral_radii_for(problem))
+    return problem, disc_mesh(radius=d.radius, rings=rings, size_ratio=d.size_ratio,
+                              tip_levels=d.tip_levels, tip_factor=d.tip_factor, curve_order=1,
+                              layer_levels=d.face_layer_levels(problem))
+
+
+@pytest.mark.parametrize("lc_over_lss", [1e2, 1e4])
+def test_face_layers_resolve_the_solvent_layer_along_the_zone(lc_over_lss, disc=None):
+    """Along the zone (0 < x1 < l_c) and the crack face the elements next to x2 = 0 are
+    thinner than the solvent layer there, sqrt(l_ss |x1|)/4 (without the layers they are
+    ~ |x1|/2 thick, and J*/J_e at l_c/l_ss = 1e3 was 14 % high)."""
+    import ngsolve as ngs
+
+    problem, mesh = _zone_mesh(lc_over_lss, **(disc or {}))
+    coords = np.array(mesh.ngmesh.Coordinates())
+    checked = 0
+    for el in mesh.Elements(ngs.VOL):
+        pts = coords[[v.nr for v in el.vertices]]
+        x1 = pts[:, 0].mean()
+        if pts[:, 1].min() > 1e-12 or not 0.05 < abs(x1) < 1.0:
+            continue  # not next to x2 = 0 over 0.05 < |x1| < l_c
+        checked += 1
+        assert pts[:, 1].max() <= math.sqrt(problem.l_ss * abs(x1)) / 4, (x1, pts[:, 1].max())
+    assert checked >= 4
+
+
+def test_nonconforming_disc_is_refused():
+    """At l_c/l_ss = 1e5 a disc of 1e4 l_c cannot carry the face layers (hanging nodes next
+    to the tip, a singular system): the mesh is refused, and solve_tip falls back to the
+    discs R/10 and R (flagged when that leaves more than 1e-3)."""
+    from ngcrack.geometry import NonconformingMeshError
+
+    with pytest.raises(NonconformingMeshError, match="not conforming"):
+        _zone_mesh(1e5, radius=1e4)
+    _zone_mesh(1e5, radius=1e3)  # conforming
+
+
+# J*/J_e at order 5, the default TipDiscretization (R = 1e3 and 1e4 max(l_c, l_ss),
+# extrapolated), from benchmarks/results/tip_zone_orders.csv: the references of the
+# error-estimate tests (converged to better than 1e-4, see the order study there).
+REFERENCE = {10.0: 0.2746644, 1e2: None, 1e3: None}
+
+
+def test_error_estimate_covers_the_true_error_cheap():
+    """--error-estimate with a zone (one richer solve, plus the bar of the R -> infinity
+    extrapolation) bounds |J*(p) - J*(converged)| on a small disc at a low order."""
+    from ngcrack.convergence import estimate_error
+
+    problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=10.0)
+    disc = nc.TipDiscretization(order=2, radius=100.0)
+    bar, _ = estimate_error(problem, disc)
+    result = nc.solve(problem, disc, snapshot=False, keep_solution=False)
+    error = abs(result.J_over_Je - REFERENCE[10.0])
+    assert error > 0 and bar >= error, (bar, error)

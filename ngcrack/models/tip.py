@@ -70,9 +70,13 @@ EXTRAPOLATION_SAFETY = 0.5
 """Error bar of the extrapolation R -> infinity over its correction, from (R, 10 R):
 measured at l_c/l_ss = 1e3, order 4, the extrapolant from R = 1e3, 1e4 max(l_c, l_ss) is
 5e-6 off that from 1e4, 1e5, 0.14 of its correction 3.6e-5."""
-EXTRAPOLATION_FALLBACK = 1.0
-"""The same from (R/10, R), when the disc of 10 R cannot be meshed: measured at l_c/l_ss =
-1e3, the extrapolant from 1e2, 1e3 is 1.35e-4 off, 0.58 of its correction 2.3e-4."""
+EXTRAPOLATION_ASYMPTOTIC = 1e3
+"""Inner disc radius / max(l_c, l_ss) from which on EXTRAPOLATION_SAFETY applies."""
+EXTRAPOLATION_SMALL = 2.0
+"""The same for a smaller inner disc (a user's --radius, or R/10 and R when the disc of 10 R
+cannot be meshed): measured, the extrapolant from R = 1e2, 1e3 is 1.35e-4 off that from 1e3,
+1e4 at l_c/l_ss = 1e3 (0.58 of its correction 2.3e-4) and 4.7e-5 off at l_c/l_ss = 10, order
+3 (1.0 of its correction)."""
 RADIUS_TOLERANCE = 1e-3
 """Largest relative error bar of the extrapolation R -> infinity that passes unflagged."""
 
@@ -200,8 +204,9 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         # (5.8) with mu_tip = 0 (immersed faces): J*_tip scales with delta_f^2
         J_star = J_star * (delta_tip / delta_outer) ** 2
         J_radius["correction"] = J_star - J_radius["J_over_Je"][1]
-        fallback = sol["radius"] <= radius  # the larger disc could not be meshed
-        J_radius["error"] = (EXTRAPOLATION_FALLBACK if fallback else EXTRAPOLATION_SAFETY) \
+        # the bar: a fraction of the correction once the inner disc is asymptotic (>= 1e3)
+        asymptotic = inner["radius"] >= EXTRAPOLATION_ASYMPTOTIC
+        J_radius["error"] = (EXTRAPOLATION_SAFETY if asymptotic else EXTRAPOLATION_SMALL) \
             * abs(J_radius["correction"])
         diagnostics = dict(diagnostics, radius_extrapolation=J_radius)
         for key in ("mesh_s", "assemble_s", "solve_s", "post_s"):
