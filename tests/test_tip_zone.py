@@ -195,3 +195,18 @@ def test_error_estimate_covers_the_true_error_cheap():
     result = nc.solve(problem, disc, snapshot=False, keep_solution=False)
     error = abs(result.J_over_Je - REFERENCE[10.0])
     assert error > 0 and bar >= error, (bar, error)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("lc_over_lss", [1e2, 1e3])
+def test_error_estimate_covers_the_true_error(lc_over_lss):
+    """--error-estimate at order 3 on the default disc bounds |J*(3) - J*(converged)| where
+    the zone's solvent layers are thinnest among the points that extrapolate from R, 10 R."""
+    from ngcrack.convergence import estimate_error
+
+    problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)
+    disc = nc.TipDiscretization(order=3)
+    result = nc.solve(problem, disc, snapshot=False, keep_solution=False)
+    bar, _ = estimate_error(problem, disc, result)
+    error = abs(result.J_over_Je - REFERENCE[lc_over_lss])
+    assert error > 0 and bar >= error, (bar, error)

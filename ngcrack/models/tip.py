@@ -66,10 +66,11 @@ NEWTON_TOLERANCE = 1e-10
 """Newton (with a cohesive zone) stops when its error measure sqrt(|r . du|) falls below
 this times K_e sqrt(R) (the scale of the energy of the K-field in the disc)."""
 NEWTON_MAXIT = 25
-EXTRAPOLATION_SAFETY = 0.5
-"""Error bar of the extrapolation R -> infinity over its correction, from (R, 10 R):
-measured at l_c/l_ss = 1e3, order 4, the extrapolant from R = 1e3, 1e4 max(l_c, l_ss) is
-5e-6 off that from 1e4, 1e5, 0.14 of its correction 3.6e-5."""
+EXTRAPOLATION_SAFETY = 0.3
+"""Error bar of the extrapolation R -> infinity over its correction, from (R, 10 R) with
+R >= 1e3 max(l_c, l_ss): measured at l_c/l_ss = 1e3, order 4, the extrapolant from R = 1e3,
+1e4 is 3.5e-6 off that from 1e4, 1e5 (0.1 of its correction 3.6e-5); 0.3 leaves a margin
+of 3."""
 EXTRAPOLATION_ASYMPTOTIC = 1e3
 """Inner disc radius / max(l_c, l_ss) from which on EXTRAPOLATION_SAFETY applies."""
 EXTRAPOLATION_SMALL = 2.0
