@@ -2,49 +2,21 @@
 
 Fig. 10a: J*/J_e against l_c/l_ss at K_e/(G sqrt(l_c)) = 1.095, nu = 0.2414, plane stress,
 immersed faces.  Fig. 10b: the strip (l_c/h = 1e-5, eps_inf = 1e-3) against the tip model
-mapped by l_c/l_ss = 1e-5 Pe.  Radius study: R = 100 and 1e3 max(l_c, l_ss), and the mesh
-(size ratio 0.5, the default, against 0.25).  Writes benchmarks/results/tip_zone.csv.
+mapped by l_c/l_ss = 1e-5 Pe.  Radius study: R = 100 (extrapolated from 100 and 1e3) against the default
+R = 1e3 (from 1e3 and 1e4) max(l_c, l_ss), and the mesh (size ratio 0.5, the default,
+against 0.25).  Writes benchmarks/results/tip_zone.csv.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/tip_zone.py            # everything (~20 min)
     OPENBLAS_NUM_THREADS=1 python benchmarks/tip_zone.py --quick    # Fig. 10a only
 
-Measured (this machine, loaded, order 5, R = 1e3 max(l_c, l_ss), 10 tip levels; the fast
-limit without a zone is 2(1+nu)/3 = 0.827600; J* domains (0.5, 2, 8) max(l_c, l_ss), and
-(1/64, 1/16, 1/4) l_c for l_c/l_ss > 1, with no grading circle within 20 % of them):
-
-| l_c/l_ss | J*/J_e (5.8) | domain J*/J_e | spread  | Newton |
-|----------|--------------|---------------|---------|--------|
-| 1e-3     | 0.826505     | 0.826505      | 1.8e-09 | 3      |
-| 1e-2     | 0.820923     | 0.820923      | 8.8e-11 | 3      |
-| 1e-1     | 0.783309     | 0.783309      | 1.1e-10 | 4      |
-| 1        | 0.607506     | 0.607506      | 3.1e-09 | 4      |
-| 10       | 0.274400     | 0.274400      | 3.5e-11 | 5      |
-| 1e2      | 0.075098     | 0.075098      | 2.3e-09 | 6      |
-| 1e3      | 0.018813     | 0.018813      | 9.7e-07 | 6      |
-| 1e4      | 0.005966     | 0.005966      | 7.4e-06 | 6      |
-| 1e5      | 0.002528     | 0.002526      | 1.1e-03 | 6      |
-
-For l_c/l_ss >= 1e2 the two J* agree but move with the order: 1e2: 0.07577, 0.07510,
-0.07478 at p = 4, 5, 6; 1e3: 0.0200, 0.0188, 0.0180, 0.0175 at p = 4..7 (the zone's
-solvent layers, of thickness ~ sqrt(l_ss x1) along the zone, converge only
-algebraically): about 0.5 % and 6 % discretisation error at order 5.  Before the J*
-domains shrank, at 1e3 the domain J* failed (spread 4.3) because (0.5, 2, 8) l_c crossed
-those layers.
-
-Fig. 10b (strip at the default Discretization; tip as above):
-
-| Pe   | l_c/l_ss | strip J*/J_e | tip J*/J_e | tip/strip - 1 |
-|------|----------|--------------|------------|---------------|
-| 1e4  | 0.1      | 0.785097     | 0.783309   | -0.23 %       |
-| 1e5  | 1        | 0.609294     | 0.607506   | -0.29 %       |
-| 1e6  | 10       | 0.275207     | 0.274400   | -0.29 %       |
-
-Radius (measured before the J* domains with a zone changed): at l_c/l_ss = 1e-3, R = 100
-gives 0.822869 against 0.825718 at R = 1e3 (a change of 2.8e-3, falling like 1/R as
-without a zone, so about 3e-4 remains at R = 1e3); at l_c/l_ss = 1e2, 0.074517 against
-0.075086 (7.6e-3 relative).  At l_c/l_ss >= 1e2 the mesh, not R, dominates: size ratio
-0.25 moves J*/J_e by 0.44 % at 1e2.  1e5 (Pe = 1e10) agrees to 1.1e-3 between the two J*
-and is flagged for path dependence (spread 1.1e-3 > 1e-3).
+Issue 15 changed the discretisation with a zone (face layers along the whole zone and crack
+face, the zone's opening on the arc, J* extrapolated from R and 10 R to an infinite disc:
+see TipDiscretization); the numbers it measured before (J*/J_e = 0.018813 at l_c/l_ss = 1e3,
+0.005966 at 1e4, 0.002528 at 1e5, moving with the order) were wrong by 17 %, 84 % and 3x, and
+benchmarks/results/tip_zone.csv, written by them, was removed.  The converged values and
+their order study are in benchmarks/tip_zone_orders.py (results/tip_zone_orders.csv); run this
+script again to rewrite tip_zone.csv with the Fig. 10b strip points and the radius and mesh
+variants.
 """
 
 from __future__ import annotations

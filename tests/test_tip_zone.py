@@ -181,16 +181,18 @@ def test_nonconforming_disc_is_refused():
 # J*/J_e at order 5, the default TipDiscretization (R = 1e3 and 1e4 max(l_c, l_ss),
 # extrapolated), from benchmarks/results/tip_zone_orders.csv: the references of the
 # error-estimate tests (converged to better than 1e-4, see the order study there).
-REFERENCE = {10.0: 0.2746644, 1e2: None, 1e3: None}
+REFERENCE = {10.0: 0.2746626, 1e2: None, 1e3: 0.01612255}
 
 
 def test_error_estimate_covers_the_true_error_cheap():
     """--error-estimate with a zone (one richer solve, plus the bar of the R -> infinity
-    extrapolation) bounds |J*(p) - J*(converged)| on a small disc at a low order."""
+    extrapolation) bounds |J*(p) - J*(converged)| on a small disc (R = 100, 1e3) at order 3.
+    Measured: error 4.5e-5, mostly the extrapolation from the small discs; the order part
+    of the bar alone, 3 |J*(4) - J*(3)| = 1.4e-5, would not cover it."""
     from ngcrack.convergence import estimate_error
 
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=10.0)
-    disc = nc.TipDiscretization(order=2, radius=100.0)
+    disc = nc.TipDiscretization(order=3, radius=100.0)
     bar, _ = estimate_error(problem, disc)
     result = nc.solve(problem, disc, snapshot=False, keep_solution=False)
     error = abs(result.J_over_Je - REFERENCE[10.0])

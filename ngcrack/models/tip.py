@@ -34,8 +34,13 @@ also satisfy the diffusion equation exactly (c = c0 and mu harmonic) and mu = 0 
 crack faces.
 
 The K-field is exact only as R/l_ss -> infinity; at finite R it leaves an error in
-K_I that falls like l_ss/R (benchmarks/tip_radius.py), which sets the default radius;
-with a cohesive zone like max(l_ss, l_c)/R (benchmarks/tip_zone.py).
+K_I that falls like l_ss/R (benchmarks/tip_radius.py), which sets the default radius.
+With a cohesive zone the error in J*/J_e is ~ 0.1-0.4 l_c/R, large against J*/J_e itself
+for l_c/l_ss >> 1, so J* is extrapolated from the discs R and 10 R
+(``TipDiscretization.radius_extrapolation``); the mesh has geometric layers along the
+whole crack face and zone for the solvent layers there (``face_layers``), and the zone's
+far-field opening is added to the arc data (:func:`zone_opening_correction`).  Order study
+over Fig. 10a's range: benchmarks/tip_zone_orders.py.
 """
 
 from __future__ import annotations
