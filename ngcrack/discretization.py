@@ -231,7 +231,9 @@ class TipDiscretization:
         1e3, 1e4, 1e5).  The bar of the extrapolation is in ``Result.diagnostics
         ["radius_extrapolation"]["error"]``, and a bar above 1e-3 of J* is flagged
         (``J_radius_unresolved``).  Where the disc of 10 R cannot carry the face layers
-        (l_c/l_ss = 1e5, R = 1e3: hanging nodes) the discs R/10 and R are used.
+        (hanging nodes: at l_c/l_ss = 1e5, R = 1e4) the next conforming one of 30 R,
+        100 R, 50 R, ... (at most 1e5) is taken, and failing all, the discs R/10 and R
+        (whose extrapolation has a bar of 2 times its correction).
     supg
         Streamline-upwind Petrov-Galerkin stabilisation of the diffusion equation.
     inverse

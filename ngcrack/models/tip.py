@@ -61,7 +61,7 @@ from ..jintegral import j_domains
 from ..materials import PoroelasticLaw
 from ..problems import TipProblem
 from ..result import Profiles, Result
-from ..solver import choose_inverse, solve_steady
+from ..solver import SolveError, choose_inverse, solve_steady
 
 __all__ = ["solve_tip", "k_field", "undrained_e_tilde", "mesh_rings"]
 
@@ -83,6 +83,11 @@ EXTRAPOLATION_SMALL = 2.0
 cannot be meshed): measured, the extrapolant from R = 1e2, 1e3 is 1.35e-4 off that from 1e3,
 1e4 at l_c/l_ss = 1e3 (0.58 of its correction 2.3e-4) and 4.7e-5 off at l_c/l_ss = 10, order
 3 (1.0 of its correction)."""
+OUTER_RATIOS = (1.0, 3.0, 10.0, 5.0, 0.5, 0.3)
+"""The outer disc of the extrapolation is extrapolation_ratio times one of these times R, the
+first that is conforming and at most MAX_RADIUS."""
+MAX_RADIUS = 1e5
+"""The largest disc radius / max(l_c, l_ss) tried (OCC does not mesh 1e6)."""
 RADIUS_TOLERANCE = 1e-3
 """Largest relative error bar of the extrapolation R -> infinity that passes unflagged."""
 
@@ -176,18 +181,28 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     radius = disc.radius
     ratio = disc.resolved_extrapolation_ratio(problem)
     inner = sol = None
-    if ratio:  # the same problem on a disc ratio times larger, for R -> infinity below
-        try:
-            sol = _solve_disc(problem, disc, ratio * radius, keep=keep_solution, snapshot=snapshot)
+    if ratio:  # the same problem on a larger disc, for R -> infinity below
+        # RefineHP's face layers leave hanging nodes on some discs (measured at l_c/l_ss =
+        # 1e5: R = 1e4, 2e4, 3e4 l_c; 5e4 and 1e5 are conforming), so the outer radius is
+        # the first conforming one of ratio R, then other ratios
+        for q in OUTER_RATIOS:
+            outer = ratio * q * radius
+            if not (1 < ratio * q and outer <= MAX_RADIUS * (1 + 1e-9)):
+                continue
+            try:
+                sol = _solve_disc(problem, disc, outer, keep=keep_solution, snapshot=snapshot)
+                break
+            except NonconformingMeshError:
+                continue
+    try:
+        if sol is not None:
             inner = _solve_disc(problem, disc, radius, keep=False, snapshot=False)
-        except NonconformingMeshError:
-            # the larger disc cannot be meshed (l_c/l_ss ~ 1e5): extrapolate from
-            # radius/ratio and radius instead, a rougher extrapolation that is flagged
-            sol = None
-    if sol is None or inner is None:
-        sol = _solve_disc(problem, disc, radius, keep=keep_solution, snapshot=snapshot)
-        if ratio:
-            inner = _solve_disc(problem, disc, radius / ratio, keep=False, snapshot=False)
+        else:  # no conforming larger disc: R/ratio and R, a rougher extrapolation
+            sol = _solve_disc(problem, disc, radius, keep=keep_solution, snapshot=snapshot)
+            if ratio:
+                inner = _solve_disc(problem, disc, radius / ratio, keep=False, snapshot=False)
+    except NonconformingMeshError as exc:
+        raise SolveError(f"{exc}: choose another --radius", {"check": "mesh_conforming"}) from exc
     timings = sol["timings"]
     J, J_domain_mean, J_star, delta_tip = sol["J"], sol["J_domain"], sol["J_star"], sol["delta_tip"]
     diagnostics = sol["diagnostics"]
@@ -199,8 +214,10 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         # the arc data leave out, an error in J*/J_e ~ 0.4 l_c/R (measured at l_c/l_ss =
         # 1e3: 2.1e-3, 3.3e-4, 3.7e-5 between R = 1e2, 1e3, 1e4, 1e5 max(l_c, l_ss)), far
         # more than 1e-3 of J*/J_e at l_c/l_ss >= 1e2.  Richardson in 1/R removes it.
+        q = sol["radius"] / inner["radius"]
+
         def extrapolate(outer, near):
-            return outer + (outer - near) / (ratio - 1)
+            return outer + (outer - near) / (q - 1)
         J_radius = {"radii": [inner["radius"], sol["radius"]], "J_over_Je": [inner["J_star"], J_star],
                     "J_domain_over_Je": [inner["J_domain"], J_domain_mean],
                     "delta_tip": [inner["delta_tip"], delta_tip]}
