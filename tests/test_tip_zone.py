@@ -102,13 +102,10 @@ def test_cli_tip_options_refused_for_the_strip(option, capsys):
 @pytest.mark.slow
 def test_fig10a_fast_limit_and_decrease():
     """Fig. 10a: the fast limit without a zone for l_c/l_ss << 1, falling toward 0, with
-    the domain J* confirming J*_tip at every point (at 1e3 since the zone's J* domains
-    shrank to (1/64, 1/16, 1/4) l_c and no grading circle sits next to them).
-    Measured (order 5, R = 1e3 max(l_c, l_ss)): 0.82572 at 1e-3 (the limit 0.82760),
-    0.82092 at 1e-2, 0.60751 at 1, 0.07510 at 1e2, 0.01881 at 1e3.  For l_c/l_ss >= 1e2
-    J*_tip still moves with the order (1e2: 0.07577, 0.07510, 0.07478 at p = 4, 5, 6;
-    1e3: 0.0200, 0.0188, 0.0180, 0.0175 at p = 4..7): the zone's solvent layers converge
-    only algebraically there, a 0.5 % and ~6 % discretisation error at order 5."""
+    the domain J* confirming J*_tip at every point and no flag.  Measured (order 5, the
+    default TipDiscretization: face layers, J* extrapolated to an infinite disc):
+    0.826771 at 1e-3 (the limit 0.827600), 0.821201 at 1e-2, 0.608558 at 1, 0.07440 at 1e2,
+    0.016123 at 1e3 (benchmarks/results/tip_zone_orders.csv: orders 3, 4, 5 within 6e-4)."""
     ratios = [1e-3, 1e-2, 1.0, 1e2, 1e3]
     results = [solve(x) for x in ratios]
     J = np.array([r.J_over_Je for r in results])
