@@ -83,9 +83,9 @@ EXTRAPOLATION_SMALL = 2.0
 cannot be meshed): measured, the extrapolant from R = 1e2, 1e3 is 1.35e-4 off that from 1e3,
 1e4 at l_c/l_ss = 1e3 (0.58 of its correction 2.3e-4) and 4.7e-5 off at l_c/l_ss = 10, order
 3 (1.0 of its correction)."""
-OUTER_RATIOS = (10.0, 3.0, 1.0, 5.0, 0.5, 0.3)
+OUTER_RATIOS = (1.0, 3.0, 10.0, 5.0, 0.5, 0.3)
 """The outer disc of the extrapolation is extrapolation_ratio times one of these times R, the
-first that is conforming and at most MAX_RADIUS (at the default R = 1e3: 1e5, 3e4, 1e4, ...)."""
+first that is conforming and at most MAX_RADIUS (at the default R = 1e3: 1e4, 3e4, 1e5, ...)."""
 MAX_RADIUS = 1e5
 """The largest disc radius / max(l_c, l_ss) tried (OCC does not mesh 1e6)."""
 RADIUS_TOLERANCE = 1e-3
@@ -182,11 +182,11 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     ratio = disc.resolved_extrapolation_ratio(problem)
     inner = sol = None
     if ratio:  # the same problem on a larger disc, for R -> infinity below
-        # The outer disc is as large as OCC meshes (ratio * 10 R = 1e5 at the default, a
-        # few more rings than 1e4: the extrapolation from 1e3, 1e5 is 4e-7 off at l_c/l_ss
-        # = 1e3, from 1e3, 1e4 3.5e-6).  RefineHP's face layers leave hanging nodes on some
-        # discs (measured at l_c/l_ss = 1e4: R = 2e4, 5e4, 1e5; at 1e5: 1e4, 2e4, 3e4), so it
-        # is the first conforming one of OUTER_RATIOS
+        # The outer disc is ratio R, or where RefineHP's face layers leave hanging nodes
+        # (measured at l_c/l_ss = 1e4: R = 2e4, 5e4, 1e5 l_c; at 1e5: 1e4, 2e4, 3e4) the
+        # first conforming one of OUTER_RATIOS.  Not the largest first: at l_c/l_ss = 1e4
+        # the conforming disc of 3e4 l_c gave a domain J* 55 % off J*_tip (a wrong solve
+        # that the conformity check does not see; the flags do).
         for q in OUTER_RATIOS:
             outer = ratio * q * radius
             if not (1 < ratio * q and outer <= MAX_RADIUS * (1 + 1e-9)):
