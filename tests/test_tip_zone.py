@@ -112,6 +112,9 @@ def test_fig10a_fast_limit_and_decrease():
     assert abs(J[0] - fast_limit(NU, "stress")) < 2e-3
     assert np.all(np.diff(J) < 0)
     assert J[-1] < 0.03
+    # the order study's order-5 values, to the 1e-3 it claims (orders 4, 5 within 5.4e-5)
+    measured = [0.826771, 0.8212009, 0.6085578, 0.07439343, 0.01612255]
+    assert J == pytest.approx(measured, rel=1e-3)
     for r in results:
         assert r.J_domain_over_Je == pytest.approx(r.J_over_Je, rel=1e-4)
         assert not r.flags
@@ -179,7 +182,7 @@ def test_nonconforming_disc_is_refused():
 # J*/J_e at order 5, the default TipDiscretization (R = 1e3 and 1e4 max(l_c, l_ss),
 # extrapolated), from benchmarks/results/tip_zone_orders.csv: the references of the
 # error-estimate tests (converged to better than 1e-4, see the order study there).
-REFERENCE = {10.0: 0.2746626, 1e2: None, 1e3: 0.01612255}
+REFERENCE = {10.0: 0.2746626, 1e2: 0.07439343, 1e3: 0.01612255}
 
 
 def test_error_estimate_covers_the_true_error_cheap():
