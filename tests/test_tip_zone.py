@@ -169,14 +169,13 @@ def test_face_layers_resolve_the_solvent_layer_along_the_zone(lc_over_lss, disc=
 
 def test_nonconforming_disc_is_refused():
     """At l_c/l_ss = 1e5 a disc of 1e4 l_c cannot carry the face layers (hanging nodes next
-    to the tip, a singular system): the mesh is refused, and solve_tip extrapolates from
-    another outer disc (1e5 l_c is conforming)."""
+    to the tip, a singular system): the mesh is refused (solve_tip then tries other outer
+    discs up to 1e8 l_ss, and at 1e5 extrapolates from R/10 and R, flagged)."""
     from ngcrack.geometry import NonconformingMeshError
 
     with pytest.raises(NonconformingMeshError, match="not conforming"):
         _zone_mesh(1e5, radius=1e4)
     _zone_mesh(1e5, radius=1e3)  # conforming
-    _zone_mesh(1e5, radius=1e5)
 
 
 # J*/J_e at order 5, the default TipDiscretization (R = 1e3 and 1e4 max(l_c, l_ss),

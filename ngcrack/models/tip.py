@@ -88,6 +88,12 @@ OUTER_RATIOS = (1.0, 3.0, 10.0, 5.0, 0.5, 0.3)
 first that is conforming and at most MAX_RADIUS (at the default R = 1e3: 1e4, 3e4, 1e5, ...)."""
 MAX_RADIUS = 1e5
 """The largest disc radius / max(l_c, l_ss) tried (OCC does not mesh 1e6)."""
+MAX_SCALE = 1e8
+"""The largest disc radius / l_ss tried for the outer disc.  Measured: R/l_ss = 1e8 solves
+right (l_c/l_ss = 1e3, R = 1e5 l_c; 1e4, 1e4 l_c; 1e5, 1e3 l_c), 3e8 and 1e10 do not
+(1e4, 3e4 l_c and 1e5, 1e5 l_c: conforming meshes, but the domain J* is 55 % and 1000x off
+J*_tip, the range of element sizes, from R down to ~1e-8 l_ss at the tip, is too wide for
+the direct solver)."""
 RADIUS_TOLERANCE = 1e-3
 """Largest relative error bar of the extrapolation R -> infinity that passes unflagged."""
 
@@ -184,12 +190,12 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     if ratio:  # the same problem on a larger disc, for R -> infinity below
         # The outer disc is ratio R, or where RefineHP's face layers leave hanging nodes
         # (measured at l_c/l_ss = 1e4: R = 2e4, 5e4, 1e5 l_c; at 1e5: 1e4, 2e4, 3e4) the
-        # first conforming one of OUTER_RATIOS.  Not the largest first: at l_c/l_ss = 1e4
-        # the conforming disc of 3e4 l_c gave a domain J* 55 % off J*_tip (a wrong solve
-        # that the conformity check does not see; the flags do).
+        # first conforming one of OUTER_RATIOS, at most MAX_SCALE l_ss (beyond, the solve
+        # is wrong on a conforming mesh); none at l_c/l_ss = 1e5 with R = 1e3.
         for q in OUTER_RATIOS:
             outer = ratio * q * radius
-            if not (1 < ratio * q and outer <= MAX_RADIUS * (1 + 1e-9)):
+            largest = min(MAX_RADIUS, MAX_SCALE * problem.l_ss / problem.largest_length)
+            if not (1 < ratio * q and outer <= largest * (1 + 1e-9)):
                 continue
             try:
                 sol = _solve_disc(problem, disc, outer, keep=keep_solution, snapshot=snapshot)
