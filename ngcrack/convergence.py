@@ -15,7 +15,9 @@ order p + 1 with 8 more geometric tip levels and the crack-face wake layers on: 
 the exponential convergence in p the change to the richer solve is the error of J*(p)
 up to the smaller error of the richer one, and the factor 3 covers the rest.  It
 measures the error of the element order and of the tip and wake grading; not the
-truncation of the strip or disc (see the ``length`` study) nor the core size ``maxh``.
+truncation of the strip or disc (see the ``length`` study) nor the core size ``maxh``,
+except for the crack-tip model with a cohesive zone, whose J* is extrapolated to an
+infinite disc: the bar of that extrapolation is added.
 """
 
 from __future__ import annotations
