@@ -189,10 +189,11 @@ class TipDiscretization:
         the zone: unlike the strip's, the tip model's default was not changed to 2,
         which costs 1.3x the dofs, because its zone results were measured with 1).
     radius
-        Disc radius R / l_ss where the K-field is imposed.  Truncating the disc is a
-        discretisation error that falls like l_ss/R (benchmarks/tip_radius.py:
-        |K_I/K_e error| * R / l_ss = 0.04-0.42 over nu in [0, 0.45], both conditions);
-        the default leaves at most 4e-4.
+        Disc radius R / l_ss (R / max(l_c, l_ss) with a zone) where the K-field is
+        imposed.  Truncating the disc is a discretisation error that falls like l_ss/R
+        (benchmarks/tip_radius.py: |K_I/K_e error| * R / l_ss = 0.04-0.42 over nu in
+        [0, 0.45], both conditions); the default leaves at most 4e-4.  With a cohesive
+        zone the solve also runs on 10 R and extrapolates (``radius_extrapolation``).
     ring_ratio
         Radius ratio of successive half circles (1.2 to 8).
     size_ratio
@@ -211,6 +212,30 @@ class TipDiscretization:
         the zone and the faces, which the mesh does not resolve (measured at l_c/l_ss =
         1e3, order 4: radii (0.5, 2, 8) l_c gave domain J*/J_e 0.0191, 0.0146, -0.0233
         against J*_tip 0.0191; (1/64, 1/16, 1/4) l_c agree with J*_tip to 5e-6).
+    face_layers
+        ``"auto"`` (with a cohesive zone), ``"on"``, ``"off"``: geometric layers toward
+        x2 = 0 (RefineHP on the face edges, factor ``tip_factor``) along the whole crack
+        face and ligament, for the solvent layers of thickness ~ sqrt(l_ss |x1|) that the
+        permeable zone draws from the bulk along the zone and that trail the tip along the
+        faces.  Measured at l_c/l_ss = 1e3: without them J*/J_e was 0.0200, 0.0188, 0.0175
+        at orders 4, 5, 7 (14 % above the converged 0.0161) and did not converge.
+    face_layer_depth, face_layer_radius
+        The number of layers: the thinnest, at r = ``face_layer_radius`` max(l_c, l_ss),
+        is at most ``face_layer_depth`` sqrt(l_ss r) (measured at 1e3, order 4: 3 layers,
+        sized at r = l_c, and 4, at r = 4 l_c, give J*/J_e within 2e-6).
+    radius_extrapolation, extrapolation_ratio
+        ``"auto"`` (with a cohesive zone), ``"on"``, ``"off"``: solve on the discs R and
+        ``extrapolation_ratio`` R and extrapolate J*_tip (through delta_f), the domain J*
+        and delta_f linearly in 1/R to R = infinity.  With a zone the K-field on the arc
+        misses the far field's r^(-1/2) term (the zone shifts the apparent tip), an error
+        in J*/J_e of ~ 0.1-0.4 l_c/R that is large against J*/J_e ~ 1e-3 at l_c/l_ss =
+        1e5 (measured at 1e3: J*/J_e = 0.018566, 0.016486, 0.016161, 0.016124 at R = 1e2,
+        1e3, 1e4, 1e5).  The bar of the extrapolation is in ``Result.diagnostics
+        ["radius_extrapolation"]["error"]``, and a bar above 1e-3 of J* is flagged
+        (``J_radius_unresolved``).  Where the disc of 10 R cannot carry the face layers
+        (hanging nodes: at l_c/l_ss = 1e5, R = 1e4) the next conforming one of 30 R,
+        100 R, 50 R, ... (at most 1e5) is taken, and failing all, the discs R/10 and R
+        (whose extrapolation has a bar of 2 times its correction).
     supg
         Streamline-upwind Petrov-Galerkin stabilisation of the diffusion equation.
     inverse
@@ -226,8 +251,34 @@ class TipDiscretization:
     tip_factor: float = 0.2
     jintegral_radii: tuple[float, ...] | None = None
     zone_jintegral_radii: tuple[float, ...] = (1 / 64, 1 / 16, 1 / 4)
+    face_layers: str = "auto"
+    face_layer_depth: float = 0.25
+    face_layer_radius: float = 1.0
+    radius_extrapolation: str = "auto"
+    extrapolation_ratio: float = 10.0
     supg: bool = True
     inverse: str = "auto"
+
+    def face_layer_levels(self, problem) -> int:
+        """Geometric layers toward x2 = 0 along the whole crack face and ligament (RefineHP
+        levels; 0: none).  As many as make the thinnest layer at r = ``face_layer_radius``
+        max(l_ss, l_c) at most ``face_layer_depth * sqrt(l_ss r)``, the thickness of the
+        solvent layer along the zone and the faces there; the same number on every face
+        segment (where it changes RefineHP leaves hanging nodes).  ``face_layers``:
+        ``"auto"`` makes them with a cohesive zone."""
+        if self.face_layers == "off" or (self.face_layers == "auto" and not getattr(problem, "cohesive", False)):
+            return 0
+        unit = problem.largest_length
+        lss, r = problem.l_ss / unit, self.face_layer_radius
+        thinnest = self.face_layer_depth * math.sqrt(lss * r)
+        return int(min(40, max(1, math.ceil(math.log(thinnest / (self.size_ratio * r)) / math.log(self.tip_factor)))))
+
+    def resolved_extrapolation_ratio(self, problem) -> float | None:
+        """R / R_inner of the Richardson extrapolation R -> infinity (``None``: off);
+        ``radius_extrapolation = "auto"`` extrapolates with a cohesive zone."""
+        on = self.radius_extrapolation == "on" or (self.radius_extrapolation == "auto"
+                                                   and getattr(problem, "cohesive", False))
+        return self.extrapolation_ratio if on else None
 
     def jintegral_radii_for(self, problem) -> tuple[float, ...]:
         """The J* radii in the model's length unit: ``zone_jintegral_radii`` (times l_c)
@@ -244,6 +295,11 @@ class TipDiscretization:
         check("size_ratio", self.size_ratio)
         check("tip_levels", self.tip_levels)
         check("tip_factor", self.tip_factor)
+        check_choice("face_layers", self.face_layers, ("auto", "on", "off"))
+        check_range("face_layer_depth", self.face_layer_depth, low=0, high=10, low_open=True)
+        check_choice("radius_extrapolation", self.radius_extrapolation, ("auto", "on", "off"))
+        check_range("extrapolation_ratio", self.extrapolation_ratio, low=2, high=100)
+        check_range("face_layer_radius", self.face_layer_radius, low=0, high=self.radius, low_open=True)
         object.__setattr__(self, "zone_jintegral_radii",
                            check_radii("zone_jintegral_radii", self.zone_jintegral_radii,
                                        high=self.radius / 2, what="(0, radius/2)"))

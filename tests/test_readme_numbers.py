@@ -405,15 +405,14 @@ def _tip_radius_rows():
 
 QUOTES += _tip_radius_rows()
 
-TIP_ZONE = "benchmarks/results/tip_zone.csv"
+TIP_ZONE_ORDERS = "benchmarks/results/tip_zone_orders.csv"
 QUOTES += [
-    Quote("tip model with a zone: J*/J_e against l_c/l_ss",
-          "| l_c/l_ss | " + " | ".join(f"{{c{i}_lc_over_lss:.0e}}" + " " * 2 for i in range(9)) + "|\n"
-          "|----------|--------|--------|--------|--------|--------|--------|--------|--------|--------|\n"
-          "| J*/J_e   | " + " | ".join(f"{{c{i}_J_over_Je:.4f}}" for i in range(9)) + " |",
-          Merged(tuple((f"c{i}", CsvRow(TIP_ZONE, (("lc_over_lss", lc),)))
-                       for i, lc in enumerate(["0.001", "0.01", "0.1", "1.0", "10.0", "100.0", "1000.0",
-                                               "10000.0", "100000.0"])))),
+    Quote(f"tip model with a zone: J*/J_e at orders 3, 4, 5, l_c/l_ss = {shown}",
+          f"| {shown} | {{p3_J_over_Je:.7g}} | {{p4_J_over_Je:.7g}} | {{p5_J_over_Je:.7g}} |",
+          Merged(tuple((f"p{order}", CsvRow(TIP_ZONE_ORDERS, (("lc_over_lss", lc), ("order", str(order)))))
+                       for order in (3, 4, 5))))
+    for shown, lc in [("0.001", "0.001"), ("0.01", "0.01"), ("0.1", "0.1"), ("1", "1.0"), ("10", "10.0"),
+                      ("100", "100.0"), ("1000", "1000.0"), ("10000", "10000.0"), ("100000", "100000.0")]
 ]
 
 TOUGHNESS_ZONE = Run(("toughness", "--data", "measurements_zone.csv", "--material", "gel.toml"), cwd="examples")

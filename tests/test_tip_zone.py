@@ -5,6 +5,7 @@ result file and the command line.  Numbers from benchmarks/tip_zone.py."""
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -101,19 +102,19 @@ def test_cli_tip_options_refused_for_the_strip(option, capsys):
 @pytest.mark.slow
 def test_fig10a_fast_limit_and_decrease():
     """Fig. 10a: the fast limit without a zone for l_c/l_ss << 1, falling toward 0, with
-    the domain J* confirming J*_tip at every point (at 1e3 since the zone's J* domains
-    shrank to (1/64, 1/16, 1/4) l_c and no grading circle sits next to them).
-    Measured (order 5, R = 1e3 max(l_c, l_ss)): 0.82572 at 1e-3 (the limit 0.82760),
-    0.82092 at 1e-2, 0.60751 at 1, 0.07510 at 1e2, 0.01881 at 1e3.  For l_c/l_ss >= 1e2
-    J*_tip still moves with the order (1e2: 0.07577, 0.07510, 0.07478 at p = 4, 5, 6;
-    1e3: 0.0200, 0.0188, 0.0180, 0.0175 at p = 4..7): the zone's solvent layers converge
-    only algebraically there, a 0.5 % and ~6 % discretisation error at order 5."""
+    the domain J* confirming J*_tip at every point and no flag.  Measured (order 5, the
+    default TipDiscretization: face layers, J* extrapolated to an infinite disc):
+    0.826771 at 1e-3 (the limit 0.827600), 0.821201 at 1e-2, 0.608558 at 1, 0.07440 at 1e2,
+    0.016123 at 1e3 (benchmarks/results/tip_zone_orders.csv: orders 3, 4, 5 within 6e-4)."""
     ratios = [1e-3, 1e-2, 1.0, 1e2, 1e3]
     results = [solve(x) for x in ratios]
     J = np.array([r.J_over_Je for r in results])
     assert abs(J[0] - fast_limit(NU, "stress")) < 2e-3
     assert np.all(np.diff(J) < 0)
     assert J[-1] < 0.03
+    # the order study's order-5 values, to the 1e-3 it claims (orders 4, 5 within 5.4e-5)
+    measured = [0.826771, 0.8212009, 0.6085578, 0.07439343, 0.01612255]
+    assert J == pytest.approx(measured, rel=1e-3)
     for r in results:
         assert r.J_domain_over_Je == pytest.approx(r.J_over_Je, rel=1e-4)
         assert not r.flags
@@ -130,3 +131,84 @@ def test_fig10b_strip_and_tip_agree(pe):
     tip = nc.solve(nc.TipProblem(stress_intensity=ke, lc_over_lss=1e-5 * pe),
                    snapshot=False, keep_solution=False)
     assert tip.J_over_Je == pytest.approx(strip.J_over_Je, rel=2e-2)
+
+
+def _zone_mesh(lc_over_lss, **disc):
+    """The disc mesh of the crack-tip model with a zone, built as solve_tip builds it."""
+    from ngcrack.geometry import disc_mesh
+    from ngcrack.models.tip import mesh_rings
+
+    problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)
+    d = nc.TipDiscretization(**disc)
+    rings = mesh_rings(d, shortest=problem.shortest_length / problem.largest_length,
+                       jintegral_radii=d.jintegral_radii_for(problem))
+    return problem, disc_mesh(radius=d.radius, rings=rings, size_ratio=d.size_ratio,
+                              tip_levels=d.tip_levels, tip_factor=d.tip_factor, curve_order=1,
+                              layer_levels=d.face_layer_levels(problem))
+
+
+@pytest.mark.parametrize("lc_over_lss", [1e2, 1e4])
+def test_face_layers_resolve_the_solvent_layer_along_the_zone(lc_over_lss, disc=None):
+    """Along the zone (0 < x1 < l_c) and the crack face the elements next to x2 = 0 are
+    thinner than the solvent layer there, sqrt(l_ss |x1|)/4 (without the layers they are
+    ~ |x1|/2 thick, and J*/J_e at l_c/l_ss = 1e3 was 14 % high)."""
+    import ngsolve as ngs
+
+    problem, mesh = _zone_mesh(lc_over_lss, **(disc or {}))
+    coords = np.array(mesh.ngmesh.Coordinates())
+    checked = 0
+    for el in mesh.Elements(ngs.VOL):
+        pts = coords[[v.nr for v in el.vertices]]
+        x1 = pts[:, 0].mean()
+        if pts[:, 1].min() > 1e-12 or not 0.05 < abs(x1) < 1.0:
+            continue  # not next to x2 = 0 over 0.05 < |x1| < l_c
+        checked += 1
+        assert pts[:, 1].max() <= math.sqrt(problem.l_ss * abs(x1)) / 4, (x1, pts[:, 1].max())
+    assert checked >= 4
+
+
+def test_nonconforming_disc_is_refused():
+    """At l_c/l_ss = 1e5 a disc of 1e4 l_c cannot carry the face layers (hanging nodes next
+    to the tip, a singular system): the mesh is refused (solve_tip then tries other outer
+    discs up to 1e8 l_ss, and at 1e5 extrapolates from R/10 and R, flagged)."""
+    from ngcrack.geometry import NonconformingMeshError
+
+    with pytest.raises(NonconformingMeshError, match="not conforming"):
+        _zone_mesh(1e5, radius=1e4)
+    _zone_mesh(1e5, radius=1e3)  # conforming
+
+
+# J*/J_e at order 5, the default TipDiscretization (R = 1e3 and 1e4 max(l_c, l_ss),
+# extrapolated), from benchmarks/results/tip_zone_orders.csv: the references of the
+# error-estimate tests (converged to better than 1e-4, see the order study there).
+REFERENCE = {10.0: 0.2746626, 1e2: 0.07439343, 1e3: 0.01612255}
+
+
+def test_error_estimate_covers_the_true_error_cheap():
+    """--error-estimate with a zone (one richer solve, plus the bar of the R -> infinity
+    extrapolation) bounds |J*(p) - J*(converged)| on a small disc (R = 100, 1e3) at order 3.
+    Measured: error 4.5e-5, mostly the extrapolation from the small discs; the order part
+    of the bar alone, 3 |J*(4) - J*(3)| = 1.4e-5, would not cover it."""
+    from ngcrack.convergence import estimate_error
+
+    problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=10.0)
+    disc = nc.TipDiscretization(order=3, radius=100.0)
+    bar, _ = estimate_error(problem, disc)
+    result = nc.solve(problem, disc, snapshot=False, keep_solution=False)
+    error = abs(result.J_over_Je - REFERENCE[10.0])
+    assert error > 0 and bar >= error, (bar, error)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("lc_over_lss", [1e2, 1e3])
+def test_error_estimate_covers_the_true_error(lc_over_lss):
+    """--error-estimate at order 3 on the default disc bounds |J*(3) - J*(converged)| where
+    the zone's solvent layers are thinnest among the points that extrapolate from R, 10 R."""
+    from ngcrack.convergence import estimate_error
+
+    problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)
+    disc = nc.TipDiscretization(order=3)
+    result = nc.solve(problem, disc, snapshot=False, keep_solution=False)
+    bar, _ = estimate_error(problem, disc, result)
+    error = abs(result.J_over_Je - REFERENCE[lc_over_lss])
+    assert error > 0 and bar >= error, (bar, error)
