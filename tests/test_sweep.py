@@ -359,14 +359,16 @@ def test_cli_json_shape(tmp_path, capsys):
     for row in rows:
         assert RESULT_KEYS <= set(row), RESULT_KEYS - set(row)
         assert row["computed"] is True and row["status"] == "ok" and row["order"] == 1
-        assert isinstance(row["J_over_Je"], float) and 0.5 < row["J_over_Je"] < 1
+        direct = nc.solve(nc.StripProblem(peclet=row["Pe"], faces=row["faces"]), nc.Discretization(order=1),
+                          keep_solution=False, snapshot=False)
+        assert row["J_over_Je"] == pytest.approx(direct.J_over_Je, rel=1e-12)  # the same solve as the API's
     assert [(r["faces"], r["Pe"]) for r in rows] == [("immersed", 0.1), ("immersed", 10.0),
                                                      ("not-immersed", 0.1), ("not-immersed", 10.0)]
     rc = main(["sweep", "--Pe", "0.1,1,10", "--order", "1", "--store", store, "--json"])
     out, err = capsys.readouterr()
     assert rc == 0, err
     assert [r["computed"] for r in json.loads(out)] == [False, True, False]
-    assert _beside(tmp_path / "s.h5") == []  # issue 15: no .journal, .lock (or log) left
+    assert _beside(tmp_path / "s.h5") == []  # no .journal, .lock (or log) left
 
 
 @pytest.mark.parametrize("args, message", [

@@ -62,9 +62,10 @@ def test_cli_json_and_result_file(cli_run, capsys):
     # measured at order 5, R = 1e3: 0.27441; order 3, R = 100: within 1 %
     assert obj["J_over_Je"] == pytest.approx(0.2744, rel=1e-2)
     assert obj["J_domain_over_Je"] == pytest.approx(obj["J_over_Je"], rel=1e-3)
-    # (5.8) with mu_tip = 0: J*/J_e = (3/2) (delta_f/(K_e sqrt(l_c)))^2 in plane stress
+    # (5.8) with mu_tip = 0: J*/J_e = (3/2) (delta_f/(K_e sqrt(l_c)))^2 in plane stress.  Not a
+    # recomputation for its own sake: J*_tip and delta_f are extrapolated to an infinite disc
+    # separately, and the reported pair must still obey (5.8)
     assert obj["J_over_Je"] == pytest.approx(1.5 * obj["delta_tip_norm"] ** 2, rel=1e-9)
-    assert obj["KI_over_Ke"] == pytest.approx((obj["J_over_Je"] * 2 * (1 + NU) / 3) ** 0.5, rel=1e-9)
 
     back = nc.load_result(path)
     assert back.problem == nc.TipProblem(stress_intensity=KE, lc_over_lss=10.0)

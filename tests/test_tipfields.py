@@ -134,10 +134,14 @@ def test_t_stress_negative(pe, faces):
 
 
 def test_kappa_above_3_slow_below_3_fast():
+    """Section 4: kappa > 3 for slow cracks, < 3 for Pe >= 10 and tending to 3; each side
+    beyond the fit's error bar, so that the statement is resolved, not a fit's noise."""
     for pe in (1e-2, 0.1, 1.0):
-        assert solved(pe)[1].kappa.value > 3, pe
+        kappa = solved(pe)[1].kappa
+        assert kappa.value - kappa.error > 3, (pe, kappa.value, kappa.error)
     for pe in (10.0, 1e2, 1e3, 1e5):
-        assert solved(pe)[1].kappa.value < 3, pe
+        kappa = solved(pe)[1].kappa
+        assert kappa.value + kappa.error < 3, (pe, kappa.value, kappa.error)
 
 
 def test_mu_tip_negative_slow_positive_fast():
@@ -145,8 +149,10 @@ def test_mu_tip_negative_slow_positive_fast():
     (0.35 against 0.396 on a deeper one: benchmarks/tip_fit_errors.py) and says so; graded
     to 1e-5 l_ss at order 7 it does (error bar 5e-4)."""
     for pe in (1e-2, 1.0):
-        assert solved(pe, "not-immersed")[1].mu_tip.value < 0, pe
-    assert solved(1e3, "not-immersed")[1].mu_tip.value > 0
+        mu_tip = solved(pe, "not-immersed")[1].mu_tip
+        assert mu_tip.value + mu_tip.error < 0, (pe, mu_tip.value, mu_tip.error)
+    mu_tip = solved(1e3, "not-immersed")[1].mu_tip
+    assert mu_tip.value - mu_tip.error > 0, (mu_tip.value, mu_tip.error)
     default = solved(1e5, "not-immersed")[1].mu_tip
     assert not default.resolved and math.isnan(default.value) and default.fitted > 0
     fine = solved(1e5, "not-immersed", order=7, tip_depth=1e-5)[1].mu_tip
