@@ -1,4 +1,4 @@
-"""Edge study of the strip (issue 15): every accepted input right or refused.
+"""Edge study of the strip: every accepted input right or refused.
 
 Pe at both ends of its range (plane stress [1e-10, 1e12], plane strain [1e-4, 1e12]; with a
 zone [1e-5, 1e7], in plane strain [1e-3, 1e6]) x faces
@@ -60,9 +60,9 @@ def fast(nu, condition):
 
 def cases():
     """(group, name, arguments, closed form or None, whether the closed form holds to 1e-6):
-    the refusals and the corner of issue 15 first (cheap), then the grid."""
+    the refusals and the slow not-immersed corner first (cheap), then the grid."""
     first = []
-    for pe in (1e-5, 1e-6, 1e-8):  # the corner of issue 15
+    for pe in (1e-5, 1e-6, 1e-8):  # the slow not-immersed corner (once wrong by up to 1.2e-2)
         for nu in NUS:
             args = ["--Pe", f"{pe:g}", "--nu", f"{nu:g}", "--faces", "not-immersed"]
             group = "stress not-immersed no zone corner"

@@ -11,7 +11,7 @@ change, or J_a/J_e = 1/(1 + 2 l_c/h) for a long impermeable zone.
     OPENBLAS_NUM_THREADS=1 python benchmarks/edge_values.py [--only NAME ...] [--output CSV]
 
 writes ``benchmarks/results/edge_values.csv``.  One solve at a time (2-core machine).
-These cases are immersed faces (but two); ``benchmarks/edge_study.py`` (issue 15) runs both
+These cases are immersed faces (but two); ``benchmarks/edge_study.py`` runs both
 ends of the Pe range for both faces, both conditions, three nu, with and without a zone,
 against converged references, with :func:`run_case` from here.
 """

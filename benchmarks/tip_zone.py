@@ -9,7 +9,7 @@ against 0.25).  Writes benchmarks/results/tip_zone.csv.
     OPENBLAS_NUM_THREADS=1 python benchmarks/tip_zone.py            # everything (~20 min)
     OPENBLAS_NUM_THREADS=1 python benchmarks/tip_zone.py --quick    # Fig. 10a only
 
-Issue 15 changed the discretisation with a zone (face layers along the whole zone and crack
+The tip model's discretisation with a zone changed (face layers along the whole zone and crack
 face, the zone's opening on the arc, J* extrapolated from R and 10 R to an infinite disc:
 see TipDiscretization); the numbers it measured before (J*/J_e = 0.018813 at l_c/l_ss = 1e3,
 0.005966 at 1e4, 0.002528 at 1e5, moving with the order) were wrong by 17 %, 84 % and 3x, and

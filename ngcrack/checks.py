@@ -93,7 +93,7 @@ SLOW_LIMIT_TOLERANCE = 1e-4
 discretisation, both faces, both conditions, 0 <= nu <= 0.45): at most 1e-5 for
 1e-10 <= Pe <= 1e-4, of which the physical O(Pe) departure is below 7e-6 (6.3e-5 at Pe = 1e-3,
 the shipped tables).  It was 1e-3, which let the not-immersed strip at Pe = 1e-5 pass 7.9e-4
-off (issue 15, fixed: ngcrack.models.strip.drained_wake)."""
+off (fixed since: ngcrack.models.strip.drained_wake)."""
 SLOW_PECLET, FAST_PECLET = 1e-4, 1e8
 
 

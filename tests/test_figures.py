@@ -300,7 +300,7 @@ def test_cli_figure_help_names_every_figure(capsys):
     assert main(["figure", "--help"]) == 0
     out = capsys.readouterr().out
     for n in figures.FIGURES:
-        assert f"{n:2d}: {figures.DESCRIPTIONS[n]}" in out
+        assert f"  {str(n) + ':':<4}{figures.DESCRIPTIONS[n]}" in out
     assert set(figures.DESCRIPTIONS) == set(figures.FIGURES)
 
 

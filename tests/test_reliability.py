@@ -287,6 +287,9 @@ def _builders(tmp_path):
     out = {
         "peclet": ("peclet", lambda v: nc.StripProblem(peclet=v)),
         "peclet_plane_strain": ("peclet", lambda v: nc.StripProblem(peclet=v, condition="strain")),
+        "peclet_zone": ("peclet", lambda v: nc.StripProblem(peclet=v, cohesive_length=1e-5)),
+        "peclet_zone_plane_strain": ("peclet", lambda v: nc.StripProblem(peclet=v, cohesive_length=1e-5,
+                                                                         condition="strain")),
         "poisson_ratio": ("poisson_ratio", lambda v: nc.StripProblem(peclet=1.0, poisson_ratio=v)),
         "applied_strain": ("applied_strain", lambda v: nc.StripProblem(peclet=1.0, applied_strain=v)),
         "cohesive_length": ("cohesive_length", lambda v: nc.StripProblem(peclet=1.0, cohesive_length=v)),

@@ -150,8 +150,10 @@ def gen_verification() -> None:
         "tip_radius.csv", {"condition": None, "nu": "g", "radius": "g", "order": None,
                            "KI_over_Ke": ".6f", "err": ".1e", "J_err": ".1e", "J_spread": ".1e", "ndof": ".0f"}))
     _write_if_changed(GEN / "tip_zone.md.inc", csv_table(
-        "tip_zone.csv", {"Pe": "g", "lc_over_lss": "g", "J_over_Je": ".7f", "J_domain_over_Je": ".7f",
-                         "J_spread": ".1e", "delta_tip_norm": ".6f", "newton_iterations": None, "ndof": ".0f"}))
+        "tip_zone_orders.csv", {"lc_over_lss": "g", "order": None, "J_over_Je": ".7g", "J_domain_over_Je": ".7g",
+                                "J_spread": ".1e", "R_inner": "g", "R_outer": "g",
+                                "extrapolation_correction": ".1e", "extrapolation_error": ".1e",
+                                "flag_codes": None, "ndof": ".0f", "wall_s": ".0f"}))
     _write_if_changed(GEN / "tip_annulus.md.inc", csv_table(
         "tip_annulus.csv", {"faces": None, "Pe": "g", "order": None, "a": "g", "b": "g", "KI_J": ".5f",
                             "KI_open_rel": ".1e", "T": ".4f", "mu_param": ".4f", "c1": ".4f", "c1_4_8": ".4f"}))
