@@ -165,8 +165,6 @@ class Discretization:
     def to_dict(self) -> dict:
         d = asdict(self)
         d["jintegral_radii"] = list(self.jintegral_radii)
-        if "zone_jintegral_radii" in d:
-            d["zone_jintegral_radii"] = list(self.zone_jintegral_radii)
         return d
 
 

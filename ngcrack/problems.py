@@ -126,9 +126,6 @@ class StripProblem:
         return {"model": self.model, **asdict(self)}
 
 
-LC_OVER_LSS_RANGE = (RANGES["lc_over_lss"].low, RANGES["lc_over_lss"].high)
-"""Allowed l_c / l_ss of the crack-tip model with a cohesive zone (the paper's Fig. 10 spans
-1e-3 to 1e5)."""
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -37,7 +37,7 @@ bars is measured by ``benchmarks/tip_fit_errors.py``.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -773,6 +773,3 @@ def add_tip_flags(result, tip: TipParameters) -> None:
     result.flags[:] = kept
 
 
-def as_dict(obj) -> dict:
-    """A dataclass of this module as a plain dict (for JSON and HDF5)."""
-    return asdict(obj)

@@ -4,6 +4,7 @@ README ("Crack-tip fields") and benchmarks/tip_annulus.py."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import re
@@ -339,7 +340,7 @@ def test_tipfields_round_trip(tmp_path):
     finally:
         tipfields, result.tipfields = result.tipfields, None
     back = nc.load_result(path).tipfields
-    np.testing.assert_equal(tf.as_dict(back.parameters), tf.as_dict(tipfields.parameters))  # NaN == NaN
+    np.testing.assert_equal(dataclasses.asdict(back.parameters), dataclasses.asdict(tipfields.parameters))  # NaN == NaN
     assert back.parameters.T.resolved and back.parameters.T.error > 0 and back.parameters.T_method == "interaction"
     np.testing.assert_array_equal(back.angular[0].values["mu"], tipfields.angular[0].values["mu"])
     np.testing.assert_array_equal(back.angular[0].asymptotic["c"], tipfields.angular[0].asymptotic["c"])

@@ -65,8 +65,6 @@ from ..solver import SolveError, choose_inverse, solve_steady
 
 __all__ = ["solve_tip", "k_field", "undrained_e_tilde", "mesh_rings"]
 
-ADOT = 1.0
-"""Crack speed adot / (D / l_ss) without a cohesive zone: lengths are in l_ss."""
 NEWTON_TOLERANCE = 1e-10
 """Newton (with a cohesive zone) stops when its error measure sqrt(|r . du|) falls below
 this times K_e sqrt(R) (the scale of the energy of the K-field in the disc)."""
