@@ -193,7 +193,7 @@ def _option_message(exc: Exception) -> str:
 
 
 @contextlib.contextmanager
-def _stdout_to_stderr():
+def stdout_to_stderr():
     """Send everything written to stdout, by Python or by C++ (fd 1), to stderr."""
     sys.stdout.flush()
     sys.stderr.flush()
@@ -428,7 +428,7 @@ def _run(args) -> int:
         if not args.quiet:
             print(f"{PROG}: {message}", file=sys.stderr, flush=True)
 
-    with _stdout_to_stderr():
+    with stdout_to_stderr():
         problem, disc = _build(args)
         from . import solve
         from .solver import SolveError
@@ -622,7 +622,7 @@ def _sweep(args) -> int:
             print(f"{PROG}: {message}", file=sys.stderr, flush=True)
 
     t0 = time.perf_counter()
-    with _stdout_to_stderr():
+    with stdout_to_stderr():
         try:
             disc = Discretization(**_discretisation_kwargs(args))
             choose_inverse(disc.inverse)
@@ -741,7 +741,7 @@ def _convergence(args) -> int:
         if not args.quiet:
             print(f"{PROG}: {message}", file=sys.stderr, flush=True)
 
-    with _stdout_to_stderr():
+    with stdout_to_stderr():
         if getattr(args, "error_estimate", False):
             raise InputError("--error-estimate applies to run and sweep (a study has its own errors)")
         if getattr(args, "vtk", None) is not None:
@@ -876,7 +876,7 @@ def _figure(args) -> int:
         except ValueError as exc:
             raise InputError(f"--store = {store!r}: {' '.join(str(exc).split())}") from None
     t0 = time.perf_counter()
-    with _stdout_to_stderr():
+    with stdout_to_stderr():
         numbers = list(FIGURES) if args.all else [args.number]
         from .sweepstore import StoreLockedError
 

@@ -214,15 +214,12 @@ class ConvergenceTable:
         """Error of J*/J_e against the finest entry and the successive differences, against
         ndof: semilog (log error, linear ndof) for the order study, log-log for the tip
         and length studies.  Returns the matplotlib Axes; writes ``path`` when given."""
-        import matplotlib
-
-        if ax is None:
-            matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         fig = None
-        if ax is None:
-            fig, ax = plt.subplots(figsize=(5, 3.6))
+        if ax is None:  # a figure of its own, outside pyplot: no backend is switched
+            from matplotlib.figure import Figure
+
+            fig = Figure(figsize=(5, 3.6))
+            ax = fig.add_subplot()
         mask = self.error > 0
         ax.plot(self.ndof[mask], self.error[mask], "o-", label=r"$|J^* - J^*_{finest}|/J_e$")
         mask_d = np.isfinite(self.difference) & (self.difference > 0)
@@ -241,8 +238,6 @@ class ConvergenceTable:
         if path is not None:
             (fig or ax.figure).tight_layout()
             (fig or ax.figure).savefig(path, dpi=150)
-            if fig is not None:
-                plt.close(fig)
         return ax
 
 

@@ -70,15 +70,15 @@ def _solution(result) -> dict:
 
 
 def _scale(result) -> float:
-    from .store import _field_scale
+    from .store import field_scale
 
-    return _field_scale(result.problem)
+    return field_scale(result.problem)
 
 
 def _cfs(sol) -> dict:
-    from .tipfields import _field_functions
+    from .tipfields import field_functions
 
-    return _field_functions(sol)
+    return field_functions(sol)
 
 
 def _default_r_max(result) -> float:
@@ -96,7 +96,7 @@ def _default_r_min(result) -> float:
 
 
 def _evaluate(result, names, x, y) -> dict:
-    from .tipfields import _locate
+    from .tipfields import locate_points
 
     sol = _solution(result)
     cfs = _cfs(sol)
@@ -104,7 +104,7 @@ def _evaluate(result, names, x, y) -> dict:
     if unknown:
         raise ValueError(f"unknown field {unknown[0]!r}; choose from {', '.join(cfs)}")
     x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-    pts = _locate(sol["mesh"], x.ravel(), y.ravel())
+    pts = locate_points(sol["mesh"], x.ravel(), y.ravel())
     scale = _scale(result)
     return {n: cfs[n](pts).ravel().reshape(x.shape) / scale for n in names}
 

@@ -83,7 +83,7 @@ NORMALISATIONS = {"strip": (PROFILE_NORMALISATION, FIELD_NORMALISATION),
 """(profile, field) normalisation texts by model."""
 
 
-def _field_scale(problem) -> float:
+def field_scale(problem) -> float:
     """The loading the stored fields are divided by: eps_inf (strip) or K_e (crack-tip model)."""
     return problem.stress_intensity if problem.model == "tip" else problem.applied_strain
 
@@ -502,7 +502,7 @@ def restore_solution(path_or_result, *, check: bool = True) -> dict:
         if found.sum() < len(found) // 2:
             raise ValueError(f"{_name(source)}: the stored vertices are not found in the stored mesh")
         mp = mp[found]
-        eps = _field_scale(result.problem)
+        eps = field_scale(result.problem)
         for key, cf in cfs.items():
             if key not in f.values:
                 continue

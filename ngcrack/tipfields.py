@@ -227,7 +227,7 @@ def _live(result):
     return sol
 
 
-def _field_functions(sol):
+def field_functions(sol):
     from .forms import IDENTITY, strain
 
     u1, u2, mu = sol["gfu"].components
@@ -238,7 +238,7 @@ def _field_functions(sol):
             "sigma11": sigma[0, 0], "sigma22": sigma[1, 1], "sigma12": sigma[0, 1]}
 
 
-def _locate(mesh, x, y):
+def locate_points(mesh, x, y):
     """Mesh points at (x, y).
 
     Netgen's point search misses a few per cent of the points in the smallest elements
@@ -322,10 +322,10 @@ def evaluate(result, names, r, theta) -> dict:
     points on the ligament and the crack face fall inside the mesh.
     """
     sol = _live(result)
-    cfs = _field_functions(sol)
+    cfs = field_functions(sol)
     r, theta = np.broadcast_arrays(np.asarray(r, dtype=float), np.asarray(theta, dtype=float))
     th = np.clip(theta, _NUDGE, math.pi - _NUDGE)
-    pts = _locate(sol["mesh"], (r * np.cos(th)).ravel(), (r * np.sin(th)).ravel())
+    pts = locate_points(sol["mesh"], (r * np.cos(th)).ravel(), (r * np.sin(th)).ravel())
     eps = result.problem.applied_strain
     return {k: cfs[k](pts).ravel().reshape(r.shape) / eps for k in names}
 

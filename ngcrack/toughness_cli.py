@@ -214,13 +214,11 @@ def _write_csv(path, rows, columns):
 
 
 def _plot_toughness(path, rows, experiment, faces, *, predict=False):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # outside pyplot: no backend is switched
 
     v = [r["crack_speed"] * 1e3 for r in rows]
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig = Figure(figsize=(5.5, 4))
+    ax = fig.add_subplot()
     order = sorted(range(len(v)), key=v.__getitem__)
     vs = [v[i] for i in order]
     ax.loglog(vs, [rows[i]["J_e"] for i in order], "s--", label=r"apparent $J_e = 4G\varepsilon_\infty^2 h$")
@@ -238,7 +236,6 @@ def _plot_toughness(path, rows, experiment, faces, *, predict=False):
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def _clean(row):
@@ -247,10 +244,10 @@ def _clean(row):
 
 def run(args) -> int:
     """Run ``toughness`` or ``predict``; raises ``_Bad`` (exit 2) on bad input."""
-    from .cli import InputError, _stdout_to_stderr
+    from .cli import InputError, stdout_to_stderr
 
     try:
-        with _stdout_to_stderr():
+        with stdout_to_stderr():
             rows, experiment = _compute(args)
     except _Bad as exc:
         raise InputError(" ".join(str(exc).split())) from None
