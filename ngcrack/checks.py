@@ -1,6 +1,6 @@
 """Checks of every solve: what raises, what flags the result.
 
-Raised (:class:`ngcrack.solver.SolveError`, with ``diagnostics``): a failed factorisation or
+Raised (:class:`ngcrack.errors.SolveError`, with ``diagnostics``): a failed factorisation or
 a singular matrix, a linear residual above 1e-8, Newton without convergence (with its
 residual history), NaN or Inf in a field (named: u1, u2, mu) -- :mod:`ngcrack.solver` -- and
 a J* that is not finite (:func:`result_flags`).  A non-finite number is never returned.
@@ -17,6 +17,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from .errors import SolveError
 
 __all__ = ["FLAGS", "TIP_FLAGS", "SPREAD_TOLERANCE", "ZONE_TOLERANCE", "APPLIED_TOLERANCE", "LIMIT_TOLERANCE",
            "SLOW_LIMIT_TOLERANCE", "flag",
@@ -101,7 +103,6 @@ def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: floa
                  zone: str | None, problem=None) -> list[str]:
     """The plausibility flags of a solve (see the module docstring); ``SolveError`` when J*
     is not finite.  Values are J*/J_e; ``problem`` (a strip) adds the limit check."""
-    from .solver import SolveError
 
     J_domains = np.asarray(J_domains, dtype=float)
     values = {"J*/J_e": J_star, "domain J*/J_e": J_domain_mean}
@@ -142,7 +143,6 @@ def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: floa
 def check_finite(gfu, names=("u1", "u2", "mu")) -> None:
     """``SolveError`` naming the fields of ``gfu`` (a compound GridFunction) that hold NaN or
     Inf, and how many coefficients."""
-    from .solver import SolveError
 
     components = gfu.components if len(gfu.components) else (gfu,)
     bad = {}

@@ -1,7 +1,7 @@
 """Command line interface: ``ngcrack run ...``, ``ngcrack sweep ...``, ``ngcrack
 convergence ...`` and ``ngcrack figure ...`` (also ``python -m ngcrack.cli ...``).
 
-Exit status: 0 success, 1 the solve failed (:class:`ngcrack.solver.SolveError`) or the
+Exit status: 0 success, 1 the solve failed (:class:`ngcrack.errors.SolveError`) or the
 result file could not be written (``sweep``: a point failed), 2 bad input (one line on
 stderr naming the option), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM, which stops
 like Ctrl-C: a sweep saves its finished points first).
@@ -12,13 +12,14 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy/ngsolve load OpenBLAS
 
 import argparse  # noqa: E402
-import contextlib  # noqa: E402
 import json  # noqa: E402
 import math  # noqa: E402
 import re  # noqa: E402
 import sys  # noqa: E402
 
 __all__ = ["main", "build_parser"]
+
+from .cli_common import InputError, stdout_to_stderr  # noqa: E402  (InputError: re-exported)
 
 PROG = "ngcrack"
 
@@ -43,10 +44,6 @@ OPTION_NAMES = {
     "lc_over_lss": "--lc-over-lss",
 }
 """Parameter names of the dataclasses -> the command line options that set them."""
-
-
-class InputError(Exception):
-    """Bad command line input: reported as one line, exit status 2."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -79,7 +76,7 @@ def _number(kind):
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog=PROG, description="Steady-state crack growth in poroelastic gels "
                      "(Yu, Landis & Huang, Mech. Mater. 143, 2020) on NGSolve.")
-    from . import __version__
+    from .version import __version__
 
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
@@ -142,6 +139,13 @@ def build_parser() -> argparse.ArgumentParser:
                      help="draw mu, c and sigma22 near the tip over (log10 r, theta) to FILE "
                           "(ngcrack.plot_tip_fields; any format matplotlib writes, by its suffix)")
     _add_figure_parser(sub)
+    from .tables import DESCRIPTION as _TABLES_DESCRIPTION
+    from .tables import add_arguments as _add_tables_arguments
+
+    tables = sub.add_parser("tables", help="regenerate the shipped Lambda tables (ngcrack.tables)",
+                            description=_TABLES_DESCRIPTION)
+    _add_tables_arguments(tables)
+    tables.set_defaults(tables_parser=tables)  # its error() and prog for ngcrack.tables.run
     from .toughness_cli import add_parsers as _add_toughness_parsers
 
     _add_toughness_parsers(sub)  # toughness, predict (Section 6.3, physical units)
@@ -190,24 +194,6 @@ def _option_message(exc: Exception) -> str:
     if match and match.group(1) in OPTION_NAMES:
         message = OPTION_NAMES[match.group(1)] + message[match.end():]
     return message
-
-
-@contextlib.contextmanager
-def stdout_to_stderr():
-    """Send everything written to stdout, by Python or by C++ (fd 1), to stderr."""
-    sys.stdout.flush()
-    sys.stderr.flush()
-    saved = os.dup(1)
-    try:
-        os.dup2(2, 1)
-        with contextlib.redirect_stdout(sys.stderr):
-            yield
-    finally:
-        try:
-            sys.stderr.flush()
-        finally:
-            os.dup2(saved, 1)
-            os.close(saved)
 
 
 def _finite_or_none(value):
@@ -430,7 +416,7 @@ def _run(args) -> int:
 
     with stdout_to_stderr():
         problem, disc = _build(args)
-        from . import solve
+        from .api import solve
         from .solver import SolveError
 
         log(f"solving {args.model}, plane {problem.condition}, {problem.faces} faces, "
@@ -934,6 +920,10 @@ def _main(argv) -> int:
             return _figure(args)
         if args.command == "convergence":
             return _convergence(args)
+        if args.command == "tables":
+            from .tables import run as _run_tables
+
+            return _run_tables(args, args.tables_parser)
         if args.command in ("toughness", "predict"):
             from .toughness_cli import run as _run_toughness
 

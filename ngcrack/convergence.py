@@ -183,7 +183,7 @@ class ConvergenceTable:
 
         import h5py
 
-        from . import __version__
+        from .version import __version__
 
         path = Path(path)
         fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", prefix=f".{path.name}.")
@@ -265,7 +265,7 @@ def _py(v):
 
 
 def _solve(problem, disc):
-    from . import solve
+    from .api import solve
 
     t0 = time.perf_counter()
     result = solve(problem, disc, keep_solution=False, snapshot=False)
@@ -306,7 +306,7 @@ def convergence(problem, discretization=None, *, study: str = "order", values=No
         Called with each finished row (a dict), e.g. to print it.
 
     Raises ``ValueError`` for a bad study or value (from the discretisation's own checks)
-    and :class:`ngcrack.solver.SolveError` when a solve fails.
+    and :class:`ngcrack.errors.SolveError` when a solve fails.
     """
     disc = _base_discretization(problem, discretization)
     name = _field(problem, study)

@@ -51,7 +51,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import asymptotics as asy
+import ngcrack.asymptotics as asy
 from .discretization import Discretization, TipDiscretization
 from .limits import closed_form
 from .problems import StripProblem, TipProblem
@@ -306,7 +306,7 @@ def _solve_live(problem, disc, radii=()):
     """Worker task: solve, fit the crack-tip parameters (and the angular fields at ``radii``)."""
     import ngsolve
 
-    from . import solve
+    from .api import solve
     from .tipfields import tip_fields
 
     ngsolve.ngsglobals.msg_level = 0
@@ -926,7 +926,7 @@ def figure_15(ctx):
 
 def figure_16(ctx):
     """Opening, traction, mu in the zone and the traction-separation curves at Gamma_ss = 1e-4 G h."""
-    from . import traction_separation
+    from .api import traction_separation
 
     data = _toughness_strains(ctx)
     wanted = ctx.pick([1e2, 1e6], [1e2, 1e4, 1e6])

@@ -13,16 +13,9 @@ from ngsolve.solvers import Newton
 import numpy as np
 
 from .checks import check_finite
+from .errors import SolveError
 
 __all__ = ["SolveError", "choose_inverse", "solve_linear", "solve_newton", "solve_steady"]
-
-
-class SolveError(RuntimeError):
-    """A solve that did not give a trustworthy answer; ``diagnostics`` says why."""
-
-    def __init__(self, message: str, diagnostics: dict | None = None):
-        super().__init__(message)
-        self.diagnostics = diagnostics or {}
 
 
 @lru_cache(maxsize=None)

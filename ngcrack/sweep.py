@@ -362,7 +362,7 @@ def solve_point(problem, discretization, threads: int | None = None, error_estim
     """
     import ngsolve
 
-    from . import solve
+    from .api import solve
 
     if threads is not None:
         ngsolve.SetNumThreads(threads)

@@ -9,7 +9,7 @@ and interpolates them.
 
 Generate (about 10 min per condition on 2 cores)::
 
-    OPENBLAS_NUM_THREADS=1 python -m ngcrack.tables --condition stress --store /tmp/lambda.h5
+    OPENBLAS_NUM_THREADS=1 ngcrack tables --condition stress --store /tmp/lambda.h5
 
 Each table holds ``Pe`` (log grid), ``nu`` and, per face case, ``J_over_Je`` of shape
 (len(nu), len(Pe)) with the path-dependence spread ``J_spread`` and a JSON string
@@ -26,7 +26,7 @@ holds them per face case at nu = 0.2414 in plane stress (:data:`ZONE_GRIDS`), in
 ``ngcrack/data/lambda_zone_stress_<faces>.npz``, with the accuracy :data:`ZONE_ACCURACY`
 measured by ``benchmarks/zone_table.py``.  Generate::
 
-    OPENBLAS_NUM_THREADS=1 python -m ngcrack.tables --zone immersed --store /tmp/zone.h5
+    OPENBLAS_NUM_THREADS=1 ngcrack tables --zone immersed --store /tmp/zone.h5
 """
 
 from __future__ import annotations
@@ -179,7 +179,7 @@ def _load_shipped(name: str, load, *, what: str, options: str):
     ref = resources.files(DATA_PACKAGE).joinpath(name)
     if not ref.is_file():
         raise FileNotFoundError(f"no {what} ships with this ngcrack ({name}); generate it with "
-                                f"python -m ngcrack.tables {options}")
+                                f"ngcrack tables {options}")
     with resources.as_file(ref) as path:
         return load(path)
 
@@ -195,7 +195,7 @@ def generate(*, condition: str, store, pe=PE_GRID, nu=NU_GRID, workers: int = 2,
     """Sweep the strip over ``pe`` x ``nu`` x both face cases into ``store`` and return the
     table (resumable: the store keeps finished points).  ``workers=None`` solves nothing and
     builds the table from the points the store holds (all of ``pe`` x ``nu`` must be there)."""
-    from . import __version__
+    from .version import __version__
     from .discretization import Discretization
     from .provenance import provenance
     from .sweep import grid, parse_values, sweep
@@ -423,7 +423,7 @@ def generate_zone(*, faces: str, condition: str = "stress", store, grid_spec: di
     """Sweep the strip with the default cohesive zone of ``faces`` over ``grid_spec``
     (default :data:`ZONE_GRIDS`) into ``store`` and return the zone table (resumable;
     ``workers=None`` solves nothing and builds the table from the store)."""
-    from . import __version__
+    from .version import __version__
     from .discretization import Discretization
     from .provenance import provenance
     from .sweep import grid, load_sweep, parse_values, sweep
@@ -461,11 +461,19 @@ def generate_zone(*, faces: str, condition: str = "stress", store, grid_spec: di
                      meta=meta)
 
 
+DESCRIPTION = ("Generate the shipped Lambda tables: Lambda(Pe, nu) without a zone, or with --zone FACES "
+               "the cohesive zone's Lambda and tip opening over (Pe, l_c/h[, eps_inf]).")
+
+
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m ngcrack.tables",
-                                     description="Generate the shipped Lambda tables: Lambda(Pe, nu) "
-                                                 "without a zone, or with --zone FACES the cohesive "
-                                                 "zone's Lambda and tip opening over (Pe, l_c/h[, eps_inf]).")
+    """``python -m ngcrack.tables`` (the same as ``ngcrack tables``)."""
+    parser = argparse.ArgumentParser(prog="python -m ngcrack.tables", description=DESCRIPTION)
+    add_arguments(parser)
+    return run(parser.parse_args(argv), parser)
+
+
+def add_arguments(parser) -> None:
+    """The options of ``ngcrack tables`` (and ``python -m ngcrack.tables``)."""
     parser.add_argument("--condition", choices=CONDITIONS, default="stress")
     parser.add_argument("--zone", choices=FACES, default=None,
                         help="the zone table of these faces (immersed: permeable zone over Pe, l_c/h, "
@@ -485,7 +493,10 @@ def main(argv=None) -> int:
                         help="solve nothing: build the table from the points the store holds")
     parser.add_argument("--output", default=None,
                         help="table file (default: the shipped file in ngcrack/data/ of the source)")
-    args = parser.parse_args(argv)
+
+
+def run(args, parser) -> int:
+    """Generate the table ``args`` ask for; ``parser.error`` (exit 2) on bad options."""
     workers = None if args.from_store else args.workers
     data = Path(__file__).resolve().parent / "data"
     try:

@@ -41,7 +41,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from . import asymptotics as asy
+import ngcrack.asymptotics as asy
 
 __all__ = ["Fit", "TipParameters", "TIP_FITS", "MESH_CLEARANCE", "ASYMPTOTIC_LIMIT", "UNRESOLVED_ABOVE",
            "innermost_element_size", "fit_windows", "error_bar", "add_tip_flags", "t_interaction",

@@ -93,7 +93,8 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
         lo, hi = table.pe_range
         sources = np.where((pe >= lo) & (pe <= hi), "table", "limit")
         return table(faces, pe, poisson_ratio), sources
-    from . import StripProblem, solve
+    from .api import solve
+    from .problems import StripProblem
     from .validation import RANGES
 
     # beyond the Pe the strip is measured to solve (ngcrack.validation), the closed-form limits
@@ -113,7 +114,8 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
 
 
 def _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition):
-    from . import StripProblem, solve
+    from .api import solve
+    from .problems import StripProblem
 
     problem = StripProblem(peclet=peclet, poisson_ratio=poisson_ratio, applied_strain=strain,
                            faces=faces, condition=condition, cohesive_length=lc_over_h)

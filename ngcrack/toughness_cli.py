@@ -244,7 +244,7 @@ def _clean(row):
 
 def run(args) -> int:
     """Run ``toughness`` or ``predict``; raises ``_Bad`` (exit 2) on bad input."""
-    from .cli import InputError, stdout_to_stderr
+    from .cli_common import InputError, stdout_to_stderr
 
     try:
         with stdout_to_stderr():

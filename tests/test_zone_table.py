@@ -109,6 +109,15 @@ def test_generate_from_a_sweep_and_the_command(tmp_path, capsys):
     with pytest.raises(SystemExit):
         tables_main(["--zone", "not-immersed", "--store", str(store), "--strain", "1e-3:1e-2:2"])
     assert "no strain axis" in capsys.readouterr().err
+    # ngcrack tables is the same command: the same table from the store, the same refusals (exit 2)
+    from ngcrack.cli import main as cli_main
+
+    again = tmp_path / "again.npz"
+    assert cli_main(["tables"] + args[:-1] + [str(again), "--order", "2"]) == 0
+    assert np.array_equal(ZoneTable.load(again).values["J_over_Je"], table.values["J_over_Je"])
+    capsys.readouterr()
+    assert cli_main(["tables", "--zone", "not-immersed", "--store", str(store), "--strain", "1e-3:1e-2:2"]) == 2
+    assert "no strain axis" in capsys.readouterr().err
 
 
 # -- the shipped tables ---------------------------------------------------------------------

@@ -1,0 +1,68 @@
+"""The functions of the public API: solve a problem, and what is drawn or written from a result.
+
+The facade :mod:`ngcrack` re-exports them; modules inside the package import them from here.
+"""
+
+from __future__ import annotations
+
+from .discretization import Discretization, TipDiscretization
+from .problems import StripProblem, TipProblem
+from .result import Result
+
+__all__ = ["solve", "traction_separation", "plot_tip_fields", "export_vtk"]
+
+def solve(problem, discretization: Discretization | TipDiscretization | None = None, *, keep_solution: bool = True,
+          snapshot: bool = True) -> Result:
+    """Solve ``problem`` with ``discretization`` (defaults when ``None``).
+
+    Returns a :class:`Result` with J*/J_e (domain integral (3.6), mean over the
+    J* domains), K_I/K_e from J* by (4.9), the path-dependence spread, ndof,
+    timings, profiles along x2 = 0 and a field snapshot.  ``keep_solution``
+    keeps the live NGSolve mesh and GridFunction in ``result.solution``.
+    A :class:`StripProblem` takes a :class:`Discretization`, a :class:`TipProblem`
+    (the crack-tip model of Appendix B) a :class:`TipDiscretization`.
+    """
+    from .validation import check_bool
+
+    check_bool("keep_solution", keep_solution)
+    check_bool("snapshot", snapshot)
+    wanted = {StripProblem: Discretization, TipProblem: TipDiscretization}.get(type(problem))
+    if wanted is not None and discretization is not None and type(discretization) is not wanted:
+        raise TypeError(f"discretization must be a {wanted.__name__} for a {type(problem).__name__}, "
+                        f"got {type(discretization).__name__}")
+    if isinstance(problem, StripProblem):
+        from .models.strip import solve_strip
+
+        return solve_strip(problem, discretization, keep_solution=keep_solution, snapshot=snapshot)
+    if isinstance(problem, TipProblem):
+        from .models.tip import solve_tip
+
+        return solve_tip(problem, discretization, keep_solution=keep_solution, snapshot=snapshot)
+    raise TypeError(f"problem must be a StripProblem or a TipProblem, got {type(problem).__name__}")
+
+
+def traction_separation(result: Result):
+    """(delta/(h eps_inf), sigma_c/(G eps_inf)) along the cohesive zone of a strip result,
+    the rate-dependent traction-separation relation of Fig. 16d: sigma_c = k delta - mu/Omega
+    (5.2) in a permeable zone, k delta in an impermeable one, delta = 2 u2."""
+    from .models.strip import traction_separation as along_zone
+
+    return along_zone(result)
+
+
+def plot_tip_fields(result: Result, names=("mu", "c", "sigma22"), **options):
+    """Contours of mu/(Omega G eps_inf), Omega(c - c0)/eps_inf (2.9) and sigma22/(G eps_inf)
+    (2.10) near the tip, on (log10 r, theta) (the paper's log scale in r) or on (x1, x2),
+    with the support circles of the J* domains (3.6); returns a matplotlib Figure.  The
+    options are those of :func:`ngcrack.fieldplots.plot_tip_fields`."""
+    from .fieldplots import plot_tip_fields as plot
+
+    return plot(result, names, **options)
+
+
+def export_vtk(result: Result, path, *, subdivision: int | None = None):
+    """Write u (3 components, u3 = 0), mu, c, sigma_ab and the J* (3.6) integrand of
+    ``result`` to ``path.vtu`` for ParaView (:func:`ngcrack.fieldplots.export_vtk`); returns the path written."""
+    from .fieldplots import export_vtk as export
+
+    return export(result, path, subdivision=subdivision)

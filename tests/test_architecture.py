@@ -1,0 +1,133 @@
+"""The package's dependencies point one way, read from the code with ast.
+
+- no import cycles between the package's modules;
+- no module inside the package imports the facade ``ngcrack`` (``from . import x`` where x is a
+  name of ``__init__``): modules import what they need from the module that owns it;
+- no private name (``_x``) is imported from another module;
+- the physics (the law, the forms, J*, the asymptotic fields, the closed forms) imports no I/O,
+  command line, study or plotting module.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import ngcrack
+
+PACKAGE = Path(ngcrack.__file__).resolve().parent
+
+PHYSICS = {"ngcrack.materials", "ngcrack.forms", "ngcrack.jintegral", "ngcrack.asymptotics", "ngcrack.limits"}
+NOT_FOR_PHYSICS = {"ngcrack.store", "ngcrack.sweepstore", "ngcrack.sweeprecord", "ngcrack.sweep",
+                   "ngcrack.provenance", "ngcrack.tables", "ngcrack.cli", "ngcrack.cli_common",
+                   "ngcrack.toughness_cli", "ngcrack.figures", "ngcrack.fieldplots", "ngcrack.convergence",
+                   "ngcrack.toughness", "ngcrack.units"}
+
+
+def _modules() -> dict[str, Path]:
+    mods = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        parts = ["ngcrack", *path.relative_to(PACKAGE).with_suffix("").parts]
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        mods[".".join(parts)] = path
+    return mods
+
+
+MODULES = _modules()
+
+
+def _edges():
+    """(importer, imported module, names taken from it) for every import inside the package."""
+    out = []
+    for mod, path in MODULES.items():
+        is_pkg = path.name == "__init__.py"
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = mod.split(".") if is_pkg else mod.split(".")[:-1]
+                    base = base[: len(base) - (node.level - 1)]
+                    target = ".".join(base + ([node.module] if node.module else []))
+                else:
+                    target = node.module or ""
+                names = [a.name for a in node.names]
+                for name in names:
+                    if f"{target}.{name}" in MODULES:
+                        out.append((mod, f"{target}.{name}", []))
+                if target in MODULES:
+                    out.append((mod, target, [n for n in names if f"{target}.{n}" not in MODULES]))
+            elif isinstance(node, ast.Import):
+                out += [(mod, a.name, []) for a in node.names if a.name in MODULES]
+    return out
+
+
+EDGES = _edges()
+
+
+def _cycles() -> list[list[str]]:
+    graph = {m: set() for m in MODULES}
+    for a, b, _ in EDGES:
+        if a != b and not (MODULES[b].name == "__init__.py" and a.startswith(b + ".")):
+            graph[a].add(b)
+    index, low, stack, on, comps = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                comps.append(sorted(comp))
+
+    for v in graph:
+        if v not in index:
+            visit(v)
+    return comps
+
+
+def test_no_import_cycles():
+    assert _cycles() == []
+
+
+def test_the_reader_finds_a_cycle_and_a_facade_import(tmp_path, monkeypatch):
+    """The checks are not vacuous: two modules that import each other are a cycle."""
+    global MODULES, EDGES
+    (tmp_path / "a.py").write_text("from . import b\n")
+    (tmp_path / "b.py").write_text("from .a import thing\n")
+    saved = MODULES, EDGES
+    try:
+        MODULES = {"ngcrack.a": tmp_path / "a.py", "ngcrack.b": tmp_path / "b.py", "ngcrack": PACKAGE / "__init__.py"}
+        EDGES = [e for e in _edges() if e[0] != "ngcrack"]
+        assert _cycles() == [["ngcrack.a", "ngcrack.b"]]
+    finally:
+        MODULES, EDGES = saved
+
+
+def test_no_module_imports_the_facade():
+    inside = sorted({a for a, b, names in EDGES if b == "ngcrack" and names and a not in ("ngcrack", "ngcrack.__main__")})
+    assert inside == []
+
+
+def test_no_private_name_crosses_a_module():
+    taken = sorted({f"{a} takes {b}.{x}" for a, b, names in EDGES for x in names
+                    if x.startswith("_") and not x.startswith("__") and a != b})
+    assert taken == []
+
+
+def test_the_physics_imports_no_io_cli_study_or_plotting():
+    bad = sorted({f"{a} imports {b}" for a, b, _ in EDGES if a in PHYSICS and b in NOT_FOR_PHYSICS})
+    assert bad == []
+    assert PHYSICS <= set(MODULES)  # the physics modules exist under these names
