@@ -74,7 +74,7 @@ def test_cpp_output_on_fd1_goes_to_stderr(capfd, monkeypatch):
         print("chatter from Python")
         return real_solve(*args, **kwargs)
 
-    monkeypatch.setattr(ngcrack, "solve", chatty_solve)
+    monkeypatch.setattr(ngcrack.api, "solve", chatty_solve)
     rc = main(["run", "--Pe", "3", "--json", "--quiet", *FAST])
     out, err = capfd.readouterr()
     assert rc == 0, err
@@ -180,7 +180,7 @@ def test_solve_error_exit_1(monkeypatch, capsys):
     def failing(*args, **kwargs):
         raise SolveError("direct solver 'umfpack' failed:\nsingular matrix")
 
-    monkeypatch.setattr(ngcrack, "solve", failing)
+    monkeypatch.setattr(ngcrack.api, "solve", failing)
     rc = main(["run", "--Pe", "1", "--json", *FAST])
     out, err = capsys.readouterr()
     assert rc == 1 and out == ""
@@ -197,7 +197,7 @@ def test_flags_give_a_warning(monkeypatch, capsys):
         result.flags.append("J* path dependence 1e-2 exceeds 1e-3")
         return result
 
-    monkeypatch.setattr(ngcrack, "solve", flagged)
+    monkeypatch.setattr(ngcrack.api, "solve", flagged)
     # without the tip fits, whose *_unresolved flags order 2 would add (tests/test_tipfields.py)
     rc = main(["run", "--Pe", "1", "--json", "--quiet", "--no-tip-fields", *FAST])
     out, err = capsys.readouterr()

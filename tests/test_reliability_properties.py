@@ -126,7 +126,7 @@ def tiny_solves(monkeypatch):
         solves.append(problem)
         return real(problem, dataclasses.replace(disc, **small), **kwargs)
 
-    monkeypatch.setattr(nc, "solve", tiny)
+    monkeypatch.setattr(nc.api, "solve", tiny)
     return solves
 
 

@@ -196,13 +196,13 @@ def test_failed_point_is_recorded_and_retried(tmp_path, monkeypatch):
             raise SolveError("Newton did not converge")
         return real(problem, discretization, **kwargs)
 
-    monkeypatch.setattr(nc, "solve", flaky)
+    monkeypatch.setattr(nc.api, "solve", flaky)
     report = sweep(grid(Pe=[0.1, 1.0, 10.0]), store=path, discretization=FAST)
     assert (report.computed, report.failed) == (3, 1)
     bad = [r for r in report.rows if r["status"] == "failed"]
     assert len(bad) == 1 and bad[0]["error"] == "SolveError: Newton did not converge"
     assert bad[0]["J_over_Je"] is None and math.isnan(sweep_table(path)["J_over_Je"][1])
-    monkeypatch.setattr(nc, "solve", real)
+    monkeypatch.setattr(nc.api, "solve", real)
     again = sweep(grid(Pe=[0.1, 1.0, 10.0]), store=path, discretization=FAST)
     assert (again.computed, again.failed) == (1, 0)
     rows = {r["Pe"]: r for r in load_sweep(path)}
@@ -336,7 +336,7 @@ def test_commit_cost_does_not_grow_with_the_store(tmp_path):
 
 
 def test_cli_failed_point_exit_1(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(nc, "solve", lambda *a, **k: (_ for _ in ()).throw(ValueError("bad point")))
+    monkeypatch.setattr(nc.api, "solve", lambda *a, **k: (_ for _ in ()).throw(ValueError("bad point")))
     rc = main(["sweep", "--Pe", "1,2", "--order", "1", "--store", str(tmp_path / "s.h5"), "--json"])
     out, err = capsys.readouterr()
     assert rc == 1
