@@ -164,7 +164,10 @@ def disc_mesh(*, radius: float, rings, size_ratio: float, tip_levels: int, tip_f
     half = wp.Arc(radius, 180).Face()
     shape = Glue([half] + [half * WorkPlane().Circle(0, 0, r).Face() for r in rings]) if rings else half
     shape.faces.name = "gel"
-    tol = 1e-9 * radius
+    # the tolerance of the names below: below the smallest ring (whose vertices on x2 = 0
+    # would otherwise be named "tip" as well once 1e-9 R exceeds it: at R/l_ss > 1e8 the
+    # innermost ring, 0.25 l_ss, got the tip's hp refinement and the solve went wrong)
+    tol = min(1e-9 * radius, 1e-3 * rings[0]) if rings else 1e-9 * radius
 
     def outer(item):
         return max(math.hypot(v.p.x, v.p.y) for v in item.vertices)

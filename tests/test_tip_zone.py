@@ -167,15 +167,13 @@ def test_face_layers_resolve_the_solvent_layer_along_the_zone(lc_over_lss, disc=
     assert checked >= 4
 
 
-def test_nonconforming_disc_is_refused():
-    """At l_c/l_ss = 1e5 a disc of 1e4 l_c cannot carry the face layers (hanging nodes next
-    to the tip, a singular system): the mesh is refused (solve_tip then tries other outer
-    discs up to 1e8 l_ss, and at 1e5 extrapolates from R/10 and R, flagged)."""
-    from ngcrack.geometry import NonconformingMeshError
-
-    with pytest.raises(NonconformingMeshError, match="not conforming"):
-        _zone_mesh(1e5, radius=1e4)
-    _zone_mesh(1e5, radius=1e3)  # conforming
+def test_large_disc_at_1e5_is_conforming():
+    """At l_c/l_ss = 1e5 the disc of 1e4 l_c (1e9 l_ss) was refused as not conforming
+    (hanging nodes next to the tip) until the innermost ring's vertices stopped being
+    named "tip" (see test_only_the_tip_is_refined_on_a_large_disc); disc_mesh checks
+    conformity of every mesh with face layers (NonconformingMeshError)."""
+    _zone_mesh(1e5, radius=1e4)
+    _zone_mesh(1e5, radius=1e3)
 
 
 # J*/J_e at order 5, the default TipDiscretization (R = 1e3 and 1e4 max(l_c, l_ss),
@@ -212,3 +210,19 @@ def test_error_estimate_covers_the_true_error(lc_over_lss):
     bar, _ = estimate_error(problem, disc, result)
     error = abs(result.J_over_Je - REFERENCE[lc_over_lss])
     assert error > 0 and bar >= error, (bar, error)
+
+
+def test_only_the_tip_is_refined_on_a_large_disc():
+    """On a disc of 3e4 l_c at l_c/l_ss = 1e4 (3e8 l_ss) the innermost ring, 0.25 l_ss =
+    2.5e-5 l_c, lies within 1e-9 R of the tip: disc_mesh named its vertices on x2 = 0 "tip"
+    too, RefineHP graded the mesh toward them, and J*_tip came out 1 % low and the domain J*
+    55 % high.  Only the tip may carry that grading: the ring vertex keeps neighbours at a
+    fraction of the ring radius along x2 = 0, not at the 0.2^10 of the tip grading."""
+    problem, mesh = _zone_mesh(1e4, radius=3e4)
+    coords = np.array(mesh.ngmesh.Coordinates())[:, :2]
+    r0 = 0.25 * problem.l_ss / problem.l_c
+    axis = coords[np.abs(coords[:, 1]) < 1e-12 * r0, 0]  # the vertices on x2 = 0
+    for x in (r0, -r0):
+        d = np.sort(np.abs(axis - x))
+        assert d[0] < 1e-6 * r0  # the ring vertex is in the mesh
+        assert d[1] > 1e-2 * r0, d[1] / r0
