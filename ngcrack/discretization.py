@@ -193,7 +193,10 @@ class TipDiscretization:
         imposed.  Truncating the disc is a discretisation error that falls like l_ss/R
         (benchmarks/tip_radius.py: |K_I/K_e error| * R / l_ss = 0.04-0.42 over nu in
         [0, 0.45], both conditions); the default leaves at most 4e-4.  With a cohesive
-        zone the solve also runs on 10 R and extrapolates (``radius_extrapolation``).
+        zone the solve also runs on 10 R and extrapolates (``radius_extrapolation``);
+        with a zone longer than R l_ss / max(l_c, l_ss) (l_c/l_ss > 1e3 at the default)
+        the extrapolation's inner disc is raised to l_c^2/l_ss, or the largest whose outer
+        disc meshes (:func:`ngcrack.models.tip.asymptotic_radius`).
     ring_ratio
         Radius ratio of successive half circles (1.2 to 8).
     size_ratio
@@ -233,9 +236,10 @@ class TipDiscretization:
         1e3, 1e4, 1e5).  The bar of the extrapolation is in ``Result.diagnostics
         ["radius_extrapolation"]["error"]``, and a bar above 1e-3 of J* is flagged
         (``J_radius_unresolved``).  Where the disc of 10 R cannot carry the face layers
-        (hanging nodes: at l_c/l_ss = 1e5, R = 1e4) the next conforming one of 30 R,
-        100 R, 50 R, ... (at most 1e5) is taken, and failing all, the discs R/10 and R
-        (whose extrapolation has a bar of 2 times its correction).
+        (hanging nodes) the next conforming one of 30 R, 100 R, 50 R, ... (at most 1e5,
+        and 1e10 l_ss) is taken, and failing all, the discs R/10 and R.  The bar is 0.3
+        times the correction when the inner disc is at least max(1e3, l_c/l_ss)
+        max(l_c, l_ss), else 2 times (l_c/l_ss = 1e5: 1e4 l_c is not asymptotic).
     supg
         Streamline-upwind Petrov-Galerkin stabilisation of the diffusion equation.
     inverse

@@ -226,3 +226,20 @@ def test_only_the_tip_is_refined_on_a_large_disc():
         d = np.sort(np.abs(axis - x))
         assert d[0] < 1e-6 * r0  # the ring vertex is in the mesh
         assert d[1] > 1e-2 * r0, d[1] / r0
+
+
+@pytest.mark.parametrize("lc_over_lss, radius, inner", [(10.0, 100.0, 100.0), (1e3, 1e3, 1e3), (1e4, 1e3, 1e4),
+                                                        (1e5, 1e3, 1e4), (1e6, 1e3, 1e3), (1e4, 3e4, 3e4)])
+def test_inner_disc_of_a_long_zone_is_asymptotic(lc_over_lss, radius, inner):
+    """With a zone longer than R l_ss (l_c/l_ss > 1e3 at the default R = 1e3) the inner disc
+    of the extrapolation is raised to l_c^2/l_ss, where J*(R) starts to fall like 1/R, or
+    the largest whose outer disc (10 R) is at most 1e5 max(l_c, l_ss) and 1e10 l_ss; only
+    then the bar is 0.3 of the correction (1e4: the extrapolant from R = 1e3, 1e4 l_c was
+    0.6 % high, 2 times its bar then)."""
+    from ngcrack.models.tip import EXTRAPOLATION_ASYMPTOTIC, asymptotic_radius, inner_radius
+
+    problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)
+    assert inner_radius(problem, nc.TipDiscretization(radius=radius)) == pytest.approx(inner)
+    assert asymptotic_radius(problem) == max(EXTRAPOLATION_ASYMPTOTIC, lc_over_lss)
+    off = nc.TipDiscretization(radius=radius, radius_extrapolation="off")
+    assert inner_radius(problem, off) == radius  # no extrapolation: the disc as given

@@ -63,7 +63,7 @@ from ..problems import TipProblem
 from ..result import Profiles, Result
 from ..solver import SolveError, choose_inverse, solve_steady
 
-__all__ = ["solve_tip", "k_field", "undrained_e_tilde", "mesh_rings"]
+__all__ = ["solve_tip", "k_field", "undrained_e_tilde", "mesh_rings", "asymptotic_radius", "inner_radius"]
 
 ADOT = 1.0
 """Crack speed adot / (D / l_ss) without a cohesive zone: lengths are in l_ss."""
@@ -77,7 +77,8 @@ R >= 1e3 max(l_c, l_ss): measured at l_c/l_ss = 1e3, order 4, the extrapolant fr
 1e4 is 3.5e-6 off that from 1e4, 1e5 (0.1 of its correction 3.6e-5); 0.3 leaves a margin
 of 3."""
 EXTRAPOLATION_ASYMPTOTIC = 1e3
-"""Inner disc radius / max(l_c, l_ss) from which on EXTRAPOLATION_SAFETY applies."""
+"""Inner disc radius / max(l_c, l_ss) from which on EXTRAPOLATION_SAFETY applies, and at
+least l_c/l_ss (:func:`asymptotic_radius`)."""
 EXTRAPOLATION_SMALL = 2.0
 """The same for a smaller inner disc (a user's --radius, or R/10 and R when the disc of 10 R
 cannot be meshed): measured, the extrapolant from R = 1e2, 1e3 is 1.35e-4 off that from 1e3,
@@ -88,14 +89,45 @@ OUTER_RATIOS = (1.0, 3.0, 10.0, 5.0, 0.5, 0.3)
 first that is conforming and at most MAX_RADIUS (at the default R = 1e3: 1e4, 3e4, 1e5, ...)."""
 MAX_RADIUS = 1e5
 """The largest disc radius / max(l_c, l_ss) tried (OCC does not mesh 1e6)."""
-MAX_SCALE = 1e8
-"""The largest disc radius / l_ss tried for the outer disc.  Measured: R/l_ss = 1e8 solves
-right (l_c/l_ss = 1e3, R = 1e5 l_c; 1e4, 1e4 l_c; 1e5, 1e3 l_c), 3e8 and 1e10 do not
-(1e4, 3e4 l_c and 1e5, 1e5 l_c: conforming meshes, but the domain J* is 55 % and 1000x off
-J*_tip, the range of element sizes, from R down to ~1e-8 l_ss at the tip, is too wide for
-the direct solver)."""
+MAX_SCALE = 1e10
+"""The largest disc radius / l_ss tried for the outer disc.  Beyond 1e8 the discs solved
+wrong (domain J* 55 % and 1000x off J*_tip) until disc_mesh stopped naming the innermost
+ring's vertices "tip" (its name tolerance 1e-9 R had outgrown the ring, 0.25 l_ss);
+measured since, order 5: J*_tip and the domain J* agree to 6e-6 at l_c/l_ss = 1e4, R = 1e5
+l_c (1e9 l_ss) and to 1.2e-5 at 1e5, 1e5 l_c (1e10 l_ss)."""
 RADIUS_TOLERANCE = 1e-3
 """Largest relative error bar of the extrapolation R -> infinity that passes unflagged."""
+
+
+def asymptotic_radius(problem: TipProblem) -> float:
+    """The smallest inner disc radius / max(l_c, l_ss) of the extrapolation R -> infinity
+    with the bar EXTRAPOLATION_SAFETY: EXTRAPOLATION_ASYMPTOTIC, and at least l_c/l_ss
+    (R >= l_c^2/l_ss, where the solvent layer along the zone, sqrt(l_ss r) thick, outgrows
+    l_c).  Measured (order 3, R = 1e2 ... 1e5 l_c): the differences J*(R) - J*(10 R) fall by
+    6.4, 8.9 per decade at l_c/l_ss = 1e3 from R = 1e2, by 4.8 at 1e4 from 1e2 and 9 from
+    1e3 (1e3 -> 1e4 -> 3e4), 1/R only beyond ~ l_c^2/l_ss; at 1e5 the fall from 1e3 to
+    1e5 l_c is slower than 1/R throughout (the extrapolant from R = 1e3, 1e4 l_c is ~5 %
+    above that from 3e4, 1e5)."""
+    ratio = problem.lc_over_lss if problem.zone else None
+    return max(EXTRAPOLATION_ASYMPTOTIC, ratio) if ratio and ratio > 1 else EXTRAPOLATION_ASYMPTOTIC
+
+
+def _largest_radius(problem: TipProblem) -> float:
+    """The largest disc radius / max(l_c, l_ss) tried: MAX_RADIUS, at most MAX_SCALE l_ss."""
+    return min(MAX_RADIUS, MAX_SCALE * problem.l_ss / problem.largest_length)
+
+
+def inner_radius(problem: TipProblem, disc: TipDiscretization) -> float:
+    """The inner disc of the extrapolation R -> infinity / max(l_c, l_ss): ``disc.radius``,
+    raised for a zone longer than that (l_c/l_ss > R) to l_c/l_ss (R = l_c^2/l_ss, see
+    :func:`asymptotic_radius`) or the largest whose outer disc (``extrapolation_ratio`` R)
+    is at most :func:`_largest_radius`: at the default R = 1e3, 1e4 l_c at l_c/l_ss = 1e4
+    and 1e5 (outer 1e5 l_c), 1e3 at 1e6 (outer 1e4 l_c = 1e10 l_ss)."""
+    radius = disc.radius
+    ratio = disc.resolved_extrapolation_ratio(problem)
+    if ratio and problem.zone and problem.lc_over_lss > radius:
+        radius = max(radius, min(problem.lc_over_lss, _largest_radius(problem) / ratio))
+    return radius
 
 
 def undrained_e_tilde(condition: str) -> float:
@@ -187,6 +219,9 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     radius = disc.radius
     ratio = disc.resolved_extrapolation_ratio(problem)
     inner = sol = None
+    largest = _largest_radius(problem)
+    if ratio:
+        radius = inner_radius(problem, disc)
     if ratio:  # the same problem on a larger disc, for R -> infinity below
         # The outer disc is ratio R, or where RefineHP's face layers leave hanging nodes
         # (measured at l_c/l_ss = 1e4: R = 2e4, 5e4, 1e5 l_c; at 1e5: 1e4, 2e4, 3e4) the
@@ -194,7 +229,6 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         # is wrong on a conforming mesh); none at l_c/l_ss = 1e5 with R = 1e3.
         for q in OUTER_RATIOS:
             outer = ratio * q * radius
-            largest = min(MAX_RADIUS, MAX_SCALE * problem.l_ss / problem.largest_length)
             if not (1 < ratio * q and outer <= largest * (1 + 1e-9)):
                 continue
             try:
@@ -235,8 +269,8 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         # (5.8) with mu_tip = 0 (immersed faces): J*_tip scales with delta_f^2
         J_star = J_star * (delta_tip / delta_outer) ** 2
         J_radius["correction"] = J_star - J_radius["J_over_Je"][1]
-        # the bar: a fraction of the correction once the inner disc is asymptotic (>= 1e3)
-        asymptotic = inner["radius"] >= EXTRAPOLATION_ASYMPTOTIC
+        # the bar: a fraction of the correction once the inner disc is asymptotic
+        asymptotic = inner["radius"] >= asymptotic_radius(problem) * (1 - 1e-9)
         J_radius["error"] = (EXTRAPOLATION_SAFETY if asymptotic else EXTRAPOLATION_SMALL) \
             * abs(J_radius["correction"])
         diagnostics = dict(diagnostics, radius_extrapolation=J_radius)
