@@ -177,9 +177,9 @@ def test_large_disc_at_1e5_is_conforming():
 
 
 # J*/J_e at order 5, the default TipDiscretization (R = 1e3 and 1e4 max(l_c, l_ss),
-# extrapolated), from benchmarks/results/tip_zone_orders.csv: the references of the
+# at l_c/l_ss = 1e4 1e4 and 1e5, extrapolated), from benchmarks/results/tip_zone_orders.csv: the references of the
 # error-estimate tests (converged to better than 1e-4, see the order study there).
-REFERENCE = {10.0: 0.2746626, 1e2: 0.07439343, 1e3: 0.01612255}
+REFERENCE = {10.0: 0.2746626, 1e2: 0.07439343, 1e3: 0.01612255, 1e4: 0.003214506}
 
 
 def test_error_estimate_covers_the_true_error_cheap():
@@ -198,10 +198,11 @@ def test_error_estimate_covers_the_true_error_cheap():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("lc_over_lss", [1e2, 1e3])
+@pytest.mark.parametrize("lc_over_lss", [1e2, 1e3, 1e4])
 def test_error_estimate_covers_the_true_error(lc_over_lss):
     """--error-estimate at order 3 on the default disc bounds |J*(3) - J*(converged)| where
-    the zone's solvent layers are thinnest among the points that extrapolate from R, 10 R."""
+    the zone's solvent layers are thinnest among the points that extrapolate from R, 10 R
+    (at 1e4 the discs 1e4 and 1e5 l_c)."""
     from ngcrack.convergence import estimate_error
 
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)

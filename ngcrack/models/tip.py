@@ -37,7 +37,7 @@ The K-field is exact only as R/l_ss -> infinity; at finite R it leaves an error 
 K_I that falls like l_ss/R (benchmarks/tip_radius.py), which sets the default radius.
 With a cohesive zone the error in J*/J_e is ~ 0.1-0.4 l_c/R, large against J*/J_e itself
 for l_c/l_ss >> 1, so J* is extrapolated from the discs R and 10 R
-(``TipDiscretization.radius_extrapolation``); the mesh has geometric layers along the
+(``TipDiscretization.radius_extrapolation``; R at least l_c^2/l_ss, :func:`inner_radius`); the mesh has geometric layers along the
 whole crack face and zone for the solvent layers there (``face_layers``), and the zone's
 far-field opening is added to the arc data (:func:`zone_opening_correction`).  Order study
 over Fig. 10a's range: benchmarks/tip_zone_orders.py.
@@ -224,9 +224,10 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         radius = inner_radius(problem, disc)
     if ratio:  # the same problem on a larger disc, for R -> infinity below
         # The outer disc is ratio R, or where RefineHP's face layers leave hanging nodes
-        # (measured at l_c/l_ss = 1e4: R = 2e4, 5e4, 1e5 l_c; at 1e5: 1e4, 2e4, 3e4) the
-        # first conforming one of OUTER_RATIOS, at most MAX_SCALE l_ss (beyond, the solve
-        # is wrong on a conforming mesh); none at l_c/l_ss = 1e5 with R = 1e3.
+        # the first conforming one of OUTER_RATIOS, at most MAX_SCALE l_ss.  (The hanging
+        # nodes measured before at l_c/l_ss = 1e4, R = 2e4, 5e4, 1e5 l_c and at 1e5, 1e4,
+        # 2e4, 3e4 came with the "tip" naming bug fixed in disc_mesh; 1e5 at 1e4 and 1e5 l_c
+        # is conforming now.)
         for q in OUTER_RATIOS:
             outer = ratio * q * radius
             if not (1 < ratio * q and outer <= largest * (1 + 1e-9)):
