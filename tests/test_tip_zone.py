@@ -168,21 +168,19 @@ def test_face_layers_resolve_the_solvent_layer_along_the_zone(lc_over_lss, disc=
     assert checked >= 4
 
 
-def test_nonconforming_disc_is_refused():
-    """At l_c/l_ss = 1e5 a disc of 1e4 l_c cannot carry the face layers (hanging nodes next
-    to the tip, a singular system): the mesh is refused (solve_tip then tries other outer
-    discs up to 1e8 l_ss, and at 1e5 extrapolates from R/10 and R, flagged)."""
-    from ngcrack.geometry import NonconformingMeshError
-
-    with pytest.raises(NonconformingMeshError, match="not conforming"):
-        _zone_mesh(1e5, radius=1e4)
-    _zone_mesh(1e5, radius=1e3)  # conforming
+def test_large_disc_at_1e5_is_conforming():
+    """At l_c/l_ss = 1e5 the disc of 1e4 l_c (1e9 l_ss) was refused as not conforming
+    (hanging nodes next to the tip) until the innermost ring's vertices stopped being
+    named "tip" (see test_only_the_tip_is_refined_on_a_large_disc); disc_mesh checks
+    conformity of every mesh with face layers (NonconformingMeshError)."""
+    _zone_mesh(1e5, radius=1e4)
+    _zone_mesh(1e5, radius=1e3)
 
 
 # J*/J_e at order 5, the default TipDiscretization (R = 1e3 and 1e4 max(l_c, l_ss),
-# extrapolated), from benchmarks/results/tip_zone_orders.csv: the references of the
+# at l_c/l_ss = 1e4 1e4 and 1e5, extrapolated), from benchmarks/results/tip_zone_orders.csv: the references of the
 # error-estimate tests (converged to better than 1e-4, see the order study there).
-REFERENCE = {10.0: 0.2746626, 1e2: 0.07439343, 1e3: 0.01612255}
+REFERENCE = {10.0: 0.2746626, 1e2: 0.07439343, 1e3: 0.01612255, 1e4: 0.003214506}
 
 
 def test_error_estimate_covers_the_true_error_cheap():
@@ -201,10 +199,11 @@ def test_error_estimate_covers_the_true_error_cheap():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("lc_over_lss", [1e2, 1e3])
+@pytest.mark.parametrize("lc_over_lss", [1e2, 1e3, 1e4])
 def test_error_estimate_covers_the_true_error(lc_over_lss):
     """--error-estimate at order 3 on the default disc bounds |J*(3) - J*(converged)| where
-    the zone's solvent layers are thinnest among the points that extrapolate from R, 10 R."""
+    the zone's solvent layers are thinnest among the points that extrapolate from R, 10 R
+    (at 1e4 the discs 1e4 and 1e5 l_c)."""
     from ngcrack.convergence import estimate_error
 
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)
@@ -213,3 +212,36 @@ def test_error_estimate_covers_the_true_error(lc_over_lss):
     bar, _ = estimate_error(problem, disc, result)
     error = abs(result.J_over_Je - REFERENCE[lc_over_lss])
     assert error > 0 and bar >= error, (bar, error)
+
+
+def test_only_the_tip_is_refined_on_a_large_disc():
+    """On a disc of 3e4 l_c at l_c/l_ss = 1e4 (3e8 l_ss) the innermost ring, 0.25 l_ss =
+    2.5e-5 l_c, lies within 1e-9 R of the tip: disc_mesh named its vertices on x2 = 0 "tip"
+    too, RefineHP graded the mesh toward them, and J*_tip came out 1 % low and the domain J*
+    55 % high.  Only the tip may carry that grading: the ring vertex keeps neighbours at a
+    fraction of the ring radius along x2 = 0, not at the 0.2^10 of the tip grading."""
+    problem, mesh = _zone_mesh(1e4, radius=3e4)
+    coords = np.array(mesh.ngmesh.Coordinates())[:, :2]
+    r0 = 0.25 * problem.l_ss / problem.l_c
+    axis = coords[np.abs(coords[:, 1]) < 1e-12 * r0, 0]  # the vertices on x2 = 0
+    for x in (r0, -r0):
+        d = np.sort(np.abs(axis - x))
+        assert d[0] < 1e-6 * r0  # the ring vertex is in the mesh
+        assert d[1] > 1e-2 * r0, d[1] / r0
+
+
+@pytest.mark.parametrize("lc_over_lss, radius, inner", [(10.0, 100.0, 100.0), (1e3, 1e3, 1e3), (1e4, 1e3, 1e4),
+                                                        (1e5, 1e3, 1e4), (1e6, 1e3, 1e3), (1e4, 3e4, 3e4)])
+def test_inner_disc_of_a_long_zone_is_asymptotic(lc_over_lss, radius, inner):
+    """With a zone longer than R l_ss (l_c/l_ss > 1e3 at the default R = 1e3) the inner disc
+    of the extrapolation is raised to l_c^2/l_ss, where J*(R) starts to fall like 1/R, or
+    the largest whose outer disc (10 R) is at most 1e5 max(l_c, l_ss) and 1e10 l_ss; only
+    then the bar is 0.3 of the correction (1e4: the extrapolant from R = 1e3, 1e4 l_c was
+    0.6 % high, 2 times its bar then)."""
+    from ngcrack.models.tip import EXTRAPOLATION_ASYMPTOTIC, asymptotic_radius, inner_radius
+
+    problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)
+    assert inner_radius(problem, nc.TipDiscretization(radius=radius)) == pytest.approx(inner)
+    assert asymptotic_radius(problem) == max(EXTRAPOLATION_ASYMPTOTIC, lc_over_lss)
+    off = nc.TipDiscretization(radius=radius, radius_extrapolation="off")
+    assert inner_radius(problem, off) == radius  # no extrapolation: the disc as given
