@@ -302,23 +302,32 @@ def test_api_solves_are_finite_or_flagged(peclet, nu, condition, faces, lc, reli
                         + ("flagged" if r.flags else "solved"))
 
 
-def test_tallies_match_the_stored_report(reliability):
+def test_tallies_match_the_stored_report(tmp_path):
     """The README quotes the tallies of the property tests above from
     benchmarks/results/reliability.json (checked by tests/test_readme_numbers.py); the
-    examples are derandomised, so this run must give the stored numbers (two runs on
-    2026-12-15 gave identical tallies).  When the code changes what is accepted, regenerate:
+    examples are derandomised, so a run of this module must give the stored numbers.  The
+    module runs in a fresh process here: in a process that ran other tests first, hypothesis
+    drew other examples for the dataclass cases (measured: Discretization accepted 11 of 400
+    after tests/test_tip_zone.py, 13 alone), so only a fresh run is reproducible.  When the
+    code changes what is accepted, regenerate:
     ``NGCRACK_RELIABILITY_REPORT=/tmp/r.json python -m pytest -q tests/test_reliability_properties.py``
     and copy its "inputs tried" entries into the file's "default test suite" section."""
+    import os
+    import subprocess
+    import sys
     from pathlib import Path
 
-    mine = {k: v for k, v in reliability.items() if k.startswith("inputs tried: ")}
-    producers = ("ngcrack run command lines", "ngcrack sweep command lines", "StripProblem(...)",
-                 "TipProblem(...)", "Discretization(...)", "TipDiscretization(...)",
-                 "solve(StripProblem(...)) at order 1")
-    missing = [p for p in producers if f"inputs tried: {p}" not in mine]
-    if missing:
-        pytest.skip(f"not every property test ran in this session (missing: {', '.join(missing)})")
-    report = Path(__file__).resolve().parent.parent / "benchmarks" / "results" / "reliability.json"
+    root = Path(__file__).resolve().parent.parent
+    target = tmp_path / "tallies.json"
+    env = dict(os.environ, NGCRACK_RELIABILITY_REPORT=str(target), OPENBLAS_NUM_THREADS="1")
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                           str(Path(__file__).resolve()), "-k", "not tallies"],
+                          cwd=root, env=env, capture_output=True, text=True, timeout=1800)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-2000:]
+    fresh = json.loads(target.read_text())
+    mine = {k: v for k, v in fresh.items() if k.startswith("inputs tried: ")}
+    assert mine, fresh
+    report = root / "benchmarks" / "results" / "reliability.json"
     stored = json.loads(report.read_text())["default test suite (OPENBLAS_NUM_THREADS=1 python -m pytest -q)"]
     stored = {k: v for k, v in stored.items() if k.startswith("inputs tried: ")}
     assert mine == stored, {k: (mine.get(k), stored.get(k)) for k in set(mine) | set(stored)
