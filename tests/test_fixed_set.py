@@ -38,4 +38,7 @@ def test_fixed_set_value_is_unchanged(row):
     result = GENERATOR.solve_case(row["model"], row["problem"], row["discretization"])
     assert result.ndof == row["ndof"]
     assert result.J_over_Je == pytest.approx(row["J_over_Je"], rel=1e-12, abs=0)
-    assert result.J_domain_over_Je == pytest.approx(row["J_domain_over_Je"], rel=1e-12, abs=0)
+    if row["J_domain_over_Je"] is None:  # the crack-tip model without a zone has J* from domains only
+        assert result.J_domain_over_Je is None
+    else:
+        assert result.J_domain_over_Je == pytest.approx(row["J_domain_over_Je"], rel=1e-12, abs=0)

@@ -523,3 +523,17 @@ def test_error_bar_marks_what_it_cannot_bound():
     assert not bad.resolved and math.isnan(bad.value) and bad.fitted == 1.0
     assert not tf.error_bar([fit, near], ok=False, threshold=0.1).resolved
     assert not tf.error_bar([fit], ok=True, threshold=0.1).resolved  # no neighbour, no bar
+
+
+def test_a_zone_as_long_as_h_leaves_the_fits_unresolved_not_a_traceback(capsys):
+    """With l_c = h every fit window (beyond 10-100 l_c) lies outside the asymptotic region, the mu
+    window even outside the strip: the parameters are null with their flags, J* is reported
+    (found by hypothesis: ``run --Pe 1 --lc 1.0`` raised "point (100, 1e-07) not found")."""
+    from ngcrack.cli import main
+
+    assert main(["run", "--Pe", "1", "--lc", "1.0", "--order", "1", "--json", "--quiet"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert obj["J_over_Je"] > 0
+    for key in ("T_norm", "kappa", "KI_opening_norm"):
+        assert obj[key] is None, key
+    assert {"T_unresolved", "kappa_unresolved", "KI_opening_unresolved"} <= set(obj["flag_codes"])
