@@ -673,13 +673,18 @@ def fit_tip_parameters(result, *, cohesive_length: float | None = None,
         base, others, ok = fit_windows(result, quantity, cohesive_length=cohesive_length,
                                        tip_element=s0)
         name = mu_name if quantity == "mu" else quantity
-        if not ok:  # no window between the mesh (or the zone) and the asymptotic region: it may
-            # even lie outside the strip (a zone of l_c ~ h puts the mu window at 100 l_c)
+        try:
+            windows = [fitter(result, w) for w in [base] + others]
+        except RuntimeError:
+            if ok:
+                raise
+            # no window between the mesh (or the zone) and the asymptotic region, and this one
+            # even leaves the strip (a zone of l_c ~ h puts the mu window at 100 l_c): unresolved
             fits[quantity] = Fit(value=float("nan"), residual=float("nan"), r_min=base[0], r_max=base[1],
                                  npoints=0, resolved=False)
             continue
-        fits[quantity] = error_bar([fitter(result, w) for w in [base] + others], ok=ok,
-                                   threshold=UNRESOLVED_ABOVE[name], relative=quantity == "opening")
+        fits[quantity] = error_bar(windows, ok=ok, threshold=UNRESOLVED_ABOVE[name],
+                                   relative=quantity == "opening")
     mufit = fits["mu"]
     kappa, mu_tip = (mufit, None) if p.immersed else (None, mufit)
     T = fits["T"]

@@ -275,7 +275,9 @@ def test_sigterm_with_sigint_ignored_stops_a_sweep_cleanly(tmp_path, reliability
     """Started with SIGINT ignored (``nohup``, ``&`` without job control): SIGTERM still stops
     the sweep after saving what finished, exit 143."""
     path = tmp_path / "s.h5"
-    proc = _start("sweep", "--Pe", ",".join(map(str, PE)), "--order", 1, "--store", path,
+    # 31 points (about 2 s of solves after the first two), so that the signal arrives mid-sweep:
+    # the 7 points of PE finished in 0.5 s on an idle machine, before the signal
+    proc = _start("sweep", "--Pe", "1e-3:1e3:5", "--order", 1, "--store", path,
                   cwd=tmp_path, preexec=_ignore_sigint)
     seen = set()
     deadline = time.monotonic() + 180
@@ -283,6 +285,7 @@ def test_sigterm_with_sigint_ignored_stops_a_sweep_cleanly(tmp_path, reliability
         seen |= _committed_keys(path)
         time.sleep(0.05)
     assert len(seen) >= 2, proc.communicate()[1]
+    assert proc.poll() is None, "the sweep finished before the signal: make it longer"
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=120)
     _tally(reliability, "faults injected: kill ngcrack sweep (SIGTERM, SIGINT ignored)")
