@@ -50,7 +50,11 @@ def _default_sigint():
 
 
 def _ignore_sigint():
+    # the scenario of nohup / `&` without job control: SIGINT ignored, SIGTERM at its default.  SIGTERM
+    # is reset explicitly: a test runner whose own SIGTERM is ignored (an earlier test of the same
+    # session can leave it so) would hand SIG_IGN down, and ngcrack rightly keeps an inherited ignore
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def _start(*args, cwd, preexec=_default_sigint):
