@@ -22,7 +22,6 @@ infinite disc: the bar of that extrapolation is added.
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import dataclasses
 import math
@@ -176,38 +175,27 @@ class ConvergenceTable:
 
     def to_hdf5(self, path) -> Path:
         """One group ``/convergence`` with a dataset per column, the problem and base
-        discretisation as JSON attributes (written to a temporary file, then renamed)."""
+        discretisation as JSON attributes (written atomically: :func:`ngcrack.store.hdf5_written_atomically`)."""
         import json
-        import os
-        import tempfile
 
-        import h5py
-
+        from .store import hdf5_written_atomically
         from .version import __version__
 
         path = Path(path)
-        fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", prefix=f".{path.name}.")
-        os.close(fd)
-        try:
-            with h5py.File(tmp, "w") as h5:
-                h5.attrs["format"] = "ngcrack-convergence"
-                h5.attrs["ngcrack_version"] = __version__
-                h5.attrs["study"] = self.study
-                h5.attrs["parameter"] = self.parameter
-                if self.problem is not None:
-                    h5.attrs["problem"] = json.dumps(self.problem.to_dict(), sort_keys=True)
-                if self.discretization is not None:
-                    h5.attrs["discretization"] = json.dumps(self.discretization.to_dict(), sort_keys=True)
-                g = h5.create_group("convergence")
-                for name in ("values", "orders", "ndof", "wall_s", "J_over_Je", "difference", "error",
-                             "J_spread", "KI_over_Ke", "KI_error", "delta_tip_norm", "delta_error",
-                             "g"):
-                    g.create_dataset(name, data=np.asarray(getattr(self, name)))
-            os.replace(tmp, path)
-        except BaseException:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
-            raise
+        with hdf5_written_atomically(path) as h5:
+            h5.attrs["format"] = "ngcrack-convergence"
+            h5.attrs["ngcrack_version"] = __version__
+            h5.attrs["study"] = self.study
+            h5.attrs["parameter"] = self.parameter
+            if self.problem is not None:
+                h5.attrs["problem"] = json.dumps(self.problem.to_dict(), sort_keys=True)
+            if self.discretization is not None:
+                h5.attrs["discretization"] = json.dumps(self.discretization.to_dict(), sort_keys=True)
+            g = h5.create_group("convergence")
+            for name in ("values", "orders", "ndof", "wall_s", "J_over_Je", "difference", "error",
+                         "J_spread", "KI_over_Ke", "KI_error", "delta_tip_norm", "delta_error",
+                         "g"):
+                g.create_dataset(name, data=np.asarray(getattr(self, name)))
         return path
 
     def plot(self, path=None, *, ax=None):

@@ -53,6 +53,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import contextlib
 import os
 import tempfile
 from pathlib import Path
@@ -343,6 +344,16 @@ def save_result(path, result: Result) -> Path:
     coefficients in the numbering of the stored mesh (see the module docstring);
     it is not written itself.
     """
+    with hdf5_written_atomically(path) as h5:
+        _write(h5, result)
+    return Path(path)
+
+
+@contextlib.contextmanager
+def hdf5_written_atomically(path):
+    """An open, new h5py.File that becomes ``path`` only when the block ends without an
+    error: written to a temporary file beside it, fsynced, given the mode a new file gets
+    (0o666 less the umask), renamed over ``path``; removed on any error (Ctrl-C included)."""
     import h5py
 
     path = Path(path)
@@ -351,24 +362,22 @@ def save_result(path, result: Result) -> Path:
     os.close(fd)
     try:
         with h5py.File(tmp, "w") as h5:
-            _write(h5, result)
+            yield h5
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())
+        os.chmod(tmp, new_file_mode())
         os.replace(tmp, path)
     except BaseException:
-        try:
+        with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
-        except FileNotFoundError:
-            pass
         raise
-    return path
 
 
-def _umask() -> int:
+def new_file_mode() -> int:
+    """The mode a newly created file gets here: 0o666 less the process's umask."""
     mask = os.umask(0)
     os.umask(mask)
-    return mask
+    return 0o666 & ~mask
 
 
 # -- reading -------------------------------------------------------------------------

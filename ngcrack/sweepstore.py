@@ -66,7 +66,7 @@ import time
 import urllib.parse
 from pathlib import Path
 
-from .store import open_checked
+from .store import hdf5_written_atomically, new_file_mode, open_checked
 from .sweeprecord import (FORMAT, STATUSES, PointRecord, RowDecoder, discretization_class,
                           point_key, point_provenance, read_hdf5_record, record_from_journal_line,
                           record_to_row, write_hdf5_record)
@@ -269,7 +269,6 @@ def export_hdf5(path, target) -> Path:
     """Write the store ``path`` to the HDF5 file ``target`` in the layout of the module
     docstring (``format_version = 1``, readable with h5py and by :func:`read_records`),
     atomically; returns ``target``.  May run while a sweep writes the store."""
-    import h5py
 
     from .validation import check_path
 
@@ -285,25 +284,14 @@ def export_hdf5(path, target) -> Path:
             created = _check_meta(conn, path).get("created")
         finally:
             conn.close()
-    directory = target.parent if str(target.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        with h5py.File(tmp, "w") as h5:
-            h5.attrs["format"] = FORMAT
-            h5.attrs["format_version"] = HDF5_FORMAT_VERSION
-            h5.attrs["created"] = created or _now()
-            h5.attrs["updated"] = _now()
-            points = h5.create_group("points", track_order=True)
-            for rec in _iter_records(path):
-                write_hdf5_record(points.create_group(rec.key), rec)
-        _fsync_file(tmp)
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+    with hdf5_written_atomically(target) as h5:
+        h5.attrs["format"] = FORMAT
+        h5.attrs["format_version"] = HDF5_FORMAT_VERSION
+        h5.attrs["created"] = created or _now()
+        h5.attrs["updated"] = _now()
+        points = h5.create_group("points", track_order=True)
+        for rec in _iter_records(path):
+            write_hdf5_record(points.create_group(rec.key), rec)
     return target
 
 
@@ -320,12 +308,6 @@ def _fsync_dir(directory: Path) -> None:
             os.fsync(fd)
         finally:
             os.close(fd)
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 @contextlib.contextmanager
@@ -479,7 +461,7 @@ class SweepStore:
             finally:
                 conn.close()
             _fsync_file(tmp)
-            os.chmod(tmp, 0o666 & ~_umask())
+            os.chmod(tmp, new_file_mode())
             os.replace(tmp, self.path)
         except BaseException:
             for name in (tmp, *tmp.parent.glob(tmp.name + "-*")):

@@ -32,6 +32,7 @@ import shutil
 import sys
 import tempfile
 import time
+from unittest import mock
 from pathlib import Path
 
 from sphinx.util import logging
@@ -507,9 +508,7 @@ def gen_tutorials(force: bool) -> None:
         env = {"JUPYTER_PATH": str(Path(tmp) / "jupyter"), "NGCRACK_QUICK": "1", "OPENBLAS_NUM_THREADS": "1",
                "NGCRACK_OUTPUT": str(Path(tmp) / "outputs"),
                "MPLBACKEND": "module://matplotlib_inline.backend_inline"}
-        saved = {k: os.environ.get(k) for k in env}
-        os.environ.update(env)
-        try:
+        with mock.patch.dict(os.environ, env):  # restored afterwards, also on an error
             for src, dst, key in todo:
                 t0 = time.perf_counter()
                 nb = nbformat.read(src, as_version=4)
@@ -521,12 +520,6 @@ def gen_tutorials(force: bool) -> None:
                 nb.metadata.pop("widgets", None)
                 nbformat.write(nb, dst)
                 logger.info(f"ngcrack_docs: executed {src.name} in {time.perf_counter() - t0:.1f} s")
-        finally:
-            for k, v in saved.items():
-                if v is None:
-                    os.environ.pop(k, None)
-                else:
-                    os.environ[k] = v
 
 
 # ---------------------------------------------------------------------------------------------
