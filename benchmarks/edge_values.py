@@ -117,7 +117,7 @@ CASES = [
 
 
 def run_case(args, timeout):
-    cmd = [sys.executable, "-m", "ngcrack.cli", "run", *args, "--json", "--quiet", "--no-tip-fields"]
+    cmd = [sys.executable, "-m", "ngcrack.cli.main", "run", *args, "--json", "--quiet", "--no-tip-fields"]
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
     t0 = time.perf_counter()
     try:

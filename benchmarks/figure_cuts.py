@@ -3,7 +3,7 @@ residual above which Fig. 3 counts a crack-tip parameter as unresolved (old resu
 
 For each face case and Peclet number, one strip solve at the default discretisation
 (no cohesive zone) with the crack-tip fits.  Columns: the innermost tip element size h_in
-(``ngcrack.figures.innermost_element``), sigma22 sqrt(2 pi x1)/K_I (K_I from J*, (4.9))
+(``ngcrack.plotting.figures.innermost_element``), sigma22 sqrt(2 pi x1)/K_I (K_I from J*, (4.9))
 at x1 = f h_in for f = 0.1, 0.3, 1, 3 (1 where the mesh resolves the singular field), and
 the relative residuals of the fits of K_I (opening), T, kappa or mu_tip.
 Writes benchmarks/results/figure_cuts.csv and prints it.
@@ -25,10 +25,10 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 import ngcrack as nc  # noqa: E402
-from ngcrack import asymptotics as asy  # noqa: E402
-from ngcrack.figures import innermost_element  # noqa: E402
-from ngcrack.sweep import log_range  # noqa: E402
-from ngcrack.tipfields import tip_fields  # noqa: E402
+from ngcrack.physics import asymptotics as asy  # noqa: E402
+from ngcrack.plotting.figures import innermost_element  # noqa: E402
+from ngcrack.studies.sweep import log_range  # noqa: E402
+from ngcrack.analysis.tipfields import tip_fields  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
 from results_io import write_rows  # noqa: E402

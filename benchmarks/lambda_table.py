@@ -15,7 +15,7 @@ import argparse
 import numpy as np
 
 import ngcrack as nc
-from ngcrack.tables import lambda_table
+from ngcrack.io.tables import lambda_table
 
 
 def main(argv=None):

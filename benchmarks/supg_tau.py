@@ -1,6 +1,6 @@
 """The element length in the SUPG parameter tau: L/p (the formulation note) or L/p^2 (ngcrack).
 
-``ngcrack.forms.supg_tau`` takes the effective length of an order-p element of extent L along
+``ngcrack.physics.forms.supg_tau`` takes the effective length of an order-p element of extent L along
 the streamline as L/p^SUPG_POWER with SUPG_POWER = 2.  This benchmark measures that choice: for
 each power and each Pe, J*/J_e at orders 4..7 of the default strip, against a reference (order 8,
 wake layers, strip twice as long, with the same power), in both face cases.  The power that makes
@@ -22,7 +22,7 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import ngcrack as nc  # noqa: E402
-import ngcrack.forms as forms  # noqa: E402
+import ngcrack.physics.forms as forms  # noqa: E402
 from results_io import write_rows  # noqa: E402  (benchmarks/ is on sys.path)
 
 REFERENCE = dict(order=8, wake="on", length=80.0)

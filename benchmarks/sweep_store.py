@@ -12,7 +12,7 @@ solved once, copied with a new Pe per point, so every point has the size of a re
 the store then holds N.  Three implementations:
 
 ``sqlite``
-    ``ngcrack.sweepstore`` now: one SQLite transaction per point (WAL, synchronous FULL).
+    ``ngcrack.io.sweepstore`` now: one SQLite transaction per point (WAL, synchronous FULL).
     ``commit`` is the whole durable commit; ``consolidate`` one WAL checkpoint after the K
     commits (run every 30 s by default, and by SQLite every 1000 pages).
 ``hdf5-journal``
@@ -51,8 +51,8 @@ from pathlib import Path
 import h5py
 
 import ngcrack as nc
-from ngcrack import sweeprecord, sweepstore as new
-from ngcrack.sweep import record_row, sweep_table
+from ngcrack.io import sweeprecord, sweepstore as new
+from ngcrack.studies.sweep import record_row, sweep_table
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results_io import write_rows  # noqa: E402

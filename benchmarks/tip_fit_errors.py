@@ -2,7 +2,7 @@
 
 For each face case and Peclet number: one solve at the default discretisation and one
 reference solve (order 7, the tip graded 100x deeper: tip_depth 1e-5), both fitted by
-:func:`ngcrack.tipfields.fit_tip_parameters` (windows chosen from each mesh).  For every
+:func:`ngcrack.analysis.tipfields.fit_tip_parameters` (windows chosen from each mesh).  For every
 parameter resolved in both, the default's error bar covers the reference when
 |default - reference| <= error bar.  Writes benchmarks/results/tip_fit_errors.csv (one
 row per face case, Pe and parameter; NaN where unresolved) and prints the coverage.
@@ -27,7 +27,7 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import ngcrack as nc  # noqa: E402
-from ngcrack import tipfields as tf  # noqa: E402
+from ngcrack.analysis import tipfields as tf  # noqa: E402
 
 PECLET = [1e-3, 1e-2, 1e-1, 1.0, 10.0, 1e2, 1e3, 1e4, 1e5, 1e7]
 TIERS = {  # tested discretisation, reference, default Pe values, output file

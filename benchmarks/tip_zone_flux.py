@@ -21,7 +21,7 @@ import time
 import ngsolve as ngs
 
 import ngcrack as nc
-from ngcrack.jintegral import j_integrand
+from ngcrack.physics.jintegral import j_integrand
 from ngcrack.models import tip
 
 KE, NU = 1.095, 0.2414

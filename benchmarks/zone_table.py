@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 import ngcrack as nc
-from ngcrack.tables import ZONE_STRAIN, ZoneTable, zone_table
+from ngcrack.io.tables import ZONE_STRAIN, ZoneTable, zone_table
 
 
 def offgrid_points(table: ZoneTable, every: int) -> list[dict]:

@@ -28,7 +28,7 @@ extensions = [
     "sphinx.ext.autodoc",     # the API from the docstrings
     "sphinx.ext.napoleon",    # numpy-style docstrings
     "sphinx.ext.mathjax",     # maths, with a local MathJax (below)
-    "sphinxarg.ext",          # the CLI from ngcrack.cli.build_parser
+    "sphinxarg.ext",          # the CLI from ngcrack.cli.main.build_parser
     "ngcrack_docs",           # the generated tables, plots, lists and notebooks
 ]
 

@@ -25,7 +25,7 @@ import sys
 from pathlib import Path
 
 import ngcrack as nc
-from ngcrack.units import Experiment, load_material
+from ngcrack.studies.units import Experiment, load_material
 
 HERE = Path(__file__).resolve().parent
 SPEEDS_MM_S = (0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0)
@@ -39,7 +39,7 @@ def gamma(speed):
 
 def zone_measurements():
     """measurements_zone.csv: strains and tip openings with the permeable cohesive zone."""
-    from ngcrack.toughness import ToughnessTable, predict
+    from ngcrack.studies.toughness import ToughnessTable, predict
 
     material, specimen = load_material(HERE / "gel.toml")
     e = Experiment(dataclasses.replace(material, cohesive_length=ZONE_LENGTH), specimen)

@@ -29,12 +29,12 @@ from .version import __version__  # noqa: E402
 
 from .api import export_vtk, plot_tip_fields, solve, traction_separation
 from .discretization import Discretization, TipDiscretization
-from .limits import closed_form
+from .physics.limits import closed_form
 from .problems import StripProblem, TipProblem
 from .result import FieldSnapshot, Profiles, Result
 from .errors import SolveError
-from .store import load_result, save_result
-from .sweep import grid, load_sweep, sweep, sweep_table
+from .io.results import load_result, save_result
+from .studies.sweep import grid, load_sweep, sweep, sweep_table
 
 __all__ = ["StripProblem", "TipProblem", "Discretization", "TipDiscretization", "Result", "Profiles", "FieldSnapshot",
            "SolveError", "solve", "closed_form", "save_result", "load_result", "__version__",

@@ -54,15 +54,15 @@ def plot_tip_fields(result: Result, names=("mu", "c", "sigma22"), **options):
     """Contours of mu/(Omega G eps_inf), Omega(c - c0)/eps_inf (2.9) and sigma22/(G eps_inf)
     (2.10) near the tip, on (log10 r, theta) (the paper's log scale in r) or on (x1, x2),
     with the support circles of the J* domains (3.6); returns a matplotlib Figure.  The
-    options are those of :func:`ngcrack.fieldplots.plot_tip_fields`."""
-    from .fieldplots import plot_tip_fields as plot
+    options are those of :func:`ngcrack.plotting.fields.plot_tip_fields`."""
+    from .plotting.fields import plot_tip_fields as plot
 
     return plot(result, names, **options)
 
 
 def export_vtk(result: Result, path, *, subdivision: int | None = None):
     """Write u (3 components, u3 = 0), mu, c, sigma_ab and the J* (3.6) integrand of
-    ``result`` to ``path.vtu`` for ParaView (:func:`ngcrack.fieldplots.export_vtk`); returns the path written."""
-    from .fieldplots import export_vtk as export
+    ``result`` to ``path.vtu`` for ParaView (:func:`ngcrack.plotting.fields.export_vtk`); returns the path written."""
+    from .plotting.fields import export_vtk as export
 
     return export(result, path, subdivision=subdivision)

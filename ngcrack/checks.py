@@ -2,7 +2,7 @@
 
 Raised (:class:`ngcrack.errors.SolveError`, with ``diagnostics``): a failed factorisation or
 a singular matrix, a linear residual above 1e-8, Newton without convergence (with its
-residual history), NaN or Inf in a field (named: u1, u2, mu) -- :mod:`ngcrack.solver` -- and
+residual history), NaN or Inf in a field (named: u1, u2, mu) -- :mod:`ngcrack.fem.solver` -- and
 a J* that is not finite (:func:`result_flags`).  A non-finite number is never returned.
 
 Flagged (``Result.flags``, the result is returned): plausibility checks that a converged,
@@ -59,11 +59,11 @@ FLAGS = {
 
 TIP_FLAGS = {"KI_opening": "KI_opening_unresolved", "T": "T_unresolved", "kappa": "kappa_unresolved",
              "mu_tip": "mu_tip_unresolved", "c1": "c1_unresolved"}
-"""The flag of each crack-tip fit (:data:`ngcrack.tipfields.TIP_FITS`) that the mesh does not
+"""The flag of each crack-tip fit (:data:`ngcrack.analysis.tipfields.TIP_FITS`) that the mesh does not
 resolve: its value and error bar are ``None`` in JSON (NaN in the result file)."""
 FLAGS.update({code: f"the crack-tip fit of {name} is unresolved: the mesh and the asymptotic "
                     "region leave no fit window, or its error bar exceeds "
-                    "ngcrack.tipfields.UNRESOLVED_ABOVE (raise the order or the tip refinement)"
+                    "ngcrack.analysis.tipfields.UNRESOLVED_ABOVE (raise the order or the tip refinement)"
               for name, code in TIP_FLAGS.items()})
 
 
@@ -126,7 +126,7 @@ def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: floa
     if J_star < 0:
         flags.append(flag("J_negative", f"J*/J_e = {J_star:.6g} is negative"))
     if problem is not None and getattr(problem, "model", None) == "strip" and zone is None:
-        from .limits import fast_limit, slow_limit
+        from .physics.limits import fast_limit, slow_limit
 
         pe = problem.peclet
         kind, limit = (("slow", slow_limit(problem.poisson_ratio, problem.condition)) if pe <= SLOW_PECLET

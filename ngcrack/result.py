@@ -71,7 +71,7 @@ class FieldSnapshot:
     ``points``/``triangles``/``values`` are the vertex values on the (straight)
     mesh, for matplotlib without NGSolve; ``mesh_vol`` (a Netgen mesh file) with
     ``coefficients`` and ``orders`` rebuild the exact high-order GridFunction
-    (see :func:`ngcrack.store.restore_solution`).
+    (see :func:`ngcrack.io.results.restore_solution`).
     """
 
     points: np.ndarray
@@ -97,7 +97,7 @@ class Result:
     the paper's g of (6.7), delta_f = 2 h eps_inf g(Pe, l_c/h, eps_inf, nu) (strip only: the
     crack-tip model has no h).  ``flags`` lists failed plausibility checks (empty when all
     passed), each ``"code: text"`` with a code of :data:`ngcrack.checks.FLAGS`; ``diagnostics`` holds solver details.  ``J_error`` is the a-posteriori error
-    bar of J*/J_e when one was asked for (:func:`ngcrack.convergence.estimate_error`:
+    bar of J*/J_e when one was asked for (:func:`ngcrack.analysis.convergence.estimate_error`:
     3 |J*(p+1, deeper tip grading) - J*(p)|/J_e), else ``None``.
     """
 
@@ -117,8 +117,8 @@ class Result:
     J_domain_over_Je: float | None = None
     delta_tip_norm: float | None = None
     newton_iterations: int = 0
-    J_error: float | None = None  # a-posteriori bar of J*/J_e (ngcrack.convergence.estimate_error)
-    tipfields: object = None  # ngcrack.tipfields.TipFields, when computed
+    J_error: float | None = None  # a-posteriori bar of J*/J_e (ngcrack.analysis.convergence.estimate_error)
+    tipfields: object = None  # ngcrack.analysis.tipfields.TipFields, when computed
     solution: object = field(default=None, repr=False, compare=False)
 
     def __getstate__(self):  # the live NGSolve objects do not travel
@@ -168,6 +168,6 @@ class Result:
             "flag_codes": flag_codes(self.flags),  # ngcrack.checks.FLAGS
         })
         out.update({f"{k}": v for k, v in self.timings.items() if k != "wall_s"})
-        if self.tipfields is not None:  # the crack-tip fits with their error bars (ngcrack.tipfields)
+        if self.tipfields is not None:  # the crack-tip fits with their error bars (ngcrack.analysis.tipfields)
             out.update(self.tipfields.parameters.summary())
         return out

@@ -17,11 +17,7 @@ import ngcrack
 
 PACKAGE = Path(ngcrack.__file__).resolve().parent
 
-PHYSICS = {"ngcrack.materials", "ngcrack.forms", "ngcrack.jintegral", "ngcrack.asymptotics", "ngcrack.limits"}
-NOT_FOR_PHYSICS = {"ngcrack.store", "ngcrack.sweepstore", "ngcrack.sweeprecord", "ngcrack.sweep",
-                   "ngcrack.provenance", "ngcrack.tables", "ngcrack.cli", "ngcrack.cli_common",
-                   "ngcrack.toughness_cli", "ngcrack.figures", "ngcrack.fieldplots", "ngcrack.convergence",
-                   "ngcrack.toughness", "ngcrack.units"}
+NOT_FOR_PHYSICS_PACKAGES = ("ngcrack.io", "ngcrack.studies", "ngcrack.cli", "ngcrack.plotting", "ngcrack.analysis")
 
 
 def _modules() -> dict[str, Path]:
@@ -35,6 +31,7 @@ def _modules() -> dict[str, Path]:
 
 
 MODULES = _modules()
+PHYSICS = {m for m in MODULES if m.startswith("ngcrack.physics.")}
 
 
 def _edges():
@@ -128,6 +125,6 @@ def test_no_private_name_crosses_a_module():
 
 
 def test_the_physics_imports_no_io_cli_study_or_plotting():
-    bad = sorted({f"{a} imports {b}" for a, b, _ in EDGES if a in PHYSICS and b in NOT_FOR_PHYSICS})
+    bad = sorted({f"{a} imports {b}" for a, b, _ in EDGES if a in PHYSICS and b.startswith(NOT_FOR_PHYSICS_PACKAGES)})
     assert bad == []
-    assert PHYSICS <= set(MODULES)  # the physics modules exist under these names
+    assert len(PHYSICS) >= 5  # the physics modules exist under these names

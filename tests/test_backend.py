@@ -9,7 +9,7 @@ from pathlib import Path
 import matplotlib
 
 import ngcrack
-from ngcrack.cli import main
+from ngcrack.cli.main import main
 
 PACKAGE = Path(ngcrack.__file__).resolve().parent
 

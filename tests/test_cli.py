@@ -11,8 +11,8 @@ import sys
 import pytest
 
 import ngcrack
-from ngcrack.cli import main
-from ngcrack.solver import SolveError
+from ngcrack.cli.main import main
+from ngcrack.fem.solver import SolveError
 
 FAST = ["--order", "2"]
 REQUIRED_KEYS = {"J_over_Je", "KI_over_Ke", "ndof", "wall_s", "model", "condition", "faces",
@@ -56,7 +56,7 @@ def test_run_json_in_process(capsys):
 
 def test_run_json_subprocess_stdout_is_clean(tmp_path):
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
-    proc = subprocess.run([sys.executable, "-m", "ngcrack.cli", "run", "--Pe", "1",
+    proc = subprocess.run([sys.executable, "-m", "ngcrack.cli.main", "run", "--Pe", "1",
                            "--condition", "strain", "--nu", "0.3", "--json", *FAST],
                           cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr

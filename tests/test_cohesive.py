@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.solver import SolveError
+from ngcrack.fem.solver import SolveError
 
 NU = 0.2414
 
@@ -183,7 +183,7 @@ def test_g_is_the_papers_opening_in_json_and_result_file(tmp_path, capsys):
 
     import h5py
 
-    from ngcrack.cli import main
+    from ngcrack.cli.main import main
 
     lc = 1e-3
     path = tmp_path / "zone.h5"

@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.cli import main
-from ngcrack.convergence import ConvergenceTable, convergence, estimate_error, parse_int_range
+from ngcrack.cli.main import main
+from ngcrack.analysis.convergence import ConvergenceTable, convergence, estimate_error, parse_int_range
 
 RESOLVED = {"tip_depth": 1e-7}
 """A mesh on which p-convergence is exponential up to order 8 (Pe <= 1, l_ss >= h)."""
@@ -92,7 +92,7 @@ def test_length_study_of_the_tip_model_varies_the_radius():
     like l_ss/R: against R = 160, error(10)/error(40) = 5 for an exact 1/R law (measured 4.70 at
     order 2, 4.63 at order 3), and the 1/R extrapolation to R = inf meets the closed form
     J*/J_e = 2(1+nu)/3 of the undrained K-field far away (6.2), (B.3) (measured 2.5e-4 off)."""
-    from ngcrack.limits import fast_limit
+    from ngcrack.physics.limits import fast_limit
 
     table = convergence(nc.TipProblem(), nc.TipDiscretization(order=2), study="length",
                         values=[10.0, 40.0, 160.0])

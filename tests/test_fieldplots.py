@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack import asymptotics
-from ngcrack.fieldplots import sample_cartesian, sample_polar
+from ngcrack.physics import asymptotics
+from ngcrack.plotting.fields import sample_cartesian, sample_polar
 
 
 @pytest.fixture(scope="module")
@@ -77,7 +77,7 @@ def test_no_solution_is_an_error(result):
 def test_crack_tip_model_fields_and_vtk(tmp_path):
     """The crack-tip model (Appendix B): lengths in l_ss, fields by K_e; sigma22 near the
     tip follows K_I f22/sqrt(2 pi r) with K_I/K_e from J* (4.9)."""
-    from ngcrack.fieldplots import export_vtk
+    from ngcrack.plotting.fields import export_vtk
 
     from test_vtk import read_vtu
 
@@ -98,7 +98,7 @@ def test_cli_run_plot_writes_the_tip_fields(tmp_path, capsys):
     the size plot_tip_fields makes (three panels at 150 dpi), named in the JSON as ``plot``."""
     import json
 
-    from ngcrack.cli import main
+    from ngcrack.cli.main import main
 
     target = tmp_path / "tip.png"
     assert main(["run", "--Pe", "10", "--order", "2", "--plot", str(target), "--json", "--quiet",
@@ -112,7 +112,7 @@ def test_cli_run_plot_writes_the_tip_fields(tmp_path, capsys):
 
 
 def test_cli_run_plot_into_a_missing_folder_is_refused(tmp_path, capsys):
-    from ngcrack.cli import main
+    from ngcrack.cli.main import main
 
     target = tmp_path / "no" / "tip.png"
     assert main(["run", "--Pe", "10", "--order", "1", "--plot", str(target), "--quiet"]) == 2

@@ -1,4 +1,4 @@
-"""ngcrack.figures and ``ngcrack figure``: every figure of the paper draws in quick mode,
+"""ngcrack.plotting.figures and ``ngcrack figure``: every figure of the paper draws in quick mode,
 with the points it draws (``figNN.json``) checked, not only the files' existence.
 
 The figures share one quick store (module scope), so points that several figures use
@@ -13,10 +13,10 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from ngcrack import figures
-from ngcrack.cli import main
+from ngcrack.plotting import figures
+from ngcrack.cli.main import main
 from ngcrack.discretization import Discretization
-from ngcrack.limits import closed_form
+from ngcrack.physics.limits import closed_form
 from ngcrack.problems import StripProblem
 
 
@@ -85,7 +85,7 @@ def test_figure_17_against_the_fast_limit(context, tmp_path):
 
 def test_figure_14_is_g_of_6_7(context, tmp_path):
     """Fig. 14 draws g = delta_f/(2 h eps_inf) (6.7): half of the stored delta_tip_norm."""
-    from ngcrack.sweep import load_sweep
+    from ngcrack.studies.sweep import load_sweep
 
     series = _series(context, 14, tmp_path)
     rows = {(r["faces"], r["Pe"], r["lc"]): r for r in load_sweep(context.store)
@@ -102,7 +102,7 @@ def test_figure_14_is_g_of_6_7(context, tmp_path):
 
 def test_profiles_start_at_the_innermost_tip_element(context, tmp_path):
     """Figs. 4 and 5 cut the profiles where the mesh stops resolving them."""
-    from ngcrack.sweep import load_sweep
+    from ngcrack.studies.sweep import load_sweep
 
     keys = {r["key"]: r for r in load_sweep(context.store, results=True)}
     h_in = {}
@@ -138,9 +138,9 @@ def test_figure_store_is_reused(tmp_path, monkeypatch):
     with a solver that raises, so a re-solve would also fail the figure."""
     import importlib
 
-    from ngcrack.sweep import load_sweep
+    from ngcrack.studies.sweep import load_sweep
 
-    sweep_module = importlib.import_module("ngcrack.sweep")  # ngcrack.sweep is also the function
+    sweep_module = importlib.import_module("ngcrack.studies.sweep")  # ngcrack.studies.sweep is also the function
 
     ctx = figures.FigureContext(store=tmp_path / "fresh.h5", quick=True)
     try:
@@ -169,7 +169,7 @@ def test_figure_with_failed_solves_says_so(tmp_path, monkeypatch):
     def broken(*args, **kwargs):
         raise RuntimeError("broken solver")
 
-    monkeypatch.setattr(importlib.import_module("ngcrack.sweep"), "solve_point", broken)
+    monkeypatch.setattr(importlib.import_module("ngcrack.studies.sweep"), "solve_point", broken)
     ctx = figures.FigureContext(store=tmp_path / "broken.h5", quick=True)
     try:
         paths = figures.make_figure(6, store=ctx.store, outdir=tmp_path, ctx=ctx)
@@ -250,7 +250,7 @@ def _overlapping_labels(ax):
 def test_convergence_plot_tick_labels_do_not_overlap(study, ndof, tmp_path):
     """The convergence plot's x tick labels (matplotlib's default put eight five-digit labels
     on the order study's linear ndof axis; the old figure's labels overlapped)."""
-    from ngcrack.convergence import ConvergenceTable
+    from ngcrack.analysis.convergence import ConvergenceTable
 
     n = len(ndof)
     table = ConvergenceTable(study=study, parameter=study, values=np.arange(1, n + 1), ndof=np.array(ndof),

@@ -31,8 +31,8 @@ import h5py
 import pytest
 
 import ngcrack as nc
-from ngcrack.sweep import grid, load_sweep, sweep
-from ngcrack.sweepstore import SweepStore, export_hdf5, read_records
+from ngcrack.studies.sweep import grid, load_sweep, sweep
+from ngcrack.io.sweepstore import SweepStore, export_hdf5, read_records
 
 ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1")
 SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT)
@@ -59,7 +59,7 @@ def _ignore_sigint():
 
 def _start(*args, cwd, preexec=_default_sigint):
     # a session of its own: the signal can go to the whole group, as from a terminal
-    return subprocess.Popen([sys.executable, "-m", "ngcrack.cli", *map(str, args)], cwd=cwd,
+    return subprocess.Popen([sys.executable, "-m", "ngcrack.cli.main", *map(str, args)], cwd=cwd,
                             env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True, preexec_fn=preexec)
 
@@ -144,7 +144,7 @@ def _run_trials(tmp_path, reliability, trials, seed):
 _TRAPPED_SAVE = r"""
 import signal, sys, time
 import ngcrack as nc
-import ngcrack.store as st
+import ngcrack.io.results as st
 
 r = nc.solve(nc.StripProblem(peclet=2.0), nc.Discretization(order=1))
 real = st._write

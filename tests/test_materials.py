@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ngcrack.materials import PoroelasticLaw
+from ngcrack.physics.law import PoroelasticLaw
 
 RNG = np.random.default_rng(7)
 I2 = np.eye(2)

@@ -12,7 +12,7 @@ compared with ``key`` of the quote's source:
   toughness ... --json``), run once per session and shared by every quote that names it;
 - :class:`CsvRow`, :class:`JsonFile`: a row of a CSV file or a value of a JSON file in
   ``benchmarks/results/`` (numbers measured by a benchmark or by the test suite itself);
-- :class:`ClosedForm`: the closed forms of ``ngcrack.limits`` that the CLI prints beside a run.
+- :class:`ClosedForm`: the closed forms of ``ngcrack.physics.limits`` that the CLI prints beside a run.
 
 A quoted number passes when it equals the source's value rounded to the digits the README
 shows (half a unit of its last digit, plus the quote's ``slack`` for numbers that depend on the
@@ -143,26 +143,26 @@ class JsonFile:
 
 @dataclass(frozen=True)
 class ClosedForm:
-    """``ngcrack.limits.closed_form(name, nu, condition)`` for the names used as keys."""
+    """``ngcrack.physics.limits.closed_form(name, nu, condition)`` for the names used as keys."""
 
     poisson_ratio: float = 0.2414
     condition: str = "stress"
 
     def values(self) -> dict:
-        from ngcrack.limits import closed_form
+        from ngcrack.physics.limits import closed_form
 
         return {name: closed_form(name, self.poisson_ratio, self.condition)
                 for name in ("J_slow", "J_fast", "KI_slow", "KI_fast")}
 
     def describe(self) -> str:
-        return f"ngcrack.limits.closed_form(nu = {self.poisson_ratio}, plane {self.condition})"
+        return f"ngcrack.physics.limits.closed_form(nu = {self.poisson_ratio}, plane {self.condition})"
 
 
 @lru_cache(maxsize=None)
 def _run_json_cached(argv: tuple[str, ...], cwd: str) -> str:
     import os
 
-    from ngcrack.cli import main
+    from ngcrack.cli.main import main
 
     buf, err = io.StringIO(), io.StringIO()
     here = os.getcwd()

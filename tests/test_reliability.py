@@ -18,8 +18,8 @@ import pytest
 import ngcrack as nc
 import ngcrack.models.strip as strip
 from ngcrack.checks import FLAGS, flag_code, flag_codes
-from ngcrack.cli import main
-from ngcrack.solver import SolveError, choose_inverse
+from ngcrack.cli.main import main
+from ngcrack.fem.solver import SolveError, choose_inverse
 from ngcrack.validation import RANGES
 
 FAST = nc.Discretization(order=1)
@@ -101,7 +101,7 @@ def test_j_off_limit_is_flagged(monkeypatch, reliability):
 def test_j_off_the_slow_limit_by_3e_4_is_flagged(monkeypatch, faces, reliability):
     """Issue 15: the slow tolerance is 1e-4 (measured errors <= 1e-5 at Pe <= 1e-4); an error
     of the size that passed before (7.9e-4 at Pe = 1e-5, not immersed, tolerance 1e-3) is flagged."""
-    from ngcrack.limits import slow_limit
+    from ngcrack.physics.limits import slow_limit
 
     factor = 1.0 + 3e-4 / slow_limit(0.2414)
     _scaled_j(monkeypatch, (factor,) * 3)
@@ -369,7 +369,7 @@ def _bad_files(tmp_path, good_result, good_store):
         files[f"truncated-{label}"].write_bytes(data[: len(data) // 2])
         files[f"newer-{label}"] = tmp_path / f"newer-{label}.h5"
         files[f"newer-{label}"].write_bytes(data)
-        if label == "store":  # a SQLite file (ngcrack.sweepstore)
+        if label == "store":  # a SQLite file (ngcrack.io.sweepstore)
             import sqlite3
 
             with contextlib.closing(sqlite3.connect(files["newer-store"])) as db, db:
@@ -411,7 +411,7 @@ def test_bad_files_give_a_clear_error(tmp_path, good_files, capsys, reliability)
 
 
 def test_figure_refuses_a_store_another_sweep_writes(tmp_path, capsys):
-    from ngcrack.sweepstore import SweepStore
+    from ngcrack.io.sweepstore import SweepStore
 
     path = tmp_path / "figures.h5"
     with SweepStore(path):  # this process holds the writer lock
@@ -424,8 +424,8 @@ def test_figure_refuses_a_store_another_sweep_writes(tmp_path, capsys):
 def test_lambda_beyond_the_solvable_range_takes_the_limits():
     """nu outside the tables: direct solves, but not where the strip is refused (plane strain
     below Pe = 1e-4, Pe > 1e12): there the closed-form limits, as beyond the tables."""
-    from ngcrack.limits import fast_limit, slow_limit
-    from ngcrack.toughness import lambda_no_zone
+    from ngcrack.physics.limits import fast_limit, slow_limit
+    from ngcrack.studies.toughness import lambda_no_zone
 
     values, sources = lambda_no_zone([1e-6, 1e13], 0.48, faces="immersed", condition="strain")
     assert list(sources) == ["limit", "limit"]

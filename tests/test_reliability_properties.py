@@ -24,8 +24,8 @@ from hypothesis import strategies as st
 
 import ngcrack as nc
 from ngcrack.checks import FLAGS, flag_code
-from ngcrack.cli import main
-from ngcrack.solver import SolveError
+from ngcrack.cli.main import main
+from ngcrack.fem.solver import SolveError
 from ngcrack.validation import RANGES
 
 SETTINGS = dict(deadline=None, derandomize=True, database=None,

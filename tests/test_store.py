@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 import ngcrack
-from ngcrack import store
-from ngcrack.jintegral import j_domain
+from ngcrack.io import results as store
+from ngcrack.physics.jintegral import j_domain
 from ngcrack.result import FIELD_NORMALISATION, PROFILE_NORMALISATION
 
 

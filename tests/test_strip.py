@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.limits import fast_limit, slow_limit
+from ngcrack.physics.limits import fast_limit, slow_limit
 
 NU = 0.2414
 
@@ -101,11 +101,11 @@ def test_profiles_reach_the_far_fields():
 @pytest.mark.parametrize("pe, faces", [(1.0, "immersed"), (10.0, "immersed"), (1.0, "not-immersed")])
 def test_ki_from_j_agrees_with_ki_from_the_opening(pe, faces):
     """K_I/K_e comes from J* by (4.9), K_I = sqrt(J* E~) with the undrained E~ of the tip; the
-    crack opening near the tip, fitted to (4.5) (u2 = A r^1/2 + B r^3/2, ngcrack.tipfields),
+    crack opening near the tip, fitted to (4.5) (u2 = A r^1/2 + B r^3/2, ngcrack.analysis.tipfields),
     gives K_I independently of J*.  Measured (default discretisation): relative differences
     5.0e-4, 1.9e-4 (immersed, Pe = 1, 10) and 4.9e-4 (not immersed, Pe = 1); a wrong modulus
     in (4.9) (e.g. plane strain's E~ in plane stress) is off by 3 %."""
-    from ngcrack.tipfields import fit_tip_parameters
+    from ngcrack.analysis.tipfields import fit_tip_parameters
 
     r = solve(pe, faces)
     law = nc.materials.PoroelasticLaw(poisson_ratio=NU, condition="stress")

@@ -24,10 +24,10 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.cli import main
-from ngcrack.solver import SolveError
-from ngcrack.sweep import grid, load_sweep, log_range, parse_values, sweep, sweep_table
-from ngcrack.sweepstore import (StoreLockedError, SweepStore, export_hdf5, point_key,
+from ngcrack.cli.main import main
+from ngcrack.fem.solver import SolveError
+from ngcrack.studies.sweep import grid, load_sweep, log_range, parse_values, sweep, sweep_table
+from ngcrack.io.sweepstore import (StoreLockedError, SweepStore, export_hdf5, point_key,
                                  read_records)
 
 FAST = nc.Discretization(order=1)
@@ -73,7 +73,7 @@ def _python(code: str, *args, cwd) -> subprocess.Popen:
 def _cli(*args, cwd) -> subprocess.Popen:
     # SIGINT as from a terminal, even when pytest was started with it ignored (a background
     # job of a shell without job control): children inherit an ignored SIGINT
-    return subprocess.Popen([sys.executable, "-m", "ngcrack.cli", *map(str, args)], cwd=cwd,
+    return subprocess.Popen([sys.executable, "-m", "ngcrack.cli.main", *map(str, args)], cwd=cwd,
                             env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
@@ -213,7 +213,7 @@ def test_failed_point_is_recorded_and_retried(tmp_path, monkeypatch):
 def _synthetic(pe, *, faces="immersed", nu=0.2414, n=800, status="ok"):
     """A point as a sweep stores it, without solving (the store is what is tested)."""
     from ngcrack.result import Profiles, Result
-    from ngcrack.sweepstore import PointRecord, point_provenance
+    from ngcrack.io.sweepstore import PointRecord, point_provenance
 
     problem = nc.StripProblem(peclet=pe, faces=faces, poisson_ratio=nu)
     key = point_key(problem, FAST)
@@ -316,8 +316,8 @@ def test_store_of_before_is_read_and_converted(tmp_path):
 def test_commit_cost_does_not_grow_with_the_store(tmp_path):
     """Pages one commit writes (SQLite's log frames, which its checkpoint copies once) at
     20 and at 1000 points: the same, 10 frames of 4 kB (benchmarks/sweep_store.py times it)."""
-    from ngcrack import sweepstore as ss
-    from ngcrack.sweeprecord import record_to_row
+    from ngcrack.io import sweepstore as ss
+    from ngcrack.io.sweeprecord import record_to_row
 
     path = tmp_path / "s.h5"
     frames = {}
@@ -439,7 +439,7 @@ def test_lock_file_removed_on_close_without_a_race(tmp_path, monkeypatch):
     and lock the file that is there, or a third writer would lock that one too."""
     import fcntl
 
-    from ngcrack import sweepstore as ss
+    from ngcrack.io import sweepstore as ss
 
     path, lock = tmp_path / "s.h5", tmp_path / "s.h5.lock"
     with SweepStore(path):
@@ -469,7 +469,7 @@ import sys
 import numpy as np
 import ngcrack as nc
 from ngcrack.result import Profiles, Result
-from ngcrack.sweepstore import PointRecord, SweepStore, point_key, point_provenance
+from ngcrack.io.sweepstore import PointRecord, SweepStore, point_key, point_provenance
 
 path, start = sys.argv[1], int(sys.argv[2])
 disc = nc.Discretization(order=1)
@@ -520,7 +520,7 @@ _TRAPPED_WRITER = r"""
 import os, sys, time
 import numpy as np
 import ngcrack as nc
-import ngcrack.sweepstore as ss
+import ngcrack.io.sweepstore as ss
 from ngcrack.result import Profiles, Result
 
 path, stage = sys.argv[1], sys.argv[2]
@@ -623,7 +623,7 @@ def test_sigkill_while_creating_the_store(tmp_path):
 _SWEEP_SCRIPT = r"""
 import sys
 import ngcrack as nc
-from ngcrack.sweep import grid, sweep
+from ngcrack.studies.sweep import grid, sweep
 
 sweep(grid(Pe=[float(v) for v in sys.argv[2].split(",")]), store=sys.argv[1],
       discretization=nc.Discretization(order=1), consolidate_every=float(sys.argv[3]))

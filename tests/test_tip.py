@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.cli import main
-from ngcrack.limits import fast_limit
-from ngcrack.materials import PoroelasticLaw
+from ngcrack.cli.main import main
+from ngcrack.physics.limits import fast_limit
+from ngcrack.physics.law import PoroelasticLaw
 from ngcrack.models.tip import k_field, undrained_e_tilde
 
 NUS = [round(0.05 * i, 2) for i in range(10)]  # 0, 0.05, ..., 0.45
@@ -148,7 +148,7 @@ def test_linear_in_stress_intensity_and_profiles():
 
 
 def test_result_file_round_trip(tmp_path):
-    from ngcrack.store import restore_solution
+    from ngcrack.io.results import restore_solution
 
     r = nc.solve(nc.TipProblem(poisson_ratio=0.3, condition="strain", stress_intensity=2.0),
                  nc.TipDiscretization(order=3, radius=100.0))

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.cli import main
-from ngcrack.limits import fast_limit
+from ngcrack.cli.main import main
+from ngcrack.physics.limits import fast_limit
 
 KE = 1.095  # K_e/(G sqrt(l_c)) of the paper's strip at eps_inf = 1e-3, l_c/h = 1e-5
 NU = 0.2414
@@ -136,7 +136,7 @@ def test_fig10b_strip_and_tip_agree(pe):
 
 def _zone_mesh(lc_over_lss, **disc):
     """The disc mesh of the crack-tip model with a zone, built as solve_tip builds it."""
-    from ngcrack.geometry import disc_mesh
+    from ngcrack.fem.mesh import disc_mesh
     from ngcrack.models.tip import mesh_rings
 
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)
@@ -188,7 +188,7 @@ def test_error_estimate_covers_the_true_error_cheap():
     extrapolation) bounds |J*(p) - J*(converged)| on a small disc (R = 100, 1e3) at order 3.
     Measured: error 4.5e-5, mostly the extrapolation from the small discs; the order part
     of the bar alone, 3 |J*(4) - J*(3)| = 1.4e-5, would not cover it."""
-    from ngcrack.convergence import estimate_error
+    from ngcrack.analysis.convergence import estimate_error
 
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=10.0)
     disc = nc.TipDiscretization(order=3, radius=100.0)
@@ -204,7 +204,7 @@ def test_error_estimate_covers_the_true_error(lc_over_lss):
     """--error-estimate at order 3 on the default disc bounds |J*(3) - J*(converged)| where
     the zone's solvent layers are thinnest among the points that extrapolate from R, 10 R
     (at 1e4 the discs 1e4 and 1e5 l_c)."""
-    from ngcrack.convergence import estimate_error
+    from ngcrack.analysis.convergence import estimate_error
 
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)
     disc = nc.TipDiscretization(order=3)

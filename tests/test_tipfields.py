@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack import asymptotics as asy
-from ngcrack import tipfields as tf
+from ngcrack.physics import asymptotics as asy
+from ngcrack.analysis import tipfields as tf
 from ngcrack.checks import flag_codes
-from ngcrack.materials import PoroelasticLaw
+from ngcrack.physics.law import PoroelasticLaw
 
 NU = 0.2414
 K_E = 2 * math.sqrt(3)  # K_e / (G eps_inf sqrt h), plane stress (3.5)
@@ -348,7 +348,7 @@ def test_tipfields_round_trip(tmp_path):
 
 
 def test_cli_json_has_tip_keys(capsys):
-    from ngcrack.cli import TIP_KEYS, main
+    from ngcrack.cli.main import TIP_KEYS, main
 
     assert main(["run", "--Pe", "10", "--faces", "not-immersed", "--order", "3", "--json", "-q"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -477,7 +477,7 @@ def test_error_bars_cover_a_resolved_reference(pe, faces):
 def test_unresolved_is_null_and_flagged_in_json_and_unresolved_in_text(capsys):
     """Pe = 1e7: T is not resolved by the default mesh (interaction integral -2.1 against
     -1.07 on a deeper mesh; the pointwise fit gave +8.3), nor c1; kappa is (2.990 +- 0.012)."""
-    from ngcrack.cli import main
+    from ngcrack.cli.main import main
 
     assert main(["run", "--Pe", "1e7", "--json", "-q"]) == 0
     captured = capsys.readouterr()
@@ -529,7 +529,7 @@ def test_a_zone_as_long_as_h_leaves_the_fits_unresolved_not_a_traceback(capsys):
     """With l_c = h every fit window (beyond 10-100 l_c) lies outside the asymptotic region, the mu
     window even outside the strip: the parameters are null with their flags, J* is reported
     (found by hypothesis: ``run --Pe 1 --lc 1.0`` raised "point (100, 1e-07) not found")."""
-    from ngcrack.cli import main
+    from ngcrack.cli.main import main
 
     assert main(["run", "--Pe", "1", "--lc", "1.0", "--order", "1", "--json", "--quiet"]) == 0
     obj = json.loads(capsys.readouterr().out)

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.cli import main
-from ngcrack.tables import ACCURACY as ACCURACIES, lambda_table, zone_table
-from ngcrack.toughness import Measurement, ToughnessTable, intrinsic_toughness, predict
-from ngcrack.units import Experiment, Material, Specimen, load_material, parse_quantity
+from ngcrack.cli.main import main
+from ngcrack.io.tables import ACCURACY as ACCURACIES, lambda_table, zone_table
+from ngcrack.studies.toughness import Measurement, ToughnessTable, intrinsic_toughness, predict
+from ngcrack.studies.units import Experiment, Material, Specimen, load_material, parse_quantity
 
 ACCURACY = ACCURACIES["stress"]
 G, NU, D, H = 1e4, 0.2414, 1e-11, 1e-2  # the README's gel: 10 kPa, 1e-11 m^2/s, h = 10 mm
@@ -87,7 +87,7 @@ def test_diffusivity_from_mobility():
 
 # -- tables ----------------------------------------------------------------------------------
 def test_table_ships_as_package_data():
-    assert resources.files("ngcrack.data").joinpath("lambda_stress.npz").is_file()
+    assert resources.files("ngcrack.io.data").joinpath("lambda_stress.npz").is_file()
     t = lambda_table("stress")
     assert t.pe_range == (1e-3, 1e7) and set(t.values) == {"immersed", "not-immersed"}
     assert max(np.nanmax(s) for s in t.spread.values()) < 1e-4
@@ -96,7 +96,7 @@ def test_table_ships_as_package_data():
     assert float(t("not-immersed", 1e9, 0.3)) == pytest.approx(2 * 1.3 / 3)
     assert float(t("immersed", 1e-3, 0.3)) == pytest.approx(1 / (2 * 0.7), rel=2e-4)
     strain = lambda_table("strain")  # plane strain: both limits 1/(2(1-nu))
-    assert resources.files("ngcrack.data").joinpath("lambda_strain.npz").is_file()
+    assert resources.files("ngcrack.io.data").joinpath("lambda_strain.npz").is_file()
     assert float(strain("not-immersed", 1e-3, 0.3)) == pytest.approx(1 / 1.4, rel=2e-4)
     assert float(strain("immersed", 1e7, 0.3)) == pytest.approx(1 / 1.4, rel=5e-4)  # 2.4e-4 off
 
@@ -187,7 +187,7 @@ def test_round_trip_with_zone(faces, gamma, gel, zone_gel, tmp_path, capsys):
     ``predict`` gives the strains; the forward model (direct solves) at those strains gives
     J*_tip and delta_f; ``toughness`` gives Gamma_ss back within 1 % from the strains (material
     with l_c) and from the openings (l_c/h by (6.7), Gamma_ss by (6.8))."""
-    from ngcrack.tables import ZONE_ACCURACY
+    from ngcrack.io.tables import ZONE_ACCURACY
 
     acc = ZONE_ACCURACY[faces]
     e = Experiment(Material(shear_modulus=G, poisson_ratio=NU, diffusivity=D, cohesive_length=LC * H),

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from ngcrack.cli import build_parser
+from ngcrack.cli.main import build_parser
 
 ROOT = Path(__file__).resolve().parent.parent
 ISSUE = re.compile(r"\bissues?\b[\s#:-]*\d+|\bissue\s*:", re.IGNORECASE)

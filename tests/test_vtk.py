@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.cli import main
-from ngcrack.fieldplots import VTK_FIELDS, export_vtk
+from ngcrack.cli.main import main
+from ngcrack.plotting.fields import VTK_FIELDS, export_vtk
 
 
 def read_vtu(path) -> dict:

@@ -1,4 +1,4 @@
-"""The zone tables of ngcrack.tables: Lambda(Pe, eps_inf, l_c/h) and the tip opening
+"""The zone tables of ngcrack.io.tables: Lambda(Pe, eps_inf, l_c/h) and the tip opening
 delta_f/(h eps_inf) (= 2 g of (6.7); ``g`` below is that stored opening) with the paper's cohesive zone, their interpolation and inversion, their generation through the
 sweep engine, and the shipped tables against direct solves off the grid."""
 
@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.sweep import parse_values
-from ngcrack.tables import (ZONE_ACCURACY, ZONE_GRIDS, ZONE_POISSON_RATIO, ZoneTable, generate_zone,
+from ngcrack.studies.sweep import parse_values
+from ngcrack.io.tables import (ZONE_ACCURACY, ZONE_GRIDS, ZONE_POISSON_RATIO, ZoneTable, generate_zone,
                             main as tables_main, zone_table)
 
 
@@ -110,7 +110,7 @@ def test_generate_from_a_sweep_and_the_command(tmp_path, capsys):
         tables_main(["--zone", "not-immersed", "--store", str(store), "--strain", "1e-3:1e-2:2"])
     assert "no strain axis" in capsys.readouterr().err
     # ngcrack tables is the same command: the same table from the store, the same refusals (exit 2)
-    from ngcrack.cli import main as cli_main
+    from ngcrack.cli.main import main as cli_main
 
     again = tmp_path / "again.npz"
     assert cli_main(["tables"] + args[:-1] + [str(again), "--order", "2"]) == 0
@@ -124,7 +124,7 @@ def test_generate_from_a_sweep_and_the_command(tmp_path, capsys):
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_zone_tables_ship_as_package_data(faces):
     name = f"lambda_zone_stress_{faces.replace('-', '_')}.npz"
-    assert resources.files("ngcrack.data").joinpath(name).is_file()
+    assert resources.files("ngcrack.io.data").joinpath(name).is_file()
     table = zone_table(faces)
     assert table.poisson_ratio == ZONE_POISSON_RATIO and table.faces == faces
     assert table.linear == (faces == "not-immersed")

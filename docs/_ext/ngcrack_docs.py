@@ -358,7 +358,7 @@ def gen_layouts(workdir: Path) -> None:
     nc.sweep(nc.grid(Pe=[10.0]), store=store, discretization=disc, progress=False)
     import sqlite3
 
-    from ngcrack.sweepstore import export_hdf5
+    from ngcrack.io.sweepstore import export_hdf5
 
     with contextlib.closing(sqlite3.connect(f"file:{store}?mode=ro", uri=True)) as conn:
         tables = [[f"`{name}`", ", ".join(f"`{c[1]}` ({c[2] or 'any'})"
@@ -370,7 +370,7 @@ def gen_layouts(workdir: Path) -> None:
     exported = export_hdf5(store, workdir / "sweep-export.h5")
     _write_if_changed(GEN / "layout_store.md.inc", md_table(
         ["path", "kind", "type", "attributes"], _walk_h5(exported))
-        + "\n(Walked from `ngcrack.sweepstore.export_hdf5` of that store, at build time.)\n")
+        + "\n(Walked from `ngcrack.io.sweepstore.export_hdf5` of that store, at build time.)\n")
     table = nc.sweep_table(store)
     cols = list(table.keys()) if hasattr(table, "keys") else list(table.dtype.names)
     _write_if_changed(GEN / "sweep_columns.md.inc", ", ".join(f"`{c}`" for c in cols) + "\n")
@@ -567,10 +567,10 @@ def escape_docstring(app, what, name, obj, options, lines) -> None:
 
 
 def cli_parser():
-    """``ngcrack.cli.build_parser()`` with its help texts made safe for reST, for sphinx-argparse."""
+    """``ngcrack.cli.main.build_parser()`` with its help texts made safe for reST, for sphinx-argparse."""
     import argparse
 
-    from ngcrack.cli import build_parser
+    from ngcrack.cli.main import build_parser
 
     def visit(parser):
         if parser.description:

@@ -32,15 +32,15 @@ import numpy as np
 
 from ..checks import result_flags
 from ..discretization import Discretization
-from ..fem import element_extents, field_snapshot, locate_on_axis
-from ..forms import (IDENTITY, bulk_mechanics, cohesive_traction, diffusion_galerkin, strain,
+from ..fem.sampling import element_extents, field_snapshot, locate_on_axis
+from ..physics.forms import (IDENTITY, bulk_mechanics, cohesive_traction, diffusion_galerkin, strain,
                      supg_stabilisation, supg_tau, zone_diffusion)
-from ..geometry import load_specimen, strip_mesh
-from ..jintegral import j_domains
-from ..materials import PoroelasticLaw
+from ..fem.mesh import load_specimen, strip_mesh
+from ..physics.jintegral import j_domains
+from ..physics.law import PoroelasticLaw
 from ..problems import StripProblem
 from ..result import Profiles, Result
-from ..solver import choose_inverse, solve_steady
+from ..fem.solver import choose_inverse, solve_steady
 
 __all__ = ["solve_strip", "far_field", "traction_separation", "strip_ends", "drained_wake"]
 

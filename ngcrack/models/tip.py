@@ -3,7 +3,7 @@ cohesive zone (Fig. 10).
 
 The upper half disc r <= R around the tip.  Without a zone lengths are in units of
 l_ss = D/adot (so the crack speed is adot = D/l_ss = 1 in the forms of
-:mod:`ngcrack.forms`); with one in units of l_c = G/k (k = 1, adot = l_c/l_ss).
+:mod:`ngcrack.physics.forms`); with one in units of l_c = G/k (k = 1, adot = l_c/l_ss).
 R is ``TipDiscretization.radius`` times max(l_ss, l_c).  Boundary conditions
 (``geometry/tip.toml``):
 
@@ -17,10 +17,10 @@ R is ``TipDiscretization.radius`` times max(l_ss, l_c).  Boundary conditions
 - crack face theta = pi: traction free, mu = 0 (immersed);
 - ligament theta = 0: u2 = 0, sigma12 = 0, zero flux (symmetry); with a cohesive zone
   instead the permeable zone of Section 5, the same ligament terms of (A.1), (A.2) as the
-  strip (:func:`ngcrack.forms.cohesive_traction`, :func:`ngcrack.forms.zone_diffusion`),
+  strip (:func:`ngcrack.physics.forms.cohesive_traction`, :func:`ngcrack.physics.forms.zone_diffusion`),
   solved by Newton from the solution without the zone's (nonlinear) diffusion.  J*/J_e is
   then J*_tip from the tip opening (5.8), and the domain J* with the zone terms
-  (:func:`ngcrack.jintegral.zone_j_terms`) is the independent check.
+  (:func:`ngcrack.physics.jintegral.zone_j_terms`) is the independent check.
 
 Derivation of the two mu (checked by ``tests/test_tip.py`` with
 :meth:`PoroelasticLaw.volumetric` and :meth:`PoroelasticLaw.stress` on the K-field):
@@ -53,15 +53,15 @@ import numpy as np
 
 from ..checks import flag, result_flags
 from ..discretization import Discretization, TipDiscretization
-from ..fem import element_extents, field_snapshot, locate_on_axis
-from ..forms import (IDENTITY, bulk_mechanics, cohesive_traction, diffusion_galerkin, strain,
+from ..fem.sampling import element_extents, field_snapshot, locate_on_axis
+from ..physics.forms import (IDENTITY, bulk_mechanics, cohesive_traction, diffusion_galerkin, strain,
                      supg_stabilisation, supg_tau, zone_diffusion)
-from ..geometry import NonconformingMeshError, disc_mesh, load_specimen
-from ..jintegral import j_domains
-from ..materials import PoroelasticLaw
+from ..fem.mesh import NonconformingMeshError, disc_mesh, load_specimen
+from ..physics.jintegral import j_domains
+from ..physics.law import PoroelasticLaw
 from ..problems import TipProblem
 from ..result import Profiles, Result
-from ..solver import SolveError, choose_inverse, solve_steady
+from ..fem.solver import SolveError, choose_inverse, solve_steady
 
 __all__ = ["solve_tip", "k_field", "undrained_e_tilde", "mesh_rings", "asymptotic_radius", "inner_radius"]
 

@@ -12,8 +12,8 @@ import ngsolve as ngs
 from ngsolve.solvers import Newton
 import numpy as np
 
-from .checks import check_finite
-from .errors import SolveError
+from ..checks import check_finite
+from ..errors import SolveError
 
 __all__ = ["SolveError", "choose_inverse", "solve_linear", "solve_newton", "solve_steady"]
 

@@ -19,7 +19,7 @@ import sys  # noqa: E402
 
 __all__ = ["main", "build_parser"]
 
-from .cli_common import InputError, stdout_to_stderr  # noqa: E402  (InputError: re-exported)
+from .common import InputError, stdout_to_stderr  # noqa: E402  (InputError: re-exported)
 
 PROG = "ngcrack"
 
@@ -76,7 +76,7 @@ def _number(kind):
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog=PROG, description="Steady-state crack growth in poroelastic gels "
                      "(Yu, Landis & Huang, Mech. Mater. 143, 2020) on NGSolve.")
-    from .version import __version__
+    from ..version import __version__
 
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
@@ -118,7 +118,7 @@ def build_parser() -> argparse.ArgumentParser:
                                        "ligament (default: no zone)")
     out = run.add_argument_group("output")
     out.add_argument("--output", "-o", metavar="FILE.h5", default=None,
-                     help="write the full result (HDF5, see ngcrack.store)")
+                     help="write the full result (HDF5, see ngcrack.io.results)")
     out.add_argument("--vtk", metavar="PATH", default=None,
                      help="write the fields to PATH.vtu for ParaView (ngcrack.export_vtk)")
     out.add_argument("--json", action="store_true",
@@ -127,11 +127,11 @@ def build_parser() -> argparse.ArgumentParser:
                      help="no progress messages on stderr (results and warnings still shown)")
     out.add_argument("--no-tip-fields", dest="tip_fields", action="store_false",
                      help="skip the crack-tip fits K_I (opening), T, kappa, mu_tip "
-                          "(ngcrack.tipfields; they cost about 1 %% of a solve)")
+                          "(ngcrack.analysis.tipfields; they cost about 1 %% of a solve)")
     out.add_argument("--error-estimate", dest="error_estimate", action="store_true",
                      help="add the error bar J_error = 3 |J*(richer) - J*|/J_e from one more "
                           "solve at order p + 1 with a deeper tip grading "
-                          "(ngcrack.convergence.estimate_error)")
+                          "(ngcrack.analysis.convergence.estimate_error)")
     _add_sweep_parser(sub)
     _add_convergence_parser(sub, run)
     # after convergence copied run's options: its own --plot draws the study, not the fields
@@ -139,14 +139,14 @@ def build_parser() -> argparse.ArgumentParser:
                      help="draw mu, c and sigma22 near the tip over (log10 r, theta) to FILE "
                           "(ngcrack.plot_tip_fields; any format matplotlib writes, by its suffix)")
     _add_figure_parser(sub)
-    from .tables import DESCRIPTION as _TABLES_DESCRIPTION
-    from .tables import add_arguments as _add_tables_arguments
+    from ..io.tables import DESCRIPTION as _TABLES_DESCRIPTION
+    from ..io.tables import add_arguments as _add_tables_arguments
 
-    tables = sub.add_parser("tables", help="regenerate the shipped Lambda tables (ngcrack.tables)",
+    tables = sub.add_parser("tables", help="regenerate the shipped Lambda tables (ngcrack.io.tables)",
                             description=_TABLES_DESCRIPTION)
     _add_tables_arguments(tables)
-    tables.set_defaults(tables_parser=tables)  # its error() and prog for ngcrack.tables.run
-    from .toughness_cli import add_parsers as _add_toughness_parsers
+    tables.set_defaults(tables_parser=tables)  # its error() and prog for ngcrack.io.tables.run
+    from .toughness import add_parsers as _add_toughness_parsers
 
     _add_toughness_parsers(sub)  # toughness, predict (Section 6.3, physical units)
     return parser
@@ -212,8 +212,8 @@ def _build(args):
                           ("--lc-over-lss", args.lc_over_lss)):
         if value is not None:
             raise InputError(f"{option} applies only to --model tip")
-    from .discretization import Discretization
-    from .problems import StripProblem
+    from ..discretization import Discretization
+    from ..problems import StripProblem
 
     try:
         problem = StripProblem(peclet=args.Pe, poisson_ratio=args.nu, applied_strain=args.strain,
@@ -230,14 +230,14 @@ def _check_solver_and_output(args, disc) -> None:
     """Resolve the solver now, outside any TaskManager (an unavailable pardiso is an input
     error, and the cached availability probe meshes a unit square, which takes about 1 s
     inside NGSolve's TaskManager and 5 ms outside it), and check the output path."""
-    from .solver import choose_inverse
+    from ..fem.solver import choose_inverse
 
     try:
         choose_inverse(disc.inverse)
     except ValueError as exc:
         raise InputError(_option_message(exc)) from None
     if args.output is not None:
-        from .store import check_writable
+        from ..io.results import check_writable
 
         try:
             check_writable(args.output)
@@ -246,7 +246,7 @@ def _check_solver_and_output(args, disc) -> None:
     if getattr(args, "vtk", None) is not None:  # like --output: no folders are created
         from pathlib import Path
 
-        from .store import check_writable
+        from ..io.results import check_writable
 
         stem = Path(args.vtk)
         stem = stem.with_suffix("") if stem.suffix == ".vtu" else stem
@@ -255,7 +255,7 @@ def _check_solver_and_output(args, disc) -> None:
         except ValueError as exc:
             raise InputError(f"--vtk = {args.vtk!r} cannot be written: {exc}") from None
     if getattr(args, "plot", None) is not None:
-        from .store import check_writable
+        from ..io.results import check_writable
 
         try:
             check_writable(args.plot)
@@ -265,8 +265,8 @@ def _check_solver_and_output(args, disc) -> None:
 
 def _build_tip(args):
     """TipProblem and TipDiscretization from the arguments; InputError on bad input."""
-    from .discretization import TipDiscretization
-    from .problems import TipProblem
+    from ..discretization import TipDiscretization
+    from ..problems import TipProblem
 
     for option, value in (("--Pe", args.Pe), ("--lc", args.lc), ("--zone", args.zone),
                           ("--length", args.length), ("--maxh", args.maxh),
@@ -288,7 +288,7 @@ def _build_tip(args):
 
 
 def _tip_text_summary(result, output) -> str:
-    from .limits import closed_form
+    from ..physics.limits import closed_form
 
     p, d = result.problem, result.discretization
     exact = closed_form("KI_tip_model", p.poisson_ratio, p.condition)
@@ -327,8 +327,8 @@ def _tip_zone_text_summary(result, output) -> str:
 
 
 def _text_summary(result, output) -> str:
-    from .limits import closed_form
-    from .materials import PoroelasticLaw
+    from ..physics.limits import closed_form
+    from ..physics.law import PoroelasticLaw
 
     if result.problem.model == "tip":
         return _tip_text_summary(result, output)
@@ -369,14 +369,14 @@ TIP_KEYS = ("KI_norm", "KI_opening_norm", "KI_opening_residual", "T_norm", "T_re
             "KI_norm_error", "KI_opening_norm_error", "T_norm_error", "T_method", "kappa_error",
             "mu_tip_norm_error", "c1_norm", "c1_norm_error", "c1_from_4_8_norm", "T_domains",
             "tip_unresolved")
-"""JSON keys of the crack-tip fits (:meth:`ngcrack.tipfields.TipParameters.summary`)."""
+"""JSON keys of the crack-tip fits (:meth:`ngcrack.analysis.tipfields.TipParameters.summary`)."""
 
 
 def _add_tip_fields(result, log) -> None:
     """Fit the crack-tip parameters into ``result.tipfields`` (strip model only)."""
     if getattr(result.problem, "model", None) != "strip":
         return
-    from .tipfields import tip_fields
+    from ..analysis.tipfields import tip_fields
 
     try:
         result.tipfields = tip_fields(result)
@@ -416,8 +416,8 @@ def _run(args) -> int:
 
     with stdout_to_stderr():
         problem, disc = _build(args)
-        from .api import solve
-        from .solver import SolveError
+        from ..api import solve
+        from ..fem.solver import SolveError
 
         log(f"solving {args.model}, plane {problem.condition}, {problem.faces} faces, "
             f"{f'R = {disc.radius:g} l_ss' if problem.model == 'tip' else f'Pe = {problem.peclet:g}'}, "
@@ -431,7 +431,7 @@ def _run(args) -> int:
             keep = args.output is not None or args.tip_fields or args.vtk is not None or args.plot is not None
             result = solve(problem, disc, keep_solution=keep, snapshot=args.output is not None)
             if args.error_estimate:
-                from .convergence import estimate_error
+                from ..analysis.convergence import estimate_error
 
                 log("error estimate: one more solve at order p + 1 with a deeper tip grading")
                 result.J_error = estimate_error(problem, disc, result)[0]
@@ -444,7 +444,7 @@ def _run(args) -> int:
             ngsolve.ngsglobals.msg_level = msg_level
         output = None
         if args.output is not None:
-            from .store import save_result
+            from ..io.results import save_result
 
             try:
                 output = str(save_result(args.output, result))
@@ -454,7 +454,7 @@ def _run(args) -> int:
                 return 1
             log(f"wrote {output}")
         if args.vtk is not None:
-            from .fieldplots import export_vtk
+            from ..plotting.fields import export_vtk
 
             try:
                 vtk = str(export_vtk(result, args.vtk))
@@ -504,7 +504,7 @@ def _write_plot(result, path) -> str:
     figure is rendered by its own canvas)."""
     import matplotlib.pyplot as plt
 
-    from .fieldplots import plot_tip_fields
+    from ..plotting.fields import plot_tip_fields
 
     fig = plot_tip_fields(result)
     try:
@@ -518,8 +518,8 @@ def _write_plot(result, path) -> str:
 def _add_sweep_parser(sub) -> None:
     import dataclasses
 
-    from .store import PROBLEMS
-    from .sweep import PARAMETERS
+    from ..io.results import PROBLEMS
+    from ..studies.sweep import PARAMETERS
 
     sw = sub.add_parser(
         "sweep", help="solve a grid of problems into a sweep store (resumable)",
@@ -549,7 +549,7 @@ def _add_sweep_parser(sub) -> None:
     _add_discretisation_options(sw)
     out = sw.add_argument_group("execution and output")
     out.add_argument("--store", metavar="FILE.h5", required=True,
-                     help="the sweep store (SQLite, ngcrack.sweepstore; created if missing, resumed if "
+                     help="the sweep store (SQLite, ngcrack.io.sweepstore; created if missing, resumed if "
                           "present; an HDF5 store of before is converted)")
     where = out.add_mutually_exclusive_group()
     where.add_argument("--workers", type=_number(int), default=None, metavar="N",
@@ -568,7 +568,7 @@ def _add_sweep_parser(sub) -> None:
 
 def _sweep_points(args):
     """The problems of the grid the arguments describe; InputError on bad input."""
-    from .sweep import PARAMETERS, grid
+    from ..studies.sweep import PARAMETERS, grid
 
     options = {p.name: p.option for p in PARAMETERS}
     ranges = {p.name: getattr(args, f"sweep_{p.name}") for p in PARAMETERS
@@ -597,11 +597,11 @@ def _sweep_row_text(row) -> str:
 def _sweep(args) -> int:
     import time
 
-    from .discretization import Discretization
-    from .solver import choose_inverse
-    from .store import check_writable
-    from .sweep import SweepInterrupted, sweep
-    from .sweepstore import StoreLockedError, SweepStore
+    from ..discretization import Discretization
+    from ..fem.solver import choose_inverse
+    from ..io.results import check_writable
+    from ..studies.sweep import SweepInterrupted, sweep
+    from ..io.sweepstore import StoreLockedError, SweepStore
 
     def log(message):
         if not args.quiet:
@@ -678,7 +678,7 @@ def _add_convergence_parser(sub, run) -> None:
     stay alike) and those of the study."""
     conv = sub.add_parser(
         "convergence", add_help=False, help="J*/J_e against the element order, tip refinement "
-                                            "or domain size (ngcrack.convergence)",
+                                            "or domain size (ngcrack.analysis.convergence)",
         description="Solve one problem (the options of run) for each element order (--study "
                     "order), tip refinement depth (tip) or strip length / disc radius (length) "
                     "and report ndof, wall time, J*/J_e, the successive differences and the "
@@ -692,14 +692,14 @@ def _add_convergence_parser(sub, run) -> None:
                        help="orders of the order study, a range a:b or a list (default 1:8)")
     study.add_argument("--values", default=None, metavar="LIST",
                        help="values of the tip or length study, a list (tip: a range a:b too; "
-                            "default: ngcrack.convergence.default_values)")
+                            "default: ngcrack.analysis.convergence.default_values)")
     study.add_argument("--csv", metavar="FILE", default=None, help="write the table as CSV")
     study.add_argument("--plot", metavar="FILE.png", default=None,
                        help="plot the error against ndof (matplotlib)")
 
 
 def _convergence_values(args, problem):
-    from .convergence import parse_int_range
+    from ..analysis.convergence import parse_int_range
 
     varied = {"order": ("--order", args.order), "tip": ("--tip-levels", args.tip_levels),
               "length": ("--radius", args.radius) if args.model == "tip" else ("--length", args.length)}
@@ -717,7 +717,7 @@ def _convergence_values(args, problem):
         return None
     if args.study == "tip":
         return parse_int_range(args.values, name="--values", low=0, high=40)
-    from .sweep import parse_values
+    from ..studies.sweep import parse_values
 
     return parse_values(args.values, name="--values")
 
@@ -737,7 +737,7 @@ def _convergence(args) -> int:
             values = _convergence_values(args, problem)
         except ValueError as exc:
             raise InputError(" ".join(str(exc).split())) from None
-        from .convergence import study_discretizations
+        from ..analysis.convergence import study_discretizations
 
         try:  # check every value before the first solve
             study_discretizations(problem, disc, args.study, values or ())
@@ -745,7 +745,7 @@ def _convergence(args) -> int:
             raise InputError(_option_message(exc)) from None
         for option, path in (("--csv", args.csv), ("--plot", args.plot)):
             if path is not None:
-                from .store import check_writable
+                from ..io.results import check_writable
 
                 try:
                     check_writable(path)
@@ -753,8 +753,8 @@ def _convergence(args) -> int:
                     raise InputError(f"{option} = {path!r} cannot be written: {exc}") from None
         import ngsolve
 
-        from .convergence import convergence
-        from .solver import SolveError
+        from ..analysis.convergence import convergence
+        from ..fem.solver import SolveError
 
         msg_level = ngsolve.ngsglobals.msg_level
         if args.quiet:
@@ -811,12 +811,12 @@ def _convergence(args) -> int:
 
 # -- ngcrack figure --------------------------------------------------------------------
 def _add_figure_parser(sub) -> None:
-    from .figures import DESCRIPTIONS
+    from ..plotting.figures import DESCRIPTIONS
 
     fg = sub.add_parser(
         "figure", help="draw a figure of the paper (Figs. 3-17) from a sweep store",
         description="Draw Fig. N of Yu, Landis & Huang (2020) as PNG and PDF, with its points as "
-                    "figNN.json, solving the points the sweep store lacks (ngcrack.figures).  A "
+                    "figNN.json, solving the points the sweep store lacks (ngcrack.plotting.figures).  A "
                     "progress bar on stderr follows each figure's solves in a terminal; otherwise "
                     "one line per figure.",
         # one indent for every line (the numbers padded on the right), so that the list is also
@@ -840,7 +840,7 @@ def _add_figure_parser(sub) -> None:
 def _figure(args) -> int:
     import time
 
-    from .figures import FIGURES, make_all
+    from ..plotting.figures import FIGURES, make_all
 
     if args.all == (args.number is not None):
         raise InputError("give a figure number N or --all (not both)")
@@ -855,7 +855,7 @@ def _figure(args) -> int:
             print(f"{PROG}: {message}", file=sys.stderr, flush=True)
 
     if os.path.exists(store) or os.path.exists(store + ".journal"):
-        from .sweepstore import read_records
+        from ..io.sweepstore import read_records
 
         try:  # a store that is not one (truncated, foreign, newer) is bad input, before any solve
             read_records(store)
@@ -864,7 +864,7 @@ def _figure(args) -> int:
     t0 = time.perf_counter()
     with stdout_to_stderr():
         numbers = list(FIGURES) if args.all else [args.number]
-        from .sweepstore import StoreLockedError
+        from ..io.sweepstore import StoreLockedError
 
         try:
             out = make_all(store=store, outdir=args.outdir, workers=args.workers, quick=args.quick,
@@ -887,7 +887,7 @@ def _on_sigterm(signum, frame):
 
     _TERMINATED.append(signum)
     if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:  # started with SIGINT ignored (&, nohup)
-        raise KeyboardInterrupt  # commits are safe against it (ngcrack.sweepstore.sigint_deferred)
+        raise KeyboardInterrupt  # commits are safe against it (ngcrack.io.sweepstore.sigint_deferred)
     signal.raise_signal(signal.SIGINT)  # through the Ctrl-C path (deferred inside a commit)
 
 
@@ -921,11 +921,11 @@ def _main(argv) -> int:
         if args.command == "convergence":
             return _convergence(args)
         if args.command == "tables":
-            from .tables import run as _run_tables
+            from ..io.tables import run as _run_tables
 
             return _run_tables(args, args.tables_parser)
         if args.command in ("toughness", "predict"):
-            from .toughness_cli import run as _run_toughness
+            from .toughness import run as _run_toughness
 
             return _run_toughness(args)
         raise InputError(f"unknown command {args.command!r}")

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import ngsolve as ngs
 
-from .materials import PoroelasticLaw
+from .law import PoroelasticLaw
 
 __all__ = ["strain", "strain_gradient_x1", "bulk_mechanics", "diffusion_galerkin", "cohesive_traction", "zone_diffusion",
            "supg_tau", "supg_stabilisation"]

@@ -10,7 +10,7 @@
 
 The fields are evaluated from the high-order solution (``result.solution``, kept by
 :func:`ngcrack.solve`; a result read from a file is rebuilt with
-:func:`ngcrack.store.restore_solution`), normalised as
+:func:`ngcrack.io.results.restore_solution`), normalised as
 :data:`ngcrack.result.FIELD_NORMALISATION` says: mu/(Omega G eps_inf),
 Omega (c - c0)/eps_inf (2.9), sigma_ab/(G eps_inf) (2.10) for the strip (by K_e for the
 crack-tip model, :data:`ngcrack.result.TIP_FIELD_NORMALISATION`).
@@ -20,7 +20,7 @@ upper half plane 0 <= theta <= pi (the fields of mode I are symmetric about the 
 line) drawn over (log10 r, theta), so that the singular and boundary-layer structure
 at r << h and the far field at r ~ h are seen at once.  The J* domains are drawn as the
 support circles r = r1 of the weights q = (1 - r^2/r1^2)^4 of the domain integral (3.6)
-(:mod:`ngcrack.jintegral`; radii ``result.jintegral_radii``).
+(:mod:`ngcrack.physics.jintegral`; radii ``result.jintegral_radii``).
 """
 
 from __future__ import annotations
@@ -61,7 +61,7 @@ def _solution(result) -> dict:
     if isinstance(sol, dict) and sol.get("gfu") is not None and sol.get("mesh") is not None:
         return sol
     if result.fields is not None and result.fields.mesh_vol:
-        from .store import restore_solution
+        from ..io.results import restore_solution
 
         result.solution = restore_solution(result)
         return result.solution
@@ -70,13 +70,13 @@ def _solution(result) -> dict:
 
 
 def _scale(result) -> float:
-    from .store import field_scale
+    from ..io.results import field_scale
 
     return field_scale(result.problem)
 
 
 def _cfs(sol) -> dict:
-    from .tipfields import field_functions
+    from ..analysis.tipfields import field_functions
 
     return field_functions(sol)
 
@@ -96,7 +96,7 @@ def _default_r_min(result) -> float:
 
 
 def _evaluate(result, names, x, y) -> dict:
-    from .tipfields import locate_points
+    from ..analysis.tipfields import locate_points
 
     sol = _solution(result)
     cfs = _cfs(sol)
@@ -274,7 +274,7 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     """
     import ngsolve as ngs
 
-    from .jintegral import j_integrand, weight
+    from ..physics.jintegral import j_integrand, weight
 
     sol = _solution(result)
     cfs = _cfs(sol)

@@ -2,17 +2,17 @@
 
 ::
 
-    from ngcrack import figures
+    from ngcrack.plotting import figures
     figures.make_figure(6, store="figures/figures.h5", outdir="figures", workers=2)
     figures.make_all(store="figures/figures.h5", outdir="figures", workers=2)
 
 or ``ngcrack figure 6`` / ``ngcrack figure --all`` on the command line.
 
 Every ``figure_N(ctx)`` returns a matplotlib ``Figure``.  The J*/J_e, K_I/K_e and
-delta_f data come from the sweep store (:func:`ngcrack.sweep`: points the store
+delta_f data come from the sweep store (:func:`ngcrack.studies.sweep`: points the store
 already holds are not solved again); the profiles along x2 = 0 of Figs. 4, 5, 8, 11
 and 16 are the profiles the store keeps with each point.  The two figures that need
-the live solution (Fig. 3: the crack-tip fits of :mod:`ngcrack.tipfields`; Fig. 7:
+the live solution (Fig. 3: the crack-tip fits of :mod:`ngcrack.analysis.tipfields`; Fig. 7:
 the angular fields) solve their few cases directly and keep each as a result file
 ``STORE.cache/KEY.h5`` (KEY: the point key of the store), so a second run reads them.
 
@@ -51,10 +51,10 @@ from pathlib import Path
 
 import numpy as np
 
-import ngcrack.asymptotics as asy
-from .discretization import Discretization, TipDiscretization
-from .limits import closed_form
-from .problems import StripProblem, TipProblem
+import ngcrack.physics.asymptotics as asy
+from ..discretization import Discretization, TipDiscretization
+from ..physics.limits import closed_form
+from ..problems import StripProblem, TipProblem
 
 __all__ = ["FIGURES", "DESCRIPTIONS", "FigureContext", "Series", "make_figure", "make_all",
            "innermost_element", "place_legends", "legend_overlaps"] + \
@@ -118,7 +118,7 @@ class _CountingExecutor(cf.Executor):
     ``ctx.solved`` and advances the figure's progress bar as each finishes."""
 
     def __init__(self, inner, ctx):
-        from .sweep import InlineExecutor
+        from ..studies.sweep import InlineExecutor
 
         self._inner = inner if inner is not None else InlineExecutor()
         self._ctx = ctx
@@ -176,7 +176,7 @@ class FigureContext:
         if self.workers is None or self.workers <= 1:
             return None
         if self._executor is None:
-            from .sweep import process_pool
+            from ..studies.sweep import process_pool
 
             self._executor = process_pool(self.workers)
         return self._executor
@@ -228,11 +228,11 @@ class FigureContext:
 
 # -- data ---------------------------------------------------------------------------------
 def _points(ctx, points, *, results=False) -> list[dict]:
-    """Rows (:func:`ngcrack.sweep.record_row`) of ``points``, in their order, solving those
+    """Rows (:func:`ngcrack.studies.sweep.record_row`) of ``points``, in their order, solving those
     the store lacks (or holds as failed); with ``results`` each row has its ``"result"``
     (profiles)."""
-    from .sweep import load_sweep, sweep
-    from .sweepstore import point_key, read_records
+    from ..studies.sweep import load_sweep, sweep
+    from ..io.sweepstore import point_key, read_records
 
     if not points:
         return []
@@ -306,8 +306,8 @@ def _solve_live(problem, disc, radii=()):
     """Worker task: solve, fit the crack-tip parameters (and the angular fields at ``radii``)."""
     import ngsolve
 
-    from .api import solve
-    from .tipfields import tip_fields
+    from ..api import solve
+    from ..analysis.tipfields import tip_fields
 
     ngsolve.ngsglobals.msg_level = 0
     result = solve(problem, disc, keep_solution=True, snapshot=False)
@@ -317,8 +317,8 @@ def _solve_live(problem, disc, radii=()):
 
 def _live_results(ctx, problems, *, radii=()) -> list:
     """Results with ``tipfields`` of ``problems``, from ``ctx.cache`` or solved (and cached)."""
-    from .store import load_result, save_result
-    from .sweepstore import point_key
+    from ..io.results import load_result, save_result
+    from ..io.sweepstore import point_key
 
     disc = ctx.strip_disc()
     ctx.cache.mkdir(parents=True, exist_ok=True)
@@ -337,7 +337,7 @@ def _live_results(ctx, problems, *, radii=()) -> list:
 
 
 def _pe_range(ctx, start, stop, per_decade):
-    from .sweep import log_range
+    from ..studies.sweep import log_range
 
     if ctx.quick:  # two points, where the solves are cheap
         return [max(start, 1.0), min(stop, 1e4)]
@@ -926,7 +926,7 @@ def figure_15(ctx):
 
 def figure_16(ctx):
     """Opening, traction, mu in the zone and the traction-separation curves at Gamma_ss = 1e-4 G h."""
-    from .api import traction_separation
+    from ..api import traction_separation
 
     data = _toughness_strains(ctx)
     wanted = ctx.pick([1e2, 1e6], [1e2, 1e4, 1e6])

@@ -13,7 +13,7 @@ Two relations are derived here rather than read off the (scrambled) PDF text:
   and mu = mu_tip; the constitutive law then gives a uniform strain, hence
   Omega c1 = (1-2nu)/(2G(1+nu)) (T + 3 mu_tip/Omega) in plane stress (from (2.9),
   (2.10)) and Omega c1 = (1-2nu)/(2G) (T + 2 mu_tip/Omega) in plane strain.
-  :func:`ngcrack.tipfields` checks it against the solution.
+  :func:`ngcrack.analysis.tipfields` checks it against the solution.
 - (6.1): far from the tip (r >> l_ss) the gel is undrained, c = c0, so
   mu = -2 G Omega (eps11 + eps22) (from (2.9)) in plane stress with the
   incompressible (nu = 1/2) K-field, giving -(2/3) Omega K_e cos(theta/2)/sqrt(2 pi r);
@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from .problems import CONDITIONS, check_choice
+from ..problems import CONDITIONS, check_choice
 
 __all__ = ["f11", "f22", "f12", "angular_functions", "e_tilde", "h1", "h2",
            "stress_field", "opening", "concentration_constant", "concentration",
@@ -203,7 +203,7 @@ def point_force_field(x, y, *, lam: float, e_tilde: float, force: float = 1.0) -
     traction free on both crack faces theta = +-pi.  In Cartesian components sigma11 =
     A x1^3/r^4, sigma22 = A x1 x2^2/r^4, sigma12 = A x1^2 x2/r^4; the strains follow from the
     in-plane law sigma = 2 G eps + lam tr(eps) I (G = 1, ``lam`` of
-    :meth:`ngcrack.materials.PoroelasticLaw.stress_coefficients`), and the rotation from the
+    :meth:`ngcrack.physics.law.PoroelasticLaw.stress_coefficients`), and the rotation from the
     displacements u_r = (A/E)[cos(theta) ln r + (1-nu)/2 theta sin(theta)], u_theta =
     -(A/E)[nu sin(theta) + sin(theta) ln r + (1-nu)/2 (sin(theta) - theta cos(theta))]
     (E, nu plane stress; E' = E~, nu/(1-nu) plane strain): omega = (u2,1 - u1,2)/2 =

@@ -40,8 +40,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .limits import fast_limit, slow_limit
-from .problems import CONDITIONS, FACES, check_choice
+from ..physics.limits import fast_limit, slow_limit
+from ..problems import CONDITIONS, FACES, check_choice
 
 __all__ = ["LambdaTable", "lambda_table", "Lambda", "generate", "ACCURACY", "PE_GRID", "NU_GRID",
            "ZoneTable", "zone_table", "generate_zone", "ZONE_GRIDS", "ZONE_ACCURACY",
@@ -65,7 +65,7 @@ largest 1.2e-4 (immersed, nu = 0.2414, Pe = 4.2, at the peak of Lambda), median 
 The solves themselves agree with converged values to about 1e-5 (J* path dependence at
 most 3.4e-6 in plane stress, 5.2e-6 in plane strain)."""
 
-DATA_PACKAGE = "ngcrack.data"
+DATA_PACKAGE = "ngcrack.io.data"
 
 
 class LambdaTable:
@@ -174,7 +174,7 @@ def lambda_table(condition: str = "stress") -> LambdaTable:
 
 
 def _load_shipped(name: str, load, *, what: str, options: str):
-    """Load the data file ``name`` of ngcrack.data with ``load``; ``FileNotFoundError``
+    """Load the data file ``name`` of ngcrack.io.data with ``load``; ``FileNotFoundError``
     saying how to generate it when it does not ship."""
     ref = resources.files(DATA_PACKAGE).joinpath(name)
     if not ref.is_file():
@@ -195,10 +195,10 @@ def generate(*, condition: str, store, pe=PE_GRID, nu=NU_GRID, workers: int = 2,
     """Sweep the strip over ``pe`` x ``nu`` x both face cases into ``store`` and return the
     table (resumable: the store keeps finished points).  ``workers=None`` solves nothing and
     builds the table from the points the store holds (all of ``pe`` x ``nu`` must be there)."""
-    from .version import __version__
-    from .discretization import Discretization
+    from ..version import __version__
+    from ..discretization import Discretization
     from .provenance import provenance
-    from .sweep import grid, parse_values, sweep
+    from ..studies.sweep import grid, parse_values, sweep
 
     disc = discretization or Discretization()
     pes = parse_values(pe, name="Pe") if isinstance(pe, str) else [float(v) for v in pe]
@@ -210,7 +210,7 @@ def generate(*, condition: str, store, pe=PE_GRID, nu=NU_GRID, workers: int = 2,
         for n in sorted(nus, key=lambda v: (v != 0.2414, -abs(v - 0.2414))):
             points = grid(faces="both", condition=condition, nu=[n], Pe=pes)
             sweep(points, store=store, discretization=disc, workers=workers, progress=progress)
-    from .sweep import load_sweep
+    from ..studies.sweep import load_sweep
 
     for r in load_sweep(store):
         if r["status"] == "ok" and r["condition"] == condition and r.get("lc") is None \
@@ -269,7 +269,7 @@ order, see the README) and 3.5e-7 (not immersed)."""
 
 ZONE_SLOPE_ACCURACY = {"immersed": 5e-3, "not-immersed": 5e-5}
 """Absolute accuracy of d ln Lambda/d ln Pe from the zone tables (central difference over
-+-0.1 in ln Pe, as :func:`ngcrack.toughness.predict` takes it), measured against direct
++-0.1 in ln Pe, as :func:`ngcrack.studies.toughness.predict` takes it), measured against direct
 solves by ``benchmarks/zone_table.py``; below it ``predict`` calls a state neutral."""
 
 ZONE_METHOD = "cubic"
@@ -423,10 +423,10 @@ def generate_zone(*, faces: str, condition: str = "stress", store, grid_spec: di
     """Sweep the strip with the default cohesive zone of ``faces`` over ``grid_spec``
     (default :data:`ZONE_GRIDS`) into ``store`` and return the zone table (resumable;
     ``workers=None`` solves nothing and builds the table from the store)."""
-    from .version import __version__
-    from .discretization import Discretization
+    from ..version import __version__
+    from ..discretization import Discretization
     from .provenance import provenance
-    from .sweep import grid, load_sweep, parse_values, sweep
+    from ..studies.sweep import grid, load_sweep, parse_values, sweep
 
     check_choice("faces", faces, FACES)
     spec = dict(grid_spec or ZONE_GRIDS[faces])
@@ -466,14 +466,14 @@ DESCRIPTION = ("Generate the shipped Lambda tables: Lambda(Pe, nu) without a zon
 
 
 def main(argv=None) -> int:
-    """``python -m ngcrack.tables`` (the same as ``ngcrack tables``)."""
-    parser = argparse.ArgumentParser(prog="python -m ngcrack.tables", description=DESCRIPTION)
+    """``python -m ngcrack.io.tables`` (the same as ``ngcrack tables``)."""
+    parser = argparse.ArgumentParser(prog="python -m ngcrack.io.tables", description=DESCRIPTION)
     add_arguments(parser)
     return run(parser.parse_args(argv), parser)
 
 
 def add_arguments(parser) -> None:
-    """The options of ``ngcrack tables`` (and ``python -m ngcrack.tables``)."""
+    """The options of ``ngcrack tables`` (and ``python -m ngcrack.io.tables``)."""
     parser.add_argument("--condition", choices=CONDITIONS, default="stress")
     parser.add_argument("--zone", choices=FACES, default=None,
                         help="the zone table of these faces (immersed: permeable zone over Pe, l_c/h, "
@@ -509,7 +509,7 @@ def run(args, parser) -> int:
 
 
 def _generate_from_args(parser, args, workers, data):
-    from .discretization import Discretization
+    from ..discretization import Discretization
 
     disc = Discretization() if args.order is None else Discretization(order=args.order)
     if args.zone is None:

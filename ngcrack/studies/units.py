@@ -37,7 +37,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from .problems import CONDITIONS, check_choice, check_range
+from ..problems import CONDITIONS, check_choice, check_range
 
 __all__ = ["UNITS", "parse_quantity", "Material", "Specimen", "load_material"]
 

@@ -1,6 +1,6 @@
 """A point of a sweep as a store keeps it: :class:`PointRecord`, its key and provenance, and
 its encodings (a row of the SQLite store, a group of the HDF5 layout, a journal line of the
-stores of before).  The store itself is :mod:`ngcrack.sweepstore`."""
+stores of before).  The store itself is :mod:`ngcrack.io.sweepstore`."""
 
 from __future__ import annotations
 
@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .provenance import provenance
-from .result import Profiles, Result
-from .store import (DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group,
+from ..result import Profiles, Result
+from .results import (DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group,
                     write_result_group)
 
 __all__ = ["FORMAT", "STATUSES", "PointRecord", "RowDecoder", "discretization_class",
@@ -44,7 +44,7 @@ def point_key(problem, discretization) -> str:
 
 def point_provenance() -> dict[str, str]:
     """Provenance of a point, taken in the process that solves it: that of a result
-    file (:func:`ngcrack.provenance.provenance`) and the host name."""
+    file (:func:`ngcrack.io.provenance.provenance`) and the host name."""
     return {**provenance(), "host": socket.gethostname()}
 
 
@@ -70,7 +70,7 @@ class PointRecord:
 
 def discretization_class(model: str):
     """The discretisation dataclass of a model (``Discretization`` for the strip,
-    ``TipDiscretization`` for the crack-tip model), from :data:`ngcrack.store.DISCRETIZATIONS`."""
+    ``TipDiscretization`` for the crack-tip model), from :data:`ngcrack.io.results.DISCRETIZATIONS`."""
     if model not in DISCRETIZATIONS:
         raise ValueError(f"unknown model {model!r}")
     return DISCRETIZATIONS[model]
@@ -91,7 +91,7 @@ _PROFILES = tuple(f.name for f in dataclasses.fields(Profiles))
 
 
 def record_to_row(rec: PointRecord, committed: str) -> tuple:
-    """The row of ``rec`` in the columns of the SQLite store (:mod:`ngcrack.sweepstore`)."""
+    """The row of ``rec`` in the columns of the SQLite store (:mod:`ngcrack.io.sweepstore`)."""
     result = blob = None
     if rec.result is not None:
         r = rec.result
@@ -183,7 +183,7 @@ def record_from_journal_line(line: bytes) -> PointRecord:
 
 
 def write_hdf5_record(group, rec: PointRecord) -> None:
-    """``rec`` into the h5py group ``/points/KEY`` of the HDF5 layout (:mod:`ngcrack.sweepstore`)."""
+    """``rec`` into the h5py group ``/points/KEY`` of the HDF5 layout (:mod:`ngcrack.io.sweepstore`)."""
     if rec.result is not None:
         write_result_group(group, rec.result, provenance_attrs=rec.provenance)
     else:

@@ -6,8 +6,8 @@ from __future__ import annotations
 import ngsolve as ngs
 import numpy as np
 
-from .forms import IDENTITY, strain
-from .result import FieldSnapshot
+from ..physics.forms import IDENTITY, strain
+from ..result import FieldSnapshot
 
 __all__ = ["element_extents", "locate_on_axis", "field_snapshot"]
 

@@ -18,7 +18,7 @@ import ngsolve as ngs
 import numpy as np
 
 from .forms import IDENTITY, strain
-from .materials import PoroelasticLaw
+from .law import PoroelasticLaw
 
 __all__ = ["weight", "j_integrand", "j_domain", "j_domains", "zone_j_terms"]
 

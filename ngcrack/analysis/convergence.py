@@ -52,7 +52,7 @@ def _field(problem, study: str) -> str:
 
 
 def _base_discretization(problem, discretization):
-    from .discretization import Discretization, TipDiscretization
+    from ..discretization import Discretization, TipDiscretization
 
     if discretization is not None:
         return discretization
@@ -175,11 +175,11 @@ class ConvergenceTable:
 
     def to_hdf5(self, path) -> Path:
         """One group ``/convergence`` with a dataset per column, the problem and base
-        discretisation as JSON attributes (written atomically: :func:`ngcrack.store.hdf5_written_atomically`)."""
+        discretisation as JSON attributes (written atomically: :func:`ngcrack.io.results.hdf5_written_atomically`)."""
         import json
 
-        from .store import hdf5_written_atomically
-        from .version import __version__
+        from ..io.results import hdf5_written_atomically
+        from ..version import __version__
 
         path = Path(path)
         with hdf5_written_atomically(path) as h5:
@@ -253,7 +253,7 @@ def _py(v):
 
 
 def _solve(problem, disc):
-    from .api import solve
+    from ..api import solve
 
     t0 = time.perf_counter()
     result = solve(problem, disc, keep_solution=False, snapshot=False)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .problems import CONDITIONS, check_choice, check_range
+from ..problems import CONDITIONS, check_choice, check_range
 
 __all__ = ["PoroelasticLaw"]
 

@@ -12,7 +12,7 @@ Points run in the calling thread (default), in a local process pool
 (``workers=N``) or on a dask.distributed cluster (``scheduler="ADDRESS"``), or
 through any ``Executor`` you pass.  Workers return a picklable :class:`Result`
 (no live solution, no field snapshot) or a failure record; the calling process is
-the only one that writes the store (:mod:`ngcrack.sweepstore`), one point at a
+the only one that writes the store (:mod:`ngcrack.io.sweepstore`), one point at a
 time as each finishes.  Points already in the store with the same problem and
 discretisation are skipped, so a killed or interrupted sweep is resumed by
 running it again.
@@ -37,9 +37,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .discretization import Discretization
-from .store import PROBLEMS
-from .sweepstore import (PointRecord, SweepStore, discretization_class, point_key, point_provenance,
+from ..discretization import Discretization
+from ..io.results import PROBLEMS
+from ..io.sweepstore import (PointRecord, SweepStore, discretization_class, point_key, point_provenance,
                          read_records, sigint_deferred)
 
 __all__ = ["PARAMETERS", "TABLE_AXES", "SweepParameter", "SweepReport", "SweepInterrupted",
@@ -200,7 +200,7 @@ def grid(model: str = "strip", *, faces="immersed", condition="stress", **ranges
             if param is not None and param.per_lss:
                 if "peclet" not in kwargs:
                     raise ValueError(f"{name} needs Pe (l_ss = h/Pe)")
-                from .validation import check, check_range
+                from ..validation import check, check_range
 
                 check("peclet", kwargs["peclet"])  # before dividing by it (Pe = 0: no traceback)
                 check_range(name, value, low=0, low_open=True)
@@ -358,11 +358,11 @@ def solve_point(problem, discretization, threads: int | None = None, error_estim
     ``Exception`` of the solve becomes a failure record (a point must not stop a
     sweep); ``threads`` sets NGSolve's thread count first (dask tasks).
     ``error_estimate`` adds ``result.J_error`` from one more solve at order p + 1 with a
-    deeper tip grading (:func:`ngcrack.convergence.estimate_error`).
+    deeper tip grading (:func:`ngcrack.analysis.convergence.estimate_error`).
     """
     import ngsolve
 
-    from .api import solve
+    from ..api import solve
 
     if threads is not None:
         ngsolve.SetNumThreads(threads)
@@ -372,7 +372,7 @@ def solve_point(problem, discretization, threads: int | None = None, error_estim
         outcome = {"status": "ok",
                    "result": solve(problem, discretization, keep_solution=False, snapshot=False)}
         if error_estimate:
-            from .convergence import estimate_error
+            from ..analysis.convergence import estimate_error
 
             outcome["result"].J_error = estimate_error(problem, discretization, outcome["result"])[0]
     except Exception as exc:
@@ -444,8 +444,8 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         Problem instances (:class:`ngcrack.StripProblem`, ...), e.g. from :func:`grid`.
         Repeated points are solved once.
     store
-        Path of the sweep store ``FILE.h5`` (see :mod:`ngcrack.sweepstore`), or an
-        open :class:`~ngcrack.sweepstore.SweepStore` (left open).
+        Path of the sweep store ``FILE.h5`` (see :mod:`ngcrack.io.sweepstore`), or an
+        open :class:`~ngcrack.io.sweepstore.SweepStore` (left open).
     executor
         Any ``concurrent.futures.Executor`` (left running).  Default: the points run
         one after the other in the calling thread, or in the pool/cluster below.
@@ -463,11 +463,11 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         Solve again points stored as failed (the default); finished points never are.
     consolidate_every
         Seconds between checkpoints of the store's write-ahead log into its database
-        file (:class:`~ngcrack.sweepstore.SweepStore`); each point is durable when
+        file (:class:`~ngcrack.io.sweepstore.SweepStore`); each point is durable when
         committed, whatever this is.
     error_estimate
         Give each solved point the error bar ``J_error`` (one more solve at order p + 1
-        with a deeper tip grading, :func:`ngcrack.convergence.estimate_error`; about 2.5x
+        with a deeper tip grading, :func:`ngcrack.analysis.convergence.estimate_error`; about 2.5x
         the cost).  Points
         already in the store are not solved again and keep what they have.
 
@@ -481,7 +481,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
     """
     if discretization is not None and not hasattr(discretization, "to_dict"):
         raise TypeError(f"discretization must be a Discretization, got {type(discretization).__name__}")
-    from .validation import check, check_bool
+    from ..validation import check, check_bool
 
     for name, value in (("retry_failed", retry_failed), ("error_estimate", error_estimate)):
         check_bool(name, value)
@@ -705,7 +705,7 @@ def sweep_table(source, *, sort: bool = True) -> dict[str, np.ndarray]:
     ascending, so a curve drawn from the table does not zigzag.  ``sort=False`` keeps the
     order of the store (commit order) or of the list.
     """
-    from .validation import check_bool
+    from ..validation import check_bool
 
     check_bool("sort", sort)
     if isinstance(source, (str, os.PathLike)):

@@ -55,7 +55,7 @@ def git_commit() -> tuple[str, str]:
 
 def provenance() -> dict[str, str]:
     """Provenance attributes written at the root of every result file."""
-    from .version import __version__
+    from ..version import __version__
 
     commit, dirty = git_commit()
     return {

@@ -37,7 +37,7 @@ before (``format_version = 1``), readable with h5py::
     /points           one group per point, named by its key, in commit order
     /points/KEY       attributes key, status, computations, error (failed points),
                       problem and discretization (JSON), provenance (JSON); an "ok"
-                      point also holds the layout of a result file (:mod:`ngcrack.store`)
+                      point also holds the layout of a result file (:mod:`ngcrack.io.results`)
                       without /fields.
 
 Such a file, and a store of before (HDF5 with its ``FILE.h5.journal``), is read by
@@ -46,7 +46,7 @@ beside it, checked, then renamed over it; the old journal is removed afterwards)
 
 Points are keyed by :func:`point_key`: a hash of the problem and discretisation
 parameters (the ngcrack version is provenance, not part of the key).  A point and its
-encodings (row, HDF5 group, journal line) are in :mod:`ngcrack.sweeprecord`.
+encodings (row, HDF5 group, journal line) are in :mod:`ngcrack.io.sweeprecord`.
 """
 
 from __future__ import annotations
@@ -66,7 +66,7 @@ import time
 import urllib.parse
 from pathlib import Path
 
-from .store import hdf5_written_atomically, new_file_mode, open_checked
+from .results import hdf5_written_atomically, new_file_mode, open_checked
 from .sweeprecord import (FORMAT, STATUSES, PointRecord, RowDecoder, discretization_class,
                           point_key, point_provenance, read_hdf5_record, record_from_journal_line,
                           record_to_row, write_hdf5_record)
@@ -259,7 +259,7 @@ def read_records(path, *, profiles: bool = True) -> dict[str, PointRecord]:
     the store does not exist and ``ValueError`` naming the file for a file that is not
     an ngcrack sweep store.
     """
-    from .validation import check_path
+    from ..validation import check_path
 
     check_path("path", path)
     return {rec.key: rec for rec in _iter_records(Path(path), profiles=profiles)}
@@ -270,7 +270,7 @@ def export_hdf5(path, target) -> Path:
     docstring (``format_version = 1``, readable with h5py and by :func:`read_records`),
     atomically; returns ``target``.  May run while a sweep writes the store."""
 
-    from .validation import check_path
+    from ..validation import check_path
 
     check_path("path", path)
     check_path("target", target)
@@ -360,7 +360,7 @@ class SweepStore:
     """
 
     def __init__(self, path, *, consolidate_every: float = 30.0):
-        from .validation import check, check_path
+        from ..validation import check, check_path
 
         check_path("path", path)
         check("consolidate_every", consolidate_every)

@@ -2,11 +2,11 @@
 
 Everything here reads the live high-order solution (``result.solution``, kept by
 ``ngcrack.solve(..., keep_solution=True)`` or rebuilt by
-:func:`ngcrack.store.restore_solution`) and reports in the paper's normalisation:
+:func:`ngcrack.io.results.restore_solution`) and reports in the paper's normalisation:
 stress / (G eps_inf), mu / (Omega G eps_inf), Omega (c - c0) / eps_inf,
 K / (G eps_inf sqrt(h)), lengths / h.
 
-The fits (Section 4 of the paper, formulas in :mod:`ngcrack.asymptotics`):
+The fits (Section 4 of the paper, formulas in :mod:`ngcrack.physics.asymptotics`):
 
 - K_I from J* by (4.9) (``result.KI_over_Ke``), and independently by a least-squares
   fit of the upper-face displacement u2(r, pi) = A r^(1/2) + B r^(3/2): (4.5) and its
@@ -41,7 +41,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-import ngcrack.asymptotics as asy
+import ngcrack.physics.asymptotics as asy
 
 __all__ = ["Fit", "TipParameters", "TIP_FITS", "MESH_CLEARANCE", "ASYMPTOTIC_LIMIT", "UNRESOLVED_ABOVE",
            "innermost_element_size", "fit_windows", "error_bar", "add_tip_flags", "t_interaction",
@@ -223,12 +223,12 @@ def _live(result):
     sol = result.solution
     if not isinstance(sol, dict) or sol.get("gfu") is None or sol.get("mesh") is None:
         raise ValueError("the result carries no live solution: solve with keep_solution=True "
-                         "or rebuild it with ngcrack.store.restore_solution")
+                         "or rebuild it with ngcrack.io.results.restore_solution")
     return sol
 
 
 def field_functions(sol):
-    from .forms import IDENTITY, strain
+    from ..physics.forms import IDENTITY, strain
 
     u1, u2, mu = sol["gfu"].components
     law = sol["law"]
@@ -422,7 +422,7 @@ def fit_t_stress(result, annulus, *, n: int = 40, angles=T_ANGLES, zone: bool | 
 
 def t_interaction(result, radii) -> np.ndarray:
     """T/(G eps_inf) from the interaction integral of the solution with the point-force
-    field of :func:`ngcrack.asymptotics.point_force_field` (Kfouri), over the domains of
+    field of :func:`ngcrack.physics.asymptotics.point_force_field` (Kfouri), over the domains of
     the J* weights q = (1 - r^2/r1^2)^4 of radii ``radii`` / h (one value per radius).
 
     The law sigma = C eps - beta mu I is the drained elastic one with mu in the role of a
@@ -439,8 +439,8 @@ def t_interaction(result, radii) -> np.ndarray:
     """
     import ngsolve as ngs
 
-    from .forms import IDENTITY, strain
-    from .jintegral import weight
+    from ..physics.forms import IDENTITY, strain
+    from ..physics.jintegral import weight
 
     sol = _live(result)
     law, mesh = sol["law"], sol["mesh"]
@@ -649,7 +649,7 @@ def fit_tip_parameters(result, *, cohesive_length: float | None = None,
     counts as resolved).  ``cohesive_length`` defaults to the problem's (``None`` without a
     zone).
     """
-    from .materials import PoroelasticLaw
+    from ..physics.law import PoroelasticLaw
 
     p = result.problem
     if cohesive_length is None:
@@ -772,7 +772,7 @@ def tip_fields(result, *, radii=(), axis_x1=None, cohesive_length: float | None 
 
 def add_tip_flags(result, tip: TipParameters) -> None:
     """Replace the ``*_unresolved`` flags of ``result.flags`` by those of ``tip``."""
-    from .checks import TIP_FLAGS, flag, flag_code
+    from ..checks import TIP_FLAGS, flag, flag_code
 
     kept = [f for f in result.flags if flag_code(f) not in TIP_FLAGS.values()]
     for name in tip.unresolved():

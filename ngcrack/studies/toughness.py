@@ -9,14 +9,14 @@ means J* = Gamma_ss, the intrinsic toughness, so (6.6)
     Gamma_ss(adot) = J_e Lambda(Pe, nu),   Pe = adot h / D,
 
 with Lambda = J*/J_e of the strip without a cohesive zone, read from the shipped tables
-(:mod:`ngcrack.tables`).  With a cohesive zone (Section 5) Lambda also depends on
+(:mod:`ngcrack.io.tables`).  With a cohesive zone (Section 5) Lambda also depends on
 eps_inf and l_c/h (5.12); a measured crack-tip opening delta_f fixes l_c/h through
 (6.7), delta_f = 2 h eps_inf g(Pe, eps_inf, l_c/h, nu), i.e. delta_f/(h eps_inf) = 2 g =
 ``Result.delta_tip_norm`` (``Result.g`` is g itself), and then (6.8) Gamma_ss = k delta_f^2/2 =
 G delta_f^2/(2 l_c).  The functions below take and return the opening as
 delta_f/(h eps_inf) (``opening_norm``, the ``delta_tip_norm`` normalisation); the rows of
 :func:`intrinsic_toughness` and :func:`predict` also carry ``g``.  Zone tables
-(:func:`ngcrack.tables.zone_table`, plane stress, nu = 0.2414, Pe 1e2-1e7, l_c/h
+(:func:`ngcrack.io.tables.zone_table`, plane stress, nu = 0.2414, Pe 1e2-1e7, l_c/h
 1e-6-1e-2, eps_inf 1e-4-0.1) give Lambda and the opening in milliseconds; outside them a row is
 solved with the strip model directly (a few nonlinear solves, seconds to a minute).
 
@@ -35,7 +35,7 @@ the tables, or of two direct solves outside them).  A constant Gamma_ss makes it
 the sign of d Lambda/d Pe, the paper's reading of Figs. 6 and 9 (not immersed:
 unstable everywhere; immersed: stable for Pe > ~100 where J*/J_e decreases).  Where
 |d ln J*/d ln adot - d ln Gamma/d ln adot| < :data:`NEUTRAL_SLOPE` (with a zone, read
-from the zone tables: :data:`ngcrack.tables.ZONE_SLOPE_ACCURACY`) the tables cannot
+from the zone tables: :data:`ngcrack.io.tables.ZONE_SLOPE_ACCURACY`) the tables cannot
 resolve the sign and the state is reported ``"neutral"`` (e.g. the fast limit, where
 Lambda is constant).
 """
@@ -47,8 +47,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .limits import fast_limit, slow_limit
-from .problems import CONDITIONS, FACES, check_choice
+from ..physics.limits import fast_limit, slow_limit
+from ..problems import CONDITIONS, FACES, check_choice
 from .units import Experiment
 
 __all__ = ["MAX_STRAIN", "NEUTRAL_SLOPE", "Measurement", "lambda_no_zone", "lambda_zone",
@@ -73,7 +73,7 @@ class Measurement:
 
 
 def _discretization():
-    from .discretization import Discretization
+    from ..discretization import Discretization
 
     return Discretization()
 
@@ -82,7 +82,7 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
     """Lambda(Pe, nu) without a zone and where it came from: ``(values, source)``, source
     ``"table"``, ``"limit"`` (beyond the Pe grid) or ``"solve"`` (nu outside the table:
     one strip solve per value)."""
-    from .tables import lambda_table
+    from ..io.tables import lambda_table
 
     pe = np.atleast_1d(np.asarray(peclet, dtype=float))
     try:
@@ -93,9 +93,9 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
         lo, hi = table.pe_range
         sources = np.where((pe >= lo) & (pe <= hi), "table", "limit")
         return table(faces, pe, poisson_ratio), sources
-    from .api import solve
-    from .problems import StripProblem
-    from .validation import RANGES
+    from ..api import solve
+    from ..problems import StripProblem
+    from ..validation import RANGES
 
     # beyond the Pe the strip is measured to solve (ngcrack.validation), the closed-form limits
     allowed = RANGES["peclet_plane_strain" if condition == "strain" else "peclet"]
@@ -114,8 +114,8 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
 
 
 def _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition):
-    from .api import solve
-    from .problems import StripProblem
+    from ..api import solve
+    from ..problems import StripProblem
 
     problem = StripProblem(peclet=peclet, poisson_ratio=poisson_ratio, applied_strain=strain,
                            faces=faces, condition=condition, cohesive_length=lc_over_h)
@@ -124,7 +124,7 @@ def _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition):
 
 
 def _zone_table(faces, condition):
-    from .tables import zone_table
+    from ..io.tables import zone_table
 
     try:
         return zone_table(faces, condition)
@@ -136,7 +136,7 @@ def _zone_table(faces, condition):
 class ZoneResponse:
     """The strip with the paper's cohesive zone at one (Pe, eps_inf, l_c/h, nu):
     ``Lambda`` = J*_tip/J_e, ``opening_norm`` = delta_f/(h eps_inf) = 2 g (6.7) and where
-    they came from, ``"table"`` (:func:`ngcrack.tables.zone_table`) or ``"solve"``."""
+    they came from, ``"table"`` (:func:`ngcrack.io.tables.zone_table`) or ``"solve"``."""
 
     Lambda: float
     opening_norm: float
@@ -247,7 +247,7 @@ def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "i
     Without openings and without a material cohesive length: (6.6) from the tables.  With
     ``tip_opening``: l_c/h from (6.7) and Gamma_ss = G delta_f^2/(2 l_c) (6.8).  Without
     openings but with the material's ``cohesive_length``: Gamma_ss = J_e Lambda(Pe, eps_inf,
-    l_c/h, nu) from the zone table (:func:`ngcrack.tables.zone_table`) or, outside it
+    l_c/h, nu) from the zone table (:func:`ngcrack.io.tables.zone_table`) or, outside it
     (``use_table=False``: always), by a direct solve.  ``rows`` numbers the measurements in
     error messages (default 1, 2, ...).  Each row's ``source`` says which.  ``g`` is the
     paper's g = delta_f/(2 h eps_inf) (6.7): measured with ``tip_opening``, the model's with a
@@ -379,7 +379,7 @@ def predict(experiment: Experiment, toughness: ToughnessTable, speeds, *, faces:
         margin = dlnJ - toughness.dlog(speed)
         neutral = NEUTRAL_SLOPE
         if lc is not None and source == "table":  # the zone tables' slope is coarser (measured)
-            from .tables import ZONE_SLOPE_ACCURACY
+            from ..io.tables import ZONE_SLOPE_ACCURACY
 
             neutral = max(neutral, ZONE_SLOPE_ACCURACY[faces])
         state = "neutral" if abs(margin) < neutral else ("stable" if margin < 0 else "unstable")

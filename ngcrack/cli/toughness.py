@@ -61,7 +61,7 @@ def add_parsers(sub) -> None:
                                 "is m/s) or a log range START:STOP:N in m/s")
         p.add_argument("--material", required=True, metavar="GEL.toml",
                        help="material and specimen (keys shear_modulus, poisson_ratio, diffusivity, "
-                            "half_width, optional cohesive_length; see ngcrack.units)")
+                            "half_width, optional cohesive_length; see ngcrack.studies.units)")
         p.add_argument("--faces", choices=["immersed", "not-immersed"], default="immersed",
                        help="crack faces at mu = 0 or impermeable (default: %(default)s)")
         p.add_argument("--condition", choices=["stress", "strain"], default="stress",
@@ -70,7 +70,7 @@ def add_parsers(sub) -> None:
         p.add_argument("--no-table", action="store_true",
                        help="with a cohesive zone: solve every row with the strip model instead of "
                             "reading the shipped zone tables (minutes instead of seconds; the "
-                            "tables' stated accuracy is ngcrack.tables.ZONE_ACCURACY)")
+                            "tables' stated accuracy is ngcrack.io.tables.ZONE_ACCURACY)")
         p.add_argument("--output", "-o", metavar="OUT.csv", default=None, help="write a CSV table")
         p.add_argument("--plot", metavar="OUT.png", default=None,
                        help="plot Gamma_ss and J_e against the crack speed")
@@ -79,7 +79,7 @@ def add_parsers(sub) -> None:
 
 
 def _cell(value: str, kind: str, where: str) -> float:
-    from .units import parse_quantity
+    from ..studies.units import parse_quantity
 
     try:
         return parse_quantity(_number_or_text(value), kind, name=where)
@@ -120,7 +120,7 @@ def _read_csv(path, required, optional=()):
 
 def read_measurements(path):
     """``[(row number, Measurement)]`` from a measurements CSV; ``_Bad`` names row and column."""
-    from .toughness import Measurement
+    from ..studies.toughness import Measurement
 
     path, rows = _read_csv(path, ("crack_speed", "applied_strain"), ("tip_opening",))
     out = []
@@ -139,9 +139,9 @@ def read_measurements(path):
 
 
 def read_toughness(text: str):
-    """A :class:`ngcrack.toughness.ToughnessTable` from a value or a CSV path."""
-    from .toughness import ToughnessTable
-    from .units import parse_quantity
+    """A :class:`ngcrack.studies.toughness.ToughnessTable` from a value or a CSV path."""
+    from ..studies.toughness import ToughnessTable
+    from ..studies.units import parse_quantity
 
     try:
         value = parse_quantity(_number_or_text(text), "energy_per_area", name="--toughness")
@@ -171,7 +171,7 @@ def read_toughness(text: str):
 
 def parse_speeds(text: str) -> list[float]:
     """``--speeds``: a log range START:STOP:N (m/s) or a comma list of speeds with units."""
-    from .sweep import parse_values
+    from ..studies.sweep import parse_values
 
     if ":" in text:
         try:
@@ -187,7 +187,7 @@ def parse_speeds(text: str) -> list[float]:
 
 
 def _experiment(args):
-    from .units import Experiment, load_material
+    from ..studies.units import Experiment, load_material
 
     try:
         material, specimen = load_material(args.material)
@@ -244,7 +244,7 @@ def _clean(row):
 
 def run(args) -> int:
     """Run ``toughness`` or ``predict``; raises ``_Bad`` (exit 2) on bad input."""
-    from .cli_common import InputError, stdout_to_stderr
+    from .common import InputError, stdout_to_stderr
 
     try:
         with stdout_to_stderr():
@@ -260,7 +260,7 @@ def run(args) -> int:
 
 
 def _compute(args):
-    from .toughness import intrinsic_toughness, predict
+    from ..studies.toughness import intrinsic_toughness, predict
 
     experiment = _experiment(args)
     _check_output(args)

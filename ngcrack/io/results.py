@@ -22,7 +22,7 @@ Layout (``format = "ngcrack-result"``, ``format_version = 1``)::
                      attribute ``values``), mesh_vol (the Netgen .vol file as opaque
                      bytes), coefficients (attribute ``numbering``), orders
 
-    /tipfields       optional (``Result.tipfields``, :mod:`ngcrack.tipfields`): KI,
+    /tipfields       optional (``Result.tipfields``, :mod:`ngcrack.analysis.tipfields`): KI,
                      KI_error, c1_from_4_8, attribute T_method (``interaction`` or
                      ``fit``), one subgroup per fit (KI_opening, T, kappa or mu_tip,
                      c1) with value, residual, r_min, r_max, npoints, bound, error,
@@ -60,10 +60,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .discretization import Discretization, TipDiscretization
-from .problems import StripProblem, TipProblem
+from ..discretization import Discretization, TipDiscretization
+from ..problems import StripProblem, TipProblem
 from .provenance import provenance
-from .result import (FIELD_NORMALISATION, PROFILE_NORMALISATION, TIP_FIELD_NORMALISATION,
+from ..result import (FIELD_NORMALISATION, PROFILE_NORMALISATION, TIP_FIELD_NORMALISATION,
                      TIP_PROFILE_NORMALISATION, FieldSnapshot, Profiles, Result)
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "save_result", "load_result", "restore_solution",
@@ -271,7 +271,7 @@ def write_result_group(group, result: Result, *, provenance_attrs: dict | None =
     """Write ``result`` into an open h5py file or group in the layout above.
 
     ``provenance_attrs`` replaces the provenance of this process (a sweep stores
-    that of the worker which computed the result).  Used by :mod:`ngcrack.sweepstore`.
+    that of the worker which computed the result).  Used by :mod:`ngcrack.io.sweepstore`.
     """
     _write(group, result, provenance_attrs)
 
@@ -285,7 +285,7 @@ _FITS = ("KI_opening", "T", "kappa", "mu_tip", "c1")
 
 
 def _write_tipfields(g, tf) -> None:
-    from .tipfields import TIP_NORMALISATION
+    from ..analysis.tipfields import TIP_NORMALISATION
 
     tp = tf.parameters
     g.attrs["faces"] = tp.faces
@@ -315,7 +315,7 @@ def _write_tipfields(g, tf) -> None:
 
 
 def _read_tipfields(g):
-    from .tipfields import AngularFields, AxisFields, Fit, TipFields, TipParameters
+    from ..analysis.tipfields import AngularFields, AxisFields, Fit, TipFields, TipParameters
 
     fits = {name: (Fit(**{k: g[name][k][()].item() for k in g[name]}) if name in g else None)
             for name in _FITS}
@@ -451,7 +451,7 @@ def load_result(path) -> Result:
     Raises ``FileNotFoundError`` for a missing file and ``ValueError`` naming the
     file for anything that is not a complete ngcrack result file.
     """
-    from .validation import check_path
+    from ..validation import check_path
 
     check_path("path", path)
     h5 = _open(path)
@@ -476,8 +476,8 @@ def restore_solution(path_or_result, *, check: bool = True) -> dict:
     """
     import ngsolve as ngs
 
-    from .forms import IDENTITY, strain
-    from .materials import PoroelasticLaw
+    from ..physics.forms import IDENTITY, strain
+    from ..physics.law import PoroelasticLaw
 
     source = path_or_result
     result = path_or_result if isinstance(path_or_result, Result) else load_result(path_or_result)

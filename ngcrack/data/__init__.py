@@ -1,1 +1,0 @@
-"""Data shipped with ngcrack: the Lambda(Pe, nu) tables and the cohesive-zone tables of ngcrack.tables."""

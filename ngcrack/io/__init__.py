@@ -1,0 +1,1 @@
+"""Files: result files, the sweep store, provenance, the shipped tables."""

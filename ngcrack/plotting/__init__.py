@@ -1,0 +1,1 @@
+"""Pictures: the fields near the tip and the paper's figures."""

@@ -1,0 +1,1 @@
+"""Many solves: sweeps, toughness from a test, physical units."""
