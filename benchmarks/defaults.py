@@ -20,6 +20,7 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import ngcrack as nc  # noqa: E402
+import ngsolve  # noqa: E402
 from results_io import write_rows  # noqa: E402  (benchmarks/ is on sys.path)
 
 REFERENCE = nc.Discretization(order=8, wake="on", length=80.0)
@@ -56,7 +57,7 @@ def main():
                       f"spread={row['spread']:.1e} ndof={row['ndof']} {wall:.2f}s", flush=True)
     write_rows(args.output, rows)
     print(f"\nmachine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-          f"ngsolve {nc.solver.ngs.__version__}")
+          f"ngsolve {ngsolve.__version__}")
     print("| condition | faces | Pe | J*/J_e (default) | error vs reference | spread | ndof | wall s |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:

@@ -22,6 +22,7 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import ngcrack as nc  # noqa: E402
+import ngsolve  # noqa: E402
 import ngcrack.physics.forms as forms  # noqa: E402
 from results_io import write_rows  # noqa: E402  (benchmarks/ is on sys.path)
 
@@ -59,7 +60,7 @@ def main():
     finally:
         forms.SUPG_POWER = saved
     write_rows(args.output, rows)
-    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, ngsolve {nc.solver.ngs.__version__}")
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, ngsolve {ngsolve.__version__}")
 
 
 if __name__ == "__main__":
