@@ -16,7 +16,7 @@ import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import ngcrack as nc  # noqa: E402
+import ngcrack as nc
 
 
 def timed(problem, disc=None):

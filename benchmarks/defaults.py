@@ -19,9 +19,10 @@ from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import ngcrack as nc  # noqa: E402
-import ngsolve  # noqa: E402
-from results_io import write_rows  # noqa: E402  (benchmarks/ is on sys.path)
+import ngsolve
+
+import ngcrack as nc
+from results_io import write_rows  # benchmarks/ is on sys.path
 
 REFERENCE = nc.Discretization(order=8, wake="on", length=80.0)
 PECLET = [1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6]

@@ -26,11 +26,11 @@ from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-import ngcrack as nc  # noqa: E402
-from results_io import write_rows  # noqa: E402  (benchmarks/ is on sys.path)
-from ngcrack.analysis.convergence import estimate_error  # noqa: E402
+import ngcrack as nc
+from ngcrack.analysis.convergence import estimate_error
+from results_io import write_rows  # benchmarks/ is on sys.path
 
 REFERENCE = nc.Discretization(order=8, tip_depth=1e-7, wake="on", length=80.0)
 TARGETS = (1e-4, 1e-6)

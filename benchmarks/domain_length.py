@@ -13,7 +13,7 @@ import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import ngcrack as nc  # noqa: E402
+import ngcrack as nc
 
 LENGTHS = [10.0, 20.0, 40.0, 80.0, 160.0, 320.0]
 

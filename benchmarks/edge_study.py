@@ -183,7 +183,8 @@ def summary(rows) -> str:
              "without a zone, the closed-form limit.  `largest error`: the largest absolute "
              "difference of J*/J_e, J_domain/J_e, K_I/K_e over the group (see the script's "
              "docstring); `delta_tip`: the largest relative difference of delta_tip_norm.", "",
-             "| group | cases | outcomes | largest error | largest |J* - closed form| | delta_tip | largest J* spread |",
+             "| group | cases | outcomes | largest error | largest |J* - closed form| | delta_tip "
+             "| largest J* spread |",
              "|---|---|---|---|---|---|---|"]
     groups = {}
     for r in rows:

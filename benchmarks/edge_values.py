@@ -27,7 +27,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from results_io import write_rows  # noqa: E402
+from results_io import write_rows
 
 NU = 0.2414
 SLOW = 1.0 / (2.0 * (1.0 - NU))

@@ -22,16 +22,16 @@ from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-import ngcrack as nc  # noqa: E402
-from ngcrack.physics import asymptotics as asy  # noqa: E402
-from ngcrack.plotting.figures import innermost_element  # noqa: E402
-from ngcrack.studies.sweep import log_range  # noqa: E402
-from ngcrack.analysis.tipfields import tip_fields  # noqa: E402
+import ngcrack as nc
+from ngcrack.analysis.tipfields import tip_fields
+from ngcrack.physics import asymptotics as asy
+from ngcrack.plotting.figures import innermost_element
+from ngcrack.studies.sweep import log_range
 
 sys.path.insert(0, str(Path(__file__).parent))
-from results_io import write_rows  # noqa: E402
+from results_io import write_rows
 
 FACTORS = (0.1, 0.3, 1.0, 3.0)
 

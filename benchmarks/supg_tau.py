@@ -21,10 +21,11 @@ from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import ngcrack as nc  # noqa: E402
-import ngsolve  # noqa: E402
-import ngcrack.physics.forms as forms  # noqa: E402
-from results_io import write_rows  # noqa: E402  (benchmarks/ is on sys.path)
+import ngsolve
+
+import ngcrack as nc
+import ngcrack.physics.forms as forms
+from results_io import write_rows  # benchmarks/ is on sys.path
 
 REFERENCE = dict(order=8, wake="on", length=80.0)
 

@@ -51,11 +51,12 @@ from pathlib import Path
 import h5py
 
 import ngcrack as nc
-from ngcrack.io import sweeprecord, sweepstore as new
+from ngcrack.io import sweeprecord
+from ngcrack.io import sweepstore as new
 from ngcrack.studies.sweep import record_row, sweep_table
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from results_io import write_rows  # noqa: E402
+from results_io import write_rows
 
 OLD_COMMIT = "1ef34f7"
 K = 20

@@ -17,8 +17,8 @@ from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import ngcrack as nc  # noqa: E402
-from ngcrack.analysis import tipfields as tf  # noqa: E402
+import ngcrack as nc
+from ngcrack.analysis import tipfields as tf
 
 ANNULI = [(1e-3, 1e-2), (3e-3, 3e-2), (1e-2, 1e-1), (3e-2, 3e-1), (1e-2, 3e-1)]
 

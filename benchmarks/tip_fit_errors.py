@@ -26,8 +26,8 @@ from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import ngcrack as nc  # noqa: E402
-from ngcrack.analysis import tipfields as tf  # noqa: E402
+import ngcrack as nc
+from ngcrack.analysis import tipfields as tf
 
 PECLET = [1e-3, 1e-2, 1e-1, 1.0, 10.0, 1e2, 1e3, 1e4, 1e5, 1e7]
 TIERS = {  # tested discretisation, reference, default Pe values, output file

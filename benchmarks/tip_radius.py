@@ -45,9 +45,9 @@ from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import ngcrack as nc  # noqa: E402
-from results_io import write_rows  # noqa: E402  (benchmarks/ is on sys.path)
-from ngcrack.physics.limits import fast_limit  # noqa: E402
+import ngcrack as nc
+from ngcrack.physics.limits import fast_limit
+from results_io import write_rows  # benchmarks/ is on sys.path
 
 RADII = [10.0, 20.0, 30.0, 100.0, 200.0, 1000.0, 2000.0, 1e4]
 PAIRS = [(10.0, 20.0), (100.0, 200.0), (1000.0, 2000.0)]

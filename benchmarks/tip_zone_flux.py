@@ -21,8 +21,8 @@ import time
 import ngsolve as ngs
 
 import ngcrack as nc
-from ngcrack.physics.jintegral import j_integrand
 from ngcrack.models import tip
+from ngcrack.physics.jintegral import j_integrand
 
 KE, NU = 1.095, 0.2414
 

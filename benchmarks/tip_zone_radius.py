@@ -53,8 +53,8 @@ def main():
             fh.flush()
             print(row, flush=True)
     with open(out) as fh:
-        rows = sorted(((float(r["R"]), float(r["J_tip"])) for r in csv.DictReader(fh)
-                       if float(r["lc_over_lss"]) == args.ratio and int(r["order"]) == args.order))
+        rows = sorted((float(r["R"]), float(r["J_tip"])) for r in csv.DictReader(fh)
+                       if float(r["lc_over_lss"]) == args.ratio and int(r["order"]) == args.order)
     for (r1, j1), (r2, j2) in zip(rows, rows[1:]):
         q = r2 / r1
         print(f"R = {r1:g}, {r2:g}: extrapolant in 1/R {j2 + (j2 - j1) / (q - 1):.7g}")

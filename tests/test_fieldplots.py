@@ -78,7 +78,6 @@ def test_crack_tip_model_fields_and_vtk(tmp_path):
     """The crack-tip model (Appendix B): lengths in l_ss, fields by K_e; sigma22 near the
     tip follows K_I f22/sqrt(2 pi r) with K_I/K_e from J* (4.9)."""
     from ngcrack.plotting.fields import export_vtk
-
     from test_vtk import read_vtu
 
     res = nc.solve(nc.TipProblem(), nc.TipDiscretization(order=2, radius=50.0))

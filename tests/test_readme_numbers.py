@@ -39,7 +39,7 @@ import json
 import re
 import sys
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -158,7 +158,7 @@ class ClosedForm:
         return f"ngcrack.physics.limits.closed_form(nu = {self.poisson_ratio}, plane {self.condition})"
 
 
-@lru_cache(maxsize=None)
+@cache
 def _run_json_cached(argv: tuple[str, ...], cwd: str) -> str:
     import os
 
@@ -181,7 +181,7 @@ def _run_json(argv, cwd):
     return json.loads(_run_json_cached(tuple(argv), cwd))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _csv(path: str) -> tuple[dict, ...]:
     with open(ROOT / path, newline="") as fh:
         return tuple(csv.DictReader(fh))
@@ -296,8 +296,9 @@ def check(quote: Quote) -> list[str]:
             continue
         actual = values[key]
         if actual is None or (key in _RESIDUAL_CHECKED and unresolved(values, key)):
+            residual = values.get(key[:-5] + "_residual" if key.endswith("_norm") else key + "_residual")
             problems.append(f"{quote.name}: {key} is quoted as {text} but {quote.source.describe()} gives "
-                            f"it as unresolved ({actual!r}, residual {values.get(key[:-5] + '_residual' if key.endswith('_norm') else key + '_residual')!r})")
+                            f"it as unresolved ({actual!r}, residual {residual!r})")
             continue
         quoted = float(text.replace("−", "-"))
         tol = quoted_precision(text) * (1 + 1e-9) + quote.slack
@@ -461,9 +462,9 @@ class _Tallies:
 
 QUOTES += [
     Quote("reliability: inputs tried",
-          "| inputs tried (hypothesis, derandomised) | {inputs:d}: {run:d} `run` command lines ({run_refused:d} refused, "
-          "{run_solved:d} solved ({run_flagged:d} flagged), none unflagged non-finite), {sweep:d} `sweep` command lines "
-          "({sweep_refused:d} refused), 400 each of `StripProblem`, `TipProblem`, `Discretization`, "
+          "| inputs tried (hypothesis, derandomised) | {inputs:d}: {run:d} `run` command lines ({run_refused:d} "
+          "refused, {run_solved:d} solved ({run_flagged:d} flagged), none unflagged non-finite), {sweep:d} `sweep` "
+          "command lines ({sweep_refused:d} refused), 400 each of `StripProblem`, `TipProblem`, `Discretization`, "
           "`TipDiscretization` keyword sets ({api_accepted_min:d}-{api_accepted_max:d} accepted, the rest refused "
           "naming a parameter), {solves:d} solves at order 1 over edge values ({solves_clean:d} clean, "
           "{solves_flagged:d} flagged, {solves_failed:d} `SolveError`, {solves_refused:d} refused)",

@@ -32,8 +32,8 @@ import shutil
 import sys
 import tempfile
 import time
-from unittest import mock
 from pathlib import Path
+from unittest import mock
 
 from sphinx.util import logging
 

@@ -2,8 +2,14 @@
 sweepstore.py of git commit 1ef34f7: ``python tests/data/make_sweep_store_v1.py PATH`` (from the
 repository root).  tests/data/sweep_store_v1.h5 and its .journal were made so (the .lock
 file it also leaves is not kept)."""
-import importlib.util, os, subprocess, sys, tempfile
+import importlib.util
+import os
+import subprocess
+import sys
+import tempfile
+
 import numpy as np
+
 import ngcrack as nc
 from ngcrack.result import Profiles, Result
 
