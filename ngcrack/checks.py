@@ -133,7 +133,7 @@ def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: floa
                        else ("fast", fast_limit(problem.poisson_ratio, problem.condition))
                        if pe >= FAST_PECLET else (None, None))
         tolerance = SLOW_LIMIT_TOLERANCE if kind == "slow" else LIMIT_TOLERANCE
-        if kind is not None and abs(J_star - limit) > tolerance:
+        if limit is not None and abs(J_star - limit) > tolerance:
             flags.append(flag("J_off_limit", f"J*/J_e = {J_star:.6f} at Pe = {pe:g} is "
                                              f"{J_star - limit:+.1e} off the {kind} limit {limit:.6f} "
                                              f"(more than {tolerance:g})"))

@@ -286,7 +286,10 @@ class TipDiscretization:
         """The J* radii in the model's length unit: ``zone_jintegral_radii`` (times l_c)
         when a cohesive zone is longer than l_ss, else ``jintegral_radii``."""
         lc = getattr(problem, "lc_over_lss", None)
-        return self.zone_jintegral_radii if lc is not None and lc > 1.0 else self.jintegral_radii
+        if lc is not None and lc > 1.0:
+            return self.zone_jintegral_radii
+        assert self.jintegral_radii is not None  # __post_init__ replaced None by the default radii
+        return self.jintegral_radii
 
     def __post_init__(self):
         check("order", self.order)
@@ -325,7 +328,7 @@ class TipDiscretization:
 
     def to_dict(self) -> dict:
         d = asdict(self)
-        d["jintegral_radii"] = list(self.jintegral_radii)
+        d["jintegral_radii"] = list(d["jintegral_radii"])
         if "zone_jintegral_radii" in d:
-            d["zone_jintegral_radii"] = list(self.zone_jintegral_radii)
+            d["zone_jintegral_radii"] = list(d["zone_jintegral_radii"])
         return d

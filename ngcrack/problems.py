@@ -213,7 +213,7 @@ class TipProblem:
     @property
     def l_ss(self) -> float:
         """The diffusion length l_ss = D/adot in the model's length unit."""
-        return 1.0 / self.lc_over_lss if self.cohesive else 1.0
+        return 1.0 / self.lc_over_lss if self.lc_over_lss is not None else 1.0
 
     @property
     def l_c(self) -> float | None:
@@ -223,7 +223,7 @@ class TipProblem:
     @property
     def crack_speed(self) -> float:
         """adot in units of D / (length unit): 1 without a zone, l_c/l_ss with one."""
-        return self.lc_over_lss if self.cohesive else 1.0
+        return self.lc_over_lss if self.lc_over_lss is not None else 1.0
 
     @property
     def largest_length(self) -> float:

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from .checks import flag_codes
+from .discretization import Discretization, TipDiscretization
+from .problems import StripProblem, TipProblem
 
 __all__ = ["Profiles", "FieldSnapshot", "Result", "PROFILE_NORMALISATION", "FIELD_NORMALISATION",
            "TIP_PROFILE_NORMALISATION", "TIP_FIELD_NORMALISATION"]
@@ -79,7 +82,7 @@ class FieldSnapshot:
     values: dict[str, np.ndarray]
     mesh_vol: bytes = b""
     coefficients: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    orders: tuple[int, int] = (0, 0)
+    orders: tuple[int, ...] = (0, 0)  # of the displacement and the chemical potential
 
 
 @dataclass
@@ -96,13 +99,14 @@ class Result:
     (delta_f/(K_e sqrt(l_c)/G) in the crack-tip model), and :attr:`g` = delta_f/(2 h eps_inf),
     the paper's g of (6.7), delta_f = 2 h eps_inf g(Pe, l_c/h, eps_inf, nu) (strip only: the
     crack-tip model has no h).  ``flags`` lists failed plausibility checks (empty when all
-    passed), each ``"code: text"`` with a code of :data:`ngcrack.checks.FLAGS`; ``diagnostics`` holds solver details.  ``J_error`` is the a-posteriori error
-    bar of J*/J_e when one was asked for (:func:`ngcrack.analysis.convergence.estimate_error`:
-    3 |J*(p+1, deeper tip grading) - J*(p)|/J_e), else ``None``.
+    passed), each ``"code: text"`` with a code of :data:`ngcrack.checks.FLAGS`; ``diagnostics``
+    holds solver details.  ``J_error`` is the a-posteriori error bar of J*/J_e when one was asked
+    for (:func:`ngcrack.analysis.convergence.estimate_error`: 3 |J*(p+1, deeper tip grading) -
+    J*(p)|/J_e), else ``None``.
     """
 
-    problem: object
-    discretization: object
+    problem: StripProblem | TipProblem
+    discretization: Discretization | TipDiscretization
     J_over_Je: float
     KI_over_Ke: float
     J_domains: np.ndarray
@@ -110,7 +114,7 @@ class Result:
     J_spread: float
     ndof: int
     timings: dict[str, float]
-    profiles: Profiles
+    profiles: Profiles | None  # None for a point read back from a sweep store without its profiles
     fields: FieldSnapshot | None
     diagnostics: dict = field(default_factory=dict)
     flags: list[str] = field(default_factory=list)
@@ -118,8 +122,9 @@ class Result:
     delta_tip_norm: float | None = None
     newton_iterations: int = 0
     J_error: float | None = None  # a-posteriori bar of J*/J_e (ngcrack.analysis.convergence.estimate_error)
-    tipfields: object = None  # ngcrack.analysis.tipfields.TipFields, when computed
-    solution: object = field(default=None, repr=False, compare=False)
+    # ngcrack.analysis.tipfields.TipFields, when computed (a layer above: not imported here)
+    tipfields: Any = None
+    solution: object = field(default=None, repr=False, compare=False)  # the live NGSolve objects
 
     def __getstate__(self):  # the live NGSolve objects do not travel
         state = dict(self.__dict__)
@@ -145,8 +150,10 @@ class Result:
         model = p.pop("model")
         out = {"model": model, "condition": p["condition"], "faces": p["faces"]}
         if model == "tip":  # the crack-tip model: lengths in l_ss, no Pe, strain or zone
+            d = self.discretization
+            assert isinstance(d, TipDiscretization)  # solve() pairs a TipProblem with no other
             out.update({"nu": p["poisson_ratio"], "stress_intensity": p["stress_intensity"],
-                        "radius": self.discretization.radius, "order": self.discretization.order})
+                        "radius": d.radius, "order": d.order})
             if p.get("lc_over_lss") is not None:  # with a cohesive zone: lengths in l_c
                 out.update({"lc_over_lss": p["lc_over_lss"], "zone": "permeable"})
         else:

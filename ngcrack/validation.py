@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass
+from typing import Any
 
 __all__ = ["Range", "RANGES", "check", "check_range", "check_choice", "check_bool", "check_radii",
            "check_path", "range_text", "table_rows"]
@@ -153,8 +154,8 @@ def check(name: str, value, *, key: str | None = None, **override) -> None:
     """Check ``value`` against ``RANGES[key or name]`` (``override`` changes single limits,
     e.g. ``high=maxh`` for ``tip_maxh``)."""
     r = RANGES[key or name]
-    limits = {"low": r.low, "high": r.high, "low_open": r.low_open, "high_open": r.high_open,
-              "integer": r.integer, "why": r.why}
+    limits: dict[str, Any] = {"low": r.low, "high": r.high, "low_open": r.low_open, "high_open": r.high_open,
+                              "integer": r.integer, "why": r.why}
     limits.update(override)
     check_range(name, value, **limits)
 

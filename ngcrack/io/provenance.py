@@ -10,7 +10,7 @@ import datetime as _dt
 import platform
 import subprocess
 import sys
-from functools import lru_cache
+from functools import cache
 from importlib import metadata
 from pathlib import Path
 
@@ -36,7 +36,7 @@ def _git(*args: str) -> str | None:
     return out.stdout.strip() if out.returncode == 0 else None
 
 
-@lru_cache(maxsize=None)
+@cache
 def git_commit() -> tuple[str, str]:
     """``(commit, dirty)`` of the repository holding this package's source.
 
@@ -64,7 +64,7 @@ def provenance() -> dict[str, str]:
         "netgen_version": package_version("netgen-mesher"),
         "git_commit": commit,
         "git_dirty": dirty,
-        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         "python_version": platform.python_version(),
         "platform": f"{sys.platform} {platform.machine()}",
     }

@@ -50,21 +50,29 @@ Files are written atomically: to a temporary file in the target directory, then
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
-import contextlib
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from ..discretization import Discretization, TipDiscretization
 from ..problems import StripProblem, TipProblem
+from ..result import (
+    FIELD_NORMALISATION,
+    PROFILE_NORMALISATION,
+    TIP_FIELD_NORMALISATION,
+    TIP_PROFILE_NORMALISATION,
+    FieldSnapshot,
+    Profiles,
+    Result,
+)
 from .provenance import provenance
-from ..result import (FIELD_NORMALISATION, PROFILE_NORMALISATION, TIP_FIELD_NORMALISATION,
-                     TIP_PROFILE_NORMALISATION, FieldSnapshot, Profiles, Result)
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "save_result", "load_result", "restore_solution",
            "check_writable", "write_result_group", "read_result_group", "open_checked",
@@ -216,7 +224,7 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
         if value is None:
             continue
         h5.attrs[key] = np.asarray(value) if isinstance(value, (list, tuple)) else value
-    if hasattr(problem, "diffusion_length"):
+    if isinstance(problem, StripProblem):
         h5.attrs["tip_levels_resolved"] = disc.resolved_tip_levels(problem.smallest_length)
 
     s = h5.create_group("scalars")
@@ -317,9 +325,9 @@ def _write_tipfields(g, tf) -> None:
 def _read_tipfields(g):
     from ..analysis.tipfields import AngularFields, AxisFields, Fit, TipFields, TipParameters
 
-    fits = {name: (Fit(**{k: g[name][k][()].item() for k in g[name]}) if name in g else None)
-            for name in _FITS}
-    extra = {}  # written since the error bars (files before them load unchanged)
+    fits: dict[str, Any] = {name: (Fit(**{k: g[name][k][()].item() for k in g[name]}) if name in g else None)
+                            for name in _FITS}
+    extra: dict[str, Any] = {}  # written since the error bars (files before them load unchanged)
     if "KI_error" in g:
         extra["KI_error"] = float(g["KI_error"][()])
     if "T_method" in g.attrs:
@@ -420,7 +428,7 @@ def _read(h5) -> Result:
     disc = DISCRETIZATIONS[model](**json.loads(_attr_str(h5.attrs["discretization"])))
 
     s = h5["scalars"]
-    scalars = {key: float(s[key][()]) for key in _SCALARS}
+    scalars: dict[str, Any] = {key: float(s[key][()]) for key in _SCALARS}
     scalars.update({key: kind(s[key][()]) for key, kind in _OPTIONAL_SCALARS.items() if key in s})
     timings = {key: float(s["timings"][key][()]) for key in s["timings"]}  # creation order
     j = h5["jintegral"]

@@ -9,13 +9,15 @@ import hashlib
 import json
 import socket
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from .provenance import provenance
+from ..discretization import Discretization, TipDiscretization
+from ..problems import StripProblem, TipProblem
 from ..result import Profiles, Result
-from .results import (DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group,
-                    write_result_group)
+from .provenance import provenance
+from .results import DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group, write_result_group
 
 __all__ = ["FORMAT", "STATUSES", "PointRecord", "RowDecoder", "discretization_class",
            "point_key", "point_provenance", "problem_from_dict", "read_hdf5_record",
@@ -54,8 +56,8 @@ class PointRecord:
 
     key: str
     status: str
-    problem: object
-    discretization: object
+    problem: StripProblem | TipProblem
+    discretization: Discretization | TipDiscretization
     provenance: dict = field(default_factory=dict)
     computations: int = 1
     result: Result | None = None
@@ -100,9 +102,9 @@ def record_to_row(rec: PointRecord, committed: str) -> tuple:
                              "(Result.tipfields); save the result with ngcrack.save_result")
         fields = {f.name: getattr(r, f.name) for f in dataclasses.fields(Result)
                   if f.name not in _NOT_IN_ROW}  # generic: new result fields are stored too
-        arrays = {name: getattr(r.profiles, name) for name in _PROFILES}
+        given = {name: getattr(r.profiles, name) for name in _PROFILES}
         arrays = {k: None if v is None else np.ascontiguousarray(v, dtype="<f8").ravel()
-                  for k, v in arrays.items()}
+                  for k, v in given.items()}
         # [name, length] pairs in the order of the blob (JSON objects get their keys sorted)
         fields["profile_lengths"] = [[k, None if v is None else len(v)] for k, v in arrays.items()]
         # json writes NaN/Infinity (not strict JSON, read back by json.loads): the row is internal
@@ -124,7 +126,8 @@ def result_from_row(d: dict, blob, problem, disc) -> Result:
     profiles = None
     if blob is not None:
         data = np.frombuffer(blob, dtype="<f8")
-        arrays, start = {}, 0
+        arrays: dict[str, Any] = {}
+        start = 0
         for name, n in d["profile_lengths"]:
             if n is not None:
                 arrays[name], start = data[start:start + n].astype(float), start + n
@@ -175,8 +178,9 @@ def record_from_journal_line(line: bytes) -> PointRecord:
         d = dict(obj["result"])
         profiles = d.pop("profiles")
         result = result_from_row(d, None, problem, disc)
-        result.profiles = Profiles(**{k: None if v is None else np.asarray(v, dtype=float)
-                                      for k, v in profiles.items()})
+        arrays: dict[str, Any] = {k: None if v is None else np.asarray(v, dtype=float)
+                                  for k, v in profiles.items()}
+        result.profiles = Profiles(**arrays)
     return PointRecord(key=obj["key"], status=obj["status"], problem=problem,
                        discretization=disc, provenance=obj["provenance"],
                        computations=int(obj["computations"]), result=result, error=obj["error"])

@@ -67,9 +67,19 @@ import urllib.parse
 from pathlib import Path
 
 from .results import hdf5_written_atomically, new_file_mode, open_checked
-from .sweeprecord import (FORMAT, STATUSES, PointRecord, RowDecoder, discretization_class,
-                          point_key, point_provenance, read_hdf5_record, record_from_journal_line,
-                          record_to_row, write_hdf5_record)
+from .sweeprecord import (
+    FORMAT,
+    STATUSES,
+    PointRecord,
+    RowDecoder,
+    discretization_class,
+    point_key,
+    point_provenance,
+    read_hdf5_record,
+    record_from_journal_line,
+    record_to_row,
+    write_hdf5_record,
+)
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "HDF5_FORMAT_VERSION", "STATUSES", "PointRecord", "SweepStore",
            "StoreLockedError", "discretization_class", "export_hdf5", "point_key",
@@ -108,7 +118,7 @@ class StoreLockedError(RuntimeError):
 
 
 def _now() -> str:
-    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    return _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
 
 
 # -- the stores of before: HDF5 and its journal (read, convert, export) ---------------------
@@ -367,8 +377,8 @@ class SweepStore:
         self.path = Path(path)
         self.lock_path = _lock_path(self.path)
         self.consolidate_every = float(consolidate_every)
-        self._lock_fd = None
-        self._conn = None
+        self._lock_fd: int | None = None
+        self._conn: sqlite3.Connection | None = None
         self._index: dict[str, tuple[str, int]] = {}
         self._lock()
         try:
@@ -442,10 +452,10 @@ class SweepStore:
 
     def _create(self, records) -> None:
         """Write a store holding ``records`` beside ``path``, check it, rename it over ``path``."""
-        fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.name}.",
-                                   suffix=".sweep-tmp")
+        fd, name = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.name}.",
+                                    suffix=".sweep-tmp")
         os.close(fd)
-        tmp = Path(tmp)
+        tmp = Path(name)
         try:
             conn = _connect(tmp, write=True)
             try:
@@ -464,11 +474,17 @@ class SweepStore:
             os.chmod(tmp, new_file_mode())
             os.replace(tmp, self.path)
         except BaseException:
-            for name in (tmp, *tmp.parent.glob(tmp.name + "-*")):
+            for leftover in (tmp, *tmp.parent.glob(tmp.name + "-*")):
                 with contextlib.suppress(FileNotFoundError):
-                    os.unlink(name)
+                    os.unlink(leftover)
             raise
         _fsync_dir(self.path.parent)
+
+    def _connection(self) -> sqlite3.Connection:
+        """The writer's connection; ``ValueError`` once the store is closed."""
+        if self.closed or self._conn is None:
+            raise ValueError(f"{self.path}: the store is closed")
+        return self._conn
 
     # API -------------------------------------------------------------------------
     def __enter__(self):
@@ -503,11 +519,10 @@ class SweepStore:
         When this returns, the point survives a kill of this process at any moment.
         A point already in the store is replaced and moves to the end of the commit order.
         """
-        if self.closed:
-            raise ValueError(f"{self.path}: the store is closed")
+        conn = self._connection()
         row = record_to_row(record, _now())
         with sigint_deferred():
-            _insert(self._conn, [row])
+            _insert(conn, [row])
             self._index.pop(record.key, None)
             self._index[record.key] = (record.status, record.computations)
         if time.monotonic() - self._last >= self.consolidate_every:
@@ -517,10 +532,9 @@ class SweepStore:
         """Fold the write-ahead log into the database file (a SQLite checkpoint; its cost
         is that of the pages written since the last one, not of the store).  ``force`` is
         kept for callers of before: a checkpoint is always run."""
-        if self.closed:
-            raise ValueError(f"{self.path}: the store is closed")
+        conn = self._connection()
         with sigint_deferred():
-            self._conn.execute("PRAGMA wal_checkpoint(PASSIVE)")
+            conn.execute("PRAGMA wal_checkpoint(PASSIVE)")
         self._last = time.monotonic()
 
     def close(self) -> None:
