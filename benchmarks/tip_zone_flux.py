@@ -23,6 +23,7 @@ import ngsolve as ngs
 import ngcrack as nc
 from ngcrack.physics.jintegral import j_integrand
 from ngcrack.models import tip
+from ngcrack.physics.law import undrained_j_elastic
 
 KE, NU = 1.095, 0.2414
 
@@ -69,7 +70,7 @@ def main():
         ke = prob.stress_intensity / math.sqrt(s)
         lc = prob.l_c / s
         mfac = 2.0 / 3.0 if prob.condition == "stress" else 1.0
-        je = ke ** 2 / tip.undrained_e_tilde(prob.condition)
+        je = undrained_j_elastic(ke, prob.condition)
         U1, U2, MU = gfu.components
         intorder = 2 * (disc.order + disc.resolved_displacement_offset(prob.zone)) + 4
         annuli = []

@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
+from ngcrack.physics.forms import IDENTITY, strain
+from ngcrack.physics.law import PoroelasticLaw
 from ngcrack.physics.limits import fast_limit, slow_limit
 
 NU = 0.2414
@@ -108,7 +110,7 @@ def test_ki_from_j_agrees_with_ki_from_the_opening(pe, faces):
     from ngcrack.analysis.tipfields import fit_tip_parameters
 
     r = solve(pe, faces)
-    law = nc.materials.PoroelasticLaw(poisson_ratio=NU, condition="stress")
+    law = PoroelasticLaw(poisson_ratio=NU, condition="stress")
     ki_from_j = r.KI_over_Ke * law.k_elastic  # K_I/(G eps_inf sqrt h)
     ki_opening = fit_tip_parameters(r).KI_opening.value
     assert ki_from_j == pytest.approx(ki_opening, rel=1e-3)
@@ -129,8 +131,8 @@ def test_plane_strain_far_field_is_undrained_and_sigma11_free():
     r = nc.solve(nc.StripProblem(peclet=1.0, condition="strain"), nc.Discretization(order=3))
     mesh, gfu, law = (r.solution[k] for k in ("mesh", "gfu", "law"))
     u1, u2, mu = gfu.components
-    eps = nc.forms.strain(u1, u2)
-    sigma = law.stress(eps, mu, nc.forms.IDENTITY)
+    eps = strain(u1, u2)
+    sigma = law.stress(eps, mu, IDENTITY)
     x = 0.9 * r.discretization.length
     point = mesh(x, 0.5)
     assert law.volumetric(eps, mu)(point) / 1e-3 == pytest.approx(0.0, abs=1e-6)
@@ -163,7 +165,7 @@ def test_not_immersed_slow_corner_is_the_slow_limit(pe, nu):
     r = nc.solve(problem, nc.Discretization(), snapshot=False, keep_solution=False)
     assert abs(r.J_over_Je - slow_limit(nu)) < SLOW_CORNER_TOLERANCE, (r.J_over_Je, slow_limit(nu))
     assert abs(r.J_domain_over_Je - slow_limit(nu)) < SLOW_CORNER_TOLERANCE
-    law = nc.materials.PoroelasticLaw(poisson_ratio=nu, condition="stress")
+    law = PoroelasticLaw(poisson_ratio=nu, condition="stress")
     KI_slow = nc.closed_form("KI_slow", nu) / law.k_elastic  # (C.4) over K_e (3.5)
     assert r.KI_over_Ke == pytest.approx(KI_slow, abs=2 * SLOW_CORNER_TOLERANCE)
     assert not r.flags

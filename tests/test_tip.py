@@ -13,9 +13,11 @@ import pytest
 
 import ngcrack as nc
 from ngcrack.cli.main import main
+from ngcrack.physics.forms import IDENTITY
+from ngcrack.physics.jintegral import j_domain
 from ngcrack.physics.limits import fast_limit
-from ngcrack.physics.law import PoroelasticLaw
-from ngcrack.models.tip import k_field, undrained_e_tilde
+from ngcrack.physics.law import PoroelasticLaw, undrained_e_tilde
+from ngcrack.models.tip import k_field
 
 NUS = [round(0.05 * i, 2) for i in range(10)]  # 0, 0.05, ..., 0.45
 
@@ -46,7 +48,7 @@ def test_k_field_is_undrained_with_the_elastic_k_stresses(upper_half_plane, cond
     u1, u2 = far["u1"], far["u2"]
     e12 = 0.5 * (u1.Diff(ngs.y) + u2.Diff(ngs.x))
     eps = ngs.CF((u1.Diff(ngs.x), e12, e12, u2.Diff(ngs.y)), dims=(2, 2))
-    sigma = law.stress(eps, far["mu"], nc.forms.IDENTITY)
+    sigma = law.stress(eps, far["mu"], IDENTITY)
     for r, theta in [(0.3, 0.2), (1.0, 1.3), (1.5, 2.5), (0.8, 3.1)]:
         x, y = r * math.cos(theta), r * math.sin(theta)
         pt = mesh(x, y)
@@ -163,7 +165,7 @@ def test_result_file_round_trip(tmp_path):
     # the live solution is still the curved one after the snapshot
     mesh, gfu, law = (r.solution[k] for k in ("mesh", "gfu", "law"))
     u1, u2, mu = gfu.components
-    J = nc.jintegral.j_domain(law, mesh, (u1, u2), mu, 2.0, order=12) / (4.0 / 4.0)
+    J = j_domain(law, mesh, (u1, u2), mu, 2.0, order=12) / (4.0 / 4.0)
     assert J == pytest.approx(r.J_domains[1], rel=1e-10)
 
 

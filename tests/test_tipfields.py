@@ -16,6 +16,7 @@ import pytest
 import ngcrack as nc
 from ngcrack.physics import asymptotics as asy
 from ngcrack.analysis import tipfields as tf
+from ngcrack.analysis import tipfits as tfit
 from ngcrack.checks import flag_codes
 from ngcrack.physics.law import PoroelasticLaw
 
@@ -27,7 +28,7 @@ K_E = 2 * math.sqrt(3)  # K_e / (G eps_inf sqrt h), plane stress (3.5)
 def solved(pe, faces="immersed", order=5, **disc):
     problem = nc.StripProblem(peclet=pe, faces=faces, poisson_ratio=NU)
     result = nc.solve(problem, nc.Discretization(order=order, **disc), snapshot=False)
-    return result, tf.fit_tip_parameters(result)
+    return result, tfit.fit_tip_parameters(result)
 
 
 # -- closed forms ---------------------------------------------------------------------------
@@ -37,7 +38,7 @@ def test_angular_functions_ahead_and_on_the_face():
     for f in (asy.f11, asy.f22, asy.f12):
         assert f(math.pi) == pytest.approx(0.0, abs=1e-15)  # traction-free face, no singular sigma11
     # f11 = f22 where the T fit samples sigma11 - sigma22
-    for theta in tf.T_ANGLES:
+    for theta in tfit.T_ANGLES:
         assert asy.f11(theta) == pytest.approx(asy.f22(theta), abs=1e-15)
 
 
@@ -284,7 +285,7 @@ def test_fig7_with_the_cohesive_zone(faces):
     T: see the next test."""
     problem = nc.StripProblem(peclet=10.0, faces=faces, poisson_ratio=NU, cohesive_length=1e-5)
     result = nc.solve(problem, snapshot=False)
-    tip = tf.fit_tip_parameters(result)
+    tip = tfit.fit_tip_parameters(result)
     mu_fit = tip.kappa if faces == "immersed" else tip.mu_tip
     assert mu_fit.r_min >= 100 * 1e-5 * (1 - 1e-12)  # mu is fitted outside the solvent layer of the zone
     a = tf.sample_angular(result, 1e-3, tip=tip)
@@ -306,21 +307,21 @@ def test_t_stress_with_the_cohesive_zone(faces):
     with_zone = nc.solve(nc.StripProblem(peclet=10.0, faces=faces, poisson_ratio=NU, cohesive_length=1e-5),
                          nc.Discretization(order=7), snapshot=False)
     without, _ = solved(10.0, faces, order=7)
-    T = tf.fit_t_stress(with_zone, (1e-3, 1e-2))
+    T = tfit.fit_t_stress(with_zone, (1e-3, 1e-2))
     assert T.residual < 1e-2
-    assert abs(T.value - tf.fit_t_stress(without, (1e-3, 1e-2)).value) < 0.1
+    assert abs(T.value - tfit.fit_t_stress(without, (1e-3, 1e-2)).value) < 0.1
 
 
 # -- annulus, store, CLI -------------------------------------------------------------------
 def test_annulus_scales_with_l_ss_and_clears_a_cohesive_zone():
     p = nc.StripProblem(peclet=100.0)
-    assert tf.tip_annulus(p, "T") == pytest.approx((1e-4, 1e-3))
-    assert tf.tip_annulus(p, "mu") == pytest.approx((1e-5, 1e-4))
-    assert tf.tip_annulus(p, "T", cohesive_length=3e-5) == pytest.approx((3e-4, 1e-3))  # r >= 10 l_c
+    assert tfit.tip_annulus(p, "T") == pytest.approx((1e-4, 1e-3))
+    assert tfit.tip_annulus(p, "mu") == pytest.approx((1e-5, 1e-4))
+    assert tfit.tip_annulus(p, "T", cohesive_length=3e-5) == pytest.approx((3e-4, 1e-3))  # r >= 10 l_c
     with pytest.raises(ValueError, match="no annulus"):
-        tf.tip_annulus(p, "T", cohesive_length=1e-4)
+        tfit.tip_annulus(p, "T", cohesive_length=1e-4)
     with pytest.raises(ValueError, match="quantity"):
-        tf.tip_annulus(p, "K")
+        tfit.tip_annulus(p, "K")
 
 
 def test_needs_live_solution():
@@ -329,7 +330,7 @@ def test_needs_live_solution():
 
     back = pickle.loads(pickle.dumps(result))
     with pytest.raises(ValueError, match="live solution"):
-        tf.fit_tip_parameters(back)
+        tfit.fit_tip_parameters(back)
 
 
 def test_tipfields_round_trip(tmp_path):
@@ -371,7 +372,7 @@ def test_t_stress_is_negative_at_pe_1e3_with_a_resolved_tip(faces):
     values = []
     for order, depth in ((7, 1e-5), (8, 1e-6)):
         result, _ = solved(1e3, faces, order=order, tip_depth=depth)
-        fit = tf.fit_t_stress(result, (1e-5, 1e-4))
+        fit = tfit.fit_t_stress(result, (1e-5, 1e-4))
         assert fit.residual < 2e-2
         values.append(fit.value)
     assert max(values) < -0.5
@@ -391,7 +392,7 @@ def test_unresolved_fit_round_trips_with_its_flag(tmp_path):
     back = nc.load_result(path)
     assert "mu_tip_unresolved" in flag_codes(back.flags) and back.flags == flags
     fit = back.tipfields.parameters.mu_tip
-    assert not fit.resolved and math.isnan(fit.value) and fit.fitted > 0 and fit.error > tf.UNRESOLVED_ABOVE["mu_tip"]
+    assert not fit.resolved and math.isnan(fit.value) and fit.fitted > 0 and fit.error > tfit.UNRESOLVED_ABOVE["mu_tip"]
     summary = back.summary()
     assert summary["mu_tip_norm"] is None and summary["mu_tip_norm_error"] is None
     assert "mu_tip" in summary["tip_unresolved"] and "mu_tip_unresolved" in summary["flag_codes"]
@@ -446,13 +447,13 @@ def test_t_interaction_is_path_independent_and_converges_in_order():
     """Pe = 1e-2: T on the J* domains within 1e-5 of each other (measured 4e-6), order 5 and
     order 7 graded 100x deeper within 1e-4 (measured 7e-6); the pointwise fit on the deep
     mesh on [5e-3, 5e-2] h agrees within its truncation (measured -1.2118 against -1.2088)."""
-    T5 = tf.t_interaction(solved(1e-2)[0], (0.3, 0.5, 0.8))
+    T5 = tfit.t_interaction(solved(1e-2)[0], (0.3, 0.5, 0.8))
     fine, tip7 = solved(1e-2, order=7, tip_depth=1e-5)
-    T7 = tf.t_interaction(fine, (0.3, 0.5, 0.8))
+    T7 = tfit.t_interaction(fine, (0.3, 0.5, 0.8))
     assert np.ptp(T5) < 1e-5 * abs(T5.mean()) and np.ptp(T7) < 1e-5 * abs(T7.mean())
     assert T5.mean() == pytest.approx(T7.mean(), abs=1e-4)
     assert tip7.T_method == "interaction" and tip7.T.value == pytest.approx(T7.mean(), rel=1e-12)
-    assert tf.fit_t_stress(fine, (5e-3, 5e-2)).value == pytest.approx(T7.mean(), abs=5e-3)
+    assert tfit.fit_t_stress(fine, (5e-3, 5e-2)).value == pytest.approx(T7.mean(), abs=5e-3)
 
 
 @pytest.mark.parametrize("pe, faces", [(10.0, "immersed"), (1e3, "not-immersed")])
@@ -496,33 +497,33 @@ def test_fit_windows_follow_the_mesh_and_the_asymptotic_region():
     """The windows scale with the innermost element size s0, stop at min(0.1 L, tip_size),
     and a mesh too coarse for a window and its neighbour leaves the parameter unresolved."""
     result, tip = solved(10.0)
-    s0 = tf.innermost_element_size(result)
+    s0 = tfit.innermost_element_size(result)
     disc = result.discretization
     assert disc.tip_size * disc.tip_factor ** 7 < s0 < disc.tip_size * disc.tip_factor ** 5  # 6 levels
     L = 0.1
-    base, others, ok = tf.fit_windows(result, "mu", tip_element=s0)
+    base, others, ok = tfit.fit_windows(result, "mu", tip_element=s0)
     assert ok and base == pytest.approx((2.5 * s0, 25 * s0)) and others[0] == pytest.approx((7.5 * s0, 75 * s0))
     assert (tip.kappa.r_min, tip.kappa.r_max) == pytest.approx(base)
-    base, others, ok = tf.fit_windows(result, "opening", tip_element=s0)
+    base, others, ok = tfit.fit_windows(result, "opening", tip_element=s0)
     assert ok and base == pytest.approx((0.1 * L / 10, 0.1 * L)) and others[0][0] >= 2 * s0
-    half = tf.fit_windows(result, "mu", tip_element=s0 / 2)[0]
+    half = tfit.fit_windows(result, "mu", tip_element=s0 / 2)[0]
     assert half == pytest.approx((1.25 * s0, 12.5 * s0))  # a deeper grading moves mu inward
-    assert not tf.fit_windows(result, "mu", tip_element=1e-3)[2]  # 75 s0 > 0.1 L
-    assert not tf.fit_windows(result, "T", tip_element=2e-4)[2]  # 5 s0 > r_hi / 30
-    base, _, _ = tf.fit_windows(result, "T", cohesive_length=1e-5, tip_element=s0)
+    assert not tfit.fit_windows(result, "mu", tip_element=1e-3)[2]  # 75 s0 > 0.1 L
+    assert not tfit.fit_windows(result, "T", tip_element=2e-4)[2]  # 5 s0 > r_hi / 30
+    base, _, _ = tfit.fit_windows(result, "T", cohesive_length=1e-5, tip_element=s0)
     assert base[0] >= 10 * 1e-5  # and outside a cohesive zone
 
 
 def test_error_bar_marks_what_it_cannot_bound():
-    fit = tf.Fit(1.0, 1e-3, 1e-3, 1e-2, 10, bound=0.01)
-    near, far = tf.Fit(1.02, 0, 0, 0, 1), tf.Fit(1.5, 0, 0, 0, 1)
-    good = tf.error_bar([fit, near], ok=True, threshold=0.1)
-    assert good.resolved and good.value == 1.0 and good.error == pytest.approx(tf.SPREAD_FACTOR * 0.02)
-    assert tf.error_bar([fit, tf.Fit(1.001, 0, 0, 0, 1)], ok=True, threshold=0.1).error == 0.01  # the bound
-    bad = tf.error_bar([fit, far], ok=True, threshold=0.1)
+    fit = tfit.Fit(1.0, 1e-3, 1e-3, 1e-2, 10, bound=0.01)
+    near, far = tfit.Fit(1.02, 0, 0, 0, 1), tfit.Fit(1.5, 0, 0, 0, 1)
+    good = tfit.error_bar([fit, near], ok=True, threshold=0.1)
+    assert good.resolved and good.value == 1.0 and good.error == pytest.approx(tfit.SPREAD_FACTOR * 0.02)
+    assert tfit.error_bar([fit, tfit.Fit(1.001, 0, 0, 0, 1)], ok=True, threshold=0.1).error == 0.01  # the bound
+    bad = tfit.error_bar([fit, far], ok=True, threshold=0.1)
     assert not bad.resolved and math.isnan(bad.value) and bad.fitted == 1.0
-    assert not tf.error_bar([fit, near], ok=False, threshold=0.1).resolved
-    assert not tf.error_bar([fit], ok=True, threshold=0.1).resolved  # no neighbour, no bar
+    assert not tfit.error_bar([fit, near], ok=False, threshold=0.1).resolved
+    assert not tfit.error_bar([fit], ok=True, threshold=0.1).resolved  # no neighbour, no bar
 
 
 def test_a_zone_as_long_as_h_leaves_the_fits_unresolved_not_a_traceback(capsys):

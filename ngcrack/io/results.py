@@ -285,7 +285,7 @@ _FITS = ("KI_opening", "T", "kappa", "mu_tip", "c1")
 
 
 def _write_tipfields(g, tf) -> None:
-    from ..analysis.tipfields import TIP_NORMALISATION
+    from ..analysis.tipfits import TIP_NORMALISATION
 
     tp = tf.parameters
     g.attrs["faces"] = tp.faces
@@ -315,7 +315,8 @@ def _write_tipfields(g, tf) -> None:
 
 
 def _read_tipfields(g):
-    from ..analysis.tipfields import AngularFields, AxisFields, Fit, TipFields, TipParameters
+    from ..analysis.tipfields import AngularFields, AxisFields, TipFields
+    from ..analysis.tipfits import Fit, TipParameters
 
     fits = {name: (Fit(**{k: g[name][k][()].item() for k in g[name]}) if name in g else None)
             for name in _FITS}
@@ -476,7 +477,7 @@ def restore_solution(path_or_result, *, check: bool = True) -> dict:
     """
     import ngsolve as ngs
 
-    from ..physics.forms import IDENTITY, strain
+    from ..fem.sampling import derived_fields
     from ..physics.law import PoroelasticLaw
 
     source = path_or_result
@@ -500,11 +501,8 @@ def restore_solution(path_or_result, *, check: bool = True) -> dict:
     law = PoroelasticLaw(poisson_ratio=result.problem.poisson_ratio,
                          condition=result.problem.condition)
     if check:
-        u1, u2, mu = gfu.components
-        e = strain(u1, u2)
-        sigma = law.stress(e, mu, IDENTITY)
-        cfs = {"u1": u1, "u2": u2, "mu": mu, "c": law.volumetric(e, mu),
-               "sigma11": sigma[0, 0], "sigma22": sigma[1, 1], "sigma12": sigma[0, 1]}
+        *u, mu = gfu.components
+        cfs = derived_fields(law, u, mu)
         pts = np.asarray(f.points)
         mp = mesh(pts[:, 0], pts[:, 1])
         found = mp["nr"] >= 0  # vertices the point search misses (boundary round-off) are skipped

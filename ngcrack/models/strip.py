@@ -24,23 +24,20 @@ and the same mu_inf = -2 G Omega eps_inf as in plane stress.
 
 from __future__ import annotations
 
-import math
 import time
 
-import ngsolve as ngs
 import numpy as np
 
 from ..checks import result_flags
 from ..discretization import Discretization
-from ..fem.sampling import element_extents, field_snapshot, locate_on_axis
-from ..physics.forms import (IDENTITY, bulk_mechanics, cohesive_traction, diffusion_galerkin, strain,
-                     supg_stabilisation, supg_tau, zone_diffusion)
+from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import load_specimen, strip_mesh
+from ..fem.sampling import derived_fields, field_snapshot, locate_on_axis
+from ..physics.cohesive import cohesive_traction, j_tip, opening
 from ..physics.jintegral import j_domains
-from ..physics.law import PoroelasticLaw
+from ..physics.law import PoroelasticLaw, j_elastic
 from ..problems import StripProblem
 from ..result import Profiles, Result
-from ..fem.solver import choose_inverse, solve_steady
 
 __all__ = ["solve_strip", "far_field", "traction_separation", "strip_ends", "drained_wake"]
 
@@ -108,65 +105,38 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
     mesh = build_mesh(problem, disc)
     timings["mesh_s"] = time.perf_counter() - t0
 
-    t0 = time.perf_counter()
-    inverse = choose_inverse(disc.inverse)  # outside the TaskManager: the probe meshes
     law = PoroelasticLaw(poisson_ratio=problem.poisson_ratio, condition=problem.condition)
     zone, lc = problem.zone, problem.cohesive_length
     p = disc.order
-    u1_dir = "left|top|right" if law.plane_stress else "left"
-    u2_dir = "top|ligament" if zone is None else "top"
-    mu_dir = "left|right|crack" if problem.immersed else "left|right"
     pu = p + disc.resolved_displacement_offset(zone)
-    V1 = ngs.H1(mesh, order=pu, dirichlet=u1_dir)
-    V2 = ngs.H1(mesh, order=pu, dirichlet=u2_dir)
-    Q = ngs.H1(mesh, order=p, dirichlet=mu_dir)
-    fes = V1 * V2 * Q
-    (u1, u2, mu), (v1, v2, w) = fes.TnT()
-    adot = problem.peclet
-    dlig = ngs.ds(definedon=mesh.Boundaries("ligament"), bonus_intorder=2)
-
-    a = ngs.BilinearForm(fes, condense=True)  # static condensation: see solver.solve_linear
-    a += bulk_mechanics(law, (u1, u2), mu, (v1, v2)) * ngs.dx
-    a += diffusion_galerkin(law, adot, (u1, u2), mu, w) * ngs.dx
-    if disc.supg:
-        tau = supg_tau(adot, *element_extents(mesh), p)
-        a += supg_stabilisation(law, adot, (u1, u2), mu, w, tau) * ngs.dx
-    if zone is not None:
-        a += cohesive_traction(zone, lc, u2, mu, v2) * dlig
-    f = ngs.LinearForm(fes)  # no body force, no flux or traction data: all loading is Dirichlet
-
-    gfu = ngs.GridFunction(fes)
+    coupled = CoupledProblem(
+        law=law, crack_speed=problem.peclet, displacement_order=pu, potential_order=p,
+        displacement_dirichlet=("left|top|right" if law.plane_stress else "left",
+                                "top|ligament" if zone is None else "top"),
+        potential_dirichlet="left|right|crack" if problem.immersed else "left|right",
+        supg=disc.supg, zone=zone, cohesive_length=lc)
     eps = problem.applied_strain
     far = far_field(problem)
-    gfu.components[1].Set(eps, definedon=mesh.Boundaries("top"))
-    gfu.components[2].Set(far["mu"] * eps, definedon=mesh.Boundaries("right"))
-    setup = time.perf_counter() - t0
-    # the permeable zone's solvent transport (5.5) is nonlinear (delta dmu/dx1); Newton
-    # starts from the solution without it, which is linear
-    nonlinear = zone_diffusion(law, adot, u2, mu, w) * dlig if zone == "permeable" else None
-    diagnostics, times = solve_steady(a, f, gfu, inverse=inverse, nonlinear=nonlinear,
-                                      maxerr=NEWTON_TOLERANCE * eps, maxit=NEWTON_MAXIT)
-    timings["assemble_s"] = setup + times["assemble_s"]
-    timings["solve_s"] = times["solve_s"]
+    dirichlet = [DirichletDatum(field="u2", value=eps, boundaries="top"),
+                 DirichletDatum(field="mu", value=far["mu"] * eps, boundaries="right")]
+    gfu, diagnostics, times = solve_coupled(mesh, coupled, dirichlet, inverse=disc.inverse,
+                                            newton_tolerance=NEWTON_TOLERANCE * eps, newton_maxit=NEWTON_MAXIT)
+    timings.update(times)
 
     t0 = time.perf_counter()
     U1, U2, MU = gfu.components
-    intorder = 2 * pu + 4
-    J_e = 4.0 * eps ** 2  # (3.4), G = h = 1
+    J_e = j_elastic(eps)  # (3.4), G = h = 1
     J, J_domain_mean, spread = j_domains(law, mesh, (U1, U2), MU, disc.jintegral_radii,
-                                         order=intorder, zone=zone, cohesive_length=lc)
+                                         order=2 * pu + 4, zone=zone, cohesive_length=lc)
     J, J_domain_mean = J / J_e, J_domain_mean / J_e
     delta_tip = None
     if zone is None:
         J_star = J_domain_mean
     else:
         tip = mesh(0.0, 0.0)
-        delta_tip = 2.0 * U2(tip)
-        mu_tip = MU(tip)
-        # (5.8), (5.10): J*_tip = k delta_f^2/2 - delta_f mu_tip/Omega (permeable), k delta_f^2/2
-        J_tip = 0.5 * delta_tip ** 2 / lc - (delta_tip * mu_tip if zone == "permeable" else 0.0)
-        J_star = J_tip / J_e
-    KI_over_Ke = math.sqrt(max(J_star, 0.0) * law.e_tilde) * 2.0 / law.k_elastic  # (4.9): K = sqrt(J* E~)
+        delta_tip = opening(U2(tip))
+        J_star = j_tip(zone, lc, delta_tip, MU(tip)) / J_e  # (5.8), (5.10)
+    KI_over_Ke = law.stress_intensity(J_star) * 2.0 / law.k_elastic  # (4.9): K = sqrt(J* E~)
     left, right = strip_ends(problem, disc)
     profiles = sample_profiles(mesh, law, (U1, U2), MU, eps, length=right, length_left=left, zone=zone,
                                cohesive_length=lc, nearest=min(1e-8, 1e-3 * problem.smallest_length))
@@ -179,7 +149,7 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
 
     return Result(problem=problem, discretization=disc, J_over_Je=J_star, KI_over_Ke=KI_over_Ke,
                   J_domains=J, jintegral_radii=disc.jintegral_radii, J_spread=spread,
-                  ndof=fes.ndof, timings=timings, profiles=profiles, fields=fields,
+                  ndof=gfu.space.ndof, timings=timings, profiles=profiles, fields=fields,
                   diagnostics=diagnostics, flags=flags,
                   J_domain_over_Je=J_domain_mean,
                   delta_tip_norm=None if delta_tip is None else delta_tip / eps,
@@ -207,17 +177,15 @@ def sample_profiles(mesh, law, u, mu, eps, *, length, length_left=None, zone=Non
     x1 = np.concatenate([-rl[::-1], r])
     pts, kept = locate_on_axis(mesh, x1, drop_missing=True)
     x1 = x1[kept]
-    u1, u2 = u
-    sigma = law.stress(strain(u1, u2), mu, IDENTITY)
-    u2v = u2(pts).ravel()
-    s22 = sigma[1, 1](pts).ravel()
-    muv = mu(pts).ravel()
-    opening = 2 * u2v / eps  # the crack opening behind the tip, the zone opening ahead
+    fields = derived_fields(law, u, mu)
+    u2v = fields["u2"](pts).ravel()
+    s22 = fields["sigma22"](pts).ravel()
+    muv = fields["mu"](pts).ravel()
+    delta = opening(u2v)  # the crack opening behind the tip, the zone opening ahead
     traction = None
     if zone is not None:
-        sigma_c = 2 * u2v / cohesive_length - (muv if zone == "permeable" else 0.0)
-        traction = np.where(x1 > 0, sigma_c, np.nan) / eps
-    return Profiles(x1=x1, opening=opening, sigma22=s22 / eps, mu=muv / eps, traction=traction)
+        traction = np.where(x1 > 0, cohesive_traction(zone, cohesive_length, delta, muv), np.nan) / eps
+    return Profiles(x1=x1, opening=delta / eps, sigma22=s22 / eps, mu=muv / eps, traction=traction)
 
 
 def traction_separation(result: Result):

@@ -17,7 +17,7 @@ R is ``TipDiscretization.radius`` times max(l_ss, l_c).  Boundary conditions
 - crack face theta = pi: traction free, mu = 0 (immersed);
 - ligament theta = 0: u2 = 0, sigma12 = 0, zero flux (symmetry); with a cohesive zone
   instead the permeable zone of Section 5, the same ligament terms of (A.1), (A.2) as the
-  strip (:func:`ngcrack.physics.forms.cohesive_traction`, :func:`ngcrack.physics.forms.zone_diffusion`),
+  strip (:func:`ngcrack.physics.cohesive.traction_work`, :func:`ngcrack.physics.cohesive.zone_diffusion`),
   solved by Newton from the solution without the zone's (nonlinear) diffusion.  J*/J_e is
   then J*_tip from the tip opening (5.8), and the domain J* with the zone terms
   (:func:`ngcrack.physics.jintegral.zone_j_terms`) is the independent check.
@@ -53,17 +53,18 @@ import numpy as np
 
 from ..checks import flag, result_flags
 from ..discretization import Discretization, TipDiscretization
-from ..fem.sampling import element_extents, field_snapshot, locate_on_axis
-from ..physics.forms import (IDENTITY, bulk_mechanics, cohesive_traction, diffusion_galerkin, strain,
-                     supg_stabilisation, supg_tau, zone_diffusion)
+from ..errors import SolveError
+from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import NonconformingMeshError, disc_mesh, load_specimen
+from ..fem.sampling import derived_fields, field_snapshot, locate_on_axis
+from ..physics.asymptotics import undrained_potential_factor
+from ..physics.cohesive import cohesive_traction, j_tip, opening
 from ..physics.jintegral import j_domains
-from ..physics.law import PoroelasticLaw
+from ..physics.law import PoroelasticLaw, undrained_j_elastic
 from ..problems import TipProblem
 from ..result import Profiles, Result
-from ..fem.solver import SolveError, choose_inverse, solve_steady
 
-__all__ = ["solve_tip", "k_field", "undrained_e_tilde", "mesh_rings", "asymptotic_radius", "inner_radius"]
+__all__ = ["solve_tip", "k_field", "mesh_rings", "asymptotic_radius", "inner_radius"]
 
 NEWTON_TOLERANCE = 1e-10
 """Newton (with a cohesive zone) stops when its error measure sqrt(|r . du|) falls below
@@ -128,11 +129,6 @@ def inner_radius(problem: TipProblem, disc: TipDiscretization) -> float:
     return radius
 
 
-def undrained_e_tilde(condition: str) -> float:
-    """E~ / G of the undrained (nu = 1/2) gel: 2(1 + 1/2) = 3 plane stress, 2/(1 - 1/2) = 4 plane strain."""
-    return 3.0 if condition == "stress" else 4.0
-
-
 def k_field(condition: str, stress_intensity: float) -> dict:
     """The incompressible elastic K-field (B.1), (B.2), (6.1) as CoefficientFunctions of (x, y).
 
@@ -147,7 +143,7 @@ def k_field(condition: str, stress_intensity: float) -> dict:
     s = ngs.sqrt(ngs.IfPos(r - x, (r - x) / (2 * r), 0))
     alpha = 5.0 / 3.0 if condition == "stress" else 1.0
     amplitude = stress_intensity / 2 * ngs.sqrt(r / (2 * math.pi))
-    mu_factor = 2.0 / 3.0 if condition == "stress" else 1.0
+    mu_factor = undrained_potential_factor(condition)  # (6.1)
     return {"u1": amplitude * c * (alpha - 1 + 2 * s * s),
             "u2": amplitude * s * (alpha + 1 - 2 * c * c),
             "mu": -mu_factor * stress_intensity * c / ngs.sqrt(2 * math.pi * r)}
@@ -165,7 +161,7 @@ def zone_opening_correction(condition: str, stress_intensity: float, cohesive_le
     makes J*_tip converge only algebraically in the element order.  Adding this term to
     u2 on the arc makes the data match the zone's opening at the corner (to O(l_c/R)).
     """
-    m = 2.0 / 3.0 if condition == "stress" else 1.0
+    m = undrained_potential_factor(condition)
     delta_r = cohesive_length * (1 - m) * stress_intensity / math.sqrt(2 * math.pi * radius)
     x, y = ngs.x, ngs.y
     r = ngs.sqrt(x * x + y * y)
@@ -202,7 +198,7 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     """Solve the crack-tip model and post-process J*, K_I, profiles (see :func:`ngcrack.solve`).
 
     ``J_over_Je`` is J*/J_e with J_e = K_e^2/E~_u, E~_u the undrained E~
-    (:func:`undrained_e_tilde`), and ``KI_over_Ke`` = sqrt(J* E~)/K_e by (4.9) with
+    (:func:`ngcrack.physics.law.undrained_j_elastic`), and ``KI_over_Ke`` = sqrt(J* E~)/K_e by (4.9) with
     the drained E~.  Exact without a zone: both are E~/E~_u, 2(1 + nu)/3 in plane
     stress (6.2), (B.3) and 1/(2(1 - nu)) in plane strain.  With a cohesive zone J* is
     J*_tip = k delta_f^2/2 - delta_f mu_tip/Omega (5.8) from the tip opening delta_f,
@@ -264,9 +260,9 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
                     "delta_tip": [inner["delta_tip"], delta_tip]}
         J = extrapolate(J, inner["J"])
         J_domain_mean = float(np.mean(J))
-        delta_outer, delta_tip = delta_tip, extrapolate(delta_tip, inner["delta_tip"])
-        # (5.8) with mu_tip = 0 (immersed faces): J*_tip scales with delta_f^2
-        J_star = J_star * (delta_tip / delta_outer) ** 2
+        delta_tip = extrapolate(delta_tip, inner["delta_tip"])
+        # J*_tip (5.8) at the extrapolated opening (mu_tip of the outer disc: 0, immersed faces)
+        J_star = j_tip(problem.zone, sol["cohesive_length"], delta_tip, sol["mu_tip"]) / sol["J_e"]
         J_radius["correction"] = J_star - J_radius["J_over_Je"][1]
         # the bar: a fraction of the correction once the inner disc is asymptotic
         asymptotic = inner["radius"] >= asymptotic_radius(problem) * (1 - 1e-9)
@@ -278,8 +274,8 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         ndof = sol["ndof"] + inner["ndof"]
     spread = float((J.max() - J.min()) / abs(J_domain_mean)) if J_domain_mean != 0 else math.inf
     K_e = problem.stress_intensity
-    J_e = K_e ** 2 / undrained_e_tilde(problem.condition)
-    KI_over_Ke = math.sqrt(max(J_star, 0.0) * J_e * law.e_tilde) / K_e  # (4.9): K = sqrt(J* E~)
+    J_e = undrained_j_elastic(K_e, problem.condition)
+    KI_over_Ke = law.stress_intensity(J_star * J_e) / K_e  # (4.9): K = sqrt(J* E~)
     timings["wall_s"] = time.perf_counter() - t_start
     zone = problem.zone
     jradii = sol["jradii"]
@@ -327,58 +323,35 @@ def _solve_disc(problem: TipProblem, disc: TipDiscretization, radius: float, *, 
                      tip_factor=disc.tip_factor, curve_order=pu, layer_levels=layer_levels)
     timings["mesh_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    inverse = choose_inverse(disc.inverse)  # outside the TaskManager: the probe meshes
     law = PoroelasticLaw(poisson_ratio=problem.poisson_ratio, condition=problem.condition)
-    zone = problem.zone
+    zone = problem.zone or None
     lc = None if problem.l_c is None else problem.l_c / s  # l_c'
-    adot = problem.crack_speed * s  # adot / (D / L) = L / l_ss
-    V1 = ngs.H1(mesh, order=pu, dirichlet="arc")
-    V2 = ngs.H1(mesh, order=pu, dirichlet="arc" if zone else "arc|ligament")
-    Q = ngs.H1(mesh, order=p, dirichlet="arc|crack")
-    fes = V1 * V2 * Q
-    (u1, u2, mu), (v1, v2, w) = fes.TnT()
-
-    a = ngs.BilinearForm(fes, condense=True)  # static condensation: see solver.solve_linear
-    a += bulk_mechanics(law, (u1, u2), mu, (v1, v2)) * ngs.dx
-    a += diffusion_galerkin(law, adot, (u1, u2), mu, w) * ngs.dx
-    if disc.supg:
-        tau = supg_tau(adot, *element_extents(mesh), p)
-        a += supg_stabilisation(law, adot, (u1, u2), mu, w, tau) * ngs.dx
-    dlig = ngs.ds(definedon=mesh.Boundaries("ligament"), bonus_intorder=2)
-    if zone:
-        a += cohesive_traction(zone, lc, u2, mu, v2) * dlig
-    f = ngs.LinearForm(fes)  # all loading is the Dirichlet data on the arc
-
+    coupled = CoupledProblem(
+        law=law, crack_speed=problem.crack_speed * s,  # adot / (D / L) = L / l_ss
+        displacement_order=pu, potential_order=p,
+        displacement_dirichlet=("arc", "arc" if zone else "arc|ligament"), potential_dirichlet="arc|crack",
+        supg=disc.supg, zone=zone, cohesive_length=lc)
     K_e = problem.stress_intensity / math.sqrt(s)  # K_e / (G sqrt(L))
     far = k_field(problem.condition, K_e)
     if zone:  # the zone's opening at the corner of arc and ligament (see the function)
         far["u2"] = far["u2"] + zone_opening_correction(problem.condition, K_e, lc, radius)
-    gfu = ngs.GridFunction(fes)
-    arc = mesh.Boundaries("arc")
-    for component, key in zip(gfu.components, ("u1", "u2", "mu")):
-        component.Set(far[key], definedon=arc)
-    setup = time.perf_counter() - t0
-    # as in the strip: the zone's solvent transport (5.5) is nonlinear (delta dmu/dx1)
-    nonlinear = zone_diffusion(law, adot, u2, mu, w) * dlig if zone else None
-    diagnostics, times = solve_steady(a, f, gfu, inverse=inverse, nonlinear=nonlinear,
-                                      maxerr=NEWTON_TOLERANCE * K_e * math.sqrt(radius),
-                                      maxit=NEWTON_MAXIT)
-    timings["assemble_s"] = setup + times["assemble_s"]
-    timings["solve_s"] = times["solve_s"]
+    dirichlet = [DirichletDatum(field=key, value=far[key], boundaries="arc") for key in ("u1", "u2", "mu")]
+    gfu, diagnostics, times = solve_coupled(mesh, coupled, dirichlet, inverse=disc.inverse,
+                                            newton_tolerance=NEWTON_TOLERANCE * K_e * math.sqrt(radius),
+                                            newton_maxit=NEWTON_MAXIT)
+    timings.update(times)
 
     t0 = time.perf_counter()
     U1, U2, MU = gfu.components
-    intorder = 2 * pu + 4
-    J_e = K_e ** 2 / undrained_e_tilde(problem.condition)
+    J_e = undrained_j_elastic(K_e, problem.condition)
     J, J_domain_mean, spread = j_domains(law, mesh, (U1, U2), MU, jradii,
-                                         order=intorder, zone=zone, cohesive_length=lc)
+                                         order=2 * pu + 4, zone=zone, cohesive_length=lc)
     J, J_domain_mean = J / J_e, J_domain_mean / J_e
-    delta_tip = None
+    delta_tip = mu_tip = None
     if zone:
         tip = mesh(0.0, 0.0)
-        delta_tip = 2.0 * U2(tip)
-        # (5.8): J*_tip = k delta_f^2/2 - delta_f mu_tip/Omega, mu_tip = 0 on immersed faces
-        J_star = (0.5 * delta_tip ** 2 / lc - delta_tip * MU(tip)) / J_e
+        delta_tip, mu_tip = opening(U2(tip)), MU(tip)  # mu_tip = 0 on immersed faces
+        J_star = j_tip(zone, lc, delta_tip, mu_tip) / J_e  # (5.8)
     else:
         J_star = J_domain_mean
     profiles = sample_profiles(mesh, law, (U1, U2), MU, K_e, radius=radius,
@@ -398,8 +371,8 @@ def _solve_disc(problem: TipProblem, disc: TipDiscretization, radius: float, *, 
                                                            else 1 / math.sqrt(s))
     timings["post_s"] = time.perf_counter() - t0
 
-    return {"J": J, "J_domain": J_domain_mean, "J_star": J_star, "delta_tip": delta_tip, "radius": radius,
-            "spread": spread, "ndof": fes.ndof, "timings": timings, "profiles": profiles,
+    return {"J": J, "J_domain": J_domain_mean, "J_star": J_star, "delta_tip": delta_tip, "mu_tip": mu_tip,
+            "J_e": J_e, "cohesive_length": lc, "radius": radius, "spread": spread, "ndof": gfu.space.ndof, "timings": timings, "profiles": profiles,
             "fields": fields, "diagnostics": diagnostics, "law": law, "jradii": jradii,
             "mesh": mesh if keep else None, "gfu": gfu if keep else None}
 
@@ -418,17 +391,17 @@ def sample_profiles(mesh, law, u, mu, stress_intensity, *, radius, nearest=1e-6,
     r = np.geomspace(nearest, radius * (1 - 1e-9), 300)
     x1 = np.concatenate([-r[::-1], r])
     pts = locate_on_axis(mesh, x1)
-    u1, u2 = u
-    sigma = law.stress(strain(u1, u2), mu, IDENTITY)
-    u2v, muv = u2(pts).ravel(), mu(pts).ravel()
+    fields = derived_fields(law, u, mu)
+    u2v, muv = fields["u2"](pts).ravel(), fields["mu"](pts).ravel()
     traction = None
     if cohesive_length is None:
-        opening = np.where(x1 < 0, 2 * u2v, 0.0)
+        delta = np.where(x1 < 0, opening(u2v), 0.0)
     else:  # the crack opening behind the tip, the zone opening ahead
-        opening = 2 * u2v
-        traction = np.where(x1 > 0, 2 * u2v / cohesive_length - muv, np.nan) / stress_intensity
+        delta = opening(u2v)
+        traction = np.where(x1 > 0, cohesive_traction("permeable", cohesive_length, delta, muv),
+                            np.nan) / stress_intensity
     root = math.sqrt(length_scale)
-    return Profiles(x1=x1 * length_scale, opening=opening / stress_intensity * root,
-                    sigma22=sigma[1, 1](pts).ravel() / stress_intensity / root,
+    return Profiles(x1=x1 * length_scale, opening=delta / stress_intensity * root,
+                    sigma22=fields["sigma22"](pts).ravel() / stress_intensity / root,
                     mu=muv / stress_intensity / root,
                     traction=None if traction is None else traction / root)

@@ -28,10 +28,12 @@ import math
 import numpy as np
 
 from ..problems import CONDITIONS, check_choice
+from .law import e_tilde, energy_release_rate
 
 __all__ = ["f11", "f22", "f12", "angular_functions", "e_tilde", "h1", "h2",
            "stress_field", "opening", "concentration_constant", "concentration",
-           "chemical_potential", "energy_release_rate", "elastic_chemical_potential",
+           "chemical_potential", "energy_release_rate", "undrained_potential_factor",
+           "elastic_chemical_potential",
            "k_field_crossing", "slow_decay_length", "slow_chemical_potential", "slow_opening_stress",
            "point_force_field", "T_INTERACTION_FACTOR"]
 
@@ -60,14 +62,7 @@ def angular_functions(theta) -> dict:
     return {"sigma11": f11(theta), "sigma22": f22(theta), "sigma12": f12(theta)}
 
 
-# -- material constants of Section 4 --------------------------------------------------------
-def e_tilde(poisson_ratio: float, condition: str = "stress") -> float:
-    """E~/G of (4.5), (4.9): 2(1+nu) in plane stress, 2/(1-nu) in plane strain."""
-    check_choice("condition", condition, CONDITIONS)
-    nu = poisson_ratio
-    return 2 * (1 + nu) if condition == "stress" else 2 / (1 - nu)
-
-
+# -- material constants of Section 4 (E~ of (4.5), (4.9) is the law's: law.e_tilde) -------------
 def h1(poisson_ratio: float, condition: str = "stress") -> float:
     """h1(nu) of (4.6): (1-2nu)/(1+nu) in plane stress, 1-2nu in plane strain."""
     check_choice("condition", condition, CONDITIONS)
@@ -136,20 +131,21 @@ def chemical_potential(r, theta, *, K: float, kappa: float, mu_tip: float, pecle
     return mu_tip - amplitude * (np.cos(1.5 * theta) + kappa * np.cos(theta / 2)) * np.sqrt(r / l_ss)
 
 
-def energy_release_rate(K: float, *, poisson_ratio: float, condition: str = "stress") -> float:
-    """J*/G = K_I^2 / E~  (4.9) (with K in units of G sqrt(h))."""
-    return K ** 2 / e_tilde(poisson_ratio, condition)
-
-
 # -- (6.1): the elastic K-field between the tip field and the far field (Pe >> 1) -----------
+def undrained_potential_factor(condition: str = "stress") -> float:
+    """m of the undrained K-field's mu = -m Omega K_e cos(theta/2)/sqrt(2 pi r): 2/3 in plane
+    stress (6.1), 1 in plane strain (derived, see the module docstring)."""
+    check_choice("condition", condition, CONDITIONS)
+    return 2.0 / 3.0 if condition == "stress" else 1.0
+
+
 def elastic_chemical_potential(r, theta, *, K_e: float, condition: str = "stress"):
     """mu of the undrained, incompressible K-field: -(2/3) Omega K_e cos(theta/2)/sqrt(2 pi r)
     in plane stress (6.1); -Omega K_e cos(theta/2)/sqrt(2 pi r) in plane strain (derived, see
     the module docstring)."""
-    check_choice("condition", condition, CONDITIONS)
     r = np.asarray(r, dtype=float)
     theta = np.asarray(theta, dtype=float)
-    factor = 2.0 / 3.0 if condition == "stress" else 1.0
+    factor = undrained_potential_factor(condition)
     return -factor * K_e * np.cos(theta / 2) / np.sqrt(2 * math.pi * r)
 
 
@@ -161,7 +157,7 @@ def k_field_crossing(*, K: float, kappa: float, K_e: float, poisson_ratio: float
     (K_e/(h2 (1+kappa) K) in plane strain); with kappa = 3 and K = (2/3)(1+nu) K_e it is
     exactly 1, which is the argument of (6.2).
     """
-    factor = 2.0 / 3.0 if condition == "stress" else 1.0
+    factor = undrained_potential_factor(condition)
     return factor * K_e / (h2(poisson_ratio, condition) * (1 + kappa) * K)
 
 

@@ -1,9 +1,11 @@
 """Weak forms of Appendix A as NGSolve symbolic expressions.
 
-Unknowns on the upper half model: displacement (u1, u2) and chemical potential mu,
-test functions (v1, v2) and w.  Normalisation G = Omega = D = 1, adot = Pe for the
-strip.  Each function returns an integrand (to be multiplied by ``dx``) or a
-symbolic form; none assembles anything.
+Unknowns: the displacement u = (u_1, ..., u_dim) as a sequence of scalar H1 functions
+(dim = 2 for the plane models) and the chemical potential mu, test functions v and w.
+Normalisation G = Omega = D = 1, adot = Pe for the strip.  Each function returns an
+integrand (to be multiplied by ``dx``) or a symbolic form; none assembles anything (the
+assembly is :mod:`ngcrack.fem.assembly`).  The cohesive zone's interface terms are in
+:mod:`ngcrack.physics.cohesive`.
 """
 
 from __future__ import annotations
@@ -12,31 +14,45 @@ import ngsolve as ngs
 
 from .law import PoroelasticLaw
 
-__all__ = ["strain", "strain_gradient_x1", "bulk_mechanics", "diffusion_galerkin", "cohesive_traction", "zone_diffusion",
+__all__ = ["identity", "IDENTITY", "strain", "strain_gradient_x1", "bulk_mechanics", "diffusion_galerkin",
            "supg_tau", "supg_stabilisation"]
 
-IDENTITY = ngs.CF((1, 0, 0, 1), dims=(2, 2))
 SUPG_POWER = 2  # effective element length L/p**SUPG_POWER in tau (see supg_tau)
 
 
-def strain(u1, u2):
-    """Small strain eps_ab (2.1) of the in-plane displacement as a 2x2 CF."""
-    g1, g2 = ngs.grad(u1), ngs.grad(u2)
-    e12 = 0.5 * (g1[1] + g2[0])
-    return ngs.CF((g1[0], e12, e12, g2[1]), dims=(2, 2))
+def identity(dim: int):
+    """delta_ab as a dim x dim CF."""
+    return ngs.CF(tuple(1 if a == b else 0 for a in range(dim) for b in range(dim)), dims=(dim, dim))
 
 
-def strain_gradient_x1(u1, u2):
-    """d(eps11 + eps22)/dx1 = u1,11 + u2,21 from the element Hessians."""
-    return u1.Operator("hesse")[0, 0] + u2.Operator("hesse")[1, 0]
+IDENTITY = identity(2)
+"""delta_ab of the plane models."""
+
+
+def strain(*u):
+    """Small strain eps_ab = (u_a,b + u_b,a)/2 (2.1) of the displacement components u_1 ... u_dim
+    as a dim x dim CF."""
+    dim = len(u)
+    g = [ngs.grad(c) for c in u]
+    shear = {(a, b): 0.5 * (g[a][b] + g[b][a]) for a in range(dim) for b in range(a + 1, dim)}
+    return ngs.CF(tuple(g[a][a] if a == b else shear[min(a, b), max(a, b)]
+                        for a in range(dim) for b in range(dim)), dims=(dim, dim))
+
+
+def strain_gradient_x1(*u):
+    """d tr(eps)/dx1 = u_a,a1 (summed) from the element Hessians."""
+    out = u[0].Operator("hesse")[0, 0]
+    for a in range(1, len(u)):
+        out = out + u[a].Operator("hesse")[a, 0]
+    return out
 
 
 def bulk_mechanics(law: PoroelasticLaw, u, mu, v):
     """Integrand of int_A sigma(u, mu) : grad v dA, the first term of (A.1).
 
-    ``u`` and ``v`` are pairs (u1, u2) of scalar trial/test functions.
+    ``u`` and ``v`` are sequences (u_1, ..., u_dim) of scalar trial/test functions.
     """
-    sigma = law.stress(strain(*u), mu, IDENTITY)
+    sigma = law.stress(strain(*u), mu, identity(len(u)))
     return ngs.InnerProduct(sigma, strain(*v))
 
 
@@ -89,40 +105,13 @@ def supg_stabilisation(law: PoroelasticLaw, adot: float, u, mu, w, tau):
 
     R = -adot d(Omega c)/dx1 - M0 lap mu is the strong residual of the steady
     diffusion equation (3.1); it vanishes for the exact solution (consistent).
+    d(Omega c)/dx1 is the law's volumetric relation (2.9) applied to the x1-derivatives
+    of tr(eps) and mu (it is linear, :meth:`PoroelasticLaw.volumetric_of_trace`).
     """
-    nu = law.poisson_ratio
-    dtr = strain_gradient_x1(*u)
+    dc = law.volumetric_of_trace(strain_gradient_x1(*u), ngs.grad(mu)[0])
     hess_mu = mu.Operator("hesse")
-    dmu = ngs.grad(mu)[0]
-    if law.plane_stress:
-        dc = (1 - 2 * nu) / (1 - nu) * (dtr + dmu / 2)
-    else:
-        dc = dtr
-    residual = -adot * dc - law.mobility * (hess_mu[0, 0] + hess_mu[1, 1])
+    laplacian = hess_mu[0, 0]
+    for a in range(1, len(u)):
+        laplacian = laplacian + hess_mu[a, a]
+    residual = -adot * dc - law.mobility * laplacian
     return tau * residual * (-adot * ngs.grad(w)[0])
-
-
-def cohesive_traction(zone: str, cohesive_length: float, u2, mu, v2):
-    """Integrand (on the ligament) of int_lig sigma_c v2 dx1, the second term of (A.1).
-
-    sigma_c = k delta - mu/Omega (5.2) for the permeable zone, k delta for the
-    impermeable one, with delta = 2 u2 and k = G/l_c (5.11), G = Omega = 1.
-    """
-    k = 1.0 / cohesive_length
-    sigma_c = 2 * k * u2 - mu if zone == "permeable" else 2 * k * u2
-    return sigma_c * v2
-
-
-def zone_diffusion(law: PoroelasticLaw, adot: float, u2, mu, w):
-    """Integrand (on the ligament) of the third term of (A.2), the permeable zone:
-
-        int_lig ( -adot du2/dx1 w / Omega + M0 u2 dmu/dx1 dw/dx1 ) dx1,
-
-    from the zone balance (5.5) with zeta = delta/Omega (5.3), j1 = -M0 dmu/dx1 (5.6)
-    and the symmetry j2- = -j2+; the boundary term at the tip vanishes for immersed
-    faces (w = 0 there) and is zero axial flux otherwise.  Nonlinear: u2 dmu/dx1.
-    """
-    du2 = ngs.grad(u2).Trace()[0]
-    dmu = ngs.grad(mu).Trace()[0]
-    dw = ngs.grad(w).Trace()[0]
-    return -adot * du2 * w + law.mobility * u2 * dmu * dw

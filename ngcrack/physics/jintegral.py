@@ -17,7 +17,8 @@ import math
 import ngsolve as ngs
 import numpy as np
 
-from .forms import IDENTITY, strain
+from .cohesive import cohesive_potential, opening, zone_solvent
+from .forms import identity, strain
 from .law import PoroelasticLaw
 
 __all__ = ["weight", "j_integrand", "j_domain", "j_domains", "zone_j_terms"]
@@ -33,11 +34,10 @@ def weight(radius: float):
 
 def j_integrand(law: PoroelasticLaw, u, mu, q, gq):
     """Domain integrand of J* on the half model (before doubling); q and its gradient gq."""
-    u1, u2 = u
-    eps = strain(u1, u2)
-    sigma = law.stress(eps, mu, IDENTITY)
+    eps = strain(*u)
+    sigma = law.stress(eps, mu, identity(len(u)))
     phi = law.free_energy(eps, mu)
-    du1 = ngs.CF((ngs.grad(u1)[0], ngs.grad(u2)[0]))  # du_a/dx1
+    du1 = ngs.CF(tuple(ngs.grad(c)[0] for c in u))  # du_a/dx1
     flux = sigma * du1  # sigma_ab du_a/dx1, b-vector (sigma symmetric)
     c = law.volumetric(eps, mu)
     return ngs.InnerProduct(flux, gq) - phi * gq[0] + q * c * ngs.grad(mu)[0]
@@ -59,13 +59,10 @@ def zone_j_terms(zone, cohesive_length, mesh, u2, mu, radius, *, order):
     (5.1) (impermeable: k delta^2/2), zeta = delta/Omega (5.3).
     """
     q, gq = weight(radius)
-    k = 1.0 / cohesive_length
-    delta = 2 * u2
+    delta = opening(u2)
+    integrand = -cohesive_potential(zone, cohesive_length, delta, mu) * gq[0]
     if zone == "permeable":
-        phi_c = 0.5 * k * delta ** 2 - mu * delta
-        integrand = -phi_c * gq[0] + q * delta * ngs.grad(mu).Trace()[0]
-    else:
-        integrand = -0.5 * k * delta ** 2 * gq[0]
+        integrand = integrand + q * zone_solvent(delta) * ngs.grad(mu).Trace()[0]
     return ngs.Integrate(integrand, mesh, ngs.BND, order=order, definedon=mesh.Boundaries("ligament"))
 
 
@@ -73,7 +70,7 @@ def j_domains(law: PoroelasticLaw, mesh, u, mu, radii, *, order: int, zone=None,
               cohesive_length=None):
     """J* / G on each domain of radius in ``radii`` (bulk terms, plus the zone terms of
     (5.7)/(5.9) with a cohesive zone), their mean and their spread (max - min)/|mean|."""
-    u1, u2 = u
+    u2 = u[1]  # the opening's component, normal to the crack plane x2 = 0
     with ngs.TaskManager():
         values = np.array([j_domain(law, mesh, u, mu, r, order=order)
                            + (zone_j_terms(zone, cohesive_length, mesh, u2, mu, r, order=order)

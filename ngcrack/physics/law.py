@@ -13,7 +13,47 @@ from dataclasses import dataclass
 
 from ..problems import CONDITIONS, check_choice, check_range
 
-__all__ = ["PoroelasticLaw"]
+__all__ = ["PoroelasticLaw", "e_tilde", "undrained_e_tilde", "energy_release_rate", "j_elastic",
+           "undrained_j_elastic", "k_elastic"]
+
+UNDRAINED_POISSON_RATIO = 0.5
+"""nu of the undrained gel: incompressible, solvent locked in (Section 4, Appendix B)."""
+
+
+def e_tilde(poisson_ratio: float, condition: str = "stress") -> float:
+    """E~ / G of (4.5), (4.9): 2(1+nu) in plane stress, 2/(1-nu) in plane strain."""
+    check_choice("condition", condition, CONDITIONS)
+    nu = poisson_ratio
+    return 2 * (1 + nu) if condition == "stress" else 2 / (1 - nu)
+
+
+def undrained_e_tilde(condition: str = "stress") -> float:
+    """E~ / G of the undrained (nu = 1/2) gel, :func:`e_tilde` at nu = 1/2: 3 in plane
+    stress, 4 in plane strain (the crack-tip model's J_e = K_e^2 / E~_u, Appendix B)."""
+    return e_tilde(UNDRAINED_POISSON_RATIO, condition)
+
+
+def energy_release_rate(K: float, *, poisson_ratio: float, condition: str = "stress") -> float:
+    """J* / G = K_I^2 / E~  (4.9) (with K in units of G sqrt(h))."""
+    return K ** 2 / e_tilde(poisson_ratio, condition)
+
+
+def j_elastic(strain: float) -> float:
+    """J_e / (G h) = 4 eps_inf^2 of the strip  (3.4)."""
+    return 4.0 * strain ** 2
+
+
+def undrained_j_elastic(stress_intensity: float, condition: str = "stress") -> float:
+    """J_e / G = K_e^2 / E~_u of the crack-tip model (Appendix B): (4.9) with the undrained
+    E~_u of :func:`undrained_e_tilde`, since the K-field on the arc is undrained."""
+    return energy_release_rate(stress_intensity, poisson_ratio=UNDRAINED_POISSON_RATIO, condition=condition)
+
+
+def k_elastic(condition: str = "stress") -> float:
+    """K_e / (G eps_inf sqrt(h)) of the incompressible strip: sqrt(J_e E~_u) = 2 sqrt(3) in plane
+    stress (3.5), 4 in plane strain."""
+    check_choice("condition", condition, CONDITIONS)
+    return 2 * math.sqrt(3) if condition == "stress" else 4.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -48,31 +88,54 @@ class PoroelasticLaw:
         return (1 - 2 * nu) if self.plane_stress else (1 - 2 * nu) / (2 * (1 - nu))
 
     @property
+    def dim(self) -> int:
+        """Number of displacement components and of rows of the strain tensor the law takes:
+        2 for both plane conditions (the in-plane eps_ab, a, b = 1, 2)."""
+        return 2
+
+    @property
     def e_tilde(self) -> float:
-        """E~ / G of (4.5), (4.9): 2(1+nu) plane stress, 2/(1-nu) plane strain."""
-        nu = self.poisson_ratio
-        return 2 * (1 + nu) if self.plane_stress else 2 / (1 - nu)
+        """E~ / G of (4.5), (4.9): :func:`e_tilde` of this law."""
+        return e_tilde(self.poisson_ratio, self.condition)
 
     @property
     def k_elastic(self) -> float:
-        """K_e / (G eps_inf sqrt(h)) of the incompressible strip: 2 sqrt(3) (3.5) or 4 (plane strain)."""
-        return 2 * math.sqrt(3) if self.plane_stress else 4.0
+        """K_e / (G eps_inf sqrt(h)) of the incompressible strip, :func:`k_elastic` (3.5)."""
+        return k_elastic(self.condition)
+
+    def stress_intensity(self, J: float) -> float:
+        """K_I = sqrt(J* E~) (4.9), the inverse of :func:`energy_release_rate` (J* < 0 gives 0)."""
+        return math.sqrt(max(J, 0.0) * self.e_tilde)
 
     # -- constitutive relations --------------------------------------------------
-    def volumetric(self, eps, mu):
-        """Omega (c - c0): (2.9) in plane stress, eps11 + eps22 in plane strain."""
+    def trace(self, eps):
+        """eps_aa summed over the law's :attr:`dim` in-plane directions."""
+        tr = eps[0, 0]
+        for a in range(1, self.dim):
+            tr = tr + eps[a, a]
+        return tr
+
+    def volumetric_of_trace(self, tr, mu):
+        """Omega (c - c0) from tr(eps) and mu: (2.9) in plane stress, tr(eps) in plane strain.
+
+        Linear in (tr, mu), so it also maps their gradients to the gradient of Omega c
+        (the SUPG residual, :func:`ngcrack.physics.forms.supg_stabilisation`).
+        """
         nu = self.poisson_ratio
-        tr = eps[0, 0] + eps[1, 1]
         if self.plane_stress:
             return (1 - 2 * nu) / (1 - nu) * (tr + mu / 2)
         return tr
+
+    def volumetric(self, eps, mu):
+        """Omega (c - c0): (2.9) in plane stress, eps11 + eps22 in plane strain."""
+        return self.volumetric_of_trace(self.trace(eps), mu)
 
     def eps33(self, eps, mu):
         """Out-of-plane strain: (2.8) in plane stress, 0 in plane strain."""
         nu = self.poisson_ratio
         if not self.plane_stress:
             return 0 * mu
-        tr = eps[0, 0] + eps[1, 1]
+        tr = self.trace(eps)
         return -nu / (1 - nu) * tr + (1 - 2 * nu) / (1 - nu) * mu / 2
 
     def stress_coefficients(self):
@@ -85,7 +148,7 @@ class PoroelasticLaw:
     def stress(self, eps, mu, identity):
         """In-plane stress sigma_ab / G, (2.10) or its plane-strain form."""
         lam, beta = self.stress_coefficients()
-        tr = eps[0, 0] + eps[1, 1]
+        tr = self.trace(eps)
         return 2 * eps + (lam * tr - beta * mu) * identity
 
     def free_energy(self, eps, mu):
@@ -99,7 +162,7 @@ class PoroelasticLaw:
         e33 = self.eps33(eps, mu)
         inner = eps[0, 0] ** 2 + eps[1, 1] ** 2 + 2 * eps[0, 1] * eps[1, 0] + e33 ** 2
         if self.plane_stress:
-            tr = eps[0, 0] + eps[1, 1]
+            tr = self.trace(eps)
             vol = nu * (1 - 2 * nu) / (1 - nu) ** 2 * (tr + mu / 2) ** 2  # nu/(1-2nu) e^2
         else:
             vol = nu / (1 - 2 * nu) * e ** 2

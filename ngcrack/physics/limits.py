@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import math
 
+from .law import e_tilde, j_elastic
+
 __all__ = ["slow_limit", "fast_limit", "closed_form"]
 
 
@@ -27,13 +29,14 @@ def closed_form(quantity: str, poisson_ratio: float = 0.2414, condition: str = "
     """A named closed-form value: ``"J_slow"``, ``"J_fast"``, ``"KI_slow"``, ``"KI_fast"``
     (K_I / (G eps_inf sqrt h), (C.4) and Section 6.1) or ``"KI_tip_model"`` (K_I/K_e, (6.2))."""
     nu = poisson_ratio
-    e_tilde = 2 * (1 + nu) if condition == "stress" else 2 / (1 - nu)
+    E = e_tilde(nu, condition)
+    J_e = j_elastic(1.0)  # J_e / (G eps_inf^2 h), (3.4)
     table = {
         "J_slow": slow_limit(nu, condition),
         "J_fast": fast_limit(nu, condition),
-        # K_I = sqrt(J* E~) with J* = (J*/J_e) 4 G eps^2 h
-        "KI_slow": math.sqrt(4 * slow_limit(nu, condition) * e_tilde),
-        "KI_fast": math.sqrt(4 * fast_limit(nu, condition) * e_tilde),
+        # K_I = sqrt(J* E~) (4.9) with J* = (J*/J_e) J_e
+        "KI_slow": math.sqrt(J_e * slow_limit(nu, condition) * E),
+        "KI_fast": math.sqrt(J_e * fast_limit(nu, condition) * E),
         "KI_tip_model": fast_limit(nu, condition),
     }
     if quantity not in table:

@@ -76,7 +76,7 @@ def _scale(result) -> float:
 
 
 def _cfs(sol) -> dict:
-    from ..analysis.tipfields import field_functions
+    from ..analysis.evaluation import field_functions
 
     return field_functions(sol)
 
@@ -96,7 +96,7 @@ def _default_r_min(result) -> float:
 
 
 def _evaluate(result, names, x, y) -> dict:
-    from ..analysis.tipfields import locate_points
+    from ..fem.sampling import locate_points
 
     sol = _solution(result)
     cfs = _cfs(sol)
@@ -275,6 +275,7 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     import ngsolve as ngs
 
     from ..physics.jintegral import j_integrand, weight
+    from ..physics.law import j_elastic, undrained_j_elastic
 
     sol = _solution(result)
     cfs = _cfs(sol)
@@ -286,9 +287,8 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     u1, u2, mu = sol["gfu"].components
     coefs = [ngs.CF((cfs["u1"], cfs["u2"], 0.0)) / scale] + [cfs[k] / scale for k in VTK_FIELDS[1:-1]]
     q, gq = weight(min(result.jintegral_radii))
-    J_e = 4.0 * scale ** 2 if result.problem.model == "strip" else 1.0
-    if result.problem.model == "tip":  # J_e = K_e^2 / E~_undrained, plane stress E~ = 3G
-        J_e = scale ** 2 / (3.0 if result.problem.condition == "stress" else 4.0)
+    problem = result.problem
+    J_e = j_elastic(scale) if problem.model == "strip" else undrained_j_elastic(scale, problem.condition)
     coefs.append(2.0 * j_integrand(sol["law"], (u1, u2), mu, q, gq) / J_e)
     stem.parent.mkdir(parents=True, exist_ok=True)
     vtk = ngs.VTKOutput(ma=sol["mesh"], coefs=coefs, names=list(VTK_FIELDS), filename=str(stem),
