@@ -2,20 +2,33 @@
 
 Only LU-type inverses are used: ``sparsecholesky`` silently returns wrong answers on
 nonsymmetric systems, and SUPG makes every system here nonsymmetric.
+
+The BLAS threads are limited here, in one place: :func:`solve_steady` runs under
+``threadpoolctl.threadpool_limits(BLAS_THREADS, "blas")``, so OpenBLAS (or MKL) threads do
+not compete with NGSolve's TaskManager, whatever the environment says.
 """
 
 from __future__ import annotations
 
+import time
 from functools import lru_cache
 
 import ngsolve as ngs
 from ngsolve.solvers import Newton
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from ..checks import check_finite
 from ..errors import SolveError
 
-__all__ = ["SolveError", "choose_inverse", "solve_linear", "solve_newton", "solve_steady"]
+__all__ = ["SolveError", "BLAS_THREADS", "choose_inverse", "solve_linear", "solve_newton", "solve_steady"]
+
+BLAS_THREADS = 1
+"""BLAS threads during a solve: NGSolve's TaskManager already uses the cores, and BLAS threads
+on top of it compete with it.  Measured (``ngcrack run --Pe 1``, 2 cores, loaded machine, 3
+runs each, CPU seconds of the process): 1.27-1.29 with OPENBLAS_NUM_THREADS=1, 1.53-1.90 with
+OpenBLAS's default 2 threads and no limit, 1.34-1.45 with this limit alone; the solve itself
+(``ngcrack.solve``, in process) takes the same CPU under the limit as with the variable."""
 
 
 @lru_cache(maxsize=None)
@@ -156,8 +169,11 @@ def solve_steady(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
     that solution (:func:`solve_newton`, tolerance ``maxerr``).  Returns the
     diagnostics and the times ``{"assemble_s", "solve_s"}``.
     """
-    import time
+    with threadpool_limits(limits=BLAS_THREADS, user_api="blas"):
+        return _solve_steady(a, f, gfu, inverse=inverse, nonlinear=nonlinear, maxerr=maxerr, maxit=maxit)
 
+
+def _solve_steady(a, f, gfu, *, inverse, nonlinear, maxerr, maxit):
     t0 = time.perf_counter()
     try:
         with ngs.TaskManager():
