@@ -19,13 +19,7 @@ The public API::
 
 from __future__ import annotations
 
-import os
-
-# OpenBLAS threads compete with NGSolve's TaskManager and slow a solve 5-8x on small
-# machines; this must happen before numpy is first imported.  A user's own setting wins.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-
-from .version import __version__  # noqa: E402
+from .version import __version__
 
 from .api import export_vtk, plot_tip_fields, solve, traction_separation
 from .discretization import Discretization, TipDiscretization

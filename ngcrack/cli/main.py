@@ -9,8 +9,6 @@ like Ctrl-C: a sweep saves its finished points first).
 
 import os
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy/ngsolve load OpenBLAS
-
 import argparse  # noqa: E402
 import json  # noqa: E402
 import math  # noqa: E402

@@ -260,7 +260,6 @@ def _init_worker(threads: int, parent: int) -> None:
     workers itself, see :func:`_shutdown`); NGSolve threads, quiet; exit with the parent."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    os.environ["OPENBLAS_NUM_THREADS"] = "1"
     threading.Thread(target=_exit_with_parent, args=(parent,), daemon=True,
                      name="ngcrack-parent-watch").start()
     import ngsolve
@@ -274,10 +273,8 @@ def process_pool(workers: int, *, threads: int | None = None) -> cf.ProcessPoolE
     NGSolve), each with ``threads`` NGSolve threads (default: so that workers x
     threads <= os.cpu_count()).
 
-    The workers' OpenBLAS must be single-threaded before numpy loads, which happens
-    before an initializer runs: :func:`sweep` sets ``OPENBLAS_NUM_THREADS=1`` in the
-    environment while its pool starts workers.  With ``spawn`` the main module of
-    a script must be guarded by ``if __name__ == "__main__":``.
+    BLAS threads are limited by each solve (:data:`ngcrack.fem.solver.BLAS_THREADS`).  With
+    ``spawn`` the main module of a script must be guarded by ``if __name__ == "__main__":``.
     """
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers = {workers!r} must be an integer >= 1")
@@ -317,20 +314,6 @@ def _window(executor, client=None) -> int:
     if isinstance(workers, int) and workers > 0:
         return 2 * workers
     return 2 * (os.cpu_count() or 1)
-
-
-@contextlib.contextmanager
-def _environ(**values):
-    saved = {k: os.environ.get(k) for k in values}
-    os.environ.update(values)
-    try:
-        yield
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
 
 
 def _shutdown(executor, *, interrupted: bool) -> None:
@@ -526,7 +509,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         pending = {}
         remaining = iter(todo)
         try:
-            with _environ(OPENBLAS_NUM_THREADS="1"), bar:
+            with bar:
                 while True:
                     while len(pending) < window:
                         item = next(remaining, None)
