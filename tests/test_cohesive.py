@@ -7,6 +7,7 @@ import pytest
 
 import ngcrack as nc
 from ngcrack.fem.solver import SolveError
+from ngcrack.physics import cohesive
 
 NU = 0.2414
 
@@ -201,3 +202,17 @@ def test_g_is_the_papers_opening_in_json_and_result_file(tmp_path, capsys):
     rc = main(["run", "--Pe", "10", "--order", "1", "--json", "-q", "--no-tip-fields"])
     out, _ = capsys.readouterr()
     assert rc == 0 and json.loads(out)["g"] is None
+
+
+@pytest.mark.parametrize("zone", cohesive.ZONES)
+def test_traction_and_j_tip_come_from_the_one_potential(zone):
+    """sigma_c (5.2) = d phi_c/d delta of (5.1); J*_tip (5.8)/(5.10) = phi_c at the tip; the
+    impermeable zone's law does not see mu."""
+    lc, delta, mu, h = 0.3, 0.02, -0.7, 1e-6
+    phi = cohesive.cohesive_potential
+    derivative = (phi(zone, lc, delta + h, mu) - phi(zone, lc, delta - h, mu)) / (2 * h)
+    assert cohesive.cohesive_traction(zone, lc, delta, mu) == pytest.approx(derivative, rel=1e-8)
+    assert cohesive.j_tip(zone, lc, delta, mu) == phi(zone, lc, delta, mu)
+    expected = 0.5 * delta ** 2 / lc - (mu * delta if zone == "permeable" else 0.0)
+    assert cohesive.j_tip(zone, lc, delta, mu) == pytest.approx(expected, rel=1e-14)
+    assert cohesive.opening(0.01) == 0.02

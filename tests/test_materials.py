@@ -75,3 +75,17 @@ def test_mobility_gives_unit_effective_diffusivity():
 def test_bad_poisson_ratio(bad):
     with pytest.raises(ValueError, match="poisson_ratio"):
         PoroelasticLaw(poisson_ratio=bad)
+
+
+@pytest.mark.parametrize("condition", ["stress", "strain"])
+def test_j_e_and_k_e_of_the_strip_and_of_the_tip_model_agree(condition):
+    """K_e = sqrt(J_e E~_u) (3.4), (3.5): the crack-tip model's J_e = K_e^2/E~_u at the strip's
+    K_e is the strip's J_e = 4 G eps^2 h, and E~ of the law is the module function's."""
+    from ngcrack.physics.law import e_tilde, j_elastic, k_elastic, undrained_e_tilde, undrained_j_elastic
+
+    assert undrained_j_elastic(k_elastic(condition), condition) == pytest.approx(j_elastic(1.0), rel=1e-15)
+    assert undrained_e_tilde(condition) == e_tilde(0.5, condition)
+    law = PoroelasticLaw(poisson_ratio=0.3, condition=condition)
+    assert law.e_tilde == e_tilde(0.3, condition)
+    assert law.stress_intensity(-1.0) == 0.0
+    assert law.stress_intensity(2.0) ** 2 == pytest.approx(2.0 * law.e_tilde, rel=1e-15)  # (4.9)

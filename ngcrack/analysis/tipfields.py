@@ -1,13 +1,8 @@
 """Fields around the crack tip of a strip solution: the angular fields on half circles with
 their asymptotic forms (Fig. 7), the fields along x2 = 0 (Figs. 4, 5, 8), and
 :func:`tip_fields`, which fits the crack-tip parameters (:mod:`ngcrack.analysis.tipfits`) and
-samples both; what ``Result.tipfields`` holds.
-
-Everything here reads the live high-order solution (``result.solution``, kept by
-``ngcrack.solve(..., keep_solution=True)`` or rebuilt by
-:func:`ngcrack.io.results.restore_solution`) and reports in the paper's normalisation:
-stress / (G eps_inf), mu / (Omega G eps_inf), Omega (c - c0) / eps_inf,
-K / (G eps_inf sqrt(h)), lengths / h.
+samples both; what ``Result.tipfields`` holds.  Like the fits, it reads the live solution
+and reports in the paper's normalisation (see :mod:`ngcrack.analysis.tipfits`).
 """
 
 from __future__ import annotations

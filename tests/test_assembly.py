@@ -1,0 +1,60 @@
+"""The one assembly of the coupled problem (ngcrack.fem.assembly): what a model gives it and
+that it takes its dimension from the mesh and the law, not from a hard-coded 2."""
+
+from __future__ import annotations
+
+import ngsolve as ngs
+import pytest
+
+from ngcrack.fem.assembly import CoupledProblem, DirichletDatum, solve_coupled, spaces
+from ngcrack.physics.law import PoroelasticLaw
+
+
+class _SolidLaw(PoroelasticLaw):
+    """The plane-stress law's coefficients on a 3x3 strain: enough to exercise the assembly in 3D
+    (the 3D law itself is the next issue's)."""
+
+    @property
+    def dim(self) -> int:
+        return 3
+
+
+def _problem(law, **kw):
+    everywhere = ".*"
+    return CoupledProblem(law=law, crack_speed=0.0, displacement_order=2, potential_order=1,
+                          displacement_dirichlet=(everywhere,) * law.dim, potential_dirichlet=everywhere,
+                          supg=False, **kw)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_uniform_strain_is_reproduced_in_2d_and_3d(dim):
+    """u = (e x1, 0, ...), mu = 0 on the whole boundary: the exact solution is that uniform
+    strain (div sigma = 0, lap mu = 0 at adot = 0), which any order reproduces."""
+    law = (PoroelasticLaw if dim == 2 else _SolidLaw)(poisson_ratio=0.3)
+    geometry = ngs.unit_square if dim == 2 else ngs.unit_cube
+    mesh = ngs.Mesh(geometry.GenerateMesh(maxh=0.5))
+    problem = _problem(law)
+    e = 1e-3
+    data = [DirichletDatum(field="u1", value=e * ngs.x, boundaries=".*")]
+    gfu, diagnostics, times = solve_coupled(mesh, problem, data, inverse="umfpack")
+    assert len(gfu.components) == dim + 1
+    assert gfu.space.ndof == spaces(mesh, problem).ndof
+    assert diagnostics["newton_iterations"] == 0 and diagnostics["relative_residual"] < 1e-10
+    point = mesh(*([0.3, 0.6, 0.4][:dim]))
+    assert gfu.components[0](point) == pytest.approx(e * 0.3, rel=1e-9)
+    for c in gfu.components[1:]:
+        assert c(point) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_the_problem_checks_what_a_model_gives():
+    law = PoroelasticLaw(poisson_ratio=0.3)
+    with pytest.raises(ValueError, match="one entry per displacement component"):
+        CoupledProblem(law=law, crack_speed=1.0, displacement_order=2, potential_order=1,
+                       displacement_dirichlet=("a",), potential_dirichlet="b")
+    with pytest.raises(ValueError, match="zone"):
+        _problem(law, zone="leaky", cohesive_length=1.0)
+    with pytest.raises(ValueError, match="cohesive_length"):
+        _problem(law, zone="permeable")
+    mesh3 = ngs.Mesh(ngs.unit_cube.GenerateMesh(maxh=1.0))
+    with pytest.raises(ValueError, match="3D mesh"):
+        spaces(mesh3, _problem(law))
