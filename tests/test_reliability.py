@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
+import ngcrack.fem.assembly as assembly
 import ngcrack.models.strip as strip
 from ngcrack.checks import FLAGS, flag_code, flag_codes
 from ngcrack.cli.main import main
@@ -42,7 +43,7 @@ def test_nan_boundary_datum_raises_naming_the_field(monkeypatch, reliability):
 
 def test_singular_matrix_raises(monkeypatch, reliability):
     # no stiffness: the displacement block of the matrix is zero, the system singular
-    monkeypatch.setattr(strip, "bulk_mechanics", lambda law, u, mu, v: 0 * u[0] * v[0])
+    monkeypatch.setattr(assembly, "bulk_mechanics", lambda law, u, mu, v: 0 * u[0] * v[0])
     with pytest.raises(SolveError, match="singular") as info:
         nc.solve(nc.StripProblem(peclet=1.0), FAST, snapshot=False)
     assert info.value.diagnostics["check"] in ("factorisation", "fields_finite", "linear_residual")

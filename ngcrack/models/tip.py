@@ -322,7 +322,6 @@ def _solve_disc(problem: TipProblem, disc: TipDiscretization, radius: float, *, 
     mesh = disc_mesh(radius=radius, rings=rings, size_ratio=disc.size_ratio, tip_levels=disc.tip_levels,
                      tip_factor=disc.tip_factor, curve_order=pu, layer_levels=layer_levels)
     timings["mesh_s"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
     law = PoroelasticLaw(poisson_ratio=problem.poisson_ratio, condition=problem.condition)
     zone = problem.zone or None
     lc = None if problem.l_c is None else problem.l_c / s  # l_c'
