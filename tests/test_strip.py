@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.physics import forms
+from ngcrack.physics.forms import IDENTITY, strain
 from ngcrack.physics.law import PoroelasticLaw
 from ngcrack.physics.limits import fast_limit, slow_limit
 
@@ -131,8 +131,8 @@ def test_plane_strain_far_field_is_undrained_and_sigma11_free():
     r = nc.solve(nc.StripProblem(peclet=1.0, condition="strain"), nc.Discretization(order=3))
     mesh, gfu, law = (r.solution[k] for k in ("mesh", "gfu", "law"))
     u1, u2, mu = gfu.components
-    eps = forms.strain(u1, u2)
-    sigma = law.stress(eps, mu, forms.IDENTITY)
+    eps = strain(u1, u2)
+    sigma = law.stress(eps, mu, IDENTITY)
     x = 0.9 * r.discretization.length
     point = mesh(x, 0.5)
     assert law.volumetric(eps, mu)(point) / 1e-3 == pytest.approx(0.0, abs=1e-6)
