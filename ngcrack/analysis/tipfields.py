@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..physics import asymptotics as asy
-
 from .evaluation import evaluate
 from .tipfits import TipParameters, fit_tip_parameters
 

@@ -42,7 +42,6 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..physics import asymptotics as asy
-
 from .evaluation import evaluate, live_solution
 
 __all__ = ["Fit", "TipParameters", "TIP_FITS", "TIP_ANNULUS", "ZONE_CLEARANCE", "TIP_NORMALISATION",

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from functools import lru_cache
+from functools import cache
 from importlib import resources
 
 import numpy as np
@@ -16,7 +16,7 @@ import numpy as np
 __all__ = ["load_specimen", "stretch_map", "strip_mesh", "disc_mesh", "NonconformingMeshError"]
 
 
-@lru_cache(maxsize=None)
+@cache
 def load_specimen(name: str) -> dict:
     """The specimen definition ``geometry/<name>.toml`` as a dict."""
     files = resources.files("ngcrack.specimens")

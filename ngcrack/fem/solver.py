@@ -11,11 +11,11 @@ not compete with NGSolve's TaskManager, whatever the environment says.
 from __future__ import annotations
 
 import time
-from functools import lru_cache
+from functools import cache
 
 import ngsolve as ngs
-from ngsolve.solvers import Newton
 import numpy as np
+from ngsolve.solvers import Newton
 from threadpoolctl import threadpool_limits
 
 from ..checks import check_finite
@@ -31,7 +31,7 @@ OpenBLAS's default 2 threads and no limit, 1.34-1.45 with this limit alone; the 
 (``ngcrack.solve``, in process) takes the same CPU under the limit as with the variable."""
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pardiso_available() -> bool:
     # a probe with free dofs (pardiso fails on an empty system even when present)
     mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.5))

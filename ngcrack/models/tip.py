@@ -37,10 +37,10 @@ The K-field is exact only as R/l_ss -> infinity; at finite R it leaves an error 
 K_I that falls like l_ss/R (benchmarks/tip_radius.py), which sets the default radius.
 With a cohesive zone the error in J*/J_e is ~ 0.1-0.4 l_c/R, large against J*/J_e itself
 for l_c/l_ss >> 1, so J* is extrapolated from the discs R and 10 R
-(``TipDiscretization.radius_extrapolation``; R at least l_c^2/l_ss, :func:`inner_radius`); the mesh has geometric layers along the
-whole crack face and zone for the solvent layers there (``face_layers``), and the zone's
-far-field opening is added to the arc data (:func:`zone_opening_correction`).  Order study
-over Fig. 10a's range: benchmarks/tip_zone_orders.py.
+(``TipDiscretization.radius_extrapolation``; R at least l_c^2/l_ss, :func:`inner_radius`); the
+mesh has geometric layers along the whole crack face and zone for the solvent layers there
+(``face_layers``), and the zone's far-field opening is added to the arc data
+(:func:`zone_opening_correction`).  Order study over Fig. 10a's range: benchmarks/tip_zone_orders.py.
 """
 
 from __future__ import annotations
@@ -371,7 +371,8 @@ def _solve_disc(problem: TipProblem, disc: TipDiscretization, radius: float, *, 
     timings["post_s"] = time.perf_counter() - t0
 
     return {"J": J, "J_domain": J_domain_mean, "J_star": J_star, "delta_tip": delta_tip, "mu_tip": mu_tip,
-            "J_e": J_e, "cohesive_length": lc, "radius": radius, "spread": spread, "ndof": gfu.space.ndof, "timings": timings, "profiles": profiles,
+            "J_e": J_e, "cohesive_length": lc, "radius": radius, "spread": spread, "ndof": gfu.space.ndof,
+            "timings": timings, "profiles": profiles,
             "fields": fields, "diagnostics": diagnostics, "law": law, "jradii": jradii,
             "mesh": mesh if keep else None, "gfu": gfu if keep else None}
 
