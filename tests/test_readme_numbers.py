@@ -43,7 +43,7 @@ from functools import cache
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-DOCS = [ROOT / "README.md"]
+DOCS = [ROOT / "README.md", ROOT / "environment.md"]
 """Where quotes are looked for (plus ``docs/**/*.md`` when the folder exists)."""
 
 UNRESOLVED_RESIDUAL = 0.1
@@ -476,6 +476,16 @@ QUOTES += [
 def pytest_generate_tests(metafunc):
     if "quote" in metafunc.fixturenames:
         metafunc.parametrize("quote", QUOTES, ids=[q.name for q in QUOTES])
+
+
+BLAS_THREADS = "benchmarks/results/blas_threads.csv"
+QUOTES += [
+    Quote(f"BLAS threads: limiter {limiter}, OPENBLAS_NUM_THREADS {env}",
+          f"| {label} | {env} | {{solve_s_median:.3f}} s | {{ratio_to_limiter_and_1:{ratio}}} |",
+          CsvRow(BLAS_THREADS, (("limiter", limiter), ("OPENBLAS_NUM_THREADS", env))))
+    for limiter, label, env, ratio in [("on", "on (ngcrack)", "unset", ".2f"), ("on", "on (ngcrack)", "1", ".0f"),
+                                       ("off", "off", "unset", ".2f"), ("off", "off", "1", ".2f")]
+]
 
 
 def test_quote_holds(quote):
