@@ -11,7 +11,7 @@ geometric tip refinement ``tip_depth=1e-7``, the crack-face wake layers on, ``le
 For each, the first entry whose error is below the target gives its ndof and solve time;
 where the paper-like family does not reach a target, the ndof is extrapolated from a
 log-log fit of its last three errors (marked ``~``).  Also checks the error bar
-``J_error`` (:func:`ngcrack.analysis.convergence.estimate_error`) of each ngcrack entry against
+``J_error`` (:func:`ngcrack.studies.convergence.estimate_error`) of each ngcrack entry against
 the true error.  Writes benchmarks/results/dofs_to_accuracy.csv.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/dofs_to_accuracy.py            # Pe = 1, both faces
@@ -30,7 +30,7 @@ import numpy as np  # noqa: E402
 
 import ngcrack as nc  # noqa: E402
 from results_io import write_rows  # noqa: E402  (benchmarks/ is on sys.path)
-from ngcrack.analysis.convergence import estimate_error  # noqa: E402
+from ngcrack.studies.convergence import estimate_error  # noqa: E402
 
 REFERENCE = nc.Discretization(order=8, tip_depth=1e-7, wake="on", length=80.0)
 TARGETS = (1e-4, 1e-6)
@@ -117,7 +117,7 @@ def main():
         (n1, w1, x1), (n3, w3, x3), (n2, w2, x2) = got["ngcrack"], got["ngcrack-deep"], got["paper-like"]
         print(f"| {pe:g} | {faces} | {target:.0e} | {cell(n1, w1, x1)} | {cell(n3, w3, x3)} | "
               f"{cell(n2, w2, x2)} | {'~' if x3 or x2 else ''}{n2 / n3:.3g} |")
-    print("\nerror bar J_error (ngcrack.analysis.convergence.estimate_error) against the true error:")
+    print("\nerror bar J_error (ngcrack.studies.convergence.estimate_error) against the true error:")
     for row in rows:
         if row["family"] != "paper-like":
             ok = "ok" if row["error"] <= row["J_error"] else "UNDER"

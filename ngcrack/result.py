@@ -97,7 +97,7 @@ class Result:
     the paper's g of (6.7), delta_f = 2 h eps_inf g(Pe, l_c/h, eps_inf, nu) (strip only: the
     crack-tip model has no h).  ``flags`` lists failed plausibility checks (empty when all
     passed), each ``"code: text"`` with a code of :data:`ngcrack.checks.FLAGS`; ``diagnostics`` holds solver details.  ``J_error`` is the a-posteriori error
-    bar of J*/J_e when one was asked for (:func:`ngcrack.analysis.convergence.estimate_error`:
+    bar of J*/J_e when one was asked for (:func:`ngcrack.studies.convergence.estimate_error`:
     3 |J*(p+1, deeper tip grading) - J*(p)|/J_e), else ``None``.
     """
 
@@ -117,7 +117,7 @@ class Result:
     J_domain_over_Je: float | None = None
     delta_tip_norm: float | None = None
     newton_iterations: int = 0
-    J_error: float | None = None  # a-posteriori bar of J*/J_e (ngcrack.analysis.convergence.estimate_error)
+    J_error: float | None = None  # a-posteriori bar of J*/J_e (ngcrack.studies.convergence.estimate_error)
     tipfields: object = None  # ngcrack.analysis.tipfields.TipFields, when computed
     solution: object = field(default=None, repr=False, compare=False)
 

@@ -18,7 +18,7 @@ import pytest
 
 import ngcrack as nc
 from ngcrack.cli.main import main
-from ngcrack.analysis.convergence import ConvergenceTable, convergence, estimate_error, parse_int_range
+from ngcrack.studies.convergence import ConvergenceTable, convergence, estimate_error, parse_int_range
 
 RESOLVED = {"tip_depth": 1e-7}
 """A mesh on which p-convergence is exponential up to order 8 (Pe <= 1, l_ss >= h)."""

@@ -250,7 +250,7 @@ def _overlapping_labels(ax):
 def test_convergence_plot_tick_labels_do_not_overlap(study, ndof, tmp_path):
     """The convergence plot's x tick labels (matplotlib's default put eight five-digit labels
     on the order study's linear ndof axis; the old figure's labels overlapped)."""
-    from ngcrack.analysis.convergence import ConvergenceTable
+    from ngcrack.studies.convergence import ConvergenceTable
 
     n = len(ndof)
     table = ConvergenceTable(study=study, parameter=study, values=np.arange(1, n + 1), ndof=np.array(ndof),

@@ -188,7 +188,7 @@ def test_error_estimate_covers_the_true_error_cheap():
     extrapolation) bounds |J*(p) - J*(converged)| on a small disc (R = 100, 1e3) at order 3.
     Measured: error 4.5e-5, mostly the extrapolation from the small discs; the order part
     of the bar alone, 3 |J*(4) - J*(3)| = 1.4e-5, would not cover it."""
-    from ngcrack.analysis.convergence import estimate_error
+    from ngcrack.studies.convergence import estimate_error
 
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=10.0)
     disc = nc.TipDiscretization(order=3, radius=100.0)
@@ -204,7 +204,7 @@ def test_error_estimate_covers_the_true_error(lc_over_lss):
     """--error-estimate at order 3 on the default disc bounds |J*(3) - J*(converged)| where
     the zone's solvent layers are thinnest among the points that extrapolate from R, 10 R
     (at 1e4 the discs 1e4 and 1e5 l_c)."""
-    from ngcrack.analysis.convergence import estimate_error
+    from ngcrack.studies.convergence import estimate_error
 
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)
     disc = nc.TipDiscretization(order=3)

@@ -131,7 +131,7 @@ def build_parser() -> argparse.ArgumentParser:
     out.add_argument("--error-estimate", dest="error_estimate", action="store_true",
                      help="add the error bar J_error = 3 |J*(richer) - J*|/J_e from one more "
                           "solve at order p + 1 with a deeper tip grading "
-                          "(ngcrack.analysis.convergence.estimate_error)")
+                          "(ngcrack.studies.convergence.estimate_error)")
     _add_sweep_parser(sub)
     _add_convergence_parser(sub, run)
     # after convergence copied run's options: its own --plot draws the study, not the fields
@@ -431,7 +431,7 @@ def _run(args) -> int:
             keep = args.output is not None or args.tip_fields or args.vtk is not None or args.plot is not None
             result = solve(problem, disc, keep_solution=keep, snapshot=args.output is not None)
             if args.error_estimate:
-                from ..analysis.convergence import estimate_error
+                from ..studies.convergence import estimate_error
 
                 log("error estimate: one more solve at order p + 1 with a deeper tip grading")
                 result.J_error = estimate_error(problem, disc, result)[0]
@@ -678,7 +678,7 @@ def _add_convergence_parser(sub, run) -> None:
     stay alike) and those of the study."""
     conv = sub.add_parser(
         "convergence", add_help=False, help="J*/J_e against the element order, tip refinement "
-                                            "or domain size (ngcrack.analysis.convergence)",
+                                            "or domain size (ngcrack.studies.convergence)",
         description="Solve one problem (the options of run) for each element order (--study "
                     "order), tip refinement depth (tip) or strip length / disc radius (length) "
                     "and report ndof, wall time, J*/J_e, the successive differences and the "
@@ -692,14 +692,14 @@ def _add_convergence_parser(sub, run) -> None:
                        help="orders of the order study, a range a:b or a list (default 1:8)")
     study.add_argument("--values", default=None, metavar="LIST",
                        help="values of the tip or length study, a list (tip: a range a:b too; "
-                            "default: ngcrack.analysis.convergence.default_values)")
+                            "default: ngcrack.studies.convergence.default_values)")
     study.add_argument("--csv", metavar="FILE", default=None, help="write the table as CSV")
     study.add_argument("--plot", metavar="FILE.png", default=None,
                        help="plot the error against ndof (matplotlib)")
 
 
 def _convergence_values(args, problem):
-    from ..analysis.convergence import parse_int_range
+    from ..studies.convergence import parse_int_range
 
     varied = {"order": ("--order", args.order), "tip": ("--tip-levels", args.tip_levels),
               "length": ("--radius", args.radius) if args.model == "tip" else ("--length", args.length)}
@@ -737,7 +737,7 @@ def _convergence(args) -> int:
             values = _convergence_values(args, problem)
         except ValueError as exc:
             raise InputError(" ".join(str(exc).split())) from None
-        from ..analysis.convergence import study_discretizations
+        from ..studies.convergence import study_discretizations
 
         try:  # check every value before the first solve
             study_discretizations(problem, disc, args.study, values or ())
@@ -753,7 +753,7 @@ def _convergence(args) -> int:
                     raise InputError(f"{option} = {path!r} cannot be written: {exc}") from None
         import ngsolve
 
-        from ..analysis.convergence import convergence
+        from ..studies.convergence import convergence
         from ..fem.solver import SolveError
 
         msg_level = ngsolve.ngsglobals.msg_level

@@ -358,7 +358,7 @@ def solve_point(problem, discretization, threads: int | None = None, error_estim
     ``Exception`` of the solve becomes a failure record (a point must not stop a
     sweep); ``threads`` sets NGSolve's thread count first (dask tasks).
     ``error_estimate`` adds ``result.J_error`` from one more solve at order p + 1 with a
-    deeper tip grading (:func:`ngcrack.analysis.convergence.estimate_error`).
+    deeper tip grading (:func:`ngcrack.studies.convergence.estimate_error`).
     """
     import ngsolve
 
@@ -372,7 +372,7 @@ def solve_point(problem, discretization, threads: int | None = None, error_estim
         outcome = {"status": "ok",
                    "result": solve(problem, discretization, keep_solution=False, snapshot=False)}
         if error_estimate:
-            from ..analysis.convergence import estimate_error
+            from .convergence import estimate_error
 
             outcome["result"].J_error = estimate_error(problem, discretization, outcome["result"])[0]
     except Exception as exc:
@@ -467,7 +467,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         committed, whatever this is.
     error_estimate
         Give each solved point the error bar ``J_error`` (one more solve at order p + 1
-        with a deeper tip grading, :func:`ngcrack.analysis.convergence.estimate_error`; about 2.5x
+        with a deeper tip grading, :func:`ngcrack.studies.convergence.estimate_error`; about 2.5x
         the cost).  Points
         already in the store are not solved again and keep what they have.
 
