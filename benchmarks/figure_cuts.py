@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 import ngcrack as nc  # noqa: E402
 from ngcrack.physics import asymptotics as asy  # noqa: E402
 from ngcrack.plotting.figures import innermost_element  # noqa: E402
-from ngcrack.studies.sweep import log_range  # noqa: E402
+from ngcrack.studies.grid import log_range  # noqa: E402
 from ngcrack.analysis.tipfields import tip_fields  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))

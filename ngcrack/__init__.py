@@ -34,7 +34,8 @@ from .problems import StripProblem, TipProblem
 from .result import FieldSnapshot, Profiles, Result
 from .errors import SolveError
 from .io.results import load_result, save_result
-from .studies.sweep import grid, load_sweep, sweep, sweep_table
+from .studies.grid import grid
+from .studies.sweep import load_sweep, sweep, sweep_table
 
 __all__ = ["StripProblem", "TipProblem", "Discretization", "TipDiscretization", "Result", "Profiles", "FieldSnapshot",
            "SolveError", "solve", "closed_form", "save_result", "load_result", "__version__",

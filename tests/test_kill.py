@@ -31,7 +31,8 @@ import h5py
 import pytest
 
 import ngcrack as nc
-from ngcrack.studies.sweep import grid, load_sweep, sweep
+from ngcrack.studies.grid import grid
+from ngcrack.studies.sweep import load_sweep, sweep
 from ngcrack.io.sweepstore import SweepStore, export_hdf5, read_records
 
 ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1")

@@ -26,7 +26,8 @@ import pytest
 import ngcrack as nc
 from ngcrack.cli.main import main
 from ngcrack.fem.solver import SolveError
-from ngcrack.studies.sweep import grid, load_sweep, log_range, parse_values, sweep, sweep_table
+from ngcrack.studies.grid import grid, log_range, parse_values
+from ngcrack.studies.sweep import load_sweep, sweep, sweep_table
 from ngcrack.io.sweepstore import (StoreLockedError, SweepStore, export_hdf5, point_key,
                                  read_records)
 
@@ -623,7 +624,8 @@ def test_sigkill_while_creating_the_store(tmp_path):
 _SWEEP_SCRIPT = r"""
 import sys
 import ngcrack as nc
-from ngcrack.studies.sweep import grid, sweep
+from ngcrack.studies.grid import grid
+from ngcrack.studies.sweep import sweep
 
 sweep(grid(Pe=[float(v) for v in sys.argv[2].split(",")]), store=sys.argv[1],
       discretization=nc.Discretization(order=1), consolidate_every=float(sys.argv[3]))

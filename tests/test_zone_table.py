@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.studies.sweep import parse_values
+from ngcrack.studies.grid import parse_values
 from ngcrack.io.tables import (ZONE_ACCURACY, ZONE_GRIDS, ZONE_POISSON_RATIO, ZoneTable, generate_zone,
                             main as tables_main, zone_table)
 

@@ -519,7 +519,7 @@ def _add_sweep_parser(sub) -> None:
     import dataclasses
 
     from ..io.results import PROBLEMS
-    from ..studies.sweep import PARAMETERS
+    from ..studies.grid import PARAMETERS
 
     sw = sub.add_parser(
         "sweep", help="solve a grid of problems into a sweep store (resumable)",
@@ -568,7 +568,7 @@ def _add_sweep_parser(sub) -> None:
 
 def _sweep_points(args):
     """The problems of the grid the arguments describe; InputError on bad input."""
-    from ..studies.sweep import PARAMETERS, grid
+    from ..studies.grid import PARAMETERS, grid
 
     options = {p.name: p.option for p in PARAMETERS}
     ranges = {p.name: getattr(args, f"sweep_{p.name}") for p in PARAMETERS
@@ -717,7 +717,7 @@ def _convergence_values(args, problem):
         return None
     if args.study == "tip":
         return parse_int_range(args.values, name="--values", low=0, high=40)
-    from ..studies.sweep import parse_values
+    from ..studies.grid import parse_values
 
     return parse_values(args.values, name="--values")
 

@@ -171,7 +171,7 @@ def read_toughness(text: str):
 
 def parse_speeds(text: str) -> list[float]:
     """``--speeds``: a log range START:STOP:N (m/s) or a comma list of speeds with units."""
-    from ..studies.sweep import parse_values
+    from ..studies.grid import parse_values
 
     if ":" in text:
         try:

@@ -198,7 +198,8 @@ def generate(*, condition: str, store, pe=PE_GRID, nu=NU_GRID, workers: int = 2,
     from ..version import __version__
     from ..discretization import Discretization
     from .provenance import provenance
-    from ..studies.sweep import grid, parse_values, sweep
+    from ..studies.grid import grid, parse_values
+    from ..studies.sweep import sweep
 
     disc = discretization or Discretization()
     pes = parse_values(pe, name="Pe") if isinstance(pe, str) else [float(v) for v in pe]
@@ -426,7 +427,8 @@ def generate_zone(*, faces: str, condition: str = "stress", store, grid_spec: di
     from ..version import __version__
     from ..discretization import Discretization
     from .provenance import provenance
-    from ..studies.sweep import grid, load_sweep, parse_values, sweep
+    from ..studies.grid import grid, parse_values
+    from ..studies.sweep import load_sweep, sweep
 
     check_choice("faces", faces, FACES)
     spec = dict(grid_spec or ZONE_GRIDS[faces])

@@ -118,7 +118,7 @@ class _CountingExecutor(cf.Executor):
     ``ctx.solved`` and advances the figure's progress bar as each finishes."""
 
     def __init__(self, inner, ctx):
-        from ..studies.sweep import InlineExecutor
+        from ..studies.executors import InlineExecutor
 
         self._inner = inner if inner is not None else InlineExecutor()
         self._ctx = ctx
@@ -176,7 +176,7 @@ class FigureContext:
         if self.workers is None or self.workers <= 1:
             return None
         if self._executor is None:
-            from ..studies.sweep import process_pool
+            from ..studies.executors import process_pool
 
             self._executor = process_pool(self.workers)
         return self._executor
@@ -337,7 +337,7 @@ def _live_results(ctx, problems, *, radii=()) -> list:
 
 
 def _pe_range(ctx, start, stop, per_decade):
-    from ..studies.sweep import log_range
+    from ..studies.grid import log_range
 
     if ctx.quick:  # two points, where the solves are cheap
         return [max(start, 1.0), min(stop, 1e4)]

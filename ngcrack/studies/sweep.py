@@ -16,22 +16,17 @@ the only one that writes the store (:mod:`ngcrack.io.sweepstore`), one point at 
 time as each finishes.  Points already in the store with the same problem and
 discretisation are skipped, so a killed or interrupted sweep is resumed by
 running it again.
+
+The grid of points is :mod:`ngcrack.studies.grid`, the executors
+:mod:`ngcrack.studies.executors`.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
-import dataclasses
-import itertools
-import math
-import multiprocessing
 import os
-import re
-import signal
 import sys
-import threading
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -40,283 +35,12 @@ import numpy as np
 from ..discretization import Discretization
 from ..io.results import PROBLEMS
 from ..io.sweepstore import (PointRecord, SweepStore, discretization_class, point_key, point_provenance,
-                         read_records, sigint_deferred)
+                             read_records, sigint_deferred)
+from .executors import InlineExecutor, dask_executor, process_pool, shut_down, sigint_blocked, tasks_in_flight
+from .grid import CHOICES, PARAMETERS
 
-__all__ = ["PARAMETERS", "TABLE_AXES", "SweepParameter", "SweepReport", "SweepInterrupted",
-           "InlineExecutor", "grid", "parse_values", "log_range", "sweep", "load_sweep",
-           "sweep_table", "process_pool", "dask_executor"]
-
-
-# -- parameters --------------------------------------------------------------------------
-@dataclass(frozen=True)
-class SweepParameter:
-    """A problem parameter that a sweep can range over.
-
-    ``name`` is the keyword of :func:`grid` and the column of :func:`sweep_table`
-    and of ``ngcrack sweep --json``; ``option`` the command line option; ``field``
-    the problem dataclass field it sets.  ``per_lss`` marks a length given in units
-    of l_ss = h/Pe instead of h (field = value / Pe).
-    """
-
-    name: str
-    option: str
-    field: str
-    help: str
-    per_lss: bool = False
-
-
-PARAMETERS = (
-    SweepParameter("Pe", "--Pe", "peclet", "Peclet number adot h / D in [1e-10, 1e12] (plane strain [1e-4, 1e12])"),
-    SweepParameter("strain", "--strain", "applied_strain", "applied strain eps_inf = Delta/h in [1e-12, 1]"),
-    SweepParameter("nu", "--nu", "poisson_ratio", "drained Poisson ratio in [0, 0.5)"),
-    SweepParameter("lc", "--lc", "cohesive_length", "cohesive length l_c/h in [1e-10, 10] (default: no zone)"),
-    SweepParameter("lc_over_lss", "--lc-over-lss", "cohesive_length",
-                   "cohesive length in units of l_ss, l_c/l_ss = l_c Pe / h", per_lss=True),
-)
-"""The parameters a sweep ranges over: a new one is one line here (the command line
-and :func:`grid` take it from this table)."""
-
-_BY_NAME = {p.name: p for p in PARAMETERS}
-
-CHOICES = {"faces": ("immersed", "not-immersed"), "condition": ("stress", "strain")}
-"""Choice parameters of :func:`grid`; ``"both"`` takes every choice."""
-
-
-def log_range(start: float, stop: float, per_decade: int) -> list[float]:
-    """``per_decade`` points per decade from ``start`` to ``stop``, both included.
-
-    When the decades are not a whole number of steps the spacing is the nearest
-    finer one that ends on ``stop``.  Values are rounded to 12 significant digits so
-    that the same range always gives the same floats (and the same point keys).
-    """
-    for name, value in (("start", start), ("stop", stop)):
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise ValueError(f"log range {name} = {value!r} must be a finite number > 0")
-    if stop < start:
-        raise ValueError(f"log range stop = {stop!r} is below start = {start!r}")
-    if isinstance(per_decade, bool) or not isinstance(per_decade, int) or per_decade < 1:
-        raise ValueError(f"log range points per decade = {per_decade!r} must be an integer >= 1")
-    lo, hi = math.log10(start), math.log10(stop)
-    steps = math.ceil(round((hi - lo) * per_decade, 9))
-    if steps == 0:
-        return [float(start)]
-    values = [10.0 ** (lo + k * (hi - lo) / steps) for k in range(steps + 1)]
-    values[0], values[-1] = float(start), float(stop)
-    return [float(f"{v:.12g}") for v in values]
-
-
-_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
-
-
-def parse_values(text: str, *, name: str = "value") -> list[float]:
-    """``"1e-3:1e6:4"`` (a log range, see :func:`log_range`), ``"0.1,1,10"`` or ``"10"``.
-
-    Raises ``ValueError`` naming ``name`` for anything else.
-    """
-    text = text.strip()
-    if ":" in text:
-        parts = text.split(":")
-        if len(parts) != 3 or not all(re.fullmatch(_NUMBER, p.strip()) for p in parts[:2]) \
-                or not re.fullmatch(r"\d+", parts[2].strip()):
-            raise ValueError(f"{name} = {text!r}: a log range is START:STOP:POINTS_PER_DECADE, "
-                             "e.g. 1e-3:1e6:4")
-        try:
-            return log_range(float(parts[0]), float(parts[1]), int(parts[2]))
-        except ValueError as exc:
-            raise ValueError(f"{name} = {text!r}: {exc}") from None
-    values = []
-    for part in text.split(","):
-        try:
-            values.append(float(part))
-        except ValueError:
-            raise ValueError(f"{name} = {text!r}: {part.strip()!r} is not a number (give a list "
-                             "0.1,1,10 or a log range 1e-3:1e6:4)") from None
-    return values
-
-
-def _values(name, spec) -> list:
-    if isinstance(spec, str):
-        return parse_values(spec, name=name)
-    if isinstance(spec, (list, tuple, np.ndarray, range)):
-        return [v.item() if isinstance(v, np.generic) else v for v in spec]
-    return [spec]
-
-
-def grid(model: str = "strip", *, faces="immersed", condition="stress", **ranges) -> list:
-    """Problems on the Cartesian product of parameter values.
-
-    ``faces`` and ``condition`` are a choice, a list of them or ``"both"``; every
-    other keyword is a name of :data:`PARAMETERS` (``Pe``, ``strain``, ``nu``,
-    ``lc``, ``lc_over_lss``) with a number, a list or a string that
-    :func:`parse_values` reads (``"1e-3:1e6:4"``), or a field of the problem class
-    held fixed (``zone="permeable"``).  The order is faces, condition, then the
-    keywords in the order given, the last varying fastest.  Raises ``ValueError``
-    for unknown names or values the problem refuses.
-    """
-    if model not in PROBLEMS:
-        raise ValueError(f"model = {model!r} is not one of {', '.join(map(repr, PROBLEMS))}")
-    cls = PROBLEMS[model]
-    fields = {f.name for f in dataclasses.fields(cls)}
-    axes = {}
-    for name, spec in (("faces", faces), ("condition", condition)):
-        if name not in fields:
-            if spec not in (None, CHOICES[name][0]):
-                raise ValueError(f"{name} = {spec!r}: the {model} model has no {name}")
-            continue
-        if spec == "both":
-            axes[name] = list(CHOICES[name])
-        else:
-            axes[name] = [spec] if isinstance(spec, str) else list(spec)
-    for name, spec in ranges.items():
-        param = _BY_NAME.get(name)
-        if param is not None and name in fields:  # a field of this model by that name wins
-            param = None
-        if param is None and name not in fields:
-            known = [p.name for p in PARAMETERS] + sorted(fields)
-            raise ValueError(f"{name!r} is not a sweep parameter of the {model} model "
-                             f"(known: {', '.join(known)})")
-        if param is not None and param.field not in fields:
-            raise ValueError(f"{name} sets {param.field}, which the {model} model does not have")
-        axes[name] = _values(name, spec)
-    mapped = {name: _BY_NAME[name] for name in axes if name in _BY_NAME and name not in fields}
-    seen = {}
-    for name in axes:
-        target = mapped[name].field if name in mapped else name
-        if target in seen:
-            raise ValueError(f"{seen[target]} and {name} both set {target}: give one of them")
-        seen[target] = name
-    points = []
-    for combo in itertools.product(*axes.values()):
-        values = dict(zip(axes, combo))
-        kwargs = {}
-        for name, value in values.items():
-            param = mapped.get(name)
-            if param is None:
-                kwargs[name] = value
-            elif not param.per_lss:
-                kwargs[param.field] = value
-        for name, value in values.items():
-            param = mapped.get(name)
-            if param is not None and param.per_lss:
-                if "peclet" not in kwargs:
-                    raise ValueError(f"{name} needs Pe (l_ss = h/Pe)")
-                from ..validation import check, check_range
-
-                check("peclet", kwargs["peclet"])  # before dividing by it (Pe = 0: no traceback)
-                check_range(name, value, low=0, low_open=True)
-                kwargs[param.field] = value / kwargs["peclet"]
-        points.append(cls(**kwargs))
-    return points
-
-
-# -- executors ---------------------------------------------------------------------------
-class InlineExecutor(cf.Executor):
-    """Runs each task at submission, in the calling thread (the default of :func:`sweep`).
-
-    Exceptions go into the future as in any executor; ``KeyboardInterrupt`` (and other
-    ``BaseException`` s that are not ``Exception`` s) propagate from ``submit``.
-    """
-
-    _max_workers = 1
-
-    def submit(self, fn, /, *args, **kwargs):
-        future = cf.Future()
-        future.set_running_or_notify_cancel()
-        try:
-            future.set_result(fn(*args, **kwargs))
-        except Exception as exc:
-            future.set_exception(exc)
-        return future
-
-
-@contextlib.contextmanager
-def _sigint_blocked(active: bool):
-    """Block SIGINT and SIGTERM in this thread while our process pool may start workers: they
-    inherit the blocked signals, so Ctrl-C (or SIGTERM) to the process group during their
-    start-up (before :func:`_init_worker` ignores them) neither prints a KeyboardInterrupt
-    traceback from a worker nor breaks the pool.  A signal meanwhile stays pending here and
-    arrives when the block ends."""
-    if not active or threading.current_thread() is not threading.main_thread() or \
-            not hasattr(signal, "pthread_sigmask"):
-        yield
-        return
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
-
-
-def _exit_with_parent(parent: int) -> None:
-    """End this worker once its parent has gone (killed with SIGKILL, say): its task
-    queue never reports the end, so an idle worker would wait forever."""
-    while os.getppid() == parent:
-        time.sleep(1.0)
-    os._exit(1)
-
-
-def _init_worker(threads: int, parent: int) -> None:
-    """Process pool initializer: Ctrl-C and SIGTERM are the parent's business (it stops the
-    workers itself, see :func:`_shutdown`); NGSolve threads, quiet; exit with the parent."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    os.environ["OPENBLAS_NUM_THREADS"] = "1"
-    threading.Thread(target=_exit_with_parent, args=(parent,), daemon=True,
-                     name="ngcrack-parent-watch").start()
-    import ngsolve
-
-    ngsolve.SetNumThreads(threads)
-    ngsolve.ngsglobals.msg_level = 0
-
-
-def process_pool(workers: int, *, threads: int | None = None) -> cf.ProcessPoolExecutor:
-    """A local process pool of ``workers`` processes (``spawn``: no fork of a threaded
-    NGSolve), each with ``threads`` NGSolve threads (default: so that workers x
-    threads <= os.cpu_count()).
-
-    The workers' OpenBLAS must be single-threaded before numpy loads, which happens
-    before an initializer runs: :func:`sweep` sets ``OPENBLAS_NUM_THREADS=1`` in the
-    environment while its pool starts workers.  With ``spawn`` the main module of
-    a script must be guarded by ``if __name__ == "__main__":``.
-    """
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"workers = {workers!r} must be an integer >= 1")
-    cpus = os.cpu_count() or 1
-    threads = threads if threads is not None else max(1, cpus // workers)
-    return cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                                  initializer=_init_worker, initargs=(threads, os.getpid()))
-
-
-def dask_executor(address: str, *, timeout: float = 10.0):
-    """``(client, executor)`` for the dask.distributed scheduler at ``address``.
-
-    Raises ``ImportError`` with the install command when dask is missing and
-    ``ConnectionError`` when the scheduler cannot be reached.
-    """
-    try:
-        from dask.distributed import Client
-    except ImportError:
-        raise ImportError("a dask scheduler needs dask.distributed, an optional dependency: "
-                          "pip install 'ngcrack[dask]'") from None
-    try:
-        client = Client(address, timeout=f"{timeout}s")
-    except (OSError, TimeoutError, ValueError) as exc:
-        raise ConnectionError(f"cannot connect to the dask scheduler {address!r} "
-                              f"({' '.join(str(exc).split())})") from None
-    return client, client.get_executor()
-
-
-def _window(executor, client=None) -> int:
-    """How many points to keep in flight: enough to keep every worker busy."""
-    if client is not None:
-        with contextlib.suppress(Exception):
-            return max(2, 2 * sum(client.nthreads().values()))
-    workers = getattr(executor, "_max_workers", None)
-    if isinstance(executor, InlineExecutor):
-        return 1
-    if isinstance(workers, int) and workers > 0:
-        return 2 * workers
-    return 2 * (os.cpu_count() or 1)
+__all__ = ["TABLE_AXES", "SweepReport", "SweepInterrupted", "sweep", "solve_point", "record_row",
+           "load_sweep", "sweep_table"]
 
 
 @contextlib.contextmanager
@@ -331,22 +55,6 @@ def _environ(**values):
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
-
-
-def _shutdown(executor, *, interrupted: bool) -> None:
-    """Shut down an executor this module made; after Ctrl-C without waiting for running points."""
-    if not interrupted:
-        executor.shutdown(wait=True)
-        return
-    executor.shutdown(wait=False, cancel_futures=True)
-    procs = getattr(executor, "_processes", None)  # a ProcessPoolExecutor's worker processes
-    processes = list(procs.values()) if isinstance(procs, dict) else []
-    for proc in processes:  # our own pool: its running points are abandoned
-        with contextlib.suppress(Exception):
-            proc.kill()  # the workers ignore SIGTERM (_init_worker)
-    for proc in processes:
-        with contextlib.suppress(Exception):
-            proc.join(5)
 
 
 # -- the task ------------------------------------------------------------------------------
@@ -521,7 +229,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
                 executor = process_pool(workers)
             else:
                 executor = InlineExecutor()
-        window = _window(executor, client)
+        window = tasks_in_flight(executor, client)
         bar = _progress_bar(progress, total=len(unique), initial=report.skipped)
         pending = {}
         remaining = iter(todo)
@@ -534,7 +242,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
                             break
                         key, (problem, disc) = item
                         try:
-                            with _sigint_blocked(own_executor and workers is not None):
+                            with sigint_blocked(own_executor and workers is not None):
                                 pending[executor.submit(solve_point, problem, disc, threads,
                                                         error_estimate)] = item
                         except cf.BrokenExecutor as exc:  # e.g. a worker process died
@@ -561,7 +269,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
                     _commit(st, future, key, problem, disc, report, computed_keys)
         finally:
             if own_executor and executor is not None:
-                _shutdown(executor, interrupted=report.interrupted)
+                shut_down(executor, interrupted=report.interrupted)
             if client is not None:
                 with contextlib.suppress(Exception):
                     client.close()
