@@ -1,6 +1,6 @@
 """The zone tables of ngcrack.io.tables: Lambda(Pe, eps_inf, l_c/h) and the tip opening
 delta_f/(h eps_inf) (= 2 g of (6.7); ``g`` below is that stored opening) with the paper's cohesive zone, their interpolation and inversion, their generation through the
-sweep engine, and the shipped tables against direct solves off the grid."""
+sweep engine (ngcrack.studies.tables), and the shipped tables against direct solves off the grid."""
 
 from __future__ import annotations
 
@@ -11,8 +11,9 @@ import pytest
 
 import ngcrack as nc
 from ngcrack.studies.grid import parse_values
-from ngcrack.io.tables import (ZONE_ACCURACY, ZONE_GRIDS, ZONE_POISSON_RATIO, ZoneTable, generate_zone,
-                            main as tables_main, zone_table)
+from ngcrack.cli.main import main as cli_main
+from ngcrack.io.tables import ZONE_ACCURACY, ZONE_GRIDS, ZONE_POISSON_RATIO, ZoneTable, zone_table
+from ngcrack.studies.tables import generate_zone
 
 
 def _synthetic(faces="immersed"):
@@ -98,24 +99,19 @@ def test_generate_from_a_sweep_and_the_command(tmp_path, capsys):
                                       applied_strain=1e-3), disc, keep_solution=False, snapshot=False)
     assert table(pe, 0.05, lc) == pytest.approx((direct.J_over_Je, direct.delta_tip_norm), rel=1e-12)
     out = tmp_path / "t.npz"
-    # the command line builds the same table from the store; the default order 5 is not in it
-    args = ["--zone", "not-immersed", "--store", str(store), "--from-store", "--Pe", spec["Pe"],
+    # ngcrack tables builds the same table from the store; the default order 5 is not in it
+    args = ["tables", "--zone", "not-immersed", "--store", str(store), "--from-store", "--Pe", spec["Pe"],
             "--lc", spec["lc"], "--output", str(out)]
-    assert tables_main(args) == 1
+    assert cli_main(args) == 1
     assert "16 points of the not-immersed zone table failed or are missing" in capsys.readouterr().err
-    assert tables_main(args + ["--order", "2"]) == 0
+    assert cli_main(args + ["--order", "2"]) == 0
     rebuilt = ZoneTable.load(out)
     assert np.array_equal(rebuilt.values["J_over_Je"], table.values["J_over_Je"])
-    with pytest.raises(SystemExit):
-        tables_main(["--zone", "not-immersed", "--store", str(store), "--strain", "1e-3:1e-2:2"])
-    assert "no strain axis" in capsys.readouterr().err
-    # ngcrack tables is the same command: the same table from the store, the same refusals (exit 2)
-    from ngcrack.cli.main import main as cli_main
-
     again = tmp_path / "again.npz"
-    assert cli_main(["tables"] + args[:-1] + [str(again), "--order", "2"]) == 0
+    assert cli_main(args[:-1] + [str(again), "--order", "2"]) == 0
     assert np.array_equal(ZoneTable.load(again).values["J_over_Je"], table.values["J_over_Je"])
     capsys.readouterr()
+    # the linear zone's table has no strain axis: bad input, exit 2
     assert cli_main(["tables", "--zone", "not-immersed", "--store", str(store), "--strain", "1e-3:1e-2:2"]) == 2
     assert "no strain axis" in capsys.readouterr().err
 

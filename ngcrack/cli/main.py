@@ -139,13 +139,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="draw mu, c and sigma22 near the tip over (log10 r, theta) to FILE "
                           "(ngcrack.plot_tip_fields; any format matplotlib writes, by its suffix)")
     _add_figure_parser(sub)
-    from ..io.tables import DESCRIPTION as _TABLES_DESCRIPTION
-    from ..io.tables import add_arguments as _add_tables_arguments
+    from .tables import add_parser as _add_tables_parser
 
-    tables = sub.add_parser("tables", help="regenerate the shipped Lambda tables (ngcrack.io.tables)",
-                            description=_TABLES_DESCRIPTION)
-    _add_tables_arguments(tables)
-    tables.set_defaults(tables_parser=tables)  # its error() and prog for ngcrack.io.tables.run
+    _add_tables_parser(sub)
     from .toughness import add_parsers as _add_toughness_parsers
 
     _add_toughness_parsers(sub)  # toughness, predict (Section 6.3, physical units)
@@ -921,9 +917,9 @@ def _main(argv) -> int:
         if args.command == "convergence":
             return _convergence(args)
         if args.command == "tables":
-            from ..io.tables import run as _run_tables
+            from .tables import run as _run_tables
 
-            return _run_tables(args, args.tables_parser)
+            return _run_tables(args)
         if args.command in ("toughness", "predict"):
             from .toughness import run as _run_toughness
 

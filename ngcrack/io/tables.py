@@ -3,9 +3,9 @@
 Section 6.3 of the paper: the intrinsic steady-state toughness measured in a pure-shear
 strip is Gamma_ss = J_e Lambda(Pe, nu) (6.6), Lambda = J*/J_e of the strip without a
 cohesive zone (Fig. 6 at nu = 0.2414).  ``ngcrack toughness`` and ``ngcrack predict``
-read Lambda from the tables in ``ngcrack/data/lambda_<condition>.npz`` so that they answer
-in a fraction of a second; this module makes those tables (a sweep of the strip model)
-and interpolates them.
+read Lambda from the tables in ``ngcrack/io/data/lambda_<condition>.npz`` so that they answer
+in a fraction of a second; this module loads and interpolates those tables
+(:func:`ngcrack.studies.tables.generate` makes them: a sweep of the strip model).
 
 Generate (about 10 min per condition on 2 cores)::
 
@@ -23,7 +23,7 @@ about 6e-5.  The measured accuracy is stated in :data:`ACCURACY` and checked by
 With the cohesive zone (Section 5) Lambda = J*_tip/J_e and the tip opening
 delta_f/(h eps_inf) = 2 g, g of the paper's (6.7), depend on (Pe, eps_inf, l_c/h, nu) (5.12): :class:`ZoneTable`
 holds them per face case at nu = 0.2414 in plane stress (:data:`ZONE_GRIDS`), in
-``ngcrack/data/lambda_zone_stress_<faces>.npz``, with the accuracy :data:`ZONE_ACCURACY`
+``ngcrack/io/data/lambda_zone_stress_<faces>.npz``, with the accuracy :data:`ZONE_ACCURACY`
 measured by ``benchmarks/zone_table.py``.  Generate::
 
     OPENBLAS_NUM_THREADS=1 ngcrack tables --zone immersed --store /tmp/zone.h5
@@ -31,9 +31,7 @@ measured by ``benchmarks/zone_table.py``.  Generate::
 
 from __future__ import annotations
 
-import argparse
 import json
-import sys
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -43,9 +41,9 @@ import numpy as np
 from ..physics.limits import fast_limit, slow_limit
 from ..problems import CONDITIONS, FACES, check_choice
 
-__all__ = ["LambdaTable", "lambda_table", "Lambda", "generate", "ACCURACY", "PE_GRID", "NU_GRID",
-           "ZoneTable", "zone_table", "generate_zone", "ZONE_GRIDS", "ZONE_ACCURACY",
-           "ZONE_POISSON_RATIO"]
+__all__ = ["LambdaTable", "lambda_table", "Lambda", "ACCURACY", "PE_GRID", "NU_GRID",
+           "ZoneTable", "zone_table", "zone_table_name", "ZONE_GRIDS", "ZONE_ACCURACY",
+           "ZONE_POISSON_RATIO", "ZONE_STRAIN", "ZONE_AXES", "source_data_dir"]
 
 PE_GRID = "1e-3:1e7:4"
 """Pe of the tables: 1e-3 to 1e7, 4 points per decade (41 values)."""
@@ -188,52 +186,6 @@ def Lambda(peclet, poisson_ratio: float = 0.2414, *, faces: str = "immersed",
            condition: str = "stress"):
     """Lambda(Pe, nu) = J*/J_e without a cohesive zone, from the shipped table (6.6)."""
     return lambda_table(condition)(faces, peclet, poisson_ratio)
-
-
-def generate(*, condition: str, store, pe=PE_GRID, nu=NU_GRID, workers: int = 2,
-             discretization=None, progress=None) -> LambdaTable:
-    """Sweep the strip over ``pe`` x ``nu`` x both face cases into ``store`` and return the
-    table (resumable: the store keeps finished points).  ``workers=None`` solves nothing and
-    builds the table from the points the store holds (all of ``pe`` x ``nu`` must be there)."""
-    from ..version import __version__
-    from ..discretization import Discretization
-    from .provenance import provenance
-    from ..studies.grid import grid, parse_values
-    from ..studies.sweep import sweep
-
-    disc = discretization or Discretization()
-    pes = parse_values(pe, name="Pe") if isinstance(pe, str) else [float(v) for v in pe]
-    nus = [float(v) for v in nu]
-    rows = {}
-    # the paper's nu first, then the ends of the range: an interrupted generation leaves the
-    # most useful points in the store
-    if workers is not None:  # workers=None: build from what the store holds, solve nothing
-        for n in sorted(nus, key=lambda v: (v != 0.2414, -abs(v - 0.2414))):
-            points = grid(faces="both", condition=condition, nu=[n], Pe=pes)
-            sweep(points, store=store, discretization=disc, workers=workers, progress=progress)
-    from ..studies.sweep import load_sweep
-
-    for r in load_sweep(store):
-        if r["status"] == "ok" and r["condition"] == condition and r.get("lc") is None \
-                and r["order"] == disc.order:
-            rows[(r["faces"], r["nu"], r["Pe"])] = r
-    values, spread = {}, {}
-    for faces in FACES:
-        v = np.full((len(nus), len(pes)), np.nan)
-        s = np.full_like(v, np.nan)
-        for i, n in enumerate(nus):
-            for j, p in enumerate(pes):
-                row = rows.get((faces, n, p))
-                if row is not None:
-                    v[i, j], s[i, j] = row["J_over_Je"], row["J_spread"]
-        if np.isnan(v).any():
-            raise RuntimeError(f"{int(np.isnan(v).sum())} points of the {faces} table failed or are "
-                               f"missing; run again to retry them")
-        values[faces], spread[faces] = v, s
-    meta = {"discretization": disc.to_dict(), "pe_grid": pe if isinstance(pe, str) else pes,
-            "ngcrack_version": __version__, "provenance": provenance(),
-            "max_J_spread": float(max(np.nanmax(s) for s in spread.values()))}
-    return LambdaTable(pes, nus, values, condition=condition, meta=meta, spread=spread)
 
 
 # -- with the cohesive zone ---------------------------------------------------------------
@@ -418,123 +370,7 @@ def zone_table(faces: str = "immersed", condition: str = "stress") -> ZoneTable:
                          options=f"--zone {faces} --condition {condition}")
 
 
-def generate_zone(*, faces: str, condition: str = "stress", store, grid_spec: dict | None = None,
-                  poisson_ratio: float = ZONE_POISSON_RATIO, workers: int | None = 2,
-                  discretization=None, progress=None) -> ZoneTable:
-    """Sweep the strip with the default cohesive zone of ``faces`` over ``grid_spec``
-    (default :data:`ZONE_GRIDS`) into ``store`` and return the zone table (resumable;
-    ``workers=None`` solves nothing and builds the table from the store)."""
-    from ..version import __version__
-    from ..discretization import Discretization
-    from .provenance import provenance
-    from ..studies.grid import grid, parse_values
-    from ..studies.sweep import load_sweep, sweep
-
-    check_choice("faces", faces, FACES)
-    spec = dict(grid_spec or ZONE_GRIDS[faces])
-    disc = discretization or Discretization()
-    axes = {name: parse_values(spec[name], name=name) if isinstance(spec[name], str)
-            else [float(v) for v in spec[name]] for name in ZONE_AXES if name in spec}
-    strains = axes.get("strain", [ZONE_STRAIN])
-    if workers is not None:
-        points = grid(faces=faces, condition=condition, nu=[poisson_ratio], strain=strains,
-                      Pe=axes["Pe"], lc=axes["lc"])
-        sweep(points, store=store, discretization=disc, workers=workers, progress=progress)
-    rows = {}
-    for r in load_sweep(store):
-        if (r["status"] == "ok" and r["condition"] == condition and r["faces"] == faces
-                and r["nu"] == poisson_ratio and r.get("lc") is not None and r["order"] == disc.order):
-            rows[(r["Pe"], r["lc"], r["strain"])] = r
-    shape = tuple(len(a) for a in axes.values())
-    values = {k: np.full(shape, np.nan) for k in ("J_over_Je", "delta_tip_norm", "J_spread")}
-    for index in np.ndindex(*shape):
-        at = {name: axes[name][i] for name, i in zip(axes, index)}
-        row = rows.get((at["Pe"], at["lc"], at.get("strain", ZONE_STRAIN)))
-        if row is not None:
-            for k in values:
-                values[k][index] = row[k]
-    missing = int(np.isnan(values["J_over_Je"]).sum())
-    if missing:
-        raise RuntimeError(f"{missing} points of the {faces} zone table failed or are missing; "
-                           "run again to retry them")
-    meta = {"discretization": disc.to_dict(), "grid": spec, "ngcrack_version": __version__,
-            "provenance": provenance(), "max_J_spread": float(np.nanmax(values["J_spread"]))}
-    return ZoneTable(axes, values, faces=faces, condition=condition, poisson_ratio=poisson_ratio,
-                     meta=meta)
-
-
-DESCRIPTION = ("Generate the shipped Lambda tables: Lambda(Pe, nu) without a zone, or with --zone FACES "
-               "the cohesive zone's Lambda and tip opening over (Pe, l_c/h[, eps_inf]).")
-
-
-def main(argv=None) -> int:
-    """``python -m ngcrack.io.tables`` (the same as ``ngcrack tables``)."""
-    parser = argparse.ArgumentParser(prog="python -m ngcrack.io.tables", description=DESCRIPTION)
-    add_arguments(parser)
-    return run(parser.parse_args(argv), parser)
-
-
-def add_arguments(parser) -> None:
-    """The options of ``ngcrack tables`` (and ``python -m ngcrack.io.tables``)."""
-    parser.add_argument("--condition", choices=CONDITIONS, default="stress")
-    parser.add_argument("--zone", choices=FACES, default=None,
-                        help="the zone table of these faces (immersed: permeable zone over Pe, l_c/h, "
-                             "eps_inf; not-immersed: impermeable zone over Pe, l_c/h)")
-    parser.add_argument("--store", required=True, help="sweep store (resumable)")
-    parser.add_argument("--Pe", default=None, help=f"Pe values (default {PE_GRID}; with --zone "
-                                                    "that of ZONE_GRIDS)")
-    parser.add_argument("--nu", default=None,
-                        help="Poisson ratios (default " + ",".join(f"{v:g}" for v in NU_GRID)
-                             + f"; with --zone one value, default {ZONE_POISSON_RATIO:g})")
-    parser.add_argument("--lc", default=None, help="with --zone: l_c/h values")
-    parser.add_argument("--strain", default=None, help="with --zone immersed: eps_inf values")
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--order", type=int, default=None,
-                        help="element order of the solves (default: that of Discretization())")
-    parser.add_argument("--from-store", action="store_true",
-                        help="solve nothing: build the table from the points the store holds")
-    parser.add_argument("--output", default=None,
-                        help="table file (default: the shipped file in ngcrack/data/ of the source)")
-
-
-def run(args, parser) -> int:
-    """Generate the table ``args`` ask for; ``parser.error`` (exit 2) on bad options."""
-    workers = None if args.from_store else args.workers
-    data = Path(__file__).resolve().parent / "data"
-    try:
-        table, out = _generate_from_args(parser, args, workers, data)
-    except RuntimeError as exc:
-        print(f"{parser.prog}: error: {exc}", file=sys.stderr)
-        return 1
-    print(f"wrote {table.save(out)} (max J* spread {table.meta['max_J_spread']:.1e})", file=sys.stderr)
-    return 0
-
-
-def _generate_from_args(parser, args, workers, data):
-    from ..discretization import Discretization
-
-    disc = Discretization() if args.order is None else Discretization(order=args.order)
-    if args.zone is None:
-        if args.lc is not None or args.strain is not None:
-            parser.error("--lc and --strain need --zone")
-        table = generate(condition=args.condition, store=args.store, pe=args.Pe or PE_GRID,
-                         nu=[float(v) for v in (args.nu or ",".join(map(str, NU_GRID))).split(",")],
-                         workers=workers, discretization=disc)
-        out = args.output or data / f"lambda_{args.condition}.npz"
-    else:
-        spec = dict(ZONE_GRIDS[args.zone])
-        for name, value in (("Pe", args.Pe), ("lc", args.lc), ("strain", args.strain)):
-            if value is not None:
-                if name == "strain" and args.zone == "not-immersed":
-                    parser.error("--strain: the not-immersed (impermeable) zone is linear, its table "
-                                 "has no strain axis")
-                spec[name] = value
-        nu = float(args.nu) if args.nu is not None else ZONE_POISSON_RATIO
-        table = generate_zone(faces=args.zone, condition=args.condition, store=args.store,
-                              grid_spec=spec, poisson_ratio=nu, workers=workers, discretization=disc)
-        out = args.output or data / zone_table_name(args.zone, args.condition)
-    return table, out
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+def source_data_dir() -> Path:
+    """The folder ``ngcrack/io/data`` of this source tree, where ``ngcrack tables`` writes a
+    regenerated table by default (an editable install ships it as is)."""
+    return Path(__file__).resolve().parent / "data"
