@@ -27,13 +27,14 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from .version import __version__  # noqa: E402
 
-from .api import export_vtk, plot_tip_fields, solve, traction_separation
+from .api import solve, traction_separation
 from .discretization import Discretization, TipDiscretization
 from .physics.limits import closed_form
 from .problems import StripProblem, TipProblem
 from .result import FieldSnapshot, Profiles, Result
 from .errors import SolveError
 from .io.results import load_result, save_result
+from .plotting.fields import export_vtk, plot_tip_fields  # matplotlib loads when a figure is drawn
 from .studies.grid import grid
 from .studies.sweep import load_sweep, sweep, sweep_table
 

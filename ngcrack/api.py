@@ -1,6 +1,9 @@
-"""The functions of the public API: solve a problem, and what is drawn or written from a result.
+"""The functions of the public API that compute: solve a problem, and the traction-separation
+relation of a result.
 
 The facade :mod:`ngcrack` re-exports them; modules inside the package import them from here.
+What is drawn or written from a result (:func:`ngcrack.plot_tip_fields`,
+:func:`ngcrack.export_vtk`) lives in :mod:`ngcrack.plotting.fields`, a layer above this one.
 """
 
 from __future__ import annotations
@@ -9,7 +12,7 @@ from .discretization import Discretization, TipDiscretization
 from .problems import StripProblem, TipProblem
 from .result import Result
 
-__all__ = ["solve", "traction_separation", "plot_tip_fields", "export_vtk"]
+__all__ = ["solve", "traction_separation"]
 
 def solve(problem, discretization: Discretization | TipDiscretization | None = None, *, keep_solution: bool = True,
           snapshot: bool = True) -> Result:
@@ -48,21 +51,3 @@ def traction_separation(result: Result):
     from .models.strip import traction_separation as along_zone
 
     return along_zone(result)
-
-
-def plot_tip_fields(result: Result, names=("mu", "c", "sigma22"), **options):
-    """Contours of mu/(Omega G eps_inf), Omega(c - c0)/eps_inf (2.9) and sigma22/(G eps_inf)
-    (2.10) near the tip, on (log10 r, theta) (the paper's log scale in r) or on (x1, x2),
-    with the support circles of the J* domains (3.6); returns a matplotlib Figure.  The
-    options are those of :func:`ngcrack.plotting.fields.plot_tip_fields`."""
-    from .plotting.fields import plot_tip_fields as plot
-
-    return plot(result, names, **options)
-
-
-def export_vtk(result: Result, path, *, subdivision: int | None = None):
-    """Write u (3 components, u3 = 0), mu, c, sigma_ab and the J* (3.6) integrand of
-    ``result`` to ``path.vtu`` for ParaView (:func:`ngcrack.plotting.fields.export_vtk`); returns the path written."""
-    from .plotting.fields import export_vtk as export
-
-    return export(result, path, subdivision=subdivision)

@@ -157,6 +157,16 @@ def test_bad_input_exit_2_one_line(extra, option, allowed, capsys):
     assert "Traceback" not in err and "usage" not in err
 
 
+def test_import_ngcrack_loads_no_matplotlib_and_no_ngsolve():
+    """The facade names plot_tip_fields and export_vtk without loading matplotlib (a figure
+    loads it when drawn), and builds no NGSolve until a solve."""
+    code = ("import sys, ngcrack; ngcrack.plot_tip_fields; "
+            "print(sorted(m for m in ('matplotlib', 'ngsolve') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}).stdout
+    assert out.strip() == "[]"
+
+
 def test_output_is_a_directory(tmp_path, capsys):
     assert main(["run", "--Pe", "1", "--output", str(tmp_path)]) == 2
     err = capsys.readouterr().err
