@@ -1,4 +1,5 @@
-"""ngcrack.plotting.figures and ``ngcrack figure``: every figure of the paper draws in quick mode,
+"""ngcrack.plotting.figures (the drawing), ngcrack.studies.figures (their points) and
+``ngcrack figure``: every figure of the paper draws in quick mode,
 with the points it draws (``figNN.json``) checked, not only the files' existence.
 
 The figures share one quick store (module scope), so points that several figures use
@@ -14,6 +15,7 @@ import numpy as np
 import pytest
 
 from ngcrack.plotting import figures
+from ngcrack.studies import figures as figure_data
 from ngcrack.cli.main import main
 from ngcrack.discretization import Discretization
 from ngcrack.physics.limits import closed_form
@@ -63,7 +65,7 @@ def _series(ctx, number, tmp_path):
 def test_figure_6_values_between_the_limits(context, tmp_path):
     """J*/J_e of Fig. 6 lies between the slow and fast limits (C.3), (6.2), and rises with Pe."""
     series = _series(context, 6, tmp_path)
-    slow, fast = closed_form("J_slow", figures.NU), closed_form("J_fast", figures.NU)
+    slow, fast = closed_form("J_slow", figure_data.NU), closed_form("J_fast", figure_data.NU)
     for s in series:
         y = np.array(s["y"], dtype=float)
         assert np.all((y > slow - 1e-3) & (y < fast + 1e-3)), (s["label"], y)
@@ -89,7 +91,7 @@ def test_figure_14_is_g_of_6_7(context, tmp_path):
 
     series = _series(context, 14, tmp_path)
     rows = {(r["faces"], r["Pe"], r["lc"]): r for r in load_sweep(context.store)
-            if r["model"] == "strip" and r.get("lc") is not None and r["strain"] == figures.EPS}
+            if r["model"] == "strip" and r.get("lc") is not None and r["strain"] == figure_data.EPS}
     faces = iter(["immersed", "not-immersed"])
     for s in series:
         f = next(faces)
@@ -108,7 +110,7 @@ def test_profiles_start_at_the_innermost_tip_element(context, tmp_path):
     h_in = {}
     for row in keys.values():
         if row["result"] is not None and row["model"] == "strip" and row.get("lc") is None:
-            h_in[row["Pe"]] = figures.innermost_element(row["result"])
+            h_in[row["Pe"]] = figure_data.innermost_element(row["result"])
     for number in (4, 5):
         for s in _series(context, number, tmp_path):
             if s["panel"] == 0:
@@ -119,14 +121,14 @@ def test_profiles_start_at_the_innermost_tip_element(context, tmp_path):
 
 def test_innermost_element_of_the_default_mesh():
     """Tip size 0.05 h, factor 0.3, levels from tip_depth 1e-3 times the smallest length."""
-    at = lambda pe: figures.innermost_element(SimpleNamespace(discretization=Discretization(),  # noqa: E731
+    at = lambda pe: figure_data.innermost_element(SimpleNamespace(discretization=Discretization(),  # noqa: E731
                                                               problem=StripProblem(peclet=pe)))
     assert at(1.0) == pytest.approx(0.05 * 0.3 ** 4)  # 1e-3 needs 4 levels
     assert at(1e5) == pytest.approx(0.05 * 0.3 ** 13)  # 1e-8 needs 13
 
 
 def test_figures_13_and_14_have_the_fast_cracks_of_the_text(tmp_path):
-    lcs, pes = figures._lc_grid(figures.FigureContext(store=tmp_path / "s.h5"))
+    lcs, pes = figure_data.lc_grid(figure_data.FigureContext(store=tmp_path / "s.h5"))
     assert {1e5, 1e6} <= set(pes)
 
 
@@ -205,7 +207,7 @@ def test_an_unresolved_tip_parameter_does_not_flag_the_values():
     rows = [{"status": "ok", "flags": ["T_unresolved: the T fit is not resolved"]},
             {"status": "ok", "flags": ["J_path_dependence: spread 2e-3"]},
             {"status": "ok", "flags": []}, {"status": "failed", "flags": []}]
-    assert figures._flagged(rows).tolist() == [False, True, False, False]
+    assert figure_data.flagged_rows(rows).tolist() == [False, True, False, False]
 
 
 def test_legend_check_sees_a_legend_over_data_and_placement_clears_it():
@@ -222,7 +224,7 @@ def test_legend_check_sees_a_legend_over_data_and_placement_clears_it():
 
 
 def test_tip_parameters_resolved_or_left_out():
-    tp = figures._tip_point
+    tp = figure_data.tip_point
     # with the error keys: a value with its bar, or left out when the bar is None or flagged
     assert tp({"T_norm": -1.0, "T_norm_error": 0.01}, [], "T_norm") == (-1.0, 0.01)
     assert all(math.isnan(v) for v in tp({"T_norm": -1.0, "T_norm_error": None}, [], "T_norm"))
