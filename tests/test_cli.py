@@ -157,6 +157,34 @@ def test_bad_input_exit_2_one_line(extra, option, allowed, capsys):
     assert "Traceback" not in err and "usage" not in err
 
 
+def test_negative_numbers_are_values_not_options(capsys):
+    """Why ngcrack.cli.common.Parser sets argparse's private ``_negative_number_matcher``:
+    plain argparse takes ``-inf`` (and, before Python 3.12.8, ``-1e-3``) after an option for
+    another option; ours reads them as values, also after an abbreviated option, so that the
+    range check names the option."""
+    import argparse
+
+    from ngcrack.cli.common import InputError, Parser
+
+    plain = argparse.ArgumentParser(exit_on_error=False)
+    plain.add_argument("--Pe", type=float)
+    with pytest.raises((argparse.ArgumentError, SystemExit)):
+        plain.parse_args(["--Pe", "-inf"])
+    capsys.readouterr()
+    ours = Parser()
+    ours.add_argument("--Pe", type=float)
+    ours.add_argument("--strain", type=float)
+    assert ours.parse_args(["--Pe", "-inf"]).Pe == -math.inf
+    assert ours.parse_args(["--Pe", "-1e-3"]).Pe == -1e-3
+    assert ours.parse_args(["--Pe", "-.5"]).Pe == -0.5
+    assert ours.parse_args(["--str", "-1e-3"]).strain == -1e-3  # abbreviated, as argparse allows
+    with pytest.raises(InputError, match="expected one argument"):
+        ours.parse_args(["--Pe", "-x"])
+    assert main(["run", "--Pe", "1", "--str", "-1e-3"]) == 2
+    err = capsys.readouterr().err
+    assert "--strain" in err and "[1e-12, 1]" in err
+
+
 def test_import_ngcrack_loads_no_matplotlib_and_no_ngsolve():
     """The facade names plot_tip_fields and export_vtk without loading matplotlib (a figure
     loads it when drawn), and builds no NGSolve until a solve."""

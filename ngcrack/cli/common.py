@@ -1,17 +1,161 @@
-"""What the subcommands of the command line share: the input error (exit 2) and the
-redirection of stdout while a solve runs (so that ``--json`` prints only the object)."""
+"""What the subcommands of the command line share: the parser class (one-line errors, exit 2),
+number arguments, the discretisation options as a parent parser, the messages that name an
+option, the redirection of stdout while a solve runs (so that ``--json`` prints only the
+object) and the SIGTERM state (a terminated sweep exits 143, an interrupted one 130)."""
 
 from __future__ import annotations
 
+import argparse
 import contextlib
+import math
 import os
+import re
 import sys
 
-__all__ = ["InputError", "stdout_to_stderr"]
+__all__ = ["PROG", "InputError", "Parser", "number", "OPTION_NAMES", "option_message", "finite_or_none",
+           "DISCRETISATION_OPTIONS", "discretisation_options", "discretisation_kwargs", "check_writable_option",
+           "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm"]
+
+PROG = "ngcrack"
 
 
 class InputError(Exception):
     """Bad command line input: reported as one line, exit status 2."""
+
+
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+"""What counts as a negative number, not an option, after an option that takes a value:
+``-1``, ``-.5``, ``-1e-3``, ``-inf``, ``-nan``."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (no usage block), exit status 2.
+
+    Values such as ``-1e-3`` or ``-inf`` count as negative numbers (argparse alone takes
+    them for options), so that ``--strain -1e-3`` reports the range, not a syntax error.
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # The one private attribute of argparse used here: argparse (3.11 to 3.13) has no
+        # public way to say what a negative number is; it takes ``-\d+`` and ``-\d*.\d+`` only,
+        # so ``--strain -1e-3`` and ``--Pe -inf`` were "expected one argument".  Rewriting argv
+        # before parsing would have to redo argparse's own reading of options (abbreviations
+        # such as ``--str -1e-3``, flags, positionals); ``--strain=-1e-3`` works without this.
+        # tests/test_cli.py checks both that plain argparse refuses ``-inf`` and that ours reads it.
+        self._negative_number_matcher = NEGATIVE_NUMBER
+
+    def error(self, message):
+        raise InputError(" ".join(message.split()))
+
+
+def number(kind):
+    """An argparse ``type`` that converts to ``kind`` (int or float) with a one-line message."""
+    def convert(text):
+        try:
+            return kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{text!r} is not {'an integer' if kind is int else 'a number'}") from None
+    convert.__name__ = kind.__name__
+    return convert
+
+
+OPTION_NAMES = {
+    "peclet": "--Pe",
+    "poisson_ratio": "--nu",
+    "applied_strain": "--strain",
+    "condition": "--condition",
+    "faces": "--faces",
+    "order": "--order",
+    "maxh": "--maxh",
+    "tip_levels": "--tip-levels",
+    "length": "--length",
+    "inverse": "--inverse",
+    "wake": "--wake",
+    "ligament_layers": "--ligament-layers",
+    "displacement_offset": "--displacement-offset",
+    "radius": "--radius",
+    "cohesive_length": "--lc",
+    "zone": "--zone",
+    "stress_intensity": "--Ke",
+    "lc_over_lss": "--lc-over-lss",
+}
+"""Parameter names of the dataclasses -> the command line options that set them."""
+
+
+def option_message(exc: Exception) -> str:
+    """A dataclass validation message with the parameter name replaced by its option."""
+    message = str(exc)
+    match = re.match(r"(\w+)", message)
+    if match and match.group(1) in OPTION_NAMES:
+        message = OPTION_NAMES[match.group(1)] + message[match.end():]
+    return message
+
+
+def finite_or_none(value):
+    """``None`` for a NaN or infinite float (JSON has neither), the value otherwise."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+DISCRETISATION_OPTIONS = ("order", "tip_levels", "length", "maxh", "inverse", "wake", "ligament_layers",
+                          "displacement_offset")
+"""Discretization fields that ``run`` and ``sweep`` set from the command line."""
+
+
+def discretisation_options() -> argparse.ArgumentParser:
+    """The discretisation options, shared by ``run`` (and so ``convergence``) and ``sweep``:
+    a parent parser (``parents=[...]``)."""
+    parent = argparse.ArgumentParser(add_help=False)
+    num = parent.add_argument_group("discretisation (defaults: ngcrack.Discretization)")
+    num.add_argument("--order", type=number(int), default=None,
+                     help="polynomial order p of mu, 1..10; displacements p + 1 (p + 2 with a "
+                          "cohesive zone, see --displacement-offset)")
+    num.add_argument("--tip-levels", type=number(int), default=None, metavar="N",
+                     help="geometric refinement levels at the tip (default: from the problem)")
+    num.add_argument("--length", type=number(float), default=None, metavar="L",
+                     help="strip ends at L max(h, l_ss) from the tip (behind impermeable faces "
+                          "without a permeable zone: L h)")
+    num.add_argument("--maxh", type=number(float), default=None, metavar="H",
+                     help="element size in the core, in units of h")
+    num.add_argument("--inverse", choices=["auto", "umfpack", "pardiso"], default=None,
+                     help="direct solver (default: auto = pardiso if available, else umfpack)")
+    num.add_argument("--wake", choices=["auto", "on", "off"], default=None,
+                     help="geometric layers along the crack faces for a fast crack (default: "
+                          "auto = on in plane strain only)")
+    num.add_argument("--ligament-layers", dest="ligament_layers", choices=["auto", "on", "off"], default=None,
+                     help="the same layers along the ligament (default: auto = on for the "
+                          "solvent-permeable cohesive zone when l_ss < h)")
+    num.add_argument("--displacement-offset", dest="displacement_offset", type=number(int), default=None,
+                     metavar="K", help="displacement order = p + K, K = 1 or 2 (default: 1, 2 with a cohesive zone)")
+    return parent
+
+
+def discretisation_kwargs(args) -> dict:
+    """The discretisation options given on the command line (``None``: the default)."""
+    return {k: getattr(args, k) for k in DISCRETISATION_OPTIONS if getattr(args, k) is not None}
+
+
+def check_writable_option(option: str, given, path=None) -> None:
+    """``InputError`` naming ``option`` (given as ``given``) unless ``path`` (default:
+    ``given``) can be written (:func:`ngcrack.io.results.check_writable`; no folders are
+    created)."""
+    from ..io.results import check_writable
+
+    try:
+        check_writable(given if path is None else path)
+    except ValueError as exc:
+        raise InputError(f"{option} = {given!r} cannot be written: {exc}") from None
+
+
+def logger(args):
+    """``log(message)``: one line ``ngcrack: message`` on stderr, unless ``args.quiet``."""
+    def log(message):
+        if not args.quiet:
+            print(f"{PROG}: {message}", file=sys.stderr, flush=True)
+    return log
 
 
 @contextlib.contextmanager
@@ -30,3 +174,17 @@ def stdout_to_stderr():
         finally:
             os.dup2(saved, 1)
             os.close(saved)
+
+
+TERMINATED = []
+"""Set when SIGTERM arrived: it stops like Ctrl-C (finished sweep points saved), exit 143."""
+
+
+def on_sigterm(signum, frame):
+    """The SIGTERM handler of :func:`ngcrack.cli.main.main`: stop like Ctrl-C."""
+    import signal
+
+    TERMINATED.append(signum)
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:  # started with SIGINT ignored (&, nohup)
+        raise KeyboardInterrupt  # commits are safe against it (ngcrack.io.sweepstore.sigint_deferred)
+    signal.raise_signal(signal.SIGINT)  # through the Ctrl-C path (deferred inside a commit)

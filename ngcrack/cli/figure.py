@@ -1,0 +1,73 @@
+"""``ngcrack figure``: draw the paper's figures (Figs. 3-17) from a sweep store, solving the
+points it lacks (:mod:`ngcrack.plotting.figures`, their points :mod:`ngcrack.studies.figures`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+from ..io.sweepstore import StoreLockedError, read_records
+from ..plotting.figures import DESCRIPTIONS, FIGURES, make_all
+from .common import InputError, logger, number, stdout_to_stderr
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    """Register ``ngcrack figure`` on the sub-parsers ``sub``."""
+    fg = sub.add_parser(
+        "figure", help="draw a figure of the paper (Figs. 3-17) from a sweep store",
+        description="Draw Fig. N of Yu, Landis & Huang (2020) as PNG and PDF, with its points as "
+                    "figNN.json, solving the points the sweep store lacks (ngcrack.plotting.figures).  A "
+                    "progress bar on stderr follows each figure's solves in a terminal; otherwise "
+                    "one line per figure.",
+        # one indent for every line (the numbers padded on the right), so that the list is also
+        # a valid reStructuredText block for the generated CLI reference
+        epilog="figures:\n\n" + "\n".join(f"  {str(n) + ':':<4}{text}" for n, text in DESCRIPTIONS.items()),
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    fg.add_argument("number", nargs="?", type=number(int), default=None, metavar="N",
+                    help="figure number, 3..17 (listed below)")
+    fg.add_argument("--all", action="store_true", help="every figure, 3..17")
+    fg.add_argument("--store", metavar="FILE.h5", default=None,
+                    help="the sweep store (default: OUTDIR/figures.h5, or figures-quick.h5 with --quick)")
+    fg.add_argument("--outdir", metavar="DIR", default="figures",
+                    help="where figNN.png and figNN.pdf go (default: %(default)s)")
+    fg.add_argument("--workers", type=number(int), default=None, metavar="N",
+                    help="solve missing points in N local processes")
+    fg.add_argument("--quick", action="store_true",
+                    help="coarse grids at order 2: a few points per curve (tests, previews)")
+    fg.add_argument("--quiet", "-q", action="store_true", help="no progress messages on stderr")
+    return fg
+
+
+def run(args) -> int:
+    """``ngcrack figure``: draw the figures asked for; the exit status."""
+    if args.all == (args.number is not None):
+        raise InputError("give a figure number N or --all (not both)")
+    if args.number is not None and args.number not in FIGURES:
+        raise InputError(f"figure {args.number} is not one of {min(FIGURES)}..{max(FIGURES)}")
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"--workers = {args.workers} must be at least 1")
+    store = args.store or os.path.join(args.outdir, "figures-quick.h5" if args.quick else "figures.h5")
+
+    log = logger(args)
+    if os.path.exists(store) or os.path.exists(store + ".journal"):
+        try:  # a store that is not one (truncated, foreign, newer) is bad input, before any solve
+            read_records(store)
+        except ValueError as exc:
+            raise InputError(f"--store = {store!r}: {' '.join(str(exc).split())}") from None
+    t0 = time.perf_counter()
+    with stdout_to_stderr():
+        numbers = list(FIGURES) if args.all else [args.number]
+        try:
+            out = make_all(store=store, outdir=args.outdir, workers=args.workers, quick=args.quick,
+                           numbers=numbers, log=log, progress=False if args.quiet else None)
+        except StoreLockedError as exc:
+            raise InputError(str(exc)) from None
+    for paths in out.values():
+        for path in paths:
+            print(path)
+    log(f"{len(out)} figures in {time.perf_counter() - t0:.1f} s (store {store})")
+    return 0

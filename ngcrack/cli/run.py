@@ -1,0 +1,398 @@
+"""``ngcrack run``: solve one problem, report J*/J_e (3.6), K_I/K_e (4.9), the crack-tip fits
+and the closed-form limits as text or one JSON object, and write what was asked for
+(``--output`` HDF5, ``--vtk``, ``--plot``).
+
+:func:`run_options` is the parent parser of its options, which ``ngcrack convergence``
+shares (``parents=``); :func:`build_problem` turns them into a problem and its
+discretisation.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from ..discretization import Discretization, TipDiscretization
+from ..io.results import save_result
+from ..physics.law import PoroelasticLaw
+from ..physics.limits import closed_form
+from ..problems import StripProblem, TipProblem
+from .common import (PROG, InputError, check_writable_option, discretisation_kwargs, discretisation_options,
+                     finite_or_none, logger, number, option_message, stdout_to_stderr)
+
+__all__ = ["add_parser", "run_options", "build_problem", "run", "TIP_KEYS"]
+
+
+def problem_options() -> argparse.ArgumentParser:
+    """The problem of ``run`` and ``convergence``: a parent parser."""
+    parent = argparse.ArgumentParser(add_help=False)
+    phys = parent.add_argument_group("problem")
+    phys.add_argument("--model", choices=["strip", "tip"], default="strip",
+                      help="specimen (default: %(default)s, the long pure-shear strip; tip: the "
+                           "crack-tip model of the fast limit, Appendix B, immersed faces)")
+    phys.add_argument("--condition", choices=["stress", "strain"], default="stress",
+                      help="plane stress or plane strain (default: %(default)s)")
+    phys.add_argument("--faces", choices=["immersed", "not-immersed"], default="immersed",
+                      help="crack faces at mu = 0 or impermeable (default: %(default)s)")
+    phys.add_argument("--Pe", type=number(float), default=None, metavar="PE",
+                      help="Peclet number adot h / D in [1e-10, 1e12], plane strain [1e-4, 1e12], "
+                           "with a cohesive zone [1e-5, 1e7] (plane strain [1e-3, 1e6]) "
+                           "(required for --model strip; ngcrack.validation.RANGES)")
+    phys.add_argument("--nu", type=number(float), default=0.2414,
+                      help="drained Poisson ratio in [0, 0.5) (default: %(default)s)")
+    phys.add_argument("--lc", type=number(float), default=None, metavar="LC",
+                      help="cohesive length l_c/h of a cohesive zone on the ligament, in [1e-10, 10] "
+                           "(default: no zone)")
+    phys.add_argument("--zone", choices=["permeable", "impermeable"], default=None,
+                      help="cohesive zone type (default: permeable for immersed faces, "
+                           "impermeable for not-immersed, as in the paper)")
+    phys.add_argument("--strain", type=number(float), default=1e-3, metavar="EPS",
+                      help="applied strain eps_inf = Delta/h in [1e-12, 1] (default: %(default)s)")
+    return parent
+
+
+def tip_model_options() -> argparse.ArgumentParser:
+    """The crack-tip model's options of ``run`` and ``convergence``: a parent parser."""
+    parent = argparse.ArgumentParser(add_help=False)
+    tip = parent.add_argument_group("crack-tip model (--model tip; defaults: ngcrack.TipDiscretization)")
+    tip.add_argument("--radius", type=number(float), default=None, metavar="R",
+                     help="disc radius R / max(l_ss, l_c) where the elastic K-field is imposed, "
+                          "in [4, 1e8]")
+    tip.add_argument("--Ke", type=number(float), default=None, metavar="KE",
+                     help="loading K_e/(G sqrt(l)), > 0, l = l_c with a zone, l_ss without "
+                          "(default 1; the paper's Fig. 10: 1.095)")
+    tip.add_argument("--lc-over-lss", dest="lc_over_lss", type=number(float), default=None,
+                     metavar="X", help="permeable cohesive zone of l_c/l_ss in [1e-4, 1e6] on the "
+                                       "ligament (default: no zone)")
+    return parent
+
+
+def output_options() -> argparse.ArgumentParser:
+    """The output options of ``run`` that ``convergence`` shares (not ``--plot``: the study
+    draws its own plot): a parent parser."""
+    parent = argparse.ArgumentParser(add_help=False)
+    out = parent.add_argument_group("output")
+    out.add_argument("--output", "-o", metavar="FILE.h5", default=None,
+                     help="write the full result (HDF5, see ngcrack.io.results)")
+    out.add_argument("--vtk", metavar="PATH", default=None,
+                     help="write the fields to PATH.vtu for ParaView (ngcrack.export_vtk)")
+    out.add_argument("--json", action="store_true",
+                     help="print one JSON object on stdout and nothing else")
+    out.add_argument("--quiet", "-q", action="store_true",
+                     help="no progress messages on stderr (results and warnings still shown)")
+    out.add_argument("--no-tip-fields", dest="tip_fields", action="store_false",
+                     help="skip the crack-tip fits K_I (opening), T, kappa, mu_tip "
+                          "(ngcrack.analysis.tipfields; they cost about 1 %% of a solve)")
+    out.add_argument("--error-estimate", dest="error_estimate", action="store_true",
+                     help="add the error bar J_error = 3 |J*(richer) - J*|/J_e from one more "
+                          "solve at order p + 1 with a deeper tip grading "
+                          "(ngcrack.studies.convergence.estimate_error)")
+    return parent
+
+
+def run_options() -> argparse.ArgumentParser:
+    """The options of ``run`` but ``--plot``, in the order of its help (problem,
+    discretisation, crack-tip model, output): the parent parser of ``run`` and
+    ``convergence``, so that the two stay alike."""
+    return argparse.ArgumentParser(add_help=False, parents=[problem_options(), discretisation_options(),
+                                                            tip_model_options(), output_options()])
+
+
+def _plot_option() -> argparse.ArgumentParser:
+    """``run --plot``, in the output group (argparse merges a parent's group into the group
+    of the same title)."""
+    parent = argparse.ArgumentParser(add_help=False)
+    out = parent.add_argument_group("output")
+    out.add_argument("--plot", metavar="FILE.png", default=None,
+                     help="draw mu, c and sigma22 near the tip over (log10 r, theta) to FILE "
+                          "(ngcrack.plot_tip_fields; any format matplotlib writes, by its suffix)")
+    return parent
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    """Register ``ngcrack run`` on the sub-parsers ``sub``."""
+    return sub.add_parser("run", help="solve one problem and report J*/J_e, K_I/K_e",
+                          description="Solve one steady-state crack growth problem.",
+                          parents=[run_options(), _plot_option()])
+
+
+def build_problem(args):
+    """Problem and discretisation from the arguments; InputError on bad input."""
+    if args.model == "tip":
+        return _build_tip(args)
+    if args.Pe is None:
+        raise InputError("the following arguments are required: --Pe (for --model strip)")
+    for option, value in (("--radius", args.radius), ("--Ke", args.Ke),
+                          ("--lc-over-lss", args.lc_over_lss)):
+        if value is not None:
+            raise InputError(f"{option} applies only to --model tip")
+    try:
+        problem = StripProblem(peclet=args.Pe, poisson_ratio=args.nu, applied_strain=args.strain,
+                               condition=args.condition, faces=args.faces,
+                               cohesive_length=args.lc, zone=args.zone)
+        disc = Discretization(**discretisation_kwargs(args))
+    except (ValueError, TypeError) as exc:
+        raise InputError(option_message(exc)) from None
+    _check_solver_and_output(args, disc)
+    return problem, disc
+
+
+def _check_solver_and_output(args, disc) -> None:
+    """Resolve the solver now, outside any TaskManager (an unavailable pardiso is an input
+    error, and the cached availability probe meshes a unit square, which takes about 1 s
+    inside NGSolve's TaskManager and 5 ms outside it), and check the output path."""
+    from ..fem.solver import choose_inverse
+
+    try:
+        choose_inverse(disc.inverse)
+    except ValueError as exc:
+        raise InputError(option_message(exc)) from None
+    if args.output is not None:
+        check_writable_option("--output", args.output)
+    if getattr(args, "vtk", None) is not None:  # like --output: no folders are created
+        stem = Path(args.vtk)
+        stem = stem.with_suffix("") if stem.suffix == ".vtu" else stem
+        check_writable_option("--vtk", args.vtk, stem.with_name(stem.name + ".vtu"))
+    if getattr(args, "plot", None) is not None:
+        check_writable_option("--plot", args.plot)
+
+
+def _build_tip(args):
+    """TipProblem and TipDiscretization from the arguments; InputError on bad input."""
+    for option, value in (("--Pe", args.Pe), ("--lc", args.lc), ("--zone", args.zone),
+                          ("--length", args.length), ("--maxh", args.maxh),
+                          ("--wake", getattr(args, "wake", None))):
+        if value is not None:
+            raise InputError(f"{option} applies only to --model strip (the crack-tip model has "
+                             "its zone set by --lc-over-lss and its loading by --Ke)")
+    try:
+        loading = {} if args.Ke is None else {"stress_intensity": args.Ke}
+        problem = TipProblem(poisson_ratio=args.nu, condition=args.condition, faces=args.faces,
+                             lc_over_lss=args.lc_over_lss, **loading)
+        given = {"order": args.order, "tip_levels": args.tip_levels, "radius": args.radius,
+                 "inverse": args.inverse}
+        disc = TipDiscretization(**{k: v for k, v in given.items() if v is not None})
+    except (ValueError, TypeError) as exc:
+        raise InputError(option_message(exc)) from None
+    _check_solver_and_output(args, disc)
+    return problem, disc
+
+
+def _tip_text_summary(result, output) -> str:
+    p, d = result.problem, result.discretization
+    exact = closed_form("KI_tip_model", p.poisson_ratio, p.condition)
+    parts = ", ".join(f"{k[:-2]} {v:.2f}" for k, v in result.timings.items() if k != "wall_s")
+    if p.cohesive:
+        return _tip_zone_text_summary(result, output)
+    lines = [
+        f"ngcrack tip: plane {p.condition}, immersed faces, nu = {p.poisson_ratio:g}, "
+        f"R = {d.radius:g} l_ss, order {d.order}",
+        f"  J*/J_e   = {result.J_over_Je:.6f}   (spread over {len(result.J_domains)} domains "
+        f"{result.J_spread:.1e}; J_e = K_e^2/E~ undrained)",
+        f"  K_I/K_e  = {result.KI_over_Ke:.6f}   (closed form {exact:.6f}, (6.2), (B.3))",
+        f"  ndof {result.ndof}, wall time {result.wall_s:.2f} s ({parts})",
+    ]
+    if output:
+        lines.append(f"  written  : {output}")
+    return "\n".join(lines)
+
+
+def _tip_zone_text_summary(result, output) -> str:
+    p, d = result.problem, result.discretization
+    parts = ", ".join(f"{k[:-2]} {v:.2f}" for k, v in result.timings.items() if k != "wall_s")
+    lines = [
+        f"ngcrack tip: plane {p.condition}, immersed faces, permeable zone, l_c/l_ss = "
+        f"{p.lc_over_lss:g}, K_e/(G sqrt(l_c)) = {p.stress_intensity:g}, nu = {p.poisson_ratio:g}, "
+        f"R = {d.radius:g} max(l_c, l_ss), order {d.order}",
+        f"  J*/J_e   = {result.J_over_Je:.6f}   (from the tip opening (5.8); domain J*/J_e = "
+        f"{result.J_domain_over_Je:.6f}, spread {result.J_spread:.1e}; J_e = K_e^2/E~ undrained)",
+        f"  K_I/K_e  = {result.KI_over_Ke:.6f};  delta_f/(K_e sqrt(l_c)/G) = "
+        f"{result.delta_tip_norm:.6f};  Newton iterations {result.newton_iterations}",
+        f"  ndof {result.ndof}, wall time {result.wall_s:.2f} s ({parts})",
+    ]
+    if output:
+        lines.append(f"  written  : {output}")
+    return "\n".join(lines)
+
+
+def _text_summary(result, output) -> str:
+    if result.problem.model == "tip":
+        return _tip_text_summary(result, output)
+    p, d = result.problem, result.discretization
+    law = PoroelasticLaw(poisson_ratio=p.poisson_ratio, condition=p.condition)
+    slow = closed_form("J_slow", p.poisson_ratio, p.condition)
+    fast = closed_form("J_fast", p.poisson_ratio, p.condition)
+    k_slow = closed_form("KI_slow", p.poisson_ratio, p.condition) / law.k_elastic
+    k_fast = closed_form("KI_fast", p.poisson_ratio, p.condition) / law.k_elastic
+    t = result.timings
+    parts = ", ".join(f"{k[:-2]} {v:.2f}" for k, v in t.items() if k != "wall_s")
+    lines = [
+        f"ngcrack {p.model}: plane {p.condition}, {p.faces} faces, Pe = {p.peclet:g}, "
+        f"nu = {p.poisson_ratio:g}, eps_inf = {p.applied_strain:g}, order {d.order}",
+        f"  J*/J_e   = {result.J_over_Je:.6f}   (spread over {len(result.J_domains)} domains "
+        f"{result.J_spread:.1e})",
+        f"  K_I/K_e  = {result.KI_over_Ke:.6f}",
+    ]
+    if result.delta_tip_norm is not None:
+        lines += [
+            f"  zone     : {p.zone}, l_c/h = {p.cohesive_length:g}; delta_f/(h eps_inf) = "
+            f"{result.delta_tip_norm:.6f} (g = delta_f/(2 h eps_inf) = {result.g:.6f}, (6.7)); "
+            f"J* from the tip opening, domain J*/J_e = "
+            f"{result.J_domain_over_Je:.6f}; Newton iterations {result.newton_iterations}",
+        ]
+    lines += [
+        f"  limits   : J*/J_e slow {slow:.6f}, fast {fast:.6f};  "
+        f"K_I/K_e slow {k_slow:.6f}, fast {k_fast:.6f}  (closed form)",
+        f"  ndof {result.ndof}, wall time {result.wall_s:.2f} s ({parts})",
+    ]
+    if output:
+        lines.append(f"  written  : {output}")
+    return "\n".join(lines)
+
+
+TIP_KEYS = ("KI_norm", "KI_opening_norm", "KI_opening_residual", "T_norm", "T_residual", "kappa",
+            "kappa_residual", "mu_tip_norm", "mu_tip_residual", "tip_annulus", "mu_annulus",
+            "KI_norm_error", "KI_opening_norm_error", "T_norm_error", "T_method", "kappa_error",
+            "mu_tip_norm_error", "c1_norm", "c1_norm_error", "c1_from_4_8_norm", "T_domains",
+            "tip_unresolved")
+"""JSON keys of the crack-tip fits (:meth:`ngcrack.analysis.tipfields.TipParameters.summary`)."""
+
+
+def _add_tip_fields(result, log) -> None:
+    """Fit the crack-tip parameters into ``result.tipfields`` (strip model only)."""
+    if getattr(result.problem, "model", None) != "strip":
+        return
+    from ..analysis.tipfields import tip_fields
+
+    try:
+        result.tipfields = tip_fields(result)
+    except ValueError as exc:  # e.g. no asymptotic annulus outside a long cohesive zone
+        log(f"no crack-tip fits: {exc}")
+
+
+def _tip_summary(result) -> dict:
+    tf = getattr(result, "tipfields", None)
+    if tf is None:
+        return {key: None for key in TIP_KEYS} if result.problem.model == "strip" else {}
+    return tf.parameters.summary()
+
+
+def _with_bar(fit, fmt: str) -> str:
+    """``value +- error`` of a crack-tip fit, or ``unresolved``: never a bare number."""
+    if not fit.resolved:
+        return "unresolved"
+    bar = f" +- {fit.error:.1e}" if math.isfinite(fit.error) else " (no error bar)"
+    return f"{fit.value:{fmt}}{bar}"
+
+
+def _tip_text(tp) -> str:
+    free = (f"kappa = {_with_bar(tp.kappa, '.4f')}" if tp.kappa is not None
+            else f"mu_tip/(Omega G eps_inf) = {_with_bar(tp.mu_tip, '+.4f')}")
+    KI_bar = f" +- {tp.KI_error:.1e}" if math.isfinite(tp.KI_error) else " (no error bar)"
+    return (f"  tip      : K_I/(G eps_inf sqrt h) = {tp.KI:.5f}{KI_bar} (J*), "
+            f"{_with_bar(tp.KI_opening, '.5f')} (opening); T/(G eps_inf) = {_with_bar(tp.T, '+.4f')} "
+            f"({'interaction integral' if tp.T_method == 'interaction' else 'fit'}); {free}; "
+            f"Omega c1/eps_inf = {_with_bar(tp.c1, '+.4f')}")
+
+
+def run(args) -> int:
+    log = logger(args)
+    with stdout_to_stderr():
+        problem, disc = build_problem(args)
+        from ..api import solve
+        from ..fem.solver import SolveError
+
+        log(f"solving {args.model}, plane {problem.condition}, {problem.faces} faces, "
+            f"{f'R = {disc.radius:g} l_ss' if problem.model == 'tip' else f'Pe = {problem.peclet:g}'}, "
+            f"order {disc.order}")
+        import ngsolve
+
+        msg_level = ngsolve.ngsglobals.msg_level
+        if args.quiet:
+            ngsolve.ngsglobals.msg_level = 0
+        try:
+            keep = args.output is not None or args.tip_fields or args.vtk is not None or args.plot is not None
+            result = solve(problem, disc, keep_solution=keep, snapshot=args.output is not None)
+            if args.error_estimate:
+                from ..studies.convergence import estimate_error
+
+                log("error estimate: one more solve at order p + 1 with a deeper tip grading")
+                result.J_error = estimate_error(problem, disc, result)[0]
+            if args.tip_fields:
+                _add_tip_fields(result, log)
+        except SolveError as exc:
+            print(f"{PROG}: error: solve failed: {' '.join(str(exc).split())}", file=sys.stderr)
+            return 1
+        finally:
+            ngsolve.ngsglobals.msg_level = msg_level
+        output = None
+        if args.output is not None:
+            try:
+                output = str(save_result(args.output, result))
+            except OSError as exc:
+                print(f"{PROG}: error: --output = {args.output!r} could not be written: {exc}",
+                      file=sys.stderr)
+                return 1
+            log(f"wrote {output}")
+        if args.vtk is not None:
+            from ..plotting.fields import export_vtk
+
+            try:
+                vtk = str(export_vtk(result, args.vtk))
+            except OSError as exc:
+                print(f"{PROG}: error: --vtk = {args.vtk!r} could not be written: {exc}", file=sys.stderr)
+                return 1
+            log(f"wrote {vtk}")
+        plot = None
+        if args.plot is not None:
+            try:
+                plot = _write_plot(result, args.plot)
+            except OSError as exc:
+                print(f"{PROG}: error: --plot = {args.plot!r} could not be written: {exc}", file=sys.stderr)
+                return 1
+            log(f"wrote {plot}")
+        if result.flags:
+            print(f"{PROG}: warning: {'; '.join(result.flags)}", file=sys.stderr)
+
+    if args.json:
+        summary = result.summary()
+        summary["J_domains"] = [float(v) for v in result.J_domains]
+        summary["inverse"] = result.diagnostics.get("inverse")
+        if args.tip_fields:
+            summary.update(_tip_summary(result))
+        if output:
+            summary["output"] = output
+        if args.vtk is not None:
+            summary["vtk"] = vtk
+        if plot is not None:
+            summary["plot"] = plot
+        summary = {k: finite_or_none(v) for k, v in summary.items()}
+        print(json.dumps(summary, allow_nan=False))
+    else:
+        print(_text_summary(result, output))
+        if result.J_error is not None:
+            print(f"  J_error  = {result.J_error:.1e}   (3 |J*(p+1, deeper tip) - J*|/J_e, the error "
+                  "bar of J*/J_e; without the domain truncation)")
+        if getattr(result, "tipfields", None) is not None:
+            print(_tip_text(result.tipfields.parameters))
+    sys.stdout.flush()
+    return 0
+
+
+def _write_plot(result, path) -> str:
+    """Draw the tip fields of ``result`` (ngcrack.plot_tip_fields) to ``path``; the figure is
+    closed again, and matplotlib's backend is left as it is (no display is needed: the
+    figure is rendered by its own canvas)."""
+    import matplotlib.pyplot as plt
+
+    from ..plotting.fields import plot_tip_fields
+
+    fig = plot_tip_fields(result)
+    try:
+        fig.savefig(path, dpi=150)
+    finally:
+        plt.close(fig)
+    return str(path)

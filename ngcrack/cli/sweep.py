@@ -1,0 +1,174 @@
+"""``ngcrack sweep``: solve a grid of problems into a sweep store, resumably
+(:func:`ngcrack.studies.sweep.sweep`); one line per point, or one JSON list.
+
+Its problem options come from the table of sweep parameters
+(:data:`ngcrack.studies.grid.PARAMETERS`): a new parameter is a row there, not an option here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import importlib.util
+import json
+import re
+import sys
+import time
+
+from ..discretization import Discretization
+from ..io.results import PROBLEMS, check_writable
+from ..io.sweepstore import StoreLockedError, SweepStore
+from ..studies.grid import PARAMETERS, grid
+from ..studies.sweep import SweepInterrupted, sweep
+from .common import (PROG, TERMINATED, InputError, discretisation_kwargs, discretisation_options, finite_or_none,
+                     logger, number, option_message, stdout_to_stderr)
+
+__all__ = ["add_parser", "run"]
+
+
+def _problem_options() -> argparse.ArgumentParser:
+    """The problem group of ``sweep``: one option per sweep parameter (a parent parser)."""
+    parent = argparse.ArgumentParser(add_help=False)
+    phys = parent.add_argument_group("problem")
+    phys.add_argument("--model", choices=["strip"], default="strip",
+                      help="specimen (default: %(default)s)")
+    phys.add_argument("--condition", choices=["stress", "strain", "both"], default="stress",
+                      help="plane stress, plane strain or both (default: %(default)s)")
+    phys.add_argument("--faces", choices=["immersed", "not-immersed", "both"], default="immersed",
+                      help="crack faces at mu = 0, impermeable, or both (default: %(default)s)")
+    phys.add_argument("--zone", choices=["permeable", "impermeable"], default=None,
+                      help="cohesive zone type, with --lc or --lc-over-lss (default: the paper's)")
+    fields = {f.name: f for f in dataclasses.fields(PROBLEMS["strip"])}
+    for param in PARAMETERS:  # one option per sweep parameter: a new parameter is a table row
+        if param.field not in fields:
+            continue
+        required = fields[param.field].default is dataclasses.MISSING and not param.per_lss
+        default = "" if required or fields[param.field].default is None \
+            else f" (default: {fields[param.field].default:g})"
+        phys.add_argument(param.option, dest=f"sweep_{param.name}", metavar="VALUES",
+                          required=required, default=None,
+                          help=f"{param.help}{' (required)' if required else default}")
+    return parent
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    """Register ``ngcrack sweep`` on the sub-parsers ``sub``."""
+    sw = sub.add_parser(
+        "sweep", help="solve a grid of problems into a sweep store (resumable)",
+        parents=[_problem_options(), discretisation_options()],
+        description="Solve every point of a parameter grid not yet in the store; each finished "
+                    "point is committed at once, so a killed or interrupted sweep resumes when "
+                    "run again.  Values: a list 0.1,1,10 or a log range START:STOP:N "
+                    "(N points per decade, both ends included).")
+    out = sw.add_argument_group("execution and output")
+    out.add_argument("--store", metavar="FILE.h5", required=True,
+                     help="the sweep store (SQLite, ngcrack.io.sweepstore; created if missing, resumed if "
+                          "present; an HDF5 store of before is converted)")
+    where = out.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=number(int), default=None, metavar="N",
+                       help="solve in N local processes (default: one after the other, here)")
+    where.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                       help="solve on the dask.distributed scheduler at ADDRESS "
+                            "(needs pip install 'ngcrack[dask]')")
+    out.add_argument("--json", action="store_true",
+                     help="at the end print one JSON list (one object per point) on stdout")
+    out.add_argument("--quiet", "-q", action="store_true",
+                     help="no progress bar or messages on stderr (errors still shown)")
+    out.add_argument("--error-estimate", dest="error_estimate", action="store_true",
+                     help="store the error bar J_error = 3 |J*(richer) - J*|/J_e of each solved "
+                          "point (one more solve at order p + 1, deeper tip grading)")
+    return sw
+
+
+def _sweep_points(args):
+    """The problems of the grid the arguments describe; InputError on bad input."""
+    options = {p.name: p.option for p in PARAMETERS}
+    ranges = {p.name: getattr(args, f"sweep_{p.name}") for p in PARAMETERS
+              if getattr(args, f"sweep_{p.name}", None) is not None}
+    if args.zone is not None:
+        ranges["zone"] = args.zone
+    try:
+        return grid(args.model, faces=args.faces, condition=args.condition, **ranges)
+    except (ValueError, TypeError) as exc:
+        message = " ".join(str(exc).split())
+        message = re.sub(r"^(\w+)|(?<= and )(\w+)",
+                         lambda m: options.get(m.group(0), m.group(0)), message)
+        raise InputError(option_message(ValueError(message))) from None
+
+
+def _sweep_row_text(row) -> str:
+    state = "failed: " + str(row["error"]) if row["status"] == "failed" else \
+        ("computed" if row["computed"] else "from the store")
+    result = "" if row["J_over_Je"] is None else \
+        f"J*/J_e = {row['J_over_Je']:.6f}  K_I/K_e = {row['KI_over_Ke']:.6f}  "
+    lc = f" l_c/h = {row['lc']:g}" if row.get("lc") is not None else ""
+    return (f"{row['faces']:>12} {row['condition']:>6} Pe = {row['Pe']:<10.4g} nu = {row['nu']:<7g} "
+            f"eps = {row['strain']:<7g}{lc} p = {row['order']}  {result}{state}")
+
+
+def run(args) -> int:
+    """``ngcrack sweep``: solve the grid into the store; the exit status."""
+    from ..fem.solver import choose_inverse
+
+    log = logger(args)
+    t0 = time.perf_counter()
+    with stdout_to_stderr():
+        try:
+            disc = Discretization(**discretisation_kwargs(args))
+            choose_inverse(disc.inverse)
+        except (ValueError, TypeError) as exc:
+            raise InputError(option_message(exc)) from None
+        points = _sweep_points(args)
+        if args.workers is not None and args.workers < 1:
+            raise InputError(f"--workers = {args.workers} must be at least 1")
+        if args.scheduler is not None:
+            if importlib.util.find_spec("distributed") is None:
+                raise InputError("--scheduler needs dask.distributed, an optional dependency: "
+                                 "pip install 'ngcrack[dask]'")
+        try:
+            check_writable(args.store)
+            store = SweepStore(args.store)
+        except StoreLockedError as exc:
+            raise InputError(str(exc)) from None
+        except (ValueError, OSError) as exc:
+            raise InputError(f"--store = {args.store!r}: {' '.join(str(exc).split())}") from None
+        log(f"sweep of {len(points)} points into {args.store}"
+            + (f" on {args.workers} workers" if args.workers else "")
+            + (f" on the dask scheduler {args.scheduler}" if args.scheduler else ""))
+        interrupted = False
+        try:
+            report = sweep(points, store=store, discretization=disc, workers=args.workers,
+                           scheduler=args.scheduler, progress=False if args.quiet else None,
+                           error_estimate=args.error_estimate)
+        except SweepInterrupted as exc:
+            report, interrupted = exc.report, True
+        except ConnectionError as exc:
+            raise InputError(f"--scheduler = {args.scheduler!r}: {exc}") from None
+        finally:
+            store.close()
+        elapsed = time.perf_counter() - t0
+        summary = (f"{len(report.rows)} of {len(points)} points in {args.store}: "
+                   f"{report.computed} computed, {report.skipped} from the store, "
+                   f"{report.failed} failed ({elapsed:.1f} s)")
+        if interrupted:
+            print(f"{PROG}: {'terminated' if TERMINATED else 'interrupted'}: {summary}; run the "
+                  "same command again to resume", file=sys.stderr)
+        else:
+            log(summary)
+        if report.failed and not interrupted:
+            print(f"{PROG}: warning: {report.failed} points failed (status \"failed\" in the store)",
+                  file=sys.stderr)
+        if report.error is not None:
+            print(f"{PROG}: error: the sweep stopped: {report.error}; {report.unfinished} points "
+                  "not run (run the same command again to resume)", file=sys.stderr)
+
+    if args.json:
+        rows = [{k: finite_or_none(v) for k, v in row.items()} for row in report.rows]
+        print(json.dumps(rows, allow_nan=False))
+    else:
+        for row in report.rows:
+            print(_sweep_row_text(row))
+    sys.stdout.flush()
+    if interrupted:
+        return 143 if TERMINATED else 130  # SIGTERM stops like Ctrl-C
+    return 0 if report.ok else 1
