@@ -5,7 +5,8 @@
   name of ``__init__``): modules import what they need from the module that owns it;
 - no private name (``_x``) is imported from another module;
 - the physics (the law, the forms, J*, the asymptotic fields, the closed forms) imports no I/O,
-  command line, study or plotting module.
+  command line, study or plotting module;
+- every module imports only from its own layer or lower ones (:data:`LAYERS`).
 """
 
 from __future__ import annotations
@@ -128,3 +129,59 @@ def test_the_physics_imports_no_io_cli_study_or_plotting():
     bad = sorted({f"{a} imports {b}" for a, b, _ in EDGES if a in PHYSICS and b.startswith(NOT_FOR_PHYSICS_PACKAGES)})
     assert bad == []
     assert len(PHYSICS) >= 5  # the physics modules exist under these names
+
+LAYERS = (
+    ("ngcrack.errors", "ngcrack.version", "ngcrack.validation"),
+    ("ngcrack.problems", "ngcrack.discretization"),
+    ("ngcrack.physics",),
+    ("ngcrack.checks", "ngcrack.result"),
+    ("ngcrack.fem",),
+    ("ngcrack.models",),
+    ("ngcrack.api",),
+    ("ngcrack.analysis",),
+    ("ngcrack.io",),
+    ("ngcrack.studies",),
+    ("ngcrack.plotting",),
+    ("ngcrack.cli",),
+    ("ngcrack", "ngcrack.__main__"),
+)
+"""The layers of the package, lowest first: a module may import from its own layer (where
+the cycle test applies) or a lower one, never a higher one.  A name is a module or a
+subpackage with every module in it; the last layer is the facade."""
+
+
+def _layer(module: str) -> int | None:
+    """The index in :data:`LAYERS` of ``module``: that of the longest name that is it or a
+    subpackage holding it (the facade ``ngcrack`` holds only itself)."""
+    best, index = "", None
+    for i, names in enumerate(LAYERS):
+        for name in names:
+            holds = name != "ngcrack" and module.startswith(name + ".")
+            if (module == name or holds) and len(name) >= len(best):
+                best, index = name, i
+    return index
+
+
+def _upward(edges) -> list[str]:
+    """The imports of ``edges`` that point to a higher layer.  Importing a submodule runs the
+    ``__init__`` of its package first, so ``from . import x`` (an edge to the module's own
+    package) is not an import of that package's layer."""
+    return sorted({f"{a} (layer {_layer(a)}) imports {b} (layer {_layer(b)})" for a, b, _ in edges
+                   if a != b and not (MODULES[b].name == "__init__.py" and a.startswith(b + "."))
+                   and _layer(b) > _layer(a)})
+
+
+def test_every_module_has_a_layer():
+    assert sorted(m for m in MODULES if _layer(m) is None) == []
+
+
+def test_layers_point_one_way():
+    assert _upward(EDGES) == []
+
+
+def test_the_layer_check_sees_an_upward_import():
+    """The check is not vacuous: the physics importing the command line points up."""
+    assert _upward([("ngcrack.physics.law", "ngcrack.cli.main", ["main"])]) == [
+        "ngcrack.physics.law (layer 2) imports ngcrack.cli.main (layer 11)"]
+    assert _upward([("ngcrack.cli.main", "ngcrack.physics.law", ["PoroelasticLaw"]),
+                    ("ngcrack.cli.main", "ngcrack.cli", [])]) == []
