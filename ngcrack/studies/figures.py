@@ -94,8 +94,9 @@ class FigureContext:
     (``None``: solved in this process); ``quick``: coarse grids at order 2;
     ``progress``: a tqdm bar on stderr over each figure's solves (``None``: when stderr
     is a terminal).  While a figure is drawn, ``series`` collects its computed points
-    (:class:`Series`), ``solved`` counts its solves and ``failed`` its points without a
-    result (failed or missing).
+    (:class:`ngcrack.plotting.figures.Series`), ``solved`` counts its solves and ``failed``
+    its points without a result (failed or missing); ``flag_legend`` remembers the axes that
+    have their "flagged" legend entry.
     """
 
     store: Path
