@@ -28,7 +28,7 @@ import ngcrack as nc
 from ngcrack.analysis.tipfields import tip_fields
 from ngcrack.physics import asymptotics as asy
 from ngcrack.plotting.figures import innermost_element
-from ngcrack.studies.sweep import log_range
+from ngcrack.studies.grid import log_range
 
 sys.path.insert(0, str(Path(__file__).parent))
 from results_io import write_rows

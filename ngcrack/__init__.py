@@ -19,16 +19,17 @@ The public API::
 
 from __future__ import annotations
 
-from .version import __version__
-
-from .api import export_vtk, plot_tip_fields, solve, traction_separation
+from .api import solve, traction_separation
 from .discretization import Discretization, TipDiscretization
-from .physics.limits import closed_form
-from .problems import StripProblem, TipProblem
-from .result import FieldSnapshot, Profiles, Result
 from .errors import SolveError
 from .io.results import load_result, save_result
-from .studies.sweep import grid, load_sweep, sweep, sweep_table
+from .physics.limits import closed_form
+from .plotting.fields import export_vtk, plot_tip_fields  # matplotlib loads when a figure is drawn
+from .problems import StripProblem, TipProblem
+from .result import FieldSnapshot, Profiles, Result
+from .studies.grid import grid
+from .studies.sweep import load_sweep, sweep, sweep_table
+from .version import __version__
 
 __all__ = ["StripProblem", "TipProblem", "Discretization", "TipDiscretization", "Result", "Profiles", "FieldSnapshot",
            "SolveError", "solve", "closed_form", "save_result", "load_result", "__version__",

@@ -101,7 +101,7 @@ class Result:
     crack-tip model has no h).  ``flags`` lists failed plausibility checks (empty when all
     passed), each ``"code: text"`` with a code of :data:`ngcrack.checks.FLAGS`; ``diagnostics``
     holds solver details.  ``J_error`` is the a-posteriori error bar of J*/J_e when one was asked
-    for (:func:`ngcrack.analysis.convergence.estimate_error`: 3 |J*(p+1, deeper tip grading) -
+    for (:func:`ngcrack.studies.convergence.estimate_error`: 3 |J*(p+1, deeper tip grading) -
     J*(p)|/J_e), else ``None``.
     """
 
@@ -121,7 +121,7 @@ class Result:
     J_domain_over_Je: float | None = None
     delta_tip_norm: float | None = None
     newton_iterations: int = 0
-    J_error: float | None = None  # a-posteriori bar of J*/J_e (ngcrack.analysis.convergence.estimate_error)
+    J_error: float | None = None  # a-posteriori bar of J*/J_e (ngcrack.studies.convergence.estimate_error)
     # ngcrack.analysis.tipfields.TipFields, when computed (a layer above: not imported here)
     tipfields: Any = None
     solution: object = field(default=None, repr=False, compare=False)  # the live NGSolve objects
