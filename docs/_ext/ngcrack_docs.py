@@ -470,6 +470,26 @@ def gen_module_map() -> None:
                      ", ".join(f"`{i.removeprefix('ngcrack.')}`" for i in sorted(imports))])
     _write_if_changed(GEN / "module_map.md.inc", md_table(["module", "lines", "what it is (its docstring)",
                                                            "imports from ngcrack"], rows))
+    gen_layers()
+
+
+def gen_layers() -> None:
+    """The layer table of the architecture page, from ``LAYERS`` in tests/test_architecture.py
+    (the test that enforces it), read with ast so that the page and the test cannot differ."""
+    source = ROOT / "tests" / "test_architecture.py"
+    layers = None
+    for node in ast.parse(source.read_text()).body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "LAYERS" for t in node.targets):
+            layers = ast.literal_eval(node.value)
+    if layers is None:
+        raise RuntimeError(f"no LAYERS in {source}")
+    def name(n: str) -> str:
+        if n == "ngcrack":
+            return "`ngcrack` (the facade)"
+        return f"`{n}/`" if (ROOT / n.replace(".", "/")).is_dir() else f"`{n}`"
+
+    rows = [[str(i), ", ".join(name(n) for n in names)] for i, names in enumerate(layers)]
+    _write_if_changed(GEN / "layers.md.inc", md_table(["layer (lowest first)", "modules and subpackages"], rows))
 
 
 # ---------------------------------------------------------------------------------------------
