@@ -34,7 +34,6 @@ import ngcrack as nc
 from ngcrack.studies.grid import grid
 from ngcrack.studies.sweep import load_sweep, sweep
 from ngcrack.io.sweepstore import SweepStore, export_hdf5, read_records
-from ngcrack.studies.sweep import grid, load_sweep, sweep
 
 ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1")
 SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT)
