@@ -47,7 +47,19 @@ def pytest_addoption(parser):
                      help="also run the tests marked slow (long verification studies)")
 
 
+KINDS = ("unit", "verification", "integration")
+"""The kind of every test, one each (registered, with what each means, in pyproject.toml):
+``pytest -m unit`` runs the fast checks, ``-m "not integration"`` skips the CLI, files and
+processes."""
+
+
 def pytest_collection_modifyitems(config, items):
+    wrong = [f"{item.nodeid} ({', '.join(kinds) or 'none'})" for item in items
+             if len(kinds := [k for k in KINDS if item.get_closest_marker(k)]) != 1]
+    if wrong:
+        raise pytest.UsageError(f"every test carries exactly one of the markers {', '.join(KINDS)} "
+                                "(a module's pytestmark or the test's own); these do not:\n  "
+                                + "\n  ".join(wrong))
     if config.getoption("--runslow"):
         return
     skip = pytest.mark.skip(reason="slow study: give --runslow to run it")

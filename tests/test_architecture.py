@@ -13,7 +13,11 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
+import pytest
+
 import ngcrack
+
+pytestmark = pytest.mark.unit
 
 PACKAGE = Path(ngcrack.__file__).resolve().parent
 

@@ -7,6 +7,7 @@ import re
 from pathlib import Path
 
 import matplotlib
+import pytest
 
 import ngcrack
 from ngcrack.cli.main import main
@@ -14,12 +15,14 @@ from ngcrack.cli.main import main
 PACKAGE = Path(ngcrack.__file__).resolve().parent
 
 
+@pytest.mark.unit
 def test_no_module_of_the_package_calls_matplotlib_use():
     offenders = [str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
                  if re.search(r"matplotlib\s*\.\s*use\s*\(", p.read_text())]
     assert offenders == []
 
 
+@pytest.mark.integration
 def test_a_convergence_plot_keeps_the_backend(tmp_path):
     before = matplotlib.get_backend()
     matplotlib.use("svg")

@@ -14,6 +14,8 @@ import ngcrack
 from ngcrack.cli.main import main
 from ngcrack.fem.solver import SolveError
 
+pytestmark = pytest.mark.integration
+
 FAST = ["--order", "2"]
 REQUIRED_KEYS = {"J_over_Je", "KI_over_Ke", "ndof", "wall_s", "model", "condition", "faces",
                  "Pe", "nu", "strain", "order", "J_spread", "flags"}

@@ -21,6 +21,7 @@ def no_zone(pe, faces):
     return nc.solve(nc.StripProblem(peclet=pe, faces=faces), snapshot=False).J_over_Je
 
 
+@pytest.mark.unit
 def test_paper_pairing_of_faces_and_zones():
     assert nc.StripProblem(peclet=1, cohesive_length=1e-3).zone == "permeable"
     assert nc.StripProblem(peclet=1, cohesive_length=1e-3, faces="not-immersed").zone == "impermeable"
@@ -30,6 +31,7 @@ def test_paper_pairing_of_faces_and_zones():
         nc.StripProblem(peclet=1, cohesive_length=0.0)
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 @pytest.mark.parametrize("pe", [0.1, 10.0])
 def test_small_zone_does_not_change_slow_cracks(pe, faces):
@@ -39,6 +41,7 @@ def test_small_zone_does_not_change_slow_cracks(pe, faces):
     assert not r.flags
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("pe, faces", [(1.0, "immersed"), (1e3, "immersed"), (1e5, "immersed"),
                                        (1.0, "not-immersed"), (1e3, "not-immersed")])
 def test_tip_opening_and_domain_j_agree(pe, faces):
@@ -49,6 +52,7 @@ def test_tip_opening_and_domain_j_agree(pe, faces):
     assert r.J_spread < 1e-5
 
 
+@pytest.mark.verification
 def test_not_immersed_approaches_the_applied_energy_release_rate():
     """Not immersed at Pe = 1e3: J*/J_e tends to J_a/J_e = 1/(1 + 2 l_c/h) (6.5) as l_c/h grows."""
     gaps = []
@@ -61,6 +65,7 @@ def test_not_immersed_approaches_the_applied_energy_release_rate():
     assert gaps[1] < gaps[0] / 3
 
 
+@pytest.mark.verification
 def test_fig9_trends_above_pe_100():
     """l_c/h = 1e-5, eps_inf = 1e-3: for Pe > 100 the immersed J*/J_e falls and the
     not-immersed one rises toward 1 (Section 6.2)."""
@@ -73,6 +78,7 @@ def test_fig9_trends_above_pe_100():
     assert notimm[-1] > nc.closed_form("J_fast", NU) + 0.05
 
 
+@pytest.mark.verification
 def test_fig12_strain_dependence():
     """Immersed: J*/J_e grows with eps_inf at Pe = 1e6, nearly constant at Pe = 1e2."""
     strains = [1e-4, 1e-3, 1e-2]
@@ -82,6 +88,7 @@ def test_fig12_strain_dependence():
     assert max(slow) - min(slow) < 0.02 * max(slow)
 
 
+@pytest.mark.verification
 def test_impermeable_zone_is_linear_in_the_strain():
     """sigma_c = k delta: the not-immersed problem is linear, J*/J_e independent of eps_inf."""
     a = solve(1e3, "not-immersed", lc=1e-3, eps=1e-4)
@@ -91,6 +98,7 @@ def test_impermeable_zone_is_linear_in_the_strain():
     assert a.delta_tip_norm == pytest.approx(b.delta_tip_norm, rel=1e-9)
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("pe, eps", [(1e-2, 1e-4), (1e-2, 1e-2), (1e7, 1e-4), (1e7, 1e-2)])
 def test_newton_converges_over_the_range(pe, eps):
     r = solve(pe, eps=eps)
@@ -100,6 +108,7 @@ def test_newton_converges_over_the_range(pe, eps):
     assert 0 < r.J_over_Je < 1
 
 
+@pytest.mark.unit
 def test_newton_failure_is_an_error_with_its_history(monkeypatch):
     import ngcrack.models.strip as strip
 
@@ -110,6 +119,7 @@ def test_newton_failure_is_an_error_with_its_history(monkeypatch):
     assert len(info.value.diagnostics["newton_history"]) >= 2
 
 
+@pytest.mark.verification
 def test_zone_profiles_and_traction_separation():
     r = solve(10.0, lc=1e-3)
     p = r.profiles
@@ -129,6 +139,7 @@ def test_zone_profiles_and_traction_separation():
     np.testing.assert_allclose(sigma, delta / 1e-3 - mu, rtol=1e-10, atol=1e-10)
 
 
+@pytest.mark.integration
 def test_zone_result_file_round_trip(tmp_path):
     r = nc.solve(nc.StripProblem(peclet=10.0, cohesive_length=1e-3), nc.Discretization(order=2))
     path = tmp_path / "zone.h5"
@@ -141,6 +152,7 @@ def test_zone_result_file_round_trip(tmp_path):
     np.testing.assert_array_equal(back.profiles.traction, r.profiles.traction)
 
 
+@pytest.mark.unit
 def test_zone_discretisation_defaults():
     """With a cohesive zone the displacement is one order higher (offset 2) and the permeable
     zone gets ligament layers when l_ss < h; either can be forced."""
@@ -158,6 +170,7 @@ def test_zone_discretisation_defaults():
         nc.Discretization(ligament_layers="yes")
 
 
+@pytest.mark.verification
 @pytest.mark.slow
 def test_order_convergence_of_the_tip_opening_pe1e4():
     """Convergence of the zone in the order: at Pe = 1e4, immersed, l_c/h = 1e-5, successive orders of J*_tip (from the
@@ -174,6 +187,7 @@ def test_order_convergence_of_the_tip_opening_pe1e4():
         assert abs(r[p].J_over_Je - r[p].J_domain_over_Je) < 1e-5
 
 
+@pytest.mark.integration
 def test_g_is_the_papers_opening_in_json_and_result_file(tmp_path, capsys):
     """(6.7): delta_f = 2 h eps_inf g.  With the impermeable zone J*_tip = k delta_f^2/2 (5.10),
     k = G/l_c, J_e = 4 G eps_inf^2 h, so g = sqrt(2 (l_c/h) J*_tip/J_e) exactly: a factor 2

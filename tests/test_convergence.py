@@ -38,6 +38,7 @@ def _assert_exponential(table: ConvergenceTable):
         assert err[p] >= 10 * err[p + 2], (p, err)
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_exponential_in_order_pe1(faces):
     # measured (immersed): errors 1.0e-4, 8.7e-7, 2.4e-8 at p = 2, 4, 6
@@ -47,6 +48,7 @@ def test_exponential_in_order_pe1(faces):
     assert np.all(np.diff(table.ndof) > 0)
 
 
+@pytest.mark.verification
 @pytest.mark.slow
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_exponential_in_order_pe1e4(faces):
@@ -54,6 +56,7 @@ def test_exponential_in_order_pe1e4(faces):
     _assert_exponential(_order_study(1e4, faces, RESOLVED_FAST))
 
 
+@pytest.mark.verification
 @pytest.mark.slow
 def test_order_convergence_with_cohesive_zone_pe1e4():
     """The nonlinear permeable zone, immersed, l_c/h = 1e-5 at Pe = 1e4: J*_tip and
@@ -69,6 +72,7 @@ def test_order_convergence_with_cohesive_zone_pe1e4():
     assert d[2] > d[4] > d[6]
 
 
+@pytest.mark.integration
 def test_table_files_and_plot(tmp_path):
     import h5py
 
@@ -87,6 +91,7 @@ def test_table_files_and_plot(tmp_path):
     assert (tmp_path / "t.png").stat().st_size > 1000
 
 
+@pytest.mark.verification
 def test_length_study_of_the_tip_model_varies_the_radius():
     """The length study of the crack-tip model varies the radius R; the truncation error falls
     like l_ss/R: against R = 160, error(10)/error(40) = 5 for an exact 1/R law (measured 4.70 at
@@ -103,6 +108,7 @@ def test_length_study_of_the_tip_model_varies_the_radius():
     assert extrapolated == pytest.approx(fast_limit(0.2414, "stress"), abs=1e-3)
 
 
+@pytest.mark.unit
 def test_parse_int_range():
     assert parse_int_range("1:8") == list(range(1, 9))
     assert parse_int_range("2,4,6") == [2, 4, 6]
@@ -111,6 +117,7 @@ def test_parse_int_range():
             parse_int_range(bad)
 
 
+@pytest.mark.integration
 def test_cli_convergence_json(capsys, tmp_path):
     rc = main(["convergence", "--Pe", "1", "--orders", "1:2", "--json", "-q",
                "--csv", str(tmp_path / "c.csv"), "--output", str(tmp_path / "c.h5")])
@@ -135,6 +142,7 @@ def test_cli_convergence_json(capsys, tmp_path):
         assert h5["convergence/J_over_Je"][()].tolist() == [r["J_over_Je"] for r in rows]
 
 
+@pytest.mark.integration
 def test_cli_convergence_table(capsys):
     rc = main(["convergence", "--Pe", "1", "--orders", "1,2", "-q"])
     out, err = capsys.readouterr()
@@ -143,6 +151,7 @@ def test_cli_convergence_table(capsys):
     assert "ndof" in lines[0] and len(lines) == 4
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("argv, word", [
     (["--orders", "0:3"], "--orders"),
     (["--orders", "a"], "--orders"),
@@ -159,6 +168,7 @@ def test_cli_convergence_bad_input(capsys, argv, word):
     assert err.count("\n") == 1 and err.startswith("ngcrack: error:") and word in err, err
 
 
+@pytest.mark.integration
 def test_run_error_estimate_json_and_file(capsys, tmp_path):
     path = tmp_path / "r.h5"
     rc = main(["run", "--Pe", "1", "--order", "2", "--error-estimate", "--json", "-q",
@@ -182,6 +192,7 @@ def test_run_error_estimate_json_and_file(capsys, tmp_path):
     assert json.loads(out)["J_error"] is None
 
 
+@pytest.mark.integration
 def test_sweep_error_estimate_in_table(tmp_path):
     store = tmp_path / "s.h5"
     nc.sweep(nc.grid(Pe="1"), store=store, discretization=nc.Discretization(order=2),
@@ -194,6 +205,7 @@ def test_sweep_error_estimate_in_table(tmp_path):
     assert table["J_error"][0] == pytest.approx(direct, rel=1e-9) and direct > 1e-5
 
 
+@pytest.mark.verification
 def test_error_bar_covers_the_true_error():
     """J_error (3 |J*(p+1, 8 more tip levels) - J*(p)|) on the default mesh against a
     converged reference (order 6, tip to 1e-7: within 3e-8 of that of

@@ -20,6 +20,7 @@ def result():
     return nc.solve(nc.StripProblem(peclet=10.0), nc.Discretization(order=3))
 
 
+@pytest.mark.unit
 def test_polar_samples_are_finite_and_physical(result):
     data = sample_polar(result, ("mu", "c", "sigma22"), n_r=30, n_theta=13)
     assert data["r"][0] == pytest.approx(1e-3 * 0.1)  # the tip refinement depth, l_ss = 0.1 h
@@ -37,6 +38,7 @@ def test_polar_samples_are_finite_and_physical(result):
     np.testing.assert_allclose(ratio, 1.0, atol=0.1)
 
 
+@pytest.mark.unit
 def test_cartesian_samples_are_symmetric(result):
     data = sample_cartesian(result, ("mu", "u2"), r_max=0.5, n=20)  # even n: no row on x2 = 0
     assert np.all(np.isfinite(data["mu"]))
@@ -44,6 +46,7 @@ def test_cartesian_samples_are_symmetric(result):
     np.testing.assert_allclose(data["u2"], -data["u2"][::-1], atol=1e-12)  # odd in x2
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("log_r", [True, False])
 def test_plot_tip_fields_draws_fields_and_j_domains(result, log_r, tmp_path):
     fig = nc.plot_tip_fields(result, log_r=log_r, mesh=not log_r, n=40)
@@ -58,6 +61,7 @@ def test_plot_tip_fields_draws_fields_and_j_domains(result, log_r, tmp_path):
     assert (tmp_path / "f.png").stat().st_size > 10000
 
 
+@pytest.mark.integration
 def test_plot_from_result_file(result, tmp_path):
     nc.save_result(tmp_path / "r.h5", result)
     again = nc.load_result(tmp_path / "r.h5")
@@ -66,6 +70,7 @@ def test_plot_from_result_file(result, tmp_path):
     np.testing.assert_allclose(a["sigma22"], b["sigma22"], rtol=1e-9, atol=1e-9)
 
 
+@pytest.mark.unit
 def test_no_solution_is_an_error(result):
     import dataclasses
 
@@ -74,6 +79,7 @@ def test_no_solution_is_an_error(result):
         sample_polar(bare, ("mu",))
 
 
+@pytest.mark.integration
 def test_crack_tip_model_fields_and_vtk(tmp_path):
     """The crack-tip model (Appendix B): lengths in l_ss, fields by K_e; sigma22 near the
     tip follows K_I f22/sqrt(2 pi r) with K_I/K_e from J* (4.9)."""
@@ -93,6 +99,7 @@ def test_crack_tip_model_fields_and_vtk(tmp_path):
     assert np.all(np.isfinite(fields["mu"]))
 
 
+@pytest.mark.integration
 def test_cli_run_plot_writes_the_tip_fields(tmp_path, capsys):
     """``ngcrack run --plot FILE.png`` draws the tip fields of the solution it printed: a PNG of
     the size plot_tip_fields makes (three panels at 150 dpi), named in the JSON as ``plot``."""
@@ -111,6 +118,7 @@ def test_cli_run_plot_writes_the_tip_fields(tmp_path, capsys):
     assert (width, height) == (round(3 * 4.3 * 150), round(3.6 * 150))
 
 
+@pytest.mark.integration
 def test_cli_run_plot_into_a_missing_folder_is_refused(tmp_path, capsys):
     from ngcrack.cli.main import main
 

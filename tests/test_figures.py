@@ -33,6 +33,7 @@ QUICK_SERIES = {3: 8, 4: 2, 5: 4, 6: 2, 7: 8, 8: 4, 9: 2, 10: 3, 11: 4, 12: 1, 1
                 16: 8, 17: 2}
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("number", sorted(figures.FIGURES))
 def test_figure_quick_draws_its_points(number, context, tmp_path):
     paths = figures.make_figure(number, store=context.store, outdir=tmp_path, ctx=context)
@@ -60,6 +61,7 @@ def _series(ctx, number, tmp_path):
     return json.loads((tmp_path / f"fig{number:02d}.json").read_text())["series"]
 
 
+@pytest.mark.verification
 def test_figure_6_values_between_the_limits(context, tmp_path):
     """J*/J_e of Fig. 6 lies between the slow and fast limits (C.3), (6.2), and rises with Pe."""
     series = _series(context, 6, tmp_path)
@@ -70,6 +72,7 @@ def test_figure_6_values_between_the_limits(context, tmp_path):
         assert np.all(np.diff(y) > 0), (s["label"], y)
 
 
+@pytest.mark.verification
 def test_figure_17_against_the_fast_limit(context, tmp_path):
     """The crack-tip model gives K_I/K_e = 2(1 + nu)/3 (6.2) in plane stress and
     1/(2(1 - nu)) in plane strain; measured at the quick order 2, radius 50 l_ss: 3.0e-3,
@@ -83,6 +86,7 @@ def test_figure_17_against_the_fast_limit(context, tmp_path):
             assert k == pytest.approx(limit[cond](nu), abs=5e-3), (cond, nu)
 
 
+@pytest.mark.verification
 def test_figure_14_is_g_of_6_7(context, tmp_path):
     """Fig. 14 draws g = delta_f/(2 h eps_inf) (6.7): half of the stored delta_tip_norm."""
     from ngcrack.studies.sweep import load_sweep
@@ -100,6 +104,7 @@ def test_figure_14_is_g_of_6_7(context, tmp_path):
             assert g == pytest.approx(expected, rel=1e-12)
 
 
+@pytest.mark.integration
 def test_profiles_start_at_the_innermost_tip_element(context, tmp_path):
     """Figs. 4 and 5 cut the profiles where the mesh stops resolving them."""
     from ngcrack.studies.sweep import load_sweep
@@ -117,6 +122,7 @@ def test_profiles_start_at_the_innermost_tip_element(context, tmp_path):
                 assert min(s["x"]) < 1.5 * h_in[pe]  # cut there, not further out
 
 
+@pytest.mark.unit
 def test_innermost_element_of_the_default_mesh():
     """Tip size 0.05 h, factor 0.3, levels from tip_depth 1e-3 times the smallest length."""
     at = lambda pe: figures.innermost_element(SimpleNamespace(discretization=Discretization(),  # noqa: E731
@@ -125,11 +131,13 @@ def test_innermost_element_of_the_default_mesh():
     assert at(1e5) == pytest.approx(0.05 * 0.3 ** 13)  # 1e-8 needs 13
 
 
+@pytest.mark.integration
 def test_figures_13_and_14_have_the_fast_cracks_of_the_text(tmp_path):
     lcs, pes = figures._lc_grid(figures.FigureContext(store=tmp_path / "s.h5"))
     assert {1e5, 1e6} <= set(pes)
 
 
+@pytest.mark.integration
 def test_figure_store_is_reused(tmp_path, monkeypatch):
     """A second drawing of a figure solves nothing: every point comes from the store.
 
@@ -161,6 +169,7 @@ def test_figure_store_is_reused(tmp_path, monkeypatch):
         ctx.close()
 
 
+@pytest.mark.integration
 def test_figure_with_failed_solves_says_so(tmp_path, monkeypatch):
     """Every solve failing still draws the figure, and its data say so (the smoke test above
     fails on ``failed``)."""
@@ -186,6 +195,7 @@ def _axes():
     return fig, ax[0]
 
 
+@pytest.mark.integration
 def test_flagged_points_are_hollow_and_out_of_the_line(tmp_path):
     ctx = figures.FigureContext(store=tmp_path / "s.h5")
     fig, ax = _axes()
@@ -200,6 +210,7 @@ def test_flagged_points_are_hollow_and_out_of_the_line(tmp_path):
     assert ctx.series[0].flagged == [False, True, False]
 
 
+@pytest.mark.unit
 def test_an_unresolved_tip_parameter_does_not_flag_the_values():
     """A flag that marks one crack-tip parameter unresolved leaves J*/J_e drawn as a value."""
     rows = [{"status": "ok", "flags": ["T_unresolved: the T fit is not resolved"]},
@@ -208,6 +219,7 @@ def test_an_unresolved_tip_parameter_does_not_flag_the_values():
     assert figures._flagged(rows).tolist() == [False, True, False, False]
 
 
+@pytest.mark.unit
 def test_legend_check_sees_a_legend_over_data_and_placement_clears_it():
     fig, ax = _axes()
     x = np.linspace(0, 1, 50)
@@ -221,6 +233,7 @@ def test_legend_check_sees_a_legend_over_data_and_placement_clears_it():
     assert figures.legend_overlaps(fig) == [0]
 
 
+@pytest.mark.unit
 def test_tip_parameters_resolved_or_left_out():
     tp = figures._tip_point
     # with the error keys: a value with its bar, or left out when the bar is None or flagged
@@ -244,6 +257,7 @@ def _overlapping_labels(ax):
     return sum(a.x1 + 2 > b.x0 for a, b in zip(boxes, boxes[1:]))  # at least 2 pixels apart
 
 
+@pytest.mark.unit
 @pytest.mark.parametrize("study, ndof", [("order", [1110, 2552, 4667, 7352, 10707, 14588, 19123]),
                                          ("order", [9100, 21000, 38000, 61000, 89000, 123000, 163000]),
                                          ("tip", [3000, 3600, 4200, 4800, 5400, 6000, 9000])])
@@ -269,6 +283,7 @@ def test_convergence_plot_tick_labels_do_not_overlap(study, ndof, tmp_path):
     assert len([t for t in ax.get_xticklabels() if t.get_text()]) >= 2
 
 
+@pytest.mark.integration
 def test_cli_figure_6_quick(context, tmp_path, capsys):
     status = main(["figure", "6", "--quick", "--store", str(context.store), "--outdir", str(tmp_path),
                    "--quiet"])
@@ -279,6 +294,7 @@ def test_cli_figure_6_quick(context, tmp_path, capsys):
     assert (tmp_path / "fig06.png").stat().st_size > 1000
 
 
+@pytest.mark.integration
 def test_cli_figure_one_line_per_figure_when_not_a_terminal(context, tmp_path, capsys):
     assert main(["figure", "6", "--quick", "--store", str(context.store), "--outdir", str(tmp_path)]) == 0
     lines = capsys.readouterr().err.splitlines()
@@ -287,6 +303,7 @@ def test_cli_figure_one_line_per_figure_when_not_a_terminal(context, tmp_path, c
     assert not any("%|" in ln for ln in lines)  # no progress bar into a pipe
 
 
+@pytest.mark.integration
 def test_progress_bar_over_the_solves(context, tmp_path, capsys):
     ctx = figures.FigureContext(store=context.store, quick=True, progress=True)
     try:
@@ -296,6 +313,7 @@ def test_progress_bar_over_the_solves(context, tmp_path, capsys):
     assert "fig 6" in capsys.readouterr().err
 
 
+@pytest.mark.integration
 def test_cli_figure_help_names_every_figure(capsys):
     assert main(["figure", "--help"]) == 0
     out = capsys.readouterr().out
@@ -304,6 +322,7 @@ def test_cli_figure_help_names_every_figure(capsys):
     assert set(figures.DESCRIPTIONS) == set(figures.FIGURES)
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("argv", [["figure"], ["figure", "2"], ["figure", "6", "--all"],
                                   ["figure", "6", "--workers", "0"]])
 def test_cli_figure_bad_input(argv, capsys):

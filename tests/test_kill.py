@@ -34,6 +34,8 @@ import ngcrack as nc
 from ngcrack.studies.sweep import grid, load_sweep, sweep
 from ngcrack.io.sweepstore import SweepStore, export_hdf5, read_records
 
+pytestmark = pytest.mark.integration
+
 ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1")
 SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT)
 PE = [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0]

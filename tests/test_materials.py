@@ -7,6 +7,8 @@ import pytest
 
 from ngcrack.physics.law import PoroelasticLaw
 
+pytestmark = pytest.mark.unit
+
 RNG = np.random.default_rng(7)
 I2 = np.eye(2)
 

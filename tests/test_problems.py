@@ -8,6 +8,8 @@ import pytest
 
 import ngcrack as nc
 
+pytestmark = pytest.mark.unit
+
 
 @pytest.mark.parametrize("kwargs, name", [
     (dict(peclet=0.0), "peclet"), (dict(peclet=-1.0), "peclet"), (dict(peclet=math.inf), "peclet"),

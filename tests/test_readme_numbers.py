@@ -42,6 +42,10 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
+import pytest
+
+pytestmark = pytest.mark.integration
+
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = [ROOT / "README.md"]
 """Where quotes are looked for (plus ``docs/**/*.md`` when the folder exists)."""

@@ -30,6 +30,7 @@ def _count(reliability, kind):
 
 
 # -- fault injection: every check raises or flags ------------------------------------------------
+@pytest.mark.unit
 def test_nan_boundary_datum_raises_naming_the_field(monkeypatch, reliability):
     real = strip.far_field
     monkeypatch.setattr(strip, "far_field", lambda problem: {**real(problem), "mu": math.nan})
@@ -40,6 +41,7 @@ def test_nan_boundary_datum_raises_naming_the_field(monkeypatch, reliability):
     _count(reliability, "NaN in a field")
 
 
+@pytest.mark.unit
 def test_singular_matrix_raises(monkeypatch, reliability):
     # no stiffness: the displacement block of the matrix is zero, the system singular
     monkeypatch.setattr(strip, "bulk_mechanics", lambda law, u, mu, v: 0 * u[0] * v[0])
@@ -49,6 +51,7 @@ def test_singular_matrix_raises(monkeypatch, reliability):
     _count(reliability, "singular matrix")
 
 
+@pytest.mark.unit
 def test_newton_failure_raises_with_history(monkeypatch, reliability):
     monkeypatch.setattr(strip, "NEWTON_MAXIT", 1)
     with pytest.raises(SolveError, match="Newton failed: no convergence in 1 iterations") as info:
@@ -70,6 +73,7 @@ def _scaled_j(monkeypatch, factors):
     monkeypatch.setattr(strip, "j_domains", j_domains)
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("factors, code", [
     ((1.0, 1.01, 0.99), "J_path_dependence"),
     ((1.5, 1.5, 1.5), "J_above_applied"),
@@ -90,6 +94,7 @@ def test_j_faults_are_flagged_and_stored(monkeypatch, tmp_path, capsys, reliabil
     _count(reliability, f"J* fault ({code})")
 
 
+@pytest.mark.unit
 def test_j_off_limit_is_flagged(monkeypatch, reliability):
     _scaled_j(monkeypatch, (1.01, 1.01, 1.01))
     r = nc.solve(nc.StripProblem(peclet=1e-4), nc.Discretization(order=2), snapshot=False)
@@ -97,6 +102,7 @@ def test_j_off_limit_is_flagged(monkeypatch, reliability):
     _count(reliability, "J* fault (J_off_limit)")
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_j_off_the_slow_limit_by_3e_4_is_flagged(monkeypatch, faces, reliability):
     """Issue 15: the slow tolerance is 1e-4 (measured errors <= 1e-5 at Pe <= 1e-4); an error
@@ -112,6 +118,7 @@ def test_j_off_the_slow_limit_by_3e_4_is_flagged(monkeypatch, faces, reliability
     _count(reliability, "J* fault (J_off_limit, 3e-4)")
 
 
+@pytest.mark.unit
 def test_nonfinite_j_raises(monkeypatch, reliability):
     _scaled_j(monkeypatch, (1.0, math.nan, 1.0))
     with pytest.raises(SolveError, match="J\\* is not finite"):
@@ -119,6 +126,7 @@ def test_nonfinite_j_raises(monkeypatch, reliability):
     _count(reliability, "J* not finite")
 
 
+@pytest.mark.unit
 def test_zone_tip_domain_mismatch_is_flagged(monkeypatch, reliability):
     _scaled_j(monkeypatch, (1.1, 1.1, 1.1))  # the domain J* no longer matches J*_tip
     r = nc.solve(nc.StripProblem(peclet=1e4, cohesive_length=1e-5, faces="not-immersed"),
@@ -127,6 +135,7 @@ def test_zone_tip_domain_mismatch_is_flagged(monkeypatch, reliability):
     _count(reliability, "J* fault (J_tip_domain_mismatch)")
 
 
+@pytest.mark.integration
 def test_cli_prints_flags_and_json_codes(monkeypatch, capsys, reliability):
     _scaled_j(monkeypatch, (1.0, 1.01, 0.99))
     rc = main(["run", "--Pe", "1", "--order", "2", "--json", "--quiet", "--no-tip-fields"])
@@ -140,11 +149,13 @@ def test_cli_prints_flags_and_json_codes(monkeypatch, capsys, reliability):
     _count(reliability, "J* fault via the CLI")
 
 
+@pytest.mark.verification
 def test_unflagged_default_solve():
     r = nc.solve(nc.StripProblem(peclet=1.0), nc.Discretization(order=3), snapshot=False)
     assert r.flags == [] and r.summary()["flag_codes"] == []
 
 
+@pytest.mark.unit
 def test_flag_codes():
     assert flag_code("J_above_applied: J*/J_e = 1.5 exceeds ...") == "J_above_applied"
     assert flag_code("something else") == "other"
@@ -152,6 +163,7 @@ def test_flag_codes():
 
 
 # -- no inverse that returns wrong answers on nonsymmetric systems ---------------------------------
+@pytest.mark.unit
 @pytest.mark.parametrize("name", ["sparsecholesky", "masterinverse", "", None, 3])
 def test_only_lu_inverses(name):
     with pytest.raises((ValueError, TypeError)):
@@ -160,6 +172,7 @@ def test_only_lu_inverses(name):
         nc.Discretization(inverse=name)
 
 
+@pytest.mark.unit
 def test_every_inverse_call_goes_through_choose_inverse():
     """Source check: each ``.Inverse(`` call in the package takes ``inverse=kind`` (a value of
     choose_inverse) or the pardiso probe, and every literal ``inverse="..."`` is an LU type."""
@@ -180,6 +193,7 @@ def test_every_inverse_call_goes_through_choose_inverse():
 
 
 # -- ranges and types -------------------------------------------------------------------------------
+@pytest.mark.unit
 def test_range_messages_name_parameter_value_range_and_reason():
     with pytest.raises(ValueError) as info:
         nc.StripProblem(peclet=1e14)
@@ -204,6 +218,7 @@ def test_range_messages_name_parameter_value_range_and_reason():
     nc.StripProblem(peclet=1e-5, cohesive_length=1e-5)
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("args, reason", [
     (["--Pe", "1e-5", "--condition", "strain"], "in plane strain"),
     (["--Pe", "1e-6", "--lc", "1e-5"], "with a cohesive zone"),
@@ -227,6 +242,7 @@ def test_cli_refuses_the_unsolvable_corners(args, reason, capsys):
     assert reason in line[0], line[0]
 
 
+@pytest.mark.unit
 @pytest.mark.parametrize("cls, kwargs", [
     (nc.StripProblem, {"peclet": "10"}),
     (nc.StripProblem, {"peclet": True}),
@@ -250,12 +266,14 @@ def test_wrong_types_are_type_errors(cls, kwargs):
         cls(**kwargs)
 
 
+@pytest.mark.unit
 def test_numpy_scalars_are_numbers():
     p = nc.StripProblem(peclet=np.float64(10.0), poisson_ratio=np.float32(0.25))
     assert p.peclet == 10.0 and isinstance(p.peclet, float)
     assert nc.Discretization(order=np.int64(3)).order == 3
 
 
+@pytest.mark.unit
 def test_solve_refuses_mismatched_discretization():
     with pytest.raises(TypeError, match="TipDiscretization"):
         nc.solve(nc.TipProblem(), nc.Discretization())
@@ -265,6 +283,7 @@ def test_solve_refuses_mismatched_discretization():
         nc.solve({"peclet": 1.0})
 
 
+@pytest.mark.integration
 def test_sweep_api_arguments(tmp_path):
     with pytest.raises(TypeError, match="points"):
         nc.sweep(nc.StripProblem(peclet=1.0), store=tmp_path / "s.h5")
@@ -318,6 +337,7 @@ def _outside(value, r, direction):
     return value + direction * max(abs(value), 1.0) * 1e-9
 
 
+@pytest.mark.integration
 def test_every_range_is_enforced_at_its_edges(tmp_path):
     """Each limit of the RANGES table is what the dataclasses (and sweep) enforce: a closed edge
     is accepted, the nearest value beyond it (the edge itself when open) is refused with a
@@ -391,6 +411,7 @@ def good_files(tmp_path_factory):
     return result, d / "s.h5"
 
 
+@pytest.mark.integration
 def test_bad_files_give_a_clear_error(tmp_path, good_files, capsys, reliability):
     files = _bad_files(tmp_path, *good_files)
     for kind, path in files.items():
@@ -410,6 +431,7 @@ def test_bad_files_give_a_clear_error(tmp_path, good_files, capsys, reliability)
     assert not (tmp_path / "fig").exists()  # refused before drawing or solving
 
 
+@pytest.mark.integration
 def test_figure_refuses_a_store_another_sweep_writes(tmp_path, capsys):
     from ngcrack.io.sweepstore import SweepStore
 
@@ -421,6 +443,7 @@ def test_figure_refuses_a_store_another_sweep_writes(tmp_path, capsys):
     assert err.count("\n") == 1 and "is being written by another sweep" in err, err
 
 
+@pytest.mark.unit
 def test_lambda_beyond_the_solvable_range_takes_the_limits():
     """nu outside the tables: direct solves, but not where the strip is refused (plane strain
     below Pe = 1e-4, Pe > 1e12): there the closed-form limits, as beyond the tables."""

@@ -153,6 +153,7 @@ def _check_cli_outcome(rc, out, err, argv):
     return "flagged" if obj["flags"] else "solved"
 
 
+@pytest.mark.integration
 @settings(max_examples=300, **SETTINGS)
 @given(argv=run_argv())
 def test_run_command_lines(argv, capsys, tiny_solves, reliability):
@@ -183,6 +184,7 @@ def sweep_argv(draw):
     return argv + ["--quiet", "--json"]
 
 
+@pytest.mark.integration
 @settings(max_examples=150, **SETTINGS)
 @given(argv=sweep_argv())
 def test_sweep_command_lines(argv, capsys, tiny_solves, reliability, tmp_path, monkeypatch):
@@ -245,6 +247,7 @@ API_CASES = {
 }
 
 
+@pytest.mark.unit
 @pytest.mark.parametrize("case", sorted(API_CASES))
 def test_api_parameters(case, reliability):
     cls, choices = API_CASES[case]
@@ -275,6 +278,7 @@ def test_api_parameters(case, reliability):
     check()
 
 
+@pytest.mark.unit
 @settings(max_examples=10, **SETTINGS)
 @given(peclet=st.sampled_from([1e-10, 1e-6, 1e-4, 1.0, 1e4, 1e8, 1e12]),
        nu=st.sampled_from([0.0, 0.2414, 0.49, 0.4999999]),
@@ -302,6 +306,7 @@ def test_api_solves_are_finite_or_flagged(peclet, nu, condition, faces, lc, reli
                         + ("flagged" if r.flags else "solved"))
 
 
+@pytest.mark.integration
 def test_tallies_match_the_stored_report(tmp_path):
     """The README quotes the tallies of the property tests above from
     benchmarks/results/reliability.json (checked by tests/test_readme_numbers.py); the

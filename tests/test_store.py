@@ -15,6 +15,8 @@ from ngcrack.io import results as store
 from ngcrack.physics.jintegral import j_domain
 from ngcrack.result import FIELD_NORMALISATION, PROFILE_NORMALISATION
 
+pytestmark = pytest.mark.integration
+
 
 @pytest.fixture(scope="module")
 def result():

@@ -32,6 +32,7 @@ CLOSED_FORMS = [
 ]
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("condition, faces, pe, limit, tol", CLOSED_FORMS)
 def test_closed_form_limits(condition, faces, pe, limit, tol):
     r = solve(pe, faces, condition)
@@ -40,6 +41,7 @@ def test_closed_form_limits(condition, faces, pe, limit, tol):
     assert not r.flags
 
 
+@pytest.mark.unit
 def test_limit_values_at_paper_nu():
     # formulation Section 10: slow 0.65911, fast 0.82760 at nu = 0.2414
     assert slow_limit(NU) == pytest.approx(0.65911, abs=5e-6)
@@ -47,6 +49,7 @@ def test_limit_values_at_paper_nu():
 
 
 # -- convergence in element order ---------------------------------------------------------------
+@pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_exponential_convergence_in_order_at_pe_1(faces):
     """Orders 1..6 at Pe = 1: successive J*/J_e differ by at most 1e-6 from order 5 on."""
@@ -57,6 +60,7 @@ def test_exponential_convergence_in_order_at_pe_1(faces):
 
 
 # -- path independence -------------------------------------------------------------------------
+@pytest.mark.verification
 @pytest.mark.parametrize("pe", [1e-2, 1.0, 1e2, 1e4])
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_path_independence(pe, faces):
@@ -66,6 +70,7 @@ def test_path_independence(pe, faces):
 
 
 # -- Fig. 6 --------------------------------------------------------------------------------------
+@pytest.mark.verification
 def test_fig6_shape():
     """Immersed rises above the fast limit near Pe = 100 and returns to it; not immersed
     rises monotonically from the slow to the fast limit (Section 6.1)."""
@@ -85,6 +90,7 @@ def test_fig6_shape():
 
 
 # -- the result and its profiles ----------------------------------------------------------------
+@pytest.mark.verification
 def test_profiles_reach_the_far_fields():
     r = solve(10.0, "immersed")
     p = r.profiles
@@ -98,6 +104,7 @@ def test_profiles_reach_the_far_fields():
     assert np.allclose(p.opening[p.x1 > 0], 0.0, atol=1e-9)  # u2 = 0 on the ligament
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("pe, faces", [(1.0, "immersed"), (10.0, "immersed"), (1.0, "not-immersed")])
 def test_ki_from_j_agrees_with_ki_from_the_opening(pe, faces):
     """K_I/K_e comes from J* by (4.9), K_I = sqrt(J* E~) with the undrained E~ of the tip; the
@@ -114,6 +121,7 @@ def test_ki_from_j_agrees_with_ki_from_the_opening(pe, faces):
     assert ki_from_j == pytest.approx(ki_opening, rel=1e-3)
 
 
+@pytest.mark.unit
 def test_result_pickles_without_live_objects():
     import pickle
 
@@ -125,6 +133,7 @@ def test_result_pickles_without_live_objects():
     np.testing.assert_array_equal(back.profiles.mu, r.profiles.mu)
 
 
+@pytest.mark.verification
 def test_plane_strain_far_field_is_undrained_and_sigma11_free():
     r = nc.solve(nc.StripProblem(peclet=1.0, condition="strain"), nc.Discretization(order=3))
     mesh, gfu, law = (r.solution[k] for k in ("mesh", "gfu", "law"))
@@ -138,6 +147,7 @@ def test_plane_strain_far_field_is_undrained_and_sigma11_free():
     assert eps[0, 0](point) / 1e-3 == pytest.approx(-1.0, abs=1e-6)
 
 
+@pytest.mark.verification
 @pytest.mark.slow
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_domain_length_converged(faces):
@@ -157,6 +167,7 @@ def test_domain_length_converged(faces):
 SLOW_CORNER_TOLERANCE = 2e-6
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("pe, nu", [(1e-5, 0.0), (1e-6, 0.2414), (1e-8, 0.45), (5e-6, 0.45)])
 def test_not_immersed_slow_corner_is_the_slow_limit(pe, nu):
     problem = nc.StripProblem(peclet=pe, faces="not-immersed", poisson_ratio=nu)
@@ -169,6 +180,7 @@ def test_not_immersed_slow_corner_is_the_slow_limit(pe, nu):
     assert not r.flags
 
 
+@pytest.mark.verification
 def test_not_immersed_slow_corner_does_not_move_with_the_discretisation():
     """The issue's reproduction: at Pe = 1e-6, --length 20/80 gave 0.6527/0.6621 and --order 3
     0.414 (slow limit 0.659109); now the strip length and the order move J*/J_e by < 2e-6
@@ -177,6 +189,7 @@ def test_not_immersed_slow_corner_does_not_move_with_the_discretisation():
     assert abs(solve(1e-6, "not-immersed", length=80.0).J_over_Je - base) < SLOW_CORNER_TOLERANCE
 
 
+@pytest.mark.unit
 def test_wake_is_short_only_where_it_is_drained():
     """The left end lies length * h behind the tip for impermeable faces (no permeable zone),
     length * max(h, l_ss) otherwise; the right end always length * max(h, l_ss) ahead."""

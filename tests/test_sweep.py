@@ -98,6 +98,7 @@ def _assert_same_results(rows, serial):
 
 
 # -- values and grids -------------------------------------------------------------------------
+@pytest.mark.unit
 def test_log_range_endpoints_and_count():
     values = parse_values("1e-3:1e6:4")
     assert len(values) == 37
@@ -111,12 +112,14 @@ def test_log_range_endpoints_and_count():
     assert fine[0] == 1.0 and fine[-1] == 50.0 and len(fine) == 8
 
 
+@pytest.mark.unit
 @pytest.mark.parametrize("spec", ["1e-3:1e6", "1e-3:x:4", "0:1:2", "10:1:2", "1:10:0", "1,,2", "a"])
 def test_bad_value_specs(spec):
     with pytest.raises(ValueError, match="Pe"):
         parse_values(spec, name="Pe")
 
 
+@pytest.mark.unit
 def test_grid_product_and_mapping():
     points = grid(faces="both", Pe="1:10:1", nu=[0.2, 0.3])
     assert len(points) == 2 * 2 * 2
@@ -132,6 +135,7 @@ def test_grid_product_and_mapping():
         grid(Pe=1, nu=0.6)
 
 
+@pytest.mark.unit
 def test_point_key_is_stable():
     # every value explicit, so that a change of a default does not change this key; a
     # change here (the hash, or a new parameter that is not None by default) makes every
@@ -150,6 +154,7 @@ def test_point_key_is_stable():
 
 
 # -- resume, failures, the table -------------------------------------------------------------
+@pytest.mark.integration
 def test_resume_skips_stored_points(tmp_path, serial):
     path = tmp_path / "s.h5"
     first = sweep(grid(Pe=[0.1, 10.0]), store=path, discretization=FAST)
@@ -187,6 +192,7 @@ def test_resume_skips_stored_points(tmp_path, serial):
     assert load_sweep(tmp_path / "export.h5") == rows  # an export is a store too
 
 
+@pytest.mark.integration
 def test_failed_point_is_recorded_and_retried(tmp_path, monkeypatch):
     path = tmp_path / "s.h5"
     real = nc.solve
@@ -229,6 +235,7 @@ def _synthetic(pe, *, faces="immersed", nu=0.2414, n=800, status="ok"):
                        provenance=point_provenance(), result=result)
 
 
+@pytest.mark.integration
 def test_sweep_table_is_sorted_along_its_axes(tmp_path):
     """Issue 15: ``--Pe 10,0.1,1`` gave the table Pe = [10, 0.1, 1].  Committed in a shuffled
     order over faces x nu x Pe, the table comes back sorted (faces, nu, then Pe), every
@@ -260,6 +267,7 @@ def test_sweep_table_is_sorted_along_its_axes(tmp_path):
         sweep_table(path, sort="yes")
 
 
+@pytest.mark.integration
 def test_store_of_before_is_read_and_converted(tmp_path):
     """A store written by the HDF5-and-journal store of before (tests/data/sweep_store_v1.h5:
     two points in the HDF5 file, two more lines in its journal, as a killed writer left it,
@@ -313,6 +321,7 @@ def test_store_of_before_is_read_and_converted(tmp_path):
         export_hdf5(path, path)
 
 
+@pytest.mark.integration
 def test_commit_cost_does_not_grow_with_the_store(tmp_path):
     """Pages one commit writes (SQLite's log frames, which its checkpoint copies once) at
     20 and at 1000 points: the same, 10 frames of 4 kB (benchmarks/sweep_store.py times it)."""
@@ -335,6 +344,7 @@ def test_commit_cost_does_not_grow_with_the_store(tmp_path):
     assert frames[1000] <= frames[20] + 1, frames
 
 
+@pytest.mark.integration
 def test_cli_failed_point_exit_1(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(nc.api, "solve", lambda *a, **k: (_ for _ in ()).throw(ValueError("bad point")))
     rc = main(["sweep", "--Pe", "1,2", "--order", "1", "--store", str(tmp_path / "s.h5"), "--json"])
@@ -347,6 +357,7 @@ def test_cli_failed_point_exit_1(tmp_path, monkeypatch, capsys):
 
 
 # -- the command line ------------------------------------------------------------------------
+@pytest.mark.integration
 def test_cli_json_shape(tmp_path, capsys):
     store = str(tmp_path / "s.h5")
     rc = main(["sweep", "--Pe", "0.1,10", "--faces", "both", "--order", "1", "--store", store,
@@ -371,6 +382,7 @@ def test_cli_json_shape(tmp_path, capsys):
     assert _beside(tmp_path / "s.h5") == []  # no .journal, .lock (or log) left
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("args, message", [
     (["--Pe", "1e-3:1e6"], "--Pe = '1e-3:1e6': a log range is START:STOP:POINTS_PER_DECADE"),
     (["--Pe", "1", "--nu", "0.5"], "--nu = 0.5 is outside the allowed range [0, 0.5)"),
@@ -386,6 +398,7 @@ def test_cli_bad_input_one_line_exit_2(tmp_path, capsys, args, message):
     assert err.count("\n") == 1 and message in err, err
 
 
+@pytest.mark.integration
 def test_cli_store_that_is_not_a_sweep_store(tmp_path, capsys):
     path = tmp_path / "r.h5"
     with h5py.File(path, "w") as h5:
@@ -395,6 +408,7 @@ def test_cli_store_that_is_not_a_sweep_store(tmp_path, capsys):
     assert rc == 2 and err.count("\n") == 1 and "not an ngcrack sweep store" in err
 
 
+@pytest.mark.integration
 def test_damaged_or_foreign_sqlite_file_is_refused(tmp_path):
     """A SQLite file that is not a store, or whose header is damaged: a ValueError naming the
     file from readers and writers, and nothing created beside it."""
@@ -418,6 +432,7 @@ def test_damaged_or_foreign_sqlite_file_is_refused(tmp_path):
 
 
 # -- one writer --------------------------------------------------------------------------------
+@pytest.mark.integration
 def test_second_writer_is_refused(tmp_path):
     path = tmp_path / "s.h5"
     with SweepStore(path):
@@ -433,6 +448,7 @@ def test_second_writer_is_refused(tmp_path):
         pass
 
 
+@pytest.mark.integration
 def test_lock_file_removed_on_close_without_a_race(tmp_path, monkeypatch):
     """The lock file goes when the writer closes.  A writer that opened the lock file just
     before the previous one removed it locks a file no longer at the path: it must notice
@@ -489,6 +505,7 @@ with SweepStore(path, consolidate_every=0) as store:
 """
 
 
+@pytest.mark.integration
 def test_sigkill_at_random_moments_loses_no_committed_point(tmp_path):
     """A writer that commits and checkpoints after every point, killed at random moments:
     every point it reported committed is readable, and the next writer opens the store."""
@@ -582,6 +599,7 @@ def _trapped(path, stage, cwd):
     return lines
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("stage", ["commit", "checkpoint", "torn"])
 def test_sigkill_inside_each_write_step(tmp_path, stage):
     """Killed as SQLite starts the commit of the third point, as it starts the checkpoint
@@ -607,6 +625,7 @@ def test_sigkill_inside_each_write_step(tmp_path, stage):
     assert set(read_records(path)) == set(records)
 
 
+@pytest.mark.integration
 def test_sigkill_while_creating_the_store(tmp_path):
     """Killed before the new store is renamed to its path: no store, a temporary that the
     next writer removes."""
@@ -646,6 +665,7 @@ def _alive(pid: int) -> bool:
         return False
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("how", ["consolidate-each", "journal-only", "pool"])
 def test_killed_sweep_resumes_without_recomputing(tmp_path, how):
     """SIGKILL after 3 committed points, then the same sweep again: the full set, no point
@@ -678,6 +698,7 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path, how):
 
 
 # -- Ctrl-C ------------------------------------------------------------------------------------
+@pytest.mark.integration
 @pytest.mark.parametrize("workers", [None, 2])
 def test_sigint_stops_cleanly_exit_130(tmp_path, workers):
     path = tmp_path / "s.h5"
@@ -699,6 +720,7 @@ def test_sigint_stops_cleanly_exit_130(tmp_path, workers):
 
 
 # -- executors ---------------------------------------------------------------------------------
+@pytest.mark.integration
 def test_process_pool_equals_serial(tmp_path, serial):
     report = sweep(grid(faces="both", Pe=[0.1, 10.0]), store=tmp_path / "p.h5",
                    discretization=FAST, workers=2)
@@ -715,6 +737,7 @@ class _CrashingPool(__import__("concurrent.futures").futures.ProcessPoolExecutor
         return super().submit(fn, problem, *args)
 
 
+@pytest.mark.integration
 def test_broken_pool_records_and_stops(tmp_path, serial):
     import multiprocessing
 
@@ -730,6 +753,7 @@ def test_broken_pool_records_and_stops(tmp_path, serial):
     assert again.ok and len(load_sweep(path)) == 4
 
 
+@pytest.mark.integration
 def test_dask_local_cluster_equals_serial(tmp_path, serial):
     distributed = pytest.importorskip(
         "distributed", reason="dask.distributed is not installed (pip install 'ngcrack[dask]')")
@@ -742,6 +766,7 @@ def test_dask_local_cluster_equals_serial(tmp_path, serial):
     assert {r["host"] for r in report.rows}  # provenance from the workers
 
 
+@pytest.mark.integration
 def test_scheduler_without_dask_is_one_line(tmp_path, capsys, monkeypatch):
     import importlib.util
 

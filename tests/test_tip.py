@@ -34,6 +34,7 @@ def upper_half_plane():
     return ngs.Mesh(OCCGeometry(shape, dim=2).GenerateMesh(maxh=0.5))
 
 
+@pytest.mark.unit
 @pytest.mark.parametrize("condition", ["stress", "strain"])
 @pytest.mark.parametrize("nu", [0.0, 0.3, 0.45])
 def test_k_field_is_undrained_with_the_elastic_k_stresses(upper_half_plane, condition, nu):
@@ -63,6 +64,7 @@ def test_k_field_is_undrained_with_the_elastic_k_stresses(upper_half_plane, cond
     assert far["mu"](mesh(-1.0, 0.01)) == pytest.approx(expected, rel=1e-10)
 
 
+@pytest.mark.unit
 def test_undrained_e_tilde():
     for condition in ("stress", "strain"):  # E~ of the drained law at nu -> 1/2
         law = PoroelasticLaw(poisson_ratio=0.4999999, condition=condition)
@@ -70,6 +72,7 @@ def test_undrained_e_tilde():
 
 
 # -- K_I/K_e against the closed forms ---------------------------------------------------------------
+@pytest.mark.verification
 @pytest.mark.parametrize("condition", ["stress", "strain"])
 @pytest.mark.parametrize("nu", NUS)
 def test_ki_over_ke_closed_form(nu, condition):
@@ -84,6 +87,7 @@ def test_ki_over_ke_closed_form(nu, condition):
     assert not r.flags
 
 
+@pytest.mark.verification
 def test_radius_error_falls_like_one_over_r():
     """The truncation error of the disc falls like l_ss/R (benchmarks/tip_radius.py):
     tenfold R, tenfold smaller error; Richardson in R then removes most of it."""
@@ -95,6 +99,7 @@ def test_radius_error_falls_like_one_over_r():
 
 
 # -- convergence in element order, path independence -------------------------------------------
+@pytest.mark.verification
 @pytest.mark.parametrize("condition", ["stress", "strain"])
 def test_exponential_convergence_in_order(condition):
     """Orders 1..6 at R = 100: successive K_I/K_e differ by < 1e-6 at the end
@@ -105,6 +110,7 @@ def test_exponential_convergence_in_order(condition):
     assert steps[0] > 100 * steps[-1], steps
 
 
+@pytest.mark.verification
 def test_path_independence_over_many_domains():
     """J* over domains from 0.05 to 30 l_ss agrees to 1e-6 (measured 3e-8).  Domains that
     reach R/2 do not: at R = 200 a domain of 90 l_ss is off by 2.6e-3 (the solvent layer
@@ -114,6 +120,7 @@ def test_path_independence_over_many_domains():
 
 
 # -- problem, discretisation, result --------------------------------------------------------------
+@pytest.mark.unit
 def test_problem_validation():
     with pytest.raises(ValueError, match="immersed"):
         nc.TipProblem(faces="not-immersed")
@@ -132,6 +139,7 @@ def test_problem_validation():
     assert nc.TipProblem(poisson_ratio=0) == nc.TipProblem(poisson_ratio=0.0)
 
 
+@pytest.mark.verification
 def test_linear_in_stress_intensity_and_profiles():
     a = nc.solve(nc.TipProblem(stress_intensity=1.0), nc.TipDiscretization(order=3, radius=100.0),
                  snapshot=False)
@@ -147,6 +155,7 @@ def test_linear_in_stress_intensity_and_profiles():
     assert np.all(np.abs(p.mu[p.x1 < -1e-3]) < 1e-6)  # immersed faces (points nudged inside)
 
 
+@pytest.mark.integration
 def test_result_file_round_trip(tmp_path):
     from ngcrack.io.results import restore_solution
 
@@ -167,6 +176,7 @@ def test_result_file_round_trip(tmp_path):
     assert J == pytest.approx(r.J_domains[1], rel=1e-10)
 
 
+@pytest.mark.integration
 def test_cli_tip_json(capsys):
     rc = main(["run", "--model", "tip", "--condition", "strain", "--nu", "0.3", "--radius", "100",
                "--order", "3", "--json", "--quiet"])
@@ -180,6 +190,7 @@ def test_cli_tip_json(capsys):
     assert obj["KI_over_Ke"] == pytest.approx(fast_limit(0.3, "strain"), rel=5e-3)
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("extra, words", [
     (["--faces", "not-immersed"], ["--faces", "immersed"]),
     (["--Pe", "1"], ["--Pe", "strip"]),

@@ -23,6 +23,7 @@ def solve(lc_over_lss, **disc):
                     nc.TipDiscretization(**disc), snapshot=False, keep_solution=False)
 
 
+@pytest.mark.unit
 def test_problem_with_a_zone():
     p = nc.TipProblem(stress_intensity=KE, lc_over_lss=10)
     assert p.cohesive and p.zone == "permeable" and p.length_unit == "l_c"
@@ -47,6 +48,7 @@ def cli_run(tmp_path_factory):
                   "--radius", "100", "--json", "--quiet", "--output", str(path)]
 
 
+@pytest.mark.integration
 def test_cli_json_and_result_file(cli_run, capsys):
     """The zone keys in --json, the two J* agreeing, and an HDF5 round trip."""
     path, argv = cli_run
@@ -79,6 +81,7 @@ def test_cli_json_and_result_file(cli_run, capsys):
     assert back.profiles.opening[ahead][0] == pytest.approx(back.delta_tip_norm, rel=1e-3)
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("extra, words", [
     (["--lc-over-lss", "0"], ["--lc-over-lss", "[0.0001, 1e+06]"]),
     (["--lc-over-lss", "1e9"], ["--lc-over-lss", "[0.0001, 1e+06]"]),
@@ -93,6 +96,7 @@ def test_cli_zone_bad_input_exit_2(extra, words, capsys):
     assert all(w in err for w in words), err
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("option", [["--Ke", "1"], ["--lc-over-lss", "1"]])
 def test_cli_tip_options_refused_for_the_strip(option, capsys):
     rc = main(["run", "--Pe", "10", *option, "--json"])
@@ -100,6 +104,7 @@ def test_cli_tip_options_refused_for_the_strip(option, capsys):
     assert rc == 2 and "applies only to --model tip" in err
 
 
+@pytest.mark.verification
 @pytest.mark.slow
 def test_fig10a_fast_limit_and_decrease():
     """Fig. 10a: the fast limit without a zone for l_c/l_ss << 1, falling toward 0, with
@@ -121,6 +126,7 @@ def test_fig10a_fast_limit_and_decrease():
         assert not r.flags
 
 
+@pytest.mark.verification
 @pytest.mark.slow
 @pytest.mark.parametrize("pe", [1e4, 1e5, 1e6])
 def test_fig10b_strip_and_tip_agree(pe):
@@ -148,6 +154,7 @@ def _zone_mesh(lc_over_lss, **disc):
                               layer_levels=d.face_layer_levels(problem))
 
 
+@pytest.mark.unit
 @pytest.mark.parametrize("lc_over_lss", [1e2, 1e4])
 def test_face_layers_resolve_the_solvent_layer_along_the_zone(lc_over_lss, disc=None):
     """Along the zone (0 < x1 < l_c) and the crack face the elements next to x2 = 0 are
@@ -168,6 +175,7 @@ def test_face_layers_resolve_the_solvent_layer_along_the_zone(lc_over_lss, disc=
     assert checked >= 4
 
 
+@pytest.mark.unit
 def test_large_disc_at_1e5_is_conforming():
     """At l_c/l_ss = 1e5 the disc of 1e4 l_c (1e9 l_ss) was refused as not conforming
     (hanging nodes next to the tip) until the innermost ring's vertices stopped being
@@ -183,6 +191,7 @@ def test_large_disc_at_1e5_is_conforming():
 REFERENCE = {10.0: 0.2746626, 1e2: 0.07439343, 1e3: 0.01612255, 1e4: 0.003214506}
 
 
+@pytest.mark.verification
 def test_error_estimate_covers_the_true_error_cheap():
     """--error-estimate with a zone (one richer solve, plus the bar of the R -> infinity
     extrapolation) bounds |J*(p) - J*(converged)| on a small disc (R = 100, 1e3) at order 3.
@@ -198,6 +207,7 @@ def test_error_estimate_covers_the_true_error_cheap():
     assert error > 0 and bar >= error, (bar, error)
 
 
+@pytest.mark.verification
 @pytest.mark.slow
 @pytest.mark.parametrize("lc_over_lss", [1e2, 1e3, 1e4])
 def test_error_estimate_covers_the_true_error(lc_over_lss):
@@ -214,6 +224,7 @@ def test_error_estimate_covers_the_true_error(lc_over_lss):
     assert error > 0 and bar >= error, (bar, error)
 
 
+@pytest.mark.unit
 def test_only_the_tip_is_refined_on_a_large_disc():
     """On a disc of 3e4 l_c at l_c/l_ss = 1e4 (3e8 l_ss) the innermost ring, 0.25 l_ss =
     2.5e-5 l_c, lies within 1e-9 R of the tip: disc_mesh named its vertices on x2 = 0 "tip"
@@ -230,6 +241,7 @@ def test_only_the_tip_is_refined_on_a_large_disc():
         assert d[1] > 1e-2 * r0, d[1] / r0
 
 
+@pytest.mark.unit
 @pytest.mark.parametrize("lc_over_lss, radius, inner", [(10.0, 100.0, 100.0), (1e3, 1e3, 1e3), (1e4, 1e3, 1e4),
                                                         (1e5, 1e3, 1e4), (1e6, 1e3, 1e3), (1e4, 3e4, 3e4)])
 def test_inner_disc_of_a_long_zone_is_asymptotic(lc_over_lss, radius, inner):

@@ -31,6 +31,7 @@ def solved(pe, faces="immersed", order=5, **disc):
 
 
 # -- closed forms ---------------------------------------------------------------------------
+@pytest.mark.unit
 def test_angular_functions_ahead_and_on_the_face():
     assert asy.f11(0.0) == pytest.approx(1.0) and asy.f22(0.0) == pytest.approx(1.0)
     assert asy.f12(0.0) == pytest.approx(0.0)
@@ -41,6 +42,7 @@ def test_angular_functions_ahead_and_on_the_face():
         assert asy.f11(theta) == pytest.approx(asy.f22(theta), abs=1e-15)
 
 
+@pytest.mark.unit
 def test_link_4_8_from_the_constitutive_law():
     """A uniform sigma11 = T with mu = mu_tip gives Omega c1 of (4.8), both conditions."""
     T, mu_tip = -1.3, 0.4
@@ -55,6 +57,7 @@ def test_link_4_8_from_the_constitutive_law():
             asy.concentration_constant(T=T, mu_tip=mu_tip, poisson_ratio=NU, condition=condition), rel=1e-12)
 
 
+@pytest.mark.unit
 def test_chemical_potential_4_7_solves_the_diffusion_equation_near_the_tip():
     """-adot d(Omega c)/dx1 = M0 lap mu with (4.6), (4.7) at leading order, any kappa."""
     pe, K = 10.0, 2.8
@@ -75,6 +78,7 @@ def test_chemical_potential_4_7_solves_the_diffusion_equation_near_the_tip():
         assert -pe * dc == pytest.approx(m0 * lap, rel=1e-4)
 
 
+@pytest.mark.unit
 def test_zero_flux_face_needs_kappa_3_and_immersed_face_has_mu_tip():
     th, d = math.pi, 1e-7
     kw = dict(K=2.8, mu_tip=0.0, peclet=1.0, poisson_ratio=NU)
@@ -83,11 +87,13 @@ def test_zero_flux_face_needs_kappa_3_and_immersed_face_has_mu_tip():
     assert asy.chemical_potential(0.01, th, kappa=1.234, **kw) == pytest.approx(0.0, abs=1e-15)
 
 
+@pytest.mark.unit
 def test_k_field_crossing_is_l_ss_for_6_2():
     K = 2 * (1 + NU) / 3 * K_E
     assert asy.k_field_crossing(K=K, kappa=3.0, K_e=K_E, poisson_ratio=NU) == pytest.approx(1.0)
 
 
+@pytest.mark.unit
 def test_slow_model_limits():
     kw = dict(peclet=0.01, poisson_ratio=NU)
     assert asy.slow_chemical_potential(0.0, **kw) == 0.0
@@ -96,6 +102,7 @@ def test_slow_model_limits():
     assert asy.slow_opening_stress(0.0, **kw) == pytest.approx(4 * (1 - (1 - 2 * NU) / (2 * (1 - NU))))
 
 
+@pytest.mark.unit
 def test_j_and_k_by_4_9_match_the_closed_forms():
     for limit in ("slow", "fast"):
         K = nc.closed_form(f"KI_{limit}", NU)
@@ -106,6 +113,7 @@ def test_j_and_k_by_4_9_match_the_closed_forms():
 
 
 # -- K_I two ways -----------------------------------------------------------------------------
+@pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 @pytest.mark.parametrize("pe", [1e-2, 1.0, 1e2, 1e5])
 def test_ki_from_opening_agrees_with_j(pe, faces):
@@ -115,6 +123,7 @@ def test_ki_from_opening_agrees_with_j(pe, faces):
     assert tip.KI_opening.residual < 1e-3
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_ki_limits(faces):
     slow, fast = solved(1e-3, faces)[1], solved(1e5, faces)[1]
@@ -125,6 +134,7 @@ def test_ki_limits(faces):
 
 
 # -- Section 6.1: signs ---------------------------------------------------------------------
+@pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 @pytest.mark.parametrize("pe", [1e-2, 1.0, 10.0])
 def test_t_stress_negative(pe, faces):
@@ -134,6 +144,7 @@ def test_t_stress_negative(pe, faces):
     assert tip.T.residual < 3e-2
 
 
+@pytest.mark.verification
 def test_kappa_above_3_slow_below_3_fast():
     """Section 4: kappa > 3 for slow cracks, < 3 for Pe >= 10 and tending to 3; each side
     beyond the fit's error bar, so that the statement is resolved, not a fit's noise."""
@@ -145,6 +156,7 @@ def test_kappa_above_3_slow_below_3_fast():
         assert kappa.value + kappa.error < 3, (pe, kappa.value, kappa.error)
 
 
+@pytest.mark.verification
 def test_mu_tip_negative_slow_positive_fast():
     """mu_tip < 0 slow, > 0 fast.  At Pe = 1e5 the default mesh does not resolve mu_tip
     (0.35 against 0.396 on a deeper one: benchmarks/tip_fit_errors.py) and says so; graded
@@ -161,6 +173,7 @@ def test_mu_tip_negative_slow_positive_fast():
     assert solved(1.0)[1].mu_tip is None and solved(1.0)[1].mu_tip_value == 0.0
 
 
+@pytest.mark.verification
 def test_c1_obeys_the_link_4_8():
     """c1 fitted on the face against (4.8) with the fitted T (order 7: measured 0.2-0.4 %).
 
@@ -174,6 +187,7 @@ def test_c1_obeys_the_link_4_8():
 
 
 # -- Fig. 4b: the elastic K-field ahead of a fast crack --------------------------------------
+@pytest.mark.verification
 def test_fig4b_minimum_and_crossing_near_l_ss():
     """For Pe >> 1 the (4.7) and (6.1) curves cross at x1 = l_ss (measured 1.00-1.03 l_ss) and
     the minimum of mu lies close by (measured 1.24-1.27 l_ss); the rescaled curves
@@ -194,6 +208,7 @@ def test_fig4b_minimum_and_crossing_near_l_ss():
         assert np.abs(curves[pe] - curves[1e4]).max() < 0.03 * scale, pe
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("pe", [1e3, 1e4])
 def test_6_2_ki_over_ke(pe):
     """K_I = (2/3)(1+nu) K_e (6.2) within 0.5 % for Pe >= 1e3 (measured 0.2 %, 0.07 %)."""
@@ -201,6 +216,7 @@ def test_6_2_ki_over_ke(pe):
     assert result.KI_over_Ke == pytest.approx(2 * (1 + NU) / 3, rel=5e-3)
 
 
+@pytest.mark.verification
 def test_fig4_mu_meets_the_elastic_k_field_between_l_ss_and_h():
     """At Pe = 1e4, mu ahead of the tip is within 6 % of (6.1) over 3 l_ss <= x1 <= 0.1 h
     (measured 5.6 %; 7.3 % at Pe = 100, 5.0 % at Pe = 1e5: the gap closes as l_ss/h -> 0)."""
@@ -212,6 +228,7 @@ def test_fig4_mu_meets_the_elastic_k_field_between_l_ss_and_h():
 
 
 # -- Fig. 5: the 1D slow-crack model --------------------------------------------------------
+@pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 @pytest.mark.parametrize("pe", [1e-2, 1e-1])
 def test_fig5_slow_crack_model(pe, faces):
@@ -238,6 +255,7 @@ def _slow_model_misfit(result, pe):
     return err_mu, err_s
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_fig5_the_1d_model_misses_mu_by_order_pe(faces):
     """(C.1) is the leading term for h << l_ss: its misfit to the 2D mu is O(h/l_ss) = O(Pe),
@@ -261,6 +279,7 @@ def test_fig5_the_1d_model_misses_mu_by_order_pe(faces):
 
 
 # -- Fig. 7 without the cohesive zone ----------------------------------------------------------
+@pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_fig7_angular_fields_match_the_asymptotic_forms(faces):
     """Pe = 10, r/h = 1e-3 (= 1e-2 l_ss): each field within 2 % of its largest magnitude on
@@ -274,6 +293,7 @@ def test_fig7_angular_fields_match_the_asymptotic_forms(faces):
 
 
 # -- Fig. 7 with the cohesive zone -------------------------------------------------------------
+@pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_fig7_with_the_cohesive_zone(faces):
     """Pe = 10, l_c/h = 1e-5, r/h = 1e-3 = 100 l_c (Fig. 7a): the fields match (4.1), (4.6),
@@ -295,6 +315,7 @@ def test_fig7_with_the_cohesive_zone(faces):
         assert np.abs(a.values[key] - a.asymptotic[key]).max() < 0.02 * scale, key
 
 
+@pytest.mark.verification
 @pytest.mark.slow
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_t_stress_with_the_cohesive_zone(faces):
@@ -312,6 +333,7 @@ def test_t_stress_with_the_cohesive_zone(faces):
 
 
 # -- annulus, store, CLI -------------------------------------------------------------------
+@pytest.mark.unit
 def test_annulus_scales_with_l_ss_and_clears_a_cohesive_zone():
     p = nc.StripProblem(peclet=100.0)
     assert tf.tip_annulus(p, "T") == pytest.approx((1e-4, 1e-3))
@@ -323,6 +345,7 @@ def test_annulus_scales_with_l_ss_and_clears_a_cohesive_zone():
         tf.tip_annulus(p, "K")
 
 
+@pytest.mark.unit
 def test_needs_live_solution():
     result, _ = solved(1.0)
     import pickle
@@ -332,6 +355,7 @@ def test_needs_live_solution():
         tf.fit_tip_parameters(back)
 
 
+@pytest.mark.integration
 def test_tipfields_round_trip(tmp_path):
     result, _ = solved(10.0, "not-immersed")
     result.tipfields = tf.tip_fields(result, radii=(1e-3,), axis_x1=np.linspace(-0.5, 0.5, 21))
@@ -347,6 +371,7 @@ def test_tipfields_round_trip(tmp_path):
     np.testing.assert_array_equal(back.axis.sigma11, tipfields.axis.sigma11)
 
 
+@pytest.mark.integration
 def test_cli_json_has_tip_keys(capsys):
     from ngcrack.cli.main import TIP_KEYS, main
 
@@ -361,6 +386,7 @@ def test_cli_json_has_tip_keys(capsys):
     assert not set(TIP_KEYS) & set(out)
 
 
+@pytest.mark.verification
 @pytest.mark.slow
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_t_stress_is_negative_at_pe_1e3_with_a_resolved_tip(faces):
@@ -378,6 +404,7 @@ def test_t_stress_is_negative_at_pe_1e3_with_a_resolved_tip(faces):
     assert abs(values[0] - values[1]) < 0.3
 
 
+@pytest.mark.integration
 def test_unresolved_fit_round_trips_with_its_flag(tmp_path):
     """An unresolved parameter is NaN in the file, None in the summary, and its flag is stored."""
     result, _ = solved(1e5, "not-immersed")
@@ -398,6 +425,7 @@ def test_unresolved_fit_round_trips_with_its_flag(tmp_path):
 
 
 # -- T from the interaction integral, error bars ------------------------------------------------
+@pytest.mark.unit
 @pytest.mark.parametrize("condition", ["stress", "strain"])
 def test_point_force_field_is_traction_free_in_equilibrium_and_gives_T_over_E(condition):
     """The auxiliary field of t_interaction: div sigma' = 0, sigma' = C eps' with eps' the
@@ -442,6 +470,7 @@ def test_point_force_field_is_traction_free_in_equilibrium_and_gives_T_over_E(co
     assert M == pytest.approx(T / law.e_tilde, rel=1e-9)
 
 
+@pytest.mark.verification
 def test_t_interaction_is_path_independent_and_converges_in_order():
     """Pe = 1e-2: T on the J* domains within 1e-5 of each other (measured 4e-6), order 5 and
     order 7 graded 100x deeper within 1e-4 (measured 7e-6); the pointwise fit on the deep
@@ -455,6 +484,7 @@ def test_t_interaction_is_path_independent_and_converges_in_order():
     assert tf.fit_t_stress(fine, (5e-3, 5e-2)).value == pytest.approx(T7.mean(), abs=5e-3)
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("pe, faces", [(10.0, "immersed"), (1e3, "not-immersed")])
 def test_error_bars_cover_a_resolved_reference(pe, faces):
     """Every parameter resolved at the default discretisation and on the reference (order 7,
@@ -474,6 +504,7 @@ def test_error_bars_cover_a_resolved_reference(pe, faces):
     assert tip.T.error < 0.05  # resolved, not vacuous
 
 
+@pytest.mark.integration
 def test_unresolved_is_null_and_flagged_in_json_and_unresolved_in_text(capsys):
     """Pe = 1e7: T is not resolved by the default mesh (interaction integral -2.1 against
     -1.07 on a deeper mesh; the pointwise fit gave +8.3), nor c1; kappa is (2.990 +- 0.012)."""
@@ -492,6 +523,7 @@ def test_unresolved_is_null_and_flagged_in_json_and_unresolved_in_text(capsys):
     assert re.search(r"kappa = 2\.9\d{3} \+- \d\.\de-0[23];", text), text
 
 
+@pytest.mark.verification
 def test_fit_windows_follow_the_mesh_and_the_asymptotic_region():
     """The windows scale with the innermost element size s0, stop at min(0.1 L, tip_size),
     and a mesh too coarse for a window and its neighbour leaves the parameter unresolved."""
@@ -513,6 +545,7 @@ def test_fit_windows_follow_the_mesh_and_the_asymptotic_region():
     assert base[0] >= 10 * 1e-5  # and outside a cohesive zone
 
 
+@pytest.mark.unit
 def test_error_bar_marks_what_it_cannot_bound():
     fit = tf.Fit(1.0, 1e-3, 1e-3, 1e-2, 10, bound=0.01)
     near, far = tf.Fit(1.02, 0, 0, 0, 1), tf.Fit(1.5, 0, 0, 0, 1)
@@ -525,6 +558,7 @@ def test_error_bar_marks_what_it_cannot_bound():
     assert not tf.error_bar([fit], ok=True, threshold=0.1).resolved  # no neighbour, no bar
 
 
+@pytest.mark.integration
 def test_a_zone_as_long_as_h_leaves_the_fits_unresolved_not_a_traceback(capsys):
     """With l_c = h every fit window (beyond 10-100 l_c) lies outside the asymptotic region, the mu
     window even outside the strip: the parameters are null with their flags, J* is reported

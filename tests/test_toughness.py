@@ -43,6 +43,7 @@ def gel(tmp_path_factory):
 
 
 # -- units ---------------------------------------------------------------------------------
+@pytest.mark.unit
 def test_parse_quantity_units():
     assert parse_quantity("10 kPa", "pressure") == pytest.approx(1e4)
     assert parse_quantity("1e-11 m^2/s", "diffusivity") == pytest.approx(1e-11)
@@ -59,6 +60,7 @@ def test_parse_quantity_units():
         parse_quantity("ten mm", "length", name="half_width")
 
 
+@pytest.mark.integration
 def test_load_material_and_conversions(gel, tmp_path):
     material, specimen = load_material(gel)
     assert (material.shear_modulus, material.poisson_ratio, specimen.half_width) == (G, NU, H)
@@ -76,6 +78,7 @@ def test_load_material_and_conversions(gel, tmp_path):
         load_material(bad)
 
 
+@pytest.mark.unit
 def test_diffusivity_from_mobility():
     m = Material(shear_modulus=G, poisson_ratio=0.25, mobility=2e10, molecular_volume=1e-28)
     base = G * 2e10 * 1e-56
@@ -86,6 +89,7 @@ def test_diffusivity_from_mobility():
 
 
 # -- tables ----------------------------------------------------------------------------------
+@pytest.mark.integration
 def test_table_ships_as_package_data():
     assert resources.files("ngcrack.io.data").joinpath("lambda_stress.npz").is_file()
     t = lambda_table("stress")
@@ -101,6 +105,7 @@ def test_table_ships_as_package_data():
     assert float(strain("immersed", 1e7, 0.3)) == pytest.approx(1 / 1.4, rel=5e-4)  # 2.4e-4 off
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("faces, peclet, nu", [("immersed", 10 ** 2.875, 0.2), ("not-immersed", 10 ** 0.125, 0.3)])
 def test_table_accuracy_off_grid(faces, peclet, nu):
     """Interpolated against a direct solve at a point between the grid nodes in Pe and nu."""
@@ -126,6 +131,7 @@ def _measurements(path, speeds, strains, openings=None):
     return path
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("gamma", [lambda v: 2.0, lambda v: 0.5 * (v / 1e-6) ** 0.15],
                          ids=["constant", "speed-dependent"])
 def test_round_trip_without_zone(gamma, direct_lambda, gel, tmp_path, capsys):
@@ -152,6 +158,7 @@ def test_round_trip_without_zone(gamma, direct_lambda, gel, tmp_path, capsys):
         assert row["applied_strain"] == pytest.approx(strain, rel=ACCURACY)
 
 
+@pytest.mark.verification
 def test_round_trip_with_zone_outside_the_tables():
     """(6.7), (6.8) by direct solves (Pe = 10 lies below the zone table): an opening from
     the forward model with a permeable zone gives back l_c/h and Gamma_ss = k delta_f^2/2
@@ -179,6 +186,7 @@ def zone_gel(tmp_path_factory):
     return path
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 @pytest.mark.parametrize("gamma", [lambda v: 0.8, lambda v: 0.4 * (v / 1e-6) ** 0.1],
                          ids=["constant", "speed-dependent"])
@@ -225,6 +233,7 @@ def test_round_trip_with_zone(faces, gamma, gel, zone_gel, tmp_path, capsys):
             assert row["lc_over_h"] == pytest.approx(LC, rel=tol)
 
 
+@pytest.mark.unit
 def test_predict_stability():
     """Constant Gamma_ss: not immersed J* grows with speed (unstable, Fig. 6); immersed it
     falls past its peak (stable); a toughness rising fast enough with speed stabilises."""
@@ -240,6 +249,7 @@ def test_predict_stability():
     assert row["applied_strain"] == pytest.approx(math.sqrt(row["J_e"] / (4 * G * H)))
 
 
+@pytest.mark.integration
 def test_predict_cli(gel, capsys):
     rc = main(["predict", "--toughness", "2 J/m^2", "--material", str(gel),
                "--speeds", "0.001 mm/s,1 mm/s,10 mm/s", "--json"])
@@ -255,6 +265,7 @@ def test_predict_cli(gel, capsys):
 
 
 # -- bad input -------------------------------------------------------------------------------
+@pytest.mark.integration
 @pytest.mark.parametrize("content, message", [
     ("speed,applied_strain\n1e-6,0.01\n", "missing column 'crack_speed'"),
     ("crack_speed,applied_strain\n1e-6,0.01\n-1e-6,0.01\n", "row 2 (line 3), column crack_speed"),
@@ -273,6 +284,7 @@ def test_toughness_bad_input(content, message, gel, tmp_path, capsys):
     assert __import__("re").search(message.replace("(", r"\(").replace(")", r"\)"), err), err
 
 
+@pytest.mark.integration
 def test_bad_material_and_toughness(gel, tmp_path, capsys):
     bad = tmp_path / "bad.toml"
     bad.write_text(GEL.replace('"10 kPa"', '"10 kPascal"'))
@@ -288,6 +300,7 @@ def test_bad_material_and_toughness(gel, tmp_path, capsys):
     assert "cannot be read" in capsys.readouterr().err
 
 
+@pytest.mark.verification
 @pytest.mark.slow
 def test_predict_with_zone_round_trip():
     """With the material's cohesive length, predict iterates eps_inf until J*_tip = Gamma_ss:

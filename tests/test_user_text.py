@@ -11,6 +11,8 @@ import pytest
 
 from ngcrack.cli.main import build_parser
 
+pytestmark = pytest.mark.integration
+
 ROOT = Path(__file__).resolve().parent.parent
 ISSUE = re.compile(r"\bissues?\b[\s#:-]*\d+|\bissue\s*:", re.IGNORECASE)
 

@@ -15,6 +15,8 @@ import ngcrack as nc
 from ngcrack.cli.main import main
 from ngcrack.plotting.fields import VTK_FIELDS, export_vtk
 
+pytestmark = pytest.mark.integration
+
 
 def read_vtu(path) -> dict:
     """Points and point data of a VTU file written by NGSolve's VTKOutput (appended raw

@@ -36,6 +36,7 @@ def _exact(pe, lc, strain=None):
             np.exp(0.5 * np.log(10) * y + 0.01 * x ** 2 - 0.02 * z ** 3))
 
 
+@pytest.mark.integration
 def test_interpolation_is_exact_for_cubics_and_survives_save_load(tmp_path):
     table = _synthetic()
     loaded = ZoneTable.load(table.save(tmp_path / "z.npz"))
@@ -46,6 +47,7 @@ def test_interpolation_is_exact_for_cubics_and_survives_save_load(tmp_path):
     assert loaded.faces == "immersed" and loaded.describe() == table.describe()
 
 
+@pytest.mark.unit
 def test_linear_table_ignores_the_strain():
     table = _synthetic("not-immersed")
     assert table.linear
@@ -54,6 +56,7 @@ def test_linear_table_ignores_the_strain():
     assert table.covers(500.0, 0.5, 2e-5, 0.2414)  # any strain
 
 
+@pytest.mark.unit
 def test_covers_and_refuses_outside():
     table = _synthetic()
     assert table.covers(1e3, 1e-3, 1e-5, 0.2414)
@@ -64,6 +67,7 @@ def test_covers_and_refuses_outside():
         table(50.0, 1e-3, 1e-5)
 
 
+@pytest.mark.unit
 def test_cohesive_length_inverts_the_opening():
     table = _synthetic()
     for lc in (1.3e-6, 2e-5, 8.5e-4):
@@ -74,6 +78,7 @@ def test_cohesive_length_inverts_the_opening():
     assert table.cohesive_length(3e3, 0.02, g_hi * 1.1) is None
 
 
+@pytest.mark.unit
 def test_bad_table_values_are_refused():
     axes = {"Pe": np.logspace(2, 3, 4), "lc": np.logspace(-6, -5, 4)}
     good = np.ones((4, 4))
@@ -84,6 +89,7 @@ def test_bad_table_values_are_refused():
                   condition="stress", poisson_ratio=0.2414)
 
 
+@pytest.mark.integration
 def test_generate_from_a_sweep_and_the_command(tmp_path, capsys):
     """The sweep engine fills a (small, order 2) zone table; the command rebuilds it from the
     store without solving; each node is the direct solve's value."""
@@ -121,6 +127,7 @@ def test_generate_from_a_sweep_and_the_command(tmp_path, capsys):
 
 
 # -- the shipped tables ---------------------------------------------------------------------
+@pytest.mark.integration
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 def test_zone_tables_ship_as_package_data(faces):
     name = f"lambda_zone_stress_{faces.replace('-', '_')}.npz"
@@ -135,6 +142,7 @@ def test_zone_tables_ship_as_package_data(faces):
         zone_table(faces, "strain")
 
 
+@pytest.mark.verification
 def test_impermeable_zone_does_not_depend_on_the_strain():
     """Why the not-immersed table has no strain axis: the impermeable zone is linear."""
     runs = [nc.solve(nc.StripProblem(peclet=3e4, cohesive_length=3e-5, faces="not-immersed",
@@ -144,6 +152,7 @@ def test_impermeable_zone_does_not_depend_on_the_strain():
     assert runs[0].delta_tip_norm == pytest.approx(runs[1].delta_tip_norm, rel=1e-9)
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("faces, pe, lc, eps", [
     ("immersed", 2.1e3, 2.2e-5, 0.043),      # the README gel's range, between every node
     ("not-immersed", 4.6e5, 6.8e-4, 0.02),
