@@ -91,3 +91,56 @@ def pytest_terminal_summary(terminalreporter):
         import json
 
         Path(target).write_text(json.dumps(dict(sorted(_RELIABILITY.items())), indent=1) + "\n")
+
+
+# -- solve counts: which (problem, discretization) pairs the run solves, by which tests --------
+# With NGCRACK_SOLVE_COUNTS=FILE every solve of this process through ngcrack.api.solve (also as
+# ngcrack.solve) is recorded with the test that made it, and FILE gets, at the end, each pair
+# with its options and the tests that solved it, most solved first.  The variable is taken out
+# of the environment, so that the pytest a test starts in a subprocess does not write FILE too.
+_SOLVE_COUNTS = os.environ.pop("NGCRACK_SOLVE_COUNTS", None)
+_SOLVES: list[tuple[str, str]] = []
+_CURRENT_TEST = ["(collection)"]
+
+
+def _counting(solve):
+    import functools
+
+    @functools.wraps(solve)
+    def counted(problem, discretization=None, **options):
+        _SOLVES.append((f"{problem!r} | {discretization!r} | {sorted(options.items())!r}", _CURRENT_TEST[0]))
+        return solve(problem, discretization, **options)
+
+    return counted
+
+
+def pytest_sessionstart(session):
+    if _SOLVE_COUNTS:
+        import ngcrack
+        from ngcrack import api
+
+        api.solve = ngcrack.solve = _counting(api.solve)
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_protocol(item, nextitem):
+    _CURRENT_TEST[0] = item.nodeid
+    try:
+        return (yield)
+    finally:
+        _CURRENT_TEST[0] = "(between tests)"
+
+
+def pytest_sessionfinish(session):
+    if not _SOLVE_COUNTS:
+        return
+    import collections
+    import json
+
+    by_key = collections.defaultdict(list)
+    for key, test in _SOLVES:
+        by_key[key].append(test)
+    rows = sorted(by_key.items(), key=lambda kv: -len(kv[1]))
+    Path(_SOLVE_COUNTS).write_text(json.dumps(
+        {"solves": len(_SOLVES), "distinct": len(by_key),
+         "pairs": [{"count": len(tests), "key": key, "tests": tests} for key, tests in rows]}, indent=1) + "\n")
