@@ -93,6 +93,65 @@ def pytest_terminal_summary(terminalreporter):
         Path(target).write_text(json.dumps(dict(sorted(_RELIABILITY.items())), indent=1) + "\n")
 
 
+# -- solves shared across the run ----------------------------------------------------------
+_SOLVED: dict = {}
+
+
+def _solved(problem, discretization=None, **options):
+    import copy
+
+    from ngcrack import api
+    from ngcrack.discretization import Discretization, TipDiscretization
+    from ngcrack.problems import StripProblem, TipProblem
+
+    if discretization is None:  # what solve takes for None (models.strip / models.tip: disc or the default)
+        default = {StripProblem: Discretization, TipProblem: TipDiscretization}.get(type(problem))
+        discretization = default() if default else None
+    key = (problem, discretization, tuple(sorted(options.items())))
+    if key not in _SOLVED:  # a solve that raises is not stored: each caller sees it raise
+        _SOLVED[key] = api.solve(problem, discretization, **options)
+    stored = _SOLVED[key]
+    handed = copy.deepcopy(stored)  # a caller may set tipfields or flags on its copy
+    handed.solution = stored.solution  # deepcopy drops it (Result.__getstate__); shared, read-only
+    return handed
+
+
+@pytest.fixture(scope="session")
+def solved():
+    """``solved(problem, discretization=None, **options)``: the Result of
+    ``ngcrack.api.solve(problem, discretization, **options)``, solved once per
+    (problem, discretization, options) in the session (problems and discretisations are
+    frozen, hashable dataclasses) and handed out as a deep copy that shares only the live
+    ``solution`` (mesh, GridFunction), which callers must not change.  Not for tests that
+    patch the solve or the physics, need a fresh solve or time one."""
+    return _solved
+
+
+# -- the tutorials, executed once for tests/test_tutorials.py and the docs build ------------
+@pytest.fixture(scope="session")
+def executed_tutorials():
+    """``{name: path}`` of the tutorials executed in quick mode once for the run, by the docs
+    extension's own executor (``docs/_ext/ngcrack_docs.py``, ``gen_tutorials(force=True)``: run
+    now, whatever its cache holds) into ``docs/_generated/tutorials/``, stamped with its key of
+    the notebook and the package, so that the docs build of tests/test_docs.py shows these
+    outputs instead of executing the notebooks a second time.  Empty without the docs extra or
+    when a notebook fails there: tests/test_tutorials.py then runs each notebook itself (and
+    names the failing cell)."""
+    import importlib.util
+
+    path = ROOT / "docs" / "_ext" / "ngcrack_docs.py"
+    if not path.exists() or any(importlib.util.find_spec(m) is None for m in ("sphinx", "docutils", "nbclient")):
+        return {}
+    spec = importlib.util.spec_from_file_location("ngcrack_docs", path)
+    docs = importlib.util.module_from_spec(spec)
+    try:
+        spec.loader.exec_module(docs)
+        docs.gen_tutorials(force=True)
+    except Exception:  # noqa: BLE001 -- any failure: the tests execute the notebooks themselves
+        return {}
+    return {p.name: p for p in sorted((docs.GEN / "tutorials").glob("[0-9][0-9]_*.ipynb"))}
+
+
 # -- solve counts: which (problem, discretization) pairs the run solves, by which tests --------
 # With NGCRACK_SOLVE_COUNTS=FILE every solve of this process through ngcrack.api.solve (also as
 # ngcrack.solve) is recorded with the test that made it, and FILE gets, at the end, each pair

@@ -11,14 +11,21 @@ from ngcrack.fem.solver import SolveError
 NU = 0.2414
 
 
-def solve(pe, faces="immersed", lc=1e-5, eps=1e-3, **disc):
+def fresh_solve(pe, faces="immersed", lc=1e-5, eps=1e-3, solve=nc.solve, **disc):
     problem = nc.StripProblem(peclet=pe, faces=faces, cohesive_length=lc, applied_strain=eps,
                               poisson_ratio=NU)
-    return nc.solve(problem, nc.Discretization(**disc), snapshot=False)
+    return solve(problem, nc.Discretization(**disc), snapshot=False)
 
 
-def no_zone(pe, faces):
-    return nc.solve(nc.StripProblem(peclet=pe, faces=faces), snapshot=False).J_over_Je
+@pytest.fixture
+def solve(solved):
+    """``fresh_solve`` solved once per run (conftest ``solved``): test_tipfields solves some of
+    these strips too, and Figs. 9 and 12 share a point."""
+    return lambda pe, faces="immersed", lc=1e-5, eps=1e-3, **disc: fresh_solve(pe, faces, lc, eps, solved, **disc)
+
+
+def no_zone(pe, faces, solve=nc.solve):
+    return solve(nc.StripProblem(peclet=pe, faces=faces), snapshot=False).J_over_Je
 
 
 @pytest.mark.unit
@@ -34,17 +41,17 @@ def test_paper_pairing_of_faces_and_zones():
 @pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
 @pytest.mark.parametrize("pe", [0.1, 10.0])
-def test_small_zone_does_not_change_slow_cracks(pe, faces):
+def test_small_zone_does_not_change_slow_cracks(pe, faces, solve, solved):
     """l_c/h = 1e-5, Pe <= 10: J*/J_e equals the no-zone value within 1e-3 (Fig. 9 vs Fig. 6)."""
     r = solve(pe, faces)
-    assert abs(r.J_over_Je - no_zone(pe, faces)) < 1e-3
+    assert abs(r.J_over_Je - no_zone(pe, faces, solved)) < 1e-3
     assert not r.flags
 
 
 @pytest.mark.verification
 @pytest.mark.parametrize("pe, faces", [(1.0, "immersed"), (1e3, "immersed"), (1e5, "immersed"),
                                        (1.0, "not-immersed"), (1e3, "not-immersed")])
-def test_tip_opening_and_domain_j_agree(pe, faces):
+def test_tip_opening_and_domain_j_agree(pe, faces, solve):
     """J*_tip from the opening (5.8)/(5.10) and the domain J* with the zone terms of
     (5.7)/(5.9) are independent; they agree within 1e-4 (in J*/J_e)."""
     r = solve(pe, faces)
@@ -53,7 +60,7 @@ def test_tip_opening_and_domain_j_agree(pe, faces):
 
 
 @pytest.mark.verification
-def test_not_immersed_approaches_the_applied_energy_release_rate():
+def test_not_immersed_approaches_the_applied_energy_release_rate(solve):
     """Not immersed at Pe = 1e3: J*/J_e tends to J_a/J_e = 1/(1 + 2 l_c/h) (6.5) as l_c/h grows."""
     gaps = []
     for lc in (0.1, 1.0):
@@ -66,7 +73,7 @@ def test_not_immersed_approaches_the_applied_energy_release_rate():
 
 
 @pytest.mark.verification
-def test_fig9_trends_above_pe_100():
+def test_fig9_trends_above_pe_100(solve):
     """l_c/h = 1e-5, eps_inf = 1e-3: for Pe > 100 the immersed J*/J_e falls and the
     not-immersed one rises toward 1 (Section 6.2)."""
     peclets = [1e2, 1e3, 1e4, 1e5]
@@ -79,7 +86,7 @@ def test_fig9_trends_above_pe_100():
 
 
 @pytest.mark.verification
-def test_fig12_strain_dependence():
+def test_fig12_strain_dependence(solve):
     """Immersed: J*/J_e grows with eps_inf at Pe = 1e6, nearly constant at Pe = 1e2."""
     strains = [1e-4, 1e-3, 1e-2]
     fast = [solve(1e6, eps=e, order=4).J_over_Je for e in strains]
@@ -89,7 +96,7 @@ def test_fig12_strain_dependence():
 
 
 @pytest.mark.verification
-def test_impermeable_zone_is_linear_in_the_strain():
+def test_impermeable_zone_is_linear_in_the_strain(solve):
     """sigma_c = k delta: the not-immersed problem is linear, J*/J_e independent of eps_inf."""
     a = solve(1e3, "not-immersed", lc=1e-3, eps=1e-4)
     b = solve(1e3, "not-immersed", lc=1e-3, eps=1e-2)
@@ -100,7 +107,7 @@ def test_impermeable_zone_is_linear_in_the_strain():
 
 @pytest.mark.verification
 @pytest.mark.parametrize("pe, eps", [(1e-2, 1e-4), (1e-2, 1e-2), (1e7, 1e-4), (1e7, 1e-2)])
-def test_newton_converges_over_the_range(pe, eps):
+def test_newton_converges_over_the_range(pe, eps, solve):
     r = solve(pe, eps=eps)
     assert 1 <= r.newton_iterations <= 10
     assert r.diagnostics["newton_history"][-1] < r.diagnostics["newton_history"][0]
@@ -115,12 +122,12 @@ def test_newton_failure_is_an_error_with_its_history(monkeypatch):
     monkeypatch.setattr(strip, "NEWTON_TOLERANCE", 1e-40)  # unreachable
     monkeypatch.setattr(strip, "NEWTON_MAXIT", 3)
     with pytest.raises(SolveError, match="Newton failed") as info:
-        solve(1e4, order=2)
+        fresh_solve(1e4, order=2)  # a solve of its own: the run's shared solves are not patched
     assert len(info.value.diagnostics["newton_history"]) >= 2
 
 
 @pytest.mark.verification
-def test_zone_profiles_and_traction_separation():
+def test_zone_profiles_and_traction_separation(solve):
     r = solve(10.0, lc=1e-3)
     p = r.profiles
     ahead = p.x1 > 0

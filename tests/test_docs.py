@@ -32,7 +32,7 @@ PAGES = ["index", "getting-started", "tutorials", "theory", "verification", "arc
 
 
 @pytest.fixture(scope="module")
-def site(tmp_path_factory):
+def site(tmp_path_factory, executed_tutorials):  # the tutorials run once, for this build and test_tutorials
     missing = [m for m in EXTRA if importlib.util.find_spec(m) is None]
     if missing:
         if os.environ.get("CI"):

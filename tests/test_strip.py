@@ -12,9 +12,15 @@ from ngcrack.physics.limits import fast_limit, slow_limit
 NU = 0.2414
 
 
-def solve(pe, faces="immersed", condition="stress", **disc):
-    problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, poisson_ratio=NU)
-    return nc.solve(problem, nc.Discretization(**disc), snapshot=False)
+@pytest.fixture
+def solve(solved):
+    """The strip at nu = 0.2414, solved once per run (conftest ``solved``): test_tipfields and
+    test_cohesive solve the same problems."""
+    def solve(pe, faces="immersed", condition="stress", **disc):
+        problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, poisson_ratio=NU)
+        return solved(problem, nc.Discretization(**disc), snapshot=False)
+
+    return solve
 
 
 # -- closed forms (formulation Section 10) ------------------------------------------------------
@@ -34,7 +40,7 @@ CLOSED_FORMS = [
 
 @pytest.mark.verification
 @pytest.mark.parametrize("condition, faces, pe, limit, tol", CLOSED_FORMS)
-def test_closed_form_limits(condition, faces, pe, limit, tol):
+def test_closed_form_limits(condition, faces, pe, limit, tol, solve):
     r = solve(pe, faces, condition)
     expected = (slow_limit if limit == "slow" else fast_limit)(NU, condition)
     assert abs(r.J_over_Je - expected) < tol, (r.J_over_Je, expected)
@@ -51,7 +57,7 @@ def test_limit_values_at_paper_nu():
 # -- convergence in element order ---------------------------------------------------------------
 @pytest.mark.verification
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
-def test_exponential_convergence_in_order_at_pe_1(faces):
+def test_exponential_convergence_in_order_at_pe_1(faces, solve):
     """Orders 1..6 at Pe = 1: successive J*/J_e differ by at most 1e-6 from order 5 on."""
     values = [solve(1.0, faces, order=p).J_over_Je for p in range(1, 7)]
     steps = np.abs(np.diff(values))
@@ -63,7 +69,7 @@ def test_exponential_convergence_in_order_at_pe_1(faces):
 @pytest.mark.verification
 @pytest.mark.parametrize("pe", [1e-2, 1.0, 1e2, 1e4])
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
-def test_path_independence(pe, faces):
+def test_path_independence(pe, faces, solve):
     r = solve(pe, faces)
     assert len(r.J_domains) >= 2
     assert r.J_spread <= 1e-5, r.J_domains
@@ -71,7 +77,7 @@ def test_path_independence(pe, faces):
 
 # -- Fig. 6 --------------------------------------------------------------------------------------
 @pytest.mark.verification
-def test_fig6_shape():
+def test_fig6_shape(solve):
     """Immersed rises above the fast limit near Pe = 100 and returns to it; not immersed
     rises monotonically from the slow to the fast limit (Section 6.1)."""
     peclets = [1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3, 1e4, 1e5]
@@ -91,7 +97,7 @@ def test_fig6_shape():
 
 # -- the result and its profiles ----------------------------------------------------------------
 @pytest.mark.verification
-def test_profiles_reach_the_far_fields():
+def test_profiles_reach_the_far_fields(solve):
     r = solve(10.0, "immersed")
     p = r.profiles
     ahead = p.x1 > 20
@@ -106,7 +112,7 @@ def test_profiles_reach_the_far_fields():
 
 @pytest.mark.verification
 @pytest.mark.parametrize("pe, faces", [(1.0, "immersed"), (10.0, "immersed"), (1.0, "not-immersed")])
-def test_ki_from_j_agrees_with_ki_from_the_opening(pe, faces):
+def test_ki_from_j_agrees_with_ki_from_the_opening(pe, faces, solve):
     """K_I/K_e comes from J* by (4.9), K_I = sqrt(J* E~) with the undrained E~ of the tip; the
     crack opening near the tip, fitted to (4.5) (u2 = A r^1/2 + B r^3/2, ngcrack.analysis.tipfields),
     gives K_I independently of J*.  Measured (default discretisation): relative differences
@@ -150,7 +156,7 @@ def test_plane_strain_far_field_is_undrained_and_sigma11_free():
 @pytest.mark.verification
 @pytest.mark.slow
 @pytest.mark.parametrize("faces", ["immersed", "not-immersed"])
-def test_domain_length_converged(faces):
+def test_domain_length_converged(faces, solve):
     """Doubling the strip changes J*/J_e by less than 1e-6 at Pe = 1 and 1e-2."""
     for pe in (1.0, 1e-2):
         a = solve(pe, faces).J_over_Je
@@ -181,7 +187,7 @@ def test_not_immersed_slow_corner_is_the_slow_limit(pe, nu):
 
 
 @pytest.mark.verification
-def test_not_immersed_slow_corner_does_not_move_with_the_discretisation():
+def test_not_immersed_slow_corner_does_not_move_with_the_discretisation(solve):
     """The issue's reproduction: at Pe = 1e-6, --length 20/80 gave 0.6527/0.6621 and --order 3
     0.414 (slow limit 0.659109); now the strip length and the order move J*/J_e by < 2e-6
     (measured: length 20 and 80 within 7e-7, order 3 within 5.4e-6, order 7 within 1e-7)."""

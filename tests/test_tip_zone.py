@@ -192,7 +192,7 @@ REFERENCE = {10.0: 0.2746626, 1e2: 0.07439343, 1e3: 0.01612255, 1e4: 0.003214506
 
 
 @pytest.mark.verification
-def test_error_estimate_covers_the_true_error_cheap():
+def test_error_estimate_covers_the_true_error_cheap(solved):
     """--error-estimate with a zone (one richer solve, plus the bar of the R -> infinity
     extrapolation) bounds |J*(p) - J*(converged)| on a small disc (R = 100, 1e3) at order 3.
     Measured: error 4.5e-5, mostly the extrapolation from the small discs; the order part
@@ -201,8 +201,8 @@ def test_error_estimate_covers_the_true_error_cheap():
 
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=10.0)
     disc = nc.TipDiscretization(order=3, radius=100.0)
-    bar, _ = estimate_error(problem, disc)
-    result = nc.solve(problem, disc, snapshot=False, keep_solution=False)
+    result = solved(problem, disc, snapshot=False, keep_solution=False)
+    bar, _ = estimate_error(problem, disc, result)  # the solve at disc is this one (it solved it again)
     error = abs(result.J_over_Je - REFERENCE[10.0])
     assert error > 0 and bar >= error, (bar, error)
 

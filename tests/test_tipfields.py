@@ -23,10 +23,19 @@ NU = 0.2414
 K_E = 2 * math.sqrt(3)  # K_e / (G eps_inf sqrt h), plane stress (3.5)
 
 
+SHARED = {}
+"""``solve``: the run's shared solves (conftest ``solved``): test_strip solves the same strips."""
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _shared_solves(solved):
+    SHARED["solve"] = solved
+
+
 @lru_cache(maxsize=None)
 def solved(pe, faces="immersed", order=5, **disc):
     problem = nc.StripProblem(peclet=pe, faces=faces, poisson_ratio=NU)
-    result = nc.solve(problem, nc.Discretization(order=order, **disc), snapshot=False)
+    result = SHARED["solve"](problem, nc.Discretization(order=order, **disc), snapshot=False)
     return result, tf.fit_tip_parameters(result)
 
 
@@ -303,7 +312,7 @@ def test_fig7_with_the_cohesive_zone(faces):
     r^-3/2 terms, absent from (4.1)), Omega c 0.7 %, mu 0.3 % immersed / 1.5 % not immersed.
     T: see the next test."""
     problem = nc.StripProblem(peclet=10.0, faces=faces, poisson_ratio=NU, cohesive_length=1e-5)
-    result = nc.solve(problem, snapshot=False)
+    result = SHARED["solve"](problem, snapshot=False)  # test_cohesive solves it too
     tip = tf.fit_tip_parameters(result)
     mu_fit = tip.kappa if faces == "immersed" else tip.mu_tip
     assert mu_fit.r_min >= 100 * 1e-5 * (1 - 1e-12)  # mu is fitted outside the solvent layer of the zone

@@ -63,20 +63,27 @@ def kernel_path(tmp_path_factory):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
-def test_notebook_runs_in_quick_mode(path, kernel_path, tmp_path, monkeypatch):
-    monkeypatch.setenv("JUPYTER_PATH", str(kernel_path))
-    monkeypatch.setenv("NGCRACK_QUICK", "1")
-    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "1")
-    monkeypatch.setenv("NGCRACK_OUTPUT", str(tmp_path))  # the notebooks write here, not into tutorials/
-    monkeypatch.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
-    nb = nbformat.read(path, as_version=4)
-    client = nbclient.NotebookClient(nb, kernel_name=KERNEL, timeout=TIMEOUT,
-                                     resources={"metadata": {"path": str(TUTORIALS)}})
+def test_notebook_runs_in_quick_mode(path, kernel_path, tmp_path, monkeypatch, executed_tutorials):
+    """Run in this session: by the docs extension's executor for the whole run when the docs
+    extra is there (conftest ``executed_tutorials``, the same settings as below: quick mode,
+    one BLAS thread, outputs to a temporary folder, the inline backend, this interpreter's
+    kernel), which the docs build of tests/test_docs.py then shows; here otherwise."""
     t0 = time.perf_counter()
-    try:
-        client.execute()
-    except nbclient.exceptions.CellExecutionError as exc:  # names the cell and the traceback
-        pytest.fail(f"{path.name}: {exc}", pytrace=False)
+    if path.name in executed_tutorials:
+        nb = nbformat.read(executed_tutorials[path.name], as_version=4)
+    else:
+        monkeypatch.setenv("JUPYTER_PATH", str(kernel_path))
+        monkeypatch.setenv("NGCRACK_QUICK", "1")
+        monkeypatch.setenv("OPENBLAS_NUM_THREADS", "1")
+        monkeypatch.setenv("NGCRACK_OUTPUT", str(tmp_path))  # the notebooks write here, not into tutorials/
+        monkeypatch.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+        nb = nbformat.read(path, as_version=4)
+        client = nbclient.NotebookClient(nb, kernel_name=KERNEL, timeout=TIMEOUT,
+                                         resources={"metadata": {"path": str(TUTORIALS)}})
+        try:
+            client.execute()
+        except nbclient.exceptions.CellExecutionError as exc:  # names the cell and the traceback
+            pytest.fail(f"{path.name}: {exc}", pytrace=False)
     elapsed = time.perf_counter() - t0
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
     assert not errors, errors
