@@ -95,12 +95,12 @@ def pytest_terminal_summary(terminalreporter):
 
 # -- solves shared across the run ----------------------------------------------------------
 _SOLVED: dict = {}
+_SOLVE = []  # ngcrack.api.solve as the session started: a test's patch of it never reaches the cache
 
 
 def _solved(problem, discretization=None, **options):
     import copy
 
-    from ngcrack import api
     from ngcrack.discretization import Discretization, TipDiscretization
     from ngcrack.problems import StripProblem, TipProblem
 
@@ -109,7 +109,7 @@ def _solved(problem, discretization=None, **options):
         discretization = default() if default else None
     key = (problem, discretization, tuple(sorted(options.items())))
     if key not in _SOLVED:  # a solve that raises is not stored: each caller sees it raise
-        _SOLVED[key] = api.solve(problem, discretization, **options)
+        _SOLVED[key] = _SOLVE[0](problem, discretization, **options)
     stored = _SOLVED[key]
     handed = copy.deepcopy(stored)  # a caller may set tipfields or flags on its copy
     handed.solution = stored.solution  # deepcopy drops it (Result.__getstate__); shared, read-only
@@ -122,8 +122,10 @@ def solved():
     ``ngcrack.api.solve(problem, discretization, **options)``, solved once per
     (problem, discretization, options) in the session (problems and discretisations are
     frozen, hashable dataclasses) and handed out as a deep copy that shares only the live
-    ``solution`` (mesh, GridFunction), which callers must not change.  Not for tests that
-    patch the solve or the physics, need a fresh solve or time one."""
+    ``solution`` (mesh, GridFunction), which callers must not change.  It solves with
+    ``ngcrack.api.solve`` as the session started (a test may patch ``api.solve`` to route its
+    solves here); not for tests that patch what the solve uses (the physics, the solver, the
+    checks), need a fresh solve or time one."""
     return _solved
 
 
@@ -174,11 +176,12 @@ def _counting(solve):
 
 
 def pytest_sessionstart(session):
-    if _SOLVE_COUNTS:
-        import ngcrack
-        from ngcrack import api
+    import ngcrack
+    from ngcrack import api
 
+    if _SOLVE_COUNTS:
         api.solve = ngcrack.solve = _counting(api.solve)
+    _SOLVE[:] = [api.solve]
 
 
 @pytest.hookimpl(wrapper=True)

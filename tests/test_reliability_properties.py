@@ -108,10 +108,11 @@ def run_argv(draw):
 
 
 @pytest.fixture
-def tiny_solves(monkeypatch):
+def tiny_solves(monkeypatch, solved):
     """``ngcrack.solve`` on a tiny discretisation (order 2, coarse core, few tip levels); counts
-    the solves."""
-    real = nc.solve
+    the solves.  Each tiny solve is made once per run (conftest ``solved``): the command lines
+    drawn repeat the same few problems (Pe = 1 at order 2: 17 times in 300)."""
+    real = solved
     solves = []
 
     def tiny(problem, discretization=None, **kwargs):
