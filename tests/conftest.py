@@ -149,7 +149,7 @@ def executed_tutorials():
     try:
         spec.loader.exec_module(docs)
         docs.gen_tutorials(force=True)
-    except Exception:  # noqa: BLE001 -- any failure: the tests execute the notebooks themselves
+    except Exception:  # any failure: the tests execute the notebooks themselves, naming the cell
         return {}
     return {p.name: p for p in sorted((docs.GEN / "tutorials").glob("[0-9][0-9]_*.ipynb"))}
 

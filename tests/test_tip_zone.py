@@ -202,7 +202,7 @@ def test_error_estimate_covers_the_true_error_cheap(solved):
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=10.0)
     disc = nc.TipDiscretization(order=3, radius=100.0)
     result = solved(problem, disc, snapshot=False, keep_solution=False)
-    bar, _ = estimate_error(problem, disc, result)  # the solve at disc is this one (it solved it again)
+    bar, _ = estimate_error(problem, disc, result)  # given the solve at disc, it does not solve it again
     error = abs(result.J_over_Je - REFERENCE[10.0])
     assert error > 0 and bar >= error, (bar, error)
 

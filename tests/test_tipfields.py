@@ -24,7 +24,8 @@ K_E = 2 * math.sqrt(3)  # K_e / (G eps_inf sqrt h), plane stress (3.5)
 
 
 SHARED = {}
-"""``solve``: the run's shared solves (conftest ``solved``): test_strip solves the same strips."""
+"""``SHARED["solve"]`` is conftest's ``solved``, the run's shared solves (set for this module):
+test_strip and test_cohesive solve some of the same strips."""
 
 
 @pytest.fixture(autouse=True, scope="module")
