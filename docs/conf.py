@@ -16,7 +16,7 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 sys.path.insert(0, str(Path(__file__).resolve().parent / "_ext"))
 
-import ngcrack  # noqa: E402  -- the installed package the pages document
+import ngcrack
 
 project = "ngcrack"
 author = "ngcrack developers"

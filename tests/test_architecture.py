@@ -119,7 +119,8 @@ def test_the_reader_finds_a_cycle_and_a_facade_import(tmp_path, monkeypatch):
 
 
 def test_no_module_imports_the_facade():
-    inside = sorted({a for a, b, names in EDGES if b == "ngcrack" and names and a not in ("ngcrack", "ngcrack.__main__")})
+    inside = sorted({a for a, b, names in EDGES
+                     if b == "ngcrack" and names and a not in ("ngcrack", "ngcrack.__main__")})
     assert inside == []
 
 

@@ -14,12 +14,12 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from ngcrack.plotting import figures
-from ngcrack.studies import figures as figure_data
 from ngcrack.cli.main import main
 from ngcrack.discretization import Discretization
 from ngcrack.physics.limits import closed_form
+from ngcrack.plotting import figures
 from ngcrack.problems import StripProblem
+from ngcrack.studies import figures as figure_data
 
 
 @pytest.fixture(scope="module")

@@ -31,9 +31,9 @@ import h5py
 import pytest
 
 import ngcrack as nc
+from ngcrack.io.sweepstore import SweepStore, export_hdf5, read_records
 from ngcrack.studies.grid import grid
 from ngcrack.studies.sweep import load_sweep, sweep
-from ngcrack.io.sweepstore import SweepStore, export_hdf5, read_records
 
 pytestmark = pytest.mark.integration
 

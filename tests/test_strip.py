@@ -169,9 +169,9 @@ def test_domain_length_converged(faces, solve):
 # -- the slow not-immersed corner (issue 15) ----------------------------------------------------
 # Measured (benchmarks/edge_study.py, default discretisation): |J*/J_e - 1/(2(1-nu))| <= 7.4e-7
 # for 1e-6 <= Pe <= 1e-5, nu = 0 ... 0.45, and at 1e-8 1.6e-7 (nu = 0.45) ... 2.8e-6 (nu = 0);
-# the true value lies within 1e-6 of the slow limit there (its O(Pe) departure is 0.06 Pe).  Before the wake was shortened (ngcrack.models.strip.
-# drained_wake) these were 7.9e-4 (Pe = 1e-5), 1.2e-2 (1e-6) and 0.29 (1e-8) off, unflagged
-# below 1e-3.
+# the true value lies within 1e-6 of the slow limit there (its O(Pe) departure is 0.06 Pe).  Before the wake
+# was shortened (ngcrack.models.strip.drained_wake) these were 7.9e-4 (Pe = 1e-5), 1.2e-2 (1e-6) and 0.29 (1e-8)
+# off, unflagged below 1e-3.
 SLOW_CORNER_TOLERANCE = 2e-6
 
 

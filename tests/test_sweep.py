@@ -26,10 +26,9 @@ import pytest
 import ngcrack as nc
 from ngcrack.cli.main import main
 from ngcrack.fem.solver import SolveError
+from ngcrack.io.sweepstore import StoreLockedError, SweepStore, export_hdf5, point_key, read_records
 from ngcrack.studies.grid import grid, log_range, parse_values
 from ngcrack.studies.sweep import load_sweep, sweep, sweep_table
-from ngcrack.io.sweepstore import (StoreLockedError, SweepStore, export_hdf5, point_key,
-                                 read_records)
 
 FAST = nc.Discretization(order=1)
 ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1")
@@ -219,8 +218,8 @@ def test_failed_point_is_recorded_and_retried(tmp_path, monkeypatch):
 
 def _synthetic(pe, *, faces="immersed", nu=0.2414, n=800, status="ok"):
     """A point as a sweep stores it, without solving (the store is what is tested)."""
-    from ngcrack.result import Profiles, Result
     from ngcrack.io.sweepstore import PointRecord, point_provenance
+    from ngcrack.result import Profiles, Result
 
     problem = nc.StripProblem(peclet=pe, faces=faces, poisson_ratio=nu)
     key = point_key(problem, FAST)

@@ -13,11 +13,11 @@ import pytest
 
 import ngcrack as nc
 from ngcrack.cli.main import main
+from ngcrack.models.tip import k_field
 from ngcrack.physics.forms import IDENTITY
 from ngcrack.physics.jintegral import j_domain
-from ngcrack.physics.limits import fast_limit
 from ngcrack.physics.law import PoroelasticLaw, undrained_e_tilde
-from ngcrack.models.tip import k_field
+from ngcrack.physics.limits import fast_limit
 
 NUS = [round(0.05 * i, 2) for i in range(10)]  # 0, 0.05, ..., 0.45
 

@@ -8,16 +8,16 @@ import dataclasses
 import json
 import math
 import re
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.physics import asymptotics as asy
 from ngcrack.analysis import tipfields as tf
 from ngcrack.analysis import tipfits as tfit
 from ngcrack.checks import flag_codes
+from ngcrack.physics import asymptotics as asy
 from ngcrack.physics.law import PoroelasticLaw
 
 NU = 0.2414
@@ -34,7 +34,7 @@ def _shared_solves(solved):
     SHARED["solve"] = solved
 
 
-@lru_cache(maxsize=None)
+@cache
 def solved(pe, faces="immersed", order=5, **disc):
     problem = nc.StripProblem(peclet=pe, faces=faces, poisson_ratio=NU)
     result = SHARED["solve"](problem, nc.Discretization(order=order, **disc), snapshot=False)
@@ -76,11 +76,11 @@ def test_chemical_potential_4_7_solves_the_diffusion_equation_near_the_tip():
         m0 = PoroelasticLaw(poisson_ratio=NU, condition=condition).mobility
         x, y, d = 3e-3, 2e-3, 1e-6
 
-        def c(x, y):
+        def c(x, y, condition=condition):
             return asy.concentration(math.hypot(x, y), math.atan2(y, x), K=K, c1=0.0,
                                      poisson_ratio=NU, condition=condition)
 
-        def mu(x, y):
+        def mu(x, y, condition=condition):
             return asy.chemical_potential(math.hypot(x, y), math.atan2(y, x), K=K, kappa=1.7,
                                           mu_tip=0.0, peclet=pe, poisson_ratio=NU, condition=condition)
 

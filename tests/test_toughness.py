@@ -12,7 +12,8 @@ import pytest
 
 import ngcrack as nc
 from ngcrack.cli.main import main
-from ngcrack.io.tables import ACCURACY as ACCURACIES, lambda_table, zone_table
+from ngcrack.io.tables import ACCURACY as ACCURACIES
+from ngcrack.io.tables import lambda_table, zone_table
 from ngcrack.studies.toughness import Measurement, ToughnessTable, intrinsic_toughness, predict
 from ngcrack.studies.units import Experiment, Material, Specimen, load_material, parse_quantity
 
@@ -148,6 +149,7 @@ def test_round_trip_without_zone(gamma, direct_lambda, gel, tmp_path, capsys):
     assert len(rows) == 3 and {"peclet", "Lambda", "J_e", "toughness"} <= set(rows[0])
     for row, v, lam in zip(rows, SPEEDS, direct_lambda):
         assert row["peclet"] == pytest.approx(v * H / D)
+        assert row["Lambda"] == pytest.approx(lam, rel=ACCURACY)  # the table's Lambda, the direct solve's
         assert row["toughness"] == pytest.approx(gamma(v), rel=1e-2)
         assert row["toughness"] == pytest.approx(gamma(v), rel=ACCURACY)
         assert row["J_e"] > row["toughness"]  # poroelastic toughening

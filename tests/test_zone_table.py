@@ -1,6 +1,7 @@
 """The zone tables of ngcrack.io.tables: Lambda(Pe, eps_inf, l_c/h) and the tip opening
-delta_f/(h eps_inf) (= 2 g of (6.7); ``g`` below is that stored opening) with the paper's cohesive zone, their interpolation and inversion, their generation through the
-sweep engine (ngcrack.studies.tables), and the shipped tables against direct solves off the grid."""
+delta_f/(h eps_inf) (= 2 g of (6.7); ``g`` below is that stored opening) with the paper's cohesive zone,
+their interpolation and inversion, their generation through the sweep engine (ngcrack.studies.tables), and
+the shipped tables against direct solves off the grid."""
 
 from __future__ import annotations
 
@@ -10,9 +11,9 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-from ngcrack.studies.grid import parse_values
 from ngcrack.cli.main import main as cli_main
 from ngcrack.io.tables import ZONE_ACCURACY, ZONE_GRIDS, ZONE_POISSON_RATIO, ZoneTable, zone_table
+from ngcrack.studies.grid import parse_values
 from ngcrack.studies.tables import generate_zone
 
 
