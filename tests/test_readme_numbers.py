@@ -482,6 +482,19 @@ def pytest_generate_tests(metafunc):
         metafunc.parametrize("quote", QUOTES, ids=[q.name for q in QUOTES])
 
 
+SWEEP_STORE = "benchmarks/results/sweep_store.csv"
+QUOTES += [
+    Quote("README: the sweep store's commit cost",
+          "a commit takes {commit_ms_median:.1f} ms\n(median) at 10 points",
+          CsvRow(SWEEP_STORE, (("implementation", "sqlite"), ("points", "10")))),
+    Quote("README: the sweep store at 10^4 points",
+          "and {commit_ms_median:.1f} ms at 10^4 points, reading the 10^4-point table back {read_table_s:.1f} s",
+          CsvRow(SWEEP_STORE, (("implementation", "sqlite"), ("points", "10000")))),
+    Quote("README: the journal store's fold-in at 10^4 points",
+          "against {consolidate_ms:.0f} ms for each fold-in of the HDF5 journal store",
+          CsvRow(SWEEP_STORE, (("implementation", "hdf5-journal"), ("points", "10000")))),
+]
+
 BLAS_THREADS = "benchmarks/results/blas_threads.csv"
 QUOTES += [
     Quote(f"BLAS threads: limiter {limiter}, OPENBLAS_NUM_THREADS {env}",
