@@ -26,6 +26,7 @@ def _problem(law, **kw):
                           supg=False, **kw)
 
 
+@pytest.mark.verification
 @pytest.mark.parametrize("dim", [2, 3])
 def test_uniform_strain_is_reproduced_in_2d_and_3d(dim):
     """u = (e x1, 0, ...), mu = 0 on the whole boundary: the exact solution is that uniform
@@ -46,6 +47,7 @@ def test_uniform_strain_is_reproduced_in_2d_and_3d(dim):
         assert c(point) == pytest.approx(0.0, abs=1e-12)
 
 
+@pytest.mark.unit
 def test_the_problem_checks_what_a_model_gives():
     law = PoroelasticLaw(poisson_ratio=0.3)
     with pytest.raises(ValueError, match="one entry per displacement component"):

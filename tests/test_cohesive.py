@@ -225,6 +225,7 @@ def test_g_is_the_papers_opening_in_json_and_result_file(tmp_path, capsys):
     assert rc == 0 and json.loads(out)["g"] is None
 
 
+@pytest.mark.unit
 @pytest.mark.parametrize("zone", cohesive.ZONES)
 def test_traction_and_j_tip_come_from_the_one_potential(zone):
     """sigma_c (5.2) = d phi_c/d delta of (5.1); J*_tip (5.8)/(5.10) = phi_c at the tip; the
