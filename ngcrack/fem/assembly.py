@@ -141,6 +141,8 @@ def bilinear_form(mesh, fes, problem: CoupledProblem, functions) -> ngs.Bilinear
         tau = supg_tau(adot, *element_extents(mesh), problem.potential_order)
         a += supg_stabilisation(law, adot, u, mu, w, tau) * ngs.dx
     if problem.zone is not None:
+        if problem.cohesive_length is None:  # unreachable: __post_init__ requires l_c > 0 with a zone
+            raise ValueError(f"zone = {problem.zone!r} without a cohesive_length")
         a += traction_work(problem.zone, problem.cohesive_length, u[OPENING_COMPONENT], mu,
                            v[OPENING_COMPONENT]) * _interface(mesh, problem)
     return a

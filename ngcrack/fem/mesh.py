@@ -212,7 +212,8 @@ def _check_conforming(mesh) -> None:
     import ngsolve as ngs
 
     boundary = {e.nr for el in mesh.Elements(ngs.BND) for e in el.edges}
-    count, used = {}, set()
+    count: dict[int, int] = {}  # edge number -> elements holding it
+    used: set[int] = set()  # vertex numbers of the elements
     for el in mesh.Elements(ngs.VOL):
         used.update(v.nr for v in el.vertices)
         for e in el.edges:

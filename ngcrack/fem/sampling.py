@@ -12,7 +12,7 @@ from ..result import FieldSnapshot
 __all__ = ["element_extents", "locate_on_axis", "locate_points", "derived_fields", "field_snapshot"]
 
 
-def element_extents(mesh):
+def element_extents(mesh) -> tuple[ngs.GridFunction, ngs.GridFunction]:
     """Piecewise-constant extents of each element along x1 (the flow) and its smallest
     extent in any direction (x1, x2, and x3 on a 3D mesh)."""
     coords = mesh.ngmesh.Coordinates()
@@ -152,11 +152,11 @@ def field_snapshot(mesh, law, gfu, eps, orders) -> FieldSnapshot:
     *u, mu = gfu.components
     cfs = derived_fields(law, u, mu)
     points = np.array(mesh.ngmesh.Coordinates())
-    triangles = []
+    corners: list[list[int]] = []  # vertex numbers of each triangle
     for el in mesh.Elements(ngs.VOL):  # hp refinement leaves quads near the tip: split them
         nrs = [v.nr for v in el.vertices]
-        triangles.extend([nrs[:3]] if len(nrs) == 3 else [nrs[:3], [nrs[0], nrs[2], nrs[3]]])
-    triangles = np.array(triangles, dtype=np.int64)
+        corners.extend([nrs[:3]] if len(nrs) == 3 else [nrs[:3], [nrs[0], nrs[2], nrs[3]]])
+    triangles = np.array(corners, dtype=np.int64)
     mp = mesh(points[:, 0], points[:, 1])
     values = {k: cf(mp).ravel() / eps for k, cf in cfs.items()}
     with tempfile.TemporaryDirectory() as tmp:

@@ -91,17 +91,18 @@ def solve_linear(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
         gfu.vec.data += inv * residual
     _residual(a, f, gfu, residual)
     # residual on free dofs only (Dirichlet rows carry the reaction forces)
-    diagnostics = {"inverse": kind, "condensed": bool(a.condense),
-                   "relative_residual": _free_norm(residual, free) / rhs_norm}
+    relative_residual = _free_norm(residual, free) / rhs_norm
+    diagnostics: dict[str, object] = {"inverse": kind, "condensed": bool(a.condense),
+                                      "relative_residual": relative_residual}
     try:
         check_finite(gfu)
     except SolveError as exc:
         diagnostics.update(exc.diagnostics)
         raise SolveError(f"the solution contains NaN or Inf (singular or ill-posed system): {exc}",
                          diagnostics) from None
-    if not diagnostics["relative_residual"] <= 1e-8:  # NaN too
+    if not relative_residual <= 1e-8:  # NaN too
         diagnostics["check"] = "linear_residual"
-        raise SolveError(f"linear solve left a relative residual of {diagnostics['relative_residual']:.2e} "
+        raise SolveError(f"linear solve left a relative residual of {relative_residual:.2e} "
                          "(> 1e-8): the system is singular or badly conditioned", diagnostics)
     return diagnostics
 
