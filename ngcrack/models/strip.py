@@ -133,6 +133,8 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
     if zone is None:
         J_star = J_domain_mean
     else:
+        if lc is None:  # unreachable: StripProblem sets a zone only with a cohesive_length
+            raise ValueError(f"zone = {zone!r} without a cohesive_length")
         tip = mesh(0.0, 0.0)
         delta_tip = opening(U2(tip))
         J_star = j_tip(zone, lc, delta_tip, MU(tip)) / J_e  # (5.8), (5.10)
@@ -194,7 +196,10 @@ def traction_separation(result: Result):
     Returns ``(delta, sigma_c)`` along the zone x1 > 0, ordered from the tip:
     delta/(h eps_inf) and sigma_c/(G eps_inf), from the result's profiles.
     """
-    if result.profiles.traction is None:
+    profiles = result.profiles
+    if profiles is None:  # a point read back from a sweep store without its profiles
+        raise ValueError("the result has no profiles (read from a sweep store without them)")
+    if profiles.traction is None:
         raise ValueError("the result has no cohesive zone (cohesive_length is None)")
-    ahead = result.profiles.x1 > 0
-    return result.profiles.opening[ahead], result.profiles.traction[ahead]
+    ahead = profiles.x1 > 0
+    return profiles.opening[ahead], profiles.traction[ahead]

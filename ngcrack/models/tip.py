@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 
 import ngsolve as ngs
 import numpy as np
@@ -124,8 +125,9 @@ def inner_radius(problem: TipProblem, disc: TipDiscretization) -> float:
     and 1e5 (outer 1e5 l_c), 1e3 at 1e6 (outer 1e4 l_c = 1e10 l_ss)."""
     radius = disc.radius
     ratio = disc.resolved_extrapolation_ratio(problem)
-    if ratio and problem.zone and problem.lc_over_lss > radius:
-        radius = max(radius, min(problem.lc_over_lss, _largest_radius(problem) / ratio))
+    lc_over_lss = problem.lc_over_lss  # not None exactly with a zone (TipProblem.zone)
+    if ratio and lc_over_lss is not None and lc_over_lss > radius:
+        radius = max(radius, min(lc_over_lss, _largest_radius(problem) / ratio))
     return radius
 
 
@@ -168,8 +170,8 @@ def zone_opening_correction(condition: str, stress_intensity: float, cohesive_le
     return 0.5 * delta_r * (r + x) / (2 * r)
 
 
-def mesh_rings(disc: TipDiscretization, *, shortest: float = 1.0, jintegral_radii=None,
-               radius: float | None = None) -> list[float]:
+def mesh_rings(disc: TipDiscretization, *, shortest: float = 1.0,
+               jintegral_radii: Sequence[float] | None = None, radius: float | None = None) -> list[float]:
     """Radii of the half circles of the mesh: the geometric grading and the J* domains.
 
     In units of max(l_ss, l_c): the grading starts at ``innermost_ring * shortest``
@@ -184,9 +186,11 @@ def mesh_rings(disc: TipDiscretization, *, shortest: float = 1.0, jintegral_radi
         rings.append(r)
         r *= disc.ring_ratio
     jradii = disc.jintegral_radii if jintegral_radii is None else jintegral_radii
+    if jradii is None:  # unreachable: TipDiscretization.__post_init__ replaced None by the default radii
+        raise ValueError("disc.jintegral_radii is None")
     # a grading circle within 20 % of a J* circle would leave a sliver annulus: drop it
     rings = [r for r in rings if all(abs(math.log(r / j)) > math.log(1.2) for j in jradii)]
-    merged = []
+    merged: list[float] = []
     for r in sorted(rings + list(jradii)):  # drop circles closer than 1 % to a neighbour
         if not merged or r > 1.01 * merged[-1]:
             merged.append(r)
@@ -251,23 +255,28 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         # the arc data leave out, an error in J*/J_e ~ 0.4 l_c/R (measured at l_c/l_ss =
         # 1e3: 2.1e-3, 3.3e-4, 3.7e-5 between R = 1e2, 1e3, 1e4, 1e5 max(l_c, l_ss)), far
         # more than 1e-3 of J*/J_e at l_c/l_ss >= 1e2.  Richardson in 1/R removes it.
+        if problem.zone is None:  # radius_extrapolation = "on" without a zone
+            raise TypeError("radius_extrapolation = 'on' needs a cohesive zone (lc_over_lss): "
+                            "without one there is no tip opening delta_f to extrapolate")
         q = sol["radius"] / inner["radius"]
 
         def extrapolate(outer, near):
             return outer + (outer - near) / (q - 1)
-        J_radius = {"radii": [inner["radius"], sol["radius"]], "J_over_Je": [inner["J_star"], J_star],
-                    "J_domain_over_Je": [inner["J_domain"], J_domain_mean],
-                    "delta_tip": [inner["delta_tip"], delta_tip]}
+        J_radius: dict[str, list[float] | float] = {
+            "radii": [inner["radius"], sol["radius"]], "J_over_Je": [inner["J_star"], J_star],
+            "J_domain_over_Je": [inner["J_domain"], J_domain_mean],
+            "delta_tip": [inner["delta_tip"], delta_tip]}
         J = extrapolate(J, inner["J"])
         J_domain_mean = float(np.mean(J))
         delta_tip = extrapolate(delta_tip, inner["delta_tip"])
         # J*_tip (5.8) at the extrapolated opening (mu_tip of the outer disc: 0, immersed faces)
+        J_star_outer = J_star
         J_star = j_tip(problem.zone, sol["cohesive_length"], delta_tip, sol["mu_tip"]) / sol["J_e"]
-        J_radius["correction"] = J_star - J_radius["J_over_Je"][1]
+        correction = J_star - J_star_outer
+        J_radius["correction"] = correction
         # the bar: a fraction of the correction once the inner disc is asymptotic
         asymptotic = inner["radius"] >= asymptotic_radius(problem) * (1 - 1e-9)
-        J_radius["error"] = (EXTRAPOLATION_SAFETY if asymptotic else EXTRAPOLATION_SMALL) \
-            * abs(J_radius["correction"])
+        J_radius["error"] = (EXTRAPOLATION_SAFETY if asymptotic else EXTRAPOLATION_SMALL) * abs(correction)
         diagnostics = dict(diagnostics, radius_extrapolation=J_radius)
         for key in ("mesh_s", "assemble_s", "solve_s", "post_s"):
             timings[key] += inner["timings"][key]
@@ -333,6 +342,8 @@ def _solve_disc(problem: TipProblem, disc: TipDiscretization, radius: float, *, 
     K_e = problem.stress_intensity / math.sqrt(s)  # K_e / (G sqrt(L))
     far = k_field(problem.condition, K_e)
     if zone:  # the zone's opening at the corner of arc and ligament (see the function)
+        if lc is None:  # unreachable: TipProblem.l_c is set exactly with a zone
+            raise ValueError(f"zone = {zone!r} without l_c")
         far["u2"] = far["u2"] + zone_opening_correction(problem.condition, K_e, lc, radius)
     dirichlet = [DirichletDatum(field=key, value=far[key], boundaries="arc") for key in ("u1", "u2", "mu")]
     gfu, diagnostics, times = solve_coupled(mesh, coupled, dirichlet, inverse=disc.inverse,
@@ -348,6 +359,8 @@ def _solve_disc(problem: TipProblem, disc: TipDiscretization, radius: float, *, 
     J, J_domain_mean = J / J_e, J_domain_mean / J_e
     delta_tip = mu_tip = None
     if zone:
+        if lc is None:  # unreachable: TipProblem.l_c is set exactly with a zone
+            raise ValueError(f"zone = {zone!r} without l_c")
         tip = mesh(0.0, 0.0)
         delta_tip, mu_tip = opening(U2(tip)), MU(tip)  # mu_tip = 0 on immersed faces
         J_star = j_tip(zone, lc, delta_tip, mu_tip) / J_e  # (5.8)
