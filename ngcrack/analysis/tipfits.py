@@ -132,11 +132,21 @@ class TipParameters:
     def mu_tip_value(self) -> float:
         return self.mu_tip.value if self.mu_tip is not None else 0.0
 
-    def fits(self) -> dict:
+    def _mu_fit(self) -> tuple[str, Fit]:
+        """The fitted one of kappa (immersed faces) and mu_tip (not immersed) with its name:
+        :func:`fit_tip_parameters` sets exactly one of them."""
+        if self.kappa is not None:
+            return "kappa", self.kappa
+        if self.mu_tip is None:
+            raise ValueError("TipParameters without a kappa or a mu_tip fit")
+        return "mu_tip", self.mu_tip
+
+    def fits(self) -> dict[str, Fit]:
         """The fitted parameters by their JSON names (:data:`TIP_FITS`), without the
         imposed one (kappa = 3 not immersed, mu_tip = 0 immersed)."""
         out = {"KI_opening": self.KI_opening, "T": self.T, "c1": self.c1}
-        out.update({"kappa": self.kappa} if self.kappa is not None else {"mu_tip": self.mu_tip})
+        name, fit = self._mu_fit()
+        out[name] = fit
         return out
 
     def unresolved(self) -> list[str]:
@@ -154,7 +164,7 @@ class TipParameters:
         def error(fit):
             return fit.error if fit.resolved else None
 
-        mu_fit = self.kappa or self.mu_tip
+        _, mu_fit = self._mu_fit()
         out = {
             "KI_norm": self.KI,
             "KI_norm_error": self.KI_error,
@@ -232,7 +242,7 @@ def _lstsq(columns, values, *, bound: bool = False):
     return coef, residual, misfit * float(np.linalg.norm(row))
 
 
-def fit_opening(result, annulus, *, n: int = 40) -> Fit:
+def fit_opening(result, annulus: tuple[float, float], *, n: int = 40) -> Fit:
     """K_I/(G eps sqrt h) from u2(r, pi) = A r^(1/2) + B r^(3/2), K = A E~ sqrt(2 pi)/4 (4.5)."""
     p = result.problem
     r = np.geomspace(*annulus, n)
@@ -250,7 +260,8 @@ Pe = 10 its T moved by 0.25 G eps_inf between orders 5 and 8, against 0.02 on th
 other two angles (README, "Crack-tip fields")."""
 
 
-def fit_t_stress(result, annulus, *, n: int = 40, angles=T_ANGLES, zone: bool | None = None) -> Fit:
+def fit_t_stress(result, annulus: tuple[float, float], *, n: int = 40, angles=T_ANGLES,
+                 zone: bool | None = None) -> Fit:
     """T/(G eps) from sigma11 - sigma22 = T + b_k r^(1/2) + c_k r on the angles theta_k,
     T common to all of them (4.1); on theta = pi this is sigma11 alone (sigma22 = 0 on
     the traction-free face).
@@ -357,13 +368,13 @@ def fit_t_interaction(result, *, tip_element: float | None = None) -> Fit:
     return error_bar([base] + others, ok=len(small) >= 2, threshold=UNRESOLVED_ABOVE["T"])
 
 
-def _polar_grid(annulus, n_r, n_theta):
+def _polar_grid(annulus: tuple[float, float], n_r: int, n_theta: int):
     r = np.geomspace(*annulus, n_r)
     theta = np.linspace(0.0, math.pi, n_theta)
     return np.meshgrid(r, theta, indexing="ij")
 
 
-def fit_chemical_potential(result, annulus, *, K: float, n_r: int = 16, n_theta: int = 13):
+def fit_chemical_potential(result, annulus: tuple[float, float], *, K: float, n_r: int = 16, n_theta: int = 13):
     """kappa (immersed, mu_tip = 0) or mu_tip (not immersed, kappa = 3) of (4.7).
 
     With A = h2 K/(sqrt(2 pi) l_ss) from K_I (J*), (4.7) is linear in the free
@@ -392,7 +403,7 @@ def fit_chemical_potential(result, annulus, *, K: float, n_r: int = 16, n_theta:
     return Fit(float(p0), residual, *annulus, mu.size, bound=bound)
 
 
-def fit_concentration_constant(result, annulus, *, n: int = 40) -> Fit:
+def fit_concentration_constant(result, annulus: tuple[float, float], *, n: int = 40) -> Fit:
     """Omega c1/eps of (4.6) on the crack face theta = pi, where the singular part
     (proportional to cos(theta/2)) vanishes: Omega (c - c0) = c1 + b r^(1/2) + c r."""
     r = np.geomspace(*annulus, n)
