@@ -138,6 +138,9 @@ def test_problem_validation():
         nc.TipDiscretization(radius=1.0)
     with pytest.raises(TypeError, match="TipDiscretization"):
         nc.solve(nc.TipProblem(), nc.Discretization())
+    # before any solve (it crashed after both discs' solves, on the missing tip opening)
+    with pytest.raises(ValueError, match="radius_extrapolation = 'on' needs a cohesive zone"):
+        nc.solve(nc.TipProblem(), nc.TipDiscretization(radius_extrapolation="on"))
     assert nc.TipProblem(poisson_ratio=0) == nc.TipProblem(poisson_ratio=0.0)
 
 

@@ -213,6 +213,9 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         raise TypeError("the crack-tip model takes a TipDiscretization (lengths in l_ss, a disc "
                         "radius); a Discretization describes the strip")
     disc = discretization or TipDiscretization()
+    if disc.radius_extrapolation == "on" and problem.zone is None:
+        raise ValueError("radius_extrapolation = 'on' needs a cohesive zone (lc_over_lss): without one "
+                         "there is no tip opening delta_f to extrapolate; use 'auto' or 'off'")
     t_start = time.perf_counter()
     radius = disc.radius
     ratio = disc.resolved_extrapolation_ratio(problem)
@@ -255,9 +258,7 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
         # the arc data leave out, an error in J*/J_e ~ 0.4 l_c/R (measured at l_c/l_ss =
         # 1e3: 2.1e-3, 3.3e-4, 3.7e-5 between R = 1e2, 1e3, 1e4, 1e5 max(l_c, l_ss)), far
         # more than 1e-3 of J*/J_e at l_c/l_ss >= 1e2.  Richardson in 1/R removes it.
-        if problem.zone is None:  # radius_extrapolation = "on" without a zone
-            raise TypeError("radius_extrapolation = 'on' needs a cohesive zone (lc_over_lss): "
-                            "without one there is no tip opening delta_f to extrapolate")
+        assert problem.zone is not None  # "on" without a zone is refused at the top of solve_tip
         q = sol["radius"] / inner["radius"]
 
         def extrapolate(outer, near):
