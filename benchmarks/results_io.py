@@ -15,3 +15,29 @@ def write_rows(path, rows: list[dict]) -> Path:
         writer.writeheader()
         writer.writerows(rows)
     return out
+
+
+def machine_info(**extra) -> dict:
+    """The machine a timing was made on: host, CPU model, cores, load average (now), platform,
+    Python, NGSolve and NumPy versions, the date; ``extra`` adds or overrides keys."""
+    import os
+    import platform
+    import socket
+    import time
+
+    import ngsolve
+    import numpy
+
+    cpu = "unknown"
+    try:
+        with open("/proc/cpuinfo") as fh:
+            cpu = next(line.split(":", 1)[1].strip() for line in fh if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    info = {"host": socket.gethostname(), "cpu": cpu, "cpus": os.cpu_count(),
+            "load_average": list(os.getloadavg()), "platform": platform.platform(),
+            "python": platform.python_version(), "ngsolve": ngsolve.__version__, "numpy": numpy.__version__,
+            "OPENBLAS_NUM_THREADS": os.environ.get("OPENBLAS_NUM_THREADS"),
+            "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+    info.update(extra)
+    return info
