@@ -1,4 +1,4 @@
-"""A 200-point sweep on a dask LocalCluster (2 workers) against the local process pool (2 workers) (issue 17).
+"""A 200-point sweep on a dask LocalCluster (2 workers) against the local process pool (2 workers).
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/dask_vs_pool.py             # 200 points, 2 repeats each
     OPENBLAS_NUM_THREADS=1 python benchmarks/dask_vs_pool.py --quick     # 14 points, once each

@@ -1,4 +1,4 @@
-"""pardiso (mkl installed) against umfpack (without mkl): ngcrack's time, results and mkl's size (issue 17).
+"""pardiso (mkl installed) against umfpack (without mkl): ngcrack's time, results and mkl's size.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/inverse.py --mkl-python /work/venv-mkl/bin/python
     OPENBLAS_NUM_THREADS=1 python benchmarks/inverse.py --mkl-python ... --quick     # Pe = 1 once

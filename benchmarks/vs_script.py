@@ -1,4 +1,4 @@
-"""ngcrack against a straightforward NGSolve script of the same model (issue 17), timed interleaved.
+"""ngcrack against a straightforward NGSolve script of the same model, timed interleaved.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/vs_script.py            # all cases, then the Fig. 6 sweep
     OPENBLAS_NUM_THREADS=1 python benchmarks/vs_script.py --quick    # Pe = 1 once, no reference (seconds)
