@@ -22,6 +22,9 @@ as long (benchmarks/defaults.py uses order 8, within 5e-7 of order 10), with the
 1e-3:1e6:4 --workers 2``, 74 solves into a new store) against whole-process script solves of
 the default case, interleaved: the sweep's cost in script solves.
 
+``--script-order P`` runs the script at order P instead of 3 (a script that reaches the
+accuracy ngcrack reaches), ``--cases 3,4 --no-sweep`` a subset of the cases.
+
 Writes benchmarks/results/vs_script.csv and vs_script_machine.json (load average at start
 and end).  The machine may be loaded: the medians and spreads are what to compare, and the
 load average says how loaded.
@@ -90,12 +93,12 @@ def closed_form(pe) -> float | None:
     return slow_limit(nu) if pe <= 1e-3 else fast_limit(nu) if pe >= 1e6 else None
 
 
-def measure_case(name, pe, lc, repeats, *, reference: bool) -> dict:
+def measure_case(name, pe, lc, repeats, *, reference: bool, script_order: int = 3) -> dict:
     load0 = os.getloadavg()[0]
     problem = nc.StripProblem(peclet=pe, cohesive_length=lc)
-    script_cmd = [sys.executable, str(SCRIPT), "--json"] + case_args(pe, lc)
+    script_cmd = [sys.executable, str(SCRIPT), "--json", "--order", str(script_order)] + case_args(pe, lc)
     ngcrack_cmd = ngcrack_command() + ["run", "--json", "--quiet"] + case_args(pe, lc)
-    plain_strip.solve(pe, lc=lc)  # warm-up of the in-process solves (code generation, caches)
+    plain_strip.solve(pe, lc=lc, order=script_order)  # warm-up of the in-process solves (code generation, caches)
     nc.solve(problem, snapshot=False, keep_solution=False)
     t = {k: [] for k in ("sp", "np", "ss", "ns", "sw", "nw")}
     for _ in range(repeats):
@@ -104,7 +107,7 @@ def measure_case(name, pe, lc, repeats, *, reference: bool) -> dict:
         wall, ngcrack_out = timed(ngcrack_cmd)
         t["np"].append(wall)
         t0 = time.perf_counter()
-        s = plain_strip.solve(pe, lc=lc)
+        s = plain_strip.solve(pe, lc=lc, order=script_order)
         t["sw"].append(time.perf_counter() - t0)
         t["ss"].append(s["setup_s"] + s["solve_s"])
         t0 = time.perf_counter()
@@ -112,7 +115,7 @@ def measure_case(name, pe, lc, repeats, *, reference: bool) -> dict:
         t["nw"].append(time.perf_counter() - t0)
         t["ns"].append(r.timings["assemble_s"] + r.timings["solve_s"])
     ref = nc.solve(problem, REFERENCE, snapshot=False, keep_solution=False) if reference else None
-    row = {"case": name, "Pe": pe, "lc": "" if lc is None else lc, "repeats": repeats}
+    row = {"case": name, "Pe": pe, "lc": "" if lc is None else lc, "repeats": repeats, "script_order": script_order}
     for key, label in (("sp", "script_process_s"), ("np", "ngcrack_process_s"),
                        ("ss", "script_solve_s"), ("ns", "ngcrack_solve_s"),
                        ("sw", "script_inprocess_s"), ("nw", "ngcrack_inprocess_s")):
@@ -163,20 +166,27 @@ def main(argv=None):
     parser.add_argument("--repeats", type=int, default=5, help="interleaved repeats of each strip case")
     parser.add_argument("--zone-repeats", type=int, default=3, help="interleaved repeats of the zone case")
     parser.add_argument("--sweep-repeats", type=int, default=2, help="interleaved repeats of the Fig. 6 sweep")
+    parser.add_argument("--script-order", type=int, default=3,
+                        help="order p of the script's mu (u: p + 1, p + 2 with the zone); default 3, as the script")
+    parser.add_argument("--cases", default=None,
+                        help="comma-separated indices into CASES (0: Pe = 1, ..., 4: the zone; default all)")
+    parser.add_argument("--no-sweep", action="store_true", help="skip the Fig. 6 sweep")
     parser.add_argument("--output", default=str(HERE / "results" / "vs_script.csv"))
     args = parser.parse_args(argv)
     start = machine_info()
     cases = CASES[:1] if args.quick else CASES
+    if args.cases:
+        cases = [CASES[int(i)] for i in args.cases.split(",")]
     rows = []
     for name, pe, lc in cases:
         n = 1 if args.quick else args.zone_repeats if lc else args.repeats
-        rows.append(measure_case(name, pe, lc, n, reference=not args.quick))
+        rows.append(measure_case(name, pe, lc, n, reference=not args.quick, script_order=args.script_order))
         r = rows[-1]
         print(f"{name:22s} process {r['script_process_s']:.2f} / {r['ngcrack_process_s']:.2f} s "
               f"(x{r['ratio_process']:.2f}), solve {r['script_solve_s']:.2f} / {r['ngcrack_solve_s']:.2f} s "
               f"(x{r['ratio_solve']:.2f}), errors {r['script_error'] or '-'} / {r['ngcrack_error'] or '-'}",
               flush=True)
-    if not args.quick:
+    if not (args.quick or args.no_sweep):
         rows.append(measure_sweep(args.sweep_repeats))
         r = rows[-1]
         print(f"{r['case']}: {r['ngcrack_process_s']:.1f} s = {r['ratio_process']:.1f} script solves "
