@@ -8,6 +8,8 @@ What is drawn or written from a result (:func:`ngcrack.plot_tip_fields`,
 
 from __future__ import annotations
 
+from typing import cast
+
 from .discretization import Discretization, TipDiscretization
 from .problems import StripProblem, TipProblem
 from .result import Result
@@ -36,11 +38,15 @@ def solve(problem, discretization: Discretization | TipDiscretization | None = N
     if isinstance(problem, StripProblem):
         from .models.strip import solve_strip
 
-        return solve_strip(problem, discretization, keep_solution=keep_solution, snapshot=snapshot)
+        # the check above: a StripProblem's discretization is a Discretization or None
+        return solve_strip(problem, cast(Discretization | None, discretization),
+                           keep_solution=keep_solution, snapshot=snapshot)
     if isinstance(problem, TipProblem):
         from .models.tip import solve_tip
 
-        return solve_tip(problem, discretization, keep_solution=keep_solution, snapshot=snapshot)
+        # the check above: a TipProblem's discretization is a TipDiscretization or None
+        return solve_tip(problem, cast(TipDiscretization | None, discretization),
+                         keep_solution=keep_solution, snapshot=snapshot)
     raise TypeError(f"problem must be a StripProblem or a TipProblem, got {type(problem).__name__}")
 
 
