@@ -168,7 +168,7 @@ def figure_3(ctx):
     """Crack-tip parameters K_I, T, kappa (immersed), mu_tip (not immersed) vs Pe."""
     pe = figure_data.fig3_pe(ctx)
     fig, ax = _figure(2, 2)
-    left_out = {}
+    left_out: dict[int, int] = {}  # panel: points of NaN left out
     for faces in FACES:
         results = figure_data.live_results(ctx, figure_data.strip_problems(pe, faces))
         flagged = np.array([figure_data.flags_values(r.flags) for r in results])

@@ -30,7 +30,7 @@ def _drawn_points(ax, step: float = 3.0) -> np.ndarray:
             tr = coll.get_transform()
             for seg in coll.get_segments():
                 paths.append((tr.transform(np.asarray(seg, dtype=float)), True))
-    pts = []
+    pts: list[np.ndarray] = []
     for xy, joined in paths:
         ok = np.all(np.isfinite(xy), axis=1)
         pts.append(xy[ok])
@@ -43,10 +43,11 @@ def _drawn_points(ax, step: float = 3.0) -> np.ndarray:
                         pts.append(a + t * (b - a))
     if not pts:
         return np.zeros((0, 2))
-    pts = np.concatenate(pts)
+    drawn = np.concatenate(pts)
     box = ax.get_window_extent()
-    inside = (pts[:, 0] >= box.x0) & (pts[:, 0] <= box.x1) & (pts[:, 1] >= box.y0) & (pts[:, 1] <= box.y1)
-    return pts[inside]
+    inside = ((drawn[:, 0] >= box.x0) & (drawn[:, 0] <= box.x1)
+              & (drawn[:, 1] >= box.y0) & (drawn[:, 1] <= box.y1))
+    return drawn[inside]
 
 
 def legend_overlaps(fig, *, pad: float = 2.0) -> list[int]:
@@ -102,7 +103,7 @@ def place_legends(fig, *, fontsize=7) -> None:
     Call after the layout (``tight_layout``); it lays the figure out again when a
     legend went outside."""
     renderer = fig.canvas.get_renderer()
-    placed = {}
+    placed: dict[int, str] = {}  # id of the axes: the legend's loc, or "outside"
     for _ in range(3):  # a legend put outside shrinks the axes: check the others again
         outside = False
         for ax in fig.axes:
