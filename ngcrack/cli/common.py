@@ -176,7 +176,7 @@ def stdout_to_stderr():
             os.close(saved)
 
 
-TERMINATED = []
+TERMINATED: list[int] = []  # the signal numbers
 """Set when SIGTERM arrived: it stops like Ctrl-C (finished sweep points saved), exit 143."""
 
 

@@ -11,7 +11,16 @@ import argparse
 import sys
 
 from ..discretization import Discretization
-from ..io.tables import NU_GRID, PE_GRID, ZONE_GRIDS, ZONE_POISSON_RATIO, source_data_dir, zone_table_name
+from ..io.tables import (
+    NU_GRID,
+    PE_GRID,
+    ZONE_GRIDS,
+    ZONE_POISSON_RATIO,
+    LambdaTable,
+    ZoneTable,
+    source_data_dir,
+    zone_table_name,
+)
 from ..problems import CONDITIONS, FACES
 from ..studies.tables import generate, generate_zone
 
@@ -64,6 +73,7 @@ def run(args) -> int:
 
 def _generate_from_args(parser, args, workers, data):
     disc = Discretization() if args.order is None else Discretization(order=args.order)
+    table: LambdaTable | ZoneTable
     if args.zone is None:
         if args.lc is not None or args.strain is not None:
             parser.error("--lc and --strain need --zone")

@@ -13,6 +13,7 @@ import json
 import math
 import sys
 from pathlib import Path
+from typing import Any
 
 __all__ = ["add_parsers", "run", "read_measurements", "read_toughness", "parse_speeds"]
 
@@ -125,7 +126,7 @@ def read_measurements(path):
     path, rows = _read_csv(path, ("crack_speed", "applied_strain"), ("tip_opening",))
     out = []
     for n, r in rows:
-        values = {}
+        values: dict[str, Any] = {}  # the fields of a Measurement: floats, tip_opening may be None
         for column, kind in MEASUREMENT_COLUMNS.items():
             text = r.get(column, "")
             if text == "":
@@ -230,8 +231,14 @@ def _plot_toughness(path, rows, experiment, faces, *, predict=False):
     ax.set_title(f"{faces}, plane {experiment.condition}: G = {m.shear_modulus:.3g} Pa, "
                  f"nu = {m.poisson_ratio:g},\nD = {experiment.D:.3g} m$^2$/s, h = {experiment.h * 1e3:.3g} mm",
                  fontsize=9)
-    top = ax.secondary_xaxis("top", functions=(lambda x: x * 1e-3 * experiment.h / experiment.D,
-                                               lambda pe: pe * experiment.D / experiment.h * 1e3))
+
+    def peclet(speed_mm):  # mm/s to Pe = adot h/D (3.3), on the arrays matplotlib passes
+        return speed_mm * 1e-3 * experiment.h / experiment.D
+
+    def speed_mm(pe):
+        return pe * experiment.D / experiment.h * 1e3
+
+    top = ax.secondary_xaxis("top", functions=(peclet, speed_mm))
     top.set_xlabel(r"Pe = $\dot a h/D$")
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -264,6 +271,7 @@ def _compute(args):
 
     experiment = _experiment(args)
     _check_output(args)
+    columns: tuple[str, ...]
     if args.command == "toughness":
         path, data = read_measurements(args.data)
         try:
