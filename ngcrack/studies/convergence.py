@@ -31,6 +31,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..discretization import Discretization, TipDiscretization
+from ..problems import StripProblem, TipProblem
+
 __all__ = ["ConvergenceTable", "convergence", "estimate_error", "richer_discretization",
            "study_discretizations", "STUDIES",
            "default_values", "parse_int_range"]
@@ -52,8 +55,6 @@ def _field(problem, study: str) -> str:
 
 
 def _base_discretization(problem, discretization):
-    from ..discretization import Discretization, TipDiscretization
-
     if discretization is not None:
         return discretization
     return TipDiscretization() if problem.model == "tip" else Discretization()
@@ -123,8 +124,8 @@ class ConvergenceTable:
     delta_tip_norm: np.ndarray
     J_spread: np.ndarray
     orders: np.ndarray
-    problem: object = None
-    discretization: object = None
+    problem: StripProblem | TipProblem | None = None
+    discretization: Discretization | TipDiscretization | None = None
     difference: np.ndarray = field(init=False)
     error: np.ndarray = field(init=False)
     KI_error: np.ndarray = field(init=False)
@@ -268,7 +269,7 @@ def study_discretizations(problem, discretization, study: str, values) -> list:
     study the default J* radii of the crack-tip model follow the radius."""
     name = _field(problem, study)
     disc = _base_discretization(problem, discretization)
-    extra = {}
+    extra: dict[str, None] = {}  # fields set besides the studied one
     if name == "radius" and disc.jintegral_radii == type(disc)(radius=disc.radius).jintegral_radii:
         extra["jintegral_radii"] = None
     return [dataclasses.replace(disc, **{name: v}, **extra) for v in values]
@@ -302,7 +303,7 @@ def convergence(problem, discretization=None, *, study: str = "order", values=No
     if not values:
         raise ValueError("values: give at least one value")
     discs = study_discretizations(problem, disc, study, values)  # validates all first
-    cols = {k: [] for k in ("ndof", "wall_s", "J", "KI", "delta", "spread")}
+    cols: dict[str, list[float]] = {k: [] for k in ("ndof", "wall_s", "J", "KI", "delta", "spread")}
     for v, d in zip(values, discs):
         r = _solve(problem, d)
         cols["ndof"].append(r.ndof)

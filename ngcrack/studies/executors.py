@@ -33,7 +33,7 @@ class InlineExecutor(cf.Executor):
     _max_workers = 1
 
     def submit(self, fn, /, *args, **kwargs):
-        future = cf.Future()
+        future: cf.Future = cf.Future()
         future.set_running_or_notify_cancel()
         try:
             future.set_result(fn(*args, **kwargs))

@@ -29,6 +29,7 @@ import sys
 from concurrent import futures as cf
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -106,8 +107,8 @@ class FigureContext:
     series: list = field(default_factory=list)
     solved: int = 0
     failed: int = 0
-    _executor: object = field(default=None, repr=False)
-    _bar: object = field(default=None, repr=False)
+    _executor: cf.ProcessPoolExecutor | None = field(default=None, repr=False)
+    _bar: Any = field(default=None, repr=False)  # a tqdm bar (tqdm has no types) or None
     _failed_keys: set = field(default_factory=set, repr=False)
     flag_legend: set = field(default_factory=set, repr=False)
 

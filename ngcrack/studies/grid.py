@@ -18,6 +18,7 @@ import itertools
 import math
 import re
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -135,7 +136,7 @@ def grid(model: str = "strip", *, faces="immersed", condition="stress", **ranges
         raise ValueError(f"model = {model!r} is not one of {', '.join(map(repr, PROBLEMS))}")
     cls = PROBLEMS[model]
     fields = {f.name for f in dataclasses.fields(cls)}
-    axes = {}
+    axes: dict[str, list] = {}  # name: its values (numbers, or the choices of faces, condition)
     for name, spec in (("faces", faces), ("condition", condition)):
         if name not in fields:
             if spec not in (None, CHOICES[name][0]):
@@ -157,7 +158,7 @@ def grid(model: str = "strip", *, faces="immersed", condition="stress", **ranges
             raise ValueError(f"{name} sets {param.field}, which the {model} model does not have")
         axes[name] = _values(name, spec)
     mapped = {name: _BY_NAME[name] for name in axes if name in _BY_NAME and name not in fields}
-    seen = {}
+    seen: dict[str, str] = {}  # field: the name that sets it
     for name in axes:
         target = mapped[name].field if name in mapped else name
         if target in seen:
@@ -166,7 +167,7 @@ def grid(model: str = "strip", *, faces="immersed", condition="stress", **ranges
     points = []
     for combo in itertools.product(*axes.values()):
         values = dict(zip(axes, combo))
-        kwargs = {}
+        kwargs: dict[str, Any] = {}  # the problem's fields: numbers and choices
         for name, value in values.items():
             param = mapped.get(name)
             if param is None:

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..discretization import Discretization
+from ..discretization import Discretization, TipDiscretization
 from ..io.results import PROBLEMS
 from ..io.sweepstore import (
     PointRecord,
@@ -43,6 +43,7 @@ from ..io.sweepstore import (
     read_records,
     sigint_deferred,
 )
+from ..problems import StripProblem, TipProblem
 from .executors import InlineExecutor, dask_executor, process_pool, shut_down, sigint_blocked, tasks_in_flight
 from .grid import CHOICES, PARAMETERS
 
@@ -70,12 +71,12 @@ def solve_point(problem, discretization, threads: int | None = None, error_estim
     level = ngsolve.ngsglobals.msg_level
     ngsolve.ngsglobals.msg_level = 0
     try:
-        outcome = {"status": "ok",
-                   "result": solve(problem, discretization, keep_solution=False, snapshot=False)}
+        result = solve(problem, discretization, keep_solution=False, snapshot=False)
         if error_estimate:
             from .convergence import estimate_error
 
-            outcome["result"].J_error = estimate_error(problem, discretization, outcome["result"])[0]
+            result.J_error = estimate_error(problem, discretization, result)[0]
+        outcome: dict[str, object] = {"status": "ok", "result": result}
     except Exception as exc:
         outcome = {"status": "failed", "error": f"{type(exc).__name__}: {' '.join(str(exc).split())}"}
     finally:
@@ -195,7 +196,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         raise TypeError(f"points must be an iterable of problems, got {type(points).__name__}")
     if sum(x is not None for x in (executor, workers, scheduler)) > 1:
         raise ValueError("give at most one of executor, workers and scheduler")
-    unique = {}
+    unique: dict[str, tuple[StripProblem | TipProblem, Discretization | TipDiscretization]] = {}  # key: point
     for problem in points:
         if not hasattr(problem, "to_dict") or type(problem) not in PROBLEMS.values():
             raise TypeError(f"a sweep point must be a problem ({', '.join(c.__name__ for c in PROBLEMS.values())}), "
@@ -206,7 +207,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
     own_store = not isinstance(store, SweepStore)
     st = SweepStore(store, consolidate_every=consolidate_every) if own_store else store
     report = SweepReport(store=st.path)
-    computed_keys = set()
+    computed_keys: set[str] = set()
     client = None
     own_executor = executor is None
     threads = None
@@ -224,7 +225,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
                 executor = InlineExecutor()
         window = tasks_in_flight(executor, client)
         bar = _progress_bar(progress, total=len(unique), initial=report.skipped)
-        pending = {}
+        pending: dict[cf.Future, tuple[str, tuple]] = {}  # future: (key, (problem, discretization))
         remaining = iter(todo)
         try:
             with bar:
@@ -418,7 +419,7 @@ def sweep_table(source, *, sort: bool = True) -> dict[str, np.ndarray]:
                         f"{type(source).__name__}")
     if sort:
         rows.sort(key=_table_order)  # stable: ties keep their order
-    names = []
+    names: list[str] = []
     for row in rows:
         names.extend(k for k in row if k not in names and k != "result")
     table = {}

@@ -100,17 +100,18 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
     # beyond the Pe the strip is measured to solve (ngcrack.validation), the closed-form limits
     allowed = RANGES["peclet_plane_strain" if condition == "strain" else "peclet"]
     slow, fast = limits(poisson_ratio, condition)
-    values, sources = [], []
+    values: list[float] = []
+    origins: list[str] = []
     for p in pe:
         if allowed.low <= p <= allowed.high:
             values.append(solve(StripProblem(peclet=float(p), poisson_ratio=poisson_ratio,
                                              faces=faces, condition=condition), _discretization(),
                                 keep_solution=False, snapshot=False).J_over_Je)
-            sources.append("solve")
+            origins.append("solve")
         else:
             values.append(slow if p < allowed.low else fast)
-            sources.append("limit")
-    return np.array(values), np.array(sources)
+            origins.append("limit")
+    return np.array(values), np.array(origins)
 
 
 def _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition):
@@ -285,7 +286,10 @@ def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "i
                         "cohesive_length": lc * h, "source": f"{response.source} (6.7)",
                         "Lambda_check": response.Lambda, "g": 0.5 * opening})
         else:
-            lc = experiment.lc_over_h()
+            zone_lc = experiment.lc_over_h()
+            # the first branch took the rows without a material cohesive length
+            assert zone_lc is not None
+            lc = zone_lc
             response = zone_response(float(pe[i]), m.applied_strain, lc, nu, faces=faces,
                                      condition=cond, use_table=use_table)
             row.update({"Lambda": response.Lambda, "toughness": J_e * response.Lambda,
@@ -300,6 +304,9 @@ class ToughnessTable:
     (ln adot, ln Gamma) and held constant beyond its ends."""
 
     def __init__(self, speeds=None, values=None, *, constant: float | None = None):
+        self.constant: float | None
+        self.speeds: np.ndarray | None  # None with a constant
+        self.values: np.ndarray | None
         if constant is not None:
             if not (math.isfinite(constant) and constant > 0):
                 raise ValueError(f"toughness = {constant!r} must be a finite value > 0 (J/m^2)")
@@ -316,6 +323,7 @@ class ToughnessTable:
     def __call__(self, speed: float) -> float:
         if self.constant is not None:
             return self.constant
+        assert self.speeds is not None and self.values is not None  # __init__: no constant, a table
         return float(np.exp(np.interp(math.log(speed), np.log(self.speeds), np.log(self.values))))
 
     def dlog(self, speed: float, step: float = 0.05) -> float:

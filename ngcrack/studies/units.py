@@ -137,7 +137,10 @@ class Material:
         if self.diffusivity is not None:
             return self.diffusivity
         nu = self.poisson_ratio
-        base = self.shear_modulus * self.mobility * self.molecular_volume ** 2
+        mobility, omega = self.mobility, self.molecular_volume
+        # __post_init__ raised unless both are given when diffusivity is None
+        assert mobility is not None and omega is not None
+        base = self.shear_modulus * mobility * omega ** 2
         return base / (1 - 2 * nu) if condition == "stress" else 2 * (1 - nu) / (1 - 2 * nu) * base
 
 
