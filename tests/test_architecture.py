@@ -136,7 +136,8 @@ def test_the_physics_imports_no_io_cli_study_or_plotting():
     assert len(PHYSICS) >= 5  # the physics modules exist under these names
 
 LAYERS = (
-    ("ngcrack.errors", "ngcrack.version", "ngcrack.validation"),
+    # ngcrack.specimens: the geometry/*.toml data, a package only in an installed copy
+    ("ngcrack.errors", "ngcrack.version", "ngcrack.validation", "ngcrack.specimens"),
     ("ngcrack.problems", "ngcrack.discretization"),
     ("ngcrack.physics",),
     ("ngcrack.checks", "ngcrack.result"),
