@@ -223,13 +223,21 @@ def _sweep_trials(tmp_path, reliability, trials, seed, workers=None):
         _tally(reliability, f"faults injected: kill ngcrack sweep ({signal.Signals(sig).name}"
                             f"{', pool' if workers else ''})")
         assert "Traceback" not in err, err
-        if proc.returncode != 0:
+        # A signal that lands after main() returned, while the interpreter exits, finds Python's
+        # handlers reset to the default (CPython's finalisation does that), so the process dies
+        # of it, silently (a shell shows 128 + sig, as for 130 and 143): then the sweep had
+        # finished, every point committed and the store closed (checked below).
+        at_exit = sig != signal.SIGKILL and proc.returncode == -sig and not err.strip()
+        if proc.returncode != 0 and not at_exit:
             _tally(reliability, "kills that stopped a sweep before it finished")
             stopped += 1
         if proc.returncode != -signal.SIGKILL:  # 0: it finished before the signal
-            assert proc.returncode in (0, 130 if sig == signal.SIGINT else 143), (proc.returncode, err)
+            if not at_exit:
+                assert proc.returncode in (0, 130 if sig == signal.SIGINT else 143), (proc.returncode, err)
             assert _beside(path) == []  # a clean stop folds the log in and removes the lock
         records = read_records(path)  # no writer now: consistent and complete
+        if at_exit:
+            assert len(records) == 2 * len(PE), (proc.returncode, len(records))
         lost += len(seen - set(records))
         with h5py.File(export_hdf5(path, tmp_path / "export.h5"), "r") as h5:
             assert h5.attrs["format"] == "ngcrack-sweep" and len(h5["points"]) == len(records)
