@@ -17,14 +17,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import statistics
 import subprocess
 import sys
-import time
 from pathlib import Path
 
-from results_io import write_rows  # benchmarks/ is on sys.path
+from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
 
 HERE = Path(__file__).resolve().parent
 CHILD = """
@@ -79,10 +77,7 @@ def main() -> None:
     if args.quick:
         return
     write_rows(HERE / "results" / "blas_threads.csv", rows)
-    machine = {"cpu": platform.processor() or platform.machine(), "cpus": os.cpu_count(),
-               "platform": platform.platform(), "python": platform.python_version(),
-               "load_average_start": load_start, "load_average_end": os.getloadavg(),
-               "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+    machine = machine_info(load_average_start=list(load_start), load_average_end=list(os.getloadavg()))
     (HERE / "results" / "blas_threads_machine.json").write_text(json.dumps(machine, indent=1) + "\n")
 
 

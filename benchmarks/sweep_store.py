@@ -37,9 +37,7 @@ import dataclasses
 import importlib.util
 import json
 import os
-import platform
 import shutil
-import socket
 import sqlite3
 import statistics
 import subprocess
@@ -56,7 +54,7 @@ from ngcrack.io import sweepstore as new
 from ngcrack.studies.sweep import record_row, sweep_table
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from results_io import write_rows
+from results_io import machine_info, write_rows
 
 OLD_COMMIT = "1ef34f7"
 K = 20
@@ -262,20 +260,10 @@ def measure(cls, directory, sizes):
 
 
 def machine() -> dict:
-    cpu = "unknown"
-    try:
-        with open("/proc/cpuinfo") as fh:
-            cpu = next(line.split(":", 1)[1].strip() for line in fh if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
     fs = subprocess.run(["df", "-T", tempfile.gettempdir()], capture_output=True, text=True).stdout
-    return {"host": socket.gethostname(), "cpu": cpu, "cpus": os.cpu_count(),
-            "load_average": os.getloadavg(), "platform": platform.platform(),
-            "python": platform.python_version(), "sqlite": sqlite3.sqlite_version,
-            "h5py": h5py.__version__, "hdf5": h5py.version.hdf5_version,
-            "filesystem": fs.splitlines()[-1].split()[1] if fs else "unknown",
-            "old_implementation": f"git {OLD_COMMIT}:ngcrack/sweepstore.py",
-            "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+    return machine_info(sqlite=sqlite3.sqlite_version, h5py=h5py.__version__, hdf5=h5py.version.hdf5_version,
+                        filesystem=fs.splitlines()[-1].split()[1] if fs else "unknown",
+                        old_implementation=f"git {OLD_COMMIT}:ngcrack/sweepstore.py")
 
 
 def main(argv=None):

@@ -191,28 +191,35 @@ def _build_tip(args):
     return problem, disc
 
 
+def _cost_line(result) -> str:
+    """The last line of every text summary: ndof and the wall time with its parts."""
+    parts = ", ".join(f"{k[:-2]} {v:.2f}" for k, v in result.timings.items() if k != "wall_s")
+    return f"  ndof {result.ndof}, wall time {result.wall_s:.2f} s ({parts})"
+
+
+def _joined(lines: list[str], output) -> str:
+    """The summary's lines, with the file written, if any."""
+    return "\n".join(lines + ([f"  written  : {output}"] if output else []))
+
+
 def _tip_text_summary(result, output) -> str:
     p, d = result.problem, result.discretization
-    exact = closed_form("KI_tip_model", p.poisson_ratio, p.condition)
-    parts = ", ".join(f"{k[:-2]} {v:.2f}" for k, v in result.timings.items() if k != "wall_s")
     if p.cohesive:
         return _tip_zone_text_summary(result, output)
+    exact = closed_form("KI_tip_model", p.poisson_ratio, p.condition)
     lines = [
         f"ngcrack tip: plane {p.condition}, immersed faces, nu = {p.poisson_ratio:g}, "
         f"R = {d.radius:g} l_ss, order {d.order}",
         f"  J*/J_e   = {result.J_over_Je:.6f}   (spread over {len(result.J_domains)} domains "
         f"{result.J_spread:.1e}; J_e = K_e^2/E~ undrained)",
         f"  K_I/K_e  = {result.KI_over_Ke:.6f}   (closed form {exact:.6f}, (6.2), (B.3))",
-        f"  ndof {result.ndof}, wall time {result.wall_s:.2f} s ({parts})",
+        _cost_line(result),
     ]
-    if output:
-        lines.append(f"  written  : {output}")
-    return "\n".join(lines)
+    return _joined(lines, output)
 
 
 def _tip_zone_text_summary(result, output) -> str:
     p, d = result.problem, result.discretization
-    parts = ", ".join(f"{k[:-2]} {v:.2f}" for k, v in result.timings.items() if k != "wall_s")
     lines = [
         f"ngcrack tip: plane {p.condition}, immersed faces, permeable zone, l_c/l_ss = "
         f"{p.lc_over_lss:g}, K_e/(G sqrt(l_c)) = {p.stress_intensity:g}, nu = {p.poisson_ratio:g}, "
@@ -221,11 +228,9 @@ def _tip_zone_text_summary(result, output) -> str:
         f"{result.J_domain_over_Je:.6f}, spread {result.J_spread:.1e}; J_e = K_e^2/E~ undrained)",
         f"  K_I/K_e  = {result.KI_over_Ke:.6f};  delta_f/(K_e sqrt(l_c)/G) = "
         f"{result.delta_tip_norm:.6f};  Newton iterations {result.newton_iterations}",
-        f"  ndof {result.ndof}, wall time {result.wall_s:.2f} s ({parts})",
+        _cost_line(result),
     ]
-    if output:
-        lines.append(f"  written  : {output}")
-    return "\n".join(lines)
+    return _joined(lines, output)
 
 
 def _text_summary(result, output) -> str:
@@ -237,8 +242,6 @@ def _text_summary(result, output) -> str:
     fast = closed_form("J_fast", p.poisson_ratio, p.condition)
     k_slow = closed_form("KI_slow", p.poisson_ratio, p.condition) / law.k_elastic
     k_fast = closed_form("KI_fast", p.poisson_ratio, p.condition) / law.k_elastic
-    t = result.timings
-    parts = ", ".join(f"{k[:-2]} {v:.2f}" for k, v in t.items() if k != "wall_s")
     lines = [
         f"ngcrack {p.model}: plane {p.condition}, {p.faces} faces, Pe = {p.peclet:g}, "
         f"nu = {p.poisson_ratio:g}, eps_inf = {p.applied_strain:g}, order {d.order}",
@@ -256,11 +259,9 @@ def _text_summary(result, output) -> str:
     lines += [
         f"  limits   : J*/J_e slow {slow:.6f}, fast {fast:.6f};  "
         f"K_I/K_e slow {k_slow:.6f}, fast {k_fast:.6f}  (closed form)",
-        f"  ndof {result.ndof}, wall time {result.wall_s:.2f} s ({parts})",
+        _cost_line(result),
     ]
-    if output:
-        lines.append(f"  written  : {output}")
-    return "\n".join(lines)
+    return _joined(lines, output)
 
 
 TIP_KEYS = ("KI_norm", "KI_opening_norm", "KI_opening_residual", "T_norm", "T_residual", "kappa",
