@@ -15,22 +15,25 @@ The public API::
     nc.sweep_table("fig6.h5")["J_over_Je"]
     nc.plot_tip_fields(result)          # contours of mu, c, sigma22 near the tip (matplotlib)
     nc.export_vtk(result, "run")        # run.vtu for ParaView
+    sheet = nc.solve(nc.SheetProblem(peclet=10.0, thickness=0.02))   # the strip as a 3D sheet
+    sheet.J_over_Je, sheet.front.J_mid, sheet.front.J_surface
 """
 
 from __future__ import annotations
 
 from .api import solve, traction_separation
-from .discretization import Discretization, TipDiscretization
+from .discretization import Discretization, SheetDiscretization, TipDiscretization
 from .errors import SolveError
 from .io.results import load_result, save_result
 from .physics.limits import closed_form
 from .plotting.fields import export_vtk, plot_tip_fields  # matplotlib loads when a figure is drawn
-from .problems import StripProblem, TipProblem
-from .result import FieldSnapshot, Profiles, Result
+from .problems import SheetProblem, StripProblem, TipProblem
+from .result import FieldSnapshot, Profiles, Result, SheetFront
 from .studies.grid import grid
 from .studies.sweep import load_sweep, sweep, sweep_table
 from .version import __version__
 
-__all__ = ["StripProblem", "TipProblem", "Discretization", "TipDiscretization", "Result", "Profiles", "FieldSnapshot",
+__all__ = ["StripProblem", "TipProblem", "SheetProblem", "Discretization", "TipDiscretization", "SheetDiscretization",
+           "Result", "Profiles", "FieldSnapshot", "SheetFront",
            "SolveError", "solve", "closed_form", "save_result", "load_result", "__version__",
            "grid", "sweep", "load_sweep", "sweep_table", "traction_separation", "plot_tip_fields", "export_vtk"]

@@ -10,13 +10,14 @@ from __future__ import annotations
 
 from typing import cast
 
-from .discretization import Discretization, TipDiscretization
-from .problems import StripProblem, TipProblem
+from .discretization import Discretization, SheetDiscretization, TipDiscretization
+from .problems import SheetProblem, StripProblem, TipProblem
 from .result import Result
 
 __all__ = ["solve", "traction_separation"]
 
-def solve(problem, discretization: Discretization | TipDiscretization | None = None, *, keep_solution: bool = True,
+def solve(problem, discretization: Discretization | TipDiscretization | SheetDiscretization | None = None, *,
+          keep_solution: bool = True,
           snapshot: bool = True) -> Result:
     """Solve ``problem`` with ``discretization`` (defaults when ``None``).
 
@@ -25,13 +26,15 @@ def solve(problem, discretization: Discretization | TipDiscretization | None = N
     timings, profiles along x2 = 0 and a field snapshot.  ``keep_solution``
     keeps the live NGSolve mesh and GridFunction in ``result.solution``.
     A :class:`StripProblem` takes a :class:`Discretization`, a :class:`TipProblem`
-    (the crack-tip model of Appendix B) a :class:`TipDiscretization`.
+    (the crack-tip model of Appendix B) a :class:`TipDiscretization`, a :class:`SheetProblem`
+    (the strip as a 3D sheet) a :class:`SheetDiscretization`.
     """
     from .validation import check_bool
 
     check_bool("keep_solution", keep_solution)
     check_bool("snapshot", snapshot)
-    wanted = {StripProblem: Discretization, TipProblem: TipDiscretization}.get(type(problem))
+    wanted = {StripProblem: Discretization, TipProblem: TipDiscretization,
+              SheetProblem: SheetDiscretization}.get(type(problem))
     if wanted is not None and discretization is not None and type(discretization) is not wanted:
         raise TypeError(f"discretization must be a {wanted.__name__} for a {type(problem).__name__}, "
                         f"got {type(discretization).__name__}")
@@ -47,7 +50,13 @@ def solve(problem, discretization: Discretization | TipDiscretization | None = N
         # the check above: a TipProblem's discretization is a TipDiscretization or None
         return solve_tip(problem, cast(TipDiscretization | None, discretization),
                          keep_solution=keep_solution, snapshot=snapshot)
-    raise TypeError(f"problem must be a StripProblem or a TipProblem, got {type(problem).__name__}")
+    if isinstance(problem, SheetProblem):
+        from .models.sheet import solve_sheet
+
+        return solve_sheet(problem, cast(SheetDiscretization | None, discretization),
+                           keep_solution=keep_solution, snapshot=snapshot)
+    raise TypeError(f"problem must be a StripProblem, a TipProblem or a SheetProblem, got "
+                    f"{type(problem).__name__}")
 
 
 def traction_separation(result: Result):

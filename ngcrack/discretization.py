@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass
 
 from .validation import check, check_bool, check_choice, check_radii, check_range
 
-__all__ = ["Discretization", "TipDiscretization", "INVERSES"]
+__all__ = ["Discretization", "SheetDiscretization", "TipDiscretization", "INVERSES"]
 
 INVERSES = ("auto", "umfpack", "pardiso")
 """Direct solvers for the nonsymmetric systems.  ``auto`` takes pardiso when NGSolve
@@ -161,6 +161,78 @@ class Discretization:
             return 0
         target = self.wake_depth * diffusion_length
         return max(1, math.ceil(math.log(target / self.tip_size) / math.log(self.tip_factor)))
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["jintegral_radii"] = list(self.jintegral_radii)
+        return d
+
+
+@dataclass(frozen=True, kw_only=True)
+class SheetDiscretization:
+    """Discretisation of the 3D sheet (:class:`ngcrack.SheetProblem`): the strip's 2D mesh
+    (:class:`Discretization`'s mesh settings) extruded in x3 into prisms (hexahedra where
+    RefineHP leaves quadrilaterals) over layers graded toward the free face.
+
+    Parameters
+    ----------
+    order
+        Order of mu (H1); the displacement has ``order + displacement_offset``.
+    displacement_offset
+        1 or 2.
+    surface_layer
+        The thinnest x3 layer, at the free face x3 = t/2, as a fraction of min(l_ss, t/2).
+    layer_ratio
+        Thickness ratio of a layer to the one below it (toward the mid-plane they grow).
+    max_layers
+        At most this many layers over the half-thickness.
+    maxh, tip_maxh, tip_levels, tip_depth, tip_factor, length, jintegral_radii
+        The 2D strip mesh's settings (:class:`Discretization`).
+    supg, inverse
+        As for :class:`Discretization`.
+    memory_limit_gib
+        A solve whose estimated memory (:func:`ngcrack.models.sheet.memory_estimate`) exceeds
+        this, or the machine's available memory, is refused before it starts.
+    """
+
+    order: int = 2
+    displacement_offset: int = 1
+    surface_layer: float = 0.125
+    layer_ratio: float = 0.4
+    max_layers: int = 8
+    maxh: float = 0.5
+    tip_maxh: float | None = 0.05
+    tip_levels: int | None = None
+    tip_depth: float = 1e-3
+    tip_factor: float = 0.3
+    length: float = 40.0
+    jintegral_radii: tuple[float, ...] = (0.3, 0.5, 0.8)
+    supg: bool = True
+    inverse: str = "auto"
+    memory_limit_gib: float = 10.0
+
+    def __post_init__(self):
+        check("order", self.order)
+        check("displacement_offset", self.displacement_offset)
+        check("surface_layer", self.surface_layer)
+        check("layer_ratio", self.layer_ratio)
+        check("max_layers", self.max_layers)
+        check("memory_limit_gib", self.memory_limit_gib)
+        object.__setattr__(self, "jintegral_radii", self.plane().jintegral_radii)
+        check_bool("supg", self.supg)
+        check_choice("inverse", self.inverse, INVERSES)
+
+    def plane(self) -> Discretization:
+        """The 2D strip discretisation whose mesh is extruded (its mesh settings; its order is
+        this one's, unused by the mesh)."""
+        return Discretization(order=self.order, maxh=self.maxh, tip_maxh=self.tip_maxh,
+                              tip_levels=self.tip_levels, tip_depth=self.tip_depth,
+                              tip_factor=self.tip_factor, wake="off", ligament_layers="off",
+                              length=self.length, jintegral_radii=self.jintegral_radii,
+                              supg=self.supg, inverse=self.inverse)
+
+    def resolved_displacement_offset(self, zone: str | None = None) -> int:
+        return self.displacement_offset
 
     def to_dict(self) -> dict:
         d = asdict(self)

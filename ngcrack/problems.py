@@ -17,7 +17,7 @@ from dataclasses import asdict, dataclass
 
 from .validation import RANGES, check, check_choice, check_range  # noqa: F401  (check_range: re-exported)
 
-__all__ = ["CONDITIONS", "FACES", "ZONES", "StripProblem", "TipProblem", "check_choice", "check_range"]
+__all__ = ["CONDITIONS", "FACES", "ZONES", "StripProblem", "SheetProblem", "TipProblem", "check_choice", "check_range"]
 
 CONDITIONS = ("stress", "strain")
 """Plane stress (sigma33 = 0, the paper's case) or plane strain (eps33 = 0)."""
@@ -121,6 +121,86 @@ class StripProblem:
             return 1.0
         factor = 2.0 if self.zone == "impermeable" else 1.0
         return 1.0 / (1.0 + factor * self.cohesive_length)
+
+    def to_dict(self) -> dict:
+        return {"model": self.model, **asdict(self)}
+
+
+@dataclass(frozen=True, kw_only=True)
+class SheetProblem:
+    """The pure-shear strip as a 3D sheet of thickness t (beyond the paper: does plane stress hold?).
+
+    The strip of :class:`StripProblem` (half-width h = 1, semi-infinite crack on x2 = 0 through
+    the thickness, straight front moving in +x1, grip u2 = h eps_inf), solved in 3D on the quarter
+    0 <= x2 <= h, 0 <= x3 <= t/2 with the 3D law (:class:`ngcrack.physics.law.SolidLaw`): the
+    sheet faces x3 = +-t/2 are traction free and sealed (zero flux, the 2D model's assumption),
+    x3 = 0 is the mid-plane.  With free faces the undrained far field is the plane-stress one for
+    every t (eps33 = -eps_inf, sigma33 = 0), so J_e = 4 G eps_inf^2 h as for the strip.
+
+    Parameters
+    ----------
+    peclet
+        Pe = adot h / D*_s with the plane-stress diffusivity D*_s (2.14), so that a thin sheet
+        compares with the plane-stress strip at the same Pe; in [1e-3, 1e5].
+    thickness
+        t/h in [1e-3, 10].
+    poisson_ratio, applied_strain, faces
+        As for :class:`StripProblem`.
+    """
+
+    peclet: float
+    thickness: float
+    poisson_ratio: float = 0.2414
+    applied_strain: float = 1e-3
+    faces: str = "immersed"
+
+    def __post_init__(self):
+        check("peclet", self.peclet, key="peclet_sheet")
+        check("thickness", self.thickness)
+        check("poisson_ratio", self.poisson_ratio)
+        check("applied_strain", self.applied_strain)
+        check_choice("faces", self.faces, FACES)
+        for name in ("peclet", "thickness", "poisson_ratio", "applied_strain"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+
+    model = "sheet"
+    condition = "3d"
+    """No plane condition: the sheet is 3D; its 2D counterparts are the plane-stress strip (thin,
+    slow) and the plane-strain strip at the matched Pe/(2(1 - nu)) (thick, fast)."""
+    cohesive_length = None  # no cohesive zone on the sheet (yet): the ligament is a symmetry plane
+    zone = None
+    strip_strain = 1.0
+
+    @property
+    def immersed(self) -> bool:
+        return self.faces == "immersed"
+
+    @property
+    def diffusion_length(self) -> float:
+        """l_ss / h = 1/Pe (3.2), with D*_s."""
+        return 1.0 / self.peclet
+
+    @property
+    def t_over_lss(self) -> float:
+        """t / l_ss = Pe t / h: the number that decides between plane stress and plane strain."""
+        return self.thickness * self.peclet
+
+    @property
+    def smallest_length(self) -> float:
+        """min(h, l_ss) / h: what the in-plane tip grading resolves (as the strip's)."""
+        return min(1.0, self.diffusion_length)
+
+    def plane_stress_strip(self) -> StripProblem:
+        """The 2D counterpart of a thin sheet: the plane-stress strip at the same Pe."""
+        return StripProblem(peclet=self.peclet, poisson_ratio=self.poisson_ratio,
+                            applied_strain=self.applied_strain, faces=self.faces)
+
+    def plane_strain_strip(self) -> StripProblem:
+        """The 2D counterpart of a thick sheet's interior: the plane-strain strip at the same
+        mobility, i.e. at Pe/(2(1 - nu)) in its own normalisation (D* = 2(1-nu) D*_s)."""
+        return StripProblem(peclet=self.peclet / (2 * (1 - self.poisson_ratio)),
+                            poisson_ratio=self.poisson_ratio, applied_strain=self.applied_strain,
+                            condition="strain", faces=self.faces)
 
     def to_dict(self) -> dict:
         return {"model": self.model, **asdict(self)}

@@ -8,10 +8,10 @@ from typing import Any
 import numpy as np
 
 from .checks import flag_codes
-from .discretization import Discretization, TipDiscretization
-from .problems import StripProblem, TipProblem
+from .discretization import Discretization, SheetDiscretization, TipDiscretization
+from .problems import SheetProblem, StripProblem, TipProblem
 
-__all__ = ["Profiles", "FieldSnapshot", "Result", "PROFILE_NORMALISATION", "FIELD_NORMALISATION",
+__all__ = ["Profiles", "FieldSnapshot", "SheetFront", "Result", "PROFILE_NORMALISATION", "FIELD_NORMALISATION",
            "TIP_PROFILE_NORMALISATION", "TIP_FIELD_NORMALISATION"]
 
 PROFILE_NORMALISATION = {
@@ -86,6 +86,34 @@ class FieldSnapshot:
 
 
 @dataclass
+class SheetFront:
+    """J* along the crack front of the 3D sheet (:class:`ngcrack.SheetProblem`).
+
+    ``x3`` are the mesh's layer levels z_k/(t/2) from the mid-plane (0) to the free face (1),
+    ``J_over_Je`` the local J*(z_k)/J_e there: the mean of J*(x3) weighted by the hat b_k(x3) on
+    the two layers at z_k (:func:`ngcrack.physics.jintegral.front_weight`); ``layers`` are the
+    levels z_k in units of h, ``memory_estimate_gib`` the estimate the solve was admitted with.
+    The surface value is a mean over the thinnest layer, where the front meets the free face in
+    a corner singularity: it depends on that layer's thickness (the interior values converge).
+    """
+
+    x3: np.ndarray
+    J_over_Je: np.ndarray
+    layers: np.ndarray
+    memory_estimate_gib: float = float("nan")
+
+    @property
+    def J_mid(self) -> float:
+        """The local J*/J_e at the mid-plane."""
+        return float(self.J_over_Je[0])
+
+    @property
+    def J_surface(self) -> float:
+        """The local J*/J_e at the free face (a mean over the thinnest layer: see the class)."""
+        return float(self.J_over_Je[-1])
+
+
+@dataclass
 class Result:
     """Outcome of :func:`ngcrack.solve`.
 
@@ -105,8 +133,8 @@ class Result:
     J*(p)|/J_e), else ``None``.
     """
 
-    problem: StripProblem | TipProblem
-    discretization: Discretization | TipDiscretization
+    problem: StripProblem | TipProblem | SheetProblem
+    discretization: Discretization | TipDiscretization | SheetDiscretization
     J_over_Je: float
     KI_over_Ke: float
     J_domains: np.ndarray
@@ -124,6 +152,7 @@ class Result:
     J_error: float | None = None  # a-posteriori bar of J*/J_e (ngcrack.studies.convergence.estimate_error)
     # ngcrack.analysis.tipfields.TipFields, when computed (a layer above: not imported here)
     tipfields: Any = None
+    front: SheetFront | None = None  # the 3D sheet's J*(x3) along the front
     solution: object = field(default=None, repr=False, compare=False)  # the live NGSolve objects
 
     def __getstate__(self):  # the live NGSolve objects do not travel
@@ -148,7 +177,8 @@ class Result:
         """Scalar results and inputs, the keys of ``ngcrack run --json``."""
         p = self.problem.to_dict()
         model = p.pop("model")
-        out = {"model": model, "condition": p["condition"], "faces": p["faces"]}
+        out = {"model": model, "condition": p.get("condition", getattr(self.problem, "condition", None)),
+               "faces": p["faces"]}
         if model == "tip":  # the crack-tip model: lengths in l_ss, no Pe, strain or zone
             d = self.discretization
             assert isinstance(d, TipDiscretization)  # solve() pairs a TipProblem with no other
@@ -160,6 +190,12 @@ class Result:
             out.update({"Pe": p["peclet"], "nu": p["poisson_ratio"], "strain": p["applied_strain"],
                         "order": self.discretization.order, "lc": p.get("cohesive_length"),
                         "zone": p.get("zone")})
+        if model == "sheet":  # the 3D sheet: thickness mean, mid-plane and surface J*
+            assert isinstance(self.problem, SheetProblem) and self.front is not None
+            out.update({"thickness": self.problem.thickness, "t_over_lss": self.problem.t_over_lss,
+                        "J_mid_over_Je": self.front.J_mid, "J_surface_over_Je": self.front.J_surface,
+                        "layers": len(self.front.layers) - 1,
+                        "memory_estimate_gib": self.front.memory_estimate_gib})
         out.update({
             "J_over_Je": self.J_over_Je,
             "J_domain_over_Je": self.J_over_Je if self.J_domain_over_Je is None else self.J_domain_over_Je,

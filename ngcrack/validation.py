@@ -86,6 +86,16 @@ RANGES: dict[str, Range] = {
         "l_c/h; measured from 1e-10 (the tip refinement grades to 1e-3 l_c) to 10 (J*/J_e "
         "= 0.0476 against J_a/J_e = 1/21); beyond 10 the zone is longer than the strip is "
         "wide and the model of Section 5 does not apply")),
+    # -- SheetProblem --------------------------------------------------------------------
+    "thickness": Range(1e-3, 10.0, why=(
+        "t/h of the 3D sheet (ngcrack.SheetProblem): from a thousandth of the strip's half-width "
+        "to ten times it")),
+    "peclet_sheet": Range(1e-3, 1e5, why=(
+        "the 3D sheet: below 1e-3 the slow limit holds for every thickness (measured at 1e-3: "
+        "within 1e-4 of 1/(2(1-nu)) at t/h = 0.02 and 1, as the plane-stress strip); above 1e5 "
+        "the tip grading to 1e-3 l_ss times the layers in x3 needs more than the memory of a "
+        "workstation; a case inside the range that would not fit is refused with its estimate "
+        "(ngcrack.models.sheet.memory_estimate)")),
     # -- TipProblem ----------------------------------------------------------------------
     "stress_intensity": Range(0.0, None, low_open=True),  # K_e/(G sqrt(l)); not studied at edges
     "lc_over_lss": Range(1e-4, 1e6, why="the paper's Fig. 10 spans 1e-3 to 1e5"),
@@ -102,6 +112,11 @@ RANGES: dict[str, Range] = {
     "length": Range(2.0, 1e4),
     "radius": Range(4.0, 1e8),
     "ring_ratio": Range(1.2, 8.0),
+    "layer_ratio": Range(0.1, 1.0, why="thickness ratio of successive x3 layers of the sheet"),
+    "surface_layer": Range(0.0, 1.0, low_open=True, why=(
+        "the sheet's thinnest x3 layer (at the free face) over min(l_ss, t/2)")),
+    "max_layers": Range(2, 40, integer=True),
+    "memory_limit_gib": Range(0.0, None, low_open=True),
     "size_ratio": Range(0.05, 2.0),
     # -- sweeps ----------------------------------------------------------------------------
     "consolidate_every": Range(0.0, None),

@@ -15,11 +15,11 @@ import math
 import sys
 from pathlib import Path
 
-from ..discretization import Discretization, TipDiscretization
+from ..discretization import Discretization, SheetDiscretization, TipDiscretization
 from ..io.results import save_result
 from ..physics.law import PoroelasticLaw
 from ..physics.limits import closed_form
-from ..problems import StripProblem, TipProblem
+from ..problems import SheetProblem, StripProblem, TipProblem
 from .common import (
     PROG,
     InputError,
@@ -40,9 +40,10 @@ def problem_options() -> argparse.ArgumentParser:
     """The problem of ``run`` and ``convergence``: a parent parser."""
     parent = argparse.ArgumentParser(add_help=False)
     phys = parent.add_argument_group("problem")
-    phys.add_argument("--model", choices=["strip", "tip"], default="strip",
+    phys.add_argument("--model", choices=["strip", "tip", "sheet"], default="strip",
                       help="specimen (default: %(default)s, the long pure-shear strip; tip: the "
-                           "crack-tip model of the fast limit, Appendix B, immersed faces)")
+                           "crack-tip model of the fast limit, Appendix B, immersed faces; sheet: "
+                           "the strip as a 3D sheet of thickness --thickness)")
     phys.add_argument("--condition", choices=["stress", "strain"], default="stress",
                       help="plane stress or plane strain (default: %(default)s)")
     phys.add_argument("--faces", choices=["immersed", "not-immersed"], default="immersed",
@@ -80,6 +81,27 @@ def tip_model_options() -> argparse.ArgumentParser:
     return parent
 
 
+def sheet_options() -> argparse.ArgumentParser:
+    """The 3D sheet's options of ``run`` and ``sweep``: a parent parser."""
+    parent = argparse.ArgumentParser(add_help=False)
+    sheet = parent.add_argument_group("3D sheet (--model sheet; defaults: ngcrack.SheetDiscretization)")
+    sheet.add_argument("--thickness", type=number(float), default=None, metavar="T",
+                       help="sheet thickness t/h in [1e-3, 10] (required for --model sheet)")
+    sheet.add_argument("--surface-layer", dest="surface_layer", type=number(float), default=None,
+                       metavar="F", help="thinnest x3 layer, at the free face, as a fraction of "
+                                         "min(l_ss, t/2), in (0, 1] (default 0.125)")
+    sheet.add_argument("--layer-ratio", dest="layer_ratio", type=number(float), default=None, metavar="R",
+                       help="thickness ratio of successive x3 layers, in [0.1, 1] (default 0.4)")
+    sheet.add_argument("--memory-limit", dest="memory_limit_gib", type=number(float), default=None,
+                       metavar="GIB", help="refuse a solve whose memory estimate exceeds GIB (default 10)")
+    return parent
+
+
+SHEET_OPTIONS = ("order", "displacement_offset", "tip_levels", "length", "maxh", "inverse", "surface_layer",
+                 "layer_ratio", "memory_limit_gib")
+"""Command-line options that set a :class:`SheetDiscretization` field of the same name."""
+
+
 def output_options() -> argparse.ArgumentParser:
     """The output options of ``run`` that ``convergence`` shares (not ``--plot``: the study
     draws its own plot): a parent parser."""
@@ -108,7 +130,8 @@ def run_options() -> argparse.ArgumentParser:
     discretisation, crack-tip model, output): the parent parser of ``run`` and
     ``convergence``, so that the two stay alike."""
     return argparse.ArgumentParser(add_help=False, parents=[problem_options(), discretisation_options(),
-                                                            tip_model_options(), output_options()])
+                                                            tip_model_options(), sheet_options(),
+                                                            output_options()])
 
 
 def _plot_option() -> argparse.ArgumentParser:
@@ -133,6 +156,12 @@ def build_problem(args):
     """Problem and discretisation from the arguments; InputError on bad input."""
     if args.model == "tip":
         return _build_tip(args)
+    if args.model == "sheet":
+        return _build_sheet(args)
+    for option, value in (("--thickness", args.thickness), ("--surface-layer", args.surface_layer),
+                          ("--layer-ratio", args.layer_ratio), ("--memory-limit", args.memory_limit_gib)):
+        if value is not None:
+            raise InputError(f"{option} applies only to --model sheet")
     if args.Pe is None:
         raise InputError("the following arguments are required: --Pe (for --model strip)")
     for option, value in (("--radius", args.radius), ("--Ke", args.Ke),
@@ -170,11 +199,57 @@ def _check_solver_and_output(args, disc) -> None:
         check_writable_option("--plot", args.plot)
 
 
+def _build_sheet(args):
+    """SheetProblem and SheetDiscretization from the arguments; InputError on bad input."""
+    missing = [name for name, value in (("--Pe", args.Pe), ("--thickness", args.thickness)) if value is None]
+    if missing:
+        raise InputError(f"the following arguments are required: {', '.join(missing)} (for --model sheet)")
+    for option, value in (("--radius", args.radius), ("--Ke", args.Ke), ("--lc-over-lss", args.lc_over_lss),
+                          ("--lc", args.lc), ("--zone", args.zone), ("--wake", args.wake),
+                          ("--ligament-layers", args.ligament_layers)):
+        if value is not None:
+            raise InputError(f"{option} does not apply to --model sheet (no cohesive zone on the sheet; "
+                             "its x3 layers are set by --surface-layer and --layer-ratio)")
+    if args.condition != "stress":
+        raise InputError("--condition does not apply to --model sheet: the sheet is 3D, neither plane "
+                         "stress nor plane strain")
+    try:
+        problem = SheetProblem(peclet=args.Pe, thickness=args.thickness, poisson_ratio=args.nu,
+                               applied_strain=args.strain, faces=args.faces)
+        given = {k: getattr(args, k, None) for k in SHEET_OPTIONS}
+        disc = SheetDiscretization(**{k: v for k, v in given.items() if v is not None})
+    except (ValueError, TypeError) as exc:
+        raise InputError(option_message(exc)) from None
+    _check_solver_and_output(args, disc)
+    return problem, disc
+
+
+def _sheet_text_summary(result, output) -> str:
+    p, d, front = result.problem, result.discretization, result.front
+    stress = closed_form("J_fast", p.poisson_ratio, "stress")
+    slow = closed_form("J_slow", p.poisson_ratio, "stress")
+    lines = [
+        f"ngcrack sheet: t/h = {p.thickness:g}, Pe = {p.peclet:g} (t/l_ss = {p.t_over_lss:g}), "
+        f"{p.faces} faces, nu = {p.poisson_ratio:g}, order {d.order}/{d.order + d.displacement_offset}, "
+        f"{len(front.layers) - 1} layers in x3",
+        f"  J*/J_e   = {result.J_over_Je:.6f}   (thickness mean; spread over {len(result.J_domains)} "
+        f"domains {result.J_spread:.1e})",
+        f"  local    : mid-plane {front.J_mid:.6f}, free face {front.J_surface:.6f} (mean over the "
+        "thinnest layer; the corner singularity)",
+        f"  limits   : slow {slow:.6f} (every t), fast plane stress {stress:.6f}, fast plane strain "
+        f"{closed_form('J_fast', p.poisson_ratio, 'strain'):.6f}  (closed form)",
+        _cost_line(result) + f", memory estimate {front.memory_estimate_gib:.1f} GiB",
+    ]
+    return _joined(lines, output)
+
+
 def _build_tip(args):
     """TipProblem and TipDiscretization from the arguments; InputError on bad input."""
     for option, value in (("--Pe", args.Pe), ("--lc", args.lc), ("--zone", args.zone),
                           ("--length", args.length), ("--maxh", args.maxh),
-                          ("--wake", getattr(args, "wake", None))):
+                          ("--wake", getattr(args, "wake", None)), ("--thickness", args.thickness),
+                          ("--surface-layer", args.surface_layer), ("--layer-ratio", args.layer_ratio),
+                          ("--memory-limit", args.memory_limit_gib)):
         if value is not None:
             raise InputError(f"{option} applies only to --model strip (the crack-tip model has "
                              "its zone set by --lc-over-lss and its loading by --Ke)")
@@ -236,6 +311,8 @@ def _tip_zone_text_summary(result, output) -> str:
 def _text_summary(result, output) -> str:
     if result.problem.model == "tip":
         return _tip_text_summary(result, output)
+    if result.problem.model == "sheet":
+        return _sheet_text_summary(result, output)
     p, d = result.problem, result.discretization
     law = PoroelasticLaw(poisson_ratio=p.poisson_ratio, condition=p.condition)
     slow = closed_form("J_slow", p.poisson_ratio, p.condition)
@@ -316,7 +393,8 @@ def run(args) -> int:
         from ..api import solve
         from ..fem.solver import SolveError
 
-        log(f"solving {args.model}, plane {problem.condition}, {problem.faces} faces, "
+        setting = ("3D" if problem.model == "sheet" else f"plane {problem.condition}")
+        log(f"solving {args.model}, {setting}, {problem.faces} faces, "
             f"{f'R = {disc.radius:g} l_ss' if problem.model == 'tip' else f'Pe = {problem.peclet:g}'}, "
             f"order {disc.order}")
         import ngsolve
@@ -337,6 +415,9 @@ def run(args) -> int:
         except SolveError as exc:
             print(f"{PROG}: error: solve failed: {' '.join(str(exc).split())}", file=sys.stderr)
             return 1
+        except MemoryError as exc:  # the sheet's estimate, before it solves
+            print(f"{PROG}: error: {exc}", file=sys.stderr)
+            return 2
         finally:
             ngsolve.ngsglobals.msg_level = msg_level
         output = None

@@ -15,7 +15,7 @@ import re
 import sys
 import time
 
-from ..discretization import Discretization
+from ..discretization import Discretization, SheetDiscretization
 from ..io.results import PROBLEMS, check_writable
 from ..io.sweepstore import StoreLockedError, SweepStore
 from ..studies.grid import PARAMETERS, grid
@@ -40,25 +40,49 @@ def _problem_options() -> argparse.ArgumentParser:
     """The problem group of ``sweep``: one option per sweep parameter (a parent parser)."""
     parent = argparse.ArgumentParser(add_help=False)
     phys = parent.add_argument_group("problem")
-    phys.add_argument("--model", choices=["strip"], default="strip",
-                      help="specimen (default: %(default)s)")
+    phys.add_argument("--model", choices=["strip", "sheet"], default="strip",
+                      help="specimen (default: %(default)s; sheet: the strip as a 3D sheet of "
+                           "thickness --thickness, ngcrack.SheetProblem)")
     phys.add_argument("--condition", choices=["stress", "strain", "both"], default="stress",
                       help="plane stress, plane strain or both (default: %(default)s)")
     phys.add_argument("--faces", choices=["immersed", "not-immersed", "both"], default="immersed",
                       help="crack faces at mu = 0, impermeable, or both (default: %(default)s)")
     phys.add_argument("--zone", choices=["permeable", "impermeable"], default=None,
                       help="cohesive zone type, with --lc or --lc-over-lss (default: the paper's)")
-    fields = {f.name: f for f in dataclasses.fields(PROBLEMS["strip"])}
+    fields = {f.name: f for f in dataclasses.fields(PROBLEMS["sheet"])}
+    fields.update({f.name: f for f in dataclasses.fields(PROBLEMS["strip"])})  # Pe: the strip's help
     for param in PARAMETERS:  # one option per sweep parameter: a new parameter is a table row
         if param.field not in fields:
             continue
-        required = fields[param.field].default is dataclasses.MISSING and not param.per_lss
-        default = "" if required or fields[param.field].default is None \
-            else f" (default: {fields[param.field].default:g})"
+        required = fields[param.field].default is dataclasses.MISSING and not param.per_lss \
+            and param.field in SWEEP_REQUIRED
+        given = fields[param.field].default
+        default = "" if required or given is None or given is dataclasses.MISSING else f" (default: {given:g})"
         phys.add_argument(param.option, dest=f"sweep_{param.name}", metavar="VALUES",
                           required=required, default=None,
                           help=f"{param.help}{' (required)' if required else default}")
     return parent
+
+
+SWEEP_REQUIRED = ("peclet",)
+"""Problem fields every sweep needs; the sheet's thickness is checked when the model is known."""
+
+SHEET_SWEEP_OPTIONS = ("order", "displacement_offset", "tip_levels", "length", "maxh", "inverse")
+"""Discretisation options of ``sweep`` that set a :class:`SheetDiscretization` field (the others
+are the strip's)."""
+
+
+def _discretization(args):
+    """The sweep's discretisation for its model from the options; InputError on bad input."""
+    given = discretisation_kwargs(args)
+    if args.model != "sheet":
+        return Discretization(**given)
+    if args.sweep_thickness is None:
+        raise InputError("the following arguments are required: --thickness (for --model sheet)")
+    strip_only = sorted(set(given) - set(SHEET_SWEEP_OPTIONS))
+    if strip_only:
+        raise InputError(f"--{strip_only[0].replace('_', '-')} does not apply to --model sheet")
+    return SheetDiscretization(**given)
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -112,7 +136,9 @@ def _sweep_row_text(row) -> str:
     result = "" if row["J_over_Je"] is None else \
         f"J*/J_e = {row['J_over_Je']:.6f}  K_I/K_e = {row['KI_over_Ke']:.6f}  "
     lc = f" l_c/h = {row['lc']:g}" if row.get("lc") is not None else ""
-    return (f"{row['faces']:>12} {row['condition']:>6} Pe = {row['Pe']:<10.4g} nu = {row['nu']:<7g} "
+    if row.get("thickness") is not None:  # the 3D sheet
+        lc = f" t/h = {row['thickness']:g}"
+    return (f"{row['faces']:>12} {row['condition'] or '3d':>6} Pe = {row['Pe']:<10.4g} nu = {row['nu']:<7g} "
             f"eps = {row['strain']:<7g}{lc} p = {row['order']}  {result}{state}")
 
 
@@ -124,7 +150,7 @@ def run(args) -> int:
     t0 = time.perf_counter()
     with stdout_to_stderr():
         try:
-            disc = Discretization(**discretisation_kwargs(args))
+            disc = _discretization(args)
             choose_inverse(disc.inverse)
         except (ValueError, TypeError) as exc:
             raise InputError(option_message(exc)) from None

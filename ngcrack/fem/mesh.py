@@ -13,7 +13,8 @@ from importlib import resources
 
 import numpy as np
 
-__all__ = ["load_specimen", "stretch_map", "strip_mesh", "disc_mesh", "NonconformingMeshError"]
+__all__ = ["load_specimen", "stretch_map", "strip_mesh", "disc_mesh", "layer_levels", "extrude_mesh",
+           "NonconformingMeshError"]
 
 
 @cache
@@ -197,6 +198,100 @@ def disc_mesh(*, radius: float, rings, size_ratio: float, tip_levels: int, tip_f
     if curve_order > 1:
         mesh.Curve(curve_order)
     return mesh
+
+
+def layer_levels(height: float, *, thinnest: float, ratio: float, max_layers: int,
+                 thickest: float | None = None) -> np.ndarray:
+    """x3 levels 0 = z_0 < ... < z_n = ``height`` of layers graded geometrically toward z = height:
+    the layer at the top is ``thinnest`` thick and each one below it 1/``ratio`` times thicker, but
+    none thicker than ``thickest`` (default ``height``/3), until the layers reach the bottom; the
+    bottom layer takes the rest.  At most ``max_layers`` layers: the last one allowed takes the rest."""
+    if not 0 < ratio <= 1:
+        raise ValueError(f"ratio = {ratio!r} must lie in (0, 1]")
+    if not 0 < thinnest:
+        raise ValueError(f"thinnest = {thinnest!r} must be > 0")
+    cap = height / 3 if thickest is None else thickest
+    thickness = [min(thinnest, height)]
+    while len(thickness) < max_layers - 1:
+        following = min(thickness[-1] / ratio, cap)
+        if sum(thickness) + following >= height * (1 - 1e-9):
+            break
+        thickness.append(following)
+    rest = height - sum(thickness)
+    if rest > 1e-9 * height:
+        thickness.append(rest)
+    tops = height - np.concatenate([[0.0], np.cumsum(thickness)])
+    levels = np.sort(np.clip(tops, 0.0, height))
+    levels[0], levels[-1] = 0.0, height
+    return levels
+
+
+def extrude_mesh(mesh2d, levels, *, bottom: str = "bottom", top: str = "top"):
+    """The 3D mesh of the 2D ``mesh2d`` extruded along x3 over ``levels`` (z_0 < ... < z_n).
+
+    Triangles become prisms and the quadrilaterals that RefineHP leaves near a refined vertex
+    become hexahedra (straight-sided: the 2D mesh's curvature is not carried over).  The side
+    faces take the names of the 2D boundary edges they come from (interior named edges, such as
+    the J* arcs, are dropped); the face z = z_0 is ``bottom``, z = z_n ``top``.  One material,
+    the 2D mesh's first.  Netgen cannot extrude an existing 2D mesh itself, hence the mesh is
+    assembled point by point (``netgen.meshing``).
+
+    The 3D element of 2D element ``e`` in layer ``k`` is numbered ``e * n + k`` (n layers)
+    within its type block (prisms first, then hexahedra), which :func:`extruded_element_map`
+    returns.  Returns an ``ngsolve.Mesh``.
+    """
+    import ngsolve as ngs
+    from netgen.meshing import Element2D, Element3D, FaceDescriptor, MeshPoint, Pnt
+    from netgen.meshing import Mesh as NetgenMesh
+
+    levels = np.asarray(levels, dtype=float)
+    if levels.ndim != 1 or levels.size < 2 or not np.all(np.diff(levels) > 0):
+        raise ValueError(f"levels must increase strictly, at least two of them; got {levels!r}")
+    ng2 = mesh2d.ngmesh
+    xy = np.asarray(ng2.Coordinates())[:, :2]
+    nv, nl = len(xy), levels.size
+    elements = ng2.Elements2D().NumPy()
+    nodes = elements["nodes"].astype(np.int64) - 1  # 0-based; a triangle's 4th entry is -1
+    is_quad = nodes[:, 3] >= 0
+
+    mesh = NetgenMesh(dim=3)
+    points = [mesh.Add(MeshPoint(Pnt(float(x), float(y), float(z)))) for z in levels for x, y in xy]
+
+    def point(vertex: int, layer: int):
+        return points[layer * nv + vertex]
+
+    mesh.SetMaterial(1, mesh2d.GetMaterials()[0])
+    names = list(dict.fromkeys(name for name in mesh2d.GetBoundaries()))
+    face_of = {}
+    for name in names + [bottom, top]:
+        if name not in face_of:
+            index = mesh.Add(FaceDescriptor(surfnr=len(face_of) + 1, domin=1, domout=0, bc=len(face_of) + 1))
+            mesh.SetBCName(index - 1, name)
+            face_of[name] = index
+    for quad in (False, True):  # prisms first, then hexahedra: extruded_element_map
+        for element in nodes[is_quad == quad]:
+            base = list(element[:4] if quad else element[:3])
+            for k in range(nl - 1):
+                mesh.Add(Element3D(1, [point(v, k) for v in base] + [point(v, k + 1) for v in base]))
+    for element in nodes:
+        base = list(element[:4] if element[3] >= 0 else element[:3])
+        mesh.Add(Element2D(face_of[bottom], [point(v, 0) for v in reversed(base)]))
+        mesh.Add(Element2D(face_of[top], [point(v, nl - 1) for v in base]))
+    edge_count: dict[tuple[int, int], int] = {}  # an outer edge belongs to one element, an inner to two
+    for element in nodes:
+        base = list(element[:4] if element[3] >= 0 else element[:3])
+        for a, b in zip(base, base[1:] + base[:1]):
+            key = (min(a, b), max(a, b))
+            edge_count[key] = edge_count.get(key, 0) + 1
+    boundary_names = mesh2d.GetBoundaries()
+    for segment in ng2.Elements1D().NumPy():
+        a, b = (int(v) - 1 for v in segment["nodes"][:2])
+        if edge_count.get((min(a, b), max(a, b))) != 1:
+            continue  # an interior named edge (the J* arcs)
+        name = boundary_names[segment["index"] - 1]
+        for k in range(nl - 1):
+            mesh.Add(Element2D(face_of[name], [point(a, k), point(b, k), point(b, k + 1), point(a, k + 1)]))
+    return ngs.Mesh(mesh)
 
 
 class NonconformingMeshError(ValueError):

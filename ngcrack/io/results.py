@@ -32,6 +32,10 @@ Layout (``format = "ngcrack-result"``, ``format_version = 1``)::
                      ``axis`` (x1, opening, sigma11, sigma22, mu, c); attributes faces
                      and normalisation (JSON)
 
+    /front           optional (the 3D sheet, ``Result.front``, :class:`ngcrack.result.SheetFront`):
+                     x3 (z_k/(t/2), the mesh's layer levels), J_over_Je (the local J*(z_k)/J_e),
+                     layers (z_k/h); attribute memory_estimate_gib
+
 ``/fields`` is absent when the result has no field snapshot, ``/tipfields`` when no
 crack-tip fields were computed (files written before it existed load unchanged).
 
@@ -61,9 +65,10 @@ from typing import Any
 
 import numpy as np
 
-from ..discretization import Discretization, TipDiscretization
-from ..problems import StripProblem, TipProblem
+from ..discretization import Discretization, SheetDiscretization, TipDiscretization
+from ..problems import SheetProblem, StripProblem, TipProblem
 from ..result import (
+    SheetFront,
     FIELD_NORMALISATION,
     PROFILE_NORMALISATION,
     TIP_FIELD_NORMALISATION,
@@ -81,14 +86,15 @@ __all__ = ["FORMAT", "FORMAT_VERSION", "save_result", "load_result", "restore_so
 FORMAT = "ngcrack-result"
 FORMAT_VERSION = 1
 
-PROBLEMS = {"strip": StripProblem, "tip": TipProblem}
+PROBLEMS = {"strip": StripProblem, "tip": TipProblem, "sheet": SheetProblem}
 """Problem classes by their ``model`` name, to rebuild them from a file."""
 
-DISCRETIZATIONS = {"strip": Discretization, "tip": TipDiscretization}
+DISCRETIZATIONS = {"strip": Discretization, "tip": TipDiscretization, "sheet": SheetDiscretization}
 """Discretisation classes by the ``model`` name of the problem."""
 
 NORMALISATIONS = {"strip": (PROFILE_NORMALISATION, FIELD_NORMALISATION),
-                  "tip": (TIP_PROFILE_NORMALISATION, TIP_FIELD_NORMALISATION)}
+                  "tip": (TIP_PROFILE_NORMALISATION, TIP_FIELD_NORMALISATION),
+                  "sheet": (PROFILE_NORMALISATION, FIELD_NORMALISATION)}
 """(profile, field) normalisation texts by model."""
 
 
@@ -255,6 +261,11 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
 
     if getattr(result, "tipfields", None) is not None:
         _write_tipfields(h5.create_group("tipfields"), result.tipfields)
+    if getattr(result, "front", None) is not None:
+        fr = h5.create_group("front")
+        for key in ("x3", "J_over_Je", "layers"):
+            fr.create_dataset(key, data=np.asarray(getattr(result.front, key), dtype=float))
+        fr.attrs["memory_estimate_gib"] = float(result.front.memory_estimate_gib)
     f = result.fields
     if f is None:
         return
@@ -446,7 +457,12 @@ def _read(h5) -> Result:
                                coefficients=g["coefficients"][()],
                                orders=tuple(int(o) for o in g["orders"][()]))
     tipfields = _read_tipfields(h5["tipfields"]) if "tipfields" in h5 else None
-    return Result(problem=problem, discretization=disc, J_domains=j["J_over_Je"][()],
+    front = None
+    if "front" in h5:
+        fr = h5["front"]
+        front = SheetFront(x3=fr["x3"][()], J_over_Je=fr["J_over_Je"][()], layers=fr["layers"][()],
+                           memory_estimate_gib=float(fr.attrs["memory_estimate_gib"]))
+    return Result(front=front, problem=problem, discretization=disc, J_domains=j["J_over_Je"][()],
                   jintegral_radii=tuple(float(r) for r in j["radii"][()]),
                   ndof=int(s["ndof"][()]), timings=timings, profiles=profiles, fields=fields,
                   tipfields=tipfields,

@@ -13,9 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from ..discretization import Discretization, TipDiscretization
+from ..discretization import Discretization, SheetDiscretization, TipDiscretization
 from ..problems import StripProblem, TipProblem
-from ..result import Profiles, Result
+from ..result import Profiles, Result, SheetFront
 from .provenance import provenance
 from .results import DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group, write_result_group
 
@@ -57,7 +57,7 @@ class PointRecord:
     key: str
     status: str
     problem: StripProblem | TipProblem
-    discretization: Discretization | TipDiscretization
+    discretization: Discretization | TipDiscretization | SheetDiscretization
     provenance: dict = field(default_factory=dict)
     computations: int = 1
     result: Result | None = None
@@ -102,6 +102,8 @@ def record_to_row(rec: PointRecord, committed: str) -> tuple:
                              "(Result.tipfields); save the result with ngcrack.save_result")
         fields = {f.name: getattr(r, f.name) for f in dataclasses.fields(Result)
                   if f.name not in _NOT_IN_ROW}  # generic: new result fields are stored too
+        if r.front is not None:  # the 3D sheet's J*(x3): a dict of numbers and lists
+            fields["front"] = dataclasses.asdict(r.front)
         given = {name: getattr(r.profiles, name) for name in _PROFILES}
         arrays = {k: None if v is None else np.ascontiguousarray(v, dtype="<f8").ravel()
                   for k, v in given.items()}
@@ -123,6 +125,9 @@ def result_from_row(d: dict, blob, problem, disc) -> Result:
     kwargs["J_domains"] = np.asarray(d["J_domains"], dtype=float)
     kwargs["jintegral_radii"] = tuple(float(r) for r in d["jintegral_radii"])
     kwargs["timings"] = {k: float(v) for k, v in d["timings"].items()}
+    if kwargs.get("front") is not None:
+        kwargs["front"] = SheetFront(**{k: np.asarray(v, dtype=float) if isinstance(v, list) else v
+                                        for k, v in kwargs["front"].items()})
     profiles = None
     if blob is not None:
         data = np.frombuffer(blob, dtype="<f8")

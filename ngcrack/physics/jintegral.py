@@ -21,15 +21,52 @@ from .cohesive import cohesive_potential, opening, zone_solvent
 from .forms import identity, strain
 from .law import PoroelasticLaw
 
-__all__ = ["weight", "j_integrand", "j_domain", "j_domains", "zone_j_terms"]
+__all__ = ["weight", "front_weight", "front_weight_integral", "j_integrand", "j_domain", "j_domains",
+           "zone_j_terms"]
 
 
-def weight(radius: float):
-    """q = (1 - r^2/r1^2)^4 inside r < r1, 0 outside (C3 across r = r1), and grad q."""
+def weight(radius: float, *, dim: int = 2, along=None):
+    """q = (1 - r^2/r1^2)^4 inside r < r1 (r in the x1-x2 plane), 0 outside (C3 across r = r1),
+    and grad q as a ``dim``-vector.
+
+    On a 3D mesh (``dim`` = 3) the weight is q(x1, x2) b(x3) with ``along`` = (b, db/dx3) of
+    :func:`front_weight` (``None``: b = 1, the thickness mean): the domain integral then gives
+    int J*(x3) b(x3) dx3 along the front, the q,3 = q b' term included.
+    """
     s = 1 - (ngs.x ** 2 + ngs.y ** 2) / radius ** 2
     q = ngs.IfPos(s, s ** 4, 0)
     dq = ngs.IfPos(s, -8 * s ** 3 / radius ** 2, 0)
-    return q, ngs.CF((dq * ngs.x, dq * ngs.y))
+    if dim == 2:
+        return q, ngs.CF((dq * ngs.x, dq * ngs.y))
+    b, db = along if along is not None else (1.0, 0.0)
+    return q * b, ngs.CF((dq * ngs.x * b, dq * ngs.y * b, q * db))
+
+
+def front_weight(levels, k: int):
+    """The hat b_k(x3) of the mesh's x3 ``levels`` z_0 < ... < z_n (1 at z_k, linear to 0 at
+    z_(k-1) and z_(k+1), 0 beyond) and db/dx3: the weight along the crack front of a local
+    J*(z_k) of a 3D model (:func:`weight`).  Its kinks lie on the element faces of an extruded
+    mesh with these levels, so the weight is smooth inside every element (a kink inside an
+    element costs accuracy, as for q)."""
+    z = ngs.z
+    b: ngs.CoefficientFunction = ngs.CF(0.0)
+    db: ngs.CoefficientFunction = ngs.CF(0.0)
+    if k > 0:
+        lo, at = levels[k - 1], levels[k]
+        inside = ngs.IfPos(z - lo, ngs.IfPos(at - z, 1.0, 0.0), 0.0)
+        b, db = b + inside * (z - lo) / (at - lo), db + inside / (at - lo)
+    if k < len(levels) - 1:
+        at, hi = levels[k], levels[k + 1]
+        inside = ngs.IfPos(z - at, ngs.IfPos(hi - z, 1.0, 0.0), 0.0)
+        b, db = b + inside * (hi - z) / (hi - at), db - inside / (hi - at)
+    return b, db
+
+
+def front_weight_integral(levels, k: int) -> float:
+    """int b_k dx3 of :func:`front_weight` over the levels: half the two layers at z_k."""
+    lo = levels[max(k - 1, 0)]
+    hi = levels[min(k + 1, len(levels) - 1)]
+    return 0.5 * float(hi - lo)
 
 
 def j_integrand(law: PoroelasticLaw, u, mu, q, gq):
@@ -43,10 +80,13 @@ def j_integrand(law: PoroelasticLaw, u, mu, q, gq):
     return ngs.InnerProduct(flux, gq) - phi * gq[0] + q * c * ngs.grad(mu)[0]
 
 
-def j_domain(law: PoroelasticLaw, mesh, u, mu, radius: float, *, order: int):
-    """J* / G over the full crack (twice the half-model integral) with q of radius ``radius``."""
-    q, gq = weight(radius)
-    value = ngs.Integrate(j_integrand(law, u, mu, q, gq), mesh, order=order)
+def j_domain(law: PoroelasticLaw, mesh, u, mu, radius: float, *, order: int, along=None):
+    """J* / G over the full crack (twice the half-model integral) with q of radius ``radius``
+    (on a 3D mesh: int J*(x3) b(x3) dx3 over the mesh's thickness, ``along`` = b of
+    :func:`weight`)."""
+    q, gq = weight(radius, dim=len(u), along=along)
+    # compiled: 100x faster than the interpreted tree on a 3D mesh (measured, order 8)
+    value = ngs.Integrate(j_integrand(law, u, mu, q, gq).Compile(), mesh, order=order)
     return 2.0 * value
 
 

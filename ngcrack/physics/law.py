@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from ..problems import CONDITIONS, check_choice, check_range
 
-__all__ = ["PoroelasticLaw", "e_tilde", "undrained_e_tilde", "energy_release_rate", "j_elastic",
+__all__ = ["PoroelasticLaw", "SolidLaw", "e_tilde", "undrained_e_tilde", "energy_release_rate", "j_elastic",
            "undrained_j_elastic", "k_elastic"]
 
 UNDRAINED_POISSON_RATIO = 0.5
@@ -167,3 +167,71 @@ class PoroelasticLaw:
         else:
             vol = nu / (1 - 2 * nu) * e ** 2
         return inner + vol - mu * e
+
+
+@dataclass(frozen=True, kw_only=True)
+class SolidLaw:
+    """The 3D law of a linear poroelastic gel (Section 2 before the plane reductions), G = Omega = 1.
+
+    sigma_ij = 2 [eps_ij + nu/(1-2nu) eps_kk delta_ij] - mu delta_ij, Omega (c - c0) = eps_kk,
+    j = -M0 grad mu.  sigma33 = 0 reduces it to the plane-stress law (2.8)-(2.10), eps33 = 0 to
+    plane strain (tests/test_sheet.py checks both).  The mobility is the plane-stress one,
+    M0 = 1 - 2nu (2.14), so that D*_s = 1: a sheet at Pe compares with the plane-stress strip at
+    the same Pe; its own 3D diffusivity is then 2(1-nu) (the plane-strain strip at the matched
+    Pe/(2(1-nu))).  Same interface as :class:`PoroelasticLaw` (what the forms and J* use), with
+    :attr:`dim` = 3.
+    """
+
+    poisson_ratio: float
+
+    def __post_init__(self):
+        check_range("poisson_ratio", self.poisson_ratio, low=0, high=0.5, high_open=True)
+
+    condition = "3d"
+    plane_stress = False
+    dim = 3
+
+    @property
+    def mobility(self) -> float:
+        """M0 G Omega^2 / D*_s = 1 - 2nu: the plane-stress normalisation (2.14)."""
+        return 1 - 2 * self.poisson_ratio
+
+    @property
+    def e_tilde(self) -> float:
+        """E~ / G of the plane-stress far field, 2(1+nu) (4.9): the sheet's J_e and K_e are the
+        plane-stress strip's."""
+        return e_tilde(self.poisson_ratio, "stress")
+
+    def stress_intensity(self, J: float) -> float:
+        """K_I = sqrt(J* E~) (4.9) with the plane-stress E~ (as the strip's K_I/K_e)."""
+        return math.sqrt(max(J, 0.0) * self.e_tilde)
+
+    def trace(self, eps):
+        """eps_kk."""
+        return eps[0, 0] + eps[1, 1] + eps[2, 2]
+
+    def volumetric_of_trace(self, tr, mu):
+        """Omega (c - c0) = eps_kk (molecular incompressibility); linear, as the plane law's."""
+        return tr + 0 * mu
+
+    def volumetric(self, eps, mu):
+        """Omega (c - c0) = eps_kk."""
+        return self.volumetric_of_trace(self.trace(eps), mu)
+
+    def stress_coefficients(self):
+        """(lam, beta) with sigma_ij = 2 eps_ij + lam eps_kk delta_ij - beta mu delta_ij."""
+        nu = self.poisson_ratio
+        return 2 * nu / (1 - 2 * nu), 1.0
+
+    def stress(self, eps, mu, identity):
+        """sigma_ij / G."""
+        lam, beta = self.stress_coefficients()
+        return 2 * eps + (lam * self.trace(eps) - beta * mu) * identity
+
+    def free_energy(self, eps, mu):
+        """phi / G = eps_ij eps_ij + nu/(1-2nu) eps_kk^2 - mu eps_kk (the 3D form of (3.7)):
+        d phi / d eps_ij = sigma_ij, d phi / d mu = -Omega (c - c0)."""
+        nu = self.poisson_ratio
+        tr = self.trace(eps)
+        inner = sum(eps[i, j] * eps[j, i] for i in range(3) for j in range(3))
+        return inner + nu / (1 - 2 * nu) * tr ** 2 - mu * tr

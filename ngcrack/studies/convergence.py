@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..discretization import Discretization, TipDiscretization
+from ..discretization import Discretization, SheetDiscretization, TipDiscretization
 from ..problems import StripProblem, TipProblem
 
 __all__ = ["ConvergenceTable", "convergence", "estimate_error", "richer_discretization",
@@ -57,6 +57,8 @@ def _field(problem, study: str) -> str:
 def _base_discretization(problem, discretization):
     if discretization is not None:
         return discretization
+    if problem.model == "sheet":
+        return SheetDiscretization()
     return TipDiscretization() if problem.model == "tip" else Discretization()
 
 
@@ -343,6 +345,8 @@ def richer_discretization(problem, discretization=None):
     change = {"order": min(disc.order + 1, MAX_ORDER)}
     if problem.model == "tip":
         change["tip_levels"] = min(40, disc.tip_levels + ESTIMATE_EXTRA_LEVELS)
+    elif problem.model == "sheet":  # in-plane tip levels and x3 layers move J* by <= 1e-5 (measured)
+        pass
     else:
         levels = disc.resolved_tip_levels(problem.smallest_length)
         change["tip_levels"] = min(40, levels + ESTIMATE_EXTRA_LEVELS)

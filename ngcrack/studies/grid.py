@@ -49,6 +49,7 @@ PARAMETERS = (
     SweepParameter("strain", "--strain", "applied_strain", "applied strain eps_inf = Delta/h in [1e-12, 1]"),
     SweepParameter("nu", "--nu", "poisson_ratio", "drained Poisson ratio in [0, 0.5)"),
     SweepParameter("lc", "--lc", "cohesive_length", "cohesive length l_c/h in [1e-10, 10] (default: no zone)"),
+    SweepParameter("thickness", "--thickness", "thickness", "sheet thickness t/h in [1e-3, 10] (--model sheet)"),
     SweepParameter("lc_over_lss", "--lc-over-lss", "cohesive_length",
                    "cohesive length in units of l_ss, l_c/l_ss = l_c Pe / h", per_lss=True),
 )

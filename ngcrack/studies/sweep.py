@@ -371,7 +371,7 @@ def load_sweep(path, *, results: bool = False) -> list[dict]:
 
 
 TABLE_AXES = ("model", "faces", "condition", "zone", "order", "radius", "stress_intensity", "nu",
-              "strain", "Pe", "lc", "lc_over_lss")
+              "strain", "thickness", "Pe", "lc", "lc_over_lss")
 """The columns :func:`sweep_table` sorts its rows by, the first varying slowest: the
 choices (``faces`` and ``condition`` in the order of :data:`CHOICES`, others
 alphabetically; missing values first), the order, then the numbers ascending, with Pe

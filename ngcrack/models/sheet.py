@@ -1,0 +1,193 @@
+"""The pure-shear strip as a 3D sheet of thickness t: when is plane stress right?
+
+The strip of :mod:`ngcrack.models.strip`, extruded through its thickness and solved with the 3D
+law (:class:`ngcrack.physics.law.SolidLaw`) on the same assembly
+(:func:`ngcrack.fem.assembly.solve_coupled`), on the quarter -a <= x1 <= a, 0 <= x2 <= h,
+0 <= x3 <= t/2 (mode-I symmetry x2 = 0, mid-plane x3 = 0):
+
+- top x2 = h: u1 = 0, u2 = h eps_inf, zero t3 and flux (the grip of the strip);
+- mid-plane x3 = 0: u3 = 0, zero flux (symmetry);
+- sheet face x3 = t/2: traction free and sealed (zero flux, the 2D model's assumption);
+- crack face: traction free, mu = 0 (immersed) or zero flux; ligament: u2 = 0, no shear,
+  zero flux;
+- ends x1 = -a, +a: u1 = 0, t2 = t3 = 0, mu(-a) = 0, mu(+a) = -2 G Omega eps_inf: with free
+  faces the undrained far field is the plane-stress one for every t, so J_e = 4 G eps_inf^2 h.
+
+The mesh is the strip's 2D mesh (geometric tip grading) extruded into prisms over x3 layers
+graded toward the free face (:func:`ngcrack.fem.mesh.extrude_mesh`), where the front meets the
+free surface.  J* is the domain integral (3.6) with q(x1, x2): over the quarter, doubled (x2
+symmetry) and divided by t/2 it is the thickness mean; with q(x1, x2) b(x3)
+(:func:`ngcrack.physics.jintegral.front_weight`) it is a local value J*(s), the mean of J*(x3)
+weighted by the hat b on the two mesh layers at s (s on a layer level).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+
+import ngsolve as ngs
+import numpy as np
+
+from ..checks import result_flags
+from ..discretization import SheetDiscretization
+from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled, spaces
+from ..fem.mesh import extrude_mesh, layer_levels
+from ..fem.sampling import derived_fields
+from ..physics.jintegral import front_weight, front_weight_integral, j_domain, j_domains
+from ..physics.law import SolidLaw, j_elastic, k_elastic
+from ..problems import SheetProblem
+from ..result import Profiles, Result, SheetFront
+from . import strip
+
+__all__ = ["solve_sheet", "sheet_levels", "build_mesh", "coupled_problem", "memory_estimate",
+           "front_profile", "BYTES_PER_DOF"]
+
+BYTES_PER_DOF = 48e3
+"""Peak memory of a sheet solve per dof (measured: see :func:`memory_estimate`)."""
+
+
+def sheet_levels(problem: SheetProblem, disc: SheetDiscretization) -> np.ndarray:
+    """x3 levels of the layers over the half-thickness t/2: the thinnest,
+    ``surface_layer`` min(l_ss, t/2), at the free face, growing by 1/``layer_ratio``
+    toward the mid-plane."""
+    half = 0.5 * problem.thickness
+    return layer_levels(half, thinnest=disc.surface_layer * min(problem.diffusion_length, half),
+                        ratio=disc.layer_ratio, max_layers=disc.max_layers)
+
+
+def build_mesh(problem: SheetProblem, disc: SheetDiscretization):
+    """The extruded mesh: the strip's 2D mesh of ``disc.plane()`` over :func:`sheet_levels`,
+    boundaries ``mid`` (x3 = 0) and ``face`` (x3 = t/2) besides the strip's."""
+    plane = strip.build_mesh(problem, disc.plane())
+    return extrude_mesh(plane, sheet_levels(problem, disc), bottom="mid", top="face")
+
+
+def coupled_problem(problem: SheetProblem, disc: SheetDiscretization) -> CoupledProblem:
+    """What the assembly needs: the 3D law, the orders and the Dirichlet boundaries."""
+    return CoupledProblem(
+        law=SolidLaw(poisson_ratio=problem.poisson_ratio), crack_speed=problem.peclet,
+        displacement_order=disc.order + disc.displacement_offset, potential_order=disc.order,
+        displacement_dirichlet=("left|top|right", "top|ligament", "mid"),
+        potential_dirichlet="left|right|crack" if problem.immersed else "left|right",
+        supg=disc.supg)
+
+
+def _available_gib() -> float:
+    """The machine's available memory (MemAvailable of /proc/meminfo; inf where unknown)."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) / 2 ** 20
+    except OSError:
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE") / 2 ** 30
+    except (ValueError, OSError, AttributeError):
+        return math.inf
+
+
+def memory_estimate(ndof: int) -> float:
+    """Estimated peak memory of a sheet solve in GiB, from its ndof (before condensation):
+    ``BYTES_PER_DOF`` per dof, measured with umfpack on this kind of mesh (the condensed matrix
+    has ~300 nonzeros a row at order 3/2 and its factor dominates)."""
+    return ndof * BYTES_PER_DOF / 2 ** 30
+
+
+def _check_memory(ndof: int, disc: SheetDiscretization) -> float:
+    need = memory_estimate(ndof)
+    limit = min(disc.memory_limit_gib, _available_gib())
+    if need > limit:
+        raise MemoryError(
+            f"the sheet solve would need about {need:.1f} GiB ({ndof} dofs at order "
+            f"{disc.order + disc.displacement_offset}/{disc.order}) against the limit {limit:.1f} GiB "
+            f"(memory_limit_gib = {disc.memory_limit_gib:g}, available {_available_gib():.1f} GiB): "
+            "lower the order or Pe, thicken the sheet's thinnest layer (surface_layer) or raise the limit")
+    return need
+
+
+def front_profile(law, mesh, u, mu, radii, levels, *, order: int):
+    """The local J*/G at each x3 level z_k of the mesh: the domain integral with q(x1, x2) b_k(x3)
+    (:func:`~ngcrack.physics.jintegral.front_weight`, the hat on the two layers at z_k), averaged
+    over the J* radii and divided by int b_k dx3."""
+    values = []
+    with ngs.TaskManager():
+        for k in range(len(levels)):
+            along = front_weight(levels, k)
+            total = np.mean([j_domain(law, mesh, u, mu, r, order=order, along=along) for r in radii])
+            values.append(total / front_weight_integral(levels, k))
+    return np.array(values)
+
+
+def sample_profiles(mesh, law, u, mu, eps, *, length: float, length_left: float, nearest: float = 1e-6,
+                    x3: float = 0.0) -> Profiles:
+    """Opening, sigma22 and mu along x2 = 0 in the plane x3 = ``x3`` (the mid-plane by default),
+    400 log-spaced points on each side of the front, as the strip's profiles."""
+    r = np.geomspace(nearest, length * (1 - 1e-9), 400)
+    rl = np.geomspace(min(nearest, 1e-3 * length_left), length_left * (1 - 1e-9), 400)
+    x1 = np.concatenate([-rl[::-1], r])
+    y = np.zeros_like(x1)
+    z = np.full_like(x1, x3)
+    pts = mesh(x1, y, z)
+    for nudge in (1e-12, 1e-9, 1e-6):  # the search misses points on the boundary x2 = 0
+        missing = pts["nr"] < 0
+        if not missing.any():
+            break
+        y[missing] = nudge * np.maximum(np.abs(x1[missing]), 1e-300)
+        pts = mesh(x1, y, z)
+    kept = pts["nr"] >= 0
+    x1 = x1[kept]
+    pts = mesh(x1, y[kept], z[kept])
+    fields = derived_fields(law, u, mu)
+    delta = 2.0 * fields["u2"](pts).ravel()
+    return Profiles(x1=x1, opening=delta / eps, sigma22=fields["sigma22"](pts).ravel() / eps,
+                    mu=fields["mu"](pts).ravel() / eps)
+
+
+def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | None = None,
+                *, keep_solution: bool = True, snapshot: bool = True) -> Result:
+    """Solve the sheet; J*/J_e is the thickness mean, ``result.front`` holds the local J*(x3)
+    (see :func:`ngcrack.solve`).  Raises ``MemoryError`` (before solving) when the estimate
+    exceeds ``memory_limit_gib`` or the machine's available memory."""
+    disc = discretization or SheetDiscretization()
+    timings = {}
+    t_start = t0 = time.perf_counter()
+    mesh = build_mesh(problem, disc)
+    timings["mesh_s"] = time.perf_counter() - t0
+
+    coupled = coupled_problem(problem, disc)
+    law = coupled.law
+    ndof = spaces(mesh, coupled).ndof
+    memory = _check_memory(ndof, disc)
+    eps = problem.applied_strain
+    dirichlet = [DirichletDatum(field="u2", value=eps, boundaries="top"),
+                 DirichletDatum(field="mu", value=-2.0 * eps, boundaries="right")]
+    gfu, diagnostics, times = solve_coupled(mesh, coupled, dirichlet, inverse=disc.inverse)
+    timings.update(times)
+
+    t0 = time.perf_counter()
+    *u, mu = gfu.components
+    half = 0.5 * problem.thickness
+    J_e = j_elastic(eps)  # (3.4): the plane-stress far field for every t
+    order = 2 * coupled.displacement_order + 2
+    J, J_mean, spread = j_domains(law, mesh, tuple(u), mu, disc.jintegral_radii, order=order)
+    J, J_mean = J / (half * J_e), J_mean / (half * J_e)  # the thickness mean of J*(x3)
+    levels = sheet_levels(problem, disc)
+    local = front_profile(law, mesh, tuple(u), mu, disc.jintegral_radii, levels, order=order) / J_e
+    left, right = strip.strip_ends(problem, disc.plane())
+    profiles = sample_profiles(mesh, law, u, mu, eps, length=right, length_left=left,
+                               nearest=min(1e-6, 1e-3 * problem.smallest_length))
+    timings["post_s"] = time.perf_counter() - t0
+    timings["wall_s"] = time.perf_counter() - t_start
+
+    flags = result_flags(J_domains=J, J_star=J_mean, J_domain_mean=J_mean, spread=spread, zone=None,
+                         problem=problem)
+    front = SheetFront(x3=levels / half, J_over_Je=local, layers=levels, memory_estimate_gib=memory)
+    diagnostics = {**diagnostics, "memory_estimate_gib": memory}
+    return Result(problem=problem, discretization=disc, J_over_Je=J_mean,
+                  KI_over_Ke=law.stress_intensity(J_mean) * 2.0 / k_elastic("stress"),  # (4.9), as the strip's
+                  J_domains=J, jintegral_radii=disc.jintegral_radii, J_spread=spread, ndof=ndof,
+                  timings=timings, profiles=profiles, fields=None, diagnostics=diagnostics, flags=flags,
+                  front=front, solution={"mesh": mesh, "gfu": gfu, "law": law} if keep_solution else None)
