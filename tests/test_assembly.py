@@ -7,16 +7,7 @@ import ngsolve as ngs
 import pytest
 
 from ngcrack.fem.assembly import CoupledProblem, DirichletDatum, solve_coupled, spaces
-from ngcrack.physics.law import PoroelasticLaw
-
-
-class _SolidLaw(PoroelasticLaw):
-    """The plane-stress law's coefficients on a 3x3 strain: enough to exercise the assembly in 3D
-    (the 3D law itself is the next issue's)."""
-
-    @property
-    def dim(self) -> int:
-        return 3
+from ngcrack.physics.law import PoroelasticLaw, SolidLaw
 
 
 def _problem(law, **kw):
@@ -31,7 +22,7 @@ def _problem(law, **kw):
 def test_uniform_strain_is_reproduced_in_2d_and_3d(dim):
     """u = (e x1, 0, ...), mu = 0 on the whole boundary: the exact solution is that uniform
     strain (div sigma = 0, lap mu = 0 at adot = 0), which any order reproduces."""
-    law = (PoroelasticLaw if dim == 2 else _SolidLaw)(poisson_ratio=0.3)
+    law = (PoroelasticLaw if dim == 2 else SolidLaw)(poisson_ratio=0.3)
     geometry = ngs.unit_square if dim == 2 else ngs.unit_cube
     mesh = ngs.Mesh(geometry.GenerateMesh(maxh=0.5))
     problem = _problem(law)

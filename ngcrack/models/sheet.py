@@ -102,7 +102,7 @@ def _check_memory(ndof: int, disc: SheetDiscretization) -> float:
     if need > limit:
         raise MemoryError(
             f"the sheet solve would need about {need:.1f} GiB ({ndof} dofs at order "
-            f"{disc.order + disc.displacement_offset}/{disc.order}) against the limit {limit:.1f} GiB "
+            f"{disc.order + disc.displacement_offset}/{disc.order}) against the limit {limit:.3g} GiB "
             f"(memory_limit_gib = {disc.memory_limit_gib:g}, available {_available_gib():.1f} GiB): "
             "lower the order or Pe, thicken the sheet's thinnest layer (surface_layer) or raise the limit")
     return need
