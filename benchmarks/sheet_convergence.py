@@ -19,14 +19,15 @@ from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
 from sheet_runs import run_all
 
 RESULTS = Path(__file__).parent / "results"
-CASES = [  # (t/h, Pe, faces): thin and slow, thin, t/l_ss = 2, 20
-    (0.02, 1.0, "immersed"), (0.02, 10.0, "immersed"), (0.2, 10.0, "not-immersed"), (1.0, 20.0, "immersed"),
+CASES = [  # (t/h, Pe, faces): t/l_ss = 0.02 (thin, slow), 2 (impermeable faces), 20
+    (0.02, 1.0, "immersed"), (0.2, 10.0, "not-immersed"), (1.0, 20.0, "immersed"),
 ]
 VARIANTS = {
     "order 2/3": {"order": 2},
     "order 3/4": {"order": 3},
-    "order 3/5": {"order": 3, "displacement_offset": 2},
     "order 4/5": {"order": 4},
+    "order 3/5": {"order": 3, "displacement_offset": 2},
+    "order 3/4, coarser layers": {"order": 3, "surface_layer": 0.25, "layer_ratio": 0.3},
     "order 3/4, finer layers": {"order": 3, "surface_layer": 0.0625, "layer_ratio": 0.5},
     "order 3/4, 6 more tip levels": {"order": 3, "tip_levels": None},
 }

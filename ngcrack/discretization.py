@@ -177,7 +177,10 @@ class SheetDiscretization:
     Parameters
     ----------
     order
-        Order of mu (H1); the displacement has ``order + displacement_offset``.
+        Order of mu (H1); the displacement has ``order + displacement_offset``.  3 (measured,
+        benchmarks/results/sheet_convergence.csv: at t/h = 0.02, Pe = 1 orders 2/3 and 3/4 differ
+        by 9e-5, 3/4 and 4/5 by less; at t/h = 0.02, Pe = 100 order 2/3 is 1.9e-3 off 3/4; in 2D
+        the same in-plane mesh at order 3/4 is within 5e-4 of converged for Pe <= 1e3).
     displacement_offset
         1 or 2.
     surface_layer
@@ -195,7 +198,7 @@ class SheetDiscretization:
         this, or the machine's available memory, is refused before it starts.
     """
 
-    order: int = 2
+    order: int = 3
     displacement_offset: int = 1
     surface_layer: float = 0.125
     layer_ratio: float = 0.4

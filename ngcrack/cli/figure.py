@@ -9,10 +9,15 @@ import os
 import time
 
 from ..io.sweepstore import StoreLockedError, read_records
-from ..plotting.figures import DESCRIPTIONS, FIGURES, make_all
+from ..plotting.figures import DESCRIPTIONS, EXTRA_FIGURES, FIGURES, make_all
 from .common import InputError, logger, number, stdout_to_stderr
 
 __all__ = ["add_parser", "run"]
+
+
+def _figure_name(text: str):
+    """A figure number (an integer) or the name of a figure beyond the paper."""
+    return text if text in EXTRA_FIGURES else number(int)(text)
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -27,8 +32,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
         # a valid reStructuredText block for the generated CLI reference
         epilog="figures:\n\n" + "\n".join(f"  {str(n) + ':':<4}{text}" for n, text in DESCRIPTIONS.items()),
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    fg.add_argument("number", nargs="?", type=number(int), default=None, metavar="N",
-                    help="figure number, 3..17 (listed below)")
+    fg.add_argument("number", nargs="?", type=_figure_name, default=None, metavar="N",
+                    help="figure number, 3..17, or a figure beyond the paper: "
+                         f"{', '.join(EXTRA_FIGURES)} (listed below)")
     fg.add_argument("--all", action="store_true", help="every figure, 3..17")
     fg.add_argument("--store", metavar="FILE.h5", default=None,
                     help="the sweep store (default: OUTDIR/figures.h5, or figures-quick.h5 with --quick)")
@@ -46,8 +52,9 @@ def run(args) -> int:
     """``ngcrack figure``: draw the figures asked for; the exit status."""
     if args.all == (args.number is not None):
         raise InputError("give a figure number N or --all (not both)")
-    if args.number is not None and args.number not in FIGURES:
-        raise InputError(f"figure {args.number} is not one of {min(FIGURES)}..{max(FIGURES)}")
+    if args.number is not None and args.number not in FIGURES and args.number not in EXTRA_FIGURES:
+        raise InputError(f"figure {args.number} is not one of {min(FIGURES)}..{max(FIGURES)} or "
+                         f"{', '.join(EXTRA_FIGURES)}")
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers = {args.workers} must be at least 1")
     store = args.store or os.path.join(args.outdir, "figures-quick.h5" if args.quick else "figures.h5")

@@ -42,10 +42,15 @@ from ..result import Profiles, Result, SheetFront
 from . import strip
 
 __all__ = ["solve_sheet", "sheet_levels", "build_mesh", "coupled_problem", "memory_estimate",
-           "front_profile", "BYTES_PER_DOF"]
+           "front_profile", "MEMORY_EXPONENT"]
 
-BYTES_PER_DOF = 48e3
-"""Peak memory of a sheet solve per dof (measured: see :func:`memory_estimate`)."""
+MEMORY_AT_45K_DOFS_GIB = 1.0
+MEMORY_EXPONENT = 1.35
+MEMORY_SAFETY = 1.15
+"""Peak memory of a sheet solve, measured (benchmarks/results/sheet_convergence.csv, umfpack,
+peak resident set of the process): 1.0 GiB at 45k dofs (order 2/3), 3.1 GiB at 106k (3/4),
+6.8 GiB at 189k (3/5): about ndof^1.35 (the factor's fill grows faster than ndof); the estimate
+is that power law times a safety factor."""
 
 
 def sheet_levels(problem: SheetProblem, disc: SheetDiscretization) -> np.ndarray:
@@ -90,10 +95,10 @@ def _available_gib() -> float:
 
 
 def memory_estimate(ndof: int) -> float:
-    """Estimated peak memory of a sheet solve in GiB, from its ndof (before condensation):
-    ``BYTES_PER_DOF`` per dof, measured with umfpack on this kind of mesh (the condensed matrix
-    has ~300 nonzeros a row at order 3/2 and its factor dominates)."""
-    return ndof * BYTES_PER_DOF / 2 ** 30
+    """Estimated peak memory of a sheet solve in GiB from its ndof (before condensation): the
+    measured power law :data:`MEMORY_EXPONENT` times :data:`MEMORY_SAFETY` (the factor of the
+    condensed matrix dominates; it has ~300 nonzeros a row at order 3/2)."""
+    return MEMORY_SAFETY * MEMORY_AT_45K_DOFS_GIB * (ndof / 45e3) ** MEMORY_EXPONENT
 
 
 def _check_memory(ndof: int, disc: SheetDiscretization) -> float:

@@ -50,6 +50,9 @@ Warp By Vector and Glyph filters take it as a vector; all normalised by eps_inf,
 K_e for the crack-tip model; ``J_density`` is the integrand of the J* domain integral (3.6)
 with the weight of the smallest J* domain, normalised by J_e)."""
 
+VTK_FIELDS_3D = ("sigma33", "sigma13", "sigma23")
+"""The point fields :func:`export_vtk` adds for the 3D sheet (u is then (u1, u2, u3))."""
+
 _NUDGE = 1e-9
 SINGULAR = ("c", "sigma11", "sigma22", "sigma12")
 """Fields singular like r^(-1/2) at the tip, (4.1), (4.6)."""
@@ -267,7 +270,8 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     3-component arrays as vectors), ``mu``, ``c``,
     ``sigma11``, ``sigma22``, ``sigma12`` (normalised as :data:`ngcrack.result.FIELD_NORMALISATION`,
     i.e. by eps_inf; by K_e for the crack-tip model) and ``J_density``, the integrand of
-    the domain J* (3.6) with the weight q of the smallest J* domain, divided by J_e.
+    the domain J* (3.6) with the weight q of the smallest J* domain, divided by J_e.  The 3D
+    sheet's file has u = (u1, u2, u3) and :data:`VTK_FIELDS_3D` (sigma33, sigma13, sigma23) too.
     NGSolve's ``VTKOutput`` stores vertex values only, so each element is subdivided
     ``subdivision`` times (default: 2 for order >= 3, else 1) to show the high-order
     solution.  A ``.vtu`` suffix of ``path`` is optional; returns the path written.
@@ -284,14 +288,19 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     stem = path.with_suffix("") if path.suffix == ".vtu" else path
     if subdivision is None:
         subdivision = 2 if result.discretization.order >= 3 else 1
-    u1, u2, mu = sol["gfu"].components
-    coefs = [ngs.CF((cfs["u1"], cfs["u2"], 0.0)) / scale] + [cfs[k] / scale for k in VTK_FIELDS[1:-1]]
-    q, gq = weight(min(result.jintegral_radii))
+    *u, mu = sol["gfu"].components
+    dim = len(u)
+    displacement = (cfs["u1"], cfs["u2"], cfs["u3"] if dim == 3 else 0.0)
+    fields = {"u": ngs.CF(displacement) / scale} | {k: cfs[k] / scale for k in VTK_FIELDS[1:-1]}
+    if dim == 3:  # the 3D sheet: the out-of-plane stresses too
+        fields |= {k: cfs[k] / scale for k in VTK_FIELDS_3D}
+    q, gq = weight(min(result.jintegral_radii), dim=dim)
     problem = result.problem
-    J_e = j_elastic(scale) if problem.model == "strip" else undrained_j_elastic(scale, problem.condition)
-    coefs.append(2.0 * j_integrand(sol["law"], (u1, u2), mu, q, gq) / J_e)
+    J_e = undrained_j_elastic(scale, problem.condition) if problem.model == "tip" else j_elastic(scale)
+    fields["J_density"] = 2.0 * j_integrand(sol["law"], tuple(u), mu, q, gq) / J_e
+    names, coefs = list(fields), list(fields.values())
     stem.parent.mkdir(parents=True, exist_ok=True)
-    vtk = ngs.VTKOutput(ma=sol["mesh"], coefs=coefs, names=list(VTK_FIELDS), filename=str(stem),
+    vtk = ngs.VTKOutput(ma=sol["mesh"], coefs=coefs, names=names, filename=str(stem),
                         subdivision=int(subdivision))
     vtk.Do()
     written = stem.with_name(stem.name + ".vtu")

@@ -51,7 +51,7 @@ from ..studies import figures as figure_data
 from ..studies.figures import EPS, FACES, GAMMA_SS, K_E, LC, NU, FigureContext, innermost_element
 from .legends import legend_overlaps, place_legends
 
-__all__ = ["FIGURES", "DESCRIPTIONS", "FigureContext", "Series", "make_figure", "make_all",
+__all__ = ["FIGURES", "EXTRA_FIGURES", "DESCRIPTIONS", "figure_sheet", "FigureContext", "Series", "make_figure", "make_all",
            "innermost_element", "place_legends", "legend_overlaps"] + \
           [f"figure_{n}" for n in range(3, 18)]
 
@@ -72,6 +72,8 @@ DESCRIPTIONS = {
     15: "J*_tip vs eps_inf and the J_e needed for Gamma_ss = 1e-4 G h vs Pe (Fig. 15)",
     16: "the zone at Gamma_ss = 1e-4 G h: opening, traction, mu, traction-separation (Fig. 16)",
     17: "crack-tip model K_I/K_e vs nu, plane stress and strain, fast limit (Fig. 17)",
+    "sheet": "beyond the paper: the 3D sheet's J*/J_e vs Pe for t/h = 0.01 ... 1 beside the plane-stress "
+             "and plane-strain strips, and the way to plane strain vs t/l_ss (not in --all: hours)",
 }
 """Figure number -> one line saying what it shows (``ngcrack figure --help``)."""
 
@@ -496,8 +498,59 @@ def figure_17(ctx):
     return fig
 
 
+def figure_sheet(ctx):
+    """Beyond the paper: does plane stress hold?  (a, b) J*/J_e of the 3D sheet (thickness mean:
+    solid; mid-plane: dotted) vs Pe for each t/h, beside the plane-stress strip at the same Pe and
+    the plane-strain strip at the matched Pe/(2(1-nu)), immersed and not-immersed faces; (c, d)
+    the fraction f of the way from plane stress to plane strain vs t/l_ss = Pe t/h."""
+    import matplotlib as mpl
+
+    rows = figure_data.sheet_rows(ctx)
+    fig, ax = _figure(2, 2, size=(10.0, 7.4))
+    thicknesses = sorted({r["thickness"] for r in rows})
+    colours = mpl.colormaps["viridis"](np.linspace(0.0, 0.85, max(len(thicknesses), 2)))
+    for i, faces in enumerate(FACES):
+        mine = [r for r in rows if r["faces"] == faces]
+        if not mine:
+            continue
+        pes = sorted({r["Pe"] for r in mine})
+        strips = {r["Pe"]: r for r in mine}
+        _draw(ctx, ax[i], pes, [strips[p]["J_plane_stress"] for p in pes], "k-", label="plane-stress strip")
+        _draw(ctx, ax[i], pes, [strips[p]["J_plane_strain"] for p in pes], "k--",
+              label=r"plane-strain strip at Pe$/(2(1-\nu))$")
+        for colour, t in zip(colours, thicknesses):
+            sel = sorted((r for r in mine if r["thickness"] == t), key=lambda r: r["Pe"])
+            if not sel:
+                continue
+            x = [r["Pe"] for r in sel]
+            flagged = [r["flagged"] for r in sel]
+            _draw(ctx, ax[i], x, [r["J_over_Je"] for r in sel], "o-", color=colour, ms=4, label=f"$t/h = {t:g}$",
+                  flagged=flagged)
+            _draw(ctx, ax[i], x, [r["J_mid_over_Je"] for r in sel], "o:", color=colour, ms=2, flagged=flagged)
+            _draw(ctx, ax[2 + i], [r["t_over_lss"] for r in sel], [r["f_mean"] for r in sel], "o-", color=colour,
+                  ms=4, label=f"$t/h = {t:g}$", flagged=flagged)
+            _draw(ctx, ax[2 + i], [r["t_over_lss"] for r in sel], [r["f_mid"] for r in sel], "o:", color=colour,
+                  ms=2, flagged=flagged)
+        _finish(ax[i], xlabel="Pe", ylabel="$J^*/J_e$")
+        ax[i].set_title(f"({'ab'[i]}) {faces} faces, {NU_TEXT}; solid: thickness mean, dotted: mid-plane",
+                        fontsize=8)
+        ax[2 + i].axhline(0.0, color="k", lw=0.8)
+        ax[2 + i].axhline(1.0, color="k", lw=0.8, ls="--")
+        _finish(ax[2 + i], xlabel="$t/l_{ss} = $ Pe $t/h$",
+                ylabel=r"$f = (J^* - J^*_\sigma)/(J^*_\varepsilon - J^*_\sigma)$")
+        ax[2 + i].set_title(f"({'cd'[i]}) {faces}: 0 plane stress, 1 plane strain (interior)", fontsize=8)
+    from matplotlib.ticker import NullFormatter
+
+    for a in ax:  # a panel spanning less than a decade labels its minor ticks: they overlap
+        a.xaxis.set_minor_formatter(NullFormatter())
+    fig.suptitle("The 3D sheet: when is plane stress right? (beyond the paper)", fontsize=10)
+    return fig
+
+
 FIGURES = {n: globals()[f"figure_{n}"] for n in range(3, 18)}
 """Figure number -> function of a :class:`FigureContext` returning a matplotlib Figure."""
+EXTRA_FIGURES = {"sheet": figure_sheet}
+"""Figures beyond the paper, by name (``ngcrack figure sheet``); not in ``--all``."""
 
 
 def _jsonable(values):
@@ -534,21 +587,24 @@ def make_figure(number: int, *, store, outdir=".", workers: int | None = None, q
     stay in ``ctx.series`` until the next figure.  ``progress``: a progress bar over the
     figure's solves on stderr (``None``: when stderr is a terminal; ignored with ``ctx``).
     """
-    if number not in FIGURES:
-        raise ValueError(f"figure {number!r} is not one of {min(FIGURES)}..{max(FIGURES)}")
+    draw = FIGURES.get(number) if isinstance(number, int) else EXTRA_FIGURES.get(number)
+    if draw is None:
+        raise ValueError(f"figure {number!r} is not one of {min(FIGURES)}..{max(FIGURES)} or "
+                         f"{', '.join(map(repr, EXTRA_FIGURES))}")
     own = ctx is None
     ctx = ctx or FigureContext(store=store, workers=workers, quick=quick, progress=progress)
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     try:
         ctx.begin(number)
-        fig = FIGURES[number](ctx)
+        fig = draw(ctx)
         ctx.end()
         _limits_without_data(fig, ctx.series)
         fig.tight_layout()
         place_legends(fig)
         overlaps = legend_overlaps(fig)
-        paths = [outdir / f"fig{number:02d}.{ext}" for ext in ("png", "pdf")]
+        stem = f"fig{number:02d}" if isinstance(number, int) else f"fig_{number}"
+        paths = [outdir / f"{stem}.{ext}" for ext in ("png", "pdf")]
         for path in paths:
             fig.savefig(path, dpi=130)
         title = fig.get_suptitle() or "; ".join(a.get_title() for a in fig.axes if a.get_title())
@@ -556,7 +612,7 @@ def make_figure(number: int, *, store, outdir=".", workers: int | None = None, q
                 "failed": ctx.failed, "legend_overlaps": overlaps,
                 "series": [{**asdict(s), "x": _jsonable(s.x), "y": _jsonable(s.y),
                             "yerr": _jsonable(s.yerr)} for s in ctx.series]}
-        (outdir / f"fig{number:02d}.json").write_text(json.dumps(data, indent=1) + "\n")
+        (outdir / f"{stem}.json").write_text(json.dumps(data, indent=1) + "\n")
     finally:
         ctx.end()
         if own:

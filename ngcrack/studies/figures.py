@@ -33,10 +33,10 @@ from typing import Any
 
 import numpy as np
 
-from ..discretization import Discretization, TipDiscretization
+from ..discretization import Discretization, SheetDiscretization, TipDiscretization
 from ..io.results import load_result, save_result
 from ..io.sweepstore import point_key, read_records
-from ..problems import StripProblem, TipProblem
+from ..problems import SheetProblem, StripProblem, TipProblem
 from .executors import InlineExecutor, process_pool
 from .grid import log_range
 from .sweep import load_sweep, sweep
@@ -44,7 +44,8 @@ from .sweep import load_sweep, sweep
 __all__ = ["NU", "EPS", "LC", "KE_TIP", "GAMMA_SS", "K_E", "UNRESOLVED_RESIDUAL", "FACES", "FigureContext",
            "point_rows", "column", "flagged_rows", "flags_values", "g_column", "innermost_element", "ahead",
            "live_results", "tip_point", "tip_column", "strip_problems", "tip_model_problems", "zone_problem",
-           "zone_rows", "profile_rows", "lc_grid", "lc_rows", "toughness_strains", "e_ss_flagged"]
+           "zone_rows", "profile_rows", "lc_grid", "lc_rows", "toughness_strains", "e_ss_flagged",
+           "SHEET_THICKNESS", "SHEET_PECLET", "SHEET_THICKNESS_NOT_IMMERSED", "sheet_points", "sheet_rows"]
 
 NU = 0.2414
 """The paper's drained Poisson ratio (all figures)."""
@@ -126,6 +127,9 @@ class FigureContext:
     def tip_disc(self) -> TipDiscretization:
         return TipDiscretization(order=2, radius=50.0) if self.quick else TipDiscretization()
 
+    def sheet_disc(self) -> SheetDiscretization:
+        return SheetDiscretization(order=1) if self.quick else SheetDiscretization()
+
     def executor(self):
         if self.workers is None or self.workers <= 1:
             return None
@@ -185,7 +189,8 @@ def point_rows(ctx, points, *, results=False) -> list[dict]:
     (profiles)."""
     if not points:
         return []
-    disc = ctx.tip_disc() if isinstance(points[0], TipProblem) else ctx.strip_disc()
+    disc = ctx.tip_disc() if isinstance(points[0], TipProblem) else \
+        ctx.sheet_disc() if isinstance(points[0], SheetProblem) else ctx.strip_disc()
     keys = [point_key(p, disc) for p in points]
     try:
         stored = {k: rec.status for k, rec in read_records(ctx.store).items()}
@@ -473,3 +478,48 @@ def fig16_pe(ctx):
 def fig17_nu(ctx):
     """nu of Fig. 17 (the crack-tip model, plane stress and strain)."""
     return ctx.pick([0.0, 0.45], [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45])
+
+
+# -- beyond the paper: the 3D sheet ------------------------------------------------------
+SHEET_THICKNESS = (0.01, 0.03, 0.1, 0.3, 1.0)
+"""t/h of the sheet map (``ngcrack figure sheet``, benchmarks/sheet_map.py), immersed faces."""
+SHEET_THICKNESS_NOT_IMMERSED = (0.01, 0.1, 1.0)
+"""t/h of the sheet map with impermeable faces."""
+SHEET_PECLET = (1.0, 10.0, 100.0, 1000.0)
+"""Pe of the sheet map (above 1e3 the thick sheets exceed 10 GiB: refused)."""
+
+
+def sheet_points(ctx) -> list:
+    """The sheets of the map, the cheap ones first (a map cut short keeps the cheap part)."""
+    thickness = {"immersed": ctx.pick((0.02, 0.2), SHEET_THICKNESS),
+                 "not-immersed": ctx.pick((0.2,), SHEET_THICKNESS_NOT_IMMERSED)}
+    return [SheetProblem(peclet=pe, thickness=t, faces=faces, poisson_ratio=NU)
+            for pe in ctx.pick((1.0, 10.0), SHEET_PECLET) for faces in FACES for t in thickness[faces]]
+
+
+def sheet_rows(ctx) -> list[dict]:
+    """One row per sheet of :func:`sheet_points`: its J*/J_e (thickness mean, mid-plane, free
+    face) beside the plane-stress strip at the same Pe (``J_plane_stress``) and the plane-strain
+    strip at the matched Pe/(2(1-nu)) (``J_plane_strain``), and ``f_mean``/``f_mid``, the fraction
+    of the way from the first to the second (``None`` where they are closer than 1e-3)."""
+    sheets = sheet_points(ctx)
+    rows = point_rows(ctx, sheets)
+    stress = {(p.faces, p.peclet): r for p, r in zip(
+        sheets, point_rows(ctx, [p.plane_stress_strip() for p in sheets]))}
+    strain = {(p.faces, p.peclet): r for p, r in zip(
+        sheets, point_rows(ctx, [p.plane_strain_strip() for p in sheets]))}
+    out = []
+    for p, row in zip(sheets, rows):
+        J_stress, J_strain = value(stress[p.faces, p.peclet], "J_over_Je"), value(strain[p.faces, p.peclet], "J_over_Je")
+        entry = {"faces": p.faces, "thickness": p.thickness, "Pe": p.peclet, "t_over_lss": p.t_over_lss,
+                 "status": row.get("status"), "error": row.get("error"),
+                 "J_over_Je": value(row, "J_over_Je"), "J_mid_over_Je": value(row, "J_mid_over_Je"),
+                 "J_surface_over_Je": value(row, "J_surface_over_Je"), "J_plane_stress": J_stress,
+                 "J_plane_strain": J_strain, "ndof": row.get("ndof"), "wall_s": row.get("wall_s"),
+                 "flagged": bool(flags_values(row.get("flags") or []))}
+        span = J_strain - J_stress
+        for key, name in (("f_mean", "J_over_Je"), ("f_mid", "J_mid_over_Je")):
+            entry[key] = (entry[name] - J_stress) / span if abs(span) > 1e-3 else float("nan")
+        entry["plane_stress_gap"] = entry["J_over_Je"] - J_stress
+        out.append(entry)
+    return out
