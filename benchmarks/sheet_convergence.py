@@ -51,7 +51,8 @@ def main():
     rows = run_all([o for _, o in cases], RESULTS / "sheet_convergence_runs.jsonl")
     table = []
     for (t, pe, faces) in CASES:
-        mine = [(name, row) for (name, o), row in zip(cases, rows) if (o["thickness"], o["Pe"], o["faces"]) == (t, pe, faces)]
+        mine = [(name, row) for (name, o), row in zip(cases, rows)
+                if (o["thickness"], o["Pe"], o["faces"]) == (t, pe, faces)]
         good = [r for _, r in mine if "error" not in r]
         if not good:
             continue

@@ -8,7 +8,8 @@ The points are those of ``ngcrack figure sheet`` (:func:`ngcrack.studies.figures
 solved through the sweep engine into benchmarks/results/sheet_map.h5 (resumable; a sheet that
 does not fit in memory is stored as failed with its estimate), the strips at their default
 discretisation; ``ngcrack figure sheet --store benchmarks/results/sheet_map.h5`` draws them.
-Writes benchmarks/results/sheet_map.csv (+ _machine.json, + sheet_map_criterion.json).
+Writes benchmarks/results/sheet_map.csv (+ _machine.json, + sheet_map_criterion.json) and the
+same rows into the package, ngcrack/io/data/sheet_map.csv (ngcrack.io.tables.sheet_fraction).
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/sheet_map.py
 """
@@ -20,6 +21,7 @@ import json
 import math
 from pathlib import Path
 
+from ngcrack.io.tables import SHEET_MAP_NAME, source_data_dir
 from ngcrack.studies.figures import FACES, FigureContext, sheet_rows
 from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
 
@@ -55,6 +57,8 @@ def main():
         ctx.close()
     name = "sheet_map_quick" if args.quick else "sheet_map"
     write_rows(RESULTS / f"{name}.csv", rows)
+    if not args.quick:  # the map ngcrack ships (ngcrack.io.tables.sheet_fraction: toughness with a thickness)
+        write_rows(source_data_dir() / SHEET_MAP_NAME, rows)
     crit = {faces: {"1%": criterion([r for r in rows if r["faces"] == faces]),
                     "1e-3": criterion([r for r in rows if r["faces"] == faces], relative=None, absolute=1e-3)}
             for faces in FACES}

@@ -13,6 +13,7 @@ import ngcrack as nc
 from ngcrack.cli.main import main
 from ngcrack.fem.mesh import extrude_mesh, layer_levels
 from ngcrack.models import sheet
+from ngcrack.physics.jintegral import front_weight_integral
 from ngcrack.physics.law import PoroelasticLaw, SolidLaw
 from ngcrack.physics.limits import closed_form
 
@@ -162,7 +163,7 @@ def test_local_front_values_add_up_to_the_thickness_mean(solved):
     over t/2 is the thickness mean: an identity of the weights and of the q b' term."""
     r = solved(THIN, ORDER2)
     front = r.front
-    weights = np.array([sheet.front_weight_integral(front.layers, k) for k in range(len(front.layers))])
+    weights = np.array([front_weight_integral(front.layers, k) for k in range(len(front.layers))])
     assert weights.sum() == pytest.approx(front.layers[-1], rel=1e-14)
     assert float(weights @ front.J_over_Je) / front.layers[-1] == pytest.approx(r.J_over_Je, rel=2e-4)
     # J* is largest at the mid-plane and falls toward the free face (the 3D constraint)

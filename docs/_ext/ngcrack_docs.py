@@ -677,12 +677,37 @@ class EvalOutput(SphinxDirective):
         return [block]
 
 
+def gen_sheet() -> None:
+    """The 3D sheet's tables (docs/guide/sheet.md) from benchmarks/results/sheet_*."""
+    _write_if_changed(GEN / "sheet_convergence.md.inc", csv_table(
+        "sheet_convergence.csv", {"thickness": "g", "Pe": "g", "faces": None, "t_over_lss": "g", "variant": None,
+                                  "layers": ".0f", "ndof": ".0f", "J_over_Je": ".6f", "J_mid_over_Je": ".5f",
+                                  "change_to_reference": ".1e", "J_spread": ".1e", "wall_s": ".0f",
+                                  "peak_rss_gib": ".1f", "memory_estimate_gib": ".1f"}))
+    _write_if_changed(GEN / "sheet_map.md.inc", csv_table(
+        "sheet_map.csv", {"faces": None, "thickness": "g", "Pe": "g", "t_over_lss": "g", "J_over_Je": ".5f",
+                          "J_mid_over_Je": ".5f", "J_surface_over_Je": ".4f", "J_plane_stress": ".5f",
+                          "J_plane_strain": ".5f", "f_mean": ".3f", "f_mid": ".3f", "ndof": ".0f",
+                          "wall_s": ".0f", "status": None}))
+    crit = json.loads((RESULTS / "sheet_map_criterion.json").read_text())
+    rows = [[faces, name, f"{c['holds_up_to_t_over_lss']:g}", f"{c['first_violation_t_over_lss']:g}", c["points"]]
+            for faces, by in crit.items() for name, c in by.items()]
+    _write_if_changed(GEN / "sheet_criterion.md.inc", md_table(
+        ["faces", "plane stress within", "holds for t/l_ss up to", "first t/l_ss where it does not", "points"], rows)
+        + "\n(From `benchmarks/results/sheet_map_criterion.json`.)\n")
+    _write_if_changed(GEN / "sheet_applied.md.inc", csv_table(
+        "sheet_applied.csv", {"faces": None, "thickness_mm": "g", "speed_mm_s": "g", "Pe": "g", "t_over_lss": "g",
+                              "f": ".3f", "f_error": ".3f", "Lambda_plane_stress": ".4f", "Lambda_sheet": ".4f",
+                              "ratio": ".4f", "source": None}))
+
+
 def generate(app) -> None:
     force = os.environ.get("NGCRACK_DOCS_FORCE") == "1"
     mathjax_source()  # fail early, with the install command
     GEN.mkdir(exist_ok=True)
     t0 = time.perf_counter()
     gen_verification()
+    gen_sheet()
     gen_api()
     gen_equations()
     gen_ranges()

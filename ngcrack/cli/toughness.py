@@ -281,6 +281,10 @@ def _compute(args):
         except ValueError as exc:
             raise _Bad(str(exc)) from None
         columns = CSV_COLUMNS
+        if experiment.specimen.thickness is not None:  # the 3D sheet's toughness beside it
+            from ..studies.toughness import SHEET_KEYS
+
+            columns = CSV_COLUMNS + SHEET_KEYS
     else:
         table = read_toughness(args.toughness)
         speeds = parse_speeds(args.speeds)
@@ -313,6 +317,19 @@ def _text(args, rows, experiment) -> str:
             lines.append(f"  {r['crack_speed']:11.4g} {r['applied_strain']:9.4g} {r['peclet']:10.4g} "
                          f"{r['Lambda']:8.5f} {r['J_e']:11.5g} {r['toughness']:14.5g} {lc:>9}  "
                          f"{r['source']}")
+        if experiment.specimen.thickness is not None:
+            lines.append(f"  the 3D sheet, t = {experiment.specimen.thickness:g} m (plane stress holds while "
+                         "t/l_ss is small; Gamma_3D from the measured sheet map):")
+            lines.append(f"  {'speed m/s':>11} {'t/l_ss':>10} {'f':>7} {'Lambda_3D':>9} {'Gamma_3D J/m^2':>14} "
+                         f"{'+-':>9}  {'Gamma_3D/Gamma':>8}  source")
+            for r in rows:
+                if r["toughness_sheet"] is None:
+                    lines.append(f"  {r['crack_speed']:11.4g} {r['t_over_lss']:10.4g}  {r['sheet_source']}")
+                    continue
+                lines.append(f"  {r['crack_speed']:11.4g} {r['t_over_lss']:10.4g} {r['sheet_fraction']:7.3f} "
+                             f"{r['Lambda_sheet']:9.5f} {r['toughness_sheet']:14.5g} "
+                             f"{r['toughness_sheet_error']:9.2g}  {r['toughness_sheet'] / r['toughness']:8.4f}  "
+                             f"{r['sheet_source']}")
     else:
         lines.append(f"  {'speed m/s':>11} {'Pe':>10} {'Gamma J/m^2':>11} {'Lambda':>8} {'strain':>9} "
                      f"{'J_e J/m^2':>11} {'dlnJ/dlnv':>10}  stability")

@@ -30,7 +30,7 @@ import ngsolve as ngs
 
 from ..physics.cohesive import ZONES, traction_work, zone_diffusion
 from ..physics.forms import bulk_mechanics, diffusion_galerkin, supg_stabilisation, supg_tau
-from ..physics.law import PoroelasticLaw
+from ..physics.law import Law
 from .sampling import element_extents
 from .solver import choose_inverse, solve_steady
 
@@ -65,7 +65,7 @@ class CoupledProblem:
         ``interface`` and its l_c (units of the mesh).
     """
 
-    law: PoroelasticLaw
+    law: Law
     crack_speed: float
     displacement_order: int
     potential_order: int

@@ -262,7 +262,7 @@ def extrude_mesh(mesh2d, levels, *, bottom: str = "bottom", top: str = "top"):
 
     mesh.SetMaterial(1, mesh2d.GetMaterials()[0])
     names = list(dict.fromkeys(name for name in mesh2d.GetBoundaries()))
-    face_of = {}
+    face_of: dict[str, int] = {}
     for name in names + [bottom, top]:
         if name not in face_of:
             index = mesh.Add(FaceDescriptor(surfnr=len(face_of) + 1, domin=1, domout=0, bc=len(face_of) + 1))

@@ -68,7 +68,6 @@ import numpy as np
 from ..discretization import Discretization, SheetDiscretization, TipDiscretization
 from ..problems import SheetProblem, StripProblem, TipProblem
 from ..result import (
-    SheetFront,
     FIELD_NORMALISATION,
     PROFILE_NORMALISATION,
     TIP_FIELD_NORMALISATION,
@@ -76,6 +75,7 @@ from ..result import (
     FieldSnapshot,
     Profiles,
     Result,
+    SheetFront,
 )
 from .provenance import provenance
 
@@ -230,7 +230,7 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
         if value is None:
             continue
         h5.attrs[key] = np.asarray(value) if isinstance(value, (list, tuple)) else value
-    if isinstance(problem, StripProblem):
+    if isinstance(problem, StripProblem) and isinstance(disc, Discretization):
         h5.attrs["tip_levels_resolved"] = disc.resolved_tip_levels(problem.smallest_length)
 
     s = h5.create_group("scalars")
@@ -261,11 +261,12 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
 
     if getattr(result, "tipfields", None) is not None:
         _write_tipfields(h5.create_group("tipfields"), result.tipfields)
-    if getattr(result, "front", None) is not None:
+    front = getattr(result, "front", None)
+    if front is not None:
         fr = h5.create_group("front")
         for key in ("x3", "J_over_Je", "layers"):
-            fr.create_dataset(key, data=np.asarray(getattr(result.front, key), dtype=float))
-        fr.attrs["memory_estimate_gib"] = float(result.front.memory_estimate_gib)
+            fr.create_dataset(key, data=np.asarray(getattr(front, key), dtype=float))
+        fr.attrs["memory_estimate_gib"] = float(front.memory_estimate_gib)
     f = result.fields
     if f is None:
         return

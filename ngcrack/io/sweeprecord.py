@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from ..discretization import Discretization, SheetDiscretization, TipDiscretization
-from ..problems import StripProblem, TipProblem
+from ..problems import SheetProblem, StripProblem, TipProblem
 from ..result import Profiles, Result, SheetFront
 from .provenance import provenance
 from .results import DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group, write_result_group
@@ -56,7 +56,7 @@ class PointRecord:
 
     key: str
     status: str
-    problem: StripProblem | TipProblem
+    problem: StripProblem | TipProblem | SheetProblem
     discretization: Discretization | TipDiscretization | SheetDiscretization
     provenance: dict = field(default_factory=dict)
     computations: int = 1
@@ -126,8 +126,11 @@ def result_from_row(d: dict, blob, problem, disc) -> Result:
     kwargs["jintegral_radii"] = tuple(float(r) for r in d["jintegral_radii"])
     kwargs["timings"] = {k: float(v) for k, v in d["timings"].items()}
     if kwargs.get("front") is not None:
-        kwargs["front"] = SheetFront(**{k: np.asarray(v, dtype=float) if isinstance(v, list) else v
-                                        for k, v in kwargs["front"].items()})
+        front = kwargs["front"]
+        kwargs["front"] = SheetFront(x3=np.asarray(front["x3"], dtype=float),
+                                     J_over_Je=np.asarray(front["J_over_Je"], dtype=float),
+                                     layers=np.asarray(front["layers"], dtype=float),
+                                     memory_estimate_gib=float(front["memory_estimate_gib"]))
     profiles = None
     if blob is not None:
         data = np.frombuffer(blob, dtype="<f8")

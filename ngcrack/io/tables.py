@@ -32,6 +32,8 @@ measured by ``benchmarks/zone_table.py``.  Generate::
 from __future__ import annotations
 
 import json
+import math
+from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -41,7 +43,8 @@ import numpy as np
 from ..physics.limits import fast_limit, slow_limit
 from ..problems import CONDITIONS, FACES, check_choice
 
-__all__ = ["LambdaTable", "lambda_table", "Lambda", "ACCURACY", "PE_GRID", "NU_GRID",
+__all__ = ["SheetFraction", "sheet_fraction", "SHEET_MAP_NAME", "LambdaTable", "lambda_table", "Lambda",
+           "ACCURACY", "PE_GRID", "NU_GRID",
            "ZoneTable", "zone_table", "zone_table_name", "ZONE_GRIDS", "ZONE_ACCURACY",
            "ZONE_POISSON_RATIO", "ZONE_STRAIN", "ZONE_AXES", "source_data_dir"]
 
@@ -368,6 +371,79 @@ def zone_table(faces: str = "immersed", condition: str = "stress") -> ZoneTable:
     return _load_shipped(zone_table_name(faces, condition), ZoneTable.load,
                          what=f"zone table for {faces} faces in plane {condition}",
                          options=f"--zone {faces} --condition {condition}")
+
+
+SHEET_MAP_NAME = "sheet_map.csv"
+"""The 3D sheet's map in ngcrack.io.data, written by benchmarks/sheet_map.py (its rows: faces,
+thickness, Pe, t_over_lss, f_mean, ...; :func:`ngcrack.studies.figures.sheet_rows`)."""
+
+
+@dataclass(frozen=True)
+class SheetFraction:
+    """The measured fraction f(t/l_ss) of the way from the plane-stress to the plane-strain strip
+    that the 3D sheet's thickness-mean J* goes (``benchmarks/sheet_map.py``, nu = 0.2414).
+
+    ``f(faces, x)`` interpolates f linearly in log10(t/l_ss) over every thickness of the map
+    (f depends on t/h much less than on t/l_ss: the spread between thicknesses at the same
+    t/l_ss is the error bar); below the map's smallest t/l_ss it goes linearly to 0 (plane
+    stress), above its largest it follows 1 - f = A (t/l_ss)^(-1/2), A fitted to the points at
+    t/l_ss >= :data:`FIT_FROM` (the error bar: the spread of A among them).  Returns
+    ``(f, error, source)``, source ``"map"``, ``"map, toward plane stress"`` or ``"map,
+    extrapolated as 1 - f = A (t/l_ss)^-1/2"``.
+    """
+
+    rows: tuple
+    FIT_FROM = 20.0
+    poisson_ratio = 0.2414
+
+    @classmethod
+    def load(cls, path) -> SheetFraction:
+        import csv
+
+        with open(path, newline="") as fh:
+            rows = [r for r in csv.DictReader(fh) if r["status"] == "ok" and r["f_mean"] not in ("", "nan")]
+        return cls(rows=tuple((r["faces"], float(r["thickness"]), float(r["t_over_lss"]), float(r["f_mean"]))
+                              for r in rows))
+
+    def _points(self, faces: str):
+        pts = sorted((x, f, t) for fc, t, x, f in self.rows if fc == faces and math.isfinite(f))
+        if len(pts) < 2:
+            raise ValueError(f"the sheet map has fewer than two points for {faces} faces")
+        return pts
+
+    def __call__(self, faces: str, t_over_lss: float) -> tuple[float, float, str]:
+        check_choice("faces", faces, FACES)
+        pts = self._points(faces)
+        xs = np.array([p[0] for p in pts])
+        fs = np.array([p[1] for p in pts])
+        x = float(t_over_lss)
+        if x <= xs[0]:
+            return float(fs[xs == xs[0]].mean() * x / xs[0]), float(np.ptp(fs[xs == xs[0]])), "map, toward plane stress"
+        if x <= xs[-1]:
+            ux = np.unique(xs)
+            uf = np.array([fs[xs == u].mean() for u in ux])
+            f = float(np.interp(np.log10(x), np.log10(ux), uf))
+            near = np.abs(np.log10(xs) - np.log10(x)) <= np.log10(3.0)
+            spread = float(np.ptp(fs[near])) / 2 if near.sum() > 1 else 0.0
+            return f, spread, "map"
+        fit = xs >= self.FIT_FROM
+        if fit.sum() < 2:
+            raise ValueError(f"the sheet map has fewer than two points at t/l_ss >= {self.FIT_FROM:g} for {faces} "
+                             "faces: no extrapolation")
+        A = (1 - fs[fit]) * np.sqrt(xs[fit])
+        f = 1 - float(A.mean()) / math.sqrt(x)
+        return f, float(np.ptp(A)) / 2 / math.sqrt(x), "map, extrapolated as 1 - f = A (t/l_ss)^-1/2"
+
+
+@cache
+def sheet_fraction() -> SheetFraction:
+    """The shipped sheet map (:class:`SheetFraction`); ``FileNotFoundError`` when none ships."""
+    ref = resources.files(DATA_PACKAGE).joinpath(SHEET_MAP_NAME)
+    if not ref.is_file():
+        raise FileNotFoundError(f"no sheet map ships with this ngcrack ({SHEET_MAP_NAME}); generate it "
+                                "with python benchmarks/sheet_map.py")
+    with resources.as_file(ref) as path:
+        return SheetFraction.load(path)
 
 
 def source_data_dir() -> Path:

@@ -36,7 +36,7 @@ from ..fem.sampling import derived_fields, field_snapshot, locate_on_axis
 from ..physics.cohesive import cohesive_traction, j_tip, opening
 from ..physics.jintegral import j_domains
 from ..physics.law import PoroelasticLaw, j_elastic
-from ..problems import StripProblem
+from ..problems import SheetProblem, StripProblem
 from ..result import Profiles, Result
 
 __all__ = ["solve_strip", "far_field", "traction_separation", "strip_ends", "drained_wake"]
@@ -49,7 +49,7 @@ def far_field(problem: StripProblem) -> dict:
     return {"mu": -2.0 * s, "sigma22": 4.0 * s, "strain": s}
 
 
-def drained_wake(problem: StripProblem) -> bool:
+def drained_wake(problem: StripProblem | SheetProblem) -> bool:
     """Whether the infinite strip's wake holds mu = 0, c = c0 to within e^(-pi |x1|/h) a few h
     behind the tip, so that the strip's left end (mu = 0) can lie ``length`` h behind the tip
     instead of ``length`` max(h, l_ss).
@@ -74,7 +74,7 @@ def drained_wake(problem: StripProblem) -> bool:
     return problem.faces == "not-immersed" and problem.zone != "permeable"
 
 
-def strip_ends(problem: StripProblem, disc: Discretization) -> tuple[float, float]:
+def strip_ends(problem: StripProblem | SheetProblem, disc: Discretization) -> tuple[float, float]:
     """Distances (left, right) of the strip's ends from the tip, in units of h: ``length``
     max(h, l_ss) ahead, the same behind except for a drained wake (:func:`drained_wake`),
     which ends ``length`` h behind the tip."""
@@ -82,7 +82,8 @@ def strip_ends(problem: StripProblem, disc: Discretization) -> tuple[float, floa
     return (disc.length if drained_wake(problem) else far), far
 
 
-def build_mesh(problem: StripProblem, disc: Discretization):
+def build_mesh(problem: StripProblem | SheetProblem, disc: Discretization):
+    """The strip's 2D mesh (also the in-plane mesh the 3D sheet extrudes)."""
     spec = load_specimen("strip")["mesh"]
     left, right = strip_ends(problem, disc)
     wake_levels = disc.resolved_wake_levels(problem.diffusion_length, problem.condition, problem.zone)

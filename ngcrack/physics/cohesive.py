@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import ngsolve as ngs
 
-from .law import PoroelasticLaw
+from .law import Law
 
 __all__ = ["ZONES", "stiffness", "opening", "cohesive_potential", "cohesive_traction", "zone_solvent",
            "j_tip", "traction_work", "zone_diffusion"]
@@ -62,7 +62,7 @@ def traction_work(zone: str, cohesive_length: float, u2, mu, v2):
     return cohesive_traction(zone, cohesive_length, opening(u2), mu) * v2
 
 
-def zone_diffusion(law: PoroelasticLaw, adot: float, u2, mu, w):
+def zone_diffusion(law: Law, adot: float, u2, mu, w):
     """Integrand (on the ligament) of the third term of (A.2), the permeable zone:
 
         int_lig ( -adot du2/dx1 w / Omega + M0 u2 dmu/dx1 dw/dx1 ) dx1,

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import ngsolve as ngs
 
-from .law import PoroelasticLaw
+from .law import Law
 
 __all__ = ["identity", "IDENTITY", "strain", "strain_gradient_x1", "bulk_mechanics", "diffusion_galerkin",
            "supg_tau", "supg_stabilisation"]
@@ -47,7 +47,7 @@ def strain_gradient_x1(*u):
     return out
 
 
-def bulk_mechanics(law: PoroelasticLaw, u, mu, v):
+def bulk_mechanics(law: Law, u, mu, v):
     """Integrand of int_A sigma(u, mu) : grad v dA, the first term of (A.1).
 
     ``u`` and ``v`` are sequences (u_1, ..., u_dim) of scalar trial/test functions.
@@ -56,7 +56,7 @@ def bulk_mechanics(law: PoroelasticLaw, u, mu, v):
     return ngs.InnerProduct(sigma, strain(*v))
 
 
-def diffusion_galerkin(law: PoroelasticLaw, adot: float, u, mu, w):
+def diffusion_galerkin(law: Law, adot: float, u, mu, w):
     """Integrand of int_A ( adot Omega(c - c0) dw/dx1 + M0 grad mu . grad w ) dA, first term of (A.2).
 
     The advective term is integrated by parts onto dw/dx1 (the conservative form):
@@ -100,7 +100,7 @@ def supg_tau(adot: float, streamline_length, smallest_length, order: int):
     return ngs.IfPos(tau - cap, cap, tau)
 
 
-def supg_stabilisation(law: PoroelasticLaw, adot: float, u, mu, w, tau):
+def supg_stabilisation(law: Law, adot: float, u, mu, w, tau):
     """Integrand of sum_e int_e tau R(u, mu) (-adot dw/dx1), the second term of (A.2).
 
     R = -adot d(Omega c)/dx1 - M0 lap mu is the strong residual of the steady

@@ -19,7 +19,7 @@ import numpy as np
 
 from .cohesive import cohesive_potential, opening, zone_solvent
 from .forms import identity, strain
-from .law import PoroelasticLaw
+from .law import Law
 
 __all__ = ["weight", "front_weight", "front_weight_integral", "j_integrand", "j_domain", "j_domains",
            "zone_j_terms"]
@@ -69,7 +69,7 @@ def front_weight_integral(levels, k: int) -> float:
     return 0.5 * float(hi - lo)
 
 
-def j_integrand(law: PoroelasticLaw, u, mu, q, gq):
+def j_integrand(law: Law, u, mu, q, gq):
     """Domain integrand of J* on the half model (before doubling); q and its gradient gq."""
     eps = strain(*u)
     sigma = law.stress(eps, mu, identity(len(u)))
@@ -80,7 +80,7 @@ def j_integrand(law: PoroelasticLaw, u, mu, q, gq):
     return ngs.InnerProduct(flux, gq) - phi * gq[0] + q * c * ngs.grad(mu)[0]
 
 
-def j_domain(law: PoroelasticLaw, mesh, u, mu, radius: float, *, order: int, along=None):
+def j_domain(law: Law, mesh, u, mu, radius: float, *, order: int, along=None):
     """J* / G over the full crack (twice the half-model integral) with q of radius ``radius``
     (on a 3D mesh: int J*(x3) b(x3) dx3 over the mesh's thickness, ``along`` = b of
     :func:`weight`)."""
@@ -106,7 +106,7 @@ def zone_j_terms(zone, cohesive_length, mesh, u2, mu, radius, *, order):
     return ngs.Integrate(integrand, mesh, ngs.BND, order=order, definedon=mesh.Boundaries("ligament"))
 
 
-def j_domains(law: PoroelasticLaw, mesh, u, mu, radii, *, order: int, zone=None,
+def j_domains(law: Law, mesh, u, mu, radii, *, order: int, zone=None,
               cohesive_length=None):
     """J* / G on each domain of radius in ``radii`` (bulk terms, plus the zone terms of
     (5.7)/(5.9) with a cohesive zone), their mean and their spread (max - min)/|mean|."""

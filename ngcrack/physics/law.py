@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from ..problems import CONDITIONS, check_choice, check_range
 
-__all__ = ["PoroelasticLaw", "SolidLaw", "e_tilde", "undrained_e_tilde", "energy_release_rate", "j_elastic",
+__all__ = ["Law", "PoroelasticLaw", "SolidLaw", "e_tilde", "undrained_e_tilde", "energy_release_rate", "j_elastic",
            "undrained_j_elastic", "k_elastic"]
 
 UNDRAINED_POISSON_RATIO = 0.5
@@ -235,3 +235,7 @@ class SolidLaw:
         tr = self.trace(eps)
         inner = sum(eps[i, j] * eps[j, i] for i in range(3) for j in range(3))
         return inner + nu / (1 - 2 * nu) * tr ** 2 - mu * tr
+
+
+Law = PoroelasticLaw | SolidLaw
+"""A constitutive law the forms and J* take: the plane laws (dim 2) or the 3D one (dim 3)."""

@@ -510,7 +510,8 @@ def sheet_rows(ctx) -> list[dict]:
         sheets, point_rows(ctx, [p.plane_strain_strip() for p in sheets]))}
     out = []
     for p, row in zip(sheets, rows):
-        J_stress, J_strain = value(stress[p.faces, p.peclet], "J_over_Je"), value(strain[p.faces, p.peclet], "J_over_Je")
+        J_stress = value(stress[p.faces, p.peclet], "J_over_Je")
+        J_strain = value(strain[p.faces, p.peclet], "J_over_Je")
         entry = {"faces": p.faces, "thickness": p.thickness, "Pe": p.peclet, "t_over_lss": p.t_over_lss,
                  "status": row.get("status"), "error": row.get("error"),
                  "J_over_Je": value(row, "J_over_Je"), "J_mid_over_Je": value(row, "J_mid_over_Je"),

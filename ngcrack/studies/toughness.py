@@ -51,7 +51,7 @@ from ..physics.limits import fast_limit, slow_limit
 from ..problems import CONDITIONS, FACES, check_choice
 from .units import Experiment
 
-__all__ = ["MAX_STRAIN", "NEUTRAL_SLOPE", "Measurement", "lambda_no_zone", "lambda_zone",
+__all__ = ["MAX_STRAIN", "NEUTRAL_SLOPE", "SHEET_KEYS", "Measurement", "lambda_no_zone", "lambda_zone",
            "ZoneResponse", "zone_response",
            "intrinsic_toughness", "fit_cohesive_length", "predict", "ToughnessTable"]
 
@@ -296,7 +296,49 @@ def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "i
                         "lc_over_h": lc, "cohesive_length": lc * h, "source": response.source,
                         "g": response.g})
         out.append(row)
+    if experiment.specimen.thickness is not None:
+        _add_sheet(experiment, out, faces)
     return out
+
+
+SHEET_KEYS = ("thickness", "t_over_lss", "sheet_fraction", "sheet_fraction_error", "Lambda_sheet",
+              "toughness_sheet", "toughness_sheet_error", "sheet_source")
+"""The columns :func:`intrinsic_toughness` adds when the specimen has a thickness."""
+
+
+def _add_sheet(experiment: Experiment, rows: list[dict], faces: str) -> None:
+    """The 3D sheet's toughness beside the plane-stress one (``toughness``): Lambda_sheet =
+    Lambda_stress(Pe) + f(t/l_ss) (Lambda_strain(Pe/(2(1-nu))) - Lambda_stress(Pe)), f the
+    measured fraction of the way to plane strain (:class:`ngcrack.io.tables.SheetFraction`),
+    its error bar from f's.  Marked (``None`` with the reason in ``sheet_source``) where the map
+    does not apply: a cohesive zone, nu other than the map's, plane strain."""
+    from ..io.tables import sheet_fraction
+
+    t = experiment.specimen.thickness
+    assert t is not None  # the caller checked
+    nu = experiment.material.poisson_ratio
+    table = sheet_fraction()
+    reason = None
+    if experiment.condition != "stress":
+        reason = "the sheet's Pe is in the plane-stress diffusivity D*_s: give condition stress"
+    elif abs(nu - table.poisson_ratio) > 1e-9:
+        reason = f"the sheet map is measured at nu = {table.poisson_ratio:g} only (the gel's nu = {nu:g})"
+    for row in rows:
+        row["thickness"] = t
+        row["t_over_lss"] = t / row["diffusion_length"]
+        here = reason or ("the sheet map has no cohesive zone" if row["lc_over_h"] is not None else None)
+        if here is not None:
+            row.update({k: None for k in SHEET_KEYS[2:]})
+            row["sheet_source"] = f"not computed: {here}"
+            continue
+        pe = row["peclet"]
+        stress = row["Lambda_no_zone"]
+        strain = float(lambda_no_zone(pe / (2 * (1 - nu)), nu, faces=faces, condition="strain")[0][0])
+        f, error, source = table(faces, row["t_over_lss"])
+        lam = stress + f * (strain - stress)
+        row.update({"sheet_fraction": f, "sheet_fraction_error": error, "Lambda_sheet": lam,
+                    "toughness_sheet": row["J_e"] * lam,
+                    "toughness_sheet_error": row["J_e"] * error * abs(strain - stress), "sheet_source": source})
 
 
 class ToughnessTable:

@@ -23,6 +23,7 @@ A material file (TOML) has the fixed keys::
     diffusivity   = "1e-11 m^2/s"     # effective D of the condition; a number is m^2/s
     half_width    = "10 mm"           # h of the strip; a number is m
     cohesive_length = "1 um"          # optional: l_c = G/k of a cohesive zone; a number is m
+    thickness     = "1 mm"            # optional: the sheet's thickness t; a number is m
 
 (instead of ``diffusivity``: ``mobility`` and ``molecular_volume``, SI numbers).
 A string value is a number followed by one of the units :data:`UNITS` lists for its
@@ -146,13 +147,19 @@ class Material:
 
 @dataclass(frozen=True, kw_only=True)
 class Specimen:
-    """A long pure-shear strip: half-width h (m) > 0 (the strip is 2h high)."""
+    """A long pure-shear strip: half-width h (m) > 0 (the strip is 2h high) and, optionally, the
+    sheet's thickness t (m) > 0, which adds the 3D sheet's toughness to the plane-stress one
+    (:func:`ngcrack.studies.toughness.intrinsic_toughness`)."""
 
     half_width: float
+    thickness: float | None = None
 
     def __post_init__(self):
         check_range("half_width", self.half_width, low=0, low_open=True)
         object.__setattr__(self, "half_width", float(self.half_width))
+        if self.thickness is not None:
+            check_range("thickness", self.thickness, low=0, low_open=True)
+            object.__setattr__(self, "thickness", float(self.thickness))
 
 
 @dataclass(frozen=True)
@@ -202,7 +209,7 @@ class Experiment:
 
 MATERIAL_KEYS = {"shear_modulus": "pressure", "poisson_ratio": "dimensionless",
                  "diffusivity": "diffusivity", "half_width": "length", "cohesive_length": "length",
-                 "mobility": None, "molecular_volume": None}
+                 "mobility": None, "molecular_volume": None, "thickness": "length"}
 """The keys of a material file and the kind of unit each takes (``None``: SI numbers only)."""
 
 
@@ -240,7 +247,8 @@ def load_material(path) -> tuple[Material, Specimen]:
         except (ValueError, TypeError) as exc:
             raise ValueError(f"{path}: {exc}") from None
     h = values.pop("half_width")
+    t = values.pop("thickness", None)
     try:
-        return Material(**values), Specimen(half_width=h)
+        return Material(**values), Specimen(half_width=h, thickness=t)
     except (ValueError, TypeError) as exc:
         raise ValueError(f"{path}: {exc}") from None
