@@ -1,8 +1,8 @@
 """Convergence of the 3D sheet in element order and in the x3 layers, with the cost per solve.
 
-For each case (thickness t/h, Pe, faces): orders 2, 3, 4 of mu (displacement one higher), order 3
-with the displacement two higher, and the default order with finer x3 layers (thinnest layer
-halved, ratio 0.5) and a deeper tip grading.  The reference of each case is its richest solve.
+For each case (thickness t/h, Pe, faces): orders 2, 3, 4 of mu (displacement one higher), and the default order with coarser (thinnest layer doubled,
+ratio 0.3) and finer (thinnest halved, ratio 0.5) x3 layers; a run over the memory limit is kept as
+refused.  The reference of each case is its richest solve.
 Writes benchmarks/results/sheet_convergence.csv (+ _machine.json) and the raw runs
 (sheet_convergence_runs.jsonl: a rerun skips the runs already there).
 
@@ -26,10 +26,8 @@ VARIANTS = {
     "order 2/3": {"order": 2},
     "order 3/4": {"order": 3},
     "order 4/5": {"order": 4},
-    "order 3/5": {"order": 3, "displacement_offset": 2},
     "order 3/4, coarser layers": {"order": 3, "surface_layer": 0.25, "layer_ratio": 0.3},
     "order 3/4, finer layers": {"order": 3, "surface_layer": 0.0625, "layer_ratio": 0.5},
-    "order 3/4, 6 more tip levels": {"order": 3, "tip_levels": None},
 }
 
 

@@ -18,8 +18,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
 def run_key(options: dict) -> str:
-    """A stable key of one run's options."""
-    return json.dumps(options, sort_keys=True)
+    """A stable key of one run's options (the memory limit is not part of it: a run is the same
+    run whatever limit admitted it; a refused one is run again)."""
+    return json.dumps({k: v for k, v in options.items() if k != "memory_limit"}, sort_keys=True)
 
 
 def done_runs(path: Path) -> dict[str, dict]:
@@ -64,7 +65,7 @@ def run_all(cases: list[dict], path: Path, *, python: str = sys.executable, log=
     rows = []
     for options in cases:
         key = run_key(options)
-        if key not in done:
+        if key not in done or "error" in done[key]:
             row = sheet_run(options, python=python)
             with open(path, "a") as fh:
                 fh.write(json.dumps(row) + "\n")

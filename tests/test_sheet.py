@@ -5,6 +5,7 @@ mean, and a thin sheet is the plane-stress strip."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -149,7 +150,7 @@ def test_thin_sheet_is_the_plane_stress_strip(solved):
     """t/l_ss << 1, t/h << 1: the thickness mean within 1e-3 of the plane-stress strip (measured:
     1.4e-5 at order 2/3, 8e-5 at order 3/4, benchmarks/results/sheet_convergence.csv), and far from
     plane strain."""
-    r = solved(THIN, ORDER2)
+    r = solved(THIN, ORDER2, keep_solution=False, snapshot=False)  # as estimate_error solves it: shared
     strip = solved(THIN.plane_stress_strip()).J_over_Je
     strain = solved(THIN.plane_strain_strip()).J_over_Je
     assert abs(r.J_over_Je - strip) < 1e-3
@@ -161,13 +162,32 @@ def test_thin_sheet_is_the_plane_stress_strip(solved):
 def test_local_front_values_add_up_to_the_thickness_mean(solved):
     """The hats b_k on the layer levels are a partition of unity, so sum_k J*(z_k) int b_k dx3
     over t/2 is the thickness mean: an identity of the weights and of the q b' term."""
-    r = solved(THIN, ORDER2)
+    r = solved(THIN, ORDER2, keep_solution=False, snapshot=False)  # as estimate_error solves it: shared
     front = r.front
     weights = np.array([front_weight_integral(front.layers, k) for k in range(len(front.layers))])
     assert weights.sum() == pytest.approx(front.layers[-1], rel=1e-14)
     assert float(weights @ front.J_over_Je) / front.layers[-1] == pytest.approx(r.J_over_Je, rel=2e-4)
     # J* is largest at the mid-plane and falls toward the free face (the 3D constraint)
     assert front.J_mid == front.J_over_Je.max() and front.J_surface < r.J_over_Je < front.J_mid
+
+
+THIN_REFERENCE = 0.6992951
+"""J*/J_e of THIN at order 4/5 (benchmarks/results/sheet_convergence.csv; order 3/4 is 8e-6 from it)."""
+
+
+@pytest.mark.verification
+def test_error_estimate_covers_the_true_error(solved, monkeypatch):
+    """``--error-estimate`` on the sheet: one more order; its bar (3x the change) covers the error
+    of order 1/2 against the order-4/5 reference."""
+    import ngcrack.api
+    from ngcrack.studies.convergence import estimate_error
+
+    monkeypatch.setattr(ngcrack.api, "solve", solved)  # the order-2 solve is shared with the tests above
+    order1 = nc.SheetDiscretization(order=1)
+    result = solved(THIN, order1)
+    bar, other = estimate_error(THIN, order1, result)
+    assert other.discretization.order == 2
+    assert abs(result.J_over_Je - THIN_REFERENCE) <= bar < 1e-2
 
 
 @pytest.mark.slow
@@ -239,3 +259,77 @@ def test_sweep_model_sheet_stores_the_front(tmp_path, capsys):
         assert row["result"].front.J_mid == row["J_mid_over_Je"]
     rc = main(["sweep", "--model", "sheet", "--Pe", "1", "--store", str(tmp_path / "x.h5")])
     assert rc == 2 and "--thickness" in capsys.readouterr().err
+
+
+@pytest.mark.integration
+def test_sheet_sweep_on_a_dask_cluster_equals_the_direct_solve(tmp_path, solved):
+    """3D sweeps are where users outgrow one machine: the dask path takes sheets too."""
+    distributed = pytest.importorskip(
+        "distributed", reason="dask.distributed is not installed (pip install 'ngcrack[dask]')")
+    order1 = nc.SheetDiscretization(order=1)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        report = nc.sweep(nc.grid("sheet", thickness=0.02, Pe=1.0), store=tmp_path / "d.h5",
+                          discretization=order1, scheduler=cluster.scheduler_address)
+    assert report.computed == 1 and report.failed == 0
+    direct = solved(THIN, order1)
+    (row,) = report.rows
+    assert row["J_over_Je"] == pytest.approx(direct.J_over_Je, rel=1e-12)
+    assert row["J_mid_over_Je"] == pytest.approx(direct.front.J_mid, rel=1e-12)
+
+
+# -- toughness with a sheet thickness -----------------------------------------------------------------
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+@pytest.mark.unit
+def test_sheet_map_ships_and_interpolates():
+    """The shipped map (benchmarks/sheet_map.py -> ngcrack/io/data/sheet_map.csv): f grows with
+    t/l_ss from plane stress (0) toward plane strain (1), and every value carries its source."""
+    from ngcrack.io.tables import sheet_fraction
+
+    table = sheet_fraction()
+    for faces in ("immersed", "not-immersed"):
+        small, _, source = table(faces, 1e-3)
+        assert abs(small) < 0.05 and "plane stress" in source
+        values = [table(faces, x)[0] for x in (1.0, 10.0, 100.0, 1e4)]
+        assert values[-1] > values[0] and values[-1] <= 1.0
+        assert "extrapolated" in table(faces, 1e6)[2]
+        assert table(faces, 10.0)[2] == "map"
+
+
+@pytest.mark.integration
+def test_toughness_with_a_thickness(tmp_path):
+    from ngcrack.studies.toughness import SHEET_KEYS, Measurement, intrinsic_toughness
+    from ngcrack.studies.units import Experiment, Material, Specimen, load_material
+
+    material, specimen = load_material(EXAMPLES / "gel_sheet.toml")
+    assert specimen.thickness == pytest.approx(1e-3)
+    experiment = Experiment(material, specimen)
+    rows = intrinsic_toughness(experiment, [Measurement(1e-9, 0.05), Measurement(1e-5, 0.05)])
+    for row in rows:
+        assert set(SHEET_KEYS) <= set(row)
+        lo, hi = sorted((row["Lambda"], row["Lambda_sheet"]))
+        assert row["toughness_sheet"] == pytest.approx(row["J_e"] * row["Lambda_sheet"])
+        assert row["toughness_sheet_error"] >= 0
+    slow, fast = rows
+    assert slow["t_over_lss"] < 1e-2 and abs(slow["toughness_sheet"] / slow["toughness"] - 1) < 1e-2
+    assert fast["t_over_lss"] > 100 and fast["toughness_sheet"] < fast["toughness"]  # toward plane strain
+    other = Experiment(Material(shear_modulus=1e4, poisson_ratio=0.3, diffusivity=1e-11),
+                       Specimen(half_width=0.01, thickness=1e-3))
+    (marked,) = intrinsic_toughness(other, [Measurement(1e-6, 0.05)])
+    assert marked["toughness_sheet"] is None and "nu = 0.2414 only" in marked["sheet_source"]
+    with pytest.raises(ValueError, match="thickness"):
+        Specimen(half_width=0.01, thickness=0.0)
+
+
+@pytest.mark.integration
+def test_toughness_cli_adds_the_sheet_columns(tmp_path, capsys):
+    out = tmp_path / "gamma.csv"
+    rc = main(["toughness", "--data", str(EXAMPLES / "measurements.csv"), "--material",
+               str(EXAMPLES / "gel_sheet.toml"), "--output", str(out)])
+    text, err = capsys.readouterr()
+    assert rc == 0, err
+    assert "the 3D sheet, t = 0.001 m" in text and "Gamma_3D" in text
+    header = out.read_text().splitlines()[0].split(",")
+    assert {"t_over_lss", "Lambda_sheet", "toughness_sheet", "toughness_sheet_error", "sheet_source"} <= set(header)

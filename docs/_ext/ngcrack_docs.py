@@ -687,7 +687,8 @@ def gen_sheet() -> None:
     _write_if_changed(GEN / "sheet_map.md.inc", csv_table(
         "sheet_map.csv", {"faces": None, "thickness": "g", "Pe": "g", "t_over_lss": "g", "J_over_Je": ".5f",
                           "J_mid_over_Je": ".5f", "J_surface_over_Je": ".4f", "J_plane_stress": ".5f",
-                          "J_plane_strain": ".5f", "f_mean": ".3f", "f_mid": ".3f", "ndof": ".0f",
+                          "J_plane_strain": ".5f", "f_mean": ".3f", "f_mid": ".3f",
+                          "surface_layer_over_lss": ".2g", "surface_layer_over_t": ".2g", "ndof": ".0f",
                           "wall_s": ".0f", "status": None}))
     crit = json.loads((RESULTS / "sheet_map_criterion.json").read_text())
     rows = [[faces, name, f"{c['holds_up_to_t_over_lss']:g}", f"{c['first_violation_t_over_lss']:g}", c["points"]]
