@@ -2,17 +2,25 @@
 
 Kept apart from the problem (the physics) so that convergence studies vary one
 without touching the other.  Defaults come from the studies in ``benchmarks/``
-(see the README's table).
+(see the README's table).  :func:`tolerance_choice` and :meth:`Discretization.for_tolerance`
+pick the cheapest discretisation measured to meet an accuracy on J*/J_e (3.6), (5.8) from the
+table that ``benchmarks/tolerance_table.py`` writes (``ngcrack/tolerance_table.csv``): what
+``ngcrack run --tol`` solves with.
 """
 
 from __future__ import annotations
 
+import csv
+import functools
+import io
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
+from importlib import resources
 
 from .validation import check, check_bool, check_choice, check_radii, check_range
 
-__all__ = ["Discretization", "TipDiscretization", "INVERSES"]
+__all__ = ["Discretization", "TipDiscretization", "INVERSES", "TOLERANCE_RANGE", "DEFAULT_TOLERANCE",
+           "ToleranceChoice", "tolerance_choice", "tolerance_table", "tolerance_table_header"]
 
 INVERSES = ("auto", "umfpack", "pardiso")
 """Direct solvers for the nonsymmetric systems.  ``auto`` takes pardiso when NGSolve
@@ -166,6 +174,148 @@ class Discretization:
         d = asdict(self)
         d["jintegral_radii"] = list(self.jintegral_radii)
         return d
+
+    @classmethod
+    def for_tolerance(cls, problem, tol: float = 1e-4, **overrides) -> Discretization:
+        """The cheapest discretisation measured to meet ``tol`` on J*/J_e for ``problem``
+        (:func:`tolerance_choice`), with ``overrides`` (any field) taking precedence.
+
+        ``Discretization()`` itself is not changed by this: the API's default stays the one
+        measured to about 1e-5 everywhere (benchmarks/defaults.py); ``ngcrack run`` uses
+        this with ``--tol`` (default 1e-4)."""
+        return cls(**{**tolerance_choice(problem, tol).settings, **overrides})
+
+
+TOLERANCE_RANGE = (1e-6, 1e-2)
+"""The accuracies on J*/J_e that ``benchmarks/tolerance_table.py`` measures (1e-2 ... 1e-6)."""
+
+DEFAULT_TOLERANCE = 1e-4
+"""``ngcrack run --tol``'s default: the accuracy the defaults are measured for."""
+
+TOLERANCE_TABLE = "tolerance_table.csv"
+"""The table's file in the package, written by ``benchmarks/tolerance_table.py``."""
+
+ZONE_LC_RANGE = (1e-3, 1e-1)
+"""The cohesive lengths l_c/h to which the zone rows (measured at l_c/h = 1e-2) are applied;
+outside it a zone problem keeps ``Discretization()``."""
+
+_FLOATS = ("Pe_low", "Pe_high", "tol", "tip_depth", "error")
+
+
+@functools.lru_cache(maxsize=1)
+def _table_text() -> str:
+    return resources.files(__package__).joinpath(TOLERANCE_TABLE).read_text()
+
+
+def tolerance_table() -> list[dict]:
+    """The rows of the tolerance table: model, condition, faces, zone ("none"), lc, the Pe
+    band [Pe_low, Pe_high], tol, the chosen order, wake and tip_depth, the measured error (the
+    larger at the band's two ends) and ndof."""
+    lines = [line for line in _table_text().splitlines() if line and not line.startswith("#")]
+    rows = []
+    for r in csv.DictReader(io.StringIO("\n".join(lines))):
+        row: dict = dict(r)
+        for key in _FLOATS:
+            row[key] = float(row[key])
+        row["order"], row["ndof"] = int(row["order"]), int(row["ndof"])
+        rows.append(row)
+    return rows
+
+
+def tolerance_table_header() -> list[str]:
+    """The table's comment lines: how it was made, the machine and the date."""
+    return [line[1:].strip() for line in _table_text().splitlines() if line.startswith("#")]
+
+
+@dataclass(frozen=True, kw_only=True)
+class ToleranceChoice:
+    """What the tolerance table chose for one problem.
+
+    Parameters
+    ----------
+    tol
+        The accuracy asked for on J*/J_e.
+    source
+        ``"table"``, or ``"default"`` where the case is not in the table (then ``settings`` is
+        empty: ``Discretization()``; ``note`` says why).
+    settings
+        The Discretization fields the table sets (order, wake, tip_depth).
+    table_tol
+        The tabulated tolerance used: the loosest one at most ``tol``.
+    peclet_band
+        The measured Pe band [Pe_low, Pe_high] holding the problem's Pe.
+    measured_error
+        The larger |J*/J_e - reference| of the choice at the band's two ends; the table requires
+        3 times it to be at most ``table_tol``.
+    ndof
+        The larger of its dofs at the band's two ends.
+    """
+
+    tol: float
+    source: str
+    settings: dict = field(default_factory=dict)
+    table_tol: float | None = None
+    peclet_band: tuple[float, float] | None = None
+    measured_error: float | None = None
+    ndof: int | None = None
+    note: str = ""
+
+    def summary(self) -> dict:
+        """The JSON object ``tol_choice`` of ``ngcrack run --json``."""
+        out: dict = {"source": self.source, **self.settings}
+        if self.source == "table":
+            out.update({"table_tol": self.table_tol, "Pe_band": list(self.peclet_band or ()),
+                        "measured_error": self.measured_error, "ndof": self.ndof})
+        if self.note:
+            out["note"] = self.note
+        return out
+
+
+def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice:
+    """The cheapest discretisation measured (``benchmarks/tolerance_table.py``) to meet ``tol``
+    on J*/J_e (3.6), or J*_tip (5.8) with a zone, for ``problem``, with a safety factor 3 at the
+    two measured Pe decades around its Pe.
+
+    ``ValueError`` for ``tol`` outside :data:`TOLERANCE_RANGE`, or tighter than what the table
+    holds for the problem's case (the message gives the allowed range).  Cases the table does not
+    hold (the crack-tip model, Pe outside the measured decades, a zone in plane strain or with
+    l_c/h outside :data:`ZONE_LC_RANGE`) get ``source = "default"``: ``Discretization()``."""
+    low, high = TOLERANCE_RANGE
+    check_range("tol", tol, low=low, high=high,
+                why="the accuracies on J*/J_e that benchmarks/tolerance_table.py measures")
+    tol = float(tol)
+
+    def default(why: str) -> ToleranceChoice:
+        return ToleranceChoice(tol=tol, source="default", note=f"{why}: the default discretisation")
+
+    if getattr(problem, "model", None) != "strip":
+        return default(f"the {getattr(problem, 'model', '?')} model is not in the tolerance table")
+    zone = problem.zone or "none"
+    if zone != "none" and not ZONE_LC_RANGE[0] <= problem.cohesive_length <= ZONE_LC_RANGE[1]:
+        return default(f"the zone rows are measured at l_c/h = 1e-2 and applied for l_c/h in "
+                       f"[{ZONE_LC_RANGE[0]:g}, {ZONE_LC_RANGE[1]:g}]")
+    rows = [r for r in tolerance_table() if r["model"] == "strip" and r["condition"] == problem.condition
+            and r["faces"] == problem.faces and r["zone"] == zone]
+    case = f"plane {problem.condition}, {problem.faces} faces, zone {zone}"
+    if not rows:
+        return default(f"{case} is not in the tolerance table")
+    pe = problem.peclet
+    band = [r for r in rows if r["Pe_low"] <= pe <= r["Pe_high"]]
+    if not band:
+        bands = sorted({(r["Pe_low"], r["Pe_high"]) for r in rows})
+        return default(f"{case}: Pe = {pe:g} is outside the Pe bands the table holds "
+                       f"({', '.join(f'[{a:g}, {b:g}]' for a, b in bands)})")
+    fits = [r for r in band if r["tol"] <= tol * (1 + 1e-9)]
+    if not fits:
+        tightest = min(r["tol"] for r in band)
+        raise ValueError(f"tol = {tol!r} is tighter than the tolerance table holds for {case}, "
+                         f"Pe = {pe:g}: allowed range [{tightest:g}, {high:g}]")
+    loosest = max(r["tol"] for r in fits)
+    r = min((r for r in fits if r["tol"] == loosest), key=lambda r: (r["ndof"], r["order"]))
+    settings = {"order": r["order"], "wake": r["wake"], "tip_depth": r["tip_depth"]}
+    return ToleranceChoice(tol=tol, source="table", settings=settings, table_tol=loosest,
+                           peclet_band=(r["Pe_low"], r["Pe_high"]), measured_error=r["error"],
+                           ndof=r["ndof"])
 
 
 @dataclass(frozen=True, kw_only=True)

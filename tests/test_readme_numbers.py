@@ -328,7 +328,8 @@ PE10 = Run(("run", "--Pe", "10", "--faces", "immersed"))
 
 
 def _tip_run(pe: str, faces: str) -> Run:
-    return Run(("run", "--Pe", pe, "--faces", faces))
+    # --order 5: the table is of Discretization() (order 5), not of --tol's choice for J*/J_e
+    return Run(("run", "--Pe", pe, "--faces", faces, "--order", "5"))
 
 
 TIP_TABLE_ROWS = [  # the crack-tip table: (faces as written, faces option, Pe as written, T, kappa/mu)

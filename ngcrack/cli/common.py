@@ -13,7 +13,8 @@ import re
 import sys
 
 __all__ = ["PROG", "InputError", "Parser", "number", "OPTION_NAMES", "option_message", "finite_or_none",
-           "DISCRETISATION_OPTIONS", "discretisation_options", "discretisation_kwargs", "check_writable_option",
+           "DISCRETISATION_OPTIONS", "discretisation_options", "discretisation_kwargs", "tolerance_option",
+           "strip_discretization", "tolerance_keys", "check_writable_option",
            "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm"]
 
 PROG = "ngcrack"
@@ -80,6 +81,7 @@ OPTION_NAMES = {
     "zone": "--zone",
     "stress_intensity": "--Ke",
     "lc_over_lss": "--lc-over-lss",
+    "tol": "--tol",
 }
 """Parameter names of the dataclasses -> the command line options that set them."""
 
@@ -136,6 +138,55 @@ def discretisation_options() -> argparse.ArgumentParser:
 def discretisation_kwargs(args) -> dict:
     """The discretisation options given on the command line (``None``: the default)."""
     return {k: getattr(args, k) for k in DISCRETISATION_OPTIONS if getattr(args, k) is not None}
+
+
+def tolerance_option(default: float | None) -> argparse.ArgumentParser:
+    """``--tol``, in the discretisation group: a parent parser.  ``run`` takes ``default``
+    1e-4 (its default discretisation is the table's choice at 1e-4); ``convergence`` takes
+    ``None`` (its base stays ``Discretization()`` unless ``--tol`` is given)."""
+    from ..discretization import TOLERANCE_RANGE
+
+    parent = argparse.ArgumentParser(add_help=False)
+    num = parent.add_argument_group("discretisation (defaults: ngcrack.Discretization)")
+    low, high = TOLERANCE_RANGE
+    text = f"default: {default:g}" if default is not None else "default: none, ngcrack.Discretization()"
+    num.add_argument("--tol", type=number(float), default=default, metavar="TOL",
+                     help=f"accuracy asked for on J*/J_e, in [{low:g}, {high:g}] ({text}): the cheapest "
+                          "discretisation measured to meet it for the case, from the table of "
+                          "benchmarks/tolerance_table.py (ngcrack.discretization.tolerance_choice); "
+                          "--order, --wake and the other options above override its settings "
+                          "(--model strip; the crack-tip model keeps its default)")
+    return parent
+
+
+def strip_discretization(args, problem):
+    """The strip's Discretization from the options: the tolerance table's choice for
+    ``args.tol`` (if any, :func:`ngcrack.discretization.tolerance_choice`) under the explicit
+    discretisation options; ``ValueError`` on bad input."""
+    from ..discretization import Discretization, tolerance_choice
+
+    given = discretisation_kwargs(args)
+    tol = getattr(args, "tol", None)
+    settings = {} if tol is None else tolerance_choice(problem, tol).settings
+    return Discretization(**{**settings, **given})
+
+
+def tolerance_keys(args, problem) -> dict:
+    """The JSON keys of ``--tol``: ``tol``, ``tol_choice`` (what the table chose, or why it
+    did not: :meth:`ngcrack.discretization.ToleranceChoice.summary`) and ``tol_overridden``
+    (the explicit options that take precedence over it); none without ``--tol``."""
+    from ..discretization import tolerance_choice
+
+    tol = getattr(args, "tol", None)
+    if tol is None:
+        return {}
+    try:
+        choice = tolerance_choice(problem, tol)
+    except ValueError as exc:
+        raise InputError(option_message(exc)) from None
+    given = discretisation_kwargs(args) if problem.model == "strip" else {}
+    return {"tol": tol, "tol_choice": choice.summary(),
+            "tol_overridden": [OPTION_NAMES.get(k, "--" + k.replace("_", "-")) for k in given]}
 
 
 def check_writable_option(option: str, given, path=None) -> None:

@@ -10,7 +10,15 @@ import sys
 
 from ..studies.convergence import convergence, parse_int_range, study_discretizations
 from ..studies.grid import parse_values
-from .common import PROG, InputError, check_writable_option, logger, option_message, stdout_to_stderr
+from .common import (
+    PROG,
+    InputError,
+    check_writable_option,
+    logger,
+    option_message,
+    stdout_to_stderr,
+    tolerance_option,
+)
 from .run import build_problem, run_options
 
 __all__ = ["add_parser", "run"]
@@ -20,8 +28,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     """Register ``ngcrack convergence``: the options of ``run`` (its parent parser, so the two
     stay alike; not its ``--plot``) and those of the study."""
     conv = sub.add_parser(
-        "convergence", parents=[run_options()], help="J*/J_e against the element order, tip refinement "
-                                            "or domain size (ngcrack.studies.convergence)",
+        "convergence", parents=[run_options(), tolerance_option(None)],
+        help="J*/J_e against the element order, tip refinement or domain size (ngcrack.studies.convergence)",
         description="Solve one problem (the options of run) for each element order (--study "
                     "order), tip refinement depth (tip) or strip length / disc radius (length) "
                     "and report ndof, wall time, J*/J_e, the successive differences and the "

@@ -15,7 +15,7 @@ import math
 import sys
 from pathlib import Path
 
-from ..discretization import Discretization, TipDiscretization
+from ..discretization import TipDiscretization
 from ..io.results import save_result
 from ..physics.law import PoroelasticLaw
 from ..physics.limits import closed_form
@@ -24,13 +24,15 @@ from .common import (
     PROG,
     InputError,
     check_writable_option,
-    discretisation_kwargs,
     discretisation_options,
     finite_or_none,
     logger,
     number,
     option_message,
     stdout_to_stderr,
+    strip_discretization,
+    tolerance_keys,
+    tolerance_option,
 )
 
 __all__ = ["add_parser", "run_options", "build_problem", "run", "TIP_KEYS"]
@@ -126,7 +128,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     """Register ``ngcrack run`` on the sub-parsers ``sub``."""
     return sub.add_parser("run", help="solve one problem and report J*/J_e, K_I/K_e",
                           description="Solve one steady-state crack growth problem.",
-                          parents=[run_options(), _plot_option()])
+                          parents=[run_options(), tolerance_option(1e-4), _plot_option()])
 
 
 def build_problem(args):
@@ -143,7 +145,7 @@ def build_problem(args):
         problem = StripProblem(peclet=args.Pe, poisson_ratio=args.nu, applied_strain=args.strain,
                                condition=args.condition, faces=args.faces,
                                cohesive_length=args.lc, zone=args.zone)
-        disc = Discretization(**discretisation_kwargs(args))
+        disc = strip_discretization(args, problem)
     except (ValueError, TypeError) as exc:
         raise InputError(option_message(exc)) from None
     _check_solver_and_output(args, disc)
@@ -313,12 +315,13 @@ def run(args) -> int:
     log = logger(args)
     with stdout_to_stderr():
         problem, disc = build_problem(args)
+        tol_keys = tolerance_keys(args, problem)
         from ..api import solve
         from ..fem.solver import SolveError
 
         log(f"solving {args.model}, plane {problem.condition}, {problem.faces} faces, "
             f"{f'R = {disc.radius:g} l_ss' if problem.model == 'tip' else f'Pe = {problem.peclet:g}'}, "
-            f"order {disc.order}")
+            f"order {disc.order}{_tol_text(tol_keys)}")
         import ngsolve
 
         msg_level = ngsolve.ngsglobals.msg_level
@@ -372,6 +375,7 @@ def run(args) -> int:
         summary = result.summary()
         summary["J_domains"] = [float(v) for v in result.J_domains]
         summary["inverse"] = result.diagnostics.get("inverse")
+        summary.update(tol_keys)
         if args.tip_fields:
             summary.update(_tip_summary(result))
         if output:
@@ -391,6 +395,19 @@ def run(args) -> int:
             print(_tip_text(result.tipfields.parameters))
     sys.stdout.flush()
     return 0
+
+
+def _tol_text(keys: dict) -> str:
+    """What ``--tol`` chose, for the progress line."""
+    if not keys:
+        return ""
+    c = keys["tol_choice"]
+    if c["source"] != "table":
+        return f" (--tol {keys['tol']:g}: {c['note']})"
+    over = f"; {', '.join(keys['tol_overridden'])} given" if keys["tol_overridden"] else ""
+    return (f" (--tol {keys['tol']:g}: the table's order {c['order']}, wake {c['wake']}, tip_depth "
+            f"{c['tip_depth']:g} for Pe in [{c['Pe_band'][0]:g}, {c['Pe_band'][1]:g}], measured error "
+            f"{c['measured_error']:.1e} at {c['table_tol']:g}{over})")
 
 
 def _write_plot(result, path) -> str:

@@ -1,0 +1,259 @@
+"""The tolerance table of ``ngcrack run --tol``: the cheapest measured discretisation per case class.
+
+For each case (model strip; condition x faces x Pe decade x zone none / impermeable / permeable at
+l_c/h = ``ZONE_LC``) the candidates (families of mesh knobs, element orders within each: order
+first, then the knobs) are solved and compared with the converged reference of
+``benchmarks/defaults.py`` (order 8, the crack-face wake layers on, strip twice as long; its
+J_reference column is reused for the zone-free cases, and the same reference at order 7 is solved
+for the zone cases, whose displacements are of order p + 2).  Every solve is one row of
+benchmarks/results/tolerance_errors.csv (appended as it finishes: a killed run resumes).
+
+The table (``--table``): Pe bands [Pe_k, Pe_k+1] between neighbouring measured decades; for each
+band and each tolerance of ``TOLERANCES`` the candidate of fewest dofs whose error at both ends of
+the band, times ``SAFETY``, is at most the tolerance.  Bands where no candidate qualifies have no
+row for that tolerance (``ngcrack run --tol`` then refuses it for such a case); a band without a
+row at 1e-4, the CLI's default, is left out (its cases keep ``Discretization()``).  Written into the
+package, ``ngcrack/tolerance_table.csv`` (read by ``ngcrack.discretization.tolerance_choice``),
+with the machine and the date in its header.
+
+    OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part strip   # 40 cases
+    OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part zone    # plane stress, 10 cases
+    OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --table        # write the table
+    OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --check 1e-4 1e-3   # the choices solved
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+from pathlib import Path
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import ngcrack as nc
+from ngcrack.discretization import tolerance_choice
+from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
+
+HERE = Path(__file__).parent
+ERRORS = HERE / "results" / "tolerance_errors.csv"
+DEFAULTS = HERE / "results" / "defaults.csv"
+TABLE = HERE.parent / "ngcrack" / "tolerance_table.csv"
+
+TOLERANCES = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
+DEFAULT_TOLERANCE = 1e-4
+"""``ngcrack run``'s default: a band that no candidate meets it in is left out of the table."""
+SAFETY = 3.0
+"""A candidate meets tol in a band when SAFETY x its larger error at the band's two ends <= tol."""
+
+STRIP_PECLET = [1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6]
+ZONE_PECLET = [1e-2, 1.0, 1e2, 1e4, 1e6]
+ZONE_LC = 1e-2
+"""The representative cohesive length l_c/h of the zone rows."""
+ZONES = {"permeable": "immersed", "impermeable": "not-immersed"}
+"""The zone type and the face case it is measured with (the paper's pairs, the CLI's defaults)."""
+
+REFERENCE = dict(order=8, wake="on", length=80.0)  # benchmarks/defaults.py
+ZONE_REFERENCE = dict(order=7, wake="on", length=80.0)  # benchmarks/vs_script.py
+
+FAMILIES = {  # name -> (knobs, orders)
+    "default": ({}, range(1, 7)),
+    "wake": ({"wake": "on"}, range(3, 7)),
+    "deep": ({"wake": "on", "tip_depth": 1e-7}, range(5, 7)),
+}
+"""Candidate discretisations: the default mesh at orders 1-6, the crack-face wake layers on (a
+knob only in plane stress without a zone and for Pe > 1, l_ss < h: elsewhere "auto" already makes
+them, or there are none), and the tip graded to 1e-7 min(h, l_ss) with them."""
+ZONE_FAMILIES = {"default": ({}, range(1, 6))}
+
+KNOBS = ("wake", "tip_depth")
+"""The Discretization fields a table row sets besides the order (others: the defaults)."""
+
+FIELDS = ["condition", "faces", "zone", "lc", "Pe", "family", "order", "wake", "tip_depth", "ndof",
+          "J_over_Je", "J_reference", "error", "wall_s", "solve_s", "newton_iterations"]
+
+
+def _solve(problem, disc):
+    return nc.solve(problem, disc, snapshot=False, keep_solution=False)
+
+
+def _done() -> set:
+    if not ERRORS.exists():
+        return set()
+    with open(ERRORS) as fh:
+        return {(r["condition"], r["faces"], r["zone"], float(r["Pe"]), r["family"], int(r["order"]))
+                for r in csv.DictReader(fh)}
+
+
+def _append(row: dict) -> None:
+    new = not ERRORS.exists()
+    ERRORS.parent.mkdir(parents=True, exist_ok=True)
+    with open(ERRORS, "a", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=FIELDS)
+        if new:
+            writer.writeheader()
+        writer.writerow(row)
+
+
+def _stored_references() -> dict:
+    with open(DEFAULTS) as fh:
+        return {(r["condition"], r["faces"], float(r["Pe"])): float(r["J_reference"]) for r in csv.DictReader(fh)}
+
+
+def _cases(part: str, conditions):
+    if part == "strip":
+        for condition in conditions:
+            for faces in ("immersed", "not-immersed"):
+                for pe in STRIP_PECLET:
+                    yield condition, faces, "", pe
+    else:
+        for condition in conditions:
+            for zone, faces in ZONES.items():
+                for pe in ZONE_PECLET:
+                    yield condition, faces, zone, pe
+
+
+def measure(part: str, conditions, zones=None) -> None:
+    """Solve every candidate of every case of ``part`` (of the zone types ``zones``, default
+    all) not yet in ERRORS (read again before each case, so that two processes can share a part)."""
+    stored = _stored_references()
+    families = FAMILIES if part == "strip" else ZONE_FAMILIES
+    for condition, faces, zone, pe in _cases(part, conditions):
+        if zone and zones and zone not in zones:
+            continue
+        done = _done()
+        todo = [(name, knobs, p) for name, (knobs, orders) in families.items() for p in orders
+                if (condition, faces, zone, pe, name, p) not in done
+                and not (name == "wake" and (condition == "strain" or pe <= 1))]  # "auto" or none
+        if not todo:
+            continue
+        kw = {"cohesive_length": ZONE_LC, "zone": zone} if zone else {}
+        problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, **kw)
+        if zone:
+            ref = _solve(problem, nc.Discretization(**ZONE_REFERENCE)).J_over_Je
+        else:
+            ref = stored.get((condition, faces, pe))
+            if ref is None:
+                ref = _solve(problem, nc.Discretization(**REFERENCE)).J_over_Je
+        for name, knobs, p in todo:
+            disc = nc.Discretization(order=p, **knobs)
+            r = _solve(problem, disc)
+            row = {"condition": condition, "faces": faces, "zone": zone, "lc": ZONE_LC if zone else "",
+                   "Pe": pe, "family": name, "order": p, "wake": disc.wake, "tip_depth": disc.tip_depth,
+                   "ndof": r.ndof, "J_over_Je": r.J_over_Je, "J_reference": ref,
+                   "error": abs(r.J_over_Je - ref), "wall_s": r.wall_s,
+                   "solve_s": r.timings.get("solve_s"), "newton_iterations": r.newton_iterations}
+            _append(row)
+            print(f"{condition} {faces} {zone or '-'} Pe={pe:g} {name} p={p} ndof={r.ndof} "
+                  f"err={row['error']:.1e} solve {row['solve_s']:.2f}s", flush=True)
+
+
+def choose(rows: list[dict]) -> list[dict]:
+    """The table's rows from the measured ``rows`` (see the module docstring)."""
+    classes: dict = {}
+    for r in rows:
+        key = (r["condition"], r["faces"], r["zone"])
+        cand = (r["family"], int(r["order"]))
+        classes.setdefault(key, {}).setdefault(float(r["Pe"]), {})[cand] = r
+    out = []
+    for (condition, faces, zone), by_pe in sorted(classes.items()):
+        pes = sorted(by_pe)
+        for lo, hi in zip(pes[:-1], pes[1:]):
+            common = set(by_pe[lo]) & set(by_pe[hi])
+            band = []
+            for tol in TOLERANCES:
+                best = None
+                for cand in common:
+                    a, b = by_pe[lo][cand], by_pe[hi][cand]
+                    error = max(float(a["error"]), float(b["error"]))
+                    ndof = max(int(a["ndof"]), int(b["ndof"]))
+                    rank = (ndof, cand[1], list(FAMILIES).index(cand[0]))  # ties: the plainer family
+                    if SAFETY * error <= tol and (best is None or rank < best[0]):
+                        best = (rank, a, error)
+                if best is None:
+                    continue
+                (ndof, order, _), a, error = best
+                band.append({"model": "strip", "condition": condition, "faces": faces, "zone": zone or "none",
+                             "lc": a["lc"] or "", "Pe_low": lo, "Pe_high": hi, "tol": tol, "order": order,
+                             "wake": a["wake"], "tip_depth": float(a["tip_depth"]), "error": error,
+                             "ndof": ndof})
+            if any(r["tol"] == DEFAULT_TOLERANCE for r in band):  # else the band keeps the default
+                out += band
+            else:
+                print(f"no candidate meets {DEFAULT_TOLERANCE:g} in {condition} {faces} {zone or '-'} "
+                      f"[{lo:g}, {hi:g}]: left out (Discretization() there)")
+    return out
+
+
+def write_table(rows: list[dict]) -> None:
+    info = machine_info(safety=SAFETY, source="benchmarks/tolerance_table.py",
+                        reference="order 8, wake on, length 80 (zone: order 7)")
+    with open(TABLE, "w", newline="") as fh:
+        fh.write("# The tolerance table of ngcrack run --tol (ngcrack.discretization.tolerance_choice).\n")
+        fh.write("# Regenerate: python benchmarks/tolerance_table.py --part strip --part zone --table\n")
+        fh.write(f"# machine: {json.dumps(info)}\n")
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        for r in rows:
+            writer.writerow({k: (f"{v:.3g}" if isinstance(v, float) else v) for k, v in r.items()})
+
+
+def check(tolerances, output: Path) -> None:
+    """Solve the 40 cases of benchmarks/defaults.py (and the zone cases) with the table's choice
+    (``Discretization.for_tolerance``, the package's table) at each of ``tolerances``, against
+    their references; write ``output``."""
+    stored = _stored_references()
+    with open(ERRORS) as fh:
+        zone_refs = {(r["condition"], r["faces"], r["zone"], float(r["Pe"])): float(r["J_reference"])
+                     for r in csv.DictReader(fh) if r["zone"]}
+    cases = [(c, f, "", pe, ref) for (c, f, pe), ref in sorted(stored.items())]
+    cases += [(c, f, z, pe, ref) for (c, f, z, pe), ref in sorted(zone_refs.items())]
+    rows = []
+    for condition, faces, zone, pe, ref in cases:
+        kw = {"cohesive_length": ZONE_LC, "zone": zone} if zone else {}
+        problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, **kw)
+        for tol in tolerances:
+            choice = tolerance_choice(problem, tol)
+            disc = nc.Discretization.for_tolerance(problem, tol)
+            r = _solve(problem, disc)
+            error = abs(r.J_over_Je - ref)
+            rows.append({"condition": condition, "faces": faces, "zone": zone, "Pe": pe, "tol": tol,
+                         "source": choice.source, "order": disc.order, "wake": disc.wake,
+                         "tip_depth": disc.tip_depth, "ndof": r.ndof, "J_over_Je": r.J_over_Je,
+                         "J_reference": ref, "error": error, "within": error <= tol,
+                         "wall_s": r.wall_s, "solve_s": r.timings.get("solve_s")})
+            print(f"{condition} {faces} {zone or '-'} Pe={pe:g} tol={tol:g} {choice.source} p={disc.order} "
+                  f"ndof={r.ndof} err={error:.1e} {'ok' if error <= tol else 'OVER'} "
+                  f"solve {rows[-1]['solve_s']:.2f}s", flush=True)
+    write_rows(output, rows)
+    (output.parent / (output.stem + "_machine.json")).write_text(json.dumps(machine_info(), indent=1) + "\n")
+    bad = [r for r in rows if not r["within"]]
+    print(f"{len(rows) - len(bad)} of {len(rows)} within their tolerance; largest solve "
+          f"{max(r['solve_s'] for r in rows):.2f} s (loaded machine)")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--part", action="append", choices=["strip", "zone"], default=[])
+    parser.add_argument("--condition", action="append", choices=["stress", "strain"], default=None)
+    parser.add_argument("--zone", action="append", choices=list(ZONES), default=None,
+                        help="--part zone: only these zone types")
+    parser.add_argument("--table", action="store_true", help="write ngcrack/tolerance_table.csv")
+    parser.add_argument("--check", type=float, nargs="*", default=None, metavar="TOL",
+                        help="solve the defaults grid with the table's choice at these tolerances "
+                             "(default 1e-4) into results/tolerance_check.csv")
+    args = parser.parse_args()
+    for part in args.part:
+        measure(part, args.condition or (["stress", "strain"] if part == "strip" else ["stress"]), args.zone)
+    if args.table:
+        with open(ERRORS) as fh:
+            rows = choose(list(csv.DictReader(fh)))
+        write_table(rows)
+        print(f"wrote {TABLE}: {len(rows)} rows")
+    if args.check is not None:
+        check(args.check or [1e-4], HERE / "results" / "tolerance_check.csv")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,139 @@
+"""``--tol``: the tolerance table (benchmarks/tolerance_table.py), the choice it makes for a
+problem, what overrides it, and that its choices meet their tolerances against converged
+references (tests/data/tolerance_references.json, copied from benchmarks/results/)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+import ngcrack as nc
+from ngcrack.cli.main import main
+from ngcrack.discretization import (
+    DEFAULT_TOLERANCE,
+    TOLERANCE_RANGE,
+    tolerance_choice,
+    tolerance_table,
+    tolerance_table_header,
+)
+
+DATA = Path(__file__).parent / "data" / "tolerance_references.json"
+TABLE_TOLERANCES = {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}
+
+
+@pytest.mark.unit
+def test_table_is_read_with_its_machine_and_date():
+    rows = tolerance_table()
+    assert rows, "ngcrack/tolerance_table.csv is empty"
+    assert {r["tol"] for r in rows} <= TABLE_TOLERANCES
+    for r in rows:
+        assert r["model"] == "strip" and r["Pe_low"] < r["Pe_high"]
+        assert 1 <= r["order"] <= 10 and r["wake"] in ("auto", "on", "off")
+        assert 3 * r["error"] <= r["tol"] * (1 + 1e-2)  # the safety factor (3-digit rounding)
+    machine = next(line for line in tolerance_table_header() if line.startswith("machine:"))
+    info = json.loads(machine.split(":", 1)[1])
+    assert {"cpu", "cpus", "date", "ngsolve", "load_average"} <= set(info)
+    # the default tolerance is met in every band the table holds (the CLI's default run)
+    bands = {(r["condition"], r["faces"], r["zone"], r["Pe_low"]) for r in rows}
+    met = {(r["condition"], r["faces"], r["zone"], r["Pe_low"]) for r in rows if r["tol"] == DEFAULT_TOLERANCE}
+    assert bands == met, bands - met
+
+
+@pytest.mark.unit
+def test_choice_and_overrides():
+    problem = nc.StripProblem(peclet=1.0)
+    choice = tolerance_choice(problem, 1e-4)
+    assert choice.source == "table" and choice.table_tol == 1e-4
+    assert choice.peclet_band[0] <= 1.0 <= choice.peclet_band[1]
+    assert 3 * choice.measured_error <= 1e-4
+    disc = nc.Discretization.for_tolerance(problem, 1e-4)
+    assert disc.order == choice.settings["order"] and disc.wake == choice.settings["wake"]
+    assert nc.Discretization.for_tolerance(problem, 1e-4, order=7).order == 7  # explicit wins
+    # a tolerance between the tabulated ones takes the next tighter one
+    assert tolerance_choice(problem, 3e-4).table_tol == 1e-4
+    # the API's default is not the table's
+    assert nc.Discretization().order == 5
+    # looser tolerances never cost more dofs
+    ndofs = [tolerance_choice(problem, t).ndof for t in (1e-2, 1e-3, 1e-4)]
+    assert ndofs == sorted(ndofs)
+
+
+@pytest.mark.unit
+@pytest.mark.parametrize("tol", [0.0, -1e-4, 1e-7, 0.1, float("nan")])
+def test_tol_outside_the_table_range_is_refused(tol):
+    with pytest.raises(ValueError, match=r"tol = .* allowed range \[1e-06, 0.01\]"):
+        tolerance_choice(nc.StripProblem(peclet=1.0), tol)
+
+
+@pytest.mark.unit
+def test_cases_outside_the_table_keep_the_default():
+    low, high = TOLERANCE_RANGE
+    for problem in (nc.TipProblem(), nc.StripProblem(peclet=1e9), nc.StripProblem(peclet=1e-6),
+                    nc.StripProblem(peclet=1.0, cohesive_length=1e-5)):
+        choice = tolerance_choice(problem, 1e-4)
+        assert choice.source == "default" and choice.settings == {} and choice.note
+        assert "note" in choice.summary()
+    # a band without a row at the tightest tolerance refuses it with the range it holds
+    rows = tolerance_table()
+    tight = {(r["condition"], r["faces"], r["zone"], r["Pe_low"], r["Pe_high"]) for r in rows if r["tol"] == low}
+    lacking = [r for r in rows if (r["condition"], r["faces"], r["zone"], r["Pe_low"], r["Pe_high"]) not in tight
+               and r["zone"] == "none"]
+    if not lacking:
+        pytest.skip("every band of the table meets 1e-6")
+    r = lacking[0]
+    pe = (r["Pe_low"] * r["Pe_high"]) ** 0.5
+    problem = nc.StripProblem(peclet=pe, condition=r["condition"], faces=r["faces"])
+    with pytest.raises(ValueError, match=r"tighter than the tolerance table holds .* allowed range \["):
+        tolerance_choice(problem, low)
+
+
+@pytest.mark.integration
+def test_cli_explicit_order_wins_and_json_records_the_choice(capsys):
+    rc = main(["run", "--Pe", "1", "--order", "2", "--json", "--quiet", "--no-tip-fields"])
+    out, _ = capsys.readouterr()
+    assert rc == 0
+    obj = json.loads(out)
+    assert obj["order"] == 2 and obj["tol"] == 1e-4
+    assert obj["tol_choice"]["source"] == "table" and obj["tol_choice"]["order"] != 2
+    assert obj["tol_overridden"] == ["--order"]
+
+
+@pytest.mark.integration
+def test_cli_default_run_takes_the_table_choice(capsys):
+    rc = main(["run", "--Pe", "0.1", "--json", "--quiet", "--no-tip-fields"])
+    out, _ = capsys.readouterr()
+    assert rc == 0
+    obj = json.loads(out)
+    expected = tolerance_choice(nc.StripProblem(peclet=0.1), 1e-4)
+    assert obj["order"] == expected.settings["order"] and obj["tol_overridden"] == []
+    assert obj["tol_choice"] == json.loads(json.dumps(expected.summary()))
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize("tol", ["0", "1e-8"])
+def test_cli_bad_tol_is_an_input_error(tol, capsys):
+    assert main(["run", "--Pe", "1", "--tol", tol]) == 2
+    _, err = capsys.readouterr()
+    assert "--tol = " in err and "allowed range [1e-06, 0.01]" in err and len(err.strip().splitlines()) == 1
+
+
+def _reference_cases():
+    with open(DATA) as fh:
+        return json.load(fh)["cases"]
+
+
+@pytest.mark.verification
+@pytest.mark.parametrize("case", _reference_cases(), ids=lambda c: c["id"])
+def test_table_choice_meets_its_tolerance(case, solved):
+    """The choice at 1e-4 and 1e-3 against the converged reference (order 8, wake on, length 80;
+    with a zone order 7) of benchmarks/results/defaults.csv / tolerance_errors.csv."""
+    kw = {"cohesive_length": case["lc"], "zone": case["zone"]} if case.get("zone") else {}
+    problem = nc.StripProblem(peclet=case["Pe"], condition=case["condition"], faces=case["faces"], **kw)
+    for tol in (1e-4, 1e-3):
+        choice = tolerance_choice(problem, tol)
+        assert choice.source == "table"
+        result = solved(problem, nc.Discretization.for_tolerance(problem, tol), snapshot=False)
+        error = abs(result.J_over_Je - case["J_reference"])
+        assert error <= tol, (tol, choice, error)
