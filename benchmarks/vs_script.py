@@ -11,8 +11,9 @@ ngcrack).  For each case, ``--repeats`` times in turn: the script as a process
 after one warm-up of each).  Whole-process times are wall times (``time.perf_counter``
 around ``subprocess.run``: start-up, imports, mesh, solve, post-processing); in-process
 times are the assembly and solve alone (script: ``setup_s + solve_s``; ngcrack:
-``timings["assemble_s"] + timings["solve_s"]``).  Medians over the repeats, with the min
-and max beside them.
+``timings["assemble_s"] + timings["solve_s"]``), ngcrack in both at what ``ngcrack run`` solves
+with, ``Discretization.for_tolerance(problem, 1e-4)`` (``Discretization()`` before ``--tol``).
+Medians over the repeats, with the min and max beside them.
 
 Cases: the default ``ngcrack run --Pe 1`` and Pe = 1e-3, 1e3, 1e6 (plane stress, immersed,
 nu = 0.2414), and the permeable zone Pe = 1e6, l_c/h = 1e-5.  Accuracy: J*/J_e of each
@@ -96,10 +97,11 @@ def closed_form(pe) -> float | None:
 def measure_case(name, pe, lc, repeats, *, reference: bool, script_order: int = 3) -> dict:
     load0 = os.getloadavg()[0]
     problem = nc.StripProblem(peclet=pe, cohesive_length=lc)
+    disc = nc.Discretization.for_tolerance(problem, 1e-4)  # what ngcrack run solves with (--tol 1e-4)
     script_cmd = [sys.executable, str(SCRIPT), "--json", "--order", str(script_order)] + case_args(pe, lc)
     ngcrack_cmd = ngcrack_command() + ["run", "--json", "--quiet"] + case_args(pe, lc)
     plain_strip.solve(pe, lc=lc, order=script_order)  # warm-up of the in-process solves (code generation, caches)
-    nc.solve(problem, snapshot=False, keep_solution=False)
+    nc.solve(problem, disc, snapshot=False, keep_solution=False)
     t = {k: [] for k in ("sp", "np", "ss", "ns", "sw", "nw")}
     for _ in range(repeats):
         wall, script_out = timed(script_cmd)
@@ -111,7 +113,7 @@ def measure_case(name, pe, lc, repeats, *, reference: bool, script_order: int = 
         t["sw"].append(time.perf_counter() - t0)
         t["ss"].append(s["setup_s"] + s["solve_s"])
         t0 = time.perf_counter()
-        r = nc.solve(problem, snapshot=False, keep_solution=False)
+        r = nc.solve(problem, disc, snapshot=False, keep_solution=False)
         t["nw"].append(time.perf_counter() - t0)
         t["ns"].append(r.timings["assemble_s"] + r.timings["solve_s"])
     ref = nc.solve(problem, REFERENCE, snapshot=False, keep_solution=False) if reference else None
