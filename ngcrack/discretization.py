@@ -181,8 +181,8 @@ class Discretization:
         (:func:`tolerance_choice`), with ``overrides`` (any field) taking precedence.
 
         ``Discretization()`` itself is not changed by this: the API's default stays the one
-        measured to about 1e-5 everywhere (benchmarks/defaults.py); ``ngcrack run`` uses
-        this with ``--tol`` (default 1e-4)."""
+        measured within 4.3e-5 of the converged J*/J_e at every case of benchmarks/defaults.py;
+        ``ngcrack run`` uses this with ``--tol`` (default 1e-4)."""
         return cls(**{**tolerance_choice(problem, tol).settings, **overrides})
 
 
