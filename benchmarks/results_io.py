@@ -7,11 +7,13 @@ from pathlib import Path
 
 
 def write_rows(path, rows: list[dict]) -> Path:
-    """Write ``rows`` (dicts with the same keys) to the CSV file ``path``, creating its folder."""
+    """Write ``rows`` (dicts; a key missing from a row is an empty cell) to the CSV file ``path``,
+    creating its folder."""
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
     with open(out, "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        names = list(dict.fromkeys(key for row in rows for key in row))  # every row's keys, in first-seen order
+        writer = csv.DictWriter(fh, fieldnames=names)
         writer.writeheader()
         writer.writerows(rows)
     return out
