@@ -10,12 +10,12 @@ not compete with NGSolve's TaskManager, whatever the environment says.
 
 from __future__ import annotations
 
+import math
 import time
 from functools import cache
 
 import ngsolve as ngs
 import numpy as np
-from ngsolve.solvers import Newton
 from threadpoolctl import threadpool_limits
 
 from ..checks import check_finite
@@ -121,42 +121,214 @@ def _free_norm(vec, free) -> float:
     return float(np.linalg.norm(vec.FV().NumPy()[mask]))
 
 
-def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "auto",
-                 maxerr: float, maxit: int = 30, dampfactor: float = 1.0) -> dict:
-    """NGSolve's Newton on the nonlinear form ``a`` from the current ``gfu`` (whose
-    Dirichlet values are set), with its status checked.
+REFACTORIZE_RATIO = 0.25
+"""A step on a kept factorisation whose error measure exceeds this times the previous step's
+is redone on a new factorisation of the Jacobian at the same iterate: the chord iteration
+contracts too slowly there (a Newton step costs 5-8 chord steps: see :func:`solve_newton`)."""
+MAX_REUSE = 4
+"""Steps on one factorisation at most before the Jacobian is factorised again."""
+BOUNDARY_JACOBIAN = True
+"""Whether :func:`solve_steady` linearises a nonlinear boundary form alone
+(:class:`BoundaryJacobian`) instead of the whole form."""
+CHORD_TOLERANCE = 1e-3
+"""A chord iteration stops when its error measure is below the tolerance and, times its last
+contraction ratio (about the error left after the step), below this times the tolerance: a
+Newton step below the tolerance leaves an error of the order of its square, a chord step one of
+the order of the tolerance.  Measured on the fixed set's zone cases (tests/data/fixed_set.json):
+stopping at the tolerance alone moved J*/J_e of the crack-tip model by 6e-12; with this, by
+less than 1e-13."""
 
-    ``Newton`` prints a warning and returns status -1 when it fails; here that
-    raises :class:`SolveError` with the residual history.  Returns diagnostics
-    (inverse, iterations, the history of Newton's error measure).
+
+def _pattern_keys(mat) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(rows, cols, row * n + col) of the entries of a sparse matrix, in the order of its values."""
+    _, cols, indptr = mat.CSR()
+    cols, indptr = np.asarray(cols, dtype=np.int64), np.asarray(indptr, dtype=np.int64)
+    rows = np.repeat(np.arange(mat.height, dtype=np.int64), np.diff(indptr))
+    return rows, cols, rows * mat.height + cols
+
+
+class BoundaryJacobian:
+    """The Jacobian A + B'(u) of a linear form ``a`` (assembled) plus a nonlinear form that
+    lives on boundary elements only (the permeable zone's transport (5.5) on the ligament),
+    assembled by linearising the boundary form alone and adding it to A's matrix in place.
+
+    With static condensation ``a.mat`` is A's Schur complement on the coupling dofs; the
+    boundary form touches no element-interior dof (an H1 boundary element has none of the
+    cell's interior dofs), so the Schur complement of the Jacobian is ``a.mat`` + B'(u) and the
+    harmonic extension and the inner solve stay A's.  Measured at Pe = 1e6, l_c/h = 1e-5,
+    order 2: entries within 3e-16 of ``a.AssembleLinearization`` (relative to the largest), the
+    harmonic extension and the inner solve within 8e-16; at order 5 (58.6k dofs) the
+    linearisation of the whole form took 2.8-3.2 s a step, this one ...
+
+    :meth:`applies` says whether the boundary form's entries all lie in A's pattern and off the
+    interior dofs; otherwise the caller linearises the whole form.
+    """
+
+    def __init__(self, a: ngs.BilinearForm, nonlinear):
+        self.a = a
+        self.b = ngs.BilinearForm(a.space, condense=False)
+        self.b += nonlinear
+        self.values = np.asarray(a.mat.CSR()[0])  # a view of a.mat's entries
+        self.base = self.values.copy()  # A's
+        self.positions: np.ndarray | None = None
+
+    def applies(self, u) -> bool:
+        """Linearise the boundary form at ``u`` once and find where its entries go in A's."""
+        self.b.AssembleLinearization(u)
+        rows, cols, keys = _pattern_keys(self.b.mat)
+        fes = self.a.space
+        interior = np.array(fes.FreeDofs(False), dtype=bool) & ~np.array(fes.FreeDofs(True), dtype=bool)
+        if self.a.condense and (interior[rows].any() or interior[cols].any()):
+            return False
+        a_keys = _pattern_keys(self.a.mat)[2]
+        positions = np.searchsorted(a_keys, keys)
+        inside = positions < len(a_keys)
+        if not inside.all() or not np.array_equal(a_keys[positions], keys):
+            return False
+        self.positions = positions
+        return True
+
+    def assemble(self, u) -> None:
+        """Set ``a.mat`` to the Jacobian at ``u``."""
+        if self.positions is None:
+            raise RuntimeError("BoundaryJacobian.assemble before applies() returned True")
+        self.b.AssembleLinearization(u)
+        self.values[:] = self.base
+        np.add.at(self.values, self.positions, np.asarray(self.b.mat.CSR()[0]))
+
+
+class _Linearisation:
+    """The Jacobian of ``a`` at some iterate, factorised: solves J w = r for the whole system
+    (with ``a.condense``: the Schur complement of the coupling dofs factorised, the interior
+    dofs by the harmonic extension and the inner solve of the same Jacobian, as
+    ``ngsolve.solvers.Newton``).  The Jacobian is ``a.AssembleLinearization``, or with a
+    :class:`BoundaryJacobian` its cheaper sum.  ``a.mat``, its harmonic extension and inner solve
+    stay those of the last :meth:`factorise` as long as nothing else assembles ``a``."""
+
+    def __init__(self, a, freedofs, kind: str, jacobian: BoundaryJacobian | None = None):
+        self.a, self.freedofs, self.kind, self.jacobian = a, freedofs, kind, jacobian
+        self.inv = None
+        self.factorizations = 0
+        self.uses = 0
+
+    def factorise(self, u) -> None:
+        if self.jacobian is None:
+            self.a.AssembleLinearization(u)
+        else:
+            self.jacobian.assemble(u)
+        self.inv = self.a.mat.Inverse(self.freedofs, inverse=self.kind)
+        self.factorizations += 1
+        self.uses = 0
+
+    def solve(self, r, w) -> None:
+        """w = J^-1 r; ``r`` is changed (condensed: the interior residual is moved to the
+        coupling dofs), so that r . w is Newton's error measure squared."""
+        a = self.a
+        if a.condense:
+            r.data += a.harmonic_extension_trans * r
+            w.data = self.inv * r
+            w.data += a.harmonic_extension * w
+            w.data += a.inner_solve * r
+        else:
+            w.data = self.inv * r
+        self.uses += 1
+
+
+def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "auto",
+                 maxerr: float, maxit: int = 30, dampfactor: float = 1.0,
+                 ratio: float | None = None, max_reuse: int | None = None,
+                 jacobian: BoundaryJacobian | None = None) -> dict:
+    """Newton's method on the nonlinear form ``a`` from the current ``gfu`` (whose Dirichlet
+    values are set), keeping the factorisation of the last Jacobian while it converges fast.
+
+    Each step solves J w = r for the residual r = A(u) of the whole form and sets u -= tau w
+    (tau = min(1, step dampfactor)); its error measure is sqrt(|r . w|).  A step keeps the last
+    Jacobian and its factorisation (a chord, or modified-Newton, step: only the residual is new)
+    unless its error measure exceeds ``ratio`` times the previous step's, or the factorisation
+    has served ``max_reuse`` steps: then the Jacobian is assembled and factorised at the same
+    iterate and the step redone.  ``ratio`` and ``max_reuse`` default to
+    :data:`REFACTORIZE_RATIO` and :data:`MAX_REUSE` (read at the call); with ``max_reuse = 0``
+    every step is a Newton step, as ``ngsolve.solvers.Newton`` takes them (the same error
+    measures: tests/test_newton.py).  The Jacobian is ``a.AssembleLinearization`` or, given a
+    :class:`BoundaryJacobian` (whose :meth:`~BoundaryJacobian.applies` returned True), its sum.
+
+    The iteration stops when the error measure falls below ``maxerr``.  After a Newton step the
+    iterate is then converged far below ``maxerr`` (quadratically), after a chord step only to
+    about the contraction ratio times it, so a chord step stops the iteration only when its
+    error measure times its contraction ratio is below :data:`CHORD_TOLERANCE` times ``maxerr``
+    too.  A chord iteration that stalls (at the rounding level, say) refactorises by the
+    ``ratio`` test, and that Newton step stops it.
+
+    Why: the linearisation of the whole form (autodiff over every element, the bulk too) and
+    its factorisation are most of a Newton step; a chord step is one residual and one solve
+    with the kept factors.  Measured at Pe = 1e6, l_c/h = 1e-5, order 5 (58.6k dofs, 18.5k
+    coupling dofs; loaded machine): linearisation 2.8-3.2 s, factorisation 0.9-1.2 s, residual
+    0.25-0.56 s, solve 0.09-0.15 s per step.
+
+    Returns diagnostics: inverse, ``newton_iterations`` (the steps), ``newton_history`` (their
+    error measures), ``newton_status`` (0), ``factorizations`` (the Jacobians factorised) and
+    ``newton_steps_reused`` (the chord steps).  Raises :class:`SolveError` with the history when
+    a linearisation is singular or cannot be factorised, when ``maxit`` steps do not converge
+    (``check = "newton_converged"``, ``newton_status`` -1) and when the solution is not finite
+    (``"fields_finite"``): NGSolve's own ``Newton`` prints a warning and returns -1 instead.
     """
     kind = choose_inverse(inverse)
+    ratio = REFACTORIZE_RATIO if ratio is None else ratio
+    max_reuse = MAX_REUSE if max_reuse is None else max_reuse
+    fes = gfu.space
+    lin = _Linearisation(a, fes.FreeDofs(a.condense), kind, jacobian)
+    r, w = gfu.vec.CreateVector(), gfu.vec.CreateVector()
     history: list[float] = []
+    reused = 0
+    converged = False
+    step = 0
     try:
         with ngs.TaskManager():
-            status, iterations = Newton(a, gfu, freedofs=gfu.space.FreeDofs(a.condense), inverse=kind,
-                                        maxit=maxit, maxerr=maxerr, dampfactor=dampfactor, printing=False,
-                                        callback=lambda it, err: history.append(float(err)))
+            for step in range(1, maxit + 1):
+                a.Apply(gfu.vec, r)
+                fresh = lin.inv is None or lin.uses >= max_reuse + 1
+                if fresh:
+                    lin.factorise(gfu.vec)
+                keep = None if fresh else r.CreateVector()
+                if keep is not None:
+                    keep.data = r
+                lin.solve(r, w)
+                err = math.sqrt(abs(ngs.InnerProduct(w, r)))
+                if not fresh and history and err > ratio * history[-1]:
+                    r.data = keep  # contracting too slowly: a Newton step from here instead
+                    lin.factorise(gfu.vec)
+                    lin.solve(r, w)
+                    err = math.sqrt(abs(ngs.InnerProduct(w, r)))
+                    fresh = True
+                reused += not fresh
+                gfu.vec.data -= min(1.0, step * dampfactor) * w
+                history.append(err)
+                contraction = err / history[-2] if len(history) > 1 else 1.0
+                if err < maxerr and (fresh or err * contraction < CHORD_TOLERANCE * maxerr):
+                    converged = True
+                    break
     except Exception as exc:  # a singular linearisation (element or global)
         trail = ", ".join(f"{e:.2e}" for e in history[-8:])
         raise SolveError(f"Newton failed: the linearisation is singular or could not be factorised "
                          f"({exc}; error measure so far: {trail or 'none'})",
-                         {"inverse": kind, "check": "newton_converged", "newton_history": history}) from exc
-    diagnostics = {"inverse": kind, "newton_iterations": int(iterations),
-                   "newton_history": history, "newton_status": int(status)}
+                         {"inverse": kind, "check": "newton_converged", "newton_history": history,
+                          "factorizations": lin.factorizations}) from exc
+    diagnostics = {"inverse": kind, "newton_iterations": step, "newton_history": history,
+                   "newton_status": 0 if converged else -1, "factorizations": lin.factorizations,
+                   "newton_steps_reused": reused}
     try:
         check_finite(gfu)
         finite, nonfinite = True, ""
     except SolveError as exc:
         finite, nonfinite = False, str(exc)
         diagnostics.update(exc.diagnostics)
-    if status != 0 or not finite:
+    if not converged or not finite:
         diagnostics["check"] = "newton_converged" if finite else "fields_finite"
         trail = ", ".join(f"{e:.2e}" for e in history[-8:])
         why = f"the solution is not finite ({nonfinite})" if not finite else \
-            f"no convergence in {iterations} iterations"
+            f"no convergence in {step} iterations"
         raise SolveError(f"Newton failed: {why} (error measure, last iterations: {trail}; "
-                         f"tolerance {maxerr:.1e})", diagnostics)
+                         f"tolerance {maxerr:.1e}; {lin.factorizations} factorisations)", diagnostics)
     return diagnostics
 
 
@@ -168,7 +340,8 @@ def solve_steady(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
     The linear form ``a`` is solved directly; with ``nonlinear`` (a symbolic form such
     as the permeable zone's transport, added to ``a``) NGSolve's Newton continues from
     that solution (:func:`solve_newton`, tolerance ``maxerr``).  Returns the
-    diagnostics and the times ``{"assemble_s", "solve_s"}``.
+    diagnostics (``factorizations`` counts the linear solve's and Newton's) and the times
+    ``{"assemble_s", "solve_s"}``.
     """
     with threadpool_limits(limits=BLAS_THREADS, user_api="blas"):
         return _solve_steady(a, f, gfu, inverse=inverse, nonlinear=nonlinear, maxerr=maxerr, maxit=maxit)
@@ -188,8 +361,16 @@ def _solve_steady(a, f, gfu, *, inverse, nonlinear, maxerr, maxit):
     with ngs.TaskManager():
         diagnostics = solve_linear(a, f, gfu, inverse=inverse)
     diagnostics["newton_iterations"] = 0
+    diagnostics["factorizations"] = 1
     if nonlinear is not None:
+        with ngs.TaskManager():
+            jacobian = BoundaryJacobian(a, nonlinear) if BOUNDARY_JACOBIAN else None
+            if jacobian is not None and not jacobian.applies(gfu.vec):
+                jacobian = None
         a += nonlinear
-        diagnostics.update(solve_newton(a, gfu, inverse=inverse, maxerr=maxerr, maxit=maxit))
+        newton = solve_newton(a, gfu, inverse=inverse, maxerr=maxerr, maxit=maxit, jacobian=jacobian)
+        newton["boundary_jacobian"] = jacobian is not None
+        newton["factorizations"] += diagnostics["factorizations"]
+        diagnostics.update(newton)
     times["solve_s"] = time.perf_counter() - t0
     return diagnostics, times

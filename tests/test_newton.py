@@ -1,0 +1,175 @@
+"""Newton with factorisation reuse (ngcrack.fem.solver.solve_newton, BoundaryJacobian): the same
+discrete solution as Newton on the whole form, with fewer factorisations, and a failure that
+still raises."""
+
+from __future__ import annotations
+
+import ngsolve as ngs
+import numpy as np
+import pytest
+from ngsolve.solvers import Newton
+
+import ngcrack as nc
+from ngcrack.errors import SolveError
+from ngcrack.fem import solver
+from ngcrack.fem.assembly import (
+    CoupledProblem,
+    DirichletDatum,
+    bilinear_form,
+    set_dirichlet,
+    solve_coupled,
+    spaces,
+    trial_and_test,
+    zone_transport,
+)
+from ngcrack.physics.law import PoroelasticLaw
+
+EPS = 1e-3
+
+
+def _square_zone(order=2):
+    """A permeable zone on the bottom of the unit square (the ligament), the top pulled by EPS:
+    a small problem with the strip's nonlinearity (5.5)."""
+    mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.25))
+    problem = CoupledProblem(law=PoroelasticLaw(poisson_ratio=0.3), crack_speed=30.0,
+                             displacement_order=order + 1, potential_order=order,
+                             displacement_dirichlet=("left|right|top", "top"), potential_dirichlet="left|right",
+                             zone="permeable", cohesive_length=1e-2, interface="bottom")
+    data = [DirichletDatum(field="u2", value=EPS, boundaries="top"),
+            DirichletDatum(field="mu", value=-2 * EPS, boundaries="right")]
+    return mesh, problem, data
+
+
+def _forms(mesh, problem, data):
+    fes = spaces(mesh, problem)
+    functions = trial_and_test(fes, problem.dim)
+    gfu = ngs.GridFunction(fes)
+    set_dirichlet(gfu, data, problem.dim)
+    return bilinear_form(mesh, fes, problem, functions), zone_transport(mesh, problem, functions), gfu
+
+
+def _linear_start(a, gfu):
+    f = ngs.LinearForm(gfu.space)
+    with ngs.TaskManager():
+        a.Assemble()
+        f.Assemble()
+        solver.solve_linear(a, f, gfu, inverse="umfpack")
+
+
+@pytest.mark.unit
+def test_boundary_jacobian_is_the_linearisation_of_the_whole_form():
+    mesh, problem, data = _square_zone()
+    a, nonlinear, gfu = _forms(mesh, problem, data)
+    _linear_start(a, gfu)
+    gfu.components[1].Set(EPS * (1 + ngs.x * ngs.y))  # an iterate with an opening and a gradient of mu
+    gfu.components[2].Set(-EPS * ngs.x ** 2)
+    whole, nonlinear_whole, _ = _forms(mesh, problem, data)
+    whole += nonlinear_whole
+    with ngs.TaskManager():
+        whole.AssembleLinearization(gfu.vec)
+        jacobian = solver.BoundaryJacobian(a, nonlinear)
+        assert jacobian.applies(gfu.vec)
+        jacobian.assemble(gfu.vec)
+    expected = np.asarray(whole.mat.CSR()[0])
+    got = np.asarray(a.mat.CSR()[0])
+    assert got.shape == expected.shape
+    assert np.max(np.abs(got - expected)) <= 1e-13 * np.max(np.abs(expected))
+    x = gfu.vec.CreateVector()
+    x.SetRandom()
+    for op in ("harmonic_extension", "inner_solve"):
+        y, z = x.CreateVector(), x.CreateVector()
+        y.data = getattr(a, op) * x
+        z.data = getattr(whole, op) * x
+        assert ngs.Norm(y - z) <= 1e-13 * ngs.Norm(z)
+
+
+@pytest.mark.unit
+def test_without_reuse_the_steps_are_ngsolves_newton():
+    mesh, problem, data = _square_zone()
+    histories = []
+    for ours in (True, False):
+        a, nonlinear, gfu = _forms(mesh, problem, data)
+        _linear_start(a, gfu)
+        a += nonlinear
+        if ours:
+            histories.append(solver.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-13, max_reuse=0)
+                             ["newton_history"])
+        else:
+            histories.append([])
+            with ngs.TaskManager():
+                status, _ = Newton(a, gfu, freedofs=gfu.space.FreeDofs(True), inverse="umfpack", maxerr=1e-13,
+                                   printing=False, callback=lambda it, err: histories[-1].append(err))
+            assert status == 0
+    assert len(histories[0]) == len(histories[1]) >= 2
+    assert histories[0] == pytest.approx(histories[1], rel=1e-9, abs=1e-15)
+
+
+@pytest.mark.verification
+def test_reuse_gives_newtons_solution_with_fewer_factorisations():
+    mesh, problem, data = _square_zone()
+    solutions, diagnostics = [], []
+    for max_reuse, boundary in ((0, False), (None, False), (None, True)):
+        a, nonlinear, gfu = _forms(mesh, problem, data)
+        _linear_start(a, gfu)
+        jacobian = None
+        if boundary:
+            jacobian = solver.BoundaryJacobian(a, nonlinear)
+            assert jacobian.applies(gfu.vec)
+        a += nonlinear
+        diagnostics.append(solver.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-8 * EPS,
+                                               max_reuse=max_reuse, jacobian=jacobian))
+        solutions.append(gfu.vec.FV().NumPy().copy())
+    scale = np.max(np.abs(solutions[0]))
+    for other in solutions[1:]:
+        assert np.max(np.abs(other - solutions[0])) <= 1e-10 * scale
+    assert diagnostics[1]["factorizations"] < diagnostics[0]["factorizations"]
+    assert diagnostics[1]["newton_steps_reused"] >= 1
+    assert diagnostics[0]["factorizations"] == diagnostics[0]["newton_iterations"]
+
+
+@pytest.mark.verification
+def test_the_strip_zone_j_is_newtons_with_fewer_factorisations(monkeypatch):
+    """The strip's zone at Pe = 1e6, l_c/h = 1e-5 (order 1): J*/J_e of the chord steps on the
+    boundary Jacobian is Newton's on the whole form to 1e-9, in fewer factorisations."""
+    problem = nc.StripProblem(peclet=1e6, cohesive_length=1e-5)
+    disc = nc.Discretization(order=1)
+    after = nc.solve(problem, disc, snapshot=False, keep_solution=False)
+    monkeypatch.setattr(solver, "MAX_REUSE", 0)
+    monkeypatch.setattr(solver, "BOUNDARY_JACOBIAN", False)
+    before = nc.solve(problem, disc, snapshot=False, keep_solution=False)
+    assert after.J_over_Je == pytest.approx(before.J_over_Je, rel=1e-9, abs=0)
+    assert after.diagnostics["boundary_jacobian"] and not before.diagnostics["boundary_jacobian"]
+    assert after.diagnostics["factorizations"] < before.diagnostics["factorizations"]
+    assert before.diagnostics["factorizations"] == before.newton_iterations + 1  # the linear solve's too
+
+
+@pytest.mark.unit
+def test_a_stalling_chord_step_refactorises():
+    """ratio = 0: no chord step is accepted, each is redone on a new factorisation."""
+    mesh, problem, data = _square_zone()
+    a, nonlinear, gfu = _forms(mesh, problem, data)
+    _linear_start(a, gfu)
+    a += nonlinear
+    d = solver.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-8 * EPS, ratio=0.0)
+    assert d["newton_steps_reused"] == 0 and d["factorizations"] == d["newton_iterations"]
+
+
+@pytest.mark.unit
+def test_newton_that_does_not_converge_raises_with_its_history():
+    mesh, problem, data = _square_zone()
+    a, nonlinear, gfu = _forms(mesh, problem, data)
+    _linear_start(a, gfu)
+    a += nonlinear
+    with pytest.raises(SolveError, match=r"Newton failed: no convergence in 3 iterations .*factorisations") as info:
+        solver.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-40, maxit=3)
+    d = info.value.diagnostics
+    assert d["check"] == "newton_converged" and d["newton_status"] == -1
+    assert len(d["newton_history"]) == 3 and d["factorizations"] >= 1
+
+
+@pytest.mark.unit
+def test_a_linear_solve_is_one_factorisation():
+    mesh, problem, data = _square_zone()
+    linear = CoupledProblem(**{**problem.__dict__, "zone": "impermeable"})
+    _, diagnostics, _ = solve_coupled(mesh, linear, data, inverse="umfpack")
+    assert diagnostics["factorizations"] == 1 and diagnostics["newton_iterations"] == 0
