@@ -173,3 +173,26 @@ def test_a_linear_solve_is_one_factorisation():
     linear = CoupledProblem(**{**problem.__dict__, "zone": "impermeable"})
     _, diagnostics, _ = solve_coupled(mesh, linear, data, inverse="umfpack")
     assert diagnostics["factorizations"] == 1 and diagnostics["newton_iterations"] == 0
+
+
+@pytest.mark.unit
+def test_the_updated_residual_is_the_whole_forms():
+    """After a Newton step (interior dofs the harmonic extension of the coupling ones) the
+    boundary Jacobian's residual update matches ``a.Apply`` of the whole form (to the rounding
+    of the residual the step started from)."""
+    mesh, problem, data = _square_zone()
+    a, nonlinear, gfu = _forms(mesh, problem, data)
+    _linear_start(a, gfu)
+    with ngs.TaskManager():
+        jacobian = solver.BoundaryJacobian(a, nonlinear)
+        assert jacobian.applies(gfu.vec)
+    a += nonlinear
+    solver.solve_newton(a, gfu, inverse="umfpack", maxerr=1e30, maxit=1, jacobian=jacobian)  # one step
+    jacobian.residual(gfu.vec, r := gfu.vec.CreateVector(), refresh=False)
+    expected = gfu.vec.CreateVector()
+    a.Apply(gfu.vec, expected)
+    free = np.array(gfu.space.FreeDofs(False), dtype=bool)
+    got, want = r.FV().NumPy()[free], expected.FV().NumPy()[free]
+    before = np.max(np.abs(jacobian.r_m.FV().NumPy()[free]))  # the residual the step started from
+    assert np.max(np.abs(want)) < 1e-3 * before  # the step did something
+    assert np.max(np.abs(got - want)) <= 1e-12 * before
