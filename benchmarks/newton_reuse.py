@@ -45,6 +45,8 @@ from results_io import machine_info, write_rows  # noqa: E402
 PE, LC = 1e6, 1e-5
 PROBLEM = nc.StripProblem(peclet=PE, cohesive_length=LC)
 REFERENCE = nc.Discretization(order=7, wake="on", length=80.0)
+NOTE = ("a shared 2-core machine (three engineers and the lead's 3D solves): the absolute times are "
+        "loaded, the ratios to the script within each round are what to compare")
 
 
 def ngcrack_run(order: int, *, before: bool) -> dict:
@@ -108,7 +110,7 @@ def main(argv=None):
     info.write_text(json.dumps(machine_info(load_average_start=start["load_average"],
                                             load_average_end=list(os.getloadavg()),
                                             inverse=solver.choose_inverse("auto"), ngcrack=nc.__version__,
-                                            repeats=args.repeats, reference_s=reference_s,
+                                            repeats=args.repeats, reference_s=reference_s, note=NOTE,
                                             reference=f"ngcrack order {REFERENCE.order}, wake on, "
                                                       f"length {REFERENCE.length:g}"), indent=1) + "\n")
     for row in rows:

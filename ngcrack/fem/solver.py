@@ -21,7 +21,8 @@ from threadpoolctl import threadpool_limits
 from ..checks import check_finite
 from ..errors import SolveError
 
-__all__ = ["SolveError", "BLAS_THREADS", "choose_inverse", "solve_linear", "solve_newton", "solve_steady"]
+__all__ = ["SolveError", "BLAS_THREADS", "BoundaryJacobian", "choose_inverse", "solve_linear", "solve_newton",
+           "solve_steady"]
 
 BLAS_THREADS = 1
 """BLAS threads during a solve: NGSolve's TaskManager already uses the cores, and BLAS threads
@@ -124,9 +125,13 @@ def _free_norm(vec, free) -> float:
 REFACTORIZE_RATIO = 0.25
 """A step on a kept factorisation whose error measure exceeds this times the previous step's
 is redone on a new factorisation of the Jacobian at the same iterate: the chord iteration
-contracts too slowly there (a Newton step costs 5-8 chord steps: see :func:`solve_newton`)."""
+contracts too slowly there.  Measured at Pe = 1e6, l_c/h = 1e-5, order 2 (17.4k dofs, loaded
+machine): a factorisation 0.35-0.44 s, a chord step (residual update and solve) 0.14-0.15 s;
+the chord steps from the second Newton iterate on contract by 1/60 each."""
 MAX_REUSE = 4
-"""Steps on one factorisation at most before the Jacobian is factorised again."""
+"""Steps on one factorisation at most before the Jacobian is factorised again (keeps the
+steps of a slowly contracting chord iteration, 0.13 a step at Pe = 1e7, below the 10 that
+tests/test_cohesive.py allows)."""
 BOUNDARY_JACOBIAN = True
 """Whether :func:`solve_steady` linearises a nonlinear boundary form alone
 (:class:`BoundaryJacobian`) instead of the whole form."""
@@ -170,13 +175,14 @@ class BoundaryJacobian:
     A_ii^-1 r_m,i (the inner solve), which clears the interior residual and adds
     -A_ci A_ii^-1 r_m,i to the coupling rows; later steps, whose interior residual is 0, move
     them by the harmonic extension alone (A d is then S d_c on the coupling rows, 0 on the
-    interior ones).  S u itself is not used: its rounding (the Schur
-    complement's cancellation) left Newton's error measure at 1e-12 where the whole form's
-    residual reaches 1e-16, and moved J*/J_e by 3e-10 (Pe = 1e6, l_c/h = 1e-5, order 2); the
-    update adds the rounding of S (u - u_m) only, so r_m is recomputed whenever the error
-    measure has fallen by :data:`RESIDUAL_REFRESH` since u_m.  Measured at order 2 (17.4k
-    dofs, loaded machine): the whole form's residual took 0.3 s, its linearisation about 1 s,
-    against milliseconds for the boundary form's.
+    interior ones).  S u itself is not used: its rounding (the Schur complement's
+    cancellation) left Newton's error measure at 1e-12 where the whole form's residual reaches
+    1e-16, and moved J*/J_e by 3e-10 (Pe = 1e6, l_c/h = 1e-5, order 2); the update adds the
+    rounding of S (u - u_m) only, so r_m is recomputed whenever the error measure has fallen
+    by :data:`RESIDUAL_REFRESH` since u_m.  Measured on a loaded machine, Pe = 1e6, l_c/h =
+    1e-5: the whole form's linearisation 2.8-3.2 s and residual 0.25-0.56 s at order 5 (58.6k
+    dofs), its residual 0.3 s at order 2 (17.4k dofs), where this Jacobian took 0.04-0.05 s
+    and the residual update 0.07-0.08 s.
 
     :meth:`applies` says whether the boundary form's entries all lie in A's pattern and off the
     interior dofs; otherwise the caller linearises the whole form.
@@ -392,8 +398,11 @@ def solve_steady(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
     """Assemble and solve a steady problem whose Dirichlet values are set in ``gfu``.
 
     The linear form ``a`` is solved directly; with ``nonlinear`` (a symbolic form such
-    as the permeable zone's transport, added to ``a``) NGSolve's Newton continues from
-    that solution (:func:`solve_newton`, tolerance ``maxerr``).  Returns the
+    as the permeable zone's transport, added to ``a``) Newton continues from that solution
+    (:func:`solve_newton`, tolerance ``maxerr``, on the :class:`BoundaryJacobian` when the
+    form lives on boundary elements and :data:`BOUNDARY_JACOBIAN` is set); like
+    ``ngsolve.solvers.Newton`` it solves A(u) = 0, i.e. ``f`` must be 0 there (all loading
+    here is Dirichlet).  Returns the
     diagnostics (``factorizations`` counts the linear solve's and Newton's) and the times
     ``{"assemble_s", "solve_s"}``.
     """

@@ -161,11 +161,16 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
 
 NEWTON_TOLERANCE = 1e-8
 """Newton stops when its error measure sqrt(|r . du|) falls below this times eps_inf
-(measured at Pe = 1e6, l_c/h = 1e-5: 0.93, 0.21, 7.6e-3, 6.1e-6, 2.9e-12 times eps_inf; one
-more iteration, which 1e-10 asked for, changes J*/J_e by less than 1e-12)."""
+(measured at Pe = 1e6, l_c/h = 1e-5, eps_inf = 1e-3, order 5, every step a Newton step:
+0.93, 0.21, 7.6e-3, 6.1e-6, 2.9e-12, absolute, against the tolerance 1e-11; one more
+iteration, which 1e-10 asked for, changes J*/J_e by less than 1e-12).  With the chord steps
+of :func:`ngcrack.fem.solver.solve_newton` (3 Newton factorisations instead of 5): 0.93,
+0.19, 8.0e-2, 7.1e-4, 1.1e-5, 1.8e-7, 3.1e-9, 5.8e-11, 9.4e-16, J*/J_e the same to 2e-15
+(benchmarks/results/newton_reuse.csv)."""
 NEWTON_MAXIT = 25
-"""Newton iterations before the solve counts as failed (measured: 2-6 are needed for
-1e-2 <= Pe <= 1e7, 1e-4 <= eps_inf <= 1e-2)."""
+"""Newton steps (Newton and chord) before the solve counts as failed (measured: 2-6 Newton
+steps are needed for 1e-2 <= Pe <= 1e7, 1e-4 <= eps_inf <= 1e-2; with the chord steps 2-10,
+tests/test_cohesive.py)."""
 
 
 def sample_profiles(mesh, law, u, mu, eps, *, length, length_left=None, zone=None,
