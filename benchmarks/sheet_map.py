@@ -8,7 +8,9 @@ The points are those of ``ngcrack figure sheet`` (:func:`ngcrack.studies.figures
 solved through the sweep engine into benchmarks/results/sheet_map.h5 (resumable; a sheet that
 does not fit in memory is stored as failed with its estimate), the strips at their default
 discretisation; ``ngcrack figure sheet --store benchmarks/results/sheet_map.h5`` draws them.
-Writes benchmarks/results/sheet_map.csv (+ _machine.json, + sheet_map_criterion.json) and the
+Writes benchmarks/results/sheet_map.csv (+ _machine.json, + sheet_map_criterion.json; with the far end of
+benchmarks/sheet_large.py, t/l_ss up to 1000, where the map's own discretisation needs more than
+10 GiB) and the
 same rows into the package, ngcrack/io/data/sheet_map.csv (ngcrack.io.tables.sheet_fraction).
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/sheet_map.py
@@ -45,6 +47,36 @@ def criterion(rows, relative: float | None = 0.01, absolute: float | None = None
             "points": len(ok) + len(bad)}
 
 
+def large_rows(rows) -> list[dict]:
+    """The far end of the map (benchmarks/sheet_large.py: order 3/4, coarser layers), as rows like
+    :func:`sheet_rows`' with the strips of the map's own rows at the same Pe and faces."""
+    path = RESULTS / "sheet_large_runs.jsonl"
+    if not path.exists():
+        return []
+    strips = {(r["faces"], r["Pe"]): (r["J_plane_stress"], r["J_plane_strain"]) for r in rows}
+    out = []
+    for line in path.read_text().splitlines():
+        run = json.loads(line)
+        o = run["options"]
+        if "error" in run or (o["faces"], o["Pe"]) not in strips:
+            continue
+        J_stress, J_strain = strips[o["faces"], o["Pe"]]
+        span = J_strain - J_stress
+        row = {"faces": o["faces"], "thickness": o["thickness"], "Pe": o["Pe"],
+               "t_over_lss": o["thickness"] * o["Pe"], "status": "ok", "error": None,
+               "J_over_Je": run["J_over_Je"], "J_mid_over_Je": run["J_mid_over_Je"],
+               "J_surface_over_Je": run["J_surface_over_Je"], "J_plane_stress": J_stress,
+               "J_plane_strain": J_strain, "ndof": run["ndof"], "wall_s": run["wall_s"], "flagged": bool(run["flags"]),
+               "f_mean": (run["J_over_Je"] - J_stress) / span, "f_mid": (run["J_mid_over_Je"] - J_stress) / span,
+               "plane_stress_gap": run["J_over_Je"] - J_stress}
+        drop = row["J_mid_over_Je"] - J_stress
+        d = 0.5 * o["thickness"] * (row["J_mid_over_Je"] - row["J_over_Je"]) / drop if drop > 1e-3 else math.nan
+        row.update({"surface_layer_over_lss": d * o["Pe"], "surface_layer_over_t": d / o["thickness"],
+                    "discretization": "order 3/4, coarser layers (benchmarks/sheet_large.py)"})
+        out.append(row)
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--store", default=str(RESULTS / "sheet_map.h5"))
@@ -55,6 +87,8 @@ def main():
         rows = sheet_rows(ctx)
     finally:
         ctx.close()
+    if not args.quick:
+        rows += large_rows(rows)
     name = "sheet_map_quick" if args.quick else "sheet_map"
     write_rows(RESULTS / f"{name}.csv", rows)
     if not args.quick:  # the map ngcrack ships (ngcrack.io.tables.sheet_fraction: toughness with a thickness)
@@ -65,6 +99,13 @@ def main():
     (RESULTS / f"{name}_criterion.json").write_text(json.dumps(crit, indent=1) + "\n")
     (RESULTS / f"{name}_machine.json").write_text(json.dumps(machine_info(
         discretization=ctx.sheet_disc().to_dict()), indent=1) + "\n")
+    if not args.quick:  # the docs' picture: the map with its far end
+        from ngcrack.plotting.figures import draw_sheet_map, place_legends
+
+        fig = draw_sheet_map(FigureContext(store=args.store), rows)
+        fig.tight_layout()
+        place_legends(fig)
+        fig.savefig(Path(__file__).resolve().parent.parent / "docs" / "images" / "fig_sheet.png", dpi=110)
     for row in rows:
         print({k: (f"{v:.5g}" if isinstance(v, float) else v) for k, v in row.items()})
     print(json.dumps(crit, indent=1))

@@ -319,9 +319,9 @@ def test_progress_bar_over_the_solves(context, tmp_path, capsys):
 def test_cli_figure_help_names_every_figure(capsys):
     assert main(["figure", "--help"]) == 0
     out = capsys.readouterr().out
-    for n in figures.FIGURES:
+    for n in [*figures.FIGURES, *figures.EXTRA_FIGURES]:
         assert f"  {str(n) + ':':<4}{figures.DESCRIPTIONS[n]}" in out
-    assert set(figures.DESCRIPTIONS) == set(figures.FIGURES)
+    assert set(figures.DESCRIPTIONS) == set(figures.FIGURES) | set(figures.EXTRA_FIGURES)
 
 
 @pytest.mark.integration
@@ -330,3 +330,30 @@ def test_cli_figure_help_names_every_figure(capsys):
 def test_cli_figure_bad_input(argv, capsys):
     assert main(argv) == 2
     assert capsys.readouterr().err.startswith("ngcrack: error: ")
+
+
+@pytest.mark.unit
+def test_sheet_map_drawing_marks_what_is_not_a_value(tmp_path):
+    """``ngcrack figure sheet`` draws rows of ``studies.figures.sheet_rows``: a refused sheet (NaN)
+    is left out, a flagged one hollow, both face cases and the f panels drawn, no legend on data."""
+    nan = float("nan")
+
+    def row(faces, t, pe, J, mid, flagged=False):
+        stress, strain = 0.70 + 0.01 * pe ** 0.5, 0.68
+        return {"faces": faces, "thickness": t, "Pe": pe, "t_over_lss": t * pe, "J_over_Je": J,
+                "J_mid_over_Je": mid, "J_plane_stress": stress, "J_plane_strain": strain, "flagged": flagged,
+                "f_mean": (J - stress) / (strain - stress), "f_mid": (mid - stress) / (strain - stress)}
+
+    rows = [row(f, t, pe, 0.70, 0.71) for f in ("immersed", "not-immersed") for t in (0.02, 0.2) for pe in (1.0, 10.0)]
+    rows[1] = row("immersed", 0.02, 10.0, nan, nan)  # refused by the memory estimate
+    rows[2] = row("immersed", 0.2, 1.0, 0.69, 0.70, flagged=True)
+    ctx = figures.FigureContext(store=tmp_path / "s.h5")
+    fig = figures.draw_sheet_map(ctx, rows)
+    fig.tight_layout()
+    figures.place_legends(fig)
+    assert len(fig.axes) == 4 and not any(figures.legend_overlaps(fig))
+    drawn = {(s.panel, s.label): s for s in ctx.series}
+    thin = drawn[0, "$t/h = 0.02$"]
+    assert thin.x == [1.0, 10.0] and math.isnan(thin.y[1])
+    assert drawn[0, "$t/h = 0.2$"].flagged == [True, False]
+    assert {s.panel for s in ctx.series} == {0, 1, 2, 3}

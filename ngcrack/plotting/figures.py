@@ -51,7 +51,7 @@ from ..studies import figures as figure_data
 from ..studies.figures import EPS, FACES, GAMMA_SS, K_E, LC, NU, FigureContext, innermost_element
 from .legends import legend_overlaps, place_legends
 
-__all__ = ["FIGURES", "EXTRA_FIGURES", "DESCRIPTIONS", "figure_sheet", "FigureContext", "Series", "make_figure",
+__all__ = ["FIGURES", "EXTRA_FIGURES", "DESCRIPTIONS", "figure_sheet", "draw_sheet_map", "FigureContext", "Series", "make_figure",
            "make_all",
            "innermost_element", "place_legends", "legend_overlaps"] + \
           [f"figure_{n}" for n in range(3, 18)]
@@ -504,9 +504,14 @@ def figure_sheet(ctx):
     solid; mid-plane: dotted) vs Pe for each t/h, beside the plane-stress strip at the same Pe and
     the plane-strain strip at the matched Pe/(2(1-nu)), immersed and not-immersed faces; (c, d)
     the fraction f of the way from plane stress to plane strain vs t/l_ss = Pe t/h."""
+    return draw_sheet_map(ctx, figure_data.sheet_rows(ctx))
+
+
+def draw_sheet_map(ctx, rows):
+    """The figure of :func:`figure_sheet` from its rows (:func:`ngcrack.studies.figures.sheet_rows`
+    or rows like them, e.g. with the far end of benchmarks/sheet_large.py)."""
     import matplotlib as mpl
 
-    rows = figure_data.sheet_rows(ctx)
     fig, ax = _figure(2, 2, size=(10.0, 7.4))
     thicknesses = sorted({r["thickness"] for r in rows})
     colours = mpl.colormaps["viridis"](np.linspace(0.0, 0.85, max(len(thicknesses), 2)))
