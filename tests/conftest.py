@@ -60,6 +60,8 @@ def pytest_collection_modifyitems(config, items):
         raise pytest.UsageError(f"every test carries exactly one of the markers {', '.join(KINDS)} "
                                 "(a module's pytestmark or the test's own); these do not:\n  "
                                 + "\n  ".join(wrong))
+    if _worker(config) and config.workerinput.get("ngcrack_groups"):
+        _by_group(items)
     if config.getoption("--runslow"):
         return
     skip = pytest.mark.skip(reason="slow study: give --runslow to run it")
@@ -81,7 +83,7 @@ def reliability():
 
 
 def pytest_terminal_summary(terminalreporter):
-    if not _RELIABILITY:
+    if not _RELIABILITY or _worker(terminalreporter.config):  # the controller reports the workers' sum
         return
     terminalreporter.section("reliability: inputs tried, faults injected, results lost")
     for name in sorted(_RELIABILITY):
@@ -179,7 +181,7 @@ def pytest_sessionstart(session):
     import ngcrack
     from ngcrack import api
 
-    if _SOLVE_COUNTS:
+    if _SOLVE_COUNTS or (_worker(session.config) and session.config.workerinput.get("ngcrack_solve_counts")):
         api.solve = ngcrack.solve = _counting(api.solve)
     _SOLVE[:] = [api.solve]
 
@@ -194,6 +196,10 @@ def pytest_runtest_protocol(item, nextitem):
 
 
 def pytest_sessionfinish(session):
+    if _worker(session.config):  # a worker hands its tallies and solves to the controller (below)
+        session.config.workeroutput["ngcrack_reliability"] = dict(_RELIABILITY)
+        session.config.workeroutput["ngcrack_solves"] = list(_SOLVES)
+        return
     if not _SOLVE_COUNTS:
         return
     import collections
@@ -206,3 +212,74 @@ def pytest_sessionfinish(session):
     Path(_SOLVE_COUNTS).write_text(json.dumps(
         {"solves": len(_SOLVES), "distinct": len(by_key),
          "pairs": [{"count": len(tests), "key": key, "tests": tests} for key, tests in rows]}, indent=1) + "\n")
+
+
+# -- two workers: pytest -n 2 (pytest-xdist) ------------------------------------------------
+# The suite is mostly one core's work (UMFPACK factorises on one thread, the notebooks and the
+# docs build are processes of their own), so two workers use the machine's two cores.  Tests
+# are handed out by file (``--dist loadgroup`` with every test in the group of its file), so a
+# file's module fixtures and shared solves stay in one worker; the files in one entry of GROUPS
+# share a session fixture or solves and go to the same worker.  The groups go out the most
+# costly first (COST), so that the last one to start is a short one.  Each worker keeps its own
+# ``solved`` cache and reliability tally; the controller adds up the tallies and the solve
+# counts of its workers (pytest_testnodedown below).
+GROUPS = (
+    # the notebooks run once (executed_tutorials) for both files
+    ("tests/test_docs.py", "tests/test_tutorials.py"),
+)
+COST = {"tests/test_cohesive.py": 282, "tests/test_toughness.py": 263, "tests/test_figures.py": 192,
+        "tests/test_docs.py": 185, "tests/test_reliability_properties.py": 156, "tests/test_tip_zone.py": 109,
+        "tests/test_zone_table.py": 54, "tests/test_kill.py": 36, "tests/test_tipfields.py": 36,
+        "tests/test_sweep.py": 32, "tests/test_tip.py": 30, "tests/test_convergence.py": 29,
+        "tests/test_fixed_set.py": 25, "tests/test_strip.py": 15, "tests/test_vtk.py": 7}
+"""Seconds of each group among the 60 slowest tests of a serial run (--durations=60, 2026-12-17,
+a loaded machine: 31 min in all); a group not named here goes out after these, in file order."""
+
+
+def _worker(config) -> bool:
+    return hasattr(config, "workerinput")
+
+
+def _group(path: str) -> str:
+    return next((files[0] for files in GROUPS if path in files), path)
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_cmdline_main(config):
+    """``-n N`` without ``--dist``: hand out whole groups (xdist's default would split files)."""
+    option = config.option
+    if getattr(option, "numprocesses", None) and getattr(option, "dist", "no") == "no":
+        option.dist = "loadgroup"
+        option.loadscopereorder = False  # keep the order of COST below, not the number of tests
+
+
+def _by_group(items) -> None:
+    """Mark each test with its group, the costly groups first (a stable sort: the order inside
+    a group stays)."""
+    for item in items:
+        item.add_marker(pytest.mark.xdist_group(_group(item.nodeid.split("::")[0])))
+    items.sort(key=lambda item: -COST.get(_group(item.nodeid.split("::")[0]), 0.0))
+
+
+def pytest_configure(config):
+    if _worker(config):
+        import ngsolve
+
+        ngsolve.SetNumThreads(1)  # two workers on two cores: one thread each for NGSolve's TaskManager
+        if config.workerinput.get("ngcrack_groups"):
+            config.option.loadgroup = True  # a worker parses the command line, which did not say it
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_configure_node(node):
+    """What a worker (which parses only the command line) must know of the controller's run."""
+    node.workerinput["ngcrack_solve_counts"] = bool(_SOLVE_COUNTS)
+    node.workerinput["ngcrack_groups"] = node.config.option.dist == "loadgroup"
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node, error):
+    output = getattr(node, "workeroutput", {})
+    for name, count in output.get("ngcrack_reliability", {}).items():
+        _RELIABILITY[name] = _RELIABILITY.get(name, 0) + count
+    _SOLVES.extend(tuple(pair) for pair in output.get("ngcrack_solves", ()))
