@@ -226,14 +226,19 @@ def pytest_sessionfinish(session):
 GROUPS = (
     # the notebooks run once (executed_tutorials) for both files
     ("tests/test_docs.py", "tests/test_tutorials.py"),
+    # 14 strips solved by both (NGCRACK_SOLVE_COUNTS of a run with -n 2, against the serial run)
+    ("tests/test_tipfields.py", "tests/test_strip.py"),
 )
-COST = {"tests/test_cohesive.py": 282, "tests/test_toughness.py": 263, "tests/test_figures.py": 192,
-        "tests/test_docs.py": 185, "tests/test_reliability_properties.py": 156, "tests/test_tip_zone.py": 109,
-        "tests/test_zone_table.py": 54, "tests/test_kill.py": 36, "tests/test_tipfields.py": 36,
-        "tests/test_sweep.py": 32, "tests/test_tip.py": 30, "tests/test_convergence.py": 29,
-        "tests/test_fixed_set.py": 25, "tests/test_strip.py": 15, "tests/test_vtk.py": 7}
-"""Seconds of each group among the 60 slowest tests of a serial run (--durations=60, 2026-12-17,
-a loaded machine: 31 min in all); a group not named here goes out after these, in file order."""
+COST = {"tests/test_cohesive.py": 649, "tests/test_toughness.py": 504, "tests/test_docs.py": 216,
+        "tests/test_figures.py": 205, "tests/test_tipfields.py": 311, "tests/test_tip_zone.py": 146,
+        "tests/test_reliability_properties.py": 142, "tests/test_tip.py": 138, "tests/test_sweep.py": 117,
+        "tests/test_zone_table.py": 89, "tests/test_convergence.py": 81,
+        "tests/test_kill.py": 52, "tests/test_fixed_set.py": 40, "tests/test_readme_numbers.py": 39,
+        "tests/test_reliability.py": 27, "tests/test_fieldplots.py": 16, "tests/test_cli.py": 15,
+        "tests/test_vtk.py": 13, "tests/test_assembly.py": 13}
+"""Seconds of each group's tests (setup, call, teardown; a group by its first file) in a run with
+``-n 2 --durations=0`` (2026-12-17, a loaded machine: 24 min in all, 2820 s of test time);
+a group not named here (a few seconds at most) goes out after these, in file order."""
 
 
 def _worker(config) -> bool:
