@@ -1,8 +1,8 @@
 """Convergence of the 3D sheet in element order and in the x3 layers, with the cost per solve.
 
-For each case (thickness t/h, Pe, faces): orders 2, 3, 4 of mu (displacement one higher), and the default order with coarser (thinnest layer doubled,
-ratio 0.3) and finer (thinnest halved, ratio 0.5) x3 layers; a run over the memory limit is kept as
-refused.  The reference of each case is its richest solve.
+For each case (thickness t/h, Pe, faces): orders 2, 3, 4 of mu (displacement one higher), and the
+default order with coarser (thinnest layer doubled, ratio 0.3) and finer (thinnest halved, ratio
+0.5) x3 layers; a run over the memory limit is kept as refused.  The reference of each case is its richest solve.
 Writes benchmarks/results/sheet_convergence.csv (+ _machine.json) and the raw runs
 (sheet_convergence_runs.jsonl: a rerun skips the runs already there).
 

@@ -17,7 +17,8 @@ from sheet_runs import run_all
 RESULTS = Path(__file__).parent / "results"
 COARSER = {"order": 3, "surface_layer": 0.25, "layer_ratio": 0.3}
 CASES = [(1.0, 100.0, "immersed"), (0.3, 1000.0, "immersed"), (1.0, 1000.0, "immersed"),
-         (1.0, 100.0, "not-immersed")]
+         (1.0, 100.0, "not-immersed"), (0.1, 1000.0, "immersed"), (0.1, 1000.0, "not-immersed"),
+         (1.0, 1000.0, "not-immersed")]
 
 
 def main():

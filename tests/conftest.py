@@ -235,7 +235,7 @@ COST = {"tests/test_cohesive.py": 649, "tests/test_toughness.py": 504, "tests/te
         "tests/test_zone_table.py": 89, "tests/test_convergence.py": 81,
         "tests/test_kill.py": 52, "tests/test_fixed_set.py": 40, "tests/test_readme_numbers.py": 39,
         "tests/test_reliability.py": 27, "tests/test_fieldplots.py": 16, "tests/test_cli.py": 15,
-        "tests/test_vtk.py": 13, "tests/test_assembly.py": 13}
+        "tests/test_vtk.py": 13, "tests/test_assembly.py": 13, "tests/test_sheet.py": 130}
 """Seconds of each group's tests (setup, call, teardown; a group by its first file) in a run with
 ``-n 2 --durations=0`` (2026-12-17, a loaded machine: 24 min in all, 2820 s of test time);
 a group not named here (a few seconds at most) goes out after these, in file order."""

@@ -290,12 +290,16 @@ def test_sheet_map_ships_and_interpolates():
 
     table = sheet_fraction()
     for faces in ("immersed", "not-immersed"):
-        small, _, source = table(faces, 1e-3)
+        small, _, source = table(faces, 1e-3, 0.1)
         assert abs(small) < 0.05 and "plane stress" in source
-        values = [table(faces, x)[0] for x in (1.0, 10.0, 100.0, 1e4)]
-        assert values[-1] > values[0] and values[-1] <= 1.0
-        assert "extrapolated" in table(faces, 1e6)[2]
-        assert table(faces, 10.0)[2] == "map"
+        values = [table(faces, x, 0.1)[0] for x in (1.0, 10.0, 100.0, 1e4)]
+        assert values[0] < values[1] < values[2] < values[3] <= 1.0
+        assert "extrapolated" in table(faces, 1e6, 0.1)[2]
+        assert table(faces, 10.0, 0.1)[2] == "map"
+        # at a measured point the table returns the measurement
+        for fc, t, x, f in table.rows:
+            if fc == faces:
+                assert table(faces, x, t)[0] == pytest.approx(f, abs=1e-12)
 
 
 @pytest.mark.integration

@@ -380,16 +380,19 @@ thickness, Pe, t_over_lss, f_mean, ...; :func:`ngcrack.studies.figures.sheet_row
 
 @dataclass(frozen=True)
 class SheetFraction:
-    """The measured fraction f(t/l_ss) of the way from the plane-stress to the plane-strain strip
-    that the 3D sheet's thickness-mean J* goes (``benchmarks/sheet_map.py``, nu = 0.2414).
+    """The measured fraction f of the way from the plane-stress to the plane-strain strip that the
+    3D sheet's thickness-mean J* goes, as a function of t/l_ss and t/h (``benchmarks/sheet_map.py``,
+    nu = 0.2414).
 
-    ``f(faces, x)`` interpolates f linearly in log10(t/l_ss) over every thickness of the map
-    (f depends on t/h much less than on t/l_ss: the spread between thicknesses at the same
-    t/l_ss is the error bar); below the map's smallest t/l_ss it goes linearly to 0 (plane
-    stress), above its largest it follows 1 - f = A (t/l_ss)^(-1/2), A fitted to the points at
-    t/l_ss >= :data:`FIT_FROM` (the error bar: the spread of A among them).  Returns
-    ``(f, error, source)``, source ``"map"``, ``"map, toward plane stress"`` or ``"map,
-    extrapolated as 1 - f = A (t/l_ss)^-1/2"``.
+    ``f(faces, t_over_lss, thickness)`` interpolates each measured thickness's curve linearly in
+    log10(t/l_ss), then between the thicknesses linearly in log10(t/h) (clamped to the measured
+    t/h); the error bar is half the difference between the two thicknesses bracketing t/h (f
+    depends on t/h as well as on t/l_ss: at t/l_ss = 10 the map has f = 0.27 at t/h = 0.01 and 0.44
+    at t/h = 1).  Below a curve's smallest t/l_ss, f goes linearly to 0 (plane stress).  Beyond
+    every curve's largest t/l_ss, 1 - f follows the power law A (t/l_ss)^b fitted (least squares in
+    log-log) to the points at t/l_ss >= :attr:`FIT_FROM`; its error bar is (1 - f) (e^r - 1), r the
+    largest residual of the fit in log(1 - f).  Returns ``(f, error, source)``, source ``"map"``,
+    ``"map, toward plane stress"`` or ``"map, extrapolated as 1 - f = A (t/l_ss)^b"``.
     """
 
     rows: tuple
@@ -405,34 +408,55 @@ class SheetFraction:
         return cls(rows=tuple((r["faces"], float(r["thickness"]), float(r["t_over_lss"]), float(r["f_mean"]))
                               for r in rows))
 
-    def _points(self, faces: str):
-        pts = sorted((x, f, t) for fc, t, x, f in self.rows if fc == faces and math.isfinite(f))
-        if len(pts) < 2:
-            raise ValueError(f"the sheet map has fewer than two points for {faces} faces")
-        return pts
+    def curves(self, faces: str) -> dict[float, tuple[np.ndarray, np.ndarray]]:
+        """{t/h: (t/l_ss ascending, f)} of the measured points of ``faces``."""
+        out: dict[float, list] = {}
+        for fc, t, x, f in self.rows:
+            if fc == faces and math.isfinite(f):
+                out.setdefault(t, []).append((x, f))
+        return {t: (np.array([p[0] for p in sorted(v)]), np.array([p[1] for p in sorted(v)]))
+                for t, v in sorted(out.items())}
 
-    def __call__(self, faces: str, t_over_lss: float) -> tuple[float, float, str]:
+    def fit(self, faces: str) -> tuple[float, float, float]:
+        """(A, b, r) of 1 - f = A (t/l_ss)^b over the points at t/l_ss >= FIT_FROM, r the largest
+        residual in log(1 - f)."""
+        pts = [(x, f) for fc, _, x, f in self.rows if fc == faces and x >= self.FIT_FROM and f < 1]
+        if len({p[0] for p in pts}) < 2:
+            raise ValueError(f"the sheet map has fewer than two values of t/l_ss >= {self.FIT_FROM:g} for "
+                             f"{faces} faces: no extrapolation")
+        lx = np.log([p[0] for p in pts])
+        ly = np.log([1 - p[1] for p in pts])
+        b, logA = np.polyfit(lx, ly, 1)
+        r = float(np.abs(ly - (logA + b * lx)).max())
+        return float(np.exp(logA)), float(b), r
+
+    def __call__(self, faces: str, t_over_lss: float, thickness: float) -> tuple[float, float, str]:
         check_choice("faces", faces, FACES)
-        pts = self._points(faces)
-        xs = np.array([p[0] for p in pts])
-        fs = np.array([p[1] for p in pts])
+        curves = self.curves(faces)
+        if not curves:
+            raise ValueError(f"the sheet map has no points for {faces} faces")
         x = float(t_over_lss)
-        if x <= xs[0]:
-            return float(fs[xs == xs[0]].mean() * x / xs[0]), float(np.ptp(fs[xs == xs[0]])), "map, toward plane stress"
-        if x <= xs[-1]:
-            ux = np.unique(xs)
-            uf = np.array([fs[xs == u].mean() for u in ux])
-            f = float(np.interp(np.log10(x), np.log10(ux), uf))
-            near = np.abs(np.log10(xs) - np.log10(x)) <= np.log10(3.0)
-            spread = float(np.ptp(fs[near])) / 2 if near.sum() > 1 else 0.0
-            return f, spread, "map"
-        fit = xs >= self.FIT_FROM
-        if fit.sum() < 2:
-            raise ValueError(f"the sheet map has fewer than two points at t/l_ss >= {self.FIT_FROM:g} for {faces} "
-                             "faces: no extrapolation")
-        A = (1 - fs[fit]) * np.sqrt(xs[fit])
-        f = 1 - float(A.mean()) / math.sqrt(x)
-        return f, float(np.ptp(A)) / 2 / math.sqrt(x), "map, extrapolated as 1 - f = A (t/l_ss)^-1/2"
+        values, sources = [], set()
+        for xs, fs in curves.values():
+            if x <= xs[0]:
+                values.append(fs[0] * x / xs[0])
+                sources.add("map, toward plane stress")
+            elif x <= xs[-1]:
+                values.append(float(np.interp(np.log10(x), np.log10(xs), fs)))
+                sources.add("map")
+            else:
+                values.append(math.nan)
+        ts = np.array(list(curves))
+        known = np.isfinite(values)
+        if not known.any() or (thickness > ts[known].max() and not known[-1]):
+            A, b, r = self.fit(faces)
+            one_minus = A * x ** b
+            return 1 - one_minus, one_minus * math.expm1(r), "map, extrapolated as 1 - f = A (t/l_ss)^b"
+        lt, vs = np.log10(ts[known]), np.array(values)[known]
+        f = float(np.interp(math.log10(thickness), lt, vs))
+        k = int(np.clip(np.searchsorted(lt, math.log10(thickness)), 1, len(lt) - 1)) if len(lt) > 1 else 0
+        error = 0.5 * abs(float(vs[k] - vs[k - 1])) if len(lt) > 1 else 0.0
+        return f, error, "map" if "map" in sources else sources.pop()
 
 
 @cache

@@ -51,8 +51,8 @@ from ..studies import figures as figure_data
 from ..studies.figures import EPS, FACES, GAMMA_SS, K_E, LC, NU, FigureContext, innermost_element
 from .legends import legend_overlaps, place_legends
 
-__all__ = ["FIGURES", "EXTRA_FIGURES", "DESCRIPTIONS", "figure_sheet", "draw_sheet_map", "FigureContext", "Series", "make_figure",
-           "make_all",
+__all__ = ["FIGURES", "EXTRA_FIGURES", "DESCRIPTIONS", "figure_sheet", "draw_sheet_map", "FigureContext", "Series",
+           "make_figure", "make_all",
            "innermost_element", "place_legends", "legend_overlaps"] + \
           [f"figure_{n}" for n in range(3, 18)]
 

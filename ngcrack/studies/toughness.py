@@ -334,7 +334,12 @@ def _add_sheet(experiment: Experiment, rows: list[dict], faces: str) -> None:
         pe = row["peclet"]
         stress = row["Lambda_no_zone"]
         strain = float(lambda_no_zone(pe / (2 * (1 - nu)), nu, faces=faces, condition="strain")[0][0])
-        f, error, source = table(faces, row["t_over_lss"])
+        try:
+            f, error, source = table(faces, row["t_over_lss"], t / experiment.h)
+        except ValueError as exc:  # beyond the map, without a fit to extrapolate with
+            row.update({k: None for k in SHEET_KEYS[2:]})
+            row["sheet_source"] = f"not computed: {exc}"
+            continue
         lam = stress + f * (strain - stress)
         row.update({"sheet_fraction": f, "sheet_fraction_error": error, "Lambda_sheet": lam,
                     "toughness_sheet": row["J_e"] * lam,
