@@ -328,15 +328,20 @@ class SheetDiscretization:
     ----------
     order
         Order of mu (H1); the displacement has ``order + displacement_offset``.  3 (measured,
-        benchmarks/results/sheet_convergence.csv: at t/h = 0.02, Pe = 1 orders 2/3 and 3/4 differ
-        by 9e-5, 3/4 and 4/5 by less; at t/h = 0.02, Pe = 100 order 2/3 is 1.9e-3 off 3/4; in 2D
-        the same in-plane mesh at order 3/4 is within 5e-4 of converged for Pe <= 1e3).
+        benchmarks/results/sheet_convergence.csv, against order 4/5: 8e-6 at t/h = 0.02, Pe = 1
+        and 1.5e-4 at t/h = 0.2, Pe = 10 (order 2/3: 1e-4 and 1.7e-3); at t/h = 1, Pe = 20, where
+        order 4/5 needs 20 GiB, orders 2/3 and 3/4 differ by 2.7e-3, i.e. 3/4 is about 2.5e-4 off
+        at the ratio of the second case; the x3 layers (thinnest doubled or halved) move J*/J_e
+        by at most 7e-6).
     displacement_offset
         1 or 2.
     surface_layer
         The thinnest x3 layer, at the free face x3 = t/2, as a fraction of min(l_ss, t/2).
     layer_ratio
-        Thickness ratio of a layer to the one below it (toward the mid-plane they grow).
+        Thickness ratio of a layer to the one below it (toward the mid-plane they grow; none is
+        thicker than t/6).  Measured in three cases (sheet_convergence.csv): ``surface_layer``
+        0.0625 ... 0.25 with ratio 0.5 ... 0.3 move the thickness mean by at most 7e-6 and the
+        mid-plane value by at most 7e-4 (it is the mean over the layer at the mid-plane).
     max_layers
         At most this many layers over the half-thickness.
     maxh, tip_maxh, tip_levels, tip_depth, tip_factor, length, jintegral_radii
