@@ -69,8 +69,7 @@ def large_rows(rows) -> list[dict]:
                "J_plane_strain": J_strain, "ndof": run["ndof"], "wall_s": run["wall_s"], "flagged": bool(run["flags"]),
                "f_mean": (run["J_over_Je"] - J_stress) / span, "f_mid": (run["J_mid_over_Je"] - J_stress) / span,
                "plane_stress_gap": run["J_over_Je"] - J_stress}
-        drop = row["J_mid_over_Je"] - J_stress
-        d = 0.5 * o["thickness"] * (row["J_mid_over_Je"] - row["J_over_Je"]) / drop if drop > 1e-3 else math.nan
+        d = 0.5 * o["thickness"] * (1 - row["f_mean"])  # the equivalent surface layer (sheet_rows)
         row.update({"surface_layer_over_lss": d * o["Pe"], "surface_layer_over_t": d / o["thickness"],
                     "discretization": "order 3/4, coarser layers (benchmarks/sheet_large.py)"})
         out.append(row)
@@ -87,8 +86,11 @@ def main():
         rows = sheet_rows(ctx)
     finally:
         ctx.close()
-    if not args.quick:
-        rows += large_rows(rows)
+    if not args.quick:  # the far end replaces the points the map's 10 GiB refused
+        far = large_rows(rows)
+        done = {(r["faces"], r["thickness"], r["Pe"]) for r in far}
+        rows = [r for r in rows if (r["faces"], r["thickness"], r["Pe"]) not in done] + far
+        rows.sort(key=lambda r: (r["faces"] != "immersed", r["Pe"], r["thickness"]))
     name = "sheet_map_quick" if args.quick else "sheet_map"
     write_rows(RESULTS / f"{name}.csv", rows)
     if not args.quick:  # the map ngcrack ships (ngcrack.io.tables.sheet_fraction: toughness with a thickness)

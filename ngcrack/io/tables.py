@@ -386,12 +386,15 @@ class SheetFraction:
 
     ``f(faces, t_over_lss, thickness)`` interpolates each measured thickness's curve linearly in
     log10(t/l_ss), then between the thicknesses linearly in log10(t/h) (clamped to the measured
-    t/h); the error bar is half the difference between the two thicknesses bracketing t/h (f
+    t/h); the error bar is half the difference between the two thicknesses bracketing t/h, or,
+    where one thickness alone reaches this t/l_ss, its difference to the pooled fit below and to 1 (f
     depends on t/h as well as on t/l_ss: at t/l_ss = 10 the map has f = 0.27 at t/h = 0.01 and 0.44
     at t/h = 1).  Below a curve's smallest t/l_ss, f goes linearly to 0 (plane stress).  Beyond
     every curve's largest t/l_ss, 1 - f follows the power law A (t/l_ss)^b fitted (least squares in
-    log-log) to the points at t/l_ss >= :attr:`FIT_FROM`; its error bar is (1 - f) (e^r - 1), r the
-    largest residual of the fit in log(1 - f).  Returns ``(f, error, source)``, source ``"map"``,
+    log-log) to the points at t/l_ss >= :attr:`FIT_FROM`; its error bar covers everything from f at
+    the map's largest t/l_ss to 1 (f grows with t/l_ss over the whole map; whether it saturates
+    below 1 beyond it is not measured), and at least (1 - f) (e^r - 1), r the largest residual of the
+    fit in log(1 - f).  Returns ``(f, error, source)``, source ``"map"``,
     ``"map, toward plane stress"`` or ``"map, extrapolated as 1 - f = A (t/l_ss)^b"``.
     """
 
@@ -416,6 +419,10 @@ class SheetFraction:
                 out.setdefault(t, []).append((x, f))
         return {t: (np.array([p[0] for p in sorted(v)]), np.array([p[1] for p in sorted(v)]))
                 for t, v in sorted(out.items())}
+
+    def rows_of(self, faces: str) -> list[tuple[float, float]]:
+        """(t/l_ss, f) of the measured points of ``faces``."""
+        return [(x, f) for fc, _, x, f in self.rows if fc == faces and math.isfinite(f)]
 
     def fit(self, faces: str) -> tuple[float, float, float]:
         """(A, b, r) of 1 - f = A (t/l_ss)^b over the points at t/l_ss >= FIT_FROM, r the largest
@@ -450,12 +457,23 @@ class SheetFraction:
         known = np.isfinite(values)
         if not known.any() or (thickness > ts[known].max() and not known[-1]):
             A, b, r = self.fit(faces)
-            one_minus = A * x ** b
-            return 1 - one_minus, one_minus * math.expm1(r), "map, extrapolated as 1 - f = A (t/l_ss)^b"
+            f = 1 - A * x ** b
+            # f grows with t/l_ss over the map toward 1: beyond it, f lies between its value at the
+            # largest measured t/l_ss and 1, whatever the fit says -- the bar covers that range
+            last = max(self.rows_of(faces), key=lambda row: row[0])[1]
+            error = max(1 - f, f - last, (1 - f) * math.expm1(r))
+            return f, error, "map, extrapolated as 1 - f = A (t/l_ss)^b"
         lt, vs = np.log10(ts[known]), np.array(values)[known]
         f = float(np.interp(math.log10(thickness), lt, vs))
-        k = int(np.clip(np.searchsorted(lt, math.log10(thickness)), 1, len(lt) - 1)) if len(lt) > 1 else 0
-        error = 0.5 * abs(float(vs[k] - vs[k - 1])) if len(lt) > 1 else 0.0
+        if len(lt) > 1:
+            k = int(np.clip(np.searchsorted(lt, math.log10(thickness)), 1, len(lt) - 1))
+            error = 0.5 * abs(float(vs[k] - vs[k - 1]))
+        else:  # one measured thickness reaches this t/l_ss: the pooled fit is the other estimate
+            try:
+                A, b, _ = self.fit(faces)
+                error = max(1 - f, abs(f - (1 - A * x ** b)))
+            except ValueError:
+                error = abs(f)
         return f, error, "map" if "map" in sources else sources.pop()
 
 

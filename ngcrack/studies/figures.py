@@ -502,8 +502,9 @@ def sheet_rows(ctx) -> list[dict]:
     face) beside the plane-stress strip at the same Pe (``J_plane_stress``) and the plane-strain
     strip at the matched Pe/(2(1-nu)) (``J_plane_strain``), ``f_mean``/``f_mid``, the fraction
     of the way from the first to the second (NaN where they are closer than 1e-3), and the width d
-    of the surface layer that takes the mean below the mid-plane value (``surface_layer_over_lss``,
-    ``surface_layer_over_t``: d such that J_mean = J_mid - (J_mid - J_plane_stress) d/(t/2))."""
+    of the equivalent surface layer (``surface_layer_over_lss``, ``surface_layer_over_t``): were the
+    interior in plane strain and a layer d at each free face in plane stress, the mean would be
+    J_plane_strain + (J_plane_stress - J_plane_strain) d/(t/2), i.e. d = (t/2)(1 - f_mean)."""
     sheets = sheet_points(ctx)
     rows = point_rows(ctx, sheets)
     stress = {(p.faces, p.peclet): r for p, r in zip(
@@ -524,10 +525,9 @@ def sheet_rows(ctx) -> list[dict]:
         for key, name in (("f_mean", "J_over_Je"), ("f_mid", "J_mid_over_Je")):
             entry[key] = (entry[name] - J_stress) / span if abs(span) > 1e-3 else float("nan")
         entry["plane_stress_gap"] = entry["J_over_Je"] - J_stress
-        # the surface layer: were the interior at the mid-plane value and a layer of width d at each
-        # free face at the plane-stress one, the mean would be J_mid - (J_mid - J_stress) d/(t/2)
-        drop = entry["J_mid_over_Je"] - J_stress
-        d = 0.5 * p.thickness * (entry["J_mid_over_Je"] - entry["J_over_Je"]) / drop if drop > 1e-3 else float("nan")
+        # the surface layer: were the interior in plane strain and a layer of width d at each free
+        # face in plane stress, the mean would be J_strain + (J_stress - J_strain) d/(t/2): d = (t/2)(1 - f)
+        d = 0.5 * p.thickness * (1 - entry["f_mean"])
         entry["surface_layer_over_lss"] = d * p.peclet
         entry["surface_layer_over_t"] = d / p.thickness
         out.append(entry)
