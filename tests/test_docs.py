@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import importlib.util
+import json
 import os
 import re
 import subprocess
@@ -28,7 +29,7 @@ EXTRA = ("sphinx", "myst_nb", "furo", "sphinxarg", "mathjax")
 PAGES = ["index", "getting-started", "tutorials", "theory", "verification", "architecture",
          "reference/cli", "reference/api", "reference/files", "reference/json", "reference/ranges",
          "guide/single-runs", "guide/cohesive-zone", "guide/crack-tip-model", "guide/sweeps",
-         "guide/figures", "guide/convergence", "guide/toughness", "guide/fields-paraview"]
+         "guide/figures", "guide/convergence", "guide/toughness", "guide/fields-paraview", "guide/sheet"]
 
 
 @pytest.fixture(scope="module")
@@ -59,7 +60,7 @@ def test_every_page_is_built(site):
     for page in PAGES:
         assert (site / f"{page}.html").exists(), page
     tutorials = sorted((site / "_generated" / "tutorials").glob("*.html"))
-    assert [p.stem[:2] for p in tutorials] == ["01", "02", "03", "04", "05"], tutorials
+    assert [p.stem[:2] for p in tutorials] == ["01", "02", "03", "04", "05", "06"], tutorials
 
 
 def test_maths_render_offline(site):
@@ -135,3 +136,15 @@ def test_equation_table_names_code_that_exists(site):
                  "ngcrack.physics.limits.slow_limit"):
         assert name in html, name
     assert "0.6591" in html  # closed_form("J_slow") evaluated at build time
+
+
+def test_sheet_page_states_the_measured_criterion(site):
+    """The 3D sheet's page shows the map's numbers from benchmarks/results (not typed in): the
+    criterion table, the map and the applied table, and the picture."""
+    page = _text(site, "guide/sheet")
+    criterion = json.loads((ROOT / "benchmarks" / "results" / "sheet_map_criterion.json").read_text())
+    holds = criterion["immersed"]["1%"]["holds_up_to_t_over_lss"]
+    assert f"<td><p>{holds:g}</p></td>" in page or f"<td>{holds:g}</td>" in page
+    for source in ("sheet_map.csv", "sheet_convergence.csv", "sheet_applied.csv", "sheet_map_criterion.json"):
+        assert source in page, source
+    assert "fig_sheet.png" in page

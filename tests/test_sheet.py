@@ -310,7 +310,7 @@ def test_toughness_with_a_thickness(tmp_path):
     material, specimen = load_material(EXAMPLES / "gel_sheet.toml")
     assert specimen.thickness == pytest.approx(1e-3)
     experiment = Experiment(material, specimen)
-    rows = intrinsic_toughness(experiment, [Measurement(1e-9, 0.05), Measurement(1e-5, 0.05)])
+    rows = intrinsic_toughness(experiment, [Measurement(1e-11, 0.05), Measurement(1e-5, 0.05)])
     for row in rows:
         assert set(SHEET_KEYS) <= set(row)
         lo, hi = sorted((row["Lambda"], row["Lambda_sheet"]))
