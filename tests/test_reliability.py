@@ -326,6 +326,10 @@ def _builders(tmp_path):
     for name in ("order", "maxh", "tip_levels", "tip_depth", "tip_factor", "wake_depth",
                  "displacement_offset", "length"):
         out[name] = (name, lambda v, name=name: nc.Discretization(**{name: v}))
+    out["thickness"] = ("thickness", lambda v: nc.SheetProblem(peclet=1.0, thickness=v))
+    out["peclet_sheet"] = ("peclet", lambda v: nc.SheetProblem(peclet=v, thickness=0.1))
+    for name in ("surface_layer", "layer_ratio", "max_layers", "memory_limit_gib"):
+        out[name] = (name, lambda v, name=name: nc.SheetDiscretization(**{name: v}))
     return out
 
 
