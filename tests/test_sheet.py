@@ -190,13 +190,12 @@ def test_error_estimate_covers_the_true_error(solved, monkeypatch):
     assert abs(result.J_over_Je - THIN_REFERENCE) <= bar < 1e-2
 
 
-@pytest.mark.slow
 @pytest.mark.verification
 @pytest.mark.parametrize("thickness", [0.02, 1.0])
 def test_slow_limit_holds_for_every_thickness(solved, thickness):
     """At Pe = 1e-3 (the range's slow end) the gel is drained everywhere: J*/J_e within 1e-3 of
     1/(2(1 - nu)) for a thin and a thick sheet (the slow limit does not depend on t; measured
-    0.659170 at t/h = 1, order 2/3; slow: 92k dofs, about 30 s each)."""
+    0.659170 at t/h = 1, order 2/3; 92k dofs, about 10 s each on the idle machine)."""
     r = solved(nc.SheetProblem(peclet=1e-3, thickness=thickness), nc.SheetDiscretization(order=2))
     assert abs(r.J_over_Je - closed_form("J_slow", NU, "stress")) < 1e-3
 
