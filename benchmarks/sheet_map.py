@@ -24,7 +24,8 @@ import math
 from pathlib import Path
 
 from ngcrack.io.tables import SHEET_MAP_NAME, source_data_dir
-from ngcrack.studies.figures import FACES, FigureContext, sheet_rows
+import ngcrack as nc
+from ngcrack.studies.figures import FACES, FigureContext, sheet_row, sheet_rows
 from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
 
 RESULTS = Path(__file__).parent / "results"
@@ -60,18 +61,11 @@ def large_rows(rows) -> list[dict]:
         o = run["options"]
         if "error" in run or (o["faces"], o["Pe"]) not in strips:
             continue
-        J_stress, J_strain = strips[o["faces"], o["Pe"]]
-        span = J_strain - J_stress
-        row = {"faces": o["faces"], "thickness": o["thickness"], "Pe": o["Pe"],
-               "t_over_lss": o["thickness"] * o["Pe"], "status": "ok", "error": None,
-               "J_over_Je": run["J_over_Je"], "J_mid_over_Je": run["J_mid_over_Je"],
-               "J_surface_over_Je": run["J_surface_over_Je"], "J_plane_stress": J_stress,
-               "J_plane_strain": J_strain, "ndof": run["ndof"], "wall_s": run["wall_s"], "flagged": bool(run["flags"]),
-               "f_mean": (run["J_over_Je"] - J_stress) / span, "f_mid": (run["J_mid_over_Je"] - J_stress) / span,
-               "plane_stress_gap": run["J_over_Je"] - J_stress}
-        d = 0.5 * o["thickness"] * (1 - row["f_mean"])  # the equivalent surface layer (sheet_rows)
-        row.update({"surface_layer_over_lss": d * o["Pe"], "surface_layer_over_t": d / o["thickness"],
-                    "discretization": "order 3/4, coarser layers (benchmarks/sheet_large.py)"})
+        problem = nc.SheetProblem(peclet=o["Pe"], thickness=o["thickness"], faces=o["faces"])
+        row = sheet_row(problem, {k: run[k] for k in ("J_over_Je", "J_mid_over_Je", "J_surface_over_Je")},
+                        *strips[o["faces"], o["Pe"]], status="ok", error=None, ndof=run["ndof"],
+                        wall_s=run["wall_s"], flagged=bool(run["flags"]),
+                        discretization="order 3/4, coarser layers (benchmarks/sheet_large.py)")
         out.append(row)
     return out
 

@@ -30,8 +30,31 @@ ZONES = ("permeable", "impermeable")
 stored and diffusing in the zone; nonlinear) or impermeable (sigma_c = k delta; linear)."""
 
 
+class _StripLengths:
+    """What the strip and the sheet share: the face case and the lengths of Pe (a mixin of the two
+    dataclasses; ``peclet``, ``faces`` and ``cohesive_length`` are theirs)."""
+
+    peclet: float
+    faces: str
+    cohesive_length: float | None
+
+    @property
+    def immersed(self) -> bool:
+        return self.faces == "immersed"
+
+    @property
+    def diffusion_length(self) -> float:
+        """l_ss / h = 1/Pe (3.2), D the plane-stress D*_s (the plane-strain D* for a plane-strain strip)."""
+        return 1.0 / self.peclet
+
+    @property
+    def smallest_length(self) -> float:
+        """The smallest physical length the mesh must resolve: min(h, l_ss, l_c) / h."""
+        return min(1.0, self.diffusion_length, self.cohesive_length or 1.0)
+
+
 @dataclass(frozen=True, kw_only=True)
-class StripProblem:
+class StripProblem(_StripLengths):
     """Steady-state crack growth in a long pure-shear strip (Section 3, Fig. 1).
 
     A strip of half-width h = 1 with a semi-infinite crack on x2 = 0 moving at
@@ -98,20 +121,6 @@ class StripProblem:
     model = "strip"
 
     @property
-    def immersed(self) -> bool:
-        return self.faces == "immersed"
-
-    @property
-    def diffusion_length(self) -> float:
-        """l_ss / h = 1/Pe (3.2)."""
-        return 1.0 / self.peclet
-
-    @property
-    def smallest_length(self) -> float:
-        """The smallest physical length the mesh must resolve: min(h, l_ss, l_c) / h."""
-        return min(1.0, self.diffusion_length, self.cohesive_length or 1.0)
-
-    @property
     def strip_strain(self) -> float:
         """Strain of the gel far ahead, eps_s / eps_inf: a cohesive layer in series with
         the strip takes part of the grip displacement (footnote 4 of the paper):
@@ -127,7 +136,7 @@ class StripProblem:
 
 
 @dataclass(frozen=True, kw_only=True)
-class SheetProblem:
+class SheetProblem(_StripLengths):
     """The pure-shear strip as a 3D sheet of thickness t (beyond the paper: does plane stress hold?).
 
     The strip of :class:`StripProblem` (half-width h = 1, semi-infinite crack on x2 = 0 through
@@ -172,23 +181,9 @@ class SheetProblem:
     strip_strain = 1.0
 
     @property
-    def immersed(self) -> bool:
-        return self.faces == "immersed"
-
-    @property
-    def diffusion_length(self) -> float:
-        """l_ss / h = 1/Pe (3.2), with D*_s."""
-        return 1.0 / self.peclet
-
-    @property
     def t_over_lss(self) -> float:
         """t / l_ss = Pe t / h: the number that decides between plane stress and plane strain."""
         return self.thickness * self.peclet
-
-    @property
-    def smallest_length(self) -> float:
-        """min(h, l_ss) / h: what the in-plane tip grading resolves (as the strip's)."""
-        return min(1.0, self.diffusion_length)
 
     def plane_stress_strip(self) -> StripProblem:
         """The 2D counterpart of a thin sheet: the plane-stress strip at the same Pe."""

@@ -45,7 +45,8 @@ __all__ = ["NU", "EPS", "LC", "KE_TIP", "GAMMA_SS", "K_E", "UNRESOLVED_RESIDUAL"
            "point_rows", "column", "flagged_rows", "flags_values", "g_column", "innermost_element", "ahead",
            "live_results", "tip_point", "tip_column", "strip_problems", "tip_model_problems", "zone_problem",
            "zone_rows", "profile_rows", "lc_grid", "lc_rows", "toughness_strains", "e_ss_flagged",
-           "SHEET_THICKNESS", "SHEET_PECLET", "SHEET_THICKNESS_NOT_IMMERSED", "sheet_points", "sheet_rows"]
+           "SHEET_THICKNESS", "SHEET_PECLET", "SHEET_THICKNESS_NOT_IMMERSED", "sheet_points", "sheet_rows",
+           "sheet_row"]
 
 NU = 0.2414
 """The paper's drained Poisson ratio (all figures)."""
@@ -511,24 +512,34 @@ def sheet_rows(ctx) -> list[dict]:
         sheets, point_rows(ctx, [p.plane_stress_strip() for p in sheets]))}
     strain = {(p.faces, p.peclet): r for p, r in zip(
         sheets, point_rows(ctx, [p.plane_strain_strip() for p in sheets]))}
-    out = []
-    for p, row in zip(sheets, rows):
-        J_stress = value(stress[p.faces, p.peclet], "J_over_Je")
-        J_strain = value(strain[p.faces, p.peclet], "J_over_Je")
-        entry = {"faces": p.faces, "thickness": p.thickness, "Pe": p.peclet, "t_over_lss": p.t_over_lss,
-                 "status": row.get("status"), "error": row.get("error"),
-                 "J_over_Je": value(row, "J_over_Je"), "J_mid_over_Je": value(row, "J_mid_over_Je"),
-                 "J_surface_over_Je": value(row, "J_surface_over_Je"), "J_plane_stress": J_stress,
-                 "J_plane_strain": J_strain, "ndof": row.get("ndof"), "wall_s": row.get("wall_s"),
-                 "flagged": bool(flags_values(row.get("flags") or []))}
-        span = J_strain - J_stress
-        for key, name in (("f_mean", "J_over_Je"), ("f_mid", "J_mid_over_Je")):
-            entry[key] = (entry[name] - J_stress) / span if abs(span) > 1e-3 else float("nan")
-        entry["plane_stress_gap"] = entry["J_over_Je"] - J_stress
-        # the surface layer: were the interior in plane strain and a layer of width d at each free
-        # face in plane stress, the mean would be J_strain + (J_stress - J_strain) d/(t/2): d = (t/2)(1 - f)
-        d = 0.5 * p.thickness * (1 - entry["f_mean"])
-        entry["surface_layer_over_lss"] = d * p.peclet
-        entry["surface_layer_over_t"] = d / p.thickness
-        out.append(entry)
-    return out
+    return [sheet_row(p, {k: value(row, k) for k in ("J_over_Je", "J_mid_over_Je", "J_surface_over_Je")},
+                      value(stress[p.faces, p.peclet], "J_over_Je"), value(strain[p.faces, p.peclet], "J_over_Je"),
+                      status=row.get("status"), error=row.get("error"), ndof=row.get("ndof"),
+                      wall_s=row.get("wall_s"), flagged=bool(flags_values(row.get("flags") or [])))
+            for p, row in zip(sheets, rows)]
+
+
+def sheet_row(problem, values: dict, J_stress: float, J_strain: float, **extra) -> dict:
+    """The row of :func:`sheet_rows` for the sheet ``problem`` with ``values`` (``J_over_Je``,
+    ``J_mid_over_Je``, ``J_surface_over_Je``) beside the strips' J*/J_e; ``extra`` columns
+    (status, ndof, ...) are added as given."""
+    p = problem
+    entry = {"faces": p.faces, "thickness": p.thickness, "Pe": p.peclet, "t_over_lss": p.t_over_lss,
+             **extra, **values, "J_plane_stress": J_stress, "J_plane_strain": J_strain}
+    span = J_strain - J_stress
+    for key, name in (("f_mean", "J_over_Je"), ("f_mid", "J_mid_over_Je")):
+        entry[key] = (entry[name] - J_stress) / span if abs(span) > 1e-3 else float("nan")
+    entry["plane_stress_gap"] = entry["J_over_Je"] - J_stress
+    # the surface layer: were the interior in plane strain and a layer of width d at each free
+    # face in plane stress, the mean would be J_strain + (J_stress - J_strain) d/(t/2): d = (t/2)(1 - f)
+    d = 0.5 * p.thickness * (1 - entry["f_mean"])
+    entry["surface_layer_over_lss"] = d * p.peclet
+    entry["surface_layer_over_t"] = d / p.thickness
+    first = [k for k in SHEET_ROW_COLUMNS if k in entry]
+    return {k: entry[k] for k in first + [k for k in entry if k not in first]}
+
+
+SHEET_ROW_COLUMNS = ("faces", "thickness", "Pe", "t_over_lss", "status", "error", "J_over_Je", "J_mid_over_Je",
+                     "J_surface_over_Je", "J_plane_stress", "J_plane_strain", "ndof", "wall_s", "flagged",
+                     "f_mean", "f_mid", "plane_stress_gap", "surface_layer_over_lss", "surface_layer_over_t")
+"""The columns of :func:`sheet_row` in their order (benchmarks/results/sheet_map.csv); others follow."""
