@@ -23,8 +23,8 @@ import json
 import math
 from pathlib import Path
 
-from ngcrack.io.tables import SHEET_MAP_NAME, source_data_dir
 import ngcrack as nc
+from ngcrack.io.tables import SHEET_MAP_NAME, source_data_dir
 from ngcrack.studies.figures import FACES, FigureContext, sheet_row, sheet_rows
 from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
 

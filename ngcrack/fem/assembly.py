@@ -170,12 +170,14 @@ def set_dirichlet(gfu: ngs.GridFunction, dirichlet, dim: int) -> None:
 
 
 def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "auto",
-                  newton_tolerance: float | None = None, newton_maxit: int = 25):
+                  newton_tolerance: float | None = None, newton_maxit: int = 25, admit=None):
     """Solve (A.1), (A.2) on ``mesh`` with the Dirichlet data ``dirichlet``.
 
     The linear problem is solved directly; with the permeable zone Newton continues from
     that solution (the transport (5.5) is nonlinear) until its error measure falls below
-    ``newton_tolerance`` (absolute), at most ``newton_maxit`` iterations.
+    ``newton_tolerance`` (absolute), at most ``newton_maxit`` iterations.  ``admit(ndof)``, when
+    given, is called once the spaces are built and before anything is assembled (a model's
+    memory check, which raises to refuse the solve).
 
     Returns ``(gfu, diagnostics, times)``: the GridFunction on :func:`spaces`, the solver's
     diagnostics (:func:`ngcrack.fem.solver.solve_steady`) and ``{"assemble_s", "solve_s"}``
@@ -185,6 +187,8 @@ def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "a
     t0 = time.perf_counter()
     inverse = choose_inverse(inverse)  # outside the TaskManager: the probe meshes
     fes = spaces(mesh, problem)
+    if admit is not None:
+        admit(fes.ndof)
     functions = trial_and_test(fes, problem.dim)
     a = bilinear_form(mesh, fes, problem, functions)
     f = ngs.LinearForm(fes)  # no body force, no flux or traction data: all loading is Dirichlet

@@ -25,8 +25,8 @@ def element_extents(mesh) -> tuple[ngs.GridFunction, ngs.GridFunction]:
     return along, across
 
 
-def locate_on_axis(mesh, x1, *, drop_missing: bool = False):
-    """Mesh points at (x1, 0).
+def locate_on_axis(mesh, x1, *, drop_missing: bool = False, x3: float = 0.0):
+    """Mesh points at (x1, 0) (on a 3D mesh at (x1, 0, ``x3``)).
 
     Points the search misses on the boundary (it does, between very small or very
     anisotropic elements) are nudged into the domain by a small fraction of |x1|.
@@ -35,17 +35,22 @@ def locate_on_axis(mesh, x1, *, drop_missing: bool = False):
     """
     x1 = np.asarray(x1, dtype=float)
     y = np.zeros_like(x1)
-    pts = mesh(x1, y)
+    z = np.full_like(x1, x3)
+
+    def find(x, y, z):
+        return mesh(x, y, z) if mesh.dim == 3 else mesh(x, y)
+
+    pts = find(x1, y, z)
     scale = np.maximum(np.abs(x1), 1e-300)
     for nudge in (1e-12, 1e-9, 1e-6, 1e-4):
         missing = pts["nr"] < 0
         if not missing.any():
             break
         y[missing] = nudge * scale[missing]
-        pts = mesh(x1, y)
+        pts = find(x1, y, z)
     kept = pts["nr"] >= 0
     if drop_missing:
-        return mesh(x1[kept], y[kept]), kept
+        return find(x1[kept], y[kept], z[kept]), kept
     if not kept.all():
         raise RuntimeError(f"points on the axis not found in the mesh: x1 = {x1[~kept]}")
     return pts

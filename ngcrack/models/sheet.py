@@ -32,9 +32,9 @@ import numpy as np
 
 from ..checks import result_flags
 from ..discretization import SheetDiscretization
-from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled, spaces
+from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import extrude_mesh, layer_levels
-from ..fem.sampling import derived_fields
+from ..fem.sampling import derived_fields, locate_on_axis
 from ..physics.jintegral import front_weight, front_weight_integral, j_domain, j_domains
 from ..physics.law import SolidLaw, j_elastic, k_elastic
 from ..problems import SheetProblem
@@ -133,18 +133,8 @@ def sample_profiles(mesh, law, u, mu, eps, *, length: float, length_left: float,
     r = np.geomspace(nearest, length * (1 - 1e-9), 400)
     rl = np.geomspace(min(nearest, 1e-3 * length_left), length_left * (1 - 1e-9), 400)
     x1 = np.concatenate([-rl[::-1], r])
-    y = np.zeros_like(x1)
-    z = np.full_like(x1, x3)
-    pts = mesh(x1, y, z)
-    for nudge in (1e-12, 1e-9, 1e-6):  # the search misses points on the boundary x2 = 0
-        missing = pts["nr"] < 0
-        if not missing.any():
-            break
-        y[missing] = nudge * np.maximum(np.abs(x1[missing]), 1e-300)
-        pts = mesh(x1, y, z)
-    kept = pts["nr"] >= 0
+    pts, kept = locate_on_axis(mesh, x1, drop_missing=True, x3=x3)
     x1 = x1[kept]
-    pts = mesh(x1, y[kept], z[kept])
     fields = derived_fields(law, u, mu)
     delta = 2.0 * fields["u2"](pts).ravel()
     return Profiles(x1=x1, opening=delta / eps, sigma22=fields["sigma22"](pts).ravel() / eps,
@@ -164,12 +154,15 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
 
     coupled = coupled_problem(problem, disc)
     law = coupled.law
-    ndof = spaces(mesh, coupled).ndof
-    memory = _check_memory(ndof, disc)
+    admitted: dict[str, float] = {}
+
+    def admit(ndof: int) -> None:  # before the assembly: the memory estimate refuses or admits
+        admitted["gib"] = _check_memory(ndof, disc)
     eps = problem.applied_strain
     dirichlet = [DirichletDatum(field="u2", value=eps, boundaries="top"),
                  DirichletDatum(field="mu", value=-2.0 * eps, boundaries="right")]
-    gfu, diagnostics, times = solve_coupled(mesh, coupled, dirichlet, inverse=disc.inverse)
+    gfu, diagnostics, times = solve_coupled(mesh, coupled, dirichlet, inverse=disc.inverse, admit=admit)
+    memory, ndof = admitted["gib"], gfu.space.ndof
     timings.update(times)
 
     t0 = time.perf_counter()
