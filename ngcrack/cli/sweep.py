@@ -21,6 +21,7 @@ from ..io.sweepstore import StoreLockedError, SweepStore
 from ..studies.grid import PARAMETERS, grid
 from ..studies.sweep import SweepInterrupted, sweep
 from .common import (
+    DISCRETISATION_OPTIONS,
     PROG,
     TERMINATED,
     InputError,
@@ -32,6 +33,7 @@ from .common import (
     option_message,
     stdout_to_stderr,
 )
+from .run import SHEET_OPTIONS
 
 __all__ = ["add_parser", "run"]
 
@@ -67,9 +69,9 @@ def _problem_options() -> argparse.ArgumentParser:
 SWEEP_REQUIRED = ("peclet",)
 """Problem fields every sweep needs; the sheet's thickness is checked when the model is known."""
 
-SHEET_SWEEP_OPTIONS = ("order", "displacement_offset", "tip_levels", "length", "maxh", "inverse")
+SHEET_SWEEP_OPTIONS = tuple(name for name in SHEET_OPTIONS if name in DISCRETISATION_OPTIONS)
 """Discretisation options of ``sweep`` that set a :class:`SheetDiscretization` field (the others
-are the strip's)."""
+are the strip's): those of ``run --model sheet`` that ``sweep`` has."""
 
 
 def _discretization(args):
