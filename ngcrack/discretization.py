@@ -211,6 +211,11 @@ def tolerance_table() -> list[dict]:
     """The rows of the tolerance table: model, condition, faces, zone ("none"), lc, the Pe
     band [Pe_low, Pe_high], tol, the chosen order, wake and tip_depth, the measured error (the
     larger at the band's two ends) and ndof."""
+    return [dict(row) for row in _table_rows()]
+
+
+@functools.lru_cache(maxsize=1)
+def _table_rows() -> tuple[dict, ...]:  # parsed once a process (a sweep asks at every point)
     lines = [line for line in _table_text().splitlines() if line and not line.startswith("#")]
     rows = []
     for r in csv.DictReader(io.StringIO("\n".join(lines))):
@@ -219,7 +224,7 @@ def tolerance_table() -> list[dict]:
             row[key] = float(row[key])
         row["order"], row["ndof"] = int(row["order"]), int(row["ndof"])
         rows.append(row)
-    return rows
+    return tuple(rows)
 
 
 def tolerance_table_header() -> list[str]:
@@ -294,7 +299,7 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
     if zone != "none" and not ZONE_LC_RANGE[0] <= problem.cohesive_length <= ZONE_LC_RANGE[1]:
         return default(f"the zone rows are measured at l_c/h = 1e-2 and applied for l_c/h in "
                        f"[{ZONE_LC_RANGE[0]:g}, {ZONE_LC_RANGE[1]:g}]")
-    rows = [r for r in tolerance_table() if r["model"] == "strip" and r["condition"] == problem.condition
+    rows = [r for r in _table_rows() if r["model"] == "strip" and r["condition"] == problem.condition
             and r["faces"] == problem.faces and r["zone"] == zone]
     case = f"plane {problem.condition}, {problem.faces} faces, zone {zone}"
     if not rows:

@@ -53,6 +53,20 @@ def test_singular_matrix_raises(monkeypatch, reliability):
 
 
 @pytest.mark.unit
+def test_a_wrong_direct_solve_is_caught_by_the_residual(monkeypatch, reliability):
+    # sparsecholesky on the nonsymmetric (SUPG, advective) condensed system returns a wrong
+    # answer without an error: the residual check of solve_linear must refuse it
+    import ngcrack.fem.solver as solver
+
+    monkeypatch.setattr(solver, "choose_inverse", lambda name: "sparsecholesky")
+    with pytest.raises(SolveError, match="relative residual") as info:
+        nc.solve(nc.StripProblem(peclet=10.0), FAST, snapshot=False)
+    assert info.value.diagnostics["check"] == "linear_residual"
+    assert info.value.diagnostics["relative_residual"] > 1e-8
+    _count(reliability, "wrong direct solve")
+
+
+@pytest.mark.unit
 def test_newton_failure_raises_with_history(monkeypatch, reliability):
     monkeypatch.setattr(strip, "NEWTON_MAXIT", 1)
     with pytest.raises(SolveError, match="Newton failed: no convergence in 1 iterations") as info:

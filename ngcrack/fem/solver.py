@@ -64,35 +64,46 @@ def solve_linear(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
 
     With ``a.condense`` the element-interior dofs are eliminated element by element
     (static condensation) and only the coupling dofs go to the direct solver.  Returns
-    diagnostics (inverse used, relative residual of the whole system).  Raises
-    :class:`SolveError` if the factorisation fails or the solution is not finite.
+    diagnostics (inverse used, ``relative_residual`` of the system the direct solver saw).
+    Raises :class:`SolveError` if the factorisation fails, the solution is not finite or
+    that residual exceeds 1e-8.
+
+    The residual is the check of the direct solve: with condensation, of the condensed
+    (Schur complement) system S x = g on the free coupling dofs, |g - S x| / |g| (one sparse
+    product with the assembled S; the interior dofs then follow from element-local solves,
+    exact up to rounding, and a NaN there is caught by the finiteness check); without it,
+    of the whole system.  (The whole system's residual after a condensed solve needs the form
+    applied element by element, twice: 14 % of the strip solves of the Fig. 6 grid at
+    ``--tol 1e-4``, measured with cProfile.)
     """
     kind = choose_inverse(inverse)
     fes = gfu.space
-    free = fes.FreeDofs()
-    residual = f.vec.CreateVector()
-    _residual(a, f, gfu, residual)
-    rhs_norm = max(_free_norm(residual, free), 1e-300)
     try:
         inv = a.mat.Inverse(fes.FreeDofs(a.condense), inverse=kind)
     except Exception as exc:  # singular matrix, solver failure
         raise SolveError(f"direct solver {kind!r} failed (singular matrix or solver failure): {exc}",
                          {"inverse": kind, "check": "factorisation"}) from exc
+    free = ngs.Projector(fes.FreeDofs(a.condense), True)
+    rhs = f.vec.CreateVector()
+    rhs.data = f.vec
     if a.condense:  # as ngsolve.solvers.BVP: the interior dofs follow from the coupling ones
-        rhs = f.vec.CreateVector()
-        rhs.data = f.vec
         rhs.data += a.harmonic_extension_trans * rhs
         interior = fes.FreeDofs(False) & ~fes.FreeDofs(True)
         ngs.Projector(interior, False).Project(gfu.vec)
         rhs.data -= a.mat * gfu.vec
-        gfu.vec.data += inv * rhs
+        step = rhs.CreateVector()
+        step.data = inv * rhs
+        gfu.vec.data += step
         gfu.vec.data += a.harmonic_extension * gfu.vec
         gfu.vec.data += a.inner_solve * rhs
     else:
-        gfu.vec.data += inv * residual
-    _residual(a, f, gfu, residual)
-    # residual on free dofs only (Dirichlet rows carry the reaction forces)
-    relative_residual = _free_norm(residual, free) / rhs_norm
+        rhs.data -= a.mat * gfu.vec
+        step = rhs.CreateVector()
+        step.data = inv * rhs
+        gfu.vec.data += step
+    residual = rhs.CreateVector()
+    residual.data = rhs - a.mat * step
+    relative_residual = _free_norm(residual, free) / max(_free_norm(rhs, free), 1e-300)
     diagnostics: dict[str, object] = {"inverse": kind, "condensed": bool(a.condense),
                                       "relative_residual": relative_residual}
     try:
@@ -108,18 +119,11 @@ def solve_linear(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
     return diagnostics
 
 
-def _residual(a, f, gfu, out) -> None:
-    """out = f - A u for the whole system (a.mat is only the Schur complement when condensed)."""
-    if a.condense:
-        a.Apply(gfu.vec, out)
-        out.data = f.vec - out
-    else:
-        out.data = f.vec - a.mat * gfu.vec
-
-
-def _free_norm(vec, free) -> float:
-    mask = np.array(free, dtype=bool)
-    return float(np.linalg.norm(vec.FV().NumPy()[mask]))
+def _free_norm(vec, free: ngs.Projector) -> float:
+    """The Euclidean norm of ``vec`` on the dofs the projector ``free`` keeps."""
+    kept = vec.CreateVector()
+    kept.data = free * vec
+    return float(kept.Norm())
 
 
 REFACTORIZE_RATIO = 0.25

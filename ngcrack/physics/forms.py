@@ -10,6 +10,8 @@ assembly is :mod:`ngcrack.fem.assembly`).  The cohesive zone's interface terms a
 
 from __future__ import annotations
 
+import functools
+
 import ngsolve as ngs
 
 from .law import Law
@@ -20,8 +22,9 @@ __all__ = ["identity", "IDENTITY", "strain", "strain_gradient_x1", "bulk_mechani
 SUPG_POWER = 2  # effective element length L/p**SUPG_POWER in tau (see supg_tau)
 
 
+@functools.lru_cache(maxsize=None)
 def identity(dim: int):
-    """delta_ab as a dim x dim CF."""
+    """delta_ab as a dim x dim CF (one per dim: building it costs ~1 ms, five times a solve)."""
     return ngs.CF(tuple(1 if a == b else 0 for a in range(dim) for b in range(dim)), dims=(dim, dim))
 
 
