@@ -383,6 +383,50 @@ def test_cli_json_shape(tmp_path, capsys):
 
 
 @pytest.mark.integration
+def test_cli_sweep_row_is_what_run_gives(tmp_path, capsys):
+    # --tol (default 1e-4, as run): each point on the tolerance table's choice for its case,
+    # so a sweep row and `ngcrack run` of the same point are the same solve
+    rc = main(["sweep", "--Pe", "1e-3,1,1e3", "--faces", "not-immersed", "--store", str(tmp_path / "s.h5"),
+               "--json", "--quiet"])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    rows = json.loads(out)
+    orders = set()
+    for row in rows:
+        assert main(["run", "--Pe", repr(row["Pe"]), "--faces", "not-immersed", "--json", "--quiet"]) == 0
+        single = json.loads(capsys.readouterr().out)
+        assert (row["order"], row["ndof"]) == (single["order"], single["ndof"])
+        assert row["J_over_Je"] == pytest.approx(single["J_over_Je"], rel=1e-12)
+        orders.add(row["order"])
+    assert len(orders) > 1, orders  # the table's choice differs between these cases
+    # an explicit option overrides the table's choice at every point
+    rc = main(["sweep", "--Pe", "1e-3,1e3", "--tol", "1e-3", "--order", "2", "--store", str(tmp_path / "t.h5"),
+               "--json", "--quiet"])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    assert [r["order"] for r in json.loads(out)] == [2, 2]
+    # a tolerance the table does not hold for a point's case is refused naming --tol
+    rc = main(["sweep", "--Pe", "1,1e5", "--tol", "1e-6", "--store", str(tmp_path / "u.h5")])
+    assert rc == 2
+    assert "--tol = 1e-06 is tighter than the tolerance table holds" in capsys.readouterr().err
+
+
+@pytest.mark.unit
+def test_sweep_tol_and_per_point_discretisations(tmp_path):
+    problem = nc.StripProblem(peclet=1.0)
+    with pytest.raises(ValueError, match="give tol or discretization, not both"):
+        sweep([problem], store=tmp_path / "a.h5", tol=1e-4, discretization=nc.Discretization())
+    with pytest.raises(ValueError, match=r"tol = 0.5 is outside the allowed range \[1e-06, 0.01\]"):
+        sweep([problem], store=tmp_path / "a.h5", tol=0.5)
+    with pytest.raises(TypeError, match="a StripProblem point needs a Discretization, got TipDiscretization"):
+        sweep([(problem, nc.TipDiscretization())], store=tmp_path / "a.h5")
+    report = sweep([(problem, nc.Discretization(order=1)), nc.StripProblem(peclet=10.0)],
+                   store=tmp_path / "b.h5", tol=1e-3)
+    chosen = nc.Discretization.for_tolerance(nc.StripProblem(peclet=10.0), 1e-3)
+    assert [r["order"] for r in report.rows] == [1, chosen.order]
+
+
+@pytest.mark.integration
 @pytest.mark.parametrize("args, message", [
     (["--Pe", "1e-3:1e6"], "--Pe = '1e-3:1e6': a log range is START:STOP:POINTS_PER_DECADE"),
     (["--Pe", "1", "--nu", "0.5"], "--nu = 0.5 is outside the allowed range [0, 0.5)"),

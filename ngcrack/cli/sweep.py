@@ -15,7 +15,7 @@ import re
 import sys
 import time
 
-from ..discretization import Discretization, SheetDiscretization
+from ..discretization import DEFAULT_TOLERANCE, Discretization, SheetDiscretization, tolerance_choice
 from ..io.results import PROBLEMS, check_writable
 from ..io.sweepstore import StoreLockedError, SweepStore
 from ..studies.grid import PARAMETERS, grid
@@ -32,6 +32,7 @@ from .common import (
     number,
     option_message,
     stdout_to_stderr,
+    tolerance_option,
 )
 from .run import SHEET_OPTIONS
 
@@ -87,11 +88,26 @@ def _discretization(args):
     return SheetDiscretization(**given)
 
 
+def _tolerance_points(points, args) -> list:
+    """``(problem, Discretization)`` pairs: the tolerance table's choice for ``--tol`` at each
+    point (as ``ngcrack run``), under the discretisation options given; InputError where the
+    table holds nothing that tight for a point's case."""
+    given = discretisation_kwargs(args)
+    pairs = []
+    for problem in points:
+        try:
+            settings = tolerance_choice(problem, args.tol).settings
+            pairs.append((problem, Discretization(**{**settings, **given})))
+        except (ValueError, TypeError) as exc:
+            raise InputError(option_message(exc)) from None
+    return pairs
+
+
 def add_parser(sub) -> argparse.ArgumentParser:
     """Register ``ngcrack sweep`` on the sub-parsers ``sub``."""
     sw = sub.add_parser(
         "sweep", help="solve a grid of problems into a sweep store (resumable)",
-        parents=[_problem_options(), discretisation_options()],
+        parents=[_problem_options(), discretisation_options(), tolerance_option(DEFAULT_TOLERANCE)],
         description="Solve every point of a parameter grid not yet in the store; each finished "
                     "point is committed at once, so a killed or interrupted sweep resumes when "
                     "run again.  Values: a list 0.1,1,10 or a log range START:STOP:N "
@@ -157,6 +173,8 @@ def run(args) -> int:
         except (ValueError, TypeError) as exc:
             raise InputError(option_message(exc)) from None
         points = _sweep_points(args)
+        if args.model == "strip" and args.tol is not None:
+            points, disc = _tolerance_points(points, args), None
         if args.workers is not None and args.workers < 1:
             raise InputError(f"--workers = {args.workers} must be at least 1")
         if args.scheduler is not None:

@@ -137,13 +137,14 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
           discretization: Discretization | None = None, workers: int | None = None,
           scheduler: str | None = None, progress: bool | None = None,
           retry_failed: bool = True, consolidate_every: float = 30.0,
-          error_estimate: bool = False) -> SweepReport:
+          error_estimate: bool = False, tol: float | None = None) -> SweepReport:
     """Solve every point not yet in ``store``; commit each as it finishes.
 
     Parameters
     ----------
     points
-        Problem instances (:class:`ngcrack.StripProblem`, ...), e.g. from :func:`grid`.
+        Problem instances (:class:`ngcrack.StripProblem`, ...), e.g. from :func:`grid`, or
+        ``(problem, discretization)`` pairs (a discretisation for that point alone).
         Repeated points are solved once.
     store
         Path of the sweep store ``FILE.h5`` (see :mod:`ngcrack.io.sweepstore`), or an
@@ -152,8 +153,8 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         Any ``concurrent.futures.Executor`` (left running).  Default: the points run
         one after the other in the calling thread, or in the pool/cluster below.
     discretization
-        One discretisation for every point (default: that of each point's model,
-        ``Discretization()`` for the strip).
+        One discretisation for every point given without its own (default: that of each
+        point's model, ``Discretization()`` for the strip; with ``tol``, the table's choice).
     workers
         Solve in a local process pool of this many processes (:func:`process_pool`).
     scheduler
@@ -172,6 +173,11 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         with a deeper tip grading, :func:`ngcrack.studies.convergence.estimate_error`; about 2.5x
         the cost).  Points
         already in the store are not solved again and keep what they have.
+    tol
+        The accuracy asked for on J*/J_e: each strip point without its own discretisation
+        gets the cheapest one measured to meet it for its case
+        (:meth:`ngcrack.Discretization.for_tolerance`, as ``ngcrack run --tol``); other
+        models keep their default.  Not together with ``discretization``.
 
     Returns
     -------
@@ -192,16 +198,22 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
     if workers is not None:
         check("workers", workers)
     check("consolidate_every", consolidate_every)
+    if tol is not None:
+        from ..discretization import TOLERANCE_RANGE
+        from ..validation import check_range
+
+        check_range("tol", tol, low=TOLERANCE_RANGE[0], high=TOLERANCE_RANGE[1],
+                    why="the accuracies on J*/J_e that benchmarks/tolerance_table.py measures")
     if isinstance(points, (str, bytes)) or not hasattr(points, "__iter__"):
         raise TypeError(f"points must be an iterable of problems, got {type(points).__name__}")
     if sum(x is not None for x in (executor, workers, scheduler)) > 1:
         raise ValueError("give at most one of executor, workers and scheduler")
+    if tol is not None and discretization is not None:
+        raise ValueError("give tol or discretization, not both (a point's own discretisation: pass "
+                         "(problem, discretization) pairs)")
     unique: dict[str, tuple[StripProblem | TipProblem, Discretization | TipDiscretization]] = {}  # key: point
-    for problem in points:
-        if not hasattr(problem, "to_dict") or type(problem) not in PROBLEMS.values():
-            raise TypeError(f"a sweep point must be a problem ({', '.join(c.__name__ for c in PROBLEMS.values())}), "
-                            f"got {type(problem).__name__}")
-        disc = discretization if discretization is not None else discretization_class(problem.model)()
+    for point in points:
+        problem, disc = _point(point, discretization, tol)
         unique.setdefault(point_key(problem, disc), (problem, disc))
 
     own_store = not isinstance(store, SweepStore)
@@ -276,6 +288,25 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
     if report.interrupted:
         raise SweepInterrupted(report)
     return report
+
+
+def _point(point, discretization, tol):
+    """``(problem, discretization)`` of one sweep point: its own pair, or the problem with the
+    sweep's discretisation, the tolerance table's choice for ``tol`` or its model's default."""
+    problem, disc = point if isinstance(point, tuple) and len(point) == 2 else (point, None)
+    if not hasattr(problem, "to_dict") or type(problem) not in PROBLEMS.values():
+        raise TypeError(f"a sweep point must be a problem ({', '.join(c.__name__ for c in PROBLEMS.values())}) "
+                        f"or a (problem, discretization) pair, got {type(point).__name__}")
+    if disc is not None:
+        if type(disc) is not discretization_class(problem.model):
+            raise TypeError(f"a {type(problem).__name__} point needs a "
+                            f"{discretization_class(problem.model).__name__}, got {type(disc).__name__}")
+        return problem, disc
+    if discretization is not None:
+        return problem, discretization
+    if tol is not None and problem.model == "strip":
+        return problem, Discretization.for_tolerance(problem, tol)
+    return problem, discretization_class(problem.model)()
 
 
 def _commit(st, future, key, problem, disc, report, computed_keys) -> None:
