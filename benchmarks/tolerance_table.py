@@ -1,7 +1,7 @@
 """The tolerance table of ``ngcrack run --tol``: the cheapest measured discretisation per case class.
 
 For each case (model strip; condition x faces x Pe decade x zone none / impermeable / permeable at
-l_c/h = ``ZONE_LC``) the candidates (families of mesh knobs, element orders within each: order
+each l_c/h of ``ZONE_LCS``) the candidates (families of mesh knobs, element orders within each: order
 first, then the knobs) are solved and compared with the converged reference of
 ``benchmarks/defaults.py`` (order 8, the crack-face wake layers on, strip twice as long; its
 J_reference column is reused for the zone-free cases, and the same reference at order 7 is solved
@@ -10,14 +10,16 @@ benchmarks/results/tolerance_errors.csv (appended as it finishes: a killed run r
 
 The table (``--table``): Pe bands [Pe_k, Pe_k+1] between neighbouring measured decades; for each
 band and each tolerance of ``TOLERANCES`` the candidate of fewest dofs whose error at both ends of
-the band, times ``SAFETY``, is at most the tolerance.  Bands where no candidate qualifies have no
+the band, times ``SAFETY``, is at most the tolerance, and that of no higher order of its family
+measured there exceeds the tolerance (a dip of an unsettled error does not qualify).  Bands where no candidate qualifies have no
 row for that tolerance (``ngcrack run --tol`` then refuses it for such a case); a band without a
 row at 1e-4, the CLI's default, is left out (its cases keep ``Discretization()``).  Written into the
 package, ``ngcrack/tolerance_table.csv`` (read by ``ngcrack.discretization.tolerance_choice``),
 with the machine and the date in its header.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part strip   # 40 cases
-    OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part zone    # plane stress, 10 cases
+    OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part zone    # plane stress, 20 cases
+    OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part zone --lc 1e-5   # one l_c/h only
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --table        # write the table
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --check 1e-4 1e-3   # the choices solved
 """
@@ -49,8 +51,9 @@ SAFETY = 3.0
 
 STRIP_PECLET = [1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6]
 ZONE_PECLET = [1e-2, 1.0, 1e2, 1e4, 1e6]
-ZONE_LC = 1e-2
-"""The representative cohesive length l_c/h of the zone rows."""
+ZONE_LCS = (1e-2, 1e-5)
+"""The representative cohesive lengths l_c/h of the zone rows: 1e-2, and the paper's 1e-5 (Figs.
+7-12, 15, 16); ``tolerance_choice`` applies each within a decade of it."""
 ZONES = {"permeable": "immersed", "impermeable": "not-immersed"}
 """The zone type and the face case it is measured with (the paper's pairs, the CLI's defaults)."""
 
@@ -82,8 +85,12 @@ def _done() -> set:
     if not ERRORS.exists():
         return set()
     with open(ERRORS) as fh:
-        return {(r["condition"], r["faces"], r["zone"], float(r["Pe"]), r["family"], int(r["order"]))
+        return {(r["condition"], r["faces"], r["zone"], _lc(r), float(r["Pe"]), r["family"], int(r["order"]))
                 for r in csv.DictReader(fh)}
+
+
+def _lc(row) -> float | None:
+    return float(row["lc"]) if row.get("lc") else None
 
 
 def _append(row: dict) -> None:
@@ -101,34 +108,35 @@ def _stored_references() -> dict:
         return {(r["condition"], r["faces"], float(r["Pe"])): float(r["J_reference"]) for r in csv.DictReader(fh)}
 
 
-def _cases(part: str, conditions):
+def _cases(part: str, conditions, lcs=ZONE_LCS):
     if part == "strip":
         for condition in conditions:
             for faces in ("immersed", "not-immersed"):
                 for pe in STRIP_PECLET:
-                    yield condition, faces, "", pe
+                    yield condition, faces, "", None, pe
     else:
-        for condition in conditions:
-            for zone, faces in ZONES.items():
-                for pe in ZONE_PECLET:
-                    yield condition, faces, zone, pe
+        for lc in lcs:
+            for condition in conditions:
+                for zone, faces in ZONES.items():
+                    for pe in ZONE_PECLET:
+                        yield condition, faces, zone, lc, pe
 
 
-def measure(part: str, conditions, zones=None) -> None:
+def measure(part: str, conditions, zones=None, lcs=ZONE_LCS) -> None:
     """Solve every candidate of every case of ``part`` (of the zone types ``zones``, default
     all) not yet in ERRORS (read again before each case, so that two processes can share a part)."""
     stored = _stored_references()
     families = FAMILIES if part == "strip" else ZONE_FAMILIES
-    for condition, faces, zone, pe in _cases(part, conditions):
+    for condition, faces, zone, lc, pe in _cases(part, conditions, lcs):
         if zone and zones and zone not in zones:
             continue
         done = _done()
         todo = [(name, knobs, p) for name, (knobs, orders) in families.items() for p in orders
-                if (condition, faces, zone, pe, name, p) not in done
+                if (condition, faces, zone, lc, pe, name, p) not in done
                 and not (name == "wake" and (condition == "strain" or pe <= 1))]  # "auto" or none
         if not todo:
             continue
-        kw = {"cohesive_length": ZONE_LC, "zone": zone} if zone else {}
+        kw = {"cohesive_length": lc, "zone": zone} if zone else {}
         problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, **kw)
         if zone:
             ref = _solve(problem, nc.Discretization(**ZONE_REFERENCE)).J_over_Je
@@ -139,25 +147,44 @@ def measure(part: str, conditions, zones=None) -> None:
         for name, knobs, p in todo:
             disc = nc.Discretization(order=p, **knobs)
             r = _solve(problem, disc)
-            row = {"condition": condition, "faces": faces, "zone": zone, "lc": ZONE_LC if zone else "",
+            row = {"condition": condition, "faces": faces, "zone": zone, "lc": lc if zone else "",
                    "Pe": pe, "family": name, "order": p, "wake": disc.wake, "tip_depth": disc.tip_depth,
                    "ndof": r.ndof, "J_over_Je": r.J_over_Je, "J_reference": ref,
                    "error": abs(r.J_over_Je - ref), "wall_s": r.wall_s,
                    "solve_s": r.timings.get("solve_s"), "newton_iterations": r.newton_iterations}
             _append(row)
-            print(f"{condition} {faces} {zone or '-'} Pe={pe:g} {name} p={p} ndof={r.ndof} "
+            print(f"{condition} {faces} {zone or '-'} lc={lc} Pe={pe:g} {name} p={p} ndof={r.ndof} "
                   f"err={row['error']:.1e} solve {row['solve_s']:.2f}s", flush=True)
+
+
+def _class_order(item):
+    (condition, faces, zone, lc), _ = item
+    return condition, faces, zone, -float(lc) if lc else 0.0  # the rows of a zone: larger l_c first
+
+
+def _settled(cand, common, low, high, tol) -> bool:
+    """Whether ``cand`` (family, order) meets ``tol`` with the safety factor at both band ends
+    and no higher order of its family is measured above ``tol`` there: a dip of an error that
+    has not settled (measured: the impermeable zone at l_c/h = 1e-5, Pe = 1e6, errors 1.5e-5,
+    7.5e-5, 3.1e-5 at orders 3, 4, 5; the strip at Pe = 1e6, immersed, default mesh, 9.5e-6,
+    4.3e-5, 7.2e-5 at orders 4, 5, 6) may qualify only for a tolerance the family stays below."""
+    family, order = cand
+
+    def error(c):
+        return max(float(low[c]["error"]), float(high[c]["error"]))
+    higher = [c for c in common if c[0] == family and c[1] > order]
+    return SAFETY * error(cand) <= tol and all(error(c) <= tol for c in higher)
 
 
 def choose(rows: list[dict]) -> list[dict]:
     """The table's rows from the measured ``rows`` (see the module docstring)."""
     classes: dict = {}
     for r in rows:
-        key = (r["condition"], r["faces"], r["zone"])
+        key = (r["condition"], r["faces"], r["zone"], r["lc"])
         cand = (r["family"], int(r["order"]))
         classes.setdefault(key, {}).setdefault(float(r["Pe"]), {})[cand] = r
     out = []
-    for (condition, faces, zone), by_pe in sorted(classes.items()):
+    for (condition, faces, zone, lc), by_pe in sorted(classes.items(), key=_class_order):
         pes = sorted(by_pe)
         for lo, hi in zip(pes[:-1], pes[1:]):
             common = set(by_pe[lo]) & set(by_pe[hi])
@@ -169,7 +196,7 @@ def choose(rows: list[dict]) -> list[dict]:
                     error = max(float(a["error"]), float(b["error"]))
                     ndof = max(int(a["ndof"]), int(b["ndof"]))
                     rank = (ndof, cand[1], list(FAMILIES).index(cand[0]))  # ties: the plainer family
-                    if SAFETY * error <= tol and (best is None or rank < best[0]):
+                    if _settled(cand, common, by_pe[lo], by_pe[hi], tol) and (best is None or rank < best[0]):
                         best = (rank, a, error)
                 if best is None:
                     continue
@@ -181,7 +208,7 @@ def choose(rows: list[dict]) -> list[dict]:
             if any(r["tol"] == DEFAULT_TOLERANCE for r in band):  # else the band keeps the default
                 out += band
             else:
-                print(f"no candidate meets {DEFAULT_TOLERANCE:g} in {condition} {faces} {zone or '-'} "
+                print(f"no candidate meets {DEFAULT_TOLERANCE:g} in {condition} {faces} {zone or '-'} lc {lc or '-'} "
                       f"[{lo:g}, {hi:g}]: left out (Discretization() there)")
     return out
 
@@ -205,20 +232,20 @@ def check(tolerances, output: Path) -> None:
     their references; write ``output``."""
     stored = _stored_references()
     with open(ERRORS) as fh:
-        zone_refs = {(r["condition"], r["faces"], r["zone"], float(r["Pe"])): float(r["J_reference"])
+        zone_refs = {(r["condition"], r["faces"], r["zone"], float(r["lc"]), float(r["Pe"])): float(r["J_reference"])
                      for r in csv.DictReader(fh) if r["zone"]}
-    cases = [(c, f, "", pe, ref) for (c, f, pe), ref in sorted(stored.items())]
-    cases += [(c, f, z, pe, ref) for (c, f, z, pe), ref in sorted(zone_refs.items())]
+    cases = [(c, f, "", None, pe, ref) for (c, f, pe), ref in sorted(stored.items())]
+    cases += [(c, f, z, lc, pe, ref) for (c, f, z, lc, pe), ref in sorted(zone_refs.items())]
     rows = []
-    for condition, faces, zone, pe, ref in cases:
-        kw = {"cohesive_length": ZONE_LC, "zone": zone} if zone else {}
+    for condition, faces, zone, lc, pe, ref in cases:
+        kw = {"cohesive_length": lc, "zone": zone} if zone else {}
         problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, **kw)
         for tol in tolerances:
             choice = tolerance_choice(problem, tol)
             disc = nc.Discretization.for_tolerance(problem, tol)
             r = _solve(problem, disc)
             error = abs(r.J_over_Je - ref)
-            rows.append({"condition": condition, "faces": faces, "zone": zone, "Pe": pe, "tol": tol,
+            rows.append({"condition": condition, "faces": faces, "zone": zone, "lc": lc or "", "Pe": pe, "tol": tol,
                          "source": choice.source, "order": disc.order, "wake": disc.wake,
                          "tip_depth": disc.tip_depth, "ndof": r.ndof, "J_over_Je": r.J_over_Je,
                          "J_reference": ref, "error": error, "within": error <= tol,
@@ -239,13 +266,16 @@ def main():
     parser.add_argument("--condition", action="append", choices=["stress", "strain"], default=None)
     parser.add_argument("--zone", action="append", choices=list(ZONES), default=None,
                         help="--part zone: only these zone types")
+    parser.add_argument("--lc", type=float, action="append", default=None,
+                        help="--part zone: only these l_c/h (default: all of ZONE_LCS)")
     parser.add_argument("--table", action="store_true", help="write ngcrack/tolerance_table.csv")
     parser.add_argument("--check", type=float, nargs="*", default=None, metavar="TOL",
                         help="solve the defaults grid with the table's choice at these tolerances "
                              "(default 1e-4) into results/tolerance_check.csv")
     args = parser.parse_args()
     for part in args.part:
-        measure(part, args.condition or (["stress", "strain"] if part == "strip" else ["stress"]), args.zone)
+        measure(part, args.condition or (["stress", "strain"] if part == "strip" else ["stress"]), args.zone,
+                tuple(args.lc) if args.lc else ZONE_LCS)
     if args.table:
         with open(ERRORS) as fh:
             rows = choose(list(csv.DictReader(fh)))

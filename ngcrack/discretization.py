@@ -195,9 +195,10 @@ DEFAULT_TOLERANCE = 1e-4
 TOLERANCE_TABLE = "tolerance_table.csv"
 """The table's file in the package, written by ``benchmarks/tolerance_table.py``."""
 
-ZONE_LC_RANGE = (1e-3, 1e-1)
-"""The cohesive lengths l_c/h to which the zone rows (measured at l_c/h = 1e-2) are applied;
-outside it a zone problem keeps ``Discretization()``."""
+ZONE_LC_DECADES = 1.0
+"""A zone row measured at l_c/h = l applies to cohesive lengths within this many decades of l
+(the table measures l = 1e-2 and the paper's 1e-5: l_c/h in [1e-3, 1e-1] and [1e-6, 1e-4]);
+elsewhere a zone problem keeps ``Discretization()``."""
 
 _FLOATS = ("Pe_low", "Pe_high", "tol", "tip_depth", "error")
 
@@ -223,6 +224,7 @@ def _table_rows() -> tuple[dict, ...]:  # parsed once a process (a sweep asks at
         for key in _FLOATS:
             row[key] = float(row[key])
         row["order"], row["ndof"] = int(row["order"]), int(row["ndof"])
+        row["lc"] = float(row["lc"]) if row["lc"] else None
         rows.append(row)
     return tuple(rows)
 
@@ -284,7 +286,8 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
     ``ValueError`` for ``tol`` outside :data:`TOLERANCE_RANGE`, or tighter than what the table
     holds for the problem's case (the message gives the allowed range).  Cases the table does not
     hold (the crack-tip model, Pe outside the measured decades, a zone in plane strain or with
-    l_c/h outside :data:`ZONE_LC_RANGE`) get ``source = "default"``: ``Discretization()``."""
+    l_c/h farther than :data:`ZONE_LC_DECADES` from a measured one) get ``source = "default"``:
+    ``Discretization()``."""
     low, high = TOLERANCE_RANGE
     check_range("tol", tol, low=low, high=high,
                 why="the accuracies on J*/J_e that benchmarks/tolerance_table.py measures")
@@ -296,11 +299,17 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
     if getattr(problem, "model", None) != "strip":
         return default(f"the {getattr(problem, 'model', '?')} model is not in the tolerance table")
     zone = problem.zone or "none"
-    if zone != "none" and not ZONE_LC_RANGE[0] <= problem.cohesive_length <= ZONE_LC_RANGE[1]:
-        return default(f"the zone rows are measured at l_c/h = 1e-2 and applied for l_c/h in "
-                       f"[{ZONE_LC_RANGE[0]:g}, {ZONE_LC_RANGE[1]:g}]")
     rows = [r for r in _table_rows() if r["model"] == "strip" and r["condition"] == problem.condition
             and r["faces"] == problem.faces and r["zone"] == zone]
+    if zone != "none" and rows:
+        measured = sorted({r["lc"] for r in rows})
+        distance = {lc: abs(math.log10(problem.cohesive_length / lc)) for lc in measured}
+        nearest = min(measured, key=distance.__getitem__)
+        if distance[nearest] > ZONE_LC_DECADES * (1 + 1e-9):
+            return default(f"the {zone} zone rows are measured at l_c/h = "
+                           f"{', '.join(f'{lc:g}' for lc in measured)} and applied within "
+                           f"{ZONE_LC_DECADES:g} decade of each; l_c/h = {problem.cohesive_length:g}")
+        rows = [r for r in rows if r["lc"] == nearest]
     case = f"plane {problem.condition}, {problem.faces} faces, zone {zone}"
     if not rows:
         return default(f"{case} is not in the tolerance table")

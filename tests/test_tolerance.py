@@ -71,10 +71,16 @@ def test_tol_outside_the_table_range_is_refused(tol):
 def test_cases_outside_the_table_keep_the_default():
     low, high = TOLERANCE_RANGE
     for problem in (nc.TipProblem(), nc.StripProblem(peclet=1e9), nc.StripProblem(peclet=1e-6),
-                    nc.StripProblem(peclet=1.0, cohesive_length=1e-5)):
+                    nc.StripProblem(peclet=1.0, cohesive_length=3e-4)):  # between the measured 1e-5 and 1e-2
         choice = tolerance_choice(problem, 1e-4)
         assert choice.source == "default" and choice.settings == {} and choice.note
         assert "note" in choice.summary()
+    # the zone rows apply within a decade of the l_c/h they were measured at (1e-2 and 1e-5)
+    measured = {r["lc"] for r in tolerance_table() if r["zone"] != "none"}
+    assert measured == {1e-2, 1e-5}
+    for lc in (1e-5, 3e-6, 1e-4, 1e-2, 1e-3):
+        assert tolerance_choice(nc.StripProblem(peclet=1.0, cohesive_length=lc), 1e-3).source == "table", lc
+    assert "within 1 decade" in tolerance_choice(nc.StripProblem(peclet=1e6, cohesive_length=2e-4), 1e-3).note
     # a band without a row at the tightest tolerance refuses it with the range it holds
     rows = tolerance_table()
     tight = {(r["condition"], r["faces"], r["zone"], r["Pe_low"], r["Pe_high"]) for r in rows if r["tol"] == low}
