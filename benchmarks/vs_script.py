@@ -16,7 +16,7 @@ with, ``Discretization.for_tolerance(problem, 1e-4)`` (``Discretization()`` befo
 Medians over the repeats, with the min and max beside them.
 
 Cases: the default ``ngcrack run --Pe 1`` and Pe = 1e-3, 1e3, 1e6 (plane stress, immersed,
-nu = 0.2414), and the permeable zone Pe = 1e6, l_c/h = 1e-5.  Accuracy: J*/J_e of each
+nu = 0.2414), and the permeable zone Pe = 1e6, l_c/h = 1e-5 (at --tol 1e-4 and 1e-3).  Accuracy: J*/J_e of each
 against a converged reference, ngcrack at order 7 with the wake layers on and a strip twice
 as long (benchmarks/defaults.py uses order 8, within 5e-7 of order 10), with the closed form
 (C.3) or (6.2) beside it.  Then the Fig. 6 sweep (``ngcrack sweep --faces both --Pe
@@ -56,13 +56,15 @@ from results_io import machine_info, write_rows  # noqa: E402
 
 SCRIPT = HERE / "plain_strip.py"
 REFERENCE = nc.Discretization(order=7, wake="on", length=80.0)
-CASES = [  # (name, Pe, l_c/h)
-    ("default Pe=1", 1.0, None),
-    ("strip Pe=1e-3", 1e-3, None),
-    ("strip Pe=1e3", 1e3, None),
-    ("strip Pe=1e6", 1e6, None),
-    ("zone Pe=1e6 lc=1e-5", 1e6, 1e-5),
+CASES = [  # (name, Pe, l_c/h, ngcrack's --tol)
+    ("default Pe=1", 1.0, None, 1e-4),
+    ("strip Pe=1e-3", 1e-3, None, 1e-4),
+    ("strip Pe=1e3", 1e3, None, 1e-4),
+    ("strip Pe=1e6", 1e6, None, 1e-4),
+    ("zone Pe=1e6 lc=1e-5", 1e6, 1e-5, 1e-4),
+    ("zone Pe=1e6 lc=1e-5 tol=1e-3", 1e6, 1e-5, 1e-3),
 ]
+"""The last: the issue's goal for the zone, at 1e-3 (the script at order 3 is 2e-3 off)."""
 FIG6 = ["sweep", "--faces", "both", "--Pe", "1e-3:1e6:4", "--workers", "2", "--quiet"]
 
 
@@ -94,12 +96,12 @@ def closed_form(pe) -> float | None:
     return slow_limit(nu) if pe <= 1e-3 else fast_limit(nu) if pe >= 1e6 else None
 
 
-def measure_case(name, pe, lc, repeats, *, reference: bool, script_order: int = 3) -> dict:
+def measure_case(name, pe, lc, repeats, *, reference: bool, script_order: int = 3, tol: float = 1e-4) -> dict:
     load0 = os.getloadavg()[0]
     problem = nc.StripProblem(peclet=pe, cohesive_length=lc)
-    disc = nc.Discretization.for_tolerance(problem, 1e-4)  # what ngcrack run solves with (--tol 1e-4)
+    disc = nc.Discretization.for_tolerance(problem, tol)  # what ngcrack run --tol TOL solves with
     script_cmd = [sys.executable, str(SCRIPT), "--json", "--order", str(script_order)] + case_args(pe, lc)
-    ngcrack_cmd = ngcrack_command() + ["run", "--json", "--quiet"] + case_args(pe, lc)
+    ngcrack_cmd = ngcrack_command() + ["run", "--json", "--quiet", "--tol", repr(tol)] + case_args(pe, lc)
     plain_strip.solve(pe, lc=lc, order=script_order)  # warm-up of the in-process solves (code generation, caches)
     nc.solve(problem, disc, snapshot=False, keep_solution=False)
     t = {k: [] for k in ("sp", "np", "ss", "ns", "sw", "nw")}
@@ -117,7 +119,8 @@ def measure_case(name, pe, lc, repeats, *, reference: bool, script_order: int = 
         t["nw"].append(time.perf_counter() - t0)
         t["ns"].append(r.timings["assemble_s"] + r.timings["solve_s"])
     ref = nc.solve(problem, REFERENCE, snapshot=False, keep_solution=False) if reference else None
-    row = {"case": name, "Pe": pe, "lc": "" if lc is None else lc, "repeats": repeats, "script_order": script_order}
+    row = {"case": name, "Pe": pe, "lc": "" if lc is None else lc, "tol": tol, "ngcrack_order": disc.order,
+           "repeats": repeats, "script_order": script_order}
     for key, label in (("sp", "script_process_s"), ("np", "ngcrack_process_s"),
                        ("ss", "script_solve_s"), ("ns", "ngcrack_solve_s"),
                        ("sw", "script_inprocess_s"), ("nw", "ngcrack_inprocess_s")):
@@ -171,7 +174,7 @@ def main(argv=None):
     parser.add_argument("--script-order", type=int, default=3,
                         help="order p of the script's mu (u: p + 1, p + 2 with the zone); default 3, as the script")
     parser.add_argument("--cases", default=None,
-                        help="comma-separated indices into CASES (0: Pe = 1, ..., 4: the zone; default all)")
+                        help="comma-separated indices into CASES (0: Pe = 1, ..., 4, 5: the zone; default all)")
     parser.add_argument("--no-sweep", action="store_true", help="skip the Fig. 6 sweep")
     parser.add_argument("--output", default=str(HERE / "results" / "vs_script.csv"))
     args = parser.parse_args(argv)
@@ -180,9 +183,10 @@ def main(argv=None):
     if args.cases:
         cases = [CASES[int(i)] for i in args.cases.split(",")]
     rows = []
-    for name, pe, lc in cases:
+    for name, pe, lc, tol in cases:
         n = 1 if args.quick else args.zone_repeats if lc else args.repeats
-        rows.append(measure_case(name, pe, lc, n, reference=not args.quick, script_order=args.script_order))
+        rows.append(measure_case(name, pe, lc, n, reference=not args.quick, script_order=args.script_order,
+                                 tol=tol))
         r = rows[-1]
         print(f"{name:22s} process {r['script_process_s']:.2f} / {r['ngcrack_process_s']:.2f} s "
               f"(x{r['ratio_process']:.2f}), solve {r['script_solve_s']:.2f} / {r['ngcrack_solve_s']:.2f} s "

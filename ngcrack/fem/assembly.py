@@ -170,14 +170,18 @@ def set_dirichlet(gfu: ngs.GridFunction, dirichlet, dim: int) -> None:
 
 
 def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "auto",
-                  newton_tolerance: float | None = None, newton_maxit: int = 25, admit=None):
+                  newton_tolerance: float | None = None, newton_maxit: int = 25, admit=None,
+                  start=None):
     """Solve (A.1), (A.2) on ``mesh`` with the Dirichlet data ``dirichlet``.
 
     The linear problem is solved directly; with the permeable zone Newton continues from
     that solution (the transport (5.5) is nonlinear) until its error measure falls below
     ``newton_tolerance`` (absolute), at most ``newton_maxit`` iterations.  ``admit(ndof)``, when
     given, is called once the spaces are built and before anything is assembled (a model's
-    memory check, which raises to refuse the solve).
+    memory check, which raises to refuse the solve).  ``start``, a solution vector of the same
+    spaces on the same mesh (a neighbouring point of a sweep, scaled), is where Newton starts
+    instead of the linear solve (:func:`ngcrack.fem.solver.solve_steady`); its Dirichlet values
+    are replaced by ``dirichlet``.  A linear problem ignores it.
 
     Returns ``(gfu, diagnostics, times)``: the GridFunction on :func:`spaces`, the solver's
     diagnostics (:func:`ngcrack.fem.solver.solve_steady`) and ``{"assemble_s", "solve_s"}``
@@ -193,8 +197,13 @@ def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "a
     a = bilinear_form(mesh, fes, problem, functions)
     f = ngs.LinearForm(fes)  # no body force, no flux or traction data: all loading is Dirichlet
     gfu = ngs.GridFunction(fes)
+    continued = start is not None and problem.nonlinear
+    if continued:
+        if len(start) != fes.ndof:
+            raise ValueError(f"start has {len(start)} values, the spaces {fes.ndof} dofs")
+        gfu.vec.data = start
     set_dirichlet(gfu, dirichlet, problem.dim)
     setup = time.perf_counter() - t0
     diagnostics, times = solve_steady(a, f, gfu, inverse=inverse, nonlinear=zone_transport(mesh, problem, functions),
-                                      maxerr=newton_tolerance, maxit=newton_maxit)
+                                      maxerr=newton_tolerance, maxit=newton_maxit, start=continued)
     return gfu, diagnostics, {"assemble_s": setup + times["assemble_s"], "solve_s": times["solve_s"]}
