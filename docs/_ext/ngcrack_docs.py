@@ -702,6 +702,45 @@ def gen_sheet() -> None:
                               "ratio": ".4f", "source": None}))
 
 
+def _machine_line(name: str) -> str:
+    """When and how loaded: the date and load averages of ``benchmarks/results/NAME``."""
+    info = json.loads((RESULTS / name).read_text())
+    start = info.get("load_average_start", info.get("load_average"))
+    end = info.get("load_average_end", info.get("load_average"))
+    start = start[0] if isinstance(start, list) else start
+    end = end[0] if isinstance(end, list) else end
+    return (f"Measured {info['date']} on {info['cpus']} cores ({info['cpu']}), NGSolve {info['ngsolve']}, "
+            f"load average {float(start):.1f} at the start and {float(end):.1f} at the end "
+            f"(`benchmarks/results/{name}`).\n")
+
+
+def gen_speed() -> None:
+    """The speed page's tables (docs/notes/speed.md) from benchmarks/results."""
+    _write_if_changed(GEN / "vs_script.md.inc", csv_table(
+        "vs_script.csv", {"case": None, "tol": "g", "ngcrack_order": None, "script_ndof": None,
+                          "ngcrack_ndof": None, "script_process_s": ".2f", "ngcrack_process_s": ".2f",
+                          "ratio_process": ".2f", "script_solve_s": ".2f", "ngcrack_solve_s": ".2f",
+                          "ratio_solve": ".2f", "script_error": ".1e", "ngcrack_error": ".1e"})
+        + "\n" + _machine_line("vs_script_machine.json"))
+    _write_if_changed(GEN / "figure_times.md.inc", csv_table(
+        "figure_times.csv", {"figure": None, "solves": None, "failed": None, "seconds": ".1f",
+                             "script_solves": ".0f", "goal_s": "g", "within_goal": None})
+        + "\n" + _machine_line("figure_times_machine.json"))
+    _write_if_changed(GEN / "sweep_reuse_split.md.inc", csv_table(
+        "sweep_reuse.csv", {"grid": None, "points": None, "distinct_meshes": None, "wall_s": ".1f",
+                            "mesh_share": ".3f", "forms_share": ".3f", "saving_bound_share": ".3f"},
+        where=lambda r: r["part"] == "split") + "\n" + _machine_line("sweep_reuse_machine.json"))
+    _write_if_changed(GEN / "sweep_reuse_continuation.md.inc", csv_table(
+        "sweep_reuse.csv", {"grid": None, "strain": "g", "strain_ratio": ".3g", "cold_newton": None,
+                            "cold_factorizations": None, "cold_s": ".2f", "warm_newton": None,
+                            "warm_factorizations": None, "warm_s": ".2f", "J_difference": ".1e"},
+        where=lambda r: r["part"] == "continuation" and r.get("warm_newton")))
+    _write_if_changed(GEN / "solve_times.md.inc", csv_table(
+        "solve_times.csv", {"condition": None, "faces": None, "Pe": "g", "order": None, "ndof": None,
+                            "solve_s": ".3f", "solve_s_max": ".3f", "error": ".1e", "within_0_3_s": None})
+        + "\n" + _machine_line("solve_times_machine.json"))
+
+
 def generate(app) -> None:
     force = os.environ.get("NGCRACK_DOCS_FORCE") == "1"
     mathjax_source()  # fail early, with the install command
@@ -709,6 +748,7 @@ def generate(app) -> None:
     t0 = time.perf_counter()
     gen_verification()
     gen_sheet()
+    gen_speed()
     gen_api()
     gen_equations()
     gen_ranges()

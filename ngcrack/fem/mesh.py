@@ -6,6 +6,8 @@ the repository's ``geometry/`` folder, installed as the package ``ngcrack.specim
 
 from __future__ import annotations
 
+import functools
+
 import math
 import tomllib
 from functools import cache
@@ -80,19 +82,46 @@ def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_leve
     Returns an ``ngsolve.Mesh``.
     """
     import ngsolve as ngs
+
+    xl = _inverse_stretch(length_left, core=core, stretch=stretch)
+    xr = _inverse_stretch(length_right, core=core, stretch=stretch)
+    wake_hpref = ahead_hpref = 0.0
+    if wake > 0 and wake_levels > 0:  # a vertex on the crack face ends the refined segment
+        wake = _layer_end("wake", wake, xl, core=core, stretch=stretch, maxh=maxh, arcs=arcs)
+        wake_hpref = min(1.0, wake_levels / max(tip_levels, 1))  # RefineHP: the fraction of the levels
+    else:
+        wake = 0.0
+    if ahead > 0 and ahead_levels > 0:  # a vertex on the ligament ends the refined segment
+        ahead = _layer_end("ahead", ahead, xr, core=core, stretch=stretch, maxh=maxh, arcs=arcs)
+        ahead_hpref = min(1.0, ahead_levels / max(tip_levels, 1))
+    else:
+        ahead = 0.0
+    for radius in arcs:
+        if not 0 < radius < min(core, 1.0):
+            raise ValueError(f"arc radius {radius!r} must lie in (0, {min(core, 1.0):g})")
+    generated = _generated_strip(xl, xr, maxh, core, stretch, tuple(arcs), wake, wake_hpref, ahead, ahead_hpref,
+                                 tip_maxh)
+    mesh = ngs.Mesh(generated.Copy())  # RefineHP changes the mesh: the generated one stays as it is
+    if tip_levels > 0:
+        mesh.RefineHP(levels=tip_levels, factor=tip_factor)
+    return mesh
+
+
+@functools.lru_cache(maxsize=16)
+def _generated_strip(xl, xr, maxh, core, stretch, arcs, wake, wake_hpref, ahead, ahead_hpref, tip_maxh):
+    """The Netgen mesh of :func:`strip_mesh` before the tip refinement, its vertices mapped by
+    :func:`stretch_map`; kept per process for the arguments it depends on (a sweep's points of
+    the same ends and layers share it: measured, mesh generation was 17 % of a Fig. 6 point at
+    ``--tol 1e-4``, the refinement a quarter of that)."""
     from netgen.occ import Glue, OCCGeometry, WorkPlane
 
     spec = load_specimen("strip")
     names = list(spec["boundaries"])  # crack, ligament, right, top, left
-    xl = _inverse_stretch(length_left, core=core, stretch=stretch)
-    xr = _inverse_stretch(length_right, core=core, stretch=stretch)
     outline = [(-xl, 0.0), (0.0, 0.0), (xr, 0.0), (xr, 1.0), (-xl, 1.0)]
-    if wake > 0 and wake_levels > 0:  # a vertex on the crack face ends the refined segment
-        wake = _layer_end("wake", wake, xl, core=core, stretch=stretch, maxh=maxh, arcs=arcs)
+    if wake > 0:
         outline.insert(1, (-wake, 0.0))
         names.insert(0, names[0])
-    if ahead > 0 and ahead_levels > 0:  # a vertex on the ligament ends the refined segment
-        ahead = _layer_end("ahead", ahead, xr, core=core, stretch=stretch, maxh=maxh, arcs=arcs)
+    if ahead > 0:
         at = outline.index((0.0, 0.0))
         outline.insert(at + 1, (ahead, 0.0))
         names.insert(at + 1, "ligament")
@@ -101,25 +130,20 @@ def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_leve
     for point, name in zip(outline[1:] + outline[:1], names):
         wp.LineTo(*point, name=name)
     face = wp.Face()
-    parts = [face]
-    for radius in arcs:
-        if not 0 < radius < min(core, 1.0):
-            raise ValueError(f"arc radius {radius!r} must lie in (0, {min(core, 1.0):g})")
-        parts.append(face * WorkPlane().Circle(0, 0, radius).Face())
+    parts = [face] + [face * WorkPlane().Circle(0, 0, radius).Face() for radius in arcs]
     shape = Glue(parts) if arcs else face
     shape.faces.name = "gel"
     for edge in shape.edges:
         if edge.name is None:
             edge.name = "arc"
-        elif wake > 0 and wake_levels > 0 and edge.name == "crack":
+        elif wake > 0 and edge.name == "crack":
             a, b = (v.p for v in edge.vertices)
             if min(a.x, b.x) >= -wake - 1e-12:
-                # RefineHP reads hpref as the fraction of the levels spent on this edge
-                edge.hpref = min(1.0, wake_levels / max(tip_levels, 1))
-        elif ahead > 0 and ahead_levels > 0 and edge.name == "ligament":
+                edge.hpref = wake_hpref
+        elif ahead > 0 and edge.name == "ligament":
             a, b = (v.p for v in edge.vertices)
             if max(a.x, b.x) <= ahead + 1e-12:
-                edge.hpref = min(1.0, ahead_levels / max(tip_levels, 1))
+                edge.hpref = ahead_hpref
     for vertex in shape.vertices:
         if abs(vertex.p.x) < 1e-12 and abs(vertex.p.y) < 1e-12:
             vertex.name = "tip"
@@ -129,10 +153,7 @@ def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_leve
     ngmesh = OCCGeometry(shape, dim=2).GenerateMesh(maxh=maxh)
     coords = ngmesh.Coordinates()  # a writable view of the vertex coordinates
     coords[:, 0] = stretch_map(coords[:, 0], core=core, stretch=stretch)
-    mesh = ngs.Mesh(ngmesh)
-    if tip_levels > 0:
-        mesh.RefineHP(levels=tip_levels, factor=tip_factor)
-    return mesh
+    return ngmesh
 
 
 def disc_mesh(*, radius: float, rings, size_ratio: float, tip_levels: int, tip_factor: float,
