@@ -11,11 +11,11 @@ benchmarks/results/tolerance_errors.csv (appended as it finishes: a killed run r
 The table (``--table``): Pe bands [Pe_k, Pe_k+1] between neighbouring measured decades; for each
 band and each tolerance of ``TOLERANCES`` the candidate of fewest dofs whose error at both ends of
 the band, times ``SAFETY``, is at most the tolerance, and that of no higher order of its family
-measured there exceeds the tolerance (a dip of an unsettled error does not qualify).  Bands where no candidate qualifies have no
-row for that tolerance (``ngcrack run --tol`` then refuses it for such a case); a band without a
-row at 1e-4, the CLI's default, is left out (its cases keep ``Discretization()``).  Written into the
-package, ``ngcrack/tolerance_table.csv`` (read by ``ngcrack.discretization.tolerance_choice``),
-with the machine and the date in its header.
+measured there exceeds the tolerance (a dip of an unsettled error does not qualify). Bands where no
+candidate qualifies have no row for that tolerance (``ngcrack run --tol`` then refuses it for such
+a case); a band without a row at 1e-4, the CLI's default, is left out (its cases keep
+``Discretization()``). Written into the package, ``ngcrack/tolerance_table.csv`` (read by
+``ngcrack.discretization.tolerance_choice``), with the machine and the date in its header.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part strip   # 40 cases
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part zone    # plane stress, 20 cases

@@ -6,11 +6,9 @@ the repository's ``geometry/`` folder, installed as the package ``ngcrack.specim
 
 from __future__ import annotations
 
-import functools
-
 import math
 import tomllib
-from functools import cache
+from functools import cache, lru_cache
 from importlib import resources
 
 import numpy as np
@@ -107,7 +105,7 @@ def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_leve
     return mesh
 
 
-@functools.lru_cache(maxsize=16)
+@lru_cache(maxsize=16)
 def _generated_strip(xl, xr, maxh, core, stretch, arcs, wake, wake_hpref, ahead, ahead_hpref, tip_maxh):
     """The Netgen mesh of :func:`strip_mesh` before the tip refinement, its vertices mapped by
     :func:`stretch_map`; kept per process for the arguments it depends on (a sweep's points of

@@ -22,7 +22,7 @@ __all__ = ["identity", "IDENTITY", "strain", "strain_gradient_x1", "bulk_mechani
 SUPG_POWER = 2  # effective element length L/p**SUPG_POWER in tau (see supg_tau)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def identity(dim: int):
     """delta_ab as a dim x dim CF (one per dim: building it costs ~1 ms, five times a solve)."""
     return ngs.CF(tuple(1 if a == b else 0 for a in range(dim) for b in range(dim)), dims=(dim, dim))
