@@ -211,3 +211,22 @@ def test_wake_is_short_only_where_it_is_drained():
                                       zone="permeable"), d) == pytest.approx((4e6, 4e6), rel=1e-12)
     assert strip_ends(nc.StripProblem(peclet=1e-6), d) == pytest.approx((4e7, 4e7), rel=1e-12)
     assert strip_ends(nc.StripProblem(peclet=10.0, faces="not-immersed"), d) == (40.0, 40.0)
+
+
+@pytest.mark.unit
+def test_the_generated_mesh_is_shared_and_never_refined_in_place():
+    # points of the same ends share the generated strip mesh; each solve refines a copy, so a
+    # deeper tip grading in between leaves the next solve of the first point as it was
+    from ngcrack.fem import mesh as meshes
+
+    disc = nc.Discretization(order=1)
+    first, deeper = nc.StripProblem(peclet=10.0), nc.StripProblem(peclet=1e4)  # same ends (Pe >= 1)
+    meshes._generated_strip.cache_clear()
+    fresh = nc.solve(first, disc, snapshot=False, keep_solution=False)
+    deep = nc.solve(deeper, disc, snapshot=False, keep_solution=False)
+    again = nc.solve(first, disc, snapshot=False, keep_solution=False)
+    assert deep.ndof > fresh.ndof  # more tip levels on the shared mesh
+    info = meshes._generated_strip.cache_info()
+    assert info.misses == 1 and info.hits == 2, info
+    assert again.ndof == fresh.ndof
+    assert again.J_over_Je == pytest.approx(fresh.J_over_Je, rel=1e-13)  # threads: rounding only

@@ -735,6 +735,10 @@ def gen_speed() -> None:
                             "cold_factorizations": None, "cold_s": ".2f", "warm_newton": None,
                             "warm_factorizations": None, "warm_s": ".2f", "J_difference": ".1e"},
         where=lambda r: r["part"] == "continuation" and r.get("warm_newton")))
+    _write_if_changed(GEN / "newton_reuse.md.inc", csv_table(
+        "newton_reuse.csv", {"variant": None, "ndof": None, "newton_iterations": None, "factorizations": None,
+                             "solve_s": ".2f", "ratio_to_script": ".2f", "error": ".1e"})
+        + "\n" + _machine_line("newton_reuse_machine.json"))
     _write_if_changed(GEN / "solve_times.md.inc", csv_table(
         "solve_times.csv", {"condition": None, "faces": None, "Pe": "g", "order": None, "ndof": None,
                             "solve_s": ".3f", "solve_s_max": ".3f", "error": ".1e", "within_0_3_s": None})
