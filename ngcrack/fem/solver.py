@@ -447,7 +447,7 @@ def _solve_steady(a, f, gfu, *, inverse, nonlinear, maxerr, maxit, start=False):
             if a.condense:
                 _interior_from_coupling(a, gfu)
         diagnostics = {"inverse": choose_inverse(inverse), "condensed": bool(a.condense),
-                       "relative_residual": None, "factorizations": 0, "continued": True}
+                       "factorizations": 0, "continued": True}  # no linear solve: no linear residual
     else:
         with ngs.TaskManager():
             diagnostics = solve_linear(a, f, gfu, inverse=inverse)

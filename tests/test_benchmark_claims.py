@@ -1,0 +1,42 @@
+"""What the docs say of a benchmark's results holds for the results file in the repository
+(the words are not generated, so they are checked): docs/notes/speed.md."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import pytest
+
+RESULTS = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+
+
+def _rows(name: str) -> list[dict]:
+    with open(RESULTS / name) as fh:
+        return list(csv.DictReader(fh))
+
+
+@pytest.mark.unit
+def test_continuation_in_the_strain_is_never_the_better_start():
+    # speed.md: "The scaled neighbour is never the better start: it takes as many Newton steps
+    # and factorisations or more"
+    rows = [r for r in _rows("sweep_reuse.csv") if r["part"] == "continuation" and r["warm_newton"]]
+    assert len(rows) >= 10
+    for r in rows:
+        assert int(r["warm_newton"]) >= int(r["cold_newton"]), r
+        assert int(r["warm_factorizations"]) >= int(r["cold_factorizations"]), r
+        assert float(r["J_difference"]) < 1e-12  # the same solution either way
+    assert sum(int(r["warm_newton"]) for r in rows) > sum(int(r["cold_newton"]) for r in rows)
+
+
+@pytest.mark.unit
+def test_the_speed_tables_name_their_goals():
+    # speed.md: the figure goals (6 minutes, Fig. 12 one minute) and the 0.3 s of a strip solve
+    figures = {r["figure"]: r for r in _rows("figure_times.csv")}
+    assert float(figures["all"]["goal_s"]) == 360 and float(figures["12"]["goal_s"]) == 60
+    assert int(figures["all"]["failed"]) == 0
+    assert int(figures["all"]["solves"]) == sum(int(r["solves"]) for k, r in figures.items() if k != "all")
+    solves = _rows("solve_times.csv")
+    assert len(solves) == 40
+    assert all(r["within_0_3_s"] == str(float(r["solve_s"]) <= 0.3) for r in solves)
+    assert all(float(r["error"]) <= float(r["tol"]) for r in solves)  # at the accuracy asked for
