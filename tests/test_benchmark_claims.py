@@ -40,3 +40,13 @@ def test_the_speed_tables_name_their_goals():
     assert len(solves) == 40
     assert all(r["within_0_3_s"] == str(float(r["solve_s"]) <= 0.3) for r in solves)
     assert all(float(r["error"]) <= float(r["tol"]) for r in solves)  # at the accuracy asked for
+
+
+@pytest.mark.unit
+def test_ngcrack_meets_its_tolerance_where_the_script_is_further_off():
+    # speed.md: "ngcrack meets the tolerance asked for; the script, at its order 3, is further
+    # off in every case"
+    rows = [r for r in _rows("vs_script.csv") if r["ngcrack_error"]]
+    assert len(rows) >= 5
+    for r in rows:
+        assert float(r["ngcrack_error"]) <= float(r["tol"]) < float(r["script_error"]), r["case"]

@@ -718,9 +718,11 @@ def gen_speed() -> None:
     """The speed page's tables (docs/notes/speed.md) from benchmarks/results."""
     _write_if_changed(GEN / "vs_script.md.inc", csv_table(
         "vs_script.csv", {"case": None, "tol": "g", "ngcrack_order": None, "script_ndof": None,
-                          "ngcrack_ndof": None, "script_process_s": ".2f", "ngcrack_process_s": ".2f",
+                          "ngcrack_ndof": None, "script_error": ".1e", "ngcrack_error": ".1e"}, source=False)
+        + "\n" + csv_table(
+        "vs_script.csv", {"case": None, "script_process_s": ".2f", "ngcrack_process_s": ".2f",
                           "ratio_process": ".2f", "script_solve_s": ".2f", "ngcrack_solve_s": ".2f",
-                          "ratio_solve": ".2f", "script_error": ".1e", "ngcrack_error": ".1e"})
+                          "ratio_solve": ".2f"})
         + "\n" + _machine_line("vs_script_machine.json"))
     _write_if_changed(GEN / "figure_times.md.inc", csv_table(
         "figure_times.csv", {"figure": None, "solves": None, "failed": None, "seconds": ".1f",
