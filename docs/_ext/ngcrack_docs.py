@@ -741,6 +741,11 @@ def gen_speed() -> None:
         "newton_reuse.csv", {"variant": None, "ndof": None, "newton_iterations": None, "factorizations": None,
                              "solve_s": ".2f", "ratio_to_script": ".2f", "error": ".1e"})
         + "\n" + _machine_line("newton_reuse_machine.json"))
+    _write_if_changed(GEN / "dask_vs_pool.md.inc", csv_table(
+        "dask_vs_pool.csv", {"run": None, "executor": None, "points": None, "sweep_s": ".1f",
+                             "cluster_start_s": ".1f", "per_point_s": ".3f", "overhead_percent": ".1f",
+                             "overhead_with_start_percent": ".1f"})
+        + "\n" + _machine_line("dask_vs_pool_machine.json"))
     _write_if_changed(GEN / "solve_times.md.inc", csv_table(
         "solve_times.csv", {"condition": None, "faces": None, "Pe": "g", "order": None, "ndof": None,
                             "solve_s": ".3f", "solve_s_max": ".3f", "error": ".1e", "within_0_3_s": None})
