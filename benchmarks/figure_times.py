@@ -10,7 +10,7 @@ after it, the straightforward script of benchmarks/plain_strip.py is timed as a 
 (Pe = 1, the default case of benchmarks/vs_script.py), three times each: the figures' times are
 also given in script solves, which carries over between machines and loads better than seconds.
 
-The goals of the speed issue (this machine, idle, 2 workers): all figures under 6 minutes,
+The goals (this machine, idle, 2 workers): all figures under 6 minutes,
 Fig. 12 under 60 s.  Writes benchmarks/results/figure_times.csv (one row per figure and a row
 "all") and figure_times_machine.json (load average at the start and the end).
 """

@@ -3,7 +3,7 @@
     OPENBLAS_NUM_THREADS=1 python benchmarks/solve_times.py             # 40 cases, 3 repeats each
     OPENBLAS_NUM_THREADS=1 python benchmarks/solve_times.py --repeats 1
 
-The goal of the speed issue: one strip solve at the default tolerance (``ngcrack run``'s
+The goal: one strip solve at the default tolerance (``ngcrack run``'s
 ``--tol 1e-4``) under 0.3 s of solver time at every Pe.  For each case of benchmarks/defaults.py
 (plane stress and strain, both face cases, Pe = 1e-3 ... 1e6, nu = 0.2414) this solves on
 ``Discretization.for_tolerance(problem, 1e-4)`` in this process, after one warm-up solve, and

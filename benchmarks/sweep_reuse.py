@@ -3,7 +3,7 @@
     OPENBLAS_NUM_THREADS=1 python benchmarks/sweep_reuse.py            # both grids, the continuation
     OPENBLAS_NUM_THREADS=1 python benchmarks/sweep_reuse.py --quick    # a few points of each
 
-The speed issue asks sweeps to reuse what does not change between points (meshes of the same
+Sweeps were asked to reuse what does not change between points (meshes of the same
 geometry, spaces, compiled forms) and to order points so that continuation helps.  Before
 building that, this measures what it could save, on the two grids it would matter for:
 
