@@ -95,12 +95,22 @@ class SheetFront:
     levels z_k in units of h, ``memory_estimate_gib`` the estimate the solve was admitted with.
     The surface value is a mean over the thinnest layer, where the front meets the free face in
     a corner singularity: it depends on that layer's thickness (the interior values converge).
+
+    ``KI_over_Ke`` is K_I(z_k)/K_e from the crack opening at each level
+    (:func:`ngcrack.models.sheet.front_stress_intensity`: (4.5) with the drained plane-strain
+    E' = 2G/(1-nu) of the interior near the front, K_e of (3.5)), ``KI_error`` its error bar
+    (same units), ``KI_resolved`` whether the mesh resolves it: an unresolved level has
+    ``KI_over_Ke`` NaN (the free face, whose corner singularity is not the r^(1/2) field, is
+    one).  Files written before K_I(x3) existed read back with these three ``None``.
     """
 
     x3: np.ndarray
     J_over_Je: np.ndarray
     layers: np.ndarray
     memory_estimate_gib: float = float("nan")
+    KI_over_Ke: np.ndarray | None = None
+    KI_error: np.ndarray | None = None
+    KI_resolved: np.ndarray | None = None
 
     @property
     def J_mid(self) -> float:
@@ -111,6 +121,14 @@ class SheetFront:
     def J_surface(self) -> float:
         """The local J*/J_e at the free face (a mean over the thinnest layer: see the class)."""
         return float(self.J_over_Je[-1])
+
+    def KI_at(self, k: int) -> tuple[float | None, float | None]:
+        """(K_I/K_e, its error bar) at level ``k``; (None, None) when unresolved or not computed,
+        never a bare number."""
+        if self.KI_over_Ke is None or self.KI_error is None or self.KI_resolved is None \
+                or not bool(self.KI_resolved[k]):
+            return None, None
+        return float(self.KI_over_Ke[k]), float(self.KI_error[k])
 
 
 @dataclass
@@ -194,6 +212,9 @@ class Result:
             assert isinstance(self.problem, SheetProblem) and self.front is not None
             out.update({"thickness": self.problem.thickness, "t_over_lss": self.problem.t_over_lss,
                         "J_mid_over_Je": self.front.J_mid, "J_surface_over_Je": self.front.J_surface,
+                        "KI_mid_over_Ke": self.front.KI_at(0)[0], "KI_mid_over_Ke_error": self.front.KI_at(0)[1],
+                        "KI_surface_over_Ke": self.front.KI_at(-1)[0],
+                        "KI_surface_over_Ke_error": self.front.KI_at(-1)[1],
                         "layers": len(self.front.layers) - 1,
                         "memory_estimate_gib": self.front.memory_estimate_gib})
         out.update({

@@ -171,6 +171,73 @@ def test_local_front_values_add_up_to_the_thickness_mean(solved):
     assert front.J_mid == front.J_over_Je.max() and front.J_surface < r.J_over_Je < front.J_mid
 
 
+THIN10 = nc.SheetProblem(peclet=10.0, thickness=0.02)
+"""t/h = 0.02, t/l_ss = 0.2: the K_I(x3) window [0.1, 1] t/2 lies 24-240 innermost elements from
+the front (at Pe = 1 the default grading stops at 4.7e-4 h: no window below t/2, unresolved)."""
+
+
+@pytest.mark.unit
+def test_sheet_opening_fit_settings_are_the_strips():
+    """K_I(x3) is fitted as the strip's KI_opening_norm: the same clearance, asymptotic limit,
+    windows, bar and unresolved threshold (models cannot import analysis: the copies are kept
+    equal here)."""
+    from ngcrack.analysis import tipfits
+
+    assert sheet.KI_MESH_CLEARANCE == tipfits.MESH_CLEARANCE["opening"]
+    assert sheet.KI_ASYMPTOTIC_LIMIT == tipfits.ASYMPTOTIC_LIMIT["opening"]
+    assert (sheet.KI_WINDOW, sheet.KI_SHIFT, sheet.KI_SPREAD_FACTOR) == (
+        tipfits.WINDOW, tipfits.SHIFT, tipfits.SPREAD_FACTOR)
+    assert sheet.KI_UNRESOLVED_ABOVE == tipfits.UNRESOLVED_ABOVE["opening"]
+
+
+@pytest.mark.verification
+def test_front_stress_intensity_from_the_opening_is_the_local_J(solved):
+    """K_I(z_k) from the opening with the drained plane-strain E' = 2/(1-nu) of the interior
+    near the front: K_I^2/E' is the local J*(z_k) (measured at order 2/3: 4.2e-3, 3.1e-3, 1.7e-3
+    at z/(t/2) = 0, 0.23, 0.56; 9e-4 at the mid-plane at order 3/4), each level with its bar;
+    the free face (the corner singularity) is unresolved: NaN, None in JSON, never a number."""
+    from ngcrack.physics.law import e_tilde, k_elastic
+
+    r = solved(THIN10, ORDER2, keep_solution=False, snapshot=False)
+    front = r.front
+    interior = front.x3 < 0.6
+    assert front.KI_resolved[interior].all() and not front.KI_resolved[-1]
+    assert np.isnan(front.KI_over_Ke[~front.KI_resolved]).all()
+    assert front.KI_at(-1) == (None, None) and r.summary()["KI_surface_over_Ke"] is None
+    K = front.KI_over_Ke[interior] * k_elastic("stress")  # K_I / (G eps sqrt h)
+    assert (front.KI_error[interior] / front.KI_over_Ke[interior] < 1e-2).all()
+    local = K ** 2 / e_tilde(NU, "strain") / 4.0  # J*/J_e, J_e = 4 G eps^2 h (3.4)
+    np.testing.assert_allclose(local, front.J_over_Je[interior], rtol=5e-3)
+    # with the plane-stress E~ it would be 6 % off: the interior is locally plane strain
+    assert abs(K[0] ** 2 / e_tilde(NU, "stress") / 4.0 / front.J_mid - 1) > 5e-2
+    summary = r.summary()
+    assert summary["KI_mid_over_Ke"] == front.KI_over_Ke[0]
+    assert summary["KI_mid_over_Ke_error"] == front.KI_error[0]
+
+
+@pytest.mark.verification
+def test_thin_sheet_KI_is_uniform_and_the_plane_stress_strips(solved):
+    """A thin sheet's K_I(x3) is uniform over the interior (within 1 %; measured 0.3 % between
+    the mid-plane and z = 0.56 t/2) and it is the plane-stress strip's K from the opening, once
+    both carry the same energy: K_I(x3) sqrt(E~_stress/E'_strain) (the plane-stress K of the same
+    J*) against the strip's KI_opening_norm, apart only by the mid-plane's excess of J*(0) over the
+    mean (the 3D constraint, 2.3 % in J*, 1.1 % in K: measured 1.1 %, within the bars)."""
+    from ngcrack.analysis.tipfits import fit_tip_parameters
+    from ngcrack.physics.law import e_tilde, k_elastic
+
+    r = solved(THIN10, ORDER2, keep_solution=False, snapshot=False)
+    front = r.front
+    interior = front.x3 < 0.6
+    K = front.KI_over_Ke[interior]
+    assert K.max() / K.min() - 1 < 1e-2
+    strip = fit_tip_parameters(solved(THIN10.plane_stress_strip())).KI_opening
+    assert strip.resolved
+    equivalent = K[0] * k_elastic("stress") * np.sqrt(e_tilde(NU, "stress") / e_tilde(NU, "strain"))
+    excess = np.sqrt(front.J_mid / r.J_over_Je)  # the mid-plane's constraint, from the local J*
+    bar = strip.error + front.KI_error[0] * k_elastic("stress")
+    assert abs(equivalent / excess - strip.value) < 2 * bar + 2e-3 * strip.value
+
+
 THIN_REFERENCE = 0.6992951
 """J*/J_e of THIN at order 4/5 (benchmarks/results/sheet_convergence.csv; order 3/4 is 8e-6 from it)."""
 
@@ -201,7 +268,8 @@ def test_slow_limit_holds_for_every_thickness(solved, thickness):
 
 
 # -- command line and files ---------------------------------------------------------------------------
-SHEET_KEYS = {"J_over_Je", "J_mid_over_Je", "J_surface_over_Je", "thickness", "t_over_lss", "ndof", "wall_s"}
+SHEET_KEYS = {"J_over_Je", "J_mid_over_Je", "J_surface_over_Je", "thickness", "t_over_lss", "ndof", "wall_s",
+              "KI_mid_over_Ke", "KI_mid_over_Ke_error", "KI_surface_over_Ke", "KI_surface_over_Ke_error"}
 
 
 @pytest.mark.integration
@@ -219,6 +287,11 @@ def test_run_model_sheet_json(capsys, tmp_path):
     assert back.problem == THIN and back.front is not None
     assert back.front.J_mid == obj["J_mid_over_Je"] and back.J_over_Je == obj["J_over_Je"]
     np.testing.assert_array_equal(back.front.layers, sheet.sheet_levels(THIN, back.discretization))
+    # K_I(x3) in /front, NaN where unresolved; JSON None with its error None, never a bare number
+    np.testing.assert_array_equal(back.front.KI_resolved, np.isfinite(back.front.KI_over_Ke))
+    assert back.front.KI_error.shape == back.front.layers.shape
+    for where in ("mid", "surface"):
+        assert (obj[f"KI_{where}_over_Ke"] is None) == (obj[f"KI_{where}_over_Ke_error"] is None)
 
 
 @pytest.mark.integration

@@ -226,6 +226,10 @@ def _build_sheet(args):
     return problem, disc
 
 
+def _sheet_value(value: float | None, error: float | None) -> str:
+    return "unresolved" if value is None else f"{value:.5f} +- {error:.1e}"
+
+
 def _sheet_text_summary(result, output) -> str:
     p, d, front = result.problem, result.discretization, result.front
     stress = closed_form("J_fast", p.poisson_ratio, "stress")
@@ -238,6 +242,8 @@ def _sheet_text_summary(result, output) -> str:
         f"domains {result.J_spread:.1e})",
         f"  local    : mid-plane {front.J_mid:.6f}, free face {front.J_surface:.6f} (mean over the "
         "thinnest layer; the corner singularity)",
+        f"  K_I/K_e  : mid-plane {_sheet_value(*front.KI_at(0))}, free face {_sheet_value(*front.KI_at(-1))} "
+        "(from the opening, drained plane-strain E')",
         f"  limits   : slow {slow:.6f} (every t), fast plane stress {stress:.6f}, fast plane strain "
         f"{closed_form('J_fast', p.poisson_ratio, 'strain'):.6f}  (closed form)",
         _cost_line(result) + f", memory estimate {front.memory_estimate_gib:.1f} GiB",

@@ -34,7 +34,9 @@ Layout (``format = "ngcrack-result"``, ``format_version = 1``)::
 
     /front           optional (the 3D sheet, ``Result.front``, :class:`ngcrack.result.SheetFront`):
                      x3 (z_k/(t/2), the mesh's layer levels), J_over_Je (the local J*(z_k)/J_e),
-                     layers (z_k/h); attribute memory_estimate_gib
+                     layers (z_k/h); KI_over_Ke, KI_error (K_I(z_k)/K_e from the opening and
+                     its bar, NaN where unresolved), KI_resolved (bool; the three absent in files
+                     written before K_I(x3)); attribute memory_estimate_gib
 
 ``/fields`` is absent when the result has no field snapshot, ``/tipfields`` when no
 crack-tip fields were computed (files written before it existed load unchanged).
@@ -267,6 +269,10 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
         for key in ("x3", "J_over_Je", "layers"):
             fr.create_dataset(key, data=np.asarray(getattr(front, key), dtype=float))
         fr.attrs["memory_estimate_gib"] = float(front.memory_estimate_gib)
+        if front.KI_over_Ke is not None:  # K_I(x3) from the opening: NaN where unresolved
+            for key in ("KI_over_Ke", "KI_error"):
+                fr.create_dataset(key, data=np.asarray(getattr(front, key), dtype=float))
+            fr.create_dataset("KI_resolved", data=np.asarray(front.KI_resolved, dtype=bool))
     f = result.fields
     if f is None:
         return
@@ -461,8 +467,9 @@ def _read(h5) -> Result:
     front = None
     if "front" in h5:
         fr = h5["front"]
+        ki = {key: fr[key][()] for key in ("KI_over_Ke", "KI_error", "KI_resolved") if key in fr}
         front = SheetFront(x3=fr["x3"][()], J_over_Je=fr["J_over_Je"][()], layers=fr["layers"][()],
-                           memory_estimate_gib=float(fr.attrs["memory_estimate_gib"]))
+                           memory_estimate_gib=float(fr.attrs["memory_estimate_gib"]), **ki)
     return Result(front=front, problem=problem, discretization=disc, J_domains=j["J_over_Je"][()],
                   jintegral_radii=tuple(float(r) for r in j["radii"][()]),
                   ndof=int(s["ndof"][()]), timings=timings, profiles=profiles, fields=fields,

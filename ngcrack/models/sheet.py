@@ -19,6 +19,19 @@ free surface.  J* is the domain integral (3.6) with q(x1, x2): over the quarter,
 symmetry) and divided by t/2 it is the thickness mean; with q(x1, x2) b(x3)
 (:func:`ngcrack.physics.jintegral.front_weight`) it is a local value J*(s), the mean of J*(x3)
 weighted by the hat b on the two mesh layers at s (s on a layer level).
+
+K_I(x3) from the opening (:func:`front_stress_intensity`): at each layer level z_k the upper
+crack face's u2(r, z_k) behind the front is fitted to A r^(1/2) + B r^(3/2), as the strip's
+``KI_opening_norm`` (4.5), K_I = A E' sqrt(2 pi)/4.  The modulus: the strip uses the drained E~
+of its plane condition because its window lies at r << l_ss (drained).  Within a distance of
+about the half-thickness of the front the sheet's interior is held in plane strain (the
+out-of-plane contraction is constrained by the surrounding material), so the sheet's window is
+also kept below t/2 and E' = 2G/(1-nu), the drained plane-strain E~ of (4.9): then
+K_I(z_k)^2/E' is the local J*(z_k).  Checked against :func:`front_profile` (measured, order 3/4,
+Pe = 10, mid-plane: 8.7e-4 below J*(0) at t/h = 0.02, 1.1e-3 at t/h = 0.3, every resolved level
+within its bar; the plane-stress E~ would put them 6 % below; docs/guide/sheet.md).  At the free
+face the front meets the surface in a corner singularity whose exponent is not 1/2: there the
+fit does not converge between windows and the level comes out unresolved.
 """
 
 from __future__ import annotations
@@ -36,13 +49,15 @@ from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import extrude_mesh, layer_levels
 from ..fem.sampling import derived_fields, locate_on_axis
 from ..physics.jintegral import front_weight, front_weight_integral, j_domain, j_domains
-from ..physics.law import SolidLaw, j_elastic, k_elastic
+from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic
 from ..problems import SheetProblem
 from ..result import Profiles, Result, SheetFront
 from . import strip
 
 __all__ = ["solve_sheet", "sheet_levels", "build_mesh", "coupled_problem", "memory_estimate",
-           "front_profile", "MEMORY_EXPONENT"]
+           "front_profile", "front_stress_intensity", "MEMORY_EXPONENT", "KI_MESH_CLEARANCE",
+           "KI_ASYMPTOTIC_LIMIT", "KI_THICKNESS_LIMIT", "KI_WINDOW", "KI_SHIFT", "KI_SPREAD_FACTOR",
+           "KI_UNRESOLVED_ABOVE"]
 
 MEMORY_AT_45K_DOFS_GIB = 1.0
 MEMORY_EXPONENT = 1.35
@@ -126,6 +141,77 @@ def front_profile(law, mesh, u, mu, radii, levels, *, order: int):
     return np.array(values)
 
 
+KI_MESH_CLEARANCE = 2.0
+"""The K_I(x3) windows start at least this many innermost element sizes from the front: the
+strip's ``ngcrack.analysis.tipfits.MESH_CLEARANCE["opening"]`` (a test keeps them equal)."""
+KI_ASYMPTOTIC_LIMIT = 0.1
+"""... and end at most this times L = min(h, l_ss) (drained, r << l_ss) and at the strip mesh's
+``tip_size``: the strip's ``ASYMPTOTIC_LIMIT["opening"]``."""
+KI_THICKNESS_LIMIT = 1.0
+"""... and at most this times t/2 from the front: the region where the interior is held in plane
+strain (measured at t/h = 0.02, Pe = 10, order 3/4: the mid-plane K_I^2/E' on [0.1, 1] t/2 is
+9e-4 below J*(0), on [0.03, 0.3] t/2 2e-3 below it, the tip elements' pollution growing inward;
+the plane-stress E~ would put it 6 % below)."""
+KI_WINDOW, KI_SHIFT, KI_SPREAD_FACTOR = 10.0, 3.0, 2.0
+"""One decade a window; the neighbour shifted inward by 3; the bar 2 x the spread or the
+residual bound: the strip's ``WINDOW``, ``SHIFT``, ``SPREAD_FACTOR``."""
+KI_UNRESOLVED_ABOVE = 1e-2
+"""A level whose relative bar exceeds this is unresolved (NaN): the strip's
+``UNRESOLVED_ABOVE["opening"]``."""
+
+
+def _opening_fit(mesh, u2, window: tuple[float, float], x3: float, *, n: int = 40) -> tuple[float, float]:
+    """(A, bound) of u2(r, pi) = A r^(1/2) + B r^(3/2) on the crack face at x3 over ``window``;
+    the bound is the misfit times the pseudo-inverse row of A (how far A moves were the misfit
+    data error)."""
+    r = np.geomspace(window[0], window[1], n)
+    pts, kept = locate_on_axis(mesh, -r, drop_missing=True, x3=x3)
+    r, values = r[kept], u2(pts).ravel()
+    if r.size < 4:
+        return float("nan"), float("inf")
+    A = np.column_stack([np.sqrt(r), r ** 1.5])
+    coef, *_ = np.linalg.lstsq(A, values, rcond=None)
+    misfit = float(np.linalg.norm(values - A @ coef))
+    return float(coef[0]), misfit * float(np.linalg.norm(np.linalg.pinv(A)[0]))
+
+
+def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: SheetDiscretization,
+                           tip_element: float):
+    """K_I(z_k)/K_e at each layer level from the opening (see the module docstring), with its
+    error bar and whether it is resolved.
+
+    The window is the strip's (:func:`ngcrack.analysis.tipfits.fit_windows` for the opening)
+    with r_hi also below :data:`KI_THICKNESS_LIMIT` t/2: r_lo = :data:`KI_MESH_CLEARANCE` s0
+    (``tip_element`` = s0), r_hi = min(:data:`KI_ASYMPTOTIC_LIMIT` min(h, l_ss), tip_size,
+    t/2); the base window is [r_hi/10, r_hi], its neighbour shifted inward by 3.  K_I =
+    A E' sqrt(2 pi)/4 (4.5) with E' = 2G/(1-nu) (drained plane strain); K_e = 2 sqrt(3) G
+    eps_inf sqrt(h) (3.5, the sheet's plane-stress far field, as ``Result.KI_over_Ke``).  The
+    bar is :data:`KI_SPREAD_FACTOR` times the change to the neighbour or the residual bound,
+    whichever is larger; a level is unresolved (value NaN, ``resolved`` False) when the
+    region is narrower than the two windows or the bar exceeds :data:`KI_UNRESOLVED_ABOVE`
+    times the value.  ``u2`` is the displacement component; returns ``(K, error, resolved)``.
+    """
+    half = 0.5 * problem.thickness
+    lo = KI_MESH_CLEARANCE * tip_element
+    hi = min(KI_ASYMPTOTIC_LIMIT * min(1.0, problem.diffusion_length), disc.plane().tip_size,
+             KI_THICKNESS_LIMIT * half)
+    ok = hi >= KI_WINDOW * KI_SHIFT * lo * (1 - 1e-12)
+    windows = [(hi / KI_WINDOW, hi), (hi / (KI_WINDOW * KI_SHIFT), hi / KI_SHIFT)]
+    factor = e_tilde(problem.poisson_ratio, "strain") * math.sqrt(2 * math.pi) / 4 \
+        / (problem.applied_strain * k_elastic("stress"))
+    K, error, resolved = [], [], []
+    for z in levels:
+        x3 = min(float(z), half * (1 - 1e-9))  # the free face's points just inside the mesh
+        (a, bound), (a_in, _) = (_opening_fit(mesh, u2, w, x3) for w in windows)
+        value = a * factor
+        bar = max(KI_SPREAD_FACTOR * abs(a_in - a), bound) * abs(factor)
+        good = bool(ok and math.isfinite(bar) and bar <= KI_UNRESOLVED_ABOVE * abs(value))
+        K.append(value if good else float("nan"))
+        error.append(bar)
+        resolved.append(good)
+    return np.array(K), np.array(error), np.array(resolved, dtype=bool)
+
+
 def sample_profiles(mesh, law, u, mu, eps, *, length: float, length_left: float, nearest: float = 1e-6,
                     x3: float = 0.0) -> Profiles:
     """Opening, sigma22 and mu along x2 = 0 in the plane x3 = ``x3`` (the mid-plane by default),
@@ -174,6 +260,10 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     J, J_mean = J / (half * J_e), J_mean / (half * J_e)  # the thickness mean of J*(x3)
     levels = sheet_levels(problem, disc)
     local = front_profile(law, mesh, tuple(u), mu, disc.jintegral_radii, levels, order=order) / J_e
+    xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
+    radius = np.hypot(xy[:, 0], xy[:, 1])
+    KI, KI_error, KI_resolved = front_stress_intensity(mesh, u[1], levels, problem=problem, disc=disc,
+                                                       tip_element=float(radius[radius > 0].min()))
     left, right = strip.strip_ends(problem, disc.plane())
     profiles = sample_profiles(mesh, law, u, mu, eps, length=right, length_left=left,
                                nearest=min(1e-6, 1e-3 * problem.smallest_length))
@@ -182,7 +272,8 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
 
     flags = result_flags(J_domains=J, J_star=J_mean, J_domain_mean=J_mean, spread=spread, zone=None,
                          problem=problem)
-    front = SheetFront(x3=levels / half, J_over_Je=local, layers=levels, memory_estimate_gib=memory)
+    front = SheetFront(x3=levels / half, J_over_Je=local, layers=levels, memory_estimate_gib=memory,
+                       KI_over_Ke=KI, KI_error=KI_error, KI_resolved=KI_resolved)
     diagnostics = {**diagnostics, "memory_estimate_gib": memory}
     return Result(problem=problem, discretization=disc, J_over_Je=J_mean,
                   KI_over_Ke=law.stress_intensity(J_mean) * 2.0 / k_elastic("stress"),  # (4.9), as the strip's
