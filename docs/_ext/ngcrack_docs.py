@@ -700,6 +700,12 @@ def gen_sheet() -> None:
         "sheet_applied.csv", {"faces": None, "thickness_mm": "g", "speed_mm_s": "g", "Pe": "g", "t_over_lss": "g",
                               "f": ".3f", "f_error": ".3f", "Lambda_plane_stress": ".4f", "Lambda_sheet": ".4f",
                               "ratio": ".4f", "source": None}))
+    _write_if_changed(GEN / "sheet_iterative.md.inc", csv_table(
+        "sheet_iterative.csv", {"thickness": "g", "Pe": "g", "order": ".0f", "ndof": ".0f", "solver": None,
+                                "iterations": ".0f", "converged": None, "gmres_final_error": ".1e",
+                                "J_over_Je": ".6f", "J_change_to_direct": ".1e", "assemble_s": ".1f",
+                                "solve_s": ".1f", "time_ratio_to_direct": ".2f", "peak_rss_gib": ".2f",
+                                "memory_ratio_to_direct": ".2f", "load_average_1min": ".1f"}))
 
 
 def generate(app) -> None:
