@@ -95,6 +95,8 @@ class SheetFront:
     levels z_k in units of h, ``memory_estimate_gib`` the estimate the solve was admitted with.
     The surface value is a mean over the thinnest layer, where the front meets the free face in
     a corner singularity: it depends on that layer's thickness (the interior values converge).
+    With a cohesive zone ``J_over_Je`` is J*_tip(z_k)/J_e from the opening at the front (5.8),
+    (5.10) (:func:`ngcrack.models.sheet.front_tip_energy`), pointwise.
 
     ``KI_over_Ke`` is K_I(z_k)/K_e from the crack opening at each level
     (:func:`ngcrack.models.sheet.front_stress_intensity`: (4.5) with the drained plane-strain

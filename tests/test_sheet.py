@@ -4,6 +4,7 @@ mean, and a thin sheet is the plane-stress strip."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -188,6 +189,7 @@ def test_sheet_opening_fit_settings_are_the_strips():
     assert (sheet.KI_WINDOW, sheet.KI_SHIFT, sheet.KI_SPREAD_FACTOR) == (
         tipfits.WINDOW, tipfits.SHIFT, tipfits.SPREAD_FACTOR)
     assert sheet.KI_UNRESOLVED_ABOVE == tipfits.UNRESOLVED_ABOVE["opening"]
+    assert sheet.KI_ZONE_CLEARANCE == tipfits.ZONE_CLEARANCE["opening"]
 
 
 @pytest.mark.verification
@@ -236,6 +238,39 @@ def test_thin_sheet_KI_is_uniform_and_the_plane_stress_strips(solved):
     excess = np.sqrt(front.J_mid / r.J_over_Je)  # the mid-plane's constraint, from the local J*
     bar = strip.error + front.KI_error[0] * k_elastic("stress")
     assert abs(equivalent / excess - strip.value) < 2 * bar + 2e-3 * strip.value
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class ZonedSheet(nc.SheetProblem):
+    """A sheet with a cohesive zone on its ligament plane.  ``SheetProblem`` does not take one yet;
+    the model (``ngcrack.models.sheet``) reads ``zone``, ``cohesive_length`` and ``strip_strain``,
+    which this adds as ``StripProblem`` has them (benchmarks/sheet_zone.py does the same)."""
+
+    cohesive_length: float | None = None
+    zone: str | None = None
+
+    @property
+    def strip_strain(self) -> float:
+        return nc.StripProblem(peclet=self.peclet, cohesive_length=self.cohesive_length,
+                               zone=self.zone).strip_strain
+
+
+@pytest.mark.verification
+def test_impermeable_zone_on_a_thin_sheet_is_the_plane_stress_strips(solved):
+    """The impermeable zone (5.10) on the ligament plane of a thin sheet (t/h = 0.02, Pe = 10,
+    l_c/h = 1e-2): the thickness mean of J*_tip(z_k) from the opening is the plane-stress strip's
+    J*_tip with the same zone within 1e-3 (measured 9.7e-5 at order 2/3, 5.2e-4 at 3/4:
+    benchmarks/results/sheet_zone.csv) and the domain integral with the zone terms agrees with it;
+    J*_tip falls from the mid-plane to the face; K_I(x3) needs r >= 10 l_c > t/2: unresolved."""
+    zoned = ZonedSheet(peclet=10.0, thickness=0.02, cohesive_length=1e-2, zone="impermeable")
+    r = solved(zoned, ORDER2, keep_solution=False, snapshot=False)
+    strip = solved(nc.StripProblem(peclet=10.0, cohesive_length=1e-2, zone="impermeable"),
+                   keep_solution=False, snapshot=False)
+    assert abs(r.J_over_Je - strip.J_over_Je) < 1e-3
+    assert r.J_domain_over_Je == pytest.approx(r.J_over_Je, rel=1e-3) and not r.flags
+    assert r.front.J_mid > r.J_over_Je > r.front.J_surface
+    assert r.delta_tip_norm is not None and r.delta_tip_norm > 0
+    assert not r.front.KI_resolved.any()
 
 
 THIN_REFERENCE = 0.6992951

@@ -700,6 +700,11 @@ def gen_sheet() -> None:
         "sheet_applied.csv", {"faces": None, "thickness_mm": "g", "speed_mm_s": "g", "Pe": "g", "t_over_lss": "g",
                               "f": ".3f", "f_error": ".3f", "Lambda_plane_stress": ".4f", "Lambda_sheet": ".4f",
                               "ratio": ".4f", "source": None}))
+    _write_if_changed(GEN / "sheet_zone.md.inc", csv_table(
+        "sheet_zone.csv", {"thickness": "g", "Pe": "g", "cohesive_length": "g", "order": ".0f", "t_over_lc": "g",
+                           "ndof": ".0f", "J_tip_mean": ".5f", "J_domain_mean": ".5f", "J_tip_mid": ".5f",
+                           "J_tip_surface": ".5f", "J_strip_plane_stress": ".5f", "change_to_strip": ".1e",
+                           "wall_s": ".0f"}))
     _write_if_changed(GEN / "sheet_iterative.md.inc", csv_table(
         "sheet_iterative.csv", {"thickness": "g", "Pe": "g", "order": ".0f", "ndof": ".0f", "solver": None,
                                 "iterations": ".0f", "converged": None, "gmres_final_error": ".1e",

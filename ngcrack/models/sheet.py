@@ -9,7 +9,12 @@ law (:class:`ngcrack.physics.law.SolidLaw`) on the same assembly
 - mid-plane x3 = 0: u3 = 0, zero flux (symmetry);
 - sheet face x3 = t/2: traction free and sealed (zero flux, the 2D model's assumption);
 - crack face: traction free, mu = 0 (immersed) or zero flux; ligament: u2 = 0, no shear,
-  zero flux;
+  zero flux; with a cohesive zone (a problem with ``zone`` and ``cohesive_length``, as the
+  strip's; ``ngcrack.SheetProblem`` does not take one yet) the ligament plane is the interface
+  of the zone's traction (5.2), far ahead mu = -2 eps_s with the strip strain of the layer in
+  series (6.4), and J* is the thickness mean of J*_tip(z_k) from the opening (5.8), (5.10)
+  (:func:`front_tip_energy`), the domain integral with the zone terms its check (measured with
+  the impermeable zone: benchmarks/results/sheet_zone.csv);
 - ends x1 = -a, +a: u1 = 0, t2 = t3 = 0, mu(-a) = 0, mu(+a) = -2 G Omega eps_inf: with free
   faces the undrained far field is the plane-stress one for every t, so J_e = 4 G eps_inf^2 h.
 
@@ -39,6 +44,7 @@ from __future__ import annotations
 import math
 import os
 import time
+from dataclasses import replace
 
 import ngsolve as ngs
 import numpy as np
@@ -48,6 +54,7 @@ from ..discretization import SheetDiscretization
 from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import extrude_mesh, layer_levels
 from ..fem.sampling import derived_fields, locate_on_axis
+from ..physics.cohesive import j_tip, opening
 from ..physics.jintegral import front_weight, front_weight_integral, j_domain, j_domains
 from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic
 from ..problems import SheetProblem
@@ -57,7 +64,7 @@ from . import strip
 __all__ = ["solve_sheet", "sheet_levels", "build_mesh", "coupled_problem", "memory_estimate",
            "front_profile", "front_stress_intensity", "MEMORY_EXPONENT", "KI_MESH_CLEARANCE",
            "KI_ASYMPTOTIC_LIMIT", "KI_THICKNESS_LIMIT", "KI_WINDOW", "KI_SHIFT", "KI_SPREAD_FACTOR",
-           "KI_UNRESOLVED_ABOVE"]
+           "KI_UNRESOLVED_ABOVE", "KI_ZONE_CLEARANCE", "front_tip_energy"]
 
 MEMORY_AT_45K_DOFS_GIB = 1.0
 MEMORY_EXPONENT = 1.35
@@ -79,19 +86,26 @@ def sheet_levels(problem: SheetProblem, disc: SheetDiscretization) -> np.ndarray
 
 def build_mesh(problem: SheetProblem, disc: SheetDiscretization):
     """The extruded mesh: the strip's 2D mesh of ``disc.plane()`` over :func:`sheet_levels`,
-    boundaries ``mid`` (x3 = 0) and ``face`` (x3 = t/2) besides the strip's."""
-    plane = strip.build_mesh(problem, disc.plane())
+    boundaries ``mid`` (x3 = 0) and ``face`` (x3 = t/2) besides the strip's; with a cohesive zone
+    the in-plane mesh has the strip's wake and ligament layers for it."""
+    plane_disc = disc.plane()
+    if problem.zone is not None:
+        plane_disc = replace(plane_disc, wake="auto", ligament_layers="auto")
+    plane = strip.build_mesh(problem, plane_disc)
     return extrude_mesh(plane, sheet_levels(problem, disc), bottom="mid", top="face")
 
 
 def coupled_problem(problem: SheetProblem, disc: SheetDiscretization) -> CoupledProblem:
-    """What the assembly needs: the 3D law, the orders and the Dirichlet boundaries."""
+    """What the assembly needs: the 3D law, the orders and the Dirichlet boundaries; with a
+    cohesive zone the ligament plane is the interface (u2 free there, the zone's traction (5.2)
+    on it: the assembly's interface terms do not depend on the dimension)."""
+    zone = problem.zone
     return CoupledProblem(
         law=SolidLaw(poisson_ratio=problem.poisson_ratio), crack_speed=problem.peclet,
         displacement_order=disc.order + disc.displacement_offset, potential_order=disc.order,
-        displacement_dirichlet=("left|top|right", "top|ligament", "mid"),
+        displacement_dirichlet=("left|top|right", "top|ligament" if zone is None else "top", "mid"),
         potential_dirichlet="left|right|crack" if problem.immersed else "left|right",
-        supg=disc.supg)
+        supg=disc.supg, zone=zone, cohesive_length=problem.cohesive_length)
 
 
 def _available_gib() -> float:
@@ -152,6 +166,8 @@ KI_THICKNESS_LIMIT = 1.0
 strain (measured at t/h = 0.02, Pe = 10, order 3/4: the mid-plane K_I^2/E' on [0.1, 1] t/2 is
 9e-4 below J*(0), on [0.03, 0.3] t/2 2e-3 below it, the tip elements' pollution growing inward;
 the plane-stress E~ would put it 6 % below)."""
+KI_ZONE_CLEARANCE = 10.0
+"""... and, with a cohesive zone, at least this many l_c: the strip's ``ZONE_CLEARANCE["opening"]``."""
 KI_WINDOW, KI_SHIFT, KI_SPREAD_FACTOR = 10.0, 3.0, 2.0
 """One decade a window; the neighbour shifted inward by 3; the bar 2 x the spread or the
 residual bound: the strip's ``WINDOW``, ``SHIFT``, ``SPREAD_FACTOR``."""
@@ -193,6 +209,8 @@ def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: She
     """
     half = 0.5 * problem.thickness
     lo = KI_MESH_CLEARANCE * tip_element
+    if problem.cohesive_length is not None:
+        lo = max(lo, KI_ZONE_CLEARANCE * problem.cohesive_length)
     hi = min(KI_ASYMPTOTIC_LIMIT * min(1.0, problem.diffusion_length), disc.plane().tip_size,
              KI_THICKNESS_LIMIT * half)
     ok = hi >= KI_WINDOW * KI_SHIFT * lo * (1 - 1e-12)
@@ -210,6 +228,21 @@ def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: She
         error.append(bar)
         resolved.append(good)
     return np.array(K), np.array(error), np.array(resolved, dtype=bool)
+
+
+def front_tip_energy(mesh, u2, mu, levels, *, problem: SheetProblem) -> np.ndarray:
+    """J*_tip(z_k)/J_e at each layer level with a cohesive zone: phi_c(delta_f, mu_tip), k delta_f^2/2
+    (5.10) of the impermeable zone, k delta_f^2/2 - delta_f mu_tip/Omega (5.8) of the permeable one,
+    from the opening delta_f at the front (x1 = 0, x2 = 0, x3 = z_k), as the strip's J*_tip."""
+    half = 0.5 * problem.thickness
+    zone, lc = problem.zone, problem.cohesive_length
+    if zone is None or lc is None:
+        raise ValueError("front_tip_energy needs a problem with a cohesive zone")
+    values = []
+    for z in levels:
+        tip = mesh(0.0, 0.0, min(float(z), half * (1 - 1e-9)))
+        values.append(j_tip(zone, lc, opening(u2(tip)), mu(tip)))
+    return np.array(values) / j_elastic(problem.applied_strain)
 
 
 def sample_profiles(mesh, law, u, mu, eps, *, length: float, length_left: float, nearest: float = 1e-6,
@@ -245,9 +278,12 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     def admit(ndof: int) -> None:  # before the assembly: the memory estimate refuses or admits
         admitted["gib"] = _check_memory(ndof, disc)
     eps = problem.applied_strain
-    dirichlet = [DirichletDatum(field="u2", value=eps, boundaries="top"),
-                 DirichletDatum(field="mu", value=-2.0 * eps, boundaries="right")]
-    gfu, diagnostics, times = solve_coupled(mesh, coupled, dirichlet, inverse=disc.inverse, admit=admit)
+    dirichlet = [DirichletDatum(field="u2", value=eps, boundaries="top"),  # far ahead: the cohesive
+                 DirichletDatum(field="mu", value=-2.0 * problem.strip_strain * eps,  # layer in series (6.4)
+                                boundaries="right")]
+    gfu, diagnostics, times = solve_coupled(mesh, coupled, dirichlet, inverse=disc.inverse, admit=admit,
+                                            newton_tolerance=strip.NEWTON_TOLERANCE * eps,
+                                            newton_maxit=strip.NEWTON_MAXIT)
     memory, ndof = admitted["gib"], gfu.space.ndof
     timings.update(times)
 
@@ -256,10 +292,19 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     half = 0.5 * problem.thickness
     J_e = j_elastic(eps)  # (3.4): the plane-stress far field for every t
     order = 2 * coupled.displacement_order + 2
-    J, J_mean, spread = j_domains(law, mesh, tuple(u), mu, disc.jintegral_radii, order=order)
+    zone, lc = problem.zone, problem.cohesive_length
+    J, J_mean, spread = j_domains(law, mesh, tuple(u), mu, disc.jintegral_radii, order=order, zone=zone,
+                                  cohesive_length=lc)
     J, J_mean = J / (half * J_e), J_mean / (half * J_e)  # the thickness mean of J*(x3)
     levels = sheet_levels(problem, disc)
-    local = front_profile(law, mesh, tuple(u), mu, disc.jintegral_radii, levels, order=order) / J_e
+    J_star, delta_tip = J_mean, None
+    if zone is None:
+        local = front_profile(law, mesh, tuple(u), mu, disc.jintegral_radii, levels, order=order) / J_e
+    else:  # J*_tip(z_k) from the opening; its thickness mean with the hats' weights (their partition of unity)
+        local = front_tip_energy(mesh, u[1], mu, levels, problem=problem)
+        weights = np.array([front_weight_integral(levels, k) for k in range(len(levels))])
+        J_star = float(weights @ local) / half
+        delta_tip = opening(u[1](mesh(0.0, 0.0, 0.0))) / eps  # at the mid-plane
     xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
     radius = np.hypot(xy[:, 0], xy[:, 1])
     KI, KI_error, KI_resolved = front_stress_intensity(mesh, u[1], levels, problem=problem, disc=disc,
@@ -270,13 +315,15 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     timings["post_s"] = time.perf_counter() - t0
     timings["wall_s"] = time.perf_counter() - t_start
 
-    flags = result_flags(J_domains=J, J_star=J_mean, J_domain_mean=J_mean, spread=spread, zone=None,
+    flags = result_flags(J_domains=J, J_star=J_star, J_domain_mean=J_mean, spread=spread, zone=zone,
                          problem=problem)
     front = SheetFront(x3=levels / half, J_over_Je=local, layers=levels, memory_estimate_gib=memory,
                        KI_over_Ke=KI, KI_error=KI_error, KI_resolved=KI_resolved)
     diagnostics = {**diagnostics, "memory_estimate_gib": memory}
-    return Result(problem=problem, discretization=disc, J_over_Je=J_mean,
-                  KI_over_Ke=law.stress_intensity(J_mean) * 2.0 / k_elastic("stress"),  # (4.9), as the strip's
+    return Result(problem=problem, discretization=disc, J_over_Je=J_star,
+                  KI_over_Ke=law.stress_intensity(J_star) * 2.0 / k_elastic("stress"),  # (4.9), as the strip's
                   J_domains=J, jintegral_radii=disc.jintegral_radii, J_spread=spread, ndof=ndof,
                   timings=timings, profiles=profiles, fields=None, diagnostics=diagnostics, flags=flags,
+                  J_domain_over_Je=None if zone is None else J_mean, delta_tip_norm=delta_tip,
+                  newton_iterations=diagnostics.get("newton_iterations", 0),
                   front=front, solution={"mesh": mesh, "gfu": gfu, "law": law} if keep_solution else None)

@@ -1,0 +1,96 @@
+"""The impermeable cohesive zone on the 3D sheet, measured before it is exposed.
+
+The assembly's interface terms (:func:`ngcrack.fem.assembly.bilinear_form`,
+:func:`ngcrack.physics.cohesive.traction_work`) do not depend on the dimension, so the sheet's
+ligament plane x2 = 0, x1 > 0 becomes the interface: its u2 is no longer prescribed, the zone's
+traction (5.2) acts on it, and far ahead mu = -2 eps_s with the strip strain eps_s of the
+cohesive layer in series (footnote 4, (6.4)), as on the strip.  The in-plane mesh is the strip's
+mesh with the zone (ligament layers), extruded over the sheet's layers
+(:func:`ngcrack.models.sheet.build_mesh`); the solve is
+:func:`ngcrack.models.sheet.solve_sheet` of a problem with the zone (:func:`zoned_sheet`).
+J*_tip(z_k) = k delta_f^2/2 (5.10) from the opening delta_f at the front at each level, their
+thickness mean (the front hats' weights), and the thickness mean of the domain integral with the
+zone terms (5.9) as a check, against the plane-stress strip with the same zone: the thin limit.
+
+Writes benchmarks/results/sheet_zone.csv (+ _machine.json); ``process_peak_rss_gib`` is the peak
+of the one process that runs the cases in turn (so far), not of each solve.
+
+    OPENBLAS_NUM_THREADS=1 python benchmarks/sheet_zone.py
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import resource
+from pathlib import Path
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+RESULTS = Path(__file__).parent / "results"
+ZONE = "impermeable"
+CASES = [  # (t/h, Pe, l_c/h, order): t/l_c = 2 and 0.2
+    (0.02, 10.0, 1e-2, 2), (0.02, 10.0, 1e-2, 3), (0.002, 10.0, 1e-2, 2),
+]
+
+
+def zoned_sheet(thickness: float, peclet: float, cohesive_length: float):
+    """A sheet with the zone: ``ngcrack.SheetProblem`` does not take one yet, so a subclass adds
+    the two fields as ``StripProblem`` has them (and the strip strain of the layer in series)."""
+    import ngcrack as nc
+
+    @dataclasses.dataclass(frozen=True, kw_only=True)
+    class ZonedSheet(nc.SheetProblem):
+        cohesive_length: float | None = None
+        zone: str | None = None
+
+        @property
+        def strip_strain(self) -> float:
+            return nc.StripProblem(peclet=self.peclet, cohesive_length=self.cohesive_length,
+                                   zone=self.zone).strip_strain
+
+    return ZonedSheet(peclet=peclet, thickness=thickness, cohesive_length=cohesive_length, zone=ZONE)
+
+
+def sheet_with_zone(thickness: float, peclet: float, cohesive_length: float, order: int) -> dict:
+    """One sheet solve (:func:`ngcrack.models.sheet.solve_sheet`) with the impermeable zone."""
+    import ngsolve as ngs
+
+    import ngcrack as nc
+    from ngcrack.models import sheet
+
+    ngs.SetNumThreads(1)
+    r = sheet.solve_sheet(zoned_sheet(thickness, peclet, cohesive_length),
+                          nc.SheetDiscretization(order=order, memory_limit_gib=8), keep_solution=False)
+    return {"ndof": r.ndof, "J_tip_mean": r.J_over_Je, "J_tip_mid": r.front.J_mid,
+            "J_tip_surface": r.front.J_surface, "J_domain_mean": r.J_domain_over_Je, "J_spread": r.J_spread,
+            "flags": ";".join(r.flags), "wall_s": r.wall_s, "solve_s": r.timings["solve_s"],
+            "process_peak_rss_gib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2 ** 20}
+
+
+def main():
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    import ngcrack as nc
+    from results_io import machine_info, write_rows
+
+    rows = []
+    strips: dict = {}
+    for t, pe, lc, order in CASES:
+        if (pe, lc) not in strips:  # the plane-stress strip with the same zone, default discretisation
+            strips[(pe, lc)] = nc.solve(nc.StripProblem(peclet=pe, cohesive_length=lc, zone=ZONE),
+                                        keep_solution=False, snapshot=False).J_over_Je
+        row = {"thickness": t, "Pe": pe, "cohesive_length": lc, "zone": ZONE, "order": order,
+               "t_over_lc": t / lc, "t_over_lss": t * pe, **sheet_with_zone(t, pe, lc, order),
+               "J_strip_plane_stress": strips[(pe, lc)]}
+        row["change_to_strip"] = row["J_tip_mean"] - row["J_strip_plane_stress"]
+        print(row, flush=True)
+        rows.append(row)
+        write_rows(RESULTS / "sheet_zone.csv", rows)
+    (RESULTS / "sheet_zone_machine.json").write_text(json.dumps(machine_info(threads=1), indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
