@@ -164,7 +164,7 @@ KI_ASYMPTOTIC_LIMIT = 0.1
 KI_THICKNESS_LIMIT = 1.0
 """... and at most this times t/2 from the front: the region where the interior is held in plane
 strain (measured at t/h = 0.02, Pe = 10, order 3/4: the mid-plane K_I^2/E' on [0.1, 1] t/2 is
-9e-4 below J*(0), on [0.03, 0.3] t/2 2e-3 below it, the tip elements' pollution growing inward;
+9e-4 below J*(0), on [0.03, 0.3] t/2 2.3e-3 below it, the tip elements' pollution growing inward;
 the plane-stress E~ would put it 6 % below)."""
 KI_ZONE_CLEARANCE = 10.0
 """... and, with a cohesive zone, at least this many l_c: the strip's ``ZONE_CLEARANCE["opening"]``."""
