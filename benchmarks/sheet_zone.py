@@ -1,4 +1,4 @@
-"""The impermeable cohesive zone on the 3D sheet, measured before it is exposed.
+"""The impermeable cohesive zone on the 3D sheet against the plane-stress strip (the thin limit).
 
 The assembly's interface terms (:func:`ngcrack.fem.assembly.bilinear_form`,
 :func:`ngcrack.physics.cohesive.traction_work`) do not depend on the dimension, so the sheet's
@@ -20,7 +20,6 @@ of the one process that runs the cases in turn (so far), not of each solve.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import os
 import resource
@@ -36,21 +35,10 @@ CASES = [  # (t/h, Pe, l_c/h, order): t/l_c = 2 and 0.2
 
 
 def zoned_sheet(thickness: float, peclet: float, cohesive_length: float):
-    """A sheet with the zone: ``ngcrack.SheetProblem`` does not take one yet, so a subclass adds
-    the two fields as ``StripProblem`` has them (and the strip strain of the layer in series)."""
+    """The sheet with the impermeable zone (``ngcrack.SheetProblem`` takes it)."""
     import ngcrack as nc
 
-    @dataclasses.dataclass(frozen=True, kw_only=True)
-    class ZonedSheet(nc.SheetProblem):
-        cohesive_length: float | None = None
-        zone: str | None = None
-
-        @property
-        def strip_strain(self) -> float:
-            return nc.StripProblem(peclet=self.peclet, cohesive_length=self.cohesive_length,
-                                   zone=self.zone).strip_strain
-
-    return ZonedSheet(peclet=peclet, thickness=thickness, cohesive_length=cohesive_length, zone=ZONE)
+    return nc.SheetProblem(peclet=peclet, thickness=thickness, cohesive_length=cohesive_length, zone=ZONE)
 
 
 def sheet_with_zone(thickness: float, peclet: float, cohesive_length: float, order: int) -> dict:

@@ -52,6 +52,35 @@ class _StripLengths:
         """The smallest physical length the mesh must resolve: min(h, l_ss, l_c) / h."""
         return min(1.0, self.diffusion_length, self.cohesive_length or 1.0)
 
+    zone: str | None
+
+    def _check_zone(self, *, plane_strain: bool = False) -> None:
+        """The cohesive zone's inputs (a zone needs a cohesive_length; the default zone type
+        follows the faces, Section 5) and the Pe range with a zone; normalises l_c to a float."""
+        if self.cohesive_length is None:
+            if self.zone is not None:
+                raise ValueError(f"zone = {self.zone!r} needs a cohesive_length (l_c/h in [1e-10, 10])")
+            return
+        check("cohesive_length", self.cohesive_length)
+        object.__setattr__(self, "cohesive_length", float(self.cohesive_length))
+        if self.zone is None:
+            object.__setattr__(self, "zone", "permeable" if self.faces == "immersed" else "impermeable")
+        check_choice("zone", self.zone, ZONES)
+        check("peclet", self.peclet, key="peclet_zone")
+        if plane_strain:
+            check("peclet", self.peclet, key="peclet_zone_plane_strain")
+
+    @property
+    def strip_strain(self) -> float:
+        """Strain of the gel far ahead, eps_s / eps_inf: a cohesive layer in series with
+        the strip takes part of the grip displacement (footnote 4 of the paper):
+        1/(1 + 2 l_c/h) for the impermeable zone (6.4), 1/(1 + l_c/h) for the permeable
+        one (mu is continuous into the layer, sigma_c = k delta - mu/Omega)."""
+        if self.cohesive_length is None:
+            return 1.0
+        factor = 2.0 if self.zone == "impermeable" else 1.0
+        return 1.0 / (1.0 + factor * self.cohesive_length)
+
 
 @dataclass(frozen=True, kw_only=True)
 class StripProblem(_StripLengths):
@@ -105,31 +134,9 @@ class StripProblem(_StripLengths):
         # normalise ints to floats so that equal problems compare and hash equal
         for name in ("peclet", "poisson_ratio", "applied_strain"):
             object.__setattr__(self, name, float(getattr(self, name)))
-        if self.cohesive_length is None:
-            if self.zone is not None:
-                raise ValueError(f"zone = {self.zone!r} needs a cohesive_length (l_c/h in [1e-10, 10])")
-        else:
-            check("cohesive_length", self.cohesive_length)
-            object.__setattr__(self, "cohesive_length", float(self.cohesive_length))
-            if self.zone is None:
-                object.__setattr__(self, "zone", "permeable" if self.faces == "immersed" else "impermeable")
-            check_choice("zone", self.zone, ZONES)
-            check("peclet", self.peclet, key="peclet_zone")
-            if self.condition == "strain":
-                check("peclet", self.peclet, key="peclet_zone_plane_strain")
+        self._check_zone(plane_strain=self.condition == "strain")
 
     model = "strip"
-
-    @property
-    def strip_strain(self) -> float:
-        """Strain of the gel far ahead, eps_s / eps_inf: a cohesive layer in series with
-        the strip takes part of the grip displacement (footnote 4 of the paper):
-        1/(1 + 2 l_c/h) for the impermeable zone (6.4), 1/(1 + l_c/h) for the permeable
-        one (mu is continuous into the layer, sigma_c = k delta - mu/Omega)."""
-        if self.cohesive_length is None:
-            return 1.0
-        factor = 2.0 if self.zone == "impermeable" else 1.0
-        return 1.0 / (1.0 + factor * self.cohesive_length)
 
     def to_dict(self) -> dict:
         return {"model": self.model, **asdict(self)}
@@ -155,6 +162,11 @@ class SheetProblem(_StripLengths):
         t/h in [1e-3, 10].
     poisson_ratio, applied_strain, faces
         As for :class:`StripProblem`.
+    cohesive_length, zone
+        The cohesive zone on the ligament plane x2 = 0, as for :class:`StripProblem`; only the
+        impermeable (linear) zone so far: it is the one measured on the sheet (its thin limit is
+        the plane-stress strip's within 1e-3, benchmarks/sheet_zone.py); the permeable zone is
+        refused.
     """
 
     peclet: float
@@ -162,6 +174,8 @@ class SheetProblem(_StripLengths):
     poisson_ratio: float = 0.2414
     applied_strain: float = 1e-3
     faces: str = "immersed"
+    cohesive_length: float | None = None
+    zone: str | None = None
 
     def __post_init__(self):
         check("peclet", self.peclet, key="peclet_sheet")
@@ -171,14 +185,19 @@ class SheetProblem(_StripLengths):
         check_choice("faces", self.faces, FACES)
         for name in ("peclet", "thickness", "poisson_ratio", "applied_strain"):
             object.__setattr__(self, name, float(getattr(self, name)))
+        if self.cohesive_length is not None and self.zone is None and self.immersed:
+            raise ValueError("cohesive_length with immersed faces and no zone means the solvent-permeable "
+                             "zone, which the sheet does not take yet (not measured in 3D): give "
+                             "zone='impermeable'")
+        self._check_zone()
+        if self.zone == "permeable":
+            raise ValueError("zone = 'permeable' is not taken by the sheet yet (not measured in 3D; the "
+                             "impermeable zone is: benchmarks/sheet_zone.py): give zone='impermeable'")
 
     model = "sheet"
     condition = "3d"
     """No plane condition: the sheet is 3D; its 2D counterparts are the plane-stress strip (thin,
     slow) and the plane-strain strip at the matched Pe/(2(1 - nu)) (thick, fast)."""
-    cohesive_length = None  # no cohesive zone on the sheet (yet): the ligament is a symmetry plane
-    zone = None
-    strip_strain = 1.0
 
     @property
     def t_over_lss(self) -> float:
@@ -188,14 +207,16 @@ class SheetProblem(_StripLengths):
     def plane_stress_strip(self) -> StripProblem:
         """The 2D counterpart of a thin sheet: the plane-stress strip at the same Pe."""
         return StripProblem(peclet=self.peclet, poisson_ratio=self.poisson_ratio,
-                            applied_strain=self.applied_strain, faces=self.faces)
+                            applied_strain=self.applied_strain, faces=self.faces,
+                            cohesive_length=self.cohesive_length, zone=self.zone)
 
     def plane_strain_strip(self) -> StripProblem:
         """The 2D counterpart of a thick sheet's interior: the plane-strain strip at the same
         mobility, i.e. at Pe/(2(1 - nu)) in its own normalisation (D* = 2(1-nu) D*_s)."""
         return StripProblem(peclet=self.peclet / (2 * (1 - self.poisson_ratio)),
                             poisson_ratio=self.poisson_ratio, applied_strain=self.applied_strain,
-                            condition="strain", faces=self.faces)
+                            condition="strain", faces=self.faces,
+                            cohesive_length=self.cohesive_length, zone=self.zone)
 
     def to_dict(self) -> dict:
         return {"model": self.model, **asdict(self)}

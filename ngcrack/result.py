@@ -183,9 +183,9 @@ class Result:
     @property
     def g(self) -> float | None:
         """The paper's g = delta_f/(2 h eps_inf) of (6.7), i.e. ``delta_tip_norm / 2``, on the
-        strip with a cohesive zone; ``None`` without a zone and for the crack-tip model
-        (whose opening is normalised by K_e, not by h eps_inf)."""
-        if self.delta_tip_norm is None or getattr(self.problem, "model", None) != "strip":
+        strip with a cohesive zone (and the sheet's, at the mid-plane); ``None`` without a zone and
+        for the crack-tip model (whose opening is normalised by K_e, not by h eps_inf)."""
+        if self.delta_tip_norm is None or getattr(self.problem, "model", None) not in ("strip", "sheet"):
             return None
         return 0.5 * self.delta_tip_norm
 

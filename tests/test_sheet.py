@@ -4,7 +4,6 @@ mean, and a thin sheet is the plane-stress strip."""
 
 from __future__ import annotations
 
-import dataclasses
 import json
 from pathlib import Path
 
@@ -240,21 +239,6 @@ def test_thin_sheet_KI_is_uniform_and_the_plane_stress_strips(solved):
     assert abs(equivalent / excess - strip.value) < 2 * bar + 2e-3 * strip.value
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
-class ZonedSheet(nc.SheetProblem):
-    """A sheet with a cohesive zone on its ligament plane.  ``SheetProblem`` does not take one yet;
-    the model (``ngcrack.models.sheet``) reads ``zone``, ``cohesive_length`` and ``strip_strain``,
-    which this adds as ``StripProblem`` has them (benchmarks/sheet_zone.py does the same)."""
-
-    cohesive_length: float | None = None
-    zone: str | None = None
-
-    @property
-    def strip_strain(self) -> float:
-        return nc.StripProblem(peclet=self.peclet, cohesive_length=self.cohesive_length,
-                               zone=self.zone).strip_strain
-
-
 @pytest.mark.verification
 def test_impermeable_zone_on_a_thin_sheet_is_the_plane_stress_strips(solved):
     """The impermeable zone (5.10) on the ligament plane of a thin sheet (t/h = 0.02, Pe = 10,
@@ -262,7 +246,8 @@ def test_impermeable_zone_on_a_thin_sheet_is_the_plane_stress_strips(solved):
     J*_tip with the same zone within 1e-3 (measured 9.7e-5 at order 2/3, 5.2e-4 at 3/4:
     benchmarks/results/sheet_zone.csv) and the domain integral with the zone terms agrees with it;
     J*_tip falls from the mid-plane to the face; K_I(x3) needs r >= 10 l_c > t/2: unresolved."""
-    zoned = ZonedSheet(peclet=10.0, thickness=0.02, cohesive_length=1e-2, zone="impermeable")
+    zoned = nc.SheetProblem(peclet=10.0, thickness=0.02, cohesive_length=1e-2, zone="impermeable")
+    assert zoned.plane_stress_strip() == nc.StripProblem(peclet=10.0, cohesive_length=1e-2, zone="impermeable")
     r = solved(zoned, ORDER2, keep_solution=False, snapshot=False)
     strip = solved(nc.StripProblem(peclet=10.0, cohesive_length=1e-2, zone="impermeable"),
                    keep_solution=False, snapshot=False)
@@ -271,6 +256,22 @@ def test_impermeable_zone_on_a_thin_sheet_is_the_plane_stress_strips(solved):
     assert r.front.J_mid > r.J_over_Je > r.front.J_surface
     assert r.delta_tip_norm is not None and r.delta_tip_norm > 0
     assert not r.front.KI_resolved.any()
+
+
+@pytest.mark.integration
+def test_run_model_sheet_with_the_impermeable_zone(capsys):
+    # the CLI takes the zone on the sheet (impermeable only); the opening's keys as the strip's
+    rc = main(["run", "--model", "sheet", "--thickness", "0.02", "--Pe", "10", "--lc", "1e-2", "--zone",
+               "impermeable", "--faces", "not-immersed", "--order", "1", "--json", "--quiet"])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    obj = json.loads(out)
+    assert obj["zone"] == "impermeable" and obj["lc"] == 1e-2
+    assert obj["g"] == pytest.approx(obj["delta_tip_norm"] / 2, rel=1e-15) and obj["g"] > 0
+    assert obj["J_mid_over_Je"] > obj["J_over_Je"] > obj["J_surface_over_Je"]
+    strip = nc.solve(nc.StripProblem(peclet=10.0, cohesive_length=1e-2, zone="impermeable",
+                                     faces="not-immersed"), keep_solution=False, snapshot=False)
+    assert abs(obj["J_over_Je"] - strip.J_over_Je) < 5e-3  # order 1/2 (at 2/3: within 1e-3, the test above)
 
 
 THIN_REFERENCE = 0.6992951
@@ -333,7 +334,11 @@ def test_run_model_sheet_json(capsys, tmp_path):
 @pytest.mark.parametrize("argv, message", [
     (["--Pe", "1"], "--thickness"),
     (["--Pe", "1", "--thickness", "0.02", "--condition", "strain"], "--condition"),
-    (["--Pe", "1", "--thickness", "0.02", "--lc", "1e-3"], "--lc"),
+    (["--Pe", "1", "--thickness", "0.02", "--lc", "1e-3"], "--lc with immersed faces and no zone means the "
+     "solvent-permeable zone"),
+    (["--Pe", "1", "--thickness", "0.02", "--lc", "1e-3", "--zone", "permeable"],
+     "--zone = 'permeable' is not taken by the sheet yet"),
+    (["--Pe", "1", "--thickness", "0.02", "--zone", "impermeable"], "needs a cohesive_length"),
     (["--Pe", "1", "--thickness", "20"], "thickness"),
     (["--Pe", "1", "--thickness", "0.02", "--memory-limit", "0.001"], "would need about"),
 ])

@@ -821,3 +821,20 @@ def test_scheduler_without_dask_is_one_line(tmp_path, capsys, monkeypatch):
     rc = main(["sweep", "--Pe", "1", "--store", str(tmp_path / "s.h5"), "--scheduler", "tcp://x:1"])
     _, err = capsys.readouterr()
     assert rc == 2 and err.count("\n") == 1 and "pip install 'ngcrack[dask]'" in err
+
+
+@pytest.mark.integration
+def test_zone_is_a_choice_held_fixed(tmp_path, capsys):
+    # grid(zone="impermeable") and `sweep --zone impermeable` read the zone as a choice, not as
+    # numbers (they were refused: "'impermeable' is not a number")
+    points = grid(Pe="1,10", lc=1e-2, zone="impermeable")
+    assert [(p.peclet, p.zone, p.cohesive_length) for p in points] == [(1.0, "impermeable", 1e-2),
+                                                                        (10.0, "impermeable", 1e-2)]
+    with pytest.raises(ValueError, match="zone = 'wet' is not one of"):
+        grid(Pe=1, lc=1e-2, zone="wet")
+    rc = main(["sweep", "--Pe", "1", "--lc", "1e-2", "--zone", "impermeable", "--order", "1",
+               "--store", str(tmp_path / "z.h5"), "--json", "--quiet"])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    (row,) = json.loads(out)
+    assert row["status"] == "ok" and row["zone"] == "impermeable" and row["lc"] == 1e-2

@@ -207,17 +207,17 @@ def _build_sheet(args):
     if missing:
         raise InputError(f"the following arguments are required: {', '.join(missing)} (for --model sheet)")
     for option, value in (("--radius", args.radius), ("--Ke", args.Ke), ("--lc-over-lss", args.lc_over_lss),
-                          ("--lc", args.lc), ("--zone", args.zone), ("--wake", args.wake),
-                          ("--ligament-layers", args.ligament_layers)):
+                          ("--wake", args.wake), ("--ligament-layers", args.ligament_layers)):
         if value is not None:
-            raise InputError(f"{option} does not apply to --model sheet (no cohesive zone on the sheet; "
-                             "its x3 layers are set by --surface-layer and --layer-ratio)")
+            raise InputError(f"{option} does not apply to --model sheet (its x3 layers are set by "
+                             "--surface-layer and --layer-ratio)")
     if args.condition != "stress":
         raise InputError("--condition does not apply to --model sheet: the sheet is 3D, neither plane "
                          "stress nor plane strain")
     try:
         problem = SheetProblem(peclet=args.Pe, thickness=args.thickness, poisson_ratio=args.nu,
-                               applied_strain=args.strain, faces=args.faces)
+                               applied_strain=args.strain, faces=args.faces, cohesive_length=args.lc,
+                               zone=args.zone)
         given = {k: getattr(args, k, None) for k in SHEET_OPTIONS}
         disc = SheetDiscretization(**{k: v for k, v in given.items() if v is not None})
     except (ValueError, TypeError) as exc:

@@ -137,6 +137,7 @@ def grid(model: str = "strip", *, faces="immersed", condition="stress", **ranges
         raise ValueError(f"model = {model!r} is not one of {', '.join(map(repr, PROBLEMS))}")
     cls = PROBLEMS[model]
     fields = {f.name for f in dataclasses.fields(cls)}
+    textual = {f.name for f in dataclasses.fields(cls) if "str" in str(f.type)}  # a choice (zone), not numbers
     axes: dict[str, list] = {}  # name: its values (numbers, or the choices of faces, condition)
     for name, spec in (("faces", faces), ("condition", condition)):
         if name not in fields:
@@ -157,7 +158,7 @@ def grid(model: str = "strip", *, faces="immersed", condition="stress", **ranges
                              f"(known: {', '.join(known)})")
         if param is not None and param.field not in fields:
             raise ValueError(f"{name} sets {param.field}, which the {model} model does not have")
-        axes[name] = _values(name, spec)
+        axes[name] = ([spec] if isinstance(spec, str) else list(spec)) if name in textual else _values(name, spec)
     mapped = {name: _BY_NAME[name] for name in axes if name in _BY_NAME and name not in fields}
     seen: dict[str, str] = {}  # field: the name that sets it
     for name in axes:
