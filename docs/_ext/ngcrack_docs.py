@@ -735,6 +735,11 @@ def gen_speed() -> None:
                           "ratio_process": ".2f", "script_solve_s": ".2f", "ngcrack_solve_s": ".2f",
                           "ratio_solve": ".2f"})
         + "\n" + _machine_line("vs_script_machine.json"))
+    _write_if_changed(GEN / "vs_script_before.md.inc", csv_table(
+        "vs_script_before.csv", {"case": None, "ngcrack_ndof": None, "script_process_s": ".2f",
+                                 "ngcrack_process_s": ".2f", "ratio_process": ".2f", "ratio_solve": ".2f",
+                                 "ngcrack_error": ".1e"})
+        + "\n" + _machine_line("vs_script_before_machine.json"))
     _write_if_changed(GEN / "figure_times.md.inc", csv_table(
         "figure_times.csv", {"figure": None, "solves": None, "failed": None, "seconds": ".1f",
                              "script_solves": ".0f", "goal_s": "g", "within_goal": None})
