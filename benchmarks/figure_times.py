@@ -33,7 +33,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 from results_io import machine_info, write_rows  # noqa: E402
-from vs_script import SCRIPT, ngcrack_command, timed  # noqa: E402
+from vs_script import PROCESS_ENV, SCRIPT, ngcrack_command, timed  # noqa: E402
 
 GOALS = {"all": 360.0, "12": 60.0}
 """Seconds: every figure under 6 minutes, Fig. 12 under one minute (idle, 2 workers)."""
@@ -62,7 +62,7 @@ def main():
             cmd = ngcrack_command() + ["figure", *group, "--workers", str(args.workers),
                                        "--store", str(Path(tmp) / "figures.h5"), "--outdir", tmp]
             t0 = time.perf_counter()
-            out = subprocess.run(cmd, capture_output=True, text=True)
+            out = subprocess.run(cmd, capture_output=True, text=True, env=PROCESS_ENV)
             total += time.perf_counter() - t0
             if out.returncode != 0:
                 raise SystemExit(f"{' '.join(cmd)} failed ({out.returncode}):\n{out.stderr}")

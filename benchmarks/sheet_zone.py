@@ -1,4 +1,4 @@
-"""The impermeable cohesive zone on the 3D sheet against the plane-stress strip (the thin limit).
+"""The cohesive zone on the 3D sheet against the plane-stress strip (the thin limit).
 
 The assembly's interface terms (:func:`ngcrack.fem.assembly.bilinear_form`,
 :func:`ngcrack.physics.cohesive.traction_work`) do not depend on the dimension, so the sheet's
@@ -28,28 +28,36 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 RESULTS = Path(__file__).parent / "results"
-ZONE = "impermeable"
-CASES = [  # (t/h, Pe, l_c/h, order): t/l_c = 2 and 0.2
-    (0.02, 10.0, 1e-2, 2), (0.02, 10.0, 1e-2, 3), (0.002, 10.0, 1e-2, 2),
+CASES = [  # (t/h, Pe, l_c/h, order, zone): t/l_c = 2 and 0.2
+    (0.02, 10.0, 1e-2, 2, "impermeable"), (0.02, 10.0, 1e-2, 3, "impermeable"), (0.002, 10.0, 1e-2, 2, "impermeable"),
+    (0.02, 10.0, 1e-2, 2, "permeable"), (0.02, 10.0, 1e-2, 3, "permeable"), (0.002, 10.0, 1e-2, 2, "permeable"),
 ]
+"""The permeable zone (immersed faces, as the paper pairs them) is what ``ngcrack.SheetProblem``
+refuses: these rows are why (it is set on the problem directly, :func:`zoned_sheet`)."""
 
 
-def zoned_sheet(thickness: float, peclet: float, cohesive_length: float):
-    """The sheet with the impermeable zone (``ngcrack.SheetProblem`` takes it)."""
+def zoned_sheet(thickness: float, peclet: float, cohesive_length: float, zone: str):
+    """The sheet with the zone: ``ngcrack.SheetProblem`` takes the impermeable one; the permeable
+    one, which it refuses (not converged to 1e-3 in 3D: the rows of this benchmark), is set on the
+    frozen problem directly, to measure it."""
     import ngcrack as nc
 
-    return nc.SheetProblem(peclet=peclet, thickness=thickness, cohesive_length=cohesive_length, zone=ZONE)
+    problem = nc.SheetProblem(peclet=peclet, thickness=thickness, cohesive_length=cohesive_length,
+                              zone="impermeable")
+    if zone != "impermeable":
+        object.__setattr__(problem, "zone", zone)
+    return problem
 
 
-def sheet_with_zone(thickness: float, peclet: float, cohesive_length: float, order: int) -> dict:
-    """One sheet solve (:func:`ngcrack.models.sheet.solve_sheet`) with the impermeable zone."""
+def sheet_with_zone(thickness: float, peclet: float, cohesive_length: float, order: int, zone: str) -> dict:
+    """One sheet solve (:func:`ngcrack.models.sheet.solve_sheet`) with the zone."""
     import ngsolve as ngs
 
     import ngcrack as nc
     from ngcrack.models import sheet
 
     ngs.SetNumThreads(1)
-    r = sheet.solve_sheet(zoned_sheet(thickness, peclet, cohesive_length),
+    r = sheet.solve_sheet(zoned_sheet(thickness, peclet, cohesive_length, zone),
                           nc.SheetDiscretization(order=order, memory_limit_gib=8), keep_solution=False)
     return {"ndof": r.ndof, "J_tip_mean": r.J_over_Je, "J_tip_mid": r.front.J_mid,
             "J_tip_surface": r.front.J_surface, "J_domain_mean": r.J_domain_over_Je, "J_spread": r.J_spread,
@@ -66,13 +74,13 @@ def main():
 
     rows = []
     strips: dict = {}
-    for t, pe, lc, order in CASES:
-        if (pe, lc) not in strips:  # the plane-stress strip with the same zone, default discretisation
-            strips[(pe, lc)] = nc.solve(nc.StripProblem(peclet=pe, cohesive_length=lc, zone=ZONE),
-                                        keep_solution=False, snapshot=False).J_over_Je
-        row = {"thickness": t, "Pe": pe, "cohesive_length": lc, "zone": ZONE, "order": order,
-               "t_over_lc": t / lc, "t_over_lss": t * pe, **sheet_with_zone(t, pe, lc, order),
-               "J_strip_plane_stress": strips[(pe, lc)]}
+    for t, pe, lc, order, zone in CASES:
+        if (pe, lc, zone) not in strips:  # the plane-stress strip with the same zone, default discretisation
+            strips[(pe, lc, zone)] = nc.solve(nc.StripProblem(peclet=pe, cohesive_length=lc, zone=zone),
+                                              keep_solution=False, snapshot=False).J_over_Je
+        row = {"thickness": t, "Pe": pe, "cohesive_length": lc, "zone": zone, "order": order,
+               "t_over_lc": t / lc, "t_over_lss": t * pe, **sheet_with_zone(t, pe, lc, order, zone),
+               "J_strip_plane_stress": strips[(pe, lc, zone)]}
         row["change_to_strip"] = row["J_tip_mean"] - row["J_strip_plane_stress"]
         print(row, flush=True)
         rows.append(row)

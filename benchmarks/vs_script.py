@@ -9,7 +9,8 @@ ngcrack).  For each case, ``--repeats`` times in turn: the script as a process
 (``python plain_strip.py --Pe ... --json``), ngcrack as a process (``ngcrack run --Pe ...
 --json --quiet``), then both in this process (``plain_strip.solve`` and ``ngcrack.solve``,
 after one warm-up of each).  Whole-process times are wall times (``time.perf_counter``
-around ``subprocess.run``: start-up, imports, mesh, solve, post-processing); in-process
+around ``subprocess.run``: start-up, imports, mesh, solve, post-processing; with the bytecode
+cache, :data:`PROCESS_ENV`, after one untimed run of each); in-process
 times are the assembly and solve alone (script: ``setup_s + solve_s``; ngcrack:
 ``timings["assemble_s"] + timings["solve_s"]``), ngcrack in both at what ``ngcrack run`` solves
 with, ``Discretization.for_tolerance(problem, 1e-4)`` (``Discretization()`` before ``--tol``).
@@ -78,10 +79,18 @@ def case_args(pe, lc) -> list[str]:
     return ["--Pe", repr(pe)] + ([] if lc is None else ["--lc", repr(lc)])
 
 
+PROCESS_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+"""The environment of the timed processes: with Python's bytecode cache, as an installed package
+runs (pip compiles it at install).  This machine's environment sets PYTHONDONTWRITEBYTECODE=1,
+under which every process compiles ngcrack's ~60 modules from source again (0.15 s a process,
+measured with cProfile), while the script is one small file."""
+
+
 def timed(cmd) -> tuple[float, dict]:
-    """Wall time of the process ``cmd`` and its JSON output (the last line of stdout)."""
+    """Wall time of the process ``cmd`` and its JSON output (the last line of stdout), with
+    :data:`PROCESS_ENV`."""
     t0 = time.perf_counter()
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True)
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=PROCESS_ENV)
     wall = time.perf_counter() - t0
     return wall, json.loads(out.stdout.strip().splitlines()[-1]) if out.stdout.strip() else {}
 
@@ -102,6 +111,7 @@ def measure_case(name, pe, lc, repeats, *, reference: bool, script_order: int = 
     disc = nc.Discretization.for_tolerance(problem, tol)  # what ngcrack run --tol TOL solves with
     script_cmd = [sys.executable, str(SCRIPT), "--json", "--order", str(script_order)] + case_args(pe, lc)
     ngcrack_cmd = ngcrack_command() + ["run", "--json", "--quiet", "--tol", repr(tol)] + case_args(pe, lc)
+    timed(script_cmd), timed(ngcrack_cmd)  # warm-up of the processes (the bytecode cache, the page cache)
     plain_strip.solve(pe, lc=lc, order=script_order)  # warm-up of the in-process solves (code generation, caches)
     nc.solve(problem, disc, snapshot=False, keep_solution=False)
     t = {k: [] for k in ("sp", "np", "ss", "ns", "sw", "nw")}
@@ -152,7 +162,7 @@ def measure_sweep(repeats) -> dict:
         for i in range(repeats):
             scripts.append(timed(script_cmd)[0])
             t0 = time.perf_counter()
-            subprocess.run(ngcrack_command() + FIG6 + ["--store", f"{tmp}/fig6_{i}.h5"], check=True,
+            subprocess.run(ngcrack_command() + FIG6 + ["--store", f"{tmp}/fig6_{i}.h5"], check=True, env=PROCESS_ENV,
                            capture_output=True)
             sweeps.append(time.perf_counter() - t0)
         n = len(nc.sweep_table(f"{tmp}/fig6_0.h5")["J_over_Je"])

@@ -164,9 +164,9 @@ class SheetProblem(_StripLengths):
         As for :class:`StripProblem`.
     cohesive_length, zone
         The cohesive zone on the ligament plane x2 = 0, as for :class:`StripProblem`; only the
-        impermeable (linear) zone so far: it is the one measured on the sheet (its thin limit is
-        the plane-stress strip's within 1e-3, benchmarks/sheet_zone.py); the permeable zone is
-        refused.
+        impermeable (linear) zone so far: its thin limit is the plane-stress strip's within 1e-3
+        (benchmarks/sheet_zone.py); the permeable zone, not converged to 1e-3 there at orders
+        2/3-3/4, is refused.
     """
 
     peclet: float
@@ -187,12 +187,13 @@ class SheetProblem(_StripLengths):
             object.__setattr__(self, name, float(getattr(self, name)))
         if self.cohesive_length is not None and self.zone is None and self.immersed:
             raise ValueError("cohesive_length with immersed faces and no zone means the solvent-permeable "
-                             "zone, which the sheet does not take yet (not measured in 3D): give "
+                             "zone, which the sheet does not take yet (not converged to 1e-3 in 3D): give "
                              "zone='impermeable'")
         self._check_zone()
         if self.zone == "permeable":
-            raise ValueError("zone = 'permeable' is not taken by the sheet yet (not measured in 3D; the "
-                             "impermeable zone is: benchmarks/sheet_zone.py): give zone='impermeable'")
+            raise ValueError("zone = 'permeable' is not taken by the sheet yet (not converged to 1e-3 in 3D at "
+                             "orders 2/3-3/4: benchmarks/sheet_zone.py; the impermeable zone is): give "
+                             "zone='impermeable'")
 
     model = "sheet"
     condition = "3d"

@@ -50,3 +50,16 @@ def test_ngcrack_meets_its_tolerance_where_the_script_is_further_off():
     assert len(rows) >= 5
     for r in rows:
         assert float(r["ngcrack_error"]) <= float(r["tol"]) < float(r["script_error"]), r["case"]
+
+
+@pytest.mark.unit
+def test_the_sheets_zone_rows_say_what_the_guide_says():
+    # docs/guide/sheet.md: the impermeable zone's thin limit within 1e-3; the permeable zone moves
+    # by more than 1e-3 between orders 2/3 and 3/4, and at t/l_c = 0.2 its J*_tip and domain J*
+    # differ by more than 1e-3 (why SheetProblem refuses it)
+    rows = _rows("sheet_zone.csv")
+    imp = [r for r in rows if r["zone"] == "impermeable"]
+    per = {(float(r["thickness"]), int(r["order"])): r for r in rows if r["zone"] == "permeable"}
+    assert len(imp) >= 3 and all(abs(float(r["change_to_strip"])) < 1e-3 for r in imp)
+    assert abs(float(per[0.02, 2]["J_tip_mean"]) - float(per[0.02, 3]["J_tip_mean"])) > 1e-3
+    assert abs(float(per[0.002, 2]["J_tip_mean"]) - float(per[0.002, 2]["J_domain_mean"])) > 1e-3

@@ -701,7 +701,8 @@ def gen_sheet() -> None:
                               "f": ".3f", "f_error": ".3f", "Lambda_plane_stress": ".4f", "Lambda_sheet": ".4f",
                               "ratio": ".4f", "source": None}))
     _write_if_changed(GEN / "sheet_zone.md.inc", csv_table(
-        "sheet_zone.csv", {"thickness": "g", "Pe": "g", "cohesive_length": "g", "order": ".0f", "t_over_lc": "g",
+        "sheet_zone.csv", {"zone": None, "thickness": "g", "Pe": "g", "cohesive_length": "g", "order": ".0f",
+                           "t_over_lc": "g",
                            "ndof": ".0f", "J_tip_mean": ".5f", "J_domain_mean": ".5f", "J_tip_mid": ".5f",
                            "J_tip_surface": ".5f", "J_strip_plane_stress": ".5f", "change_to_strip": ".1e",
                            "wall_s": ".0f"}))
