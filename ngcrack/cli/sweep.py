@@ -162,14 +162,15 @@ def _sweep_row_text(row) -> str:
 
 def run(args) -> int:
     """``ngcrack sweep``: solve the grid into the store; the exit status."""
-    from ..fem.solver import choose_inverse
-
     log = logger(args)
     t0 = time.perf_counter()
     with stdout_to_stderr():
         try:
             disc = _discretization(args)
-            choose_inverse(disc.inverse)
+            if disc.inverse != "auto":  # an unavailable pardiso is an input error, found before solving
+                from ..fem.solver import choose_inverse
+
+                choose_inverse(disc.inverse)
         except (ValueError, TypeError) as exc:
             raise InputError(option_message(exc)) from None
         points = _sweep_points(args)
