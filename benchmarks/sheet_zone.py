@@ -30,23 +30,19 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 RESULTS = Path(__file__).parent / "results"
 CASES = [  # (t/h, Pe, l_c/h, order, zone): t/l_c = 2 and 0.2
     (0.02, 10.0, 1e-2, 2, "impermeable"), (0.02, 10.0, 1e-2, 3, "impermeable"), (0.002, 10.0, 1e-2, 2, "impermeable"),
-    (0.02, 10.0, 1e-2, 2, "permeable"), (0.02, 10.0, 1e-2, 3, "permeable"), (0.002, 10.0, 1e-2, 2, "permeable"),
+    (0.02, 10.0, 1e-2, 2, "permeable"), (0.02, 10.0, 1e-2, 3, "permeable"), (0.02, 10.0, 1e-2, 4, "permeable"),
+    (0.002, 10.0, 1e-2, 2, "permeable"), (0.002, 10.0, 1e-2, 3, "permeable"),
 ]
-"""The permeable zone (immersed faces, as the paper pairs them) is what ``ngcrack.SheetProblem``
-refuses: these rows are why (it is set on the problem directly, :func:`zoned_sheet`)."""
+"""The permeable zone with immersed faces, as the paper pairs them; order 4/5 at t/h = 0.02 is the
+reference of the order study (309k dofs, 17 GiB: :data:`MEMORY_LIMIT_GIB`)."""
+MEMORY_LIMIT_GIB = 20.0
 
 
 def zoned_sheet(thickness: float, peclet: float, cohesive_length: float, zone: str):
-    """The sheet with the zone: ``ngcrack.SheetProblem`` takes the impermeable one; the permeable
-    one, which it refuses (not converged to 1e-3 in 3D: the rows of this benchmark), is set on the
-    frozen problem directly, to measure it."""
+    """The sheet with the zone (immersed faces, the default)."""
     import ngcrack as nc
 
-    problem = nc.SheetProblem(peclet=peclet, thickness=thickness, cohesive_length=cohesive_length,
-                              zone="impermeable")
-    if zone != "impermeable":
-        object.__setattr__(problem, "zone", zone)
-    return problem
+    return nc.SheetProblem(peclet=peclet, thickness=thickness, cohesive_length=cohesive_length, zone=zone)
 
 
 def sheet_with_zone(thickness: float, peclet: float, cohesive_length: float, order: int, zone: str) -> dict:
@@ -58,7 +54,7 @@ def sheet_with_zone(thickness: float, peclet: float, cohesive_length: float, ord
 
     ngs.SetNumThreads(1)
     r = sheet.solve_sheet(zoned_sheet(thickness, peclet, cohesive_length, zone),
-                          nc.SheetDiscretization(order=order, memory_limit_gib=8), keep_solution=False)
+                          nc.SheetDiscretization(order=order, memory_limit_gib=MEMORY_LIMIT_GIB), keep_solution=False)
     return {"ndof": r.ndof, "J_tip_mean": r.J_over_Je, "J_tip_mid": r.front.J_mid,
             "J_tip_surface": r.front.J_surface, "J_domain_mean": r.J_domain_over_Je, "J_spread": r.J_spread,
             "flags": ";".join(r.flags), "wall_s": r.wall_s, "solve_s": r.timings["solve_s"],

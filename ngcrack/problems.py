@@ -163,10 +163,9 @@ class SheetProblem(_StripLengths):
     poisson_ratio, applied_strain, faces
         As for :class:`StripProblem`.
     cohesive_length, zone
-        The cohesive zone on the ligament plane x2 = 0, as for :class:`StripProblem`; only the
-        impermeable (linear) zone so far: its thin limit is the plane-stress strip's within 1e-3
-        (benchmarks/sheet_zone.py); the permeable zone, not converged to 1e-3 there at orders
-        2/3-3/4, is refused.
+        The cohesive zone on the ligament plane x2 = 0, as for :class:`StripProblem`; measured
+        (benchmarks/sheet_zone.py, Pe = 10, l_c/h = 1e-2): the thin limit t << l_c is the
+        plane-stress strip's within 1e-3 for both zones at the default order 3/4.
     """
 
     peclet: float
@@ -185,15 +184,7 @@ class SheetProblem(_StripLengths):
         check_choice("faces", self.faces, FACES)
         for name in ("peclet", "thickness", "poisson_ratio", "applied_strain"):
             object.__setattr__(self, name, float(getattr(self, name)))
-        if self.cohesive_length is not None and self.zone is None and self.immersed:
-            raise ValueError("cohesive_length with immersed faces and no zone means the solvent-permeable "
-                             "zone, which the sheet does not take yet (not converged to 1e-3 in 3D): give "
-                             "zone='impermeable'")
         self._check_zone()
-        if self.zone == "permeable":
-            raise ValueError("zone = 'permeable' is not taken by the sheet yet (not converged to 1e-3 in 3D at "
-                             "orders 2/3-3/4: benchmarks/sheet_zone.py; the impermeable zone is): give "
-                             "zone='impermeable'")
 
     model = "sheet"
     condition = "3d"

@@ -54,12 +54,18 @@ def test_ngcrack_meets_its_tolerance_where_the_script_is_further_off():
 
 @pytest.mark.unit
 def test_the_sheets_zone_rows_say_what_the_guide_says():
-    # docs/guide/sheet.md: the impermeable zone's thin limit within 1e-3; the permeable zone moves
-    # by more than 1e-3 between orders 2/3 and 3/4, and at t/l_c = 0.2 its J*_tip and domain J*
-    # differ by more than 1e-3 (why SheetProblem refuses it)
+    # docs/guide/sheet.md: the impermeable zone's thin limit within 1e-3; the permeable zone: order
+    # 2/3 is 1.6e-3 off, 3/4 and 4/5 agree within 2e-4, at t/l_c = 0.2 within 1e-3 of the strip at
+    # 3/4, and at t/l_c = 2 the converged sheet lies 1.4e-3 below the strip
     rows = _rows("sheet_zone.csv")
     imp = [r for r in rows if r["zone"] == "impermeable"]
     per = {(float(r["thickness"]), int(r["order"])): r for r in rows if r["zone"] == "permeable"}
     assert len(imp) >= 3 and all(abs(float(r["change_to_strip"])) < 1e-3 for r in imp)
-    assert abs(float(per[0.02, 2]["J_tip_mean"]) - float(per[0.02, 3]["J_tip_mean"])) > 1e-3
-    assert abs(float(per[0.002, 2]["J_tip_mean"]) - float(per[0.002, 2]["J_domain_mean"])) > 1e-3
+
+    def J(t, order):
+        return float(per[t, order]["J_tip_mean"])
+    assert abs(J(0.02, 2) - J(0.02, 4)) == pytest.approx(1.6e-3, abs=1e-4)
+    assert abs(J(0.02, 3) - J(0.02, 4)) < 2e-4
+    assert abs(float(per[0.002, 3]["change_to_strip"])) < 1e-3
+    assert float(per[0.02, 4]["change_to_strip"]) == pytest.approx(-1.4e-3, abs=1e-4)
+    assert not per[0.02, 4]["flags"] and not per[0.002, 3]["flags"]

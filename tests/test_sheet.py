@@ -259,19 +259,22 @@ def test_impermeable_zone_on_a_thin_sheet_is_the_plane_stress_strips(solved):
 
 
 @pytest.mark.integration
-def test_run_model_sheet_with_the_impermeable_zone(capsys):
-    # the CLI takes the zone on the sheet (impermeable only); the opening's keys as the strip's
+@pytest.mark.parametrize("zone, faces", [("impermeable", "not-immersed"), ("permeable", "immersed")])
+def test_run_model_sheet_with_a_zone(capsys, zone, faces):
+    # the CLI takes the zone on the sheet; the opening's keys as the strip's (order 1/2 here: the
+    # thin limit within 1e-3 at the default 3/4 is benchmarks/results/sheet_zone.csv's)
     rc = main(["run", "--model", "sheet", "--thickness", "0.02", "--Pe", "10", "--lc", "1e-2", "--zone",
-               "impermeable", "--faces", "not-immersed", "--order", "1", "--json", "--quiet"])
+               zone, "--faces", faces, "--order", "1", "--json", "--quiet"])
     out, err = capsys.readouterr()
     assert rc == 0, err
     obj = json.loads(out)
-    assert obj["zone"] == "impermeable" and obj["lc"] == 1e-2
+    assert obj["zone"] == zone and obj["lc"] == 1e-2
+    assert (obj["newton_iterations"] > 0) == (zone == "permeable")  # the permeable zone is nonlinear
     assert obj["g"] == pytest.approx(obj["delta_tip_norm"] / 2, rel=1e-15) and obj["g"] > 0
     assert obj["J_mid_over_Je"] > obj["J_over_Je"] > obj["J_surface_over_Je"]
-    strip = nc.solve(nc.StripProblem(peclet=10.0, cohesive_length=1e-2, zone="impermeable",
-                                     faces="not-immersed"), keep_solution=False, snapshot=False)
-    assert abs(obj["J_over_Je"] - strip.J_over_Je) < 5e-3  # order 1/2 (at 2/3: within 1e-3, the test above)
+    strip = nc.solve(nc.StripProblem(peclet=10.0, cohesive_length=1e-2, zone=zone, faces=faces),
+                     keep_solution=False, snapshot=False)
+    assert abs(obj["J_over_Je"] - strip.J_over_Je) < 1e-2  # order 1/2
 
 
 THIN_REFERENCE = 0.6992951
@@ -334,11 +337,8 @@ def test_run_model_sheet_json(capsys, tmp_path):
 @pytest.mark.parametrize("argv, message", [
     (["--Pe", "1"], "--thickness"),
     (["--Pe", "1", "--thickness", "0.02", "--condition", "strain"], "--condition"),
-    (["--Pe", "1", "--thickness", "0.02", "--lc", "1e-3"], "--lc with immersed faces and no zone means the "
-     "solvent-permeable zone"),
-    (["--Pe", "1", "--thickness", "0.02", "--lc", "1e-3", "--zone", "permeable"],
-     "--zone = 'permeable' is not taken by the sheet yet"),
     (["--Pe", "1", "--thickness", "0.02", "--zone", "impermeable"], "needs a cohesive_length"),
+    (["--Pe", "1e6", "--thickness", "0.02", "--lc", "1e-3"], "--Pe = 1000000.0 is outside the allowed range"),
     (["--Pe", "1", "--thickness", "20"], "thickness"),
     (["--Pe", "1", "--thickness", "0.02", "--memory-limit", "0.001"], "would need about"),
 ])
