@@ -42,6 +42,17 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..physics import asymptotics as asy
+from ..physics.tipwindows import (
+    ASYMPTOTIC_LIMIT,
+    MESH_CLEARANCE,
+    SHIFT,
+    SPREAD_FACTOR,
+    UNRESOLVED_ABOVE,
+    WINDOW,
+    ZONE_CLEARANCE,
+    fit_windows_for,
+    least_squares,
+)
 from .evaluation import evaluate, live_solution
 
 __all__ = ["Fit", "TipParameters", "TIP_FITS", "TIP_ANNULUS", "ZONE_CLEARANCE", "TIP_NORMALISATION",
@@ -62,12 +73,7 @@ fits need small r/l_ss (mu_tip at Pe = 1e5 moved from 0.39 to 0.21 between
 [1e-3, 1e-2] L and [1e-2, 1e-1] L), so they use [1e-3, 1e-2] L.  These assume the
 default tip refinement (innermost elements below 1e-3 L, Discretization.tip_depth)."""
 
-ZONE_CLEARANCE = {"opening": 10.0, "T": 10.0, "c1": 10.0, "mu": 100.0}
-"""With a cohesive zone each annulus starts at least this many l_c from the tip.  The
-permeable zone draws solvent from the bulk and disturbs mu farther out than the
-stresses: at Pe = 10, l_c/h = 1e-5, kappa fitted on [10, 100] l_c is 3.25, on
-[30, 300] l_c 3.09, on [100, 1000] l_c 3.02 (2.96 without the zone), and only the last
-leaves (4.7) within 0.3 % of mu at r = 100 l_c (Fig. 7; 5.6 % with the first)."""
+
 
 TIP_NORMALISATION = {
     "KI": "K_I / (G eps_inf sqrt(h))",
@@ -230,16 +236,7 @@ def tip_annulus(problem, quantity: str = "opening", *, cohesive_length: float | 
 
 
 # -- fits -----------------------------------------------------------------------------------
-def _lstsq(columns, values, *, bound: bool = False):
-    A = np.column_stack(columns)
-    coef, *_ = np.linalg.lstsq(A, values, rcond=None)
-    norm = np.linalg.norm(values)
-    misfit = float(np.linalg.norm(values - A @ coef))
-    residual = misfit / norm if norm > 0 else 0.0
-    if not bound:
-        return coef, residual
-    row = np.linalg.pinv(A)[0]  # the first coefficient is the fitted parameter
-    return coef, residual, misfit * float(np.linalg.norm(row))
+
 
 
 def fit_opening(result, annulus: tuple[float, float], *, n: int = 40) -> Fit:
@@ -247,7 +244,7 @@ def fit_opening(result, annulus: tuple[float, float], *, n: int = 40) -> Fit:
     p = result.problem
     r = np.geomspace(*annulus, n)
     u2 = evaluate(result, ["u2"], r, math.pi)["u2"]
-    coef, residual, bound = _lstsq([np.sqrt(r), r ** 1.5], u2, bound=True)
+    coef, residual, bound = least_squares([np.sqrt(r), r ** 1.5], u2, bound=True)
     factor = asy.e_tilde(p.poisson_ratio, p.condition) * math.sqrt(2 * math.pi) / 4
     return Fit(float(coef[0] * factor), residual, *annulus, n, bound=bound * factor)
 
@@ -286,7 +283,7 @@ def fit_t_stress(result, annulus: tuple[float, float], *, n: int = 40, angles=T_
             nuisance[:, m * k + j] = column
         blocks.append(np.column_stack([np.ones_like(r), nuisance]))
     A = np.vstack(blocks)
-    coef, residual, bound = _lstsq(list(A.T), np.concatenate(data), bound=True)
+    coef, residual, bound = least_squares(list(A.T), np.concatenate(data), bound=True)
     return Fit(float(coef[0]), residual, *annulus, A.shape[0], bound=bound)
 
 
@@ -396,7 +393,7 @@ def fit_chemical_potential(result, annulus: tuple[float, float], *, K: float, n_
         column, rhs = np.ones_like(r), mu + A * sq * (np.cos(1.5 * theta) + 3 * np.cos(theta / 2))
     per_radius = (column * rhs).sum(axis=1) / (column * column).sum(axis=1)
     radii = r[:, 0]
-    (p0, p1), _, bound = _lstsq([np.ones_like(radii), radii], per_radius, bound=True)
+    (p0, p1), _, bound = least_squares([np.ones_like(radii), radii], per_radius, bound=True)
     fitted = (p0 + p1 * radii)[:, None]
     model = (fitted * column if p.immersed else fitted) + (mu - rhs)
     residual = float(np.linalg.norm(mu - model) / np.linalg.norm(mu))
@@ -408,36 +405,8 @@ def fit_concentration_constant(result, annulus: tuple[float, float], *, n: int =
     (proportional to cos(theta/2)) vanishes: Omega (c - c0) = c1 + b r^(1/2) + c r."""
     r = np.geomspace(*annulus, n)
     c = evaluate(result, ["c"], r, math.pi)["c"]
-    coef, residual, bound = _lstsq([np.ones_like(r), np.sqrt(r), r], c, bound=True)
+    coef, residual, bound = least_squares([np.ones_like(r), np.sqrt(r), r], c, bound=True)
     return Fit(float(coef[0]), residual, *annulus, n, bound=bound)
-
-
-MESH_CLEARANCE = {"opening": 2.0, "T": 5.0, "c1": 5.0, "mu": 2.5}
-"""No fit window starts closer to the tip than this many innermost element sizes s0
-(:func:`innermost_element_size`).  The stresses (T, c1) and the opening fitted within
-a few s0 of the tip carry the pollution of the singular element (measured at Pe = 10,
-order 5: T = -4.3, -1.49, -1.08, -1.03 on the decades starting at 1, 3, 9, 27 s0); mu
-is continuous and converges much faster (kappa 2.948, 2.964, 2.969, 2.970)."""
-
-ASYMPTOTIC_LIMIT = {"opening": 0.1, "T": 0.1, "c1": 0.1, "mu": 0.1}
-"""No fit window ends farther from the tip than this times L = min(h, l_ss), where the
-o(r/l_ss) corrections of (4.1)-(4.7) set in (mu_tip at Pe = 1e5 on an order-7 mesh
-refined to 1e-5 l_ss: 0.396 on the decades starting at 2e-5-2e-4 l_ss, 0.381 at 2e-3,
-0.32 at 5e-3, 0.01 at 1.6e-2 l_ss), nor farther than the size ``Discretization.tip_size``
-of the elements where the geometric grading starts: beyond it the elements are larger
-than r (at Pe = 1e-3, order 5, T fitted on [1e-2, 1e-1] h is -0.95 against -1.20 on a
-mesh graded to 1e-5 h)."""
-
-UNRESOLVED_ABOVE = {"opening": 1e-2, "T": 0.2, "c1": 0.1, "kappa": 0.05, "mu_tip": 0.05}
-"""A fit whose error bar exceeds this is reported as unresolved (``None`` in JSON, a
-flag ``<name>_unresolved``): relative for the opening's K_I, absolute in the units of
-:data:`TIP_NORMALISATION` otherwise."""
-
-WINDOW = 10.0
-"""Each fit runs over one decade, r_max = 10 r_min."""
-SHIFT = 3.0
-"""The neighbouring windows of the error bar are shifted by this factor (one grading layer
-of the default tip_factor 0.3)."""
 
 
 def innermost_element_size(result) -> float:
@@ -472,27 +441,7 @@ def fit_windows(result, quantity: str, *, cohesive_length: float | None = None,
     s0 = innermost_element_size(result) if tip_element is None else tip_element
     L = min(1.0, p.diffusion_length)
     tip_size = getattr(result.discretization, "tip_size", 1.0)
-    lo = MESH_CLEARANCE[quantity] * s0
-    if cohesive_length is not None:
-        lo = max(lo, ZONE_CLEARANCE.get(quantity, 10.0) * cohesive_length)
-    hi = min(ASYMPTOTIC_LIMIT[quantity] * L, tip_size)
-    span = WINDOW * SHIFT
-    if quantity == "mu":
-        base = (lo, WINDOW * lo)
-        others = [(SHIFT * lo, SHIFT * WINDOW * lo)]
-    else:
-        base = (hi / WINDOW, hi)
-        others = [(hi / span, hi / SHIFT)]
-    return base, others, hi >= span * lo * (1 - 1e-12)
-
-
-SPREAD_FACTOR = 2.0
-"""The error bar is this times the spread over the neighbouring windows.  The fitted values
-drift monotonically as the window moves away from the polluted tip elements, each step
-of :data:`SHIFT` smaller than the one before by a ratio q (measured at Pe = 10, order 5,
-windows starting at 3, 9, 27, 81 s0: q = 0.44, 0.69 for c1; 0.14, 0.10 for T): the error
-left after the base window, a geometric tail, is q/(1 - q) <= 2 times the last step for
-q <= 2/3.  The coverage is measured by ``benchmarks/tip_fit_errors.py`` (README)."""
+    return fit_windows_for(quantity, tip_element=s0, length=L, tip_size=tip_size, cohesive_length=cohesive_length)
 
 
 def error_bar(fits, *, ok: bool, threshold: float, relative: bool = False) -> Fit:

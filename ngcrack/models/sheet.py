@@ -57,6 +57,17 @@ from ..fem.sampling import derived_fields, locate_on_axis
 from ..physics.cohesive import j_tip, opening
 from ..physics.jintegral import front_weight, front_weight_integral, j_domain, j_domains
 from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic
+from ..physics.tipwindows import (
+    ASYMPTOTIC_LIMIT,
+    MESH_CLEARANCE,
+    SHIFT,
+    SPREAD_FACTOR,
+    UNRESOLVED_ABOVE,
+    WINDOW,
+    ZONE_CLEARANCE,
+    fit_windows_for,
+    least_squares,
+)
 from ..problems import SheetProblem
 from ..result import Profiles, Result, SheetFront
 from . import strip
@@ -155,40 +166,30 @@ def front_profile(law, mesh, u, mu, radii, levels, *, order: int):
     return np.array(values)
 
 
-KI_MESH_CLEARANCE = 2.0
-"""The K_I(x3) windows start at least this many innermost element sizes from the front: the
-strip's ``ngcrack.analysis.tipfits.MESH_CLEARANCE["opening"]`` (a test keeps them equal)."""
-KI_ASYMPTOTIC_LIMIT = 0.1
-"""... and end at most this times L = min(h, l_ss) (drained, r << l_ss) and at the strip mesh's
-``tip_size``: the strip's ``ASYMPTOTIC_LIMIT["opening"]``."""
 KI_THICKNESS_LIMIT = 1.0
-"""... and at most this times t/2 from the front: the region where the interior is held in plane
+"""The K_I(x3) windows are the strip's opening windows (:func:`ngcrack.physics.tipwindows.fit_windows_for`)
+ending also at most this times t/2 from the front: the region where the interior is held in plane
 strain (measured at t/h = 0.02, Pe = 10, order 3/4: the mid-plane K_I^2/E' on [0.1, 1] t/2 is
 9e-4 below J*(0), on [0.03, 0.3] t/2 2.3e-3 below it, the tip elements' pollution growing inward;
 the plane-stress E~ would put it 6 % below)."""
-KI_ZONE_CLEARANCE = 10.0
-"""... and, with a cohesive zone, at least this many l_c: the strip's ``ZONE_CLEARANCE["opening"]``."""
-KI_WINDOW, KI_SHIFT, KI_SPREAD_FACTOR = 10.0, 3.0, 2.0
-"""One decade a window; the neighbour shifted inward by 3; the bar 2 x the spread or the
-residual bound: the strip's ``WINDOW``, ``SHIFT``, ``SPREAD_FACTOR``."""
-KI_UNRESOLVED_ABOVE = 1e-2
-"""A level whose relative bar exceeds this is unresolved (NaN): the strip's
-``UNRESOLVED_ABOVE["opening"]``."""
+KI_MESH_CLEARANCE = MESH_CLEARANCE["opening"]
+KI_ASYMPTOTIC_LIMIT = ASYMPTOTIC_LIMIT["opening"]
+KI_ZONE_CLEARANCE = ZONE_CLEARANCE["opening"]
+KI_WINDOW, KI_SHIFT, KI_SPREAD_FACTOR = WINDOW, SHIFT, SPREAD_FACTOR
+KI_UNRESOLVED_ABOVE = UNRESOLVED_ABOVE["opening"]
+"""The opening's settings of the strip's fits (:mod:`ngcrack.physics.tipwindows`), by name."""
 
 
 def _opening_fit(mesh, u2, window: tuple[float, float], x3: float, *, n: int = 40) -> tuple[float, float]:
-    """(A, bound) of u2(r, pi) = A r^(1/2) + B r^(3/2) on the crack face at x3 over ``window``;
-    the bound is the misfit times the pseudo-inverse row of A (how far A moves were the misfit
-    data error)."""
+    """(A, bound) of u2(r, pi) = A r^(1/2) + B r^(3/2) on the crack face at x3 over ``window``
+    (:func:`ngcrack.physics.tipwindows.least_squares`, as the strip's opening fit)."""
     r = np.geomspace(window[0], window[1], n)
     pts, kept = locate_on_axis(mesh, -r, drop_missing=True, x3=x3)
     r, values = r[kept], u2(pts).ravel()
     if r.size < 4:
         return float("nan"), float("inf")
-    A = np.column_stack([np.sqrt(r), r ** 1.5])
-    coef, *_ = np.linalg.lstsq(A, values, rcond=None)
-    misfit = float(np.linalg.norm(values - A @ coef))
-    return float(coef[0]), misfit * float(np.linalg.norm(np.linalg.pinv(A)[0]))
+    coef, _, bound = least_squares([np.sqrt(r), r ** 1.5], values, bound=True)
+    return float(coef[0]), bound
 
 
 def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: SheetDiscretization,
@@ -208,13 +209,11 @@ def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: She
     times the value.  ``u2`` is the displacement component; returns ``(K, error, resolved)``.
     """
     half = 0.5 * problem.thickness
-    lo = KI_MESH_CLEARANCE * tip_element
-    if problem.cohesive_length is not None:
-        lo = max(lo, KI_ZONE_CLEARANCE * problem.cohesive_length)
-    hi = min(KI_ASYMPTOTIC_LIMIT * min(1.0, problem.diffusion_length), disc.plane().tip_size,
-             KI_THICKNESS_LIMIT * half)
-    ok = hi >= KI_WINDOW * KI_SHIFT * lo * (1 - 1e-12)
-    windows = [(hi / KI_WINDOW, hi), (hi / (KI_WINDOW * KI_SHIFT), hi / KI_SHIFT)]
+    base, others, ok = fit_windows_for("opening", tip_element=tip_element,
+                                       length=min(1.0, problem.diffusion_length),
+                                       tip_size=min(disc.plane().tip_size, KI_THICKNESS_LIMIT * half),
+                                       cohesive_length=problem.cohesive_length)
+    windows = [base, *others]
     factor = e_tilde(problem.poisson_ratio, "strain") * math.sqrt(2 * math.pi) / 4 \
         / (problem.applied_strain * k_elastic("stress"))
     K, error, resolved = [], [], []
