@@ -15,7 +15,7 @@ import re
 import sys
 import time
 
-from ..discretization import DEFAULT_TOLERANCE, Discretization, SheetDiscretization, tolerance_choice
+from ..discretization import DEFAULT_TOLERANCE, Discretization, SheetDiscretization
 from ..io.results import PROBLEMS, check_writable
 from ..io.sweepstore import StoreLockedError, SweepStore
 from ..studies.grid import PARAMETERS, grid
@@ -32,6 +32,7 @@ from .common import (
     number,
     option_message,
     stdout_to_stderr,
+    strip_discretization,
     tolerance_option,
 )
 from .run import SHEET_OPTIONS
@@ -92,15 +93,10 @@ def _tolerance_points(points, args) -> list:
     """``(problem, Discretization)`` pairs: the tolerance table's choice for ``--tol`` at each
     point (as ``ngcrack run``), under the discretisation options given; InputError where the
     table holds nothing that tight for a point's case."""
-    given = discretisation_kwargs(args)
-    pairs = []
-    for problem in points:
-        try:
-            settings = tolerance_choice(problem, args.tol).settings
-            pairs.append((problem, Discretization(**{**settings, **given})))
-        except (ValueError, TypeError) as exc:
-            raise InputError(option_message(exc)) from None
-    return pairs
+    try:
+        return [(problem, strip_discretization(args, problem)) for problem in points]
+    except (ValueError, TypeError) as exc:
+        raise InputError(option_message(exc)) from None
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
