@@ -48,35 +48,19 @@ from results_io import machine_info, write_rows  # noqa: E402
 
 
 def mesh_key(problem, disc) -> tuple:
-    """What the strip's mesh depends on (:func:`ngcrack.models.strip.build_mesh`)."""
-    return (strip.strip_ends(problem, disc), disc.maxh, disc.tip_factor, disc.tip_maxh, disc.jintegral_radii,
-            disc.resolved_tip_levels(problem.smallest_length),
-            disc.resolved_wake_levels(problem.diffusion_length, problem.condition, problem.zone),
-            disc.resolved_ligament_levels(problem.diffusion_length, problem.zone))
+    """What the strip's mesh depends on (:func:`ngcrack.models.strip.mesh_arguments`)."""
+    return tuple(sorted(strip.mesh_arguments(problem, disc).items()))
 
 
 def forms_time(problem, disc, mesh) -> float:
     """Seconds to build the spaces and the symbolic, compiled forms of one point (no assembly)."""
     t0 = time.perf_counter()
-    coupled = _coupled(problem, disc)
+    coupled = strip.coupled_problem(problem, disc)
     fes = assembly.spaces(mesh, coupled)
     functions = assembly.trial_and_test(fes, coupled.dim)
     assembly.bilinear_form(mesh, fes, coupled, functions)
     assembly.zone_transport(mesh, coupled, functions)
     return time.perf_counter() - t0
-
-
-def _coupled(problem, disc):
-    from ngcrack.physics.law import PoroelasticLaw
-
-    law = PoroelasticLaw(poisson_ratio=problem.poisson_ratio, condition=problem.condition)
-    pu = disc.order + disc.resolved_displacement_offset(problem.zone)
-    return assembly.CoupledProblem(
-        law=law, crack_speed=problem.peclet, displacement_order=pu, potential_order=disc.order,
-        displacement_dirichlet=("left|top|right" if law.plane_stress else "left",
-                                "top|ligament" if problem.zone is None else "top"),
-        potential_dirichlet="left|right|crack" if problem.immersed else "left|right",
-        supg=disc.supg, zone=problem.zone, cohesive_length=problem.cohesive_length)
 
 
 def split(name, points) -> dict:

@@ -39,7 +39,8 @@ from ..physics.law import PoroelasticLaw, j_elastic
 from ..problems import SheetProblem, StripProblem
 from ..result import Profiles, Result
 
-__all__ = ["solve_strip", "far_field", "traction_separation", "strip_ends", "drained_wake"]
+__all__ = ["solve_strip", "far_field", "traction_separation", "strip_ends", "drained_wake", "mesh_arguments",
+           "build_mesh", "coupled_problem"]
 
 
 def far_field(problem: StripProblem) -> dict:
@@ -82,18 +83,38 @@ def strip_ends(problem: StripProblem | SheetProblem, disc: Discretization) -> tu
     return (disc.length if drained_wake(problem) else far), far
 
 
-def build_mesh(problem: StripProblem | SheetProblem, disc: Discretization):
-    """The strip's 2D mesh (also the in-plane mesh the 3D sheet extrudes)."""
+def mesh_arguments(problem: StripProblem | SheetProblem, disc: Discretization) -> dict:
+    """The arguments of :func:`ngcrack.fem.mesh.strip_mesh` for ``problem``: all its mesh
+    depends on (two points with the same arguments have the same mesh)."""
     spec = load_specimen("strip")["mesh"]
     left, right = strip_ends(problem, disc)
     wake_levels = disc.resolved_wake_levels(problem.diffusion_length, problem.condition, problem.zone)
     ahead_levels = disc.resolved_ligament_levels(problem.diffusion_length, problem.zone)
     tip_levels = max(disc.resolved_tip_levels(problem.smallest_length), wake_levels, ahead_levels)
-    return strip_mesh(length_left=left, length_right=right, maxh=disc.maxh, tip_levels=tip_levels,
-                      tip_factor=disc.tip_factor, core=spec["core"], stretch=spec["stretch"],
-                      arcs=disc.jintegral_radii, wake=spec["wake"] if wake_levels else 0.0,
-                      wake_levels=wake_levels, tip_maxh=disc.tip_maxh,
-                      ahead=spec["ahead"] if ahead_levels else 0.0, ahead_levels=ahead_levels)
+    return dict(length_left=left, length_right=right, maxh=disc.maxh, tip_levels=tip_levels,
+                tip_factor=disc.tip_factor, core=spec["core"], stretch=spec["stretch"],
+                arcs=tuple(disc.jintegral_radii), wake=spec["wake"] if wake_levels else 0.0,
+                wake_levels=wake_levels, tip_maxh=disc.tip_maxh,
+                ahead=spec["ahead"] if ahead_levels else 0.0, ahead_levels=ahead_levels)
+
+
+def build_mesh(problem: StripProblem | SheetProblem, disc: Discretization):
+    """The strip's 2D mesh (also the in-plane mesh the 3D sheet extrudes)."""
+    return strip_mesh(**mesh_arguments(problem, disc))
+
+
+def coupled_problem(problem: StripProblem, disc: Discretization) -> CoupledProblem:
+    """What the assembly needs: the plane law, the orders and the Dirichlet boundaries (see the
+    module docstring), the cohesive zone on the ligament if any."""
+    law = PoroelasticLaw(poisson_ratio=problem.poisson_ratio, condition=problem.condition)
+    zone = problem.zone
+    return CoupledProblem(
+        law=law, crack_speed=problem.peclet,
+        displacement_order=disc.order + disc.resolved_displacement_offset(zone), potential_order=disc.order,
+        displacement_dirichlet=("left|top|right" if law.plane_stress else "left",
+                                "top|ligament" if zone is None else "top"),
+        potential_dirichlet="left|right|crack" if problem.immersed else "left|right",
+        supg=disc.supg, zone=zone, cohesive_length=problem.cohesive_length)
 
 
 def solve_strip(problem: StripProblem, discretization: Discretization | None = None,
@@ -111,16 +132,10 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
         mesh = build_mesh(problem, disc)
     timings["mesh_s"] = time.perf_counter() - t0
 
-    law = PoroelasticLaw(poisson_ratio=problem.poisson_ratio, condition=problem.condition)
-    zone, lc = problem.zone, problem.cohesive_length
-    p = disc.order
-    pu = p + disc.resolved_displacement_offset(zone)
-    coupled = CoupledProblem(
-        law=law, crack_speed=problem.peclet, displacement_order=pu, potential_order=p,
-        displacement_dirichlet=("left|top|right" if law.plane_stress else "left",
-                                "top|ligament" if zone is None else "top"),
-        potential_dirichlet="left|right|crack" if problem.immersed else "left|right",
-        supg=disc.supg, zone=zone, cohesive_length=lc)
+    coupled = coupled_problem(problem, disc)
+    law, zone, lc = coupled.law, problem.zone, problem.cohesive_length
+    assert isinstance(law, PoroelasticLaw)  # the plane law (coupled_problem), for the type checker
+    p, pu = coupled.potential_order, coupled.displacement_order
     eps = problem.applied_strain
     far = far_field(problem)
     dirichlet = [DirichletDatum(field="u2", value=eps, boundaries="top"),
