@@ -41,6 +41,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..fem.sampling import tip_element_size
 from ..physics import asymptotics as asy
 from ..physics.tipwindows import (
     ASYMPTOTIC_LIMIT,
@@ -412,10 +413,7 @@ def fit_concentration_constant(result, annulus: tuple[float, float], *, n: int =
 def innermost_element_size(result) -> float:
     """s0 / h: the distance from the tip to its nearest mesh vertex, the size of the
     innermost elements of the geometric tip grading (about tip_size * tip_factor^levels)."""
-    mesh = live_solution(result)["mesh"]
-    xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
-    d = np.hypot(xy[:, 0], xy[:, 1])
-    return float(d[d > 0].min())
+    return tip_element_size(live_solution(result)["mesh"])
 
 
 def fit_windows(result, quantity: str, *, cohesive_length: float | None = None,

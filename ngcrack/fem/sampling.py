@@ -9,7 +9,16 @@ import numpy as np
 from ..physics.forms import identity, strain
 from ..result import FieldSnapshot
 
-__all__ = ["element_extents", "locate_on_axis", "locate_points", "derived_fields", "field_snapshot"]
+__all__ = ["element_extents", "tip_element_size", "locate_on_axis", "locate_points", "derived_fields",
+           "field_snapshot"]
+
+
+def tip_element_size(mesh) -> float:
+    """s0: the in-plane distance from the crack tip (x1 = x2 = 0) to its nearest mesh vertex, the
+    size of the innermost elements of the geometric tip grading (2D and extruded 3D meshes)."""
+    xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
+    d = np.hypot(xy[:, 0], xy[:, 1])
+    return float(d[d > 0].min())
 
 
 def element_extents(mesh) -> tuple[ngs.GridFunction, ngs.GridFunction]:

@@ -53,7 +53,7 @@ from ..checks import result_flags
 from ..discretization import SheetDiscretization
 from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import extrude_mesh, layer_levels
-from ..fem.sampling import derived_fields, locate_on_axis
+from ..fem.sampling import derived_fields, locate_on_axis, tip_element_size
 from ..physics.cohesive import j_tip, opening
 from ..physics.jintegral import front_weight, front_weight_integral, j_domain, j_domains
 from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic
@@ -304,10 +304,8 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
         weights = np.array([front_weight_integral(levels, k) for k in range(len(levels))])
         J_star = float(weights @ local) / half
         delta_tip = opening(u[1](mesh(0.0, 0.0, 0.0))) / eps  # at the mid-plane
-    xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
-    radius = np.hypot(xy[:, 0], xy[:, 1])
     KI, KI_error, KI_resolved = front_stress_intensity(mesh, u[1], levels, problem=problem, disc=disc,
-                                                       tip_element=float(radius[radius > 0].min()))
+                                                       tip_element=tip_element_size(mesh))
     left, right = strip.strip_ends(problem, disc.plane())
     profiles = sample_profiles(mesh, law, u, mu, eps, length=right, length_left=left,
                                nearest=min(1e-6, 1e-3 * problem.smallest_length))
