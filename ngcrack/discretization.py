@@ -478,10 +478,10 @@ class TipDiscretization:
         1e3, 1e4, 1e5).  The bar of the extrapolation is in ``Result.diagnostics
         ["radius_extrapolation"]["error"]``, and a bar above 1e-3 of J* is flagged
         (``J_radius_unresolved``).  Where the disc of 10 R cannot carry the face layers
-        (hanging nodes) the next conforming one of 30 R, 100 R, 50 R, ... (at most 1e5,
-        and 1e10 l_ss) is taken, and failing all, the discs R/10 and R.  The bar is 0.3
+        (hanging nodes) the next conforming one of 30 R, 100 R, 50 R, ... (at most 1e6,
+        and 1e11 l_ss) is taken, and failing all, the discs R/10 and R.  The bar is 0.3
         times the correction when the inner disc is at least max(1e3, l_c/l_ss)
-        max(l_c, l_ss), else 2 times (l_c/l_ss = 1e5: 1e4 l_c is not asymptotic).
+        max(l_c, l_ss), else 2 times (l_c/l_ss = 1e5: 1e4 l_c was not asymptotic, 1e5 is).
     supg
         Streamline-upwind Petrov-Galerkin stabilisation of the diffusion equation.
     inverse

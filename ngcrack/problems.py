@@ -251,7 +251,7 @@ class TipProblem:
         ``"immersed"`` only: the paper applies the K-field boundary conditions for
         immersed faces, whose mu = 0 the K-field chemical potential (6.1) satisfies.
     lc_over_lss
-        l_c / l_ss of a permeable cohesive zone on the ligament, in [1e-4, 1e6]
+        l_c / l_ss of a permeable cohesive zone on the ligament, in [1e-4, 1e5]
         (the strip maps to it by l_c/l_ss = (l_c/h) Pe); ``None`` (default): no zone.
     """
 

@@ -98,7 +98,10 @@ RANGES: dict[str, Range] = {
         "(ngcrack.models.sheet.memory_estimate)")),
     # -- TipProblem ----------------------------------------------------------------------
     "stress_intensity": Range(0.0, None, low_open=True),  # K_e/(G sqrt(l)); not studied at edges
-    "lc_over_lss": Range(1e-4, 1e6, why="the paper's Fig. 10 spans 1e-3 to 1e5"),
+    "lc_over_lss": Range(1e-4, 1e5, why=(
+        "the paper's Fig. 10 spans 1e-3 to 1e5; above 1e5 the disc that J* needs (10 l_c^2/l_ss) "
+        "spans more than OCC meshes from the innermost ring (0.25 l_ss) on: at 1e6 the rings "
+        "curved wrong and the solve failed")),
     # -- Discretization / TipDiscretization -------------------------------------------------
     "order": Range(1, 10, integer=True, why=(
         "measured: order 10 gives J*/J_e within 2e-6 of order 5 (Pe = 10, 1e-6, 1e12)")),

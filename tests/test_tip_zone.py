@@ -34,8 +34,8 @@ def test_problem_with_a_zone():
     plain = nc.TipProblem()
     assert not plain.cohesive and plain.zone is None and plain.length_unit == "l_ss"
     assert plain.lc_over_lss is None and plain.largest_length == plain.shortest_length == 1.0
-    for bad in (0, -1, 1e-5, 1e7, float("nan")):
-        with pytest.raises(ValueError, match=r"lc_over_lss .*\[0.0001, 1e\+06\]"):
+    for bad in (0, -1, 1e-5, 2e5, 1e7, float("nan")):
+        with pytest.raises(ValueError, match=r"lc_over_lss .*\[0.0001, 100000\]"):
             nc.TipProblem(lc_over_lss=bad)
     with pytest.raises(TypeError):
         nc.TipProblem(lc_over_lss="10")
@@ -83,8 +83,8 @@ def test_cli_json_and_result_file(cli_run, capsys):
 
 @pytest.mark.integration
 @pytest.mark.parametrize("extra, words", [
-    (["--lc-over-lss", "0"], ["--lc-over-lss", "[0.0001, 1e+06]"]),
-    (["--lc-over-lss", "1e9"], ["--lc-over-lss", "[0.0001, 1e+06]"]),
+    (["--lc-over-lss", "0"], ["--lc-over-lss", "[0.0001, 100000]"]),
+    (["--lc-over-lss", "1e9"], ["--lc-over-lss", "[0.0001, 100000]"]),
     (["--Ke", "-1", "--lc-over-lss", "1"], ["--Ke"]),
     (["--lc", "1e-5"], ["--lc", "strip"]),
 ])
@@ -111,15 +111,16 @@ def test_fig10a_fast_limit_and_decrease():
     the domain J* confirming J*_tip at every point and no flag.  Measured (order 5, the
     default TipDiscretization: face layers, J* extrapolated to an infinite disc):
     0.826771 at 1e-3 (the limit 0.827600), 0.821201 at 1e-2, 0.608558 at 1, 0.07440 at 1e2,
-    0.016123 at 1e3 (benchmarks/results/tip_zone_orders.csv: orders 3, 4, 5 within 6e-4)."""
-    ratios = [1e-3, 1e-2, 1.0, 1e2, 1e3]
+    0.016123 at 1e3, 0.00062138 at 1e5 (benchmarks/results/tip_zone_orders.csv: orders 3, 4, 5
+    within 6e-4 up to 1e4, 4, 5 within 6e-4 at 1e5)."""
+    ratios = [1e-3, 1e-2, 1.0, 1e2, 1e3, 1e5]
     results = [solve(x) for x in ratios]
     J = np.array([r.J_over_Je for r in results])
     assert abs(J[0] - fast_limit(NU, "stress")) < 2e-3
     assert np.all(np.diff(J) < 0)
     assert J[-1] < 0.03
     # the order study's order-5 values, to the 1e-3 it claims (orders 4, 5 within 5.4e-5)
-    measured = [0.826771, 0.8212009, 0.6085578, 0.07439343, 0.01612255]
+    measured = [0.826771, 0.8212009, 0.6085578, 0.07439343, 0.01612255, 0.0006213823]
     assert J == pytest.approx(measured, rel=1e-3)
     for r in results:
         assert r.J_domain_over_Je == pytest.approx(r.J_over_Je, rel=1e-4)
@@ -185,10 +186,69 @@ def test_large_disc_at_1e5_is_conforming():
     _zone_mesh(1e5, radius=1e3)
 
 
+@pytest.mark.unit
+def test_disc_beyond_occs_range_is_built_shrunk():
+    """OCC does not triangulate a disc of 1e6 ("OCC-Triangulation could not be built"):
+    disc_mesh builds it shrunk and scales the mesh and its geometry back.  The outer disc of
+    the extrapolation at l_c/l_ss = 1e5 (1e6 l_c, with face layers, curved to order 3): the
+    half disc's area and arc length as close as on the disc of 1e5 built as it is (measured
+    5.1e-5, 2.7e-5 against 7.8e-5, 4.1e-5), the four boundaries, the tip at the origin,
+    every axis point found down to 1e-6 l_ss (the profiles' nearest point)."""
+    import ngsolve as ngs
+
+    from ngcrack.fem.sampling import locate_on_axis
+
+    def errors(mesh, radius):
+        mesh.Curve(3)
+        area = ngs.Integrate(1, mesh) / (math.pi * radius ** 2 / 2) - 1
+        arc = ngs.Integrate(1, mesh, definedon=mesh.Boundaries("arc")) / (math.pi * radius) - 1
+        return abs(area), abs(arc)
+
+    problem, mesh = _zone_mesh(1e5, radius=1e6)
+    assert set(mesh.GetBoundaries()) == {"crack", "ligament", "arc", "ring"}
+    radius = 1e6
+    shrunk, as_is = errors(mesh, radius), errors(_zone_mesh(1e5, radius=1e5)[1], 1e5)
+    assert shrunk[0] <= as_is[0] and shrunk[1] <= as_is[1], (shrunk, as_is)
+    lss = problem.l_ss / problem.l_c
+    x1 = np.geomspace(1e-6 * lss, 0.5 * radius, 200)
+    locate_on_axis(mesh, np.concatenate([-x1[::-1], x1]))  # RuntimeError if a point is missed
+    coords = np.array(mesh.ngmesh.Coordinates())[:, :2]
+    assert np.min(np.hypot(coords[:, 0], coords[:, 1])) == 0.0  # the tip vertex
+
+
+@pytest.mark.unit
+def test_disc_spanning_too_many_scales_is_refused():
+    """Shrunk so far that the innermost ring (0.25 l_ss = 2.5e-6 l_c at l_c/l_ss = 1e5) falls below
+    5e-7, OCC's rings came out 27 % off and near-tip points were lost: refused, with the
+    largest radius these rings allow, and the CLI says so (a solve failure, exit 1)."""
+    from ngcrack.fem.mesh import MeshRangeError
+
+    with pytest.raises(MeshRangeError, match=r"radius at most 2\.5e\+06"):
+        _zone_mesh(1e5, radius=1e8)
+
+
+@pytest.mark.integration
+def test_cli_refuses_a_disc_too_large_to_mesh(capsys):
+    rc = main(["run", "--model", "tip", "--lc-over-lss", "1e5", "--radius", "1e8", "--json"])
+    err = capsys.readouterr().err
+    assert rc == 1 and "spans more than OCC meshes" in err and "choose a smaller --radius" in err
+
+
+@pytest.mark.integration
+def test_cli_refuses_a_zone_longer_than_the_disc_can_resolve(capsys):
+    """Above l_c/l_ss = 1e5 the discs the extrapolation needs (10 l_c^2/l_ss) span more than OCC
+    meshes from the innermost ring (0.25 l_ss) on; at 1e6 the solve failed (axis points lost in
+    rings curved wrong): refused with the range and the reason (exit 2)."""
+    rc = main(["run", "--model", "tip", "--lc-over-lss", "2e5", "--json"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "[0.0001, 100000]" in err and "OCC" in err
+
+
 # J*/J_e at order 5, the default TipDiscretization (R = 1e3 and 1e4 max(l_c, l_ss),
 # at l_c/l_ss = 1e4 1e4 and 1e5, extrapolated), from benchmarks/results/tip_zone_orders.csv: the references of the
 # error-estimate tests (converged to better than 1e-4, see the order study there).
-REFERENCE = {10.0: 0.2746626, 1e2: 0.07439343, 1e3: 0.01612255, 1e4: 0.003214506}
+REFERENCE = {10.0: 0.2746626, 1e2: 0.07439343, 1e3: 0.01612255, 1e4: 0.003214506,
+             1e5: 0.0006212977}  # 1e5: order 6 (order 5 is ~2e-4 off; discs 1e5, 1e6 l_c)
 
 
 @pytest.mark.verification
@@ -209,11 +269,12 @@ def test_error_estimate_covers_the_true_error_cheap(solved):
 
 @pytest.mark.verification
 @pytest.mark.slow
-@pytest.mark.parametrize("lc_over_lss", [1e2, 1e3, 1e4])
+@pytest.mark.parametrize("lc_over_lss", [1e2, 1e3, 1e4, 1e5])
 def test_error_estimate_covers_the_true_error(lc_over_lss):
     """--error-estimate at order 3 on the default disc bounds |J*(3) - J*(converged)| where
     the zone's solvent layers are thinnest among the points that extrapolate from R, 10 R
-    (at 1e4 the discs 1e4 and 1e5 l_c)."""
+    (at 1e4 the discs 1e4 and 1e5 l_c, at 1e5 1e5 and 1e6 l_c: error 2.7e-3 of J*, bar
+    3 |J*(4) - J*(3)| + the extrapolation's 6.1e-3)."""
     from ngcrack.studies.convergence import estimate_error
 
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)
@@ -243,13 +304,14 @@ def test_only_the_tip_is_refined_on_a_large_disc():
 
 @pytest.mark.unit
 @pytest.mark.parametrize("lc_over_lss, radius, inner", [(10.0, 100.0, 100.0), (1e3, 1e3, 1e3), (1e4, 1e3, 1e4),
-                                                        (1e5, 1e3, 1e4), (1e6, 1e3, 1e3), (1e4, 3e4, 3e4)])
+                                                        (1e5, 1e3, 1e5), (3e4, 1e3, 3e4), (1e4, 3e4, 3e4)])
 def test_inner_disc_of_a_long_zone_is_asymptotic(lc_over_lss, radius, inner):
     """With a zone longer than R l_ss (l_c/l_ss > 1e3 at the default R = 1e3) the inner disc
     of the extrapolation is raised to l_c^2/l_ss, where J*(R) starts to fall like 1/R, or
-    the largest whose outer disc (10 R) is at most 1e5 max(l_c, l_ss) and 1e10 l_ss; only
+    the largest whose outer disc (10 R) is at most 1e6 max(l_c, l_ss) and 1e11 l_ss; only
     then the bar is 0.3 of the correction (1e4: the extrapolant from R = 1e3, 1e4 l_c was
-    0.6 % high, 2 times its bar then)."""
+    0.6 % high, 2 times its bar then; 1e5: from 1e4, 1e5 l_c 0.2 % high, before the discs
+    reached 1e6 l_c)."""
     from ngcrack.models.tip import EXTRAPOLATION_ASYMPTOTIC, asymptotic_radius, inner_radius
 
     problem = nc.TipProblem(stress_intensity=KE, poisson_ratio=NU, lc_over_lss=lc_over_lss)

@@ -14,7 +14,22 @@ from importlib import resources
 import numpy as np
 
 __all__ = ["load_specimen", "stretch_map", "strip_mesh", "disc_mesh", "layer_levels", "extrude_mesh",
-           "NonconformingMeshError"]
+           "NonconformingMeshError", "MeshRangeError"]
+
+
+OCC_LARGEST_RADIUS = 5e5
+"""The largest disc radius that :func:`disc_mesh` gives OCC as it is; larger ones are built
+shrunk to it."""
+OCC_SMALLEST_RING = 5e-7
+"""The smallest ring radius :func:`disc_mesh` gives OCC (OCC's own tolerance is 1e-7): a disc
+with smaller rings is refused.  Measured (face layers, curved to order 4): with the
+innermost ring at 6.3e-7 and 1.25e-6 (discs of 2e6 and 1e6 at l_c/l_ss = 1e5, shrunk) the
+rings are circles to 1.3e-7 and every axis point is found; at 2.5e-7 (l_c/l_ss = 1e6, discs of
+1e3 to 1e5 as they are, and 1e5 at 1.5e5 shrunk tenfold) the innermost ring came out 86 %
+short and axis points near the tip were not found, also built enlarged fourfold (6 % off:
+the curving projects on the geometry scaled back)."""
+RING_TOLERANCE = 1e-4
+"""Relative tolerance of the check that the curved rings are circles (:func:`_check_rings`)."""
 
 
 @cache
@@ -171,14 +186,29 @@ def disc_mesh(*, radius: float, rings, size_ratio: float, tip_levels: int, tip_f
     the solvent layers along a cohesive zone; every face segment gets the same number,
     because RefineHP leaves hanging nodes (and unused vertices) where it changes.
 
+    OCC cannot triangulate a face that reaches beyond about 7e5 from the origin (measured:
+    a half annulus of outer radius 7e5 meshes, 1e6 does not, "OCC-Triangulation could not
+    be built", whatever its inner radius), which Netgen needs for the local mesh size, and
+    it curves rings of radius near its tolerance 1e-7 wrong.  A larger disc is built and
+    meshed shrunk to :data:`OCC_LARGEST_RADIUS` (:func:`occ_scale`; refused where its
+    innermost ring would lie below :data:`OCC_SMALLEST_RING`, shrunk or not); then
+    the mesh is scaled back and given the geometry scaled back (the same topology, so the
+    same edge and face numbers) before RefineHP and the curving, which project new points on
+    it.  Measured at R = 1e6, 1e7, 1e8 (rings 0.25 * 2^k, order 4): the area and the arc
+    length are those of the half disc to 1e-6, as at R = 1e5 built either way.  A disc that
+    fits is built as it is.  After curving, the rings are checked to be circles
+    (:func:`_check_rings`).
+
     Returns an ``ngsolve.Mesh``.
     """
     import ngsolve as ngs
-    from netgen.occ import Glue, OCCGeometry, WorkPlane
+    from netgen.occ import Glue, OCCGeometry, Pnt, WorkPlane
 
     rings = sorted(float(r) for r in rings)
     if rings and not (0 < rings[0] and rings[-1] < radius):
         raise ValueError(f"ring radii must lie in (0, {radius:g}), got {rings[0]:g}..{rings[-1]:g}")
+    scale = occ_scale(radius, rings[0] if rings else None)
+    radius, rings = radius / scale, [r / scale for r in rings]
     wp = WorkPlane().MoveTo(-radius, 0).LineTo(0, 0).LineTo(radius, 0)  # the tip is a vertex
     wp.Rotate(90)
     half = wp.Arc(radius, 180).Face()
@@ -209,14 +239,59 @@ def disc_mesh(*, radius: float, rings, size_ratio: float, tip_levels: int, tip_f
         if abs(vertex.p.x) < tol and abs(vertex.p.y) < tol:
             vertex.name = "tip"
             vertex.hpref = tip_levels / levels if levels > 0 else 1
-    mesh = ngs.Mesh(OCCGeometry(shape, dim=2).GenerateMesh(maxh=size_ratio * radius))
+    ngmesh = OCCGeometry(shape, dim=2).GenerateMesh(maxh=size_ratio * radius)
+    meshed = {el.index for el in ngmesh.Elements2D()}
+    if len(meshed) != len(shape.faces):  # Netgen prints "NOT ALL FACES HAVE BEEN MESHED" and goes on
+        raise MeshRangeError(f"Netgen meshed {len(meshed)} of the {len(shape.faces)} half annuli of the disc of "
+                         f"radius {radius * scale:g} (rings from {rings[0] * scale:g} if any)")
+    if scale != 1.0:
+        ngmesh.Scale(scale)
+        ngmesh.SetGeometry(OCCGeometry(shape.Scale(Pnt(0, 0, 0), scale), dim=2))
+    mesh = ngs.Mesh(ngmesh)
     if levels > 0:
         mesh.RefineHP(levels=levels, factor=tip_factor)
     if layer_levels > 0:
         _check_conforming(mesh)
     if curve_order > 1:
         mesh.Curve(curve_order)
+        if rings:
+            _check_rings(mesh, [r * scale for r in rings])
     return mesh
+
+
+def occ_scale(radius: float, innermost: float | None) -> float:
+    """The factor by which :func:`disc_mesh` shrinks a disc of radius ``radius`` with its
+    innermost ring at ``innermost`` for OCC: 1 where the disc lies within
+    :data:`OCC_LARGEST_RADIUS`, else the factor that shrinks it to that.
+    :class:`MeshRangeError` where the innermost ring, shrunk or not, would lie below
+    :data:`OCC_SMALLEST_RING` (a disc is not built enlarged: RefineHP and the curving project
+    on the geometry in the mesh's own units, where the ring stays as small)."""
+    scale = max(1.0, radius / OCC_LARGEST_RADIUS)
+    if innermost is not None and innermost / scale < OCC_SMALLEST_RING:
+        largest = max(innermost / OCC_SMALLEST_RING, 1.0) * OCC_LARGEST_RADIUS
+        allowed = (f"radius at most {largest:.3g} with these rings" if innermost >= OCC_SMALLEST_RING
+                   else f"rings from {OCC_SMALLEST_RING:g} at any radius")
+        raise MeshRangeError(f"a disc of radius {radius:g} with rings from {innermost:g} spans more than OCC "
+                             f"meshes ({allowed}): OCC needs the disc within {OCC_LARGEST_RADIUS:g} and its "
+                             f"rings above {OCC_SMALLEST_RING:g}, a range of "
+                             f"{OCC_LARGEST_RADIUS / OCC_SMALLEST_RING:.0e}")
+    return scale
+
+
+def _check_rings(mesh, rings) -> None:
+    """Raise :class:`MeshRangeError` unless the curved rings are the circles they stand for:
+    each half circle r = r_k has the length pi r_k, so the integral of 1/r over all of them is
+    pi times their number.  Measured: 2e-7 off that on the meshes of the tip model that solve
+    right; 1.5 (the innermost ring 86 % short) on a disc whose innermost ring OCC held at
+    2.5e-7, where axis points near the tip were not found."""
+    import ngsolve as ngs
+
+    r = ngs.sqrt(ngs.x * ngs.x + ngs.y * ngs.y)
+    total = ngs.Integrate(1 / r, mesh, definedon=mesh.Boundaries("ring"), order=10) / math.pi
+    if not abs(total - len(rings)) < RING_TOLERANCE * len(rings):
+        raise MeshRangeError(f"the curved mesh's rings are not circles (the integral of 1/r over them is "
+                             f"{total:.6g} pi, not {len(rings)} pi): the disc of rings from {rings[0]:g} "
+                             f"to {rings[-1]:g} spans more than OCC meshes")
 
 
 def layer_levels(height: float, *, thinnest: float, ratio: float, max_layers: int,
@@ -315,6 +390,10 @@ def extrude_mesh(mesh2d, levels, *, bottom: str = "bottom", top: str = "top"):
 
 class NonconformingMeshError(ValueError):
     """The refined mesh has hanging nodes or unused vertices (RefineHP's face layers)."""
+
+
+class MeshRangeError(ValueError):
+    """The disc spans more length scales than OCC and Netgen mesh (see :func:`disc_mesh`)."""
 
 
 def _check_conforming(mesh) -> None:

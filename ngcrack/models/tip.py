@@ -56,7 +56,7 @@ from ..checks import flag, result_flags
 from ..discretization import Discretization, TipDiscretization
 from ..errors import SolveError
 from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
-from ..fem.mesh import NonconformingMeshError, disc_mesh, load_specimen
+from ..fem.mesh import MeshRangeError, NonconformingMeshError, disc_mesh, load_specimen
 from ..fem.sampling import derived_fields, field_snapshot, locate_on_axis
 from ..physics.asymptotics import undrained_potential_factor
 from ..physics.cohesive import cohesive_traction, j_tip, opening
@@ -87,14 +87,18 @@ cannot be meshed): measured, the extrapolant from R = 1e2, 1e3 is 1.35e-4 off th
 OUTER_RATIOS = (1.0, 3.0, 10.0, 5.0, 0.5, 0.3)
 """The outer disc of the extrapolation is extrapolation_ratio times one of these times R, the
 first that is conforming and at most MAX_RADIUS (at the default R = 1e3: 1e4, 3e4, 1e5, ...)."""
-MAX_RADIUS = 1e5
-"""The largest disc radius / max(l_c, l_ss) tried (OCC does not mesh 1e6)."""
-MAX_SCALE = 1e10
+MAX_RADIUS = 1e6
+"""The largest disc radius / max(l_c, l_ss) tried.  OCC does not mesh 1e6 as it is;
+:func:`ngcrack.fem.mesh.disc_mesh` builds it shrunk, which its innermost ring (0.25 l_ss)
+allows up to about 1e6 l_c at l_c/l_ss = 1e5."""
+MAX_SCALE = 1e11
 """The largest disc radius / l_ss tried for the outer disc.  Beyond 1e8 the discs solved
 wrong (domain J* 55 % and 1000x off J*_tip) until disc_mesh stopped naming the innermost
 ring's vertices "tip" (its name tolerance 1e-9 R had outgrown the ring, 0.25 l_ss);
 measured since, order 5: J*_tip and the domain J* agree to 6e-6 at l_c/l_ss = 1e4, R = 1e5
-l_c (1e9 l_ss) and to 1.2e-5 at 1e5, 1e5 l_c (1e10 l_ss)."""
+l_c (1e9 l_ss) and to 1.2e-5 at 1e5, 1e5 l_c (1e10 l_ss); at 1e5, order 3, J*_tip on the
+discs of 1e5, 3e5, 1e6, 2e6 l_c (up to 2e11 l_ss) falls like 1/R to 2e-4 of J*
+(benchmarks/results/tip_zone_radius.csv)."""
 RADIUS_TOLERANCE = 1e-3
 """Largest relative error bar of the extrapolation R -> infinity that passes unflagged."""
 
@@ -122,7 +126,7 @@ def inner_radius(problem: TipProblem, disc: TipDiscretization) -> float:
     raised for a zone longer than that (l_c/l_ss > R) to l_c/l_ss (R = l_c^2/l_ss, see
     :func:`asymptotic_radius`) or the largest whose outer disc (``extrapolation_ratio`` R)
     is at most :func:`_largest_radius`: at the default R = 1e3, 1e4 l_c at l_c/l_ss = 1e4
-    and 1e5 (outer 1e5 l_c), 1e3 at 1e6 (outer 1e4 l_c = 1e10 l_ss)."""
+    (outer 1e5 l_c) and 1e5 l_c at 1e5 (outer 1e6 l_c = 1e11 l_ss)."""
     radius = disc.radius
     ratio = disc.resolved_extrapolation_ratio(problem)
     lc_over_lss = problem.lc_over_lss  # not None exactly with a zone (TipProblem.zone)
@@ -236,7 +240,7 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
             try:
                 sol = _solve_disc(problem, disc, outer, keep=keep_solution, snapshot=snapshot)
                 break
-            except NonconformingMeshError:
+            except (NonconformingMeshError, MeshRangeError):
                 continue
     try:
         if sol is not None:
@@ -247,6 +251,8 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
                 inner = _solve_disc(problem, disc, radius / ratio, keep=False, snapshot=False)
     except NonconformingMeshError as exc:
         raise SolveError(f"{exc}: choose another --radius", {"check": "mesh_conforming"}) from exc
+    except MeshRangeError as exc:
+        raise SolveError(f"{exc}: choose a smaller --radius", {"check": "mesh_range"}) from exc
     timings = sol["timings"]
     J, J_domain_mean, J_star, delta_tip = sol["J"], sol["J_domain"], sol["J_star"], sol["delta_tip"]
     diagnostics = sol["diagnostics"]
@@ -319,10 +325,10 @@ def _solve_disc(problem: TipProblem, disc: TipDiscretization, radius: float, *, 
     timings = {}
     t0 = time.perf_counter()
     p = disc.order
-    # The solve runs in units of L = max(l_ss, l_c) (s = L in the model's unit): OCC fails
-    # to triangulate discs of radius beyond about 1e5 (measured: 1e5 meshes, 1e6 does not,
-    # whatever the innermost ring), so R = disc.radius stays in that range.  Primed
-    # quantities are in units of L; the results are converted back to the model's unit.
+    # The solve runs in units of L = max(l_ss, l_c) (s = L in the model's unit), so that
+    # R = disc.radius stays in the range that disc_mesh can give OCC (it shrinks discs
+    # beyond 5e5).  Primed quantities are in units of L; the results are converted back to
+    # the model's unit.
     s = problem.largest_length
     shortest = problem.shortest_length / s
     pu = p + disc.resolved_displacement_offset(problem.zone)  # the displacement order
