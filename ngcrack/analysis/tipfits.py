@@ -324,13 +324,16 @@ def t_interaction(result, radii) -> np.ndarray:
     energy = s11 * eps[0, 0] + s22 * eps[1, 1] + 2 * s12 * eps[0, 1]
     mu0 = mu(mesh(0.0, 0.0))
     order = 2 * sol["gfu"].components[0].space.globalorder + 4
-    values = []
+    integrands = []
+    for radius in radii:
+        q, gq = weight(float(radius))
+        integrands.append(ngs.InnerProduct(flux, gq) - energy * gq[0] - q * beta * (mu - mu0) * aux["dtr1"])
+    # one Integrate of the compiled vector of the integrands: the solution and the auxiliary field
+    # evaluated once a point for all the domains (measured at Pe = 1, order 3, 8 domains: 5x faster
+    # than 8 Integrates, the same values to 3e-16)
     with ngs.TaskManager():
-        for radius in radii:
-            q, gq = weight(float(radius))
-            integrand = ngs.InnerProduct(flux, gq) - energy * gq[0] - q * beta * (mu - mu0) * aux["dtr1"]
-            values.append(2.0 * ngs.Integrate(integrand, mesh, order=order))
-    return np.asarray(values) * law.e_tilde / result.problem.applied_strain
+        values = ngs.Integrate(ngs.CF(tuple(integrands)).Compile(), mesh, order=order) if integrands else []
+    return 2.0 * np.atleast_1d(np.asarray(values, dtype=float)) * law.e_tilde / result.problem.applied_strain
 
 
 T_SMALL_DOMAINS = (3.0, 1.0, 0.3, 0.1, 0.03)
