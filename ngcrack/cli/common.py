@@ -12,12 +12,25 @@ import os
 import re
 import sys
 
-__all__ = ["PROG", "InputError", "Parser", "number", "OPTION_NAMES", "option_message", "finite_or_none",
-           "DISCRETISATION_OPTIONS", "discretisation_options", "discretisation_kwargs", "tolerance_option",
-           "strip_discretization", "tolerance_keys", "check_writable_option",
+__all__ = ["PROG", "SUBCOMMAND_HELP", "InputError", "Parser", "number", "OPTION_NAMES", "option_message",
+           "finite_or_none", "DISCRETISATION_OPTIONS", "discretisation_options", "discretisation_kwargs",
+           "tolerance_option", "strip_discretization", "tolerance_keys", "check_writable_option",
            "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm"]
 
 PROG = "ngcrack"
+
+SUBCOMMAND_HELP = {
+    "run": "solve one problem and report J*/J_e, K_I/K_e",
+    "sweep": "solve a grid of problems into a sweep store (resumable)",
+    "convergence": "J*/J_e against the element order, tip refinement or domain size (ngcrack.studies.convergence)",
+    "figure": "draw a figure of the paper (Figs. 3-17) from a sweep store",
+    "tables": "regenerate the shipped Lambda tables (ngcrack.io.tables)",
+    "toughness": "intrinsic toughness Gamma_ss from pure-shear measurements (6.6)-(6.8)",
+    "predict": "applied strain and J_e needed for steady growth at given speeds (Fig. 15b)",
+}
+"""The one-line help of each subcommand, in the order of ``ngcrack --help``: each module's
+parser takes its line from here, and the top parser lists the subcommands not given with it
+alone (:func:`ngcrack.cli.main.build_parser`)."""
 
 
 class InputError(Exception):

@@ -12,6 +12,7 @@ from ..studies.convergence import convergence, parse_int_range, study_discretiza
 from ..studies.grid import parse_values
 from .common import (
     PROG,
+    SUBCOMMAND_HELP,
     InputError,
     check_writable_option,
     logger,
@@ -29,7 +30,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     stay alike; not its ``--plot``) and those of the study."""
     conv = sub.add_parser(
         "convergence", parents=[run_options(), tolerance_option(None)],
-        help="J*/J_e against the element order, tip refinement or domain size (ngcrack.studies.convergence)",
+        help=SUBCOMMAND_HELP["convergence"],
         description="Solve one problem (the options of run) for each element order (--study "
                     "order), tip refinement depth (tip) or strip length / disc radius (length) "
                     "and report ndof, wall time, J*/J_e, the successive differences and the "

@@ -10,7 +10,7 @@ import time
 
 from ..io.sweepstore import StoreLockedError, read_records
 from ..plotting.figures import DESCRIPTIONS, EXTRA_FIGURES, FIGURES, make_all
-from .common import InputError, logger, number, stdout_to_stderr
+from .common import SUBCOMMAND_HELP, InputError, logger, number, stdout_to_stderr
 
 __all__ = ["add_parser", "run"]
 
@@ -23,7 +23,7 @@ def _figure_name(text: str):
 def add_parser(sub) -> argparse.ArgumentParser:
     """Register ``ngcrack figure`` on the sub-parsers ``sub``."""
     fg = sub.add_parser(
-        "figure", help="draw a figure of the paper (Figs. 3-17) from a sweep store",
+        "figure", help=SUBCOMMAND_HELP["figure"],
         description="Draw Fig. N of Yu, Landis & Huang (2020) as PNG and PDF, with its points as "
                     "figNN.json, solving the points the sweep store lacks (ngcrack.plotting.figures).  A "
                     "progress bar on stderr follows each figure's solves in a terminal; otherwise "

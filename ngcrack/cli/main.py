@@ -11,33 +11,56 @@ like Ctrl-C: a sweep saves its finished points first).
 
 import argparse
 import sys
+from importlib import import_module
+from types import ModuleType
 
 from ..version import __version__
-from . import convergence, figure, run, sweep, tables, toughness
-from .common import PROG, TERMINATED, InputError, Parser, on_sigterm
+from .common import PROG, SUBCOMMAND_HELP, TERMINATED, InputError, Parser, on_sigterm
 from .run import TIP_KEYS  # the JSON keys of the crack-tip fits, as before the split
 
-__all__ = ["main", "build_parser", "InputError", "TIP_KEYS"]
+__all__ = ["main", "build_parser", "command_module", "InputError", "TIP_KEYS"]
 
-COMMANDS = {"run": run.run, "sweep": sweep.run, "convergence": convergence.run, "figure": figure.run,
-            "tables": tables.run, "toughness": toughness.run, "predict": toughness.run}
-"""Subcommand -> the function of its module that runs it (returns the exit status)."""
+COMMANDS = {"run": "run", "sweep": "sweep", "convergence": "convergence", "figure": "figure",
+            "tables": "tables", "toughness": "toughness", "predict": "toughness"}
+"""Subcommand -> the module of this package that registers its parser (``add_parser``;
+``toughness.add_parsers`` registers toughness and predict, Section 6.3 in physical units) and
+runs it (``run``, returning the exit status), in the order of ``ngcrack --help``.  A module is
+imported when its command is given: ``ngcrack run`` loads no sweep store, process pool, figure
+or table code (measured: 0.03 s of a 0.5 s process)."""
 
 
-def build_parser() -> argparse.ArgumentParser:
+def command_module(command: str) -> ModuleType:
+    """The module of ``ngcrack command`` (:data:`COMMANDS`)."""
+    return import_module(f".{COMMANDS[command]}", __package__)
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The parser of the ``ngcrack`` command line, one sub-parser per subcommand, each
-    registered by its module (also read by sphinx-argparse for the CLI reference)."""
+    registered by its module (also read by sphinx-argparse for the CLI reference).
+
+    ``command``: only that subcommand's parser in full, the others by their one-line help
+    (:data:`ngcrack.cli.common.SUBCOMMAND_HELP`, what ``ngcrack --help`` lists of them): all that
+    ``ngcrack command ...`` parses; ``None``: every parser in full."""
     parser = Parser(prog=PROG, description="Steady-state crack growth in poroelastic gels "
                     "(Yu, Landis & Huang, Mech. Mater. 143, 2020) on NGSolve.")
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=Parser)
-    run.add_parser(sub)
-    sweep.add_parser(sub)
-    convergence.add_parser(sub)
-    figure.add_parser(sub)
-    tables.add_parser(sub)
-    toughness.add_parsers(sub)  # toughness, predict (Section 6.3, physical units)
+    for name, module in COMMANDS.items():
+        if name in sub.choices:  # predict: registered with toughness
+            continue
+        if command is None or module == COMMANDS.get(command):
+            home = command_module(name)
+            home.add_parsers(sub) if hasattr(home, "add_parsers") else home.add_parser(sub)
+        else:
+            sub.add_parser(name, help=SUBCOMMAND_HELP[name])
     return parser
+
+
+def given_command(argv: list[str]) -> str | None:
+    """The subcommand named in ``argv`` (its first word that is not an option: the top parser's
+    options, --help and --version, take no value), ``None`` if that is not a subcommand."""
+    word = next((a for a in argv if not a.startswith("-")), None)
+    return word if word in COMMANDS else None
 
 
 def main(argv=None) -> int:
@@ -59,11 +82,12 @@ def main(argv=None) -> int:
 
 def _main(argv) -> int:
     try:
-        parser = build_parser()
+        argv = sys.argv[1:] if argv is None else list(argv)
+        parser = build_parser(given_command(argv))
         args = parser.parse_args(argv)
         if args.command not in COMMANDS:
             raise InputError(f"unknown command {args.command!r}")
-        return COMMANDS[args.command](args)
+        return command_module(args.command).run(args)
     except InputError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2

@@ -16,12 +16,12 @@ import sys
 from pathlib import Path
 
 from ..discretization import SheetDiscretization, TipDiscretization
-from ..io.results import save_result
 from ..physics.law import PoroelasticLaw
 from ..physics.limits import closed_form
 from ..problems import SheetProblem, StripProblem, TipProblem
 from .common import (
     PROG,
+    SUBCOMMAND_HELP,
     InputError,
     check_writable_option,
     discretisation_options,
@@ -149,7 +149,7 @@ def _plot_option() -> argparse.ArgumentParser:
 
 def add_parser(sub) -> argparse.ArgumentParser:
     """Register ``ngcrack run`` on the sub-parsers ``sub``."""
-    return sub.add_parser("run", help="solve one problem and report J*/J_e, K_I/K_e",
+    return sub.add_parser("run", help=SUBCOMMAND_HELP["run"],
                           description="Solve one steady-state crack growth problem.",
                           parents=[run_options(), tolerance_option(1e-4), _plot_option()])
 
@@ -431,6 +431,8 @@ def run(args) -> int:
             ngsolve.ngsglobals.msg_level = msg_level
         output = None
         if args.output is not None:
+            from ..io.results import save_result  # h5py and the provenance: only for --output
+
             try:
                 output = str(save_result(args.output, result))
             except OSError as exc:

@@ -23,6 +23,7 @@ from ..studies.sweep import SweepInterrupted, sweep
 from .common import (
     DISCRETISATION_OPTIONS,
     PROG,
+    SUBCOMMAND_HELP,
     TERMINATED,
     InputError,
     discretisation_kwargs,
@@ -102,7 +103,7 @@ def _tolerance_points(points, args) -> list:
 def add_parser(sub) -> argparse.ArgumentParser:
     """Register ``ngcrack sweep`` on the sub-parsers ``sub``."""
     sw = sub.add_parser(
-        "sweep", help="solve a grid of problems into a sweep store (resumable)",
+        "sweep", help=SUBCOMMAND_HELP["sweep"],
         parents=[_problem_options(), discretisation_options(), tolerance_option(DEFAULT_TOLERANCE)],
         description="Solve every point of a parameter grid not yet in the store; each finished "
                     "point is committed at once, so a killed or interrupted sweep resumes when "

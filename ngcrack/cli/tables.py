@@ -23,6 +23,7 @@ from ..io.tables import (
 )
 from ..problems import CONDITIONS, FACES
 from ..studies.tables import generate, generate_zone
+from .common import SUBCOMMAND_HELP
 
 __all__ = ["DESCRIPTION", "add_parser", "run"]
 
@@ -32,7 +33,7 @@ DESCRIPTION = ("Generate the shipped Lambda tables: Lambda(Pe, nu) without a zon
 
 def add_parser(sub) -> argparse.ArgumentParser:
     """Register ``ngcrack tables`` on the sub-parsers ``sub``."""
-    parser = sub.add_parser("tables", help="regenerate the shipped Lambda tables (ngcrack.io.tables)",
+    parser = sub.add_parser("tables", help=SUBCOMMAND_HELP["tables"],
                             description=DESCRIPTION)
     parser.add_argument("--condition", choices=CONDITIONS, default="stress")
     parser.add_argument("--zone", choices=FACES, default=None,

@@ -39,16 +39,18 @@ class _Bad(Exception):
 
 def add_parsers(sub) -> None:
     """Register ``toughness`` and ``predict`` on the CLI's sub-parsers."""
-    for name, help_, desc in (
-            ("toughness", "intrinsic toughness Gamma_ss from pure-shear measurements (6.6)-(6.8)",
+    from .common import SUBCOMMAND_HELP
+
+    for name, desc in (
+            ("toughness",
              "Per measured steady state (crack speed, applied strain, optional crack-tip opening) "
              "the Peclet number, Lambda = J*/J_e, J_e = 4 G eps^2 h and the intrinsic toughness "
              "Gamma_ss = J_e Lambda (Section 6.3), in SI units."),
-            ("predict", "applied strain and J_e needed for steady growth at given speeds (Fig. 15b)",
+            ("predict",
              "For an intrinsic toughness Gamma_ss (a constant or a table against crack speed), the "
              "applied strain and J_e for steady growth at each speed, and whether it is stable "
              "(d J*/d ln v at fixed strain below d Gamma_ss/d ln v).")):
-        p = sub.add_parser(name, help=help_, description=desc)
+        p = sub.add_parser(name, help=SUBCOMMAND_HELP[name], description=desc)
         if name == "toughness":
             p.add_argument("--data", required=True, metavar="FILE.csv",
                            help="measurements: columns crack_speed (m/s), applied_strain, optional "
