@@ -91,20 +91,22 @@ def main(argv=None):
     print(f"auto picks {picks}; mkl adds {size['bytes'] / 2**20:.0f} MiB ({', '.join(size['distributions'])})",
           flush=True)
     rows = []
-    for name, pe, lc in CASES[:1] if args.quick else CASES:
+    cases = [case for case in CASES if case[4] is None]  # the script's order does not matter here
+    for name, pe, lc, tol, _ in cases[:1] if args.quick else cases:
+        run = ["run", "--json", "--quiet", "--tol", repr(tol)] + case_args(pe, lc)
         load0 = os.getloadavg()[0]
         t = {k: [] for k in ("pp", "mp", "ps", "ms")}
         for _ in range(1 if args.quick else args.repeats):
             for label, py in (("p", plain), ("m", mkl)):
-                wall, out = timed(ngcrack_command(py) + ["run", "--json", "--quiet"] + case_args(pe, lc))
+                wall, out = timed(ngcrack_command(py) + run)
                 t[label + "p"].append(wall)
                 t[label + "s"].append(out["assemble_s"] + out["solve_s"])
                 if label == "p":
                     plain_out = out
                 else:
                     mkl_out = out
-        _, umf = timed(ngcrack_command(mkl) + ["run", "--json", "--quiet", "--inverse", "umfpack"] + case_args(pe, lc))
-        row = {"case": name, "Pe": pe, "lc": "" if lc is None else lc, "repeats": len(t["pp"]),
+        _, umf = timed(ngcrack_command(mkl) + run + ["--inverse", "umfpack"])
+        row = {"case": name, "Pe": pe, "lc": "" if lc is None else lc, "tol": tol, "repeats": len(t["pp"]),
                "ndof": plain_out["ndof"]}
         for key, label in (("pp", "plain_process_s"), ("mp", "mkl_process_s"),
                            ("ps", "plain_solve_s"), ("ms", "mkl_solve_s")):
@@ -119,7 +121,7 @@ def main(argv=None):
                     "J_mkl_minus_plain": mkl_out["J_over_Je"] - plain_out["J_over_Je"],
                     "newton": plain_out["newton_iterations"], "load_start": load0, "load_end": os.getloadavg()[0]})
         rows.append(row)
-        print(f"{name:22s} process {row['plain_process_s']:.2f} / {row['mkl_process_s']:.2f} s "
+        print(f"{name:30s} process {row['plain_process_s']:.2f} / {row['mkl_process_s']:.2f} s "
               f"(x{row['speedup_process']:.2f}), solve {row['plain_solve_s']:.2f} / {row['mkl_solve_s']:.2f} s "
               f"(x{row['speedup_solve']:.2f}), {row['mkl_inverse']} - umfpack: "
               f"{row['J_pardiso_minus_umfpack']:.1e}", flush=True)

@@ -57,15 +57,18 @@ from results_io import machine_info, write_rows  # noqa: E402
 
 SCRIPT = HERE / "plain_strip.py"
 REFERENCE = nc.Discretization(order=7, wake="on", length=80.0)
-CASES = [  # (name, Pe, l_c/h, ngcrack's --tol)
-    ("default Pe=1", 1.0, None, 1e-4),
-    ("strip Pe=1e-3", 1e-3, None, 1e-4),
-    ("strip Pe=1e3", 1e3, None, 1e-4),
-    ("strip Pe=1e6", 1e6, None, 1e-4),
-    ("zone Pe=1e6 lc=1e-5", 1e6, 1e-5, 1e-4),
-    ("zone Pe=1e6 lc=1e-5 tol=1e-3", 1e6, 1e-5, 1e-3),
+CASES = [  # (name, Pe, l_c/h, ngcrack's --tol, the script's order: None takes --script-order)
+    ("default Pe=1", 1.0, None, 1e-4, None),
+    ("strip Pe=1e-3", 1e-3, None, 1e-4, None),
+    ("strip Pe=1e3", 1e3, None, 1e-4, None),
+    ("strip Pe=1e6", 1e6, None, 1e-4, None),
+    ("zone Pe=1e6 lc=1e-5", 1e6, 1e-5, 1e-4, None),
+    ("zone Pe=1e6 lc=1e-5 tol=1e-3", 1e6, 1e-5, 1e-3, None),
+    ("zone Pe=1e6 lc=1e-5 tol=1e-3 script p=5", 1e6, 1e-5, 1e-3, 5),
 ]
-"""The last: the issue's goal for the zone, at 1e-3 (the script at order 3 is 2e-3 off)."""
+"""The last two: the issue's goal for the zone, at 1e-3.  The script at its order 3 is 2e-3 off,
+at order 4 1.5e-3; order 5 is its cheapest order that meets 1e-3 (2.2e-4; measured in process,
+2026-12-18): the comparison at the accuracy asked for."""
 FIG6 = ["sweep", "--faces", "both", "--Pe", "1e-3:1e6:4", "--workers", "2", "--quiet"]
 
 
@@ -184,7 +187,7 @@ def main(argv=None):
     parser.add_argument("--script-order", type=int, default=3,
                         help="order p of the script's mu (u: p + 1, p + 2 with the zone); default 3, as the script")
     parser.add_argument("--cases", default=None,
-                        help="comma-separated indices into CASES (0: Pe = 1, ..., 4, 5: the zone; default all)")
+                        help="comma-separated indices into CASES (0: Pe = 1, ..., 4-6: the zone; default all)")
     parser.add_argument("--no-sweep", action="store_true", help="skip the Fig. 6 sweep")
     parser.add_argument("--output", default=str(HERE / "results" / "vs_script.csv"))
     args = parser.parse_args(argv)
@@ -193,12 +196,12 @@ def main(argv=None):
     if args.cases:
         cases = [CASES[int(i)] for i in args.cases.split(",")]
     rows = []
-    for name, pe, lc, tol in cases:
+    for name, pe, lc, tol, script_order in cases:
         n = 1 if args.quick else args.zone_repeats if lc else args.repeats
-        rows.append(measure_case(name, pe, lc, n, reference=not args.quick, script_order=args.script_order,
-                                 tol=tol))
+        rows.append(measure_case(name, pe, lc, n, reference=not args.quick,
+                                 script_order=args.script_order if script_order is None else script_order, tol=tol))
         r = rows[-1]
-        print(f"{name:22s} process {r['script_process_s']:.2f} / {r['ngcrack_process_s']:.2f} s "
+        print(f"{name:40s} process {r['script_process_s']:.2f} / {r['ngcrack_process_s']:.2f} s "
               f"(x{r['ratio_process']:.2f}), solve {r['script_solve_s']:.2f} / {r['ngcrack_solve_s']:.2f} s "
               f"(x{r['ratio_solve']:.2f}), errors {r['script_error'] or '-'} / {r['ngcrack_error'] or '-'}",
               flush=True)

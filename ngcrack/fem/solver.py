@@ -34,16 +34,19 @@ OpenBLAS's default 2 threads and no limit, 1.34-1.45 with this limit alone; the 
 
 @cache
 def _pardiso_available() -> bool:
-    # a probe with free dofs (pardiso fails on an empty system even when present)
-    mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.5))
-    fes = ngs.H1(mesh, order=3, dirichlet="left")
-    u, v = fes.TnT()
-    a = ngs.BilinearForm(ngs.grad(u) * ngs.grad(v) * ngs.dx).Assemble()
+    """Whether NGSolve's pardiso works here: it factorises and solves diag(1, 2) (a probe with
+    free dofs: pardiso fails on an empty system even when present).  A matrix built from
+    COO costs 0.4 ms without mkl; the probe on an assembled H1 form it replaced cost 4.6 ms of
+    every process."""
+    matrix = ngs.la.SparseMatrixd.CreateFromCOO([0, 1], [0, 1], [1.0, 2.0], 2, 2)
     try:
-        a.mat.Inverse(fes.FreeDofs(), inverse="pardiso")
-    except Exception:  # NGSolve raises a plain Exception when the type is unknown
+        inverse = matrix.Inverse(inverse="pardiso")
+    except Exception:  # NGSolve raises a plain Exception when the type is unknown or mkl is missing
         return False
-    return True
+    rhs, x = matrix.CreateColVector(), matrix.CreateColVector()
+    rhs[:] = 1.0
+    x.data = inverse * rhs
+    return bool(np.allclose(x.FV().NumPy(), [1.0, 0.5]))
 
 
 def choose_inverse(name: str = "auto") -> str:
