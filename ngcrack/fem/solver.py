@@ -139,6 +139,12 @@ MAX_REUSE = 4
 """Steps on one factorisation at most before the Jacobian is factorised again (keeps the
 steps of a slowly contracting chord iteration, 0.13 a step at Pe = 1e7, below the 10 that
 tests/test_cohesive.py allows)."""
+KEEP_CONTRACTION = 0.05
+"""A chord iteration whose last step contracted the error measure by more than 1/this keeps its
+factorisation past :data:`MAX_REUSE` steps (not with ``max_reuse = 0``).  Measured at Pe = 1e6,
+l_c/h = 1e-5, order 2 (the zone at --tol 1e-3, 17.4k dofs): the chord steps from the second
+Newton iterate on contract by 1/60 to 1/70, and the fourth factorisation, which MAX_REUSE
+forced at 2e-9, was 0.13 s of a 0.85 s solve."""
 BOUNDARY_JACOBIAN = True
 """Whether :func:`solve_steady` linearises a nonlinear boundary form alone
 (:class:`BoundaryJacobian`) instead of the whole form."""
@@ -304,8 +310,8 @@ def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "
     (tau = min(1, step dampfactor)); its error measure is sqrt(|r . w|).  A step keeps the last
     Jacobian and its factorisation (a chord, or modified-Newton, step: only the residual is new)
     unless its error measure exceeds ``ratio`` times the previous step's, or the factorisation
-    has served ``max_reuse`` steps: then the Jacobian is assembled and factorised at the same
-    iterate and the step redone.  ``ratio`` and ``max_reuse`` default to
+    has served ``max_reuse`` steps while the last step contracted by less than 1/:data:`KEEP_CONTRACTION`
+    (then the Jacobian is assembled and factorised at the same iterate and the step redone).  ``ratio`` and ``max_reuse`` default to
     :data:`REFACTORIZE_RATIO` and :data:`MAX_REUSE` (read at the call); with ``max_reuse = 0``
     every step is a Newton step, as ``ngsolve.solvers.Newton`` takes them (the same error
     measures: tests/test_newton.py).  The Jacobian is ``a.AssembleLinearization`` or, given a
@@ -352,7 +358,9 @@ def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "
                 else:
                     refresh = not history or history[-1] < RESIDUAL_REFRESH * refreshed_at
                     jacobian.residual(gfu.vec, r, refresh=refresh)
-                fresh = lin.inv is None or lin.uses >= max_reuse + 1
+                fast = (max_reuse > 0 and len(history) > 1
+                        and history[-1] < KEEP_CONTRACTION * history[-2])
+                fresh = lin.inv is None or (lin.uses >= max_reuse + 1 and not fast)
                 if fresh:
                     lin.factorise(gfu.vec)
                 keep = None if fresh else r.CreateVector()

@@ -188,7 +188,9 @@ NEWTON_TOLERANCE = 1e-8
 iteration, which 1e-10 asked for, changes J*/J_e by less than 1e-12).  With the chord steps
 of :func:`ngcrack.fem.solver.solve_newton` (3 Newton factorisations instead of 5): 0.93,
 0.19, 8.0e-2, 7.1e-4, 1.1e-5, 1.8e-7, 3.1e-9, 5.8e-11, 9.4e-16, J*/J_e the same to 2e-15
-(benchmarks/results/newton_reuse.csv)."""
+(benchmarks/results/newton_reuse.csv, before :data:`ngcrack.fem.solver.KEEP_CONTRACTION`; with
+it, at --tol 1e-3, order 2: 3 factorisations instead of 4, the last step 4.8e-13, J*/J_e the
+same to 1e-16)."""
 NEWTON_MAXIT = 25
 """Newton steps (Newton and chord) before the solve counts as failed (measured: 2-6 Newton
 steps are needed for 1e-2 <= Pe <= 1e7, 1e-4 <= eps_inf <= 1e-2; with the chord steps 2-10,
