@@ -1,14 +1,17 @@
 """What the docs say of a benchmark's results holds for the results file in the repository
-(the words are not generated, so they are checked): docs/notes/speed.md."""
+(the words are not generated, so they are checked): docs/notes/speed.md, environment.md."""
 
 from __future__ import annotations
 
 import csv
+import json
+import re
 from pathlib import Path
 
 import pytest
 
-RESULTS = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "benchmarks" / "results"
 
 
 def _rows(name: str) -> list[dict]:
@@ -46,10 +49,17 @@ def test_the_speed_tables_name_their_goals():
 def test_ngcrack_meets_its_tolerance_where_the_script_is_further_off():
     # speed.md: "ngcrack meets the tolerance asked for; the script, at its order 3, is further
     # off in every case"
-    rows = [r for r in _rows("vs_script.csv") if r["ngcrack_error"]]
+    rows = [r for r in _rows("vs_script.csv") if r["ngcrack_error"] and r["script_order"] == "3"]
     assert len(rows) >= 5
     for r in rows:
         assert float(r["ngcrack_error"]) <= float(r["tol"]) < float(r["script_error"]), r["case"]
+    # "against the script at order 5, its cheapest order that meets 1e-3 (order 4 is 1.5e-3 off):
+    # at the accuracy asked for, ngcrack takes less than the script's time, though not the third"
+    (equal,) = [r for r in _rows("vs_script.csv") if r["script_order"] == "5"]
+    assert float(equal["script_error"]) <= float(equal["tol"]) == 1e-3
+    assert float(equal["ngcrack_error"]) <= float(equal["tol"])
+    for key in ("ratio_process", "ratio_solve", "ratio_inprocess"):
+        assert 1 / 3 < float(equal[key]) < 1, key
 
 
 @pytest.mark.unit
@@ -69,3 +79,29 @@ def test_the_sheets_zone_rows_say_what_the_guide_says():
     assert abs(float(per[0.002, 3]["change_to_strip"])) < 1e-3
     assert float(per[0.02, 4]["change_to_strip"]) == pytest.approx(-1.4e-3, abs=1e-4)
     assert not per[0.02, 4]["flags"] and not per[0.002, 3]["flags"]
+
+
+@pytest.mark.unit
+def test_environment_md_mkl_table_is_the_results_file():
+    # environment.md, "mkl stays optional": the table rows, the size and install time, and the
+    # words "8-33 % slower as a whole process and 21-59 % slower in assembly and solve on every
+    # case (on the zone ... 31-33 % and 39-49 %)" and "differ by at most 2.1e-13"
+    text = (ROOT / "environment.md").read_text()
+    rows = _rows("inverse.csv")
+    machine = json.loads((RESULTS / "inverse_machine.json").read_text())
+    for r in rows:
+        line = (f"| {r['case']} | {r['ndof']} | {float(r['plain_process_s']):.2f} s / {float(r['plain_solve_s']):.2f} s "
+                f"| {float(r['mkl_process_s']):.2f} s / {float(r['mkl_solve_s']):.2f} s |")
+        assert line in text, line
+    assert f"{machine['mkl_added_bytes'] / 2**20:.0f} MiB" in text and f"{machine['install_s']:.1f} s |" in text
+    assert all(r["plain_inverse"] == "umfpack" and r["mkl_inverse"] == "pardiso" for r in rows)
+
+    def slower(key, subset):
+        values = [100 * (1 / float(r[key]) - 1) for r in subset]
+        return f"{min(values):.0f}-{max(values):.0f} %"
+    zone = [r for r in rows if r["lc"]]
+    assert (f"{slower('speedup_process', rows)} slower as a whole process and "
+            f"{slower('speedup_solve', rows)} slower in assembly and solve") in re.sub(r"\s+", " ", text)
+    assert f"{slower('speedup_process', zone)} and {slower('speedup_solve', zone)})" in re.sub(r"\s+", " ", text)
+    worst = max(abs(float(r["J_pardiso_minus_umfpack"])) for r in rows)
+    assert f"differ by at most {worst:.1e}" in re.sub(r"\s+", " ", text)
