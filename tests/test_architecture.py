@@ -191,3 +191,27 @@ def test_the_layer_check_sees_an_upward_import():
         "ngcrack.physics.law (layer 2) imports ngcrack.cli.main (layer 11)"]
     assert _upward([("ngcrack.cli.main", "ngcrack.physics.law", ["PoroelasticLaw"]),
                     ("ngcrack.cli.main", "ngcrack.cli", [])]) == []
+
+
+@pytest.mark.unit
+def test_the_lazy_facade_serves_every_public_name():
+    """ngcrack/__init__.py imports a name's module on first use: its table of homes holds exactly
+    the public names (but __version__, imported eagerly), each home holds its name, and the
+    type-checking imports name the same modules (the import graph reads those)."""
+    import ast
+    import importlib
+
+    import ngcrack
+
+    homes = vars(ngcrack)["_HOMES"]
+    assert set(homes) | {"__version__"} == set(ngcrack.__all__)
+    for name, home in homes.items():
+        module = importlib.import_module(home, "ngcrack")
+        assert getattr(ngcrack, name) is getattr(module, name), name
+    tree = ast.parse(Path(ngcrack.__file__).read_text())
+    checked = {(("." * node.level) + (node.module or ""), alias.name)
+               for node in ast.walk(tree) if isinstance(node, ast.ImportFrom) and node.level
+               for alias in node.names if alias.name != "__version__"}
+    assert checked == {(home, name) for name, home in homes.items()}
+    with pytest.raises(AttributeError, match="no attribute 'nonesuch'"):
+        ngcrack.nonesuch  # noqa: B018

@@ -90,8 +90,9 @@ def test_environment_md_mkl_table_is_the_results_file():
     rows = _rows("inverse.csv")
     machine = json.loads((RESULTS / "inverse_machine.json").read_text())
     for r in rows:
-        line = (f"| {r['case']} | {r['ndof']} | {float(r['plain_process_s']):.2f} s / {float(r['plain_solve_s']):.2f} s "
-                f"| {float(r['mkl_process_s']):.2f} s / {float(r['mkl_solve_s']):.2f} s |")
+        plain = f"{float(r['plain_process_s']):.2f} s / {float(r['plain_solve_s']):.2f} s"
+        mkl = f"{float(r['mkl_process_s']):.2f} s / {float(r['mkl_solve_s']):.2f} s"
+        line = f"| {r['case']} | {r['ndof']} | {plain} | {mkl} |"
         assert line in text, line
     assert f"{machine['mkl_added_bytes'] / 2**20:.0f} MiB" in text and f"{machine['install_s']:.1f} s |" in text
     assert all(r["plain_inverse"] == "umfpack" and r["mkl_inverse"] == "pardiso" for r in rows)

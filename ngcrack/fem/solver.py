@@ -310,8 +310,9 @@ def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "
     (tau = min(1, step dampfactor)); its error measure is sqrt(|r . w|).  A step keeps the last
     Jacobian and its factorisation (a chord, or modified-Newton, step: only the residual is new)
     unless its error measure exceeds ``ratio`` times the previous step's, or the factorisation
-    has served ``max_reuse`` steps while the last step contracted by less than 1/:data:`KEEP_CONTRACTION`
-    (then the Jacobian is assembled and factorised at the same iterate and the step redone).  ``ratio`` and ``max_reuse`` default to
+    has served ``max_reuse`` steps while the last step contracted by less than
+    1/:data:`KEEP_CONTRACTION` (then the Jacobian is assembled and factorised at the same
+    iterate and the step redone).  ``ratio`` and ``max_reuse`` default to
     :data:`REFACTORIZE_RATIO` and :data:`MAX_REUSE` (read at the call); with ``max_reuse = 0``
     every step is a Newton step, as ``ngsolve.solvers.Newton`` takes them (the same error
     measures: tests/test_newton.py).  The Jacobian is ``a.AssembleLinearization`` or, given a
