@@ -227,6 +227,20 @@ def test_disc_spanning_too_many_scales_is_refused():
         _zone_mesh(1e5, radius=1e8)
 
 
+@pytest.mark.unit
+def test_curved_rings_that_are_not_circles_are_refused():
+    """disc_mesh checks after curving that the rings are circles (the integral of 1/r over them is
+    pi per ring): on a sound disc it passes, and the same mesh taken for one with a ring more
+    (as a ring that OCC curved into nothing would leave it) is refused."""
+    from ngcrack.fem.mesh import MeshRangeError, _check_rings, disc_mesh
+
+    mesh = disc_mesh(radius=16.0, rings=[1.0, 2.0, 4.0], size_ratio=0.5, tip_levels=2, tip_factor=0.2,
+                     curve_order=3)
+    _check_rings(mesh, [1.0, 2.0, 4.0])
+    with pytest.raises(MeshRangeError, match="not circles"):
+        _check_rings(mesh, [0.5, 1.0, 2.0, 4.0])
+
+
 @pytest.mark.integration
 def test_cli_refuses_a_disc_too_large_to_mesh(capsys):
     rc = main(["run", "--model", "tip", "--lc-over-lss", "1e5", "--radius", "1e8", "--json"])

@@ -242,8 +242,8 @@ def disc_mesh(*, radius: float, rings, size_ratio: float, tip_levels: int, tip_f
     ngmesh = OCCGeometry(shape, dim=2).GenerateMesh(maxh=size_ratio * radius)
     meshed = {el.index for el in ngmesh.Elements2D()}
     if len(meshed) != len(shape.faces):  # Netgen prints "NOT ALL FACES HAVE BEEN MESHED" and goes on
-        raise MeshRangeError(f"Netgen meshed {len(meshed)} of the {len(shape.faces)} half annuli of the disc of "
-                         f"radius {radius * scale:g} (rings from {rings[0] * scale:g} if any)")
+        raise MeshRangeError(f"Netgen meshed {len(meshed)} of the {len(shape.faces)} half annuli of the disc "
+                             f"of radius {radius * scale:g}")
     if scale != 1.0:
         ngmesh.Scale(scale)
         ngmesh.SetGeometry(OCCGeometry(shape.Scale(Pnt(0, 0, 0), scale), dim=2))
