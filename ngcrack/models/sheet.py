@@ -9,12 +9,12 @@ law (:class:`ngcrack.physics.law.SolidLaw`) on the same assembly
 - mid-plane x3 = 0: u3 = 0, zero flux (symmetry);
 - sheet face x3 = t/2: traction free and sealed (zero flux, the 2D model's assumption);
 - crack face: traction free, mu = 0 (immersed) or zero flux; ligament: u2 = 0, no shear,
-  zero flux; with a cohesive zone (a problem with ``zone`` and ``cohesive_length``, as the
-  strip's; ``ngcrack.SheetProblem`` does not take one yet) the ligament plane is the interface
+  zero flux; with a cohesive zone (``SheetProblem(cohesive_length=..., zone=...)``, as the
+  strip's) the ligament plane is the interface
   of the zone's traction (5.2), far ahead mu = -2 eps_s with the strip strain of the layer in
   series (6.4), and J* is the thickness mean of J*_tip(z_k) from the opening (5.8), (5.10)
   (:func:`front_tip_energy`), the domain integral with the zone terms its check (measured with
-  the impermeable zone: benchmarks/results/sheet_zone.csv);
+  both zones: benchmarks/results/sheet_zone.csv);
 - ends x1 = -a, +a: u1 = 0, t2 = t3 = 0, mu(-a) = 0, mu(+a) = -2 G Omega eps_inf: with free
   faces the undrained far field is the plane-stress one for every t, so J_e = 4 G eps_inf^2 h.
 
@@ -54,20 +54,10 @@ from ..discretization import SheetDiscretization
 from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import extrude_mesh, layer_levels
 from ..fem.sampling import derived_fields, locate_on_axis, tip_element_size
+from ..physics import tipwindows
 from ..physics.cohesive import j_tip, opening
 from ..physics.jintegral import front_weight, front_weight_integral, j_domain, j_domains
 from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic
-from ..physics.tipwindows import (
-    ASYMPTOTIC_LIMIT,
-    MESH_CLEARANCE,
-    SHIFT,
-    SPREAD_FACTOR,
-    UNRESOLVED_ABOVE,
-    WINDOW,
-    ZONE_CLEARANCE,
-    fit_windows_for,
-    least_squares,
-)
 from ..problems import SheetProblem
 from ..result import Profiles, Result, SheetFront
 from . import strip
@@ -172,11 +162,11 @@ ending also at most this times t/2 from the front: the region where the interior
 strain (measured at t/h = 0.02, Pe = 10, order 3/4: the mid-plane K_I^2/E' on [0.1, 1] t/2 is
 9e-4 below J*(0), on [0.03, 0.3] t/2 2.3e-3 below it, the tip elements' pollution growing inward;
 the plane-stress E~ would put it 6 % below)."""
-KI_MESH_CLEARANCE = MESH_CLEARANCE["opening"]
-KI_ASYMPTOTIC_LIMIT = ASYMPTOTIC_LIMIT["opening"]
-KI_ZONE_CLEARANCE = ZONE_CLEARANCE["opening"]
-KI_WINDOW, KI_SHIFT, KI_SPREAD_FACTOR = WINDOW, SHIFT, SPREAD_FACTOR
-KI_UNRESOLVED_ABOVE = UNRESOLVED_ABOVE["opening"]
+KI_MESH_CLEARANCE = tipwindows.MESH_CLEARANCE["opening"]
+KI_ASYMPTOTIC_LIMIT = tipwindows.ASYMPTOTIC_LIMIT["opening"]
+KI_ZONE_CLEARANCE = tipwindows.ZONE_CLEARANCE["opening"]
+KI_WINDOW, KI_SHIFT, KI_SPREAD_FACTOR = tipwindows.WINDOW, tipwindows.SHIFT, tipwindows.SPREAD_FACTOR
+KI_UNRESOLVED_ABOVE = tipwindows.UNRESOLVED_ABOVE["opening"]
 """The opening's settings of the strip's fits (:mod:`ngcrack.physics.tipwindows`), by name."""
 
 
@@ -188,7 +178,7 @@ def _opening_fit(mesh, u2, window: tuple[float, float], x3: float, *, n: int = 4
     r, values = r[kept], u2(pts).ravel()
     if r.size < 4:
         return float("nan"), float("inf")
-    coef, _, bound = least_squares([np.sqrt(r), r ** 1.5], values, bound=True)
+    coef, _, bound = tipwindows.least_squares([np.sqrt(r), r ** 1.5], values, bound=True)
     return float(coef[0]), bound
 
 
@@ -197,7 +187,7 @@ def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: She
     """K_I(z_k)/K_e at each layer level from the opening (see the module docstring), with its
     error bar and whether it is resolved.
 
-    The window is the strip's (:func:`ngcrack.analysis.tipfits.fit_windows` for the opening)
+    The window is the strip's (:func:`ngcrack.physics.tipwindows.fit_windows_for` for the opening)
     with r_hi also below :data:`KI_THICKNESS_LIMIT` t/2: r_lo = :data:`KI_MESH_CLEARANCE` s0
     (``tip_element`` = s0), r_hi = min(:data:`KI_ASYMPTOTIC_LIMIT` min(h, l_ss), tip_size,
     t/2); the base window is [r_hi/10, r_hi], its neighbour shifted inward by 3.  K_I =
@@ -209,10 +199,10 @@ def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: She
     times the value.  ``u2`` is the displacement component; returns ``(K, error, resolved)``.
     """
     half = 0.5 * problem.thickness
-    base, others, ok = fit_windows_for("opening", tip_element=tip_element,
-                                       length=min(1.0, problem.diffusion_length),
-                                       tip_size=min(disc.plane().tip_size, KI_THICKNESS_LIMIT * half),
-                                       cohesive_length=problem.cohesive_length)
+    base, others, ok = tipwindows.fit_windows_for("opening", tip_element=tip_element,
+                                                  length=min(1.0, problem.diffusion_length),
+                                                  tip_size=min(disc.plane().tip_size, KI_THICKNESS_LIMIT * half),
+                                                  cohesive_length=problem.cohesive_length)
     windows = [base, *others]
     factor = e_tilde(problem.poisson_ratio, "strain") * math.sqrt(2 * math.pi) / 4 \
         / (problem.applied_strain * k_elastic("stress"))
