@@ -20,7 +20,8 @@ from importlib import resources
 from .validation import check, check_bool, check_choice, check_radii, check_range
 
 __all__ = ["Discretization", "SheetDiscretization", "TipDiscretization", "INVERSES", "TOLERANCE_RANGE",
-           "DEFAULT_TOLERANCE", "ToleranceChoice", "tolerance_choice", "tolerance_table", "tolerance_table_header"]
+           "check_tolerance", "DEFAULT_TOLERANCE", "ToleranceChoice", "tolerance_choice", "tolerance_table",
+           "tolerance_table_header"]
 
 INVERSES = ("auto", "umfpack", "pardiso")
 """Direct solvers for the nonsymmetric systems.  ``auto`` takes pardiso when NGSolve
@@ -278,6 +279,15 @@ class ToleranceChoice:
         return out
 
 
+def check_tolerance(tol) -> float:
+    """``tol`` as a float, or ``ValueError`` naming :data:`TOLERANCE_RANGE` (the accuracies the
+    table measures)."""
+    low, high = TOLERANCE_RANGE
+    check_range("tol", tol, low=low, high=high,
+                why="the accuracies on J*/J_e that benchmarks/tolerance_table.py measures")
+    return float(tol)
+
+
 def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice:
     """The cheapest discretisation measured (``benchmarks/tolerance_table.py``) to meet ``tol``
     on J*/J_e (3.6), or J*_tip (5.8) with a zone, for ``problem``, with a safety factor 3 at the
@@ -288,10 +298,7 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
     hold (the crack-tip model, Pe outside the measured decades, a zone in plane strain or with
     l_c/h farther than :data:`ZONE_LC_DECADES` from a measured one) get ``source = "default"``:
     ``Discretization()``."""
-    low, high = TOLERANCE_RANGE
-    check_range("tol", tol, low=low, high=high,
-                why="the accuracies on J*/J_e that benchmarks/tolerance_table.py measures")
-    tol = float(tol)
+    tol = check_tolerance(tol)
 
     def default(why: str) -> ToleranceChoice:
         return ToleranceChoice(tol=tol, source="default", note=f"{why}: the default discretisation")
@@ -323,7 +330,7 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
     if not fits:
         tightest = min(r["tol"] for r in band)
         raise ValueError(f"tol = {tol!r} is tighter than the tolerance table holds for {case}, "
-                         f"Pe = {pe:g}: allowed range [{tightest:g}, {high:g}]")
+                         f"Pe = {pe:g}: allowed range [{tightest:g}, {TOLERANCE_RANGE[1]:g}]")
     loosest = max(r["tol"] for r in fits)
     r = min((r for r in fits if r["tol"] == loosest), key=lambda r: (r["ndof"], r["order"]))
     settings = {"order": r["order"], "wake": r["wake"], "tip_depth": r["tip_depth"]}

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..discretization import Discretization, TipDiscretization
+from ..discretization import Discretization, TipDiscretization, check_tolerance
 from ..io.results import PROBLEMS
 from ..io.sweepstore import (
     PointRecord,
@@ -199,11 +199,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         check("workers", workers)
     check("consolidate_every", consolidate_every)
     if tol is not None:
-        from ..discretization import TOLERANCE_RANGE
-        from ..validation import check_range
-
-        check_range("tol", tol, low=TOLERANCE_RANGE[0], high=TOLERANCE_RANGE[1],
-                    why="the accuracies on J*/J_e that benchmarks/tolerance_table.py measures")
+        tol = check_tolerance(tol)
     if isinstance(points, (str, bytes)) or not hasattr(points, "__iter__"):
         raise TypeError(f"points must be an iterable of problems, got {type(points).__name__}")
     if sum(x is not None for x in (executor, workers, scheduler)) > 1:
