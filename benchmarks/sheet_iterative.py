@@ -56,7 +56,7 @@ def solve_one(thickness: float, peclet: float, order: int, solver: str) -> dict:
 
     import ngcrack as nc
     from ngcrack.fem.assembly import DirichletDatum, bilinear_form, set_dirichlet, spaces, trial_and_test
-    from ngcrack.fem.solver import solve_linear
+    from ngcrack.fem.solver import solve_linear, solve_with
     from ngcrack.models import sheet
     from ngcrack.physics.jintegral import j_domains
     from ngcrack.physics.law import j_elastic
@@ -90,15 +90,7 @@ def solve_one(thickness: float, peclet: float, order: int, solver: str) -> dict:
         else:  # the condensed solve of solve_linear with GMRes in place of the factorisation
             inv = GMResSolver(mat=a.mat, pre=pre.mat, tol=TOLERANCE,
                               maxiter=MAXITER, printrates=False)
-            rhs = f.vec.CreateVector()
-            rhs.data = f.vec
-            rhs.data += a.harmonic_extension_trans * rhs
-            interior = fes.FreeDofs(False) & ~fes.FreeDofs(True)
-            ngs.Projector(interior, False).Project(gfu.vec)
-            rhs.data -= a.mat * gfu.vec
-            gfu.vec.data += inv * rhs
-            gfu.vec.data += a.harmonic_extension * gfu.vec
-            gfu.vec.data += a.inner_solve * rhs
+            solve_with(a, f, gfu, inv)
             iterations = inv.iterations
             final_error = float(inv.errors[-1] / inv.errors[0]) if inv.errors else None
     solve_s = time.perf_counter() - t0

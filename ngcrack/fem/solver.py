@@ -21,8 +21,8 @@ from threadpoolctl import threadpool_limits
 from ..checks import check_finite
 from ..errors import SolveError
 
-__all__ = ["SolveError", "BLAS_THREADS", "BoundaryJacobian", "choose_inverse", "solve_linear", "solve_newton",
-           "solve_steady"]
+__all__ = ["SolveError", "BLAS_THREADS", "BoundaryJacobian", "choose_inverse", "solve_linear", "solve_with",
+           "solve_newton", "solve_steady"]
 
 BLAS_THREADS = 1
 """BLAS threads during a solve: NGSolve's TaskManager already uses the cores, and BLAS threads
@@ -87,23 +87,7 @@ def solve_linear(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
         raise SolveError(f"direct solver {kind!r} failed (singular matrix or solver failure): {exc}",
                          {"inverse": kind, "check": "factorisation"}) from exc
     free = ngs.Projector(fes.FreeDofs(a.condense), True)
-    rhs = f.vec.CreateVector()
-    rhs.data = f.vec
-    if a.condense:  # as ngsolve.solvers.BVP: the interior dofs follow from the coupling ones
-        rhs.data += a.harmonic_extension_trans * rhs
-        interior = fes.FreeDofs(False) & ~fes.FreeDofs(True)
-        ngs.Projector(interior, False).Project(gfu.vec)
-        rhs.data -= a.mat * gfu.vec
-        step = rhs.CreateVector()
-        step.data = inv * rhs
-        gfu.vec.data += step
-        gfu.vec.data += a.harmonic_extension * gfu.vec
-        gfu.vec.data += a.inner_solve * rhs
-    else:
-        rhs.data -= a.mat * gfu.vec
-        step = rhs.CreateVector()
-        step.data = inv * rhs
-        gfu.vec.data += step
+    rhs, step = solve_with(a, f, gfu, inv)
     residual = rhs.CreateVector()
     residual.data = rhs - a.mat * step
     relative_residual = _free_norm(residual, free) / max(_free_norm(rhs, free), 1e-300)
@@ -120,6 +104,29 @@ def solve_linear(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
         raise SolveError(f"linear solve left a relative residual of {relative_residual:.2e} "
                          "(> 1e-8): the system is singular or badly conditioned", diagnostics)
     return diagnostics
+
+
+def solve_with(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, inv):
+    """Solve a(u, v) = f(v) for ``gfu`` (Dirichlet values set) with ``inv``, an inverse of
+    ``a.mat`` on the free dofs (a factorisation, or an iterative solver).  With ``a.condense``
+    (as ``ngsolve.solvers.BVP``) ``inv`` solves the condensed system of the coupling dofs and
+    the interior dofs follow element by element.  Returns ``(rhs, step)``: the right-hand side
+    ``inv`` was given and its answer, for the residual check of :func:`solve_linear`."""
+    fes = gfu.space
+    rhs = f.vec.CreateVector()
+    rhs.data = f.vec
+    if a.condense:
+        rhs.data += a.harmonic_extension_trans * rhs
+        interior = fes.FreeDofs(False) & ~fes.FreeDofs(True)
+        ngs.Projector(interior, False).Project(gfu.vec)
+    rhs.data -= a.mat * gfu.vec
+    step = rhs.CreateVector()
+    step.data = inv * rhs
+    gfu.vec.data += step
+    if a.condense:
+        gfu.vec.data += a.harmonic_extension * gfu.vec
+        gfu.vec.data += a.inner_solve * rhs
+    return rhs, step
 
 
 def _free_norm(vec, free: ngs.Projector) -> float:
