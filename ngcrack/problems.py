@@ -31,12 +31,14 @@ stored and diffusing in the zone; nonlinear) or impermeable (sigma_c = k delta; 
 
 
 class _StripLengths:
-    """What the strip and the sheet share: the face case and the lengths of Pe (a mixin of the two
-    dataclasses; ``peclet``, ``faces`` and ``cohesive_length`` are theirs)."""
+    """What the strip and the sheet share: the face case, the lengths of Pe and l_c, the cohesive
+    zone's checks and the far strain (a mixin of the two dataclasses; ``peclet``, ``faces``,
+    ``cohesive_length`` and ``zone`` are theirs)."""
 
     peclet: float
     faces: str
     cohesive_length: float | None
+    zone: str | None
 
     @property
     def immersed(self) -> bool:
@@ -51,8 +53,6 @@ class _StripLengths:
     def smallest_length(self) -> float:
         """The smallest physical length the mesh must resolve: min(h, l_ss, l_c) / h."""
         return min(1.0, self.diffusion_length, self.cohesive_length or 1.0)
-
-    zone: str | None
 
     def _check_zone(self, *, plane_strain: bool = False) -> None:
         """The cohesive zone's inputs (a zone needs a cohesive_length; the default zone type

@@ -212,11 +212,11 @@ class Result:
                         "zone": p.get("zone")})
         if model == "sheet":  # the 3D sheet: thickness mean, mid-plane and surface J*
             assert isinstance(self.problem, SheetProblem) and self.front is not None
+            (ki_mid, ki_mid_error), (ki_surface, ki_surface_error) = self.front.KI_at(0), self.front.KI_at(-1)
             out.update({"thickness": self.problem.thickness, "t_over_lss": self.problem.t_over_lss,
                         "J_mid_over_Je": self.front.J_mid, "J_surface_over_Je": self.front.J_surface,
-                        "KI_mid_over_Ke": self.front.KI_at(0)[0], "KI_mid_over_Ke_error": self.front.KI_at(0)[1],
-                        "KI_surface_over_Ke": self.front.KI_at(-1)[0],
-                        "KI_surface_over_Ke_error": self.front.KI_at(-1)[1],
+                        "KI_mid_over_Ke": ki_mid, "KI_mid_over_Ke_error": ki_mid_error,
+                        "KI_surface_over_Ke": ki_surface, "KI_surface_over_Ke_error": ki_surface_error,
                         "layers": len(self.front.layers) - 1,
                         "memory_estimate_gib": self.front.memory_estimate_gib})
         out.update({

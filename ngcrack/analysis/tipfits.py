@@ -74,8 +74,6 @@ fits need small r/l_ss (mu_tip at Pe = 1e5 moved from 0.39 to 0.21 between
 [1e-3, 1e-2] L and [1e-2, 1e-1] L), so they use [1e-3, 1e-2] L.  These assume the
 default tip refinement (innermost elements below 1e-3 L, Discretization.tip_depth)."""
 
-
-
 TIP_NORMALISATION = {
     "KI": "K_I / (G eps_inf sqrt(h))",
     "T": "T / (G eps_inf)",
@@ -237,9 +235,6 @@ def tip_annulus(problem, quantity: str = "opening", *, cohesive_length: float | 
 
 
 # -- fits -----------------------------------------------------------------------------------
-
-
-
 def fit_opening(result, annulus: tuple[float, float], *, n: int = 40) -> Fit:
     """K_I/(G eps sqrt h) from u2(r, pi) = A r^(1/2) + B r^(3/2), K = A E~ sqrt(2 pi)/4 (4.5)."""
     p = result.problem

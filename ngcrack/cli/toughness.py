@@ -15,6 +15,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from .common import SUBCOMMAND_HELP, InputError, stdout_to_stderr
+
 __all__ = ["add_parsers", "run", "read_measurements", "read_toughness", "parse_speeds"]
 
 MEASUREMENT_COLUMNS = {"crack_speed": "speed", "applied_strain": "dimensionless",
@@ -39,8 +41,6 @@ class _Bad(Exception):
 
 def add_parsers(sub) -> None:
     """Register ``toughness`` and ``predict`` on the CLI's sub-parsers."""
-    from .common import SUBCOMMAND_HELP
-
     for name, desc in (
             ("toughness",
              "Per measured steady state (crack speed, applied strain, optional crack-tip opening) "
@@ -253,8 +253,6 @@ def _clean(row):
 
 def run(args) -> int:
     """Run ``toughness`` or ``predict``; raises ``_Bad`` (exit 2) on bad input."""
-    from .common import InputError, stdout_to_stderr
-
     try:
         with stdout_to_stderr():
             rows, experiment = _compute(args)

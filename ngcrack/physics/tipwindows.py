@@ -13,7 +13,7 @@ __all__ = ["MESH_CLEARANCE", "ZONE_CLEARANCE", "ASYMPTOTIC_LIMIT", "UNRESOLVED_A
 
 MESH_CLEARANCE = {"opening": 2.0, "T": 5.0, "c1": 5.0, "mu": 2.5}
 """No fit window starts closer to the tip than this many innermost element sizes s0
-(:func:`innermost_element_size`).  The stresses (T, c1) and the opening fitted within
+(:func:`ngcrack.fem.sampling.tip_element_size`).  The stresses (T, c1) and the opening fitted within
 a few s0 of the tip carry the pollution of the singular element (measured at Pe = 10,
 order 5: T = -4.3, -1.49, -1.08, -1.03 on the decades starting at 1, 3, 9, 27 s0); mu
 is continuous and converges much faster (kappa 2.948, 2.964, 2.969, 2.970)."""
@@ -30,7 +30,7 @@ mesh graded to 1e-5 h)."""
 UNRESOLVED_ABOVE = {"opening": 1e-2, "T": 0.2, "c1": 0.1, "kappa": 0.05, "mu_tip": 0.05}
 """A fit whose error bar exceeds this is reported as unresolved (``None`` in JSON, a
 flag ``<name>_unresolved``): relative for the opening's K_I, absolute in the units of
-:data:`TIP_NORMALISATION` otherwise."""
+:data:`ngcrack.analysis.tipfits.TIP_NORMALISATION` otherwise."""
 
 WINDOW = 10.0
 """Each fit runs over one decade, r_max = 10 r_min."""

@@ -137,7 +137,7 @@ def grid(model: str = "strip", *, faces="immersed", condition="stress", **ranges
         raise ValueError(f"model = {model!r} is not one of {', '.join(map(repr, PROBLEMS))}")
     cls = PROBLEMS[model]
     fields = {f.name for f in dataclasses.fields(cls)}
-    textual = {f.name for f in dataclasses.fields(cls) if "str" in str(f.type)}  # a choice (zone), not numbers
+    textual = {"zone"} & fields  # a choice, not numbers (as faces and condition, next)
     axes: dict[str, list] = {}  # name: its values (numbers, or the choices of faces, condition)
     for name, spec in (("faces", faces), ("condition", condition)):
         if name not in fields:
