@@ -1,6 +1,6 @@
-"""What a sweep could reuse between points, and whether continuation helps: measured.
+"""What a sweep could reuse between points: measured.
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/sweep_reuse.py            # both grids, the continuation
+    OPENBLAS_NUM_THREADS=1 python benchmarks/sweep_reuse.py            # both grids
     OPENBLAS_NUM_THREADS=1 python benchmarks/sweep_reuse.py --quick    # a few points of each
 
 Sweeps were asked to reuse what does not change between points (meshes of the same
@@ -13,13 +13,13 @@ building that, this measures what it could save, on the two grids it would matte
   ``Parameter`` coefficients would keep), of the assembly and solve and of the post-processing;
   and how many points share one mesh (the same geometry: ends, tip grading, layers).  A mesh or
   form cache could save at most its time on the points whose geometry repeats.
-- Continuation in eps_inf along Fig. 12's strains: each point solved from the linear solve (the
-  default start of Newton) and from the previous strain's solution scaled by the ratio of the
-  strains (exact for the linear part and the Dirichlet data; the zone's transport is what is
-  nonlinear), on the same mesh: Newton steps, factorisations, time, and the J* difference.
+Continuation in eps_inf along Fig. 12's strains (each point from the linear solve and from the
+previous strain's solution scaled by the strain ratio) was measured by this script at commit
+93d3dbc, through an option ``start`` of ``solve_strip`` since removed because the scaled
+neighbour was never the better start: benchmarks/results/sweep_continuation.csv
+(``git checkout 93d3dbc && python benchmarks/sweep_reuse.py`` repeats it).
 
-Writes benchmarks/results/sweep_reuse.csv (``part`` = split / continuation) and
-sweep_reuse_machine.json.
+Writes benchmarks/results/sweep_reuse.csv (``part`` = split) and sweep_reuse_machine.json.
 """
 
 from __future__ import annotations
@@ -86,36 +86,6 @@ def split(name, points) -> dict:
     return row
 
 
-def continuation(pe, strains) -> list[dict]:
-    """Each strain from the linear start and from the previous strain's solution, scaled."""
-    disc = Discretization()
-    mesh = strip.build_mesh(zone_problem(pe, strain=strains[0]), disc)
-    rows, previous = [], None
-    for eps in strains:
-        problem = zone_problem(pe, strain=eps)
-        t0 = time.perf_counter()
-        cold = strip.solve_strip(problem, disc, snapshot=False, mesh=mesh)
-        cold_s = time.perf_counter() - t0
-        row = {"part": "continuation", "grid": f"Fig. 12, Pe = {pe:g}", "Pe": pe, "strain": eps,
-               "cold_s": cold_s, "cold_newton": cold.newton_iterations,
-               "cold_factorizations": cold.diagnostics["factorizations"]}
-        if previous is not None:
-            guess = previous[1].solution["gfu"].vec.CreateVector()
-            guess.data = (eps / previous[0]) * previous[1].solution["gfu"].vec
-            t0 = time.perf_counter()
-            warm = strip.solve_strip(problem, disc, snapshot=False, mesh=mesh, start=guess)
-            row.update({"warm_s": time.perf_counter() - t0, "warm_newton": warm.newton_iterations,
-                        "warm_factorizations": warm.diagnostics["factorizations"],
-                        "J_difference": abs(warm.J_over_Je - cold.J_over_Je), "strain_ratio": eps / previous[0]})
-            print(f"Pe {pe:g} eps {eps:g}: linear start {cold_s:.2f} s, {row['cold_newton']} steps, "
-                  f"{row['cold_factorizations']} factorisations; continued {row['warm_s']:.2f} s, "
-                  f"{row['warm_newton']} steps, {row['warm_factorizations']} factorisations; "
-                  f"|dJ| {row['J_difference']:.1e}", flush=True)
-        rows.append(row)
-        previous = (eps, cold)
-    return rows
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
@@ -132,8 +102,6 @@ def main():
     rows = [split("Fig. 6 (tol 1e-4)", [(p, Discretization.for_tolerance(p, 1e-4)) for p in fig6]),
             split("Fig. 12 (Discretization())", [(zone_problem(pe, strain=e), Discretization())
                                                  for pe in pes for e in strains])]
-    for pe in pes:
-        rows += continuation(pe, strains)
     out = write_rows(args.output, rows)
     info = machine_info(load_average_start=list(load_start), load_average_end=list(os.getloadavg()),
                         ngsolve_threads=1)

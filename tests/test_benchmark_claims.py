@@ -23,7 +23,7 @@ def _rows(name: str) -> list[dict]:
 def test_continuation_in_the_strain_is_never_the_better_start():
     # speed.md: "The scaled neighbour is never the better start: it takes as many Newton steps
     # and factorisations or more"
-    rows = [r for r in _rows("sweep_reuse.csv") if r["part"] == "continuation" and r["warm_newton"]]
+    rows = [r for r in _rows("sweep_continuation.csv") if r["part"] == "continuation" and r["warm_newton"]]
     assert len(rows) >= 10
     for r in rows:
         assert int(r["warm_newton"]) >= int(r["cold_newton"]), r

@@ -750,10 +750,11 @@ def gen_speed() -> None:
                             "mesh_share": ".3f", "forms_share": ".3f", "saving_bound_share": ".3f"},
         where=lambda r: r["part"] == "split") + "\n" + _machine_line("sweep_reuse_machine.json"))
     _write_if_changed(GEN / "sweep_reuse_continuation.md.inc", csv_table(
-        "sweep_reuse.csv", {"grid": None, "strain": "g", "strain_ratio": ".3g", "cold_newton": None,
-                            "cold_factorizations": None, "cold_s": ".2f", "warm_newton": None,
-                            "warm_factorizations": None, "warm_s": ".2f", "J_difference": ".1e"},
-        where=lambda r: r["part"] == "continuation" and r.get("warm_newton")))
+        "sweep_continuation.csv", {"grid": None, "strain": "g", "strain_ratio": ".3g", "cold_newton": None,
+                                   "cold_factorizations": None, "cold_s": ".2f", "warm_newton": None,
+                                   "warm_factorizations": None, "warm_s": ".2f", "J_difference": ".1e"},
+        where=lambda r: bool(r.get("warm_newton")))
+        + "\n" + _machine_line("sweep_continuation_machine.json"))
     _write_if_changed(GEN / "newton_reuse.md.inc", csv_table(
         "newton_reuse.csv", {"variant": None, "ndof": None, "newton_iterations": None, "factorizations": None,
                              "solve_s": ".2f", "ratio_to_script": ".2f", "error": ".1e"})

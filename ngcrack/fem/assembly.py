@@ -173,18 +173,17 @@ def set_dirichlet(gfu: ngs.GridFunction, dirichlet, dim: int) -> None:
 
 
 def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "auto",
-                  newton_tolerance: float | None = None, newton_maxit: int = 25, admit=None,
-                  start=None):
+                  newton_tolerance: float | None = None, newton_maxit: int = 25, admit=None):
     """Solve (A.1), (A.2) on ``mesh`` with the Dirichlet data ``dirichlet``.
 
     The linear problem is solved directly; with the permeable zone Newton continues from
     that solution (the transport (5.5) is nonlinear) until its error measure falls below
     ``newton_tolerance`` (absolute), at most ``newton_maxit`` iterations.  ``admit(ndof)``, when
     given, is called once the spaces are built and before anything is assembled (a model's
-    memory check, which raises to refuse the solve).  ``start``, a solution vector of the same
-    spaces on the same mesh (a neighbouring point of a sweep, scaled), is where Newton starts
-    instead of the linear solve (:func:`ngcrack.fem.solver.solve_steady`); its Dirichlet values
-    are replaced by ``dirichlet``.  A linear problem ignores it.
+    memory check, which raises to refuse the solve).  Newton always starts from the linear
+    solve: a neighbouring solution of a sweep, scaled, was never the better start
+    (benchmarks/results/sweep_continuation.csv, measured with the option ``start`` of 93d3dbc,
+    removed since).
 
     Returns ``(gfu, diagnostics, times)``: the GridFunction on :func:`spaces`, the solver's
     diagnostics (:func:`ngcrack.fem.solver.solve_steady`) and ``{"assemble_s", "solve_s"}``
@@ -200,13 +199,8 @@ def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "a
     a = bilinear_form(mesh, fes, problem, functions)
     f = ngs.LinearForm(fes)  # no body force, no flux or traction data: all loading is Dirichlet
     gfu = ngs.GridFunction(fes)
-    continued = start is not None and problem.nonlinear
-    if continued:
-        if len(start) != fes.ndof:
-            raise ValueError(f"start has {len(start)} values, the spaces {fes.ndof} dofs")
-        gfu.vec.data = start
     set_dirichlet(gfu, dirichlet, problem.dim)
     setup = time.perf_counter() - t0
     diagnostics, times = solve_steady(a, f, gfu, inverse=inverse, nonlinear=zone_transport(mesh, problem, functions),
-                                      maxerr=newton_tolerance, maxit=newton_maxit, start=continued)
+                                      maxerr=newton_tolerance, maxit=newton_maxit)
     return gfu, diagnostics, {"assemble_s": setup + times["assemble_s"], "solve_s": times["solve_s"]}

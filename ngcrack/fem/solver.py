@@ -418,7 +418,7 @@ def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "
 
 def solve_steady(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, *,
                  inverse: str, nonlinear=None, maxerr: float | None = None,
-                 maxit: int = 25, start: bool = False) -> tuple[dict, dict]:
+                 maxit: int = 25) -> tuple[dict, dict]:
     """Assemble and solve a steady problem whose Dirichlet values are set in ``gfu``.
 
     The linear form ``a`` is solved directly; with ``nonlinear`` (a symbolic form such
@@ -429,28 +429,12 @@ def solve_steady(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
     here is Dirichlet).  Returns the
     diagnostics (``factorizations`` counts the linear solve's and Newton's) and the times
     ``{"assemble_s", "solve_s"}``.
-
-    ``start``: with ``nonlinear``, Newton starts from the values ``gfu`` holds on the coupling
-    dofs (a continuation start: a neighbouring solution; its Dirichlet values must be set) instead
-    of from the linear solve, which is skipped; the interior dofs are made consistent with them
-    first (the harmonic extension of the condensed form, as after a linear solve).  Without
-    ``nonlinear`` the linear problem is solved directly, ``start`` or not.
     """
     with threadpool_limits(limits=BLAS_THREADS, user_api="blas"):
-        return _solve_steady(a, f, gfu, inverse=inverse, nonlinear=nonlinear, maxerr=maxerr, maxit=maxit,
-                             start=start)
+        return _solve_steady(a, f, gfu, inverse=inverse, nonlinear=nonlinear, maxerr=maxerr, maxit=maxit)
 
 
-def _interior_from_coupling(a, gfu) -> None:
-    """Set the interior dofs of ``gfu`` from its coupling dofs as a condensed linear solve with
-    zero interior load leaves them (all loading here is Dirichlet)."""
-    fes = gfu.space
-    interior = fes.FreeDofs(False) & ~fes.FreeDofs(True)
-    ngs.Projector(interior, False).Project(gfu.vec)
-    gfu.vec.data += a.harmonic_extension * gfu.vec
-
-
-def _solve_steady(a, f, gfu, *, inverse, nonlinear, maxerr, maxit, start=False):
+def _solve_steady(a, f, gfu, *, inverse, nonlinear, maxerr, maxit):
     t0 = time.perf_counter()
     try:
         with ngs.TaskManager():
@@ -461,17 +445,10 @@ def _solve_steady(a, f, gfu, *, inverse, nonlinear, maxerr, maxit, start=False):
                          {"check": "factorisation"}) from exc
     times = {"assemble_s": time.perf_counter() - t0}
     t0 = time.perf_counter()
-    if start and nonlinear is not None:
-        with ngs.TaskManager():
-            if a.condense:
-                _interior_from_coupling(a, gfu)
-        diagnostics = {"inverse": choose_inverse(inverse), "condensed": bool(a.condense),
-                       "factorizations": 0, "continued": True}  # no linear solve: no linear residual
-    else:
-        with ngs.TaskManager():
-            diagnostics = solve_linear(a, f, gfu, inverse=inverse)
-        diagnostics["factorizations"] = 1
+    with ngs.TaskManager():
+        diagnostics = solve_linear(a, f, gfu, inverse=inverse)
     diagnostics["newton_iterations"] = 0
+    diagnostics["factorizations"] = 1
     if nonlinear is not None:
         with ngs.TaskManager():
             jacobian = BoundaryJacobian(a, nonlinear) if BOUNDARY_JACOBIAN else None

@@ -118,18 +118,13 @@ def coupled_problem(problem: StripProblem, disc: Discretization) -> CoupledProbl
 
 
 def solve_strip(problem: StripProblem, discretization: Discretization | None = None,
-                *, keep_solution: bool = True, snapshot: bool = True, mesh=None, start=None) -> Result:
-    """Solve the strip and post-process J*, K_I, profiles (see :func:`ngcrack.solve`).
-
-    ``mesh``: the strip's mesh if already built (:func:`build_mesh` of the same problem geometry
-    and discretisation: a sweep reuses it between points); ``start``: a solution vector on it
-    where Newton starts (:func:`ngcrack.fem.assembly.solve_coupled`; a permeable zone only)."""
+                *, keep_solution: bool = True, snapshot: bool = True) -> Result:
+    """Solve the strip and post-process J*, K_I, profiles (see :func:`ngcrack.solve`)."""
     disc = discretization or Discretization()
     timings = {}
     t_start = t0 = time.perf_counter()
 
-    if mesh is None:
-        mesh = build_mesh(problem, disc)
+    mesh = build_mesh(problem, disc)
     timings["mesh_s"] = time.perf_counter() - t0
 
     coupled = coupled_problem(problem, disc)
@@ -141,8 +136,7 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
     dirichlet = [DirichletDatum(field="u2", value=eps, boundaries="top"),
                  DirichletDatum(field="mu", value=far["mu"] * eps, boundaries="right")]
     gfu, diagnostics, times = solve_coupled(mesh, coupled, dirichlet, inverse=disc.inverse,
-                                            newton_tolerance=NEWTON_TOLERANCE * eps, newton_maxit=NEWTON_MAXIT,
-                                            start=start)
+                                            newton_tolerance=NEWTON_TOLERANCE * eps, newton_maxit=NEWTON_MAXIT)
     timings.update(times)
 
     t0 = time.perf_counter()
