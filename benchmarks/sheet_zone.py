@@ -72,7 +72,7 @@ def main():
     strips: dict = {}
     for t, pe, lc, order, zone in CASES:
         if (pe, lc, zone) not in strips:  # the plane-stress strip with the same zone, default discretisation
-            strips[(pe, lc, zone)] = nc.solve(nc.StripProblem(peclet=pe, cohesive_length=lc, zone=zone),
+            strips[(pe, lc, zone)] = nc.solve(zoned_sheet(t, pe, lc, zone).plane_stress_strip(),
                                               keep_solution=False, snapshot=False).J_over_Je
         row = {"thickness": t, "Pe": pe, "cohesive_length": lc, "zone": zone, "order": order,
                "t_over_lc": t / lc, "t_over_lss": t * pe, **sheet_with_zone(t, pe, lc, order, zone),
