@@ -22,6 +22,7 @@ a case); a band without a row at 1e-4, the CLI's default, is left out (its cases
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part zone --lc 1e-5   # one l_c/h only
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --table        # write the table
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --check 1e-4 1e-3   # the choices solved
+    OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --check-between   # ... between the decades
 """
 
 from __future__ import annotations
@@ -50,7 +51,10 @@ SAFETY = 3.0
 """A candidate meets tol in a band when SAFETY x its larger error at the band's two ends <= tol."""
 
 STRIP_PECLET = [1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6]
-ZONE_PECLET = [1e-2, 1.0, 1e2, 1e4, 1e6]
+ZONE_PECLET = [1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6]
+"""Every decade: measured every second one only, the table missed a peak of the permeable zone's
+error at Pe = 0.1 (l_c/h = 1e-5: order 5 1.4e-4 off, where it is 9e-6 and 2e-6 at Pe = 0.01 and
+1), found by ``--check-between``."""
 ZONE_LCS = (1e-2, 1e-5)
 """The representative cohesive lengths l_c/h of the zone rows: 1e-2, and the paper's 1e-5 (Figs.
 7-12, 15, 16); ``tolerance_choice`` applies each within a decade of it."""
@@ -64,29 +68,55 @@ FAMILIES = {  # name -> (knobs, orders)
     "default": ({}, range(1, 7)),
     "wake": ({"wake": "on"}, range(3, 7)),
     "deep": ({"wake": "on", "tip_depth": 1e-7}, range(5, 7)),
+    "coarse": ({"maxh": 1.0}, range(1, 7)),
 }
 """Candidate discretisations: the default mesh at orders 1-6, the crack-face wake layers on (a
 knob only in plane stress without a zone and for Pe > 1, l_ss < h: elsewhere "auto" already makes
-them, or there are none), and the tip graded to 1e-7 min(h, l_ss) with them."""
-ZONE_FAMILIES = {"default": ({}, range(1, 6))}
+them, or there are none), the tip graded to 1e-7 min(h, l_ss) with them, and the default mesh
+with core elements of h instead of 0.5 h (at Pe = 1, plane stress, immersed, order 3: 2.9k dofs
+1.2e-5 off, where the default mesh takes 4.7k for 7.5e-6)."""
+ZONE_FAMILIES = {"default": ({}, range(1, 7)), "coarse": ({"maxh": 1.0, "wake_depth": 1.0}, range(1, 7))}
+"""The zone's candidates: the default mesh, and a coarser one (core elements of h, the wake and
+ligament layers down to l_ss instead of 0.1 l_ss).  Why the coarser one: at Pe = 1e6, l_c/h =
+1e-5, order 2 the default mesh is 1.5e-4 off with 17.4k dofs, the coarse one 1.9e-4 with 12.6k
+(and its Newton solve 0.46 s against 0.75 s), so at --tol 1e-3 it is the cheaper choice."""
 
-KNOBS = ("wake", "tip_depth")
+KNOBS = ("wake", "tip_depth", "maxh", "wake_depth")
 """The Discretization fields a table row sets besides the order (others: the defaults)."""
+KNOB_DEFAULTS = {"maxh": 0.5, "wake_depth": 0.1}
+"""The values of the knobs added since rows were first measured (Discretization()'s): rows of
+tolerance_errors.csv without them were measured with these."""
 
 FIELDS = ["condition", "faces", "zone", "lc", "Pe", "family", "order", "wake", "tip_depth", "ndof",
-          "J_over_Je", "J_reference", "error", "wall_s", "solve_s", "newton_iterations"]
+          "J_over_Je", "J_reference", "error", "wall_s", "solve_s", "newton_iterations", "maxh", "wake_depth"]
+FAMILY_RANK = list(FAMILIES) + [name for name in ZONE_FAMILIES if name not in FAMILIES]
+"""Ties in dofs go to the family listed first: the plainer one."""
 
 
 def _solve(problem, disc):
     return nc.solve(problem, disc, snapshot=False, keep_solution=False)
 
 
-def _done() -> set:
+def _measured() -> list[dict]:
+    """The rows of ERRORS, each with every field of FIELDS (older rows: :data:`KNOB_DEFAULTS`)."""
     if not ERRORS.exists():
-        return set()
+        return []
     with open(ERRORS) as fh:
-        return {(r["condition"], r["faces"], r["zone"], _lc(r), float(r["Pe"]), r["family"], int(r["order"]))
-                for r in csv.DictReader(fh)}
+        return [{**KNOB_DEFAULTS, **{k: v for k, v in r.items() if v not in (None, "") or k not in KNOB_DEFAULTS}}
+                for r in csv.DictReader(fh)]
+
+
+def _done() -> set:
+    return {(r["condition"], r["faces"], r["zone"], _lc(r), float(r["Pe"]), r["family"], int(r["order"]))
+            for r in _measured()}
+
+
+def _zone_reference(condition, faces, zone, lc, pe) -> float | None:
+    """The reference of a zone case already measured (each row of ERRORS carries it)."""
+    for r in _measured():
+        if (r["condition"], r["faces"], r["zone"], _lc(r), float(r["Pe"])) == (condition, faces, zone, lc, pe):
+            return float(r["J_reference"])
+    return None
 
 
 def _lc(row) -> float | None:
@@ -94,6 +124,8 @@ def _lc(row) -> float | None:
 
 
 def _append(row: dict) -> None:
+    if ERRORS.exists() and ERRORS.read_text().split("\n", 1)[0].split(",") != FIELDS:  # an older header
+        write_rows(ERRORS, [{k: r[k] for k in FIELDS} for r in _measured()])
     new = not ERRORS.exists()
     ERRORS.parent.mkdir(parents=True, exist_ok=True)
     with open(ERRORS, "a", newline="") as fh:
@@ -139,7 +171,9 @@ def measure(part: str, conditions, zones=None, lcs=ZONE_LCS) -> None:
         kw = {"cohesive_length": lc, "zone": zone} if zone else {}
         problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, **kw)
         if zone:
-            ref = _solve(problem, nc.Discretization(**ZONE_REFERENCE)).J_over_Je
+            ref = _zone_reference(condition, faces, zone, lc, pe)
+            if ref is None:
+                ref = _solve(problem, nc.Discretization(**ZONE_REFERENCE)).J_over_Je
         else:
             ref = stored.get((condition, faces, pe))
             if ref is None:
@@ -149,7 +183,8 @@ def measure(part: str, conditions, zones=None, lcs=ZONE_LCS) -> None:
             r = _solve(problem, disc)
             row = {"condition": condition, "faces": faces, "zone": zone, "lc": lc if zone else "",
                    "Pe": pe, "family": name, "order": p, "wake": disc.wake, "tip_depth": disc.tip_depth,
-                   "ndof": r.ndof, "J_over_Je": r.J_over_Je, "J_reference": ref,
+                   "maxh": disc.maxh, "wake_depth": disc.wake_depth, "ndof": r.ndof,
+                   "J_over_Je": r.J_over_Je, "J_reference": ref,
                    "error": abs(r.J_over_Je - ref), "wall_s": r.wall_s,
                    "solve_s": r.timings.get("solve_s"), "newton_iterations": r.newton_iterations}
             _append(row)
@@ -195,7 +230,7 @@ def choose(rows: list[dict]) -> list[dict]:
                     a, b = by_pe[lo][cand], by_pe[hi][cand]
                     error = max(float(a["error"]), float(b["error"]))
                     ndof = max(int(a["ndof"]), int(b["ndof"]))
-                    rank = (ndof, cand[1], list(FAMILIES).index(cand[0]))  # ties: the plainer family
+                    rank = (ndof, cand[1], FAMILY_RANK.index(cand[0]))  # ties: the plainer family
                     if _settled(cand, common, by_pe[lo], by_pe[hi], tol) and (best is None or rank < best[0]):
                         best = (rank, a, error)
                 if best is None:
@@ -204,7 +239,7 @@ def choose(rows: list[dict]) -> list[dict]:
                 band.append({"model": "strip", "condition": condition, "faces": faces, "zone": zone or "none",
                              "lc": a["lc"] or "", "Pe_low": lo, "Pe_high": hi, "tol": tol, "order": order,
                              "wake": a["wake"], "tip_depth": float(a["tip_depth"]), "error": error,
-                             "ndof": ndof})
+                             "ndof": ndof, "maxh": float(a["maxh"]), "wake_depth": float(a["wake_depth"])})
             if any(r["tol"] == DEFAULT_TOLERANCE for r in band):  # else the band keeps the default
                 out += band
             else:
@@ -247,8 +282,9 @@ def check(tolerances, output: Path) -> None:
             error = abs(r.J_over_Je - ref)
             rows.append({"condition": condition, "faces": faces, "zone": zone, "lc": lc or "", "Pe": pe, "tol": tol,
                          "source": choice.source, "order": disc.order, "wake": disc.wake,
-                         "tip_depth": disc.tip_depth, "ndof": r.ndof, "J_over_Je": r.J_over_Je,
-                         "J_reference": ref, "error": error, "within": error <= tol,
+                         "tip_depth": disc.tip_depth, "maxh": disc.maxh, "wake_depth": disc.wake_depth,
+                         "ndof": r.ndof, "J_over_Je": r.J_over_Je, "J_reference": ref,
+                         "error": error, "within": error <= tol,
                          "wall_s": r.wall_s, "solve_s": r.timings.get("solve_s")})
             print(f"{condition} {faces} {zone or '-'} Pe={pe:g} tol={tol:g} {choice.source} p={disc.order} "
                   f"ndof={r.ndof} err={error:.1e} {'ok' if error <= tol else 'OVER'} "
@@ -258,6 +294,44 @@ def check(tolerances, output: Path) -> None:
     bad = [r for r in rows if not r["within"]]
     print(f"{len(rows) - len(bad)} of {len(rows)} within their tolerance; largest solve "
           f"{max(r['solve_s'] for r in rows):.2f} s (loaded machine)")
+
+
+BETWEEN_PECLET = [0.3, 3.0, 30.0, 3e3, 3e5]
+"""Strip Pe between the measured decades, where the table's choice rests on its safety factor."""
+BETWEEN_ZONE_PECLET = [0.03, 0.3, 3.0, 30.0, 3e3, 3e5]
+
+
+def check_between(tolerances, output: Path) -> None:
+    """Solve cases between the measured Pe decades (:data:`BETWEEN_PECLET`: the 20 strip cases of
+    both conditions and face cases; the zone cases at :data:`BETWEEN_ZONE_PECLET`) with the
+    table's choice at each of ``tolerances``, against a reference solved here (order 8, or 7 with
+    a zone; wake on, length 80); write ``output``."""
+    cases = [(c, f, "", None, pe) for c in ("stress", "strain") for f in ("immersed", "not-immersed")
+             for pe in BETWEEN_PECLET]
+    cases += [("stress", faces, zone, lc, pe) for lc in ZONE_LCS for zone, faces in ZONES.items()
+              for pe in BETWEEN_ZONE_PECLET]
+    rows = []
+    for condition, faces, zone, lc, pe in cases:
+        kw = {"cohesive_length": lc, "zone": zone} if zone else {}
+        problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, **kw)
+        if all(tolerance_choice(problem, tol).source != "table" for tol in tolerances):
+            continue  # outside the table (the permeable zone at l_c/h = 1e-2 above Pe = 100)
+        ref = _solve(problem, nc.Discretization(**(ZONE_REFERENCE if zone else REFERENCE))).J_over_Je
+        for tol in tolerances:
+            choice = tolerance_choice(problem, tol)
+            disc = nc.Discretization.for_tolerance(problem, tol)
+            r = _solve(problem, disc)
+            error = abs(r.J_over_Je - ref)
+            rows.append({"condition": condition, "faces": faces, "zone": zone, "lc": lc or "", "Pe": pe, "tol": tol,
+                         "source": choice.source, "order": disc.order, "maxh": disc.maxh,
+                         "wake_depth": disc.wake_depth, "ndof": r.ndof, "J_over_Je": r.J_over_Je,
+                         "J_reference": ref, "error": error, "within": error <= tol})
+            print(f"{condition} {faces} {zone or '-'} lc={lc} Pe={pe:g} tol={tol:g} {choice.source} "
+                  f"p={disc.order} ndof={r.ndof} err={error:.1e} {'ok' if error <= tol else 'OVER'}", flush=True)
+    write_rows(output, rows)
+    (output.parent / (output.stem + "_machine.json")).write_text(json.dumps(machine_info(), indent=1) + "\n")
+    bad = [r for r in rows if not r["within"]]
+    print(f"{len(rows) - len(bad)} of {len(rows)} within their tolerance between the decades")
 
 
 def main():
@@ -272,17 +346,21 @@ def main():
     parser.add_argument("--check", type=float, nargs="*", default=None, metavar="TOL",
                         help="solve the defaults grid with the table's choice at these tolerances "
                              "(default 1e-4) into results/tolerance_check.csv")
+    parser.add_argument("--check-between", type=float, nargs="*", default=None, metavar="TOL",
+                        help="solve cases between the measured Pe decades with the table's choice at "
+                             "these tolerances (default 1e-4 1e-3) into results/tolerance_between.csv")
     args = parser.parse_args()
     for part in args.part:
         measure(part, args.condition or (["stress", "strain"] if part == "strip" else ["stress"]), args.zone,
                 tuple(args.lc) if args.lc else ZONE_LCS)
     if args.table:
-        with open(ERRORS) as fh:
-            rows = choose(list(csv.DictReader(fh)))
+        rows = choose(_measured())
         write_table(rows)
         print(f"wrote {TABLE}: {len(rows)} rows")
     if args.check is not None:
         check(args.check or [1e-4], HERE / "results" / "tolerance_check.csv")
+    if args.check_between is not None:
+        check_between(args.check_between or [1e-4, 1e-3], HERE / "results" / "tolerance_between.csv")
 
 
 if __name__ == "__main__":

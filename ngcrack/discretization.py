@@ -201,7 +201,9 @@ ZONE_LC_DECADES = 1.0
 (the table measures l = 1e-2 and the paper's 1e-5: l_c/h in [1e-3, 1e-1] and [1e-6, 1e-4]);
 elsewhere a zone problem keeps ``Discretization()``."""
 
-_FLOATS = ("Pe_low", "Pe_high", "tol", "tip_depth", "error")
+_FLOATS = ("Pe_low", "Pe_high", "tol", "tip_depth", "error", "maxh", "wake_depth")
+TABLE_KNOBS = ("wake", "tip_depth", "maxh", "wake_depth")
+"""The Discretization fields a row of the table sets besides the order."""
 
 
 @functools.lru_cache(maxsize=1)
@@ -211,8 +213,8 @@ def _table_text() -> str:
 
 def tolerance_table() -> list[dict]:
     """The rows of the tolerance table: model, condition, faces, zone ("none"), lc, the Pe
-    band [Pe_low, Pe_high], tol, the chosen order, wake and tip_depth, the measured error (the
-    larger at the band's two ends) and ndof."""
+    band [Pe_low, Pe_high], tol, the chosen order and :data:`TABLE_KNOBS` (wake, tip_depth,
+    maxh, wake_depth), the measured error (the larger at the band's two ends) and ndof."""
     return [dict(row) for row in _table_rows()]
 
 
@@ -223,7 +225,7 @@ def _table_rows() -> tuple[dict, ...]:  # parsed once a process (a sweep asks at
     for r in csv.DictReader(io.StringIO("\n".join(lines))):
         row: dict = dict(r)
         for key in _FLOATS:
-            row[key] = float(row[key])
+            row[key] = float(row[key]) if key in row else getattr(Discretization, key)
         row["order"], row["ndof"] = int(row["order"]), int(row["ndof"])
         row["lc"] = float(row["lc"]) if row["lc"] else None
         rows.append(row)
@@ -247,7 +249,7 @@ class ToleranceChoice:
         ``"table"``, or ``"default"`` where the case is not in the table (then ``settings`` is
         empty: ``Discretization()``; ``note`` says why).
     settings
-        The Discretization fields the table sets (order, wake, tip_depth).
+        The Discretization fields the table sets (order and :data:`TABLE_KNOBS`).
     table_tol
         The tabulated tolerance used: the loosest one at most ``tol``.
     peclet_band
@@ -333,7 +335,7 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
                          f"Pe = {pe:g}: allowed range [{tightest:g}, {TOLERANCE_RANGE[1]:g}]")
     loosest = max(r["tol"] for r in fits)
     r = min((r for r in fits if r["tol"] == loosest), key=lambda r: (r["ndof"], r["order"]))
-    settings = {"order": r["order"], "wake": r["wake"], "tip_depth": r["tip_depth"]}
+    settings = {"order": r["order"], **{knob: r[knob] for knob in TABLE_KNOBS}}
     return ToleranceChoice(tol=tol, source="table", settings=settings, table_tol=loosest,
                            peclet_band=(r["Pe_low"], r["Pe_high"]), measured_error=r["error"],
                            ndof=r["ndof"])

@@ -50,7 +50,13 @@ def test_choice_and_overrides():
     assert 3 * choice.measured_error <= 1e-4
     disc = nc.Discretization.for_tolerance(problem, 1e-4)
     assert disc.order == choice.settings["order"] and disc.wake == choice.settings["wake"]
+    assert set(choice.settings) == {"order", "wake", "tip_depth", "maxh", "wake_depth"}
+    assert (disc.maxh, disc.wake_depth) == (choice.settings["maxh"], choice.settings["wake_depth"])
     assert nc.Discretization.for_tolerance(problem, 1e-4, order=7).order == 7  # explicit wins
+    # an explicit option replaces its own setting only: the table's mesh stays under --order
+    explicit = nc.Discretization.for_tolerance(problem, 1e-4, order=7)
+    assert explicit.maxh == choice.settings["maxh"]
+    assert nc.Discretization.for_tolerance(problem, 1e-4, maxh=0.5).maxh == 0.5
     # a tolerance between the tabulated ones takes the next tighter one
     assert tolerance_choice(problem, 3e-4).table_tol == 1e-4
     # the API's default is not the table's
