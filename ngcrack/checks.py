@@ -46,6 +46,10 @@ FLAGS = {
                          "refinement)",
     "J_tip_domain_mismatch": f"J*_tip from the tip opening and the domain J* with the zone terms "
                              f"differ by more than {ZONE_TOLERANCE:g} (relative)",
+    "tol_unverified": "a cohesive zone solved for an accuracy tol (ngcrack run --tol, "
+                      "Discretization.tol): J*_tip from the tip opening and the domain J* differ by more "
+                      "than tol, so one of them is off by at least half of that and J*_tip may miss tol "
+                      "(check with --error-estimate or a higher --order)",
     "J_above_applied": f"J*/J_e exceeds 1 + {APPLIED_TOLERANCE:g}: the crack tip cannot receive "
                        "more than the applied energy release rate",
     "J_negative": "J* < 0: the crack tip cannot give energy back",
@@ -100,9 +104,17 @@ SLOW_PECLET, FAST_PECLET = 1e-4, 1e8
 
 
 def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: float,
-                 zone: str | None, problem=None) -> list[str]:
+                 zone: str | None, problem=None, tol: float | None = None) -> list[str]:
     """The plausibility flags of a solve (see the module docstring); ``SolveError`` when J*
-    is not finite.  Values are J*/J_e; ``problem`` (a strip) adds the limit check."""
+    is not finite.  Values are J*/J_e; ``problem`` (a strip) adds the limit check, ``tol`` (the
+    accuracy the discretisation was chosen for) the check of a zone's two J* against it.
+
+    Why the last: the zone's J*_tip is a point value of the opening (5.8), (5.10), and its error
+    depends on the shape of the elements the tip refinement starts from, which for Pe < 1 (strip
+    ends at 40 l_ss) changes with Pe; measured between the tolerance table's decades
+    (benchmarks/results/tolerance_between.csv), the impermeable zone at Pe = 0.3, l_c/h = 1e-5 was
+    1.6e-3 off at the order chosen for 1e-4, its domain J* 5e-6.  Over the zone cases of that check
+    and of ``--check``, |J*_tip - J*_domain| > tol held for every choice that missed tol."""
 
     J_domains = np.asarray(J_domains, dtype=float)
     values = {"J*/J_e": J_star, "domain J*/J_e": J_domain_mean}
@@ -120,6 +132,10 @@ def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: floa
         flags.append(flag("J_tip_domain_mismatch",
                           f"J*_tip/J_e = {J_star:.6f} and the domain J*/J_e = {J_domain_mean:.6f} "
                           f"differ by more than {ZONE_TOLERANCE:g}"))
+    if zone is not None and tol is not None and abs(J_star - J_domain_mean) > tol:
+        flags.append(flag("tol_unverified",
+                          f"J*_tip/J_e = {J_star:.6f} and the domain J*/J_e = {J_domain_mean:.6f} differ by "
+                          f"{abs(J_star - J_domain_mean):.1e}, more than the tolerance {tol:g} asked for"))
     if J_star > 1.0 + APPLIED_TOLERANCE:
         flags.append(flag("J_above_applied", f"J*/J_e = {J_star:.6f} exceeds the applied energy "
                                              "release rate"))

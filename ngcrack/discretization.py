@@ -97,6 +97,11 @@ class Discretization:
         Streamline-upwind Petrov-Galerkin stabilisation of the diffusion equation.
     inverse
         Direct solver, one of :data:`INVERSES`.
+    tol
+        The accuracy on J*/J_e this discretisation is meant to meet (:meth:`for_tolerance` sets
+        it; ``None``: none stated).  With a cohesive zone, a result whose J*_tip and domain J*
+        differ by more than it carries the flag ``tol_unverified``
+        (:func:`ngcrack.checks.result_flags`).  Not a setting of the mesh or the spaces.
     """
 
     order: int = 5
@@ -113,9 +118,12 @@ class Discretization:
     jintegral_radii: tuple[float, ...] = (0.3, 0.5, 0.8)
     supg: bool = True
     inverse: str = "auto"
+    tol: float | None = None
 
     def __post_init__(self):
         check("order", self.order)
+        if self.tol is not None:
+            object.__setattr__(self, "tol", check_tolerance(self.tol))
         if self.displacement_offset is not None:
             check("displacement_offset", self.displacement_offset)
         check("maxh", self.maxh)
@@ -184,7 +192,7 @@ class Discretization:
         ``Discretization()`` itself is not changed by this: the API's default stays the one
         measured within 4.3e-5 of the converged J*/J_e at every case of benchmarks/defaults.py;
         ``ngcrack run`` uses this with ``--tol`` (default 1e-4)."""
-        return cls(**{**tolerance_choice(problem, tol).settings, **overrides})
+        return cls(**{**tolerance_choice(problem, tol).settings, "tol": check_tolerance(tol), **overrides})
 
 
 TOLERANCE_RANGE = (1e-6, 1e-2)
@@ -495,6 +503,11 @@ class TipDiscretization:
         Streamline-upwind Petrov-Galerkin stabilisation of the diffusion equation.
     inverse
         Direct solver, one of :data:`INVERSES`.
+    tol
+        The accuracy on J*/J_e this discretisation is meant to meet (:meth:`for_tolerance` sets
+        it; ``None``: none stated).  With a cohesive zone, a result whose J*_tip and domain J*
+        differ by more than it carries the flag ``tol_unverified``
+        (:func:`ngcrack.checks.result_flags`).  Not a setting of the mesh or the spaces.
     """
 
     order: int = 5

@@ -109,7 +109,15 @@ def test_cli_explicit_order_wins_and_json_records_the_choice(capsys):
     obj = json.loads(out)
     assert obj["order"] == 2 and obj["tol"] == 1e-4
     assert obj["tol_choice"]["source"] == "table" and obj["tol_choice"]["order"] != 2
-    assert obj["tol_overridden"] == ["--order"]
+    assert obj["tol_overridden"] == ["--order"] and obj["tol_used"] is False
+    # the table's choice is replaced, not merged: the run is Discretization(order=2)
+    direct = nc.solve(nc.StripProblem(peclet=1.0), nc.Discretization(order=2), snapshot=False, keep_solution=False)
+    assert obj["ndof"] == direct.ndof and obj["J_over_Je"] == pytest.approx(direct.J_over_Je, rel=1e-12)
+    # --inverse does not replace it
+    rc = main(["run", "--Pe", "1", "--inverse", "umfpack", "--json", "--quiet", "--no-tip-fields"])
+    obj = json.loads(capsys.readouterr()[0])
+    assert rc == 0 and obj["tol_used"] is True and obj["tol_overridden"] == ["--inverse"]
+    assert obj["order"] == tolerance_choice(nc.StripProblem(peclet=1.0), 1e-4).settings["order"]
 
 
 @pytest.mark.integration
@@ -149,3 +157,30 @@ def test_table_choice_meets_its_tolerance(case, solved):
         result = solved(problem, nc.Discretization.for_tolerance(problem, tol), snapshot=False)
         error = abs(result.J_over_Je - case["J_reference"])
         assert error <= tol, (tol, choice, error)
+
+
+@pytest.mark.unit
+def test_zone_j_star_mismatch_beyond_tol_is_flagged():
+    from ngcrack.checks import flag_codes, result_flags
+
+    def codes(**kw):
+        return flag_codes(result_flags(J_domains=[0.68, 0.68], J_star=0.6782, J_domain_mean=0.6799, spread=1e-6,
+                                       **kw))
+    assert "tol_unverified" in codes(zone="impermeable", tol=1e-4)
+    assert "tol_unverified" not in codes(zone="impermeable", tol=1e-2)
+    assert "tol_unverified" not in codes(zone="impermeable")  # no tolerance stated
+    assert "tol_unverified" not in codes(zone=None, tol=1e-4)  # one J* without a zone
+    assert nc.Discretization.for_tolerance(nc.StripProblem(peclet=1.0), 1e-3).tol == 1e-3
+    with pytest.raises(ValueError, match="tol = 0.5 is outside the allowed range"):
+        nc.Discretization(tol=0.5)
+
+
+@pytest.mark.verification
+def test_zone_choice_that_misses_its_tolerance_is_flagged(solved):
+    """Between the table's decades (benchmarks/results/tolerance_between.csv): the impermeable zone
+    at Pe = 0.3, l_c/h = 1e-5 misses 1e-4 at the table's order (J*_tip depends on the tip patch,
+    docs/notes/accuracy.md); the result says so."""
+    problem = nc.StripProblem(peclet=0.3, faces="not-immersed", zone="impermeable", cohesive_length=1e-5)
+    result = solved(problem, nc.Discretization.for_tolerance(problem, 1e-4), snapshot=False)
+    assert "tol_unverified" in [f.split(":")[0] for f in result.flags]
+    assert abs(result.J_over_Je - result.J_domain_over_Je) > 1e-4

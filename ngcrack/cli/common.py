@@ -118,6 +118,10 @@ def finite_or_none(value):
 DISCRETISATION_OPTIONS = ("order", "tip_levels", "length", "maxh", "inverse", "wake", "ligament_layers",
                           "displacement_offset")
 """Discretization fields that ``run`` and ``sweep`` set from the command line."""
+ACCURACY_OPTIONS = ("order", "tip_levels", "length", "maxh", "wake", "ligament_layers", "displacement_offset")
+"""The discretisation options that set its accuracy: given any, ``--tol``'s table choice is not used
+(the discretisation is ``Discretization()`` with the options given), so that ``--order 5`` is the
+documented order-5 discretisation whatever mesh the table would have chosen."""
 
 
 def discretisation_options() -> argparse.ArgumentParser:
@@ -167,27 +171,33 @@ def tolerance_option(default: float | None) -> argparse.ArgumentParser:
                      help=f"accuracy asked for on J*/J_e, in [{low:g}, {high:g}] ({text}): the cheapest "
                           "discretisation measured to meet it for the case, from the table of "
                           "benchmarks/tolerance_table.py (ngcrack.discretization.tolerance_choice); "
-                          "--order, --wake and the other options above override its settings "
+                          "--order, --maxh, --wake and the other options above that set the accuracy "
+                          "replace its choice (then ngcrack.Discretization() with them), --inverse "
+                          "does not "
                           "(--model strip; the crack-tip model keeps its default)")
     return parent
 
 
 def strip_discretization(args, problem):
     """The strip's Discretization from the options: the tolerance table's choice for
-    ``args.tol`` (if any, :func:`ngcrack.discretization.tolerance_choice`) under the explicit
-    discretisation options; ``ValueError`` on bad input."""
+    ``args.tol`` (if any, :func:`ngcrack.discretization.tolerance_choice`, with ``tol`` for its
+    check) and the explicit discretisation options, or, when one of :data:`ACCURACY_OPTIONS` is
+    given, ``Discretization()`` with the options alone; ``ValueError`` on bad input."""
     from ..discretization import Discretization, tolerance_choice
 
     given = discretisation_kwargs(args)
     tol = getattr(args, "tol", None)
-    settings = {} if tol is None else tolerance_choice(problem, tol).settings
-    return Discretization(**{**settings, **given})
+    if tol is None or any(k in given for k in ACCURACY_OPTIONS):
+        return Discretization(**given)
+    return Discretization(**{**tolerance_choice(problem, tol).settings, "tol": tol, **given})
 
 
 def tolerance_keys(args, problem) -> dict:
     """The JSON keys of ``--tol``: ``tol``, ``tol_choice`` (what the table chose, or why it
-    did not: :meth:`ngcrack.discretization.ToleranceChoice.summary`) and ``tol_overridden``
-    (the explicit options that take precedence over it); none without ``--tol``."""
+    did not: :meth:`ngcrack.discretization.ToleranceChoice.summary`), ``tol_overridden``
+    (the explicit options that take precedence over it) and ``tol_used`` (false when one of
+    them is in :data:`ACCURACY_OPTIONS`: the table's choice is then not used at all); none
+    without ``--tol``."""
     from ..discretization import tolerance_choice
 
     tol = getattr(args, "tol", None)
@@ -199,7 +209,8 @@ def tolerance_keys(args, problem) -> dict:
         raise InputError(option_message(exc)) from None
     given = discretisation_kwargs(args) if problem.model == "strip" else {}
     return {"tol": tol, "tol_choice": choice.summary(),
-            "tol_overridden": [OPTION_NAMES.get(k, "--" + k.replace("_", "-")) for k in given]}
+            "tol_overridden": [OPTION_NAMES.get(k, "--" + k.replace("_", "-")) for k in given],
+            "tol_used": not any(k in given for k in ACCURACY_OPTIONS)}
 
 
 def check_writable_option(option: str, given, path=None) -> None:

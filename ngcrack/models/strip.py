@@ -163,7 +163,7 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
     timings["wall_s"] = time.perf_counter() - t_start
 
     flags = result_flags(J_domains=J, J_star=J_star, J_domain_mean=J_domain_mean, spread=spread,
-                         zone=zone, problem=problem)  # ngcrack.checks: SolveError if J* is not finite
+                         zone=zone, problem=problem, tol=disc.tol)  # ngcrack.checks: SolveError if not finite
 
     return Result(problem=problem, discretization=disc, J_over_Je=J_star, KI_over_Ke=KI_over_Ke,
                   J_domains=J, jintegral_radii=disc.jintegral_radii, J_spread=spread,
