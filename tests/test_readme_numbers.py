@@ -483,6 +483,23 @@ def pytest_generate_tests(metafunc):
         metafunc.parametrize("quote", QUOTES, ids=[q.name for q in QUOTES])
 
 
+TOLERANCE_CHECK = "benchmarks/results/tolerance_check.csv"
+
+
+def _tol_choice(pe: str) -> CsvRow:
+    """The --tol 1e-4 choice of ``benchmarks/tolerance_table.py --check`` for the strip, plane
+    stress, immersed faces, at Pe (as the file writes it)."""
+    where = (("condition", "stress"), ("faces", "immersed"), ("zone", ""), ("Pe", pe), ("tol", "0.0001"))
+    return CsvRow(TOLERANCE_CHECK, where)
+
+
+QUOTES += [
+    Quote("README: the --tol choice at Pe = 1 and 10",
+          "at Pe = 1 with immersed faces order {p1_order:.0f} on a core mesh of h, {p1_ndof:.0f} dofs, "
+          "{p1_error:.1e} off the converged value; at Pe = 10 order {p10_order:.0f}, {p10_ndof:.0f} dofs, "
+          "{p10_error:.1e} off.",
+          Merged((("p1", _tol_choice("1.0")), ("p10", _tol_choice("10.0"))))),
+]
 SWEEP_STORE = "benchmarks/results/sweep_store.csv"
 QUOTES += [
     Quote("README: the sweep store's commit cost",

@@ -770,6 +770,43 @@ def gen_speed() -> None:
         + "\n" + _machine_line("solve_times_machine.json"))
 
 
+def _tolerance_pivot(rows: list[dict]) -> str:
+    """Rows (condition, faces, zone, l_c/h, tol) x Pe columns of 'order (maxh): error'."""
+    pes = sorted({float(r["Pe"]) for r in rows})
+    table: dict = {}
+    for r in rows:
+        key = (r["condition"], r["faces"], r["zone"] or "none", r["lc"] and f"{float(r['lc']):g}", float(r["tol"]))
+        mesh = f" ({float(r['maxh']):g})" if r.get("maxh") else ""
+        table.setdefault(key, {})[float(r["Pe"])] = f"{r['order']}{mesh}: {float(r['error']):.0e}"
+    body = [[c, f, z, lc or "", f"{tol:.0e}", *[cells.get(pe, "") for pe in pes]]
+            for (c, f, z, lc, tol), cells in table.items()]
+    return md_table(["condition", "faces", "zone", "l_c/h", "tol", *[f"{pe:g}" for pe in pes]], body)
+
+
+def _tolerance_summary(rows: list[dict], where: str) -> str:
+    within = sum(r["within"] == "True" for r in rows)
+    parts = []
+    for tol in sorted({float(r["tol"]) for r in rows}, reverse=True):
+        sub = [r for r in rows if float(r["tol"]) == tol]
+        worst = max(sub, key=lambda r: float(r["error"]))
+        parts.append(f"at {tol:g} the largest error is {float(worst['error']) / tol:.2f} of the tolerance "
+                     f"({worst['condition']}, {worst['faces']}, zone {worst['zone'] or 'none'}, Pe = "
+                     f"{float(worst['Pe']):g})")
+    return f"**{within} of {len(rows)} within their tolerance** {where}; " + "; ".join(parts) + ".\n"
+
+
+def gen_tolerance() -> None:
+    """The accuracy page's tables of the tolerance table's choices (docs/notes/accuracy.md)."""
+    for name, where in (("tolerance_check", "at the measured Pe decades"),
+                        ("tolerance_between", "between the measured Pe decades")):
+        rows = _read_csv(name + ".csv")
+        text = (_tolerance_summary(rows, where) + "\n" + _tolerance_pivot(rows)
+                + f"\n(From `benchmarks/results/{name}.csv`, {len(rows)} rows: the order, the core element size "
+                f"maxh/h in brackets, and the error against the reference.)\n\n"
+                + _machine_line(name + "_machine.json"))
+        _write_if_changed(GEN / f"{name}.md.inc", text)
+
+
 def generate(app) -> None:
     force = os.environ.get("NGCRACK_DOCS_FORCE") == "1"
     mathjax_source()  # fail early, with the install command
@@ -778,6 +815,7 @@ def generate(app) -> None:
     gen_verification()
     gen_sheet()
     gen_speed()
+    gen_tolerance()
     gen_api()
     gen_equations()
     gen_ranges()
