@@ -26,13 +26,13 @@ from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
 
 HERE = Path(__file__).resolve().parent
 CHILD = """
-import contextlib, json, sys
+import json, sys
 import numpy, ngsolve  # loaded before ngcrack, as in a notebook
 limiter, order, solves = sys.argv[1] == "on", int(sys.argv[2]), int(sys.argv[3])
 import ngcrack as nc
 import ngcrack.fem.solver as solver
-if not limiter:
-    solver.threadpool_limits = lambda *a, **k: contextlib.nullcontext()
+if not limiter:  # solve_steady then takes the BLAS as the environment left it
+    solver.blas_limited_by_environment = lambda: True
 p, d = nc.StripProblem(peclet=1.0), nc.Discretization(order=order)
 nc.solve(p, d, snapshot=False)
 times = [nc.solve(p, d, snapshot=False).timings["solve_s"] for _ in range(solves)]

@@ -196,3 +196,21 @@ def test_the_updated_residual_is_the_whole_forms():
     before = np.max(np.abs(jacobian.r_m.FV().NumPy()[free]))  # the residual the step started from
     assert np.max(np.abs(want)) < 1e-3 * before  # the step did something
     assert np.max(np.abs(got - want)) <= 1e-12 * before
+
+
+@pytest.mark.unit
+def test_blas_limiter_is_skipped_only_when_the_environment_limits_the_blas(monkeypatch):
+    from ngcrack.fem import solver
+
+    for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        monkeypatch.delenv(name, raising=False)
+    assert not solver.blas_limited_by_environment()
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "2")
+    assert not solver.blas_limited_by_environment()
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "1")
+    monkeypatch.setattr(solver, "_pardiso_available", lambda: False)
+    assert solver.blas_limited_by_environment()
+    monkeypatch.setattr(solver, "_pardiso_available", lambda: True)  # mkl loaded: its variable counts too
+    assert not solver.blas_limited_by_environment()
+    monkeypatch.setenv("MKL_NUM_THREADS", "1")
+    assert solver.blas_limited_by_environment()

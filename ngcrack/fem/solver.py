@@ -5,24 +5,26 @@ nonsymmetric systems, and SUPG makes every system here nonsymmetric.
 
 The BLAS threads are limited here, in one place: :func:`solve_steady` runs under
 ``threadpoolctl.threadpool_limits(BLAS_THREADS, "blas")``, so OpenBLAS (or MKL) threads do
-not compete with NGSolve's TaskManager, whatever the environment says.
+not compete with NGSolve's TaskManager, whatever the environment says (unless the environment
+already limits them to one: :func:`blas_limited_by_environment`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
 import time
 from functools import cache
 
 import ngsolve as ngs
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from ..checks import check_finite
 from ..errors import SolveError
 
-__all__ = ["SolveError", "BLAS_THREADS", "BoundaryJacobian", "choose_inverse", "solve_linear", "solve_with",
-           "solve_newton", "solve_steady"]
+__all__ = ["SolveError", "BLAS_THREADS", "BoundaryJacobian", "blas_limited_by_environment", "choose_inverse",
+           "solve_linear", "solve_with", "solve_newton", "solve_steady"]
 
 BLAS_THREADS = 1
 """BLAS threads during a solve: NGSolve's TaskManager already uses the cores, and BLAS threads
@@ -30,6 +32,20 @@ on top of it compete with it.  Measured (``ngcrack run --Pe 1``, 2 cores, loaded
 runs each, CPU seconds of the process): 1.27-1.29 with OPENBLAS_NUM_THREADS=1, 1.53-1.90 with
 OpenBLAS's default 2 threads and no limit, 1.34-1.45 with this limit alone; the solve itself
 (``ngcrack.solve``, in process) takes the same CPU under the limit as with the variable."""
+
+
+def blas_limited_by_environment() -> bool:
+    """Whether the environment already runs the BLAS on one thread: ``OPENBLAS_NUM_THREADS`` (or
+    ``OMP_NUM_THREADS``) is 1, and so is ``MKL_NUM_THREADS`` (or ``OMP_NUM_THREADS``) when mkl is
+    present.  Then :func:`solve_steady` does not start threadpoolctl, whose scan of the loaded
+    libraries cost 9 ms of the 0.11 s of ``ngcrack run --Pe 1`` after its imports (cProfile).  The
+    variables are read by the BLAS when it loads: one set later in a process that already loaded
+    it is believed here without being in force (a slower solve, not a different one)."""
+    env = os.environ
+    omp = env.get("OMP_NUM_THREADS") == "1"
+    if not (env.get("OPENBLAS_NUM_THREADS") == "1" or omp):
+        return False
+    return not _pardiso_available() or env.get("MKL_NUM_THREADS") == "1" or omp
 
 
 @cache
@@ -430,7 +446,13 @@ def solve_steady(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
     diagnostics (``factorizations`` counts the linear solve's and Newton's) and the times
     ``{"assemble_s", "solve_s"}``.
     """
-    with threadpool_limits(limits=BLAS_THREADS, user_api="blas"):
+    if blas_limited_by_environment():
+        limits: contextlib.AbstractContextManager = contextlib.nullcontext()
+    else:
+        from threadpoolctl import threadpool_limits  # 2.6 ms of import, 9 ms of scanning
+
+        limits = threadpool_limits(limits=BLAS_THREADS, user_api="blas")
+    with limits:
         return _solve_steady(a, f, gfu, inverse=inverse, nonlinear=nonlinear, maxerr=maxerr, maxit=maxit)
 
 
