@@ -63,6 +63,18 @@ def du_bytes(path) -> int:
     return int(out.split()[0])
 
 
+def _earlier_install(info: Path) -> dict:
+    """The install measurement of an earlier run (``--measure-install``), kept with its date: it
+    does not depend on the cases timed here."""
+    if not info.exists():
+        return {}
+    earlier = json.loads(info.read_text())
+    if "install_s" not in earlier:
+        return {}
+    return {"install_s": earlier["install_s"], "install_added_bytes": earlier["install_added_bytes"],
+            "install_measured": earlier.get("install_measured", earlier.get("date"))}
+
+
 def measure_install() -> dict:
     """Wall time of ``pip install mkl`` into a new venv, and what it adds on disk."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -125,10 +137,10 @@ def main(argv=None):
               f"(x{row['speedup_process']:.2f}), solve {row['plain_solve_s']:.2f} / {row['mkl_solve_s']:.2f} s "
               f"(x{row['speedup_solve']:.2f}), {row['mkl_inverse']} - umfpack: "
               f"{row['J_pardiso_minus_umfpack']:.1e}", flush=True)
-    extra = measure_install() if args.measure_install else {}
+    info = Path(args.output).with_name(Path(args.output).stem + "_machine.json")
+    extra = measure_install() if args.measure_install else _earlier_install(info)
     keys = list(dict.fromkeys(k for row in rows for k in row))
     out = write_rows(args.output, [{k: row.get(k, "") for k in keys} for row in rows])
-    info = Path(args.output).with_name(Path(args.output).stem + "_machine.json")
     info.write_text(json.dumps(machine_info(load_average_start=start["load_average"],
                                             load_average_end=list(os.getloadavg()),
                                             auto_inverse=picks, mkl_python=mkl, mkl_distributions=size["distributions"],

@@ -54,12 +54,13 @@ def test_ngcrack_meets_its_tolerance_where_the_script_is_further_off():
     for r in rows:
         assert float(r["ngcrack_error"]) <= float(r["tol"]) < float(r["script_error"]), r["case"]
     # "against the script at order 5, its cheapest order that meets 1e-3 (order 4 is 1.5e-3 off):
-    # at the accuracy asked for, ngcrack takes less than the script's time, though not the third"
+    # at the accuracy asked for, ngcrack's assembly and solve take less than a third of the
+    # script's (the goal), its whole process less than the script's"
     (equal,) = [r for r in _rows("vs_script.csv") if r["script_order"] == "5"]
     assert float(equal["script_error"]) <= float(equal["tol"]) == 1e-3
     assert float(equal["ngcrack_error"]) <= float(equal["tol"])
-    for key in ("ratio_process", "ratio_solve", "ratio_inprocess"):
-        assert 1 / 3 < float(equal[key]) < 1, key
+    assert float(equal["ratio_solve"]) < 1 / 3 and float(equal["ratio_inprocess"]) < 1 / 3
+    assert float(equal["ratio_process"]) < 1
 
 
 @pytest.mark.unit

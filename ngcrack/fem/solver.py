@@ -165,7 +165,7 @@ tests/test_cohesive.py allows)."""
 KEEP_CONTRACTION = 0.05
 """A chord iteration whose last step contracted the error measure by more than 1/this keeps its
 factorisation past :data:`MAX_REUSE` steps (not with ``max_reuse = 0``).  Measured at Pe = 1e6,
-l_c/h = 1e-5, order 2 (the zone at --tol 1e-3, 17.4k dofs): the chord steps from the second
+l_c/h = 1e-5, order 2 on the default mesh (17.4k dofs): the chord steps from the second
 Newton iterate on contract by 1/60 to 1/70, and the fourth factorisation, which MAX_REUSE
 forced at 2e-9, was 0.13 s of a 0.85 s solve."""
 BOUNDARY_JACOBIAN = True
