@@ -261,6 +261,12 @@ def write_table(rows: list[dict]) -> None:
             writer.writerow({k: (f"{v:.3g}" if isinstance(v, float) else v) for k, v in r.items()})
 
 
+def _unverified(result) -> bool:
+    """Whether the result carries the flag ``tol_unverified`` (a zone's two J* differ by more
+    than the tolerance: ngcrack.checks.result_flags)."""
+    return any(f.startswith("tol_unverified") for f in result.flags)
+
+
 def check(tolerances, output: Path) -> None:
     """Solve the 40 cases of benchmarks/defaults.py (and the zone cases) with the table's choice
     (``Discretization.for_tolerance``, the package's table) at each of ``tolerances``, against
@@ -285,7 +291,8 @@ def check(tolerances, output: Path) -> None:
                          "tip_depth": disc.tip_depth, "maxh": disc.maxh, "wake_depth": disc.wake_depth,
                          "ndof": r.ndof, "J_over_Je": r.J_over_Je, "J_reference": ref,
                          "error": error, "within": error <= tol,
-                         "wall_s": r.wall_s, "solve_s": r.timings.get("solve_s")})
+                         "wall_s": r.wall_s, "solve_s": r.timings.get("solve_s"),
+                         "J_domain": r.J_domain_over_Je, "tol_unverified": _unverified(r)})
             print(f"{condition} {faces} {zone or '-'} Pe={pe:g} tol={tol:g} {choice.source} p={disc.order} "
                   f"ndof={r.ndof} err={error:.1e} {'ok' if error <= tol else 'OVER'} "
                   f"solve {rows[-1]['solve_s']:.2f}s", flush=True)
@@ -325,7 +332,8 @@ def check_between(tolerances, output: Path) -> None:
             rows.append({"condition": condition, "faces": faces, "zone": zone, "lc": lc or "", "Pe": pe, "tol": tol,
                          "source": choice.source, "order": disc.order, "maxh": disc.maxh,
                          "wake_depth": disc.wake_depth, "ndof": r.ndof, "J_over_Je": r.J_over_Je,
-                         "J_reference": ref, "error": error, "within": error <= tol})
+                         "J_reference": ref, "error": error, "within": error <= tol,
+                         "J_domain": r.J_domain_over_Je, "tol_unverified": _unverified(r)})
             print(f"{condition} {faces} {zone or '-'} lc={lc} Pe={pe:g} tol={tol:g} {choice.source} "
                   f"p={disc.order} ndof={r.ndof} err={error:.1e} {'ok' if error <= tol else 'OVER'}", flush=True)
     write_rows(output, rows)

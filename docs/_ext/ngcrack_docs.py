@@ -792,7 +792,16 @@ def _tolerance_summary(rows: list[dict], where: str) -> str:
         parts.append(f"at {tol:g} the largest error is {float(worst['error']) / tol:.2f} of the tolerance "
                      f"({worst['condition']}, {worst['faces']}, zone {worst['zone'] or 'none'}, Pe = "
                      f"{float(worst['Pe']):g})")
-    return f"**{within} of {len(rows)} within their tolerance** {where}; " + "; ".join(parts) + ".\n"
+    text = f"**{within} of {len(rows)} within their tolerance** {where}; " + "; ".join(parts) + "."
+    if rows and "tol_unverified" in rows[0]:  # the zone's check of its two J* (ngcrack.checks)
+        missed = [r for r in rows if r["within"] != "True"]
+        flagged = [r for r in missed if r["tol_unverified"] == "True"]
+        spurious = [r for r in rows if r["within"] == "True" and r["tol_unverified"] == "True"]
+        text += (f"  Of the {len(missed)} that miss it, {len(flagged)} carry the flag `tol_unverified`; "
+                 f"{len(spurious)} within their tolerance carry it too"
+                 + (" (" + "; ".join(f"{r['zone']} zone, l_c/h = {float(r['lc']):g}, Pe = {float(r['Pe']):g}, "
+                                     f"tol {float(r['tol']):g}" for r in spurious) + ")" if spurious else "") + ".")
+    return text + "\n"
 
 
 def gen_tolerance() -> None:
