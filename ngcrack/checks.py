@@ -110,11 +110,13 @@ def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: floa
     accuracy the discretisation was chosen for) the check of a zone's two J* against it.
 
     Why the last: the zone's J*_tip is a point value of the opening (5.8), (5.10), and its error
-    depends on the shape of the elements the tip refinement starts from, which for Pe < 1 (strip
-    ends at 40 l_ss) changes with Pe; measured between the tolerance table's decades
-    (benchmarks/results/tolerance_between.csv), the impermeable zone at Pe = 0.3, l_c/h = 1e-5 was
-    1.6e-3 off at the order chosen for 1e-4, its domain J* 5e-6.  Over the zone cases of that check
-    and of ``--check``, |J*_tip - J*_domain| > tol held for every choice that missed tol."""
+    depends on the shape of the elements the tip refinement starts from far more than the domain
+    J*'s; before ``Discretization.tip_patch`` fixed that patch for Pe < 1, the impermeable zone at
+    Pe = 0.3, l_c/h = 1e-5 was 1.6e-3 off at the order the tolerance table chose for 1e-4, its
+    domain J* 5e-6 (benchmarks/tolerance_table.py --check-between on commit 6c5d4c2), and
+    |J*_tip - J*_domain| > tol held for every zone choice of that check and of ``--check`` that
+    missed tol.  Kept as the guard of a patch the table has not measured (another length, tip
+    size or l_c)."""
 
     J_domains = np.asarray(J_domains, dtype=float)
     values = {"J*/J_e": J_star, "domain J*/J_e": J_domain_mean}

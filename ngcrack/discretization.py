@@ -19,7 +19,7 @@ from importlib import resources
 
 from .validation import check, check_bool, check_choice, check_radii, check_range
 
-__all__ = ["Discretization", "SheetDiscretization", "TipDiscretization", "INVERSES", "TOLERANCE_RANGE",
+__all__ = ["Discretization", "SheetDiscretization", "TipDiscretization", "INVERSES", "TIP_PATCH", "TOLERANCE_RANGE",
            "check_tolerance", "DEFAULT_TOLERANCE", "ToleranceChoice", "tolerance_choice", "tolerance_table",
            "tolerance_table_header"]
 
@@ -55,6 +55,24 @@ class Discretization:
         J*/J_e at Pe = 1e4 moved from 4e-5 to 5e-6 off the converged value in
         plane stress and from 2e-4 to 1.4e-5 in plane strain, where
         ``tip_maxh = None, tip_factor = 0.2`` converged in order only slowly.
+    tip_patch
+        Radius r/h of a half circle around the tip that the mesh follows, so that the elements
+        at the tip, which ``Mesh.RefineHP`` copies at every refinement level, are meshed from that
+        circle alone and are the same whatever the rest of the strip; ``"off"``: none; ``None``
+        (the default): :data:`TIP_PATCH` for a cohesive zone where the strip's ends depend on Pe
+        (l_ss > h: they lie 40 l_ss from the tip), none elsewhere (where the ends do not depend
+        on Pe the whole mesh is the same at every Pe; without a zone J* comes from the domains,
+        which the patch moved by less than 6e-6 in the cases below).  Why:
+        without it the patch changed with the strip's length, and the cohesive zone's J*_tip, a
+        point value of the opening (5.8), (5.10), with it; measured (benchmarks/tip_patch.py), the
+        impermeable zone at l_c/h = 1e-5, order 4, Pe = 0.15 ... 0.7, tip sizes 0.04-0.06 h,
+        lengths 40-80, against order 6 with it: up to 3.0e-3 off without the circle, at most
+        1.4e-5 with it, while the domain J* was within 6e-6 either way.
+        Not everywhere, because where the mesh does not change with Pe its patch is measured as it
+        is (the tolerance table at Pe >= 1), and the circle costs about 8 % more dofs at the same
+        order and, at Pe = 1e6, l_c/h = 1e-5, made order 2 1.1e-3 off where the patch without it
+        gives 1.9e-4 (order 3: 1.1e-4 against 1.6e-4).  A number below the smallest of
+        ``jintegral_radii`` forces it.
     tip_levels
         Geometric refinement levels at the tip; ``None`` chooses them from the
         problem so that the tip elements reach ``tip_depth`` times the smallest
@@ -108,6 +126,7 @@ class Discretization:
     displacement_offset: int | None = None
     maxh: float = 0.5
     tip_maxh: float | None = 0.05
+    tip_patch: float | str | None = None
     tip_levels: int | None = None
     tip_depth: float = 1e-3
     tip_factor: float = 0.3
@@ -139,6 +158,11 @@ class Discretization:
         check("length", self.length)
         radii = check_radii("jintegral_radii", self.jintegral_radii, high=1, what="(0, 1)")
         object.__setattr__(self, "jintegral_radii", radii)
+        if isinstance(self.tip_patch, str):
+            check_choice("tip_patch", self.tip_patch, ("off",))
+        elif self.tip_patch is not None:
+            check_range("tip_patch", self.tip_patch, low=0.0, high=min(radii), low_open=True, high_open=True,
+                        why=f"below the smallest J* radius {min(radii):g} (jintegral_radii), in units of h")
         check_bool("supg", self.supg)
         check_choice("inverse", self.inverse, INVERSES)
 
@@ -160,6 +184,12 @@ class Discretization:
         """Layers along the crack face: down to wake_depth * l_ss; none when l_ss >= h."""
         wanted = self.wake == "on" or (self.wake == "auto" and (condition == "strain" or zone is not None))
         return self._layer_levels(diffusion_length) if wanted else 0
+
+    def resolved_tip_patch(self, diffusion_length: float, zone: str | None) -> float | None:
+        """The radius of the circle around the tip (see ``tip_patch``), or ``None``."""
+        if self.tip_patch is None:
+            return TIP_PATCH if zone is not None and diffusion_length > 1.0 else None
+        return None if self.tip_patch == "off" else float(self.tip_patch)
 
     def resolved_displacement_offset(self, zone: str | None) -> int:
         """Displacement order minus ``order`` (see ``displacement_offset``)."""
@@ -194,6 +224,11 @@ class Discretization:
         ``ngcrack run`` uses this with ``--tol`` (default 1e-4)."""
         return cls(**{**tolerance_choice(problem, tol).settings, "tol": check_tolerance(tol), **overrides})
 
+
+TIP_PATCH = 0.1
+"""The radius r/h of the default ``tip_patch``'s circle: twice the tip size 0.05 h, below the J* radii
+(measured with 0.1 and 0.15 in benchmarks/tip_patch.py's cases: both within 1e-5 but for one case
+of 0.15 at 7.9e-5)."""
 
 TOLERANCE_RANGE = (1e-6, 1e-2)
 """The accuracies on J*/J_e that ``benchmarks/tolerance_table.py`` measures (1e-2 ... 1e-6)."""
@@ -391,6 +426,7 @@ class SheetDiscretization:
     max_layers: int = 8
     maxh: float = 0.5
     tip_maxh: float | None = 0.05
+    tip_patch: float | str | None = None
     tip_levels: int | None = None
     tip_depth: float = 1e-3
     tip_factor: float = 0.3
@@ -413,11 +449,12 @@ class SheetDiscretization:
 
     def plane(self) -> Discretization:
         """The 2D strip discretisation whose mesh is extruded (its mesh settings; its order is
-        this one's, unused by the mesh)."""
+        this one's, unused by the mesh).  Without the strip's ``tip_patch``: the sheet's meshes,
+        and the studies in benchmarks/results made with them, are those from before it."""
         return Discretization(order=self.order, maxh=self.maxh, tip_maxh=self.tip_maxh,
                               tip_levels=self.tip_levels, tip_depth=self.tip_depth,
                               tip_factor=self.tip_factor, wake="off", ligament_layers="off",
-                              length=self.length, jintegral_radii=self.jintegral_radii,
+                              length=self.length, jintegral_radii=self.jintegral_radii, tip_patch="off",
                               supg=self.supg, inverse=self.inverse)
 
     def resolved_displacement_offset(self, zone: str | None = None) -> int:

@@ -107,3 +107,15 @@ def test_environment_md_mkl_table_is_the_results_file():
     assert f"{slower('speedup_process', zone)} and {slower('speedup_solve', zone)})" in re.sub(r"\s+", " ", text)
     worst = max(abs(float(r["J_pardiso_minus_umfpack"])) for r in rows)
     assert f"differ by at most {worst:.1e}" in re.sub(r"\s+", " ", text)
+
+
+@pytest.mark.unit
+def test_the_tip_patch_claims_are_the_results_file():
+    # docs/notes/accuracy.md and Discretization.tip_patch: "in the same 25 cases J*_tip is up to
+    # 3.0e-3 off without the circle and at most 1.4e-5 with it (the domain J* within 6e-6 in all 50)"
+    rows = _rows("tip_patch.csv")
+    without = [float(r["J_tip_error"]) for r in rows if r["tip_patch"] == "none"]
+    with_patch = [float(r["J_tip_error"]) for r in rows if r["tip_patch"] == "0.1"]
+    assert len(without) == len(with_patch) == 25
+    assert f"{max(without):.1e}" == "3.0e-03" and f"{max(with_patch):.1e}" == "1.4e-05"
+    assert max(float(r["J_domain_error"]) for r in rows) < 6e-6

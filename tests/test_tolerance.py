@@ -177,10 +177,15 @@ def test_zone_j_star_mismatch_beyond_tol_is_flagged():
 
 @pytest.mark.verification
 def test_zone_choice_that_misses_its_tolerance_is_flagged(solved):
-    """Between the table's decades (benchmarks/results/tolerance_between.csv): the impermeable zone
-    at Pe = 0.3, l_c/h = 1e-5 misses 1e-4 at the table's order (J*_tip depends on the tip patch,
-    docs/notes/accuracy.md); the result says so."""
+    """Without the circle around the tip (``tip_patch="off"``, as before it) the impermeable zone at
+    Pe = 0.3, l_c/h = 1e-5 missed 1e-4 at the table's order 4 (J*_tip depends on the tip patch,
+    docs/notes/accuracy.md); the result says so.  With the default circle it meets it (the
+    reference: order 6 with the circle, benchmarks/results/tip_patch.csv)."""
     problem = nc.StripProblem(peclet=0.3, faces="not-immersed", zone="impermeable", cohesive_length=1e-5)
-    result = solved(problem, nc.Discretization.for_tolerance(problem, 1e-4), snapshot=False)
-    assert "tol_unverified" in [f.split(":")[0] for f in result.flags]
-    assert abs(result.J_over_Je - result.J_domain_over_Je) > 1e-4
+    off = solved(problem, nc.Discretization.for_tolerance(problem, 1e-4, order=4, tip_patch="off"), snapshot=False)
+    assert "tol_unverified" in [f.split(":")[0] for f in off.flags]
+    assert abs(off.J_over_Je - off.J_domain_over_Je) > 1e-4
+    reference = 0.6798723  # tip_patch.csv, Pe = 0.3: J_reference
+    assert abs(off.J_over_Je - reference) > 1e-3
+    patched = solved(problem, nc.Discretization.for_tolerance(problem, 1e-4, order=4), snapshot=False)
+    assert abs(patched.J_over_Je - reference) < 1e-4 and "tol_unverified" not in str(patched.flags)

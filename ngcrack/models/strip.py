@@ -83,6 +83,13 @@ def strip_ends(problem: StripProblem | SheetProblem, disc: Discretization) -> tu
     return (disc.length if drained_wake(problem) else far), far
 
 
+def _arcs(disc: Discretization, diffusion_length: float, zone: str | None) -> tuple[float, ...]:
+    """The radii of the circles around the tip that the mesh follows: the J* radii and the tip
+    patch (:meth:`ngcrack.Discretization.resolved_tip_patch`)."""
+    patch = disc.resolved_tip_patch(diffusion_length, zone)
+    return tuple(sorted({*disc.jintegral_radii, *([patch] if patch is not None else [])}))
+
+
 def mesh_arguments(problem: StripProblem | SheetProblem, disc: Discretization) -> dict:
     """The arguments of :func:`ngcrack.fem.mesh.strip_mesh` for ``problem``: all its mesh
     depends on (two points with the same arguments have the same mesh)."""
@@ -93,7 +100,8 @@ def mesh_arguments(problem: StripProblem | SheetProblem, disc: Discretization) -
     tip_levels = max(disc.resolved_tip_levels(problem.smallest_length), wake_levels, ahead_levels)
     return dict(length_left=left, length_right=right, maxh=disc.maxh, tip_levels=tip_levels,
                 tip_factor=disc.tip_factor, core=spec["core"], stretch=spec["stretch"],
-                arcs=tuple(disc.jintegral_radii), wake=spec["wake"] if wake_levels else 0.0,
+                arcs=_arcs(disc, problem.diffusion_length, problem.zone),
+                wake=spec["wake"] if wake_levels else 0.0,
                 wake_levels=wake_levels, tip_maxh=disc.tip_maxh,
                 ahead=spec["ahead"] if ahead_levels else 0.0, ahead_levels=ahead_levels)
 
