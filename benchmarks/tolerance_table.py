@@ -267,6 +267,33 @@ def _unverified(result) -> bool:
     return any(f.startswith("tol_unverified") for f in result.flags)
 
 
+def _choice_rows(problem, tolerances, ref: float) -> list[dict]:
+    """``problem`` solved with the table's choice at each of ``tolerances``, against ``ref``: one
+    row each (printed as it is solved)."""
+    rows = []
+    zone, lc = problem.zone or "", problem.cohesive_length if problem.zone else None
+    for tol in tolerances:
+        choice = tolerance_choice(problem, tol)
+        disc = nc.Discretization.for_tolerance(problem, tol)
+        r = _solve(problem, disc)
+        error = abs(r.J_over_Je - ref)
+        rows.append({"condition": problem.condition, "faces": problem.faces, "zone": zone, "lc": lc or "",
+                     "Pe": problem.peclet, "tol": tol, "source": choice.source, "order": disc.order,
+                     "wake": disc.wake, "tip_depth": disc.tip_depth, "maxh": disc.maxh,
+                     "wake_depth": disc.wake_depth, "ndof": r.ndof, "J_over_Je": r.J_over_Je, "J_reference": ref,
+                     "error": error, "within": error <= tol, "wall_s": r.wall_s, "solve_s": r.timings.get("solve_s"),
+                     "J_domain": r.J_domain_over_Je, "tol_unverified": _unverified(r)})
+        print(f"{problem.condition} {problem.faces} {zone or '-'} lc={lc} Pe={problem.peclet:g} tol={tol:g} "
+              f"{choice.source} p={disc.order} ndof={r.ndof} err={error:.1e} {'ok' if error <= tol else 'OVER'} "
+              f"solve {rows[-1]['solve_s']:.2f}s", flush=True)
+    return rows
+
+
+def _write_check(output: Path, rows: list[dict]) -> None:
+    write_rows(output, rows)
+    (output.parent / (output.stem + "_machine.json")).write_text(json.dumps(machine_info(), indent=1) + "\n")
+
+
 def check(tolerances, output: Path) -> None:
     """Solve the 40 cases of benchmarks/defaults.py (and the zone cases) with the table's choice
     (``Discretization.for_tolerance``, the package's table) at each of ``tolerances``, against
@@ -281,23 +308,8 @@ def check(tolerances, output: Path) -> None:
     for condition, faces, zone, lc, pe, ref in cases:
         kw = {"cohesive_length": lc, "zone": zone} if zone else {}
         problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, **kw)
-        for tol in tolerances:
-            choice = tolerance_choice(problem, tol)
-            disc = nc.Discretization.for_tolerance(problem, tol)
-            r = _solve(problem, disc)
-            error = abs(r.J_over_Je - ref)
-            rows.append({"condition": condition, "faces": faces, "zone": zone, "lc": lc or "", "Pe": pe, "tol": tol,
-                         "source": choice.source, "order": disc.order, "wake": disc.wake,
-                         "tip_depth": disc.tip_depth, "maxh": disc.maxh, "wake_depth": disc.wake_depth,
-                         "ndof": r.ndof, "J_over_Je": r.J_over_Je, "J_reference": ref,
-                         "error": error, "within": error <= tol,
-                         "wall_s": r.wall_s, "solve_s": r.timings.get("solve_s"),
-                         "J_domain": r.J_domain_over_Je, "tol_unverified": _unverified(r)})
-            print(f"{condition} {faces} {zone or '-'} Pe={pe:g} tol={tol:g} {choice.source} p={disc.order} "
-                  f"ndof={r.ndof} err={error:.1e} {'ok' if error <= tol else 'OVER'} "
-                  f"solve {rows[-1]['solve_s']:.2f}s", flush=True)
-    write_rows(output, rows)
-    (output.parent / (output.stem + "_machine.json")).write_text(json.dumps(machine_info(), indent=1) + "\n")
+        rows += _choice_rows(problem, tolerances, ref)
+    _write_check(output, rows)
     bad = [r for r in rows if not r["within"]]
     print(f"{len(rows) - len(bad)} of {len(rows)} within their tolerance; largest solve "
           f"{max(r['solve_s'] for r in rows):.2f} s (loaded machine)")
@@ -324,20 +336,8 @@ def check_between(tolerances, output: Path) -> None:
         if all(tolerance_choice(problem, tol).source != "table" for tol in tolerances):
             continue  # outside the table (the permeable zone at l_c/h = 1e-2 above Pe = 100)
         ref = _solve(problem, nc.Discretization(**(ZONE_REFERENCE if zone else REFERENCE))).J_over_Je
-        for tol in tolerances:
-            choice = tolerance_choice(problem, tol)
-            disc = nc.Discretization.for_tolerance(problem, tol)
-            r = _solve(problem, disc)
-            error = abs(r.J_over_Je - ref)
-            rows.append({"condition": condition, "faces": faces, "zone": zone, "lc": lc or "", "Pe": pe, "tol": tol,
-                         "source": choice.source, "order": disc.order, "maxh": disc.maxh,
-                         "wake_depth": disc.wake_depth, "ndof": r.ndof, "J_over_Je": r.J_over_Je,
-                         "J_reference": ref, "error": error, "within": error <= tol,
-                         "J_domain": r.J_domain_over_Je, "tol_unverified": _unverified(r)})
-            print(f"{condition} {faces} {zone or '-'} lc={lc} Pe={pe:g} tol={tol:g} {choice.source} "
-                  f"p={disc.order} ndof={r.ndof} err={error:.1e} {'ok' if error <= tol else 'OVER'}", flush=True)
-    write_rows(output, rows)
-    (output.parent / (output.stem + "_machine.json")).write_text(json.dumps(machine_info(), indent=1) + "\n")
+        rows += _choice_rows(problem, tolerances, ref)
+    _write_check(output, rows)
     bad = [r for r in rows if not r["within"]]
     print(f"{len(rows) - len(bad)} of {len(rows)} within their tolerance between the decades")
 
