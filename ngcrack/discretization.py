@@ -226,9 +226,10 @@ class Discretization:
 
 
 TIP_PATCH = 0.1
-"""The radius r/h of the default ``tip_patch``'s circle: twice the tip size 0.05 h, below the J* radii
-(measured with 0.1 and 0.15 in benchmarks/tip_patch.py's cases: both within 1e-5 but for one case
-of 0.15 at 7.9e-5)."""
+"""The radius r/h of the default ``tip_patch``'s circle: twice the tip size 0.05 h, below the J* radii.
+An exploratory run of benchmarks/tip_patch.py's 25 cases with 0.1 and 0.15, against the order-6
+reference without a circle: 0.1 within 1.1e-5 in every case, 0.15 once 7.9e-5 off (not kept in
+benchmarks/results; the file holds 0.1 against the reference with the circle)."""
 
 TOLERANCE_RANGE = (1e-6, 1e-2)
 """The accuracies on J*/J_e that ``benchmarks/tolerance_table.py`` measures (1e-2 ... 1e-6)."""
