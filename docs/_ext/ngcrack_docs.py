@@ -797,8 +797,10 @@ def _tolerance_summary(rows: list[dict], where: str) -> str:
         missed = [r for r in rows if r["within"] != "True"]
         flagged = [r for r in missed if r["tol_unverified"] == "True"]
         spurious = [r for r in rows if r["within"] == "True" and r["tol_unverified"] == "True"]
-        text += (f"  Of the {len(missed)} that miss it, {len(flagged)} carry the flag `tol_unverified`; "
-                 f"{len(spurious)} within their tolerance carry it too"
+        lead = (f"Of the {len(missed)} that miss it, {len(flagged)} carry the flag `tol_unverified`; "
+                f"{len(spurious)} within their tolerance carry it too" if missed else
+                f"None misses it; the flag `tol_unverified` is raised on {len(spurious)} of them all the same")
+        text += ("  " + lead
                  + (" (" + "; ".join(f"{r['zone']} zone, l_c/h = {float(r['lc']):g}, Pe = {float(r['Pe']):g}, "
                                      f"tol {float(r['tol']):g}" for r in spurious) + ")" if spurious else "") + ".")
     return text + "\n"
