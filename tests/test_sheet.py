@@ -179,16 +179,16 @@ the front (at Pe = 1 the default grading stops at 4.7e-4 h: no window below t/2,
 @pytest.mark.unit
 def test_sheet_opening_fit_settings_are_the_strips():
     """K_I(x3) is fitted as the strip's KI_opening_norm: the same clearance, asymptotic limit,
-    windows, bar and unresolved threshold (models cannot import analysis: the copies are kept
-    equal here)."""
+    windows, bar and unresolved threshold.  Both read them from ngcrack.physics.tipwindows (the
+    sheet keeps no copy; the strip's fits use the same objects)."""
     from ngcrack.analysis import tipfits
+    from ngcrack.physics import tipwindows
 
-    assert sheet.KI_MESH_CLEARANCE == tipfits.MESH_CLEARANCE["opening"]
-    assert sheet.KI_ASYMPTOTIC_LIMIT == tipfits.ASYMPTOTIC_LIMIT["opening"]
-    assert (sheet.KI_WINDOW, sheet.KI_SHIFT, sheet.KI_SPREAD_FACTOR) == (
-        tipfits.WINDOW, tipfits.SHIFT, tipfits.SPREAD_FACTOR)
-    assert sheet.KI_UNRESOLVED_ABOVE == tipfits.UNRESOLVED_ABOVE["opening"]
-    assert sheet.KI_ZONE_CLEARANCE == tipfits.ZONE_CLEARANCE["opening"]
+    assert sheet.tipwindows is tipwindows and tipfits.fit_windows_for is tipwindows.fit_windows_for
+    for name in ("MESH_CLEARANCE", "ASYMPTOTIC_LIMIT", "UNRESOLVED_ABOVE", "ZONE_CLEARANCE", "WINDOW", "SHIFT",
+                 "SPREAD_FACTOR"):
+        assert getattr(tipfits, name) is getattr(tipwindows, name), name
+    assert not [n for n in dir(sheet) if n.startswith("KI_") and n != "KI_THICKNESS_LIMIT"]  # no copies
 
 
 @pytest.mark.verification

@@ -63,9 +63,8 @@ from ..result import Profiles, Result, SheetFront
 from . import strip
 
 __all__ = ["solve_sheet", "sheet_levels", "build_mesh", "coupled_problem", "memory_estimate",
-           "front_profile", "front_stress_intensity", "MEMORY_EXPONENT", "KI_MESH_CLEARANCE",
-           "KI_ASYMPTOTIC_LIMIT", "KI_THICKNESS_LIMIT", "KI_WINDOW", "KI_SHIFT", "KI_SPREAD_FACTOR",
-           "KI_UNRESOLVED_ABOVE", "KI_ZONE_CLEARANCE", "front_tip_energy"]
+           "front_profile", "front_stress_intensity", "MEMORY_EXPONENT", "KI_THICKNESS_LIMIT",
+           "front_tip_energy"]
 
 MEMORY_AT_45K_DOFS_GIB = 1.0
 MEMORY_EXPONENT = 1.35
@@ -162,12 +161,6 @@ ending also at most this times t/2 from the front: the region where the interior
 strain (measured at t/h = 0.02, Pe = 10, order 3/4: the mid-plane K_I^2/E' on [0.1, 1] t/2 is
 9e-4 below J*(0), on [0.03, 0.3] t/2 2.3e-3 below it, the tip elements' pollution growing inward;
 the plane-stress E~ would put it 6 % below)."""
-KI_MESH_CLEARANCE = tipwindows.MESH_CLEARANCE["opening"]
-KI_ASYMPTOTIC_LIMIT = tipwindows.ASYMPTOTIC_LIMIT["opening"]
-KI_ZONE_CLEARANCE = tipwindows.ZONE_CLEARANCE["opening"]
-KI_WINDOW, KI_SHIFT, KI_SPREAD_FACTOR = tipwindows.WINDOW, tipwindows.SHIFT, tipwindows.SPREAD_FACTOR
-KI_UNRESOLVED_ABOVE = tipwindows.UNRESOLVED_ABOVE["opening"]
-"""The opening's settings of the strip's fits (:mod:`ngcrack.physics.tipwindows`), by name."""
 
 
 def _opening_fit(mesh, u2, window: tuple[float, float], x3: float, *, n: int = 40) -> tuple[float, float]:
@@ -188,15 +181,16 @@ def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: She
     error bar and whether it is resolved.
 
     The window is the strip's (:func:`ngcrack.physics.tipwindows.fit_windows_for` for the opening)
-    with r_hi also below :data:`KI_THICKNESS_LIMIT` t/2: r_lo = :data:`KI_MESH_CLEARANCE` s0
-    (``tip_element`` = s0), r_hi = min(:data:`KI_ASYMPTOTIC_LIMIT` min(h, l_ss), tip_size,
-    t/2); the base window is [r_hi/10, r_hi], its neighbour shifted inward by 3.  K_I =
+    with r_hi also below :data:`KI_THICKNESS_LIMIT` t/2: r_lo = ``tipwindows.MESH_CLEARANCE["opening"]``
+    s0 (``tip_element`` = s0), r_hi = min(``tipwindows.ASYMPTOTIC_LIMIT["opening"]`` min(h, l_ss),
+    tip_size, t/2); the base window is [r_hi/10, r_hi], its neighbour shifted inward by 3.  K_I =
     A E' sqrt(2 pi)/4 (4.5) with E' = 2G/(1-nu) (drained plane strain); K_e = 2 sqrt(3) G
     eps_inf sqrt(h) (3.5, the sheet's plane-stress far field, as ``Result.KI_over_Ke``).  The
-    bar is :data:`KI_SPREAD_FACTOR` times the change to the neighbour or the residual bound,
+    bar is ``tipwindows.SPREAD_FACTOR`` times the change to the neighbour or the residual bound,
     whichever is larger; a level is unresolved (value NaN, ``resolved`` False) when the
-    region is narrower than the two windows or the bar exceeds :data:`KI_UNRESOLVED_ABOVE`
-    times the value.  ``u2`` is the displacement component; returns ``(K, error, resolved)``.
+    region is narrower than the two windows or the bar exceeds
+    ``tipwindows.UNRESOLVED_ABOVE["opening"]`` times the value.  ``u2`` is the displacement
+    component; returns ``(K, error, resolved)``.
     """
     half = 0.5 * problem.thickness
     base, others, ok = tipwindows.fit_windows_for("opening", tip_element=tip_element,
@@ -211,8 +205,8 @@ def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: She
         x3 = min(float(z), half * (1 - 1e-9))  # the free face's points just inside the mesh
         (a, bound), (a_in, _) = (_opening_fit(mesh, u2, w, x3) for w in windows)
         value = a * factor
-        bar = max(KI_SPREAD_FACTOR * abs(a_in - a), bound) * abs(factor)
-        good = bool(ok and math.isfinite(bar) and bar <= KI_UNRESOLVED_ABOVE * abs(value))
+        bar = max(tipwindows.SPREAD_FACTOR * abs(a_in - a), bound) * abs(factor)
+        good = bool(ok and math.isfinite(bar) and bar <= tipwindows.UNRESOLVED_ABOVE["opening"] * abs(value))
         K.append(value if good else float("nan"))
         error.append(bar)
         resolved.append(good)
