@@ -222,7 +222,8 @@ class Discretization:
         ``Discretization()`` itself is not changed by this: the API's default stays the one
         measured within 4.3e-5 of the converged J*/J_e at every case of benchmarks/defaults.py;
         ``ngcrack run`` uses this with ``--tol`` (default 1e-4)."""
-        return cls(**{**tolerance_choice(problem, tol).settings, "tol": check_tolerance(tol), **overrides})
+        choice = tolerance_choice(problem, tol)  # checks tol
+        return cls(**{**choice.settings, "tol": choice.tol, **overrides})
 
 
 TIP_PATCH = 0.1
@@ -269,7 +270,7 @@ def _table_rows() -> tuple[dict, ...]:  # parsed once a process (a sweep asks at
     for r in csv.DictReader(io.StringIO("\n".join(lines))):
         row: dict = dict(r)
         for key in _FLOATS:
-            row[key] = float(row[key]) if key in row else getattr(Discretization, key)
+            row[key] = float(row[key])
         row["order"], row["ndof"] = int(row["order"]), int(row["ndof"])
         row["lc"] = float(row["lc"]) if row["lc"] else None
         rows.append(row)

@@ -14,7 +14,7 @@ import sys
 
 __all__ = ["PROG", "SUBCOMMAND_HELP", "InputError", "Parser", "number", "OPTION_NAMES", "option_message",
            "finite_or_none", "DISCRETISATION_OPTIONS", "discretisation_options", "discretisation_kwargs",
-           "tolerance_option", "strip_discretization", "tolerance_keys", "check_writable_option",
+           "tolerance_option", "table_used", "strip_discretization", "tolerance_keys", "check_writable_option",
            "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm"]
 
 PROG = "ngcrack"
@@ -118,10 +118,17 @@ def finite_or_none(value):
 DISCRETISATION_OPTIONS = ("order", "tip_levels", "length", "maxh", "inverse", "wake", "ligament_layers",
                           "displacement_offset")
 """Discretization fields that ``run`` and ``sweep`` set from the command line."""
-ACCURACY_OPTIONS = ("order", "tip_levels", "length", "maxh", "wake", "ligament_layers", "displacement_offset")
-"""The discretisation options that set its accuracy: given any, ``--tol``'s table choice is not used
-(the discretisation is ``Discretization()`` with the options given), so that ``--order 5`` is the
-documented order-5 discretisation whatever mesh the table would have chosen."""
+ACCURACY_OPTIONS = tuple(name for name in DISCRETISATION_OPTIONS if name != "inverse")
+"""The discretisation options that set its accuracy (all but the solver): given any, ``--tol``'s
+table choice is not used (the discretisation is ``Discretization()`` with the options given), so
+that ``--order 5`` is the documented order-5 discretisation whatever mesh the table would have
+chosen."""
+
+
+def table_used(given: dict) -> bool:
+    """Whether ``--tol``'s table choice applies under the discretisation options ``given``
+    (:func:`discretisation_kwargs`): none of :data:`ACCURACY_OPTIONS` among them."""
+    return not any(name in given for name in ACCURACY_OPTIONS)
 
 
 def discretisation_options() -> argparse.ArgumentParser:
@@ -187,7 +194,7 @@ def strip_discretization(args, problem):
 
     given = discretisation_kwargs(args)
     tol = getattr(args, "tol", None)
-    if tol is None or any(k in given for k in ACCURACY_OPTIONS):
+    if tol is None or not table_used(given):
         return Discretization(**given)
     return Discretization(**{**tolerance_choice(problem, tol).settings, "tol": tol, **given})
 
@@ -210,7 +217,7 @@ def tolerance_keys(args, problem) -> dict:
     given = discretisation_kwargs(args) if problem.model == "strip" else {}
     return {"tol": tol, "tol_choice": choice.summary(),
             "tol_overridden": [OPTION_NAMES.get(k, "--" + k.replace("_", "-")) for k in given],
-            "tol_used": not any(k in given for k in ACCURACY_OPTIONS)}
+            "tol_used": table_used(given)}
 
 
 def check_writable_option(option: str, given, path=None) -> None:

@@ -494,7 +494,7 @@ def _tol_text(keys: dict) -> str:
     if c["source"] != "table":
         return f" (--tol {keys['tol']:g}: {c['note']})"
     over = f"; {', '.join(keys['tol_overridden'])} given" if keys["tol_overridden"] else ""
-    if not keys.get("tol_used", True):
+    if not keys["tol_used"]:
         return f" (--tol {keys['tol']:g}: the table's choice not used{over})"
     mesh = "".join(f", {knob} {c[knob]:g}" for knob in ("maxh", "wake_depth") if knob in c)
     return (f" (--tol {keys['tol']:g}: the table's order {c['order']}, wake {c['wake']}, tip_depth "
