@@ -83,9 +83,6 @@ ligament layers down to l_ss instead of 0.1 l_ss).  Why the coarser one: at Pe =
 
 KNOBS = ("wake", "tip_depth", "maxh", "wake_depth")
 """The Discretization fields a table row sets besides the order (others: the defaults)."""
-KNOB_DEFAULTS = {"maxh": 0.5, "wake_depth": 0.1}
-"""The values of the knobs added since rows were first measured (Discretization()'s): rows of
-tolerance_errors.csv without them were measured with these."""
 
 FIELDS = ["condition", "faces", "zone", "lc", "Pe", "family", "order", "wake", "tip_depth", "ndof",
           "J_over_Je", "J_reference", "error", "wall_s", "solve_s", "newton_iterations", "maxh", "wake_depth"]
@@ -98,12 +95,11 @@ def _solve(problem, disc):
 
 
 def _measured() -> list[dict]:
-    """The rows of ERRORS, each with every field of FIELDS (older rows: :data:`KNOB_DEFAULTS`)."""
+    """The rows of ERRORS (one per solved candidate, the columns of :data:`FIELDS`)."""
     if not ERRORS.exists():
         return []
     with open(ERRORS) as fh:
-        return [{**KNOB_DEFAULTS, **{k: v for k, v in r.items() if v not in (None, "") or k not in KNOB_DEFAULTS}}
-                for r in csv.DictReader(fh)]
+        return list(csv.DictReader(fh))
 
 
 def _done() -> set:
@@ -124,8 +120,6 @@ def _lc(row) -> float | None:
 
 
 def _append(row: dict) -> None:
-    if ERRORS.exists() and ERRORS.read_text().split("\n", 1)[0].split(",") != FIELDS:  # an older header
-        write_rows(ERRORS, [{k: r[k] for k in FIELDS} for r in _measured()])
     new = not ERRORS.exists()
     ERRORS.parent.mkdir(parents=True, exist_ok=True)
     with open(ERRORS, "a", newline="") as fh:
