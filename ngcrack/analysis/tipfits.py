@@ -53,6 +53,7 @@ from ..physics.tipwindows import (
     ZONE_CLEARANCE,
     fit_windows_for,
     least_squares,
+    window_error,
 )
 from .evaluation import evaluate, live_solution
 
@@ -447,11 +448,9 @@ def error_bar(fits, *, ok: bool, threshold: float, relative: bool = False) -> Fi
     when ``ok`` is False or the bar exceeds ``threshold`` (relative to |value| with
     ``relative``)."""
     base = fits[0]
-    spread = max((abs(f.value - base.value) for f in fits[1:]), default=float("inf"))
-    error = max(SPREAD_FACTOR * spread, base.bound if math.isfinite(base.bound) else 0.0)
     limit = threshold * abs(base.value) if relative else threshold
-    resolved = bool(ok and math.isfinite(error) and error <= limit)
-    return replace(base, value=base.value if resolved else float("nan"), error=float(error),
+    error, resolved = window_error(base.value, [f.value for f in fits[1:]], base.bound, ok=ok, limit=limit)
+    return replace(base, value=base.value if resolved else float("nan"), error=error,
                    resolved=resolved, fitted=base.value)
 
 

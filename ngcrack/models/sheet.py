@@ -204,11 +204,10 @@ def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: She
     for z in levels:
         x3 = min(float(z), half * (1 - 1e-9))  # the free face's points just inside the mesh
         (a, bound), (a_in, _) = (_opening_fit(mesh, u2, w, x3) for w in windows)
-        value = a * factor
-        bar = max(tipwindows.SPREAD_FACTOR * abs(a_in - a), bound) * abs(factor)
-        good = bool(ok and math.isfinite(bar) and bar <= tipwindows.UNRESOLVED_ABOVE["opening"] * abs(value))
-        K.append(value if good else float("nan"))
-        error.append(bar)
+        bar, good = tipwindows.window_error(a, [a_in], bound, ok=ok,
+                                            limit=tipwindows.UNRESOLVED_ABOVE["opening"] * abs(a))
+        K.append(a * factor if good else float("nan"))
+        error.append(bar * abs(factor))
         resolved.append(good)
     return np.array(K), np.array(error), np.array(resolved, dtype=bool)
 

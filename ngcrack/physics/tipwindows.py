@@ -6,10 +6,12 @@ squares behind the fits.  Pure numbers, shared by the strip's fits
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = ["MESH_CLEARANCE", "ZONE_CLEARANCE", "ASYMPTOTIC_LIMIT", "UNRESOLVED_ABOVE", "WINDOW", "SHIFT",
-           "SPREAD_FACTOR", "fit_windows_for", "least_squares"]
+           "SPREAD_FACTOR", "fit_windows_for", "window_error", "least_squares"]
 
 MESH_CLEARANCE = {"opening": 2.0, "T": 5.0, "c1": 5.0, "mu": 2.5}
 """No fit window starts closer to the tip than this many innermost element sizes s0
@@ -74,6 +76,17 @@ def fit_windows_for(quantity: str, *, tip_element: float, length: float, tip_siz
         base = (hi / WINDOW, hi)
         others = [(hi / span, hi / SHIFT)]
     return base, others, hi >= span * lo * (1 - 1e-12)
+
+
+def window_error(value: float, neighbours, bound: float, *, ok: bool, limit: float) -> tuple[float, bool]:
+    """The error bar of a fit over the base window, ``value``, and whether it is resolved: the bar
+    is :data:`SPREAD_FACTOR` times the largest difference to the fits over the neighbouring
+    windows or the fit's residual bound (``least_squares``; ignored where not finite), whichever
+    is larger; resolved when ``ok`` (the windows fit in the region) and the bar is finite and at
+    most ``limit``."""
+    spread = max((abs(v - value) for v in neighbours), default=float("inf"))
+    error = max(SPREAD_FACTOR * spread, bound if math.isfinite(bound) else 0.0)
+    return float(error), bool(ok and math.isfinite(error) and error <= limit)
 
 
 def least_squares(columns, values, *, bound: bool = False):
