@@ -293,9 +293,8 @@ def check(tolerances, output: Path) -> None:
     (``Discretization.for_tolerance``, the package's table) at each of ``tolerances``, against
     their references; write ``output``."""
     stored = _stored_references()
-    with open(ERRORS) as fh:
-        zone_refs = {(r["condition"], r["faces"], r["zone"], float(r["lc"]), float(r["Pe"])): float(r["J_reference"])
-                     for r in csv.DictReader(fh) if r["zone"]}
+    zone_refs = {(r["condition"], r["faces"], r["zone"], float(r["lc"]), float(r["Pe"])): float(r["J_reference"])
+                 for r in _measured() if r["zone"]}
     cases = [(c, f, "", None, pe, ref) for (c, f, pe), ref in sorted(stored.items())]
     cases += [(c, f, z, lc, pe, ref) for (c, f, z, lc, pe), ref in sorted(zone_refs.items())]
     rows = []
