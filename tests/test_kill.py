@@ -318,3 +318,30 @@ def test_kill_sweep_at_random_moments_many(tmp_path, reliability):
 @pytest.mark.slow
 def test_kill_pool_sweep_at_random_moments_many(tmp_path, reliability):
     _sweep_trials(tmp_path, reliability, trials=6, seed=22, workers=2)
+
+
+@pytest.mark.parametrize("sigint", ["ignored", "default"])
+def test_sigterm_during_a_commit_is_delivered_after_it(sigint):
+    """A SIGTERM that comes while a store commit holds interrupts back stops the sweep once the
+    commit is done, whether SIGINT was ignored at the start (nohup, &) or not.  With only SIGINT
+    held, the SIGTERM handler raised a SIGINT that the hold took, and that was then ignored: the
+    sweep ran to its end with exit 0 (seen once in test_sigterm_with_sigint_ignored_stops_a_sweep_cleanly
+    on a loaded machine)."""
+    from ngcrack.cli.common import TERMINATED, on_sigterm
+    from ngcrack.io.sweepstore import interrupts_deferred
+
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN if sigint == "ignored" else signal.default_int_handler)
+    previous_term = signal.signal(signal.SIGTERM, on_sigterm)
+    TERMINATED.clear()
+    committed = False
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with interrupts_deferred():
+                signal.raise_signal(signal.SIGTERM)
+                committed = True  # the commit runs to its end first
+        assert committed and TERMINATED == [signal.SIGTERM]
+        assert signal.getsignal(signal.SIGTERM) is on_sigterm  # the handlers are back
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        signal.signal(signal.SIGTERM, previous_term)
+        TERMINATED.clear()

@@ -29,8 +29,7 @@ SUBCOMMAND_HELP = {
     "predict": "applied strain and J_e needed for steady growth at given speeds (Fig. 15b)",
 }
 """The one-line help of each subcommand, in the order of ``ngcrack --help``: each module's
-parser takes its line from here, and the top parser lists the subcommands not given with it
-alone (:func:`ngcrack.cli.main.build_parser`)."""
+parser takes its line from here."""
 
 
 class InputError(Exception):
@@ -268,5 +267,5 @@ def on_sigterm(signum, frame):
 
     TERMINATED.append(signum)
     if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:  # started with SIGINT ignored (&, nohup)
-        raise KeyboardInterrupt  # commits are safe against it (ngcrack.io.sweepstore.sigint_deferred)
+        raise KeyboardInterrupt  # a commit holds SIGTERM back (ngcrack.io.sweepstore.interrupts_deferred)
     signal.raise_signal(signal.SIGINT)  # through the Ctrl-C path (deferred inside a commit)

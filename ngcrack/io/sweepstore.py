@@ -83,7 +83,7 @@ from .sweeprecord import (
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "HDF5_FORMAT_VERSION", "STATUSES", "PointRecord", "SweepStore",
            "StoreLockedError", "discretization_class", "export_hdf5", "point_key",
-           "point_provenance", "read_records", "sigint_deferred"]
+           "point_provenance", "read_records", "interrupts_deferred"]
 
 FORMAT_VERSION = 2
 """Version of the SQLite store."""
@@ -321,22 +321,34 @@ def _fsync_dir(directory: Path) -> None:
 
 
 @contextlib.contextmanager
-def sigint_deferred():
-    """Hold back SIGINT (Ctrl-C) while a commit runs; raise it afterwards.
+def interrupts_deferred():
+    """Hold back SIGINT (Ctrl-C) and SIGTERM while a commit runs; deliver them afterwards, to
+    the handlers they had before.
+
+    Both are held: ``ngcrack``'s SIGTERM handler (:func:`ngcrack.cli.common.on_sigterm`) stops
+    through SIGINT, or, when the process was started with SIGINT ignored, by raising
+    KeyboardInterrupt at once; a SIGTERM that came during a commit with only SIGINT held back
+    was lost in that case (the handler saw this hold's SIGINT handler, not the ignored SIGINT,
+    and the SIGINT it raised was ignored once the hold ended: a sweep ran to its end, exit 0).
 
     Only possible in the main thread; elsewhere the commit runs unprotected (it is
     safe against interruption anyway, this only avoids half-done bookkeeping)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    caught = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
+    caught: list[int] = []
+
+    def hold(signum, frame):
+        caught.append(signum)
+
+    previous = {signum: signal.signal(signum, hold) for signum in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
-        if caught:
-            signal.raise_signal(signal.SIGINT)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+        for signum in dict.fromkeys(caught):  # each once, in the order they came
+            signal.raise_signal(signum)
 
 
 def _insert(conn, rows) -> None:
@@ -521,7 +533,7 @@ class SweepStore:
         """
         conn = self._connection()
         row = record_to_row(record, _now())
-        with sigint_deferred():
+        with interrupts_deferred():
             _insert(conn, [row])
             self._index.pop(record.key, None)
             self._index[record.key] = (record.status, record.computations)
@@ -533,7 +545,7 @@ class SweepStore:
         is that of the pages written since the last one, not of the store).  ``force`` is
         kept for callers of before: a checkpoint is always run."""
         conn = self._connection()
-        with sigint_deferred():
+        with interrupts_deferred():
             conn.execute("PRAGMA wal_checkpoint(PASSIVE)")
         self._last = time.monotonic()
 
@@ -542,5 +554,5 @@ class SweepStore:
         (idempotent)."""
         if self.closed:
             return
-        with sigint_deferred():
+        with interrupts_deferred():
             self._release()

@@ -38,10 +38,10 @@ from ..io.sweepstore import (
     PointRecord,
     SweepStore,
     discretization_class,
+    interrupts_deferred,
     point_key,
     point_provenance,
     read_records,
-    sigint_deferred,
 )
 from ..problems import StripProblem, TipProblem
 from .executors import InlineExecutor, dask_executor, process_pool, shut_down, sigint_blocked, tasks_in_flight
@@ -307,7 +307,7 @@ def _point(point, discretization, tol):
 
 def _commit(st, future, key, problem, disc, report, computed_keys) -> None:
     record = _record(future, key, problem, disc, st)
-    with sigint_deferred():  # the store and the report agree even if Ctrl-C comes now
+    with interrupts_deferred():  # the store and the report agree even if Ctrl-C or SIGTERM comes now
         st.commit(record)
         computed_keys.add(key)
         report.computed += 1
