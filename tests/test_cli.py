@@ -67,6 +67,42 @@ def test_run_json_subprocess_stdout_is_clean(tmp_path):
                    condition="strain", faces="immersed", Pe=1.0, nu=0.3, order=2)
 
 
+def test_console_ends_the_process_with_its_outputs_complete(tmp_path):
+    """The console script ends with os._exit (ngcrack.cli.main.console): stdout, stderr and the
+    HDF5 file are complete, and the status is main's, for a solve and for bad input."""
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+    out = tmp_path / "run.h5"
+    proc = subprocess.run([sys.executable, "-m", "ngcrack.cli", "run", "--Pe", "1", "--json", *FAST,
+                           "--output", str(out)], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    obj = _one_json_object(proc.stdout)
+    loaded = ngcrack.load_result(out)
+    assert loaded.J_over_Je == obj["J_over_Je"] and obj["output"] == str(out)
+    bad = subprocess.run([sys.executable, "-m", "ngcrack.cli", "run", "--Pe", "-1"], env=env,
+                         capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and bad.stdout == "" and "--Pe" in bad.stderr
+
+
+def test_fast_exit_only_when_nothing_else_runs():
+    import threading
+
+    from ngcrack.cli.main import fast_exit_safe
+
+    code = "from ngcrack.cli.main import fast_exit_safe; print(fast_exit_safe())"
+    alone = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                           env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}).stdout
+    assert alone.strip() == "True"
+    stop = threading.Event()
+    worker = threading.Thread(target=stop.wait)
+    worker.start()
+    try:
+        assert not fast_exit_safe()  # a thread still running: the interpreter's exit joins it
+    finally:
+        stop.set()
+        worker.join()
+
+
 def test_cpp_output_on_fd1_goes_to_stderr(capfd, monkeypatch):
     """NGSolve prints from C++ straight to file descriptor 1: it must not reach stdout."""
     real_solve = ngcrack.solve

@@ -1,7 +1,5 @@
 """``python -m ngcrack.cli ...``, the same as the ``ngcrack`` console script."""
 
-import sys
+from .main import console
 
-from .main import main
-
-sys.exit(main())
+console()

@@ -10,15 +10,18 @@ like Ctrl-C: a sweep saves its finished points first).
 """
 
 import argparse
+import os
 import sys
+import threading
 from importlib import import_module
 from types import ModuleType
+from typing import NoReturn
 
 from ..version import __version__
-from .common import PROG, SUBCOMMAND_HELP, TERMINATED, InputError, Parser, on_sigterm
+from .common import PROG, TERMINATED, InputError, Parser, on_sigterm
 from .run import TIP_KEYS  # the JSON keys of the crack-tip fits, as before the split
 
-__all__ = ["main", "build_parser", "command_module", "InputError", "TIP_KEYS"]
+__all__ = ["main", "console", "build_parser", "command_module", "InputError", "TIP_KEYS"]
 
 COMMANDS = {"run": "run", "sweep": "sweep", "convergence": "convergence", "figure": "figure",
             "tables": "tables", "toughness": "toughness", "predict": "toughness"}
@@ -38,21 +41,19 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The parser of the ``ngcrack`` command line, one sub-parser per subcommand, each
     registered by its module (also read by sphinx-argparse for the CLI reference).
 
-    ``command``: only that subcommand's parser in full, the others by their one-line help
-    (:data:`ngcrack.cli.common.SUBCOMMAND_HELP`, what ``ngcrack --help`` lists of them): all that
-    ``ngcrack command ...`` parses; ``None``: every parser in full."""
+    ``command``: only that subcommand's parser (``toughness`` and ``predict`` come together):
+    all that ``ngcrack command ...`` parses, and what its ``--help`` and its errors print
+    (the parsers a command line does not use cost 2 ms of a 0.45 s ``ngcrack run``, argparse's
+    gettext lookups, measured); ``None``: every parser, as ``ngcrack --help`` lists them."""
     parser = Parser(prog=PROG, description="Steady-state crack growth in poroelastic gels "
                     "(Yu, Landis & Huang, Mech. Mater. 143, 2020) on NGSolve.")
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=Parser)
     for name, module in COMMANDS.items():
-        if name in sub.choices:  # predict: registered with toughness
-            continue
-        if command is None or module == COMMANDS.get(command):
-            home = command_module(name)
-            home.add_parsers(sub) if hasattr(home, "add_parsers") else home.add_parser(sub)
-        else:
-            sub.add_parser(name, help=SUBCOMMAND_HELP[name])
+        if name in sub.choices or (command is not None and module != COMMANDS[command]):
+            continue  # predict: registered with toughness
+        home = command_module(name)
+        home.add_parsers(sub) if hasattr(home, "add_parsers") else home.add_parser(sub)
     return parser
 
 
@@ -64,9 +65,9 @@ def given_command(argv: list[str]) -> str | None:
 
 
 def main(argv=None) -> int:
-    """Entry point of the ``ngcrack`` console script; returns the exit status."""
+    """Run the ``ngcrack`` command line ``argv`` (default: ``sys.argv[1:]``); returns the exit
+    status.  The console script is :func:`console`."""
     import signal
-    import threading
 
     TERMINATED.clear()
     own = threading.current_thread() is threading.main_thread() and \
@@ -98,5 +99,38 @@ def _main(argv) -> int:
         return exc.code if isinstance(exc.code, int) else 0
 
 
+def console() -> NoReturn:
+    """The ``ngcrack`` console script and ``python -m ngcrack.cli``: :func:`main`, then the
+    process ends.
+
+    Once the command has returned, its files are closed (HDF5, VTK, plots, sweep stores) and
+    its worker processes joined; what is left of a normal interpreter exit is the teardown of
+    NGSolve, Netgen and OCC (their objects, atexit handlers and the static destructors of their
+    libraries): 30-40 ms of the 0.45 s of ``ngcrack run --Pe 1`` (measured, docs: *Accuracy
+    and speed*), and nothing a user sees.  So, when :func:`fast_exit_safe`, the process ends
+    with ``os._exit`` after flushing stdout and stderr; else (another thread or a child
+    process still running, or coverage measuring the process) by ``sys.exit``.  An uncaught
+    exception propagates as usual."""
+    status = main()
+    if fast_exit_safe():
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        except (BrokenPipeError, ValueError):  # a closed pipe or stream: what sys.exit would meet
+            sys.exit(status)
+        os._exit(status)
+    sys.exit(status)
+
+
+def fast_exit_safe() -> bool:
+    """True when nothing but the interpreter's teardown is left (:func:`console`): this is the
+    only thread, no child process of ``multiprocessing`` is running, and ``coverage`` (which
+    writes its data at exit) is not loaded."""
+    if threading.active_count() > 1 or "coverage" in sys.modules:
+        return False
+    mp = sys.modules.get("multiprocessing")
+    return mp is None or not mp.active_children()
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    console()
