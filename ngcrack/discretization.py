@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import csv
 import functools
-import io
 import math
 from dataclasses import asdict, dataclass, field
 from importlib import resources
@@ -263,12 +262,30 @@ def tolerance_table() -> list[dict]:
     return [dict(row) for row in _table_rows()]
 
 
+def _table_rows() -> tuple[dict, ...]:
+    """Every row of the table, parsed (:func:`_case_rows` of all its cases, in the table's order)."""
+    return tuple(row for case in _table_lines()[1] for row in _case_rows(*case))
+
+
 @functools.lru_cache(maxsize=1)
-def _table_rows() -> tuple[dict, ...]:  # parsed once a process (a sweep asks at every point)
+def _table_lines() -> tuple[list[str], dict[tuple[str, ...], list[str]]]:
+    """The table's column names, and its data lines, unparsed, by case (model, condition, faces,
+    zone)."""
     lines = [line for line in _table_text().splitlines() if line and not line.startswith("#")]
+    by_case: dict[tuple[str, ...], list[str]] = {}
+    for line in lines[1:]:
+        by_case.setdefault(tuple(line.split(",", 4)[:4]), []).append(line)
+    return lines[0].split(","), by_case
+
+
+@functools.cache
+def _case_rows(model: str, condition: str, faces: str, zone: str) -> tuple[dict, ...]:
+    """The rows of one case, parsed once a process (a sweep asks at every point; parsing the
+    whole table would cost 2 ms of a 0.45 s ``ngcrack run``, measured)."""
+    header, by_case = _table_lines()
     rows = []
-    for r in csv.DictReader(io.StringIO("\n".join(lines))):
-        row: dict = dict(r)
+    for values in csv.reader(by_case.get((model, condition, faces, zone), [])):
+        row: dict = dict(zip(header, values, strict=True))
         for key in _FLOATS:
             row[key] = float(row[key])
         row["order"], row["ndof"] = int(row["order"]), int(row["ndof"])
@@ -353,8 +370,7 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
     if getattr(problem, "model", None) != "strip":
         return default(f"the {getattr(problem, 'model', '?')} model is not in the tolerance table")
     zone = problem.zone or "none"
-    rows = [r for r in _table_rows() if r["model"] == "strip" and r["condition"] == problem.condition
-            and r["faces"] == problem.faces and r["zone"] == zone]
+    rows = list(_case_rows("strip", problem.condition, problem.faces, zone))
     if zone != "none" and rows:
         measured = sorted({r["lc"] for r in rows})
         distance = {lc: abs(math.log10(problem.cohesive_length / lc)) for lc in measured}
