@@ -7,7 +7,8 @@ The script is benchmarks/plain_strip.py (order 3/4 H1, core mesh 0.5 h, geometri
 refinement, one direct solve or NGSolve's Newton, J* from one domain integral; it imports no
 ngcrack).  For each case, ``--repeats`` times in turn: the script as a process
 (``python plain_strip.py --Pe ... --json``), ngcrack as a process (``ngcrack run --Pe ...
---json --quiet``), then both in this process (``plain_strip.solve`` and ``ngcrack.solve``,
+--json --quiet``) and the same ended by the interpreter's own exit (:data:`EXIT_CODE`), each
+process first in turn, then both in this process (``plain_strip.solve`` and ``ngcrack.solve``,
 after one warm-up of each).  Whole-process times are wall times (``time.perf_counter``
 around ``subprocess.run``: start-up, imports, mesh, solve, post-processing; with the bytecode
 cache, :data:`PROCESS_ENV`, after one untimed run of each); in-process
@@ -82,6 +83,11 @@ def case_args(pe, lc) -> list[str]:
     return ["--Pe", repr(pe)] + ([] if lc is None else ["--lc", repr(lc)])
 
 
+EXIT_CODE = "import sys; from ngcrack.cli.main import main; sys.exit(main(sys.argv[1:]))"
+"""``ngcrack`` as it ran before :func:`ngcrack.cli.main.console`: the same command, ended by the
+interpreter's own exit (the teardown of NGSolve, Netgen and OCC); timed beside the console script
+for what that teardown costs (``ngcrack_interpreter_exit_process_s``)."""
+
 PROCESS_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 """The environment of the timed processes: with Python's bytecode cache, as an installed package
 runs (pip compiles it at install).  This machine's environment sets PYTHONDONTWRITEBYTECODE=1,
@@ -114,15 +120,18 @@ def measure_case(name, pe, lc, repeats, *, reference: bool, script_order: int = 
     disc = nc.Discretization.for_tolerance(problem, tol)  # what ngcrack run --tol TOL solves with
     script_cmd = [sys.executable, str(SCRIPT), "--json", "--order", str(script_order)] + case_args(pe, lc)
     ngcrack_cmd = ngcrack_command() + ["run", "--json", "--quiet", "--tol", repr(tol)] + case_args(pe, lc)
+    exit_cmd = [sys.executable, "-c", EXIT_CODE] + ngcrack_cmd[len(ngcrack_command()):]
     timed(script_cmd), timed(ngcrack_cmd)  # warm-up of the processes (the bytecode cache, the page cache)
     plain_strip.solve(pe, lc=lc, order=script_order)  # warm-up of the in-process solves (code generation, caches)
     nc.solve(problem, disc, snapshot=False, keep_solution=False)
-    t = {k: [] for k in ("sp", "np", "ss", "ns", "sw", "nw")}
-    for _ in range(repeats):
-        wall, script_out = timed(script_cmd)
-        t["sp"].append(wall)
-        wall, ngcrack_out = timed(ngcrack_cmd)
-        t["np"].append(wall)
+    t = {k: [] for k in ("sp", "np", "ne", "ss", "ns", "sw", "nw")}
+    out = {}
+    for i in range(repeats):
+        processes = [("sp", script_cmd), ("np", ngcrack_cmd), ("ne", exit_cmd)]
+        for key, cmd in processes[i % 3:] + processes[:i % 3]:  # each first in turn
+            wall, out[key] = timed(cmd)
+            t[key].append(wall)
+        script_out, ngcrack_out = out["sp"], out["np"]
         t0 = time.perf_counter()
         s = plain_strip.solve(pe, lc=lc, order=script_order)
         t["sw"].append(time.perf_counter() - t0)
@@ -135,11 +144,13 @@ def measure_case(name, pe, lc, repeats, *, reference: bool, script_order: int = 
     row = {"case": name, "Pe": pe, "lc": "" if lc is None else lc, "tol": tol, "ngcrack_order": disc.order,
            "repeats": repeats, "script_order": script_order}
     for key, label in (("sp", "script_process_s"), ("np", "ngcrack_process_s"),
+                       ("ne", "ngcrack_interpreter_exit_process_s"),
                        ("ss", "script_solve_s"), ("ns", "ngcrack_solve_s"),
                        ("sw", "script_inprocess_s"), ("nw", "ngcrack_inprocess_s")):
         med, lo, hi = stats(t[key])
         row.update({label: med, label + "_min": lo, label + "_max": hi})
     row["ratio_process"] = row["ngcrack_process_s"] / row["script_process_s"]
+    row["ratio_interpreter_exit_process"] = row["ngcrack_interpreter_exit_process_s"] / row["script_process_s"]
     row["ratio_solve"] = row["ngcrack_solve_s"] / row["script_solve_s"]
     row["ratio_inprocess"] = row["ngcrack_inprocess_s"] / row["script_inprocess_s"]
     J_ref = ref.J_over_Je if ref else None
@@ -181,7 +192,7 @@ def measure_sweep(repeats) -> dict:
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="the default case once, no reference, no sweep")
-    parser.add_argument("--repeats", type=int, default=5, help="interleaved repeats of each strip case")
+    parser.add_argument("--repeats", type=int, default=9, help="interleaved repeats of each strip case")
     parser.add_argument("--zone-repeats", type=int, default=3, help="interleaved repeats of the zone case")
     parser.add_argument("--sweep-repeats", type=int, default=2, help="interleaved repeats of the Fig. 6 sweep")
     parser.add_argument("--script-order", type=int, default=3,

@@ -1,8 +1,6 @@
 """``python -m ngcrack run ...``, the same as the ``ngcrack`` console script."""
 
-import sys
-
-from .cli.main import main
+from .cli.main import console
 
 if __name__ == "__main__":
-    sys.exit(main())
+    console()

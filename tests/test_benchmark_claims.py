@@ -119,3 +119,22 @@ def test_the_tip_patch_claims_are_the_results_file():
     assert len(without) == len(with_patch) == 25
     assert f"{max(without):.1e}" == "3.0e-03" and f"{max(with_patch):.1e}" == "1.4e-05"
     assert max(float(r["J_domain_error"]) for r in rows) < 6e-6
+
+
+@pytest.mark.unit
+def test_the_process_phases_say_what_speed_md_says():
+    # speed.md, "Where a whole ngcrack run goes": the default case "still a few per cent slower
+    # than the script's"; "its before_ngsolve_s is larger and its ngsolve_import_s smaller";
+    # "ngcrack_modules_s, more than half of it ... dataclasses"; "assembly and solve take about
+    # half of the script's"; the script's exit is mostly the teardown that ngcrack skips
+    (default,) = [r for r in _rows("vs_script.csv") if r["case"] == "default Pe=1"]
+    assert 1.0 < float(default["ratio_process"]) < 1.1
+    assert 0.35 < float(default["ratio_solve"]) < 0.65
+    assert float(default["ngcrack_interpreter_exit_process_s"]) > float(default["ngcrack_process_s"])
+    script, ngcrack = (next(r for r in _rows("process_phases.csv") if r["program"] == name)
+                       for name in ("script", "ngcrack"))
+    f = {k: float(v) for k, v in ngcrack.items() if k != "program"}
+    assert f["before_ngsolve_s"] > float(script["before_ngsolve_s"])
+    assert f["ngsolve_import_s"] < float(script["ngsolve_import_s"])
+    assert f["work_s"] > float(script["work_s"]) and f["exit_s"] < float(script["exit_s"]) / 2
+    assert f["dataclasses_s"] > f["ngcrack_modules_s"] / 2 and f["tip_fits_s"] > 0

@@ -733,9 +733,18 @@ def gen_speed() -> None:
                           "ngcrack_ndof": None, "script_error": ".1e", "ngcrack_error": ".1e"}, source=False)
         + "\n" + csv_table(
         "vs_script.csv", {"case": None, "script_process_s": ".2f", "ngcrack_process_s": ".2f",
-                          "ratio_process": ".2f", "script_solve_s": ".2f", "ngcrack_solve_s": ".2f",
-                          "ratio_solve": ".2f"})
+                          "ratio_process": ".2f", "ngcrack_interpreter_exit_process_s": ".2f",
+                          "script_solve_s": ".2f", "ngcrack_solve_s": ".2f", "ratio_solve": ".2f"})
         + "\n" + _machine_line("vs_script_machine.json"))
+    _write_if_changed(GEN / "process_phases.md.inc", csv_table(
+        "process_phases.csv", {"program": None, "startup_s": ".3f", "before_ngsolve_s": ".3f",
+                               "ngsolve_import_s": ".3f", "work_s": ".3f", "solve_s": ".3f",
+                               "tip_fits_s": ".3f", "exit_s": ".3f", "total_s": ".3f"})
+        + "\n" + csv_table("process_phases.csv", {"program": None, "ngcrack_modules_s": ".3f",
+                                                  "dataclasses_s": ".3f", "dataclasses": None, "modules": None,
+                                                  "ratio_total": ".3f"},
+                            where=lambda r: r["program"] == "ngcrack", source=False)
+        + "\n" + _machine_line("process_phases_machine.json"))
     _write_if_changed(GEN / "vs_script_before.md.inc", csv_table(
         "vs_script_before.csv", {"case": None, "ngcrack_ndof": None, "script_process_s": ".2f",
                                  "ngcrack_process_s": ".2f", "ratio_process": ".2f", "ratio_solve": ".2f",

@@ -106,9 +106,10 @@ def console() -> NoReturn:
     Once the command has returned, its files are closed (HDF5, VTK, plots, sweep stores) and
     its worker processes joined; what is left of a normal interpreter exit is the teardown of
     NGSolve, Netgen and OCC (their objects, atexit handlers and the static destructors of their
-    libraries): 30-40 ms of the 0.45 s of ``ngcrack run --Pe 1`` (measured, docs: *Accuracy
-    and speed*), and nothing a user sees.  So, when :func:`fast_exit_safe`, the process ends
-    with ``os._exit`` after flushing stdout and stderr; else (another thread or a child
+    libraries): 25-35 ms of the 0.44 s of ``ngcrack run --Pe 1``, and nothing a user sees
+    (benchmarks/process_phases.py and vs_script.py; docs/notes/speed.md).  So, when
+    :func:`fast_exit_safe`, the process ends with ``os._exit`` after flushing stdout and
+    stderr; else (another thread or a child
     process still running, or coverage measuring the process) by ``sys.exit``.  An uncaught
     exception propagates as usual."""
     status = main()
