@@ -347,8 +347,8 @@ def interrupts_deferred():
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)
-        for signum in dict.fromkeys(caught):  # each once, in the order they came
-            signal.raise_signal(signum)
+        for held in dict.fromkeys(caught):  # each once, in the order they came
+            signal.raise_signal(held)
 
 
 def _insert(conn, rows) -> None:
