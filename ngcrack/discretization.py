@@ -428,8 +428,13 @@ class SheetDiscretization:
         mid-plane value by at most 7e-4 (it is the mean over the layer at the mid-plane).
     max_layers
         At most this many layers over the half-thickness.
-    maxh, tip_maxh, tip_levels, tip_depth, tip_factor, length, jintegral_radii
-        The 2D strip mesh's settings (:class:`Discretization`).
+    maxh, tip_maxh, tip_patch, tip_levels, tip_depth, tip_factor, length, jintegral_radii
+        The 2D strip mesh's settings (:class:`Discretization`).  ``tip_patch`` as there: by
+        default a circle of :data:`TIP_PATCH` h around the tip for a cohesive zone where l_ss > h
+        (Pe < 1); measured on the thin sheet (t/l_c = 0.2, Pe = 0.3; benchmarks/sheet_zone.py
+        --part patch), J*_tip against the plane-stress strip: order 2, both zones, 1.8e-3 off
+        without it (flagged ``J_tip_domain_mismatch``), 1.9e-4 and 1.8e-4 with it (impermeable,
+        permeable); order 3 3.4e-4 off without it (not flagged) and 6.7e-5 with it.
     supg, inverse
         As for :class:`Discretization`.
     memory_limit_gib
@@ -467,12 +472,11 @@ class SheetDiscretization:
 
     def plane(self) -> Discretization:
         """The 2D strip discretisation whose mesh is extruded (its mesh settings; its order is
-        this one's, unused by the mesh).  Without the strip's ``tip_patch``: the sheet's meshes,
-        and the studies in benchmarks/results made with them, are those from before it."""
+        this one's, unused by the mesh)."""
         return Discretization(order=self.order, maxh=self.maxh, tip_maxh=self.tip_maxh,
                               tip_levels=self.tip_levels, tip_depth=self.tip_depth,
                               tip_factor=self.tip_factor, wake="off", ligament_layers="off",
-                              length=self.length, jintegral_radii=self.jintegral_radii, tip_patch="off",
+                              length=self.length, jintegral_radii=self.jintegral_radii, tip_patch=self.tip_patch,
                               supg=self.supg, inverse=self.inverse)
 
     def resolved_displacement_offset(self, zone: str | None = None) -> int:

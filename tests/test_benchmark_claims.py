@@ -138,3 +138,21 @@ def test_the_process_phases_say_what_speed_md_says():
     assert f["ngsolve_import_s"] < float(script["ngsolve_import_s"])
     assert f["work_s"] > float(script["work_s"]) and f["exit_s"] < float(script["exit_s"]) / 2
     assert f["dataclasses_s"] > f["ngcrack_modules_s"] / 2 and f["tip_fits_s"] > 0
+
+
+@pytest.mark.unit
+def test_the_sheets_tip_patch_claims_are_the_results_file():
+    # docs/notes/accuracy.md and SheetDiscretization.tip_patch: "order 2, both zones, 1.8e-3 off
+    # without it (flagged J_tip_domain_mismatch), 1.9e-4 and 1.8e-4 with it (impermeable,
+    # permeable); order 3 3.4e-4 off without it (not flagged) and 6.7e-5 with it"
+    rows = {(r["zone"], int(r["order"]), r["tip_patch"]): r for r in _rows("sheet_zone_patch.csv")}
+    assert len(rows) == 6 and all(float(r["Pe"]) == 0.3 and float(r["t_over_lc"]) == pytest.approx(0.2)
+                                  for r in rows.values())
+
+    def off(zone, order, patch):
+        return f"{abs(float(rows[zone, order, patch]['change_to_strip'])):.1e}"
+    for zone, patched in (("impermeable", "1.9e-04"), ("permeable", "1.8e-04")):
+        assert off(zone, 2, "off") == "1.8e-03" and off(zone, 2, "auto") == patched
+        assert rows[zone, 2, "off"]["flags"].startswith("J_tip_domain_mismatch") and not rows[zone, 2, "auto"]["flags"]
+    assert off("impermeable", 3, "off") == "3.4e-04" and not rows["impermeable", 3, "off"]["flags"]
+    assert off("impermeable", 3, "auto") == "6.7e-05"

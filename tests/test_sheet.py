@@ -132,6 +132,28 @@ def test_sheet_problem_ranges_and_counterparts():
 
 
 @pytest.mark.unit
+def test_the_sheets_tip_patch_is_the_strips():
+    """SheetDiscretization.tip_patch reaches the extruded strip mesh (it was ignored: the sheet's
+    plane() switched the patch off): by default the circle of TIP_PATCH h for a zone where
+    l_ss > h, none without a zone or at Pe >= 1, none with "off", a given radius as given."""
+    from ngcrack.discretization import TIP_PATCH
+    from ngcrack.models.strip import mesh_arguments
+
+    def arcs(problem, **kwargs):
+        return mesh_arguments(problem, nc.SheetDiscretization(**kwargs).plane())["arcs"]
+
+    slow_zone = nc.SheetProblem(peclet=0.3, thickness=0.002, cohesive_length=1e-2, zone="impermeable")
+    radii = nc.SheetDiscretization().jintegral_radii
+    assert arcs(slow_zone) == (TIP_PATCH, *radii)
+    assert arcs(slow_zone, tip_patch="off") == radii
+    assert arcs(slow_zone, tip_patch=0.2) == (0.2, *radii)
+    assert arcs(nc.SheetProblem(peclet=0.3, thickness=0.002)) == radii
+    assert arcs(nc.SheetProblem(peclet=10.0, thickness=0.002, cohesive_length=1e-2, zone="impermeable")) == radii
+    with pytest.raises(ValueError, match="tip_patch"):
+        nc.SheetDiscretization(tip_patch=0.5)
+
+
+@pytest.mark.unit
 def test_memory_refusal_names_the_estimate():
     p = nc.SheetProblem(peclet=1.0, thickness=0.02)
     with pytest.raises(MemoryError, match=r"would need about .* GiB.*memory_limit_gib = 0.001"):

@@ -736,6 +736,11 @@ def gen_speed() -> None:
                           "ratio_process": ".2f", "ngcrack_interpreter_exit_process_s": ".2f",
                           "script_solve_s": ".2f", "ngcrack_solve_s": ".2f", "ratio_solve": ".2f"})
         + "\n" + _machine_line("vs_script_machine.json"))
+    _write_if_changed(GEN / "sheet_zone_patch.md.inc", csv_table(
+        "sheet_zone_patch.csv", {"zone": None, "order": None, "tip_patch": None, "ndof": None,
+                                 "J_tip_mean": ".6f", "J_domain_mean": ".6f", "J_strip_plane_stress": ".6f",
+                                 "change_to_strip": ".1e"})
+        + "\n" + _machine_line("sheet_zone_patch_machine.json"))
     _write_if_changed(GEN / "process_phases.md.inc", csv_table(
         "process_phases.csv", {"program": None, "startup_s": ".3f", "before_ngsolve_s": ".3f",
                                "ngsolve_import_s": ".3f", "work_s": ".3f", "solve_s": ".3f",
