@@ -84,6 +84,22 @@ def test_console_ends_the_process_with_its_outputs_complete(tmp_path):
     assert bad.returncode == 2 and bad.stdout == "" and "--Pe" in bad.stderr
 
 
+def test_a_closed_stdout_ends_quietly_with_141(tmp_path):
+    """``ngcrack sweep ... | head``: the reader of stdout gone before the rows are printed, the
+    command ends with 141 (128 + SIGPIPE) and no traceback; the store is complete."""
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+    store = tmp_path / "s.h5"
+    proc = subprocess.Popen([sys.executable, "-m", "ngcrack.cli", "sweep", "--Pe", "1e-2:1e2:3", *FAST,
+                             "--store", str(store)], cwd=tmp_path, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    assert proc.stdout is not None
+    proc.stdout.close()  # before the sweep's first row: every write to stdout fails
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 141, err
+    assert "Traceback" not in err and "BrokenPipe" not in err, err
+    assert len(ngcrack.sweep_table(store)["J_over_Je"]) == 13
+
+
 def test_fast_exit_only_when_nothing_else_runs():
     import threading
 

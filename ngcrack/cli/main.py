@@ -5,8 +5,10 @@ parser and the dispatch; each subcommand is a module of this package (``run``, `
 
 Exit status: 0 success, 1 the solve failed (:class:`ngcrack.errors.SolveError`) or the
 result file could not be written (``sweep``: a point failed), 2 bad input (one line on
-stderr naming the option), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM, which stops
-like Ctrl-C: a sweep saves its finished points first).
+stderr naming the option), 130 interrupted (Ctrl-C), 141 stdout closed before the output was
+written (``ngcrack sweep ... | head``: quietly, as a program that SIGPIPE ends; a sweep's
+store is complete by then), 143 terminated (SIGTERM, which stops like Ctrl-C: a sweep saves its
+finished points first).
 """
 
 import argparse
@@ -97,6 +99,13 @@ def _main(argv) -> int:
         return 143 if TERMINATED else 130
     except SystemExit as exc:  # --help, --version
         return exc.code if isinstance(exc.code, int) else 0
+    except BrokenPipeError:  # the reader of stdout has gone (a pipe into head)
+        return BROKEN_PIPE
+
+
+BROKEN_PIPE = 141
+"""The exit status when stdout closed before the output was written: 128 + SIGPIPE, what a shell
+reports for a program that the signal ends."""
 
 
 def console() -> NoReturn:
@@ -113,6 +122,8 @@ def console() -> NoReturn:
     process still running, or coverage measuring the process) by ``sys.exit``.  An uncaught
     exception propagates as usual."""
     status = main()
+    if status == BROKEN_PIPE:  # what is left in stdout's buffer goes nowhere, without a second error
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     if fast_exit_safe():
         try:
             sys.stdout.flush()
