@@ -118,9 +118,8 @@ def console() -> NoReturn:
     libraries): 25-35 ms of the 0.44 s of ``ngcrack run --Pe 1``, and nothing a user sees
     (benchmarks/process_phases.py and vs_script.py; docs/notes/speed.md).  So, when
     :func:`fast_exit_safe`, the process ends with ``os._exit`` after flushing stdout and
-    stderr; else (another thread or a child
-    process still running, or coverage measuring the process) by ``sys.exit``.  An uncaught
-    exception propagates as usual."""
+    stderr; else (another thread or a child process still running, or coverage measuring the
+    process) by ``sys.exit``.  An uncaught exception propagates as usual."""
     status = main()
     if status == BROKEN_PIPE:  # what is left in stdout's buffer goes nowhere, without a second error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
