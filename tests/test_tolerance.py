@@ -132,6 +132,27 @@ def test_cli_default_run_takes_the_table_choice(capsys):
 
 
 @pytest.mark.integration
+def test_cli_warns_where_the_table_does_not_hold_the_case(capsys, tmp_path):
+    """A case outside the table (here Pe below its bands) is solved with Discretization(),
+    which nothing measured for --tol: a warning says so, even with --quiet; none where the table
+    holds the case, where an accuracy option replaced the table, or with --error-estimate."""
+    warning = "ngcrack: warning: --tol 0.001 is not verified here: plane stress, immersed faces, zone none: Pe = 1e-05"
+    common = ["--json", "--quiet", "--no-tip-fields", "--tol", "1e-3"]
+    assert main(["run", "--Pe", "1e-5", *common]) == 0
+    out, err = capsys.readouterr()
+    assert warning in err and json.loads(out)["tol_choice"]["source"] == "default"
+    for argv in (["--Pe", "1"], ["--Pe", "1e-5", "--order", "2"]):
+        assert main(["run", *argv, *common]) == 0
+        assert "is not verified" not in capsys.readouterr()[1], argv
+    assert main(["sweep", "--Pe", "1e-5:1e-2:1", "--tol", "1e-3", "--order", "1", "--quiet",
+                 "--store", str(tmp_path / "s.h5")]) == 0
+    assert "is not verified" not in capsys.readouterr()[1]  # --order replaces the table
+    assert main(["sweep", "--Pe", "1e-5:1e-2:1", "--tol", "1e-3", "--quiet", "--store", str(tmp_path / "t.h5")]) == 0
+    err = capsys.readouterr()[1]
+    assert "ngcrack: warning: --tol 0.001 is not verified at 2 of 4 points (the first: plane stress" in err
+
+
+@pytest.mark.integration
 @pytest.mark.parametrize("tol", ["0", "1e-8"])
 def test_cli_bad_tol_is_an_input_error(tol, capsys):
     assert main(["run", "--Pe", "1", "--tol", tol]) == 2

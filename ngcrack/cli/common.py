@@ -14,7 +14,8 @@ import sys
 
 __all__ = ["PROG", "SUBCOMMAND_HELP", "InputError", "Parser", "number", "OPTION_NAMES", "option_message",
            "finite_or_none", "DISCRETISATION_OPTIONS", "discretisation_options", "discretisation_kwargs",
-           "tolerance_option", "table_used", "strip_discretization", "tolerance_keys", "check_writable_option",
+           "tolerance_option", "table_used", "strip_discretization", "tolerance_keys", "unverified_tolerance",
+           "check_writable_option",
            "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm"]
 
 PROG = "ngcrack"
@@ -217,6 +218,24 @@ def tolerance_keys(args, problem) -> dict:
     return {"tol": tol, "tol_choice": choice.summary(),
             "tol_overridden": [OPTION_NAMES.get(k, "--" + k.replace("_", "-")) for k in given],
             "tol_used": table_used(given)}
+
+
+def unverified_tolerance(args, problems) -> str | None:
+    """The warning when ``--tol``'s table applies but does not hold some of the strip
+    ``problems`` (their case, Pe or l_c: they get ``Discretization()``, measured for the
+    defaults grid, not for ``--tol``), else ``None``."""
+    from ..discretization import tolerance_choice
+
+    tol = getattr(args, "tol", None)
+    if tol is None or not table_used(discretisation_kwargs(args)):
+        return None
+    notes = [c.note for c in (tolerance_choice(p, tol) for p in problems if p.model == "strip")
+             if c.source == "default"]
+    if not notes:
+        return None
+    where = (f"here: {notes[0]}" if len(problems) == 1
+             else f"at {len(notes)} of {len(problems)} points (the first: {notes[0]})")
+    return f"{PROG}: warning: --tol {tol:g} is not verified {where}; --error-estimate adds an error bar to J*/J_e"
 
 
 def check_writable_option(option: str, given, path=None) -> None:

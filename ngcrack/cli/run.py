@@ -33,6 +33,7 @@ from .common import (
     strip_discretization,
     tolerance_keys,
     tolerance_option,
+    unverified_tolerance,
 )
 
 __all__ = ["add_parser", "run_options", "build_problem", "run", "TIP_KEYS"]
@@ -459,6 +460,9 @@ def run(args) -> int:
             log(f"wrote {plot}")
         if result.flags:
             print(f"{PROG}: warning: {'; '.join(result.flags)}", file=sys.stderr)
+        unverified = unverified_tolerance(args, [problem]) if problem.model == "strip" else None
+        if unverified and not args.error_estimate:
+            print(unverified, file=sys.stderr)
 
     if args.json:
         summary = result.summary()

@@ -35,6 +35,7 @@ from .common import (
     stdout_to_stderr,
     strip_discretization,
     tolerance_option,
+    unverified_tolerance,
 )
 from .run import SHEET_OPTIONS
 
@@ -172,7 +173,11 @@ def run(args) -> int:
             raise InputError(option_message(exc)) from None
         points = _sweep_points(args)
         if args.model == "strip" and args.tol is not None:
-            points, disc = _tolerance_points(points, args), None
+            problems = points
+            points, disc = _tolerance_points(points, args), None  # InputError where tol is too tight
+            unverified = unverified_tolerance(args, problems)
+            if unverified and not args.error_estimate:
+                print(unverified, file=sys.stderr)
         if args.workers is not None and args.workers < 1:
             raise InputError(f"--workers = {args.workers} must be at least 1")
         if args.scheduler is not None:
