@@ -138,6 +138,12 @@ def test_the_process_phases_say_what_speed_md_says():
     assert f["ngsolve_import_s"] < float(script["ngsolve_import_s"])
     assert f["work_s"] > float(script["work_s"]) and f["exit_s"] < float(script["exit_s"]) / 2
     assert f["dataclasses_s"] > f["ngcrack_modules_s"] / 2 and f["tip_fits_s"] > 0
+    # environment.md and ngcrack.cli.main.console: the interpreter's exit is "25-35 ms of a 0.44 s
+    # ngcrack run --Pe 1"
+    saved = (float(script["exit_s"]) - f["exit_s"],
+             float(default["ngcrack_interpreter_exit_process_s"]) - float(default["ngcrack_process_s"]))
+    assert all(0.025 <= s <= 0.035 for s in saved), saved
+    assert f"{f['total_s']:.2f}" == "0.44" and f"{float(default['ngcrack_process_s']):.2f}" in ("0.44", "0.45")
 
 
 @pytest.mark.unit

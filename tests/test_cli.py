@@ -109,6 +109,9 @@ def test_fast_exit_only_when_nothing_else_runs():
     alone = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                            env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}).stdout
     assert alone.strip() == "True"
+    asked = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                           env={**os.environ, "OPENBLAS_NUM_THREADS": "1", "NGCRACK_FAST_EXIT": "0"}).stdout
+    assert asked.strip() == "False"
     stop = threading.Event()
     worker = threading.Thread(target=stop.wait)
     worker.start()

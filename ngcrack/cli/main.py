@@ -133,11 +133,16 @@ def console() -> NoReturn:
     sys.exit(status)
 
 
+FAST_EXIT_VARIABLE = "NGCRACK_FAST_EXIT"
+"""Set to ``0`` in the environment, the console script ends by the interpreter's own exit (for an
+atexit handler that must run: a profiler's, NGSolve's PajeTrace written at its teardown)."""
+
+
 def fast_exit_safe() -> bool:
     """True when nothing but the interpreter's teardown is left (:func:`console`): this is the
-    only thread, no child process of ``multiprocessing`` is running, and ``coverage`` (which
-    writes its data at exit) is not loaded."""
-    if threading.active_count() > 1 or "coverage" in sys.modules:
+    only thread, no child process of ``multiprocessing`` is running, ``coverage`` (which writes
+    its data at exit) is not loaded, and :data:`FAST_EXIT_VARIABLE` is not ``0``."""
+    if threading.active_count() > 1 or "coverage" in sys.modules or os.environ.get(FAST_EXIT_VARIABLE) == "0":
         return False
     mp = sys.modules.get("multiprocessing")
     return mp is None or not mp.active_children()
