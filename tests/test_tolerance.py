@@ -141,7 +141,7 @@ def test_cli_warns_where_the_table_does_not_hold_the_case(capsys, tmp_path):
     assert main(["run", "--Pe", "1e-5", *common]) == 0
     out, err = capsys.readouterr()
     assert warning in err and json.loads(out)["tol_choice"]["source"] == "default"
-    for argv in (["--Pe", "1"], ["--Pe", "1e-5", "--order", "2"]):
+    for argv in (["--Pe", "1"], ["--Pe", "1e-5", "--order", "2"], ["--Pe", "1e-5", "--error-estimate"]):
         assert main(["run", *argv, *common]) == 0
         assert "is not verified" not in capsys.readouterr()[1], argv
     assert main(["sweep", "--Pe", "1e-5:1e-2:1", "--tol", "1e-3", "--order", "1", "--quiet",

@@ -223,11 +223,12 @@ def tolerance_keys(args, problem) -> dict:
 def unverified_tolerance(args, problems) -> str | None:
     """The warning when ``--tol``'s table applies but does not hold some of the strip
     ``problems`` (their case, Pe or l_c: they get ``Discretization()``, measured for the
-    defaults grid, not for ``--tol``), else ``None``."""
+    defaults grid, not for ``--tol``), else ``None``; none with ``--error-estimate``, which
+    gives the error bar."""
     from ..discretization import tolerance_choice
 
     tol = getattr(args, "tol", None)
-    if tol is None or not table_used(discretisation_kwargs(args)):
+    if tol is None or getattr(args, "error_estimate", False) or not table_used(discretisation_kwargs(args)):
         return None
     notes = [c.note for c in (tolerance_choice(p, tol) for p in problems if p.model == "strip")
              if c.source == "default"]

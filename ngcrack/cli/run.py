@@ -460,8 +460,8 @@ def run(args) -> int:
             log(f"wrote {plot}")
         if result.flags:
             print(f"{PROG}: warning: {'; '.join(result.flags)}", file=sys.stderr)
-        unverified = unverified_tolerance(args, [problem]) if problem.model == "strip" else None
-        if unverified and not args.error_estimate:
+        unverified = unverified_tolerance(args, [problem])
+        if unverified:
             print(unverified, file=sys.stderr)
 
     if args.json:

@@ -176,7 +176,7 @@ def run(args) -> int:
             problems = points
             points, disc = _tolerance_points(points, args), None  # InputError where tol is too tight
             unverified = unverified_tolerance(args, problems)
-            if unverified and not args.error_estimate:
+            if unverified:
                 print(unverified, file=sys.stderr)
         if args.workers is not None and args.workers < 1:
             raise InputError(f"--workers = {args.workers} must be at least 1")
