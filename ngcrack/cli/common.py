@@ -220,22 +220,20 @@ def tolerance_keys(args, problem) -> dict:
             "tol_used": table_used(given)}
 
 
-def unverified_tolerance(args, problems) -> str | None:
-    """The warning when ``--tol``'s table applies but does not hold some of the strip
-    ``problems`` (their case, Pe or l_c: they get ``Discretization()``, measured for the
-    defaults grid, not for ``--tol``), else ``None``; none with ``--error-estimate``, which
-    gives the error bar."""
-    from ..discretization import tolerance_choice
-
+def unverified_tolerance(args, choices) -> str | None:
+    """The warning when ``--tol``'s table applies but did not hold some of the strip points whose
+    ``choices`` (:meth:`ngcrack.discretization.ToleranceChoice.summary`, the ``tol_choice`` of
+    :func:`tolerance_keys`) are given: they get ``Discretization()``, measured for the defaults
+    grid, not for ``--tol``; else ``None``, also with ``--error-estimate``, which gives the
+    error bar."""
     tol = getattr(args, "tol", None)
     if tol is None or getattr(args, "error_estimate", False) or not table_used(discretisation_kwargs(args)):
         return None
-    notes = [c.note for c in (tolerance_choice(p, tol) for p in problems if p.model == "strip")
-             if c.source == "default"]
+    notes = [c["note"] for c in choices if c["source"] == "default"]
     if not notes:
         return None
-    where = (f"here: {notes[0]}" if len(problems) == 1
-             else f"at {len(notes)} of {len(problems)} points (the first: {notes[0]})")
+    where = (f"here: {notes[0]}" if len(choices) == 1
+             else f"at {len(notes)} of {len(choices)} points (the first: {notes[0]})")
     return f"{PROG}: warning: --tol {tol:g} is not verified {where}; --error-estimate adds an error bar to J*/J_e"
 
 

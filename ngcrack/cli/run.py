@@ -460,7 +460,8 @@ def run(args) -> int:
             log(f"wrote {plot}")
         if result.flags:
             print(f"{PROG}: warning: {'; '.join(result.flags)}", file=sys.stderr)
-        unverified = unverified_tolerance(args, [problem])
+        unverified = unverified_tolerance(args, [tol_keys["tol_choice"]] if tol_keys and problem.model == "strip"
+                                          else [])
         if unverified:
             print(unverified, file=sys.stderr)
 

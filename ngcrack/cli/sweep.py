@@ -15,7 +15,7 @@ import re
 import sys
 import time
 
-from ..discretization import DEFAULT_TOLERANCE, Discretization, SheetDiscretization
+from ..discretization import DEFAULT_TOLERANCE, Discretization, SheetDiscretization, tolerance_choice
 from ..io.results import PROBLEMS, check_writable
 from ..io.sweepstore import StoreLockedError, SweepStore
 from ..studies.grid import PARAMETERS, grid
@@ -174,8 +174,8 @@ def run(args) -> int:
         points = _sweep_points(args)
         if args.model == "strip" and args.tol is not None:
             problems = points
-            points, disc = _tolerance_points(points, args), None  # InputError where tol is too tight
-            unverified = unverified_tolerance(args, problems)
+            points, disc = _tolerance_points(problems, args), None  # InputError where tol is too tight
+            unverified = unverified_tolerance(args, [tolerance_choice(p, args.tol).summary() for p in problems])
             if unverified:
                 print(unverified, file=sys.stderr)
         if args.workers is not None and args.workers < 1:
