@@ -121,14 +121,14 @@ def console() -> NoReturn:
     stderr; else (another thread or a child process still running, or coverage measuring the
     process) by ``sys.exit``.  An uncaught exception propagates as usual."""
     status = main()
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:  # the reader went after main returned
+        status = BROKEN_PIPE
     if status == BROKEN_PIPE:  # what is left in stdout's buffer goes nowhere, without a second error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    sys.stderr.flush()
     if fast_exit_safe():
-        try:
-            sys.stdout.flush()
-            sys.stderr.flush()
-        except (BrokenPipeError, ValueError):  # a closed pipe or stream: what sys.exit would meet
-            sys.exit(status)
         os._exit(status)
     sys.exit(status)
 
