@@ -48,7 +48,7 @@ sys.path.insert(0, str(HERE))
 from results_io import machine_info, write_rows  # noqa: E402
 from vs_script import PROCESS_ENV, SCRIPT  # noqa: E402
 
-MARK = "@@phases "
+MARK = "@@phases "  # the line of stamps that WRAPPER writes on stderr
 
 WRAPPER = r'''
 import builtins, json, os, sys, time
@@ -106,10 +106,11 @@ else:
     finally:
         report()
 '''
-"""The wrapper of the timed processes (``python -c WRAPPER PROGRAM ARGS...``)."""
+"""The wrapper of the timed processes (``python -c WRAPPER PROGRAM ARGS...``); its stamps come on
+stderr after :data:`MARK`."""
 
 MODULES = r'''
-import dataclasses, json, statistics, sys, time
+import dataclasses, json, sys, time
 import ngsolve, netgen.occ
 import argparse, csv, tomllib, copy  # the standard library that ngcrack adds to ngsolve's
 spent = [0.0]

@@ -119,8 +119,9 @@ def measure_case(name, pe, lc, repeats, *, reference: bool, script_order: int = 
     problem = nc.StripProblem(peclet=pe, cohesive_length=lc)
     disc = nc.Discretization.for_tolerance(problem, tol)  # what ngcrack run --tol TOL solves with
     script_cmd = [sys.executable, str(SCRIPT), "--json", "--order", str(script_order)] + case_args(pe, lc)
-    ngcrack_cmd = ngcrack_command() + ["run", "--json", "--quiet", "--tol", repr(tol)] + case_args(pe, lc)
-    exit_cmd = [sys.executable, "-c", EXIT_CODE] + ngcrack_cmd[len(ngcrack_command()):]
+    run_args = ["run", "--json", "--quiet", "--tol", repr(tol)] + case_args(pe, lc)
+    ngcrack_cmd = ngcrack_command() + run_args
+    exit_cmd = [sys.executable, "-c", EXIT_CODE] + run_args
     timed(script_cmd), timed(ngcrack_cmd)  # warm-up of the processes (the bytecode cache, the page cache)
     plain_strip.solve(pe, lc=lc, order=script_order)  # warm-up of the in-process solves (code generation, caches)
     nc.solve(problem, disc, snapshot=False, keep_solution=False)
