@@ -122,6 +122,36 @@ def test_fast_exit_only_when_nothing_else_runs():
         worker.join()
 
 
+GC_STATE = """
+import atexit, gc, sys
+from ngcrack.cli.main import console
+atexit.register(lambda: print("gc", gc.isenabled(), gc.get_freeze_count() > 0, file=sys.stderr))
+sys.argv = ["ngcrack", *sys.argv[1:]]
+console()
+"""
+
+
+@pytest.mark.parametrize("command", [["run", "--Pe", "1", *FAST], ["run", "--Pe", "-1"], ["sweep", "--help"]])
+def test_console_starts_without_the_garbage_collector_and_ends_with_it(command):
+    """console() switches the cyclic collector off for the start-up (ngcrack.cli.common.begin_startup):
+    after a solve it is on again with the start-up's objects frozen; a command that stops before
+    its imports (bad input, --help) ends with it off, and main() called from Python leaves it alone."""
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", NGCRACK_FAST_EXIT="0")  # atexit runs
+    proc = subprocess.run([sys.executable, "-c", GC_STATE, *command], env=env, capture_output=True,
+                          text=True, timeout=120)
+    solved = command[1:3] == ["--Pe", "1"]
+    assert proc.returncode == (0 if solved else 2 if command[0] == "run" else 0), proc.stderr
+    assert proc.stderr.splitlines()[-1] == ("gc True True" if solved else "gc False False"), proc.stderr
+
+
+def test_main_from_python_leaves_the_garbage_collector_alone(capsys):
+    import gc
+
+    frozen = gc.get_freeze_count()
+    assert main(["run", "--Pe", "1", "--json", *FAST]) == 0
+    assert gc.isenabled() and gc.get_freeze_count() == frozen
+
+
 def test_cpp_output_on_fd1_goes_to_stderr(capfd, monkeypatch):
     """NGSolve prints from C++ straight to file descriptor 1: it must not reach stdout."""
     real_solve = ngcrack.solve

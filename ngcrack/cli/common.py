@@ -1,12 +1,14 @@
 """What the subcommands of the command line share: the parser class (one-line errors, exit 2),
 number arguments, the discretisation options as a parent parser, the messages that name an
 option, the redirection of stdout while a solve runs (so that ``--json`` prints only the
-object) and the SIGTERM state (a terminated sweep exits 143, an interrupted one 130)."""
+object), the SIGTERM state (a terminated sweep exits 143, an interrupted one 130) and the
+console script's start-up without garbage collection."""
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import gc
 import math
 import os
 import re
@@ -16,7 +18,7 @@ __all__ = ["PROG", "SUBCOMMAND_HELP", "InputError", "Parser", "number", "OPTION_
            "finite_or_none", "DISCRETISATION_OPTIONS", "discretisation_options", "discretisation_kwargs",
            "tolerance_option", "table_used", "strip_discretization", "tolerance_keys", "unverified_tolerance",
            "check_writable_option",
-           "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm"]
+           "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm", "begin_startup", "end_startup"]
 
 PROG = "ngcrack"
 
@@ -287,3 +289,36 @@ def on_sigterm(signum, frame):
     if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:  # started with SIGINT ignored (&, nohup)
         raise KeyboardInterrupt  # a commit holds SIGTERM back (ngcrack.io.sweepstore.interrupts_deferred)
     signal.raise_signal(signal.SIGINT)  # through the Ctrl-C path (deferred inside a commit)
+
+
+_STARTUP: list[bool] = []
+"""Holds True while :func:`begin_startup`'s window is open."""
+
+
+def begin_startup() -> None:
+    """Switch the cyclic garbage collector off for the start-up of the console script
+    (:func:`ngcrack.cli.main.console`), until :func:`end_startup`.
+
+    Why: the imports of a command (NumPy, Netgen, NGSolve, the ngcrack modules) build about
+    50k objects that live as long as the process, and the collector, run every 700
+    allocations, went through them 61 times: 7-10 ms of the 0.44 s of ``ngcrack run --Pe 1``,
+    where its solve and post-processing triggered no collection (measured with
+    ``gc.callbacks``; docs/notes/speed.md).  A collection after the imports found 620
+    unreachable objects: what the window keeps of garbage.  A no-op when the collector is off
+    already (the caller's choice stays)."""
+    if gc.isenabled():
+        gc.disable()
+        _STARTUP.append(True)
+
+
+def end_startup() -> None:
+    """Close :func:`begin_startup`'s window: the objects built so far go to the collector's
+    permanent generation (``gc.freeze``: never traversed again, as the objects of a module are
+    never freed) and the collector runs as usual from here.  Called once the command has
+    imported what it works with (``run``: after its import of ngsolve; every other command
+    before it starts, :func:`ngcrack.cli.main.main`); a no-op outside the window, so that
+    :func:`ngcrack.cli.main.main` called from Python leaves the collector alone."""
+    if _STARTUP:
+        _STARTUP.clear()
+        gc.freeze()
+        gc.enable()

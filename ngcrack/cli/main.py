@@ -20,7 +20,7 @@ from types import ModuleType
 from typing import NoReturn
 
 from ..version import __version__
-from .common import PROG, TERMINATED, InputError, Parser, on_sigterm
+from .common import PROG, TERMINATED, InputError, Parser, begin_startup, end_startup, on_sigterm
 from .run import TIP_KEYS  # the JSON keys of the crack-tip fits, as before the split
 
 __all__ = ["main", "console", "build_parser", "command_module", "InputError", "TIP_KEYS"]
@@ -90,7 +90,10 @@ def _main(argv) -> int:
         args = parser.parse_args(argv)
         if args.command not in COMMANDS:
             raise InputError(f"unknown command {args.command!r}")
-        return command_module(args.command).run(args)
+        module = command_module(args.command)
+        if not getattr(module, "ENDS_STARTUP", False):
+            end_startup()
+        return module.run(args)
     except InputError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
@@ -119,7 +122,11 @@ def console() -> NoReturn:
     (benchmarks/process_phases.py and vs_script.py; docs/notes/speed.md).  So, when
     :func:`fast_exit_safe`, the process ends with ``os._exit`` after flushing stdout and
     stderr; else (another thread or a child process still running, or coverage measuring the
-    process) by ``sys.exit``.  An uncaught exception propagates as usual."""
+    process) by ``sys.exit``.  An uncaught exception propagates as usual.
+
+    The start-up, to the end of the command's imports, runs without the cyclic garbage
+    collector (:func:`ngcrack.cli.common.begin_startup`: 7-10 ms of ``ngcrack run --Pe 1``)."""
+    begin_startup()
     status = main()
     try:
         sys.stdout.flush()

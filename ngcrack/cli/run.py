@@ -25,6 +25,7 @@ from .common import (
     InputError,
     check_writable_option,
     discretisation_options,
+    end_startup,
     finite_or_none,
     logger,
     number,
@@ -36,7 +37,11 @@ from .common import (
     unverified_tolerance,
 )
 
-__all__ = ["add_parser", "run_options", "build_problem", "run", "TIP_KEYS"]
+__all__ = ["add_parser", "run_options", "build_problem", "run", "TIP_KEYS", "ENDS_STARTUP"]
+
+ENDS_STARTUP = True
+""":func:`run` ends the console script's start-up (:func:`ngcrack.cli.common.end_startup`) itself,
+after its import of ngsolve, the bulk of it."""
 
 
 def problem_options() -> argparse.ArgumentParser:
@@ -409,6 +414,7 @@ def run(args) -> int:
             f"order {disc.order}{_tol_text(tol_keys)}")
         import ngsolve
 
+        end_startup()  # the garbage collector's start-up window (console) ends with the import of ngsolve
         msg_level = ngsolve.ngsglobals.msg_level
         if args.quiet:
             ngsolve.ngsglobals.msg_level = 0
