@@ -111,13 +111,14 @@ def test_profiles_start_at_the_innermost_tip_element(context, tmp_path):
     """Figs. 4 and 5 cut the profiles where the mesh stops resolving them."""
     from ngcrack.studies.sweep import load_sweep
 
+    series = {number: _series(context, number, tmp_path) for number in (4, 5)}  # solves into the store
     keys = {r["key"]: r for r in load_sweep(context.store, results=True)}
     h_in = {}
     for row in keys.values():
         if row["result"] is not None and row["model"] == "strip" and row.get("lc") is None:
             h_in[row["Pe"]] = figure_data.innermost_element(row["result"])
     for number in (4, 5):
-        for s in _series(context, number, tmp_path):
+        for s in series[number]:
             if s["panel"] == 0:
                 pe = float(s["label"].split(",")[0].split("=")[1])
                 assert min(s["x"]) >= h_in[pe] * (1 - 1e-12), (number, s["label"])

@@ -56,7 +56,7 @@ from ..fem.mesh import extrude_mesh, layer_levels
 from ..fem.sampling import derived_fields, locate_on_axis, tip_element_size
 from ..physics import tipwindows
 from ..physics.cohesive import j_tip, opening
-from ..physics.jintegral import front_weight, front_weight_integral, j_domain, j_domains
+from ..physics.jintegral import front_weight, front_weight_integral, j_domain_values, j_domains
 from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic
 from ..problems import SheetProblem
 from ..result import Profiles, Result, SheetFront
@@ -150,7 +150,7 @@ def front_profile(law, mesh, u, mu, radii, levels, *, order: int):
     with ngs.TaskManager():
         for k in range(len(levels)):
             along = front_weight(levels, k)
-            total = np.mean([j_domain(law, mesh, u, mu, r, order=order, along=along) for r in radii])
+            total = np.mean(j_domain_values(law, mesh, u, mu, radii, order=order, along=along))
             values.append(total / front_weight_integral(levels, k))
     return np.array(values)
 

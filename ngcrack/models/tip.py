@@ -60,6 +60,7 @@ from ..fem.mesh import MeshRangeError, NonconformingMeshError, disc_mesh, load_s
 from ..fem.sampling import derived_fields, field_snapshot, locate_on_axis
 from ..physics.asymptotics import undrained_potential_factor
 from ..physics.cohesive import cohesive_traction, j_tip, opening
+from ..physics.forms import if_pos
 from ..physics.jintegral import j_domains
 from ..physics.law import PoroelasticLaw, undrained_j_elastic
 from ..problems import TipProblem
@@ -145,8 +146,8 @@ def k_field(condition: str, stress_intensity: float) -> dict:
     """
     x, y = ngs.x, ngs.y
     r = ngs.sqrt(x * x + y * y)
-    c = ngs.sqrt(ngs.IfPos(r + x, (r + x) / (2 * r), 0))
-    s = ngs.sqrt(ngs.IfPos(r - x, (r - x) / (2 * r), 0))
+    c = ngs.sqrt(if_pos(r + x, (r + x) / (2 * r), 0))
+    s = ngs.sqrt(if_pos(r - x, (r - x) / (2 * r), 0))
     alpha = 5.0 / 3.0 if condition == "stress" else 1.0
     amplitude = stress_intensity / 2 * ngs.sqrt(r / (2 * math.pi))
     mu_factor = undrained_potential_factor(condition)  # (6.1)

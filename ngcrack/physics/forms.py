@@ -16,10 +16,32 @@ import ngsolve as ngs
 
 from .law import Law
 
-__all__ = ["identity", "IDENTITY", "strain", "strain_gradient_x1", "bulk_mechanics", "diffusion_galerkin",
+__all__ = ["as_cf", "constant", "if_pos", "identity", "IDENTITY", "strain", "strain_gradient_x1", "bulk_mechanics", "diffusion_galerkin",
            "supg_tau", "supg_stabilisation"]
 
 SUPG_POWER = 2  # effective element length L/p**SUPG_POWER in tau (see supg_tau)
+
+
+def as_cf(value) -> ngs.CoefficientFunction:
+    """``value`` as a CoefficientFunction: a number becomes a constant one, made once per value
+    in a process (:func:`constant`)."""
+    return value if isinstance(value, ngs.CoefficientFunction) else constant(float(value))
+
+
+@functools.lru_cache(maxsize=256)
+def constant(value: float) -> ngs.CoefficientFunction:
+    """The constant CoefficientFunction ``value``, cached: NGSolve's CF constructor takes
+    50-60 us for a float and 120 us for an int (its overloads tried in turn, measured); a
+    constant is immutable, so one object serves every expression tree."""
+    return ngs.CF(value)
+
+
+def if_pos(condition, positive, otherwise) -> ngs.CoefficientFunction:
+    """``ngs.IfPos(condition, positive, otherwise)`` with numbers made constant
+    CoefficientFunctions by :func:`as_cf` first: with Python numbers NGSolve converts them in
+    the call, 0.1-0.24 ms where IfPos takes 1 us with CoefficientFunctions (measured; a strip
+    solve with its J* domains and tip fits made 19 such calls)."""
+    return ngs.IfPos(as_cf(condition), as_cf(positive), as_cf(otherwise))
 
 
 @functools.cache
@@ -98,9 +120,9 @@ def supg_tau(adot: float, streamline_length, smallest_length, order: int):
     small = h ** 2 / 12 * (1 - pe ** 2 / 15)
     # exp overflows for pe > ~350; coth(pe) = 1 to machine precision beyond 20
     saturated = h / (2 * adot) * (1 - 1 / pe)
-    tau = ngs.IfPos(pe - 20, saturated, ngs.IfPos(pe - 1e-2, large, small))
+    tau = if_pos(pe - 20, saturated, if_pos(pe - 1e-2, large, small))
     cap = (smallest_length / order ** SUPG_POWER) ** 2 / 12
-    return ngs.IfPos(tau - cap, cap, tau)
+    return if_pos(tau - cap, cap, tau)
 
 
 def supg_stabilisation(law: Law, adot: float, u, mu, w, tau):

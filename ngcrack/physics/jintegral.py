@@ -18,10 +18,10 @@ import ngsolve as ngs
 import numpy as np
 
 from .cohesive import cohesive_potential, opening, zone_solvent
-from .forms import identity, strain
+from .forms import identity, if_pos, strain
 from .law import Law
 
-__all__ = ["weight", "front_weight", "front_weight_integral", "j_integrand", "j_domain", "j_domains",
+__all__ = ["weight", "front_weight", "front_weight_integral", "j_integrand", "j_domain", "j_domain_values", "j_domains",
            "zone_j_terms"]
 
 
@@ -34,8 +34,8 @@ def weight(radius: float, *, dim: int = 2, along=None):
     int J*(x3) b(x3) dx3 along the front, the q,3 = q b' term included.
     """
     s = 1 - (ngs.x ** 2 + ngs.y ** 2) / radius ** 2
-    q = ngs.IfPos(s, s ** 4, 0)
-    dq = ngs.IfPos(s, -8 * s ** 3 / radius ** 2, 0)
+    q = if_pos(s, s ** 4, 0)
+    dq = if_pos(s, -8 * s ** 3 / radius ** 2, 0)
     if dim == 2:
         return q, ngs.CF((dq * ngs.x, dq * ngs.y))
     b, db = along if along is not None else (1.0, 0.0)
@@ -53,11 +53,11 @@ def front_weight(levels, k: int):
     db: ngs.CoefficientFunction = ngs.CF(0.0)
     if k > 0:
         lo, at = levels[k - 1], levels[k]
-        inside = ngs.IfPos(z - lo, ngs.IfPos(at - z, 1.0, 0.0), 0.0)
+        inside = if_pos(z - lo, if_pos(at - z, 1.0, 0.0), 0.0)
         b, db = b + inside * (z - lo) / (at - lo), db + inside / (at - lo)
     if k < len(levels) - 1:
         at, hi = levels[k], levels[k + 1]
-        inside = ngs.IfPos(z - at, ngs.IfPos(hi - z, 1.0, 0.0), 0.0)
+        inside = if_pos(z - at, if_pos(hi - z, 1.0, 0.0), 0.0)
         b, db = b + inside * (hi - z) / (hi - at), db - inside / (hi - at)
     return b, db
 
@@ -84,26 +84,45 @@ def j_domain(law: Law, mesh, u, mu, radius: float, *, order: int, along=None):
     """J* / G over the full crack (twice the half-model integral) with q of radius ``radius``
     (on a 3D mesh: int J*(x3) b(x3) dx3 over the mesh's thickness, ``along`` = b of
     :func:`weight`)."""
-    q, gq = weight(radius, dim=len(u), along=along)
+    return float(j_domain_values(law, mesh, u, mu, (radius,), order=order, along=along)[0])
+
+
+def j_domain_values(law: Law, mesh, u, mu, radii, *, order: int, along=None) -> np.ndarray:
+    """:func:`j_domain` at each radius of ``radii``, in one pass over the mesh: the integrands
+    as the components of one compiled CF, whose strain, stress and free energy are shared
+    (one Integrate instead of one a radius)."""
+    integrands = [j_integrand(law, u, mu, *weight(r, dim=len(u), along=along)) for r in radii]
     # compiled: 100x faster than the interpreted tree on a 3D mesh (measured, order 8)
-    value = ngs.Integrate(j_integrand(law, u, mu, q, gq).Compile(), mesh, order=order)
-    return 2.0 * value
+    return 2.0 * _integrate_components(integrands, mesh, order=order)
 
 
-def zone_j_terms(zone, cohesive_length, mesh, u2, mu, radius, *, order):
-    """Cohesive-zone terms of the domain J* (5.7), (5.9) with the weight q of the bulk terms.
+def _integrate_components(integrands, mesh, *, order: int, **kwargs) -> np.ndarray:
+    """The integrals of the scalar CFs ``integrands`` (``kwargs``: Integrate's region)."""
+    integrand = integrands[0] if len(integrands) == 1 else ngs.CF(tuple(integrands))
+    value = ngs.Integrate(integrand.Compile(), mesh, order=order, **kwargs)
+    return np.atleast_1d(np.asarray(value, dtype=float))
+
+
+def zone_j_terms(zone, cohesive_length, mesh, u2, mu, radii, *, order) -> np.ndarray:
+    """Cohesive-zone terms of the domain J* (5.7), (5.9) with the weight q of the bulk terms,
+    at each radius of ``radii`` (one pass over the ligament).
 
     The contour terms at the zone crossing x_c, phi_c(x_c) + int_0^x_c zeta dmu/dx1 dx1
     (permeable) or phi_c(x_c) (impermeable), averaged over x_c with the weight -dq/dx1,
     become int_lig ( -phi_c dq/dx1 + q zeta dmu/dx1 ) dx1, phi_c = k delta^2/2 - mu delta/Omega
     (5.1) (impermeable: k delta^2/2), zeta = delta/Omega (5.3).
     """
-    q, gq = weight(radius)
     delta = opening(u2)
-    integrand = -cohesive_potential(zone, cohesive_length, delta, mu) * gq[0]
-    if zone == "permeable":
-        integrand = integrand + q * zone_solvent(delta) * ngs.grad(mu).Trace()[0]
-    return ngs.Integrate(integrand, mesh, ngs.BND, order=order, definedon=mesh.Boundaries("ligament"))
+    potential = cohesive_potential(zone, cohesive_length, delta, mu)
+    integrands = []
+    for radius in radii:
+        q, gq = weight(radius)
+        integrand = -potential * gq[0]
+        if zone == "permeable":
+            integrand = integrand + q * zone_solvent(delta) * ngs.grad(mu).Trace()[0]
+        integrands.append(integrand)
+    return _integrate_components(integrands, mesh, order=order, VOL_or_BND=ngs.BND,
+                                 definedon=mesh.Boundaries("ligament"))
 
 
 def j_domains(law: Law, mesh, u, mu, radii, *, order: int, zone=None,
@@ -112,10 +131,9 @@ def j_domains(law: Law, mesh, u, mu, radii, *, order: int, zone=None,
     (5.7)/(5.9) with a cohesive zone), their mean and their spread (max - min)/|mean|."""
     u2 = u[1]  # the opening's component, normal to the crack plane x2 = 0
     with ngs.TaskManager():
-        values = np.array([j_domain(law, mesh, u, mu, r, order=order)
-                           + (zone_j_terms(zone, cohesive_length, mesh, u2, mu, r, order=order)
-                              if zone else 0.0)
-                           for r in radii])
+        values = j_domain_values(law, mesh, u, mu, radii, order=order)
+        if zone:
+            values = values + zone_j_terms(zone, cohesive_length, mesh, u2, mu, radii, order=order)
     mean = float(values.mean())
     spread = float((values.max() - values.min()) / abs(mean)) if mean != 0 else math.inf
     return values, mean, spread
