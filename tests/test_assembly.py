@@ -51,3 +51,26 @@ def test_the_problem_checks_what_a_model_gives():
     mesh3 = ngs.Mesh(ngs.unit_cube.GenerateMesh(maxh=1.0))
     with pytest.raises(ValueError, match="3D mesh"):
         spaces(mesh3, _problem(law))
+
+
+@pytest.mark.unit
+@pytest.mark.parametrize("model", ["strip", "tip", "sheet"])
+def test_element_extents_are_those_of_each_elements_vertices(model):
+    """element_extents reads Netgen's element arrays: the same numbers, element by element in
+    NGSolve's order, as the vertex lists of the elements (triangles and the hp refinement's quads
+    of the strip and the curved tip disc, the prisms of the extruded sheet)."""
+    import numpy as np
+
+    import ngcrack as nc
+    from ngcrack.fem.sampling import element_extents
+
+    problem, disc = {"strip": (nc.StripProblem(peclet=1.0), nc.Discretization(order=1)),
+                     "tip": (nc.TipProblem(), nc.TipDiscretization(order=1)),
+                     "sheet": (nc.SheetProblem(peclet=1.0, thickness=0.2), nc.SheetDiscretization(order=1))}[model]
+    mesh = nc.solve(problem, disc, keep_solution=True).solution["mesh"]
+    coords = np.asarray(mesh.ngmesh.Coordinates())
+    expected = np.array([np.ptp(coords[[v.nr for v in el.vertices]], axis=0) for el in mesh.Elements(ngs.VOL)])
+    along, across = element_extents(mesh)
+    assert len({len(el.vertices) for el in mesh.Elements(ngs.VOL)}) >= (1 if model == "sheet" else 2)
+    np.testing.assert_array_equal(along.vec.FV().NumPy(), expected[:, 0])
+    np.testing.assert_array_equal(across.vec.FV().NumPy(), expected[:, :mesh.dim].min(axis=1))

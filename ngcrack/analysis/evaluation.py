@@ -27,9 +27,14 @@ def live_solution(result):
 
 def field_functions(sol):
     """The derived fields (:func:`ngcrack.fem.sampling.derived_fields`) of a solution dict
-    ``{"mesh", "gfu", "law"}``."""
-    *u, mu = sol["gfu"].components
-    return derived_fields(sol["law"], u, mu)
+    ``{"mesh", "gfu", "law"}``, made on the first call and kept in it as ``sol["fields"]``
+    (CoefficientFunctions of the GridFunction: they follow its values).  The tip fits evaluate
+    fields six times; the expression trees cost 0.3 ms each time (measured)."""
+    fields = sol.get("fields")
+    if fields is None:
+        *u, mu = sol["gfu"].components
+        fields = sol["fields"] = derived_fields(sol["law"], u, mu)
+    return fields
 
 
 def evaluate(result, names, r, theta) -> dict:
