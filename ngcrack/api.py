@@ -8,13 +8,18 @@ What is drawn or written from a result (:func:`ngcrack.plot_tip_fields`,
 
 from __future__ import annotations
 
-from typing import cast
+from typing import TYPE_CHECKING, cast
 
-from .discretization import Discretization, SheetDiscretization, TipDiscretization
-from .problems import SheetProblem, StripProblem, TipProblem
+from .discretization import Discretization
+from .problems import StripProblem
 from .result import Result
 
+if TYPE_CHECKING:  # imported when a problem of theirs is solved: a strip run does not build them
+    from .sheet_inputs import SheetDiscretization
+    from .tip_inputs import TipDiscretization
+
 __all__ = ["solve", "traction_separation"]
+
 
 def solve(problem, discretization: Discretization | TipDiscretization | SheetDiscretization | None = None, *,
           keep_solution: bool = True,
@@ -33,30 +38,41 @@ def solve(problem, discretization: Discretization | TipDiscretization | SheetDis
 
     check_bool("keep_solution", keep_solution)
     check_bool("snapshot", snapshot)
-    wanted = {StripProblem: Discretization, TipProblem: TipDiscretization,
-              SheetProblem: SheetDiscretization}.get(type(problem))
-    if wanted is not None and discretization is not None and type(discretization) is not wanted:
-        raise TypeError(f"discretization must be a {wanted.__name__} for a {type(problem).__name__}, "
-                        f"got {type(discretization).__name__}")
     if isinstance(problem, StripProblem):
+        _check_pair(problem, discretization, Discretization)
         from .models.strip import solve_strip
 
-        # the check above: a StripProblem's discretization is a Discretization or None
         return solve_strip(problem, cast(Discretization | None, discretization),
                            keep_solution=keep_solution, snapshot=snapshot)
-    if isinstance(problem, TipProblem):
-        from .models.tip import solve_tip
+    model = getattr(problem, "model", None)  # the other models' classes load when one is solved
+    if model == "tip":
+        from .tip_inputs import TipDiscretization, TipProblem
 
-        # the check above: a TipProblem's discretization is a TipDiscretization or None
-        return solve_tip(problem, cast(TipDiscretization | None, discretization),
-                         keep_solution=keep_solution, snapshot=snapshot)
-    if isinstance(problem, SheetProblem):
-        from .models.sheet import solve_sheet
+        if isinstance(problem, TipProblem):
+            _check_pair(problem, discretization, TipDiscretization)
+            from .models.tip import solve_tip
 
-        return solve_sheet(problem, cast(SheetDiscretization | None, discretization),
-                           keep_solution=keep_solution, snapshot=snapshot)
+            return solve_tip(problem, cast(TipDiscretization | None, discretization),
+                             keep_solution=keep_solution, snapshot=snapshot)
+    if model == "sheet":
+        from .sheet_inputs import SheetDiscretization, SheetProblem
+
+        if isinstance(problem, SheetProblem):
+            _check_pair(problem, discretization, SheetDiscretization)
+            from .models.sheet import solve_sheet
+
+            return solve_sheet(problem, cast(SheetDiscretization | None, discretization),
+                               keep_solution=keep_solution, snapshot=snapshot)
     raise TypeError(f"problem must be a StripProblem, a TipProblem or a SheetProblem, got "
                     f"{type(problem).__name__}")
+
+
+def _check_pair(problem, discretization, wanted: type) -> None:
+    """TypeError unless ``discretization`` is ``None`` or of the class ``wanted``, the one the
+    model of ``problem`` takes."""
+    if discretization is not None and type(discretization) is not wanted:
+        raise TypeError(f"discretization must be a {wanted.__name__} for a {type(problem).__name__}, "
+                        f"got {type(discretization).__name__}")
 
 
 def traction_separation(result: Result):

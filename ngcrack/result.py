@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
 from .checks import flag_codes
-from .discretization import Discretization, SheetDiscretization, TipDiscretization
-from .problems import SheetProblem, StripProblem, TipProblem
+
+if TYPE_CHECKING:  # the annotations' types: a Result holds whichever model's problem was solved
+    from .discretization import Discretization
+    from .problems import StripProblem
+    from .sheet_inputs import SheetDiscretization, SheetProblem
+    from .tip_inputs import TipDiscretization, TipProblem
 
 __all__ = ["Profiles", "FieldSnapshot", "SheetFront", "Result", "PROFILE_NORMALISATION", "FIELD_NORMALISATION",
            "TIP_PROFILE_NORMALISATION", "TIP_FIELD_NORMALISATION"]
@@ -41,7 +45,7 @@ TIP_PROFILE_NORMALISATION = {
     "mu": "mu / (Omega K_e / sqrt(l))",
     "traction": "sigma_c / (K_e / sqrt(l)), cohesive traction on the ligament (NaN behind the tip)",
 }
-"""Profiles of the crack-tip model (:class:`ngcrack.problems.TipProblem`), normalised by K_e."""
+"""Profiles of the crack-tip model (:class:`ngcrack.tip_inputs.TipProblem`), normalised by K_e."""
 
 TIP_FIELD_NORMALISATION = {
     "u1": "u1 / (K_e sqrt(l) / G), l = l_ss (l_c with a cohesive zone)",
@@ -200,8 +204,7 @@ class Result:
         out = {"model": model, "condition": p.get("condition", getattr(self.problem, "condition", None)),
                "faces": p["faces"]}
         if model == "tip":  # the crack-tip model: lengths in l_ss, no Pe, strain or zone
-            d = self.discretization
-            assert isinstance(d, TipDiscretization)  # solve() pairs a TipProblem with no other
+            d = cast("TipDiscretization", self.discretization)  # solve() pairs a TipProblem with no other
             out.update({"nu": p["poisson_ratio"], "stress_intensity": p["stress_intensity"],
                         "radius": d.radius, "order": d.order})
             if p.get("lc_over_lss") is not None:  # with a cohesive zone: lengths in l_c
@@ -211,9 +214,10 @@ class Result:
                         "order": self.discretization.order, "lc": p.get("cohesive_length"),
                         "zone": p.get("zone")})
         if model == "sheet":  # the 3D sheet: thickness mean, mid-plane and surface J*
-            assert isinstance(self.problem, SheetProblem) and self.front is not None
+            problem = cast("SheetProblem", self.problem)
+            assert self.front is not None
             (ki_mid, ki_mid_error), (ki_surface, ki_surface_error) = self.front.KI_at(0), self.front.KI_at(-1)
-            out.update({"thickness": self.problem.thickness, "t_over_lss": self.problem.t_over_lss,
+            out.update({"thickness": problem.thickness, "t_over_lss": problem.t_over_lss,
                         "J_mid_over_Je": self.front.J_mid, "J_surface_over_Je": self.front.J_surface,
                         "KI_mid_over_Ke": ki_mid, "KI_mid_over_Ke_error": ki_mid_error,
                         "KI_surface_over_Ke": ki_surface, "KI_surface_over_Ke_error": ki_surface_error,

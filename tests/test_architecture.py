@@ -138,7 +138,7 @@ def test_the_physics_imports_no_io_cli_study_or_plotting():
 LAYERS = (
     # ngcrack.specimens: the geometry/*.toml data, a package only in an installed copy
     ("ngcrack.errors", "ngcrack.version", "ngcrack.validation", "ngcrack.specimens"),
-    ("ngcrack.problems", "ngcrack.discretization"),
+    ("ngcrack.problems", "ngcrack.discretization", "ngcrack.sheet_inputs", "ngcrack.tip_inputs"),
     ("ngcrack.physics",),
     ("ngcrack.checks", "ngcrack.result"),
     ("ngcrack.fem",),

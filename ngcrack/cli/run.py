@@ -15,10 +15,9 @@ import math
 import sys
 from pathlib import Path
 
-from ..discretization import SheetDiscretization, TipDiscretization
 from ..physics.law import PoroelasticLaw
 from ..physics.limits import closed_form
-from ..problems import SheetProblem, StripProblem, TipProblem
+from ..problems import StripProblem
 from .common import (
     PROG,
     SUBCOMMAND_HELP,
@@ -107,7 +106,7 @@ def sheet_options() -> argparse.ArgumentParser:
 
 SHEET_OPTIONS = ("order", "displacement_offset", "tip_levels", "length", "maxh", "inverse", "surface_layer",
                  "layer_ratio", "memory_limit_gib")
-"""Command-line options that set a :class:`SheetDiscretization` field of the same name."""
+"""Command-line options that set a :class:`~ngcrack.sheet_inputs.SheetDiscretization` field of the same name."""
 
 
 def output_options() -> argparse.ArgumentParser:
@@ -209,6 +208,8 @@ def _check_solver_and_output(args, disc) -> None:
 
 def _build_sheet(args):
     """SheetProblem and SheetDiscretization from the arguments; InputError on bad input."""
+    from ..sheet_inputs import SheetDiscretization, SheetProblem
+
     missing = [name for name, value in (("--Pe", args.Pe), ("--thickness", args.thickness)) if value is None]
     if missing:
         raise InputError(f"the following arguments are required: {', '.join(missing)} (for --model sheet)")
@@ -259,6 +260,8 @@ def _sheet_text_summary(result, output) -> str:
 
 def _build_tip(args):
     """TipProblem and TipDiscretization from the arguments; InputError on bad input."""
+    from ..tip_inputs import TipDiscretization, TipProblem
+
     for option, value in (("--Pe", args.Pe), ("--lc", args.lc), ("--zone", args.zone),
                           ("--length", args.length), ("--maxh", args.maxh),
                           ("--wake", getattr(args, "wake", None)), ("--thickness", args.thickness),

@@ -67,8 +67,8 @@ from typing import Any
 
 import numpy as np
 
-from ..discretization import Discretization, SheetDiscretization, TipDiscretization
-from ..problems import SheetProblem, StripProblem, TipProblem
+from ..discretization import Discretization
+from ..problems import StripProblem
 from ..result import (
     FIELD_NORMALISATION,
     PROFILE_NORMALISATION,
@@ -79,6 +79,8 @@ from ..result import (
     Result,
     SheetFront,
 )
+from ..sheet_inputs import SheetDiscretization, SheetProblem
+from ..tip_inputs import TipDiscretization, TipProblem
 from .provenance import provenance
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "save_result", "load_result", "restore_solution",

@@ -13,9 +13,11 @@ from typing import Any
 
 import numpy as np
 
-from ..discretization import Discretization, SheetDiscretization, TipDiscretization
-from ..problems import SheetProblem, StripProblem, TipProblem
+from ..discretization import Discretization
+from ..problems import StripProblem
 from ..result import Profiles, Result, SheetFront
+from ..sheet_inputs import SheetDiscretization, SheetProblem
+from ..tip_inputs import TipDiscretization, TipProblem
 from .provenance import provenance
 from .results import DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group, write_result_group
 

@@ -25,6 +25,7 @@ and the same mu_inf = -2 G Omega eps_inf as in plane stress.
 from __future__ import annotations
 
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -36,8 +37,11 @@ from ..fem.sampling import derived_fields, field_snapshot, locate_on_axis
 from ..physics.cohesive import cohesive_traction, j_tip, opening
 from ..physics.jintegral import j_domains
 from ..physics.law import PoroelasticLaw, j_elastic
-from ..problems import SheetProblem, StripProblem
+from ..problems import StripProblem
 from ..result import Profiles, Result
+
+if TYPE_CHECKING:  # the sheet extrudes the strip's mesh (models.sheet); a strip run does not build its classes
+    from ..sheet_inputs import SheetProblem
 
 __all__ = ["solve_strip", "far_field", "traction_separation", "strip_ends", "drained_wake", "mesh_arguments",
            "build_mesh", "coupled_problem"]

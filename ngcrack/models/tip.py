@@ -53,7 +53,7 @@ import ngsolve as ngs
 import numpy as np
 
 from ..checks import flag, result_flags
-from ..discretization import Discretization, TipDiscretization
+from ..discretization import Discretization
 from ..errors import SolveError
 from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import MeshRangeError, NonconformingMeshError, disc_mesh, load_specimen
@@ -63,8 +63,8 @@ from ..physics.cohesive import cohesive_traction, j_tip, opening
 from ..physics.forms import if_pos
 from ..physics.jintegral import j_domains
 from ..physics.law import PoroelasticLaw, undrained_j_elastic
-from ..problems import TipProblem
 from ..result import Profiles, Result
+from ..tip_inputs import TipDiscretization, TipProblem
 
 __all__ = ["solve_tip", "k_field", "mesh_rings", "asymptotic_radius", "inner_radius"]
 

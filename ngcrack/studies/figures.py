@@ -33,10 +33,12 @@ from typing import Any
 
 import numpy as np
 
-from ..discretization import Discretization, SheetDiscretization, TipDiscretization
+from ..discretization import Discretization
 from ..io.results import load_result, save_result
 from ..io.sweepstore import point_key, read_records
-from ..problems import SheetProblem, StripProblem, TipProblem
+from ..problems import StripProblem
+from ..sheet_inputs import SheetDiscretization, SheetProblem
+from ..tip_inputs import TipDiscretization, TipProblem
 from .executors import InlineExecutor, process_pool
 from .grid import log_range
 from .sweep import load_sweep, sweep

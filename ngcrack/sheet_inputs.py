@@ -1,0 +1,177 @@
+"""The 3D sheet's inputs: :class:`SheetProblem` (what is solved) and :class:`SheetDiscretization`
+(how), built on the strip's (:mod:`ngcrack.problems`, :mod:`ngcrack.discretization`): the sheet
+is the strip extruded through its thickness.
+
+A module of its own, as :mod:`ngcrack.tip_inputs`: a strip run does not build the classes it does
+not use (a frozen dataclass costs 0.5-2 ms to create, the exec of its generated methods;
+measured, the sheet's and the tip's four were 5 ms of the 0.44 s of ``ngcrack run --Pe 1``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+from .discretization import INVERSES, Discretization
+from .problems import FACES, StripLengths, StripProblem
+from .validation import check, check_bool, check_choice
+
+__all__ = ["SheetProblem", "SheetDiscretization"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class SheetProblem(StripLengths):
+    """The pure-shear strip as a 3D sheet of thickness t (beyond the paper: does plane stress hold?).
+
+    The strip of :class:`~ngcrack.problems.StripProblem` (half-width h = 1, semi-infinite crack on x2 = 0 through
+    the thickness, straight front moving in +x1, grip u2 = h eps_inf), solved in 3D on the quarter
+    0 <= x2 <= h, 0 <= x3 <= t/2 with the 3D law (:class:`ngcrack.physics.law.SolidLaw`): the
+    sheet faces x3 = +-t/2 are traction free and sealed (zero flux, the 2D model's assumption),
+    x3 = 0 is the mid-plane.  With free faces the undrained far field is the plane-stress one for
+    every t (eps33 = -eps_inf, sigma33 = 0), so J_e = 4 G eps_inf^2 h as for the strip.
+
+    Parameters
+    ----------
+    peclet
+        Pe = adot h / D*_s with the plane-stress diffusivity D*_s (2.14), so that a thin sheet
+        compares with the plane-stress strip at the same Pe; in [1e-3, 1e5].
+    thickness
+        t/h in [1e-3, 10].
+    poisson_ratio, applied_strain, faces
+        As for :class:`~ngcrack.problems.StripProblem`.
+    cohesive_length, zone
+        The cohesive zone on the ligament plane x2 = 0, as for :class:`~ngcrack.problems.StripProblem`; measured
+        (benchmarks/sheet_zone.py, Pe = 10, l_c/h = 1e-2): the thin limit t << l_c is the
+        plane-stress strip's within 1e-3 for both zones at the default order 3/4.
+    """
+
+    peclet: float
+    thickness: float
+    poisson_ratio: float = 0.2414
+    applied_strain: float = 1e-3
+    faces: str = "immersed"
+    cohesive_length: float | None = None
+    zone: str | None = None
+
+    def __post_init__(self):
+        check("peclet", self.peclet, key="peclet_sheet")
+        check("thickness", self.thickness)
+        check("poisson_ratio", self.poisson_ratio)
+        check("applied_strain", self.applied_strain)
+        check_choice("faces", self.faces, FACES)
+        for name in ("peclet", "thickness", "poisson_ratio", "applied_strain"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+        self._check_zone()
+
+    model = "sheet"
+    condition = "3d"
+    """No plane condition: the sheet is 3D; its 2D counterparts are the plane-stress strip (thin,
+    slow) and the plane-strain strip at the matched Pe/(2(1 - nu)) (thick, fast)."""
+
+    @property
+    def t_over_lss(self) -> float:
+        """t / l_ss = Pe t / h: the number that decides between plane stress and plane strain."""
+        return self.thickness * self.peclet
+
+    def plane_stress_strip(self) -> StripProblem:
+        """The 2D counterpart of a thin sheet: the plane-stress strip at the same Pe."""
+        return StripProblem(peclet=self.peclet, poisson_ratio=self.poisson_ratio,
+                            applied_strain=self.applied_strain, faces=self.faces,
+                            cohesive_length=self.cohesive_length, zone=self.zone)
+
+    def plane_strain_strip(self) -> StripProblem:
+        """The 2D counterpart of a thick sheet's interior: the plane-strain strip at the same
+        mobility, i.e. at Pe/(2(1 - nu)) in its own normalisation (D* = 2(1-nu) D*_s)."""
+        return StripProblem(peclet=self.peclet / (2 * (1 - self.poisson_ratio)),
+                            poisson_ratio=self.poisson_ratio, applied_strain=self.applied_strain,
+                            condition="strain", faces=self.faces,
+                            cohesive_length=self.cohesive_length, zone=self.zone)
+
+    def to_dict(self) -> dict:
+        return {"model": self.model, **asdict(self)}
+
+
+@dataclass(frozen=True, kw_only=True)
+class SheetDiscretization:
+    """Discretisation of the 3D sheet (:class:`ngcrack.SheetProblem`): the strip's 2D mesh
+    (:class:`~ngcrack.discretization.Discretization`'s mesh settings) extruded in x3 into prisms (hexahedra where
+    RefineHP leaves quadrilaterals) over layers graded toward the free face.
+
+    Parameters
+    ----------
+    order
+        Order of mu (H1); the displacement has ``order + displacement_offset``.  3 (measured,
+        benchmarks/results/sheet_convergence.csv, against order 4/5: 8e-6 at t/h = 0.02, Pe = 1
+        and 1.5e-4 at t/h = 0.2, Pe = 10 (order 2/3: 1e-4 and 1.7e-3); at t/h = 1, Pe = 20, where
+        order 4/5 needs 20 GiB, orders 2/3 and 3/4 differ by 2.7e-3, i.e. 3/4 is about 2.5e-4 off
+        at the ratio of the second case; the x3 layers (thinnest doubled or halved) move J*/J_e
+        by at most 7e-6).
+    displacement_offset
+        1 or 2.
+    surface_layer
+        The thinnest x3 layer, at the free face x3 = t/2, as a fraction of min(l_ss, t/2).
+    layer_ratio
+        Thickness ratio of a layer to the one below it (toward the mid-plane they grow; none is
+        thicker than t/6).  Measured in three cases (sheet_convergence.csv): ``surface_layer``
+        0.0625 ... 0.25 with ratio 0.5 ... 0.3 move the thickness mean by at most 7e-6 and the
+        mid-plane value by at most 7e-4 (it is the mean over the layer at the mid-plane).
+    max_layers
+        At most this many layers over the half-thickness.
+    maxh, tip_maxh, tip_patch, tip_levels, tip_depth, tip_factor, length, jintegral_radii
+        The 2D strip mesh's settings (:class:`~ngcrack.discretization.Discretization`).
+        ``tip_patch`` as there: by default a circle of :data:`~ngcrack.discretization.TIP_PATCH` h
+        around the tip for a cohesive zone where l_ss > h (Pe < 1); measured on the thin sheet
+        (t/l_c = 0.2, Pe = 0.3; benchmarks/sheet_zone.py --part patch), J*_tip against the
+        plane-stress strip: order 2, both zones, 1.8e-3 off without it (flagged
+        ``J_tip_domain_mismatch``), 1.9e-4 and 1.8e-4 with it (impermeable, permeable); order 3
+        3.4e-4 off without it (not flagged) and 6.7e-5 with it.
+    supg, inverse
+        As for :class:`~ngcrack.discretization.Discretization`.
+    memory_limit_gib
+        A solve whose estimated memory (:func:`ngcrack.models.sheet.memory_estimate`) exceeds
+        this, or the machine's available memory, is refused before it starts.
+    """
+
+    order: int = 3
+    displacement_offset: int = 1
+    surface_layer: float = 0.125
+    layer_ratio: float = 0.4
+    max_layers: int = 8
+    maxh: float = 0.5
+    tip_maxh: float | None = 0.05
+    tip_patch: float | str | None = None
+    tip_levels: int | None = None
+    tip_depth: float = 1e-3
+    tip_factor: float = 0.3
+    length: float = 40.0
+    jintegral_radii: tuple[float, ...] = (0.3, 0.5, 0.8)
+    supg: bool = True
+    inverse: str = "auto"
+    memory_limit_gib: float = 10.0
+
+    def __post_init__(self):
+        check("order", self.order)
+        check("displacement_offset", self.displacement_offset)
+        check("surface_layer", self.surface_layer)
+        check("layer_ratio", self.layer_ratio)
+        check("max_layers", self.max_layers)
+        check("memory_limit_gib", self.memory_limit_gib)
+        object.__setattr__(self, "jintegral_radii", self.plane().jintegral_radii)
+        check_bool("supg", self.supg)
+        check_choice("inverse", self.inverse, INVERSES)
+
+    def plane(self) -> Discretization:
+        """The 2D strip discretisation whose mesh is extruded (its mesh settings; its order is
+        this one's, unused by the mesh)."""
+        return Discretization(order=self.order, maxh=self.maxh, tip_maxh=self.tip_maxh,
+                              tip_levels=self.tip_levels, tip_depth=self.tip_depth,
+                              tip_factor=self.tip_factor, wake="off", ligament_layers="off",
+                              length=self.length, jintegral_radii=self.jintegral_radii, tip_patch=self.tip_patch,
+                              supg=self.supg, inverse=self.inverse)
+
+    def resolved_displacement_offset(self, zone: str | None = None) -> int:
+        return self.displacement_offset
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["jintegral_radii"] = list(self.jintegral_radii)
+        return d
