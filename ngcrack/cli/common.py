@@ -1,5 +1,5 @@
 """What the subcommands of the command line share: the parser class (one-line errors, exit 2),
-number arguments, the discretisation options as a parent parser, the messages that name an
+number arguments, the discretisation options, the messages that name an
 option, the redirection of stdout while a solve runs (so that ``--json`` prints only the
 object), the SIGTERM state (a terminated sweep exits 143, an interrupted one 130) and the
 console script's start-up without garbage collection."""
@@ -13,10 +13,11 @@ import math
 import os
 import re
 import sys
+from typing import Any
 
 __all__ = ["PROG", "SUBCOMMAND_HELP", "InputError", "Parser", "number", "OPTION_NAMES", "option_message",
-           "finite_or_none", "DISCRETISATION_OPTIONS", "discretisation_options", "discretisation_kwargs",
-           "tolerance_option", "table_used", "strip_discretization", "tolerance_keys", "unverified_tolerance",
+           "finite_or_none", "DISCRETISATION_OPTIONS", "add_discretisation_options", "discretisation_kwargs",
+           "add_tolerance_option", "table_used", "strip_discretization", "tolerance_keys", "unverified_tolerance",
            "check_writable_option",
            "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm", "begin_startup", "end_startup"]
 
@@ -133,11 +134,15 @@ def table_used(given: dict) -> bool:
     return not any(name in given for name in ACCURACY_OPTIONS)
 
 
-def discretisation_options() -> argparse.ArgumentParser:
-    """The discretisation options, shared by ``run`` (and so ``convergence``) and ``sweep``:
-    a parent parser (``parents=[...]``)."""
-    parent = argparse.ArgumentParser(add_help=False)
-    num = parent.add_argument_group("discretisation (defaults: ngcrack.Discretization)")
+def add_discretisation_options(parser: argparse.ArgumentParser) -> Any:
+    """Add the discretisation options, shared by ``run`` (and so ``convergence``) and ``sweep``,
+    to ``parser`` as one group, and return the group (``--tol`` joins it,
+    :func:`add_tolerance_option`).
+
+    The options are added to the command's parser, not taken from parent parsers: each
+    ArgumentParser costs argparse's gettext look-ups of its titles (0.2 ms each, on the disk),
+    and ``run`` had ten (measured: its parser 8 ms of a 0.45 s process, then 3 ms)."""
+    num = parser.add_argument_group("discretisation (defaults: ngcrack.Discretization)")
     num.add_argument("--order", type=number(int), default=None,
                      help="polynomial order p of mu, 1..10; displacements p + 1 (p + 2 with a "
                           "cohesive zone, see --displacement-offset)")
@@ -158,7 +163,7 @@ def discretisation_options() -> argparse.ArgumentParser:
                           "solvent-permeable cohesive zone when l_ss < h)")
     num.add_argument("--displacement-offset", dest="displacement_offset", type=number(int), default=None,
                      metavar="K", help="displacement order = p + K, K = 1 or 2 (default: 1, 2 with a cohesive zone)")
-    return parent
+    return num
 
 
 def discretisation_kwargs(args) -> dict:
@@ -166,14 +171,13 @@ def discretisation_kwargs(args) -> dict:
     return {k: getattr(args, k) for k in DISCRETISATION_OPTIONS if getattr(args, k) is not None}
 
 
-def tolerance_option(default: float | None) -> argparse.ArgumentParser:
-    """``--tol``, in the discretisation group: a parent parser.  ``run`` takes ``default``
-    1e-4 (its default discretisation is the table's choice at 1e-4); ``convergence`` takes
-    ``None`` (its base stays ``Discretization()`` unless ``--tol`` is given)."""
+def add_tolerance_option(num, default: float | None) -> None:
+    """Add ``--tol`` to the discretisation group ``num`` (:func:`add_discretisation_options`).
+    ``run`` takes ``default`` 1e-4 (its default discretisation is the table's choice at 1e-4);
+    ``convergence`` takes ``None`` (its base stays ``Discretization()`` unless ``--tol`` is
+    given)."""
     from ..discretization import TOLERANCE_RANGE
 
-    parent = argparse.ArgumentParser(add_help=False)
-    num = parent.add_argument_group("discretisation (defaults: ngcrack.Discretization)")
     low, high = TOLERANCE_RANGE
     text = f"default: {default:g}" if default is not None else "default: none, ngcrack.Discretization()"
     num.add_argument("--tol", type=number(float), default=default, metavar="TOL",
@@ -184,7 +188,6 @@ def tolerance_option(default: float | None) -> argparse.ArgumentParser:
                           "replace its choice (then ngcrack.Discretization() with them), --inverse "
                           "does not "
                           "(--model strip; the crack-tip model keeps its default)")
-    return parent
 
 
 def strip_discretization(args, problem):

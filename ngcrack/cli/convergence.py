@@ -18,23 +18,22 @@ from .common import (
     logger,
     option_message,
     stdout_to_stderr,
-    tolerance_option,
 )
-from .run import build_problem, run_options
+from .run import add_run_options, build_problem
 
 __all__ = ["add_parser", "run"]
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
-    """Register ``ngcrack convergence``: the options of ``run`` (its parent parser, so the two
-    stay alike; not its ``--plot``) and those of the study."""
+    """Register ``ngcrack convergence``: the options of ``run`` (:func:`add_run_options`, so the
+    two stay alike; not its ``--plot``) and those of the study."""
     conv = sub.add_parser(
-        "convergence", parents=[run_options(), tolerance_option(None)],
-        help=SUBCOMMAND_HELP["convergence"],
+        "convergence", help=SUBCOMMAND_HELP["convergence"],
         description="Solve one problem (the options of run) for each element order (--study "
                     "order), tip refinement depth (tip) or strip length / disc radius (length) "
                     "and report ndof, wall time, J*/J_e, the successive differences and the "
                     "error against the finest entry.")
+    add_run_options(conv, None)
     study = conv.add_argument_group("study")
     study.add_argument("--study", choices=["order", "tip", "length"], default="order",
                        help="what varies: the element order (default), tip_levels, or the strip "

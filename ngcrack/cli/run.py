@@ -2,9 +2,8 @@
 and the closed-form limits as text or one JSON object, and write what was asked for
 (``--output`` HDF5, ``--vtk``, ``--plot``).
 
-:func:`run_options` is the parent parser of its options, which ``ngcrack convergence``
-shares (``parents=``); :func:`build_problem` turns them into a problem and its
-discretisation.
+:func:`add_run_options` adds its options to a parser, which ``ngcrack convergence`` shares;
+:func:`build_problem` turns them into a problem and its discretisation.
 """
 
 from __future__ import annotations
@@ -14,6 +13,7 @@ import json
 import math
 import sys
 from pathlib import Path
+from typing import Any
 
 from ..physics.law import PoroelasticLaw
 from ..physics.limits import closed_form
@@ -22,8 +22,9 @@ from .common import (
     PROG,
     SUBCOMMAND_HELP,
     InputError,
+    add_discretisation_options,
+    add_tolerance_option,
     check_writable_option,
-    discretisation_options,
     end_startup,
     finite_or_none,
     logger,
@@ -32,21 +33,19 @@ from .common import (
     stdout_to_stderr,
     strip_discretization,
     tolerance_keys,
-    tolerance_option,
     unverified_tolerance,
 )
 
-__all__ = ["add_parser", "run_options", "build_problem", "run", "TIP_KEYS", "ENDS_STARTUP"]
+__all__ = ["add_parser", "add_run_options", "build_problem", "run", "TIP_KEYS", "ENDS_STARTUP"]
 
 ENDS_STARTUP = True
 """:func:`run` ends the console script's start-up (:func:`ngcrack.cli.common.end_startup`) itself,
 after its import of ngsolve, the bulk of it."""
 
 
-def problem_options() -> argparse.ArgumentParser:
-    """The problem of ``run`` and ``convergence``: a parent parser."""
-    parent = argparse.ArgumentParser(add_help=False)
-    phys = parent.add_argument_group("problem")
+def add_problem_options(parser: argparse.ArgumentParser) -> None:
+    """Add the problem of ``run`` and ``convergence`` to ``parser``."""
+    phys = parser.add_argument_group("problem")
     phys.add_argument("--model", choices=["strip", "tip", "sheet"], default="strip",
                       help="specimen (default: %(default)s, the long pure-shear strip; tip: the "
                            "crack-tip model of the fast limit, Appendix B, immersed faces; sheet: "
@@ -69,13 +68,11 @@ def problem_options() -> argparse.ArgumentParser:
                            "impermeable for not-immersed, as in the paper)")
     phys.add_argument("--strain", type=number(float), default=1e-3, metavar="EPS",
                       help="applied strain eps_inf = Delta/h in [1e-12, 1] (default: %(default)s)")
-    return parent
 
 
-def tip_model_options() -> argparse.ArgumentParser:
-    """The crack-tip model's options of ``run`` and ``convergence``: a parent parser."""
-    parent = argparse.ArgumentParser(add_help=False)
-    tip = parent.add_argument_group("crack-tip model (--model tip; defaults: ngcrack.TipDiscretization)")
+def add_tip_model_options(parser: argparse.ArgumentParser) -> None:
+    """Add the crack-tip model's options of ``run`` and ``convergence`` to ``parser``."""
+    tip = parser.add_argument_group("crack-tip model (--model tip; defaults: ngcrack.TipDiscretization)")
     tip.add_argument("--radius", type=number(float), default=None, metavar="R",
                      help="disc radius R / max(l_ss, l_c) where the elastic K-field is imposed, "
                           "in [4, 1e8]")
@@ -85,13 +82,11 @@ def tip_model_options() -> argparse.ArgumentParser:
     tip.add_argument("--lc-over-lss", dest="lc_over_lss", type=number(float), default=None,
                      metavar="X", help="permeable cohesive zone of l_c/l_ss in [1e-4, 1e6] on the "
                                        "ligament (default: no zone)")
-    return parent
 
 
-def sheet_options() -> argparse.ArgumentParser:
-    """The 3D sheet's options of ``run`` and ``sweep``: a parent parser."""
-    parent = argparse.ArgumentParser(add_help=False)
-    sheet = parent.add_argument_group("3D sheet (--model sheet; defaults: ngcrack.SheetDiscretization)")
+def add_sheet_options(parser: argparse.ArgumentParser) -> None:
+    """Add the 3D sheet's options of ``run`` and ``convergence`` to ``parser``."""
+    sheet = parser.add_argument_group("3D sheet (--model sheet; defaults: ngcrack.SheetDiscretization)")
     sheet.add_argument("--thickness", type=number(float), default=None, metavar="T",
                        help="sheet thickness t/h in [1e-3, 10] (required for --model sheet)")
     sheet.add_argument("--surface-layer", dest="surface_layer", type=number(float), default=None,
@@ -101,7 +96,6 @@ def sheet_options() -> argparse.ArgumentParser:
                        help="thickness ratio of successive x3 layers, in [0.1, 1] (default 0.4)")
     sheet.add_argument("--memory-limit", dest="memory_limit_gib", type=number(float), default=None,
                        metavar="GIB", help="refuse a solve whose memory estimate exceeds GIB (default 10)")
-    return parent
 
 
 SHEET_OPTIONS = ("order", "displacement_offset", "tip_levels", "length", "maxh", "inverse", "surface_layer",
@@ -109,11 +103,10 @@ SHEET_OPTIONS = ("order", "displacement_offset", "tip_levels", "length", "maxh",
 """Command-line options that set a :class:`~ngcrack.sheet_inputs.SheetDiscretization` field of the same name."""
 
 
-def output_options() -> argparse.ArgumentParser:
-    """The output options of ``run`` that ``convergence`` shares (not ``--plot``: the study
-    draws its own plot): a parent parser."""
-    parent = argparse.ArgumentParser(add_help=False)
-    out = parent.add_argument_group("output")
+def add_output_options(parser: argparse.ArgumentParser) -> Any:
+    """Add the output options of ``run`` that ``convergence`` shares (not ``--plot``: the study
+    draws its own plot) to ``parser``; returns their group."""
+    out = parser.add_argument_group("output")
     out.add_argument("--output", "-o", metavar="FILE.h5", default=None,
                      help="write the full result (HDF5, see ngcrack.io.results)")
     out.add_argument("--vtk", metavar="PATH", default=None,
@@ -129,34 +122,33 @@ def output_options() -> argparse.ArgumentParser:
                      help="add the error bar J_error = 3 |J*(richer) - J*|/J_e from one more "
                           "solve at order p + 1 with a deeper tip grading "
                           "(ngcrack.studies.convergence.estimate_error)")
-    return parent
+    return out
 
 
-def run_options() -> argparse.ArgumentParser:
-    """The options of ``run`` but ``--plot``, in the order of its help (problem,
-    discretisation, crack-tip model, output): the parent parser of ``run`` and
-    ``convergence``, so that the two stay alike."""
-    return argparse.ArgumentParser(add_help=False, parents=[problem_options(), discretisation_options(),
-                                                            tip_model_options(), sheet_options(),
-                                                            output_options()])
-
-
-def _plot_option() -> argparse.ArgumentParser:
-    """``run --plot``, in the output group (argparse merges a parent's group into the group
-    of the same title)."""
-    parent = argparse.ArgumentParser(add_help=False)
-    out = parent.add_argument_group("output")
-    out.add_argument("--plot", metavar="FILE.png", default=None,
-                     help="draw mu, c and sigma22 near the tip over (log10 r, theta) to FILE "
-                          "(ngcrack.plot_tip_fields; any format matplotlib writes, by its suffix)")
-    return parent
+def add_run_options(parser: argparse.ArgumentParser, tol_default: float | None) -> dict[str, Any]:
+    """Add the options of ``run`` but ``--plot`` to ``parser``, in the order of its help (problem,
+    discretisation with ``--tol`` of default ``tol_default``, crack-tip model, 3D sheet, output):
+    those of ``run`` and ``convergence``, so that the two stay alike.  Returns the groups that a
+    command adds to, by name (``"discretisation"``, ``"output"``)."""
+    add_problem_options(parser)
+    discretisation = add_discretisation_options(parser)
+    add_tip_model_options(parser)
+    add_sheet_options(parser)
+    output = add_output_options(parser)
+    add_tolerance_option(discretisation, tol_default)  # last in the usage line, as it was added
+    return {"discretisation": discretisation, "output": output}
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
     """Register ``ngcrack run`` on the sub-parsers ``sub``."""
-    return sub.add_parser("run", help=SUBCOMMAND_HELP["run"],
-                          description="Solve one steady-state crack growth problem.",
-                          parents=[run_options(), tolerance_option(1e-4), _plot_option()])
+    parser = sub.add_parser("run", help=SUBCOMMAND_HELP["run"],
+                            description="Solve one steady-state crack growth problem.")
+    groups = add_run_options(parser, 1e-4)
+    groups["output"].add_argument(
+        "--plot", metavar="FILE.png", default=None,
+        help="draw mu, c and sigma22 near the tip over (log10 r, theta) to FILE "
+             "(ngcrack.plot_tip_fields; any format matplotlib writes, by its suffix)")
+    return parser
 
 
 def build_problem(args):

@@ -27,15 +27,15 @@ from .common import (
     SUBCOMMAND_HELP,
     TERMINATED,
     InputError,
+    add_discretisation_options,
+    add_tolerance_option,
     discretisation_kwargs,
-    discretisation_options,
     finite_or_none,
     logger,
     number,
     option_message,
     stdout_to_stderr,
     strip_discretization,
-    tolerance_option,
     unverified_tolerance,
 )
 from .run import SHEET_OPTIONS
@@ -43,10 +43,9 @@ from .run import SHEET_OPTIONS
 __all__ = ["add_parser", "run"]
 
 
-def _problem_options() -> argparse.ArgumentParser:
-    """The problem group of ``sweep``: one option per sweep parameter (a parent parser)."""
-    parent = argparse.ArgumentParser(add_help=False)
-    phys = parent.add_argument_group("problem")
+def _add_problem_options(parser: argparse.ArgumentParser) -> None:
+    """Add the problem group of ``sweep`` to ``parser``: one option per sweep parameter."""
+    phys = parser.add_argument_group("problem")
     phys.add_argument("--model", choices=["strip", "sheet"], default="strip",
                       help="specimen (default: %(default)s; sheet: the strip as a 3D sheet of "
                            "thickness --thickness, ngcrack.SheetProblem)")
@@ -68,7 +67,6 @@ def _problem_options() -> argparse.ArgumentParser:
         phys.add_argument(param.option, dest=f"sweep_{param.name}", metavar="VALUES",
                           required=required, default=None,
                           help=f"{param.help}{' (required)' if required else default}")
-    return parent
 
 
 SWEEP_REQUIRED = ("peclet",)
@@ -106,11 +104,12 @@ def add_parser(sub) -> argparse.ArgumentParser:
     """Register ``ngcrack sweep`` on the sub-parsers ``sub``."""
     sw = sub.add_parser(
         "sweep", help=SUBCOMMAND_HELP["sweep"],
-        parents=[_problem_options(), discretisation_options(), tolerance_option(DEFAULT_TOLERANCE)],
         description="Solve every point of a parameter grid not yet in the store; each finished "
                     "point is committed at once, so a killed or interrupted sweep resumes when "
                     "run again.  Values: a list 0.1,1,10 or a log range START:STOP:N "
                     "(N points per decade, both ends included).")
+    _add_problem_options(sw)
+    add_tolerance_option(add_discretisation_options(sw), DEFAULT_TOLERANCE)
     out = sw.add_argument_group("execution and output")
     out.add_argument("--store", metavar="FILE.h5", required=True,
                      help="the sweep store (SQLite, ngcrack.io.sweepstore; created if missing, resumed if "

@@ -21,8 +21,8 @@ from .cohesive import cohesive_potential, opening, zone_solvent
 from .forms import identity, if_pos, strain
 from .law import Law
 
-__all__ = ["weight", "front_weight", "front_weight_integral", "j_integrand", "j_domain", "j_domain_values", "j_domains",
-           "zone_j_terms"]
+__all__ = ["weight", "front_weight", "front_weight_integral", "j_integrand", "j_integrands", "j_domain",
+           "j_domain_values", "j_domains", "zone_j_terms"]
 
 
 def weight(radius: float, *, dim: int = 2, along=None):
@@ -71,13 +71,19 @@ def front_weight_integral(levels, k: int) -> float:
 
 def j_integrand(law: Law, u, mu, q, gq):
     """Domain integrand of J* on the half model (before doubling); q and its gradient gq."""
+    return j_integrands(law, u, mu, [(q, gq)])[0]
+
+
+def j_integrands(law: Law, u, mu, weights) -> list:
+    """:func:`j_integrand` for each weight (q, grad q) of ``weights``, on one expression of the
+    fields (strain, stress, free energy, concentration)."""
     eps = strain(*u)
     sigma = law.stress(eps, mu, identity(len(u)))
     phi = law.free_energy(eps, mu)
     du1 = ngs.CF(tuple(ngs.grad(c)[0] for c in u))  # du_a/dx1
     flux = sigma * du1  # sigma_ab du_a/dx1, b-vector (sigma symmetric)
-    c = law.volumetric(eps, mu)
-    return ngs.InnerProduct(flux, gq) - phi * gq[0] + q * c * ngs.grad(mu)[0]
+    source = law.volumetric(eps, mu) * ngs.grad(mu)[0]  # Omega (c - c0) dmu/dx1
+    return [ngs.InnerProduct(flux, gq) - phi * gq[0] + q * source for q, gq in weights]
 
 
 def j_domain(law: Law, mesh, u, mu, radius: float, *, order: int, along=None):
@@ -91,7 +97,7 @@ def j_domain_values(law: Law, mesh, u, mu, radii, *, order: int, along=None) -> 
     """:func:`j_domain` at each radius of ``radii``, in one pass over the mesh: the integrands
     as the components of one compiled CF, whose strain, stress and free energy are shared
     (one Integrate instead of one a radius)."""
-    integrands = [j_integrand(law, u, mu, *weight(r, dim=len(u), along=along)) for r in radii]
+    integrands = j_integrands(law, u, mu, [weight(r, dim=len(u), along=along) for r in radii])
     # compiled: 100x faster than the interpreted tree on a 3D mesh (measured, order 8)
     return 2.0 * _integrate_components(integrands, mesh, order=order)
 

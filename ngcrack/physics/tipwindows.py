@@ -94,11 +94,21 @@ def least_squares(columns, values, *, bound: bool = False):
     |values|; with ``bound`` also the misfit times the pseudo-inverse row of the first
     coefficient (how far the fitted parameter moves were the misfit a data error)."""
     A = np.column_stack(columns)
-    coef, *_ = np.linalg.lstsq(A, values, rcond=None)
+    pinv = _pseudo_inverse(A)
+    coef = pinv @ values
     norm = np.linalg.norm(values)
     misfit = float(np.linalg.norm(values - A @ coef))
     residual = misfit / norm if norm > 0 else 0.0
     if not bound:
         return coef, residual
-    row = np.linalg.pinv(A)[0]  # the first coefficient is the fitted parameter
-    return coef, residual, misfit * float(np.linalg.norm(row))
+    return coef, residual, misfit * float(np.linalg.norm(pinv[0]))  # the first coefficient: the parameter
+
+
+def _pseudo_inverse(A: np.ndarray) -> np.ndarray:
+    """The pseudo-inverse of ``A`` from one thin SVD, singular values below max(A.shape) eps
+    times the largest dropped (``np.linalg.lstsq``'s cut-off with ``rcond=None``): the least
+    squares coefficients and the bound's row in one factorisation, where ``lstsq`` and ``pinv``
+    made two (a fit window's columns are a few, its rows tens to hundreds)."""
+    u, s, vt = np.linalg.svd(A, full_matrices=False)
+    keep = s > max(A.shape) * np.finfo(float).eps * (s[0] if s.size else 0.0)
+    return (vt[keep].T / s[keep]) @ u[:, keep].T
