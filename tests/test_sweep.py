@@ -18,6 +18,7 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 
 import h5py
 import numpy as np
@@ -151,6 +152,50 @@ def test_point_key_is_stable():
     assert point_key(nc.StripProblem(peclet=10), d) == point_key(p, d)  # int 10 is 10.0
     assert point_key(p, dataclasses.replace(d, order=3)) != point_key(p, d)
     assert point_key(nc.StripProblem(peclet=10.0, faces="not-immersed"), d) != point_key(p, d)
+
+
+@pytest.mark.unit
+def test_the_key_holds_the_default_tip_patch_that_changed_the_mesh():
+    """A cohesive zone at Pe < 1 gets the tip patch by default (strip since 88a00cd, sheet since
+    today's plane()): its key holds the resolved radius, the same as for the patch given
+    explicitly, and differs from the key it had before; elsewhere the keys stay as they were."""
+    from ngcrack.io.sweeprecord import _key
+
+    zone = nc.StripProblem(peclet=0.3, cohesive_length=1e-2)
+    d = nc.Discretization(order=2)
+    assert point_key(zone, d) == point_key(zone, dataclasses.replace(d, tip_patch=0.1))
+    assert point_key(zone, d) != _key(zone, d, {})
+    off = dataclasses.replace(d, tip_patch="off")
+    assert point_key(zone, off) == _key(zone, off, {})
+    for same in (nc.StripProblem(peclet=0.3), nc.StripProblem(peclet=3.0, cohesive_length=1e-2)):
+        assert point_key(same, d) == _key(same, d, {})
+    sheet, sd = nc.SheetProblem(peclet=0.3, thickness=0.1, cohesive_length=1e-2), nc.SheetDiscretization(order=1)
+    assert point_key(sheet, sd) != _key(sheet, sd, {})
+    fast_sheet = nc.SheetProblem(peclet=3.0, thickness=0.1)
+    assert point_key(fast_sheet, sd) == _key(fast_sheet, sd, {})
+
+
+@pytest.mark.integration
+def test_a_point_on_the_mesh_of_before_is_left_out_and_solved_again(tmp_path, serial):
+    """A store holding a zone point at Pe < 1 under its key of before the default tip patch (a
+    result on the old mesh) reads without it, with a warning, and a sweep solves it again."""
+    from ngcrack.io.sweeprecord import _key
+    from ngcrack.io.sweepstore import PointRecord, point_provenance
+
+    path = tmp_path / "old.h5"
+    zone = nc.StripProblem(peclet=0.3, cohesive_length=1e-2)
+    solved = sweep([zone], store=tmp_path / "new.h5", discretization=FAST)
+    result = read_records(tmp_path / "new.h5")[point_key(zone, FAST)].result
+    with SweepStore(path) as store:  # the zone point under its key of before
+        store.commit(PointRecord(key=_key(zone, FAST, {}), status="ok", problem=zone, discretization=FAST,
+                                 provenance=point_provenance(), result=result))
+    with pytest.warns(UserWarning, match="1 point.*no longer make"):
+        assert read_records(path) == {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # the store's reads say it again
+        again = sweep([zone], store=path, discretization=FAST)
+        assert list(read_records(path)) == [point_key(zone, FAST)]
+    assert solved.computed == 1 and again.computed == 1
 
 
 # -- resume, failures, the table -------------------------------------------------------------

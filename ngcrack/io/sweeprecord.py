@@ -22,8 +22,8 @@ from .provenance import provenance
 from .results import DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group, write_result_group
 
 __all__ = ["FORMAT", "STATUSES", "PointRecord", "RowDecoder", "discretization_class",
-           "point_key", "point_provenance", "problem_from_dict", "read_hdf5_record",
-           "record_from_journal_line", "record_to_row", "result_from_row", "write_hdf5_record"]
+           "point_key", "resolved_key_settings", "stored_on_an_old_mesh", "point_provenance", "problem_from_dict",
+           "read_hdf5_record", "record_from_journal_line", "record_to_row", "result_from_row", "write_hdf5_record"]
 
 FORMAT = "ngcrack-sweep"
 """The ``format`` of a sweep store, in SQLite (its ``meta`` table) and in HDF5 (root attribute)."""
@@ -38,12 +38,46 @@ def point_key(problem, discretization) -> str:
     to a dataclass does not change the keys of the points already stored.
     Floats enter through ``repr``, which is exact.
     """
+    return _key(problem, discretization, resolved_key_settings(problem, discretization))
+
+
+def _key(problem, discretization, resolved: dict) -> str:
     def present(d):
         return {k: v for k, v in d.items() if v is not None}
 
-    text = json_dumps({"problem": present(problem.to_dict()),
-                       "discretization": present(discretization.to_dict())})
+    settings = present(discretization.to_dict()) | resolved
+    text = json_dumps({"problem": present(problem.to_dict()), "discretization": settings})
     return hashlib.sha256(text.encode()).hexdigest()[:24]
+
+
+def stored_on_an_old_mesh(record) -> bool:
+    """Whether ``record`` was stored under the key its point had before
+    :func:`resolved_key_settings` held a setting for it: a result on the mesh of before, which
+    :func:`ngcrack.io.sweepstore.read_records` leaves out (and a sweep then solves again)."""
+    problem, disc = record.problem, record.discretization
+    if problem is None or disc is None:
+        return False
+    resolved = resolved_key_settings(problem, disc)
+    return bool(resolved) and record.key == _key(problem, disc, {})
+
+
+def resolved_key_settings(problem, discretization) -> dict:
+    """What a discretisation's defaults resolve to, where a default came to change the mesh after
+    points were stored under keys without it: part of the key, so that a store made before
+    solves such a point again instead of returning its result on the old mesh (its record stays,
+    under the old key, which no grid asks for).  Each entry is the value an explicit setting of
+    the same mesh gives, so the two share the key:
+
+    - ``tip_patch``: the default circle of ``TIP_PATCH`` h around the tip with a cohesive zone
+      where l_ss > h (Pe < 1): the strip's since 2026-12-18 (commit 88a00cd), the sheet's since
+      2026-12-22 (its ``plane()`` had switched it off); on the mesh before, J*_tip was up to
+      3e-3 off at order 2 (benchmarks/tip_patch.py, sheet_zone.py --part patch)."""
+    model = getattr(problem, "model", None)
+    if model not in ("strip", "sheet") or discretization.tip_patch is not None:
+        return {}
+    plane = discretization if model == "strip" else discretization.plane()
+    radius = plane.resolved_tip_patch(problem.diffusion_length, problem.zone)
+    return {} if radius is None else {"tip_patch": radius}
 
 
 def point_provenance() -> dict[str, str]:

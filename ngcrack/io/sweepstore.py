@@ -45,7 +45,10 @@ Such a file, and a store of before (HDF5 with its ``FILE.h5.journal``), is read 
 beside it, checked, then renamed over it; the old journal is removed afterwards).
 
 Points are keyed by :func:`point_key`: a hash of the problem and discretisation
-parameters (the ngcrack version is provenance, not part of the key).  A point and its
+parameters (the ngcrack version is provenance, not part of the key), with what a default
+resolves to where that default came to change the mesh
+(:func:`ngcrack.io.sweeprecord.resolved_key_settings`): a point stored before under the key it
+had then is left out by :func:`read_records` and solved again by a sweep.  A point and its
 encodings (row, HDF5 group, journal line) are in :mod:`ngcrack.io.sweeprecord`.
 """
 
@@ -64,6 +67,7 @@ import tempfile
 import threading
 import time
 import urllib.parse
+import warnings
 from pathlib import Path
 
 from .results import hdf5_written_atomically, new_file_mode, open_checked
@@ -78,6 +82,7 @@ from .sweeprecord import (
     read_hdf5_record,
     record_from_journal_line,
     record_to_row,
+    stored_on_an_old_mesh,
     write_hdf5_record,
 )
 
@@ -268,11 +273,26 @@ def read_records(path, *, profiles: bool = True) -> dict[str, PointRecord]:
     is then ``None``), which is what a table needs.  Raises ``FileNotFoundError`` when
     the store does not exist and ``ValueError`` naming the file for a file that is not
     an ngcrack sweep store.
+
+    A point solved on a mesh that its defaults no longer make (stored under the key it had
+    before, :func:`ngcrack.io.sweeprecord.stored_on_an_old_mesh`) is left out, with a
+    ``UserWarning`` that counts them: a sweep over it solves it again under its key of now.
     """
     from ..validation import check_path
 
     check_path("path", path)
-    return {rec.key: rec for rec in _iter_records(Path(path), profiles=profiles)}
+    records, old = {}, 0
+    for rec in _iter_records(Path(path), profiles=profiles):
+        if stored_on_an_old_mesh(rec):
+            old += 1
+            continue
+        records[rec.key] = rec
+    if old:
+        warnings.warn(f"{path}: {old} point(s) were solved on a mesh that their defaults no longer make "
+                      "(before the default tip patch of a cohesive zone at Pe < 1, "
+                      "ngcrack.io.sweeprecord.resolved_key_settings): left out; a sweep solves them again",
+                      UserWarning, stacklevel=2)
+    return records
 
 
 def export_hdf5(path, target) -> Path:
