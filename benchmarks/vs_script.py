@@ -3,19 +3,19 @@
     OPENBLAS_NUM_THREADS=1 python benchmarks/vs_script.py            # all cases, then the Fig. 6 sweep
     OPENBLAS_NUM_THREADS=1 python benchmarks/vs_script.py --quick    # Pe = 1 once, no reference (seconds)
 
-The script is benchmarks/plain_strip.py (order 3/4 H1, core mesh 0.5 h, geometric tip
-refinement, one direct solve or NGSolve's Newton, J* from one domain integral; it imports no
-ngcrack).  For each case, ``--repeats`` times in turn: the script as a process
-(``python plain_strip.py --Pe ... --json``), ngcrack as a process (``ngcrack run --Pe ...
---json --quiet``) and the same ended by the interpreter's own exit (:data:`EXIT_CODE`), each
-process first in turn, then both in this process (``plain_strip.solve`` and ``ngcrack.solve``,
-after one warm-up of each).  Whole-process times are wall times (``time.perf_counter``
-around ``subprocess.run``: start-up, imports, mesh, solve, post-processing; with the bytecode
-cache, :data:`PROCESS_ENV`, after one untimed run of each); in-process
-times are the assembly and solve alone (script: ``setup_s + solve_s``; ngcrack:
-``timings["assemble_s"] + timings["solve_s"]``), ngcrack in both at what ``ngcrack run`` solves
-with, ``Discretization.for_tolerance(problem, 1e-4)`` (``Discretization()`` before ``--tol``).
-Medians over the repeats, with the min and max beside them.
+The script is benchmarks/plain_strip.py (order 3/4 H1, core mesh 0.5 h, geometric tip refinement,
+one direct solve or NGSolve's Newton, J* from one domain integral; it imports no ngcrack).  For each
+case, ``--repeats`` times in turn (the default case ``--default-repeats``, 31, as its ratio is near
+1): the script as a process (``python plain_strip.py --Pe ... --json``), ngcrack as a process
+(``ngcrack run --Pe ... --json --quiet``) and the same ended by the interpreter's own exit
+(:data:`EXIT_CODE`), each process first in turn, then both in this process (``plain_strip.solve``
+and ``ngcrack.solve``, after one warm-up of each).  Whole-process times are wall times
+(``time.perf_counter`` around ``subprocess.run``: start-up, imports, mesh, solve, post-processing;
+with the bytecode cache, :data:`PROCESS_ENV`, after one untimed run of each); in-process times are
+the assembly and solve alone (script: ``setup_s + solve_s``; ngcrack: ``timings["assemble_s"] +
+timings["solve_s"]``), ngcrack in both at what ``ngcrack run`` solves with,
+``Discretization.for_tolerance(problem, 1e-4)`` (``Discretization()`` before ``--tol``). Medians
+over the repeats, with the min and max beside them.
 
 Cases: the default ``ngcrack run --Pe 1`` and Pe = 1e-3, 1e3, 1e6 (plane stress, immersed,
 nu = 0.2414), and the permeable zone Pe = 1e6, l_c/h = 1e-5 (at --tol 1e-4 and 1e-3).  Accuracy: J*/J_e of each
@@ -83,10 +83,12 @@ def case_args(pe, lc) -> list[str]:
     return ["--Pe", repr(pe)] + ([] if lc is None else ["--lc", repr(lc)])
 
 
-EXIT_CODE = "import sys; from ngcrack.cli.main import main; sys.exit(main(sys.argv[1:]))"
-"""``ngcrack`` as it ran before :func:`ngcrack.cli.main.console`: the same command, ended by the
-interpreter's own exit (the teardown of NGSolve, Netgen and OCC); timed beside the console script
-for what that teardown costs (``ngcrack_interpreter_exit_process_s``)."""
+EXIT_CODE = ("import sys; from ngcrack.cli.common import begin_startup; begin_startup(); "
+             "from ngcrack.cli.main import main; sys.exit(main(sys.argv[1:]))")
+"""``ngcrack`` as the console script (:func:`ngcrack.cli.main.console`, its start-up without the
+garbage collector included), but ended by the interpreter's own exit (the teardown of NGSolve,
+Netgen and OCC): timed beside the console script for what that teardown costs
+(``ngcrack_interpreter_exit_process_s``)."""
 
 PROCESS_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 """The environment of the timed processes: with Python's bytecode cache, as an installed package
@@ -194,6 +196,9 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="the default case once, no reference, no sweep")
     parser.add_argument("--repeats", type=int, default=9, help="interleaved repeats of each strip case")
+    parser.add_argument("--default-repeats", type=int, default=31,
+                        help="interleaved repeats of the default case, whose ratio is near 1 (its goal: "
+                             "no slower than the script), so that its median is not the noise of 9 runs")
     parser.add_argument("--zone-repeats", type=int, default=3, help="interleaved repeats of the zone case")
     parser.add_argument("--sweep-repeats", type=int, default=2, help="interleaved repeats of the Fig. 6 sweep")
     parser.add_argument("--script-order", type=int, default=3,
@@ -209,7 +214,8 @@ def main(argv=None):
         cases = [CASES[int(i)] for i in args.cases.split(",")]
     rows = []
     for name, pe, lc, tol, script_order in cases:
-        n = 1 if args.quick else args.zone_repeats if lc else args.repeats
+        n = 1 if args.quick else args.zone_repeats if lc else args.default_repeats if name == CASES[0][0] \
+            else args.repeats
         rows.append(measure_case(name, pe, lc, n, reference=not args.quick,
                                  script_order=args.script_order if script_order is None else script_order, tol=tol))
         r = rows[-1]

@@ -123,12 +123,16 @@ def test_the_tip_patch_claims_are_the_results_file():
 
 @pytest.mark.unit
 def test_the_process_phases_say_what_speed_md_says():
-    # speed.md, "Where a whole ngcrack run goes": the default case "still a few per cent slower
-    # than the script's"; "its before_ngsolve_s is larger and its ngsolve_import_s smaller";
-    # "ngcrack_modules_s, more than half of it ... dataclasses"; "assembly and solve take about
-    # half of the script's"; the script's exit is mostly the teardown that ngcrack skips
+    # speed.md, "Where a whole ngcrack run goes": the default case "takes as long as the script's"
+    # (the medians of 31 runs; "their spread, min to max, is many times the difference");
+    # "its before_ngsolve_s is larger and its ngsolve_import_s smaller"; "ngcrack_modules_s, about
+    # half of it ... dataclasses"; "assembly and solve take about half of the script's"; the
+    # script's exit is mostly the teardown that ngcrack skips
     (default,) = [r for r in _rows("vs_script.csv") if r["case"] == "default Pe=1"]
-    assert 1.0 < float(default["ratio_process"]) < 1.1
+    assert int(default["repeats"]) == 31 and 0.98 < float(default["ratio_process"]) < 1.02
+    spread = float(default["script_process_s_max"]) - float(default["script_process_s_min"])
+    gap = abs(float(default["ngcrack_process_s"]) - float(default["script_process_s"]))
+    assert spread > 5 * gap
     assert 0.35 < float(default["ratio_solve"]) < 0.65
     assert float(default["ngcrack_interpreter_exit_process_s"]) > float(default["ngcrack_process_s"])
     script, ngcrack = (next(r for r in _rows("process_phases.csv") if r["program"] == name)
@@ -137,13 +141,14 @@ def test_the_process_phases_say_what_speed_md_says():
     assert f["before_ngsolve_s"] > float(script["before_ngsolve_s"])
     assert f["ngsolve_import_s"] < float(script["ngsolve_import_s"])
     assert f["work_s"] > float(script["work_s"]) and f["exit_s"] < float(script["exit_s"]) / 2
-    assert f["dataclasses_s"] > f["ngcrack_modules_s"] / 2 and f["tip_fits_s"] > 0
-    # environment.md and ngcrack.cli.main.console: the interpreter's exit is "25-35 ms of a 0.44 s
-    # ngcrack run --Pe 1"
-    saved = (float(script["exit_s"]) - f["exit_s"],
-             float(default["ngcrack_interpreter_exit_process_s"]) - float(default["ngcrack_process_s"]))
-    assert all(0.025 <= s <= 0.035 for s in saved), saved
-    assert f"{f['total_s']:.2f}" == "0.44" and f"{float(default['ngcrack_process_s']):.2f}" in ("0.44", "0.45")
+    assert 0.35 < f["dataclasses_s"] / f["ngcrack_modules_s"] < 0.65 and f["tip_fits_s"] > 0
+    # environment.md, speed.md and ngcrack.cli.main.console: the interpreter's exit is "15-20 ms of
+    # ngcrack run --Pe 1 (3-4 %) with the start-up's objects frozen", "30-50 ms for a process that
+    # did not freeze them" (the script's exit_s, against ngcrack's os._exit)
+    frozen = float(default["ngcrack_interpreter_exit_process_s"]) - float(default["ngcrack_process_s"])
+    unfrozen = float(script["exit_s"]) - f["exit_s"]
+    assert 0.015 <= frozen <= 0.020 and 0.030 <= unfrozen <= 0.050, (frozen, unfrozen)
+    assert 0.03 <= frozen / float(default["ngcrack_process_s"]) <= 0.045
 
 
 @pytest.mark.unit
