@@ -203,3 +203,19 @@ def test_check_writable(tmp_path):
     with pytest.raises(ValueError, match="is a directory"):
         store.check_writable(tmp_path)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_points_at_vertices_are_the_vertices_of_each_element(result):
+    """restore_solution compares the fields at each vertex in every element around it
+    (io.results._points_at_vertices, from REFERENCE_CORNERS): x and y there are the vertex's, for
+    the triangles and the hp refinement's quadrilaterals of the strip, and every element around
+    every vertex is visited."""
+    import ngsolve as ngs
+
+    mesh = result.solution["mesh"]
+    points = np.asarray(mesh.ngmesh.Coordinates())
+    vertex, mp = store._points_at_vertices(mesh, points)
+    assert {len(el.vertices) for el in mesh.Elements()} == {3, 4}
+    np.testing.assert_allclose(ngs.x(mp).ravel(), points[vertex, 0], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(ngs.y(mp).ravel(), points[vertex, 1], rtol=0, atol=1e-14)
+    assert len(vertex) == sum(len(el.vertices) for el in mesh.Elements())

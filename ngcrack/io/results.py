@@ -180,6 +180,35 @@ def _space(mesh, orders):
     return ngs.H1(mesh, order=pu) * ngs.H1(mesh, order=pu) * ngs.H1(mesh, order=pm)
 
 
+REFERENCE_CORNERS = {3: ((1.0, 0.0), (0.0, 1.0), (0.0, 0.0)), 4: ((0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0))}
+"""The reference coordinates of the vertices of an NGSolve triangle and quadrilateral, in the order
+of the element's ``vertices`` (tests/test_store.py checks them on the strip's mesh)."""
+
+
+def _points_at_vertices(mesh, points):
+    """Each vertex ``points[i]`` (the mesh's vertex ``i``) as a mesh point of every volume element
+    around it, at the element's reference corner: ``(vertex, mesh points)``.
+
+    Why: the snapshot's fields of gradients (c, the stresses) are discontinuous across elements,
+    and its vertex values are those of the element that the point search found at the vertex; the
+    search of the mesh read back may find another element around it (measured: the tip vertex of
+    a strip whose J* arcs were glued as half-circle edges, a mesh equal to 1e-9 with the same
+    elements, c 39.9 in one element and 76.0 in the others).  A numbering that is right
+    reproduces the stored value in one of the elements around the vertex, which is what the check
+    of :func:`restore_solution` asks."""
+    vertex, element, reference = [], [], []
+    for el in mesh.Elements():
+        for v, corner in zip(el.vertices, REFERENCE_CORNERS[len(el.vertices)]):
+            if v.nr < len(points):
+                vertex.append(v.nr)
+                element.append(el.nr)
+                reference.append(corner)
+    mp = mesh(np.zeros(len(vertex)), np.zeros(len(vertex)))  # the tip: a point of the mesh, for the layout
+    mp["nr"] = element
+    mp["x"], mp["y"] = np.asarray(reference).T
+    return np.asarray(vertex), mp
+
+
 def _renumber(live_gfu, live_mesh, vol_mesh, vol_space) -> np.ndarray:
     """The live coefficient vector in the dof numbering of ``vol_space``.
 
@@ -537,20 +566,19 @@ def restore_solution(path_or_result, *, check: bool = True) -> dict:
     if check:
         *u, mu = gfu.components
         cfs = derived_fields(law, u, mu)
-        pts = np.asarray(f.points)
-        mp = mesh(pts[:, 0], pts[:, 1])
-        found = mp["nr"] >= 0  # vertices the point search misses (boundary round-off) are skipped
-        if found.sum() < len(found) // 2:
-            raise ValueError(f"{_name(source)}: the stored vertices are not found in the stored mesh")
-        mp = mp[found]
+        vertex, mp = _points_at_vertices(mesh, np.asarray(f.points))
+        if len(np.unique(vertex)) < len(f.points):
+            raise ValueError(f"{_name(source)}: the stored vertices are not those of the stored mesh")
         eps = field_scale(result.problem)
         for key, cf in cfs.items():
             if key not in f.values:
                 continue
-            stored = np.asarray(f.values[key])[found]
-            restored = cf(mp).ravel() / eps
+            stored = np.asarray(f.values[key])
+            misfit = np.abs(cf(mp).ravel() / eps - stored[vertex])
+            closest = np.full(len(stored), np.inf)  # per vertex, over the elements around it
+            np.minimum.at(closest, vertex, misfit)  # NaN stays NaN
             scale = max(float(np.abs(stored).max()), 1.0)
-            err = float(np.abs(restored - stored).max())
+            err = float(closest.max())
             if not math.isfinite(err) or err > 1e-7 * scale:
                 raise ValueError(f"{_name(source)}: the restored solution does not reproduce the "
                                  f"stored vertex values of {key} (max difference {err:.2e}); "
