@@ -126,7 +126,7 @@ def _generated_strip(xl, xr, maxh, core, stretch, arcs, wake, wake_hpref, ahead,
     :func:`stretch_map`; kept per process for the arguments it depends on (a sweep's points of
     the same ends and layers share it: measured, mesh generation was 17 % of a Fig. 6 point at
     ``--tol 1e-4``, the refinement a quarter of that)."""
-    from netgen.occ import Glue, OCCGeometry, WorkPlane
+    from netgen.occ import ArcOfCircle, Glue, OCCGeometry, Pnt, WorkPlane
 
     spec = load_specimen("strip")
     names = list(spec["boundaries"])  # crack, ligament, right, top, left
@@ -143,8 +143,10 @@ def _generated_strip(xl, xr, maxh, core, stretch, arcs, wake, wake_hpref, ahead,
     for point, name in zip(outline[1:] + outline[:1], names):
         wp.LineTo(*point, name=name)
     face = wp.Face()
-    parts = [face] + [face * WorkPlane().Circle(0, 0, radius).Face() for radius in arcs]
-    shape = Glue(parts) if arcs else face
+    # the arcs split the face as half circles glued onto it: 1.7 ms, where intersecting the face
+    # with discs took 6.4 ms for the same elements, vertices within 1e-7 and J*/J_e within 3e-12
+    arc_edges = [ArcOfCircle(Pnt(r, 0, 0), Pnt(0, r, 0), Pnt(-r, 0, 0)) for r in arcs]
+    shape = Glue([face, *arc_edges]) if arcs else face
     shape.faces.name = "gel"
     for edge in shape.edges:
         if edge.name is None:
