@@ -133,13 +133,13 @@ console()
 
 
 @pytest.mark.parametrize("command", [["run", "--Pe", "1", *FAST], ["run", "--Pe", "-1"], ["sweep", "--help"]])
-def test_console_starts_without_the_garbage_collector_and_ends_with_it(command):
+def test_console_starts_without_the_garbage_collector_and_ends_with_it(command, tmp_path):
     """console() switches the cyclic collector off for the start-up (ngcrack.cli.common.begin_startup):
     after a solve it is on again with the start-up's objects frozen; a command that stops before
     its imports (bad input, --help) ends with it off, and main() called from Python leaves it alone."""
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1", NGCRACK_FAST_EXIT="0")  # atexit runs
     proc = subprocess.run([sys.executable, "-c", GC_STATE, *command], env=env, capture_output=True,
-                          text=True, timeout=120)
+                          text=True, timeout=120, cwd=tmp_path)  # the installed package, not ./ngcrack
     solved = command[1:3] == ["--Pe", "1"]
     assert proc.returncode == (0 if solved else 2 if command[0] == "run" else 0), proc.stderr
     assert proc.stderr.splitlines()[-1] == ("gc True True" if solved else "gc False False"), proc.stderr
@@ -283,7 +283,7 @@ def test_import_ngcrack_loads_no_matplotlib_and_no_ngsolve():
     assert out.strip() == "[]"
 
 
-def test_a_strip_run_loads_only_the_strips_modules():
+def test_a_strip_run_loads_only_the_strips_modules(tmp_path):
     """``ngcrack run`` of the strip loads no sweep store, process pool, HDF5 writer or figure code,
     and neither the other models' inputs (ngcrack.sheet_inputs, ngcrack.tip_inputs) nor their
     solvers: building what a command does not use costs every process its time."""
@@ -292,7 +292,7 @@ def test_a_strip_run_loads_only_the_strips_modules():
             "'--quiet']) == 0\n"
             "print(sorted(m for m in sys.modules if m.startswith('ngcrack')))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                         env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}).stdout
+                         env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}, cwd=tmp_path).stdout
     loaded = set(ast.literal_eval(out))
     unused = {"ngcrack.sheet_inputs", "ngcrack.tip_inputs", "ngcrack.models.sheet", "ngcrack.models.tip",
               "ngcrack.io.sweepstore", "ngcrack.io.results", "ngcrack.studies.sweep", "ngcrack.plotting.figures",
