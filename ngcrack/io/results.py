@@ -203,7 +203,7 @@ def _points_at_vertices(mesh, points):
                 vertex.append(v.nr)
                 element.append(el.nr)
                 reference.append(corner)
-    mp = mesh(np.zeros(len(vertex)), np.zeros(len(vertex)))  # the tip: a point of the mesh, for the layout
+    mp = np.repeat(mesh(np.zeros(1), np.zeros(1)), len(vertex))  # the tip's mesh point, for the layout
     mp["nr"] = element
     mp["x"], mp["y"] = np.asarray(reference).T
     return np.asarray(vertex), mp

@@ -55,7 +55,7 @@ from ..fem.mesh import extrude_mesh, layer_levels
 from ..fem.sampling import derived_fields, locate_on_axis, tip_element_size
 from ..physics import tipwindows
 from ..physics.cohesive import j_tip, opening
-from ..physics.jintegral import front_weight, front_weight_integral, j_domain_values, j_domains
+from ..physics.jintegral import front_weight, front_weight_integral, j_domain_table, j_domains
 from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic
 from ..result import Profiles, Result, SheetFront
 from ..sheet_inputs import SheetDiscretization, SheetProblem
@@ -144,14 +144,12 @@ def _check_memory(ndof: int, disc: SheetDiscretization) -> float:
 def front_profile(law, mesh, u, mu, radii, levels, *, order: int):
     """The local J*/G at each x3 level z_k of the mesh: the domain integral with q(x1, x2) b_k(x3)
     (:func:`~ngcrack.physics.jintegral.front_weight`, the hat on the two layers at z_k), averaged
-    over the J* radii and divided by int b_k dx3."""
-    values = []
+    over the J* radii and divided by int b_k dx3; every level and radius in one pass over the mesh
+    (:func:`~ngcrack.physics.jintegral.j_domain_table`)."""
     with ngs.TaskManager():
-        for k in range(len(levels)):
-            along = front_weight(levels, k)
-            total = np.mean(j_domain_values(law, mesh, u, mu, radii, order=order, along=along))
-            values.append(total / front_weight_integral(levels, k))
-    return np.array(values)
+        table = j_domain_table(law, mesh, u, mu, radii, [front_weight(levels, k) for k in range(len(levels))],
+                               order=order)
+    return table.mean(axis=1) / np.array([front_weight_integral(levels, k) for k in range(len(levels))])
 
 
 KI_THICKNESS_LIMIT = 1.0

@@ -17,8 +17,7 @@ import ngsolve as ngs
 from .law import Law
 
 __all__ = ["as_cf", "constant", "if_pos", "identity", "IDENTITY", "strain", "strain_gradient_x1", "bulk_mechanics",
-           "diffusion_galerkin",
-           "supg_tau", "supg_stabilisation"]
+           "diffusion_galerkin", "supg_tau", "supg_stabilisation"]
 
 SUPG_POWER = 2  # effective element length L/p**SUPG_POWER in tau (see supg_tau)
 

@@ -18,11 +18,11 @@ import ngsolve as ngs
 import numpy as np
 
 from .cohesive import cohesive_potential, opening, zone_solvent
-from .forms import identity, if_pos, strain
+from .forms import constant, identity, if_pos, strain
 from .law import Law
 
 __all__ = ["weight", "front_weight", "front_weight_integral", "j_integrand", "j_integrands", "j_domain",
-           "j_domain_values", "j_domains", "zone_j_terms"]
+           "j_domain_values", "j_domain_table", "j_domains", "zone_j_terms"]
 
 
 def weight(radius: float, *, dim: int = 2, along=None):
@@ -49,8 +49,8 @@ def front_weight(levels, k: int):
     mesh with these levels, so the weight is smooth inside every element (a kink inside an
     element costs accuracy, as for q)."""
     z = ngs.z
-    b: ngs.CoefficientFunction = ngs.CF(0.0)
-    db: ngs.CoefficientFunction = ngs.CF(0.0)
+    b: ngs.CoefficientFunction = constant(0.0)
+    db: ngs.CoefficientFunction = constant(0.0)
     if k > 0:
         lo, at = levels[k - 1], levels[k]
         inside = if_pos(z - lo, if_pos(at - z, 1.0, 0.0), 0.0)
@@ -94,12 +94,20 @@ def j_domain(law: Law, mesh, u, mu, radius: float, *, order: int, along=None):
 
 
 def j_domain_values(law: Law, mesh, u, mu, radii, *, order: int, along=None) -> np.ndarray:
-    """:func:`j_domain` at each radius of ``radii``, in one pass over the mesh: the integrands
-    as the components of one compiled CF, whose strain, stress and free energy are shared
-    (one Integrate instead of one a radius)."""
-    integrands = j_integrands(law, u, mu, [weight(r, dim=len(u), along=along) for r in radii])
+    """:func:`j_domain` at each radius of ``radii``, in one pass over the mesh
+    (:func:`j_domain_table` with one weight along x3)."""
+    return j_domain_table(law, mesh, u, mu, radii, [along], order=order)[0]
+
+
+def j_domain_table(law: Law, mesh, u, mu, radii, alongs, *, order: int) -> np.ndarray:
+    """:func:`j_domain` for each weight along x3 of ``alongs`` (rows; ``None``: b = 1) and each
+    radius of ``radii`` (columns), in one pass over the mesh: the integrands as the components of
+    one compiled CF, whose strain, stress and free energy are shared (one Integrate instead of one
+    a weight)."""
+    weights = [weight(r, dim=len(u), along=along) for along in alongs for r in radii]
     # compiled: 100x faster than the interpreted tree on a 3D mesh (measured, order 8)
-    return 2.0 * _integrate_components(integrands, mesh, order=order)
+    values = 2.0 * _integrate_components(j_integrands(law, u, mu, weights), mesh, order=order)
+    return values.reshape(len(alongs), len(radii))
 
 
 def _integrate_components(integrands, mesh, *, order: int, **kwargs) -> np.ndarray:
@@ -120,13 +128,11 @@ def zone_j_terms(zone, cohesive_length, mesh, u2, mu, radii, *, order) -> np.nda
     """
     delta = opening(u2)
     potential = cohesive_potential(zone, cohesive_length, delta, mu)
+    transport = zone_solvent(delta) * ngs.grad(mu).Trace()[0] if zone == "permeable" else None
     integrands = []
     for radius in radii:
         q, gq = weight(radius)
-        integrand = -potential * gq[0]
-        if zone == "permeable":
-            integrand = integrand + q * zone_solvent(delta) * ngs.grad(mu).Trace()[0]
-        integrands.append(integrand)
+        integrands.append(-potential * gq[0] if transport is None else -potential * gq[0] + q * transport)
     return _integrate_components(integrands, mesh, order=order, VOL_or_BND=ngs.BND,
                                  definedon=mesh.Boundaries("ligament"))
 
