@@ -24,7 +24,7 @@ With the cohesive zone (Section 5) Lambda = J*_tip/J_e and the tip opening
 delta_f/(h eps_inf) = 2 g, g of the paper's (6.7), depend on (Pe, eps_inf, l_c/h, nu) (5.12): :class:`ZoneTable`
 holds them per face case at nu = 0.2414 in plane stress (:data:`ZONE_GRIDS`), in
 ``ngcrack/io/data/lambda_zone_stress_<faces>.npz``, with the accuracy :data:`ZONE_ACCURACY`
-measured by ``benchmarks/zone_table.py``.  Generate::
+measured by ``benchmarks/zone_table_accuracy.py``.  Generate::
 
     OPENBLAS_NUM_THREADS=1 ngcrack tables --zone immersed --store /tmp/zone.h5
 """
@@ -57,7 +57,7 @@ per condition; cubic interpolation in nu needs at least four)."""
 ACCURACY = {"stress": 2e-4, "strain": 2e-4}
 """Stated relative accuracy of the interpolated Lambda inside the tables, per condition.
 
-Measured (``benchmarks/lambda_table.py``) against direct solves at off-grid points, both
+Measured (``benchmarks/lambda_table_accuracy.py``) against direct solves at off-grid points, both
 face cases.  Plane stress: 160 points (the midpoints in log Pe of all intervals at
 nu = 0.2414 and of every fourth at nu = 0.05, 0.2, 0.3, 0.4): largest error 1.2e-4
 (immersed, nu = 0.05, Pe = 2.4, where Lambda rises fastest), median 1e-6.  Plane strain
@@ -212,7 +212,7 @@ ZONE_ACCURACY = {"immersed": 5e-3, "not-immersed": 5e-5}
 (6.7); relative errors of g and of delta_f/(h eps_inf) = 2 g are the same),
 per face case.
 
-Measured (``benchmarks/zone_table.py``, ``benchmarks/results/zone_table_<faces>.csv``)
+Measured (``benchmarks/zone_table_accuracy.py``, ``benchmarks/results/zone_table_<faces>.csv``)
 against direct solves at the centres of every 16th (immersed) / 8th (not immersed) table
 cell and the midpoints of the same cells' edges along each axis alone, 120 points each.
 Immersed (permeable zone, 2 points per decade in Pe, l_c/h and eps_inf): Lambda largest
@@ -226,11 +226,11 @@ order, see the README) and 3.5e-7 (not immersed)."""
 ZONE_SLOPE_ACCURACY = {"immersed": 5e-3, "not-immersed": 5e-5}
 """Absolute accuracy of d ln Lambda/d ln Pe from the zone tables (central difference over
 +-0.1 in ln Pe, as :func:`ngcrack.studies.toughness.predict` takes it), measured against direct
-solves by ``benchmarks/zone_table.py``; below it ``predict`` calls a state neutral."""
+solves by ``benchmarks/zone_table_accuracy.py``; below it ``predict`` calls a state neutral."""
 
 ZONE_METHOD = "cubic"
 """The spline degree of the zone tables' interpolation (``"cubic"`` or ``"quintic"``; chosen
-by ``benchmarks/zone_table.py``, which measures both)."""
+by ``benchmarks/zone_table_accuracy.py``, which measures both)."""
 
 ZONE_AXES = ("Pe", "lc", "strain")
 """The axes of a zone table, in the order of its arrays (the linear zone has no strain)."""

@@ -99,7 +99,7 @@ ring's vertices "tip" (its name tolerance 1e-9 R had outgrown the ring, 0.25 l_s
 measured since, order 5: J*_tip and the domain J* agree to 6e-6 at l_c/l_ss = 1e4, R = 1e5
 l_c (1e9 l_ss) and to 1.2e-5 at 1e5, 1e5 l_c (1e10 l_ss); at 1e5, order 3, J*_tip on the
 discs of 1e5, 3e5, 1e6, 2e6 l_c (up to 2e11 l_ss) falls like 1/R to 2e-4 of J*
-(benchmarks/results/tip_zone_radius.csv)."""
+(benchmarks/archive/results/tip_zone_radius.csv)."""
 RADIUS_TOLERANCE = 1e-3
 """Largest relative error bar of the extrapolation R -> infinity that passes unflagged."""
 

@@ -102,7 +102,7 @@ def supg_tau(adot: float, streamline_length, smallest_length, order: int):
     streamline (x1), as in hp-SUPG analyses (Houston, Schwab & Suli).  For small
     Pe_e the series tau = h^2/12 (1 - Pe_e^2/15) avoids cancellation.
 
-    Measured (benchmarks/supg_tau.py, benchmarks/results/supg_tau.csv: the default strip at
+    Measured (benchmarks/archive/supg_tau.py, benchmarks/archive/results/supg_tau.csv: the default strip at
     orders 4-7 against order 8 on a strip twice as long, Pe = 1e2 and 1e4, both
     faces): with h = L/p, the formulation note's choice, the error at order 4 is
     0.9-2.9e-4 and at order 5 2-7e-5; with h = L/p^2 it is 3-4e-5 at order 4 and

@@ -69,7 +69,7 @@ def default_values(problem, discretization=None, study: str = "order") -> list:
 
     ``order``: 1 ... 8.  ``tip``: the resolved tip levels of the base discretisation
     -6 ... +3 (strip; at least 0) or 0, 2, ..., 14 (crack-tip model).  ``length``:
-    strip lengths 10 ... 320 (``benchmarks/domain_length.py``), disc radii 10 ... 1e5.
+    strip lengths 10 ... 320 (``benchmarks/archive/domain_length.py``), disc radii 10 ... 1e5.
     """
     disc = _base_discretization(problem, discretization)
     name = _field(problem, study)

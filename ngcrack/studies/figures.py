@@ -67,7 +67,7 @@ UNRESOLVED_RESIDUAL = 0.1
 without the error keys (``T_norm_error`` ...).  Measured on Fig. 3 at the default
 discretisation (1e-3 <= Pe <= 1e6, both faces): T's residual is 2e-3 - 4.5e-2 up to
 Pe = 316 and 0.12 - 0.54 from Pe = 1e3 on, where T is not resolved; the K_I, kappa and
-mu_tip fits stay below 5e-3 (benchmarks/figure_cuts.py)."""
+mu_tip fits stay below 5e-3 (benchmarks/archive/figure_cuts.py)."""
 FACES = ("immersed", "not-immersed")
 """The face cases, in the order the figures draw them."""
 
@@ -246,7 +246,7 @@ def innermost_element(result) -> float:
     start there: measured on the default discretisation (Pe = 1e-2 ... 1e5, both faces),
     sigma22 sqrt(2 pi x1)/K_I is within 2 % of 1 at x1 = this size, within 0.5 % at three
     times it, and 6-60 % off inside it, where one element cannot follow r^(-1/2)
-    (benchmarks/figure_cuts.py)."""
+    (benchmarks/archive/figure_cuts.py)."""
     disc, problem = result.discretization, result.problem
     levels = disc.resolved_tip_levels(problem.smallest_length)
     return disc.tip_size * disc.tip_factor ** levels

@@ -3,9 +3,9 @@ on single discs of radius R (no extrapolation), K_e/(G sqrt(l_c)) = 1.095, nu = 
 plane stress, the default TipDiscretization otherwise.  Shows where J*(R) starts to fall
 like 1/R (the inner disc of the extrapolation, ngcrack.models.tip.asymptotic_radius) and
 the extrapolants in 1/R between successive discs.  Appends to
-benchmarks/results/tip_zone_radius.csv (rows there already are skipped).
+benchmarks/archive/results/tip_zone_radius.csv (rows there already are skipped).
 
-    OPENBLAS_NUM_THREADS=1 nice -n 10 python benchmarks/tip_zone_radius.py --ratio 1e4 --order 3 \\
+    OPENBLAS_NUM_THREADS=1 nice -n 10 python benchmarks/archive/tip_zone_radius.py --ratio 1e4 --order 3 \\
         --radii 1e2,1e3,1e4,3e4,1e5
 """
 

@@ -6,7 +6,7 @@
    the domain J*/J_e and delta_f/(h eps_inf) for orders 3..8.
 3. The smallest lengths at once: l_c/h = 1e-6 with Pe = 1e7 (l_ss/h = 1e-7).
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/cohesive.py
+    OPENBLAS_NUM_THREADS=1 python benchmarks/archive/cohesive.py
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Accuracy of the shipped zone tables: interpolated Lambda and tip opening against direct solves.
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/zone_table.py --faces immersed [--every 8]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/zone_table_accuracy.py --faces immersed [--every 8]
         [--table FILE.npz] [--store FILE.h5] [--output benchmarks/results/zone_table_immersed.csv]
 
 Off-grid points: the centres of the table's cells, the midpoints in log10 of every axis at

@@ -6,10 +6,10 @@ For each face case and Peclet number, one strip solve at the default discretisat
 (``ngcrack.plotting.figures.innermost_element``), sigma22 sqrt(2 pi x1)/K_I (K_I from J*, (4.9))
 at x1 = f h_in for f = 0.1, 0.3, 1, 3 (1 where the mesh resolves the singular field), and
 the relative residuals of the fits of K_I (opening), T, kappa or mu_tip.
-Writes benchmarks/results/figure_cuts.csv and prints it.
+Writes benchmarks/archive/results/figure_cuts.csv and prints it.
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/figure_cuts.py
-    OPENBLAS_NUM_THREADS=1 python benchmarks/figure_cuts.py --pe 1 1e3 --faces immersed
+    OPENBLAS_NUM_THREADS=1 python benchmarks/archive/figure_cuts.py
+    OPENBLAS_NUM_THREADS=1 python benchmarks/archive/figure_cuts.py --pe 1 1e3 --faces immersed
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from ngcrack.physics import asymptotics as asy
 from ngcrack.plotting.figures import innermost_element
 from ngcrack.studies.grid import log_range
 
-sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).parent.parent))  # benchmarks/results_io.py
 from results_io import write_rows
 
 FACTORS = (0.1, 0.3, 1.0, 3.0)

@@ -1,6 +1,6 @@
 """Accuracy of the shipped Lambda(Pe, nu) tables: interpolation against direct solves off the grid.
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/lambda_table.py [--condition stress] [--store FILE.h5]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/lambda_table_accuracy.py [--condition stress] [--store FILE.h5]
 
 Off-grid points: the midpoints in log10 Pe of every interval of the table's Pe grid, at
 nu = 0.2414 (on the nu grid: only the Pe interpolation), and at nu = 0.05, 0.2, 0.3, 0.4

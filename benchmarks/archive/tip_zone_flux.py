@@ -8,7 +8,7 @@ J*_tip = (1 + 2 eps) J*_true and F_comp = (1 + 2 eps) F_true, so
 J*_flux = J*_tip F_true/F_comp removes the O(1/R) error of the disc truncation.
 Prints J*_tip, F_comp(r)/F_true(r) on annuli and the flux-normalised J* per disc.
 
-    OPENBLAS_NUM_THREADS=1 nice -n 10 python benchmarks/tip_zone_flux.py --ratio 1e4 --order 3 --radii 1e2,1e3
+    OPENBLAS_NUM_THREADS=1 nice -n 10 python benchmarks/archive/tip_zone_flux.py --ratio 1e4 --order 3 --radii 1e2,1e3
 """
 
 from __future__ import annotations

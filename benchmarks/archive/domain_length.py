@@ -4,7 +4,7 @@ J*/J_e against the half-length a = L max(h, l_ss) for L = 10 ... 320 at Pe = 1e-
 and 1e2, both face cases, plane stress, default order and mesh.  The reference is the
 longest strip.  The stretched far field keeps the cost nearly independent of L.
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/domain_length.py
+    OPENBLAS_NUM_THREADS=1 python benchmarks/archive/domain_length.py
 """
 
 from __future__ import annotations

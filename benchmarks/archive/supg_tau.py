@@ -6,10 +6,10 @@ each power and each Pe, J*/J_e at orders 4..7 of the default strip, against a re
 wake layers, strip twice as long, with the same power), in both face cases.  The power that makes
 successive orders settle (and agree with the reference) is the one to keep.
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/supg_tau.py           # Pe = 1e2, 1e4; orders 4..7
-    OPENBLAS_NUM_THREADS=1 python benchmarks/supg_tau.py --quick   # Pe = 1e4, immersed, orders 5..7
+    OPENBLAS_NUM_THREADS=1 python benchmarks/archive/supg_tau.py           # Pe = 1e2, 1e4; orders 4..7
+    OPENBLAS_NUM_THREADS=1 python benchmarks/archive/supg_tau.py --quick   # Pe = 1e4, immersed, orders 5..7
 
-Writes benchmarks/results/supg_tau.csv.
+Writes benchmarks/archive/results/supg_tau.csv.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import sys
 from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -25,7 +26,9 @@ import ngsolve
 
 import ngcrack as nc
 import ngcrack.physics.forms as forms
-from results_io import write_rows  # benchmarks/ is on sys.path
+
+sys.path.insert(0, str(Path(__file__).parent.parent))  # benchmarks/results_io.py
+from results_io import write_rows
 
 REFERENCE = dict(order=8, wake="on", length=80.0)
 
