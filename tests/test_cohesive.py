@@ -197,10 +197,12 @@ def test_order_convergence_of_the_tip_opening_pe1e4():
 
 @pytest.mark.integration
 def test_g_is_the_papers_opening_in_json_and_result_file(tmp_path, capsys):
-    """(6.7): delta_f = 2 h eps_inf g.  With the impermeable zone J*_tip = k delta_f^2/2 (5.10),
-    k = G/l_c, J_e = 4 G eps_inf^2 h, so g = sqrt(2 (l_c/h) J*_tip/J_e) exactly: a factor 2
-    wrong in g (the key ``delta_tip_norm`` is 2g) fails by 100 %.  The same g in
-    ``ngcrack run --json``, the HDF5 result file (/scalars/g) and ``Result.g``."""
+    """(6.7): delta_f = 2 h eps_inf g.  With the impermeable zone J* = k delta_f^2/2 (5.10),
+    k = G/l_c, J_e = 4 G eps_inf^2 h, so g = sqrt(2 (l_c/h) J*/J_e).  J*_tip is computed from
+    delta_f, so g is checked against the domain J* of the same solve (the zone terms of (5.9),
+    not the opening: within 3.6e-4 at order 2, tolerance 2e-3) and against the opening profile
+    ahead of the tip in the result file (5e-5): a factor 2 wrong in g fails by 100 %.  The same
+    g in ``ngcrack run --json``, the HDF5 result file (/scalars/g) and ``Result.g``."""
     import json
 
     import h5py
@@ -214,11 +216,15 @@ def test_g_is_the_papers_opening_in_json_and_result_file(tmp_path, capsys):
     out, err = capsys.readouterr()
     assert rc == 0, err
     obj = json.loads(out)
-    assert obj["g"] == pytest.approx(np.sqrt(2.0 * lc * obj["J_over_Je"]), rel=1e-9)
-    assert obj["delta_tip_norm"] == pytest.approx(2.0 * obj["g"], rel=1e-12)
+    assert obj["g"] == pytest.approx(np.sqrt(2.0 * lc * obj["J_domain_over_Je"]), rel=2e-3)
     with h5py.File(path, "r") as h5:
         assert float(h5["scalars/g"][()]) == obj["g"]
-    assert nc.load_result(path).g == obj["g"]
+    result = nc.load_result(path)
+    assert result.g == obj["g"]
+    p = result.profiles
+    ahead = np.where(p.x1 > 0, p.x1, np.inf)
+    tip = np.argmin(ahead)
+    assert ahead[tip] < 1e-6 and obj["g"] == pytest.approx(0.5 * p.opening[tip], rel=5e-4)
     # without a zone there is no opening: null, not 0
     rc = main(["run", "--Pe", "10", "--order", "1", "--json", "-q", "--no-tip-fields"])
     out, _ = capsys.readouterr()
@@ -228,13 +234,18 @@ def test_g_is_the_papers_opening_in_json_and_result_file(tmp_path, capsys):
 @pytest.mark.unit
 @pytest.mark.parametrize("zone", cohesive.ZONES)
 def test_traction_and_j_tip_come_from_the_one_potential(zone):
-    """sigma_c (5.2) = d phi_c/d delta of (5.1); J*_tip (5.8)/(5.10) = phi_c at the tip; the
-    impermeable zone's law does not see mu."""
+    """sigma_c (5.2) = d phi_c/d delta of (5.1) (central differences); J*_tip (5.8)/(5.10) is the
+    work of the traction over the opening at fixed mu_tip, int_0^delta_f sigma_c d delta
+    (Gauss-Legendre, exact for the linear law); the impermeable zone's law does not see mu."""
     lc, delta, mu, h = 0.3, 0.02, -0.7, 1e-6
     phi = cohesive.cohesive_potential
     derivative = (phi(zone, lc, delta + h, mu) - phi(zone, lc, delta - h, mu)) / (2 * h)
     assert cohesive.cohesive_traction(zone, lc, delta, mu) == pytest.approx(derivative, rel=1e-8)
-    assert cohesive.j_tip(zone, lc, delta, mu) == phi(zone, lc, delta, mu)
-    expected = 0.5 * delta ** 2 / lc - (mu * delta if zone == "permeable" else 0.0)
-    assert cohesive.j_tip(zone, lc, delta, mu) == pytest.approx(expected, rel=1e-14)
+    nodes, weights = np.polynomial.legendre.leggauss(4)
+    s = 0.5 * delta * (nodes + 1.0)
+    work = 0.5 * delta * sum(w * cohesive.cohesive_traction(zone, lc, x, mu) for x, w in zip(s, weights))
+    assert cohesive.j_tip(zone, lc, delta, mu) == pytest.approx(work, rel=1e-12)
+    assert cohesive.j_tip(zone, lc, delta, mu) > 0
+    other_mu = cohesive.j_tip(zone, lc, delta, mu + 0.5)
+    assert (other_mu == cohesive.j_tip(zone, lc, delta, mu)) == (zone == "impermeable")
     assert cohesive.opening(0.01) == 0.02
