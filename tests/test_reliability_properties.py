@@ -3,8 +3,9 @@
 The property: every input either is refused -- ``ngcrack run``/``sweep`` with exit status 2
 and one line ``ngcrack: error: ...`` naming the option, the dataclasses with a ``TypeError``
 or ``ValueError`` naming the parameter -- or gives a result whose numbers are finite or which
-is flagged (``flags``), or a solve failure (exit 1, ``SolveError`` with its diagnostics).
-Never a traceback, never an unflagged non-finite number.
+is flagged (``flags``).  Never a traceback, never an unflagged non-finite number, never a solve
+failure of an accepted input (exit 1, ``SolveError``): the ranges of ngcrack.validation are those
+where the solve was measured to work.
 
 Most inputs are refused before any solve.  The few that solve run on a tiny discretisation:
 ``ngcrack.solve`` is wrapped to take order 2 and a coarse core (the property is about the
@@ -133,15 +134,12 @@ def tiny_solves(monkeypatch, solved):
 
 def _check_cli_outcome(rc, out, err, argv):
     assert "Traceback" not in err, (argv, err)
-    assert rc in (0, 1, 2), (argv, rc, err)
+    assert rc in (0, 2), (argv, rc, err)  # an accepted input must solve: exit 1 fails the test
     if rc == 2:
         assert out == "", argv
         lines = err.strip().splitlines()
         assert len(lines) == 1 and lines[0].startswith("ngcrack: error: "), (argv, err)
         return "refused"
-    if rc == 1:
-        assert "ngcrack: error: solve failed: " in err, (argv, err)
-        return "solve failed"
     obj = json.loads(out)
     numbers = [v for k, v in obj.items() if isinstance(v, float)]
     # --json writes non-finite numbers as null: a null result must be flagged
@@ -194,7 +192,7 @@ def test_sweep_command_lines(argv, capsys, tiny_solves, reliability, tmp_path, m
     rc = main(argv)
     out, err = capsys.readouterr()
     assert "Traceback" not in err, (argv, err)
-    assert rc in (0, 1, 2), (argv, rc, err)
+    assert rc in (0, 2), (argv, rc, err)  # an accepted sweep must solve every point
     if rc == 2:
         lines = err.strip().splitlines()
         assert out == "" and len(lines) == 1 and lines[0].startswith("ngcrack: error: "), (argv, err)
@@ -202,10 +200,8 @@ def test_sweep_command_lines(argv, capsys, tiny_solves, reliability, tmp_path, m
     else:
         rows = json.loads(out)
         for row in rows:
-            if row["status"] == "ok":
-                assert row["J_over_Je"] is not None or row["flags"], row
-            else:
-                assert row["error"], row
+            assert row["status"] == "ok", (argv, row)
+            assert row["J_over_Je"] is not None or row["flags"], row
         outcome = "solved"
     _tally(reliability, "inputs tried: ngcrack sweep command lines")
     _tally(reliability, f"inputs tried: ngcrack sweep command lines, {outcome}")
@@ -297,10 +293,8 @@ def test_api_solves_are_finite_or_flagged(peclet, nu, condition, faces, lc, reli
         return
     try:
         r = nc.solve(problem, nc.Discretization(order=1), keep_solution=False, snapshot=False)
-    except SolveError as exc:
-        assert exc.diagnostics, exc
-        _tally(reliability, "inputs tried: solve(StripProblem(...)) at order 1, solve failed")
-        return
+    except SolveError as exc:  # an accepted problem must solve
+        pytest.fail(f"valid input {problem} raised SolveError: {exc}")
     finite = all(math.isfinite(v) for v in (r.J_over_Je, r.KI_over_Ke, r.J_spread, *r.J_domains))
     assert finite or r.flags
     _tally(reliability, "inputs tried: solve(StripProblem(...)) at order 1, "
