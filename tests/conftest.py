@@ -289,3 +289,25 @@ def pytest_testnodedown(node, error):
     for name, count in output.get("ngcrack_reliability", {}).items():
         _RELIABILITY[name] = _RELIABILITY.get(name, 0) + count
     _SOLVES.extend(tuple(pair) for pair in output.get("ngcrack_solves", ()))
+
+
+@pytest.fixture
+def refused(capsys):
+    """``refused(argv, *words)``: run ``ngcrack ARGV`` in this process and check that it is refused
+    as every bad input is: exit status 2, nothing on stdout, no traceback or usage text, one line
+    ``ngcrack: error: ...`` on stderr that contains each of ``words``.  Returns that line."""
+    from ngcrack.cli.main import main
+
+    def run(argv, *words):
+        capsys.readouterr()
+        rc = main([str(a) for a in argv])
+        out, err = capsys.readouterr()
+        assert "Traceback" not in err and "usage:" not in err, (argv, err)
+        assert rc == 2, (argv, rc, err)
+        assert out == "", (argv, out)
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("ngcrack: error: "), (argv, err)
+        missing = [w for w in words if w not in lines[0]]
+        assert not missing, (argv, missing, lines[0])
+        return lines[0]
+    return run

@@ -231,18 +231,8 @@ BAD_INPUTS = [
 
 @pytest.mark.parametrize("extra, option, allowed", BAD_INPUTS,
                          ids=[" ".join(b[0]) for b in BAD_INPUTS])
-def test_bad_input_exit_2_one_line(extra, option, allowed, capsys):
-    argv = ["run", "--Pe", "1", *extra, "--json"]
-    rc = main(argv)
-    out, err = capsys.readouterr()
-    assert rc == 2
-    assert out == ""
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    line = lines[0]
-    assert line.startswith("ngcrack: error: ")
-    assert option in line and allowed in line, line
-    assert "Traceback" not in err and "usage" not in err
+def test_bad_input_exit_2_one_line(extra, option, allowed, refused):
+    refused(["run", "--Pe", "1", *extra, "--json"], option, allowed)
 
 
 def test_negative_numbers_are_values_not_options(capsys):

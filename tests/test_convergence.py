@@ -161,11 +161,8 @@ def test_cli_convergence_table(capsys):
     (["--study", "nope"], "--study"),
     (["--error-estimate"], "--error-estimate"),
 ])
-def test_cli_convergence_bad_input(capsys, argv, word):
-    rc = main(["convergence", "--Pe", "1", *argv])
-    _, err = capsys.readouterr()
-    assert rc == 2
-    assert err.count("\n") == 1 and err.startswith("ngcrack: error:") and word in err, err
+def test_cli_convergence_bad_input(refused, argv, word):
+    refused(["convergence", "--Pe", "1", *argv], word)
 
 
 @pytest.mark.integration

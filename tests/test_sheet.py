@@ -364,17 +364,13 @@ def test_run_model_sheet_json(capsys, tmp_path):
     (["--Pe", "1", "--thickness", "20"], "thickness"),
     (["--Pe", "1", "--thickness", "0.02", "--memory-limit", "0.001"], "would need about"),
 ])
-def test_run_model_sheet_refusals(capsys, argv, message):
-    rc = main(["run", "--model", "sheet", *argv, "--json"])
-    out, err = capsys.readouterr()
-    assert rc == 2 and out == "" and message in err, err
-    assert "Traceback" not in err
+def test_run_model_sheet_refusals(refused, argv, message):
+    refused(["run", "--model", "sheet", *argv, "--json", "--quiet"], message)
 
 
 @pytest.mark.integration
-def test_thickness_applies_only_to_the_sheet(capsys):
-    rc = main(["run", "--Pe", "1", "--thickness", "0.1"])
-    assert rc == 2 and "--thickness applies only to --model sheet" in capsys.readouterr().err
+def test_thickness_applies_only_to_the_sheet(refused):
+    refused(["run", "--Pe", "1", "--thickness", "0.1"], "--thickness applies only to --model sheet")
 
 
 @pytest.mark.integration

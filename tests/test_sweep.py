@@ -480,21 +480,16 @@ def test_sweep_tol_and_per_point_discretisations(tmp_path):
     (["--Pe", "1", "--faces", "wet"], "--faces: invalid choice"),
     (["--nu", "0.3"], "the following arguments are required: --Pe"),
 ])
-def test_cli_bad_input_one_line_exit_2(tmp_path, capsys, args, message):
-    rc = main(["sweep", *args, "--store", str(tmp_path / "s.h5")])
-    out, err = capsys.readouterr()
-    assert rc == 2 and out == ""
-    assert err.count("\n") == 1 and message in err, err
+def test_cli_bad_input_one_line_exit_2(tmp_path, refused, args, message):
+    refused(["sweep", *args, "--store", tmp_path / "s.h5"], message)
 
 
 @pytest.mark.integration
-def test_cli_store_that_is_not_a_sweep_store(tmp_path, capsys):
+def test_cli_store_that_is_not_a_sweep_store(tmp_path, refused):
     path = tmp_path / "r.h5"
     with h5py.File(path, "w") as h5:
         h5.attrs["format"] = "ngcrack-result"
-    rc = main(["sweep", "--Pe", "1", "--store", str(path)])
-    _, err = capsys.readouterr()
-    assert rc == 2 and err.count("\n") == 1 and "not an ngcrack sweep store" in err
+    refused(["sweep", "--Pe", "1", "--store", path], "not an ngcrack sweep store")
 
 
 @pytest.mark.integration

@@ -202,9 +202,5 @@ def test_cli_tip_json(capsys):
     (["--radius", "2"], ["--radius", "[4, 1e+08]"]),
     (["--nu", "0.5"], ["--nu", "[0, 0.5)"]),
 ])
-def test_cli_tip_bad_input_exit_2(extra, words, capsys):
-    rc = main(["run", "--model", "tip", *extra, "--json"])
-    out, err = capsys.readouterr()
-    assert rc == 2 and out == ""
-    assert len(err.strip().splitlines()) == 1
-    assert all(w in err for w in words), err
+def test_cli_tip_bad_input_exit_2(extra, words, refused):
+    refused(["run", "--model", "tip", *extra, "--json"], *words)

@@ -88,20 +88,14 @@ def test_cli_json_and_result_file(cli_run, capsys):
     (["--Ke", "-1", "--lc-over-lss", "1"], ["--Ke"]),
     (["--lc", "1e-5"], ["--lc", "strip"]),
 ])
-def test_cli_zone_bad_input_exit_2(extra, words, capsys):
-    rc = main(["run", "--model", "tip", *extra, "--json"])
-    out, err = capsys.readouterr()
-    assert rc == 2 and out == ""
-    assert len(err.strip().splitlines()) == 1
-    assert all(w in err for w in words), err
+def test_cli_zone_bad_input_exit_2(extra, words, refused):
+    refused(["run", "--model", "tip", *extra, "--json"], *words)
 
 
 @pytest.mark.integration
 @pytest.mark.parametrize("option", [["--Ke", "1"], ["--lc-over-lss", "1"]])
-def test_cli_tip_options_refused_for_the_strip(option, capsys):
-    rc = main(["run", "--Pe", "10", *option, "--json"])
-    out, err = capsys.readouterr()
-    assert rc == 2 and "applies only to --model tip" in err
+def test_cli_tip_options_refused_for_the_strip(option, refused):
+    refused(["run", "--Pe", "10", *option, "--json"], "applies only to --model tip")
 
 
 @pytest.mark.verification
@@ -249,13 +243,11 @@ def test_cli_refuses_a_disc_too_large_to_mesh(capsys):
 
 
 @pytest.mark.integration
-def test_cli_refuses_a_zone_longer_than_the_disc_can_resolve(capsys):
+def test_cli_refuses_a_zone_longer_than_the_disc_can_resolve(refused):
     """Above l_c/l_ss = 1e5 the discs the extrapolation needs (10 l_c^2/l_ss) span more than OCC
     meshes from the innermost ring (0.25 l_ss) on; at 1e6 the solve failed (axis points lost in
     rings curved wrong): refused with the range and the reason (exit 2)."""
-    rc = main(["run", "--model", "tip", "--lc-over-lss", "2e5", "--json"])
-    err = capsys.readouterr().err
-    assert rc == 2 and "[0.0001, 100000]" in err and "OCC" in err
+    refused(["run", "--model", "tip", "--lc-over-lss", "2e5", "--json"], "[0.0001, 100000]", "OCC")
 
 
 # J*/J_e at order 5, the default TipDiscretization (R = 1e3 and 1e4 max(l_c, l_ss),

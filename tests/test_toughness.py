@@ -276,14 +276,11 @@ def test_predict_cli(gel, capsys):
     ("crack_speed,applied_strain\n1e-6,\n", "row 1 (line 2), column applied_strain: empty"),
     ("crack_speed,applied_strain,tip_opening\n1e-6,0.01,-3 um\n", "column tip_opening"),
 ])
-def test_toughness_bad_input(content, message, gel, tmp_path, capsys):
+def test_toughness_bad_input(content, message, gel, tmp_path, refused):
     data = tmp_path / "m.csv"
     data.write_text(content)
-    rc = main(["toughness", "--data", str(data), "--material", str(gel)])
-    out, err = capsys.readouterr()
-    assert rc == 2 and out == ""
-    assert err.count("\n") == 1 and err.startswith("ngcrack: error: ")
-    assert __import__("re").search(message.replace("(", r"\(").replace(")", r"\)"), err), err
+    line = refused(["toughness", "--data", data, "--material", gel])
+    assert __import__("re").search(message.replace("(", r"\(").replace(")", r"\)"), line), line
 
 
 @pytest.mark.integration

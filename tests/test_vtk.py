@@ -131,13 +131,10 @@ def test_paraview_takes_u_as_a_vector(result, tmp_path):
 
 
 @pytest.mark.parametrize("option", ["--vtk", "--output"])
-def test_cli_run_refuses_a_missing_folder(option, tmp_path, capsys):
+def test_cli_run_refuses_a_missing_folder(option, tmp_path, refused):
     """``--vtk`` into a folder that does not exist is refused like ``--output`` (exit 2, one
     line naming the option and the folder), before any solve, and creates no folder."""
     missing = tmp_path / "no" / "such"
     target = missing / ("x.h5" if option == "--output" else "x")
-    assert main(["run", "--Pe", "1", "--order", "1", option, str(target), "--quiet"]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("ngcrack: error: "), err
-    assert option in err and str(missing) in err and "does not exist" in err, err
+    refused(["run", "--Pe", "1", "--order", "1", option, target, "--quiet"], option, str(missing), "does not exist")
     assert not (tmp_path / "no").exists()
