@@ -3,9 +3,10 @@ file the run wrote), so that it cannot drift from what the code prints.
 
 How it works.  :data:`QUOTES` is a table of quotes.  Each quote is a piece of the README's text
 (a sentence, a table row) written as a template: literal text with placeholders
-``{key:format}`` where the README shows a number.  The template is searched in the
-documentation (:data:`DOCS`: README.md, and ``docs/**/*.md`` once there is a docs site), with
-any run of white space matching any other; the numbers found at the placeholders are then
+``{key:format}`` where the README shows a number.  The template is searched in the one file the
+quote names (``Quote.file``: README.md, environment.md or a page of docs/), with any run of white
+space matching any other, and must be found there exactly once (a template that matches no text,
+or two places, fails: the text changed shape); the numbers found at the placeholders are then
 compared with ``key`` of the quote's source:
 
 - :class:`Run`: the JSON that a command line prints (``ngcrack run ... --json``, ``ngcrack
@@ -14,13 +15,14 @@ compared with ``key`` of the quote's source:
   ``benchmarks/results/`` (numbers measured by a benchmark or by the test suite itself);
 - :class:`ClosedForm`: the closed forms of ``ngcrack.physics.limits`` that the CLI prints beside a run.
 
-A quoted number passes when it equals the source's value rounded to the digits the README
-shows (half a unit of its last digit, plus the quote's ``slack`` for numbers that depend on the
-machine).  ``{key!unresolved}`` stands for the word "unresolved": the source must report the
+A quoted number passes when it equals the source's value rounded to the digits the text shows:
+the tolerance is half a unit of its last digit (``0.6591493`` -> 5e-8), plus the quote's
+``slack``.  ``{key!unresolved}`` stands for the word "unresolved": the source must report the
 value as unresolved (``null``, or a fit residual ``<key>_residual`` above
-:data:`UNRESOLVED_RESIDUAL`).  ``{key!any}`` matches any number without checking it (wall
-times).  A quote that is not found in the documentation fails: delete or move the entry with
-its text, so that no entry silently checks nothing.
+:data:`UNRESOLVED_RESIDUAL`).  Every placeholder is checked: a number the text shows that no
+source reproduces (a wall time of another run) is left out of the template, which then ends
+before it.  A quote that is not found fails: delete or move the entry with its text, so that no
+entry silently checks nothing.
 
 To regenerate the quoted numbers after a change of the code (e.g. new crack-tip fits)::
 
@@ -47,8 +49,8 @@ import pytest
 pytestmark = pytest.mark.integration
 
 ROOT = Path(__file__).resolve().parent.parent
-DOCS = [ROOT / "README.md", ROOT / "environment.md"]
-"""Where quotes are looked for (plus ``docs/**/*.md`` when the folder exists)."""
+README = "README.md"
+ACCURACY = "docs/notes/accuracy.md"
 
 UNRESOLVED_RESIDUAL = 0.1
 """A crack-tip fit whose relative residual is above this is unresolved: the README states T
@@ -201,19 +203,20 @@ def _maybe_float(text):
 # -- quotes -------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Quote:
-    """A README text with placeholders ``{key:format}``, ``{key!unresolved}``, ``{key!any}``,
+    """A README text with placeholders ``{key:format}``, ``{key!unresolved}``,
     checked against ``source``; ``slack`` (absolute) is added to the rounding tolerance."""
 
     name: str
     template: str
     source: object
+    file: str = README  # the one file (relative to the repository) that holds the text
     slack: float = 0.0
     minus: str = "-"  # how the README writes a minus sign ("−" in the prose tables)
 
     def parts(self):
         """``[(literal, None) | (key, kind, format)]`` of the template."""
         out, pos = [], 0
-        for m in re.finditer(r"\{([A-Za-z_][A-Za-z0-9_]*)(?:!(unresolved|any)|:([^}]*))?\}", self.template):
+        for m in re.finditer(r"\{([A-Za-z_][A-Za-z0-9_]*)(?:!(unresolved)|:([^}]*))?\}", self.template):
             out.append(("text", self.template[pos:m.start()]))
             out.append(("value", m.group(1), m.group(2) or "number", m.group(3) or "g"))
             pos = m.end()
@@ -245,19 +248,14 @@ class Quote:
         return text
 
 
-def _doc_files() -> list[Path]:
-    docs = ROOT / "docs"
-    return DOCS + (sorted(docs.rglob("*.md")) if docs.is_dir() else [])
-
-
 def find(quote: Quote):
-    """``(path, match)`` of the quote in the documentation, or ``None``."""
-    rx = quote.regex()
-    for path in _doc_files():
-        m = rx.search(path.read_text(encoding="utf-8"))
-        if m:
-            return path, m
-    return None
+    """``(path, match)`` of the quote in its file, ``None`` if not there, or the number of
+    places (an int > 1) if the template matches more than one."""
+    path = ROOT / quote.file
+    matches = list(quote.regex().finditer(path.read_text(encoding="utf-8")))
+    if len(matches) > 1:
+        return len(matches)
+    return (path, matches[0]) if matches else None
 
 
 def quoted_precision(text: str) -> float:
@@ -281,15 +279,16 @@ def check(quote: Quote) -> list[str]:
     """What is wrong with ``quote`` (empty: it holds)."""
     found = find(quote)
     if found is None:
-        return [f"{quote.name}: the text is not in {', '.join(str(p.relative_to(ROOT)) for p in _doc_files())} "
+        return [f"{quote.name}: the text is not in {quote.file} "
                 f"(template {quote.template!r}); remove or update the entry"]
+    if isinstance(found, int):
+        return [f"{quote.name}: the template matches {found} places in {quote.file} (need 1): "
+                f"make it longer ({quote.template!r})"]
     path, m = found
     values = quote.source.values()
     problems = []
     placeholders = [p for p in quote.parts() if p[0] == "value"]
     for (_, key, kind, fmt), text in zip(placeholders, m.groups()):
-        if kind == "any":
-            continue
         if kind == "unresolved":
             if not unresolved(values, key):
                 problems.append(f"{quote.name}: {key} is quoted as unresolved, but {quote.source.describe()} "
@@ -359,22 +358,23 @@ QUOTES: list[Quote] = [
 QUOTES += [
     Quote(f"crack-tip table: {faces}, Pe = {pe}",
           f"| {faces} | {pe} | {{KI_norm:.5f}} | {{KI_opening_norm:.5f}} | {t} | {free} |",
-          _tip_run(pe, option), minus="−")
+          _tip_run(pe, option), file="docs/notes/crack-tip-fields.md", minus="−")
     for faces, option, pe, t, free in TIP_TABLE_ROWS
 ]
 
 
 def _defaults_rows():
-    """The long-strip accuracy table against ``benchmarks/results/defaults.csv`` (wall times are
-    of another, idle run: not checked)."""
+    """The long-strip accuracy table against ``benchmarks/results/defaults.csv``; the template
+    ends before the last cell, the wall time of another, idle run."""
     out = []
     for r in _csv("benchmarks/results/defaults.csv"):
         pe = f"{float(r['Pe']):.0e}"
         out.append(Quote(f"defaults table: {r['condition']}, {r['faces']}, Pe = {pe}",
                          f"| {r['condition']} | {r['faces']} | {pe} | {{J_over_Je:.7f}} | {{J_reference:.7f}} "
-                         f"| {{error:.1e}} | {{spread:.0e}} | {{ndof:.0f}} | {{wall_s!any}} |",
+                         f"| {{error:.1e}} | {{spread:.0e}} | {{ndof:.0f}} | ",
                          CsvRow("benchmarks/results/defaults.csv", (("condition", r["condition"]),
-                                                                    ("faces", r["faces"]), ("Pe", r["Pe"])))))
+                                                                    ("faces", r["faces"]), ("Pe", r["Pe"]))),
+                         file=ACCURACY))
     return out
 
 
@@ -392,7 +392,7 @@ QUOTES += [
           "{c_J_fast:.5f}.",
           Merged((("a", _defaults("immersed", "0.001")), ("b", _defaults("not-immersed", "0.001")),
                   ("c", ClosedForm()), ("d", _defaults("immersed", "100000.0")),
-                  ("e", _defaults("not-immersed", "100000.0"))))),
+                  ("e", _defaults("not-immersed", "100000.0")))), file=ACCURACY),
 ]
 
 def _tip_radius_rows():
@@ -405,7 +405,7 @@ def _tip_radius_rows():
         source = Derived(Merged(cells), "errR", lambda v: v["r2_err"] * 1e3)
         out.append(Quote(f"tip radius table: {condition}, nu = {nu}",
                          f"| {condition:<9} | {nu:<4} | {{r0_err:.2e}} | {{r1_err:.2e}} | {{r2_err:.2e}}     "
-                         f"| {{r3_err:.1e}} | {{errR:.2f}}     |", source))
+                         f"| {{r3_err:.1e}} | {{errR:.2f}}     |", source, file=ACCURACY))
     return out
 
 
@@ -416,7 +416,7 @@ QUOTES += [
     Quote(f"tip model with a zone: J*/J_e at orders 3, 4, 5, l_c/l_ss = {shown}",
           f"| {shown} | {{p3_J_over_Je:.7g}} | {{p4_J_over_Je:.7g}} | {{p5_J_over_Je:.7g}} |",
           Merged(tuple((f"p{order}", CsvRow(TIP_ZONE_ORDERS, (("lc_over_lss", lc), ("order", str(order)))))
-                       for order in (3, 4, 5))))
+                       for order in (3, 4, 5))), file=ACCURACY)
     for shown, lc in [("0.001", "0.001"), ("0.01", "0.01"), ("0.1", "0.1"), ("1", "1.0"), ("10", "10.0"),
                       ("100", "100.0"), ("1000", "1000.0"), ("10000", "10000.0"), ("100000", "100000.0")]
 ]
@@ -426,7 +426,8 @@ QUOTES += [
     Quote(f"toughness with the zone, {speed} m/s",
           f"\n {speed}   {{applied_strain:.4g}}  {{peclet:.4g}}  {{Lambda:.5f}}  {{J_e:.5g}}  "
           f"{{toughness:.5g}}  {{lc_over_h:.3g}}  table (6.7)",
-          Run(TOUGHNESS_ZONE.argv, select=("crack_speed", speed), cwd="examples"))
+          Run(TOUGHNESS_ZONE.argv, select=("crack_speed", speed), cwd="examples"),
+          file="docs/notes/toughness.md")
     for speed in ("1e-06", "1e-05", "0.0001", "0.001", "0.01")
 ]
 
@@ -473,7 +474,7 @@ QUOTES += [
           "`TipDiscretization` keyword sets ({api_accepted_min:d}-{api_accepted_max:d} accepted, the rest refused "
           "naming a parameter), {solves:d} solves at order 1 over edge values ({solves_clean:d} clean, "
           "{solves_flagged:d} flagged, {solves_failed:d} `SolveError`, {solves_refused:d} refused)",
-          _Tallies(RELIABILITY)),
+          _Tallies(RELIABILITY), file="docs/notes/reliability.md"),
 ]
 
 
@@ -517,7 +518,7 @@ BLAS_THREADS = "benchmarks/results/blas_threads.csv"
 QUOTES += [
     Quote(f"BLAS threads: limiter {limiter}, OPENBLAS_NUM_THREADS {env}",
           f"| {label} | {env} | {{solve_s_median:.3f}} s | {{ratio_to_limiter_and_1:{ratio}}} |",
-          CsvRow(BLAS_THREADS, (("limiter", limiter), ("OPENBLAS_NUM_THREADS", env))))
+          CsvRow(BLAS_THREADS, (("limiter", limiter), ("OPENBLAS_NUM_THREADS", env))), file="environment.md")
     for limiter, label, env, ratio in [("on", "on (ngcrack)", "unset", ".2f"), ("on", "on (ngcrack)", "1", ".0f"),
                                        ("off", "off", "unset", ".2f"), ("off", "off", "1", ".2f")]
 ]
@@ -530,8 +531,8 @@ def test_quote_holds(quote):
 
 def test_the_checker_fails_on_a_drifted_number():
     """The checker is not vacuous: a quote whose number differs from the source in the last
-    quoted digit fails, one that differs below it passes, a missing text fails, and a value
-    quoted as unresolved that is resolved fails."""
+    quoted digit fails, one that differs below it passes, a missing text fails, a template that
+    matches two places fails, and a value quoted as unresolved that is resolved fails."""
 
     class Fixed:
         def __init__(self, **v):
@@ -551,8 +552,13 @@ def test_the_checker_fails_on_a_drifted_number():
     assert not check(Quote("t", q.template, Fixed(J_over_Je=number + 4e-7)))
     assert check(Quote("t", q.template, Fixed(J_over_Je=number + 6e-7)))
     assert check(Quote("t", "no such text {J_over_Je:.6f} in the README", Fixed(J_over_Je=1.0)))
+    assert check(Quote("t", "At Pe = 10 with immersed crack faces the tip receives J*/J_e = {J_over_Je:.6f}",
+                       Fixed(J_over_Je=number), file="docs/notes/crack-tip-fields.md"))  # not in that file
+    assert isinstance(find(Quote("t", "| {a:g} |", Fixed(a=1.0), file=ACCURACY)), int)  # fits many rows
+    assert check(Quote("t", "| {a:g} |", Fixed(a=1.0), file=ACCURACY))
     assert check(Quote("t", "| immersed | 1e3 | {KI_norm:.5f} | {KI_opening_norm:.5f} | {T_norm!unresolved}",
-                       Fixed(KI_norm=9.0, KI_opening_norm=9.0, T_norm=-1.0, T_residual=1e-3)))
+                       Fixed(KI_norm=9.0, KI_opening_norm=9.0, T_norm=-1.0, T_residual=1e-3),
+                       file="docs/notes/crack-tip-fields.md"))
     assert quoted_precision("0.8153") == 5e-5 and quoted_precision("2e-7") == 5e-8
     assert quoted_precision("1.0e-07") == 5e-9 and quoted_precision("21343") == 0.5
     assert quoted_precision("−1.058") == 5e-4
@@ -572,6 +578,7 @@ def main(argv=None) -> int:
         new = q.fill(q.source.values())
         problems = check(q)
         found = find(q)
+        found = None if isinstance(found, int) else found
         print(("ok   " if not problems else "DIFF ") + q.name + "\n     " + new.replace("\n", "\n     "))
         for p in problems:
             print("     " + p)
