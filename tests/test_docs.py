@@ -17,6 +17,7 @@ import re
 import subprocess
 import sys
 import time
+from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
@@ -56,6 +57,46 @@ def _text(site, page):
     return (site / f"{page}.html").read_text()
 
 
+class _Content(HTMLParser):
+    """What a page says, without the theme's markup: its visible text (scripts and styles left
+    out) and its tables as rows of cell texts."""
+
+    def __init__(self):
+        super().__init__()
+        self.words, self.tables, self._skip, self._cell = [], [], 0, None
+
+    def handle_starttag(self, tag, attrs):
+        if tag in ("script", "style"):
+            self._skip += 1
+        elif tag == "table":
+            self.tables.append([])
+        elif tag == "tr" and self.tables:
+            self.tables[-1].append([])
+        elif tag in ("td", "th"):
+            self._cell = []
+
+    def handle_endtag(self, tag):
+        if tag in ("script", "style"):
+            self._skip -= 1
+        elif tag in ("td", "th") and self._cell is not None and self.tables and self.tables[-1]:
+            self.tables[-1][-1].append(" ".join("".join(self._cell).split()))
+            self._cell = None
+
+    def handle_data(self, data):
+        if self._skip:
+            return
+        self.words.append(data)
+        if self._cell is not None:
+            self._cell.append(data)
+
+
+def _content(html: str) -> _Content:
+    parser = _Content()
+    parser.feed(html)
+    parser.text = " ".join(" ".join(parser.words).split())
+    return parser
+
+
 def test_every_page_is_built(site):
     for page in PAGES:
         assert (site / f"{page}.html").exists(), page
@@ -73,12 +114,25 @@ def test_maths_render_offline(site):
     assert r"\tag{2.10}" in theory and r"\tag{A.2}" in theory
 
 
+def _printed_lines(notebook: Path) -> list[str]:
+    """The non-empty lines the notebook's cells printed (stream outputs), as executed for the build."""
+    cells = json.loads(notebook.read_text())["cells"]
+    return [line.strip() for c in cells for o in c.get("outputs", []) if o.get("output_type") == "stream"
+            for line in "".join(o.get("text", "")).splitlines() if line.strip()]
+
+
 def test_tutorials_show_their_outputs_and_pictures(site):
+    """Each tutorial's page says what its executed notebook printed (every printed line is in the
+    page's text) and shows a picture; none shows an error."""
     for page in sorted((site / "_generated" / "tutorials").glob("*.html")):
         html = page.read_text()
-        assert "cell_output" in html, f"{page.name} shows no outputs"
+        text = _content(html).text
+        printed = _printed_lines(DOCS / "_generated" / "tutorials" / f"{page.stem}.ipynb")
+        assert printed, f"{page.stem}.ipynb printed nothing"
+        missing = [line for line in printed if " ".join(line.split()) not in text]
+        assert not missing, f"{page.name} does not show {missing[:3]}"
         assert re.search(r'<img[^>]+src="[^"]+\.png"', html), f"{page.name} shows no picture"
-        assert "Traceback (most recent call last)" not in html, f"{page.name} shows an error"
+        assert "Traceback (most recent call last)" not in text, f"{page.name} shows an error"
     first = (site / "_generated" / "tutorials" / "01_first_crack.html").read_text()
     assert "J*/J_e = 0.8153" in first  # the printed result of the run, Pe = 10 (tutorial 1's check)
 
@@ -141,10 +195,15 @@ def test_equation_table_names_code_that_exists(site):
 def test_sheet_page_states_the_measured_criterion(site):
     """The 3D sheet's page shows the map's numbers from benchmarks/results (not typed in): the
     criterion table, the map and the applied table, and the picture."""
-    page = _text(site, "guide/sheet")
+    html = _text(site, "guide/sheet")
+    page = _content(html)
     criterion = json.loads((ROOT / "benchmarks" / "results" / "sheet_map_criterion.json").read_text())
-    holds = criterion["immersed"]["1%"]["holds_up_to_t_over_lss"]
-    assert f"<td><p>{holds:g}</p></td>" in page or f"<td>{holds:g}</td>" in page
+    rows = [row for table in page.tables for row in table]
+    for faces, by in criterion.items():
+        for name, c in by.items():
+            row = [faces, name, f"{c['holds_up_to_t_over_lss']:g}", f"{c['first_violation_t_over_lss']:g}",
+                   str(c["points"])]
+            assert row in rows, row
     for source in ("sheet_map.csv", "sheet_convergence.csv", "sheet_applied.csv", "sheet_map_criterion.json"):
-        assert source in page, source
-    assert "fig_sheet.png" in page
+        assert source in page.text, source
+    assert "fig_sheet.png" in html
