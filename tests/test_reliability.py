@@ -246,15 +246,12 @@ def test_range_messages_name_parameter_value_range_and_reason():
     (["--Pe", "1e-4", "--lc", "1e-5", "--condition", "strain"], "with a cohesive zone in plane strain"),
     (["--Pe", "1e7", "--lc", "1e-5", "--condition", "strain"], "with a cohesive zone in plane strain"),
 ])
-def test_cli_refuses_the_unsolvable_corners(args, reason, capsys):
+def test_cli_refuses_the_unsolvable_corners(args, reason, refused):
     """Issue 15: the corners that cannot be solved right are refused: exit 2, one line naming
     the option, the value, the range and the reason."""
-    rc = main(["run", *args, "--json", "--quiet"])
-    err = capsys.readouterr().err
-    assert rc == 2, err
-    line = [x for x in err.splitlines() if x.startswith("ngcrack: error:")]
-    assert len(line) == 1 and line[0].startswith("ngcrack: error: --Pe = ") and "allowed range" in line[0]
-    assert reason in line[0], line[0]
+    line = refused(["run", *args, "--json", "--quiet"], "allowed range")
+    assert line.startswith("ngcrack: error: --Pe = "), line
+    assert reason in line, line
 
 
 @pytest.mark.unit

@@ -852,15 +852,14 @@ def test_dask_local_cluster_equals_serial(tmp_path, serial):
 
 
 @pytest.mark.integration
-def test_scheduler_without_dask_is_one_line(tmp_path, capsys, monkeypatch):
+def test_scheduler_without_dask_is_one_line(tmp_path, refused, monkeypatch):
     import importlib.util
 
     real = importlib.util.find_spec
     monkeypatch.setattr(importlib.util, "find_spec",
                         lambda name, *a: None if name == "distributed" else real(name, *a))
-    rc = main(["sweep", "--Pe", "1", "--store", str(tmp_path / "s.h5"), "--scheduler", "tcp://x:1"])
-    _, err = capsys.readouterr()
-    assert rc == 2 and err.count("\n") == 1 and "pip install 'ngcrack[dask]'" in err
+    refused(["sweep", "--Pe", "1", "--store", tmp_path / "s.h5", "--scheduler", "tcp://x:1"],
+            "pip install 'ngcrack[dask]'")
 
 
 @pytest.mark.integration
