@@ -428,7 +428,7 @@ def good_files(tmp_path_factory):
 
 
 @pytest.mark.integration
-def test_bad_files_give_a_clear_error(tmp_path, good_files, capsys, reliability):
+def test_bad_files_give_a_clear_error(tmp_path, good_files, capsys, reliability, refused):
     files = _bad_files(tmp_path, *good_files)
     for kind, path in files.items():
         for reader in (nc.load_result, nc.load_sweep, nc.sweep_table):
@@ -438,25 +438,18 @@ def test_bad_files_give_a_clear_error(tmp_path, good_files, capsys, reliability)
         for argv in (["figure", "6", "--quick", "--store", str(path), "--outdir", str(tmp_path / "fig")],
                      ["sweep", "--Pe", "1", "--order", "1", "--store", str(path)],
                      ["toughness", "--data", str(path), "--material", str(path)]):
-            rc = main(argv)
-            out, err = capsys.readouterr()
-            assert rc == 2, (kind, argv, err)
-            assert err.count("\n") == 1 and err.startswith("ngcrack: error: ") and str(path) in err, \
-                (kind, argv, err)
+            refused(argv, str(path))
         _count(reliability, "bad file")
     assert not (tmp_path / "fig").exists()  # refused before drawing or solving
 
 
 @pytest.mark.integration
-def test_figure_refuses_a_store_another_sweep_writes(tmp_path, capsys):
+def test_figure_refuses_a_store_another_sweep_writes(tmp_path, refused):
     from ngcrack.io.sweepstore import SweepStore
 
     path = tmp_path / "figures.h5"
     with SweepStore(path):  # this process holds the writer lock
-        rc = main(["figure", "6", "--quick", "--store", str(path), "--outdir", str(tmp_path)])
-    out, err = capsys.readouterr()
-    assert rc == 2, err
-    assert err.count("\n") == 1 and "is being written by another sweep" in err, err
+        refused(["figure", "6", "--quick", "--store", path, "--outdir", tmp_path], "is being written by another sweep")
 
 
 @pytest.mark.unit

@@ -374,7 +374,7 @@ def test_thickness_applies_only_to_the_sheet(refused):
 
 
 @pytest.mark.integration
-def test_sweep_model_sheet_stores_the_front(tmp_path, capsys):
+def test_sweep_model_sheet_stores_the_front(tmp_path, capsys, refused):
     store = tmp_path / "sheet.h5"
     rc = main(["sweep", "--model", "sheet", "--thickness", "0.02,0.1", "--Pe", "1", "--order", "1",
                "--store", str(store), "--json", "--quiet"])
@@ -387,8 +387,7 @@ def test_sweep_model_sheet_stores_the_front(tmp_path, capsys):
     points = nc.load_sweep(store, results=True)
     for row in points:
         assert row["result"].front.J_mid == row["J_mid_over_Je"]
-    rc = main(["sweep", "--model", "sheet", "--Pe", "1", "--store", str(tmp_path / "x.h5")])
-    assert rc == 2 and "--thickness" in capsys.readouterr().err
+    refused(["sweep", "--model", "sheet", "--Pe", "1", "--store", tmp_path / "x.h5"], "--thickness")
 
 
 @pytest.mark.integration

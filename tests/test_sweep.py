@@ -428,7 +428,7 @@ def test_cli_json_shape(tmp_path, capsys):
 
 
 @pytest.mark.integration
-def test_cli_sweep_row_is_what_run_gives(tmp_path, capsys):
+def test_cli_sweep_row_is_what_run_gives(tmp_path, capsys, refused):
     # --tol (default 1e-4, as run): each point on the tolerance table's choice for its case,
     # so a sweep row and `ngcrack run` of the same point are the same solve
     rc = main(["sweep", "--Pe", "1e-3,1,1e3", "--faces", "not-immersed", "--store", str(tmp_path / "s.h5"),
@@ -451,9 +451,8 @@ def test_cli_sweep_row_is_what_run_gives(tmp_path, capsys):
     assert rc == 0, err
     assert [r["order"] for r in json.loads(out)] == [2, 2]
     # a tolerance the table does not hold for a point's case is refused naming --tol
-    rc = main(["sweep", "--Pe", "1,1e5", "--tol", "1e-6", "--store", str(tmp_path / "u.h5")])
-    assert rc == 2
-    assert "--tol = 1e-06 is tighter than the tolerance table holds" in capsys.readouterr().err
+    refused(["sweep", "--Pe", "1,1e5", "--tol", "1e-6", "--store", tmp_path / "u.h5"],
+            "--tol = 1e-06 is tighter than the tolerance table holds")
 
 
 @pytest.mark.unit
