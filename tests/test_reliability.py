@@ -246,15 +246,12 @@ def test_range_messages_name_parameter_value_range_and_reason():
     (["--Pe", "1e-4", "--lc", "1e-5", "--condition", "strain"], "with a cohesive zone in plane strain"),
     (["--Pe", "1e7", "--lc", "1e-5", "--condition", "strain"], "with a cohesive zone in plane strain"),
 ])
-def test_cli_refuses_the_unsolvable_corners(args, reason, capsys):
+def test_cli_refuses_the_unsolvable_corners(args, reason, refused):
     """Issue 15: the corners that cannot be solved right are refused: exit 2, one line naming
     the option, the value, the range and the reason."""
-    rc = main(["run", *args, "--json", "--quiet"])
-    err = capsys.readouterr().err
-    assert rc == 2, err
-    line = [x for x in err.splitlines() if x.startswith("ngcrack: error:")]
-    assert len(line) == 1 and line[0].startswith("ngcrack: error: --Pe = ") and "allowed range" in line[0]
-    assert reason in line[0], line[0]
+    line = refused(["run", *args, "--json", "--quiet"], "allowed range")
+    assert line.startswith("ngcrack: error: --Pe = "), line
+    assert reason in line, line
 
 
 @pytest.mark.unit
@@ -431,7 +428,7 @@ def good_files(tmp_path_factory):
 
 
 @pytest.mark.integration
-def test_bad_files_give_a_clear_error(tmp_path, good_files, capsys, reliability):
+def test_bad_files_give_a_clear_error(tmp_path, good_files, capsys, reliability, refused):
     files = _bad_files(tmp_path, *good_files)
     for kind, path in files.items():
         for reader in (nc.load_result, nc.load_sweep, nc.sweep_table):
@@ -441,25 +438,18 @@ def test_bad_files_give_a_clear_error(tmp_path, good_files, capsys, reliability)
         for argv in (["figure", "6", "--quick", "--store", str(path), "--outdir", str(tmp_path / "fig")],
                      ["sweep", "--Pe", "1", "--order", "1", "--store", str(path)],
                      ["toughness", "--data", str(path), "--material", str(path)]):
-            rc = main(argv)
-            out, err = capsys.readouterr()
-            assert rc == 2, (kind, argv, err)
-            assert err.count("\n") == 1 and err.startswith("ngcrack: error: ") and str(path) in err, \
-                (kind, argv, err)
+            refused(argv, str(path))
         _count(reliability, "bad file")
     assert not (tmp_path / "fig").exists()  # refused before drawing or solving
 
 
 @pytest.mark.integration
-def test_figure_refuses_a_store_another_sweep_writes(tmp_path, capsys):
+def test_figure_refuses_a_store_another_sweep_writes(tmp_path, refused):
     from ngcrack.io.sweepstore import SweepStore
 
     path = tmp_path / "figures.h5"
     with SweepStore(path):  # this process holds the writer lock
-        rc = main(["figure", "6", "--quick", "--store", str(path), "--outdir", str(tmp_path)])
-    out, err = capsys.readouterr()
-    assert rc == 2, err
-    assert err.count("\n") == 1 and "is being written by another sweep" in err, err
+        refused(["figure", "6", "--quick", "--store", path, "--outdir", tmp_path], "is being written by another sweep")
 
 
 @pytest.mark.unit

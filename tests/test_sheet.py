@@ -364,21 +364,17 @@ def test_run_model_sheet_json(capsys, tmp_path):
     (["--Pe", "1", "--thickness", "20"], "thickness"),
     (["--Pe", "1", "--thickness", "0.02", "--memory-limit", "0.001"], "would need about"),
 ])
-def test_run_model_sheet_refusals(capsys, argv, message):
-    rc = main(["run", "--model", "sheet", *argv, "--json"])
-    out, err = capsys.readouterr()
-    assert rc == 2 and out == "" and message in err, err
-    assert "Traceback" not in err
+def test_run_model_sheet_refusals(refused, argv, message):
+    refused(["run", "--model", "sheet", *argv, "--json", "--quiet"], message)
 
 
 @pytest.mark.integration
-def test_thickness_applies_only_to_the_sheet(capsys):
-    rc = main(["run", "--Pe", "1", "--thickness", "0.1"])
-    assert rc == 2 and "--thickness applies only to --model sheet" in capsys.readouterr().err
+def test_thickness_applies_only_to_the_sheet(refused):
+    refused(["run", "--Pe", "1", "--thickness", "0.1"], "--thickness applies only to --model sheet")
 
 
 @pytest.mark.integration
-def test_sweep_model_sheet_stores_the_front(tmp_path, capsys):
+def test_sweep_model_sheet_stores_the_front(tmp_path, capsys, refused):
     store = tmp_path / "sheet.h5"
     rc = main(["sweep", "--model", "sheet", "--thickness", "0.02,0.1", "--Pe", "1", "--order", "1",
                "--store", str(store), "--json", "--quiet"])
@@ -391,8 +387,7 @@ def test_sweep_model_sheet_stores_the_front(tmp_path, capsys):
     points = nc.load_sweep(store, results=True)
     for row in points:
         assert row["result"].front.J_mid == row["J_mid_over_Je"]
-    rc = main(["sweep", "--model", "sheet", "--Pe", "1", "--store", str(tmp_path / "x.h5")])
-    assert rc == 2 and "--thickness" in capsys.readouterr().err
+    refused(["sweep", "--model", "sheet", "--Pe", "1", "--store", tmp_path / "x.h5"], "--thickness")
 
 
 @pytest.mark.integration

@@ -428,7 +428,7 @@ def test_cli_json_shape(tmp_path, capsys):
 
 
 @pytest.mark.integration
-def test_cli_sweep_row_is_what_run_gives(tmp_path, capsys):
+def test_cli_sweep_row_is_what_run_gives(tmp_path, capsys, refused):
     # --tol (default 1e-4, as run): each point on the tolerance table's choice for its case,
     # so a sweep row and `ngcrack run` of the same point are the same solve
     rc = main(["sweep", "--Pe", "1e-3,1,1e3", "--faces", "not-immersed", "--store", str(tmp_path / "s.h5"),
@@ -451,9 +451,8 @@ def test_cli_sweep_row_is_what_run_gives(tmp_path, capsys):
     assert rc == 0, err
     assert [r["order"] for r in json.loads(out)] == [2, 2]
     # a tolerance the table does not hold for a point's case is refused naming --tol
-    rc = main(["sweep", "--Pe", "1,1e5", "--tol", "1e-6", "--store", str(tmp_path / "u.h5")])
-    assert rc == 2
-    assert "--tol = 1e-06 is tighter than the tolerance table holds" in capsys.readouterr().err
+    refused(["sweep", "--Pe", "1,1e5", "--tol", "1e-6", "--store", tmp_path / "u.h5"],
+            "--tol = 1e-06 is tighter than the tolerance table holds")
 
 
 @pytest.mark.unit
@@ -480,21 +479,16 @@ def test_sweep_tol_and_per_point_discretisations(tmp_path):
     (["--Pe", "1", "--faces", "wet"], "--faces: invalid choice"),
     (["--nu", "0.3"], "the following arguments are required: --Pe"),
 ])
-def test_cli_bad_input_one_line_exit_2(tmp_path, capsys, args, message):
-    rc = main(["sweep", *args, "--store", str(tmp_path / "s.h5")])
-    out, err = capsys.readouterr()
-    assert rc == 2 and out == ""
-    assert err.count("\n") == 1 and message in err, err
+def test_cli_bad_input_one_line_exit_2(tmp_path, refused, args, message):
+    refused(["sweep", *args, "--store", tmp_path / "s.h5"], message)
 
 
 @pytest.mark.integration
-def test_cli_store_that_is_not_a_sweep_store(tmp_path, capsys):
+def test_cli_store_that_is_not_a_sweep_store(tmp_path, refused):
     path = tmp_path / "r.h5"
     with h5py.File(path, "w") as h5:
         h5.attrs["format"] = "ngcrack-result"
-    rc = main(["sweep", "--Pe", "1", "--store", str(path)])
-    _, err = capsys.readouterr()
-    assert rc == 2 and err.count("\n") == 1 and "not an ngcrack sweep store" in err
+    refused(["sweep", "--Pe", "1", "--store", path], "not an ngcrack sweep store")
 
 
 @pytest.mark.integration
@@ -857,15 +851,14 @@ def test_dask_local_cluster_equals_serial(tmp_path, serial):
 
 
 @pytest.mark.integration
-def test_scheduler_without_dask_is_one_line(tmp_path, capsys, monkeypatch):
+def test_scheduler_without_dask_is_one_line(tmp_path, refused, monkeypatch):
     import importlib.util
 
     real = importlib.util.find_spec
     monkeypatch.setattr(importlib.util, "find_spec",
                         lambda name, *a: None if name == "distributed" else real(name, *a))
-    rc = main(["sweep", "--Pe", "1", "--store", str(tmp_path / "s.h5"), "--scheduler", "tcp://x:1"])
-    _, err = capsys.readouterr()
-    assert rc == 2 and err.count("\n") == 1 and "pip install 'ngcrack[dask]'" in err
+    refused(["sweep", "--Pe", "1", "--store", tmp_path / "s.h5", "--scheduler", "tcp://x:1"],
+            "pip install 'ngcrack[dask]'")
 
 
 @pytest.mark.integration
