@@ -13,12 +13,13 @@ from __future__ import annotations
 import csv
 import functools
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from importlib import resources
 
 from .validation import check, check_bool, check_choice, check_radii, check_range
 
-__all__ = ["Discretization", "INVERSES", "TIP_PATCH", "TOLERANCE_RANGE",
+__all__ = ["Discretization", "INVERSES", "TIP_PATCH", "TOLERANCE_RANGE", "TIP_FIT_ORDER", "TIP_FIT_DEPTH",
+           "tip_fit_discretizations",
            "check_tolerance", "DEFAULT_TOLERANCE", "ToleranceChoice", "tolerance_choice", "tolerance_table",
            "tolerance_table_header"]
 
@@ -223,6 +224,29 @@ class Discretization:
         ``ngcrack run`` uses this with ``--tol`` (default 1e-4)."""
         choice = tolerance_choice(problem, tol)  # checks tol
         return cls(**{**choice.settings, "tol": choice.tol, **overrides})
+
+
+TIP_FIT_ORDER = 5
+"""The lowest element order of the crack-tip fits' own solve (:func:`tip_fit_discretizations`)."""
+TIP_FIT_DEPTH = 1e-4
+"""The largest ``tip_depth`` of the crack-tip fits' own solve: its innermost elements lie below
+1e-4 min(h, l_ss), so that the mu fits (windows from 2.5 innermost element sizes on) sit at
+r << l_ss (:mod:`ngcrack.physics.tipwindows`)."""
+
+
+def tip_fit_discretizations(base: Discretization) -> tuple[Discretization, Discretization]:
+    """The two discretisations of the crack-tip fits (K_I, T, kappa, mu_tip, c1 of Section 4) of a
+    run solved with ``base``: the fitted one, ``base`` with at least :data:`TIP_FIT_ORDER` and its
+    tip graded to at most :data:`TIP_FIT_DEPTH` (``tip_levels`` cleared, ``tol`` None: it is chosen
+    for the fits, not for J*/J_e), and its richer companion, one order more (at most 10) and the
+    tip graded 10 times deeper, whose change of each fit is the discretisation part of the fit's
+    error bar (:func:`ngcrack.analysis.tipfits.fit_tip_parameters` with ``richer``).  ``base``
+    itself when it is already that fine (then the run's own solve is fitted)."""
+    depth = min(base.tip_depth, TIP_FIT_DEPTH)
+    fitted = base if (base.order >= TIP_FIT_ORDER and base.tip_levels is None and base.tip_depth <= TIP_FIT_DEPTH) \
+        else replace(base, order=max(base.order, TIP_FIT_ORDER), tip_depth=depth, tip_levels=None, tol=None)
+    richer = replace(fitted, order=min(fitted.order + 1, 10), tip_depth=fitted.tip_depth / 10, tol=None)
+    return fitted, richer
 
 
 TIP_PATCH = 0.1

@@ -153,7 +153,7 @@ class Result:
     crack-tip model has no h).  ``flags`` lists failed plausibility checks (empty when all
     passed), each ``"code: text"`` with a code of :data:`ngcrack.checks.FLAGS`; ``diagnostics``
     holds solver details.  ``J_error`` is the a-posteriori error bar of J*/J_e when one was asked
-    for (:func:`ngcrack.studies.convergence.estimate_error`: 3 |J*(p+1, deeper tip grading) -
+    for (:func:`ngcrack.studies.convergence.estimate_error`: 3 |J*(p+2, deeper tip grading) -
     J*(p)|/J_e), else ``None``.
     """
 

@@ -17,7 +17,7 @@ from .evaluation import evaluate
 from .tipfits import TipParameters, fit_tip_parameters
 
 __all__ = ["AngularFields", "AxisFields", "ANGULAR_FIELDS", "TipFields", "tip_fields", "sample_angular",
-           "sample_axis", "add_tip_flags", "fit_tip_parameters"]
+           "sample_axis", "drop_tip_flags", "fit_tip_parameters"]
 
 
 @dataclass
@@ -96,29 +96,29 @@ class TipFields:
     axis: AxisFields | None = None
 
 
-def tip_fields(result, *, radii=(), axis_x1=None, cohesive_length: float | None = None) -> TipFields:
+def tip_fields(result, *, radii=(), axis_x1=None, cohesive_length: float | None = None,
+               richer=None) -> TipFields:
     """Fit the crack-tip parameters and sample the angular fields at ``radii`` and the
     fields along x2 = 0 at ``axis_x1`` (signed).  ``cohesive_length`` defaults to the
-    problem's (``None`` without a zone)."""
+    problem's (``None`` without a zone); ``richer`` (a result on a richer discretisation)
+    puts the discretisation error into the bars (:func:`fit_tip_parameters`).  An
+    unresolved parameter is reported by the parameters themselves (``None`` and its reason in
+    the summary), not as a flag of the solve: the flags of ``result`` are left without
+    ``*_unresolved`` codes (:func:`drop_tip_flags`)."""
     if cohesive_length is None:
         cohesive_length = getattr(result.problem, "cohesive_length", None)
-    tip = fit_tip_parameters(result, cohesive_length=cohesive_length)
-    add_tip_flags(result, tip)
+    tip = fit_tip_parameters(result, cohesive_length=cohesive_length, richer=richer)
+    drop_tip_flags(result)
     angular = [sample_angular(result, float(r), tip=tip) for r in radii]
     axis = sample_axis(result, axis_x1) if axis_x1 is not None else None
     return TipFields(parameters=tip, angular=angular, axis=axis)
 
 
-def add_tip_flags(result, tip: TipParameters) -> None:
-    """Replace the ``*_unresolved`` flags of ``result.flags`` by those of ``tip``."""
-    from ..checks import TIP_FLAGS, flag, flag_code
+def drop_tip_flags(result) -> None:
+    """Remove the ``*_unresolved`` codes of :data:`ngcrack.checks.TIP_FLAGS` from ``result.flags``
+    (written there by earlier versions): an unresolved crack-tip fit is a property of the fit,
+    reported with it (``tip_unresolved``, ``tip_unresolved_reasons``), not a failed check of the
+    solve."""
+    from ..checks import TIP_FLAGS, flag_code
 
-    kept = [f for f in result.flags if flag_code(f) not in TIP_FLAGS.values()]
-    for name in tip.unresolved():
-        fit = tip.fits()[name]
-        kept.append(flag(TIP_FLAGS[name], f"{name} is not resolved by the mesh: "
-                                          f"{fit.fitted:.4g} from r in [{fit.r_min:.2g}, {fit.r_max:.2g}] h "
-                                          f"with the error bar {fit.error:.2g}"))
-    result.flags[:] = kept
-
-
+    result.flags[:] = [f for f in result.flags if flag_code(f) not in TIP_FLAGS.values()]

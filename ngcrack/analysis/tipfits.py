@@ -61,7 +61,8 @@ __all__ = ["Fit", "TipParameters", "TIP_FITS", "TIP_ANNULUS", "ZONE_CLEARANCE", 
            "MESH_CLEARANCE", "ASYMPTOTIC_LIMIT", "UNRESOLVED_ABOVE", "WINDOW", "SHIFT", "SPREAD_FACTOR",
            "T_ANGLES", "T_SMALL_DOMAINS", "T_DOMAIN_CLEARANCE", "tip_annulus", "fit_opening", "fit_t_stress",
            "t_interaction", "fit_t_interaction", "fit_chemical_potential", "fit_concentration_constant",
-           "innermost_element_size", "fit_windows", "error_bar", "fit_tip_parameters"]
+           "innermost_element_size", "fit_windows", "error_bar", "fit_tip_parameters", "DISCRETIZATION_SAFETY",
+           "with_discretization_error", "unresolved_reason"]
 
 TIP_ANNULUS = {"opening": (1e-2, 1e-1), "T": (1e-2, 1e-1), "c1": (1e-2, 1e-1),
                "mu": (1e-3, 1e-2)}
@@ -96,6 +97,12 @@ class Fit:
     ``value`` is NaN and ``fitted`` keeps the least-squares number (for studies only).
     ``bound`` is ||f - model|| times the norm of the row of the pseudo-inverse that
     gives the parameter: how far the parameter moves if the misfit were data error.
+
+    ``error`` = ``fit_error`` + ``discretization_error``: the fit's own bar (windows and
+    residual, :func:`error_bar`) and :data:`DISCRETIZATION_SAFETY` times the change of the
+    parameter to a richer solve (:func:`fit_tip_parameters` with ``richer``; NaN without one).
+    ``limit`` is the largest bar that counts as resolved (absolute), ``window_ok`` False when
+    the mesh and the asymptotic region leave no fit window.
     """
 
     value: float
@@ -107,6 +114,10 @@ class Fit:
     error: float = float("nan")
     resolved: bool = True
     fitted: float = float("nan")
+    fit_error: float = float("nan")
+    discretization_error: float = float("nan")
+    limit: float = float("nan")
+    window_ok: bool = True
 
 
 @dataclass
@@ -159,6 +170,11 @@ class TipParameters:
         """Names (keys of :data:`TIP_FITS`) of the fits reported as unresolved."""
         return [name for name, fit in self.fits().items() if not fit.resolved]
 
+    def unresolved_reasons(self) -> dict[str, str]:
+        """Why each fit of :meth:`unresolved` is: no fit window, or its error bar above the limit
+        (:data:`ngcrack.physics.tipwindows.UNRESOLVED_ABOVE`), with the least-squares number."""
+        return {name: unresolved_reason(fit) for name, fit in self.fits().items() if not fit.resolved}
+
     def summary(self) -> dict:
         """The keys added to ``ngcrack run --json`` (and to ``Result.summary()`` when the
         result carries tip fields).  An unresolved parameter and its error bar are
@@ -194,8 +210,23 @@ class TipParameters:
             "T_domains": [self.T.r_min, self.T.r_max],
             "mu_annulus": [mu_fit.r_min, mu_fit.r_max],
             "tip_unresolved": self.unresolved(),
+            "tip_unresolved_reasons": self.unresolved_reasons(),
         }
         return out
+
+
+def unresolved_reason(fit: Fit) -> str:
+    """One sentence on why ``fit`` is unresolved (see :meth:`TipParameters.unresolved_reasons`)."""
+    where = f"r in [{fit.r_min:.2g}, {fit.r_max:.2g}] h"
+    if not fit.window_ok or fit.npoints == 0:
+        return (f"no fit window: the mesh's innermost elements and the asymptotic region r <= 0.1 min(h, l_ss) "
+                f"(or a cohesive zone) leave no room for the window {where} and its neighbour")
+    if not math.isfinite(fit.error):
+        return f"no error bar ({fit.fitted:.4g} from {where})"
+    parts = f"fit {fit.fit_error:.2g}" + (f" + discretisation {fit.discretization_error:.2g}"
+                                           if math.isfinite(fit.discretization_error) else "")
+    return (f"error bar {fit.error:.2g} ({parts}) exceeds {fit.limit:.2g} "
+            f"({fit.fitted:.4g} from {where})")
 
 
 TIP_FITS = {"KI_opening": "KI_opening_norm", "T": "T_norm", "kappa": "kappa",
@@ -451,18 +482,60 @@ def error_bar(fits, *, ok: bool, threshold: float, relative: bool = False) -> Fi
     limit = threshold * abs(base.value) if relative else threshold
     error, resolved = window_error(base.value, [f.value for f in fits[1:]], base.bound, ok=ok, limit=limit)
     return replace(base, value=base.value if resolved else float("nan"), error=error,
-                   resolved=resolved, fitted=base.value)
+                   resolved=resolved, fitted=base.value, fit_error=error, limit=limit, window_ok=ok)
+
+
+DISCRETIZATION_SAFETY = 3.0
+"""The discretisation part of a fit's error bar is this times the change of the fitted parameter
+from the fitted solve to the richer one (:func:`with_discretization_error`), as for J_error
+(:data:`ngcrack.studies.convergence.ESTIMATE_SAFETY`): the richer solve's own error is at most a
+fraction of the change under the convergence in order and tip grading, and 3 covers a ratio up to
+2/3 between the two errors."""
+
+
+def with_discretization_error(fit: Fit, richer: Fit) -> Fit:
+    """``fit`` with the discretisation part of its error bar: :data:`DISCRETIZATION_SAFETY` times
+    |fit - richer| (the least-squares numbers of the same parameter fitted on the richer solve, on
+    that solve's own windows), added to the fit's own bar; resolved again against ``fit.limit``.
+    Infinite when the richer solve has no number (then unresolved)."""
+    if not fit.window_ok or not math.isfinite(fit.fitted):
+        return fit
+    change = abs(fit.fitted - richer.fitted) if math.isfinite(richer.fitted) else math.inf
+    part = DISCRETIZATION_SAFETY * change
+    own = fit.fit_error if math.isfinite(fit.fit_error) else fit.error
+    error = float(own + part)
+    resolved = bool(math.isfinite(error) and error <= fit.limit)
+    return replace(fit, value=fit.fitted if resolved else float("nan"), error=error, resolved=resolved,
+                   fit_error=own, discretization_error=float(part))
 
 
 def fit_tip_parameters(result, *, cohesive_length: float | None = None,
-                       annulus: tuple[float, float] | None = None) -> TipParameters:
+                       annulus: tuple[float, float] | None = None, richer=None) -> TipParameters:
     """All crack-tip parameters of a strip result with a live solution, with error bars.
 
     Each fit uses the windows of :func:`fit_windows` and :func:`error_bar`; ``annulus``
     (r_min, r_max)/h overrides all of them (for studies: then no error bar, and every fit
     counts as resolved).  ``cohesive_length`` defaults to the problem's (``None`` without a
-    zone).
+    zone).  ``richer``, a result of the same problem on a richer discretisation with its live
+    solution (:func:`ngcrack.discretization.tip_fit_discretizations`), adds the discretisation
+    part to every bar (:func:`with_discretization_error`); without it a bar holds the fit's
+    windows and residual alone, not the error of the solution it fits.
     """
+    own = _fit_parameters(result, cohesive_length, annulus)
+    if richer is None or annulus is not None:
+        return own
+    other = _fit_parameters(richer, cohesive_length, None)
+    fits = {name: with_discretization_error(fit, other.fits()[name]) for name, fit in own.fits().items()}
+    mu_name = "kappa" if own.kappa is not None else "mu_tip"
+    ki_change = DISCRETIZATION_SAFETY * abs(own.KI - other.KI)
+    return replace(own, KI_opening=fits["KI_opening"], T=fits["T"], c1=fits["c1"],
+                   **{mu_name: fits[mu_name]},
+                   KI_error=max((v for v in (_ki_error(result, own.KI, fits["KI_opening"]), ki_change)
+                                 if math.isfinite(v)), default=float("nan")))
+
+
+def _fit_parameters(result, cohesive_length, annulus) -> TipParameters:
+    """:func:`fit_tip_parameters` of one solve."""
     from ..physics.law import PoroelasticLaw
 
     p = result.problem
@@ -495,7 +568,7 @@ def fit_tip_parameters(result, *, cohesive_length: float | None = None,
             # no window between the mesh (or the zone) and the asymptotic region, and this one
             # even leaves the strip (a zone of l_c ~ h puts the mu window at 100 l_c): unresolved
             fits[quantity] = Fit(value=float("nan"), residual=float("nan"), r_min=base[0], r_max=base[1],
-                                 npoints=0, resolved=False)
+                                 npoints=0, resolved=False, window_ok=False)
             continue
         fits[quantity] = error_bar(windows, ok=ok, threshold=UNRESOLVED_ABOVE[name],
                                    relative=quantity == "opening")

@@ -131,7 +131,7 @@ def run(args) -> int:
         name = table.parameter
         first = "" if name == "order" else f"{name:>10} "
         print(f"{'':2}{first}{'order':>5} {'ndof':>7} {'wall s':>7} {'J*/J_e':>14} "
-              f"{'difference':>10} {'error':>9} {'K_I/K_e':>10}" +
+              f"{'difference':>10} {'vs finest':>9} {'K_I/K_e':>10}" +
               (f" {'delta_f':>10}" if any(r["delta_tip_norm"] is not None for r in rows) else ""))
         for r in rows:
             diff = "" if r["difference"] is None else f"{r['difference']:.1e}"
@@ -141,6 +141,7 @@ def run(args) -> int:
             if r["delta_tip_norm"] is not None:
                 line += f" {r['delta_tip_norm']:>10.7f}"
             print(line)
-        print(f"  (error: against the last entry, {name} = {rows[-1]['value']:g})")
+        print(f"  (difference: from the previous entry; vs finest: |J* - J*(finest)|/J_e, the CSV's error "
+              f"column, from the last entry, {name} = {rows[-1]['value']:g}: not an error estimate)")
     sys.stdout.flush()
     return 0

@@ -120,7 +120,7 @@ def add_output_options(parser: argparse.ArgumentParser) -> Any:
                           "(ngcrack.analysis.tipfields; they cost about 1 %% of a solve)")
     out.add_argument("--error-estimate", dest="error_estimate", action="store_true",
                      help="add the error bar J_error = 3 |J*(richer) - J*|/J_e from one more "
-                          "solve at order p + 1 with a deeper tip grading "
+                          "solve at order p + 2 with a deeper tip grading "
                           "(ngcrack.studies.convergence.estimate_error)")
     return out
 
@@ -195,7 +195,11 @@ def _check_solver_and_output(args, disc) -> None:
         stem = stem.with_suffix("") if stem.suffix == ".vtu" else stem
         check_writable_option("--vtk", args.vtk, stem.with_name(stem.name + ".vtu"))
     if getattr(args, "plot", None) is not None:
-        check_writable_option("--plot", args.plot)
+        try:
+            written = plot_file(args.plot)
+        except ValueError as exc:
+            raise InputError(f"--plot = {args.plot!r}: {exc}") from None
+        check_writable_option("--plot", args.plot, written)
 
 
 def _build_sheet(args):
@@ -237,7 +241,7 @@ def _sheet_text_summary(result, output) -> str:
         f"ngcrack sheet: t/h = {p.thickness:g}, Pe = {p.peclet:g} (t/l_ss = {p.t_over_lss:g}), "
         f"{p.faces} faces, nu = {p.poisson_ratio:g}, order {d.order}/{d.order + d.displacement_offset}, "
         f"{len(front.layers) - 1} layers in x3",
-        f"  J*/J_e   = {result.J_over_Je:.6f}   (thickness mean; spread over {len(result.J_domains)} "
+        f"  J*/J_e   = {result.J_over_Je:.6f}   (thickness mean; path dependence: spread over {len(result.J_domains)} "
         f"domains {result.J_spread:.1e})",
         f"  local    : mid-plane {front.J_mid:.6f}, free face {front.J_surface:.6f} (mean over the "
         "thinnest layer; the corner singularity)",
@@ -294,7 +298,7 @@ def _tip_text_summary(result, output) -> str:
     lines = [
         f"ngcrack tip: plane {p.condition}, immersed faces, nu = {p.poisson_ratio:g}, "
         f"R = {d.radius:g} l_ss, order {d.order}",
-        f"  J*/J_e   = {result.J_over_Je:.6f}   (spread over {len(result.J_domains)} domains "
+        f"  J*/J_e   = {result.J_over_Je:.6f}   (path dependence: spread over {len(result.J_domains)} domains "
         f"{result.J_spread:.1e}; J_e = K_e^2/E~ undrained)",
         f"  K_I/K_e  = {result.KI_over_Ke:.6f}   (closed form {exact:.6f}, (6.2), (B.3))",
         _cost_line(result),
@@ -309,7 +313,7 @@ def _tip_zone_text_summary(result, output) -> str:
         f"{p.lc_over_lss:g}, K_e/(G sqrt(l_c)) = {p.stress_intensity:g}, nu = {p.poisson_ratio:g}, "
         f"R = {d.radius:g} max(l_c, l_ss), order {d.order}",
         f"  J*/J_e   = {result.J_over_Je:.6f}   (from the tip opening (5.8); domain J*/J_e = "
-        f"{result.J_domain_over_Je:.6f}, spread {result.J_spread:.1e}; J_e = K_e^2/E~ undrained)",
+        f"{result.J_domain_over_Je:.6f}, path dependence {result.J_spread:.1e}; J_e = K_e^2/E~ undrained)",
         f"  K_I/K_e  = {result.KI_over_Ke:.6f};  delta_f/(K_e sqrt(l_c)/G) = "
         f"{result.delta_tip_norm:.6f};  Newton iterations {result.newton_iterations}",
         _cost_line(result),
@@ -331,8 +335,8 @@ def _text_summary(result, output) -> str:
     lines = [
         f"ngcrack {p.model}: plane {p.condition}, {p.faces} faces, Pe = {p.peclet:g}, "
         f"nu = {p.poisson_ratio:g}, eps_inf = {p.applied_strain:g}, order {d.order}",
-        f"  J*/J_e   = {result.J_over_Je:.6f}   (spread over {len(result.J_domains)} domains "
-        f"{result.J_spread:.1e})",
+        f"  J*/J_e   = {result.J_over_Je:.6f}   (path dependence: spread over {len(result.J_domains)} domains "
+        f"{result.J_spread:.1e}, not an error bar)",
         f"  K_I/K_e  = {result.KI_over_Ke:.6f}",
     ]
     if result.delta_tip_norm is not None:
@@ -354,20 +358,36 @@ TIP_KEYS = ("KI_norm", "KI_opening_norm", "KI_opening_residual", "T_norm", "T_re
             "kappa_residual", "mu_tip_norm", "mu_tip_residual", "tip_annulus", "mu_annulus",
             "KI_norm_error", "KI_opening_norm_error", "T_norm_error", "T_method", "kappa_error",
             "mu_tip_norm_error", "c1_norm", "c1_norm_error", "c1_from_4_8_norm", "T_domains",
-            "tip_unresolved")
+            "tip_unresolved", "tip_unresolved_reasons")
 """JSON keys of the crack-tip fits (:meth:`ngcrack.analysis.tipfields.TipParameters.summary`)."""
 
 
-def _add_tip_fields(result, log) -> None:
-    """Fit the crack-tip parameters into ``result.tipfields`` (strip model only)."""
+def _add_tip_fields(result, disc, log) -> dict | None:
+    """Fit the crack-tip parameters into ``result.tipfields`` (strip model only), on their own
+    solves (:func:`ngcrack.discretization.tip_fit_discretizations`: the fitted one, the run's own
+    when it is fine enough, and a richer one for the discretisation part of the error bars).
+    Returns what they were solved with (the JSON key ``tip_discretization``), ``None`` without fits."""
     if getattr(result.problem, "model", None) != "strip":
-        return
-    from ..analysis.tipfields import tip_fields
+        return None
+    import time
 
+    from ..analysis.tipfields import tip_fields
+    from ..api import solve
+    from ..discretization import tip_fit_discretizations
+
+    t0 = time.perf_counter()
+    fitted_disc, richer_disc = tip_fit_discretizations(disc)
     try:
-        result.tipfields = tip_fields(result)
+        fitted = result if fitted_disc == disc else solve(result.problem, fitted_disc, snapshot=False)
+        richer = solve(result.problem, richer_disc, snapshot=False)
+        result.tipfields = tip_fields(fitted, richer=richer)
     except ValueError as exc:  # e.g. no asymptotic annulus outside a long cohesive zone
         log(f"no crack-tip fits: {exc}")
+        return None
+    return {"order": fitted_disc.order, "tip_depth": fitted_disc.tip_depth, "ndof": fitted.ndof,
+            "richer_order": richer_disc.order, "richer_tip_depth": richer_disc.tip_depth,
+            "richer_ndof": richer.ndof, "own_solve": fitted is result,
+            "wall_s": time.perf_counter() - t0}
 
 
 def _tip_summary(result) -> dict:
@@ -385,14 +405,23 @@ def _with_bar(fit, fmt: str) -> str:
     return f"{fit.value:{fmt}}{bar}"
 
 
-def _tip_text(tp) -> str:
+def _tip_text(tp, solved: dict | None = None) -> str:
+    """The crack-tip lines of the text summary: each parameter ``value +- error`` or
+    ``unresolved``, what the fits were solved with, and, once, why a parameter is unresolved."""
     free = (f"kappa = {_with_bar(tp.kappa, '.4f')}" if tp.kappa is not None
             else f"mu_tip/(Omega G eps_inf) = {_with_bar(tp.mu_tip, '+.4f')}")
     KI_bar = f" +- {tp.KI_error:.1e}" if math.isfinite(tp.KI_error) else " (no error bar)"
-    return (f"  tip      : K_I/(G eps_inf sqrt h) = {tp.KI:.5f}{KI_bar} (J*), "
-            f"{_with_bar(tp.KI_opening, '.5f')} (opening); T/(G eps_inf) = {_with_bar(tp.T, '+.4f')} "
-            f"({'interaction integral' if tp.T_method == 'interaction' else 'fit'}); {free}; "
-            f"Omega c1/eps_inf = {_with_bar(tp.c1, '+.4f')}")
+    lines = [f"  tip      : K_I/(G eps_inf sqrt h) = {tp.KI:.5f}{KI_bar} (J*), "
+             f"{_with_bar(tp.KI_opening, '.5f')} (opening); T/(G eps_inf) = {_with_bar(tp.T, '+.4f')} "
+             f"({'interaction integral' if tp.T_method == 'interaction' else 'fit'}); {free}; "
+             f"Omega c1/eps_inf = {_with_bar(tp.c1, '+.4f')}"]
+    if solved is not None:
+        lines.append(f"             (fitted on order {solved['order']}, tip graded to {solved['tip_depth']:g} "
+                     f"min(h, l_ss), {solved['ndof']} dofs; error bars: the fit's and 3x the change to order "
+                     f"{solved['richer_order']}, {solved['richer_tip_depth']:g}; {solved['wall_s']:.2f} s)")
+    for name, reason in tp.unresolved_reasons().items():
+        lines.append(f"  unresolved: {name}: {reason}")
+    return "\n".join(lines)
 
 
 def run(args) -> int:
@@ -419,10 +448,13 @@ def run(args) -> int:
             if args.error_estimate:
                 from ..studies.convergence import estimate_error
 
-                log("error estimate: one more solve at order p + 1 with a deeper tip grading")
+                log("error estimate: one more solve at order p + 2 with a deeper tip grading")
                 result.J_error = estimate_error(problem, disc, result)[0]
+            tip_disc = None
             if args.tip_fields:
-                _add_tip_fields(result, log)
+                log("crack-tip fits: their own solves (order >= 5, tip graded to 1e-4 min(h, l_ss)) and a "
+                    "richer one for the error bars")
+                tip_disc = _add_tip_fields(result, disc, log)
         except SolveError as exc:
             print(f"{PROG}: error: solve failed: {' '.join(str(exc).split())}", file=sys.stderr)
             return 1
@@ -451,6 +483,8 @@ def run(args) -> int:
                 print(f"{PROG}: error: --vtk = {args.vtk!r} could not be written: {exc}", file=sys.stderr)
                 return 1
             log(f"wrote {vtk}")
+        else:
+            vtk = None
         plot = None
         if args.plot is not None:
             try:
@@ -473,21 +507,23 @@ def run(args) -> int:
         summary.update(tol_keys)
         if args.tip_fields:
             summary.update(_tip_summary(result))
+            if result.problem.model == "strip":
+                summary["tip_discretization"] = tip_disc
         if output:
             summary["output"] = output
-        if args.vtk is not None:
+        if vtk is not None:
             summary["vtk"] = vtk
         if plot is not None:
             summary["plot"] = plot
         summary = {k: finite_or_none(v) for k, v in summary.items()}
         print(json.dumps(summary, allow_nan=False))
     else:
-        print(_text_summary(result, output))
+        print(_text_summary(result, ", ".join(f for f in (output, vtk, plot) if f)))
         if result.J_error is not None:
-            print(f"  J_error  = {result.J_error:.1e}   (3 |J*(p+1, deeper tip) - J*|/J_e, the error "
+            print(f"  J_error  = {result.J_error:.1e}   (3 |J*(p+2, deeper tip) - J*|/J_e, the error "
                   "bar of J*/J_e; without the domain truncation)")
         if getattr(result, "tipfields", None) is not None:
-            print(_tip_text(result.tipfields.parameters))
+            print(_tip_text(result.tipfields.parameters, tip_disc))
     sys.stdout.flush()
     return 0
 
@@ -508,6 +544,22 @@ def _tol_text(keys: dict) -> str:
             f"{c['measured_error']:.1e} at {c['table_tol']:g}{over})")
 
 
+def plot_file(path) -> Path:
+    """The file that ``--plot path`` writes: ``path``, or ``path`` with matplotlib's default
+    suffix (``savefig.format``, ``.png``) when it has none, as ``Figure.savefig`` does;
+    ``ValueError`` for a suffix that matplotlib does not write."""
+    import matplotlib
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    path = Path(path)
+    kinds = FigureCanvasBase.get_supported_filetypes()
+    if not path.suffix:
+        return path.with_name(path.name + "." + matplotlib.rcParams["savefig.format"])
+    if path.suffix[1:].lower() not in kinds:
+        raise ValueError(f"matplotlib writes {', '.join(sorted(kinds))}, not {path.suffix!r}")
+    return path
+
+
 def _write_plot(result, path) -> str:
     """Draw the tip fields of ``result`` (ngcrack.plot_tip_fields) to ``path``; the figure is
     closed again, and matplotlib's backend is left as it is (no display is needed: the
@@ -516,9 +568,10 @@ def _write_plot(result, path) -> str:
 
     from ..plotting.fields import plot_tip_fields
 
+    written = plot_file(path)
     fig = plot_tip_fields(result)
     try:
-        fig.savefig(path, dpi=150)
+        fig.savefig(written, dpi=150)
     finally:
         plt.close(fig)
-    return str(path)
+    return str(written)

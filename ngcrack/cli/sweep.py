@@ -126,7 +126,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                      help="no progress bar or messages on stderr (errors still shown)")
     out.add_argument("--error-estimate", dest="error_estimate", action="store_true",
                      help="store the error bar J_error = 3 |J*(richer) - J*|/J_e of each solved "
-                          "point (one more solve at order p + 1, deeper tip grading)")
+                          "point (one more solve at order p + 2, deeper tip grading)")
     return sw
 
 

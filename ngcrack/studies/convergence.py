@@ -11,9 +11,10 @@ the converged value; it writes CSV and HDF5 and plots the error against ndof.
 
 The a-posteriori error bar of a single result (:func:`estimate_error`, ``ngcrack run
 --error-estimate``) is ``J_error = 3 |J*(richer) - J*(p)|/J_e`` from one extra solve at
-order p + 1 with 8 more geometric tip levels and the crack-face wake layers on: under
+order p + 2 with 8 more geometric tip levels and the crack-face wake layers on: under
 the exponential convergence in p the change to the richer solve is the error of J*(p)
-up to the smaller error of the richer one, and the factor 3 covers the rest.  It
+up to the much smaller error of the richer one, and the factor 3 is the stated margin
+(:data:`ESTIMATE_SAFETY`).  It
 measures the error of the element order and of the tip and wake grading; not the
 truncation of the strip or disc (see the ``length`` study) nor the core size ``maxh``,
 except for the crack-tip model with a cohesive zone, whose J* is extrapolated to an
@@ -111,8 +112,12 @@ def parse_int_range(text: str, *, name: str = "--orders", low: int = 1, high: in
 class ConvergenceTable:
     """The outcome of :func:`convergence`: one entry per value of ``parameter``.
 
-    ``error`` is |J*_i - J*_last|/J_e against the finest (last) entry (0 there);
-    ``difference`` is |J*_i - J*_{i-1}|/J_e (NaN for the first).  ``KI_over_Ke`` and
+    ``difference_from_finest`` is |J*_i - J*_last|/J_e against the finest (last) entry (0
+    there): not the error of J*_i, which it approaches only when the finest entry's own error is
+    small against it; ``error`` is the same numbers under the name the CSV column and the HDF5
+    dataset have always had.  ``difference`` is |J*_i - J*_{i-1}|/J_e (NaN for the first).
+    ``error_estimate`` is J_error of each entry (:func:`estimate_error`) where the study computed
+    it (``convergence(..., error_estimate=True)``), NaN otherwise.  ``KI_over_Ke`` and
     ``delta_tip_norm`` (NaN without a cohesive zone) are the other results, with
     :attr:`g` = delta_tip_norm/2 = delta_f/(2 h eps_inf), the paper's (6.7), on the strip;
     ``J_spread`` the path dependence of each; ``wall_s`` the solve time.
@@ -130,22 +135,31 @@ class ConvergenceTable:
     orders: np.ndarray
     problem: StripProblem | TipProblem | None = None
     discretization: Discretization | TipDiscretization | None = None
+    error_estimate: np.ndarray | None = None
     difference: np.ndarray = field(init=False)
     error: np.ndarray = field(init=False)
     KI_error: np.ndarray = field(init=False)
     delta_error: np.ndarray = field(init=False)
 
     COLUMNS = ("study", "parameter", "value", "order", "ndof", "wall_s", "J_over_Je", "difference",
-               "error", "J_spread", "KI_over_Ke", "KI_error", "delta_tip_norm", "delta_error", "g")
+               "error", "J_spread", "KI_over_Ke", "KI_error", "delta_tip_norm", "delta_error", "g",
+               "difference_from_finest", "error_estimate")
 
     def __post_init__(self):
         j = np.asarray(self.J_over_Je, dtype=float)
+        self.error_estimate = (np.full_like(j, np.nan) if self.error_estimate is None
+                               else np.asarray(self.error_estimate, dtype=float))
         self.difference = np.concatenate([[np.nan], np.abs(np.diff(j))]) if len(j) else j.copy()
         self.error = np.abs(j - j[-1]) if len(j) else j.copy()
         k = np.asarray(self.KI_over_Ke, dtype=float)
         self.KI_error = np.abs(k - k[-1]) if len(k) else k.copy()
         d = np.asarray(self.delta_tip_norm, dtype=float)
         self.delta_error = np.abs(d - d[-1]) if len(d) else d.copy()
+
+    @property
+    def difference_from_finest(self) -> np.ndarray:
+        """|J*_i - J*_last|/J_e (the ``error`` column by what it is)."""
+        return self.error
 
     @property
     def g(self) -> np.ndarray:
@@ -163,7 +177,8 @@ class ConvergenceTable:
             row = {"study": self.study, "parameter": self.parameter, "value": _py(self.values[i]),
                    "order": int(self.orders[i]), "ndof": int(self.ndof[i])}
             for name in ("wall_s", "J_over_Je", "difference", "error", "J_spread", "KI_over_Ke",
-                         "KI_error", "delta_tip_norm", "delta_error", "g"):
+                         "KI_error", "delta_tip_norm", "delta_error", "g", "difference_from_finest",
+                         "error_estimate"):
                 v = float(getattr(self, name)[i])
                 row[name] = None if not math.isfinite(v) else v
             out.append(row)
@@ -199,14 +214,15 @@ class ConvergenceTable:
             g = h5.create_group("convergence")
             for name in ("values", "orders", "ndof", "wall_s", "J_over_Je", "difference", "error",
                          "J_spread", "KI_over_Ke", "KI_error", "delta_tip_norm", "delta_error",
-                         "g"):
+                         "g", "difference_from_finest", "error_estimate"):
                 g.create_dataset(name, data=np.asarray(getattr(self, name)))
         return path
 
     def plot(self, path=None, *, ax=None):
-        """Error of J*/J_e against the finest entry and the successive differences, against
-        ndof: semilog (log error, linear ndof) for the order study, log-log for the tip
-        and length studies.  Returns the matplotlib Axes; writes ``path`` when given."""
+        """The difference of J*/J_e from the finest entry, the successive differences and, where
+        the study computed it, the error estimate J_error, against ndof: semilog (log
+        difference, linear ndof) for the order study, log-log for the tip and length studies.
+        Returns the matplotlib Axes; writes ``path`` when given."""
         fig = None
         if ax is None:  # a figure of its own, outside pyplot: no backend is switched
             from matplotlib.figure import Figure
@@ -214,10 +230,13 @@ class ConvergenceTable:
             fig = Figure(figsize=(5, 3.6))
             ax = fig.add_subplot()
         mask = self.error > 0
-        ax.plot(self.ndof[mask], self.error[mask], "o-", label=r"$|J^* - J^*_{finest}|/J_e$")
+        ax.plot(self.ndof[mask], self.error[mask], "o-", label=r"from the finest: $|J^* - J^*_{finest}|/J_e$")
         mask_d = np.isfinite(self.difference) & (self.difference > 0)
         ax.plot(self.ndof[mask_d], self.difference[mask_d], "s--", label="successive difference",
                 alpha=0.7)
+        mask_e = np.isfinite(self.error_estimate) & (self.error_estimate > 0)
+        if mask_e.any():
+            ax.plot(self.ndof[mask_e], self.error_estimate[mask_e], "^:", label="error estimate $J_{error}$")
         ax.set_yscale("log")
         if self.study != "order":
             ax.set_xscale("log")
@@ -225,7 +244,7 @@ class ConvergenceTable:
         for x, y, v in zip(self.ndof[mask], self.error[mask], self.values[mask]):
             ax.annotate(f"{_py(v):g}", (x, y), textcoords="offset points", xytext=(3, 3), fontsize=7)
         ax.set_xlabel("ndof")
-        ax.set_ylabel("error in $J^*/J_e$")
+        ax.set_ylabel("difference in $J^*/J_e$" + (" and its error estimate" if mask_e.any() else ""))
         ax.set_title(f"{self.parameter} study", fontsize=9)
         ax.legend(fontsize=7)
         if path is not None:
@@ -280,7 +299,7 @@ def study_discretizations(problem, discretization, study: str, values) -> list:
 
 
 def convergence(problem, discretization=None, *, study: str = "order", values=None,
-                progress=None) -> ConvergenceTable:
+                progress=None, error_estimate: bool = False) -> ConvergenceTable:
     """Solve ``problem`` once per value of the studied discretisation parameter.
 
     Parameters
@@ -297,6 +316,9 @@ def convergence(problem, discretization=None, *, study: str = "order", values=No
         the last is the reference of ``error``.
     progress
         Called with each finished row (a dict), e.g. to print it.
+    error_estimate
+        Also compute J_error of every entry (:func:`estimate_error`: one more solve each), the
+        column ``error_estimate``.
 
     Raises ``ValueError`` for a bad study or value (from the discretisation's own checks)
     and :class:`ngcrack.errors.SolveError` when a solve fails.
@@ -307,9 +329,10 @@ def convergence(problem, discretization=None, *, study: str = "order", values=No
     if not values:
         raise ValueError("values: give at least one value")
     discs = study_discretizations(problem, disc, study, values)  # validates all first
-    cols: dict[str, list[float]] = {k: [] for k in ("ndof", "wall_s", "J", "KI", "delta", "spread")}
+    cols: dict[str, list[float]] = {k: [] for k in ("ndof", "wall_s", "J", "KI", "delta", "spread", "estimate")}
     for v, d in zip(values, discs):
         r = _solve(problem, d)
+        cols["estimate"].append(estimate_error(problem, d, r)[0] if error_estimate else np.nan)
         cols["ndof"].append(r.ndof)
         cols["wall_s"].append(r.wall_s)
         cols["J"].append(r.J_over_Je)
@@ -326,12 +349,22 @@ def convergence(problem, discretization=None, *, study: str = "order", values=No
                             delta_tip_norm=np.asarray(cols["delta"], dtype=float),
                             J_spread=np.asarray(cols["spread"], dtype=float),
                             orders=np.asarray([d.order for d in discs], dtype=np.int64),
-                            problem=problem, discretization=disc)
+                            problem=problem, discretization=disc,
+                            error_estimate=np.asarray(cols["estimate"], dtype=float))
 
 
 ESTIMATE_SAFETY = 3.0
 """Factor of the error bar over the change to the richer discretisation (see
-:func:`estimate_error`)."""
+:func:`estimate_error`): the margin of J_error over the error it bounds when the richer solve's own
+error is small against the change.  Measured, the order study at Pe = 100, not-immersed faces,
+p = 1 ... 7 of ``Discretization()`` against order 8 graded to 1e-7 with the wake layers
+(benchmarks/estimate_coverage.py): J_error / |J*(p) - J*(converged)| = 2.5 ... 3.0."""
+ESTIMATE_EXTRA_ORDERS = 2
+"""Orders of the richer discretisation above the estimated one.  One order was not enough: with
+the wake layers and the extra tip levels order p + 1 is at low p no better than order p + 1 alone
+(Pe = 100, not immersed: order 3 with them 1.1e-4 off, without 4.0e-5), so that at p = 2 the
+change, 5.4e-5, times 3 missed the error, 1.66e-4; two orders more leave the richer solve's error
+below a sixth of the change at every p of that study."""
 ESTIMATE_EXTRA_LEVELS = 8
 """Extra geometric tip levels of the richer discretisation (0.3^8 ~ 6.6e-5 at the strip's
 default tip_factor): the default tip grading leaves a floor of ~5e-7 - 1e-6 in J*/J_e at
@@ -339,12 +372,12 @@ Pe = 1 that one more order alone does not see (benchmarks/dofs_to_accuracy.py)."
 
 
 def richer_discretization(problem, discretization=None):
-    """The discretisation of the error bar: one order more (the same order at 10),
+    """The discretisation of the error bar: :data:`ESTIMATE_EXTRA_ORDERS` orders more (at most 10),
     ``ESTIMATE_EXTRA_LEVELS`` more tip levels (at most 40) and, for the strip, the
     crack-face wake layers on where ``"auto"`` leaves them off (they exist only for
     l_ss < h)."""
     disc = _base_discretization(problem, discretization)
-    change = {"order": min(disc.order + 1, MAX_ORDER)}
+    change = {"order": min(disc.order + ESTIMATE_EXTRA_ORDERS, MAX_ORDER)}
     if problem.model == "tip":
         change["tip_levels"] = min(40, disc.tip_levels + ESTIMATE_EXTRA_LEVELS)
     elif problem.model == "sheet":  # in-plane tip levels and x3 layers move J* by <= 1e-5 (measured)
@@ -360,14 +393,12 @@ def richer_discretization(problem, discretization=None):
 def estimate_error(problem, discretization=None, result=None) -> tuple[float, object]:
     """The a-posteriori error bar of J*/J_e:
     ``J_error = 3 |J*(richer) - J*(p)| / J_e`` from one extra solve on the richer
-    discretisation of :func:`richer_discretization` (order p + 1, 8 more geometric tip
+    discretisation of :func:`richer_discretization` (order p + 2, 8 more geometric tip
     levels, the wake layers on).
 
     Under the exponential convergence in p the error of J*(p) is the change plus the
     (smaller) error of the richer solve, so the factor 3 (``ESTIMATE_SAFETY``) covers
-    an error ratio up to 2/3 between the two (2 was not enough at Pe = 1e4, plane
-    stress, p = 5, where one more order with the wake layers only halves the error:
-    benchmarks/dofs_to_accuracy.py --Pe 1e4); the extra tip levels put the
+    an error ratio up to 2/3 between the two; the extra tip levels put the
     tip-grading error in the bar too.  The crack-tip model with a cohesive zone extrapolates
     J* to an infinite disc (:func:`ngcrack.models.tip.solve_tip`); the error bar of that
     extrapolation (``diagnostics["radius_extrapolation"]["error"]``) is added.  Not in it:

@@ -60,7 +60,7 @@ def solve_point(problem, discretization, threads: int | None = None, error_estim
     The result has no live solution and no field snapshot, to travel light.  Any
     ``Exception`` of the solve becomes a failure record (a point must not stop a
     sweep); ``threads`` sets NGSolve's thread count first (dask tasks).
-    ``error_estimate`` adds ``result.J_error`` from one more solve at order p + 1 with a
+    ``error_estimate`` adds ``result.J_error`` from one more solve at order p + 2 with a
     deeper tip grading (:func:`ngcrack.studies.convergence.estimate_error`).
     """
     import ngsolve
@@ -170,7 +170,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         file (:class:`~ngcrack.io.sweepstore.SweepStore`); each point is durable when
         committed, whatever this is.
     error_estimate
-        Give each solved point the error bar ``J_error`` (one more solve at order p + 1
+        Give each solved point the error bar ``J_error`` (one more solve at order p + 2
         with a deeper tip grading, :func:`ngcrack.studies.convergence.estimate_error`; about 2.5x
         the cost).  Points
         already in the store are not solved again and keep what they have.
