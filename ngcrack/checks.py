@@ -63,8 +63,12 @@ FLAGS = {
 
 TIP_FLAGS = {"KI_opening": "KI_opening_unresolved", "T": "T_unresolved", "kappa": "kappa_unresolved",
              "mu_tip": "mu_tip_unresolved", "c1": "c1_unresolved"}
-"""The flag of each crack-tip fit (:data:`ngcrack.analysis.tipfields.TIP_FITS`) that the mesh does not
-resolve: its value and error bar are ``None`` in JSON (NaN in the result file)."""
+"""The codes that earlier versions flagged for each crack-tip fit (:data:`ngcrack.analysis.tipfits.TIP_FITS`)
+that the mesh did not resolve.  No solve is flagged with them now: an unresolved fit is reported by
+the fit itself (``None`` in JSON, its name in ``tip_unresolved`` and why in ``tip_unresolved_reasons``,
+once in the text summary), and :func:`ngcrack.analysis.tipfields.tip_fields` removes them from a
+result's flags; they stay known codes so that the result files and stores that carry them read
+back with their codes."""
 FLAGS.update({code: f"the crack-tip fit of {name} is unresolved: the mesh and the asymptotic "
                     "region leave no fit window, or its error bar exceeds "
                     "ngcrack.analysis.tipfields.UNRESOLVED_ABOVE (raise the order or the tip refinement)"

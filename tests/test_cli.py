@@ -8,6 +8,7 @@ import math
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -347,3 +348,22 @@ def test_flags_give_a_warning(monkeypatch, capsys):
     assert rc == 0
     assert json.loads(out)["flags"] == ["J* path dependence 1e-2 exceeds 1e-3"]
     assert err.strip() == "ngcrack: warning: J* path dependence 1e-2 exceeds 1e-3"
+
+
+def test_run_plot_reports_the_file_it_wrote(tmp_path, capsys):
+    """``--plot FILE`` without a suffix writes FILE.png (matplotlib's default format) and says so, in
+    the progress line, the JSON key ``plot`` and the text summary's ``written`` line, as ``--vtk``
+    and ``--output`` do; a suffix matplotlib cannot write is an input error before the solve."""
+    stem = tmp_path / "tip"
+    rc = main(["run", "--Pe", "10", "--plot", str(stem), "--json", "--no-tip-fields", *FAST])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    written = str(stem) + ".png"
+    assert Path(written).stat().st_size > 1000 and not stem.exists()
+    assert json.loads(out)["plot"] == written and f"wrote {written}" in err
+    rc = main(["run", "--Pe", "10", "--plot", str(tmp_path / "t.png"), "--vtk", str(tmp_path / "f"),
+               "--no-tip-fields", "-q", *FAST])
+    out, _ = capsys.readouterr()
+    assert rc == 0 and f"written  : {tmp_path / 'f.vtu'}, {tmp_path / 't.png'}" in out, out
+    assert main(["run", "--Pe", "10", "--plot", str(tmp_path / "t.nope"), *FAST]) == 2
+    assert "--plot" in capsys.readouterr().err

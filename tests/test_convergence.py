@@ -219,3 +219,25 @@ def test_error_bar_covers_the_true_error():
             r = nc.solve(problem, nc.Discretization(order=p), keep_solution=False, snapshot=False)
             bar, _ = estimate_error(problem, nc.Discretization(order=p), r)
             assert abs(r.J_over_Je - exact) <= bar, (faces, p, abs(r.J_over_Je - exact), bar)
+
+
+@pytest.mark.integration
+def test_table_names_the_difference_from_finest_and_the_estimate(tmp_path):
+    """The ``error`` column is the difference from the finest entry (kept under its old name, the
+    CSV contract), also as ``difference_from_finest``; ``error_estimate`` is J_error where the
+    study computed it (NaN/empty otherwise); the plot's axis says what is plotted."""
+    problem = nc.StripProblem(peclet=1.0)
+    table = convergence(problem, nc.Discretization(), study="order", values=[1, 2], error_estimate=True)
+    np.testing.assert_array_equal(table.difference_from_finest, table.error)
+    direct = estimate_error(problem, nc.Discretization(order=1))[0]
+    assert table.error_estimate[0] == pytest.approx(direct, rel=1e-9)
+    rows = table.rows()
+    assert rows[0]["difference_from_finest"] == rows[0]["error"] and rows[1]["error_estimate"] > 0
+    ax = table.plot(tmp_path / "t.png")
+    assert ax.get_ylabel() == "difference in $J^*/J_e$ and its error estimate"
+    assert any("finest" in t.get_text() for t in ax.get_legend().get_texts())
+    plain = convergence(problem, nc.Discretization(), study="order", values=[1, 2])
+    assert np.all(np.isnan(plain.error_estimate)) and plain.rows()[0]["error_estimate"] is None
+    assert plain.plot().get_ylabel() == "difference in $J^*/J_e$"
+    header = plain.to_csv(tmp_path / "t.csv").read_text().splitlines()[0].split(",")
+    assert {"error", "difference_from_finest", "error_estimate"} <= set(header)

@@ -391,7 +391,10 @@ def test_cli_json_has_tip_keys(capsys):
     assert set(TIP_KEYS) <= set(out)
     assert out["kappa"] is None and out["mu_tip_norm"] < 0.5
     assert out["KI_opening_norm"] == pytest.approx(out["KI_norm"], rel=1e-2)
-    assert out["KI_norm"] == pytest.approx(out["KI_over_Ke"] * K_E, rel=1e-12)
+    # K_I from J* of the fits' own solve (order 5, not --order 3): within its bar of the run's
+    assert abs(out["KI_norm"] - out["KI_over_Ke"] * K_E) <= out["KI_norm_error"]
+    assert out["tip_discretization"]["order"] == 5 and out["tip_discretization"]["richer_order"] == 6
+    assert out["tip_unresolved_reasons"].keys() == set(out["tip_unresolved"])
     assert main(["run", "--Pe", "10", "--order", "3", "--json", "-q", "--no-tip-fields"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert not set(TIP_KEYS) & set(out)
@@ -416,8 +419,9 @@ def test_t_stress_is_negative_at_pe_1e3_with_a_resolved_tip(faces):
 
 
 @pytest.mark.integration
-def test_unresolved_fit_round_trips_with_its_flag(tmp_path):
-    """An unresolved parameter is NaN in the file, None in the summary, and its flag is stored."""
+def test_unresolved_fit_round_trips_with_its_reason(tmp_path):
+    """An unresolved parameter is NaN in the file, None in the summary with its reason, and no
+    flag of the solve (the default order-5 mesh does not resolve mu_tip at Pe = 1e5)."""
     result, _ = solved(1e5, "not-immersed")
     result.tipfields = tf.tip_fields(result)
     flags = list(result.flags)
@@ -425,14 +429,14 @@ def test_unresolved_fit_round_trips_with_its_flag(tmp_path):
         path = nc.save_result(tmp_path / "tip.h5", result)
     finally:
         result.tipfields = None
-        result.flags[:] = [f for f in result.flags if not f.split(":")[0].endswith("_unresolved")]
     back = nc.load_result(path)
-    assert "mu_tip_unresolved" in flag_codes(back.flags) and back.flags == flags
+    assert not any(code.endswith("_unresolved") for code in flag_codes(back.flags)) and back.flags == flags
     fit = back.tipfields.parameters.mu_tip
     assert not fit.resolved and math.isnan(fit.value) and fit.fitted > 0 and fit.error > tfit.UNRESOLVED_ABOVE["mu_tip"]
     summary = back.summary()
     assert summary["mu_tip_norm"] is None and summary["mu_tip_norm_error"] is None
-    assert "mu_tip" in summary["tip_unresolved"] and "mu_tip_unresolved" in summary["flag_codes"]
+    assert "mu_tip" in summary["tip_unresolved"]
+    assert "exceeds 0.05" in summary["tip_unresolved_reasons"]["mu_tip"]
 
 
 # -- T from the interaction integral, error bars ------------------------------------------------
@@ -516,22 +520,40 @@ def test_error_bars_cover_a_resolved_reference(pe, faces):
 
 
 @pytest.mark.integration
-def test_unresolved_is_null_and_flagged_in_json_and_unresolved_in_text(capsys):
-    """Pe = 1e7: T is not resolved by the default mesh (interaction integral -2.1 against
-    -1.07 on a deeper mesh; the pointwise fit gave +8.3), nor c1; kappa is (2.990 +- 0.012)."""
+def test_unresolved_is_null_with_its_reason_in_json_and_once_in_the_text(capsys):
+    """Pe = 1e7: T is not resolved by the fits' own solves (order 5 graded to 1e-4 l_ss, order 6
+    to 1e-5 l_ss), nor c1; kappa is (measured 2.990 +- 0.022).  No warning on stderr: the text
+    says it once, in the summary."""
     from ngcrack.cli.main import main
 
     assert main(["run", "--Pe", "1e7", "--json", "-q"]) == 0
     captured = capsys.readouterr()
     out = json.loads(captured.out)
     assert out["T_norm"] is None and out["T_norm_error"] is None
-    assert {"T_unresolved", "c1_unresolved"} <= set(out["flag_codes"]) and "T" in out["tip_unresolved"]
+    assert {"T", "c1"} <= set(out["tip_unresolved"]) and {"T", "c1"} <= set(out["tip_unresolved_reasons"])
+    assert "exceeds 0.2" in out["tip_unresolved_reasons"]["T"]
+    assert not any(code.endswith("_unresolved") for code in out["flag_codes"])
     assert abs(out["kappa"] - 3) <= out["kappa_error"] + 0.01 and out["kappa_error"] < 0.05
-    assert "T_unresolved" in captured.err
+    assert "unresolved" not in captured.err
     assert main(["run", "--Pe", "1e7", "-q"]) == 0
-    text = capsys.readouterr().out
+    captured = capsys.readouterr()
+    text = captured.out
     assert "T/(G eps_inf) = unresolved" in text and "Omega c1/eps_inf = unresolved" in text
+    assert text.count("unresolved: T:") == 1 and "unresolved" not in captured.err
     assert re.search(r"kappa = 2\.9\d{3} \+- \d\.\de-0[23];", text), text
+
+
+@pytest.mark.integration
+def test_the_first_run_prints_no_warning(capsys):
+    """The README's first command: no warning on stderr, every reported parameter with its bar."""
+    from ngcrack.cli.main import main
+
+    assert main(["run", "--Pe", "10", "--faces", "immersed"]) == 0
+    captured = capsys.readouterr()
+    assert "warning" not in captured.err, captured.err
+    assert "unresolved" not in captured.err
+    assert re.search(r"T/\(G eps_inf\) = -1\.0\d{3} \+- ", captured.out), captured.out
+    assert re.search(r"kappa = 2\.9\d{3} \+- ", captured.out), captured.out
 
 
 @pytest.mark.verification
@@ -572,7 +594,7 @@ def test_error_bar_marks_what_it_cannot_bound():
 @pytest.mark.integration
 def test_a_zone_as_long_as_h_leaves_the_fits_unresolved_not_a_traceback(capsys):
     """With l_c = h every fit window (beyond 10-100 l_c) lies outside the asymptotic region, the mu
-    window even outside the strip: the parameters are null with their flags, J* is reported
+    window even outside the strip: the parameters are null with their reasons, J* is reported
     (found by hypothesis: ``run --Pe 1 --lc 1.0`` raised "point (100, 1e-07) not found")."""
     from ngcrack.cli.main import main
 
@@ -581,4 +603,5 @@ def test_a_zone_as_long_as_h_leaves_the_fits_unresolved_not_a_traceback(capsys):
     assert obj["J_over_Je"] > 0
     for key in ("T_norm", "kappa", "KI_opening_norm"):
         assert obj[key] is None, key
-    assert {"T_unresolved", "kappa_unresolved", "KI_opening_unresolved"} <= set(obj["flag_codes"])
+    assert {"T", "kappa", "KI_opening"} <= set(obj["tip_unresolved"])
+    assert "no fit window" in obj["tip_unresolved_reasons"]["kappa"]

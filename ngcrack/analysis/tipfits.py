@@ -28,10 +28,12 @@ Each fit runs over a window r_min <= r <= r_max (:func:`fit_windows`) chosen fro
 mesh resolves (a few innermost element sizes out, :data:`MESH_CLEARANCE`) and inside the
 asymptotic region r << L = min(h, l_ss) (:data:`ASYMPTOTIC_LIMIT`), and outside a cohesive
 zone; it reports its relative residual, the window and an error bar (:func:`error_bar`:
-the spread over the neighbouring window, or the residual bound).  A parameter the mesh
-does not resolve is marked (``Fit.resolved`` False, value NaN, the flag
-``<name>_unresolved`` of :data:`ngcrack.checks.TIP_FLAGS`).  The coverage of the error
-bars is measured by ``benchmarks/tip_fit_errors.py``.
+the spread over the neighbouring window, or the residual bound), to which a richer solve adds
+the discretisation part (:func:`with_discretization_error`: 3 times the change of the parameter
+to it).  A parameter the mesh does not resolve is marked (``Fit.resolved`` False, value NaN, its
+reason in :meth:`TipParameters.unresolved_reasons`).  ``ngcrack run`` fits on the solves of
+:func:`ngcrack.discretization.tip_fit_discretizations`.  The coverage of the error bars is measured
+by ``benchmarks/tip_fit_errors.py`` (fit part alone) and ``benchmarks/estimate_coverage.py``.
 """
 
 from __future__ import annotations
@@ -232,8 +234,8 @@ def unresolved_reason(fit: Fit) -> str:
 TIP_FITS = {"KI_opening": "KI_opening_norm", "T": "T_norm", "kappa": "kappa",
             "mu_tip": "mu_tip_norm", "c1": "c1_norm"}
 """The fitted crack-tip parameters and their JSON keys; each has ``<key>_error`` (the
-error bar, ``kappa_error`` for kappa) and, when unresolved, the flag
-``<name>_unresolved`` (:data:`ngcrack.checks.FLAGS`)."""
+error bar, ``kappa_error`` for kappa) and, when unresolved, ``None`` with its name in
+``tip_unresolved`` and its reason in ``tip_unresolved_reasons``."""
 
 
 # -- annulus --------------------------------------------------------------------------------
@@ -526,10 +528,9 @@ def fit_tip_parameters(result, *, cohesive_length: float | None = None,
         return own
     other = _fit_parameters(richer, cohesive_length, None)
     fits = {name: with_discretization_error(fit, other.fits()[name]) for name, fit in own.fits().items()}
-    mu_name = "kappa" if own.kappa is not None else "mu_tip"
     ki_change = DISCRETIZATION_SAFETY * abs(own.KI - other.KI)
     return replace(own, KI_opening=fits["KI_opening"], T=fits["T"], c1=fits["c1"],
-                   **{mu_name: fits[mu_name]},
+                   kappa=fits.get("kappa"), mu_tip=fits.get("mu_tip"),
                    KI_error=max((v for v in (_ki_error(result, own.KI, fits["KI_opening"]), ki_change)
                                  if math.isfinite(v)), default=float("nan")))
 

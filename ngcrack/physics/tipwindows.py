@@ -30,8 +30,8 @@ than r (at Pe = 1e-3, order 5, T fitted on [1e-2, 1e-1] h is -0.95 against -1.20
 mesh graded to 1e-5 h)."""
 
 UNRESOLVED_ABOVE = {"opening": 1e-2, "T": 0.2, "c1": 0.1, "kappa": 0.05, "mu_tip": 0.05}
-"""A fit whose error bar exceeds this is reported as unresolved (``None`` in JSON, a
-flag ``<name>_unresolved``): relative for the opening's K_I, absolute in the units of
+"""A fit whose error bar exceeds this is reported as unresolved (``None`` in JSON, its
+name in ``tip_unresolved`` with the reason): relative for the opening's K_I, absolute in the units of
 :data:`ngcrack.analysis.tipfits.TIP_NORMALISATION` otherwise."""
 
 WINDOW = 10.0

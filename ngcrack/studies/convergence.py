@@ -234,9 +234,11 @@ class ConvergenceTable:
         mask_d = np.isfinite(self.difference) & (self.difference > 0)
         ax.plot(self.ndof[mask_d], self.difference[mask_d], "s--", label="successive difference",
                 alpha=0.7)
-        mask_e = np.isfinite(self.error_estimate) & (self.error_estimate > 0)
+        estimate = (np.full_like(self.error, np.nan) if self.error_estimate is None
+                    else np.asarray(self.error_estimate, dtype=float))
+        mask_e = np.isfinite(estimate) & (estimate > 0)
         if mask_e.any():
-            ax.plot(self.ndof[mask_e], self.error_estimate[mask_e], "^:", label="error estimate $J_{error}$")
+            ax.plot(self.ndof[mask_e], estimate[mask_e], "^:", label="error estimate $J_{error}$")
         ax.set_yscale("log")
         if self.study != "order":
             ax.set_xscale("log")
