@@ -1,5 +1,5 @@
 """Do the error bars cover the error at every order?  J_error and the crack-tip parameters' bars
-in an order study against a converged reference solve (issue 33).
+in an order study against a converged reference solve.
 
 For one problem (default Pe = 100, not-immersed faces) and p = 1 ... 8 of ``Discretization()``:
 the solve at order p, the richer solve of :func:`ngcrack.studies.convergence.richer_discretization`

@@ -328,7 +328,8 @@ PE10 = Run(("run", "--Pe", "10", "--faces", "immersed"))
 
 
 def _tip_run(pe: str, faces: str) -> Run:
-    # --order 5: the table is of Discretization() (order 5), not of --tol's choice for J*/J_e
+    # --order 5: the table is of Discretization() (order 5), not of --tol's choice for J*/J_e; the
+    # fits are made on their own solves from it (order 5 graded to 1e-4 L, and order 6 for the bars)
     return Run(("run", "--Pe", pe, "--faces", faces, "--order", "5"))
 
 
@@ -342,7 +343,7 @@ TIP_TABLE_ROWS = [  # the crack-tip table: (faces as written, faces option, Pe a
     ("not immersed", "not-immersed", "1", "{T_norm:.3f}", "μ_tip {mu_tip_norm:+.3f}"),
     ("not immersed", "not-immersed", "10", "{T_norm:.3f}", "μ_tip {mu_tip_norm:+.4f}"),
     ("not immersed", "not-immersed", "1e3", "{T_norm:.3f}", "μ_tip {mu_tip_norm:+.3f}"),
-    ("not immersed", "not-immersed", "1e5", "{T_norm!unresolved}", "{mu_tip_norm!unresolved}"),
+    ("not immersed", "not-immersed", "1e5", "{T_norm!unresolved}", "μ_tip {mu_tip_norm:+.3f}"),
 ]
 
 QUOTES: list[Quote] = [

@@ -1,5 +1,5 @@
-"""Error bars that cover the error (issue 33) and crack-tip fits resolved where the paper discusses
-them (issue 31): the bars of J_error and of the crack-tip parameters against converged reference
+"""Error bars that cover the error and crack-tip fits resolved where the paper discusses
+them: the bars of J_error and of the crack-tip parameters against converged reference
 solves, and kappa, T, mu_tip resolved by the fits' own discretisations over Section 6.1's range.
 Measured: benchmarks/estimate_coverage.py (results/estimate_coverage.csv) and
 benchmarks/results/tip_fit_grid.txt."""
@@ -68,7 +68,7 @@ def test_run_resolves_kappa_t_mu_tip_over_section_6_1_and_covers_a_reference(pe,
     _check_resolved(pe, faces, against_reference=True)
 
 
-# -- the order study of issue 33: Pe = 100, not immersed ----------------------------------------
+# -- the order study at Pe = 100, not immersed ----------------------------------------
 PROBLEM = nc.StripProblem(peclet=100.0, faces="not-immersed")
 
 

@@ -117,7 +117,8 @@ def add_output_options(parser: argparse.ArgumentParser) -> Any:
                      help="no progress messages on stderr (results and warnings still shown)")
     out.add_argument("--no-tip-fields", dest="tip_fields", action="store_false",
                      help="skip the crack-tip fits K_I (opening), T, kappa, mu_tip "
-                          "(ngcrack.analysis.tipfields; they cost about 1 %% of a solve)")
+                          "(ngcrack.analysis.tipfields) and their own two solves (order >= 5, a richer one for "
+                          "the error bars; about 1 s at Pe = 10)")
     out.add_argument("--error-estimate", dest="error_estimate", action="store_true",
                      help="add the error bar J_error = 3 |J*(richer) - J*|/J_e from one more "
                           "solve at order p + 2 with a deeper tip grading "
