@@ -374,12 +374,14 @@ Pe = 1 that one more order alone does not see (benchmarks/dofs_to_accuracy.py)."
 
 
 def richer_discretization(problem, discretization=None):
-    """The discretisation of the error bar: :data:`ESTIMATE_EXTRA_ORDERS` orders more (at most 10),
+    """The discretisation of the error bar: :data:`ESTIMATE_EXTRA_ORDERS` orders more (at most 10; the
+    3D sheet one order more, its dofs and memory growing like p^3),
     ``ESTIMATE_EXTRA_LEVELS`` more tip levels (at most 40) and, for the strip, the
     crack-face wake layers on where ``"auto"`` leaves them off (they exist only for
     l_ss < h)."""
     disc = _base_discretization(problem, discretization)
-    change = {"order": min(disc.order + ESTIMATE_EXTRA_ORDERS, MAX_ORDER)}
+    extra = 1 if problem.model == "sheet" else ESTIMATE_EXTRA_ORDERS
+    change = {"order": min(disc.order + extra, MAX_ORDER)}
     if problem.model == "tip":
         change["tip_levels"] = min(40, disc.tip_levels + ESTIMATE_EXTRA_LEVELS)
     elif problem.model == "sheet":  # in-plane tip levels and x3 layers move J* by <= 1e-5 (measured)
