@@ -69,9 +69,9 @@ the fit itself (``None`` in JSON, its name in ``tip_unresolved`` and why in ``ti
 once in the text summary), and :func:`ngcrack.analysis.tipfields.tip_fields` removes them from a
 result's flags; they stay known codes so that the result files and stores that carry them read
 back with their codes."""
-FLAGS.update({code: f"the crack-tip fit of {name} is unresolved: the mesh and the asymptotic "
-                    "region leave no fit window, or its error bar exceeds "
-                    "ngcrack.analysis.tipfields.UNRESOLVED_ABOVE (raise the order or the tip refinement)"
+FLAGS.update({code: f"(written by earlier versions only) the crack-tip fit of {name} was unresolved; "
+                    "an unresolved fit is now reported by the fit itself: null, its name in tip_unresolved "
+                    "and why in tip_unresolved_reasons"
               for name, code in TIP_FLAGS.items()})
 
 
