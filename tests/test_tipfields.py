@@ -605,3 +605,26 @@ def test_a_zone_as_long_as_h_leaves_the_fits_unresolved_not_a_traceback(capsys):
         assert obj[key] is None, key
     assert {"T", "kappa", "KI_opening"} <= set(obj["tip_unresolved"])
     assert "no fit window" in obj["tip_unresolved_reasons"]["kappa"]
+
+
+@pytest.mark.integration
+def test_a_failed_solve_of_the_fits_leaves_the_run_standing(capsys, monkeypatch):
+    """The fits' own solves can fail where the run's succeeded: J* is reported, the tip keys are
+    null and the failure is said once on stderr (a warning: a solve did fail), rc 0."""
+    import ngcrack.api
+    from ngcrack.cli.main import main
+    from ngcrack.errors import SolveError
+
+    real = ngcrack.api.solve
+
+    def failing(problem, discretization=None, **kwargs):
+        if discretization is not None and discretization.order >= 5:
+            raise SolveError("Newton did not converge", {})
+        return real(problem, discretization, **kwargs)
+
+    monkeypatch.setattr(ngcrack.api, "solve", failing)
+    assert main(["run", "--Pe", "10", "--order", "2", "--json", "-q"]) == 0
+    captured = capsys.readouterr()
+    out = json.loads(captured.out)
+    assert out["J_over_Je"] > 0 and out["T_norm"] is None and out["tip_discretization"] is None
+    assert captured.err.count("no crack-tip fits: their solve failed") == 1

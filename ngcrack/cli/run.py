@@ -375,6 +375,7 @@ def _add_tip_fields(result, disc, log) -> dict | None:
     from ..analysis.tipfields import tip_fields
     from ..api import solve
     from ..discretization import tip_fit_discretizations
+    from ..errors import SolveError
 
     t0 = time.perf_counter()
     fitted_disc, richer_disc = tip_fit_discretizations(disc)
@@ -384,6 +385,10 @@ def _add_tip_fields(result, disc, log) -> dict | None:
         result.tipfields = tip_fields(fitted, richer=richer)
     except ValueError as exc:  # e.g. no asymptotic annulus outside a long cohesive zone
         log(f"no crack-tip fits: {exc}")
+        return None
+    except SolveError as exc:  # the fits' own solve; the run's J* stands
+        print(f"{PROG}: warning: no crack-tip fits: their solve failed: {' '.join(str(exc).split())}",
+              file=sys.stderr)
         return None
     return {"order": fitted_disc.order, "tip_depth": fitted_disc.tip_depth, "ndof": fitted.ndof,
             "richer_order": richer_disc.order, "richer_tip_depth": richer_disc.tip_depth,
