@@ -189,7 +189,7 @@ def test_the_layer_check_sees_an_upward_import():
     """The check is not vacuous: the physics importing the command line points up."""
     assert _upward([("ngcrack.physics.law", "ngcrack.cli.main", ["main"])]) == [
         "ngcrack.physics.law (layer 2) imports ngcrack.cli.main (layer 11)"]
-    assert _upward([("ngcrack.cli.main", "ngcrack.physics.law", ["PoroelasticLaw"]),
+    assert _upward([("ngcrack.cli.main", "ngcrack.physics.law", ["PlaneStressLaw"]),
                     ("ngcrack.cli.main", "ngcrack.cli", [])]) == []
 
 

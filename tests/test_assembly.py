@@ -7,12 +7,12 @@ import ngsolve as ngs
 import pytest
 
 from ngcrack.fem.assembly import CoupledProblem, DirichletDatum, solve_coupled, spaces
-from ngcrack.physics.law import PoroelasticLaw, SolidLaw
+from ngcrack.physics.law import SolidLaw, plane_law
 
 
 def _problem(law, **kw):
     everywhere = ".*"
-    return CoupledProblem(law=law, crack_speed=0.0, displacement_order=2, potential_order=1,
+    return CoupledProblem(formulation=law, crack_speed=0.0, displacement_order=2, potential_order=1,
                           displacement_dirichlet=(everywhere,) * law.dim, potential_dirichlet=everywhere,
                           supg=False, **kw)
 
@@ -22,7 +22,7 @@ def _problem(law, **kw):
 def test_uniform_strain_is_reproduced_in_2d_and_3d(dim):
     """u = (e x1, 0, ...), mu = 0 on the whole boundary: the exact solution is that uniform
     strain (div sigma = 0, lap mu = 0 at adot = 0), which any order reproduces."""
-    law = (PoroelasticLaw if dim == 2 else SolidLaw)(poisson_ratio=0.3)
+    law = plane_law(0.3) if dim == 2 else SolidLaw(poisson_ratio=0.3)
     geometry = ngs.unit_square if dim == 2 else ngs.unit_cube
     mesh = ngs.Mesh(geometry.GenerateMesh(maxh=0.5))
     problem = _problem(law)
@@ -40,9 +40,9 @@ def test_uniform_strain_is_reproduced_in_2d_and_3d(dim):
 
 @pytest.mark.unit
 def test_the_problem_checks_what_a_model_gives():
-    law = PoroelasticLaw(poisson_ratio=0.3)
+    law = plane_law(0.3)
     with pytest.raises(ValueError, match="one entry per displacement component"):
-        CoupledProblem(law=law, crack_speed=1.0, displacement_order=2, potential_order=1,
+        CoupledProblem(formulation=law, crack_speed=1.0, displacement_order=2, potential_order=1,
                        displacement_dirichlet=("a",), potential_dirichlet="b")
     with pytest.raises(ValueError, match="zone"):
         _problem(law, zone="leaky", cohesive_length=1.0)

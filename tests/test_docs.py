@@ -132,7 +132,7 @@ def test_ranges_and_flags_come_from_the_code(site):
 
 def test_equation_table_names_code_that_exists(site):
     html = _text(site, "theory")
-    for name in ("ngcrack.physics.jintegral.j_domains", "ngcrack.physics.forms.diffusion_galerkin",
+    for name in ("ngcrack.physics.jintegral.j_domains", "ngcrack.physics.law.SmallStrainLaw.residual",
                  "ngcrack.physics.limits.slow_limit"):
         assert name in html, name
     assert "0.6591" in html  # closed_form("J_slow") evaluated at build time

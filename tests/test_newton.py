@@ -1,4 +1,4 @@
-"""Newton with factorisation reuse (ngcrack.fem.solver.solve_newton, BoundaryJacobian): the same
+"""Newton with factorisation reuse (ngcrack.fem.newton.solve_newton, BoundaryJacobian): the same
 discrete solution as Newton on the whole form, with fewer factorisations, and a failure that
 still raises."""
 
@@ -11,7 +11,7 @@ from ngsolve.solvers import Newton
 
 import ngcrack as nc
 from ngcrack.errors import SolveError
-from ngcrack.fem import solver
+from ngcrack.fem import newton, solver
 from ngcrack.fem.assembly import (
     CoupledProblem,
     DirichletDatum,
@@ -22,7 +22,7 @@ from ngcrack.fem.assembly import (
     trial_and_test,
     zone_transport,
 )
-from ngcrack.physics.law import PoroelasticLaw
+from ngcrack.physics.law import plane_law
 
 EPS = 1e-3
 
@@ -31,7 +31,7 @@ def _square_zone(order=2):
     """A permeable zone on the bottom of the unit square (the ligament), the top pulled by EPS:
     a small problem with the strip's nonlinearity (5.5)."""
     mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.25))
-    problem = CoupledProblem(law=PoroelasticLaw(poisson_ratio=0.3), crack_speed=30.0,
+    problem = CoupledProblem(formulation=plane_law(0.3), crack_speed=30.0,
                              displacement_order=order + 1, potential_order=order,
                              displacement_dirichlet=("left|right|top", "top"), potential_dirichlet="left|right",
                              zone="permeable", cohesive_length=1e-2, interface="bottom")
@@ -42,9 +42,9 @@ def _square_zone(order=2):
 
 def _forms(mesh, problem, data):
     fes = spaces(mesh, problem)
-    functions = trial_and_test(fes, problem.dim)
+    functions = trial_and_test(fes, problem)
     gfu = ngs.GridFunction(fes)
-    set_dirichlet(gfu, data, problem.dim)
+    set_dirichlet(gfu, data, problem)
     return bilinear_form(mesh, fes, problem, functions), zone_transport(mesh, problem, functions), gfu
 
 
@@ -67,7 +67,7 @@ def test_boundary_jacobian_is_the_linearisation_of_the_whole_form():
     whole += nonlinear_whole
     with ngs.TaskManager():
         whole.AssembleLinearization(gfu.vec)
-        jacobian = solver.BoundaryJacobian(a, nonlinear)
+        jacobian = newton.BoundaryJacobian(a, nonlinear)
         assert jacobian.applies(gfu.vec)
         jacobian.assemble(gfu.vec)
     expected = np.asarray(whole.mat.CSR()[0])
@@ -92,7 +92,7 @@ def test_without_reuse_the_steps_are_ngsolves_newton():
         _linear_start(a, gfu)
         a += nonlinear
         if ours:
-            histories.append(solver.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-13, max_reuse=0)
+            histories.append(newton.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-13, max_reuse=0)
                              ["newton_history"])
         else:
             histories.append([])
@@ -113,10 +113,10 @@ def test_reuse_gives_newtons_solution_with_fewer_factorisations():
         _linear_start(a, gfu)
         jacobian = None
         if boundary:
-            jacobian = solver.BoundaryJacobian(a, nonlinear)
+            jacobian = newton.BoundaryJacobian(a, nonlinear)
             assert jacobian.applies(gfu.vec)
         a += nonlinear
-        diagnostics.append(solver.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-8 * EPS,
+        diagnostics.append(newton.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-8 * EPS,
                                                max_reuse=max_reuse, jacobian=jacobian))
         solutions.append(gfu.vec.FV().NumPy().copy())
     scale = np.max(np.abs(solutions[0]))
@@ -134,8 +134,8 @@ def test_the_strip_zone_j_is_newtons_with_fewer_factorisations(monkeypatch):
     problem = nc.StripProblem(peclet=1e6, cohesive_length=1e-5)
     disc = nc.Discretization(order=1)
     after = nc.solve(problem, disc, snapshot=False, keep_solution=False)
-    monkeypatch.setattr(solver, "MAX_REUSE", 0)
-    monkeypatch.setattr(solver, "BOUNDARY_JACOBIAN", False)
+    monkeypatch.setattr(newton, "MAX_REUSE", 0)
+    monkeypatch.setattr(newton, "BOUNDARY_JACOBIAN", False)
     before = nc.solve(problem, disc, snapshot=False, keep_solution=False)
     assert after.J_over_Je == pytest.approx(before.J_over_Je, rel=1e-9, abs=0)
     assert after.diagnostics["boundary_jacobian"] and not before.diagnostics["boundary_jacobian"]
@@ -150,7 +150,7 @@ def test_a_stalling_chord_step_refactorises():
     a, nonlinear, gfu = _forms(mesh, problem, data)
     _linear_start(a, gfu)
     a += nonlinear
-    d = solver.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-8 * EPS, ratio=0.0)
+    d = newton.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-8 * EPS, ratio=0.0)
     assert d["newton_steps_reused"] == 0 and d["factorizations"] == d["newton_iterations"]
 
 
@@ -161,7 +161,7 @@ def test_newton_that_does_not_converge_raises_with_its_history():
     _linear_start(a, gfu)
     a += nonlinear
     with pytest.raises(SolveError, match=r"Newton failed: no convergence in 3 iterations .*factorisations") as info:
-        solver.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-40, maxit=3)
+        newton.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-40, maxit=3)
     d = info.value.diagnostics
     assert d["check"] == "newton_converged" and d["newton_status"] == -1
     assert len(d["newton_history"]) == 3 and d["factorizations"] >= 1
@@ -184,10 +184,10 @@ def test_the_updated_residual_is_the_whole_forms():
     a, nonlinear, gfu = _forms(mesh, problem, data)
     _linear_start(a, gfu)
     with ngs.TaskManager():
-        jacobian = solver.BoundaryJacobian(a, nonlinear)
+        jacobian = newton.BoundaryJacobian(a, nonlinear)
         assert jacobian.applies(gfu.vec)
     a += nonlinear
-    solver.solve_newton(a, gfu, inverse="umfpack", maxerr=1e30, maxit=1, jacobian=jacobian)  # one step
+    newton.solve_newton(a, gfu, inverse="umfpack", maxerr=1e30, maxit=1, jacobian=jacobian)  # one step
     jacobian.residual(gfu.vec, r := gfu.vec.CreateVector(), refresh=False)
     expected = gfu.vec.CreateVector()
     a.Apply(gfu.vec, expected)

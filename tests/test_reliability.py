@@ -16,7 +16,6 @@ import numpy as np
 import pytest
 
 import ngcrack as nc
-import ngcrack.fem.assembly as assembly
 import ngcrack.models.strip as strip
 from ngcrack.checks import FLAGS, flag_code, flag_codes
 from ngcrack.cli.main import main
@@ -45,7 +44,11 @@ def test_nan_boundary_datum_raises_naming_the_field(monkeypatch, reliability):
 @pytest.mark.unit
 def test_singular_matrix_raises(monkeypatch, reliability):
     # no stiffness: the displacement block of the matrix is zero, the system singular
-    monkeypatch.setattr(assembly, "bulk_mechanics", lambda law, u, mu, v: 0 * u[0] * v[0])
+    from ngcrack.physics.law import PlaneStressLaw
+
+    residual = PlaneStressLaw.residual  # the diffusion term kept, the mechanics replaced by 0
+    monkeypatch.setattr(PlaneStressLaw, "residual", lambda self, trial, test, adot: [
+        0 * trial["u1"] * test["u1"], residual(self, trial, test, adot)[1]])
     with pytest.raises(SolveError, match="singular") as info:
         nc.solve(nc.StripProblem(peclet=1.0), FAST, snapshot=False)
     assert info.value.diagnostics["check"] in ("factorisation", "fields_finite", "linear_residual")

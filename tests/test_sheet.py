@@ -15,7 +15,7 @@ from ngcrack.cli.main import main
 from ngcrack.fem.mesh import extrude_mesh, layer_levels
 from ngcrack.models import sheet
 from ngcrack.physics.jintegral import front_weight_integral
-from ngcrack.physics.law import PoroelasticLaw, SolidLaw
+from ngcrack.physics.law import SolidLaw, plane_law
 from ngcrack.physics.limits import closed_form
 
 NU = 0.2414
@@ -31,7 +31,7 @@ def _strain(e11, e22, e12, e33=0.0):
 def test_solid_law_with_sigma33_zero_is_the_plane_stress_law(nu):
     """With eps33 from (2.8) the 3D stress has sigma33 = 0 and its in-plane part and the volume
     change are those of the plane-stress law (2.9), (2.10)."""
-    plane, solid = PoroelasticLaw(poisson_ratio=nu), SolidLaw(poisson_ratio=nu)
+    plane, solid = plane_law(nu), SolidLaw(poisson_ratio=nu)
     e2 = np.array([[1.3e-3, 0.4e-3], [0.4e-3, -0.7e-3]])
     mu = 0.9e-3
     e33 = plane.eps33(e2, mu)
@@ -46,7 +46,7 @@ def test_solid_law_with_sigma33_zero_is_the_plane_stress_law(nu):
 @pytest.mark.unit
 @pytest.mark.parametrize("nu", [0.0, NU, 0.45])
 def test_solid_law_with_eps33_zero_is_the_plane_strain_law(nu):
-    plane, solid = PoroelasticLaw(poisson_ratio=nu, condition="strain"), SolidLaw(poisson_ratio=nu)
+    plane, solid = plane_law(nu, "strain"), SolidLaw(poisson_ratio=nu)
     e2 = np.array([[1.3e-3, 0.4e-3], [0.4e-3, -0.7e-3]])
     mu = 0.9e-3
     e3 = _strain(e2[0, 0], e2[1, 1], e2[0, 1])

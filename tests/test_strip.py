@@ -8,7 +8,7 @@ import pytest
 
 import ngcrack as nc
 from ngcrack.physics.forms import IDENTITY, strain
-from ngcrack.physics.law import PoroelasticLaw
+from ngcrack.physics.law import k_elastic
 from ngcrack.physics.limits import fast_limit, slow_limit
 
 NU = 0.2414
@@ -123,8 +123,7 @@ def test_ki_from_j_agrees_with_ki_from_the_opening(pe, faces, solve):
     from ngcrack.analysis.tipfields import fit_tip_parameters
 
     r = solve(pe, faces)
-    law = PoroelasticLaw(poisson_ratio=NU, condition="stress")
-    ki_from_j = r.KI_over_Ke * law.k_elastic  # K_I/(G eps_inf sqrt h)
+    ki_from_j = r.KI_over_Ke * k_elastic("stress")  # K_I/(G eps_inf sqrt h)
     ki_opening = fit_tip_parameters(r).KI_opening.value
     assert ki_from_j == pytest.approx(ki_opening, rel=1e-3)
 
@@ -182,8 +181,7 @@ def test_not_immersed_slow_corner_is_the_slow_limit(pe, nu):
     r = nc.solve(problem, nc.Discretization(), snapshot=False, keep_solution=False)
     assert abs(r.J_over_Je - slow_limit(nu)) < SLOW_CORNER_TOLERANCE, (r.J_over_Je, slow_limit(nu))
     assert abs(r.J_domain_over_Je - slow_limit(nu)) < SLOW_CORNER_TOLERANCE
-    law = PoroelasticLaw(poisson_ratio=nu, condition="stress")
-    KI_slow = nc.closed_form("KI_slow", nu) / law.k_elastic  # (C.4) over K_e (3.5)
+    KI_slow = nc.closed_form("KI_slow", nu) / k_elastic("stress")  # (C.4) over K_e (3.5)
     assert r.KI_over_Ke == pytest.approx(KI_slow, abs=2 * SLOW_CORNER_TOLERANCE)
     assert not r.flags
 

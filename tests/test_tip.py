@@ -16,7 +16,7 @@ from ngcrack.cli.main import main
 from ngcrack.models.tip import k_field
 from ngcrack.physics.forms import IDENTITY
 from ngcrack.physics.jintegral import j_domain
-from ngcrack.physics.law import PoroelasticLaw, undrained_e_tilde
+from ngcrack.physics.law import plane_law, undrained_e_tilde
 from ngcrack.physics.limits import fast_limit
 
 NUS = [round(0.05 * i, 2) for i in range(10)]  # 0, 0.05, ..., 0.45
@@ -43,7 +43,7 @@ def test_k_field_is_undrained_with_the_elastic_k_stresses(upper_half_plane, cond
     """With the drained law of any nu, the K-field and its mu give c = c0 (undrained) and
     the incompressible elastic K-field stresses; mu = 0 on the crack face."""
     mesh = upper_half_plane
-    law = PoroelasticLaw(poisson_ratio=nu, condition=condition)
+    law = plane_law(nu, condition)
     K = 1.7
     far = k_field(condition, K)
     u1, u2 = far["u1"], far["u2"]
@@ -69,7 +69,7 @@ def test_k_field_is_undrained_with_the_elastic_k_stresses(upper_half_plane, cond
 @pytest.mark.unit
 def test_undrained_e_tilde():
     for condition in ("stress", "strain"):  # E~ of the drained law at nu -> 1/2
-        law = PoroelasticLaw(poisson_ratio=0.4999999, condition=condition)
+        law = plane_law(0.4999999, condition)
         assert undrained_e_tilde(condition) == pytest.approx(law.e_tilde, rel=1e-6)
 
 

@@ -18,7 +18,7 @@ from ngcrack.analysis import tipfields as tf
 from ngcrack.analysis import tipfits as tfit
 from ngcrack.checks import flag_codes
 from ngcrack.physics import asymptotics as asy
-from ngcrack.physics.law import PoroelasticLaw
+from ngcrack.physics.law import plane_law
 
 NU = 0.2414
 K_E = 2 * math.sqrt(3)  # K_e / (G eps_inf sqrt h), plane stress (3.5)
@@ -58,7 +58,7 @@ def test_link_4_8_from_the_constitutive_law():
     """A uniform sigma11 = T with mu = mu_tip gives Omega c1 of (4.8), both conditions."""
     T, mu_tip = -1.3, 0.4
     for condition in ("stress", "strain"):
-        law = PoroelasticLaw(poisson_ratio=NU, condition=condition)
+        law = plane_law(NU, condition)
         lam, beta = law.stress_coefficients()
         # solve sigma11 = T, sigma22 = 0 for the uniform strains
         A = np.array([[2 + lam, lam], [lam, 2 + lam]])
@@ -73,7 +73,7 @@ def test_chemical_potential_4_7_solves_the_diffusion_equation_near_the_tip():
     """-adot d(Omega c)/dx1 = M0 lap mu with (4.6), (4.7) at leading order, any kappa."""
     pe, K = 10.0, 2.8
     for condition in ("stress", "strain"):
-        m0 = PoroelasticLaw(poisson_ratio=NU, condition=condition).mobility
+        m0 = plane_law(NU, condition).mobility
         x, y, d = 3e-3, 2e-3, 1e-6
 
         def c(x, y, condition=condition):
@@ -443,7 +443,7 @@ def test_point_force_field_is_traction_free_in_equilibrium_and_gives_T_over_E(co
     symmetric part of the displacement gradient, sigma'.n = 0 on the faces, a resultant
     balancing the unit force, and the contour integral with a uniform sigma = T e1 e1 (and
     a uniform mu, which must drop out) equal to T / E~ (Kfouri)."""
-    law = PoroelasticLaw(poisson_ratio=NU, condition=condition)
+    law = plane_law(NU, condition)
     lam, beta = law.stress_coefficients()
 
     def aux(x, y):

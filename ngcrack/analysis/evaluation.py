@@ -32,8 +32,7 @@ def field_functions(sol):
     fields six times; the expression trees cost 0.3 ms each time (measured)."""
     fields = sol.get("fields")
     if fields is None:
-        *u, mu = sol["gfu"].components
-        fields = sol["fields"] = derived_fields(sol["law"], u, mu)
+        fields = sol["fields"] = derived_fields(sol["law"], sol["gfu"].components)
     return fields
 
 

@@ -242,7 +242,7 @@ def fit_opening(result, annulus: tuple[float, float], *, n: int = 40) -> Fit:
     r = np.geomspace(*annulus, n)
     u2 = evaluate(result, ["u2"], r, math.pi)["u2"]
     coef, residual, bound = least_squares([np.sqrt(r), r ** 1.5], u2, bound=True)
-    factor = asy.e_tilde(p.poisson_ratio, p.condition) * math.sqrt(2 * math.pi) / 4
+    factor = asy.opening_stress_intensity(1.0, e_tilde=asy.e_tilde(p.poisson_ratio, p.condition))
     return Fit(float(coef[0] * factor), residual, *annulus, n, bound=bound * factor)
 
 
@@ -463,13 +463,12 @@ def fit_tip_parameters(result, *, cohesive_length: float | None = None,
     counts as resolved).  ``cohesive_length`` defaults to the problem's (``None`` without a
     zone).
     """
-    from ..physics.law import PoroelasticLaw
+    from ..physics.law import k_elastic
 
     p = result.problem
     if cohesive_length is None:
         cohesive_length = getattr(p, "cohesive_length", None)
-    law = PoroelasticLaw(poisson_ratio=p.poisson_ratio, condition=p.condition)
-    K = result.KI_over_Ke * law.k_elastic
+    K = result.KI_over_Ke * k_elastic(p.condition)
     mu_name = "kappa" if p.immersed else "mu_tip"
     fitters = {"opening": fit_opening, "T": fit_t_stress, "c1": fit_concentration_constant,
                "mu": lambda res, ann: fit_chemical_potential(res, ann, K=K)}

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..physics.law import PoroelasticLaw
+from ..physics.law import k_elastic
 from ..physics.limits import closed_form
 from ..problems import StripProblem
 from .common import (
@@ -323,11 +323,11 @@ def _text_summary(result, output) -> str:
     if result.problem.model == "sheet":
         return _sheet_text_summary(result, output)
     p, d = result.problem, result.discretization
-    law = PoroelasticLaw(poisson_ratio=p.poisson_ratio, condition=p.condition)
+    k_e = k_elastic(p.condition)
     slow = closed_form("J_slow", p.poisson_ratio, p.condition)
     fast = closed_form("J_fast", p.poisson_ratio, p.condition)
-    k_slow = closed_form("KI_slow", p.poisson_ratio, p.condition) / law.k_elastic
-    k_fast = closed_form("KI_fast", p.poisson_ratio, p.condition) / law.k_elastic
+    k_slow = closed_form("KI_slow", p.poisson_ratio, p.condition) / k_e
+    k_fast = closed_form("KI_fast", p.poisson_ratio, p.condition) / k_e
     lines = [
         f"ngcrack {p.model}: plane {p.condition}, {p.faces} faces, Pe = {p.peclet:g}, "
         f"nu = {p.poisson_ratio:g}, eps_inf = {p.applied_strain:g}, order {d.order}",

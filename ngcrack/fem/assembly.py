@@ -1,19 +1,21 @@
-"""One assembly of the coupled problem (A.1), (A.2), for every model.
+"""One assembly of the coupled problem (A.1), (A.2), for every model and every formulation.
 
-A model supplies its mesh, a :class:`CoupledProblem` (the law, the crack speed, the orders,
-the Dirichlet boundaries of each field, the cohesive zone if any) and its Dirichlet data
-(:class:`DirichletDatum`); :func:`solve_coupled` builds the spaces, the forms and the
-solution and returns it with the solver's diagnostics:
+A model supplies its mesh, a :class:`CoupledProblem` (the formulation, the crack speed, the
+orders, the Dirichlet boundaries of each field, the cohesive zone if any) and its Dirichlet data
+(:class:`DirichletDatum`); :func:`solve_coupled` builds the spaces, the forms and the solution
+and returns it with the solver's diagnostics:
 
-- spaces (:func:`spaces`): H1 of order ``displacement_order`` for each displacement
-  component u_1 ... u_dim (dim = ``mesh.dim``, which must be the law's) and H1 of order
-  ``potential_order`` for mu, as one product space (u_1, ..., u_dim, mu);
-- forms (:func:`bilinear_form`): the bulk mechanics of (A.1), the Galerkin diffusion of
-  (A.2), SUPG (its second term) and, with a cohesive zone, the cohesive traction on the
-  interface (the second term of (A.1)); the permeable zone's transport (the third term of
-  (A.2)) is nonlinear and returned apart (:func:`zone_transport`);
-- static condensation of the element-interior dofs, the direct solve of the linear problem
-  and, with the permeable zone, Newton from that solution (:mod:`ngcrack.fem.solver`).
+- spaces (:func:`spaces`): H1 of each unknown of the formulation
+  (:meth:`~ngcrack.physics.formulation.Formulation.unknowns`: u_1 ... u_dim, dim = ``mesh.dim``,
+  mu, and any extra one), as one product space;
+- forms (:func:`bilinear_form`): the formulation's residual and its SUPG stabilisation and, with
+  a cohesive zone, the cohesive traction on the interface (the second term of (A.1)); the
+  permeable zone's transport (the third term of (A.2)) is nonlinear and returned apart
+  (:func:`zone_transport`);
+- static condensation of the element-interior dofs; a linear formulation is solved directly
+  (one factorisation), and with the permeable zone Newton continues from that solution; a
+  nonlinear formulation is solved by Newton with a line search from the model's first guess,
+  optionally along a load path (:mod:`ngcrack.fem.newton`).
 
 No body force, no flux or traction data: all loading is Dirichlet.  The crack lies in the
 plane x2 = 0 and the crack speed is along x1 in every model; the opening is 2 u_2.
@@ -23,22 +25,23 @@ from __future__ import annotations
 
 import operator
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import reduce
 
 import ngsolve as ngs
 
+from ..errors import SolveError
 from ..physics.cohesive import ZONES, traction_work, zone_diffusion
-from ..physics.forms import bulk_mechanics, diffusion_galerkin, supg_stabilisation, supg_tau
-from ..physics.law import Law
+from ..physics.forms import supg_tau
+from ..physics.formulation import Formulation, Unknown
+from . import newton
+from .newton import BoundaryJacobian, LoadPath, continuation, solve_newton
 from .sampling import element_extents
-from .solver import choose_inverse, solve_steady
+from .solver import blas_limits, choose_inverse, solve_linear
 
 __all__ = ["CoupledProblem", "DirichletDatum", "spaces", "trial_and_test", "bilinear_form", "zone_transport",
-           "set_dirichlet", "solve_coupled"]
-
-OPENING_COMPONENT = 1
-"""Index of u_2 among the displacement components: normal to the crack plane x2 = 0."""
+           "set_dirichlet", "solve_steady", "solve_coupled"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -47,8 +50,9 @@ class CoupledProblem:
 
     Parameters
     ----------
-    law
-        The constitutive law (2.8)-(2.10); its ``dim`` is the number of displacement components.
+    formulation
+        The constitutive law (:class:`~ngcrack.physics.formulation.Formulation`); its ``dim`` is
+        the number of displacement components.
     crack_speed
         adot in the units of the mesh (D = 1): Pe for the strip, L/l_ss for the tip model.
     displacement_order, potential_order
@@ -65,7 +69,7 @@ class CoupledProblem:
         ``interface`` and its l_c (units of the mesh).
     """
 
-    law: Law
+    formulation: Formulation
     crack_speed: float
     displacement_order: int
     potential_order: int
@@ -77,9 +81,9 @@ class CoupledProblem:
     interface: str = "ligament"
 
     def __post_init__(self):
-        if len(self.displacement_dirichlet) != self.law.dim:
+        if len(self.displacement_dirichlet) != self.formulation.dim:
             raise ValueError(f"displacement_dirichlet = {self.displacement_dirichlet!r}: one entry per "
-                             f"displacement component, {self.law.dim} for this law")
+                             f"displacement component, {self.formulation.dim} for this law")
         if self.zone is not None and self.zone not in ZONES:
             raise ValueError(f"zone = {self.zone!r} is not one of None, {', '.join(map(repr, ZONES))}")
         if self.zone is not None and not (self.cohesive_length and self.cohesive_length > 0):
@@ -87,12 +91,20 @@ class CoupledProblem:
 
     @property
     def dim(self) -> int:
-        return self.law.dim
+        return self.formulation.dim
 
     @property
     def nonlinear(self) -> bool:
-        """Whether the problem needs Newton: the permeable zone's transport (5.5)."""
-        return self.zone == "permeable"
+        """Whether the problem needs Newton: a nonlinear formulation, or the permeable zone's
+        transport (5.5)."""
+        return self.zone == "permeable" or not self.formulation.linear
+
+    def unknowns(self) -> tuple[Unknown, ...]:
+        """The formulation's unknowns at this problem's orders and Dirichlet boundaries."""
+        dirichlet = {f"u{a + 1}": d for a, d in enumerate(self.displacement_dirichlet)}
+        dirichlet["mu"] = self.potential_dirichlet
+        return self.formulation.unknowns(displacement_order=self.displacement_order,
+                                         potential_order=self.potential_order, dirichlet=dirichlet)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -107,21 +119,18 @@ class DirichletDatum:
 
 
 def spaces(mesh, problem: CoupledProblem):
-    """The product space H1^dim x H1 of (u_1, ..., u_dim, mu) with the problem's Dirichlet
-    boundaries."""
+    """The product space of the formulation's unknowns (H1 of each, with its Dirichlet boundaries)."""
     if mesh.dim != problem.dim:
         raise ValueError(f"a {mesh.dim}D mesh for a law of {problem.dim} displacement components")
-    displacement = [ngs.H1(mesh, order=problem.displacement_order, dirichlet=d)
-                    for d in problem.displacement_dirichlet]
-    potential = ngs.H1(mesh, order=problem.potential_order, dirichlet=problem.potential_dirichlet)
-    return reduce(operator.mul, displacement + [potential])
+    return reduce(operator.mul, [ngs.H1(mesh, order=unknown.order, dirichlet=unknown.dirichlet)
+                                 for unknown in problem.unknowns()])
 
 
-def trial_and_test(fes, dim: int):
-    """``((u, mu), (v, w))`` of the product space: u and v the tuples of the dim
-    displacement components."""
+def trial_and_test(fes, problem: CoupledProblem) -> tuple[dict, dict]:
+    """``(trial, test)`` of the product space as mappings from the unknowns' names."""
+    names = [unknown.name for unknown in problem.unknowns()]
     trial, test = fes.TnT()
-    return (tuple(trial[:dim]), trial[dim]), (tuple(test[:dim]), test[dim])
+    return dict(zip(names, trial, strict=True)), dict(zip(names, test, strict=True))
 
 
 def _interface(mesh, problem: CoupledProblem):
@@ -129,42 +138,44 @@ def _interface(mesh, problem: CoupledProblem):
 
 
 def bilinear_form(mesh, fes, problem: CoupledProblem, functions) -> ngs.BilinearForm:
-    """The linear part of (A.1) + (A.2) on ``fes``, statically condensed: bulk mechanics,
-    Galerkin diffusion, SUPG (with ``problem.supg``) and the cohesive traction (with a zone).
-    ``functions`` is :func:`trial_and_test` of ``fes``."""
-    (u, mu), (v, w) = functions
-    law, adot = problem.law, problem.crack_speed
+    """The form of the residual on ``fes``, statically condensed, but for the permeable zone's
+    transport (:func:`zone_transport`): the formulation's residual, its SUPG stabilisation (with
+    ``problem.supg``) and the cohesive traction (with a zone).  Bilinear for a linear
+    formulation.  ``functions`` is :func:`trial_and_test` of ``fes``."""
+    trial, test = functions
+    formulation, adot = problem.formulation, problem.crack_speed
     a = ngs.BilinearForm(fes, condense=True)  # static condensation: see solver.solve_linear
-    # each linear integrand compiled (Compile(): one flat program instead of the expression tree;
+    # each integrand compiled (Compile(): one flat program instead of the expression tree;
     # the same matrix to the last bit, assembled 20-25 % faster: a strip at Pe = 100, order 5/6,
     # 80 -> 56 ms with SUPG, its Hessians half of it)
-    a += bulk_mechanics(law, u, mu, v).Compile() * ngs.dx
-    a += diffusion_galerkin(law, adot, u, mu, w).Compile() * ngs.dx
+    for term in formulation.residual(trial, test, adot):
+        a += term.Compile() * ngs.dx
     if problem.supg:
         tau = supg_tau(adot, *element_extents(mesh), problem.potential_order)
-        a += supg_stabilisation(law, adot, u, mu, w, tau).Compile() * ngs.dx
+        stabilisation = formulation.stabilisation(trial, test, adot, tau)
+        if stabilisation is not None:
+            a += stabilisation.Compile() * ngs.dx
     if problem.zone is not None:
         if problem.cohesive_length is None:  # unreachable: __post_init__ requires l_c > 0 with a zone
             raise ValueError(f"zone = {problem.zone!r} without a cohesive_length")
-        a += traction_work(problem.zone, problem.cohesive_length, u[OPENING_COMPONENT], mu,
-                           v[OPENING_COMPONENT]).Compile() * _interface(mesh, problem)
+        a += traction_work(problem.zone, problem.cohesive_length, trial["u2"], trial["mu"],
+                           test["u2"]).Compile() * _interface(mesh, problem)
     return a
 
 
 def zone_transport(mesh, problem: CoupledProblem, functions):
     """The permeable zone's solvent transport (5.5), the third term of (A.2), as a symbolic
-    form on the interface; ``None`` without a permeable zone (the problem is linear)."""
-    if not problem.nonlinear:
+    form on the interface; ``None`` without a permeable zone."""
+    if problem.zone != "permeable":
         return None
-    (u, mu), (_, w) = functions
-    return zone_diffusion(problem.law, problem.crack_speed, u[OPENING_COMPONENT], mu, w) \
+    trial, test = functions
+    return zone_diffusion(problem.formulation, problem.crack_speed, trial["u2"], trial["mu"], test["mu"]) \
         * _interface(mesh, problem)
 
 
-def set_dirichlet(gfu: ngs.GridFunction, dirichlet, dim: int) -> None:
-    """Set each :class:`DirichletDatum` on its component of ``gfu`` (u_a is component a - 1,
-    mu is component dim)."""
-    index = {f"u{a + 1}": a for a in range(dim)} | {"mu": dim}
+def set_dirichlet(gfu: ngs.GridFunction, dirichlet, problem: CoupledProblem) -> None:
+    """Set each :class:`DirichletDatum` on its component of ``gfu`` (named by the unknowns)."""
+    index = {unknown.name: i for i, unknown in enumerate(problem.unknowns())}
     mesh = gfu.space.mesh
     for datum in dirichlet:
         if datum.field not in index:
@@ -172,35 +183,109 @@ def set_dirichlet(gfu: ngs.GridFunction, dirichlet, dim: int) -> None:
         gfu.components[index[datum.field]].Set(datum.value, definedon=mesh.Boundaries(datum.boundaries))
 
 
+def solve_steady(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, *,
+                 inverse: str, nonlinear=None, linear: bool = True, maxerr: float | None = None,
+                 maxit: int = 25, load: LoadPath | None = None) -> tuple[dict, dict]:
+    """Assemble and solve a steady problem whose Dirichlet values are set in ``gfu``.
+
+    With ``linear`` the form ``a`` is solved directly; with ``nonlinear`` (a symbolic form such
+    as the permeable zone's transport, added to ``a``) Newton continues from that solution
+    (:func:`~ngcrack.fem.newton.solve_newton`, tolerance ``maxerr``, on the
+    :class:`~ngcrack.fem.newton.BoundaryJacobian` when the form lives on boundary elements and
+    :data:`~ngcrack.fem.newton.BOUNDARY_JACOBIAN` is set).  Without ``linear`` (a nonlinear
+    formulation) Newton with a line search starts from ``gfu`` itself, along ``load``
+    (:func:`~ngcrack.fem.newton.continuation`) when given.  Like ``ngsolve.solvers.Newton`` it
+    solves A(u) = 0, i.e. ``f`` must be 0 there (all loading here is Dirichlet).  Returns the
+    diagnostics (``factorizations`` counts the linear solve's and Newton's) and the times
+    ``{"assemble_s", "solve_s"}``.
+    """
+    with blas_limits():
+        if not linear:
+            return _solve_nonlinear(a, gfu, inverse=inverse, nonlinear=nonlinear, maxerr=maxerr, maxit=maxit,
+                                    load=load)
+        return _solve_steady(a, f, gfu, inverse=inverse, nonlinear=nonlinear, maxerr=maxerr, maxit=maxit)
+
+
+def _solve_steady(a, f, gfu, *, inverse, nonlinear, maxerr, maxit):
+    t0 = time.perf_counter()
+    try:
+        with ngs.TaskManager():
+            a.Assemble()
+            f.Assemble()
+    except Exception as exc:  # static condensation inverts each element's interior block
+        raise SolveError(f"assembly failed (singular element matrix or bad coefficients): {exc}",
+                         {"check": "factorisation"}) from exc
+    times = {"assemble_s": time.perf_counter() - t0}
+    t0 = time.perf_counter()
+    with ngs.TaskManager():
+        diagnostics = solve_linear(a, f, gfu, inverse=inverse)
+    diagnostics["newton_iterations"] = 0
+    diagnostics["factorizations"] = 1
+    if nonlinear is not None:
+        with ngs.TaskManager():
+            jacobian = BoundaryJacobian(a, nonlinear) if newton.BOUNDARY_JACOBIAN else None
+            if jacobian is not None and not jacobian.applies(gfu.vec):
+                jacobian = None
+        a += nonlinear
+        steps = solve_newton(a, gfu, inverse=inverse, maxerr=maxerr, maxit=maxit, jacobian=jacobian)
+        steps["boundary_jacobian"] = jacobian is not None
+        steps["factorizations"] += diagnostics["factorizations"]
+        diagnostics.update(steps)
+    times["solve_s"] = time.perf_counter() - t0
+    return diagnostics, times
+
+
+def _solve_nonlinear(a, gfu, *, inverse, nonlinear, maxerr, maxit, load):
+    if maxerr is None:
+        raise ValueError("a nonlinear formulation needs a Newton tolerance (newton_tolerance)")
+    if nonlinear is not None:
+        a += nonlinear
+    t0 = time.perf_counter()
+
+    def solve() -> dict:
+        return solve_newton(a, gfu, inverse=inverse, maxerr=maxerr, maxit=maxit, line_search=True)
+    diagnostics = {"inverse": choose_inverse(inverse), "condensed": bool(a.condense)}
+    diagnostics.update(solve() if load is None else continuation(solve, gfu, load))
+    return diagnostics, {"assemble_s": 0.0, "solve_s": time.perf_counter() - t0}
+
+
 def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "auto",
-                  newton_tolerance: float | None = None, newton_maxit: int = 25, admit=None):
+                  newton_tolerance: float | None = None, newton_maxit: int = 25, admit=None,
+                  initial: Callable[[ngs.GridFunction], None] | None = None,
+                  load: Callable[[ngs.GridFunction], LoadPath] | None = None):
     """Solve (A.1), (A.2) on ``mesh`` with the Dirichlet data ``dirichlet``.
 
-    The linear problem is solved directly; with the permeable zone Newton continues from
+    A linear formulation is solved directly; with the permeable zone Newton continues from
     that solution (the transport (5.5) is nonlinear) until its error measure falls below
-    ``newton_tolerance`` (absolute), at most ``newton_maxit`` iterations.  ``admit(ndof)``, when
-    given, is called once the spaces are built and before anything is assembled (a model's
-    memory check, which raises to refuse the solve).  Newton always starts from the linear
-    solve: a neighbouring solution of a sweep, scaled, was never the better start
-    (benchmarks/results/sweep_continuation.csv, measured with the option ``start`` of 93d3dbc,
-    removed since).
+    ``newton_tolerance`` (absolute), at most ``newton_maxit`` iterations.  A nonlinear
+    formulation starts from ``initial(gfu)`` (the model's first guess, called after the Dirichlet
+    data are set; default: zero but for them) and is solved by Newton with a line search, along
+    the load path ``load(gfu)`` when given.  ``admit(ndof)``, when given, is called once the
+    spaces are built and before anything is assembled (a model's memory check, which raises to
+    refuse the solve).  Newton always starts from the linear solve: a neighbouring solution of
+    a sweep, scaled, was never the better start (benchmarks/results/sweep_continuation.csv,
+    measured with the option ``start`` of 93d3dbc, removed since).
 
     Returns ``(gfu, diagnostics, times)``: the GridFunction on :func:`spaces`, the solver's
-    diagnostics (:func:`ngcrack.fem.solver.solve_steady`) and ``{"assemble_s", "solve_s"}``
-    (``assemble_s`` includes building the spaces and forms).  Raises
-    :class:`ngcrack.errors.SolveError` when the solve fails.
+    diagnostics (:func:`solve_steady`) and ``{"assemble_s", "solve_s"}`` (``assemble_s``
+    includes building the spaces and forms).  Raises :class:`ngcrack.errors.SolveError` when the
+    solve fails.
     """
     t0 = time.perf_counter()
     inverse = choose_inverse(inverse)  # outside the TaskManager: the probe meshes
     fes = spaces(mesh, problem)
     if admit is not None:
         admit(fes.ndof)
-    functions = trial_and_test(fes, problem.dim)
+    functions = trial_and_test(fes, problem)
     a = bilinear_form(mesh, fes, problem, functions)
     f = ngs.LinearForm(fes)  # no body force, no flux or traction data: all loading is Dirichlet
     gfu = ngs.GridFunction(fes)
-    set_dirichlet(gfu, dirichlet, problem.dim)
+    set_dirichlet(gfu, dirichlet, problem)
+    linear = problem.formulation.linear
+    if initial is not None and not linear:
+        initial(gfu)
     setup = time.perf_counter() - t0
     diagnostics, times = solve_steady(a, f, gfu, inverse=inverse, nonlinear=zone_transport(mesh, problem, functions),
-                                      maxerr=newton_tolerance, maxit=newton_maxit)
+                                      linear=linear, maxerr=newton_tolerance, maxit=newton_maxit,
+                                      load=None if load is None or linear else load(gfu))
     return gfu, diagnostics, {"assemble_s": setup + times["assemble_s"], "solve_s": times["solve_s"]}

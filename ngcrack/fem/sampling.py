@@ -1,16 +1,20 @@
 """Mesh-level helpers shared by the models: element extents for SUPG, point location (on
-the symmetry axis and anywhere), the derived fields of a solution and its snapshot."""
+the symmetry axis and anywhere), the derived fields of a solution, its profiles along the crack
+plane and its snapshot."""
 
 from __future__ import annotations
+
+import math
 
 import ngsolve as ngs
 import numpy as np
 
-from ..physics.forms import identity, strain
-from ..result import FieldSnapshot
+from ..physics.cohesive import cohesive_traction, opening
+from ..physics.formulation import Formulation, fields
+from ..result import FieldSnapshot, Profiles
 
 __all__ = ["element_extents", "tip_element_size", "locate_on_axis", "locate_points", "derived_fields",
-           "field_snapshot"]
+           "axis_profiles", "field_snapshot"]
 
 
 def tip_element_size(mesh) -> float:
@@ -152,29 +156,54 @@ def _reference_coordinates(corner, p, *, quad: bool, tol: float = 1e-9):
     return xi if ok else None
 
 
-def derived_fields(law, u, mu) -> dict:
-    """The fields of a solution as CoefficientFunctions: the displacement components ``u1``
-    ... ``u<dim>``, ``mu``, ``c`` = Omega (c - c0) (2.9) and the stresses ``sigma11``,
-    ``sigma22``, ... (the diagonal, then ``sigma12``, ``sigma13``, ``sigma23``) of the law
-    (2.10), from the displacement components ``u`` and the chemical potential ``mu``.
-    """
-    dim = len(u)
-    e = strain(*u)
-    sigma = law.stress(e, mu, identity(dim))
-    fields = {f"u{a + 1}": c for a, c in enumerate(u)}
-    fields.update({"mu": mu, "c": law.volumetric(e, mu)})
-    fields.update({f"sigma{a + 1}{a + 1}": sigma[a, a] for a in range(dim)})
-    fields.update({f"sigma{a + 1}{b + 1}": sigma[a, b] for a in range(dim) for b in range(a + 1, dim)})
-    return fields
+def derived_fields(formulation: Formulation, components) -> dict:
+    """The fields of a solution as CoefficientFunctions: the formulation's derived fields
+    (:meth:`~ngcrack.physics.formulation.Formulation.derived_fields`: ``u1`` ... ``u<dim>``,
+    ``mu``, ``c`` = Omega (c - c0), the stresses ``sigma11``, ``sigma22``, ..., then ``sigma12``,
+    ``sigma13``, ``sigma23``) of the product space's ``components`` (a GridFunction's)."""
+    return formulation.derived_fields(fields(formulation, components))
 
 
-def field_snapshot(mesh, law, gfu, eps, orders) -> FieldSnapshot:
+def axis_profiles(mesh, formulation: Formulation, components, x1, *, scale: float, zone: str | None = None,
+                  cohesive_length: float | None = None, closed_ahead: bool = False, x3: float = 0.0,
+                  drop_missing: bool = True, length_scale: float = 1.0) -> Profiles:
+    """Opening delta = 2 u2, sigma22 and mu (and with a cohesive ``zone`` its traction sigma_c
+    (5.2), NaN behind the tip) along the crack plane x2 = 0 at the points ``x1`` (in the plane
+    x3 = ``x3`` of a 3D mesh), divided by ``scale`` (eps_inf of the strip, K_e of the tip model).
+
+    ``closed_ahead``: the opening is 0 ahead of the tip (no zone: u2 = 0 is prescribed there).
+    Points the axis search misses are dropped (``drop_missing``; otherwise RuntimeError).  The
+    mesh may be in another unit L = ``length_scale`` l of the profiles' l (the tip model): x1 is
+    converted to l, the opening (a length times K/G) by sqrt(L/l), the stresses and mu by
+    sqrt(l/L)."""
+    x1 = np.asarray(x1, dtype=float)
+    if drop_missing:
+        pts, kept = locate_on_axis(mesh, x1, drop_missing=True, x3=x3)
+        x1 = x1[kept]
+    else:
+        pts = locate_on_axis(mesh, x1, x3=x3)
+    cfs = derived_fields(formulation, components)
+    u2v, muv = cfs["u2"](pts).ravel(), cfs["mu"](pts).ravel()
+    delta = opening(u2v)  # the crack opening behind the tip, the zone opening ahead
+    if closed_ahead:
+        delta = np.where(x1 < 0, delta, 0.0)
+    traction = None
+    if zone is not None:
+        if cohesive_length is None:
+            raise ValueError(f"zone = {zone!r} without a cohesive_length")
+        traction = np.where(x1 > 0, cohesive_traction(zone, cohesive_length, delta, muv), np.nan) / scale
+    root = math.sqrt(length_scale)
+    return Profiles(x1=x1 * length_scale, opening=delta / scale * root,
+                    sigma22=cfs["sigma22"](pts).ravel() / scale / root, mu=muv / scale / root,
+                    traction=None if traction is None else traction / root)
+
+
+def field_snapshot(mesh, formulation: Formulation, gfu, eps, orders) -> FieldSnapshot:
     """Vertex values of the fields and the exact solution vector (see FieldSnapshot)."""
     import os
     import tempfile
 
-    *u, mu = gfu.components
-    cfs = derived_fields(law, u, mu)
+    cfs = derived_fields(formulation, gfu.components)
     points = np.array(mesh.ngmesh.Coordinates())
     corners: list[list[int]] = []  # vertex numbers of each triangle
     for el in mesh.Elements(ngs.VOL):  # hp refinement leaves quads near the tip: split them

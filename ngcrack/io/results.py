@@ -541,7 +541,7 @@ def restore_solution(path_or_result, *, check: bool = True) -> dict:
     import ngsolve as ngs
 
     from ..fem.sampling import derived_fields
-    from ..physics.law import PoroelasticLaw
+    from ..physics.law import plane_law
 
     source = path_or_result
     result = path_or_result if isinstance(path_or_result, Result) else load_result(path_or_result)
@@ -561,11 +561,9 @@ def restore_solution(path_or_result, *, check: bool = True) -> dict:
                          f"of {space.ndof} dofs")
     gfu = ngs.GridFunction(space)
     gfu.vec.FV().NumPy()[:] = coefficients
-    law = PoroelasticLaw(poisson_ratio=result.problem.poisson_ratio,
-                         condition=result.problem.condition)
+    law = plane_law(result.problem.poisson_ratio, result.problem.condition)
     if check:
-        *u, mu = gfu.components
-        cfs = derived_fields(law, u, mu)
+        cfs = derived_fields(law, gfu.components)
         vertex, mp = _points_at_vertices(mesh, np.asarray(f.points))
         if len(np.unique(vertex)) < len(f.points):
             raise ValueError(f"{_name(source)}: the stored vertices are not those of the stored mesh")

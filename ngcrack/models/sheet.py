@@ -52,11 +52,13 @@ import numpy as np
 from ..checks import result_flags
 from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import extrude_mesh, layer_levels
-from ..fem.sampling import derived_fields, locate_on_axis, tip_element_size
+from ..fem.sampling import axis_profiles, locate_on_axis, tip_element_size
 from ..physics import tipwindows
-from ..physics.cohesive import j_tip, opening
-from ..physics.jintegral import front_weight, front_weight_integral, j_domain_table, j_domains
-from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic
+from ..physics.asymptotics import far_field_potential, opening_stress_intensity
+from ..physics.cohesive import opening
+from ..physics.formulation import fields
+from ..physics.jintegral import front_weight, front_weight_integral, j_domain_table, j_domains, tip_energy
+from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic, stress_intensity
 from ..result import Profiles, Result, SheetFront
 from ..sheet_inputs import SheetDiscretization, SheetProblem
 from . import strip
@@ -100,7 +102,7 @@ def coupled_problem(problem: SheetProblem, disc: SheetDiscretization) -> Coupled
     on it: the assembly's interface terms do not depend on the dimension)."""
     zone = problem.zone
     return CoupledProblem(
-        law=SolidLaw(poisson_ratio=problem.poisson_ratio), crack_speed=problem.peclet,
+        formulation=SolidLaw(poisson_ratio=problem.poisson_ratio), crack_speed=problem.peclet,
         displacement_order=disc.order + disc.displacement_offset, potential_order=disc.order,
         displacement_dirichlet=("left|top|right", "top|ligament" if zone is None else "top", "mid"),
         potential_dirichlet="left|right|crack" if problem.immersed else "left|right",
@@ -141,13 +143,13 @@ def _check_memory(ndof: int, disc: SheetDiscretization) -> float:
     return need
 
 
-def front_profile(law, mesh, u, mu, radii, levels, *, order: int):
+def front_profile(law, mesh, state, radii, levels, *, order: int):
     """The local J*/G at each x3 level z_k of the mesh: the domain integral with q(x1, x2) b_k(x3)
     (:func:`~ngcrack.physics.jintegral.front_weight`, the hat on the two layers at z_k), averaged
     over the J* radii and divided by int b_k dx3; every level and radius in one pass over the mesh
     (:func:`~ngcrack.physics.jintegral.j_domain_table`)."""
     with ngs.TaskManager():
-        table = j_domain_table(law, mesh, u, mu, radii, [front_weight(levels, k) for k in range(len(levels))],
+        table = j_domain_table(law, mesh, state, radii, [front_weight(levels, k) for k in range(len(levels))],
                                order=order)
     return table.mean(axis=1) / np.array([front_weight_integral(levels, k) for k in range(len(levels))])
 
@@ -195,7 +197,7 @@ def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: She
                                                   tip_size=min(disc.plane().tip_size, KI_THICKNESS_LIMIT * half),
                                                   cohesive_length=problem.cohesive_length)
     windows = [base, *others]
-    factor = e_tilde(problem.poisson_ratio, "strain") * math.sqrt(2 * math.pi) / 4 \
+    factor = opening_stress_intensity(1.0, e_tilde=e_tilde(problem.poisson_ratio, "strain")) \
         / (problem.applied_strain * k_elastic("stress"))
     K, error, resolved = [], [], []
     for z in levels:
@@ -209,7 +211,7 @@ def front_stress_intensity(mesh, u2, levels, *, problem: SheetProblem, disc: She
     return np.array(K), np.array(error), np.array(resolved, dtype=bool)
 
 
-def front_tip_energy(mesh, u2, mu, levels, *, problem: SheetProblem) -> np.ndarray:
+def front_tip_energy(mesh, state, levels, *, problem: SheetProblem) -> np.ndarray:
     """J*_tip(z_k)/J_e at each layer level with a cohesive zone: phi_c(delta_f, mu_tip), k delta_f^2/2
     (5.10) of the impermeable zone, k delta_f^2/2 - delta_f mu_tip/Omega (5.8) of the permeable one,
     from the opening delta_f at the front (x1 = 0, x2 = 0, x3 = z_k), as the strip's J*_tip."""
@@ -217,26 +219,18 @@ def front_tip_energy(mesh, u2, mu, levels, *, problem: SheetProblem) -> np.ndarr
     zone, lc = problem.zone, problem.cohesive_length
     if zone is None or lc is None:
         raise ValueError("front_tip_energy needs a problem with a cohesive zone")
-    values = []
-    for z in levels:
-        tip = mesh(0.0, 0.0, min(float(z), half * (1 - 1e-9)))
-        values.append(j_tip(zone, lc, opening(u2(tip)), mu(tip)))
+    values = [tip_energy(zone, lc, state, mesh(0.0, 0.0, min(float(z), half * (1 - 1e-9))))[0] for z in levels]
     return np.array(values) / j_elastic(problem.applied_strain)
 
 
-def sample_profiles(mesh, law, u, mu, eps, *, length: float, length_left: float, nearest: float = 1e-6,
+def sample_profiles(mesh, law, components, eps, *, length: float, length_left: float, nearest: float = 1e-6,
                     x3: float = 0.0) -> Profiles:
     """Opening, sigma22 and mu along x2 = 0 in the plane x3 = ``x3`` (the mid-plane by default),
-    400 log-spaced points on each side of the front, as the strip's profiles."""
+    400 log-spaced points on each side of the front, as the strip's profiles
+    (:func:`ngcrack.fem.sampling.axis_profiles`)."""
     r = np.geomspace(nearest, length * (1 - 1e-9), 400)
     rl = np.geomspace(min(nearest, 1e-3 * length_left), length_left * (1 - 1e-9), 400)
-    x1 = np.concatenate([-rl[::-1], r])
-    pts, kept = locate_on_axis(mesh, x1, drop_missing=True, x3=x3)
-    x1 = x1[kept]
-    fields = derived_fields(law, u, mu)
-    delta = 2.0 * fields["u2"](pts).ravel()
-    return Profiles(x1=x1, opening=delta / eps, sigma22=fields["sigma22"](pts).ravel() / eps,
-                    mu=fields["mu"](pts).ravel() / eps)
+    return axis_profiles(mesh, law, components, np.concatenate([-rl[::-1], r]), scale=eps, x3=x3)
 
 
 def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | None = None,
@@ -251,14 +245,14 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     timings["mesh_s"] = time.perf_counter() - t0
 
     coupled = coupled_problem(problem, disc)
-    law = coupled.law
+    law = coupled.formulation
     admitted: dict[str, float] = {}
 
     def admit(ndof: int) -> None:  # before the assembly: the memory estimate refuses or admits
         admitted["gib"] = _check_memory(ndof, disc)
     eps = problem.applied_strain
     dirichlet = [DirichletDatum(field="u2", value=eps, boundaries="top"),  # far ahead: the cohesive
-                 DirichletDatum(field="mu", value=-2.0 * problem.strip_strain * eps,  # layer in series (6.4)
+                 DirichletDatum(field="mu", value=far_field_potential(problem.strip_strain) * eps,  # (6.4)
                                 boundaries="right")]
     gfu, diagnostics, times = solve_coupled(mesh, coupled, dirichlet, inverse=disc.inverse, admit=admit,
                                             newton_tolerance=strip.NEWTON_TOLERANCE * eps,
@@ -267,27 +261,27 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     timings.update(times)
 
     t0 = time.perf_counter()
-    *u, mu = gfu.components
+    state = fields(law, gfu.components)
     half = 0.5 * problem.thickness
     J_e = j_elastic(eps)  # (3.4): the plane-stress far field for every t
     order = 2 * coupled.displacement_order + 2
     zone, lc = problem.zone, problem.cohesive_length
-    J, J_mean, spread = j_domains(law, mesh, tuple(u), mu, disc.jintegral_radii, order=order, zone=zone,
+    J, J_mean, spread = j_domains(law, mesh, state, disc.jintegral_radii, order=order, zone=zone,
                                   cohesive_length=lc)
     J, J_mean = J / (half * J_e), J_mean / (half * J_e)  # the thickness mean of J*(x3)
     levels = sheet_levels(problem, disc)
     J_star, delta_tip = J_mean, None
     if zone is None:
-        local = front_profile(law, mesh, tuple(u), mu, disc.jintegral_radii, levels, order=order) / J_e
+        local = front_profile(law, mesh, state, disc.jintegral_radii, levels, order=order) / J_e
     else:  # J*_tip(z_k) from the opening; its thickness mean with the hats' weights (their partition of unity)
-        local = front_tip_energy(mesh, u[1], mu, levels, problem=problem)
+        local = front_tip_energy(mesh, state, levels, problem=problem)
         weights = np.array([front_weight_integral(levels, k) for k in range(len(levels))])
         J_star = float(weights @ local) / half
-        delta_tip = opening(u[1](mesh(0.0, 0.0, 0.0))) / eps  # at the mid-plane
-    KI, KI_error, KI_resolved = front_stress_intensity(mesh, u[1], levels, problem=problem, disc=disc,
+        delta_tip = opening(state["u2"](mesh(0.0, 0.0, 0.0))) / eps  # at the mid-plane
+    KI, KI_error, KI_resolved = front_stress_intensity(mesh, state["u2"], levels, problem=problem, disc=disc,
                                                        tip_element=tip_element_size(mesh))
     left, right = strip.strip_ends(problem, disc.plane())
-    profiles = sample_profiles(mesh, law, u, mu, eps, length=right, length_left=left,
+    profiles = sample_profiles(mesh, law, gfu.components, eps, length=right, length_left=left,
                                nearest=min(1e-6, 1e-3 * problem.smallest_length))
     timings["post_s"] = time.perf_counter() - t0
     timings["wall_s"] = time.perf_counter() - t_start
@@ -298,7 +292,9 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
                        KI_over_Ke=KI, KI_error=KI_error, KI_resolved=KI_resolved)
     diagnostics = {**diagnostics, "memory_estimate_gib": memory}
     return Result(problem=problem, discretization=disc, J_over_Je=J_star,
-                  KI_over_Ke=law.stress_intensity(J_star) * 2.0 / k_elastic("stress"),  # (4.9), as the strip's
+                  # (4.9) with the plane-stress far field's E~ and K_e (3.5), as the strip's
+                  KI_over_Ke=stress_intensity(J_star * j_elastic(1.0), e_tilde=e_tilde(problem.poisson_ratio, "stress"))
+                  / k_elastic("stress"),
                   J_domains=J, jintegral_radii=disc.jintegral_radii, J_spread=spread, ndof=ndof,
                   timings=timings, profiles=profiles, fields=None, diagnostics=diagnostics, flags=flags,
                   J_domain_over_Je=None if zone is None else J_mean, delta_tip_norm=delta_tip,

@@ -33,10 +33,12 @@ from ..checks import result_flags
 from ..discretization import Discretization
 from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import load_specimen, strip_mesh
-from ..fem.sampling import derived_fields, field_snapshot, locate_on_axis
-from ..physics.cohesive import cohesive_traction, j_tip, opening
-from ..physics.jintegral import j_domains
-from ..physics.law import PoroelasticLaw, j_elastic
+from ..fem.sampling import axis_profiles, field_snapshot
+from ..physics.asymptotics import far_field_potential, far_field_stress
+from ..physics.formulation import Formulation
+from ..physics.formulation import fields as named_fields
+from ..physics.jintegral import j_domains, j_star
+from ..physics.law import j_elastic, k_elastic, plane_law, stress_intensity
 from ..problems import StripProblem
 from ..result import Profiles, Result
 
@@ -51,7 +53,7 @@ def far_field(problem: StripProblem) -> dict:
     """Undrained far field ahead of the tip, normalised by eps_inf (Section 6), with the
     cohesive layer in series when there is one (footnote 4, (6.4))."""
     s = problem.strip_strain
-    return {"mu": -2.0 * s, "sigma22": 4.0 * s, "strain": s}
+    return {"mu": far_field_potential(s), "sigma22": far_field_stress(s), "strain": s}
 
 
 def drained_wake(problem: StripProblem | SheetProblem) -> bool:
@@ -115,23 +117,27 @@ def build_mesh(problem: StripProblem | SheetProblem, disc: Discretization):
     return strip_mesh(**mesh_arguments(problem, disc))
 
 
-def coupled_problem(problem: StripProblem, disc: Discretization) -> CoupledProblem:
-    """What the assembly needs: the plane law, the orders and the Dirichlet boundaries (see the
-    module docstring), the cohesive zone on the ligament if any."""
-    law = PoroelasticLaw(poisson_ratio=problem.poisson_ratio, condition=problem.condition)
+def coupled_problem(problem: StripProblem, disc: Discretization,
+                    formulation: Formulation | None = None) -> CoupledProblem:
+    """What the assembly needs: the formulation (default: the plane law of the problem's
+    condition), the orders and the Dirichlet boundaries (see the module docstring), the cohesive
+    zone on the ligament if any."""
     zone = problem.zone
     return CoupledProblem(
-        law=law, crack_speed=problem.peclet,
+        formulation=formulation or plane_law(problem.poisson_ratio, problem.condition), crack_speed=problem.peclet,
         displacement_order=disc.order + disc.resolved_displacement_offset(zone), potential_order=disc.order,
-        displacement_dirichlet=("left|top|right" if law.plane_stress else "left",
+        displacement_dirichlet=("left|top|right" if problem.condition == "stress" else "left",
                                 "top|ligament" if zone is None else "top"),
         potential_dirichlet="left|right|crack" if problem.immersed else "left|right",
         supg=disc.supg, zone=zone, cohesive_length=problem.cohesive_length)
 
 
 def solve_strip(problem: StripProblem, discretization: Discretization | None = None,
-                *, keep_solution: bool = True, snapshot: bool = True) -> Result:
-    """Solve the strip and post-process J*, K_I, profiles (see :func:`ngcrack.solve`)."""
+                *, keep_solution: bool = True, snapshot: bool = True, formulation: Formulation | None = None) -> Result:
+    """Solve the strip and post-process J*, K_I, profiles (see :func:`ngcrack.solve`).
+
+    ``formulation``: the law of the bulk (default: the plane law of ``problem.condition``); K_I
+    from J* takes its ``e_tilde`` when it has one, the plane law's otherwise."""
     disc = discretization or Discretization()
     timings = {}
     t_start = t0 = time.perf_counter()
@@ -139,9 +145,8 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
     mesh = build_mesh(problem, disc)
     timings["mesh_s"] = time.perf_counter() - t0
 
-    coupled = coupled_problem(problem, disc)
-    law, zone, lc = coupled.law, problem.zone, problem.cohesive_length
-    assert isinstance(law, PoroelasticLaw)  # the plane law (coupled_problem), for the type checker
+    coupled = coupled_problem(problem, disc, formulation)
+    law, zone, lc = coupled.formulation, problem.zone, problem.cohesive_length
     p, pu = coupled.potential_order, coupled.displacement_order
     eps = problem.applied_strain
     far = far_field(problem)
@@ -152,23 +157,18 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
     timings.update(times)
 
     t0 = time.perf_counter()
-    U1, U2, MU = gfu.components
+    state = named_fields(law, gfu.components)
     J_e = j_elastic(eps)  # (3.4), G = h = 1
-    J, J_domain_mean, spread = j_domains(law, mesh, (U1, U2), MU, disc.jintegral_radii,
+    J, J_domain_mean, spread = j_domains(law, mesh, state, disc.jintegral_radii,
                                          order=2 * pu + 4, zone=zone, cohesive_length=lc)
-    J, J_domain_mean = J / J_e, J_domain_mean / J_e
-    delta_tip = None
-    if zone is None:
-        J_star = J_domain_mean
-    else:
-        if lc is None:  # unreachable: StripProblem sets a zone only with a cohesive_length
-            raise ValueError(f"zone = {zone!r} without a cohesive_length")
-        tip = mesh(0.0, 0.0)
-        delta_tip = opening(U2(tip))
-        J_star = j_tip(zone, lc, delta_tip, MU(tip)) / J_e  # (5.8), (5.10)
-    KI_over_Ke = law.stress_intensity(J_star) * 2.0 / law.k_elastic  # (4.9): K = sqrt(J* E~)
+    J_star, delta_tip, _ = j_star(J_domain_mean, zone=zone, cohesive_length=lc, state=state,
+                                  point=mesh(0.0, 0.0) if zone else None)  # (5.8), (5.10) with a zone
+    J, J_domain_mean, J_star = J / J_e, J_domain_mean / J_e, J_star / J_e
+    # (4.9): K = sqrt(J* E~), K_e of (3.5)
+    modulus = getattr(law, "e_tilde", None) or plane_law(problem.poisson_ratio, problem.condition).e_tilde
+    KI_over_Ke = stress_intensity(J_star * j_elastic(1.0), e_tilde=modulus) / k_elastic(problem.condition)
     left, right = strip_ends(problem, disc)
-    profiles = sample_profiles(mesh, law, (U1, U2), MU, eps, length=right, length_left=left, zone=zone,
+    profiles = sample_profiles(mesh, law, gfu.components, eps, length=right, length_left=left, zone=zone,
                                cohesive_length=lc, nearest=min(1e-8, 1e-3 * problem.smallest_length))
     fields = field_snapshot(mesh, law, gfu, eps, (pu, p)) if snapshot else None
     timings["post_s"] = time.perf_counter() - t0
@@ -203,26 +203,16 @@ steps are needed for 1e-2 <= Pe <= 1e7, 1e-4 <= eps_inf <= 1e-2; with the chord 
 tests/test_cohesive.py)."""
 
 
-def sample_profiles(mesh, law, u, mu, eps, *, length, length_left=None, zone=None,
+def sample_profiles(mesh, law, components, eps, *, length, length_left=None, zone=None,
                     cohesive_length=None, nearest=1e-8) -> Profiles:
     """Opening, sigma22, mu (and the cohesive traction) along x2 = 0, log-spaced toward
     the tip on both sides, from ``nearest`` to ``length`` ahead (``length_left`` behind,
-    default ``length``), 400 points on each side."""
+    default ``length``), 400 points on each side (:func:`ngcrack.fem.sampling.axis_profiles`)."""
     r = np.geomspace(nearest, length * (1 - 1e-9), 400)
     rl = r if length_left is None else np.geomspace(min(nearest, 1e-3 * length_left),
                                                     length_left * (1 - 1e-9), 400)
-    x1 = np.concatenate([-rl[::-1], r])
-    pts, kept = locate_on_axis(mesh, x1, drop_missing=True)
-    x1 = x1[kept]
-    fields = derived_fields(law, u, mu)
-    u2v = fields["u2"](pts).ravel()
-    s22 = fields["sigma22"](pts).ravel()
-    muv = fields["mu"](pts).ravel()
-    delta = opening(u2v)  # the crack opening behind the tip, the zone opening ahead
-    traction = None
-    if zone is not None:
-        traction = np.where(x1 > 0, cohesive_traction(zone, cohesive_length, delta, muv), np.nan) / eps
-    return Profiles(x1=x1, opening=delta / eps, sigma22=s22 / eps, mu=muv / eps, traction=traction)
+    return axis_profiles(mesh, law, components, np.concatenate([-rl[::-1], r]), scale=eps, zone=zone,
+                         cohesive_length=cohesive_length)
 
 
 def traction_separation(result: Result):

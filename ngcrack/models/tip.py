@@ -23,7 +23,8 @@ R is ``TipDiscretization.radius`` times max(l_ss, l_c).  Boundary conditions
   (:func:`ngcrack.physics.jintegral.zone_j_terms`) is the independent check.
 
 Derivation of the two mu (checked by ``tests/test_tip.py`` with
-:meth:`PoroelasticLaw.volumetric` and :meth:`PoroelasticLaw.stress` on the K-field):
+:meth:`~ngcrack.physics.law.SmallStrainLaw.volumetric` and
+:meth:`~ngcrack.physics.law.SmallStrainLaw.stress` on the K-field):
 far from the tip the gel is undrained, c = c0.  In plane stress (2.9) then gives
 mu = -2 G Omega (eps11 + eps22), and the incompressible plane-stress K-field has
 eps11 + eps22 = (sigma11 + sigma22)/(6G) = K_e cos(theta/2)/(3G sqrt(2 pi r)).  In plane
@@ -57,12 +58,13 @@ from ..discretization import Discretization
 from ..errors import SolveError
 from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import MeshRangeError, NonconformingMeshError, disc_mesh, load_specimen
-from ..fem.sampling import derived_fields, field_snapshot, locate_on_axis
-from ..physics.asymptotics import undrained_potential_factor
-from ..physics.cohesive import cohesive_traction, j_tip, opening
+from ..fem.sampling import axis_profiles, field_snapshot
+from ..physics.asymptotics import k_field_potential, undrained_potential_factor
+from ..physics.cohesive import j_tip
 from ..physics.forms import if_pos
-from ..physics.jintegral import j_domains
-from ..physics.law import PoroelasticLaw, undrained_j_elastic
+from ..physics.formulation import fields as named_fields
+from ..physics.jintegral import j_domains, j_star
+from ..physics.law import plane_law, stress_intensity, undrained_j_elastic
 from ..result import Profiles, Result
 from ..tip_inputs import TipDiscretization, TipProblem
 
@@ -150,10 +152,9 @@ def k_field(condition: str, stress_intensity: float) -> dict:
     s = ngs.sqrt(if_pos(r - x, (r - x) / (2 * r), 0))
     alpha = 5.0 / 3.0 if condition == "stress" else 1.0
     amplitude = stress_intensity / 2 * ngs.sqrt(r / (2 * math.pi))
-    mu_factor = undrained_potential_factor(condition)  # (6.1)
     return {"u1": amplitude * c * (alpha - 1 + 2 * s * s),
             "u2": amplitude * s * (alpha + 1 - 2 * c * c),
-            "mu": -mu_factor * stress_intensity * c / ngs.sqrt(2 * math.pi * r)}
+            "mu": k_field_potential(stress_intensity, c, ngs.sqrt(2 * math.pi * r), condition)}  # (6.1)
 
 
 def zone_opening_correction(condition: str, stress_intensity: float, cohesive_length: float,
@@ -292,7 +293,7 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     spread = float((J.max() - J.min()) / abs(J_domain_mean)) if J_domain_mean != 0 else math.inf
     K_e = problem.stress_intensity
     J_e = undrained_j_elastic(K_e, problem.condition)
-    KI_over_Ke = law.stress_intensity(J_star * J_e) / K_e  # (4.9): K = sqrt(J* E~)
+    KI_over_Ke = stress_intensity(J_star * J_e, e_tilde=law.e_tilde) / K_e  # (4.9): K = sqrt(J* E~)
     timings["wall_s"] = time.perf_counter() - t_start
     zone = problem.zone
     jradii = sol["jradii"]
@@ -339,11 +340,11 @@ def _solve_disc(problem: TipProblem, disc: TipDiscretization, radius: float, *, 
     mesh = disc_mesh(radius=radius, rings=rings, size_ratio=disc.size_ratio, tip_levels=disc.tip_levels,
                      tip_factor=disc.tip_factor, curve_order=pu, layer_levels=layer_levels)
     timings["mesh_s"] = time.perf_counter() - t0
-    law = PoroelasticLaw(poisson_ratio=problem.poisson_ratio, condition=problem.condition)
+    law = plane_law(problem.poisson_ratio, problem.condition)
     zone = problem.zone or None
     lc = None if problem.l_c is None else problem.l_c / s  # l_c'
     coupled = CoupledProblem(
-        law=law, crack_speed=problem.crack_speed * s,  # adot / (D / L) = L / l_ss
+        formulation=law, crack_speed=problem.crack_speed * s,  # adot / (D / L) = L / l_ss
         displacement_order=pu, potential_order=p,
         displacement_dirichlet=("arc", "arc" if zone else "arc|ligament"), potential_dirichlet="arc|crack",
         supg=disc.supg, zone=zone, cohesive_length=lc)
@@ -360,22 +361,16 @@ def _solve_disc(problem: TipProblem, disc: TipDiscretization, radius: float, *, 
     timings.update(times)
 
     t0 = time.perf_counter()
-    U1, U2, MU = gfu.components
+    state = named_fields(law, gfu.components)
     J_e = undrained_j_elastic(K_e, problem.condition)
-    J, J_domain_mean, spread = j_domains(law, mesh, (U1, U2), MU, jradii,
+    J, J_domain_mean, spread = j_domains(law, mesh, state, jradii,
                                          order=2 * pu + 4, zone=zone, cohesive_length=lc)
-    J, J_domain_mean = J / J_e, J_domain_mean / J_e
-    delta_tip = mu_tip = None
-    if zone:
-        if lc is None:  # unreachable: TipProblem.l_c is set exactly with a zone
-            raise ValueError(f"zone = {zone!r} without l_c")
-        tip = mesh(0.0, 0.0)
-        delta_tip, mu_tip = opening(U2(tip)), MU(tip)  # mu_tip = 0 on immersed faces
-        J_star = j_tip(zone, lc, delta_tip, mu_tip) / J_e  # (5.8)
-    else:
-        J_star = J_domain_mean
-    profiles = sample_profiles(mesh, law, (U1, U2), MU, K_e, radius=radius,
-                               nearest=1e-6 * shortest, cohesive_length=lc, length_scale=s)
+    # (5.8) with a zone, from the opening at the tip (mu_tip = 0 on immersed faces)
+    J_star, delta_tip, mu_tip = j_star(J_domain_mean, zone=zone, cohesive_length=lc, state=state,
+                                       point=mesh(0.0, 0.0) if zone else None)
+    J, J_domain_mean, J_star = J / J_e, J_domain_mean / J_e, J_star / J_e
+    profiles = sample_profiles(mesh, law, gfu.components, K_e, radius=radius,
+                               nearest=1e-6 * shortest, zone=zone, cohesive_length=lc, length_scale=s)
     fields = None
     if snapshot:
         # Netgen crashes reading back the .vol file of a curved, hp-refined mesh: the
@@ -398,10 +393,11 @@ def _solve_disc(problem: TipProblem, disc: TipDiscretization, radius: float, *, 
             "mesh": mesh if keep else None, "gfu": gfu if keep else None}
 
 
-def sample_profiles(mesh, law, u, mu, stress_intensity, *, radius, nearest=1e-6,
+def sample_profiles(mesh, law, components, stress_intensity, *, radius, nearest=1e-6, zone=None,
                     cohesive_length=None, length_scale=1.0) -> Profiles:
     """Opening, sigma22 and mu (and the cohesive traction with a zone) along x2 = 0,
-    log-spaced toward the tip on both sides, from ``nearest`` to ``radius``.
+    log-spaced toward the tip on both sides, from ``nearest`` to ``radius``
+    (:func:`ngcrack.fem.sampling.axis_profiles`).
 
     Normalised by K_e (lengths in the model's unit l, l_ss or l_c, G = Omega = 1):
     x1 / l, opening delta / (K_e sqrt(l) / G), sigma22 / (K_e / sqrt(l)),
@@ -410,19 +406,6 @@ def sample_profiles(mesh, law, u, mu, stress_intensity, *, radius, nearest=1e-6,
     K_e / (G sqrt(L))); the profiles are converted to l.
     """
     r = np.geomspace(nearest, radius * (1 - 1e-9), 300)
-    x1 = np.concatenate([-r[::-1], r])
-    pts = locate_on_axis(mesh, x1)
-    fields = derived_fields(law, u, mu)
-    u2v, muv = fields["u2"](pts).ravel(), fields["mu"](pts).ravel()
-    traction = None
-    if cohesive_length is None:
-        delta = np.where(x1 < 0, opening(u2v), 0.0)
-    else:  # the crack opening behind the tip, the zone opening ahead
-        delta = opening(u2v)
-        traction = np.where(x1 > 0, cohesive_traction("permeable", cohesive_length, delta, muv),
-                            np.nan) / stress_intensity
-    root = math.sqrt(length_scale)
-    return Profiles(x1=x1 * length_scale, opening=delta / stress_intensity * root,
-                    sigma22=fields["sigma22"](pts).ravel() / stress_intensity / root,
-                    mu=muv / stress_intensity / root,
-                    traction=None if traction is None else traction / root)
+    return axis_profiles(mesh, law, components, np.concatenate([-r[::-1], r]), scale=stress_intensity,
+                         zone=zone, cohesive_length=cohesive_length, closed_ahead=zone is None,
+                         drop_missing=False, length_scale=length_scale)

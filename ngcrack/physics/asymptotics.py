@@ -32,8 +32,8 @@ from .law import e_tilde, energy_release_rate
 
 __all__ = ["f11", "f22", "f12", "angular_functions", "e_tilde", "h1", "h2",
            "stress_field", "opening", "concentration_constant", "concentration",
-           "chemical_potential", "energy_release_rate", "undrained_potential_factor",
-           "elastic_chemical_potential",
+           "chemical_potential", "energy_release_rate", "opening_stress_intensity", "undrained_potential_factor",
+           "k_field_potential", "elastic_chemical_potential", "far_field_potential", "far_field_stress",
            "k_field_crossing", "slow_decay_length", "slow_chemical_potential", "slow_opening_stress",
            "point_force_field", "T_INTERACTION_FACTOR"]
 
@@ -96,6 +96,12 @@ def opening(r, *, K: float, poisson_ratio: float, condition: str = "stress"):
     return 4 * K / e_tilde(poisson_ratio, condition) * np.sqrt(r / (2 * math.pi))
 
 
+def opening_stress_intensity(amplitude: float, *, e_tilde: float) -> float:
+    """K_I = A E~ sqrt(2 pi)/4 of the opening u2(r, pi) = A r^(1/2) + ... of the upper face, the
+    inverse of :func:`opening` (4.5) (K in units of G sqrt(h) when A is in sqrt(h))."""
+    return amplitude * e_tilde * math.sqrt(2 * math.pi) / 4
+
+
 def concentration_constant(*, T: float, mu_tip: float, poisson_ratio: float,
                            condition: str = "stress") -> float:
     """Omega c1 of (4.6) from T and mu_tip  (4.8), derived in the module docstring.
@@ -139,14 +145,34 @@ def undrained_potential_factor(condition: str = "stress") -> float:
     return 2.0 / 3.0 if condition == "stress" else 1.0
 
 
+def k_field_potential(K_e, cos_half, root, condition: str = "stress"):
+    """mu = -m Omega K_e cos(theta/2)/sqrt(2 pi r) of the undrained, incompressible K-field (6.1),
+    m of :func:`undrained_potential_factor`, from ``cos_half`` = cos(theta/2) and ``root`` =
+    sqrt(2 pi r) (numbers, numpy arrays or CoefficientFunctions: plain arithmetic)."""
+    factor = undrained_potential_factor(condition)
+    return -factor * K_e * cos_half / root
+
+
 def elastic_chemical_potential(r, theta, *, K_e: float, condition: str = "stress"):
     """mu of the undrained, incompressible K-field: -(2/3) Omega K_e cos(theta/2)/sqrt(2 pi r)
     in plane stress (6.1); -Omega K_e cos(theta/2)/sqrt(2 pi r) in plane strain (derived, see
-    the module docstring)."""
+    the module docstring); :func:`k_field_potential` at (r, theta)."""
     r = np.asarray(r, dtype=float)
     theta = np.asarray(theta, dtype=float)
-    factor = undrained_potential_factor(condition)
-    return -factor * K_e * np.cos(theta / 2) / np.sqrt(2 * math.pi * r)
+    return k_field_potential(K_e, np.cos(theta / 2), np.sqrt(2 * math.pi * r), condition)
+
+
+# -- Section 3, footnote 4: the undrained far field of the strip -------------------------------
+def far_field_potential(strain):
+    """mu_inf / (G Omega) = -2 eps_s far ahead of the strip's tip: undrained (c = c0) and
+    incompressible pure shear (Section 3); eps_s the strip strain, eps_inf without a cohesive
+    zone, the strain of the strip in series with the zone's layer with one (footnote 4, (6.4))."""
+    return -2.0 * strain
+
+
+def far_field_stress(strain):
+    """sigma22 / G = 4 eps_s far ahead of the strip's tip (Section 3, (6.4))."""
+    return 4.0 * strain
 
 
 def k_field_crossing(*, K: float, kappa: float, K_e: float, poisson_ratio: float,
@@ -176,7 +202,7 @@ def slow_chemical_potential(x1, *, peclet: float, poisson_ratio: float, strain: 
     """mu(x1) = mu_inf [1 - exp(-x1/(2(1-nu) l_ss))], mu_inf = -2 G Omega eps_inf, x1 > 0  (C.1)."""
     x1 = np.asarray(x1, dtype=float)
     length = slow_decay_length(peclet=peclet, poisson_ratio=poisson_ratio, condition=condition)
-    return -2.0 * strain * (1 - np.exp(-x1 / length))
+    return far_field_potential(strain) * (1 - np.exp(-x1 / length))
 
 
 def slow_opening_stress(x1, *, peclet: float, poisson_ratio: float, strain: float = 1.0,
@@ -185,7 +211,7 @@ def slow_opening_stress(x1, *, peclet: float, poisson_ratio: float, strain: floa
     x1 = np.asarray(x1, dtype=float)
     nu = poisson_ratio
     length = slow_decay_length(peclet=peclet, poisson_ratio=nu, condition=condition)
-    return 4.0 * strain * (1 - (1 - 2 * nu) / (2 * (1 - nu)) * np.exp(-x1 / length))
+    return far_field_stress(strain) * (1 - (1 - 2 * nu) / (2 * (1 - nu)) * np.exp(-x1 / length))
 
 
 # -- the T-stress from an interaction integral (Kfouri 1986) --------------------------------
@@ -199,7 +225,7 @@ def point_force_field(x, y, *, lam: float, e_tilde: float, force: float = 1.0) -
     traction free on both crack faces theta = +-pi.  In Cartesian components sigma11 =
     A x1^3/r^4, sigma22 = A x1 x2^2/r^4, sigma12 = A x1^2 x2/r^4; the strains follow from the
     in-plane law sigma = 2 G eps + lam tr(eps) I (G = 1, ``lam`` of
-    :meth:`ngcrack.physics.law.PoroelasticLaw.stress_coefficients`), and the rotation from the
+    :meth:`ngcrack.physics.law.SmallStrainLaw.stress_coefficients`), and the rotation from the
     displacements u_r = (A/E)[cos(theta) ln r + (1-nu)/2 theta sin(theta)], u_theta =
     -(A/E)[nu sin(theta) + sin(theta) ln r + (1-nu)/2 (sin(theta) - theta cos(theta))]
     (E, nu plane stress; E' = E~, nu/(1-nu) plane strain): omega = (u2,1 - u1,2)/2 =

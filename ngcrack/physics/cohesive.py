@@ -11,12 +11,11 @@ from __future__ import annotations
 
 import ngsolve as ngs
 
-from .law import Law
+from ..problems import ZONES
+from .formulation import Formulation
 
 __all__ = ["ZONES", "stiffness", "opening", "cohesive_potential", "cohesive_traction", "zone_solvent",
            "j_tip", "traction_work", "zone_diffusion"]
-
-ZONES = ("permeable", "impermeable")
 
 
 def stiffness(cohesive_length: float) -> float:
@@ -62,7 +61,7 @@ def traction_work(zone: str, cohesive_length: float, u2, mu, v2):
     return cohesive_traction(zone, cohesive_length, opening(u2), mu) * v2
 
 
-def zone_diffusion(law: Law, adot: float, u2, mu, w):
+def zone_diffusion(formulation: Formulation, adot: float, u2, mu, w):
     """Integrand (on the ligament) of the third term of (A.2), the permeable zone:
 
         int_lig ( -adot du2/dx1 w / Omega + M0 u2 dmu/dx1 dw/dx1 ) dx1,
@@ -75,4 +74,4 @@ def zone_diffusion(law: Law, adot: float, u2, mu, w):
     du2 = ngs.grad(u2).Trace()[0]
     dmu = ngs.grad(mu).Trace()[0]
     dw = ngs.grad(w).Trace()[0]
-    return -adot * du2 * w + law.mobility * u2 * dmu * dw
+    return -adot * du2 * w + formulation.mobility * u2 * dmu * dw

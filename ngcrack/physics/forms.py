@@ -1,10 +1,9 @@
-"""Weak forms of Appendix A as NGSolve symbolic expressions.
+"""The building blocks of the weak forms of Appendix A as NGSolve symbolic expressions.
 
-Unknowns: the displacement u = (u_1, ..., u_dim) as a sequence of scalar H1 functions
-(dim = 2 for the plane models) and the chemical potential mu, test functions v and w.
-Normalisation G = Omega = D = 1, adot = Pe for the strip.  Each function returns an
-integrand (to be multiplied by ``dx``) or a symbolic form; none assembles anything (the
-assembly is :mod:`ngcrack.fem.assembly`).  The cohesive zone's interface terms are in
+The small strain (2.1) and its x1-derivative, the SUPG parameter tau of (A.2) and cached
+constants.  The forms themselves are the formulations' (:mod:`ngcrack.physics.formulation`,
+the linear laws of :mod:`ngcrack.physics.law`); none assembles anything (the assembly is
+:mod:`ngcrack.fem.assembly`).  The cohesive zone's interface terms are in
 :mod:`ngcrack.physics.cohesive`.
 """
 
@@ -14,10 +13,7 @@ import functools
 
 import ngsolve as ngs
 
-from .law import Law
-
-__all__ = ["as_cf", "constant", "if_pos", "identity", "IDENTITY", "strain", "strain_gradient_x1", "bulk_mechanics",
-           "diffusion_galerkin", "supg_tau", "supg_stabilisation"]
+__all__ = ["as_cf", "constant", "if_pos", "identity", "IDENTITY", "strain", "strain_gradient_x1", "supg_tau"]
 
 SUPG_POWER = 2  # effective element length L/p**SUPG_POWER in tau (see supg_tau)
 
@@ -72,28 +68,6 @@ def strain_gradient_x1(*u):
     return out
 
 
-def bulk_mechanics(law: Law, u, mu, v):
-    """Integrand of int_A sigma(u, mu) : grad v dA, the first term of (A.1).
-
-    ``u`` and ``v`` are sequences (u_1, ..., u_dim) of scalar trial/test functions.
-    """
-    sigma = law.stress(strain(*u), mu, identity(len(u)))
-    return ngs.InnerProduct(sigma, strain(*v))
-
-
-def diffusion_galerkin(law: Law, adot: float, u, mu, w):
-    """Integrand of int_A ( adot Omega(c - c0) dw/dx1 + M0 grad mu . grad w ) dA, first term of (A.2).
-
-    The advective term is integrated by parts onto dw/dx1 (the conservative form):
-    Omega(c - c0) contains div u, which jumps between elements, so the form
-    ``-adot dc/dx1 w`` is not conservative and does not converge in the
-    not-immersed strip.  The boundary term adot c n1 w vanishes because n1 != 0
-    only at x1 = +-a, where mu (hence w) is prescribed.
-    """
-    c = law.volumetric(strain(*u), mu)
-    return adot * c * ngs.grad(w)[0] + law.mobility * ngs.InnerProduct(ngs.grad(mu), ngs.grad(w))
-
-
 def supg_tau(adot: float, streamline_length, smallest_length, order: int):
     """Streamline-upwind parameter (Brooks & Hughes 1982), order-aware.
 
@@ -123,20 +97,3 @@ def supg_tau(adot: float, streamline_length, smallest_length, order: int):
     tau = if_pos(pe - 20, saturated, if_pos(pe - 1e-2, large, small))
     cap = (smallest_length / order ** SUPG_POWER) ** 2 / 12
     return if_pos(tau - cap, cap, tau)
-
-
-def supg_stabilisation(law: Law, adot: float, u, mu, w, tau):
-    """Integrand of sum_e int_e tau R(u, mu) (-adot dw/dx1), the second term of (A.2).
-
-    R = -adot d(Omega c)/dx1 - M0 lap mu is the strong residual of the steady
-    diffusion equation (3.1); it vanishes for the exact solution (consistent).
-    d(Omega c)/dx1 is the law's volumetric relation (2.9) applied to the x1-derivatives
-    of tr(eps) and mu (it is linear, :meth:`PoroelasticLaw.volumetric_of_trace`).
-    """
-    dc = law.volumetric_of_trace(strain_gradient_x1(*u), ngs.grad(mu)[0])
-    hess_mu = mu.Operator("hesse")
-    laplacian = hess_mu[0, 0]
-    for a in range(1, len(u)):
-        laplacian = laplacian + hess_mu[a, a]
-    residual = -adot * dc - law.mobility * laplacian
-    return tau * residual * (-adot * ngs.grad(w)[0])

@@ -17,12 +17,12 @@ import math
 import ngsolve as ngs
 import numpy as np
 
-from .cohesive import cohesive_potential, opening, zone_solvent
-from .forms import constant, identity, if_pos, strain
-from .law import Law
+from .cohesive import cohesive_potential, j_tip, opening, zone_solvent
+from .forms import constant, if_pos
+from .formulation import Formulation
 
-__all__ = ["weight", "front_weight", "front_weight_integral", "j_integrand", "j_integrands", "j_domain",
-           "j_domain_values", "j_domain_table", "j_domains", "zone_j_terms"]
+__all__ = ["weight", "front_weight", "front_weight_integral", "j_integrand", "j_domain",
+           "j_domain_values", "j_domain_table", "j_domains", "zone_j_terms", "tip_energy", "j_star"]
 
 
 def weight(radius: float, *, dim: int = 2, along=None):
@@ -69,44 +69,33 @@ def front_weight_integral(levels, k: int) -> float:
     return 0.5 * float(hi - lo)
 
 
-def j_integrand(law: Law, u, mu, q, gq):
-    """Domain integrand of J* on the half model (before doubling); q and its gradient gq."""
-    return j_integrands(law, u, mu, [(q, gq)])[0]
+def j_integrand(formulation: Formulation, state, q, gq):
+    """Domain integrand of J* on the half model (before doubling); q and its gradient gq
+    (:meth:`~ngcrack.physics.formulation.Formulation.j_integrands` of one weight)."""
+    return formulation.j_integrands(state, [(q, gq)])[0]
 
 
-def j_integrands(law: Law, u, mu, weights) -> list:
-    """:func:`j_integrand` for each weight (q, grad q) of ``weights``, on one expression of the
-    fields (strain, stress, free energy, concentration)."""
-    eps = strain(*u)
-    sigma = law.stress(eps, mu, identity(len(u)))
-    phi = law.free_energy(eps, mu)
-    du1 = ngs.CF(tuple(ngs.grad(c)[0] for c in u))  # du_a/dx1
-    flux = sigma * du1  # sigma_ab du_a/dx1, b-vector (sigma symmetric)
-    source = law.volumetric(eps, mu) * ngs.grad(mu)[0]  # Omega (c - c0) dmu/dx1
-    return [ngs.InnerProduct(flux, gq) - phi * gq[0] + q * source for q, gq in weights]
-
-
-def j_domain(law: Law, mesh, u, mu, radius: float, *, order: int, along=None):
+def j_domain(formulation: Formulation, mesh, state, radius: float, *, order: int, along=None):
     """J* / G over the full crack (twice the half-model integral) with q of radius ``radius``
     (on a 3D mesh: int J*(x3) b(x3) dx3 over the mesh's thickness, ``along`` = b of
     :func:`weight`)."""
-    return float(j_domain_values(law, mesh, u, mu, (radius,), order=order, along=along)[0])
+    return float(j_domain_values(formulation, mesh, state, (radius,), order=order, along=along)[0])
 
 
-def j_domain_values(law: Law, mesh, u, mu, radii, *, order: int, along=None) -> np.ndarray:
+def j_domain_values(formulation: Formulation, mesh, state, radii, *, order: int, along=None) -> np.ndarray:
     """:func:`j_domain` at each radius of ``radii``, in one pass over the mesh
     (:func:`j_domain_table` with one weight along x3)."""
-    return j_domain_table(law, mesh, u, mu, radii, [along], order=order)[0]
+    return j_domain_table(formulation, mesh, state, radii, [along], order=order)[0]
 
 
-def j_domain_table(law: Law, mesh, u, mu, radii, alongs, *, order: int) -> np.ndarray:
+def j_domain_table(formulation: Formulation, mesh, state, radii, alongs, *, order: int) -> np.ndarray:
     """:func:`j_domain` for each weight along x3 of ``alongs`` (rows; ``None``: b = 1) and each
     radius of ``radii`` (columns), in one pass over the mesh: the integrands as the components of
     one compiled CF, whose strain, stress and free energy are shared (one Integrate instead of one
     a weight)."""
-    weights = [weight(r, dim=len(u), along=along) for along in alongs for r in radii]
+    weights = [weight(r, dim=formulation.dim, along=along) for along in alongs for r in radii]
     # compiled: 100x faster than the interpreted tree on a 3D mesh (measured, order 8)
-    values = 2.0 * _integrate_components(j_integrands(law, u, mu, weights), mesh, order=order)
+    values = 2.0 * _integrate_components(formulation.j_integrands(state, weights), mesh, order=order)
     return values.reshape(len(alongs), len(radii))
 
 
@@ -137,15 +126,34 @@ def zone_j_terms(zone, cohesive_length, mesh, u2, mu, radii, *, order) -> np.nda
                                  definedon=mesh.Boundaries("ligament"))
 
 
-def j_domains(law: Law, mesh, u, mu, radii, *, order: int, zone=None,
+def j_domains(formulation: Formulation, mesh, state, radii, *, order: int, zone=None,
               cohesive_length=None):
     """J* / G on each domain of radius in ``radii`` (bulk terms, plus the zone terms of
     (5.7)/(5.9) with a cohesive zone), their mean and their spread (max - min)/|mean|."""
-    u2 = u[1]  # the opening's component, normal to the crack plane x2 = 0
+    u2, mu = state["u2"], state["mu"]  # u2: the opening's component, normal to the crack plane x2 = 0
     with ngs.TaskManager():
-        values = j_domain_values(law, mesh, u, mu, radii, order=order)
+        values = j_domain_values(formulation, mesh, state, radii, order=order)
         if zone:
             values = values + zone_j_terms(zone, cohesive_length, mesh, u2, mu, radii, order=order)
     mean = float(values.mean())
     spread = float((values.max() - values.min()) / abs(mean)) if mean != 0 else math.inf
     return values, mean, spread
+
+
+def tip_energy(zone: str, cohesive_length: float, state, point) -> tuple[float, float, float]:
+    """(J*_tip, delta_f, mu_tip) at the mesh point ``point`` of the crack front (x1 = x2 = 0):
+    J*_tip = phi_c(delta_f, mu_tip) (5.8), (5.10) from the opening delta_f = 2 u2 there."""
+    delta, mu = opening(state["u2"](point)), state["mu"](point)
+    return j_tip(zone, cohesive_length, delta, mu), delta, mu
+
+
+def j_star(domain_mean: float, *, zone: str | None, cohesive_length: float | None, state=None,
+           point=None) -> tuple[float, float | None, float | None]:
+    """J* / G of a model, (J*, delta_f, mu_tip): the domain mean (3.6) without a cohesive zone
+    (delta_f, mu_tip ``None``), J*_tip from the opening at ``point`` with one (:func:`tip_energy`),
+    the domain J* with the zone terms then being its check."""
+    if zone is None:
+        return domain_mean, None, None
+    if cohesive_length is None:
+        raise ValueError(f"zone = {zone!r} without a cohesive_length")
+    return tip_energy(zone, cohesive_length, state, point)

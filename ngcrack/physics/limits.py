@@ -5,9 +5,7 @@ Declared as data with their origin, so that tests and figures use one source.
 
 from __future__ import annotations
 
-import math
-
-from .law import e_tilde, j_elastic
+from .law import e_tilde, j_elastic, stress_intensity
 
 __all__ = ["slow_limit", "fast_limit", "closed_form"]
 
@@ -35,8 +33,8 @@ def closed_form(quantity: str, poisson_ratio: float = 0.2414, condition: str = "
         "J_slow": slow_limit(nu, condition),
         "J_fast": fast_limit(nu, condition),
         # K_I = sqrt(J* E~) (4.9) with J* = (J*/J_e) J_e
-        "KI_slow": math.sqrt(J_e * slow_limit(nu, condition) * E),
-        "KI_fast": math.sqrt(J_e * fast_limit(nu, condition) * E),
+        "KI_slow": stress_intensity(J_e * slow_limit(nu, condition), e_tilde=E),
+        "KI_fast": stress_intensity(J_e * fast_limit(nu, condition), e_tilde=E),
         "KI_tip_model": fast_limit(nu, condition),
     }
     if quantity not in table:

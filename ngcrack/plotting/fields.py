@@ -278,6 +278,7 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     """
     import ngsolve as ngs
 
+    from ..physics.formulation import fields as named_fields
     from ..physics.jintegral import j_integrand, weight
     from ..physics.law import j_elastic, undrained_j_elastic
 
@@ -297,7 +298,7 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     q, gq = weight(min(result.jintegral_radii), dim=dim)
     problem = result.problem
     J_e = undrained_j_elastic(scale, problem.condition) if problem.model == "tip" else j_elastic(scale)
-    fields["J_density"] = 2.0 * j_integrand(sol["law"], tuple(u), mu, q, gq) / J_e
+    fields["J_density"] = 2.0 * j_integrand(sol["law"], named_fields(sol["law"], sol["gfu"].components), q, gq) / J_e
     names, coefs = list(fields), list(fields.values())
     stem.parent.mkdir(parents=True, exist_ok=True)
     vtk = ngs.VTKOutput(ma=sol["mesh"], coefs=coefs, names=names, filename=str(stem),
