@@ -1,7 +1,7 @@
 """BLAS threads: the direct solve with ngcrack's limiter against the same solve without it.
 
 ngcrack limits BLAS to one thread around every solve (``threadpoolctl`` in
-:func:`ngcrack.fem.solver.solve_steady`), because OpenBLAS's own thread pool competes with
+:func:`ngcrack.fem.assembly.solve_steady`), because OpenBLAS's own thread pool competes with
 NGSolve's TaskManager for the cores.  This measures why, in the situation of a notebook: NumPy
 and NGSolve imported *before* ngcrack, ``OPENBLAS_NUM_THREADS`` unset or 1, the limiter on or
 disabled (patched to a no-op).  Each variant is a fresh process; the variants are interleaved,

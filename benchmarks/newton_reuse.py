@@ -6,9 +6,9 @@ The case is vs_script.py's zone case: plane stress, immersed faces, nu = 0.2414,
 Pe = 1e6 and a solvent-permeable zone of l_c/h = 1e-5.  For ``--repeats`` rounds, in turn and
 in this process (after one warm-up of each): the plain script (benchmarks/plain_strip.py, order
 3, NGSolve's Newton from the Dirichlet data), ngcrack "before" at the default order 5 (every
-step a Newton step with the whole form linearised: ``solver.MAX_REUSE = 0``,
-``solver.BOUNDARY_JACOBIAN = False``, as ``ngsolve.solvers.Newton``), and ngcrack "after" (the
-defaults: the boundary Jacobian and the chord steps of ``ngcrack.fem.solver.solve_newton``) at
+step a Newton step with the whole form linearised: ``newton.MAX_REUSE = 0``,
+``newton.BOUNDARY_JACOBIAN = False``, as ``ngsolve.solvers.Newton``), and ngcrack "after" (the
+defaults: the boundary Jacobian and the chord steps of ``ngcrack.fem.newton.solve_newton``) at
 each order of ``--orders``.  Times are the assembly and solve alone (script: ``setup_s +
 solve_s``; ngcrack: ``timings["assemble_s"] + timings["solve_s"]``), medians over the rounds
 with min and max; the ratio to the script is taken within each round, then the median.  The
@@ -35,7 +35,7 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import ngcrack as nc
-from ngcrack.fem import solver
+from ngcrack.fem import newton, solver
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
@@ -51,13 +51,13 @@ NOTE = ("a shared 2-core machine (three engineers and the lead's 3D solves): the
 
 def ngcrack_run(order: int, *, before: bool) -> dict:
     """One ngcrack solve at ``order``; ``before``: every step a Newton step on the whole form."""
-    saved = solver.MAX_REUSE, solver.BOUNDARY_JACOBIAN
+    saved = newton.MAX_REUSE, newton.BOUNDARY_JACOBIAN
     if before:
-        solver.MAX_REUSE, solver.BOUNDARY_JACOBIAN = 0, False
+        newton.MAX_REUSE, newton.BOUNDARY_JACOBIAN = 0, False
     try:
         r = nc.solve(PROBLEM, nc.Discretization(order=order), snapshot=False, keep_solution=False)
     finally:
-        solver.MAX_REUSE, solver.BOUNDARY_JACOBIAN = saved
+        newton.MAX_REUSE, newton.BOUNDARY_JACOBIAN = saved
     d = r.diagnostics
     return {"solve_s": r.timings["assemble_s"] + r.timings["solve_s"], "J": r.J_over_Je, "ndof": r.ndof,
             "newton": d["newton_iterations"], "factorizations": d["factorizations"],

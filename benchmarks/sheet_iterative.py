@@ -58,6 +58,7 @@ def solve_one(thickness: float, peclet: float, order: int, solver: str) -> dict:
     from ngcrack.fem.assembly import DirichletDatum, bilinear_form, set_dirichlet, spaces, trial_and_test
     from ngcrack.fem.solver import solve_linear, solve_with
     from ngcrack.models import sheet
+    from ngcrack.physics.formulation import fields
     from ngcrack.physics.jintegral import j_domains
     from ngcrack.physics.law import j_elastic
 
@@ -68,7 +69,7 @@ def solve_one(thickness: float, peclet: float, order: int, solver: str) -> dict:
     coupled = sheet.coupled_problem(problem, disc)
     t0 = time.perf_counter()
     fes = spaces(mesh, coupled)
-    a = bilinear_form(mesh, fes, coupled, trial_and_test(fes, 3))
+    a = bilinear_form(mesh, fes, coupled, trial_and_test(fes, coupled))
     pre = None
     if solver != "direct":
         kind = solver.split("+")[1]
@@ -77,7 +78,7 @@ def solve_one(thickness: float, peclet: float, order: int, solver: str) -> dict:
     gfu = ngs.GridFunction(fes)
     eps = problem.applied_strain
     set_dirichlet(gfu, [DirichletDatum(field="u2", value=eps, boundaries="top"),
-                        DirichletDatum(field="mu", value=-2.0 * eps, boundaries="right")], 3)
+                        DirichletDatum(field="mu", value=-2.0 * eps, boundaries="right")], coupled)
     with ngs.TaskManager():
         a.Assemble()
         f.Assemble()
@@ -94,8 +95,8 @@ def solve_one(thickness: float, peclet: float, order: int, solver: str) -> dict:
             iterations = inv.iterations
             final_error = float(inv.errors[-1] / inv.errors[0]) if inv.errors else None
     solve_s = time.perf_counter() - t0
-    *u, mu = gfu.components
-    J, J_mean, _ = j_domains(coupled.law, mesh, tuple(u), mu, disc.jintegral_radii,
+    J, J_mean, _ = j_domains(coupled.formulation, mesh, fields(coupled.formulation, gfu.components),
+                             disc.jintegral_radii,
                              order=2 * coupled.displacement_order + 2)
     return {"thickness": thickness, "Pe": peclet, "order": order, "solver": solver, "ndof": fes.ndof,
             "coupling_dofs": sum(fes.FreeDofs(True)), "assemble_s": assemble_s, "solve_s": solve_s,

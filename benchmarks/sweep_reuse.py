@@ -57,7 +57,7 @@ def forms_time(problem, disc, mesh) -> float:
     t0 = time.perf_counter()
     coupled = strip.coupled_problem(problem, disc)
     fes = assembly.spaces(mesh, coupled)
-    functions = assembly.trial_and_test(fes, coupled.dim)
+    functions = assembly.trial_and_test(fes, coupled)
     assembly.bilinear_form(mesh, fes, coupled, functions)
     assembly.zone_transport(mesh, coupled, functions)
     return time.perf_counter() - t0

@@ -37,7 +37,8 @@ def annulus_flux(law, mesh, u, mu, a, b, order):
     gq = ngs.CF((dq * ngs.x / r, dq * ngs.y / r))
     zero = ngs.CF(0.0)
     with ngs.TaskManager():
-        return 2.0 * ngs.Integrate(j_integrand(law, u, mu, zero, gq), mesh, order=order)
+        state = {"u1": u[0], "u2": u[1], "mu": mu}
+        return 2.0 * ngs.Integrate(j_integrand(law, state, zero, gq), mesh, order=order)
 
 
 def weighted_true(a, b, je, lc, ke, mfac, n=2000):

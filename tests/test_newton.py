@@ -214,3 +214,105 @@ def test_blas_limiter_is_skipped_only_when_the_environment_limits_the_blas(monke
     assert not solver.blas_limited_by_environment()
     monkeypatch.setenv("MKL_NUM_THREADS", "1")
     assert solver.blas_limited_by_environment()
+
+
+# -- the Newton capability of fem.newton on other residuals: line search, load stepping ---------
+def _atan_problem(start: float):
+    """r(u) = int ( 1e-3 grad u . grad v + atan(u) v ) dx on the unit square, no Dirichlet
+    boundary: the root u = 0, which full Newton steps from |u| >= 1.4 overshoot (the scalar
+    Newton map of atan diverges there)."""
+    mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.3))
+    fes = ngs.H1(mesh, order=1)
+    u, v = fes.TnT()
+    a = ngs.BilinearForm(fes)
+    a += (1e-3 * ngs.grad(u) * ngs.grad(v) + ngs.atan(u) * v) * ngs.dx
+    gfu = ngs.GridFunction(fes)
+    gfu.Set(start)
+    return a, gfu
+
+
+@pytest.mark.unit
+def test_the_line_search_carries_newton_where_full_steps_diverge():
+    a, gfu = _atan_problem(2.0)
+    with pytest.raises(SolveError, match="Newton failed: diverged|no convergence") as info:
+        newton.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-10, maxit=30, max_reuse=0)
+    assert info.value.diagnostics["check"] in ("newton_converged", "fields_finite")
+    a, gfu = _atan_problem(2.0)
+    d = newton.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-10, maxit=30, max_reuse=0, line_search=True)
+    assert d["line_search_backtracks"] >= 1 and d["newton_status"] == 0
+    assert np.max(np.abs(gfu.vec.FV().NumPy())) < 1e-8
+
+
+def _stretch_problem():
+    """r(u) = int (1 + u^2) grad u . grad v dx on the unit square, u = p on the left, 0 on the right:
+    the 1D solution u(x) with (u + u^3/3) linear in x, from p to 0."""
+    mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.25))
+    fes = ngs.H1(mesh, order=6, dirichlet="left|right")
+    u, v = fes.TnT()
+    a = ngs.BilinearForm(fes)
+    a += (1 + u * u) * ngs.grad(u) * ngs.grad(v) * ngs.dx
+    gfu = ngs.GridFunction(fes)
+
+    def apply(p: float) -> None:
+        gfu.Set(p, definedon=mesh.Boundaries("left"))
+    return mesh, a, gfu, apply
+
+
+@pytest.mark.verification
+def test_load_stepping_reaches_the_load_with_growing_steps():
+    """At x = 1/2, u + u^3/3 = (p + p^3/3)/2: p = 3 reached in growing steps from 0."""
+    mesh, a, gfu, apply = _stretch_problem()
+    path = newton.LoadPath(apply=apply, start=0.0, stop=3.0, first_step=0.25, name="p")
+    d = newton.continuation(lambda: newton.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-11,
+                                                        line_search=True), gfu, path)
+    assert d["last_converged"] == 3.0 and d["load_step_failures"] == 0
+    assert d["load_steps"] == len(d["load_history"]) < 12  # 0.25 * 1.5^k: 6 steps reach 3
+    assert d["newton_iterations"] == sum(s["newton_iterations"] for s in d["load_history"])
+    value = gfu(mesh(0.5, 0.5))
+    assert value + value ** 3 / 3 == pytest.approx((3.0 + 9.0) / 2, rel=1e-6)
+
+
+@pytest.mark.unit
+def test_load_stepping_that_cannot_go_on_names_the_last_converged_step():
+    """Newton limited to 2 iterations a step: the steps shrink until they fall below min_step,
+    and the error names the last converged p and the reason."""
+    mesh, a, gfu, apply = _stretch_problem()
+    path = newton.LoadPath(apply=apply, start=0.0, stop=50.0, first_step=1.0, min_step=0.05, name="p")
+    with pytest.raises(SolveError, match=r"load stepping stopped at p = [0-9.]+, the last converged step") as info:
+        newton.continuation(lambda: newton.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-11, maxit=2,
+                                                        line_search=True), gfu, path)
+    d = info.value.diagnostics
+    assert d["check"] == "load_stepping" and "fell below" in d["reason"] and "Newton failed" in d["reason"]
+    assert d["load_step_failures"] >= 1 and d["last_converged"] < 50.0
+    assert f"p = {d['last_converged']:.6g}" in str(info.value)
+    done = d["last_converged"]  # gfu holds the last converged solution, at its load
+    assert gfu(mesh(0.0, 0.5)) == pytest.approx(done, rel=1e-12)
+
+
+@pytest.mark.verification
+def test_a_formulation_that_calls_itself_nonlinear_is_solved_by_newton_to_the_linear_solution():
+    """The assembly's nonlinear path (no linear solve: Newton with a line search from the model's
+    first guess, along a load path) on a linear law marked nonlinear gives the linear solution."""
+    from dataclasses import dataclass
+
+    from ngcrack.physics.law import PlaneStrainLaw
+
+    @dataclass(frozen=True, kw_only=True)
+    class MarkedNonlinear(PlaneStrainLaw):
+        linear = False
+
+    mesh, problem, data = _square_zone()
+    linear = CoupledProblem(**{**problem.__dict__, "zone": None, "formulation": plane_law(0.3, "strain")})
+    nonlinear = CoupledProblem(**{**linear.__dict__, "formulation": MarkedNonlinear(poisson_ratio=0.3)})
+    expected, d_linear, _ = solve_coupled(mesh, linear, data, inverse="umfpack")
+    assert d_linear["newton_iterations"] == 0
+
+    def load(gfu):
+        def apply(p):
+            set_dirichlet(gfu, [DirichletDatum(field=d.field, value=p * d.value, boundaries=d.boundaries)
+                                for d in data], nonlinear)
+        return newton.LoadPath(apply=apply, start=0.0, stop=1.0, first_step=0.5, name="load")
+    got, d, _ = solve_coupled(mesh, nonlinear, data, inverse="umfpack", newton_tolerance=1e-10 * EPS, load=load)
+    assert d["load_steps"] >= 2 and d["newton_iterations"] >= 2
+    a, b = expected.vec.FV().NumPy(), got.vec.FV().NumPy()
+    assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(a))

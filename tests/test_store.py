@@ -98,7 +98,7 @@ def test_restored_solution_reproduces_vertex_values_and_J(result, saved):
         np.testing.assert_allclose(cf(mp).ravel() / eps, result.fields.values[name],
                                    rtol=0, atol=1e-10 * np.abs(result.fields.values[name]).max())
     order = 2 * result.fields.orders[0] + 4
-    J = np.array([j_domain(law, mesh, (u1, u2), mu, r, order=order)
+    J = np.array([j_domain(law, mesh, {"u1": u1, "u2": u2, "mu": mu}, r, order=order)
                   for r in result.jintegral_radii]) / (4 * eps ** 2)
     np.testing.assert_allclose(J, result.J_domains, rtol=1e-10)
 

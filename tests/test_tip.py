@@ -177,7 +177,7 @@ def test_result_file_round_trip(tmp_path):
     # the live solution is still the curved one after the snapshot
     mesh, gfu, law = (r.solution[k] for k in ("mesh", "gfu", "law"))
     u1, u2, mu = gfu.components
-    J = j_domain(law, mesh, (u1, u2), mu, 2.0, order=12) / (4.0 / 4.0)
+    J = j_domain(law, mesh, {"u1": u1, "u2": u2, "mu": mu}, 2.0, order=12) / (4.0 / 4.0)
     assert J == pytest.approx(r.J_domains[1], rel=1e-10)
 
 

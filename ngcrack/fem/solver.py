@@ -3,7 +3,7 @@
 Only LU-type inverses are used: ``sparsecholesky`` silently returns wrong answers on
 nonsymmetric systems, and SUPG makes every system here nonsymmetric.
 
-The BLAS threads are limited here, in one place: :func:`solve_steady` runs under
+The BLAS threads are limited here, in one place: a solve runs under :func:`blas_limits`,
 ``threadpoolctl.threadpool_limits(BLAS_THREADS, "blas")``, so OpenBLAS (or MKL) threads do
 not compete with NGSolve's TaskManager, whatever the environment says (unless the environment
 already limits them to one: :func:`blas_limited_by_environment`).
@@ -35,7 +35,7 @@ OpenBLAS's default 2 threads and no limit, 1.34-1.45 with this limit alone; the 
 def blas_limited_by_environment() -> bool:
     """Whether the environment already runs the BLAS on one thread: ``OPENBLAS_NUM_THREADS`` (or
     ``OMP_NUM_THREADS``) is 1, and so is ``MKL_NUM_THREADS`` (or ``OMP_NUM_THREADS``) when mkl is
-    present.  Then :func:`solve_steady` does not start threadpoolctl, whose scan of the loaded
+    present.  Then :func:`blas_limits` does not start threadpoolctl, whose scan of the loaded
     libraries cost 9 ms of the 0.11 s of ``ngcrack run --Pe 1`` after its imports (cProfile).  The
     variables are read by the BLAS when it loads: one set later in a process that already loaded
     it is believed here without being in force (a slower solve, not a different one)."""

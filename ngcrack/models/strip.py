@@ -38,7 +38,7 @@ from ..physics.asymptotics import far_field_potential, far_field_stress
 from ..physics.formulation import Formulation
 from ..physics.formulation import fields as named_fields
 from ..physics.jintegral import j_domains, j_star
-from ..physics.law import j_elastic, k_elastic, plane_law, stress_intensity
+from ..physics.law import e_tilde, j_elastic, k_elastic, plane_law, stress_intensity
 from ..problems import StripProblem
 from ..result import Profiles, Result
 
@@ -133,11 +133,8 @@ def coupled_problem(problem: StripProblem, disc: Discretization,
 
 
 def solve_strip(problem: StripProblem, discretization: Discretization | None = None,
-                *, keep_solution: bool = True, snapshot: bool = True, formulation: Formulation | None = None) -> Result:
-    """Solve the strip and post-process J*, K_I, profiles (see :func:`ngcrack.solve`).
-
-    ``formulation``: the law of the bulk (default: the plane law of ``problem.condition``); K_I
-    from J* takes its ``e_tilde`` when it has one, the plane law's otherwise."""
+                *, keep_solution: bool = True, snapshot: bool = True) -> Result:
+    """Solve the strip and post-process J*, K_I, profiles (see :func:`ngcrack.solve`)."""
     disc = discretization or Discretization()
     timings = {}
     t_start = t0 = time.perf_counter()
@@ -145,7 +142,7 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
     mesh = build_mesh(problem, disc)
     timings["mesh_s"] = time.perf_counter() - t0
 
-    coupled = coupled_problem(problem, disc, formulation)
+    coupled = coupled_problem(problem, disc)
     law, zone, lc = coupled.formulation, problem.zone, problem.cohesive_length
     p, pu = coupled.potential_order, coupled.displacement_order
     eps = problem.applied_strain
@@ -164,9 +161,9 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
     J_star, delta_tip, _ = j_star(J_domain_mean, zone=zone, cohesive_length=lc, state=state,
                                   point=mesh(0.0, 0.0) if zone else None)  # (5.8), (5.10) with a zone
     J, J_domain_mean, J_star = J / J_e, J_domain_mean / J_e, J_star / J_e
-    # (4.9): K = sqrt(J* E~), K_e of (3.5)
-    modulus = getattr(law, "e_tilde", None) or plane_law(problem.poisson_ratio, problem.condition).e_tilde
-    KI_over_Ke = stress_intensity(J_star * j_elastic(1.0), e_tilde=modulus) / k_elastic(problem.condition)
+    # (4.9): K = sqrt(J* E~) with the drained E~ of the plane condition, K_e of (3.5)
+    KI_over_Ke = stress_intensity(J_star * j_elastic(1.0), e_tilde=e_tilde(problem.poisson_ratio, problem.condition)) \
+        / k_elastic(problem.condition)
     left, right = strip_ends(problem, disc)
     profiles = sample_profiles(mesh, law, gfu.components, eps, length=right, length_left=left, zone=zone,
                                cohesive_length=lc, nearest=min(1e-8, 1e-3 * problem.smallest_length))
