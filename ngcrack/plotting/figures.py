@@ -46,7 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from ..physics import asymptotics as asy
-from ..physics.limits import closed_form
+from ..physics.limits import closed_form, fast_limit
 from ..studies import figures as figure_data
 from ..studies.figures import EPS, FACES, GAMMA_SS, K_E, LC, NU, FigureContext, innermost_element
 from .legends import legend_overlaps, place_legends
@@ -488,7 +488,7 @@ def figure_17(ctx):
     nus = figure_data.fig17_nu(ctx)
     fig, ax = _figure()
     x = np.linspace(0, 0.5, 50)
-    for cond, line in (("stress", 2 * (1 + x) / 3), ("strain", 1 / (2 * (1 - x)))):
+    for cond, line in ((c, np.array([fast_limit(float(v), c) for v in x])) for c in ("stress", "strain")):  # (6.2)
         rows = figure_data.point_rows(ctx, figure_data.tip_model_problems(nus, cond))
         _draw(ctx, ax[0], nus, figure_data.column(rows, "KI_over_Ke"), "o", label=f"crack-tip model, plane {cond}",
               flagged=figure_data.flagged_rows(rows))
