@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import ngsolve as ngs
 import numpy as np
 import pytest
 
@@ -37,7 +38,8 @@ import ngcrack as nc
 from ngcrack.fem.assembly import DirichletDatum, solve_coupled
 from ngcrack.fem.sampling import derived_fields, locate_on_axis
 from ngcrack.models import strip
-from ngcrack.physics.formulation import Formulation, fields
+from ngcrack.physics.forms import identity, strain, strain_gradient_x1
+from ngcrack.physics.formulation import Formulation, Unknown, displacement, fields
 from ngcrack.physics.jintegral import j_domains
 from ngcrack.physics.law import SmallStrainLaw
 
@@ -172,3 +174,100 @@ def test_the_mobility_enters_as_pe_over_it():
     assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(a))
     other = _solve_strip(BiotPlaneStrainLaw(poisson_ratio=NU), 30.0, mesh_pe=10.0, supg=False)  # it can fail
     assert abs(other[0] - base[0]) > 1e-4
+
+
+@dataclass(frozen=True, kw_only=True)
+class OutOfPlaneStrainLaw:
+    """The plane-stress gel written as the 3D law with its out-of-plane strain z = eps33 an extra
+    unknown (an L2 field, as the gel's ln lam3) and sigma33 = 0 its equation: the protocol
+    implemented directly, without :class:`SmallStrainLaw`.  sigma_ij = 2 eps_ij + (lam eps_kk - mu)
+    delta_ij, lam = 2 nu/(1 - 2 nu), Omega (c - c0) = eps_kk, M0 = 1 - 2 nu (2.14)."""
+
+    poisson_ratio: float
+    dim = 2
+    linear = True
+
+    @property
+    def mobility(self) -> float:
+        return 1 - 2 * self.poisson_ratio
+
+    def unknowns(self, *, displacement_order, potential_order, dirichlet):
+        return (Unknown("u1", displacement_order, dirichlet.get("u1", "")),
+                Unknown("u2", displacement_order, dirichlet.get("u2", "")),
+                Unknown("mu", potential_order, dirichlet.get("mu", "")),
+                Unknown("z", displacement_order - 1, space="L2"))
+
+    def kinematics(self, state):
+        e = strain(*displacement(state, 2))
+        return ngs.CF((e[0, 0], e[0, 1], 0, e[1, 0], e[1, 1], 0, 0, 0, state["z"]), dims=(3, 3))
+
+    def _relations(self, state):
+        """(eps (3 x 3), sigma (3 x 3), Omega (c - c0))."""
+        nu, mu = self.poisson_ratio, state["mu"]
+        eps = self.kinematics(state)
+        tr = eps[0, 0] + eps[1, 1] + eps[2, 2]
+        return eps, 2 * eps + (2 * nu / (1 - 2 * nu) * tr - mu) * identity(3), tr
+
+    def residual(self, trial, test, crack_speed):
+        eps, sigma, c = self._relations(trial)
+        virtual = self.kinematics(test)  # (eps(v), t): sigma33 t is the equation of z
+        mechanics = ngs.InnerProduct(sigma, virtual)
+        mu, w = trial["mu"], test["mu"]
+        diffusion = crack_speed * c * ngs.grad(w)[0] + self.mobility * ngs.InnerProduct(ngs.grad(mu), ngs.grad(w))
+        return [mechanics, diffusion]
+
+    def stabilisation(self, trial, test, crack_speed, tau):
+        mu, w = trial["mu"], test["mu"]
+        dc = strain_gradient_x1(trial["u1"], trial["u2"]) + ngs.grad(trial["z"])[0]
+        hess = mu.Operator("hesse")
+        residual = -crack_speed * dc - self.mobility * (hess[0, 0] + hess[1, 1])
+        return tau * residual * (-crack_speed * ngs.grad(w)[0])
+
+    def energy(self, state):
+        nu, mu = self.poisson_ratio, state["mu"]
+        eps, _, tr = self._relations(state)
+        return ngs.InnerProduct(eps, eps) + nu / (1 - 2 * nu) * tr ** 2 - mu * tr
+
+    def j_integrands(self, state, weights):
+        u, mu = displacement(state, 2), state["mu"]
+        _, sigma, c = self._relations(state)
+        flux = ngs.CF((sigma[0, 0], sigma[0, 1], sigma[1, 0], sigma[1, 1]), dims=(2, 2)) \
+            * ngs.CF(tuple(ngs.grad(x)[0] for x in u))
+        phi = self.energy(state)
+        return [ngs.InnerProduct(flux, gq) - phi * gq[0] + q * c * ngs.grad(mu)[0] for q, gq in weights]
+
+    def derived_fields(self, state):
+        _, sigma, c = self._relations(state)
+        return {"u1": state["u1"], "u2": state["u2"], "mu": state["mu"], "c": c, "sigma11": sigma[0, 0],
+                "sigma22": sigma[1, 1], "sigma12": sigma[0, 1], "eps33": state["z"]}
+
+
+@pytest.mark.verification
+@pytest.mark.parametrize("pe, tol", [(1.0, 1e-7), (100.0, 5e-5)])
+def test_an_extra_unknown_reproduces_the_plane_stress_strip(pe, tol):
+    """Plane stress with eps33 as an L2 unknown and sigma33 = 0 as its equation is the
+    plane-stress strip: eps33 of (2.8) lies in the L2 space of order p_u - 1 on the straight
+    triangles, so the discrete solutions coincide there, and the eps33 field is (2.8) of the
+    solution; on the tip's hp quadrilaterals it does not (the gradients of Q_k are not in Q_(k-1)),
+    which leaves a difference of the order of the discretisation error.  Measured (order 3):
+    J*/J_e 1.6e-8 from ngcrack's plane-stress strip at Pe = 1, 1.2e-5 at Pe = 100 (a finer tip
+    grading, more quadrilaterals)."""
+    law = OutOfPlaneStrainLaw(poisson_ratio=0.2414)
+    assert isinstance(law, Formulation)
+    problem = nc.StripProblem(peclet=pe)
+    disc = nc.Discretization(order=3)
+    reference = nc.solve(problem, disc, snapshot=False)
+    mesh = strip.build_mesh(problem, disc)
+    coupled = strip.coupled_problem(problem, disc, law)
+    eps = problem.applied_strain
+    data = [DirichletDatum(field="u2", value=eps, boundaries="top"),
+            DirichletDatum(field="mu", value=-2.0 * eps, boundaries="right")]
+    gfu, diagnostics, _ = solve_coupled(mesh, coupled, data, inverse="umfpack")
+    assert len(gfu.components) == 4 and diagnostics["factorizations"] == 1
+    state = fields(law, gfu.components)
+    _, J, _ = j_domains(law, mesh, state, disc.jintegral_radii, order=2 * coupled.displacement_order + 4)
+    assert J / (4 * eps ** 2) == pytest.approx(reference.J_over_Je, rel=tol)
+    plane = nc.physics.law.PlaneStressLaw(poisson_ratio=0.2414)
+    e33 = plane.eps33(strain(state["u1"], state["u2"]), state["mu"])
+    point = mesh(0.3, 0.4)
+    assert state["z"](point) == pytest.approx(e33(point), rel=1e-8, abs=1e-12 * eps)

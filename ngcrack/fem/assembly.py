@@ -119,10 +119,11 @@ class DirichletDatum:
 
 
 def spaces(mesh, problem: CoupledProblem):
-    """The product space of the formulation's unknowns (H1 of each, with its Dirichlet boundaries)."""
+    """The product space of the formulation's unknowns (H1 with its Dirichlet boundaries, or L2)."""
     if mesh.dim != problem.dim:
         raise ValueError(f"a {mesh.dim}D mesh for a law of {problem.dim} displacement components")
     return reduce(operator.mul, [ngs.H1(mesh, order=unknown.order, dirichlet=unknown.dirichlet)
+                                 if unknown.space == "H1" else ngs.L2(mesh, order=unknown.order)
                                  for unknown in problem.unknowns()])
 
 

@@ -39,12 +39,21 @@ __all__ = ["Unknown", "Formulation", "fields", "displacement"]
 
 @dataclass(frozen=True)
 class Unknown:
-    """One unknown field of a formulation: its ``name``, the polynomial ``order`` of its H1 space
-    and the boundaries (``"a|b"``, ``""`` for none) where it is prescribed."""
+    """One unknown field of a formulation: its ``name``, the polynomial ``order`` of its space,
+    the boundaries (``"a|b"``, ``""`` for none) where it is prescribed and the ``space``: ``"H1"``
+    (continuous) or ``"L2"`` (discontinuous, its dofs local to the elements: static condensation
+    eliminates them, and it takes no Dirichlet boundaries)."""
 
     name: str
     order: int
     dirichlet: str = ""
+    space: str = "H1"
+
+    def __post_init__(self):
+        if self.space not in ("H1", "L2"):
+            raise ValueError(f"Unknown {self.name!r}: space = {self.space!r} is not 'H1' or 'L2'")
+        if self.space == "L2" and self.dirichlet:
+            raise ValueError(f"Unknown {self.name!r}: an L2 field takes no Dirichlet boundaries")
 
 
 @runtime_checkable
