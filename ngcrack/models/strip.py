@@ -189,9 +189,9 @@ NEWTON_TOLERANCE = 1e-8
 (measured at Pe = 1e6, l_c/h = 1e-5, eps_inf = 1e-3, order 5, every step a Newton step:
 0.93, 0.21, 7.6e-3, 6.1e-6, 2.9e-12, absolute, against the tolerance 1e-11; one more
 iteration, which 1e-10 asked for, changes J*/J_e by less than 1e-12).  With the chord steps
-of :func:`ngcrack.fem.solver.solve_newton` (3 Newton factorisations instead of 5): 0.93,
+of :func:`ngcrack.fem.newton.solve_newton` (3 Newton factorisations instead of 5): 0.93,
 0.19, 8.0e-2, 7.1e-4, 1.1e-5, 1.8e-7, 3.1e-9, 5.8e-11, 9.4e-16, J*/J_e the same to 2e-15
-(benchmarks/results/newton_reuse.csv, before :data:`ngcrack.fem.solver.KEEP_CONTRACTION`; with
+(benchmarks/results/newton_reuse.csv, before :data:`ngcrack.fem.newton.KEEP_CONTRACTION`; with
 it, at --tol 1e-3, order 2: 3 factorisations instead of 4, the last step 4.8e-13, J*/J_e the
 same to 1e-16)."""
 NEWTON_MAXIT = 25
