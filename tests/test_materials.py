@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ngcrack.physics.law import PoroelasticLaw
+from ngcrack.physics.law import plane_law
 
 pytestmark = pytest.mark.unit
 
@@ -21,7 +21,7 @@ def energy(law, e, mu):
 @pytest.mark.parametrize("nu", [0.0, 0.2414, 0.45])
 def test_free_energy_derivatives(condition, nu):
     """d phi/d eps_ab = sigma_ab and d phi/d mu = -Omega(c - c0) (3.7), by central differences."""
-    law = PoroelasticLaw(poisson_ratio=nu, condition=condition)
+    law = plane_law(nu, condition)
     a = RNG.normal(size=(2, 2)) * 1e-2
     e = 0.5 * (a + a.T)
     mu = 3e-3
@@ -63,7 +63,7 @@ def test_plane_stress_is_the_3d_law_with_sigma33_zero(nu):
     law's eps33, in-plane stress, Omega (c - c0) = eps_kk and free energy."""
     from scipy.optimize import brentq
 
-    law = PoroelasticLaw(poisson_ratio=nu)
+    law = plane_law(nu)
     for _ in range(3):
         a = RNG.normal(size=(2, 2)) * 1e-2
         e, mu = 0.5 * (a + a.T), float(RNG.normal()) * 1e-2
@@ -77,7 +77,7 @@ def test_plane_stress_is_the_3d_law_with_sigma33_zero(nu):
 
 @pytest.mark.parametrize("nu", [0.0, 0.2414, 0.45])
 def test_plane_strain_is_the_3d_law_with_eps33_zero(nu):
-    law = PoroelasticLaw(poisson_ratio=nu, condition="strain")
+    law = plane_law(nu, "strain")
     a = RNG.normal(size=(2, 2)) * 1e-2
     e, mu = 0.5 * (a + a.T), 4e-3
     e3 = embed(e, 0.0)
@@ -90,7 +90,7 @@ def test_plane_strain_is_the_3d_law_with_eps33_zero(nu):
 def test_undrained_far_field(condition, e11):
     """Far ahead: c = c0 with mu_inf = -2 G Omega eps_inf and sigma22 = 4 G eps_inf (Section 6),
     in plane strain with the relaxed eps11 = -eps_inf and sigma11 = 0."""
-    law = PoroelasticLaw(poisson_ratio=0.2414, condition=condition)
+    law = plane_law(0.2414, condition)
     e = np.array([[e11, 0.0], [0.0, 1.0]])
     mu = -2.0
     assert law.volumetric(e, mu) == pytest.approx(0.0, abs=1e-14)
@@ -112,7 +112,7 @@ def test_mobility_gives_unit_consolidation_diffusivity(condition, nu):
     fixed sigma11, c obeys dc/dt = D* d^2c/dx1^2 with D* = M0 / (d Omega c/d mu); M0 G Omega^2
     = ``mobility`` must make it 1 in both conditions.  d(Omega c)/d mu from the law's stress and
     volumetric strain by differences (both linear, so exact)."""
-    law = PoroelasticLaw(poisson_ratio=nu, condition=condition)
+    law = plane_law(nu, condition)
     h = 1e-3
     ds_dx = (uniaxial(law, "sigma11", h, 0.0) - uniaxial(law, "sigma11", -h, 0.0)) / (2 * h)
     ds_dmu = (uniaxial(law, "sigma11", 0.0, h) - uniaxial(law, "sigma11", 0.0, -h)) / (2 * h)
@@ -125,7 +125,7 @@ def test_mobility_gives_unit_consolidation_diffusivity(condition, nu):
 @pytest.mark.parametrize("bad", [0.5, -0.1, float("nan"), 0.7])
 def test_bad_poisson_ratio(bad):
     with pytest.raises(ValueError, match="poisson_ratio"):
-        PoroelasticLaw(poisson_ratio=bad)
+        plane_law(bad)
 
 
 @pytest.mark.parametrize("condition", ["stress", "strain"])
@@ -133,7 +133,7 @@ def test_bad_poisson_ratio(bad):
 def test_e_tilde_is_the_uniaxial_modulus_of_the_law(condition, nu):
     """E~/G of (4.5), (4.9) is sigma11/eps11 under sigma22 = 0 at fixed mu (drained; eps22
     solved from the law's stress)."""
-    law = PoroelasticLaw(poisson_ratio=nu, condition=condition)
+    law = plane_law(nu, condition)
 
     def sigma(e11, e22):
         return law.stress(np.array([[e11, 0.0], [0.0, e22]]), 0.0, I2)
@@ -147,10 +147,10 @@ def test_e_tilde_is_the_uniaxial_modulus_of_the_law(condition, nu):
 def test_j_e_and_k_e_of_the_strip_and_of_the_tip_model_agree(condition):
     """K_e = sqrt(J_e E~_u) (3.4), (3.5): the crack-tip model's J_e = K_e^2/E~_u at the strip's
     K_e is the strip's J_e = 4 G eps^2 h; K_I = sqrt(J* E~) (4.9) inverts G = K^2/E~."""
-    from ngcrack.physics.law import energy_release_rate, j_elastic, k_elastic, undrained_j_elastic
+    from ngcrack.physics.law import energy_release_rate, j_elastic, k_elastic, stress_intensity, undrained_j_elastic
 
     assert undrained_j_elastic(k_elastic(condition), condition) == pytest.approx(j_elastic(1.0), rel=1e-15)
-    law = PoroelasticLaw(poisson_ratio=0.3, condition=condition)
-    assert law.stress_intensity(-1.0) == 0.0
-    k = law.stress_intensity(2.0)
+    law = plane_law(0.3, condition)
+    assert stress_intensity(-1.0, e_tilde=law.e_tilde) == 0.0
+    k = stress_intensity(2.0, e_tilde=law.e_tilde)
     assert energy_release_rate(k, poisson_ratio=0.3, condition=condition) == pytest.approx(2.0, rel=1e-14)
