@@ -12,31 +12,48 @@ import csv
 import json
 import math
 import sys
+import warnings
 from pathlib import Path
 from typing import Any
 
-from .common import SUBCOMMAND_HELP, InputError, stdout_to_stderr
+from .common import PROG, SUBCOMMAND_HELP, InputError, stdout_to_stderr
 
 __all__ = ["add_parsers", "run", "read_measurements", "read_toughness", "parse_speeds"]
 
 MEASUREMENT_COLUMNS = {"crack_speed": "speed", "applied_strain": "dimensionless",
-                       "tip_opening": "length"}
-"""Columns of a measurements file and the unit kind of each (a bare number is SI)."""
+                       "tip_opening": "length", "speed_error": "speed", "strain_error": "dimensionless",
+                       "tip_opening_error": "length"}
+"""Columns of a measurements file and the unit kind of each (a bare number is SI); all but
+``crack_speed`` and ``applied_strain`` are optional (the ``*_error`` columns: standard
+uncertainties, one standard deviation)."""
+
+REQUIRED_COLUMNS = ("crack_speed", "applied_strain")
 
 TOUGHNESS_COLUMNS = ("crack_speed", "toughness")
 
 CSV_COLUMNS = ("crack_speed", "applied_strain", "tip_opening", "peclet", "diffusion_length",
                "Lambda", "Lambda_no_zone", "J_e", "toughness", "lc_over_h", "cohesive_length",
-               "source", "g")
+               "source", "g", "toughness_error", "toughness_error_table", "toughness_error_measurement")
 """Columns of ``toughness --output``; ``g`` = delta_f/(2 h eps_inf), the paper's (6.7) (empty
-without a cohesive zone)."""
+without a cohesive zone); the error bars of Gamma_ss (J/m^2, :data:`ngcrack.studies.toughness.ERROR_KEYS`):
+the total, Lambda's accuracy, the measurement's (empty without error columns)."""
 PREDICT_COLUMNS = ("crack_speed", "peclet", "toughness", "Lambda", "applied_strain", "J_e",
                    "dlnJ_dlnv", "dlnGamma_dlnv", "stability", "source", "g")
 """Columns of ``predict --output`` (``g``: the tip opening of the steady state, with a zone)."""
 
 
 class _Bad(Exception):
-    """Bad input: one line, exit status 2 (turned into the CLI's InputError)."""
+    """Bad input: one line per problem, exit status 2 (turned into the CLI's InputError)."""
+
+    def __init__(self, *problems):
+        self.problems = [" ".join(str(p).split()) for p in problems]
+        super().__init__("\n".join(self.problems))
+
+
+H_HELP = "h = half_width: HALF the height between the clamps (the strip is 2h high; J_e = 4 G eps^2 h)"
+D_HELP = ("D: diffusivity_3d = the measured 3D (cooperative) D* of a swelling or relaxation test, "
+          "converted to D*_s = D*/(2(1-nu)) in plane stress; or diffusivity = the D of --condition "
+          "itself (D*_s in plane stress, D* in plane strain)")
 
 
 def add_parsers(sub) -> None:
@@ -45,16 +62,20 @@ def add_parsers(sub) -> None:
             ("toughness",
              "Per measured steady state (crack speed, applied strain, optional crack-tip opening) "
              "the Peclet number, Lambda = J*/J_e, J_e = 4 G eps^2 h and the intrinsic toughness "
-             "Gamma_ss = J_e Lambda (Section 6.3), in SI units."),
+             "Gamma_ss = J_e Lambda (Section 6.3), in SI units, with its error bar (Lambda's "
+             "accuracy and, from optional error columns, the measurement's). " + H_HELP + ". "
+             + D_HELP + "."),
             ("predict",
              "For an intrinsic toughness Gamma_ss (a constant or a table against crack speed), the "
              "applied strain and J_e for steady growth at each speed, and whether it is stable "
-             "(d J*/d ln v at fixed strain below d Gamma_ss/d ln v).")):
+             "(d J*/d ln v at fixed strain below d Gamma_ss/d ln v). " + H_HELP + ".")):
         p = sub.add_parser(name, help=SUBCOMMAND_HELP[name], description=desc)
         if name == "toughness":
             p.add_argument("--data", required=True, metavar="FILE.csv",
                            help="measurements: columns crack_speed (m/s), applied_strain, optional "
-                                "tip_opening (m); a cell may carry a unit, e.g. '0.1 mm/s'")
+                                "tip_opening (m) and standard uncertainties speed_error, strain_error, "
+                                "tip_opening_error; a cell may carry a unit, e.g. '0.1 mm/s', '6 mm/min', "
+                                "'50 um/s', '3 um'")
         else:
             p.add_argument("--toughness", required=True, metavar="VALUE|FILE.csv",
                            help="Gamma_ss: a value ('5 J/m^2'; a number is J/m^2) or a CSV with "
@@ -63,8 +84,9 @@ def add_parsers(sub) -> None:
                            help="crack speeds: a list '1e-6,1e-5' or '0.01 mm/s,1 mm/s' (a number "
                                 "is m/s) or a log range START:STOP:N in m/s")
         p.add_argument("--material", required=True, metavar="GEL.toml",
-                       help="material and specimen (keys shear_modulus, poisson_ratio, diffusivity, "
-                            "half_width, optional cohesive_length; see ngcrack.studies.units)")
+                       help="material and specimen: keys shear_modulus, poisson_ratio, diffusivity_3d "
+                            "(or diffusivity), half_width (h, HALF the height between the clamps), "
+                            "optional cohesive_length, thickness; see ngcrack.studies.units")
         p.add_argument("--faces", choices=["immersed", "not-immersed"], default="immersed",
                        help="crack faces at mu = 0 or impermeable (default: %(default)s)")
         p.add_argument("--condition", choices=["stress", "strain"], default="stress",
@@ -111,34 +133,78 @@ def _read_csv(path, required, optional=()):
     if missing:
         raise _Bad(f"{path}: missing column {missing[0]!r} (header: {', '.join(header)}; need "
                    f"{', '.join(required)}{', optional ' + ', '.join(optional) if optional else ''})")
+    unknown = [c for c in header if c and c not in required and c not in optional]
+    if unknown and optional:
+        warnings.warn(f"{path}: column {', '.join(map(repr, unknown))} ignored (known: "
+                      f"{', '.join((*required, *optional))})", _unit_warning(), stacklevel=3)
     if len(rows) < 2:
         raise _Bad(f"{path}: no data rows")
-    out = []
+    out, bad = [], []
     for n, r in enumerate(rows[1:], start=1):
         if len(r) > len(header):
-            raise _Bad(f"{path} row {n} (line {n + 1}): {len(r)} cells, the header has {len(header)}")
+            bad.append(f"{path} row {n} (line {n + 1}): {len(r)} cells, the header has {len(header)}")
+            continue
         out.append((n, {k: (r[i].strip() if i < len(r) else "") for i, k in enumerate(header)}))
-    return path, out
+    if bad and not optional:
+        raise _Bad(*bad)
+    return path, out, bad
 
 
-def read_measurements(path):
-    """``[(row number, Measurement)]`` from a measurements CSV; ``_Bad`` names row and column."""
-    from ..studies.toughness import Measurement
+def _row(path, n) -> str:
+    return f"{path} row {n} (line {n + 1})"
 
-    path, rows = _read_csv(path, ("crack_speed", "applied_strain"), ("tip_opening",))
+
+def read_measurements(path, *, theory=None):
+    """``(path, [(row number, Measurement)])`` from a measurements CSV.  ``_Bad`` lists every bad
+    row and column at once: cells that do not parse and values out of range (and, with
+    ``theory``, beyond its strain range).  A bare number implausible for a gel
+    (:func:`ngcrack.studies.units.plausibility`) gives one warning per column."""
+    from ..studies.toughness import Measurement, check_measurement
+    from ..studies.units import plausibility
+
+    path, rows, bad = _read_csv(path, REQUIRED_COLUMNS, tuple(c for c in MEASUREMENT_COLUMNS
+                                                            if c not in REQUIRED_COLUMNS))
     out = []
+    implausible: dict[str, list[tuple[int, str]]] = {}
     for n, r in rows:
-        values: dict[str, Any] = {}  # the fields of a Measurement: floats, tip_opening may be None
+        values: dict[str, Any] = {}  # the fields of a Measurement: floats, the optional ones may be None
+        problems = []
         for column, kind in MEASUREMENT_COLUMNS.items():
             text = r.get(column, "")
+            where = f"{_row(path, n)}, column {column}"
             if text == "":
-                if column != "tip_opening":
-                    raise _Bad(f"{path} row {n} (line {n + 1}), column {column}: empty")
+                if column in REQUIRED_COLUMNS:
+                    problems.append(f"{where}: empty")
                 values[column] = None
                 continue
-            values[column] = _cell(text, kind, f"{path} row {n} (line {n + 1}), column {column}")
-        out.append((n, Measurement(**values)))
+            try:
+                values[column] = _cell(text, kind, where)
+            except _Bad as exc:
+                problems.extend(exc.problems)
+                continue
+            if column == "crack_speed" and isinstance(_number_or_text(text), float):
+                warning = plausibility(values[column], kind, name=column, raw=float(text))
+                if warning is not None:
+                    implausible.setdefault(column, []).append((n, warning))
+        if not problems:
+            m = Measurement(**values)
+            problems = check_measurement(m, _row(path, n), theory)
+            if not problems:
+                out.append((n, m))
+        bad.extend(problems)
+    for column, hits in implausible.items():
+        n, text = hits[0]
+        more = f" (and {len(hits) - 1} more rows)" if len(hits) > 1 else ""
+        warnings.warn(f"{_row(path, n)}{more}: {text}", _unit_warning(), stacklevel=2)
+    if bad:
+        raise _Bad(*bad)
     return path, out
+
+
+def _unit_warning():
+    from ..studies.units import UnitWarning
+
+    return UnitWarning
 
 
 def read_toughness(text: str):
@@ -157,7 +223,7 @@ def read_toughness(text: str):
             return ToughnessTable(constant=value)
         except ValueError as exc:
             raise _Bad(f"--toughness: {exc}") from None
-    path, rows = _read_csv(text, TOUGHNESS_COLUMNS)
+    path, rows, _ = _read_csv(text, TOUGHNESS_COLUMNS)
     speeds, values = [], []
     for n, r in rows:
         where = f"{path} row {n} (line {n + 1}), column "
@@ -252,12 +318,24 @@ def _clean(row):
 
 
 def run(args) -> int:
-    """Run ``toughness`` or ``predict``; raises ``_Bad`` (exit 2) on bad input."""
+    """Run ``toughness`` or ``predict``; raises ``InputError`` (exit 2) on bad input, one line
+    per bad row and column; a value implausible for a gel is a warning on stderr."""
+    from ..studies.units import UnitWarning
+
     try:
-        with stdout_to_stderr():
-            rows, experiment = _compute(args)
+        with stdout_to_stderr(), warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", UnitWarning)
+            try:
+                rows, experiment = _compute(args)
+            finally:
+                for w in caught:
+                    if issubclass(w.category, UnitWarning):
+                        print(f"{PROG}: warning: {w.message}", file=sys.stderr)
+                    else:
+                        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
     except _Bad as exc:
-        raise InputError(" ".join(str(exc).split())) from None
+        # InputError prints the first line after "ngcrack: error: "; every further bad row gets its own
+        raise InputError(f"\n{PROG}: error: ".join(exc.problems)) from None
     if args.json:
         print(json.dumps([_clean(r) for r in rows], allow_nan=False))
     else:
@@ -273,13 +351,16 @@ def _compute(args):
     _check_output(args)
     columns: tuple[str, ...]
     if args.command == "toughness":
-        path, data = read_measurements(args.data)
+        from ..studies.theory import LinearTheory
+
+        theory = LinearTheory(poisson_ratio=experiment.material.poisson_ratio, faces=args.faces,
+                              condition=experiment.condition, use_table=not args.no_table)
+        path, data = read_measurements(args.data, theory=theory)
         try:
             rows = intrinsic_toughness(experiment, [m for _, m in data], faces=args.faces,
-                                       rows=[f"{path} row {n} (line {n + 1})" for n, _ in data],
-                                       use_table=not args.no_table)
+                                       rows=[_row(path, n) for n, _ in data], theory=theory)
         except ValueError as exc:
-            raise _Bad(str(exc)) from None
+            raise _Bad(*str(exc).split("\n")) from None
         columns = CSV_COLUMNS
         if experiment.specimen.thickness is not None:  # the 3D sheet's toughness beside it
             from ..studies.toughness import SHEET_KEYS
@@ -311,12 +392,16 @@ def _text(args, rows, experiment) -> str:
     lines = [head]
     if args.command == "toughness":
         lines.append(f"  {'speed m/s':>11} {'strain':>9} {'Pe':>10} {'Lambda':>8} {'J_e J/m^2':>11} "
-                     f"{'Gamma_ss J/m^2':>14} {'l_c/h':>9}  source")
+                     f"{'Gamma_ss J/m^2':>14} {'+-':>8} {'l_c/h':>9}  source")
         for r in rows:
             lc = "" if r["lc_over_h"] is None else f"{r['lc_over_h']:.3g}"
             lines.append(f"  {r['crack_speed']:11.4g} {r['applied_strain']:9.4g} {r['peclet']:10.4g} "
-                         f"{r['Lambda']:8.5f} {r['J_e']:11.5g} {r['toughness']:14.5g} {lc:>9}  "
-                         f"{r['source']}")
+                         f"{r['Lambda']:8.5f} {r['J_e']:11.5g} {r['toughness']:14.5g} "
+                         f"{r['toughness_error']:8.2g} {lc:>9}  {r['source']}")
+        measured = any(r["toughness_error_measurement"] is not None for r in rows)
+        lines.append("  +-: Lambda's accuracy" + (" and the measurement's errors, in quadrature (toughness_error_table, "
+                                                 "toughness_error_measurement in --json)" if measured else
+                                                 " (add columns speed_error, strain_error for the measurement's)"))
         if experiment.specimen.thickness is not None:
             lines.append(f"  the 3D sheet, t = {experiment.specimen.thickness:g} m (plane stress holds while "
                          "t/l_ss is small; Gamma_3D from the measured sheet map):")

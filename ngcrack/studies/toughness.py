@@ -43,207 +43,174 @@ Lambda is constant).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..physics.limits import fast_limit, slow_limit
-from ..problems import CONDITIONS, FACES, check_choice
+from ..problems import FACES, check_choice
+from .theory import (
+    LC_RANGE,
+    MAX_STRAIN,
+    LinearTheory,
+    ZoneResponse,
+    fit_cohesive_length,
+    lambda_no_zone,
+    lambda_zone,
+    limits,
+    zone_response,
+)
 from .units import Experiment
 
-__all__ = ["MAX_STRAIN", "NEUTRAL_SLOPE", "SHEET_KEYS", "Measurement", "lambda_no_zone", "lambda_zone",
-           "ZoneResponse", "zone_response",
-           "intrinsic_toughness", "fit_cohesive_length", "predict", "ToughnessTable"]
-
-MAX_STRAIN = 0.1
-"""The largest applied strain the linear poroelastic theory is taken to describe."""
+__all__ = ["MAX_STRAIN", "NEUTRAL_SLOPE", "SHEET_KEYS", "ERROR_KEYS", "Measurement", "BadRows", "lambda_no_zone",
+           "lambda_zone", "ZoneResponse", "zone_response", "LinearTheory", "check_measurement", "invert_row",
+           "toughness_errors", "intrinsic_toughness", "fit_cohesive_length", "predict", "ToughnessTable",
+           "LC_RANGE", "limits"]
 
 NEUTRAL_SLOPE = 1e-4
 """|d ln J*/d ln adot - d ln Gamma_ss/d ln adot| below which stability is not decided
 (the tables' derivative is not accurate to better than this)."""
 
+ERROR_STEP = 0.01
+"""The step in ln(x) of the central differences d ln Gamma_ss/d ln x that carry a measurement's
+error to Gamma_ss (:func:`toughness_errors`)."""
+
+ERROR_KEYS = ("toughness_error", "toughness_error_table", "toughness_error_measurement")
+"""The error bars of Gamma_ss every row of :func:`intrinsic_toughness` carries (J/m^2)."""
+
 
 @dataclass(frozen=True)
 class Measurement:
-    """One steady state: crack speed (m/s), applied strain, optional crack-tip opening (m)."""
+    """One steady state: crack speed (m/s), applied strain, optional crack-tip opening (m), and
+    optional standard uncertainties (one standard deviation, independent) of each, in the same
+    units: ``speed_error`` (m/s), ``strain_error``, ``tip_opening_error`` (m)."""
 
     crack_speed: float
     applied_strain: float
     tip_opening: float | None = None
+    speed_error: float | None = None
+    strain_error: float | None = None
+    tip_opening_error: float | None = None
 
 
-def _discretization():
-    from ..discretization import Discretization
+class BadRows(ValueError):
+    """Every bad row of a data set at once: ``problems`` holds one line per bad row and column,
+    each ``"WHERE, column NAME: what is wrong"``; the message is those lines."""
 
-    return Discretization()
-
-
-def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
-    """Lambda(Pe, nu) without a zone and where it came from: ``(values, source)``, source
-    ``"table"``, ``"limit"`` (beyond the Pe grid) or ``"solve"`` (nu outside the table:
-    one strip solve per value)."""
-    from ..io.tables import lambda_table
-
-    pe = np.atleast_1d(np.asarray(peclet, dtype=float))
-    try:
-        table = lambda_table(condition)
-    except FileNotFoundError:
-        table = None
-    if table is not None and table.covers(1.0, poisson_ratio):
-        lo, hi = table.pe_range
-        sources = np.where((pe >= lo) & (pe <= hi), "table", "limit")
-        return table(faces, pe, poisson_ratio), sources
-    from ..api import solve
-    from ..problems import StripProblem
-    from ..validation import RANGES
-
-    # beyond the Pe the strip is measured to solve (ngcrack.validation), the closed-form limits
-    allowed = RANGES["peclet_plane_strain" if condition == "strain" else "peclet"]
-    slow, fast = limits(poisson_ratio, condition)
-    values: list[float] = []
-    origins: list[str] = []
-    for p in pe:
-        if allowed.low <= p <= allowed.high:
-            values.append(solve(StripProblem(peclet=float(p), poisson_ratio=poisson_ratio,
-                                             faces=faces, condition=condition), _discretization(),
-                                keep_solution=False, snapshot=False).J_over_Je)
-            origins.append("solve")
-        else:
-            values.append(slow if p < allowed.low else fast)
-            origins.append("limit")
-    return np.array(values), np.array(origins)
-
-
-def _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition):
-    from ..api import solve
-    from ..problems import StripProblem
-
-    problem = StripProblem(peclet=peclet, poisson_ratio=poisson_ratio, applied_strain=strain,
-                           faces=faces, condition=condition, cohesive_length=lc_over_h)
-    result = solve(problem, _discretization(), keep_solution=False, snapshot=False)
-    return result
-
-
-def _zone_table(faces, condition):
-    from ..io.tables import zone_table
-
-    try:
-        return zone_table(faces, condition)
-    except FileNotFoundError:
-        return None
-
-
-@dataclass(frozen=True)
-class ZoneResponse:
-    """The strip with the paper's cohesive zone at one (Pe, eps_inf, l_c/h, nu):
-    ``Lambda`` = J*_tip/J_e, ``opening_norm`` = delta_f/(h eps_inf) = 2 g (6.7) and where
-    they came from, ``"table"`` (:func:`ngcrack.io.tables.zone_table`) or ``"solve"``."""
-
-    Lambda: float
-    opening_norm: float
-    source: str
-
-    @property
-    def g(self) -> float:
-        """The paper's g = delta_f/(2 h eps_inf) of (6.7)."""
-        return 0.5 * self.opening_norm
-
-
-def zone_response(peclet, strain, lc_over_h, poisson_ratio, *, faces, condition,
-                  use_table: bool = True) -> ZoneResponse:
-    """Lambda and delta_f/(h eps_inf) with the cohesive zone: from the shipped zone table
-    where it covers the point (seconds for a whole data file), else by a direct solve."""
-    table = _zone_table(faces, condition) if use_table else None
-    if table is not None and table.covers(peclet, strain, lc_over_h, poisson_ratio):
-        lam, opening = table(peclet, strain, lc_over_h)
-        return ZoneResponse(lam, opening, "table")
-    result = _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition)
-    return ZoneResponse(result.J_over_Je, result.delta_tip_norm, "solve")
-
-
-def lambda_zone(peclet, strain, lc_over_h, poisson_ratio, *, faces, condition,
-                use_table: bool = True) -> float:
-    """Lambda(Pe, eps_inf, l_c/h, nu) = J*_tip/J_e with the paper's cohesive zone (the zone
-    table where it covers the point, else a direct solve)."""
-    return zone_response(peclet, strain, lc_over_h, poisson_ratio, faces=faces, condition=condition,
-                         use_table=use_table).Lambda
-
-
-LC_RANGE = (1e-8, 10.0)
-"""The l_c/h that :func:`fit_cohesive_length` searches (the strip model allows (0, 10])."""
-
-
-def fit_cohesive_length(peclet, strain, opening_norm, poisson_ratio, *, faces, condition,
-                        rtol: float = 1e-4, maxit: int = 12,
-                        use_table: bool = True) -> tuple[float, ZoneResponse]:
-    """Invert (6.7): the l_c/h whose strip gives delta_f/(h eps_inf) = ``opening_norm``.
-
-    Inside the zone table (Pe, eps_inf and the opening within its range): a root of the
-    interpolated opening(l_c/h) (milliseconds).  Otherwise by direct solves: starts from the
-    small-zone estimate delta_f = sqrt(2 l_c J*/G) with J* = J_e Lambda (no zone), i.e.
-    l_c/h = o^2 / (8 Lambda) with o = ``opening_norm`` = delta_f/(h eps_inf) = 2 g, then
-    iterates the secant method in (ln l_c, ln o) (the opening grows
-    with l_c, Fig. 14; about sqrt(l_c) for small zones).  Returns ``(l_c/h, response)``
-    with Lambda = J*_tip/J_e at that l_c/h; ``ValueError`` when no l_c/h in
-    :data:`LC_RANGE` fits.
-    """
-    table = _zone_table(faces, condition) if use_table else None
-    if table is not None and table.covers(peclet, strain, table.range("lc")[0], poisson_ratio):
-        lc = table.cohesive_length(peclet, strain, opening_norm)
-        if lc is not None:
-            lam, opening = table(peclet, strain, lc)
-            return lc, ZoneResponse(lam, opening, "table")
-    lam, _ = lambda_no_zone(peclet, poisson_ratio, faces=faces, condition=condition)
-    x = math.log(min(max(opening_norm ** 2 / (8.0 * float(lam[0])), LC_RANGE[0]), LC_RANGE[1]))
-    target = math.log(opening_norm)
-    history = []
-    for _ in range(maxit):
-        result = _zone_solve(peclet, strain, math.exp(x), poisson_ratio, faces, condition)
-        opening = result.delta_tip_norm
-        if opening is None or not opening > 0:
-            raise ValueError(f"the strip with l_c/h = {math.exp(x):.3g} gave no tip opening")
-        y = math.log(opening)
-        if abs(y - target) < rtol:
-            return math.exp(x), ZoneResponse(result.J_over_Je, opening, "solve")
-        history.append((x, y))
-        if len(history) >= 2 and history[-1][1] != history[-2][1]:
-            (x0, y0), (x1, y1) = history[-2], history[-1]
-            slope = (y1 - y0) / (x1 - x0)
-            slope = min(max(slope, 0.1), 2.0)  # the opening grows with l_c, between l_c^0.1 and l_c^2
-        else:
-            slope = 0.5  # the small-zone law delta_f ~ sqrt(l_c)
-        x_new = x + (target - y) / slope
-        lo, hi = math.log(LC_RANGE[0]), math.log(LC_RANGE[1])
-        if (x_new < lo and x <= lo + 1e-12) or (x_new > hi and x >= hi - 1e-12):
-            raise ValueError(f"no cohesive length l_c/h in [{LC_RANGE[0]:g}, {LC_RANGE[1]:g}] gives "
-                             f"delta_f/(h eps_inf) = {opening_norm:.4g} at Pe = {peclet:.4g}")
-        x = min(max(x_new, lo), hi)
-    raise ValueError(f"the cohesive length for delta_f/(h eps_inf) = {opening_norm:.4g} at "
-                     f"Pe = {peclet:.4g} did not converge in {maxit} solves")
+    def __init__(self, problems):
+        self.problems = list(problems)
+        super().__init__("\n".join(self.problems))
 
 
 def _where(index) -> str:
     return index if isinstance(index, str) else f"row {index}"
 
 
-def _check_measurement(m: Measurement, index) -> None:
-    where = _where(index)
+def check_measurement(m: Measurement, index, theory=None) -> list[str]:
+    """What is wrong with one measurement: one line per bad column (empty if none), each naming
+    ``index`` (a row number or a text) and the column.  ``theory`` adds its own limits
+    (:meth:`ngcrack.studies.theory.LinearTheory.check`: the strain range)."""
+    where, problems = _where(index), []
+
+    def bad(column, text):
+        problems.append(f"{where}, column {column}: {text}")
+
     if not (math.isfinite(m.crack_speed) and m.crack_speed > 0):
-        raise ValueError(f"{where}, column crack_speed: {m.crack_speed!r} must be a finite speed > 0 "
-                         "(m/s)")
+        bad("crack_speed", f"{m.crack_speed!r} must be a finite speed > 0 (m/s)")
     if not (math.isfinite(m.applied_strain) and m.applied_strain > 0):
-        raise ValueError(f"{where}, column applied_strain: {m.applied_strain!r} must be > 0")
-    if m.applied_strain > MAX_STRAIN:
-        raise ValueError(f"{where}, column applied_strain: {m.applied_strain:g} exceeds "
-                         f"{MAX_STRAIN:g}, beyond the reach of the linear poroelastic theory "
-                         "(small strains)")
+        bad("applied_strain", f"{m.applied_strain!r} must be > 0")
+    elif theory is not None and (why := theory.check(m.applied_strain)) is not None:
+        bad("applied_strain", why)
     if m.tip_opening is not None and not (math.isfinite(m.tip_opening) and m.tip_opening > 0):
-        raise ValueError(f"{where}, column tip_opening: {m.tip_opening!r} must be > 0 (m)")
+        bad("tip_opening", f"{m.tip_opening!r} must be > 0 (m)")
+    for column, unit in (("speed_error", " m/s"), ("strain_error", ""), ("tip_opening_error", " m")):
+        value = getattr(m, column)
+        if value is not None and not (math.isfinite(value) and value >= 0):
+            bad(column, f"{value!r} must be a finite uncertainty >= 0{unit}")
+    if m.tip_opening is None and m.tip_opening_error is not None:
+        bad("tip_opening_error", "given without a tip_opening")
+    return problems
+
+
+def invert_row(theory, experiment: Experiment, m: Measurement) -> dict:
+    """Gamma_ss of one measured steady state with ``theory`` (:class:`LinearTheory` or another
+    source of Lambda): the row of :func:`intrinsic_toughness` without the error bars.
+
+    Without an opening and without a material cohesive length: Gamma_ss = J_e Lambda(Pe) (6.6).
+    With ``tip_opening``: l_c/h from (6.7) and Gamma_ss = G delta_f^2/(2 l_c) (6.8).  Without an
+    opening but with the material's ``cohesive_length``: Gamma_ss = J_e Lambda(Pe, eps_inf, l_c/h).
+    The row's ``toughness_error_table`` is the part of the error bar that comes from Lambda (the
+    theory's accuracy); ``ValueError`` when no cohesive length fits the opening.
+    """
+    G, h = experiment.material.shear_modulus, experiment.h
+    pe = experiment.peclet(m.crack_speed)
+    J_e = experiment.applied_J(m.applied_strain)
+    lam0, sources = theory.no_zone(pe)
+    lam0, source0 = float(lam0[0]), str(sources[0])
+    row = {"crack_speed": m.crack_speed, "applied_strain": m.applied_strain, "tip_opening": m.tip_opening,
+           "peclet": pe, "diffusion_length": experiment.diffusion_length(m.crack_speed), "J_e": J_e,
+           "Lambda_no_zone": lam0}
+    if m.tip_opening is None and experiment.material.cohesive_length is None:
+        gamma = J_e * lam0
+        row.update({"Lambda": lam0, "toughness": gamma, "lc_over_h": None, "cohesive_length": None,
+                    "source": source0, "g": None,
+                    "toughness_error_table": gamma * theory.no_zone_error(pe, source0)})
+    elif m.tip_opening is not None:
+        opening = m.tip_opening / (h * m.applied_strain)  # delta_f/(h eps_inf) = 2 g
+        lc, response = theory.cohesive_length(pe, m.applied_strain, opening)
+        gamma = G * m.tip_opening ** 2 / (2.0 * lc * h)  # (6.8), k = G/l_c
+        # an error a in the opening g(l_c) moves l_c, and Gamma ~ 1/l_c, by a / (d ln g/d ln l_c)
+        slope = theory.opening_slope(pe, m.applied_strain, lc, response)
+        row.update({"Lambda": gamma / J_e, "toughness": gamma, "lc_over_h": lc, "cohesive_length": lc * h,
+                    "source": f"{response.source} (6.7)", "Lambda_check": response.Lambda, "g": 0.5 * opening,
+                    "toughness_error_table": gamma * response.error / max(abs(slope), 1e-3)})
+    else:
+        lc = experiment.lc_over_h()
+        assert lc is not None  # the first branch took the rows without a material cohesive length
+        response = theory.zone(pe, m.applied_strain, lc)
+        gamma = J_e * response.Lambda
+        row.update({"Lambda": response.Lambda, "toughness": gamma, "lc_over_h": lc, "cohesive_length": lc * h,
+                    "source": response.source, "g": response.g,
+                    "toughness_error_table": gamma * response.error})
+    return row
+
+
+_MEASURED = (("crack_speed", "speed_error"), ("applied_strain", "strain_error"),
+             ("tip_opening", "tip_opening_error"))
+
+
+def toughness_errors(theory, experiment: Experiment, m: Measurement, row: dict) -> dict:
+    """The error bars of ``row`` = :func:`invert_row` (theory, experiment, m), J/m^2:
+
+    - ``toughness_error_measurement``: the measurement's standard uncertainties carried through
+      Gamma_ss = J_e(eps_inf) Lambda(Pe(adot)) to first order, sigma_Gamma/Gamma = sqrt(sum_i
+      (d ln Gamma/d ln x_i sigma_i/x_i)^2) over the measured x_i with an error (speed, strain,
+      opening), each slope a central difference of :func:`invert_row` over ln x_i +- :data:`ERROR_STEP`
+      (one-sided below the theory's largest strain); ``None`` when no error is given;
+    - ``toughness_error_table``: Lambda's accuracy (set by :func:`invert_row`);
+    - ``toughness_error``: both in quadrature (the table's part alone without measurement errors).
+    """
+    terms = []
+    for field, error_field in _MEASURED:
+        value, error = getattr(m, field), getattr(m, error_field)
+        if value is None or not error:
+            continue
+        lo, hi = value * math.exp(-ERROR_STEP), value * math.exp(ERROR_STEP)
+        if field == "applied_strain" and hi > theory.max_strain:
+            lo, hi = value * math.exp(-2 * ERROR_STEP), value
+        g_lo = invert_row(theory, experiment, replace(m, **{field: lo}))["toughness"]
+        g_hi = (row["toughness"] if hi == value
+                else invert_row(theory, experiment, replace(m, **{field: hi}))["toughness"])
+        slope = math.log(g_hi / g_lo) / math.log(hi / lo)
+        terms.append(slope * error / value)
+    gamma, table = row["toughness"], row["toughness_error_table"]
+    measured = gamma * math.sqrt(sum(t * t for t in terms)) if terms else None
+    return {"toughness_error_measurement": measured, "toughness_error_table": table,
+            "toughness_error": table if measured is None else math.hypot(table, measured)}
 
 
 def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "immersed",
-                        rows=None, use_table: bool = True) -> list[dict]:
-    """Gamma_ss for each measurement, one dict per row (SI units).
+                        rows=None, use_table: bool = True, theory=None) -> list[dict]:
+    """Gamma_ss for each measurement, one dict per row (SI units), by :func:`invert_row`.
 
     Without openings and without a material cohesive length: (6.6) from the tables.  With
     ``tip_opening``: l_c/h from (6.7) and Gamma_ss = G delta_f^2/(2 l_c) (6.8).  Without
@@ -252,50 +219,31 @@ def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "i
     (``use_table=False``: always), by a direct solve.  ``rows`` numbers the measurements in
     error messages (default 1, 2, ...).  Each row's ``source`` says which.  ``g`` is the
     paper's g = delta_f/(2 h eps_inf) (6.7): measured with ``tip_opening``, the model's with a
-    material cohesive length, ``None`` without a zone.
+    material cohesive length, ``None`` without a zone.  Each row carries the error bars
+    :data:`ERROR_KEYS` (:func:`toughness_errors`).  ``theory`` defaults to the
+    :class:`LinearTheory` of the experiment.  :class:`BadRows` (a ``ValueError``) lists every
+    bad row at once.
     """
     check_choice("faces", faces, FACES)
+    if theory is None:
+        theory = LinearTheory(poisson_ratio=experiment.material.poisson_ratio, faces=faces,
+                              condition=experiment.condition, use_table=use_table)
     ms = list(measurements)
     rows = list(rows) if rows is not None else list(range(1, len(ms) + 1))
-    for m, index in zip(ms, rows):
-        _check_measurement(m, index)
-    G, h, nu = experiment.material.shear_modulus, experiment.h, experiment.material.poisson_ratio
-    cond = experiment.condition
-    pe = np.array([experiment.peclet(m.crack_speed) for m in ms])
-    lam0, sources = lambda_no_zone(pe, nu, faces=faces, condition=cond) if ms else ([], [])
+    problems = [p for m, index in zip(ms, rows) for p in check_measurement(m, index, theory)]
+    if problems:
+        raise BadRows(problems)
     out = []
-    for i, m in enumerate(ms):
-        J_e = experiment.applied_J(m.applied_strain)
-        row = {"crack_speed": m.crack_speed, "applied_strain": m.applied_strain,
-               "tip_opening": m.tip_opening, "peclet": float(pe[i]),
-               "diffusion_length": experiment.diffusion_length(m.crack_speed), "J_e": J_e,
-               "Lambda_no_zone": float(lam0[i])}
-        if m.tip_opening is None and experiment.material.cohesive_length is None:
-            row.update({"Lambda": float(lam0[i]), "toughness": J_e * float(lam0[i]),
-                        "lc_over_h": None, "cohesive_length": None, "source": str(sources[i]),
-                        "g": None})
-        elif m.tip_opening is not None:
-            opening = m.tip_opening / (h * m.applied_strain)  # delta_f/(h eps_inf) = 2 g
-            try:
-                lc, response = fit_cohesive_length(float(pe[i]), m.applied_strain, opening, nu,
-                                                   faces=faces, condition=cond, use_table=use_table)
-            except ValueError as exc:
-                raise ValueError(f"{_where(rows[i])}, column tip_opening: {exc}") from None
-            gamma = G * m.tip_opening ** 2 / (2.0 * lc * h)  # (6.8), k = G/l_c
-            row.update({"Lambda": gamma / J_e, "toughness": gamma, "lc_over_h": lc,
-                        "cohesive_length": lc * h, "source": f"{response.source} (6.7)",
-                        "Lambda_check": response.Lambda, "g": 0.5 * opening})
-        else:
-            zone_lc = experiment.lc_over_h()
-            # the first branch took the rows without a material cohesive length
-            assert zone_lc is not None
-            lc = zone_lc
-            response = zone_response(float(pe[i]), m.applied_strain, lc, nu, faces=faces,
-                                     condition=cond, use_table=use_table)
-            row.update({"Lambda": response.Lambda, "toughness": J_e * response.Lambda,
-                        "lc_over_h": lc, "cohesive_length": lc * h, "source": response.source,
-                        "g": response.g})
+    for m, index in zip(ms, rows):
+        try:
+            row = invert_row(theory, experiment, m)
+            row.update(toughness_errors(theory, experiment, m, row))
+        except ValueError as exc:
+            problems.append(f"{_where(index)}, column tip_opening: {exc}")
+            continue
         out.append(row)
+    if problems:
+        raise BadRows(problems)
     if experiment.specimen.thickness is not None:
         _add_sheet(experiment, out, faces)
     return out
@@ -322,7 +270,9 @@ def _add_sheet(experiment: Experiment, rows: list[dict], faces: str) -> None:
     if experiment.condition != "stress":
         reason = "the sheet's Pe is in the plane-stress diffusivity D*_s: give condition stress"
     elif abs(nu - table.poisson_ratio) > 1e-9:
-        reason = f"the sheet map is measured at nu = {table.poisson_ratio:g} only (the gel's nu = {nu:g})"
+        reason = (f"the sheet map is measured at nu = {table.poisson_ratio:g} only: the sheet columns need "
+                  f"poisson_ratio = {table.poisson_ratio:g} (the gel's nu = {nu:g}; the plane-stress columns "
+                  "hold for any nu in [0, 0.5))")
     for row in rows:
         row["thickness"] = t
         row["t_over_lss"] = t / row["diffusion_length"]
@@ -444,12 +394,7 @@ def predict(experiment: Experiment, toughness: ToughnessTable, speeds, *, faces:
                "g": opening_g}
         if strain > MAX_STRAIN:
             row["warning"] = (f"applied strain {strain:.3g} exceeds {MAX_STRAIN:g}: beyond the reach "
-                              "of the linear theory")
+                              "of the linear theory (this steady state needs a finite-strain gel law)")
         out.append(row)
     return out
 
-
-def limits(poisson_ratio: float, condition: str) -> tuple[float, float]:
-    """(slow, fast) limits of Lambda without a zone: (C.3) and (6.2)."""
-    check_choice("condition", condition, CONDITIONS)
-    return slow_limit(poisson_ratio, condition), fast_limit(poisson_ratio, condition)

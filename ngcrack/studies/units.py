@@ -11,23 +11,34 @@ measures a crack speed adot (m/s) at an applied strain eps_inf.  The conversions
 - cohesive length        l_c / h, l_c = G / k                   (5.11)
 - applied energy release J_e  = 4 G eps_inf^2 h   (J/m^2)       (3.4)
 
-D is the effective diffusivity of the chosen condition: D*_s = G M0 Omega^2/(1-2nu) in
-plane stress (2.14), D* = 2(1-nu)/(1-2nu) G M0 Omega^2 in plane strain; give either D
-(``diffusivity``) or the mobility M0 (1/(J m s)) and the solvent molecular volume
-Omega (m^3).
+Which D: the model's Pe = adot h / D takes the effective diffusivity of the condition it
+solves, D*_s = G M0 Omega^2/(1-2nu) in plane stress (2.14) and D* = 2(1-nu)/(1-2nu) G M0
+Omega^2 in plane strain, so D*_s = D*/(2(1-nu)).  D* is the 3D (cooperative) diffusivity,
+the one a swelling or poroelastic relaxation (indentation, stress relaxation) test of the gel
+measures.  A material file gives exactly one of
+
+- ``diffusivity_3d``: the measured 3D (cooperative) D*; converted to D*_s = D*/(2(1-nu)) in
+  plane stress, taken as it is in plane strain;
+- ``diffusivity``: the effective D of the condition solved, D*_s with ``--condition stress``
+  (the default), D* with ``--condition strain``;
+- ``mobility`` M0 (1/(J m s)) and ``molecular_volume`` Omega (m^3).
 
 A material file (TOML) has the fixed keys::
 
     shear_modulus = "10 kPa"          # G; a number is Pa
     poisson_ratio = 0.2414            # drained nu, in [0, 0.5)
-    diffusivity   = "1e-11 m^2/s"     # effective D of the condition; a number is m^2/s
-    half_width    = "10 mm"           # h of the strip; a number is m
+    diffusivity_3d = "2.6e-11 m^2/s"  # measured 3D (cooperative) D*; a number is m^2/s
+    half_width    = "5 mm"            # h: HALF the height between the clamps; a number is m
     cohesive_length = "1 um"          # optional: l_c = G/k of a cohesive zone; a number is m
     thickness     = "1 mm"            # optional: the sheet's thickness t; a number is m
 
-(instead of ``diffusivity``: ``mobility`` and ``molecular_volume``, SI numbers).
+(``diffusivity``, or ``mobility`` and ``molecular_volume`` (SI numbers), instead of
+``diffusivity_3d``).  h is half the height of the strip between the clamps (J_e = 4 G
+eps_inf^2 h: a full height taken for h doubles Gamma_ss).
 A string value is a number followed by one of the units :data:`UNITS` lists for its
-kind; a unit that does not parse is a ``ValueError`` naming the key.
+kind; a unit that does not parse is a ``ValueError`` naming the key.  A bare number is SI; one
+outside :data:`PLAUSIBLE` (implausible for a gel) gives a :class:`UnitWarning` naming the unit
+it was likely meant in (:func:`plausibility`).
 """
 
 from __future__ import annotations
@@ -35,12 +46,14 @@ from __future__ import annotations
 import math
 import re
 import tomllib
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..problems import CONDITIONS, check_choice, check_range
 
-__all__ = ["UNITS", "parse_quantity", "Material", "Specimen", "load_material"]
+__all__ = ["UNITS", "PLAUSIBLE", "UnitWarning", "parse_quantity", "plausibility", "Material", "Specimen",
+           "Experiment", "load_material"]
 
 UNITS = {
     "pressure": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9},
@@ -49,12 +62,60 @@ UNITS = {
     "diffusivity": {"m^2/s": 1.0, "m2/s": 1.0, "cm^2/s": 1e-4, "cm2/s": 1e-4, "mm^2/s": 1e-6,
                     "mm2/s": 1e-6, "um^2/s": 1e-12, "um2/s": 1e-12, "µm^2/s": 1e-12},
     "speed": {"m/s": 1.0, "cm/s": 1e-2, "mm/s": 1e-3, "um/s": 1e-6, "µm/s": 1e-6,
-              "nm/s": 1e-9},
+              "nm/s": 1e-9, "m/min": 1 / 60, "cm/min": 1e-2 / 60, "mm/min": 1e-3 / 60,
+              "um/min": 1e-6 / 60, "µm/min": 1e-6 / 60, "mm/h": 1e-3 / 3600, "um/h": 1e-6 / 3600,
+              "µm/h": 1e-6 / 3600},
     "energy_per_area": {"J/m^2": 1.0, "J/m2": 1.0, "N/m": 1.0, "mJ/m^2": 1e-3, "mJ/m2": 1e-3,
                         "kJ/m^2": 1e3, "kJ/m2": 1e3},
     "dimensionless": {"": 1.0, "%": 1e-2},
 }
-"""The units accepted for each kind of quantity and their factor to SI (a bare number is SI)."""
+"""The units accepted for each kind of quantity and their factor to SI (a bare number is SI).
+The micro sign may be written µ (U+00B5) or μ (U+03BC)."""
+
+PLAUSIBLE = {"speed": (0.0, 0.1), "diffusivity": (1e-13, 1e-7), "pressure": (1.0, 1e8),
+             "length": (1e-5, 1.0)}
+"""The SI range of a plausible value for a gel, per kind: crack speeds up to 0.1 m/s (fast
+tearing of a gel runs at mm/s to cm/s), diffusivities 1e-13 to 1e-7 m^2/s (water in a gel:
+about 1e-11 to 1e-9), shear moduli 1 Pa to 100 MPa, lengths 10 um to 1 m (a specimen's h, t, or
+a cohesive length).  A bare number outside its range is probably in another unit:
+:func:`plausibility`."""
+
+LIKELY_UNITS = {"speed": ("mm/s", "mm/min", "um/s"), "diffusivity": ("mm^2/s", "cm^2/s", "um^2/s"),
+                "pressure": ("kPa", "MPa", "Pa"), "length": ("mm", "um", "cm")}
+"""The units a bare number out of :data:`PLAUSIBLE` is checked against, most likely first."""
+
+
+class UnitWarning(UserWarning):
+    """A bare number (read in SI) that is implausible for a gel: likely a unit left out."""
+
+
+def plausibility(value: float, kind: str, *, name: str = "value", raw=None) -> str | None:
+    """A warning text if ``value`` (SI, of ``kind``) lies outside :data:`PLAUSIBLE`, naming the
+    unit it was likely written in (the first of :data:`LIKELY_UNITS` under which the same number
+    is plausible); ``None`` if it is plausible.  ``raw`` is the number as written."""
+    if kind not in PLAUSIBLE or not math.isfinite(value) or value <= 0:
+        return None
+    lo, hi = PLAUSIBLE[kind]
+    if lo <= value <= hi:
+        return None
+    si = next(u for u in UNITS[kind] if UNITS[kind][u] == 1.0)
+    shown = f"{raw if raw is not None else value:g}"
+    text = (f"{name} = {shown} is read as {value:g} {si} (a bare number is SI), implausible for a "
+            f"gel (expected {lo:g} to {hi:g} {si})" if lo > 0 else
+            f"{name} = {shown} is read as {value:g} {si} (a bare number is SI), implausible for a "
+            f"gel (expected up to {hi:g} {si})")
+    for unit in LIKELY_UNITS[kind]:
+        if lo <= value * UNITS[kind][unit] <= hi:
+            return text + f"; if it is in {unit}, write '{shown} {unit}'"
+    return text + "; check its unit"
+
+
+def warn_if_implausible(raw, value: float, kind: str, *, name: str) -> None:
+    """:func:`plausibility` as a :class:`UnitWarning`, for a ``raw`` value given as a bare number."""
+    if isinstance(raw, (int, float)) and not isinstance(raw, bool):
+        text = plausibility(value, kind, name=name, raw=raw)
+        if text is not None:
+            warnings.warn(text, UnitWarning, stacklevel=3)
 
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(\S*(?:\s*\S+)*)\s*$")
 
@@ -77,7 +138,7 @@ def parse_quantity(value, kind: str, *, name: str = "value") -> float:
     if match is None:
         raise ValueError(f"{name} = {value!r} is not a number with a unit "
                          f"(e.g. '1.5 {next(u for u in units if u) if len(units) > 1 else ''}')")
-    number, unit = float(match.group(1)), re.sub(r"\s+", "", match.group(2))
+    number, unit = float(match.group(1)), re.sub(r"\s+", "", match.group(2)).replace("\u03bc", "\u00b5")
     if unit not in units:
         known = ", ".join(u for u in units if u) or "none"
         raise ValueError(f"{name} = {value!r}: unit {unit!r} is not a unit of {kind.replace('_', ' ')} "
@@ -98,6 +159,9 @@ class Material:
     diffusivity
         The effective diffusivity D (m^2/s) of the condition the gel is used in
         (D*_s in plane stress, D* in plane strain).  Or, instead:
+    diffusivity_3d
+        The measured 3D (cooperative) diffusivity D* (m^2/s) of a swelling or poroelastic
+        relaxation test; plane stress uses D*_s = D*/(2(1-nu)).  Or, instead:
     mobility, molecular_volume
         M0 (1/(J m s)) and Omega (m^3); D then follows from (2.14) or its plane-strain
         form, see :meth:`effective_diffusivity`.
@@ -108,6 +172,7 @@ class Material:
     shear_modulus: float
     poisson_ratio: float
     diffusivity: float | None = None
+    diffusivity_3d: float | None = None
     mobility: float | None = None
     molecular_volume: float | None = None
     cohesive_length: float | None = None
@@ -115,29 +180,41 @@ class Material:
     def __post_init__(self):
         check_range("shear_modulus", self.shear_modulus, low=0, low_open=True)
         check_range("poisson_ratio", self.poisson_ratio, low=0, high=0.5, high_open=True)
-        if self.diffusivity is None:
+        given = [name for name, v in (("diffusivity", self.diffusivity), ("diffusivity_3d", self.diffusivity_3d),
+                                      ("mobility", self.mobility), ("molecular_volume", self.molecular_volume))
+                 if v is not None]
+        if not given:
+            raise ValueError("give diffusivity_3d (the measured 3D D*, m^2/s), diffusivity (the D of the "
+                             "condition solved, m^2/s), or mobility and molecular_volume")
+        if "diffusivity" in given or "diffusivity_3d" in given:
+            if len(given) > 1:
+                raise ValueError(f"give one of diffusivity_3d, diffusivity, or mobility and molecular_volume, "
+                                 f"not {' and '.join(given)}")
+            name = given[0]
+            check_range(name, getattr(self, name), low=0, low_open=True)
+        else:
             if self.mobility is None or self.molecular_volume is None:
-                raise ValueError("give diffusivity (m^2/s), or mobility and molecular_volume")
+                raise ValueError("give mobility and molecular_volume together (or diffusivity_3d, or "
+                                 "diffusivity)")
             check_range("mobility", self.mobility, low=0, low_open=True)
             check_range("molecular_volume", self.molecular_volume, low=0, low_open=True)
-        else:
-            if self.mobility is not None or self.molecular_volume is not None:
-                raise ValueError("give diffusivity or mobility and molecular_volume, not both")
-            check_range("diffusivity", self.diffusivity, low=0, low_open=True)
         if self.cohesive_length is not None:
             check_range("cohesive_length", self.cohesive_length, low=0, low_open=True)
-        for name in ("shear_modulus", "poisson_ratio", "diffusivity", "mobility", "molecular_volume",
-                     "cohesive_length"):
+        for name in ("shear_modulus", "poisson_ratio", "diffusivity", "diffusivity_3d", "mobility",
+                     "molecular_volume", "cohesive_length"):
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, float(getattr(self, name)))
 
     def effective_diffusivity(self, condition: str = "stress") -> float:
-        """D in m^2/s: ``diffusivity`` as given, else G M0 Omega^2/(1-2nu) in plane stress
-        (2.14) and 2(1-nu)/(1-2nu) G M0 Omega^2 in plane strain."""
+        """D in m^2/s of ``condition``: ``diffusivity`` as given; from ``diffusivity_3d`` D*,
+        D*_s = D*/(2(1-nu)) in plane stress and D* in plane strain; from the mobility, G M0
+        Omega^2/(1-2nu) in plane stress (2.14) and 2(1-nu)/(1-2nu) G M0 Omega^2 in plane strain."""
         check_choice("condition", condition, CONDITIONS)
         if self.diffusivity is not None:
             return self.diffusivity
         nu = self.poisson_ratio
+        if self.diffusivity_3d is not None:
+            return self.diffusivity_3d / (2 * (1 - nu)) if condition == "stress" else self.diffusivity_3d
         mobility, omega = self.mobility, self.molecular_volume
         # __post_init__ raised unless both are given when diffusivity is None
         assert mobility is not None and omega is not None
@@ -147,7 +224,8 @@ class Material:
 
 @dataclass(frozen=True, kw_only=True)
 class Specimen:
-    """A long pure-shear strip: half-width h (m) > 0 (the strip is 2h high) and, optionally, the
+    """A long pure-shear strip: h (m) > 0, half the height between the clamps (the strip is 2h high;
+    J_e = 4 G eps_inf^2 h) and, optionally, the
     sheet's thickness t (m) > 0, which adds the 3D sheet's toughness to the plane-stress one
     (:func:`ngcrack.studies.toughness.intrinsic_toughness`)."""
 
@@ -155,7 +233,10 @@ class Specimen:
     thickness: float | None = None
 
     def __post_init__(self):
-        check_range("half_width", self.half_width, low=0, low_open=True)
+        if not (isinstance(self.half_width, (int, float)) and math.isfinite(self.half_width)
+                and self.half_width > 0):
+            raise ValueError(f"half_width = {self.half_width!r} must be h > 0 (m), half the height between "
+                             "the clamps")
         object.__setattr__(self, "half_width", float(self.half_width))
         if self.thickness is not None:
             check_range("thickness", self.thickness, low=0, low_open=True)
@@ -208,8 +289,9 @@ class Experiment:
 
 
 MATERIAL_KEYS = {"shear_modulus": "pressure", "poisson_ratio": "dimensionless",
-                 "diffusivity": "diffusivity", "half_width": "length", "cohesive_length": "length",
-                 "mobility": None, "molecular_volume": None, "thickness": "length"}
+                 "diffusivity": "diffusivity", "diffusivity_3d": "diffusivity", "half_width": "length",
+                 "cohesive_length": "length", "mobility": None, "molecular_volume": None,
+                 "thickness": "length"}
 """The keys of a material file and the kind of unit each takes (``None``: SI numbers only)."""
 
 
@@ -217,7 +299,8 @@ def load_material(path) -> tuple[Material, Specimen]:
     """Read a material file (TOML, the keys of :data:`MATERIAL_KEYS`).
 
     ``ValueError`` naming the file and the key for a missing or unknown key, a unit that
-    does not parse, or a value out of range; ``OSError`` if it cannot be read.
+    does not parse, or a value out of range; ``OSError`` if it cannot be read.  A bare number
+    outside :data:`PLAUSIBLE` gives a :class:`UnitWarning` naming the file and the key.
     """
     path = Path(path)
     try:
@@ -233,7 +316,8 @@ def load_material(path) -> tuple[Material, Specimen]:
         raise ValueError(f"{path}: unknown key {unknown[0]!r} (known: {', '.join(MATERIAL_KEYS)})")
     for key in ("shear_modulus", "poisson_ratio", "half_width"):
         if key not in data:
-            raise ValueError(f"{path}: missing key {key!r}")
+            what = " (h, half the height between the clamps)" if key == "half_width" else ""
+            raise ValueError(f"{path}: missing key {key!r}{what}")
     values = {}
     for key, raw in data.items():
         kind = MATERIAL_KEYS[key]
@@ -246,6 +330,8 @@ def load_material(path) -> tuple[Material, Specimen]:
                 values[key] = parse_quantity(raw, kind, name=key)
         except (ValueError, TypeError) as exc:
             raise ValueError(f"{path}: {exc}") from None
+        if kind is not None:
+            warn_if_implausible(raw, values[key], kind, name=f"{path}: {key}")
     h = values.pop("half_width")
     t = values.pop("thickness", None)
     try:
