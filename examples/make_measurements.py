@@ -16,7 +16,15 @@ crack-tip opening delta_f of that solve is written as ``tip_opening`` (4 digits,
 ``ngcrack toughness --data measurements_zone.csv --material gel.toml`` should give
 Gamma_ss and l_c back from the openings alone (6.7, 6.8).
 
-    OPENBLAS_NUM_THREADS=1 python examples/make_measurements.py [--zone-only]
+paam_pure_shear.csv: the polyacrylamide sheet of paam_sheet.toml (h = 5 mm, D* measured in
+3D) torn at three crack speeds, 1, 10 and 100 mm/min, two specimens each, with the standard
+uncertainties of a bench test (strain_error 0.002 from the grip displacement, speed_error 5 %
+from the crack-tip tracking), all in mm/min.  The "true" toughness is PAAM_GAMMA(v) = 2 J/m^2
+(v / 10 mm/min)^0.1; each strain is sqrt(Gamma_ss / (4 G h Lambda)) with Lambda from the shipped
+table, moved by a fixed scatter of -1 to +1 of its strain_error (the two specimens of a speed
+on either side), 4 digits.
+
+    OPENBLAS_NUM_THREADS=1 python examples/make_measurements.py [--zone-only | --paam-only]
 """
 
 import dataclasses
@@ -64,10 +72,47 @@ def zone_measurements():
     (HERE / "measurements_zone.csv").write_text("\n".join(lines) + "\n")
 
 
+PAAM_SPEEDS_MM_MIN = (1.0, 10.0, 100.0)
+PAAM_SCATTER = ((-0.8, 0.6), (0.9, -0.5), (-0.3, 1.0))
+"""The strain offsets of the two specimens at each speed, in units of their strain_error."""
+PAAM_STRAIN_ERROR = 0.002
+PAAM_SPEED_ERROR = 0.05  # relative
+
+
+def paam_gamma(speed):
+    """The toughness paam_pure_shear.csv is made from, J/m^2 (speed in m/s)."""
+    return 2.0 * (speed / (10e-3 / 60)) ** 0.1
+
+
+def paam_measurements():
+    """paam_pure_shear.csv: the polyacrylamide sheet of paam_sheet.toml, three speeds, two
+    specimens each, with error columns, in mm/min."""
+    from ngcrack.studies.theory import LinearTheory
+
+    e = Experiment(*load_material(HERE / "paam_sheet.toml"))
+    theory = LinearTheory(poisson_ratio=e.material.poisson_ratio)
+    lines = ["crack_speed,applied_strain,speed_error,strain_error"]
+    for v_mm_min, scatter in zip(PAAM_SPEEDS_MM_MIN, PAAM_SCATTER):
+        v = v_mm_min * 1e-3 / 60
+        lam = float(theory.no_zone(e.peclet(v))[0][0])
+        exact = e.strain_for(paam_gamma(v) / lam)
+        for offset in scatter:
+            strain = exact + offset * PAAM_STRAIN_ERROR
+            lines.append(f"{v_mm_min:g} mm/min,{strain:.4g},{PAAM_SPEED_ERROR * v_mm_min:.2g} mm/min,"
+                         f"{PAAM_STRAIN_ERROR:g}")
+        print(f"{v_mm_min:g} mm/min  Pe = {e.peclet(v):.3g}  Lambda = {lam:.5f}  Gamma = {paam_gamma(v):.4f} "
+              f"J/m^2  strain = {exact:.4g}")
+    (HERE / "paam_pure_shear.csv").write_text("\n".join(lines) + "\n")
+
+
 def main():
+    if "--paam-only" in sys.argv:
+        paam_measurements()
+        return
     if "--zone-only" not in sys.argv:
         no_zone_measurements()
     zone_measurements()
+    paam_measurements()
 
 
 def no_zone_measurements():

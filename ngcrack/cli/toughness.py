@@ -33,10 +33,12 @@ TOUGHNESS_COLUMNS = ("crack_speed", "toughness")
 
 CSV_COLUMNS = ("crack_speed", "applied_strain", "tip_opening", "peclet", "diffusion_length",
                "Lambda", "Lambda_no_zone", "J_e", "toughness", "lc_over_h", "cohesive_length",
-               "source", "g", "toughness_error", "toughness_error_table", "toughness_error_measurement")
+               "source", "g", "toughness_error", "toughness_error_table", "toughness_error_measurement",
+               "speed_error", "strain_error", "tip_opening_error")
 """Columns of ``toughness --output``; ``g`` = delta_f/(2 h eps_inf), the paper's (6.7) (empty
 without a cohesive zone); the error bars of Gamma_ss (J/m^2, :data:`ngcrack.studies.toughness.ERROR_KEYS`):
-the total, Lambda's accuracy, the measurement's (empty without error columns)."""
+the total, Lambda's accuracy, the measurement's (empty without error columns); and the measured
+errors as read (SI, empty where not given)."""
 PREDICT_COLUMNS = ("crack_speed", "peclet", "toughness", "Lambda", "applied_strain", "J_e",
                    "dlnJ_dlnv", "dlnGamma_dlnv", "stability", "source", "g")
 """Columns of ``predict --output`` (``g``: the tip opening of the steady state, with a zone)."""
@@ -192,7 +194,7 @@ def read_measurements(path, *, theory=None):
             if not problems:
                 out.append((n, m))
         bad.extend(problems)
-    for column, hits in implausible.items():
+    for hits in implausible.values():
         n, text = hits[0]
         more = f" (and {len(hits) - 1} more rows)" if len(hits) > 1 else ""
         warnings.warn(f"{_row(path, n)}{more}: {text}", _unit_warning(), stacklevel=2)
@@ -283,34 +285,10 @@ def _write_csv(path, rows, columns):
 
 
 def _plot_toughness(path, rows, experiment, faces, *, predict=False):
-    from matplotlib.figure import Figure  # outside pyplot: no backend is switched
+    from ..plotting.style import DPI
+    from ..plotting.toughness import plot_toughness
 
-    v = [r["crack_speed"] * 1e3 for r in rows]
-    fig = Figure(figsize=(5.5, 4))
-    ax = fig.add_subplot()
-    order = sorted(range(len(v)), key=v.__getitem__)
-    vs = [v[i] for i in order]
-    ax.loglog(vs, [rows[i]["J_e"] for i in order], "s--", label=r"apparent $J_e = 4G\varepsilon_\infty^2 h$")
-    ax.loglog(vs, [rows[i]["toughness"] for i in order], "o-",
-              label=r"intrinsic $\Gamma_{ss}$" + (" (given)" if predict else r" $= J_e\Lambda$"))
-    ax.set_xlabel("crack speed (mm/s)")
-    ax.set_ylabel(r"energy per area (J/m$^2$)")
-    m = experiment.material
-    ax.set_title(f"{faces}, plane {experiment.condition}: G = {m.shear_modulus:.3g} Pa, "
-                 f"nu = {m.poisson_ratio:g},\nD = {experiment.D:.3g} m$^2$/s, h = {experiment.h * 1e3:.3g} mm",
-                 fontsize=9)
-
-    def peclet(speed_mm):  # mm/s to Pe = adot h/D (3.3), on the arrays matplotlib passes
-        return speed_mm * 1e-3 * experiment.h / experiment.D
-
-    def speed_mm(pe):
-        return pe * experiment.D / experiment.h * 1e3
-
-    top = ax.secondary_xaxis("top", functions=(peclet, speed_mm))
-    top.set_xlabel(r"Pe = $\dot a h/D$")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    plot_toughness(rows, experiment, faces=faces, predict=predict).savefig(path, dpi=DPI)
 
 
 def _clean(row):
@@ -399,9 +377,9 @@ def _text(args, rows, experiment) -> str:
                          f"{r['Lambda']:8.5f} {r['J_e']:11.5g} {r['toughness']:14.5g} "
                          f"{r['toughness_error']:8.2g} {lc:>9}  {r['source']}")
         measured = any(r["toughness_error_measurement"] is not None for r in rows)
-        lines.append("  +-: Lambda's accuracy" + (" and the measurement's errors, in quadrature (toughness_error_table, "
-                                                 "toughness_error_measurement in --json)" if measured else
-                                                 " (add columns speed_error, strain_error for the measurement's)"))
+        lines.append("  +-: Lambda's accuracy" + (
+            " and the measurement's errors, in quadrature (toughness_error_table, toughness_error_measurement "
+            "in --json)" if measured else " (add columns speed_error, strain_error for the measurement's)"))
         if experiment.specimen.thickness is not None:
             lines.append(f"  the 3D sheet, t = {experiment.specimen.thickness:g} m (plane stress holds while "
                          "t/l_ss is small; Gamma_3D from the measured sheet map):")
