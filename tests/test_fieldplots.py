@@ -62,6 +62,43 @@ def test_plot_tip_fields_draws_fields_and_j_domains(result, log_r, tmp_path):
 
 
 @pytest.mark.integration
+@pytest.mark.parametrize("log_r", [True, False])
+def test_plot_tip_fields_for_print(result, log_r):
+    """The figure fits a page (6.5 in wide), names the fields in words, marks l_ss = D/adot (dotted,
+    at 1/Pe = 0.1 h here), puts contour levels and colour-bar ticks at round values, and with a
+    material draws lengths in mm and stresses in Pa."""
+    from ngcrack.plotting.fields import FIELD_WORDS
+    from ngcrack.studies.units import Experiment, Material, Specimen
+
+    fig = nc.plot_tip_fields(result, log_r=log_r, n=30)
+    assert fig.get_size_inches()[0] == pytest.approx(6.5)
+    axes = [ax for ax in fig.axes if ax.get_label() != "<colorbar>"]
+    assert [ax.get_title() for ax in axes] == [FIELD_WORDS[n] for n in ("mu", "c", "sigma22")]
+    for ax in axes:
+        dotted = [line for line in ax.get_lines() if line.get_linestyle() == ":"]
+        assert len(dotted) == 1 and dotted[0].get_color() == "tab:red"
+        x = dotted[0].get_xdata()
+        if log_r:
+            assert x[0] == pytest.approx(1 / result.problem.peclet)
+        else:
+            assert max(x) == pytest.approx(1 / result.problem.peclet)
+        levels = ax.collections[0].levels if hasattr(ax.collections[0], "levels") else None
+        if levels is not None:  # round steps: 1, 2, 2.5 or 5 times a power of ten
+            step = float(np.diff(levels).mean())
+            mantissa = step / 10 ** math.floor(math.log10(step))
+            assert min(abs(mantissa - m) for m in (1, 2, 2.5, 5, 10)) < 1e-6, levels
+    assert "l_{ss}" in fig._suptitle.get_text() and "$" not in "".join(ax.get_title() for ax in axes)
+    gel = Experiment(Material(shear_modulus=2e4, poisson_ratio=0.2414, diffusivity=1e-10),
+                     Specimen(half_width=5e-3))
+    physical = nc.plot_tip_fields(result, log_r=log_r, n=30, material=gel)
+    first = [ax for ax in physical.axes if ax.get_label() != "<colorbar>"][0]
+    assert "(mm)" in first.get_xlabel()
+    assert "crack speed 200 nm/s" in physical._suptitle.get_text()  # adot = Pe D/h = 10 * 1e-10/5e-3
+    bars = [ax for ax in physical.axes if ax.get_label() == "<colorbar>"]
+    assert any("Pa)" in ax.get_xlabel() for ax in bars)
+
+
+@pytest.mark.integration
 def test_plot_from_result_file(result, tmp_path):
     nc.save_result(tmp_path / "r.h5", result)
     again = nc.load_result(tmp_path / "r.h5")
@@ -101,7 +138,7 @@ def test_crack_tip_model_fields_and_vtk(tmp_path):
 @pytest.mark.integration
 def test_cli_run_plot_writes_the_tip_fields(tmp_path, capsys):
     """``ngcrack run --plot FILE.png`` draws the tip fields of the solution it printed: a PNG of
-    the size plot_tip_fields makes (three panels at 150 dpi), named in the JSON as ``plot``."""
+    the size plot_tip_fields makes (6.5 in by 3.1 in at 150 dpi), named in the JSON as ``plot``."""
     import json
 
     from ngcrack.cli.main import main
@@ -114,7 +151,7 @@ def test_cli_run_plot_writes_the_tip_fields(tmp_path, capsys):
     header = target.read_bytes()[:24]
     assert header[:8] == b"\x89PNG\r\n\x1a\n"
     width, height = int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")
-    assert (width, height) == (round(3 * 4.3 * 150), round(3.6 * 150))
+    assert (width, height) == (round(6.5 * 150), round(3.1 * 150))
 
 
 @pytest.mark.integration

@@ -30,8 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["FIELD_LABELS", "TIP_FIELD_LABELS", "sample_polar", "sample_cartesian", "plot_tip_fields", "export_vtk",
-           "VTK_FIELDS"]
+__all__ = ["FIELD_LABELS", "TIP_FIELD_LABELS", "FIELD_WORDS", "sample_polar", "sample_cartesian", "plot_tip_fields",
+           "export_vtk", "VTK_FIELDS"]
 
 FIELD_LABELS = {
     "u1": r"$u_1/(h\varepsilon_\infty)$",
@@ -155,12 +155,28 @@ def sample_cartesian(result, names=("mu", "c", "sigma22"), *, r_max=None, n: int
 
 
 def _levels(values, n):
-    """Contour levels over the 1st-99th percentile (singular fields would swamp the rest)."""
+    """Contour levels at round values (1, 2, 2.5 or 5 times a power of ten) over the 1st-99th
+    percentile (singular fields would swamp the rest), about ``n`` of them."""
+    from matplotlib.ticker import MaxNLocator
+
     finite = values[np.isfinite(values)]
     lo, hi = np.percentile(finite, [1, 99])
     if not hi > lo:
         lo, hi = float(finite.min()), float(finite.max()) + 1e-12
-    return np.linspace(lo, hi, n)
+    levels = MaxNLocator(nbins=max(2, n - 1), steps=[1, 2, 2.5, 5, 10]).tick_values(lo, hi)
+    inside = levels[(levels >= lo - 1e-12 * abs(hi - lo)) & (levels <= hi + 1e-12 * abs(hi - lo))]
+    return inside if len(inside) >= 2 else np.linspace(lo, hi, n)
+
+
+FIELD_WORDS = {"u1": "displacement along the crack", "u2": "opening displacement",
+               "mu": "solvent chemical potential", "c": "solvent concentration change",
+               "sigma11": "stress along the crack line", "sigma22": "opening stress", "sigma12": "shear stress"}
+"""The panel titles of :func:`plot_tip_fields`, in words (the symbols label the colour bars)."""
+
+PHYSICAL_LABELS = {"u1": (r"$u_1$", "length"), "u2": (r"$u_2$", "length"), "mu": (r"$\mu/\Omega$", "Pa"),
+                   "c": (r"$\Omega(c-c_0)$", ""), "sigma11": (r"$\sigma_{11}$", "Pa"),
+                   "sigma22": (r"$\sigma_{22}$", "Pa"), "sigma12": (r"$\sigma_{12}$", "Pa")}
+"""Colour-bar labels and units of the strip's fields in physical units (with a material)."""
 
 
 TIP_FIELD_LABELS = {
@@ -188,77 +204,187 @@ def _label(result, name):
     return FIELD_LABELS.get(name, name)
 
 
+def _physical(result, material):
+    """(h in m, G eps_inf in Pa, eps_inf) of the strip ``result`` for ``material`` (an
+    :class:`ngcrack.studies.units.Experiment`); ``None`` without one."""
+    if material is None:
+        return None
+    if result.problem.model != "strip":
+        raise ValueError("material: physical units are drawn for the strip (the crack-tip model has no h)")
+    eps = result.problem.applied_strain
+    return material.h, material.material.shear_modulus * eps, eps
+
+
+def _diffusion_length(result) -> float:
+    """l_ss = D/adot in the plot's length unit (h for the strip; l_ss or l_c for the crack-tip model)."""
+    if result.problem.model != "tip":
+        return result.problem.diffusion_length
+    lc = getattr(result.problem, "lc_over_lss", None)
+    return 1.0 if lc is None else 1.0 / lc
+
+
 def plot_tip_fields(result, names=("mu", "c", "sigma22"), *, log_r: bool = True, r_min=None, r_max=None,
                     jdomains: bool = True, mesh: bool = False, levels: int = 21, n: int = 90,
-                    cmap: str = "viridis", singular_weight: bool | None = None):
-    """Contours of ``names`` (default mu, c, sigma22) near the tip, one panel each.
+                    cmap: str = "viridis", singular_weight: bool | None = None, material=None):
+    """Contours of ``names`` (default mu, c, sigma22) near the tip, one panel each, a figure
+    6.5 in wide (:data:`ngcrack.plotting.style.PAGE_WIDTH`) for print.
 
-    ``log_r=True`` (the default): a map over (log10 r, theta/pi), r from ``r_min`` to
-    ``r_max`` (defaults: the tip refinement depth, 1e-3 min(h, l_ss), and 0.95 h), the paper's log scale in r;
-    ``log_r=False``: the plane (x1, x2) within ``r_max`` of the tip, with the crack face
-    drawn and, with ``mesh=True``, the mesh edges.  ``jdomains`` draws the support circles
-    r = r1 of the J* weights (3.6) (``result.jintegral_radii``).  Colour levels span the
-    1st to 99th percentile of each field (the singular sigma22 and c would swamp the rest),
-    values beyond are drawn in the end colours.  ``singular_weight`` (default: on the log-r
-    map) multiplies the fields that are singular like r^(-1/2) at the tip (c (4.6) and the
-    stresses (4.1)) by sqrt(2 pi r/h), so that the map shows their angular functions
-    (sqrt(2 pi r) sigma22 -> K_I f22(theta), (4.2)-(4.4)) instead of the singularity.
+    ``log_r=True`` (the default): a map over (r, theta) with r on a log axis, from ``r_min`` to
+    ``r_max`` (defaults: the tip refinement depth, 1e-3 min(h, l_ss), and 0.95 h), the paper's log
+    scale in r, theta in degrees from the ligament (0) to the crack face (180); ``log_r=False``:
+    the plane (x1, x2) within ``r_max`` of the tip, with the crack face drawn and, with
+    ``mesh=True``, the mesh edges.  ``jdomains`` draws the support circles r = r1 of the J*
+    weights (3.6) (``result.jintegral_radii``, dashed); the diffusion length l_ss = D/adot (3.2)
+    is marked (dotted) where it lies in the picture.  Colour levels are round values spanning the
+    1st to 99th percentile of each field (the singular sigma22 and c would swamp the rest), values
+    beyond are drawn in the end colours.  ``singular_weight`` (default: on the log-r map)
+    multiplies the fields that are singular like r^(-1/2) at the tip (c (4.6) and the stresses
+    (4.1)) by sqrt(2 pi r/h), so that the map shows their angular functions (sqrt(2 pi r)
+    sigma22 -> K_I f22(theta), (4.2)-(4.4)) instead of the singularity.  ``material`` (an
+    :class:`ngcrack.studies.units.Experiment`, strip only): lengths in mm or um, stresses and
+    mu/Omega in kPa at the problem's applied strain, the crack speed adot = Pe D/h in the title.
+    Panel titles name the fields in words, the colour bars carry their normalised symbols.
     Returns the matplotlib ``Figure``.
     """
+    import matplotlib
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FixedLocator, MaxNLocator
+
+    from .style import PAGE_WIDTH, RC, length_scale, quantity, round_log_axis
 
     names = tuple(names)
-    fig, axes = plt.subplots(1, len(names), figsize=(4.3 * len(names), 3.6), squeeze=False)
-    axes = axes.ravel()
+    physical = _physical(result, material)
     radii = [r for r in result.jintegral_radii] if jdomains else []
     unit = _unit(result)
-    if log_r:
-        data = sample_polar(result, names, r_min=r_min, r_max=r_max, n_r=n, n_theta=max(31, 2 * (n // 3) + 1))
-        lr, th = np.log10(data["r"]), data["theta"] / math.pi
-        weight = True if singular_weight is None else singular_weight
-        for ax, name in zip(axes, names):
-            values, label = data[name], _label(result, name)
-            if weight and name in SINGULAR:
-                values = values * np.sqrt(2 * math.pi * data["r"])[None, :]
-                label = rf"$\sqrt{{2\pi r/{unit}}}\,$" + label
-            cs = ax.contourf(lr, th, values, levels=_levels(values, levels), cmap=cmap, extend="both")
-            fig.colorbar(cs, ax=ax, shrink=0.9)
-            for r1 in radii:
-                if data["r"][0] <= r1 <= data["r"][-1]:
-                    ax.axvline(math.log10(r1), color="w", ls="--", lw=1.0)
-            ax.set_xlabel(rf"$\log_{{10}}(r/{unit})$")
-            ax.set_ylabel(r"$\theta/\pi$ (0: ligament, 1: crack face)")
-            ax.set_title(label, fontsize=10)
+    lss = _diffusion_length(result)
+    if physical is None:
+        to_length, length_label = 1.0, unit.replace("l_{ss}", r"l_{ss}")
+        axis_unit = rf"$/{unit}$"
     else:
-        data = sample_cartesian(result, names, r_max=r_max, n=n)
-        X, Y = np.meshgrid(data["x1"], data["x2"])
-        rm = data["x1"][-1]
+        largest = (r_max if r_max is not None else _default_r_max(result)) * physical[0]
+        name, factor = length_scale(largest)
+        to_length, length_label, axis_unit = physical[0] * factor, name, f" ({name})"
+    rc = dict(RC, **{"axes.titlesize": 8.5})
+    with matplotlib.rc_context(rc):
+        width = PAGE_WIDTH if len(names) > 1 else PAGE_WIDTH / 2
+        fig, axes = plt.subplots(1, len(names), figsize=(width, 3.1 if log_r else 3.3), squeeze=False,
+                                 layout="constrained", sharey=True)
+        axes = axes.ravel()
+        weight = log_r and (True if singular_weight is None else singular_weight)
+
+        def colour_label(name, pressure_unit):
+            if physical is None:
+                label = _label(result, name) + (f" ({pressure_unit})" if pressure_unit else "")
+            else:
+                symbol, what = PHYSICAL_LABELS.get(name, (name, ""))
+                what = length_label if what == "length" else pressure_unit
+                label = symbol + (f" ({what})" if what else "")
+            if weight and name in SINGULAR:
+                label = rf"$\sqrt{{2\pi r/{unit}}}\,$" + label
+            return label
+
+        def scaled(name, values):
+            """The field in the units drawn and the unit of a stress (Pa, kPa or MPa by its size);
+            a field of size below 1e-2 or above 1e4 is drawn in units of a power of ten."""
+            unit = ""
+            if physical is not None:
+                h, stress, eps = physical
+                if name in ("u1", "u2"):
+                    values = values * eps * to_length
+                elif name == "c":
+                    values = values * eps
+                else:
+                    values = values * stress
+                    big = float(np.nanpercentile(np.abs(values), 99))
+                    factor, unit = next(((f, u) for f, u in ((1e6, "MPa"), (1e3, "kPa")) if big >= f), (1.0, "Pa"))
+                    values = values / factor
+            big = float(np.nanpercentile(np.abs(values), 99))
+            if big > 0 and not 1e-2 <= big < 1e4:
+                power = math.floor(math.log10(big))
+                values = values / 10.0 ** power
+                unit = rf"$10^{{{power}}}$ {unit}".strip()
+            return values, unit
+
+        if log_r:
+            data = sample_polar(result, names, r_min=r_min, r_max=r_max, n_r=n,
+                                n_theta=max(31, 2 * (n // 3) + 1))
+            r, th = data["r"] * to_length, np.degrees(data["theta"])
+        else:
+            data = sample_cartesian(result, names, r_max=r_max, n=n)
+            X, Y = np.meshgrid(data["x1"] * to_length, data["x2"] * to_length)
+            rm = data["x1"][-1]
         for ax, name in zip(axes, names):
-            cs = ax.contourf(X, Y, data[name], levels=_levels(data[name], levels), cmap=cmap, extend="both")
-            fig.colorbar(cs, ax=ax, shrink=0.9)
-            if mesh and result.fields is not None:
-                pts, tri = result.fields.points, result.fields.triangles
-                near = np.all(np.abs(pts[tri]).max(axis=2) < 1.2 * rm, axis=1)
-                for sign in (1, -1):
-                    ax.triplot(pts[:, 0], sign * pts[:, 1], tri[near], color="k", lw=0.2, alpha=0.5)
-            ax.plot([-rm, 0], [0, 0], color="r", lw=2.0)  # the crack
-            for r1 in radii:
-                if r1 <= rm * 1.5:
-                    t = np.linspace(0, 2 * math.pi, 200)
-                    ax.plot(r1 * np.cos(t), r1 * np.sin(t), color="w", ls="--", lw=1.0)
-            ax.set_xlim(-rm, rm)
-            ax.set_ylim(-rm, rm)
-            ax.set_aspect("equal")
-            ax.set_xlabel(rf"$x_1/{unit}$")
-            ax.set_ylabel(rf"$x_2/{unit}$")
-            ax.set_title(_label(result, name), fontsize=10)
-    problem = result.problem
-    what = (f"Pe = {problem.peclet:g}, {problem.faces}" if problem.model == "strip"
-            else f"crack-tip model, {problem.faces}")
-    fig.suptitle(f"{what}, plane {problem.condition}"
-                 + (f"; dashed: J* domains (3.6), r1 = {', '.join(f'{r:g}' for r in radii)}" if radii else ""),
-                 fontsize=9)
-    fig.tight_layout()
+            values = data[name]
+            if log_r and weight and name in SINGULAR:
+                values = values * np.sqrt(2 * math.pi * data["r"])[None, :]
+            values, pressure_unit = scaled(name, values)
+            lv = _levels(values, levels)
+            if log_r:
+                cs = ax.contourf(r, th, values, levels=lv, cmap=cmap, extend="both")
+                for r1 in radii:
+                    if data["r"][0] <= r1 <= data["r"][-1]:
+                        ax.axvline(r1 * to_length, color="w", ls="--", lw=0.9)
+                if data["r"][0] <= lss <= data["r"][-1]:
+                    ax.axvline(lss * to_length, color="tab:red", ls=":", lw=1.3)
+                    ax.text(lss * to_length / 1.25, 172, r"$l_{ss}$", color="tab:red", ha="right", va="top",
+                            fontsize=7.5, bbox={"fc": "white", "ec": "none", "alpha": 0.75, "pad": 1.0})
+                ax.set_xscale("log")
+                round_log_axis(ax.xaxis, r[0], r[-1], powers=physical is None)
+                ax.set_ylim(0, 180)
+                ax.yaxis.set_major_locator(FixedLocator([0, 45, 90, 135, 180]))
+                ax.set_xlabel(rf"distance from the tip $r${axis_unit}")
+            else:
+                cs = ax.contourf(X, Y, values, levels=lv, cmap=cmap, extend="both")
+                if mesh and result.fields is not None:
+                    pts, tri = result.fields.points, result.fields.triangles
+                    near = np.all(np.abs(pts[tri]).max(axis=2) < 1.2 * rm, axis=1)
+                    for sign in (1, -1):
+                        ax.triplot(pts[:, 0] * to_length, sign * pts[:, 1] * to_length, tri[near], color="k",
+                                   lw=0.2, alpha=0.5)
+                ax.plot([-rm * to_length, 0], [0, 0], color="k", lw=2.0)  # the crack
+                t = np.linspace(0, 2 * math.pi, 200)
+                for r1 in radii:
+                    if r1 <= rm * 1.5:
+                        ax.plot(r1 * to_length * np.cos(t), r1 * to_length * np.sin(t), color="w", ls="--",
+                                lw=0.9)
+                if lss <= rm:
+                    ax.plot(lss * to_length * np.cos(t), lss * to_length * np.sin(t), color="tab:red", ls=":",
+                            lw=1.3)
+                ax.set_xlim(-rm * to_length, rm * to_length)
+                ax.set_ylim(-rm * to_length, rm * to_length)
+                ax.set_aspect("equal")
+                # no ticks at the ends: the neighbouring panels' end labels would touch
+                ax.xaxis.set_major_locator(MaxNLocator(4, steps=[1, 2, 2.5, 5, 10], prune="both"))
+                ax.yaxis.set_major_locator(MaxNLocator(4, steps=[1, 2, 2.5, 5, 10]))
+                ax.set_xlabel(rf"$x_1${axis_unit}" if physical else rf"$x_1/{unit}$")
+            bar = fig.colorbar(cs, ax=ax, orientation="horizontal", location="bottom", aspect=25, pad=0.02)
+            ticks = MaxNLocator(4, steps=[1, 2, 2.5, 5, 10]).tick_values(lv[0], lv[-1])
+            span = lv[-1] - lv[0]
+            bar.set_ticks(FixedLocator([v for v in ticks if lv[0] - 1e-9 * span <= v <= lv[-1] + 1e-9 * span]))
+            bar.formatter.set_powerlimits((-2, 3))
+            bar.set_label(colour_label(name, pressure_unit))
+            ax.set_title(FIELD_WORDS.get(name, name))
+        if log_r:
+            axes[0].set_ylabel("angle $\\theta$ (°)\n0: ligament, 180: crack face")
+        else:
+            axes[0].set_ylabel(rf"$x_2${axis_unit}" if physical else rf"$x_2/{unit}$")
+        problem = result.problem
+        if problem.model == "strip":
+            what = f"Fields near the crack tip at Pe = {problem.peclet:g}"
+            if physical is not None:
+                speed = problem.peclet * material.D / material.h
+                what += f" (crack speed {quantity(speed, 'm/s')}, h = {quantity(material.h, 'm')})"
+        else:
+            what = "Fields near the crack tip (crack-tip model)"
+        lines = [f"{what}, {problem.faces.replace('-', ' ')} crack faces, plane {problem.condition}"]
+        marks = []
+        if radii:
+            shown = ", ".join(f"{r1 * to_length:g}" for r1 in radii)
+            marks.append(f"dashed: J* domains (3.6), r1 = {shown} {length_label}")
+        marks.append(r"dotted: diffusion length $l_{ss} = D/\dot a$" + ("" if physical is None else
+                                                                      f" = {quantity(lss * physical[0], 'm')}"))
+        lines.append("; ".join(marks))
+        fig.suptitle("\n".join(lines), fontsize=8)
     return fig
 
 
