@@ -248,7 +248,7 @@ def plot_tip_fields(result, names=("mu", "c", "sigma22"), *, log_r: bool = True,
     """
     import matplotlib
     import matplotlib.pyplot as plt
-    from matplotlib.ticker import FixedLocator, MaxNLocator
+    from matplotlib.ticker import FixedLocator, MaxNLocator, ScalarFormatter
 
     from .style import PAGE_WIDTH, RC, length_scale, quantity, round_log_axis
 
@@ -264,8 +264,7 @@ def plot_tip_fields(result, names=("mu", "c", "sigma22"), *, log_r: bool = True,
         largest = (r_max if r_max is not None else _default_r_max(result)) * physical[0]
         name, factor = length_scale(largest)
         to_length, length_label, axis_unit = physical[0] * factor, name, f" ({name})"
-    rc = dict(RC, **{"axes.titlesize": 8.5})
-    with matplotlib.rc_context(rc):
+    with matplotlib.rc_context(RC | {"axes.titlesize": 8.5}):
         width = PAGE_WIDTH if len(names) > 1 else PAGE_WIDTH / 2
         fig, axes = plt.subplots(1, len(names), figsize=(width, 3.1 if log_r else 3.3), squeeze=False,
                                  layout="constrained", sharey=True)
@@ -361,7 +360,8 @@ def plot_tip_fields(result, names=("mu", "c", "sigma22"), *, log_r: bool = True,
             ticks = MaxNLocator(4, steps=[1, 2, 2.5, 5, 10]).tick_values(lv[0], lv[-1])
             span = lv[-1] - lv[0]
             bar.set_ticks(FixedLocator([v for v in ticks if lv[0] - 1e-9 * span <= v <= lv[-1] + 1e-9 * span]))
-            bar.formatter.set_powerlimits((-2, 3))
+            if isinstance(bar.formatter, ScalarFormatter):
+                bar.formatter.set_powerlimits((-2, 3))
             bar.set_label(colour_label(name, pressure_unit))
             ax.set_title(FIELD_WORDS.get(name, name))
         if log_r:

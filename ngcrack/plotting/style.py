@@ -10,6 +10,7 @@ labelled as plain numbers (0.01, 0.1, 1, 10) between 1e-3 and 1e4 and as powers 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 __all__ = ["PAGE_WIDTH", "DPI", "RC", "quantity", "length_scale", "round_log_axis", "plain_number",
            "power_of_ten"]
@@ -20,7 +21,7 @@ PAGE_WIDTH = 6.5
 DPI = 200
 """Resolution of the PNG files the command line writes (a 6.5 in figure: 1300 pixels wide)."""
 
-RC = {"font.size": 8, "axes.titlesize": 9, "axes.labelsize": 8, "xtick.labelsize": 7.5,
+RC: Any = {"font.size": 8, "axes.titlesize": 9, "axes.labelsize": 8, "xtick.labelsize": 7.5,
       "ytick.labelsize": 7.5, "legend.fontsize": 7.5, "lines.linewidth": 1.2, "lines.markersize": 4.5,
       "axes.linewidth": 0.7, "savefig.dpi": 300, "mathtext.fontset": "dejavusans"}
 """matplotlib settings of the figures drawn for print (used in an ``rc_context``)."""

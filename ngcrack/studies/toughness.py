@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -146,10 +147,11 @@ def invert_row(theory, experiment: Experiment, m: Measurement) -> dict:
     J_e = experiment.applied_J(m.applied_strain)
     lam0, sources = theory.no_zone(pe)
     lam0, source0 = float(lam0[0]), str(sources[0])
-    row = {"crack_speed": m.crack_speed, "applied_strain": m.applied_strain, "tip_opening": m.tip_opening,
-           "peclet": pe, "diffusion_length": experiment.diffusion_length(m.crack_speed), "J_e": J_e,
-           "Lambda_no_zone": lam0, "speed_error": m.speed_error, "strain_error": m.strain_error,
-           "tip_opening_error": m.tip_opening_error}
+    row: dict[str, Any] = {
+        "crack_speed": m.crack_speed, "applied_strain": m.applied_strain, "tip_opening": m.tip_opening,
+        "peclet": pe, "diffusion_length": experiment.diffusion_length(m.crack_speed), "J_e": J_e,
+        "Lambda_no_zone": lam0, "speed_error": m.speed_error, "strain_error": m.strain_error,
+        "tip_opening_error": m.tip_opening_error}
     if m.tip_opening is None and experiment.material.cohesive_length is None:
         gamma = J_e * lam0
         row.update({"Lambda": lam0, "toughness": gamma, "lc_over_h": None, "cohesive_length": None,
