@@ -81,7 +81,7 @@ def plot_toughness(rows, experiment, *, faces: str, predict: bool = False):
         round_log_axis(top.xaxis, peclet(vlo / vpad), peclet(vhi * vpad), powers=True)
         top.set_xlabel(r"Péclet number Pe = $\dot a h/D$")
         m = experiment.material
-        what = "Applied strain needed for steady crack growth" if predict else \
+        what = "Applied energy release rate needed for steady crack growth" if predict else \
             "Intrinsic toughness from pure-shear tests"
         fig.suptitle(f"{what}\n"
                      f"gel: G = {quantity(m.shear_modulus, 'Pa')}, ν = {m.poisson_ratio:g}, "
