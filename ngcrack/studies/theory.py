@@ -233,6 +233,7 @@ class LinearTheory:
         check_choice("condition", condition, CONDITIONS)
         self.poisson_ratio, self.faces, self.condition = float(poisson_ratio), faces, condition
         self.use_table = use_table
+        self._solved: dict[float, tuple[float, str]] = {}  # Pe -> Lambda of a direct solve, once per Pe
 
     def check(self, strain: float) -> str | None:
         """Why this theory cannot take a row at applied strain ``strain``, or ``None``."""
@@ -242,8 +243,17 @@ class LinearTheory:
         return None
 
     def no_zone(self, peclet):
-        """``(Lambda, source)`` arrays without a zone at ``peclet`` (:func:`lambda_no_zone`)."""
-        return lambda_no_zone(peclet, self.poisson_ratio, faces=self.faces, condition=self.condition)
+        """``(Lambda, source)`` arrays without a zone at ``peclet`` (:func:`lambda_no_zone`); a
+        direct solve (nu outside the table) is made once per Pe and kept."""
+        pe = np.atleast_1d(np.asarray(peclet, dtype=float))
+        table = _lambda_table(self.condition)
+        if table is not None and table.covers(1.0, self.poisson_ratio):
+            return lambda_no_zone(pe, self.poisson_ratio, faces=self.faces, condition=self.condition)
+        for p in {float(x) for x in pe} - set(self._solved):
+            value, source = lambda_no_zone(p, self.poisson_ratio, faces=self.faces, condition=self.condition)
+            self._solved[p] = (float(value[0]), str(source[0]))
+        return (np.array([self._solved[float(x)][0] for x in pe]),
+                np.array([self._solved[float(x)][1] for x in pe]))
 
     def no_zone_error(self, peclet: float, source: str) -> float:
         """Relative accuracy of :meth:`no_zone`'s Lambda: the table's stated
