@@ -258,7 +258,7 @@ def plot_tip_fields(result, names=("mu", "c", "sigma22"), *, log_r: bool = True,
     unit = _unit(result)
     lss = _diffusion_length(result)
     if physical is None:
-        to_length, length_label = 1.0, unit.replace("l_{ss}", r"l_{ss}")
+        to_length, length_label = 1.0, (unit if unit == "h" else f"${unit}$")
         axis_unit = rf"$/{unit}$"
     else:
         largest = (r_max if r_max is not None else _default_r_max(result)) * physical[0]
