@@ -51,6 +51,7 @@ def test_speed_units(text, si):
     (0.5, "pressure", "kPa"),          # 0.5 Pa: 0.5 kPa is a soft gel
     (5e8, "pressure", None),           # 500 MPa: no unit makes it a gel's
     (5.0, "length", "mm"),             # h = 5 m: 5 mm
+    (3.9, "small_length", "um"),       # a tip opening of 3.9 m: 3.9 um
 ])
 def test_plausibility_names_the_likely_unit(value, kind, hint):
     text = plausibility(value, kind, name="x")
@@ -63,7 +64,8 @@ def test_plausibility_names_the_likely_unit(value, kind, hint):
 
 @pytest.mark.unit
 @pytest.mark.parametrize("value, kind", [(0.05, "speed"), (1e-6, "speed"), (1e-10, "diffusivity"),
-                                         (2e4, "pressure"), (5e-3, "length")])
+                                         (2e4, "pressure"), (5e-3, "length"), (1e-7, "small_length"),
+                                         (4e-6, "small_length")])
 def test_plausible_values_pass(value, kind):
     assert plausibility(value, kind) is None
 

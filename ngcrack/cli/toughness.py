@@ -184,8 +184,9 @@ def read_measurements(path, *, theory=None):
             except _Bad as exc:
                 problems.extend(exc.problems)
                 continue
-            if column == "crack_speed" and isinstance(_number_or_text(text), float):
-                warning = plausibility(values[column], kind, name=column, raw=float(text))
+            if column in ("crack_speed", "tip_opening") and isinstance(_number_or_text(text), float):
+                plausible = "small_length" if column == "tip_opening" else kind
+                warning = plausibility(values[column], plausible, name=column, raw=float(text))
                 if warning is not None:
                     implausible.setdefault(column, []).append((n, warning))
         if not problems:

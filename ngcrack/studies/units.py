@@ -73,15 +73,16 @@ UNITS = {
 The micro sign may be written µ (U+00B5) or μ (U+03BC)."""
 
 PLAUSIBLE = {"speed": (0.0, 0.1), "diffusivity": (1e-13, 1e-7), "pressure": (1.0, 1e8),
-             "length": (1e-5, 1.0)}
+             "length": (1e-5, 1.0), "small_length": (1e-10, 1e-2)}
 """The SI range of a plausible value for a gel, per kind: crack speeds up to 0.1 m/s (fast
 tearing of a gel runs at mm/s to cm/s), diffusivities 1e-13 to 1e-7 m^2/s (water in a gel:
-about 1e-11 to 1e-9), shear moduli 1 Pa to 100 MPa, lengths 10 um to 1 m (a specimen's h, t, or
-a cohesive length).  A bare number outside its range is probably in another unit:
-:func:`plausibility`."""
+about 1e-11 to 1e-9), shear moduli 1 Pa to 100 MPa, a specimen's lengths (h, t) 10 um to 1 m,
+small lengths (a cohesive length, a crack-tip opening: ``small_length``, a length) 0.1 nm to
+1 cm.  A bare number outside its range is probably in another unit: :func:`plausibility`."""
 
 LIKELY_UNITS = {"speed": ("mm/s", "mm/min", "um/s"), "diffusivity": ("mm^2/s", "cm^2/s", "um^2/s"),
-                "pressure": ("kPa", "MPa", "Pa"), "length": ("mm", "um", "cm")}
+                "pressure": ("kPa", "MPa", "Pa"), "length": ("mm", "um", "cm"),
+                "small_length": ("um", "nm", "mm")}
 """The units a bare number out of :data:`PLAUSIBLE` is checked against, most likely first."""
 
 
@@ -98,14 +99,15 @@ def plausibility(value: float, kind: str, *, name: str = "value", raw=None) -> s
     lo, hi = PLAUSIBLE[kind]
     if lo <= value <= hi:
         return None
-    si = next(u for u in UNITS[kind] if UNITS[kind][u] == 1.0)
+    units = UNITS["length" if kind == "small_length" else kind]
+    si = next(u for u in units if units[u] == 1.0)
     shown = f"{raw if raw is not None else value:g}"
     text = (f"{name} = {shown} is read as {value:g} {si} (a bare number is SI), implausible for a "
             f"gel (expected {lo:g} to {hi:g} {si})" if lo > 0 else
             f"{name} = {shown} is read as {value:g} {si} (a bare number is SI), implausible for a "
             f"gel (expected up to {hi:g} {si})")
     for unit in LIKELY_UNITS[kind]:
-        if lo <= value * UNITS[kind][unit] <= hi:
+        if lo <= value * units[unit] <= hi:
             return text + f"; if it is in {unit}, write '{shown} {unit}'"
     return text + "; check its unit"
 
@@ -331,7 +333,8 @@ def load_material(path) -> tuple[Material, Specimen]:
         except (ValueError, TypeError) as exc:
             raise ValueError(f"{path}: {exc}") from None
         if kind is not None:
-            warn_if_implausible(raw, values[key], kind, name=f"{path}: {key}")
+            plausible = "small_length" if key == "cohesive_length" else kind
+            warn_if_implausible(raw, values[key], plausible, name=f"{path}: {key}")
     h = values.pop("half_width")
     t = values.pop("thickness", None)
     try:
