@@ -251,3 +251,14 @@ def test_paam_example_gives_the_toughness_back_within_its_error_bars(capsys):
         assert r["toughness_error_measurement"] > 10 * r["toughness_error_table"]
         assert r["speed_error"] == pytest.approx(0.05 * speed, rel=1e-9) and r["strain_error"] == 0.002
         assert r["toughness_sheet"] is not None  # nu = 0.2414: the 3D sheet's columns too
+
+
+@pytest.mark.integration
+def test_every_bad_row_of_a_toughness_table_is_reported(tmp_path, capsys):
+    table = tmp_path / "gamma.csv"
+    table.write_text("crack_speed,toughness\n-1,2\n1 mm/s,3\n2 mm/s,-1 J/m^2\n3 mm/s,2 J/furlong\n")
+    assert main(["predict", "--toughness", str(table), "--material", str(EXAMPLES / "paam_sheet.toml"),
+                 "--speeds", "1e-5"]) == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 3 and all(x.startswith("ngcrack: error: ") for x in lines)
+    assert [f"row {n} (line {n + 1})" in x for n, x in zip((1, 3, 4), lines)] == [True] * 3

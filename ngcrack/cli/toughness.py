@@ -227,17 +227,27 @@ def read_toughness(text: str):
         except ValueError as exc:
             raise _Bad(f"--toughness: {exc}") from None
     path, rows, _ = _read_csv(text, TOUGHNESS_COLUMNS)
-    speeds, values = [], []
+    speeds, values, bad = [], [], []
     for n, r in rows:
         where = f"{path} row {n} (line {n + 1}), column "
-        s = _cell(r["crack_speed"], "speed", where + "crack_speed")
-        g = _cell(r["toughness"], "energy_per_area", where + "toughness")
-        if not (math.isfinite(s) and s > 0):
-            raise _Bad(f"{where}crack_speed: {s!r} must be a finite speed > 0 (m/s)")
-        if not (math.isfinite(g) and g > 0):
-            raise _Bad(f"{where}toughness: {g!r} must be > 0 (J/m^2)")
+        try:
+            s = _cell(r["crack_speed"], "speed", where + "crack_speed")
+            if not (math.isfinite(s) and s > 0):
+                raise _Bad(f"{where}crack_speed: {s!r} must be a finite speed > 0 (m/s)")
+        except _Bad as exc:
+            bad.extend(exc.problems)
+        try:
+            g = _cell(r["toughness"], "energy_per_area", where + "toughness")
+            if not (math.isfinite(g) and g > 0):
+                raise _Bad(f"{where}toughness: {g!r} must be > 0 (J/m^2)")
+        except _Bad as exc:
+            bad.extend(exc.problems)
+        if bad:
+            continue
         speeds.append(s)
         values.append(g)
+    if bad:
+        raise _Bad(*bad)
     return ToughnessTable(speeds, values)
 
 
