@@ -20,6 +20,13 @@ delta_f/(h eps_inf) (``opening_norm``, the ``delta_tip_norm`` normalisation); th
 1e-6-1e-2, eps_inf 1e-4-0.1) give Lambda and the opening in milliseconds; outside them a row is
 solved with the strip model directly (a few nonlinear solves, seconds to a minute).
 
+One row is inverted by :func:`invert_row` with a *theory*, the source of Lambda
+(:class:`ngcrack.studies.theory.LinearTheory`: the linear poroelastic strip, strains up to
+:data:`MAX_STRAIN`; a finite-strain gel law is another theory with the same methods).  Each row
+carries error bars (:data:`ERROR_KEYS`, :func:`toughness_errors`): Lambda's accuracy and the
+measurement's standard uncertainties carried through Gamma_ss = J_e(eps_inf) Lambda(Pe(adot))
+to first order.  :class:`BadRows` lists every bad row at once.
+
 :func:`predict` runs the other way (Fig. 15b): for a toughness Gamma_ss(adot) it gives
 the strain and J_e needed at each speed, and whether that steady state is stable.
 
