@@ -425,7 +425,7 @@ TOUGHNESS_ZONE = Run(("toughness", "--data", "measurements_zone.csv", "--materia
 QUOTES += [
     Quote(f"toughness with the zone, {speed} m/s",
           f"\n {speed}   {{applied_strain:.4g}}  {{peclet:.4g}}  {{Lambda:.5f}}  {{J_e:.5g}}  "
-          f"{{toughness:.5g}}  {{lc_over_h:.3g}}  table (6.7)",
+          f"{{toughness:.5g}}  {{toughness_error:.2g}}  {{lc_over_h:.3g}}  table (6.7)",
           Run(TOUGHNESS_ZONE.argv, select=("crack_speed", speed), cwd="examples"))
     for speed in ("1e-06", "1e-05", "0.0001", "0.001", "0.01")
 ]
