@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from ngcrack.cli.main import main
+from ngcrack.cli.toughness import read_measurements
 from ngcrack.io.tables import ACCURACY
 from ngcrack.studies.theory import LinearTheory
 from ngcrack.studies.toughness import BadRows, Measurement, intrinsic_toughness, invert_row
@@ -262,3 +263,35 @@ def test_every_bad_row_of_a_toughness_table_is_reported(tmp_path, capsys):
     lines = capsys.readouterr().err.splitlines()
     assert len(lines) == 3 and all(x.startswith("ngcrack: error: ") for x in lines)
     assert [f"row {n} (line {n + 1})" in x for n, x in zip((1, 3, 4), lines)] == [True] * 3
+
+
+@pytest.mark.integration
+def test_toughness_plot_for_print(tmp_path, capsys):
+    """``toughness --plot``: 6.5 in wide at 200 dpi, speeds in the unit the file uses (mm/min),
+    error bars on Gamma_ss and J_e, the 3D sheet's series, titles in words."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ngcrack.plotting.toughness import plot_toughness
+
+    target = tmp_path / "gamma.png"
+    assert main(["toughness", "--data", str(EXAMPLES / "paam_pure_shear.csv"), "--material",
+                 str(EXAMPLES / "paam_sheet.toml"), "--plot", str(target)]) == 0
+    capsys.readouterr()
+    header = target.read_bytes()[:24]
+    assert int.from_bytes(header[16:20], "big") == round(6.5 * 200)
+    experiment = Experiment(*load_material(EXAMPLES / "paam_sheet.toml"))
+    _, data = read_measurements(EXAMPLES / "paam_pure_shear.csv")
+    rows = intrinsic_toughness(experiment, [m for _, m in data])
+    fig = plot_toughness(rows, experiment, faces="immersed", speed_unit="mm/min")
+    (ax,) = [a for a in fig.axes if a.get_xlabel()]
+    assert ax.get_xlabel() == "crack speed (mm/min)"
+    xs = sorted({round(float(x), 9) for line in ax.get_lines() for x in line.get_xdata() if line.get_marker() == "o"})
+    assert xs == [1.0, 10.0, 100.0]
+    bars = [c for c in ax.collections if c.get_segments()]  # the error bars: vertical and horizontal
+    assert len(bars) >= 4
+    assert "Intrinsic toughness from pure-shear tests" in fig._suptitle.get_text()
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert len(labels) == 3 and any("3D sheet" in t for t in labels)
+    with pytest.raises(ValueError, match="not a unit of speed"):
+        plot_toughness(rows, experiment, faces="immersed", speed_unit="furlong/s")

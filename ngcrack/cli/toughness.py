@@ -295,11 +295,24 @@ def _write_csv(path, rows, columns):
                         for c in columns])
 
 
-def _plot_toughness(path, rows, experiment, faces, *, predict=False):
+def _plot_toughness(path, rows, experiment, faces, *, predict=False, speed_unit="mm/s"):
     from ..plotting.style import DPI
     from ..plotting.toughness import plot_toughness
 
-    plot_toughness(rows, experiment, faces=faces, predict=predict).savefig(path, dpi=DPI)
+    plot_toughness(rows, experiment, faces=faces, predict=predict, speed_unit=speed_unit).savefig(path, dpi=DPI)
+
+
+def _speed_unit(cells) -> str:
+    """The unit the speeds were written in, when all of them name the same one (mm/s otherwise)."""
+    from ..studies.units import UNITS
+
+    units = {c.split()[-1].replace("\u03bc", "\u00b5") for c in cells if isinstance(_number_or_text(c), str)
+             and c.split()}
+    if len(units) == 1 and all(isinstance(_number_or_text(c), str) for c in cells):
+        (unit,) = units
+        if unit in UNITS["speed"]:
+            return unit
+    return "mm/s"
 
 
 def _clean(row):
@@ -369,7 +382,12 @@ def _compute(args):
     if args.output:
         _write_csv(args.output, rows, columns)
     if args.plot:
-        _plot_toughness(args.plot, rows, experiment, args.faces, predict=args.command == "predict")
+        if args.command == "toughness":
+            cells = [r.get("crack_speed", "") for _, r in _read_csv(args.data, REQUIRED_COLUMNS)[1]]
+        else:
+            cells = [] if ":" in args.speeds else [c.strip() for c in args.speeds.split(",")]
+        _plot_toughness(args.plot, rows, experiment, args.faces, predict=args.command == "predict",
+                        speed_unit=_speed_unit(cells))
     return rows, experiment
 
 

@@ -1,8 +1,8 @@
 """The toughness figure of ``ngcrack toughness --plot`` and ``ngcrack predict --plot``.
 
 Gamma_ss (6.6) and the apparent toughness J_e = 4 G eps_inf^2 h (3.4) against the crack speed
-(mm/s, the Peclet number Pe = adot h / D on the top axis), in J/m^2, with the error bars the
-rows carry (``toughness_error``: Lambda's accuracy and the measurement's; J_e's from
+(in ``speed_unit``, mm/s by default; the Peclet number Pe = adot h / D on the top axis), in
+J/m^2, with the error bars the rows carry (``toughness_error``: Lambda's accuracy and the measurement's; J_e's from
 ``strain_error``, 2 J_e sigma_eps/eps_inf; the speed's from ``speed_error``) and, for a sheet
 of given thickness, the 3D sheet's Gamma_3D.  A figure :data:`ngcrack.plotting.style.PAGE_WIDTH`
 inches wide.
@@ -23,17 +23,22 @@ def _bars(values):
     return bars if any(bars) else None
 
 
-def plot_toughness(rows, experiment, *, faces: str, predict: bool = False):
+def plot_toughness(rows, experiment, *, faces: str, predict: bool = False, speed_unit: str = "mm/s"):
     """The figure of ``rows`` (of :func:`ngcrack.studies.toughness.intrinsic_toughness`, or of
-    :func:`ngcrack.studies.toughness.predict` with ``predict=True``) for ``experiment``; returns
-    a matplotlib ``Figure`` (not attached to pyplot)."""
+    :func:`ngcrack.studies.toughness.predict` with ``predict=True``) for ``experiment``, crack speeds
+    in ``speed_unit`` (a speed of :data:`ngcrack.studies.units.UNITS`); returns a matplotlib
+    ``Figure`` (not attached to pyplot)."""
+    from ..studies.units import UNITS
+
+    if speed_unit not in UNITS["speed"]:
+        raise ValueError(f"speed_unit = {speed_unit!r} is not a unit of speed (known: {', '.join(UNITS['speed'])})")
     import matplotlib
     from matplotlib.figure import Figure  # outside pyplot: no backend is switched
 
     with matplotlib.rc_context(RC):
         fig = Figure(figsize=(PAGE_WIDTH, 3.9), layout="constrained")
         ax = fig.add_subplot()
-        speed_mm = 1e3  # m/s to mm/s
+        speed_mm = 1.0 / UNITS["speed"][speed_unit]  # m/s to the unit drawn
         ordered = sorted(rows, key=lambda r: r["crack_speed"])
         v = [r["crack_speed"] * speed_mm for r in ordered]
         xerr = _bars([None if r.get("speed_error") is None else r["speed_error"] * speed_mm for r in ordered])
@@ -67,11 +72,11 @@ def plot_toughness(rows, experiment, *, faces: str, predict: bool = False):
         vpad = 10 ** max(0.15, 0.08 * math.log10(vhi / vlo) if vhi > vlo else 0.15)
         ax.set_xlim(vlo / vpad, vhi * vpad)
         round_log_axis(ax.xaxis, vlo / vpad, vhi * vpad)
-        ax.set_xlabel("crack speed (mm/s)")
+        ax.set_xlabel(f"crack speed ({speed_unit})")
         ax.set_ylabel(r"energy per unit crack area (J/m$^2$)")
         ax.grid(True, which="major", lw=0.4, color="0.85")
 
-        def peclet(s):  # mm/s to Pe = adot h/D (3.3), on the arrays matplotlib passes
+        def peclet(s):  # the unit drawn to Pe = adot h/D (3.3), on the arrays matplotlib passes
             return s / speed_mm * experiment.h / experiment.D
 
         def speed(pe):
