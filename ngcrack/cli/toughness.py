@@ -12,31 +12,50 @@ import csv
 import json
 import math
 import sys
+import warnings
 from pathlib import Path
 from typing import Any
 
-from .common import SUBCOMMAND_HELP, InputError, stdout_to_stderr
+from .common import PROG, SUBCOMMAND_HELP, InputError, stdout_to_stderr
 
 __all__ = ["add_parsers", "run", "read_measurements", "read_toughness", "parse_speeds"]
 
 MEASUREMENT_COLUMNS = {"crack_speed": "speed", "applied_strain": "dimensionless",
-                       "tip_opening": "length"}
-"""Columns of a measurements file and the unit kind of each (a bare number is SI)."""
+                       "tip_opening": "length", "speed_error": "speed", "strain_error": "dimensionless",
+                       "tip_opening_error": "length"}
+"""Columns of a measurements file and the unit kind of each (a bare number is SI); all but
+``crack_speed`` and ``applied_strain`` are optional (the ``*_error`` columns: standard
+uncertainties, one standard deviation)."""
+
+REQUIRED_COLUMNS = ("crack_speed", "applied_strain")
 
 TOUGHNESS_COLUMNS = ("crack_speed", "toughness")
 
 CSV_COLUMNS = ("crack_speed", "applied_strain", "tip_opening", "peclet", "diffusion_length",
                "Lambda", "Lambda_no_zone", "J_e", "toughness", "lc_over_h", "cohesive_length",
-               "source", "g")
+               "source", "g", "toughness_error", "toughness_error_table", "toughness_error_measurement",
+               "speed_error", "strain_error", "tip_opening_error")
 """Columns of ``toughness --output``; ``g`` = delta_f/(2 h eps_inf), the paper's (6.7) (empty
-without a cohesive zone)."""
+without a cohesive zone); the error bars of Gamma_ss (J/m^2, :data:`ngcrack.studies.toughness.ERROR_KEYS`):
+the total, Lambda's accuracy, the measurement's (empty without error columns); and the measured
+errors as read (SI, empty where not given)."""
 PREDICT_COLUMNS = ("crack_speed", "peclet", "toughness", "Lambda", "applied_strain", "J_e",
                    "dlnJ_dlnv", "dlnGamma_dlnv", "stability", "source", "g")
 """Columns of ``predict --output`` (``g``: the tip opening of the steady state, with a zone)."""
 
 
 class _Bad(Exception):
-    """Bad input: one line, exit status 2 (turned into the CLI's InputError)."""
+    """Bad input: one line per problem, exit status 2 (turned into the CLI's InputError)."""
+
+    def __init__(self, *problems):
+        self.problems = [" ".join(str(p).split()) for p in problems]
+        super().__init__("\n".join(self.problems))
+
+
+H_HELP = "h = half_width: HALF the height between the clamps (the strip is 2h high; J_e = 4 G eps^2 h)"
+D_HELP = ("D: diffusivity_3d = the measured 3D (cooperative) D* of a swelling or relaxation test, "
+          "converted to D*_s = D*/(2(1-nu)) in plane stress; or diffusivity = the D of --condition "
+          "itself (D*_s in plane stress, D* in plane strain)")
 
 
 def add_parsers(sub) -> None:
@@ -45,16 +64,20 @@ def add_parsers(sub) -> None:
             ("toughness",
              "Per measured steady state (crack speed, applied strain, optional crack-tip opening) "
              "the Peclet number, Lambda = J*/J_e, J_e = 4 G eps^2 h and the intrinsic toughness "
-             "Gamma_ss = J_e Lambda (Section 6.3), in SI units."),
+             "Gamma_ss = J_e Lambda (Section 6.3), in SI units, with its error bar (Lambda's "
+             "accuracy and, from optional error columns, the measurement's). " + H_HELP + ". "
+             + D_HELP + "."),
             ("predict",
              "For an intrinsic toughness Gamma_ss (a constant or a table against crack speed), the "
              "applied strain and J_e for steady growth at each speed, and whether it is stable "
-             "(d J*/d ln v at fixed strain below d Gamma_ss/d ln v).")):
+             "(d J*/d ln v at fixed strain below d Gamma_ss/d ln v). " + H_HELP + ".")):
         p = sub.add_parser(name, help=SUBCOMMAND_HELP[name], description=desc)
         if name == "toughness":
             p.add_argument("--data", required=True, metavar="FILE.csv",
                            help="measurements: columns crack_speed (m/s), applied_strain, optional "
-                                "tip_opening (m); a cell may carry a unit, e.g. '0.1 mm/s'")
+                                "tip_opening (m) and standard uncertainties speed_error, strain_error, "
+                                "tip_opening_error; a cell may carry a unit, e.g. '0.1 mm/s', '6 mm/min', "
+                                "'50 um/s', '3 um'")
         else:
             p.add_argument("--toughness", required=True, metavar="VALUE|FILE.csv",
                            help="Gamma_ss: a value ('5 J/m^2'; a number is J/m^2) or a CSV with "
@@ -63,8 +86,9 @@ def add_parsers(sub) -> None:
                            help="crack speeds: a list '1e-6,1e-5' or '0.01 mm/s,1 mm/s' (a number "
                                 "is m/s) or a log range START:STOP:N in m/s")
         p.add_argument("--material", required=True, metavar="GEL.toml",
-                       help="material and specimen (keys shear_modulus, poisson_ratio, diffusivity, "
-                            "half_width, optional cohesive_length; see ngcrack.studies.units)")
+                       help="material and specimen: keys shear_modulus, poisson_ratio, diffusivity_3d "
+                            "(or diffusivity), half_width (h, HALF the height between the clamps), "
+                            "optional cohesive_length, thickness; see ngcrack.studies.units")
         p.add_argument("--faces", choices=["immersed", "not-immersed"], default="immersed",
                        help="crack faces at mu = 0 or impermeable (default: %(default)s)")
         p.add_argument("--condition", choices=["stress", "strain"], default="stress",
@@ -111,34 +135,79 @@ def _read_csv(path, required, optional=()):
     if missing:
         raise _Bad(f"{path}: missing column {missing[0]!r} (header: {', '.join(header)}; need "
                    f"{', '.join(required)}{', optional ' + ', '.join(optional) if optional else ''})")
+    unknown = [c for c in header if c and c not in required and c not in optional]
+    if unknown and optional:
+        warnings.warn(f"{path}: column {', '.join(map(repr, unknown))} ignored (known: "
+                      f"{', '.join((*required, *optional))})", _unit_warning(), stacklevel=3)
     if len(rows) < 2:
         raise _Bad(f"{path}: no data rows")
-    out = []
+    out, bad = [], []
     for n, r in enumerate(rows[1:], start=1):
         if len(r) > len(header):
-            raise _Bad(f"{path} row {n} (line {n + 1}): {len(r)} cells, the header has {len(header)}")
+            bad.append(f"{path} row {n} (line {n + 1}): {len(r)} cells, the header has {len(header)}")
+            continue
         out.append((n, {k: (r[i].strip() if i < len(r) else "") for i, k in enumerate(header)}))
-    return path, out
+    if bad and not optional:
+        raise _Bad(*bad)
+    return path, out, bad
 
 
-def read_measurements(path):
-    """``[(row number, Measurement)]`` from a measurements CSV; ``_Bad`` names row and column."""
-    from ..studies.toughness import Measurement
+def _row(path, n) -> str:
+    return f"{path} row {n} (line {n + 1})"
 
-    path, rows = _read_csv(path, ("crack_speed", "applied_strain"), ("tip_opening",))
+
+def read_measurements(path, *, theory=None):
+    """``(path, [(row number, Measurement)])`` from a measurements CSV.  ``_Bad`` lists every bad
+    row and column at once: cells that do not parse and values out of range (and, with
+    ``theory``, beyond its strain range).  A bare number implausible for a gel
+    (:func:`ngcrack.studies.units.plausibility`) gives one warning per column."""
+    from ..studies.toughness import Measurement, check_measurement
+    from ..studies.units import plausibility
+
+    path, rows, bad = _read_csv(path, REQUIRED_COLUMNS, tuple(c for c in MEASUREMENT_COLUMNS
+                                                            if c not in REQUIRED_COLUMNS))
     out = []
+    implausible: dict[str, list[tuple[int, str]]] = {}
     for n, r in rows:
-        values: dict[str, Any] = {}  # the fields of a Measurement: floats, tip_opening may be None
+        values: dict[str, Any] = {}  # the fields of a Measurement: floats, the optional ones may be None
+        problems = []
         for column, kind in MEASUREMENT_COLUMNS.items():
             text = r.get(column, "")
+            where = f"{_row(path, n)}, column {column}"
             if text == "":
-                if column != "tip_opening":
-                    raise _Bad(f"{path} row {n} (line {n + 1}), column {column}: empty")
+                if column in REQUIRED_COLUMNS:
+                    problems.append(f"{where}: empty")
                 values[column] = None
                 continue
-            values[column] = _cell(text, kind, f"{path} row {n} (line {n + 1}), column {column}")
-        out.append((n, Measurement(**values)))
+            try:
+                values[column] = _cell(text, kind, where)
+            except _Bad as exc:
+                problems.extend(exc.problems)
+                continue
+            if column in ("crack_speed", "tip_opening") and isinstance(_number_or_text(text), float):
+                plausible = "small_length" if column == "tip_opening" else kind
+                warning = plausibility(values[column], plausible, name=column, raw=float(text))
+                if warning is not None:
+                    implausible.setdefault(column, []).append((n, warning))
+        if not problems:
+            m = Measurement(**values)
+            problems = check_measurement(m, _row(path, n), theory)
+            if not problems:
+                out.append((n, m))
+        bad.extend(problems)
+    for hits in implausible.values():
+        n, text = hits[0]
+        more = f" (and {len(hits) - 1} more rows)" if len(hits) > 1 else ""
+        warnings.warn(f"{_row(path, n)}{more}: {text}", _unit_warning(), stacklevel=2)
+    if bad:
+        raise _Bad(*bad)
     return path, out
+
+
+def _unit_warning():
+    from ..studies.units import UnitWarning
+
+    return UnitWarning
 
 
 def read_toughness(text: str):
@@ -157,18 +226,28 @@ def read_toughness(text: str):
             return ToughnessTable(constant=value)
         except ValueError as exc:
             raise _Bad(f"--toughness: {exc}") from None
-    path, rows = _read_csv(text, TOUGHNESS_COLUMNS)
-    speeds, values = [], []
+    path, rows, _ = _read_csv(text, TOUGHNESS_COLUMNS)
+    speeds, values, bad = [], [], []
     for n, r in rows:
         where = f"{path} row {n} (line {n + 1}), column "
-        s = _cell(r["crack_speed"], "speed", where + "crack_speed")
-        g = _cell(r["toughness"], "energy_per_area", where + "toughness")
-        if not (math.isfinite(s) and s > 0):
-            raise _Bad(f"{where}crack_speed: {s!r} must be a finite speed > 0 (m/s)")
-        if not (math.isfinite(g) and g > 0):
-            raise _Bad(f"{where}toughness: {g!r} must be > 0 (J/m^2)")
+        try:
+            s = _cell(r["crack_speed"], "speed", where + "crack_speed")
+            if not (math.isfinite(s) and s > 0):
+                raise _Bad(f"{where}crack_speed: {s!r} must be a finite speed > 0 (m/s)")
+        except _Bad as exc:
+            bad.extend(exc.problems)
+        try:
+            g = _cell(r["toughness"], "energy_per_area", where + "toughness")
+            if not (math.isfinite(g) and g > 0):
+                raise _Bad(f"{where}toughness: {g!r} must be > 0 (J/m^2)")
+        except _Bad as exc:
+            bad.extend(exc.problems)
+        if bad:
+            continue
         speeds.append(s)
         values.append(g)
+    if bad:
+        raise _Bad(*bad)
     return ToughnessTable(speeds, values)
 
 
@@ -216,35 +295,24 @@ def _write_csv(path, rows, columns):
                         for c in columns])
 
 
-def _plot_toughness(path, rows, experiment, faces, *, predict=False):
-    from matplotlib.figure import Figure  # outside pyplot: no backend is switched
+def _plot_toughness(path, rows, experiment, faces, *, predict=False, speed_unit="mm/s"):
+    from ..plotting.style import DPI
+    from ..plotting.toughness import plot_toughness
 
-    v = [r["crack_speed"] * 1e3 for r in rows]
-    fig = Figure(figsize=(5.5, 4))
-    ax = fig.add_subplot()
-    order = sorted(range(len(v)), key=v.__getitem__)
-    vs = [v[i] for i in order]
-    ax.loglog(vs, [rows[i]["J_e"] for i in order], "s--", label=r"apparent $J_e = 4G\varepsilon_\infty^2 h$")
-    ax.loglog(vs, [rows[i]["toughness"] for i in order], "o-",
-              label=r"intrinsic $\Gamma_{ss}$" + (" (given)" if predict else r" $= J_e\Lambda$"))
-    ax.set_xlabel("crack speed (mm/s)")
-    ax.set_ylabel(r"energy per area (J/m$^2$)")
-    m = experiment.material
-    ax.set_title(f"{faces}, plane {experiment.condition}: G = {m.shear_modulus:.3g} Pa, "
-                 f"nu = {m.poisson_ratio:g},\nD = {experiment.D:.3g} m$^2$/s, h = {experiment.h * 1e3:.3g} mm",
-                 fontsize=9)
+    plot_toughness(rows, experiment, faces=faces, predict=predict, speed_unit=speed_unit).savefig(path, dpi=DPI)
 
-    def peclet(speed_mm):  # mm/s to Pe = adot h/D (3.3), on the arrays matplotlib passes
-        return speed_mm * 1e-3 * experiment.h / experiment.D
 
-    def speed_mm(pe):
-        return pe * experiment.D / experiment.h * 1e3
+def _speed_unit(cells) -> str:
+    """The unit the speeds were written in, when all of them name the same one (mm/s otherwise)."""
+    from ..studies.units import UNITS
 
-    top = ax.secondary_xaxis("top", functions=(peclet, speed_mm))
-    top.set_xlabel(r"Pe = $\dot a h/D$")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    units = {c.split()[-1].replace("\u03bc", "\u00b5") for c in cells if isinstance(_number_or_text(c), str)
+             and c.split()}
+    if len(units) == 1 and all(isinstance(_number_or_text(c), str) for c in cells):
+        (unit,) = units
+        if unit in UNITS["speed"]:
+            return unit
+    return "mm/s"
 
 
 def _clean(row):
@@ -252,12 +320,24 @@ def _clean(row):
 
 
 def run(args) -> int:
-    """Run ``toughness`` or ``predict``; raises ``_Bad`` (exit 2) on bad input."""
+    """Run ``toughness`` or ``predict``; raises ``InputError`` (exit 2) on bad input, one line
+    per bad row and column; a value implausible for a gel is a warning on stderr."""
+    from ..studies.units import UnitWarning
+
     try:
-        with stdout_to_stderr():
-            rows, experiment = _compute(args)
+        with stdout_to_stderr(), warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", UnitWarning)
+            try:
+                rows, experiment = _compute(args)
+            finally:
+                for w in caught:
+                    if issubclass(w.category, UnitWarning):
+                        print(f"{PROG}: warning: {w.message}", file=sys.stderr)
+                    else:
+                        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
     except _Bad as exc:
-        raise InputError(" ".join(str(exc).split())) from None
+        # InputError prints the first line after "ngcrack: error: "; every further bad row gets its own
+        raise InputError(f"\n{PROG}: error: ".join(exc.problems)) from None
     if args.json:
         print(json.dumps([_clean(r) for r in rows], allow_nan=False))
     else:
@@ -273,13 +353,16 @@ def _compute(args):
     _check_output(args)
     columns: tuple[str, ...]
     if args.command == "toughness":
-        path, data = read_measurements(args.data)
+        from ..studies.theory import LinearTheory
+
+        theory = LinearTheory(poisson_ratio=experiment.material.poisson_ratio, faces=args.faces,
+                              condition=experiment.condition, use_table=not args.no_table)
+        path, data = read_measurements(args.data, theory=theory)
         try:
             rows = intrinsic_toughness(experiment, [m for _, m in data], faces=args.faces,
-                                       rows=[f"{path} row {n} (line {n + 1})" for n, _ in data],
-                                       use_table=not args.no_table)
+                                       rows=[_row(path, n) for n, _ in data], theory=theory)
         except ValueError as exc:
-            raise _Bad(str(exc)) from None
+            raise _Bad(*str(exc).split("\n")) from None
         columns = CSV_COLUMNS
         if experiment.specimen.thickness is not None:  # the 3D sheet's toughness beside it
             from ..studies.toughness import SHEET_KEYS
@@ -299,7 +382,12 @@ def _compute(args):
     if args.output:
         _write_csv(args.output, rows, columns)
     if args.plot:
-        _plot_toughness(args.plot, rows, experiment, args.faces, predict=args.command == "predict")
+        if args.command == "toughness":
+            cells = [r.get("crack_speed", "") for _, r in _read_csv(args.data, REQUIRED_COLUMNS)[1]]
+        else:
+            cells = [] if ":" in args.speeds else [c.strip() for c in args.speeds.split(",")]
+        _plot_toughness(args.plot, rows, experiment, args.faces, predict=args.command == "predict",
+                        speed_unit=_speed_unit(cells))
     return rows, experiment
 
 
@@ -311,12 +399,16 @@ def _text(args, rows, experiment) -> str:
     lines = [head]
     if args.command == "toughness":
         lines.append(f"  {'speed m/s':>11} {'strain':>9} {'Pe':>10} {'Lambda':>8} {'J_e J/m^2':>11} "
-                     f"{'Gamma_ss J/m^2':>14} {'l_c/h':>9}  source")
+                     f"{'Gamma_ss J/m^2':>14} {'+-':>8} {'l_c/h':>9}  source")
         for r in rows:
             lc = "" if r["lc_over_h"] is None else f"{r['lc_over_h']:.3g}"
             lines.append(f"  {r['crack_speed']:11.4g} {r['applied_strain']:9.4g} {r['peclet']:10.4g} "
-                         f"{r['Lambda']:8.5f} {r['J_e']:11.5g} {r['toughness']:14.5g} {lc:>9}  "
-                         f"{r['source']}")
+                         f"{r['Lambda']:8.5f} {r['J_e']:11.5g} {r['toughness']:14.5g} "
+                         f"{r['toughness_error']:8.2g} {lc:>9}  {r['source']}")
+        measured = any(r["toughness_error_measurement"] is not None for r in rows)
+        lines.append("  +-: Lambda's accuracy" + (
+            " and the measurement's errors, in quadrature (toughness_error_table, toughness_error_measurement "
+            "in --json)" if measured else " (add columns speed_error, strain_error for the measurement's)"))
         if experiment.specimen.thickness is not None:
             lines.append(f"  the 3D sheet, t = {experiment.specimen.thickness:g} m (plane stress holds while "
                          "t/l_ss is small; Gamma_3D from the measured sheet map):")
