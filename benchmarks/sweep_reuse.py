@@ -37,8 +37,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import ngsolve as ngs
 
 import ngcrack as nc
-from ngcrack.discretization import Discretization
 from ngcrack.fem import assembly
+from ngcrack.inputs.discretization import Discretization
 from ngcrack.models import strip
 from ngcrack.studies.figures import FigureContext, fig6_points, fig12_pe, fig12_strains, zone_problem
 

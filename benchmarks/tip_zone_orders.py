@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 import ngcrack as nc
-from ngcrack.checks import flag_codes
+from ngcrack.analysis.checks import flag_codes
 
 KE, NU = 1.095, 0.2414
 RATIOS = (1e-3, 1e-2, 1e-1, 1.0, 10.0, 1e2, 1e3, 1e4, 1e5)

@@ -14,8 +14,8 @@ the band, times ``SAFETY``, is at most the tolerance, and that of no higher orde
 measured there exceeds the tolerance (a dip of an unsettled error does not qualify). Bands where no
 candidate qualifies have no row for that tolerance (``ngcrack run --tol`` then refuses it for such
 a case); a band without a row at 1e-4, the CLI's default, is left out (its cases keep
-``Discretization()``). Written into the package, ``ngcrack/tolerance_table.csv`` (read by
-``ngcrack.discretization.tolerance_choice``), with the machine and the date in its header.
+``Discretization()``). Written into the package, ``ngcrack/inputs/tolerance_table.csv`` (read by
+``ngcrack.inputs.tolerance.tolerance_choice``), with the machine and the date in its header.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part strip   # 40 cases
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part zone    # plane stress, 20 cases
@@ -36,13 +36,13 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import ngcrack as nc
-from ngcrack.discretization import tolerance_choice
+from ngcrack.inputs.tolerance import tolerance_choice
 from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
 
 HERE = Path(__file__).parent
 ERRORS = HERE / "results" / "tolerance_errors.csv"
 DEFAULTS = HERE / "results" / "defaults.csv"
-TABLE = HERE.parent / "ngcrack" / "tolerance_table.csv"
+TABLE = HERE.parent / "ngcrack" / "inputs" / "tolerance_table.csv"
 
 TOLERANCES = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
 DEFAULT_TOLERANCE = 1e-4
@@ -246,7 +246,7 @@ def write_table(rows: list[dict]) -> None:
     info = machine_info(safety=SAFETY, source="benchmarks/tolerance_table.py",
                         reference="order 8, wake on, length 80 (zone: order 7)")
     with open(TABLE, "w", newline="") as fh:
-        fh.write("# The tolerance table of ngcrack run --tol (ngcrack.discretization.tolerance_choice).\n")
+        fh.write("# The tolerance table of ngcrack run --tol (ngcrack.inputs.tolerance.tolerance_choice).\n")
         fh.write("# Regenerate: python benchmarks/tolerance_table.py --part strip --part zone --table\n")
         fh.write(f"# machine: {json.dumps(info)}\n")
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
@@ -257,7 +257,7 @@ def write_table(rows: list[dict]) -> None:
 
 def _unverified(result) -> bool:
     """Whether the result carries the flag ``tol_unverified`` (a zone's two J* differ by more
-    than the tolerance: ngcrack.checks.result_flags)."""
+    than the tolerance: ngcrack.analysis.checks.result_flags)."""
     return any(f.startswith("tol_unverified") for f in result.flags)
 
 
@@ -343,7 +343,7 @@ def main():
                         help="--part zone: only these zone types")
     parser.add_argument("--lc", type=float, action="append", default=None,
                         help="--part zone: only these l_c/h (default: all of ZONE_LCS)")
-    parser.add_argument("--table", action="store_true", help="write ngcrack/tolerance_table.csv")
+    parser.add_argument("--table", action="store_true", help="write ngcrack/inputs/tolerance_table.csv")
     parser.add_argument("--check", type=float, nargs="*", default=None, metavar="TOL",
                         help="solve the defaults grid with the table's choice at these tolerances "
                              "(default 1e-4) into results/tolerance_check.csv")

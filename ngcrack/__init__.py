@@ -28,17 +28,17 @@ from .version import __version__
 
 if TYPE_CHECKING:  # the names as the type checker and the readers of the import graph see them
     from .api import solve, traction_separation
-    from .discretization import Discretization
     from .errors import SolveError
+    from .inputs.discretization import Discretization
+    from .inputs.sheet import SheetDiscretization, SheetProblem
+    from .inputs.strip import StripProblem
+    from .inputs.tip import TipDiscretization, TipProblem
     from .io.results import load_result, save_result
     from .physics.limits import closed_form
     from .plotting.fields import export_vtk, plot_tip_fields
-    from .problems import StripProblem
     from .result import FieldSnapshot, Profiles, Result, SheetFront
-    from .sheet_inputs import SheetDiscretization, SheetProblem
     from .studies.grid import grid
     from .studies.sweep import load_sweep, sweep, sweep_table
-    from .tip_inputs import TipDiscretization, TipProblem
 
 __all__ = ["StripProblem", "TipProblem", "SheetProblem", "Discretization", "TipDiscretization", "SheetDiscretization",
            "Result", "Profiles", "FieldSnapshot", "SheetFront",
@@ -47,13 +47,13 @@ __all__ = ["StripProblem", "TipProblem", "SheetProblem", "Discretization", "TipD
 
 _HOMES = {
     "solve": ".api", "traction_separation": ".api",
-    "Discretization": ".discretization", "SheetDiscretization": ".sheet_inputs",
-    "TipDiscretization": ".tip_inputs",
+    "Discretization": ".inputs.discretization", "SheetDiscretization": ".inputs.sheet",
+    "TipDiscretization": ".inputs.tip",
     "SolveError": ".errors",
     "load_result": ".io.results", "save_result": ".io.results",
     "closed_form": ".physics.limits",
     "export_vtk": ".plotting.fields", "plot_tip_fields": ".plotting.fields",  # matplotlib loads when a figure is drawn
-    "SheetProblem": ".sheet_inputs", "StripProblem": ".problems", "TipProblem": ".tip_inputs",
+    "SheetProblem": ".inputs.sheet", "StripProblem": ".inputs.strip", "TipProblem": ".inputs.tip",
     "FieldSnapshot": ".result", "Profiles": ".result", "Result": ".result", "SheetFront": ".result",
     "grid": ".studies.grid",
     "load_sweep": ".studies.sweep", "sweep": ".studies.sweep", "sweep_table": ".studies.sweep",

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, cast
 
-from .discretization import Discretization
-from .problems import StripProblem
+from .inputs.discretization import Discretization
+from .inputs.strip import StripProblem
 from .result import Result
 
 if TYPE_CHECKING:  # imported when a problem of theirs is solved: a strip run does not build them
-    from .sheet_inputs import SheetDiscretization
-    from .tip_inputs import TipDiscretization
+    from .inputs.sheet import SheetDiscretization
+    from .inputs.tip import TipDiscretization
 
 __all__ = ["solve", "traction_separation"]
 
@@ -46,7 +46,7 @@ def solve(problem, discretization: Discretization | TipDiscretization | SheetDis
                            keep_solution=keep_solution, snapshot=snapshot)
     model = getattr(problem, "model", None)  # the other models' classes load when one is solved
     if model == "tip":
-        from .tip_inputs import TipDiscretization, TipProblem
+        from .inputs.tip import TipDiscretization, TipProblem
 
         if isinstance(problem, TipProblem):
             _check_pair(problem, discretization, TipDiscretization)
@@ -55,7 +55,7 @@ def solve(problem, discretization: Discretization | TipDiscretization | SheetDis
             return solve_tip(problem, cast(TipDiscretization | None, discretization),
                              keep_solution=keep_solution, snapshot=snapshot)
     if model == "sheet":
-        from .sheet_inputs import SheetDiscretization, SheetProblem
+        from .inputs.sheet import SheetDiscretization, SheetProblem
 
         if isinstance(problem, SheetProblem):
             _check_pair(problem, discretization, SheetDiscretization)

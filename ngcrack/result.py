@@ -7,13 +7,13 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
-from .checks import flag_codes
+from .analysis.checks import flag_codes
 
 if TYPE_CHECKING:  # the annotations' types: a Result holds whichever model's problem was solved
-    from .discretization import Discretization
-    from .problems import StripProblem
-    from .sheet_inputs import SheetDiscretization, SheetProblem
-    from .tip_inputs import TipDiscretization, TipProblem
+    from .inputs.discretization import Discretization
+    from .inputs.sheet import SheetDiscretization, SheetProblem
+    from .inputs.strip import StripProblem
+    from .inputs.tip import TipDiscretization, TipProblem
 
 __all__ = ["Profiles", "FieldSnapshot", "SheetFront", "Result", "PROFILE_NORMALISATION", "FIELD_NORMALISATION",
            "TIP_PROFILE_NORMALISATION", "TIP_FIELD_NORMALISATION"]
@@ -45,7 +45,7 @@ TIP_PROFILE_NORMALISATION = {
     "mu": "mu / (Omega K_e / sqrt(l))",
     "traction": "sigma_c / (K_e / sqrt(l)), cohesive traction on the ligament (NaN behind the tip)",
 }
-"""Profiles of the crack-tip model (:class:`ngcrack.tip_inputs.TipProblem`), normalised by K_e."""
+"""Profiles of the crack-tip model (:class:`ngcrack.inputs.tip.TipProblem`), normalised by K_e."""
 
 TIP_FIELD_NORMALISATION = {
     "u1": "u1 / (K_e sqrt(l) / G), l = l_ss (l_c with a cohesive zone)",
@@ -151,7 +151,7 @@ class Result:
     (delta_f/(K_e sqrt(l_c)/G) in the crack-tip model), and :attr:`g` = delta_f/(2 h eps_inf),
     the paper's g of (6.7), delta_f = 2 h eps_inf g(Pe, l_c/h, eps_inf, nu) (strip only: the
     crack-tip model has no h).  ``flags`` lists failed plausibility checks (empty when all
-    passed), each ``"code: text"`` with a code of :data:`ngcrack.checks.FLAGS`; ``diagnostics``
+    passed), each ``"code: text"`` with a code of :data:`ngcrack.analysis.checks.FLAGS`; ``diagnostics``
     holds solver details.  ``J_error`` is the a-posteriori error bar of J*/J_e when one was asked
     for (:func:`ngcrack.studies.convergence.estimate_error`: 3 |J*(p+1, deeper tip grading) -
     J*(p)|/J_e), else ``None``.
@@ -235,7 +235,7 @@ class Result:
             "ndof": self.ndof,
             "wall_s": self.wall_s,
             "flags": list(self.flags),
-            "flag_codes": flag_codes(self.flags),  # ngcrack.checks.FLAGS
+            "flag_codes": flag_codes(self.flags),  # ngcrack.analysis.checks.FLAGS
         })
         out.update({f"{k}": v for k, v in self.timings.items() if k != "wall_s"})
         if self.tipfields is not None:  # the crack-tip fits with their error bars (ngcrack.analysis.tipfields)

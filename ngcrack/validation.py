@@ -22,8 +22,20 @@ import numbers
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["Range", "RANGES", "check", "check_range", "check_choice", "check_bool", "check_radii",
+__all__ = ["CONDITIONS", "FACES", "ZONES", "Range", "RANGES",
+           "check", "check_range", "check_choice", "check_bool", "check_radii",
            "check_path", "range_text", "table_rows"]
+
+
+CONDITIONS = ("stress", "strain")
+"""Plane stress (sigma33 = 0, the paper's case) or plane strain (eps33 = 0)."""
+
+FACES = ("immersed", "not-immersed")
+"""Crack faces in equilibrium with a solution (mu = 0) or impermeable (zero flux)."""
+
+ZONES = ("permeable", "impermeable")
+"""Cohesive zones of Section 5: solvent-permeable (sigma_c = k delta - mu/Omega, solvent
+stored and diffusing in the zone; nonlinear) or impermeable (sigma_c = k delta; linear)."""
 
 
 @dataclass(frozen=True)

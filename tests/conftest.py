@@ -103,9 +103,9 @@ _SOLVE = []  # ngcrack.api.solve as the session started: a test's patch of it ne
 def _solved(problem, discretization=None, **options):
     import copy
 
-    from ngcrack.discretization import Discretization
-    from ngcrack.problems import StripProblem
-    from ngcrack.tip_inputs import TipDiscretization, TipProblem
+    from ngcrack.inputs.discretization import Discretization
+    from ngcrack.inputs.strip import StripProblem
+    from ngcrack.inputs.tip import TipDiscretization, TipProblem
 
     if discretization is None:  # what solve takes for None (models.strip / models.tip: disc or the default)
         default = {StripProblem: Discretization, TipProblem: TipDiscretization}.get(type(problem))

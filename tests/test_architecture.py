@@ -138,13 +138,14 @@ def test_the_physics_imports_no_io_cli_study_or_plotting():
 LAYERS = (
     # ngcrack.specimens: the geometry/*.toml data, a package only in an installed copy
     ("ngcrack.errors", "ngcrack.version", "ngcrack.validation", "ngcrack.specimens"),
-    ("ngcrack.problems", "ngcrack.discretization", "ngcrack.sheet_inputs", "ngcrack.tip_inputs"),
     ("ngcrack.physics",),
-    ("ngcrack.checks", "ngcrack.result"),
+    ("ngcrack.inputs",),
+    # the checks of every result, which the models and the result read, below the rest of analysis
+    ("ngcrack.analysis.checks", "ngcrack.result"),
     ("ngcrack.fem",),
+    ("ngcrack.analysis",),
     ("ngcrack.models",),
     ("ngcrack.api",),
-    ("ngcrack.analysis",),
     ("ngcrack.io",),
     ("ngcrack.studies",),
     ("ngcrack.plotting",),
@@ -188,7 +189,7 @@ def test_layers_point_one_way():
 def test_the_layer_check_sees_an_upward_import():
     """The check is not vacuous: the physics importing the command line points up."""
     assert _upward([("ngcrack.physics.law", "ngcrack.cli.main", ["main"])]) == [
-        "ngcrack.physics.law (layer 2) imports ngcrack.cli.main (layer 11)"]
+        "ngcrack.physics.law (layer 1) imports ngcrack.cli.main (layer 11)"]
     assert _upward([("ngcrack.cli.main", "ngcrack.physics.law", ["PoroelasticLaw"]),
                     ("ngcrack.cli.main", "ngcrack.cli", [])]) == []
 

@@ -285,7 +285,7 @@ def test_import_ngcrack_loads_no_matplotlib_and_no_ngsolve():
 
 def test_a_strip_run_loads_only_the_strips_modules(tmp_path):
     """``ngcrack run`` of the strip loads no sweep store, process pool, HDF5 writer or figure code,
-    and neither the other models' inputs (ngcrack.sheet_inputs, ngcrack.tip_inputs) nor their
+    and neither the other models' inputs (ngcrack.inputs.sheet, ngcrack.inputs.tip) nor their
     solvers: building what a command does not use costs every process its time."""
     code = ("import io, contextlib, sys; from ngcrack.cli.main import main\n"
             "with contextlib.redirect_stdout(io.StringIO()): assert main(['run', '--Pe', '1', '--order', '1', "
@@ -294,7 +294,7 @@ def test_a_strip_run_loads_only_the_strips_modules(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                          env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}, cwd=tmp_path).stdout
     loaded = set(ast.literal_eval(out))
-    unused = {"ngcrack.sheet_inputs", "ngcrack.tip_inputs", "ngcrack.models.sheet", "ngcrack.models.tip",
+    unused = {"ngcrack.inputs.sheet", "ngcrack.inputs.tip", "ngcrack.models.sheet", "ngcrack.models.tip",
               "ngcrack.io.sweepstore", "ngcrack.io.results", "ngcrack.studies.sweep", "ngcrack.plotting.figures",
               "ngcrack.plotting.fields"}
     assert "ngcrack.models.strip" in loaded and not loaded & unused, sorted(loaded & unused)

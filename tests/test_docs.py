@@ -122,7 +122,7 @@ def test_api_reference_documents_the_facade(site):
 
 
 def test_ranges_and_flags_come_from_the_code(site):
-    from ngcrack.checks import FLAGS
+    from ngcrack.analysis.checks import FLAGS
     from ngcrack.validation import RANGES
 
     html = _text(site, "reference/ranges")

@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 from ngcrack.cli.main import main
-from ngcrack.discretization import Discretization
+from ngcrack.inputs.discretization import Discretization
+from ngcrack.inputs.strip import StripProblem
 from ngcrack.physics.limits import closed_form
 from ngcrack.plotting import figures
-from ngcrack.problems import StripProblem
 from ngcrack.studies import figures as figure_data
 
 

@@ -18,7 +18,7 @@ import pytest
 import ngcrack as nc
 import ngcrack.fem.assembly as assembly
 import ngcrack.models.strip as strip
-from ngcrack.checks import FLAGS, flag_code, flag_codes
+from ngcrack.analysis.checks import FLAGS, flag_code, flag_codes
 from ngcrack.cli.main import main
 from ngcrack.fem.solver import SolveError, choose_inverse
 from ngcrack.validation import RANGES

@@ -23,7 +23,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import ngcrack as nc
-from ngcrack.checks import FLAGS, flag_code
+from ngcrack.analysis.checks import FLAGS, flag_code
 from ngcrack.cli.main import main
 from ngcrack.fem.solver import SolveError
 from ngcrack.validation import RANGES

@@ -136,7 +136,7 @@ def test_the_sheets_tip_patch_is_the_strips():
     """SheetDiscretization.tip_patch reaches the extruded strip mesh (it was ignored: the sheet's
     plane() switched the patch off): by default the circle of TIP_PATCH h for a zone where
     l_ss > h, none without a zone or at Pe >= 1, none with "off", a given radius as given."""
-    from ngcrack.discretization import TIP_PATCH
+    from ngcrack.inputs.discretization import TIP_PATCH
     from ngcrack.models.strip import mesh_arguments
 
     def arcs(problem, **kwargs):

@@ -16,7 +16,7 @@ import pytest
 import ngcrack as nc
 from ngcrack.analysis import tipfields as tf
 from ngcrack.analysis import tipfits as tfit
-from ngcrack.checks import flag_codes
+from ngcrack.analysis.checks import flag_codes
 from ngcrack.physics import asymptotics as asy
 from ngcrack.physics.law import PoroelasticLaw
 

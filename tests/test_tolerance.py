@@ -11,7 +11,7 @@ import pytest
 
 import ngcrack as nc
 from ngcrack.cli.main import main
-from ngcrack.discretization import (
+from ngcrack.inputs.tolerance import (
     DEFAULT_TOLERANCE,
     TOLERANCE_RANGE,
     tolerance_choice,
@@ -26,7 +26,7 @@ TABLE_TOLERANCES = {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}
 @pytest.mark.unit
 def test_table_is_read_with_its_machine_and_date():
     rows = tolerance_table()
-    assert rows, "ngcrack/tolerance_table.csv is empty"
+    assert rows, "ngcrack/inputs/tolerance_table.csv is empty"
     assert {r["tol"] for r in rows} <= TABLE_TOLERANCES
     for r in rows:
         assert r["model"] == "strip" and r["Pe_low"] < r["Pe_high"]
@@ -182,7 +182,7 @@ def test_table_choice_meets_its_tolerance(case, solved):
 
 @pytest.mark.unit
 def test_zone_j_star_mismatch_beyond_tol_is_flagged():
-    from ngcrack.checks import flag_codes, result_flags
+    from ngcrack.analysis.checks import flag_codes, result_flags
 
     def codes(**kw):
         return flag_codes(result_flags(J_domains=[0.68, 0.68], J_star=0.6782, J_domain_mean=0.6799, spread=1e-6,

@@ -384,8 +384,8 @@ def _short(v) -> str:
 
 
 def gen_ranges() -> None:
-    """The allowed ranges (ngcrack.validation.RANGES) and the flag codes (ngcrack.checks.FLAGS)."""
-    from ngcrack.checks import FLAGS
+    """The allowed ranges (ngcrack.validation.RANGES) and the flag codes (ngcrack.analysis.checks.FLAGS)."""
+    from ngcrack.analysis.checks import FLAGS
     from ngcrack.validation import RANGES
 
     def interval(r) -> str:
@@ -401,7 +401,7 @@ def gen_ranges() -> None:
                       + "\n(From `ngcrack.validation.RANGES`.)\n")
     _write_if_changed(GEN / "flags.md.inc", md_table(["flag code", "meaning"],
                                                      [[f"`{k}`", v] for k, v in FLAGS.items()])
-                      + "\n(From `ngcrack.checks.FLAGS`.)\n")
+                      + "\n(From `ngcrack.analysis.checks.FLAGS`.)\n")
 
 
 def gen_equations() -> None:
@@ -807,7 +807,7 @@ def _tolerance_summary(rows: list[dict], where: str) -> str:
                      f"({worst['condition']}, {worst['faces']}, zone {worst['zone'] or 'none'}, Pe = "
                      f"{float(worst['Pe']):g})")
     text = f"**{within} of {len(rows)} within their tolerance** {where}; " + "; ".join(parts) + "."
-    if rows and "tol_unverified" in rows[0]:  # the zone's check of its two J* (ngcrack.checks)
+    if rows and "tol_unverified" in rows[0]:  # the zone's check of its two J* (ngcrack.analysis.checks)
         missed = [r for r in rows if r["within"] != "True"]
         flagged = [r for r in missed if r["tol_unverified"] == "True"]
         spurious = [r for r in rows if r["within"] == "True" and r["tol_unverified"] == "True"]

@@ -111,7 +111,7 @@ def tip_fields(result, *, radii=(), axis_x1=None, cohesive_length: float | None 
 
 def add_tip_flags(result, tip: TipParameters) -> None:
     """Replace the ``*_unresolved`` flags of ``result.flags`` by those of ``tip``."""
-    from ..checks import TIP_FLAGS, flag, flag_code
+    from .checks import TIP_FLAGS, flag, flag_code
 
     kept = [f for f in result.flags if flag_code(f) not in TIP_FLAGS.values()]
     for name in tip.unresolved():

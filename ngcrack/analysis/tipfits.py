@@ -30,7 +30,7 @@ asymptotic region r << L = min(h, l_ss) (:data:`ASYMPTOTIC_LIMIT`), and outside 
 zone; it reports its relative residual, the window and an error bar (:func:`error_bar`:
 the spread over the neighbouring window, or the residual bound).  A parameter the mesh
 does not resolve is marked (``Fit.resolved`` False, value NaN, the flag
-``<name>_unresolved`` of :data:`ngcrack.checks.TIP_FLAGS`).  The coverage of the error
+``<name>_unresolved`` of :data:`ngcrack.analysis.checks.TIP_FLAGS`).  The coverage of the error
 bars is measured by ``benchmarks/tip_fit_errors.py``.
 """
 
@@ -202,7 +202,7 @@ TIP_FITS = {"KI_opening": "KI_opening_norm", "T": "T_norm", "kappa": "kappa",
             "mu_tip": "mu_tip_norm", "c1": "c1_norm"}
 """The fitted crack-tip parameters and their JSON keys; each has ``<key>_error`` (the
 error bar, ``kappa_error`` for kappa) and, when unresolved, the flag
-``<name>_unresolved`` (:data:`ngcrack.checks.FLAGS`)."""
+``<name>_unresolved`` (:data:`ngcrack.analysis.checks.FLAGS`)."""
 
 
 # -- annulus --------------------------------------------------------------------------------

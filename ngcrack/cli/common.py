@@ -176,14 +176,14 @@ def add_tolerance_option(num, default: float | None) -> None:
     ``run`` takes ``default`` 1e-4 (its default discretisation is the table's choice at 1e-4);
     ``convergence`` takes ``None`` (its base stays ``Discretization()`` unless ``--tol`` is
     given)."""
-    from ..discretization import TOLERANCE_RANGE
+    from ..inputs.tolerance import TOLERANCE_RANGE
 
     low, high = TOLERANCE_RANGE
     text = f"default: {default:g}" if default is not None else "default: none, ngcrack.Discretization()"
     num.add_argument("--tol", type=number(float), default=default, metavar="TOL",
                      help=f"accuracy asked for on J*/J_e, in [{low:g}, {high:g}] ({text}): the cheapest "
                           "discretisation measured to meet it for the case, from the table of "
-                          "benchmarks/tolerance_table.py (ngcrack.discretization.tolerance_choice); "
+                          "benchmarks/tolerance_table.py (ngcrack.inputs.tolerance.tolerance_choice); "
                           "--order, --maxh, --wake and the other options above that set the accuracy "
                           "replace its choice (then ngcrack.Discretization() with them), --inverse "
                           "does not "
@@ -192,10 +192,11 @@ def add_tolerance_option(num, default: float | None) -> None:
 
 def strip_discretization(args, problem):
     """The strip's Discretization from the options: the tolerance table's choice for
-    ``args.tol`` (if any, :func:`ngcrack.discretization.tolerance_choice`, with ``tol`` for its
+    ``args.tol`` (if any, :func:`ngcrack.inputs.tolerance.tolerance_choice`, with ``tol`` for its
     check) and the explicit discretisation options, or, when one of :data:`ACCURACY_OPTIONS` is
     given, ``Discretization()`` with the options alone; ``ValueError`` on bad input."""
-    from ..discretization import Discretization, tolerance_choice
+    from ..inputs.discretization import Discretization
+    from ..inputs.tolerance import tolerance_choice
 
     given = discretisation_kwargs(args)
     tol = getattr(args, "tol", None)
@@ -206,11 +207,11 @@ def strip_discretization(args, problem):
 
 def tolerance_keys(args, problem) -> dict:
     """The JSON keys of ``--tol``: ``tol``, ``tol_choice`` (what the table chose, or why it
-    did not: :meth:`ngcrack.discretization.ToleranceChoice.summary`), ``tol_overridden``
+    did not: :meth:`ngcrack.inputs.tolerance.ToleranceChoice.summary`), ``tol_overridden``
     (the explicit options that take precedence over it) and ``tol_used`` (false when one of
     them is in :data:`ACCURACY_OPTIONS`: the table's choice is then not used at all); none
     without ``--tol``."""
-    from ..discretization import tolerance_choice
+    from ..inputs.tolerance import tolerance_choice
 
     tol = getattr(args, "tol", None)
     if tol is None:
@@ -227,7 +228,7 @@ def tolerance_keys(args, problem) -> dict:
 
 def unverified_tolerance(args, choices) -> str | None:
     """The warning when ``--tol``'s table applies but did not hold some of the strip points whose
-    ``choices`` (:meth:`ngcrack.discretization.ToleranceChoice.summary`, the ``tol_choice`` of
+    ``choices`` (:meth:`ngcrack.inputs.tolerance.ToleranceChoice.summary`, the ``tol_choice`` of
     :func:`tolerance_keys`) are given: they get ``Discretization()``, measured for the defaults
     grid, not for ``--tol``; else ``None``, also with ``--error-estimate``, which gives the
     error bar."""

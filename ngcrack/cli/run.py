@@ -15,9 +15,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..inputs.strip import StripProblem
 from ..physics.law import PoroelasticLaw
 from ..physics.limits import closed_form
-from ..problems import StripProblem
 from .common import (
     PROG,
     SUBCOMMAND_HELP,
@@ -100,7 +100,7 @@ def add_sheet_options(parser: argparse.ArgumentParser) -> None:
 
 SHEET_OPTIONS = ("order", "displacement_offset", "tip_levels", "length", "maxh", "inverse", "surface_layer",
                  "layer_ratio", "memory_limit_gib")
-"""Command-line options that set a :class:`~ngcrack.sheet_inputs.SheetDiscretization` field of the same name."""
+"""Command-line options that set a :class:`~ngcrack.inputs.sheet.SheetDiscretization` field of the same name."""
 
 
 def add_output_options(parser: argparse.ArgumentParser) -> Any:
@@ -200,7 +200,7 @@ def _check_solver_and_output(args, disc) -> None:
 
 def _build_sheet(args):
     """SheetProblem and SheetDiscretization from the arguments; InputError on bad input."""
-    from ..sheet_inputs import SheetDiscretization, SheetProblem
+    from ..inputs.sheet import SheetDiscretization, SheetProblem
 
     missing = [name for name, value in (("--Pe", args.Pe), ("--thickness", args.thickness)) if value is None]
     if missing:
@@ -252,7 +252,7 @@ def _sheet_text_summary(result, output) -> str:
 
 def _build_tip(args):
     """TipProblem and TipDiscretization from the arguments; InputError on bad input."""
-    from ..tip_inputs import TipDiscretization, TipProblem
+    from ..inputs.tip import TipDiscretization, TipProblem
 
     for option, value in (("--Pe", args.Pe), ("--lc", args.lc), ("--zone", args.zone),
                           ("--length", args.length), ("--maxh", args.maxh),

@@ -15,10 +15,11 @@ import re
 import sys
 import time
 
-from ..discretization import DEFAULT_TOLERANCE, Discretization, tolerance_choice
+from ..inputs.discretization import Discretization
+from ..inputs.sheet import SheetDiscretization
+from ..inputs.tolerance import DEFAULT_TOLERANCE, tolerance_choice
 from ..io.results import PROBLEMS, check_writable
 from ..io.sweepstore import StoreLockedError, SweepStore
-from ..sheet_inputs import SheetDiscretization
 from ..studies.grid import PARAMETERS, grid
 from ..studies.sweep import SweepInterrupted, sweep
 from .common import (

@@ -10,7 +10,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..discretization import Discretization
+from ..inputs.discretization import Discretization
+from ..inputs.strip import CONDITIONS, FACES
 from ..io.tables import (
     NU_GRID,
     PE_GRID,
@@ -21,7 +22,6 @@ from ..io.tables import (
     source_data_dir,
     zone_table_name,
 )
-from ..problems import CONDITIONS, FACES
 from ..studies.tables import generate, generate_zone
 from .common import SUBCOMMAND_HELP
 

@@ -20,8 +20,8 @@ from functools import cache
 import ngsolve as ngs
 import numpy as np
 
-from ..checks import check_finite
 from ..errors import SolveError
+from .checks import check_finite
 
 __all__ = ["SolveError", "BLAS_THREADS", "BoundaryJacobian", "blas_limited_by_environment", "choose_inverse",
            "solve_linear", "solve_with", "solve_newton", "solve_steady"]

@@ -67,8 +67,10 @@ from typing import Any
 
 import numpy as np
 
-from ..discretization import Discretization
-from ..problems import StripProblem
+from ..inputs.discretization import Discretization
+from ..inputs.sheet import SheetDiscretization, SheetProblem
+from ..inputs.strip import StripProblem
+from ..inputs.tip import TipDiscretization, TipProblem
 from ..result import (
     FIELD_NORMALISATION,
     PROFILE_NORMALISATION,
@@ -79,8 +81,6 @@ from ..result import (
     Result,
     SheetFront,
 )
-from ..sheet_inputs import SheetDiscretization, SheetProblem
-from ..tip_inputs import TipDiscretization, TipProblem
 from .provenance import provenance
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "save_result", "load_result", "restore_solution",

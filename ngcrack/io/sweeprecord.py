@@ -13,11 +13,11 @@ from typing import Any
 
 import numpy as np
 
-from ..discretization import Discretization
-from ..problems import StripProblem
+from ..inputs.discretization import Discretization
+from ..inputs.sheet import SheetDiscretization, SheetProblem
+from ..inputs.strip import StripProblem
+from ..inputs.tip import TipDiscretization, TipProblem
 from ..result import Profiles, Result, SheetFront
-from ..sheet_inputs import SheetDiscretization, SheetProblem
-from ..tip_inputs import TipDiscretization, TipProblem
 from .provenance import provenance
 from .results import DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group, write_result_group
 

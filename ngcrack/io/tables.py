@@ -40,8 +40,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..inputs.strip import CONDITIONS, FACES
 from ..physics.limits import fast_limit, slow_limit
-from ..problems import CONDITIONS, FACES, check_choice
+from ..validation import check_choice
 
 __all__ = ["SheetFraction", "sheet_fraction", "SHEET_MAP_NAME", "LambdaTable", "lambda_table", "Lambda",
            "ACCURACY", "PE_GRID", "NU_GRID",

@@ -49,16 +49,16 @@ from dataclasses import replace
 import ngsolve as ngs
 import numpy as np
 
-from ..checks import result_flags
+from ..analysis.checks import result_flags
 from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import extrude_mesh, layer_levels
 from ..fem.sampling import derived_fields, locate_on_axis, tip_element_size
+from ..inputs.sheet import SheetDiscretization, SheetProblem
 from ..physics import tipwindows
 from ..physics.cohesive import j_tip, opening
 from ..physics.jintegral import front_weight, front_weight_integral, j_domain_table, j_domains
 from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic
 from ..result import Profiles, Result, SheetFront
-from ..sheet_inputs import SheetDiscretization, SheetProblem
 from . import strip
 
 __all__ = ["solve_sheet", "sheet_levels", "build_mesh", "coupled_problem", "memory_estimate",

@@ -29,19 +29,19 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..checks import result_flags
-from ..discretization import Discretization
+from ..analysis.checks import result_flags
 from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import load_specimen, strip_mesh
 from ..fem.sampling import derived_fields, field_snapshot, locate_on_axis
+from ..inputs.discretization import Discretization
+from ..inputs.strip import StripProblem
 from ..physics.cohesive import cohesive_traction, j_tip, opening
 from ..physics.jintegral import j_domains
 from ..physics.law import PoroelasticLaw, j_elastic
-from ..problems import StripProblem
 from ..result import Profiles, Result
 
 if TYPE_CHECKING:  # the sheet extrudes the strip's mesh (models.sheet); a strip run does not build its classes
-    from ..sheet_inputs import SheetProblem
+    from ..inputs.sheet import SheetProblem
 
 __all__ = ["solve_strip", "far_field", "traction_separation", "strip_ends", "drained_wake", "mesh_arguments",
            "build_mesh", "coupled_problem"]
@@ -175,7 +175,7 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
     timings["wall_s"] = time.perf_counter() - t_start
 
     flags = result_flags(J_domains=J, J_star=J_star, J_domain_mean=J_domain_mean, spread=spread,
-                         zone=zone, problem=problem, tol=disc.tol)  # ngcrack.checks: SolveError if not finite
+                         zone=zone, problem=problem, tol=disc.tol)  # ngcrack.analysis.checks: SolveError if not finite
 
     return Result(problem=problem, discretization=disc, J_over_Je=J_star, KI_over_Ke=KI_over_Ke,
                   J_domains=J, jintegral_radii=disc.jintegral_radii, J_spread=spread,

@@ -52,19 +52,19 @@ from collections.abc import Sequence
 import ngsolve as ngs
 import numpy as np
 
-from ..checks import flag, result_flags
-from ..discretization import Discretization
+from ..analysis.checks import flag, result_flags
 from ..errors import SolveError
 from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
 from ..fem.mesh import MeshRangeError, NonconformingMeshError, disc_mesh, load_specimen
 from ..fem.sampling import derived_fields, field_snapshot, locate_on_axis
+from ..inputs.discretization import Discretization
+from ..inputs.tip import TipDiscretization, TipProblem
 from ..physics.asymptotics import undrained_potential_factor
 from ..physics.cohesive import cohesive_traction, j_tip, opening
 from ..physics.forms import if_pos
 from ..physics.jintegral import j_domains
 from ..physics.law import PoroelasticLaw, undrained_j_elastic
 from ..result import Profiles, Result
-from ..tip_inputs import TipDiscretization, TipProblem
 
 __all__ = ["solve_tip", "k_field", "mesh_rings", "asymptotic_radius", "inner_radius"]
 
@@ -301,7 +301,7 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     s = problem.largest_length
 
     flags = result_flags(J_domains=J, J_star=J_star, J_domain_mean=J_domain_mean, spread=spread,
-                         zone=zone or None)  # ngcrack.checks: SolveError if J* is not finite
+                         zone=zone or None)  # ngcrack.analysis.checks: SolveError if J* is not finite
     extrapolation = diagnostics.get("radius_extrapolation")
     if extrapolation and extrapolation["error"] > RADIUS_TOLERANCE * abs(J_star):
         flags.append(flag("J_radius_unresolved",

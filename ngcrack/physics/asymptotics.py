@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from ..problems import CONDITIONS, check_choice
+from ..validation import CONDITIONS, check_choice
 from .law import e_tilde, energy_release_rate
 
 __all__ = ["f11", "f22", "f12", "angular_functions", "e_tilde", "h1", "h2",

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..problems import CONDITIONS, check_choice, check_range
+from ..validation import CONDITIONS, check_choice, check_range
 
 __all__ = ["Law", "PoroelasticLaw", "SolidLaw", "e_tilde", "undrained_e_tilde", "energy_release_rate", "j_elastic",
            "undrained_j_elastic", "k_elastic"]

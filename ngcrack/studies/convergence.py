@@ -1,7 +1,7 @@
 """Convergence studies: J*/J_e (and K_I/K_e, delta_f) against one discretisation parameter.
 
-A study solves one problem (:class:`~ngcrack.problems.StripProblem` or
-:class:`~ngcrack.tip_inputs.TipProblem`) with a base discretisation in which one field
+A study solves one problem (:class:`~ngcrack.inputs.strip.StripProblem` or
+:class:`~ngcrack.inputs.tip.TipProblem`) with a base discretisation in which one field
 varies: the element order (``study="order"``, p = 1 ... 8 by default), the geometric
 tip refinement depth (``"tip"``, ``tip_levels``) or the domain size (``"length"``:
 the strip's ``length``; for the crack-tip model its disc ``radius``).  The returned
@@ -31,10 +31,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..discretization import Discretization
-from ..problems import StripProblem
-from ..sheet_inputs import SheetDiscretization
-from ..tip_inputs import TipDiscretization, TipProblem
+from ..inputs.discretization import Discretization
+from ..inputs.sheet import SheetDiscretization
+from ..inputs.strip import StripProblem
+from ..inputs.tip import TipDiscretization, TipProblem
 
 __all__ = ["ConvergenceTable", "convergence", "estimate_error", "richer_discretization",
            "study_discretizations", "STUDIES",
@@ -286,7 +286,7 @@ def convergence(problem, discretization=None, *, study: str = "order", values=No
     Parameters
     ----------
     problem
-        A :class:`~ngcrack.problems.StripProblem` or :class:`~ngcrack.tip_inputs.TipProblem`.
+        A :class:`~ngcrack.inputs.strip.StripProblem` or :class:`~ngcrack.inputs.tip.TipProblem`.
     discretization
         The base discretisation (default: the model's default); every other field stays.
     study

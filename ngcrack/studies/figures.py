@@ -33,12 +33,12 @@ from typing import Any
 
 import numpy as np
 
-from ..discretization import Discretization
+from ..inputs.discretization import Discretization
+from ..inputs.sheet import SheetDiscretization, SheetProblem
+from ..inputs.strip import StripProblem
+from ..inputs.tip import TipDiscretization, TipProblem
 from ..io.results import load_result, save_result
 from ..io.sweepstore import point_key, read_records
-from ..problems import StripProblem
-from ..sheet_inputs import SheetDiscretization, SheetProblem
-from ..tip_inputs import TipDiscretization, TipProblem
 from .executors import InlineExecutor, process_pool
 from .grid import log_range
 from .sweep import load_sweep, sweep
@@ -229,7 +229,7 @@ def flags_values(flags) -> bool:
 
 
 def flagged_rows(rows) -> np.ndarray:
-    """Which rows carry plausibility flags (``ngcrack.checks.FLAGS``) on their values."""
+    """Which rows carry plausibility flags (``ngcrack.analysis.checks.FLAGS``) on their values."""
     return np.array([row.get("status") == "ok" and flags_values(row.get("flags")) for row in rows],
                     dtype=bool)
 

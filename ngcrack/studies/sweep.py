@@ -32,7 +32,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..discretization import Discretization, check_tolerance
+from ..inputs.discretization import Discretization
+from ..inputs.strip import StripProblem
+from ..inputs.tip import TipDiscretization, TipProblem
+from ..inputs.tolerance import check_tolerance
 from ..io.results import PROBLEMS
 from ..io.sweepstore import (
     PointRecord,
@@ -43,8 +46,6 @@ from ..io.sweepstore import (
     point_provenance,
     read_records,
 )
-from ..problems import StripProblem
-from ..tip_inputs import TipDiscretization, TipProblem
 from .executors import InlineExecutor, dask_executor, process_pool, shut_down, sigint_blocked, tasks_in_flight
 from .grid import CHOICES, PARAMETERS
 

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..discretization import Discretization
+from ..inputs.discretization import Discretization
+from ..inputs.strip import FACES
 from ..io.provenance import provenance
 from ..io.tables import NU_GRID, PE_GRID, ZONE_AXES, ZONE_GRIDS, ZONE_POISSON_RATIO, ZONE_STRAIN, LambdaTable, ZoneTable
-from ..problems import FACES, check_choice
+from ..validation import check_choice
 from ..version import __version__
 from .grid import grid, parse_values
 from .sweep import load_sweep, sweep

@@ -47,8 +47,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..inputs.strip import CONDITIONS, FACES
 from ..physics.limits import fast_limit, slow_limit
-from ..problems import CONDITIONS, FACES, check_choice
+from ..validation import check_choice
 from .units import Experiment
 
 __all__ = ["MAX_STRAIN", "NEUTRAL_SLOPE", "SHEET_KEYS", "Measurement", "lambda_no_zone", "lambda_zone",
@@ -73,7 +74,7 @@ class Measurement:
 
 
 def _discretization():
-    from ..discretization import Discretization
+    from ..inputs.discretization import Discretization
 
     return Discretization()
 
@@ -94,7 +95,7 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
         sources = np.where((pe >= lo) & (pe <= hi), "table", "limit")
         return table(faces, pe, poisson_ratio), sources
     from ..api import solve
-    from ..problems import StripProblem
+    from ..inputs.strip import StripProblem
     from ..validation import RANGES
 
     # beyond the Pe the strip is measured to solve (ngcrack.validation), the closed-form limits
@@ -116,7 +117,7 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
 
 def _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition):
     from ..api import solve
-    from ..problems import StripProblem
+    from ..inputs.strip import StripProblem
 
     problem = StripProblem(peclet=peclet, poisson_ratio=poisson_ratio, applied_strain=strain,
                            faces=faces, condition=condition, cohesive_length=lc_over_h)

@@ -1,7 +1,7 @@
 """Physical units: a gel, a pure-shear specimen, and the conversions to the model's numbers.
 
 The model is dimensionless (lengths by h, stresses by G, speed by D/h; see
-:mod:`ngcrack.problems`).  An experiment has a gel of shear modulus G (Pa), drained
+:mod:`ngcrack.inputs.strip`).  An experiment has a gel of shear modulus G (Pa), drained
 Poisson ratio nu and effective diffusivity D (m^2/s), a strip of half-width h (m) and
 measures a crack speed adot (m/s) at an applied strain eps_inf.  The conversions
 (Sections 3 and 6.3 of the paper):
@@ -38,7 +38,8 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..problems import CONDITIONS, check_choice, check_range
+from ..inputs.strip import CONDITIONS
+from ..validation import check_choice, check_range
 
 __all__ = ["UNITS", "parse_quantity", "Material", "Specimen", "load_material"]
 

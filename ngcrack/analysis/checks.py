@@ -2,7 +2,8 @@
 
 Raised (:class:`ngcrack.errors.SolveError`, with ``diagnostics``): a failed factorisation or
 a singular matrix, a linear residual above 1e-8, Newton without convergence (with its
-residual history), NaN or Inf in a field (named: u1, u2, mu) -- :mod:`ngcrack.fem.solver` -- and
+residual history), NaN or Inf in a field (named: u1, u2, mu) -- :func:`ngcrack.fem.checks.check_finite`, which
+:mod:`ngcrack.fem.solver` calls -- and
 a J* that is not finite (:func:`result_flags`).  A non-finite number is never returned.
 
 Flagged (``Result.flags``, the result is returned): plausibility checks that a converged,
@@ -18,11 +19,11 @@ import math
 
 import numpy as np
 
-from .errors import SolveError
+from ..errors import SolveError
 
 __all__ = ["FLAGS", "TIP_FLAGS", "SPREAD_TOLERANCE", "ZONE_TOLERANCE", "APPLIED_TOLERANCE", "LIMIT_TOLERANCE",
            "SLOW_LIMIT_TOLERANCE", "flag",
-           "flag_code", "flag_codes", "result_flags", "check_finite"]
+           "flag_code", "flag_codes", "result_flags"]
 
 SPREAD_TOLERANCE = 1e-3
 """Largest path dependence (max - min)/|mean| of J* over its domains that passes.  The
@@ -144,7 +145,7 @@ def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: floa
     if J_star < 0:
         flags.append(flag("J_negative", f"J*/J_e = {J_star:.6g} is negative"))
     if problem is not None and getattr(problem, "model", None) == "strip" and zone is None:
-        from .physics.limits import fast_limit, slow_limit
+        from ..physics.limits import fast_limit, slow_limit
 
         pe = problem.peclet
         kind, limit = (("slow", slow_limit(problem.poisson_ratio, problem.condition)) if pe <= SLOW_PECLET
@@ -156,23 +157,3 @@ def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: floa
                                              f"{J_star - limit:+.1e} off the {kind} limit {limit:.6f} "
                                              f"(more than {tolerance:g})"))
     return flags
-
-
-def check_finite(gfu, names=("u1", "u2", "mu")) -> None:
-    """``SolveError`` naming the fields of ``gfu`` (a compound GridFunction) that hold NaN or
-    Inf, and how many coefficients."""
-
-    components = gfu.components if len(gfu.components) else (gfu,)
-    bad = {}
-    for name, comp in zip(names, components):
-        values = np.asarray(comp.vec.FV().NumPy())
-        count = int(np.count_nonzero(~np.isfinite(values)))
-        if count:
-            bad[name] = count
-    whole = gfu.vec.FV().NumPy()
-    if not bad and not np.all(np.isfinite(whole)):
-        bad["solution"] = int(np.count_nonzero(~np.isfinite(whole)))
-    if bad:
-        text = ", ".join(f"{name} ({n} coefficients)" for name, n in bad.items())
-        raise SolveError(f"NaN or Inf in the field {text}", {"check": "fields_finite",
-                                                             "nonfinite": bad})

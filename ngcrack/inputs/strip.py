@@ -1,7 +1,7 @@
 """Problem definitions: the physics and the loading, dimensionless and validated.
 
 A problem says *what* is solved, never *how*: element order, meshing and domain
-length live in :class:`ngcrack.discretization.Discretization`.
+length live in :class:`ngcrack.inputs.discretization.Discretization`.
 
 Normalisation (Yu, Landis & Huang 2020, Section 6): lengths by the strip
 half-width h, stresses by the shear modulus G, chemical potential by Omega G,
@@ -14,23 +14,15 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
-from .validation import RANGES, check, check_choice, check_range  # noqa: F401  (check_range: re-exported)
+from ..validation import CONDITIONS, FACES, ZONES, check, check_choice
 
-__all__ = ["CONDITIONS", "FACES", "ZONES", "StripLengths", "StripProblem", "check_choice", "check_range"]
-
-CONDITIONS = ("stress", "strain")
-"""Plane stress (sigma33 = 0, the paper's case) or plane strain (eps33 = 0)."""
-
-FACES = ("immersed", "not-immersed")
-"""Crack faces in equilibrium with a solution (mu = 0) or impermeable (zero flux)."""
-
-ZONES = ("permeable", "impermeable")
-"""Cohesive zones of Section 5: solvent-permeable (sigma_c = k delta - mu/Omega, solvent
-stored and diffusing in the zone; nonlinear) or impermeable (sigma_c = k delta; linear)."""
+__all__ = ["CONDITIONS", "FACES", "ZONES", "StripLengths", "StripProblem"]
+# CONDITIONS, FACES, ZONES: the choices of a problem, defined with the other checks in
+# ngcrack.validation (so that the physics, below this package, reads them from there)
 
 
 class StripLengths:
-    """What the strip and the sheet (:class:`ngcrack.sheet_inputs.SheetProblem`) share: the face
+    """What the strip and the sheet (:class:`ngcrack.inputs.sheet.SheetProblem`) share: the face
     case, the lengths of Pe and l_c, the cohesive zone's checks and the far strain (a mixin of
     the two dataclasses; ``peclet``, ``faces``, ``cohesive_length`` and ``zone`` are theirs)."""
 

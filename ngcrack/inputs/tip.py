@@ -1,5 +1,5 @@
 """The crack-tip model's inputs (Appendix B, Section 6.2): :class:`TipProblem` (what is solved) and
-:class:`TipDiscretization` (how).  A module of its own, as :mod:`ngcrack.sheet_inputs`: a strip run
+:class:`TipDiscretization` (how).  A module of its own, as :mod:`ngcrack.inputs.sheet`: a strip run
 does not build the classes it does not use.
 """
 
@@ -8,9 +8,9 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+from ..validation import check, check_bool, check_choice, check_radii, check_range
 from .discretization import INVERSES
-from .problems import CONDITIONS, FACES
-from .validation import check, check_bool, check_choice, check_radii, check_range
+from .strip import CONDITIONS, FACES
 
 __all__ = ["TipProblem", "TipDiscretization"]
 
@@ -31,7 +31,7 @@ class TipProblem:
     Normalisation (formulation section 8): stresses by G, mu by Omega G, lengths by
     l_ss = D/adot without a zone (adot = D = 1) and by l_c = G/k with one (k = G = 1,
     adot = D/l_ss = l_c/l_ss in units of D/l_c).  R is a discretisation setting
-    (:class:`ngcrack.tip_inputs.TipDiscretization`).
+    (:class:`ngcrack.inputs.tip.TipDiscretization`).
 
     Parameters
     ----------
@@ -128,7 +128,7 @@ class TipProblem:
 
 @dataclass(frozen=True, kw_only=True)
 class TipDiscretization:
-    """Discretisation settings of the crack-tip model (:class:`ngcrack.tip_inputs.TipProblem`).
+    """Discretisation settings of the crack-tip model (:class:`ngcrack.inputs.tip.TipProblem`).
 
     Lengths in units of l_ss.  The mesh (``geometry/tip.toml``) is graded
     geometrically: half circles at radii 0.25 * ring_ratio^k up to ``radius``, each

@@ -1,8 +1,8 @@
 """The 3D sheet's inputs: :class:`SheetProblem` (what is solved) and :class:`SheetDiscretization`
-(how), built on the strip's (:mod:`ngcrack.problems`, :mod:`ngcrack.discretization`): the sheet
+(how), built on the strip's (:mod:`ngcrack.inputs.strip`, :mod:`ngcrack.inputs.discretization`): the sheet
 is the strip extruded through its thickness.
 
-A module of its own, as :mod:`ngcrack.tip_inputs`: a strip run does not build the classes it does
+A module of its own, as :mod:`ngcrack.inputs.tip`: a strip run does not build the classes it does
 not use (a frozen dataclass costs 0.5-2 ms to create, the exec of its generated methods;
 measured, the sheet's and the tip's four were 5 ms of the 0.44 s of ``ngcrack run --Pe 1``).
 """
@@ -11,9 +11,9 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
+from ..validation import check, check_bool, check_choice
 from .discretization import INVERSES, Discretization
-from .problems import FACES, StripLengths, StripProblem
-from .validation import check, check_bool, check_choice
+from .strip import FACES, StripLengths, StripProblem
 
 __all__ = ["SheetProblem", "SheetDiscretization"]
 
@@ -22,7 +22,7 @@ __all__ = ["SheetProblem", "SheetDiscretization"]
 class SheetProblem(StripLengths):
     """The pure-shear strip as a 3D sheet of thickness t (beyond the paper: does plane stress hold?).
 
-    The strip of :class:`~ngcrack.problems.StripProblem` (half-width h = 1, semi-infinite crack on x2 = 0 through
+    The strip of :class:`~ngcrack.inputs.strip.StripProblem` (half-width h = 1, semi-infinite crack on x2 = 0 through
     the thickness, straight front moving in +x1, grip u2 = h eps_inf), solved in 3D on the quarter
     0 <= x2 <= h, 0 <= x3 <= t/2 with the 3D law (:class:`ngcrack.physics.law.SolidLaw`): the
     sheet faces x3 = +-t/2 are traction free and sealed (zero flux, the 2D model's assumption),
@@ -37,9 +37,9 @@ class SheetProblem(StripLengths):
     thickness
         t/h in [1e-3, 10].
     poisson_ratio, applied_strain, faces
-        As for :class:`~ngcrack.problems.StripProblem`.
+        As for :class:`~ngcrack.inputs.strip.StripProblem`.
     cohesive_length, zone
-        The cohesive zone on the ligament plane x2 = 0, as for :class:`~ngcrack.problems.StripProblem`; measured
+        The cohesive zone on the ligament plane x2 = 0, as for :class:`~ngcrack.inputs.strip.StripProblem`; measured
         (benchmarks/sheet_zone.py, Pe = 10, l_c/h = 1e-2): the thin limit t << l_c is the
         plane-stress strip's within 1e-3 for both zones at the default order 3/4.
     """
@@ -93,7 +93,7 @@ class SheetProblem(StripLengths):
 @dataclass(frozen=True, kw_only=True)
 class SheetDiscretization:
     """Discretisation of the 3D sheet (:class:`ngcrack.SheetProblem`): the strip's 2D mesh
-    (:class:`~ngcrack.discretization.Discretization`'s mesh settings) extruded in x3 into prisms (hexahedra where
+    (:class:`~ngcrack.inputs.discretization.Discretization`'s mesh settings) extruded in x3 into prisms (hexahedra where
     RefineHP leaves quadrilaterals) over layers graded toward the free face.
 
     Parameters
@@ -117,15 +117,15 @@ class SheetDiscretization:
     max_layers
         At most this many layers over the half-thickness.
     maxh, tip_maxh, tip_patch, tip_levels, tip_depth, tip_factor, length, jintegral_radii
-        The 2D strip mesh's settings (:class:`~ngcrack.discretization.Discretization`).
-        ``tip_patch`` as there: by default a circle of :data:`~ngcrack.discretization.TIP_PATCH` h
+        The 2D strip mesh's settings (:class:`~ngcrack.inputs.discretization.Discretization`).
+        ``tip_patch`` as there: by default a circle of :data:`~ngcrack.inputs.discretization.TIP_PATCH` h
         around the tip for a cohesive zone where l_ss > h (Pe < 1); measured on the thin sheet
         (t/l_c = 0.2, Pe = 0.3; benchmarks/sheet_zone.py --part patch), J*_tip against the
         plane-stress strip: order 2, both zones, 1.8e-3 off without it (flagged
         ``J_tip_domain_mismatch``), 1.9e-4 and 1.8e-4 with it (impermeable, permeable); order 3
         3.4e-4 off without it (not flagged) and 6.7e-5 with it.
     supg, inverse
-        As for :class:`~ngcrack.discretization.Discretization`.
+        As for :class:`~ngcrack.inputs.discretization.Discretization`.
     memory_limit_gib
         A solve whose estimated memory (:func:`ngcrack.models.sheet.memory_estimate`) exceeds
         this, or the machine's available memory, is refused before it starts.

@@ -1,26 +1,21 @@
-"""How a problem is discretised: element order, tip refinement, domain length, J* domains.
+"""How the strip is discretised: element order, tip refinement, domain length, J* domains.
 
 Kept apart from the problem (the physics) so that convergence studies vary one
 without touching the other.  Defaults come from the studies in ``benchmarks/``
-(see the README's table).  :func:`tolerance_choice` and :meth:`Discretization.for_tolerance`
-pick the cheapest discretisation measured to meet an accuracy on J*/J_e (3.6), (5.8) from the
-table that ``benchmarks/tolerance_table.py`` writes (``ngcrack/tolerance_table.csv``): what
-``ngcrack run --tol`` solves with.
+(see the README's table).  :meth:`Discretization.for_tolerance` picks the cheapest
+discretisation measured to meet an accuracy on J*/J_e (3.6), (5.8) from the tolerance table
+(:mod:`ngcrack.inputs.tolerance`): what ``ngcrack run --tol`` solves with.
 """
 
 from __future__ import annotations
 
-import csv
-import functools
 import math
-from dataclasses import asdict, dataclass, field
-from importlib import resources
+from dataclasses import asdict, dataclass
 
-from .validation import check, check_bool, check_choice, check_radii, check_range
+from ..validation import check, check_bool, check_choice, check_radii, check_range
+from .tolerance import DEFAULT_TOLERANCE, check_tolerance, tolerance_choice
 
-__all__ = ["Discretization", "INVERSES", "TIP_PATCH", "TOLERANCE_RANGE",
-           "check_tolerance", "DEFAULT_TOLERANCE", "ToleranceChoice", "tolerance_choice", "tolerance_table",
-           "tolerance_table_header"]
+__all__ = ["Discretization", "INVERSES", "TIP_PATCH"]
 
 INVERSES = ("auto", "umfpack", "pardiso")
 """Direct solvers for the nonsymmetric systems.  ``auto`` takes pardiso when NGSolve
@@ -118,7 +113,7 @@ class Discretization:
         The accuracy on J*/J_e this discretisation is meant to meet (:meth:`for_tolerance` sets
         it; ``None``: none stated).  With a cohesive zone, a result whose J*_tip and domain J*
         differ by more than it carries the flag ``tol_unverified``
-        (:func:`ngcrack.checks.result_flags`).  Not a setting of the mesh or the spaces.
+        (:func:`ngcrack.analysis.checks.result_flags`).  Not a setting of the mesh or the spaces.
     """
 
     order: int = 5
@@ -214,9 +209,9 @@ class Discretization:
         return d
 
     @classmethod
-    def for_tolerance(cls, problem, tol: float = 1e-4, **overrides) -> Discretization:
+    def for_tolerance(cls, problem, tol: float = DEFAULT_TOLERANCE, **overrides) -> Discretization:
         """The cheapest discretisation measured to meet ``tol`` on J*/J_e for ``problem``
-        (:func:`tolerance_choice`), with ``overrides`` (any field) taking precedence.
+        (:func:`ngcrack.inputs.tolerance.tolerance_choice`), with ``overrides`` (any field) taking precedence.
 
         ``Discretization()`` itself is not changed by this: the API's default stays the one
         measured within 4.3e-5 of the converged J*/J_e at every case of benchmarks/defaults.py;
@@ -230,173 +225,3 @@ TIP_PATCH = 0.1
 An exploratory run of benchmarks/tip_patch.py's 25 cases with 0.1 and 0.15, against the order-6
 reference without a circle: 0.1 within 1.1e-5 in every case, 0.15 once 7.9e-5 off (not kept in
 benchmarks/results; the file holds 0.1 against the reference with the circle)."""
-
-TOLERANCE_RANGE = (1e-6, 1e-2)
-"""The accuracies on J*/J_e that ``benchmarks/tolerance_table.py`` measures (1e-2 ... 1e-6)."""
-
-DEFAULT_TOLERANCE = 1e-4
-"""``ngcrack run --tol``'s default: the accuracy the defaults are measured for."""
-
-TOLERANCE_TABLE = "tolerance_table.csv"
-"""The table's file in the package, written by ``benchmarks/tolerance_table.py``."""
-
-ZONE_LC_DECADES = 1.0
-"""A zone row measured at l_c/h = l applies to cohesive lengths within this many decades of l
-(the table measures l = 1e-2 and the paper's 1e-5: l_c/h in [1e-3, 1e-1] and [1e-6, 1e-4]);
-elsewhere a zone problem keeps ``Discretization()``."""
-
-_FLOATS = ("Pe_low", "Pe_high", "tol", "tip_depth", "error", "maxh", "wake_depth")
-TABLE_KNOBS = ("wake", "tip_depth", "maxh", "wake_depth")
-"""The Discretization fields a row of the table sets besides the order."""
-
-
-@functools.lru_cache(maxsize=1)
-def _table_text() -> str:
-    return resources.files(__package__).joinpath(TOLERANCE_TABLE).read_text()
-
-
-def tolerance_table() -> list[dict]:
-    """The rows of the tolerance table: model, condition, faces, zone ("none"), lc, the Pe
-    band [Pe_low, Pe_high], tol, the chosen order and :data:`TABLE_KNOBS` (wake, tip_depth,
-    maxh, wake_depth), the measured error (the larger at the band's two ends) and ndof."""
-    return [dict(row) for row in _table_rows()]
-
-
-def _table_rows() -> tuple[dict, ...]:
-    """Every row of the table, parsed (:func:`_case_rows` of all its cases, in the table's order)."""
-    return tuple(row for case in _table_lines()[1] for row in _case_rows(*case))
-
-
-@functools.lru_cache(maxsize=1)
-def _table_lines() -> tuple[list[str], dict[tuple[str, ...], list[str]]]:
-    """The table's column names, and its data lines, unparsed, by case (model, condition, faces,
-    zone)."""
-    lines = [line for line in _table_text().splitlines() if line and not line.startswith("#")]
-    by_case: dict[tuple[str, ...], list[str]] = {}
-    for line in lines[1:]:
-        by_case.setdefault(tuple(line.split(",", 4)[:4]), []).append(line)
-    return lines[0].split(","), by_case
-
-
-@functools.cache
-def _case_rows(model: str, condition: str, faces: str, zone: str) -> tuple[dict, ...]:
-    """The rows of one case, parsed once a process (a sweep asks at every point; parsing the
-    whole table would cost 2 ms of a 0.45 s ``ngcrack run``, measured)."""
-    header, by_case = _table_lines()
-    rows = []
-    for values in csv.reader(by_case.get((model, condition, faces, zone), [])):
-        row: dict = dict(zip(header, values, strict=True))
-        for key in _FLOATS:
-            row[key] = float(row[key])
-        row["order"], row["ndof"] = int(row["order"]), int(row["ndof"])
-        row["lc"] = float(row["lc"]) if row["lc"] else None
-        rows.append(row)
-    return tuple(rows)
-
-
-def tolerance_table_header() -> list[str]:
-    """The table's comment lines: how it was made, the machine and the date."""
-    return [line[1:].strip() for line in _table_text().splitlines() if line.startswith("#")]
-
-
-@dataclass(frozen=True, kw_only=True)
-class ToleranceChoice:
-    """What the tolerance table chose for one problem.
-
-    Parameters
-    ----------
-    tol
-        The accuracy asked for on J*/J_e.
-    source
-        ``"table"``, or ``"default"`` where the case is not in the table (then ``settings`` is
-        empty: ``Discretization()``; ``note`` says why).
-    settings
-        The Discretization fields the table sets (order and :data:`TABLE_KNOBS`).
-    table_tol
-        The tabulated tolerance used: the loosest one at most ``tol``.
-    peclet_band
-        The measured Pe band [Pe_low, Pe_high] holding the problem's Pe.
-    measured_error
-        The larger |J*/J_e - reference| of the choice at the band's two ends; the table requires
-        3 times it to be at most ``table_tol``.
-    ndof
-        The larger of its dofs at the band's two ends.
-    """
-
-    tol: float
-    source: str
-    settings: dict = field(default_factory=dict)
-    table_tol: float | None = None
-    peclet_band: tuple[float, float] | None = None
-    measured_error: float | None = None
-    ndof: int | None = None
-    note: str = ""
-
-    def summary(self) -> dict:
-        """The JSON object ``tol_choice`` of ``ngcrack run --json``."""
-        out: dict = {"source": self.source, **self.settings}
-        if self.source == "table":
-            out.update({"table_tol": self.table_tol, "Pe_band": list(self.peclet_band or ()),
-                        "measured_error": self.measured_error, "ndof": self.ndof})
-        if self.note:
-            out["note"] = self.note
-        return out
-
-
-def check_tolerance(tol) -> float:
-    """``tol`` as a float, or ``ValueError`` naming :data:`TOLERANCE_RANGE` (the accuracies the
-    table measures)."""
-    low, high = TOLERANCE_RANGE
-    check_range("tol", tol, low=low, high=high,
-                why="the accuracies on J*/J_e that benchmarks/tolerance_table.py measures")
-    return float(tol)
-
-
-def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice:
-    """The cheapest discretisation measured (``benchmarks/tolerance_table.py``) to meet ``tol``
-    on J*/J_e (3.6), or J*_tip (5.8) with a zone, for ``problem``, with a safety factor 3 at the
-    two measured Pe decades around its Pe.
-
-    ``ValueError`` for ``tol`` outside :data:`TOLERANCE_RANGE`, or tighter than what the table
-    holds for the problem's case (the message gives the allowed range).  Cases the table does not
-    hold (the crack-tip model, Pe outside the measured decades, a zone in plane strain or with
-    l_c/h farther than :data:`ZONE_LC_DECADES` from a measured one) get ``source = "default"``:
-    ``Discretization()``."""
-    tol = check_tolerance(tol)
-
-    def default(why: str) -> ToleranceChoice:
-        return ToleranceChoice(tol=tol, source="default", note=f"{why}: the default discretisation")
-
-    if getattr(problem, "model", None) != "strip":
-        return default(f"the {getattr(problem, 'model', '?')} model is not in the tolerance table")
-    zone = problem.zone or "none"
-    rows = list(_case_rows("strip", problem.condition, problem.faces, zone))
-    if zone != "none" and rows:
-        measured = sorted({r["lc"] for r in rows})
-        distance = {lc: abs(math.log10(problem.cohesive_length / lc)) for lc in measured}
-        nearest = min(measured, key=distance.__getitem__)
-        if distance[nearest] > ZONE_LC_DECADES * (1 + 1e-9):
-            return default(f"the {zone} zone rows are measured at l_c/h = "
-                           f"{', '.join(f'{lc:g}' for lc in measured)} and applied within "
-                           f"{ZONE_LC_DECADES:g} decade of each; l_c/h = {problem.cohesive_length:g}")
-        rows = [r for r in rows if r["lc"] == nearest]
-    case = f"plane {problem.condition}, {problem.faces} faces, zone {zone}"
-    if not rows:
-        return default(f"{case} is not in the tolerance table")
-    pe = problem.peclet
-    band = [r for r in rows if r["Pe_low"] <= pe <= r["Pe_high"]]
-    if not band:
-        bands = sorted({(r["Pe_low"], r["Pe_high"]) for r in rows})
-        return default(f"{case}: Pe = {pe:g} is outside the Pe bands the table holds "
-                       f"({', '.join(f'[{a:g}, {b:g}]' for a, b in bands)})")
-    fits = [r for r in band if r["tol"] <= tol * (1 + 1e-9)]
-    if not fits:
-        tightest = min(r["tol"] for r in band)
-        raise ValueError(f"tol = {tol!r} is tighter than the tolerance table holds for {case}, "
-                         f"Pe = {pe:g}: allowed range [{tightest:g}, {TOLERANCE_RANGE[1]:g}]")
-    loosest = max(r["tol"] for r in fits)
-    r = min((r for r in fits if r["tol"] == loosest), key=lambda r: (r["ndof"], r["order"]))
-    settings = {"order": r["order"], **{knob: r[knob] for knob in TABLE_KNOBS}}
-    return ToleranceChoice(tol=tol, source="table", settings=settings, table_tol=loosest,
-                           peclet_band=(r["Pe_low"], r["Pe_high"]), measured_error=r["error"],
-                           ndof=r["ndof"])
