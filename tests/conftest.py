@@ -1,12 +1,13 @@
 """Shared pytest set-up: the ``--runslow`` option and the import of the installed package.
 
 Import path: ``python -m pytest`` from the repository root puts the root on
-``sys.path``, so the source folder ``ngcrack/`` would shadow an installed copy.  The
-source folder lacks ``ngcrack.specimens`` (the installed package maps ``geometry/``
-there), so after a non-editable install (as in ``.ci/run``) the tests must import the
-installed copy.  We therefore drop the repository root from ``sys.path`` whenever
-``ngcrack`` is importable without it (a non-editable install, or an editable one, whose
-finder maps ``ngcrack.specimens`` to ``geometry/``).
+``sys.path``, so the source folder ``ngcrack/`` would shadow an installed copy.  The source
+folder runs on its own (it reads the specimens from ``geometry/``:
+``ngcrack.fem.mesh.specimen_files``), but after a non-editable install (as in ``.ci/run``) the
+tests are meant to check the installed copy, with its ``ngcrack.specimens`` and package data.
+We therefore drop the repository root from ``sys.path`` whenever ``ngcrack`` is importable
+without it (a non-editable install, or an editable one, whose finder maps
+``ngcrack.specimens`` to ``geometry/``).
 """
 
 from __future__ import annotations

@@ -1,7 +1,9 @@
 """Netgen OCC geometry and meshes of the specimens, with refinement toward the tip.
 
 The specimen definitions (named boundaries, default mesh settings) are TOML files in
-the repository's ``geometry/`` folder, installed as the package ``ngcrack.specimens``.
+the repository's ``geometry/`` folder, installed as the package ``ngcrack.specimens``; a source
+tree on ``sys.path`` (``python -c "import ngcrack"`` from the repository root) reads them from
+``geometry/`` beside the package (:func:`specimen_files`).
 """
 
 from __future__ import annotations
@@ -10,10 +12,12 @@ import math
 import tomllib
 from functools import cache, lru_cache
 from importlib import resources
+from importlib.abc import Traversable
+from pathlib import Path
 
 import numpy as np
 
-__all__ = ["load_specimen", "stretch_map", "strip_mesh", "disc_mesh", "layer_levels", "extrude_mesh",
+__all__ = ["load_specimen", "specimen_files", "stretch_map", "strip_mesh", "disc_mesh", "layer_levels", "extrude_mesh",
            "NonconformingMeshError", "MeshRangeError"]
 
 
@@ -32,10 +36,27 @@ RING_TOLERANCE = 1e-4
 """Relative tolerance of the check that the curved rings are circles (:func:`_check_rings`)."""
 
 
+SOURCE_SPECIMENS = Path(__file__).resolve().parents[2] / "geometry"
+"""The repository's ``geometry/`` folder, beside the package folder ``ngcrack/`` in a source tree."""
+
+
+def specimen_files() -> Traversable:
+    """The folder of the specimen definitions: the package ``ngcrack.specimens`` where it exists
+    (an installed copy, or an editable one, whose finder maps it to ``geometry/``), else the
+    repository's ``geometry/`` (:data:`SOURCE_SPECIMENS`) when the package is imported from its
+    source tree, where ``ngcrack/`` has no ``specimens``."""
+    try:
+        return resources.files("ngcrack.specimens")
+    except ModuleNotFoundError:
+        if SOURCE_SPECIMENS.is_dir():
+            return SOURCE_SPECIMENS
+        raise
+
+
 @cache
 def load_specimen(name: str) -> dict:
     """The specimen definition ``geometry/<name>.toml`` as a dict."""
-    files = resources.files("ngcrack.specimens")
+    files = specimen_files()
     path = files / f"{name}.toml"
     if not path.is_file():
         known = sorted(p.name[:-5] for p in files.iterdir() if p.name.endswith(".toml"))
