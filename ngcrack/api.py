@@ -8,13 +8,13 @@ What is drawn or written from a result (:func:`ngcrack.plot_tip_fields`,
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, cast
+from typing import TYPE_CHECKING
 
-from .inputs.discretization import Discretization
-from .inputs.strip import StripProblem
+from .models.registry import model_of
 from .result import Result
 
 if TYPE_CHECKING:  # imported when a problem of theirs is solved: a strip run does not build them
+    from .inputs.discretization import Discretization
     from .inputs.sheet import SheetDiscretization
     from .inputs.tip import TipDiscretization
 
@@ -32,39 +32,16 @@ def solve(problem, discretization: Discretization | TipDiscretization | SheetDis
     keeps the live NGSolve mesh and GridFunction in ``result.solution``.
     A :class:`StripProblem` takes a :class:`Discretization`, a :class:`TipProblem`
     (the crack-tip model of Appendix B) a :class:`TipDiscretization`, a :class:`SheetProblem`
-    (the strip as a 3D sheet) a :class:`SheetDiscretization`.
+    (the strip as a 3D sheet) a :class:`SheetDiscretization`: the model's solve function and
+    classes come from the table of models (:mod:`ngcrack.models.registry`).
     """
     from .validation import check_bool
 
     check_bool("keep_solution", keep_solution)
     check_bool("snapshot", snapshot)
-    if isinstance(problem, StripProblem):
-        _check_pair(problem, discretization, Discretization)
-        from .models.strip import solve_strip
-
-        return solve_strip(problem, cast(Discretization | None, discretization),
-                           keep_solution=keep_solution, snapshot=snapshot)
-    model = getattr(problem, "model", None)  # the other models' classes load when one is solved
-    if model == "tip":
-        from .inputs.tip import TipDiscretization, TipProblem
-
-        if isinstance(problem, TipProblem):
-            _check_pair(problem, discretization, TipDiscretization)
-            from .models.tip import solve_tip
-
-            return solve_tip(problem, cast(TipDiscretization | None, discretization),
-                             keep_solution=keep_solution, snapshot=snapshot)
-    if model == "sheet":
-        from .inputs.sheet import SheetDiscretization, SheetProblem
-
-        if isinstance(problem, SheetProblem):
-            _check_pair(problem, discretization, SheetDiscretization)
-            from .models.sheet import solve_sheet
-
-            return solve_sheet(problem, cast(SheetDiscretization | None, discretization),
-                               keep_solution=keep_solution, snapshot=snapshot)
-    raise TypeError(f"problem must be a StripProblem, a TipProblem or a SheetProblem, got "
-                    f"{type(problem).__name__}")
+    model = model_of(problem)  # TypeError for anything but a registered model's problem
+    _check_pair(problem, discretization, model.discretization_class())
+    return model.solve_function()(problem, discretization, keep_solution=keep_solution, snapshot=snapshot)
 
 
 def _check_pair(problem, discretization, wanted: type) -> None:

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 
 from .analysis.checks import flag_codes
+from .models.registry import load, model_of
 
 if TYPE_CHECKING:  # the annotations' types: a Result holds whichever model's problem was solved
     from .inputs.discretization import Discretization
@@ -16,7 +17,7 @@ if TYPE_CHECKING:  # the annotations' types: a Result holds whichever model's pr
     from .inputs.tip import TipDiscretization, TipProblem
 
 __all__ = ["Profiles", "FieldSnapshot", "SheetFront", "Result", "PROFILE_NORMALISATION", "FIELD_NORMALISATION",
-           "TIP_PROFILE_NORMALISATION", "TIP_FIELD_NORMALISATION"]
+           "TIP_PROFILE_NORMALISATION", "TIP_FIELD_NORMALISATION", "strip_summary", "tip_summary", "sheet_summary"]
 
 PROFILE_NORMALISATION = {
     "x1": "x1 / h",
@@ -189,7 +190,7 @@ class Result:
         """The paper's g = delta_f/(2 h eps_inf) of (6.7), i.e. ``delta_tip_norm / 2``, on the
         strip with a cohesive zone (and the sheet's, at the mid-plane); ``None`` without a zone and
         for the crack-tip model (whose opening is normalised by K_e, not by h eps_inf)."""
-        if self.delta_tip_norm is None or getattr(self.problem, "model", None) not in ("strip", "sheet"):
+        if self.delta_tip_norm is None or model_of(self.problem).scale != "applied_strain":
             return None
         return 0.5 * self.delta_tip_norm
 
@@ -198,31 +199,13 @@ class Result:
         return self.timings.get("wall_s", float("nan"))
 
     def summary(self) -> dict:
-        """Scalar results and inputs, the keys of ``ngcrack run --json``."""
-        p = self.problem.to_dict()
-        model = p.pop("model")
-        out = {"model": model, "condition": p.get("condition", getattr(self.problem, "condition", None)),
-               "faces": p["faces"]}
-        if model == "tip":  # the crack-tip model: lengths in l_ss, no Pe, strain or zone
-            d = cast("TipDiscretization", self.discretization)  # solve() pairs a TipProblem with no other
-            out.update({"nu": p["poisson_ratio"], "stress_intensity": p["stress_intensity"],
-                        "radius": d.radius, "order": d.order})
-            if p.get("lc_over_lss") is not None:  # with a cohesive zone: lengths in l_c
-                out.update({"lc_over_lss": p["lc_over_lss"], "zone": "permeable"})
-        else:
-            out.update({"Pe": p["peclet"], "nu": p["poisson_ratio"], "strain": p["applied_strain"],
-                        "order": self.discretization.order, "lc": p.get("cohesive_length"),
-                        "zone": p.get("zone")})
-        if model == "sheet":  # the 3D sheet: thickness mean, mid-plane and surface J*
-            problem = cast("SheetProblem", self.problem)
-            assert self.front is not None
-            (ki_mid, ki_mid_error), (ki_surface, ki_surface_error) = self.front.KI_at(0), self.front.KI_at(-1)
-            out.update({"thickness": problem.thickness, "t_over_lss": problem.t_over_lss,
-                        "J_mid_over_Je": self.front.J_mid, "J_surface_over_Je": self.front.J_surface,
-                        "KI_mid_over_Ke": ki_mid, "KI_mid_over_Ke_error": ki_mid_error,
-                        "KI_surface_over_Ke": ki_surface, "KI_surface_over_Ke_error": ki_surface_error,
-                        "layers": len(self.front.layers) - 1,
-                        "memory_estimate_gib": self.front.memory_estimate_gib})
+        """Scalar results and inputs, the keys of ``ngcrack run --json``: the model, its condition
+        and faces, the model's own keys (its ``summary`` in :mod:`ngcrack.models.registry`), then
+        the keys of every model."""
+        model = model_of(self.problem)
+        out: dict[str, Any] = {"model": model.name, "condition": self.problem.condition,
+               "faces": self.problem.faces}
+        out.update(load(model.summary)(self))
         out.update({
             "J_over_Je": self.J_over_Je,
             "J_domain_over_Je": self.J_over_Je if self.J_domain_over_Je is None else self.J_domain_over_Je,
@@ -241,3 +224,38 @@ class Result:
         if self.tipfields is not None:  # the crack-tip fits with their error bars (ngcrack.analysis.tipfields)
             out.update(self.tipfields.parameters.summary())
         return out
+
+
+def strip_summary(result: Result) -> dict:
+    """The strip's keys of :meth:`Result.summary`: Pe, nu, strain, order, lc, zone."""
+    p = cast("StripProblem", result.problem)
+    return {"Pe": p.peclet, "nu": p.poisson_ratio, "strain": p.applied_strain,
+            "order": result.discretization.order, "lc": p.cohesive_length, "zone": p.zone}
+
+
+def tip_summary(result: Result) -> dict:
+    """The crack-tip model's keys of :meth:`Result.summary`: lengths in l_ss, no Pe, strain or
+    zone (with a cohesive zone: l_c/l_ss and the permeable zone)."""
+    p = cast("TipProblem", result.problem)
+    d = cast("TipDiscretization", result.discretization)  # solve() pairs a TipProblem with no other
+    out: dict[str, Any] = {"nu": p.poisson_ratio, "stress_intensity": p.stress_intensity,
+                           "radius": d.radius, "order": d.order}
+    if p.lc_over_lss is not None:  # with a cohesive zone: lengths in l_c
+        out.update({"lc_over_lss": p.lc_over_lss, "zone": "permeable"})
+    return out
+
+
+def sheet_summary(result: Result) -> dict:
+    """The sheet's keys of :meth:`Result.summary`: the strip's, then the thickness and the mean,
+    mid-plane and surface J* and K_I of the front."""
+    problem = cast("SheetProblem", result.problem)
+    front = result.front
+    assert front is not None
+    (ki_mid, ki_mid_error), (ki_surface, ki_surface_error) = front.KI_at(0), front.KI_at(-1)
+    return {"Pe": problem.peclet, "nu": problem.poisson_ratio, "strain": problem.applied_strain,
+            "order": result.discretization.order, "lc": problem.cohesive_length, "zone": problem.zone,
+            "thickness": problem.thickness, "t_over_lss": problem.t_over_lss,
+            "J_mid_over_Je": front.J_mid, "J_surface_over_Je": front.J_surface,
+            "KI_mid_over_Ke": ki_mid, "KI_mid_over_Ke_error": ki_mid_error,
+            "KI_surface_over_Ke": ki_surface, "KI_surface_over_Ke_error": ki_surface_error,
+            "layers": len(front.layers) - 1, "memory_estimate_gib": front.memory_estimate_gib}

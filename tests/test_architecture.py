@@ -137,7 +137,8 @@ def test_the_physics_imports_no_io_cli_study_or_plotting():
 
 LAYERS = (
     # ngcrack.specimens: the geometry/*.toml data, a package only in an installed copy
-    ("ngcrack.errors", "ngcrack.version", "ngcrack.validation", "ngcrack.specimens"),
+    # ngcrack.models.registry: the table of models, which names the modules it loads as text
+    ("ngcrack.errors", "ngcrack.version", "ngcrack.validation", "ngcrack.specimens", "ngcrack.models.registry"),
     ("ngcrack.physics",),
     ("ngcrack.inputs",),
     # the checks of every result, which the models and the result read, below the rest of analysis

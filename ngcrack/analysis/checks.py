@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from ..errors import SolveError
+from ..models.registry import model_of
 
 __all__ = ["FLAGS", "TIP_FLAGS", "SPREAD_TOLERANCE", "ZONE_TOLERANCE", "APPLIED_TOLERANCE", "LIMIT_TOLERANCE",
            "SLOW_LIMIT_TOLERANCE", "flag",
@@ -144,7 +145,7 @@ def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: floa
                                              "release rate"))
     if J_star < 0:
         flags.append(flag("J_negative", f"J*/J_e = {J_star:.6g} is negative"))
-    if problem is not None and getattr(problem, "model", None) == "strip" and zone is None:
+    if problem is not None and model_of(problem).limit_checks and zone is None:
         from ..physics.limits import fast_limit, slow_limit
 
         pe = problem.peclet

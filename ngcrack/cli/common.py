@@ -15,6 +15,8 @@ import re
 import sys
 from typing import Any
 
+from ..models.registry import model_of
+
 __all__ = ["PROG", "SUBCOMMAND_HELP", "InputError", "Parser", "number", "OPTION_NAMES", "option_message",
            "finite_or_none", "DISCRETISATION_OPTIONS", "add_discretisation_options", "discretisation_kwargs",
            "add_tolerance_option", "table_used", "strip_discretization", "tolerance_keys", "unverified_tolerance",
@@ -220,7 +222,7 @@ def tolerance_keys(args, problem) -> dict:
         choice = tolerance_choice(problem, tol)
     except ValueError as exc:
         raise InputError(option_message(exc)) from None
-    given = discretisation_kwargs(args) if problem.model == "strip" else {}
+    given = discretisation_kwargs(args) if model_of(problem).tolerance_table else {}
     return {"tol": tol, "tol_choice": choice.summary(),
             "tol_overridden": [OPTION_NAMES.get(k, "--" + k.replace("_", "-")) for k in given],
             "tol_used": table_used(given)}

@@ -8,6 +8,7 @@ import argparse
 import json
 import sys
 
+from ..models.registry import get
 from ..studies.convergence import convergence, parse_int_range, study_discretizations
 from ..studies.grid import parse_values
 from .common import (
@@ -51,7 +52,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def _convergence_values(args, problem):
     varied = {"order": ("--order", args.order), "tip": ("--tip-levels", args.tip_levels),
-              "length": ("--radius", args.radius) if args.model == "tip" else ("--length", args.length)}
+              "length": ("--radius", args.radius) if get(args.model).study_length == "radius"
+              else ("--length", args.length)}
     option, given = varied[args.study]
     if given is not None:
         raise InputError(f"{option} is what --study {args.study} varies: give "

@@ -12,10 +12,13 @@ import argparse
 import json
 import math
 import sys
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from ..inputs.strip import StripProblem
+from ..models.registry import MODELS, get, load, model_of
 from ..physics.law import PoroelasticLaw
 from ..physics.limits import closed_form
 from .common import (
@@ -36,7 +39,9 @@ from .common import (
     unverified_tolerance,
 )
 
-__all__ = ["add_parser", "add_run_options", "build_problem", "run", "TIP_KEYS", "ENDS_STARTUP"]
+__all__ = ["add_parser", "add_run_options", "build_problem", "run", "TIP_KEYS", "ENDS_STARTUP", "ModelCommands",
+           "STRIP_COMMANDS", "TIP_COMMANDS", "SHEET_COMMANDS", "build_strip", "build_tip", "build_sheet",
+           "strip_text", "tip_text", "sheet_text"]
 
 ENDS_STARTUP = True
 """:func:`run` ends the console script's start-up (:func:`ngcrack.cli.common.end_startup`) itself,
@@ -46,7 +51,7 @@ after its import of ngsolve, the bulk of it."""
 def add_problem_options(parser: argparse.ArgumentParser) -> None:
     """Add the problem of ``run`` and ``convergence`` to ``parser``."""
     phys = parser.add_argument_group("problem")
-    phys.add_argument("--model", choices=["strip", "tip", "sheet"], default="strip",
+    phys.add_argument("--model", choices=[m.name for m in MODELS.values() if m.commands], default="strip",
                       help="specimen (default: %(default)s, the long pure-shear strip; tip: the "
                            "crack-tip model of the fast limit, Appendix B, immersed faces; sheet: "
                            "the strip as a 3D sheet of thickness --thickness)")
@@ -151,12 +156,33 @@ def add_parser(sub) -> argparse.ArgumentParser:
     return parser
 
 
+@dataclass(frozen=True)
+class ModelCommands:
+    """What ``ngcrack run --model NAME`` does for one model of the table of models
+    (:mod:`ngcrack.models.registry`, its ``commands``)."""
+
+    build: Callable[[argparse.Namespace], tuple]
+    """(args) -> (problem, discretization) from the options; InputError on bad input."""
+    text: Callable[[Any, str | None], str]
+    """(result, file written or None) -> the text summary."""
+    progress: Callable[[Any, Any], str]
+    """(problem, discretization) -> what the progress line says of them."""
+
+
+def _commands(name: str) -> ModelCommands:
+    model = get(name)
+    if model.commands is None:
+        raise InputError(f"--model {name} is not on the command line")
+    return load(model.commands)
+
+
 def build_problem(args):
     """Problem and discretisation from the arguments; InputError on bad input."""
-    if args.model == "tip":
-        return _build_tip(args)
-    if args.model == "sheet":
-        return _build_sheet(args)
+    return _commands(args.model).build(args)
+
+
+def build_strip(args):
+    """StripProblem and Discretization from the arguments; InputError on bad input."""
     for option, value in (("--thickness", args.thickness), ("--surface-layer", args.surface_layer),
                           ("--layer-ratio", args.layer_ratio), ("--memory-limit", args.memory_limit_gib)):
         if value is not None:
@@ -198,7 +224,7 @@ def _check_solver_and_output(args, disc) -> None:
         check_writable_option("--plot", args.plot)
 
 
-def _build_sheet(args):
+def build_sheet(args):
     """SheetProblem and SheetDiscretization from the arguments; InputError on bad input."""
     from ..inputs.sheet import SheetDiscretization, SheetProblem
 
@@ -229,7 +255,8 @@ def _sheet_value(value: float | None, error: float | None) -> str:
     return "unresolved" if value is None else f"{value:.5f} +- {error:.1e}"
 
 
-def _sheet_text_summary(result, output) -> str:
+def sheet_text(result, output) -> str:
+    """The text summary of a sheet result."""
     p, d, front = result.problem, result.discretization, result.front
     stress = closed_form("J_fast", p.poisson_ratio, "stress")
     slow = closed_form("J_slow", p.poisson_ratio, "stress")
@@ -250,7 +277,7 @@ def _sheet_text_summary(result, output) -> str:
     return _joined(lines, output)
 
 
-def _build_tip(args):
+def build_tip(args):
     """TipProblem and TipDiscretization from the arguments; InputError on bad input."""
     from ..inputs.tip import TipDiscretization, TipProblem
 
@@ -286,10 +313,11 @@ def _joined(lines: list[str], output) -> str:
     return "\n".join(lines + ([f"  written  : {output}"] if output else []))
 
 
-def _tip_text_summary(result, output) -> str:
+def tip_text(result, output) -> str:
+    """The text summary of a crack-tip model result."""
     p, d = result.problem, result.discretization
     if p.cohesive:
-        return _tip_zone_text_summary(result, output)
+        return _tip_zone_text(result, output)
     exact = closed_form("KI_tip_model", p.poisson_ratio, p.condition)
     lines = [
         f"ngcrack tip: plane {p.condition}, immersed faces, nu = {p.poisson_ratio:g}, "
@@ -302,7 +330,7 @@ def _tip_text_summary(result, output) -> str:
     return _joined(lines, output)
 
 
-def _tip_zone_text_summary(result, output) -> str:
+def _tip_zone_text(result, output) -> str:
     p, d = result.problem, result.discretization
     lines = [
         f"ngcrack tip: plane {p.condition}, immersed faces, permeable zone, l_c/l_ss = "
@@ -317,11 +345,8 @@ def _tip_zone_text_summary(result, output) -> str:
     return _joined(lines, output)
 
 
-def _text_summary(result, output) -> str:
-    if result.problem.model == "tip":
-        return _tip_text_summary(result, output)
-    if result.problem.model == "sheet":
-        return _sheet_text_summary(result, output)
+def strip_text(result, output) -> str:
+    """The text summary of a strip result."""
     p, d = result.problem, result.discretization
     law = PoroelasticLaw(poisson_ratio=p.poisson_ratio, condition=p.condition)
     slow = closed_form("J_slow", p.poisson_ratio, p.condition)
@@ -350,6 +375,18 @@ def _text_summary(result, output) -> str:
     return _joined(lines, output)
 
 
+STRIP_COMMANDS = ModelCommands(
+    build=build_strip, text=strip_text,
+    progress=lambda problem, disc: f"plane {problem.condition}, {problem.faces} faces, Pe = {problem.peclet:g}")
+TIP_COMMANDS = ModelCommands(
+    build=build_tip, text=tip_text,
+    progress=lambda problem, disc: f"plane {problem.condition}, {problem.faces} faces, R = {disc.radius:g} l_ss")
+SHEET_COMMANDS = ModelCommands(
+    build=build_sheet, text=sheet_text,
+    progress=lambda problem, disc: f"3D, {problem.faces} faces, Pe = {problem.peclet:g}")
+"""The ``commands`` of the strip, the crack-tip model and the sheet in :mod:`ngcrack.models.registry`."""
+
+
 TIP_KEYS = ("KI_norm", "KI_opening_norm", "KI_opening_residual", "T_norm", "T_residual", "kappa",
             "kappa_residual", "mu_tip_norm", "mu_tip_residual", "tip_annulus", "mu_annulus",
             "KI_norm_error", "KI_opening_norm_error", "T_norm_error", "T_method", "kappa_error",
@@ -359,8 +396,8 @@ TIP_KEYS = ("KI_norm", "KI_opening_norm", "KI_opening_residual", "T_norm", "T_re
 
 
 def _add_tip_fields(result, log) -> None:
-    """Fit the crack-tip parameters into ``result.tipfields`` (strip model only)."""
-    if getattr(result.problem, "model", None) != "strip":
+    """Fit the crack-tip parameters into ``result.tipfields`` (where they apply: the strip)."""
+    if not model_of(result.problem).tip_fields:
         return
     from ..analysis.tipfields import tip_fields
 
@@ -371,9 +408,9 @@ def _add_tip_fields(result, log) -> None:
 
 
 def _tip_summary(result) -> dict:
-    tf = getattr(result, "tipfields", None)
+    tf = result.tipfields
     if tf is None:
-        return {key: None for key in TIP_KEYS} if result.problem.model == "strip" else {}
+        return {key: None for key in TIP_KEYS} if model_of(result.problem).tip_fields else {}
     return tf.parameters.summary()
 
 
@@ -403,10 +440,8 @@ def run(args) -> int:
         from ..api import solve
         from ..fem.solver import SolveError
 
-        setting = ("3D" if problem.model == "sheet" else f"plane {problem.condition}")
-        log(f"solving {args.model}, {setting}, {problem.faces} faces, "
-            f"{f'R = {disc.radius:g} l_ss' if problem.model == 'tip' else f'Pe = {problem.peclet:g}'}, "
-            f"order {disc.order}{_tol_text(tol_keys)}")
+        commands = _commands(args.model)
+        log(f"solving {args.model}, {commands.progress(problem, disc)}, order {disc.order}{_tol_text(tol_keys)}")
         import ngsolve
 
         end_startup()  # the garbage collector's start-up window (console) ends with the import of ngsolve
@@ -461,8 +496,8 @@ def run(args) -> int:
             log(f"wrote {plot}")
         if result.flags:
             print(f"{PROG}: warning: {'; '.join(result.flags)}", file=sys.stderr)
-        unverified = unverified_tolerance(args, [tol_keys["tol_choice"]] if tol_keys and problem.model == "strip"
-                                          else [])
+        unverified = unverified_tolerance(args, [tol_keys["tol_choice"]]
+                                          if tol_keys and model_of(problem).tolerance_table else [])
         if unverified:
             print(unverified, file=sys.stderr)
 
@@ -482,11 +517,11 @@ def run(args) -> int:
         summary = {k: finite_or_none(v) for k, v in summary.items()}
         print(json.dumps(summary, allow_nan=False))
     else:
-        print(_text_summary(result, output))
+        print(commands.text(result, output))
         if result.J_error is not None:
             print(f"  J_error  = {result.J_error:.1e}   (3 |J*(p+1, deeper tip) - J*|/J_e, the error "
                   "bar of J*/J_e; without the domain truncation)")
-        if getattr(result, "tipfields", None) is not None:
+        if result.tipfields is not None:
             print(_tip_text(result.tipfields.parameters))
     sys.stdout.flush()
     return 0

@@ -18,8 +18,9 @@ import time
 from ..inputs.discretization import Discretization
 from ..inputs.sheet import SheetDiscretization
 from ..inputs.tolerance import DEFAULT_TOLERANCE, tolerance_choice
-from ..io.results import PROBLEMS, check_writable
+from ..io.results import check_writable
 from ..io.sweepstore import StoreLockedError, SweepStore
+from ..models.registry import get
 from ..studies.grid import PARAMETERS, grid
 from ..studies.sweep import SweepInterrupted, sweep
 from .common import (
@@ -56,8 +57,8 @@ def _add_problem_options(parser: argparse.ArgumentParser) -> None:
                       help="crack faces at mu = 0, impermeable, or both (default: %(default)s)")
     phys.add_argument("--zone", choices=["permeable", "impermeable"], default=None,
                       help="cohesive zone type, with --lc or --lc-over-lss (default: the paper's)")
-    fields = {f.name: f for f in dataclasses.fields(PROBLEMS["sheet"])}
-    fields.update({f.name: f for f in dataclasses.fields(PROBLEMS["strip"])})  # Pe: the strip's help
+    fields = {f.name: f for f in dataclasses.fields(get("sheet").problem_class())}
+    fields.update({f.name: f for f in dataclasses.fields(get("strip").problem_class())})  # Pe: the strip's help
     for param in PARAMETERS:  # one option per sweep parameter: a new parameter is a table row
         if param.field not in fields:
             continue
@@ -173,7 +174,7 @@ def run(args) -> int:
         except (ValueError, TypeError) as exc:
             raise InputError(option_message(exc)) from None
         points = _sweep_points(args)
-        if args.model == "strip" and args.tol is not None:
+        if get(args.model).tolerance_table and args.tol is not None:
             problems = points
             points, disc = _tolerance_points(problems, args), None  # InputError where tol is too tight
             unverified = unverified_tolerance(args, [tolerance_choice(p, args.tol).summary() for p in problems])

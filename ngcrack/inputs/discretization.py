@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass
 from ..validation import check, check_bool, check_choice, check_radii, check_range
 from .tolerance import DEFAULT_TOLERANCE, check_tolerance, tolerance_choice
 
-__all__ = ["Discretization", "INVERSES", "TIP_PATCH"]
+__all__ = ["Discretization", "INVERSES", "TIP_PATCH", "resolved_file_attrs"]
 
 INVERSES = ("auto", "umfpack", "pardiso")
 """Direct solvers for the nonsymmetric systems.  ``auto`` takes pardiso when NGSolve
@@ -203,6 +203,11 @@ class Discretization:
         target = self.wake_depth * diffusion_length
         return max(1, math.ceil(math.log(target / self.tip_size) / math.log(self.tip_factor)))
 
+    def plane(self) -> Discretization:
+        """The settings of the 2D strip mesh: itself (a sheet's are its
+        :meth:`ngcrack.inputs.sheet.SheetDiscretization.plane`)."""
+        return self
+
     def to_dict(self) -> dict:
         d = asdict(self)
         d["jintegral_radii"] = list(self.jintegral_radii)
@@ -225,3 +230,10 @@ TIP_PATCH = 0.1
 An exploratory run of benchmarks/tip_patch.py's 25 cases with 0.1 and 0.15, against the order-6
 reference without a circle: 0.1 within 1.1e-5 in every case, 0.15 once 7.9e-5 off (not kept in
 benchmarks/results; the file holds 0.1 against the reference with the circle)."""
+
+
+def resolved_file_attrs(problem, discretization: Discretization) -> dict:
+    """The root attributes of a strip's result file that the discretisation resolves:
+    ``tip_levels_resolved``, the geometric tip levels :meth:`Discretization.resolved_tip_levels`
+    gives for the problem's smallest length."""
+    return {"tip_levels_resolved": discretization.resolved_tip_levels(problem.smallest_length)}

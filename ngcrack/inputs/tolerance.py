@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass, field
 from importlib import resources
 
+from ..models.registry import model_of
 from ..validation import check_range
 
 __all__ = ["DEFAULT_TOLERANCE", "TABLE_KNOBS", "TOLERANCE_RANGE", "TOLERANCE_TABLE", "ToleranceChoice",
@@ -158,8 +159,9 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
     def default(why: str) -> ToleranceChoice:
         return ToleranceChoice(tol=tol, source="default", note=f"{why}: the default discretisation")
 
-    if getattr(problem, "model", None) != "strip":
-        return default(f"the {getattr(problem, 'model', '?')} model is not in the tolerance table")
+    model = model_of(problem)
+    if not model.tolerance_table:
+        return default(f"the {model.name} model is not in the tolerance table")
     zone = problem.zone or "none"
     rows = list(_case_rows("strip", problem.condition, problem.faces, zone))
     if zone != "none" and rows:

@@ -67,20 +67,8 @@ from typing import Any
 
 import numpy as np
 
-from ..inputs.discretization import Discretization
-from ..inputs.sheet import SheetDiscretization, SheetProblem
-from ..inputs.strip import StripProblem
-from ..inputs.tip import TipDiscretization, TipProblem
-from ..result import (
-    FIELD_NORMALISATION,
-    PROFILE_NORMALISATION,
-    TIP_FIELD_NORMALISATION,
-    TIP_PROFILE_NORMALISATION,
-    FieldSnapshot,
-    Profiles,
-    Result,
-    SheetFront,
-)
+from ..models.registry import get, load, model_of
+from ..result import FieldSnapshot, Profiles, Result, SheetFront
 from .provenance import provenance
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "save_result", "load_result", "restore_solution",
@@ -90,21 +78,10 @@ __all__ = ["FORMAT", "FORMAT_VERSION", "save_result", "load_result", "restore_so
 FORMAT = "ngcrack-result"
 FORMAT_VERSION = 1
 
-PROBLEMS = {"strip": StripProblem, "tip": TipProblem, "sheet": SheetProblem}
-"""Problem classes by their ``model`` name, to rebuild them from a file."""
-
-DISCRETIZATIONS = {"strip": Discretization, "tip": TipDiscretization, "sheet": SheetDiscretization}
-"""Discretisation classes by the ``model`` name of the problem."""
-
-NORMALISATIONS = {"strip": (PROFILE_NORMALISATION, FIELD_NORMALISATION),
-                  "tip": (TIP_PROFILE_NORMALISATION, TIP_FIELD_NORMALISATION),
-                  "sheet": (PROFILE_NORMALISATION, FIELD_NORMALISATION)}
-"""(profile, field) normalisation texts by model."""
-
-
 def field_scale(problem) -> float:
-    """The loading the stored fields are divided by: eps_inf (strip) or K_e (crack-tip model)."""
-    return problem.stress_intensity if problem.model == "tip" else problem.applied_strain
+    """The loading the stored fields are divided by: eps_inf (strip, sheet) or K_e (crack-tip model),
+    the ``scale`` of the problem's model (:mod:`ngcrack.models.registry`)."""
+    return model_of(problem).field_scale(problem)
 
 _FIELD_RESERVED = ("points", "triangles", "mesh_vol", "coefficients", "orders")
 _SCALARS = ("J_over_Je", "KI_over_Ke", "J_spread")
@@ -263,8 +240,11 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
         if value is None:
             continue
         h5.attrs[key] = np.asarray(value) if isinstance(value, (list, tuple)) else value
-    if isinstance(problem, StripProblem) and isinstance(disc, Discretization):
-        h5.attrs["tip_levels_resolved"] = disc.resolved_tip_levels(problem.smallest_length)
+    model = model_of(problem)
+    if model.file_attrs is not None:  # what the discretisation resolves (the strip's tip_levels_resolved)
+        for key, value in load(model.file_attrs)(problem, disc).items():
+            h5.attrs[key] = value
+    profile_normalisation, field_normalisation = model.normalisations()
 
     s = h5.create_group("scalars")
     for key in _SCALARS:
@@ -290,7 +270,7 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
         if getattr(result.profiles, key) is None:
             continue
         d = pr.create_dataset(key, data=np.asarray(getattr(result.profiles, key)))
-        d.attrs["normalisation"] = NORMALISATIONS[problem.model][0].get(key, "")
+        d.attrs["normalisation"] = profile_normalisation.get(key, "")
 
     if getattr(result, "tipfields", None) is not None:
         _write_tipfields(h5.create_group("tipfields"), result.tipfields)
@@ -315,7 +295,7 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
         if key in _FIELD_RESERVED:
             raise ValueError(f"field value name {key!r} clashes with a dataset of /fields")
         d = g.create_dataset(key, data=np.asarray(f.values[key]))
-        d.attrs["normalisation"] = NORMALISATIONS[problem.model][1].get(key, "")
+        d.attrs["normalisation"] = field_normalisation.get(key, "")
     g.attrs["values"] = _dumps(names)
     g.create_dataset("mesh_vol", data=np.void(bytes(f.mesh_vol)))
     coefficients, numbering = _vol_coefficients(result)
@@ -471,11 +451,9 @@ def open_checked(path, fmt: str, max_version: int, what: str):
 
 def _read(h5) -> Result:
     pdict = json.loads(_attr_str(h5.attrs["problem"]))
-    model = pdict.pop("model", "strip")
-    if model not in PROBLEMS:
-        raise ValueError(f"unknown model {model!r}")
-    problem = PROBLEMS[model](**pdict)
-    disc = DISCRETIZATIONS[model](**json.loads(_attr_str(h5.attrs["discretization"])))
+    model = get(pdict.pop("model", "strip"))  # ValueError for a model not in the table
+    problem = model.problem_class()(**pdict)
+    disc = model.discretization_class()(**json.loads(_attr_str(h5.attrs["discretization"])))
 
     s = h5["scalars"]
     scalars: dict[str, Any] = {key: float(s[key][()]) for key in _SCALARS}

@@ -9,17 +9,20 @@ import hashlib
 import json
 import socket
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..inputs.discretization import Discretization
-from ..inputs.sheet import SheetDiscretization, SheetProblem
-from ..inputs.strip import StripProblem
-from ..inputs.tip import TipDiscretization, TipProblem
+from ..models.registry import get, model_of
 from ..result import Profiles, Result, SheetFront
 from .provenance import provenance
-from .results import DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group, write_result_group
+from .results import attr_str, json_dumps, jsonable, read_result_group, write_result_group
+
+if TYPE_CHECKING:  # the models' classes, loaded by the table of models when a record needs one
+    from ..inputs.discretization import Discretization
+    from ..inputs.sheet import SheetDiscretization, SheetProblem
+    from ..inputs.strip import StripProblem
+    from ..inputs.tip import TipDiscretization, TipProblem
 
 __all__ = ["FORMAT", "STATUSES", "PointRecord", "RowDecoder", "discretization_class",
            "point_key", "resolved_key_settings", "stored_on_an_old_mesh", "point_provenance", "problem_from_dict",
@@ -72,10 +75,9 @@ def resolved_key_settings(problem, discretization) -> dict:
       where l_ss > h (Pe < 1): the strip's since 2026-12-18 (commit 88a00cd), the sheet's since
       2026-12-22 (its ``plane()`` had switched it off); on the mesh before, J*_tip was up to
       3e-3 off at order 2 (benchmarks/tip_patch.py, sheet_zone.py --part patch)."""
-    model = getattr(problem, "model", None)
-    if model not in ("strip", "sheet") or discretization.tip_patch is not None:
+    if not model_of(problem).key_tip_patch or discretization.tip_patch is not None:
         return {}
-    plane = discretization if model == "strip" else discretization.plane()
+    plane = discretization.plane()  # the 2D strip mesh's settings (the strip's: its own)
     radius = plane.resolved_tip_patch(problem.diffusion_length, problem.zone)
     return {} if radius is None else {"tip_patch": radius}
 
@@ -108,19 +110,15 @@ class PointRecord:
 
 def discretization_class(model: str):
     """The discretisation dataclass of a model (``Discretization`` for the strip,
-    ``TipDiscretization`` for the crack-tip model), from :data:`ngcrack.io.results.DISCRETIZATIONS`."""
-    if model not in DISCRETIZATIONS:
-        raise ValueError(f"unknown model {model!r}")
-    return DISCRETIZATIONS[model]
+    ``TipDiscretization`` for the crack-tip model, ...), from the table of models
+    (:mod:`ngcrack.models.registry`); ``ValueError`` for a model not in it."""
+    return get(model).discretization_class()
 
 
 def problem_from_dict(d: dict):
     """The problem of ``problem.to_dict()``."""
     d = dict(d)
-    model = d.pop("model", "strip")
-    if model not in PROBLEMS:
-        raise ValueError(f"unknown model {model!r}")
-    return PROBLEMS[model](**d)
+    return get(d.pop("model", "strip")).problem_class()(**d)
 
 
 # -- rows of the SQLite store -----------------------------------------------------------

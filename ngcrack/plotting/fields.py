@@ -30,6 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..models.registry import model_of
+
 __all__ = ["FIELD_LABELS", "TIP_FIELD_LABELS", "sample_polar", "sample_cartesian", "plot_tip_fields", "export_vtk",
            "VTK_FIELDS"]
 
@@ -73,9 +75,8 @@ def _solution(result) -> dict:
 
 
 def _scale(result) -> float:
-    from ..io.results import field_scale
-
-    return field_scale(result.problem)
+    """The loading the fields are divided by (the model's ``scale``: eps_inf or K_e)."""
+    return model_of(result.problem).field_scale(result.problem)
 
 
 def _cfs(sol) -> dict:
@@ -85,7 +86,7 @@ def _cfs(sol) -> dict:
 
 
 def _default_r_max(result) -> float:
-    if result.problem.model == "tip":
+    if not model_of(result.problem).lengths_in_h:  # the crack-tip model: inside its disc
         return 0.9 * result.discretization.radius
     return 0.95  # inside the strip (the top grip is at x2 = h = 1)
 
@@ -93,7 +94,7 @@ def _default_r_max(result) -> float:
 def _default_r_min(result) -> float:
     """The depth of the geometric tip refinement: below it the mesh no longer resolves r."""
     depth = getattr(result.discretization, "tip_depth", 1e-3)
-    if result.problem.model == "tip":
+    if not model_of(result.problem).lengths_in_h:
         return depth
     return depth * min(1.0, result.problem.diffusion_length)
 
@@ -177,13 +178,13 @@ l = l_ss (l_c with a cohesive zone)."""
 
 
 def _unit(result) -> str:
-    if result.problem.model != "tip":
+    if model_of(result.problem).lengths_in_h:
         return "h"
-    return "l_c" if getattr(result.problem, "lc_over_lss", None) is not None else "l_{ss}"
+    return "l_c" if result.problem.lc_over_lss is not None else "l_{ss}"
 
 
 def _label(result, name):
-    if result.problem.model == "tip":
+    if not model_of(result.problem).lengths_in_h:
         return TIP_FIELD_LABELS.get(name, name).replace("{l}", "{" + _unit(result) + "}")
     return FIELD_LABELS.get(name, name)
 
@@ -253,7 +254,7 @@ def plot_tip_fields(result, names=("mu", "c", "sigma22"), *, log_r: bool = True,
             ax.set_ylabel(rf"$x_2/{unit}$")
             ax.set_title(_label(result, name), fontsize=10)
     problem = result.problem
-    what = (f"Pe = {problem.peclet:g}, {problem.faces}" if problem.model == "strip"
+    what = (f"Pe = {problem.peclet:g}, {problem.faces}" if model_of(problem).lengths_in_h
             else f"crack-tip model, {problem.faces}")
     fig.suptitle(f"{what}, plane {problem.condition}"
                  + (f"; dashed: J* domains (3.6), r1 = {', '.join(f'{r:g}' for r in radii)}" if radii else ""),
@@ -279,7 +280,6 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     import ngsolve as ngs
 
     from ..physics.jintegral import j_integrand, weight
-    from ..physics.law import j_elastic, undrained_j_elastic
 
     sol = _solution(result)
     cfs = _cfs(sol)
@@ -296,7 +296,7 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
         fields |= {k: cfs[k] / scale for k in VTK_FIELDS_3D}
     q, gq = weight(min(result.jintegral_radii), dim=dim)
     problem = result.problem
-    J_e = undrained_j_elastic(scale, problem.condition) if problem.model == "tip" else j_elastic(scale)
+    J_e = model_of(problem).J_elastic(problem)  # at the problem's loading, which ``scale`` is
     fields["J_density"] = 2.0 * j_integrand(sol["law"], tuple(u), mu, q, gq) / J_e
     names, coefs = list(fields), list(fields.values())
     stem.parent.mkdir(parents=True, exist_ok=True)

@@ -28,16 +28,19 @@ import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..inputs.discretization import Discretization
-from ..inputs.sheet import SheetDiscretization
-from ..inputs.strip import StripProblem
-from ..inputs.tip import TipDiscretization, TipProblem
+from ..models.registry import load, model_of
+
+if TYPE_CHECKING:
+    from ..inputs.discretization import Discretization
+    from ..inputs.strip import StripProblem
+    from ..inputs.tip import TipDiscretization, TipProblem
 
 __all__ = ["ConvergenceTable", "convergence", "estimate_error", "richer_discretization",
-           "study_discretizations", "STUDIES",
+           "study_discretizations", "STUDIES", "richer_strip", "richer_tip",
            "default_values", "parse_int_range"]
 
 STUDIES = ("order", "tip", "length")
@@ -53,15 +56,13 @@ def _field(problem, study: str) -> str:
         return "order"
     if study == "tip":
         return "tip_levels"
-    return "radius" if problem.model == "tip" else "length"
+    return model_of(problem).study_length
 
 
 def _base_discretization(problem, discretization):
     if discretization is not None:
         return discretization
-    if problem.model == "sheet":
-        return SheetDiscretization()
-    return TipDiscretization() if problem.model == "tip" else Discretization()
+    return model_of(problem).discretization_class()()
 
 
 def default_values(problem, discretization=None, study: str = "order") -> list:
@@ -70,19 +71,20 @@ def default_values(problem, discretization=None, study: str = "order") -> list:
     ``order``: 1 ... 8.  ``tip``: the resolved tip levels of the base discretisation
     -6 ... +3 (strip; at least 0) or 0, 2, ..., 14 (crack-tip model).  ``length``:
     strip lengths 10 ... 320 (``benchmarks/domain_length.py``), disc radii 10 ... 1e5.
+    The model's values are its ``tip_level_values`` and ``length_values`` in the table of
+    models (:mod:`ngcrack.models.registry`).
     """
     disc = _base_discretization(problem, discretization)
     name = _field(problem, study)
+    model = model_of(problem)
     if name == "order":
         return list(range(1, 9))
     if name == "tip_levels":
-        if problem.model == "tip":
-            return list(range(0, 15, 2))
+        if model.tip_level_values is not None:
+            return list(model.tip_level_values)
         levels = disc.resolved_tip_levels(problem.smallest_length)
         return list(range(max(0, levels - 6), levels + 4))
-    if name == "length":
-        return [10.0, 20.0, 40.0, 80.0, 160.0, 320.0]
-    return [10.0, 1e2, 1e3, 1e4, 1e5]
+    return list(model.length_values)
 
 
 def parse_int_range(text: str, *, name: str = "--orders", low: int = 1, high: int = MAX_ORDER) -> list[int]:
@@ -152,7 +154,7 @@ class ConvergenceTable:
         """delta_f/(2 h eps_inf), the paper's g of (6.7) (NaN without a zone and for the
         crack-tip model, whose opening is normalised by K_e)."""
         d = np.asarray(self.delta_tip_norm, dtype=float)
-        if getattr(self.problem, "model", "strip") != "strip":
+        if self.problem is not None and model_of(self.problem).scale != "applied_strain":
             return np.full_like(d, np.nan)
         return 0.5 * d
 
@@ -345,16 +347,26 @@ def richer_discretization(problem, discretization=None):
     l_ss < h)."""
     disc = _base_discretization(problem, discretization)
     change = {"order": min(disc.order + 1, MAX_ORDER)}
-    if problem.model == "tip":
-        change["tip_levels"] = min(40, disc.tip_levels + ESTIMATE_EXTRA_LEVELS)
-    elif problem.model == "sheet":  # in-plane tip levels and x3 layers move J* by <= 1e-5 (measured)
-        pass
-    else:
-        levels = disc.resolved_tip_levels(problem.smallest_length)
-        change["tip_levels"] = min(40, levels + ESTIMATE_EXTRA_LEVELS)
-        if disc.wake == "auto":
-            change["wake"] = "on"
+    model = model_of(problem)
+    if model.richer is not None:  # the sheet: none (its in-plane tip levels and x3 layers move J* by <= 1e-5)
+        change.update(load(model.richer)(problem, disc))
     return dataclasses.replace(disc, **change)
+
+
+def richer_strip(problem, discretization) -> dict:
+    """The strip's changes of :func:`richer_discretization` besides the order: its resolved tip
+    levels + :data:`ESTIMATE_EXTRA_LEVELS` (at most 40), and the wake layers on where ``"auto"``."""
+    levels = discretization.resolved_tip_levels(problem.smallest_length)
+    change: dict = {"tip_levels": min(40, levels + ESTIMATE_EXTRA_LEVELS)}
+    if discretization.wake == "auto":
+        change["wake"] = "on"
+    return change
+
+
+def richer_tip(problem, discretization) -> dict:
+    """The crack-tip model's changes of :func:`richer_discretization` besides the order: its tip
+    levels + :data:`ESTIMATE_EXTRA_LEVELS` (at most 40)."""
+    return {"tip_levels": min(40, discretization.tip_levels + ESTIMATE_EXTRA_LEVELS)}
 
 
 def estimate_error(problem, discretization=None, result=None) -> tuple[float, object]:

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ..io.results import PROBLEMS
+from ..models.registry import MODELS
 
 __all__ = ["PARAMETERS", "CHOICES", "SweepParameter", "grid", "parse_values", "log_range"]
 
@@ -133,9 +133,9 @@ def grid(model: str = "strip", *, faces="immersed", condition="stress", **ranges
     keywords in the order given, the last varying fastest.  Raises ``ValueError``
     for unknown names or values the problem refuses.
     """
-    if model not in PROBLEMS:
-        raise ValueError(f"model = {model!r} is not one of {', '.join(map(repr, PROBLEMS))}")
-    cls = PROBLEMS[model]
+    if model not in MODELS:
+        raise ValueError(f"model = {model!r} is not one of {', '.join(map(repr, MODELS))}")
+    cls = MODELS[model].problem_class()
     fields = {f.name for f in dataclasses.fields(cls)}
     textual = {"zone"} & fields  # a choice, not numbers (as faces and condition, next)
     axes: dict[str, list] = {}  # name: its values (numbers, or the choices of faces, condition)

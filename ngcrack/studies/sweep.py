@@ -33,19 +33,16 @@ from pathlib import Path
 import numpy as np
 
 from ..inputs.discretization import Discretization
-from ..inputs.strip import StripProblem
-from ..inputs.tip import TipDiscretization, TipProblem
 from ..inputs.tolerance import check_tolerance
-from ..io.results import PROBLEMS
 from ..io.sweepstore import (
     PointRecord,
     SweepStore,
-    discretization_class,
     interrupts_deferred,
     point_key,
     point_provenance,
     read_records,
 )
+from ..models.registry import MODELS, model_of
 from .executors import InlineExecutor, dask_executor, process_pool, shut_down, sigint_blocked, tasks_in_flight
 from .grid import CHOICES, PARAMETERS
 
@@ -209,7 +206,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
     if tol is not None and discretization is not None:
         raise ValueError("give tol or discretization, not both (a point's own discretisation: pass "
                          "(problem, discretization) pairs)")
-    unique: dict[str, tuple[StripProblem | TipProblem, Discretization | TipDiscretization]] = {}  # key: point
+    unique: dict[str, tuple] = {}  # key: (problem, discretization)
     for point in points:
         problem, disc = _point(point, discretization, tol)
         unique.setdefault(point_key(problem, disc), (problem, disc))
@@ -292,19 +289,22 @@ def _point(point, discretization, tol):
     """``(problem, discretization)`` of one sweep point: its own pair, or the problem with the
     sweep's discretisation, the tolerance table's choice for ``tol`` or its model's default."""
     problem, disc = point if isinstance(point, tuple) and len(point) == 2 else (point, None)
-    if not hasattr(problem, "to_dict") or type(problem) not in PROBLEMS.values():
-        raise TypeError(f"a sweep point must be a problem ({', '.join(c.__name__ for c in PROBLEMS.values())}) "
-                        f"or a (problem, discretization) pair, got {type(point).__name__}")
+    try:
+        model = model_of(problem)
+    except TypeError:
+        classes = ", ".join(m.problem.partition(":")[2] for m in MODELS.values())
+        raise TypeError(f"a sweep point must be a problem ({classes}) "
+                        f"or a (problem, discretization) pair, got {type(point).__name__}") from None
     if disc is not None:
-        if type(disc) is not discretization_class(problem.model):
+        if type(disc) is not model.discretization_class():
             raise TypeError(f"a {type(problem).__name__} point needs a "
-                            f"{discretization_class(problem.model).__name__}, got {type(disc).__name__}")
+                            f"{model.discretization_class().__name__}, got {type(disc).__name__}")
         return problem, disc
     if discretization is not None:
         return problem, discretization
-    if tol is not None and problem.model == "strip":
-        return problem, Discretization.for_tolerance(problem, tol)
-    return problem, discretization_class(problem.model)()
+    if tol is not None and model.tolerance_table:
+        return problem, model.discretization_class().for_tolerance(problem, tol)
+    return problem, model.discretization_class()()
 
 
 def _commit(st, future, key, problem, disc, report, computed_keys) -> None:
