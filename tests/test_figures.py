@@ -18,7 +18,7 @@ from ngcrack.cli.main import main
 from ngcrack.inputs.discretization import Discretization
 from ngcrack.inputs.strip import StripProblem
 from ngcrack.physics.limits import closed_form
-from ngcrack.plotting import figures
+from ngcrack.plotting import drawing, figures
 from ngcrack.studies import figures as figure_data
 
 
@@ -194,7 +194,7 @@ def test_figure_with_failed_solves_says_so(tmp_path, monkeypatch):
 
 # -- drawing rules, without solves ---------------------------------------------------------
 def _axes():
-    fig, ax = figures._figure()
+    fig, ax = drawing.new_figure()
     return fig, ax[0]
 
 
@@ -202,7 +202,7 @@ def _axes():
 def test_flagged_points_are_hollow_and_out_of_the_line(tmp_path):
     ctx = figures.FigureContext(store=tmp_path / "s.h5")
     fig, ax = _axes()
-    line = figures._draw(ctx, ax, [1, 2, 3], [1.0, 2.0, 3.0], "o-", label="a", flagged=[False, True, False],
+    line = drawing.draw(ctx, ax, [1, 2, 3], [1.0, 2.0, 3.0], "o-", label="a", flagged=[False, True, False],
                          yerr=[0.1, 0.1, math.nan])
     assert np.isnan(line.get_ydata()[1]) and line.get_ydata()[0] == 1.0
     hollow = [ln for ln in ax.get_lines() if ln.get_mfc() == "none" and len(ln.get_xdata())]
@@ -231,7 +231,7 @@ def test_legend_check_sees_a_legend_over_data_and_placement_clears_it():
     ax.set_ylim(0, 1.6)
     ax.legend(loc="upper right")
     assert figures.legend_overlaps(fig)[0] > 0
-    figures._finish(ax, xlog=False)
+    drawing.finish(ax, xlog=False)
     figures.place_legends(fig)
     assert figures.legend_overlaps(fig) == [0]
 

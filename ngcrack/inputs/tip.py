@@ -219,31 +219,31 @@ class TipDiscretization:
     supg: bool = True
     inverse: str = "auto"
 
-    def face_layer_levels(self, problem) -> int:
+    def face_layer_levels(self, problem: TipProblem) -> int:
         """Geometric layers toward x2 = 0 along the whole crack face and ligament (RefineHP
         levels; 0: none).  As many as make the thinnest layer at r = ``face_layer_radius``
         max(l_ss, l_c) at most ``face_layer_depth * sqrt(l_ss r)``, the thickness of the
         solvent layer along the zone and the faces there; the same number on every face
         segment (where it changes RefineHP leaves hanging nodes).  ``face_layers``:
         ``"auto"`` makes them with a cohesive zone."""
-        if self.face_layers == "off" or (self.face_layers == "auto" and not getattr(problem, "cohesive", False)):
+        if self.face_layers == "off" or (self.face_layers == "auto" and not problem.cohesive):
             return 0
         unit = problem.largest_length
         lss, r = problem.l_ss / unit, self.face_layer_radius
         thinnest = self.face_layer_depth * math.sqrt(lss * r)
         return int(min(40, max(1, math.ceil(math.log(thinnest / (self.size_ratio * r)) / math.log(self.tip_factor)))))
 
-    def resolved_extrapolation_ratio(self, problem) -> float | None:
+    def resolved_extrapolation_ratio(self, problem: TipProblem) -> float | None:
         """R / R_inner of the Richardson extrapolation R -> infinity (``None``: off);
         ``radius_extrapolation = "auto"`` extrapolates with a cohesive zone."""
         on = self.radius_extrapolation == "on" or (self.radius_extrapolation == "auto"
-                                                   and getattr(problem, "cohesive", False))
+                                                   and problem.cohesive)
         return self.extrapolation_ratio if on else None
 
-    def jintegral_radii_for(self, problem) -> tuple[float, ...]:
+    def jintegral_radii_for(self, problem: TipProblem) -> tuple[float, ...]:
         """The J* radii in the model's length unit: ``zone_jintegral_radii`` (times l_c)
         when a cohesive zone is longer than l_ss, else ``jintegral_radii``."""
-        lc = getattr(problem, "lc_over_lss", None)
+        lc = problem.lc_over_lss
         if lc is not None and lc > 1.0:
             return self.zone_jintegral_radii
         assert self.jintegral_radii is not None  # __post_init__ replaced None by the default radii

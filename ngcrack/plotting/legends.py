@@ -2,7 +2,7 @@
 else outside, right of the axes (the paper's figures, :mod:`ngcrack.plotting.figures`).
 
 Every axes with labelled artists gets a legend unless ``ax._ngcrack_legend`` is ``False``
-(the figures' ``_finish(..., legend=False)``); :func:`place_legends` puts them once the layout
+(``ngcrack.plotting.drawing.finish(..., legend=False)``); :func:`place_legends` puts them once the layout
 is final and :func:`legend_overlaps` counts what a legend still covers (``figNN.json``).
 """
 
@@ -97,7 +97,7 @@ def _free_place(ax, renderer, fontsize):
 
 
 def place_legends(fig, *, fontsize=7) -> None:
-    """A legend for every axes that asked for one (the figures' ``_finish``), where it covers no
+    """A legend for every axes that asked for one (``ngcrack.plotting.drawing.finish``), where it covers no
     drawn point: the first free place inside (:func:`_free_place`), else outside, right of
     the axes.
     Call after the layout (``tight_layout``); it lays the figure out again when a

@@ -39,6 +39,7 @@ from ..inputs.strip import StripProblem
 from ..inputs.tip import TipDiscretization, TipProblem
 from ..io.results import load_result, save_result
 from ..io.sweepstore import point_key, read_records
+from ..models.registry import model_of
 from .executors import InlineExecutor, process_pool
 from .grid import log_range
 from .sweep import load_sweep, sweep
@@ -133,6 +134,11 @@ class FigureContext:
     def sheet_disc(self) -> SheetDiscretization:
         return SheetDiscretization(order=1) if self.quick else SheetDiscretization()
 
+    def discretization_for(self, problem):
+        """The figures' discretisation of the model of ``problem`` (:mod:`ngcrack.models.registry`)."""
+        by_model = {"strip": self.strip_disc, "tip": self.tip_disc, "sheet": self.sheet_disc}
+        return by_model[model_of(problem).name]()
+
     def executor(self):
         if self.workers is None or self.workers <= 1:
             return None
@@ -192,8 +198,7 @@ def point_rows(ctx, points, *, results=False) -> list[dict]:
     (profiles)."""
     if not points:
         return []
-    disc = ctx.tip_disc() if isinstance(points[0], TipProblem) else \
-        ctx.sheet_disc() if isinstance(points[0], SheetProblem) else ctx.strip_disc()
+    disc = ctx.discretization_for(points[0])
     keys = [point_key(p, disc) for p in points]
     try:
         stored = {k: rec.status for k, rec in read_records(ctx.store).items()}
