@@ -2,7 +2,7 @@
 reference?  Over Section 6.1's Pe range, both faces.
 
 For each face case and Pe: the fits on the solves of
-:func:`ngcrack.discretization.tip_fit_discretizations` of the run's discretisation (``--tol`` 1e-4),
+:func:`ngcrack.inputs.discretization.tip_fit_discretizations` of the run's discretisation (``--tol`` 1e-4),
 with the discretisation part of the bars from the richer one, against the fits of order 8 graded
 to 1e-6 min(h, l_ss).  Prints one line per parameter (R resolved / U unresolved, the bar split into
 the fit's and the discretisation part, the reference, |difference| and bar / |difference|); the
@@ -21,7 +21,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import ngcrack as nc
 from ngcrack.analysis import tipfits as tfit
-from ngcrack.discretization import tip_fit_discretizations
+from ngcrack.inputs.discretization import tip_fit_discretizations
 
 
 def main():

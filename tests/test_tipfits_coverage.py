@@ -13,7 +13,7 @@ import pytest
 
 import ngcrack as nc
 from ngcrack.analysis import tipfits as tfit
-from ngcrack.discretization import tip_fit_discretizations
+from ngcrack.inputs.discretization import tip_fit_discretizations
 from ngcrack.studies.convergence import ESTIMATE_SAFETY, estimate_error, richer_discretization
 
 SECTION_6_1 = [0.05, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1e3]

@@ -115,10 +115,10 @@ def tip_fields(result, *, radii=(), axis_x1=None, cohesive_length: float | None 
 
 
 def drop_tip_flags(result) -> None:
-    """Remove the ``*_unresolved`` codes of :data:`ngcrack.checks.TIP_FLAGS` from ``result.flags``
+    """Remove the ``*_unresolved`` codes of :data:`ngcrack.analysis.checks.TIP_FLAGS` from ``result.flags``
     (written there by earlier versions): an unresolved crack-tip fit is a property of the fit,
     reported with it (``tip_unresolved``, ``tip_unresolved_reasons``), not a failed check of the
     solve."""
-    from ..checks import TIP_FLAGS, flag_code
+    from ..analysis.checks import TIP_FLAGS, flag_code
 
     result.flags[:] = [f for f in result.flags if flag_code(f) not in TIP_FLAGS.values()]

@@ -32,7 +32,7 @@ the spread over the neighbouring window, or the residual bound), to which a rich
 the discretisation part (:func:`with_discretization_error`: 3 times the change of the parameter
 to it).  A parameter the mesh does not resolve is marked (``Fit.resolved`` False, value NaN, its
 reason in :meth:`TipParameters.unresolved_reasons`).  ``ngcrack run`` fits on the solves of
-:func:`ngcrack.discretization.tip_fit_discretizations`.  The coverage of the error bars is measured
+:func:`ngcrack.inputs.discretization.tip_fit_discretizations`.  The coverage of the error bars is measured
 by ``benchmarks/tip_fit_errors.py`` (fit part alone) and ``benchmarks/estimate_coverage.py``.
 """
 
@@ -519,7 +519,7 @@ def fit_tip_parameters(result, *, cohesive_length: float | None = None,
     (r_min, r_max)/h overrides all of them (for studies: then no error bar, and every fit
     counts as resolved).  ``cohesive_length`` defaults to the problem's (``None`` without a
     zone).  ``richer``, a result of the same problem on a richer discretisation with its live
-    solution (:func:`ngcrack.discretization.tip_fit_discretizations`), adds the discretisation
+    solution (:func:`ngcrack.inputs.discretization.tip_fit_discretizations`), adds the discretisation
     part to every bar (:func:`with_discretization_error`); without it a bar holds the fit's
     windows and residual alone, not the error of the solution it fits.
     """

@@ -25,8 +25,8 @@ from dataclasses import dataclass
 import ngsolve as ngs
 import numpy as np
 
-from ..checks import check_finite
 from ..errors import SolveError
+from .checks import check_finite
 from .solver import choose_inverse
 
 __all__ = ["REFACTORIZE_RATIO", "MAX_REUSE", "KEEP_CONTRACTION", "BOUNDARY_JACOBIAN", "RESIDUAL_REFRESH",

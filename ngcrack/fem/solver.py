@@ -18,8 +18,8 @@ from functools import cache
 import ngsolve as ngs
 import numpy as np
 
-from ..checks import check_finite
 from ..errors import SolveError
+from .checks import check_finite
 
 __all__ = ["SolveError", "BLAS_THREADS", "blas_limited_by_environment", "blas_limits", "choose_inverse",
            "solve_linear", "solve_with", "free_norm"]

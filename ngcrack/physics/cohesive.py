@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import ngsolve as ngs
 
-from ..problems import ZONES
+from ..validation import ZONES
 from .formulation import Formulation
 
 __all__ = ["ZONES", "stiffness", "opening", "cohesive_potential", "cohesive_traction", "zone_solvent",

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import ngsolve as ngs
 
-from ..problems import CONDITIONS, check_choice, check_range
+from ..validation import CONDITIONS, check_choice, check_range
 from .forms import identity, strain, strain_gradient_x1
 from .formulation import Unknown, displacement
 
@@ -331,7 +331,7 @@ class SolidLaw(SmallStrainLaw):
 
 
 def plane_law(poisson_ratio: float, condition: str = "stress") -> PlaneStressLaw | PlaneStrainLaw:
-    """The plane law of ``condition`` (``"stress"`` or ``"strain"``, :data:`ngcrack.problems.CONDITIONS`)."""
+    """The plane law of ``condition`` (``"stress"`` or ``"strain"``, :data:`ngcrack.validation.CONDITIONS`)."""
     check_choice("condition", condition, CONDITIONS)
     cls = PlaneStressLaw if condition == "stress" else PlaneStrainLaw
     return cls(poisson_ratio=poisson_ratio)

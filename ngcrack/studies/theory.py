@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..physics.limits import fast_limit, slow_limit
-from ..problems import CONDITIONS, FACES, check_choice
+from ..validation import CONDITIONS, FACES, check_choice
 
 __all__ = ["MAX_STRAIN", "SOLVE_ACCURACY", "LC_RANGE", "LinearTheory", "ZoneResponse", "lambda_no_zone",
            "zone_response", "lambda_zone", "fit_cohesive_length", "limits"]
@@ -44,7 +44,7 @@ LC_RANGE = (1e-8, 10.0)
 
 
 def _discretization():
-    from ..discretization import Discretization
+    from ..inputs.discretization import Discretization
 
     return Discretization()
 
@@ -75,7 +75,7 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
         sources = np.where((pe >= lo) & (pe <= hi), "table", "limit")
         return table(faces, pe, poisson_ratio), sources
     from ..api import solve
-    from ..problems import StripProblem
+    from ..inputs.strip import StripProblem
     from ..validation import RANGES
 
     # beyond the Pe the strip is measured to solve (ngcrack.validation), the closed-form limits
@@ -97,7 +97,7 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
 
 def _zone_solve(peclet, strain, lc_over_h, poisson_ratio, faces, condition):
     from ..api import solve
-    from ..problems import StripProblem
+    from ..inputs.strip import StripProblem
 
     problem = StripProblem(peclet=peclet, poisson_ratio=poisson_ratio, applied_strain=strain,
                            faces=faces, condition=condition, cohesive_length=lc_over_h)

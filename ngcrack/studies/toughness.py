@@ -55,7 +55,8 @@ from typing import Any
 
 import numpy as np
 
-from ..problems import FACES, check_choice
+from ..inputs.strip import FACES
+from ..validation import check_choice
 from .theory import (
     LC_RANGE,
     MAX_STRAIN,

@@ -1,5 +1,5 @@
 """The crack-tip model's inputs (Appendix B, Section 6.2): :class:`TipProblem` (what is solved) and
-:class:`TipDiscretization` (how).  A module of its own, as :mod:`ngcrack.sheet_inputs`: a strip run
+:class:`TipDiscretization` (how).  A module of its own, as :mod:`ngcrack.inputs.sheet`: a strip run
 does not build the classes it does not use.
 """
 
@@ -8,9 +8,9 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+from ..validation import check, check_bool, check_choice, check_radii, check_range
 from .discretization import INVERSES
-from .problems import CONDITIONS, FACES
-from .validation import check, check_bool, check_choice, check_radii, check_range
+from .strip import CONDITIONS, FACES
 
 __all__ = ["TipProblem", "TipDiscretization"]
 
@@ -31,7 +31,7 @@ class TipProblem:
     Normalisation (formulation section 8): stresses by G, mu by Omega G, lengths by
     l_ss = D/adot without a zone (adot = D = 1) and by l_c = G/k with one (k = G = 1,
     adot = D/l_ss = l_c/l_ss in units of D/l_c).  R is a discretisation setting
-    (:class:`ngcrack.tip_inputs.TipDiscretization`).
+    (:class:`ngcrack.inputs.tip.TipDiscretization`).
 
     Parameters
     ----------
@@ -128,7 +128,7 @@ class TipProblem:
 
 @dataclass(frozen=True, kw_only=True)
 class TipDiscretization:
-    """Discretisation settings of the crack-tip model (:class:`ngcrack.tip_inputs.TipProblem`).
+    """Discretisation settings of the crack-tip model (:class:`ngcrack.inputs.tip.TipProblem`).
 
     Lengths in units of l_ss.  The mesh (``geometry/tip.toml``) is graded
     geometrically: half circles at radii 0.25 * ring_ratio^k up to ``radius``, each
@@ -219,31 +219,31 @@ class TipDiscretization:
     supg: bool = True
     inverse: str = "auto"
 
-    def face_layer_levels(self, problem) -> int:
+    def face_layer_levels(self, problem: TipProblem) -> int:
         """Geometric layers toward x2 = 0 along the whole crack face and ligament (RefineHP
         levels; 0: none).  As many as make the thinnest layer at r = ``face_layer_radius``
         max(l_ss, l_c) at most ``face_layer_depth * sqrt(l_ss r)``, the thickness of the
         solvent layer along the zone and the faces there; the same number on every face
         segment (where it changes RefineHP leaves hanging nodes).  ``face_layers``:
         ``"auto"`` makes them with a cohesive zone."""
-        if self.face_layers == "off" or (self.face_layers == "auto" and not getattr(problem, "cohesive", False)):
+        if self.face_layers == "off" or (self.face_layers == "auto" and not problem.cohesive):
             return 0
         unit = problem.largest_length
         lss, r = problem.l_ss / unit, self.face_layer_radius
         thinnest = self.face_layer_depth * math.sqrt(lss * r)
         return int(min(40, max(1, math.ceil(math.log(thinnest / (self.size_ratio * r)) / math.log(self.tip_factor)))))
 
-    def resolved_extrapolation_ratio(self, problem) -> float | None:
+    def resolved_extrapolation_ratio(self, problem: TipProblem) -> float | None:
         """R / R_inner of the Richardson extrapolation R -> infinity (``None``: off);
         ``radius_extrapolation = "auto"`` extrapolates with a cohesive zone."""
         on = self.radius_extrapolation == "on" or (self.radius_extrapolation == "auto"
-                                                   and getattr(problem, "cohesive", False))
+                                                   and problem.cohesive)
         return self.extrapolation_ratio if on else None
 
-    def jintegral_radii_for(self, problem) -> tuple[float, ...]:
+    def jintegral_radii_for(self, problem: TipProblem) -> tuple[float, ...]:
         """The J* radii in the model's length unit: ``zone_jintegral_radii`` (times l_c)
         when a cohesive zone is longer than l_ss, else ``jintegral_radii``."""
-        lc = getattr(problem, "lc_over_lss", None)
+        lc = problem.lc_over_lss
         if lc is not None and lc > 1.0:
             return self.zone_jintegral_radii
         assert self.jintegral_radii is not None  # __post_init__ replaced None by the default radii
