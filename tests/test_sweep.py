@@ -1,5 +1,5 @@
 """Sweeps and sweep stores: resume, kill safety, one writer, executors, Ctrl-C, the CLI, the
-sorted table, stores of before (HDF5 and journal) and the HDF5 export.
+sorted table and the HDF5 export.
 
 Fast: order 1 (a solve takes about 0.4 s here) and few points.  Subprocesses are
 polled through the store, never timed by sleeping.
@@ -18,7 +18,6 @@ import signal
 import subprocess
 import sys
 import time
-import warnings
 
 import h5py
 import numpy as np
@@ -175,29 +174,6 @@ def test_the_key_holds_the_default_tip_patch_that_changed_the_mesh():
     assert point_key(fast_sheet, sd) == _key(fast_sheet, sd, {})
 
 
-@pytest.mark.integration
-def test_a_point_on_the_mesh_of_before_is_left_out_and_solved_again(tmp_path, serial):
-    """A store holding a zone point at Pe < 1 under its key of before the default tip patch (a
-    result on the old mesh) reads without it, with a warning, and a sweep solves it again."""
-    from ngcrack.io.sweeprecord import _key
-    from ngcrack.io.sweepstore import PointRecord, point_provenance
-
-    path = tmp_path / "old.h5"
-    zone = nc.StripProblem(peclet=0.3, cohesive_length=1e-2)
-    solved = sweep([zone], store=tmp_path / "new.h5", discretization=FAST)
-    result = read_records(tmp_path / "new.h5")[point_key(zone, FAST)].result
-    with SweepStore(path) as store:  # the zone point under its key of before
-        store.commit(PointRecord(key=_key(zone, FAST, {}), status="ok", problem=zone, discretization=FAST,
-                                 provenance=point_provenance(), result=result))
-    with pytest.warns(UserWarning, match="1 point.*no longer make"):
-        assert read_records(path) == {}
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # the store's reads say it again
-        again = sweep([zone], store=path, discretization=FAST)
-        assert list(read_records(path)) == [point_key(zone, FAST)]
-    assert solved.computed == 1 and again.computed == 1
-
-
 # -- resume, failures, the table -------------------------------------------------------------
 @pytest.mark.integration
 def test_resume_skips_stored_points(tmp_path, serial):
@@ -214,10 +190,13 @@ def test_resume_skips_stored_points(tmp_path, serial):
     rows = load_sweep(path)
     assert other.computed == 1 and len(rows) == 4
     assert [r["Pe"] for r in rows] == [0.1, 10.0, 1.0, 0.1]  # load_sweep: commit order
-    table = sweep_table(path)  # sorted along its axes: order, then Pe
-    assert table["Pe"].dtype == float and table["order"].tolist() == [1, 1, 1, 2]
-    assert table["Pe"].tolist() == [0.1, 1.0, 10.0, 0.1]
-    assert sweep_table(path, sort=False)["Pe"].tolist() == [0.1, 10.0, 1.0, 0.1]
+    table = sweep_table(path)  # one row per problem (the most dofs: order 2 at Pe = 0.1), along Pe
+    assert table["Pe"].dtype == float and table["order"].tolist() == [2, 1, 1]
+    assert table["Pe"].tolist() == [0.1, 1.0, 10.0] and table["discretizations"].tolist() == [2, 1, 1]
+    assert sweep_table(path, sort=False)["Pe"].tolist() == [0.1, 10.0, 1.0]
+    every = sweep_table(path, all_discretizations=True)  # told apart by their discretization
+    assert every["Pe"].tolist() == [0.1, 0.1, 1.0, 10.0] and every["order"].tolist() == [1, 2, 1, 1]
+    assert len(set(every["discretization"][:2])) == 2
     assert np.all(np.isfinite(table["J_over_Je"]))
     ref = serial[("immersed", 10.0)]
     # the reference comes from another process with another NGSolve thread count, whose
@@ -234,7 +213,8 @@ def test_resume_skips_stored_points(tmp_path, serial):
         g = h5["points"][row["key"]]
         assert g.attrs["status"] == "ok" and "ngsolve_version" in g.attrs and "git_commit" in g.attrs
         assert g["scalars/J_over_Je"][()] == row["J_over_Je"] and len(g["profiles/x1"]) > 100
-    assert load_sweep(tmp_path / "export.h5") == rows  # an export is a store too
+    with pytest.raises(ValueError, match="an HDF5 file, not an ngcrack sweep store"):
+        load_sweep(tmp_path / "export.h5")  # an export is for h5py, not a store
 
 
 @pytest.mark.integration
@@ -310,60 +290,6 @@ def test_sweep_table_is_sorted_along_its_axes(tmp_path):
     assert [r["Pe"] for r in rows] == [p for _, _, p in points]
     with pytest.raises(TypeError, match="sort"):
         sweep_table(path, sort="yes")
-
-
-@pytest.mark.integration
-def test_store_of_before_is_read_and_converted(tmp_path):
-    """A store written by the HDF5-and-journal store of before (tests/data/sweep_store_v1.h5:
-    two points in the HDF5 file, two more lines in its journal, as a killed writer left it,
-    made by tests/data/make_sweep_store_v1.py) is read as it is; a writer converts it to
-    SQLite with every point unchanged, and export_hdf5 gives the HDF5 layout back."""
-    import shutil
-
-    path = tmp_path / "old.h5"
-    for suffix in ("", ".journal"):
-        shutil.copyfile(os.path.join(DATA, "sweep_store_v1.h5" + suffix), f"{path}{suffix}")
-    before = read_records(path)
-    assert [(r.problem.peclet, r.status, r.computations) for r in before.values()] == \
-        [(1.0, "ok", 1), (3.0, "ok", 1), (2.0, "ok", 2)]  # the journal's lines win, in order
-    assert before[next(iter(before))].result.J_error == 1e-4
-    table = sweep_table(path)
-    assert table["Pe"].tolist() == [1.0, 2.0, 3.0] and table["faces"][2] == "not-immersed"
-    with SweepStore(path) as store:  # converts
-        assert len(store) == 3 and store.computations(list(before)[2]) == 2
-    assert _beside(path) == []  # the journal is gone with the conversion
-    assert open(path, "rb").read(16) == b"SQLite format 3\x00"
-    after = read_records(path)
-    assert list(after) == list(before)
-
-    def same(a, b):
-        assert (a.key, a.status, a.computations, a.error, a.provenance, a.problem,
-                a.discretization) == (b.key, b.status, b.computations, b.error, b.provenance,
-                                      b.problem, b.discretization)
-        assert a.result.summary() == b.result.summary()
-        np.testing.assert_array_equal(a.result.J_domains, b.result.J_domains)
-        for name in ("x1", "opening", "sigma22", "mu"):
-            np.testing.assert_array_equal(getattr(a.result.profiles, name),
-                                          getattr(b.result.profiles, name))
-
-    for key in before:
-        same(after[key], before[key])
-    exported = export_hdf5(path, tmp_path / "export.h5")
-    for key, rec in read_records(exported).items():
-        same(rec, before[key])
-    with h5py.File(exported, "r") as h5, h5py.File(os.path.join(DATA, "sweep_store_v1.h5"), "r") as old:
-        assert set(old["points"]) <= set(h5["points"])
-        for key in old["points"]:  # the same layout: every attribute and dataset of before
-            a, b = old["points"][key], h5["points"][key]
-            if a.attrs["status"] != b.attrs["status"]:
-                continue  # the point the journal replaced
-            assert set(a.attrs) == set(b.attrs)
-            names_a, names_b = [], []
-            a.visit(names_a.append)
-            b.visit(names_b.append)
-            assert names_a == names_b
-    with pytest.raises(ValueError, match="is the store itself"):
-        export_hdf5(path, path)
 
 
 @pytest.mark.integration
@@ -463,7 +389,7 @@ def test_sweep_tol_and_per_point_discretisations(tmp_path):
         sweep([problem], store=tmp_path / "a.h5", tol=1e-4, discretization=nc.Discretization())
     with pytest.raises(ValueError, match=r"tol = 0.5 is outside the allowed range \[1e-06, 0.01\]"):
         sweep([problem], store=tmp_path / "a.h5", tol=0.5)
-    with pytest.raises(TypeError, match="a StripProblem point needs a Discretization, got TipDiscretization"):
+    with pytest.raises(TypeError, match="discretization must be a Discretization for a StripProblem, got Tip"):
         sweep([(problem, nc.TipDiscretization())], store=tmp_path / "a.h5")
     report = sweep([(problem, nc.Discretization(order=1)), nc.StripProblem(peclet=10.0)],
                    store=tmp_path / "b.h5", tol=1e-3)
@@ -756,7 +682,7 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.mark.integration
-@pytest.mark.parametrize("how", ["consolidate-each", "journal-only", "pool"])
+@pytest.mark.parametrize("how", ["consolidate-each", "log-only", "pool"])
 def test_killed_sweep_resumes_without_recomputing(tmp_path, how):
     """SIGKILL after 3 committed points, then the same sweep again: the full set, no point
     solved twice.  A killed pool sweep leaves no worker behind."""

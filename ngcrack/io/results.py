@@ -84,7 +84,7 @@ from ..tip_inputs import TipDiscretization, TipProblem
 from .provenance import provenance
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "save_result", "load_result", "restore_solution",
-           "check_writable", "write_result_group", "read_result_group", "open_checked",
+           "check_folder", "check_writable", "write_result_group", "read_result_group", "open_checked",
            "jsonable", "json_dumps", "attr_str"]
 
 FORMAT = "ngcrack-result"
@@ -139,6 +139,17 @@ def attr_str(value) -> str:
 
 # this module's own short names (other modules use the public ones above)
 _jsonable, _dumps, _attr_str = jsonable, json_dumps, attr_str
+
+
+def check_folder(path) -> Path:
+    """``FileNotFoundError`` naming the folder of ``path`` when that folder does not exist: no
+    writer of ngcrack (result files, sweep stores, exports, VTK files) creates folders; returns
+    the folder."""
+    directory = Path(path).parent if str(Path(path).parent) else Path(".")
+    if not directory.is_dir():
+        raise FileNotFoundError(f"{path}: the folder {directory} does not exist (ngcrack creates "
+                                "no folders: create it first)")
+    return directory
 
 
 def check_writable(path) -> Path:
@@ -415,7 +426,7 @@ def hdf5_written_atomically(path):
     import h5py
 
     path = Path(path)
-    directory = path.parent if str(path.parent) else Path(".")
+    directory = check_folder(path)
     fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
     os.close(fd)
     try:

@@ -1,6 +1,6 @@
 """A point of a sweep as a store keeps it: :class:`PointRecord`, its key and provenance, and
-its encodings (a row of the SQLite store, a group of the HDF5 layout, a journal line of the
-stores of before).  The store itself is :mod:`ngcrack.io.sweepstore`."""
+its encodings (a row of the SQLite store, a group of the HDF5 export).  The store itself is
+:mod:`ngcrack.io.sweepstore`."""
 
 from __future__ import annotations
 
@@ -22,8 +22,8 @@ from .provenance import provenance
 from .results import DISCRETIZATIONS, PROBLEMS, attr_str, json_dumps, jsonable, read_result_group, write_result_group
 
 __all__ = ["FORMAT", "STATUSES", "PointRecord", "RowDecoder", "discretization_class",
-           "point_key", "resolved_key_settings", "stored_on_an_old_mesh", "point_provenance", "problem_from_dict",
-           "read_hdf5_record", "record_from_journal_line", "record_to_row", "result_from_row", "write_hdf5_record"]
+           "point_key", "resolved_key_settings", "point_provenance", "problem_from_dict",
+           "read_hdf5_record", "record_to_row", "result_from_row", "write_hdf5_record"]
 
 FORMAT = "ngcrack-sweep"
 """The ``format`` of a sweep store, in SQLite (its ``meta`` table) and in HDF5 (root attribute)."""
@@ -50,23 +50,11 @@ def _key(problem, discretization, resolved: dict) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
-def stored_on_an_old_mesh(record) -> bool:
-    """Whether ``record`` was stored under the key its point had before
-    :func:`resolved_key_settings` held a setting for it: a result on the mesh of before, which
-    :func:`ngcrack.io.sweepstore.read_records` leaves out (and a sweep then solves again)."""
-    problem, disc = record.problem, record.discretization
-    if problem is None or disc is None:
-        return False
-    resolved = resolved_key_settings(problem, disc)
-    return bool(resolved) and record.key == _key(problem, disc, {})
-
-
 def resolved_key_settings(problem, discretization) -> dict:
     """What a discretisation's defaults resolve to, where a default came to change the mesh after
-    points were stored under keys without it: part of the key, so that a store made before
-    solves such a point again instead of returning its result on the old mesh (its record stays,
-    under the old key, which no grid asks for).  Each entry is the value an explicit setting of
-    the same mesh gives, so the two share the key:
+    points were stored under keys without it: part of the key, so that a point on the new mesh
+    has a key of its own.  Each entry is the value an explicit setting of the same mesh gives, so
+    the two share the key:
 
     - ``tip_patch``: the default circle of ``TIP_PATCH`` h around the tip with a cohesive zone
       where l_ss > h (Pe < 1): the strip's since 2026-12-18 (commit 88a00cd), the sheet's since
@@ -209,27 +197,7 @@ class RowDecoder:
                            result=res, error=error)
 
 
-# -- the journal of the stores of before, and the HDF5 layout ------------------------------
-def record_from_journal_line(line: bytes) -> PointRecord:
-    """A line of the journal ``FILE.h5.journal`` of the stores of before."""
-    obj = json.loads(line)
-    if obj.get("format") != FORMAT:
-        raise ValueError(f"not an ngcrack sweep journal line (format = {obj.get('format')!r})")
-    problem = problem_from_dict(obj["problem"])
-    disc = discretization_class(problem.model)(**obj["discretization"])
-    result = None
-    if obj["result"] is not None:
-        d = dict(obj["result"])
-        profiles = d.pop("profiles")
-        result = result_from_row(d, None, problem, disc)
-        arrays: dict[str, Any] = {k: None if v is None else np.asarray(v, dtype=float)
-                                  for k, v in profiles.items()}
-        result.profiles = Profiles(**arrays)
-    return PointRecord(key=obj["key"], status=obj["status"], problem=problem,
-                       discretization=disc, provenance=obj["provenance"],
-                       computations=int(obj["computations"]), result=result, error=obj["error"])
-
-
+# -- the HDF5 layout of an export ------------------------------------------------------
 def write_hdf5_record(group, rec: PointRecord) -> None:
     """``rec`` into the h5py group ``/points/KEY`` of the HDF5 layout (:mod:`ngcrack.io.sweepstore`)."""
     if rec.result is not None:
@@ -248,7 +216,8 @@ def write_hdf5_record(group, rec: PointRecord) -> None:
 
 
 def read_hdf5_record(group) -> PointRecord:
-    """The record of an h5py group written by :func:`write_hdf5_record`."""
+    """The record of an h5py group written by :func:`write_hdf5_record` (an export; the stores'
+    readers read SQLite only)."""
     status = attr_str(group.attrs["status"])
     error = attr_str(group.attrs["error"]) if "error" in group.attrs else None
     common = {"key": attr_str(group.attrs["key"]), "status": status, "error": error,

@@ -1,7 +1,7 @@
 """The store of a sweep: one SQLite file, one writer, no committed point lost to a kill.
 
-The store ``FILE.h5`` (any name; the suffix is kept from the HDF5 stores of before) is a
-SQLite database (``format = "ngcrack-sweep"``, ``format_version = 2``) in WAL mode::
+The store (any file name; ``FILE.sqlite`` by convention: it is a SQLite database, which h5py
+cannot open) holds ``format = "ngcrack-sweep"``, ``format_version = 2``, in WAL mode::
 
     meta      name, value: format, format_version, created (UTC, ISO 8601)
     points    one row per point, in commit order (rowid): key, status ("ok" | "failed"),
@@ -20,18 +20,25 @@ an unfinished one; its WAL frames carry checksums, so a torn write is recognised
 ignored.  A commit writes the pages of one row and fsyncs the log: its cost does not grow
 with the store (``benchmarks/sweep_store.py``).  The log is folded into the database file
 by SQLite (every 1000 pages), by :meth:`SweepStore.consolidate` every ``consolidate_every``
-seconds, and when the last connection closes, which also removes the ``FILE.h5-wal`` and
-``FILE.h5-shm`` files.  Readers (:func:`read_records`) need no lock and see the store as of
+seconds, and when the last connection closes, which also removes the ``FILE.sqlite-wal`` and
+``FILE.sqlite-shm`` files.  Readers (:func:`read_records`) need no lock and see the store as of
 their last committed point while a sweep writes (one read transaction per read).
 
-One writer at a time: :class:`SweepStore` holds an exclusive ``flock`` on ``FILE.h5.lock``
+A reader never fails a whole store on one row: a row it cannot decode (a damaged JSON text, a
+problem or discretisation this ngcrack cannot build) is left out with a ``UserWarning`` naming its
+key and why; :func:`check_store` (``ngcrack sweep --check FILE``) lists such rows and can drop
+them.
+
+One writer at a time: :class:`SweepStore` holds an exclusive ``flock`` on ``FILE.sqlite.lock``
 (with its pid and host, for the message a second writer gets).  The lock file is removed
 when the writer closes; it is kept only after a kill (a stale file that the next writer
 takes over), and taking it checks that the file locked is still the one at that path, so
-removing it does not race with a process about to lock it.
+removing it does not race with a process about to lock it.  No writer creates a folder: a
+store in a folder that does not exist is refused, naming the folder
+(:func:`ngcrack.io.results.check_folder`).
 
-HDF5: :func:`export_hdf5` writes a store in one call to the HDF5 layout of the stores of
-before (``format_version = 1``), readable with h5py::
+HDF5: :func:`export_hdf5` writes a store in one call to an HDF5 file for h5py
+(``format_version = 1``)::
 
     /                 format, format_version, created, updated (UTC, ISO 8601)
     /points           one group per point, named by its key, in commit order
@@ -40,16 +47,13 @@ before (``format_version = 1``), readable with h5py::
                       point also holds the layout of a result file (:mod:`ngcrack.io.results`)
                       without /fields.
 
-Such a file, and a store of before (HDF5 with its ``FILE.h5.journal``), is read by
-:func:`read_records` as it is; a writer opening it converts it to SQLite first (written
-beside it, checked, then renamed over it; the old journal is removed afterwards).
+An export is not a store: the readers of this module read SQLite stores only.
 
 Points are keyed by :func:`point_key`: a hash of the problem and discretisation
 parameters (the ngcrack version is provenance, not part of the key), with what a default
-resolves to where that default came to change the mesh
-(:func:`ngcrack.io.sweeprecord.resolved_key_settings`): a point stored before under the key it
-had then is left out by :func:`read_records` and solved again by a sweep.  A point and its
-encodings (row, HDF5 group, journal line) are in :mod:`ngcrack.io.sweeprecord`.
+resolves to where that default changes the mesh
+(:func:`ngcrack.io.sweeprecord.resolved_key_settings`).  A point and its encodings (row, HDF5
+group) are in :mod:`ngcrack.io.sweeprecord`.
 """
 
 from __future__ import annotations
@@ -58,7 +62,6 @@ import contextlib
 import datetime as _dt
 import errno
 import fcntl
-import json
 import os
 import signal
 import socket
@@ -68,9 +71,10 @@ import threading
 import time
 import urllib.parse
 import warnings
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from .results import hdf5_written_atomically, new_file_mode, open_checked
+from .results import check_folder, hdf5_written_atomically, new_file_mode
 from .sweeprecord import (
     FORMAT,
     STATUSES,
@@ -79,21 +83,21 @@ from .sweeprecord import (
     discretization_class,
     point_key,
     point_provenance,
-    read_hdf5_record,
-    record_from_journal_line,
     record_to_row,
-    stored_on_an_old_mesh,
     write_hdf5_record,
 )
 
-__all__ = ["FORMAT", "FORMAT_VERSION", "HDF5_FORMAT_VERSION", "STATUSES", "PointRecord", "SweepStore",
-           "StoreLockedError", "discretization_class", "export_hdf5", "point_key",
+__all__ = ["FORMAT", "FORMAT_VERSION", "HDF5_FORMAT_VERSION", "STATUSES", "SUFFIX", "PointRecord", "SweepStore",
+           "StoreCheck", "StoreLockedError", "check_store", "discretization_class", "export_hdf5", "point_key",
            "point_provenance", "read_records", "interrupts_deferred"]
 
 FORMAT_VERSION = 2
 """Version of the SQLite store."""
 HDF5_FORMAT_VERSION = 1
-"""Version of the HDF5 layout (the stores of before, and what :func:`export_hdf5` writes)."""
+"""Version of the HDF5 layout that :func:`export_hdf5` writes."""
+SUFFIX = ".sqlite"
+"""The file name suffix the documentation and the command line's help give a store (any name
+is accepted)."""
 
 _SQLITE_MAGIC = b"SQLite format 3\x00"
 _HDF5_MAGIC = b"\x89HDF\r\n\x1a\n"
@@ -126,55 +130,14 @@ def _now() -> str:
     return _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
 
 
-# -- the stores of before: HDF5 and its journal (read, convert, export) ---------------------
-def _journal_path(path: Path) -> Path:
-    return path.with_name(path.name + ".journal")
-
-
 def _lock_path(path: Path) -> Path:
     return path.with_name(path.name + ".lock")
 
 
-def _read_journal(path: Path) -> list[PointRecord]:
-    """Complete lines of an old journal; an incomplete last line (a kill mid-write) is ignored."""
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        return []
-    records = []
-    for number, line in enumerate(data.split(b"\n")[:-1], 1):
-        try:
-            records.append(record_from_journal_line(line))
-        except (ValueError, KeyError, TypeError) as exc:
-            raise ValueError(f"{path}, line {number}: damaged sweep journal ({exc})") from None
-    return records
-
-
-def _read_hdf5(path: Path) -> dict[str, PointRecord]:
-    """An HDF5 store of before (or an export) and its journal: ``{key: PointRecord}``."""
-    journal = _read_journal(_journal_path(path))  # first: a writer of before folds it in
-    records = {}
-    if path.exists():
-        h5 = open_checked(path, FORMAT, HDF5_FORMAT_VERSION, "ngcrack sweep store")
-        try:
-            records = {key: read_hdf5_record(group) for key, group in h5["points"].items()}
-        except (KeyError, ValueError, TypeError, OSError, json.JSONDecodeError) as exc:
-            raise ValueError(f"{path}: incomplete or damaged ngcrack sweep store ({exc})") from None
-        finally:
-            h5.close()
-    for rec in journal:
-        records.pop(rec.key, None)
-        records[rec.key] = rec
-    return records
-
-
-# -- the SQLite store ---------------------------------------------------------------------
-def _kind(path: Path) -> str:
-    """``"sqlite"``, ``"hdf5"`` or ``"journal"`` (a store of before that has only its journal);
-    ``FileNotFoundError`` or ``ValueError`` naming the file otherwise."""
+def _check_sqlite(path: Path) -> None:
+    """``FileNotFoundError`` or ``ValueError`` naming the file unless ``path`` is a SQLite file
+    of full length (its header's page count; the log may hold pages still)."""
     if not path.exists():
-        if _journal_path(path).exists():
-            return "journal"
         raise FileNotFoundError(f"{path}: no such sweep store")
     try:
         with open(path, "rb") as fh:
@@ -183,9 +146,10 @@ def _kind(path: Path) -> str:
         raise ValueError(f"{path}: not a readable ngcrack sweep store "
                          f"({exc.strerror or exc})") from None
     if head.startswith(_HDF5_MAGIC):
-        return "hdf5"
+        raise ValueError(f"{path}: an HDF5 file, not an ngcrack sweep store (a store is SQLite; "
+                         "an HDF5 file of ngcrack.export_hdf5 is read with h5py)")
     if not head.startswith(_SQLITE_MAGIC) or len(head) < 100:
-        raise ValueError(f"{path}: not an ngcrack sweep store (neither SQLite nor HDF5"
+        raise ValueError(f"{path}: not an ngcrack sweep store (not SQLite"
                          f"{': an empty file' if not head else ''})")
     wal = path.with_name(path.name + "-wal")
     if not wal.exists() or wal.stat().st_size == 0:  # else pages may still be in the log
@@ -195,7 +159,6 @@ def _kind(path: Path) -> str:
         if head[24:28] == head[92:96] and path.stat().st_size < pages * page:
             raise ValueError(f"{path}: truncated ngcrack sweep store ({path.stat().st_size} "
                              f"bytes of {pages * page})")
-    return "sqlite"
 
 
 def _connect(path: Path, *, write: bool = False) -> sqlite3.Connection:
@@ -228,100 +191,137 @@ def _check_meta(conn, path: Path) -> dict:
     if meta.get("format") != FORMAT:
         raise ValueError(f"{path}: not an ngcrack sweep store (format = "
                          f"{meta.get('format')!r}, expected {FORMAT!r})")
-    try:
-        version = int(meta.get("format_version", -1))
-    except ValueError:
-        version = -1
-    if not 2 <= version <= FORMAT_VERSION:
+    if meta.get("format_version") != str(FORMAT_VERSION):
         raise ValueError(f"{path}: ngcrack sweep store format_version {meta.get('format_version')} "
-                         f"is not supported (this ngcrack reads 1 to {FORMAT_VERSION})")
+                         f"is not supported (this ngcrack reads {FORMAT_VERSION})")
     return meta
 
 
-def _iter_sqlite(path: Path, *, profiles: bool = True):
+def _rows(path: Path, *, profiles: bool = True):
+    """``(key, record or None, why)`` for every row of the store, in commit order: the record, or
+    ``None`` and why the row cannot be decoded.  One statement: one read transaction, a
+    consistent snapshot."""
+    _check_sqlite(path)
     conn = _connect(path)
     try:
         _check_meta(conn, path)
         columns = "key, status, computations, problem, discretization, provenance, error, result"
         columns += ", profiles" if profiles else ", NULL"
         decode = RowDecoder()
-        try:  # one statement: one read transaction, a consistent snapshot
+        try:
             for row in conn.execute(f"SELECT {columns} FROM points ORDER BY rowid"):
-                yield decode(row)
+                try:
+                    yield row[0], decode(row), None
+                except Exception as exc:  # this row only: the others are read
+                    yield row[0], None, f"{type(exc).__name__}: {' '.join(str(exc).split())}"
         except sqlite3.DatabaseError as exc:
             raise ValueError(f"{path}: incomplete or damaged ngcrack sweep store ({exc})") from None
-        except (KeyError, TypeError, ValueError) as exc:  # json.JSONDecodeError is a ValueError
-            raise ValueError(f"{path}: damaged ngcrack sweep store "
-                             f"({type(exc).__name__}: {exc})") from None
     finally:
         conn.close()
 
 
-def _iter_records(path: Path, *, profiles: bool = True):
-    if _kind(path) == "sqlite":
-        yield from _iter_sqlite(path, profiles=profiles)
-    else:
-        yield from _read_hdf5(path).values()
+def _source_path(path):
+    """The path of a store given as a path or as a :class:`ngcrack.studies.sweep.SweepReport`
+    (its ``store``)."""
+    from ..validation import check_path
+
+    store = getattr(path, "store", None)
+    if isinstance(store, Path) and hasattr(path, "rows"):  # a SweepReport
+        return store
+    check_path("path", path)
+    return Path(path)
+
+
+def _warn_unreadable(path, key, why) -> None:
+    warnings.warn(f"{path}: point {key} cannot be read ({why}): left out (ngcrack sweep --check "
+                  f"{path} lists such points, --drop removes them)", UserWarning, stacklevel=3)
 
 
 def read_records(path, *, profiles: bool = True) -> dict[str, PointRecord]:
     """Every committed point of the store ``path``: ``{key: PointRecord}``, in commit order.
 
-    Reads a SQLite store, an HDF5 store of before (with its journal) and an export
-    (:func:`export_hdf5`).  Needs no lock and may run while a sweep writes the store.
-    ``profiles=False`` skips the profile arrays of a SQLite store (``result.profiles``
-    is then ``None``), which is what a table needs.  Raises ``FileNotFoundError`` when
-    the store does not exist and ``ValueError`` naming the file for a file that is not
-    an ngcrack sweep store.
-
-    A point solved on a mesh that its defaults no longer make (stored under the key it had
-    before, :func:`ngcrack.io.sweeprecord.stored_on_an_old_mesh`) is left out, with a
-    ``UserWarning`` that counts them: a sweep over it solves it again under its key of now.
+    ``path``: the store's path, or the :class:`ngcrack.SweepReport` of a sweep into it.  Needs no
+    lock and may run while a sweep writes the store.  ``profiles=False`` skips the profile
+    arrays (``result.profiles`` is then ``None``), which is what a table needs.  Raises
+    ``FileNotFoundError`` when the store does not exist and ``ValueError`` naming the file for
+    a file that is not an ngcrack sweep store.  A row that cannot be decoded is left out with a
+    ``UserWarning`` naming its key and why (:func:`check_store` lists and drops such rows).
     """
-    from ..validation import check_path
-
-    check_path("path", path)
-    records, old = {}, 0
-    for rec in _iter_records(Path(path), profiles=profiles):
-        if stored_on_an_old_mesh(rec):
-            old += 1
+    path = _source_path(path)
+    records = {}
+    for key, rec, why in _rows(path, profiles=profiles):
+        if rec is None:
+            _warn_unreadable(path, key, why)
             continue
-        records[rec.key] = rec
-    if old:
-        warnings.warn(f"{path}: {old} point(s) were solved on a mesh that their defaults no longer make "
-                      "(before the default tip patch of a cohesive zone at Pe < 1, "
-                      "ngcrack.io.sweeprecord.resolved_key_settings): left out; a sweep solves them again",
-                      UserWarning, stacklevel=2)
+        records[key] = rec
     return records
+
+
+@dataclass
+class StoreCheck:
+    """What :func:`check_store` found: ``points`` rows in the store, ``damaged`` ``{key: why}``
+    for the rows that cannot be decoded, and whether they were ``dropped``."""
+
+    path: Path
+    points: int = 0
+    damaged: dict[str, str] = field(default_factory=dict)
+    dropped: bool = False
+
+    @property
+    def ok(self) -> bool:
+        """Every row of the store can be read now (none was damaged, or those were dropped)."""
+        return not self.damaged or self.dropped
+
+
+def check_store(path, *, drop: bool = False) -> StoreCheck:
+    """Decode every row of the store ``path`` (its profiles too) and list those that cannot be
+    read; with ``drop`` delete them (under the writer lock: ``StoreLockedError`` while a sweep
+    writes the store), so that a sweep asking for those points solves them again."""
+    from ..validation import check_bool
+
+    check_bool("drop", drop)
+    path = _source_path(path)
+    report = StoreCheck(path=path)
+    for key, rec, why in _rows(path):
+        report.points += 1
+        if rec is None:
+            report.damaged[key] = str(why)
+    if drop and report.damaged:
+        with SweepStore(path) as store:
+            store.drop(report.damaged)
+        report.dropped = True
+    return report
 
 
 def export_hdf5(path, target) -> Path:
     """Write the store ``path`` to the HDF5 file ``target`` in the layout of the module
-    docstring (``format_version = 1``, readable with h5py and by :func:`read_records`),
-    atomically; returns ``target``.  May run while a sweep writes the store."""
-
+    docstring (``format_version = 1``, readable with h5py), atomically; returns ``target``.
+    May run while a sweep writes the store; a row that cannot be decoded is left out with a
+    warning (:func:`read_records`)."""
     from ..validation import check_path
 
-    check_path("path", path)
+    path = _source_path(path)
     check_path("target", target)
-    path, target = Path(path), Path(target)
+    target = Path(target)
     if target.exists() and path.exists() and os.path.samefile(path, target):
         raise ValueError(f"target = {str(target)!r} is the store itself")
-    created = None
-    if _kind(path) == "sqlite":
-        conn = _connect(path)
-        try:
-            created = _check_meta(conn, path).get("created")
-        finally:
-            conn.close()
+    _check_sqlite(path)
+    conn = _connect(path)
+    try:
+        created = _check_meta(conn, path).get("created")
+    finally:
+        conn.close()
     with hdf5_written_atomically(target) as h5:
         h5.attrs["format"] = FORMAT
         h5.attrs["format_version"] = HDF5_FORMAT_VERSION
         h5.attrs["created"] = created or _now()
         h5.attrs["updated"] = _now()
         points = h5.create_group("points", track_order=True)
-        for rec in _iter_records(path):
-            write_hdf5_record(points.create_group(rec.key), rec)
+        for key, rec, why in _rows(path):
+            if rec is None:
+                _warn_unreadable(path, key, why)
+            else:
+                write_hdf5_record(points.create_group(rec.key), rec)
     return target
 
 
@@ -387,13 +387,15 @@ class SweepStore:
     """The writer of a sweep store (see the module docstring for the files).
 
     Opening takes the writer lock (``StoreLockedError`` naming the file and the
-    holder's pid when another process has it), creates a missing store and converts
-    an HDF5 store of before.  Use as a context manager or call :meth:`close`.
+    holder's pid when another process has it) and creates a missing store (in a folder that
+    exists: ``FileNotFoundError`` naming it otherwise).  Use as a context manager or call
+    :meth:`close`.
 
     Parameters
     ----------
     path
-        The store ``FILE.h5``; created if missing (an existing file must be a store).
+        The store ``FILE.sqlite`` (any name); created if missing (an existing file must be a
+        store).
     consolidate_every
         Seconds between checkpoints that fold the write-ahead log into the database
         file while points are committed (0: after every point; SQLite also folds it
@@ -412,22 +414,18 @@ class SweepStore:
         self._lock_fd: int | None = None
         self._conn: sqlite3.Connection | None = None
         self._index: dict[str, tuple[str, int]] = {}
+        check_folder(self.path)
         self._lock()
         try:
             self._remove_stale_temporaries()
-            kind = _kind(self.path) if self.path.exists() or _journal_path(self.path).exists() \
-                else None
-            if kind is None:
-                self._create([])
-            elif kind in ("hdf5", "journal"):
-                self._create(list(_read_hdf5(self.path).values()))
+            if not self.path.exists():
+                self._create()
+            _check_sqlite(self.path)
             self._conn = _connect(self.path, write=True)
             _check_meta(self._conn, self.path)
             self._conn.execute("PRAGMA journal_mode = WAL")
             self._index = {key: (status, int(n)) for key, status, n in self._conn.execute(
                 "SELECT key, status, computations FROM points ORDER BY rowid")}
-            with contextlib.suppress(FileNotFoundError):  # a store of before, converted
-                _journal_path(self.path).unlink()
             self._last = time.monotonic()
         except sqlite3.DatabaseError as exc:
             self._release()
@@ -477,13 +475,14 @@ class SweepStore:
 
     # files -----------------------------------------------------------------------
     def _remove_stale_temporaries(self) -> None:
-        # left by a writer killed while creating or converting the store; ours, we hold the lock
+        # left by a writer killed while creating the store; ours, we hold the lock
         for tmp in self.path.parent.glob(f".{self.path.name}.*.sweep-tmp*"):
             with contextlib.suppress(FileNotFoundError):
                 tmp.unlink()
 
-    def _create(self, records) -> None:
-        """Write a store holding ``records`` beside ``path``, check it, rename it over ``path``."""
+    def _create(self) -> None:
+        """Write an empty store beside ``path``, rename it to ``path`` (a kill leaves a
+        temporary file that the next writer removes, never a part of a store)."""
         fd, name = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.name}.",
                                     suffix=".sweep-tmp")
         os.close(fd)
@@ -495,10 +494,6 @@ class SweepStore:
                 conn.executemany("INSERT INTO meta VALUES (?, ?)", [
                     ("format", FORMAT), ("format_version", str(FORMAT_VERSION)),
                     ("created", _now())])
-                _insert(conn, (record_to_row(rec, _now()) for rec in records))
-                keys = [k for (k,) in conn.execute("SELECT key FROM points ORDER BY rowid")]
-                if keys != [rec.key for rec in records]:
-                    raise ValueError(f"{self.path}: converting the store lost points")
                 conn.execute("PRAGMA journal_mode = WAL")
             finally:
                 conn.close()
@@ -559,6 +554,22 @@ class SweepStore:
             self._index[record.key] = (record.status, record.computations)
         if time.monotonic() - self._last >= self.consolidate_every:
             self.consolidate()
+
+    def drop(self, keys) -> None:
+        """Delete the points ``keys`` (one transaction; keys not in the store are ignored)."""
+        conn = self._connection()
+        keys = list(keys)
+        with interrupts_deferred():
+            conn.execute("BEGIN IMMEDIATE")
+            try:
+                conn.executemany("DELETE FROM points WHERE key = ?", [(k,) for k in keys])
+                conn.execute("COMMIT")
+            except BaseException:
+                with contextlib.suppress(sqlite3.Error):
+                    conn.execute("ROLLBACK")
+                raise
+            for key in keys:
+                self._index.pop(key, None)
 
     def consolidate(self, *, force: bool = False) -> None:
         """Fold the write-ahead log into the database file (a SQLite checkpoint; its cost

@@ -4,9 +4,10 @@
 
     import ngcrack as nc
     points = nc.grid(faces="both", Pe="1e-3:1e6:4")          # 2 x 37 StripProblems
-    report = nc.sweep(points, store="fig6.h5", workers=2,
-                      discretization=nc.Discretization(order=4))
-    table = nc.sweep_table("fig6.h5")                        # dict of numpy arrays
+    if __name__ == "__main__":                               # workers=2: spawned processes
+        report = nc.sweep(points, store="fig6.sqlite", workers=2,
+                          discretization=nc.Discretization(order=4))
+        table = nc.sweep_table(report)                       # dict of numpy arrays
 
 Points run in the calling thread (default), in a local process pool
 (``workers=N``) or on a dask.distributed cluster (``scheduler="ADDRESS"``), or
@@ -15,7 +16,8 @@ through any ``Executor`` you pass.  Workers return a picklable :class:`Result`
 the only one that writes the store (:mod:`ngcrack.io.sweepstore`), one point at a
 time as each finishes.  Points already in the store with the same problem and
 discretisation are skipped, so a killed or interrupted sweep is resumed by
-running it again.
+running it again.  A point whose problem and discretisation do not pair is refused before
+anything is solved or committed, with the message :func:`ngcrack.solve` gives.
 
 The grid of points is :mod:`ngcrack.studies.grid`, the executors
 :mod:`ngcrack.studies.executors`.
@@ -25,6 +27,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
+import hashlib
 import os
 import sys
 from dataclasses import dataclass, field
@@ -33,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from ..discretization import Discretization, check_tolerance
-from ..io.results import PROBLEMS
+from ..io.results import PROBLEMS, json_dumps
 from ..io.sweepstore import (
     PointRecord,
     SweepStore,
@@ -45,7 +48,15 @@ from ..io.sweepstore import (
 )
 from ..problems import StripProblem
 from ..tip_inputs import TipDiscretization, TipProblem
-from .executors import InlineExecutor, dask_executor, process_pool, shut_down, sigint_blocked, tasks_in_flight
+from .executors import (
+    InlineExecutor,
+    dask_executor,
+    process_pool,
+    shut_down,
+    sigint_blocked,
+    tasks_in_flight,
+    unguarded_main,
+)
 from .grid import CHOICES, PARAMETERS
 
 __all__ = ["TABLE_AXES", "SweepReport", "SweepInterrupted", "sweep", "solve_point", "record_row",
@@ -148,8 +159,9 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         ``(problem, discretization)`` pairs (a discretisation for that point alone).
         Repeated points are solved once.
     store
-        Path of the sweep store ``FILE.h5`` (see :mod:`ngcrack.io.sweepstore`), or an
-        open :class:`~ngcrack.io.sweepstore.SweepStore` (left open).
+        Path of the sweep store ``FILE.sqlite`` (a SQLite file, any name; see
+        :mod:`ngcrack.io.sweepstore`), or an open :class:`~ngcrack.io.sweepstore.SweepStore`
+        (left open).  Its folder must exist.
     executor
         Any ``concurrent.futures.Executor`` (left running).  Default: the points run
         one after the other in the calling thread, or in the pool/cluster below.
@@ -157,7 +169,9 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         One discretisation for every point given without its own (default: that of each
         point's model, ``Discretization()`` for the strip; with ``tol``, the table's choice).
     workers
-        Solve in a local process pool of this many processes (:func:`process_pool`).
+        Solve in a local process pool of this many processes (:func:`process_pool`); in a
+        script, the call must be under ``if __name__ == "__main__":`` (each process imports the
+        script again), else ``RuntimeError`` says so before anything starts.
     scheduler
         Solve on the dask.distributed cluster at this address (:func:`dask_executor`;
         dask is optional: ``pip install 'ngcrack[dask]'``); one NGSolve thread per task.
@@ -208,6 +222,10 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
     if tol is not None and discretization is not None:
         raise ValueError("give tol or discretization, not both (a point's own discretisation: pass "
                          "(problem, discretization) pairs)")
+    if workers is not None and executor is None:
+        message = unguarded_main()
+        if message is not None:
+            raise RuntimeError(message)
     unique: dict[str, tuple[StripProblem | TipProblem, Discretization | TipDiscretization]] = {}  # key: point
     for point in points:
         problem, disc = _point(point, discretization, tol)
@@ -289,18 +307,20 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
 
 def _point(point, discretization, tol):
     """``(problem, discretization)`` of one sweep point: its own pair, or the problem with the
-    sweep's discretisation, the tolerance table's choice for ``tol`` or its model's default."""
+    sweep's discretisation, the tolerance table's choice for ``tol`` or its model's default;
+    ``TypeError`` with :func:`ngcrack.solve`'s message when the two do not pair."""
     problem, disc = point if isinstance(point, tuple) and len(point) == 2 else (point, None)
     if not hasattr(problem, "to_dict") or type(problem) not in PROBLEMS.values():
         raise TypeError(f"a sweep point must be a problem ({', '.join(c.__name__ for c in PROBLEMS.values())}) "
                         f"or a (problem, discretization) pair, got {type(point).__name__}")
+    if disc is None and discretization is not None:
+        disc = discretization
     if disc is not None:
-        if type(disc) is not discretization_class(problem.model):
-            raise TypeError(f"a {type(problem).__name__} point needs a "
-                            f"{discretization_class(problem.model).__name__}, got {type(disc).__name__}")
+        wanted = discretization_class(problem.model)
+        if type(disc) is not wanted:  # as ngcrack.api.solve refuses it
+            raise TypeError(f"discretization must be a {wanted.__name__} for a {type(problem).__name__}, "
+                            f"got {type(disc).__name__}")
         return problem, disc
-    if discretization is not None:
-        return problem, discretization
     if tol is not None and problem.model == "strip":
         return problem, Discretization.for_tolerance(problem, tol)
     return problem, discretization_class(problem.model)()
@@ -366,7 +386,9 @@ def _field_name(field_: str) -> str:
 
 
 def record_row(rec: PointRecord) -> dict:
-    """One flat dict per stored point: inputs, results, status, provenance."""
+    """One flat dict per stored point: inputs, results, status, provenance; ``discretization``
+    (its settings, compact JSON text without the ``None`` ones) and ``problem_key`` (a hash of
+    the problem alone: the points of one problem at several discretisations share it)."""
     row = _inputs(rec.problem, rec.discretization)
     if rec.result is not None:
         row.update(rec.result.summary())
@@ -378,16 +400,21 @@ def record_row(rec: PointRecord) -> dict:
                 "computations": rec.computations})
     row.update({k: v for k, v in rec.provenance.items() if k in ("ngcrack_version", "git_commit",
                                                                  "created", "host")})
+    settings = {k: v for k, v in rec.discretization.to_dict().items() if v is not None}
+    row["discretization"] = json_dumps(settings)
+    row["problem_key"] = hashlib.sha256(json_dumps(rec.problem.to_dict()).encode()).hexdigest()[:24]
     return row
 
 
 def load_sweep(path, *, results: bool = False) -> list[dict]:
-    """Every point of the sweep store ``path`` as a flat dict (see :func:`record_row`),
-    in commit order; with ``results`` each also has ``"result"``: the
-    :class:`Result` (with profiles along x2 = 0), ``None`` for a failed point.
+    """Every point of the sweep store ``path`` (a path, or the :class:`SweepReport` of a sweep
+    into it) as a flat dict (see :func:`record_row`), in commit order; with ``results`` each
+    also has ``"result"``: the :class:`Result` (with profiles along x2 = 0), ``None`` for a
+    failed point.
 
     Reads while a sweep writes (no lock).  ``FileNotFoundError`` for a missing
-    store, ``ValueError`` naming the file for one that is not a sweep store.
+    store, ``ValueError`` naming the file for one that is not a sweep store; a row that cannot
+    be decoded is left out with a warning (:func:`ngcrack.io.sweepstore.read_records`).
     """
     rows = []
     for rec in read_records(path, profiles=results).values():
@@ -398,13 +425,14 @@ def load_sweep(path, *, results: bool = False) -> list[dict]:
     return rows
 
 
-TABLE_AXES = ("model", "faces", "condition", "zone", "order", "radius", "stress_intensity", "nu",
-              "strain", "thickness", "Pe", "lc", "lc_over_lss")
+TABLE_AXES = ("model", "faces", "condition", "zone", "radius", "stress_intensity", "nu",
+              "strain", "thickness", "lc", "lc_over_lss", "Pe")
 """The columns :func:`sweep_table` sorts its rows by, the first varying slowest: the
 choices (``faces`` and ``condition`` in the order of :data:`CHOICES`, others
-alphabetically; missing values first), the order, then the numbers ascending, with Pe
-and the cohesive length last, the usual abscissae of a plot.  Rows equal in all of them
-keep the store's order (commit order)."""
+alphabetically; missing values first), then the numbers ascending, with Pe last, the usual
+abscissa of a plot.  The discretisation is not an axis: within each group of the other axes
+the rows run along Pe whatever discretisation each point has (a ``tol`` sweep gives each point
+its own).  Rows equal in all of them keep the store's order (commit order)."""
 
 
 def _table_order(row) -> tuple:
@@ -423,28 +451,74 @@ def _table_order(row) -> tuple:
     return tuple(key)
 
 
-def sweep_table(source, *, sort: bool = True) -> dict[str, np.ndarray]:
-    """Columns for plotting: ``{name: numpy array}`` over the points of a store path,
-    or of a list of rows (:func:`load_sweep`, ``SweepReport.rows``).  Numbers are
-    float arrays (NaN where missing, e.g. failed points), ``ndof``/``order`` integer
-    arrays when complete, everything else object arrays.  ``J_over_Je`` is J*/J_e, the
-    domain integral (3.6) (with a zone J*_tip, (5.8)/(5.10)), ``KI_over_Ke`` K_I/K_e by (4.9).
+def _accuracy(row) -> tuple:
+    """The rank of a row among the discretisations of its problem (the highest is kept): a
+    finished point before a failed one, then the most degrees of freedom (a finer mesh or a
+    higher order); a tie keeps the later one."""
+    ndof = row.get("ndof")
+    return (row.get("status") == "ok", ndof if isinstance(ndof, int) else -1)
+
+
+def _one_per_problem(rows: list[dict]) -> list[dict]:
+    """The most accurate row of each problem (:func:`_accuracy`), where it first came, with
+    ``discretizations``: how many the rows hold of that problem.  Rows without a
+    ``problem_key`` are all kept."""
+    best: dict[str, int] = {}  # problem_key: the index of its best row so far
+    count: dict[str, int] = {}
+    first: dict[str, int] = {}
+    for i, row in enumerate(rows):
+        pk = row.get("problem_key")
+        if pk is None:
+            continue
+        count[pk] = count.get(pk, 0) + 1
+        first.setdefault(pk, i)
+        if pk not in best or _accuracy(row) >= _accuracy(rows[best[pk]]):
+            best[pk] = i
+    out = []
+    for i, row in enumerate(rows):
+        pk = row.get("problem_key")
+        if pk is None:
+            out.append(row)
+        elif first[pk] == i:
+            out.append({**rows[best[pk]], "discretizations": count[pk]})
+    return out
+
+
+def sweep_table(source, *, sort: bool = True, all_discretizations: bool = False) -> dict[str, np.ndarray]:
+    """Columns for plotting: ``{name: numpy array}`` over the points of a store (its path, or
+    the :class:`SweepReport` of a sweep: that sweep's points), or of a list of rows
+    (:func:`load_sweep`, ``SweepReport.rows``).  Numbers are float arrays (NaN where missing,
+    e.g. failed points), ``ndof``/``order`` integer arrays when complete, everything else
+    object arrays.  ``J_over_Je`` is J*/J_e, the domain integral (3.6) (with a zone J*_tip,
+    (5.8)/(5.10)), ``KI_over_Ke`` K_I/K_e by (4.9).
+
+    One row per problem: where the store holds a problem at several discretisations, the
+    most accurate is kept (a finished point before a failed one, then the one with the most
+    degrees of freedom, a tie to the later commit), with its ``discretization`` and
+    ``order`` in the row and ``discretizations`` counting what the store holds of that
+    problem; ``all_discretizations=True`` keeps every row (the ``discretization`` column tells
+    them apart: mask by it before plotting).
 
     The rows are sorted ascending along their axes (:data:`TABLE_AXES`): ``--Pe 10,0.1,1``
-    gives Pe = [0.1, 1, 10], and fixing every axis but one (a mask) leaves that one
-    ascending, so a curve drawn from the table does not zigzag.  ``sort=False`` keeps the
-    order of the store (commit order) or of the list.
+    gives Pe = [0.1, 1, 10], and fixing every axis but Pe (a mask) leaves Pe ascending,
+    so a curve drawn from the table does not zigzag.  ``sort=False`` keeps the order of the
+    store (commit order) or of the list.
     """
     from ..validation import check_bool
 
     check_bool("sort", sort)
-    if isinstance(source, (str, os.PathLike)):
+    check_bool("all_discretizations", all_discretizations)
+    if isinstance(source, SweepReport):
+        rows = list(source.rows)
+    elif isinstance(source, (str, os.PathLike)):
         rows = load_sweep(source)
     elif isinstance(source, (list, tuple)) and all(isinstance(row, dict) for row in source):
         rows = list(source)
     else:
-        raise TypeError(f"source must be a sweep store path or a list of rows (dicts), got "
-                        f"{type(source).__name__}")
+        raise TypeError(f"source must be a sweep store path, a SweepReport or a list of rows (dicts), "
+                        f"got {type(source).__name__}")
+    if not all_discretizations:
+        rows = _one_per_problem(rows)
     if sort:
         rows.sort(key=_table_order)  # stable: ties keep their order
     names: list[str] = []
