@@ -11,8 +11,8 @@ The public API::
     result = nc.solve(problem, nc.Discretization(order=4))
     result.J_over_Je, result.KI_over_Ke, result.J_spread
     nc.save_result("run.h5", result); nc.load_result("run.h5")
-    nc.sweep(nc.grid(faces="both", Pe="1e-3:1e6:4"), store="fig6.h5", workers=2)
-    nc.sweep_table("fig6.h5")["J_over_Je"]
+    report = nc.sweep(nc.grid(faces="both", Pe="1e-3:1e6:4"), store="fig6.sqlite")
+    nc.sweep_table(report)["J_over_Je"]   # or nc.sweep_table("fig6.sqlite")
     nc.plot_tip_fields(result)          # contours of mu, c, sigma22 near the tip (matplotlib)
     nc.export_vtk(result, "run")        # run.vtu for ParaView
     sheet = nc.solve(nc.SheetProblem(peclet=10.0, thickness=0.02))   # the strip as a 3D sheet
@@ -31,19 +31,24 @@ if TYPE_CHECKING:  # the names as the type checker and the readers of the import
     from .discretization import Discretization
     from .errors import SolveError
     from .io.results import load_result, save_result
+    from .io.sweepstore import check_store, export_hdf5
     from .physics.limits import closed_form
     from .plotting.fields import export_vtk, plot_tip_fields
     from .problems import StripProblem
     from .result import FieldSnapshot, Profiles, Result, SheetFront
     from .sheet_inputs import SheetDiscretization, SheetProblem
+    from .studies.convergence import convergence, estimate_error
+    from .studies.executors import dask_executor, process_pool
     from .studies.grid import grid
-    from .studies.sweep import load_sweep, sweep, sweep_table
+    from .studies.sweep import SweepReport, load_sweep, sweep, sweep_table
     from .tip_inputs import TipDiscretization, TipProblem
 
 __all__ = ["StripProblem", "TipProblem", "SheetProblem", "Discretization", "TipDiscretization", "SheetDiscretization",
            "Result", "Profiles", "FieldSnapshot", "SheetFront",
            "SolveError", "solve", "closed_form", "save_result", "load_result", "__version__",
-           "grid", "sweep", "load_sweep", "sweep_table", "traction_separation", "plot_tip_fields", "export_vtk"]
+           "grid", "sweep", "load_sweep", "sweep_table", "traction_separation", "plot_tip_fields", "export_vtk",
+           "SweepReport", "check_store", "export_hdf5", "process_pool", "dask_executor",
+           "convergence", "estimate_error"]
 
 _HOMES = {
     "solve": ".api", "traction_separation": ".api",
@@ -57,6 +62,9 @@ _HOMES = {
     "FieldSnapshot": ".result", "Profiles": ".result", "Result": ".result", "SheetFront": ".result",
     "grid": ".studies.grid",
     "load_sweep": ".studies.sweep", "sweep": ".studies.sweep", "sweep_table": ".studies.sweep",
+    "SweepReport": ".studies.sweep", "check_store": ".io.sweepstore", "export_hdf5": ".io.sweepstore",
+    "process_pool": ".studies.executors", "dask_executor": ".studies.executors",
+    "convergence": ".studies.convergence", "estimate_error": ".studies.convergence",
 }
 """Each public name -> the module that owns it, imported when the name is first used (PEP 562):
 ``import ngcrack`` and every ``ngcrack.cli`` process (which imports this package first) load

@@ -16,13 +16,24 @@ from dataclasses import asdict, dataclass
 
 from .validation import RANGES, check, check_choice, check_range  # noqa: F401  (check_range: re-exported)
 
-__all__ = ["CONDITIONS", "FACES", "ZONES", "StripLengths", "StripProblem", "check_choice", "check_range"]
+__all__ = ["CONDITIONS", "FACES", "FACE_ALIASES", "ZONES", "check_faces", "StripLengths", "StripProblem",
+           "check_choice", "check_range"]
 
 CONDITIONS = ("stress", "strain")
 """Plane stress (sigma33 = 0, the paper's case) or plane strain (eps33 = 0)."""
 
 FACES = ("immersed", "not-immersed")
 """Crack faces in equilibrium with a solution (mu = 0) or impermeable (zero flux)."""
+FACE_ALIASES = {"impermeable": "not-immersed"}
+"""Other names of the face cases: a problem given one stores the name of :data:`FACES`."""
+
+
+def check_faces(problem) -> None:
+    """Replace an alias of ``problem.faces`` (:data:`FACE_ALIASES`) by its name, then check it is
+    one of :data:`FACES` (``ValueError`` naming ``faces`` otherwise)."""
+    if isinstance(problem.faces, str) and problem.faces in FACE_ALIASES:
+        object.__setattr__(problem, "faces", FACE_ALIASES[problem.faces])
+    check_choice("faces", problem.faces, FACES)
 
 ZONES = ("permeable", "impermeable")
 """Cohesive zones of Section 5: solvent-permeable (sigma_c = k delta - mu/Omega, solvent
@@ -104,7 +115,7 @@ class StripProblem(StripLengths):
         ``"stress"`` (the paper's case) or ``"strain"``.
     faces
         ``"immersed"`` (mu = 0 on the crack faces) or ``"not-immersed"``
-        (zero flux).
+        (zero flux; ``"impermeable"`` is its alias, stored as ``"not-immersed"``).
     cohesive_length
         l_c / h = G / (k h) of the cohesive zone on the ligament (5.11), in
         [1e-10, 10]; ``None`` (default): no zone, the ligament is a symmetry plane.
@@ -127,7 +138,7 @@ class StripProblem(StripLengths):
         check("poisson_ratio", self.poisson_ratio)
         check("applied_strain", self.applied_strain)
         check_choice("condition", self.condition, CONDITIONS)
-        check_choice("faces", self.faces, FACES)
+        check_faces(self)
         if self.condition == "strain":
             check("peclet", self.peclet, key="peclet_plane_strain")
         # normalise ints to floats so that equal problems compare and hash equal

@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 from .discretization import INVERSES, Discretization
-from .problems import FACES, StripLengths, StripProblem
+from .problems import StripLengths, StripProblem, check_faces
 from .validation import check, check_bool, check_choice
 
 __all__ = ["SheetProblem", "SheetDiscretization"]
@@ -57,7 +57,7 @@ class SheetProblem(StripLengths):
         check("thickness", self.thickness)
         check("poisson_ratio", self.poisson_ratio)
         check("applied_strain", self.applied_strain)
-        check_choice("faces", self.faces, FACES)
+        check_faces(self)
         for name in ("peclet", "thickness", "poisson_ratio", "applied_strain"):
             object.__setattr__(self, name, float(getattr(self, name)))
         self._check_zone()

@@ -9,7 +9,7 @@ import math
 from dataclasses import asdict, dataclass
 
 from .discretization import INVERSES
-from .problems import CONDITIONS, FACES
+from .problems import CONDITIONS, check_faces
 from .validation import check, check_bool, check_choice, check_radii, check_range
 
 __all__ = ["TipProblem", "TipDiscretization"]
@@ -64,7 +64,7 @@ class TipProblem:
         check("stress_intensity", self.stress_intensity)
         check("poisson_ratio", self.poisson_ratio)
         check_choice("condition", self.condition, CONDITIONS)
-        check_choice("faces", self.faces, FACES)
+        check_faces(self)
         if self.faces != "immersed":
             raise ValueError(f"faces = {self.faces!r} is not available in the crack-tip model: its "
                              "far field, the elastic K-field with the chemical potential (6.1), "

@@ -52,8 +52,9 @@ def add_problem_options(parser: argparse.ArgumentParser) -> None:
                            "the strip as a 3D sheet of thickness --thickness)")
     phys.add_argument("--condition", choices=["stress", "strain"], default="stress",
                       help="plane stress or plane strain (default: %(default)s)")
-    phys.add_argument("--faces", choices=["immersed", "not-immersed"], default="immersed",
-                      help="crack faces at mu = 0 or impermeable (default: %(default)s)")
+    phys.add_argument("--faces", choices=["immersed", "not-immersed", "impermeable"], default="immersed",
+                      help="crack faces at mu = 0 or impermeable (not-immersed; impermeable is its alias) "
+                           "(default: %(default)s)")
     phys.add_argument("--Pe", type=number(float), default=None, metavar="PE",
                       help="Peclet number adot h / D in [1e-10, 1e12], plane strain [1e-4, 1e12], "
                            "with a cohesive zone [1e-5, 1e7] (plane strain [1e-3, 1e6]) "

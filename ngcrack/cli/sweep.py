@@ -51,8 +51,9 @@ def _add_problem_options(parser: argparse.ArgumentParser) -> None:
                            "thickness --thickness, ngcrack.SheetProblem)")
     phys.add_argument("--condition", choices=["stress", "strain", "both"], default="stress",
                       help="plane stress, plane strain or both (default: %(default)s)")
-    phys.add_argument("--faces", choices=["immersed", "not-immersed", "both"], default="immersed",
-                      help="crack faces at mu = 0, impermeable, or both (default: %(default)s)")
+    phys.add_argument("--faces", choices=["immersed", "not-immersed", "impermeable", "both"], default="immersed",
+                      help="crack faces at mu = 0, impermeable (not-immersed; impermeable is its alias), "
+                           "or both (default: %(default)s)")
     phys.add_argument("--zone", choices=["permeable", "impermeable"], default=None,
                       help="cohesive zone type, with --lc or --lc-over-lss (default: the paper's)")
     fields = {f.name: f for f in dataclasses.fields(PROBLEMS["sheet"])}
@@ -64,10 +65,14 @@ def _add_problem_options(parser: argparse.ArgumentParser) -> None:
             and param.field in SWEEP_REQUIRED
         given = fields[param.field].default
         default = "" if required or given is None or given is dataclasses.MISSING else f" (default: {given:g})"
-        phys.add_argument(param.option, dest=f"sweep_{param.name}", metavar="VALUES",
-                          required=required, default=None,
+        if required:  # checked in run(): not with --check
+            REQUIRED_OPTIONS[f"sweep_{param.name}"] = param.option
+        phys.add_argument(param.option, dest=f"sweep_{param.name}", metavar="VALUES", default=None,
                           help=f"{param.help}{' (required)' if required else default}")
 
+
+REQUIRED_OPTIONS: dict[str, str] = {}
+"""dest -> option of the options a sweep needs (all but ``--check``); filled by the parser."""
 
 SWEEP_REQUIRED = ("peclet",)
 """Problem fields every sweep needs; the sheet's thickness is checked when the model is known."""
@@ -111,9 +116,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
     _add_problem_options(sw)
     add_tolerance_option(add_discretisation_options(sw), DEFAULT_TOLERANCE)
     out = sw.add_argument_group("execution and output")
-    out.add_argument("--store", metavar="FILE.h5", required=True,
-                     help="the sweep store (SQLite, ngcrack.io.sweepstore; created if missing, resumed if "
-                          "present; an HDF5 store of before is converted)")
+    out.add_argument("--store", metavar="FILE.sqlite", default=None,
+                     help="the sweep store, a SQLite file (ngcrack.io.sweepstore; any name, .sqlite by "
+                          "convention; created if missing, in a folder that exists; resumed if present) "
+                          "(required)")
     where = out.add_mutually_exclusive_group()
     where.add_argument("--workers", type=number(int), default=None, metavar="N",
                        help="solve in N local processes (default: one after the other, here)")
@@ -124,6 +130,13 @@ def add_parser(sub) -> argparse.ArgumentParser:
                      help="at the end print one JSON list (one object per point) on stdout")
     out.add_argument("--quiet", "-q", action="store_true",
                      help="no progress bar or messages on stderr (errors still shown)")
+    check = sw.add_argument_group("checking a store")
+    check.add_argument("--check", metavar="FILE.sqlite", default=None,
+                       help="read every point of the store FILE and list those that cannot be read "
+                            "(key and why; exit 1 if any), instead of a sweep")
+    check.add_argument("--drop", action="store_true",
+                       help="with --check: delete the points that cannot be read (a sweep then "
+                            "solves them again); exit 0")
     out.add_argument("--error-estimate", dest="error_estimate", action="store_true",
                      help="store the error bar J_error = 3 |J*(richer) - J*|/J_e of each solved "
                           "point (one more solve at order p + 1, deeper tip grading)")
@@ -158,8 +171,40 @@ def _sweep_row_text(row) -> str:
             f"eps = {row['strain']:<7g}{lc} p = {row['order']}  {result}{state}")
 
 
+def _check(args) -> int:
+    """``ngcrack sweep --check FILE [--drop]``: the points that cannot be read; the exit status."""
+    from ..io.sweepstore import check_store
+
+    try:
+        found = check_store(args.check, drop=args.drop)
+    except StoreLockedError as exc:
+        raise InputError(str(exc)) from None
+    except (ValueError, OSError) as exc:
+        raise InputError(f"--check = {args.check!r}: {' '.join(str(exc).split())}") from None
+    if args.json:
+        print(json.dumps({"store": str(found.path), "points": found.points, "damaged": found.damaged,
+                          "dropped": found.dropped}))
+    else:
+        for key, why in found.damaged.items():
+            print(f"{key}  {why}")
+    state = "dropped" if found.dropped else "cannot be read"
+    logger(args)(f"{args.check}: {found.points} points, {len(found.damaged)} {state}"
+                 + ("" if found.ok or args.drop else " (--drop deletes them)"))
+    sys.stdout.flush()
+    return 0 if found.ok else 1
+
+
 def run(args) -> int:
-    """``ngcrack sweep``: solve the grid into the store; the exit status."""
+    """``ngcrack sweep``: solve the grid into the store (``--check``: check a store); the exit
+    status."""
+    if args.check is not None:
+        return _check(args)
+    if args.drop:
+        raise InputError("--drop goes with --check FILE")
+    missing = [option for dest, option in REQUIRED_OPTIONS.items() if getattr(args, dest) is None]
+    missing += ["--store"] if args.store is None else []
+    if missing:
+        raise InputError(f"the following arguments are required: {', '.join(missing)}")
     log = logger(args)
     t0 = time.perf_counter()
     with stdout_to_stderr():

@@ -274,10 +274,14 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     sheet's file has u = (u1, u2, u3) and :data:`VTK_FIELDS_3D` (sigma33, sigma13, sigma23) too.
     NGSolve's ``VTKOutput`` stores vertex values only, so each element is subdivided
     ``subdivision`` times (default: 2 for order >= 3, else 1) to show the high-order
-    solution.  A ``.vtu`` suffix of ``path`` is optional; returns the path written.
+    solution; a picture zoomed to the diffusion length l_ss = h/Pe (or closer to the tip) needs
+    ``subdivision >= 4``, with the default 2 the elements' facets show.  A ``.vtu`` suffix of
+    ``path`` is optional; returns the path written.  The folder of ``path`` must exist
+    (``FileNotFoundError`` naming it otherwise: ngcrack creates no folders).
     """
     import ngsolve as ngs
 
+    from ..io.results import check_folder
     from ..physics.jintegral import j_integrand, weight
     from ..physics.law import j_elastic, undrained_j_elastic
 
@@ -286,6 +290,7 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     scale = _scale(result)
     path = Path(path)
     stem = path.with_suffix("") if path.suffix == ".vtu" else path
+    check_folder(stem)
     if subdivision is None:
         subdivision = 2 if result.discretization.order >= 3 else 1
     *u, mu = sol["gfu"].components
@@ -299,7 +304,6 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     J_e = undrained_j_elastic(scale, problem.condition) if problem.model == "tip" else j_elastic(scale)
     fields["J_density"] = 2.0 * j_integrand(sol["law"], tuple(u), mu, q, gq) / J_e
     names, coefs = list(fields), list(fields.values())
-    stem.parent.mkdir(parents=True, exist_ok=True)
     vtk = ngs.VTKOutput(ma=sol["mesh"], coefs=coefs, names=names, filename=str(stem),
                         subdivision=int(subdivision))
     vtk.Do()

@@ -12,16 +12,20 @@ with :func:`shut_down`.
 
 from __future__ import annotations
 
+import ast
 import concurrent.futures as cf
 import contextlib
+import inspect
 import multiprocessing
 import os
 import signal
+import sys
 import threading
 import time
 
 __all__ = ["InlineExecutor", "process_pool", "dask_executor", "sigint_blocked", "tasks_in_flight",
-           "shut_down"]
+           "shut_down", "unguarded_main", "WorkerPool"]
+
 
 class InlineExecutor(cf.Executor):
     """Runs each task at submission, in the calling thread (the default of :func:`ngcrack.studies.sweep.sweep`).
@@ -30,7 +34,7 @@ class InlineExecutor(cf.Executor):
     ``BaseException`` s that are not ``Exception`` s) propagate from ``submit``.
     """
 
-    _max_workers = 1
+    max_workers = 1
 
     def submit(self, fn, /, *args, **kwargs):
         future: cf.Future = cf.Future()
@@ -81,20 +85,105 @@ def _init_worker(threads: int, parent: int) -> None:
     ngsolve.ngsglobals.msg_level = 0
 
 
-def process_pool(workers: int, *, threads: int | None = None) -> cf.ProcessPoolExecutor:
+class _TrackingSpawnContext(type(multiprocessing.get_context("spawn"))):  # type: ignore[misc]
+    """multiprocessing's ``spawn`` context that keeps the processes it makes (its public
+    ``Process`` factory), so that :func:`shut_down` can end a pool's workers."""
+
+    def __init__(self):
+        super().__init__()
+        self.processes: list = []
+
+    def Process(self, *args, **kwargs):  # multiprocessing's name
+        proc = super().Process(*args, **kwargs)
+        self.processes.append(proc)
+        return proc
+
+
+class WorkerPool(cf.ProcessPoolExecutor):
+    """The process pool of :func:`process_pool`: a ``ProcessPoolExecutor`` that says its size
+    (``max_workers``) and its worker processes (:meth:`processes`)."""
+
+    def __init__(self, max_workers: int, *, initializer, initargs):
+        self._context = _TrackingSpawnContext()
+        self.max_workers = max_workers
+        super().__init__(max_workers=max_workers, mp_context=self._context, initializer=initializer,
+                         initargs=initargs)
+
+    def processes(self) -> list:
+        """The worker processes started so far that are still alive."""
+        return [proc for proc in self._context.processes if proc.is_alive()]
+
+
+def process_pool(workers: int, *, threads: int | None = None) -> WorkerPool:
     """A local process pool of ``workers`` processes (``spawn``: no fork of a threaded
     NGSolve), each with ``threads`` NGSolve threads (default: so that workers x
     threads <= os.cpu_count()).
 
     BLAS threads are limited by each solve (:data:`ngcrack.fem.solver.BLAS_THREADS`).  With
-    ``spawn`` the main module of a script must be guarded by ``if __name__ == "__main__":``.
+    ``spawn`` each worker imports the main module of a script again: a script that calls this
+    outside ``if __name__ == "__main__":`` is refused with ``RuntimeError`` saying what to add
+    (:func:`unguarded_main`), before any process starts.
     """
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers = {workers!r} must be an integer >= 1")
+    message = unguarded_main()
+    if message is not None:
+        raise RuntimeError(message)
     cpus = os.cpu_count() or 1
     threads = threads if threads is not None else max(1, cpus // workers)
-    return cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                                  initializer=_init_worker, initargs=(threads, os.getpid()))
+    return WorkerPool(workers, initializer=_init_worker, initargs=(threads, os.getpid()))
+
+
+def _is_main_guard(node) -> bool:
+    """Whether the statement ``node`` is ``if __name__ == "__main__":`` (either side)."""
+    if not isinstance(node, ast.If) or not isinstance(node.test, ast.Compare):
+        return False
+    test = node.test
+    if len(test.ops) != 1 or not isinstance(test.ops[0], ast.Eq):
+        return False
+    sides = [test.left, test.comparators[0]]
+    return any(isinstance(x, ast.Name) and x.id == "__name__" for x in sides) and \
+        any(isinstance(x, ast.Constant) and x.value == "__main__" for x in sides)
+
+
+def unguarded_main() -> str | None:
+    """The one-line message when worker processes started now would run the calling script
+    again: the main module is a file (``python script.py``, ``python -m pkg.script``) that
+    ``spawn`` (what :func:`process_pool` uses) imports in every worker, and the statement of its
+    top level that is running now is not under ``if __name__ == "__main__":``; ``None``
+    otherwise (an interactive session, ``python -c``, a notebook, a guarded script, a worker
+    itself).
+
+    The statement is found from the frame of the main module's top level on the call stack
+    and the module's source (:mod:`ast`)."""
+    main = sys.modules.get("__main__")
+    path = getattr(main, "__file__", None)
+    if main is None or path is None or getattr(main, "__name__", None) != "__main__":
+        return None
+    spec_name = getattr(getattr(main, "__spec__", None), "name", None) or ""
+    if spec_name == "__main__" or spec_name.endswith(".__main__") or \
+            os.path.splitext(os.path.basename(path))[0] == "ipython":
+        return None  # what spawn does not import again (multiprocessing.spawn)
+    frame = inspect.currentframe()
+    while frame is not None and not (frame.f_globals is vars(main) and frame.f_code.co_name == "<module>"):
+        frame = frame.f_back
+    if frame is None:
+        return None
+    line = frame.f_lineno
+    try:
+        with open(path, "rb") as fh:
+            tree = ast.parse(fh.read())
+    except (OSError, SyntaxError, ValueError):
+        return None
+    for node in tree.body:
+        end = getattr(node, "end_lineno", None) or node.lineno
+        if node.lineno <= line <= end:
+            if _is_main_guard(node):
+                return None
+            break
+    name = os.path.basename(path)
+    return (f"{name}, line {line}: worker processes (spawn) import {name} again and would run this "
+            f"line again; put the sweep under 'if __name__ == \"__main__\":' in {name}")
 
 
 def dask_executor(address: str, *, timeout: float = 10.0):
@@ -121,9 +210,9 @@ def tasks_in_flight(executor, client=None) -> int:
     if client is not None:
         with contextlib.suppress(Exception):
             return max(2, 2 * sum(client.nthreads().values()))
-    workers = getattr(executor, "_max_workers", None)
     if isinstance(executor, InlineExecutor):
         return 1
+    workers = getattr(executor, "max_workers", None)  # WorkerPool's, or an executor's that says it
     if isinstance(workers, int) and workers > 0:
         return 2 * workers
     return 2 * (os.cpu_count() or 1)
@@ -135,8 +224,7 @@ def shut_down(executor, *, interrupted: bool) -> None:
         executor.shutdown(wait=True)
         return
     executor.shutdown(wait=False, cancel_futures=True)
-    procs = getattr(executor, "_processes", None)  # a ProcessPoolExecutor's worker processes
-    processes = list(procs.values()) if isinstance(procs, dict) else []
+    processes = executor.processes() if isinstance(executor, WorkerPool) else []
     for proc in processes:  # our own pool: its running points are abandoned
         with contextlib.suppress(Exception):
             proc.kill()  # the workers ignore SIGTERM (_init_worker)

@@ -79,7 +79,7 @@ class _CountingExecutor(cf.Executor):
     def __init__(self, inner, ctx):
         self._inner = inner if inner is not None else InlineExecutor()
         self._ctx = ctx
-        self._max_workers = getattr(self._inner, "_max_workers", 1)
+        self.max_workers = getattr(self._inner, "max_workers", 1)
 
     def submit(self, fn, /, *args, **kwargs):
         future = self._inner.submit(fn, *args, **kwargs)
