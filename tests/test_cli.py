@@ -246,10 +246,10 @@ def test_bad_input_exit_2_one_line(extra, option, allowed, capsys):
 
 
 def test_negative_numbers_are_values_not_options(capsys):
-    """Why ngcrack.cli.common.Parser sets argparse's private ``_negative_number_matcher``:
-    plain argparse takes ``-inf`` (and, before Python 3.12.8, ``-1e-3``) after an option for
-    another option; ours reads them as values, also after an abbreviated option, so that the
-    range check names the option."""
+    """Why ngcrack.cli.common.Parser joins a negative number to the option before it
+    (``values_joined``): plain argparse takes ``-inf`` (and, before Python 3.12.8, ``-1e-3``)
+    after an option for another option; ours reads them as values, also after an abbreviated
+    option, so that the range check names the option."""
     import argparse
 
     from ngcrack.cli.common import InputError, Parser
@@ -268,6 +268,8 @@ def test_negative_numbers_are_values_not_options(capsys):
     assert ours.parse_args(["--str", "-1e-3"]).strain == -1e-3  # abbreviated, as argparse allows
     with pytest.raises(InputError, match="expected one argument"):
         ours.parse_args(["--Pe", "-x"])
+    assert ours.parse_args(["--Pe=-2", "--strain", "-inf"]).strain == -math.inf
+    assert vars(ours.parse_known_args(["--", "--Pe", "-1"])[0]) == {"Pe": None, "strain": None}
     assert main(["run", "--Pe", "1", "--str", "-1e-3"]) == 2
     err = capsys.readouterr().err
     assert "--strain" in err and "[1e-12, 1]" in err

@@ -15,7 +15,8 @@ import re
 import sys
 from typing import Any
 
-__all__ = ["PROG", "SUBCOMMAND_HELP", "InputError", "Parser", "number", "OPTION_NAMES", "option_message",
+__all__ = ["PROG", "SUBCOMMAND_HELP", "InputError", "Parser", "values_joined", "number", "OPTION_NAMES",
+           "option_message",
            "finite_or_none", "DISCRETISATION_OPTIONS", "add_discretisation_options", "discretisation_kwargs",
            "add_tolerance_option", "table_used", "strip_discretization", "tolerance_keys", "unverified_tolerance",
            "check_writable_option",
@@ -45,22 +46,40 @@ NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infini
 ``-1``, ``-.5``, ``-1e-3``, ``-inf``, ``-nan``."""
 
 
+def values_joined(argv) -> list[str]:
+    """``argv`` with each negative number (:data:`NEGATIVE_NUMBER`) that follows an option
+    joined to it: ``--strain -1e-3`` -> ``--strain=-1e-3``, which argparse reads as the
+    option's value (also abbreviated, ``--str=-1e-3``); nothing after ``--`` changes."""
+    argv = list(argv)
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        token = argv[i]
+        if token == "--":
+            out.extend(argv[i:])
+            break
+        following = argv[i + 1] if i + 1 < len(argv) else None
+        if len(token) > 1 and token.startswith("-") and "=" not in token and not NEGATIVE_NUMBER.match(token) \
+                and following is not None and NEGATIVE_NUMBER.match(following):
+            out.append(f"{token}={following}")
+            i += 2
+            continue
+        out.append(token)
+        i += 1
+    return out
+
+
 class Parser(argparse.ArgumentParser):
     """argparse with one-line errors (no usage block), exit status 2.
 
-    Values such as ``-1e-3`` or ``-inf`` count as negative numbers (argparse alone takes
-    them for options), so that ``--strain -1e-3`` reports the range, not a syntax error.
+    Values such as ``-1e-3`` or ``-inf`` after an option count as its value
+    (:func:`values_joined`; argparse alone takes them for options), so that
+    ``--strain -1e-3`` reports the range, not a syntax error.
     """
 
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
-        # The one private attribute of argparse used here: argparse (3.11 to 3.13) has no
-        # public way to say what a negative number is; it takes ``-\d+`` and ``-\d*.\d+`` only,
-        # so ``--strain -1e-3`` and ``--Pe -inf`` were "expected one argument".  Rewriting argv
-        # before parsing would have to redo argparse's own reading of options (abbreviations
-        # such as ``--str -1e-3``, flags, positionals); ``--strain=-1e-3`` works without this.
-        # tests/test_cli.py checks both that plain argparse refuses ``-inf`` and that ours reads it.
-        self._negative_number_matcher = NEGATIVE_NUMBER
+    def parse_known_args(self, args=None, namespace=None):
+        argv = sys.argv[1:] if args is None else args
+        return super().parse_known_args(values_joined(argv), namespace)
 
     def error(self, message):
         raise InputError(" ".join(message.split()))

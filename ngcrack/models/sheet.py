@@ -42,7 +42,6 @@ fit does not converge between windows and the level comes out unresolved.
 from __future__ import annotations
 
 import math
-import os
 import time
 from dataclasses import replace
 
@@ -108,18 +107,12 @@ def coupled_problem(problem: SheetProblem, disc: SheetDiscretization) -> Coupled
 
 
 def _available_gib() -> float:
-    """The machine's available memory (MemAvailable of /proc/meminfo; inf where unknown)."""
-    try:
-        with open("/proc/meminfo") as fh:
-            for line in fh:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) / 2 ** 20
-    except OSError:
-        pass
-    try:
-        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE") / 2 ** 30
-    except (ValueError, OSError, AttributeError):
-        return math.inf
+    """The machine's available memory in GiB: what it can give a process without swapping
+    (psutil's ``virtual_memory().available``, MemAvailable on Linux: the free pages and the
+    page cache it can drop)."""
+    import psutil
+
+    return psutil.virtual_memory().available / 2 ** 30
 
 
 def memory_estimate(ndof: int) -> float:
