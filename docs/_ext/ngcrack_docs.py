@@ -354,7 +354,7 @@ def gen_layouts(workdir: Path) -> None:
         _write_if_changed(GEN / f"keys_{cls.__name__}.md.inc", md_table(
             ["key", "default"], [[f"`{k}`", f"`{json.dumps(v)}`"] for k, v in d.items()]))
 
-    store = workdir / "sweep.h5"
+    store = workdir / "sweep.sqlite"
     nc.sweep(nc.grid(Pe=[10.0]), store=store, discretization=disc, progress=False)
     import sqlite3
 

@@ -36,8 +36,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     help="figure number, 3..17, or a figure beyond the paper: "
                          f"{', '.join(EXTRA_FIGURES)} (listed below)")
     fg.add_argument("--all", action="store_true", help="every figure, 3..17")
-    fg.add_argument("--store", metavar="FILE.h5", default=None,
-                    help="the sweep store (default: OUTDIR/figures.h5, or figures-quick.h5 with --quick)")
+    fg.add_argument("--store", metavar="FILE.sqlite", default=None,
+                    help="the sweep store, a SQLite file (default: OUTDIR/figures.sqlite, or "
+                         "figures-quick.sqlite with --quick)")
     fg.add_argument("--outdir", metavar="DIR", default="figures",
                     help="where figNN.png and figNN.pdf go (default: %(default)s)")
     fg.add_argument("--workers", type=number(int), default=None, metavar="N",
@@ -57,7 +58,7 @@ def run(args) -> int:
                          f"{', '.join(EXTRA_FIGURES)}")
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers = {args.workers} must be at least 1")
-    store = args.store or os.path.join(args.outdir, "figures-quick.h5" if args.quick else "figures.h5")
+    store = args.store or os.path.join(args.outdir, "figures-quick.sqlite" if args.quick else "figures.sqlite")
 
     log = logger(args)
     if os.path.exists(store) or os.path.exists(store + ".journal"):

@@ -3,8 +3,8 @@
 ::
 
     from ngcrack.plotting import figures
-    figures.make_figure(6, store="figures/figures.h5", outdir="figures", workers=2)
-    figures.make_all(store="figures/figures.h5", outdir="figures", workers=2)
+    figures.make_figure(6, store="figures/figures.sqlite", outdir="figures", workers=2)
+    figures.make_all(store="figures/figures.sqlite", outdir="figures", workers=2)
 
 or ``ngcrack figure 6`` / ``ngcrack figure --all`` on the command line.
 

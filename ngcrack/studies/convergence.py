@@ -112,7 +112,8 @@ class ConvergenceTable:
     """The outcome of :func:`convergence`: one entry per value of ``parameter``.
 
     ``error`` is |J*_i - J*_last|/J_e against the finest (last) entry (0 there);
-    ``difference`` is |J*_i - J*_{i-1}|/J_e (NaN for the first).  ``KI_over_Ke`` and
+    ``difference`` is |J*_i - J*_{i-1}|/J_e (NaN for the first in this array, ``None`` in
+    :meth:`rows`, the CSV's empty cell, as every NaN there).  ``KI_over_Ke`` and
     ``delta_tip_norm`` (NaN without a cohesive zone) are the other results, with
     :attr:`g` = delta_tip_norm/2 = delta_f/(2 h eps_inf), the paper's (6.7), on the strip;
     ``J_spread`` the path dependence of each; ``wall_s`` the solve time.
@@ -157,7 +158,9 @@ class ConvergenceTable:
         return 0.5 * d
 
     def rows(self) -> list[dict]:
-        """One flat dict per entry (the CSV columns; NaN as ``None``)."""
+        """One flat dict per entry (the CSV columns): a NaN of the arrays (the first
+        ``difference``, ``delta_tip_norm`` without a zone, ...) is ``None`` here, an empty cell in
+        the CSV (:meth:`to_csv`) and ``null`` in JSON."""
         out = []
         for i in range(len(self.values)):
             row = {"study": self.study, "parameter": self.parameter, "value": _py(self.values[i]),
