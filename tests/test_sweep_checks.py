@@ -229,7 +229,7 @@ def test_no_writer_creates_a_folder(tmp_path, capsys):
         nc.export_hdf5(path, missing / "e.h5")
     assert main(["sweep", "--Pe", "1", "--store", str(missing / "s.sqlite")]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and f"directory {missing} does not exist" in err
+    assert err.count("\n") == 1 and f"the folder {missing} does not exist" in err
     assert not (tmp_path / "no").exists()
 
 

@@ -142,10 +142,9 @@ _jsonable, _dumps, _attr_str = jsonable, json_dumps, attr_str
 
 
 def check_folder(path) -> Path:
-    """``FileNotFoundError`` naming the folder of ``path`` when that folder does not exist: no
-    writer of ngcrack (result files, sweep stores, exports, VTK files) creates folders; returns
-    the folder."""
-    directory = Path(path).parent if str(Path(path).parent) else Path(".")
+    """The folder of ``path``; ``FileNotFoundError`` naming it when it does not exist (no writer
+    of ngcrack creates folders: result files, sweep stores, exports, VTK files)."""
+    directory = Path(path).parent
     if not directory.is_dir():
         raise FileNotFoundError(f"{path}: the folder {directory} does not exist (ngcrack creates "
                                 "no folders: create it first)")
@@ -153,17 +152,15 @@ def check_folder(path) -> Path:
 
 
 def check_writable(path) -> Path:
-    """Raise ``ValueError`` unless a result file can be written at ``path``.
-
-    Creates and removes a temporary file in the target directory, which is the
-    only test that also holds for root and for read-only mounts.
-    """
+    """Raise ``ValueError`` unless a result file can be written at ``path``: creates and removes a
+    temporary file in its folder, the only test that also holds for root and read-only mounts."""
     path = Path(path)
     if path.is_dir():
         raise ValueError(f"{path} is a directory")
-    directory = path.parent if str(path.parent) else Path(".")
-    if not directory.is_dir():
-        raise ValueError(f"{path}: directory {directory} does not exist")
+    try:
+        directory = check_folder(path)
+    except FileNotFoundError as exc:
+        raise ValueError(str(exc)) from None
     try:
         fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".check")
     except OSError as exc:

@@ -87,7 +87,7 @@ from .sweeprecord import (
     write_hdf5_record,
 )
 
-__all__ = ["FORMAT", "FORMAT_VERSION", "HDF5_FORMAT_VERSION", "STATUSES", "SUFFIX", "PointRecord", "SweepStore",
+__all__ = ["FORMAT", "FORMAT_VERSION", "HDF5_FORMAT_VERSION", "STATUSES", "PointRecord", "SweepStore",
            "StoreCheck", "StoreLockedError", "check_store", "discretization_class", "export_hdf5", "point_key",
            "point_provenance", "read_records", "interrupts_deferred"]
 
@@ -95,9 +95,6 @@ FORMAT_VERSION = 2
 """Version of the SQLite store."""
 HDF5_FORMAT_VERSION = 1
 """Version of the HDF5 layout that :func:`export_hdf5` writes."""
-SUFFIX = ".sqlite"
-"""The file name suffix the documentation and the command line's help give a store (any name
-is accepted)."""
 
 _SQLITE_MAGIC = b"SQLite format 3\x00"
 _HDF5_MAGIC = b"\x89HDF\r\n\x1a\n"
