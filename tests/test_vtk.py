@@ -70,6 +70,9 @@ def _check(fields, *, faces="immersed"):
 
 
 def test_export_vtk_writes_named_fields(result, tmp_path):
+    with pytest.raises(FileNotFoundError, match="the folder .*sub does not exist"):
+        export_vtk(result, tmp_path / "sub" / "pe10.vtu")  # no writer creates folders
+    (tmp_path / "sub").mkdir()
     path = export_vtk(result, tmp_path / "sub" / "pe10.vtu")
     assert path == tmp_path / "sub" / "pe10.vtu"
     fields = read_vtu(path)

@@ -290,7 +290,7 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     scale = _scale(result)
     path = Path(path)
     stem = path.with_suffix("") if path.suffix == ".vtu" else path
-    check_folder(stem)
+    check_folder(path)
     if subdivision is None:
         subdivision = 2 if result.discretization.order >= 3 else 1
     *u, mu = sol["gfu"].components
