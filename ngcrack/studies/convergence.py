@@ -301,8 +301,11 @@ def convergence(problem, discretization=None, *, study: str = "order", values=No
     progress
         Called with each finished row (a dict), e.g. to print it.
 
-    Raises ``ValueError`` for a bad study or value (from the discretisation's own checks)
-    and :class:`ngcrack.errors.SolveError` when a solve fails.
+    Returns
+    -------
+    ConvergenceTable
+        One entry per value.  Raises ``ValueError`` for a bad study or value (from the
+        discretisation's own checks) and :class:`ngcrack.errors.SolveError` when a solve fails.
     """
     disc = _base_discretization(problem, discretization)
     name = _field(problem, study)
