@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass
 
 from ..validation import check, check_bool, check_choice
 from .discretization import INVERSES, Discretization
-from .strip import FACES, StripLengths, StripProblem
+from .strip import StripLengths, StripProblem, check_faces
 
 __all__ = ["SheetProblem", "SheetDiscretization"]
 
@@ -57,7 +57,7 @@ class SheetProblem(StripLengths):
         check("thickness", self.thickness)
         check("poisson_ratio", self.poisson_ratio)
         check("applied_strain", self.applied_strain)
-        check_choice("faces", self.faces, FACES)
+        check_faces(self)
         for name in ("peclet", "thickness", "poisson_ratio", "applied_strain"):
             object.__setattr__(self, name, float(getattr(self, name)))
         self._check_zone()

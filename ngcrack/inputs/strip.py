@@ -16,9 +16,20 @@ from dataclasses import asdict, dataclass
 
 from ..validation import CONDITIONS, FACES, ZONES, check, check_choice
 
-__all__ = ["CONDITIONS", "FACES", "ZONES", "StripLengths", "StripProblem"]
+__all__ = ["CONDITIONS", "FACES", "FACE_ALIASES", "ZONES", "check_faces", "StripLengths", "StripProblem"]
 # CONDITIONS, FACES, ZONES: the choices of a problem, defined with the other checks in
 # ngcrack.validation (so that the physics, below this package, reads them from there)
+
+FACE_ALIASES = {"impermeable": "not-immersed"}
+"""Other names of the face cases: a problem given one stores the name of :data:`FACES`."""
+
+
+def check_faces(problem) -> None:
+    """Replace an alias of ``problem.faces`` (:data:`FACE_ALIASES`) by its name, then check it is
+    one of :data:`FACES` (``ValueError`` naming ``faces`` otherwise)."""
+    if isinstance(problem.faces, str) and problem.faces in FACE_ALIASES:
+        object.__setattr__(problem, "faces", FACE_ALIASES[problem.faces])
+    check_choice("faces", problem.faces, FACES)
 
 
 class StripLengths:
@@ -96,7 +107,7 @@ class StripProblem(StripLengths):
         ``"stress"`` (the paper's case) or ``"strain"``.
     faces
         ``"immersed"`` (mu = 0 on the crack faces) or ``"not-immersed"``
-        (zero flux).
+        (zero flux; ``"impermeable"`` is its alias, stored as ``"not-immersed"``).
     cohesive_length
         l_c / h = G / (k h) of the cohesive zone on the ligament (5.11), in
         [1e-10, 10]; ``None`` (default): no zone, the ligament is a symmetry plane.
@@ -119,7 +130,7 @@ class StripProblem(StripLengths):
         check("poisson_ratio", self.poisson_ratio)
         check("applied_strain", self.applied_strain)
         check_choice("condition", self.condition, CONDITIONS)
-        check_choice("faces", self.faces, FACES)
+        check_faces(self)
         if self.condition == "strain":
             check("peclet", self.peclet, key="peclet_plane_strain")
         # normalise ints to floats so that equal problems compare and hash equal

@@ -10,7 +10,7 @@ from dataclasses import asdict, dataclass
 
 from ..validation import check, check_bool, check_choice, check_radii, check_range
 from .discretization import INVERSES
-from .strip import CONDITIONS, FACES
+from .strip import CONDITIONS, check_faces
 
 __all__ = ["TipProblem", "TipDiscretization"]
 
@@ -64,7 +64,7 @@ class TipProblem:
         check("stress_intensity", self.stress_intensity)
         check("poisson_ratio", self.poisson_ratio)
         check_choice("condition", self.condition, CONDITIONS)
-        check_choice("faces", self.faces, FACES)
+        check_faces(self)
         if self.faces != "immersed":
             raise ValueError(f"faces = {self.faces!r} is not available in the crack-tip model: its "
                              "far field, the elastic K-field with the chemical potential (6.1), "

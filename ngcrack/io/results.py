@@ -72,7 +72,7 @@ from ..result import FieldSnapshot, Profiles, Result, SheetFront
 from .provenance import provenance
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "save_result", "load_result", "restore_solution",
-           "check_writable", "write_result_group", "read_result_group", "open_checked",
+           "check_folder", "check_writable", "write_result_group", "read_result_group", "open_checked",
            "jsonable", "json_dumps", "attr_str"]
 
 FORMAT = "ngcrack-result"
@@ -118,18 +118,26 @@ def attr_str(value) -> str:
 _jsonable, _dumps, _attr_str = jsonable, json_dumps, attr_str
 
 
-def check_writable(path) -> Path:
-    """Raise ``ValueError`` unless a result file can be written at ``path``.
+def check_folder(path) -> Path:
+    """The folder of ``path``; ``FileNotFoundError`` naming it when it does not exist (no writer
+    of ngcrack creates folders: result files, sweep stores, exports, VTK files)."""
+    directory = Path(path).parent
+    if not directory.is_dir():
+        raise FileNotFoundError(f"{path}: the folder {directory} does not exist (ngcrack creates "
+                                "no folders: create it first)")
+    return directory
 
-    Creates and removes a temporary file in the target directory, which is the
-    only test that also holds for root and for read-only mounts.
-    """
+
+def check_writable(path) -> Path:
+    """Raise ``ValueError`` unless a result file can be written at ``path``: creates and removes a
+    temporary file in its folder, the only test that also holds for root and read-only mounts."""
     path = Path(path)
     if path.is_dir():
         raise ValueError(f"{path} is a directory")
-    directory = path.parent if str(path.parent) else Path(".")
-    if not directory.is_dir():
-        raise ValueError(f"{path}: directory {directory} does not exist")
+    try:
+        directory = check_folder(path)
+    except FileNotFoundError as exc:
+        raise ValueError(str(exc)) from None
     try:
         fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".check")
     except OSError as exc:
@@ -395,7 +403,7 @@ def hdf5_written_atomically(path):
     import h5py
 
     path = Path(path)
-    directory = path.parent if str(path.parent) else Path(".")
+    directory = check_folder(path)
     fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
     os.close(fd)
     try:

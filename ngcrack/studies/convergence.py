@@ -117,7 +117,8 @@ class ConvergenceTable:
     ``difference_from_finest`` is |J*_i - J*_last|/J_e against the finest (last) entry (0
     there): not the error of J*_i, which it approaches only when the finest entry's own error is
     small against it; ``error`` is the same numbers under the name the CSV column and the HDF5
-    dataset have always had.  ``difference`` is |J*_i - J*_{i-1}|/J_e (NaN for the first).
+    dataset have always had.  ``difference`` is |J*_i - J*_{i-1}|/J_e (NaN for the first in this
+    array, ``None`` in :meth:`rows`, the CSV's empty cell, as every NaN there).
     ``error_estimate`` is J_error of each entry (:func:`estimate_error`) where the study computed
     it (``convergence(..., error_estimate=True)``), NaN otherwise.  ``KI_over_Ke`` and
     ``delta_tip_norm`` (NaN without a cohesive zone) are the other results, with
@@ -173,7 +174,9 @@ class ConvergenceTable:
         return 0.5 * d
 
     def rows(self) -> list[dict]:
-        """One flat dict per entry (the CSV columns; NaN as ``None``)."""
+        """One flat dict per entry (the CSV columns): a NaN of the arrays (the first
+        ``difference``, ``delta_tip_norm`` without a zone, ...) is ``None`` here, an empty cell in
+        the CSV (:meth:`to_csv`) and ``null`` in JSON."""
         out = []
         for i in range(len(self.values)):
             row = {"study": self.study, "parameter": self.parameter, "value": _py(self.values[i]),
@@ -324,8 +327,11 @@ def convergence(problem, discretization=None, *, study: str = "order", values=No
         Also compute J_error of every entry (:func:`estimate_error`: one more solve each), the
         column ``error_estimate``.
 
-    Raises ``ValueError`` for a bad study or value (from the discretisation's own checks)
-    and :class:`ngcrack.errors.SolveError` when a solve fails.
+    Returns
+    -------
+    ConvergenceTable
+        One entry per value.  Raises ``ValueError`` for a bad study or value (from the
+        discretisation's own checks) and :class:`ngcrack.errors.SolveError` when a solve fails.
     """
     disc = _base_discretization(problem, discretization)
     name = _field(problem, study)
