@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import ast
 import contextlib
-import csv
 import functools
 import hashlib
 import importlib
@@ -35,13 +34,13 @@ import time
 from pathlib import Path
 from unittest import mock
 
+from ngcrack_tables import RESULTS, _fmt, _num, _read_csv, csv_table, md_table  # noqa: F401
 from sphinx.util import logging
 
 logger = logging.getLogger(__name__)
 
 DOCS = Path(__file__).resolve().parent.parent
 ROOT = DOCS.parent
-RESULTS = ROOT / "benchmarks" / "results"
 GEN = DOCS / "_generated"
 TUTORIALS = ROOT / "tutorials"
 
@@ -68,53 +67,6 @@ def _write_if_changed(path: Path, text: str) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     if not path.exists() or path.read_text() != text:
         path.write_text(text)
-
-
-def _read_csv(name: str) -> list[dict]:
-    with open(RESULTS / name, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def _num(text: str):
-    try:
-        return float(text)
-    except (TypeError, ValueError):
-        return None
-
-
-def _fmt(value, spec: str | None) -> str:
-    if value in (None, ""):
-        return ""
-    if spec is None:
-        return str(value).replace("|", "\\|")
-    x = _num(value)
-    if x is None:
-        return str(value).replace("|", "\\|")
-    if math.isnan(x):
-        return ""  # not computed (e.g. no error bar for the paper-like family)
-    return format(x, spec)
-
-
-def md_table(header: list[str], rows: list[list[str]]) -> str:
-    """A GitHub/MyST pipe table."""
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-    return "\n".join(out) + "\n"
-
-
-def csv_table(name: str, columns: dict[str, str | None], *, where=None, source=True) -> str:
-    """A table of ``benchmarks/results/NAME`` with the given columns (name -> format spec);
-    a column missing from the file is an error (the build fails rather than show a gap)."""
-    rows = _read_csv(name)
-    missing = [c for c in columns if rows and c not in rows[0]]
-    if missing:
-        raise KeyError(f"benchmarks/results/{name} has no column(s) {missing}")
-    if where is not None:
-        rows = [r for r in rows if where(r)]
-    text = md_table(list(columns), [[_fmt(r[c], spec) for c, spec in columns.items()] for r in rows])
-    if source:
-        text += f"\n(From `benchmarks/results/{name}`, {len(rows)} rows.)\n"
-    return text
 
 
 # ---------------------------------------------------------------------------------------------
@@ -684,18 +636,7 @@ def gen_sheet() -> None:
                                   "layers": ".0f", "ndof": ".0f", "J_over_Je": ".6f", "J_mid_over_Je": ".5f",
                                   "change_to_reference": ".1e", "J_spread": ".1e", "wall_s": ".0f",
                                   "peak_rss_gib": ".1f", "memory_estimate_gib": ".1f"}))
-    _write_if_changed(GEN / "sheet_map.md.inc", csv_table(
-        "sheet_map.csv", {"faces": None, "thickness": "g", "Pe": "g", "t_over_lss": "g", "J_over_Je": ".5f",
-                          "J_mid_over_Je": ".5f", "J_surface_over_Je": ".4f", "J_plane_stress": ".5f",
-                          "J_plane_strain": ".5f", "f_mean": ".3f", "f_mid": ".3f",
-                          "surface_layer_over_lss": ".2g", "surface_layer_over_t": ".2g", "ndof": ".0f",
-                          "wall_s": ".0f", "status": None}))
-    crit = json.loads((RESULTS / "sheet_map_criterion.json").read_text())
-    rows = [[faces, name, f"{c['holds_up_to_t_over_lss']:g}", f"{c['first_violation_t_over_lss']:g}", c["points"]]
-            for faces, by in crit.items() for name, c in by.items()]
-    _write_if_changed(GEN / "sheet_criterion.md.inc", md_table(
-        ["faces", "plane stress within", "holds for t/l_ss up to", "first t/l_ss where it does not", "points"], rows)
-        + "\n(From `benchmarks/results/sheet_map_criterion.json`.)\n")
+    # the map and its criterion: committed generated pages (ngcrack_generated), checked in generate()
     _write_if_changed(GEN / "sheet_applied.md.inc", csv_table(
         "sheet_applied.csv", {"faces": None, "thickness_mm": "g", "speed_mm_s": "g", "Pe": "g", "t_over_lss": "g",
                               "f": ".3f", "f_error": ".3f", "Lambda_plane_stress": ".4f", "Lambda_sheet": ".4f",
@@ -832,9 +773,24 @@ def gen_tolerance() -> None:
         _write_if_changed(GEN / f"{name}.md.inc", text)
 
 
+def check_paths(app) -> None:
+    """Fail the build (a warning, an error under -W) on every stale repository path, all at once."""
+    import ngcrack_paths
+
+    found = ngcrack_paths.stale_paths()
+    if found:
+        logger.warning(ngcrack_paths.report(found))
+
+
 def generate(app) -> None:
     force = os.environ.get("NGCRACK_DOCS_FORCE") == "1"
     mathjax_source()  # fail early, with the install command
+    check_paths(app)
+    import ngcrack_generated
+
+    if ngcrack_generated.outdated():
+        logger.warning(f"out of date in docs/guide/generated/: {', '.join(ngcrack_generated.outdated())}; "
+                       "run python docs/_ext/ngcrack_generated.py")
     GEN.mkdir(exist_ok=True)
     t0 = time.perf_counter()
     gen_verification()

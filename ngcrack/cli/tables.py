@@ -53,7 +53,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     parser.add_argument("--from-store", action="store_true",
                         help="solve nothing: build the table from the points the store holds")
     parser.add_argument("--output", default=None,
-                        help="table file (default: the shipped file in ngcrack/data/ of the source)")
+                        help="table file (default: the shipped file in ngcrack/io/data/ of the source)")
     parser.set_defaults(tables_parser=parser)  # its error() and prog for run
     return parser
 
