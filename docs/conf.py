@@ -4,8 +4,9 @@ Build (from the repository root, after ``pip install ".[docs]"``)::
 
     OPENBLAS_NUM_THREADS=1 sphinx-build -W -b html docs docs/_build/html
 
-The generated parts (tutorial outputs, verification tables and plots, reference lists) are
-made by ``docs/_ext/ngcrack_docs.py`` at build time from the installed package and from
+The generated parts (verification tables and plots, reference lists) are made by
+``docs/_ext/ngcrack_docs.py`` at build time; the tutorials' outputs are their full runs, kept
+in ``docs/_executed/`` by ``docs/execute_tutorials.py``;  from the installed package and from
 ``benchmarks/results/*``; nothing here needs the network (MathJax is served from the build).
 """
 
@@ -33,7 +34,10 @@ extensions = [
 ]
 
 source_suffix = {".md": "myst-nb", ".ipynb": "myst-nb", ".rst": "restructuredtext"}
-exclude_patterns = ["_build", "jupyter_execute", "**.ipynb_checkpoints"]
+# _executed: the cached full runs (rendered from _generated/full); _generated/tutorials and
+# _generated/quick: quick runs for the tests and for stale caches, not pages
+exclude_patterns = ["_build", "jupyter_execute", "**.ipynb_checkpoints", "_executed",
+                    "_generated/tutorials", "_generated/quick", "_generated/examples"]
 root_doc = "index"
 
 # MyST: $...$ and $$...$$ maths, ::: fences, heading anchors for links like page.md#anchor
@@ -41,7 +45,7 @@ myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
 myst_heading_anchors = 3
 myst_dmath_double_inline = True
 
-# the notebooks are executed by ngcrack_docs (quick mode, cached by content); myst-nb only renders
+# the notebooks are executed once in full by docs/execute_tutorials.py (docs/_executed/); myst-nb only renders
 nb_execution_mode = "off"
 nb_merge_streams = True
 
@@ -61,3 +65,4 @@ html_show_sourcelink = False
 suppress_warnings = ["mystnb.unknown_mime_type"]
 html_css_files = ["ngcrack.css"]
 smartquotes = False  # "--model" in the CLI help texts must stay two hyphens
+highlight_language = "text"  # unlabelled blocks (the CLI usage of sphinx-argparse, plain fences) are not Python

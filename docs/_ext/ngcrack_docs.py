@@ -3,10 +3,11 @@ comes from the code or from ``benchmarks/results/*`` at build time, never typed 
 
 At ``builder-inited`` it writes, into ``docs/_generated/`` (not committed):
 
-- ``tutorials/NN_*.ipynb``: the five tutorials, executed in quick mode (``NGCRACK_QUICK=1``)
-  with nbclient; re-executed when the notebook or any file of the installed ``ngcrack``
-  changes (the key is a hash of both, stored in the notebook's metadata), so the pages
-  always show the output of the current code;
+- ``full/tutorials/NN_*.ipynb``: the six tutorials as the pages show them, their text from
+  ``tutorials/`` and their outputs from the full runs committed in ``docs/_executed/``
+  (``ngcrack_tutorials``; a tutorial whose code changed since is executed in quick mode
+  and its page says so).  ``gen_tutorials`` below executes them all in quick mode into
+  ``tutorials/`` for the test suite (``tests/conftest.py``), not for the pages;
 - ``*.md.inc`` / ``*.rst.inc``: tables of the benchmark results, the reliability tallies,
   the module map, the API list of the facade, the result-file and sweep-store layouts (from
   a real, small solve and sweep), the JSON keys of ``Result.summary()`` and the equation
@@ -144,6 +145,10 @@ def gen_verification() -> None:
     parts.append("\n(From `benchmarks/results/reliability.json`.)\n")
     _write_if_changed(GEN / "reliability.md.inc", "\n".join(parts))
 
+    import ngcrack_verdicts
+
+    for name, text in ngcrack_verdicts.verdicts().items():
+        _write_if_changed(GEN / f"verdict_{name}.md.inc", text)
     _plots()
 
 
@@ -445,7 +450,7 @@ def gen_layers() -> None:
 
 
 # ---------------------------------------------------------------------------------------------
-# tutorials, executed in quick mode
+# tutorials, executed in quick mode (for tests/test_tutorials.py, through tests/conftest.py)
 
 def gen_tutorials(force: bool) -> None:
     import nbformat
@@ -807,7 +812,9 @@ def generate(app) -> None:
         with tempfile.TemporaryDirectory() as tmp:
             gen_layouts(Path(tmp))
         stamp.write_text(key)
-    gen_tutorials(force)
+    import ngcrack_tutorials
+
+    ngcrack_tutorials.pages(logger.info)  # the full runs of docs/_executed (quick mode where stale)
     logger.info(f"ngcrack_docs: generated pages in {time.perf_counter() - t0:.1f} s")
 
 

@@ -14,7 +14,6 @@ from __future__ import annotations
 import csv
 import json
 import sys
-from pathlib import Path
 
 from ngcrack_tables import RESULTS, ROOT, csv_table, md_table
 
