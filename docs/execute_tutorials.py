@@ -14,7 +14,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / "_ext"))
 
-import ngcrack_tutorials as nt  # noqa: E402
+import ngcrack_tutorials as nt
 
 
 def main() -> None:

@@ -12,8 +12,8 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Arc, FancyArrowPatch  # noqa: E402
+import matplotlib.pyplot as plt
+from matplotlib.patches import Arc, FancyArrowPatch
 
 OUT = Path(__file__).resolve().parent / "images" / "strip_sketch.svg"
 
@@ -40,8 +40,8 @@ def main() -> None:
     ax.text(a / 2, -0.15, "ligament $x_1 > 0$ (symmetry):\n$u_2 = 0$, $\\sigma_{12} = 0$, no flux",
             ha="center", va="top")
     ax.text(-a - 0.12, h / 2, "$x_1 = -a$:\n$u_1 = 0$, $t_2 = 0$,\n$\\mu = 0$", ha="right", va="center")
-    ax.text(a + 0.12, h / 2, "$x_1 = a$:\n$u_1 = 0$, $t_2 = 0$,\n$\\mu = \\mu_\\infty = -2G\\Omega\\varepsilon_\\infty$",
-            ha="left", va="center")
+    far = "$\\mu = \\mu_\\infty = -2G\\Omega\\varepsilon_\\infty$"
+    ax.text(a + 0.12, h / 2, "$x_1 = a$:\n$u_1 = 0$, $t_2 = 0$,\n" + far, ha="left", va="center")
     ax.annotate("", xy=(-a + 0.3, h), xytext=(-a + 0.3, 0), arrowprops={"arrowstyle": "<->", "lw": 0.8})
     ax.text(-a + 0.4, h / 2, "$h$", va="center")
     ax.annotate("", xy=(0.9, 1.15), xytext=(0.3, 1.15), arrowprops={"arrowstyle": "-|>", "lw": 0.8})

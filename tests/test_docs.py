@@ -1,8 +1,8 @@
 """The documentation site (docs/): ``sphinx-build -W`` (warnings are errors) passes, and the
 pages show what the code and benchmarks/results/* say, so a broken page fails CI.
 
-The build executes the five tutorials in quick mode unless docs/_generated holds their
-outputs for the current notebooks and package (docs/_ext/ngcrack_docs.py).  It needs the
+The tutorial pages show the full runs kept in docs/_executed/ (docs/execute_tutorials.py); the
+build executes a tutorial (in quick mode) only when its code changed since its run.  It needs the
 docs extra (``pip install ".[docs]"``, which .ci/run installs); without it the test is
 skipped, except under CI (``CI`` set), where a missing extra is a failure.
 """
@@ -30,11 +30,14 @@ EXTRA = ("sphinx", "myst_nb", "furo", "sphinxarg", "mathjax")
 PAGES = ["index", "getting-started", "tutorials", "theory", "verification", "architecture",
          "reference/cli", "reference/api", "reference/files", "reference/json", "reference/ranges",
          "guide/single-runs", "guide/cohesive-zone", "guide/crack-tip-model", "guide/sweeps",
-         "guide/figures", "guide/convergence", "guide/toughness", "guide/fields-paraview", "guide/sheet"]
+         "guide/figures", "guide/convergence", "guide/toughness", "guide/fields-paraview", "guide/sheet",
+         "guide/generated/sheet_map", "guide/generated/sheet_criterion", "guide/generated/sheet_applied",
+         "notes/environment"]
+TUTORIAL_PAGES = "_generated/full/tutorials"
 
 
 @pytest.fixture(scope="module")
-def site(tmp_path_factory, executed_tutorials):  # the tutorials run once, for this build and test_tutorials
+def site(tmp_path_factory):
     missing = [m for m in EXTRA if importlib.util.find_spec(m) is None]
     if missing:
         if os.environ.get("CI"):
@@ -100,7 +103,7 @@ def _content(html: str) -> _Content:
 def test_every_page_is_built(site):
     for page in PAGES:
         assert (site / f"{page}.html").exists(), page
-    tutorials = sorted((site / "_generated" / "tutorials").glob("*.html"))
+    tutorials = sorted((site / TUTORIAL_PAGES).glob("*.html"))
     assert [p.stem[:2] for p in tutorials] == ["01", "02", "03", "04", "05", "06"], tutorials
 
 
@@ -124,16 +127,18 @@ def _printed_lines(notebook: Path) -> list[str]:
 def test_tutorials_show_their_outputs_and_pictures(site):
     """Each tutorial's page says what its executed notebook printed (every printed line is in the
     page's text) and shows a picture; none shows an error."""
-    for page in sorted((site / "_generated" / "tutorials").glob("*.html")):
+    for page in sorted((site / TUTORIAL_PAGES).glob("*.html")):
         html = page.read_text()
         text = _content(html).text
-        printed = _printed_lines(DOCS / "_generated" / "tutorials" / f"{page.stem}.ipynb")
+        printed = _printed_lines(DOCS / TUTORIAL_PAGES / f"{page.stem}.ipynb")
         assert printed, f"{page.stem}.ipynb printed nothing"
         missing = [line for line in printed if " ".join(line.split()) not in text]
         assert not missing, f"{page.name} does not show {missing[:3]}"
         assert re.search(r'<img[^>]+src="[^"]+\.png"', html), f"{page.name} shows no picture"
         assert "Traceback (most recent call last)" not in text, f"{page.name} shows an error"
-    first = (site / "_generated" / "tutorials" / "01_first_crack.html").read_text()
+        assert "full mode" in text and "quick-mode" not in text, f"{page.name} is not the full run"
+        assert "anywidget'" not in text and "/tmp/" not in text, f"{page.name} shows the webgui's or a scratch path"
+    first = (site / TUTORIAL_PAGES / "01_first_crack.html").read_text()
     assert "J*/J_e = 0.8153" in first  # the printed result of the run, Pe = 10 (tutorial 1's check)
 
 
@@ -147,6 +152,23 @@ def test_verification_tables_come_from_the_results(site):
     for image in ("defaults.png", "convergence.png"):
         assert image in html
     assert "faults injected" in html  # the reliability tallies
+    text = _content(html).text
+    assert text.count("Tolerance:") >= 7 and "Pass:" in text  # a verdict per section
+    assert html.count("<details>") >= 8  # the long tables folded
+    assert "The failed case" in text
+
+
+def test_cli_blocks_are_not_highlighted_as_python(site):
+    for page in ("reference/cli", "getting-started", "guide/single-runs"):
+        html = _text(site, page)
+        assert "highlight-python" not in html and "highlight-default" not in html, page
+    assert "highlight-console" in _text(site, "getting-started")
+
+
+def test_pages_show_their_pictures(site):
+    assert "strip_sketch.svg" in _text(site, "theory")
+    assert "first_crack.png" in _text(site, "getting-started")
+    assert "convergence.png" in _text(site, "guide/convergence")
 
 
 def test_cli_reference_lists_every_subcommand_and_option(site):

@@ -641,11 +641,7 @@ def gen_sheet() -> None:
                                   "layers": ".0f", "ndof": ".0f", "J_over_Je": ".6f", "J_mid_over_Je": ".5f",
                                   "change_to_reference": ".1e", "J_spread": ".1e", "wall_s": ".0f",
                                   "peak_rss_gib": ".1f", "memory_estimate_gib": ".1f"}))
-    # the map and its criterion: committed generated pages (ngcrack_generated), checked in generate()
-    _write_if_changed(GEN / "sheet_applied.md.inc", csv_table(
-        "sheet_applied.csv", {"faces": None, "thickness_mm": "g", "speed_mm_s": "g", "Pe": "g", "t_over_lss": "g",
-                              "f": ".3f", "f_error": ".3f", "Lambda_plane_stress": ".4f", "Lambda_sheet": ".4f",
-                              "ratio": ".4f", "source": None}))
+    # the map, its criterion and the applied table: committed generated pages (ngcrack_generated), checked in generate()
     _write_if_changed(GEN / "sheet_zone.md.inc", csv_table(
         "sheet_zone.csv", {"zone": None, "thickness": "g", "Pe": "g", "cohesive_length": "g", "order": ".0f",
                            "t_over_lc": "g",
@@ -812,6 +808,9 @@ def generate(app) -> None:
         with tempfile.TemporaryDirectory() as tmp:
             gen_layouts(Path(tmp))
         stamp.write_text(key)
+    import ngcrack_figures
+
+    ngcrack_figures.generate(_write_if_changed)
     import ngcrack_tutorials
 
     ngcrack_tutorials.pages(logger.info)  # the full runs of docs/_executed (quick mode where stale)

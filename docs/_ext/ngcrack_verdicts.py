@@ -40,7 +40,8 @@ def defaults() -> str:
     spread, spread_name = _constant("SPREAD_TOLERANCE", *CHECKS)
     ok = [r for r in rows if abs(float(r["error"])) <= tol and float(r["spread"]) <= spread]
     return _line(len(ok), len(rows), "rows have an error within the tolerance and a path dependence within its limit",
-                 f"error $\\le$ {tol:g} (`{tol_name}`, the default `--tol`), spread $\\le$ {spread:g} (`{spread_name}`)")
+                 f"error $\\le$ {tol:g} (`{tol_name}`, the default `--tol`), "
+                 f"spread $\\le$ {spread:g} (`{spread_name}`)")
 
 
 def convergence() -> str:
@@ -137,8 +138,8 @@ def edge_values(run=None) -> str:
                if status == 2 else f"Today it still exits with status {status}: {_short(first)}")
         newton = ("The zone's Newton stalls at an error measure far above its tolerance, and ngcrack stops "
                   "with exit status 1 rather than return an unconverged $J^*$.  " if "Newton" in r["message"] else "")
-        text += (f"\n**The failed case, `{r['case']}`** ({r['reference_is']}): {r['message'].removeprefix('ngcrack: error: ')}.  "
-                 f"{newton}{now}\n")
+        message = r["message"].removeprefix("ngcrack: error: ")
+        text += f"\n**The failed case, `{r['case']}`** ({r['reference_is']}): {message}.  {newton}{now}\n"
     return text
 
 
