@@ -169,6 +169,9 @@ def test_pages_show_their_pictures(site):
     assert "strip_sketch.svg" in _text(site, "theory")
     assert "first_crack.png" in _text(site, "getting-started")
     assert "convergence.png" in _text(site, "guide/convergence")
+    assert "fig09.png" in _text(site, "guide/cohesive-zone") and "fig10.png" in _text(site, "guide/crack-tip-model")
+    figures = _text(site, "guide/figures")
+    assert all(f"fig{n:02d}.png" in figures for n in range(3, 18))
 
 
 def test_cli_reference_lists_every_subcommand_and_option(site):

@@ -150,6 +150,22 @@ def test_a_changed_code_cell_makes_the_cache_stale(ext, monkeypatch, tmp_path):
     assert src.name in tutorials.stale()
 
 
+# -- the paper's figures ---------------------------------------------------------------------------
+
+def test_every_figure_of_the_paper_has_a_small_picture(ext):
+    """docs/images/figures/figNN.png (docs/make_figure_images.py) for every figure ngcrack draws."""
+    from ngcrack.plotting.figures import FIGURES
+
+    sys.path.insert(0, str(EXT))
+    try:
+        import ngcrack_figures
+    finally:
+        sys.path.remove(str(EXT))
+    for n in FIGURES:
+        picture = ngcrack_figures.image(n)
+        assert picture.stat().st_size < 400_000, (picture, picture.stat().st_size)
+
+
 # -- getting started -------------------------------------------------------------------------------
 
 def test_getting_started_is_short():
