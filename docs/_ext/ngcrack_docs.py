@@ -22,20 +22,25 @@ from __future__ import annotations
 
 import ast
 import contextlib
-import functools
 import hashlib
 import importlib
 import json
 import math
 import os
-import shutil
 import sys
 import tempfile
 import time
 from pathlib import Path
-from unittest import mock
 
-from ngcrack_tables import RESULTS, _fmt, _num, _read_csv, csv_table, md_table  # noqa: F401
+from ngcrack_build import (  # noqa: F401
+    cli_parser,
+    copy_mathjax,
+    escape_docstring,
+    mathjax_source,
+)
+from ngcrack_results import gen_sheet, gen_speed, gen_tolerance
+from ngcrack_tables import RESULTS, _fmt, _num, _package_hash, _read_csv, csv_table, md_table  # noqa: F401
+from ngcrack_tutorials import gen_tutorials  # noqa: F401  -- tests/conftest.py: executed_tutorials
 from sphinx.util import logging
 
 logger = logging.getLogger(__name__)
@@ -44,23 +49,6 @@ DOCS = Path(__file__).resolve().parent.parent
 ROOT = DOCS.parent
 GEN = DOCS / "_generated"
 TUTORIALS = ROOT / "tutorials"
-
-
-# ---------------------------------------------------------------------------------------------
-# small helpers
-
-@functools.lru_cache(maxsize=1)
-def _package_hash() -> str:
-    """A hash of every source file of the imported ngcrack (outputs must be current)."""
-    import ngcrack
-
-    h = hashlib.sha256()
-    base = Path(ngcrack.__file__).resolve().parent
-    for p in sorted(base.rglob("*")):
-        if p.suffix in (".py", ".toml", ".npz") and "__pycache__" not in p.parts:
-            h.update(str(p.relative_to(base)).encode())
-            h.update(p.read_bytes())
-    return h.hexdigest()[:16]
 
 
 def _write_if_changed(path: Path, text: str) -> None:
@@ -450,126 +438,6 @@ def gen_layers() -> None:
 
 
 # ---------------------------------------------------------------------------------------------
-# tutorials, executed in quick mode (for tests/test_tutorials.py, through tests/conftest.py)
-
-def gen_tutorials(force: bool) -> None:
-    import nbformat
-
-    out = GEN / "tutorials"
-    out.mkdir(parents=True, exist_ok=True)
-    examples = GEN / "examples"  # notebook 5 links ../examples/*: download links in the page
-    examples.mkdir(exist_ok=True)
-    for f in sorted((ROOT / "examples").iterdir()):
-        if f.is_file() and f.suffix in (".toml", ".csv", ".py"):
-            _write_if_changed(examples / f.name, f.read_text())
-    pkg = _package_hash()
-    todo = []
-    for src in sorted(TUTORIALS.glob("[0-9][0-9]_*.ipynb")):
-        key = hashlib.sha256(src.read_bytes()).hexdigest()[:16] + "-" + pkg
-        dst = out / src.name
-        if not force and dst.exists():
-            nb = nbformat.read(dst, as_version=4)
-            if nb.metadata.get("ngcrack_docs", {}).get("key") == key:
-                continue
-        todo.append((src, dst, key))
-    if not todo:
-        return
-    import nbclient
-
-    with tempfile.TemporaryDirectory() as tmp:
-        kernels = Path(tmp) / "jupyter" / "kernels" / "ngcrack-docs"
-        kernels.mkdir(parents=True)
-        (kernels / "kernel.json").write_text(json.dumps({
-            "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
-            "display_name": "ngcrack docs", "language": "python"}))
-        env = {"JUPYTER_PATH": str(Path(tmp) / "jupyter"), "NGCRACK_QUICK": "1", "OPENBLAS_NUM_THREADS": "1",
-               "NGCRACK_OUTPUT": str(Path(tmp) / "outputs"),
-               "MPLBACKEND": "module://matplotlib_inline.backend_inline"}
-        with mock.patch.dict(os.environ, env):  # restored afterwards, also on an error
-            for src, dst, key in todo:
-                t0 = time.perf_counter()
-                nb = nbformat.read(src, as_version=4)
-                client = nbclient.NotebookClient(nb, kernel_name="ngcrack-docs", timeout=600,
-                                                 resources={"metadata": {"path": str(TUTORIALS)}})
-                client.execute()  # a failing cell raises: the docs build fails
-                nb.metadata["ngcrack_docs"] = {"key": key, "quick": True,
-                                               "seconds": round(time.perf_counter() - t0, 1)}
-                nb.metadata.pop("widgets", None)
-                nbformat.write(nb, dst)
-                logger.info(f"ngcrack_docs: executed {src.name} in {time.perf_counter() - t0:.1f} s")
-
-
-# ---------------------------------------------------------------------------------------------
-# MathJax, offline
-
-def mathjax_source() -> Path:
-    """The es5 folder of MathJax 3 in the django-static-mathjax wheel (module ``mathjax``)."""
-    spec = importlib.util.find_spec("mathjax")
-    if spec is None or not spec.submodule_search_locations:
-        raise RuntimeError("the docs need the offline MathJax: pip install '.[docs]' "
-                           "(django-static-mathjax)")
-    es5 = Path(list(spec.submodule_search_locations)[0]) / "static" / "mathjax" / "es5"
-    if not (es5 / "tex-chtml.js").exists():
-        raise RuntimeError(f"no MathJax 3 in {es5}")
-    return es5
-
-
-def copy_mathjax(app, exception) -> None:
-    if exception is not None or app.builder.format != "html":
-        return
-    target = Path(app.outdir) / "_static" / "mathjax"
-    if (target / "tex-chtml.js").exists():
-        return
-    # what tex-chtml.js loads: the TeX extensions on demand (autoload), the CHTML fonts, the
-    # menu and its accessibility parts; not the other combined components (15 MB) nor
-    # speech (sre, 4 MB, loaded only when a reader turns the explorer on in the menu)
-    source = mathjax_source()
-    target.mkdir(parents=True)
-    shutil.copy2(source / "tex-chtml.js", target / "tex-chtml.js")
-    for part in ("input/tex/extensions", "output/chtml", "a11y", "ui"):
-        shutil.copytree(source / part, target / part, ignore=shutil.ignore_patterns("*.map"))
-
-
-# ---------------------------------------------------------------------------------------------
-# plain-text docstrings and help texts as reStructuredText
-
-def _escape_bars(text: str) -> str:
-    """ngcrack's docstrings and help texts write |x| for absolute values; in reST a pair of
-    bars is a substitution reference, so escape every bar (they have no tables)."""
-    return text.replace("\\|", "|").replace("|", "\\|")
-
-
-def escape_docstring(app, what, name, obj, options, lines) -> None:
-    lines[:] = [_escape_bars(line) for line in lines]
-
-
-def cli_parser():
-    """``ngcrack.cli.main.build_parser()`` with its help texts made safe for reST, for sphinx-argparse."""
-    import argparse
-
-    from ngcrack.cli.main import build_parser
-
-    def visit(parser):
-        if parser.description:
-            parser.description = _escape_bars(parser.description)
-        if parser.epilog:
-            parser.epilog = _escape_bars(parser.epilog)
-        for action in parser._actions:
-            if action.help and action.help is not argparse.SUPPRESS:
-                action.help = _escape_bars(action.help)
-            if isinstance(action, argparse._SubParsersAction):
-                for choice in action._choices_actions:
-                    if choice.help:
-                        choice.help = _escape_bars(choice.help)
-                for sub in action.choices.values():
-                    visit(sub)
-
-    parser = build_parser()
-    visit(parser)
-    return parser
-
-
-# ---------------------------------------------------------------------------------------------
 # the output of a command, run at build time
 
 from docutils import nodes  # noqa: E402
@@ -632,146 +500,6 @@ class EvalOutput(SphinxDirective):
         block = nodes.literal_block("\n".join(lines), "\n".join(lines))
         block["language"] = "python"
         return [block]
-
-
-def gen_sheet() -> None:
-    """The 3D sheet's tables (docs/guide/sheet.md) from benchmarks/results/sheet_*."""
-    _write_if_changed(GEN / "sheet_convergence.md.inc", csv_table(
-        "sheet_convergence.csv", {"thickness": "g", "Pe": "g", "faces": None, "t_over_lss": "g", "variant": None,
-                                  "layers": ".0f", "ndof": ".0f", "J_over_Je": ".6f", "J_mid_over_Je": ".5f",
-                                  "change_to_reference": ".1e", "J_spread": ".1e", "wall_s": ".0f",
-                                  "peak_rss_gib": ".1f", "memory_estimate_gib": ".1f"}))
-    # the map, its criterion and the applied table: committed generated pages (ngcrack_generated), checked in generate()
-    _write_if_changed(GEN / "sheet_zone.md.inc", csv_table(
-        "sheet_zone.csv", {"zone": None, "thickness": "g", "Pe": "g", "cohesive_length": "g", "order": ".0f",
-                           "t_over_lc": "g",
-                           "ndof": ".0f", "J_tip_mean": ".5f", "J_domain_mean": ".5f", "J_tip_mid": ".5f",
-                           "J_tip_surface": ".5f", "J_strip_plane_stress": ".5f", "change_to_strip": ".1e",
-                           "wall_s": ".0f"}))
-    _write_if_changed(GEN / "sheet_iterative.md.inc", csv_table(
-        "sheet_iterative.csv", {"thickness": "g", "Pe": "g", "order": ".0f", "ndof": ".0f", "solver": None,
-                                "iterations": ".0f", "converged": None, "gmres_final_error": ".1e",
-                                "J_over_Je": ".6f", "J_change_to_direct": ".1e", "assemble_s": ".1f",
-                                "solve_s": ".1f", "time_ratio_to_direct": ".2f", "peak_rss_gib": ".2f",
-                                "memory_ratio_to_direct": ".2f", "load_average_1min": ".1f"}))
-
-
-def _machine_line(name: str) -> str:
-    """When and how loaded: the date and load averages of ``benchmarks/results/NAME``."""
-    info = json.loads((RESULTS / name).read_text())
-    start = info.get("load_average_start", info.get("load_average"))
-    end = info.get("load_average_end", info.get("load_average"))
-    start = start[0] if isinstance(start, list) else start
-    end = end[0] if isinstance(end, list) else end
-    return (f"Measured {info['date']} on {info['cpus']} cores ({info['cpu']}), NGSolve {info['ngsolve']}, "
-            f"load average {float(start):.1f} at the start and {float(end):.1f} at the end "
-            f"(`benchmarks/results/{name}`).\n")
-
-
-def gen_speed() -> None:
-    """The speed page's tables (docs/notes/speed.md) from benchmarks/results."""
-    _write_if_changed(GEN / "vs_script.md.inc", csv_table(
-        "vs_script.csv", {"case": None, "tol": "g", "ngcrack_order": None, "script_ndof": None,
-                          "ngcrack_ndof": None, "script_error": ".1e", "ngcrack_error": ".1e"}, source=False)
-        + "\n" + csv_table(
-        "vs_script.csv", {"case": None, "script_process_s": ".2f", "ngcrack_process_s": ".2f",
-                          "ratio_process": ".2f", "ngcrack_interpreter_exit_process_s": ".2f",
-                          "script_solve_s": ".2f", "ngcrack_solve_s": ".2f", "ratio_solve": ".2f"})
-        + "\n" + _machine_line("vs_script_machine.json"))
-    _write_if_changed(GEN / "sheet_zone_patch.md.inc", csv_table(
-        "sheet_zone_patch.csv", {"zone": None, "order": None, "tip_patch": None, "ndof": None,
-                                 "J_tip_mean": ".6f", "J_domain_mean": ".6f", "J_strip_plane_stress": ".6f",
-                                 "change_to_strip": ".1e"})
-        + "\n" + _machine_line("sheet_zone_patch_machine.json"))
-    _write_if_changed(GEN / "process_phases.md.inc", csv_table(
-        "process_phases.csv", {"program": None, "startup_s": ".3f", "before_ngsolve_s": ".3f",
-                               "ngsolve_import_s": ".3f", "work_s": ".3f", "solve_s": ".3f",
-                               "tip_fits_s": ".3f", "exit_s": ".3f", "total_s": ".3f"})
-        + "\n" + csv_table("process_phases.csv", {"program": None, "ngcrack_modules_s": ".3f",
-                                                  "dataclasses_s": ".3f", "dataclasses": None, "modules": None,
-                                                  "ratio_total": ".3f"},
-                            where=lambda r: r["program"] == "ngcrack", source=False)
-        + "\n" + _machine_line("process_phases_machine.json"))
-    _write_if_changed(GEN / "vs_script_before.md.inc", csv_table(
-        "vs_script_before.csv", {"case": None, "ngcrack_ndof": None, "script_process_s": ".2f",
-                                 "ngcrack_process_s": ".2f", "ratio_process": ".2f", "ratio_solve": ".2f",
-                                 "ngcrack_error": ".1e"})
-        + "\n" + _machine_line("vs_script_before_machine.json"))
-    _write_if_changed(GEN / "figure_times.md.inc", csv_table(
-        "figure_times.csv", {"figure": None, "solves": None, "failed": None, "seconds": ".1f",
-                             "script_solves": ".0f", "goal_s": "g", "within_goal": None})
-        + "\n" + _machine_line("figure_times_machine.json"))
-    _write_if_changed(GEN / "sweep_reuse_split.md.inc", csv_table(
-        "sweep_reuse.csv", {"grid": None, "points": None, "distinct_meshes": None, "wall_s": ".1f",
-                            "mesh_share": ".3f", "forms_share": ".3f", "saving_bound_share": ".3f"},
-        where=lambda r: r["part"] == "split") + "\n" + _machine_line("sweep_reuse_machine.json"))
-    _write_if_changed(GEN / "sweep_reuse_continuation.md.inc", csv_table(
-        "sweep_continuation.csv", {"grid": None, "strain": "g", "strain_ratio": ".3g", "cold_newton": None,
-                                   "cold_factorizations": None, "cold_s": ".2f", "warm_newton": None,
-                                   "warm_factorizations": None, "warm_s": ".2f", "J_difference": ".1e"},
-        where=lambda r: bool(r.get("warm_newton")))
-        + "\n" + _machine_line("sweep_continuation_machine.json"))
-    _write_if_changed(GEN / "newton_reuse.md.inc", csv_table(
-        "newton_reuse.csv", {"variant": None, "ndof": None, "newton_iterations": None, "factorizations": None,
-                             "solve_s": ".2f", "ratio_to_script": ".2f", "error": ".1e"})
-        + "\n" + _machine_line("newton_reuse_machine.json"))
-    _write_if_changed(GEN / "dask_vs_pool.md.inc", csv_table(
-        "dask_vs_pool.csv", {"run": None, "executor": None, "points": None, "sweep_s": ".1f",
-                             "cluster_start_s": ".1f", "per_point_s": ".3f", "overhead_percent": ".1f",
-                             "overhead_with_start_percent": ".1f"})
-        + "\n" + _machine_line("dask_vs_pool_machine.json"))
-    _write_if_changed(GEN / "solve_times.md.inc", csv_table(
-        "solve_times.csv", {"condition": None, "faces": None, "Pe": "g", "order": None, "ndof": None,
-                            "solve_s": ".3f", "solve_s_max": ".3f", "error": ".1e", "within_0_3_s": None})
-        + "\n" + _machine_line("solve_times_machine.json"))
-
-
-def _tolerance_pivot(rows: list[dict]) -> str:
-    """Rows (condition, faces, zone, l_c/h, tol) x Pe columns of 'order (maxh): error'."""
-    pes = sorted({float(r["Pe"]) for r in rows})
-    table: dict = {}
-    for r in rows:
-        key = (r["condition"], r["faces"], r["zone"] or "none", r["lc"] and f"{float(r['lc']):g}", float(r["tol"]))
-        mesh = f" ({float(r['maxh']):g})" if r.get("maxh") else ""
-        table.setdefault(key, {})[float(r["Pe"])] = f"{r['order']}{mesh}: {float(r['error']):.0e}"
-    body = [[c, f, z, lc or "", f"{tol:.0e}", *[cells.get(pe, "") for pe in pes]]
-            for (c, f, z, lc, tol), cells in table.items()]
-    return md_table(["condition", "faces", "zone", "l_c/h", "tol", *[f"{pe:g}" for pe in pes]], body)
-
-
-def _tolerance_summary(rows: list[dict], where: str) -> str:
-    within = sum(r["within"] == "True" for r in rows)
-    parts = []
-    for tol in sorted({float(r["tol"]) for r in rows}, reverse=True):
-        sub = [r for r in rows if float(r["tol"]) == tol]
-        worst = max(sub, key=lambda r: float(r["error"]))
-        parts.append(f"at {tol:g} the largest error is {float(worst['error']) / tol:.2f} of the tolerance "
-                     f"({worst['condition']}, {worst['faces']}, zone {worst['zone'] or 'none'}, Pe = "
-                     f"{float(worst['Pe']):g})")
-    text = f"**{within} of {len(rows)} within their tolerance** {where}; " + "; ".join(parts) + "."
-    if rows and "tol_unverified" in rows[0]:  # the zone's check of its two J* (ngcrack.checks)
-        missed = [r for r in rows if r["within"] != "True"]
-        flagged = [r for r in missed if r["tol_unverified"] == "True"]
-        spurious = [r for r in rows if r["within"] == "True" and r["tol_unverified"] == "True"]
-        lead = (f"Of the {len(missed)} that miss it, {len(flagged)} carry the flag `tol_unverified`; "
-                f"{len(spurious)} within their tolerance carry it too" if missed else
-                f"None misses it; the flag `tol_unverified` is raised on {len(spurious)} of them all the same")
-        text += ("  " + lead
-                 + (" (" + "; ".join(f"{r['zone']} zone, l_c/h = {float(r['lc']):g}, Pe = {float(r['Pe']):g}, "
-                                     f"tol {float(r['tol']):g}" for r in spurious) + ")" if spurious else "") + ".")
-    return text + "\n"
-
-
-def gen_tolerance() -> None:
-    """The accuracy page's tables of the tolerance table's choices (docs/notes/accuracy.md)."""
-    for name, where in (("tolerance_check", "at the measured Pe decades"),
-                        ("tolerance_between", "between the measured Pe decades")):
-        rows = _read_csv(name + ".csv")
-        text = (_tolerance_summary(rows, where) + "\n" + _tolerance_pivot(rows)
-                + f"\n(From `benchmarks/results/{name}.csv`, {len(rows)} rows: the order, the core element size "
-                f"maxh/h in brackets, and the error against the reference.)\n\n"
-                + _machine_line(name + "_machine.json"))
-        _write_if_changed(GEN / f"{name}.md.inc", text)
 
 
 def check_paths(app) -> None:

@@ -4,6 +4,8 @@ committed generated pages (``ngcrack_generated``); no Sphinx needed."""
 from __future__ import annotations
 
 import csv
+import functools
+import hashlib
 import math
 from pathlib import Path
 
@@ -56,3 +58,19 @@ def csv_table(name: str, columns: dict[str, str | None], *, where=None, source=T
     if source:
         text += f"\n(From `benchmarks/results/{name}`, {len(rows)} rows.)\n"
     return text
+
+
+@functools.lru_cache(maxsize=1)
+def _package_hash() -> str:
+    """A hash of every source file of the imported ngcrack (outputs must be current)."""
+    import ngcrack
+
+    h = hashlib.sha256()
+    base = Path(ngcrack.__file__).resolve().parent
+    for p in sorted(base.rglob("*")):
+        if p.suffix in (".py", ".toml", ".npz") and "__pycache__" not in p.parts:
+            h.update(str(p.relative_to(base)).encode())
+            h.update(p.read_bytes())
+    return h.hexdigest()[:16]
+
+

@@ -22,12 +22,15 @@ import time
 from pathlib import Path
 from unittest import mock
 
+from ngcrack_tables import _package_hash
+
 DOCS = Path(__file__).resolve().parent.parent
 ROOT = DOCS.parent
 TUTORIALS = ROOT / "tutorials"
 EXECUTED = DOCS / "_executed"
 PAGES = DOCS / "_generated" / "full"
-GEN_QUICK = DOCS / "_generated" / "quick"  # quick runs of tutorials whose cache is stale
+GEN = DOCS / "_generated"
+GEN_QUICK = GEN / "quick"  # quick runs of tutorials whose cache is stale
 
 # what a reader of the pages does not need: NGSolve's webgui needs a live Jupyter (a cell that
 # mentions anywidget prints why it is skipped outside one)
@@ -172,3 +175,56 @@ def _write_if_changed(path: Path, text: str) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     if not path.exists() or path.read_text() != text:
         path.write_text(text)
+
+
+# tutorials, executed in quick mode (for tests/test_tutorials.py, through tests/conftest.py)
+
+def gen_tutorials(force: bool, log=print) -> None:
+    """Execute every tutorial in quick mode into docs/_generated/tutorials/ (for the test suite:
+    tests/conftest.py, executed_tutorials), each again only when it or the package changed."""
+    import nbformat
+
+    out = GEN / "tutorials"
+    out.mkdir(parents=True, exist_ok=True)
+    examples = GEN / "examples"  # notebook 5 links ../examples/*: download links in the page
+    examples.mkdir(exist_ok=True)
+    for f in sorted((ROOT / "examples").iterdir()):
+        if f.is_file() and f.suffix in (".toml", ".csv", ".py"):
+            _write_if_changed(examples / f.name, f.read_text())
+    pkg = _package_hash()
+    todo = []
+    for src in sorted(TUTORIALS.glob("[0-9][0-9]_*.ipynb")):
+        key = hashlib.sha256(src.read_bytes()).hexdigest()[:16] + "-" + pkg
+        dst = out / src.name
+        if not force and dst.exists():
+            nb = nbformat.read(dst, as_version=4)
+            if nb.metadata.get("ngcrack_docs", {}).get("key") == key:
+                continue
+        todo.append((src, dst, key))
+    if not todo:
+        return
+    import nbclient
+
+    with tempfile.TemporaryDirectory() as tmp:
+        kernels = Path(tmp) / "jupyter" / "kernels" / "ngcrack-docs"
+        kernels.mkdir(parents=True)
+        (kernels / "kernel.json").write_text(json.dumps({
+            "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+            "display_name": "ngcrack docs", "language": "python"}))
+        env = {"JUPYTER_PATH": str(Path(tmp) / "jupyter"), "NGCRACK_QUICK": "1", "OPENBLAS_NUM_THREADS": "1",
+               "NGCRACK_OUTPUT": str(Path(tmp) / "outputs"),
+               "MPLBACKEND": "module://matplotlib_inline.backend_inline"}
+        with mock.patch.dict(os.environ, env):  # restored afterwards, also on an error
+            for src, dst, key in todo:
+                t0 = time.perf_counter()
+                nb = nbformat.read(src, as_version=4)
+                client = nbclient.NotebookClient(nb, kernel_name="ngcrack-docs", timeout=600,
+                                                 resources={"metadata": {"path": str(TUTORIALS)}})
+                client.execute()  # a failing cell raises: the docs build fails
+                nb.metadata["ngcrack_docs"] = {"key": key, "quick": True,
+                                               "seconds": round(time.perf_counter() - t0, 1)}
+                nb.metadata.pop("widgets", None)
+                nbformat.write(nb, dst)
+                log(f"ngcrack_docs: executed {src.name} in {time.perf_counter() - t0:.1f} s")
+
+
