@@ -330,8 +330,11 @@ def _short(v) -> str:
 
 def gen_ranges() -> None:
     """The allowed ranges (ngcrack.validation.RANGES) and the flag codes (ngcrack.checks.FLAGS)."""
-    from ngcrack.checks import FLAGS
+    from ngcrack_verdicts import CHECKS, _constant
+
     from ngcrack.validation import RANGES
+
+    FLAGS, flags_name = _constant("FLAGS", *CHECKS)  # ngcrack.checks, or ngcrack.analysis.checks after the move
 
     def interval(r) -> str:
         lo = "-inf" if r.low is None else f"{r.low:g}"
@@ -346,7 +349,7 @@ def gen_ranges() -> None:
                       + "\n(From `ngcrack.validation.RANGES`.)\n")
     _write_if_changed(GEN / "flags.md.inc", md_table(["flag code", "meaning"],
                                                      [[f"`{k}`", v] for k, v in FLAGS.items()])
-                      + "\n(From `ngcrack.checks.FLAGS`.)\n")
+                      + f"\n(From `{flags_name}`.)\n")
 
 
 def gen_equations() -> None:
