@@ -27,9 +27,9 @@ def image(n: int) -> Path:
 def block(n: int) -> str:
     from ngcrack.plotting.figures import DESCRIPTIONS
 
-    what = DESCRIPTIONS[n]
-    return (f"```{{figure}} /{image(n).relative_to(DOCS).as_posix()}\n:alt: Fig. {n}: {what}\n"
-            f":width: 100%\n\nFig. {n}: {what}.  (`ngcrack figure {n}`, full grids.)\n```\n")
+    what = DESCRIPTIONS[n].removesuffix(f" (Fig. {n})")
+    return (f"```{{figure}} /{image(n).relative_to(DOCS).as_posix()}\n:alt: Fig. {n}: {what}\n\n"
+            f"Fig. {n}: {what}.  (`ngcrack figure {n}`, full grids.)\n```\n")
 
 
 def generate(write) -> None:
