@@ -153,16 +153,23 @@ def test_verification_tables_come_from_the_results(site):
         assert image in html
     assert "faults injected" in html  # the reliability tallies
     text = _content(html).text
-    assert text.count("Tolerance:") >= 7 and "Pass:" in text  # a verdict per section
+    assert text.count("Tolerance:") >= 7 and re.search(r"Pass\s*:", text)  # a verdict per section
     assert html.count("<details>") >= 8  # the long tables folded
     assert "The failed case" in text
 
 
 def test_cli_blocks_are_not_highlighted_as_python(site):
-    for page in ("reference/cli", "getting-started", "guide/single-runs"):
-        html = _text(site, page)
-        assert "highlight-python" not in html and "highlight-default" not in html, page
-    assert "highlight-console" in _text(site, "getting-started")
+    """A block that shows an ngcrack command line is console or plain text, never Python (whose
+    lexer takes the "not" of not-immersed for a keyword)."""
+    html = _text(site, "reference/cli")
+    assert "highlight-python" not in html and "highlight-default" not in html
+    for page in ("getting-started", "guide/single-runs", "guide/cohesive-zone", "guide/sheet"):
+        blocks = re.findall(r'<div class="highlight-(\w+) notranslate"><div class="highlight"><pre>(.*?)</pre>',
+                            _text(site, page), flags=re.S)
+        commands = [(lexer, pre) for lexer, pre in blocks
+                    if re.search(r"\bngcrack [a-z]+ --", re.sub(r"<[^>]+>", "", pre))]
+        assert commands, page
+        assert all(lexer in ("console", "text") for lexer, _ in commands), (page, [lx for lx, _ in commands])
 
 
 def test_pages_show_their_pictures(site):

@@ -32,16 +32,16 @@ import tempfile
 import time
 from pathlib import Path
 
-from ngcrack_build import (  # noqa: F401
-    cli_parser,
-    copy_mathjax,
-    escape_docstring,
-    mathjax_source,
-)
+from sphinx.util import logging
+
+# the sibling modules, also when this file is loaded by its path (tests/conftest.py), not by conf.py
+if str(Path(__file__).resolve().parent) not in sys.path:
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from ngcrack_build import cli_parser, copy_mathjax, escape_docstring, mathjax_source  # noqa: F401
 from ngcrack_results import gen_sheet, gen_speed, gen_tolerance
 from ngcrack_tables import RESULTS, _fmt, _num, _package_hash, _read_csv, csv_table, md_table  # noqa: F401
 from ngcrack_tutorials import gen_tutorials  # noqa: F401  -- tests/conftest.py: executed_tutorials
-from sphinx.util import logging
 
 logger = logging.getLogger(__name__)
 
