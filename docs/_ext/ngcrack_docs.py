@@ -334,7 +334,7 @@ def gen_ranges() -> None:
 
     from ngcrack.validation import RANGES
 
-    FLAGS, flags_name = _constant("FLAGS", *CHECKS)  # ngcrack.checks, or ngcrack.analysis.checks after the move
+    FLAGS, flags_name = _constant("FLAGS", *CHECKS)
 
     def interval(r) -> str:
         lo = "-inf" if r.low is None else f"{r.low:g}"

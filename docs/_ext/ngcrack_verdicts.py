@@ -26,7 +26,7 @@ def _constant(name: str, *modules: str):
     raise ImportError(f"none of {modules} defines {name}")
 
 
-CHECKS = ("ngcrack.analysis.checks", "ngcrack.checks")
+CHECKS = ("ngcrack.analysis.checks",)
 
 
 def _line(passed: int, total: int, what: str, tolerance: str) -> str:
@@ -36,7 +36,7 @@ def _line(passed: int, total: int, what: str, tolerance: str) -> str:
 
 def defaults() -> str:
     rows = _read_csv("defaults.csv")
-    tol, tol_name = _constant("DEFAULT_TOLERANCE", "ngcrack", "ngcrack.inputs.tolerance", "ngcrack.discretization")
+    tol, tol_name = _constant("DEFAULT_TOLERANCE", "ngcrack.inputs.tolerance")
     spread, spread_name = _constant("SPREAD_TOLERANCE", *CHECKS)
     ok = [r for r in rows if abs(float(r["error"])) <= tol and float(r["spread"]) <= spread]
     return _line(len(ok), len(rows), "rows have an error within the tolerance and a path dependence within its limit",
@@ -50,8 +50,7 @@ def convergence() -> str:
         rows = [r for r in _read_csv(name) if r["J_error"] not in ("", "nan")]
         held = [r for r in rows if float(r["J_error"]) >= abs(float(r["error"]))]
         misses = [r for r in rows if r not in held]
-        tol, tol_name = _constant("DEFAULT_TOLERANCE", "ngcrack", "ngcrack.inputs.tolerance",
-                                  "ngcrack.discretization")
+        tol, tol_name = _constant("DEFAULT_TOLERANCE", "ngcrack.inputs.tolerance")
         text = _line(len(held), len(rows), f"error bars of `{name}` hold (`J_error` $\\ge$ the true error)",
                      "the bar itself (an error bar that holds is one not below the error)")
         if misses:
