@@ -289,10 +289,12 @@ class GelLaw:
         return self.N_Omega * (F - Fit) + ops.scale(p * J, Fit)
 
     # --- the swollen reference, the strip's normalisation ---------------------------------------
-    def _pressure(self, d, mu_n, ops):
-        """(lam0 d/N Omega)[ln(1 - 1/J) + 1/J + chi/J^2 - mu/kT] with J = lam0^3 d and
+    def pressure(self, d, mu_n):
+        """P = (lam0 d/N Omega)[ln(1 - 1/J) + 1/J + chi/J^2 - mu/kT] with J = lam0^3 d and
         mu = mu0 + (N Omega/lam0) mu_n, written as a difference from the free-swollen state so that
-        it keeps its digits at small strain: the pressure-like factor of :meth:`stress`."""
+        it keeps its digits at small strain: the pressure-like factor of :meth:`stress`, with d = det Fs.
+        ``d`` and ``mu_n`` CFs or numpy arrays."""
+        ops = _Ops(d)
         lam0, n, chi = self.lam0, self.N_Omega, self.chi
         J0 = lam0 ** 3
         J = J0 * d
@@ -308,7 +310,7 @@ class GelLaw:
         ops = _Ops(Fs)
         d = ops.det(Fs)
         Fit = ops.inv_t(Fs)
-        return Fs - Fit / self.lam0 ** 2 + ops.scale(self._pressure(d, mu_n, ops), Fit)
+        return Fs - Fit / self.lam0 ** 2 + ops.scale(self.pressure(d, mu_n), Fit)
 
     def energy(self, Fs, mu_n):
         """W~/G: the energy per swollen volume over G, zero at Fs = I, mu_n = 0,

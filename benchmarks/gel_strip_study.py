@@ -1,0 +1,117 @@
+"""Verification studies of the finite-strain gel strip (ngcrack.models.gel_strip), written to
+benchmarks/results/gel_<study>.csv (one row per solve) and printed:
+
+- small:  lam = 1 + eps against the linear strip at the same Pe and the gel's nu (sharp tip);
+- slow:   Pe = 1e-3 at lam = 1.2, 1.5 against the exact slow limit (notched, strip of 40 l_ss);
+- notch:  plane stress at Pe = 1, 10 and lam = 1.3, 1.5 over the notch radius r_n;
+- order:  J*/J_e over the order at lam = 1.3, Pe = 1, plane stress, r_n = 0.02;
+- time:   the lam = 1.3, Pe = 10 plane-stress solve and the linear one at the same Pe.
+
+Usage: python benchmarks/gel_strip_study.py STUDY [--order K] [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+import time
+from pathlib import Path
+
+import ngcrack
+from ngcrack.errors import SolveError
+from ngcrack.models.gel_strip import GelDiscretization, GelStripProblem, solve_gel_strip
+from ngcrack.physics.gel import GelLaw
+
+RESULTS = Path(__file__).resolve().parent / "results"
+GEL = GelLaw(N_Omega=1e-3, chi=0.2)
+FIELDS = ["study", "condition", "faces", "peclet", "stretch", "notch_radius", "order", "maxh", "J_over_Je",
+          "J_spread", "J_linear_over_Je", "slow_limit", "load_steps", "newton_iterations", "ndof", "wall_s", "error"]
+
+
+def _row(study, problem, disc, result=None, linear=None, wall=None, error=""):
+    row = dict(study=study, condition=problem.condition, faces=problem.faces, peclet=problem.peclet,
+               stretch=problem.stretch, notch_radius=problem.notch_radius, order=disc.order, maxh=disc.maxh,
+               J_linear_over_Je=linear, wall_s=wall, error=error)
+    if result is not None:
+        row.update(J_over_Je=result.J_over_Je, J_spread=result.J_spread, slow_limit=result.slow_limit,
+                   load_steps=result.load_steps, newton_iterations=result.newton_iterations, ndof=result.ndof)
+    return row
+
+
+def _solve(study, problem, disc, linear=None):
+    t0 = time.perf_counter()
+    try:
+        result = solve_gel_strip(problem, disc)
+    except SolveError as exc:
+        return _row(study, problem, disc, wall=time.perf_counter() - t0, error=str(exc).split(": ")[-1])
+    return _row(study, problem, disc, result, linear, time.perf_counter() - t0)
+
+
+def _linear(problem, order):
+    strip = ngcrack.StripProblem(peclet=problem.peclet, poisson_ratio=GEL.nu, condition=problem.condition,
+                                 faces=problem.faces)
+    return ngcrack.solve(strip, ngcrack.Discretization(order=order)).J_over_Je
+
+
+def study_small(args):
+    for condition in ("stress", "strain"):
+        for faces in ("immersed", "not-immersed"):
+            for pe in (1.0, 10.0):
+                for eps in (1e-4, 2e-4, 4e-4):
+                    p = GelStripProblem(law=GEL, stretch=1 + eps, peclet=pe, condition=condition, faces=faces,
+                                        notch_radius=0.0)
+                    yield _solve("small", p, GelDiscretization(order=args.order), _linear(p, args.order + 1))
+
+
+def study_slow(args):
+    for condition in ("stress", "strain"):
+        for lam in (1.2, 1.5):
+            p = GelStripProblem(law=GEL, stretch=lam, peclet=1e-3, condition=condition, notch_radius=0.02)
+            yield _solve("slow", p, GelDiscretization(order=args.order))
+
+
+def study_notch(args):
+    for pe in (1.0, 10.0):
+        for lam in (1.3, 1.5):
+            for rn in (0.04, 0.02, 0.01):
+                p = GelStripProblem(law=GEL, stretch=lam, peclet=pe, condition="stress", notch_radius=rn)
+                yield _solve("notch", p, GelDiscretization(order=args.order))
+
+
+def study_order(args):
+    for k in (1, 2, 3, 4, 5):
+        p = GelStripProblem(law=GEL, stretch=1.3, peclet=1.0, condition="stress", notch_radius=0.02)
+        yield _solve("order", p, GelDiscretization(order=k))
+
+
+def study_time(args):
+    p = GelStripProblem(law=GEL, stretch=1.3, peclet=10.0, condition="stress", notch_radius=0.02)
+    t0 = time.perf_counter()
+    linear = _linear(p, args.order + 1)
+    t_linear = time.perf_counter() - t0
+    row = _solve("time", p, GelDiscretization(order=args.order), linear)
+    row["error"] = f"linear solve {t_linear:.2f} s"
+    yield row
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("study", choices=["small", "slow", "notch", "order", "time"])
+    parser.add_argument("--order", type=int, default=3)
+    parser.add_argument("--tag", default="")
+    args = parser.parse_args(argv)
+    RESULTS.mkdir(exist_ok=True)
+    out = RESULTS / f"gel_{args.study}{args.tag}.csv"
+    with open(out, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=FIELDS)
+        writer.writeheader()
+        for row in globals()[f"study_{args.study}"](args):
+            writer.writerow(row)
+            f.flush()
+            print({k: v for k, v in row.items() if v not in (None, "")}, flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,251 @@
+"""Steady crack growth in a long pure-shear strip of the finite-strain gel (section 14 of the
+formulation; the law :class:`ngcrack.physics.gel.GelLaw`), in the free-swollen reference.
+
+Upper half by symmetry, h = 1, the tip (or the root of a rounded notch of radius r_n) at the
+origin, the crack running in +X1 at V = Pe (D* of the condition = 1).  Boundary conditions, as the
+linear strip's (:mod:`ngcrack.models.strip`):
+
+- top X2 = 1: u2 = lam - 1 (the stretch lam = 1 + Delta/h), zero flux; u1 = 0 in plane stress,
+  free (sliding grip) in plane strain;
+- crack faces and notch: traction free; immersed mu = mu0 (mu_n = 0), not immersed zero flux;
+- ligament: u2 = 0, zero shear traction, zero flux (symmetry);
+- left end: u1 = 0, t2 = 0, mu_n = 0 (the unloaded, drained wake); right end: t2 = 0,
+  mu_n = lam^-2 - 1 (the undrained pure shear, :func:`ngcrack.physics.gel.far_potential`);
+  u1 = 0 in plane stress, traction free in plane strain (the far field needs F11 = 1/lam there).
+
+Plane stress carries z = ln F33 as an L2 unknown with s33 = 0 weakly (condensed element by
+element).  The load lam is stepped from 1 (:func:`ngcrack.fem.stepping.continuation`); J* is the
+domain integral of Bouklas et al. (2015) over several domains (:func:`ngcrack.physics.gel_forms.j_domain_integrand`),
+J_e = G h (lam^2 + lam^-2 - 2).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field
+
+import ngsolve as ngs
+import numpy as np
+
+from ..errors import SolveError
+from ..fem.notch_mesh import notched_strip_mesh
+from ..fem.stepping import continuation
+from ..physics.gel import GelLaw, far_potential, j_elastic, slow_limit
+from ..physics.gel_forms import j_domain_integrand, plane_state, residual
+
+__all__ = ["GelStripProblem", "GelDiscretization", "GelStripResult", "solve_gel_strip", "gel_strip_mesh",
+           "JDOMAINS"]
+
+JDOMAINS = ((0.1, 0.4), (0.2, 0.8), (0.1, 0.2), (0.4, 0.8), (0.2, 0.4))
+"""(r1, r2) of the J* weights (q = 1 inside r1, 0 outside r2), in units of h."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class GelStripProblem:
+    """The gel strip: the law, the stretch lam = 1 + Delta/h (1 < lam <= 2), Pe = V h/D* (D*_s in
+    plane stress, D* in plane strain, the linearised ones), the condition (``"stress"`` or
+    ``"strain"``), the faces (``"immersed"`` or ``"not-immersed"``) and the notch radius r_n/h
+    (0: a sharp crack; in [0, 0.1])."""
+
+    law: GelLaw
+    stretch: float
+    peclet: float
+    condition: str = "stress"
+    faces: str = "immersed"
+    notch_radius: float = 0.02
+
+    def __post_init__(self):
+        if not isinstance(self.law, GelLaw):
+            raise ValueError(f"law = {self.law!r} must be a GelLaw")
+        for name, low, high in (("stretch", 1.0, 2.0), ("peclet", 1e-6, 1e6), ("notch_radius", 0.0, 0.1)):
+            value = float(getattr(self, name))
+            if not (low <= value <= high) or (name == "stretch" and value == 1.0):
+                raise ValueError(f"{name} = {getattr(self, name)!r} must lie in "
+                                 f"{'(' if name == 'stretch' else '['}{low:g}, {high:g}]")
+            object.__setattr__(self, name, value)
+        if self.condition not in ("stress", "strain"):
+            raise ValueError(f"condition = {self.condition!r} must be 'stress' or 'strain'")
+        if self.faces not in ("immersed", "not-immersed"):
+            raise ValueError(f"faces = {self.faces!r} must be 'immersed' or 'not-immersed'")
+
+    @property
+    def strain(self) -> float:
+        """eps_inf = lam - 1."""
+        return self.stretch - 1.0
+
+    @property
+    def diffusion_length(self) -> float:
+        """l_ss/h = 1/Pe."""
+        return 1.0 / self.peclet
+
+
+@dataclass(frozen=True, kw_only=True)
+class GelDiscretization:
+    """How the gel strip is discretised: ``order`` k of mu (u has k + 1, z = ln F33 has k, L2),
+    ``maxh`` in the core, ``notch_maxh`` (over r_n) at the notch, ``tip_levels``/``tip_factor``/
+    ``tip_maxh`` of a sharp tip, ``zone`` = (radius, maxh) of a refined half disc at the tip
+    (or None), ``length`` (the ends at length max(h, l_ss); the wake of not-immersed faces at
+    length h), the J* ``domains``, the first load step, the Newton tolerance (Newton stops when
+    sqrt(|r . du|) falls below it times eps_inf sqrt(A), A the strip's area: the energy norm of the
+    strain eps_inf over the strip) and the direct solver."""
+
+    order: int = 3
+    maxh: float = 0.5
+    notch_maxh: float = 0.25
+    tip_levels: int = 8
+    tip_factor: float = 0.2
+    tip_maxh: float | None = 0.1
+    zone: tuple | None = None
+    length: float = 40.0
+    domains: tuple = JDOMAINS
+    first_step: float = 0.05
+    newton_tolerance: float = 1e-8
+    inverse: str = "umfpack"
+    curve_order: int | None = None
+
+    def __post_init__(self):
+        if not (1 <= int(self.order) <= 8):
+            raise ValueError(f"order = {self.order!r} must lie in [1, 8]")
+
+
+@dataclass
+class GelStripResult:
+    """J*/J_e of the gel strip (J_e = G h (lam^2 + lam^-2 - 2)), its J* domains and their spread,
+    the slow limit of the stretch, the load steps and Newton iterations, dofs and timings."""
+
+    problem: GelStripProblem
+    discretization: GelDiscretization
+    J_over_Je: float
+    J_domains: list
+    J_spread: float
+    slow_limit: float
+    load_steps: int
+    newton_iterations: int
+    loads: list
+    ndof: int
+    timings: dict = field(default_factory=dict)
+    rejected: list = field(default_factory=list)
+    solution: dict | None = None
+
+    def to_dict(self) -> dict:
+        """The JSON keys of the issue (law, stretch, N_Omega, chi, lam0, nu, J_over_Je, J_spread,
+        load_steps, newton_iterations, notch_radius) and the rest as plain numbers."""
+        p, law = self.problem, self.problem.law
+        return {"law": "gel", "stretch": p.stretch, "peclet": p.peclet, "condition": p.condition,
+                "faces": p.faces, "N_Omega": law.N_Omega, "chi": law.chi, "mu0": law.mu0, "lam0": law.lam0,
+                "nu": law.nu, "notch_radius": p.notch_radius, "J_over_Je": self.J_over_Je,
+                "J_domains": list(self.J_domains), "J_spread": self.J_spread, "slow_limit": self.slow_limit,
+                "load_steps": self.load_steps, "newton_iterations": self.newton_iterations, "ndof": self.ndof,
+                "timings": dict(self.timings), "discretization": asdict(self.discretization)}
+
+
+def strip_ends(problem: GelStripProblem, disc: GelDiscretization) -> tuple[float, float]:
+    """(left, right) distances of the ends from the tip: length max(h, l_ss), the wake of
+    not-immersed faces length h (the linear strip's drained wake)."""
+    far = disc.length * max(1.0, problem.diffusion_length)
+    return (disc.length if problem.faces == "not-immersed" else far), far
+
+
+def gel_strip_mesh(problem: GelStripProblem, disc: GelDiscretization):
+    """The mesh of the problem: a sharp tip refined geometrically, or a notch curved to the
+    displacement order."""
+    left, right = strip_ends(problem, disc)
+    rn = problem.notch_radius
+    arcs = sorted({r for pair in disc.domains for r in pair})
+    zone_radius, zone_maxh = disc.zone if disc.zone else (None, None)
+    curve = disc.curve_order if disc.curve_order is not None else (disc.order + 1 if rn > 0 else 0)
+    return notched_strip_mesh(length_left=left, length_right=right, maxh=disc.maxh, notch_radius=rn,
+                              notch_maxh=disc.notch_maxh * rn if rn > 0 else None, arcs=arcs,
+                              tip_levels=disc.tip_levels if rn == 0 else 0, tip_factor=disc.tip_factor,
+                              tip_maxh=disc.tip_maxh, zone_radius=zone_radius, zone_maxh=zone_maxh,
+                              curve_order=curve)
+
+
+def _boundary_dofs(fes, component: int, name: str) -> np.ndarray:
+    """The global dof numbers of component ``component`` of the product space on the boundary ``name``."""
+    start = fes.Range(component).start
+    dofs = set()
+    for el in fes.components[component].Elements(ngs.BND):
+        if el.mat == name:
+            dofs.update(d for d in el.dofs if d >= 0)
+    return np.array(sorted(start + d for d in dofs), dtype=int)
+
+
+def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization | None = None, *,
+                    mesh=None, keep_solution: bool = False) -> GelStripResult:
+    """Solve the gel strip by load stepping in the stretch from lam = 1 and return J*/J_e.
+
+    Raises :class:`ngcrack.errors.SolveError` naming the last converged stretch when the
+    stepping stalls, or when J* is not finite.
+    """
+    disc = discretization or GelDiscretization()
+    law, lam_target = problem.law, problem.stretch
+    plane_stress = problem.condition == "stress"
+    timings = {}
+    t0 = time.perf_counter()
+    if mesh is None:
+        mesh = gel_strip_mesh(problem, disc)
+    timings["mesh_s"] = time.perf_counter() - t0
+
+    k = disc.order
+    u1_fixed = "left|top|right" if plane_stress else "left"
+    mu_fixed = "left|right|crack|notch" if problem.faces == "immersed" else "left|right"
+    U1 = ngs.H1(mesh, order=k + 1, dirichlet=u1_fixed)
+    U2 = ngs.H1(mesh, order=k + 1, dirichlet="top|ligament")
+    M = ngs.H1(mesh, order=k, dirichlet=mu_fixed)
+    spaces = [U1, U2, M] + ([ngs.L2(mesh, order=k)] if plane_stress else [])
+    fes = ngs.FESpace(spaces)
+    trials, tests = fes.TrialFunction(), fes.TestFunction()
+    u, v = (trials[0], trials[1]), (tests[0], tests[1])
+    mu, w = trials[2], tests[2]
+    z, y = (trials[3], tests[3]) if plane_stress else (None, None)
+    state = plane_state(law, u, mu, z)
+    h_e = ngs.specialcf.mesh_size
+    a = ngs.BilinearForm(fes, condense=plane_stress)
+    a += residual(law, problem.condition, problem.peclet, state, v, w, y, s33_scale=h_e * h_e).Compile() * ngs.dx
+    gfu = ngs.GridFunction(fes)
+    gfu.vec[:] = 0.0
+    top = _boundary_dofs(fes, 1, "top")
+    right = _boundary_dofs(fes, 2, "right")
+    work = ngs.GridFunction(fes)
+
+    def set_load(g, lam):  # the Dirichlet data that change with lam (the others are 0)
+        # (GridFunction.Set with definedon=Boundaries zeroes the component's other dofs: copy instead)
+        work.components[1].Set(lam - 1.0, definedon=mesh.Boundaries("top"))
+        work.components[2].Set(far_potential(lam), definedon=mesh.Boundaries("right"))
+        values, data = g.vec.FV().NumPy(), work.vec.FV().NumPy()
+        values[top] = data[top]
+        values[right] = data[right]
+
+    def initial_guess(g, lam):  # the homogeneous stretch u2 = eps X2 (not the jump at the top alone)
+        g.vec[:] = 0.0
+        g.components[1].Set((lam - 1.0) * ngs.y)
+
+    scale = float(np.sqrt(ngs.Integrate(1.0, mesh)))  # sqrt(area): the energy norm of a unit strain
+    t0 = time.perf_counter()
+    try:
+        with ngs.TaskManager():
+            report = continuation(a, gfu, set_load=set_load, start=1.0, target=lam_target,
+                                  first_step=disc.first_step, initial_guess=initial_guess,
+                                  tolerance=lambda lam: disc.newton_tolerance * (lam - 1.0) * scale,
+                                  inverse=disc.inverse)
+    except SolveError as exc:
+        raise SolveError(f"gel strip (lam = {lam_target:g}, Pe = {problem.peclet:g}, {problem.condition}, "
+                         f"{problem.faces}, r_n = {problem.notch_radius:g}): {exc}", exc.diagnostics) from exc
+    timings["solve_s"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    g = gfu.components
+    post = plane_state(law, (g[0], g[1]), g[2], g[3] if plane_stress else None)
+    Je = j_elastic(lam_target)
+    order = 2 * (k + 1) + 4
+    values = [2.0 * ngs.Integrate(j_domain_integrand(post, r1, r2).Compile(), mesh, order=order) / Je for r1, r2 in disc.domains]
+    if not all(np.isfinite(values)):
+        raise SolveError(f"J* is not finite: {values}")
+    timings["post_s"] = time.perf_counter() - t0
+    return GelStripResult(problem=problem, discretization=disc, J_over_Je=float(np.mean(values)),
+                          J_domains=values, J_spread=float(np.max(values) - np.min(values)),
+                          slow_limit=slow_limit(law, lam_target, problem.condition),
+                          load_steps=len(report.loads), newton_iterations=report.total_iterations,
+                          loads=report.loads, ndof=fes.ndof, timings=timings, rejected=report.rejected,
+                          solution={"mesh": mesh, "gfu": gfu} if keep_solution else None)

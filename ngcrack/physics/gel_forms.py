@@ -1,0 +1,119 @@
+"""The steady-state weak form of the finite-strain gel strip and its J* integrand (section 14 of
+the formulation), as NGSolve symbolic expressions of a plane state.
+
+Reference: the free-swollen strip, Fs = I + Grad u, lengths swollen and h = 1; the paper's
+normalisation of :mod:`ngcrack.physics.gel` (stresses by G, mu_n = (mu - mu0)/(Omega G),
+Omega(c - c0) = det Fs - 1), and the effective diffusivity of the condition D* = 1, so that the
+crack speed is V = Pe.  Plane strain: F33 = 1.  Plane stress: F33 = lam3 = exp(z) with z an
+unknown (so that lam3 > 0 at every integration point) and s33 = 0 weakly; the sheet's faces are
+sealed (no out-of-plane flux).  Nothing here assembles anything.
+"""
+
+from __future__ import annotations
+
+import ngsolve as ngs
+
+from .gel import GelLaw, plane_deformation
+
+__all__ = ["PlaneState", "gradient", "plane_state", "residual", "j_domain_integrand", "smooth_weight"]
+
+IDENTITY2 = ngs.CF((1, 0, 0, 1), dims=(2, 2))
+
+
+class PlaneState:
+    """The kinematics and stresses of a plane state of the gel, as CFs.
+
+    ``grad_u`` = Grad u (the in-plane 2 x 2 CF, [i, J] = du_i/dX_J), ``F2`` = I + Grad u, ``lam3`` = F33, ``d`` = det Fs, ``s2`` the in-plane
+    block of the nominal stress over G, ``s33`` its out-of-plane component (both
+    :meth:`GelLaw.stress` of diag(F2, lam3)), ``mu`` = mu_n.
+    """
+
+    def __init__(self, law: GelLaw, grad_u, mu, lam3=None):
+        self.law = law
+        self.grad_u = grad_u
+        self.F2 = IDENTITY2 + self.grad_u
+        self.lam3 = ngs.CF(1.0) if lam3 is None else lam3
+        self.mu = mu
+        F2it = ngs.Inv(self.F2).trans
+        self.F2it = F2it
+        self.d = ngs.Det(self.F2) * self.lam3
+        P = law.pressure(self.d, mu)
+        a = 1.0 / law.lam0 ** 2
+        self.s2 = self.F2 - a * F2it + P * F2it
+        self.s33 = self.lam3 - a / self.lam3 + P / self.lam3
+
+    @property
+    def F(self):
+        """The 3 x 3 Fs = diag(F2, lam3)."""
+        return plane_deformation(self.F2, self.lam3)
+
+    def energy(self):
+        """W~/G (:meth:`GelLaw.energy`)."""
+        return self.law.energy(self.F, self.mu)
+
+    def inverse_right_cauchy_green(self):
+        """The in-plane block of Cs^-1 = Fs^-1 Fs^-T."""
+        Fi = ngs.Inv(self.F2)
+        return Fi * Fi.trans
+
+
+def gradient(u1, u2):
+    """Grad u of the scalar components (u1, u2) (H1 trial, test or grid functions) as a 2 x 2 CF."""
+    g1, g2 = ngs.grad(u1), ngs.grad(u2)
+    return ngs.CF((g1[0], g1[1], g2[0], g2[1]), dims=(2, 2))
+
+
+def plane_state(law: GelLaw, u, mu, z=None) -> PlaneState:
+    """The :class:`PlaneState` of the displacement components ``u`` = (u1, u2), ``mu`` = mu_n and,
+    in plane stress, ``z`` = ln lam3 (``None``: plane strain)."""
+    return PlaneState(law, gradient(*u), mu, None if z is None else ngs.exp(z))
+
+
+def residual(law: GelLaw, condition: str, peclet: float, state: PlaneState, v, w, y=None, s33_scale=None):
+    """The integrand of the steady residual, tested with v = (v1, v2) (displacement), w (mu_n) and y (z):
+
+        int s : Grad v + Pe (d - 1) dw/dX1 + M (m/m0) (Cs^-1 Grad mu_n) . Grad w  dA
+        [+ int s33 lam3 y / h_e^2 dA in plane stress]
+
+    the balance Div s = 0 and the conservative solvent balance -(V/Omega) d(det Fs)/dX1 + Div J = 0
+    with the advection integrated onto dw/dX1 (the boundary term vanishes where mu is prescribed
+    and where N1 = 0), M = :meth:`GelLaw.mobility` of the condition, m/m0 = :meth:`GelLaw.relative_mobility`.
+    The s33 row is dF33/dz times s33 (the derivative of the energy in z) over the element size squared
+    ``s33_scale`` (h_e^2, so that its rows do not scale with the element area; an element constant
+    does not change the solution).
+    """
+    mob = law.mobility(condition)
+    m = (state.d - law.lam0 ** -3) / (1.0 - law.lam0 ** -3)
+    flux = mob * m * (state.inverse_right_cauchy_green() * ngs.grad(state.mu))
+    out = (ngs.InnerProduct(state.s2, gradient(*v)) + peclet * (state.d - 1.0) * ngs.grad(w)[0]
+           + ngs.InnerProduct(flux, ngs.grad(w)))
+    if y is not None:
+        scale = 1.0 if s33_scale is None else 1.0 / s33_scale
+        out = out + scale * state.s33 * state.lam3 * y
+    return out
+
+
+def smooth_weight(r, r1: float, r2: float):
+    """The J* weight q(r): 1 for r <= r1, 0 for r >= r2, the C3 smoothstep
+    1 - (35 t^4 - 84 t^5 + 70 t^6 - 20 t^7), t = (r - r1)/(r2 - r1), between; returns (q, dq/dr)."""
+    t = (r - r1) / (r2 - r1)
+    inside = ngs.IfPos(t, ngs.IfPos(1.0 - t, 1.0, 0.0), 0.0)
+    poly = 1.0 - t ** 4 * (35.0 + t * (-84.0 + t * (70.0 - 20.0 * t)))
+    dpoly = -t ** 3 * (140.0 + t * (-420.0 + t * (420.0 - 140.0 * t))) / (r2 - r1)
+    below = ngs.IfPos(t, 0.0, 1.0)
+    return below + inside * poly, inside * dpoly
+
+
+def j_domain_integrand(state: PlaneState, r1: float, r2: float):
+    """The integrand of the domain J* of Bouklas et al. (2015) over one half of the strip,
+        -(W~ dq/dX1 - s_iJ du_i/dX1 dq/dX_J) + (d - 1)(dmu_n/dX1) q,
+    with q = :func:`smooth_weight` about the origin (the tip, or the root of a notch, which q = 1
+    must cover entirely: the notch's traction-free surface has N1 != 0, and its W~ N1 term is
+    counted only where q = 1).  Per reference area, over G h; the strip's J* is twice its integral."""
+    x, y = ngs.x, ngs.y
+    r = ngs.sqrt(x * x + y * y + 1e-300)
+    q, dq = smooth_weight(r, r1, r2)
+    gq = ngs.CF((dq * x / r, dq * y / r))
+    du1 = ngs.CF((state.grad_u[0, 0], state.grad_u[1, 0]))
+    return (-(state.energy() * gq[0] - ngs.InnerProduct(state.s2 * gq, du1))
+            + (state.d - 1.0) * ngs.grad(state.mu)[0] * q)
