@@ -26,26 +26,29 @@ from ngcrack.physics.gel import GelLaw
 RESULTS = Path(__file__).resolve().parent / "results"
 GEL = GelLaw(N_Omega=1e-3, chi=0.2)
 FIELDS = ["study", "condition", "faces", "peclet", "stretch", "notch_radius", "order", "maxh", "J_over_Je",
-          "J_spread", "J_linear_over_Je", "slow_limit", "load_steps", "newton_iterations", "ndof", "wall_s", "error"]
+          "J_spread", "J_linear_over_Je", "slow_limit", "load_steps", "newton_iterations", "ndof", "wall_s", "cpu_s",
+          "factorisations", "error"]
 
 
-def _row(study, problem, disc, result=None, linear=None, wall=None, error=""):
+def _row(study, problem, disc, result=None, linear=None, wall=None, error="", cpu=None):
     row = dict(study=study, condition=problem.condition, faces=problem.faces, peclet=problem.peclet,
                stretch=problem.stretch, notch_radius=problem.notch_radius, order=disc.order, maxh=disc.maxh,
-               J_linear_over_Je=linear, wall_s=wall, error=error)
+               J_linear_over_Je=linear, wall_s=wall, cpu_s=cpu, error=error)
     if result is not None:
         row.update(J_over_Je=result.J_over_Je, J_spread=result.J_spread, slow_limit=result.slow_limit,
-                   load_steps=result.load_steps, newton_iterations=result.newton_iterations, ndof=result.ndof)
+                   load_steps=result.load_steps, newton_iterations=result.newton_iterations, ndof=result.ndof,
+                   factorisations=result.factorisations)
     return row
 
 
 def _solve(study, problem, disc, linear=None):
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         result = solve_gel_strip(problem, disc)
     except SolveError as exc:
-        return _row(study, problem, disc, wall=time.perf_counter() - t0, error=str(exc).split(": ")[-1])
-    return _row(study, problem, disc, result, linear, time.perf_counter() - t0)
+        return _row(study, problem, disc, wall=time.perf_counter() - t0, error=str(exc).split(": ")[-1],
+                    cpu=time.process_time() - c0)
+    return _row(study, problem, disc, result, linear, time.perf_counter() - t0, cpu=time.process_time() - c0)
 
 
 def _linear(problem, order):
@@ -61,7 +64,7 @@ def study_small(args):
                 for eps in (1e-4, 2e-4, 4e-4):
                     p = GelStripProblem(law=GEL, stretch=1 + eps, peclet=pe, condition=condition, faces=faces,
                                         notch_radius=0.0)
-                    yield _solve("small", p, GelDiscretization(order=args.order), _linear(p, args.order + 1))
+                    yield _solve("small", p, GelDiscretization(order=args.order), _linear(p, args.order + 2))
 
 
 def study_slow(args):
@@ -74,7 +77,7 @@ def study_slow(args):
 def study_notch(args):
     for pe in (1.0, 10.0):
         for lam in (1.3, 1.5):
-            for rn in (0.04, 0.02, 0.01):
+            for rn in (0.04, 0.02, 0.01, 0.005):
                 p = GelStripProblem(law=GEL, stretch=lam, peclet=pe, condition="stress", notch_radius=rn)
                 yield _solve("notch", p, GelDiscretization(order=args.order))
 
@@ -87,12 +90,15 @@ def study_order(args):
 
 def study_time(args):
     p = GelStripProblem(law=GEL, stretch=1.3, peclet=10.0, condition="stress", notch_radius=0.02)
-    t0 = time.perf_counter()
-    linear = _linear(p, args.order + 1)
-    t_linear = time.perf_counter() - t0
-    row = _solve("time", p, GelDiscretization(order=args.order), linear)
-    row["error"] = f"linear solve {t_linear:.2f} s"
-    yield row
+    for k in (2, 3):
+        for first in (0.05, 0.3):
+            t0, c0 = time.perf_counter(), time.process_time()
+            linear = _linear(p, k + 2)
+            t_linear, c_linear = time.perf_counter() - t0, time.process_time() - c0
+            row = _solve("time", p, GelDiscretization(order=k, first_step=first), linear)
+            row["error"] = (f"first step {first}; linear solve (order {k + 2}) {t_linear:.2f} s wall, "
+                            f"{c_linear:.2f} s cpu")
+            yield row
 
 
 def main(argv=None):

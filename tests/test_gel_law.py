@@ -90,7 +90,7 @@ def _fd_tensor(fun, F, e):
         for j in range(3):
             d = np.zeros((3, 3))
             d[i, j] = 1.0
-            out[i, j] = _fd(lambda t: fun(F + t * d), 0.0, e)
+            out[i, j] = _fd(lambda t, d=d: fun(F + t * d), 0.0, e)
     return out
 
 

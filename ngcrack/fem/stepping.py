@@ -21,11 +21,13 @@ __all__ = ["NewtonReport", "SteppingReport", "newton", "continuation"]
 
 @dataclass
 class NewtonReport:
-    """How one Newton solve went: ``converged``, the ``iterations`` (factorisations), the error
-    measure sqrt(|r . du|) of each, the line-search step lengths, and why it stopped."""
+    """How one Newton solve went: ``converged``, the ``iterations`` (solves with a Jacobian), the
+    ``factorisations`` (Jacobians assembled and factorised), the error measure sqrt(|r . du|) of each
+    iteration, the line-search step lengths, and why it stopped."""
 
     converged: bool
     iterations: int
+    factorisations: int = 0
     errors: list = field(default_factory=list)
     steps: list = field(default_factory=list)
     reason: str = ""
@@ -34,12 +36,14 @@ class NewtonReport:
 @dataclass
 class SteppingReport:
     """How a continuation went: the converged loads, the Newton iterations of each accepted step,
-    the rejected loads (halved steps) and the total Newton iterations including the rejected ones."""
+    the rejected loads (halved steps) and the total Newton iterations and Jacobian factorisations
+    including the rejected ones."""
 
     loads: list = field(default_factory=list)
     iterations: list = field(default_factory=list)
     rejected: list = field(default_factory=list)
     total_iterations: int = 0
+    total_factorisations: int = 0
     wall_s: float = 0.0
 
 
@@ -49,7 +53,7 @@ def _free_norm(vec, free_index) -> float:
 
 
 def newton(a, gfu, *, tolerance: float, maxit: int = 20, inverse: str = "umfpack", min_step: float = 1.0 / 64,
-           armijo: float = 1e-4) -> NewtonReport:
+           armijo: float = 1e-4, reuse: bool = True, reuse_contraction: float = 0.1) -> NewtonReport:
     """Solve a(gfu) = 0 on the free dofs of ``gfu.space`` by Newton's method from the current
     ``gfu`` (its Dirichlet dofs hold their values).
 
@@ -58,7 +62,9 @@ def newton(a, gfu, *, tolerance: float, maxit: int = 20, inverse: str = "umfpack
     finite (a step that makes the law undefined, e.g. det F <= 0, gives a NaN residual and is
     shortened).  Converged when sqrt(|r . du|) < ``tolerance`` (the step is then taken).  Not
     converged (``converged=False``, gfu left at the last iterate) when no step length reduces the
-    residual or after ``maxit`` iterations.
+    residual or after ``maxit`` iterations.  With ``reuse``, an iteration that took the full step and
+    cut the error by more than 1/``reuse_contraction`` keeps its Jacobian for the next (a chord step);
+    a chord step that contracts less is followed by a new Jacobian.
     """
     fes = gfu.space
     condense = bool(getattr(a, "condense", False))
@@ -75,9 +81,13 @@ def newton(a, gfu, *, tolerance: float, maxit: int = 20, inverse: str = "umfpack
     if not math.isfinite(merit):
         report.reason = "the residual of the initial guess is not finite"
         return report
+    inv = None
+    chord = False  # reuse the last Jacobian (its factorisation and condensation) for this step
     for _ in range(maxit):
-        a.AssembleLinearization(gfu.vec)
-        inv = a.mat.Inverse(free, inverse=inverse)
+        if not chord or inv is None:
+            a.AssembleLinearization(gfu.vec)
+            inv = a.mat.Inverse(free, inverse=inverse)
+            report.factorisations += 1
         rc.data = r
         if condense:
             rc.data += a.harmonic_extension_trans * r
@@ -104,15 +114,25 @@ def newton(a, gfu, *, tolerance: float, maxit: int = 20, inverse: str = "umfpack
             if t < min_step:
                 gfu.vec.data = x0
                 a.Apply(gfu.vec, r)
-                report.reason = f"the line search found no decrease of the residual ({merit:.3e}) down to step {min_step:g}"
+                if chord:  # the old Jacobian's direction: retry with a new one
+                    break
+                report.reason = (f"the line search found no decrease of the residual ({merit:.3e}) "
+                                 f"down to step {min_step:g}")
                 return report
+        if t < min_step:  # a chord step that failed: the next iteration assembles the Jacobian
+            chord = False
+            continue
         report.steps.append(t)
         merit = trial
+        # a step that contracted the error well (t = 1, err fell tenfold) keeps the Jacobian for the next
+        contraction = err / report.errors[-2] if len(report.errors) > 1 else 1.0
+        chord = reuse and t == 1.0 and contraction < reuse_contraction
         if err < tolerance:
             report.converged = True
             report.reason = "converged"
             return report
-    report.reason = f"no convergence in {maxit} iterations (last error {report.errors[-1]:.3e}, tolerance {tolerance:.3e})"
+    report.reason = (f"no convergence in {maxit} iterations (last error {report.errors[-1]:.3e}, "
+                     f"tolerance {tolerance:.3e})")
     return report
 
 
@@ -157,6 +177,7 @@ def continuation(a, gfu, *, set_load, start: float, target: float, first_step: f
         set_load(gfu, load)
         result = newton(a, gfu, tolerance=tolerance(load), maxit=newton_maxit, inverse=inverse)
         report.total_iterations += result.iterations
+        report.total_factorisations += result.factorisations
         if result.converged:
             if previous is None:
                 previous = (last_load, last.CreateVector())

@@ -121,6 +121,7 @@ class GelStripResult:
     slow_limit: float
     load_steps: int
     newton_iterations: int
+    factorisations: int
     loads: list
     ndof: int
     timings: dict = field(default_factory=dict)
@@ -135,7 +136,8 @@ class GelStripResult:
                 "faces": p.faces, "N_Omega": law.N_Omega, "chi": law.chi, "mu0": law.mu0, "lam0": law.lam0,
                 "nu": law.nu, "notch_radius": p.notch_radius, "J_over_Je": self.J_over_Je,
                 "J_domains": list(self.J_domains), "J_spread": self.J_spread, "slow_limit": self.slow_limit,
-                "load_steps": self.load_steps, "newton_iterations": self.newton_iterations, "ndof": self.ndof,
+                "load_steps": self.load_steps, "newton_iterations": self.newton_iterations,
+                "factorisations": self.factorisations, "ndof": self.ndof,
                 "timings": dict(self.timings), "discretization": asdict(self.discretization)}
 
 
@@ -164,7 +166,7 @@ def gel_strip_mesh(problem: GelStripProblem, disc: GelDiscretization):
 def _boundary_dofs(fes, component: int, name: str) -> np.ndarray:
     """The global dof numbers of component ``component`` of the product space on the boundary ``name``."""
     start = fes.Range(component).start
-    dofs = set()
+    dofs: set[int] = set()
     for el in fes.components[component].Elements(ngs.BND):
         if el.mat == name:
             dofs.update(d for d in el.dofs if d >= 0)
@@ -239,7 +241,8 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
     post = plane_state(law, (g[0], g[1]), g[2], g[3] if plane_stress else None)
     Je = j_elastic(lam_target)
     order = 2 * (k + 1) + 4
-    values = [2.0 * ngs.Integrate(j_domain_integrand(post, r1, r2).Compile(), mesh, order=order) / Je for r1, r2 in disc.domains]
+    values = [2.0 * ngs.Integrate(j_domain_integrand(post, r1, r2).Compile(), mesh, order=order) / Je
+              for r1, r2 in disc.domains]
     if not all(np.isfinite(values)):
         raise SolveError(f"J* is not finite: {values}")
     timings["post_s"] = time.perf_counter() - t0
@@ -247,5 +250,6 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
                           J_domains=values, J_spread=float(np.max(values) - np.min(values)),
                           slow_limit=slow_limit(law, lam_target, problem.condition),
                           load_steps=len(report.loads), newton_iterations=report.total_iterations,
+                          factorisations=report.total_factorisations,
                           loads=report.loads, ndof=fes.ndof, timings=timings, rejected=report.rejected,
                           solution={"mesh": mesh, "gfu": gfu} if keep_solution else None)

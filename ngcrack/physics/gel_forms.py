@@ -23,9 +23,9 @@ IDENTITY2 = ngs.CF((1, 0, 0, 1), dims=(2, 2))
 class PlaneState:
     """The kinematics and stresses of a plane state of the gel, as CFs.
 
-    ``grad_u`` = Grad u (the in-plane 2 x 2 CF, [i, J] = du_i/dX_J), ``F2`` = I + Grad u, ``lam3`` = F33, ``d`` = det Fs, ``s2`` the in-plane
-    block of the nominal stress over G, ``s33`` its out-of-plane component (both
-    :meth:`GelLaw.stress` of diag(F2, lam3)), ``mu`` = mu_n.
+    ``grad_u`` = Grad u (the in-plane 2 x 2 CF, [i, J] = du_i/dX_J), ``F2`` = I + Grad u,
+    ``lam3`` = F33, ``d`` = det Fs, ``s2`` the in-plane block of the nominal stress over G, ``s33``
+    its out-of-plane component (both :meth:`GelLaw.stress` of diag(F2, lam3)), ``mu`` = mu_n.
     """
 
     def __init__(self, law: GelLaw, grad_u, mu, lam3=None):

@@ -1,0 +1,86 @@
+"""The finite-strain gel strip (ngcrack.models.gel_strip): small strain against the linear strip,
+the exact slow limit, a finite stretch in plane stress with the rounded notch, and the load
+stepping's error.  The tolerances come from benchmarks/gel_strip_study.py (docs/notes/gel.md)."""
+
+from __future__ import annotations
+
+import pytest
+
+import ngcrack
+from ngcrack.errors import SolveError
+from ngcrack.fem.stepping import continuation
+from ngcrack.models.gel_strip import GelDiscretization, GelStripProblem, solve_gel_strip
+from ngcrack.physics.gel import GelLaw, slow_limit
+
+GEL = GelLaw(N_Omega=1e-3, chi=0.2)
+
+
+@pytest.mark.verification
+def test_small_strain_is_the_linear_strip():
+    """lam = 1 + 1e-4, Pe = 1, plane strain, order 3: within 1e-4 of the linear strip at the gel's nu
+    (measured 1.8e-5; order 2 is 1.5e-4 off; the deviation is about +0.2 eps, the rest discretisation)."""
+    p = GelStripProblem(law=GEL, stretch=1.0001, peclet=1.0, condition="strain", notch_radius=0.0)
+    gel = solve_gel_strip(p, GelDiscretization(order=3))
+    linear = ngcrack.solve(ngcrack.StripProblem(peclet=1.0, poisson_ratio=GEL.nu, condition="strain"),
+                           ngcrack.Discretization(order=4))
+    assert abs(gel.J_over_Je - linear.J_over_Je) < 1e-4
+    assert gel.J_spread < 1e-4
+    assert gel.load_steps == 1
+
+
+@pytest.mark.unit
+def test_the_problem_is_validated():
+    with pytest.raises(ValueError, match="stretch"):
+        GelStripProblem(law=GEL, stretch=1.0, peclet=1.0)
+    with pytest.raises(ValueError, match="notch_radius"):
+        GelStripProblem(law=GEL, stretch=1.1, peclet=1.0, notch_radius=0.5)
+    with pytest.raises(ValueError, match="condition"):
+        GelStripProblem(law=GEL, stretch=1.1, peclet=1.0, condition="plane")
+    with pytest.raises(ValueError, match="law"):
+        GelStripProblem(law=None, stretch=1.1, peclet=1.0)
+
+
+@pytest.mark.unit
+def test_a_stalled_stepping_names_the_last_converged_load():
+    """A toy nonlinear problem (-div((1 + u^2) grad u) = 0, u = load on the boundary) that Newton
+    can solve, with too few Newton iterations allowed: the step halves until it is refused, and the
+    error names the last converged load."""
+    ngs = pytest.importorskip("ngsolve")
+    mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.3))
+    fes = ngs.H1(mesh, order=2, dirichlet="left|right")
+    u, v = fes.TnT()
+    a = ngs.BilinearForm(fes)
+    a += (1 + u * u) * ngs.grad(u) * ngs.grad(v) * ngs.dx
+    gfu = ngs.GridFunction(fes)
+
+    def set_load(g, load):
+        g.Set(load * ngs.x, definedon=mesh.Boundaries("left|right"))
+
+    report = continuation(a, gfu, set_load=set_load, start=0.0, target=2.0, first_step=0.5,
+                          tolerance=lambda load: 1e-10, newton_maxit=20)
+    assert report.loads[-1] == 2.0 and report.total_iterations > 0
+    gfu.vec[:] = 0.0
+    with pytest.raises(SolveError, match="last converged load 0"):
+        continuation(a, gfu, set_load=set_load, start=0.0, target=2.0, first_step=1.0,
+                     tolerance=lambda load: 1e-14, newton_maxit=1, min_step=0.2)
+
+
+@pytest.mark.slow
+@pytest.mark.verification
+@pytest.mark.parametrize("condition", ["stress", "strain"])
+def test_the_slow_limit_is_exact_at_a_finite_stretch(condition):
+    """Pe = 1e-3 (strip of 40 l_ss), lam = 1.2, notch 0.02 h: J*/J_e = W_drained/W_undrained within 1e-3."""
+    p = GelStripProblem(law=GEL, stretch=1.2, peclet=1e-3, condition=condition, notch_radius=0.02)
+    result = solve_gel_strip(p, GelDiscretization(order=2))
+    assert result.J_over_Je == pytest.approx(slow_limit(GEL, 1.2, condition), abs=1e-3)
+
+
+@pytest.mark.slow
+@pytest.mark.verification
+def test_plane_stress_reaches_lam_1_3_at_pe_1_with_the_notch():
+    """lam = 1.3, Pe = 1, plane stress, r_n = 0.02 h, order 2: the stepping gets there, the domains agree
+    to 1e-3 and J*/J_e lies about 9 % above the linear strip's."""
+    p = GelStripProblem(law=GEL, stretch=1.3, peclet=1.0, condition="stress", notch_radius=0.02)
+    result = solve_gel_strip(p, GelDiscretization(order=2))
+    assert result.J_spread < 1e-3
+    assert result.J_over_Je == pytest.approx(0.7603, abs=2e-3)  # benchmarks/results/gel_notch.csv
