@@ -27,11 +27,14 @@ from dataclasses import asdict, dataclass, field
 import ngsolve as ngs
 import numpy as np
 
+from ..discretization import Discretization
 from ..errors import SolveError
 from ..fem.notch_mesh import notched_strip_mesh
 from ..fem.stepping import continuation
 from ..physics.gel import GelLaw, far_potential, j_elastic, slow_limit
 from ..physics.gel_forms import j_domain_integrand, plane_state, residual
+from ..problems import StripProblem
+from .strip import solve_strip
 
 __all__ = ["GelStripProblem", "GelDiscretization", "GelStripResult", "solve_gel_strip", "gel_strip_mesh",
            "JDOMAINS"]
@@ -126,6 +129,7 @@ class GelStripResult:
     ndof: int
     timings: dict = field(default_factory=dict)
     rejected: list = field(default_factory=list)
+    J_linear_over_Je: float | None = None
     solution: dict | None = None
 
     def to_dict(self) -> dict:
@@ -136,6 +140,7 @@ class GelStripResult:
                 "faces": p.faces, "N_Omega": law.N_Omega, "chi": law.chi, "mu0": law.mu0, "lam0": law.lam0,
                 "nu": law.nu, "notch_radius": p.notch_radius, "J_over_Je": self.J_over_Je,
                 "J_domains": list(self.J_domains), "J_spread": self.J_spread, "slow_limit": self.slow_limit,
+                "J_linear_over_Je": self.J_linear_over_Je,
                 "load_steps": self.load_steps, "newton_iterations": self.newton_iterations,
                 "factorisations": self.factorisations, "ndof": self.ndof,
                 "timings": dict(self.timings), "discretization": asdict(self.discretization)}
@@ -174,8 +179,10 @@ def _boundary_dofs(fes, component: int, name: str) -> np.ndarray:
 
 
 def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization | None = None, *,
-                    mesh=None, keep_solution: bool = False) -> GelStripResult:
-    """Solve the gel strip by load stepping in the stretch from lam = 1 and return J*/J_e.
+                    mesh=None, keep_solution: bool = False, linear: bool = False) -> GelStripResult:
+    """Solve the gel strip by load stepping in the stretch from lam = 1 and return J*/J_e;
+    with ``linear``, also the linear strip's J*/J_e at the same Pe, condition and faces and the
+    gel's nu (:func:`ngcrack.models.strip.solve_strip`, order k + 2).
 
     Raises :class:`ngcrack.errors.SolveError` naming the last converged stretch when the
     stepping stalls, or when J* is not finite.
@@ -246,7 +253,15 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
     if not all(np.isfinite(values)):
         raise SolveError(f"J* is not finite: {values}")
     timings["post_s"] = time.perf_counter() - t0
+    j_linear = None
+    if linear:
+        t0 = time.perf_counter()
+        strip = StripProblem(peclet=problem.peclet, poisson_ratio=law.nu, condition=problem.condition,
+                             faces=problem.faces)
+        j_linear = solve_strip(strip, Discretization(order=k + 2), keep_solution=False, snapshot=False).J_over_Je
+        timings["linear_s"] = time.perf_counter() - t0
     return GelStripResult(problem=problem, discretization=disc, J_over_Je=float(np.mean(values)),
+                          J_linear_over_Je=j_linear,
                           J_domains=values, J_spread=float(np.max(values) - np.min(values)),
                           slow_limit=slow_limit(law, lam_target, problem.condition),
                           load_steps=len(report.loads), newton_iterations=report.total_iterations,

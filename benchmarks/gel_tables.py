@@ -1,0 +1,124 @@
+"""The tables of docs/notes/gel.md from benchmarks/results/gel_*.csv (benchmarks/gel_strip_study.py):
+small strain against the linear strip, the slow limit, J* over the notch radius with its r_n -> 0
+extrapolation, the order convergence and the timing.
+
+Usage: python benchmarks/gel_tables.py [small|slow|notch|order|time ...]
+"""
+
+from __future__ import annotations
+
+import csv
+import sys
+from pathlib import Path
+
+import numpy as np
+
+RESULTS = Path(__file__).resolve().parent / "results"
+
+
+def _rows(name):
+    path = RESULTS / f"gel_{name}.csv"
+    if not path.is_file():
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def _f(row, key):
+    value = row.get(key)
+    return float(value) if value not in (None, "") else float("nan")
+
+
+def table_small(tag=""):
+    print("| condition | faces | Pe | eps | J*/J_e gel | linear | gel - linear | (gel - linear)/eps | spread |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in _rows("small" + tag):
+        eps = _f(r, "stretch") - 1
+        d = _f(r, "J_over_Je") - _f(r, "J_linear_over_Je")
+        print(f"| {r['condition']} | {r['faces']} | {_f(r, 'peclet'):g} | {eps:.0e} | {_f(r, 'J_over_Je'):.6f} | "
+              f"{_f(r, 'J_linear_over_Je'):.6f} | {d:+.2e} | {d / eps:+.3f} | {_f(r, 'J_spread'):.1e} |")
+
+
+def table_slow(tag=""):
+    print("| condition | lam | r_n | order | J*/J_e | exact slow limit | difference | spread | steps | Newton |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in _rows("slow" + tag):
+        if r["error"]:
+            print(f"| {r['condition']} | {_f(r, 'stretch'):g} | {_f(r, 'notch_radius'):g} | {r['order']} | "
+                  f"failed: {r['error']} | | | | | |")
+            continue
+        d = _f(r, "J_over_Je") - _f(r, "slow_limit")
+        print(f"| {r['condition']} | {_f(r, 'stretch'):g} | {_f(r, 'notch_radius'):g} | {r['order']} | "
+              f"{_f(r, 'J_over_Je'):.6f} | {_f(r, 'slow_limit'):.6f} | {d:+.1e} | {_f(r, 'J_spread'):.1e} | "
+              f"{r['load_steps']} | {r['newton_iterations']} |")
+
+
+def _extrapolate(rn, J):
+    """J(r_n) = J0 + a r_n^p fitted through the points (least squares over p in (0.1, 2)), and the
+    two-point linear extrapolation from the two smallest radii."""
+    rn, J = np.asarray(rn), np.asarray(J)
+    best = None
+    for p in np.linspace(0.1, 2.0, 191):
+        A = np.column_stack([np.ones_like(rn), rn ** p])
+        coef, *_ = np.linalg.lstsq(A, J, rcond=None)
+        res = float(np.sum((A @ coef - J) ** 2))
+        if best is None or res < best[0]:
+            best = (res, p, coef[0])
+    order = np.argsort(rn)
+    r1, r2 = rn[order[0]], rn[order[1]]
+    j1, j2 = J[order[0]], J[order[1]]
+    linear = j1 - (j2 - j1) * r1 / (r2 - r1)
+    return best[2], best[1], np.sqrt(best[0] / len(rn)), linear
+
+
+def table_notch(tag=""):
+    rows = [r for r in _rows("notch" + tag) if not r["error"]]
+    keys = sorted({(_f(r, "peclet"), _f(r, "stretch")) for r in rows})
+    radii = sorted({_f(r, "notch_radius") for r in rows}, reverse=True)
+    print("| Pe | lam | " + " | ".join(f"r_n = {rn:g}" for rn in radii)
+          + " | fit J0 + a r_n^p: J0 | p | rms | linear from the two smallest |")
+    print("|---|---|" + "---|" * len(radii) + "---|---|---|---|")
+    for pe, lam in keys:
+        sel = {(_f(r, "notch_radius")): _f(r, "J_over_Je") for r in rows
+               if _f(r, "peclet") == pe and _f(r, "stretch") == lam}
+        cells = [f"{sel[rn]:.6f}" if rn in sel else "" for rn in radii]
+        if len(sel) >= 3:
+            j0, p, rms, lin = _extrapolate(list(sel), list(sel.values()))
+            extra = f"{j0:.5f} | {p:.2f} | {rms:.0e} | {lin:.5f}"
+        else:
+            extra = " | | | "
+        print(f"| {pe:g} | {lam:g} | " + " | ".join(cells) + f" | {extra} |")
+
+
+def table_order(tag=""):
+    rows = [r for r in _rows("order" + tag) if not r["error"]]
+    if not rows:
+        return
+    last = _f(rows[-1], "J_over_Je")
+    print("| order (mu; u one above) | dofs | J*/J_e | minus the highest order | spread | Newton | cpu s |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['order']} | {r['ndof']} | {_f(r, 'J_over_Je'):.7f} | {_f(r, 'J_over_Je') - last:+.1e} | "
+              f"{_f(r, 'J_spread'):.1e} | {r['newton_iterations']} | {_f(r, 'cpu_s'):.1f} |")
+
+
+def table_time(tag=""):
+    print("| order | first step | J*/J_e | steps | Newton | factorisations | wall s | cpu s | linear |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in _rows("time" + tag):
+        print(f"| {r['order']} | {r['error'].split(';')[0].split()[-1]} | {_f(r, 'J_over_Je'):.6f} | "
+              f"{r['load_steps']} | {r['newton_iterations']} | {r['factorisations']} | {_f(r, 'wall_s'):.1f} | "
+              f"{_f(r, 'cpu_s'):.1f} | {r['error'].split(';')[1].strip()} |")
+
+
+def main(argv=None):
+    names = (argv if argv is not None else sys.argv[1:]) or ["small", "slow", "notch", "order", "time"]
+    for name in names:
+        base, _, tag = name.partition(":")
+        print(f"\n### {name}\n")
+        globals()[f"table_{base}"](tag)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
