@@ -5,7 +5,8 @@ benchmarks/results/gel_<study>.csv (one row per solve) and printed:
 - slow:   Pe = 1e-3 at lam = 1.2, 1.5 against the exact slow limit (notched, strip of 40 l_ss);
 - notch:  plane stress at Pe = 1, 10 and lam = 1.3, 1.5 over the notch radius r_n;
 - order:  J*/J_e over the order at lam = 1.3, Pe = 1, plane stress, r_n = 0.02;
-- time:   the lam = 1.3, Pe = 10 plane-stress solve and the linear one at the same Pe.
+- time:   the lam = 1.3, Pe = 10 plane-stress solve (notch 0.02 h and sharp) and the linear one at the same Pe;
+- sharp:  the sharp tip over the tip refinement and the stretch, plane stress and strain.
 
 Usage: python benchmarks/gel_strip_study.py STUDY [--order K] [--quick]
 """
@@ -25,7 +26,8 @@ from ngcrack.physics.gel import GelLaw
 
 RESULTS = Path(__file__).resolve().parent / "results"
 GEL = GelLaw(N_Omega=1e-3, chi=0.2)
-FIELDS = ["study", "condition", "faces", "peclet", "stretch", "notch_radius", "order", "maxh", "J_over_Je",
+FIELDS = ["study", "condition", "faces", "peclet", "stretch", "notch_radius", "order", "tip_levels", "maxh",
+          "J_over_Je",
           "J_spread", "J_linear_over_Je", "slow_limit", "load_steps", "newton_iterations", "ndof", "wall_s", "cpu_s",
           "factorisations", "error"]
 
@@ -33,6 +35,7 @@ FIELDS = ["study", "condition", "faces", "peclet", "stretch", "notch_radius", "o
 def _row(study, problem, disc, result=None, linear=None, wall=None, error="", cpu=None):
     row = dict(study=study, condition=problem.condition, faces=problem.faces, peclet=problem.peclet,
                stretch=problem.stretch, notch_radius=problem.notch_radius, order=disc.order, maxh=disc.maxh,
+               tip_levels=disc.tip_levels if problem.notch_radius == 0 else "",
                J_linear_over_Je=linear, wall_s=wall, cpu_s=cpu, error=error)
     if result is not None:
         row.update(J_over_Je=result.J_over_Je, J_spread=result.J_spread, slow_limit=result.slow_limit,
@@ -64,7 +67,8 @@ def study_small(args):
                 for eps in (1e-4, 2e-4, 4e-4):
                     p = GelStripProblem(law=GEL, stretch=1 + eps, peclet=pe, condition=condition, faces=faces,
                                         notch_radius=0.0)
-                    yield _solve("small", p, GelDiscretization(order=args.order), _linear(p, args.order + 2))
+                    disc = GelDiscretization(order=args.order, tip_levels=8)
+                    yield _solve("small", p, disc, _linear(p, args.order + 2))
 
 
 def study_slow(args):
@@ -85,25 +89,35 @@ def study_notch(args):
 def study_order(args):
     for k in (1, 2, 3, 4, 5):
         p = GelStripProblem(law=GEL, stretch=1.3, peclet=1.0, condition="stress", notch_radius=0.02)
-        yield _solve("order", p, GelDiscretization(order=k))
+        yield _solve("order", p, GelDiscretization(order=k))  # (a notch: no tip levels)
 
 
 def study_time(args):
-    p = GelStripProblem(law=GEL, stretch=1.3, peclet=10.0, condition="stress", notch_radius=0.02)
-    for k in (2, 3):
-        for first in (0.05, 0.3):
-            t0, c0 = time.perf_counter(), time.process_time()
-            linear = _linear(p, k + 2)
-            t_linear, c_linear = time.perf_counter() - t0, time.process_time() - c0
-            row = _solve("time", p, GelDiscretization(order=k, first_step=first), linear)
-            row["error"] = (f"first step {first}; linear solve (order {k + 2}) {t_linear:.2f} s wall, "
-                            f"{c_linear:.2f} s cpu")
-            yield row
+    for rn, k, first in ((0.02, 2, 0.05), (0.02, 2, 0.3), (0.02, 3, 0.05), (0.02, 3, 0.3), (0.0, 2, 0.05),
+                         (0.0, 2, 0.3), (0.0, 3, 0.05)):
+        p = GelStripProblem(law=GEL, stretch=1.3, peclet=10.0, condition="stress", notch_radius=rn)
+        t0, c0 = time.perf_counter(), time.process_time()
+        linear = _linear(p, k + 2)
+        t_linear, c_linear = time.perf_counter() - t0, time.process_time() - c0
+        row = _solve("time", p, GelDiscretization(order=k, first_step=first), linear)
+        row["error"] = (f"first step {first}; linear solve (order {k + 2}) {t_linear:.2f} s wall, "
+                        f"{c_linear:.2f} s cpu")
+        yield row
+
+
+def study_sharp(args):
+    cases = ((1.0, "stress", "immersed", 1.3, 4), (1.0, "stress", "immersed", 1.3, 6),
+             (1.0, "stress", "immersed", 1.3, 8), (1.0, "stress", "immersed", 1.5, 4),
+             (10.0, "stress", "immersed", 1.3, 4), (10.0, "stress", "immersed", 1.5, 4),
+             (1.0, "strain", "immersed", 1.5, 4), (1.0, "stress", "not-immersed", 1.5, 4))
+    for pe, condition, faces, lam, levels in cases:
+        p = GelStripProblem(law=GEL, stretch=lam, peclet=pe, condition=condition, faces=faces, notch_radius=0.0)
+        yield _solve("sharp", p, GelDiscretization(order=args.order, tip_levels=levels))
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("study", choices=["small", "slow", "notch", "order", "time"])
+    parser.add_argument("study", choices=["small", "slow", "notch", "order", "time", "sharp"])
     parser.add_argument("--order", type=int, default=3)
     parser.add_argument("--tag", default="")
     args = parser.parse_args(argv)

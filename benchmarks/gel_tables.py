@@ -102,17 +102,31 @@ def table_order(tag=""):
               f"{_f(r, 'J_spread'):.1e} | {r['newton_iterations']} | {_f(r, 'cpu_s'):.1f} |")
 
 
+def table_sharp(tag=""):
+    print("| Pe | condition | faces | lam | order | tip levels | J*/J_e | spread | steps | Newton | cpu s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in _rows("sharp" + tag):
+        head = (f"| {_f(r, 'peclet'):g} | {r['condition']} | {r['faces']} | {_f(r, 'stretch'):g} | {r['order']} | "
+                f"{r.get('tip_levels', '')} |")
+        if r["error"]:
+            print(f"{head} failed: {r['error']} | | | | |")
+            continue
+        print(f"{head} {_f(r, 'J_over_Je'):.6f} | {_f(r, 'J_spread'):.1e} | {r['load_steps']} | "
+              f"{r['newton_iterations']} | {_f(r, 'cpu_s'):.1f} |")
+
+
 def table_time(tag=""):
-    print("| order | first step | J*/J_e | steps | Newton | factorisations | wall s | cpu s | linear |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| r_n | order | first step | J*/J_e | steps | Newton | factorisations | wall s | cpu s | linear |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in _rows("time" + tag):
-        print(f"| {r['order']} | {r['error'].split(';')[0].split()[-1]} | {_f(r, 'J_over_Je'):.6f} | "
+        print(f"| {_f(r, 'notch_radius'):g} | {r['order']} | {r['error'].split(';')[0].split()[-1]} | "
+              f"{_f(r, 'J_over_Je'):.6f} | "
               f"{r['load_steps']} | {r['newton_iterations']} | {r['factorisations']} | {_f(r, 'wall_s'):.1f} | "
               f"{_f(r, 'cpu_s'):.1f} | {r['error'].split(';')[1].strip()} |")
 
 
 def main(argv=None):
-    names = (argv if argv is not None else sys.argv[1:]) or ["small", "slow", "notch", "order", "time"]
+    names = (argv if argv is not None else sys.argv[1:]) or ["small", "slow", "notch", "order", "time", "sharp"]
     for name in names:
         base, _, tag = name.partition(":")
         print(f"\n### {name}\n")

@@ -84,3 +84,15 @@ def test_plane_stress_reaches_lam_1_3_at_pe_1_with_the_notch():
     result = solve_gel_strip(p, GelDiscretization(order=2))
     assert result.J_spread < 1e-3
     assert result.J_over_Je == pytest.approx(0.7603, abs=2e-3)  # benchmarks/results/gel_notch.csv
+
+
+@pytest.mark.slow
+@pytest.mark.verification
+def test_the_sharp_tip_is_the_limit_of_the_notch_at_lam_1_3():
+    """Plane stress, Pe = 1, lam = 1.3, sharp tip with 4 hp levels, order 3: J*/J_e = 0.75970 (the same
+    to 3e-7 with 6 and 8 levels), below every notch radius's value and within 1e-3 of r_n = 0.02 h
+    (benchmarks/results/gel_sharp.csv, gel_notch_k3.csv)."""
+    p = GelStripProblem(law=GEL, stretch=1.3, peclet=1.0, condition="stress", notch_radius=0.0)
+    result = solve_gel_strip(p, GelDiscretization(order=3, tip_levels=4))
+    assert result.J_over_Je == pytest.approx(0.75970, abs=1e-4)
+    assert result.J_spread < 1e-4

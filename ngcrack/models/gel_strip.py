@@ -55,7 +55,7 @@ class GelStripProblem:
     peclet: float
     condition: str = "stress"
     faces: str = "immersed"
-    notch_radius: float = 0.02
+    notch_radius: float = 0.0
 
     def __post_init__(self):
         if not isinstance(self.law, GelLaw):
@@ -95,7 +95,7 @@ class GelDiscretization:
     order: int = 3
     maxh: float = 0.5
     notch_maxh: float = 0.25
-    tip_levels: int = 8
+    tip_levels: int = 4
     tip_factor: float = 0.2
     tip_maxh: float | None = 0.1
     zone: tuple | None = None
