@@ -39,6 +39,22 @@ def table_small(tag=""):
               f"{_f(r, 'J_linear_over_Je'):.6f} | {d:+.2e} | {d / eps:+.3f} | {_f(r, 'J_spread'):.1e} |")
 
 
+def table_small_fit(tag=""):
+    """gel - linear = a + b eps fitted over the eps of each case: b the O(eps) deviation, a the
+    discretisation offset."""
+    rows = _rows("small" + tag)
+    cases = sorted({(r["condition"], r["faces"], _f(r, "peclet")) for r in rows})
+    print("| condition | faces | Pe | slope b | offset a | largest |gel - linear| at eps = 1e-4 |")
+    print("|---|---|---|---|---|---|")
+    for cond, faces, pe in cases:
+        sel = [r for r in rows if (r["condition"], r["faces"], _f(r, "peclet")) == (cond, faces, pe)]
+        eps = np.array([_f(r, "stretch") - 1 for r in sel])
+        d = np.array([_f(r, "J_over_Je") - _f(r, "J_linear_over_Je") for r in sel])
+        b, a = np.polyfit(eps, d, 1)
+        first = abs(d[np.argmin(eps)])
+        print(f"| {cond} | {faces} | {pe:g} | {b:+.3f} | {a:+.1e} | {first:.1e} |")
+
+
 def table_slow(tag=""):
     print("| condition | lam | r_n | order | J*/J_e | exact slow limit | difference | spread | steps | Newton |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -126,7 +142,8 @@ def table_time(tag=""):
 
 
 def main(argv=None):
-    names = (argv if argv is not None else sys.argv[1:]) or ["small", "slow", "notch", "order", "time", "sharp"]
+    everything = ["small", "small_fit", "slow", "notch", "order", "time", "sharp"]
+    names = (argv if argv is not None else sys.argv[1:]) or everything
     for name in names:
         base, _, tag = name.partition(":")
         print(f"\n### {name}\n")

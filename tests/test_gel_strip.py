@@ -9,7 +9,7 @@ import pytest
 import ngcrack
 from ngcrack.errors import SolveError
 from ngcrack.fem.stepping import continuation
-from ngcrack.models.gel_strip import GelDiscretization, GelStripProblem, solve_gel_strip
+from ngcrack.models.gel_strip import GelDiscretization, GelStripProblem, solve_gel_strip, solve_with_error
 from ngcrack.physics.gel import GelLaw, slow_limit
 
 GEL = GelLaw(N_Omega=1e-3, chi=0.2)
@@ -20,12 +20,14 @@ def test_small_strain_is_the_linear_strip():
     """lam = 1 + 1e-4, Pe = 1, plane strain, order 3: within 1e-4 of the linear strip at the gel's nu
     (measured 1.8e-5; order 2 is 1.5e-4 off; the deviation is about +0.2 eps, the rest discretisation)."""
     p = GelStripProblem(law=GEL, stretch=1.0001, peclet=1.0, condition="strain", notch_radius=0.0)
-    gel = solve_gel_strip(p, GelDiscretization(order=3))
+    gel = solve_with_error(p, GelDiscretization(order=3))
     linear = ngcrack.solve(ngcrack.StripProblem(peclet=1.0, poisson_ratio=GEL.nu, condition="strain"),
                            ngcrack.Discretization(order=4))
     assert abs(gel.J_over_Je - linear.J_over_Je) < 1e-4
     assert gel.J_spread < 1e-4
     assert gel.load_steps == 1
+    assert 1e-6 < gel.J_error < 5e-4  # |order 3 - order 2|: measured 1.3e-4
+    assert gel.to_dict()["J_error"] == gel.J_error
 
 
 @pytest.mark.unit

@@ -22,7 +22,7 @@ J_e = G h (lam^2 + lam^-2 - 2).
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import ngsolve as ngs
 import numpy as np
@@ -36,7 +36,8 @@ from ..physics.gel_forms import j_domain_integrand, plane_state, residual
 from ..problems import StripProblem
 from .strip import solve_strip
 
-__all__ = ["GelStripProblem", "GelDiscretization", "GelStripResult", "solve_gel_strip", "gel_strip_mesh",
+__all__ = ["GelStripProblem", "GelDiscretization", "GelStripResult", "solve_gel_strip", "solve_with_error",
+           "gel_strip_mesh",
            "JDOMAINS"]
 
 JDOMAINS = ((0.1, 0.4), (0.2, 0.8), (0.1, 0.2), (0.4, 0.8), (0.2, 0.4))
@@ -130,6 +131,7 @@ class GelStripResult:
     timings: dict = field(default_factory=dict)
     rejected: list = field(default_factory=list)
     J_linear_over_Je: float | None = None
+    J_error: float | None = None
     solution: dict | None = None
 
     def to_dict(self) -> dict:
@@ -140,7 +142,7 @@ class GelStripResult:
                 "faces": p.faces, "N_Omega": law.N_Omega, "chi": law.chi, "mu0": law.mu0, "lam0": law.lam0,
                 "nu": law.nu, "notch_radius": p.notch_radius, "J_over_Je": self.J_over_Je,
                 "J_domains": list(self.J_domains), "J_spread": self.J_spread, "slow_limit": self.slow_limit,
-                "J_linear_over_Je": self.J_linear_over_Je,
+                "J_linear_over_Je": self.J_linear_over_Je, "J_error": self.J_error,
                 "load_steps": self.load_steps, "newton_iterations": self.newton_iterations,
                 "factorisations": self.factorisations, "ndof": self.ndof,
                 "timings": dict(self.timings), "discretization": asdict(self.discretization)}
@@ -268,3 +270,18 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
                           factorisations=report.total_factorisations,
                           loads=report.loads, ndof=fes.ndof, timings=timings, rejected=report.rejected,
                           solution={"mesh": mesh, "gfu": gfu} if keep_solution else None)
+
+
+def solve_with_error(problem: GelStripProblem, discretization: GelDiscretization | None = None, *,
+                     linear: bool = False) -> GelStripResult:
+    """:func:`solve_gel_strip` at the order k of ``discretization`` and at k - 1 on the same mesh: the
+    result of order k with ``J_error`` = |J*_k - J*_(k-1)|/J_e, an upper estimate of the order-k
+    discretisation error where the convergence in the order is exponential (docs/notes/gel.md (d))."""
+    disc = discretization or GelDiscretization()
+    if disc.order < 2:
+        raise ValueError(f"order = {disc.order} must be at least 2 for an error estimate from order - 1")
+    mesh = gel_strip_mesh(problem, disc)  # curved (a notch) to the order k + 1 geometry for both solves
+    low = solve_gel_strip(problem, replace(disc, order=disc.order - 1), mesh=mesh)
+    result = solve_gel_strip(problem, disc, mesh=mesh, linear=linear)
+    result.J_error = abs(result.J_over_Je - low.J_over_Je)
+    return result
