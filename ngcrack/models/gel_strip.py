@@ -102,7 +102,7 @@ class GelDiscretization:
     zone: tuple | None = None
     length: float = 40.0
     domains: tuple = JDOMAINS
-    first_step: float = 0.05
+    first_step: float = 0.25
     newton_tolerance: float = 1e-8
     inverse: str = "umfpack"
     curve_order: int | None = None
@@ -253,7 +253,9 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
     values = [2.0 * ngs.Integrate(j_domain_integrand(post, r1, r2).Compile(), mesh, order=order) / Je
               for r1, r2 in disc.domains]
     if not all(np.isfinite(values)):
-        raise SolveError(f"J* is not finite: {values}")
+        raise SolveError(f"J* is not finite: {values} (lam = {lam_target:g}, Pe = {problem.peclet:g}, "
+                         f"{problem.condition}, {problem.faces}, r_n = {problem.notch_radius:g})",
+                         {"loads": report.loads, "solution": {"mesh": mesh, "gfu": gfu}})
     timings["post_s"] = time.perf_counter() - t0
     j_linear = None
     if linear:

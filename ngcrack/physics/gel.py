@@ -122,6 +122,12 @@ class _Ops:
     def log(self, x):
         return self.ngs.log(x) if self.cf else np.log(x)
 
+    def sqrt(self, x):
+        if self.cf:
+            return self.ngs.sqrt(x)
+        with np.errstate(invalid="ignore"):
+            return np.sqrt(x)
+
     def log1p_minus(self, y):
         """ln(1 + y) - y, by its series where |y| < 1e-2 (where ln(1 + y) - y loses its digits)."""
         series = y * y * (-1 / 2 + y * (1 / 3 + y * (-1 / 4 + y * (1 / 5 + y * (-1 / 6 + y * (1 / 7 + y * (-1 / 8)))))))
@@ -298,8 +304,12 @@ class GelLaw:
         lam0, n, chi = self.lam0, self.N_Omega, self.chi
         J0 = lam0 ** 3
         J = J0 * d
-        # g'(J) - g'(J0), g'(J) = ln(1 - 1/J) + 1/J + chi/J^2
-        dg = ops.log((J - 1.0) * J0 / ((J0 - 1.0) * J)) + (1.0 / J - 1.0 / J0) + chi * (1.0 / (J * J) - 1.0 / J0 ** 2)
+        # g'(J) - g'(J0), g'(J) = ln(1 - 1/J) + 1/J + chi/J^2, the logarithm of a ratio near 1 (its
+        # digits); the factor sqrt(J - 1)/sqrt(J - 1) is 1 for J > 1 and NaN below the dry volume, so
+        # that a Newton iterate that inverts or over-compresses the gel is refused by the line search
+        root = ops.sqrt(J - 1.0)
+        ratio = (J - 1.0) * J0 / ((J0 - 1.0) * J) * (root / root)
+        dg = ops.log(ratio) + (1.0 / J - 1.0 / J0) + chi * (1.0 / (J * J) - 1.0 / J0 ** 2)
         # g'(J0) - mu0 = -N Omega (lam0^-1 - lam0^-3) (the swelling equation)
         return (lam0 * d / n) * dg - d * (1.0 - lam0 ** -2) - d * mu_n
 

@@ -115,5 +115,7 @@ def j_domain_integrand(state: PlaneState, r1: float, r2: float):
     q, dq = smooth_weight(r, r1, r2)
     gq = ngs.CF((dq * x / r, dq * y / r))
     du1 = ngs.CF((state.grad_u[0, 0], state.grad_u[1, 0]))
-    return (-(state.energy() * gq[0] - ngs.InnerProduct(state.s2 * gq, du1))
-            + (state.d - 1.0) * ngs.grad(state.mu)[0] * q)
+    # the W~ and s terms only where dq != 0 (r1 < r < r2): at a sharp tip a converged solution can hold a
+    # few inverted integration points of the tip elements (det Fs < 0, W~ and s undefined) where q = 1
+    shell = ngs.IfPos((r - r1) * (r2 - r), -(state.energy() * gq[0] - ngs.InnerProduct(state.s2 * gq, du1)), 0.0)
+    return shell + (state.d - 1.0) * ngs.grad(state.mu)[0] * q
