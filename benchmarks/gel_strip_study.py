@@ -6,7 +6,8 @@ benchmarks/results/gel_<study>.csv (one row per solve) and printed:
 - notch:  plane stress at Pe = 1, 10 and lam = 1.3, 1.5 over the notch radius r_n;
 - order:  J*/J_e over the order at lam = 1.3, Pe = 1, plane stress, r_n = 0.02;
 - time:   the lam = 1.3, Pe = 10 plane-stress solve (notch 0.02 h and sharp) and the linear one at the same Pe;
-- sharp:  the sharp tip over the tip refinement and the stretch, plane stress and strain.
+- sharp:  the sharp tip over the tip refinement and the stretch, plane stress and strain;
+- map:    J*_gel/J*_linear at lam = 1.1, 1.3, 1.5, Pe = 1, 10 for three gels (plane stress, immersed).
 
 Usage: python benchmarks/gel_strip_study.py STUDY [--order K] [--quick]
 """
@@ -115,9 +116,25 @@ def study_sharp(args):
         yield _solve("sharp", p, GelDiscretization(order=args.order, tip_levels=levels))
 
 
+def study_map(args):
+    """A first cut of the validity map: three gels, plane stress, immersed, sharp tip."""
+    for n_omega, chi in ((1e-3, 0.2), (1e-3, 0.4), (1e-2, 0.4)):
+        law = GelLaw(N_Omega=n_omega, chi=chi)
+        for pe in (1.0, 10.0):
+            linear = None
+            for lam in (1.1, 1.3, 1.5):
+                p = GelStripProblem(law=law, stretch=lam, peclet=pe, condition="stress", notch_radius=0.0)
+                if linear is None:
+                    strip = ngcrack.StripProblem(peclet=pe, poisson_ratio=law.nu, condition="stress")
+                    linear = ngcrack.solve(strip, ngcrack.Discretization(order=args.order + 2)).J_over_Je
+                row = _solve("map", p, GelDiscretization(order=args.order), linear)
+                row["error"] = row["error"] or f"N_Omega = {n_omega:g}, chi = {chi:g}, nu = {law.nu:.5f}"
+                yield row
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("study", choices=["small", "slow", "notch", "order", "time", "sharp"])
+    parser.add_argument("study", choices=["small", "slow", "notch", "order", "time", "sharp", "map"])
     parser.add_argument("--order", type=int, default=3)
     parser.add_argument("--tag", default="")
     args = parser.parse_args(argv)

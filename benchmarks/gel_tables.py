@@ -44,7 +44,7 @@ def table_small_fit(tag=""):
     discretisation offset."""
     rows = _rows("small" + tag)
     cases = sorted({(r["condition"], r["faces"], _f(r, "peclet")) for r in rows})
-    print("| condition | faces | Pe | slope b | offset a | largest |gel - linear| at eps = 1e-4 |")
+    print("| condition | faces | Pe | slope b | offset a | abs(gel - linear) at eps = 1e-4 |")
     print("|---|---|---|---|---|---|")
     for cond, faces, pe in cases:
         sel = [r for r in rows if (r["condition"], r["faces"], _f(r, "peclet")) == (cond, faces, pe)]
@@ -131,6 +131,17 @@ def table_sharp(tag=""):
               f"{r['newton_iterations']} | {_f(r, 'cpu_s'):.1f} |")
 
 
+def table_map(tag=""):
+    print("| gel | Pe | lam | J*/J_e gel | linear | gel/linear - 1 | spread | Newton | cpu s |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in _rows("map" + tag):
+        gel = r["error"] if r["error"].startswith("N_Omega") else "failed: " + r["error"]
+        ratio = _f(r, "J_over_Je") / _f(r, "J_linear_over_Je") - 1
+        print(f"| {gel} | {_f(r, 'peclet'):g} | {_f(r, 'stretch'):g} | {_f(r, 'J_over_Je'):.6f} | "
+              f"{_f(r, 'J_linear_over_Je'):.6f} | {100 * ratio:+.2f} % | {_f(r, 'J_spread'):.1e} | "
+              f"{r['newton_iterations']} | {_f(r, 'cpu_s'):.1f} |")
+
+
 def table_time(tag=""):
     print("| r_n | order | first step | J*/J_e | steps | Newton | factorisations | wall s | cpu s | linear |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -142,7 +153,7 @@ def table_time(tag=""):
 
 
 def main(argv=None):
-    everything = ["small", "small_fit", "slow", "notch", "order", "time", "sharp"]
+    everything = ["small", "small_fit", "slow", "notch", "order", "time", "sharp", "map"]
     names = (argv if argv is not None else sys.argv[1:]) or everything
     for name in names:
         base, _, tag = name.partition(":")
