@@ -135,7 +135,7 @@ class GelStripResult:
     solution: dict | None = None
 
     def to_dict(self) -> dict:
-        """The JSON keys of the issue (law, stretch, N_Omega, chi, lam0, nu, J_over_Je, J_spread,
+        """The keys a gel run reports (law, stretch, N_Omega, chi, lam0, nu, J_over_Je, J_spread,
         load_steps, newton_iterations, notch_radius) and the rest as plain numbers."""
         p, law = self.problem, self.problem.law
         return {"law": "gel", "stretch": p.stretch, "peclet": p.peclet, "condition": p.condition,
