@@ -35,19 +35,17 @@ __all__ = ["REFACTORIZE_RATIO", "MAX_REUSE", "KEEP_CONTRACTION", "BOUNDARY_JACOB
 REFACTORIZE_RATIO = 0.25
 """A step on a kept factorisation whose error measure exceeds this times the previous step's
 is redone on a new factorisation of the Jacobian at the same iterate: the chord iteration
-contracts too slowly there.  Measured at Pe = 1e6, l_c/h = 1e-5, order 2 (17.4k dofs, loaded
-machine): a factorisation 0.35-0.44 s, a chord step (residual update and solve) 0.14-0.15 s;
-the chord steps from the second Newton iterate on contract by 1/60 each."""
+contracts too slowly there.  Chosen from the costs and contraction ratios in
+docs/notes/speed.md, "Newton's constants"."""
 MAX_REUSE = 4
 """Steps on one factorisation at most before the Jacobian is factorised again (keeps the
 steps of a slowly contracting chord iteration, 0.13 a step at Pe = 1e7, below the 10 that
 tests/test_cohesive.py allows)."""
 KEEP_CONTRACTION = 0.05
 """A chord iteration whose last step contracted the error measure by more than 1/this keeps its
-factorisation past :data:`MAX_REUSE` steps (not with ``max_reuse = 0``).  Measured at Pe = 1e6,
-l_c/h = 1e-5, order 2 on the default mesh (17.4k dofs): the chord steps from the second
-Newton iterate on contract by 1/60 to 1/70, and the fourth factorisation, which MAX_REUSE
-forced at 2e-9, was 0.13 s of a 0.85 s solve."""
+factorisation past :data:`MAX_REUSE` steps (not with ``max_reuse = 0``).  Chosen from the
+chord steps' contraction (1/60 to 1/70 at Pe = 1e6, l_c/h = 1e-5, order 2; docs/notes/speed.md,
+"Newton's constants")."""
 BOUNDARY_JACOBIAN = True
 """Whether :func:`ngcrack.fem.assembly.solve_steady` linearises a nonlinear boundary form alone
 (:class:`BoundaryJacobian`) instead of the whole form."""
@@ -58,9 +56,9 @@ CHORD_TOLERANCE = 1e-3
 """A chord iteration stops when its error measure is below the tolerance and, times its last
 contraction ratio (about the error left after the step), below this times the tolerance: a
 Newton step below the tolerance leaves an error of the order of its square, a chord step one of
-the order of the tolerance.  Measured on the fixed set's zone cases (tests/data/fixed_set.json):
-stopping at the tolerance alone moved J*/J_e of the crack-tip model by 6e-12; with this, by
-less than 1e-13."""
+the order of the tolerance.  On the fixed set's zone cases (tests/data/fixed_set.json) this
+keeps J*/J_e of the crack-tip model within 1e-13 of the Newton result (6e-12 when stopping at
+the tolerance alone)."""
 
 
 def _pattern_keys(mat) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -79,9 +77,8 @@ class BoundaryJacobian:
     With static condensation ``a.mat`` is A's Schur complement on the coupling dofs; the
     boundary form touches no element-interior dof (an H1 boundary element has none of the
     cell's interior dofs), so the Schur complement of the Jacobian is ``a.mat`` + B'(u) and the
-    harmonic extension and the inner solve stay A's.  Measured at Pe = 1e6, l_c/h = 1e-5,
-    order 2: entries within 3e-16 of ``a.AssembleLinearization`` (relative to the largest), the
-    harmonic extension and the inner solve within 8e-16.
+    harmonic extension and the inner solve stay A's (verified at Pe = 1e6, l_c/h = 1e-5,
+    order 2: entries within 3e-16 of ``a.AssembleLinearization``, relative to the largest).
 
     The residual is updated the same way (:meth:`residual`): from the whole form's residual
     r_m at an iterate u_m (``a.Apply``), r(u) = r_m' + S (u - u_m)_c + B(u) - B(u_m) after one
@@ -92,13 +89,10 @@ class BoundaryJacobian:
     -A_ci A_ii^-1 r_m,i to the coupling rows; later steps, whose interior residual is 0, move
     them by the harmonic extension alone (A d is then S d_c on the coupling rows, 0 on the
     interior ones).  S u itself is not used: its rounding (the Schur complement's
-    cancellation) left Newton's error measure at 1e-12 where the whole form's residual reaches
-    1e-16, and moved J*/J_e by 3e-10 (Pe = 1e6, l_c/h = 1e-5, order 2); the update adds the
-    rounding of S (u - u_m) only, so r_m is recomputed whenever the error measure has fallen
-    by :data:`RESIDUAL_REFRESH` since u_m.  Measured on a loaded machine, Pe = 1e6, l_c/h =
-    1e-5: the whole form's linearisation 2.8-3.2 s and residual 0.25-0.56 s at order 5 (58.6k
-    dofs), its residual 0.3 s at order 2 (17.4k dofs), where this Jacobian took 0.04-0.05 s
-    and the residual update 0.07-0.08 s.
+    cancellation) stalls Newton's error measure near 1e-12, where the whole form's residual
+    reaches 1e-16; the update adds the rounding of S (u - u_m) only, so r_m is recomputed
+    whenever the error measure has fallen by :data:`RESIDUAL_REFRESH` since u_m.  Its costs
+    against the whole form's: docs/notes/speed.md, "Newton's constants".
 
     :meth:`applies` says whether the boundary form's entries all lie in A's pattern and off the
     interior dofs; otherwise the caller linearises the whole form.
@@ -239,9 +233,7 @@ def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "
 
     Why: the linearisation of the whole form (autodiff over every element, the bulk too) and
     its factorisation are most of a Newton step; a chord step is one residual and one solve
-    with the kept factors.  Measured at Pe = 1e6, l_c/h = 1e-5, order 5 (58.6k dofs, 18.5k
-    coupling dofs; loaded machine): linearisation 2.8-3.2 s, factorisation 0.9-1.2 s, residual
-    0.25-0.56 s, solve 0.09-0.15 s per step.
+    with the kept factors (the costs: docs/notes/speed.md, "Newton's constants").
 
     Returns diagnostics (module docstring; ``newton_status`` 0).  Raises :class:`SolveError`
     with the history when a linearisation is singular or cannot be factorised, when ``maxit``

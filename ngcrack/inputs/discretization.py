@@ -3,7 +3,7 @@
 Kept apart from the problem (the physics) so that convergence studies vary one
 without touching the other.  Defaults come from the studies in ``benchmarks/``
 (see the README's table).  :meth:`Discretization.for_tolerance` picks the cheapest
-discretisation measured to meet an accuracy on J*/J_e (3.6), (5.8) from the tolerance table
+discretisation known to meet an accuracy on J*/J_e (3.6), (5.8) from the tolerance table
 (:mod:`ngcrack.inputs.tolerance`): what ``ngcrack run --tol`` solves with.
 """
 
@@ -35,21 +35,15 @@ class Discretization:
         order p + ``displacement_offset``.  1 <= p <= 10.
     displacement_offset
         Displacement order minus ``order``, 1 or 2; ``None`` takes 1 without a
-        cohesive zone and 2 with one.  The zone's J*_tip comes from the opening at one
-        point (5.8), (5.10), which converges more slowly in order than the domain J*:
-        measured at Pe = 1e4, immersed, l_c/h = 1e-5, orders 4 -> 5 -> 6 moved
-        J*_tip/J_e by 2.3e-4, 3.3e-5 with offset 1 and by 2.9e-4, 1.1e-5 with offset 2
-        (with the ligament layers; 2.0e-5, 3e-7 with the crack-face layers too), for
-        1.3x the dofs of offset 1 at the same order.
+        cohesive zone and 2 with one: the zone's J*_tip, from the opening at one point
+        (5.8), (5.10), converges more slowly in order than the domain J* (the study:
+        docs/notes/convergence.md, "Discretisation defaults").
     maxh
         Element size in the unstretched core around the tip, in units of h.
     tip_maxh
         Element size at the tip vertex before the geometric refinement
         (``None``: ``maxh``); Netgen grades the mesh from it to ``maxh``.
-        With ``tip_factor`` 0.3 (measured, benchmarks/defaults.py): at order 5
-        J*/J_e at Pe = 1e4 moved from 4e-5 to 5e-6 off the converged value in
-        plane stress and from 2e-4 to 1.4e-5 in plane strain, where
-        ``tip_maxh = None, tip_factor = 0.2`` converged in order only slowly.
+        Its default, with ``tip_factor`` 0.3, is chosen from benchmarks/defaults.py.
     tip_patch
         Radius r/h of a half circle around the tip that the mesh follows, so that the elements
         at the tip, which ``Mesh.RefineHP`` copies at every refinement level, are meshed from that
@@ -57,17 +51,11 @@ class Discretization:
         (the default): :data:`TIP_PATCH` for a cohesive zone where the strip's ends depend on Pe
         (l_ss > h: they lie 40 l_ss from the tip), none elsewhere (where the ends do not depend
         on Pe the whole mesh is the same at every Pe; without a zone J* comes from the domains,
-        which the patch moved by less than 6e-6 in the cases below).  Why:
-        without it the patch changed with the strip's length, and the cohesive zone's J*_tip, a
-        point value of the opening (5.8), (5.10), with it; measured (benchmarks/tip_patch.py), the
-        impermeable zone at l_c/h = 1e-5, order 4, Pe = 0.15 ... 0.7, tip sizes 0.04-0.06 h,
-        lengths 40-80, against order 6 with it: up to 3.0e-3 off without the circle, at most
-        1.4e-5 with it, while the domain J* was within 6e-6 either way.
-        Not everywhere, because where the mesh does not change with Pe its patch is measured as it
-        is (the tolerance table at Pe >= 1), and the circle costs about 8 % more dofs at the same
-        order and, at Pe = 1e6, l_c/h = 1e-5, made order 2 1.1e-3 off where the patch without it
-        gives 1.9e-4 (order 3: 1.1e-4 against 1.6e-4).  A number below the smallest of
-        ``jintegral_radii`` forces it.
+        which the patch moves by less than 6e-6).  The circle keeps the cohesive zone's J*_tip,
+        a point value of the opening (5.8), (5.10), from changing with the strip's length: 1.4e-5
+        off with it against 3.0e-3 without (benchmarks/tip_patch.py; the study and why it is not
+        used everywhere: docs/notes/convergence.md, "Discretisation defaults").  A number below
+        the smallest of ``jintegral_radii`` forces it.
     tip_levels
         Geometric refinement levels at the tip; ``None`` chooses them from the
         problem so that the tip elements reach ``tip_depth`` times the smallest
@@ -80,14 +68,11 @@ class Discretization:
         Geometric layers along the crack face behind the tip (over the length
         ``wake`` of ``geometry/strip.toml``) down to ``wake_depth * l_ss``, for the
         solvent boundary layer of thickness ~ sqrt(l_ss |x1|) that trails a fast
-        crack; only made when l_ss < h.  ``"auto"`` makes them in plane strain,
-        where they are needed (measured at Pe = 1e5, immersed: J* path dependence
-        1e-5 without, 5e-7 with, and the error in J*/J_e from 2.7e-4 to 8e-5), and
-        with a cohesive zone, whose J*_tip from one point of the opening they make
-        converge in order (Pe = 1e4, immersed, l_c/h = 1e-5: successive orders 5 ->
-        6 -> 7 within 3e-7 with them, wandering by 1e-5 without), but not in plane
-        stress without a zone, where they change J*/J_e by less than 5e-5 at twice
-        the cost.  ``"on"``/``"off"`` force them.
+        crack; only made when l_ss < h.  ``"auto"`` makes them in plane strain
+        and with a cohesive zone, whose J*_tip from one point of the opening they make
+        converge in order, but not in plane stress without a zone, where they change
+        J*/J_e by less than 5e-5 at twice the cost (docs/notes/convergence.md,
+        "Discretisation defaults").  ``"on"``/``"off"`` force them.
     wake_depth
         See ``wake``.
     ligament_layers
@@ -95,9 +80,8 @@ class Discretization:
         ``ahead`` of ``geometry/strip.toml``, down to ``wake_depth * l_ss``), for the
         layer of solvent that a solvent-permeable cohesive zone draws from the bulk
         along the ligament (thickness ~ sqrt(l_ss x1)).  ``"auto"`` makes them for the
-        permeable zone when l_ss < h: measured at Pe = 1e6, l_c/h = 1e-5, order 5,
-        J*/J_e is 1.2e-4 off without them and 1e-5 with them.  ``"on"``/``"off"``
-        force them.
+        permeable zone when l_ss < h (at Pe = 1e6, l_c/h = 1e-5, order 5: J*/J_e 1.2e-4 off
+        without them, 1e-5 with them).  ``"on"``/``"off"`` force them.
     length
         Each end of the strip lies ``length * max(h, l_ss)`` from the tip, except the left
         end behind impermeable faces without a permeable zone, which lies ``length * h``
@@ -216,11 +200,11 @@ class Discretization:
 
     @classmethod
     def for_tolerance(cls, problem, tol: float = DEFAULT_TOLERANCE, **overrides) -> Discretization:
-        """The cheapest discretisation measured to meet ``tol`` on J*/J_e for ``problem``
+        """The cheapest discretisation known to meet ``tol`` on J*/J_e for ``problem``
         (:func:`ngcrack.inputs.tolerance.tolerance_choice`), with ``overrides`` (any field) taking precedence.
 
         ``Discretization()`` itself is not changed by this: the API's default stays the one
-        measured within 4.3e-5 of the converged J*/J_e at every case of benchmarks/defaults.py;
+        found within 4.3e-5 of the converged J*/J_e at every case of benchmarks/defaults.py;
         ``ngcrack run`` uses this with ``--tol`` (default 1e-4)."""
         choice = tolerance_choice(problem, tol)  # checks tol
         return cls(**{**choice.settings, "tol": choice.tol, **overrides})
