@@ -33,14 +33,14 @@ default discretisation gives 1e-7 to 5e-6 (benchmarks/defaults.py); order 1 at P
 
 ZONE_TOLERANCE = 1e-3
 """Largest relative difference between J*_tip (from the tip opening) and the domain J* with
-the zone terms that passes (measured: 5e-5 at order 5)."""
+the zone terms that passes (the default discretisation gives 5e-5 at order 5)."""
 
 APPLIED_TOLERANCE = 1e-6
 """How far J*/J_e may exceed 1.  The energy balance of steady growth says J_e = J*_tip + the
 solvent dissipation in the bulk (+ in a permeable zone), all >= 0: J* <= J_e with and without
 a cohesive zone (with the layer in series even J* <= J_a = J_e/(1 + 2 l_c/h) < J_e,
-impermeable).  Near nu = 1/2 both limits tend to 1; measured at nu = 0.4999999999: J*/J_e =
-1 + 1.2e-7 (discretisation error)."""
+impermeable).  Near nu = 1/2 both limits tend to 1; at nu = 0.4999999999 the solve gives
+J*/J_e = 1 + 1.2e-7 (discretisation error)."""
 
 FLAGS = {
     "J_path_dependence": f"the spread of J* over its domains exceeds {SPREAD_TOLERANCE:g}: the "
@@ -97,15 +97,14 @@ def flag_codes(flags) -> list[str]:
 
 LIMIT_TOLERANCE = 1e-3
 """How far J*/J_e of a strip without a zone may lie from the closed-form fast limit at Pe >= 1e8.
-Measured (benchmarks/edge_study.py, default discretisation, both faces, 0 <= nu <= 0.45): at
+Chosen from benchmarks/edge_study.py (default discretisation, both faces, 0 <= nu <= 0.45): at
 most 1.1e-4 in plane stress and 5.1e-4 in plane strain (Pe = 1e12, immersed, nu = 0.2414; the
 shipped tables: 1.7e-4 at Pe = 1e7, nu = 0.45)."""
 SLOW_LIMIT_TOLERANCE = 1e-4
-"""The same for the slow limit at Pe <= 1e-4.  Measured (benchmarks/edge_study.py, default
+"""The same for the slow limit at Pe <= 1e-4.  Chosen from benchmarks/edge_study.py (default
 discretisation, both faces, both conditions, 0 <= nu <= 0.45): at most 1e-5 for
 1e-10 <= Pe <= 1e-4, of which the physical O(Pe) departure is below 7e-6 (6.3e-5 at Pe = 1e-3,
-the shipped tables).  It was 1e-3, which let the not-immersed strip at Pe = 1e-5 pass 7.9e-4
-off (fixed since: ngcrack.models.strip.drained_wake)."""
+the shipped tables)."""
 SLOW_PECLET, FAST_PECLET = 1e-4, 1e8
 
 
@@ -117,12 +116,8 @@ def result_flags(*, J_domains, J_star: float, J_domain_mean: float, spread: floa
 
     Why the last: the zone's J*_tip is a point value of the opening (5.8), (5.10), and its error
     depends on the shape of the elements the tip refinement starts from far more than the domain
-    J*'s; before ``Discretization.tip_patch`` fixed that patch for Pe < 1, the impermeable zone at
-    Pe = 0.3, l_c/h = 1e-5 was 1.6e-3 off at the order the tolerance table chose for 1e-4, its
-    domain J* 5e-6 (benchmarks/tolerance_table.py --check-between on commit 6c5d4c2), and
-    |J*_tip - J*_domain| > tol held for every zone choice of that check and of ``--check`` that
-    missed tol.  Kept as the guard of a patch the table has not measured (another length, tip
-    size or l_c)."""
+    J*'s, so |J*_tip - J*_domain| > tol flags a tip patch the tolerance table does not cover
+    (another length, tip size or l_c; docs/notes/reliability.md, "The zone's two J*")."""
 
     J_domains = np.asarray(J_domains, dtype=float)
     values = {"J*/J_e": J_star, "domain J*/J_e": J_domain_mean}

@@ -264,8 +264,8 @@ def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "a
     the load path ``load(gfu)`` when given.  ``admit(ndof)``, when given, is called once the
     spaces are built and before anything is assembled (a model's memory check, which raises to
     refuse the solve).  Newton always starts from the linear solve: a neighbouring solution of
-    a sweep, scaled, was never the better start (benchmarks/results/sweep_continuation.csv,
-    measured with the option ``start`` of 93d3dbc, removed since).
+    a sweep, scaled, was never the better start (benchmarks/results/sweep_continuation.csv;
+    docs/notes/sweeps.md, "Newton's start").
 
     Returns ``(gfu, diagnostics, times)``: the GridFunction on :func:`spaces`, the solver's
     diagnostics (:func:`solve_steady`) and ``{"assemble_s", "solve_s"}`` (``assemble_s``

@@ -60,9 +60,9 @@ def resolved_key_settings(problem, discretization) -> dict:
     the two share the key:
 
     - ``tip_patch``: the default circle of ``TIP_PATCH`` h around the tip with a cohesive zone
-      where l_ss > h (Pe < 1): the strip's since 2026-12-18 (commit 88a00cd), the sheet's since
-      2026-12-22 (its ``plane()`` had switched it off); on the mesh before, J*_tip was up to
-      3e-3 off at order 2 (benchmarks/tip_patch.py, sheet_zone.py --part patch)."""
+      where l_ss > h (Pe < 1), for the strip and the sheet; points stored on the mesh without
+      it, whose J*_tip was up to 3e-3 off at order 2 (benchmarks/tip_patch.py, sheet_zone.py
+      --part patch), keep their own keys (docs/notes/sweeps.md, "The tip patch in the key")."""
     if not model_of(problem).key_tip_patch or discretization.tip_patch is not None:
         return {}
     plane = discretization.plane()  # the 2D strip mesh's settings (the strip's: its own)
