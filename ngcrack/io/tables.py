@@ -1,6 +1,6 @@
 """Tables of Lambda(Pe, nu) = J*/J_e without a cohesive zone, shipped with the package.
 
-Section 6.3 of the paper: the intrinsic steady-state toughness measured in a pure-shear
+Section 6.3 of the paper: the intrinsic steady-state toughness observed in a pure-shear
 strip is Gamma_ss = J_e Lambda(Pe, nu) (6.6), Lambda = J*/J_e of the strip without a
 cohesive zone (Fig. 6 at nu = 0.2414).  ``ngcrack toughness`` and ``ngcrack predict``
 read Lambda from the tables in ``ngcrack/io/data/lambda_<condition>.npz`` so that they answer
@@ -17,14 +17,14 @@ Each table holds ``Pe`` (log grid), ``nu`` and, per face case, ``J_over_Je`` of 
 then in nu, of 2 (1 - nu) Lambda, whose limits are quadratic in nu.  Outside the Pe range the
 closed-form limits take over: the slow limit 1/(2(1-nu)) (C.3) below the grid and the
 fast limit (6.2) above it; the table ends (1e-3, 1e7) already agree with them to
-about 6e-5.  The measured accuracy is stated in :data:`ACCURACY` and checked by
+about 6e-5.  The accuracy is stated in :data:`ACCURACY` and checked by
 ``tests/test_toughness.py`` (an off-grid point against a direct solve).
 
 With the cohesive zone (Section 5) Lambda = J*_tip/J_e and the tip opening
 delta_f/(h eps_inf) = 2 g, g of the paper's (6.7), depend on (Pe, eps_inf, l_c/h, nu) (5.12): :class:`ZoneTable`
 holds them per face case at nu = 0.2414 in plane stress (:data:`ZONE_GRIDS`), in
 ``ngcrack/io/data/lambda_zone_stress_<faces>.npz``, with the accuracy :data:`ZONE_ACCURACY`
-measured by ``benchmarks/zone_table_accuracy.py``.  Generate::
+from ``benchmarks/zone_table_accuracy.py``.  Generate::
 
     OPENBLAS_NUM_THREADS=1 ngcrack tables --zone immersed --store /tmp/zone.h5
 """
@@ -58,7 +58,7 @@ per condition; cubic interpolation in nu needs at least four)."""
 ACCURACY = {"stress": 2e-4, "strain": 2e-4}
 """Stated relative accuracy of the interpolated Lambda inside the tables, per condition.
 
-Measured (``benchmarks/lambda_table_accuracy.py``) against direct solves at off-grid points, both
+From ``benchmarks/lambda_table_accuracy.py``: against direct solves at off-grid points, both
 face cases.  Plane stress: 160 points (the midpoints in log Pe of all intervals at
 nu = 0.2414 and of every fourth at nu = 0.05, 0.2, 0.3, 0.4): largest error 1.2e-4
 (immersed, nu = 0.05, Pe = 2.4, where Lambda rises fastest), median 1e-6.  Plane strain
@@ -213,7 +213,7 @@ ZONE_ACCURACY = {"immersed": 5e-3, "not-immersed": 5e-5}
 (6.7); relative errors of g and of delta_f/(h eps_inf) = 2 g are the same),
 per face case.
 
-Measured (``benchmarks/zone_table_accuracy.py``, ``benchmarks/results/zone_table_<faces>.csv``)
+From ``benchmarks/zone_table_accuracy.py`` (``benchmarks/results/zone_table_<faces>.csv``):
 against direct solves at the centres of every 16th (immersed) / 8th (not immersed) table
 cell and the midpoints of the same cells' edges along each axis alone, 120 points each.
 Immersed (permeable zone, 2 points per decade in Pe, l_c/h and eps_inf): Lambda largest
@@ -226,7 +226,7 @@ order, see the README) and 3.5e-7 (not immersed)."""
 
 ZONE_SLOPE_ACCURACY = {"immersed": 5e-3, "not-immersed": 5e-5}
 """Absolute accuracy of d ln Lambda/d ln Pe from the zone tables (central difference over
-+-0.1 in ln Pe, as :func:`ngcrack.studies.toughness.predict` takes it), measured against direct
++-0.1 in ln Pe, as :func:`ngcrack.studies.toughness.predict` takes it), checked against direct
 solves by ``benchmarks/zone_table_accuracy.py``; below it ``predict`` calls a state neutral."""
 
 ZONE_METHOD = "cubic"
@@ -381,12 +381,12 @@ thickness, Pe, t_over_lss, f_mean, ...; :func:`ngcrack.studies.figures.sheet_row
 
 @dataclass(frozen=True)
 class SheetFraction:
-    """The measured fraction f of the way from the plane-stress to the plane-strain strip that the
+    """The fraction f of the way from the plane-stress to the plane-strain strip that the
     3D sheet's thickness-mean J* goes, as a function of t/l_ss and t/h (``benchmarks/sheet_map.py``,
     nu = 0.2414).
 
-    ``f(faces, t_over_lss, thickness)`` interpolates each measured thickness's curve linearly in
-    log10(t/l_ss), then between the thicknesses linearly in log10(t/h) (clamped to the measured
+    ``f(faces, t_over_lss, thickness)`` interpolates each computed thickness's curve linearly in
+    log10(t/l_ss), then between the thicknesses linearly in log10(t/h) (clamped to the computed
     t/h); the error bar is half the difference between the two thicknesses bracketing t/h, or,
     where one thickness alone reaches this t/l_ss, its difference to the pooled fit below and to 1 (f
     depends on t/h as well as on t/l_ss: at t/l_ss = 10 the map has f = 0.27 at t/h = 0.01 and 0.44
@@ -394,7 +394,7 @@ class SheetFraction:
     every curve's largest t/l_ss, 1 - f follows the power law A (t/l_ss)^b fitted (least squares in
     log-log) to the points at t/l_ss >= :attr:`FIT_FROM`; its error bar covers everything from f at
     the map's largest t/l_ss to 1 (f grows with t/l_ss over the whole map; whether it saturates
-    below 1 beyond it is not measured), and at least (1 - f) (e^r - 1), r the largest residual of the
+    below 1 beyond it is not known), and at least (1 - f) (e^r - 1), r the largest residual of the
     fit in log(1 - f).  Returns ``(f, error, source)``, source ``"map"``,
     ``"map, toward plane stress"`` or ``"map, extrapolated as 1 - f = A (t/l_ss)^b"``.
     """
@@ -413,7 +413,7 @@ class SheetFraction:
                               for r in rows))
 
     def curves(self, faces: str) -> dict[float, tuple[np.ndarray, np.ndarray]]:
-        """{t/h: (t/l_ss ascending, f)} of the measured points of ``faces``."""
+        """{t/h: (t/l_ss ascending, f)} of the computed points of ``faces``."""
         out: dict[float, list] = {}
         for fc, t, x, f in self.rows:
             if fc == faces and math.isfinite(f):
@@ -422,7 +422,7 @@ class SheetFraction:
                 for t, v in sorted(out.items())}
 
     def rows_of(self, faces: str) -> list[tuple[float, float]]:
-        """(t/l_ss, f) of the measured points of ``faces``."""
+        """(t/l_ss, f) of the computed points of ``faces``."""
         return [(x, f) for fc, _, x, f in self.rows if fc == faces and math.isfinite(f)]
 
     def fit(self, faces: str) -> tuple[float, float, float]:
@@ -460,7 +460,7 @@ class SheetFraction:
             A, b, r = self.fit(faces)
             f = 1 - A * x ** b
             # f grows with t/l_ss over the map toward 1: beyond it, f lies between its value at the
-            # largest measured t/l_ss and 1, whatever the fit says -- the bar covers that range
+            # largest computed t/l_ss and 1, whatever the fit says -- the bar covers that range
             last = max(self.rows_of(faces), key=lambda row: row[0])[1]
             error = max(1 - f, f - last, (1 - f) * math.expm1(r))
             return f, error, "map, extrapolated as 1 - f = A (t/l_ss)^b"
@@ -469,7 +469,7 @@ class SheetFraction:
         if len(lt) > 1:
             k = int(np.clip(np.searchsorted(lt, math.log10(thickness)), 1, len(lt) - 1))
             error = 0.5 * abs(float(vs[k] - vs[k - 1]))
-        else:  # one measured thickness reaches this t/l_ss: the pooled fit is the other estimate
+        else:  # one computed thickness reaches this t/l_ss: the pooled fit is the other estimate
             try:
                 A, b, _ = self.fit(faces)
                 error = max(1 - f, abs(f - (1 - A * x ** b)))
