@@ -37,7 +37,7 @@ CSV_COLUMNS = ("crack_speed", "applied_strain", "tip_opening", "peclet", "diffus
                "speed_error", "strain_error", "tip_opening_error")
 """Columns of ``toughness --output``; ``g`` = delta_f/(2 h eps_inf), the paper's (6.7) (empty
 without a cohesive zone); the error bars of Gamma_ss (J/m^2, :data:`ngcrack.studies.toughness.ERROR_KEYS`):
-the total, Lambda's accuracy, the measurement's (empty without error columns); and the measured
+the total, Lambda's accuracy, the measurement's (empty without error columns); and the experiment's
 errors as read (SI, empty where not given)."""
 PREDICT_COLUMNS = ("crack_speed", "peclet", "toughness", "Lambda", "applied_strain", "J_e",
                    "dlnJ_dlnv", "dlnGamma_dlnv", "stability", "source", "g")
@@ -405,10 +405,10 @@ def _text(args, rows, experiment) -> str:
             lines.append(f"  {r['crack_speed']:11.4g} {r['applied_strain']:9.4g} {r['peclet']:10.4g} "
                          f"{r['Lambda']:8.5f} {r['J_e']:11.5g} {r['toughness']:14.5g} "
                          f"{r['toughness_error']:8.2g} {lc:>9}  {r['source']}")
-        measured = any(r["toughness_error_measurement"] is not None for r in rows)
+        with_errors = any(r["toughness_error_measurement"] is not None for r in rows)
         lines.append("  +-: Lambda's accuracy" + (
             " and the measurement's errors, in quadrature (toughness_error_table, toughness_error_measurement "
-            "in --json)" if measured else " (add columns speed_error, strain_error for the measurement's)"))
+            "in --json)" if with_errors else " (add columns speed_error, strain_error for the measurement's)"))
         if experiment.specimen.thickness is not None:
             lines.append(f"  the 3D sheet, t = {experiment.specimen.thickness:g} m (plane stress holds while "
                          "t/l_ss is small; Gamma_3D from the measured sheet map):")

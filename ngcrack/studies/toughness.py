@@ -10,7 +10,7 @@ means J* = Gamma_ss, the intrinsic toughness, so (6.6)
 
 with Lambda = J*/J_e of the strip without a cohesive zone, read from the shipped tables
 (:mod:`ngcrack.io.tables`).  With a cohesive zone (Section 5) Lambda also depends on
-eps_inf and l_c/h (5.12); a measured crack-tip opening delta_f fixes l_c/h through
+eps_inf and l_c/h (5.12); an experiment's crack-tip opening delta_f fixes l_c/h through
 (6.7), delta_f = 2 h eps_inf g(Pe, eps_inf, l_c/h, nu), i.e. delta_f/(h eps_inf) = 2 g =
 ``Result.delta_tip_norm`` (``Result.g`` is g itself), and then (6.8) Gamma_ss = k delta_f^2/2 =
 G delta_f^2/(2 l_c).  The functions below take and return the opening as
@@ -141,7 +141,7 @@ def check_measurement(m: Measurement, index, theory=None) -> list[str]:
 
 
 def invert_row(theory, experiment: Experiment, m: Measurement) -> dict:
-    """Gamma_ss of one measured steady state with ``theory`` (:class:`LinearTheory` or another
+    """Gamma_ss of one observed steady state with ``theory`` (:class:`LinearTheory` or another
     source of Lambda): the row of :func:`intrinsic_toughness` without the error bars.
 
     Without an opening and without a material cohesive length: Gamma_ss = J_e Lambda(Pe) (6.6).
@@ -194,7 +194,7 @@ def toughness_errors(theory, experiment: Experiment, m: Measurement, row: dict) 
 
     - ``toughness_error_measurement``: the measurement's standard uncertainties carried through
       Gamma_ss = J_e(eps_inf) Lambda(Pe(adot)) to first order, sigma_Gamma/Gamma = sqrt(sum_i
-      (d ln Gamma/d ln x_i sigma_i/x_i)^2) over the measured x_i with an error (speed, strain,
+      (d ln Gamma/d ln x_i sigma_i/x_i)^2) over the inputs x_i given with an error (speed, strain,
       opening), each slope a central difference of :func:`invert_row` over ln x_i +- :data:`ERROR_STEP`
       (one-sided below the theory's largest strain); ``None`` when no error is given;
     - ``toughness_error_table``: Lambda's accuracy (set by :func:`invert_row`);
@@ -214,9 +214,9 @@ def toughness_errors(theory, experiment: Experiment, m: Measurement, row: dict) 
         slope = math.log(g_hi / g_lo) / math.log(hi / lo)
         terms.append(slope * error / value)
     gamma, table = row["toughness"], row["toughness_error_table"]
-    measured = gamma * math.sqrt(sum(t * t for t in terms)) if terms else None
-    return {"toughness_error_measurement": measured, "toughness_error_table": table,
-            "toughness_error": table if measured is None else math.hypot(table, measured)}
+    carried = gamma * math.sqrt(sum(t * t for t in terms)) if terms else None
+    return {"toughness_error_measurement": carried, "toughness_error_table": table,
+            "toughness_error": table if carried is None else math.hypot(table, carried)}
 
 
 def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "immersed",
@@ -229,7 +229,7 @@ def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "i
     l_c/h, nu) from the zone table (:func:`ngcrack.io.tables.zone_table`) or, outside it
     (``use_table=False``: always), by a direct solve.  ``rows`` numbers the measurements in
     error messages (default 1, 2, ...).  Each row's ``source`` says which.  ``g`` is the
-    paper's g = delta_f/(2 h eps_inf) (6.7): measured with ``tip_opening``, the model's with a
+    paper's g = delta_f/(2 h eps_inf) (6.7): the experiment's with ``tip_opening``, the model's with a
     material cohesive length, ``None`` without a zone.  Each row carries the error bars
     :data:`ERROR_KEYS` (:func:`toughness_errors`).  ``theory`` defaults to the
     :class:`LinearTheory` of the experiment.  :class:`BadRows` (a ``ValueError``) lists every
@@ -268,7 +268,7 @@ SHEET_KEYS = ("thickness", "t_over_lss", "sheet_fraction", "sheet_fraction_error
 def _add_sheet(experiment: Experiment, rows: list[dict], faces: str) -> None:
     """The 3D sheet's toughness beside the plane-stress one (``toughness``): Lambda_sheet =
     Lambda_stress(Pe) + f(t/l_ss) (Lambda_strain(Pe/(2(1-nu))) - Lambda_stress(Pe)), f the
-    measured fraction of the way to plane strain (:class:`ngcrack.io.tables.SheetFraction`),
+    fraction of the way to plane strain (:class:`ngcrack.io.tables.SheetFraction`),
     its error bar from f's.  Marked (``None`` with the reason in ``sheet_source``) where the map
     does not apply: a cohesive zone, nu other than the map's, plane strain."""
     from ..io.tables import sheet_fraction
@@ -394,7 +394,7 @@ def predict(experiment: Experiment, toughness: ToughnessTable, speeds, *, faces:
             opening_g = response.g
         margin = dlnJ - toughness.dlog(speed)
         neutral = NEUTRAL_SLOPE
-        if lc is not None and source == "table":  # the zone tables' slope is coarser (measured)
+        if lc is not None and source == "table":  # the zone tables' slope is coarser (ZONE_SLOPE_ACCURACY)
             from ..io.tables import ZONE_SLOPE_ACCURACY
 
             neutral = max(neutral, ZONE_SLOPE_ACCURACY[faces])
