@@ -32,7 +32,7 @@ the spread over the neighbouring window, or the residual bound), to which a rich
 the discretisation part (:func:`with_discretization_error`: 3 times the change of the parameter
 to it).  A parameter the mesh does not resolve is marked (``Fit.resolved`` False, value NaN, its
 reason in :meth:`TipParameters.unresolved_reasons`).  ``ngcrack run`` fits on the solves of
-:func:`ngcrack.inputs.discretization.tip_fit_discretizations`.  The coverage of the error bars is measured
+:func:`ngcrack.inputs.discretization.tip_fit_discretizations`.  The coverage of the error bars is checked
 by ``benchmarks/tip_fit_errors.py`` (fit part alone) and ``benchmarks/estimate_coverage.py``.
 """
 
@@ -70,7 +70,7 @@ TIP_ANNULUS = {"opening": (1e-2, 1e-1), "T": (1e-2, 1e-1), "c1": (1e-2, 1e-1),
                "mu": (1e-3, 1e-2)}
 """Annuli (r_min/L, r_max/L) of each fit, L = min(h, l_ss), of :func:`tip_annulus`, for
 studies with a fixed annulus (``benchmarks/tip_annulus.py``); :func:`fit_tip_parameters`
-chooses its windows from the mesh instead (:func:`fit_windows`).  Measured with them:  The
+chooses its windows from the mesh instead (:func:`fit_windows`).  With them: the
 stress-based fits (T, c1) need r >= 1e-2 L: closer in, the discrete stresses carry
 the pollution of the innermost elements (T moved by 0.1-0.3 G eps_inf between orders 5
 and 7 on [1e-3, 1e-2] L).  mu converges much faster than the stresses, and the mu
@@ -282,7 +282,7 @@ def fit_opening(result, annulus: tuple[float, float], *, n: int = 40) -> Fit:
 T_ANGLES = (2 * math.pi / 3, math.pi)
 """Angles of the T fit, where f11 = f22 so that the singular parts of sigma11 - sigma22
 cancel exactly: theta = 0, 2 pi/3, pi.  theta = 0 (the ligament) is left out by default:
-there sigma22 is the normal derivative of u2 at a Dirichlet boundary, and measured at
+there sigma22 is the normal derivative of u2 at a Dirichlet boundary, and at
 Pe = 10 its T moved by 0.25 G eps_inf between orders 5 and 8, against 0.02 on the
 other two angles (README, "Crack-tip fields")."""
 
@@ -295,9 +295,9 @@ def fit_t_stress(result, annulus: tuple[float, float], *, n: int = 40, angles=T_
 
     Outside a cohesive zone (``zone``; default: whether the problem has one) the field
     also holds the Williams terms r^-1 and r^(-3/2) that a crack without a process zone
-    cannot have; they are fitted too.  Measured at Pe = 10, l_c/h = 1e-5 on
+    cannot have; they are fitted too (at Pe = 10, l_c/h = 1e-5 on
     [100, 1000] l_c: T = -0.58 (residual 4e-2) without them, -1.09 (residual 1.2e-3)
-    with them, against -1.03 to -1.09 without the zone.
+    with them, against -1.03 to -1.09 without the zone).
     """
     if zone is None:
         zone = getattr(result.problem, "cohesive_length", None) is not None
@@ -358,8 +358,8 @@ def t_interaction(result, radii) -> np.ndarray:
         q, gq = weight(float(radius))
         integrands.append(ngs.InnerProduct(flux, gq) - energy * gq[0] - q * beta * (mu - mu0) * aux["dtr1"])
     # one Integrate of the compiled vector of the integrands: the solution and the auxiliary field
-    # evaluated once a point for all the domains (measured at Pe = 1, order 3, 8 domains: 5x faster
-    # than 8 Integrates, the same values to 3e-16)
+    # evaluated once a point for all the domains (the same values as one Integrate per domain, to
+    # 3e-16; docs/notes/speed.md, "One Integrate for all J* domains")
     with ngs.TaskManager():
         values = ngs.Integrate(ngs.CF(tuple(integrands)).Compile(), mesh, order=order) if integrands else []
     return 2.0 * np.atleast_1d(np.asarray(values, dtype=float)) * law.e_tilde / result.problem.applied_strain
@@ -370,9 +370,9 @@ T_SMALL_DOMAINS = (3.0, 1.0, 0.3, 0.1, 0.03)
 T from the interaction integral, those between :data:`T_DOMAIN_CLEARANCE` s0 and half the
 smallest J* radius.  The large J* domains agree to 1e-5 even where T is off by 1 (the
 error sits in mu near the tip, r ~ l_ss, inside all of them); the small ones move through
-that region: measured at Pe = 1e5, immersed, T on r1 = 3, 1, 0.3, 0.1, 0.03 l_ss: order 5
+that region (Pe = 1e5, immersed, T on r1 = 3, 1, 0.3, 0.1, 0.03 l_ss: order 5
 -1.119 to -1.404 (0.5 h: -1.120), order 7 graded to 1e-5 l_ss -0.979 to -1.025 (-1.006),
-order 8 graded to 1e-6 l_ss -1.002 to -1.016 (-1.000)."""
+order 8 graded to 1e-6 l_ss -1.002 to -1.016 (-1.000))."""
 T_DOMAIN_CLEARANCE = 30.0
 """No small domain is narrower than this many innermost element sizes s0."""
 
@@ -410,7 +410,7 @@ def fit_chemical_potential(result, annulus: tuple[float, float], *, K: float, n_
     With A = h2 K/(sqrt(2 pi) l_ss) from K_I (J*), (4.7) is linear in the free
     parameter p: immersed mu + A sqrt(r) cos(3t/2) = -p A sqrt(r) cos(t/2); not
     immersed mu + A sqrt(r) [cos(3t/2) + 3 cos(t/2)] = p.  The o(r/l_ss) corrections
-    make the angular least-squares value p(r) drift linearly in r (measured: kappa
+    make the angular least-squares value p(r) drift linearly in r (kappa
     moves by 0.18 between r = 5e-3 l_ss and 0.15 l_ss at Pe = 10), so p(r) is fitted on
     each radius and then extrapolated, p(r) = p0 + p1 r, to r -> 0.  The residual is
     ||mu - (4.7) with p(r)|| / ||mu|| over the annulus.
