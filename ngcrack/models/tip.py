@@ -76,7 +76,7 @@ this times K_e sqrt(R) (the scale of the energy of the K-field in the disc)."""
 NEWTON_MAXIT = 25
 EXTRAPOLATION_SAFETY = 0.3
 """Error bar of the extrapolation R -> infinity over its correction, from (R, 10 R) with
-R >= 1e3 max(l_c, l_ss): measured at l_c/l_ss = 1e3, order 4, the extrapolant from R = 1e3,
+R >= 1e3 max(l_c, l_ss).  At l_c/l_ss = 1e3, order 4, the extrapolant from R = 1e3,
 1e4 is 3.5e-6 off that from 1e4, 1e5 (0.1 of its correction 3.6e-5); 0.3 leaves a margin
 of 3."""
 EXTRAPOLATION_ASYMPTOTIC = 1e3
@@ -84,7 +84,7 @@ EXTRAPOLATION_ASYMPTOTIC = 1e3
 least l_c/l_ss (:func:`asymptotic_radius`)."""
 EXTRAPOLATION_SMALL = 2.0
 """The same for a smaller inner disc (a user's --radius, or R/10 and R when the disc of 10 R
-cannot be meshed): measured, the extrapolant from R = 1e2, 1e3 is 1.35e-4 off that from 1e3,
+cannot be meshed): the extrapolant from R = 1e2, 1e3 is 1.35e-4 off that from 1e3,
 1e4 at l_c/l_ss = 1e3 (0.58 of its correction 2.3e-4) and 4.7e-5 off at l_c/l_ss = 10, order
 3 (1.0 of its correction)."""
 OUTER_RATIOS = (1.0, 3.0, 10.0, 5.0, 0.5, 0.3)
@@ -95,13 +95,10 @@ MAX_RADIUS = 1e6
 :func:`ngcrack.fem.mesh.disc_mesh` builds it shrunk, which its innermost ring (0.25 l_ss)
 allows up to about 1e6 l_c at l_c/l_ss = 1e5."""
 MAX_SCALE = 1e11
-"""The largest disc radius / l_ss tried for the outer disc.  Beyond 1e8 the discs solved
-wrong (domain J* 55 % and 1000x off J*_tip) until disc_mesh stopped naming the innermost
-ring's vertices "tip" (its name tolerance 1e-9 R had outgrown the ring, 0.25 l_ss);
-measured since, order 5: J*_tip and the domain J* agree to 6e-6 at l_c/l_ss = 1e4, R = 1e5
-l_c (1e9 l_ss) and to 1.2e-5 at 1e5, 1e5 l_c (1e10 l_ss); at 1e5, order 3, J*_tip on the
-discs of 1e5, 3e5, 1e6, 2e6 l_c (up to 2e11 l_ss) falls like 1/R to 2e-4 of J*
-(benchmarks/archive/results/tip_zone_radius.csv)."""
+"""The largest disc radius / l_ss tried for the outer disc.  At order 5 J*_tip and the domain
+J* agree to 6e-6 at l_c/l_ss = 1e4, R = 1e5 l_c (1e9 l_ss) and to 1.2e-5 at 1e5, 1e5 l_c
+(1e10 l_ss) (benchmarks/archive/results/tip_zone_radius.csv; docs/notes/convergence.md,
+"The crack-tip model's discs")."""
 RADIUS_TOLERANCE = 1e-3
 """Largest relative error bar of the extrapolation R -> infinity that passes unflagged."""
 
@@ -110,7 +107,7 @@ def asymptotic_radius(problem: TipProblem) -> float:
     """The smallest inner disc radius / max(l_c, l_ss) of the extrapolation R -> infinity
     with the bar EXTRAPOLATION_SAFETY: EXTRAPOLATION_ASYMPTOTIC, and at least l_c/l_ss
     (R >= l_c^2/l_ss, where the solvent layer along the zone, sqrt(l_ss r) thick, outgrows
-    l_c).  Measured (order 3, R = 1e2 ... 1e5 l_c): the differences J*(R) - J*(10 R) fall by
+    l_c).  At order 3, R = 1e2 ... 1e5 l_c, the differences J*(R) - J*(10 R) fall by
     6.4, 8.9 per decade at l_c/l_ss = 1e3 from R = 1e2, by 4.8 at 1e4 from 1e2 and 9 from
     1e3 (1e3 -> 1e4 -> 3e4), 1/R only beyond ~ l_c^2/l_ss; at 1e5 the fall from 1e3 to
     1e5 l_c is slower than 1/R throughout (the extrapolant from R = 1e3, 1e4 l_c is ~5 %
@@ -232,9 +229,8 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     if ratio:  # the same problem on a larger disc, for R -> infinity below
         # The outer disc is ratio R, or where RefineHP's face layers leave hanging nodes
         # the first conforming one of OUTER_RATIOS, at most MAX_SCALE l_ss.  (The hanging
-        # nodes measured before at l_c/l_ss = 1e4, R = 2e4, 5e4, 1e5 l_c and at 1e5, 1e4,
-        # 2e4, 3e4 came with the "tip" naming bug fixed in disc_mesh; 1e5 at 1e4 and 1e5 l_c
-        # is conforming now.)
+        # nodes seen at l_c/l_ss = 1e4, R = 2e4, 5e4, 1e5 l_c came with a vertex naming fault
+        # of disc_mesh: docs/notes/convergence.md, "The crack-tip model's discs".)
         for q in OUTER_RATIOS:
             outer = ratio * q * radius
             if not (1 < ratio * q and outer <= largest * (1 + 1e-9)):
@@ -263,7 +259,7 @@ def solve_tip(problem: TipProblem, discretization: TipDiscretization | None = No
     if inner is not None:
         # The K-field on the arc is the leading term of the far field only: the zone makes
         # the tip region look like a K-field about a shifted origin, whose r^(-1/2) term
-        # the arc data leave out, an error in J*/J_e ~ 0.4 l_c/R (measured at l_c/l_ss =
+        # the arc data leave out, an error in J*/J_e ~ 0.4 l_c/R (at l_c/l_ss =
         # 1e3: 2.1e-3, 3.3e-4, 3.7e-5 between R = 1e2, 1e3, 1e4, 1e5 max(l_c, l_ss)), far
         # more than 1e-3 of J*/J_e at l_c/l_ss >= 1e2.  Richardson in 1/R removes it.
         assert problem.zone is not None  # "on" without a zone is refused at the top of solve_tip
