@@ -26,12 +26,9 @@ OCC_LARGEST_RADIUS = 5e5
 shrunk to it."""
 OCC_SMALLEST_RING = 5e-7
 """The smallest ring radius :func:`disc_mesh` gives OCC (OCC's own tolerance is 1e-7): a disc
-with smaller rings is refused.  Measured (face layers, curved to order 4): with the
-innermost ring at 6.3e-7 and 1.25e-6 (discs of 2e6 and 1e6 at l_c/l_ss = 1e5, shrunk) the
-rings are circles to 1.3e-7 and every axis point is found; at 2.5e-7 (l_c/l_ss = 1e6, discs of
-1e3 to 1e5 as they are, and 1e5 at 1.5e5 shrunk tenfold) the innermost ring came out 86 %
-short and axis points near the tip were not found, also built enlarged fourfold (6 % off:
-the curving projects on the geometry scaled back)."""
+with smaller rings is refused.  Chosen from the curved rings (face layers, order 4): circles
+to 1.3e-7 with the innermost ring at 6.3e-7 and 1.25e-6, 86 % short at 2.5e-7
+(docs/notes/reliability.md, "OCC's smallest ring")."""
 RING_TOLERANCE = 1e-4
 """Relative tolerance of the check that the curved rings are circles (:func:`_check_rings`)."""
 
@@ -145,8 +142,7 @@ def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_leve
 def _generated_strip(xl, xr, maxh, core, stretch, arcs, wake, wake_hpref, ahead, ahead_hpref, tip_maxh):
     """The Netgen mesh of :func:`strip_mesh` before the tip refinement, its vertices mapped by
     :func:`stretch_map`; kept per process for the arguments it depends on (a sweep's points of
-    the same ends and layers share it: measured, mesh generation was 17 % of a Fig. 6 point at
-    ``--tol 1e-4``, the refinement a quarter of that)."""
+    the same ends and layers share it; the cost it saves: docs/notes/speed.md, "Mesh reuse")."""
     from netgen.occ import ArcOfCircle, Glue, OCCGeometry, Pnt, WorkPlane
 
     spec = load_specimen("strip")
@@ -164,8 +160,8 @@ def _generated_strip(xl, xr, maxh, core, stretch, arcs, wake, wake_hpref, ahead,
     for point, name in zip(outline[1:] + outline[:1], names):
         wp.LineTo(*point, name=name)
     face = wp.Face()
-    # the arcs split the face as half circles glued onto it: 1.7 ms, where intersecting the face
-    # with discs took 6.4 ms for the same elements, vertices within 1e-7 and J*/J_e within 3e-12
+    # the arcs split the face as half circles glued onto it (cheaper than intersecting the face
+    # with discs, the same elements: docs/notes/speed.md, "Mesh reuse")
     arc_edges = [ArcOfCircle(Pnt(r, 0, 0), Pnt(0, r, 0), Pnt(-r, 0, 0)) for r in arcs]
     shape = Glue([face, *arc_edges]) if arcs else face
     shape.faces.name = "gel"
@@ -209,16 +205,16 @@ def disc_mesh(*, radius: float, rings, size_ratio: float, tip_levels: int, tip_f
     the solvent layers along a cohesive zone; every face segment gets the same number,
     because RefineHP leaves hanging nodes (and unused vertices) where it changes.
 
-    OCC cannot triangulate a face that reaches beyond about 7e5 from the origin (measured:
-    a half annulus of outer radius 7e5 meshes, 1e6 does not, "OCC-Triangulation could not
+    OCC cannot triangulate a face that reaches beyond about 7e5 from the origin (a half
+    annulus of outer radius 7e5 meshes, 1e6 does not, "OCC-Triangulation could not
     be built", whatever its inner radius), which Netgen needs for the local mesh size, and
     it curves rings of radius near its tolerance 1e-7 wrong.  A larger disc is built and
     meshed shrunk to :data:`OCC_LARGEST_RADIUS` (:func:`occ_scale`; refused where its
     innermost ring would lie below :data:`OCC_SMALLEST_RING`, shrunk or not); then
     the mesh is scaled back and given the geometry scaled back (the same topology, so the
     same edge and face numbers) before RefineHP and the curving, which project new points on
-    it.  Measured at R = 1e6, 1e7, 1e8 (rings 0.25 * 2^k, order 4): the area and the arc
-    length are those of the half disc to 1e-6, as at R = 1e5 built either way.  A disc that
+    it.  At R = 1e6, 1e7, 1e8 (rings 0.25 * 2^k, order 4) the area and the arc length are
+    those of the half disc to 1e-6, as at R = 1e5 built either way.  A disc that
     fits is built as it is.  After curving, the rings are checked to be circles
     (:func:`_check_rings`).
 
@@ -304,9 +300,9 @@ def occ_scale(radius: float, innermost: float | None) -> float:
 def _check_rings(mesh, rings) -> None:
     """Raise :class:`MeshRangeError` unless the curved rings are the circles they stand for:
     each half circle r = r_k has the length pi r_k, so the integral of 1/r over all of them is
-    pi times their number.  Measured: 2e-7 off that on the meshes of the tip model that solve
-    right; 1.5 (the innermost ring 86 % short) on a disc whose innermost ring OCC held at
-    2.5e-7, where axis points near the tip were not found."""
+    pi times their number: 2e-7 off that on the meshes of the tip model that solve right;
+    1.5 (the innermost ring 86 % short) on a disc whose innermost ring OCC held at 2.5e-7,
+    where axis points near the tip were not found."""
     import ngsolve as ngs
 
     r = ngs.sqrt(ngs.x * ngs.x + ngs.y * ngs.y)
@@ -421,7 +417,7 @@ class MeshRangeError(ValueError):
 
 def _check_conforming(mesh) -> None:
     """Raise :class:`NonconformingMeshError` when an interior edge belongs to one element
-    only, or a vertex to none.  Measured: RefineHP's face layers do that where the number
+    only, or a vertex to none.  RefineHP's face layers do that where the number
     of layers changes along a face, and on discs of 1e4 max(l_c, l_ss) at l_c/l_ss = 1e5,
     where the thinnest layers next to the tip are ~1e-14 R thin; a solve on such a mesh is
     singular or its J* is wrong."""
