@@ -141,9 +141,8 @@ class TipDiscretization:
         Polynomial order p of the chemical potential (H1); the displacement has
         order p + ``displacement_offset``.  1 <= p <= 10.
     displacement_offset
-        Displacement order minus ``order``, 1 or 2; ``None`` takes 1 (with or without
-        the zone: unlike the strip's, the tip model's default was not changed to 2,
-        which costs 1.3x the dofs, because its zone results were measured with 1).
+        Displacement order minus ``order``, 1 or 2; ``None`` takes 1, with or without
+        the zone (the tip model's zone results are verified with 1; 2 costs 1.3x the dofs).
     radius
         Disc radius R / l_ss (R / max(l_c, l_ss) with a zone) where the K-field is
         imposed.  Truncating the disc is a discretisation error that falls like l_ss/R
@@ -168,7 +167,7 @@ class TipDiscretization:
     zone_jintegral_radii
         The J* radii / l_c used instead when a cohesive zone is longer than l_ss
         (l_c/l_ss > 1): beyond a few l_c the domains cross the thin solvent layers along
-        the zone and the faces, which the mesh does not resolve (measured at l_c/l_ss =
+        the zone and the faces, which the mesh does not resolve (at l_c/l_ss =
         1e3, order 4: radii (0.5, 2, 8) l_c gave domain J*/J_e 0.0191, 0.0146, -0.0233
         against J*_tip 0.0191; (1/64, 1/16, 1/4) l_c agree with J*_tip to 5e-6).
     face_layers
@@ -176,11 +175,11 @@ class TipDiscretization:
         x2 = 0 (RefineHP on the face edges, factor ``tip_factor``) along the whole crack
         face and ligament, for the solvent layers of thickness ~ sqrt(l_ss |x1|) that the
         permeable zone draws from the bulk along the zone and that trail the tip along the
-        faces.  Measured at l_c/l_ss = 1e3: without them J*/J_e was 0.0200, 0.0188, 0.0175
-        at orders 4, 5, 7 (14 % above the converged 0.0161) and did not converge.
+        faces.  At l_c/l_ss = 1e3, without them, J*/J_e is 0.0200, 0.0188, 0.0175 at orders
+        4, 5, 7 (14 % above the converged 0.0161) and does not converge.
     face_layer_depth, face_layer_radius
         The number of layers: the thinnest, at r = ``face_layer_radius`` max(l_c, l_ss),
-        is at most ``face_layer_depth`` sqrt(l_ss r) (measured at 1e3, order 4: 3 layers,
+        is at most ``face_layer_depth`` sqrt(l_ss r) (at l_c/l_ss = 1e3, order 4: 3 layers,
         sized at r = l_c, and 4, at r = 4 l_c, give J*/J_e within 2e-6).
     radius_extrapolation, extrapolation_ratio
         ``"auto"`` (with a cohesive zone), ``"on"``, ``"off"``: solve on the discs R and
@@ -188,7 +187,7 @@ class TipDiscretization:
         and delta_f linearly in 1/R to R = infinity.  With a zone the K-field on the arc
         misses the far field's r^(-1/2) term (the zone shifts the apparent tip), an error
         in J*/J_e of ~ 0.1-0.4 l_c/R that is large against J*/J_e ~ 1e-3 at l_c/l_ss =
-        1e5 (measured at 1e3: J*/J_e = 0.018566, 0.016486, 0.016161, 0.016124 at R = 1e2,
+        1e5 (at l_c/l_ss = 1e3: J*/J_e = 0.018566, 0.016486, 0.016161, 0.016124 at R = 1e2,
         1e3, 1e4, 1e5).  The bar of the extrapolation is in ``Result.diagnostics
         ["radius_extrapolation"]["error"]``, and a bar above 1e-3 of J* is flagged
         (``J_radius_unresolved``).  Where the disc of 10 R cannot carry the face layers
