@@ -69,7 +69,7 @@ _HOMES = {
 """Each public name -> the module that owns it, imported when the name is first used (PEP 562):
 ``import ngcrack`` and every ``ngcrack.cli`` process (which imports this package first) load
 only what they use; ``ngcrack run`` needs no sweep store (sqlite3, hashlib), no process pool,
-no HDF5 writer and no figure tables (measured: 0.03 s of a 0.5 s process)."""
+no HDF5 writer and no figure tables (docs/notes/speed.md, "Where a whole `ngcrack run` goes")."""
 
 
 def __getattr__(name: str) -> Any:

@@ -28,8 +28,8 @@ def live_solution(result):
 def field_functions(sol):
     """The derived fields (:func:`ngcrack.fem.sampling.derived_fields`) of a solution dict
     ``{"mesh", "gfu", "law"}``, made on the first call and kept in it as ``sol["fields"]``
-    (CoefficientFunctions of the GridFunction: they follow its values).  The tip fits evaluate
-    fields six times; the expression trees cost 0.3 ms each time (measured)."""
+    (CoefficientFunctions of the GridFunction: they follow its values), which the tip fits
+    evaluate six times."""
     fields = sol.get("fields")
     if fields is None:
         fields = sol["fields"] = derived_fields(sol["law"], sol["gfu"].components)

@@ -31,7 +31,7 @@ COMMANDS = {"run": "run", "sweep": "sweep", "convergence": "convergence", "figur
 ``toughness.add_parsers`` registers toughness and predict, Section 6.3 in physical units) and
 runs it (``run``, returning the exit status), in the order of ``ngcrack --help``.  A module is
 imported when its command is given: ``ngcrack run`` loads no sweep store, process pool, figure
-or table code (measured: 0.03 s of a 0.5 s process)."""
+or table code."""
 
 
 def command_module(command: str) -> ModuleType:
@@ -44,9 +44,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     registered by its module (also read by sphinx-argparse for the CLI reference).
 
     ``command``: only that subcommand's parser (``toughness`` and ``predict`` come together):
-    all that ``ngcrack command ...`` parses, and what its ``--help`` and its errors print
-    (the parsers a command line does not use cost 2 ms of a 0.45 s ``ngcrack run``, argparse's
-    gettext lookups, measured); ``None``: every parser, as ``ngcrack --help`` lists them."""
+    all that ``ngcrack command ...`` parses, and what its ``--help`` and its errors print;
+    ``None``: every parser, as ``ngcrack --help`` lists them."""
     parser = Parser(prog=PROG, description="Steady-state crack growth in poroelastic gels "
                     "(Yu, Landis & Huang, Mech. Mater. 143, 2020) on NGSolve.")
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
@@ -127,7 +126,7 @@ def console() -> NoReturn:
     process) by ``sys.exit``.  An uncaught exception propagates as usual.
 
     The start-up, to the end of the command's imports, runs without the cyclic garbage
-    collector (:func:`ngcrack.cli.common.begin_startup`: 7-10 ms of ``ngcrack run --Pe 1``)."""
+    collector (:func:`ngcrack.cli.common.begin_startup`)."""
     begin_startup()
     status = main()
     try:

@@ -39,9 +39,8 @@ def element_extents(mesh) -> tuple[ngs.GridFunction, ngs.GridFunction]:
 def _element_corners(mesh) -> np.ndarray:
     """The vertex coordinates of each volume element, (elements, vertices, 3), in NGSolve's
     element order (Netgen's, whose element arrays list vertex numbers from 1, 0 past an element's
-    last vertex: those slots repeat its first).  Read as arrays: 10x faster than the elements'
-    vertex lists one by one (measured: 2.7 ms of a 190-element strip, 10 ms of a 770-element
-    sheet), the same extents."""
+    last vertex: those slots repeat its first), read as arrays (the same extents as the elements'
+    vertex lists one by one)."""
     ngmesh = mesh.ngmesh
     nodes = (ngmesh.Elements3D() if mesh.dim == 3 else ngmesh.Elements2D()).NumPy()["nodes"]
     nodes = np.where(nodes > 0, nodes, nodes[:, :1]) - 1
@@ -83,7 +82,7 @@ def locate_points(mesh, x, y):
     """Mesh points at (x, y).
 
     Netgen's point search misses a few per cent of the points in the smallest elements
-    of a deep tip grading (measured at Pe = 1e7, r < 1e-8 h: 15 %, at any angle), so the
+    of a deep tip grading (at Pe = 1e7, r < 1e-8 h: 15 %, at any angle), so the
     points it misses are located here instead (:func:`_locate_by_hand`); a point on the
     crack face or the ligament that lies outside every element is moved to x2 = 1e-12 r.
     """

@@ -90,8 +90,8 @@ def solve_linear(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
     product with the assembled S; the interior dofs then follow from element-local solves,
     exact up to rounding, and a NaN there is caught by the finiteness check); without it,
     of the whole system.  (The whole system's residual after a condensed solve needs the form
-    applied element by element, twice: 14 % of the strip solves of the Fig. 6 grid at
-    ``--tol 1e-4``, measured with cProfile.)
+    applied element by element, twice: its cost is in docs/notes/speed.md, "Cached and compiled
+    expressions".)
     """
     kind = choose_inverse(inverse)
     fes = gfu.space

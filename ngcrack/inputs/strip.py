@@ -97,7 +97,8 @@ class StripProblem(StripLengths):
     ----------
     peclet
         Pe = adot h / D (3.3), in [1e-10, 1e12]; in plane strain [1e-4, 1e12], with a
-        cohesive zone [1e-5, 1e7] (plane strain [1e-3, 1e6]) (measured limits: :data:`ngcrack.validation.RANGES`).
+        cohesive zone [1e-5, 1e7] (plane strain [1e-3, 1e6]) (where the limits come from:
+        :data:`ngcrack.validation.RANGES`).
     poisson_ratio
         Drained Poisson ratio nu in [0, 0.5); the undrained ratio is 1/2.
     applied_strain

@@ -45,7 +45,7 @@ The coefficient vector is stored in the dof numbering of the mesh *read back* fr
 ``mesh_vol``.  That is not the numbering of the mesh the solve used: after
 ``RefineHP`` the live mesh keeps the edges of the coarser levels, so its edge (and
 hence dof) numbering differs from that of the same mesh re-read from a .vol file
-(measured: 344 vs 320 edges for a default strip).  :func:`save_result` therefore
+(344 against 320 edges for a default strip).  :func:`save_result` therefore
 renumbers the coefficients element by element from the live solution
 (``result.solution``); without one, it stores them as given and
 :func:`restore_solution` checks them against the stored vertex values.
@@ -176,7 +176,7 @@ def _points_at_vertices(mesh, points):
 
     Why: the snapshot's fields of gradients (c, the stresses) are discontinuous across elements,
     and its vertex values are those of the element that the point search found at the vertex; the
-    search of the mesh read back may find another element around it (measured: the tip vertex of
+    search of the mesh read back may find another element around it (e.g. the tip vertex of
     a strip whose J* arcs were glued as half-circle edges, a mesh equal to 1e-9 with the same
     elements, c 39.9 in one element and 76.0 in the others).  A numbering that is right
     reproduces the stored value in one of the elements around the vertex, which is what the check

@@ -26,17 +26,16 @@ def as_cf(value) -> ngs.CoefficientFunction:
 
 @functools.lru_cache(maxsize=256)
 def constant(value: float) -> ngs.CoefficientFunction:
-    """The constant CoefficientFunction ``value``, cached: NGSolve's CF constructor takes
-    50-60 us for a float and 120 us for an int (its overloads tried in turn, measured); a
-    constant is immutable, so one object serves every expression tree."""
+    """The constant CoefficientFunction ``value``, cached: a constant is immutable, so one
+    object serves every expression tree (the constructor's cost: docs/notes/speed.md, "Cached
+    and compiled expressions")."""
     return ngs.CF(value)
 
 
 def if_pos(condition, positive, otherwise) -> ngs.CoefficientFunction:
     """``ngs.IfPos(condition, positive, otherwise)`` with numbers made constant
-    CoefficientFunctions by :func:`as_cf` first: with Python numbers NGSolve converts them in
-    the call, 0.1-0.24 ms where IfPos takes 1 us with CoefficientFunctions (measured; a strip
-    solve with its J* domains and tip fits made 19 such calls)."""
+    CoefficientFunctions by :func:`as_cf` first (with Python numbers NGSolve converts them in
+    every call)."""
     return ngs.IfPos(as_cf(condition), as_cf(positive), as_cf(otherwise))
 
 
@@ -86,7 +85,7 @@ def supg_tau(adot: float, streamline_length, smallest_length, order: int):
     tau is capped by the diffusive limit (l/p^2)^2/12 of the element's smallest
     extent l: on the long, thin elements of the stretched far field the streamline
     formula alone weights the transverse part of the residual (M0 d2mu/dx2^2)
-    far too much (measured: J*/J_e wrong by 2x at Pe = 1e-3).
+    far too much (J*/J_e wrong by 2x at Pe = 1e-3).
     """
     h = streamline_length / order ** SUPG_POWER  # effective element length of an order-p element
     pe = adot * h / 2

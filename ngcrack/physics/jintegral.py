@@ -6,7 +6,7 @@ With a weight q (q = 1 at the tip, q = 0 on and outside the contour C), (3.6) be
 
 over the upper half model, doubled by symmetry.  The crack face (traction free) and
 the ligament (u2 = 0, sigma12 = 0) contribute no boundary terms.  q must be smooth:
-a weight whose gradient jumps inside elements costs accuracy (measured: about 1e-3
+a weight whose gradient jumps inside elements costs accuracy (about 1e-3
 path dependence for a piecewise-linear q, 1e-6 for q = (1 - r^2/r1^2)^4).
 """
 
@@ -94,7 +94,7 @@ def j_domain_table(formulation: Formulation, mesh, state, radii, alongs, *, orde
     one compiled CF, whose strain, stress and free energy are shared (one Integrate instead of one
     a weight)."""
     weights = [weight(r, dim=formulation.dim, along=along) for along in alongs for r in radii]
-    # compiled: 100x faster than the interpreted tree on a 3D mesh (measured, order 8)
+    # compiled, not the interpreted tree (docs/notes/speed.md, "Cached and compiled expressions")
     values = 2.0 * _integrate_components(formulation.j_integrands(state, weights), mesh, order=order)
     return values.reshape(len(alongs), len(radii))
 

@@ -248,7 +248,7 @@ def g_column(rows) -> np.ndarray:
 def innermost_element(result) -> float:
     """Size (in h) of the innermost elements at the tip of the strip's mesh: the tip size
     times ``tip_factor`` per geometric refinement level.  The profiles of Figs. 4 and 5
-    start there: measured on the default discretisation (Pe = 1e-2 ... 1e5, both faces),
+    start there: on the default discretisation (Pe = 1e-2 ... 1e5, both faces),
     sigma22 sqrt(2 pi x1)/K_I is within 2 % of 1 at x1 = this size, within 0.5 % at three
     times it, and 6-60 % off inside it, where one element cannot follow r^(-1/2)
     (benchmarks/archive/figure_cuts.py)."""

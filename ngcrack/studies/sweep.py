@@ -189,7 +189,7 @@ def sweep(points, *, store, executor: cf.Executor | None = None,
         already in the store are not solved again and keep what they have.
     tol
         The accuracy asked for on J*/J_e: each strip point without its own discretisation
-        gets the cheapest one measured to meet it for its case
+        gets the cheapest one known to meet it for its case
         (:meth:`ngcrack.Discretization.for_tolerance`, as ``ngcrack run --tol``); other
         models keep their default.  Not together with ``discretization``.
 
