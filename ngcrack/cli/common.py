@@ -161,8 +161,8 @@ def add_discretisation_options(parser: argparse.ArgumentParser) -> Any:
     :func:`add_tolerance_option`).
 
     The options are added to the command's parser, not taken from parent parsers: each
-    ArgumentParser costs argparse's gettext look-ups of its titles (0.2 ms each, on the disk),
-    and ``run`` had ten (measured: its parser 8 ms of a 0.45 s process, then 3 ms)."""
+    ArgumentParser costs argparse's gettext look-ups of its titles (docs/notes/speed.md,
+    "Cached and compiled expressions, start-up")."""
     num = parser.add_argument_group("discretisation (defaults: ngcrack.Discretization)")
     num.add_argument("--order", type=number(int), default=None,
                      help="polynomial order p of mu, 1..10; displacements p + 1 (p + 2 with a "
@@ -250,7 +250,7 @@ def tolerance_keys(args, problem) -> dict:
 def unverified_tolerance(args, choices) -> str | None:
     """The warning when ``--tol``'s table applies but did not hold some of the strip points whose
     ``choices`` (:meth:`ngcrack.inputs.tolerance.ToleranceChoice.summary`, the ``tol_choice`` of
-    :func:`tolerance_keys`) are given: they get ``Discretization()``, measured for the defaults
+    :func:`tolerance_keys`) are given: they get ``Discretization()``, verified on the defaults
     grid, not for ``--tol``; else ``None``, also with ``--error-estimate``, which gives the
     error bar."""
     tol = getattr(args, "tol", None)
@@ -326,10 +326,9 @@ def begin_startup() -> None:
 
     Why: the imports of a command (NumPy, Netgen, NGSolve, the ngcrack modules) build about
     50k objects that live as long as the process, and the collector, run every 700
-    allocations, went through them 61 times: 7-10 ms of the 0.44 s of ``ngcrack run --Pe 1``,
-    where its solve and post-processing triggered no collection (measured with
-    ``gc.callbacks``; docs/notes/speed.md).  A collection after the imports found 620
-    unreachable objects: what the window keeps of garbage.  A no-op when the collector is off
+    allocations, went through them dozens of times, where the solve and post-processing trigger
+    no collection (docs/notes/speed.md).  A collection after the imports finds few unreachable
+    objects: what the window keeps of garbage.  A no-op when the collector is off
     already (the caller's choice stays)."""
     if gc.isenabled():
         gc.disable()

@@ -26,17 +26,15 @@ __all__ = ["SolveError", "BLAS_THREADS", "blas_limited_by_environment", "blas_li
 
 BLAS_THREADS = 1
 """BLAS threads during a solve: NGSolve's TaskManager already uses the cores, and BLAS threads
-on top of it compete with it.  Measured (``ngcrack run --Pe 1``, 2 cores, loaded machine, 3
-runs each, CPU seconds of the process): 1.27-1.29 with OPENBLAS_NUM_THREADS=1, 1.53-1.90 with
-OpenBLAS's default 2 threads and no limit, 1.34-1.45 with this limit alone; the solve itself
-(``ngcrack.solve``, in process) takes the same CPU under the limit as with the variable."""
+on top of it compete with it (the CPU time of ``ngcrack run`` with and without the limit:
+docs/notes/speed.md, "BLAS threads")."""
 
 
 def blas_limited_by_environment() -> bool:
     """Whether the environment already runs the BLAS on one thread: ``OPENBLAS_NUM_THREADS`` (or
     ``OMP_NUM_THREADS``) is 1, and so is ``MKL_NUM_THREADS`` (or ``OMP_NUM_THREADS``) when mkl is
     present.  Then :func:`blas_limits` does not start threadpoolctl, whose scan of the loaded
-    libraries cost 9 ms of the 0.11 s of ``ngcrack run --Pe 1`` after its imports (cProfile).  The
+    libraries is not needed then (docs/notes/speed.md, "BLAS threads").  The
     variables are read by the BLAS when it loads: one set later in a process that already loaded
     it is believed here without being in force (a slower solve, not a different one)."""
     env = os.environ

@@ -75,7 +75,7 @@ def drained_wake(problem: StripProblem | SheetProblem) -> bool:
     short wake (benchmarks/edge_study.py, nu = 0 ... 0.45): within 7.4e-7 of the slow limit for
     1e-6 <= Pe <= 1e-5, 2.8e-6 at 1e-8, 1.2e-5 at 1e-10 (there the ahead, 4e11 h long, is the
     same kind of ill-conditioned).
-    Immersed faces hold mu = 0 on the whole face, which pins the long wake (measured fine); a
+    Immersed faces hold mu = 0 on the whole face, which pins the long wake (verified); a
     permeable zone with impermeable faces leaves solvent in the wake (c != c0), so both keep it.
     """
     return problem.faces == "not-immersed" and problem.zone != "permeable"
@@ -186,16 +186,11 @@ def solve_strip(problem: StripProblem, discretization: Discretization | None = N
 
 NEWTON_TOLERANCE = 1e-8
 """Newton stops when its error measure sqrt(|r . du|) falls below this times eps_inf
-(measured at Pe = 1e6, l_c/h = 1e-5, eps_inf = 1e-3, order 5, every step a Newton step:
-0.93, 0.21, 7.6e-3, 6.1e-6, 2.9e-12, absolute, against the tolerance 1e-11; one more
-iteration, which 1e-10 asked for, changes J*/J_e by less than 1e-12).  With the chord steps
-of :func:`ngcrack.fem.newton.solve_newton` (3 Newton factorisations instead of 5): 0.93,
-0.19, 8.0e-2, 7.1e-4, 1.1e-5, 1.8e-7, 3.1e-9, 5.8e-11, 9.4e-16, J*/J_e the same to 2e-15
-(benchmarks/results/newton_reuse.csv, before :data:`ngcrack.fem.newton.KEEP_CONTRACTION`; with
-it, at --tol 1e-3, order 2: 3 factorisations instead of 4, the last step 4.8e-13, J*/J_e the
-same to 1e-16)."""
+(dimensionless).  At Pe = 1e6, l_c/h = 1e-5, eps_inf = 1e-3, order 5, one more iteration,
+which 1e-10 asked for, changes J*/J_e by less than 1e-12 (the Newton and chord histories:
+docs/notes/convergence.md, "Newton's tolerance"; benchmarks/results/newton_reuse.csv)."""
 NEWTON_MAXIT = 25
-"""Newton steps (Newton and chord) before the solve counts as failed (measured: 2-6 Newton
+"""Newton steps (Newton and chord) before the solve counts as failed (2-6 Newton
 steps are needed for 1e-2 <= Pe <= 1e7, 1e-4 <= eps_inf <= 1e-2; with the chord steps 2-10,
 tests/test_cohesive.py)."""
 

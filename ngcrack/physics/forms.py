@@ -75,12 +75,9 @@ def supg_tau(adot: float, streamline_length, smallest_length, order: int):
     streamline (x1), as in hp-SUPG analyses (Houston, Schwab & Suli).  For small
     Pe_e the series tau = h^2/12 (1 - Pe_e^2/15) avoids cancellation.
 
-    Measured (benchmarks/archive/supg_tau.py, benchmarks/archive/results/supg_tau.csv: the default strip at
-    orders 4-7 against order 8 on a strip twice as long, Pe = 1e2 and 1e4, both
-    faces): with h = L/p, the formulation note's choice, the error at order 4 is
-    0.9-2.9e-4 and at order 5 2-7e-5; with h = L/p^2 it is 3-4e-5 at order 4 and
-    0.03-1.2e-5 at order 5, and successive orders 5 -> 6 -> 7 move J*/J_e by at
-    most 7e-6 (L/p: up to 8e-5).  Both converge; L/p^2 gets there at a lower order.
+    h = L/p^2 (:data:`SUPG_POWER`) is chosen from benchmarks/archive/results/supg_tau.csv
+    (benchmarks/archive/supg_tau.py): both L/p and L/p^2 converge, L/p^2 at a lower order
+    (docs/notes/convergence.md, "SUPG's element length").
 
     tau is capped by the diffusive limit (l/p^2)^2/12 of the element's smallest
     extent l: on the long, thin elements of the stretched far field the streamline

@@ -16,7 +16,7 @@ __all__ = ["MESH_CLEARANCE", "ZONE_CLEARANCE", "ASYMPTOTIC_LIMIT", "UNRESOLVED_A
 MESH_CLEARANCE = {"opening": 2.0, "T": 5.0, "c1": 5.0, "mu": 2.5}
 """No fit window starts closer to the tip than this many innermost element sizes s0
 (:func:`ngcrack.fem.sampling.tip_element_size`).  The stresses (T, c1) and the opening fitted within
-a few s0 of the tip carry the pollution of the singular element (measured at Pe = 10,
+a few s0 of the tip carry the pollution of the singular element (at Pe = 10,
 order 5: T = -4.3, -1.49, -1.08, -1.03 on the decades starting at 1, 3, 9, 27 s0); mu
 is continuous and converges much faster (kappa 2.948, 2.964, 2.969, 2.970)."""
 
@@ -50,10 +50,10 @@ leaves (4.7) within 0.3 % of mu at r = 100 l_c (Fig. 7; 5.6 % with the first).""
 SPREAD_FACTOR = 2.0
 """The error bar is this times the spread over the neighbouring windows.  The fitted values
 drift monotonically as the window moves away from the polluted tip elements, each step
-of :data:`SHIFT` smaller than the one before by a ratio q (measured at Pe = 10, order 5,
+of :data:`SHIFT` smaller than the one before by a ratio q (at Pe = 10, order 5,
 windows starting at 3, 9, 27, 81 s0: q = 0.44, 0.69 for c1; 0.14, 0.10 for T): the error
 left after the base window, a geometric tail, is q/(1 - q) <= 2 times the last step for
-q <= 2/3.  The coverage is measured by ``benchmarks/tip_fit_errors.py`` (README)."""
+q <= 2/3.  The coverage is checked by ``benchmarks/tip_fit_errors.py`` (README)."""
 
 
 def fit_windows_for(quantity: str, *, tip_element: float, length: float, tip_size: float,

@@ -366,7 +366,7 @@ def convergence(problem, discretization=None, *, study: str = "order", values=No
 ESTIMATE_SAFETY = 3.0
 """Factor of the error bar over the change to the richer discretisation (see
 :func:`estimate_error`): the margin of J_error over the error it bounds when the richer solve's own
-error is small against the change.  Measured, the order study at Pe = 100, not-immersed faces,
+error is small against the change.  Chosen from the order study at Pe = 100, not-immersed faces,
 p = 1 ... 8 of ``Discretization()`` against order 8 graded to 1e-7 with the wake layers
 (benchmarks/estimate_coverage.py): J_error / |J*(p) - J*(converged)| = 2.5 ... 3.6 at p = 1 ... 8."""
 ESTIMATE_EXTRA_ORDERS = 2

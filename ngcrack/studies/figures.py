@@ -65,7 +65,7 @@ K_E = 2 * math.sqrt(3)
 """K_e/(G eps_inf sqrt(h)) of the strip: J_e = 4 G eps^2 h with the undrained E~ = 3 G."""
 UNRESOLVED_RESIDUAL = 0.1
 """A crack-tip fit whose relative residual exceeds this counts as unresolved in result files
-without the error keys (``T_norm_error`` ...).  Measured on Fig. 3 at the default
+without the error keys (``T_norm_error`` ...).  Chosen from Fig. 3 at the default
 discretisation (1e-3 <= Pe <= 1e6, both faces): T's residual is 2e-3 - 4.5e-2 up to
 Pe = 316 and 0.12 - 0.54 from Pe = 1e3 on, where T is not resolved; the K_I, kappa and
 mu_tip fits stay below 5e-3 (benchmarks/archive/figure_cuts.py)."""
