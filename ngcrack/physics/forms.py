@@ -75,7 +75,7 @@ def supg_tau(adot: float, streamline_length, smallest_length, order: int):
     streamline (x1), as in hp-SUPG analyses (Houston, Schwab & Suli).  For small
     Pe_e the series tau = h^2/12 (1 - Pe_e^2/15) avoids cancellation.
 
-    h = L/p^2 (:data:`SUPG_POWER`) is chosen from benchmarks/archive/results/supg_tau.csv
+    h = L/p^2 (``SUPG_POWER``) is chosen from benchmarks/archive/results/supg_tau.csv
     (benchmarks/archive/supg_tau.py): both L/p and L/p^2 converge, L/p^2 at a lower order
     (docs/notes/convergence.md, "SUPG's element length").
 
