@@ -1,13 +1,13 @@
 """The theory a pure-shear test is read with: where Lambda = J*/J_e comes from, and how well.
 
-:func:`ngcrack.studies.toughness.invert_row` turns one measured steady state into Gamma_ss
+:func:`ngcrack.studies.toughness.invert_row` turns one observed steady state into Gamma_ss
 with a *theory*: an object that says which rows it can take (:meth:`LinearTheory.check`)
 and gives
 
 - ``no_zone(peclet)``: Lambda(Pe, nu) without a cohesive zone (6.6) and its source;
 - ``zone(peclet, strain, lc_over_h)``: Lambda = J*_tip/J_e and the tip opening
   delta_f/(h eps_inf) = 2 g (6.7) with the paper's cohesive zone (5.12);
-- ``cohesive_length(peclet, strain, opening_norm)``: the l_c/h of a measured opening (6.7);
+- ``cohesive_length(peclet, strain, opening_norm)``: the l_c/h of an observed opening (6.7);
 - ``opening_slope(peclet, strain, lc_over_h, response)``: d ln delta_f/d ln l_c there;
 - ``no_zone_error(peclet, source)``: the relative accuracy of the Lambda it gave.
 
@@ -78,7 +78,7 @@ def lambda_no_zone(peclet, poisson_ratio: float, *, faces: str, condition: str):
     from ..inputs.strip import StripProblem
     from ..validation import RANGES
 
-    # beyond the Pe the strip is measured to solve (ngcrack.validation), the closed-form limits
+    # beyond the Pe range where the strip solves right (ngcrack.validation), the closed-form limits
     allowed = RANGES["peclet_plane_strain" if condition == "strain" else "peclet"]
     slow, fast = limits(poisson_ratio, condition)
     values: list[float] = []
@@ -280,7 +280,7 @@ class LinearTheory:
                              condition=self.condition, use_table=self.use_table)
 
     def cohesive_length(self, peclet: float, strain: float, opening_norm: float) -> tuple[float, ZoneResponse]:
-        """l_c/h of a measured opening delta_f/(h eps_inf) (:func:`fit_cohesive_length`)."""
+        """l_c/h of an observed opening delta_f/(h eps_inf) (:func:`fit_cohesive_length`)."""
         return fit_cohesive_length(peclet, strain, opening_norm, self.poisson_ratio, faces=self.faces,
                                    condition=self.condition, use_table=self.use_table)
 

@@ -17,7 +17,7 @@ Omega^2 in plane strain, so D*_s = D*/(2(1-nu)).  D* is the 3D (cooperative) dif
 the one a swelling or poroelastic relaxation (indentation, stress relaxation) test of the gel
 measures.  A material file gives exactly one of
 
-- ``diffusivity_3d``: the measured 3D (cooperative) D*; converted to D*_s = D*/(2(1-nu)) in
+- ``diffusivity_3d``: the 3D (cooperative) D* from a swelling or relaxation test; converted to D*_s = D*/(2(1-nu)) in
   plane stress, taken as it is in plane strain;
 - ``diffusivity``: the effective D of the condition solved, D*_s with ``--condition stress``
   (the default), D* with ``--condition strain``;
@@ -27,7 +27,7 @@ A material file (TOML) has the fixed keys::
 
     shear_modulus = "10 kPa"          # G; a number is Pa
     poisson_ratio = 0.2414            # drained nu, in [0, 0.5)
-    diffusivity_3d = "2.6e-11 m^2/s"  # measured 3D (cooperative) D*; a number is m^2/s
+    diffusivity_3d = "2.6e-11 m^2/s"  # 3D (cooperative) D* of a test; a number is m^2/s
     half_width    = "5 mm"            # h: HALF the height between the clamps; a number is m
     cohesive_length = "1 um"          # optional: l_c = G/k of a cohesive zone; a number is m
     thickness     = "1 mm"            # optional: the sheet's thickness t; a number is m
@@ -163,7 +163,7 @@ class Material:
         The effective diffusivity D (m^2/s) of the condition the gel is used in
         (D*_s in plane stress, D* in plane strain).  Or, instead:
     diffusivity_3d
-        The measured 3D (cooperative) diffusivity D* (m^2/s) of a swelling or poroelastic
+        The 3D (cooperative) diffusivity D* (m^2/s) found by a swelling or poroelastic
         relaxation test; plane stress uses D*_s = D*/(2(1-nu)).  Or, instead:
     mobility, molecular_volume
         M0 (1/(J m s)) and Omega (m^3); D then follows from (2.14) or its plane-strain
