@@ -62,7 +62,7 @@ RANGES: dict[str, Range] = {
         "diffusion length l_ss/h = 1/Pe down to 1e-3 l_ss, makes elements from h down to "
         "1e-17 h, and the linear solve fails (relative residual 0.1, ill-conditioned)")),
     "peclet_plane_strain": Range(1e-4, 1e12, why=(
-        "in plane strain: measured (benchmarks/edge_values.py), below Pe = 1e-4 J*/J_e depends "
+        "in plane strain (benchmarks/edge_values.py): below Pe = 1e-4 J*/J_e depends "
         "on the strip length and the mesh (Pe = 1e-6: 0.73, 0.88, 0.96 for length 40, 160 and "
         "maxh 0.25, slow limit 0.659; Pe = 1e-5: off by 4e-3) because the strip, 40 l_ss = 40 h/Pe "
         "long, slides under its grip and is held in x1 only at its left end: the system is too "
@@ -70,16 +70,16 @@ RANGES: dict[str, Range] = {
         "results agree to 4e-5; the short drained wake that cured plane stress does not cure "
         "it (at 3e-5 the default and order 7 with a strip twice as long differ by 1.7e-4)")),
     "peclet_zone": Range(1e-5, 1e7, why=(
-        "with a cohesive zone: measured (benchmarks/edge_study.py, l_c/h = 1e-5, nu = 0 ... 0.45): "
+        "with a cohesive zone (benchmarks/edge_study.py, l_c/h = 1e-5, nu = 0 ... 0.45): "
         "at the slow end the strip, 40 l_ss = 40 h/Pe long with the zone on the whole ligament, "
         "is too badly conditioned: at Pe = 1e-10 J*_tip from the tip opening is 1.7e-3 to 3.4e-3 "
         "off the domain J* (impermeable zone), with the permeable zone J*_tip is 5e-3 off at 5e-7 "
         "and Newton stalls from 1e-7 on; at the fast end, Pe = 1e12, the impermeable zone gives "
         "J*_tip/J_e = 1.0003, above J_a/J_e = 1/(1 + 2 l_c/h), and Newton does not finish for the "
         "permeable one at 1e10 and 1e12 (within 400 s; it failed at 1e12 with l_c/h = 1e-8); "
-        "the range is where the study and the zone tables (Pe 1e2 ... 5.6e6) measured it")),
+        "the range is where the study and the zone tables (Pe 1e2 ... 5.6e6) verified it")),
     "peclet_zone_plane_strain": Range(1e-3, 1e6, why=(
-        "with a cohesive zone in plane strain: measured (benchmarks/edge_study.py, l_c/h = 1e-5, "
+        "with a cohesive zone in plane strain (benchmarks/edge_study.py, l_c/h = 1e-5, "
         "permeable zone): at Pe = 1e-4 Newton stalls at an error of 1.3e-11 to 2e-11 against its "
         "tolerance 1e-11 (nu = 0.2414; the plane-strain strip, held in x1 at one end only, is "
         "badly conditioned, see the plane-strain range); at 1e-3 it converges in 2 iterations "
@@ -88,14 +88,14 @@ RANGES: dict[str, Range] = {
         "agree to 3.4e-6")),
     "poisson_ratio": Range(0.0, 0.5, high_open=True, why=(
         "the drained Poisson ratio of the gel; 0.5 (drained = undrained) makes the "
-        "diffusivity D = G M Omega^2/(1 - 2 nu) infinite; measured up to 0.4999999999999 "
+        "diffusivity D = G M Omega^2/(1 - 2 nu) infinite; verified up to 0.4999999999999 "
         "(J*/J_e within 2e-7 of the limits)")),
     "applied_strain": Range(1e-12, 1.0, why=(
-        "linear (small-strain) poroelasticity; measured from 1e-12 to 1 (without a zone "
+        "linear (small-strain) poroelasticity; verified from 1e-12 to 1 (without a zone "
         "J*/J_e does not change by more than 1e-14; with a permeable zone Newton converges "
         "in a few iterations); beyond 1 the model has no meaning")),
     "cohesive_length": Range(1e-10, 10.0, why=(
-        "l_c/h; measured from 1e-10 (the tip refinement grades to 1e-3 l_c) to 10 (J*/J_e "
+        "l_c/h; verified from 1e-10 (the tip refinement grades to 1e-3 l_c) to 10 (J*/J_e "
         "= 0.0476 against J_a/J_e = 1/21); beyond 10 the zone is longer than the strip is "
         "wide and the model of Section 5 does not apply")),
     # -- SheetProblem --------------------------------------------------------------------
@@ -103,7 +103,7 @@ RANGES: dict[str, Range] = {
         "t/h of the 3D sheet (ngcrack.SheetProblem): from a thousandth of the strip's half-width "
         "to ten times it")),
     "peclet_sheet": Range(1e-3, 1e5, why=(
-        "the 3D sheet: below 1e-3 the slow limit holds for every thickness (measured at 1e-3: "
+        "the 3D sheet: below 1e-3 the slow limit holds for every thickness (at 1e-3: "
         "within 1e-4 of 1/(2(1-nu)) at t/h = 0.02 and 1, as the plane-stress strip); above 1e5 "
         "the tip grading to 1e-3 l_ss times the layers in x3 needs more than the memory of a "
         "workstation; a case inside the range that would not fit is refused with its estimate "
@@ -116,7 +116,7 @@ RANGES: dict[str, Range] = {
         "curved wrong and the solve failed")),
     # -- Discretization / TipDiscretization -------------------------------------------------
     "order": Range(1, 10, integer=True, why=(
-        "measured: order 10 gives J*/J_e within 2e-6 of order 5 (Pe = 10, 1e-6, 1e12)")),
+        "verified: order 10 gives J*/J_e within 2e-6 of order 5 (Pe = 10, 1e-6, 1e12)")),
     "maxh": Range(0.0, 1.0, low_open=True, why="the core element size in units of h"),
     "tip_levels": Range(0, 40, integer=True),
     "tip_depth": Range(0.0, 1.0, low_open=True),
