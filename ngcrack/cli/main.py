@@ -117,9 +117,7 @@ def console() -> NoReturn:
     Once the command has returned, its files are closed (HDF5, VTK, plots, sweep stores) and
     its worker processes joined; what is left of a normal interpreter exit is its last garbage
     collections and the teardown of NGSolve, Netgen and OCC (their objects, atexit handlers and
-    the static destructors of their libraries), nothing a user sees: 15-20 ms of ``ngcrack run
-    --Pe 1`` (3-4 %) with the start-up's objects frozen (below), 30-50 ms for a process
-    that did not freeze them, whose last collections go through them all (the script's
+    the static destructors of their libraries), nothing a user sees but its time (the script's
     ``exit_s``; benchmarks/vs_script.py and process_phases.py, docs/notes/speed.md).  So, when
     :func:`fast_exit_safe`, the process ends with ``os._exit`` after flushing stdout and
     stderr; else (another thread or a child process still running, or coverage measuring the

@@ -205,8 +205,8 @@ def build_strip(args):
 
 def _check_solver_and_output(args, disc) -> None:
     """Resolve the solver now, outside any TaskManager (an unavailable pardiso is an input
-    error, and the cached availability probe meshes a unit square, which takes about 1 s
-    inside NGSolve's TaskManager and 5 ms outside it), and check the output path."""
+    error, and the cached availability probe is far slower inside NGSolve's TaskManager), and
+    check the output path."""
     from ..fem.solver import choose_inverse
 
     try:

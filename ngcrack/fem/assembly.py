@@ -146,9 +146,8 @@ def bilinear_form(mesh, fes, problem: CoupledProblem, functions) -> ngs.Bilinear
     trial, test = functions
     formulation, adot = problem.formulation, problem.crack_speed
     a = ngs.BilinearForm(fes, condense=True)  # static condensation: see solver.solve_linear
-    # each integrand compiled (Compile(): one flat program instead of the expression tree;
-    # the same matrix to the last bit, assembled 20-25 % faster: a strip at Pe = 100, order 5/6,
-    # 80 -> 56 ms with SUPG, its Hessians half of it)
+    # each integrand compiled (Compile(): one flat program instead of the expression tree, the
+    # same matrix to the last bit, assembled faster: docs/notes/speed.md, "Compiled integrands")
     for term in formulation.residual(trial, test, adot):
         a += term.Compile() * ngs.dx
     if problem.supg:

@@ -47,9 +47,8 @@ def blas_limited_by_environment() -> bool:
 @cache
 def _pardiso_available() -> bool:
     """Whether NGSolve's pardiso works here: it factorises and solves diag(1, 2) (a probe with
-    free dofs: pardiso fails on an empty system even when present).  A matrix built from
-    COO costs 0.4 ms without mkl; the probe on an assembled H1 form it replaced cost 4.6 ms of
-    every process."""
+    free dofs: pardiso fails on an empty system even when present), a matrix built from COO
+    (no mesh, no form)."""
     matrix = ngs.la.SparseMatrixd.CreateFromCOO([0, 1], [0, 1], [1.0, 2.0], 2, 2)
     try:
         inverse = matrix.Inverse(inverse="pardiso")
@@ -153,6 +152,6 @@ def blas_limits() -> contextlib.AbstractContextManager:
     or nothing when the environment already limits them (:func:`blas_limited_by_environment`)."""
     if blas_limited_by_environment():
         return contextlib.nullcontext()
-    from threadpoolctl import threadpool_limits  # 2.6 ms of import, 9 ms of scanning
+    from threadpoolctl import threadpool_limits  # imported only here: it scans the loaded libraries
 
     return threadpool_limits(limits=BLAS_THREADS, user_api="blas")

@@ -41,7 +41,7 @@ def if_pos(condition, positive, otherwise) -> ngs.CoefficientFunction:
 
 @functools.cache
 def identity(dim: int):
-    """delta_ab as a dim x dim CF (one per dim: building it costs ~1 ms, five times a solve)."""
+    """delta_ab as a dim x dim CF (one per dim, cached: a solve uses it five times)."""
     return ngs.CF(tuple(1 if a == b else 0 for a in range(dim) for b in range(dim)), dims=(dim, dim))
 
 
