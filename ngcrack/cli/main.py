@@ -21,7 +21,7 @@ from typing import NoReturn
 
 from ..version import __version__
 from .common import PROG, TERMINATED, InputError, Parser, begin_startup, end_startup, on_sigterm
-from .run import TIP_KEYS  # the JSON keys of the crack-tip fits, as before the split
+from .run import TIP_KEYS  # the JSON keys of the crack-tip fits, importable from here too
 
 __all__ = ["main", "console", "build_parser", "command_module", "InputError", "TIP_KEYS"]
 

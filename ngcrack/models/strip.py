@@ -12,7 +12,7 @@ Boundary conditions on the upper half (formulation of Section 6):
   eps_s = eps_inf, or the strip strain of the cohesive layer in series (footnote 4).
   The right end lies at a = length max(h, l_ss); the left end too, except behind
   impermeable faces without a permeable zone, where it lies length h behind the tip
-  (:func:`drained_wake`: the long wake of a slow crack was too badly conditioned).
+  (:func:`drained_wake`: the long wake of a slow crack is too badly conditioned).
 
 Plane strain (footnote 3): the undrained, incompressible far field needs
 eps11 = -eps_inf, which u1 = 0 on the top and the right end forbids.  ngcrack relaxes
@@ -67,7 +67,7 @@ def drained_wake(problem: StripProblem | SheetProblem) -> bool:
     c0), so far behind c = c0, and the wake is unloaded (a rigid translation by the grip), so
     mu = 0 there.  Behind a slow crack the only slowly varying mode of the wake,
     exp(-x1/(2(1-nu) l_ss)), grows toward the left end, i.e. it is a layer at the end that the
-    infinite solution (already 0 there) does not excite.  The long wake is what went wrong: at
+    infinite solution (already 0 there) does not excite.  The long wake is ill-conditioned: at
     Pe = 1e-6 a wake of 40 l_ss = 4e7 h is meshed with elements ~1e7 h long and 0.5 h high; the
     level of mu in the wake is then carried to the tip only by the axial coupling of those
     elements, 1e-14 of their transverse coupling, i.e. below the rounding of the assembled matrix

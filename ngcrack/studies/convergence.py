@@ -370,10 +370,10 @@ error is small against the change.  Chosen from the order study at Pe = 100, not
 p = 1 ... 8 of ``Discretization()`` against order 8 graded to 1e-7 with the wake layers
 (benchmarks/estimate_coverage.py): J_error / |J*(p) - J*(converged)| = 2.5 ... 3.6 at p = 1 ... 8."""
 ESTIMATE_EXTRA_ORDERS = 2
-"""Orders of the richer discretisation above the estimated one.  One order was not enough: with
+"""Orders of the richer discretisation above the estimated one.  One order is not enough: with
 the wake layers and the extra tip levels order p + 1 is at low p no better than order p + 1 alone
 (Pe = 100, not immersed: order 3 with them 1.1e-4 off, without 4.0e-5), so that at p = 2 the
-change, 5.4e-5, times 3 missed the error, 1.66e-4; two orders more leave the richer solve's error
+change, 5.4e-5, times 3 misses the error, 1.66e-4; two orders more leave the richer solve's error
 below a sixth of the change at every p of that study."""
 ESTIMATE_EXTRA_LEVELS = 8
 """Extra geometric tip levels of the richer discretisation (0.3^8 ~ 6.6e-5 at the strip's
