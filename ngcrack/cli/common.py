@@ -162,7 +162,7 @@ def add_discretisation_options(parser: argparse.ArgumentParser) -> Any:
 
     The options are added to the command's parser, not taken from parent parsers: each
     ArgumentParser costs argparse's gettext look-ups of its titles (docs/notes/speed.md,
-    "Cached and compiled expressions, start-up")."""
+    "BLAS threads and the start-up")."""
     num = parser.add_argument_group("discretisation (defaults: ngcrack.Discretization)")
     num.add_argument("--order", type=number(int), default=None,
                      help="polynomial order p of mu, 1..10; displacements p + 1 (p + 2 with a "
