@@ -21,7 +21,7 @@ from typing import NoReturn
 
 from ..version import __version__
 from .common import PROG, TERMINATED, InputError, Parser, begin_startup, end_startup, on_sigterm
-from .run import TIP_KEYS  # the JSON keys of the crack-tip fits, as before the split
+from .run import TIP_KEYS  # the JSON keys of the crack-tip fits, importable from here too
 
 __all__ = ["main", "console", "build_parser", "command_module", "InputError", "TIP_KEYS"]
 
@@ -31,7 +31,7 @@ COMMANDS = {"run": "run", "sweep": "sweep", "convergence": "convergence", "figur
 ``toughness.add_parsers`` registers toughness and predict, Section 6.3 in physical units) and
 runs it (``run``, returning the exit status), in the order of ``ngcrack --help``.  A module is
 imported when its command is given: ``ngcrack run`` loads no sweep store, process pool, figure
-or table code (measured: 0.03 s of a 0.5 s process)."""
+or table code."""
 
 
 def command_module(command: str) -> ModuleType:
@@ -44,9 +44,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     registered by its module (also read by sphinx-argparse for the CLI reference).
 
     ``command``: only that subcommand's parser (``toughness`` and ``predict`` come together):
-    all that ``ngcrack command ...`` parses, and what its ``--help`` and its errors print
-    (the parsers a command line does not use cost 2 ms of a 0.45 s ``ngcrack run``, argparse's
-    gettext lookups, measured); ``None``: every parser, as ``ngcrack --help`` lists them."""
+    all that ``ngcrack command ...`` parses, and what its ``--help`` and its errors print;
+    ``None``: every parser, as ``ngcrack --help`` lists them."""
     parser = Parser(prog=PROG, description="Steady-state crack growth in poroelastic gels "
                     "(Yu, Landis & Huang, Mech. Mater. 143, 2020) on NGSolve.")
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
@@ -118,16 +117,14 @@ def console() -> NoReturn:
     Once the command has returned, its files are closed (HDF5, VTK, plots, sweep stores) and
     its worker processes joined; what is left of a normal interpreter exit is its last garbage
     collections and the teardown of NGSolve, Netgen and OCC (their objects, atexit handlers and
-    the static destructors of their libraries), nothing a user sees: 15-20 ms of ``ngcrack run
-    --Pe 1`` (3-4 %) with the start-up's objects frozen (below), 30-50 ms for a process
-    that did not freeze them, whose last collections go through them all (the script's
+    the static destructors of their libraries), nothing a user sees but its time (the script's
     ``exit_s``; benchmarks/vs_script.py and process_phases.py, docs/notes/speed.md).  So, when
     :func:`fast_exit_safe`, the process ends with ``os._exit`` after flushing stdout and
     stderr; else (another thread or a child process still running, or coverage measuring the
     process) by ``sys.exit``.  An uncaught exception propagates as usual.
 
     The start-up, to the end of the command's imports, runs without the cyclic garbage
-    collector (:func:`ngcrack.cli.common.begin_startup`: 7-10 ms of ``ngcrack run --Pe 1``)."""
+    collector (:func:`ngcrack.cli.common.begin_startup`)."""
     begin_startup()
     status = main()
     try:

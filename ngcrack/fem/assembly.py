@@ -146,9 +146,8 @@ def bilinear_form(mesh, fes, problem: CoupledProblem, functions) -> ngs.Bilinear
     trial, test = functions
     formulation, adot = problem.formulation, problem.crack_speed
     a = ngs.BilinearForm(fes, condense=True)  # static condensation: see solver.solve_linear
-    # each integrand compiled (Compile(): one flat program instead of the expression tree;
-    # the same matrix to the last bit, assembled 20-25 % faster: a strip at Pe = 100, order 5/6,
-    # 80 -> 56 ms with SUPG, its Hessians half of it)
+    # each integrand compiled (Compile(): one flat program instead of the expression tree, the
+    # same matrix to the last bit, assembled faster: docs/notes/speed.md, "Compiled integrands")
     for term in formulation.residual(trial, test, adot):
         a += term.Compile() * ngs.dx
     if problem.supg:
@@ -264,8 +263,8 @@ def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "a
     the load path ``load(gfu)`` when given.  ``admit(ndof)``, when given, is called once the
     spaces are built and before anything is assembled (a model's memory check, which raises to
     refuse the solve).  Newton always starts from the linear solve: a neighbouring solution of
-    a sweep, scaled, was never the better start (benchmarks/results/sweep_continuation.csv,
-    measured with the option ``start`` of 93d3dbc, removed since).
+    a sweep, scaled, was never the better start (benchmarks/results/sweep_continuation.csv;
+    docs/notes/sweeps.md, "Newton's start").
 
     Returns ``(gfu, diagnostics, times)``: the GridFunction on :func:`spaces`, the solver's
     diagnostics (:func:`solve_steady`) and ``{"assemble_s", "solve_s"}`` (``assemble_s``

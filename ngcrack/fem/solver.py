@@ -26,17 +26,15 @@ __all__ = ["SolveError", "BLAS_THREADS", "blas_limited_by_environment", "blas_li
 
 BLAS_THREADS = 1
 """BLAS threads during a solve: NGSolve's TaskManager already uses the cores, and BLAS threads
-on top of it compete with it.  Measured (``ngcrack run --Pe 1``, 2 cores, loaded machine, 3
-runs each, CPU seconds of the process): 1.27-1.29 with OPENBLAS_NUM_THREADS=1, 1.53-1.90 with
-OpenBLAS's default 2 threads and no limit, 1.34-1.45 with this limit alone; the solve itself
-(``ngcrack.solve``, in process) takes the same CPU under the limit as with the variable."""
+on top of it compete with it (the CPU time of ``ngcrack run`` with and without the limit:
+docs/notes/speed.md, "BLAS threads")."""
 
 
 def blas_limited_by_environment() -> bool:
     """Whether the environment already runs the BLAS on one thread: ``OPENBLAS_NUM_THREADS`` (or
     ``OMP_NUM_THREADS``) is 1, and so is ``MKL_NUM_THREADS`` (or ``OMP_NUM_THREADS``) when mkl is
     present.  Then :func:`blas_limits` does not start threadpoolctl, whose scan of the loaded
-    libraries cost 9 ms of the 0.11 s of ``ngcrack run --Pe 1`` after its imports (cProfile).  The
+    libraries is not needed then (docs/notes/speed.md, "BLAS threads").  The
     variables are read by the BLAS when it loads: one set later in a process that already loaded
     it is believed here without being in force (a slower solve, not a different one)."""
     env = os.environ
@@ -49,9 +47,8 @@ def blas_limited_by_environment() -> bool:
 @cache
 def _pardiso_available() -> bool:
     """Whether NGSolve's pardiso works here: it factorises and solves diag(1, 2) (a probe with
-    free dofs: pardiso fails on an empty system even when present).  A matrix built from
-    COO costs 0.4 ms without mkl; the probe on an assembled H1 form it replaced cost 4.6 ms of
-    every process."""
+    free dofs: pardiso fails on an empty system even when present), a matrix built from COO
+    (no mesh, no form)."""
     matrix = ngs.la.SparseMatrixd.CreateFromCOO([0, 1], [0, 1], [1.0, 2.0], 2, 2)
     try:
         inverse = matrix.Inverse(inverse="pardiso")
@@ -90,8 +87,8 @@ def solve_linear(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, 
     product with the assembled S; the interior dofs then follow from element-local solves,
     exact up to rounding, and a NaN there is caught by the finiteness check); without it,
     of the whole system.  (The whole system's residual after a condensed solve needs the form
-    applied element by element, twice: 14 % of the strip solves of the Fig. 6 grid at
-    ``--tol 1e-4``, measured with cProfile.)
+    applied element by element, twice: its cost is in docs/notes/speed.md, "Cached and compiled
+    expressions".)
     """
     kind = choose_inverse(inverse)
     fes = gfu.space
@@ -155,6 +152,6 @@ def blas_limits() -> contextlib.AbstractContextManager:
     or nothing when the environment already limits them (:func:`blas_limited_by_environment`)."""
     if blas_limited_by_environment():
         return contextlib.nullcontext()
-    from threadpoolctl import threadpool_limits  # 2.6 ms of import, 9 ms of scanning
+    from threadpoolctl import threadpool_limits  # imported only here: it scans the loaded libraries
 
     return threadpool_limits(limits=BLAS_THREADS, user_api="blas")

@@ -26,23 +26,22 @@ def as_cf(value) -> ngs.CoefficientFunction:
 
 @functools.lru_cache(maxsize=256)
 def constant(value: float) -> ngs.CoefficientFunction:
-    """The constant CoefficientFunction ``value``, cached: NGSolve's CF constructor takes
-    50-60 us for a float and 120 us for an int (its overloads tried in turn, measured); a
-    constant is immutable, so one object serves every expression tree."""
+    """The constant CoefficientFunction ``value``, cached: a constant is immutable, so one
+    object serves every expression tree (the constructor's cost: docs/notes/speed.md, "Cached
+    and compiled expressions")."""
     return ngs.CF(value)
 
 
 def if_pos(condition, positive, otherwise) -> ngs.CoefficientFunction:
     """``ngs.IfPos(condition, positive, otherwise)`` with numbers made constant
-    CoefficientFunctions by :func:`as_cf` first: with Python numbers NGSolve converts them in
-    the call, 0.1-0.24 ms where IfPos takes 1 us with CoefficientFunctions (measured; a strip
-    solve with its J* domains and tip fits made 19 such calls)."""
+    CoefficientFunctions by :func:`as_cf` first (with Python numbers NGSolve converts them in
+    every call)."""
     return ngs.IfPos(as_cf(condition), as_cf(positive), as_cf(otherwise))
 
 
 @functools.cache
 def identity(dim: int):
-    """delta_ab as a dim x dim CF (one per dim: building it costs ~1 ms, five times a solve)."""
+    """delta_ab as a dim x dim CF (one per dim, cached: a solve uses it five times)."""
     return ngs.CF(tuple(1 if a == b else 0 for a in range(dim) for b in range(dim)), dims=(dim, dim))
 
 
@@ -76,17 +75,14 @@ def supg_tau(adot: float, streamline_length, smallest_length, order: int):
     streamline (x1), as in hp-SUPG analyses (Houston, Schwab & Suli).  For small
     Pe_e the series tau = h^2/12 (1 - Pe_e^2/15) avoids cancellation.
 
-    Measured (benchmarks/archive/supg_tau.py, benchmarks/archive/results/supg_tau.csv: the default strip at
-    orders 4-7 against order 8 on a strip twice as long, Pe = 1e2 and 1e4, both
-    faces): with h = L/p, the formulation note's choice, the error at order 4 is
-    0.9-2.9e-4 and at order 5 2-7e-5; with h = L/p^2 it is 3-4e-5 at order 4 and
-    0.03-1.2e-5 at order 5, and successive orders 5 -> 6 -> 7 move J*/J_e by at
-    most 7e-6 (L/p: up to 8e-5).  Both converge; L/p^2 gets there at a lower order.
+    h = L/p^2 (``SUPG_POWER``) is chosen from benchmarks/archive/results/supg_tau.csv
+    (benchmarks/archive/supg_tau.py): both L/p and L/p^2 converge, L/p^2 at a lower order
+    (docs/notes/convergence.md, "SUPG's element length").
 
     tau is capped by the diffusive limit (l/p^2)^2/12 of the element's smallest
     extent l: on the long, thin elements of the stretched far field the streamline
     formula alone weights the transverse part of the residual (M0 d2mu/dx2^2)
-    far too much (measured: J*/J_e wrong by 2x at Pe = 1e-3).
+    far too much (J*/J_e wrong by 2x at Pe = 1e-3).
     """
     h = streamline_length / order ** SUPG_POWER  # effective element length of an order-p element
     pe = adot * h / 2

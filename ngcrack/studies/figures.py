@@ -65,7 +65,7 @@ K_E = 2 * math.sqrt(3)
 """K_e/(G eps_inf sqrt(h)) of the strip: J_e = 4 G eps^2 h with the undrained E~ = 3 G."""
 UNRESOLVED_RESIDUAL = 0.1
 """A crack-tip fit whose relative residual exceeds this counts as unresolved in result files
-without the error keys (``T_norm_error`` ...).  Measured on Fig. 3 at the default
+without the error keys (``T_norm_error`` ...).  Chosen from Fig. 3 at the default
 discretisation (1e-3 <= Pe <= 1e6, both faces): T's residual is 2e-3 - 4.5e-2 up to
 Pe = 316 and 0.12 - 0.54 from Pe = 1e3 on, where T is not resolved; the K_I, kappa and
 mu_tip fits stay below 5e-3 (benchmarks/archive/figure_cuts.py)."""
@@ -248,7 +248,7 @@ def g_column(rows) -> np.ndarray:
 def innermost_element(result) -> float:
     """Size (in h) of the innermost elements at the tip of the strip's mesh: the tip size
     times ``tip_factor`` per geometric refinement level.  The profiles of Figs. 4 and 5
-    start there: measured on the default discretisation (Pe = 1e-2 ... 1e5, both faces),
+    start there: on the default discretisation (Pe = 1e-2 ... 1e5, both faces),
     sigma22 sqrt(2 pi x1)/K_I is within 2 % of 1 at x1 = this size, within 0.5 % at three
     times it, and 6-60 % off inside it, where one element cannot follow r^(-1/2)
     (benchmarks/archive/figure_cuts.py)."""
