@@ -83,12 +83,10 @@ def case_args(pe, lc) -> list[str]:
     return ["--Pe", repr(pe)] + ([] if lc is None else ["--lc", repr(lc)])
 
 
-EXIT_CODE = ("import sys; from ngcrack.cli.common import begin_startup; begin_startup(); "
-             "from ngcrack.cli.main import main; sys.exit(main(sys.argv[1:]))")
-"""``ngcrack`` as the console script (:func:`ngcrack.cli.main.console`, its start-up without the
-garbage collector included), but ended by the interpreter's own exit (the teardown of NGSolve,
-Netgen and OCC): timed beside the console script for what that teardown costs
-(``ngcrack_interpreter_exit_process_s``)."""
+EXIT_CODE = "import sys; from ngcrack.cli.main import main; sys.exit(main(sys.argv[1:]))"
+"""``ngcrack`` as :func:`ngcrack.cli.main.main` called from Python and ended by ``sys.exit``: since
+the console script ends the same way (no ``os._exit``), its time matches the console script's
+(``ngcrack_interpreter_exit_process_s``, kept as a column)."""
 
 PROCESS_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 """The environment of the timed processes: with Python's bytecode cache, as an installed package

@@ -70,8 +70,8 @@ def test_run_json_subprocess_stdout_is_clean(tmp_path):
 
 
 def test_console_ends_the_process_with_its_outputs_complete(tmp_path):
-    """The console script ends with os._exit (ngcrack.cli.main.console): stdout, stderr and the
-    HDF5 file are complete, and the status is main's, for a solve and for bad input."""
+    """The console script (ngcrack.cli.main.console) ends with stdout, stderr and the HDF5 file
+    complete, and the status is main's, for a solve and for bad input."""
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
     out = tmp_path / "run.h5"
     proc = subprocess.run([sys.executable, "-m", "ngcrack.cli", "run", "--Pe", "1", "--json", *FAST,
@@ -100,58 +100,6 @@ def test_a_closed_stdout_ends_quietly_with_141(tmp_path):
     assert proc.returncode == 141, err
     assert "Traceback" not in err and "BrokenPipe" not in err, err
     assert len(ngcrack.sweep_table(store)["J_over_Je"]) == 13
-
-
-def test_fast_exit_only_when_nothing_else_runs():
-    import threading
-
-    from ngcrack.cli.main import fast_exit_safe
-
-    code = "from ngcrack.cli.main import fast_exit_safe; print(fast_exit_safe())"
-    alone = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                           env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}).stdout
-    assert alone.strip() == "True"
-    asked = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                           env={**os.environ, "OPENBLAS_NUM_THREADS": "1", "NGCRACK_FAST_EXIT": "0"}).stdout
-    assert asked.strip() == "False"
-    stop = threading.Event()
-    worker = threading.Thread(target=stop.wait)
-    worker.start()
-    try:
-        assert not fast_exit_safe()  # a thread still running: the interpreter's exit joins it
-    finally:
-        stop.set()
-        worker.join()
-
-
-GC_STATE = """
-import atexit, gc, sys
-from ngcrack.cli.main import console
-atexit.register(lambda: print("gc", gc.isenabled(), gc.get_freeze_count() > 0, file=sys.stderr))
-sys.argv = ["ngcrack", *sys.argv[1:]]
-console()
-"""
-
-
-@pytest.mark.parametrize("command", [["run", "--Pe", "1", *FAST], ["run", "--Pe", "-1"], ["sweep", "--help"]])
-def test_console_starts_without_the_garbage_collector_and_ends_with_it(command, tmp_path):
-    """console() switches the cyclic collector off for the start-up (ngcrack.cli.common.begin_startup):
-    after a solve it is on again with the start-up's objects frozen; a command that stops before
-    its imports (bad input, --help) ends with it off, and main() called from Python leaves it alone."""
-    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", NGCRACK_FAST_EXIT="0")  # atexit runs
-    proc = subprocess.run([sys.executable, "-c", GC_STATE, *command], env=env, capture_output=True,
-                          text=True, timeout=120, cwd=tmp_path)  # the installed package, not ./ngcrack
-    solved = command[1:3] == ["--Pe", "1"]
-    assert proc.returncode == (0 if solved else 2 if command[0] == "run" else 0), proc.stderr
-    assert proc.stderr.splitlines()[-1] == ("gc True True" if solved else "gc False False"), proc.stderr
-
-
-def test_main_from_python_leaves_the_garbage_collector_alone(capsys):
-    import gc
-
-    frozen = gc.get_freeze_count()
-    assert main(["run", "--Pe", "1", "--json", *FAST]) == 0
-    assert gc.isenabled() and gc.get_freeze_count() == frozen
 
 
 def test_cpp_output_on_fd1_goes_to_stderr(capfd, monkeypatch):

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import gc
 import math
 import os
 import re
@@ -22,7 +21,7 @@ __all__ = ["PROG", "SUBCOMMAND_HELP", "InputError", "Parser", "values_joined", "
            "finite_or_none", "DISCRETISATION_OPTIONS", "add_discretisation_options", "discretisation_kwargs",
            "add_tolerance_option", "table_used", "strip_discretization", "tolerance_keys", "unverified_tolerance",
            "check_writable_option",
-           "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm", "begin_startup", "end_startup"]
+           "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm"]
 
 PROG = "ngcrack"
 
@@ -314,35 +313,3 @@ def on_sigterm(signum, frame):
     if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:  # started with SIGINT ignored (&, nohup)
         raise KeyboardInterrupt  # a commit holds SIGTERM back (ngcrack.io.sweepstore.interrupts_deferred)
     signal.raise_signal(signal.SIGINT)  # through the Ctrl-C path (deferred inside a commit)
-
-
-_STARTUP: list[bool] = []
-"""Holds True while :func:`begin_startup`'s window is open."""
-
-
-def begin_startup() -> None:
-    """Switch the cyclic garbage collector off for the start-up of the console script
-    (:func:`ngcrack.cli.main.console`), until :func:`end_startup`.
-
-    Why: the imports of a command (NumPy, Netgen, NGSolve, the ngcrack modules) build about
-    50k objects that live as long as the process, and the collector, run every 700
-    allocations, went through them dozens of times, where the solve and post-processing trigger
-    no collection (docs/notes/speed.md).  A collection after the imports finds few unreachable
-    objects: what the window keeps of garbage.  A no-op when the collector is off
-    already (the caller's choice stays)."""
-    if gc.isenabled():
-        gc.disable()
-        _STARTUP.append(True)
-
-
-def end_startup() -> None:
-    """Close :func:`begin_startup`'s window: the objects built so far go to the collector's
-    permanent generation (``gc.freeze``: never traversed again, as the objects of a module are
-    never freed) and the collector runs as usual from here.  Called once the command has
-    imported what it works with (``run``: after its import of ngsolve; every other command
-    before it starts, :func:`ngcrack.cli.main.main`); a no-op outside the window, so that
-    :func:`ngcrack.cli.main.main` called from Python leaves the collector alone."""
-    if _STARTUP:
-        _STARTUP.clear()
-        gc.freeze()
-        gc.enable()

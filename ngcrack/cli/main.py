@@ -20,7 +20,7 @@ from types import ModuleType
 from typing import NoReturn
 
 from ..version import __version__
-from .common import PROG, TERMINATED, InputError, Parser, begin_startup, end_startup, on_sigterm
+from .common import PROG, TERMINATED, InputError, Parser, on_sigterm
 from .run import TIP_KEYS  # the JSON keys of the crack-tip fits, importable from here too
 
 __all__ = ["main", "console", "build_parser", "command_module", "InputError", "TIP_KEYS"]
@@ -90,8 +90,6 @@ def _main(argv) -> int:
         if args.command not in COMMANDS:
             raise InputError(f"unknown command {args.command!r}")
         module = command_module(args.command)
-        if not getattr(module, "ENDS_STARTUP", False):
-            end_startup()
         return module.run(args)
     except InputError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
@@ -112,20 +110,8 @@ reports for a program that the signal ends."""
 
 def console() -> NoReturn:
     """The ``ngcrack`` console script and ``python -m ngcrack.cli``: :func:`main`, then the
-    process ends.
-
-    Once the command has returned, its files are closed (HDF5, VTK, plots, sweep stores) and
-    its worker processes joined; what is left of a normal interpreter exit is its last garbage
-    collections and the teardown of NGSolve, Netgen and OCC (their objects, atexit handlers and
-    the static destructors of their libraries), nothing a user sees but its time (the script's
-    ``exit_s``; benchmarks/vs_script.py and process_phases.py, docs/notes/speed.md).  So, when
-    :func:`fast_exit_safe`, the process ends with ``os._exit`` after flushing stdout and
-    stderr; else (another thread or a child process still running, or coverage measuring the
-    process) by ``sys.exit``.  An uncaught exception propagates as usual.
-
-    The start-up, to the end of the command's imports, runs without the cyclic garbage
-    collector (:func:`ngcrack.cli.common.begin_startup`)."""
-    begin_startup()
+    process ends with its status.  A reader of stdout that went away after :func:`main` returned
+    (``ngcrack sweep ... | head``) ends it with 141 (128 + SIGPIPE) and no traceback."""
     status = main()
     try:
         sys.stdout.flush()
@@ -133,25 +119,7 @@ def console() -> NoReturn:
         status = BROKEN_PIPE
     if status == BROKEN_PIPE:  # what is left in stdout's buffer goes nowhere, without a second error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-    sys.stderr.flush()
-    if fast_exit_safe():
-        os._exit(status)
     sys.exit(status)
-
-
-FAST_EXIT_VARIABLE = "NGCRACK_FAST_EXIT"
-"""Set to ``0`` in the environment, the console script ends by the interpreter's own exit (for an
-atexit handler that must run: a profiler's, NGSolve's PajeTrace written at its teardown)."""
-
-
-def fast_exit_safe() -> bool:
-    """True when nothing but the interpreter's teardown is left (:func:`console`): this is the
-    only thread, no child process of ``multiprocessing`` is running, ``coverage`` (which writes
-    its data at exit) is not loaded, and :data:`FAST_EXIT_VARIABLE` is not ``0``."""
-    if threading.active_count() > 1 or "coverage" in sys.modules or os.environ.get(FAST_EXIT_VARIABLE) == "0":
-        return False
-    mp = sys.modules.get("multiprocessing")
-    return mp is None or not mp.active_children()
 
 
 if __name__ == "__main__":

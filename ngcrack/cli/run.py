@@ -25,7 +25,6 @@ from .common import (
     add_discretisation_options,
     add_tolerance_option,
     check_writable_option,
-    end_startup,
     finite_or_none,
     logger,
     number,
@@ -37,12 +36,8 @@ from .common import (
 )
 from .summaries import sheet_text, strip_text, tip_fits_text, tip_text, tolerance_text
 
-__all__ = ["add_parser", "add_run_options", "build_problem", "run", "TIP_KEYS", "ENDS_STARTUP", "ModelCommands",
+__all__ = ["add_parser", "add_run_options", "build_problem", "run", "TIP_KEYS", "ModelCommands",
            "STRIP_COMMANDS", "TIP_COMMANDS", "SHEET_COMMANDS", "build_strip", "build_tip", "build_sheet"]
-
-ENDS_STARTUP = True
-""":func:`run` ends the console script's start-up (:func:`ngcrack.cli.common.end_startup`) itself,
-after its import of ngsolve, the bulk of it."""
 
 
 def add_problem_options(parser: argparse.ArgumentParser) -> None:
@@ -352,7 +347,6 @@ def run(args) -> int:
         log(f"solving {args.model}, {commands.progress(problem, disc)}, order {disc.order}{tolerance_text(tol_keys)}")
         import ngsolve
 
-        end_startup()  # the garbage collector's start-up window (console) ends with the import of ngsolve
         msg_level = ngsolve.ngsglobals.msg_level
         if args.quiet:
             ngsolve.ngsglobals.msg_level = 0
