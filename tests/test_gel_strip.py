@@ -8,7 +8,8 @@ import pytest
 
 import ngcrack
 from ngcrack.errors import SolveError
-from ngcrack.fem.stepping import continuation
+from ngcrack.fem.assembly import BoundaryValues
+from ngcrack.fem.newton import LoadPath, continuation, solve_newton
 from ngcrack.models.gel_strip import GelDiscretization, GelStripProblem, solve_gel_strip, solve_with_error
 from ngcrack.physics.gel import GelLaw, slow_limit
 
@@ -44,9 +45,10 @@ def test_the_problem_is_validated():
 
 @pytest.mark.unit
 def test_a_stalled_stepping_names_the_last_converged_load():
-    """A toy nonlinear problem (-div((1 + u^2) grad u) = 0, u = load on the boundary) that Newton
-    can solve, with too few Newton iterations allowed: the step halves until it is refused, and the
-    error names the last converged load."""
+    """A toy nonlinear problem (-div((1 + u^2) grad u) = 0, u = load x on the boundary) through the
+    house's Newton and load stepping, as the gel strip drives them (a first guess, the Dirichlet data
+    dof by dof): it reaches the load; with one Newton iteration allowed the step halves until it is
+    refused, and the error names the last converged load."""
     ngs = pytest.importorskip("ngsolve")
     mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.3))
     fes = ngs.H1(mesh, order=2, dirichlet="left|right")
@@ -54,17 +56,51 @@ def test_a_stalled_stepping_names_the_last_converged_load():
     a = ngs.BilinearForm(fes)
     a += (1 + u * u) * ngs.grad(u) * ngs.grad(v) * ngs.dx
     gfu = ngs.GridFunction(fes)
+    guesses = []
 
-    def set_load(g, load):
-        g.Set(load * ngs.x, definedon=mesh.Boundaries("left|right"))
+    def apply(load):
+        gfu.Set(load * ngs.x, definedon=mesh.Boundaries("left|right"))
 
-    report = continuation(a, gfu, set_load=set_load, start=0.0, target=2.0, first_step=0.5,
-                          tolerance=lambda load: 1e-10, newton_maxit=20)
-    assert report.loads[-1] == 2.0 and report.total_iterations > 0
+    def first_guess(load):
+        guesses.append(load)
+        gfu.Set(load * ngs.x)
+
+    path = LoadPath(apply=apply, start=0.0, stop=2.0, first_step=0.5, name="load", first_guess=first_guess)
+    report = continuation(lambda: solve_newton(a, gfu, inverse="umfpack", maxerr=1e-10, maxit=20,
+                                               line_search=True), gfu, path)
+    assert report["last_converged"] == 2.0 and report["newton_iterations"] > 0
+    assert guesses == [0.5]
     gfu.vec[:] = 0.0
-    with pytest.raises(SolveError, match="last converged load 0"):
-        continuation(a, gfu, set_load=set_load, start=0.0, target=2.0, first_step=1.0,
-                     tolerance=lambda load: 1e-14, newton_maxit=1, min_step=0.2)
+    path = LoadPath(apply=apply, start=0.0, stop=2.0, first_step=1.0, min_step=0.2, name="load")
+    with pytest.raises(SolveError, match="stopped at load = 0, the last converged"):
+        continuation(lambda: solve_newton(a, gfu, inverse="umfpack", maxerr=1e-14, maxit=1, line_search=True),
+                     gfu, path)
+
+
+@pytest.mark.unit
+def test_boundary_values_leave_the_other_dofs_alone():
+    """GridFunction.Set(..., definedon=Boundaries) zeroes the component's other dofs (the reason for
+    BoundaryValues); BoundaryValues changes only the dofs on the boundary."""
+    ngs = pytest.importorskip("ngsolve")
+    import numpy as np
+    mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.3))
+    fes = ngs.FESpace([ngs.H1(mesh, order=2, dirichlet="top"), ngs.H1(mesh, order=2, dirichlet="right")])
+    gfu = ngs.GridFunction(fes)
+    gfu.components[0].Set(1.0 + ngs.x)
+    gfu.components[1].Set(2.0 + ngs.y)
+    before = gfu.vec.FV().NumPy().copy()
+    right = BoundaryValues(fes, 1, "right")
+    right.set(gfu, 7.0)
+    after = gfu.vec.FV().NumPy()
+    changed = np.flatnonzero(after != before)
+    assert len(changed) > 0 and set(changed) <= set(right.dofs)
+    assert abs(gfu.components[1](mesh(1.0, 0.5)) - 7.0) < 1e-12
+    assert abs(gfu.components[1](mesh(0.5, 0.5)) - 2.5) < 1e-12
+    assert abs(gfu.components[0](mesh(0.5, 0.5)) - 1.5) < 1e-12
+    probe = ngs.GridFunction(fes)
+    probe.vec.data = gfu.vec
+    probe.components[1].Set(7.0, definedon=mesh.Boundaries("right"))
+    assert abs(probe.components[1](mesh(0.5, 0.5))) < 1e-12  # what Set does
 
 
 @pytest.mark.slow

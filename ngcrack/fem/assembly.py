@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from functools import reduce
 
 import ngsolve as ngs
+import numpy as np
 
 from ..errors import SolveError
 from ..physics.cohesive import ZONES, traction_work, zone_diffusion
@@ -41,7 +42,7 @@ from .sampling import element_extents
 from .solver import blas_limits, choose_inverse, solve_linear
 
 __all__ = ["CoupledProblem", "DirichletDatum", "spaces", "trial_and_test", "bilinear_form", "zone_transport",
-           "set_dirichlet", "solve_steady", "solve_coupled"]
+           "set_dirichlet", "BoundaryValues", "solve_steady", "solve_coupled"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -182,6 +183,32 @@ def set_dirichlet(gfu: ngs.GridFunction, dirichlet, problem: CoupledProblem) -> 
         if datum.field not in index:
             raise ValueError(f"Dirichlet datum for {datum.field!r}: not one of {', '.join(index)}")
         gfu.components[index[datum.field]].Set(datum.value, definedon=mesh.Boundaries(datum.boundaries))
+
+
+class BoundaryValues:
+    """Dirichlet data of one component of a product space on some boundaries, written into a
+    GridFunction dof by dof: ``GridFunction.Set(value, definedon=mesh.Boundaries(...))`` sets
+    the component's other dofs to zero, which destroys a load step's predictor (the secant
+    through the last two solutions), so the value is interpolated into a work GridFunction and
+    only the dofs of those boundaries are copied."""
+
+    def __init__(self, fes, component: int, boundaries: str):
+        self.component, self.boundaries = component, boundaries
+        self.work = ngs.GridFunction(fes)
+        mesh, start = fes.mesh, fes.Range(component).start
+        region = mesh.Boundaries(boundaries).Mask()
+        dofs: set[int] = set()
+        for el in fes.components[component].Elements(ngs.BND):
+            if region[el.index]:
+                dofs.update(d for d in el.dofs if d >= 0)
+        self.dofs = np.array(sorted(start + d for d in dofs), dtype=int)
+
+    def set(self, gfu: ngs.GridFunction, value) -> None:
+        """Set the component of ``gfu`` to ``value`` (a number or CoefficientFunction) on the
+        boundaries, leaving every other dof as it is."""
+        mesh = gfu.space.mesh
+        self.work.components[self.component].Set(value, definedon=mesh.Boundaries(self.boundaries))
+        gfu.vec.FV().NumPy()[self.dofs] = self.work.vec.FV().NumPy()[self.dofs]
 
 
 def solve_steady(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, *,

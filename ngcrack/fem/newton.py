@@ -13,7 +13,7 @@ a secant predictor from the last two converged states), Newton at each step.  Bo
 Diagnostics keys: ``newton_iterations``, ``newton_history`` (the error measures
 sqrt(|r . J^-1 r|)), ``newton_status``, ``factorizations``, ``newton_steps_reused`` (chord steps),
 ``line_search_backtracks``; load stepping adds ``load_steps``, ``load_step_failures``,
-``load_history`` and ``last_converged``.
+``load_history``, ``load_rejected`` and ``last_converged``.
 """
 
 from __future__ import annotations
@@ -227,7 +227,10 @@ def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "
     halved, at most :data:`LINE_SEARCH_HALVINGS` times, until the Euclidean norm of the residual
     on the free dofs falls, |r(u - tau w)| <= (1 - 1e-4 tau) |r(u)| (Armijo); a chord step that
     finds no such tau is redone on a new factorisation, a Newton step that finds none ends the
-    iteration (``reason`` "line search").
+    iteration (``reason`` "line search").  A residual that is not finite (NaN where the law is
+    undefined at an integration point, such as the gel below its dry volume) counts as no
+    decrease, so the step is shortened.  A step whose error measure is already below ``maxerr``
+    is taken whole if its residual is finite (at the rounding level the norm need not fall).
 
     The iteration stops when the error measure falls below ``maxerr``.  After a Newton step the
     iterate is then converged far below ``maxerr`` (quadratically), after a chord step only to
@@ -291,14 +294,14 @@ def solve_newton(a: ngs.BilinearForm, gfu: ngs.GridFunction, *, inverse: str = "
                     fresh = True
                 tau = min(1.0, step * dampfactor)
                 if search is not None:
-                    tau = search.backtrack(w, tau)
+                    tau = search.backtrack(w, tau, converged=err < maxerr)
                     if tau == 0.0 and not fresh:  # no descent along the chord step: a Newton step
                         r.data = search.r0
                         lin.factorise(gfu.vec)
                         lin.solve(r, w)
                         err = math.sqrt(abs(ngs.InnerProduct(w, r)))
                         fresh = True
-                        tau = search.backtrack(w, min(1.0, step * dampfactor))
+                        tau = search.backtrack(w, min(1.0, step * dampfactor), converged=err < maxerr)
                     if tau == 0.0:
                         history.append(err)
                         reason = "line search: no step along the Newton direction lowers the residual"
@@ -375,15 +378,17 @@ class _LineSearch:
         r.data = self.r0
         self.fresh = False
 
-    def backtrack(self, w, tau: float) -> float:
+    def backtrack(self, w, tau: float, converged: bool = False) -> float:
         """Move the iterate to u - tau w with the first tau of tau, tau/2, ... that lowers the
-        residual norm enough (and keep that residual), or leave it and return 0."""
+        residual norm enough (and keep that residual), or leave it and return 0.  A residual
+        that is not finite is no decrease; with ``converged`` (the step's error measure is below
+        the tolerance) a finite residual is enough."""
         self.u0.data = self.gfu.vec
         for _ in range(LINE_SEARCH_HALVINGS + 1):
             self.gfu.vec.data = self.u0 - tau * w
             self.a.Apply(self.gfu.vec, self.trial_r)
             norm = self._norm(self.trial_r)
-            if math.isfinite(norm) and norm <= (1 - 1e-4 * tau) * self.norm0:
+            if math.isfinite(norm) and (converged or norm <= (1 - 1e-4 * tau) * self.norm0):
                 self.r0.data = self.trial_r
                 self.fresh = True
                 return tau
@@ -399,7 +404,11 @@ class LoadPath:
     state) to ``stop``: ``apply(p)`` sets the load at p (the Dirichlet data on the GridFunction, a
     ``ngsolve.Parameter`` of the forms); the first step is ``first_step``, a failed step is halved
     down to ``min_step`` (default ``first_step`` / 2^10), a converged one grown by ``grow``, at
-    most ``max_steps`` steps tried.  ``name`` names p in messages (e.g. ``"lambda"``)."""
+    most ``max_steps`` steps tried.  ``name`` names p in messages (e.g. ``"lambda"``).
+    ``first_guess(p)``, when given, sets the predictor of a step taken before any step has
+    converged (the homogeneous deformation at p, say) in place of the start's solution; ``apply``
+    is called after it.  ``apply`` must change only the Dirichlet dofs
+    (:class:`ngcrack.fem.assembly.BoundaryValues`), or it destroys the predictor."""
 
     apply: Callable[[float], None]
     start: float
@@ -409,6 +418,7 @@ class LoadPath:
     grow: float = 1.5
     max_steps: int = 200
     name: str = "load"
+    first_guess: Callable[[float], None] | None = None
 
 
 def continuation(newton: Callable[[], dict], gfu: ngs.GridFunction, path: LoadPath) -> dict:
@@ -416,14 +426,15 @@ def continuation(newton: Callable[[], dict], gfu: ngs.GridFunction, path: LoadPa
     :func:`solve_newton` on ``gfu``, say) from a secant predictor.
 
     The predictor at p_(k+1) is u_k + (p_(k+1) - p_k)/(p_k - p_(k-1)) (u_k - u_(k-1)) (u_k itself
-    at the first step), then ``path.apply(p_(k+1))`` sets the load (the Dirichlet values
+    at the first step, or ``path.first_guess(p_1)``), then ``path.apply(p_(k+1))`` sets the load (the Dirichlet values
     override the predictor's).  A step whose Newton raises :class:`SolveError` is undone (u_k and
     p_k restored) and halved; a converged one is kept and the next step is ``grow`` times longer
     (never past ``stop``).  Raises :class:`SolveError` (``check = "load_stepping"``) naming the
     last converged p and the reason when the step falls below ``min_step`` or ``max_steps`` steps
     did not reach ``stop``.  Returns the diagnostics: ``load_steps`` (the converged steps),
     ``load_step_failures``, ``load_history`` (per converged step: p, its Newton iterations and
-    factorisations), ``last_converged``, and ``newton_iterations``, ``factorizations`` summed.
+    factorisations), ``load_rejected`` ((p, reason) of each failed step), ``last_converged``,
+    and ``newton_iterations``, ``factorizations`` summed.
     """
     direction = 1.0 if path.stop >= path.start else -1.0
     step = abs(path.first_step)
@@ -432,11 +443,13 @@ def continuation(newton: Callable[[], dict], gfu: ngs.GridFunction, path: LoadPa
     u_done.data = gfu.vec
     previous: tuple[float, ngs.BaseVector] | None = None
     history: list[dict] = []
+    rejected: list[tuple[float, str]] = []
     failures, iterations, factorizations, tried = 0, 0, 0, 0
     reason = ""
 
     def report() -> dict:
         return {"load_steps": len(history), "load_step_failures": failures, "load_history": history,
+                "load_rejected": rejected,
                 "last_converged": done, "newton_iterations": iterations, "factorizations": factorizations}
 
     while direction * (path.stop - done) > 0:
@@ -448,6 +461,8 @@ def continuation(newton: Callable[[], dict], gfu: ngs.GridFunction, path: LoadPa
         gfu.vec.data = u_done
         if previous is not None:
             gfu.vec.data += (target - done) / (done - previous[0]) * (u_done - previous[1])
+        elif path.first_guess is not None:
+            path.first_guess(target)
         path.apply(target)
         try:
             d = newton()
@@ -456,6 +471,7 @@ def continuation(newton: Callable[[], dict], gfu: ngs.GridFunction, path: LoadPa
             iterations += len(exc.diagnostics.get("newton_history", ()))
             factorizations += int(exc.diagnostics.get("factorizations", 0))
             reason = str(exc)
+            rejected.append((target, reason))
             gfu.vec.data = u_done
             path.apply(done)
             step /= 2

@@ -14,7 +14,8 @@ linear strip's (:mod:`ngcrack.models.strip`):
   u1 = 0 in plane stress, traction free in plane strain (the far field needs F11 = 1/lam there).
 
 Plane stress carries z = ln F33 as an L2 unknown with s33 = 0 weakly (condensed element by
-element).  The load lam is stepped from 1 (:func:`ngcrack.fem.stepping.continuation`); J* is the
+element).  The load lam is stepped from 1 (:func:`ngcrack.fem.newton.continuation`, Newton with
+the line search of :func:`ngcrack.fem.newton.solve_newton`); J* is the
 domain integral of Bouklas et al. (2015) over several domains (:func:`ngcrack.physics.gel_forms.j_domain_integrand`),
 J_e = G h (lam^2 + lam^-2 - 2).
 """
@@ -28,8 +29,10 @@ import ngsolve as ngs
 import numpy as np
 
 from ..errors import SolveError
+from ..fem.assembly import BoundaryValues
+from ..fem.newton import LoadPath, continuation, solve_newton
 from ..fem.notch_mesh import notched_strip_mesh
-from ..fem.stepping import continuation
+from ..fem.solver import blas_limits
 from ..inputs.discretization import Discretization
 from ..inputs.strip import StripProblem
 from ..physics.gel import GelLaw, far_potential, j_elastic, slow_limit
@@ -40,6 +43,10 @@ __all__ = ["GelStripProblem", "GelDiscretization", "GelStripResult", "solve_gel_
            "gel_strip_mesh",
            "JDOMAINS"]
 
+NEWTON_MAXIT = 20
+"""Newton iterations of one load step before the step is halved."""
+MIN_STEP = 1e-5
+"""The smallest load step in lam before the stepping gives up."""
 JDOMAINS = ((0.1, 0.4), (0.2, 0.8), (0.1, 0.2), (0.4, 0.8), (0.2, 0.4))
 """(r1, r2) of the J* weights (q = 1 inside r1, 0 outside r2), in units of h."""
 
@@ -170,16 +177,6 @@ def gel_strip_mesh(problem: GelStripProblem, disc: GelDiscretization):
                               curve_order=curve)
 
 
-def _boundary_dofs(fes, component: int, name: str) -> np.ndarray:
-    """The global dof numbers of component ``component`` of the product space on the boundary ``name``."""
-    start = fes.Range(component).start
-    dofs: set[int] = set()
-    for el in fes.components[component].Elements(ngs.BND):
-        if el.mat == name:
-            dofs.update(d for d in el.dofs if d >= 0)
-    return np.array(sorted(start + d for d in dofs), dtype=int)
-
-
 def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization | None = None, *,
                     mesh=None, keep_solution: bool = False, linear: bool = False) -> GelStripResult:
     """Solve the gel strip by load stepping in the stretch from lam = 1 and return J*/J_e;
@@ -216,33 +213,33 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
     a += residual(law, problem.condition, problem.peclet, state, v, w, y, s33_scale=h_e * h_e).Compile() * ngs.dx
     gfu = ngs.GridFunction(fes)
     gfu.vec[:] = 0.0
-    top = _boundary_dofs(fes, 1, "top")
-    right = _boundary_dofs(fes, 2, "right")
-    work = ngs.GridFunction(fes)
-
-    def set_load(g, lam):  # the Dirichlet data that change with lam (the others are 0)
-        # (GridFunction.Set with definedon=Boundaries zeroes the component's other dofs: copy instead)
-        work.components[1].Set(lam - 1.0, definedon=mesh.Boundaries("top"))
-        work.components[2].Set(far_potential(lam), definedon=mesh.Boundaries("right"))
-        values, data = g.vec.FV().NumPy(), work.vec.FV().NumPy()
-        values[top] = data[top]
-        values[right] = data[right]
-
-    def initial_guess(g, lam):  # the homogeneous stretch u2 = eps X2 (not the jump at the top alone)
-        g.vec[:] = 0.0
-        g.components[1].Set((lam - 1.0) * ngs.y)
-
+    top, right = BoundaryValues(fes, 1, "top"), BoundaryValues(fes, 2, "right")
     scale = float(np.sqrt(ngs.Integrate(1.0, mesh)))  # sqrt(area): the energy norm of a unit strain
+    load = {"lam": 1.0}
+
+    def apply(lam: float) -> None:  # the Dirichlet data that change with lam (the others are 0)
+        load["lam"] = lam
+        top.set(gfu, lam - 1.0)
+        right.set(gfu, far_potential(lam))
+
+    def first_guess(lam: float) -> None:  # the homogeneous stretch u2 = eps X2 (not the jump at the top alone)
+        gfu.vec[:] = 0.0
+        gfu.components[1].Set((lam - 1.0) * ngs.y)
+
+    def newton() -> dict:  # Newton stops on sqrt(|r . du|) < tol eps sqrt(A)
+        return solve_newton(a, gfu, inverse=disc.inverse, maxit=NEWTON_MAXIT, line_search=True,
+                            maxerr=disc.newton_tolerance * (load["lam"] - 1.0) * scale)
+
+    path = LoadPath(apply=apply, start=1.0, stop=lam_target, first_step=disc.first_step, min_step=MIN_STEP,
+                    name="lambda", first_guess=first_guess)
     t0 = time.perf_counter()
     try:
-        with ngs.TaskManager():
-            report = continuation(a, gfu, set_load=set_load, start=1.0, target=lam_target,
-                                  first_step=disc.first_step, initial_guess=initial_guess,
-                                  tolerance=lambda lam: disc.newton_tolerance * (lam - 1.0) * scale,
-                                  inverse=disc.inverse)
+        with blas_limits():
+            report = continuation(newton, gfu, path)
     except SolveError as exc:
         raise SolveError(f"gel strip (lam = {lam_target:g}, Pe = {problem.peclet:g}, {problem.condition}, "
                          f"{problem.faces}, r_n = {problem.notch_radius:g}): {exc}", exc.diagnostics) from exc
+    loads = [step["lambda"] for step in report["load_history"]]
     timings["solve_s"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -255,7 +252,7 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
     if not all(np.isfinite(values)):
         raise SolveError(f"J* is not finite: {values} (lam = {lam_target:g}, Pe = {problem.peclet:g}, "
                          f"{problem.condition}, {problem.faces}, r_n = {problem.notch_radius:g})",
-                         {"loads": report.loads, "solution": {"mesh": mesh, "gfu": gfu}})
+                         {"loads": loads, "solution": {"mesh": mesh, "gfu": gfu}})
     timings["post_s"] = time.perf_counter() - t0
     j_linear = None
     if linear:
@@ -268,9 +265,9 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
                           J_linear_over_Je=j_linear,
                           J_domains=values, J_spread=float(np.max(values) - np.min(values)),
                           slow_limit=slow_limit(law, lam_target, problem.condition),
-                          load_steps=len(report.loads), newton_iterations=report.total_iterations,
-                          factorisations=report.total_factorisations,
-                          loads=report.loads, ndof=fes.ndof, timings=timings, rejected=report.rejected,
+                          load_steps=report["load_steps"], newton_iterations=report["newton_iterations"],
+                          factorisations=report["factorizations"],
+                          loads=loads, ndof=fes.ndof, timings=timings, rejected=report["load_rejected"],
                           solution={"mesh": mesh, "gfu": gfu} if keep_solution else None)
 
 
