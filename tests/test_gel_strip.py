@@ -134,3 +134,38 @@ def test_the_sharp_tip_is_the_limit_of_the_notch_at_lam_1_3():
     result = solve_gel_strip(p, GelDiscretization(order=3, tip_levels=4))
     assert result.J_over_Je == pytest.approx(0.75970, abs=1e-4)
     assert result.J_spread < 1e-4
+
+
+@pytest.mark.unit
+def test_the_gel_is_a_formulation():
+    """GelFormulation implements the protocol: z = ln F33 only in plane stress (L2), a nonlinear
+    residual that vanishes in the swollen state (u = 0, mu_n = 0, z = 0) and not under a stretch,
+    and the derived fields the samplers read."""
+    ngs = pytest.importorskip("ngsolve")
+    from ngcrack.fem.assembly import CoupledProblem, bilinear_form, spaces, trial_and_test
+    from ngcrack.physics.formulation import Formulation, fields
+    from ngcrack.physics.gel_forms import GelFormulation
+
+    stress, strain = GelFormulation(GEL, "stress"), GelFormulation(GEL, "strain")
+    assert isinstance(stress, Formulation) and not stress.linear and stress.dim == 2
+    names = [u.name for u in stress.unknowns(displacement_order=3, potential_order=2, dirichlet={"u2": "top"})]
+    assert names == ["u1", "u2", "mu", "z"]
+    assert stress.unknowns(displacement_order=3, potential_order=2, dirichlet={})[3].space == "L2"
+    assert [u.name for u in strain.unknowns(displacement_order=3, potential_order=2, dirichlet={})] == \
+        ["u1", "u2", "mu"]
+    mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.4))
+    problem = CoupledProblem(formulation=stress, crack_speed=1.0, displacement_order=2, potential_order=1,
+                             displacement_dirichlet=("", ""), potential_dirichlet="", supg=False)
+    fes = spaces(mesh, problem)
+    a = bilinear_form(mesh, fes, problem, trial_and_test(fes, problem))
+    gfu = ngs.GridFunction(fes)
+    r = gfu.vec.CreateVector()
+    a.Apply(gfu.vec, r)
+    assert r.Norm() < 1e-12
+    gfu.components[1].Set(0.1 * ngs.y)
+    a.Apply(gfu.vec, r)
+    assert r.Norm() > 1e-3
+    derived = stress.derived_fields(fields(stress, gfu.components))
+    assert {"u1", "u2", "mu", "c", "sigma11", "sigma22", "sigma12", "lam3"} <= set(derived)
+    assert abs(ngs.Integrate(derived["c"], mesh) - (ngs.Integrate(stress.state(
+        fields(stress, gfu.components)).d, mesh) - 1.0)) < 1e-12

@@ -212,7 +212,8 @@ class BoundaryValues:
 
 
 def solve_steady(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, *,
-                 inverse: str, nonlinear=None, linear: bool = True, maxerr: float | None = None,
+                 inverse: str, nonlinear=None, linear: bool = True,
+                 maxerr: float | Callable[[], float] | None = None,
                  maxit: int = 25, load: LoadPath | None = None) -> tuple[dict, dict]:
     """Assemble and solve a steady problem whose Dirichlet values are set in ``gfu``.
 
@@ -271,14 +272,15 @@ def _solve_nonlinear(a, gfu, *, inverse, nonlinear, maxerr, maxit, load):
     t0 = time.perf_counter()
 
     def solve() -> dict:
-        return solve_newton(a, gfu, inverse=inverse, maxerr=maxerr, maxit=maxit, line_search=True)
+        tolerance = maxerr() if callable(maxerr) else maxerr
+        return solve_newton(a, gfu, inverse=inverse, maxerr=tolerance, maxit=maxit, line_search=True)
     diagnostics = {"inverse": choose_inverse(inverse), "condensed": bool(a.condense)}
     diagnostics.update(solve() if load is None else continuation(solve, gfu, load))
     return diagnostics, {"assemble_s": 0.0, "solve_s": time.perf_counter() - t0}
 
 
 def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "auto",
-                  newton_tolerance: float | None = None, newton_maxit: int = 25, admit=None,
+                  newton_tolerance: float | Callable[[], float] | None = None, newton_maxit: int = 25, admit=None,
                   initial: Callable[[ngs.GridFunction], None] | None = None,
                   load: Callable[[ngs.GridFunction], LoadPath] | None = None):
     """Solve (A.1), (A.2) on ``mesh`` with the Dirichlet data ``dirichlet``.
@@ -288,11 +290,12 @@ def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "a
     ``newton_tolerance`` (absolute), at most ``newton_maxit`` iterations.  A nonlinear
     formulation starts from ``initial(gfu)`` (the model's first guess, called after the Dirichlet
     data are set; default: zero but for them) and is solved by Newton with a line search, along
-    the load path ``load(gfu)`` when given.  ``admit(ndof)``, when given, is called once the
-    spaces are built and before anything is assembled (a model's memory check, which raises to
-    refuse the solve).  Newton always starts from the linear solve: a neighbouring solution of
-    a sweep, scaled, was never the better start (benchmarks/results/sweep_continuation.csv,
-    measured with the option ``start`` of 93d3dbc, removed since).
+    the load path ``load(gfu)`` when given; there ``newton_tolerance`` may be a function of no
+    arguments, read at each load step (a tolerance that scales with the load).  ``admit(ndof)``,
+    when given, is called once the spaces are built and before anything is assembled (a model's
+    memory check, which raises to refuse the solve).  Newton always starts from the linear
+    solve: a neighbouring solution of a sweep, scaled, was never the better start
+    (benchmarks/results/sweep_continuation.csv, measured with the option ``start`` of 93d3dbc, removed since).
 
     Returns ``(gfu, diagnostics, times)``: the GridFunction on :func:`spaces`, the solver's
     diagnostics (:func:`solve_steady`) and ``{"assemble_s", "solve_s"}`` (``assemble_s``

@@ -29,14 +29,14 @@ import ngsolve as ngs
 import numpy as np
 
 from ..errors import SolveError
-from ..fem.assembly import BoundaryValues
-from ..fem.newton import LoadPath, continuation, solve_newton
+from ..fem.assembly import BoundaryValues, CoupledProblem, solve_coupled
+from ..fem.newton import LoadPath
 from ..fem.notch_mesh import notched_strip_mesh
-from ..fem.solver import blas_limits
 from ..inputs.discretization import Discretization
 from ..inputs.strip import StripProblem
+from ..physics.formulation import fields
 from ..physics.gel import GelLaw, far_potential, j_elastic, slow_limit
-from ..physics.gel_forms import j_domain_integrand, plane_state, residual
+from ..physics.gel_forms import GelFormulation, radial_weight
 from .strip import solve_strip
 
 __all__ = ["GelStripProblem", "GelDiscretization", "GelStripResult", "solve_gel_strip", "solve_with_error",
@@ -195,60 +195,48 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
         mesh = gel_strip_mesh(problem, disc)
     timings["mesh_s"] = time.perf_counter() - t0
 
-    k = disc.order
-    u1_fixed = "left|top|right" if plane_stress else "left"
-    mu_fixed = "left|right|crack|notch" if problem.faces == "immersed" else "left|right"
-    U1 = ngs.H1(mesh, order=k + 1, dirichlet=u1_fixed)
-    U2 = ngs.H1(mesh, order=k + 1, dirichlet="top|ligament")
-    M = ngs.H1(mesh, order=k, dirichlet=mu_fixed)
-    spaces = [U1, U2, M] + ([ngs.L2(mesh, order=k)] if plane_stress else [])
-    fes = ngs.FESpace(spaces)
-    trials, tests = fes.TrialFunction(), fes.TestFunction()
-    u, v = (trials[0], trials[1]), (tests[0], tests[1])
-    mu, w = trials[2], tests[2]
-    z, y = (trials[3], tests[3]) if plane_stress else (None, None)
-    state = plane_state(law, u, mu, z)
-    h_e = ngs.specialcf.mesh_size
-    a = ngs.BilinearForm(fes, condense=plane_stress)
-    a += residual(law, problem.condition, problem.peclet, state, v, w, y, s33_scale=h_e * h_e).Compile() * ngs.dx
-    gfu = ngs.GridFunction(fes)
-    gfu.vec[:] = 0.0
-    top, right = BoundaryValues(fes, 1, "top"), BoundaryValues(fes, 2, "right")
+    formulation = GelFormulation(law, problem.condition)
+    coupled = CoupledProblem(formulation=formulation, crack_speed=problem.peclet, displacement_order=disc.order + 1,
+                             potential_order=disc.order, supg=False,
+                             displacement_dirichlet=("left|top|right" if plane_stress else "left", "top|ligament"),
+                             potential_dirichlet="left|right|crack|notch" if problem.faces == "immersed"
+                             else "left|right")
     scale = float(np.sqrt(ngs.Integrate(1.0, mesh)))  # sqrt(area): the energy norm of a unit strain
-    load = {"lam": 1.0}
+    current = {"lam": 1.0}
 
-    def apply(lam: float) -> None:  # the Dirichlet data that change with lam (the others are 0)
-        load["lam"] = lam
-        top.set(gfu, lam - 1.0)
-        right.set(gfu, far_potential(lam))
+    def load(gfu) -> LoadPath:
+        top, right = BoundaryValues(gfu.space, 1, "top"), BoundaryValues(gfu.space, 2, "right")
 
-    def first_guess(lam: float) -> None:  # the homogeneous stretch u2 = eps X2 (not the jump at the top alone)
-        gfu.vec[:] = 0.0
-        gfu.components[1].Set((lam - 1.0) * ngs.y)
+        def apply(lam: float) -> None:  # the Dirichlet data that change with lam (the others are 0)
+            current["lam"] = lam
+            top.set(gfu, lam - 1.0)
+            right.set(gfu, far_potential(lam))
 
-    def newton() -> dict:  # Newton stops on sqrt(|r . du|) < tol eps sqrt(A)
-        return solve_newton(a, gfu, inverse=disc.inverse, maxit=NEWTON_MAXIT, line_search=True,
-                            maxerr=disc.newton_tolerance * (load["lam"] - 1.0) * scale)
+        def first_guess(lam: float) -> None:  # the homogeneous stretch u2 = eps X2 (not the jump at the top alone)
+            gfu.vec[:] = 0.0
+            gfu.components[1].Set((lam - 1.0) * ngs.y)
 
-    path = LoadPath(apply=apply, start=1.0, stop=lam_target, first_step=disc.first_step, min_step=MIN_STEP,
-                    name="lambda", first_guess=first_guess)
-    t0 = time.perf_counter()
+        return LoadPath(apply=apply, start=1.0, stop=lam_target, first_step=disc.first_step, min_step=MIN_STEP,
+                        name="lambda", first_guess=first_guess)
+
+    def tolerance() -> float:  # Newton stops on sqrt(|r . du|) < tol eps sqrt(A)
+        return disc.newton_tolerance * (current["lam"] - 1.0) * scale
+
     try:
-        with blas_limits():
-            report = continuation(newton, gfu, path)
+        gfu, report, times = solve_coupled(mesh, coupled, [], inverse=disc.inverse, newton_tolerance=tolerance,
+                                           newton_maxit=NEWTON_MAXIT, load=load)
     except SolveError as exc:
         raise SolveError(f"gel strip (lam = {lam_target:g}, Pe = {problem.peclet:g}, {problem.condition}, "
                          f"{problem.faces}, r_n = {problem.notch_radius:g}): {exc}", exc.diagnostics) from exc
+    fes = gfu.space
     loads = [step["lambda"] for step in report["load_history"]]
-    timings["solve_s"] = time.perf_counter() - t0
-
+    timings.update(times)
     t0 = time.perf_counter()
-    g = gfu.components
-    post = plane_state(law, (g[0], g[1]), g[2], g[3] if plane_stress else None)
+    post = fields(formulation, gfu.components)
     Je = j_elastic(lam_target)
-    order = 2 * (k + 1) + 4
-    values = [2.0 * ngs.Integrate(j_domain_integrand(post, r1, r2).Compile(), mesh, order=order) / Je
-              for r1, r2 in disc.domains]
+    order = 2 * (disc.order + 1) + 4
+    integrands = formulation.j_integrands(post, [radial_weight(r1, r2) for r1, r2 in disc.domains])
+    values = [2.0 * ngs.Integrate(integrand.Compile(), mesh, order=order) / Je for integrand in integrands]
     if not all(np.isfinite(values)):
         raise SolveError(f"J* is not finite: {values} (lam = {lam_target:g}, Pe = {problem.peclet:g}, "
                          f"{problem.condition}, {problem.faces}, r_n = {problem.notch_radius:g})",
@@ -259,7 +247,8 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
         t0 = time.perf_counter()
         strip = StripProblem(peclet=problem.peclet, poisson_ratio=law.nu, condition=problem.condition,
                              faces=problem.faces)
-        j_linear = solve_strip(strip, Discretization(order=k + 2), keep_solution=False, snapshot=False).J_over_Je
+        j_linear = solve_strip(strip, Discretization(order=disc.order + 2), keep_solution=False,
+                               snapshot=False).J_over_Je
         timings["linear_s"] = time.perf_counter() - t0
     return GelStripResult(problem=problem, discretization=disc, J_over_Je=float(np.mean(values)),
                           J_linear_over_Je=j_linear,

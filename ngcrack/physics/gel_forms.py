@@ -13,9 +13,11 @@ from __future__ import annotations
 
 import ngsolve as ngs
 
+from .formulation import Unknown
 from .gel import GelLaw, plane_deformation
 
-__all__ = ["PlaneState", "gradient", "plane_state", "residual", "j_domain_integrand", "smooth_weight"]
+__all__ = ["PlaneState", "GelFormulation", "gradient", "plane_state", "residual", "j_integrands", "j_domain_integrand",
+           "radial_weight", "smooth_weight"]
 
 IDENTITY2 = ngs.CF((1, 0, 0, 1), dims=(2, 2))
 
@@ -104,18 +106,103 @@ def smooth_weight(r, r1: float, r2: float):
     return below + inside * poly, inside * dpoly
 
 
-def j_domain_integrand(state: PlaneState, r1: float, r2: float):
-    """The integrand of the domain J* of Bouklas et al. (2015) over one half of the strip,
+def j_integrands(state: PlaneState, weights) -> list:
+    """The integrand of the domain J* of Bouklas et al. (2015) over one half of the strip for each
+    weight (q, grad q) of ``weights``,
         -(W~ dq/dX1 - s_iJ du_i/dX1 dq/dX_J) + (d - 1)(dmu_n/dX1) q,
-    with q = :func:`smooth_weight` about the origin (the tip, or the root of a notch, which q = 1
-    must cover entirely: the notch's traction-free surface has N1 != 0, and its W~ N1 term is
-    counted only where q = 1).  Per reference area, over G h; the strip's J* is twice its integral."""
+    per reference area, over G h; the strip's J* is twice its integral.  The W~ and s terms are
+    taken only where grad q != 0: at a sharp tip a converged solution can hold a few inverted
+    integration points of the tip elements (det Fs < 0, W~ and s undefined) where q = 1."""
+    du1 = ngs.CF((state.grad_u[0, 0], state.grad_u[1, 0]))
+    energy = state.energy()
+    source = (state.d - 1.0) * ngs.grad(state.mu)[0]
+    return [ngs.IfPos(ngs.InnerProduct(gq, gq), -(energy * gq[0] - ngs.InnerProduct(state.s2 * gq, du1)), 0.0)
+            + source * q for q, gq in weights]
+
+
+def radial_weight(r1: float, r2: float):
+    """(q, grad q) of :func:`smooth_weight` about the origin (the tip, or the root of a notch, which
+    q = 1 must cover entirely: the notch's traction-free surface has N1 != 0, and its W~ N1 term is
+    counted only where q = 1)."""
     x, y = ngs.x, ngs.y
     r = ngs.sqrt(x * x + y * y + 1e-300)
     q, dq = smooth_weight(r, r1, r2)
-    gq = ngs.CF((dq * x / r, dq * y / r))
-    du1 = ngs.CF((state.grad_u[0, 0], state.grad_u[1, 0]))
-    # the W~ and s terms only where dq != 0 (r1 < r < r2): at a sharp tip a converged solution can hold a
-    # few inverted integration points of the tip elements (det Fs < 0, W~ and s undefined) where q = 1
-    shell = ngs.IfPos((r - r1) * (r2 - r), -(state.energy() * gq[0] - ngs.InnerProduct(state.s2 * gq, du1)), 0.0)
-    return shell + (state.d - 1.0) * ngs.grad(state.mu)[0] * q
+    return q, ngs.CF((dq * x / r, dq * y / r))
+
+
+def j_domain_integrand(state: PlaneState, r1: float, r2: float):
+    """:func:`j_integrands` with the weight :func:`radial_weight` (r1, r2)."""
+    return j_integrands(state, [radial_weight(r1, r2)])[0]
+
+class GelFormulation:
+    """The finite-strain gel as a :class:`~ngcrack.physics.formulation.Formulation` (section 14 of
+    the formulation), in the swollen reference and the normalisation of this module.
+
+    Unknowns: ``u1``, ``u2`` (H1), ``mu`` = mu_n (H1) and, in plane stress (``condition =
+    "stress"``), ``z`` = ln F33 (L2 of the potential order, condensed element by element).  The
+    residual is :func:`residual` (one integrand, the s33 row scaled by 1/h_e^2), nonlinear; no SUPG;
+    J* is :func:`j_integrands` of the Bouklas et al. (2015) domain form; the derived fields are
+    u_a, mu, c = Omega (c - c0) = det Fs - 1, ``lam3`` and the Cauchy stress sigma = s Fs^T/det Fs
+    over G (``sigma11``, ``sigma22``, ``sigma12``) beside the nominal ``s11``, ``s12``, ``s21``, ``s22``.
+    """
+
+    dim = 2
+    linear = False
+
+    def __init__(self, law: GelLaw, condition: str = "stress"):
+        if condition not in ("stress", "strain"):
+            raise ValueError(f"condition = {condition!r} must be 'stress' or 'strain'")
+        self.law, self.condition = law, condition
+
+    @property
+    def plane_stress(self) -> bool:
+        return self.condition == "stress"
+
+    @property
+    def mobility(self) -> float:
+        """M0 G Omega^2/D* of the swollen state (:meth:`GelLaw.mobility` of the condition)."""
+        return self.law.mobility(self.condition)
+
+    def unknowns(self, *, displacement_order: int, potential_order: int, dirichlet) -> tuple[Unknown, ...]:
+        """u1, u2 (``displacement_order``), mu (``potential_order``) and, in plane stress, z = ln F33
+        (L2, ``potential_order``)."""
+        out = (Unknown("u1", displacement_order, dirichlet.get("u1", "")),
+               Unknown("u2", displacement_order, dirichlet.get("u2", "")),
+               Unknown("mu", potential_order, dirichlet.get("mu", "")))
+        return (*out, Unknown("z", potential_order, space="L2")) if self.plane_stress else out
+
+    def state(self, fields) -> PlaneState:
+        """The :class:`PlaneState` of a mapping of the unknowns' names to CFs."""
+        return plane_state(self.law, (fields["u1"], fields["u2"]), fields["mu"],
+                           fields["z"] if self.plane_stress else None)
+
+    def kinematics(self, state):
+        """The 3 x 3 deformation gradient Fs = diag(I + Grad u, F33)."""
+        return self.state(state).F
+
+    def residual(self, trial, test, crack_speed: float) -> list:
+        """[:func:`residual`] at V = ``crack_speed`` (Pe), the s33 row over h_e^2."""
+        h_e = ngs.specialcf.mesh_size
+        return [residual(self.law, self.condition, crack_speed, self.state(trial), (test["u1"], test["u2"]),
+                         test["mu"], test["z"] if self.plane_stress else None, s33_scale=h_e * h_e)]
+
+    def stabilisation(self, trial, test, crack_speed: float, tau):
+        """None: the gel residual has no SUPG term."""
+        return None
+
+    def j_integrands(self, state, weights) -> list:
+        """:func:`j_integrands` for each weight (q, grad q)."""
+        return j_integrands(self.state(state), weights)
+
+    def derived_fields(self, state) -> dict:
+        """u_a, mu, c = det Fs - 1, lam3, the Cauchy stress sigma_ab and the nominal s_aB, over G."""
+        s = self.state(state)
+        sigma = s.s2 * s.F2.trans / s.d
+        out = {"u1": state["u1"], "u2": state["u2"], "mu": state["mu"], "c": s.d - 1.0, "lam3": s.lam3,
+               "sigma11": sigma[0, 0], "sigma22": sigma[1, 1], "sigma12": sigma[0, 1]}
+        out.update({f"s{a + 1}{b + 1}": s.s2[a, b] for a in range(2) for b in range(2)})
+        return out
+
+    def energy(self, state):
+        """W~/G (:meth:`GelLaw.energy`), zero in the swollen state."""
+        return self.state(state).energy()
