@@ -17,6 +17,8 @@ The public API::
     nc.export_vtk(result, "run")        # run.vtu for ParaView
     sheet = nc.solve(nc.SheetProblem(peclet=10.0, thickness=0.02))   # the strip as a 3D sheet
     sheet.J_over_Je, sheet.front.J_mid, sheet.front.J_surface
+    gel = nc.solve(nc.StripProblem(peclet=1.0, law=nc.GelLaw(N_Omega=1e-3, chi=0.2), stretch=1.3))
+    gel.J_over_Je                        # the finite-strain gel strip (J_e = G h (lam^2 + lam^-2 - 2))
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ if TYPE_CHECKING:  # the names as the type checker and the readers of the import
     from .inputs.tip import TipDiscretization, TipProblem
     from .io.results import load_result, save_result
     from .io.sweepstore import check_store, export_hdf5
+    from .physics.gel import GelLaw
     from .physics.limits import closed_form
     from .plotting.fields import export_vtk, plot_tip_fields
     from .result import FieldSnapshot, Profiles, Result, SheetFront
@@ -48,7 +51,7 @@ __all__ = ["StripProblem", "TipProblem", "SheetProblem", "Discretization", "TipD
            "SolveError", "solve", "closed_form", "save_result", "load_result", "__version__",
            "grid", "sweep", "load_sweep", "sweep_table", "traction_separation", "plot_tip_fields", "export_vtk",
            "SweepReport", "check_store", "export_hdf5", "process_pool", "dask_executor",
-           "convergence", "estimate_error"]
+           "convergence", "estimate_error", "GelLaw"]
 
 _HOMES = {
     "solve": ".api", "traction_separation": ".api",
@@ -56,7 +59,7 @@ _HOMES = {
     "TipDiscretization": ".inputs.tip",
     "SolveError": ".errors",
     "load_result": ".io.results", "save_result": ".io.results",
-    "closed_form": ".physics.limits",
+    "closed_form": ".physics.limits", "GelLaw": ".physics.gel",
     "export_vtk": ".plotting.fields", "plot_tip_fields": ".plotting.fields",  # matplotlib loads when a figure is drawn
     "SheetProblem": ".inputs.sheet", "StripProblem": ".inputs.strip", "TipProblem": ".inputs.tip",
     "FieldSnapshot": ".result", "Profiles": ".result", "Result": ".result", "SheetFront": ".result",

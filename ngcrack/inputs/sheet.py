@@ -10,10 +10,11 @@ measured, the sheet's and the tip's four were 5 ms of the 0.44 s of ``ngcrack ru
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from typing import Any
 
 from ..validation import check, check_bool, check_choice
 from .discretization import INVERSES, Discretization
-from .strip import StripLengths, StripProblem, check_faces
+from .strip import StripLengths, StripProblem, check_faces, check_no_law
 
 __all__ = ["SheetProblem", "SheetDiscretization"]
 
@@ -51,8 +52,10 @@ class SheetProblem(StripLengths):
     faces: str = "immersed"
     cohesive_length: float | None = None
     zone: str | None = None
+    law: Any = None
 
     def __post_init__(self):
+        check_no_law(self, 'sheet (SheetProblem)')
         check("peclet", self.peclet, key="peclet_sheet")
         check("thickness", self.thickness)
         check("poisson_ratio", self.poisson_ratio)
@@ -87,7 +90,9 @@ class SheetProblem(StripLengths):
                             cohesive_length=self.cohesive_length, zone=self.zone)
 
     def to_dict(self) -> dict:
-        return {"model": self.model, **asdict(self)}
+        d = {"model": self.model, **asdict(self)}
+        del d["law"]  # always None: not one of the model's keys
+        return d
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -13,10 +13,12 @@ plane stress (2.14), D* = 2(1-nu)/(1-2nu) G M0 Omega^2 in plane strain.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from typing import Any
 
-from ..validation import CONDITIONS, FACES, ZONES, check, check_choice
+from ..validation import CONDITIONS, FACES, ZONES, check, check_choice, check_range
 
-__all__ = ["CONDITIONS", "FACES", "FACE_ALIASES", "ZONES", "check_faces", "StripLengths", "StripProblem"]
+__all__ = ["CONDITIONS", "FACES", "FACE_ALIASES", "ZONES", "GEL_STRETCH", "GEL_PECLET", "check_faces", "check_no_law",
+           "StripLengths", "StripProblem"]
 # CONDITIONS, FACES, ZONES: the choices of a problem, defined with the other checks in
 # ngcrack.validation (so that the physics, below this package, reads them from there)
 
@@ -30,6 +32,23 @@ def check_faces(problem) -> None:
     if isinstance(problem.faces, str) and problem.faces in FACE_ALIASES:
         object.__setattr__(problem, "faces", FACE_ALIASES[problem.faces])
     check_choice("faces", problem.faces, FACES)
+
+
+GEL_STRETCH = (1.0, 1.5)
+"""The stretch lam = 1 + Delta/h of the finite-strain gel strip, (1, 1.5]: lam = 1 is the unloaded
+strip; the strip was verified to 1.5 in plane stress and strain (docs/notes/gel.md), lam = 2 is
+untried."""
+GEL_PECLET = (1e-3, 10.0)
+"""Pe of the finite-strain gel strip, [1e-3, 10]: measured from the slow limit (1e-3) to 10; the gel
+residual has no SUPG term, which the linear strip needs from about Pe = 1e2 (docs/notes/gel.md)."""
+
+
+def check_no_law(problem, model: str) -> None:
+    """ValueError unless ``problem.law`` is None: the finite-strain gel is not yet available for
+    ``model`` (the crack-tip model, the sheet)."""
+    if problem.law is not None:
+        raise ValueError(f"law = {problem.law!r}: the finite-strain gel law is not yet available for the "
+                         f"{model}; only the strip (StripProblem) takes law=GelLaw(...)")
 
 
 class StripLengths:
@@ -115,6 +134,14 @@ class StripProblem(StripLengths):
         ``"permeable"`` or ``"impermeable"``; ``None`` takes the paper's pairing:
         permeable for immersed faces, impermeable for not-immersed ones.  Only
         meaningful with a ``cohesive_length``.
+    law
+        ``None`` (default): the linear gel of Section 2 (of ``poisson_ratio``); a
+        :class:`ngcrack.physics.gel.GelLaw`: the finite-strain gel of section 14 of the formulation
+        (its own nu; ``poisson_ratio`` is set to it), solved by :mod:`ngcrack.models.gel_strip`,
+        without a cohesive zone, Pe in :data:`GEL_PECLET`.
+    stretch
+        lam = 1 + Delta/h in :data:`GEL_STRETCH`, only with a GelLaw (which needs it);
+        ``applied_strain`` is then lam - 1.
     """
 
     peclet: float
@@ -124,8 +151,11 @@ class StripProblem(StripLengths):
     faces: str = "immersed"
     cohesive_length: float | None = None
     zone: str | None = None
+    law: Any = None
+    stretch: float | None = None
 
     def __post_init__(self):
+        self._check_law()
         check("peclet", self.peclet)
         check("poisson_ratio", self.poisson_ratio)
         check("applied_strain", self.applied_strain)
@@ -140,5 +170,42 @@ class StripProblem(StripLengths):
 
     model = "strip"
 
+    def _check_law(self) -> None:
+        """The finite-strain gel's inputs: a GelLaw with a stretch in :data:`GEL_STRETCH`, Pe in
+        :data:`GEL_PECLET`, no cohesive zone; sets ``applied_strain`` = lam - 1 and
+        ``poisson_ratio`` = the law's nu.  No stretch without a GelLaw."""
+        if self.law is None:
+            if self.stretch is not None:
+                raise ValueError(f"stretch = {self.stretch!r} is an input of the finite-strain gel only "
+                                 "(law=GelLaw(...)); the linear law takes applied_strain = Delta/h")
+            return
+        from ..physics.gel import GelLaw
+
+        if not isinstance(self.law, GelLaw):
+            raise ValueError(f"law = {self.law!r} must be None (the linear gel) or a GelLaw")
+        if self.stretch is None:
+            raise ValueError(f"law = {self.law!r} needs a stretch lam = 1 + Delta/h in "
+                             f"({GEL_STRETCH[0]:g}, {GEL_STRETCH[1]:g}]")
+        low, high = GEL_STRETCH
+        check_range("stretch", self.stretch, low=low, high=high, low_open=True,
+                    why="the finite-strain gel strip: lam = 1 is unloaded, verified to lam = 1.5")
+        check_range("peclet", self.peclet, low=GEL_PECLET[0], high=GEL_PECLET[1],
+                    why="the finite-strain gel strip: measured from 1e-3 to 10, no SUPG above")
+        if self.cohesive_length is not None:
+            raise ValueError(f"cohesive_length = {self.cohesive_length!r}: the finite-strain gel strip "
+                             "has no cohesive zone (not yet)")
+        stretch = float(self.stretch)
+        if self.applied_strain != 1e-3 and abs(self.applied_strain - (stretch - 1.0)) > 1e-15:
+            raise ValueError(f"applied_strain = {self.applied_strain!r} contradicts stretch = {stretch!r}: "
+                             "with a GelLaw give the stretch alone (applied_strain = stretch - 1)")
+        object.__setattr__(self, "stretch", stretch)
+        object.__setattr__(self, "applied_strain", stretch - 1.0)
+        object.__setattr__(self, "poisson_ratio", float(self.law.nu))
+
     def to_dict(self) -> dict:
-        return {"model": self.model, **asdict(self)}
+        """The inputs by name (``law`` and ``stretch`` only for a GelLaw: the linear strip's keys
+        are those it always had)."""
+        d = {"model": self.model, **asdict(self)}
+        if self.law is None:
+            del d["law"], d["stretch"]
+        return d

@@ -7,10 +7,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from typing import Any
 
 from ..validation import check, check_bool, check_choice, check_radii, check_range
 from .discretization import INVERSES
-from .strip import CONDITIONS, check_faces
+from .strip import CONDITIONS, check_faces, check_no_law
 
 __all__ = ["TipProblem", "TipDiscretization"]
 
@@ -59,8 +60,10 @@ class TipProblem:
     condition: str = "stress"
     faces: str = "immersed"
     lc_over_lss: float | None = None
+    law: Any = None
 
     def __post_init__(self):
+        check_no_law(self, 'crack-tip model (TipProblem)')
         check("stress_intensity", self.stress_intensity)
         check("poisson_ratio", self.poisson_ratio)
         check_choice("condition", self.condition, CONDITIONS)
@@ -123,7 +126,9 @@ class TipProblem:
         return min(self.l_ss, self.l_c or math.inf)
 
     def to_dict(self) -> dict:
-        return {"model": self.model, **asdict(self)}
+        d = {"model": self.model, **asdict(self)}
+        del d["law"]  # always None: not one of the model's keys
+        return d
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -40,6 +40,7 @@ from ..physics.gel_forms import GelFormulation, radial_weight
 from .strip import solve_strip
 
 __all__ = ["GelStripProblem", "GelDiscretization", "GelStripResult", "solve_gel_strip", "solve_with_error",
+           "gel_problem", "gel_discretization", "solve_gel_problem",
            "gel_strip_mesh",
            "JDOMAINS"]
 
@@ -273,3 +274,34 @@ def solve_with_error(problem: GelStripProblem, discretization: GelDiscretization
     result = solve_gel_strip(problem, disc, mesh=mesh, linear=linear)
     result.J_error = abs(result.J_over_Je - low.J_over_Je)
     return result
+
+
+def gel_problem(problem: StripProblem) -> GelStripProblem:
+    """The :class:`GelStripProblem` of a :class:`~ngcrack.inputs.strip.StripProblem` whose ``law`` is a
+    GelLaw (a sharp crack)."""
+    if problem.law is None or problem.stretch is None:
+        raise ValueError("a StripProblem of the linear gel (law=None) is not a gel strip")
+    return GelStripProblem(law=problem.law, stretch=problem.stretch, peclet=problem.peclet,
+                           condition=problem.condition, faces=problem.faces)
+
+
+def gel_discretization(discretization: Discretization | GelDiscretization | None) -> GelDiscretization:
+    """The gel strip's discretisation: the defaults, a GelDiscretization as it is, or a
+    :class:`~ngcrack.inputs.discretization.Discretization` whose ``order`` becomes the gel's order of
+    mu (u one above; the rest of the gel's defaults)."""
+    if discretization is None:
+        return GelDiscretization()
+    if isinstance(discretization, GelDiscretization):
+        return discretization
+    return GelDiscretization(order=discretization.order)
+
+
+def solve_gel_problem(problem: StripProblem, discretization: Discretization | GelDiscretization | None = None, *,
+                      keep_solution: bool = False, error: bool = False, linear: bool = False) -> GelStripResult:
+    """Solve the finite-strain gel strip of a StripProblem (:func:`gel_problem`,
+    :func:`gel_discretization`): :func:`solve_gel_strip`, or with ``error`` :func:`solve_with_error`;
+    with ``linear`` also the linear strip's J*/J_e at the gel's nu."""
+    p, disc = gel_problem(problem), gel_discretization(discretization)
+    if error:
+        return solve_with_error(p, disc, linear=linear)
+    return solve_gel_strip(p, disc, keep_solution=keep_solution, linear=linear)

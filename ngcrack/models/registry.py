@@ -194,7 +194,7 @@ def names() -> tuple[str, ...]:
 
 register(Model(
     name="strip", problem="ngcrack.inputs.strip:StripProblem",
-    discretization="ngcrack.inputs.discretization:Discretization", solve="ngcrack.models.strip:solve_strip",
+    discretization="ngcrack.inputs.discretization:Discretization", solve="ngcrack.models.strips:solve",
     file_attrs="ngcrack.inputs.discretization:resolved_file_attrs", commands="ngcrack.cli.run:STRIP_COMMANDS",
     tolerance_table=True, tip_fields=True, limit_checks=True, key_tip_patch=True,
     richer="ngcrack.studies.convergence:richer_strip"))

@@ -134,7 +134,11 @@ def coupled_problem(problem: StripProblem, disc: Discretization,
 
 def solve_strip(problem: StripProblem, discretization: Discretization | None = None,
                 *, keep_solution: bool = True, snapshot: bool = True) -> Result:
-    """Solve the strip and post-process J*, K_I, profiles (see :func:`ngcrack.solve`)."""
+    """Solve the strip and post-process J*, K_I, profiles (see :func:`ngcrack.solve`); the linear
+    law only (a GelLaw's strip is :func:`ngcrack.models.gel_strip.solve_gel_problem`)."""
+    if problem.law is not None:
+        raise ValueError(f"law = {problem.law!r}: solve_strip solves the linear gel; solve the finite-strain "
+                         "gel with ngcrack.solve (ngcrack.models.gel_strip)")
     disc = discretization or Discretization()
     timings = {}
     t_start = t0 = time.perf_counter()
