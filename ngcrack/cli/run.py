@@ -38,6 +38,7 @@ from .common import (
     tolerance_keys,
     unverified_tolerance,
 )
+from .gel_run import add_gel_options, gel_requested, run_gel
 
 __all__ = ["add_parser", "add_run_options", "build_problem", "run", "TIP_KEYS", "ENDS_STARTUP", "ModelCommands",
            "STRIP_COMMANDS", "TIP_COMMANDS", "SHEET_COMMANDS", "build_strip", "build_tip", "build_sheet",
@@ -72,7 +73,7 @@ def add_problem_options(parser: argparse.ArgumentParser) -> None:
     phys.add_argument("--zone", choices=["permeable", "impermeable"], default=None,
                       help="cohesive zone type (default: permeable for immersed faces, "
                            "impermeable for not-immersed, as in the paper)")
-    phys.add_argument("--strain", type=number(float), default=1e-3, metavar="EPS",
+    phys.add_argument("--strain", "--str", type=number(float), default=1e-3, metavar="EPS",  # --str: not --stretch
                       help="applied strain eps_inf = Delta/h in [1e-12, 1] (default: %(default)s)")
 
 
@@ -151,6 +152,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     parser = sub.add_parser("run", help=SUBCOMMAND_HELP["run"],
                             description="Solve one steady-state crack growth problem.")
     groups = add_run_options(parser, 1e-4)
+    add_gel_options(parser)
     groups["output"].add_argument(
         "--plot", metavar="FILE.png", default=None,
         help="draw mu, c and sigma22 near the tip over (log10 r, theta) to FILE "
@@ -470,6 +472,8 @@ def _tip_text(tp, solved: dict | None = None) -> str:
 
 
 def run(args) -> int:
+    if gel_requested(args):  # the finite-strain gel strip: its own options and output (ngcrack.cli.gel_run)
+        return run_gel(args)
     log = logger(args)
     with stdout_to_stderr():
         problem, disc = build_problem(args)
