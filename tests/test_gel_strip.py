@@ -169,3 +169,17 @@ def test_the_gel_is_a_formulation():
     assert {"u1", "u2", "mu", "c", "sigma11", "sigma22", "sigma12", "lam3"} <= set(derived)
     assert abs(ngs.Integrate(derived["c"], mesh) - (ngs.Integrate(stress.state(
         fields(stress, gfu.components)).d, mesh) - 1.0)) < 1e-12
+
+
+@pytest.mark.verification
+@pytest.mark.parametrize("kwargs, order, before", [
+    ({"stretch": 1.0001, "condition": "strain"}, 2, 0.6870176832153516),
+    ({"stretch": 1.2, "condition": "stress"}, 2, 0.7420473048650088),
+])
+def test_the_house_newton_gives_the_numbers_of_the_gel_stepping(kwargs, order, before):
+    """J*/J_e through fem.newton and fem.assembly as with the gel's own stepping (fem/stepping.py, removed;
+    the values it gave): measured 2.4e-11 at lam = 1.0001 and 8e-15 at lam = 1.2 (the chord
+    steps of the two Newtons differ; both stop far below the tolerance)."""
+    p = GelStripProblem(law=GEL, peclet=1.0, **kwargs)
+    result = solve_gel_strip(p, GelDiscretization(order=order))
+    assert result.J_over_Je == pytest.approx(before, abs=1e-9)

@@ -243,6 +243,26 @@ def test_the_line_search_carries_newton_where_full_steps_diverge():
     assert np.max(np.abs(gfu.vec.FV().NumPy())) < 1e-8
 
 
+@pytest.mark.unit
+def test_the_line_search_shortens_a_step_whose_residual_is_nan():
+    """r(u) = int ln(u/2) v dx from u = 10: the full Newton step goes to u = 10 - 10 ln 5 < 0, where
+    the residual is NaN (as the gel's below its dry volume); the line search halves it and Newton
+    converges to u = 2.  Without the line search the NaN iterate ends Newton."""
+    mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.4))
+    fes = ngs.H1(mesh, order=1)
+    u, v = fes.TnT()
+    a = ngs.BilinearForm(fes)
+    a += ngs.log(u / 2.0) * v * ngs.dx
+    gfu = ngs.GridFunction(fes)
+    gfu.Set(10.0)
+    with pytest.raises(SolveError, match="Newton failed"):
+        newton.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-10, maxit=10, max_reuse=0)
+    gfu.Set(10.0)
+    d = newton.solve_newton(a, gfu, inverse="umfpack", maxerr=1e-10, maxit=20, line_search=True)
+    assert d["line_search_backtracks"] >= 1 and d["newton_status"] == 0
+    assert np.max(np.abs(gfu.vec.FV().NumPy() - 2.0)) < 1e-9
+
+
 def _stretch_problem():
     """r(u) = int (1 + u^2) grad u . grad v dx on the unit square, u = p on the left, 0 on the right:
     the 1D solution u(x) with (u + u^3/3) linear in x, from p to 0."""
