@@ -8,7 +8,8 @@ import pytest
 
 import ngcrack
 from ngcrack.errors import SolveError
-from ngcrack.fem.stepping import continuation
+from ngcrack.fem.assembly import BoundaryValues
+from ngcrack.fem.newton import LoadPath, continuation, solve_newton
 from ngcrack.models.gel_strip import GelDiscretization, GelStripProblem, solve_gel_strip, solve_with_error
 from ngcrack.physics.gel import GelLaw, slow_limit
 
@@ -44,9 +45,10 @@ def test_the_problem_is_validated():
 
 @pytest.mark.unit
 def test_a_stalled_stepping_names_the_last_converged_load():
-    """A toy nonlinear problem (-div((1 + u^2) grad u) = 0, u = load on the boundary) that Newton
-    can solve, with too few Newton iterations allowed: the step halves until it is refused, and the
-    error names the last converged load."""
+    """A toy nonlinear problem (-div((1 + u^2) grad u) = 0, u = load x on the boundary) through the
+    house's Newton and load stepping, as the gel strip drives them (a first guess, the Dirichlet data
+    dof by dof): it reaches the load; with one Newton iteration allowed the step halves until it is
+    refused, and the error names the last converged load."""
     ngs = pytest.importorskip("ngsolve")
     mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.3))
     fes = ngs.H1(mesh, order=2, dirichlet="left|right")
@@ -54,17 +56,51 @@ def test_a_stalled_stepping_names_the_last_converged_load():
     a = ngs.BilinearForm(fes)
     a += (1 + u * u) * ngs.grad(u) * ngs.grad(v) * ngs.dx
     gfu = ngs.GridFunction(fes)
+    guesses = []
 
-    def set_load(g, load):
-        g.Set(load * ngs.x, definedon=mesh.Boundaries("left|right"))
+    def apply(load):
+        gfu.Set(load * ngs.x, definedon=mesh.Boundaries("left|right"))
 
-    report = continuation(a, gfu, set_load=set_load, start=0.0, target=2.0, first_step=0.5,
-                          tolerance=lambda load: 1e-10, newton_maxit=20)
-    assert report.loads[-1] == 2.0 and report.total_iterations > 0
+    def first_guess(load):
+        guesses.append(load)
+        gfu.Set(load * ngs.x)
+
+    path = LoadPath(apply=apply, start=0.0, stop=2.0, first_step=0.5, name="load", first_guess=first_guess)
+    report = continuation(lambda: solve_newton(a, gfu, inverse="umfpack", maxerr=1e-10, maxit=20,
+                                               line_search=True), gfu, path)
+    assert report["last_converged"] == 2.0 and report["newton_iterations"] > 0
+    assert guesses == [0.5]
     gfu.vec[:] = 0.0
-    with pytest.raises(SolveError, match="last converged load 0"):
-        continuation(a, gfu, set_load=set_load, start=0.0, target=2.0, first_step=1.0,
-                     tolerance=lambda load: 1e-14, newton_maxit=1, min_step=0.2)
+    path = LoadPath(apply=apply, start=0.0, stop=2.0, first_step=1.0, min_step=0.2, name="load")
+    with pytest.raises(SolveError, match="stopped at load = 0, the last converged"):
+        continuation(lambda: solve_newton(a, gfu, inverse="umfpack", maxerr=1e-14, maxit=1, line_search=True),
+                     gfu, path)
+
+
+@pytest.mark.unit
+def test_boundary_values_leave_the_other_dofs_alone():
+    """GridFunction.Set(..., definedon=Boundaries) zeroes the component's other dofs (the reason for
+    BoundaryValues); BoundaryValues changes only the dofs on the boundary."""
+    ngs = pytest.importorskip("ngsolve")
+    import numpy as np
+    mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.3))
+    fes = ngs.FESpace([ngs.H1(mesh, order=2, dirichlet="top"), ngs.H1(mesh, order=2, dirichlet="right")])
+    gfu = ngs.GridFunction(fes)
+    gfu.components[0].Set(1.0 + ngs.x)
+    gfu.components[1].Set(2.0 + ngs.y)
+    before = gfu.vec.FV().NumPy().copy()
+    right = BoundaryValues(fes, 1, "right")
+    right.set(gfu, 7.0)
+    after = gfu.vec.FV().NumPy()
+    changed = np.flatnonzero(after != before)
+    assert len(changed) > 0 and set(changed) <= set(right.dofs)
+    assert abs(gfu.components[1](mesh(1.0, 0.5)) - 7.0) < 1e-12
+    assert abs(gfu.components[1](mesh(0.5, 0.5)) - 2.5) < 1e-12
+    assert abs(gfu.components[0](mesh(0.5, 0.5)) - 1.5) < 1e-12
+    probe = ngs.GridFunction(fes)
+    probe.vec.data = gfu.vec
+    probe.components[1].Set(7.0, definedon=mesh.Boundaries("right"))
+    assert abs(probe.components[1](mesh(0.5, 0.5))) < 1e-12  # what Set does
 
 
 @pytest.mark.slow
@@ -98,3 +134,52 @@ def test_the_sharp_tip_is_the_limit_of_the_notch_at_lam_1_3():
     result = solve_gel_strip(p, GelDiscretization(order=3, tip_levels=4))
     assert result.J_over_Je == pytest.approx(0.75970, abs=1e-4)
     assert result.J_spread < 1e-4
+
+
+@pytest.mark.unit
+def test_the_gel_is_a_formulation():
+    """GelFormulation implements the protocol: z = ln F33 only in plane stress (L2), a nonlinear
+    residual that vanishes in the swollen state (u = 0, mu_n = 0, z = 0) and not under a stretch,
+    and the derived fields the samplers read."""
+    ngs = pytest.importorskip("ngsolve")
+    from ngcrack.fem.assembly import CoupledProblem, bilinear_form, spaces, trial_and_test
+    from ngcrack.physics.formulation import Formulation, fields
+    from ngcrack.physics.gel_forms import GelFormulation
+
+    stress, strain = GelFormulation(GEL, "stress"), GelFormulation(GEL, "strain")
+    assert isinstance(stress, Formulation) and not stress.linear and stress.dim == 2
+    names = [u.name for u in stress.unknowns(displacement_order=3, potential_order=2, dirichlet={"u2": "top"})]
+    assert names == ["u1", "u2", "mu", "z"]
+    assert stress.unknowns(displacement_order=3, potential_order=2, dirichlet={})[3].space == "L2"
+    assert [u.name for u in strain.unknowns(displacement_order=3, potential_order=2, dirichlet={})] == \
+        ["u1", "u2", "mu"]
+    mesh = ngs.Mesh(ngs.unit_square.GenerateMesh(maxh=0.4))
+    problem = CoupledProblem(formulation=stress, crack_speed=1.0, displacement_order=2, potential_order=1,
+                             displacement_dirichlet=("", ""), potential_dirichlet="", supg=False)
+    fes = spaces(mesh, problem)
+    a = bilinear_form(mesh, fes, problem, trial_and_test(fes, problem))
+    gfu = ngs.GridFunction(fes)
+    r = gfu.vec.CreateVector()
+    a.Apply(gfu.vec, r)
+    assert r.Norm() < 1e-12
+    gfu.components[1].Set(0.1 * ngs.y)
+    a.Apply(gfu.vec, r)
+    assert r.Norm() > 1e-3
+    derived = stress.derived_fields(fields(stress, gfu.components))
+    assert {"u1", "u2", "mu", "c", "sigma11", "sigma22", "sigma12", "lam3"} <= set(derived)
+    assert abs(ngs.Integrate(derived["c"], mesh) - (ngs.Integrate(stress.state(
+        fields(stress, gfu.components)).d, mesh) - 1.0)) < 1e-12
+
+
+@pytest.mark.verification
+@pytest.mark.parametrize("kwargs, order, before", [
+    ({"stretch": 1.0001, "condition": "strain"}, 2, 0.6870176832153516),
+    ({"stretch": 1.2, "condition": "stress"}, 2, 0.7420473048650088),
+])
+def test_the_house_newton_gives_the_numbers_of_the_gel_stepping(kwargs, order, before):
+    """J*/J_e through fem.newton and fem.assembly as with the gel's own stepping (fem/stepping.py, removed;
+    the values it gave): measured 2.4e-11 at lam = 1.0001 and 8e-15 at lam = 1.2 (the chord
+    steps of the two Newtons differ; both stop far below the tolerance)."""
+    p = GelStripProblem(law=GEL, peclet=1.0, **kwargs)
+    result = solve_gel_strip(p, GelDiscretization(order=order))
+    assert result.J_over_Je == pytest.approx(before, abs=1e-9)

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from functools import reduce
 
 import ngsolve as ngs
+import numpy as np
 
 from ..errors import SolveError
 from ..physics.cohesive import ZONES, traction_work, zone_diffusion
@@ -41,7 +42,7 @@ from .sampling import element_extents
 from .solver import blas_limits, choose_inverse, solve_linear
 
 __all__ = ["CoupledProblem", "DirichletDatum", "spaces", "trial_and_test", "bilinear_form", "zone_transport",
-           "set_dirichlet", "solve_steady", "solve_coupled"]
+           "set_dirichlet", "BoundaryValues", "solve_steady", "solve_coupled"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -183,8 +184,35 @@ def set_dirichlet(gfu: ngs.GridFunction, dirichlet, problem: CoupledProblem) -> 
         gfu.components[index[datum.field]].Set(datum.value, definedon=mesh.Boundaries(datum.boundaries))
 
 
+class BoundaryValues:
+    """Dirichlet data of one component of a product space on some boundaries, written into a
+    GridFunction dof by dof: ``GridFunction.Set(value, definedon=mesh.Boundaries(...))`` sets
+    the component's other dofs to zero, which destroys a load step's predictor (the secant
+    through the last two solutions), so the value is interpolated into a work GridFunction and
+    only the dofs of those boundaries are copied."""
+
+    def __init__(self, fes, component: int, boundaries: str):
+        self.component, self.boundaries = component, boundaries
+        self.work = ngs.GridFunction(fes)
+        mesh, start = fes.mesh, fes.Range(component).start
+        region = mesh.Boundaries(boundaries).Mask()
+        dofs: set[int] = set()
+        for el in fes.components[component].Elements(ngs.BND):
+            if region[el.index]:
+                dofs.update(d for d in el.dofs if d >= 0)
+        self.dofs = np.array(sorted(start + d for d in dofs), dtype=int)
+
+    def set(self, gfu: ngs.GridFunction, value) -> None:
+        """Set the component of ``gfu`` to ``value`` (a number or CoefficientFunction) on the
+        boundaries, leaving every other dof as it is."""
+        mesh = gfu.space.mesh
+        self.work.components[self.component].Set(value, definedon=mesh.Boundaries(self.boundaries))
+        gfu.vec.FV().NumPy()[self.dofs] = self.work.vec.FV().NumPy()[self.dofs]
+
+
 def solve_steady(a: ngs.BilinearForm, f: ngs.LinearForm, gfu: ngs.GridFunction, *,
-                 inverse: str, nonlinear=None, linear: bool = True, maxerr: float | None = None,
+                 inverse: str, nonlinear=None, linear: bool = True,
+                 maxerr: float | Callable[[], float] | None = None,
                  maxit: int = 25, load: LoadPath | None = None) -> tuple[dict, dict]:
     """Assemble and solve a steady problem whose Dirichlet values are set in ``gfu``.
 
@@ -243,14 +271,15 @@ def _solve_nonlinear(a, gfu, *, inverse, nonlinear, maxerr, maxit, load):
     t0 = time.perf_counter()
 
     def solve() -> dict:
-        return solve_newton(a, gfu, inverse=inverse, maxerr=maxerr, maxit=maxit, line_search=True)
+        tolerance = maxerr() if callable(maxerr) else maxerr
+        return solve_newton(a, gfu, inverse=inverse, maxerr=tolerance, maxit=maxit, line_search=True)
     diagnostics = {"inverse": choose_inverse(inverse), "condensed": bool(a.condense)}
     diagnostics.update(solve() if load is None else continuation(solve, gfu, load))
     return diagnostics, {"assemble_s": 0.0, "solve_s": time.perf_counter() - t0}
 
 
 def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "auto",
-                  newton_tolerance: float | None = None, newton_maxit: int = 25, admit=None,
+                  newton_tolerance: float | Callable[[], float] | None = None, newton_maxit: int = 25, admit=None,
                   initial: Callable[[ngs.GridFunction], None] | None = None,
                   load: Callable[[ngs.GridFunction], LoadPath] | None = None):
     """Solve (A.1), (A.2) on ``mesh`` with the Dirichlet data ``dirichlet``.
@@ -260,11 +289,12 @@ def solve_coupled(mesh, problem: CoupledProblem, dirichlet, *, inverse: str = "a
     ``newton_tolerance`` (absolute), at most ``newton_maxit`` iterations.  A nonlinear
     formulation starts from ``initial(gfu)`` (the model's first guess, called after the Dirichlet
     data are set; default: zero but for them) and is solved by Newton with a line search, along
-    the load path ``load(gfu)`` when given.  ``admit(ndof)``, when given, is called once the
-    spaces are built and before anything is assembled (a model's memory check, which raises to
-    refuse the solve).  Newton always starts from the linear solve: a neighbouring solution of
-    a sweep, scaled, was never the better start (benchmarks/results/sweep_continuation.csv;
-    docs/notes/sweeps.md, "Newton's start").
+    the load path ``load(gfu)`` when given; there ``newton_tolerance`` may be a function of no
+    arguments, read at each load step (a tolerance that scales with the load).  ``admit(ndof)``,
+    when given, is called once the spaces are built and before anything is assembled (a model's
+    memory check, which raises to refuse the solve).  Newton always starts from the linear
+    solve: a neighbouring solution of a sweep, scaled, was never the better start
+    (benchmarks/results/sweep_continuation.csv; docs/notes/sweeps.md, "Newton's start").
 
     Returns ``(gfu, diagnostics, times)``: the GridFunction on :func:`spaces`, the solver's
     diagnostics (:func:`solve_steady`) and ``{"assemble_s", "solve_s"}`` (``assemble_s``

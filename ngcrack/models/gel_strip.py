@@ -14,7 +14,8 @@ linear strip's (:mod:`ngcrack.models.strip`):
   u1 = 0 in plane stress, traction free in plane strain (the far field needs F11 = 1/lam there).
 
 Plane stress carries z = ln F33 as an L2 unknown with s33 = 0 weakly (condensed element by
-element).  The load lam is stepped from 1 (:func:`ngcrack.fem.stepping.continuation`); J* is the
+element).  The load lam is stepped from 1 (:func:`ngcrack.fem.newton.continuation`, Newton with
+the line search of :func:`ngcrack.fem.newton.solve_newton`); J* is the
 domain integral of Bouklas et al. (2015) over several domains (:func:`ngcrack.physics.gel_forms.j_domain_integrand`),
 J_e = G h (lam^2 + lam^-2 - 2).
 """
@@ -28,18 +29,25 @@ import ngsolve as ngs
 import numpy as np
 
 from ..errors import SolveError
+from ..fem.assembly import BoundaryValues, CoupledProblem, solve_coupled
+from ..fem.newton import LoadPath
 from ..fem.notch_mesh import notched_strip_mesh
-from ..fem.stepping import continuation
 from ..inputs.discretization import Discretization
 from ..inputs.strip import StripProblem
+from ..physics.formulation import fields
 from ..physics.gel import GelLaw, far_potential, j_elastic, slow_limit
-from ..physics.gel_forms import j_domain_integrand, plane_state, residual
+from ..physics.gel_forms import GelFormulation, radial_weight
 from .strip import solve_strip
 
 __all__ = ["GelStripProblem", "GelDiscretization", "GelStripResult", "solve_gel_strip", "solve_with_error",
+           "gel_problem", "gel_discretization", "solve_gel_problem",
            "gel_strip_mesh",
            "JDOMAINS"]
 
+NEWTON_MAXIT = 20
+"""Newton iterations of one load step before the step is halved."""
+MIN_STEP = 1e-5
+"""The smallest load step in lam before the stepping gives up."""
 JDOMAINS = ((0.1, 0.4), (0.2, 0.8), (0.1, 0.2), (0.4, 0.8), (0.2, 0.4))
 """(r1, r2) of the J* weights (q = 1 inside r1, 0 outside r2), in units of h."""
 
@@ -170,16 +178,6 @@ def gel_strip_mesh(problem: GelStripProblem, disc: GelDiscretization):
                               curve_order=curve)
 
 
-def _boundary_dofs(fes, component: int, name: str) -> np.ndarray:
-    """The global dof numbers of component ``component`` of the product space on the boundary ``name``."""
-    start = fes.Range(component).start
-    dofs: set[int] = set()
-    for el in fes.components[component].Elements(ngs.BND):
-        if el.mat == name:
-            dofs.update(d for d in el.dofs if d >= 0)
-    return np.array(sorted(start + d for d in dofs), dtype=int)
-
-
 def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization | None = None, *,
                     mesh=None, keep_solution: bool = False, linear: bool = False) -> GelStripResult:
     """Solve the gel strip by load stepping in the stretch from lam = 1 and return J*/J_e;
@@ -198,79 +196,68 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
         mesh = gel_strip_mesh(problem, disc)
     timings["mesh_s"] = time.perf_counter() - t0
 
-    k = disc.order
-    u1_fixed = "left|top|right" if plane_stress else "left"
-    mu_fixed = "left|right|crack|notch" if problem.faces == "immersed" else "left|right"
-    U1 = ngs.H1(mesh, order=k + 1, dirichlet=u1_fixed)
-    U2 = ngs.H1(mesh, order=k + 1, dirichlet="top|ligament")
-    M = ngs.H1(mesh, order=k, dirichlet=mu_fixed)
-    spaces = [U1, U2, M] + ([ngs.L2(mesh, order=k)] if plane_stress else [])
-    fes = ngs.FESpace(spaces)
-    trials, tests = fes.TrialFunction(), fes.TestFunction()
-    u, v = (trials[0], trials[1]), (tests[0], tests[1])
-    mu, w = trials[2], tests[2]
-    z, y = (trials[3], tests[3]) if plane_stress else (None, None)
-    state = plane_state(law, u, mu, z)
-    h_e = ngs.specialcf.mesh_size
-    a = ngs.BilinearForm(fes, condense=plane_stress)
-    a += residual(law, problem.condition, problem.peclet, state, v, w, y, s33_scale=h_e * h_e).Compile() * ngs.dx
-    gfu = ngs.GridFunction(fes)
-    gfu.vec[:] = 0.0
-    top = _boundary_dofs(fes, 1, "top")
-    right = _boundary_dofs(fes, 2, "right")
-    work = ngs.GridFunction(fes)
-
-    def set_load(g, lam):  # the Dirichlet data that change with lam (the others are 0)
-        # (GridFunction.Set with definedon=Boundaries zeroes the component's other dofs: copy instead)
-        work.components[1].Set(lam - 1.0, definedon=mesh.Boundaries("top"))
-        work.components[2].Set(far_potential(lam), definedon=mesh.Boundaries("right"))
-        values, data = g.vec.FV().NumPy(), work.vec.FV().NumPy()
-        values[top] = data[top]
-        values[right] = data[right]
-
-    def initial_guess(g, lam):  # the homogeneous stretch u2 = eps X2 (not the jump at the top alone)
-        g.vec[:] = 0.0
-        g.components[1].Set((lam - 1.0) * ngs.y)
-
+    formulation = GelFormulation(law, problem.condition)
+    coupled = CoupledProblem(formulation=formulation, crack_speed=problem.peclet, displacement_order=disc.order + 1,
+                             potential_order=disc.order, supg=False,
+                             displacement_dirichlet=("left|top|right" if plane_stress else "left", "top|ligament"),
+                             potential_dirichlet="left|right|crack|notch" if problem.faces == "immersed"
+                             else "left|right")
     scale = float(np.sqrt(ngs.Integrate(1.0, mesh)))  # sqrt(area): the energy norm of a unit strain
-    t0 = time.perf_counter()
+    current = {"lam": 1.0}
+
+    def load(gfu) -> LoadPath:
+        top, right = BoundaryValues(gfu.space, 1, "top"), BoundaryValues(gfu.space, 2, "right")
+
+        def apply(lam: float) -> None:  # the Dirichlet data that change with lam (the others are 0)
+            current["lam"] = lam
+            top.set(gfu, lam - 1.0)
+            right.set(gfu, far_potential(lam))
+
+        def first_guess(lam: float) -> None:  # the homogeneous stretch u2 = eps X2 (not the jump at the top alone)
+            gfu.vec[:] = 0.0
+            gfu.components[1].Set((lam - 1.0) * ngs.y)
+
+        return LoadPath(apply=apply, start=1.0, stop=lam_target, first_step=disc.first_step, min_step=MIN_STEP,
+                        name="lambda", first_guess=first_guess)
+
+    def tolerance() -> float:  # Newton stops on sqrt(|r . du|) < tol eps sqrt(A)
+        return disc.newton_tolerance * (current["lam"] - 1.0) * scale
+
     try:
-        with ngs.TaskManager():
-            report = continuation(a, gfu, set_load=set_load, start=1.0, target=lam_target,
-                                  first_step=disc.first_step, initial_guess=initial_guess,
-                                  tolerance=lambda lam: disc.newton_tolerance * (lam - 1.0) * scale,
-                                  inverse=disc.inverse)
+        gfu, report, times = solve_coupled(mesh, coupled, [], inverse=disc.inverse, newton_tolerance=tolerance,
+                                           newton_maxit=NEWTON_MAXIT, load=load)
     except SolveError as exc:
         raise SolveError(f"gel strip (lam = {lam_target:g}, Pe = {problem.peclet:g}, {problem.condition}, "
                          f"{problem.faces}, r_n = {problem.notch_radius:g}): {exc}", exc.diagnostics) from exc
-    timings["solve_s"] = time.perf_counter() - t0
-
+    fes = gfu.space
+    loads = [step["lambda"] for step in report["load_history"]]
+    timings.update(times)
     t0 = time.perf_counter()
-    g = gfu.components
-    post = plane_state(law, (g[0], g[1]), g[2], g[3] if plane_stress else None)
+    post = fields(formulation, gfu.components)
     Je = j_elastic(lam_target)
-    order = 2 * (k + 1) + 4
-    values = [2.0 * ngs.Integrate(j_domain_integrand(post, r1, r2).Compile(), mesh, order=order) / Je
-              for r1, r2 in disc.domains]
+    order = 2 * (disc.order + 1) + 4
+    integrands = formulation.j_integrands(post, [radial_weight(r1, r2) for r1, r2 in disc.domains])
+    values = [2.0 * ngs.Integrate(integrand.Compile(), mesh, order=order) / Je for integrand in integrands]
     if not all(np.isfinite(values)):
         raise SolveError(f"J* is not finite: {values} (lam = {lam_target:g}, Pe = {problem.peclet:g}, "
                          f"{problem.condition}, {problem.faces}, r_n = {problem.notch_radius:g})",
-                         {"loads": report.loads, "solution": {"mesh": mesh, "gfu": gfu}})
+                         {"loads": loads, "solution": {"mesh": mesh, "gfu": gfu}})
     timings["post_s"] = time.perf_counter() - t0
     j_linear = None
     if linear:
         t0 = time.perf_counter()
         strip = StripProblem(peclet=problem.peclet, poisson_ratio=law.nu, condition=problem.condition,
                              faces=problem.faces)
-        j_linear = solve_strip(strip, Discretization(order=k + 2), keep_solution=False, snapshot=False).J_over_Je
+        j_linear = solve_strip(strip, Discretization(order=disc.order + 2), keep_solution=False,
+                               snapshot=False).J_over_Je
         timings["linear_s"] = time.perf_counter() - t0
     return GelStripResult(problem=problem, discretization=disc, J_over_Je=float(np.mean(values)),
                           J_linear_over_Je=j_linear,
                           J_domains=values, J_spread=float(np.max(values) - np.min(values)),
                           slow_limit=slow_limit(law, lam_target, problem.condition),
-                          load_steps=len(report.loads), newton_iterations=report.total_iterations,
-                          factorisations=report.total_factorisations,
-                          loads=report.loads, ndof=fes.ndof, timings=timings, rejected=report.rejected,
+                          load_steps=report["load_steps"], newton_iterations=report["newton_iterations"],
+                          factorisations=report["factorizations"],
+                          loads=loads, ndof=fes.ndof, timings=timings, rejected=report["load_rejected"],
                           solution={"mesh": mesh, "gfu": gfu} if keep_solution else None)
 
 
@@ -287,3 +274,34 @@ def solve_with_error(problem: GelStripProblem, discretization: GelDiscretization
     result = solve_gel_strip(problem, disc, mesh=mesh, linear=linear)
     result.J_error = abs(result.J_over_Je - low.J_over_Je)
     return result
+
+
+def gel_problem(problem: StripProblem) -> GelStripProblem:
+    """The :class:`GelStripProblem` of a :class:`~ngcrack.inputs.strip.StripProblem` whose ``law`` is a
+    GelLaw (a sharp crack)."""
+    if problem.law is None or problem.stretch is None:
+        raise ValueError("a StripProblem of the linear gel (law=None) is not a gel strip")
+    return GelStripProblem(law=problem.law, stretch=problem.stretch, peclet=problem.peclet,
+                           condition=problem.condition, faces=problem.faces)
+
+
+def gel_discretization(discretization: Discretization | GelDiscretization | None) -> GelDiscretization:
+    """The gel strip's discretisation: the defaults, a GelDiscretization as it is, or a
+    :class:`~ngcrack.inputs.discretization.Discretization` whose ``order`` becomes the gel's order of
+    mu (u one above; the rest of the gel's defaults)."""
+    if discretization is None:
+        return GelDiscretization()
+    if isinstance(discretization, GelDiscretization):
+        return discretization
+    return GelDiscretization(order=discretization.order)
+
+
+def solve_gel_problem(problem: StripProblem, discretization: Discretization | GelDiscretization | None = None, *,
+                      keep_solution: bool = False, error: bool = False, linear: bool = False) -> GelStripResult:
+    """Solve the finite-strain gel strip of a StripProblem (:func:`gel_problem`,
+    :func:`gel_discretization`): :func:`solve_gel_strip`, or with ``error`` :func:`solve_with_error`;
+    with ``linear`` also the linear strip's J*/J_e at the gel's nu."""
+    p, disc = gel_problem(problem), gel_discretization(discretization)
+    if error:
+        return solve_with_error(p, disc, linear=linear)
+    return solve_gel_strip(p, disc, keep_solution=keep_solution, linear=linear)

@@ -9,7 +9,7 @@ in units of kT.  Energies and stresses of the dry-reference functions (:meth:`Ge
 
 The strip is solved in the free-swollen reference (F = lam0 Fs, Fs = I + Grad u, lengths
 swollen) in the paper's normalisation: stresses and energies per swollen volume by the
-linearised shear modulus G = N kT/lam0, the chemical potential by Omega G measured from mu0,
+linearised shear modulus G = N kT/lam0, the chemical potential by Omega G, counted from mu0,
 mu_n = (mu - mu0)/(Omega G), and Omega(c - c0) = det Fs - 1.  With these the small-strain
 limit is the linear gel of :mod:`ngcrack.physics.law` with the Poisson ratio :attr:`GelLaw.nu`.
 
