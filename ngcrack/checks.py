@@ -56,6 +56,11 @@ FLAGS = {
     "J_radius_unresolved": "crack-tip model with a cohesive zone: the error bar of the "
                            "extrapolation of J* to an infinite disc exceeds 1e-3 of J* (the "
                            "flag text gives it)",
+    "free_face_unresolved": "the 3D sheet without a cohesive zone: its local J* at the free face is "
+                            "not converged (the corner singularity where the front meets the face), so "
+                            "J_surface_over_Je is null; the mean over the outer tenth of the "
+                            "half-thickness is given instead with its bar, or null when its bar exceeds "
+                            "5 % of it",
     "J_off_limit": "a strip without a cohesive zone at Pe <= 1e-4 (>= 1e8) is more than "
                    "1e-4 (1e-3) off the closed-form slow (fast) limit",
 }

@@ -108,6 +108,12 @@ class SheetFront:
     (same units), ``KI_resolved`` whether the mesh resolves it: an unresolved level has
     ``KI_over_Ke`` NaN (the free face, whose corner singularity is not the r^(1/2) field, is
     one).  Files written before K_I(x3) existed read back with these three ``None``.
+
+    ``J_band`` is the surface band's mean J*/J_e: J*(x3) weighted linearly from 0 at
+    (1 - ``band_fraction``) t/2 to 1 at the free face (:func:`ngcrack.models.sheet.surface_band_weight`),
+    the defined quantity that stands for the free face, whose local value (``J_surface``) does not
+    converge; ``J_band_error`` its error bar (NaN ``J_band`` where the bar exceeds
+    :data:`ngcrack.models.sheet.BAND_UNRESOLVED_ABOVE` of it, and without a zone both NaN).
     """
 
     x3: np.ndarray
@@ -117,6 +123,9 @@ class SheetFront:
     KI_over_Ke: np.ndarray | None = None
     KI_error: np.ndarray | None = None
     KI_resolved: np.ndarray | None = None
+    J_band: float = float("nan")
+    J_band_error: float = float("nan")
+    band_fraction: float = float("nan")
 
     @property
     def J_mid(self) -> float:
@@ -127,6 +136,19 @@ class SheetFront:
     def J_surface(self) -> float:
         """The local J*/J_e at the free face (a mean over the thinnest layer: see the class)."""
         return float(self.J_over_Je[-1])
+
+    def surface_summary(self, zone: str | None) -> dict:
+        """The free face's JSON keys: ``J_surface_over_Je`` (null without a cohesive zone: not
+        converged; with one J*_tip at the face), ``J_surface_layer_over_Je`` and
+        ``J_surface_layer_error`` (the surface band, null where unresolved or not computed) and
+        ``surface_layer_fraction`` (the band's width over t/2)."""
+        def finite(v: float) -> float | None:
+            return float(v) if np.isfinite(v) else None
+        band = finite(self.J_band)
+        return {"J_surface_over_Je": self.J_surface if zone is not None else None,
+                "J_surface_layer_over_Je": band,
+                "J_surface_layer_error": None if band is None else finite(self.J_band_error),
+                "surface_layer_fraction": finite(self.band_fraction)}
 
     def KI_at(self, k: int) -> tuple[float | None, float | None]:
         """(K_I/K_e, its error bar) at level ``k``; (None, None) when unresolved or not computed,
@@ -218,7 +240,7 @@ class Result:
             assert self.front is not None
             (ki_mid, ki_mid_error), (ki_surface, ki_surface_error) = self.front.KI_at(0), self.front.KI_at(-1)
             out.update({"thickness": problem.thickness, "t_over_lss": problem.t_over_lss,
-                        "J_mid_over_Je": self.front.J_mid, "J_surface_over_Je": self.front.J_surface,
+                        "J_mid_over_Je": self.front.J_mid, **self.front.surface_summary(problem.zone),
                         "KI_mid_over_Ke": ki_mid, "KI_mid_over_Ke_error": ki_mid_error,
                         "KI_surface_over_Ke": ki_surface, "KI_surface_over_Ke_error": ki_surface_error,
                         "layers": len(self.front.layers) - 1,

@@ -177,7 +177,7 @@ def test_thin_sheet_is_the_plane_stress_strip(solved):
     strain = solved(THIN.plane_strain_strip()).J_over_Je
     assert abs(r.J_over_Je - strip) < 1e-3
     assert abs(r.J_over_Je - strain) > 10 * abs(r.J_over_Je - strip)
-    assert r.J_spread < 1e-4 and not r.flags
+    assert r.J_spread < 1e-4 and [f.split(":")[0] for f in r.flags] == ["free_face_unresolved"]
 
 
 @pytest.mark.verification
@@ -343,8 +343,14 @@ def test_run_model_sheet_json(capsys, tmp_path):
     obj = json.loads(out)
     assert SHEET_KEYS <= set(obj), SHEET_KEYS - set(obj)
     assert obj["model"] == "sheet" and obj["thickness"] == 0.02 and obj["t_over_lss"] == pytest.approx(0.02)
-    assert obj["J_mid_over_Je"] > obj["J_over_Je"] > obj["J_surface_over_Je"] > 0
+    # the free face: the local value is not converged (null, flagged); the surface band with its bar
+    assert obj["J_surface_over_Je"] is None and "free_face_unresolved" in obj["flag_codes"]
+    assert obj["surface_layer_fraction"] == sheet.SURFACE_BAND
+    assert obj["J_mid_over_Je"] > obj["J_over_Je"] > obj["J_surface_layer_over_Je"] > 0
+    assert 0 < obj["J_surface_layer_error"] < 5e-2 * obj["J_surface_layer_over_Je"]
     back = nc.load_result(out_file)
+    assert back.front.J_band == obj["J_surface_layer_over_Je"]
+    assert back.front.J_band_error == obj["J_surface_layer_error"]
     assert back.problem == THIN and back.front is not None
     assert back.front.J_mid == obj["J_mid_over_Je"] and back.J_over_Je == obj["J_over_Je"]
     np.testing.assert_array_equal(back.front.layers, sheet.sheet_levels(THIN, back.discretization))
@@ -366,6 +372,57 @@ def test_run_model_sheet_json(capsys, tmp_path):
 ])
 def test_run_model_sheet_refusals(refused, argv, message):
     refused(["run", "--model", "sheet", *argv, "--json", "--quiet"], message)
+
+
+@pytest.mark.unit
+def test_surface_band_has_its_kink_on_a_level():
+    """The surface band's inner edge (1 - SURFACE_BAND) t/2 is a layer level (the weight is smooth
+    inside every element), its weight integrates to SURFACE_BAND t/4, and the thickness mean and
+    the other levels are the layering of layer_levels otherwise."""
+    for problem in (THIN, nc.SheetProblem(peclet=4000.0, thickness=0.05)):
+        half = problem.thickness / 2
+        levels = sheet.sheet_levels(problem, nc.SheetDiscretization())
+        assert np.isclose(levels, (1 - sheet.SURFACE_BAND) * half, rtol=1e-14, atol=0).sum() == 1
+        assert np.all(np.diff(levels) > 0) and levels[0] == 0 and levels[-1] == half
+    band, error = sheet.surface_band(np.array([0.60, 0.61, 0.605]))
+    assert band == pytest.approx(0.605) and error == pytest.approx(2 * 0.01)
+
+
+@pytest.mark.integration
+def test_run_model_sheet_records_the_options_given(capsys):
+    """--order given: the choice for --tol is not used and the JSON says so (tol_overridden,
+    tol_used, tol_choice); the orders in one notation, mu/u, in the progress line and the refusal."""
+    rc = main(["run", "--model", "sheet", "--thickness", "0.02", "--Pe", "1", "--order", "1", "--surface-layer",
+               "0.25", "--json", "--no-tip-fields"])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    obj = json.loads(out)
+    assert obj["tol_overridden"] == ["--order", "--surface-layer"] and obj["tol_used"] is False
+    assert obj["tol_choice"]["source"] == "given" and "--order" in obj["tol_choice"]["note"]
+    assert obj["tol"] == 1e-3  # the sheet's default accuracy
+    assert "order 1/2 (mu/u)" in err
+    rc = main(["run", "--model", "sheet", "--thickness", "0.02", "--Pe", "1", "--order", "1", "--memory-limit",
+               "0.001", "--json", "--quiet"])
+    assert rc == 2 and "order 1/2 (mu/u)" in capsys.readouterr().err
+
+
+@pytest.mark.unit
+def test_sheet_choice_is_the_cheapest_measured_one_that_fits():
+    """Where the table holds the case, the choice is a measured row meeting tol with its safety
+    factor, of fewest dofs; where no row holds, the default; a refusal where nothing fits."""
+    from ngcrack.sheet_choice import SAFETY, sheet_choice, table_rows
+
+    thick = nc.SheetProblem(peclet=4000.0, thickness=0.05)  # t/l_ss = 200: the default needs 11.4 GiB
+    choice = sheet_choice(thick, 1e-3, limit_gib=10.0)
+    assert choice.source == "table" and choice.memory_gib <= 10.0
+    assert SAFETY * abs(choice.measured_error) <= 1e-3 and choice.band[0] <= 200 <= choice.band[1]
+    holding = [r for r in table_rows() if r["t_over_lss_low"] <= 200 <= r["t_over_lss_high"]
+               and SAFETY * r["error"] <= 1e-3]
+    assert choice.variant in {r["variant"] for r in holding}
+    outside = sheet_choice(nc.SheetProblem(peclet=1e3, thickness=1.0), 1e-3, limit_gib=1e9)  # t/l_ss = 1000
+    assert outside.source == "default" and "outside the bands" in outside.note
+    with pytest.raises(MemoryError, match=r"would need about .* GiB .* against the limit 0.001 GiB"):
+        sheet_choice(thick, 1e-3, limit_gib=1e-3)
 
 
 @pytest.mark.integration

@@ -180,14 +180,25 @@ def add_tolerance_option(num, default: float | None) -> None:
 
     low, high = TOLERANCE_RANGE
     text = f"default: {default:g}" if default is not None else "default: none, ngcrack.Discretization()"
-    num.add_argument("--tol", type=number(float), default=default, metavar="TOL",
+    num.add_argument("--tol", type=number(float), default=default, metavar="TOL", action=_GivenTolerance,
                      help=f"accuracy asked for on J*/J_e, in [{low:g}, {high:g}] ({text}): the cheapest "
                           "discretisation measured to meet it for the case, from the table of "
                           "benchmarks/tolerance_table.py (ngcrack.discretization.tolerance_choice); "
                           "--order, --maxh, --wake and the other options above that set the accuracy "
                           "replace its choice (then ngcrack.Discretization() with them), --inverse "
                           "does not "
-                          "(--model strip; the crack-tip model keeps its default)")
+                          "(--model strip; --model sheet: on its thickness mean, default 1e-3, from "
+                          "ngcrack/sheet_choice_table.csv within --memory-limit, ngcrack.sheet_choice; "
+                          "the crack-tip model keeps its default)")
+
+
+class _GivenTolerance(argparse.Action):
+    """Store ``--tol`` and record that it was given (``tol_given``): the sheet's default accuracy
+    differs from the strip's."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, self.dest, values)
+        namespace.tol_given = True
 
 
 def strip_discretization(args, problem):
@@ -213,6 +224,8 @@ def tolerance_keys(args, problem) -> dict:
     from ..discretization import tolerance_choice
 
     tol = getattr(args, "tol", None)
+    if getattr(args, "sheet_tol_keys", None) is not None and problem.model == "sheet":
+        return args.sheet_tol_keys  # what the sheet's choice did (ngcrack.cli.sheet.choose)
     if tol is None:
         return {}
     try:

@@ -98,9 +98,6 @@ def add_sheet_options(parser: argparse.ArgumentParser) -> None:
                        metavar="GIB", help="refuse a solve whose memory estimate exceeds GIB (default 10)")
 
 
-SHEET_OPTIONS = ("order", "displacement_offset", "tip_levels", "length", "maxh", "inverse", "surface_layer",
-                 "layer_ratio", "memory_limit_gib")
-"""Command-line options that set a :class:`~ngcrack.sheet_inputs.SheetDiscretization` field of the same name."""
 
 
 def add_output_options(parser: argparse.ArgumentParser) -> Any:
@@ -157,7 +154,13 @@ def build_problem(args):
     if args.model == "tip":
         return _build_tip(args)
     if args.model == "sheet":
-        return _build_sheet(args)
+        from .sheet import build_sheet, choose
+
+        problem, disc, given = build_sheet(args)
+        _check_solver_and_output(args, disc)
+        if getattr(args, "sheet_choice", False):  # run, not convergence
+            disc = choose(args, problem, disc, given)
+        return problem, disc
     for option, value in (("--thickness", args.thickness), ("--surface-layer", args.surface_layer),
                           ("--layer-ratio", args.layer_ratio), ("--memory-limit", args.memory_limit_gib)):
         if value is not None:
@@ -201,58 +204,6 @@ def _check_solver_and_output(args, disc) -> None:
         except ValueError as exc:
             raise InputError(f"--plot = {args.plot!r}: {exc}") from None
         check_writable_option("--plot", args.plot, written)
-
-
-def _build_sheet(args):
-    """SheetProblem and SheetDiscretization from the arguments; InputError on bad input."""
-    from ..sheet_inputs import SheetDiscretization, SheetProblem
-
-    missing = [name for name, value in (("--Pe", args.Pe), ("--thickness", args.thickness)) if value is None]
-    if missing:
-        raise InputError(f"the following arguments are required: {', '.join(missing)} (for --model sheet)")
-    for option, value in (("--radius", args.radius), ("--Ke", args.Ke), ("--lc-over-lss", args.lc_over_lss),
-                          ("--wake", args.wake), ("--ligament-layers", args.ligament_layers)):
-        if value is not None:
-            raise InputError(f"{option} does not apply to --model sheet (its x3 layers are set by "
-                             "--surface-layer and --layer-ratio)")
-    if args.condition != "stress":
-        raise InputError("--condition does not apply to --model sheet: the sheet is 3D, neither plane "
-                         "stress nor plane strain")
-    try:
-        problem = SheetProblem(peclet=args.Pe, thickness=args.thickness, poisson_ratio=args.nu,
-                               applied_strain=args.strain, faces=args.faces, cohesive_length=args.lc,
-                               zone=args.zone)
-        given = {k: getattr(args, k, None) for k in SHEET_OPTIONS}
-        disc = SheetDiscretization(**{k: v for k, v in given.items() if v is not None})
-    except (ValueError, TypeError) as exc:
-        raise InputError(option_message(exc)) from None
-    _check_solver_and_output(args, disc)
-    return problem, disc
-
-
-def _sheet_value(value: float | None, error: float | None) -> str:
-    return "unresolved" if value is None else f"{value:.5f} +- {error:.1e}"
-
-
-def _sheet_text_summary(result, output) -> str:
-    p, d, front = result.problem, result.discretization, result.front
-    stress = closed_form("J_fast", p.poisson_ratio, "stress")
-    slow = closed_form("J_slow", p.poisson_ratio, "stress")
-    lines = [
-        f"ngcrack sheet: t/h = {p.thickness:g}, Pe = {p.peclet:g} (t/l_ss = {p.t_over_lss:g}), "
-        f"{p.faces} faces, nu = {p.poisson_ratio:g}, order {d.order}/{d.order + d.displacement_offset}, "
-        f"{len(front.layers) - 1} layers in x3",
-        f"  J*/J_e   = {result.J_over_Je:.6f}   (thickness mean; path dependence: spread over {len(result.J_domains)} "
-        f"domains {result.J_spread:.1e})",
-        f"  local    : mid-plane {front.J_mid:.6f}, free face {front.J_surface:.6f} (mean over the "
-        "thinnest layer; the corner singularity)",
-        f"  K_I/K_e  : mid-plane {_sheet_value(*front.KI_at(0))}, free face {_sheet_value(*front.KI_at(-1))} "
-        "(from the opening, drained plane-strain E')",
-        f"  limits   : slow {slow:.6f} (every t), fast plane stress {stress:.6f}, fast plane strain "
-        f"{closed_form('J_fast', p.poisson_ratio, 'strain'):.6f}  (closed form)",
-        _cost_line(result) + f", memory estimate {front.memory_estimate_gib:.1f} GiB",
-    ]
-    return _joined(lines, output)
 
 
 def _build_tip(args):
@@ -326,7 +277,9 @@ def _text_summary(result, output) -> str:
     if result.problem.model == "tip":
         return _tip_text_summary(result, output)
     if result.problem.model == "sheet":
-        return _sheet_text_summary(result, output)
+        from .sheet import text_lines
+
+        return _joined(text_lines(result, _cost_line(result)), output)
     p, d = result.problem, result.discretization
     k_e = k_elastic(p.condition)
     slow = closed_form("J_slow", p.poisson_ratio, p.condition)
@@ -433,7 +386,12 @@ def _tip_text(tp, solved: dict | None = None) -> str:
 def run(args) -> int:
     log = logger(args)
     with stdout_to_stderr():
-        problem, disc = build_problem(args)
+        args.sheet_choice = True  # run (not convergence) chooses the sheet's discretisation for --tol
+        try:
+            problem, disc = build_problem(args)
+        except MemoryError as exc:  # the sheet's choice: no measured discretisation fits
+            print(f"{PROG}: error: {exc}", file=sys.stderr)
+            return 2
         tol_keys = tolerance_keys(args, problem)
         from ..api import solve
         from ..fem.solver import SolveError
@@ -441,7 +399,7 @@ def run(args) -> int:
         setting = ("3D" if problem.model == "sheet" else f"plane {problem.condition}")
         log(f"solving {args.model}, {setting}, {problem.faces} faces, "
             f"{f'R = {disc.radius:g} l_ss' if problem.model == 'tip' else f'Pe = {problem.peclet:g}'}, "
-            f"order {disc.order}{_tol_text(tol_keys)}")
+            f"order {_order_text(problem, disc)}{_tol_text(tol_keys)}")
         import ngsolve
 
         end_startup()  # the garbage collector's start-up window (console) ends with the import of ngsolve
@@ -532,6 +490,15 @@ def run(args) -> int:
             print(_tip_text(result.tipfields.parameters, tip_disc))
     sys.stdout.flush()
     return 0
+
+
+def _order_text(problem, disc) -> str:
+    """The order of the progress line: the sheet's in its notation (u's order beside mu's)."""
+    if problem.model != "sheet":
+        return str(disc.order)
+    from ..models.sheet import order_label
+
+    return order_label(disc)
 
 
 def _tol_text(keys: dict) -> str:

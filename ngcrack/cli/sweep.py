@@ -38,7 +38,7 @@ from .common import (
     strip_discretization,
     unverified_tolerance,
 )
-from .run import SHEET_OPTIONS
+from .sheet import SHEET_OPTIONS
 
 __all__ = ["add_parser", "run"]
 

@@ -36,7 +36,8 @@ Layout (``format = "ngcrack-result"``, ``format_version = 1``)::
                      x3 (z_k/(t/2), the mesh's layer levels), J_over_Je (the local J*(z_k)/J_e),
                      layers (z_k/h); KI_over_Ke, KI_error (K_I(z_k)/K_e from the opening and
                      its bar, NaN where unresolved), KI_resolved (bool; the three absent in files
-                     written before K_I(x3)); attribute memory_estimate_gib
+                     written before K_I(x3)); attributes memory_estimate_gib and J_band,
+                     J_band_error, band_fraction (the surface band; NaN: none; absent in older files)
 
 ``/fields`` is absent when the result has no field snapshot, ``/tipfields`` when no
 crack-tip fields were computed (files written before it existed load unchanged).
@@ -300,6 +301,8 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
         for key in ("x3", "J_over_Je", "layers"):
             fr.create_dataset(key, data=np.asarray(getattr(front, key), dtype=float))
         fr.attrs["memory_estimate_gib"] = float(front.memory_estimate_gib)
+        for key in ("J_band", "J_band_error", "band_fraction"):  # the surface band (NaN: none)
+            fr.attrs[key] = float(getattr(front, key))
         if front.KI_over_Ke is not None:  # K_I(x3) from the opening: NaN where unresolved
             for key in ("KI_over_Ke", "KI_error"):
                 fr.create_dataset(key, data=np.asarray(getattr(front, key), dtype=float))
@@ -499,6 +502,8 @@ def _read(h5) -> Result:
     if "front" in h5:
         fr = h5["front"]
         ki = {key: fr[key][()] for key in ("KI_over_Ke", "KI_error", "KI_resolved") if key in fr}
+        ki.update({key: float(fr.attrs[key]) for key in ("J_band", "J_band_error", "band_fraction")
+                   if key in fr.attrs})
         front = SheetFront(x3=fr["x3"][()], J_over_Je=fr["J_over_Je"][()], layers=fr["layers"][()],
                            memory_estimate_gib=float(fr.attrs["memory_estimate_gib"]), **ki)
     return Result(front=front, problem=problem, discretization=disc, J_domains=j["J_over_Je"][()],

@@ -49,13 +49,14 @@ from dataclasses import replace
 import ngsolve as ngs
 import numpy as np
 
-from ..checks import result_flags
-from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled
+from ..checks import flag, result_flags
+from ..fem.assembly import CoupledProblem, DirichletDatum, solve_coupled, spaces
 from ..fem.mesh import extrude_mesh, layer_levels
 from ..fem.sampling import axis_profiles, locate_on_axis, tip_element_size
 from ..physics import tipwindows
 from ..physics.asymptotics import far_field_potential, opening_stress_intensity
 from ..physics.cohesive import opening
+from ..physics.forms import if_pos
 from ..physics.formulation import fields
 from ..physics.jintegral import front_weight, front_weight_integral, j_domain_table, j_domains, tip_energy
 from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic, stress_intensity
@@ -65,7 +66,8 @@ from . import strip
 
 __all__ = ["solve_sheet", "sheet_levels", "build_mesh", "coupled_problem", "memory_estimate",
            "front_profile", "front_stress_intensity", "MEMORY_EXPONENT", "KI_THICKNESS_LIMIT",
-           "front_tip_energy"]
+           "front_tip_energy", "SURFACE_BAND", "order_label", "surface_band_weight", "front_table",
+           "surface_band", "free_face_flag", "sheet_ndof", "available_gib"]
 
 MEMORY_AT_45K_DOFS_GIB = 1.0
 MEMORY_EXPONENT = 1.35
@@ -76,13 +78,42 @@ peak resident set of the process): 1.0 GiB at 45k dofs (order 2/3), 3.1 GiB at 1
 is that power law times a safety factor."""
 
 
+SURFACE_BAND = 0.1
+"""The surface band of the free face: x3 in [(1 - SURFACE_BAND) t/2, t/2], the outer tenth of the
+half-thickness (:func:`surface_band_weight`)."""
+
+
+def order_label(disc: SheetDiscretization) -> str:
+    """The sheet's orders in the one notation of its messages, JSON and docs: ``"3/4 (mu/u)"``,
+    the order of mu (``--order``) / the order of the displacement."""
+    return f"{disc.order}/{disc.order + disc.displacement_offset} (mu/u)"
+
+
 def sheet_levels(problem: SheetProblem, disc: SheetDiscretization) -> np.ndarray:
     """x3 levels of the layers over the half-thickness t/2: the thinnest,
     ``surface_layer`` min(l_ss, t/2), at the free face, growing by 1/``layer_ratio``
-    toward the mid-plane."""
+    toward the mid-plane; the interior level nearest the surface band's inner edge
+    (1 - :data:`SURFACE_BAND`) t/2 is moved onto it (a level is inserted there if there is no
+    interior level), so that the band's weight has its kink on element faces."""
     half = 0.5 * problem.thickness
-    return layer_levels(half, thinnest=disc.surface_layer * min(problem.diffusion_length, half),
-                        ratio=disc.layer_ratio, max_layers=disc.max_layers)
+    levels = layer_levels(half, thinnest=disc.surface_layer * min(problem.diffusion_length, half),
+                          ratio=disc.layer_ratio, max_layers=disc.max_layers)
+    edge = (1 - SURFACE_BAND) * half
+    if len(levels) < 3:
+        return np.sort(np.append(levels, edge))
+    nearest = 1 + int(np.argmin(np.abs(levels[1:-1] - edge)))
+    levels[nearest] = edge
+    return levels
+
+
+def surface_band_weight(half: float):
+    """The weight b(x3) of the surface band and db/dx3: 0 below z_a = (1 - :data:`SURFACE_BAND`)
+    t/2, (x3 - z_a)/(t/2 - z_a) above it (1 at the free face); int b dx3 = SURFACE_BAND t/4.
+    With q(x1, x2) b(x3) the domain integral (3.6) divided by int b dx3 is the band's mean J*,
+    J*(x3) weighted linearly over the outer tenth of the half-thickness."""
+    lo = (1 - SURFACE_BAND) * half
+    inside = if_pos(ngs.z - lo, 1.0, 0.0)
+    return inside * (ngs.z - lo) / (half - lo), inside / (half - lo)
 
 
 def build_mesh(problem: SheetProblem, disc: SheetDiscretization):
@@ -109,6 +140,17 @@ def coupled_problem(problem: SheetProblem, disc: SheetDiscretization) -> Coupled
         supg=disc.supg, zone=zone, cohesive_length=problem.cohesive_length)
 
 
+def sheet_ndof(problem: SheetProblem, disc: SheetDiscretization) -> int:
+    """The dofs of the sheet's solve (before condensation), from its mesh and spaces, without
+    assembling anything: the input of :func:`memory_estimate`."""
+    return int(spaces(build_mesh(problem, disc), coupled_problem(problem, disc)).ndof)
+
+
+def available_gib() -> float:
+    """The machine's available memory in GiB (see :func:`_available_gib`)."""
+    return _available_gib()
+
+
 def _available_gib() -> float:
     """The machine's available memory (MemAvailable of /proc/meminfo; inf where unknown)."""
     try:
@@ -127,7 +169,7 @@ def _available_gib() -> float:
 def memory_estimate(ndof: int) -> float:
     """Estimated peak memory of a sheet solve in GiB from its ndof (before condensation): the
     measured power law :data:`MEMORY_EXPONENT` times :data:`MEMORY_SAFETY` (the factor of the
-    condensed matrix dominates; it has ~300 nonzeros a row at order 3/2)."""
+    condensed matrix dominates; it has ~300 nonzeros a row at order 2/3 (mu/u))."""
     return MEMORY_SAFETY * MEMORY_AT_45K_DOFS_GIB * (ndof / 45e3) ** MEMORY_EXPONENT
 
 
@@ -137,7 +179,7 @@ def _check_memory(ndof: int, disc: SheetDiscretization) -> float:
     if need > limit:
         raise MemoryError(
             f"the sheet solve would need about {need:.1f} GiB ({ndof} dofs at order "
-            f"{disc.order + disc.displacement_offset}/{disc.order}) against the limit {limit:.3g} GiB "
+            f"{order_label(disc)}) against the limit {limit:.3g} GiB "
             f"(memory_limit_gib = {disc.memory_limit_gib:g}, available {_available_gib():.1f} GiB): "
             "lower the order or Pe, thicken the sheet's thinnest layer (surface_layer) or raise the limit")
     return need
@@ -148,10 +190,33 @@ def front_profile(law, mesh, state, radii, levels, *, order: int):
     (:func:`~ngcrack.physics.jintegral.front_weight`, the hat on the two layers at z_k), averaged
     over the J* radii and divided by int b_k dx3; every level and radius in one pass over the mesh
     (:func:`~ngcrack.physics.jintegral.j_domain_table`)."""
+    return front_table(law, mesh, state, radii, levels, order=order)[0]
+
+
+def front_table(law, mesh, state, radii, levels, *, order: int) -> tuple[np.ndarray, np.ndarray]:
+    """(:func:`front_profile`, the surface band's mean J*/G on each J* radius): the band of
+    :func:`surface_band_weight` (its kink on the level (1 - SURFACE_BAND) t/2 of
+    :func:`sheet_levels`), in the same pass over the mesh."""
+    half = float(levels[-1])
+    alongs = [front_weight(levels, k) for k in range(len(levels))] + [surface_band_weight(half)]
     with ngs.TaskManager():
-        table = j_domain_table(law, mesh, state, radii, [front_weight(levels, k) for k in range(len(levels))],
-                               order=order)
-    return table.mean(axis=1) / np.array([front_weight_integral(levels, k) for k in range(len(levels))])
+        table = j_domain_table(law, mesh, state, radii, alongs, order=order)
+    local = table[:-1].mean(axis=1) / np.array([front_weight_integral(levels, k) for k in range(len(levels))])
+    return local, table[-1] / (0.5 * SURFACE_BAND * half)
+
+
+BAND_UNRESOLVED_ABOVE = 0.05
+"""The surface band's mean is null (flag ``free_face_unresolved``) when its error bar exceeds this
+times its value."""
+
+
+def surface_band(values: np.ndarray) -> tuple[float, float]:
+    """(mean, error bar) of the surface band's J* from its values on the J* radii: the mean over
+    the radii and ``tipwindows.SPREAD_FACTOR`` times their range (the domain integrals of one
+    functional on different domains differ by the discretisation error, amplified by the ratio of
+    the domain to the band)."""
+    values = np.asarray(values, dtype=float)
+    return float(values.mean()), float(tipwindows.SPREAD_FACTOR * (values.max() - values.min()))
 
 
 KI_THICKNESS_LIMIT = 1.0
@@ -223,6 +288,20 @@ def front_tip_energy(mesh, state, levels, *, problem: SheetProblem) -> np.ndarra
     return np.array(values) / j_elastic(problem.applied_strain)
 
 
+def free_face_flag(band: float, band_error: float) -> str:
+    """The flag of the free face (without a cohesive zone): its local J* is not a converged
+    quantity (the corner singularity), so it is null; what is given instead, the surface band's
+    mean with its bar, or that the band is unresolved too."""
+    if band_error <= BAND_UNRESOLVED_ABOVE * abs(band):
+        where = (f"given instead: the mean over the outer {SURFACE_BAND:.0%} of the half-thickness, "
+                 f"{band:.4f} +- {band_error:.1e} (J_surface_layer_over_Je)")
+    else:
+        where = (f"the mean over the outer {SURFACE_BAND:.0%} of the half-thickness is unresolved too "
+                 f"({band:.4f}, bar {band_error:.1e} above {BAND_UNRESOLVED_ABOVE:.0%})")
+    return flag("free_face_unresolved", "the local J* at the free face is not converged (the corner "
+                f"singularity where the front meets the face): null; {where}")
+
+
 def sample_profiles(mesh, law, components, eps, *, length: float, length_left: float, nearest: float = 1e-6,
                     x3: float = 0.0) -> Profiles:
     """Opening, sigma22 and mu along x2 = 0 in the plane x3 = ``x3`` (the mid-plane by default),
@@ -271,8 +350,11 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     J, J_mean = J / (half * J_e), J_mean / (half * J_e)  # the thickness mean of J*(x3)
     levels = sheet_levels(problem, disc)
     J_star, delta_tip = J_mean, None
+    band, band_error = float("nan"), float("nan")
     if zone is None:
-        local = front_profile(law, mesh, state, disc.jintegral_radii, levels, order=order) / J_e
+        local, band_radii = front_table(law, mesh, state, disc.jintegral_radii, levels, order=order)
+        local = local / J_e
+        band, band_error = surface_band(band_radii / J_e)
     else:  # J*_tip(z_k) from the opening; its thickness mean with the hats' weights (their partition of unity)
         local = front_tip_energy(mesh, state, levels, problem=problem)
         weights = np.array([front_weight_integral(levels, k) for k in range(len(levels))])
@@ -288,8 +370,12 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
 
     flags = result_flags(J_domains=J, J_star=J_star, J_domain_mean=J_mean, spread=spread, zone=zone,
                          problem=problem)
+    if zone is None:
+        flags.append(free_face_flag(band, band_error))
     front = SheetFront(x3=levels / half, J_over_Je=local, layers=levels, memory_estimate_gib=memory,
-                       KI_over_Ke=KI, KI_error=KI_error, KI_resolved=KI_resolved)
+                       KI_over_Ke=KI, KI_error=KI_error, KI_resolved=KI_resolved,
+                       J_band=band if band_error <= BAND_UNRESOLVED_ABOVE * abs(band) else float("nan"),
+                       J_band_error=band_error, band_fraction=SURFACE_BAND)
     diagnostics = {**diagnostics, "memory_estimate_gib": memory}
     return Result(problem=problem, discretization=disc, J_over_Je=J_star,
                   # (4.9) with the plane-stress far field's E~ and K_e (3.5), as the strip's

@@ -1,0 +1,161 @@
+"""Cheaper discretisations of the 3D sheet against the all-3D default at the same accuracy: dofs,
+peak memory and time of each, one subprocess per solve (its peak resident set from wait4).
+
+Levers: the in-plane 2D base mesh coarser away from the front (``maxh``, ``tip_maxh``; the 3D
+effect lives within a few t and l_ss of the front), coarser x3 layers (``surface_layer``,
+``layer_ratio``, ``max_layers``), the order.  Each case's reference is its richest admitted solve
+or, where that needs more memory than this machine's budget for one solve, the value given in
+``REFERENCES`` (with its source).  Writes benchmarks/results/sheet_choice.csv (+ _machine.json) and
+the raw runs (sheet_choice_runs.jsonl: a rerun skips the runs already there).  The rows that meet
+the tolerance with the safety factor go to ngcrack/sheet_choice_table.csv (``--table``).
+
+    OPENBLAS_NUM_THREADS=1 python benchmarks/sheet_choice.py [--table]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+RESULTS = Path(__file__).parent / "results"
+RUNS = RESULTS / "sheet_choice_runs.jsonl"
+TABLE = Path(__file__).parent.parent / "ngcrack" / "sheet_choice_table.csv"
+SAFETY = 3.0
+MEMORY_LIMIT = 8.0  # GiB of one solve on this shared machine
+CASES = [  # (t/h, Pe, faces)
+    (0.05, 4000.0, "immersed"),     # t/l_ss = 200: the default needs 11.4 GiB
+    (0.2, 10.0, "not-immersed"),    # t/l_ss = 2
+    (1.0, 20.0, "immersed"),        # t/l_ss = 20
+]
+REFERENCES = {  # J*/J_e of cases whose reference solve exceeds MEMORY_LIMIT here
+    (0.05, 4000.0, "immersed"): (0.69117, "default order 3/4 (mu/u), 246850 dofs, 11.4 GiB estimate (issue 32)"),
+    (0.2, 10.0, "not-immersed"): (0.8014046193888983, "order 4/5 (mu/u), sheet_convergence.csv"),
+    (1.0, 20.0, "immersed"): (0.7670762098191947, "order 3/4, finer layers, sheet_convergence.csv"),
+}
+VARIANTS = {
+    "order 2/3": {"order": 2},
+    "plane coarse": {"maxh": 1.0, "tip_maxh": 0.1},
+    "plane coarse + layers coarse": {"maxh": 1.0, "tip_maxh": 0.1, "surface_layer": 0.25, "layer_ratio": 0.3},
+    "plane coarse + 5 layers": {"maxh": 1.0, "tip_maxh": 0.1, "max_layers": 5, "layer_ratio": 0.25},
+}
+
+
+def one(options: dict) -> dict:
+    """Solve one sheet in this process; the JSON-able row."""
+    from ngcrack.models.sheet import solve_sheet
+    from ngcrack.sheet_inputs import SheetDiscretization, SheetProblem
+
+    problem = SheetProblem(peclet=options["Pe"], thickness=options["thickness"], faces=options["faces"])
+    knobs = {k: v for k, v in options.items() if k not in ("Pe", "thickness", "faces")}
+    disc = SheetDiscretization(memory_limit_gib=MEMORY_LIMIT, **knobs)
+    t0 = time.perf_counter()
+    result = solve_sheet(problem, disc, keep_solution=False)
+    return {"J_over_Je": result.J_over_Je, "J_mid_over_Je": result.front.J_mid, "ndof": result.ndof,
+            "layers": len(result.front.layers) - 1, "memory_estimate_gib": result.front.memory_estimate_gib,
+            "solve_s": result.timings.get("solve_s"), "wall_s": time.perf_counter() - t0,
+            "J_spread": result.J_spread}
+
+
+def run(options: dict) -> dict:
+    """:func:`one` in a subprocess, with its peak resident set."""
+    argv = [sys.executable, __file__, "--one", json.dumps(options)]
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _, status, usage = os.wait4(proc.pid, 0)
+    out, err = proc.stdout.read(), proc.stderr.read()
+    row = {"options": options, "process_s": time.perf_counter() - t0, "peak_rss_gib": usage.ru_maxrss / 2 ** 20}
+    if os.waitstatus_to_exitcode(status) != 0:
+        row["error"] = err.strip().splitlines()[-1] if err.strip() else "failed"
+    else:
+        row.update(json.loads(out.strip().splitlines()[-1]))
+    return row
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--one", default=None, help=argparse.SUPPRESS)
+    parser.add_argument("--table", action="store_true", help="write ngcrack/sheet_choice_table.csv")
+    args = parser.parse_args()
+    if args.one:
+        print(json.dumps(one(json.loads(args.one))))
+        return
+    done = {}
+    if RUNS.exists():
+        for line in RUNS.read_text().splitlines():
+            row = json.loads(line)
+            done[json.dumps(row["options"], sort_keys=True)] = row
+    table = []
+    for t, pe, faces in CASES:
+        ref, source = REFERENCES[(t, pe, faces)]
+        for name, variant in VARIANTS.items():
+            options = {"thickness": t, "Pe": pe, "faces": faces, **variant}
+            key = json.dumps(options, sort_keys=True)
+            if key not in done:
+                done[key] = run(options)
+                with open(RUNS, "a") as fh:
+                    fh.write(json.dumps(done[key]) + "\n")
+                print(done[key], flush=True)
+            row = done[key]
+            table.append({"thickness": t, "Pe": pe, "faces": faces, "t_over_lss": t * pe, "variant": name,
+                          **{k: variant.get(k, "") for k in ("order", "maxh", "tip_maxh", "surface_layer",
+                                                             "layer_ratio", "max_layers")},
+                          "ndof": row.get("ndof"), "layers": row.get("layers"), "J_over_Je": row.get("J_over_Je"),
+                          "reference": ref, "reference_source": source,
+                          "error": None if "J_over_Je" not in row else row["J_over_Je"] - ref,
+                          "peak_rss_gib": row["peak_rss_gib"], "memory_estimate_gib": row.get("memory_estimate_gib"),
+                          "solve_s": row.get("solve_s"), "wall_s": row.get("wall_s"), "failed": row.get("error", "")})
+    write_rows(RESULTS / "sheet_choice.csv", table)
+    (RESULTS / "sheet_choice_machine.json").write_text(json.dumps(machine_info(), indent=1) + "\n")
+    if args.table:
+        write_table(table)
+
+
+def band_rows(table: list[dict]) -> list[dict]:
+    """The choice table's rows: for each variant and each two neighbouring measured t/l_ss, the
+    band between them with the larger error, dofs and memory factor of its two ends; the default
+    (order 3/4, all-3D) from benchmarks/results/sheet_convergence.csv over t/l_ss in [0.02, 2],
+    where it was measured against order 4/5."""
+    import csv
+
+    rows = []
+    for name, variant in VARIANTS.items():
+        points = sorted((r for r in table if r["variant"] == name and r["error"] is not None),
+                        key=lambda r: r["t_over_lss"])
+        for a, b in zip(points, points[1:]):
+            rows.append({"variant": name, "t_over_lss_low": a["t_over_lss"], "t_over_lss_high": b["t_over_lss"],
+                         "error": max(abs(a["error"]), abs(b["error"])), "ndof": max(a["ndof"], b["ndof"]),
+                         "memory_factor": max(r["peak_rss_gib"] / r["memory_estimate_gib"] for r in (a, b)),
+                         **{k: variant.get(k, "") for k in ("order", "maxh", "tip_maxh", "surface_layer",
+                                                            "layer_ratio", "max_layers")}})
+    with open(RESULTS / "sheet_convergence.csv") as fh:
+        default = [r for r in csv.DictReader(fh) if r["variant"] == "order 3/4" and r["thickness"] in ("0.02", "0.2")]
+    rows.append({"variant": "default", "t_over_lss_low": 0.02, "t_over_lss_high": 2.0,
+                 "error": max(abs(float(r["change_to_reference"])) for r in default),
+                 "ndof": max(int(r["ndof"]) for r in default),
+                 "memory_factor": max(float(r["peak_rss_gib"]) / float(r["memory_estimate_gib"]) for r in default),
+                 **{k: "" for k in ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio", "max_layers")}})
+    return rows
+
+
+def write_table(table: list[dict]) -> None:
+    """ngcrack/sheet_choice_table.csv from :func:`band_rows`, with the machine."""
+    rows = band_rows(table)
+    columns = list(rows[0])
+    lines = ["# The 3D sheet's choice table (ngcrack.sheet_choice.sheet_choice); regenerate: "
+             "python benchmarks/sheet_choice.py --table",
+             f"# machine: {json.dumps(machine_info(safety=3.0, source='benchmarks/sheet_choice.py'))}",
+             ",".join(columns)]
+    lines += [",".join(f"{row[c]:.4g}" if isinstance(row[c], float) else str(row[c]) for c in columns) for row in rows]
+    TABLE.write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()
