@@ -89,6 +89,17 @@ class FieldSnapshot:
     orders: tuple[int, ...] = (0, 0)  # of the displacement and the chemical potential
 
 
+BAND_UNRESOLVED_ABOVE = 0.05
+"""The 3D sheet's surface band (:attr:`SheetFront.J_band`) is null (flag ``free_face_unresolved``)
+without an error bar, or when its bar exceeds this times its value."""
+
+
+def band_resolved(band: float, error: float) -> bool:
+    """Whether the surface band is reported: a finite bar at most :data:`BAND_UNRESOLVED_ABOVE`
+    times its value."""
+    return bool(np.isfinite(band) and np.isfinite(error) and error <= BAND_UNRESOLVED_ABOVE * abs(band))
+
+
 @dataclass
 class SheetFront:
     """J* along the crack front of the 3D sheet (:class:`ngcrack.SheetProblem`).
@@ -112,8 +123,10 @@ class SheetFront:
     ``J_band`` is the surface band's mean J*/J_e: J*(x3) weighted linearly from 0 at
     (1 - ``band_fraction``) t/2 to 1 at the free face (:func:`ngcrack.models.sheet.surface_band_weight`),
     the defined quantity that stands for the free face, whose local value (``J_surface``) does not
-    converge; ``J_band_error`` its error bar (NaN ``J_band`` where the bar exceeds
-    :data:`ngcrack.models.sheet.BAND_UNRESOLVED_ABOVE` of it, and without a zone both NaN).
+    converge; ``J_band_error`` its error bar, 3 times its change to a richer solve
+    (:func:`ngcrack.models.sheet.band_error`, ``ngcrack run --error-estimate``; NaN from one solve).
+    The JSON gives the band only with a bar at most
+    :data:`BAND_UNRESOLVED_ABOVE` of it; with a cohesive zone both are NaN.
     """
 
     x3: np.ndarray
@@ -142,13 +155,11 @@ class SheetFront:
         converged; with one J*_tip at the face), ``J_surface_layer_over_Je`` and
         ``J_surface_layer_error`` (the surface band, null where unresolved or not computed) and
         ``surface_layer_fraction`` (the band's width over t/2)."""
-        def finite(v: float) -> float | None:
-            return float(v) if np.isfinite(v) else None
-        band = finite(self.J_band)
+        shown = band_resolved(self.J_band, self.J_band_error)
         return {"J_surface_over_Je": self.J_surface if zone is not None else None,
-                "J_surface_layer_over_Je": band,
-                "J_surface_layer_error": None if band is None else finite(self.J_band_error),
-                "surface_layer_fraction": finite(self.band_fraction)}
+                "J_surface_layer_over_Je": float(self.J_band) if shown else None,
+                "J_surface_layer_error": float(self.J_band_error) if shown else None,
+                "surface_layer_fraction": float(self.band_fraction) if np.isfinite(self.band_fraction) else None}
 
     def KI_at(self, k: int) -> tuple[float | None, float | None]:
         """(K_I/K_e, its error bar) at level ``k``; (None, None) when unresolved or not computed,

@@ -343,14 +343,13 @@ def test_run_model_sheet_json(capsys, tmp_path):
     obj = json.loads(out)
     assert SHEET_KEYS <= set(obj), SHEET_KEYS - set(obj)
     assert obj["model"] == "sheet" and obj["thickness"] == 0.02 and obj["t_over_lss"] == pytest.approx(0.02)
-    # the free face: the local value is not converged (null, flagged); the surface band with its bar
+    # the free face: the local value is not converged (null, flagged); the surface band has no bar
+    # from one solve: null too, never a bare number
     assert obj["J_surface_over_Je"] is None and "free_face_unresolved" in obj["flag_codes"]
+    assert obj["J_surface_layer_over_Je"] is None and obj["J_surface_layer_error"] is None
     assert obj["surface_layer_fraction"] == sheet.SURFACE_BAND
-    assert obj["J_mid_over_Je"] > obj["J_over_Je"] > obj["J_surface_layer_over_Je"] > 0
-    assert 0 < obj["J_surface_layer_error"] < 5e-2 * obj["J_surface_layer_over_Je"]
     back = nc.load_result(out_file)
-    assert back.front.J_band == obj["J_surface_layer_over_Je"]
-    assert back.front.J_band_error == obj["J_surface_layer_error"]
+    assert obj["J_mid_over_Je"] > obj["J_over_Je"] > back.front.J_band > 0 and np.isnan(back.front.J_band_error)
     assert back.problem == THIN and back.front is not None
     assert back.front.J_mid == obj["J_mid_over_Je"] and back.J_over_Je == obj["J_over_Je"]
     np.testing.assert_array_equal(back.front.layers, sheet.sheet_levels(THIN, back.discretization))
@@ -384,8 +383,28 @@ def test_surface_band_has_its_kink_on_a_level():
         levels = sheet.sheet_levels(problem, nc.SheetDiscretization())
         assert np.isclose(levels, (1 - sheet.SURFACE_BAND) * half, rtol=1e-14, atol=0).sum() == 1
         assert np.all(np.diff(levels) > 0) and levels[0] == 0 and levels[-1] == half
-    band, error = sheet.surface_band(np.array([0.60, 0.61, 0.605]))
-    assert band == pytest.approx(0.605) and error == pytest.approx(2 * 0.01)
+    assert sheet.surface_band(np.array([0.60, 0.61, 0.605])) == pytest.approx(0.605)
+    from ngcrack.result import band_resolved
+
+    assert band_resolved(0.6, 0.029) and not band_resolved(0.6, 0.031)
+    assert not band_resolved(0.6, float("nan"))
+
+
+@pytest.mark.integration
+def test_run_model_sheet_error_estimate_gives_the_surface_band_its_bar(capsys):
+    """--error-estimate: the surface band (the mean over the outer 10 % of t/2) with 3 times its
+    change to the richer solve as its bar (order 1/2 here: 0.6066 against 0.6092 at order 2/3 and
+    0.6131 at 3/4, measured; the bar covers the order-3/4 value); the free face's local J* stays
+    null."""
+    rc = main(["run", "--model", "sheet", "--thickness", "0.02", "--Pe", "1", "--order", "1", "--error-estimate",
+               "--json", "--quiet", "--no-tip-fields"])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    obj = json.loads(out)
+    band, bar = obj["J_surface_layer_over_Je"], obj["J_surface_layer_error"]
+    assert obj["J_surface_over_Je"] is None and band is not None and 0 < bar < 5e-2 * band
+    assert abs(band - 0.6131) < bar  # order 3/4, tests' measurement (docs/guide/sheet.md)
+    assert "given instead" in " ".join(obj["flags"])
 
 
 @pytest.mark.integration

@@ -684,6 +684,10 @@ def gen_sheet() -> None:
                                   "layers": ".0f", "ndof": ".0f", "J_over_Je": ".6f", "J_mid_over_Je": ".5f",
                                   "change_to_reference": ".1e", "J_spread": ".1e", "wall_s": ".0f",
                                   "peak_rss_gib": ".1f", "memory_estimate_gib": ".1f"}))
+    _write_if_changed(GEN / "sheet_choice.md.inc", csv_table(
+        "sheet_choice.csv", {"thickness": "g", "Pe": "g", "faces": None, "t_over_lss": "g", "variant": None,
+                             "ndof": ".0f", "layers": ".0f", "J_over_Je": ".6f", "error": "+.1e",
+                             "peak_rss_gib": ".2f", "memory_estimate_gib": ".2f", "solve_s": ".0f"}))
     _write_if_changed(GEN / "sheet_map.md.inc", csv_table(
         "sheet_map.csv", {"faces": None, "thickness": "g", "Pe": "g", "t_over_lss": "g", "J_over_Je": ".5f",
                           "J_mid_over_Je": ".5f", "J_surface_over_Je": ".4f", "J_plane_stress": ".5f",

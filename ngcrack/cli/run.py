@@ -35,6 +35,7 @@ from .common import (
     tolerance_keys,
     unverified_tolerance,
 )
+from .sheet import sheet_choice_text
 
 __all__ = ["add_parser", "add_run_options", "build_problem", "run", "TIP_KEYS", "ENDS_STARTUP"]
 
@@ -413,7 +414,15 @@ def run(args) -> int:
                 from ..studies.convergence import estimate_error
 
                 log("error estimate: one more solve at order p + 2 with a deeper tip grading")
-                result.J_error = estimate_error(problem, disc, result)[0]
+                result.J_error, richer = estimate_error(problem, disc, result)
+                if problem.model == "sheet" and problem.zone is None:  # the surface band's bar too
+                    from ..models.sheet import band_error, free_face_flag
+
+                    front = result.front
+                    assert front is not None
+                    front.J_band_error = band_error(result, richer)  # type: ignore[arg-type]
+                    result.flags = [free_face_flag(front.J_band, front.J_band_error)
+                                    if f.startswith("free_face_unresolved") else f for f in result.flags]
             tip_disc = None
             if args.tip_fields:
                 log("crack-tip fits: their own solves (order >= 5, tip graded to 1e-4 min(h, l_ss)) and a "
@@ -506,6 +515,8 @@ def _tol_text(keys: dict) -> str:
     if not keys:
         return ""
     c = keys["tol_choice"]
+    if "variant" in c:  # the sheet's choice (ngcrack.sheet_choice)
+        return f" (--tol {keys['tol']:g} on the thickness mean: {sheet_choice_text(c)})"
     if c["source"] != "table":
         return f" (--tol {keys['tol']:g}: {c['note']})"
     over = f"; {', '.join(keys['tol_overridden'])} given" if keys["tol_overridden"] else ""

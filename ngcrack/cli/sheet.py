@@ -7,7 +7,7 @@ from __future__ import annotations
 from ..physics.limits import closed_form
 from .common import OPTION_NAMES, InputError, option_message
 
-__all__ = ["build_sheet", "choose", "text_lines", "free_face_text", "sheet_value", "SHEET_OPTIONS",
+__all__ = ["build_sheet", "choose", "sheet_choice_text", "text_lines", "free_face_text", "sheet_value", "SHEET_OPTIONS",
            "SHEET_ACCURACY_OPTIONS"]
 
 SHEET_OPTIONS = ("order", "displacement_offset", "tip_levels", "length", "maxh", "inverse", "surface_layer",
@@ -83,6 +83,17 @@ def free_face_text(front, zone) -> str:
     where = f"mean over the outer {front.band_fraction:.0%} of t/2"
     return ("unresolved (the corner singularity; the " + where + " too)" if band is None
             else f"unresolved (the corner singularity); {where} {band:.5f} +- {keys['J_surface_layer_error']:.1e}")
+
+
+def sheet_choice_text(c: dict) -> str:
+    """What the sheet's choice (the JSON ``tol_choice``) chose, for the progress line."""
+    if c["source"] != "table":
+        return c.get("note", c["source"])
+    knobs = ", ".join(f"{k} {c[k]:g}" for k in ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio",
+                                                "max_layers") if k in c)
+    return (f"the table's {c['variant']!r} ({knobs or 'the default'}), {c['ndof']} dofs, about "
+            f"{c['memory_estimate_gib']:.1f} GiB; measured error {c['measured_error']:.1e} over t/l_ss in "
+            f"[{c['t_over_lss_band'][0]:g}, {c['t_over_lss_band'][1]:g}]")
 
 
 def text_lines(result, cost_line: str) -> list[str]:

@@ -60,14 +60,14 @@ from ..physics.forms import if_pos
 from ..physics.formulation import fields
 from ..physics.jintegral import front_weight, front_weight_integral, j_domain_table, j_domains, tip_energy
 from ..physics.law import SolidLaw, e_tilde, j_elastic, k_elastic, stress_intensity
-from ..result import Profiles, Result, SheetFront
+from ..result import BAND_UNRESOLVED_ABOVE, Profiles, Result, SheetFront, band_resolved
 from ..sheet_inputs import SheetDiscretization, SheetProblem
 from . import strip
 
 __all__ = ["solve_sheet", "sheet_levels", "build_mesh", "coupled_problem", "memory_estimate",
            "front_profile", "front_stress_intensity", "MEMORY_EXPONENT", "KI_THICKNESS_LIMIT",
            "front_tip_energy", "SURFACE_BAND", "order_label", "surface_band_weight", "front_table",
-           "surface_band", "free_face_flag", "sheet_ndof", "available_gib"]
+           "surface_band", "free_face_flag", "band_error", "BAND_SAFETY", "sheet_ndof", "available_gib"]
 
 MEMORY_AT_45K_DOFS_GIB = 1.0
 MEMORY_EXPONENT = 1.35
@@ -205,18 +205,24 @@ def front_table(law, mesh, state, radii, levels, *, order: int) -> tuple[np.ndar
     return local, table[-1] / (0.5 * SURFACE_BAND * half)
 
 
-BAND_UNRESOLVED_ABOVE = 0.05
-"""The surface band's mean is null (flag ``free_face_unresolved``) when its error bar exceeds this
-times its value."""
+BAND_SAFETY = 3.0
+"""The surface band's bar: this times its change to the richer solve of ``--error-estimate``
+(:func:`band_error`), as ``J_error`` of the thickness mean."""
 
 
-def surface_band(values: np.ndarray) -> tuple[float, float]:
-    """(mean, error bar) of the surface band's J* from its values on the J* radii: the mean over
-    the radii and ``tipwindows.SPREAD_FACTOR`` times their range (the domain integrals of one
-    functional on different domains differ by the discretisation error, amplified by the ratio of
-    the domain to the band)."""
-    values = np.asarray(values, dtype=float)
-    return float(values.mean()), float(tipwindows.SPREAD_FACTOR * (values.max() - values.min()))
+def surface_band(values: np.ndarray) -> float:
+    """The surface band's mean J* from its values on the J* radii (their mean).  Their range is no
+    error bar: it is far below the band's change between orders (see docs/guide/sheet.md)."""
+    return float(np.mean(np.asarray(values, dtype=float)))
+
+
+def band_error(result: Result, richer: Result) -> float:
+    """The surface band's error bar: :data:`BAND_SAFETY` |band(richer) - band(result)|; NaN
+    without both bands."""
+    a = result.front.J_band if result.front is not None else float("nan")
+    b = richer.front.J_band if richer.front is not None else float("nan")
+    return BAND_SAFETY * abs(b - a)
+
 
 
 KI_THICKNESS_LIMIT = 1.0
@@ -291,13 +297,15 @@ def front_tip_energy(mesh, state, levels, *, problem: SheetProblem) -> np.ndarra
 def free_face_flag(band: float, band_error: float) -> str:
     """The flag of the free face (without a cohesive zone): its local J* is not a converged
     quantity (the corner singularity), so it is null; what is given instead, the surface band's
-    mean with its bar, or that the band is unresolved too."""
-    if band_error <= BAND_UNRESOLVED_ABOVE * abs(band):
-        where = (f"given instead: the mean over the outer {SURFACE_BAND:.0%} of the half-thickness, "
-                 f"{band:.4f} +- {band_error:.1e} (J_surface_layer_over_Je)")
+    mean with its bar (``--error-estimate``), or why the band is null too."""
+    what = f"the mean over the outer {SURFACE_BAND:.0%} of the half-thickness"
+    if band_resolved(band, band_error):
+        where = f"given instead: {what}, {band:.4f} +- {band_error:.1e} (J_surface_layer_over_Je)"
+    elif not np.isfinite(band_error):
+        where = f"{what} is null too: one solve gives it no error bar (--error-estimate does)"
     else:
-        where = (f"the mean over the outer {SURFACE_BAND:.0%} of the half-thickness is unresolved too "
-                 f"({band:.4f}, bar {band_error:.1e} above {BAND_UNRESOLVED_ABOVE:.0%})")
+        where = (f"{what} is unresolved too ({band:.4f}, bar {band_error:.1e} above "
+                 f"{BAND_UNRESOLVED_ABOVE:.0%} of it)")
     return flag("free_face_unresolved", "the local J* at the free face is not converged (the corner "
                 f"singularity where the front meets the face): null; {where}")
 
@@ -350,11 +358,11 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     J, J_mean = J / (half * J_e), J_mean / (half * J_e)  # the thickness mean of J*(x3)
     levels = sheet_levels(problem, disc)
     J_star, delta_tip = J_mean, None
-    band, band_error = float("nan"), float("nan")
+    band = float("nan")
     if zone is None:
         local, band_radii = front_table(law, mesh, state, disc.jintegral_radii, levels, order=order)
         local = local / J_e
-        band, band_error = surface_band(band_radii / J_e)
+        band = surface_band(band_radii / J_e)
     else:  # J*_tip(z_k) from the opening; its thickness mean with the hats' weights (their partition of unity)
         local = front_tip_energy(mesh, state, levels, problem=problem)
         weights = np.array([front_weight_integral(levels, k) for k in range(len(levels))])
@@ -371,11 +379,10 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     flags = result_flags(J_domains=J, J_star=J_star, J_domain_mean=J_mean, spread=spread, zone=zone,
                          problem=problem)
     if zone is None:
-        flags.append(free_face_flag(band, band_error))
+        flags.append(free_face_flag(band, float("nan")))
     front = SheetFront(x3=levels / half, J_over_Je=local, layers=levels, memory_estimate_gib=memory,
                        KI_over_Ke=KI, KI_error=KI_error, KI_resolved=KI_resolved,
-                       J_band=band if band_error <= BAND_UNRESOLVED_ABOVE * abs(band) else float("nan"),
-                       J_band_error=band_error, band_fraction=SURFACE_BAND)
+                       J_band=band, band_fraction=SURFACE_BAND)
     diagnostics = {**diagnostics, "memory_estimate_gib": memory}
     return Result(problem=problem, discretization=disc, J_over_Je=J_star,
                   # (4.9) with the plane-stress far field's E~ and K_e (3.5), as the strip's
