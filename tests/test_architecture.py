@@ -143,7 +143,7 @@ LAYERS = (
     ("ngcrack.checks", "ngcrack.result"),
     ("ngcrack.fem",),
     ("ngcrack.models",),
-    ("ngcrack.api",),
+    ("ngcrack.api", "ngcrack.sheet_choice"),  # sheet_choice: the sheet's discretisation for --tol
     ("ngcrack.analysis",),
     ("ngcrack.io",),
     ("ngcrack.studies",),
