@@ -36,7 +36,8 @@ CASES = [  # (t/h, Pe, faces)
     (1.0, 20.0, "immersed"),        # t/l_ss = 20
 ]
 REFERENCES = {  # J*/J_e of cases whose reference solve exceeds MEMORY_LIMIT here
-    (0.05, 4000.0, "immersed"): (0.69117, "default order 3/4 (mu/u), 246850 dofs, 11.4 GiB estimate: the value reported for it, not re-run here"),
+    (0.05, 4000.0, "immersed"): (0.69117, "default order 3/4 (mu/u), 246850 dofs, 11.4 GiB estimate: "
+                                          "the value reported for it, not re-run here"),
     (0.2, 10.0, "not-immersed"): (0.8014046193888983, "order 4/5 (mu/u), sheet_convergence.csv"),
     (1.0, 20.0, "immersed"): (0.7670762098191947, "order 3/4, finer layers, sheet_convergence.csv"),
 }

@@ -105,10 +105,16 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
         row, disc, ndof, gib = min(tried, key=lambda t: t[3])
         others = "; ".join(f"{'default' if r is None else r['variant']}: {n} dofs, about {m:.1f} GiB"
                            for r, d, n, m in tried if r is not row)
+        rows = table_rows()
+        if row is None:
+            what = (f"the default: the choice table has no row for tol = {tol:g} at t/l_ss = {x:g}, its rows cover "
+                    f"t/l_ss in [{min(r['t_over_lss_low'] for r in rows):g}, "
+                    f"{max(r['t_over_lss_high'] for r in rows):g}]")
+        else:
+            what = f"{row['variant']!r}: the cheapest discretisation measured for tol = {tol:g} at t/l_ss = {x:g}"
         raise MemoryError(
             f"the sheet solve would need about {gib:.1f} GiB ({ndof} dofs at order {order_label(disc)}, "
-            f"{'the default' if row is None else row['variant']}: the cheapest discretisation measured for "
-            f"tol = {tol:g} at t/l_ss = {x:g}{'; ' + others if others else ''}) against the limit {limit:.3g} GiB "
+            f"{what}{'; ' + others if others else ''}) against the limit {limit:.3g} GiB "
             f"(memory_limit_gib = {base.memory_limit_gib:g}, available {available_gib():.1f} GiB): raise the "
             "limit (--memory-limit) on a machine that has the memory, loosen --tol, lower Pe, or give the "
             "discretisation yourself (--order, --maxh, --surface-layer, --layer-ratio)")
