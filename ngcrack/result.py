@@ -250,7 +250,9 @@ class Result:
             problem = cast("SheetProblem", self.problem)
             assert self.front is not None
             (ki_mid, ki_mid_error), (ki_surface, ki_surface_error) = self.front.KI_at(0), self.front.KI_at(-1)
+            disc = cast("SheetDiscretization", self.discretization)
             out.update({"thickness": problem.thickness, "t_over_lss": problem.t_over_lss,
+                        "orders": disc.order_label(),
                         "J_mid_over_Je": self.front.J_mid, **self.front.surface_summary(problem.zone),
                         "KI_mid_over_Ke": ki_mid, "KI_mid_over_Ke_error": ki_mid_error,
                         "KI_surface_over_Ke": ki_surface, "KI_surface_over_Ke_error": ki_surface_error,

@@ -168,6 +168,11 @@ class SheetDiscretization:
                               length=self.length, jintegral_radii=self.jintegral_radii, tip_patch=self.tip_patch,
                               supg=self.supg, inverse=self.inverse)
 
+    def order_label(self) -> str:
+        """The orders in the one notation of the sheet's messages, JSON (``orders``) and docs:
+        ``"3/4 (mu/u)"``, the order of mu / the order of the displacement."""
+        return f"{self.order}/{self.order + self.displacement_offset} (mu/u)"
+
     def resolved_displacement_offset(self, zone: str | None = None) -> int:
         return self.displacement_offset
 

@@ -419,7 +419,7 @@ def test_run_model_sheet_records_the_options_given(capsys):
     assert obj["tol_overridden"] == ["--order", "--surface-layer"] and obj["tol_used"] is False
     assert obj["tol_choice"]["source"] == "given" and "--order" in obj["tol_choice"]["note"]
     assert obj["tol"] == 1e-3  # the sheet's default accuracy
-    assert "order 1/2 (mu/u)" in err
+    assert "order 1/2 (mu/u)" in err and obj["orders"] == "1/2 (mu/u)"
     rc = main(["run", "--model", "sheet", "--thickness", "0.02", "--Pe", "1", "--order", "1", "--memory-limit",
                "0.001", "--json", "--quiet"])
     assert rc == 2 and "order 1/2 (mu/u)" in capsys.readouterr().err

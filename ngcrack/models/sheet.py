@@ -86,7 +86,7 @@ half-thickness (:func:`surface_band_weight`)."""
 def order_label(disc: SheetDiscretization) -> str:
     """The sheet's orders in the one notation of its messages, JSON and docs: ``"3/4 (mu/u)"``,
     the order of mu (``--order``) / the order of the displacement."""
-    return f"{disc.order}/{disc.order + disc.displacement_offset} (mu/u)"
+    return disc.order_label()
 
 
 def sheet_levels(problem: SheetProblem, disc: SheetDiscretization) -> np.ndarray:
