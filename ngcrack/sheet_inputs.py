@@ -108,7 +108,9 @@ class SheetDiscretization:
     displacement_offset
         1 or 2.
     surface_layer
-        The thinnest x3 layer, at the free face x3 = t/2, as a fraction of min(l_ss, t/2).
+        The thinnest x3 layer, at the free face x3 = t/2, as a fraction of min(l_ss, t/2) (the
+        level nearest 0.9 t/2 is then moved onto it, the inner edge of the surface band:
+        :func:`ngcrack.models.sheet.sheet_levels`).
     layer_ratio
         Thickness ratio of a layer to the one below it (toward the mid-plane they grow; none is
         thicker than t/6).  Measured in three cases (sheet_convergence.csv): ``surface_layer``
