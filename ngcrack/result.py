@@ -90,6 +90,17 @@ class FieldSnapshot:
     orders: tuple[int, ...] = (0, 0)  # of the displacement and the chemical potential
 
 
+BAND_UNRESOLVED_ABOVE = 0.05
+"""The 3D sheet's surface band (:attr:`SheetFront.J_band`) is null (flag ``free_face_unresolved``)
+without an error bar, or when its bar exceeds this times its value."""
+
+
+def band_resolved(band: float, error: float) -> bool:
+    """Whether the surface band is reported: a finite bar at most :data:`BAND_UNRESOLVED_ABOVE`
+    times its value."""
+    return bool(np.isfinite(band) and np.isfinite(error) and error <= BAND_UNRESOLVED_ABOVE * abs(band))
+
+
 @dataclass
 class SheetFront:
     """J* along the crack front of the 3D sheet (:class:`ngcrack.SheetProblem`).
@@ -109,6 +120,14 @@ class SheetFront:
     (same units), ``KI_resolved`` whether the mesh resolves it: an unresolved level has
     ``KI_over_Ke`` NaN (the free face, whose corner singularity is not the r^(1/2) field, is
     one).  Files written before K_I(x3) existed read back with these three ``None``.
+
+    ``J_band`` is the surface band's mean J*/J_e: J*(x3) weighted linearly from 0 at
+    (1 - ``band_fraction``) t/2 to 1 at the free face (:func:`ngcrack.models.sheet.surface_band_weight`),
+    the defined quantity that stands for the free face, whose local value (``J_surface``) does not
+    converge; ``J_band_error`` its error bar, 3 times its change to a richer solve
+    (:func:`ngcrack.models.sheet.band_error`, ``ngcrack run --error-estimate``; NaN from one solve).
+    The JSON gives the band only with a bar at most
+    :data:`BAND_UNRESOLVED_ABOVE` of it; with a cohesive zone both are NaN.
     """
 
     x3: np.ndarray
@@ -118,6 +137,9 @@ class SheetFront:
     KI_over_Ke: np.ndarray | None = None
     KI_error: np.ndarray | None = None
     KI_resolved: np.ndarray | None = None
+    J_band: float = float("nan")
+    J_band_error: float = float("nan")
+    band_fraction: float = float("nan")
 
     @property
     def J_mid(self) -> float:
@@ -128,6 +150,17 @@ class SheetFront:
     def J_surface(self) -> float:
         """The local J*/J_e at the free face (a mean over the thinnest layer: see the class)."""
         return float(self.J_over_Je[-1])
+
+    def surface_summary(self, zone: str | None) -> dict:
+        """The free face's JSON keys: ``J_surface_over_Je`` (null without a cohesive zone: not
+        converged; with one J*_tip at the face), ``J_surface_layer_over_Je`` and
+        ``J_surface_layer_error`` (the surface band, null where unresolved or not computed) and
+        ``surface_layer_fraction`` (the band's width over t/2)."""
+        shown = band_resolved(self.J_band, self.J_band_error)
+        return {"J_surface_over_Je": self.J_surface if zone is not None else None,
+                "J_surface_layer_over_Je": float(self.J_band) if shown else None,
+                "J_surface_layer_error": float(self.J_band_error) if shown else None,
+                "surface_layer_fraction": float(self.band_fraction) if np.isfinite(self.band_fraction) else None}
 
     def KI_at(self, k: int) -> tuple[float | None, float | None]:
         """(K_I/K_e, its error bar) at level ``k``; (None, None) when unresolved or not computed,
@@ -255,7 +288,8 @@ def sheet_summary(result: Result) -> dict:
     return {"Pe": problem.peclet, "nu": problem.poisson_ratio, "strain": problem.applied_strain,
             "order": result.discretization.order, "lc": problem.cohesive_length, "zone": problem.zone,
             "thickness": problem.thickness, "t_over_lss": problem.t_over_lss,
-            "J_mid_over_Je": front.J_mid, "J_surface_over_Je": front.J_surface,
+            "orders": cast("SheetDiscretization", result.discretization).order_label(),
+            "J_mid_over_Je": front.J_mid, **front.surface_summary(problem.zone),
             "KI_mid_over_Ke": ki_mid, "KI_mid_over_Ke_error": ki_mid_error,
             "KI_surface_over_Ke": ki_surface, "KI_surface_over_Ke_error": ki_surface_error,
             "layers": len(front.layers) - 1, "memory_estimate_gib": front.memory_estimate_gib}

@@ -97,9 +97,6 @@ def add_sheet_options(parser: argparse.ArgumentParser) -> None:
                        metavar="GIB", help="refuse a solve whose memory estimate exceeds GIB (default 10)")
 
 
-SHEET_OPTIONS = ("order", "displacement_offset", "tip_levels", "length", "maxh", "inverse", "surface_layer",
-                 "layer_ratio", "memory_limit_gib")
-"""Command-line options that set a :class:`~ngcrack.inputs.sheet.SheetDiscretization` field of the same name."""
 
 
 def add_output_options(parser: argparse.ArgumentParser) -> Any:
@@ -163,6 +160,8 @@ class ModelCommands:
     """(result, file written or None) -> the text summary."""
     progress: Callable[[Any, Any], str]
     """(problem, discretization) -> what the progress line says of them."""
+    order: Callable[[Any], str] = lambda disc: str(disc.order)
+    """(discretization) -> its order as the progress line says it (the sheet's: mu's and u's)."""
 
 
 def _commands(name: str) -> ModelCommands:
@@ -225,29 +224,16 @@ def _check_solver_and_output(args, disc) -> None:
 
 
 def build_sheet(args):
-    """SheetProblem and SheetDiscretization from the arguments; InputError on bad input."""
-    from ..inputs.sheet import SheetDiscretization, SheetProblem
+    """SheetProblem and SheetDiscretization from the arguments (:func:`ngcrack.cli.sheet.build_sheet`),
+    the discretisation of ``--tol`` chosen where no accuracy option is given
+    (:func:`ngcrack.cli.sheet.choose`); InputError on bad input."""
+    from .sheet import build_sheet as sheet_arguments
+    from .sheet import choose
 
-    missing = [name for name, value in (("--Pe", args.Pe), ("--thickness", args.thickness)) if value is None]
-    if missing:
-        raise InputError(f"the following arguments are required: {', '.join(missing)} (for --model sheet)")
-    for option, value in (("--radius", args.radius), ("--Ke", args.Ke), ("--lc-over-lss", args.lc_over_lss),
-                          ("--wake", args.wake), ("--ligament-layers", args.ligament_layers)):
-        if value is not None:
-            raise InputError(f"{option} does not apply to --model sheet (its x3 layers are set by "
-                             "--surface-layer and --layer-ratio)")
-    if args.condition != "stress":
-        raise InputError("--condition does not apply to --model sheet: the sheet is 3D, neither plane "
-                         "stress nor plane strain")
-    try:
-        problem = SheetProblem(peclet=args.Pe, thickness=args.thickness, poisson_ratio=args.nu,
-                               applied_strain=args.strain, faces=args.faces, cohesive_length=args.lc,
-                               zone=args.zone)
-        given = {k: getattr(args, k, None) for k in SHEET_OPTIONS}
-        disc = SheetDiscretization(**{k: v for k, v in given.items() if v is not None})
-    except (ValueError, TypeError) as exc:
-        raise InputError(option_message(exc)) from None
+    problem, disc, given = sheet_arguments(args)
     _check_solver_and_output(args, disc)
+    if getattr(args, "sheet_choice", False):  # run, not convergence
+        disc = choose(args, problem, disc, given)
     return problem, disc
 
 
@@ -284,7 +270,8 @@ TIP_COMMANDS = ModelCommands(
     progress=lambda problem, disc: f"plane {problem.condition}, {problem.faces} faces, R = {disc.radius:g} l_ss")
 SHEET_COMMANDS = ModelCommands(
     build=build_sheet, text=sheet_text,
-    progress=lambda problem, disc: f"3D, {problem.faces} faces, Pe = {problem.peclet:g}")
+    progress=lambda problem, disc: f"3D, {problem.faces} faces, Pe = {problem.peclet:g}",
+    order=lambda disc: disc.order_label())
 """The ``commands`` of the strip, the crack-tip model and the sheet in :mod:`ngcrack.models.registry`."""
 
 
@@ -342,13 +329,19 @@ def run(args) -> int:
         return run_gel(args)
     log = logger(args)
     with stdout_to_stderr():
-        problem, disc = build_problem(args)
+        args.sheet_choice = True  # run (not convergence) chooses the sheet's discretisation for --tol
+        try:
+            problem, disc = build_problem(args)
+        except MemoryError as exc:  # the sheet's choice: no measured discretisation fits
+            print(f"{PROG}: error: {exc}", file=sys.stderr)
+            return 2
         tol_keys = tolerance_keys(args, problem)
         from ..api import solve
         from ..fem.solver import SolveError
 
         commands = _commands(args.model)
-        log(f"solving {args.model}, {commands.progress(problem, disc)}, order {disc.order}{tolerance_text(tol_keys)}")
+        log(f"solving {args.model}, {commands.progress(problem, disc)}, order {commands.order(disc)}"
+            f"{tolerance_text(tol_keys)}")
         import ngsolve
 
         msg_level = ngsolve.ngsglobals.msg_level
@@ -361,7 +354,15 @@ def run(args) -> int:
                 from ..studies.convergence import estimate_error
 
                 log("error estimate: one more solve at order p + 2 with a deeper tip grading")
-                result.J_error = estimate_error(problem, disc, result)[0]
+                result.J_error, richer = estimate_error(problem, disc, result)
+                if problem.model == "sheet" and problem.zone is None:  # the surface band's bar too
+                    from ..models.sheet import band_error, free_face_flag
+
+                    front = result.front
+                    assert front is not None
+                    front.J_band_error = band_error(result, richer)  # type: ignore[arg-type]
+                    result.flags = [free_face_flag(front.J_band, front.J_band_error)
+                                    if f.startswith("free_face_unresolved") else f for f in result.flags]
             tip_disc = None
             if args.tip_fields:
                 log("crack-tip fits: their own solves (order >= 5, tip graded to 1e-4 min(h, l_ss)) and a "

@@ -91,25 +91,10 @@ def _sheet_value(value: float | None, error: float | None) -> str:
 
 
 def sheet_text(result, output) -> str:
-    """The text summary of a sheet result."""
-    p, d, front = result.problem, result.discretization, result.front
-    stress = closed_form("J_fast", p.poisson_ratio, "stress")
-    slow = closed_form("J_slow", p.poisson_ratio, "stress")
-    lines = [
-        f"ngcrack sheet: t/h = {p.thickness:g}, Pe = {p.peclet:g} (t/l_ss = {p.t_over_lss:g}), "
-        f"{p.faces} faces, nu = {p.poisson_ratio:g}, order {d.order}/{d.order + d.displacement_offset}, "
-        f"{len(front.layers) - 1} layers in x3",
-        f"  J*/J_e   = {result.J_over_Je:.6f}   (thickness mean; path dependence: spread over {len(result.J_domains)} "
-        f"domains {result.J_spread:.1e})",
-        f"  local    : mid-plane {front.J_mid:.6f}, free face {front.J_surface:.6f} (mean over the "
-        "thinnest layer; the corner singularity)",
-        f"  K_I/K_e  : mid-plane {_sheet_value(*front.KI_at(0))}, free face {_sheet_value(*front.KI_at(-1))} "
-        "(from the opening, drained plane-strain E')",
-        f"  limits   : slow {slow:.6f} (every t), fast plane stress {stress:.6f}, fast plane strain "
-        f"{closed_form('J_fast', p.poisson_ratio, 'strain'):.6f}  (closed form)",
-        _cost_line(result) + f", memory estimate {front.memory_estimate_gib:.1f} GiB",
-    ]
-    return _joined(lines, output)
+    """The text summary of a sheet result (its lines: :func:`ngcrack.cli.sheet.text_lines`)."""
+    from .sheet import text_lines
+
+    return _joined(text_lines(result, _cost_line(result)), output)
 
 
 def _with_bar(fit, fmt: str) -> str:
@@ -144,6 +129,10 @@ def tolerance_text(keys: dict) -> str:
     if not keys:
         return ""
     c = keys["tol_choice"]
+    if "variant" in c:  # the sheet's choice (ngcrack.models.sheet_choice)
+        from .sheet import sheet_choice_text
+
+        return f" (--tol {keys['tol']:g} on the thickness mean: {sheet_choice_text(c)})"
     if c["source"] != "table":
         return f" (--tol {keys['tol']:g}: {c['note']})"
     over = f"; {', '.join(keys['tol_overridden'])} given" if keys["tol_overridden"] else ""

@@ -113,7 +113,9 @@ class SheetDiscretization:
     displacement_offset
         1 or 2.
     surface_layer
-        The thinnest x3 layer, at the free face x3 = t/2, as a fraction of min(l_ss, t/2).
+        The thinnest x3 layer, at the free face x3 = t/2, as a fraction of min(l_ss, t/2) (the
+        level nearest 0.9 t/2 is then moved onto it, the inner edge of the surface band:
+        :func:`ngcrack.models.sheet.sheet_levels`).
     layer_ratio
         Thickness ratio of a layer to the one below it (toward the mid-plane they grow; none is
         thicker than t/6).  Measured in three cases (sheet_convergence.csv): ``surface_layer``
@@ -172,6 +174,11 @@ class SheetDiscretization:
                               tip_factor=self.tip_factor, wake="off", ligament_layers="off",
                               length=self.length, jintegral_radii=self.jintegral_radii, tip_patch=self.tip_patch,
                               supg=self.supg, inverse=self.inverse)
+
+    def order_label(self) -> str:
+        """The orders in the one notation of the sheet's messages, JSON (``orders``) and docs:
+        ``"3/4 (mu/u)"``, the order of mu / the order of the displacement."""
+        return f"{self.order}/{self.order + self.displacement_offset} (mu/u)"
 
     def resolved_displacement_offset(self, zone: str | None = None) -> int:
         return self.displacement_offset
