@@ -45,7 +45,7 @@ def commands(page: str) -> list[list[str]]:
 def test_the_pages_have_examples():
     """The extraction finds what the pages show (a test that ran nothing would pass)."""
     assert all(blocks(page, "python") for page in PAGES)
-    assert [c[0] for c in commands("README.md")] == ["run", "run"]
+    assert [c[0] for c in commands("README.md")] == ["run", "run", "run"]
 
 
 @pytest.mark.parametrize("page", PAGES)
