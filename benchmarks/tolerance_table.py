@@ -42,8 +42,13 @@ from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
 HERE = Path(__file__).parent
 ERRORS = HERE / "results" / "tolerance_errors.csv"
 DEFAULTS = HERE / "results" / "defaults.csv"
+NU_REFERENCES = HERE / "results" / "tolerance_references_nu.csv"
+"""The references (:data:`REFERENCE`) of the zone-free cases at nu other than :data:`NU0`, one row
+each (appended as it is solved: a killed run resumes)."""
 TABLE = HERE.parent / "ngcrack" / "tolerance_table.csv"
 
+NU0 = 0.2414
+"""The Poisson ratio of benchmarks/defaults.py, the paper's: ERRORS rows without a nu are at it."""
 TOLERANCES = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
 DEFAULT_TOLERANCE = 1e-4
 """``ngcrack run``'s default: a band that no candidate meets it in is left out of the table."""
@@ -85,7 +90,8 @@ KNOBS = ("wake", "tip_depth", "maxh", "wake_depth")
 """The Discretization fields a table row sets besides the order (others: the defaults)."""
 
 FIELDS = ["condition", "faces", "zone", "lc", "Pe", "family", "order", "wake", "tip_depth", "ndof",
-          "J_over_Je", "J_reference", "error", "wall_s", "solve_s", "newton_iterations", "maxh", "wake_depth"]
+          "J_over_Je", "J_reference", "error", "wall_s", "solve_s", "newton_iterations", "maxh", "wake_depth", "nu"]
+NU_FIELDS = ["condition", "faces", "nu", "Pe", "J_reference", "ndof", "wall_s", "order", "wake", "length"]
 FAMILY_RANK = list(FAMILIES) + [name for name in ZONE_FAMILIES if name not in FAMILIES]
 """Ties in dofs go to the family listed first: the plainer one."""
 
@@ -102,15 +108,21 @@ def _measured() -> list[dict]:
         return list(csv.DictReader(fh))
 
 
+def _nu(row) -> float:
+    """The Poisson ratio of a row of ERRORS (:data:`NU0` where the column is empty or absent)."""
+    return float(row["nu"]) if row.get("nu") else NU0
+
+
 def _done() -> set:
-    return {(r["condition"], r["faces"], r["zone"], _lc(r), float(r["Pe"]), r["family"], int(r["order"]))
+    return {(r["condition"], r["faces"], r["zone"], _lc(r), float(r["Pe"]), r["family"], int(r["order"]), _nu(r))
             for r in _measured()}
 
 
-def _zone_reference(condition, faces, zone, lc, pe) -> float | None:
+def _zone_reference(condition, faces, zone, lc, pe, nu=NU0) -> float | None:
     """The reference of a zone case already measured (each row of ERRORS carries it)."""
     for r in _measured():
-        if (r["condition"], r["faces"], r["zone"], _lc(r), float(r["Pe"])) == (condition, faces, zone, lc, pe):
+        if (r["condition"], r["faces"], r["zone"], _lc(r), float(r["Pe"]), _nu(r)) == (condition, faces, zone, lc,
+                                                                                      pe, nu):
             return float(r["J_reference"])
     return None
 
@@ -119,19 +131,48 @@ def _lc(row) -> float | None:
     return float(row["lc"]) if row.get("lc") else None
 
 
-def _append(row: dict) -> None:
-    new = not ERRORS.exists()
-    ERRORS.parent.mkdir(parents=True, exist_ok=True)
-    with open(ERRORS, "a", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=FIELDS)
+def _append(row: dict, path: Path = ERRORS, fields=FIELDS) -> None:
+    """Append ``row`` to ``path`` (the header first in a new file; a file written before the
+    column nu was added is rewritten once with it, :data:`NU0` in its rows)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.exists():
+        with open(path) as fh:
+            old = list(csv.DictReader(fh))
+        if old and "nu" not in old[0]:
+            write_rows(path, [{**r, "nu": NU0} for r in old])
+    new = not path.exists()
+    with open(path, "a", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=fields)
         if new:
             writer.writeheader()
         writer.writerow(row)
 
 
-def _stored_references() -> dict:
-    with open(DEFAULTS) as fh:
-        return {(r["condition"], r["faces"], float(r["Pe"])): float(r["J_reference"]) for r in csv.DictReader(fh)}
+def _stored_references(nu: float = NU0) -> dict:
+    """The references (condition, faces, Pe) -> J*/J_e at ``nu``: benchmarks/results/defaults.csv
+    at :data:`NU0`, :data:`NU_REFERENCES` elsewhere."""
+    if nu == NU0:
+        with open(DEFAULTS) as fh:
+            return {(r["condition"], r["faces"], float(r["Pe"])): float(r["J_reference"]) for r in csv.DictReader(fh)}
+    if not NU_REFERENCES.exists():
+        return {}
+    with open(NU_REFERENCES) as fh:
+        return {(r["condition"], r["faces"], float(r["Pe"])): float(r["J_reference"]) for r in csv.DictReader(fh)
+                if float(r["nu"]) == nu}
+
+
+def _reference(problem) -> float:
+    """The zone-free reference of ``problem`` (:data:`REFERENCE`): stored, or solved and, away from
+    :data:`NU0`, appended to :data:`NU_REFERENCES`."""
+    nu = problem.poisson_ratio
+    ref = _stored_references(nu).get((problem.condition, problem.faces, problem.peclet))
+    if ref is None:
+        r = _solve(problem, nc.Discretization(**REFERENCE))
+        ref = r.J_over_Je
+        if nu != NU0:
+            _append({"condition": problem.condition, "faces": problem.faces, "nu": nu, "Pe": problem.peclet,
+                     "J_reference": ref, "ndof": r.ndof, "wall_s": r.wall_s, **REFERENCE}, NU_REFERENCES, NU_FIELDS)
+    return ref
 
 
 def _cases(part: str, conditions, lcs=ZONE_LCS):
@@ -148,30 +189,28 @@ def _cases(part: str, conditions, lcs=ZONE_LCS):
                         yield condition, faces, zone, lc, pe
 
 
-def measure(part: str, conditions, zones=None, lcs=ZONE_LCS) -> None:
+def measure(part: str, conditions, zones=None, lcs=ZONE_LCS, nu: float = NU0, peclets=None) -> None:
     """Solve every candidate of every case of ``part`` (of the zone types ``zones``, default
-    all) not yet in ERRORS (read again before each case, so that two processes can share a part)."""
-    stored = _stored_references()
+    all; at Poisson ratio ``nu``; at the Pe of ``peclets``, default every decade) not yet in
+    ERRORS (read again before each case, so that two processes can share a part)."""
     families = FAMILIES if part == "strip" else ZONE_FAMILIES
     for condition, faces, zone, lc, pe in _cases(part, conditions, lcs):
-        if zone and zones and zone not in zones:
+        if (zone and zones and zone not in zones) or (peclets and pe not in peclets):
             continue
         done = _done()
         todo = [(name, knobs, p) for name, (knobs, orders) in families.items() for p in orders
-                if (condition, faces, zone, lc, pe, name, p) not in done
+                if (condition, faces, zone, lc, pe, name, p, nu) not in done
                 and not (name == "wake" and (condition == "strain" or pe <= 1))]  # "auto" or none
         if not todo:
             continue
         kw = {"cohesive_length": lc, "zone": zone} if zone else {}
-        problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, **kw)
+        problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, poisson_ratio=nu, **kw)
         if zone:
-            ref = _zone_reference(condition, faces, zone, lc, pe)
+            ref = _zone_reference(condition, faces, zone, lc, pe, nu)
             if ref is None:
                 ref = _solve(problem, nc.Discretization(**ZONE_REFERENCE)).J_over_Je
         else:
-            ref = stored.get((condition, faces, pe))
-            if ref is None:
-                ref = _solve(problem, nc.Discretization(**REFERENCE)).J_over_Je
+            ref = _reference(problem)
         for name, knobs, p in todo:
             disc = nc.Discretization(order=p, **knobs)
             r = _solve(problem, disc)
@@ -180,15 +219,16 @@ def measure(part: str, conditions, zones=None, lcs=ZONE_LCS) -> None:
                    "maxh": disc.maxh, "wake_depth": disc.wake_depth, "ndof": r.ndof,
                    "J_over_Je": r.J_over_Je, "J_reference": ref,
                    "error": abs(r.J_over_Je - ref), "wall_s": r.wall_s,
-                   "solve_s": r.timings.get("solve_s"), "newton_iterations": r.newton_iterations}
+                   "solve_s": r.timings.get("solve_s"), "newton_iterations": r.newton_iterations, "nu": nu}
             _append(row)
-            print(f"{condition} {faces} {zone or '-'} lc={lc} Pe={pe:g} {name} p={p} ndof={r.ndof} "
+            print(f"nu={nu:g} {condition} {faces} {zone or '-'} lc={lc} Pe={pe:g} {name} p={p} ndof={r.ndof} "
                   f"err={row['error']:.1e} solve {row['solve_s']:.2f}s", flush=True)
 
 
 def _class_order(item):
-    (condition, faces, zone, lc), _ = item
-    return condition, faces, zone, -float(lc) if lc else 0.0  # the rows of a zone: larger l_c first
+    (condition, faces, zone, lc, nu), _ = item
+    # the rows at NU0 first (as they were before the nu column), then by nu; a zone's: larger l_c first
+    return nu != NU0, nu, condition, faces, zone, -float(lc) if lc else 0.0
 
 
 def _settled(cand, common, low, high, tol) -> bool:
@@ -209,11 +249,11 @@ def choose(rows: list[dict]) -> list[dict]:
     """The table's rows from the measured ``rows`` (see the module docstring)."""
     classes: dict = {}
     for r in rows:
-        key = (r["condition"], r["faces"], r["zone"], r["lc"])
+        key = (r["condition"], r["faces"], r["zone"], r["lc"], _nu(r))
         cand = (r["family"], int(r["order"]))
         classes.setdefault(key, {}).setdefault(float(r["Pe"]), {})[cand] = r
     out = []
-    for (condition, faces, zone, lc), by_pe in sorted(classes.items(), key=_class_order):
+    for (condition, faces, zone, lc, nu), by_pe in sorted(classes.items(), key=_class_order):
         pes = sorted(by_pe)
         for lo, hi in zip(pes[:-1], pes[1:]):
             common = set(by_pe[lo]) & set(by_pe[hi])
@@ -233,11 +273,13 @@ def choose(rows: list[dict]) -> list[dict]:
                 band.append({"model": "strip", "condition": condition, "faces": faces, "zone": zone or "none",
                              "lc": a["lc"] or "", "Pe_low": lo, "Pe_high": hi, "tol": tol, "order": order,
                              "wake": a["wake"], "tip_depth": float(a["tip_depth"]), "error": error,
-                             "ndof": ndof, "maxh": float(a["maxh"]), "wake_depth": float(a["wake_depth"])})
+                             "ndof": ndof, "maxh": float(a["maxh"]), "wake_depth": float(a["wake_depth"]),
+                             "nu": nu})
             if any(r["tol"] == DEFAULT_TOLERANCE for r in band):  # else the band keeps the default
                 out += band
             else:
-                print(f"no candidate meets {DEFAULT_TOLERANCE:g} in {condition} {faces} {zone or '-'} lc {lc or '-'} "
+                print(f"no candidate meets {DEFAULT_TOLERANCE:g} in nu {nu:g} {condition} {faces} {zone or '-'} "
+                      f"lc {lc or '-'} "
                       f"[{lo:g}, {hi:g}]: left out (Discretization() there)")
     return out
 
@@ -343,6 +385,11 @@ def main():
                         help="--part zone: only these zone types")
     parser.add_argument("--lc", type=float, action="append", default=None,
                         help="--part zone: only these l_c/h (default: all of ZONE_LCS)")
+    parser.add_argument("--nu", type=float, default=NU0,
+                        help=f"--part: the Poisson ratio of the cases (default {NU0:g}); at another nu the "
+                             "references are solved here into results/tolerance_references_nu.csv")
+    parser.add_argument("--pe", type=float, action="append", default=None,
+                        help="--part: only these Pe (default: every measured decade)")
     parser.add_argument("--table", action="store_true", help="write ngcrack/tolerance_table.csv")
     parser.add_argument("--check", type=float, nargs="*", default=None, metavar="TOL",
                         help="solve the defaults grid with the table's choice at these tolerances "
@@ -353,7 +400,7 @@ def main():
     args = parser.parse_args()
     for part in args.part:
         measure(part, args.condition or (["stress", "strain"] if part == "strip" else ["stress"]), args.zone,
-                tuple(args.lc) if args.lc else ZONE_LCS)
+                tuple(args.lc) if args.lc else ZONE_LCS, args.nu, args.pe)
     if args.table:
         rows = choose(_measured())
         write_table(rows)

@@ -269,6 +269,9 @@ ZONE_LC_DECADES = 1.0
 (the table measures l = 1e-2 and the paper's 1e-5: l_c/h in [1e-3, 1e-1] and [1e-6, 1e-4]);
 elsewhere a zone problem keeps ``Discretization()``."""
 
+TABLE_NU = 0.2414
+"""The Poisson ratio of a row of a table without the column nu."""
+
 _FLOATS = ("Pe_low", "Pe_high", "tol", "tip_depth", "error", "maxh", "wake_depth")
 TABLE_KNOBS = ("wake", "tip_depth", "maxh", "wake_depth")
 """The Discretization fields a row of the table sets besides the order."""
@@ -282,7 +285,8 @@ def _table_text() -> str:
 def tolerance_table() -> list[dict]:
     """The rows of the tolerance table: model, condition, faces, zone ("none"), lc, the Pe
     band [Pe_low, Pe_high], tol, the chosen order and :data:`TABLE_KNOBS` (wake, tip_depth,
-    maxh, wake_depth), the measured error (the larger at the band's two ends) and ndof."""
+    maxh, wake_depth), the measured error (the larger at the band's two ends), ndof and the
+    Poisson ratio nu it was measured at."""
     return [dict(row) for row in _table_rows()]
 
 
@@ -314,6 +318,7 @@ def _case_rows(model: str, condition: str, faces: str, zone: str) -> tuple[dict,
             row[key] = float(row[key])
         row["order"], row["ndof"] = int(row["order"]), int(row["ndof"])
         row["lc"] = float(row["lc"]) if row["lc"] else None
+        row["nu"] = float(row["nu"]) if row.get("nu") else TABLE_NU
         rows.append(row)
     return tuple(rows)
 
@@ -345,6 +350,12 @@ class ToleranceChoice:
         3 times it to be at most ``table_tol``.
     ndof
         The larger of its dofs at the band's two ends.
+    table_nu
+        The measured Poisson ratios whose rows made the choice: the problem's, the two around it
+        (the costlier row of the two), or the nearest one outside the measured range.
+    verified
+        False where the problem's nu lies outside the range measured for its case (``note`` says
+        so): the nearest measured nu's choice, not measured at this nu.
     """
 
     tol: float
@@ -354,6 +365,8 @@ class ToleranceChoice:
     peclet_band: tuple[float, float] | None = None
     measured_error: float | None = None
     ndof: int | None = None
+    table_nu: tuple[float, ...] = ()
+    verified: bool = True
     note: str = ""
 
     def summary(self) -> dict:
@@ -361,7 +374,9 @@ class ToleranceChoice:
         out: dict = {"source": self.source, **self.settings}
         if self.source == "table":
             out.update({"table_tol": self.table_tol, "Pe_band": list(self.peclet_band or ()),
-                        "measured_error": self.measured_error, "ndof": self.ndof})
+                        "measured_error": self.measured_error, "ndof": self.ndof, "table_nu": list(self.table_nu)})
+            if not self.verified:
+                out["verified"] = False
         if self.note:
             out["note"] = self.note
         return out
@@ -376,6 +391,29 @@ def check_tolerance(tol) -> float:
     return float(tol)
 
 
+def _rows_at_nu(rows: list[dict], nu: float, case: str) -> tuple[list[dict], tuple[float, ...], str]:
+    """The rows of one case for the Poisson ratio ``nu``, the measured nu they come from, and a
+    note where they are not verified there.  At a measured nu its rows; between two measured nu,
+    for each Pe band and tolerance both hold, the costlier (more dofs, then higher order) of the
+    two rows; outside the measured range the nearest nu's rows, with the note."""
+    measured = sorted({r["nu"] for r in rows})
+    at = {m: [r for r in rows if r["nu"] == m] for m in measured}
+    exact = [m for m in measured if math.isclose(m, nu, rel_tol=0.0, abs_tol=1e-9)]
+    if exact:
+        return at[exact[0]], (exact[0],), ""
+    if measured[0] < nu < measured[-1]:
+        low = max(m for m in measured if m < nu)
+        high = min(m for m in measured if m > nu)
+        by_key = [{(r["Pe_low"], r["Pe_high"], r["tol"]): r for r in at[m]} for m in (low, high)]
+        both = [key for key in by_key[0] if key in by_key[1]]
+        return ([max(by_key[0][k], by_key[1][k], key=lambda r: (r["ndof"], r["order"])) for k in both],
+                (low, high), "")
+    nearest = min(measured, key=lambda m: abs(m - nu))
+    where = f"nu = {measured[0]:g}" if len(measured) == 1 else f"nu in [{measured[0]:g}, {measured[-1]:g}]"
+    return at[nearest], (nearest,), (f"{case}: the table is measured at {where}; nu = {nu:g} takes the "
+                                     f"choice measured at nu = {nearest:g}")
+
+
 def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice:
     """The cheapest discretisation measured (``benchmarks/tolerance_table.py``) to meet ``tol``
     on J*/J_e (3.6), or J*_tip (5.8) with a zone, for ``problem``, with a safety factor 3 at the
@@ -385,7 +423,8 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
     holds for the problem's case (the message gives the allowed range).  Cases the table does not
     hold (the crack-tip model, Pe outside the measured decades, a zone in plane strain or with
     l_c/h farther than :data:`ZONE_LC_DECADES` from a measured one) get ``source = "default"``:
-    ``Discretization()``."""
+    ``Discretization()``.  The Poisson ratio: :func:`_rows_at_nu` (between two measured nu the
+    costlier of their choices; outside the measured range the nearest one's, ``verified`` false)."""
     tol = check_tolerance(tol)
 
     def default(why: str) -> ToleranceChoice:
@@ -407,6 +446,7 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
     case = f"plane {problem.condition}, {problem.faces} faces, zone {zone}"
     if not rows:
         return default(f"{case} is not in the tolerance table")
+    rows, table_nu, unverified = _rows_at_nu(rows, problem.poisson_ratio, case)
     pe = problem.peclet
     band = [r for r in rows if r["Pe_low"] <= pe <= r["Pe_high"]]
     if not band:
@@ -423,4 +463,4 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
     settings = {"order": r["order"], **{knob: r[knob] for knob in TABLE_KNOBS}}
     return ToleranceChoice(tol=tol, source="table", settings=settings, table_tol=loosest,
                            peclet_band=(r["Pe_low"], r["Pe_high"]), measured_error=r["error"],
-                           ndof=r["ndof"])
+                           ndof=r["ndof"], table_nu=table_nu, verified=not unverified, note=unverified)

@@ -101,6 +101,41 @@ def test_cases_outside_the_table_keep_the_default():
         tolerance_choice(problem, low)
 
 
+@pytest.mark.unit
+def test_poisson_ratio_rule_between_and_outside_the_measured_nu():
+    """At a measured nu its own rows; between two, per Pe band and tolerance, the costlier row of
+    the two (a key one of them lacks is dropped); outside, the nearest one's rows with a note."""
+    from ngcrack.discretization import _rows_at_nu
+
+    def row(nu, tol, ndof, order, pe=(1.0, 10.0)):
+        return {"nu": nu, "Pe_low": pe[0], "Pe_high": pe[1], "tol": tol, "ndof": ndof, "order": order}
+    rows = [row(0.1, 1e-4, 5000, 4), row(0.1, 1e-3, 3000, 3), row(0.1, 1e-5, 9000, 6),
+            row(0.45, 1e-4, 7000, 5), row(0.45, 1e-3, 2000, 2)]
+    own, nus, note = _rows_at_nu(rows, 0.45, "case")
+    assert own == rows[3:] and nus == (0.45,) and not note
+    between, nus, note = _rows_at_nu(rows, 0.3, "case")
+    assert nus == (0.1, 0.45) and not note
+    assert sorted((r["tol"], r["ndof"]) for r in between) == [(1e-4, 7000), (1e-3, 3000)]  # no 1e-5 at 0.45
+    outside, nus, note = _rows_at_nu(rows, 0.05, "case")
+    assert outside == rows[:3] and nus == (0.1,) and "nu = 0.05 takes the choice measured at nu = 0.1" in note
+
+
+@pytest.mark.integration
+def test_cli_warns_outside_the_measured_poisson_ratios(capsys):
+    """A nu outside the range the table measured for the case takes the nearest one's choice,
+    ``verified`` false, and the run says so on stderr."""
+    nus = sorted({r["nu"] for r in tolerance_table() if r["zone"] == "none"})
+    nu = 0.49 if nus[-1] < 0.49 else 0.0
+    choice = tolerance_choice(nc.StripProblem(peclet=1.0, poisson_ratio=nu), 1e-3)
+    assert choice.source == "table" and not choice.verified and choice.summary()["verified"] is False
+    assert choice.table_nu == (nus[-1] if nu == 0.49 else nus[0],)
+    assert tolerance_choice(nc.StripProblem(peclet=1.0, poisson_ratio=nus[0]), 1e-3).verified
+    assert main(["run", "--Pe", "1", "--nu", str(nu), "--tol", "1e-3", "--json", "--quiet", "--no-tip-fields"]) == 0
+    out, err = capsys.readouterr()
+    assert "warning: --tol 0.001 is not verified here: plane stress, immersed faces, zone none: the table" in err
+    assert json.loads(out)["tol_choice"]["verified"] is False
+
+
 @pytest.mark.integration
 def test_cli_explicit_order_wins_and_json_records_the_choice(capsys):
     rc = main(["run", "--Pe", "1", "--order", "2", "--json", "--quiet", "--no-tip-fields"])

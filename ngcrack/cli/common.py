@@ -229,12 +229,12 @@ def unverified_tolerance(args, choices) -> str | None:
     """The warning when ``--tol``'s table applies but did not hold some of the strip points whose
     ``choices`` (:meth:`ngcrack.discretization.ToleranceChoice.summary`, the ``tol_choice`` of
     :func:`tolerance_keys`) are given: they get ``Discretization()``, measured for the defaults
-    grid, not for ``--tol``; else ``None``, also with ``--error-estimate``, which gives the
-    error bar."""
+    grid, not for ``--tol``, or the choice of the nearest measured Poisson ratio (``verified``
+    false); else ``None``, also with ``--error-estimate``, which gives the error bar."""
     tol = getattr(args, "tol", None)
     if tol is None or getattr(args, "error_estimate", False) or not table_used(discretisation_kwargs(args)):
         return None
-    notes = [c["note"] for c in choices if c["source"] == "default"]
+    notes = [c["note"] for c in choices if c["source"] == "default" or c.get("verified") is False]
     if not notes:
         return None
     where = (f"here: {notes[0]}" if len(choices) == 1
