@@ -23,6 +23,14 @@ a case); a band without a row at 1e-4, the CLI's default, is left out (its cases
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --table        # write the table
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --check 1e-4 1e-3   # the choices solved
     OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --check-between   # ... between the decades
+    OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --part strip --nu 0.1   # at another nu
+    OPENBLAS_NUM_THREADS=1 python benchmarks/tolerance_table.py --check-nu 0.17 0.3 0.4   # ... between them
+
+The Poisson ratio: the rows of ERRORS carry the nu of their case (:data:`NU0`, that of
+benchmarks/defaults.py, for the zone rows and the first study); at another nu (``--nu``) the
+references are solved here (:data:`REFERENCE`, into results/tolerance_references_nu.csv).  The
+table holds the choices at each measured nu; ``tolerance_choice`` takes, between two of them, the
+costlier of their two choices, checked at nu between them by ``--check-nu``.
 """
 
 from __future__ import annotations
@@ -314,12 +322,15 @@ def _choice_rows(problem, tolerances, ref: float) -> list[dict]:
         r = _solve(problem, disc)
         error = abs(r.J_over_Je - ref)
         rows.append({"condition": problem.condition, "faces": problem.faces, "zone": zone, "lc": lc or "",
-                     "Pe": problem.peclet, "tol": tol, "source": choice.source, "order": disc.order,
+                     "Pe": problem.peclet, "nu": problem.poisson_ratio, "tol": tol, "source": choice.source,
+                     "table_nu": " ".join(f"{m:g}" for m in choice.table_nu), "verified": choice.verified,
+                     "order": disc.order,
                      "wake": disc.wake, "tip_depth": disc.tip_depth, "maxh": disc.maxh,
                      "wake_depth": disc.wake_depth, "ndof": r.ndof, "J_over_Je": r.J_over_Je, "J_reference": ref,
                      "error": error, "within": error <= tol, "wall_s": r.wall_s, "solve_s": r.timings.get("solve_s"),
                      "J_domain": r.J_domain_over_Je, "tol_unverified": _unverified(r)})
-        print(f"{problem.condition} {problem.faces} {zone or '-'} lc={lc} Pe={problem.peclet:g} tol={tol:g} "
+        print(f"nu={problem.poisson_ratio:g} {problem.condition} {problem.faces} {zone or '-'} lc={lc} "
+              f"Pe={problem.peclet:g} tol={tol:g} "
               f"{choice.source} p={disc.order} ndof={r.ndof} err={error:.1e} {'ok' if error <= tol else 'OVER'} "
               f"solve {rows[-1]['solve_s']:.2f}s", flush=True)
     return rows
@@ -377,6 +388,28 @@ def check_between(tolerances, output: Path) -> None:
     print(f"{len(rows) - len(bad)} of {len(rows)} within their tolerance between the decades")
 
 
+NU_CHECK = (0.17, 0.3, 0.4)
+"""Poisson ratios between the measured ones, where the table's choice rests on its rule (the
+costlier of the two neighbouring choices)."""
+
+
+def check_nu(nus, tolerances, output: Path) -> None:
+    """Solve the 40 zone-free cases (both conditions and face cases, every Pe decade of
+    :data:`STRIP_PECLET`) at each Poisson ratio of ``nus`` with the table's choice at each of
+    ``tolerances`` (none: the references only), against :data:`REFERENCE` (solved here once,
+    kept in :data:`NU_REFERENCES`); write ``output`` after every case."""
+    rows: list[dict] = []
+    for nu in nus:
+        for condition, faces, _, _, pe in _cases("strip", ("stress", "strain")):
+            problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, poisson_ratio=nu)
+            ref = _reference(problem)
+            if tolerances:
+                rows += _choice_rows(problem, tolerances, ref)
+                _write_check(output, rows)
+    bad = [r for r in rows if not r["within"]]
+    print(f"{len(rows) - len(bad)} of {len(rows)} within their tolerance at nu = {', '.join(map(str, nus))}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--part", action="append", choices=["strip", "zone"], default=[])
@@ -397,6 +430,11 @@ def main():
     parser.add_argument("--check-between", type=float, nargs="*", default=None, metavar="TOL",
                         help="solve cases between the measured Pe decades with the table's choice at "
                              "these tolerances (default 1e-4 1e-3) into results/tolerance_between.csv")
+    parser.add_argument("--check-nu", type=float, nargs="*", default=None, metavar="NU",
+                        help=f"solve the defaults grid at these nu (default {' '.join(map(str, NU_CHECK))}) with the "
+                             "table's choice at --check-tol into results/tolerance_check_nu.csv")
+    parser.add_argument("--check-tol", type=float, nargs="*", default=[1e-4, 1e-3], metavar="TOL",
+                        help="--check-nu's tolerances (default 1e-4 1e-3; none: the references only)")
     args = parser.parse_args()
     for part in args.part:
         measure(part, args.condition or (["stress", "strain"] if part == "strip" else ["stress"]), args.zone,
@@ -407,6 +445,8 @@ def main():
         print(f"wrote {TABLE}: {len(rows)} rows")
     if args.check is not None:
         check(args.check or [1e-4], HERE / "results" / "tolerance_check.csv")
+    if args.check_nu is not None:
+        check_nu(args.check_nu or NU_CHECK, args.check_tol, HERE / "results" / "tolerance_check_nu.csv")
     if args.check_between is not None:
         check_between(args.check_between or [1e-4, 1e-3], HERE / "results" / "tolerance_between.csv")
 

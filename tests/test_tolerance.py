@@ -36,8 +36,9 @@ def test_table_is_read_with_its_machine_and_date():
     info = json.loads(machine.split(":", 1)[1])
     assert {"cpu", "cpus", "date", "ngsolve", "load_average"} <= set(info)
     # the default tolerance is met in every band the table holds (the CLI's default run)
-    bands = {(r["condition"], r["faces"], r["zone"], r["Pe_low"]) for r in rows}
-    met = {(r["condition"], r["faces"], r["zone"], r["Pe_low"]) for r in rows if r["tol"] == DEFAULT_TOLERANCE}
+    bands = {(r["condition"], r["faces"], r["zone"], r["lc"], r["nu"], r["Pe_low"]) for r in rows}
+    met = {(r["condition"], r["faces"], r["zone"], r["lc"], r["nu"], r["Pe_low"]) for r in rows
+           if r["tol"] == DEFAULT_TOLERANCE}
     assert bands == met, bands - met
 
 
@@ -89,14 +90,15 @@ def test_cases_outside_the_table_keep_the_default():
     assert "within 1 decade" in tolerance_choice(nc.StripProblem(peclet=1e6, cohesive_length=2e-4), 1e-3).note
     # a band without a row at the tightest tolerance refuses it with the range it holds
     rows = tolerance_table()
-    tight = {(r["condition"], r["faces"], r["zone"], r["Pe_low"], r["Pe_high"]) for r in rows if r["tol"] == low}
-    lacking = [r for r in rows if (r["condition"], r["faces"], r["zone"], r["Pe_low"], r["Pe_high"]) not in tight
-               and r["zone"] == "none"]
+    tight = {(r["condition"], r["faces"], r["zone"], r["nu"], r["Pe_low"], r["Pe_high"]) for r in rows
+             if r["tol"] == low}
+    lacking = [r for r in rows if (r["condition"], r["faces"], r["zone"], r["nu"], r["Pe_low"], r["Pe_high"])
+               not in tight and r["zone"] == "none"]
     if not lacking:
         pytest.skip("every band of the table meets 1e-6")
     r = lacking[0]
     pe = (r["Pe_low"] * r["Pe_high"]) ** 0.5
-    problem = nc.StripProblem(peclet=pe, condition=r["condition"], faces=r["faces"])
+    problem = nc.StripProblem(peclet=pe, condition=r["condition"], faces=r["faces"], poisson_ratio=r["nu"])
     with pytest.raises(ValueError, match=r"tighter than the tolerance table holds .* allowed range \["):
         tolerance_choice(problem, low)
 
@@ -245,3 +247,22 @@ def test_zone_choice_that_misses_its_tolerance_is_flagged(solved):
     assert abs(off.J_over_Je - reference) > 1e-3
     patched = solved(problem, nc.Discretization.for_tolerance(problem, 1e-4, order=4), snapshot=False)
     assert abs(patched.J_over_Je - reference) < 1e-4 and "tol_unverified" not in str(patched.flags)
+
+
+@pytest.mark.verification
+@pytest.mark.slow
+def test_tol_meets_its_tolerance_at_a_low_poisson_ratio():
+    """``--tol 1e-4`` at nu = 0.1, Pe = 1e5, immersed faces, plane stress (issue 31: the nu =
+    0.2414 choice, measured at that nu only, was taken there) within 1e-4 of a converged value
+    solved independently of the table's reference (length 320 instead of 80, orders 8 and 9, which
+    must agree to 1e-5 for it to count as converged)."""
+    problem = nc.StripProblem(peclet=1e5, faces="immersed", condition="stress", poisson_ratio=0.1)
+    choice = tolerance_choice(problem, 1e-4)
+    assert choice.source == "table" and choice.verified and 0.1 in choice.table_nu, choice
+
+    def solve(disc):
+        return nc.solve(problem, disc, snapshot=False, keep_solution=False).J_over_Je
+    converged = [solve(nc.Discretization(order=p, wake="on", length=320.0)) for p in (8, 9)]
+    assert abs(converged[1] - converged[0]) <= 1e-5, converged
+    error = abs(solve(nc.Discretization.for_tolerance(problem, 1e-4)) - converged[1])
+    assert error <= 1e-4, (choice, error)
