@@ -302,7 +302,8 @@ def write_table(rows: list[dict]) -> None:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
         for r in rows:
-            writer.writerow({k: (f"{v:.3g}" if isinstance(v, float) else v) for k, v in r.items()})
+            writer.writerow({k: (f"{v:g}" if k == "nu" else f"{v:.3g}" if isinstance(v, float) else v)
+                             for k, v in r.items()})
 
 
 def _unverified(result) -> bool:
@@ -393,21 +394,32 @@ NU_CHECK = (0.17, 0.3, 0.4)
 costlier of the two neighbouring choices)."""
 
 
-def check_nu(nus, tolerances, output: Path) -> None:
-    """Solve the 40 zone-free cases (both conditions and face cases, every Pe decade of
-    :data:`STRIP_PECLET`) at each Poisson ratio of ``nus`` with the table's choice at each of
-    ``tolerances`` (none: the references only), against :data:`REFERENCE` (solved here once,
-    kept in :data:`NU_REFERENCES`); write ``output`` after every case."""
-    rows: list[dict] = []
+def check_nu(nus, tolerances, output: Path, conditions=("stress", "strain")) -> None:
+    """Solve the zone-free cases (both face cases, every Pe decade of :data:`STRIP_PECLET`, the
+    ``conditions``) at each Poisson ratio of ``nus`` with the table's choice at each of
+    ``tolerances`` (none: the references only), against :data:`REFERENCE` (solved here once, kept
+    in :data:`NU_REFERENCES`); the rows are appended to ``output`` case by case (a case already
+    there at every tolerance is skipped: a killed run resumes, two processes can share it)."""
+    def done() -> set:
+        if not output.exists():
+            return set()
+        with open(output) as fh:
+            return {(float(r["nu"]), r["condition"], r["faces"], float(r["Pe"]), float(r["tol"]))
+                    for r in csv.DictReader(fh)}
     for nu in nus:
-        for condition, faces, _, _, pe in _cases("strip", ("stress", "strain")):
+        for condition, faces, _, _, pe in _cases("strip", conditions):
+            if tolerances and all((nu, condition, faces, pe, tol) in done() for tol in tolerances):
+                continue
             problem = nc.StripProblem(peclet=pe, faces=faces, condition=condition, poisson_ratio=nu)
             ref = _reference(problem)
-            if tolerances:
-                rows += _choice_rows(problem, tolerances, ref)
-                _write_check(output, rows)
-    bad = [r for r in rows if not r["within"]]
-    print(f"{len(rows) - len(bad)} of {len(rows)} within their tolerance at nu = {', '.join(map(str, nus))}")
+            for row in _choice_rows(problem, tolerances, ref) if tolerances else []:
+                _append(row, output, list(row))
+    if output.exists():
+        with open(output) as fh:
+            rows = [r for r in csv.DictReader(fh) if float(r["nu"]) in nus]
+        bad = [r for r in rows if r["within"] != "True"]
+        print(f"{len(rows) - len(bad)} of {len(rows)} within their tolerance at nu = {', '.join(map(str, nus))}")
+        (output.parent / (output.stem + "_machine.json")).write_text(json.dumps(machine_info(), indent=1) + "\n")
 
 
 def main():
@@ -434,7 +446,8 @@ def main():
                         help=f"solve the defaults grid at these nu (default {' '.join(map(str, NU_CHECK))}) with the "
                              "table's choice at --check-tol into results/tolerance_check_nu.csv")
     parser.add_argument("--check-tol", type=float, nargs="*", default=[1e-4, 1e-3], metavar="TOL",
-                        help="--check-nu's tolerances (default 1e-4 1e-3; none: the references only)")
+                        help="--check-nu's tolerances (default 1e-4 1e-3; none: the references only); "
+                             "--condition narrows it too")
     args = parser.parse_args()
     for part in args.part:
         measure(part, args.condition or (["stress", "strain"] if part == "strip" else ["stress"]), args.zone,
@@ -446,7 +459,8 @@ def main():
     if args.check is not None:
         check(args.check or [1e-4], HERE / "results" / "tolerance_check.csv")
     if args.check_nu is not None:
-        check_nu(args.check_nu or NU_CHECK, args.check_tol, HERE / "results" / "tolerance_check_nu.csv")
+        check_nu(args.check_nu or NU_CHECK, args.check_tol, HERE / "results" / "tolerance_check_nu.csv",
+                 args.condition or ("stress", "strain"))
     if args.check_between is not None:
         check_between(args.check_between or [1e-4, 1e-3], HERE / "results" / "tolerance_between.csv")
 
