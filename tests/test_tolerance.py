@@ -206,12 +206,15 @@ def _reference_cases():
 @pytest.mark.parametrize("case", _reference_cases(), ids=lambda c: c["id"])
 def test_table_choice_meets_its_tolerance(case, solved):
     """The choice at 1e-4 and 1e-3 against the converged reference (order 8, wake on, length 80;
-    with a zone order 7) of benchmarks/results/defaults.csv / tolerance_errors.csv."""
+    with a zone order 7) of benchmarks/results/defaults.csv / tolerance_errors.csv, and, at a
+    Poisson ratio between the measured ones (the choice: the costlier of the two around it), of
+    tolerance_references_nu.csv."""
     kw = {"cohesive_length": case["lc"], "zone": case["zone"]} if case.get("zone") else {}
-    problem = nc.StripProblem(peclet=case["Pe"], condition=case["condition"], faces=case["faces"], **kw)
+    problem = nc.StripProblem(peclet=case["Pe"], condition=case["condition"], faces=case["faces"],
+                              poisson_ratio=case.get("nu", 0.2414), **kw)
     for tol in (1e-4, 1e-3):
         choice = tolerance_choice(problem, tol)
-        assert choice.source == "table"
+        assert choice.source == "table" and choice.verified
         result = solved(problem, nc.Discretization.for_tolerance(problem, tol), snapshot=False)
         error = abs(result.J_over_Je - case["J_reference"])
         assert error <= tol, (tol, choice, error)
