@@ -298,6 +298,8 @@ def write_table(rows: list[dict]) -> None:
     with open(TABLE, "w", newline="") as fh:
         fh.write("# The tolerance table of ngcrack run --tol (ngcrack.discretization.tolerance_choice).\n")
         fh.write("# Regenerate: python benchmarks/tolerance_table.py --part strip --part zone --table\n")
+        fh.write(f"# nu: the strip measured at {', '.join(f'{nu:g}' for nu in sorted({r['nu'] for r in rows}))} "
+                 f"(--part strip --nu NU), the zones at {NU0:g}\n")
         fh.write(f"# machine: {json.dumps(info)}\n")
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
