@@ -1,6 +1,7 @@
-"""The converged J*/J_e of the strip at nu = 0.1, Pe = 1e5, immersed faces, plane stress (issue
-31's case of ``--tol``): orders 8-10 with the crack-face wake layers at strip lengths 40-640
-max(h, l_ss), to see what an "independent converged value" there is.  Writes
+"""The converged J*/J_e of the strip at nu = 0.1, Pe = 1e5, immersed faces, plane stress (the
+case of ``--tol`` at a low Poisson ratio in tests/test_tolerance.py): orders 8-10 with the
+crack-face wake layers at strip lengths 40-640 max(h, l_ss), a converged value independent of
+the tolerance table's reference (order 8, length 80).  Writes
 benchmarks/results/nu_reference_lengths.csv.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/nu_reference_lengths.py     # minutes
