@@ -36,8 +36,9 @@ def test_table_is_read_with_its_machine_and_date():
     info = json.loads(machine.split(":", 1)[1])
     assert {"cpu", "cpus", "date", "ngsolve", "load_average"} <= set(info)
     # the default tolerance is met in every band the table holds (the CLI's default run)
-    bands = {(r["condition"], r["faces"], r["zone"], r["Pe_low"]) for r in rows}
-    met = {(r["condition"], r["faces"], r["zone"], r["Pe_low"]) for r in rows if r["tol"] == DEFAULT_TOLERANCE}
+    bands = {(r["condition"], r["faces"], r["zone"], r["lc"], r["nu"], r["Pe_low"]) for r in rows}
+    met = {(r["condition"], r["faces"], r["zone"], r["lc"], r["nu"], r["Pe_low"]) for r in rows
+           if r["tol"] == DEFAULT_TOLERANCE}
     assert bands == met, bands - met
 
 
@@ -89,16 +90,52 @@ def test_cases_outside_the_table_keep_the_default():
     assert "within 1 decade" in tolerance_choice(nc.StripProblem(peclet=1e6, cohesive_length=2e-4), 1e-3).note
     # a band without a row at the tightest tolerance refuses it with the range it holds
     rows = tolerance_table()
-    tight = {(r["condition"], r["faces"], r["zone"], r["Pe_low"], r["Pe_high"]) for r in rows if r["tol"] == low}
-    lacking = [r for r in rows if (r["condition"], r["faces"], r["zone"], r["Pe_low"], r["Pe_high"]) not in tight
-               and r["zone"] == "none"]
+    tight = {(r["condition"], r["faces"], r["zone"], r["nu"], r["Pe_low"], r["Pe_high"]) for r in rows
+             if r["tol"] == low}
+    lacking = [r for r in rows if (r["condition"], r["faces"], r["zone"], r["nu"], r["Pe_low"], r["Pe_high"])
+               not in tight and r["zone"] == "none"]
     if not lacking:
         pytest.skip("every band of the table meets 1e-6")
     r = lacking[0]
     pe = (r["Pe_low"] * r["Pe_high"]) ** 0.5
-    problem = nc.StripProblem(peclet=pe, condition=r["condition"], faces=r["faces"])
+    problem = nc.StripProblem(peclet=pe, condition=r["condition"], faces=r["faces"], poisson_ratio=r["nu"])
     with pytest.raises(ValueError, match=r"tighter than the tolerance table holds .* allowed range \["):
         tolerance_choice(problem, low)
+
+
+@pytest.mark.unit
+def test_poisson_ratio_rule_between_and_outside_the_measured_nu():
+    """At a measured nu its own rows; between two, per Pe band and tolerance, the costlier row of
+    the two (a key one of them lacks is dropped); outside, the nearest one's rows with a note."""
+    from ngcrack.inputs.tolerance import _rows_at_nu
+
+    def row(nu, tol, ndof, order, pe=(1.0, 10.0)):
+        return {"nu": nu, "Pe_low": pe[0], "Pe_high": pe[1], "tol": tol, "ndof": ndof, "order": order}
+    rows = [row(0.1, 1e-4, 5000, 4), row(0.1, 1e-3, 3000, 3), row(0.1, 1e-5, 9000, 6),
+            row(0.45, 1e-4, 7000, 5), row(0.45, 1e-3, 2000, 2)]
+    own, nus, note = _rows_at_nu(rows, 0.45, "case")
+    assert own == rows[3:] and nus == (0.45,) and not note
+    between, nus, note = _rows_at_nu(rows, 0.3, "case")
+    assert nus == (0.1, 0.45) and not note
+    assert sorted((r["tol"], r["ndof"]) for r in between) == [(1e-4, 7000), (1e-3, 3000)]  # no 1e-5 at 0.45
+    outside, nus, note = _rows_at_nu(rows, 0.05, "case")
+    assert outside == rows[:3] and nus == (0.1,) and "nu = 0.05 takes the choice measured at nu = 0.1" in note
+
+
+@pytest.mark.integration
+def test_cli_warns_outside_the_measured_poisson_ratios(capsys):
+    """A nu outside the range the table measured for the case takes the nearest one's choice,
+    ``verified`` false, and the run says so on stderr."""
+    nus = sorted({r["nu"] for r in tolerance_table() if r["zone"] == "none"})
+    nu = 0.49 if nus[-1] < 0.49 else 0.0
+    choice = tolerance_choice(nc.StripProblem(peclet=1.0, poisson_ratio=nu), 1e-3)
+    assert choice.source == "table" and not choice.verified and choice.summary()["verified"] is False
+    assert choice.table_nu == (nus[-1] if nu == 0.49 else nus[0],)
+    assert tolerance_choice(nc.StripProblem(peclet=1.0, poisson_ratio=nus[0]), 1e-3).verified
+    assert main(["run", "--Pe", "1", "--nu", str(nu), "--tol", "1e-3", "--json", "--quiet", "--no-tip-fields"]) == 0
+    out, err = capsys.readouterr()
+    assert "warning: --tol 0.001 is not verified here: plane stress, immersed faces, zone none: the table" in err
+    assert json.loads(out)["tol_choice"]["verified"] is False
 
 
 @pytest.mark.integration
@@ -169,12 +206,15 @@ def _reference_cases():
 @pytest.mark.parametrize("case", _reference_cases(), ids=lambda c: c["id"])
 def test_table_choice_meets_its_tolerance(case, solved):
     """The choice at 1e-4 and 1e-3 against the converged reference (order 8, wake on, length 80;
-    with a zone order 7) of benchmarks/results/defaults.csv / tolerance_errors.csv."""
+    with a zone order 7) of benchmarks/results/defaults.csv / tolerance_errors.csv, and, at a
+    Poisson ratio between the measured ones (the choice: the costlier of the two around it), of
+    tolerance_references_nu.csv."""
     kw = {"cohesive_length": case["lc"], "zone": case["zone"]} if case.get("zone") else {}
-    problem = nc.StripProblem(peclet=case["Pe"], condition=case["condition"], faces=case["faces"], **kw)
+    problem = nc.StripProblem(peclet=case["Pe"], condition=case["condition"], faces=case["faces"],
+                              poisson_ratio=case.get("nu", 0.2414), **kw)
     for tol in (1e-4, 1e-3):
         choice = tolerance_choice(problem, tol)
-        assert choice.source == "table"
+        assert choice.source == "table" and choice.verified
         result = solved(problem, nc.Discretization.for_tolerance(problem, tol), snapshot=False)
         error = abs(result.J_over_Je - case["J_reference"])
         assert error <= tol, (tol, choice, error)
@@ -210,3 +250,22 @@ def test_zone_choice_that_misses_its_tolerance_is_flagged(solved):
     assert abs(off.J_over_Je - reference) > 1e-3
     patched = solved(problem, nc.Discretization.for_tolerance(problem, 1e-4, order=4), snapshot=False)
     assert abs(patched.J_over_Je - reference) < 1e-4 and "tol_unverified" not in str(patched.flags)
+
+
+@pytest.mark.verification
+@pytest.mark.slow
+def test_tol_meets_its_tolerance_at_a_low_poisson_ratio():
+    """``--tol 1e-4`` at nu = 0.1, Pe = 1e5, immersed faces, plane stress (where the nu = 0.2414
+    choice, measured at that nu only, was taken before the table had nu) within 1e-4 of a converged value
+    solved independently of the table's reference (length 320 instead of 80, orders 8 and 9, which
+    must agree to 1e-5 for it to count as converged)."""
+    problem = nc.StripProblem(peclet=1e5, faces="immersed", condition="stress", poisson_ratio=0.1)
+    choice = tolerance_choice(problem, 1e-4)
+    assert choice.source == "table" and choice.verified and 0.1 in choice.table_nu, choice
+
+    def solve(disc):
+        return nc.solve(problem, disc, snapshot=False, keep_solution=False).J_over_Je
+    converged = [solve(nc.Discretization(order=p, wake="on", length=320.0)) for p in (8, 9)]
+    assert abs(converged[1] - converged[0]) <= 1e-5, converged
+    error = abs(solve(nc.Discretization.for_tolerance(problem, 1e-4)) - converged[1])
+    assert error <= 1e-4, (choice, error)
