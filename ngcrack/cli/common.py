@@ -263,7 +263,7 @@ def unverified_tolerance(args, choices) -> str | None:
     """The warning when ``--tol``'s table applies but did not hold some of the strip points whose
     ``choices`` (:meth:`ngcrack.inputs.tolerance.ToleranceChoice.summary`, the ``tol_choice`` of
     :func:`tolerance_keys`) are given: they get ``Discretization()``, verified on the defaults
-    grid, not for ``--tol``, or the choice of the nearest measured Poisson ratio (``verified``
+    grid, not for ``--tol``, or the choice of the nearest tabulated Poisson ratio (``verified``
     false); else ``None``, also with ``--error-estimate``, which gives the error bar."""
     tol = getattr(args, "tol", None)
     if tol is None or getattr(args, "error_estimate", False) or not table_used(discretisation_kwargs(args)):

@@ -332,7 +332,7 @@ def run(args) -> int:
         args.sheet_choice = True  # run (not convergence) chooses the sheet's discretisation for --tol
         try:
             problem, disc = build_problem(args)
-        except MemoryError as exc:  # the sheet's choice: no measured discretisation fits
+        except MemoryError as exc:  # the sheet's choice: no tabulated discretisation fits
             print(f"{PROG}: error: {exc}", file=sys.stderr)
             return 2
         tol_keys = tolerance_keys(args, problem)

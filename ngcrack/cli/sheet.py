@@ -50,7 +50,7 @@ def choose(args, problem, disc, given: dict):
     """The sheet's discretisation for ``--tol`` (default :data:`ngcrack.models.sheet_choice.SHEET_TOLERANCE`
     on the thickness mean): :func:`ngcrack.models.sheet_choice.sheet_choice` unless an accuracy option is
     given (then ``disc``, the options alone); its JSON keys go to ``args.sheet_tol_keys``.
-    ``MemoryError`` (the refusal) where no measured choice fits."""
+    ``MemoryError`` (the refusal) where no tabulated choice fits."""
     from ..models.sheet_choice import SHEET_TOLERANCE, sheet_choice
 
     tol = args.tol if getattr(args, "tol_given", False) and args.tol is not None else SHEET_TOLERANCE

@@ -3,8 +3,7 @@
 is the strip extruded through its thickness.
 
 A module of its own, as :mod:`ngcrack.inputs.tip`: a strip run does not build the classes it does
-not use (a frozen dataclass costs 0.5-2 ms to create, the exec of its generated methods;
-measured, the sheet's and the tip's four were 5 ms of the 0.44 s of ``ngcrack run --Pe 1``).
+not use (docs/notes/speed.md).
 """
 
 from __future__ import annotations
@@ -40,7 +39,7 @@ class SheetProblem(StripLengths):
     poisson_ratio, applied_strain, faces
         As for :class:`~ngcrack.inputs.strip.StripProblem`.
     cohesive_length, zone
-        The cohesive zone on the ligament plane x2 = 0, as for :class:`~ngcrack.inputs.strip.StripProblem`; measured
+        The cohesive zone on the ligament plane x2 = 0, as for :class:`~ngcrack.inputs.strip.StripProblem`; verified
         (benchmarks/sheet_zone.py, Pe = 10, l_c/h = 1e-2): the thin limit t << l_c is the
         plane-stress strip's within 1e-3 for both zones at the default order 3/4.
     """
@@ -104,12 +103,9 @@ class SheetDiscretization:
     Parameters
     ----------
     order
-        Order of mu (H1); the displacement has ``order + displacement_offset``.  3 (measured,
-        benchmarks/results/sheet_convergence.csv, against order 4/5: 8e-6 at t/h = 0.02, Pe = 1
-        and 1.5e-4 at t/h = 0.2, Pe = 10 (order 2/3: 1e-4 and 1.7e-3); at t/h = 1, Pe = 20, where
-        order 4/5 needs 20 GiB, orders 2/3 and 3/4 differ by 2.7e-3, i.e. 3/4 is about 2.5e-4 off
-        at the ratio of the second case; the x3 layers (thinnest doubled or halved) move J*/J_e
-        by at most 7e-6).
+        Order of mu (H1); the displacement has ``order + displacement_offset``.  3: chosen from
+        benchmarks/results/sheet_convergence.csv (order 3/4 within 1.5e-4 of order 4/5 where
+        both were solved; docs/guide/sheet.md).
     displacement_offset
         1 or 2.
     surface_layer
@@ -118,19 +114,15 @@ class SheetDiscretization:
         :func:`ngcrack.models.sheet.sheet_levels`).
     layer_ratio
         Thickness ratio of a layer to the one below it (toward the mid-plane they grow; none is
-        thicker than t/6).  Measured in three cases (sheet_convergence.csv): ``surface_layer``
-        0.0625 ... 0.25 with ratio 0.5 ... 0.3 move the thickness mean by at most 7e-6 and the
-        mid-plane value by at most 7e-4 (it is the mean over the layer at the mid-plane).
+        thicker than t/6).  In benchmarks/results/sheet_convergence.csv, ``surface_layer`` 0.0625 ...
+        0.25 with ratio 0.5 ... 0.3 move the thickness mean by at most 7e-6.
     max_layers
         At most this many layers over the half-thickness.
     maxh, tip_maxh, tip_patch, tip_levels, tip_depth, tip_factor, length, jintegral_radii
         The 2D strip mesh's settings (:class:`~ngcrack.inputs.discretization.Discretization`).
         ``tip_patch`` as there: by default a circle of :data:`~ngcrack.inputs.discretization.TIP_PATCH` h
-        around the tip for a cohesive zone where l_ss > h (Pe < 1); measured on the thin sheet
-        (t/l_c = 0.2, Pe = 0.3; benchmarks/sheet_zone.py --part patch), J*_tip against the
-        plane-stress strip: order 2, both zones, 1.8e-3 off without it (flagged
-        ``J_tip_domain_mismatch``), 1.9e-4 and 1.8e-4 with it (impermeable, permeable); order 3
-        3.4e-4 off without it (not flagged) and 6.7e-5 with it.
+        around the tip for a cohesive zone where l_ss > h (Pe < 1), chosen from
+        benchmarks/sheet_zone.py --part patch (docs/notes/reliability.md).
     supg, inverse
         As for :class:`~ngcrack.inputs.discretization.Discretization`.
     memory_limit_gib

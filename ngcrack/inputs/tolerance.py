@@ -1,10 +1,10 @@
-"""The tolerance table: the cheapest discretisation measured to meet an accuracy on J*/J_e.
+"""The tolerance table: the cheapest discretisation verified to meet an accuracy on J*/J_e.
 
 ``benchmarks/tolerance_table.py`` measures, for each case of the strip (condition, faces, zone,
 l_c/h) and band of Pe, the error of J*/J_e (3.6), or J*_tip (5.8) with a zone, of a ladder of
 discretisations against a converged reference, and writes the table
 ``ngcrack/inputs/tolerance_table.csv``; :func:`tolerance_choice` reads it and picks, for one
-problem and accuracy, the cheapest row whose measured error times 3 is within the accuracy
+problem and accuracy, the cheapest row whose tabulated error times 3 is within the accuracy
 (:meth:`ngcrack.inputs.discretization.Discretization.for_tolerance` builds the discretisation).
 """
 
@@ -27,13 +27,13 @@ TOLERANCE_RANGE = (1e-6, 1e-2)
 """The accuracies on J*/J_e that ``benchmarks/tolerance_table.py`` measures (1e-2 ... 1e-6)."""
 
 DEFAULT_TOLERANCE = 1e-4
-"""``ngcrack run --tol``'s default: the accuracy the defaults are measured for."""
+"""``ngcrack run --tol``'s default: the accuracy the defaults are verified for."""
 
 TOLERANCE_TABLE = "tolerance_table.csv"
 """The table's file in the package, written by ``benchmarks/tolerance_table.py``."""
 
 ZONE_LC_DECADES = 1.0
-"""A zone row measured at l_c/h = l applies to cohesive lengths within this many decades of l
+"""A zone row tabulated at l_c/h = l applies to cohesive lengths within this many decades of l
 (the table measures l = 1e-2 and the paper's 1e-5: l_c/h in [1e-3, 1e-1] and [1e-6, 1e-4]);
 elsewhere a zone problem keeps ``Discretization()``."""
 
@@ -53,8 +53,8 @@ def _table_text() -> str:
 def tolerance_table() -> list[dict]:
     """The rows of the tolerance table: model, condition, faces, zone ("none"), lc, the Pe
     band [Pe_low, Pe_high], tol, the chosen order and :data:`TABLE_KNOBS` (wake, tip_depth,
-    maxh, wake_depth), the measured error (the larger at the band's two ends), ndof and the
-    Poisson ratio nu it was measured at."""
+    maxh, wake_depth), the error found (the larger at the band's two ends), ndof and the
+    Poisson ratio nu it was found at."""
     return [dict(row) for row in _table_rows()]
 
 
@@ -77,7 +77,7 @@ def _table_lines() -> tuple[list[str], dict[tuple[str, ...], list[str]]]:
 @functools.cache
 def _case_rows(model: str, condition: str, faces: str, zone: str) -> tuple[dict, ...]:
     """The rows of one case, parsed once a process (a sweep asks at every point; parsing the
-    whole table would cost 2 ms of a 0.45 s ``ngcrack run``, measured)."""
+    whole table would cost 2 ms of a 0.45 s ``ngcrack run``)."""
     header, by_case = _table_lines()
     rows = []
     for values in csv.reader(by_case.get((model, condition, faces, zone), [])):
@@ -112,18 +112,18 @@ class ToleranceChoice:
     table_tol
         The tabulated tolerance used: the loosest one at most ``tol``.
     peclet_band
-        The measured Pe band [Pe_low, Pe_high] holding the problem's Pe.
+        The tabulated Pe band [Pe_low, Pe_high] holding the problem's Pe.
     measured_error
         The larger |J*/J_e - reference| of the choice at the band's two ends; the table requires
         3 times it to be at most ``table_tol``.
     ndof
         The larger of its dofs at the band's two ends.
     table_nu
-        The measured Poisson ratios whose rows made the choice: the problem's, the two around it
-        (the costlier row of the two), or the nearest one outside the measured range.
+        The tabulated Poisson ratios whose rows made the choice: the problem's, the two around it
+        (the costlier row of the two), or the nearest one outside the tabulated range.
     verified
-        False where the problem's nu lies outside the range measured for its case (``note`` says
-        so): the nearest measured nu's choice, not measured at this nu.
+        False where the problem's nu lies outside the range tabulated for its case (``note`` says
+        so): the nearest tabulated nu's choice, not verified at this nu.
     """
 
     tol: float
@@ -160,39 +160,39 @@ def check_tolerance(tol) -> float:
 
 
 def _rows_at_nu(rows: list[dict], nu: float, case: str) -> tuple[list[dict], tuple[float, ...], str]:
-    """The rows of one case for the Poisson ratio ``nu``, the measured nu they come from, and a
-    note where they are not verified there.  At a measured nu its rows; between two measured nu,
+    """The rows of one case for the Poisson ratio ``nu``, the tabulated nu they come from, and a
+    note where they are not verified there.  At a tabulated nu its rows; between two tabulated nu,
     for each Pe band and tolerance both hold, the costlier (more dofs, then higher order) of the
-    two rows; outside the measured range the nearest nu's rows, with the note."""
-    measured = sorted({r["nu"] for r in rows})
-    at = {m: [r for r in rows if r["nu"] == m] for m in measured}
-    exact = [m for m in measured if math.isclose(m, nu, rel_tol=0.0, abs_tol=1e-9)]
+    two rows; outside the tabulated range the nearest nu's rows, with the note."""
+    tabulated = sorted({r["nu"] for r in rows})
+    at = {m: [r for r in rows if r["nu"] == m] for m in tabulated}
+    exact = [m for m in tabulated if math.isclose(m, nu, rel_tol=0.0, abs_tol=1e-9)]
     if exact:
         return at[exact[0]], (exact[0],), ""
-    if measured[0] < nu < measured[-1]:
-        low = max(m for m in measured if m < nu)
-        high = min(m for m in measured if m > nu)
+    if tabulated[0] < nu < tabulated[-1]:
+        low = max(m for m in tabulated if m < nu)
+        high = min(m for m in tabulated if m > nu)
         by_key = [{(r["Pe_low"], r["Pe_high"], r["tol"]): r for r in at[m]} for m in (low, high)]
         both = [key for key in by_key[0] if key in by_key[1]]
         return ([max(by_key[0][k], by_key[1][k], key=lambda r: (r["ndof"], r["order"])) for k in both],
                 (low, high), "")
-    nearest = min(measured, key=lambda m: abs(m - nu))
-    where = f"nu = {measured[0]:g}" if len(measured) == 1 else f"nu in [{measured[0]:g}, {measured[-1]:g}]"
+    nearest = min(tabulated, key=lambda m: abs(m - nu))
+    where = f"nu = {tabulated[0]:g}" if len(tabulated) == 1 else f"nu in [{tabulated[0]:g}, {tabulated[-1]:g}]"
     return at[nearest], (nearest,), (f"{case}: the table is measured at {where}; nu = {nu:g} takes the "
                                      f"choice measured at nu = {nearest:g}")
 
 
 def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice:
-    """The cheapest discretisation measured (``benchmarks/tolerance_table.py``) to meet ``tol``
+    """The cheapest discretisation verified (``benchmarks/tolerance_table.py``) to meet ``tol``
     on J*/J_e (3.6), or J*_tip (5.8) with a zone, for ``problem``, with a safety factor 3 at the
-    two measured Pe decades around its Pe.
+    two tabulated Pe decades around its Pe.
 
     ``ValueError`` for ``tol`` outside :data:`TOLERANCE_RANGE`, or tighter than what the table
     holds for the problem's case (the message gives the allowed range).  Cases the table does not
-    hold (the crack-tip model, Pe outside the measured decades, a zone in plane strain or with
-    l_c/h farther than :data:`ZONE_LC_DECADES` from a measured one) get ``source = "default"``:
-    ``Discretization()``.  The Poisson ratio: :func:`_rows_at_nu` (between two measured nu the
-    costlier of their choices; outside the measured range the nearest one's, ``verified`` false)."""
+    hold (the crack-tip model, Pe outside the tabulated decades, a zone in plane strain or with
+    l_c/h farther than :data:`ZONE_LC_DECADES` from a tabulated one) get ``source = "default"``:
+    ``Discretization()``.  The Poisson ratio: :func:`_rows_at_nu` (between two tabulated nu the
+    costlier of their choices; outside the tabulated range the nearest one's, ``verified`` false)."""
     tol = check_tolerance(tol)
 
     def default(why: str) -> ToleranceChoice:
@@ -204,12 +204,12 @@ def tolerance_choice(problem, tol: float = DEFAULT_TOLERANCE) -> ToleranceChoice
     zone = problem.zone or "none"
     rows = list(_case_rows("strip", problem.condition, problem.faces, zone))
     if zone != "none" and rows:
-        measured = sorted({r["lc"] for r in rows})
-        distance = {lc: abs(math.log10(problem.cohesive_length / lc)) for lc in measured}
-        nearest = min(measured, key=distance.__getitem__)
+        lengths = sorted({r["lc"] for r in rows})
+        distance = {lc: abs(math.log10(problem.cohesive_length / lc)) for lc in lengths}
+        nearest = min(lengths, key=distance.__getitem__)
         if distance[nearest] > ZONE_LC_DECADES * (1 + 1e-9):
             return default(f"the {zone} zone rows are measured at l_c/h = "
-                           f"{', '.join(f'{lc:g}' for lc in measured)} and applied within "
+                           f"{', '.join(f'{lc:g}' for lc in lengths)} and applied within "
                            f"{ZONE_LC_DECADES:g} decade of each; l_c/h = {problem.cohesive_length:g}")
         rows = [r for r in rows if r["lc"] == nearest]
     case = f"plane {problem.condition}, {problem.faces} faces, zone {zone}"

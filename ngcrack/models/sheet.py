@@ -13,7 +13,7 @@ law (:class:`ngcrack.physics.law.SolidLaw`) on the same assembly
   strip's) the ligament plane is the interface
   of the zone's traction (5.2), far ahead mu = -2 eps_s with the strip strain of the layer in
   series (6.4), and J* is the thickness mean of J*_tip(z_k) from the opening (5.8), (5.10)
-  (:func:`front_tip_energy`), the domain integral with the zone terms its check (measured with
+  (:func:`front_tip_energy`), the domain integral with the zone terms its check (found with
   both zones: benchmarks/results/sheet_zone.csv);
 - ends x1 = -a, +a: u1 = 0, t2 = t3 = 0, mu(-a) = 0, mu(+a) = -2 G Omega eps_inf: with free
   faces the undrained far field is the plane-stress one for every t, so J_e = 4 G eps_inf^2 h.
@@ -32,7 +32,7 @@ of its plane condition because its window lies at r << l_ss (drained).  Within a
 about the half-thickness of the front the sheet's interior is held in plane strain (the
 out-of-plane contraction is constrained by the surrounding material), so the sheet's window is
 also kept below t/2 and E' = 2G/(1-nu), the drained plane-strain E~ of (4.9): then
-K_I(z_k)^2/E' is the local J*(z_k).  Checked against :func:`front_profile` (measured, order 3/4,
+K_I(z_k)^2/E' is the local J*(z_k).  Checked against :func:`front_profile` (order 3/4,
 Pe = 10, mid-plane: 8.7e-4 below J*(0) at t/h = 0.02, 1.1e-3 at t/h = 0.3, every resolved level
 within its bar; the plane-stress E~ would put them 6 % below; docs/guide/sheet.md).  At the free
 face the front meets the surface in a corner singularity whose exponent is not 1/2: there the
@@ -70,7 +70,7 @@ __all__ = ["solve_sheet", "sheet_levels", "build_mesh", "coupled_problem", "memo
 MEMORY_AT_45K_DOFS_GIB = 1.0
 MEMORY_EXPONENT = 1.35
 MEMORY_SAFETY = 1.15
-"""Peak memory of a sheet solve, measured (benchmarks/results/sheet_convergence.csv, umfpack,
+"""Peak memory of a sheet solve (benchmarks/results/sheet_convergence.csv, umfpack,
 peak resident set of the process): 1.0 GiB at 45k dofs (order 2/3), 3.1 GiB at 106k (3/4),
 6.8 GiB at 189k (3/5): about ndof^1.35 (the factor's fill grows faster than ndof); the estimate
 is that power law times a safety factor."""
@@ -160,7 +160,7 @@ def _available_gib() -> float:
 
 def memory_estimate(ndof: int) -> float:
     """Estimated peak memory of a sheet solve in GiB from its ndof (before condensation): the
-    measured power law :data:`MEMORY_EXPONENT` times :data:`MEMORY_SAFETY` (the factor of the
+    power law :data:`MEMORY_EXPONENT` times :data:`MEMORY_SAFETY` (the factor of the
     condensed matrix dominates; it has ~300 nonzeros a row at order 2/3 (mu/u))."""
     return MEMORY_SAFETY * MEMORY_AT_45K_DOFS_GIB * (ndof / 45e3) ** MEMORY_EXPONENT
 
@@ -220,7 +220,7 @@ def band_error(result: Result, richer: Result) -> float:
 KI_THICKNESS_LIMIT = 1.0
 """The K_I(x3) windows are the strip's opening windows (:func:`ngcrack.physics.tipwindows.fit_windows_for`)
 ending also at most this times t/2 from the front: the region where the interior is held in plane
-strain (measured at t/h = 0.02, Pe = 10, order 3/4: the mid-plane K_I^2/E' on [0.1, 1] t/2 is
+strain (at t/h = 0.02, Pe = 10, order 3/4: the mid-plane K_I^2/E' on [0.1, 1] t/2 is
 9e-4 below J*(0), on [0.03, 0.3] t/2 2.3e-3 below it, the tip elements' pollution growing inward;
 the plane-stress E~ would put it 6 % below)."""
 

@@ -1,8 +1,8 @@
-"""The 3D sheet's discretisation for an accuracy asked for: the cheapest one measured to meet it
+"""The 3D sheet's discretisation for an accuracy asked for: the cheapest one verified to meet it
 within the memory limit (``ngcrack run --model sheet``, as the strip's ``--tol``).
 
 The table ``ngcrack/models/sheet_choice_table.csv`` (written by ``benchmarks/sheet_choice.py --table``)
-holds, for bands of t/l_ss, the discretisations measured at both ends of the band against a
+holds, for bands of t/l_ss, the discretisations verified at both ends of the band against a
 reference, with the larger |J*/J_e - reference| of the thickness mean; a row holds for ``tol``
 when :data:`SAFETY` times that error is at most ``tol``.  Among the rows that hold for the
 problem's t/l_ss and ``tol``, the choice is the one of fewest estimated dofs for this problem
@@ -24,7 +24,7 @@ __all__ = ["SHEET_TOLERANCE", "SAFETY", "SheetChoice", "sheet_choice", "table_ro
 SHEET_TOLERANCE = 1e-3
 """The accuracy asked for on the thickness mean J*/J_e by default."""
 SAFETY = 3.0
-"""A row holds for ``tol`` when this times its measured error is at most ``tol``."""
+"""A row holds for ``tol`` when this times its error against the reference is at most ``tol``."""
 CHOICE_KNOBS = ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio", "max_layers")
 """The SheetDiscretization fields a row of the table sets (empty: the default's)."""
 TABLE = "sheet_choice_table.csv"
@@ -32,7 +32,7 @@ TABLE = "sheet_choice_table.csv"
 
 def table_rows() -> tuple[dict, ...]:
     """The table's rows: variant, t_over_lss_low, t_over_lss_high, error, ndof and
-    memory_factor (the measured peak memory over :func:`ngcrack.models.sheet.memory_estimate`; at
+    memory_factor (the peak memory found over :func:`ngcrack.models.sheet.memory_estimate`; at
     the band's ends, the larger of each) and the settings of :data:`CHOICE_KNOBS` (only those it
     sets)."""
     text = resources.files(__package__).joinpath(TABLE).read_text()
@@ -53,7 +53,7 @@ def table_rows() -> tuple[dict, ...]:
 @dataclass(frozen=True)
 class SheetChoice:
     """What :func:`sheet_choice` chose: ``source`` ``"table"`` (``variant``, ``settings``, the
-    band, the measured error) or ``"default"`` (no row holds: ``SheetDiscretization()``), the
+    band, the error found) or ``"default"`` (no row holds: ``SheetDiscretization()``), the
     estimated ``ndof`` and ``memory_gib`` for the problem, and ``note``."""
 
     tol: float
@@ -78,7 +78,7 @@ class SheetChoice:
 
 
 def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib: float | None = None) -> SheetChoice:
-    """The cheapest measured discretisation of the sheet ``problem`` meeting ``tol`` on the
+    """The cheapest verified discretisation of the sheet ``problem`` meeting ``tol`` on the
     thickness mean within the memory limit (``base``: the SheetDiscretization whose other fields
     are kept, default ``SheetDiscretization()``; ``limit_gib``: default the smaller of its
     ``memory_limit_gib`` and the machine's available memory).  ``MemoryError`` where no
@@ -111,7 +111,7 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
                     f"t/l_ss in [{min(r['t_over_lss_low'] for r in rows):g}, "
                     f"{max(r['t_over_lss_high'] for r in rows):g}]")
         else:
-            what = f"{row['variant']!r}: the cheapest discretisation measured for tol = {tol:g} at t/l_ss = {x:g}"
+            what = f"{row['variant']!r}: the cheapest discretisation verified for tol = {tol:g} at t/l_ss = {x:g}"
         raise MemoryError(
             f"the sheet solve would need about {gib:.1f} GiB ({ndof} dofs at order {order_label(disc)}, "
             f"{what}{'; ' + others if others else ''}) against the limit {limit:.3g} GiB "
