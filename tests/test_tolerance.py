@@ -253,7 +253,6 @@ def test_zone_choice_that_misses_its_tolerance_is_flagged(solved):
 
 
 @pytest.mark.verification
-@pytest.mark.slow
 def test_tol_meets_its_tolerance_at_a_low_poisson_ratio():
     """``--tol 1e-4`` at nu = 0.1, Pe = 1e5, immersed faces, plane stress (where the nu = 0.2414
     choice, measured at that nu only, was taken before the table had nu) within 1e-4 of a converged value
