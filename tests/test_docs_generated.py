@@ -44,13 +44,6 @@ def test_every_named_path_exists(ext):
     assert not found, paths.report(found)
 
 
-def test_pending_stale_paths_are_still_stale(ext):
-    """An entry of PENDING (a page another branch rewrites) goes once the page is fixed."""
-    paths = ext["paths"]
-    pending = {(where, path) for where, _, path in paths.stale_paths(pending=True)}
-    assert set(paths.PENDING) <= pending, set(paths.PENDING) - pending
-
-
 def test_the_path_check_finds_stale_paths_with_page_and_line(ext, monkeypatch):
     paths = ext["paths"]
     page = ("docs/guide/x.md", "first line\nsee `ngcrack/gone.py` and ngcrack/nowhere/\n"

@@ -22,9 +22,7 @@ OLD_COMMIT = re.compile(r"[0-9a-f]{7,40}:$")
 MADE = ("docs/_build", "docs/_generated", "tutorials/outputs")
 # stale paths on pages that another branch rewrites (left to it): (where, path) -> why.  The
 # test requires each entry to be still stale, so an entry goes as soon as the page is fixed.
-PENDING = {
-    ("docs/guide/toughness.md", "ngcrack/data/lambda_*.npz"): "the page is rewritten on the branch toughness",
-}
+PENDING: dict[tuple[str, str], str] = {}
 
 
 def texts() -> list[tuple[str, str]]:
