@@ -120,12 +120,14 @@ _jsonable, _dumps, _attr_str = jsonable, json_dumps, attr_str
 
 
 def check_folder(path) -> Path:
-    """The folder of ``path``; ``FileNotFoundError`` naming it when it does not exist (no writer
-    of ngcrack creates folders: result files, sweep stores, exports, VTK files)."""
+    """The folder of ``path``; ``FileNotFoundError`` naming it when it does not exist: a file a
+    user names (a result file, a sweep store, an export, a VTK file, a plot) goes into a folder
+    that exists, or is refused; only ``ngcrack figure`` makes the folder it is given as
+    ``--outdir`` (an output folder, ``figures`` by default)."""
     directory = Path(path).parent
     if not directory.is_dir():
-        raise FileNotFoundError(f"{path}: the folder {directory} does not exist (ngcrack creates "
-                                "no folders: create it first)")
+        raise FileNotFoundError(f"{path}: the folder {directory} does not exist (create it "
+                                "first)")
     return directory
 
 

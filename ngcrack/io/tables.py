@@ -159,8 +159,10 @@ class LambdaTable:
 def _save_npz(path, arrays: dict) -> Path:
     """Write ``arrays`` to ``path`` (.npz, compressed) through a temporary file, so a table
     being written is never half there."""
+    from .results import check_folder
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    check_folder(path)  # the folder of a file a user names must exist, as for every writer
     tmp = path.with_suffix(".tmp.npz")
     np.savez_compressed(tmp, **arrays)
     tmp.replace(path)

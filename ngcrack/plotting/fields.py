@@ -404,7 +404,7 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     solution; a picture zoomed to the diffusion length l_ss = h/Pe (or closer to the tip) needs
     ``subdivision >= 4``, with the default 2 the elements' facets show.  A ``.vtu`` suffix of
     ``path`` is optional; returns the path written.  The folder of ``path`` must exist
-    (``FileNotFoundError`` naming it otherwise: ngcrack creates no folders).
+    (``FileNotFoundError`` naming it otherwise: :func:`ngcrack.io.results.check_folder`).
     """
     import ngsolve as ngs
 
