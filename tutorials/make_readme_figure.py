@@ -43,10 +43,7 @@ def main(argv=None) -> int:
 
     result = nc.solve(nc.StripProblem(peclet=10.0, faces="immersed"))
     fig = nc.plot_tip_fields(result, n=80)
-    fig.suptitle(f"ngcrack run --Pe 10 --faces immersed: J*/J_e = {result.J_over_Je:.6f} "
-                 f"(spread {result.J_spread:.0e}); dashed: the J* domains r1 = 0.3, 0.5, 0.8 h",
-                 fontsize=9)
-    fig.savefig(out, dpi=80)
+    fig.savefig(out, dpi=110)  # the plot's own titles (fields in words, the J* domains, l_ss)
     print(f"{out}: {out.stat().st_size // 1024} KiB")
     return 0
 
