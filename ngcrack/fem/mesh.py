@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["load_specimen", "specimen_files", "stretch_map", "strip_mesh", "disc_mesh", "layer_levels", "extrude_mesh",
-           "NonconformingMeshError", "MeshRangeError"]
+__all__ = ["load_specimen", "specimen_files", "stretch_map", "inverse_stretch", "strip_mesh", "disc_mesh",
+           "layer_levels", "extrude_mesh", "NonconformingMeshError", "MeshRangeError"]
 
 
 OCC_LARGEST_RADIUS = 5e5
@@ -69,7 +69,7 @@ def stretch_map(xi, *, core: float, stretch: float):
     return np.where(s <= core, xi, np.sign(xi) * far)
 
 
-def _inverse_stretch(x: float, *, core: float, stretch: float) -> float:
+def inverse_stretch(x: float, *, core: float, stretch: float) -> float:
     """xi such that stretch_map(xi) = x, for x >= 0."""
     if x <= core:
         return x
@@ -81,7 +81,7 @@ def _layer_end(name: str, x: float, end: float, *, core: float, stretch: float, 
     """The computational coordinate of the vertex that ends a layered segment of the faces
     (|x1| = x from the tip), checked to lie an element inside the strip's end ``end`` and
     off the J* arcs (whose own vertices are there already)."""
-    x = _inverse_stretch(x, core=core, stretch=stretch)
+    x = inverse_stretch(x, core=core, stretch=stretch)
     if not x < end - maxh:
         raise ValueError(f"{name} = {x!r} must end at least one element before the strip's end")
     if any(abs(x - r) < 1e-6 for r in arcs):
@@ -114,8 +114,8 @@ def strip_mesh(*, length_left: float, length_right: float, maxh: float, tip_leve
     """
     import ngsolve as ngs
 
-    xl = _inverse_stretch(length_left, core=core, stretch=stretch)
-    xr = _inverse_stretch(length_right, core=core, stretch=stretch)
+    xl = inverse_stretch(length_left, core=core, stretch=stretch)
+    xr = inverse_stretch(length_right, core=core, stretch=stretch)
     wake_hpref = ahead_hpref = 0.0
     if wake > 0 and wake_levels > 0:  # a vertex on the crack face ends the refined segment
         wake = _layer_end("wake", wake, xl, core=core, stretch=stretch, maxh=maxh, arcs=arcs)

@@ -15,16 +15,9 @@ from __future__ import annotations
 
 import math
 
-from .mesh import stretch_map
+from .mesh import inverse_stretch, stretch_map
 
-__all__ = ["notched_strip_mesh", "inverse_stretch"]
-
-
-def inverse_stretch(x: float, *, core: float, stretch: float) -> float:
-    """xi with stretch_map(xi) = x, for x >= 0."""
-    if x <= core:
-        return x
-    return core + stretch * math.log1p((x - core) / stretch)
+__all__ = ["notched_strip_mesh"]
 
 
 def notched_strip_mesh(*, length_left: float, length_right: float, maxh: float, notch_radius: float,

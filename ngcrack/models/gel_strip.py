@@ -16,7 +16,8 @@ linear strip's (:mod:`ngcrack.models.strip`):
 Plane stress carries z = ln F33 as an L2 unknown with s33 = 0 weakly (condensed element by
 element).  The load lam is stepped from 1 (:func:`ngcrack.fem.newton.continuation`, Newton with
 the line search of :func:`ngcrack.fem.newton.solve_newton`); J* is the
-domain integral of Bouklas et al. (2015) over several domains (:func:`ngcrack.physics.gel_forms.j_domain_integrand`),
+domain integral of Bouklas et al. (2015) over several domains (:func:`ngcrack.physics.gel_forms.j_integrands`,
+:func:`ngcrack.physics.jintegral.plateau_weight`),
 J_e = G h (lam^2 + lam^-2 - 2).
 """
 
@@ -36,7 +37,9 @@ from ..inputs.discretization import Discretization
 from ..inputs.strip import StripProblem
 from ..physics.formulation import fields
 from ..physics.gel import GelLaw, far_potential, j_elastic, slow_limit
-from ..physics.gel_forms import GelFormulation, radial_weight
+from ..physics.gel_forms import GelFormulation
+from ..physics.jintegral import plateau_weight
+from ..validation import CONDITIONS, FACES, check_choice
 from .strip import solve_strip
 
 __all__ = ["GelStripProblem", "GelDiscretization", "GelStripResult", "solve_gel_strip", "solve_with_error",
@@ -75,10 +78,8 @@ class GelStripProblem:
                 raise ValueError(f"{name} = {getattr(self, name)!r} must lie in "
                                  f"{'(' if name == 'stretch' else '['}{low:g}, {high:g}]")
             object.__setattr__(self, name, value)
-        if self.condition not in ("stress", "strain"):
-            raise ValueError(f"condition = {self.condition!r} must be 'stress' or 'strain'")
-        if self.faces not in ("immersed", "not-immersed"):
-            raise ValueError(f"faces = {self.faces!r} must be 'immersed' or 'not-immersed'")
+        check_choice("condition", self.condition, CONDITIONS)
+        check_choice("faces", self.faces, FACES)
 
     @property
     def strain(self) -> float:
@@ -236,7 +237,7 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
     post = fields(formulation, gfu.components)
     Je = j_elastic(lam_target)
     order = 2 * (disc.order + 1) + 4
-    integrands = formulation.j_integrands(post, [radial_weight(r1, r2) for r1, r2 in disc.domains])
+    integrands = formulation.j_integrands(post, [plateau_weight(r1, r2) for r1, r2 in disc.domains])
     values = [2.0 * ngs.Integrate(integrand.Compile(), mesh, order=order) / Je for integrand in integrands]
     if not all(np.isfinite(values)):
         raise SolveError(f"J* is not finite: {values} (lam = {lam_target:g}, Pe = {problem.peclet:g}, "

@@ -16,8 +16,7 @@ import ngsolve as ngs
 from .formulation import Unknown
 from .gel import GelLaw, plane_deformation
 
-__all__ = ["PlaneState", "GelFormulation", "gradient", "plane_state", "residual", "j_integrands", "j_domain_integrand",
-           "radial_weight", "smooth_weight"]
+__all__ = ["PlaneState", "GelFormulation", "gradient", "plane_state", "residual", "j_integrands"]
 
 IDENTITY2 = ngs.CF((1, 0, 0, 1), dims=(2, 2))
 
@@ -95,17 +94,6 @@ def residual(law: GelLaw, condition: str, peclet: float, state: PlaneState, v, w
     return out
 
 
-def smooth_weight(r, r1: float, r2: float):
-    """The J* weight q(r): 1 for r <= r1, 0 for r >= r2, the C3 smoothstep
-    1 - (35 t^4 - 84 t^5 + 70 t^6 - 20 t^7), t = (r - r1)/(r2 - r1), between; returns (q, dq/dr)."""
-    t = (r - r1) / (r2 - r1)
-    inside = ngs.IfPos(t, ngs.IfPos(1.0 - t, 1.0, 0.0), 0.0)
-    poly = 1.0 - t ** 4 * (35.0 + t * (-84.0 + t * (70.0 - 20.0 * t)))
-    dpoly = -t ** 3 * (140.0 + t * (-420.0 + t * (420.0 - 140.0 * t))) / (r2 - r1)
-    below = ngs.IfPos(t, 0.0, 1.0)
-    return below + inside * poly, inside * dpoly
-
-
 def j_integrands(state: PlaneState, weights) -> list:
     """The integrand of the domain J* of Bouklas et al. (2015) over one half of the strip for each
     weight (q, grad q) of ``weights``,
@@ -119,20 +107,6 @@ def j_integrands(state: PlaneState, weights) -> list:
     return [ngs.IfPos(ngs.InnerProduct(gq, gq), -(energy * gq[0] - ngs.InnerProduct(state.s2 * gq, du1)), 0.0)
             + source * q for q, gq in weights]
 
-
-def radial_weight(r1: float, r2: float):
-    """(q, grad q) of :func:`smooth_weight` about the origin (the tip, or the root of a notch, which
-    q = 1 must cover entirely: the notch's traction-free surface has N1 != 0, and its W~ N1 term is
-    counted only where q = 1)."""
-    x, y = ngs.x, ngs.y
-    r = ngs.sqrt(x * x + y * y + 1e-300)
-    q, dq = smooth_weight(r, r1, r2)
-    return q, ngs.CF((dq * x / r, dq * y / r))
-
-
-def j_domain_integrand(state: PlaneState, r1: float, r2: float):
-    """:func:`j_integrands` with the weight :func:`radial_weight` (r1, r2)."""
-    return j_integrands(state, [radial_weight(r1, r2)])[0]
 
 class GelFormulation:
     """The finite-strain gel as a :class:`~ngcrack.physics.formulation.Formulation` (section 14 of

@@ -21,8 +21,8 @@ from .cohesive import cohesive_potential, j_tip, opening, zone_solvent
 from .forms import constant, if_pos
 from .formulation import Formulation
 
-__all__ = ["weight", "front_weight", "front_weight_integral", "j_integrand", "j_domain",
-           "j_domain_values", "j_domain_table", "j_domains", "zone_j_terms", "tip_energy", "j_star"]
+__all__ = ["weight", "plateau_profile", "plateau_weight", "front_weight", "front_weight_integral", "j_integrand",
+           "j_domain", "j_domain_values", "j_domain_table", "j_domains", "zone_j_terms", "tip_energy", "j_star"]
 
 
 def weight(radius: float, *, dim: int = 2, along=None):
@@ -40,6 +40,27 @@ def weight(radius: float, *, dim: int = 2, along=None):
         return q, ngs.CF((dq * ngs.x, dq * ngs.y))
     b, db = along if along is not None else (1.0, 0.0)
     return q * b, ngs.CF((dq * ngs.x * b, dq * ngs.y * b, q * db))
+
+
+def plateau_profile(r, r1: float, r2: float):
+    """A J* weight q(r) flat at the tip: 1 for r <= r1, 0 for r >= r2, the C3 smoothstep
+    1 - (35 t^4 - 84 t^5 + 70 t^6 - 20 t^7), t = (r - r1)/(r2 - r1), between; returns (q, dq/dr)."""
+    t = (r - r1) / (r2 - r1)
+    inside = if_pos(t, if_pos(1.0 - t, 1.0, 0.0), 0.0)
+    poly = 1.0 - t ** 4 * (35.0 + t * (-84.0 + t * (70.0 - 20.0 * t)))
+    dpoly = -t ** 3 * (140.0 + t * (-420.0 + t * (420.0 - 140.0 * t))) / (r2 - r1)
+    below = if_pos(t, 0.0, 1.0)
+    return below + inside * poly, inside * dpoly
+
+
+def plateau_weight(r1: float, r2: float):
+    """(q, grad q) of :func:`plateau_profile` about the origin: q = 1 over the whole disc r <= r1,
+    as a rounded notch needs (its traction-free surface has N1 != 0, and its W~ N1 term counts
+    only where q = 1), where :func:`weight` falls from the tip on."""
+    x, y = ngs.x, ngs.y
+    r = ngs.sqrt(x * x + y * y + 1e-300)
+    q, dq = plateau_profile(r, r1, r2)
+    return q, ngs.CF((dq * x / r, dq * y / r))
 
 
 def front_weight(levels, k: int):
