@@ -245,7 +245,7 @@ def tolerance_keys(args, problem) -> dict:
     from ..inputs.tolerance import tolerance_choice
 
     tol = getattr(args, "tol", None)
-    if getattr(args, "sheet_tol_keys", None) is not None and problem.model == "sheet":
+    if getattr(args, "sheet_tol_keys", None) is not None:
         return args.sheet_tol_keys  # what the sheet's choice did (ngcrack.cli.sheet.choose)
     if tol is None:
         return {}

@@ -420,7 +420,7 @@ def run(args) -> int:
         summary.update(tol_keys)
         if args.tip_fields:
             summary.update(_tip_summary(result))
-            if result.problem.model == "strip":
+            if model_of(result.problem).tip_fields:
                 summary["tip_discretization"] = tip_disc
         if output:
             summary["output"] = output

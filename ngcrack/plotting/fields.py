@@ -210,7 +210,7 @@ def _physical(result, material):
     :class:`ngcrack.studies.units.Experiment`); ``None`` without one."""
     if material is None:
         return None
-    if result.problem.model != "strip":
+    if not model_of(result.problem).lengths_in_h:
         raise ValueError("material: physical units are drawn for the strip (the crack-tip model has no h)")
     eps = result.problem.applied_strain
     return material.h, material.material.shear_modulus * eps, eps
@@ -218,9 +218,9 @@ def _physical(result, material):
 
 def _diffusion_length(result) -> float:
     """l_ss = D/adot in the plot's length unit (h for the strip; l_ss or l_c for the crack-tip model)."""
-    if result.problem.model != "tip":
+    if model_of(result.problem).lengths_in_h:
         return result.problem.diffusion_length
-    lc = getattr(result.problem, "lc_over_lss", None)
+    lc = result.problem.lc_over_lss
     return 1.0 if lc is None else 1.0 / lc
 
 
