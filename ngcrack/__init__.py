@@ -19,6 +19,7 @@ The public API::
     sheet.J_over_Je, sheet.front.J_mid, sheet.front.J_surface
     gel = nc.solve(nc.StripProblem(peclet=1.0, law=nc.GelLaw(N_Omega=1e-3, chi=0.2), stretch=1.3))
     gel.J_over_Je                        # the finite-strain gel strip (J_e = G h (lam^2 + lam^-2 - 2))
+    nc.plot_gel_tip(gel); nc.export_gel_vtk(gel, "gel")   # its opened tip; gel.vtu on the deformed mesh
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ if TYPE_CHECKING:  # the names as the type checker and the readers of the import
     from .physics.gel import GelLaw
     from .physics.limits import closed_form
     from .plotting.fields import export_vtk, plot_tip_fields
+    from .plotting.gel_fields import export_gel_vtk, plot_gel_tip
     from .result import FieldSnapshot, Profiles, Result, SheetFront
     from .studies.convergence import convergence, estimate_error
     from .studies.executors import dask_executor, process_pool
@@ -50,6 +52,7 @@ __all__ = ["StripProblem", "TipProblem", "SheetProblem", "Discretization", "TipD
            "Result", "Profiles", "FieldSnapshot", "SheetFront",
            "SolveError", "solve", "closed_form", "save_result", "load_result", "__version__",
            "grid", "sweep", "load_sweep", "sweep_table", "traction_separation", "plot_tip_fields", "export_vtk",
+           "plot_gel_tip", "export_gel_vtk",
            "SweepReport", "check_store", "export_hdf5", "process_pool", "dask_executor",
            "convergence", "estimate_error", "GelLaw"]
 
@@ -61,6 +64,7 @@ _HOMES = {
     "load_result": ".io.results", "save_result": ".io.results",
     "closed_form": ".physics.limits", "GelLaw": ".physics.gel",
     "export_vtk": ".plotting.fields", "plot_tip_fields": ".plotting.fields",  # matplotlib loads when a figure is drawn
+    "export_gel_vtk": ".plotting.gel_fields", "plot_gel_tip": ".plotting.gel_fields",
     "SheetProblem": ".inputs.sheet", "StripProblem": ".inputs.strip", "TipProblem": ".inputs.tip",
     "FieldSnapshot": ".result", "Profiles": ".result", "Result": ".result", "SheetFront": ".result",
     "grid": ".studies.grid",

@@ -12,6 +12,7 @@ import math
 import os
 import re
 import sys
+from pathlib import Path
 from typing import Any
 
 from ..models.registry import model_of
@@ -20,7 +21,7 @@ __all__ = ["PROG", "SUBCOMMAND_HELP", "InputError", "Parser", "values_joined", "
            "option_message",
            "finite_or_none", "DISCRETISATION_OPTIONS", "add_discretisation_options", "discretisation_kwargs",
            "add_tolerance_option", "table_used", "strip_discretization", "tolerance_keys", "unverified_tolerance",
-           "check_writable_option",
+           "check_writable_option", "check_vtk_and_plot", "plot_file",
            "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm"]
 
 PROG = "ngcrack"
@@ -286,6 +287,37 @@ def check_writable_option(option: str, given, path=None) -> None:
         check_writable(given if path is None else path)
     except ValueError as exc:
         raise InputError(f"{option} = {given!r} cannot be written: {exc}") from None
+
+def check_vtk_and_plot(args) -> None:
+    """``InputError`` naming ``--vtk`` or ``--plot`` when the file it names cannot be written (its
+    folder must exist: no folders are created) or, for ``--plot``, has a suffix matplotlib does
+    not write (:func:`plot_file`)."""
+    if getattr(args, "vtk", None) is not None:  # like --output: no folders are created
+        stem = Path(args.vtk)
+        stem = stem.with_suffix("") if stem.suffix == ".vtu" else stem
+        check_writable_option("--vtk", args.vtk, stem.with_name(stem.name + ".vtu"))
+    if getattr(args, "plot", None) is not None:
+        try:
+            written = plot_file(args.plot)
+        except ValueError as exc:
+            raise InputError(f"--plot = {args.plot!r}: {exc}") from None
+        check_writable_option("--plot", args.plot, written)
+
+
+def plot_file(path) -> Path:
+    """The file that ``--plot path`` writes: ``path``, or ``path`` with matplotlib's default
+    suffix (``savefig.format``, ``.png``) when it has none, as ``Figure.savefig`` does;
+    ``ValueError`` for a suffix that matplotlib does not write."""
+    import matplotlib
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    path = Path(path)
+    kinds = FigureCanvasBase.get_supported_filetypes()
+    if not path.suffix:
+        return path.with_name(path.name + "." + matplotlib.rcParams["savefig.format"])
+    if path.suffix[1:].lower() not in kinds:
+        raise ValueError(f"matplotlib writes {', '.join(sorted(kinds))}, not {path.suffix!r}")
+    return path
 
 
 def logger(args):

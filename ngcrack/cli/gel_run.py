@@ -12,9 +12,20 @@ import sys
 import time
 from typing import Any
 
-from .common import PROG, InputError, finite_or_none, logger, number, option_message, stdout_to_stderr
+from .common import (
+    PROG,
+    InputError,
+    check_vtk_and_plot,
+    finite_or_none,
+    logger,
+    number,
+    option_message,
+    plot_file,
+    stdout_to_stderr,
+)
 
-__all__ = ["LAWS", "GEL_DEFAULT_ORDER", "add_gel_options", "gel_requested", "build_gel", "gel_summary", "run_gel"]
+__all__ = ["LAWS", "GEL_DEFAULT_ORDER", "add_gel_options", "gel_requested", "build_gel", "gel_summary",
+           "write_gel_files", "run_gel"]
 
 LAWS = ("linear", "gel")
 """The values of ``--law``: the linear gel of Section 2, the finite-strain gel of section 14."""
@@ -59,8 +70,7 @@ def build_gel(args) -> tuple[Any, Any]:
     if args.Pe is None:
         raise InputError("the following arguments are required: --Pe (for --law gel)")
     other = (("--lc", args.lc), ("--zone", args.zone), ("--radius", args.radius), ("--Ke", args.Ke),
-             ("--lc-over-lss", args.lc_over_lss), ("--thickness", args.thickness), ("--output", args.output),
-             ("--vtk", args.vtk), ("--plot", getattr(args, "plot", None)))
+             ("--lc-over-lss", args.lc_over_lss), ("--thickness", args.thickness), ("--output", args.output))
     for option, value in other:
         if value is not None:
             raise InputError(f"{option} does not apply to --law gel (not yet)")
@@ -89,6 +99,7 @@ def build_gel(args) -> tuple[Any, Any]:
     if disc.order < 2:
         raise InputError(f"--order {disc.order}: the gel's error estimate needs order >= 2 (order - 1 on the "
                          "same mesh)")
+    check_vtk_and_plot(args)  # before the solve: a folder that does not exist is refused
     return problem, disc
 
 
@@ -113,6 +124,39 @@ def gel_summary(result) -> dict:
     return out
 
 
+def write_gel_files(result, args, log) -> dict:
+    """Write ``--vtk`` (the fields on the deformed mesh, :func:`ngcrack.plotting.gel_fields.export_gel_vtk`)
+    and ``--plot`` (the opened tip, :func:`ngcrack.plotting.gel_fields.plot_gel_tip`) of a result that
+    kept its solution; returns ``{"vtk": path, "plot": path}`` of those written.  ``OSError`` naming
+    the option when a file cannot be written."""
+    written = {}
+    if args.vtk is not None:
+        from ..plotting.gel_fields import export_gel_vtk
+
+        try:
+            written["vtk"] = str(export_gel_vtk(result, args.vtk))
+        except OSError as exc:
+            raise OSError(f"--vtk = {args.vtk!r} could not be written: {exc}") from None
+        log(f"wrote {written['vtk']}")
+    if getattr(args, "plot", None) is not None:
+        import matplotlib.pyplot as plt
+
+        from ..plotting.gel_fields import plot_gel_tip
+        from ..plotting.style import DPI
+
+        path = plot_file(args.plot)
+        fig = plot_gel_tip(result)
+        try:
+            fig.savefig(path, dpi=DPI)
+        except OSError as exc:
+            raise OSError(f"--plot = {args.plot!r} could not be written: {exc}") from None
+        finally:
+            plt.close(fig)
+        written["plot"] = str(path)
+        log(f"wrote {written['plot']}")
+    return written
+
+
 def run_gel(args) -> int:
     """``ngcrack run --law gel``: solve, print the text or the JSON summary; 1 when the solve fails."""
     log = logger(args)
@@ -126,13 +170,21 @@ def run_gel(args) -> int:
             f"chi = {problem.law.chi:g}, "
             f"order {disc.order} (and {disc.order - 1} for J_error), the linear strip at order {disc.order + 2}")
         t0 = time.perf_counter()
+        keep = args.vtk is not None or getattr(args, "plot", None) is not None
         try:
-            result = solve_gel_problem(problem, disc, error=True, linear=True)
+            result = solve_gel_problem(problem, disc, error=True, linear=True, keep_solution=keep)
         except SolveError as exc:
             print(f"{PROG}: error: solve failed: {' '.join(str(exc).split())}", file=sys.stderr)
             return 1
+        wall = time.perf_counter() - t0  # the three solves (order k - 1, k and the linear strip)
+        try:
+            written = write_gel_files(result, args, log)
+        except OSError as exc:
+            print(f"{PROG}: error: {' '.join(str(exc).split())}", file=sys.stderr)
+            return 1
     summary = gel_summary(result)
-    summary["wall_s"] = time.perf_counter() - t0  # the three solves (order k - 1, k and the linear strip)
+    summary["wall_s"] = wall
+    summary.update(written)
     if args.json:
         print(json.dumps({k: finite_or_none(v) for k, v in summary.items()}, allow_nan=False))
     else:
@@ -146,6 +198,7 @@ def run_gel(args) -> int:
             f"  linear   : {summary['J_linear_over_Je']:.6f} (the linear strip at the gel's nu), slow limit "
             f"{summary['slow_limit']:.6f} (W_drained/W_undrained)",
             f"  {summary['load_steps']} load steps, {summary['newton_iterations']} Newton iterations, "
-            f"ndof {summary['ndof']}, {summary['wall_s']:.1f} s"]))
+            f"ndof {summary['ndof']}, {summary['wall_s']:.1f} s"]
+            + ([f"  written  : {', '.join(written.values())}"] if written else [])))
     sys.stdout.flush()
     return 0

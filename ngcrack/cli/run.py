@@ -13,7 +13,6 @@ import json
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from ..inputs.strip import StripProblem
@@ -24,11 +23,13 @@ from .common import (
     InputError,
     add_discretisation_options,
     add_tolerance_option,
+    check_vtk_and_plot,
     check_writable_option,
     finite_or_none,
     logger,
     number,
     option_message,
+    plot_file,
     stdout_to_stderr,
     strip_discretization,
     tolerance_keys,
@@ -211,16 +212,7 @@ def _check_solver_and_output(args, disc) -> None:
         raise InputError(option_message(exc)) from None
     if args.output is not None:
         check_writable_option("--output", args.output)
-    if getattr(args, "vtk", None) is not None:  # like --output: no folders are created
-        stem = Path(args.vtk)
-        stem = stem.with_suffix("") if stem.suffix == ".vtu" else stem
-        check_writable_option("--vtk", args.vtk, stem.with_name(stem.name + ".vtu"))
-    if getattr(args, "plot", None) is not None:
-        try:
-            written = plot_file(args.plot)
-        except ValueError as exc:
-            raise InputError(f"--plot = {args.plot!r}: {exc}") from None
-        check_writable_option("--plot", args.plot, written)
+    check_vtk_and_plot(args)
 
 
 def build_sheet(args):
@@ -439,22 +431,6 @@ def run(args) -> int:
             print(tip_fits_text(result.tipfields.parameters, tip_disc))
     sys.stdout.flush()
     return 0
-
-
-def plot_file(path) -> Path:
-    """The file that ``--plot path`` writes: ``path``, or ``path`` with matplotlib's default
-    suffix (``savefig.format``, ``.png``) when it has none, as ``Figure.savefig`` does;
-    ``ValueError`` for a suffix that matplotlib does not write."""
-    import matplotlib
-    from matplotlib.backend_bases import FigureCanvasBase
-
-    path = Path(path)
-    kinds = FigureCanvasBase.get_supported_filetypes()
-    if not path.suffix:
-        return path.with_name(path.name + "." + matplotlib.rcParams["savefig.format"])
-    if path.suffix[1:].lower() not in kinds:
-        raise ValueError(f"matplotlib writes {', '.join(sorted(kinds))}, not {path.suffix!r}")
-    return path
 
 
 def _write_plot(result, path) -> str:

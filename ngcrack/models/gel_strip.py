@@ -263,7 +263,7 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
 
 
 def solve_with_error(problem: GelStripProblem, discretization: GelDiscretization | None = None, *,
-                     linear: bool = False) -> GelStripResult:
+                     linear: bool = False, keep_solution: bool = False) -> GelStripResult:
     """:func:`solve_gel_strip` at the order k of ``discretization`` and at k - 1 on the same mesh: the
     result of order k with ``J_error`` = |J*_k - J*_(k-1)|/J_e, an upper estimate of the order-k
     discretisation error where the convergence in the order is exponential (docs/notes/gel.md (d))."""
@@ -272,7 +272,7 @@ def solve_with_error(problem: GelStripProblem, discretization: GelDiscretization
         raise ValueError(f"order = {disc.order} must be at least 2 for an error estimate from order - 1")
     mesh = gel_strip_mesh(problem, disc)  # curved (a notch) to the order k + 1 geometry for both solves
     low = solve_gel_strip(problem, replace(disc, order=disc.order - 1), mesh=mesh)
-    result = solve_gel_strip(problem, disc, mesh=mesh, linear=linear)
+    result = solve_gel_strip(problem, disc, mesh=mesh, linear=linear, keep_solution=keep_solution)
     result.J_error = abs(result.J_over_Je - low.J_over_Je)
     return result
 
@@ -304,5 +304,5 @@ def solve_gel_problem(problem: StripProblem, discretization: Discretization | Ge
     with ``linear`` also the linear strip's J*/J_e at the gel's nu."""
     p, disc = gel_problem(problem), gel_discretization(discretization)
     if error:
-        return solve_with_error(p, disc, linear=linear)
+        return solve_with_error(p, disc, linear=linear, keep_solution=keep_solution)
     return solve_gel_strip(p, disc, keep_solution=keep_solution, linear=linear)

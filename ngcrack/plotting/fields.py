@@ -253,6 +253,8 @@ def plot_tip_fields(result, names=("mu", "c", "sigma22"), *, log_r: bool = True,
 
     from .style import PAGE_WIDTH, RC, length_scale, quantity, round_log_axis
 
+    if getattr(result.problem, "law", None) is not None:
+        raise ValueError("result: a finite-strain gel result; draw its tip with ngcrack.plot_gel_tip")
     names = tuple(names)
     physical = _physical(result, material)
     radii = [r for r in result.jintegral_radii] if jdomains else []
@@ -406,6 +408,10 @@ def export_vtk(result, path, *, subdivision: int | None = None) -> Path:
     ``path`` is optional; returns the path written.  The folder of ``path`` must exist
     (``FileNotFoundError`` naming it otherwise: :func:`ngcrack.io.results.check_folder`).
     """
+    if getattr(result.problem, "law", None) is not None:  # the finite-strain gel: on the deformed mesh
+        from .gel_fields import export_gel_vtk
+
+        return export_gel_vtk(result, path, subdivision=subdivision)
     import ngsolve as ngs
 
     from ..io.results import check_folder
