@@ -8,7 +8,6 @@ import json
 
 import numpy as np
 import pytest
-from test_vtk import read_vtu
 
 import ngcrack as nc
 from ngcrack.cli.main import main
@@ -16,6 +15,7 @@ from ngcrack.fem.sampling import locate_points
 from ngcrack.models.gel_strip import GelDiscretization, GelStripProblem, solve_gel_strip
 from ngcrack.physics.gel import GelLaw
 from ngcrack.plotting.gel_fields import GEL_VTK_FIELDS, export_gel_vtk, plot_gel_tip, sample_gel_tip
+from test_vtk import read_vtu
 
 pytestmark = pytest.mark.integration
 
