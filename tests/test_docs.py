@@ -177,6 +177,7 @@ def test_pages_show_their_pictures(site):
     assert "first_crack.png" in _text(site, "getting-started")
     assert "convergence.png" in _text(site, "guide/convergence")
     assert "fig09.png" in _text(site, "guide/cohesive-zone") and "fig10.png" in _text(site, "guide/crack-tip-model")
+    assert "gel_tip_1.3.png" in _text(site, "guide/fields-paraview")  # docs/make_gel_tip_images.py
     figures = _text(site, "guide/figures")
     assert all(f"fig{n:02d}.png" in figures for n in range(3, 18))
 
