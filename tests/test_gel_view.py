@@ -140,3 +140,21 @@ def test_cli_gel_refuses_a_missing_folder(option, name, tmp_path, refused):
     refused(["run", "--law", "gel", "--stretch", "1.3", "--Pe", "1", *CHEAP, option, missing / name, "-q"],
             option, str(missing), "does not exist")
     assert not (tmp_path / "no").exists()
+
+
+def test_a_notched_tip(tmp_path):
+    """With a rounded notch (r_n = 0.02 h) the grid follows the notch's face: every material point of
+    the picture lies in the mesh (found), the face is drawn where the notch is (X2 = r_n behind,
+    the round end down to the root), and the file is written."""
+    from ngcrack.plotting.gel_fields import face_height
+
+    problem = GelStripProblem(law=GelLaw(N_Omega=1e-3, chi=0.2), stretch=LAM, peclet=1.0, notch_radius=0.02)
+    notched = solve_gel_strip(problem, GelDiscretization(order=2), keep_solution=True)
+    data = sample_gel_tip(notched, ("c",), n=41, material_lines=0.1)
+    assert np.all(np.isfinite(data["x1"])) and np.all(np.isfinite(data["c"]))
+    assert len(data["face_X1"]) == 401  # every face point found
+    np.testing.assert_allclose(data["face_X2"], face_height(data["face_X1"], 0.02))
+    assert data["face_X2"][0] == 0.02 and data["face_X2"][-1] == 0.0
+    assert all(np.all(np.isfinite(x1)) for x1, _ in data["lines"]) and len(data["lines"]) > 10
+    fields = read_vtu(export_gel_vtk(notched, tmp_path / "notch"))
+    assert set(GEL_VTK_FIELDS) <= set(fields)

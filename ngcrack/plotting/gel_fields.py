@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["GEL_VTK_FIELDS", "GEL_FIELD_WORDS", "GEL_FIELD_LABELS", "gel_field_functions", "export_gel_vtk",
-           "sample_gel_tip", "plot_gel_tip"]
+           "face_height", "sample_gel_tip", "plot_gel_tip"]
 
 GEL_VTK_FIELDS = ("u", "mu", "c", "lam3", "sigma11", "sigma22", "sigma12", "energy")
 """The point fields of :func:`export_gel_vtk`: u = (u1, u2, 0)/h (three components, ParaView's
@@ -106,15 +106,16 @@ def gel_field_functions(result, *, current: bool = False) -> dict:
     """
     import ngsolve as ngs
 
-    from ..physics.gel_forms import IDENTITY2, gradient
+    from ..physics.gel_forms import gradient
 
     problem, sol = _problem_and_solution(result)
     if not current:
         return _fields_of(*_state(problem, sol))
+    identity = ngs.CF((1.0, 0.0, 0.0, 1.0), dims=(2, 2))
 
     def grad_u(named):
         g = gradient(named["u1"], named["u2"])  # du/dx on the deformed mesh
-        return ngs.Inv(IDENTITY2 - g) - IDENTITY2
+        return ngs.Inv(identity - g) - identity
     return _fields_of(*_state(problem, sol, grad_u))
 
 
@@ -174,19 +175,58 @@ def _graded(low: float, high: float, n: int, grading: float) -> np.ndarray:
     return np.unique(np.concatenate([out, [0.0]]))
 
 
-def sample_gel_tip(result, names=("c", "sigma22"), *, window: float = 0.5, n: int = 161,
-                   grading: float = 2.0) -> dict:
-    """The fields of ``names`` on a grid of material points around the tip and where they are now.
+def face_height(X1, notch_radius: float):
+    """The reference crack face X2 = b(X1) of the mesh (:func:`ngcrack.fem.notch_mesh.notched_strip_mesh`):
+    0 for a sharp crack; for a notch of radius r_n, r_n behind X1 = -r_n, the quarter circle about
+    (-r_n, 0) down to the root at the origin, 0 ahead (the ligament)."""
+    X1 = np.asarray(X1, dtype=float)
+    rn = float(notch_radius)
+    if rn == 0.0:
+        return np.zeros_like(X1)
+    arc = np.sqrt(np.clip(rn ** 2 - (X1 + rn) ** 2, 0.0, None))
+    return np.where(X1 <= -rn, rn, np.where(X1 < 0.0, arc, 0.0))
 
-    The grid covers the reference X1 in [-1.3 window, 1.3 window], X2 in [0, 1.2 window] (in h;
-    the upper half, the lower half is its mirror), ``n`` points each way, graded toward the tip
-    and the crack line (``grading``: spacing ~ |X|^(1 - 1/grading)).  Returns ``{"X1", "X2"}`` (the
-    reference grid, (n2, n1)), ``{"x1", "x2"}`` (the current positions X + u), each name's values
-    (in the units of the module docstring, NaN where the gel is inverted), and ``"face"``: the
-    crack face's reference X1 (``face_X1``) and its current position (``face_x1``, ``face_x2``).
-    """
+
+def _located(mesh, x, y, notch_radius: float):
+    """The mesh points at (x, y) and which were found.  A sharp tip: every point
+    (:func:`ngcrack.fem.sampling.locate_points`, which finds those of the deep tip grading that
+    Netgen misses).  A notch: points on its curved face are nudged up into the gel (1e-9 r_n, then
+    1e-6 and 1e-3 r_n for those the curved elements leave outside); the rest are not found."""
     from ..fem.sampling import locate_points
 
+    if notch_radius == 0.0:
+        return locate_points(mesh, x, y), np.ones(len(x), dtype=bool)
+    y = np.array(y, dtype=float)
+    face = y <= face_height(x, notch_radius) + 1e-12
+    pts = mesh(x, np.where(face, y + 1e-9 * notch_radius, y))
+    for nudge in (1e-6, 1e-3):
+        missing = np.flatnonzero((pts["nr"] < 0) & face)
+        if missing.size:
+            pts[missing] = mesh(x[missing], y[missing] + nudge * notch_radius)
+    return pts, pts["nr"] >= 0
+
+
+def _values(cf, pts, found) -> np.ndarray:
+    out = np.full(len(pts), np.nan)
+    if found.any():
+        out[found] = np.asarray(cf(pts[found])).ravel()
+    return out
+
+
+def sample_gel_tip(result, names=("c", "sigma22"), *, window: float = 0.5, n: int = 161,
+                   grading: float = 2.0, material_lines: float | None = None) -> dict:
+    """The fields of ``names`` on a grid of material points around the tip and where they are now.
+
+    The grid covers the reference X1 in [-1.3 window, 1.3 window] and X2 from the crack face or
+    ligament (:func:`face_height`: 0, or the notch's face) to 1.2 window (in h; the upper half, the
+    lower half is its mirror), ``n`` points each way, graded toward the tip and the crack line
+    (``grading``: spacing ~ |X|^(1 - 1/grading)).  Returns ``{"X1", "X2"}`` (the reference grid,
+    (n2, n1)), ``{"x1", "x2"}`` (the current positions X + u), each name's values (in the units of
+    the module docstring, NaN where the gel is inverted), and the crack face (with a notch: its
+    face and round end): its reference points (``face_X1``, ``face_X2``) and their current positions
+    (``face_x1``, ``face_x2``).  With ``material_lines`` (a spacing in h), ``"lines"``: the current
+    positions (x1, x2) of the material lines X2 = k spacing and X1 = k spacing over the grid.
+    """
     problem, sol = _problem_and_solution(result)
     cfs = gel_field_functions(result)
     unknown = [k for k in names if k not in cfs]
@@ -194,21 +234,36 @@ def sample_gel_tip(result, names=("c", "sigma22"), *, window: float = 0.5, n: in
         raise ValueError(f"unknown field {unknown[0]!r}; choose from {', '.join(cfs)}")
     if not 0.0 < window <= 1.0:
         raise ValueError(f"window = {window!r} must lie in (0, 1] (h)")
+    rn = float(getattr(problem, "notch_radius", 0.0) or 0.0)
     top = min(1.2 * window, 1.0)  # the grip is at X2 = h
     X1 = _graded(-1.3 * window, 1.3 * window, n, grading)
-    X2 = _graded(0.0, top, 2 * n - 1, grading)  # the negative half collapses onto 0
-    XX, YY = np.meshgrid(X1, X2)
+    S2 = _graded(0.0, top, 2 * n - 1, grading)  # the negative half collapses onto 0
+    S, T = np.meshgrid(X1, S2)
+    b = face_height(S, rn)
+    XX, YY = S, b + T * (top - b) / top  # from the face (or ligament) up: the grid follows a notch
     mesh = sol["mesh"]
-    pts = locate_points(mesh, XX.ravel(), YY.ravel())
+    pts, found = _located(mesh, XX.ravel(), YY.ravel(), rn)
     wanted = dict.fromkeys(("u1", "u2", *names))
-    values = {k: np.asarray(cfs[k](pts)).ravel().reshape(XX.shape) for k in wanted}
+    values = {k: _values(cfs[k], pts, found).reshape(XX.shape) for k in wanted}
     out = {"X1": XX, "X2": YY, "x1": XX + values["u1"], "x2": YY + values["u2"]}
     out.update({k: values[k] for k in names})
     face = -np.concatenate([np.geomspace(1.5 * window, 1e-5, 400), [0.0]])  # the tip refinement is finer
-    fp = locate_points(mesh, face, np.zeros_like(face))
-    out["face_X1"] = face
-    out["face_x1"] = face + np.asarray(cfs["u1"](fp)).ravel()
-    out["face_x2"] = np.asarray(cfs["u2"](fp)).ravel()
+    face_X2 = face_height(face, rn)
+    fp, ok = _located(mesh, face, face_X2, rn)
+    out["face_X1"], out["face_X2"] = face[ok], face_X2[ok]
+    out["face_x1"] = face[ok] + _values(cfs["u1"], fp, ok)[ok]
+    out["face_x2"] = face_X2[ok] + _values(cfs["u2"], fp, ok)[ok]
+    if material_lines:
+        lines = [(X1, np.full_like(X1, k * material_lines))
+                 for k in range(1, int(top / material_lines + 1e-9) + 1)]
+        for k in range(math.ceil(X1[0] / material_lines - 1e-9), math.floor(X1[-1] / material_lines + 1e-9) + 1):
+            at = np.full_like(S2, k * material_lines)
+            b1 = face_height(at, rn)
+            lines.append((at, b1 + S2 * (top - b1) / top))
+        out["lines"] = []
+        for L1, L2 in lines:
+            lp, ok = _located(mesh, L1, L2, rn)
+            out["lines"].append((L1[ok] + _values(cfs["u1"], lp, ok)[ok], L2[ok] + _values(cfs["u2"], lp, ok)[ok]))
     return out
 
 
@@ -239,8 +294,9 @@ def plot_gel_tip(result, names=("c", "sigma22"), *, window: float = 0.5, n: int 
     x2 <= window around the undeformed tip (``window`` in h, default 0.5: the opening of the faces
     out to half the strip's height; J/G is 0.2 h at lam = 1.3 and 0.55 h at lam = 1.5), both halves
     (mirrored), coloured by the field (:func:`sample_gel_tip`); the crack faces as they are now in
-    black, the undeformed crack (x2 = 0 behind the tip) dashed, and with ``material_lines`` (h) the
-    material lines X1, X2 = const at that spacing, thin, as the deformation carries them.  Colour
+    black, the undeformed crack (x2 = 0 behind the tip, or a notch's outline) dashed and its tip
+    dotted, and with ``material_lines`` (h) the material lines X1, X2 = const at that spacing, thin,
+    as the deformation carries them.  Colour
     levels are round values over the 1st to 99th percentile (the tip is singular), values beyond in
     the end colours.  The title gives the stretch, Pe, the condition and the faces in words.
     ``material`` (an :class:`ngcrack.studies.units.Experiment`): lengths in mm or um (its h),
@@ -254,7 +310,7 @@ def plot_gel_tip(result, names=("c", "sigma22"), *, window: float = 0.5, n: int 
 
     names = tuple(names)
     problem, _ = _problem_and_solution(result)
-    data = sample_gel_tip(result, names, window=window, n=n)
+    data = sample_gel_tip(result, names, window=window, n=n, material_lines=material_lines)
     if material is None:
         to_length, axis_unit = 1.0, "/h"
     else:
@@ -286,20 +342,12 @@ def plot_gel_tip(result, names=("c", "sigma22"), *, window: float = 0.5, n: int 
                 shown = -masked if (sign < 0 and name in ODD) else masked
                 cs = ax.contourf(data["x1"] * to_length, sign * data["x2"] * to_length, shown, levels=lv,
                                  cmap=cmap, extend="both")
-                if material_lines:
-                    step = material_lines
-                    for k in range(1, int(data["X2"][-1, 0] / step + 1e-9) + 1):
-                        row = np.argmin(np.abs(data["X2"][:, 0] - k * step))
-                        ax.plot(data["x1"][row] * to_length, sign * data["x2"][row] * to_length, color="w",
-                                lw=0.35, alpha=0.6)
-                    X1 = data["X1"][0]
-                    for k in range(int(math.floor(X1[0] / step)), int(math.ceil(X1[-1] / step)) + 1):
-                        col = np.argmin(np.abs(X1 - k * step))
-                        if abs(X1[col] - k * step) < 0.5 * step:
-                            ax.plot(data["x1"][:, col] * to_length, sign * data["x2"][:, col] * to_length,
-                                    color="w", lw=0.35, alpha=0.6)
+                for x1, x2 in data.get("lines", []):
+                    ax.plot(x1 * to_length, sign * x2 * to_length, color="w", lw=0.35, alpha=0.6)
                 ax.plot(data["face_x1"] * to_length, sign * data["face_x2"] * to_length, color="k", lw=1.2)
-            ax.plot([-1.5 * lim, 0.0], [0.0, 0.0], color="k", lw=0.9, ls=(0, (4, 2)))  # the undeformed crack
+            for sign in (1.0, -1.0):  # the undeformed crack (a slit, or the notch's outline)
+                ax.plot(data["face_X1"] * to_length, sign * data["face_X2"] * to_length, color="k", lw=0.9,
+                        ls=(0, (4, 2)))
             ax.plot([0.0], [0.0], marker="o", ms=2.5, color="k")
             ax.set_xlim(-lim, lim)
             ax.set_ylim(-lim, lim)
