@@ -1,7 +1,8 @@
 """``ngcrack run --law gel``: the finite-strain gel strip (:mod:`ngcrack.models.gel_strip`) on the
 command line, its options (:func:`add_gel_options`), its checks and its output (:func:`run_gel`):
 J*/J_e with J_e the gel's G h (lam^2 + lam^-2 - 2), the linear strip's at the gel's nu and the same
-Pe, the order - 1 error estimate, the load steps and Newton iterations.
+Pe, the order - 1 error estimate, the load steps and Newton iterations; ``--vtk`` and ``--plot`` write
+the deformed configuration (:func:`write_gel_files`).
 """
 
 from __future__ import annotations
