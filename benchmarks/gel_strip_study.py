@@ -39,9 +39,10 @@ def _row(study, problem, disc, result=None, linear=None, wall=None, error="", cp
                tip_levels=disc.tip_levels if problem.notch_radius == 0 else "",
                J_linear_over_Je=linear, wall_s=wall, cpu_s=cpu, error=error)
     if result is not None:
-        row.update(J_over_Je=result.J_over_Je, J_spread=result.J_spread, slow_limit=result.slow_limit,
-                   load_steps=result.load_steps, newton_iterations=result.newton_iterations, ndof=result.ndof,
-                   factorisations=result.factorisations)
+        gel = result.gel  # J_spread: (max - min)/|mean| over the domains (absolute before 2026-12-24)
+        row.update(J_over_Je=result.J_over_Je, J_spread=result.J_spread, slow_limit=gel.slow_limit,
+                   load_steps=gel.load_steps, newton_iterations=result.newton_iterations, ndof=result.ndof,
+                   factorisations=gel.factorisations)
     return row
 
 

@@ -40,14 +40,15 @@ def solve(problem, discretization: Discretization | TipDiscretization | SheetDis
     check_bool("keep_solution", keep_solution)
     check_bool("snapshot", snapshot)
     model = model_of(problem)  # TypeError for anything but a registered model's problem
-    _check_pair(problem, discretization, model.discretization_class())
+    _check_pair(problem, discretization, model.discretization_class(problem), model.discretization_class())
     return model.solve_function()(problem, discretization, keep_solution=keep_solution, snapshot=snapshot)
 
 
-def _check_pair(problem, discretization, wanted: type) -> None:
+def _check_pair(problem, discretization, wanted: type, model_class: type) -> None:
     """TypeError unless ``discretization`` is ``None`` or of the class ``wanted``, the one the
-    model of ``problem`` takes."""
-    if discretization is not None and type(discretization) is not wanted:
+    model of ``problem`` takes (for a law with a discretisation of its own, the gel's, also the
+    model's ``model_class``, whose ``order`` it takes)."""
+    if discretization is not None and type(discretization) not in (wanted, model_class):
         raise TypeError(f"discretization must be a {wanted.__name__} for a {type(problem).__name__}, "
                         f"got {type(discretization).__name__}")
 

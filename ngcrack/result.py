@@ -12,12 +12,14 @@ from .models.registry import load, model_of
 
 if TYPE_CHECKING:  # the annotations' types: a Result holds whichever model's problem was solved
     from .inputs.discretization import Discretization
+    from .inputs.gel import GelDiscretization
     from .inputs.sheet import SheetDiscretization, SheetProblem
     from .inputs.strip import StripProblem
     from .inputs.tip import TipDiscretization, TipProblem
 
-__all__ = ["Profiles", "FieldSnapshot", "SheetFront", "Result", "PROFILE_NORMALISATION", "FIELD_NORMALISATION",
-           "TIP_PROFILE_NORMALISATION", "TIP_FIELD_NORMALISATION", "strip_summary", "tip_summary", "sheet_summary"]
+__all__ = ["Profiles", "FieldSnapshot", "SheetFront", "GelOutcome", "Result", "PROFILE_NORMALISATION",
+           "FIELD_NORMALISATION", "TIP_PROFILE_NORMALISATION", "TIP_FIELD_NORMALISATION", "strip_summary",
+           "tip_summary", "sheet_summary"]
 
 PROFILE_NORMALISATION = {
     "x1": "x1 / h",
@@ -170,6 +172,40 @@ class SheetFront:
             return None, None
         return float(self.KI_over_Ke[k]), float(self.KI_error[k])
 
+@dataclass
+class GelOutcome:
+    """What the finite-strain gel strip (:mod:`ngcrack.models.gel_strip`) reports beside J*/J_e.
+
+    ``J_linear_over_Je`` is the linear strip's J*/J_e at the gel's nu and the same Pe, condition
+    and faces (``None`` when not asked for); ``slow_limit`` the exact J*/J_e of Pe -> 0 at the
+    stretch, W_drained/W_undrained (:func:`ngcrack.physics.gel.slow_limit`); ``loads`` the stretches
+    of the converged load steps (the last is the stretch asked for), ``rejected`` the steps that
+    were halved; ``notch_radius`` r_n/h of the tip (0: the sharp, hp-graded crack); the two parts
+    of the error bar ``J_error`` of the Result: ``J_order_error`` = abs(J*_k - J*_(k-1))/J_e on
+    the same mesh and ``J_tip_error`` = abs(J*_(k-1) with two more tip levels - J*_(k-1))/J_e
+    (``None`` when not computed)."""
+
+    J_linear_over_Je: float | None
+    slow_limit: float
+    load_steps: int
+    factorisations: int
+    loads: list[float]
+    rejected: list[float] = field(default_factory=list)
+    notch_radius: float = 0.0
+    J_order_error: float | None = None
+    J_tip_error: float | None = None
+
+    def summary(self, tip_levels: int) -> dict:
+        """The gel's keys of ``ngcrack run --json`` that are not inputs of the problem."""
+        sharp = self.notch_radius == 0.0
+        return {"J_linear_over_Je": self.J_linear_over_Je, "slow_limit": self.slow_limit,
+                "load_steps": self.load_steps, "factorisations": self.factorisations,
+                "J_order_error": self.J_order_error, "J_tip_error": self.J_tip_error,
+                "tip": "sharp" if sharp else "notch", "notch_radius": self.notch_radius,
+                "tip_levels": tip_levels if sharp else None,
+                "tip_regularisation": "sharp crack, hp-graded" if sharp
+                else f"notch of radius {self.notch_radius:g} h"}
+
 
 @dataclass
 class Result:
@@ -192,7 +228,7 @@ class Result:
     """
 
     problem: StripProblem | TipProblem | SheetProblem
-    discretization: Discretization | TipDiscretization | SheetDiscretization
+    discretization: Discretization | TipDiscretization | SheetDiscretization | GelDiscretization
     J_over_Je: float
     KI_over_Ke: float
     J_domains: np.ndarray
@@ -211,6 +247,7 @@ class Result:
     # ngcrack.analysis.tipfields.TipFields, when computed (a layer above: not imported here)
     tipfields: Any = None
     front: SheetFront | None = None  # the 3D sheet's J*(x3) along the front
+    gel: GelOutcome | None = None  # the finite-strain gel strip's load steps, slow limit, linear J*
     solution: object = field(default=None, repr=False, compare=False)  # the live NGSolve objects
 
     def __getstate__(self):  # the live NGSolve objects do not travel
@@ -260,10 +297,19 @@ class Result:
 
 
 def strip_summary(result: Result) -> dict:
-    """The strip's keys of :meth:`Result.summary`: Pe, nu, strain, order, lc, zone."""
+    """The strip's keys of :meth:`Result.summary`: Pe, nu, strain, order, lc, zone; with the
+    finite-strain gel also law ("gel"), stretch, N_Omega, chi, mu0, lam0 and the keys of
+    :meth:`GelOutcome.summary`."""
     p = cast("StripProblem", result.problem)
-    return {"Pe": p.peclet, "nu": p.poisson_ratio, "strain": p.applied_strain,
-            "order": result.discretization.order, "lc": p.cohesive_length, "zone": p.zone}
+    out = {"Pe": p.peclet, "nu": p.poisson_ratio, "strain": p.applied_strain,
+           "order": result.discretization.order, "lc": p.cohesive_length, "zone": p.zone}
+    if p.law is not None:  # the finite-strain gel: its law, stretch and what its solve reports
+        law = p.law
+        out.update({"law": "gel", "stretch": p.stretch, "N_Omega": law.N_Omega, "chi": law.chi, "mu0": law.mu0,
+                    "lam0": law.lam0})
+        if result.gel is not None:
+            out.update(result.gel.summary(getattr(result.discretization, "tip_levels", 0)))
+    return out
 
 
 def tip_summary(result: Result) -> dict:

@@ -60,7 +60,32 @@ def test_solve_dispatches_a_gel_problem_to_the_gel_strip():
     direct = solve_gel_strip(GelStripProblem(law=GEL, stretch=1.1, peclet=1.0), GelDiscretization(order=2))
     assert result.J_over_Je == pytest.approx(direct.J_over_Je, abs=1e-11)  # parallel assembly: 2e-13 apart
     assert result.J_over_Je == pytest.approx(0.722158, abs=5e-4)
-    assert result.to_dict()["law"] == "gel" and result.problem.stretch == 1.1
+    assert result.summary()["law"] == "gel" and result.problem.stretch == 1.1 and result.gel.J_linear_over_Je > 0
     with pytest.raises(ValueError, match="solve_strip solves the linear gel"):
         from ngcrack.models.strip import solve_strip
         solve_strip(nc.StripProblem(peclet=1.0, law=GEL, stretch=1.1))
+
+
+@pytest.mark.integration
+def test_a_gel_result_goes_through_result_files_and_sweep_stores(tmp_path):
+    """The gel strip's Result is the house's: a result file and a sweep store give back the same
+    numbers, its problem (the law by name) and its discretisation (kind "gel")."""
+    from ngcrack.models.gel_strip import GelDiscretization
+    from ngcrack.studies.sweep import load_sweep, sweep
+
+    problem = nc.StripProblem(peclet=1.0, law=GEL, stretch=1.1)
+    disc = GelDiscretization(order=2, tip_levels=2)
+    result = nc.solve(problem, disc)
+    path = nc.save_result(tmp_path / "gel.h5", result)
+    back = nc.load_result(path)
+    assert back.problem == problem and back.discretization == disc and back.gel == result.gel
+    assert back.J_over_Je == result.J_over_Je and back.summary()["J_linear_over_Je"] == result.gel.J_linear_over_Je
+    report = sweep([problem, nc.StripProblem(peclet=0.1, law=GEL, stretch=1.1)], store=tmp_path / "gel.sqlite",
+                   discretization=disc, error_estimate=True)
+    assert report.ok
+    rows = {row["Pe"]: row for row in load_sweep(tmp_path / "gel.sqlite")}
+    assert rows[1.0]["law"] == "gel" and rows[1.0]["stretch"] == 1.1
+    assert rows[1.0]["J_over_Je"] == pytest.approx(result.J_over_Je, abs=1e-11)
+    # the bar: order 1 on the same mesh and two more tip levels at order 1
+    assert rows[1.0]["J_error"] == pytest.approx(rows[1.0]["J_order_error"] + rows[1.0]["J_tip_error"])
+    assert 0 < rows[1.0]["J_tip_error"] < rows[1.0]["J_order_error"]

@@ -26,9 +26,9 @@ def test_small_strain_is_the_linear_strip():
                            ngcrack.Discretization(order=4))
     assert abs(gel.J_over_Je - linear.J_over_Je) < 1e-4
     assert gel.J_spread < 1e-4
-    assert gel.load_steps == 1
+    assert gel.gel.load_steps == 1
     assert 1e-6 < gel.J_error < 5e-4  # |order 3 - order 2|: measured 1.3e-4
-    assert gel.to_dict()["J_error"] == gel.J_error
+    assert gel.summary()["J_error"] == gel.J_error == gel.gel.J_order_error + gel.gel.J_tip_error
 
 
 @pytest.mark.unit

@@ -96,20 +96,11 @@ def gel_summary(result) -> dict:
     """The keys of ``ngcrack run --law gel --json``: the strip's usual ones (model, condition, faces,
     Pe, nu, strain, order, J_over_Je, J_domains, J_spread, J_error, newton_iterations, ndof, wall_s)
     and the gel's (law, stretch, N_Omega, chi, lam0, J_linear_over_Je, slow_limit, load_steps,
-    factorisations, the tip: ``tip`` "sharp" or "notch", ``notch_radius``, ``tip_levels``)."""
-    d = result.to_dict()
-    p, disc = result.problem, result.discretization
-    sharp = p.notch_radius == 0.0
-    out = {"model": "strip", "condition": p.condition, "faces": p.faces, "Pe": p.peclet, "nu": d["nu"],
-           "strain": p.strain, "order": disc.order, "lc": None, "zone": None}
-    out.update({k: d[k] for k in ("law", "stretch", "N_Omega", "chi", "mu0", "lam0", "J_over_Je", "J_linear_over_Je",
-                                  "J_domains", "J_spread", "J_error", "slow_limit", "load_steps",
-                                  "newton_iterations", "factorisations", "ndof")})
-    out.update({"tip": "sharp" if sharp else "notch", "notch_radius": p.notch_radius,
-                "tip_levels": disc.tip_levels if sharp else None,
-                "wall_s": sum(v for k, v in result.timings.items() if k.endswith("_s")), "flags": [],
-                "tip_regularisation": "sharp crack, hp-graded" if sharp else f"notch of radius {p.notch_radius:g} h"})
-    out.update({k: v for k, v in result.timings.items()})
+    factorisations, the two parts of J_error, the tip: ``tip`` "sharp" or "notch",
+    ``notch_radius``, ``tip_levels``, ``tip_regularisation``): :meth:`ngcrack.result.Result.summary`
+    with the J* domains."""
+    out = result.summary()
+    out["J_domains"] = [float(v) for v in result.J_domains]
     return out
 
 

@@ -243,5 +243,7 @@ benchmarks/results; the file holds 0.1 against the reference with the circle).""
 def resolved_file_attrs(problem, discretization: Discretization) -> dict:
     """The root attributes of a strip's result file that the discretisation resolves:
     ``tip_levels_resolved``, the geometric tip levels :meth:`Discretization.resolved_tip_levels`
-    gives for the problem's smallest length."""
+    gives for the problem's smallest length (none for the finite-strain gel's discretisation)."""
+    if not isinstance(discretization, Discretization):
+        return {}
     return {"tip_levels_resolved": discretization.resolved_tip_levels(problem.smallest_length)}

@@ -182,6 +182,11 @@ class StripProblem(StripLengths):
             return
         from ..physics.gel import GelLaw
 
+        if isinstance(self.law, dict):  # as to_dict() writes it (a store, a result file)
+            given = dict(self.law)
+            if given.pop("name", "gel") != "gel":
+                raise ValueError(f"law = {self.law!r}: the only law by name is 'gel'")
+            object.__setattr__(self, "law", GelLaw(**given))
         if not isinstance(self.law, GelLaw):
             raise ValueError(f"law = {self.law!r} must be None (the linear gel) or a GelLaw")
         if self.stretch is None:
@@ -204,9 +209,12 @@ class StripProblem(StripLengths):
         object.__setattr__(self, "poisson_ratio", float(self.law.nu))
 
     def to_dict(self) -> dict:
-        """The inputs by name (``law`` and ``stretch`` only for a GelLaw: the linear strip's keys
-        are those it always had)."""
+        """The inputs by name (``law`` and ``stretch`` only for a GelLaw, ``law`` as
+        ``{"name": "gel", "N_Omega": ..., "chi": ..., "mu0": ...}``: the linear strip's keys are
+        those it always had)."""
         d = {"model": self.model, **asdict(self)}
         if self.law is None:
             del d["law"], d["stretch"]
+        else:
+            d["law"] = {"name": "gel", **d["law"]}
         return d

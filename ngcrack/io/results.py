@@ -39,6 +39,11 @@ Layout (``format = "ngcrack-result"``, ``format_version = 1``)::
                      written before K_I(x3)); attributes memory_estimate_gib and J_band,
                      J_band_error, band_fraction (the surface band; NaN: none; absent in older files)
 
+    /gel             optional (the finite-strain gel strip, ``Result.gel``,
+                     :class:`ngcrack.result.GelOutcome`): attribute outcome (JSON of its fields:
+                     J_linear_over_Je, slow_limit, load_steps, factorisations, loads, rejected,
+                     notch_radius, J_order_error, J_tip_error)
+
 ``/fields`` is absent when the result has no field snapshot, ``/tipfields`` when no
 crack-tip fields were computed (files written before it existed load unchanged).
 
@@ -69,7 +74,7 @@ from typing import Any
 import numpy as np
 
 from ..models.registry import get, load, model_of
-from ..result import FieldSnapshot, Profiles, Result, SheetFront
+from ..result import FieldSnapshot, GelOutcome, Profiles, Result, SheetFront
 from .provenance import provenance
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "save_result", "load_result", "restore_solution",
@@ -250,6 +255,8 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
     for key, value in {**pdict, **ddict}.items():
         if value is None:
             continue
+        if isinstance(value, dict):  # the gel's law: {"name": "gel", ...}, as JSON text
+            value = _dumps(value)
         h5.attrs[key] = np.asarray(value) if isinstance(value, (list, tuple)) else value
     model = model_of(problem)
     if model.file_attrs is not None:  # what the discretisation resolves (the strip's tip_levels_resolved)
@@ -297,6 +304,8 @@ def _write(h5, result: Result, provenance_attrs: dict | None = None) -> None:
             for key in ("KI_over_Ke", "KI_error"):
                 fr.create_dataset(key, data=np.asarray(getattr(front, key), dtype=float))
             fr.create_dataset("KI_resolved", data=np.asarray(front.KI_resolved, dtype=bool))
+    if result.gel is not None:  # the finite-strain gel's outcome (GelOutcome): JSON of its fields
+        h5.create_group("gel").attrs["outcome"] = _dumps(dataclasses.asdict(result.gel))
     f = result.fields
     if f is None:
         return
@@ -466,7 +475,7 @@ def _read(h5) -> Result:
     pdict = json.loads(_attr_str(h5.attrs["problem"]))
     model = get(pdict.pop("model", "strip"))  # ValueError for a model not in the table
     problem = model.problem_class()(**pdict)
-    disc = model.discretization_class()(**json.loads(_attr_str(h5.attrs["discretization"])))
+    disc = model.discretization_from_dict(json.loads(_attr_str(h5.attrs["discretization"])))
 
     s = h5["scalars"]
     scalars: dict[str, Any] = {key: float(s[key][()]) for key in _SCALARS}
@@ -494,7 +503,8 @@ def _read(h5) -> Result:
                    if key in fr.attrs})
         front = SheetFront(x3=fr["x3"][()], J_over_Je=fr["J_over_Je"][()], layers=fr["layers"][()],
                            memory_estimate_gib=float(fr.attrs["memory_estimate_gib"]), **ki)
-    return Result(front=front, problem=problem, discretization=disc, J_domains=j["J_over_Je"][()],
+    gel = GelOutcome(**json.loads(_attr_str(h5["gel"].attrs["outcome"]))) if "gel" in h5 else None
+    return Result(front=front, gel=gel, problem=problem, discretization=disc, J_domains=j["J_over_Je"][()],
                   jintegral_radii=tuple(float(r) for r in j["radii"][()]),
                   ndof=int(s["ndof"][()]), timings=timings, profiles=profiles, fields=fields,
                   tipfields=tipfields,

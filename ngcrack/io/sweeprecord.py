@@ -14,12 +14,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..models.registry import get, model_of
-from ..result import Profiles, Result, SheetFront
+from ..result import GelOutcome, Profiles, Result, SheetFront
 from .provenance import provenance
 from .results import attr_str, json_dumps, jsonable, read_result_group, write_result_group
 
 if TYPE_CHECKING:  # the models' classes, loaded by the table of models when a record needs one
     from ..inputs.discretization import Discretization
+    from ..inputs.gel import GelDiscretization
     from ..inputs.sheet import SheetDiscretization, SheetProblem
     from ..inputs.strip import StripProblem
     from ..inputs.tip import TipDiscretization, TipProblem
@@ -63,7 +64,8 @@ def resolved_key_settings(problem, discretization) -> dict:
       where l_ss > h (Pe < 1), for the strip and the sheet; points stored on the mesh without
       it, whose J*_tip was up to 3e-3 off at order 2 (benchmarks/tip_patch.py, sheet_zone.py
       --part patch), keep their own keys (docs/notes/sweeps.md, "The tip patch in the key")."""
-    if not model_of(problem).key_tip_patch or discretization.tip_patch is not None:
+    if not model_of(problem).key_tip_patch or getattr(discretization, "tip_patch", None) is not None \
+            or getattr(problem, "law", None) is not None:  # the gel strip has no tip patch
         return {}
     plane = discretization.plane()  # the 2D strip mesh's settings (the strip's: its own)
     radius = plane.resolved_tip_patch(problem.diffusion_length, problem.zone)
@@ -83,7 +85,7 @@ class PointRecord:
     key: str
     status: str
     problem: StripProblem | TipProblem | SheetProblem
-    discretization: Discretization | TipDiscretization | SheetDiscretization
+    discretization: Discretization | TipDiscretization | SheetDiscretization | GelDiscretization
     provenance: dict = field(default_factory=dict)
     computations: int = 1
     result: Result | None = None
@@ -126,6 +128,8 @@ def record_to_row(rec: PointRecord, committed: str) -> tuple:
                   if f.name not in _NOT_IN_ROW}  # generic: new result fields are stored too
         if r.front is not None:  # the 3D sheet's J*(x3): a dict of numbers and lists
             fields["front"] = dataclasses.asdict(r.front)
+        if r.gel is not None:  # the finite-strain gel's outcome: numbers and lists
+            fields["gel"] = dataclasses.asdict(r.gel)
         given = {name: getattr(r.profiles, name) for name in _PROFILES}
         arrays = {k: None if v is None else np.ascontiguousarray(v, dtype="<f8").ravel()
                   for k, v in given.items()}
@@ -153,6 +157,8 @@ def result_from_row(d: dict, blob, problem, disc) -> Result:
                                      J_over_Je=np.asarray(front["J_over_Je"], dtype=float),
                                      layers=np.asarray(front["layers"], dtype=float),
                                      memory_estimate_gib=float(front["memory_estimate_gib"]))
+    if kwargs.get("gel") is not None:
+        kwargs["gel"] = GelOutcome(**kwargs["gel"])
     profiles = None
     if blob is not None:
         data = np.frombuffer(blob, dtype="<f8")
@@ -182,7 +188,7 @@ class RowDecoder:
 
     def _disc(self, model, text):
         if (model, text) not in self._discs:
-            self._discs[model, text] = discretization_class(model)(**json.loads(text))
+            self._discs[model, text] = get(model).discretization_from_dict(json.loads(text))
         return self._discs[model, text]
 
     def __call__(self, row) -> PointRecord:
@@ -226,5 +232,5 @@ def read_hdf5_record(group) -> PointRecord:
         return PointRecord(problem=result.problem, discretization=result.discretization,
                            result=result, **common)
     problem = problem_from_dict(json.loads(attr_str(group.attrs["problem"])))
-    disc = discretization_class(problem.model)(**json.loads(attr_str(group.attrs["discretization"])))
+    disc = get(problem.model).discretization_from_dict(json.loads(attr_str(group.attrs["discretization"])))
     return PointRecord(problem=problem, discretization=disc, **common)

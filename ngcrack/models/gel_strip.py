@@ -24,7 +24,7 @@ J_e = G h (lam^2 + lam^-2 - 2).
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import ngsolve as ngs
 import numpy as np
@@ -34,15 +34,17 @@ from ..fem.assembly import BoundaryValues, CoupledProblem, solve_coupled
 from ..fem.newton import LoadPath
 from ..fem.notch_mesh import notched_strip_mesh
 from ..inputs.discretization import Discretization
+from ..inputs.gel import JDOMAINS, GelDiscretization
 from ..inputs.strip import StripProblem
 from ..physics.formulation import fields
 from ..physics.gel import GelLaw, far_potential, j_elastic, slow_limit
 from ..physics.gel_forms import GelFormulation
 from ..physics.jintegral import plateau_weight
-from ..validation import CONDITIONS, FACES, check_choice
-from .strip import solve_strip
+from ..result import GelOutcome, Result
+from ..validation import check_range
+from .strip import sample_profiles, solve_strip
 
-__all__ = ["GelStripProblem", "GelDiscretization", "GelStripResult", "solve_gel_strip", "solve_with_error",
+__all__ = ["GelStripProblem", "GelDiscretization", "solve_gel_strip", "solve_with_error",
            "gel_problem", "gel_discretization", "solve_gel_problem",
            "gel_strip_mesh",
            "JDOMAINS"]
@@ -51,16 +53,17 @@ NEWTON_MAXIT = 20
 """Newton iterations of one load step before the step is halved."""
 MIN_STEP = 1e-5
 """The smallest load step in lam before the stepping gives up."""
-JDOMAINS = ((0.1, 0.4), (0.2, 0.8), (0.1, 0.2), (0.4, 0.8), (0.2, 0.4))
-"""(r1, r2) of the J* weights (q = 1 inside r1, 0 outside r2), in units of h."""
 
 
 @dataclass(frozen=True, kw_only=True)
 class GelStripProblem:
-    """The gel strip: the law, the stretch lam = 1 + Delta/h (1 < lam <= 2), Pe = V h/D* (D*_s in
-    plane stress, D* in plane strain, the linearised ones), the condition (``"stress"`` or
-    ``"strain"``), the faces (``"immersed"`` or ``"not-immersed"``) and the notch radius r_n/h
-    (0: a sharp crack; in [0, 0.1])."""
+    """The gel strip: the law, the stretch lam = 1 + Delta/h, Pe = V h/D* (D*_s in plane stress,
+    D* in plane strain, the linearised ones), the condition (``"stress"`` or ``"strain"``), the
+    faces (``"immersed"`` or ``"not-immersed"``) and the notch radius r_n/h (0: a sharp crack; in
+    [0, 0.1]).  The ranges of lam and Pe are those of :class:`~ngcrack.inputs.strip.StripProblem`
+    (:data:`~ngcrack.inputs.strip.GEL_STRETCH`, :data:`~ngcrack.inputs.strip.GEL_PECLET`), whose
+    problem :meth:`strip_problem` is: the problem a Result reports (the notch is how the tip was
+    regularised, reported with the result's gel outcome)."""
 
     law: GelLaw
     stretch: float
@@ -72,14 +75,15 @@ class GelStripProblem:
     def __post_init__(self):
         if not isinstance(self.law, GelLaw):
             raise ValueError(f"law = {self.law!r} must be a GelLaw")
-        for name, low, high in (("stretch", 1.0, 2.0), ("peclet", 1e-6, 1e6), ("notch_radius", 0.0, 0.1)):
-            value = float(getattr(self, name))
-            if not (low <= value <= high) or (name == "stretch" and value == 1.0):
-                raise ValueError(f"{name} = {getattr(self, name)!r} must lie in "
-                                 f"{'(' if name == 'stretch' else '['}{low:g}, {high:g}]")
-            object.__setattr__(self, name, value)
-        check_choice("condition", self.condition, CONDITIONS)
-        check_choice("faces", self.faces, FACES)
+        check_range("notch_radius", self.notch_radius, low=0.0, high=0.1)
+        for name in ("stretch", "peclet", "notch_radius"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+        self.strip_problem()  # the ranges, the condition and the faces, checked once (StripProblem)
+
+    def strip_problem(self) -> StripProblem:
+        """The :class:`~ngcrack.inputs.strip.StripProblem` of this problem (a sharp crack)."""
+        return StripProblem(peclet=self.peclet, law=self.law, stretch=self.stretch, condition=self.condition,
+                            faces=self.faces)
 
     @property
     def strain(self) -> float:
@@ -90,71 +94,6 @@ class GelStripProblem:
     def diffusion_length(self) -> float:
         """l_ss/h = 1/Pe."""
         return 1.0 / self.peclet
-
-
-@dataclass(frozen=True, kw_only=True)
-class GelDiscretization:
-    """How the gel strip is discretised: ``order`` k of mu (u has k + 1, z = ln F33 has k, L2),
-    ``maxh`` in the core, ``notch_maxh`` (over r_n) at the notch, ``tip_levels``/``tip_factor``/
-    ``tip_maxh`` of a sharp tip, ``zone`` = (radius, maxh) of a refined half disc at the tip
-    (or None), ``length`` (the ends at length max(h, l_ss); the wake of not-immersed faces at
-    length h), the J* ``domains``, the first load step, the Newton tolerance (Newton stops when
-    sqrt(|r . du|) falls below it times eps_inf sqrt(A), A the strip's area: the energy norm of the
-    strain eps_inf over the strip) and the direct solver."""
-
-    order: int = 3
-    maxh: float = 0.5
-    notch_maxh: float = 0.25
-    tip_levels: int = 4
-    tip_factor: float = 0.2
-    tip_maxh: float | None = 0.1
-    zone: tuple | None = None
-    length: float = 40.0
-    domains: tuple = JDOMAINS
-    first_step: float = 0.25
-    newton_tolerance: float = 1e-8
-    inverse: str = "umfpack"
-    curve_order: int | None = None
-
-    def __post_init__(self):
-        if not (1 <= int(self.order) <= 8):
-            raise ValueError(f"order = {self.order!r} must lie in [1, 8]")
-
-
-@dataclass
-class GelStripResult:
-    """J*/J_e of the gel strip (J_e = G h (lam^2 + lam^-2 - 2)), its J* domains and their spread,
-    the slow limit of the stretch, the load steps and Newton iterations, dofs and timings."""
-
-    problem: GelStripProblem
-    discretization: GelDiscretization
-    J_over_Je: float
-    J_domains: list
-    J_spread: float
-    slow_limit: float
-    load_steps: int
-    newton_iterations: int
-    factorisations: int
-    loads: list
-    ndof: int
-    timings: dict = field(default_factory=dict)
-    rejected: list = field(default_factory=list)
-    J_linear_over_Je: float | None = None
-    J_error: float | None = None
-    solution: dict | None = None
-
-    def to_dict(self) -> dict:
-        """The keys a gel run reports (law, stretch, N_Omega, chi, lam0, nu, J_over_Je, J_spread,
-        load_steps, newton_iterations, notch_radius) and the rest as plain numbers."""
-        p, law = self.problem, self.problem.law
-        return {"law": "gel", "stretch": p.stretch, "peclet": p.peclet, "condition": p.condition,
-                "faces": p.faces, "N_Omega": law.N_Omega, "chi": law.chi, "mu0": law.mu0, "lam0": law.lam0,
-                "nu": law.nu, "notch_radius": p.notch_radius, "J_over_Je": self.J_over_Je,
-                "J_domains": list(self.J_domains), "J_spread": self.J_spread, "slow_limit": self.slow_limit,
-                "J_linear_over_Je": self.J_linear_over_Je, "J_error": self.J_error,
-                "load_steps": self.load_steps, "newton_iterations": self.newton_iterations,
-                "factorisations": self.factorisations, "ndof": self.ndof,
-                "timings": dict(self.timings), "discretization": asdict(self.discretization)}
 
 
 def strip_ends(problem: GelStripProblem, disc: GelDiscretization) -> tuple[float, float]:
@@ -170,7 +109,7 @@ def gel_strip_mesh(problem: GelStripProblem, disc: GelDiscretization):
     left, right = strip_ends(problem, disc)
     rn = problem.notch_radius
     arcs = sorted({r for pair in disc.domains for r in pair})
-    zone_radius, zone_maxh = disc.zone if disc.zone else (None, None)
+    zone_radius, zone_maxh = disc.refined_zone if disc.refined_zone else (None, None)
     curve = disc.curve_order if disc.curve_order is not None else (disc.order + 1 if rn > 0 else 0)
     return notched_strip_mesh(length_left=left, length_right=right, maxh=disc.maxh, notch_radius=rn,
                               notch_maxh=disc.notch_maxh * rn if rn > 0 else None, arcs=arcs,
@@ -180,19 +119,23 @@ def gel_strip_mesh(problem: GelStripProblem, disc: GelDiscretization):
 
 
 def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization | None = None, *,
-                    mesh=None, keep_solution: bool = False, linear: bool = False) -> GelStripResult:
-    """Solve the gel strip by load stepping in the stretch from lam = 1 and return J*/J_e;
-    with ``linear``, also the linear strip's J*/J_e at the same Pe, condition and faces and the
-    gel's nu (:func:`ngcrack.models.strip.solve_strip`, order k + 2).
+                    mesh=None, keep_solution: bool = False, linear: bool = False) -> Result:
+    """Solve the gel strip by load stepping in the stretch from lam = 1: a
+    :class:`~ngcrack.result.Result` of the problem's :meth:`~GelStripProblem.strip_problem` with
+    J*/J_e (J_e = G h (lam^2 + lam^-2 - 2)), its domains, the profiles along the crack plane and
+    the gel's :class:`~ngcrack.result.GelOutcome` (load steps, slow limit; with ``linear`` the linear
+    strip's J*/J_e at the same Pe, condition and faces and the gel's nu,
+    :func:`ngcrack.models.strip.solve_strip` at order k + 2).  K_I is not defined at finite
+    strain: ``KI_over_Ke`` is NaN.
 
     Raises :class:`ngcrack.errors.SolveError` naming the last converged stretch when the
-    stepping stalls, or when J* is not finite.
+    stepping stalls (its diagnostics hold the converged ``loads``), or when J* is not finite.
     """
     disc = discretization or GelDiscretization()
     law, lam_target = problem.law, problem.stretch
     plane_stress = problem.condition == "stress"
     timings = {}
-    t0 = time.perf_counter()
+    t_start = t0 = time.perf_counter()
     if mesh is None:
         mesh = gel_strip_mesh(problem, disc)
     timings["mesh_s"] = time.perf_counter() - t0
@@ -238,11 +181,16 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
     Je = j_elastic(lam_target)
     order = 2 * (disc.order + 1) + 4
     integrands = formulation.j_integrands(post, [plateau_weight(r1, r2) for r1, r2 in disc.domains])
-    values = [2.0 * ngs.Integrate(integrand.Compile(), mesh, order=order) / Je for integrand in integrands]
-    if not all(np.isfinite(values)):
-        raise SolveError(f"J* is not finite: {values} (lam = {lam_target:g}, Pe = {problem.peclet:g}, "
+    values = np.array([2.0 * ngs.Integrate(integrand.Compile(), mesh, order=order) / Je
+                       for integrand in integrands])
+    if not np.all(np.isfinite(values)):
+        raise SolveError(f"J* is not finite: {list(values)} (lam = {lam_target:g}, Pe = {problem.peclet:g}, "
                          f"{problem.condition}, {problem.faces}, r_n = {problem.notch_radius:g})",
                          {"loads": loads, "solution": {"mesh": mesh, "gfu": gfu}})
+    mean = float(np.mean(values))
+    left, right = strip_ends(problem, disc)
+    profiles = sample_profiles(mesh, formulation, gfu.components, problem.strain, length=right, length_left=left,
+                               nearest=1e-3 * problem.notch_radius if problem.notch_radius > 0 else 1e-6)
     timings["post_s"] = time.perf_counter() - t0
     j_linear = None
     if linear:
@@ -252,28 +200,48 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
         j_linear = solve_strip(strip, Discretization(order=disc.order + 2), keep_solution=False,
                                snapshot=False).J_over_Je
         timings["linear_s"] = time.perf_counter() - t0
-    return GelStripResult(problem=problem, discretization=disc, J_over_Je=float(np.mean(values)),
-                          J_linear_over_Je=j_linear,
-                          J_domains=values, J_spread=float(np.max(values) - np.min(values)),
-                          slow_limit=slow_limit(law, lam_target, problem.condition),
-                          load_steps=report["load_steps"], newton_iterations=report["newton_iterations"],
-                          factorisations=report["factorizations"],
-                          loads=loads, ndof=fes.ndof, timings=timings, rejected=report["load_rejected"],
-                          solution={"mesh": mesh, "gfu": gfu} if keep_solution else None)
+    timings["wall_s"] = time.perf_counter() - t_start
+    outcome = GelOutcome(J_linear_over_Je=j_linear, slow_limit=slow_limit(law, lam_target, problem.condition),
+                         load_steps=report["load_steps"], factorisations=report["factorizations"], loads=loads,
+                         rejected=list(report["load_rejected"]), notch_radius=problem.notch_radius)
+    diagnostics = {k: v for k, v in report.items() if k not in ("load_history",)}
+    return Result(problem=problem.strip_problem(), discretization=disc, J_over_Je=mean, KI_over_Ke=float("nan"),
+                  J_domains=values, jintegral_radii=disc.jintegral_radii,
+                  J_spread=float((values.max() - values.min()) / abs(mean)), ndof=fes.ndof, timings=timings,
+                  profiles=profiles, fields=None, diagnostics=diagnostics,
+                  newton_iterations=report["newton_iterations"], gel=outcome,
+                  solution={"mesh": mesh, "gfu": gfu, "formulation": formulation} if keep_solution else None)
+
+
+TIP_ERROR_LEVELS = 2
+"""The tip levels added for the tip part of the gel's error bar (:func:`solve_with_error`)."""
 
 
 def solve_with_error(problem: GelStripProblem, discretization: GelDiscretization | None = None, *,
-                     linear: bool = False) -> GelStripResult:
-    """:func:`solve_gel_strip` at the order k of ``discretization`` and at k - 1 on the same mesh: the
-    result of order k with ``J_error`` = |J*_k - J*_(k-1)|/J_e, an upper estimate of the order-k
-    discretisation error where the convergence in the order is exponential (docs/notes/gel.md (d))."""
+                     linear: bool = False, keep_solution: bool = False) -> Result:
+    """:func:`solve_gel_strip` at the order k of ``discretization``, with the error bar
+    ``J_error`` = ``J_order_error`` + ``J_tip_error``: abs(J*_k - J*_(k-1))/J_e on the same mesh
+    (an upper estimate of the order-k discretisation error where the convergence in the order is
+    exponential, docs/notes/gel.md (d)) and, for a sharp tip, abs(J*_(k-1) on a mesh with
+    :data:`TIP_ERROR_LEVELS` more tip levels - J*_(k-1))/J_e, the tip grading's part (a notch:
+    its radius is the regularisation, 0)."""
     disc = discretization or GelDiscretization()
     if disc.order < 2:
         raise ValueError(f"order = {disc.order} must be at least 2 for an error estimate from order - 1")
     mesh = gel_strip_mesh(problem, disc)  # curved (a notch) to the order k + 1 geometry for both solves
-    low = solve_gel_strip(problem, replace(disc, order=disc.order - 1), mesh=mesh)
-    result = solve_gel_strip(problem, disc, mesh=mesh, linear=linear)
-    result.J_error = abs(result.J_over_Je - low.J_over_Je)
+    low_disc = replace(disc, order=disc.order - 1)
+    low = solve_gel_strip(problem, low_disc, mesh=mesh)
+    result = solve_gel_strip(problem, disc, mesh=mesh, linear=linear, keep_solution=keep_solution)
+    order_error = abs(result.J_over_Je - low.J_over_Je)
+    tip_error = 0.0
+    if problem.notch_radius == 0.0:
+        deeper = solve_gel_strip(problem, replace(low_disc, tip_levels=disc.tip_levels + TIP_ERROR_LEVELS))
+        tip_error = abs(deeper.J_over_Je - low.J_over_Je)
+        result.timings["tip_error_s"] = deeper.timings["wall_s"]
+    result.timings["order_error_s"] = low.timings["wall_s"]
+    assert result.gel is not None
+    result.gel.J_order_error, result.gel.J_tip_error = order_error, tip_error
+    result.J_error = order_error + tip_error
     return result
 
 
@@ -298,11 +266,11 @@ def gel_discretization(discretization: Discretization | GelDiscretization | None
 
 
 def solve_gel_problem(problem: StripProblem, discretization: Discretization | GelDiscretization | None = None, *,
-                      keep_solution: bool = False, error: bool = False, linear: bool = False) -> GelStripResult:
+                      keep_solution: bool = False, error: bool = False, linear: bool = False) -> Result:
     """Solve the finite-strain gel strip of a StripProblem (:func:`gel_problem`,
     :func:`gel_discretization`): :func:`solve_gel_strip`, or with ``error`` :func:`solve_with_error`;
     with ``linear`` also the linear strip's J*/J_e at the gel's nu."""
     p, disc = gel_problem(problem), gel_discretization(discretization)
     if error:
-        return solve_with_error(p, disc, linear=linear)
+        return solve_with_error(p, disc, linear=linear, keep_solution=keep_solution)
     return solve_gel_strip(p, disc, keep_solution=keep_solution, linear=linear)

@@ -117,12 +117,23 @@ class Model:
     tip_level_values: tuple[int, ...] | None = None
     richer: str | None = None
     estimate_orders: int | None = None
+    law_discretizations: tuple[tuple[str, str], ...] = ()
 
     def problem_class(self) -> Any:
         return load(self.problem)
 
-    def discretization_class(self) -> Any:
-        return load(self.discretization)
+    def discretization_class(self, problem=None) -> Any:
+        """The discretisation class of the model, or of ``problem``'s law where the law has one of its
+        own (:attr:`law_discretizations`: the finite-strain gel's ``GelDiscretization``)."""
+        kind = getattr(getattr(problem, "law", None), "name", None)
+        return load(self.discretization if kind is None else dict(self.law_discretizations)[kind])
+
+    def discretization_from_dict(self, settings: dict) -> Any:
+        """The discretisation of ``to_dict()`` settings: the model's class, or the law's one that its
+        ``kind`` key names."""
+        settings = dict(settings)
+        kind = settings.pop("kind", None)
+        return load(self.discretization if kind is None else dict(self.law_discretizations)[kind])(**settings)
 
     def solve_function(self):
         return load(self.solve)
@@ -197,7 +208,8 @@ register(Model(
     discretization="ngcrack.inputs.discretization:Discretization", solve="ngcrack.models.strips:solve",
     file_attrs="ngcrack.inputs.discretization:resolved_file_attrs", commands="ngcrack.cli.run:STRIP_COMMANDS",
     tolerance_table=True, tip_fields=True, limit_checks=True, key_tip_patch=True,
-    richer="ngcrack.studies.convergence:richer_strip"))
+    richer="ngcrack.studies.convergence:richer_strip",
+    law_discretizations=(("gel", "ngcrack.inputs.gel:GelDiscretization"),)))
 register(Model(
     name="tip", problem="ngcrack.inputs.tip:TipProblem", discretization="ngcrack.inputs.tip:TipDiscretization",
     solve="ngcrack.models.tip:solve_tip", scale="stress_intensity", j_elastic="ngcrack.models.registry:tip_j_elastic",

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import ClassVar
 
 import numpy as np
 
@@ -180,6 +181,8 @@ class GelLaw:
     N_Omega: float
     chi: float
     mu0: float = 0.0
+    name: ClassVar[str] = "gel"
+    """The law's name (``law`` of a problem's ``to_dict()``, ``--law gel``)."""
 
     def __post_init__(self):
         object.__setattr__(self, "N_Omega", _check_in("N_Omega", self.N_Omega, *N_OMEGA_RANGE))

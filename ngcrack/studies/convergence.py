@@ -63,7 +63,7 @@ def _field(problem, study: str) -> str:
 def _base_discretization(problem, discretization):
     if discretization is not None:
         return discretization
-    return model_of(problem).discretization_class()()
+    return model_of(problem).discretization_class(problem)()
 
 
 def default_values(problem, discretization=None, study: str = "order") -> list:

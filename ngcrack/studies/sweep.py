@@ -71,7 +71,9 @@ def solve_point(problem, discretization, threads: int | None = None, error_estim
     ``Exception`` of the solve becomes a failure record (a point must not stop a
     sweep); ``threads`` sets NGSolve's thread count first (dask tasks).
     ``error_estimate`` adds ``result.J_error`` from one more solve at order p + 2 with a
-    deeper tip grading (:func:`ngcrack.studies.convergence.estimate_error`).
+    deeper tip grading (:func:`ngcrack.studies.convergence.estimate_error`); for the finite-strain
+    gel, its own bar from order p - 1 and two more tip levels
+    (:func:`ngcrack.models.gel_strip.solve_with_error`).
     """
     import ngsolve
 
@@ -82,8 +84,13 @@ def solve_point(problem, discretization, threads: int | None = None, error_estim
     level = ngsolve.ngsglobals.msg_level
     ngsolve.ngsglobals.msg_level = 0
     try:
-        result = solve(problem, discretization, keep_solution=False, snapshot=False)
-        if error_estimate:
+        if error_estimate and getattr(problem, "law", None) is not None:  # the gel's bar comes with its solve
+            from ..models.gel_strip import solve_gel_problem
+
+            result = solve_gel_problem(problem, discretization, error=True, linear=True)
+        else:
+            result = solve(problem, discretization, keep_solution=False, snapshot=False)
+        if error_estimate and result.gel is None:
             from .convergence import estimate_error
 
             result.J_error = estimate_error(problem, discretization, result)[0]
@@ -318,14 +325,15 @@ def _point(point, discretization, tol):
     if disc is None and discretization is not None:
         disc = discretization
     if disc is not None:
-        wanted = model.discretization_class()
-        if type(disc) is not wanted:  # as ngcrack.api.solve refuses it
+        wanted = model.discretization_class(problem)
+        if type(disc) not in (wanted, model.discretization_class()):  # as ngcrack.api.solve refuses it
             raise TypeError(f"discretization must be a {wanted.__name__} for a {type(problem).__name__}, "
                             f"got {type(disc).__name__}")
         return problem, disc
-    if tol is not None and model.tolerance_table:
-        return problem, model.discretization_class().for_tolerance(problem, tol)
-    return problem, model.discretization_class()()
+    cls = model.discretization_class(problem)
+    if tol is not None and model.tolerance_table and hasattr(cls, "for_tolerance"):
+        return problem, cls.for_tolerance(problem, tol)
+    return problem, cls()
 
 
 def _commit(st, future, key, problem, disc, report, computed_keys) -> None:
