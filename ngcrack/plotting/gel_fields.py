@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["GEL_VTK_FIELDS", "GEL_FIELD_WORDS", "GEL_FIELD_LABELS", "gel_field_functions", "export_gel_vtk",
-           "face_height", "sample_gel_tip", "plot_gel_tip"]
+           "notch_radius", "face_height", "sample_gel_tip", "plot_gel_tip"]
 
 GEL_VTK_FIELDS = ("u", "mu", "c", "lam3", "sigma11", "sigma22", "sigma12", "energy")
 """The point fields of :func:`export_gel_vtk`: u = (u1, u2, 0)/h (three components, ParaView's
@@ -175,6 +175,16 @@ def _graded(low: float, high: float, n: int, grading: float) -> np.ndarray:
     return np.unique(np.concatenate([out, [0.0]]))
 
 
+def notch_radius(result) -> float:
+    """r_n/h of a gel result's tip (0: a sharp crack): its problem's, or its gel outcome's
+    (``result.gel.notch_radius`` of the house's Result, whose problem is a StripProblem)."""
+    for owner in (result.problem, getattr(result, "gel", None)):
+        value = getattr(owner, "notch_radius", None)
+        if value is not None:
+            return float(value)
+    return 0.0
+
+
 def face_height(X1, notch_radius: float):
     """The reference crack face X2 = b(X1) of the mesh (:func:`ngcrack.fem.notch_mesh.notched_strip_mesh`):
     0 for a sharp crack; for a notch of radius r_n, r_n behind X1 = -r_n, the quarter circle about
@@ -234,7 +244,7 @@ def sample_gel_tip(result, names=("c", "sigma22"), *, window: float = 0.5, n: in
         raise ValueError(f"unknown field {unknown[0]!r}; choose from {', '.join(cfs)}")
     if not 0.0 < window <= 1.0:
         raise ValueError(f"window = {window!r} must lie in (0, 1] (h)")
-    rn = float(getattr(problem, "notch_radius", 0.0) or 0.0)
+    rn = notch_radius(result)
     top = min(1.2 * window, 1.0)  # the grip is at X2 = h
     X1 = _graded(-1.3 * window, 1.3 * window, n, grading)
     S2 = _graded(0.0, top, 2 * n - 1, grading)  # the negative half collapses onto 0
