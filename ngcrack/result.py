@@ -183,7 +183,8 @@ class GelOutcome:
     were halved; ``notch_radius`` r_n/h of the tip (0: the sharp, hp-graded crack); the two parts
     of the error bar ``J_error`` of the Result: ``J_order_error`` = abs(J*_k - J*_(k-1))/J_e on
     the same mesh and ``J_tip_error`` = abs(J*_(k-1) with two more tip levels - J*_(k-1))/J_e
-    (``None`` when not computed)."""
+    (``None`` when not computed); ``path_stretch`` and ``path_J_over_Je``: J*/J_e (J_e of each
+    stretch) at every converged load step on the way, the last the result's own."""
 
     J_linear_over_Je: float | None
     slow_limit: float
@@ -194,6 +195,8 @@ class GelOutcome:
     notch_radius: float = 0.0
     J_order_error: float | None = None
     J_tip_error: float | None = None
+    path_stretch: list[float] = field(default_factory=list)
+    path_J_over_Je: list[float] = field(default_factory=list)
 
     def summary(self, tip_levels: int) -> dict:
         """The gel's keys of ``ngcrack run --json`` that are not inputs of the problem."""
@@ -201,6 +204,7 @@ class GelOutcome:
         return {"J_linear_over_Je": self.J_linear_over_Je, "slow_limit": self.slow_limit,
                 "load_steps": self.load_steps, "factorisations": self.factorisations,
                 "J_order_error": self.J_order_error, "J_tip_error": self.J_tip_error,
+                "path_stretch": list(self.path_stretch), "path_J_over_Je": list(self.path_J_over_Je),
                 "tip": "sharp" if sharp else "notch", "notch_radius": self.notch_radius,
                 "tip_levels": tip_levels if sharp else None,
                 "tip_regularisation": "sharp crack, hp-graded" if sharp

@@ -62,3 +62,54 @@ def test_strain_gives_the_stretch():
     args = build_parser("run").parse_args(["run", "--law", "gel", "--strain", "0.3", "--Pe", "1"])
     problem, disc = build_gel(args)
     assert problem.stretch == 1.3 and disc.order == 3 and isinstance(args, argparse.Namespace)
+
+
+def test_a_gel_run_writes_its_result_and_a_stalled_one_its_last_converged_stretch(tmp_path, monkeypatch, capsys):
+    """--output writes the gel's Result (HDF5, its outcome in /gel); when the stepping stalls (here made
+    to: the far field's potential is NaN beyond lam = 1.3) the result at the last converged stretch is
+    written, flagged stretch_not_reached, and the exit status is 1."""
+    import math
+
+    import ngcrack
+    import ngcrack.models.gel_strip as gel_strip
+
+    path = tmp_path / "gel.h5"
+    argv = ["run", "--law", "gel", "--stretch", "1.5", "--Pe", "1", "--order", "2", "--tip-levels", "2", "-q",
+            "--output", str(path)]
+    assert main(argv[:4] + ["1.2"] + argv[5:]) == 0
+    written = ngcrack.load_result(path)
+    assert written.problem.stretch == 1.2 and written.gel.path_stretch[-1] == 1.2 and written.J_error > 0
+    real = gel_strip.far_potential
+    monkeypatch.setattr(gel_strip, "far_potential", lambda lam: real(lam) if lam <= 1.3 else math.nan)
+    monkeypatch.setattr(gel_strip, "MIN_STEP", 0.05)
+    path.unlink()
+    assert main(argv) == 1
+    err = capsys.readouterr().err
+    assert "load stepping stopped at lambda = 1.25" in err and "wrote the last converged stretch, lam = 1.25" in err
+    stalled = ngcrack.load_result(path)
+    assert stalled.problem.stretch == 1.25 and stalled.flags[0].startswith("stretch_not_reached: asked for lam = 1.5")
+    assert stalled.gel.path_stretch == [1.25] and stalled.gel.path_J_over_Je == [stalled.J_over_Je]
+
+
+def test_a_gel_sweep_stores_its_points_and_refuses_the_linear_options(tmp_path, capsys):
+    store = str(tmp_path / "gel.sqlite")
+    assert main(["sweep", "--law", "gel", "--strain", "0.1", "--Pe", "1,10", "--order", "2", "--tip-levels", "2",
+                 "--store", store, "--json", "-q"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [row["Pe"] for row in rows] == [1.0, 10.0] and all(row["law"] == "gel" for row in rows)
+    assert rows[0]["stretch"] == 1.1 and rows[0]["J_over_Je"] > rows[0]["J_linear_over_Je"]
+    for argv, message in ((["--nu", "0.3"], "--nu does not apply to --law gel"),
+                          (["--lc", "0.1"], "--lc does not apply to --law gel"),
+                          (["--stretch", "1.1"], "not both")):
+        assert main(["sweep", "--law", "gel", "--strain", "0.1", "--Pe", "1", "--store", store, *argv]) == 2
+        assert message in capsys.readouterr().err
+    assert main(["sweep", "--chi", "0.3", "--Pe", "1", "--store", store]) == 2
+    assert "--chi applies only to --law gel" in capsys.readouterr().err
+
+
+def test_a_gel_convergence_study_runs_in_the_order(capsys):
+    assert main(["convergence", "--law", "gel", "--stretch", "1.1", "--Pe", "1", "--orders", "1,2",
+                 "--tip-levels", "2", "--json", "-q"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [row["order"] for row in rows] == [1, 2] and rows[0]["KI_over_Ke"] is None
+    assert abs(rows[0]["J_over_Je"] - rows[1]["J_over_Je"]) < 5e-3  # order 1 is 1.3e-3 off at lam = 1.1

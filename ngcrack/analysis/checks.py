@@ -65,6 +65,9 @@ FLAGS = {
                             "5 % of it",
     "J_off_limit": "a strip without a cohesive zone at Pe <= 1e-4 (>= 1e8) is more than "
                    "1e-4 (1e-3) off the closed-form slow (fast) limit",
+    "stretch_not_reached": "the finite-strain gel: the load stepping stalled before the stretch asked "
+                           "for; this result is the last converged stretch (its problem's stretch), the "
+                           "flag text names the one asked for and why",
 }
 """Flag codes and what they mean."""
 

@@ -139,7 +139,8 @@ def run(args) -> int:
             diff = "" if r["difference"] is None else f"{r['difference']:.1e}"
             first = "" if name == "order" else f"{r['value']:>10g} "
             line = (f"{'':2}{first}{r['order']:>5d} {r['ndof']:>7d} {r['wall_s']:>7.2f} "
-                    f"{r['J_over_Je']:>14.10f} {diff:>10} {r['error']:>9.1e} {r['KI_over_Ke']:>10.7f}")
+                    f"{r['J_over_Je']:>14.10f} {diff:>10} {r['error']:>9.1e} "
+                    + ("         -" if r["KI_over_Ke"] is None else f"{r['KI_over_Ke']:>10.7f}"))  # the gel: no K_I
             if r["delta_tip_norm"] is not None:
                 line += f" {r['delta_tip_norm']:>10.7f}"
             print(line)

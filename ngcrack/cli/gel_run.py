@@ -12,30 +12,111 @@ import sys
 import time
 from typing import Any
 
-from .common import PROG, InputError, finite_or_none, logger, number, option_message, stdout_to_stderr
+from .common import (
+    PROG,
+    InputError,
+    check_writable_option,
+    finite_or_none,
+    logger,
+    number,
+    option_message,
+    stdout_to_stderr,
+)
 
-__all__ = ["LAWS", "GEL_DEFAULT_ORDER", "add_gel_options", "gel_requested", "build_gel", "gel_summary", "run_gel"]
+__all__ = ["LAWS", "GEL_DEFAULT_ORDER", "GEL_DEFAULTS", "add_gel_law_options", "add_gel_options", "gel_requested",
+           "gel_law", "gel_sweep", "gel_ranges", "gel_discretization_from", "build_gel", "gel_summary", "run_gel"]
 
 LAWS = ("linear", "gel")
 """The values of ``--law``: the linear gel of Section 2, the finite-strain gel of section 14."""
 GEL_DEFAULT_ORDER = 3
 """The gel strip's order of mu without ``--order`` (:class:`ngcrack.models.gel_strip.GelDiscretization`)."""
+GEL_DEFAULTS = {"N_Omega": 1e-3, "chi": 0.2}
+"""The gel of ``--law gel`` without ``--N-omega`` and ``--chi``: the paper's gel (nu = 0.2414)."""
 LINEAR_DEFAULTS = {"nu": 0.2414, "strain": 1e-3}
 """The linear law's options whose defaults a gel run leaves alone (given otherwise, they are refused)."""
 
 
+def add_gel_law_options(group) -> None:
+    """Add ``--law``, ``--N-omega`` and ``--chi`` to the argument group ``group`` (``run`` and ``sweep``)."""
+    group.add_argument("--law", choices=LAWS, default="linear",
+                       help="the bulk law: linear poroelasticity (default) or the finite-strain gel "
+                            "(Flory-Rehner + Flory-Huggins, ngcrack.GelLaw; the strip only)")
+    group.add_argument("--N-omega", dest="N_Omega", type=number(float), default=None, metavar="X",
+                       help=f"N Omega of the gel's network (--law gel; default {GEL_DEFAULTS['N_Omega']:g})")
+    group.add_argument("--chi", type=number(float), default=None, metavar="X",
+                       help=f"Flory-Huggins chi of the gel (--law gel; default {GEL_DEFAULTS['chi']:g})")
+
+
 def add_gel_options(parser: argparse.ArgumentParser) -> None:
     """Add ``--law``, ``--stretch``, ``--N-omega`` and ``--chi`` to ``parser`` (``ngcrack run``)."""
+    from ..inputs.strip import GEL_STRETCH
+
     gel = parser.add_argument_group("finite-strain gel (--law gel; the strip only)")
-    gel.add_argument("--law", choices=LAWS, default="linear",
-                     help="the bulk law: linear poroelasticity (default) or the finite-strain gel "
-                          "(Flory-Rehner + Flory-Huggins, ngcrack.GelLaw)")
+    add_gel_law_options(gel)
     gel.add_argument("--stretch", type=number(float), default=None, metavar="LAM",
-                     help="stretch lam = 1 + Delta/h in (1, 1.5] (--law gel; --strain EPS gives lam = 1 + EPS)")
-    gel.add_argument("--N-omega", dest="N_Omega", type=number(float), default=None, metavar="X",
-                     help="N Omega of the gel's network (default 1e-3)")
-    gel.add_argument("--chi", type=number(float), default=None, metavar="X",
-                     help="Flory-Huggins chi of the gel (default 0.2)")
+                     help=f"stretch lam = 1 + Delta/h in ({GEL_STRETCH[0]:g}, {GEL_STRETCH[1]:g}] (--law gel; "
+                          "--strain EPS gives lam = 1 + EPS)")
+
+
+def gel_law(args):
+    """The GelLaw of ``--N-omega`` and ``--chi``; InputError naming the input it refuses."""
+    from ..physics.gel import GelLaw
+
+    try:
+        return GelLaw(N_Omega=GEL_DEFAULTS["N_Omega"] if args.N_Omega is None else args.N_Omega,
+                      chi=GEL_DEFAULTS["chi"] if args.chi is None else args.chi)
+    except (ValueError, TypeError) as exc:
+        raise InputError(option_message(exc)) from None
+
+
+def gel_sweep(args) -> bool:
+    """Whether ``ngcrack sweep`` runs the finite-strain gel; InputError for ``--N-omega``, ``--chi``
+    or ``--stretch`` without ``--law gel``, or the gel with another model or a cohesive zone."""
+    if args.law != "gel":
+        for option, value in (("--N-omega", args.N_Omega), ("--chi", args.chi), ("--stretch", args.sweep_stretch)):
+            if value is not None:
+                raise InputError(f"{option} applies only to --law gel (the linear law takes --strain and --nu)")
+        return False
+    if args.model != "strip":
+        raise InputError(f"--law gel is not yet available for --model {args.model}: the finite-strain gel "
+                         "is solved in the strip only")
+    for option, value in (("--nu", args.sweep_nu), ("--lc", args.sweep_lc), ("--lc-over-lss", args.sweep_lc_over_lss),
+                          ("--zone", args.zone)):
+        if value is not None:
+            raise InputError(f"{option} does not apply to --law gel" + (": the gel's nu follows from --N-omega and "
+                                                                        "--chi" if option == "--nu" else " (not yet)"))
+    if (args.sweep_stretch is None) == (args.sweep_strain is None):
+        raise InputError("--law gel needs --stretch VALUES or --strain VALUES (lam = 1 + eps), not both")
+    return True
+
+
+def gel_ranges(args, ranges: dict) -> dict:
+    """The sweep ranges of the gel: the law held fixed and ``--strain`` EPS as the stretch 1 + EPS."""
+    out = {"law": gel_law(args)}
+    if "strain" in ranges:
+        from ..studies.grid import parse_values
+
+        try:
+            out["stretch"] = [1.0 + eps for eps in parse_values(ranges.pop("strain"), name="--strain")]
+        except ValueError as exc:
+            raise InputError(option_message(exc)) from None
+    return out
+
+
+def gel_discretization_from(args, given: dict):
+    """The GelDiscretization of the sweep's discretisation options (order default
+    :data:`GEL_DEFAULT_ORDER`; ``order``, ``tip_levels``, ``maxh``, ``length``, ``inverse``);
+    InputError for the others."""
+    from ..inputs.gel import GelDiscretization
+
+    taken = ("order", "tip_levels", "maxh", "length", "inverse")
+    other = sorted(set(given) - set(taken))
+    if other:
+        raise InputError(f"--{other[0].replace('_', '-')} does not apply to --law gel")
+    try:
+        return GelDiscretization(**{"order": GEL_DEFAULT_ORDER, **given})
+    except (ValueError, TypeError) as exc:
+        raise InputError(option_message(exc)) from None
 
 
 def gel_requested(args) -> bool:
@@ -59,7 +140,7 @@ def build_gel(args) -> tuple[Any, Any]:
     if args.Pe is None:
         raise InputError("the following arguments are required: --Pe (for --law gel)")
     other = (("--lc", args.lc), ("--zone", args.zone), ("--radius", args.radius), ("--Ke", args.Ke),
-             ("--lc-over-lss", args.lc_over_lss), ("--thickness", args.thickness), ("--output", args.output),
+             ("--lc-over-lss", args.lc_over_lss), ("--thickness", args.thickness),
              ("--vtk", args.vtk), ("--plot", getattr(args, "plot", None)))
     for option, value in other:
         if value is not None:
@@ -71,15 +152,15 @@ def build_gel(args) -> tuple[Any, Any]:
         if stretch is not None and abs(stretch - 1.0 - args.strain) > 1e-15:
             raise InputError(f"--strain {args.strain:g} and --stretch {stretch:g} disagree (lam = 1 + eps)")
         stretch = 1.0 + args.strain
-    if stretch is None:
-        raise InputError("the following arguments are required: --stretch LAM in (1, 1.5] (or --strain EPS) "
-                         "for --law gel")
-    from ..inputs.strip import StripProblem
-    from ..models.gel_strip import GelDiscretization
-    from ..physics.gel import GelLaw
+    from ..inputs.gel import GelDiscretization
+    from ..inputs.strip import GEL_STRETCH, StripProblem
 
+    if stretch is None:
+        raise InputError(f"the following arguments are required: --stretch LAM in ({GEL_STRETCH[0]:g}, "
+                         f"{GEL_STRETCH[1]:g}] (or --strain EPS) for --law gel")
+
+    law = gel_law(args)
     try:
-        law = GelLaw(N_Omega=1e-3 if args.N_Omega is None else args.N_Omega, chi=0.2 if args.chi is None else args.chi)
         problem = StripProblem(peclet=args.Pe, law=law, stretch=stretch, condition=args.condition, faces=args.faces)
         given = {"order": GEL_DEFAULT_ORDER if args.order is None else args.order, "tip_levels": args.tip_levels,
                  "maxh": args.maxh, "length": args.length}
@@ -109,6 +190,8 @@ def run_gel(args) -> int:
     log = logger(args)
     with stdout_to_stderr():
         problem, disc = build_gel(args)
+        if args.output is not None:
+            check_writable_option("--output", args.output)
         from ..errors import SolveError
         from ..models.gel_strip import solve_gel_problem
 
@@ -121,7 +204,19 @@ def run_gel(args) -> int:
             result = solve_gel_problem(problem, disc, error=True, linear=True)
         except SolveError as exc:
             print(f"{PROG}: error: solve failed: {' '.join(str(exc).split())}", file=sys.stderr)
+            converged = exc.diagnostics.get("converged")
+            if args.output is not None and converged is not None:  # nothing computed is lost
+                from ..io.results import save_result
+
+                save_result(args.output, converged)
+                print(f"{PROG}: wrote the last converged stretch, lam = {converged.problem.stretch:g} "
+                      f"(J*/J_e = {converged.J_over_Je:.6f}, flag stretch_not_reached; J*/J_e at each converged "
+                      f"step in /gel), to {args.output}", file=sys.stderr)
             return 1
+        if args.output is not None:
+            from ..io.results import save_result
+
+            log(f"wrote {save_result(args.output, result)}")
     summary = gel_summary(result)
     summary["wall_s"] = time.perf_counter() - t0  # the three solves (order k - 1, k and the linear strip)
     if args.json:

@@ -34,7 +34,7 @@ from .common import (
     tolerance_keys,
     unverified_tolerance,
 )
-from .gel_run import add_gel_options, gel_requested, run_gel
+from .gel_run import add_gel_options, build_gel, gel_requested, run_gel
 from .summaries import sheet_text, strip_text, tip_fits_text, tip_text, tolerance_text
 
 __all__ = ["add_parser", "add_run_options", "build_problem", "run", "TIP_KEYS", "ModelCommands",
@@ -133,6 +133,7 @@ def add_run_options(parser: argparse.ArgumentParser, tol_default: float | None) 
     add_sheet_options(parser)
     output = add_output_options(parser)
     add_tolerance_option(discretisation, tol_default)  # last in the usage line, as it was added
+    add_gel_options(parser)
     return {"discretisation": discretisation, "output": output}
 
 
@@ -141,7 +142,6 @@ def add_parser(sub) -> argparse.ArgumentParser:
     parser = sub.add_parser("run", help=SUBCOMMAND_HELP["run"],
                             description="Solve one steady-state crack growth problem.")
     groups = add_run_options(parser, 1e-4)
-    add_gel_options(parser)
     groups["output"].add_argument(
         "--plot", metavar="FILE.png", default=None,
         help="draw mu, c and sigma22 near the tip over (log10 r, theta) to FILE "
@@ -177,7 +177,10 @@ def build_problem(args):
 
 
 def build_strip(args):
-    """StripProblem and Discretization from the arguments; InputError on bad input."""
+    """StripProblem and Discretization from the arguments (with ``--law gel`` the gel's StripProblem
+    and GelDiscretization, :func:`ngcrack.cli.gel_run.build_gel`); InputError on bad input."""
+    if gel_requested(args):
+        return build_gel(args)
     for option, value in (("--thickness", args.thickness), ("--surface-layer", args.surface_layer),
                           ("--layer-ratio", args.layer_ratio), ("--memory-limit", args.memory_limit_gib)):
         if value is not None:

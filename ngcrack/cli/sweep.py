@@ -40,6 +40,7 @@ from .common import (
     strip_discretization,
     unverified_tolerance,
 )
+from .gel_run import add_gel_law_options, gel_discretization_from, gel_ranges, gel_sweep
 from .sheet import SHEET_OPTIONS
 
 __all__ = ["add_parser", "run"]
@@ -58,6 +59,7 @@ def _add_problem_options(parser: argparse.ArgumentParser) -> None:
                            "or both (default: %(default)s)")
     phys.add_argument("--zone", choices=["permeable", "impermeable"], default=None,
                       help="cohesive zone type, with --lc or --lc-over-lss (default: the paper's)")
+    add_gel_law_options(phys)
     fields = {f.name: f for f in dataclasses.fields(get("sheet").problem_class())}
     fields.update({f.name: f for f in dataclasses.fields(get("strip").problem_class())})  # Pe: the strip's help
     for param in PARAMETERS:  # one option per sweep parameter: a new parameter is a table row
@@ -87,6 +89,8 @@ are the strip's): those of ``run --model sheet`` that ``sweep`` has."""
 def _discretization(args):
     """The sweep's discretisation for its model from the options; InputError on bad input."""
     given = discretisation_kwargs(args)
+    if gel_sweep(args):
+        return gel_discretization_from(args, given)
     if args.model != "sheet":
         return Discretization(**given)
     if args.sweep_thickness is None:
@@ -152,6 +156,8 @@ def _sweep_points(args):
               if getattr(args, f"sweep_{p.name}", None) is not None}
     if args.zone is not None:
         ranges["zone"] = args.zone
+    if gel_sweep(args):  # the law held fixed, --strain EPS as the stretch 1 + EPS
+        ranges.update(gel_ranges(args, ranges))
     try:
         return grid(args.model, faces=args.faces, condition=args.condition, **ranges)
     except (ValueError, TypeError) as exc:
@@ -167,6 +173,10 @@ def _sweep_row_text(row) -> str:
     result = "" if row["J_over_Je"] is None else \
         f"J*/J_e = {row['J_over_Je']:.6f}  K_I/K_e = {row['KI_over_Ke']:.6f}  "
     lc = f" l_c/h = {row['lc']:g}" if row.get("lc") is not None else ""
+    if row.get("law") == "gel":  # the finite-strain gel: its stretch and the linear strip's J*/J_e
+        lc = f" lam = {row['stretch']:g}"
+        if row["J_over_Je"] is not None:
+            result = f"J*/J_e = {row['J_over_Je']:.6f}  linear {row['J_linear_over_Je']:.6f}  "
     if row.get("thickness") is not None:  # the 3D sheet
         lc = f" t/h = {row['thickness']:g}"
     return (f"{row['faces']:>12} {row['condition'] or '3d':>6} Pe = {row['Pe']:<10.4g} nu = {row['nu']:<7g} "
@@ -219,7 +229,7 @@ def run(args) -> int:
         except (ValueError, TypeError) as exc:
             raise InputError(option_message(exc)) from None
         points = _sweep_points(args)
-        if get(args.model).tolerance_table and args.tol is not None:
+        if get(args.model).tolerance_table and args.tol is not None and not gel_sweep(args):
             problems = points
             points, disc = _tolerance_points(problems, args), None  # InputError where tol is too tight
             unverified = unverified_tolerance(args, [tolerance_choice(p, args.tol).summary() for p in problems])

@@ -400,7 +400,9 @@ class LoadPath:
     ``first_guess(p)``, when given, sets the predictor of a step taken before any step has
     converged (the homogeneous deformation at p, say) in place of the start's solution; ``apply``
     is called after it.  ``apply`` must change only the Dirichlet dofs
-    (:class:`ngcrack.fem.assembly.BoundaryValues`), or it destroys the predictor."""
+    (:class:`ngcrack.fem.assembly.BoundaryValues`), or it destroys the predictor.  ``on_step(p)``,
+    when given, is called after each converged step with the GridFunction holding the solution
+    at p (what a caller records along the path)."""
 
     apply: Callable[[float], None]
     start: float
@@ -411,6 +413,7 @@ class LoadPath:
     max_steps: int = 200
     name: str = "load"
     first_guess: Callable[[float], None] | None = None
+    on_step: Callable[[float], None] | None = None
 
 
 def continuation(newton: Callable[[], dict], gfu: ngs.GridFunction, path: LoadPath) -> dict:
@@ -475,6 +478,8 @@ def continuation(newton: Callable[[], dict], gfu: ngs.GridFunction, path: LoadPa
         factorizations += d["factorizations"]
         history.append({path.name: target, "newton_iterations": d["newton_iterations"],
                         "factorizations": d["factorizations"]})
+        if path.on_step is not None:
+            path.on_step(target)
         kept = gfu.vec.CreateVector()
         kept.data = gfu.vec
         previous, done, u_done = (done, u_done), target, kept

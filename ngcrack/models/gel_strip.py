@@ -29,6 +29,7 @@ from dataclasses import dataclass, replace
 import ngsolve as ngs
 import numpy as np
 
+from ..analysis.checks import flag
 from ..errors import SolveError
 from ..fem.assembly import BoundaryValues, CoupledProblem, solve_coupled
 from ..fem.newton import LoadPath
@@ -123,13 +124,15 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
     """Solve the gel strip by load stepping in the stretch from lam = 1: a
     :class:`~ngcrack.result.Result` of the problem's :meth:`~GelStripProblem.strip_problem` with
     J*/J_e (J_e = G h (lam^2 + lam^-2 - 2)), its domains, the profiles along the crack plane and
-    the gel's :class:`~ngcrack.result.GelOutcome` (load steps, slow limit; with ``linear`` the linear
-    strip's J*/J_e at the same Pe, condition and faces and the gel's nu,
+    the gel's :class:`~ngcrack.result.GelOutcome` (load steps, J*/J_e at each of them, slow limit;
+    with ``linear`` the linear strip's J*/J_e at the same Pe, condition and faces and the gel's nu,
     :func:`ngcrack.models.strip.solve_strip` at order k + 2).  K_I is not defined at finite
     strain: ``KI_over_Ke`` is NaN.
 
     Raises :class:`ngcrack.errors.SolveError` naming the last converged stretch when the
-    stepping stalls (its diagnostics hold the converged ``loads``), or when J* is not finite.
+    stepping stalls; its diagnostics hold ``converged``, the Result at that stretch (flagged
+    ``stretch_not_reached``; ``None`` before the first converged step), so that nothing computed is
+    lost.  Also when J* is not finite.
     """
     disc = discretization or GelDiscretization()
     law, lam_target = problem.law, problem.stretch
@@ -147,9 +150,20 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
                              potential_dirichlet="left|right|crack|notch" if problem.faces == "immersed"
                              else "left|right")
     scale = float(np.sqrt(ngs.Integrate(1.0, mesh)))  # sqrt(area): the energy norm of a unit strain
-    current = {"lam": 1.0}
+    current: dict = {"lam": 1.0}
+    path: list[tuple[float, float]] = []  # (lam, J*/J_e) of each converged load step
+    quadrature = 2 * (disc.order + 1) + 4
+
+    def j_values(gfu, lam: float) -> np.ndarray:  # J*/J_e over the domains at the state gfu holds
+        if "integrands" not in current:  # compiled once: they read the GridFunction's current values
+            weights = [plateau_weight(r1, r2) for r1, r2 in disc.domains]
+            current["integrands"] = [integrand.Compile() for integrand in
+                                     formulation.j_integrands(fields(formulation, gfu.components), weights)]
+        return np.array([2.0 * ngs.Integrate(integrand, mesh, order=quadrature) / j_elastic(lam)
+                         for integrand in current["integrands"]])
 
     def load(gfu) -> LoadPath:
+        current["gfu"] = gfu
         top, right = BoundaryValues(gfu.space, 1, "top"), BoundaryValues(gfu.space, 2, "right")
 
         def apply(lam: float) -> None:  # the Dirichlet data that change with lam (the others are 0)
@@ -161,56 +175,68 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
             gfu.vec[:] = 0.0
             gfu.components[1].Set((lam - 1.0) * ngs.y)
 
+        def on_step(lam: float) -> None:
+            path.append((lam, float(np.mean(j_values(gfu, lam)))))
+
         return LoadPath(apply=apply, start=1.0, stop=lam_target, first_step=disc.first_step, min_step=MIN_STEP,
-                        name="lambda", first_guess=first_guess)
+                        name="lambda", first_guess=first_guess, on_step=on_step)
 
     def tolerance() -> float:  # Newton stops on sqrt(|r . du|) < tol eps sqrt(A)
         return disc.newton_tolerance * (current["lam"] - 1.0) * scale
+
+    def result(gfu, report: dict, stretch: float, flags: list[str]) -> Result:  # the Result at the state gfu holds
+        t0 = time.perf_counter()
+        values = j_values(gfu, stretch)
+        if not np.all(np.isfinite(values)):
+            raise SolveError(f"J* is not finite: {list(values)} (lam = {stretch:g}, Pe = {problem.peclet:g}, "
+                             f"{problem.condition}, {problem.faces}, r_n = {problem.notch_radius:g})",
+                             {"loads": [lam for lam, _ in path], "solution": {"mesh": mesh, "gfu": gfu}})
+        mean = float(np.mean(values))
+        left, right = strip_ends(problem, disc)
+        profiles = sample_profiles(mesh, formulation, gfu.components, stretch - 1.0, length=right, length_left=left,
+                                   nearest=1e-3 * problem.notch_radius if problem.notch_radius > 0 else 1e-6)
+        timings["post_s"] = time.perf_counter() - t0
+        j_linear = None
+        if linear:
+            t0 = time.perf_counter()
+            strip = StripProblem(peclet=problem.peclet, poisson_ratio=law.nu, condition=problem.condition,
+                                 faces=problem.faces)
+            j_linear = solve_strip(strip, Discretization(order=disc.order + 2), keep_solution=False,
+                                   snapshot=False).J_over_Je
+            timings["linear_s"] = time.perf_counter() - t0
+        timings["wall_s"] = time.perf_counter() - t_start
+        outcome = GelOutcome(J_linear_over_Je=j_linear, slow_limit=slow_limit(law, stretch, problem.condition),
+                             load_steps=report["load_steps"], factorisations=report["factorizations"],
+                             loads=[step["lambda"] for step in report["load_history"]],
+                             rejected=[lam for lam, _ in report["load_rejected"]], notch_radius=problem.notch_radius,
+                             path_stretch=[lam for lam, _ in path], path_J_over_Je=[j for _, j in path])
+        diagnostics = {k: v for k, v in report.items() if k not in ("load_history", "load_rejected")}
+        diagnostics["load_rejected"] = [[lam, why] for lam, why in report["load_rejected"]]
+        return Result(problem=replace(problem, stretch=stretch).strip_problem(), discretization=disc,
+                      J_over_Je=mean, KI_over_Ke=float("nan"), J_domains=values,
+                      jintegral_radii=disc.jintegral_radii,
+                      J_spread=float((values.max() - values.min()) / abs(mean)), ndof=gfu.space.ndof,
+                      timings=dict(timings), profiles=profiles, fields=None, diagnostics=diagnostics, flags=flags,
+                      newton_iterations=report["newton_iterations"], gel=outcome,
+                      solution={"mesh": mesh, "gfu": gfu, "formulation": formulation} if keep_solution else None)
 
     try:
         gfu, report, times = solve_coupled(mesh, coupled, [], inverse=disc.inverse, newton_tolerance=tolerance,
                                            newton_maxit=NEWTON_MAXIT, load=load)
     except SolveError as exc:
-        raise SolveError(f"gel strip (lam = {lam_target:g}, Pe = {problem.peclet:g}, {problem.condition}, "
-                         f"{problem.faces}, r_n = {problem.notch_radius:g}): {exc}", exc.diagnostics) from exc
-    fes = gfu.space
-    loads = [step["lambda"] for step in report["load_history"]]
+        what = (f"gel strip (lam = {lam_target:g}, Pe = {problem.peclet:g}, {problem.condition}, {problem.faces}, "
+                f"r_n = {problem.notch_radius:g})")
+        diagnostics = dict(exc.diagnostics)
+        diagnostics["converged"] = None
+        if path and "gfu" in current:  # the last converged stretch (the stepping restored its state)
+            why = flag("stretch_not_reached", f"asked for lam = {lam_target:g}: {' '.join(str(exc).split())}")
+            try:
+                diagnostics["converged"] = result(current["gfu"], diagnostics, path[-1][0], [why])
+            except (SolveError, ValueError):
+                pass
+        raise SolveError(f"{what}: {exc}", diagnostics) from exc
     timings.update(times)
-    t0 = time.perf_counter()
-    post = fields(formulation, gfu.components)
-    Je = j_elastic(lam_target)
-    order = 2 * (disc.order + 1) + 4
-    integrands = formulation.j_integrands(post, [plateau_weight(r1, r2) for r1, r2 in disc.domains])
-    values = np.array([2.0 * ngs.Integrate(integrand.Compile(), mesh, order=order) / Je
-                       for integrand in integrands])
-    if not np.all(np.isfinite(values)):
-        raise SolveError(f"J* is not finite: {list(values)} (lam = {lam_target:g}, Pe = {problem.peclet:g}, "
-                         f"{problem.condition}, {problem.faces}, r_n = {problem.notch_radius:g})",
-                         {"loads": loads, "solution": {"mesh": mesh, "gfu": gfu}})
-    mean = float(np.mean(values))
-    left, right = strip_ends(problem, disc)
-    profiles = sample_profiles(mesh, formulation, gfu.components, problem.strain, length=right, length_left=left,
-                               nearest=1e-3 * problem.notch_radius if problem.notch_radius > 0 else 1e-6)
-    timings["post_s"] = time.perf_counter() - t0
-    j_linear = None
-    if linear:
-        t0 = time.perf_counter()
-        strip = StripProblem(peclet=problem.peclet, poisson_ratio=law.nu, condition=problem.condition,
-                             faces=problem.faces)
-        j_linear = solve_strip(strip, Discretization(order=disc.order + 2), keep_solution=False,
-                               snapshot=False).J_over_Je
-        timings["linear_s"] = time.perf_counter() - t0
-    timings["wall_s"] = time.perf_counter() - t_start
-    outcome = GelOutcome(J_linear_over_Je=j_linear, slow_limit=slow_limit(law, lam_target, problem.condition),
-                         load_steps=report["load_steps"], factorisations=report["factorizations"], loads=loads,
-                         rejected=list(report["load_rejected"]), notch_radius=problem.notch_radius)
-    diagnostics = {k: v for k, v in report.items() if k not in ("load_history",)}
-    return Result(problem=problem.strip_problem(), discretization=disc, J_over_Je=mean, KI_over_Ke=float("nan"),
-                  J_domains=values, jintegral_radii=disc.jintegral_radii,
-                  J_spread=float((values.max() - values.min()) / abs(mean)), ndof=fes.ndof, timings=timings,
-                  profiles=profiles, fields=None, diagnostics=diagnostics,
-                  newton_iterations=report["newton_iterations"], gel=outcome,
-                  solution={"mesh": mesh, "gfu": gfu, "formulation": formulation} if keep_solution else None)
+    return result(gfu, report, lam_target, [])
 
 
 TIP_ERROR_LEVELS = 2

@@ -7,7 +7,7 @@
     parse_values("0.1,1,10"), parse_values("1e-3:1e6:4")
 
 :data:`PARAMETERS` is the table of sweep parameters (``Pe``, ``strain``, ``nu``, ``lc``,
-``lc_over_lss``): :func:`grid`, the command line (``ngcrack sweep``) and the sweep's rows
+``stretch``, ``thickness``, ``lc_over_lss``): :func:`grid`, the command line (``ngcrack sweep``) and the sweep's rows
 (:func:`ngcrack.studies.sweep.record_row`) take their names from it.
 """
 
@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from ..inputs.strip import GEL_STRETCH
 from ..models.registry import MODELS
 
 __all__ = ["PARAMETERS", "CHOICES", "SweepParameter", "grid", "parse_values", "log_range"]
@@ -49,6 +50,9 @@ PARAMETERS = (
     SweepParameter("strain", "--strain", "applied_strain", "applied strain eps_inf = Delta/h in [1e-12, 1]"),
     SweepParameter("nu", "--nu", "poisson_ratio", "drained Poisson ratio in [0, 0.5)"),
     SweepParameter("lc", "--lc", "cohesive_length", "cohesive length l_c/h in [1e-10, 10] (default: no zone)"),
+    SweepParameter("stretch", "--stretch", "stretch",
+                   f"stretch lam = 1 + Delta/h of the finite-strain gel (--law gel), in ({GEL_STRETCH[0]:g}, "
+                   f"{GEL_STRETCH[1]:g}]"),
     SweepParameter("thickness", "--thickness", "thickness", "sheet thickness t/h in [1e-3, 10] (--model sheet)"),
     SweepParameter("lc_over_lss", "--lc-over-lss", "cohesive_length",
                    "cohesive length in units of l_ss, l_c/l_ss = l_c Pe / h", per_lss=True),
