@@ -124,8 +124,9 @@ def test_a_result_without_its_solution_is_refused(gel):
 
 
 def test_cli_run_law_gel_writes_vtk_and_plot(tmp_path, capsys):
+    """lam = 1.1 (one load step: the run makes four solves, the error bar's and the linear strip's)."""
     vtk, png = tmp_path / "gel", tmp_path / "tip.png"
-    assert main(["run", "--law", "gel", "--stretch", str(LAM), "--Pe", "1", *CHEAP, "--vtk", str(vtk),
+    assert main(["run", "--law", "gel", "--stretch", "1.1", "--Pe", "1", *CHEAP, "--vtk", str(vtk),
                  "--plot", str(png), "--json", "-q"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["vtk"] == str(vtk) + ".vtu" and out["plot"] == str(png)
