@@ -4,6 +4,7 @@ that it takes its dimension from the mesh and the law, not from a hard-coded 2."
 from __future__ import annotations
 
 import ngsolve as ngs
+import numpy as np
 import pytest
 
 from ngcrack.fem.assembly import CoupledProblem, DirichletDatum, solve_coupled, spaces
@@ -74,3 +75,30 @@ def test_element_extents_are_those_of_each_elements_vertices(model):
     assert len({len(el.vertices) for el in mesh.Elements(ngs.VOL)}) >= (1 if model == "sheet" else 2)
     np.testing.assert_array_equal(along.vec.FV().NumPy(), expected[:, 0])
     np.testing.assert_array_equal(across.vec.FV().NumPy(), expected[:, :mesh.dim].min(axis=1))
+
+
+@pytest.mark.unit
+def test_points_netgen_misses_are_located_by_hand_on_a_mesh_of_triangles_only():
+    """A mesh of triangles only (the gel's notched strip) gives Netgen's element nodes in three
+    columns; the points the search misses are found by hand there too (they crashed before)."""
+    import ngsolve as ngs
+    from netgen.occ import OCCGeometry, Rectangle
+
+    from ngcrack.fem.sampling import locate_points
+
+    mesh = ngs.Mesh(OCCGeometry(Rectangle(1, 1).Face(), dim=2).GenerateMesh(maxh=0.3))
+
+    x, y = np.array([0.11, 0.52, 0.93, 0.37]), np.array([0.2, 0.61, 0.05, 0.88])
+
+    class Missing:  # the mesh, whose search misses two of the points
+        ngmesh = mesh.ngmesh
+
+        def __call__(self, px, py):
+            pts = mesh(px, py).copy()
+            pts["nr"][np.isin(np.asarray(px), x[::2])] = -1
+            return pts
+
+    found = locate_points(Missing(), x, y)
+    f = ngs.GridFunction(ngs.H1(mesh, order=1))
+    f.Set(ngs.x + 2 * ngs.y)
+    assert np.allclose(f(found).ravel(), x + 2 * y, atol=1e-12)

@@ -105,6 +105,8 @@ def _locate_by_hand(mesh, x, y, pts, missing):
     point; RuntimeError for a point outside the mesh."""
     coords = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
     nodes = mesh.ngmesh.Elements2D().NumPy()["nodes"].astype(np.int64) - 1  # -1: no 4th vertex
+    if nodes.shape[1] == 3:  # a mesh of triangles only: Netgen gives three columns
+        nodes = np.hstack([nodes, np.full((len(nodes), 1), -1, dtype=np.int64)])
     corner = coords[np.maximum(nodes, 0)]
     corner[nodes[:, 3] < 0, 3] = corner[nodes[:, 3] < 0, 2]
     centre = corner[0, :3].mean(axis=0)  # a point Netgen finds, as the template of the others
