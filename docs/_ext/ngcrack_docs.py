@@ -487,18 +487,27 @@ class CommandOutput(SphinxDirective):
 
 
 class EvalOutput(SphinxDirective):
-    """``ngcrack-eval``: evaluate one Python expression per line (``nc`` is ``ngcrack``) and
-    show each with its value, so that quoted values come from the code."""
+    """``ngcrack-eval``: evaluate one Python expression per line (``nc`` is ``ngcrack``; a dotted
+    ``ngcrack.sub.module.name`` is imported) and show each with its value, so that quoted values
+    come from the code."""
 
     has_content = True
 
     def run(self):
+        import re
+
         import ngcrack as nc
 
         lines = []
         for expr in (line.strip() for line in self.content):
             if expr:
-                value = eval(expr, {"nc": nc})  # the docs' own expressions only
+                for dotted in re.findall(r"\bngcrack(?:\.\w+)+", expr):
+                    parts = dotted.split(".")
+                    for i in range(len(parts), 1, -1):
+                        with contextlib.suppress(ModuleNotFoundError):
+                            importlib.import_module(".".join(parts[:i]))
+                            break
+                value = eval(expr, {"nc": nc, "ngcrack": nc})  # the docs' own expressions only
                 lines.append(f">>> {expr}\n{value!r}")
         block = nodes.literal_block("\n".join(lines), "\n".join(lines))
         block["language"] = "python"
@@ -529,6 +538,9 @@ def generate(app) -> None:
     gen_sheet()
     gen_speed()
     gen_tolerance()
+    import ngcrack_gel
+
+    ngcrack_gel.gen_gel(_write_if_changed)
     gen_api()
     gen_equations()
     gen_ranges()

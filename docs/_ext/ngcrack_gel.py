@@ -1,0 +1,283 @@
+"""The verification of the finite-strain gel page (docs/gel.md), from ``benchmarks/results/gel_*.csv``
+(``benchmarks/gel_strip_study.py``) into ``docs/_generated/gel_*.md.inc`` and ``gel_order.png``.
+
+Every number the page shows is computed here from a results file, and each section opens with a
+verdict against the target of issue 30 it is judged by.  The exact slow limit is evaluated again
+from the code (``ngcrack.physics.gel.slow_limit``) and must equal the file's column.  No Sphinx
+needed: ``tests/test_docs_generated.py`` calls :func:`texts`.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+from ngcrack_tables import RESULTS, _read_csv, md_table
+
+GEN = Path(__file__).resolve().parent.parent / "_generated"
+
+SMALL_TOLERANCE = 1e-4
+"""Issue 30: lam = 1 + 1e-4 reproduces the linear strip at the gel's nu within 1e-4."""
+SLOW_TOLERANCE = 1e-3
+"""Issue 30: at Pe <= 1e-3, J*/J_e = W_drained/W_undrained within 1e-3 (lam = 1.2 and 1.5)."""
+TIME_GOAL_S = 60.0
+"""Issue 30: a solve at lam = 1.3, Pe = 10, plane stress, to 1e-3, under 60 s ..."""
+TIME_GOAL_RATIO = 20.0
+"""... and within 20 times the linear solve at the same Pe."""
+ACCURACY_GOAL = 1e-3
+"""Issue 30: J*/J_e to 1e-3."""
+
+
+def _f(row: dict, key: str) -> float:
+    value = row.get(key)
+    return float(value) if value not in (None, "") else float("nan")
+
+
+def _verdict(passed: int, total: int, what: str, tolerance: str) -> str:
+    return f"{'**Pass**' if passed == total else '**Fail**'}: {passed} of {total} {what}.  Target: {tolerance}.\n"
+
+
+def _cases(rows: list[dict]) -> dict:
+    out: dict = {}
+    for r in rows:
+        out.setdefault((r["condition"], r["faces"], _f(r, "peclet")), []).append(r)
+    return out
+
+
+def small(name: str = "gel_small.csv") -> str:
+    """lam = 1 + eps against the linear strip: the verdict at the smallest eps, the fit
+    gel - linear = a + b eps over the eps of each case, and the rows."""
+    rows = [r for r in _read_csv(name) if not r["error"]]
+    fits = []
+    for (cond, faces, pe), sel in sorted(_cases(rows).items()):
+        eps = np.array([_f(r, "stretch") - 1.0 for r in sel])
+        d = np.array([_f(r, "J_over_Je") - _f(r, "J_linear_over_Je") for r in sel])
+        b, a = np.polyfit(eps, d, 1)
+        fits.append((cond, faces, pe, b, a, abs(d[np.argmin(eps)]), float(eps.min())))
+    ok = [f for f in fits if f[5] <= SMALL_TOLERANCE]
+    worst = max(fits, key=lambda f: f[5])
+    order = sorted({r["order"] for r in rows})
+    text = _verdict(len(ok), len(fits), f"cases (condition, faces, Pe; order {', '.join(order)}) are within the target "
+                    f"of the linear strip at the smallest strain, eps = {worst[6]:g} (largest "
+                    f"{worst[5]:.1e}: {worst[0]}, {worst[1]}, Pe = {worst[2]:g})",
+                    f"{SMALL_TOLERANCE:g} (issue 30)")
+    text += ("\n" + md_table(["condition", "faces", "Pe", "slope b", "offset a", "abs(gel - linear) at the smallest eps"],
+                             [[c, f, f"{pe:g}", f"{b:+.3f}", f"{a:+.1e}", f"{d0:.1e}"]
+                              for c, f, pe, b, a, d0, _ in fits])
+             + f"\n(Fitted gel - linear = a + b eps over the strains of each case in `benchmarks/results/{name}`.)\n")
+    return text
+
+
+def small_rows(name: str = "gel_small.csv") -> str:
+    rows = [r for r in _read_csv(name) if not r["error"]]
+    body = []
+    for r in rows:
+        eps = _f(r, "stretch") - 1.0
+        d = _f(r, "J_over_Je") - _f(r, "J_linear_over_Je")
+        body.append([r["condition"], r["faces"], f"{_f(r, 'peclet'):g}", f"{eps:.0e}", r["order"],
+                     f"{_f(r, 'J_over_Je'):.6f}", f"{_f(r, 'J_linear_over_Je'):.6f}", f"{d:+.2e}", f"{d / eps:+.3f}",
+                     f"{_f(r, 'J_spread'):.1e}"])
+    return (md_table(["condition", "faces", "Pe", "eps", "order", "J*/J_e gel", "linear", "gel - linear",
+                      "(gel - linear)/eps", "spread"], body)
+            + f"\n(From `benchmarks/results/{name}`, {len(rows)} rows.)\n")
+
+
+def slow(name: str = "gel_slow.csv") -> str:
+    """The slow limit at finite stretch: the file's J*/J_e against W_drained/W_undrained,
+    evaluated again here."""
+    from ngcrack.physics.gel import GelLaw, slow_limit
+
+    law = GelLaw(N_Omega=1e-3, chi=0.2)  # the gel of benchmarks/gel_strip_study.py
+    rows = [r for r in _read_csv(name) if not r["error"]]
+    body, ok, worst = [], 0, 0.0
+    for r in rows:
+        exact = slow_limit(law, _f(r, "stretch"), r["condition"])
+        if abs(exact - _f(r, "slow_limit")) > 1e-9:
+            raise ValueError(f"benchmarks/results/{name}: the slow limit {r['slow_limit']} is not the code's "
+                             f"{exact!r} (lam = {r['stretch']}, {r['condition']}): run the benchmark again")
+        d = _f(r, "J_over_Je") - exact
+        ok += abs(d) <= SLOW_TOLERANCE
+        worst = max(worst, abs(d))
+        body.append([r["condition"], f"{_f(r, 'stretch'):g}", f"{_f(r, 'peclet'):g}", f"{_f(r, 'notch_radius'):g}",
+                     r["order"], f"{_f(r, 'J_over_Je'):.6f}", f"{exact:.6f}", f"{d:+.1e}", f"{_f(r, 'J_spread'):.1e}",
+                     r["load_steps"], r["newton_iterations"]])
+    return (_verdict(ok, len(rows), f"rows are within the target of the exact slow limit (largest {worst:.1e})",
+                     f"{SLOW_TOLERANCE:g} (issue 30)")
+            + "\n" + md_table(["condition", "lam", "Pe", "r_n/h", "order", "J*/J_e", "exact (G.16)", "difference",
+                               "spread", "load steps", "Newton"], body)
+            + f"\n(From `benchmarks/results/{name}`; the exact column is `slow_limit` evaluated when these pages "
+              "were built, equal to the file's to 1e-9.)\n")
+
+
+def extrapolate(rn, J) -> tuple[float, float, float]:
+    """J(r_n) = J0 + a r_n^p by least squares over p in [0.1, 2]: (J0, p, rms)."""
+    rn, J = np.asarray(rn, float), np.asarray(J, float)
+    best = None
+    for p in np.linspace(0.1, 2.0, 191):
+        A = np.column_stack([np.ones_like(rn), rn ** p])
+        coef, *_ = np.linalg.lstsq(A, J, rcond=None)
+        res = float(np.sum((A @ coef - J) ** 2))
+        if best is None or res < best[0]:
+            best = (res, float(p), float(coef[0]))
+    return best[2], best[1], math.sqrt(best[0] / len(rn))
+
+
+def _sharp_rows(name: str = "gel_sharp.csv") -> list[dict]:
+    return [r for r in _read_csv(name) if not r["error"]]
+
+
+def tip(notch: str = "gel_notch_k3.csv", sharp: str = "gel_sharp.csv") -> str:
+    """J*/J_e over the notch radius with the fit r_n -> 0, beside the sharp tip at the same order."""
+    rows = [r for r in _read_csv(notch) if not r["error"]]
+    sharps = {(_f(r, "peclet"), _f(r, "stretch")): r for r in _sharp_rows(sharp)
+              if (r["condition"], r["faces"], r["tip_levels"]) == ("stress", "immersed", "4")}
+    radii = sorted({_f(r, "notch_radius") for r in rows}, reverse=True)
+    body = []
+    for pe, lam in sorted({(_f(r, "peclet"), _f(r, "stretch")) for r in rows}):
+        sel = {_f(r, "notch_radius"): _f(r, "J_over_Je") for r in rows
+               if (_f(r, "peclet"), _f(r, "stretch")) == (pe, lam)}
+        j0, p, rms = extrapolate(list(sel), list(sel.values()))
+        s = sharps.get((pe, lam))
+        js = _f(s, "J_over_Je") if s else float("nan")
+        body.append([f"{pe:g}", f"{lam:g}", *[f"{sel[rn]:.6f}" if rn in sel else "" for rn in radii],
+                     f"{j0:.5f}", f"{p:.2f}", f"{rms:.0e}", f"{js:.6f}" if s else "",
+                     f"{js - sel[min(sel)]:+.1e}" if s else ""])
+    order = sorted({r["order"] for r in rows})
+    return (md_table(["Pe", "lam", *[f"r_n = {rn:g} h" for rn in radii], "fit J0", "fit p", "fit rms",
+                      "sharp tip", "sharp - smallest r_n"], body)
+            + f"\n(Plane stress, immersed, order {', '.join(order)}: `benchmarks/results/{notch}` and, sharp tip with "
+              f"4 tip levels, `benchmarks/results/{sharp}`; the fit J0 + a r_n^p by least squares.)\n")
+
+
+def sharp(name: str = "gel_sharp.csv") -> str:
+    rows = _sharp_rows(name)
+    by_levels = [r for r in rows if (r["condition"], r["faces"], _f(r, "peclet"), _f(r, "stretch"))
+                 == ("stress", "immersed", 1.0, 1.3)]
+    values = [_f(r, "J_over_Je") for r in by_levels]
+    levels = ", ".join(r["tip_levels"] for r in by_levels)
+    text = (f"With {levels} tip levels (plane stress, immersed, Pe = 1, lam = 1.3) the sharp tip's J*/J_e spans "
+            f"{max(values) - min(values):.1e}.\n\n") if len(values) > 1 else ""
+    body = [[f"{_f(r, 'peclet'):g}", r["condition"], r["faces"], f"{_f(r, 'stretch'):g}", r["order"], r["tip_levels"],
+             f"{_f(r, 'J_over_Je'):.7f}", f"{_f(r, 'J_spread'):.1e}", r["load_steps"], r["newton_iterations"],
+             f"{_f(r, 'cpu_s'):.1f}"] for r in rows]
+    return text + md_table(["Pe", "condition", "faces", "lam", "order", "tip levels", "J*/J_e", "spread",
+                            "load steps", "Newton", "cpu s"], body) + f"\n(From `benchmarks/results/{name}`.)\n"
+
+
+def order(name: str = "gel_order.csv") -> str:
+    rows = [r for r in _read_csv(name) if not r["error"]]
+    last = _f(rows[-1], "J_over_Je")
+    diffs = [abs(_f(r, "J_over_Je") - last) for r in rows[:-1]]
+    gains = [a / b for a, b in zip(diffs, diffs[1:]) if b > 0]
+    r0 = rows[0]
+    text = (f"Plane stress, immersed, Pe = {_f(r0, 'peclet'):g}, lam = {_f(r0, 'stretch'):g}, a notch of "
+            f"{_f(r0, 'notch_radius'):g} h: each order divides the difference to order {rows[-1]['order']} by "
+            f"{min(gains):.0f} to {max(gains):.0f}; the domains agree to {_f(rows[-1], 'J_spread'):.0e} at order "
+            f"{rows[-1]['order']} and {_f(rows[-2], 'J_spread'):.0e} at order {rows[-2]['order']} (path independence).\n\n")
+    body = [[r["order"], r["ndof"], f"{_f(r, 'J_over_Je'):.7f}", f"{_f(r, 'J_over_Je') - last:+.1e}",
+             f"{_f(r, 'J_spread'):.1e}", r["newton_iterations"], f"{_f(r, 'cpu_s'):.1f}"] for r in rows]
+    return text + md_table(["order (mu; u one above)", "dofs", "J*/J_e", "minus the highest order", "spread",
+                            "Newton", "cpu s"], body) + f"\n(From `benchmarks/results/{name}`.)\n"
+
+
+LINEAR_TIME = re.compile(r"first step ([\d.]+); linear solve \(order (\d+)\) ([\d.]+) s wall, ([\d.]+) s cpu")
+
+
+def time_table(name: str = "gel_time.csv") -> str:
+    """The timed solves at lam = 1.3, Pe = 10, with the linear strip's solve beside each; the verdict
+    on the fastest solve within the accuracy goal of the most accurate one (the sharp tip at the
+    highest order)."""
+    rows = [r for r in _read_csv(name) if not r["error"].startswith("failed")]
+    body, parsed = [], []
+    for r in rows:
+        m = LINEAR_TIME.search(r["error"])
+        if m is None:
+            raise ValueError(f"benchmarks/results/{name}: no linear solve time in {r['error']!r}")
+        first, lin_order, lin_wall, lin_cpu = float(m[1]), m[2], float(m[3]), float(m[4])
+        parsed.append((r, lin_wall, lin_cpu))
+        body.append([f"{_f(r, 'notch_radius'):g}", r["order"], f"{first:g}", f"{_f(r, 'J_over_Je'):.6f}", r["load_steps"],
+                     r["newton_iterations"], r["factorisations"], f"{_f(r, 'wall_s'):.1f}", f"{_f(r, 'cpu_s'):.1f}",
+                     lin_order, f"{lin_wall:.2f}", f"{lin_cpu:.2f}", f"{_f(r, 'cpu_s') / lin_cpu:.1f}"])
+    sharp = [p for p in parsed if _f(p[0], "notch_radius") == 0.0]
+    ref = max(sharp, key=lambda p: int(p[0]["order"]))[0]
+    good = [p for p in parsed if abs(_f(p[0], "J_over_Je") - _f(ref, "J_over_Je")) <= ACCURACY_GOAL
+            and p[0] is not ref]
+    best = min(good, key=lambda p: _f(p[0], "cpu_s"))
+    r, lin_wall, lin_cpu = best
+    within = _f(r, "cpu_s") <= TIME_GOAL_S and _f(r, "cpu_s") / lin_cpu <= TIME_GOAL_RATIO
+    tip = "the sharp tip" if _f(r, "notch_radius") == 0 else f"a notch of {_f(r, 'notch_radius'):g} h"
+    text = ((f"{'**Pass**' if within else '**Fail**'}: the fastest solve within {ACCURACY_GOAL:g} of the sharp tip at "
+             f"order {ref['order']} ({_f(ref, 'J_over_Je'):.6f}) is {tip} at order {r['order']}: "
+             f"{_f(r, 'J_over_Je') - _f(ref, 'J_over_Je'):+.1e} from it, {r['load_steps']} load step(s), "
+             f"{r['newton_iterations']} Newton iterations, {_f(r, 'cpu_s'):.1f} s CPU ({_f(r, 'wall_s'):.1f} s wall), "
+             f"{_f(r, 'cpu_s') / lin_cpu:.1f} times the linear strip's {lin_cpu:.2f} s CPU.  Target: under "
+             f"{TIME_GOAL_S:g} s and within {TIME_GOAL_RATIO:g} times the linear solve (issue 30).\n\n"))
+    return text + md_table(["r_n/h", "order", "first step", "J*/J_e", "load steps", "Newton", "factorisations",
+                            "wall s", "cpu s", "linear order", "linear wall s", "linear cpu s", "cpu ratio"], body) \
+        + f"\n(From `benchmarks/results/{name}`: lam = 1.3, Pe = 10, plane stress, immersed; r_n = 0 the sharp tip.)\n"
+
+
+def first_map(name: str = "gel_map.csv") -> str:
+    rows = [r for r in _read_csv(name) if r["error"].startswith("N_Omega")]
+    body = [[r["error"], f"{_f(r, 'peclet'):g}", f"{_f(r, 'stretch'):g}", f"{_f(r, 'J_over_Je'):.6f}",
+             f"{_f(r, 'J_linear_over_Je'):.6f}", f"{100 * (_f(r, 'J_over_Je') / _f(r, 'J_linear_over_Je') - 1):+.2f} %",
+             f"{_f(r, 'slow_limit'):.6f}", f"{_f(r, 'J_spread'):.1e}"] for r in rows]
+    return md_table(["gel", "Pe", "lam", "J*/J_e gel", "linear", "gel/linear - 1", "slow limit (G.16)", "spread"], body) \
+        + f"\n(From `benchmarks/results/{name}`: plane stress, immersed, sharp tip, order 3; the linear strip at order 5.)\n"
+
+
+def first_map_sentence(name: str = "gel_map.csv") -> str:
+    """The deviation gel/linear - 1 at each (Pe, lam) of the first cut, its range over the gels, and
+    how far the gels lie from each other there."""
+    rows = [r for r in _read_csv(name) if r["error"].startswith("N_Omega")]
+    by: dict = {}
+    for r in rows:
+        by.setdefault((_f(r, "peclet"), _f(r, "stretch")), []).append(r)
+    parts, spread = [], 0.0
+    for (pe, lam), sel in sorted(by.items()):
+        dev = [100 * (_f(r, "J_over_Je") / _f(r, "J_linear_over_Je") - 1) for r in sel]
+        js = [_f(r, "J_over_Je") for r in sel]
+        spread = max(spread, max(js) - min(js))
+        parts.append(f"Pe = {pe:g}, strain {lam - 1:g}: {min(dev):+.1f} % to {max(dev):+.1f} %")
+    gels = len({r["error"] for r in rows})
+    return (f"The linear theory's error over the {gels} gels: " + "; ".join(parts)
+            + f".  At the same (Pe, strain) the gels' J*/J_e differ by at most {spread:.3f}.\n")
+
+
+def texts() -> dict[str, str]:
+    """The generated pieces of docs/gel.md by file name."""
+    return {"gel_small.md.inc": small(), "gel_small_k3.md.inc": small("gel_small_k3.csv"),
+            "gel_small_rows.md.inc": small_rows(), "gel_slow.md.inc": slow(), "gel_tip.md.inc": tip(),
+            "gel_sharp.md.inc": sharp(), "gel_order.md.inc": order(), "gel_time.md.inc": time_table(),
+            "gel_first_map.md.inc": first_map(), "gel_first_map_sentence.md.inc": first_map_sentence()}
+
+
+def order_plot(path: Path, name: str = "gel_order.csv") -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [r for r in _read_csv(name) if not r["error"]]
+    last = _f(rows[-1], "J_over_Je")
+    k = [int(r["order"]) for r in rows[:-1]]
+    fig, ax = plt.subplots(figsize=(4.6, 3.4), constrained_layout=True)
+    ax.semilogy(k, [abs(_f(r, "J_over_Je") - last) for r in rows[:-1]], "o-", label="|J*_k - J*_highest| / J_e")
+    ax.semilogy([int(r["order"]) for r in rows], [_f(r, "J_spread") for r in rows], "s--", label="spread over the domains")
+    ax.set_xlabel("order k of mu (u: k + 1)")
+    ax.set_title(f"gel strip, lam = {_f(rows[0], 'stretch'):g}, Pe = {_f(rows[0], 'peclet'):g}", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    from ngcrack_docs import _save
+
+    _save(fig, path)
+    plt.close(fig)
+
+
+def gen_gel(write) -> None:
+    """Write the pieces with ``write(path, text)`` (only when changed) and the order plot."""
+    for file, text in texts().items():
+        write(GEN / file, text)
+    order_plot(GEN / "gel_order.png")
