@@ -110,3 +110,28 @@ def test_the_sheets_tip_patch_is_what_makes_j_tip_accurate():
         assert rows[zone, 2, "off"]["flags"].startswith("J_tip_domain_mismatch") and not rows[zone, 2, "auto"]["flags"]
     assert off("impermeable", 3, "auto") < 1e-4 < off("impermeable", 3, "off") < 1e-3
     assert not rows["impermeable", 3, "off"]["flags"]
+
+
+@pytest.mark.unit
+def test_the_gel_tutorials_stored_values_are_the_results_files():
+    # tutorials/07_finite_strain_gel.ipynb: J_STORED is the sharp tip's J*/J_e at Pe = 1, lam = 1.3
+    # (order 3, 4 tip levels) of gel_sharp.csv, B_SMALL the small-strain slope of gel_small.csv
+    # (Pe = 1, plane stress, immersed: the fit gel - linear = a + b eps)
+    import json
+    import re
+
+    import numpy as np
+
+    nb = json.loads((ROOT / "tutorials" / "07_finite_strain_gel.ipynb").read_text())
+    code = "\n".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")
+    stored = float(re.search(r"^J_STORED = ([\d.]+)", code, re.M)[1])
+    slope = float(re.search(r"^B_SMALL = ([\d.]+)", code, re.M)[1])
+    (sharp,) = [r for r in _rows("gel_sharp.csv") if (r["condition"], r["faces"], r["peclet"], r["stretch"],
+                                                       r["order"], r["tip_levels"])
+                == ("stress", "immersed", "1.0", "1.3", "3", "4")]
+    assert stored == pytest.approx(float(sharp["J_over_Je"]), abs=1e-7)
+    small = [r for r in _rows("gel_small.csv") if (r["condition"], r["faces"], r["peclet"])
+             == ("stress", "immersed", "1.0")]
+    eps = [float(r["stretch"]) - 1 for r in small]
+    d = [float(r["J_over_Je"]) - float(r["J_linear_over_Je"]) for r in small]
+    assert slope == pytest.approx(np.polyfit(eps, d, 1)[0], abs=5e-4)

@@ -168,3 +168,50 @@ def test_getting_started_is_short():
     assert "{include}" not in text  # environment.md is on its own notes page
     for heading in ("## Install", "## A first run", "## A first picture", "## Next steps"):
         assert heading in text, heading
+
+
+# -- the finite-strain gel page (docs/gel.md) ---------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def gel_ext():
+    sys.path.insert(0, str(EXT))
+    try:
+        import ngcrack_gel
+
+        yield ngcrack_gel
+    finally:
+        sys.path.remove(str(EXT))
+
+
+def test_the_gel_page_includes_every_generated_piece(gel_ext):
+    texts = gel_ext.texts()
+    page = (ROOT / "docs" / "gel.md").read_text()
+    for name, text in texts.items():
+        assert f"_generated/{name}" in page, name
+        assert "nan" not in text, name
+    for name in ("gel_small.md.inc", "gel_slow.md.inc", "gel_time.md.inc"):
+        assert texts[name].startswith(("**Pass**", "**Fail**")) and "Target:" in texts[name], name
+    assert "_generated/gel_order.png" in page
+
+
+def test_the_gel_verdicts_follow_the_results(gel_ext, monkeypatch):
+    """The verdicts are computed: a row moved beyond its target turns them to Fail; a slow limit in the
+    file that is not the code's fails the build."""
+    rows = gel_ext._read_csv("gel_small.csv")
+    assert gel_ext.small().startswith("**Pass**: 8 of 8")
+    first = min(rows, key=lambda r: float(r["stretch"]))
+    first["J_over_Je"] = str(float(first["J_linear_over_Je"]) + 2 * gel_ext.SMALL_TOLERANCE)
+    monkeypatch.setattr(gel_ext, "_read_csv", lambda name: rows)
+    assert gel_ext.small().startswith("**Fail**: 7 of 8")
+    monkeypatch.undo()
+    rows = gel_ext._read_csv("gel_slow.csv")
+    rows[0]["slow_limit"] = str(float(rows[0]["slow_limit"]) + 1e-6)
+    monkeypatch.setattr(gel_ext, "_read_csv", lambda name: rows)
+    with pytest.raises(ValueError, match="not the code's"):
+        gel_ext.slow()
+
+
+def test_the_gel_notch_fit_recovers_a_power_law(gel_ext):
+    rn = [0.04, 0.02, 0.01, 0.005]
+    j0, p, rms = gel_ext.extrapolate(rn, [0.79 + 0.01 * r ** 0.4 for r in rn])
+    assert j0 == pytest.approx(0.79, abs=1e-9) and p == pytest.approx(0.4, abs=1e-9) and rms < 1e-12

@@ -14,7 +14,7 @@ import re
 from pathlib import Path
 
 import numpy as np
-from ngcrack_tables import RESULTS, _read_csv, md_table
+from ngcrack_tables import _read_csv, md_table
 
 GEN = Path(__file__).resolve().parent.parent / "_generated"
 
@@ -63,7 +63,8 @@ def small(name: str = "gel_small.csv") -> str:
                     f"of the linear strip at the smallest strain, eps = {worst[6]:g} (largest "
                     f"{worst[5]:.1e}: {worst[0]}, {worst[1]}, Pe = {worst[2]:g})",
                     f"{SMALL_TOLERANCE:g} (issue 30)")
-    text += ("\n" + md_table(["condition", "faces", "Pe", "slope b", "offset a", "abs(gel - linear) at the smallest eps"],
+    text += ("\n" + md_table(["condition", "faces", "Pe", "slope b", "offset a",
+                              "abs(gel - linear) at the smallest eps"],
                              [[c, f, f"{pe:g}", f"{b:+.3f}", f"{a:+.1e}", f"{d0:.1e}"]
                               for c, f, pe, b, a, d0, _ in fits])
              + f"\n(Fitted gel - linear = a + b eps over the strains of each case in `benchmarks/results/{name}`.)\n")
@@ -175,7 +176,8 @@ def order(name: str = "gel_order.csv") -> str:
     text = (f"Plane stress, immersed, Pe = {_f(r0, 'peclet'):g}, lam = {_f(r0, 'stretch'):g}, a notch of "
             f"{_f(r0, 'notch_radius'):g} h: each order divides the difference to order {rows[-1]['order']} by "
             f"{min(gains):.0f} to {max(gains):.0f}; the domains agree to {_f(rows[-1], 'J_spread'):.0e} at order "
-            f"{rows[-1]['order']} and {_f(rows[-2], 'J_spread'):.0e} at order {rows[-2]['order']} (path independence).\n\n")
+            f"{rows[-1]['order']} and {_f(rows[-2], 'J_spread'):.0e} at order {rows[-2]['order']} "
+            "(path independence).\n\n")
     body = [[r["order"], r["ndof"], f"{_f(r, 'J_over_Je'):.7f}", f"{_f(r, 'J_over_Je') - last:+.1e}",
              f"{_f(r, 'J_spread'):.1e}", r["newton_iterations"], f"{_f(r, 'cpu_s'):.1f}"] for r in rows]
     return text + md_table(["order (mu; u one above)", "dofs", "J*/J_e", "minus the highest order", "spread",
@@ -197,8 +199,9 @@ def time_table(name: str = "gel_time.csv") -> str:
             raise ValueError(f"benchmarks/results/{name}: no linear solve time in {r['error']!r}")
         first, lin_order, lin_wall, lin_cpu = float(m[1]), m[2], float(m[3]), float(m[4])
         parsed.append((r, lin_wall, lin_cpu))
-        body.append([f"{_f(r, 'notch_radius'):g}", r["order"], f"{first:g}", f"{_f(r, 'J_over_Je'):.6f}", r["load_steps"],
-                     r["newton_iterations"], r["factorisations"], f"{_f(r, 'wall_s'):.1f}", f"{_f(r, 'cpu_s'):.1f}",
+        body.append([f"{_f(r, 'notch_radius'):g}", r["order"], f"{first:g}", f"{_f(r, 'J_over_Je'):.6f}",
+                     r["load_steps"], r["newton_iterations"], r["factorisations"], f"{_f(r, 'wall_s'):.1f}",
+                     f"{_f(r, 'cpu_s'):.1f}",
                      lin_order, f"{lin_wall:.2f}", f"{lin_cpu:.2f}", f"{_f(r, 'cpu_s') / lin_cpu:.1f}"])
     sharp = [p for p in parsed if _f(p[0], "notch_radius") == 0.0]
     ref = max(sharp, key=lambda p: int(p[0]["order"]))[0]
@@ -208,12 +211,12 @@ def time_table(name: str = "gel_time.csv") -> str:
     r, lin_wall, lin_cpu = best
     within = _f(r, "cpu_s") <= TIME_GOAL_S and _f(r, "cpu_s") / lin_cpu <= TIME_GOAL_RATIO
     tip = "the sharp tip" if _f(r, "notch_radius") == 0 else f"a notch of {_f(r, 'notch_radius'):g} h"
-    text = ((f"{'**Pass**' if within else '**Fail**'}: the fastest solve within {ACCURACY_GOAL:g} of the sharp tip at "
+    text = (f"{'**Pass**' if within else '**Fail**'}: the fastest solve within {ACCURACY_GOAL:g} of the sharp tip at "
              f"order {ref['order']} ({_f(ref, 'J_over_Je'):.6f}) is {tip} at order {r['order']}: "
              f"{_f(r, 'J_over_Je') - _f(ref, 'J_over_Je'):+.1e} from it, {r['load_steps']} load step(s), "
              f"{r['newton_iterations']} Newton iterations, {_f(r, 'cpu_s'):.1f} s CPU ({_f(r, 'wall_s'):.1f} s wall), "
              f"{_f(r, 'cpu_s') / lin_cpu:.1f} times the linear strip's {lin_cpu:.2f} s CPU.  Target: under "
-             f"{TIME_GOAL_S:g} s and within {TIME_GOAL_RATIO:g} times the linear solve (issue 30).\n\n"))
+             f"{TIME_GOAL_S:g} s and within {TIME_GOAL_RATIO:g} times the linear solve (issue 30).\n\n")
     return text + md_table(["r_n/h", "order", "first step", "J*/J_e", "load steps", "Newton", "factorisations",
                             "wall s", "cpu s", "linear order", "linear wall s", "linear cpu s", "cpu ratio"], body) \
         + f"\n(From `benchmarks/results/{name}`: lam = 1.3, Pe = 10, plane stress, immersed; r_n = 0 the sharp tip.)\n"
@@ -224,8 +227,10 @@ def first_map(name: str = "gel_map.csv") -> str:
     body = [[r["error"], f"{_f(r, 'peclet'):g}", f"{_f(r, 'stretch'):g}", f"{_f(r, 'J_over_Je'):.6f}",
              f"{_f(r, 'J_linear_over_Je'):.6f}", f"{100 * (_f(r, 'J_over_Je') / _f(r, 'J_linear_over_Je') - 1):+.2f} %",
              f"{_f(r, 'slow_limit'):.6f}", f"{_f(r, 'J_spread'):.1e}"] for r in rows]
-    return md_table(["gel", "Pe", "lam", "J*/J_e gel", "linear", "gel/linear - 1", "slow limit (G.16)", "spread"], body) \
-        + f"\n(From `benchmarks/results/{name}`: plane stress, immersed, sharp tip, order 3; the linear strip at order 5.)\n"
+    return (md_table(["gel", "Pe", "lam", "J*/J_e gel", "linear", "gel/linear - 1", "slow limit (G.16)", "spread"],
+                     body)
+            + f"\n(From `benchmarks/results/{name}`: plane stress, immersed, sharp tip, order 3; the linear strip at "
+              "order 5.)\n")
 
 
 def first_map_sentence(name: str = "gel_map.csv") -> str:
@@ -265,7 +270,8 @@ def order_plot(path: Path, name: str = "gel_order.csv") -> None:
     k = [int(r["order"]) for r in rows[:-1]]
     fig, ax = plt.subplots(figsize=(4.6, 3.4), constrained_layout=True)
     ax.semilogy(k, [abs(_f(r, "J_over_Je") - last) for r in rows[:-1]], "o-", label="|J*_k - J*_highest| / J_e")
-    ax.semilogy([int(r["order"]) for r in rows], [_f(r, "J_spread") for r in rows], "s--", label="spread over the domains")
+    ax.semilogy([int(r["order"]) for r in rows], [_f(r, "J_spread") for r in rows], "s--",
+                label="spread over the domains")
     ax.set_xlabel("order k of mu (u: k + 1)")
     ax.set_title(f"gel strip, lam = {_f(rows[0], 'stretch'):g}, Pe = {_f(rows[0], 'peclet'):g}", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
