@@ -293,7 +293,21 @@ def gen_layouts(workdir: Path) -> None:
     _write_if_changed(GEN / "result_fields.md.inc", md_table(["field", "type"], fields)
                       + "\n(From `dataclasses.fields(ngcrack.Result)`.)\n")
 
-    for cls in (nc.StripProblem, nc.TipProblem, nc.Discretization, nc.TipDiscretization):
+    from ngcrack.inputs.gel import GelDiscretization
+
+    gel = nc.solve(nc.StripProblem(peclet=1.0, law=nc.GelLaw(N_Omega=1e-3, chi=0.2), stretch=1.1),
+                   GelDiscretization(order=1, tip_levels=2))
+    linear_keys = set(result.summary())
+    _write_if_changed(GEN / "gel_summary_keys.md.inc", md_table(
+        ["key", "type", "example"],
+        [[f"`{k}`", type(v).__name__ if v is not None else "null", _short(v)]
+         for k, v in gel.summary().items() if k not in linear_keys])
+        + "\n(The keys of `Result.summary()` that a finite-strain gel result adds to the linear strip's, "
+          "from `StripProblem(peclet=1, law=GelLaw(N_Omega=1e-3, chi=0.2), stretch=1.1)` at "
+          "`GelDiscretization(order=1, tip_levels=2)`, solved when these pages were built; `J_order_error` and "
+          "`J_tip_error` are numbers with the error bar, as `ngcrack run --law gel` gives it.)\n")
+
+    for cls in (nc.StripProblem, nc.TipProblem, nc.Discretization, nc.TipDiscretization, GelDiscretization):
         inst = cls()if cls is not nc.StripProblem else problem
         d = inst.to_dict() if hasattr(inst, "to_dict") else dataclasses.asdict(inst)
         _write_if_changed(GEN / f"keys_{cls.__name__}.md.inc", md_table(
