@@ -18,6 +18,10 @@ from typing import Any
 
 from .common import PROG, SUBCOMMAND_HELP, InputError, stdout_to_stderr
 
+GEL_ORDER = 3
+"""The finite-strain strip's order without ``--order`` (:data:`ngcrack.studies.gel_theory.DEFAULT_ORDER`,
+not imported here: the parser is built without the numerical packages)."""
+
 __all__ = ["add_parsers", "run", "read_measurements", "read_toughness", "parse_speeds"]
 
 MEASUREMENT_COLUMNS = {"crack_speed": "speed", "applied_strain": "dimensionless",
@@ -88,7 +92,13 @@ def add_parsers(sub) -> None:
         p.add_argument("--material", required=True, metavar="GEL.toml",
                        help="material and specimen: keys shear_modulus, poisson_ratio, diffusivity_3d "
                             "(or diffusivity), half_width (h, HALF the height between the clamps), "
-                            "optional cohesive_length, thickness; see ngcrack.studies.units")
+                            "optional cohesive_length, thickness; law = \"gel\" with N_Omega and chi (or "
+                            "shear_modulus, poisson_ratio and molecular_volume) names the finite-strain gel, "
+                            "each row then solved with its strip beside the linear theory; see "
+                            "ngcrack.studies.units")
+        p.add_argument("--order", type=int, default=None, metavar="K",
+                       help="law = \"gel\" only: the finite-strain strip's order of mu, >= 2 (its error "
+                            f"bar from order K - 1; default {GEL_ORDER})")
         p.add_argument("--faces", choices=["immersed", "not-immersed"], default="immersed",
                        help="crack faces at mu = 0 or impermeable (default: %(default)s)")
         p.add_argument("--condition", choices=["stress", "strain"], default="stress",
@@ -328,7 +338,7 @@ def run(args) -> int:
         with stdout_to_stderr(), warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", UnitWarning)
             try:
-                rows, experiment = _compute(args)
+                rows, experiment, theory = _compute(args)
             finally:
                 for w in caught:
                     if issubclass(w.category, UnitWarning):
@@ -338,10 +348,17 @@ def run(args) -> int:
     except _Bad as exc:
         # InputError prints the first line after "ngcrack: error: "; every further bad row gets its own
         raise InputError(f"\n{PROG}: error: ".join(exc.problems)) from None
+    except RuntimeError as exc:  # ngcrack.errors.SolveError: a strip solve of the gel failed
+        from ..errors import SolveError
+
+        if not isinstance(exc, SolveError):
+            raise
+        print(f"{PROG}: error: solve failed: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 1
     if args.json:
         print(json.dumps([_clean(r) for r in rows], allow_nan=False))
     else:
-        print(_text(args, rows, experiment))
+        print(_text(args, rows, experiment) if theory is None else _gel_text(args, rows, experiment, theory))
     sys.stdout.flush()
     return 0
 
@@ -351,6 +368,11 @@ def _compute(args):
 
     experiment = _experiment(args)
     _check_output(args)
+    if experiment.material.law is not None:
+        return _compute_gel(args, experiment)
+    if args.order is not None:
+        raise _Bad(f"--order {args.order}: the order of the finite-strain gel strip, for a material file with "
+                   "law = \"gel\" (the linear theory reads its tables)")
     columns: tuple[str, ...]
     if args.command == "toughness":
         from ..studies.theory import LinearTheory
@@ -379,6 +401,41 @@ def _compute(args):
         for r in rows:
             if "warning" in r:
                 print(f"ngcrack: warning: {r['crack_speed']:g} m/s: {r['warning']}", file=sys.stderr)
+    _outputs(args, rows, columns, experiment)
+    return rows, experiment, None
+
+
+def _compute_gel(args, experiment):
+    """``_compute`` for a material file that names the finite-strain gel: :class:`GelTheory` rows
+    with the linear theory's beside them."""
+    from ..studies.gel_theory import LINEAR_KEYS, PREDICT_LINEAR_KEYS, GelTheory, gel_predict, gel_toughness
+
+    order = GEL_ORDER if args.order is None else args.order
+    try:
+        theory = GelTheory(experiment.material.law, faces=args.faces, condition=experiment.condition, order=order)
+    except ValueError as exc:
+        raise _Bad(f"--order {order}: {exc}") from None
+    if args.command == "toughness":
+        path, data = read_measurements(args.data, theory=theory)
+        try:
+            rows = gel_toughness(experiment, [m for _, m in data], theory, rows=[_row(path, n) for n, _ in data],
+                                 use_table=not args.no_table)
+        except ValueError as exc:
+            raise _Bad(*str(exc).split("\n")) from None
+        columns: tuple[str, ...] = CSV_COLUMNS + LINEAR_KEYS
+    else:
+        table = read_toughness(args.toughness)
+        speeds = parse_speeds(args.speeds)
+        try:
+            rows = gel_predict(experiment, table, speeds, theory, use_table=not args.no_table)
+        except ValueError as exc:
+            raise _Bad(str(exc)) from None
+        columns = PREDICT_COLUMNS + PREDICT_LINEAR_KEYS
+    _outputs(args, rows, columns, experiment)
+    return rows, experiment, theory
+
+
+def _outputs(args, rows, columns, experiment) -> None:
     if args.output:
         _write_csv(args.output, rows, columns)
     if args.plot:
@@ -388,7 +445,6 @@ def _compute(args):
             cells = [] if ":" in args.speeds else [c.strip() for c in args.speeds.split(",")]
         _plot_toughness(args.plot, rows, experiment, args.faces, predict=args.command == "predict",
                         speed_unit=_speed_unit(cells))
-    return rows, experiment
 
 
 def _text(args, rows, experiment) -> str:
@@ -429,6 +485,44 @@ def _text(args, rows, experiment) -> str:
             lines.append(f"  {r['crack_speed']:11.4g} {r['peclet']:10.4g} {r['toughness']:11.5g} "
                          f"{r['Lambda']:8.5f} {r['applied_strain']:9.4g} {r['J_e']:11.5g} "
                          f"{r['dlnJ_dlnv']:10.2e}  {r['stability']}")
+    for option in ("output", "plot"):
+        if getattr(args, option):
+            lines.append(f"  written  : {getattr(args, option)}")
+    return "\n".join(lines)
+
+
+def _gel_text(args, rows, experiment, theory) -> str:
+    """The text of ``toughness``/``predict`` with the finite-strain gel: both theories per row."""
+    m = experiment.material
+    lines = [f"ngcrack {args.command}: {args.faces} faces, plane {experiment.condition}, G = {m.shear_modulus:g} Pa, "
+             f"nu = {m.poisson_ratio:.5f}, D = {experiment.D:g} m^2/s, h = {experiment.h:g} m",
+             f"  {theory.describe()}"]
+    if args.command == "toughness":
+        lines.append(f"  {'speed m/s':>11} {'strain':>7} {'Pe':>9} {'Lambda':>8} {'J_e J/m^2':>10} "
+                     f"{'Gamma_ss J/m^2':>14} {'+-':>8} {'linear':>10} {'+-':>8} {'gel/linear':>10} {'+-':>7}")
+        for r in rows:
+            head = (f"  {r['crack_speed']:11.4g} {r['applied_strain']:7.4g} {r['peclet']:9.4g} {r['Lambda']:8.5f} "
+                    f"{r['J_e']:10.5g} {r['toughness']:14.5g} {r['toughness_error']:8.2g}")
+            if r["toughness_linear"] is None:
+                lines.append(f"{head}  linear {r['linear_source']}")
+            else:
+                lines.append(f"{head} {r['toughness_linear']:10.5g} {r['toughness_linear_error']:8.2g} "
+                             f"{r['toughness_ratio']:10.5f} {r['toughness_ratio_error']:7.1g}")
+        with_errors = any(r["toughness_error_measurement"] is not None for r in rows)
+        lines.append("  +-: Lambda's accuracy (the gel: order K against K - 1; the linear theory: its table's)"
+                     + (" and the measurement's errors, in quadrature" if with_errors else ""))
+        lines.append("  linear: Gamma_ss of the linear poroelastic theory at the gel's nu, J_e = 4 G eps^2 h")
+    else:
+        lines.append(f"  {'speed m/s':>11} {'Pe':>9} {'Gamma J/m^2':>11} {'Lambda':>8} {'strain':>9} {'+-':>8} "
+                     f"{'J_e J/m^2':>10} {'linear':>9} {'gel/linear':>10} {'dlnJ/dlnv':>10}  stability")
+        for r in rows:
+            linear = ("" if r["applied_strain_linear"] is None else
+                      f"{r['applied_strain_linear']:9.4g} {r['strain_ratio']:10.5f}")
+            lines.append(f"  {r['crack_speed']:11.4g} {r['peclet']:9.4g} {r['toughness']:11.5g} {r['Lambda']:8.5f} "
+                         f"{r['applied_strain']:9.5g} {r['applied_strain_error']:8.2g} {r['J_e']:10.5g} "
+                         f"{linear or r['linear_source']:>20} {r['dlnJ_dlnv']:10.2e}  {r['stability']}")
+        lines.append("  strain +-: Lambda's accuracy (order K against K - 1); linear: the linear theory's strain")
+    lines.append(f"  {theory.solves} solves of the gel strip, {theory.cpu_s:.1f} s CPU")
     for option in ("output", "plot"):
         if getattr(args, option):
             lines.append(f"  written  : {getattr(args, option)}")

@@ -9,13 +9,20 @@ and gives
   delta_f/(h eps_inf) = 2 g (6.7) with the paper's cohesive zone (5.12);
 - ``cohesive_length(peclet, strain, opening_norm)``: the l_c/h of an observed opening (6.7);
 - ``opening_slope(peclet, strain, lc_over_h, response)``: d ln delta_f/d ln l_c there;
-- ``no_zone_error(peclet, source)``: the relative accuracy of the Lambda it gave.
+- ``no_zone_error(peclet, source)``: the relative accuracy of the Lambda it gave;
+- ``applied_J(experiment, strain)``: the J_e (J/m^2) its Lambda = J*/J_e is normalised by;
+- ``check_peclet(peclet)``: why it cannot take a row at that Pe, or ``None``; and
+  ``cohesive_zone``: whether it has the cohesive zone at all.
+
+``no_zone`` and ``no_zone_error`` take the row's applied strain as ``strain`` (the linear theory's
+Lambda does not depend on it; the finite-strain gel's does:
+:class:`ngcrack.studies.gel_theory.GelTheory`).
 
 :class:`LinearTheory` is the paper's linear poroelastic strip (Sections 2-6), valid for
 applied strains up to :data:`MAX_STRAIN`; its Lambda comes from the shipped tables
 (:mod:`ngcrack.io.tables`) or, outside them, from direct solves of the strip model.  A
 finite-strain gel law is another theory with the same methods (its own Lambda(Pe, eps_inf)
-source and strain range).
+source and strain range: :mod:`ngcrack.studies.gel_theory`).
 """
 
 from __future__ import annotations
@@ -226,6 +233,7 @@ class LinearTheory:
 
     name = "linear poroelastic theory"
     max_strain = MAX_STRAIN
+    cohesive_zone = True
 
     def __init__(self, *, poisson_ratio: float, faces: str = "immersed", condition: str = "stress",
                  use_table: bool = True):
@@ -238,13 +246,25 @@ class LinearTheory:
     def check(self, strain: float) -> str | None:
         """Why this theory cannot take a row at applied strain ``strain``, or ``None``."""
         if strain > self.max_strain:
+            from ..inputs.strip import GEL_STRETCH
+
             return (f"{strain:g} exceeds {self.max_strain:g}, beyond the reach of the linear poroelastic "
-                    "theory (small strains): a row at this strain needs a finite-strain gel law")
+                    "theory (small strains); the finite-strain gel law takes strains up to "
+                    f"{GEL_STRETCH[1] - 1:g}: name the gel in the material file (law = \"gel\" with N_Omega and "
+                    "chi, or with shear_modulus, poisson_ratio and molecular_volume)")
         return None
 
-    def no_zone(self, peclet):
-        """``(Lambda, source)`` arrays without a zone at ``peclet`` (:func:`lambda_no_zone`); a
-        direct solve (nu outside the table) is made once per Pe and kept."""
+    def check_peclet(self, peclet: float, experiment=None) -> str | None:
+        """``None``: the tables and the closed-form limits cover every Pe > 0."""
+        return None
+
+    def applied_J(self, experiment, strain: float) -> float:
+        """J_e = 4 G eps_inf^2 h (J/m^2) (3.4) of ``experiment`` (an :class:`ngcrack.studies.units.Experiment`)."""
+        return experiment.applied_J(strain)
+
+    def no_zone(self, peclet, strain=None):
+        """``(Lambda, source)`` arrays without a zone at ``peclet`` (:func:`lambda_no_zone`; ``strain``
+        does not enter); a direct solve (nu outside the table) is made once per Pe and kept."""
         pe = np.atleast_1d(np.asarray(peclet, dtype=float))
         table = _lambda_table(self.condition)
         if table is not None and table.covers(1.0, self.poisson_ratio):
@@ -255,7 +275,7 @@ class LinearTheory:
         return (np.array([self._solved[float(x)][0] for x in pe]),
                 np.array([self._solved[float(x)][1] for x in pe]))
 
-    def no_zone_error(self, peclet: float, source: str) -> float:
+    def no_zone_error(self, peclet: float, source: str, strain=None) -> float:
         """Relative accuracy of :meth:`no_zone`'s Lambda: the table's stated
         :data:`ngcrack.io.tables.ACCURACY`; beyond the Pe grid (``"limit"``) the larger of that and
         the table end's distance from the closed-form limit (Lambda approaches its limit

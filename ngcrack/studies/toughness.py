@@ -72,7 +72,8 @@ from .units import Experiment
 
 __all__ = ["MAX_STRAIN", "NEUTRAL_SLOPE", "SHEET_KEYS", "ERROR_KEYS", "Measurement", "BadRows", "lambda_no_zone",
            "lambda_zone", "ZoneResponse", "zone_response", "LinearTheory", "check_measurement", "invert_row",
-           "toughness_errors", "intrinsic_toughness", "fit_cohesive_length", "predict", "ToughnessTable",
+           "toughness_errors",
+           "measurement_slopes", "intrinsic_toughness", "fit_cohesive_length", "predict", "ToughnessTable",
            "LC_RANGE", "limits"]
 
 NEUTRAL_SLOPE = 1e-4
@@ -131,6 +132,8 @@ def check_measurement(m: Measurement, index, theory=None) -> list[str]:
         bad("applied_strain", why)
     if m.tip_opening is not None and not (math.isfinite(m.tip_opening) and m.tip_opening > 0):
         bad("tip_opening", f"{m.tip_opening!r} must be > 0 (m)")
+    elif m.tip_opening is not None and theory is not None and not theory.cohesive_zone:
+        bad("tip_opening", f"the {theory.name} has no cohesive zone (not yet): leave the column out")
     for column, unit in (("speed_error", " m/s"), ("strain_error", ""), ("tip_opening_error", " m")):
         value = getattr(m, column)
         if value is not None and not (math.isfinite(value) and value >= 0):
@@ -140,20 +143,24 @@ def check_measurement(m: Measurement, index, theory=None) -> list[str]:
     return problems
 
 
-def invert_row(theory, experiment: Experiment, m: Measurement) -> dict:
+def invert_row(theory, experiment: Experiment, m: Measurement, *, accuracy: bool = True) -> dict:
     """Gamma_ss of one observed steady state with ``theory`` (:class:`LinearTheory` or another
-    source of Lambda): the row of :func:`intrinsic_toughness` without the error bars.
+    source of Lambda, e.g. :class:`ngcrack.studies.gel_theory.GelTheory`): the row of
+    :func:`intrinsic_toughness` without the error bars.  J_e is the theory's
+    (``theory.applied_J``: 4 G eps_inf^2 h for the linear theory).
 
     Without an opening and without a material cohesive length: Gamma_ss = J_e Lambda(Pe) (6.6).
     With ``tip_opening``: l_c/h from (6.7) and Gamma_ss = G delta_f^2/(2 l_c) (6.8).  Without an
     opening but with the material's ``cohesive_length``: Gamma_ss = J_e Lambda(Pe, eps_inf, l_c/h).
     The row's ``toughness_error_table`` is the part of the error bar that comes from Lambda (the
-    theory's accuracy); ``ValueError`` when no cohesive length fits the opening.
+    theory's accuracy; without ``accuracy`` it is not estimated, ``None``, where that costs solves:
+    the rows :func:`measurement_slopes` differences); ``ValueError`` when no cohesive length fits
+    the opening.
     """
     G, h = experiment.material.shear_modulus, experiment.h
     pe = experiment.peclet(m.crack_speed)
-    J_e = experiment.applied_J(m.applied_strain)
-    lam0, sources = theory.no_zone(pe)
+    J_e = theory.applied_J(experiment, m.applied_strain)
+    lam0, sources = theory.no_zone(pe, strain=m.applied_strain)
     lam0, source0 = float(lam0[0]), str(sources[0])
     row: dict[str, Any] = {
         "crack_speed": m.crack_speed, "applied_strain": m.applied_strain, "tip_opening": m.tip_opening,
@@ -164,7 +171,8 @@ def invert_row(theory, experiment: Experiment, m: Measurement) -> dict:
         gamma = J_e * lam0
         row.update({"Lambda": lam0, "toughness": gamma, "lc_over_h": None, "cohesive_length": None,
                     "source": source0, "g": None,
-                    "toughness_error_table": gamma * theory.no_zone_error(pe, source0)})
+                    "toughness_error_table": (gamma * theory.no_zone_error(pe, source0, strain=m.applied_strain)
+                                              if accuracy else None)})
     elif m.tip_opening is not None:
         opening = m.tip_opening / (h * m.applied_strain)  # delta_f/(h eps_inf) = 2 g
         lc, response = theory.cohesive_length(pe, m.applied_strain, opening)
@@ -189,18 +197,11 @@ _MEASURED = (("crack_speed", "speed_error"), ("applied_strain", "strain_error"),
              ("tip_opening", "tip_opening_error"))
 
 
-def toughness_errors(theory, experiment: Experiment, m: Measurement, row: dict) -> dict:
-    """The error bars of ``row`` = :func:`invert_row` (theory, experiment, m), J/m^2:
-
-    - ``toughness_error_measurement``: the measurement's standard uncertainties carried through
-      Gamma_ss = J_e(eps_inf) Lambda(Pe(adot)) to first order, sigma_Gamma/Gamma = sqrt(sum_i
-      (d ln Gamma/d ln x_i sigma_i/x_i)^2) over the inputs x_i given with an error (speed, strain,
-      opening), each slope a central difference of :func:`invert_row` over ln x_i +- :data:`ERROR_STEP`
-      (one-sided below the theory's largest strain); ``None`` when no error is given;
-    - ``toughness_error_table``: Lambda's accuracy (set by :func:`invert_row`);
-    - ``toughness_error``: both in quadrature (the table's part alone without measurement errors).
-    """
-    terms = []
+def measurement_slopes(theory, experiment: Experiment, m: Measurement, row: dict) -> dict[str, float]:
+    """d ln Gamma_ss/d ln x over the measured inputs x given with an error (``crack_speed``,
+    ``applied_strain``, ``tip_opening``): central differences of :func:`invert_row` over ln x +-
+    :data:`ERROR_STEP` (one-sided below the theory's largest strain); ``row`` is the row at ``m``."""
+    slopes = {}
     for field, error_field in _MEASURED:
         value, error = getattr(m, field), getattr(m, error_field)
         if value is None or not error:
@@ -208,11 +209,26 @@ def toughness_errors(theory, experiment: Experiment, m: Measurement, row: dict) 
         lo, hi = value * math.exp(-ERROR_STEP), value * math.exp(ERROR_STEP)
         if field == "applied_strain" and hi > theory.max_strain:
             lo, hi = value * math.exp(-2 * ERROR_STEP), value
-        g_lo = invert_row(theory, experiment, replace(m, **{field: lo}))["toughness"]
+        g_lo = invert_row(theory, experiment, replace(m, **{field: lo}), accuracy=False)["toughness"]
         g_hi = (row["toughness"] if hi == value
-                else invert_row(theory, experiment, replace(m, **{field: hi}))["toughness"])
-        slope = math.log(g_hi / g_lo) / math.log(hi / lo)
-        terms.append(slope * error / value)
+                else invert_row(theory, experiment, replace(m, **{field: hi}), accuracy=False)["toughness"])
+        slopes[field] = math.log(g_hi / g_lo) / math.log(hi / lo)
+    return slopes
+
+
+def toughness_errors(theory, experiment: Experiment, m: Measurement, row: dict) -> dict:
+    """The error bars of ``row`` = :func:`invert_row` (theory, experiment, m), J/m^2:
+
+    - ``toughness_error_measurement``: the measurement's standard uncertainties carried through
+      Gamma_ss = J_e(eps_inf) Lambda(Pe(adot)) to first order, sigma_Gamma/Gamma = sqrt(sum_i
+      (d ln Gamma/d ln x_i sigma_i/x_i)^2) over the inputs x_i given with an error (speed, strain,
+      opening), the slopes of :func:`measurement_slopes`; ``None`` when no error is given;
+    - ``toughness_error_table``: Lambda's accuracy (set by :func:`invert_row`);
+    - ``toughness_error``: both in quadrature (the table's part alone without measurement errors).
+    """
+    slopes = measurement_slopes(theory, experiment, m, row)
+    terms = [slopes[field] * getattr(m, error_field) / getattr(m, field)
+             for field, error_field in _MEASURED if field in slopes]
     gamma, table = row["toughness"], row["toughness_error_table"]
     carried = gamma * math.sqrt(sum(t * t for t in terms)) if terms else None
     return {"toughness_error_measurement": carried, "toughness_error_table": table,
@@ -241,7 +257,12 @@ def intrinsic_toughness(experiment: Experiment, measurements, *, faces: str = "i
                               condition=experiment.condition, use_table=use_table)
     ms = list(measurements)
     rows = list(rows) if rows is not None else list(range(1, len(ms) + 1))
-    problems = [p for m, index in zip(ms, rows) for p in check_measurement(m, index, theory)]
+    problems = []
+    for m, index in zip(ms, rows):
+        bad = check_measurement(m, index, theory)
+        if not bad and (why := theory.check_peclet(experiment.peclet(m.crack_speed), experiment)) is not None:
+            bad = [f"{_where(index)}, column crack_speed: {why}"]
+        problems.extend(bad)
     if problems:
         raise BadRows(problems)
     out = []

@@ -33,8 +33,24 @@ A material file (TOML) has the fixed keys::
     thickness     = "1 mm"            # optional: the sheet's thickness t; a number is m
 
 (``diffusivity``, or ``mobility`` and ``molecular_volume`` (SI numbers), instead of
-``diffusivity_3d``).  h is half the height of the strip between the clamps (J_e = 4 G
-eps_inf^2 h: a full height taken for h doubles Gamma_ss).
+``diffusivity_3d``).
+
+The finite-strain gel (section 14 of the formulation, :class:`ngcrack.physics.gel.GelLaw`) is named
+by ``law = "gel"`` (``law = "linear"``, the default, is the linear gel above) and one of
+
+- ``N_Omega`` and ``chi`` (optional ``mu0``, the bath's chemical potential in kT, default 0): the
+  law's own parameters; ``shear_modulus`` is then the gel's G in Pa (the scale of J_e) and nu
+  follows from the law (a ``poisson_ratio`` given must agree with it to :data:`NU_AGREEMENT`);
+- ``shear_modulus``, ``poisson_ratio`` and ``molecular_volume`` (the solvent's Omega, m^3; optional
+  ``temperature``, K, default 298, and ``mu0``): the gel of that linearised G and nu
+  (:meth:`ngcrack.physics.gel.GelLaw.from_measured`).
+
+The diffusivity is given as above: Pe = adot h/D takes the gel's linearised D*_s (plane stress) or
+D* (plane strain), the D of the linear law at the gel's nu, which is what the finite-strain strip is
+normalised by.  No ``cohesive_length`` and no ``thickness`` with the gel (not yet).
+
+h is half the height of the strip between the clamps (J_e = 4 G eps_inf^2 h: a full height taken
+for h doubles Gamma_ss).
 A string value is a number followed by one of the units :data:`UNITS` lists for its
 kind; a unit that does not parse is a ``ValueError`` naming the key.  A bare number is SI; one
 outside :data:`PLAUSIBLE` (implausible for a gel) gives a :class:`UnitWarning` naming the unit
@@ -49,12 +65,22 @@ import tomllib
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from ..inputs.strip import CONDITIONS
 from ..validation import check_choice, check_range
 
 __all__ = ["UNITS", "PLAUSIBLE", "UnitWarning", "parse_quantity", "plausibility", "Material", "Specimen",
-           "Experiment", "load_material"]
+           "Experiment", "load_material", "LAWS", "GEL_KEYS", "NU_AGREEMENT", "DEFAULT_TEMPERATURE"]
+
+LAWS = ("linear", "gel")
+"""The values of a material file's ``law``: the linear gel (the default) and the finite-strain gel."""
+GEL_KEYS = ("N_Omega", "chi", "mu0", "temperature")
+"""The material file's keys of the finite-strain gel alone (with ``law = "gel"``)."""
+NU_AGREEMENT = 5e-4
+"""How close a ``poisson_ratio`` given beside ``N_Omega`` and ``chi`` must be to the law's nu."""
+DEFAULT_TEMPERATURE = 298.0
+"""T (K) of a gel named by shear_modulus, poisson_ratio and molecular_volume without ``temperature``."""
 
 UNITS = {
     "pressure": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9},
@@ -69,6 +95,7 @@ UNITS = {
     "energy_per_area": {"J/m^2": 1.0, "J/m2": 1.0, "N/m": 1.0, "mJ/m^2": 1e-3, "mJ/m2": 1e-3,
                         "kJ/m^2": 1e3, "kJ/m2": 1e3},
     "dimensionless": {"": 1.0, "%": 1e-2},
+    "temperature": {"K": 1.0},
 }
 """The units accepted for each kind of quantity and their factor to SI (a bare number is SI).
 The micro sign may be written µ (U+00B5) or μ (U+03BC)."""
@@ -170,6 +197,10 @@ class Material:
         form, see :meth:`effective_diffusivity`.
     cohesive_length
         l_c = G/k (m) of a cohesive zone on the crack plane, > 0, or ``None``.
+    law
+        ``None`` (the linear gel) or the finite-strain :class:`ngcrack.physics.gel.GelLaw` whose
+        linearised shear modulus is ``shear_modulus`` and whose nu is ``poisson_ratio`` (to 1e-9);
+        no cohesive zone with it.
     """
 
     shear_modulus: float
@@ -179,8 +210,18 @@ class Material:
     mobility: float | None = None
     molecular_volume: float | None = None
     cohesive_length: float | None = None
+    law: Any = None
 
     def __post_init__(self):
+        if self.law is not None:
+            nu: float | None = getattr(self.law, "nu", None)
+            if nu is None:
+                raise ValueError(f"law = {self.law!r} must be None (the linear gel) or a GelLaw")
+            if abs(self.poisson_ratio - nu) > 1e-9:
+                raise ValueError(f"poisson_ratio = {self.poisson_ratio!r} is not the gel law's nu = {nu:.6g}")
+            if self.cohesive_length is not None:
+                raise ValueError(f"cohesive_length = {self.cohesive_length!r}: the finite-strain gel strip has no "
+                                 "cohesive zone (not yet)")
         check_range("shear_modulus", self.shear_modulus, low=0, low_open=True)
         check_range("poisson_ratio", self.poisson_ratio, low=0, high=0.5, high_open=True)
         given = [name for name, v in (("diffusivity", self.diffusivity), ("diffusivity_3d", self.diffusivity_3d),
@@ -294,16 +335,20 @@ class Experiment:
 MATERIAL_KEYS = {"shear_modulus": "pressure", "poisson_ratio": "dimensionless",
                  "diffusivity": "diffusivity", "diffusivity_3d": "diffusivity", "half_width": "length",
                  "cohesive_length": "length", "mobility": None, "molecular_volume": None,
-                 "thickness": "length"}
-"""The keys of a material file and the kind of unit each takes (``None``: SI numbers only)."""
+                 "thickness": "length", "law": "law", "N_Omega": None, "chi": None, "mu0": None,
+                 "temperature": "temperature"}
+"""The keys of a material file and the kind of unit each takes (``None``: SI numbers only;
+``law``: one of :data:`LAWS`)."""
 
 
 def load_material(path) -> tuple[Material, Specimen]:
-    """Read a material file (TOML, the keys of :data:`MATERIAL_KEYS`).
+    """Read a material file (TOML, the keys of :data:`MATERIAL_KEYS`; the finite-strain gel with
+    ``law = "gel"``, the module's docstring).
 
     ``ValueError`` naming the file and the key for a missing or unknown key, a unit that
-    does not parse, or a value out of range; ``OSError`` if it cannot be read.  A bare number
-    outside :data:`PLAUSIBLE` gives a :class:`UnitWarning` naming the file and the key.
+    does not parse, or a value out of range (and for a gel with no free-swelling state);
+    ``OSError`` if it cannot be read.  A bare number outside :data:`PLAUSIBLE` gives a
+    :class:`UnitWarning` naming the file and the key.
     """
     path = Path(path)
     try:
@@ -317,11 +362,19 @@ def load_material(path) -> tuple[Material, Specimen]:
     unknown = sorted(set(data) - set(MATERIAL_KEYS))
     if unknown:
         raise ValueError(f"{path}: unknown key {unknown[0]!r} (known: {', '.join(MATERIAL_KEYS)})")
+    law = data.pop("law", "linear")
+    if law not in LAWS:
+        raise ValueError(f"{path}: law = {law!r} must be one of {', '.join(map(repr, LAWS))}")
+    gel_only = [k for k in GEL_KEYS if k in data]
+    if law == "linear" and gel_only:
+        raise ValueError(f"{path}: {gel_only[0]} is a key of the finite-strain gel: add law = \"gel\" (or leave "
+                         f"{gel_only[0]} out for the linear gel)")
+    named_by_law = law == "gel" and ("N_Omega" in data or "chi" in data)
     for key in ("shear_modulus", "poisson_ratio", "half_width"):
-        if key not in data:
+        if key not in data and not (key == "poisson_ratio" and named_by_law):
             what = " (h, half the height between the clamps)" if key == "half_width" else ""
             raise ValueError(f"{path}: missing key {key!r}{what}")
-    values = {}
+    values: dict[str, Any] = {}
     for key, raw in data.items():
         kind = MATERIAL_KEYS[key]
         try:
@@ -338,7 +391,52 @@ def load_material(path) -> tuple[Material, Specimen]:
             warn_if_implausible(raw, values[key], plausible, name=f"{path}: {key}")
     h = values.pop("half_width")
     t = values.pop("thickness", None)
+    if law == "gel":
+        if t is not None:
+            raise ValueError(f"{path}: thickness: the 3D sheet's columns are of the linear theory only; leave "
+                             "thickness out with law = \"gel\"")
+        if "cohesive_length" in values:
+            raise ValueError(f"{path}: cohesive_length: the finite-strain gel strip has no cohesive zone (not "
+                             "yet); leave it out with law = \"gel\"")
+        try:
+            gel = _gel_law(values)
+        except ValueError as exc:
+            raise ValueError(f"{path}: {exc}") from None
+        values["law"], values["poisson_ratio"] = gel, gel.nu
     try:
         return Material(**values), Specimen(half_width=h, thickness=t)
     except (ValueError, TypeError) as exc:
         raise ValueError(f"{path}: {exc}") from None
+
+
+def _gel_law(values: dict):
+    """The GelLaw a material file names (``law = "gel"``), its keys taken out of ``values``:
+    N_Omega and chi (and mu0), or shear_modulus, poisson_ratio and molecular_volume (and
+    temperature, mu0); ``ValueError`` naming the key."""
+    from ..physics.gel import GelLaw
+
+    mu0 = values.pop("mu0", 0.0)
+    temperature = values.pop("temperature", None)
+    if "N_Omega" in values or "chi" in values:
+        for key in ("N_Omega", "chi"):
+            if key not in values:
+                raise ValueError(f"missing key {key!r}: a gel named by its law needs N_Omega and chi (or name it "
+                                 "by shear_modulus, poisson_ratio and molecular_volume)")
+        if temperature is not None:
+            raise ValueError("temperature applies to a gel named by shear_modulus, poisson_ratio and "
+                             "molecular_volume, not to one named by N_Omega and chi")
+        law = GelLaw(N_Omega=values.pop("N_Omega"), chi=values.pop("chi"), mu0=mu0)
+        nu = values.get("poisson_ratio")
+        if nu is not None and abs(nu - law.nu) > NU_AGREEMENT:
+            raise ValueError(f"poisson_ratio = {nu:g} contradicts the gel law's nu = {law.nu:.5f} of N_Omega = "
+                             f"{law.N_Omega:g}, chi = {law.chi:g}: leave poisson_ratio out (the law gives it)")
+        return law
+    omega = values.get("molecular_volume")
+    if omega is None:
+        raise ValueError("missing key 'molecular_volume' (the solvent's Omega, m^3; water 3.0e-29): a gel named "
+                         "by shear_modulus and poisson_ratio needs it (or give N_Omega and chi)")
+    if "mobility" not in values:  # Omega is the gel's here; with a mobility, D's too
+        values.pop("molecular_volume")
+    return GelLaw.from_measured(shear_modulus=values["shear_modulus"], poisson_ratio=values["poisson_ratio"],
+                                molecular_volume=omega, mu0=mu0,
+                                temperature=DEFAULT_TEMPERATURE if temperature is None else temperature)
