@@ -150,7 +150,7 @@ def test_every_bad_row_is_reported(tmp_path, capsys):
     for n, what in ((2, "crack_speed"), (3, "applied_strain: 0.15 exceeds 0.1"),
                     (4, "applied_strain: empty"), (5, "strain_error"), (6, "crack_speed")):
         assert any(f"row {n} (line {n + 1}), column {what}" in x for x in lines), (n, lines)
-    assert "needs a finite-strain gel law" in err
+    assert "the finite-strain gel law takes strains up to" in err and "law = \"gel\"" in err
 
 
 @pytest.mark.unit

@@ -416,7 +416,7 @@ def _compute_gel(args, experiment):
     except ValueError as exc:
         raise _Bad(f"--order {order}: {exc}") from None
     if args.command == "toughness":
-        path, data = read_measurements(args.data, theory=theory)
+        path, data = read_measurements(args.data)  # the theory's ranges are checked with the Pe of every row
         try:
             rows = gel_toughness(experiment, [m for _, m in data], theory, rows=[_row(path, n) for n, _ in data],
                                  use_table=not args.no_table)

@@ -426,7 +426,8 @@ def predict(experiment: Experiment, toughness: ToughnessTable, speeds, *, faces:
                "g": opening_g}
         if strain > MAX_STRAIN:
             row["warning"] = (f"applied strain {strain:.3g} exceeds {MAX_STRAIN:g}: beyond the reach "
-                              "of the linear theory (this steady state needs a finite-strain gel law)")
+                              "of the linear theory: name the gel in the material file (law = \"gel\") and "
+                              "predict solves it with the finite-strain gel law")
         out.append(row)
     return out
 
