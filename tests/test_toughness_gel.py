@@ -118,7 +118,8 @@ def test_rows_outside_the_gel_range(gel, tmp_path, refused, capsys):
     assert f"Pe = adot h/D = {2 * pe_high:.4g} is outside the finite-strain gel strip's range " \
            f"[{pe_low:g}, {pe_high:g}]" in lines[0]
     assert "row 2 (line 3), column applied_strain" in lines[1]
-    assert f"{too_far:g} is outside the finite-strain gel strip's range: strains in (0, {lam_high - 1:g}]" in lines[1]
+    assert (f"{too_far:g} is outside the finite-strain gel strip's range: strains in ({lam_low - 1:g}, "
+            f"{lam_high - 1:g}]") in lines[1]
     opening = _csv(tmp_path / "o.csv", "crack_speed,applied_strain,tip_opening\n1 um/s,0.12,3 um\n")
     refused(["toughness", "--data", opening, "--material", gel], "column tip_opening", "no cohesive zone")
     refused(["toughness", "--data", data, "--material", gel, "--order", "1"], "--order 1", "[2, 8]")
@@ -228,3 +229,13 @@ def test_gel_theory_interface():
         theory.zone(1.0, 0.1, 1e-3)
     with pytest.raises(ValueError, match="order"):
         GelTheory(law, order=1)
+
+
+@pytest.mark.unit
+def test_the_guide_states_the_ratio_of_the_two_J_e():
+    """docs/guide/toughness.md: the gel's J_e is 0.911 of the linear one at eps_inf = 0.10."""
+    from pathlib import Path
+
+    guide = (Path(__file__).parents[1] / "docs" / "guide" / "toughness.md").read_text()
+    stated = f"{j_elastic(1.10) / (4 * 0.10 ** 2):.3f} at $\\varepsilon_\\infty$ = 0.10"
+    assert stated in guide.replace("\n", " "), stated
