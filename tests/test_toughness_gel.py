@@ -187,6 +187,18 @@ def test_small_strain_agrees_with_the_linear_theory(gel):
 
 
 @pytest.mark.verification
+def test_small_strain_agrees_at_order_3(gel):
+    """At the default order (bars about 2e-4) the two theories agree within the bars at eps_inf =
+    1e-4; at 1e-3 their O(eps_inf) difference, about -0.7 eps_inf, is already three bars
+    (docs/notes/toughness.md, benchmarks/results/gel_toughness_small.csv)."""
+    experiment = _experiment(gel)
+    theory = GelTheory(experiment.material.law, order=3)
+    (row,) = gel_toughness(experiment, [Measurement(crack_speed=1e-6, applied_strain=1e-4)], theory)
+    assert abs(row["toughness_ratio"] - 1.0) <= row["toughness_ratio_error"]
+    assert row["toughness_ratio_error"] < 5e-4
+
+
+@pytest.mark.verification
 @pytest.mark.slow
 def test_slow_rows_reach_the_exact_slow_limit(gel):
     """At the strip's smallest Pe, Lambda is the closed-form drained/undrained energy ratio of the

@@ -62,6 +62,11 @@ D_HELP = ("D: diffusivity_3d = the measured 3D (cooperative) D* of a swelling or
           "itself (D*_s in plane stress, D* in plane strain)")
 
 
+GEL_HELP = ("A material file with law = \"gel\" names the finite-strain gel: each row is then solved with the "
+            "gel strip (J_e = G h (lam^2 + lam^-2 - 2), lam = 1 + strain; Pe in the gel's linearised D of the "
+            "condition), the linear theory's answer beside it with the ratio of the two.")
+
+
 def add_parsers(sub) -> None:
     """Register ``toughness`` and ``predict`` on the CLI's sub-parsers."""
     for name, desc in (
@@ -70,11 +75,11 @@ def add_parsers(sub) -> None:
              "the Peclet number, Lambda = J*/J_e, J_e = 4 G eps^2 h and the intrinsic toughness "
              "Gamma_ss = J_e Lambda (Section 6.3), in SI units, with its error bar (Lambda's "
              "accuracy and, from optional error columns, the measurement's). " + H_HELP + ". "
-             + D_HELP + "."),
+             + D_HELP + ". " + GEL_HELP),
             ("predict",
              "For an intrinsic toughness Gamma_ss (a constant or a table against crack speed), the "
              "applied strain and J_e for steady growth at each speed, and whether it is stable "
-             "(d J*/d ln v at fixed strain below d Gamma_ss/d ln v). " + H_HELP + ".")):
+             "(d J*/d ln v at fixed strain below d Gamma_ss/d ln v). " + H_HELP + ". " + GEL_HELP)):
         p = sub.add_parser(name, help=SUBCOMMAND_HELP[name], description=desc)
         if name == "toughness":
             p.add_argument("--data", required=True, metavar="FILE.csv",
@@ -493,6 +498,8 @@ def _text(args, rows, experiment) -> str:
 
 def _gel_text(args, rows, experiment, theory) -> str:
     """The text of ``toughness``/``predict`` with the finite-strain gel: both theories per row."""
+    from ..studies.theory import MAX_STRAIN as LINEAR_MAX_STRAIN
+
     m = experiment.material
     lines = [f"ngcrack {args.command}: {args.faces} faces, plane {experiment.condition}, G = {m.shear_modulus:g} Pa, "
              f"nu = {m.poisson_ratio:.5f}, D = {experiment.D:g} m^2/s, h = {experiment.h:g} m",
@@ -516,12 +523,13 @@ def _gel_text(args, rows, experiment, theory) -> str:
         lines.append(f"  {'speed m/s':>11} {'Pe':>9} {'Gamma J/m^2':>11} {'Lambda':>8} {'strain':>9} {'+-':>8} "
                      f"{'J_e J/m^2':>10} {'linear':>9} {'gel/linear':>10} {'dlnJ/dlnv':>10}  stability")
         for r in rows:
-            linear = ("" if r["applied_strain_linear"] is None else
+            linear = (f"{'beyond':>9} {'the linear':>10}" if r["applied_strain_linear"] is None else
                       f"{r['applied_strain_linear']:9.4g} {r['strain_ratio']:10.5f}")
             lines.append(f"  {r['crack_speed']:11.4g} {r['peclet']:9.4g} {r['toughness']:11.5g} {r['Lambda']:8.5f} "
                          f"{r['applied_strain']:9.5g} {r['applied_strain_error']:8.2g} {r['J_e']:10.5g} "
-                         f"{linear or r['linear_source']:>20} {r['dlnJ_dlnv']:10.2e}  {r['stability']}")
-        lines.append("  strain +-: Lambda's accuracy (order K against K - 1); linear: the linear theory's strain")
+                         f"{linear} {r['dlnJ_dlnv']:10.2e}  {r['stability']}")
+        lines.append("  strain +-: Lambda's accuracy (order K against K - 1); linear: the linear theory's strain "
+                     f"(beyond: above its {LINEAR_MAX_STRAIN:g}; linear_source in --json)")
     lines.append(f"  {theory.solves} solves of the gel strip, {theory.cpu_s:.1f} s CPU")
     for option in ("output", "plot"):
         if getattr(args, option):

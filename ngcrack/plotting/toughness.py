@@ -1,6 +1,7 @@
 """The toughness figure of ``ngcrack toughness --plot`` and ``ngcrack predict --plot``.
 
-Gamma_ss (6.6) and the apparent toughness J_e = 4 G eps_inf^2 h (3.4) against the crack speed
+Gamma_ss (6.6) and the apparent toughness J_e = 4 G eps_inf^2 h (3.4; the finite-strain gel's
+G h (lam^2 + lam^-2 - 2), with the linear theory's Gamma_ss beside its own) against the crack speed
 (in ``speed_unit``, mm/s by default; the Peclet number Pe = adot h / D on the top axis), in
 J/m^2, with the error bars the rows carry (``toughness_error``: Lambda's accuracy and the measurement's; J_e's from
 ``strain_error``, 2 J_e sigma_eps/eps_inf; the speed's from ``speed_error``) and, for a sheet
@@ -46,13 +47,22 @@ def plot_toughness(rows, experiment, *, faces: str, predict: bool = False, speed
         applied_err = _bars([None if r.get("strain_error") is None else
                              2 * r["J_e"] * r["strain_error"] / r["applied_strain"] for r in ordered])
         gamma = [r["toughness"] for r in ordered]
+        gel = experiment.material.law is not None  # the finite-strain gel: its J_e, the linear theory beside it
+        formula = r"G h(\lambda^2 + \lambda^{-2} - 2)" if gel else r"4G\varepsilon_\infty^2 h"
         ax.errorbar(v, applied, yerr=applied_err, xerr=xerr, fmt="s", mfc="white", color="0.35", ls="none",
                     capsize=2, elinewidth=0.8,
-                    label=r"apparent toughness $J_e = 4G\varepsilon_\infty^2 h$" + (" needed" if predict else ""))
+                    label=f"apparent toughness $J_e = {formula}$" + (" needed" if predict else ""))
         ax.errorbar(v, gamma, yerr=None if predict else _bars([r.get("toughness_error") for r in ordered]),
                     xerr=xerr, fmt="o-" if predict else "o", color="C0", capsize=2, elinewidth=0.8,
                     label=(r"intrinsic toughness $\Gamma_{ss}$ (given)" if predict else
-                           r"intrinsic toughness $\Gamma_{ss} = J_e\Lambda$ (plane stress)"))
+                           r"intrinsic toughness $\Gamma_{ss} = J_e\Lambda$" + f" (plane {experiment.condition}"
+                           + (", finite-strain gel)" if gel else ")")))
+        linear = [r for r in ordered if r.get("toughness_linear") is not None]
+        if linear and not predict:
+            ax.errorbar([r["crack_speed"] * speed_mm for r in linear], [r["toughness_linear"] for r in linear],
+                        yerr=_bars([r.get("toughness_linear_error") for r in linear]), fmt="D", mfc="white",
+                        color="C2", ls="none", capsize=2, elinewidth=0.8,
+                        label=r"$\Gamma_{ss}$ of the linear theory ($J_e = 4G\varepsilon_\infty^2 h$)")
         sheet = [r for r in ordered if r.get("toughness_sheet") is not None]
         if sheet:
             t = experiment.specimen.thickness
@@ -62,7 +72,7 @@ def plot_toughness(rows, experiment, *, faces: str, predict: bool = False, speed
                         label=rf"intrinsic toughness, 3D sheet of $t$ = {quantity(t, 'm')}")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        values = applied + gamma + [r["toughness_sheet"] for r in sheet]
+        values = applied + gamma + [r["toughness_sheet"] for r in sheet] + [r["toughness_linear"] for r in linear]
         lo, hi = min(values), max(values)
         span = math.log10(hi / lo) if hi > lo else 0.0
         pad = 10 ** max(0.08, 0.12 * span)

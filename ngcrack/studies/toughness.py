@@ -22,7 +22,8 @@ solved with the strip model directly (a few nonlinear solves, seconds to a minut
 
 One row is inverted by :func:`invert_row` with a *theory*, the source of Lambda
 (:class:`ngcrack.studies.theory.LinearTheory`: the linear poroelastic strip, strains up to
-:data:`MAX_STRAIN`; a finite-strain gel law is another theory with the same methods).  Each row
+:data:`MAX_STRAIN`; the finite-strain gel is another theory with the same methods,
+:class:`ngcrack.studies.gel_theory.GelTheory`, whose J_e is the gel strip's ``theory.applied_J``).  Each row
 carries error bars (:data:`ERROR_KEYS`, :func:`toughness_errors`): Lambda's accuracy and the
 measurement's standard uncertainties carried through Gamma_ss = J_e(eps_inf) Lambda(Pe(adot))
 to first order.  :class:`BadRows` lists every bad row at once.
