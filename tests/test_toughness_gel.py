@@ -173,6 +173,19 @@ def test_three_rows_above_the_linear_strain(gel, tmp_path, capsys):
         set(header.split(",")) and len(lines) == 3
 
 
+@pytest.mark.integration
+def test_speed_error_at_the_end_of_the_range(gel):
+    """A row at the top of the strip's Pe range with a speed error: the slope d ln Gamma/d ln adot
+    is taken one-sided, inside the range (one solve below it, none above)."""
+    experiment = _experiment(gel)
+    theory = GelTheory(experiment.material.law, order=ORDER)
+    speed = experiment.speed(GEL_PECLET[1]) * (1 - 1e-9)
+    m = Measurement(crack_speed=speed, applied_strain=0.2, speed_error=0.05 * speed)
+    (row,) = gel_toughness(experiment, [m], theory)
+    assert theory.solves == 3 and 0 < row["toughness_error_measurement"] < 0.05 * row["toughness"]
+    assert all(pe <= GEL_PECLET[1] for pe, _, _ in theory.points)
+
+
 @pytest.mark.verification
 def test_small_strain_agrees_with_the_linear_theory(gel):
     """At eps_inf = 1e-3 the gel's Gamma_ss and the linear theory's agree within their error bars
@@ -206,7 +219,7 @@ def test_slow_rows_reach_the_exact_slow_limit(gel):
     experiment = _experiment(gel)
     law = experiment.material.law
     theory = GelTheory(law, order=ORDER)
-    speed = experiment.speed(GEL_PECLET[0])
+    speed = experiment.speed(GEL_PECLET[0]) * (1 + 1e-9)  # the end of the range, inside it after rounding
     (row,) = gel_toughness(experiment, [Measurement(crack_speed=speed, applied_strain=0.15)], theory)
     exact = row["J_e"] * slow_limit(law, 1.15)
     assert abs(row["toughness"] - exact) <= row["toughness_error"], (row["toughness"], exact)

@@ -83,7 +83,7 @@ class GelTheory:
     """The finite-strain gel strip (no cohesive zone) at one (law, faces, condition, order).
 
     ``law`` is a :class:`ngcrack.physics.gel.GelLaw`; ``order`` (>= 2) the strip's order of mu.
-    ``solves`` and ``cpu_s`` count the strip solves made and their CPU time.
+    ``solves`` and ``cpu_s`` count the strip solves made and their CPU time, ``points`` lists them.
     """
 
     name = "finite-strain gel law"
@@ -98,6 +98,11 @@ class GelTheory:
         self.poisson_ratio = float(law.nu)
         self._solved: dict[tuple[float, float, int], float] = {}
         self.solves, self.cpu_s = 0, 0.0
+
+    @property
+    def points(self) -> tuple[tuple[float, float, int], ...]:
+        """The (Pe, lam, order) solved so far, in the order solved."""
+        return tuple(self._solved)
 
     @property
     def max_strain(self) -> float:

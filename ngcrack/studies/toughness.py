@@ -201,7 +201,8 @@ _MEASURED = (("crack_speed", "speed_error"), ("applied_strain", "strain_error"),
 def measurement_slopes(theory, experiment: Experiment, m: Measurement, row: dict) -> dict[str, float]:
     """d ln Gamma_ss/d ln x over the measured inputs x given with an error (``crack_speed``,
     ``applied_strain``, ``tip_opening``): central differences of :func:`invert_row` over ln x +-
-    :data:`ERROR_STEP` (one-sided below the theory's largest strain); ``row`` is the row at ``m``."""
+    :data:`ERROR_STEP` (one-sided below the theory's largest strain and inside its Pe range); ``row``
+    is the row at ``m``."""
     slopes = {}
     for field, error_field in _MEASURED:
         value, error = getattr(m, field), getattr(m, error_field)
@@ -210,7 +211,13 @@ def measurement_slopes(theory, experiment: Experiment, m: Measurement, row: dict
         lo, hi = value * math.exp(-ERROR_STEP), value * math.exp(ERROR_STEP)
         if field == "applied_strain" and hi > theory.max_strain:
             lo, hi = value * math.exp(-2 * ERROR_STEP), value
-        g_lo = invert_row(theory, experiment, replace(m, **{field: lo}), accuracy=False)["toughness"]
+        elif field == "crack_speed":  # one-sided at an end of the theory's Pe range (the gel strip's)
+            if theory.check_peclet(experiment.peclet(hi)) is not None:
+                lo, hi = value * math.exp(-2 * ERROR_STEP), value
+            elif theory.check_peclet(experiment.peclet(lo)) is not None:
+                lo, hi = value, value * math.exp(2 * ERROR_STEP)
+        g_lo = (row["toughness"] if lo == value
+                else invert_row(theory, experiment, replace(m, **{field: lo}), accuracy=False)["toughness"])
         g_hi = (row["toughness"] if hi == value
                 else invert_row(theory, experiment, replace(m, **{field: hi}), accuracy=False)["toughness"])
         slopes[field] = math.log(g_hi / g_lo) / math.log(hi / lo)
