@@ -137,7 +137,8 @@ class GelTheory:
                   f" (crack speeds {experiment.speed(low):.3g} to {experiment.speed(high):.3g} m/s for this "
                   "gel and strip)")
         return (f"Pe = adot h/D = {peclet:.4g} is outside the finite-strain gel strip's range "
-                f"[{low:g}, {high:g}]{speeds}")
+                f"[{low:g}, {high:g}]{speeds}; the linear theory takes any Pe at strains up to {MAX_STRAIN:g} "
+                "(a material file without law = \"gel\")")
 
     def applied_J(self, experiment: Experiment, strain: float) -> float:
         """J_e = G h (lam^2 + lam^-2 - 2) (J/m^2), lam = 1 + ``strain`` (the strip's J_e)."""
