@@ -251,12 +251,42 @@ def first_map_sentence(name: str = "gel_map.csv") -> str:
             + f".  At the same (Pe, strain) the gels' J*/J_e differ by at most {spread:.3f}.\n")
 
 
+def toughness(small_name: str = "gel_toughness_small.csv", example: str = "gel_toughness_example.csv") -> str:
+    """The gel's toughness inversion against the linear theory's at small strain (the verdict at the
+    smallest strain), and the cost of the three-row example."""
+    rows = _read_csv(small_name)
+    eps0 = min(_f(r, "strain") for r in rows)
+    first = [r for r in rows if _f(r, "strain") == eps0]
+    ok = [r for r in first if r["within_bar"] == "True"]
+    text = _verdict(len(ok), len(first), f"orders give the linear theory's Gamma_ss at strain {eps0:g} within the "
+                    "error bar of the ratio", "the ratio's error bar (both theories' accuracies)")
+    body = [[r["order"], f"{_f(r, 'strain'):g}", f"{_f(r, 'Pe'):.4g}", f"{_f(r, 'Lambda'):.6f}",
+             f"{_f(r, 'Lambda_linear'):.6f}", f"{_f(r, 'ratio_minus_1'):+.1e}", f"{_f(r, 'ratio_error'):.1e}",
+             f"{_f(r, 'ratio_minus_1_over_eps'):+.3f}", r["within_bar"]] for r in rows]
+    text += ("\n" + md_table(["order", "strain", "Pe", "Lambda gel", "Lambda linear", "gel/linear - 1", "its bar",
+                              "(gel/linear - 1)/eps", "within the bar"], body)
+             + f"\n(From `benchmarks/results/{small_name}`.)\n")
+    ex = _read_csv(example)
+    runs = []
+    for order in sorted({r["order"] for r in ex}):
+        sel = [r for r in ex if r["order"] == order]
+        strains = ", ".join(f"{_f(r, 'strain'):g}" for r in sel)
+        linear = [r for r in sel if r["toughness_linear"]]
+        ratio = (f"; at {_f(linear[0], 'strain'):g} the linear theory's Gamma_ss is "
+                 f"{1 / _f(linear[0], 'toughness_ratio'):.3f} times the gel's") if linear else ""
+        runs.append(f"order {order}: {sel[0]['solves_of_run']} strip solves, {_f(sel[0], 'cpu_s_of_run'):.0f} s CPU "
+                    f"for the rows at {strains}{ratio}")
+    return text + "\nThe example `examples/pure_shear_gel.csv` with `examples/gel_finite.toml` (`" + example + "`): " \
+        + "; ".join(runs) + ".\n"
+
+
 def texts() -> dict[str, str]:
     """The generated pieces of docs/gel.md by file name."""
     return {"gel_small.md.inc": small(), "gel_small_k3.md.inc": small("gel_small_k3.csv"),
             "gel_small_rows.md.inc": small_rows(), "gel_slow.md.inc": slow(), "gel_tip.md.inc": tip(),
             "gel_sharp.md.inc": sharp(), "gel_order.md.inc": order(), "gel_time.md.inc": time_table(),
-            "gel_first_map.md.inc": first_map(), "gel_first_map_sentence.md.inc": first_map_sentence()}
+            "gel_first_map.md.inc": first_map(), "gel_first_map_sentence.md.inc": first_map_sentence(),
+            "gel_toughness.md.inc": toughness()}
 
 
 def order_plot(path: Path, name: str = "gel_order.csv") -> None:
