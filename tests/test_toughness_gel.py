@@ -182,8 +182,9 @@ def test_speed_error_at_the_end_of_the_range(gel):
     speed = experiment.speed(GEL_PECLET[1]) * (1 - 1e-9)
     m = Measurement(crack_speed=speed, applied_strain=0.2, speed_error=0.05 * speed)
     (row,) = gel_toughness(experiment, [m], theory)
-    assert theory.solves == 3 and 0 < row["toughness_error_measurement"] < 0.05 * row["toughness"]
-    assert all(pe <= GEL_PECLET[1] for pe, _, _ in theory.points)
+    # order 2 at the row and one Pe below it, order 1 and order 1 with two more tip levels for the bar
+    assert theory.solves == 4 and 0 < row["toughness_error_measurement"] < 0.05 * row["toughness"]
+    assert all(pe <= GEL_PECLET[1] for pe, _, _, _ in theory.points)
 
 
 @pytest.mark.verification
@@ -196,7 +197,7 @@ def test_small_strain_agrees_with_the_linear_theory(gel):
     assert abs(row["toughness"] - row["toughness_linear"]) <= math.hypot(row["toughness_error"],
                                                                         row["toughness_linear_error"])
     assert abs(row["toughness_ratio"] - 1.0) <= row["toughness_ratio_error"]
-    assert theory.solves == 2  # order 2 and order 1, each once
+    assert theory.solves == 3  # order 2 and order 1, and order 1 with two more tip levels (the bar), each once
 
 
 @pytest.mark.verification

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 from typing import Any
 
 from ..validation import CONDITIONS, FACES, check_choice
@@ -96,12 +97,12 @@ class GelTheory:
             raise ValueError(f"order = {order!r} must be an integer in [2, 8] (the error estimate is order - 1)")
         self.law, self.faces, self.condition, self.order = law, faces, condition, order
         self.poisson_ratio = float(law.nu)
-        self._solved: dict[tuple[float, float, int], float] = {}
+        self._solved: dict[tuple[float, float, int, int], float] = {}
         self.solves, self.cpu_s = 0, 0.0
 
     @property
-    def points(self) -> tuple[tuple[float, float, int], ...]:
-        """The (Pe, lam, order) solved so far, in the order solved."""
+    def points(self) -> tuple[tuple[float, float, int, int], ...]:
+        """The (Pe, lam, order, extra tip levels) solved so far, in the order solved."""
         return tuple(self._solved)
 
     @property
@@ -146,29 +147,37 @@ class GelTheory:
 
         return experiment.material.shear_modulus * experiment.h * j_elastic(1.0 + strain)
 
-    def lambda_at(self, peclet: float, stretch: float, order: int | None = None) -> float:
-        """J*/J_e of the gel strip at (Pe, lam), order ``order`` (default the theory's): one solve,
-        kept for the run.  ``ValueError`` outside the strip's range; a failed solve raises
-        :class:`ngcrack.errors.SolveError`."""
+    def lambda_at(self, peclet: float, stretch: float, order: int | None = None, extra_tip_levels: int = 0) -> float:
+        """J*/J_e of the gel strip at (Pe, lam), order ``order`` (default the theory's), the default
+        tip grading with ``extra_tip_levels`` more levels: one solve, kept for the run.  ``ValueError``
+        outside the strip's range; a failed solve raises :class:`ngcrack.errors.SolveError`."""
+        from ..inputs.gel import GelDiscretization
         from ..inputs.strip import StripProblem
-        from ..models.gel_strip import GelDiscretization, solve_gel_problem
+        from ..models.gel_strip import solve_gel_problem
 
         order = self.order if order is None else order
-        key = (float(peclet), float(stretch), order)
+        key = (float(peclet), float(stretch), order, extra_tip_levels)
         if key not in self._solved:
             problem = StripProblem(peclet=float(peclet), law=self.law, stretch=float(stretch), faces=self.faces,
                                    condition=self.condition)
             start = time.process_time()
-            result = solve_gel_problem(problem, GelDiscretization(order=order))
+            disc = GelDiscretization(order=order)
+            result = solve_gel_problem(problem, replace(disc, tip_levels=disc.tip_levels + extra_tip_levels))
             self.cpu_s += time.process_time() - start
             self.solves += 1
             self._solved[key] = float(result.J_over_Je)
         return self._solved[key]
 
     def error_at(self, peclet: float, stretch: float) -> float:
-        """The relative accuracy of :meth:`lambda_at`: |J*_k - J*_(k-1)|/J*_k (one more solve)."""
-        high = self.lambda_at(peclet, stretch)
-        return abs(high - self.lambda_at(peclet, stretch, self.order - 1)) / high
+        """The relative accuracy of :meth:`lambda_at`, as the gel strip's ``J_error``
+        (:func:`ngcrack.models.gel_strip.solve_with_error`): (|J*_k - J*_(k-1)| + |J*_(k-1) with
+        :data:`~ngcrack.models.gel_strip.TIP_ERROR_LEVELS` more tip levels - J*_(k-1)|)/J*_k (two more
+        solves)."""
+        from ..models.gel_strip import TIP_ERROR_LEVELS
+
+        high, low = self.lambda_at(peclet, stretch), self.lambda_at(peclet, stretch, self.order - 1)
+        deeper = self.lambda_at(peclet, stretch, self.order - 1, TIP_ERROR_LEVELS)
+        return (abs(high - low) + abs(deeper - low)) / high
 
     def no_zone(self, peclet, strain=None):
         """``(Lambda, source)`` arrays at ``peclet`` and the stretch 1 + ``strain`` (required)."""
