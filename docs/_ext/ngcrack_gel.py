@@ -14,7 +14,7 @@ import re
 from pathlib import Path
 
 import numpy as np
-from ngcrack_tables import _read_csv, md_table
+from ngcrack_tables import RESULTS, _read_csv, md_table
 
 GEN = Path(__file__).resolve().parent.parent / "_generated"
 
@@ -280,13 +280,32 @@ def toughness(small_name: str = "gel_toughness_small.csv", example: str = "gel_t
         + "; ".join(runs) + ".\n"
 
 
+def spread() -> str:
+    """Path independence over every solved row of the gel's results files: the spread of J* over its
+    domains against the house's limit (the one the code flags)."""
+    from ngcrack.analysis.checks import SPREAD_TOLERANCE
+
+    rows = [(path.name, r) for path in sorted(RESULTS.glob("gel_*.csv")) for r in _read_csv(path.name)
+            if r.get("J_spread") not in (None, "") and not r.get("error", "").startswith("failed")
+            and int(r["order"]) >= 2]  # order 1: the convergence study's first row
+    ok = [r for _, r in rows if _f(r, "J_spread") <= SPREAD_TOLERANCE]
+    worst_name, worst = max(rows, key=lambda nr: _f(nr[1], "J_spread"))
+    below = sum(_f(r, "J_spread") <= 1e-4 for _, r in rows)
+    return _verdict(len(ok), len(rows), f"solved rows of order 2 and above in the gel's results files "
+                    "(`benchmarks/results/gel_*.csv`) "
+                    f"have J* path independent within the limit ({below} within 1e-4; the largest spread "
+                    f"{_f(worst, 'J_spread'):.1e}, `{worst_name}`, order {worst['order']}, {worst['condition']}, "
+                    f"Pe = {_f(worst, 'peclet'):g}, lam = {_f(worst, 'stretch'):g})",
+                    f"spread $\\le$ {SPREAD_TOLERANCE:g} (`ngcrack.analysis.checks.SPREAD_TOLERANCE`)")
+
+
 def texts() -> dict[str, str]:
     """The generated pieces of docs/gel.md by file name."""
     return {"gel_small.md.inc": small(), "gel_small_k3.md.inc": small("gel_small_k3.csv"),
             "gel_small_rows.md.inc": small_rows(), "gel_slow.md.inc": slow(), "gel_tip.md.inc": tip(),
             "gel_sharp.md.inc": sharp(), "gel_order.md.inc": order(), "gel_time.md.inc": time_table(),
             "gel_first_map.md.inc": first_map(), "gel_first_map_sentence.md.inc": first_map_sentence(),
-            "gel_toughness.md.inc": toughness()}
+            "gel_toughness.md.inc": toughness(), "gel_spread.md.inc": spread()}
 
 
 def order_plot(path: Path, name: str = "gel_order.csv") -> None:
