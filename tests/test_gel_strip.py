@@ -65,11 +65,16 @@ def test_a_stalled_stepping_names_the_last_converged_load():
         guesses.append(load)
         gfu.Set(load * ngs.x)
 
-    path = LoadPath(apply=apply, start=0.0, stop=2.0, first_step=0.5, name="load", first_guess=first_guess)
+    seen = []
+    path = LoadPath(apply=apply, start=0.0, stop=2.0, first_step=0.5, name="load", first_guess=first_guess,
+                    stops=(0.3, 1.7), on_step=lambda load, so_far: seen.append((load, so_far["load_steps"])))
     report = continuation(lambda: solve_newton(a, gfu, inverse="umfpack", maxerr=1e-10, maxit=20,
                                                line_search=True), gfu, path)
     assert report["last_converged"] == 2.0 and report["newton_iterations"] > 0
-    assert guesses == [0.5]
+    assert guesses == [0.3]  # the first step lands on the first stop
+    loads = [load for load, _ in seen]
+    assert 0.3 in loads and 1.7 in loads and loads[-1] == 2.0 and loads == sorted(loads)
+    assert [n for _, n in seen] == list(range(1, len(seen) + 1))
     gfu.vec[:] = 0.0
     path = LoadPath(apply=apply, start=0.0, stop=2.0, first_step=1.0, min_step=0.2, name="load")
     with pytest.raises(SolveError, match="stopped at load = 0, the last converged"):
@@ -183,3 +188,20 @@ def test_the_house_newton_gives_the_numbers_of_the_gel_stepping(kwargs, order, b
     p = GelStripProblem(law=GEL, peclet=1.0, **kwargs)
     result = solve_gel_strip(p, GelDiscretization(order=order))
     assert result.J_over_Je == pytest.approx(before, abs=1e-9)
+
+
+@pytest.mark.verification
+def test_a_load_path_through_stretches_gives_the_direct_solves():
+    """One load stepping to lam = 1.2 that lands on 1.05 and 1.1: the Results there are those of
+    solves at 1.05 and 1.1 of their own (measured 1e-13 apart at order 2; Newton's tolerance is
+    1e-8 eps sqrt(A)), with the linear strip solved once for all three."""
+    from ngcrack.models.gel_strip import solve_gel_path
+
+    disc = GelDiscretization(order=1, tip_levels=2)
+    path = solve_gel_path(GelStripProblem(law=GEL, stretch=1.2, peclet=1.0), [1.1, 1.05], disc, linear=True)
+    assert [r.problem.stretch for r in path] == [1.05, 1.1, 1.2]
+    assert len({r.gel.J_linear_over_Je for r in path}) == 1
+    for r in path[:2]:
+        direct = solve_gel_strip(GelStripProblem(law=GEL, stretch=r.problem.stretch, peclet=1.0), disc)
+        assert r.J_over_Je == pytest.approx(direct.J_over_Je, abs=1e-9)
+        assert r.gel.loads[-1] == r.problem.stretch

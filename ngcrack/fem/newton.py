@@ -400,9 +400,11 @@ class LoadPath:
     ``first_guess(p)``, when given, sets the predictor of a step taken before any step has
     converged (the homogeneous deformation at p, say) in place of the start's solution; ``apply``
     is called after it.  ``apply`` must change only the Dirichlet dofs
-    (:class:`ngcrack.fem.assembly.BoundaryValues`), or it destroys the predictor.  ``on_step(p)``,
-    when given, is called after each converged step with the GridFunction holding the solution
-    at p (what a caller records along the path)."""
+    (:class:`ngcrack.fem.assembly.BoundaryValues`), or it destroys the predictor.  ``on_step(p,
+    report)``, when given, is called after each converged step with the GridFunction holding the
+    solution at p and the diagnostics so far (those :func:`continuation` returns): what a caller
+    records along the path.  ``stops`` are loads between start and stop that a step never passes:
+    the stepping lands on each of them."""
 
     apply: Callable[[float], None]
     start: float
@@ -413,7 +415,8 @@ class LoadPath:
     max_steps: int = 200
     name: str = "load"
     first_guess: Callable[[float], None] | None = None
-    on_step: Callable[[float], None] | None = None
+    on_step: Callable[[float, dict], None] | None = None
+    stops: tuple[float, ...] = ()
 
 
 def continuation(newton: Callable[[], dict], gfu: ngs.GridFunction, path: LoadPath) -> dict:
@@ -453,6 +456,11 @@ def continuation(newton: Callable[[], dict], gfu: ngs.GridFunction, path: LoadPa
             break
         tried += 1
         target = done + direction * min(step, direction * (path.stop - done))
+        for stop in sorted(path.stops, key=lambda p: direction * p):  # the first stop past done, not overshot
+            if direction * (stop - done) > 0:
+                if direction * (target - stop) > 0:
+                    target = stop
+                break
         gfu.vec.data = u_done
         if previous is not None:
             gfu.vec.data += (target - done) / (done - previous[0]) * (u_done - previous[1])
@@ -479,7 +487,7 @@ def continuation(newton: Callable[[], dict], gfu: ngs.GridFunction, path: LoadPa
         history.append({path.name: target, "newton_iterations": d["newton_iterations"],
                         "factorizations": d["factorizations"]})
         if path.on_step is not None:
-            path.on_step(target)
+            path.on_step(target, report())
         kept = gfu.vec.CreateVector()
         kept.data = gfu.vec
         previous, done, u_done = (done, u_done), target, kept

@@ -45,7 +45,8 @@ from ..result import GelOutcome, Result
 from ..validation import check_range
 from .strip import sample_profiles, solve_strip
 
-__all__ = ["GelStripProblem", "GelDiscretization", "solve_gel_strip", "solve_with_error",
+__all__ = ["GelStripProblem", "GelDiscretization", "solve_gel_strip", "solve_gel_path", "solve_with_error",
+           "solve_path_with_error",
            "gel_problem", "gel_discretization", "solve_gel_problem",
            "gel_strip_mesh",
            "JDOMAINS"]
@@ -134,6 +135,16 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
     ``stretch_not_reached``; ``None`` before the first converged step), so that nothing computed is
     lost.  Also when J* is not finite.
     """
+    return solve_gel_path(problem, (), discretization, mesh=mesh, keep_solution=keep_solution, linear=linear)[-1]
+
+
+def solve_gel_path(problem: GelStripProblem, stretches, discretization: GelDiscretization | None = None, *,
+                   mesh=None, keep_solution: bool = False, linear: bool = False) -> list[Result]:
+    """One load stepping to ``problem.stretch`` that lands on each of ``stretches`` below it (the
+    steps never pass one): the Result at each of them, in increasing stretch, then the one at
+    ``problem.stretch`` (:func:`solve_gel_strip`, which this is with no stretches).  Each is the
+    Result a solve at its own stretch gives, to Newton's tolerance (the same mesh and
+    discretisation); the live solution, with ``keep_solution``, is the last one's alone."""
     disc = discretization or GelDiscretization()
     law, lam_target = problem.law, problem.stretch
     plane_stress = problem.condition == "stress"
@@ -152,6 +163,11 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
     scale = float(np.sqrt(ngs.Integrate(1.0, mesh)))  # sqrt(area): the energy norm of a unit strain
     current: dict = {"lam": 1.0}
     path: list[tuple[float, float]] = []  # (lam, J*/J_e) of each converged load step
+    stops = tuple(sorted({float(lam) for lam in stretches if float(lam) < lam_target}))
+    for lam in stops:
+        if lam <= 1.0:
+            raise ValueError(f"stretches = {list(stretches)!r}: each must lie in (1, {lam_target:g}]")
+    at_stops: list[Result] = []
     quadrature = 2 * (disc.order + 1) + 4
 
     def j_values(gfu, lam: float) -> np.ndarray:  # J*/J_e over the domains at the state gfu holds
@@ -175,16 +191,19 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
             gfu.vec[:] = 0.0
             gfu.components[1].Set((lam - 1.0) * ngs.y)
 
-        def on_step(lam: float) -> None:
+        def on_step(lam: float, report: dict) -> None:
             path.append((lam, float(np.mean(j_values(gfu, lam)))))
+            if lam in stops:
+                at_stops.append(result(gfu, report, lam, [], keep=False))
 
         return LoadPath(apply=apply, start=1.0, stop=lam_target, first_step=disc.first_step, min_step=MIN_STEP,
-                        name="lambda", first_guess=first_guess, on_step=on_step)
+                        name="lambda", first_guess=first_guess, on_step=on_step, stops=stops)
 
     def tolerance() -> float:  # Newton stops on sqrt(|r . du|) < tol eps sqrt(A)
         return disc.newton_tolerance * (current["lam"] - 1.0) * scale
 
-    def result(gfu, report: dict, stretch: float, flags: list[str]) -> Result:  # the Result at the state gfu holds
+    def result(gfu, report: dict, stretch: float, flags: list[str], keep: bool = keep_solution) -> Result:
+        """The Result at the state gfu holds, at the stretch ``stretch``."""
         t0 = time.perf_counter()
         values = j_values(gfu, stretch)
         if not np.all(np.isfinite(values)):
@@ -196,14 +215,14 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
         profiles = sample_profiles(mesh, formulation, gfu.components, stretch - 1.0, length=right, length_left=left,
                                    nearest=1e-3 * problem.notch_radius if problem.notch_radius > 0 else 1e-6)
         timings["post_s"] = time.perf_counter() - t0
-        j_linear = None
-        if linear:
+        if linear and "j_linear" not in current:  # once: it does not depend on the stretch
             t0 = time.perf_counter()
             strip = StripProblem(peclet=problem.peclet, poisson_ratio=law.nu, condition=problem.condition,
                                  faces=problem.faces)
-            j_linear = solve_strip(strip, Discretization(order=disc.order + 2), keep_solution=False,
-                                   snapshot=False).J_over_Je
+            current["j_linear"] = solve_strip(strip, Discretization(order=disc.order + 2), keep_solution=False,
+                                              snapshot=False).J_over_Je
             timings["linear_s"] = time.perf_counter() - t0
+        j_linear = current.get("j_linear")
         timings["wall_s"] = time.perf_counter() - t_start
         outcome = GelOutcome(J_linear_over_Je=j_linear, slow_limit=slow_limit(law, stretch, problem.condition),
                              load_steps=report["load_steps"], factorisations=report["factorizations"],
@@ -218,7 +237,7 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
                       J_spread=float((values.max() - values.min()) / abs(mean)), ndof=gfu.space.ndof,
                       timings=dict(timings), profiles=profiles, fields=None, diagnostics=diagnostics, flags=flags,
                       newton_iterations=report["newton_iterations"], gel=outcome,
-                      solution={"mesh": mesh, "gfu": gfu, "formulation": formulation} if keep_solution else None)
+                      solution={"mesh": mesh, "gfu": gfu, "formulation": formulation} if keep else None)
 
     try:
         gfu, report, times = solve_coupled(mesh, coupled, [], inverse=disc.inverse, newton_tolerance=tolerance,
@@ -236,7 +255,7 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
                 pass
         raise SolveError(f"{what}: {exc}", diagnostics) from exc
     timings.update(times)
-    return result(gfu, report, lam_target, [])
+    return [*at_stops, result(gfu, report, lam_target, [])]
 
 
 TIP_ERROR_LEVELS = 2
@@ -251,24 +270,34 @@ def solve_with_error(problem: GelStripProblem, discretization: GelDiscretization
     exponential, docs/notes/gel.md (d)) and, for a sharp tip, abs(J*_(k-1) on a mesh with
     :data:`TIP_ERROR_LEVELS` more tip levels - J*_(k-1))/J_e, the tip grading's part (a notch:
     its radius is the regularisation, 0)."""
+    return solve_path_with_error(problem, (), discretization, linear=linear, keep_solution=keep_solution)[-1]
+
+
+def solve_path_with_error(problem: GelStripProblem, stretches, discretization: GelDiscretization | None = None, *,
+                          linear: bool = False, keep_solution: bool = False) -> list[Result]:
+    """:func:`solve_gel_path` with the error bar of :func:`solve_with_error` at each stretch (three
+    load steppings through the same stretches: orders k and k - 1, and k - 1 with more tip levels)."""
     disc = discretization or GelDiscretization()
     if disc.order < 2:
         raise ValueError(f"order = {disc.order} must be at least 2 for an error estimate from order - 1")
-    mesh = gel_strip_mesh(problem, disc)  # curved (a notch) to the order k + 1 geometry for both solves
+    mesh = gel_strip_mesh(problem, disc)  # curved (a notch) to the order k + 1 geometry for all solves
     low_disc = replace(disc, order=disc.order - 1)
-    low = solve_gel_strip(problem, low_disc, mesh=mesh)
-    result = solve_gel_strip(problem, disc, mesh=mesh, linear=linear, keep_solution=keep_solution)
-    order_error = abs(result.J_over_Je - low.J_over_Je)
-    tip_error = 0.0
+    lows = solve_gel_path(problem, stretches, low_disc, mesh=mesh)
+    results = solve_gel_path(problem, stretches, disc, mesh=mesh, linear=linear, keep_solution=keep_solution)
+    deepers: list[Result | None] = [None] * len(results)
     if problem.notch_radius == 0.0:
-        deeper = solve_gel_strip(problem, replace(low_disc, tip_levels=disc.tip_levels + TIP_ERROR_LEVELS))
-        tip_error = abs(deeper.J_over_Je - low.J_over_Je)
-        result.timings["tip_error_s"] = deeper.timings["wall_s"]
-    result.timings["order_error_s"] = low.timings["wall_s"]
-    assert result.gel is not None
-    result.gel.J_order_error, result.gel.J_tip_error = order_error, tip_error
-    result.J_error = order_error + tip_error
-    return result
+        deepers = list(solve_gel_path(problem, stretches,
+                                      replace(low_disc, tip_levels=disc.tip_levels + TIP_ERROR_LEVELS)))
+    for result, low, deeper in zip(results, lows, deepers, strict=True):
+        order_error = abs(result.J_over_Je - low.J_over_Je)
+        tip_error = 0.0 if deeper is None else abs(deeper.J_over_Je - low.J_over_Je)
+        if deeper is not None:
+            result.timings["tip_error_s"] = deeper.timings["wall_s"]
+        result.timings["order_error_s"] = low.timings["wall_s"]
+        assert result.gel is not None
+        result.gel.J_order_error, result.gel.J_tip_error = order_error, tip_error
+        result.J_error = order_error + tip_error
+    return results
 
 
 def gel_problem(problem: StripProblem) -> GelStripProblem:
