@@ -131,6 +131,9 @@ RANGES: dict[str, Range] = {
     "surface_layer": Range(0.0, 1.0, low_open=True, why=(
         "the sheet's thinnest x3 layer (at the free face) over min(l_ss, t/2)")),
     "max_layers": Range(2, 40, integer=True),
+    "core_radius": Range(0.0, 1e4, low_open=True, why=(
+        "the radius (units of h) around the sheet's front within which the full orders are kept")),
+    "outer_order": Range(1, 10, integer=True, why="the order of mu beyond the sheet's core_radius"),
     "memory_limit_gib": Range(0.0, None, low_open=True),
     "size_ratio": Range(0.05, 2.0),
     # -- sweeps ----------------------------------------------------------------------------

@@ -28,6 +28,20 @@ def gen_sheet() -> None:
         "sheet_choice.csv", {"thickness": "g", "Pe": "g", "faces": None, "t_over_lss": "g", "variant": None,
                              "ndof": ".0f", "layers": ".0f", "J_over_Je": ".6f", "error": "+.1e",
                              "peak_rss_gib": ".2f", "memory_estimate_gib": ".2f", "solve_s": ".0f"}))
+    _write_if_changed(GEN / "sheet_scale.md.inc", csv_table(
+        "sheet_scale.csv", {"thickness": "g", "Pe": "g", "t_over_lss": "g", "variant": None, "orders": None,
+                            "layers": ".0f", "ndof": ".0f", "J_over_Je": ".6f", "reference": None, "error": "+.1e",
+                            "peak_rss_gib": ".2f", "cpu_s": ".0f", "wall_s": ".0f"}))
+    _write_if_changed(GEN / "sheet_scale_law.md.inc", csv_table(
+        "sheet_scale_law.csv", {"faces": None, "thickness": "g", "Pe": "g", "t_over_lss": "g", "J_over_Je": ".5f",
+                                "J_mid_over_Je": ".5f", "J_plane_strain": ".5f", "f_mean": ".4f", "f_mid": ".4f",
+                                "one_minus_f": ".2e", "deficit_width_over_lss": ".1f",
+                                "recovery_depth_over_lss": ".1f", "ndof": ".0f", "peak_rss_gib": ".2f",
+                                "cpu_s": ".0f"}))
+    _write_if_changed(GEN / "sheet_scale_fit.md.inc", csv_table(
+        "sheet_scale_fit.csv", {"faces": None, "kind": None, "thickness": "g", "t_over_lss_low": "g",
+                                "t_over_lss_high": "g", "points": ".0f", "exponent": ".3f", "exponent_se": ".3f",
+                                "A": ".3g"}))
     # the map, its criterion and the applied table: committed generated pages (ngcrack_generated), checked in generate()
     _write_if_changed(GEN / "sheet_zone.md.inc", csv_table(
         "sheet_zone.csv", {"zone": None, "thickness": "g", "Pe": "g", "cohesive_length": "g", "order": ".0f",

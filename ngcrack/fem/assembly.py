@@ -41,8 +41,8 @@ from .newton import BoundaryJacobian, LoadPath, continuation, solve_newton
 from .sampling import element_extents
 from .solver import blas_limits, choose_inverse, solve_linear
 
-__all__ = ["CoupledProblem", "DirichletDatum", "spaces", "trial_and_test", "bilinear_form", "zone_transport",
-           "set_dirichlet", "BoundaryValues", "solve_steady", "solve_coupled"]
+__all__ = ["CoupledProblem", "DirichletDatum", "spaces", "lower_orders", "trial_and_test", "bilinear_form",
+           "zone_transport", "set_dirichlet", "BoundaryValues", "solve_steady", "solve_coupled"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -68,6 +68,10 @@ class CoupledProblem:
     zone, cohesive_length
         The cohesive zone (``"permeable"``, ``"impermeable"`` or ``None``) on the boundary
         ``interface`` and its l_c (units of the mesh).
+    outer_elements, outer_orders
+        Volume elements (their numbers) where the orders are lowered to ``outer_orders``
+        (displacement, potential): their cells, faces and edges, but for the faces and edges they
+        share with an element outside the set, which keep the full orders (:func:`spaces`).
     """
 
     formulation: Formulation
@@ -80,6 +84,8 @@ class CoupledProblem:
     zone: str | None = None
     cohesive_length: float | None = None
     interface: str = "ligament"
+    outer_elements: frozenset[int] = frozenset()
+    outer_orders: tuple[int, int] | None = None
 
     def __post_init__(self):
         if len(self.displacement_dirichlet) != self.formulation.dim:
@@ -89,6 +95,8 @@ class CoupledProblem:
             raise ValueError(f"zone = {self.zone!r} is not one of None, {', '.join(map(repr, ZONES))}")
         if self.zone is not None and not (self.cohesive_length and self.cohesive_length > 0):
             raise ValueError(f"cohesive_length = {self.cohesive_length!r}: a cohesive zone needs l_c > 0")
+        if self.outer_elements and self.outer_orders is None:
+            raise ValueError("outer_elements without outer_orders: the orders to lower them to")
 
     @property
     def dim(self) -> int:
@@ -120,12 +128,38 @@ class DirichletDatum:
 
 
 def spaces(mesh, problem: CoupledProblem):
-    """The product space of the formulation's unknowns (H1 with its Dirichlet boundaries, or L2)."""
+    """The product space of the formulation's unknowns (H1 with its Dirichlet boundaries, or L2),
+    with the orders of ``problem.outer_elements`` lowered (:func:`lower_orders`)."""
     if mesh.dim != problem.dim:
         raise ValueError(f"a {mesh.dim}D mesh for a law of {problem.dim} displacement components")
-    return reduce(operator.mul, [ngs.H1(mesh, order=unknown.order, dirichlet=unknown.dirichlet)
-                                 if unknown.space == "H1" else ngs.L2(mesh, order=unknown.order)
-                                 for unknown in problem.unknowns()])
+    unknowns = problem.unknowns()
+    parts = [ngs.H1(mesh, order=unknown.order, dirichlet=unknown.dirichlet)
+             if unknown.space == "H1" else ngs.L2(mesh, order=unknown.order) for unknown in unknowns]
+    if problem.outer_elements:
+        displacement, potential = problem.outer_orders or (0, 0)
+        for part, unknown in zip(parts, unknowns, strict=True):
+            if unknown.space == "H1":
+                lower_orders(mesh, part, problem.outer_elements,
+                             potential if unknown.name == "mu" else displacement, full=unknown.order)
+    return reduce(operator.mul, parts)
+
+
+def lower_orders(mesh, space, elements: frozenset[int], order: int, *, full: int) -> None:
+    """Set the order of ``space`` (H1) to ``order`` on the volume ``elements`` (cells, faces and
+    edges) and keep ``full`` on every other element's nodes, so that a face or edge an outer
+    element shares with an inner one keeps the full order (conforming: the shared node's dofs are
+    one set); then ``space.Update()``."""
+    if not 1 <= order <= full:
+        raise ValueError(f"order = {order!r} of the outer elements must lie in [1, {full}]")
+    volume = list(mesh.Elements(ngs.VOL))
+    for lowered in (True, False):  # the inner elements' nodes last: they keep the full order
+        p = order if lowered else full
+        for el in volume:
+            if (el.nr in elements) == lowered:
+                space.SetOrder(ngs.NodeId(ngs.CELL if mesh.dim == 3 else ngs.FACE, el.nr), p)
+                for node in (*el.faces, *el.edges) if mesh.dim == 3 else el.edges:
+                    space.SetOrder(node, p)
+    space.Update()
 
 
 def trial_and_test(fes, problem: CoupledProblem) -> tuple[dict, dict]:

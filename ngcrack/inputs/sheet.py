@@ -125,6 +125,18 @@ class SheetDiscretization:
         benchmarks/sheet_zone.py --part patch (docs/notes/reliability.md).
     supg, inverse
         As for :class:`~ngcrack.inputs.discretization.Discretization`.
+    core_radius, outer_order
+        With ``core_radius`` (units of h) the full orders only in the core, the elements with a
+        vertex closer than it to the front (the line x1 = x2 = 0); the elements wholly outside
+        it get mu of order ``outer_order`` and the displacement of ``outer_order +
+        displacement_offset`` (:func:`ngcrack.fem.assembly.lower_orders`; faces and edges shared
+        with the core keep the full orders).  Away from the front the sheet is in plane stress
+        and smooth, and most of the factor's fill is there (benchmarks/sheet_scale.py,
+        docs/guide/sheet.md, "Real sheets").  It must exceed the largest J* radius, so that the
+        domain integrals see the full orders, and is meant to hold the diffusion zone (a few
+        l_ss) and the 3D region (a few t) too: at Pe = 1 (l_ss = h), t/h = 0.02, order 2/3 with
+        1/2 beyond r = 1 moves the thickness mean by 1.5e-4, at Pe = 1e3, t/h = 1, order 3/4 by
+        5e-5.  None: the full orders everywhere.
     memory_limit_gib
         A solve whose estimated memory (:func:`ngcrack.models.sheet.memory_estimate`) exceeds
         this, or the machine's available memory, is refused before it starts.
@@ -146,6 +158,8 @@ class SheetDiscretization:
     supg: bool = True
     inverse: str = "auto"
     memory_limit_gib: float = 10.0
+    core_radius: float | None = None
+    outer_order: int = 1
 
     def __post_init__(self):
         check("order", self.order)
@@ -155,6 +169,14 @@ class SheetDiscretization:
         check("max_layers", self.max_layers)
         check("memory_limit_gib", self.memory_limit_gib)
         object.__setattr__(self, "jintegral_radii", self.plane().jintegral_radii)
+        check("outer_order", self.outer_order)
+        if self.outer_order > self.order:
+            raise ValueError(f"outer_order = {self.outer_order!r} must lie in [1, order = {self.order}]")
+        if self.core_radius is not None:
+            check("core_radius", self.core_radius)
+            if not self.core_radius > max(self.jintegral_radii):
+                raise ValueError(f"core_radius = {self.core_radius!r} must exceed the largest J* radius "
+                                 f"{max(self.jintegral_radii):g} (the domain integrals need the full orders)")
         check_bool("supg", self.supg)
         check_choice("inverse", self.inverse, INVERSES)
 
@@ -169,8 +191,13 @@ class SheetDiscretization:
 
     def order_label(self) -> str:
         """The orders in the one notation of the sheet's messages, JSON (``orders``) and docs:
-        ``"3/4 (mu/u)"``, the order of mu / the order of the displacement."""
-        return f"{self.order}/{self.order + self.displacement_offset} (mu/u)"
+        ``"3/4 (mu/u)"``, the order of mu / the order of the displacement; with a core,
+        ``"3/4 (mu/u), 1/2 beyond r = 1"``."""
+        label = f"{self.order}/{self.order + self.displacement_offset} (mu/u)"
+        if self.core_radius is not None:
+            outer = f"{self.outer_order}/{self.outer_order + self.displacement_offset}"
+            label += f", {outer} beyond r = {self.core_radius:g}"
+        return label
 
     def resolved_displacement_offset(self, zone: str | None = None) -> int:
         return self.displacement_offset

@@ -44,8 +44,8 @@ from ..inputs.strip import CONDITIONS, FACES
 from ..physics.limits import fast_limit, slow_limit
 from ..validation import check_choice
 
-__all__ = ["SheetFraction", "sheet_fraction", "SHEET_MAP_NAME", "LambdaTable", "lambda_table", "Lambda",
-           "ACCURACY", "PE_GRID", "NU_GRID",
+__all__ = ["SheetFraction", "sheet_fraction", "SHEET_MAP_NAME", "SHEET_SCALE_NAME", "LambdaTable", "lambda_table",
+           "Lambda", "ACCURACY", "PE_GRID", "NU_GRID",
            "ZoneTable", "zone_table", "zone_table_name", "ZONE_GRIDS", "ZONE_ACCURACY",
            "ZONE_POISSON_RATIO", "ZONE_STRAIN", "ZONE_AXES", "source_data_dir"]
 
@@ -379,6 +379,10 @@ def zone_table(faces: str = "immersed", condition: str = "stress") -> ZoneTable:
 SHEET_MAP_NAME = "sheet_map.csv"
 """The 3D sheet's map in ngcrack.io.data, written by benchmarks/sheet_map.py (its rows: faces,
 thickness, Pe, t_over_lss, f_mean, ...; :func:`ngcrack.studies.figures.sheet_rows`)."""
+SHEET_SCALE_NAME = "sheet_scale.csv"
+"""The map's far end in ngcrack.io.data, t/l_ss = 1e3 ... 1e4 at t/h = 1 and 0.1, written by
+benchmarks/sheet_scale.py (the sheet's core lever: rows faces, thickness, Pe, t_over_lss,
+f_mean, ...); :func:`sheet_fraction` reads it with the map."""
 
 
 @dataclass(frozen=True)
@@ -397,20 +401,28 @@ class SheetFraction:
     log-log) to the points at t/l_ss >= :attr:`FIT_FROM`; its error bar covers everything from f at
     the map's largest t/l_ss to 1 (f grows with t/l_ss over the whole map; whether it saturates
     below 1 beyond it is not known), and at least (1 - f) (e^r - 1), r the largest residual of the
-    fit in log(1 - f).  Returns ``(f, error, source)``, source ``"map"``,
-    ``"map, toward plane stress"`` or ``"map, extrapolated as 1 - f = A (t/l_ss)^b"``.
+    fit in log(1 - f).  The map's far end (t/l_ss = 1e3 ... 1e4 at t/h = 1 and 0.1,
+    :data:`SHEET_SCALE_NAME`) is computed, so the fit is over t/l_ss >= :attr:`FIT_FROM` = 1e3,
+    the law measured there (benchmarks/results/sheet_scale_fit.csv), and it is used only beyond
+    the computed points.  Returns ``(f, error, source)``, source ``"map"``, ``"map, toward plane
+    stress"`` or ``"map, extrapolated as 1 - f = A (t/l_ss)^b"``.
     """
 
     rows: tuple
-    FIT_FROM = 20.0
+    FIT_FROM = 1000.0
     poisson_ratio = 0.2414
 
     @classmethod
-    def load(cls, path) -> SheetFraction:
+    def load(cls, path, *more) -> SheetFraction:
+        """The rows of the map ``path`` and of the further maps ``more`` (the same columns; a row
+        whose ``status`` is not ``ok``, or without ``f_mean``, is left out)."""
         import csv
 
-        with open(path, newline="") as fh:
-            rows = [r for r in csv.DictReader(fh) if r["status"] == "ok" and r["f_mean"] not in ("", "nan")]
+        rows = []
+        for source in (path, *more):
+            with open(source, newline="") as fh:
+                rows += [r for r in csv.DictReader(fh)
+                         if r.get("status", "ok") == "ok" and r["f_mean"] not in ("", "nan")]
         return cls(rows=tuple((r["faces"], float(r["thickness"]), float(r["t_over_lss"]), float(r["f_mean"]))
                               for r in rows))
 
@@ -482,13 +494,18 @@ class SheetFraction:
 
 @cache
 def sheet_fraction() -> SheetFraction:
-    """The shipped sheet map (:class:`SheetFraction`); ``FileNotFoundError`` when none ships."""
+    """The shipped sheet map (:class:`SheetFraction`) with its far end (:data:`SHEET_SCALE_NAME`,
+    where it ships); ``FileNotFoundError`` when no map ships."""
     ref = resources.files(DATA_PACKAGE).joinpath(SHEET_MAP_NAME)
     if not ref.is_file():
         raise FileNotFoundError(f"no sheet map ships with this ngcrack ({SHEET_MAP_NAME}); generate it "
                                 "with python benchmarks/sheet_map.py")
+    far = resources.files(DATA_PACKAGE).joinpath(SHEET_SCALE_NAME)
     with resources.as_file(ref) as path:
-        return SheetFraction.load(path)
+        if not far.is_file():
+            return SheetFraction.load(path)
+        with resources.as_file(far) as far_path:
+            return SheetFraction.load(path, far_path)
 
 
 def source_data_dir() -> Path:

@@ -65,7 +65,8 @@ from . import strip
 __all__ = ["solve_sheet", "sheet_levels", "build_mesh", "coupled_problem", "memory_estimate",
            "front_profile", "front_stress_intensity", "MEMORY_EXPONENT", "KI_THICKNESS_LIMIT",
            "front_tip_energy", "SURFACE_BAND", "order_label", "surface_band_weight", "front_table",
-           "surface_band", "free_face_flag", "band_error", "BAND_SAFETY", "sheet_ndof", "available_gib"]
+           "surface_band", "free_face_flag", "band_error", "BAND_SAFETY", "sheet_ndof", "available_gib",
+           "outer_elements"]
 
 MEMORY_AT_45K_DOFS_GIB = 1.0
 MEMORY_EXPONENT = 1.35
@@ -125,23 +126,41 @@ def build_mesh(problem: SheetProblem, disc: SheetDiscretization):
     return extrude_mesh(plane, sheet_levels(problem, disc), bottom="mid", top="face")
 
 
-def coupled_problem(problem: SheetProblem, disc: SheetDiscretization) -> CoupledProblem:
+def outer_elements(mesh, radius: float) -> frozenset[int]:
+    """The volume elements of ``mesh`` wholly outside the distance ``radius`` of the front (every
+    vertex at sqrt(x1^2 + x2^2) >= radius): where :attr:`SheetDiscretization.core_radius` lowers
+    the orders."""
+    xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
+    far = np.hypot(xy[:, 0], xy[:, 1]) >= radius
+    return frozenset(el.nr for el in mesh.Elements(ngs.VOL) if all(far[v.nr] for v in el.vertices))
+
+
+def coupled_problem(problem: SheetProblem, disc: SheetDiscretization, mesh=None) -> CoupledProblem:
     """What the assembly needs: the 3D law, the orders and the Dirichlet boundaries; with a
     cohesive zone the ligament plane is the interface (u2 free there, the zone's traction (5.2)
-    on it: the assembly's interface terms do not depend on the dimension)."""
+    on it: the assembly's interface terms do not depend on the dimension).  With
+    ``disc.core_radius`` the orders are lowered outside the core (:func:`outer_elements` of
+    ``mesh``, which it then needs)."""
     zone = problem.zone
+    outer: frozenset[int] = frozenset()
+    if disc.core_radius is not None:
+        if mesh is None:
+            raise ValueError("coupled_problem needs the mesh with a core_radius (its outer elements)")
+        outer = outer_elements(mesh, disc.core_radius)
     return CoupledProblem(
         formulation=SolidLaw(poisson_ratio=problem.poisson_ratio), crack_speed=problem.peclet,
         displacement_order=disc.order + disc.displacement_offset, potential_order=disc.order,
         displacement_dirichlet=("left|top|right", "top|ligament" if zone is None else "top", "mid"),
         potential_dirichlet="left|right|crack" if problem.immersed else "left|right",
-        supg=disc.supg, zone=zone, cohesive_length=problem.cohesive_length)
+        supg=disc.supg, zone=zone, cohesive_length=problem.cohesive_length, outer_elements=outer,
+        outer_orders=(disc.outer_order + disc.displacement_offset, disc.outer_order) if outer else None)
 
 
 def sheet_ndof(problem: SheetProblem, disc: SheetDiscretization) -> int:
     """The dofs of the sheet's solve (before condensation), from its mesh and spaces, without
     assembling anything: the input of :func:`memory_estimate`."""
-    return int(spaces(build_mesh(problem, disc), coupled_problem(problem, disc)).ndof)
+    mesh = build_mesh(problem, disc)
+    return int(spaces(mesh, coupled_problem(problem, disc, mesh)).ndof)
 
 
 def available_gib() -> float:
@@ -323,7 +342,7 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     mesh = build_mesh(problem, disc)
     timings["mesh_s"] = time.perf_counter() - t0
 
-    coupled = coupled_problem(problem, disc)
+    coupled = coupled_problem(problem, disc, mesh)
     law = coupled.formulation
     admitted: dict[str, float] = {}
 

@@ -1,0 +1,158 @@
+"""The 3D sheet at the scale of real sheets (t/l_ss up to 1e4): the lever that makes it fit, against
+the all-3D solve, and the large-t/l_ss law from computed points.
+
+Where the cost goes: the sheet's mesh is the strip's 2D mesh (about 210 elements, most of them in
+the tip grading) extruded over at most 8 x3 layers; at order 3/4 (mu/u) the condensed system has
+about 540 nonzeros a row and the direct solver's factor, not the assembly, takes the memory (at
+t/l_ss = 1e3: 1.4 GiB after the assembly, 9.4 GiB peak in the factorisation, umfpack; pardiso's
+nested-dissection ordering gives the same peak).  More than half of the 2D elements lie beyond
+r = 1 (h) of the front, where the sheet is in plane stress and its fields are smooth: the lever is
+the full orders only in a core around the front and mu of order ``outer_order`` (u one more)
+beyond it (``SheetDiscretization(core_radius=..., outer_order=...)``).
+
+Parts (``--part``):
+
+- ``lever``: at t/l_ss = 1e3 (t/h = 1, Pe = 1e3) the all-3D solve, the core on its layers, and the
+  lever (the core on layers graded by 4 from 0.25 l_ss, at most 8: they reach t/2 at t/l_ss = 1e4);
+  at t/l_ss = 1e4 (t/h = 1, Pe = 1e4) the lever, its richer neighbours (a core of 2, finer
+  layers, order 2/3 beyond the core: its convergence) and the all-3D default, which needs more
+  than the 8 GiB;
+- ``law``: the lever's points at t/l_ss = 1e3 ... 1e4 (t/h = 1 and 0.1, both face cases), from
+  which ``--write`` fits the law of 1 - f.
+
+Each solve in its own subprocess (``--one``), its peak resident set and CPU time from wait4; each
+run appended to benchmarks/results/sheet_scale_runs.jsonl as it finishes (a rerun skips the runs
+there).  ``--write`` writes benchmarks/results/sheet_scale.csv (+ _machine.json),
+sheet_scale_law.csv and docs/guide/generated/sheet_scale.md (the sheet page's tables).
+
+    OPENBLAS_NUM_THREADS=1 nice python benchmarks/sheet_scale.py --part lever
+    OPENBLAS_NUM_THREADS=1 nice python benchmarks/sheet_scale.py --part law
+    python benchmarks/sheet_scale.py --write
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("MKL_NUM_THREADS", "1")
+HERE = Path(__file__).parent
+RESULTS = HERE / "results"
+RUNS = RESULTS / "sheet_scale_runs.jsonl"
+PAGE = HERE.parent / "docs" / "guide" / "generated" / "sheet_scale.md"
+MEMORY_LIMIT = 8.0  # GiB: the issue's budget for one solve
+ALL_3D_LIMIT = 13.0  # GiB: the all-3D reference solves, run one at a time on the shared machine
+LAYERS_1E3 = {"surface_layer": 0.25, "layer_ratio": 0.3}  # benchmarks/sheet_large.py's layers
+CORE = {"core_radius": 1.0, "outer_order": 1}
+LAYERS = {"surface_layer": 0.25, "layer_ratio": 0.25, "max_layers": 8}  # reach t/2 from 0.25 l_ss at t/l_ss = 1e4
+LAW_LEVER = {**CORE, **LAYERS}
+LEVER = [  # (label, t/h, Pe, faces, options)
+    ("all-3D", 1.0, 1000.0, "immersed", {**LAYERS_1E3, "memory_limit": ALL_3D_LIMIT}),
+    ("core 1, outer 1/2", 1.0, 1000.0, "immersed", {**LAYERS_1E3, **CORE}),
+    ("lever", 1.0, 1000.0, "immersed", LAW_LEVER),
+    ("lever", 1.0, 10000.0, "immersed", LAW_LEVER),
+    ("lever, core 2", 1.0, 10000.0, "immersed", {**LAW_LEVER, "core_radius": 2.0}),
+    ("lever, finer layers", 1.0, 10000.0, "immersed",
+     {**CORE, "surface_layer": 0.125, "layer_ratio": 0.3, "max_layers": 10}),
+    ("lever, outer 2/3", 1.0, 10000.0, "immersed", {**LAW_LEVER, "outer_order": 2}),
+    ("all-3D", 1.0, 10000.0, "immersed", {"memory_limit": ALL_3D_LIMIT}),
+]
+LAW = [(t, pe, faces) for faces in ("immersed", "not-immersed") for t, pe in  # the ends of each curve first
+       ((1.0, 1000.0), (1.0, 10000.0), (0.1, 10000.0), (0.1, 100000.0), (1.0, 3000.0), (0.1, 30000.0))]
+
+
+def one(options: dict) -> dict:
+    """Solve one sheet in this process: the JSON-able row (with the local J*(x3))."""
+    from ngcrack.inputs.sheet import SheetDiscretization, SheetProblem
+    from ngcrack.models.sheet import solve_sheet
+
+    options = dict(options)
+    problem = SheetProblem(peclet=options.pop("Pe"), thickness=options.pop("thickness"),
+                           faces=options.pop("faces"))
+    limit = options.pop("memory_limit", MEMORY_LIMIT)
+    disc = SheetDiscretization(memory_limit_gib=limit, inverse="umfpack", **options)
+    t0 = time.perf_counter()
+    result = solve_sheet(problem, disc, keep_solution=False)
+    front = result.front
+    return {"J_over_Je": result.J_over_Je, "J_mid_over_Je": front.J_mid, "ndof": result.ndof,
+            "layers": len(front.layers) - 1, "memory_estimate_gib": front.memory_estimate_gib,
+            "x3": list(map(float, front.x3)), "J_x3": list(map(float, front.J_over_Je)),
+            "J_band": float(front.J_band), "solve_s": result.timings.get("solve_s"),
+            "wall_s": time.perf_counter() - t0, "J_spread": result.J_spread, "orders": disc.order_label()}
+
+
+def run(options: dict) -> dict:
+    """:func:`one` in a subprocess at low priority, with its peak resident set and CPU time."""
+    argv = ["nice", sys.executable, __file__, "--one", json.dumps(options)]
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _, status, usage = os.wait4(proc.pid, 0)
+    out, err = proc.stdout.read(), proc.stderr.read()
+    row = {"options": options, "process_s": time.perf_counter() - t0, "cpu_s": usage.ru_utime + usage.ru_stime,
+           "peak_rss_gib": usage.ru_maxrss / 2 ** 20}
+    if os.waitstatus_to_exitcode(status) != 0:
+        row["error"] = err.strip().splitlines()[-1] if err.strip() else "failed"
+    else:
+        row.update(json.loads(out.strip().splitlines()[-1]))
+    return row
+
+
+def done_runs() -> dict[str, dict]:
+    done = {}
+    if RUNS.exists():
+        for line in RUNS.read_text().splitlines():
+            if line.strip():
+                row = json.loads(line)
+                done[json.dumps(row["options"], sort_keys=True)] = row
+    return done
+
+
+def cases(part: str) -> list[tuple[str, dict]]:
+    if part == "lever":
+        return [(label, {"thickness": t, "Pe": pe, "faces": faces, **opts}) for label, t, pe, faces, opts in LEVER]
+    return [("lever", {"thickness": t, "Pe": pe, "faces": faces, **LAW_LEVER}) for t, pe, faces in LAW]
+
+
+def solve_part(part: str, only: str | None = None) -> None:
+    done = done_runs()
+    for label, options in cases(part):
+        if only and only != label and only != options["faces"]:
+            continue
+        key = json.dumps(options, sort_keys=True)
+        if key in done and "error" not in done[key]:
+            continue
+        row = {"label": label, **run(options)}
+        with open(RUNS, "a") as fh:
+            fh.write(json.dumps(row) + "\n")
+        done[key] = row
+        print(f"{label} {options}: J/Je = {row.get('J_over_Je')}, ndof {row.get('ndof')}, "
+              f"{row['cpu_s']:.0f} s CPU, {row['process_s']:.0f} s wall, {row['peak_rss_gib']:.2f} GiB "
+              f"{row.get('error', '')}", flush=True)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--one", default=None, help=argparse.SUPPRESS)
+    parser.add_argument("--part", choices=("lever", "law"), default=None)
+    parser.add_argument("--only", default=None, help="only the cases of this label or face case")
+    parser.add_argument("--write", action="store_true", help="write the CSV files and the page's tables")
+    args = parser.parse_args()
+    if args.one:
+        print(json.dumps(one(json.loads(args.one))))
+        return
+    if args.part:
+        solve_part(args.part, args.only)
+    if args.write:
+        from sheet_scale_report import write_all  # benchmarks/ is on sys.path
+
+        write_all(done_runs())
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,168 @@
+"""The results of benchmarks/sheet_scale.py: the lever against the all-3D solve, the points of the
+large-t/l_ss law with f against the 2D strips, the fitted law and the surface layer's width.
+
+Writes benchmarks/results/sheet_scale.csv (the lever), sheet_scale_law.csv (the points),
+sheet_scale_fit.csv (the law), sheet_scale_machine.json, sheet_scale_strips.json (the 2D strips'
+J*/J_e, solved here once at their default discretisation, as the map's), and the points into the
+package, ngcrack/io/data/sheet_scale.csv (read with the map by ngcrack.io.tables.sheet_fraction).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
+
+HERE = Path(__file__).parent
+RESULTS = HERE / "results"
+STRIPS = RESULTS / "sheet_scale_strips.json"
+PACKAGE = HERE.parent / "ngcrack" / "io" / "data" / "sheet_scale.csv"
+LAW_LABEL = "lever"
+TWIN = 1e-6  # two runs whose J*/J_e agree within this are the same solve (the lever part's point reused)
+
+
+def strip_values(keys: list[tuple[str, float]]) -> dict[str, list[float]]:
+    """{"faces Pe": [J plane stress, J plane strain at the matched Pe]} of the 2D strips, solved once
+    (cached in sheet_scale_strips.json)."""
+    import ngcrack as nc
+
+    cache = json.loads(STRIPS.read_text()) if STRIPS.exists() else {}
+    for faces, pe in keys:
+        key = f"{faces} {pe:g}"
+        if key not in cache:
+            sheet = nc.SheetProblem(peclet=pe, thickness=1.0, faces=faces)
+            strips = (sheet.plane_stress_strip(), sheet.plane_strain_strip())
+            cache[key] = [nc.solve(strip).J_over_Je for strip in strips]
+    STRIPS.write_text(json.dumps(cache, indent=1, sort_keys=True) + "\n")
+    return cache
+
+
+def surface_width(row: dict) -> float:
+    """The deficit width of the free face's layer: (t/2)(1 - J_mean/J_mid), the depth over which
+    J*(x3) would have to vanish, the rest of the half-thickness at the mid-plane's value, to give
+    the thickness mean (units of h)."""
+    return 0.5 * row["options"]["thickness"] * (1 - row["J_over_Je"] / row["J_mid_over_Je"])
+
+
+def recovery_depth(row: dict, fraction: float = 0.5) -> float:
+    """The depth from the free face (units of h) at which the local J*(x3) has recovered
+    ``fraction`` of the way from its value on the level next to the face to the mid-plane's
+    (linear between the levels); NaN where it never does."""
+    half = 0.5 * row["options"]["thickness"]
+    x3, J = np.array(row["x3"]) * half, np.array(row["J_x3"])
+    depth, values = (half - x3)[::-1], J[::-1]  # from the face inward
+    if len(values) < 3:
+        return math.nan
+    target = values[1] + fraction * (J[0] - values[1])
+    for k in range(1, len(values) - 1):
+        a, b = values[k] - target, values[k + 1] - target
+        if a <= 0 <= b or b <= 0 <= a:
+            return float(depth[k] + (depth[k + 1] - depth[k]) * (0 - a) / (b - a) if b != a else depth[k])
+    return math.nan
+
+
+def lever_rows(runs: dict[str, dict]) -> list[dict]:
+    """The lever table: each lever-part run with its error against the reference of its t/l_ss
+    (the all-3D solve where it ran, else the richest lever run, named)."""
+    from sheet_scale import LEVER
+
+    rows = []
+    by_case: dict[tuple, list[tuple[str, dict]]] = {}
+    for label, t, pe, faces, opts in LEVER:
+        key = json.dumps({"thickness": t, "Pe": pe, "faces": faces, **opts}, sort_keys=True)
+        if key in runs:
+            by_case.setdefault((t, pe, faces), []).append((label, runs[key]))
+    for (t, pe, faces), items in by_case.items():
+        solved = [(label, r) for label, r in items if "error" not in r]
+        full = [(label, r) for label, r in solved if label == "all-3D"]
+        ref_label, ref = full[0] if full else max(solved, key=lambda item: item[1]["ndof"])
+        for label, r in items:
+            ok = "error" not in r
+            rows.append({"thickness": t, "Pe": pe, "faces": faces, "t_over_lss": t * pe, "variant": label,
+                         "orders": r.get("orders", ""), "layers": r.get("layers"), "ndof": r.get("ndof"),
+                         "J_over_Je": r.get("J_over_Je"), "reference": ref_label,
+                         "error": r["J_over_Je"] - ref["J_over_Je"] if ok else None,
+                         "peak_rss_gib": r["peak_rss_gib"], "cpu_s": r["cpu_s"], "wall_s": r["process_s"],
+                         "memory_estimate_gib": r.get("memory_estimate_gib"), "failed": r.get("error", "")})
+    return rows
+
+
+def law_rows(runs: dict[str, dict]) -> list[dict]:
+    """The law's points: the lever's runs of the law part, with f of the mean and of the mid-plane
+    against the 2D strips, and the surface layer's widths."""
+    from sheet_scale import cases
+
+    points = [runs[json.dumps(o, sort_keys=True)] for _, o in cases("law") if json.dumps(o, sort_keys=True) in runs]
+    points = [p for p in points if "error" not in p]
+    strips = strip_values(sorted({(p["options"]["faces"], p["options"]["Pe"]) for p in points}))
+    rows = []
+    for p in points:
+        o = p["options"]
+        ps, pe = strips[f"{o['faces']} {o['Pe']:g}"]
+        t, lss = o["thickness"], 1.0 / o["Pe"]
+        width, depth = surface_width(p), recovery_depth(p)
+        f_mean = (ps - p["J_over_Je"]) / (ps - pe)
+        rows.append({"faces": o["faces"], "thickness": t, "Pe": o["Pe"], "t_over_lss": t / lss,
+                     "J_over_Je": p["J_over_Je"], "J_mid_over_Je": p["J_mid_over_Je"], "J_plane_stress": ps,
+                     "J_plane_strain": pe, "f_mean": f_mean,
+                     "f_mid": (ps - p["J_mid_over_Je"]) / (ps - pe), "one_minus_f": 1 - f_mean,
+                     "deficit_width_over_lss": width / lss, "deficit_width_over_t": width / t,
+                     "recovery_depth_over_lss": depth / lss, "ndof": p["ndof"], "layers": p["layers"],
+                     "peak_rss_gib": p["peak_rss_gib"], "cpu_s": p["cpu_s"], "wall_s": p["process_s"]})
+    return rows
+
+
+def fit(points: list[dict], key: str = "one_minus_f") -> dict:
+    """Least squares of log(key) = log A - b log(t/l_ss): b, its standard error, A and the largest
+    residual (in log)."""
+    x = np.log([p["t_over_lss"] for p in points])
+    y = np.log([p[key] for p in points])
+    if len(points) < 2 or np.ptp(x) == 0:
+        return {}
+    slope, intercept = np.polyfit(x, y, 1)
+    resid = y - (intercept + slope * x)
+    se = (math.sqrt(float(resid @ resid) / (len(x) - 2) / float(((x - x.mean()) ** 2).sum()))
+          if len(x) > 2 else math.nan)
+    return {"exponent": -float(slope), "exponent_se": se, "A": math.exp(float(intercept)),
+            "largest_residual": float(np.abs(resid).max()), "points": len(points),
+            "t_over_lss_low": float(math.exp(x.min())), "t_over_lss_high": float(math.exp(x.max()))}
+
+
+def fit_rows(law: list[dict]) -> list[dict]:
+    """The law of 1 - f (and of the deficit width over l_ss) for each face case: at each thickness,
+    pooled, and the local exponents between neighbouring points of one thickness."""
+    rows = []
+    for faces in ("immersed", "not-immersed"):
+        mine = [r for r in law if r["faces"] == faces and r["one_minus_f"] > 0]
+        for t in sorted({r["thickness"] for r in mine}):
+            curve = sorted((r for r in mine if r["thickness"] == t), key=lambda r: r["t_over_lss"])
+            for a, b in zip(curve, curve[1:]):
+                rows.append({"faces": faces, "kind": "local", "thickness": t, "t_over_lss_low": a["t_over_lss"],
+                             "t_over_lss_high": b["t_over_lss"], "points": 2,
+                             "exponent": -math.log(b["one_minus_f"] / a["one_minus_f"])
+                             / math.log(b["t_over_lss"] / a["t_over_lss"])})
+            if len(curve) >= 2:
+                rows.append({"faces": faces, "kind": "fit", "thickness": t, **fit(curve)})
+        if len({r["thickness"] for r in mine}) > 1:
+            rows.append({"faces": faces, "kind": "fit, pooled", "thickness": "", **fit(mine)})
+    return rows
+
+
+def write_all(runs: dict[str, dict]) -> None:
+    lever = lever_rows(runs)
+    law = law_rows(runs)
+    write_rows(RESULTS / "sheet_scale.csv", lever)
+    write_rows(RESULTS / "sheet_scale_law.csv", law)
+    write_rows(RESULTS / "sheet_scale_fit.csv", fit_rows(law))
+    write_rows(PACKAGE, [{k: r[k] for k in ("faces", "thickness", "Pe", "t_over_lss", "J_over_Je", "J_plane_stress",
+                                            "J_plane_strain", "f_mean")} for r in law])
+    (RESULTS / "sheet_scale_machine.json").write_text(json.dumps(machine_info(
+        source="benchmarks/sheet_scale.py", note="2 cores shared with other sessions: wall times are upper bounds; "
+        "cpu_s is the solving subprocess's user + system time, peak_rss_gib its maximum resident set"),
+        indent=1) + "\n")
+    for row in lever + law:
+        print({k: (f"{v:.5g}" if isinstance(v, float) else v) for k, v in row.items()})

@@ -1,0 +1,89 @@
+"""The 3D sheet's core (SheetDiscretization(core_radius=..., outer_order=...)): the full orders
+near the front, lower ones beyond (benchmarks/sheet_scale.py, docs/guide/sheet.md, "Real
+sheets")."""
+
+from __future__ import annotations
+
+import ngsolve as ngs
+import numpy as np
+import pytest
+
+import ngcrack as nc
+from ngcrack.fem.assembly import spaces
+from ngcrack.models import sheet
+
+THIN = nc.SheetProblem(peclet=1.0, thickness=0.02)
+ORDER2 = nc.SheetDiscretization(order=2)
+CORE2 = nc.SheetDiscretization(order=2, core_radius=1.0, outer_order=1)
+
+
+@pytest.mark.unit
+@pytest.mark.parametrize("options, message", [
+    ({"core_radius": 0.5}, r"core_radius = 0.5 must exceed the largest J\* radius 0.8"),
+    ({"core_radius": 0.0}, r"core_radius"),
+    ({"order": 2, "outer_order": 3}, r"outer_order = 3 must lie in \[1, order = 2\]"),
+    ({"outer_order": 0}, r"outer_order"),
+])
+def test_core_settings_are_checked(options, message):
+    with pytest.raises(ValueError, match=message):
+        nc.SheetDiscretization(**options)
+
+
+@pytest.mark.unit
+def test_outer_elements_lie_wholly_beyond_the_core():
+    """The outer elements are those whose every vertex is at least core_radius from the front; the
+    spaces lose dofs there only, and a core larger than the strip changes nothing."""
+    mesh = sheet.build_mesh(THIN, ORDER2)
+    outer = sheet.outer_elements(mesh, 1.0)
+    xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
+    r = np.hypot(xy[:, 0], xy[:, 1])
+    for el in mesh.Elements(ngs.VOL):
+        assert (el.nr in outer) == bool(min(r[v.nr] for v in el.vertices) >= 1.0)
+    assert 0 < len(outer) < mesh.ne
+    full = spaces(mesh, sheet.coupled_problem(THIN, ORDER2, mesh))
+    lowered = spaces(mesh, sheet.coupled_problem(THIN, CORE2, mesh))
+    assert lowered.ndof < full.ndof
+    everywhere = nc.SheetDiscretization(order=2, core_radius=1e3, outer_order=1)
+    assert spaces(mesh, sheet.coupled_problem(THIN, everywhere, mesh)).ndof == full.ndof
+    assert sheet.sheet_ndof(THIN, CORE2) == lowered.ndof
+
+
+@pytest.mark.unit
+def test_lowered_spaces_are_conforming_and_keep_the_core_order():
+    """A polynomial of the core's order is interpolated exactly on the core's elements (set there
+    alone: Set averages element-wise projections, and an outer element's cannot hold it), one of the
+    outer order everywhere: the faces and edges shared with the core keep its order, and the
+    lowered space is still one H1 space (no jump across the core's boundary)."""
+    mesh = sheet.build_mesh(THIN, ORDER2)
+    fes = spaces(mesh, sheet.coupled_problem(THIN, CORE2, mesh))
+    u = ngs.GridFunction(fes)
+    mu = u.components[3]  # mu: order 2 in the core, 1 beyond it
+    outer = sheet.outer_elements(mesh, 1.0)
+    core = ngs.BitArray(mesh.ne)
+    core.Clear()
+    for el in mesh.Elements(ngs.VOL):
+        if el.nr not in outer:
+            core.Set(el.nr)
+    quadratic = ngs.x * ngs.y + 0.3 * ngs.z ** 2
+    mu.Set(quadratic, definedonelements=core)
+    error = ngs.Integrate((mu - quadratic) ** 2 * ngs.dx(definedonelements=core), mesh)
+    assert error < 1e-20
+    linear = 1 + 0.2 * ngs.x - 0.4 * ngs.y + 3 * ngs.z
+    mu.Set(linear)
+    assert ngs.Integrate((mu - linear) ** 2, mesh) < 1e-20
+
+
+@pytest.mark.verification
+def test_core_keeps_the_thin_sheet_at_the_full_order(solved):
+    """With the full order 2/3 only within r = 1 of the front and 1/2 beyond, the thin sheet's
+    thickness mean moves by 1.5e-4 (measured: +1.51e-4).  Here l_ss = h, so the diffusion zone
+    reaches beyond the core: the worst case of the lever, which is meant for l_ss << 1 (at
+    t/l_ss = 1e3, Pe = 1e3, order 3/4 with 1/2 beyond r = 1: -4.7e-5 against the all-3D solve,
+    benchmarks/results/sheet_scale.csv).  Still within the default accuracy 1e-3, and still the
+    plane-stress strip's within 1e-3."""
+    full = solved(THIN, ORDER2, keep_solution=False, snapshot=False)
+    core = solved(THIN, CORE2, keep_solution=False, snapshot=False)
+    assert core.ndof < 0.8 * full.ndof
+    assert abs(core.J_over_Je - full.J_over_Je) < 3e-4
+    assert abs(core.J_over_Je - solved(THIN.plane_stress_strip()).J_over_Je) < 1e-3
+    assert "beyond r = 1" in core.discretization.order_label()
