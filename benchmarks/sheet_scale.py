@@ -52,16 +52,26 @@ LAYERS_1E3 = {"surface_layer": 0.25, "layer_ratio": 0.3}  # benchmarks/sheet_lar
 CORE = {"core_radius": 1.0, "outer_order": 1}
 LAYERS = {"surface_layer": 0.25, "layer_ratio": 0.25, "max_layers": 8}  # reach t/2 from 0.25 l_ss at t/l_ss = 1e4
 LAW_LEVER = {**CORE, **LAYERS}
+COARSE_PLANE = {"maxh": 1.0, "tip_maxh": 0.1}  # the in-plane base of the sheet choice table's coarse rows
 LEVER = [  # (label, t/h, Pe, faces, options)
     ("all-3D", 1.0, 1000.0, "immersed", {**LAYERS_1E3, "memory_limit": ALL_3D_LIMIT}),
     ("core 1, outer 1/2", 1.0, 1000.0, "immersed", {**LAYERS_1E3, **CORE}),
     ("lever", 1.0, 1000.0, "immersed", LAW_LEVER),
     ("lever", 1.0, 10000.0, "immersed", LAW_LEVER),
     ("lever, core 2", 1.0, 10000.0, "immersed", {**LAW_LEVER, "core_radius": 2.0}),
+    ("lever", 0.1, 100000.0, "immersed", LAW_LEVER),
+    ("lever + coarse plane", 0.1, 100000.0, "immersed", {**LAW_LEVER, **COARSE_PLANE}),
+    ("lever + coarse plane", 1.0, 10000.0, "immersed", {**LAW_LEVER, **COARSE_PLANE}),
     ("lever, finer layers", 1.0, 10000.0, "immersed",
      {**CORE, "surface_layer": 0.125, "layer_ratio": 0.3, "max_layers": 10}),
     ("lever, outer 2/3", 1.0, 10000.0, "immersed", {**LAW_LEVER, "outer_order": 2}),
     ("all-3D", 1.0, 10000.0, "immersed", {"memory_limit": ALL_3D_LIMIT}),
+    ("lever", 0.1, 10000.0, "immersed", LAW_LEVER),
+    ("lever, finer plane", 0.1, 10000.0, "immersed", {**LAW_LEVER, "tip_maxh": 0.025}),
+    ("lever, 7 layers", 0.1, 100000.0, "immersed", {**LAW_LEVER, "layer_ratio": 0.2, "max_layers": 7}),
+    ("lever, 7 layers", 1.0, 10000.0, "immersed", {**LAW_LEVER, "layer_ratio": 0.2, "max_layers": 7}),
+    ("all-3D", 0.1, 1000.0, "immersed", {**LAYERS_1E3, "memory_limit": ALL_3D_LIMIT}),
+    ("lever", 0.1, 1000.0, "immersed", LAW_LEVER),
 ]
 LAW = [(t, pe, faces) for faces in ("immersed", "not-immersed") for t, pe in  # the ends of each curve first
        ((1.0, 1000.0), (1.0, 10000.0), (0.1, 10000.0), (0.1, 100000.0), (1.0, 3000.0), (0.1, 30000.0))]

@@ -489,17 +489,21 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 @pytest.mark.unit
 def test_sheet_map_ships_and_interpolates():
-    """The shipped map (benchmarks/sheet_map.py -> ngcrack/io/data/sheet_map.csv): f grows with
-    t/l_ss from plane stress (0) toward plane strain (1), and every value carries its source."""
+    """The shipped map (benchmarks/sheet_map.py -> ngcrack/io/data/sheet_map.csv, with its far end
+    benchmarks/sheet_scale.py -> ngcrack/io/data/sheet_scale.csv): f grows with t/l_ss from plane
+    stress (0) toward plane strain (1) and past it (computed: 1.01-1.03 at t/l_ss = 1e4), beyond
+    the computed 1e4 it is held with 1 within its bar, and every value carries its source."""
     from ngcrack.io.tables import sheet_fraction
 
     table = sheet_fraction()
     for faces in ("immersed", "not-immersed"):
         small, _, source = table(faces, 1e-3, 0.1)
         assert abs(small) < 0.05 and "plane stress" in source
-        values = [table(faces, x, 0.1)[0] for x in (1.0, 10.0, 100.0, 1e4)]
-        assert values[0] < values[1] < values[2] < values[3] <= 1.0
-        assert "extrapolated" in table(faces, 1e6, 0.1)[2]
+        values = [table(faces, x, 0.1)[0] for x in (1.0, 10.0, 100.0, 1e3, 1e4)]
+        assert values[0] < values[1] < values[2] < values[3] < values[4]
+        assert values[2] < 1.0 < values[4] < 1.05
+        far, error, source = table(faces, 1e6, 0.1)
+        assert "held" in source and far == values[4] and abs(far - 1) <= error < 0.1
         assert table(faces, 10.0, 0.1)[2] == "map"
         # at a measured point the table returns the measurement
         for fc, t, x, f in table.rows:

@@ -88,8 +88,8 @@ def sheet_applied() -> str:
             + "[The 3D sheet page](../sheet.md#what-it-means-for-experiments): the ratio of the intrinsic "
               "toughness the 3D sheet gives to the plane-stress inversion at the same measured strain, for "
               "the paper's Section 6.3 speeds and sheets 0.5-3 mm thick (`benchmarks/sheet_applied.py`; "
-              "beyond the largest $t/l_{ss}$ of [the map](sheet_map.md), $f$ follows the fit "
-              "$1 - f = A\\,(t/l_{ss})^{-1/2}$ and says so in `source`).\n\n" + START
+              "beyond $t/l_{ss} = 10^4$, the far end computed for [the map](sheet_map.md), $f$ is held at "
+              "its value there with 1 within its bar, and says so in `source`).\n\n" + START
             + csv_table("sheet_applied.csv", {
                 "faces": None, "thickness_mm": "g", "speed_mm_s": "g", "Pe": "g", "t_over_lss": "g",
                 "f": ".3f", "f_error": ".3f", "Lambda_plane_stress": ".4f", "Lambda_sheet": ".4f",

@@ -396,35 +396,39 @@ class SheetFraction:
     t/h); the error bar is half the difference between the two thicknesses bracketing t/h, or,
     where one thickness alone reaches this t/l_ss, its difference to the pooled fit below and to 1 (f
     depends on t/h as well as on t/l_ss: at t/l_ss = 10 the map has f = 0.27 at t/h = 0.01 and 0.44
-    at t/h = 1).  Below a curve's smallest t/l_ss, f goes linearly to 0 (plane stress).  Beyond
-    every curve's largest t/l_ss, 1 - f follows the power law A (t/l_ss)^b fitted (least squares in
-    log-log) to the points at t/l_ss >= :attr:`FIT_FROM`; its error bar covers everything from f at
-    the map's largest t/l_ss to 1 (f grows with t/l_ss over the whole map; whether it saturates
-    below 1 beyond it is not known), and at least (1 - f) (e^r - 1), r the largest residual of the
-    fit in log(1 - f).  The map's far end (t/l_ss = 1e3 ... 1e4 at t/h = 1 and 0.1,
-    :data:`SHEET_SCALE_NAME`) is computed, so the fit is over t/l_ss >= :attr:`FIT_FROM` = 1e3,
-    the law measured there (benchmarks/results/sheet_scale_fit.csv), and it is used only beyond
-    the computed points.  Returns ``(f, error, source)``, source ``"map"``, ``"map, toward plane
-    stress"`` or ``"map, extrapolated as 1 - f = A (t/l_ss)^b"``.
+    at t/h = 1).  Below a curve's smallest t/l_ss, f goes linearly to 0 (plane stress).  Beyond the
+    largest t/l_ss of the curves that reach :attr:`HOLD_FROM` (the map's computed far end,
+    :data:`SHEET_SCALE_NAME`), f is held at their values there, with the bar the larger of |f - 1|
+    (as t/l_ss grows the sheet and the plane-strain strip tend to the same fast limit, so f -> 1),
+    the curve's change over its last computed decade and half the spread between the thicknesses:
+    1 - f follows no power law there (it changes sign; docs/guide/sheet.md, "The large-t/l_ss
+    law").  Only where no curve reaches this t/l_ss (a map without its far end), 1 - f follows the
+    power law A (t/l_ss)^b fitted (least squares in log-log) to the points at t/l_ss >=
+    :attr:`FIT_FROM` with f < 1, its bar from f at the map's largest t/l_ss to 1, and at least
+    (1 - f) (e^r - 1), r the largest residual of the fit in log(1 - f).
+    Returns ``(f, error, source)``, source ``"map"``, ``"map, toward plane stress"``, ``"map,
+    held beyond its largest t/l_ss"`` or ``"map, extrapolated as 1 - f = A (t/l_ss)^b"``.
     """
 
     rows: tuple
     FIT_FROM = 1000.0
+    HOLD_FROM = 5000.0
     poisson_ratio = 0.2414
 
     @classmethod
     def load(cls, path, *more) -> SheetFraction:
         """The rows of the map ``path`` and of the further maps ``more`` (the same columns; a row
-        whose ``status`` is not ``ok``, or without ``f_mean``, is left out)."""
+        whose ``status`` is not ``ok``, or without ``f_mean``, is left out; a later map's row
+        replaces an earlier one's at the same faces, t/h and t/l_ss)."""
         import csv
 
-        rows = []
+        rows: dict[tuple[str, float, float], float] = {}
         for source in (path, *more):
             with open(source, newline="") as fh:
-                rows += [r for r in csv.DictReader(fh)
-                         if r.get("status", "ok") == "ok" and r["f_mean"] not in ("", "nan")]
-        return cls(rows=tuple((r["faces"], float(r["thickness"]), float(r["t_over_lss"]), float(r["f_mean"]))
-                              for r in rows))
+                for r in csv.DictReader(fh):
+                    if r.get("status", "ok") == "ok" and r["f_mean"] not in ("", "nan"):
+                        rows[r["faces"], float(r["thickness"]), float(r["t_over_lss"])] = float(r["f_mean"])
+        return cls(rows=tuple((*key, f) for key, f in rows.items()))
 
     def curves(self, faces: str) -> dict[float, tuple[np.ndarray, np.ndarray]]:
         """{t/h: (t/l_ss ascending, f)} of the computed points of ``faces``."""
@@ -458,7 +462,7 @@ class SheetFraction:
         if not curves:
             raise ValueError(f"the sheet map has no points for {faces} faces")
         x = float(t_over_lss)
-        values, sources = [], set()
+        values, sources, held = [], set(), []
         for xs, fs in curves.values():
             if x <= xs[0]:
                 values.append(fs[0] * x / xs[0])
@@ -466,6 +470,11 @@ class SheetFraction:
             elif x <= xs[-1]:
                 values.append(float(np.interp(np.log10(x), np.log10(xs), fs)))
                 sources.add("map")
+            elif xs[-1] >= self.HOLD_FROM:  # a computed far end: f held there, 1 within the bar
+                values.append(float(fs[-1]))
+                decade = float(np.interp(np.log10(xs[-1]) - 1, np.log10(xs), fs))
+                held.append(float(max(abs(fs[-1] - 1), abs(fs[-1] - decade))))
+                sources.add("map, held beyond its largest t/l_ss")
             else:
                 values.append(math.nan)
         ts = np.array(list(curves))
@@ -480,6 +489,9 @@ class SheetFraction:
             return f, error, "map, extrapolated as 1 - f = A (t/l_ss)^b"
         lt, vs = np.log10(ts[known]), np.array(values)[known]
         f = float(np.interp(math.log10(thickness), lt, vs))
+        if held:
+            error = float(max(held + ([0.5 * float(np.ptp(vs))] if len(vs) > 1 else [])))
+            return f, error, "map, held beyond its largest t/l_ss"
         if len(lt) > 1:
             k = int(np.clip(np.searchsorted(lt, math.log10(thickness)), 1, len(lt) - 1))
             error = 0.5 * abs(float(vs[k] - vs[k - 1]))
