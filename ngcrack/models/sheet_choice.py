@@ -25,7 +25,8 @@ SHEET_TOLERANCE = 1e-3
 """The accuracy asked for on the thickness mean J*/J_e by default."""
 SAFETY = 3.0
 """A row holds for ``tol`` when this times its error against the reference is at most ``tol``."""
-CHOICE_KNOBS = ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio", "max_layers")
+CHOICE_KNOBS = ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio", "max_layers", "core_radius",
+                "outer_order")
 """The SheetDiscretization fields a row of the table sets (empty: the default's)."""
 TABLE = "sheet_choice_table.csv"
 
@@ -42,7 +43,7 @@ def table_rows() -> tuple[dict, ...]:
         for knob in CHOICE_KNOBS:
             if row.get(knob, "") != "":
                 value = float(row[knob])
-                settings[knob] = int(value) if knob in ("order", "max_layers") else value
+                settings[knob] = int(value) if knob in ("order", "max_layers", "outer_order") else value
         rows.append({"variant": row["variant"], "t_over_lss_low": float(row["t_over_lss_low"]),
                      "t_over_lss_high": float(row["t_over_lss_high"]), "error": float(row["error"]),
                      "ndof": int(row["ndof"]), "memory_factor": float(row["memory_factor"]),
