@@ -438,7 +438,7 @@ def test_sheet_choice_is_the_cheapest_measured_one_that_fits():
     holding = [r for r in table_rows() if r["t_over_lss_low"] <= 200 <= r["t_over_lss_high"]
                and SAFETY * r["error"] <= 1e-3]
     assert choice.variant in {r["variant"] for r in holding}
-    outside = sheet_choice(nc.SheetProblem(peclet=1e3, thickness=1.0), 1e-3, limit_gib=1e9)  # t/l_ss = 1000
+    outside = sheet_choice(nc.SheetProblem(peclet=1e5, thickness=1.0), 1e-3, limit_gib=1e9)  # t/l_ss = 1e5
     assert outside.source == "default" and "outside the bands" in outside.note
     with pytest.raises(MemoryError, match=r"would need about .* GiB .* against the limit 0.001 GiB"):
         sheet_choice(thick, 1e-3, limit_gib=1e-3)
