@@ -72,6 +72,10 @@ LEVER = [  # (label, t/h, Pe, faces, options)
     ("lever, 7 layers", 1.0, 10000.0, "immersed", {**LAW_LEVER, "layer_ratio": 0.2, "max_layers": 7}),
     ("all-3D", 0.1, 1000.0, "immersed", {**LAYERS_1E3, "memory_limit": ALL_3D_LIMIT}),
     ("lever", 0.1, 1000.0, "immersed", LAW_LEVER),
+    ("lever, finer plane", 1.0, 10000.0, "immersed", {**LAW_LEVER, "tip_maxh": 0.025}),
+    ("lever, finest plane", 0.1, 10000.0, "immersed", {**LAW_LEVER, "tip_maxh": 0.0125}),
+    ("lever, finer plane", 1.0, 1000.0, "immersed", {**LAW_LEVER, "tip_maxh": 0.025}),
+    ("lever, finer plane", 1.0, 3000.0, "immersed", {**LAW_LEVER, "tip_maxh": 0.025}),
 ]
 LAW = [(t, pe, faces) for faces in ("immersed", "not-immersed") for t, pe in  # the ends of each curve first
        ((1.0, 1000.0), (1.0, 10000.0), (0.1, 10000.0), (0.1, 100000.0), (1.0, 3000.0), (0.1, 30000.0))]

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
+from sheet_scale import LAW_LEVER
 
 HERE = Path(__file__).parent
 RESULTS = HERE / "results"
@@ -91,6 +92,30 @@ def lever_rows(runs: dict[str, dict]) -> list[dict]:
     return rows
 
 
+def plane_changes(runs: dict[str, dict]) -> tuple[dict, float]:
+    """The in-plane refinement of the lever: {(faces, t/h, Pe): J*/J_e(tip_maxh halved) - J*/J_e}
+    where it was solved, and q, the ratio of the second halving's change to the first's where both
+    were (the geometric series' ratio: what is left after the first halving is about
+    q/(1 - q) times its change)."""
+    by_case: dict[tuple, dict[float, float]] = {}
+    for r in runs.values():
+        o = r["options"]
+        if "error" in r or not str(r.get("label", "")).startswith("lever") or "core_radius" not in o:
+            continue
+        rest = {k: v for k, v in o.items() if k not in ("thickness", "Pe", "faces", "tip_maxh")}
+        if rest != LAW_LEVER:
+            continue
+        by_case.setdefault((o["faces"], o["thickness"], o["Pe"]), {})[o.get("tip_maxh", 0.05)] = r["J_over_Je"]
+    changes, ratios = {}, []
+    for key, js in by_case.items():
+        sizes = sorted(js, reverse=True)
+        if len(sizes) >= 2:
+            changes[key] = js[sizes[1]] - js[sizes[0]]
+        if len(sizes) >= 3:
+            ratios.append((js[sizes[2]] - js[sizes[1]]) / (js[sizes[1]] - js[sizes[0]]))
+    return changes, max(ratios, default=0.5)
+
+
 def law_rows(runs: dict[str, dict]) -> list[dict]:
     """The law's points: the lever's runs of the law part, with f of the mean and of the mid-plane
     against the 2D strips, and the surface layer's widths."""
@@ -99,6 +124,7 @@ def law_rows(runs: dict[str, dict]) -> list[dict]:
     points = [runs[json.dumps(o, sort_keys=True)] for _, o in cases("law") if json.dumps(o, sort_keys=True) in runs]
     points = [p for p in points if "error" not in p]
     strips = strip_values(sorted({(p["options"]["faces"], p["options"]["Pe"]) for p in points}))
+    changes, q = plane_changes(runs)
     rows = []
     for p in points:
         o = p["options"]
@@ -106,9 +132,15 @@ def law_rows(runs: dict[str, dict]) -> list[dict]:
         t, lss = o["thickness"], 1.0 / o["Pe"]
         width, depth = surface_width(p), recovery_depth(p)
         f_mean = (ps - p["J_over_Je"]) / (ps - pe)
+        own = changes.get((o["faces"], t, o["Pe"]))
+        change = abs(own) if own is not None else max(
+            [abs(c) for (_, tc, _), c in changes.items() if tc == t], default=math.nan)
+        # the bar: the first halving's change and what the geometric series leaves after it
+        f_error = change / (1 - q) / (ps - pe)
         rows.append({"faces": o["faces"], "thickness": t, "Pe": o["Pe"], "t_over_lss": t / lss,
                      "J_over_Je": p["J_over_Je"], "J_mid_over_Je": p["J_mid_over_Je"], "J_plane_stress": ps,
-                     "J_plane_strain": pe, "f_mean": f_mean,
+                     "J_plane_strain": pe, "f_mean": f_mean, "f_error": f_error,
+                     "J_change_tip_maxh_halved": own if own is not None else "",
                      "f_mid": (ps - p["J_mid_over_Je"]) / (ps - pe), "one_minus_f": 1 - f_mean,
                      "deficit_width_over_lss": width / lss, "deficit_width_over_t": width / t,
                      "recovery_depth_over_lss": depth / lss, "ndof": p["ndof"], "layers": p["layers"],
@@ -159,7 +191,7 @@ def write_all(runs: dict[str, dict]) -> None:
     write_rows(RESULTS / "sheet_scale_law.csv", law)
     write_rows(RESULTS / "sheet_scale_fit.csv", fit_rows(law))
     write_rows(PACKAGE, [{k: r[k] for k in ("faces", "thickness", "Pe", "t_over_lss", "J_over_Je", "J_plane_stress",
-                                            "J_plane_strain", "f_mean")} for r in law])
+                                            "J_plane_strain", "f_mean", "f_error")} for r in law])
     (RESULTS / "sheet_scale_machine.json").write_text(json.dumps(machine_info(
         source="benchmarks/sheet_scale.py", note="2 cores shared with other sessions: wall times are upper bounds; "
         "cpu_s is the solving subprocess's user + system time, peak_rss_gib its maximum resident set"),

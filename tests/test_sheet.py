@@ -491,8 +491,9 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 def test_sheet_map_ships_and_interpolates():
     """The shipped map (benchmarks/sheet_map.py -> ngcrack/io/data/sheet_map.csv, with its far end
     benchmarks/sheet_scale.py -> ngcrack/io/data/sheet_scale.csv): f grows with t/l_ss from plane
-    stress (0) toward plane strain (1) and past it (computed: 1.01-1.03 at t/l_ss = 1e4), beyond
-    the computed 1e4 it is held with 1 within its bar, and every value carries its source."""
+    stress (0) toward plane strain (1), past it at t/l_ss = 1e4 on the sheet's in-plane mesh
+    (1.01-1.03, with bars from that mesh's refinement that cover 1), held beyond with 1 within its
+    bar, and every value carries its source."""
     from ngcrack.io.tables import sheet_fraction
 
     table = sheet_fraction()
@@ -502,6 +503,7 @@ def test_sheet_map_ships_and_interpolates():
         values = [table(faces, x, 0.1)[0] for x in (1.0, 10.0, 100.0, 1e3, 1e4)]
         assert values[0] < values[1] < values[2] < values[3] < values[4]
         assert values[2] < 1.0 < values[4] < 1.05
+        assert abs(values[4] - 1) <= table(faces, 1e4, 0.1)[1]  # the far end's own bar
         far, error, source = table(faces, 1e6, 0.1)
         assert "held" in source and far == values[4] and abs(far - 1) <= error < 0.1
         assert table(faces, 10.0, 0.1)[2] == "map"

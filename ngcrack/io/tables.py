@@ -400,7 +400,9 @@ class SheetFraction:
     largest t/l_ss of the curves that reach :attr:`HOLD_FROM` (the map's computed far end,
     :data:`SHEET_SCALE_NAME`), f is held at their values there, with the bar the larger of |f - 1|
     (as t/l_ss grows the sheet and the plane-strain strip tend to the same fast limit, so f -> 1),
-    the curve's change over its last computed decade and half the spread between the thicknesses:
+    the curve's change over its last computed decade and half the spread between the thicknesses
+    (and every bar at least the discretisation bar of the computed points near this t/l_ss,
+    :meth:`point_error`):
     1 - f follows no power law there (it changes sign; docs/guide/sheet.md, "The large-t/l_ss
     law").  Only where no curve reaches this t/l_ss (a map without its far end), 1 - f follows the
     power law A (t/l_ss)^b fitted (least squares in log-log) to the points at t/l_ss >=
@@ -411,6 +413,10 @@ class SheetFraction:
     """
 
     rows: tuple
+    errors: tuple = ()
+    """((faces, t/h, t/l_ss, f_error), ...): the discretisation bars a map gives its points
+    (``f_error``; the far end's, from its in-plane refinement), which the bar of an interpolated
+    f includes."""
     FIT_FROM = 1000.0
     HOLD_FROM = 5000.0
     poisson_ratio = 0.2414
@@ -423,12 +429,25 @@ class SheetFraction:
         import csv
 
         rows: dict[tuple[str, float, float], float] = {}
+        errors: dict[tuple[str, float, float], float] = {}
         for source in (path, *more):
             with open(source, newline="") as fh:
                 for r in csv.DictReader(fh):
                     if r.get("status", "ok") == "ok" and r["f_mean"] not in ("", "nan"):
-                        rows[r["faces"], float(r["thickness"]), float(r["t_over_lss"])] = float(r["f_mean"])
-        return cls(rows=tuple((*key, f) for key, f in rows.items()))
+                        key = (r["faces"], float(r["thickness"]), float(r["t_over_lss"]))
+                        rows[key] = float(r["f_mean"])
+                        errors[key] = float(r.get("f_error") or 0.0)
+        return cls(rows=tuple((*key, f) for key, f in rows.items()),
+                   errors=tuple((*key, e) for key, e in errors.items() if e > 0))
+
+    def point_error(self, faces: str, t_over_lss: float) -> float:
+        """The largest discretisation bar of the points of ``faces`` whose t/l_ss lies within a
+        factor 3 of ``t_over_lss`` or below it beyond the largest computed one (0 without any)."""
+        xs = [x for fc, _, x, _ in self.errors if fc == faces]
+        if not xs:
+            return 0.0
+        x = min(float(t_over_lss), max(xs))
+        return max([e for fc, _, xe, e in self.errors if fc == faces and x / 3 <= xe <= 3 * x], default=0.0)
 
     def curves(self, faces: str) -> dict[float, tuple[np.ndarray, np.ndarray]]:
         """{t/h: (t/l_ss ascending, f)} of the computed points of ``faces``."""
@@ -491,7 +510,7 @@ class SheetFraction:
         f = float(np.interp(math.log10(thickness), lt, vs))
         if held:
             error = float(max(held + ([0.5 * float(np.ptp(vs))] if len(vs) > 1 else [])))
-            return f, error, "map, held beyond its largest t/l_ss"
+            return f, max(error, self.point_error(faces, x)), "map, held beyond its largest t/l_ss"
         if len(lt) > 1:
             k = int(np.clip(np.searchsorted(lt, math.log10(thickness)), 1, len(lt) - 1))
             error = 0.5 * abs(float(vs[k] - vs[k - 1]))
@@ -501,7 +520,7 @@ class SheetFraction:
                 error = max(1 - f, abs(f - (1 - A * x ** b)))
             except ValueError:
                 error = abs(f)
-        return f, error, "map" if "map" in sources else sources.pop()
+        return f, max(error, self.point_error(faces, x)), "map" if "map" in sources else sources.pop()
 
 
 @cache
