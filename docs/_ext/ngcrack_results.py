@@ -34,7 +34,8 @@ def gen_sheet() -> None:
                             "peak_rss_gib": ".2f", "cpu_s": ".0f", "wall_s": ".0f"}))
     _write_if_changed(GEN / "sheet_scale_law.md.inc", csv_table(
         "sheet_scale_law.csv", {"faces": None, "thickness": "g", "Pe": "g", "t_over_lss": "g", "J_over_Je": ".5f",
-                                "J_mid_over_Je": ".5f", "J_plane_strain": ".5f", "f_mean": ".4f", "f_error": ".3f", "f_mid": ".4f",
+                                "J_mid_over_Je": ".5f", "J_plane_strain": ".5f", "f_mean": ".4f", "f_error": ".3f",
+                                "f_mid": ".4f",
                                 "one_minus_f": ".2e", "deficit_width_over_lss": ".1f",
                                 "recovery_depth_over_lss": ".1f", "ndof": ".0f", "peak_rss_gib": ".2f",
                                 "cpu_s": ".0f"}))
