@@ -438,7 +438,7 @@ def test_sheet_choice_is_the_cheapest_measured_one_that_fits():
     holding = [r for r in table_rows() if r["t_over_lss_low"] <= 200 <= r["t_over_lss_high"]
                and SAFETY * r["error"] <= 1e-3]
     assert choice.variant in {r["variant"] for r in holding}
-    outside = sheet_choice(nc.SheetProblem(peclet=1e3, thickness=1.0), 1e-3, limit_gib=1e9)  # t/l_ss = 1000
+    outside = sheet_choice(nc.SheetProblem(peclet=1e5, thickness=1.0), 1e-3, limit_gib=1e9)  # t/l_ss = 1e5
     assert outside.source == "default" and "outside the bands" in outside.note
     with pytest.raises(MemoryError, match=r"would need about .* GiB .* against the limit 0.001 GiB"):
         sheet_choice(thick, 1e-3, limit_gib=1e-3)
@@ -489,17 +489,23 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 @pytest.mark.unit
 def test_sheet_map_ships_and_interpolates():
-    """The shipped map (benchmarks/sheet_map.py -> ngcrack/io/data/sheet_map.csv): f grows with
-    t/l_ss from plane stress (0) toward plane strain (1), and every value carries its source."""
+    """The shipped map (benchmarks/sheet_map.py -> ngcrack/io/data/sheet_map.csv, with its far end
+    benchmarks/sheet_scale.py -> ngcrack/io/data/sheet_scale.csv): f grows with t/l_ss from plane
+    stress (0) toward plane strain (1), past it at t/l_ss = 1e4 on the sheet's in-plane mesh
+    (1.01-1.03, with bars from that mesh's refinement that cover 1), held beyond with 1 within its
+    bar, and every value carries its source."""
     from ngcrack.io.tables import sheet_fraction
 
     table = sheet_fraction()
     for faces in ("immersed", "not-immersed"):
         small, _, source = table(faces, 1e-3, 0.1)
         assert abs(small) < 0.05 and "plane stress" in source
-        values = [table(faces, x, 0.1)[0] for x in (1.0, 10.0, 100.0, 1e4)]
-        assert values[0] < values[1] < values[2] < values[3] <= 1.0
-        assert "extrapolated" in table(faces, 1e6, 0.1)[2]
+        values = [table(faces, x, 0.1)[0] for x in (1.0, 10.0, 100.0, 1e3, 1e4)]
+        assert values[0] < values[1] < values[2] < values[3] < values[4]
+        assert values[2] < 1.0 < values[4] < 1.05
+        assert abs(values[4] - 1) <= table(faces, 1e4, 0.1)[1]  # the far end's own bar
+        far, error, source = table(faces, 1e6, 0.1)
+        assert "held" in source and far == values[4] and abs(far - 1) <= error < 0.1
         assert table(faces, 10.0, 0.1)[2] == "map"
         # at a measured point the table returns the measurement
         for fc, t, x, f in table.rows:
