@@ -38,7 +38,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     fg.add_argument("--all", action="store_true", help="every figure, 3..17")
     fg.add_argument("--store", metavar="FILE.sqlite", default=None,
                     help="the sweep store, a SQLite file (default: OUTDIR/figures.sqlite, or "
-                         "figures-quick.sqlite with --quick)")
+                         "figures-quick.sqlite with --quick; for the figure gel, the store of "
+                         "benchmarks/gel_map.py, benchmarks/results/gel_validity.sqlite of the source tree)")
     fg.add_argument("--outdir", metavar="DIR", default="figures",
                     help="where figNN.png and figNN.pdf go (default: %(default)s)")
     fg.add_argument("--workers", type=number(int), default=None, metavar="N",
@@ -47,6 +48,26 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     help="coarse grids at order 2: a few points per curve (tests, previews)")
     fg.add_argument("--quiet", "-q", action="store_true", help="no progress messages on stderr")
     return fg
+
+
+def _gel_store(given: str | None) -> str:
+    """The store of the figure gel: ``--store`` or the benchmark's, which must exist and hold gel
+    points (the figure solves nothing: a map is a benchmark's hour)."""
+    from ..studies.gel_map import default_store, map_rows
+
+    store = given or str(default_store())
+    option = "--store" if given else "the default store"
+    if not os.path.isfile(store):
+        raise InputError(f"{option} = {store!r} is not a file: give the sweep store of benchmarks/gel_map.py "
+                         "(python benchmarks/gel_map.py sweep makes it)")
+    try:
+        rows = map_rows(store)
+    except ValueError as exc:
+        raise InputError(f"{option} = {store!r}: {' '.join(str(exc).split())}") from None
+    if not any(row["status"] == "ok" for row in rows):
+        raise InputError(f"{option} = {store!r} holds no solved gel point of the validity map "
+                         "(python benchmarks/gel_map.py sweep)")
+    return store
 
 
 def run(args) -> int:
@@ -58,7 +79,10 @@ def run(args) -> int:
                          f"{', '.join(EXTRA_FIGURES)}")
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers = {args.workers} must be at least 1")
-    store = args.store or os.path.join(args.outdir, "figures-quick.sqlite" if args.quick else "figures.sqlite")
+    if args.number == "gel":
+        store = _gel_store(args.store)
+    else:
+        store = args.store or os.path.join(args.outdir, "figures-quick.sqlite" if args.quick else "figures.sqlite")
 
     log = logger(args)
     if os.path.exists(store) or os.path.exists(store + ".journal"):

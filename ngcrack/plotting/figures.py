@@ -11,7 +11,8 @@ or ``ngcrack figure 6`` / ``ngcrack figure --all`` on the command line.
 Every ``figure_N(ctx)`` returns a matplotlib ``Figure`` (its own, on an Agg canvas: no global
 backend is switched).  What a figure computes -- its problems, grids and rows from the sweep
 store -- is :mod:`ngcrack.studies.figures`; the figures are drawn by :mod:`ngcrack.plotting.figures_strip`
-(Figs. 3-11) and :mod:`ngcrack.plotting.figures_scans` (Figs. 12-17 and the sheet), with the shared
+(Figs. 3-11), :mod:`ngcrack.plotting.figures_scans` (Figs. 12-17 and the sheet) and
+:mod:`ngcrack.plotting.figures_gel` (the finite-strain gel's validity map), with the shared
 drawing of :mod:`ngcrack.plotting.drawing`; this module holds the table of figures and writes them.
 
 The computed points of a figure are data: every computed series is drawn through
@@ -49,6 +50,7 @@ import numpy as np
 
 from ..studies.figures import FigureContext, innermost_element
 from .drawing import Series
+from .figures_gel import figure_gel
 from .figures_scans import (
     draw_sheet_map,
     figure_12,
@@ -72,7 +74,8 @@ from .figures_strip import (
 )
 from .legends import legend_overlaps, place_legends
 
-__all__ = ["FIGURES", "EXTRA_FIGURES", "DESCRIPTIONS", "figure_sheet", "draw_sheet_map", "FigureContext", "Series",
+__all__ = ["FIGURES", "EXTRA_FIGURES", "DESCRIPTIONS", "figure_sheet", "draw_sheet_map", "figure_gel",
+           "FigureContext", "Series",
            "make_figure", "make_all",
            "innermost_element", "place_legends", "legend_overlaps"] + \
           [f"figure_{n}" for n in range(3, 18)]
@@ -96,6 +99,8 @@ DESCRIPTIONS = {
     17: "crack-tip model K_I/K_e vs nu, plane stress and strain, fast limit (Fig. 17)",
     "sheet": "beyond the paper: the 3D sheet's J*/J_e vs Pe for t/h = 0.01 ... 1 beside the plane-stress "
              "and plane-strain strips, and the way to plane strain vs t/l_ss (not in --all: hours)",
+    "gel": "beyond the paper: the finite-strain gel's J*/J*_linear - 1 over Pe and eps_inf, three gels, "
+           "the strains within 1 % and 5 % (reads the store of benchmarks/gel_map.py; solves nothing)",
 }
 """Figure number -> one line saying what it shows (``ngcrack figure --help``)."""
 
@@ -103,7 +108,7 @@ DESCRIPTIONS = {
 FIGURES = {3: figure_3, 4: figure_4, 5: figure_5, 6: figure_6, 7: figure_7, 8: figure_8, 9: figure_9, 10: figure_10,
            11: figure_11, 12: figure_12, 13: figure_13, 14: figure_14, 15: figure_15, 16: figure_16, 17: figure_17}
 """Figure number -> function of a :class:`FigureContext` returning a matplotlib Figure."""
-EXTRA_FIGURES = {"sheet": figure_sheet}
+EXTRA_FIGURES = {"sheet": figure_sheet, "gel": figure_gel}
 """Figures beyond the paper, by name (``ngcrack figure sheet``); not in ``--all``."""
 
 

@@ -1,0 +1,124 @@
+"""The validity map of the finite-strain gel (ngcrack.studies.gel_map, ngcrack figure gel): the
+criterion's interpolation, the pairing of gel and linear points, the toughness, the figure."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ngcrack.physics.gel import GelLaw, j_elastic
+from ngcrack.studies import gel_map
+
+
+# -- the criterion ------------------------------------------------------------------------------
+@pytest.mark.unit
+def test_strain_at_is_exact_for_a_linear_deviation():
+    eps = [0.01, 0.02, 0.05, 0.1, 0.2]
+    hit = gel_map.strain_at(eps, [0.3 * e for e in eps], 0.01)
+    assert hit["strain"] == pytest.approx(0.01 / 0.3, rel=1e-12)
+    assert (hit["below"], hit["above"]) == (0.02, 0.05)
+    assert hit["interp_error"] == pytest.approx(0.0, abs=1e-12)
+
+
+@pytest.mark.unit
+def test_strain_at_quadratic_bounds_its_interpolation_error():
+    eps = np.array([0.02, 0.05, 0.1, 0.2, 0.3])
+    dev = 0.2 * eps + 0.5 * eps ** 2  # crosses 5 % at the root of 0.5 e^2 + 0.2 e - 0.05
+    exact = (-0.2 + math.sqrt(0.04 + 0.1)) / 1.0
+    hit = gel_map.strain_at(eps, dev, 0.05)
+    assert hit["below"] == 0.1 and hit["above"] == 0.2
+    assert abs(hit["strain"] - exact) > 1e-3  # the chord is off ...
+    assert hit["interp_error"] == pytest.approx(abs(hit["strain"] - exact), rel=1e-9)  # ... by what is said
+
+
+@pytest.mark.unit
+def test_strain_at_below_the_grid_above_it_nan_and_sign():
+    below = gel_map.strain_at([0.05, 0.1], [0.02, 0.04], 0.01)  # from the origin: dev(0) = 0
+    assert below["strain"] == pytest.approx(0.025) and below["below"] == 0.0
+    never = gel_map.strain_at([0.05, 0.1, 0.5], [0.001, 0.002, 0.004], 0.01)
+    assert math.isnan(never["strain"]) and never["below"] == 0.5
+    negative = gel_map.strain_at([0.05, 0.1, 0.2], [-0.005, float("nan"), -0.02], 0.01)
+    assert negative["strain"] == pytest.approx(0.05 + 0.005 / 0.015 * 0.15)  # abs; NaN skipped
+
+
+# -- rows of a store: gel points beside their linear strips --------------------------------------
+LAW = GelLaw(N_Omega=gel_map.PAPER_GEL[0], chi=gel_map.PAPER_GEL[1])
+
+
+def _stored(pe, eps, j, *, status="ok", condition="stress", faces="immersed"):
+    """A row as ngcrack.studies.sweep.record_row gives it for a gel point (None: a linear strip)."""
+    if eps is None:
+        return {"model": "strip", "condition": condition, "faces": faces, "Pe": pe, "nu": LAW.nu, "strain": 1e-3,
+                "status": "ok", "J_over_Je": j, "ndof": 100, "order": 5}
+    law = {"name": "gel", "N_Omega": LAW.N_Omega, "chi": LAW.chi, "mu0": 0.0}
+    row = {"model": "strip", "condition": condition, "faces": faces, "Pe": pe, "nu": LAW.nu, "strain": eps,
+           "stretch": 1 + eps, "law": law, "status": status, "order": 3, "ndof": 50}
+    if status == "ok":
+        row.update(law="gel", N_Omega=LAW.N_Omega, chi=LAW.chi, J_over_Je=j, J_error=1e-5, J_spread=2e-5)
+    else:
+        row.update(J_over_Je=None, error="SolveError: stalled")
+    return row
+
+
+@pytest.mark.unit
+def test_map_rows_pair_each_gel_point_with_its_linear_strip():
+    eps = [0.02, 0.05, 0.1, 0.2]
+    lin = {1.0: 0.70, 10.0: 0.80}
+    b = {1.0: 0.25, 10.0: 0.05}  # J_gel - J_lin = b eps
+    stored = [_stored(pe, None, lin[pe]) for pe in lin]
+    stored += [_stored(pe, e, lin[pe] + b[pe] * e) for pe in lin for e in eps]
+    stored.append(_stored(1.0, 0.3, None, status="failed"))
+    rows = gel_map.map_rows(stored)
+    assert len(rows) == 9 and [r["Pe"] for r in rows] == [1.0] * 5 + [10.0] * 4
+    one = rows[1]
+    assert one["J_linear_over_Je"] == 0.70 and one["deviation"] == pytest.approx(0.25 * 0.05 / 0.70)
+    assert one["slope"] == pytest.approx(0.25)  # the small-strain b of docs/notes/gel.md
+    assert one["Je_over_Gh"] == pytest.approx(j_elastic(1.05))
+    scale = gel_map.paper_scale()
+    assert one["Gamma_paper_J_per_m2"] == pytest.approx(one["J_gel_over_Je"] * j_elastic(1.05) * scale["Gh_J_per_m2"])
+    failed = rows[4]
+    assert failed["status"] == "failed" and math.isnan(failed["deviation"]) and "stalled" in failed["error"]
+    assert set(gel_map.MAP_COLUMNS) <= set(one)
+
+    crit = {(r["Pe"], r["level"]): r for r in gel_map.criterion_rows(rows)}
+    assert crit[1.0, 0.01]["strain"] == pytest.approx(0.01 * 0.70 / 0.25)  # linear in eps: exact
+    assert crit[1.0, 0.01]["points"] == 4
+    assert crit[1.0, 0.05]["strain"] == pytest.approx(0.05 * 0.70 / 0.25)
+    assert math.isnan(crit[10.0, 0.05]["strain"]) and crit[10.0, 0.05]["below"] == 0.2
+    e = crit[1.0, 0.01]["strain"]
+    assert crit[1.0, 0.01]["Gamma_over_Gh"] == pytest.approx((0.70 + 0.25 * e) * j_elastic(1 + e), rel=1e-3)
+
+
+@pytest.mark.unit
+def test_toughness_rows_find_the_strain_of_the_papers_bound():
+    eps = [0.02, 0.05, 0.1, 0.2]
+    stored = [_stored(1.0, None, 0.70)] + [_stored(1.0, e, 0.70 + 0.25 * e) for e in eps]
+    rows = gel_map.map_rows(stored)
+    scale = {"G_Pa": 1e4, "h_m": 0.01, "Gh_J_per_m2": 100.0}
+    (row,) = gel_map.toughness_rows(rows, toughness=10.0, scale=scale)
+    # Gamma/(G h) = (0.70 + 0.25 e) (lam^2 + lam^-2 - 2) = 0.1: e near 0.18
+    e = row["strain"]
+    assert 0.1 < e < 0.2
+    assert (0.70 + 0.25 * e) * j_elastic(1 + e) == pytest.approx(0.1, rel=5e-3)  # log-log interpolation
+    assert row["deviation"] == pytest.approx(0.25 * e / 0.70, rel=1e-2)
+
+
+@pytest.mark.unit
+def test_paper_scale_is_the_laws_modulus():
+    scale = gel_map.paper_scale()
+    back = GelLaw.from_measured(shear_modulus=scale["G_Pa"], poisson_ratio=LAW.nu)
+    assert back.N_Omega == pytest.approx(LAW.N_Omega, rel=1e-6) and back.chi == pytest.approx(LAW.chi, rel=1e-6)
+    assert scale["Gh_J_per_m2"] == pytest.approx(scale["G_Pa"] * gel_map.PAPER_HALF_WIDTH)
+
+
+@pytest.mark.unit
+def test_map_points_put_the_papers_gel_in_plane_stress_first():
+    points = gel_map.map_points(gels=gel_map.GELS[:2], peclet=(1.0, 10.0), strains=(0.02, 0.1))
+    assert len(points) == 2 * 2 * 2 * (2 + 4)
+    first = [p for p, _ in points[:6]]
+    assert [p.law is None for p in first] == [True, True, False, False, False, False]
+    assert all(p.condition == "stress" and p.faces == "immersed" for p in first)
+    assert first[2].law.chi == 0.2 and first[2].stretch == pytest.approx(1.02)
+    assert first[0].poisson_ratio == pytest.approx(LAW.nu) and points[0][1].order == gel_map.GEL_ORDER + 2
