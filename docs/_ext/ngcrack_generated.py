@@ -96,7 +96,58 @@ def sheet_applied() -> str:
                 "ratio": ".4f", "source": None}))
 
 
-FILES = {"sheet_map.md": sheet_map, "sheet_criterion.md": sheet_criterion, "sheet_applied.md": sheet_applied}
+def _csv(name: str) -> list[dict]:
+    with open(RESULTS / name, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def _strain_cell(row: dict) -> tuple[str, str]:
+    """(eps_inf, Gamma in J/m^2) of a criterion row; '> eps' where the level is not reached."""
+    if row["strain"] in ("", "nan"):
+        return f"> {float(row['below']):g}", ""
+    return f"{float(row['strain']):.3f}", f"{float(row['Gamma_paper_J_per_m2']):.3g}"
+
+
+def gel_validity() -> str:
+    crit = _csv("gel_validity_criterion.csv")
+    tough = _csv("gel_validity_toughness.csv")
+    first = tough[0] if tough else {"Gh_J_per_m2": "nan", "G_Pa": "nan", "h_m": "nan"}
+    gh, g_kpa, h_mm = float(first["Gh_J_per_m2"]), float(first["G_Pa"]) / 1e3, float(first["h_m"]) * 1e3
+    by = {(r["gel"], r["condition"], r["faces"], r["Pe"], r["level"]): r for r in crit}
+    rows = []
+    for key in dict.fromkeys(k[:4] for k in by):
+        cells = [c for level in ("0.01", "0.05") for c in
+                 (_strain_cell(by[(*key, level)]) if (*key, level) in by else ("", ""))]
+        rows.append([key[0].replace("_", " "), key[1], key[2], f"{float(key[3]):g}", *cells])
+
+    def cell(text, fmt):
+        return "" if text in ("", "nan") else format(float(text), fmt)
+
+    paper = [[r["gel"].replace("_", " "), r["condition"], r["faces"], f"{float(r['Pe']):g}",
+              cell(r["strain"], ".3f"), cell(r["Je_paper_J_per_m2"], ".3g"),
+              "" if r["deviation"] in ("", "nan") else f"{100 * float(r['deviation']):+.2f} %"] for r in tough]
+    return (HEAD.format(source="gel_validity_criterion.csv and gel_validity_toughness.csv")
+            + "# Where the linear theory holds for a finite-strain gel\n\n"
+            + "The criterion of the validity map (`benchmarks/gel_map.py`, `ngcrack figure gel`, "
+              "docs/notes/gel.md): the applied strain $\\varepsilon_\\infty$ below which "
+              "$|J^*_{gel}/J^*_{linear} - 1|$ is under 1 % and 5 %, interpolated linearly in "
+              "$\\varepsilon_\\infty$ between the strains of the map (\"> e\": within the level up to the "
+              "largest strain solved, e), and the intrinsic toughness $\\Gamma = J^*_{gel}$ of a gel whose "
+              f"crack runs steadily at that strain, for G h = {gh:.0f} J/m$^2$ (the paper's gel, "
+              f"$N\\Omega = 10^{{-3}}$, $\\chi = 0.2$, in water at 298 K: G = {g_kpa:.1f} kPa; h = {h_mm:g} mm, "
+              "the paper's Section 7); $\\Gamma$ scales with G h.\n\n" + START
+            + md_table(["gel", "condition", "faces", "Pe", "eps_inf (1 %)", "Gamma (1 %), J/m^2",
+                        "eps_inf (5 %)", "Gamma (5 %), J/m^2"], rows)
+            + "\n## The paper's ~10 J/m^2\n\nThe strain at which a gel of intrinsic toughness "
+              f"10 J/m^2 grows its crack (G h = {gh:.0f} J/m^2), its $J_e$, and the deviation of the linear "
+              "theory there:\n\n"
+            + md_table(["gel", "condition", "faces", "Pe", "eps_inf", "J_e, J/m^2", "J*_gel/J*_linear - 1"],
+                       paper)
+            + "\n(From `benchmarks/results/gel_validity_criterion.csv` and `gel_validity_toughness.csv`.)\n")
+
+
+FILES = {"gel_validity.md": gel_validity, "sheet_map.md": sheet_map, "sheet_criterion.md": sheet_criterion,
+         "sheet_applied.md": sheet_applied}
 
 
 def outdated() -> list[str]:

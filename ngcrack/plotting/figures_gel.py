@@ -71,9 +71,9 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
     pes = sorted({r["Pe"] for r in rows}) or [1e-3, 10.0]
     strains = sorted({r["strain"] for r in rows}) or [0.01, 0.5]
     with matplotlib.rc_context(RC):
-        fig = Figure(figsize=(6.5, 6.9))
+        fig = Figure(figsize=(6.5, 7.2))
         FigureCanvasAgg(fig)
-        grid = fig.add_gridspec(3, 2, height_ratios=(1.0, 1.0, 0.2), hspace=0.35, wspace=0.3)
+        grid = fig.add_gridspec(3, 2, height_ratios=(1.0, 1.0, 0.22))
         panels = [fig.add_subplot(grid[i, j]) for i in range(2) for j in range(2)]
         colours = matplotlib.colormaps["YlOrBr"](np.linspace(0.08, 0.75, len(DEVIATION_LEVELS) - 1))
         cmap = ListedColormap(colours)
@@ -122,16 +122,17 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
                 gh = float(scale["Gh_J_per_m2"])
                 right = ax.secondary_yaxis("right", functions=(lambda e, gh=gh: _je_of_strain(e) * gh,
                                                                lambda je, gh=gh: _strain_of_je(np.asarray(je) / gh)))
-                right.set_ylabel(r"$J_e$ (J/m$^2$), $G h$ = " + f"{gh:.0f} J/m$^2$", fontsize=7.5)
-        bottom = fig.add_subplot(grid[2, :])
+                right.set_ylabel(r"$J_e$ (J/m$^2$) at $G\,h$ = " + f"{gh:.0f} J/m$^2$", fontsize=7.5)
+        cells = grid[2, :].subgridspec(1, 2, width_ratios=(0.8, 1.45), wspace=0.05)
+        bottom = fig.add_subplot(cells[0, 1])
         bottom.axis("off")
-        if filled is not None:
-            cax = bottom.inset_axes((0.0, 0.62, 0.42, 0.22))
+        if filled is not None:  # the colour bar, a thin strip in the middle of the left cell
+            cax = fig.add_subplot(cells[0, 0].subgridspec(3, 1, height_ratios=(1.4, 0.45, 1.0))[1, 0])
             bar = fig.colorbar(filled, cax=cax, orientation="horizontal")
             bar.set_ticks(DEVIATION_LEVELS)
             bar.set_ticklabels([f"{100 * v:g} %" for v in DEVIATION_LEVELS])
             bar.ax.tick_params(labelsize=7)
-            cax.set_title(r"$|J^*_{gel}/J^*_{lin} - 1|$, " + _gel_text(paper), fontsize=7.5)
+            cax.set_title(r"$|J^*_\mathrm{gel}/J^*_\mathrm{lin} - 1|$, " + _gel_text(paper), fontsize=7.5)
         handles = [Line2D([], [], color=c, lw=1.2, label=_gel_text(g))
                    for g, c in zip(gels, GEL_COLOURS + ("tab:green", "tab:purple"))]
         handles += [Line2D([], [], color="0.3", ls="-", label="within 1 %"),
@@ -140,8 +141,7 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
                            label=rf"$\Gamma$ = {gel_map.PAPER_TOUGHNESS:g} J/m$^2$ (" + _gel_text(paper) + ")"),
                     Line2D([], [], color="0.3", ls="none", marker="^", mfc="none",
                            label="within the level to the largest strain")]
-        bottom.legend(handles=handles, loc="center right", ncol=2, fontsize=7, frameon=False,
-                      bbox_to_anchor=(1.02, 0.45))
+        bottom.legend(handles=handles, loc="center", ncol=2, fontsize=7, frameon=False, columnspacing=1.2)
         fig.suptitle("Where the linear theory holds: the finite-strain gel against the linear strip",
                      fontsize=9.5)
     return fig

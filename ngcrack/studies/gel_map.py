@@ -299,6 +299,6 @@ def toughness_rows(rows: list[dict], *, toughness: float = PAPER_TOUGHNESS, scal
             e = float(np.exp(np.interp(math.log(target), np.log(gamma), np.log(eps))))
             dev = float(np.interp(e, eps, [r["deviation"] for r in mine]))
         out.append({"gel": gel, "condition": condition, "faces": faces, "Pe": pe, "toughness_J_per_m2": toughness,
-                    "Gh_J_per_m2": scale["Gh_J_per_m2"], "strain": e, "deviation": dev,
+                    "G_Pa": scale["G_Pa"], "h_m": scale["h_m"], "Gh_J_per_m2": scale["Gh_J_per_m2"], "strain": e, "deviation": dev,
                     "Je_paper_J_per_m2": j_elastic(1.0 + e) * scale["Gh_J_per_m2"] if math.isfinite(e) else math.nan})
     return out
