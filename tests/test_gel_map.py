@@ -122,3 +122,66 @@ def test_map_points_put_the_papers_gel_in_plane_stress_first():
     assert all(p.condition == "stress" and p.faces == "immersed" for p in first)
     assert first[2].law.chi == 0.2 and first[2].stretch == pytest.approx(1.02)
     assert first[0].poisson_ratio == pytest.approx(LAW.nu) and points[0][1].order == gel_map.GEL_ORDER + 2
+    assert points[2][1].order == gel_map.GEL_ORDER and points[2][1].kind == "gel"
+    blocks = list(dict.fromkeys((p.law.chi, p.condition, p.faces) for p, _ in points if p.law is not None))
+    assert blocks == [(0.2, "stress", "immersed"), (0.4, "stress", "immersed"), (0.2, "stress", "not-immersed"),
+                      (0.2, "strain", "immersed"), (0.2, "strain", "not-immersed"), (0.4, "stress", "not-immersed"),
+                      (0.4, "strain", "immersed"), (0.4, "strain", "not-immersed")]
+
+
+# -- a real store: a few cheap points (order 1) through ngcrack.sweep ---------------------------------
+@pytest.fixture(scope="module")
+def store(tmp_path_factory):
+    """The paper's gel, plane stress, immersed, Pe = 1, eps_inf = 0.02 and 0.1 at order 1 (3 s),
+    with its linear strip, in a sweep store."""
+    import ngcrack as nc
+
+    path = tmp_path_factory.mktemp("gelmap") / "map.sqlite"
+    points = gel_map.map_points(gels=gel_map.GELS[:1], peclet=(1.0,), strains=(0.02, 0.1), conditions=("stress",),
+                                faces=("immersed",), order=1)
+    report = nc.sweep(points, store=path)
+    assert report.ok and report.computed == 3
+    return path
+
+
+@pytest.mark.integration
+def test_map_of_a_store(store):
+    from ngcrack.studies.sweep import load_sweep
+
+    rows = gel_map.map_rows(store)
+    assert [r["strain"] for r in rows] == pytest.approx([0.02, 0.1]) and all(r["status"] == "ok" for r in rows)
+    carried = {round(r["stretch"] - 1, 9): r["J_linear_over_Je"] for r in load_sweep(store) if r.get("law")}
+    for r in rows:  # the store's linear point is the linear strip the gel solve compared with (order + 2)
+        assert r["J_linear_over_Je"] == pytest.approx(carried[round(r["strain"], 9)], rel=1e-12)
+        assert r["linear_order"] == 3 and r["order"] == 1
+    # order 1 is 6e-3 above order 3 in J*/J_e (docs/notes/gel.md (d)): the deviation is still that of
+    # the map (order 3: +0.69 % at 0.02, +3.25 % at 0.1), so 1 % is crossed between the two
+    (one,) = [c for c in gel_map.criterion_rows(rows) if c["level"] == 0.01]
+    assert (one["below"], one["above"]) == pytest.approx((0.02, 0.1)) and 0.02 < one["strain"] < 0.1
+
+
+@pytest.mark.integration
+def test_cli_figure_gel_writes_the_png(store, tmp_path, capsys):
+    from ngcrack.cli.main import main
+
+    assert main(["figure", "gel", "--store", str(store), "--outdir", str(tmp_path)]) == 0
+    png = tmp_path / "fig_gel.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+    data = __import__("json").loads((tmp_path / "fig_gel.json").read_text())
+    assert any(s["label"].endswith("1 %") for s in data["series"])
+
+
+@pytest.mark.integration
+def test_cli_figure_gel_bad_store_is_one_line(tmp_path, capsys):
+    from ngcrack.cli.main import main
+
+    missing = tmp_path / "none.sqlite"
+    assert main(["figure", "gel", "--store", str(missing), "--outdir", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("ngcrack: error: --store") and str(missing) in err and err.count("\n") == 1
+    foreign = tmp_path / "foreign.sqlite"
+    foreign.write_text("not a store")
+    assert main(["figure", "gel", "--store", str(foreign), "--outdir", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "foreign.sqlite" in err and err.count("\n") == 1
+    assert not (tmp_path / "fig_gel.png").exists()

@@ -32,6 +32,12 @@ def figure_gel(ctx):
     return draw_gel_map(gel_map.map_rows(ctx.store), ctx=ctx)
 
 
+def _limits(values) -> tuple[float, float]:
+    """(low, high) of a log axis over ``values``: their range, or a decade about a single one."""
+    low, high = min(values), max(values)
+    return (low, high) if high > low else (low / 3.0, high * 3.0)
+
+
 def _je_of_strain(strain):
     """J_e/(G h) = lam^2 + lam^-2 - 2 of arrays (:func:`ngcrack.physics.gel.j_elastic`)."""
     lam = 1.0 + np.asarray(strain, dtype=float)
@@ -76,8 +82,7 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
         grid = fig.add_gridspec(3, 2, height_ratios=(1.0, 1.0, 0.22))
         panels = [fig.add_subplot(grid[i, j]) for i in range(2) for j in range(2)]
         colours = matplotlib.colormaps["YlOrBr"](np.linspace(0.08, 0.75, len(DEVIATION_LEVELS) - 1))
-        cmap = ListedColormap(colours)
-        cmap.set_over(matplotlib.colormaps["YlOrBr"](0.9))
+        cmap = ListedColormap(colours).with_extremes(over=matplotlib.colormaps["YlOrBr"](0.9))
         norm = BoundaryNorm(DEVIATION_LEVELS, cmap.N)
         filled = None
         for k, ax in enumerate(panels):
@@ -113,8 +118,8 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
                     [r["strain"] for r in line])
             finish(ax, xlabel="Pe", ylabel=r"applied strain $\varepsilon_\infty$", ylog=True,
                    legend=False)  # one legend for the four panels, below them
-            ax.set_xlim(pes[0], pes[-1])
-            ax.set_ylim(strains[0], strains[-1])
+            ax.set_xlim(*_limits(pes))
+            ax.set_ylim(*_limits(strains))
             round_log_axis(ax.xaxis, pes[0], pes[-1])
             round_log_axis(ax.yaxis, strains[0], strains[-1])
             ax.set_title(f"({'abcd'[k]}) plane {condition}, {faces} faces", fontsize=8.5)

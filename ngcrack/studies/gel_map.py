@@ -38,6 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from ..inputs.discretization import Discretization
+from ..inputs.gel import GelDiscretization
 from ..inputs.strip import StripProblem
 from ..physics.gel import BOLTZMANN, WATER_VOLUME, GelLaw, j_elastic
 
@@ -54,7 +55,7 @@ PECLET = (1e-3, 1e-2, 0.1, 1.0, 10.0)
 """Pe of the map without SUPG in the gel residual."""
 PECLET_SUPG = (1e2, 1e3, 1e4)
 """Pe the map adds where the gel residual has SUPG."""
-STRAINS = (0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5)
+STRAINS = (0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.5)
 """eps_inf = lam - 1 of the map (the gel strip's range ends at lam = 1.5)."""
 LEVELS = (0.01, 0.05)
 """The deviations of the criterion: the linear theory within 1 % and 5 %."""
@@ -109,18 +110,22 @@ def linear_problem(problem: StripProblem) -> StripProblem:
 
 
 def map_points(*, gels=GELS, peclet=PECLET, strains=STRAINS, conditions=CONDITIONS, faces=FACES,
-               order: int = GEL_ORDER) -> list[tuple[StripProblem, Discretization]]:
-    """(problem, discretization) pairs of the map, in the order worth solving them: by gel (the
-    paper's first), condition (plane stress first), faces (immersed first), each block's linear
-    strips first, then its gel points by Pe and strain.  A sweep cut short keeps the first blocks."""
-    out: list[tuple[StripProblem, Discretization]] = []
-    gel_disc, linear_disc = Discretization(order=order), Discretization(order=order + 2)
-    for n_omega, chi in gels:
-        for condition in conditions:
-            for face in faces:
-                block = [gel_problem(n_omega, chi, pe, eps, condition, face) for pe in peclet for eps in strains]
-                out.extend((linear_problem(p), linear_disc) for p in block[::len(strains)])
-                out.extend((p, gel_disc) for p in block)
+               order: int = GEL_ORDER) -> list[tuple[StripProblem, Discretization | GelDiscretization]]:
+    """(problem, discretization) pairs of the map, in the order worth solving them, by blocks of
+    (gel, condition, faces): plane stress with immersed faces (the paper's case) for every gel first,
+    the paper's gel before the others; then the paper's gel in the other cases; then the others.  Each
+    block has its linear strips first, then its gel points by Pe and strain.  A sweep cut short keeps
+    the first blocks."""
+    paper = tuple(gels[0]) if tuple(PAPER_GEL) not in map(tuple, gels) else tuple(PAPER_GEL)
+    blocks = [(g, c, f) for g in gels for c in conditions for f in faces]
+    blocks.sort(key=lambda b: ((b[1], b[2]) != (conditions[0], faces[0]), tuple(b[0]) != paper,
+                               conditions.index(b[1]), faces.index(b[2]), list(gels).index(b[0])))
+    out: list[tuple[StripProblem, Discretization | GelDiscretization]] = []
+    gel_disc, linear_disc = GelDiscretization(order=order), Discretization(order=order + 2)
+    for (n_omega, chi), condition, face in blocks:
+        block = [gel_problem(n_omega, chi, pe, eps, condition, face) for pe in peclet for eps in strains]
+        out.extend((linear_problem(p), linear_disc) for p in block[::len(strains)])
+        out.extend((p, gel_disc) for p in block)
     return out
 
 
