@@ -74,8 +74,11 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
     paper = gel_map.gel_label(*gel_map.PAPER_GEL)
     gels = [g for g in (gel_map.gel_label(*g) for g in gel_map.GELS) if any(r["gel"] == g for r in rows)]
     gels += sorted({r["gel"] for r in rows} - set(gels))
-    pes = sorted({r["Pe"] for r in rows}) or [1e-3, 10.0]
-    strains = sorted({r["strain"] for r in rows}) or [0.01, 0.5]
+    pes = sorted({r["Pe"] for r in rows}) or list(gel_map.PECLET)
+    strains = sorted({r["strain"] for r in rows}) or list(gel_map.STRAINS)
+    # every panel spans the whole map (a panel the store has no points of yet says so)
+    x_range = _limits(pes + [min(gel_map.PECLET), max(gel_map.PECLET)])
+    y_range = _limits(strains + [min(gel_map.STRAINS), max(gel_map.STRAINS)])
     with matplotlib.rc_context(RC):
         fig = Figure(figsize=(6.5, 7.2))
         FigureCanvasAgg(fig)
@@ -88,6 +91,10 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
         for k, ax in enumerate(panels):
             condition, faces = gel_map.CONDITIONS[k // 2], gel_map.FACES[k % 2]
             mine = [r for r in rows if r["condition"] == condition and r["faces"] == faces]
+            ax.update_datalim([(x_range[0], y_range[0]), (x_range[1], y_range[1])])
+            if not any(math.isfinite(r["deviation"]) for r in mine):
+                ax.text(0.5, 0.5, "no solved points in the store", transform=ax.transAxes, ha="center",
+                        va="center", fontsize=8, color="0.4")
             ours = {(r["Pe"], r["strain"]): r["deviation"] for r in mine if r["gel"] == paper}
             if ours:
                 z = np.array([[abs(ours.get((p, e), math.nan)) for p in pes] for e in strains])
@@ -118,10 +125,10 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
                     [r["strain"] for r in line])
             finish(ax, xlabel="Pe", ylabel=r"applied strain $\varepsilon_\infty$", ylog=True,
                    legend=False)  # one legend for the four panels, below them
-            ax.set_xlim(*_limits(pes))
-            ax.set_ylim(*_limits(strains))
-            round_log_axis(ax.xaxis, pes[0], pes[-1])
-            round_log_axis(ax.yaxis, strains[0], strains[-1])
+            ax.set_xlim(*x_range)
+            ax.set_ylim(*y_range)
+            round_log_axis(ax.xaxis, *x_range)
+            round_log_axis(ax.yaxis, *y_range)
             ax.set_title(f"({'abcd'[k]}) plane {condition}, {faces} faces", fontsize=8.5)
             if k % 2 == 1:  # J_e of the paper's gel and specimen at the strain of the left axis
                 gh = float(scale["Gh_J_per_m2"])
@@ -145,7 +152,9 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
                     Line2D([], [], color="tab:green", ls=":", lw=1.6,
                            label=rf"$\Gamma$ = {gel_map.PAPER_TOUGHNESS:g} J/m$^2$ (" + _gel_text(paper) + ")"),
                     Line2D([], [], color="0.3", ls="none", marker="^", mfc="none",
-                           label="within the level to the largest strain")]
+                           label="within the level to the largest strain"),
+                    Line2D([], [], color="0.35", ls="none", marker="x", ms=4,
+                           label="no value (" + _gel_text(paper) + "): failed or not solved")]
         bottom.legend(handles=handles, loc="center", ncol=2, fontsize=7, frameon=False, columnspacing=1.2)
         fig.suptitle("Where the linear theory holds: the finite-strain gel against the linear strip",
                      fontsize=9.5)
