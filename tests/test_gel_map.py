@@ -115,7 +115,7 @@ def test_paper_scale_is_the_laws_modulus():
 
 @pytest.mark.unit
 def test_map_points_put_the_papers_gel_in_plane_stress_first():
-    points = gel_map.map_points(gels=gel_map.GELS[:2], peclet=(1.0, 10.0), strains=(0.02, 0.1))
+    points = gel_map.map_points(gels=gel_map.GELS[:2], peclet=(1.0, 10.0), strains=(0.02, 0.1), coarse=None)
     assert len(points) == 2 * 2 * 2 * (2 + 4)
     first = [p for p, _ in points[:6]]
     assert [p.law is None for p in first] == [True, True, False, False, False, False]
@@ -127,6 +127,15 @@ def test_map_points_put_the_papers_gel_in_plane_stress_first():
     assert blocks == [(0.2, "stress", "immersed"), (0.4, "stress", "immersed"), (0.2, "stress", "not-immersed"),
                       (0.2, "strain", "immersed"), (0.2, "strain", "not-immersed"), (0.4, "stress", "not-immersed"),
                       (0.4, "strain", "immersed"), (0.4, "strain", "not-immersed")]
+    coarse = gel_map.map_points(gels=gel_map.GELS[:2], peclet=(1.0, 10.0), strains=(0.02, 0.1),
+                                coarse=((1.0,), (0.02,)))
+    assert sorted(map(repr, coarse)) == sorted(map(repr, points))  # the same points, in another order
+
+    def fine(p):  # a point of the second gel off the coarse grid
+        return (p.poisson_ratio > 0.245 and p.peclet == 10.0) or (p.law is not None and p.law.chi == 0.4
+                                                                  and p.stretch != pytest.approx(1.02))
+
+    assert [fine(p) for p, _ in coarse] == [False] * (len(coarse) - 16) + [True] * 16  # 4 per case, last
 
 
 # -- a real store: a few cheap points (order 1) through ngcrack.sweep ---------------------------------

@@ -42,7 +42,8 @@ from ..inputs.gel import GelDiscretization
 from ..inputs.strip import StripProblem
 from ..physics.gel import BOLTZMANN, WATER_VOLUME, GelLaw, j_elastic
 
-__all__ = ["GELS", "PAPER_GEL", "PECLET", "PECLET_SUPG", "STRAINS", "LEVELS", "CONDITIONS", "FACES",
+__all__ = ["GELS", "PAPER_GEL", "PECLET", "PECLET_SUPG", "STRAINS", "COARSE_PECLET", "COARSE_STRAINS",
+           "LEVELS", "CONDITIONS", "FACES",
            "GEL_ORDER", "PAPER_HALF_WIDTH", "PAPER_TEMPERATURE", "PAPER_TOUGHNESS", "MAP_COLUMNS",
            "CRITERION_COLUMNS", "default_store", "shear_modulus", "paper_scale", "gel_problem", "linear_problem",
            "map_points", "map_rows", "strain_at", "criterion_rows", "toughness_rows", "gel_label"]
@@ -57,6 +58,9 @@ PECLET_SUPG = (1e2, 1e3, 1e4)
 """Pe the map adds where the gel residual has SUPG."""
 STRAINS = (0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.5)
 """eps_inf = lam - 1 of the map (the gel strip's range ends at lam = 1.5)."""
+COARSE_PECLET = (1e-3, 0.1, 1.0, 10.0)
+COARSE_STRAINS = (0.01, 0.02, 0.03, 0.05, 0.1, 0.2, 0.3, 0.5)
+"""The grid the gels other than the paper's are solved on first (:func:`map_points`)."""
 LEVELS = (0.01, 0.05)
 """The deviations of the criterion: the linear theory within 1 % and 5 %."""
 CONDITIONS = ("stress", "strain")
@@ -110,23 +114,32 @@ def linear_problem(problem: StripProblem) -> StripProblem:
 
 
 def map_points(*, gels=GELS, peclet=PECLET, strains=STRAINS, conditions=CONDITIONS, faces=FACES,
-               order: int = GEL_ORDER) -> list[tuple[StripProblem, Discretization | GelDiscretization]]:
+               order: int = GEL_ORDER, coarse=(COARSE_PECLET, COARSE_STRAINS)
+               ) -> list[tuple[StripProblem, Discretization | GelDiscretization]]:
     """(problem, discretization) pairs of the map, in the order worth solving them, by blocks of
     (gel, condition, faces): plane stress with immersed faces (the paper's case) for every gel first,
     the paper's gel before the others; then the paper's gel in the other cases; then the others.  Each
-    block has its linear strips first, then its gel points by Pe and strain.  A sweep cut short keeps
-    the first blocks."""
+    block has its linear strips first, then its gel points by Pe and strain.  The gels other than the
+    paper's take only the points of the ``coarse`` (Pe, strains) grid in their block, the rest of
+    theirs at the end (``coarse=None``: every point in its block).  A sweep cut short keeps the
+    first blocks."""
     paper = tuple(gels[0]) if tuple(PAPER_GEL) not in map(tuple, gels) else tuple(PAPER_GEL)
-    blocks = [(g, c, f) for g in gels for c in conditions for f in faces]
-    blocks.sort(key=lambda b: ((b[1], b[2]) != (conditions[0], faces[0]), tuple(b[0]) != paper,
-                               conditions.index(b[1]), faces.index(b[2]), list(gels).index(b[0])))
-    out: list[tuple[StripProblem, Discretization | GelDiscretization]] = []
+    blocks = [(tuple(g), c, f) for g in gels for c in conditions for f in faces]
+    blocks.sort(key=lambda b: ((b[1], b[2]) != (conditions[0], faces[0]), b[0] != paper,
+                               conditions.index(b[1]), faces.index(b[2]), [tuple(g) for g in gels].index(b[0])))
+    now: list[tuple[StripProblem, Discretization | GelDiscretization]] = []
+    later: list[tuple[StripProblem, Discretization | GelDiscretization]] = []
     gel_disc, linear_disc = GelDiscretization(order=order), Discretization(order=order + 2)
     for (n_omega, chi), condition, face in blocks:
-        block = [gel_problem(n_omega, chi, pe, eps, condition, face) for pe in peclet for eps in strains]
-        out.extend((linear_problem(p), linear_disc) for p in block[::len(strains)])
-        out.extend((p, gel_disc) for p in block)
-    return out
+        for pe in peclet:
+            first = coarse is None or (n_omega, chi) == paper or pe in coarse[0]
+            point = gel_problem(n_omega, chi, pe, strains[0], condition, face)
+            (now if first else later).append((linear_problem(point), linear_disc))
+        for pe in peclet:
+            for eps in strains:
+                first = coarse is None or (n_omega, chi) == paper or (pe in coarse[0] and eps in coarse[1])
+                (now if first else later).append((gel_problem(n_omega, chi, pe, eps, condition, face), gel_disc))
+    return now + later
 
 
 MAP_COLUMNS = ("gel", "N_Omega", "chi", "nu", "condition", "faces", "Pe", "strain", "stretch", "status",
