@@ -76,6 +76,7 @@ def test_map_rows_pair_each_gel_point_with_its_linear_strip():
     assert one["J_linear_over_Je"] == 0.70 and one["deviation"] == pytest.approx(0.25 * 0.05 / 0.70)
     assert one["slope"] == pytest.approx(0.25)  # the small-strain b of docs/notes/gel.md
     assert one["Je_over_Gh"] == pytest.approx(j_elastic(1.05))
+    assert one["inversion_error"] == pytest.approx(0.70 * 4 * 0.05 ** 2 / ((0.70 + 0.25 * 0.05) * j_elastic(1.05)) - 1)
     scale = gel_map.paper_scale()
     assert one["Gamma_paper_J_per_m2"] == pytest.approx(one["J_gel_over_Je"] * j_elastic(1.05) * scale["Gh_J_per_m2"])
     failed = rows[4]

@@ -144,16 +144,18 @@ def map_points(*, gels=GELS, peclet=PECLET, strains=STRAINS, conditions=CONDITIO
 
 MAP_COLUMNS = ("gel", "N_Omega", "chi", "nu", "condition", "faces", "Pe", "strain", "stretch", "status",
                "J_gel_over_Je", "J_linear_over_Je", "deviation", "deviation_error", "J_error", "J_spread",
-               "J_linear_error", "slope", "slow_limit", "Gh_eps2", "Je_over_Gh", "Gamma_over_Gh", "Je_paper_J_per_m2",
-               "Gamma_paper_J_per_m2", "load_steps", "newton_iterations", "order", "linear_order", "wall_s",
-               "error")
+               "J_linear_error", "slope", "slow_limit", "Gh_eps2", "Je_over_Gh", "Gamma_over_Gh",
+               "inversion_error", "Je_paper_J_per_m2", "Gamma_paper_J_per_m2", "load_steps", "newton_iterations",
+               "order", "linear_order", "wall_s", "error")
 """The columns of :func:`map_rows` (benchmarks/results/gel_validity.csv), in their order:
 ``deviation`` = J_gel_over_Je/J_linear_over_Je - 1; ``deviation_error`` its error bar from the gel's
 ``J_error`` and the linear strip's; ``slope`` = (J_gel_over_Je - J_linear_over_Je)/strain (its
 eps -> 0 limit is the small-strain slope b of docs/notes/gel.md (a)); ``slow_limit`` the exact
 J*/J_e of Pe -> 0 at the stretch (W_drained/W_undrained, which the points of Pe = 1e-3 approach);
 ``Gh_eps2`` = eps^2, ``Je_over_Gh`` =
-lam^2 + lam^-2 - 2 and ``Gamma_over_Gh`` = J_gel_over_Je Je_over_Gh per G h; the ``_paper`` columns
+lam^2 + lam^-2 - 2 and ``Gamma_over_Gh`` = J_gel_over_Je Je_over_Gh per G h; ``inversion_error`` the
+relative error of the toughness the linear theory infers from the strain, J_linear_over_Je 4 eps^2
+against Gamma_over_Gh (both J*/J_e and J_e linear against both finite-strain); the ``_paper`` columns
 in J/m^2 for the paper's G h (:func:`paper_scale`)."""
 
 
@@ -224,7 +226,8 @@ def map_rows(source, *, scale: dict | None = None) -> list[dict]:
             "J_error": err_gel, "J_spread": _number(row.get("J_spread")) if ok else math.nan,
             "J_linear_error": err_lin, "slope": (j_gel - j_lin) / strain,
             "slow_limit": _number(row.get("slow_limit")), "Gh_eps2": strain ** 2, "Je_over_Gh": je,
-            "Gamma_over_Gh": j_gel * je, "Je_paper_J_per_m2": je * scale["Gh_J_per_m2"],
+            "Gamma_over_Gh": j_gel * je, "inversion_error": j_lin * 4.0 * strain ** 2 / (j_gel * je) - 1.0,
+            "Je_paper_J_per_m2": je * scale["Gh_J_per_m2"],
             "Gamma_paper_J_per_m2": j_gel * je * scale["Gh_J_per_m2"],
             "load_steps": row.get("load_steps"), "newton_iterations": row.get("newton_iterations"),
             "order": row.get("order"), "linear_order": lin.get("order") if lin is not None else None,
