@@ -80,9 +80,9 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
     x_range = _limits(pes + [min(gel_map.PECLET), max(gel_map.PECLET)])
     y_range = _limits(strains + [min(gel_map.STRAINS), max(gel_map.STRAINS)])
     with matplotlib.rc_context(RC):
-        fig = Figure(figsize=(6.5, 7.2))
+        fig = Figure(figsize=(6.5, 7.4))
         FigureCanvasAgg(fig)
-        grid = fig.add_gridspec(3, 2, height_ratios=(1.0, 1.0, 0.22))
+        grid = fig.add_gridspec(4, 2, height_ratios=(1.0, 1.0, 0.05, 0.13))
         panels = [fig.add_subplot(grid[i, j]) for i in range(2) for j in range(2)]
         colours = matplotlib.colormaps["YlOrBr"](np.linspace(0.08, 0.75, len(DEVIATION_LEVELS) - 1))
         cmap = ListedColormap(colours).with_extremes(over=matplotlib.colormaps["YlOrBr"](0.9))
@@ -135,16 +135,15 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
                 right = ax.secondary_yaxis("right", functions=(lambda e, gh=gh: _je_of_strain(e) * gh,
                                                                lambda je, gh=gh: _strain_of_je(np.asarray(je) / gh)))
                 right.set_ylabel(r"$J_e$ (J/m$^2$) at $G\,h$ = " + f"{gh:.0f} J/m$^2$", fontsize=7.5)
-        cells = grid[2, :].subgridspec(1, 2, width_ratios=(0.8, 1.45), wspace=0.05)
-        bottom = fig.add_subplot(cells[0, 1])
+        bottom = fig.add_subplot(grid[3, :])
         bottom.axis("off")
-        if filled is not None:  # the colour bar, a thin strip in the middle of the left cell
-            cax = fig.add_subplot(cells[0, 0].subgridspec(3, 1, height_ratios=(1.4, 0.45, 1.0))[1, 0])
+        if filled is not None:  # the colour bar, a thin strip in the middle below the panels
+            cax = fig.add_subplot(grid[2, :].subgridspec(1, 3, width_ratios=(0.17, 0.66, 0.17))[0, 1])
             bar = fig.colorbar(filled, cax=cax, orientation="horizontal")
             bar.set_ticks(DEVIATION_LEVELS)
             bar.set_ticklabels([f"{100 * v:g} %" for v in DEVIATION_LEVELS])
             bar.ax.tick_params(labelsize=7)
-            cax.set_title(r"$|J^*_\mathrm{gel}/J^*_\mathrm{lin} - 1|$, " + _gel_text(paper), fontsize=7.5)
+            cax.set_title(r"filled: $|J^*_\mathrm{gel}/J^*_\mathrm{lin} - 1|$, " + _gel_text(paper), fontsize=7.5)
         handles = [Line2D([], [], color=c, lw=1.2, label=_gel_text(g))
                    for g, c in zip(gels, GEL_COLOURS + ("tab:green", "tab:purple"))]
         handles += [Line2D([], [], color="0.3", ls="-", label="within 1 %"),
@@ -155,7 +154,7 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
                            label="within the level to the largest strain"),
                     Line2D([], [], color="0.35", ls="none", marker="x", ms=4,
                            label="no value (" + _gel_text(paper) + "): failed or not solved")]
-        bottom.legend(handles=handles, loc="center", ncol=2, fontsize=7, frameon=False, columnspacing=1.2)
+        bottom.legend(handles=handles, loc="center", ncol=3, fontsize=7, frameon=False, columnspacing=1.2)
         fig.suptitle("Where the linear theory holds: the finite-strain gel against the linear strip",
                      fontsize=9.5)
     return fig
