@@ -38,8 +38,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     fg.add_argument("--all", action="store_true", help="every figure, 3..17")
     fg.add_argument("--store", metavar="FILE.sqlite", default=None,
                     help="the sweep store, a SQLite file (default: OUTDIR/figures.sqlite, or "
-                         "figures-quick.sqlite with --quick; for the figure gel, the store of "
-                         "benchmarks/gel_map.py, benchmarks/results/gel_validity.sqlite of the source tree)")
+                         "figures-quick.sqlite with --quick; for the figure gel, the store benchmarks/gel_map.py "
+                         "makes, gel_validity.sqlite in the results folder of the benchmarks of the source tree)")
     fg.add_argument("--outdir", metavar="DIR", default="figures",
                     help="where figNN.png and figNN.pdf go (default: %(default)s)")
     fg.add_argument("--workers", type=number(int), default=None, metavar="N",

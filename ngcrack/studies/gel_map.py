@@ -77,8 +77,8 @@ toughness less than ~10 J/m^2"."""
 
 
 def default_store() -> Path:
-    """The store benchmarks/gel_map.py makes, in the source tree of this ngcrack
-    (benchmarks/results/gel_validity.sqlite; absent from an installed package)."""
+    """The store benchmarks/gel_map.py makes, gel_validity.sqlite in the results folder of the
+    benchmarks of the source tree of this ngcrack (absent from an installed package)."""
     return Path(__file__).resolve().parents[2] / "benchmarks" / "results" / "gel_validity.sqlite"
 
 
