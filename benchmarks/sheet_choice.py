@@ -46,6 +46,8 @@ VARIANTS = {
     "plane coarse": {"maxh": 1.0, "tip_maxh": 0.1},
     "plane coarse + layers coarse": {"maxh": 1.0, "tip_maxh": 0.1, "surface_layer": 0.25, "layer_ratio": 0.3},
     "plane coarse + 5 layers": {"maxh": 1.0, "tip_maxh": 0.1, "max_layers": 5, "layer_ratio": 0.25},
+    "maxh 1 + 5 layers": {"maxh": 1.0, "max_layers": 5, "layer_ratio": 0.25},
+    "maxh 1": {"maxh": 1.0},
 }
 
 
@@ -113,10 +115,44 @@ def main():
                           "error": None if "J_over_Je" not in row else row["J_over_Je"] - ref,
                           "peak_rss_gib": row["peak_rss_gib"], "memory_estimate_gib": row.get("memory_estimate_gib"),
                           "solve_s": row.get("solve_s"), "wall_s": row.get("wall_s"), "failed": row.get("error", "")})
+    table += map_measurements()
     write_rows(RESULTS / "sheet_choice.csv", table)
     (RESULTS / "sheet_choice_machine.json").write_text(json.dumps(machine_info(), indent=1) + "\n")
     if args.table:
         write_table(table)
+
+
+def map_measurements() -> list[dict]:
+    """The rows of the map over nu at nu = 0.2414 (benchmarks/sheet_nu_runs.py: a variant of
+    :data:`VARIANTS` at t/l_ss = 0.1 ... 1000, both faces) whose sheet the map solved at its own
+    discretisation (benchmarks/results/sheet_map.csv: the default, or at t/l_ss >= 100 the default's
+    orders with coarser layers): that solve is the reference."""
+    import csv
+
+    from sheet_nu_runs import done_runs
+
+    with open(RESULTS / "sheet_map.csv", newline="") as fh:
+        refs = {(r["faces"], float(r["thickness"]), float(r["Pe"])): r
+                for r in csv.DictReader(fh) if r["status"] == "ok"}
+    out = []
+    for run in done_runs().values():
+        p = run["point"]
+        ref = refs.get((p["faces"], p["thickness"], p["Pe"]))
+        if p["nu"] != 0.2414 or p["variant"] not in VARIANTS or ref is None or "J_over_Je" not in run:
+            continue
+        variant = VARIANTS[p["variant"]]
+        reference = float(ref["J_over_Je"])
+        out.append({"thickness": p["thickness"], "Pe": p["Pe"], "faces": p["faces"],
+                    "t_over_lss": p["thickness"] * p["Pe"], "variant": p["variant"],
+                    **{k: variant.get(k, "") for k in ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio",
+                                                       "max_layers")},
+                    "ndof": run["ndof"], "layers": run["layers"], "J_over_Je": run["J_over_Je"],
+                    "reference": reference,
+                    "reference_source": "sheet_map.csv, " + (ref.get("discretization") or "the default discretisation"),
+                    "error": run["J_over_Je"] - reference, "peak_rss_gib": run["peak_rss_gib"],
+                    "memory_estimate_gib": run["memory_estimate_gib"], "solve_s": run["sheet_wall_s"],
+                    "wall_s": run["process_s"], "cpu_s": run["cpu_s"], "failed": ""})
+    return sorted(out, key=lambda r: (r["t_over_lss"], r["faces"], r["thickness"]))
 
 
 def band_rows(table: list[dict]) -> list[dict]:
@@ -128,12 +164,17 @@ def band_rows(table: list[dict]) -> list[dict]:
 
     rows = []
     for name, variant in VARIANTS.items():
-        points = sorted((r for r in table if r["variant"] == name and r["error"] is not None),
-                        key=lambda r: r["t_over_lss"])
-        for a, b in zip(points, points[1:]):
-            rows.append({"variant": name, "t_over_lss_low": a["t_over_lss"], "t_over_lss_high": b["t_over_lss"],
-                         "error": max(abs(a["error"]), abs(b["error"])), "ndof": max(a["ndof"], b["ndof"]),
-                         "memory_factor": max(r["peak_rss_gib"] / r["memory_estimate_gib"] for r in (a, b)),
+        at: dict[float, list[dict]] = {}  # the measured points of the variant by t/l_ss (both faces, every t/h)
+        for r in table:
+            if r["variant"] == name and r["error"] is not None:
+                at.setdefault(round(r["t_over_lss"], 9), []).append(r)
+        ends = sorted(at)
+        for lo, hi in zip(ends, ends[1:]):
+            both = at[lo] + at[hi]
+            rows.append({"variant": name, "t_over_lss_low": lo, "t_over_lss_high": hi,
+                         "error": max(abs(r["error"]) for r in both), "ndof": max(r["ndof"] for r in both),
+                         "memory_factor": max(r["peak_rss_gib"] / r["memory_estimate_gib"] for r in both),
+                         "points": len(both), "faces": "+".join(sorted({r["faces"] for r in both})),
                          **{k: variant.get(k, "") for k in ("order", "maxh", "tip_maxh", "surface_layer",
                                                             "layer_ratio", "max_layers")}})
     with open(RESULTS / "sheet_convergence.csv") as fh:
@@ -142,6 +183,7 @@ def band_rows(table: list[dict]) -> list[dict]:
                  "error": max(abs(float(r["change_to_reference"])) for r in default),
                  "ndof": max(int(r["ndof"]) for r in default),
                  "memory_factor": max(float(r["peak_rss_gib"]) / float(r["memory_estimate_gib"]) for r in default),
+                 "points": len(default), "faces": "+".join(sorted({r["faces"] for r in default})),
                  **{k: "" for k in ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio", "max_layers")}})
     return rows
 

@@ -85,6 +85,8 @@ def main():
         done = {(r["faces"], r["thickness"], r["Pe"]) for r in far}
         rows = [r for r in rows if (r["faces"], r["thickness"], r["Pe"]) not in done] + far
         rows.sort(key=lambda r: (r["faces"] != "immersed", r["Pe"], r["thickness"]))
+    for row in rows:  # the free face's local J* does not converge (the corner singularity): null, never a number
+        row["J_surface_over_Je"] = None
     name = "sheet_map_quick" if args.quick else "sheet_map"
     write_rows(RESULTS / f"{name}.csv", rows)
     if not args.quick:  # the map ngcrack ships (ngcrack.io.tables.sheet_fraction: toughness with a thickness)

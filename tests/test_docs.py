@@ -32,6 +32,7 @@ PAGES = ["index", "getting-started", "tutorials", "theory", "verification", "arc
          "guide/single-runs", "guide/cohesive-zone", "guide/crack-tip-model", "guide/sweeps",
          "guide/figures", "guide/convergence", "guide/toughness", "guide/fields-paraview", "guide/sheet",
          "guide/generated/sheet_map", "guide/generated/sheet_criterion", "guide/generated/sheet_applied",
+         "guide/generated/sheet_nu_map", "guide/generated/sheet_nu_criterion",
          "notes/environment"]
 TUTORIAL_PAGES = "_generated/full/tutorials"
 

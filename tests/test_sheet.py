@@ -438,7 +438,7 @@ def test_sheet_choice_is_the_cheapest_measured_one_that_fits():
     holding = [r for r in table_rows() if r["t_over_lss_low"] <= 200 <= r["t_over_lss_high"]
                and SAFETY * r["error"] <= 1e-3]
     assert choice.variant in {r["variant"] for r in holding}
-    outside = sheet_choice(nc.SheetProblem(peclet=1e3, thickness=1.0), 1e-3, limit_gib=1e9)  # t/l_ss = 1000
+    outside = sheet_choice(nc.SheetProblem(peclet=1e4, thickness=1.0), 1e-3, limit_gib=1e9)  # t/l_ss = 1e4
     assert outside.source == "default" and "outside the bands" in outside.note
     with pytest.raises(MemoryError, match=r"would need about .* GiB .* against the limit 0.001 GiB"):
         sheet_choice(thick, 1e-3, limit_gib=1e-3)
@@ -524,10 +524,10 @@ def test_toughness_with_a_thickness(tmp_path):
     slow, fast = rows
     assert slow["t_over_lss"] < 1e-2 and abs(slow["toughness_sheet"] / slow["toughness"] - 1) < 1e-2
     assert fast["t_over_lss"] > 100 and fast["toughness_sheet"] < fast["toughness"]  # toward plane strain
-    other = Experiment(Material(shear_modulus=1e4, poisson_ratio=0.3, diffusivity=1e-11),
+    other = Experiment(Material(shear_modulus=1e4, poisson_ratio=0.05, diffusivity=1e-11),
                        Specimen(half_width=0.01, thickness=1e-3))
     (marked,) = intrinsic_toughness(other, [Measurement(1e-6, 0.05)])
-    assert marked["toughness_sheet"] is None and "nu = 0.2414 only" in marked["sheet_source"]
+    assert marked["toughness_sheet"] is None and "computed for nu in [0.1, 0.45]" in marked["sheet_source"]
     with pytest.raises(ValueError, match="thickness"):
         Specimen(half_width=0.01, thickness=0.0)
 

@@ -57,12 +57,14 @@ def sheet_map() -> str:
     return (HEAD.format(source="sheet_map.csv")
             + "# The 3D sheet's map\n\n"
             + "The points of [the 3D sheet page](../sheet.md#the-map) (`ngcrack figure sheet`, "
-              "`benchmarks/sheet_map.py`): the thickness mean, mid-plane and free-face $J^*/J_e$, the two "
+              "`benchmarks/sheet_map.py`): the thickness mean and mid-plane $J^*/J_e$, the two "
               "strips and $f$ (0: plane stress, 1: plane strain); `status` failed: refused by the memory "
-              "estimate.\n\n" + START
+              "estimate.  The free face's local $J^*$ is not in it: it does not converge (the corner "
+              "singularity where the front meets the face; `J_surface_over_Je` is null, flagged "
+              "`free_face_unresolved`).\n\n" + START
             + csv_table("sheet_map.csv", {
                 "faces": None, "thickness": "g", "Pe": "g", "t_over_lss": "g", "J_over_Je": ".5f",
-                "J_mid_over_Je": ".5f", "J_surface_over_Je": ".4f", "J_plane_stress": ".5f",
+                "J_mid_over_Je": ".5f", "J_plane_stress": ".5f",
                 "J_plane_strain": ".5f", "f_mean": ".3f", "f_mid": ".3f", "surface_layer_over_lss": ".2g",
                 "surface_layer_over_t": ".2g", "ndof": ".0f", "wall_s": ".0f", "status": None})
             + "\n" + MID + midplane_sentence())
@@ -96,7 +98,108 @@ def sheet_applied() -> str:
                 "ratio": ".4f", "source": None}))
 
 
-FILES = {"sheet_map.md": sheet_map, "sheet_criterion.md": sheet_criterion, "sheet_applied.md": sheet_applied}
+def _nu_rows() -> list[dict]:
+    with open(RESULTS / "sheet_nu_map.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def nu_pivot() -> str:
+    """f of the thickness mean at each computed (t/h, Pe), one column per nu, one table per face
+    case: whatever points benchmarks/results/sheet_nu_map.csv holds (the map's own variant)."""
+    rows = [r for r in _nu_rows() if r["status"] == "ok" and r["variant"] != "default"]
+    nus = sorted({float(r["nu"]) for r in rows})
+    out = []
+    for faces in ("immersed", "not-immersed"):
+        these = [r for r in rows if r["faces"] == faces]
+        points = sorted({(float(r["t_over_lss"]), float(r["thickness"]), float(r["Pe"])) for r in these})
+        cell = {(float(r["nu"]), float(r["thickness"]), float(r["Pe"])): r for r in these}
+
+        def f_of(nu, t, pe, cell=cell):
+            r = cell.get((nu, t, pe))
+            return "" if r is None or r["f_mean"] in ("", "nan") else f"{float(r['f_mean']):.3f}"
+        out.append(f"**{faces} faces**: $f$ of the thickness mean (0: plane stress, 1: plane strain)\n\n"
+                   + md_table(["t/l_ss", "t/h", "Pe"] + [f"nu = {nu:g}" for nu in nus],
+                              [[f"{x:g}", f"{t:g}", f"{pe:g}"] + [f_of(nu, t, pe) for nu in nus]
+                               for x, t, pe in points]))
+    return "\n".join(out)
+
+
+def sheet_nu_map() -> str:
+    return (HEAD.format(source="sheet_nu_map.csv")
+            + "# The 3D sheet's map over nu\n\n"
+            + "The points of [the 3D sheet page](../sheet.md#the-map-over-nu) (`benchmarks/sheet_nu_runs.py`, "
+              "`benchmarks/sheet_nu_map.py`): $f$, the fraction of the way from the plane-stress strip at the same "
+              "Pe to the plane-strain strip at the matched Pe, for each Poisson's ratio, every point at the "
+              "discretisation named in the table below it (`variant`; blank $f$: the two strips closer than "
+              "$10^{-3}$).\n\n" + START + nu_pivot()
+            + "\n" + MID
+            + csv_table("sheet_nu_map.csv", {
+                "nu": "g", "faces": None, "thickness": "g", "Pe": "g", "t_over_lss": "g", "variant": None,
+                "J_over_Je": ".5f", "J_mid_over_Je": ".5f", "J_plane_stress": ".5f", "J_plane_strain": ".5f",
+                "f_mean": ".3f", "ndof": ".0f", "peak_rss_gib": ".2f", "cpu_s": ".0f", "wall_s": ".0f",
+                "status": None}))
+
+
+def sheet_nu_criterion() -> str:
+    crit = json.loads((RESULTS / "sheet_nu_criterion.json").read_text())
+
+    def g(value):
+        return "" if value is None else f"{value:.3g}"
+    rows = []
+    for nu, by_faces in crit.items():
+        for faces, c in by_faces.items():
+            s1, s3, e1 = c["plane stress 1%"], c["plane stress 1e-3"], c["plane strain 1%"]
+            rows.append([nu, faces, g(s1["holds_up_to_t_over_lss"]), g(s1["first_violation_t_over_lss"]),
+                         g(s1["crossing_t_over_lss"]), g(s3["holds_up_to_t_over_lss"]), g(s3["crossing_t_over_lss"]),
+                         g(e1["holds_from_t_over_lss"]), g(e1["last_violation_t_over_lss"]),
+                         "-".join(f"{x:g}" for x in s1["t_over_lss_computed"]), s1["points"]])
+    checks = _read_check()
+    return (HEAD.format(source="sheet_nu_criterion.json")
+            + "# When the 3D sheet is in plane stress, and when in plane strain, for each nu\n\n"
+            + "The criteria of [the 3D sheet page](../sheet.md#the-map-over-nu) over "
+              "[the map over nu](sheet_nu_map.md): "
+              "plane stress holds (the thickness mean within 1 % of the plane-stress strip, or within $10^{-3}$) "
+              "up to the $t/l_{ss}$ given, plane strain (within 1 % of the plane-strain strip at the matched Pe) "
+              "from the $t/l_{ss}$ given on; `crossing` interpolates the gap log-log between the computed "
+              "$t/l_{ss}$ on either side.\n\n" + START
+            + md_table(["nu", "faces", "stress 1 %: holds up to", "first violation", "crossing",
+                        "stress 1e-3: holds up to", "crossing", "strain 1 %: holds from", "last violation",
+                        "t/l_ss computed", "points"], rows)
+            + "\n(From `benchmarks/results/sheet_nu_criterion.json`.)\n\n" + MID + checks)
+
+
+def _read_check() -> str:
+    """The checks of the map over nu (benchmarks/results/sheet_nu_check.csv)."""
+    path = RESULTS / "sheet_nu_check.csv"
+    if not path.exists():
+        return ""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    loo = [r for r in rows if r["check"].startswith("interpolation")]
+    other = [r for r in rows if not r["check"].startswith("interpolation")]
+    text = ""
+    if loo:
+        inside = sum(r["within_bar"] == "True" for r in loo)
+        text += (f"**The interpolation in nu, checked.**  At each point of a computed nu inside the range, $f$ "
+                 f"interpolated from the other nu against $f$ computed there: within the interpolation's bar at "
+                 f"{inside} of {len(loo)} points, the largest difference "
+                 f"{max(abs(float(r['difference'])) for r in loo):.2g}.\n\n"
+                 + md_table(["nu", "faces", "t/h", "t/l_ss", "f computed", "f interpolated", "difference", "bar"],
+                            [[f"{float(r['nu']):g}", r["faces"], f"{float(r['thickness']):g}",
+                              f"{float(r['t_over_lss']):g}", f"{float(r['f_computed']):.4f}",
+                              f"{float(r['f_interpolated']):.4f}", f"{float(r['difference']):+.1e}",
+                              f"{float(r['interpolation_bar']):.1e}"] for r in loo]))
+    if other:
+        text += ("\n**The map's discretisation against the default** at the same point:\n\n"
+                 + md_table(["check", "nu", "faces", "t/h", "t/l_ss", "J*/J_e", "default", "difference"],
+                            [[r["check"], f"{float(r['nu']):g}", r["faces"], f"{float(r['thickness']):g}",
+                              f"{float(r['t_over_lss']):g}", f"{float(r['J_variant']):.6f}",
+                              f"{float(r['J_default']):.6f}", f"{float(r['difference']):+.1e}"] for r in other]))
+    return text + "\n(From `benchmarks/results/sheet_nu_check.csv`.)\n"
+
+
+FILES = {"sheet_map.md": sheet_map, "sheet_criterion.md": sheet_criterion, "sheet_applied.md": sheet_applied,
+         "sheet_nu_map.md": sheet_nu_map, "sheet_nu_criterion.md": sheet_nu_criterion}
 
 
 def outdated() -> list[str]:

@@ -7,8 +7,8 @@ from __future__ import annotations
 from ..physics.limits import closed_form
 from .common import OPTION_NAMES, InputError, option_message
 
-__all__ = ["build_sheet", "choose", "sheet_choice_text", "text_lines", "free_face_text", "sheet_value", "SHEET_OPTIONS",
-           "SHEET_ACCURACY_OPTIONS"]
+__all__ = ["build_sheet", "choose", "sweep_choices", "sheet_choice_text", "text_lines", "free_face_text",
+           "sheet_value", "SHEET_OPTIONS", "SHEET_ACCURACY_OPTIONS"]
 
 SHEET_OPTIONS = ("order", "displacement_offset", "tip_levels", "length", "maxh", "inverse", "surface_layer",
                  "layer_ratio", "memory_limit_gib")
@@ -67,6 +67,22 @@ def choose(args, problem, disc, given: dict):
     args.sheet_tol_keys = {"tol": tol, "tol_choice": summary, "tol_overridden": overridden,
                            "tol_used": not overridden}
     return disc
+
+
+def sweep_choices(args, problems, disc, given: dict) -> list[tuple]:
+    """``(problem, SheetDiscretization)`` of each sheet of ``ngcrack sweep --model sheet``: the
+    choice of ``run`` for ``--tol`` (:func:`choose`'s rule: the table's cheapest row that meets it
+    within the memory limit, unless an accuracy option is given), ``disc`` the options given.  A
+    point that no candidate fits keeps the candidate of least memory: its solve refuses itself
+    and the sweep stores it as failed with the estimate."""
+    from dataclasses import replace
+
+    from ..models.sheet_choice import SHEET_TOLERANCE, sheet_choice
+
+    if any(k in SHEET_ACCURACY_OPTIONS for k in given):
+        return [(p, disc) for p in problems]
+    tol = args.tol if getattr(args, "tol_given", False) and args.tol is not None else SHEET_TOLERANCE
+    return [(p, replace(disc, **sheet_choice(p, tol, base=disc, refuse=False).settings)) for p in problems]
 
 
 def sheet_value(value: float | None, error: float | None) -> str:

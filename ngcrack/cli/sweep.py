@@ -40,7 +40,7 @@ from .common import (
     strip_discretization,
     unverified_tolerance,
 )
-from .sheet import SHEET_OPTIONS
+from .sheet import SHEET_OPTIONS, sweep_choices
 
 __all__ = ["add_parser", "run"]
 
@@ -219,7 +219,9 @@ def run(args) -> int:
         except (ValueError, TypeError) as exc:
             raise InputError(option_message(exc)) from None
         points = _sweep_points(args)
-        if get(args.model).tolerance_table and args.tol is not None:
+        if args.model == "sheet":  # the discretisation run --model sheet chooses for --tol, point by point
+            points, disc = sweep_choices(args, points, disc, discretisation_kwargs(args)), None
+        elif get(args.model).tolerance_table and args.tol is not None:
             problems = points
             points, disc = _tolerance_points(problems, args), None  # InputError where tol is too tight
             unverified = unverified_tolerance(args, [tolerance_choice(p, args.tol).summary() for p in problems])

@@ -77,12 +77,14 @@ class SheetChoice:
         return out
 
 
-def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib: float | None = None) -> SheetChoice:
+def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib: float | None = None,
+                 refuse: bool = True) -> SheetChoice:
     """The cheapest verified discretisation of the sheet ``problem`` meeting ``tol`` on the
     thickness mean within the memory limit (``base``: the SheetDiscretization whose other fields
     are kept, default ``SheetDiscretization()``; ``limit_gib``: default the smaller of its
     ``memory_limit_gib`` and the machine's available memory).  ``MemoryError`` where no
-    candidate fits, with the estimates and what to change."""
+    candidate fits, with the estimates and what to change; with ``refuse`` False the candidate of
+    least memory instead (its solve then refuses itself: a sweep stores the point as failed)."""
     from dataclasses import replace
 
     from ..inputs.sheet import SheetDiscretization
@@ -101,6 +103,8 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
         factor = 1.0 if row is None else max(1.0, row["memory_factor"])
         tried.append((row, disc, ndof, factor * memory_estimate(ndof)))
     fits = [t for t in tried if t[3] <= limit]
+    if not fits and not refuse:
+        fits = [min(tried, key=lambda t: t[3])]
     if not fits:
         row, disc, ndof, gib = min(tried, key=lambda t: t[3])
         others = "; ".join(f"{'default' if r is None else r['variant']}: {n} dofs, about {m:.1f} GiB"

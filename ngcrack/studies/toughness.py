@@ -268,22 +268,24 @@ SHEET_KEYS = ("thickness", "t_over_lss", "sheet_fraction", "sheet_fraction_error
 def _add_sheet(experiment: Experiment, rows: list[dict], faces: str) -> None:
     """The 3D sheet's toughness beside the plane-stress one (``toughness``): Lambda_sheet =
     Lambda_stress(Pe) + f(t/l_ss) (Lambda_strain(Pe/(2(1-nu))) - Lambda_stress(Pe)), f the
-    fraction of the way to plane strain (:class:`ngcrack.io.tables.SheetFraction`),
-    its error bar from f's.  Marked (``None`` with the reason in ``sheet_source``) where the map
-    does not apply: a cohesive zone, nu other than the map's, plane strain."""
-    from ..io.tables import sheet_fraction
+    fraction of the way to plane strain at the gel's nu (:class:`ngcrack.io.sheetmap.SheetMap`:
+    the map, shifted and interpolated in nu over the map over nu, with the interpolation's error in
+    the bar), its error bar from f's.  Marked (``None`` with the reason in ``sheet_source``) where
+    the map does not apply: a cohesive zone, nu outside the computed range, plane strain."""
+    from ..io.sheetmap import sheet_map
 
     t = experiment.specimen.thickness
     assert t is not None  # the caller checked
     nu = experiment.material.poisson_ratio
-    table = sheet_fraction()
+    table = sheet_map()
     reason = None
     if experiment.condition != "stress":
         reason = "the sheet's Pe is in the plane-stress diffusivity D*_s: give condition stress"
-    elif abs(nu - table.poisson_ratio) > 1e-9:
-        reason = (f"the sheet map is measured at nu = {table.poisson_ratio:g} only: the sheet columns need "
-                  f"poisson_ratio = {table.poisson_ratio:g} (the gel's nu = {nu:g}; the plane-stress columns "
-                  "hold for any nu in [0, 0.5))")
+    else:
+        lo, hi = table.nu_range(faces)
+        if not lo - 1e-9 <= nu <= hi + 1e-9:
+            reason = (f"the sheet map is computed for nu in [{lo:g}, {hi:g}] ({faces} faces): the gel's nu = {nu:g} "
+                      "is outside it (the plane-stress columns hold for any nu in [0, 0.5))")
     for row in rows:
         row["thickness"] = t
         row["t_over_lss"] = t / row["diffusion_length"]
@@ -296,7 +298,7 @@ def _add_sheet(experiment: Experiment, rows: list[dict], faces: str) -> None:
         stress = row["Lambda_no_zone"]
         strain = float(lambda_no_zone(pe / (2 * (1 - nu)), nu, faces=faces, condition="strain")[0][0])
         try:
-            f, error, source = table(faces, row["t_over_lss"], t / experiment.h)
+            f, error, source = table(faces, row["t_over_lss"], t / experiment.h, nu)
         except ValueError as exc:  # beyond the map, without a fit to extrapolate with
             row.update({k: None for k in SHEET_KEYS[2:]})
             row["sheet_source"] = f"not computed: {exc}"

@@ -1,0 +1,173 @@
+"""The sheet map over nu, its solves: the 3D sheet (thickness mean, mid-plane, surface band) beside
+the plane-stress strip at the same Pe and the plane-strain strip at the matched Pe/(2(1-nu)), for
+nu in {0.1, 0.2414, 0.3, 0.35, 0.45}, both face cases, a few t/l_ss per decade.
+
+Each point is solved in its own subprocess (its peak resident set and CPU time from ``wait4``) at
+the discretisation ``ngcrack run --model sheet`` chooses for ``--tol 1e-3``
+(:func:`ngcrack.models.sheet_choice.sheet_choice`) or, with ``variant`` given in the point, at that
+row of the choice table's variants (``VARIANTS``: the points at nu = 0.2414 are also the choice
+table's measurements, their references the map's default solves); each finished point is appended
+to benchmarks/results/sheet_nu_runs.jsonl at once (a rerun skips the points already there), so a
+run cut short keeps what it solved.  benchmarks/sheet_nu_map.py makes the map and its tables from
+that file: more points (larger t/l_ss, other nu) are added by adding them to ``POINTS`` (or with
+``--point``) and rerunning.
+
+    OPENBLAS_NUM_THREADS=1 nice python benchmarks/sheet_nu_runs.py [--only-nu 0.45] [--limit N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from sheet_choice import VARIANTS as CHOICE_VARIANTS  # benchmarks/ is on sys.path
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+RESULTS = Path(__file__).parent / "results"
+RUNS = RESULTS / "sheet_nu_runs.jsonl"
+MEMORY_LIMIT = 8.0  # GiB of one solve on this shared machine
+VARIANTS = {**CHOICE_VARIANTS, "default": {}}
+"""The choice table's variants (benchmarks/sheet_choice.py) by name, and the default."""
+MAP_VARIANT = "plane coarse + 5 layers"
+CHOICE = "choice"
+"""A point's ``variant`` that is resolved, before it is solved, to the variant
+``ngcrack run --model sheet`` chooses for it at --tol 1e-3 (the row of the choice table)."""
+CHOICE_POINTS = {"maxh 1 + 5 layers": [(0.1, 10.0), (0.1, 100.0), (0.1, 1000.0), (1.0, 1000.0)],
+                 "maxh 1": [(0.1, 100.0), (0.1, 1000.0), (1.0, 1000.0)]}
+"""(t/h, Pe) where the variants of the choice table are measured at nu = 0.2414 beyond the map's
+own variant (t/l_ss = 10 ... 1000; references: the map's default solves, benchmarks/sheet_choice.py)."""
+GRID = [(0.1, 1.0), (0.1, 10.0), (0.1, 100.0), (0.1, 1000.0), (1.0, 1000.0)]
+"""(t/h, Pe) of the map over nu, first pass: t/l_ss = 0.1, 1, 10, 100, 1000 (a point of the
+nu = 0.2414 map each)."""
+GRID_MORE = [(1.0, 10.0), (0.1, 3.0), (1.0, 100.0)]
+"""Second pass: t/l_ss = 10 and 100 at t/h = 1 (the thickness dependence of the shift at the same
+t/l_ss), 0.3 at t/h = 0.1 (the plane-stress criterion)."""
+NUS = (0.2414, 0.45, 0.1, 0.35)
+FACES = ("immersed", "not-immersed")
+
+
+def points() -> list[dict]:
+    """The points in the order they are solved: nu = 0.2414 first (the choice table's measurements
+    against the map's default solves), then the other nu, the check at nu = 0.3 (immersed), the
+    checks of the map's assumptions (the nu shift at another t/h; the variant at nu = 0.45 against
+    the default)."""
+    out = [{"nu": 0.2414, "faces": faces, "thickness": t, "Pe": pe, "variant": MAP_VARIANT}
+           for t, pe in GRID for faces in FACES]
+    out += [{"nu": 0.2414, "faces": faces, "thickness": t, "Pe": pe, "variant": v}
+            for v, where in CHOICE_POINTS.items() for t, pe in where for faces in FACES]
+    out += [{"nu": nu, "faces": faces, "thickness": t, "Pe": pe, "variant": MAP_VARIANT}
+            for nu in NUS for t, pe in GRID for faces in FACES]
+    out += [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": MAP_VARIANT} for t, pe in GRID]
+    out += [{"nu": 0.45, "faces": "immersed", "thickness": 0.1, "Pe": 10.0, "variant": "default"}]
+    for t, pe in GRID_MORE:  # point by point over every nu: a run cut short leaves whole points
+        out += [{"nu": nu, "faces": faces, "thickness": t, "Pe": pe, "variant": MAP_VARIANT}
+                for nu in NUS for faces in FACES]
+        out += [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": MAP_VARIANT}]
+    seen: set = set()
+    return [p for p in out if not (key(p) in seen or seen.add(key(p)))]
+
+
+def key(point: dict) -> str:
+    return json.dumps(point, sort_keys=True)
+
+
+def resolved(point: dict) -> dict:
+    """``point`` with the variant :data:`CHOICE` replaced by the name of the choice table's row that
+    :func:`ngcrack.models.sheet_choice.sheet_choice` takes for it at tol 1e-3 within
+    :data:`MEMORY_LIMIT` (``"default"`` where it takes the default)."""
+    if point["variant"] != CHOICE:
+        return point
+    from ngcrack.inputs.sheet import SheetProblem
+    from ngcrack.models.sheet_choice import sheet_choice
+
+    problem = SheetProblem(peclet=point["Pe"], thickness=point["thickness"], faces=point["faces"],
+                           poisson_ratio=point["nu"])
+    try:
+        return {**point, "variant": sheet_choice(problem, 1e-3, limit_gib=MEMORY_LIMIT).variant}
+    except MemoryError:  # no row fits: the default, whose solve is then refused and recorded as failed
+        return {**point, "variant": "default"}
+
+
+def one(point: dict) -> dict:
+    """Solve the sheet of ``point`` and its two strips in this process; the JSON-able row."""
+    import ngcrack as nc
+    from ngcrack.inputs.sheet import SheetDiscretization, SheetProblem
+    from ngcrack.models.sheet import solve_sheet
+
+    problem = SheetProblem(peclet=point["Pe"], thickness=point["thickness"], faces=point["faces"],
+                           poisson_ratio=point["nu"])
+    disc = SheetDiscretization(memory_limit_gib=MEMORY_LIMIT, **VARIANTS[point["variant"]])
+    t0, c0 = time.perf_counter(), time.process_time()
+    result = solve_sheet(problem, disc, keep_solution=False)
+    sheet_s, sheet_cpu = time.perf_counter() - t0, time.process_time() - c0
+    strips = {}
+    for name, strip in (("J_plane_stress", problem.plane_stress_strip()),
+                        ("J_plane_strain", problem.plane_strain_strip())):
+        strips[name] = nc.solve(strip).J_over_Je
+    front = result.front
+    return {"J_over_Je": result.J_over_Je, "J_mid_over_Je": front.J_mid, "J_band_over_Je": front.J_band,
+            "J_spread": result.J_spread, "ndof": result.ndof, "layers": len(front.layers) - 1,
+            "memory_estimate_gib": front.memory_estimate_gib, "sheet_wall_s": sheet_s, "sheet_cpu_s": sheet_cpu,
+            "flags": [f.split(":")[0] if isinstance(f, str) else str(f) for f in result.flags], **strips}
+
+
+def run(point: dict) -> dict:
+    """:func:`one` in a subprocess, with its peak resident set and CPU time."""
+    argv = [sys.executable, __file__, "--one", json.dumps(point)]
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _, status, usage = os.wait4(proc.pid, 0)
+    out, err = proc.stdout.read(), proc.stderr.read()
+    row = {"point": point, "process_s": time.perf_counter() - t0, "cpu_s": usage.ru_utime + usage.ru_stime,
+           "peak_rss_gib": usage.ru_maxrss / 2 ** 20, "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+           "load_average": list(os.getloadavg())}
+    if os.waitstatus_to_exitcode(status) != 0:
+        row["error"] = err.strip().splitlines()[-1] if err.strip() else "failed"
+    else:
+        row.update(json.loads(out.strip().splitlines()[-1]))
+    return row
+
+
+def done_runs(path: Path = RUNS) -> dict[str, dict]:
+    """The finished runs of ``path`` by :func:`key` of their point (the last one of a point wins)."""
+    if not path.exists():
+        return {}
+    return {key(r["point"]): r for r in (json.loads(line) for line in path.read_text().splitlines() if line.strip())}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--one", default=None, help=argparse.SUPPRESS)
+    parser.add_argument("--only-nu", type=float, default=None, help="solve only the points of this nu")
+    parser.add_argument("--limit", type=int, default=None, help="solve at most this many points")
+    parser.add_argument("--point", action="append", default=[],
+                        help='a point to add, JSON: {"nu": 0.3, "faces": "immersed", "thickness": 1, "Pe": 1e4, '
+                             '"variant": "plane coarse + 5 layers"}')
+    args = parser.parse_args()
+    if args.one:
+        print(json.dumps(one(json.loads(args.one))))
+        return
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    done = done_runs()
+    todo = [p for p in points() + [json.loads(s) for s in args.point]
+            if args.only_nu is None or p["nu"] == args.only_nu]
+    solved = 0
+    for point in todo:
+        point = resolved(point)  # the table as it is now (benchmarks/sheet_choice.py --table rewrites it)
+        if key(point) in done or (args.limit is not None and solved >= args.limit):
+            continue
+        solved += 1
+        done[key(point)] = row = run(point)
+        with open(RUNS, "a") as fh:
+            fh.write(json.dumps(row) + "\n")
+        print(json.dumps({k: row.get(k) for k in ("point", "J_over_Je", "J_plane_stress", "J_plane_strain", "ndof",
+                                                  "cpu_s", "process_s", "peak_rss_gib", "error")}), flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,142 @@
+"""The 3D sheet's map over nu (ngcrack.io.sheetmap) and the discretisation that run and sweep choose
+for --tol (ngcrack.models.sheet_choice) over t/l_ss = 0.1 ... 1000."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+import ngcrack as nc
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+class _Base:
+    """A base map f = x/(1 + x) (t/l_ss = x) at nu = 0.2414 with the bar 0.01."""
+
+    poisson_ratio = 0.2414
+
+    def __call__(self, faces, x, t):
+        return x / (1 + x), 0.01, "map"
+
+
+def _toy(shift):
+    """A map over nu whose f at nu is the base's plus ``shift(nu, x)``, at t/h = 0.1 and 1 and
+    t/l_ss = 1, 10, 100, nu = 0.1, 0.2414, 0.35, 0.45."""
+    from ngcrack.io.sheetmap import SheetMap
+
+    rows = tuple((nu, "immersed", t, x, x / (1 + x) + shift(nu, x))
+                 for nu in (0.1, 0.2414, 0.35, 0.45) for t in (0.1, 1.0) for x in (1.0, 10.0, 100.0))
+    return SheetMap(base=_Base(), rows=rows)
+
+
+@pytest.mark.unit
+def test_sheet_map_over_nu_is_the_base_at_its_nu_and_the_shift_at_a_computed_nu():
+    table = _toy(lambda nu, x: 0.2 * (nu - 0.2414))
+    assert table(("immersed"), 10.0, 0.3) == (10 / 11, 0.01, "map")
+    f, error, source = table("immersed", 10.0, 0.3, 0.45)
+    assert f == pytest.approx(10 / 11 + 0.2 * (0.45 - 0.2414), abs=1e-12) and error == pytest.approx(0.01)
+    assert "nu = 0.45 shift" in source
+    # a shift linear in nu is interpolated exactly, and its leave-one-out error is 0
+    f, error, source = table("immersed", 10.0, 0.3, 0.3)
+    assert f == pytest.approx(10 / 11 + 0.2 * (0.3 - 0.2414), abs=1e-12) and error == pytest.approx(0.01)
+    assert "interpolated in nu between 0.2414 and 0.35" in source
+    with pytest.raises(ValueError, match=r"computed for nu in \[0.1, 0.45\].*nu = 0.05"):
+        table("immersed", 10.0, 0.3, 0.05)
+
+
+@pytest.mark.unit
+def test_sheet_map_over_nu_bar_holds_its_interpolation_error():
+    """A shift quadratic in nu: interpolated linearly it is off, and the bar (leave one out) covers it."""
+    def shift(nu, x):
+        return 2.0 * (nu - 0.2414) ** 2 * math.log10(10 * x)
+
+    table = _toy(shift)
+    for nu in (0.15, 0.2, 0.3, 0.4):
+        for x in (1.0, 5.0, 30.0):
+            f, error, _ = table("immersed", x, 0.5, nu)
+            exact = x / (1 + x) + shift(nu, x)
+            assert abs(f - exact) <= error - 0.01, (nu, x)
+    # beyond the computed shifts it is held, and the held value is in the bar
+    f, error, _ = table("immersed", 1e4, 0.5, 0.45)
+    assert f == pytest.approx(1e4 / (1 + 1e4) + shift(0.45, 100.0), abs=1e-12)
+    assert error >= 0.01 + abs(shift(0.45, 100.0)) - 1e-12
+
+
+@pytest.mark.unit
+def test_shipped_sheet_map_over_nu_covers_the_range_and_its_checks():
+    """The shipped map over nu (benchmarks/sheet_nu_map.py): both face cases from 0.1 to 0.45, f at
+    nu = 0.2414 the map's own, at nu = 0.3 (computed, immersed) within the bar of its interpolation
+    from the others (benchmarks/results/sheet_nu_check.csv)."""
+    import csv
+
+    from ngcrack.io.sheetmap import sheet_map
+
+    table = sheet_map()
+    for faces in ("immersed", "not-immersed"):
+        assert table.nu_range(faces) == (0.1, 0.45)
+        assert table(faces, 10.0, 0.1, 0.2414) == table.base(faces, 10.0, 0.1)
+        for nu in (0.1, 0.3, 0.45):
+            f, error, source = table(faces, 10.0, 0.1, nu)
+            assert 0 < f < 1 and error > 0 and "shift" in source
+    results = Path(__file__).resolve().parent.parent / "benchmarks" / "results" / "sheet_nu_check.csv"
+    with open(results, newline="") as fh:
+        loo = [r for r in csv.DictReader(fh) if r["check"].startswith("interpolation") and float(r["nu"]) == 0.3]
+    assert loo and all(r["within_bar"] == "True" for r in loo)
+
+
+@pytest.mark.integration
+def test_toughness_uses_the_sheet_map_at_any_nu_in_its_range():
+    from ngcrack.studies.toughness import Measurement, intrinsic_toughness
+    from ngcrack.studies.units import Experiment, Material, Specimen
+
+    def row(nu):
+        experiment = Experiment(Material(shear_modulus=1e4, poisson_ratio=nu, diffusivity=1e-11),
+                                Specimen(half_width=0.01, thickness=1e-3))
+        (r,) = intrinsic_toughness(experiment, [Measurement(1e-6, 0.05)])
+        return r
+
+    at = {nu: row(nu) for nu in (0.3, 0.05)}
+    assert at[0.3]["toughness_sheet"] is not None and at[0.3]["toughness_sheet_error"] > 0
+    assert "interpolated in nu" in at[0.3]["sheet_source"]
+    assert at[0.05]["toughness_sheet"] is None and "nu in [0.1, 0.45]" in at[0.05]["sheet_source"]
+
+
+@pytest.mark.unit
+def test_sheet_choice_serves_t_over_lss_up_to_1000_within_10_gib():
+    """The sheets the default refused or the table did not hold (t/l_ss = 200 at t/h = 0.05, 1000 at
+    t/h = 1) get a measured row meeting 1e-3 with its safety factor within 10 GiB; beyond the
+    measured t/l_ss the default (or its refusal)."""
+    from ngcrack.models.sheet_choice import SAFETY, sheet_choice
+
+    for problem in (nc.SheetProblem(peclet=4000.0, thickness=0.05), nc.SheetProblem(peclet=1e3, thickness=1.0),
+                    nc.SheetProblem(peclet=1e3, thickness=0.3, faces="not-immersed")):
+        choice = sheet_choice(problem, 1e-3, limit_gib=10.0)
+        assert choice.source == "table" and choice.memory_gib <= 10.0
+        assert SAFETY * abs(choice.measured_error) <= 1e-3
+        assert choice.band[0] <= problem.t_over_lss <= choice.band[1]
+
+
+@pytest.mark.unit
+def test_sweep_takes_the_choice_of_run_point_by_point():
+    """ngcrack sweep --model sheet: each point the discretisation run --model sheet chooses for
+    --tol (ngcrack.cli.sheet.sweep_choices); an accuracy option given replaces the choice."""
+    from argparse import Namespace
+
+    from ngcrack.cli.sheet import sweep_choices
+    from ngcrack.inputs.sheet import SheetDiscretization
+    from ngcrack.models.sheet_choice import sheet_choice
+
+    problems = [nc.SheetProblem(peclet=4000.0, thickness=0.05), nc.SheetProblem(peclet=10.0, thickness=0.1)]
+    disc = SheetDiscretization()
+    pairs = sweep_choices(Namespace(tol=1e-4, tol_given=False), problems, disc, {})
+    for problem, chosen in pairs:
+        from dataclasses import replace
+
+        assert chosen == replace(disc, **sheet_choice(problem, 1e-3, base=disc).settings)
+    assert pairs[0][1] != disc  # t/l_ss = 200: not the default
+    given = SheetDiscretization(order=2)
+    assert [d for _, d in sweep_choices(Namespace(tol=1e-4, tol_given=False), problems, given, {"order": 2})] \
+        == [given, given]
