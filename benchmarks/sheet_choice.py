@@ -48,6 +48,7 @@ VARIANTS = {
     "plane coarse + 5 layers": {"maxh": 1.0, "tip_maxh": 0.1, "max_layers": 5, "layer_ratio": 0.25},
     "maxh 1 + 5 layers": {"maxh": 1.0, "max_layers": 5, "layer_ratio": 0.25},
     "maxh 1": {"maxh": 1.0},
+    "5 layers": {"max_layers": 5, "layer_ratio": 0.25},
 }
 
 

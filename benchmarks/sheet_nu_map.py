@@ -20,7 +20,7 @@ import math
 from pathlib import Path
 
 from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
-from sheet_nu_runs import RUNS, VARIANTS, done_runs
+from sheet_nu_runs import MAP_VARIANT, RUNS, VARIANTS, done_runs
 
 RESULTS = Path(__file__).parent / "results"
 RELATIVE = 0.01
@@ -36,7 +36,8 @@ def map_rows() -> list[dict]:
     for run in done_runs().values():
         p = run["point"]
         problem = nc.SheetProblem(peclet=p["Pe"], thickness=p["thickness"], faces=p["faces"], poisson_ratio=p["nu"])
-        extra = {"nu": p["nu"], "variant": p["variant"], "settings": json.dumps(VARIANTS[p["variant"]]),
+        extra = {"nu": p["nu"], "variant": p["variant"], "in_map": p["variant"] == MAP_VARIANT,
+                 "settings": json.dumps(VARIANTS[p["variant"]]),
                  "status": "failed" if "error" in run else "ok", "error": run.get("error", ""),
                  "ndof": run.get("ndof"), "peak_rss_gib": run["peak_rss_gib"], "cpu_s": run["cpu_s"],
                  "wall_s": run["process_s"]}
@@ -96,12 +97,12 @@ def criterion(rows: list[dict], toward: str, relative: float | None, absolute: f
 
 
 def criteria(rows: list[dict]) -> dict:
-    """{nu: {faces: {"plane stress 1%", "plane stress 1e-3", "plane strain 1%"}}} over the map's own
-    variant (the choice's) rows."""
+    """{nu: {faces: {"plane stress 1%", "plane stress 1e-3", "plane strain 1%"}}} over the rows of the
+    map's own variant (``in_map``)."""
     out: dict = {}
     for nu in sorted({r["nu"] for r in rows}):
         for faces in ("immersed", "not-immersed"):
-            these = [r for r in rows if r["nu"] == nu and r["faces"] == faces and r["variant"] != "default"]
+            these = [r for r in rows if r["nu"] == nu and r["faces"] == faces and r["in_map"]]
             if these:
                 out.setdefault(f"{nu:g}", {})[faces] = {
                     "plane stress 1%": criterion(these, "stress", RELATIVE, None),
@@ -120,7 +121,7 @@ def checks(rows: list[dict]) -> list[dict]:
 
     base = sheet_fraction()
     full = SheetMap(base=base, rows=tuple((r["nu"], r["faces"], r["thickness"], r["t_over_lss"], r["f_mean"])
-                                          for r in rows if r["status"] == "ok" and r["variant"] != "default"))
+                                          for r in rows if r["status"] == "ok" and r["in_map"]))
     out = []
     for faces in ("immersed", "not-immersed"):
         nus = full.nus(faces)
@@ -142,9 +143,9 @@ def checks(rows: list[dict]) -> list[dict]:
     for r in rows:
         by_point.setdefault((r["nu"], r["faces"], r["thickness"], r["Pe"]), {})[r["variant"]] = r
     for (nu, faces, t, pe), v in sorted(by_point.items()):
-        if "default" in v and len(v) > 1:
+        if "default" in v and MAP_VARIANT in v:
             d = v.pop("default")
-            for name, r in v.items():
+            for name, r in ((MAP_VARIANT, v[MAP_VARIANT]),):
                 out.append({"check": f"{name} against the default", "nu": nu, "faces": faces, "thickness": t,
                             "t_over_lss": t * pe, "J_variant": r["J_over_Je"], "J_default": d["J_over_Je"],
                             "difference": r["J_over_Je"] - d["J_over_Je"], "f_variant": r["f_mean"],
@@ -158,7 +159,7 @@ def main():
 
     rows = map_rows()
     write_rows(RESULTS / "sheet_nu_map.csv", rows)
-    shipped = [r for r in rows if r["variant"] != "default"]  # the map's own variant: one discretisation for every nu
+    shipped = [r for r in rows if r["in_map"]]  # the map's own variant: one discretisation for every nu
     write_rows(source_data_dir() / SHEET_MAP_NU_NAME, shipped)
     crit = criteria(rows)
     (RESULTS / "sheet_nu_criterion.json").write_text(json.dumps(crit, indent=1) + "\n")

@@ -38,7 +38,7 @@ CHOICE = "choice"
 """A point's ``variant`` that is resolved, before it is solved, to the variant
 ``ngcrack run --model sheet`` chooses for it at --tol 1e-3 (the row of the choice table)."""
 CHOICE_POINTS = {"maxh 1 + 5 layers": [(0.1, 10.0), (0.1, 100.0), (0.1, 1000.0), (1.0, 1000.0)],
-                 "maxh 1": [(0.1, 100.0), (0.1, 1000.0), (1.0, 1000.0)]}
+                 "5 layers": [(0.1, 1000.0), (1.0, 1000.0), (0.1, 100.0)]}
 """(t/h, Pe) where the variants of the choice table are measured at nu = 0.2414 beyond the map's
 own variant (t/l_ss = 10 ... 1000; references: the map's default solves, benchmarks/sheet_choice.py)."""
 GRID = [(0.1, 1.0), (0.1, 10.0), (0.1, 100.0), (0.1, 1000.0), (1.0, 1000.0)]
@@ -159,8 +159,9 @@ def main():
     solved = 0
     for point in todo:
         point = resolved(point)  # the table as it is now (benchmarks/sheet_choice.py --table rewrites it)
-        if key(point) in done or (args.limit is not None and solved >= args.limit):
-            continue
+        finished = key(point) in done and "error" not in done[key(point)]
+        if finished or (args.limit is not None and solved >= args.limit):
+            continue  # a point refused (the machine's memory was short at the time) is solved again
         solved += 1
         done[key(point)] = row = run(point)
         with open(RUNS, "a") as fh:

@@ -105,8 +105,8 @@ def _nu_rows() -> list[dict]:
 
 def nu_pivot() -> str:
     """f of the thickness mean at each computed (t/h, Pe), one column per nu, one table per face
-    case: whatever points benchmarks/results/sheet_nu_map.csv holds (the map's own variant)."""
-    rows = [r for r in _nu_rows() if r["status"] == "ok" and r["variant"] != "default"]
+    case: whatever points benchmarks/results/sheet_nu_map.csv holds (the map's own variant, ``in_map``)."""
+    rows = [r for r in _nu_rows() if r["status"] == "ok" and r["in_map"] == "True"]
     nus = sorted({float(r["nu"]) for r in rows})
     out = []
     for faces in ("immersed", "not-immersed"):

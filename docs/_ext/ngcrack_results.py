@@ -28,6 +28,7 @@ def gen_sheet() -> None:
         "sheet_choice.csv", {"thickness": "g", "Pe": "g", "faces": None, "t_over_lss": "g", "variant": None,
                              "ndof": ".0f", "layers": ".0f", "J_over_Je": ".6f", "error": "+.1e",
                              "peak_rss_gib": ".2f", "memory_estimate_gib": ".2f", "solve_s": ".0f"}))
+    _write_if_changed(GEN / "sheet_choice_table.md.inc", _choice_table())
     # the map, its criterion and the applied table: committed generated pages (ngcrack_generated), checked in generate()
     _write_if_changed(GEN / "sheet_zone.md.inc", csv_table(
         "sheet_zone.csv", {"zone": None, "thickness": "g", "Pe": "g", "cohesive_length": "g", "order": ".0f",
@@ -41,6 +42,22 @@ def gen_sheet() -> None:
                                 "J_over_Je": ".6f", "J_change_to_direct": ".1e", "assemble_s": ".1f",
                                 "solve_s": ".1f", "time_ratio_to_direct": ".2f", "peak_rss_gib": ".2f",
                                 "memory_ratio_to_direct": ".2f", "load_average_1min": ".1f"}))
+
+
+def _choice_table() -> str:
+    """The sheet's choice table (ngcrack/models/sheet_choice_table.csv): the bands of t/l_ss, the
+    error measured at their ends and what holds for --tol 1e-3 (3 times it at most 1e-3)."""
+    import csv
+
+    path = RESULTS.parent.parent / "ngcrack" / "models" / "sheet_choice_table.csv"
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
+    body = [[r["variant"], f"{float(r['t_over_lss_low']):g}-{float(r['t_over_lss_high']):g}", r.get("faces", ""),
+             r.get("points", ""), f"{float(r['error']):.1e}", "yes" if 3 * float(r["error"]) <= 1e-3 else "no",
+             r["ndof"], f"{float(r['memory_factor']):.2f}"] for r in rows]
+    return (md_table(["variant", "t/l_ss band", "faces measured", "points", "largest error", "holds for 1e-3",
+                      "ndof (largest)", "memory factor"], body)
+            + "\n(From `ngcrack/models/sheet_choice_table.csv`, written by `benchmarks/sheet_choice.py --table`.)\n")
 
 
 def _machine_line(name: str) -> str:

@@ -114,6 +114,11 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
             what = (f"the default: the choice table has no row for tol = {tol:g} at t/l_ss = {x:g}, its rows cover "
                     f"t/l_ss in [{min(r['t_over_lss_low'] for r in rows):g}, "
                     f"{max(r['t_over_lss_high'] for r in rows):g}]")
+            here = [r for r in rows if r["t_over_lss_low"] * (1 - 1e-9) <= x <= r["t_over_lss_high"] * (1 + 1e-9)]
+            if here:
+                best = min(here, key=lambda r: abs(r["error"]))
+                what += (f"; there the table's rows hold for --tol {SAFETY * abs(best['error']):.2g} and looser "
+                         f"({best['variant']!r})")
         else:
             what = f"{row['variant']!r}: the cheapest discretisation verified for tol = {tol:g} at t/l_ss = {x:g}"
         raise MemoryError(
