@@ -153,6 +153,34 @@ def checks(rows: list[dict]) -> list[dict]:
     return out
 
 
+def draw(rows: list[dict], path: Path) -> None:
+    """f of the thickness mean against t/l_ss, one line per nu and t/h, one panel per face case."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8), sharey=True)
+    nus = sorted({r["nu"] for r in rows})
+    colors = dict(zip(nus, plt.cm.viridis([i / max(1, len(nus) - 1) for i in range(len(nus))])))
+    for ax, faces in zip(axes, ("immersed", "not-immersed")):
+        for nu in nus:
+            for t, style in ((0.1, "o-"), (1.0, "s--")):
+                pts = sorted((r["t_over_lss"], r["f_mean"]) for r in rows if r["in_map"] and r["nu"] == nu
+                             and r["faces"] == faces and r["thickness"] == t and math.isfinite(r["f_mean"]))
+                if pts:
+                    ax.plot(*zip(*pts), style, color=colors[nu], ms=4,
+                            label=f"nu = {nu:g}, t/h = {t:g}" if faces == "immersed" else None)
+        ax.set_xscale("log")
+        ax.set_xlabel("t / l_ss")
+        ax.set_title(f"{faces} faces")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("f (0: plane stress, 1: plane strain)")
+    fig.legend(loc="lower center", ncol=5, fontsize=7, frameon=False)
+    fig.tight_layout(rect=(0, 0.14, 1, 1))
+    fig.savefig(path, dpi=110)
+
+
 def main():
     from ngcrack.io.sheetmap import SHEET_MAP_NU_NAME
     from ngcrack.io.tables import source_data_dir
@@ -164,6 +192,7 @@ def main():
     crit = criteria(rows)
     (RESULTS / "sheet_nu_criterion.json").write_text(json.dumps(crit, indent=1) + "\n")
     write_rows(RESULTS / "sheet_nu_check.csv", checks(rows))
+    draw(rows, Path(__file__).resolve().parent.parent / "docs" / "images" / "fig_sheet_nu.png")
     cpu = sum(r["cpu_s"] for r in rows)
     (RESULTS / "sheet_nu_machine.json").write_text(json.dumps(machine_info(
         runs=str(RUNS.name), points=len(rows), cpu_s_total=cpu,

@@ -44,9 +44,9 @@ own variant (t/l_ss = 10 ... 1000; references: the map's default solves, benchma
 GRID = [(0.1, 1.0), (0.1, 10.0), (0.1, 100.0), (0.1, 1000.0), (1.0, 1000.0)]
 """(t/h, Pe) of the map over nu, first pass: t/l_ss = 0.1, 1, 10, 100, 1000 (a point of the
 nu = 0.2414 map each)."""
-GRID_MORE = [(1.0, 10.0), (0.1, 3.0), (1.0, 100.0)]
+GRID_MORE = [(1.0, 10.0), (0.1, 3.0), (1.0, 100.0), (0.1, 30.0), (0.1, 300.0), (1.0, 300.0)]
 """Second pass: t/l_ss = 10 and 100 at t/h = 1 (the thickness dependence of the shift at the same
-t/l_ss), 0.3 at t/h = 0.1 (the plane-stress criterion)."""
+t/l_ss), 0.3 at t/h = 0.1 (the plane-stress criterion); then 3, 30 and 300 (two t/l_ss a decade)."""
 NUS = (0.2414, 0.45, 0.1, 0.35)
 FACES = ("immersed", "not-immersed")
 

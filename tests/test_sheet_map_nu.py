@@ -98,9 +98,11 @@ def test_toughness_uses_the_sheet_map_at_any_nu_in_its_range():
         (r,) = intrinsic_toughness(experiment, [Measurement(1e-6, 0.05)])
         return r
 
-    at = {nu: row(nu) for nu in (0.3, 0.05)}
-    assert at[0.3]["toughness_sheet"] is not None and at[0.3]["toughness_sheet_error"] > 0
-    assert "interpolated in nu" in at[0.3]["sheet_source"]
+    at = {nu: row(nu) for nu in (0.3, 0.4, 0.05)}
+    for nu in (0.3, 0.4):
+        assert at[nu]["toughness_sheet"] is not None and at[nu]["toughness_sheet_error"] > 0
+    assert "the nu = 0.3 shift" in at[0.3]["sheet_source"]  # computed there (immersed faces)
+    assert "interpolated in nu between 0.35 and 0.45" in at[0.4]["sheet_source"]
     assert at[0.05]["toughness_sheet"] is None and "nu in [0.1, 0.45]" in at[0.05]["sheet_source"]
 
 
