@@ -16,7 +16,7 @@ The public API::
     nc.plot_tip_fields(result)          # contours of mu, c, sigma22 near the tip (matplotlib)
     nc.export_vtk(result, "run")        # run.vtu for ParaView
     sheet = nc.solve(nc.SheetProblem(peclet=10.0, thickness=0.02))   # the strip as a 3D sheet
-    sheet.J_over_Je, sheet.front.J_mid, sheet.front.J_surface
+    sheet.J_over_Je, sheet.front.J_mid, sheet.front.J_band  # the free face: the outer tenth of t/2
     gel = nc.solve(nc.StripProblem(peclet=1.0, law=nc.GelLaw(N_Omega=1e-3, chi=0.2), stretch=1.3))
     gel.J_over_Je                        # the finite-strain gel strip (J_e = G h (lam^2 + lam^-2 - 2))
 """

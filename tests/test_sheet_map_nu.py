@@ -59,10 +59,12 @@ def test_sheet_map_over_nu_bar_holds_its_interpolation_error():
             f, error, _ = table("immersed", x, 0.5, nu)
             exact = x / (1 + x) + shift(nu, x)
             assert abs(f - exact) <= error - 0.01, (nu, x)
-    # beyond the computed shifts it is held, and the held value is in the bar
+    # beyond the computed shifts its last value shrinks as the base's 1 - f (f -> 1 for every nu),
+    # and that value is in the bar
     f, error, _ = table("immersed", 1e4, 0.5, 0.45)
-    assert f == pytest.approx(1e4 / (1 + 1e4) + shift(0.45, 100.0), abs=1e-12)
-    assert error >= 0.01 + abs(shift(0.45, 100.0)) - 1e-12
+    taken = shift(0.45, 100.0) * (1 / (1 + 1e4)) / (1 / (1 + 100.0))
+    assert f == pytest.approx(1e4 / (1 + 1e4) + taken, abs=1e-12)
+    assert error >= 0.01 + abs(taken) - 1e-12
 
 
 @pytest.mark.unit
@@ -77,6 +79,11 @@ def test_shipped_sheet_map_over_nu_covers_the_range_and_its_checks():
     table = sheet_map()
     for faces in ("immersed", "not-immersed"):
         assert table.nu_range(faces) == (0.1, 0.45)
+        for nu in (0.1, 0.3, 0.45):  # beyond the computed t/l_ss f goes to plane strain, not past it beyond its bar
+            for x in (3e3, 1e5, 1e7):
+                for t in (0.01, 0.1, 1.0):
+                    f, error, _ = table(faces, x, t, nu)
+                    assert f - error <= 1
         assert table(faces, 10.0, 0.1, 0.2414) == table.base(faces, 10.0, 0.1)
         for nu in (0.1, 0.3, 0.45):
             f, error, source = table(faces, 10.0, 0.1, nu)

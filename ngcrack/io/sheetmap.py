@@ -10,10 +10,11 @@ of its discretisation error cancels.  At any nu in the computed range::
     f(nu, t/l_ss, t/h) = f_map(t/l_ss, t/h) + Delta(nu, t/l_ss, t/h)
 
 with Delta interpolated as f is (linearly in log10 t/l_ss along each thickness, toward 0 below a
-curve's first point, held at its last value beyond it; then linearly in log10 t/h, clamped) and
-then linearly in nu between the computed nu.  The error bar adds to the map's: the shift's
-spread over the two bracketing thicknesses (half their difference); where t/l_ss is beyond the
-computed shifts, the shift held there; and between computed nu the interpolation error measured
+curve's first point; beyond its last point its last value shrunk as the base map's 1 - f, since f
+goes to 1 for every nu; then linearly in log10 t/h, clamped) and then linearly in nu between the
+computed nu.  The error bar adds to the map's: the shift's spread over the two bracketing
+thicknesses (half their difference); where t/l_ss is beyond the computed shifts, the shift taken
+there; and between computed nu the interpolation error measured
 by leaving one computed nu out (the largest over the interior nu of |Delta - its interpolation
 from the neighbours|, at the same t/l_ss and t/h), weighted 4 s (1 - s), s the position in the
 nu interval (0 at a computed nu).
@@ -42,15 +43,16 @@ NU_TOLERANCE = 1e-9
 """A nu within this of a computed one is that one."""
 
 
-def _curve_value(xs: np.ndarray, ys: np.ndarray, x: float) -> tuple[float, float]:
+def _curve_value(xs: np.ndarray, ys: np.ndarray, x: float, beyond: float = 1.0) -> tuple[float, float]:
     """(value, error) of one thickness's shift curve at t/l_ss = x: linear in log10 x inside,
-    toward 0 below the first point (f is 0 in plane stress for every nu), held beyond the last
-    with the held value as its error."""
+    toward 0 below the first point (f is 0 in plane stress for every nu); beyond the last, its last
+    value times ``beyond`` (the base map's 1 - f there over 1 - f at the last point: f goes to 1
+    for every nu), with that value as its error."""
     if x <= xs[0]:
         return float(ys[0] * x / xs[0]), 0.0
     if x <= xs[-1]:
         return float(np.interp(math.log10(x), np.log10(xs), ys)), 0.0
-    return float(ys[-1]), abs(float(ys[-1]))
+    return float(ys[-1] * beyond), abs(float(ys[-1] * beyond))
 
 
 @dataclass(frozen=True)
@@ -100,7 +102,8 @@ class SheetMap:
         if not curves:
             raise ValueError(f"the sheet map over nu has no points for {faces} faces at nu = {nu:g}")
         ts = np.array(list(curves))
-        values = np.array([_curve_value(xs, ys, t_over_lss) for xs, ys in curves.values()])
+        values = np.array([_curve_value(xs, ys, t_over_lss, self._beyond(faces, xs[-1], t_over_lss, t))
+                           for t, (xs, ys) in curves.items()])
         lt = np.log10(ts)
         value = float(np.interp(math.log10(thickness), lt, values[:, 0]))
         held = float(np.interp(math.log10(thickness), lt, values[:, 1]))
@@ -108,6 +111,17 @@ class SheetMap:
             return value, held
         k = int(np.clip(np.searchsorted(lt, math.log10(thickness)), 1, len(lt) - 1))
         return value, held + 0.5 * abs(float(values[k, 0] - values[k - 1, 0]))
+
+    def _beyond(self, faces: str, last: float, x: float, thickness: float) -> float:
+        """(1 - f) of the base map at t/l_ss = x over (1 - f) at ``last`` (in [0, 1]; 1 at or below
+        ``last`` or where the base map cannot say)."""
+        if x <= last:
+            return 1.0
+        try:
+            ratio = (1 - self.base(faces, x, thickness)[0]) / (1 - self.base(faces, last, thickness)[0])
+        except (ValueError, ZeroDivisionError):
+            return 1.0
+        return float(np.clip(ratio, 0.0, 1.0)) if math.isfinite(ratio) else 1.0
 
     def leave_one_out(self, faces: str, t_over_lss: float, thickness: float) -> float:
         """The largest |Delta(nu_k) - (Delta linear between nu_(k-1) and nu_(k+1))| over the interior
