@@ -38,7 +38,7 @@ CHOICE = "choice"
 """A point's ``variant`` that is resolved, before it is solved, to the variant
 ``ngcrack run --model sheet`` chooses for it at --tol 1e-3 (the row of the choice table)."""
 CHOICE_POINTS = {"maxh 1 + 5 layers": [(0.1, 10.0), (0.1, 100.0), (0.1, 1000.0), (1.0, 1000.0)],
-                 "5 layers": [(0.1, 1000.0), (1.0, 1000.0), (0.1, 100.0)]}
+                 "5 layers": [(0.1, 1000.0), (1.0, 1000.0), (0.1, 100.0), (0.3, 1000.0)]}
 """(t/h, Pe) where the variants of the choice table are measured at nu = 0.2414 beyond the map's
 own variant (t/l_ss = 10 ... 1000; references: the map's default solves, benchmarks/sheet_choice.py)."""
 GRID = [(0.1, 1.0), (0.1, 10.0), (0.1, 100.0), (0.1, 1000.0), (1.0, 1000.0)]
