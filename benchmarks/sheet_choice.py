@@ -97,8 +97,9 @@ def main():
             row = json.loads(line)
             done[json.dumps(row["options"], sort_keys=True)] = row
     table = []
+    references = {**REFERENCES, **rerun_references()}
     for t, pe, faces in CASES:
-        ref, source = REFERENCES[(t, pe, faces)]
+        ref, source = references[(t, pe, faces)]
         for name, variant in VARIANTS.items():
             options = {"thickness": t, "Pe": pe, "faces": faces, **variant}
             key = json.dumps(options, sort_keys=True)
@@ -121,6 +122,22 @@ def main():
     (RESULTS / "sheet_choice_machine.json").write_text(json.dumps(machine_info(), indent=1) + "\n")
     if args.table:
         write_table(table)
+
+
+def rerun_references() -> dict:
+    """The references re-run by benchmarks/sheet_choice_reference.py (the default where it exceeds
+    :data:`MEMORY_LIMIT`), by case, where that run finished."""
+    path = RESULTS / "sheet_choice_reference_runs.jsonl"
+    out = {}
+    if path.exists():
+        for line in path.read_text().splitlines():
+            run = json.loads(line)
+            o = run["options"]
+            if "error" not in run:
+                out[(o["thickness"], o["Pe"], o["faces"])] = (
+                    run["J_over_Je"], f"default order 3/4 (mu/u), {run['ndof']} dofs, re-run "
+                                      f"(sheet_choice_reference_runs.jsonl, peak {run['peak_rss_gib']:.1f} GiB)")
+    return out
 
 
 def map_measurements() -> list[dict]:
