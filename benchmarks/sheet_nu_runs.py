@@ -41,6 +41,9 @@ CHOICE_POINTS = {"maxh 1 + 5 layers": [(0.1, 10.0), (0.1, 100.0), (0.1, 1000.0),
                  "5 layers": [(0.1, 1000.0), (1.0, 1000.0), (0.1, 100.0), (0.3, 1000.0)]}
 """(t/h, Pe) where the variants of the choice table are measured at nu = 0.2414 beyond the map's
 own variant (t/l_ss = 10 ... 1000; references: the map's default solves, benchmarks/sheet_choice.py)."""
+CHOICE_ONE_FACE = [("plane coarse", "immersed", 0.3, 1000.0)]
+"""(variant, faces, t/h, Pe) measured for the choice table with one face case only (where the map's
+reference has one: t/l_ss = 300)."""
 GRID = [(0.1, 1.0), (0.1, 10.0), (0.1, 100.0), (0.1, 1000.0), (1.0, 1000.0)]
 """(t/h, Pe) of the map over nu, first pass: t/l_ss = 0.1, 1, 10, 100, 1000 (a point of the
 nu = 0.2414 map each)."""
@@ -60,6 +63,8 @@ def points() -> list[dict]:
            for t, pe in GRID for faces in FACES]
     out += [{"nu": 0.2414, "faces": faces, "thickness": t, "Pe": pe, "variant": v}
             for v, where in CHOICE_POINTS.items() for t, pe in where for faces in FACES]
+    out += [{"nu": 0.2414, "faces": faces, "thickness": t, "Pe": pe, "variant": v}
+            for v, faces, t, pe in CHOICE_ONE_FACE]
     out += [{"nu": nu, "faces": faces, "thickness": t, "Pe": pe, "variant": MAP_VARIANT}
             for nu in NUS for t, pe in GRID for faces in FACES]
     out += [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": MAP_VARIANT} for t, pe in GRID]

@@ -115,27 +115,30 @@ def test_toughness_uses_the_sheet_map_at_any_nu_in_its_range():
 
 @pytest.mark.unit
 def test_sheet_choice_serves_what_its_measurements_hold_within_10_gib():
-    """The sheet the default refused (t/l_ss = 200 at t/h = 0.05), t/l_ss = 100 and 1000 get a
-    measured row meeting 1e-3 with its safety factor within 10 GiB; between 200 and 300 no row is
-    measured to meet 1e-3 and the default needs more than 10 GiB: the refusal gives the estimate and
-    the --tol the table serves there, and that --tol is served."""
+    """The sheet the default refused (t/l_ss = 200 at t/h = 0.05) and every measured t/l_ss up to
+    1000 get a measured row meeting 1e-3 with its safety factor within 10 GiB.  Asked for more than
+    the table holds, the default, and its refusal where it needs more than 10 GiB: with the estimate
+    and the --tol the table serves there (and that --tol is served); beyond the measured t/l_ss
+    with the range the table covers."""
     from ngcrack.models.sheet_choice import SAFETY, sheet_choice, table_rows
 
-    for problem in (nc.SheetProblem(peclet=4000.0, thickness=0.05),
-                    nc.SheetProblem(peclet=1e3, thickness=0.1, faces="not-immersed"),
-                    nc.SheetProblem(peclet=1e3, thickness=1.0)):
+    for t, pe, faces in ((0.05, 4000.0, "immersed"), (0.1, 1e3, "not-immersed"), (0.25, 1e3, "immersed"),
+                         (0.3, 1e3, "not-immersed"), (1.0, 1e3, "immersed")):
+        problem = nc.SheetProblem(peclet=pe, thickness=t, faces=faces)
         choice = sheet_choice(problem, 1e-3, limit_gib=10.0)
         assert choice.source == "table" and choice.memory_gib <= 10.0
         assert SAFETY * abs(choice.measured_error) <= 1e-3
         assert choice.band[0] <= problem.t_over_lss <= choice.band[1]
-    gap = nc.SheetProblem(peclet=1e3, thickness=0.25)  # t/l_ss = 250
-    here = [r for r in table_rows() if r["t_over_lss_low"] <= 250 <= r["t_over_lss_high"]]
+    thick = nc.SheetProblem(peclet=4000.0, thickness=0.05)
+    here = [r for r in table_rows() if r["t_over_lss_low"] <= 200 <= r["t_over_lss_high"]]
     loosest = min(SAFETY * abs(r["error"]) for r in here)
-    assert loosest > 1e-3
+    assert loosest > 1e-4
     with pytest.raises(MemoryError, match=rf"hold for --tol {loosest:.2g} and looser.*against the limit 10 GiB"):
-        sheet_choice(gap, 1e-3, limit_gib=10.0)
-    served = sheet_choice(gap, 1.01 * loosest, limit_gib=10.0)
+        sheet_choice(thick, 1e-4, limit_gib=10.0)
+    served = sheet_choice(thick, 1.01 * loosest, limit_gib=10.0)
     assert served.source == "table" and served.memory_gib <= 10.0
+    with pytest.raises(MemoryError, match=r"t/l_ss = 2000, its rows cover t/l_ss in \[0.02, 1000\]"):
+        sheet_choice(nc.SheetProblem(peclet=1e3, thickness=2.0), 1e-3, limit_gib=10.0)
 
 
 @pytest.mark.unit
