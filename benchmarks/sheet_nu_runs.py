@@ -2,15 +2,16 @@
 the plane-stress strip at the same Pe and the plane-strain strip at the matched Pe/(2(1-nu)), for
 nu in {0.1, 0.2414, 0.3, 0.35, 0.45}, both face cases, a few t/l_ss per decade.
 
-Each point is solved in its own subprocess (its peak resident set and CPU time from ``wait4``) at
-the discretisation ``ngcrack run --model sheet`` chooses for ``--tol 1e-3``
-(:func:`ngcrack.models.sheet_choice.sheet_choice`) or, with ``variant`` given in the point, at that
-row of the choice table's variants (``VARIANTS``: the points at nu = 0.2414 are also the choice
-table's measurements, their references the map's default solves); each finished point is appended
-to benchmarks/results/sheet_nu_runs.jsonl at once (a rerun skips the points already there), so a
-run cut short keeps what it solved.  benchmarks/sheet_nu_map.py makes the map and its tables from
-that file: more points (larger t/l_ss, other nu) are added by adding them to ``POINTS`` (or with
-``--point``) and rerunning.
+Each point is solved in its own subprocess (its peak resident set and CPU time from ``wait4``) with
+its ``variant``, a row of the choice table's variants (``VARIANTS``): the map's points all with
+:data:`MAP_VARIANT`, one discretisation for every nu; the points at nu = 0.2414 with the other
+variants are the choice table's measurements (benchmarks/sheet_choice.py; their references the
+map's own solves).  ``variant`` :data:`CHOICE` takes what ``ngcrack run --model sheet`` chooses for
+``--tol 1e-3``.  Each finished point is appended to benchmarks/results/sheet_nu_runs.jsonl at once
+(a rerun skips the points already there and solves again one that was refused), so a run cut
+short keeps what it solved.  benchmarks/sheet_nu_map.py makes the map and its tables from that
+file: more points (larger t/l_ss, other nu) are added to :func:`points` (or with ``--point``) and
+the script rerun.
 
     OPENBLAS_NUM_THREADS=1 nice python benchmarks/sheet_nu_runs.py [--only-nu 0.45] [--limit N]
 """
