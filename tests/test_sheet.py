@@ -530,10 +530,10 @@ def test_toughness_with_a_thickness(tmp_path):
     slow, fast = rows
     assert slow["t_over_lss"] < 1e-2 and abs(slow["toughness_sheet"] / slow["toughness"] - 1) < 1e-2
     assert fast["t_over_lss"] > 100 and fast["toughness_sheet"] < fast["toughness"]  # toward plane strain
-    other = Experiment(Material(shear_modulus=1e4, poisson_ratio=0.3, diffusivity=1e-11),
+    other = Experiment(Material(shear_modulus=1e4, poisson_ratio=0.05, diffusivity=1e-11),
                        Specimen(half_width=0.01, thickness=1e-3))
     (marked,) = intrinsic_toughness(other, [Measurement(1e-6, 0.05)])
-    assert marked["toughness_sheet"] is None and "nu = 0.2414 only" in marked["sheet_source"]
+    assert marked["toughness_sheet"] is None and "computed for nu in [0.1, 0.45]" in marked["sheet_source"]
     with pytest.raises(ValueError, match="thickness"):
         Specimen(half_width=0.01, thickness=0.0)
 
