@@ -32,6 +32,7 @@ PAGES = ["index", "getting-started", "tutorials", "theory", "verification", "arc
          "guide/single-runs", "guide/cohesive-zone", "guide/crack-tip-model", "guide/sweeps",
          "guide/figures", "guide/convergence", "guide/toughness", "guide/fields-paraview", "guide/sheet",
          "guide/generated/sheet_map", "guide/generated/sheet_criterion", "guide/generated/sheet_applied",
+         "guide/generated/sheet_nu_map", "guide/generated/sheet_nu_criterion",
          "notes/environment"]
 TUTORIAL_PAGES = "_generated/full/tutorials"
 
@@ -177,6 +178,7 @@ def test_pages_show_their_pictures(site):
     assert "first_crack.png" in _text(site, "getting-started")
     assert "convergence.png" in _text(site, "guide/convergence")
     assert "fig09.png" in _text(site, "guide/cohesive-zone") and "fig10.png" in _text(site, "guide/crack-tip-model")
+    assert "gel_tip_1.3.png" in _text(site, "guide/fields-paraview")  # docs/make_gel_tip_images.py
     figures = _text(site, "guide/figures")
     assert all(f"fig{n:02d}.png" in figures for n in range(3, 18))
 

@@ -28,6 +28,22 @@ def gen_sheet() -> None:
         "sheet_choice.csv", {"thickness": "g", "Pe": "g", "faces": None, "t_over_lss": "g", "variant": None,
                              "ndof": ".0f", "layers": ".0f", "J_over_Je": ".6f", "error": "+.1e",
                              "peak_rss_gib": ".2f", "memory_estimate_gib": ".2f", "solve_s": ".0f"}))
+    _write_if_changed(GEN / "sheet_scale.md.inc", csv_table(
+        "sheet_scale.csv", {"thickness": "g", "Pe": "g", "t_over_lss": "g", "variant": None, "orders": None,
+                            "layers": ".0f", "ndof": ".0f", "J_over_Je": ".6f", "reference": None, "error": "+.1e",
+                            "peak_rss_gib": ".2f", "cpu_s": ".0f", "wall_s": ".0f"}))
+    _write_if_changed(GEN / "sheet_scale_law.md.inc", csv_table(
+        "sheet_scale_law.csv", {"faces": None, "thickness": "g", "Pe": "g", "t_over_lss": "g", "J_over_Je": ".5f",
+                                "J_mid_over_Je": ".5f", "J_plane_strain": ".5f", "f_mean": ".4f", "f_error": ".3f",
+                                "f_mid": ".4f",
+                                "one_minus_f": ".2e", "deficit_width_over_lss": ".1f",
+                                "recovery_depth_over_lss": ".1f", "ndof": ".0f", "peak_rss_gib": ".2f",
+                                "cpu_s": ".0f"}))
+    _write_if_changed(GEN / "sheet_scale_fit.md.inc", csv_table(
+        "sheet_scale_fit.csv", {"faces": None, "kind": None, "thickness": "g", "t_over_lss_low": "g",
+                                "t_over_lss_high": "g", "points": ".0f", "exponent": ".3f", "exponent_se": ".3f",
+                                "A": ".3g"}))
+    _write_if_changed(GEN / "sheet_choice_table.md.inc", _choice_table())
     # the map, its criterion and the applied table: committed generated pages (ngcrack_generated), checked in generate()
     _write_if_changed(GEN / "sheet_zone.md.inc", csv_table(
         "sheet_zone.csv", {"zone": None, "thickness": "g", "Pe": "g", "cohesive_length": "g", "order": ".0f",
@@ -41,6 +57,22 @@ def gen_sheet() -> None:
                                 "J_over_Je": ".6f", "J_change_to_direct": ".1e", "assemble_s": ".1f",
                                 "solve_s": ".1f", "time_ratio_to_direct": ".2f", "peak_rss_gib": ".2f",
                                 "memory_ratio_to_direct": ".2f", "load_average_1min": ".1f"}))
+
+
+def _choice_table() -> str:
+    """The sheet's choice table (ngcrack/models/sheet_choice_table.csv): the bands of t/l_ss, the
+    error measured at their ends and what holds for --tol 1e-3 (3 times it at most 1e-3)."""
+    import csv
+
+    path = RESULTS.parent.parent / "ngcrack" / "models" / "sheet_choice_table.csv"
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
+    body = [[r["variant"], f"{float(r['t_over_lss_low']):g}-{float(r['t_over_lss_high']):g}", r.get("faces", ""),
+             r.get("points", ""), f"{float(r['error']):.1e}", "yes" if 3 * float(r["error"]) <= 1e-3 else "no",
+             r["ndof"], f"{float(r['memory_factor']):.2f}"] for r in rows]
+    return (md_table(["variant", "t/l_ss band", "faces measured", "points", "largest error", "holds for 1e-3",
+                      "ndof (largest)", "memory factor"], body)
+            + "\n(From `ngcrack/models/sheet_choice_table.csv`, written by `benchmarks/sheet_choice.py --table`.)\n")
 
 
 def _machine_line(name: str) -> str:

@@ -13,7 +13,6 @@ import json
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from ..inputs.strip import StripProblem
@@ -24,17 +23,19 @@ from .common import (
     InputError,
     add_discretisation_options,
     add_tolerance_option,
+    check_vtk_and_plot,
     check_writable_option,
     finite_or_none,
     logger,
     number,
     option_message,
+    plot_file,
     stdout_to_stderr,
     strip_discretization,
     tolerance_keys,
     unverified_tolerance,
 )
-from .gel_run import add_gel_options, gel_requested, run_gel
+from .gel_run import add_gel_options, build_gel, gel_requested, run_gel
 from .summaries import sheet_text, strip_text, tip_fits_text, tip_text, tolerance_text
 
 __all__ = ["add_parser", "add_run_options", "build_problem", "run", "TIP_KEYS", "ModelCommands",
@@ -133,6 +134,7 @@ def add_run_options(parser: argparse.ArgumentParser, tol_default: float | None) 
     add_sheet_options(parser)
     output = add_output_options(parser)
     add_tolerance_option(discretisation, tol_default)  # last in the usage line, as it was added
+    add_gel_options(parser)
     return {"discretisation": discretisation, "output": output}
 
 
@@ -141,7 +143,6 @@ def add_parser(sub) -> argparse.ArgumentParser:
     parser = sub.add_parser("run", help=SUBCOMMAND_HELP["run"],
                             description="Solve one steady-state crack growth problem.")
     groups = add_run_options(parser, 1e-4)
-    add_gel_options(parser)
     groups["output"].add_argument(
         "--plot", metavar="FILE.png", default=None,
         help="draw mu, c and sigma22 near the tip over (log10 r, theta) to FILE "
@@ -177,7 +178,10 @@ def build_problem(args):
 
 
 def build_strip(args):
-    """StripProblem and Discretization from the arguments; InputError on bad input."""
+    """StripProblem and Discretization from the arguments (with ``--law gel`` the gel's StripProblem
+    and GelDiscretization, :func:`ngcrack.cli.gel_run.build_gel`); InputError on bad input."""
+    if gel_requested(args):
+        return build_gel(args)
     for option, value in (("--thickness", args.thickness), ("--surface-layer", args.surface_layer),
                           ("--layer-ratio", args.layer_ratio), ("--memory-limit", args.memory_limit_gib)):
         if value is not None:
@@ -211,16 +215,7 @@ def _check_solver_and_output(args, disc) -> None:
         raise InputError(option_message(exc)) from None
     if args.output is not None:
         check_writable_option("--output", args.output)
-    if getattr(args, "vtk", None) is not None:  # like --output: no folders are created
-        stem = Path(args.vtk)
-        stem = stem.with_suffix("") if stem.suffix == ".vtu" else stem
-        check_writable_option("--vtk", args.vtk, stem.with_name(stem.name + ".vtu"))
-    if getattr(args, "plot", None) is not None:
-        try:
-            written = plot_file(args.plot)
-        except ValueError as exc:
-            raise InputError(f"--plot = {args.plot!r}: {exc}") from None
-        check_writable_option("--plot", args.plot, written)
+    check_vtk_and_plot(args)
 
 
 def build_sheet(args):
@@ -439,22 +434,6 @@ def run(args) -> int:
             print(tip_fits_text(result.tipfields.parameters, tip_disc))
     sys.stdout.flush()
     return 0
-
-
-def plot_file(path) -> Path:
-    """The file that ``--plot path`` writes: ``path``, or ``path`` with matplotlib's default
-    suffix (``savefig.format``, ``.png``) when it has none, as ``Figure.savefig`` does;
-    ``ValueError`` for a suffix that matplotlib does not write."""
-    import matplotlib
-    from matplotlib.backend_bases import FigureCanvasBase
-
-    path = Path(path)
-    kinds = FigureCanvasBase.get_supported_filetypes()
-    if not path.suffix:
-        return path.with_name(path.name + "." + matplotlib.rcParams["savefig.format"])
-    if path.suffix[1:].lower() not in kinds:
-        raise ValueError(f"matplotlib writes {', '.join(sorted(kinds))}, not {path.suffix!r}")
-    return path
 
 
 def _write_plot(result, path) -> str:

@@ -44,8 +44,8 @@ from ..inputs.strip import CONDITIONS, FACES
 from ..physics.limits import fast_limit, slow_limit
 from ..validation import check_choice
 
-__all__ = ["SheetFraction", "sheet_fraction", "SHEET_MAP_NAME", "LambdaTable", "lambda_table", "Lambda",
-           "ACCURACY", "PE_GRID", "NU_GRID",
+__all__ = ["SheetFraction", "sheet_fraction", "SHEET_MAP_NAME", "SHEET_SCALE_NAME", "LambdaTable", "lambda_table",
+           "Lambda", "ACCURACY", "PE_GRID", "NU_GRID",
            "ZoneTable", "zone_table", "zone_table_name", "ZONE_GRIDS", "ZONE_ACCURACY",
            "ZONE_POISSON_RATIO", "ZONE_STRAIN", "ZONE_AXES", "source_data_dir"]
 
@@ -379,6 +379,10 @@ def zone_table(faces: str = "immersed", condition: str = "stress") -> ZoneTable:
 SHEET_MAP_NAME = "sheet_map.csv"
 """The 3D sheet's map in ngcrack.io.data, written by benchmarks/sheet_map.py (its rows: faces,
 thickness, Pe, t_over_lss, f_mean, ...; :func:`ngcrack.studies.figures.sheet_rows`)."""
+SHEET_SCALE_NAME = "sheet_scale.csv"
+"""The map's far end in ngcrack.io.data, t/l_ss = 1e3 ... 1e4 at t/h = 1 and 0.1, written by
+benchmarks/sheet_scale.py (the sheet's core lever: rows faces, thickness, Pe, t_over_lss,
+f_mean, ...); :func:`sheet_fraction` reads it with the map."""
 
 
 @dataclass(frozen=True)
@@ -392,27 +396,58 @@ class SheetFraction:
     t/h); the error bar is half the difference between the two thicknesses bracketing t/h, or,
     where one thickness alone reaches this t/l_ss, its difference to the pooled fit below and to 1 (f
     depends on t/h as well as on t/l_ss: at t/l_ss = 10 the map has f = 0.27 at t/h = 0.01 and 0.44
-    at t/h = 1).  Below a curve's smallest t/l_ss, f goes linearly to 0 (plane stress).  Beyond
-    every curve's largest t/l_ss, 1 - f follows the power law A (t/l_ss)^b fitted (least squares in
-    log-log) to the points at t/l_ss >= :attr:`FIT_FROM`; its error bar covers everything from f at
-    the map's largest t/l_ss to 1 (f grows with t/l_ss over the whole map; whether it saturates
-    below 1 beyond it is not known), and at least (1 - f) (e^r - 1), r the largest residual of the
-    fit in log(1 - f).  Returns ``(f, error, source)``, source ``"map"``,
-    ``"map, toward plane stress"`` or ``"map, extrapolated as 1 - f = A (t/l_ss)^b"``.
+    at t/h = 1).  Below a curve's smallest t/l_ss, f goes linearly to 0 (plane stress).  Beyond the
+    largest t/l_ss of the curves that reach :attr:`HOLD_FROM` (the map's computed far end,
+    :data:`SHEET_SCALE_NAME`), f is held at their values there, with the bar the larger of |f - 1|
+    (as t/l_ss grows the sheet and the plane-strain strip tend to the same fast limit, so f -> 1),
+    the curve's change over its last computed decade and half the spread between the thicknesses
+    (and every bar at least the discretisation bar of the computed points near this t/l_ss,
+    :meth:`point_error`):
+    1 - f follows no power law there (it changes sign; docs/guide/sheet.md, "The large-t/l_ss
+    law").  Only where no curve reaches this t/l_ss (a map without its far end), 1 - f follows the
+    power law A (t/l_ss)^b fitted (least squares in log-log) to the points at t/l_ss >=
+    :attr:`FIT_FROM` with f < 1, its bar from f at the map's largest t/l_ss to 1, and at least
+    (1 - f) (e^r - 1), r the largest residual of the fit in log(1 - f).
+    Returns ``(f, error, source)``, source ``"map"``, ``"map, toward plane stress"``, ``"map,
+    held beyond its largest t/l_ss"`` or ``"map, extrapolated as 1 - f = A (t/l_ss)^b"``.
     """
 
     rows: tuple
-    FIT_FROM = 20.0
+    errors: tuple = ()
+    """((faces, t/h, t/l_ss, f_error), ...): the discretisation bars a map gives its points
+    (``f_error``; the far end's, from its in-plane refinement), which the bar of an interpolated
+    f includes."""
+    FIT_FROM = 1000.0
+    HOLD_FROM = 5000.0
     poisson_ratio = 0.2414
 
     @classmethod
-    def load(cls, path) -> SheetFraction:
+    def load(cls, path, *more) -> SheetFraction:
+        """The rows of the map ``path`` and of the further maps ``more`` (the same columns; a row
+        whose ``status`` is not ``ok``, or without ``f_mean``, is left out; a later map's row
+        replaces an earlier one's at the same faces, t/h and t/l_ss)."""
         import csv
 
-        with open(path, newline="") as fh:
-            rows = [r for r in csv.DictReader(fh) if r["status"] == "ok" and r["f_mean"] not in ("", "nan")]
-        return cls(rows=tuple((r["faces"], float(r["thickness"]), float(r["t_over_lss"]), float(r["f_mean"]))
-                              for r in rows))
+        rows: dict[tuple[str, float, float], float] = {}
+        errors: dict[tuple[str, float, float], float] = {}
+        for source in (path, *more):
+            with open(source, newline="") as fh:
+                for r in csv.DictReader(fh):
+                    if r.get("status", "ok") == "ok" and r["f_mean"] not in ("", "nan"):
+                        key = (r["faces"], float(r["thickness"]), float(r["t_over_lss"]))
+                        rows[key] = float(r["f_mean"])
+                        errors[key] = float(r.get("f_error") or 0.0)
+        return cls(rows=tuple((*key, f) for key, f in rows.items()),
+                   errors=tuple((*key, e) for key, e in errors.items() if e > 0))
+
+    def point_error(self, faces: str, t_over_lss: float) -> float:
+        """The largest discretisation bar of the points of ``faces`` whose t/l_ss lies within a
+        factor 3 of ``t_over_lss`` or below it beyond the largest computed one (0 without any)."""
+        xs = [x for fc, _, x, _ in self.errors if fc == faces]
+        if not xs:
+            return 0.0
+        x = min(float(t_over_lss), max(xs))
+        return max([e for fc, _, xe, e in self.errors if fc == faces and x / 3 <= xe <= 3 * x], default=0.0)
 
     def curves(self, faces: str) -> dict[float, tuple[np.ndarray, np.ndarray]]:
         """{t/h: (t/l_ss ascending, f)} of the computed points of ``faces``."""
@@ -446,7 +481,7 @@ class SheetFraction:
         if not curves:
             raise ValueError(f"the sheet map has no points for {faces} faces")
         x = float(t_over_lss)
-        values, sources = [], set()
+        values, sources, held = [], set(), []
         for xs, fs in curves.values():
             if x <= xs[0]:
                 values.append(fs[0] * x / xs[0])
@@ -454,6 +489,11 @@ class SheetFraction:
             elif x <= xs[-1]:
                 values.append(float(np.interp(np.log10(x), np.log10(xs), fs)))
                 sources.add("map")
+            elif xs[-1] >= self.HOLD_FROM:  # a computed far end: f held there, 1 within the bar
+                values.append(float(fs[-1]))
+                decade = float(np.interp(np.log10(xs[-1]) - 1, np.log10(xs), fs))
+                held.append(float(max(abs(fs[-1] - 1), abs(fs[-1] - decade))))
+                sources.add("map, held beyond its largest t/l_ss")
             else:
                 values.append(math.nan)
         ts = np.array(list(curves))
@@ -468,6 +508,9 @@ class SheetFraction:
             return f, error, "map, extrapolated as 1 - f = A (t/l_ss)^b"
         lt, vs = np.log10(ts[known]), np.array(values)[known]
         f = float(np.interp(math.log10(thickness), lt, vs))
+        if held:
+            error = float(max(held + ([0.5 * float(np.ptp(vs))] if len(vs) > 1 else [])))
+            return f, max(error, self.point_error(faces, x)), "map, held beyond its largest t/l_ss"
         if len(lt) > 1:
             k = int(np.clip(np.searchsorted(lt, math.log10(thickness)), 1, len(lt) - 1))
             error = 0.5 * abs(float(vs[k] - vs[k - 1]))
@@ -477,18 +520,23 @@ class SheetFraction:
                 error = max(1 - f, abs(f - (1 - A * x ** b)))
             except ValueError:
                 error = abs(f)
-        return f, error, "map" if "map" in sources else sources.pop()
+        return f, max(error, self.point_error(faces, x)), "map" if "map" in sources else sources.pop()
 
 
 @cache
 def sheet_fraction() -> SheetFraction:
-    """The shipped sheet map (:class:`SheetFraction`); ``FileNotFoundError`` when none ships."""
+    """The shipped sheet map (:class:`SheetFraction`) with its far end (:data:`SHEET_SCALE_NAME`,
+    where it ships); ``FileNotFoundError`` when no map ships."""
     ref = resources.files(DATA_PACKAGE).joinpath(SHEET_MAP_NAME)
     if not ref.is_file():
         raise FileNotFoundError(f"no sheet map ships with this ngcrack ({SHEET_MAP_NAME}); generate it "
                                 "with python benchmarks/sheet_map.py")
+    far = resources.files(DATA_PACKAGE).joinpath(SHEET_SCALE_NAME)
     with resources.as_file(ref) as path:
-        return SheetFraction.load(path)
+        if not far.is_file():
+            return SheetFraction.load(path)
+        with resources.as_file(far) as far_path:
+            return SheetFraction.load(path, far_path)
 
 
 def source_data_dir() -> Path:

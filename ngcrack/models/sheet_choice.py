@@ -25,7 +25,8 @@ SHEET_TOLERANCE = 1e-3
 """The accuracy asked for on the thickness mean J*/J_e by default."""
 SAFETY = 3.0
 """A row holds for ``tol`` when this times its error against the reference is at most ``tol``."""
-CHOICE_KNOBS = ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio", "max_layers")
+CHOICE_KNOBS = ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio", "max_layers", "core_radius",
+                "outer_order")
 """The SheetDiscretization fields a row of the table sets (empty: the default's)."""
 TABLE = "sheet_choice_table.csv"
 
@@ -42,7 +43,7 @@ def table_rows() -> tuple[dict, ...]:
         for knob in CHOICE_KNOBS:
             if row.get(knob, "") != "":
                 value = float(row[knob])
-                settings[knob] = int(value) if knob in ("order", "max_layers") else value
+                settings[knob] = int(value) if knob in ("order", "max_layers", "outer_order") else value
         rows.append({"variant": row["variant"], "t_over_lss_low": float(row["t_over_lss_low"]),
                      "t_over_lss_high": float(row["t_over_lss_high"]), "error": float(row["error"]),
                      "ndof": int(row["ndof"]), "memory_factor": float(row["memory_factor"]),
@@ -77,12 +78,14 @@ class SheetChoice:
         return out
 
 
-def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib: float | None = None) -> SheetChoice:
+def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib: float | None = None,
+                 refuse: bool = True) -> SheetChoice:
     """The cheapest verified discretisation of the sheet ``problem`` meeting ``tol`` on the
     thickness mean within the memory limit (``base``: the SheetDiscretization whose other fields
     are kept, default ``SheetDiscretization()``; ``limit_gib``: default the smaller of its
     ``memory_limit_gib`` and the machine's available memory).  ``MemoryError`` where no
-    candidate fits, with the estimates and what to change."""
+    candidate fits, with the estimates and what to change; with ``refuse`` False the candidate of
+    least memory instead (its solve then refuses itself: a sweep stores the point as failed)."""
     from dataclasses import replace
 
     from ..inputs.sheet import SheetDiscretization
@@ -101,6 +104,8 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
         factor = 1.0 if row is None else max(1.0, row["memory_factor"])
         tried.append((row, disc, ndof, factor * memory_estimate(ndof)))
     fits = [t for t in tried if t[3] <= limit]
+    if not fits and not refuse:
+        fits = [min(tried, key=lambda t: t[3])]
     if not fits:
         row, disc, ndof, gib = min(tried, key=lambda t: t[3])
         others = "; ".join(f"{'default' if r is None else r['variant']}: {n} dofs, about {m:.1f} GiB"
@@ -110,6 +115,11 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
             what = (f"the default: the choice table has no row for tol = {tol:g} at t/l_ss = {x:g}, its rows cover "
                     f"t/l_ss in [{min(r['t_over_lss_low'] for r in rows):g}, "
                     f"{max(r['t_over_lss_high'] for r in rows):g}]")
+            here = [r for r in rows if r["t_over_lss_low"] * (1 - 1e-9) <= x <= r["t_over_lss_high"] * (1 + 1e-9)]
+            if here:
+                best = min(here, key=lambda r: abs(r["error"]))
+                what += (f"; there the table's rows hold for --tol {SAFETY * abs(best['error']):.2g} and looser "
+                         f"({best['variant']!r})")
         else:
             what = f"{row['variant']!r}: the cheapest discretisation verified for tol = {tol:g} at t/l_ss = {x:g}"
         raise MemoryError(
