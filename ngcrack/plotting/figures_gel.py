@@ -12,6 +12,7 @@ J/m^2 on the right axis.  The figure reads the store only: it solves nothing.
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 
@@ -38,15 +39,16 @@ def _limits(values) -> tuple[float, float]:
     return (low, high) if high > low else (low / 3.0, high * 3.0)
 
 
-def _je_of_strain(strain):
-    """J_e/(G h) = lam^2 + lam^-2 - 2 of arrays (:func:`ngcrack.physics.gel.j_elastic`)."""
+def _je_of_strain(strain, scale: float = 1.0):
+    """J_e = scale (lam^2 + lam^-2 - 2) of arrays (:func:`ngcrack.physics.gel.j_elastic`; scale: G h)."""
     lam = 1.0 + np.asarray(strain, dtype=float)
-    return lam ** 2 + lam ** -2 - 2.0
+    return scale * (lam ** 2 + lam ** -2 - 2.0)
 
 
-def _strain_of_je(je_over_gh):
-    """eps_inf of J_e/(G h) = lam^2 + lam^-2 - 2 = (lam - 1/lam)^2 (the inverse of j_elastic)."""
-    s = np.sqrt(np.maximum(np.asarray(je_over_gh, dtype=float), 0.0))
+def _strain_of_je(je, scale: float = 1.0):
+    """eps_inf of J_e = scale (lam^2 + lam^-2 - 2) = scale (lam - 1/lam)^2 (the inverse of
+    :func:`_je_of_strain`)."""
+    s = np.sqrt(np.maximum(np.asarray(je, dtype=float) / scale, 0.0))
     return (s + np.sqrt(s * s + 4.0)) / 2.0 - 1.0
 
 
@@ -132,8 +134,8 @@ def draw_gel_map(rows: list[dict], *, ctx=None, scale: dict | None = None):
             ax.set_title(f"({'abcd'[k]}) plane {condition}, {faces} faces", fontsize=8.5)
             if k % 2 == 1:  # J_e of the paper's gel and specimen at the strain of the left axis
                 gh = float(scale["Gh_J_per_m2"])
-                right = ax.secondary_yaxis("right", functions=(lambda e, gh=gh: _je_of_strain(e) * gh,
-                                                               lambda je, gh=gh: _strain_of_je(np.asarray(je) / gh)))
+                right = ax.secondary_yaxis("right", functions=(partial(_je_of_strain, scale=gh),
+                                                               partial(_strain_of_je, scale=gh)))
                 right.set_ylabel(r"$J_e$ (J/m$^2$) at $G\,h$ = " + f"{gh:.0f} J/m$^2$", fontsize=7.5)
         bottom = fig.add_subplot(grid[3, :])
         bottom.axis("off")
