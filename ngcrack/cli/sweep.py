@@ -41,7 +41,7 @@ from .common import (
     unverified_tolerance,
 )
 from .gel_run import add_gel_law_options, gel_discretization_from, gel_ranges, gel_sweep
-from .sheet import SHEET_OPTIONS
+from .sheet import SHEET_OPTIONS, sweep_choices
 
 __all__ = ["add_parser", "run"]
 
@@ -229,7 +229,9 @@ def run(args) -> int:
         except (ValueError, TypeError) as exc:
             raise InputError(option_message(exc)) from None
         points = _sweep_points(args)
-        if get(args.model).tolerance_table and args.tol is not None and not gel_sweep(args):
+        if args.model == "sheet":  # the discretisation run --model sheet chooses for --tol, point by point
+            points, disc = sweep_choices(args, points, disc, discretisation_kwargs(args)), None
+        elif get(args.model).tolerance_table and args.tol is not None and not gel_sweep(args):
             problems = points
             points, disc = _tolerance_points(problems, args), None  # InputError where tol is too tight
             unverified = unverified_tolerance(args, [tolerance_choice(p, args.tol).summary() for p in problems])

@@ -78,12 +78,14 @@ class SheetChoice:
         return out
 
 
-def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib: float | None = None) -> SheetChoice:
+def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib: float | None = None,
+                 refuse: bool = True) -> SheetChoice:
     """The cheapest verified discretisation of the sheet ``problem`` meeting ``tol`` on the
     thickness mean within the memory limit (``base``: the SheetDiscretization whose other fields
     are kept, default ``SheetDiscretization()``; ``limit_gib``: default the smaller of its
     ``memory_limit_gib`` and the machine's available memory).  ``MemoryError`` where no
-    candidate fits, with the estimates and what to change."""
+    candidate fits, with the estimates and what to change; with ``refuse`` False the candidate of
+    least memory instead (its solve then refuses itself: a sweep stores the point as failed)."""
     from dataclasses import replace
 
     from ..inputs.sheet import SheetDiscretization
@@ -102,6 +104,8 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
         factor = 1.0 if row is None else max(1.0, row["memory_factor"])
         tried.append((row, disc, ndof, factor * memory_estimate(ndof)))
     fits = [t for t in tried if t[3] <= limit]
+    if not fits and not refuse:
+        fits = [min(tried, key=lambda t: t[3])]
     if not fits:
         row, disc, ndof, gib = min(tried, key=lambda t: t[3])
         others = "; ".join(f"{'default' if r is None else r['variant']}: {n} dofs, about {m:.1f} GiB"
@@ -111,6 +115,11 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
             what = (f"the default: the choice table has no row for tol = {tol:g} at t/l_ss = {x:g}, its rows cover "
                     f"t/l_ss in [{min(r['t_over_lss_low'] for r in rows):g}, "
                     f"{max(r['t_over_lss_high'] for r in rows):g}]")
+            here = [r for r in rows if r["t_over_lss_low"] * (1 - 1e-9) <= x <= r["t_over_lss_high"] * (1 + 1e-9)]
+            if here:
+                best = min(here, key=lambda r: abs(r["error"]))
+                what += (f"; there the table's rows hold for --tol {SAFETY * abs(best['error']):.2g} and looser "
+                         f"({best['variant']!r})")
         else:
             what = f"{row['variant']!r}: the cheapest discretisation verified for tol = {tol:g} at t/l_ss = {x:g}"
         raise MemoryError(
