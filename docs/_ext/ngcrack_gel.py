@@ -222,33 +222,30 @@ def time_table(name: str = "gel_time.csv") -> str:
         + f"\n(From `benchmarks/results/{name}`: lam = 1.3, Pe = 10, plane stress, immersed; r_n = 0 the sharp tip.)\n"
 
 
-def first_map(name: str = "gel_map.csv") -> str:
-    rows = [r for r in _read_csv(name) if r["error"].startswith("N_Omega")]
-    body = [[r["error"], f"{_f(r, 'peclet'):g}", f"{_f(r, 'stretch'):g}", f"{_f(r, 'J_over_Je'):.6f}",
-             f"{_f(r, 'J_linear_over_Je'):.6f}", f"{100 * (_f(r, 'J_over_Je') / _f(r, 'J_linear_over_Je') - 1):+.2f} %",
-             f"{_f(r, 'slow_limit'):.6f}", f"{_f(r, 'J_spread'):.1e}"] for r in rows]
-    return (md_table(["gel", "Pe", "lam", "J*/J_e gel", "linear", "gel/linear - 1", "slow limit (G.16)", "spread"],
-                     body)
-            + f"\n(From `benchmarks/results/{name}`: plane stress, immersed, sharp tip, order 3; the linear strip at "
-              "order 5.)\n")
+def map_check(first: str = "gel_map.csv", full: str = "gel_validity.csv") -> str:
+    """The validity map against the strip studies: the points of the first cut (``gel_map.csv``, direct
+    solves by benchmarks/gel_strip_study.py) that the map (``gel_validity.csv``, a sweep) also holds."""
+    def label(r):
+        return f"N_Omega={_f(r, 'N_Omega') if 'N_Omega' in r else 0:g}"
 
-
-def first_map_sentence(name: str = "gel_map.csv") -> str:
-    """The deviation gel/linear - 1 at each (Pe, lam) of the first cut, its range over the gels, and
-    how far the gels lie from each other there."""
-    rows = [r for r in _read_csv(name) if r["error"].startswith("N_Omega")]
-    by: dict = {}
-    for r in rows:
-        by.setdefault((_f(r, "peclet"), _f(r, "stretch")), []).append(r)
-    parts, spread = [], 0.0
-    for (pe, lam), sel in sorted(by.items()):
-        dev = [100 * (_f(r, "J_over_Je") / _f(r, "J_linear_over_Je") - 1) for r in sel]
-        js = [_f(r, "J_over_Je") for r in sel]
-        spread = max(spread, max(js) - min(js))
-        parts.append(f"Pe = {pe:g}, strain {lam - 1:g}: {min(dev):+.1f} % to {max(dev):+.1f} %")
-    gels = len({r["error"] for r in rows})
-    return (f"The linear theory's error over the {gels} gels: " + "; ".join(parts)
-            + f".  At the same (Pe, strain) the gels' J*/J_e differ by at most {spread:.3f}.\n")
+    rows = _read_csv(full)
+    on_map = {(r["gel"], r["condition"], r["faces"], _f(r, "Pe"), round(_f(r, "strain"), 6)): r for r in rows}
+    pairs = []
+    for r in _read_csv(first):
+        m = re.match(r"N_Omega = ([\d.e-]+), chi = ([\d.e-]+)", r["error"])
+        if not m:
+            continue
+        key = (f"N_Omega={float(m[1]):g}, chi={float(m[2]):g}", r["condition"], r["faces"], _f(r, "peclet"),
+               round(_f(r, "stretch") - 1.0, 6))
+        if key in on_map:
+            pairs.append(abs(_f(r, "J_over_Je") - _f(on_map[key], "J_gel_over_Je")))
+    solved = sum(r["status"] == "ok" for r in rows)
+    tol = 1e-6
+    return _verdict(sum(d <= tol for d in pairs), len(pairs),
+                    f"points of the first cut (`benchmarks/results/{first}`, direct solves) are the map's "
+                    f"(`benchmarks/results/{full}`, a sweep; {solved} of {len(rows)} gel points solved) within the "
+                    f"target (largest difference {max(pairs):.1e})",
+                    f"{tol:g}, the same discretisation (Newton's tolerance)")
 
 
 def toughness(small_name: str = "gel_toughness_small.csv", example: str = "gel_toughness_example.csv") -> str:
@@ -287,7 +284,7 @@ def spread() -> str:
 
     rows = [(path.name, r) for path in sorted(RESULTS.glob("gel_*.csv")) for r in _read_csv(path.name)
             if r.get("J_spread") not in (None, "") and not r.get("error", "").startswith("failed")
-            and int(r["order"]) >= 2]  # order 1: the convergence study's first row
+            and int(r["order"]) >= 2 and r.get("status", "ok") == "ok"]  # order 1: the convergence study's first row
     ok = [r for _, r in rows if _f(r, "J_spread") <= SPREAD_TOLERANCE]
     worst_name, worst = max(rows, key=lambda nr: _f(nr[1], "J_spread"))
     below = sum(_f(r, "J_spread") <= 1e-4 for _, r in rows)
@@ -295,7 +292,7 @@ def spread() -> str:
                     "(`benchmarks/results/gel_*.csv`) "
                     f"have J* path independent within the limit ({below} within 1e-4; the largest spread "
                     f"{_f(worst, 'J_spread'):.1e}, `{worst_name}`, order {worst['order']}, {worst['condition']}, "
-                    f"Pe = {_f(worst, 'peclet'):g}, lam = {_f(worst, 'stretch'):g})",
+                    f"Pe = {_f(worst, 'peclet' if 'peclet' in worst else 'Pe'):g}, lam = {_f(worst, 'stretch'):g})",
                     f"spread $\\le$ {SPREAD_TOLERANCE:g} (`ngcrack.analysis.checks.SPREAD_TOLERANCE`)")
 
 
@@ -304,8 +301,7 @@ def texts() -> dict[str, str]:
     return {"gel_small.md.inc": small(), "gel_small_k3.md.inc": small("gel_small_k3.csv"),
             "gel_small_rows.md.inc": small_rows(), "gel_slow.md.inc": slow(), "gel_tip.md.inc": tip(),
             "gel_sharp.md.inc": sharp(), "gel_order.md.inc": order(), "gel_time.md.inc": time_table(),
-            "gel_first_map.md.inc": first_map(), "gel_first_map_sentence.md.inc": first_map_sentence(),
-            "gel_toughness.md.inc": toughness(), "gel_spread.md.inc": spread()}
+            "gel_toughness.md.inc": toughness(), "gel_spread.md.inc": spread(), "gel_map_check.md.inc": map_check()}
 
 
 def order_plot(path: Path, name: str = "gel_order.csv") -> None:
