@@ -1,4 +1,4 @@
-"""The validity map of the linear theory for the finite-strain gel (issue 30): J*_gel/J*_linear - 1
+"""The validity map of the linear theory for the finite-strain gel: J*_gel/J*_linear - 1
 over (Pe, eps_inf) for the three gels of ngcrack.studies.gel_map.GELS, both plane conditions and
 face cases, the criterion read from it (eps_inf within 1 % and 5 %) and the paper's "~10 J/m^2".
 

@@ -49,7 +49,7 @@ __all__ = ["GELS", "PAPER_GEL", "PECLET", "PECLET_SUPG", "STRAINS", "COARSE_PECL
            "map_points", "map_rows", "strain_at", "criterion_rows", "toughness_rows", "gel_label"]
 
 GELS = ((1e-3, 0.2), (1e-3, 0.4), (1e-2, 0.4))
-"""(N Omega, chi) of the map's gels (issue 30): the paper's (nu = 0.2414) first."""
+"""(N Omega, chi) of the map's gels: the paper's (nu = 0.2414) first."""
 PAPER_GEL = GELS[0]
 """The gel whose linearised nu is the paper's 0.2414 (formulation section 14)."""
 PECLET = (1e-3, 1e-2, 0.1, 1.0, 10.0)
