@@ -2,7 +2,8 @@
 
 A restructuring of the code (one assembly for every model, a new layout) must not change a single
 number: ``tests/test_fixed_set.py`` solves each case again and asks for the recorded J*/J_e
-(and, with a zone, J*_tip) to roundoff (1e-11 relative, tests/test_fixed_set.py).  The cases cover every model and branch of the
+(and, with a zone, J*_tip) to roundoff (1e-11 relative, tests/test_fixed_set.py).  The cases cover
+every model and branch of the
 assembly: the strip and the crack-tip model, both faces, both conditions, without a zone and with
 a permeable (nonlinear) and an impermeable (linear) cohesive zone; each at a small discretisation
 written out in full, so that a later change of the defaults does not move them.

@@ -24,6 +24,7 @@ from __future__ import annotations
 import argparse
 import json
 import resource
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -64,6 +65,8 @@ def run_tables(args) -> None:
     criterion = gel_map.criterion_rows(rows, scale=scale)
     toughness = gel_map.toughness_rows(rows, scale=scale)
     write_rows(RESULTS / "gel_validity.csv", [{k: r[k] for k in gel_map.MAP_COLUMNS} for r in rows])
+    # what ngcrack figure gel draws without a store
+    shutil.copyfile(RESULTS / "gel_validity.csv", gel_map.shipped_map())
     write_rows(RESULTS / "gel_validity_criterion.csv", [{k: r[k] for k in gel_map.CRITERION_COLUMNS}
                                                          for r in criterion])
     write_rows(RESULTS / "gel_validity_toughness.csv", toughness)

@@ -195,3 +195,21 @@ def test_cli_figure_gel_bad_store_is_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "foreign.sqlite" in err and err.count("\n") == 1
     assert not (tmp_path / "fig_gel.png").exists()
+
+
+@pytest.mark.unit
+def test_the_shipped_map_table_is_the_benchmarks_and_reads_back_as_the_rows():
+    """ngcrack figure gel without a store draws the table shipped in ngcrack/io/data, a copy of
+    benchmarks/results/gel_validity.csv (benchmarks/gel_map.py tables writes both), read back as
+    the rows the figure draws (numbers, the gel's label, its statuses)."""
+    from pathlib import Path
+
+    from ngcrack.studies.gel_map import MAP_COLUMNS, map_rows, shipped_map
+
+    results = Path(__file__).resolve().parent.parent / "benchmarks" / "results" / "gel_validity.csv"
+    assert shipped_map().read_bytes() == results.read_bytes()
+    rows = map_rows(shipped_map())
+    assert len(rows) >= 600 and set(MAP_COLUMNS) <= set(rows[0])
+    ok = [r for r in rows if r["status"] == "ok"]
+    assert len(ok) == len(rows) and all(isinstance(r["deviation"], float) for r in ok)
+    assert rows[0]["gel"].startswith("N_Omega=0.001, chi=0.2")

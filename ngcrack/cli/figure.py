@@ -51,15 +51,19 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 
 def _gel_store(given: str | None) -> str:
-    """The store of the figure gel: ``--store`` or the benchmark's, which must exist and hold gel
-    points (the figure solves nothing: a map is a benchmark's hour)."""
-    from ..studies.gel_map import default_store, map_rows
+    """The source of the figure gel: ``--store`` (a sweep store, or a map table ``.csv``), else the
+    benchmark's store where the source tree has one, else the map table shipped with ngcrack (the
+    figure solves nothing: a map is a benchmark's hour)."""
+    from ..studies.gel_map import default_store, map_rows, shipped_map
 
-    store = given or str(default_store())
-    option = "--store" if given else "the default store"
+    if given is None:
+        store = str(default_store()) if default_store().is_file() else str(shipped_map())
+        option = "the default store"
+    else:
+        store, option = given, "--store"
     if not os.path.isfile(store):
         raise InputError(f"{option} = {store!r} is not a file: give the sweep store of benchmarks/gel_map.py "
-                         "(python benchmarks/gel_map.py sweep makes it)")
+                         "(python benchmarks/gel_map.py sweep makes it) or its table (gel_validity.csv)")
     try:
         rows = map_rows(store)
     except ValueError as exc:
@@ -85,8 +89,8 @@ def run(args) -> int:
         store = args.store or os.path.join(args.outdir, "figures-quick.sqlite" if args.quick else "figures.sqlite")
 
     log = logger(args)
-    if os.path.exists(store) or os.path.exists(store + ".journal"):
-        try:  # a store that is not one (truncated, foreign, newer) is bad input, before any solve
+    if args.number != "gel" and (os.path.exists(store) or os.path.exists(store + ".journal")):
+        try:  # a store that is not one (truncated, foreign, newer) is bad input, before any solve (gel: _gel_store)
             read_records(store)
         except ValueError as exc:
             raise InputError(f"--store = {store!r}: {' '.join(str(exc).split())}") from None

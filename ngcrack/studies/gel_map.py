@@ -82,6 +82,32 @@ def default_store() -> Path:
     return Path(__file__).resolve().parents[2] / "benchmarks" / "results" / "gel_validity.sqlite"
 
 
+SHIPPED_MAP = "gel_validity.csv"
+"""The map's rows as benchmarks/gel_map.py wrote them (:data:`MAP_COLUMNS`), shipped in
+ngcrack/io/data: what ``ngcrack figure gel`` draws without a store (an installed package has none)."""
+
+
+def shipped_map() -> Path:
+    """The path of the shipped map table (:data:`SHIPPED_MAP`)."""
+    from importlib import resources
+
+    return Path(str(resources.files("ngcrack.io.data").joinpath(SHIPPED_MAP)))
+
+
+def read_map_table(path) -> list[dict]:
+    """The rows of a map table written by benchmarks/gel_map.py (CSV of :data:`MAP_COLUMNS`): numbers
+    as floats (empty: NaN), the gel's label, condition, faces, status and error as text."""
+    import csv
+
+    text = {"gel", "condition", "faces", "status", "error"}
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows or set(MAP_COLUMNS) - set(rows[0]):
+        raise ValueError(f"{path} is not a map table of benchmarks/gel_map.py (columns {', '.join(MAP_COLUMNS)})")
+    return [{k: (v if k in text else (float(v) if v not in ("", "None") else math.nan)) for k, v in row.items()}
+            for row in rows]
+
+
 def gel_label(n_omega: float, chi: float) -> str:
     """A gel's name in the tables and figures: N Omega and chi."""
     return f"N_Omega={n_omega:g}, chi={chi:g}"
@@ -178,7 +204,8 @@ def _linear_key(nu: float, condition: str, faces: str, pe: float) -> tuple:
 
 
 def map_rows(source, *, scale: dict | None = None) -> list[dict]:
-    """The rows of the map from a sweep store (its path) or its rows (:func:`ngcrack.studies.sweep.load_sweep`):
+    """The rows of the map from a sweep store (its path), its rows (:func:`ngcrack.studies.sweep.load_sweep`)
+    or a map table (a ``.csv`` path, :func:`read_map_table`, as written):
     one per gel point (columns :data:`MAP_COLUMNS`), with the J*/J_e of its linear strip (the
     store's linear point at the gel's nu, Pe, condition and faces, the most accurate one when
     several); sorted by gel, condition, faces, Pe, strain.  A gel point without a stored linear
@@ -186,6 +213,8 @@ def map_rows(source, *, scale: dict | None = None) -> list[dict]:
     values and their ``error``."""
     from .sweep import load_sweep
 
+    if not isinstance(source, list) and str(source).endswith(".csv"):  # a map table: its rows as written
+        return read_map_table(source)
     rows = load_sweep(source) if not isinstance(source, list) else source
     scale = scale or paper_scale()
     linear: dict[tuple, dict] = {}
