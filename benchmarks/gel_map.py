@@ -1,4 +1,4 @@
-"""The validity map of the linear theory for the finite-strain gel (issue 30): J*_gel/J*_linear - 1
+"""The validity map of the linear theory for the finite-strain gel: J*_gel/J*_linear - 1
 over (Pe, eps_inf) for the three gels of ngcrack.studies.gel_map.GELS, both plane conditions and
 face cases, the criterion read from it (eps_inf within 1 % and 5 %) and the paper's "~10 J/m^2".
 
@@ -24,6 +24,7 @@ from __future__ import annotations
 import argparse
 import json
 import resource
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -64,6 +65,8 @@ def run_tables(args) -> None:
     criterion = gel_map.criterion_rows(rows, scale=scale)
     toughness = gel_map.toughness_rows(rows, scale=scale)
     write_rows(RESULTS / "gel_validity.csv", [{k: r[k] for k in gel_map.MAP_COLUMNS} for r in rows])
+    # what ngcrack figure gel draws without a store
+    shutil.copyfile(RESULTS / "gel_validity.csv", gel_map.shipped_map())
     write_rows(RESULTS / "gel_validity_criterion.csv", [{k: r[k] for k in gel_map.CRITERION_COLUMNS}
                                                          for r in criterion])
     write_rows(RESULTS / "gel_validity_toughness.csv", toughness)
