@@ -2,7 +2,7 @@
 over (Pe, eps_inf) for the three gels of ngcrack.studies.gel_map.GELS, both plane conditions and
 face cases, the criterion read from it (eps_inf within 1 % and 5 %) and the paper's "~10 J/m^2".
 
-    OPENBLAS_NUM_THREADS=1 nice python benchmarks/gel_map.py sweep [--supg] [--store FILE]
+    OPENBLAS_NUM_THREADS=1 nice python benchmarks/gel_map.py sweep|paths [--supg] [--store FILE]
     OPENBLAS_NUM_THREADS=1 python benchmarks/gel_map.py tables [--store FILE]
     OPENBLAS_NUM_THREADS=1 nice python benchmarks/gel_map.py cost
 
@@ -10,6 +10,9 @@ face cases, the criterion read from it (eps_inf within 1 % and 5 %) and the pape
           strips at order 5 as points of their own) through ngcrack.sweep into the store
           benchmarks/results/gel_validity.sqlite, in one process (resumable: run it again after a
           kill, the stored points are skipped); --supg adds Pe = 1e2, 1e3, 1e4;
+- paths:  the same points, the gel strips of one (gel, condition, faces, Pe) by one load stepping
+          through their strains (ngcrack.models.gel_strip.solve_gel_path; --workers processes),
+          committed under the keys the sweep gives them, then the sweep for the rest;
 - tables: the store to benchmarks/results/gel_validity.csv (one row per gel point),
           gel_validity_criterion.csv (eps_inf within 1 % and 5 %, and the toughness),
           gel_validity_toughness.csv (the deviation at Gamma = 10 J/m^2; the docs render both through
@@ -55,6 +58,60 @@ def run_sweep(args) -> None:
         print(f"{len(points)} points, {time.perf_counter() - t0:.0f} s wall, {_cpu() - c0:.0f} s cpu",
               file=sys.stderr)
     print(f"computed {report.computed}, skipped {report.skipped}, failed {report.failed} -> {report.store}")
+
+
+def _solve_path(problem, stretches, disc):
+    """One load stepping through ``stretches`` (a worker's task): the Results, or the error text."""
+    import ngsolve
+
+    from ngcrack.models.gel_strip import GelStripProblem, solve_gel_path
+
+    ngsolve.ngsglobals.msg_level = 0
+    gel = GelStripProblem(law=problem.law, stretch=max(stretches), peclet=problem.peclet,
+                          condition=problem.condition, faces=problem.faces)
+    try:
+        return solve_gel_path(gel, stretches, disc, linear=True)
+    except Exception as exc:  # a path that fails leaves its points to the point-by-point sweep
+        return f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+
+
+def run_paths(args) -> None:
+    """The gel points of the map by load paths: one stepping per (gel, condition, faces, Pe) through
+    the strains not yet stored (ngcrack.models.gel_strip.solve_gel_path: the Results a solve at each
+    stretch gives, to Newton's tolerance), committed point by point under the keys a sweep gives them;
+    then the sweep itself for the rest (the linear strips, any point a path did not give)."""
+    import concurrent.futures as cf
+
+    import ngcrack as nc
+    from ngcrack.io.sweepstore import PointRecord, SweepStore, point_key, point_provenance
+
+    peclet = gel_map.PECLET + (gel_map.PECLET_SUPG if args.supg else ())
+    points = gel_map.map_points(peclet=peclet)
+    t0, c0 = time.perf_counter(), _cpu()
+    groups: dict[tuple, list] = {}
+    with SweepStore(args.store) as store:
+        for problem, disc in points:
+            if problem.law is not None and point_key(problem, disc) not in store:
+                ident = (problem.law, problem.condition, problem.faces, problem.peclet, disc)
+                groups.setdefault(ident, []).append(problem)
+        print(f"{sum(map(len, groups.values()))} gel points on {len(groups)} load paths", file=sys.stderr)
+        with cf.ProcessPoolExecutor(max_workers=args.workers) as pool:
+            futures = {pool.submit(_solve_path, problems[0], sorted(p.stretch for p in problems), ident[-1]): ident
+                       for ident, problems in groups.items()}
+            for future in cf.as_completed(futures):
+                ident, out = futures[future], future.result()
+                if isinstance(out, str):
+                    print(f"path {ident[:4]} failed: {out}", file=sys.stderr)
+                    continue
+                for result in out:
+                    key = point_key(result.problem, ident[-1])
+                    store.commit(PointRecord(key=key, status="ok", problem=result.problem, discretization=ident[-1],
+                                             provenance=point_provenance(), computations=store.computations(key) + 1,
+                                             result=result))
+                print(f"path {ident[1:4]} {ident[0]}: {len(out)} points", file=sys.stderr, flush=True)
+    report = nc.sweep(points, store=args.store, progress=False, workers=args.workers)
+    print(f"{len(points)} points, {time.perf_counter() - t0:.0f} s wall, {_cpu() - c0:.0f} s cpu; the sweep after "
+          f"the paths: computed {report.computed}, skipped {report.skipped}, failed {report.failed}", file=sys.stderr)
 
 
 def run_tables(args) -> None:
@@ -135,14 +192,15 @@ def run_cost(args) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("what", choices=("sweep", "tables", "cost"))
+    parser.add_argument("what", choices=("sweep", "paths", "tables", "cost"))
+    parser.add_argument("--workers", type=int, default=2, help="processes of paths (default %(default)s)")
     parser.add_argument("--store", default=str(STORE), help="the sweep store (default: %(default)s)")
     parser.add_argument("--supg", action="store_true", help="add Pe = 1e2, 1e3, 1e4 (needs SUPG in the gel)")
     parser.add_argument("--error-estimate", action="store_true", help="J_error of each point (the sweep's)")
     parser.add_argument("--orders", type=lambda s: [int(v) for v in s.split(",")], default=[2, 3, 4],
                         help="orders of the cost study (default 2,3,4)")
     args = parser.parse_args()
-    {"sweep": run_sweep, "tables": run_tables, "cost": run_cost}[args.what](args)
+    {"sweep": run_sweep, "paths": run_paths, "tables": run_tables, "cost": run_cost}[args.what](args)
 
 
 if __name__ == "__main__":
