@@ -248,6 +248,25 @@ def map_check(first: str = "gel_map.csv", full: str = "gel_validity.csv") -> str
                     f"{tol:g}, the same discretisation (Newton's tolerance)")
 
 
+def map_summary(criterion: str = "gel_validity_criterion.csv", paper: str = "gel_validity_toughness.csv") -> str:
+    """The criterion over the whole map in one sentence: the smallest strain at each level over every
+    gel, case and Pe, and the deviation at the paper's 10 J/m^2."""
+    rows = [r for r in _read_csv(criterion) if r["strain"] not in ("", "nan")]
+    parts = []
+    for level in sorted({_f(r, "level") for r in rows}):
+        sel = [r for r in rows if _f(r, "level") == level]
+        low = min(sel, key=lambda r: _f(r, "strain"))
+        parts.append(f"{100 * level:g} % below eps_inf = {_f(low, 'strain'):.3f} (the smallest over "
+                     f"{len(sel)} cases: {low['gel']}, {low['condition']}, {low['faces']}, Pe = {_f(low, 'Pe'):g})")
+    tough = [r for r in _read_csv(paper) if r["deviation"] not in ("", "nan")]
+    dev = [100 * _f(r, "deviation") for r in tough]
+    eps = [_f(r, "strain") for r in tough]
+    return (f"Over the whole map the linear theory is within {'; within '.join(parts)}.  A gel of toughness "
+            f"{_f(tough[0], 'toughness_J_per_m2'):g} J/m^2 in the paper's specimen (G h = "
+            f"{_f(tough[0], 'Gh_J_per_m2'):.0f} J/m^2) grows its crack at eps_inf = {min(eps):.3f}-{max(eps):.3f}, "
+            f"where the linear J*/J_e is off by {min(dev):+.1f} % to {max(dev):+.1f} %.\n")
+
+
 def toughness(small_name: str = "gel_toughness_small.csv", example: str = "gel_toughness_example.csv") -> str:
     """The gel's toughness inversion against the linear theory's at small strain (the verdict at the
     smallest strain), and the cost of the three-row example."""
@@ -301,7 +320,8 @@ def texts() -> dict[str, str]:
     return {"gel_small.md.inc": small(), "gel_small_k3.md.inc": small("gel_small_k3.csv"),
             "gel_small_rows.md.inc": small_rows(), "gel_slow.md.inc": slow(), "gel_tip.md.inc": tip(),
             "gel_sharp.md.inc": sharp(), "gel_order.md.inc": order(), "gel_time.md.inc": time_table(),
-            "gel_toughness.md.inc": toughness(), "gel_spread.md.inc": spread(), "gel_map_check.md.inc": map_check()}
+            "gel_toughness.md.inc": toughness(), "gel_spread.md.inc": spread(), "gel_map_check.md.inc": map_check(),
+            "gel_map_summary.md.inc": map_summary()}
 
 
 def order_plot(path: Path, name: str = "gel_order.csv") -> None:
