@@ -187,36 +187,53 @@ def order(name: str = "gel_order.csv") -> str:
 LINEAR_TIME = re.compile(r"first step ([\d.]+); linear solve \(order (\d+)\) ([\d.]+) s wall, ([\d.]+) s cpu")
 
 
+def _timed(r: dict, name: str) -> tuple[float, str, float, float]:
+    """(first step, linear order, linear wall s, linear cpu s) of a timed row: its columns, or the
+    note of the first version of the file."""
+    if r.get("linear_cpu_s"):
+        return float(r["first_step"]), str(int(r["order"]) + 2), float(r["linear_wall_s"]), float(r["linear_cpu_s"])
+    m = LINEAR_TIME.search(r["error"])
+    if m is None:
+        raise ValueError(f"benchmarks/results/{name}: no linear solve time in the row {r}")
+    return float(m[1]), m[2], float(m[3]), float(m[4])
+
+
 def time_table(name: str = "gel_time.csv") -> str:
     """The timed solves at lam = 1.3, Pe = 10, with the linear strip's solve beside each; the verdict
-    on the fastest solve within the accuracy goal of the most accurate one (the sharp tip at the
-    highest order)."""
+    on the fastest solve within the accuracy goal of the reference (the file's ``J_reference``, else
+    the sharp tip at the highest order)."""
     rows = [r for r in _read_csv(name) if not r["error"].startswith("failed")]
     body, parsed = [], []
     for r in rows:
-        m = LINEAR_TIME.search(r["error"])
-        if m is None:
-            raise ValueError(f"benchmarks/results/{name}: no linear solve time in {r['error']!r}")
-        first, lin_order, lin_wall, lin_cpu = float(m[1]), m[2], float(m[3]), float(m[4])
+        first, lin_order, lin_wall, lin_cpu = _timed(r, name)
         parsed.append((r, lin_wall, lin_cpu))
         body.append([f"{_f(r, 'notch_radius'):g}", r["order"], f"{first:g}", f"{_f(r, 'J_over_Je'):.6f}",
                      r["load_steps"], r["newton_iterations"], r["factorisations"], f"{_f(r, 'wall_s'):.1f}",
                      f"{_f(r, 'cpu_s'):.1f}",
                      lin_order, f"{lin_wall:.2f}", f"{lin_cpu:.2f}", f"{_f(r, 'cpu_s') / lin_cpu:.1f}"])
-    sharp = [p for p in parsed if _f(p[0], "notch_radius") == 0.0]
-    ref = max(sharp, key=lambda p: int(p[0]["order"]))[0]
-    good = [p for p in parsed if abs(_f(p[0], "J_over_Je") - _f(ref, "J_over_Je")) <= ACCURACY_GOAL
-            and p[0] is not ref]
-    best = min(good, key=lambda p: _f(p[0], "cpu_s"))
-    r, lin_wall, lin_cpu = best
+    if rows[0].get("J_reference"):
+        ref_value, ref_text = _f(rows[0], "J_reference"), f"the file's reference ({_f(rows[0], 'J_reference'):.6f})"
+        ref = None
+    else:
+        sharp = [p for p in parsed if _f(p[0], "notch_radius") == 0.0]
+        ref = max(sharp, key=lambda p: int(p[0]["order"]))[0]
+        ref_value = _f(ref, "J_over_Je")
+        ref_text = f"the sharp tip at order {ref['order']} ({ref_value:.6f})"
+    good = [p for p in parsed if abs(_f(p[0], "J_over_Je") - ref_value) <= ACCURACY_GOAL and p[0] is not ref]
+    r, lin_wall, lin_cpu = min(good, key=lambda p: _f(p[0], "cpu_s"))
     within = _f(r, "cpu_s") <= TIME_GOAL_S and _f(r, "cpu_s") / lin_cpu <= TIME_GOAL_RATIO
     tip = "the sharp tip" if _f(r, "notch_radius") == 0 else f"a notch of {_f(r, 'notch_radius'):g} h"
-    text = (f"{'**Pass**' if within else '**Fail**'}: the fastest solve within {ACCURACY_GOAL:g} of the sharp tip at "
-             f"order {ref['order']} ({_f(ref, 'J_over_Je'):.6f}) is {tip} at order {r['order']}: "
-             f"{_f(r, 'J_over_Je') - _f(ref, 'J_over_Je'):+.1e} from it, {r['load_steps']} load step(s), "
-             f"{r['newton_iterations']} Newton iterations, {_f(r, 'cpu_s'):.1f} s CPU ({_f(r, 'wall_s'):.1f} s wall), "
-             f"{_f(r, 'cpu_s') / lin_cpu:.1f} times the linear strip's {lin_cpu:.2f} s CPU.  Target: under "
-             f"{TIME_GOAL_S:g} s and within {TIME_GOAL_RATIO:g} times the linear solve (issue 30).\n\n")
+    text = (f"{'**Pass**' if within else '**Fail**'}: the fastest solve within {ACCURACY_GOAL:g} of {ref_text} "
+            f"is {tip} at order {r['order']}: {_f(r, 'J_over_Je') - ref_value:+.1e} from it, {r['load_steps']} load "
+            f"step(s), {r['newton_iterations']} Newton iterations, {_f(r, 'cpu_s'):.1f} s CPU "
+            f"({_f(r, 'wall_s'):.1f} s wall), {_f(r, 'cpu_s') / lin_cpu:.1f} times the linear strip's "
+            f"{lin_cpu:.2f} s CPU.  Target: under {TIME_GOAL_S:g} s and within {TIME_GOAL_RATIO:g} times the "
+            "linear solve (issue 30), judged on the CPU time (the wall time carries the shared machine's load).\n\n")
+    machine = RESULTS / name.replace(".csv", "_machine.json")
+    if machine.exists():
+        from ngcrack_results import _machine_line
+
+        text += _machine_line(machine.name) + "\n"
     return text + md_table(["r_n/h", "order", "first step", "J*/J_e", "load steps", "Newton", "factorisations",
                             "wall s", "cpu s", "linear order", "linear wall s", "linear cpu s", "cpu ratio"], body) \
         + f"\n(From `benchmarks/results/{name}`: lam = 1.3, Pe = 10, plane stress, immersed; r_n = 0 the sharp tip.)\n"
