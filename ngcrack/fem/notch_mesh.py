@@ -24,7 +24,7 @@ def notched_strip_mesh(*, length_left: float, length_right: float, maxh: float, 
                        notch_maxh: float | None = None, arcs=(), tip_levels: int = 0, tip_factor: float = 0.2,
                        tip_maxh: float | None = None, zone_radius: float | None = None,
                        zone_maxh: float | None = None, curve_order: int = 0, core: float = 2.0,
-                       stretch: float = 2.0, grading: float = 0.3):
+                       stretch: float = 2.0, grading: float = 0.3, wake: float = 0.0, wake_levels: int = 0):
     """Mesh of the upper half strip [-length_left, length_right] x [0, 1] with the crack tip at the origin.
 
     ``notch_radius`` r_n = 0: a sharp crack whose tip vertex is refined ``tip_levels`` times by
@@ -47,10 +47,20 @@ def notched_strip_mesh(*, length_left: float, length_right: float, maxh: float, 
             raise ValueError(f"arc radius {r!r} must lie in ({2 * rn:g}, {min(core, 1.0):g})")
     xl = inverse_stretch(length_left, core=core, stretch=stretch)
     xr = inverse_stretch(length_right, core=core, stretch=stretch)
+    layered = wake > 0 and wake_levels > 0
+    if layered:
+        if rn > 0:
+            raise ValueError(f"wake = {wake!r}: the face layers are made for a sharp tip only (notch_radius = 0)")
+        if not (wake < min(core, xl - maxh)) or any(abs(wake - r) < 1e-6 for r in circles):
+            raise ValueError(f"wake = {wake!r} must end inside the core ({core:g}), an element before the "
+                             f"strip's end and off the J* arcs {tuple(circles)}")
+    levels = max(tip_levels, wake_levels if layered else 0)
     wp = WorkPlane()
     if rn > 0:
         wp.MoveTo(-xl, rn).LineTo(-rn, rn, name="crack")
         wp.Arc(rn, -90, name="notch")  # clockwise quarter circle about (-rn, 0) to the origin
+    elif layered:  # a vertex on the crack face ends the layered segment
+        wp.MoveTo(-xl, 0.0).LineTo(-wake, 0.0, name="crack").LineTo(0.0, 0.0, name="crack")
     else:
         wp.MoveTo(-xl, 0.0).LineTo(0.0, 0.0, name="crack")
     wp.LineTo(xr, 0.0, name="ligament").LineTo(xr, 1.0, name="right").LineTo(-xl, 1.0, name="top")
@@ -67,6 +77,8 @@ def notched_strip_mesh(*, length_left: float, length_right: float, maxh: float, 
             edge.name = "arc"
         elif edge.name == "notch":
             edge.maxh = notch_maxh if notch_maxh is not None else rn / 4.0
+        elif layered and edge.name == "crack" and min(v.p.x for v in edge.vertices) >= -wake - 1e-12:
+            edge.hpref = wake_levels / levels  # RefineHP: the fraction of the levels spent on this edge
     if zone_radius and zone_maxh:
         for f in shape.faces:
             outer = max(math.hypot(v.p.x, v.p.y) for v in f.vertices)
@@ -81,8 +93,8 @@ def notched_strip_mesh(*, length_left: float, length_right: float, maxh: float, 
                     vertex.maxh = tip_maxh
     ngmesh = OCCGeometry(shape, dim=2).GenerateMesh(maxh=maxh, grading=grading)
     mesh = ngs.Mesh(ngmesh)
-    if rn == 0 and tip_levels > 0:
-        mesh.RefineHP(levels=tip_levels, factor=tip_factor)
+    if rn == 0 and levels > 0:
+        mesh.RefineHP(levels=levels, factor=tip_factor)
     if curve_order > 1:
         mesh.Curve(curve_order)
     coords = mesh.ngmesh.Coordinates()  # a writable view of the vertex coordinates

@@ -189,9 +189,9 @@ class StripProblem(StripLengths):
                              f"({GEL_STRETCH[0]:g}, {GEL_STRETCH[1]:g}]")
         low, high = GEL_STRETCH
         check_range("stretch", self.stretch, low=low, high=high, low_open=True,
-                    why="the finite-strain gel strip: lam = 1 is unloaded, verified to lam = 1.5")
+                    why=f"the finite-strain gel strip: lam = 1 is unloaded, verified to lam = {high:g}")
         check_range("peclet", self.peclet, low=GEL_PECLET[0], high=GEL_PECLET[1],
-                    why="the finite-strain gel strip: verified from 1e-3 to 10, no SUPG above")
+                    why=f"the finite-strain gel strip: verified from {GEL_PECLET[0]:g} to {GEL_PECLET[1]:g}")
         if self.cohesive_length is not None:
             raise ValueError(f"cohesive_length = {self.cohesive_length!r}: the finite-strain gel strip "
                              "has no cohesive zone (not yet)")

@@ -23,6 +23,7 @@ J_e = G h (lam^2 + lam^-2 - 2).
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import asdict, dataclass, field, replace
 
@@ -31,6 +32,7 @@ import numpy as np
 
 from ..errors import SolveError
 from ..fem.assembly import BoundaryValues, CoupledProblem, solve_coupled
+from ..fem.mesh import load_specimen
 from ..fem.newton import LoadPath
 from ..fem.notch_mesh import notched_strip_mesh
 from ..inputs.discretization import Discretization
@@ -51,6 +53,8 @@ NEWTON_MAXIT = 20
 """Newton iterations of one load step before the step is halved."""
 MIN_STEP = 1e-5
 """The smallest load step in lam before the stepping gives up."""
+WAKE = load_specimen("strip")["mesh"]["wake"]
+"""The length behind the tip of the crack face's layers (the linear strip's, ``geometry/strip.toml``)."""
 JDOMAINS = ((0.1, 0.4), (0.2, 0.8), (0.1, 0.2), (0.4, 0.8), (0.2, 0.4))
 """(r1, r2) of the J* weights (q = 1 inside r1, 0 outside r2), in units of h."""
 
@@ -96,11 +100,17 @@ class GelStripProblem:
 class GelDiscretization:
     """How the gel strip is discretised: ``order`` k of mu (u has k + 1, z = ln F33 has k, L2),
     ``maxh`` in the core, ``notch_maxh`` (over r_n) at the notch, ``tip_levels``/``tip_factor``/
-    ``tip_maxh`` of a sharp tip, ``zone`` = (radius, maxh) of a refined half disc at the tip
+    ``tip_maxh`` of a sharp tip (at least ``tip_levels`` levels; where l_ss < h as many as bring the tip
+    elements below ``tip_depth`` l_ss, as on the linear strip; ``tip_depth`` None: ``tip_levels``
+    exactly), ``supg`` (the SUPG term of the solvent balance, as on the linear strip), ``wake``
+    (``"auto"``: where l_ss < h, geometric layers along the crack face of a sharp tip over the linear
+    strip's wake length, down to ``wake_depth`` l_ss; ``"off"``: none), ``zone`` = (radius, maxh) of
+    a refined half disc at the tip
     (or None), ``length`` (the ends at length max(h, l_ss); the wake of not-immersed faces at
     length h), the J* ``domains``, the first load step, the Newton tolerance (Newton stops when
-    sqrt(|r . du|) falls below it times eps_inf sqrt(A), A the strip's area: the energy norm of the
-    strain eps_inf over the strip) and the direct solver."""
+    sqrt(|r . du|) falls below it times eps_inf sqrt(A) sqrt(max(1, Pe)), A the strip's area: the
+    energy norm of the strain eps_inf over the strip; the solvent rows carry Pe, and the rounding floor
+    of the measure grows as sqrt(Pe), docs/notes/gel.md) and the direct solver."""
 
     order: int = 3
     maxh: float = 0.5
@@ -108,6 +118,10 @@ class GelDiscretization:
     tip_levels: int = 4
     tip_factor: float = 0.2
     tip_maxh: float | None = 0.1
+    tip_depth: float | None = 1e-3
+    supg: bool = True
+    wake: str = "auto"
+    wake_depth: float = 0.1
     zone: tuple | None = None
     length: float = 40.0
     domains: tuple = JDOMAINS
@@ -119,6 +133,27 @@ class GelDiscretization:
     def __post_init__(self):
         if not (1 <= int(self.order) <= 8):
             raise ValueError(f"order = {self.order!r} must lie in [1, 8]")
+        check_choice("wake", self.wake, ("auto", "off"))
+
+    @property
+    def tip_size(self) -> float:
+        """The element size at the tip vertex before the geometric refinement."""
+        return self.maxh if self.tip_maxh is None else self.tip_maxh
+
+    def _levels_to(self, target: float) -> int:
+        return max(1, math.ceil(math.log(target / self.tip_size) / math.log(self.tip_factor)))
+
+    def resolved_tip_levels(self, diffusion_length: float) -> int:
+        """The sharp tip's refinement levels: ``tip_levels``, or more where l_ss < h (``tip_depth``)."""
+        if self.tip_depth is None or diffusion_length >= 1.0:
+            return self.tip_levels
+        return max(self.tip_levels, self._levels_to(self.tip_depth * diffusion_length))
+
+    def resolved_wake_levels(self, diffusion_length: float) -> int:
+        """The layers along the crack face (``wake``): none where l_ss >= h."""
+        if self.wake == "off" or diffusion_length >= 1.0:
+            return 0
+        return self._levels_to(self.wake_depth * diffusion_length)
 
 
 @dataclass
@@ -165,18 +200,21 @@ def strip_ends(problem: GelStripProblem, disc: GelDiscretization) -> tuple[float
 
 
 def gel_strip_mesh(problem: GelStripProblem, disc: GelDiscretization):
-    """The mesh of the problem: a sharp tip refined geometrically, or a notch curved to the
-    displacement order."""
+    """The mesh of the problem: a sharp tip refined geometrically (with the face layers of
+    ``disc.wake`` where l_ss < h), or a notch curved to the displacement order."""
     left, right = strip_ends(problem, disc)
     rn = problem.notch_radius
+    l_ss = problem.diffusion_length
+    wake_levels = disc.resolved_wake_levels(l_ss) if rn == 0 else 0
     arcs = sorted({r for pair in disc.domains for r in pair})
     zone_radius, zone_maxh = disc.zone if disc.zone else (None, None)
     curve = disc.curve_order if disc.curve_order is not None else (disc.order + 1 if rn > 0 else 0)
     return notched_strip_mesh(length_left=left, length_right=right, maxh=disc.maxh, notch_radius=rn,
                               notch_maxh=disc.notch_maxh * rn if rn > 0 else None, arcs=arcs,
-                              tip_levels=disc.tip_levels if rn == 0 else 0, tip_factor=disc.tip_factor,
-                              tip_maxh=disc.tip_maxh, zone_radius=zone_radius, zone_maxh=zone_maxh,
-                              curve_order=curve)
+                              tip_levels=disc.resolved_tip_levels(l_ss) if rn == 0 else 0,
+                              tip_factor=disc.tip_factor, tip_maxh=disc.tip_maxh, zone_radius=zone_radius,
+                              zone_maxh=zone_maxh, curve_order=curve, wake=WAKE if wake_levels else 0.0,
+                              wake_levels=wake_levels)
 
 
 def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization | None = None, *,
@@ -199,11 +237,12 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
 
     formulation = GelFormulation(law, problem.condition)
     coupled = CoupledProblem(formulation=formulation, crack_speed=problem.peclet, displacement_order=disc.order + 1,
-                             potential_order=disc.order, supg=False,
+                             potential_order=disc.order, supg=disc.supg,
                              displacement_dirichlet=("left|top|right" if plane_stress else "left", "top|ligament"),
                              potential_dirichlet="left|right|crack|notch" if problem.faces == "immersed"
                              else "left|right")
     scale = float(np.sqrt(ngs.Integrate(1.0, mesh)))  # sqrt(area): the energy norm of a unit strain
+    transport = math.sqrt(max(1.0, problem.peclet))  # the rounding floor of r . du grows with the Pe rows
     current = {"lam": 1.0}
 
     def load(gfu) -> LoadPath:
@@ -221,8 +260,8 @@ def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization 
         return LoadPath(apply=apply, start=1.0, stop=lam_target, first_step=disc.first_step, min_step=MIN_STEP,
                         name="lambda", first_guess=first_guess)
 
-    def tolerance() -> float:  # Newton stops on sqrt(|r . du|) < tol eps sqrt(A)
-        return disc.newton_tolerance * (current["lam"] - 1.0) * scale
+    def tolerance() -> float:  # Newton stops on sqrt(|r . du|) < tol eps sqrt(A) sqrt(max(1, Pe))
+        return disc.newton_tolerance * (current["lam"] - 1.0) * scale * transport
 
     try:
         gfu, report, times = solve_coupled(mesh, coupled, [], inverse=disc.inverse, newton_tolerance=tolerance,

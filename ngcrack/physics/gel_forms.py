@@ -16,7 +16,8 @@ import ngsolve as ngs
 from .formulation import Unknown
 from .gel import GelLaw, plane_deformation
 
-__all__ = ["PlaneState", "GelFormulation", "gradient", "plane_state", "residual", "j_integrands"]
+__all__ = ["PlaneState", "GelFormulation", "gradient", "plane_state", "residual", "transport_residual",
+           "j_integrands"]
 
 IDENTITY2 = ngs.CF((1, 0, 0, 1), dims=(2, 2))
 
@@ -94,6 +95,38 @@ def residual(law: GelLaw, condition: str, peclet: float, state: PlaneState, v, w
     return out
 
 
+def transport_residual(law: GelLaw, condition: str, peclet: float, u, mu, z=None):
+    """The strong residual of the steady solvent balance per reference area (the term SUPG weights),
+
+        R = -Pe d(det Fs)/dX1 - Div(M (m/m0) Cs^-1 Grad mu_n),
+
+    of the displacement components ``u`` = (u1, u2) and ``mu`` = mu_n (H1 trial or grid functions,
+    whose element Hessians it takes) and, in plane stress, ``z`` = ln lam3 (L2; its gradient inside
+    the element).  Zero for the exact solution (the balance of :func:`residual` integrated by parts),
+    so the stabilisation is consistent; at small strain it is the linear R = -adot dc/dx1 -
+    M0 lap mu of :meth:`ngcrack.physics.law.SmallStrainLaw.stabilisation`.  With K = Cs^-1 = F^-1 F^-T
+    (in plane), dF/dX_K [i, J] = u_i,JK, d(F^-1)/dX_K = -F^-1 dF/dX_K F^-1 and
+    d(det Fs)/dX_K = det Fs (tr(F^-1 dF/dX_K) + z_,K), the divergence is
+    M [(m/m0)_,I (K Grad mu)_I + (m/m0) (dK_IJ/dX_I) mu_,J + (m/m0) K : Hess mu]."""
+    state = plane_state(law, u, mu, z)
+    hessians = [c.Operator("hesse") for c in u]
+    Fi = ngs.Inv(state.F2)
+    gz = ngs.grad(z) if z is not None else None
+    grad_mu, hess_mu = ngs.grad(mu), mu.Operator("hesse")
+    a = law.lam0 ** -3
+    dF = [ngs.CF(tuple(hessians[i][J, k] for i in range(2) for J in range(2)), dims=(2, 2)) for k in range(2)]
+    dFi = [-(Fi * dF[k] * Fi) for k in range(2)]
+    dd = [state.d * (ngs.Trace(Fi * dF[k]) + (gz[k] if gz is not None else 0.0)) for k in range(2)]
+    K = Fi * Fi.trans
+    m = (state.d - a) / (1.0 - a)
+    flux = K * grad_mu
+    divergence = m * ngs.InnerProduct(K, hess_mu)
+    for k in range(2):
+        dK = dFi[k] * Fi.trans + Fi * dFi[k].trans
+        divergence = divergence + dd[k] / (1.0 - a) * flux[k] + m * (dK * grad_mu)[k]
+    return -peclet * dd[0] - law.mobility(condition) * divergence
+
+
 def j_integrands(state: PlaneState, weights) -> list:
     """The integrand of the domain J* of Bouklas et al. (2015) over one half of the strip for each
     weight (q, grad q) of ``weights``,
@@ -114,7 +147,8 @@ class GelFormulation:
 
     Unknowns: ``u1``, ``u2`` (H1), ``mu`` = mu_n (H1) and, in plane stress (``condition =
     "stress"``), ``z`` = ln F33 (L2 of the potential order, condensed element by element).  The
-    residual is :func:`residual` (one integrand, the s33 row scaled by 1/h_e^2), nonlinear; no SUPG;
+    residual is :func:`residual` (one integrand, the s33 row scaled by 1/h_e^2), nonlinear; the SUPG
+    term is :meth:`stabilisation` (of :func:`transport_residual`);
     J* is :func:`j_integrands` of the Bouklas et al. (2015) domain form; the derived fields are
     u_a, mu, c = Omega (c - c0) = det Fs - 1, ``lam3`` and the Cauchy stress sigma = s Fs^T/det Fs
     over G (``sigma11``, ``sigma22``, ``sigma12``) beside the nominal ``s11``, ``s12``, ``s21``, ``s22``.
@@ -161,8 +195,12 @@ class GelFormulation:
                          test["mu"], test["z"] if self.plane_stress else None, s33_scale=h_e * h_e)]
 
     def stabilisation(self, trial, test, crack_speed: float, tau):
-        """None: the gel residual has no SUPG term."""
-        return None
+        """sum_e int_e tau R (-Pe dw/dX1): the SUPG term of the solvent balance, R the strong
+        residual :func:`transport_residual` (consistent: zero for the exact solution), weighted along
+        X1 (the steady advection is along X1 in the swollen reference) with the linear strip's tau."""
+        R = transport_residual(self.law, self.condition, crack_speed, (trial["u1"], trial["u2"]), trial["mu"],
+                               trial["z"] if self.plane_stress else None)
+        return tau * R * (-crack_speed * ngs.grad(test["mu"])[0])
 
     def j_integrands(self, state, weights) -> list:
         """:func:`j_integrands` for each weight (q, grad q)."""
