@@ -85,11 +85,11 @@ def _peclets(args, default):
 
 
 def study_small(args):
-    for condition in ("stress", "strain"):
-        for faces in ("immersed", "not-immersed"):
+    for condition in (("stress", "strain") if args.condition is None else (args.condition,)):
+        for faces in (("immersed", "not-immersed") if args.faces is None else (args.faces,)):
             for pe in _peclets(args, (1.0, 10.0)):
                 linear = None
-                for eps in (1e-4, 2e-4, 4e-4):
+                for eps in (1e-4, 2e-4, 4e-4) if args.eps is None else tuple(float(v) for v in args.eps.split(",")):
                     p = GelStripProblem(law=GEL, stretch=1 + eps, peclet=pe, condition=condition, faces=faces,
                                         notch_radius=0.0)
                     linear = _linear(p, args.order + 2) if linear is None else linear
@@ -106,6 +106,8 @@ def _orders(study, p, orders, linear=None):
 
 def study_fast(args):
     for condition, faces in (("stress", "immersed"), ("strain", "not-immersed")):
+        if args.condition not in (None, condition):
+            continue
         for pe in _peclets(args, (1e2, 1e3, 1e4)):
             p = GelStripProblem(law=GEL, stretch=1.3, peclet=pe, condition=condition, faces=faces)
             yield from _orders("fast", p, (2, 3, 4, 5), _linear(p, 7))
@@ -222,6 +224,9 @@ def main(argv=None):
     parser.add_argument("--order", type=int, default=3)
     parser.add_argument("--pe", default=None, help="comma-separated Pe (small, fast, large, extreme)")
     parser.add_argument("--repeats", type=int, default=3, help="interleaved repeats (time)")
+    parser.add_argument("--eps", default=None, help="comma-separated lam - 1 (small; default 1e-4,2e-4,4e-4)")
+    parser.add_argument("--condition", default=None, help="one condition only (small, fast)")
+    parser.add_argument("--faces", default=None, help="one face case only (small)")
     parser.add_argument("--tag", default="")
     args = parser.parse_args(argv)
     RESULTS.mkdir(exist_ok=True)

@@ -2,7 +2,8 @@
 small strain against the linear strip, the slow limit, J* over the notch radius with its r_n -> 0
 extrapolation, the order convergence and the timing.
 
-Usage: python benchmarks/gel_tables.py [small|slow|notch|order|time ...]
+Usage: python benchmarks/gel_tables.py [small|slow|notch|order|time|timing|orders:fast ...] (NAME:TAG reads
+gel_NAMETAG.csv, e.g. small_fit:_fast, orders:large)
 """
 
 from __future__ import annotations
@@ -150,6 +151,42 @@ def table_time(tag=""):
               f"{_f(r, 'J_over_Je'):.6f} | "
               f"{r['load_steps']} | {r['newton_iterations']} | {r['factorisations']} | {_f(r, 'wall_s'):.1f} | "
               f"{_f(r, 'cpu_s'):.1f} | {r['error'].split(';')[1].strip()} |")
+
+
+def table_orders(name="fast"):
+    """J*/J_e over the order of each case of a study on one mesh (fast, large, extreme): the change
+    from the order below, the linear strip's value and the ratio."""
+    rows = _rows(name)
+    print("| condition | faces | Pe | lam | order | J*/J_e | minus the order below | linear | gel/linear - 1 | "
+          "spread | steps | Newton | cpu s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    previous = {}
+    for r in rows:
+        case = (r["condition"], r["faces"], r["peclet"], r["stretch"])
+        j = _f(r, "J_over_Je")
+        if r.get("error"):
+            print(f"| {case[0]} | {case[1]} | {float(case[2]):g} | {float(case[3]):g} | {r['order']} | failed: "
+                  f"{r['error'][:90]} | | | | | | | {_f(r, 'cpu_s'):.1f} |")
+            continue
+        change = f"{j - previous[case]:+.1e}" if case in previous else ""
+        previous[case] = j
+        lin = _f(r, "J_linear_over_Je")
+        print(f"| {case[0]} | {case[1]} | {float(case[2]):g} | {float(case[3]):g} | {r['order']} | {j:.7f} | "
+              f"{change} | {lin:.6f} | {100 * (j / lin - 1):+.2f} % | {_f(r, 'J_spread'):.1e} | {r['load_steps']} | "
+              f"{r['newton_iterations']} | {_f(r, 'cpu_s'):.1f} |")
+
+
+def table_timing(tag=""):
+    """The timing benchmark (gel_time.csv of the time study): best of the repeats, wall and CPU."""
+    print("| order | first step | J*/J_e | minus order 5 | steps | Newton | factorisations | gel wall s | "
+          "gel cpu s | linear wall s | linear cpu s | ratio wall | ratio cpu |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in _rows("time" + tag):
+        error = _f(r, "J_over_Je") - _f(r, "J_reference")
+        print(f"| {r['order']} | {r['first_step']} | {_f(r, 'J_over_Je'):.6f} | {error:+.1e} | {r['load_steps']} | "
+              f"{r['newton_iterations']} | {r['factorisations']} | {_f(r, 'wall_s'):.1f} | "
+              f"{_f(r, 'cpu_s'):.2f} | {_f(r, 'linear_wall_s'):.2f} | {_f(r, 'linear_cpu_s'):.2f} | "
+              f"{_f(r, 'ratio_wall'):.1f} | {_f(r, 'ratio_cpu'):.1f} |")
 
 
 def main(argv=None):

@@ -25,11 +25,11 @@ def test_a_gel_strip_problem_takes_its_stretch():
 @pytest.mark.unit
 @pytest.mark.parametrize("kwargs, match", [
     ({"stretch": 1.2}, r"stretch = 1.2 is an input of the finite-strain gel only"),
-    ({"law": GEL}, r"needs a stretch lam = 1 \+ Delta/h in \(1, 1.5\]"),
-    ({"law": GEL, "stretch": 0.9}, r"stretch = 0.9 is outside the allowed range \(1, 1.5\]"),
-    ({"law": GEL, "stretch": 1.0}, r"stretch = 1.0 is outside the allowed range \(1, 1.5\]"),
-    ({"law": GEL, "stretch": 1.8}, r"stretch = 1.8 is outside the allowed range \(1, 1.5\]"),
-    ({"law": GEL, "stretch": 1.2, "peclet": 1e3}, r"peclet = 1000.0 is outside the allowed range \[0.001, 10\]"),
+    ({"law": GEL}, r"needs a stretch lam = 1 \+ Delta/h in \(1, 2\]"),
+    ({"law": GEL, "stretch": 0.9}, r"stretch = 0.9 is outside the allowed range \(1, 2\]"),
+    ({"law": GEL, "stretch": 1.0}, r"stretch = 1.0 is outside the allowed range \(1, 2\]"),
+    ({"law": GEL, "stretch": 2.2}, r"stretch = 2.2 is outside the allowed range \(1, 2\]"),
+    ({"law": GEL, "stretch": 1.2, "peclet": 1e6}, r"peclet = 1000000.0 is outside the allowed range \[0.001, 10000\]"),
     ({"law": GEL, "stretch": 1.2, "cohesive_length": 0.1}, r"no cohesive zone"),
     ({"law": GEL, "stretch": 1.2, "applied_strain": 0.5}, r"contradicts stretch"),
     ({"law": "gel", "stretch": 1.2}, r"must be None \(the linear gel\) or a GelLaw"),

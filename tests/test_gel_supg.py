@@ -68,7 +68,8 @@ def test_a_fast_crack_gets_the_face_layers_and_a_deeper_tip():
 
     fast = GelStripProblem(law=GEL, stretch=1.1, peclet=1e3)
     disc = GelDiscretization()
-    assert disc.resolved_tip_levels(fast.diffusion_length) == 8 and disc.resolved_wake_levels(fast.diffusion_length) == 5
+    l_ss = fast.diffusion_length
+    assert disc.resolved_tip_levels(l_ss) == 8 and disc.resolved_wake_levels(l_ss) == 5
     assert _face_layer(gel_strip_mesh(fast, disc)) < 1e-4
     assert _face_layer(gel_strip_mesh(fast, GelDiscretization(wake="off"))) > 0.1
     slow = GelStripProblem(law=GEL, stretch=1.1, peclet=1.0)
@@ -111,3 +112,21 @@ def test_at_small_strain_the_gel_supg_term_is_the_linear_strips(condition):
     reference = ngs.Integrate(linear.stabilisation(big, w, pe, tau), mesh, order=16)
     assert abs(reference) > 1e-2
     assert gel == pytest.approx(reference, rel=1e-6)  # 1.6e-5 at delta = 1e-6: O(delta)
+
+
+@pytest.mark.slow
+@pytest.mark.verification
+def test_a_fast_crack_at_small_strain_is_the_linear_strip():
+    """Pe = 1e3, plane stress, immersed, sharp tip, order 5 (SUPG, the face layers, 8 tip levels): the
+    eps -> 0 limit of J*/J_e (from lam = 1 + 1e-4 and 1 + 2e-4) is the linear strip's at the gel's nu
+    (measured +2e-5 against the linear strip at order 7, 0.8310719; order 6 gives 0.8310745), and the
+    finite-strain slope is about -0.7 (measured -0.68; it grows with Pe: docs/notes/gel.md)."""
+    import ngcrack
+    from ngcrack.models.gel_strip import GelDiscretization, GelStripProblem, solve_gel_strip
+
+    values = [solve_gel_strip(GelStripProblem(law=GEL, stretch=1 + eps, peclet=1e3),
+                              GelDiscretization(order=5, tip_levels=8)).J_over_Je for eps in (1e-4, 2e-4)]
+    limit, slope = 2 * values[0] - values[1], (values[1] - values[0]) / 1e-4
+    linear = ngcrack.solve(ngcrack.StripProblem(peclet=1e3, poisson_ratio=GEL.nu), ngcrack.Discretization(order=6))
+    assert limit == pytest.approx(linear.J_over_Je, abs=5e-5)
+    assert -1.0 < slope < -0.4

@@ -34,13 +34,14 @@ def check_faces(problem) -> None:
     check_choice("faces", problem.faces, FACES)
 
 
-GEL_STRETCH = (1.0, 1.5)
-"""The stretch lam = 1 + Delta/h of the finite-strain gel strip, (1, 1.5]: lam = 1 is the unloaded
-strip; the strip was verified to 1.5 in plane stress and strain (docs/notes/gel.md), lam = 2 is
-untried."""
-GEL_PECLET = (1e-3, 10.0)
-"""Pe of the finite-strain gel strip, [1e-3, 10]: verified from the slow limit (1e-3) to 10; the gel
-residual has no SUPG term, which the linear strip needs from about Pe = 1e2 (docs/notes/gel.md)."""
+GEL_STRETCH = (1.0, 2.0)
+"""The stretch lam = 1 + Delta/h of the finite-strain gel strip, (1, 2]: lam = 1 is the unloaded
+strip; verified to 1.5 in both conditions and face cases, and at lam = 2 in plane stress and strain
+from Pe = 1 to 1e3 (docs/notes/gel.md, "Fast cracks")."""
+GEL_PECLET = (1e-3, 1e4)
+"""Pe of the finite-strain gel strip, [1e-3, 1e4]: verified from the slow limit (1e-3) to 1e4 (with
+the SUPG term of the solvent balance: the small strain against the linear strip, lam = 1.3 over the
+order; docs/notes/gel.md, "Fast cracks"); Pe = 1e6 is not verified."""
 
 
 def check_no_law(problem, model: str) -> None:

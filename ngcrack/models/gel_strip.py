@@ -53,6 +53,9 @@ NEWTON_MAXIT = 20
 """Newton iterations of one load step before the step is halved."""
 MIN_STEP = 1e-5
 """The smallest load step in lam before the stepping gives up."""
+TIP_LEVELS_MAX = 8
+"""The most tip levels ``tip_depth`` asks for: with 9 (tip elements of 5e-8 h) plane-stress Newton did
+not converge at Pe = 1e4, lam = 1 + 1e-4 (8 levels: 14 iterations; docs/notes/gel.md, "Fast cracks")."""
 WAKE = load_specimen("strip")["mesh"]["wake"]
 """The length behind the tip of the crack face's layers (the linear strip's, ``geometry/strip.toml``)."""
 JDOMAINS = ((0.1, 0.4), (0.2, 0.8), (0.1, 0.2), (0.4, 0.8), (0.2, 0.4))
@@ -101,8 +104,8 @@ class GelDiscretization:
     """How the gel strip is discretised: ``order`` k of mu (u has k + 1, z = ln F33 has k, L2),
     ``maxh`` in the core, ``notch_maxh`` (over r_n) at the notch, ``tip_levels``/``tip_factor``/
     ``tip_maxh`` of a sharp tip (at least ``tip_levels`` levels; where l_ss < h as many as bring the tip
-    elements below ``tip_depth`` l_ss, as on the linear strip; ``tip_depth`` None: ``tip_levels``
-    exactly), ``supg`` (the SUPG term of the solvent balance, as on the linear strip), ``wake``
+    elements below ``tip_depth`` l_ss, as on the linear strip, to at most :data:`TIP_LEVELS_MAX`;
+    ``tip_depth`` None: ``tip_levels`` exactly), ``supg`` (the SUPG term of the solvent balance, as on the linear strip), ``wake``
     (``"auto"``: where l_ss < h, geometric layers along the crack face of a sharp tip over the linear
     strip's wake length, down to ``wake_depth`` l_ss; ``"off"``: none), ``zone`` = (radius, maxh) of
     a refined half disc at the tip
@@ -144,10 +147,12 @@ class GelDiscretization:
         return max(1, math.ceil(math.log(target / self.tip_size) / math.log(self.tip_factor)))
 
     def resolved_tip_levels(self, diffusion_length: float) -> int:
-        """The sharp tip's refinement levels: ``tip_levels``, or more where l_ss < h (``tip_depth``)."""
+        """The sharp tip's refinement levels: ``tip_levels``, or more where l_ss < h (``tip_depth``),
+        but not more than :data:`TIP_LEVELS_MAX` (unless ``tip_levels`` asks for them)."""
         if self.tip_depth is None or diffusion_length >= 1.0:
             return self.tip_levels
-        return max(self.tip_levels, self._levels_to(self.tip_depth * diffusion_length))
+        wanted = min(self._levels_to(self.tip_depth * diffusion_length), TIP_LEVELS_MAX)
+        return max(self.tip_levels, wanted)
 
     def resolved_wake_levels(self, diffusion_length: float) -> int:
         """The layers along the crack face (``wake``): none where l_ss >= h."""
