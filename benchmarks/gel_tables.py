@@ -2,7 +2,7 @@
 small strain against the linear strip, the slow limit, J* over the notch radius with its r_n -> 0
 extrapolation, the order convergence and the timing.
 
-Usage: python benchmarks/gel_tables.py [small|slow|notch|order|time|timing|orders:fast ...] (NAME:TAG reads
+Usage: python benchmarks/gel_tables.py [small|slow|notch|order|time|orders:fast ...] (NAME:TAG reads
 gel_NAMETAG.csv, e.g. small_fit:_fast, orders:large)
 """
 
@@ -143,16 +143,6 @@ def table_map(tag=""):
               f"{r['newton_iterations']} | {_f(r, 'cpu_s'):.1f} |")
 
 
-def table_time(tag=""):
-    print("| r_n | order | first step | J*/J_e | steps | Newton | factorisations | wall s | cpu s | linear |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    for r in _rows("time" + tag):
-        print(f"| {_f(r, 'notch_radius'):g} | {r['order']} | {r['error'].split(';')[0].split()[-1]} | "
-              f"{_f(r, 'J_over_Je'):.6f} | "
-              f"{r['load_steps']} | {r['newton_iterations']} | {r['factorisations']} | {_f(r, 'wall_s'):.1f} | "
-              f"{_f(r, 'cpu_s'):.1f} | {r['error'].split(';')[1].strip()} |")
-
-
 def table_orders(name="fast"):
     """J*/J_e over the order of each case of a study on one mesh (fast, large, extreme): the change
     from the order below, the linear strip's value and the ratio."""
@@ -176,7 +166,7 @@ def table_orders(name="fast"):
               f"{r['newton_iterations']} | {_f(r, 'cpu_s'):.1f} |")
 
 
-def table_timing(tag=""):
+def table_time(tag=""):
     """The timing benchmark (gel_time.csv of the time study): best of the repeats, wall and CPU."""
     print("| order | first step | J*/J_e | minus order 5 | steps | Newton | factorisations | gel wall s | "
           "gel cpu s | linear wall s | linear cpu s | ratio wall | ratio cpu |")

@@ -179,7 +179,8 @@ def test_the_gel_is_a_formulation():
 def test_the_house_newton_gives_the_numbers_of_the_gel_stepping(kwargs, order, before):
     """J*/J_e through fem.newton and fem.assembly as with the gel's own stepping (fem/stepping.py, removed;
     the values it gave): measured 2.4e-11 at lam = 1.0001 and 8e-15 at lam = 1.2 (the chord
-    steps of the two Newtons differ; both stop far below the tolerance)."""
+    steps of the two Newtons differ; both stop far below the tolerance).  Without SUPG, as those
+    values were computed (SUPG, now the default, moves them by 9e-7 and 4e-7 at Pe = 1, order 2)."""
     p = GelStripProblem(law=GEL, peclet=1.0, **kwargs)
-    result = solve_gel_strip(p, GelDiscretization(order=order))
+    result = solve_gel_strip(p, GelDiscretization(order=order, supg=False))
     assert result.J_over_Je == pytest.approx(before, abs=1e-9)
