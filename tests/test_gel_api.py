@@ -29,6 +29,8 @@ def test_a_gel_strip_problem_takes_its_stretch():
     ({"law": GEL, "stretch": 0.9}, r"stretch = 0.9 is outside the allowed range \(1, 2\]"),
     ({"law": GEL, "stretch": 1.0}, r"stretch = 1.0 is outside the allowed range \(1, 2\]"),
     ({"law": GEL, "stretch": 2.2}, r"stretch = 2.2 is outside the allowed range \(1, 2\]"),
+    ({"law": GEL, "stretch": 1.8, "faces": "not-immersed"},
+     r"stretch = 1.8 is outside the allowed range \(1, 1.5\] \(the finite-strain gel strip with not-immersed"),
     ({"law": GEL, "stretch": 1.2, "peclet": 1e6}, r"peclet = 1000000.0 is outside the allowed range \[0.001, 10000\]"),
     ({"law": GEL, "stretch": 1.2, "cohesive_length": 0.1}, r"no cohesive zone"),
     ({"law": GEL, "stretch": 1.2, "applied_strain": 0.5}, r"contradicts stretch"),

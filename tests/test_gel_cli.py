@@ -37,6 +37,8 @@ def test_a_gel_run_reports_its_keys_between_the_slow_and_linear_bounds(capsys):
 @pytest.mark.parametrize("argv, message", [
     (["--law", "gel", "--stretch", "0.9", "--Pe", "1"], "stretch = 0.9 is outside the allowed range (1, 2]"),
     (["--law", "gel", "--stretch", "2.1", "--Pe", "1"], "stretch = 2.1 is outside the allowed range (1, 2]"),
+    (["--law", "gel", "--stretch", "1.8", "--Pe", "1", "--faces", "not-immersed"],
+     "stretch = 1.8 is outside the allowed range (1, 1.5]"),
     (["--law", "gel", "--model", "tip", "--stretch", "1.2"], "--law gel is not yet available for --model tip"),
     (["--law", "gel", "--model", "sheet", "--stretch", "1.2", "--Pe", "1"], "not yet available for --model sheet"),
     (["--stretch", "1.2", "--Pe", "1"], "--stretch applies only to --law gel"),

@@ -31,7 +31,8 @@ def add_gel_options(parser: argparse.ArgumentParser) -> None:
                      help="the bulk law: linear poroelasticity (default) or the finite-strain gel "
                           "(Flory-Rehner + Flory-Huggins, ngcrack.GelLaw)")
     gel.add_argument("--stretch", type=number(float), default=None, metavar="LAM",
-                     help="stretch lam = 1 + Delta/h in (1, 2] (--law gel, Pe in [1e-3, 1e4]; --strain EPS gives lam = 1 + EPS)")
+                     help="stretch lam = 1 + Delta/h in (1, 2], (1, 1.5] with --faces not-immersed (--law gel, Pe in "
+                          "[1e-3, 1e4]; --strain EPS gives lam = 1 + EPS)")
     gel.add_argument("--N-omega", dest="N_Omega", type=number(float), default=None, metavar="X",
                      help="N Omega of the gel's network (default 1e-3)")
     gel.add_argument("--chi", type=number(float), default=None, metavar="X",

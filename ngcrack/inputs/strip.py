@@ -38,6 +38,9 @@ GEL_STRETCH = (1.0, 2.0)
 """The stretch lam = 1 + Delta/h of the finite-strain gel strip, (1, 2]: lam = 1 is the unloaded
 strip; verified to 1.5 in both conditions and face cases, and at lam = 2 in plane stress and strain
 from Pe = 1 to 1e3 (docs/notes/gel.md, "Fast cracks")."""
+GEL_STRETCH_NOT_IMMERSED = 1.5
+"""The largest stretch of the finite-strain gel strip with not-immersed faces (verified to 1.5; lam = 2
+was run with immersed faces only)."""
 GEL_PECLET = (1e-3, 1e4)
 """Pe of the finite-strain gel strip, [1e-3, 1e4]: verified from the slow limit (1e-3) to 1e4 (with
 the SUPG term of the solvent balance: the small strain against the linear strip, lam = 1.3 over the
@@ -173,7 +176,8 @@ class StripProblem(StripLengths):
     model = "strip"
 
     def _check_law(self) -> None:
-        """The finite-strain gel's inputs: a GelLaw with a stretch in :data:`GEL_STRETCH`, Pe in
+        """The finite-strain gel's inputs: a GelLaw with a stretch in :data:`GEL_STRETCH` (to
+        :data:`GEL_STRETCH_NOT_IMMERSED` with not-immersed faces), Pe in
         :data:`GEL_PECLET`, no cohesive zone; sets ``applied_strain`` = lam - 1 and
         ``poisson_ratio`` = the law's nu.  No stretch without a GelLaw."""
         if self.law is None:
@@ -191,6 +195,10 @@ class StripProblem(StripLengths):
         low, high = GEL_STRETCH
         check_range("stretch", self.stretch, low=low, high=high, low_open=True,
                     why=f"the finite-strain gel strip: lam = 1 is unloaded, verified to lam = {high:g}")
+        if FACE_ALIASES.get(self.faces, self.faces) == "not-immersed":
+            check_range("stretch", self.stretch, low=low, high=GEL_STRETCH_NOT_IMMERSED, low_open=True,
+                        why="the finite-strain gel strip with not-immersed faces: verified to lam = "
+                            f"{GEL_STRETCH_NOT_IMMERSED:g}")
         check_range("peclet", self.peclet, low=GEL_PECLET[0], high=GEL_PECLET[1],
                     why=f"the finite-strain gel strip: verified from {GEL_PECLET[0]:g} to {GEL_PECLET[1]:g}")
         if self.cohesive_length is not None:
