@@ -43,7 +43,8 @@ def test_a_gel_run_reports_its_keys_between_the_slow_and_linear_bounds(capsys):
     (["--law", "gel", "--model", "sheet", "--stretch", "1.2", "--Pe", "1"], "not yet available for --model sheet"),
     (["--stretch", "1.2", "--Pe", "1"], "--stretch applies only to --law gel"),
     (["--law", "gel", "--Pe", "1"], "required: --stretch"),
-    (["--law", "gel", "--stretch", "1.2", "--Pe", "1e5"], "--Pe = 100000.0 is outside the allowed range [0.001, 10000]"),
+    (["--law", "gel", "--stretch", "1.2", "--Pe", "1e5"],
+     "--Pe = 100000.0 is outside the allowed range [0.001, 10000]"),
     (["--law", "gel", "--stretch", "1.2", "--Pe", "1", "--lc", "0.1"], "--lc does not apply to --law gel"),
 ])
 def test_bad_gel_input_is_one_line_and_exit_2(argv, message, capsys):

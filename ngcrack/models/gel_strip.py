@@ -101,19 +101,18 @@ class GelStripProblem:
 
 @dataclass(frozen=True, kw_only=True)
 class GelDiscretization:
-    """How the gel strip is discretised: ``order`` k of mu (u has k + 1, z = ln F33 has k, L2),
-    ``maxh`` in the core, ``notch_maxh`` (over r_n) at the notch, ``tip_levels``/``tip_factor``/
-    ``tip_maxh`` of a sharp tip (at least ``tip_levels`` levels; where l_ss < h as many as bring the tip
-    elements below ``tip_depth`` l_ss, as on the linear strip, to at most :data:`TIP_LEVELS_MAX`;
-    ``tip_depth`` None: ``tip_levels`` exactly), ``supg`` (the SUPG term of the solvent balance, as on the linear strip), ``wake``
-    (``"auto"``: where l_ss < h, geometric layers along the crack face of a sharp tip over the linear
-    strip's wake length, down to ``wake_depth`` l_ss; ``"off"``: none), ``zone`` = (radius, maxh) of
-    a refined half disc at the tip
-    (or None), ``length`` (the ends at length max(h, l_ss); the wake of not-immersed faces at
-    length h), the J* ``domains``, the first load step, the Newton tolerance (Newton stops when
-    sqrt(|r . du|) falls below it times eps_inf sqrt(A) sqrt(max(1, Pe)), A the strip's area: the
-    energy norm of the strain eps_inf over the strip; the solvent rows carry Pe, and the rounding floor
-    of the measure grows as sqrt(Pe), docs/notes/gel.md) and the direct solver."""
+    """How the gel strip is discretised: ``order`` k of mu (u has k + 1, z = ln F33 has k, L2), ``maxh`` in the
+    core, ``notch_maxh`` (over r_n) at the notch, ``tip_levels``/``tip_factor``/``tip_maxh`` of a sharp tip (at
+    least ``tip_levels`` levels; where l_ss < h as many as bring the tip elements below ``tip_depth`` l_ss, as
+    on the linear strip, to at most :data:`TIP_LEVELS_MAX`; ``tip_depth`` None: ``tip_levels`` exactly),
+    ``supg`` (the SUPG term of the solvent balance, as on the linear strip), ``wake`` (``"auto"``: where l_ss <
+    h, geometric layers along the crack face of a sharp tip over the linear strip's wake length, down to
+    ``wake_depth`` l_ss, at most :data:`TIP_LEVELS_MAX` of them, since the tip gets as many levels; ``"off"``:
+    none), ``zone`` = (radius, maxh) of a refined half disc at the tip (or None), ``length`` (the ends at length
+    max(h, l_ss); the wake of not-immersed faces at length h), the J* ``domains``, the first load step, the
+    Newton tolerance (Newton stops when sqrt(|r . du|) falls below it times eps_inf sqrt(A) sqrt(max(1, Pe)), A
+    the strip's area: the energy norm of the strain eps_inf over the strip; the solvent rows carry Pe, and the
+    rounding floor of the measure grows as sqrt(Pe), docs/notes/gel.md) and the direct solver."""
 
     order: int = 3
     maxh: float = 0.5
@@ -155,10 +154,11 @@ class GelDiscretization:
         return max(self.tip_levels, wanted)
 
     def resolved_wake_levels(self, diffusion_length: float) -> int:
-        """The layers along the crack face (``wake``): none where l_ss >= h."""
+        """The layers along the crack face (``wake``): none where l_ss >= h; at most
+        :data:`TIP_LEVELS_MAX` (the tip vertex is refined as often as the deepest layer)."""
         if self.wake == "off" or diffusion_length >= 1.0:
             return 0
-        return self._levels_to(self.wake_depth * diffusion_length)
+        return min(self._levels_to(self.wake_depth * diffusion_length), TIP_LEVELS_MAX)
 
 
 @dataclass
