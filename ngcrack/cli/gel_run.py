@@ -53,13 +53,14 @@ def add_gel_law_options(group) -> None:
 
 def add_gel_options(parser: argparse.ArgumentParser) -> None:
     """Add ``--law``, ``--stretch``, ``--N-omega`` and ``--chi`` to ``parser`` (``ngcrack run``)."""
-    from ..inputs.strip import GEL_STRETCH
+    from ..inputs.strip import GEL_PECLET, GEL_STRETCH, GEL_STRETCH_NOT_IMMERSED
 
     gel = parser.add_argument_group("finite-strain gel (--law gel; the strip only)")
     add_gel_law_options(gel)
     gel.add_argument("--stretch", type=number(float), default=None, metavar="LAM",
-                     help=f"stretch lam = 1 + Delta/h in ({GEL_STRETCH[0]:g}, {GEL_STRETCH[1]:g}] (--law gel; "
-                          "--strain EPS gives lam = 1 + EPS)")
+                     help=f"stretch lam = 1 + Delta/h in ({GEL_STRETCH[0]:g}, {GEL_STRETCH[1]:g}], "
+                          f"({GEL_STRETCH[0]:g}, {GEL_STRETCH_NOT_IMMERSED:g}] with --faces not-immersed (--law gel, "
+                          f"Pe in [{GEL_PECLET[0]:g}, {GEL_PECLET[1]:g}]; --strain EPS gives lam = 1 + EPS)")
 
 
 def gel_law(args):

@@ -23,6 +23,7 @@ J_e = G h (lam^2 + lam^-2 - 2).
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, replace
 
@@ -32,6 +33,7 @@ import numpy as np
 from ..analysis.checks import flag
 from ..errors import SolveError
 from ..fem.assembly import BoundaryValues, CoupledProblem, solve_coupled
+from ..fem.mesh import load_specimen
 from ..fem.newton import LoadPath
 from ..fem.notch_mesh import notched_strip_mesh
 from ..inputs.discretization import Discretization
@@ -55,6 +57,8 @@ NEWTON_MAXIT = 20
 """Newton iterations of one load step before the step is halved."""
 MIN_STEP = 1e-5
 """The smallest load step in lam before the stepping gives up."""
+WAKE = load_specimen("strip")["mesh"]["wake"]
+"""The length behind the tip of the crack face's layers (the linear strip's, ``geometry/strip.toml``)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -106,18 +110,21 @@ def strip_ends(problem: GelStripProblem, disc: GelDiscretization) -> tuple[float
 
 
 def gel_strip_mesh(problem: GelStripProblem, disc: GelDiscretization):
-    """The mesh of the problem: a sharp tip refined geometrically, or a notch curved to the
-    displacement order."""
+    """The mesh of the problem: a sharp tip refined geometrically (with the face layers of
+    ``disc.wake`` where l_ss < h), or a notch curved to the displacement order."""
     left, right = strip_ends(problem, disc)
     rn = problem.notch_radius
+    l_ss = problem.diffusion_length
+    wake_levels = disc.resolved_wake_levels(l_ss) if rn == 0 else 0
     arcs = sorted({r for pair in disc.domains for r in pair})
     zone_radius, zone_maxh = disc.refined_zone if disc.refined_zone else (None, None)
     curve = disc.curve_order if disc.curve_order is not None else (disc.order + 1 if rn > 0 else 0)
     return notched_strip_mesh(length_left=left, length_right=right, maxh=disc.maxh, notch_radius=rn,
                               notch_maxh=disc.notch_maxh * rn if rn > 0 else None, arcs=arcs,
-                              tip_levels=disc.tip_levels if rn == 0 else 0, tip_factor=disc.tip_factor,
-                              tip_maxh=disc.tip_maxh, zone_radius=zone_radius, zone_maxh=zone_maxh,
-                              curve_order=curve)
+                              tip_levels=disc.resolved_tip_levels(l_ss) if rn == 0 else 0,
+                              tip_factor=disc.tip_factor, tip_maxh=disc.tip_maxh, zone_radius=zone_radius,
+                              zone_maxh=zone_maxh, curve_order=curve, wake=WAKE if wake_levels else 0.0,
+                              wake_levels=wake_levels)
 
 
 def solve_gel_strip(problem: GelStripProblem, discretization: GelDiscretization | None = None, *,
@@ -156,11 +163,12 @@ def solve_gel_path(problem: GelStripProblem, stretches, discretization: GelDiscr
 
     formulation = GelFormulation(law, problem.condition)
     coupled = CoupledProblem(formulation=formulation, crack_speed=problem.peclet, displacement_order=disc.order + 1,
-                             potential_order=disc.order, supg=False,
+                             potential_order=disc.order, supg=disc.supg,
                              displacement_dirichlet=("left|top|right" if plane_stress else "left", "top|ligament"),
                              potential_dirichlet="left|right|crack|notch" if problem.faces == "immersed"
                              else "left|right")
     scale = float(np.sqrt(ngs.Integrate(1.0, mesh)))  # sqrt(area): the energy norm of a unit strain
+    transport = math.sqrt(max(1.0, problem.peclet))  # the rounding floor of r . du grows with the Pe rows
     current: dict = {"lam": 1.0}
     path: list[tuple[float, float]] = []  # (lam, J*/J_e) of each converged load step
     stops = tuple(sorted({float(lam) for lam in stretches if float(lam) < lam_target}))
@@ -199,8 +207,8 @@ def solve_gel_path(problem: GelStripProblem, stretches, discretization: GelDiscr
         return LoadPath(apply=apply, start=1.0, stop=lam_target, first_step=disc.first_step, min_step=MIN_STEP,
                         name="lambda", first_guess=first_guess, on_step=on_step, stops=stops)
 
-    def tolerance() -> float:  # Newton stops on sqrt(|r . du|) < tol eps sqrt(A)
-        return disc.newton_tolerance * (current["lam"] - 1.0) * scale
+    def tolerance() -> float:  # Newton stops on sqrt(|r . du|) < tol eps sqrt(A) sqrt(max(1, Pe))
+        return disc.newton_tolerance * (current["lam"] - 1.0) * scale * transport
 
     def result(gfu, report: dict, stretch: float, flags: list[str], keep: bool = keep_solution) -> Result:
         """The Result at the state gfu holds, at the stretch ``stretch``."""
