@@ -46,9 +46,10 @@ def _cases(rows: list[dict]) -> dict:
     return out
 
 
-def small(name: str = "gel_small.csv") -> str:
-    """lam = 1 + eps against the linear strip: the verdict at the smallest eps, the fit
-    gel - linear = a + b eps over the eps of each case, and the rows."""
+def small(name: str = "gel_small.csv", *, on_offset: bool = False) -> str:
+    """lam = 1 + eps against the linear strip: the verdict at the smallest eps (with ``on_offset``: on
+    the offset a, the limit eps -> 0, where the slope b is large), the fit gel - linear = a + b eps
+    over the eps of each case, and the rows."""
     rows = [r for r in _read_csv(name) if not r["error"]]
     fits = []
     for (cond, faces, pe), sel in sorted(_cases(rows).items()):
@@ -56,13 +57,20 @@ def small(name: str = "gel_small.csv") -> str:
         d = np.array([_f(r, "J_over_Je") - _f(r, "J_linear_over_Je") for r in sel])
         b, a = np.polyfit(eps, d, 1)
         fits.append((cond, faces, pe, b, a, abs(d[np.argmin(eps)]), float(eps.min())))
-    ok = [f for f in fits if f[5] <= SMALL_TOLERANCE]
-    worst = max(fits, key=lambda f: f[5])
     order = sorted({r["order"] for r in rows})
-    text = _verdict(len(ok), len(fits), f"cases (condition, faces, Pe; order {', '.join(order)}) are within the target "
-                    f"of the linear strip at the smallest strain, eps = {worst[6]:g} (largest "
-                    f"{worst[5]:.1e}: {worst[0]}, {worst[1]}, Pe = {worst[2]:g})",
-                    f"{SMALL_TOLERANCE:g} (issue 30)")
+    if on_offset:
+        ok = [f for f in fits if abs(f[4]) <= SMALL_TOLERANCE]
+        worst = max(fits, key=lambda f: abs(f[4]))
+        text = _verdict(len(ok), len(fits), f"cases (condition, faces, Pe; order {', '.join(order)}) extrapolate to "
+                        f"the linear strip as eps -> 0 within the target (largest offset {abs(worst[4]):.1e}: "
+                        f"{worst[0]}, {worst[1]}, Pe = {worst[2]:g})", f"{SMALL_TOLERANCE:g} (issue 30)")
+    else:
+        ok = [f for f in fits if f[5] <= SMALL_TOLERANCE]
+        worst = max(fits, key=lambda f: f[5])
+        text = _verdict(len(ok), len(fits), f"cases (condition, faces, Pe; order {', '.join(order)}) are within the "
+                        f"target of the linear strip at the smallest strain, eps = {worst[6]:g} (largest "
+                        f"{worst[5]:.1e}: {worst[0]}, {worst[1]}, Pe = {worst[2]:g})",
+                        f"{SMALL_TOLERANCE:g} (issue 30)")
     text += ("\n" + md_table(["condition", "faces", "Pe", "slope b", "offset a",
                               "abs(gel - linear) at the smallest eps"],
                              [[c, f, f"{pe:g}", f"{b:+.3f}", f"{a:+.1e}", f"{d0:.1e}"]
@@ -332,13 +340,40 @@ def spread() -> str:
                     f"spread $\\le$ {SPREAD_TOLERANCE:g} (`ngcrack.analysis.checks.SPREAD_TOLERANCE`)")
 
 
+FAST_FILES = ("gel_fast.csv", "gel_fast_stress_1e4.csv", "gel_fast_strain_1e3.csv", "gel_large.csv", "gel_extreme.csv")
+"""The studies of fast cracks and large stretch (benchmarks/gel_strip_study.py fast, large, extreme)."""
+
+
+def fast(names=FAST_FILES) -> str:
+    """The rows of the fast-crack and large-stretch studies, one table (the files that exist)."""
+    body, used = [], []
+    for name in names:
+        if not (RESULTS / name).exists():
+            continue
+        used.append(name)
+        for r in _read_csv(name):
+            failed = r.get("error", "")
+            lin = _f(r, "J_linear_over_Je")
+            body.append([name.removeprefix("gel_").removesuffix(".csv"), r["condition"], r["faces"],
+                         f"{_f(r, 'peclet'):g}", f"{_f(r, 'stretch'):g}", r["order"], r.get("tip_levels", ""),
+                         "failed: " + failed if failed else f"{_f(r, 'J_over_Je'):.6f}",
+                         "" if failed else f"{_f(r, 'J_spread'):.1e}",
+                         "" if failed or math.isnan(lin) else f"{lin:.6f}",
+                         "" if failed else f"{_f(r, 'slow_limit'):.6f}", r["load_steps"], r["newton_iterations"],
+                         f"{_f(r, 'cpu_s'):.1f}"])
+    return (md_table(["study", "condition", "faces", "Pe", "lam", "order", "tip levels", "J*/J_e", "spread",
+                      "linear", "slow limit (G.16)", "load steps", "Newton", "cpu s"], body)
+            + "\n(From " + ", ".join(f"`benchmarks/results/{n}`" for n in used) + ".)\n")
+
+
 def texts() -> dict[str, str]:
     """The generated pieces of docs/gel.md by file name."""
     return {"gel_small.md.inc": small(), "gel_small_k3.md.inc": small("gel_small_k3.csv"),
             "gel_small_rows.md.inc": small_rows(), "gel_slow.md.inc": slow(), "gel_tip.md.inc": tip(),
             "gel_sharp.md.inc": sharp(), "gel_order.md.inc": order(), "gel_time.md.inc": time_table(),
             "gel_toughness.md.inc": toughness(), "gel_spread.md.inc": spread(), "gel_map_check.md.inc": map_check(),
-            "gel_map_summary.md.inc": map_summary()}
+            "gel_map_summary.md.inc": map_summary(), "gel_fast.md.inc": fast(),
+            "gel_small_fast.md.inc": small("gel_small_fast.csv", on_offset=True)}
 
 
 def order_plot(path: Path, name: str = "gel_order.csv") -> None:
