@@ -85,7 +85,7 @@ def run_paths(args) -> None:
     import ngcrack as nc
     from ngcrack.io.sweepstore import PointRecord, SweepStore, point_key, point_provenance
 
-    peclet = gel_map.PECLET + (gel_map.PECLET_SUPG if args.supg else ())
+    peclet = gel_map.PECLET_SUPG if args.supg_only else gel_map.PECLET + (gel_map.PECLET_SUPG if args.supg else ())
     points = gel_map.map_points(peclet=peclet)
     t0, c0 = time.perf_counter(), _cpu()
     groups: dict[tuple, list] = {}
@@ -196,6 +196,8 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2, help="processes of paths (default %(default)s)")
     parser.add_argument("--store", default=str(STORE), help="the sweep store (default: %(default)s)")
     parser.add_argument("--supg", action="store_true", help="add Pe = 1e2, 1e3, 1e4 (needs SUPG in the gel)")
+    parser.add_argument("--supg-only", action="store_true",
+                        help="paths: Pe = 1e2, 1e3, 1e4 alone (the points of Pe <= 10 stay as stored)")
     parser.add_argument("--error-estimate", action="store_true", help="J_error of each point (the sweep's)")
     parser.add_argument("--orders", type=lambda s: [int(v) for v in s.split(",")], default=[2, 3, 4],
                         help="orders of the cost study (default 2,3,4)")

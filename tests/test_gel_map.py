@@ -213,3 +213,23 @@ def test_the_shipped_map_table_is_the_benchmarks_and_reads_back_as_the_rows():
     ok = [r for r in rows if r["status"] == "ok"]
     assert len(ok) == len(rows) and all(isinstance(r["deviation"], float) for r in ok)
     assert rows[0]["gel"].startswith("N_Omega=0.001, chi=0.2")
+
+
+@pytest.mark.unit
+def test_the_readme_states_the_criterion_of_the_benchmarks_map():
+    """The README's strains for slow cracks (the paper's gel, Pe <= 0.1, the smallest over the
+    plane conditions and face cases) are those of benchmarks/results/gel_validity_criterion.csv."""
+    import csv
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    rows = list(csv.DictReader((root / "benchmarks" / "results" / "gel_validity_criterion.csv").open()))
+    slow = [r for r in rows if r["gel"].startswith("N_Omega=0.001, chi=0.2") and float(r["Pe"]) <= 0.1
+            and r["strain"] not in ("", "nan")]
+    one, five = (min(float(r["strain"]) for r in slow if float(r["level"]) == level) for level in (0.01, 0.05))
+    text = " ".join((root / "README.md").read_text().split())
+    stated = re.search(r"for slow cracks \(Pe <= 0\.1\) within 1 % below an applied strain of ([\d.]+) and "
+                       r"within 5 % below ([\d.]+);", text)
+    assert stated is not None
+    assert float(stated.group(1)) == float(f"{one:.2g}") and float(stated.group(2)) == float(f"{five:.2g}")
