@@ -311,8 +311,11 @@ def strip_summary(result: Result) -> dict:
         law = p.law
         out.update({"law": "gel", "stretch": p.stretch, "N_Omega": law.N_Omega, "chi": law.chi, "mu0": law.mu0,
                     "lam0": law.lam0})
-        if result.gel is not None:
-            out.update(result.gel.summary(getattr(result.discretization, "tip_levels", 0)))
+        if result.gel is not None:  # the tip levels the mesh has (more than asked for where l_ss < h)
+            disc = result.discretization
+            levels = disc.resolved_tip_levels(p.diffusion_length) if hasattr(disc, "resolved_tip_levels") \
+                else getattr(disc, "tip_levels", 0)
+            out.update(result.gel.summary(levels))
     return out
 
 
