@@ -2,7 +2,7 @@
 (``benchmarks/gel_strip_study.py``) into ``docs/_generated/gel_*.md.inc`` and ``gel_order.png``.
 
 Every number the page shows is computed here from a results file, and each section opens with a
-verdict against the target of issue 30 it is judged by.  The exact slow limit is evaluated again
+verdict against the target it is judged by.  The exact slow limit is evaluated again
 from the code (``ngcrack.physics.gel.slow_limit``) and must equal the file's column.  No Sphinx
 needed: ``tests/test_docs_generated.py`` calls :func:`texts`.
 """
@@ -63,14 +63,14 @@ def small(name: str = "gel_small.csv", *, on_offset: bool = False) -> str:
         worst = max(fits, key=lambda f: abs(f[4]))
         text = _verdict(len(ok), len(fits), f"cases (condition, faces, Pe; order {', '.join(order)}) extrapolate to "
                         f"the linear strip as eps -> 0 within the target (largest offset {abs(worst[4]):.1e}: "
-                        f"{worst[0]}, {worst[1]}, Pe = {worst[2]:g})", f"{SMALL_TOLERANCE:g} (issue 30)")
+                        f"{worst[0]}, {worst[1]}, Pe = {worst[2]:g})", f"{SMALL_TOLERANCE:g} (the target)")
     else:
         ok = [f for f in fits if f[5] <= SMALL_TOLERANCE]
         worst = max(fits, key=lambda f: f[5])
         text = _verdict(len(ok), len(fits), f"cases (condition, faces, Pe; order {', '.join(order)}) are within the "
                         f"target of the linear strip at the smallest strain, eps = {worst[6]:g} (largest "
                         f"{worst[5]:.1e}: {worst[0]}, {worst[1]}, Pe = {worst[2]:g})",
-                        f"{SMALL_TOLERANCE:g} (issue 30)")
+                        f"{SMALL_TOLERANCE:g} (the target)")
     text += ("\n" + md_table(["condition", "faces", "Pe", "slope b", "offset a",
                               "abs(gel - linear) at the smallest eps"],
                              [[c, f, f"{pe:g}", f"{b:+.3f}", f"{a:+.1e}", f"{d0:.1e}"]
@@ -113,7 +113,7 @@ def slow(name: str = "gel_slow.csv") -> str:
                      r["order"], f"{_f(r, 'J_over_Je'):.6f}", f"{exact:.6f}", f"{d:+.1e}", f"{_f(r, 'J_spread'):.1e}",
                      r["load_steps"], r["newton_iterations"]])
     return (_verdict(ok, len(rows), f"rows are within the target of the exact slow limit (largest {worst:.1e})",
-                     f"{SLOW_TOLERANCE:g} (issue 30)")
+                     f"{SLOW_TOLERANCE:g} (the target)")
             + "\n" + md_table(["condition", "lam", "Pe", "r_n/h", "order", "J*/J_e", "exact (G.16)", "difference",
                                "spread", "load steps", "Newton"], body)
             + f"\n(From `benchmarks/results/{name}`; the exact column is `slow_limit` evaluated when these pages "
@@ -236,7 +236,7 @@ def time_table(name: str = "gel_time.csv") -> str:
             f"step(s), {r['newton_iterations']} Newton iterations, {_f(r, 'cpu_s'):.1f} s CPU "
             f"({_f(r, 'wall_s'):.1f} s wall), {_f(r, 'cpu_s') / lin_cpu:.1f} times the linear strip's "
             f"{lin_cpu:.2f} s CPU.  Target: under {TIME_GOAL_S:g} s and within {TIME_GOAL_RATIO:g} times the "
-            "linear solve (issue 30), judged on the CPU time (the wall time carries the shared machine's load).\n\n")
+            "linear solve (the target), judged on the CPU time (the wall time carries the shared machine's load).\n\n")
     machine = RESULTS / name.replace(".csv", "_machine.json")
     if machine.exists():
         from ngcrack_results import _machine_line
