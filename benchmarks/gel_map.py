@@ -70,9 +70,10 @@ def _solve_path(problem, stretches, disc):
     gel = GelStripProblem(law=problem.law, stretch=max(stretches), peclet=problem.peclet,
                           condition=problem.condition, faces=problem.faces)
     try:
-        return solve_gel_path(gel, stretches, disc, linear=True)
-    except Exception as exc:  # a path that fails leaves its points to the point-by-point sweep
-        return f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+        return solve_gel_path(gel, stretches, disc, linear=True), None
+    except Exception as exc:  # the stretches reached are kept; the rest is left to the point-by-point sweep
+        reached = getattr(exc, "diagnostics", {}).get("at_stops", [])
+        return reached, f"{type(exc).__name__}: {' '.join(str(exc).split())}"
 
 
 def run_paths(args) -> None:
@@ -99,10 +100,9 @@ def run_paths(args) -> None:
             futures = {pool.submit(_solve_path, problems[0], sorted(p.stretch for p in problems), ident[-1]): ident
                        for ident, problems in groups.items()}
             for future in cf.as_completed(futures):
-                ident, out = futures[future], future.result()
-                if isinstance(out, str):
-                    print(f"path {ident[:4]} failed: {out}", file=sys.stderr)
-                    continue
+                ident, (out, failure) = futures[future], future.result()
+                if failure is not None:
+                    print(f"path {ident[:4]} failed after {len(out)} stretches: {failure}", file=sys.stderr)
                 for result in out:
                     key = point_key(result.problem, ident[-1])
                     store.commit(PointRecord(key=key, status="ok", problem=result.problem, discretization=ident[-1],

@@ -206,3 +206,22 @@ def test_a_load_path_through_stretches_gives_the_direct_solves():
         direct = solve_gel_strip(GelStripProblem(law=GEL, stretch=r.problem.stretch, peclet=1.0), disc)
         assert r.J_over_Je == pytest.approx(direct.J_over_Je, abs=1e-9)
         assert r.gel.loads[-1] == r.problem.stretch
+
+
+@pytest.mark.verification
+def test_a_stalled_load_path_keeps_the_stretches_it_reached(monkeypatch):
+    """A path through 1.05 and 1.2 to 1.5 that stalls beyond 1.3 (made to: the far field's potential
+    is NaN there) raises, and its diagnostics hold the Results at 1.05 and 1.2."""
+    import math
+
+    import ngcrack.models.gel_strip as gel_strip
+    from ngcrack.models.gel_strip import solve_gel_path
+
+    real = gel_strip.far_potential
+    monkeypatch.setattr(gel_strip, "far_potential", lambda lam: real(lam) if lam <= 1.3 else math.nan)
+    monkeypatch.setattr(gel_strip, "MIN_STEP", 0.05)
+    with pytest.raises(SolveError) as info:
+        solve_gel_path(GelStripProblem(law=GEL, stretch=1.5, peclet=1.0), [1.05, 1.2],
+                       GelDiscretization(order=1, tip_levels=2))
+    reached = info.value.diagnostics["at_stops"]
+    assert [r.problem.stretch for r in reached] == [1.05, 1.2] and all(r.J_over_Je > 0.69 for r in reached)

@@ -151,7 +151,9 @@ def solve_gel_path(problem: GelStripProblem, stretches, discretization: GelDiscr
     steps never pass one): the Result at each of them, in increasing stretch, then the one at
     ``problem.stretch`` (:func:`solve_gel_strip`, which this is with no stretches).  Each is the
     Result a solve at its own stretch gives, to Newton's tolerance (the same mesh and
-    discretisation); the live solution, with ``keep_solution``, is the last one's alone."""
+    discretisation); the live solution, with ``keep_solution``, is the last one's alone.  A stepping
+    that stalls raises :class:`~ngcrack.errors.SolveError` as :func:`solve_gel_strip` does, with the
+    Results of the stretches it reached in its diagnostics' ``at_stops``."""
     disc = discretization or GelDiscretization()
     law, lam_target = problem.law, problem.stretch
     plane_stress = problem.condition == "stress"
@@ -254,7 +256,7 @@ def solve_gel_path(problem: GelStripProblem, stretches, discretization: GelDiscr
         what = (f"gel strip (lam = {lam_target:g}, Pe = {problem.peclet:g}, {problem.condition}, {problem.faces}, "
                 f"r_n = {problem.notch_radius:g})")
         diagnostics = dict(exc.diagnostics)
-        diagnostics["converged"] = None
+        diagnostics["converged"], diagnostics["at_stops"] = None, list(at_stops)  # what was reached
         if path and "gfu" in current:  # the last converged stretch (the stepping restored its state)
             why = flag("stretch_not_reached", f"asked for lam = {lam_target:g}: {' '.join(str(exc).split())}")
             try:
