@@ -27,13 +27,13 @@ pytestmark = pytest.mark.integration
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
 EXTRA = ("sphinx", "myst_nb", "furo", "sphinxarg", "mathjax")
-PAGES = ["index", "getting-started", "tutorials", "theory", "verification", "architecture",
+PAGES = ["index", "getting-started", "tutorials", "theory", "verification", "gel", "architecture",
          "reference/cli", "reference/api", "reference/files", "reference/json", "reference/ranges",
          "guide/single-runs", "guide/cohesive-zone", "guide/crack-tip-model", "guide/sweeps",
          "guide/figures", "guide/convergence", "guide/toughness", "guide/fields-paraview", "guide/sheet",
          "guide/generated/sheet_map", "guide/generated/sheet_criterion", "guide/generated/sheet_applied",
-         "guide/generated/sheet_nu_map", "guide/generated/sheet_nu_criterion",
-         "notes/environment"]
+         "guide/generated/sheet_nu_map", "guide/generated/sheet_nu_criterion", "guide/generated/gel_validity",
+         "notes/environment", "notes/gel"]
 TUTORIAL_PAGES = "_generated/full/tutorials"
 
 
@@ -105,7 +105,7 @@ def test_every_page_is_built(site):
     for page in PAGES:
         assert (site / f"{page}.html").exists(), page
     tutorials = sorted((site / TUTORIAL_PAGES).glob("*.html"))
-    assert [p.stem[:2] for p in tutorials] == ["01", "02", "03", "04", "05", "06"], tutorials
+    assert [p.stem[:2] for p in tutorials] == ["01", "02", "03", "04", "05", "06", "07"], tutorials
 
 
 def test_maths_render_offline(site):
