@@ -71,21 +71,18 @@ def table_slow(tag=""):
 
 
 def _extrapolate(rn, J):
-    """J(r_n) = J0 + a r_n^p fitted through the points (least squares over p in (0.1, 2)), and the
-    two-point linear extrapolation from the two smallest radii."""
+    """J(r_n) = J0 + a r_n^p fitted through the points (least squares over p in (0.1, 2),
+    ngcrack.studies.convergence.power_law_limit), and the two-point linear extrapolation from the two
+    smallest radii."""
+    from ngcrack.studies.convergence import power_law_limit
+
     rn, J = np.asarray(rn), np.asarray(J)
-    best = None
-    for p in np.linspace(0.1, 2.0, 191):
-        A = np.column_stack([np.ones_like(rn), rn ** p])
-        coef, *_ = np.linalg.lstsq(A, J, rcond=None)
-        res = float(np.sum((A @ coef - J) ** 2))
-        if best is None or res < best[0]:
-            best = (res, p, coef[0])
+    j0, p, rms = power_law_limit(rn, J)
     order = np.argsort(rn)
     r1, r2 = rn[order[0]], rn[order[1]]
     j1, j2 = J[order[0]], J[order[1]]
     linear = j1 - (j2 - j1) * r1 / (r2 - r1)
-    return best[2], best[1], np.sqrt(best[0] / len(rn)), linear
+    return j0, p, rms, linear
 
 
 def table_notch(tag=""):

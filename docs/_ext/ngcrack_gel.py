@@ -121,16 +121,11 @@ def slow(name: str = "gel_slow.csv") -> str:
 
 
 def extrapolate(rn, J) -> tuple[float, float, float]:
-    """J(r_n) = J0 + a r_n^p by least squares over p in [0.1, 2]: (J0, p, rms)."""
-    rn, J = np.asarray(rn, float), np.asarray(J, float)
-    best = None
-    for p in np.linspace(0.1, 2.0, 191):
-        A = np.column_stack([np.ones_like(rn), rn ** p])
-        coef, *_ = np.linalg.lstsq(A, J, rcond=None)
-        res = float(np.sum((A @ coef - J) ** 2))
-        if best is None or res < best[0]:
-            best = (res, float(p), float(coef[0]))
-    return best[2], best[1], math.sqrt(best[0] / len(rn))
+    """J(r_n) = J0 + a r_n^p by least squares over p in [0.1, 2]: (J0, p, rms)
+    (:func:`ngcrack.studies.convergence.power_law_limit`)."""
+    from ngcrack.studies.convergence import power_law_limit
+
+    return power_law_limit(rn, J)
 
 
 def _sharp_rows(name: str = "gel_sharp.csv") -> list[dict]:

@@ -42,7 +42,7 @@ if TYPE_CHECKING:
 
 __all__ = ["ConvergenceTable", "convergence", "estimate_error", "richer_discretization",
            "study_discretizations", "STUDIES", "richer_strip", "richer_tip",
-           "default_values", "parse_int_range"]
+           "default_values", "parse_int_range", "power_law_limit"]
 
 STUDIES = ("order", "tip", "length")
 """The studies: element order, tip refinement depth, domain length (strip) / radius (tip)."""
@@ -441,3 +441,19 @@ def estimate_error(problem, discretization=None, result=None) -> tuple[float, ob
     if extrapolation:  # the crack-tip model with a zone: the bar of its R -> infinity too
         bar += extrapolation["error"]
     return bar, other
+
+
+def power_law_limit(x, values, exponents=None) -> tuple[float, float, float]:
+    """The limit at x -> 0 of ``values`` = J0 + a x^p, fitted by least squares over the exponents p
+    (default 0.1 ... 2 in steps of 0.01): (J0, p, rms residual) -- a regularisation's limit, the
+    gel's notch radius r_n -> 0 say."""
+    x, values = np.asarray(x, dtype=float), np.asarray(values, dtype=float)
+    best = None
+    for p in np.linspace(0.1, 2.0, 191) if exponents is None else exponents:
+        A = np.column_stack([np.ones_like(x), x ** p])
+        coef, *_ = np.linalg.lstsq(A, values, rcond=None)
+        res = float(np.sum((A @ coef - values) ** 2))
+        if best is None or res < best[0]:
+            best = (res, float(p), float(coef[0]))
+    assert best is not None
+    return best[2], best[1], math.sqrt(best[0] / len(x))
