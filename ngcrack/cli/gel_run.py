@@ -156,7 +156,6 @@ def build_gel(args) -> tuple[Any, Any]:
         if stretch is not None and abs(stretch - 1.0 - args.strain) > 1e-15:
             raise InputError(f"--strain {args.strain:g} and --stretch {stretch:g} disagree (lam = 1 + eps)")
         stretch = 1.0 + args.strain
-    from ..inputs.gel import GelDiscretization
     from ..inputs.strip import GEL_STRETCH, StripProblem
 
     if stretch is None:
@@ -166,11 +165,10 @@ def build_gel(args) -> tuple[Any, Any]:
     law = gel_law(args)
     try:
         problem = StripProblem(peclet=args.Pe, law=law, stretch=stretch, condition=args.condition, faces=args.faces)
-        given = {"order": GEL_DEFAULT_ORDER if args.order is None else args.order, "tip_levels": args.tip_levels,
-                 "maxh": args.maxh, "length": args.length}
-        disc = GelDiscretization(**{k: v for k, v in given.items() if v is not None})
     except (ValueError, TypeError) as exc:
         raise InputError(option_message(exc)) from None
+    given = {"order": args.order, "tip_levels": args.tip_levels, "maxh": args.maxh, "length": args.length}
+    disc = gel_discretization_from(args, {k: v for k, v in given.items() if v is not None})
     if disc.order < 2:
         raise InputError(f"--order {disc.order}: the gel's error estimate needs order >= 2 (order - 1 on the "
                          "same mesh)")
