@@ -48,7 +48,7 @@ from ..validation import check_range
 from .strip import sample_profiles, solve_strip
 
 __all__ = ["GelStripProblem", "GelDiscretization", "solve_gel_strip", "solve_gel_path", "solve_with_error",
-           "solve_path_with_error",
+           "solve_path_with_error", "error_parts",
            "gel_problem", "gel_discretization", "solve_gel_problem",
            "gel_strip_mesh",
            "JDOMAINS"]
@@ -283,6 +283,12 @@ def solve_with_error(problem: GelStripProblem, discretization: GelDiscretization
     return solve_path_with_error(problem, (), discretization, linear=linear, keep_solution=keep_solution)[-1]
 
 
+def error_parts(j_k: float, j_low: float, j_deeper: float | None) -> tuple[float, float]:
+    """The two parts of the gel's error bar from J*/J_e at order k, at k - 1 and at k - 1 with
+    :data:`TIP_ERROR_LEVELS` more tip levels (``None``: a notch, no tip part): (order, tip)."""
+    return abs(j_k - j_low), 0.0 if j_deeper is None else abs(j_deeper - j_low)
+
+
 def solve_path_with_error(problem: GelStripProblem, stretches, discretization: GelDiscretization | None = None, *,
                           linear: bool = False, keep_solution: bool = False) -> list[Result]:
     """:func:`solve_gel_path` with the error bar of :func:`solve_with_error` at each stretch (three
@@ -299,8 +305,8 @@ def solve_path_with_error(problem: GelStripProblem, stretches, discretization: G
         deepers = list(solve_gel_path(problem, stretches,
                                       replace(low_disc, tip_levels=disc.tip_levels + TIP_ERROR_LEVELS)))
     for result, low, deeper in zip(results, lows, deepers, strict=True):
-        order_error = abs(result.J_over_Je - low.J_over_Je)
-        tip_error = 0.0 if deeper is None else abs(deeper.J_over_Je - low.J_over_Je)
+        order_error, tip_error = error_parts(result.J_over_Je, low.J_over_Je,
+                                             None if deeper is None else deeper.J_over_Je)
         if deeper is not None:
             result.timings["tip_error_s"] = deeper.timings["wall_s"]
         result.timings["order_error_s"] = low.timings["wall_s"]

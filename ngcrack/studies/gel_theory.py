@@ -173,11 +173,11 @@ class GelTheory:
         (:func:`ngcrack.models.gel_strip.solve_with_error`): (|J*_k - J*_(k-1)| + |J*_(k-1) with
         :data:`~ngcrack.models.gel_strip.TIP_ERROR_LEVELS` more tip levels - J*_(k-1)|)/J*_k (two more
         solves)."""
-        from ..models.gel_strip import TIP_ERROR_LEVELS
+        from ..models.gel_strip import TIP_ERROR_LEVELS, error_parts
 
         high, low = self.lambda_at(peclet, stretch), self.lambda_at(peclet, stretch, self.order - 1)
         deeper = self.lambda_at(peclet, stretch, self.order - 1, TIP_ERROR_LEVELS)
-        return (abs(high - low) + abs(deeper - low)) / high
+        return sum(error_parts(high, low, deeper)) / high
 
     def no_zone(self, peclet, strain=None):
         """``(Lambda, source)`` arrays at ``peclet`` and the stretch 1 + ``strain`` (required)."""
