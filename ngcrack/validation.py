@@ -134,6 +134,10 @@ RANGES: dict[str, Range] = {
     "core_radius": Range(0.0, 1e4, low_open=True, why=(
         "the radius (units of h) around the sheet's front within which the full orders are kept")),
     "outer_order": Range(1, 10, integer=True, why="the order of mu beyond the sheet's core_radius"),
+    "inner_radius": Range(0.0, 1e4, low_open=True, why=(
+        "the radius (units of h) around the sheet's front within which inner_order is used")),
+    "inner_from": Range(0.0, 1e6, why="where the sheet's inner tier starts, in units of l_ss"),
+    "inner_order": Range(1, 10, integer=True, why="the order of mu in the sheet's inner tier"),
     "memory_limit_gib": Range(0.0, None, low_open=True),
     "size_ratio": Range(0.05, 2.0),
     # -- sweeps ----------------------------------------------------------------------------

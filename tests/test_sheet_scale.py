@@ -87,3 +87,69 @@ def test_core_keeps_the_thin_sheet_at_the_full_order(solved):
     assert abs(core.J_over_Je - full.J_over_Je) < 3e-4
     assert abs(core.J_over_Je - solved(THIN.plane_stress_strip()).J_over_Je) < 1e-3
     assert "beyond r = 1" in core.discretization.order_label()
+
+
+@pytest.mark.unit
+@pytest.mark.parametrize("dim", [2, 3])
+def test_element_orders_lower_and_raise_every_node(dim):
+    """set_element_orders in 2D and 3D: every element lowered gives the lower order's space
+    exactly (the element's own node too: in 2D the element is a face), every element raised the
+    higher one's, and a tier on part of the mesh lies between them."""
+    from netgen.geom2d import unit_square
+    from netgen.occ import Box, OCCGeometry
+
+    from ngcrack.fem.assembly import set_element_orders
+
+    mesh = ngs.Mesh(unit_square.GenerateMesh(maxh=0.2) if dim == 2
+                    else OCCGeometry(Box((0, 0, 0), (1, 1, 1))).GenerateMesh(maxh=0.4))
+    everything = frozenset(range(mesh.ne))
+    for tiers, default, expected in [([(everything, 2)], 4, 2), ([(everything, 4)], 2, 4)]:
+        fes = ngs.H1(mesh, order=4)
+        set_element_orders(mesh, fes, tiers, default=default)
+        assert fes.ndof == ngs.H1(mesh, order=expected).ndof
+    fes = ngs.H1(mesh, order=4)
+    set_element_orders(mesh, fes, [(frozenset(range(mesh.ne // 2)), 4)], default=2)
+    assert ngs.H1(mesh, order=2).ndof < fes.ndof < ngs.H1(mesh, order=4).ndof
+
+
+@pytest.mark.unit
+def test_inner_tier_raises_the_orders_between_its_radii():
+    """The inner tier (inner_radius, inner_from, inner_order) raises the orders on the elements
+    whose nearest vertex lies between inner_from l_ss and inner_radius h, and only there: a
+    polynomial of the inner order is interpolated exactly on them."""
+    fast = nc.SheetProblem(peclet=1e3, thickness=0.1)
+    base = nc.SheetDiscretization(order=2, core_radius=1.0, outer_order=1)
+    inner = nc.SheetDiscretization(order=2, core_radius=1.0, outer_order=1, inner_radius=0.1, inner_order=3)
+    mesh = sheet.build_mesh(fast, base)
+    chosen = sheet.inner_elements(mesh, fast.diffusion_length, 0.1)
+    xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
+    r = np.hypot(xy[:, 0], xy[:, 1])
+    for el in mesh.Elements(ngs.VOL):
+        nearest = min(r[v.nr] for v in el.vertices)
+        assert (el.nr in chosen) == bool(fast.diffusion_length <= nearest < 0.1)
+    assert 0 < len(chosen) < mesh.ne
+    coupled = sheet.coupled_problem(fast, inner, mesh)
+    assert coupled.inner_elements == chosen and coupled.inner_orders == (4, 3)
+    fes = spaces(mesh, coupled)
+    assert fes.ndof > spaces(mesh, sheet.coupled_problem(fast, base, mesh)).ndof
+    mu = ngs.GridFunction(fes).components[3]
+    marked = ngs.BitArray(mesh.ne)
+    marked.Clear()
+    for nr in chosen:
+        marked.Set(nr)
+    cubic = ngs.x ** 2 * ngs.y + 0.3 * ngs.z ** 3
+    mu.Set(cubic, definedonelements=marked)
+    assert ngs.Integrate((mu - cubic) ** 2 * ngs.dx(definedonelements=marked), mesh) < 1e-20
+    assert "4/5" not in inner.order_label() and "3/4 for r from 1 l_ss to 0.1" in inner.order_label()
+
+
+@pytest.mark.unit
+@pytest.mark.parametrize("options, message", [
+    ({"core_radius": 1.0, "inner_radius": 2.0}, r"inner_radius = 2.0 must not exceed core_radius = 1.0"),
+    ({"inner_radius": 0.1, "inner_order": 2}, r"inner_order = 2 must be at least order = 3"),
+    ({"inner_from": -1.0}, r"inner_from = -1.0 is outside the allowed range"),
+    ({"inner_radius": 0.0}, r"inner_radius = 0.0 is outside the allowed range"),
+])
+def test_inner_settings_are_checked(options, message):
+    with pytest.raises(ValueError, match=message):
+        nc.SheetDiscretization(**options)

@@ -41,7 +41,7 @@ from .newton import BoundaryJacobian, LoadPath, continuation, solve_newton
 from .sampling import element_extents
 from .solver import blas_limits, choose_inverse, solve_linear
 
-__all__ = ["CoupledProblem", "DirichletDatum", "spaces", "lower_orders", "trial_and_test", "bilinear_form",
+__all__ = ["CoupledProblem", "DirichletDatum", "spaces", "set_element_orders", "lower_orders", "trial_and_test", "bilinear_form",
            "zone_transport", "set_dirichlet", "BoundaryValues", "solve_steady", "solve_coupled"]
 
 
@@ -72,6 +72,9 @@ class CoupledProblem:
         Volume elements (their numbers) where the orders are lowered to ``outer_orders``
         (displacement, potential): their cells, faces and edges, but for the faces and edges they
         share with an element outside the set, which keep the full orders (:func:`spaces`).
+    inner_elements, inner_orders
+        Volume elements where the orders are raised to ``inner_orders`` (displacement,
+        potential), with the faces and edges they share with their neighbours (:func:`spaces`).
     """
 
     formulation: Formulation
@@ -86,6 +89,8 @@ class CoupledProblem:
     interface: str = "ligament"
     outer_elements: frozenset[int] = frozenset()
     outer_orders: tuple[int, int] | None = None
+    inner_elements: frozenset[int] = frozenset()
+    inner_orders: tuple[int, int] | None = None
 
     def __post_init__(self):
         if len(self.displacement_dirichlet) != self.formulation.dim:
@@ -97,6 +102,10 @@ class CoupledProblem:
             raise ValueError(f"cohesive_length = {self.cohesive_length!r}: a cohesive zone needs l_c > 0")
         if self.outer_elements and self.outer_orders is None:
             raise ValueError("outer_elements without outer_orders: the orders to lower them to")
+        if self.inner_elements and self.inner_orders is None:
+            raise ValueError("inner_elements without inner_orders: the orders to raise them to")
+        if self.inner_elements and self.outer_elements & self.inner_elements:
+            raise ValueError("an element both in inner_elements and in outer_elements")
 
     @property
     def dim(self) -> int:
@@ -129,37 +138,59 @@ class DirichletDatum:
 
 def spaces(mesh, problem: CoupledProblem):
     """The product space of the formulation's unknowns (H1 with its Dirichlet boundaries, or L2),
-    with the orders of ``problem.outer_elements`` lowered (:func:`lower_orders`)."""
+    with the orders of ``problem.outer_elements`` lowered and those of ``problem.inner_elements``
+    raised (:func:`set_element_orders`)."""
     if mesh.dim != problem.dim:
         raise ValueError(f"a {mesh.dim}D mesh for a law of {problem.dim} displacement components")
     unknowns = problem.unknowns()
-    parts = [ngs.H1(mesh, order=unknown.order, dirichlet=unknown.dirichlet)
-             if unknown.space == "H1" else ngs.L2(mesh, order=unknown.order) for unknown in unknowns]
-    if problem.outer_elements:
-        displacement, potential = problem.outer_orders or (0, 0)
-        for part, unknown in zip(parts, unknowns, strict=True):
-            if unknown.space == "H1":
-                lower_orders(mesh, part, problem.outer_elements,
-                             potential if unknown.name == "mu" else displacement, full=unknown.order)
+    tiers = [(problem.outer_elements, problem.outer_orders), (problem.inner_elements, problem.inner_orders)]
+    tiers = [(elements, orders) for elements, orders in tiers if elements]
+
+    def order_of(unknown, orders):
+        return orders[1] if unknown.name == "mu" else orders[0]
+
+    parts = []
+    for unknown in unknowns:
+        if unknown.space != "H1":
+            parts.append(ngs.L2(mesh, order=unknown.order))
+            continue
+        highest = max([unknown.order, *(order_of(unknown, orders) for _, orders in tiers)])
+        part = ngs.H1(mesh, order=highest, dirichlet=unknown.dirichlet)
+        if tiers:
+            set_element_orders(mesh, part, [(elements, order_of(unknown, orders)) for elements, orders in tiers],
+                               default=unknown.order)
+        parts.append(part)
     return reduce(operator.mul, parts)
 
 
+def set_element_orders(mesh, space, tiers, *, default: int) -> None:
+    """Set the order of ``space`` (H1) element by element: ``tiers`` is a sequence of
+    ``(elements, order)``, the volume elements (their numbers) that get ``order`` (on their cells,
+    faces and edges); every other element gets ``default``.  The elements are set in ascending
+    order, so that a face or edge shared by elements of two orders takes the higher (conforming:
+    the shared node's dofs are one set, and the element of the higher order keeps all of them);
+    then ``space.Update()``."""
+    order = {}
+    for elements, p in tiers:
+        if not 1 <= p:
+            raise ValueError(f"order = {p!r} of an element tier must be at least 1")
+        order.update(dict.fromkeys(elements, p))
+    volume = sorted(mesh.Elements(ngs.VOL), key=lambda el: order.get(el.nr, default))
+    for el in volume:
+        p = order.get(el.nr, default)
+        space.SetOrder(ngs.NodeId(ngs.ELEMENT, el.nr), p)  # the cell in 3D, the face in 2D
+        for node in (*el.faces, *el.edges) if mesh.dim == 3 else el.edges:
+            space.SetOrder(node, p)
+    space.Update()
+
+
 def lower_orders(mesh, space, elements: frozenset[int], order: int, *, full: int) -> None:
-    """Set the order of ``space`` (H1) to ``order`` on the volume ``elements`` (cells, faces and
-    edges) and keep ``full`` on every other element's nodes, so that a face or edge an outer
-    element shares with an inner one keeps the full order (conforming: the shared node's dofs are
-    one set); then ``space.Update()``."""
+    """Set the order of ``space`` (H1) to ``order`` on the volume ``elements`` and keep ``full``
+    on every other element's nodes (:func:`set_element_orders`), so that a face or edge an outer
+    element shares with an inner one keeps the full order."""
     if not 1 <= order <= full:
         raise ValueError(f"order = {order!r} of the outer elements must lie in [1, {full}]")
-    volume = list(mesh.Elements(ngs.VOL))
-    for lowered in (True, False):  # the inner elements' nodes last: they keep the full order
-        p = order if lowered else full
-        for el in volume:
-            if (el.nr in elements) == lowered:
-                space.SetOrder(ngs.NodeId(ngs.CELL if mesh.dim == 3 else ngs.FACE, el.nr), p)
-                for node in (*el.faces, *el.edges) if mesh.dim == 3 else el.edges:
-                    space.SetOrder(node, p)
-    space.Update()
+    set_element_orders(mesh, space, [(elements, order)], default=full)
 
 
 def trial_and_test(fes, problem: CoupledProblem) -> tuple[dict, dict]:

@@ -18,6 +18,7 @@ from .strip import StripLengths, StripProblem, check_faces, check_no_law
 __all__ = ["SheetProblem", "SheetDiscretization"]
 
 
+
 @dataclass(frozen=True, kw_only=True)
 class SheetProblem(StripLengths):
     """The pure-shear strip as a 3D sheet of thickness t (beyond the paper: does plane stress hold?).
@@ -137,6 +138,14 @@ class SheetDiscretization:
         l_ss) and the 3D region (a few t) too: at Pe = 1 (l_ss = h), t/h = 0.02, order 2/3 with
         1/2 beyond r = 1 moves the thickness mean by 1.5e-4, at Pe = 1e3, t/h = 1, order 3/4 by
         5e-5.  None: the full orders everywhere.
+    inner_radius, inner_from, inner_order
+        With ``inner_radius`` (units of h) mu of order ``inner_order`` (the displacement
+        ``displacement_offset`` more) on the elements whose nearest vertex lies between
+        ``inner_from`` l_ss and ``inner_radius`` h from the front: there a fast crack's fields have
+        passed from drained (r << l_ss) to undrained (r >> l_ss), nearly incompressible in the
+        sheet's interior, and order 3/4 is not enough (benchmarks/sheet_scale.py, docs/guide/sheet.md,
+        "Real sheets"); the elements closer than ``inner_from`` l_ss, in the drained singular field,
+        keep the core's order.  It must not exceed ``core_radius``.  None: no inner tier.
     memory_limit_gib
         A solve whose estimated memory (:func:`ngcrack.models.sheet.memory_estimate`) exceeds
         this, or the machine's available memory, is refused before it starts.
@@ -160,6 +169,9 @@ class SheetDiscretization:
     memory_limit_gib: float = 10.0
     core_radius: float | None = None
     outer_order: int = 1
+    inner_radius: float | None = None
+    inner_from: float = 1.0
+    inner_order: int = 4
 
     def __post_init__(self):
         check("order", self.order)
@@ -177,6 +189,15 @@ class SheetDiscretization:
             if not self.core_radius > max(self.jintegral_radii):
                 raise ValueError(f"core_radius = {self.core_radius!r} must exceed the largest J* radius "
                                  f"{max(self.jintegral_radii):g} (the domain integrals need the full orders)")
+        check("inner_order", self.inner_order)
+        check("inner_from", self.inner_from)
+        if self.inner_radius is not None:
+            check("inner_radius", self.inner_radius)
+            if self.core_radius is not None and self.inner_radius > self.core_radius:
+                raise ValueError(f"inner_radius = {self.inner_radius!r} must not exceed core_radius = "
+                                 f"{self.core_radius!r} (units of h)")
+            if self.inner_order < self.order:
+                raise ValueError(f"inner_order = {self.inner_order!r} must be at least order = {self.order}")
         check_bool("supg", self.supg)
         check_choice("inverse", self.inverse, INVERSES)
 
@@ -197,6 +218,9 @@ class SheetDiscretization:
         if self.core_radius is not None:
             outer = f"{self.outer_order}/{self.outer_order + self.displacement_offset}"
             label += f", {outer} beyond r = {self.core_radius:g}"
+        if self.inner_radius is not None:
+            inner = f"{self.inner_order}/{self.inner_order + self.displacement_offset}"
+            label += f", {inner} for r from {self.inner_from:g} l_ss to {self.inner_radius:g}"
         return label
 
     def resolved_displacement_offset(self, zone: str | None = None) -> int:

@@ -66,7 +66,7 @@ __all__ = ["solve_sheet", "sheet_levels", "build_mesh", "coupled_problem", "memo
            "front_profile", "front_stress_intensity", "MEMORY_EXPONENT", "KI_THICKNESS_LIMIT",
            "front_tip_energy", "SURFACE_BAND", "order_label", "surface_band_weight", "front_table",
            "surface_band", "free_face_flag", "band_error", "BAND_SAFETY", "sheet_ndof", "available_gib",
-           "outer_elements"]
+           "outer_elements", "inner_elements"]
 
 MEMORY_AT_45K_DOFS_GIB = 1.0
 MEMORY_EXPONENT = 1.35
@@ -130,9 +130,21 @@ def outer_elements(mesh, radius: float) -> frozenset[int]:
     """The volume elements of ``mesh`` wholly outside the distance ``radius`` of the front (every
     vertex at sqrt(x1^2 + x2^2) >= radius): where :attr:`SheetDiscretization.core_radius` lowers
     the orders."""
-    xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
-    far = np.hypot(xy[:, 0], xy[:, 1]) >= radius
+    far = _front_distance(mesh) >= radius
     return frozenset(el.nr for el in mesh.Elements(ngs.VOL) if all(far[v.nr] for v in el.vertices))
+
+
+def inner_elements(mesh, low: float, high: float) -> frozenset[int]:
+    """The volume elements of ``mesh`` whose nearest vertex lies at a distance in [low, high) from
+    the front: where :attr:`SheetDiscretization.inner_radius` raises the orders."""
+    r = _front_distance(mesh)
+    return frozenset(el.nr for el in mesh.Elements(ngs.VOL) if low <= min(r[v.nr] for v in el.vertices) < high)
+
+
+def _front_distance(mesh) -> np.ndarray:
+    """sqrt(x1^2 + x2^2) of every vertex of ``mesh``: its distance from the front."""
+    xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
+    return np.hypot(xy[:, 0], xy[:, 1])
 
 
 def coupled_problem(problem: SheetProblem, disc: SheetDiscretization, mesh=None) -> CoupledProblem:
@@ -143,17 +155,22 @@ def coupled_problem(problem: SheetProblem, disc: SheetDiscretization, mesh=None)
     ``mesh``, which it then needs)."""
     zone = problem.zone
     outer: frozenset[int] = frozenset()
+    inner: frozenset[int] = frozenset()
+    if (disc.core_radius is not None or disc.inner_radius is not None) and mesh is None:
+        raise ValueError("coupled_problem needs the mesh with a core_radius or an inner_radius (their elements)")
     if disc.core_radius is not None:
-        if mesh is None:
-            raise ValueError("coupled_problem needs the mesh with a core_radius (its outer elements)")
         outer = outer_elements(mesh, disc.core_radius)
+    if disc.inner_radius is not None and disc.inner_order > disc.order:
+        inner = inner_elements(mesh, disc.inner_from * problem.diffusion_length, disc.inner_radius) - outer
+    inner_orders = (disc.inner_order + disc.displacement_offset, disc.inner_order)
     return CoupledProblem(
         formulation=SolidLaw(poisson_ratio=problem.poisson_ratio), crack_speed=problem.peclet,
         displacement_order=disc.order + disc.displacement_offset, potential_order=disc.order,
         displacement_dirichlet=("left|top|right", "top|ligament" if zone is None else "top", "mid"),
         potential_dirichlet="left|right|crack" if problem.immersed else "left|right",
         supg=disc.supg, zone=zone, cohesive_length=problem.cohesive_length, outer_elements=outer,
-        outer_orders=(disc.outer_order + disc.displacement_offset, disc.outer_order) if outer else None)
+        outer_orders=(disc.outer_order + disc.displacement_offset, disc.outer_order) if outer else None,
+        inner_elements=inner, inner_orders=inner_orders if inner else None)
 
 
 def sheet_ndof(problem: SheetProblem, disc: SheetDiscretization) -> int:
@@ -362,7 +379,7 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     state = fields(law, gfu.components)
     half = 0.5 * problem.thickness
     J_e = j_elastic(eps)  # (3.4): the plane-stress far field for every t
-    order = 2 * coupled.displacement_order + 2
+    order = 2 * max(coupled.displacement_order, *(coupled.inner_orders or ())[:1]) + 2  # exact on the highest tier
     zone, lc = problem.zone, problem.cohesive_length
     J, J_mean, spread = j_domains(law, mesh, state, disc.jintegral_radii, order=order, zone=zone,
                                   cohesive_length=lc)
