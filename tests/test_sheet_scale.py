@@ -141,6 +141,9 @@ def test_inner_tier_raises_the_orders_between_its_radii():
     mu.Set(cubic, definedonelements=marked)
     assert ngs.Integrate((mu - cubic) ** 2 * ngs.dx(definedonelements=marked), mesh) < 1e-20
     assert "4/5" not in inner.order_label() and "3/4 for r from 1 l_ss to 0.1" in inner.order_label()
+    slow = nc.SheetProblem(peclet=10.0, thickness=0.1)  # l_ss = 0.1 h: the tier [l_ss, 0.1 h) is empty
+    empty = sheet.coupled_problem(slow, inner, sheet.build_mesh(slow, inner))
+    assert empty.inner_elements == frozenset() and empty.inner_orders is None
 
 
 @pytest.mark.unit
@@ -153,3 +156,19 @@ def test_inner_tier_raises_the_orders_between_its_radii():
 def test_inner_settings_are_checked(options, message):
     with pytest.raises(ValueError, match=message):
         nc.SheetDiscretization(**options)
+
+
+@pytest.mark.integration
+def test_a_sheet_with_an_inner_tier_solves_through_the_house():
+    """The inner tier end to end: the solve takes the raised orders (more dofs, the label says so,
+    the domain integrals exact on the highest tier) and moves the thickness mean by what the raised
+    orders change, here 1.4e-4 (measured: +1.37e-4 at Pe = 1e3, t/h = 0.01, order 2/3 with 3/4 from
+    l_ss to 0.1 h), not by an assembly error."""
+    fast = nc.SheetProblem(peclet=1e3, thickness=0.01)
+    base = nc.SheetDiscretization(order=2, tip_depth=1e-2, max_layers=4)
+    raised = nc.SheetDiscretization(order=2, tip_depth=1e-2, max_layers=4, inner_radius=0.1, inner_order=3)
+    a = sheet.solve_sheet(fast, base, keep_solution=False)
+    b = sheet.solve_sheet(fast, raised, keep_solution=False)
+    assert b.ndof > a.ndof and "3/4 for r from 1 l_ss to 0.1" in b.discretization.order_label()
+    assert 0 < abs(b.J_over_Je - a.J_over_Je) < 3e-4
+    assert b.J_spread < 1e-4

@@ -379,7 +379,7 @@ def solve_sheet(problem: SheetProblem, discretization: SheetDiscretization | Non
     state = fields(law, gfu.components)
     half = 0.5 * problem.thickness
     J_e = j_elastic(eps)  # (3.4): the plane-stress far field for every t
-    order = 2 * max(coupled.displacement_order, *(coupled.inner_orders or ())[:1]) + 2  # exact on the highest tier
+    order = 2 * max([coupled.displacement_order, *(coupled.inner_orders or ())[:1]]) + 2  # exact on the highest tier
     zone, lc = problem.zone, problem.cohesive_length
     J, J_mean, spread = j_domains(law, mesh, state, disc.jintegral_radii, order=order, zone=zone,
                                   cohesive_length=lc)
