@@ -17,7 +17,8 @@ For each Pe and plane condition (``variant``):
 - ``sheet coarse plane``: order 3/4 on the choice table's coarser plane (maxh 1, tip_maxh 0.1);
 - ``inner lever``: the plane of benchmarks/sheet_scale.py's INNER: order 3/4 with 4/5 from l_ss to
   r = 0.1 h (the sheet's ``inner_radius``), maxh 1, tip_maxh 0.1, tip_patch 0.1, tip_depth 1e-2;
-- ``strip default``: the strip's own default (order 5/6, tip_maxh 0.05, no circle);
+- ``strip default``: the strip's own default (order 5/6, tip_maxh 0.05, no circle), and with the tip's
+  star fixed by a circle of r = 0.06 (``tip_patch``);
 
 ``error`` is its J*/J_e against the reference, ``scatter`` the largest change over neighbouring meshes
 (tip_maxh times 0.9, 0.8, 0.7: the same discretisation on a mesh Netgen makes a little differently),
@@ -54,6 +55,7 @@ VARIANTS = {  # name: (Discretization settings, inner tier or None)
     "sheet order 2": ({"order": 2, "wake": "off", "tip_patch": "off"}, None),
     "inner lever": (INNER_PLANE, INNER),
     "strip default": ({}, None),
+    "strip default, circle 0.06": ({"tip_patch": 0.06}, None),
 }
 SCATTER = (0.9, 0.8, 0.7)
 
@@ -129,7 +131,7 @@ def write_table(rows: list[dict]) -> None:
     worst (the larger worst_error: with the neighbouring meshes)."""
     table: dict[tuple[str, float], list[float]] = {}
     for r in rows:
-        if r["variant"] != "strip default":
+        if not r["variant"].startswith("strip default"):
             entry = table.setdefault((r["variant"], r["Pe_sheet"]), [0.0, 0.0])
             entry[0] = max(entry[0], abs(r["error"]))
             entry[1] = max(entry[1], r["worst_error"])

@@ -43,7 +43,9 @@ class Discretization:
     tip_maxh
         Element size at the tip vertex before the geometric refinement
         (``None``: ``maxh``); Netgen grades the mesh from it to ``maxh``.
-        Its default, with ``tip_factor`` 0.3, is chosen from benchmarks/defaults.py.
+        Its default, with ``tip_factor`` 0.3, is chosen from benchmarks/defaults.py.  Another
+        value can leave a poor star of elements at the tip (J* off by up to 1e-3 at Pe >= 1e3):
+        give ``tip_patch`` with it (docs/notes/convergence.md, "Discretisation defaults").
     tip_patch
         Radius r/h of a half circle around the tip that the mesh follows, so that the elements
         at the tip, which ``Mesh.RefineHP`` copies at every refinement level, are meshed from that
