@@ -177,8 +177,19 @@ def band_rows(table: list[dict]) -> list[dict]:
     """The choice table's rows: for each variant and each two neighbouring measured t/l_ss, the
     band between them with the larger error, dofs and memory factor of its two ends; the default
     (order 3/4, all-3D) from benchmarks/results/sheet_convergence.csv over t/l_ss in [0.02, 2],
-    where it was measured against order 4/5."""
+    where it was measured against order 4/5; the inner lever's rows from benchmarks/sheet_scale.py
+    (:func:`sheet_scale_report.choice_rows`).  A point's error is its difference from its reference
+    plus the reference's own in-plane error at its Pe (the default's in-plane mesh and orders, from
+    the 2D proxies: :func:`ngcrack.models.sheet_choice.inplane_error`), which no comparison on that
+    mesh can see."""
     import csv
+
+    from ngcrack.models.sheet_choice import CHOICE_KNOBS, inplane_error
+    from sheet_scale import done_runs
+    from sheet_scale_report import choice_rows
+
+    def bound(r: dict) -> float:
+        return abs(r["error"]) + inplane_error("sheet default", r["Pe"])
 
     rows = []
     for name, variant in VARIANTS.items():
@@ -190,19 +201,20 @@ def band_rows(table: list[dict]) -> list[dict]:
         for lo, hi in zip(ends, ends[1:]):
             both = at[lo] + at[hi]
             rows.append({"variant": name, "t_over_lss_low": lo, "t_over_lss_high": hi,
-                         "error": max(abs(r["error"]) for r in both), "ndof": max(r["ndof"] for r in both),
+                         "error": max(bound(r) for r in both), "ndof": max(r["ndof"] for r in both),
                          "memory_factor": max(r["peak_rss_gib"] / r["memory_estimate_gib"] for r in both),
                          "points": len(both), "faces": "+".join(sorted({r["faces"] for r in both})),
-                         **{k: variant.get(k, "") for k in ("order", "maxh", "tip_maxh", "surface_layer",
-                                                            "layer_ratio", "max_layers")}})
+                         **{k: variant.get(k, "") for k in CHOICE_KNOBS}})
     with open(RESULTS / "sheet_convergence.csv") as fh:
         default = [r for r in csv.DictReader(fh) if r["variant"] == "order 3/4" and r["thickness"] in ("0.02", "0.2")]
     rows.append({"variant": "default", "t_over_lss_low": 0.02, "t_over_lss_high": 2.0,
-                 "error": max(abs(float(r["change_to_reference"])) for r in default),
+                 "error": max(abs(float(r["change_to_reference"])) + inplane_error("sheet default", float(r["Pe"]))
+                              for r in default),
                  "ndof": max(int(r["ndof"]) for r in default),
                  "memory_factor": max(float(r["peak_rss_gib"]) / float(r["memory_estimate_gib"]) for r in default),
                  "points": len(default), "faces": "+".join(sorted({r["faces"] for r in default})),
-                 **{k: "" for k in ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio", "max_layers")}})
+                 **{k: "" for k in CHOICE_KNOBS}})
+    rows += [{**row, **{k: row.get(k, "") for k in CHOICE_KNOBS}} for row in choice_rows(done_runs())]
     return rows
 
 

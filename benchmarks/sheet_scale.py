@@ -77,6 +77,27 @@ LEVER = [  # (label, t/h, Pe, faces, options)
     ("lever, finer plane", 1.0, 1000.0, "immersed", {**LAW_LEVER, "tip_maxh": 0.025}),
     ("lever, finer plane", 1.0, 3000.0, "immersed", {**LAW_LEVER, "tip_maxh": 0.025}),
 ]
+INNER = {"core_radius": 1.0, "outer_order": 2, "surface_layer": 0.25, "layer_ratio": 0.2, "max_layers": 7,
+         "tip_depth": 0.01, "tip_patch": 0.1, "tip_maxh": 0.1, "maxh": 1.0, "inner_radius": 0.1}
+"""The inner lever: the core's orders lowered to 2/3 beyond r = 1 (not 1/2: on this plane's elements of
+size 1 that moves the thickness mean by 1.4e-3 between neighbouring meshes at t/h = 1, where r = 1 is no
+more than t), raised to 4/5 from l_ss to r = 0.1 (where the
+fields pass from drained to undrained, nearly incompressible in the sheet's interior), the in-plane mesh
+with its tip star fixed by a circle of r = 0.1 (``tip_patch``: without it J* scatters by up to 1e-3
+between meshes at Pe >= 1e3, benchmarks/sheet_inplane.py) and 7 x3 layers graded by 5 from 0.25 l_ss."""
+INNER_REFERENCE = {**INNER, "order": 4, "inner_order": 5, "memory_limit": 21.0}
+INNER_BAND_REFERENCE = {**INNER, "inner_order": 5, "memory_limit": 21.0}
+INNER_CASES = [(1.0, 1000.0), (1.0, 10000.0), (0.1, 10000.0), (0.1, 100000.0), (0.05, 4000.0), (0.1, 1000.0),
+               (0.1, 100.0), (1.0, 20.0), (0.2, 10.0)]
+INNER_PARTS = [  # (label, options): at each case; the references alone on the machine (up to 19 GiB)
+    ("inner lever", INNER),
+    ("inner lever, tip_maxh 0.08", {**INNER, "tip_maxh": 0.08}),
+    ("inner reference", INNER_REFERENCE),
+    ("inner reference, band 5/6", INNER_BAND_REFERENCE),
+]
+INNER_SKIP = {("inner reference", 1.0, 10000.0), ("inner reference", 0.1, 10000.0),
+              ("inner reference", 0.1, 100000.0)}  # 290-330k dofs: beyond the machine's 23 GiB (at 267k: 20.5)
+"""The cases without the full reference; they get the band 5/6 one (the core's order not raised)."""
 LAW = [(t, pe, faces) for faces in ("immersed", "not-immersed") for t, pe in  # the ends of each curve first
        ((1.0, 1000.0), (1.0, 10000.0), (0.1, 10000.0), (0.1, 100000.0), (1.0, 3000.0), (0.1, 30000.0))]
 
@@ -130,7 +151,22 @@ def done_runs() -> dict[str, dict]:
 def cases(part: str) -> list[tuple[str, dict]]:
     if part == "lever":
         return [(label, {"thickness": t, "Pe": pe, "faces": faces, **opts}) for label, t, pe, faces, opts in LEVER]
-    return [("lever", {"thickness": t, "Pe": pe, "faces": faces, **LAW_LEVER}) for t, pe, faces in LAW]
+    if part == "inner":
+        out = [(label, {"thickness": t, "Pe": pe, "faces": "immersed", **opts})
+               for label, opts in INNER_PARTS for t, pe in INNER_CASES
+               if (label, t, pe) not in INNER_SKIP
+               and (label != "inner reference, band 5/6" or ("inner reference", t, pe) in INNER_SKIP)]
+        out += [(label, {"thickness": 1.0, "Pe": 10000.0, "faces": "not-immersed", **INNER, **extra})
+                for label, extra in (("inner lever", {}), ("inner lever, tip_maxh 0.08", {"tip_maxh": 0.08}))]
+        out += [(f"inner lever, tip_maxh {size:g}", {"thickness": 0.05, "Pe": 4000.0, "faces": "immersed",
+                                                     **INNER, "tip_maxh": size}) for size in (0.05, 0.04)]
+        out += [(f"inner lever, outer 1/2{', tip_maxh 0.08' if size != 0.1 else ''}",  # why outer_order is 2
+                 {"thickness": 1.0, "Pe": 1000.0, "faces": "immersed", **INNER, "outer_order": 1, "tip_maxh": size})
+                for size in (0.1, 0.08)]
+        return out
+    if part == "old law":
+        return [("lever", {"thickness": t, "Pe": pe, "faces": faces, **LAW_LEVER}) for t, pe, faces in LAW]
+    return [("inner lever", {"thickness": t, "Pe": pe, "faces": faces, **INNER}) for t, pe, faces in LAW]
 
 
 def solve_part(part: str, only: str | None = None) -> None:
@@ -153,7 +189,7 @@ def solve_part(part: str, only: str | None = None) -> None:
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--one", default=None, help=argparse.SUPPRESS)
-    parser.add_argument("--part", choices=("lever", "law"), default=None)
+    parser.add_argument("--part", choices=("lever", "inner", "law"), default=None)
     parser.add_argument("--only", default=None, help="only the cases of this label or face case")
     parser.add_argument("--write", action="store_true", help="write the CSV files and the page's tables")
     args = parser.parse_args()

@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 
 from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
-from sheet_scale import LAW_LEVER
 
 HERE = Path(__file__).parent
 RESULTS = HERE / "results"
@@ -66,21 +65,33 @@ def recovery_depth(row: dict, fraction: float = 0.5) -> float:
     return math.nan
 
 
+REFERENCE_LABELS = ("all-3D", "inner reference", "inner reference, band 5/6")
+"""The references of the lever table, in order of preference: the all-3D solve (the lever part), the
+inner lever's richer solves (the inner part: order 4/5 with 5/6 in the inner tier; 3/4 with 5/6 where
+that does not fit the machine)."""
+
+
 def lever_rows(runs: dict[str, dict]) -> list[dict]:
-    """The lever table: each lever-part run with its error against the reference of its t/l_ss
-    (the all-3D solve where it ran, else the richest lever run, named)."""
-    from sheet_scale import LEVER
+    """The lever table: each run of the lever and inner parts with its error against the reference
+    of its case (:data:`REFERENCE_LABELS`, the first that ran; else the richest run, named).  The
+    lever part's and the inner part's runs are compared within their own part: their in-plane meshes
+    differ."""
+    from sheet_scale import cases
 
     rows = []
     by_case: dict[tuple, list[tuple[str, dict]]] = {}
-    for label, t, pe, faces, opts in LEVER:
-        key = json.dumps({"thickness": t, "Pe": pe, "faces": faces, **opts}, sort_keys=True)
-        if key in runs:
-            by_case.setdefault((t, pe, faces), []).append((label, runs[key]))
-    for (t, pe, faces), items in by_case.items():
+    for part in ("lever", "inner"):
+        for label, options in cases(part):
+            key = json.dumps(options, sort_keys=True)
+            if key in runs:
+                by_case.setdefault((part, options["thickness"], options["Pe"], options["faces"]), []).append(
+                    (label, runs[key]))
+    for (_, t, pe, faces), items in by_case.items():
         solved = [(label, r) for label, r in items if "error" not in r]
-        full = [(label, r) for label, r in solved if label == "all-3D"]
-        ref_label, ref = full[0] if full else max(solved, key=lambda item: item[1]["ndof"])
+        if not solved:
+            continue
+        preferred = [item for name in REFERENCE_LABELS for item in solved if item[0] == name]
+        ref_label, ref = preferred[0] if preferred else max(solved, key=lambda item: item[1]["ndof"])
         for label, r in items:
             ok = "error" not in r
             rows.append({"thickness": t, "Pe": pe, "faces": faces, "t_over_lss": t * pe, "variant": label,
@@ -92,28 +103,91 @@ def lever_rows(runs: dict[str, dict]) -> list[dict]:
     return rows
 
 
-def plane_changes(runs: dict[str, dict]) -> tuple[dict, float]:
-    """The in-plane refinement of the lever: {(faces, t/h, Pe): J*/J_e(tip_maxh halved) - J*/J_e}
-    where it was solved, and q, the ratio of the second halving's change to the first's where both
-    were (the geometric series' ratio: what is left after the first halving is about
-    q/(1 - q) times its change)."""
-    by_case: dict[tuple, dict[float, float]] = {}
-    for r in runs.values():
+def inner_bars(runs: dict[str, dict]) -> dict[tuple, float]:
+    """The inner lever's discretisation bar at each case where it was checked, {(faces, t/h, Pe): bar}:
+    the larger of its difference from the case's reference (the richer orders on its mesh) and its
+    change on the neighbouring mesh (tip_maxh 0.08 for 0.1), where each ran."""
+    from sheet_scale import INNER, cases
+
+    lever_key = {"thickness", "Pe", "faces", *INNER}
+    by_case: dict[tuple, dict[str, float]] = {}
+    for label, options in cases("inner"):
+        run = runs.get(json.dumps(options, sort_keys=True))
+        if run is None or "error" in run or "outer 1/2" in label:  # the outer-order check is not the lever
+            continue
+        by_case.setdefault((options["faces"], options["thickness"], options["Pe"]), {})[label] = run["J_over_Je"]
+    for r in runs.values():  # the lever itself at each case (the law part's runs too)
         o = r["options"]
-        if "error" in r or not str(r.get("label", "")).startswith("lever") or "core_radius" not in o:
-            continue
-        rest = {k: v for k, v in o.items() if k not in ("thickness", "Pe", "faces", "tip_maxh")}
-        if rest != LAW_LEVER:
-            continue
-        by_case.setdefault((o["faces"], o["thickness"], o["Pe"]), {})[o.get("tip_maxh", 0.05)] = r["J_over_Je"]
-    changes, ratios = {}, []
+        if "error" not in r and set(o) == lever_key and all(o[k] == v for k, v in INNER.items()):
+            by_case.setdefault((o["faces"], o["thickness"], o["Pe"]), {})["inner lever"] = r["J_over_Je"]
+    bars = {}
     for key, js in by_case.items():
-        sizes = sorted(js, reverse=True)
-        if len(sizes) >= 2:
-            changes[key] = js[sizes[1]] - js[sizes[0]]
-        if len(sizes) >= 3:
-            ratios.append((js[sizes[2]] - js[sizes[1]]) / (js[sizes[1]] - js[sizes[0]]))
-    return changes, max(ratios, default=0.5)
+        if "inner lever" not in js:
+            continue
+        changes = [abs(js[name] - js["inner lever"]) for name in js if name != "inner lever"]
+        if changes:
+            bars[key] = max(changes)
+    return bars
+
+
+def inplane_error(pe: float, variant: str = "inner lever") -> float:
+    """The in-plane error of ``variant``'s plane at the sheet's Pe from its 2D proxies
+    (benchmarks/results/sheet_inplane.csv, benchmarks/sheet_inplane.py): the larger of the
+    plane-stress and plane-strain strips' ``worst_error`` (against the converged reference, over the
+    neighbouring meshes) at the two measured Pe around ``pe``."""
+    import csv
+
+    with open(RESULTS / "sheet_inplane.csv", newline="") as fh:
+        rows = [r for r in csv.DictReader(fh) if r["variant"] == variant]
+    measured = sorted({float(r["Pe_sheet"]) for r in rows})
+    below = max([p for p in measured if p <= pe * (1 + 1e-9)], default=measured[0])
+    above = min([p for p in measured if p >= pe * (1 - 1e-9)], default=measured[-1])
+    return max(float(r["worst_error"]) for r in rows if float(r["Pe_sheet"]) in (below, above))
+
+
+def point_bar(bars: dict[tuple, float], faces: str, t: float, pe: float) -> tuple[float, str]:
+    """The bar of a law point: the larger of its 3D checks (:func:`inner_bars`: its own where it was
+    checked, else the largest checked at its t/h, either face case, else the largest checked anywhere)
+    and the in-plane error of its Pe (:func:`inplane_error`); with where it came from."""
+    proxy = inplane_error(pe)
+    if (faces, t, pe) in bars:
+        checked, source = bars[(faces, t, pe)], "own"
+    elif same := [b for (_, tc, _), b in bars.items() if tc == t]:
+        checked, source = max(same), f"largest at t/h = {t:g}"
+    else:
+        checked, source = max(bars.values(), default=math.nan), "largest checked"
+    return (checked, source) if checked >= proxy else (proxy, "in-plane (2D proxies)")
+
+
+CHOICE_VARIANT = "core 1 + inner 4/5"
+
+
+def choice_rows(runs: dict[str, dict]) -> list[dict]:
+    """The choice table's rows of the inner lever (ngcrack/models/sheet_choice_table.csv, written by
+    benchmarks/sheet_choice.py --table): for each two neighbouring t/l_ss where it was checked against
+    its reference, the band between them with the larger 3D bar (:func:`inner_bars`), dofs and memory
+    factor (peak over the memory estimate) of its ends.  Its in-plane error is not in it: the choice
+    takes it at the problem's Pe (ngcrack.models.sheet_choice.row_error)."""
+    from sheet_scale import INNER, cases
+
+    bars = inner_bars(runs)
+    at: dict[float, list[dict]] = {}
+    for label, options in cases("inner"):
+        run = runs.get(json.dumps(options, sort_keys=True))
+        key = (options["faces"], options["thickness"], options["Pe"])
+        if label != "inner lever" or run is None or "error" in run or key not in bars:
+            continue
+        bar = bars[key]
+        at.setdefault(round(options["thickness"] * options["Pe"], 9), []).append(
+            {"bar": bar, "ndof": run["ndof"], "factor": run["peak_rss_gib"] / run["memory_estimate_gib"],
+             "faces": options["faces"]})
+    ends = sorted(at)
+    settings = {k: v for k, v in INNER.items()}
+    return [{"variant": CHOICE_VARIANT, "t_over_lss_low": lo, "t_over_lss_high": hi,
+             "error": max(p["bar"] for p in at[lo] + at[hi]), "ndof": max(p["ndof"] for p in at[lo] + at[hi]),
+             "memory_factor": max(p["factor"] for p in at[lo] + at[hi]), "points": len(at[lo] + at[hi]),
+             "faces": "+".join(sorted({p["faces"] for p in at[lo] + at[hi]})), **settings}
+            for lo, hi in zip(ends, ends[1:])]
 
 
 def law_rows(runs: dict[str, dict]) -> list[dict]:
@@ -124,7 +198,7 @@ def law_rows(runs: dict[str, dict]) -> list[dict]:
     points = [runs[json.dumps(o, sort_keys=True)] for _, o in cases("law") if json.dumps(o, sort_keys=True) in runs]
     points = [p for p in points if "error" not in p]
     strips = strip_values(sorted({(p["options"]["faces"], p["options"]["Pe"]) for p in points}))
-    changes, q = plane_changes(runs)
+    bars = inner_bars(runs)
     rows = []
     for p in points:
         o = p["options"]
@@ -132,15 +206,12 @@ def law_rows(runs: dict[str, dict]) -> list[dict]:
         t, lss = o["thickness"], 1.0 / o["Pe"]
         width, depth = surface_width(p), recovery_depth(p)
         f_mean = (ps - p["J_over_Je"]) / (ps - pe)
-        own = changes.get((o["faces"], t, o["Pe"]))
-        change = abs(own) if own is not None else max(
-            [abs(c) for (_, tc, _), c in changes.items() if tc == t], default=math.nan)
-        # the bar: the first halving's change and what the geometric series leaves after it
-        f_error = change / (1 - q) / (ps - pe)
+        bar, source = point_bar(bars, o["faces"], t, o["Pe"])
+        f_error = bar / (ps - pe)
         rows.append({"faces": o["faces"], "thickness": t, "Pe": o["Pe"], "t_over_lss": t / lss,
                      "J_over_Je": p["J_over_Je"], "J_mid_over_Je": p["J_mid_over_Je"], "J_plane_stress": ps,
                      "J_plane_strain": pe, "f_mean": f_mean, "f_error": f_error,
-                     "J_change_tip_maxh_halved": own if own is not None else "",
+                     "J_bar": bar, "J_bar_source": source,
                      "f_mid": (ps - p["J_mid_over_Je"]) / (ps - pe), "one_minus_f": 1 - f_mean,
                      "deficit_width_over_lss": width / lss, "deficit_width_over_t": width / t,
                      "recovery_depth_over_lss": depth / lss, "ndof": p["ndof"], "layers": p["layers"],

@@ -342,7 +342,8 @@ def _builders(tmp_path):
         out[name] = (name, lambda v, name=name: nc.Discretization(**{name: v}))
     out["thickness"] = ("thickness", lambda v: nc.SheetProblem(peclet=1.0, thickness=v))
     out["peclet_sheet"] = ("peclet", lambda v: nc.SheetProblem(peclet=v, thickness=0.1))
-    for name in ("surface_layer", "layer_ratio", "max_layers", "memory_limit_gib", "core_radius"):
+    for name in ("surface_layer", "layer_ratio", "max_layers", "memory_limit_gib", "core_radius", "inner_radius",
+                 "inner_from", "inner_order"):
         out[name] = (name, lambda v, name=name: nc.SheetDiscretization(**{name: v}))
     # outer_order <= order besides its range: checked at the order that admits the whole range
     out["outer_order"] = ("outer_order", lambda v: nc.SheetDiscretization(order=RANGES["order"].high,

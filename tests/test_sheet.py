@@ -429,19 +429,44 @@ def test_run_model_sheet_records_the_options_given(capsys):
 def test_sheet_choice_is_the_cheapest_measured_one_that_fits():
     """Where the table holds the case, the choice is a measured row meeting tol with its safety
     factor, of fewest dofs; where no row holds, the default; a refusal where nothing fits."""
-    from ngcrack.models.sheet_choice import SAFETY, sheet_choice, table_rows
+    from ngcrack.models.sheet_choice import SAFETY, row_error, sheet_choice, table_rows
 
-    thick = nc.SheetProblem(peclet=4000.0, thickness=0.05)  # t/l_ss = 200: the default needs 11.4 GiB
+    thick = nc.SheetProblem(peclet=1e4, thickness=1.0)  # t/l_ss = 1e4: the default needs 11.4 GiB
     choice = sheet_choice(thick, 1e-3, limit_gib=10.0)
     assert choice.source == "table" and choice.memory_gib <= 10.0
-    assert SAFETY * abs(choice.measured_error) <= 1e-3 and choice.band[0] <= 200 <= choice.band[1]
-    holding = [r for r in table_rows() if r["t_over_lss_low"] <= 200 <= r["t_over_lss_high"]
-               and SAFETY * r["error"] <= 1e-3]
+    assert SAFETY * max(abs(choice.measured_error), choice.inplane_error) <= 1e-3
+    assert choice.band[0] <= 1e4 <= choice.band[1]
+    holding = [r for r in table_rows() if r["t_over_lss_low"] <= 1e4 <= r["t_over_lss_high"]
+               and SAFETY * row_error(r, thick.peclet) <= 1e-3]
     assert choice.variant in {r["variant"] for r in holding}
+    assert {"measured_error", "inplane_error"} <= set(choice.summary())
     outside = sheet_choice(nc.SheetProblem(peclet=1e5, thickness=1.0), 1e-3, limit_gib=1e9)  # t/l_ss = 1e5
     assert outside.source == "default" and "outside the bands" in outside.note
     with pytest.raises(MemoryError, match=r"would need about .* GiB .* against the limit 0.001 GiB"):
         sheet_choice(thick, 1e-3, limit_gib=1e-3)
+
+
+@pytest.mark.unit
+def test_sheet_choice_holds_a_row_only_where_its_plane_is_accurate_at_the_problems_pe():
+    """The in-plane error grows with Pe whatever t/l_ss: a row holds at a Pe only where its plane's
+    in-plane error there (the 2D proxies, sheet_inplane_table.csv) is within tol / SAFETY too, so the
+    same t/l_ss can be served at a low Pe and not at a high one."""
+    from ngcrack.models.sheet_choice import inplane_error, row_error, row_plane, table_rows
+
+    assert row_plane({}) == "sheet default" and row_plane({"maxh": 1.0, "tip_maxh": 0.1}) == "sheet coarse plane"
+    assert row_plane({"order": 2}) == "sheet order 2" and row_plane({"inner_radius": 0.1, "maxh": 1.0}) == "inner lever"
+    assert row_plane({"maxh": 1.0}) == "other"
+    assert inplane_error("other", 1e3) == max(inplane_error("sheet default", 1e3),
+                                              inplane_error("sheet coarse plane", 1e3))
+    assert inplane_error("sheet default", 1e4) > 3 * inplane_error("sheet default", 1.0)
+    assert inplane_error("sheet default", 30.0) == max(inplane_error("sheet default", 10.0),
+                                                       inplane_error("sheet default", 100.0))
+    assert inplane_error("sheet default", 1e7) == inplane_error("sheet default", 1e5)  # beyond: the nearest
+    row = next(r for r in table_rows() if r["settings"] == {} or r["variant"] == "5 layers")
+    assert row_error(row, 1e5) >= inplane_error(row_plane(row["settings"]), 1e5)
+    assert row_error(row, 1e5) >= abs(row["error"])
+    with pytest.raises(ValueError, match="plane = 'nowhere'"):
+        inplane_error("nowhere", 1.0)
 
 
 @pytest.mark.integration
@@ -491,9 +516,9 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 def test_sheet_map_ships_and_interpolates():
     """The shipped map (benchmarks/sheet_map.py -> ngcrack/io/data/sheet_map.csv, with its far end
     benchmarks/sheet_scale.py -> ngcrack/io/data/sheet_scale.csv): f grows with t/l_ss from plane
-    stress (0) toward plane strain (1), past it at t/l_ss = 1e4 on the sheet's in-plane mesh
-    (1.01-1.03, with bars from that mesh's refinement that cover 1), held beyond with 1 within its
-    bar, and every value carries its source."""
+    stress (0) toward plane strain (1), below it at t/l_ss = 1e4 by more than its bar (0.981 and
+    0.994 at t/h = 0.1, bars 0.0012: 1 - f ~ (t/l_ss)^-1/2), held beyond with 1 within its bar, and
+    every value carries its source."""
     from ngcrack.io.tables import sheet_fraction
 
     table = sheet_fraction()
@@ -502,8 +527,8 @@ def test_sheet_map_ships_and_interpolates():
         assert abs(small) < 0.05 and "plane stress" in source
         values = [table(faces, x, 0.1)[0] for x in (1.0, 10.0, 100.0, 1e3, 1e4)]
         assert values[0] < values[1] < values[2] < values[3] < values[4]
-        assert values[2] < 1.0 < values[4] < 1.05
-        assert abs(values[4] - 1) <= table(faces, 1e4, 0.1)[1]  # the far end's own bar
+        assert values[4] < 1.0 and 1.0 - values[4] < 0.03
+        assert 0 < table(faces, 1e4, 0.1)[1] < 1.0 - values[4]  # the far end's own bar does not reach 1
         far, error, source = table(faces, 1e6, 0.1)
         assert "held" in source and far == values[4] and abs(far - 1) <= error < 0.1
         assert table(faces, 10.0, 0.1)[2] == "map"

@@ -115,31 +115,32 @@ def test_toughness_uses_the_sheet_map_at_any_nu_in_its_range():
 
 @pytest.mark.unit
 def test_sheet_choice_serves_what_its_measurements_hold_within_10_gib():
-    """The sheet the default refused (t/l_ss = 200 at t/h = 0.05) and every measured t/l_ss up to
-    1000 get a measured row meeting 1e-3 with its safety factor within 10 GiB.  Asked for more than
-    the table holds, the default, and its refusal where it needs more than 10 GiB: with the estimate
-    and the --tol the table serves there (and that --tol is served); beyond the measured t/l_ss
-    with the range the table covers."""
-    from ngcrack.models.sheet_choice import SAFETY, sheet_choice, table_rows
+    """Where a measured row meets 1e-3 at the problem's Pe (3 times the larger of its error and its
+    plane's in-plane error there), the choice is such a row within 10 GiB: the inner lever from
+    t/l_ss = 2 to 1e4 at Pe 10 to 1e4.  Where none does (t/l_ss = 200-1000, whose band rests on the
+    inner lever's 1.4e-3 at t/h = 0.05, and every default-plane row at Pe = 4000), the default, and
+    its refusal where it needs more than 10 GiB: with the estimate and the --tol the table serves
+    there at this Pe (and that --tol is served); beyond the measured t/l_ss with the range the table
+    covers."""
+    from ngcrack.models.sheet_choice import SAFETY, row_error, sheet_choice, table_rows
 
-    for t, pe, faces in ((0.05, 4000.0, "immersed"), (0.1, 1e3, "not-immersed"), (0.25, 1e3, "immersed"),
-                         (0.3, 1e3, "not-immersed"), (1.0, 1e3, "immersed")):
+    for t, pe, faces in ((0.2, 10.0, "immersed"), (0.1, 1e3, "not-immersed"), (1.0, 1e3, "immersed"),
+                         (0.1, 1e4, "immersed"), (1.0, 1e4, "not-immersed")):
         problem = nc.SheetProblem(peclet=pe, thickness=t, faces=faces)
         choice = sheet_choice(problem, 1e-3, limit_gib=10.0)
         assert choice.source == "table" and choice.memory_gib <= 10.0
-        assert SAFETY * abs(choice.measured_error) <= 1e-3
+        assert SAFETY * max(abs(choice.measured_error), choice.inplane_error) <= 1e-3 * (1 + 1e-9)
         assert choice.band[0] <= problem.t_over_lss <= choice.band[1]
+        assert choice.variant == "core 1 + inner 4/5"
     thick = nc.SheetProblem(peclet=4000.0, thickness=0.05)
     here = [r for r in table_rows() if r["t_over_lss_low"] <= 200 <= r["t_over_lss_high"]]
-    loosest = min(SAFETY * abs(r["error"]) for r in here)
-    assert loosest > 1e-4
-    with pytest.raises(MemoryError, match=rf"hold for --tol {loosest:.2g} and looser.*against the limit 10 GiB"):
-        sheet_choice(thick, 1e-4, limit_gib=10.0)
+    loosest = min(SAFETY * row_error(r, thick.peclet) for r in here)
+    assert loosest > 1e-3
+    with pytest.raises(MemoryError, match=rf"hold for --tol {loosest:.2g} and looser.*at Pe = 4000.*against the "
+                                          r"limit 10 GiB"):
+        sheet_choice(thick, 1e-3, limit_gib=10.0)
     served = sheet_choice(thick, 1.01 * loosest, limit_gib=10.0)
     assert served.source == "table" and served.memory_gib <= 10.0
-    # between 1e3 and 1e4 only the core lever's row (benchmarks/sheet_scale.py), for a looser --tol
-    with pytest.raises(MemoryError, match=r"t/l_ss = 2000.*hold for --tol 0.0071 and looser \('core 1 \+ layers"):
-        sheet_choice(nc.SheetProblem(peclet=1e3, thickness=2.0), 1e-3, limit_gib=10.0)
     with pytest.raises(MemoryError, match=r"t/l_ss = 100000, its rows cover t/l_ss in \[0.02, 10000\]"):
         sheet_choice(nc.SheetProblem(peclet=1e4, thickness=10.0), 1e-3, limit_gib=10.0)
 
@@ -154,14 +155,14 @@ def test_sweep_takes_the_choice_of_run_point_by_point():
     from ngcrack.inputs.sheet import SheetDiscretization
     from ngcrack.models.sheet_choice import sheet_choice
 
-    problems = [nc.SheetProblem(peclet=4000.0, thickness=0.05), nc.SheetProblem(peclet=10.0, thickness=0.1)]
+    problems = [nc.SheetProblem(peclet=4000.0, thickness=0.05), nc.SheetProblem(peclet=10.0, thickness=0.2)]
     disc = SheetDiscretization()
     pairs = sweep_choices(Namespace(tol=1e-4, tol_given=False), problems, disc, {})
     for problem, chosen in pairs:
         from dataclasses import replace
 
-        assert chosen == replace(disc, **sheet_choice(problem, 1e-3, base=disc).settings)
-    assert pairs[0][1] != disc  # t/l_ss = 200: not the default
+        assert chosen == replace(disc, **sheet_choice(problem, 1e-3, base=disc, refuse=False).settings)
+    assert pairs[1][1] != disc  # t/l_ss = 1 at Pe = 10: the inner lever, not the default
     given = SheetDiscretization(order=2)
     assert [d for _, d in sweep_choices(Namespace(tol=1e-4, tol_given=False), problems, given, {"order": 2})] \
         == [given, given]

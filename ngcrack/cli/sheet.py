@@ -105,11 +105,13 @@ def sheet_choice_text(c: dict) -> str:
     """What the sheet's choice (the JSON ``tol_choice``) chose, for the progress line."""
     if c["source"] != "table":
         return c.get("note", c["source"])
-    knobs = ", ".join(f"{k} {c[k]:g}" for k in ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio",
-                                                "max_layers") if k in c)
+    from ..models.sheet_choice import CHOICE_KNOBS
+
+    knobs = ", ".join(f"{k} {c[k]:g}" for k in CHOICE_KNOBS if k in c)
+    inplane = f", in-plane error {c['inplane_error']:.1e} at this Pe" if c.get("inplane_error") is not None else ""
     return (f"the table's {c['variant']!r} ({knobs or 'the default'}), {c['ndof']} dofs, about "
             f"{c['memory_estimate_gib']:.1f} GiB; measured error {c['measured_error']:.1e} over t/l_ss in "
-            f"[{c['t_over_lss_band'][0]:g}, {c['t_over_lss_band'][1]:g}]")
+            f"[{c['t_over_lss_band'][0]:g}, {c['t_over_lss_band'][1]:g}]{inplane}")
 
 
 def text_lines(result, cost_line: str) -> list[str]:

@@ -402,7 +402,8 @@ class SheetFraction:
     (as t/l_ss grows the sheet and the plane-strain strip tend to the same fast limit, so f -> 1),
     the curve's change over its last computed decade and half the spread between the thicknesses
     (and every bar at least the discretisation bar of the computed points near this t/l_ss,
-    :meth:`point_error`):
+    :meth:`point_error`: a point's own ``f_error``, or for a point of the default in-plane mesh its
+    in-plane error at its Pe over J_ps - J_pe, which grows with Pe: :func:`_inplane_f_error`):
     1 - f follows no power law there (it changes sign; docs/guide/sheet.md, "The large-t/l_ss
     law").  Only where no curve reaches this t/l_ss (a map without its far end), 1 - f follows the
     power law A (t/l_ss)^b fitted (least squares in log-log) to the points at t/l_ss >=
@@ -436,7 +437,7 @@ class SheetFraction:
                     if r.get("status", "ok") == "ok" and r["f_mean"] not in ("", "nan"):
                         key = (r["faces"], float(r["thickness"]), float(r["t_over_lss"]))
                         rows[key] = float(r["f_mean"])
-                        errors[key] = float(r.get("f_error") or 0.0)
+                        errors[key] = float(r.get("f_error") or 0.0) or _inplane_f_error(r)
         return cls(rows=tuple((*key, f) for key, f in rows.items()),
                    errors=tuple((*key, e) for key, e in errors.items() if e > 0))
 
@@ -521,6 +522,21 @@ class SheetFraction:
             except ValueError:
                 error = abs(f)
         return f, max(error, self.point_error(faces, x)), "map" if "map" in sources else sources.pop()
+
+
+def _inplane_f_error(row: dict) -> float:
+    """The bar in f of a map point solved on the sheet's default in-plane mesh (a row without its own
+    ``f_error``): the in-plane error of that mesh at the point's Pe (the 2D proxies,
+    :func:`ngcrack.models.sheet_choice.inplane_error`) over J_ps - J_pe; 0 without the columns."""
+    try:
+        pe, gap = float(row["Pe"]), float(row["J_plane_stress"]) - float(row["J_plane_strain"])
+    except (KeyError, TypeError, ValueError):
+        return 0.0
+    if not (math.isfinite(pe) and gap > 0):
+        return 0.0
+    from ..models.sheet_choice import inplane_error
+
+    return inplane_error("sheet default", pe) / gap
 
 
 @cache

@@ -3,8 +3,14 @@ within the memory limit (``ngcrack run --model sheet``, as the strip's ``--tol``
 
 The table ``ngcrack/models/sheet_choice_table.csv`` (written by ``benchmarks/sheet_choice.py --table``)
 holds, for bands of t/l_ss, the discretisations verified at both ends of the band against a
-reference, with the larger |J*/J_e - reference| of the thickness mean; a row holds for ``tol``
-when :data:`SAFETY` times that error is at most ``tol``.  Among the rows that hold for the
+reference, with the larger |J*/J_e - reference| of the thickness mean plus the reference's own
+in-plane error; a row holds for ``tol`` when :data:`SAFETY` times its error at the problem's Pe
+(:func:`row_error`: the table's error, or the in-plane error of the row's plane at that Pe where it
+is larger) is at most ``tol``.  The in-plane error grows with Pe whatever t/l_ss (the fields pass
+from drained to undrained within r ~ l_ss of the front), so a row measured at one Pe does not hold
+at any other: ``ngcrack/models/sheet_inplane_table.csv`` (written by ``benchmarks/sheet_inplane.py``)
+holds it, measured on the sheet's 2D proxies (the plane-stress and plane-strain strips on the
+sheet's in-plane mesh and orders, against a converged reference).  Among the rows that hold for the
 problem's t/l_ss and ``tol``, the choice is the one of fewest estimated dofs for this problem
 (:func:`ngcrack.models.sheet.sheet_ndof`) whose memory estimate
 (:func:`ngcrack.models.sheet.memory_estimate`) fits the limit; where no row holds, the default
@@ -19,16 +25,18 @@ import io
 from dataclasses import dataclass, field
 from importlib import resources
 
-__all__ = ["SHEET_TOLERANCE", "SAFETY", "SheetChoice", "sheet_choice", "table_rows", "CHOICE_KNOBS"]
+__all__ = ["SHEET_TOLERANCE", "SAFETY", "SheetChoice", "sheet_choice", "table_rows", "CHOICE_KNOBS", "inplane_error",
+           "row_plane", "row_error"]
 
 SHEET_TOLERANCE = 1e-3
 """The accuracy asked for on the thickness mean J*/J_e by default."""
 SAFETY = 3.0
 """A row holds for ``tol`` when this times its error against the reference is at most ``tol``."""
-CHOICE_KNOBS = ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio", "max_layers", "core_radius",
-                "outer_order")
+CHOICE_KNOBS = ("order", "maxh", "tip_maxh", "tip_depth", "tip_patch", "surface_layer", "layer_ratio", "max_layers",
+                "core_radius", "outer_order", "inner_radius", "inner_from", "inner_order")
 """The SheetDiscretization fields a row of the table sets (empty: the default's)."""
 TABLE = "sheet_choice_table.csv"
+INPLANE_TABLE = "sheet_inplane_table.csv"
 
 
 def table_rows() -> tuple[dict, ...]:
@@ -43,12 +51,55 @@ def table_rows() -> tuple[dict, ...]:
         for knob in CHOICE_KNOBS:
             if row.get(knob, "") != "":
                 value = float(row[knob])
-                settings[knob] = int(value) if knob in ("order", "max_layers", "outer_order") else value
+                settings[knob] = int(value) if knob in ("order", "max_layers", "outer_order", "inner_order") else value
         rows.append({"variant": row["variant"], "t_over_lss_low": float(row["t_over_lss_low"]),
                      "t_over_lss_high": float(row["t_over_lss_high"]), "error": float(row["error"]),
                      "ndof": int(row["ndof"]), "memory_factor": float(row["memory_factor"]),
                      "settings": settings})
     return tuple(rows)
+
+
+def _inplane_rows() -> tuple[dict, ...]:
+    text = resources.files(__package__).joinpath(INPLANE_TABLE).read_text()
+    lines = "".join(line for line in text.splitlines(True) if not line.startswith("#"))
+    return tuple({"plane": r["plane"], "Pe": float(r["Pe"]), "error": float(r["error"])}
+                 for r in csv.DictReader(io.StringIO(lines)))
+
+
+def row_plane(settings: dict) -> str:
+    """The in-plane discretisation of a row's settings, as ``sheet_inplane_table.csv`` names it:
+    ``inner lever`` (an inner tier), ``sheet order 2`` (order 2/3 on the default's mesh), ``sheet
+    coarse plane`` (maxh 1, tip_maxh 0.1), ``sheet default`` (the default's in-plane mesh), or
+    ``other`` (any other: the larger of the default's and the coarse plane's errors)."""
+    if settings.get("inner_radius") is not None:
+        return "inner lever"
+    if settings.get("order", 3) == 2:
+        return "sheet order 2" if "maxh" not in settings and "tip_maxh" not in settings else "other"
+    plane = (settings.get("maxh", 0.5), settings.get("tip_maxh", 0.05))
+    return {(0.5, 0.05): "sheet default", (1.0, 0.1): "sheet coarse plane"}.get(plane, "other")
+
+
+def inplane_error(plane: str, peclet: float) -> float:
+    """The in-plane error of the sheet's ``plane`` (:func:`row_plane`) at ``peclet``: the larger of
+    the two measured Pe around it in ``sheet_inplane_table.csv`` (each the larger of the plane-stress
+    and plane-strain proxies, over neighbouring meshes); beyond the measured Pe, the nearest.  For
+    ``other``, the larger of ``sheet default`` and ``sheet coarse plane``."""
+    if plane == "other":
+        return max(inplane_error("sheet default", peclet), inplane_error("sheet coarse plane", peclet))
+    rows = [r for r in _inplane_rows() if r["plane"] == plane]
+    if not rows:
+        known = sorted({r["plane"] for r in _inplane_rows()})
+        raise ValueError(f"plane = {plane!r}: not in {INPLANE_TABLE} ({known})")
+    measured = sorted({r["Pe"] for r in rows})
+    below = max([p for p in measured if p <= peclet * (1 + 1e-9)], default=measured[0])
+    above = min([p for p in measured if p >= peclet * (1 - 1e-9)], default=measured[-1])
+    return max(r["error"] for r in rows if r["Pe"] in (below, above))
+
+
+def row_error(row: dict, peclet: float) -> float:
+    """A row's error at a problem's Pe: its table error, or the in-plane error of its plane at that
+    Pe (:func:`inplane_error`) where that is larger."""
+    return max(abs(row["error"]), inplane_error(row_plane(row["settings"]), peclet))
 
 
 @dataclass(frozen=True)
@@ -63,6 +114,7 @@ class SheetChoice:
     variant: str = "default"
     band: tuple[float, float] | None = None
     measured_error: float | None = None
+    inplane_error: float | None = None
     ndof: int | None = None
     memory_gib: float | None = None
     note: str = ""
@@ -72,7 +124,8 @@ class SheetChoice:
         out: dict = {"source": self.source, "variant": self.variant, **self.settings,
                      "ndof": self.ndof, "memory_estimate_gib": self.memory_gib}
         if self.source == "table":
-            out.update({"t_over_lss_band": list(self.band or ()), "measured_error": self.measured_error})
+            out.update({"t_over_lss_band": list(self.band or ()), "measured_error": self.measured_error,
+                        "inplane_error": self.inplane_error})
         if self.note:
             out["note"] = self.note
         return out
@@ -95,7 +148,7 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
     limit = min(base.memory_limit_gib, available_gib()) if limit_gib is None else limit_gib
     x = problem.t_over_lss
     holding = [r for r in table_rows() if r["t_over_lss_low"] * (1 - 1e-9) <= x <= r["t_over_lss_high"] * (1 + 1e-9)
-               and SAFETY * abs(r["error"]) <= tol * (1 + 1e-9)]
+               and SAFETY * row_error(r, problem.peclet) <= tol * (1 + 1e-9)]
     candidates: list[tuple[dict | None, SheetDiscretization]] = [(r, replace(base, **r["settings"])) for r in holding]
     candidates = candidates or [(None, base)]
     tried = []
@@ -117,9 +170,9 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
                     f"{max(r['t_over_lss_high'] for r in rows):g}]")
             here = [r for r in rows if r["t_over_lss_low"] * (1 - 1e-9) <= x <= r["t_over_lss_high"] * (1 + 1e-9)]
             if here:
-                best = min(here, key=lambda r: abs(r["error"]))
-                what += (f"; there the table's rows hold for --tol {SAFETY * abs(best['error']):.2g} and looser "
-                         f"({best['variant']!r})")
+                best = min(here, key=lambda r: row_error(r, problem.peclet))
+                what += (f"; there the table's rows hold for --tol {SAFETY * row_error(best, problem.peclet):.2g} "
+                         f"and looser ({best['variant']!r} at Pe = {problem.peclet:g})")
         else:
             what = f"{row['variant']!r}: the cheapest discretisation verified for tol = {tol:g} at t/l_ss = {x:g}"
         raise MemoryError(
@@ -136,6 +189,7 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
                            note=f"{why}: the default discretisation" if why else "the default discretisation")
     return SheetChoice(tol=tol, source="table", settings=dict(row["settings"]), variant=row["variant"],
                        band=(row["t_over_lss_low"], row["t_over_lss_high"]), measured_error=row["error"],
+                       inplane_error=inplane_error(row_plane(row["settings"]), problem.peclet),
                        ndof=ndof, memory_gib=gib)
 
 
