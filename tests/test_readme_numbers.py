@@ -57,6 +57,13 @@ UNRESOLVED_RESIDUAL = 0.1
 resolved for residuals <= 2e-2 (Pe <= 10) and unresolved at 0.2-0.9 (Pe >= 1e3)."""
 
 NUMBER = r"[−+\-]?(?:\d+\.?\d*|\.\d+)(?:[eE][−+\-]?\d+)?"
+TEX_NUMBER = r"[−+\-]?\d+(?:\.\d+)?\\cdot10\^\{[−+\-]?\d+\}"
+r"""A number as the docs' LaTeX writes it, ``3.7\cdot10^{-3}`` (a placeholder ``{key!tex}``)."""
+
+
+def _tex_to_plain(text: str) -> str:
+    r"""``3.7\cdot10^{-3}`` -> ``3.7e-3``; any other text unchanged."""
+    return re.sub(r"\\cdot10\^\{([^}]*)\}", r"e\1", text)
 
 
 # -- sources ------------------------------------------------------------------------------------
@@ -216,7 +223,7 @@ class Quote:
     def parts(self):
         """``[(literal, None) | (key, kind, format)]`` of the template."""
         out, pos = [], 0
-        for m in re.finditer(r"\{([A-Za-z_][A-Za-z0-9_]*)(?:!(unresolved)|:([^}]*))?\}", self.template):
+        for m in re.finditer(r"\{([A-Za-z_][A-Za-z0-9_]*)(?:!(unresolved|tex)|:([^}]*))?\}", self.template):
             out.append(("text", self.template[pos:m.start()]))
             out.append(("value", m.group(1), m.group(2) or "number", m.group(3) or "g"))
             pos = m.end()
@@ -231,6 +238,8 @@ class Quote:
                                    for t in re.split(r"(\s+)", part[1]) if t)
             elif part[2] == "unresolved":
                 pattern += "(unresolved)"
+            elif part[2] == "tex":
+                pattern += f"({TEX_NUMBER})"
             else:
                 pattern += f"({NUMBER})"
         return re.compile(pattern)
@@ -242,6 +251,9 @@ class Quote:
                 text += part[1]
             elif part[2] == "unresolved":
                 text += "unresolved"
+            elif part[2] == "tex":  # two significant digits, as the docs write them
+                mantissa, _, exponent = f"{values.get(part[1]):.1e}".partition("e")
+                text += f"{mantissa}\\cdot10^{{{int(exponent)}}}".replace("-", self.minus)
             else:
                 v = values.get(part[1])
                 text += "unresolved" if v is None else _format(v, part[3]).replace("-", self.minus)
@@ -303,6 +315,7 @@ def check(quote: Quote) -> list[str]:
             problems.append(f"{quote.name}: {key} is quoted as {text} but {quote.source.describe()} gives "
                             f"it as unresolved ({actual!r}, residual {residual!r})")
             continue
+        text = _tex_to_plain(text)
         quoted = float(text.replace("−", "-"))
         tol = quoted_precision(text) * (1 + 1e-9) + quote.slack
         if not abs(quoted - float(actual)) <= tol:
@@ -605,3 +618,73 @@ def main(argv=None) -> int:
 if __name__ == "__main__":
     sys.path.insert(0, str(ROOT))
     sys.exit(main())
+
+SHEET = "docs/guide/sheet.md"
+SHEET_SCALE = "benchmarks/results/sheet_scale.csv"
+SHEET_INPLANE = "benchmarks/results/sheet_inplane.csv"
+SHEET_LAW = "benchmarks/results/sheet_scale_law.csv"
+SHEET_FIT = "benchmarks/results/sheet_scale_fit.csv"
+
+
+def _inner(t: str, pe: str) -> CsvRow:
+    return CsvRow(SHEET_SCALE, (("thickness", t), ("Pe", pe), ("faces", "immersed"), ("variant", "inner lever")))
+
+
+def _law(faces: str, t: str, pe: str) -> CsvRow:
+    return CsvRow(SHEET_LAW, (("faces", faces), ("thickness", t), ("Pe", pe)))
+
+
+def _fit(faces: str, t: str) -> CsvRow:
+    return CsvRow(SHEET_FIT, (("faces", faces), ("kind", "fit"), ("thickness", t)))
+
+
+QUOTES += [
+    Quote("sheet: the inner lever at t/l_ss = 1e4, t/h = 1",
+          "At $t/h = 1$ (Pe $= 10^4$) it takes {ndof:.0f} dofs, {peak_rss_gib:.2f} GiB peak and {cpu_s:.0f} s CPU "
+          "and is ${error!tex}$ from its richer solve", _inner("1.0", "10000.0"), file=SHEET),
+    Quote("sheet: the inner lever at t/l_ss = 1e4, t/h = 0.1",
+          "(Pe $= 10^5$, two more tip levels) {ndof:.0f} dofs, {peak_rss_gib:.2f} GiB and {cpu_s:.0f} s CPU, "
+          "${error!tex}$ from its richer solve", _inner("0.1", "100000.0"), file=SHEET),
+    Quote("sheet: the inner tier on the plane-strain proxy at Pe = 1e4",
+          "Pe $= 10^4$ from ${a_error!tex}$ to ${b_error!tex}$ of the reference",
+          Merged(tuple((k, CsvRow(SHEET_INPLANE, (("condition", "strain"), ("Pe_sheet", "10000.0"), ("variant", v))))
+                       for k, v in (("a", "sheet default"), ("b", "inner lever")))), file=SHEET),
+    Quote("sheet: the strip's own default on neighbouring meshes at Pe = 1e4",
+          "for the strip's own default (order 5/6), by ${scatter!tex}$ at Pe $= 10^4$",
+          CsvRow(SHEET_INPLANE, (("condition", "stress"), ("Pe_sheet", "10000.0"), ("variant", "strip default"))),
+          file=SHEET),
+    Quote("sheet: f of the large-t/l_ss law, immersed, t/h = 1",
+          "With immersed faces $f$ = {a_f_mean:.4f}, {b_f_mean:.4f} and {c_f_mean:.4f} at",
+          Merged((("a", _law("immersed", "1.0", "1000.0")), ("b", _law("immersed", "1.0", "3000.0")),
+                  ("c", _law("immersed", "1.0", "10000.0")))), file=SHEET),
+    Quote("sheet: f of the large-t/l_ss law, immersed, t/h = 0.1",
+          "($t/h = 1$), {d_f_mean:.4f}, {e_f_mean:.4f} and {f_f_mean:.4f} at $t/h = 0.1$, each within a bar",
+          Merged((("d", _law("immersed", "0.1", "10000.0")), ("e", _law("immersed", "0.1", "30000.0")),
+                  ("f", _law("immersed", "0.1", "100000.0")))), file=SHEET),
+    Quote("sheet: the exponents of the large-t/l_ss law",
+          "give $b = {a_exponent:.3f} \\pm {a_exponent_se:.3f}$ ($t/h = 1$) and ${b_exponent:.3f} \\pm "
+          "{b_exponent_se:.3f}$ ($t/h = 0.1$) for immersed faces, ${c_exponent:.2f} \\pm {c_exponent_se:.2f}$ and "
+          "${d_exponent:.2f} \\pm {d_exponent_se:.2f}$ for impermeable ones",
+          Merged((("a", _fit("immersed", "1.0")), ("b", _fit("immersed", "0.1")), ("c", _fit("not-immersed", "1.0")),
+                  ("d", _fit("not-immersed", "0.1")))), file=SHEET),
+]
+
+
+def test_the_checker_reads_the_docs_latex_numbers():
+    """``{key!tex}`` matches the docs' ``3.7\\cdot10^{-3}`` and compares it to its last digit."""
+
+    class Fixed:
+        def __init__(self, **v):
+            self.v = v
+
+        def values(self):
+            return self.v
+
+        def describe(self):
+            return "fixed"
+
+    template = "Pe $= 10^4$ from ${a_error!tex}$ to ${b_error!tex}$ of the reference"
+    number = float(_tex_to_plain(find(Quote("t", template, Fixed(), file=SHEET))[1].group(1)))
+    assert not check(Quote("t", template, Fixed(a_error=number + 4e-5, b_error=float(_tex_to_plain(
+        find(Quote("t", template, Fixed(), file=SHEET))[1].group(2)))), file=SHEET))
+    assert check(Quote("t", template, Fixed(a_error=number + 6e-5, b_error=0.0), file=SHEET))

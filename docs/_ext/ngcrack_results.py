@@ -43,6 +43,9 @@ def gen_sheet() -> None:
         "sheet_scale_fit.csv", {"faces": None, "kind": None, "thickness": "g", "t_over_lss_low": "g",
                                 "t_over_lss_high": "g", "points": ".0f", "exponent": ".3f", "exponent_se": ".3f",
                                 "A": ".3g"}))
+    _write_if_changed(GEN / "sheet_inplane.md.inc", csv_table(
+        "sheet_inplane.csv", {"condition": None, "Pe_sheet": "g", "Pe_strip": ".4g", "variant": None,
+                              "J_over_Je": ".6f", "error": "+.1e", "scatter": ".1e", "worst_error": ".1e"}))
     _write_if_changed(GEN / "sheet_choice_table.md.inc", _choice_table())
     # the map, its criterion and the applied table: committed generated pages (ngcrack_generated), checked in generate()
     _write_if_changed(GEN / "sheet_zone.md.inc", csv_table(
@@ -61,18 +64,22 @@ def gen_sheet() -> None:
 
 def _choice_table() -> str:
     """The sheet's choice table (ngcrack/models/sheet_choice_table.csv): the bands of t/l_ss, the
-    error measured at their ends and what holds for --tol 1e-3 (3 times it at most 1e-3)."""
-    import csv
+    error measured at their ends, the in-plane error of each row's plane, and the Pe at which it holds
+    for --tol 1e-3 (3 times its error at that Pe at most 1e-3: ngcrack.models.sheet_choice.row_error)."""
+    from ngcrack.models.sheet_choice import SAFETY, row_error, row_plane, table_rows
 
-    path = RESULTS.parent.parent / "ngcrack" / "models" / "sheet_choice_table.csv"
-    with open(path, newline="") as fh:
-        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
-    body = [[r["variant"], f"{float(r['t_over_lss_low']):g}-{float(r['t_over_lss_high']):g}", r.get("faces", ""),
-             r.get("points", ""), f"{float(r['error']):.1e}", "yes" if 3 * float(r["error"]) <= 1e-3 else "no",
-             r["ndof"], f"{float(r['memory_factor']):.2f}"] for r in rows]
-    return (md_table(["variant", "t/l_ss band", "faces measured", "points", "largest error", "holds for 1e-3",
-                      "ndof (largest)", "memory factor"], body)
-            + "\n(From `ngcrack/models/sheet_choice_table.csv`, written by `benchmarks/sheet_choice.py --table`.)\n")
+    measured = (1.0, 10.0, 100.0, 300.0, 1e3, 3e3, 1e4, 1e5)
+
+    def holds(row) -> str:
+        ok = [pe for pe in measured if SAFETY * row_error(row, pe) <= 1e-3]
+        return "none of " + ", ".join(f"{pe:g}" for pe in measured) if not ok else ", ".join(f"{pe:g}" for pe in ok)
+
+    body = [[r["variant"], f"{r['t_over_lss_low']:g}-{r['t_over_lss_high']:g}", f"{r['error']:.1e}",
+             row_plane(r["settings"]), holds(r), str(r["ndof"]), f"{r['memory_factor']:.2f}"] for r in table_rows()]
+    return (md_table(["variant", "t/l_ss band", "largest error at its points", "in-plane mesh",
+                      "holds for 1e-3 at Pe", "ndof (largest)", "memory factor"], body)
+            + "\n(From `ngcrack/models/sheet_choice_table.csv`, written by `benchmarks/sheet_choice.py --table`, and "
+              "`ngcrack/models/sheet_inplane_table.csv`, by `benchmarks/sheet_inplane.py`.)\n")
 
 
 def _machine_line(name: str) -> str:

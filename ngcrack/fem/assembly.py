@@ -41,8 +41,8 @@ from .newton import BoundaryJacobian, LoadPath, continuation, solve_newton
 from .sampling import element_extents
 from .solver import blas_limits, choose_inverse, solve_linear
 
-__all__ = ["CoupledProblem", "DirichletDatum", "spaces", "set_element_orders", "lower_orders", "trial_and_test", "bilinear_form",
-           "zone_transport", "set_dirichlet", "BoundaryValues", "solve_steady", "solve_coupled"]
+__all__ = ["CoupledProblem", "DirichletDatum", "spaces", "set_element_orders", "lower_orders", "trial_and_test",
+           "bilinear_form", "zone_transport", "set_dirichlet", "BoundaryValues", "solve_steady", "solve_coupled"]
 
 
 @dataclass(frozen=True, kw_only=True)
