@@ -160,6 +160,9 @@ def cases(part: str) -> list[tuple[str, dict]]:
                 for label, extra in (("inner lever", {}), ("inner lever, tip_maxh 0.08", {"tip_maxh": 0.08}))]
         out += [(f"inner lever, tip_maxh {size:g}", {"thickness": 0.05, "Pe": 4000.0, "faces": "immersed",
                                                      **INNER, "tip_maxh": size}) for size in (0.05, 0.04)]
+        out += [(f"inner lever, tip_maxh {size:g}, circle 0.05",  # finer near the front: the scatter stays
+                 {"thickness": 0.05, "Pe": 4000.0, "faces": "immersed", **INNER, "tip_maxh": size, "tip_patch": 0.05})
+                for size in (0.025, 0.02)]
         out += [("inner lever, fewer tip levels, inner 0.05",  # fewer dofs, yet a higher peak: umfpack's fill
                  {"thickness": t, "Pe": pe, "faces": "immersed", **INNER, "tip_depth": 0.1, "inner_radius": 0.05})
                 for t, pe in ((1.0, 10000.0), (0.1, 100000.0))]
