@@ -130,19 +130,13 @@ def inner_bars(runs: dict[str, dict]) -> dict[tuple, float]:
     return bars
 
 
-def inplane_error(pe: float, variant: str = "inner lever") -> float:
-    """The in-plane error of ``variant``'s plane at the sheet's Pe from its 2D proxies
-    (benchmarks/results/sheet_inplane.csv, benchmarks/sheet_inplane.py): the larger of the
-    plane-stress and plane-strain strips' ``worst_error`` (against the converged reference, over the
-    neighbouring meshes) at the two measured Pe around ``pe``."""
-    import csv
+def inplane_error(pe: float) -> float:
+    """The in-plane error of the inner lever's plane at the sheet's Pe, over its neighbouring meshes
+    too (:func:`ngcrack.models.sheet_choice.inplane_error` with ``worst``: the 2D proxies of
+    benchmarks/sheet_inplane.py)."""
+    from ngcrack.models.sheet_choice import inplane_error as table_error
 
-    with open(RESULTS / "sheet_inplane.csv", newline="") as fh:
-        rows = [r for r in csv.DictReader(fh) if r["variant"] == variant]
-    measured = sorted({float(r["Pe_sheet"]) for r in rows})
-    below = max([p for p in measured if p <= pe * (1 + 1e-9)], default=measured[0])
-    above = min([p for p in measured if p >= pe * (1 - 1e-9)], default=measured[-1])
-    return max(float(r["worst_error"]) for r in rows if float(r["Pe_sheet"]) in (below, above))
+    return table_error("inner lever", pe, worst=True)
 
 
 def point_bar(bars: dict[tuple, float], faces: str, t: float, pe: float) -> tuple[float, str]:

@@ -7,10 +7,11 @@ reference, with the larger |J*/J_e - reference| of the thickness mean plus the r
 in-plane error; a row holds for ``tol`` when :data:`SAFETY` times its error at the problem's Pe
 (:func:`row_error`: the table's error, or the in-plane error of the row's plane at that Pe where it
 is larger) is at most ``tol``.  The in-plane error grows with Pe whatever t/l_ss (the fields pass
-from drained to undrained within r ~ l_ss of the front), so a row measured at one Pe does not hold
-at any other: ``ngcrack/models/sheet_inplane_table.csv`` (written by ``benchmarks/sheet_inplane.py``)
-holds it, measured on the sheet's 2D proxies (the plane-stress and plane-strain strips on the
-sheet's in-plane mesh and orders, against a converged reference).  Among the rows that hold for the
+from drained to undrained within r ~ l_ss of the front), so a row's error at its points' Pe is not
+its error at another Pe: ``ngcrack/models/sheet_inplane_table.csv`` (written by
+``benchmarks/sheet_inplane.py``) holds the in-plane error of each plane by Pe, from the sheet's 2D
+proxies (the plane-stress and plane-strain strips on the sheet's in-plane mesh and orders, against
+a converged reference).  Among the rows that hold for the
 problem's t/l_ss and ``tol``, the choice is the one of fewest estimated dofs for this problem
 (:func:`ngcrack.models.sheet.sheet_ndof`) whose memory estimate
 (:func:`ngcrack.models.sheet.memory_estimate`) fits the limit; where no row holds, the default
@@ -62,7 +63,7 @@ def table_rows() -> tuple[dict, ...]:
 def _inplane_rows() -> tuple[dict, ...]:
     text = resources.files(__package__).joinpath(INPLANE_TABLE).read_text()
     lines = "".join(line for line in text.splitlines(True) if not line.startswith("#"))
-    return tuple({"plane": r["plane"], "Pe": float(r["Pe"]), "error": float(r["error"])}
+    return tuple({"plane": r["plane"], "Pe": float(r["Pe"]), "error": float(r["error"]), "worst": float(r["worst"])}
                  for r in csv.DictReader(io.StringIO(lines)))
 
 
@@ -79,21 +80,23 @@ def row_plane(settings: dict) -> str:
     return {(0.5, 0.05): "sheet default", (1.0, 0.1): "sheet coarse plane"}.get(plane, "other")
 
 
-def inplane_error(plane: str, peclet: float) -> float:
+def inplane_error(plane: str, peclet: float, *, worst: bool = False) -> float:
     """The in-plane error of the sheet's ``plane`` (:func:`row_plane`) at ``peclet``: the larger of
-    the two measured Pe around it in ``sheet_inplane_table.csv`` (each the larger of the plane-stress
-    and plane-strain proxies, over neighbouring meshes); beyond the measured Pe, the nearest.  For
-    ``other``, the larger of ``sheet default`` and ``sheet coarse plane``."""
+    its values at the two tabulated Pe around it in ``sheet_inplane_table.csv`` (each the larger of
+    the plane-stress and plane-strain proxies; on the plane's own mesh, or with ``worst`` over its
+    neighbouring meshes too); beyond the tabulated Pe, the nearest.  For ``other``, the larger of
+    ``sheet default`` and ``sheet coarse plane``."""
     if plane == "other":
-        return max(inplane_error("sheet default", peclet), inplane_error("sheet coarse plane", peclet))
+        return max(inplane_error("sheet default", peclet, worst=worst),
+                   inplane_error("sheet coarse plane", peclet, worst=worst))
     rows = [r for r in _inplane_rows() if r["plane"] == plane]
     if not rows:
         known = sorted({r["plane"] for r in _inplane_rows()})
         raise ValueError(f"plane = {plane!r}: not in {INPLANE_TABLE} ({known})")
-    measured = sorted({r["Pe"] for r in rows})
-    below = max([p for p in measured if p <= peclet * (1 + 1e-9)], default=measured[0])
-    above = min([p for p in measured if p >= peclet * (1 - 1e-9)], default=measured[-1])
-    return max(r["error"] for r in rows if r["Pe"] in (below, above))
+    tabulated = sorted({r["Pe"] for r in rows})
+    below = max([p for p in tabulated if p <= peclet * (1 + 1e-9)], default=tabulated[0])
+    above = min([p for p in tabulated if p >= peclet * (1 - 1e-9)], default=tabulated[-1])
+    return max(r["worst" if worst else "error"] for r in rows if r["Pe"] in (below, above))
 
 
 def row_error(row: dict, peclet: float) -> float:
