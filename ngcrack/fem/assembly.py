@@ -41,7 +41,7 @@ from .newton import BoundaryJacobian, LoadPath, continuation, solve_newton
 from .sampling import element_extents
 from .solver import blas_limits, choose_inverse, solve_linear
 
-__all__ = ["CoupledProblem", "DirichletDatum", "spaces", "set_element_orders", "lower_orders", "trial_and_test",
+__all__ = ["CoupledProblem", "DirichletDatum", "spaces", "set_element_orders", "trial_and_test",
            "bilinear_form", "zone_transport", "set_dirichlet", "BoundaryValues", "solve_steady", "solve_coupled"]
 
 
@@ -182,15 +182,6 @@ def set_element_orders(mesh, space, tiers, *, default: int) -> None:
         for node in (*el.faces, *el.edges) if mesh.dim == 3 else el.edges:
             space.SetOrder(node, p)
     space.Update()
-
-
-def lower_orders(mesh, space, elements: frozenset[int], order: int, *, full: int) -> None:
-    """Set the order of ``space`` (H1) to ``order`` on the volume ``elements`` and keep ``full``
-    on every other element's nodes (:func:`set_element_orders`), so that a face or edge an outer
-    element shares with an inner one keeps the full order."""
-    if not 1 <= order <= full:
-        raise ValueError(f"order = {order!r} of the outer elements must lie in [1, {full}]")
-    set_element_orders(mesh, space, [(elements, order)], default=full)
 
 
 def trial_and_test(fes, problem: CoupledProblem) -> tuple[dict, dict]:

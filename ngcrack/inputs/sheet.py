@@ -130,7 +130,7 @@ class SheetDiscretization:
         With ``core_radius`` (units of h) the full orders only in the core, the elements with a
         vertex closer than it to the front (the line x1 = x2 = 0); the elements wholly outside
         it get mu of order ``outer_order`` and the displacement of ``outer_order +
-        displacement_offset`` (:func:`ngcrack.fem.assembly.lower_orders`; faces and edges shared
+        displacement_offset`` (:func:`ngcrack.fem.assembly.set_element_orders`; faces and edges shared
         with the core keep the full orders).  Away from the front the sheet is in plane stress
         and smooth, and most of the factor's fill is there (benchmarks/sheet_scale.py,
         docs/guide/sheet.md, "Real sheets").  It must exceed the largest J* radius, so that the
