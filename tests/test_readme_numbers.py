@@ -543,20 +543,23 @@ def test_quote_holds(quote):
     assert not problems, "\n".join(problems)
 
 
+class Fixed:
+    """A source of fixed values, for the checker's own tests."""
+
+    def __init__(self, **v):
+        self.v = v
+
+    def values(self):
+        return self.v
+
+    def describe(self):
+        return "fixed"
+
+
 def test_the_checker_fails_on_a_drifted_number():
     """The checker is not vacuous: a quote whose number differs from the source in the last
     quoted digit fails, one that differs below it passes, a missing text fails, a template that
     matches two places fails, and a value quoted as unresolved that is resolved fails."""
-
-    class Fixed:
-        def __init__(self, **v):
-            self.v = v
-
-        def values(self):
-            return self.v
-
-        def describe(self):
-            return "fixed"
 
     text = ROOT / "README.md"
     snippet = "At Pe = 10 with immersed crack faces the tip receives J*/J_e = "
@@ -673,18 +676,7 @@ QUOTES += [
 def test_the_checker_reads_the_docs_latex_numbers():
     """``{key!tex}`` matches the docs' ``3.7\\cdot10^{-3}`` and compares it to its last digit."""
 
-    class Fixed:
-        def __init__(self, **v):
-            self.v = v
-
-        def values(self):
-            return self.v
-
-        def describe(self):
-            return "fixed"
-
     template = "Pe $= 10^4$ from ${a_error!tex}$ to ${b_error!tex}$ of the reference"
-    number = float(_tex_to_plain(find(Quote("t", template, Fixed(), file=SHEET))[1].group(1)))
-    assert not check(Quote("t", template, Fixed(a_error=number + 4e-5, b_error=float(_tex_to_plain(
-        find(Quote("t", template, Fixed(), file=SHEET))[1].group(2)))), file=SHEET))
-    assert check(Quote("t", template, Fixed(a_error=number + 6e-5, b_error=0.0), file=SHEET))
+    a, b = (float(_tex_to_plain(g)) for g in find(Quote("t", template, Fixed(), file=SHEET))[1].groups())
+    assert not check(Quote("t", template, Fixed(a_error=a + 4e-5, b_error=b), file=SHEET))
+    assert check(Quote("t", template, Fixed(a_error=a + 6e-5, b_error=b), file=SHEET))

@@ -23,8 +23,12 @@ CORE2 = nc.SheetDiscretization(order=2, core_radius=1.0, outer_order=1)
     ({"core_radius": 0.0}, r"core_radius"),
     ({"order": 2, "outer_order": 3}, r"outer_order = 3 must lie in \[1, order = 2\]"),
     ({"outer_order": 0}, r"outer_order"),
+    ({"core_radius": 1.0, "inner_radius": 2.0}, r"inner_radius = 2.0 must not exceed core_radius = 1.0"),
+    ({"inner_radius": 0.1, "inner_order": 2}, r"inner_order = 2 must be at least order = 3"),
+    ({"inner_from": -1.0}, r"inner_from = -1.0 is outside the allowed range"),
+    ({"inner_radius": 0.0}, r"inner_radius = 0.0 is outside the allowed range"),
 ])
-def test_core_settings_are_checked(options, message):
+def test_core_and_inner_settings_are_checked(options, message):
     with pytest.raises(ValueError, match=message):
         nc.SheetDiscretization(**options)
 
@@ -144,18 +148,6 @@ def test_inner_tier_raises_the_orders_between_its_radii():
     slow = nc.SheetProblem(peclet=10.0, thickness=0.1)  # l_ss = 0.1 h: the tier [l_ss, 0.1 h) is empty
     empty = sheet.coupled_problem(slow, inner, sheet.build_mesh(slow, inner))
     assert empty.inner_elements == frozenset() and empty.inner_orders is None
-
-
-@pytest.mark.unit
-@pytest.mark.parametrize("options, message", [
-    ({"core_radius": 1.0, "inner_radius": 2.0}, r"inner_radius = 2.0 must not exceed core_radius = 1.0"),
-    ({"inner_radius": 0.1, "inner_order": 2}, r"inner_order = 2 must be at least order = 3"),
-    ({"inner_from": -1.0}, r"inner_from = -1.0 is outside the allowed range"),
-    ({"inner_radius": 0.0}, r"inner_radius = 0.0 is outside the allowed range"),
-])
-def test_inner_settings_are_checked(options, message):
-    with pytest.raises(ValueError, match=message):
-        nc.SheetDiscretization(**options)
 
 
 @pytest.mark.integration
