@@ -43,3 +43,25 @@ def machine_info(**extra) -> dict:
             "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
     info.update(extra)
     return info
+
+
+def run_measured(argv: list[str]) -> tuple[dict, str, str]:
+    """``argv`` in a subprocess, waited for with ``os.wait4``: ``(stats, stdout, stderr)``, stats
+    ``process_s`` (wall), ``cpu_s`` (its user + system time), ``peak_rss_gib`` (its maximum resident
+    set) and ``returncode``."""
+    import os
+    import subprocess
+    import time
+
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _, status, usage = os.wait4(proc.pid, 0)
+    out, err = proc.stdout.read(), proc.stderr.read()
+    stats = {"process_s": time.perf_counter() - t0, "cpu_s": usage.ru_utime + usage.ru_stime,
+             "peak_rss_gib": usage.ru_maxrss / 2 ** 20, "returncode": os.waitstatus_to_exitcode(status)}
+    return stats, out, err
+
+
+def last_line(text: str, default: str) -> str:
+    """The last line of ``text`` (a failed run's stderr: its error), or ``default`` when it is empty."""
+    return text.strip().splitlines()[-1] if text.strip() else default

@@ -17,12 +17,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
 
-from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
+from results_io import last_line, machine_info, run_measured, write_rows  # benchmarks/ is on sys.path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 RESULTS = Path(__file__).parent / "results"
@@ -70,14 +69,10 @@ def one(options: dict) -> dict:
 
 def run(options: dict) -> dict:
     """:func:`one` in a subprocess, with its peak resident set."""
-    argv = [sys.executable, __file__, "--one", json.dumps(options)]
-    t0 = time.perf_counter()
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    _, status, usage = os.wait4(proc.pid, 0)
-    out, err = proc.stdout.read(), proc.stderr.read()
-    row = {"options": options, "process_s": time.perf_counter() - t0, "peak_rss_gib": usage.ru_maxrss / 2 ** 20}
-    if os.waitstatus_to_exitcode(status) != 0:
-        row["error"] = err.strip().splitlines()[-1] if err.strip() else "failed"
+    stats, out, err = run_measured([sys.executable, __file__, "--one", json.dumps(options)])
+    row = {"options": options, **stats}
+    if stats["returncode"] != 0:
+        row["error"] = last_line(err, "failed")
     else:
         row.update(json.loads(out.strip().splitlines()[-1]))
     return row

@@ -27,10 +27,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
+
+from results_io import last_line, run_measured  # benchmarks/ is on sys.path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
@@ -108,16 +109,12 @@ def solve_one(thickness: float, peclet: float, order: int, solver: str) -> dict:
 
 def run(case, solver: str) -> dict:
     """:func:`solve_one` in a subprocess, with its peak resident set."""
-    argv = [sys.executable, __file__, "--one", json.dumps([*case, solver])]
-    t0 = time.perf_counter()
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    _, status, usage = os.wait4(proc.pid, 0)
-    out, err = proc.stdout.read(), proc.stderr.read()
+    stats, out, err = run_measured([sys.executable, __file__, "--one", json.dumps([*case, solver])])
     row = {"thickness": case[0], "Pe": case[1], "order": case[2], "solver": solver,
-           "process_s": time.perf_counter() - t0, "peak_rss_gib": usage.ru_maxrss / 2 ** 20,
+           "process_s": stats["process_s"], "peak_rss_gib": stats["peak_rss_gib"],
            "load_average_1min": os.getloadavg()[0]}
-    if os.waitstatus_to_exitcode(status) != 0:
-        row["error"] = err.strip().splitlines()[-1] if err.strip() else "failed"
+    if stats["returncode"] != 0:
+        row["error"] = last_line(err, "failed")
         return row
     row.update({k: v for k, v in json.loads(out.strip().splitlines()[-1]).items() if k not in row or k == "solver"})
     return row

@@ -21,11 +21,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
 
+from results_io import last_line, run_measured
 from sheet_choice import VARIANTS as CHOICE_VARIANTS  # benchmarks/ is on sys.path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -124,16 +124,11 @@ def one(point: dict) -> dict:
 
 def run(point: dict) -> dict:
     """:func:`one` in a subprocess, with its peak resident set and CPU time."""
-    argv = [sys.executable, __file__, "--one", json.dumps(point)]
-    t0 = time.perf_counter()
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    _, status, usage = os.wait4(proc.pid, 0)
-    out, err = proc.stdout.read(), proc.stderr.read()
-    row = {"point": point, "process_s": time.perf_counter() - t0, "cpu_s": usage.ru_utime + usage.ru_stime,
-           "peak_rss_gib": usage.ru_maxrss / 2 ** 20, "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+    stats, out, err = run_measured([sys.executable, __file__, "--one", json.dumps(point)])
+    row = {"point": point, **stats, "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
            "load_average": list(os.getloadavg())}
-    if os.waitstatus_to_exitcode(status) != 0:
-        row["error"] = err.strip().splitlines()[-1] if err.strip() else "failed"
+    if stats["returncode"] != 0:
+        row["error"] = last_line(err, "failed")
     else:
         row.update(json.loads(out.strip().splitlines()[-1]))
     return row

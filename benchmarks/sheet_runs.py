@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
 import sys
-import time
 from pathlib import Path
+
+from results_io import last_line, run_measured  # benchmarks/ is on sys.path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
@@ -44,15 +44,10 @@ def sheet_run(options: dict, *, python: str = sys.executable) -> dict:
     for name, value in options.items():
         flag = "--" + name.replace("_", "-")
         argv += [flag] if value is True else [flag, str(value)]
-    t0 = time.perf_counter()
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    _, status, usage = os.wait4(proc.pid, 0)
-    proc.returncode = os.waitstatus_to_exitcode(status)
-    out, err = proc.stdout.read(), proc.stderr.read()
-    row: dict = {"options": options, "process_s": time.perf_counter() - t0,
-                 "peak_rss_gib": usage.ru_maxrss / 2 ** 20, "returncode": proc.returncode}
-    if proc.returncode != 0:
-        row["error"] = err.strip().splitlines()[-1] if err.strip() else f"exit {proc.returncode}"
+    stats, out, err = run_measured(argv)
+    row: dict = {"options": options, **stats}
+    if stats["returncode"] != 0:
+        row["error"] = last_line(err, f"exit {stats['returncode']}")
         return row
     row.update(json.loads(out))
     return row

@@ -17,8 +17,12 @@ Parts (``--part``):
   at t/l_ss = 1e4 (t/h = 1, Pe = 1e4) the lever, its richer neighbours (a core of 2, finer
   layers, order 2/3 beyond the core: its convergence) and the all-3D default, which needs more
   than the 8 GiB;
-- ``law``: the lever's points at t/l_ss = 1e3 ... 1e4 (t/h = 1 and 0.1, both face cases), from
-  which ``--write`` fits the law of 1 - f.
+- ``inner``: the inner lever (:data:`INNER`: the core with 2/3 beyond it, 4/5 from l_ss to 0.1 h, the
+  tip's star fixed by a circle) at t/l_ss = 2 ... 1e4 (:data:`INNER_CASES`), each with its richer solve
+  on the same mesh and neighbouring meshes, which make its bar;
+- ``law``: the inner lever's points at t/l_ss = 1e3 ... 1e4 (t/h = 1 and 0.1, both face cases), from
+  which ``--write`` fits the law of 1 - f; ``old law``: the same points of the lever on the default
+  plane, whose in-plane error put f above 1.
 
 Each solve in its own subprocess (``--one``), its peak resident set and CPU time from wait4; each
 run appended to benchmarks/results/sheet_scale_runs.jsonl as it finishes (a rerun skips the runs
@@ -26,6 +30,7 @@ there).  ``--write`` writes benchmarks/results/sheet_scale.csv (+ _machine.json)
 sheet_scale_law.csv and docs/guide/generated/sheet_scale.md (the sheet page's tables).
 
     OPENBLAS_NUM_THREADS=1 nice python benchmarks/sheet_scale.py --part lever
+    OPENBLAS_NUM_THREADS=1 python benchmarks/sheet_scale.py --part inner   # the references alone: up to 21 GiB
     OPENBLAS_NUM_THREADS=1 nice python benchmarks/sheet_scale.py --part law
     python benchmarks/sheet_scale.py --write
 """
@@ -35,10 +40,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
+
+from results_io import last_line, run_measured  # benchmarks/ is on sys.path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
@@ -124,15 +130,10 @@ def one(options: dict) -> dict:
 
 def run(options: dict) -> dict:
     """:func:`one` in a subprocess at low priority, with its peak resident set and CPU time."""
-    argv = ["nice", sys.executable, __file__, "--one", json.dumps(options)]
-    t0 = time.perf_counter()
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    _, status, usage = os.wait4(proc.pid, 0)
-    out, err = proc.stdout.read(), proc.stderr.read()
-    row = {"options": options, "process_s": time.perf_counter() - t0, "cpu_s": usage.ru_utime + usage.ru_stime,
-           "peak_rss_gib": usage.ru_maxrss / 2 ** 20}
-    if os.waitstatus_to_exitcode(status) != 0:
-        row["error"] = err.strip().splitlines()[-1] if err.strip() else "failed"
+    stats, out, err = run_measured(["nice", sys.executable, __file__, "--one", json.dumps(options)])
+    row = {"options": options, **stats}
+    if stats["returncode"] != 0:
+        row["error"] = last_line(err, "failed")
     else:
         row.update(json.loads(out.strip().splitlines()[-1]))
     return row
@@ -195,7 +196,7 @@ def solve_part(part: str, only: str | None = None) -> None:
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--one", default=None, help=argparse.SUPPRESS)
-    parser.add_argument("--part", choices=("lever", "inner", "law"), default=None)
+    parser.add_argument("--part", choices=("lever", "inner", "law", "old law"), default=None)
     parser.add_argument("--only", default=None, help="only the cases of this label or face case")
     parser.add_argument("--write", action="store_true", help="write the CSV files and the page's tables")
     args = parser.parse_args()
