@@ -21,6 +21,7 @@ import sys
 import time
 from pathlib import Path
 
+from ngcrack.models.sheet_choice import CHOICE_KNOBS
 from results_io import last_line, machine_info, run_measured, write_rows  # benchmarks/ is on sys.path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -105,8 +106,7 @@ def main():
                 print(done[key], flush=True)
             row = done[key]
             table.append({"thickness": t, "Pe": pe, "faces": faces, "t_over_lss": t * pe, "variant": name,
-                          **{k: variant.get(k, "") for k in ("order", "maxh", "tip_maxh", "surface_layer",
-                                                             "layer_ratio", "max_layers")},
+                          **{k: variant.get(k, "") for k in CHOICE_KNOBS},
                           "ndof": row.get("ndof"), "layers": row.get("layers"), "J_over_Je": row.get("J_over_Je"),
                           "reference": ref, "reference_source": source,
                           "error": None if "J_over_Je" not in row else row["J_over_Je"] - ref,
@@ -157,8 +157,7 @@ def map_measurements() -> list[dict]:
         reference = float(ref["J_over_Je"])
         out.append({"thickness": p["thickness"], "Pe": p["Pe"], "faces": p["faces"],
                     "t_over_lss": p["thickness"] * p["Pe"], "variant": p["variant"],
-                    **{k: variant.get(k, "") for k in ("order", "maxh", "tip_maxh", "surface_layer", "layer_ratio",
-                                                       "max_layers")},
+                    **{k: variant.get(k, "") for k in CHOICE_KNOBS},
                     "ndof": run["ndof"], "layers": run["layers"], "J_over_Je": run["J_over_Je"],
                     "reference": reference,
                     "reference_source": "sheet_map.csv, " + (ref.get("discretization") or "the default discretisation"),
@@ -179,7 +178,7 @@ def band_rows(table: list[dict]) -> list[dict]:
     mesh can see."""
     import csv
 
-    from ngcrack.models.sheet_choice import CHOICE_KNOBS, inplane_error
+    from ngcrack.models.sheet_choice import inplane_error
     from sheet_scale import done_runs
     from sheet_scale_report import choice_rows
 
