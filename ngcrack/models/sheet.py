@@ -130,21 +130,16 @@ def outer_elements(mesh, radius: float) -> frozenset[int]:
     """The volume elements of ``mesh`` wholly outside the distance ``radius`` of the front (every
     vertex at sqrt(x1^2 + x2^2) >= radius): where :attr:`SheetDiscretization.core_radius` lowers
     the orders."""
-    far = _front_distance(mesh) >= radius
-    return frozenset(el.nr for el in mesh.Elements(ngs.VOL) if all(far[v.nr] for v in el.vertices))
+    return inner_elements(mesh, radius, np.inf)
 
 
 def inner_elements(mesh, low: float, high: float) -> frozenset[int]:
     """The volume elements of ``mesh`` whose nearest vertex lies at a distance in [low, high) from
-    the front: where :attr:`SheetDiscretization.inner_radius` raises the orders."""
-    r = _front_distance(mesh)
-    return frozenset(el.nr for el in mesh.Elements(ngs.VOL) if low <= min(r[v.nr] for v in el.vertices) < high)
-
-
-def _front_distance(mesh) -> np.ndarray:
-    """sqrt(x1^2 + x2^2) of every vertex of ``mesh``: its distance from the front."""
+    the front (the line x1 = x2 = 0): where :attr:`SheetDiscretization.inner_radius` raises the
+    orders (with ``high`` infinite, :func:`outer_elements`)."""
     xy = np.asarray(mesh.ngmesh.Coordinates())[:, :2]
-    return np.hypot(xy[:, 0], xy[:, 1])
+    r = np.hypot(xy[:, 0], xy[:, 1])
+    return frozenset(el.nr for el in mesh.Elements(ngs.VOL) if low <= min(r[v.nr] for v in el.vertices) < high)
 
 
 def coupled_problem(problem: SheetProblem, disc: SheetDiscretization, mesh=None) -> CoupledProblem:
@@ -161,7 +156,7 @@ def coupled_problem(problem: SheetProblem, disc: SheetDiscretization, mesh=None)
     if disc.core_radius is not None:
         outer = outer_elements(mesh, disc.core_radius)
     if disc.inner_radius is not None and disc.inner_order > disc.order:
-        inner = inner_elements(mesh, disc.inner_from * problem.diffusion_length, disc.inner_radius) - outer
+        inner = inner_elements(mesh, disc.inner_from * problem.diffusion_length, disc.inner_radius)
     inner_orders = (disc.inner_order + disc.displacement_offset, disc.inner_order)
     return CoupledProblem(
         formulation=SolidLaw(poisson_ratio=problem.poisson_ratio), crack_speed=problem.peclet,
