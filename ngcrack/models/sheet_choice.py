@@ -24,6 +24,7 @@ from __future__ import annotations
 import csv
 import io
 from dataclasses import dataclass, field
+from functools import cache
 from importlib import resources
 
 __all__ = ["SHEET_TOLERANCE", "SAFETY", "SheetChoice", "sheet_choice", "table_rows", "CHOICE_KNOBS", "inplane_error",
@@ -60,7 +61,9 @@ def table_rows() -> tuple[dict, ...]:
     return tuple(rows)
 
 
+@cache
 def _inplane_rows() -> tuple[dict, ...]:
+    """The rows of ``sheet_inplane_table.csv``, read once."""
     text = resources.files(__package__).joinpath(INPLANE_TABLE).read_text()
     lines = "".join(line for line in text.splitlines(True) if not line.startswith("#"))
     return tuple({"plane": r["plane"], "Pe": float(r["Pe"]), "error": float(r["error"]), "worst": float(r["worst"])}
