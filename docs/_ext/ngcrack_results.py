@@ -66,9 +66,9 @@ def _choice_table() -> str:
     """The sheet's choice table (ngcrack/models/sheet_choice_table.csv): the bands of t/l_ss, the
     error measured at their ends, the in-plane error of each row's plane, and the Pe at which it holds
     for --tol 1e-3 (3 times its error at that Pe at most 1e-3: ngcrack.models.sheet_choice.row_error)."""
-    from ngcrack.models.sheet_choice import SAFETY, row_error, row_plane, table_rows
+    from ngcrack.models.sheet_choice import SAFETY, inplane_peclets, row_error, row_plane, table_rows
 
-    measured = (1.0, 10.0, 100.0, 300.0, 1e3, 3e3, 1e4, 1e5)
+    measured = inplane_peclets()
 
     def holds(row) -> str:
         ok = [pe for pe in measured if SAFETY * row_error(row, pe) <= 1e-3]

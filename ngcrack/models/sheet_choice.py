@@ -28,7 +28,7 @@ from functools import cache
 from importlib import resources
 
 __all__ = ["SHEET_TOLERANCE", "SAFETY", "SheetChoice", "sheet_choice", "table_rows", "CHOICE_KNOBS", "inplane_error",
-           "row_plane", "row_error"]
+           "inplane_peclets", "row_plane", "row_error"]
 
 SHEET_TOLERANCE = 1e-3
 """The accuracy asked for on the thickness mean J*/J_e by default."""
@@ -68,6 +68,11 @@ def _inplane_rows() -> tuple[dict, ...]:
     lines = "".join(line for line in text.splitlines(True) if not line.startswith("#"))
     return tuple({"plane": r["plane"], "Pe": float(r["Pe"]), "error": float(r["error"]), "worst": float(r["worst"])}
                  for r in csv.DictReader(io.StringIO(lines)))
+
+
+def inplane_peclets() -> tuple[float, ...]:
+    """The Pe at which ``sheet_inplane_table.csv`` holds the in-plane errors, ascending."""
+    return tuple(sorted({r["Pe"] for r in _inplane_rows()}))
 
 
 def row_plane(settings: dict) -> str:
