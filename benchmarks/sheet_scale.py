@@ -20,6 +20,9 @@ Parts (``--part``):
 - ``inner``: the inner lever (:data:`INNER`: the core with 2/3 beyond it, 4/5 from l_ss to 0.1 h, the
   tip's star fixed by a circle) at t/l_ss = 2 ... 1e4 (:data:`INNER_CASES`), each with its richer solve
   on the same mesh and neighbouring meshes, which make its bar;
+- ``thick``: the thick lever (:data:`THICK`: the inner lever on 5 x3 layers) at t/l_ss = 1e3 and 1e4
+  (:data:`THICK_CASES`), with its richer solve on the same mesh, a neighbouring mesh, and the inner
+  lever's 7 layers (with the inner lever's own bar);
 - ``law``: the inner lever's points at t/l_ss = 1e3 ... 1e4 (t/h = 1 and 0.1, both face cases), from
   which ``--write`` fits the law of 1 - f; ``old law``: the same points of the lever on the default
   plane, whose in-plane error put f above 1.
@@ -104,6 +107,17 @@ INNER_PARTS = [  # (label, options): at each case; the references alone on the m
 INNER_SKIP = {("inner reference", 1.0, 10000.0), ("inner reference", 0.1, 10000.0),
               ("inner reference", 0.1, 100000.0)}  # 290-330k dofs: beyond the machine's 23 GiB (at 267k: 20.5)
 """The cases without the full reference; they get the band 5/6 one (the core's order not raised)."""
+THICK = {**INNER, "max_layers": 5}
+"""The thick lever: the inner lever on 5 x3 layers (graded by 5 from 0.25 l_ss, the last one taking the
+rest) instead of 7.  Below t/l_ss of about 200 the 7 allowed are not all used and the two levers are one;
+above it the layers given up are the thick interior's, where J*(x3) is flat: at t/l_ss = 1e4 the
+factor's memory falls from 8.3 to 5.5 GiB and the thickness mean moves by 4e-5."""
+THICK_CASES = [(1.0, 1000.0, "immersed"), (1.0, 10000.0, "immersed"), (0.1, 10000.0, "immersed"),
+               (0.1, 100000.0, "immersed"), (1.0, 10000.0, "not-immersed")]
+"""Where the thick lever is checked: the inner lever's cases at t/l_ss = 1e3 and 1e4 (its bar there is
+the x3 check's other half)."""
+THICK_PARTS = [("thick lever", THICK), ("thick lever, tip_maxh 0.08", {**THICK, "tip_maxh": 0.08}),
+               ("thick lever, band 5/6", {**THICK, "inner_order": 5, "memory_limit": 21.0})]
 LAW = [(t, pe, faces) for faces in ("immersed", "not-immersed") for t, pe in  # the ends of each curve first
        ((1.0, 1000.0), (1.0, 10000.0), (0.1, 10000.0), (0.1, 100000.0), (1.0, 3000.0), (0.1, 30000.0))]
 
@@ -167,10 +181,17 @@ def cases(part: str) -> list[tuple[str, dict]]:
         out += [("inner lever, fewer tip levels, inner 0.05",  # fewer dofs, yet a higher peak: umfpack's fill
                  {"thickness": t, "Pe": pe, "faces": "immersed", **INNER, "tip_depth": 0.1, "inner_radius": 0.05})
                 for t, pe in ((1.0, 10000.0), (0.1, 100000.0))]
+        out += [(f"inner lever, x3 {name}",  # the x3 layers are not the scatter's cause either
+                 {"thickness": 0.05, "Pe": 4000.0, "faces": "immersed", **INNER, **extra})
+                for name, extra in (("9 by 0.3", {"max_layers": 9, "layer_ratio": 0.3}), ("5", {"max_layers": 5}),
+                                    ("from 0.1 l_ss, 8", {"surface_layer": 0.1, "max_layers": 8}))]
         out += [(f"inner lever, outer 1/2{', tip_maxh 0.08' if size != 0.1 else ''}",  # why outer_order is 2
                  {"thickness": 1.0, "Pe": 1000.0, "faces": "immersed", **INNER, "outer_order": 1, "tip_maxh": size})
                 for size in (0.1, 0.08)]
         return out
+    if part == "thick":
+        return [(label, {"thickness": t, "Pe": pe, "faces": faces, **opts})
+                for t, pe, faces in THICK_CASES for label, opts in THICK_PARTS]
     if part == "old law":
         return [("lever", {"thickness": t, "Pe": pe, "faces": faces, **LAW_LEVER}) for t, pe, faces in LAW]
     return [("inner lever", {"thickness": t, "Pe": pe, "faces": faces, **INNER}) for t, pe, faces in LAW]
@@ -196,7 +217,7 @@ def solve_part(part: str, only: str | None = None) -> None:
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--one", default=None, help=argparse.SUPPRESS)
-    parser.add_argument("--part", choices=("lever", "inner", "law", "old law"), default=None)
+    parser.add_argument("--part", choices=("lever", "inner", "thick", "law", "old law"), default=None)
     parser.add_argument("--only", default=None, help="only the cases of this label or face case")
     parser.add_argument("--write", action="store_true", help="write the CSV files and the page's tables")
     args = parser.parse_args()

@@ -65,27 +65,29 @@ def recovery_depth(row: dict, fraction: float = 0.5) -> float:
     return math.nan
 
 
-REFERENCE_LABELS = ("all-3D", "inner reference", "inner reference, band 5/6")
+REFERENCE_LABELS = ("all-3D", "inner reference", "inner reference, band 5/6", "thick lever, band 5/6")
 """The references of the lever table, in order of preference: the all-3D solve (the lever part), the
 inner lever's richer solves (the inner part: order 4/5 with 5/6 in the inner tier; 3/4 with 5/6 where
-that does not fit the machine)."""
+that does not fit the machine), the thick lever's (the thick part: 5/6 in the inner tier)."""
 
 
 def lever_rows(runs: dict[str, dict]) -> list[dict]:
-    """The lever table: each run of the lever and inner parts with its error against the reference
-    of its case (:data:`REFERENCE_LABELS`, the first that ran; else the richest run, named).  The
-    lever part's and the inner part's runs are compared within their own part: their in-plane meshes
-    differ."""
+    """The lever table: each run of the lever, inner and thick parts with its error against the
+    reference of its case (:data:`REFERENCE_LABELS`, the first that ran; else the richest run, named)
+    and, for the inner and thick levers themselves, their bar (:func:`inner_bars`, :func:`thick_bars`).  The
+    lever part's, the inner part's and the thick part's runs are compared within their own part: their
+    meshes differ (the thick lever's x3 check against the inner lever is :func:`thick_bars`)."""
     from sheet_scale import cases
 
     rows = []
     by_case: dict[tuple, list[tuple[str, dict]]] = {}
-    for part in ("lever", "inner"):
+    for part in ("lever", "inner", "thick"):
         for label, options in cases(part):
             key = json.dumps(options, sort_keys=True)
             if key in runs:
                 by_case.setdefault((part, options["thickness"], options["Pe"], options["faces"]), []).append(
                     (label, runs[key]))
+    bars = {"inner lever": inner_bars(runs), "thick lever": thick_bars(runs)}
     for (_, t, pe, faces), items in by_case.items():
         solved = [(label, r) for label, r in items if "error" not in r]
         if not solved:
@@ -98,6 +100,7 @@ def lever_rows(runs: dict[str, dict]) -> list[dict]:
                          "orders": r.get("orders", ""), "layers": r.get("layers"), "ndof": r.get("ndof"),
                          "J_over_Je": r.get("J_over_Je"), "reference": ref_label,
                          "error": r["J_over_Je"] - ref["J_over_Je"] if ok else None,
+                         "bar": bars.get(label, {}).get((faces, t, pe)),
                          "peak_rss_gib": r["peak_rss_gib"], "cpu_s": r["cpu_s"], "wall_s": r["process_s"],
                          "memory_estimate_gib": r.get("memory_estimate_gib"), "failed": r.get("error", "")})
     return rows
@@ -153,35 +156,64 @@ def point_bar(bars: dict[tuple, float], faces: str, t: float, pe: float) -> tupl
     return (checked, source) if checked >= proxy else (proxy, "in-plane (2D proxies)")
 
 
-CHOICE_VARIANT = "core 1 + inner 4/5"
+def thick_bars(runs: dict[str, dict]) -> dict[tuple, float]:
+    """The thick lever's bar at each case where it was checked, {(faces, t/h, Pe): bar}: the largest of
+    its differences from its richer solve on the same mesh and from the neighbouring mesh, and the x3
+    check, its difference from the inner lever (7 layers) plus the inner lever's own bar there
+    (:func:`inner_bars`: the error of the richer x3 mesh is not known better than that)."""
+    from sheet_scale import INNER, cases
+
+    inner = inner_bars(runs)
+    by_case: dict[tuple, dict[str, float]] = {}
+    for label, options in cases("thick"):
+        run = runs.get(json.dumps(options, sort_keys=True))
+        if run is not None and "error" not in run:
+            by_case.setdefault((options["faces"], options["thickness"], options["Pe"]), {})[label] = run["J_over_Je"]
+    bars = {}
+    for key, js in by_case.items():
+        faces, t, pe = key
+        seven = runs.get(json.dumps({"thickness": t, "Pe": pe, "faces": faces, **INNER}, sort_keys=True))
+        if "thick lever" not in js or key not in inner or seven is None or "error" in seven:
+            continue
+        changes = [abs(js[name] - js["thick lever"]) for name in js if name != "thick lever"]
+        bars[key] = max([abs(js["thick lever"] - seven["J_over_Je"]) + inner[key], *changes])
+    return bars
+
+
+CHOICE_VARIANTS = {"inner lever": ("core 1 + inner 4/5", "inner"),
+                   "thick lever": ("core 1 + inner 4/5 + 5 layers", "thick")}
+"""The levers of benchmarks/sheet_scale.py in the choice table: label -> (the table's variant, the part)."""
 
 
 def choice_rows(runs: dict[str, dict]) -> list[dict]:
-    """The choice table's rows of the inner lever (ngcrack/models/sheet_choice_table.csv, written by
-    benchmarks/sheet_choice.py --table): for each two neighbouring t/l_ss where it was checked against
-    its reference, the band between them with the larger 3D bar (:func:`inner_bars`), dofs and memory
-    factor (peak over the memory estimate) of its ends.  Its in-plane error is not in it: the choice
-    takes it at the problem's Pe (ngcrack.models.sheet_choice.row_error)."""
-    from sheet_scale import INNER, cases
+    """The choice table's rows of the inner and thick levers (ngcrack/models/sheet_choice_table.csv,
+    written by benchmarks/sheet_choice.py --table): for each two neighbouring t/l_ss where a lever was
+    checked against its references, the band between them with the larger 3D bar (:func:`inner_bars`,
+    :func:`thick_bars`), dofs and memory factor (peak over the memory estimate) of its ends.  Its
+    in-plane error is not in it: the choice takes it at the problem's Pe
+    (ngcrack.models.sheet_choice.row_error)."""
+    from sheet_scale import INNER, THICK, cases
 
-    bars = inner_bars(runs)
-    at: dict[float, list[dict]] = {}
-    for label, options in cases("inner"):
-        run = runs.get(json.dumps(options, sort_keys=True))
-        key = (options["faces"], options["thickness"], options["Pe"])
-        if label != "inner lever" or run is None or "error" in run or key not in bars:
-            continue
-        bar = bars[key]
-        at.setdefault(round(options["thickness"] * options["Pe"], 9), []).append(
-            {"bar": bar, "ndof": run["ndof"], "factor": run["peak_rss_gib"] / run["memory_estimate_gib"],
-             "faces": options["faces"]})
-    ends = sorted(at)
-    settings = {k: v for k, v in INNER.items()}
-    return [{"variant": CHOICE_VARIANT, "t_over_lss_low": lo, "t_over_lss_high": hi,
-             "error": max(p["bar"] for p in at[lo] + at[hi]), "ndof": max(p["ndof"] for p in at[lo] + at[hi]),
-             "memory_factor": max(p["factor"] for p in at[lo] + at[hi]), "points": len(at[lo] + at[hi]),
-             "faces": "+".join(sorted({p["faces"] for p in at[lo] + at[hi]})), **settings}
-            for lo, hi in zip(ends, ends[1:])]
+    rows = []
+    for label, (variant, part) in CHOICE_VARIANTS.items():
+        bars = inner_bars(runs) if part == "inner" else thick_bars(runs)
+        settings = dict(INNER if part == "inner" else THICK)
+        at: dict[float, list[dict]] = {}
+        for name, options in cases(part):
+            run = runs.get(json.dumps(options, sort_keys=True))
+            key = (options["faces"], options["thickness"], options["Pe"])
+            if name != label or run is None or "error" in run or key not in bars:
+                continue
+            at.setdefault(round(options["thickness"] * options["Pe"], 9), []).append(
+                {"bar": bars[key], "ndof": run["ndof"], "factor": run["peak_rss_gib"] / run["memory_estimate_gib"],
+                 "faces": options["faces"]})
+        ends = sorted(at)
+        rows += [{"variant": variant, "t_over_lss_low": lo, "t_over_lss_high": hi,
+                  "error": max(p["bar"] for p in at[lo] + at[hi]), "ndof": max(p["ndof"] for p in at[lo] + at[hi]),
+                  "memory_factor": max(p["factor"] for p in at[lo] + at[hi]), "points": len(at[lo] + at[hi]),
+                  "faces": "+".join(sorted({p["faces"] for p in at[lo] + at[hi]})), **settings}
+                 for lo, hi in zip(ends, ends[1:])]
+    return rows
 
 
 def law_rows(runs: dict[str, dict]) -> list[dict]:

@@ -633,6 +633,10 @@ def _inner(t: str, pe: str) -> CsvRow:
     return CsvRow(SHEET_SCALE, (("thickness", t), ("Pe", pe), ("faces", "immersed"), ("variant", "inner lever")))
 
 
+def _thick(t: str, pe: str) -> CsvRow:
+    return CsvRow(SHEET_SCALE, (("thickness", t), ("Pe", pe), ("faces", "immersed"), ("variant", "thick lever")))
+
+
 def _law(faces: str, t: str, pe: str) -> CsvRow:
     return CsvRow(SHEET_LAW, (("faces", faces), ("thickness", t), ("Pe", pe)))
 
@@ -648,6 +652,12 @@ QUOTES += [
     Quote("sheet: the inner lever at t/l_ss = 1e4, t/h = 0.1",
           "(Pe $= 10^5$, two more tip levels) {ndof:.0f} dofs, {peak_rss_gib:.2f} GiB and {cpu_s:.0f} s CPU, "
           "${error!tex}$ from its richer solve", _inner("0.1", "100000.0"), file=SHEET),
+    Quote("sheet: the thick lever at t/l_ss = 1e4, t/h = 1",
+          "take {ndof:.0f} dofs, {peak_rss_gib:.2f} GiB peak and {cpu_s:.0f} s CPU, with a bar of ${bar!tex}$",
+          _thick("1.0", "10000.0"), file=SHEET),
+    Quote("sheet: the thick lever at t/l_ss = 1e4, t/h = 0.1",
+          "(Pe $= 10^5$) {ndof:.0f} dofs, {peak_rss_gib:.2f} GiB and {cpu_s:.0f} s CPU, with a bar of ${bar!tex}$",
+          _thick("0.1", "100000.0"), file=SHEET),
     Quote("sheet: the inner tier on the plane-strain proxy at Pe = 1e4",
           "Pe $= 10^4$ from ${a_error!tex}$ to ${b_error!tex}$ of the reference",
           Merged(tuple((k, CsvRow(SHEET_INPLANE, (("condition", "strain"), ("Pe_sheet", "10000.0"), ("variant", v))))

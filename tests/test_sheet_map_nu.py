@@ -117,7 +117,8 @@ def test_toughness_uses_the_sheet_map_at_any_nu_in_its_range():
 def test_sheet_choice_serves_what_its_measurements_hold_within_10_gib():
     """Where a measured row meets 1e-3 at the problem's Pe (3 times the larger of its error and its
     plane's in-plane error there), the choice is such a row within 10 GiB: the inner lever from
-    t/l_ss = 2 to 1e4 at Pe 10 to 1e4.  Where none does (t/l_ss = 200-1000, whose band rests on the
+    t/l_ss = 2 to 1e3 at Pe 10 to 1e4, the thick lever (its 5 layers) from 1e3 to 1e4, within 8 GiB.
+    Where none does (t/l_ss = 200-1000, whose band rests on the
     inner lever's 1.4e-3 at t/h = 0.05, and every default-plane row at Pe = 4000), the default, and
     its refusal where it needs more than 10 GiB: with the estimate and the --tol the table serves
     there at this Pe (and that --tol is served); beyond the measured t/l_ss with the range the table
@@ -131,7 +132,10 @@ def test_sheet_choice_serves_what_its_measurements_hold_within_10_gib():
         assert choice.source == "table" and choice.memory_gib <= 10.0
         assert SAFETY * max(abs(choice.measured_error), choice.inplane_error) <= 1e-3 * (1 + 1e-9)
         assert choice.band[0] <= problem.t_over_lss <= choice.band[1]
-        assert choice.variant == "core 1 + inner 4/5"
+        if problem.t_over_lss >= 1e3:  # fewer dofs on 5 layers, measured there: within 8 GiB
+            assert choice.variant == "core 1 + inner 4/5 + 5 layers" and choice.memory_gib <= 8.0
+        else:
+            assert choice.variant == "core 1 + inner 4/5"
     thick = nc.SheetProblem(peclet=4000.0, thickness=0.05)
     here = [r for r in table_rows() if r["t_over_lss_low"] <= 200 <= r["t_over_lss_high"]]
     loosest = min(SAFETY * row_error(r, thick.peclet) for r in here)

@@ -29,8 +29,9 @@ def gen_sheet() -> None:
                              "ndof": ".0f", "layers": ".0f", "J_over_Je": ".6f", "error": "+.1e",
                              "peak_rss_gib": ".2f", "memory_estimate_gib": ".2f", "solve_s": ".0f"}))
     _write_if_changed(GEN / "sheet_scale.md.inc", csv_table(
-        "sheet_scale.csv", {"thickness": "g", "Pe": "g", "t_over_lss": "g", "variant": None, "orders": None,
-                            "layers": ".0f", "ndof": ".0f", "J_over_Je": ".6f", "reference": None, "error": "+.1e",
+        "sheet_scale.csv", {"thickness": "g", "Pe": "g", "faces": None, "t_over_lss": "g", "variant": None,
+                            "orders": None, "layers": ".0f", "ndof": ".0f", "J_over_Je": ".6f", "reference": None,
+                            "error": "+.1e", "bar": ".1e",
                             "peak_rss_gib": ".2f", "cpu_s": ".0f", "wall_s": ".0f"}))
     _write_if_changed(GEN / "sheet_scale_law.md.inc", csv_table(
         "sheet_scale_law.csv", {"faces": None, "thickness": "g", "Pe": "g", "t_over_lss": "g", "J_over_Je": ".5f",
