@@ -46,6 +46,15 @@ def test_a_gel_run_reports_its_keys_between_the_slow_and_linear_bounds(capsys):
     (["--law", "gel", "--stretch", "1.2", "--Pe", "1e5"],
      "--Pe = 100000.0 is outside the allowed range [0.001, 10000]"),
     (["--law", "gel", "--stretch", "1.2", "--Pe", "1", "--lc", "0.1"], "--lc does not apply to --law gel"),
+    # the options of the sheet, the zone and the linear strip's accuracy are refused, not ignored
+    (["--law", "gel", "--stretch", "1.2", "--Pe", "1", "--surface-layer", "0.5"],
+     "--surface-layer does not apply to --law gel"),
+    (["--law", "gel", "--stretch", "1.2", "--Pe", "1", "--memory-limit", "4"], "--memory-limit does not apply"),
+    (["--law", "gel", "--stretch", "1.2", "--Pe", "1", "--wake", "on"], "--wake does not apply to --law gel"),
+    (["--law", "gel", "--stretch", "1.2", "--Pe", "1", "--tol", "1e-3"], "--tol does not apply to --law gel"),
+    (["--law", "gel", "--stretch", "1.2", "--Pe", "1", "--displacement-offset", "2"],
+     "--displacement-offset does not apply to --law gel"),
+    (["--law", "gel", "--stretch", "1.2", "--Pe", "1", "--inverse", "nope"], "--inverse"),
 ])
 def test_bad_gel_input_is_one_line_and_exit_2(argv, message, capsys):
     assert main(["run", *argv, "--json"]) == 2
@@ -65,6 +74,8 @@ def test_strain_gives_the_stretch():
     args = build_parser("run").parse_args(["run", "--law", "gel", "--strain", "0.3", "--Pe", "1"])
     problem, disc = build_gel(args)
     assert problem.stretch == 1.3 and disc.order == 3 and isinstance(args, argparse.Namespace)
+    args = build_parser("run").parse_args(["run", "--law", "gel", "--strain", "0.3", "--Pe", "1", "--inverse", "auto"])
+    assert build_gel(args)[1].inverse == "auto"  # taken, not dropped (the gel's default is umfpack)
 
 
 def test_a_gel_run_writes_its_result_and_a_stalled_one_its_last_converged_stretch(tmp_path, monkeypatch, capsys):

@@ -145,10 +145,17 @@ def build_gel(args) -> tuple[Any, Any]:
     if args.Pe is None:
         raise InputError("the following arguments are required: --Pe (for --law gel)")
     other = (("--lc", args.lc), ("--zone", args.zone), ("--radius", args.radius), ("--Ke", args.Ke),
-             ("--lc-over-lss", args.lc_over_lss), ("--thickness", args.thickness))
+             ("--lc-over-lss", args.lc_over_lss), ("--thickness", args.thickness),
+             ("--surface-layer", args.surface_layer), ("--layer-ratio", args.layer_ratio),
+             ("--memory-limit", args.memory_limit_gib), ("--wake", args.wake),
+             ("--ligament-layers", args.ligament_layers))
     for option, value in other:
         if value is not None:
             raise InputError(f"{option} does not apply to --law gel (not yet)")
+    if args.displacement_offset is not None:
+        raise InputError("--displacement-offset does not apply to --law gel: its displacement is of --order + 1")
+    if getattr(args, "tol_given", False):
+        raise InputError("--tol does not apply to --law gel: give --order (its error bar is the change to order - 1)")
     if args.nu != LINEAR_DEFAULTS["nu"]:
         raise InputError("--nu does not apply to --law gel: the gel's nu follows from --N-omega and --chi")
     stretch = args.stretch
@@ -167,11 +174,18 @@ def build_gel(args) -> tuple[Any, Any]:
         problem = StripProblem(peclet=args.Pe, law=law, stretch=stretch, condition=args.condition, faces=args.faces)
     except (ValueError, TypeError) as exc:
         raise InputError(option_message(exc)) from None
-    given = {"order": args.order, "tip_levels": args.tip_levels, "maxh": args.maxh, "length": args.length}
+    given = {"order": args.order, "tip_levels": args.tip_levels, "maxh": args.maxh, "length": args.length,
+             "inverse": args.inverse}
     disc = gel_discretization_from(args, {k: v for k, v in given.items() if v is not None})
     if disc.order < 2:
         raise InputError(f"--order {disc.order}: the gel's error estimate needs order >= 2 (order - 1 on the "
                          "same mesh)")
+    from ..fem.solver import choose_inverse
+
+    try:  # now, not after the mesh: an unavailable pardiso is an input error
+        choose_inverse(disc.inverse)
+    except ValueError as exc:
+        raise InputError(option_message(exc)) from None
     check_vtk_and_plot(args)  # before the solve: a folder that does not exist is refused
     return problem, disc
 
