@@ -47,10 +47,27 @@ def map_rows() -> list[dict]:
             continue
         values = {"J_over_Je": run["J_over_Je"], "J_mid_over_Je": run["J_mid_over_Je"]}
         rows.append(sheet_row(problem, values, run["J_plane_stress"], run["J_plane_strain"], **extra))
+    prefer_inner(rows)
     first = ["nu", "faces", "thickness", "Pe", "t_over_lss"]
     rows = [{k: r[k] for k in first + [k for k in r if k not in first]} for r in rows]
     return sorted(rows, key=lambda r: (r["nu"], r["faces"] != "immersed", r["variant"], r["t_over_lss"],
                                        r["thickness"]))
+
+
+def prefer_inner(rows: list[dict]) -> None:
+    """Mark the map's rows (``in_map``): at each point (faces, t/h, Pe) where every nu the map's variant
+    solved has the inner lever's solve too (benchmarks/sheet_nu_runs.py, SHIFT_CHECK), the inner lever's
+    rows, else the map's variant's.  One discretisation for every nu at a point, so the shift in nu is
+    taken within it; the inner lever where it ran, because the coarse plane's shift is off by up to 0.01
+    at nu = 0.45 and Pe = 1e3 (:func:`shift_checks`)."""
+    solved: dict[tuple, dict[str, set]] = {}
+    for r in rows:
+        if r["status"] == "ok" and r["variant"] in (MAP_VARIANT, "inner lever"):
+            solved.setdefault((r["faces"], r["thickness"], r["Pe"]), {}).setdefault(r["variant"], set()).add(r["nu"])
+    inner = {k for k, v in solved.items() if v.get(MAP_VARIANT, set()) <= v.get("inner lever", set())}
+    for r in rows:
+        chosen = "inner lever" if (r["faces"], r["thickness"], r["Pe"]) in inner else MAP_VARIANT
+        r["in_map"] = r["variant"] == chosen
 
 
 def _crossing(points: list[tuple[float, float]], limit_of) -> float | None:
@@ -150,6 +167,32 @@ def checks(rows: list[dict]) -> list[dict]:
                             "t_over_lss": t * pe, "J_variant": r["J_over_Je"], "J_default": d["J_over_Je"],
                             "difference": r["J_over_Je"] - d["J_over_Je"], "f_variant": r["f_mean"],
                             "f_default": d["f_mean"]})
+    out += shift_checks(by_point)
+    return out
+
+
+def shift_checks(by_point: dict) -> list[dict]:
+    """The map's shift in nu, Delta = f(nu) - f(0.2414), against the same shift solved with the inner
+    lever (benchmarks/sheet_nu_runs.py, SHIFT_CHECK) at each point where both ran: what is left of the
+    map's in-plane error after the shift's cancellation, against the map's bar of the shift there."""
+    from ngcrack.io.sheetmap import sheet_map
+
+    shipped = sheet_map()
+    out = []
+    for (nu, faces, t, pe), v in sorted(by_point.items()):
+        ref = by_point.get((0.2414, faces, t, pe), {})
+        names = (MAP_VARIANT, "inner lever")
+        if abs(nu - 0.2414) < 1e-9 or not all(n in v and n in ref for n in names):
+            continue
+        if any(r[n]["status"] != "ok" for r in (v, ref) for n in names):
+            continue
+        shift = {n: v[n]["f_mean"] - ref[n]["f_mean"] for n in names}
+        _, bar, _ = shipped(faces, t * pe, t, nu)
+        out.append({"check": "the shift in nu, inner lever against the map's variant", "nu": nu, "faces": faces,
+                    "thickness": t, "t_over_lss": t * pe, "shift_map": shift[MAP_VARIANT],
+                    "shift_inner": shift["inner lever"], "difference": shift[MAP_VARIANT] - shift["inner lever"],
+                    "f_map_0.2414": ref[MAP_VARIANT]["f_mean"], "f_inner_0.2414": ref["inner lever"]["f_mean"],
+                    "f_bar": bar, "within_bar": abs(shift[MAP_VARIANT] - shift["inner lever"]) <= bar})
     return out
 
 

@@ -27,13 +27,15 @@ from pathlib import Path
 
 from results_io import last_line, run_measured
 from sheet_choice import VARIANTS as CHOICE_VARIANTS  # benchmarks/ is on sys.path
+from sheet_scale import INNER
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 RESULTS = Path(__file__).parent / "results"
 RUNS = RESULTS / "sheet_nu_runs.jsonl"
 MEMORY_LIMIT = 8.0  # GiB of one solve on this shared machine
-VARIANTS = {**CHOICE_VARIANTS, "default": {}}
-"""The choice table's variants (benchmarks/sheet_choice.py) by name, and the default."""
+VARIANTS = {**CHOICE_VARIANTS, "default": {}, "inner lever": INNER}
+"""The choice table's variants (benchmarks/sheet_choice.py) by name, the default, and the inner lever
+(benchmarks/sheet_scale.py: the shift check)."""
 MAP_VARIANT = "plane coarse + 5 layers"
 CHOICE = "choice"
 """A point's ``variant`` that is resolved, before it is solved, to the variant
@@ -51,6 +53,13 @@ nu = 0.2414 map each)."""
 GRID_MORE = [(1.0, 10.0), (0.1, 3.0), (1.0, 100.0), (0.1, 30.0), (0.1, 300.0), (1.0, 300.0)]
 """Second pass: t/l_ss = 10 and 100 at t/h = 1 (the thickness dependence of the shift at the same
 t/l_ss), 0.3 at t/h = 0.1 (the plane-stress criterion); then 3, 30 and 300 (two t/l_ss a decade)."""
+SHIFT_CHECK = [(1.0, 300.0), (1.0, 1000.0), (0.1, 300.0), (0.1, 1000.0)]
+"""(t/h, Pe) where the map's points are solved again with the inner lever, every nu and both faces: the
+map's points lie on the coarse plane, whose in-plane error grows with Pe (8e-4 in J*/J_e at Pe 1e3 on
+its own mesh, 1.4e-3 on neighbouring ones, benchmarks/sheet_inplane.py); these are its points at
+Pe >= 300; the shift in nu cancels only what every nu shares of it, and at
+nu = 0.45 it does not (benchmarks/sheet_nu_map.py, sheet_nu_check.csv).  Where every nu has the inner
+lever's solve, the map takes it (:func:`sheet_nu_map.prefer_inner`)."""
 NUS = (0.2414, 0.45, 0.1, 0.35)
 FACES = ("immersed", "not-immersed")
 
@@ -59,7 +68,7 @@ def points() -> list[dict]:
     """The points in the order they are solved: nu = 0.2414 first (the choice table's measurements
     against the map's default solves), then the other nu, the check at nu = 0.3 (immersed), the
     checks of the map's assumptions (the nu shift at another t/h; the variant at nu = 0.45 against
-    the default)."""
+    the default; the shift with the inner lever, :data:`SHIFT_CHECK`)."""
     out = [{"nu": 0.2414, "faces": faces, "thickness": t, "Pe": pe, "variant": MAP_VARIANT}
            for t, pe in GRID for faces in FACES]
     out += [{"nu": 0.2414, "faces": faces, "thickness": t, "Pe": pe, "variant": v}
@@ -74,6 +83,10 @@ def points() -> list[dict]:
         out += [{"nu": nu, "faces": faces, "thickness": t, "Pe": pe, "variant": MAP_VARIANT}
                 for nu in NUS for faces in FACES]
         out += [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": MAP_VARIANT}]
+    for t, pe in SHIFT_CHECK:  # point by point, with nu = 0.3 (immersed) as the map has it
+        out += [{"nu": nu, "faces": faces, "thickness": t, "Pe": pe, "variant": "inner lever"}
+                for nu in NUS for faces in FACES]
+        out += [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": "inner lever"}]
     seen: set = set()
     return [p for p in out if not (key(p) in seen or seen.add(key(p)))]
 

@@ -226,7 +226,8 @@ def _read_check() -> str:
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     loo = [r for r in rows if r["check"].startswith("interpolation")]
-    other = [r for r in rows if not r["check"].startswith("interpolation")]
+    shift = [r for r in rows if r["check"].startswith("the shift")]
+    other = [r for r in rows if r not in loo and r not in shift]
     text = ""
     if loo:
         inside = sum(r["within_bar"] == "True" for r in loo)
@@ -245,6 +246,19 @@ def _read_check() -> str:
                             [[r["check"], f"{float(r['nu']):g}", r["faces"], f"{float(r['thickness']):g}",
                               f"{float(r['t_over_lss']):g}", f"{float(r['J_variant']):.6f}",
                               f"{float(r['J_default']):.6f}", f"{float(r['difference']):+.1e}"] for r in other]))
+    if shift:
+        inside = sum(r["within_bar"] == "True" for r in shift)
+        text += ("\n**The shift in nu on the coarse plane against the inner lever** (the map's variant "
+                 "`plane coarse + 5 layers` and the inner lever of `benchmarks/sheet_scale.py`, each shift "
+                 "$f(\\nu) - f(0.2414)$ on its own discretisation; the map takes the inner lever's points where "
+                 f"every nu has one): the coarse plane's shift is within the map's bar at {inside} of {len(shift)} "
+                 f"points, the largest difference {max(abs(float(r['difference'])) for r in shift):.2g}.\n\n"
+                 + md_table(["nu", "faces", "t/h", "t/l_ss", "shift, coarse plane", "shift, inner lever",
+                             "difference", "bar of f"],
+                            [[f"{float(r['nu']):g}", r["faces"], f"{float(r['thickness']):g}",
+                              f"{float(r['t_over_lss']):g}", f"{float(r['shift_map']):+.4f}",
+                              f"{float(r['shift_inner']):+.4f}", f"{float(r['difference']):+.1e}",
+                              f"{float(r['f_bar']):.1e}"] for r in shift]))
     return text + "\n(From `benchmarks/results/sheet_nu_check.csv`.)\n"
 
 
