@@ -169,7 +169,8 @@ def map_measurements() -> list[dict]:
 
 def band_rows(table: list[dict]) -> list[dict]:
     """The choice table's rows: for each variant and each two neighbouring measured t/l_ss, the
-    band between them with the larger error, dofs and memory factor of its two ends; the default
+    band between them with the larger error, dofs and memory factor of its two ends and the thinnest
+    sheet measured there (``t_over_h_low``, from which up the row holds); the default
     (order 3/4, all-3D) from benchmarks/results/sheet_convergence.csv over t/l_ss in [0.02, 2],
     where it was measured against order 4/5; the inner lever's rows from benchmarks/sheet_scale.py
     (:func:`sheet_scale_report.choice_rows`).  A point's error is its difference from its reference
@@ -198,6 +199,7 @@ def band_rows(table: list[dict]) -> list[dict]:
                          "error": max(bound(r) for r in both), "ndof": max(r["ndof"] for r in both),
                          "memory_factor": max(r["peak_rss_gib"] / r["memory_estimate_gib"] for r in both),
                          "points": len(both), "faces": "+".join(sorted({r["faces"] for r in both})),
+                         "t_over_h_low": min(r["thickness"] for r in both),
                          **{k: variant.get(k, "") for k in CHOICE_KNOBS}})
     with open(RESULTS / "sheet_convergence.csv") as fh:
         default = [r for r in csv.DictReader(fh) if r["variant"] == "order 3/4" and r["thickness"] in ("0.02", "0.2")]
@@ -207,6 +209,7 @@ def band_rows(table: list[dict]) -> list[dict]:
                  "ndof": max(int(r["ndof"]) for r in default),
                  "memory_factor": max(float(r["peak_rss_gib"]) / float(r["memory_estimate_gib"]) for r in default),
                  "points": len(default), "faces": "+".join(sorted({r["faces"] for r in default})),
+                 "t_over_h_low": min(float(r["thickness"]) for r in default),
                  **{k: "" for k in CHOICE_KNOBS}})
     rows += [{**row, **{k: row.get(k, "") for k in CHOICE_KNOBS}} for row in choice_rows(done_runs())]
     return rows

@@ -16,7 +16,11 @@ For each Pe and plane condition (``variant``):
 - ``sheet order 2``: order 2/3 on the default in-plane mesh;
 - ``sheet coarse plane``: order 3/4 on the choice table's coarser plane (maxh 1, tip_maxh 0.1);
 - ``inner lever``: the plane of benchmarks/sheet_scale.py's INNER: order 3/4 with 4/5 from l_ss to
-  r = 0.1 h (the sheet's ``inner_radius``), maxh 1, tip_maxh 0.1, tip_patch 0.1, tip_depth 1e-2;
+  r = 0.1 h (the sheet's ``inner_radius``) and 2/3 beyond r = h (``core_radius``, ``outer_order``),
+  maxh 1, tip_maxh 0.1, tip_patch 0.1, tip_depth 1e-2;
+- ``thick lever``: the inner lever's plane with its orders raised from 0.1 l_ss (sheet_scale.py's THICK;
+  its 5 x3 layers are not in a 2D proxy);
+- ``fine lever``: that plane with elements of at most 0.5 h (sheet_scale.py's FINE);
 - ``strip default``: the strip's own default (order 5/6, tip_maxh 0.05, no circle), and with the tip's
   star fixed by a circle of r = 0.06 (``tip_patch``);
 
@@ -48,12 +52,14 @@ PECLET = (1.0, 10.0, 100.0, 300.0, 1000.0, 3000.0, 10000.0, 100000.0)
 NU = 0.2414
 REFERENCE = {"order": 6, "tip_patch": 0.06, "tip_maxh": 0.025}
 INNER_PLANE = {"order": 3, "wake": "off", "maxh": 1.0, "tip_maxh": 0.1, "tip_patch": 0.1, "tip_depth": 1e-2}
-INNER = {"radius": 0.1, "from": 1.0, "order": 4}
+INNER = {"radius": 0.1, "from": 1.0, "order": 4, "core": 1.0, "outer_order": 2}
 VARIANTS = {  # name: (Discretization settings, inner tier or None)
     "sheet default": ({"order": 3, "wake": "off", "tip_patch": "off"}, None),
     "sheet coarse plane": ({"order": 3, "wake": "off", "tip_patch": "off", "maxh": 1.0, "tip_maxh": 0.1}, None),
     "sheet order 2": ({"order": 2, "wake": "off", "tip_patch": "off"}, None),
     "inner lever": (INNER_PLANE, INNER),
+    "thick lever": (INNER_PLANE, {**INNER, "from": 0.1}),
+    "fine lever": ({**INNER_PLANE, "maxh": 0.5}, {**INNER, "from": 0.1}),
     "strip default": ({}, None),
     "strip default, circle 0.06": ({"tip_patch": 0.06}, None),
 }
@@ -62,10 +68,11 @@ SCATTER = (0.9, 0.8, 0.7)
 
 @contextlib.contextmanager
 def inner_tier(tier: dict | None):
-    """The strip solved with the sheet's inner tier (:attr:`ngcrack.SheetDiscretization.inner_radius`):
-    ``ngcrack.models.strip.coupled_problem`` with the elements whose nearest vertex lies between
-    ``from`` l_ss and ``radius`` h raised to ``order`` (the displacement one more), for this
-    benchmark only (the strip itself has no such tier)."""
+    """The strip solved with the sheet's order tiers (:attr:`ngcrack.SheetDiscretization.inner_radius`,
+    ``core_radius``): ``ngcrack.models.strip.coupled_problem`` with the elements whose nearest vertex
+    lies between ``from`` l_ss and ``radius`` h raised to ``order`` and those wholly beyond ``core``
+    lowered to ``outer_order`` (the displacement one more in each), as the sheet's levers have them,
+    for this benchmark only (the strip itself has no such tiers)."""
     from ngcrack.models import sheet, strip
 
     if tier is None:
@@ -80,7 +87,9 @@ def inner_tier(tier: dict | None):
     def coupled_problem(problem, disc, formulation=None):
         coupled = couple(problem, disc, formulation)
         raised = sheet.inner_elements(meshes[-1], tier["from"] * problem.diffusion_length, tier["radius"])
-        return dataclasses.replace(coupled, inner_elements=raised, inner_orders=(tier["order"] + 1, tier["order"]))
+        lowered = sheet.outer_elements(meshes[-1], tier["core"])
+        return dataclasses.replace(coupled, inner_elements=raised, inner_orders=(tier["order"] + 1, tier["order"]),
+                                   outer_elements=lowered, outer_orders=(tier["outer_order"] + 1, tier["outer_order"]))
 
     strip.build_mesh, strip.coupled_problem = build_mesh, coupled_problem
     try:

@@ -20,9 +20,12 @@ Parts (``--part``):
 - ``inner``: the inner lever (:data:`INNER`: the core with 2/3 beyond it, 4/5 from l_ss to 0.1 h, the
   tip's star fixed by a circle) at t/l_ss = 2 ... 1e4 (:data:`INNER_CASES`), each with its richer solve
   on the same mesh and neighbouring meshes, which make its bar;
-- ``thick``: the thick lever (:data:`THICK`: the inner lever on 5 x3 layers) at t/l_ss = 1e3 and 1e4
-  (:data:`THICK_CASES`), with its richer solve on the same mesh, a neighbouring mesh, and the inner
-  lever's 7 layers (with the inner lever's own bar);
+- ``thick``: the thick lever (:data:`THICK`: the inner lever on 5 x3 layers, raised from 0.1 l_ss) at
+  t/l_ss = 1e3 and 1e4 (:data:`THICK_CASES`), with its richer solve on the same mesh, a neighbouring
+  mesh and 7 layers;
+- ``fine``: the fine lever (:data:`FINE`: the inner lever on in-plane elements of at most 0.5 h) at
+  t/l_ss = 100 ... 1e3 (:data:`FINE_CASES`, thin sheets among them), with its richer solve on the same
+  mesh and a neighbouring mesh;
 - ``law``: the inner lever's points at t/l_ss = 1e3 ... 1e4 (t/h = 1 and 0.1, both face cases), from
   which ``--write`` fits the law of 1 - f; ``old law``: the same points of the lever on the default
   plane, whose in-plane error put f above 1.
@@ -97,27 +100,44 @@ between meshes at Pe >= 1e3, benchmarks/sheet_inplane.py) and 7 x3 layers graded
 INNER_REFERENCE = {**INNER, "order": 4, "inner_order": 5, "memory_limit": 21.0}
 INNER_BAND_REFERENCE = {**INNER, "inner_order": 5, "memory_limit": 21.0}
 INNER_CASES = [(1.0, 1000.0), (1.0, 10000.0), (0.1, 10000.0), (0.1, 100000.0), (0.05, 4000.0), (0.1, 1000.0),
-               (0.1, 100.0), (1.0, 20.0), (0.2, 10.0)]
+               (0.1, 100.0), (1.0, 20.0), (0.2, 10.0), (0.05, 20000.0)]
 INNER_PARTS = [  # (label, options): at each case; the references alone on the machine (up to 19 GiB)
     ("inner lever", INNER),
     ("inner lever, tip_maxh 0.08", {**INNER, "tip_maxh": 0.08}),
     ("inner reference", INNER_REFERENCE),
     ("inner reference, band 5/6", INNER_BAND_REFERENCE),
 ]
-INNER_SKIP = {("inner reference", 1.0, 10000.0), ("inner reference", 0.1, 10000.0),
-              ("inner reference", 0.1, 100000.0)}  # 290-330k dofs: beyond the machine's 23 GiB (at 267k: 20.5)
+INNER_SKIP = {("inner reference", 1.0, 10000.0), ("inner reference", 0.1, 10000.0),  # 290-330k dofs: beyond
+              ("inner reference", 0.1, 100000.0), ("inner reference", 0.05, 20000.0)}  # 23 GiB (267k: 20.5)
 """The cases without the full reference; they get the band 5/6 one (the core's order not raised)."""
-THICK = {**INNER, "max_layers": 5}
+THICK = {**INNER, "max_layers": 5, "inner_from": 0.1}
 """The thick lever: the inner lever on 5 x3 layers (graded by 5 from 0.25 l_ss, the last one taking the
-rest) instead of 7.  Below t/l_ss of about 200 the 7 allowed are not all used and the two levers are one;
-above it the layers given up are the thick interior's, where J*(x3) is flat: at t/l_ss = 1e4 the
-factor's memory falls from 8.3 to 5.5 GiB and the thickness mean moves by 4e-5."""
+rest) instead of 7, its orders raised from 0.1 l_ss (not l_ss: on the 2D proxies with the core, the
+inner lever's plane is 3.6e-4 off at Pe = 1e3 in plane strain, 2.5e-4 from 0.1 l_ss).  Below t/l_ss of
+about 200 the 7 layers allowed are not all used; above it the layers given up are the thick
+interior's, where J*(x3) is flat (at t/l_ss = 1e4, t/h = 1 the peak falls from 9.6 to 6.5 GiB)."""
 THICK_CASES = [(1.0, 1000.0, "immersed"), (1.0, 10000.0, "immersed"), (0.1, 10000.0, "immersed"),
                (0.1, 100000.0, "immersed"), (1.0, 10000.0, "not-immersed")]
-"""Where the thick lever is checked: the inner lever's cases at t/l_ss = 1e3 and 1e4 (its bar there is
-the x3 check's other half)."""
+"""Where the thick lever is checked: t/l_ss = 1e3 and 1e4 at t/h = 0.1 and 1, so that it holds for t/h
+in [0.1, 1] (at t/h = 0.05 its elements of size h are 20 t across, and there the inner lever scatters
+by 7.5e-4 between neighbouring meshes at t/l_ss = 1e3: the fine lever's case)."""
 THICK_PARTS = [("thick lever", THICK), ("thick lever, tip_maxh 0.08", {**THICK, "tip_maxh": 0.08}),
-               ("thick lever, band 5/6", {**THICK, "inner_order": 5, "memory_limit": 21.0})]
+               ("thick lever, band 5/6", {**THICK, "inner_order": 5, "memory_limit": 21.0}),
+               ("thick lever, 7 layers", {**THICK, "max_layers": 7, "memory_limit": 21.0})]
+FINE = {**INNER, "maxh": 0.5, "inner_from": 0.1}
+"""The fine lever: the inner lever with in-plane elements of at most 0.5 h instead of h, its orders
+raised from 0.1 l_ss.  In a thin sheet the elements of size h beyond the tip grading are 20 t across
+(t/h = 0.05): there the inner lever scatters by 1.3e-3 between neighbouring meshes and is 1.0e-3 from
+its richer solve, while on elements of 0.5 h it moves by 2e-6 between them and is 7e-5 from that
+richer solve (t/l_ss = 200)."""
+FINE_CASES = [(0.1, 1000.0), (0.05, 4000.0), (0.02, 10000.0), (0.1, 10000.0), (1.0, 1000.0), (0.05, 20000.0)]
+"""Where the fine lever is checked: t/l_ss = 100, 200 (t/h = 0.05 and 0.02) and 1e3 (t/h = 0.1, 1 and 0.05),
+the ends of the bands 100-200 and 200-1000."""
+FINE_LIMITS = {(0.1, 10000.0): 12.0, (0.05, 20000.0): 12.0}
+"""The fine lever's memory limit (GiB) where its estimate is over the 8 GiB of :data:`MEMORY_LIMIT`: at
+t/l_ss = 1e3 on elements of 0.5 h it needs about 9 GiB (the default limit of a solve is 10)."""
+FINE_PARTS = [("fine lever", FINE), ("fine lever, tip_maxh 0.08", {**FINE, "tip_maxh": 0.08}),
+              ("fine lever, band 5/6", {**FINE, "inner_order": 5, "memory_limit": 21.0})]
 LAW = [(t, pe, faces) for faces in ("immersed", "not-immersed") for t, pe in  # the ends of each curve first
        ((1.0, 1000.0), (1.0, 10000.0), (0.1, 10000.0), (0.1, 100000.0), (1.0, 3000.0), (0.1, 30000.0))]
 
@@ -189,6 +209,11 @@ def cases(part: str) -> list[tuple[str, dict]]:
                  {"thickness": 1.0, "Pe": 1000.0, "faces": "immersed", **INNER, "outer_order": 1, "tip_maxh": size})
                 for size in (0.1, 0.08)]
         return out
+    if part == "fine":
+        return [(label, {"thickness": t, "Pe": pe, "faces": "immersed", **opts,
+                         **({"memory_limit": FINE_LIMITS[(t, pe)]} if (t, pe) in FINE_LIMITS and
+                            "memory_limit" not in opts else {})})
+                for t, pe in FINE_CASES for label, opts in FINE_PARTS]
     if part == "thick":
         return [(label, {"thickness": t, "Pe": pe, "faces": faces, **opts})
                 for t, pe, faces in THICK_CASES for label, opts in THICK_PARTS]
@@ -217,7 +242,7 @@ def solve_part(part: str, only: str | None = None) -> None:
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--one", default=None, help=argparse.SUPPRESS)
-    parser.add_argument("--part", choices=("lever", "inner", "thick", "law", "old law"), default=None)
+    parser.add_argument("--part", choices=("lever", "inner", "thick", "fine", "law", "old law"), default=None)
     parser.add_argument("--only", default=None, help="only the cases of this label or face case")
     parser.add_argument("--write", action="store_true", help="write the CSV files and the page's tables")
     args = parser.parse_args()

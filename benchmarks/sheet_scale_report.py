@@ -65,29 +65,31 @@ def recovery_depth(row: dict, fraction: float = 0.5) -> float:
     return math.nan
 
 
-REFERENCE_LABELS = ("all-3D", "inner reference", "inner reference, band 5/6", "thick lever, band 5/6")
+REFERENCE_LABELS = ("all-3D", "inner reference", "inner reference, band 5/6", "thick lever, band 5/6",
+                    "fine lever, band 5/6")
 """The references of the lever table, in order of preference: the all-3D solve (the lever part), the
 inner lever's richer solves (the inner part: order 4/5 with 5/6 in the inner tier; 3/4 with 5/6 where
-that does not fit the machine), the thick lever's (the thick part: 5/6 in the inner tier)."""
+that does not fit the machine), the thick and fine levers' (their parts: 5/6 in the inner tier)."""
 
 
 def lever_rows(runs: dict[str, dict]) -> list[dict]:
-    """The lever table: each run of the lever, inner and thick parts with its error against the
+    """The lever table: each run of the lever, inner, thick and fine parts with its error against the
     reference of its case (:data:`REFERENCE_LABELS`, the first that ran; else the richest run, named)
-    and, for the inner and thick levers themselves, their bar (:func:`inner_bars`, :func:`thick_bars`).  The
-    lever part's, the inner part's and the thick part's runs are compared within their own part: their
-    meshes differ (the thick lever's x3 check against the inner lever is :func:`thick_bars`)."""
+    and, for the levers themselves, their bar (:func:`inner_bars`, :func:`thick_bars`, :func:`lever_bars`).  The
+    lever part's, the inner part's, the thick and the fine part's runs are compared within their own
+    part: their meshes differ."""
     from sheet_scale import cases
 
     rows = []
     by_case: dict[tuple, list[tuple[str, dict]]] = {}
-    for part in ("lever", "inner", "thick"):
+    for part in ("lever", "inner", "thick", "fine"):
         for label, options in cases(part):
             key = json.dumps(options, sort_keys=True)
             if key in runs:
                 by_case.setdefault((part, options["thickness"], options["Pe"], options["faces"]), []).append(
                     (label, runs[key]))
-    bars = {"inner lever": inner_bars(runs), "thick lever": thick_bars(runs)}
+    bars = {"inner lever": inner_bars(runs), "thick lever": thick_bars(runs),
+            "fine lever": lever_bars(runs, "fine", "fine lever")}
     for (_, t, pe, faces), items in by_case.items():
         solved = [(label, r) for label, r in items if "error" not in r]
         if not solved:
@@ -156,48 +158,60 @@ def point_bar(bars: dict[tuple, float], faces: str, t: float, pe: float) -> tupl
     return (checked, source) if checked >= proxy else (proxy, "in-plane (2D proxies)")
 
 
-def thick_bars(runs: dict[str, dict]) -> dict[tuple, float]:
-    """The thick lever's bar at each case where it was checked, {(faces, t/h, Pe): bar}: the largest of
-    its differences from its richer solve on the same mesh and from the neighbouring mesh, and the x3
-    check, its difference from the inner lever (7 layers) plus the inner lever's own bar there
-    (:func:`inner_bars`: the error of the richer x3 mesh is not known better than that)."""
-    from sheet_scale import INNER, cases
+def _case_values(runs: dict[str, dict], part: str) -> dict[tuple, dict[str, float]]:
+    """J*/J_e of the runs of ``part`` by case and label, {(faces, t/h, Pe): {label: J}}."""
+    from sheet_scale import cases
 
-    inner = inner_bars(runs)
     by_case: dict[tuple, dict[str, float]] = {}
-    for label, options in cases("thick"):
+    for name, options in cases(part):
         run = runs.get(json.dumps(options, sort_keys=True))
         if run is not None and "error" not in run:
-            by_case.setdefault((options["faces"], options["thickness"], options["Pe"]), {})[label] = run["J_over_Je"]
-    bars = {}
-    for key, js in by_case.items():
-        faces, t, pe = key
-        seven = runs.get(json.dumps({"thickness": t, "Pe": pe, "faces": faces, **INNER}, sort_keys=True))
-        if "thick lever" not in js or key not in inner or seven is None or "error" in seven:
-            continue
-        changes = [abs(js[name] - js["thick lever"]) for name in js if name != "thick lever"]
-        bars[key] = max([abs(js["thick lever"] - seven["J_over_Je"]) + inner[key], *changes])
-    return bars
+            by_case.setdefault((options["faces"], options["thickness"], options["Pe"]), {})[name] = run["J_over_Je"]
+    return by_case
+
+
+def lever_bars(runs: dict[str, dict], part: str, label: str, *, apart: tuple[str, ...] = ()) -> dict[tuple, float]:
+    """A lever's bar at each case of ``part`` where it was checked, {(faces, t/h, Pe): bar}: the largest
+    of its changes to the part's other runs of that case (its richer solve on the same mesh, the
+    neighbouring mesh), but those labelled in ``apart``."""
+    return {key: max(abs(js[name] - js[label]) for name in js if name != label and name not in apart)
+            for key, js in _case_values(runs, part).items()
+            if label in js and any(name != label and name not in apart for name in js)}
+
+
+def thick_bars(runs: dict[str, dict]) -> dict[tuple, float]:
+    """The thick lever's bar at each case where it was checked, {(faces, t/h, Pe): bar}: its own
+    (:func:`lever_bars`: its richer solve on the same mesh, the neighbouring mesh) plus the x3 check,
+    its difference from the same settings on 7 layers (a different error, so added, where it ran)."""
+    seven = "thick lever, 7 layers"
+    own, values = lever_bars(runs, "thick", "thick lever", apart=(seven,)), _case_values(runs, "thick")
+    return {key: bar + abs(values[key]["thick lever"] - values[key][seven])
+            for key, bar in own.items() if seven in values[key]}
 
 
 CHOICE_VARIANTS = {"inner lever": ("core 1 + inner 4/5", "inner"),
-                   "thick lever": ("core 1 + inner 4/5 + 5 layers", "thick")}
+                   "thick lever": ("core 1 + inner 4/5 + 5 layers", "thick"),
+                   "fine lever": ("core 1 + inner 4/5 + maxh 0.5", "fine")}
 """The levers of benchmarks/sheet_scale.py in the choice table: label -> (the table's variant, the part)."""
 
 
 def choice_rows(runs: dict[str, dict]) -> list[dict]:
-    """The choice table's rows of the inner and thick levers (ngcrack/models/sheet_choice_table.csv,
+    """The choice table's rows of the inner, thick and fine levers (ngcrack/models/sheet_choice_table.csv,
     written by benchmarks/sheet_choice.py --table): for each two neighbouring t/l_ss where a lever was
     checked against its references, the band between them with the larger 3D bar (:func:`inner_bars`,
-    :func:`thick_bars`), dofs and memory factor (peak over the memory estimate) of its ends.  Its
+    :func:`thick_bars`, :func:`lever_bars`), dofs and memory factor (peak over the memory estimate) of its
+    ends, one row for each thinnest sheet (``t_over_h_low``: the row holds from it up) with the points
+    no thinner than it, so that a lever that fails on the thinnest sheet measured still serves the
+    thicker ones.  Its
     in-plane error is not in it: the choice takes it at the problem's Pe
     (ngcrack.models.sheet_choice.row_error)."""
-    from sheet_scale import INNER, THICK, cases
+    from sheet_scale import FINE, INNER, THICK, cases
 
     rows = []
     for label, (variant, part) in CHOICE_VARIANTS.items():
-        bars = inner_bars(runs) if part == "inner" else thick_bars(runs)
-        settings = dict(INNER if part == "inner" else THICK)
+        bars = {"inner": inner_bars, "thick": thick_bars,
+                "fine": lambda r: lever_bars(r, "fine", "fine lever")}[part](runs)
+        settings = dict({"inner": INNER, "thick": THICK, "fine": FINE}[part])
         at: dict[float, list[dict]] = {}
         for name, options in cases(part):
             run = runs.get(json.dumps(options, sort_keys=True))
@@ -206,13 +220,20 @@ def choice_rows(runs: dict[str, dict]) -> list[dict]:
                 continue
             at.setdefault(round(options["thickness"] * options["Pe"], 9), []).append(
                 {"bar": bars[key], "ndof": run["ndof"], "factor": run["peak_rss_gib"] / run["memory_estimate_gib"],
-                 "faces": options["faces"]})
+                 "faces": options["faces"], "thickness": options["thickness"]})
         ends = sorted(at)
-        rows += [{"variant": variant, "t_over_lss_low": lo, "t_over_lss_high": hi,
-                  "error": max(p["bar"] for p in at[lo] + at[hi]), "ndof": max(p["ndof"] for p in at[lo] + at[hi]),
-                  "memory_factor": max(p["factor"] for p in at[lo] + at[hi]), "points": len(at[lo] + at[hi]),
-                  "faces": "+".join(sorted({p["faces"] for p in at[lo] + at[hi]})), **settings}
-                 for lo, hi in zip(ends, ends[1:])]
+        for lo, hi in zip(ends, ends[1:]):
+            for floor in sorted({p["thickness"] for p in at[lo] + at[hi]}):  # a row for each thinnest sheet
+                low, high = ([p for p in at[x] if p["thickness"] >= floor] for x in (lo, hi))
+                if not low or not high or (rows and rows[-1]["variant"] == variant and rows[-1]["points"] ==
+                                           len(low + high) and rows[-1]["t_over_lss_low"] == lo):
+                    continue  # an end without a point this thick; or the same points as the row before
+                both = low + high
+                rows.append({"variant": variant, "t_over_lss_low": lo, "t_over_lss_high": hi,
+                             "error": max(p["bar"] for p in both), "ndof": max(p["ndof"] for p in both),
+                             "memory_factor": max(p["factor"] for p in both), "points": len(both),
+                             "faces": "+".join(sorted({p["faces"] for p in both})), "t_over_h_low": floor,
+                             **settings})
     return rows
 
 

@@ -653,7 +653,7 @@ QUOTES += [
           "(Pe $= 10^5$, two more tip levels) {ndof:.0f} dofs, {peak_rss_gib:.2f} GiB and {cpu_s:.0f} s CPU, "
           "${error!tex}$ from its richer solve", _inner("0.1", "100000.0"), file=SHEET),
     Quote("sheet: the thick lever at t/l_ss = 1e4, t/h = 1",
-          "take {ndof:.0f} dofs, {peak_rss_gib:.2f} GiB peak and {cpu_s:.0f} s CPU, with a bar of ${bar!tex}$",
+          "it takes {ndof:.0f} dofs, {peak_rss_gib:.2f} GiB peak and {cpu_s:.0f} s CPU, with a bar of ${bar!tex}$",
           _thick("1.0", "10000.0"), file=SHEET),
     Quote("sheet: the thick lever at t/l_ss = 1e4, t/h = 0.1",
           "(Pe $= 10^5$) {ndof:.0f} dofs, {peak_rss_gib:.2f} GiB and {cpu_s:.0f} s CPU, with a bar of ${bar!tex}$",

@@ -454,7 +454,11 @@ def test_sheet_choice_holds_a_row_only_where_its_plane_is_accurate_at_the_proble
     from ngcrack.models.sheet_choice import inplane_error, row_error, row_plane, table_rows
 
     assert row_plane({}) == "sheet default" and row_plane({"maxh": 1.0, "tip_maxh": 0.1}) == "sheet coarse plane"
-    assert row_plane({"order": 2}) == "sheet order 2" and row_plane({"inner_radius": 0.1, "maxh": 1.0}) == "inner lever"
+    assert row_plane({"order": 2}) == "sheet order 2"
+    assert row_plane({"inner_radius": 0.1, "maxh": 1.0, "tip_maxh": 0.1}) == "inner lever"
+    assert row_plane({"inner_radius": 0.1, "maxh": 1.0, "tip_maxh": 0.1, "inner_from": 0.1}) == "thick lever"
+    assert row_plane({"inner_radius": 0.1, "maxh": 0.5, "tip_maxh": 0.1, "inner_from": 0.1}) == "fine lever"
+    assert row_plane({"inner_radius": 0.1, "maxh": 1.0}) == "other"  # a plane no proxy measured
     assert row_plane({"maxh": 1.0}) == "other"
     assert inplane_error("other", 1e3) == max(inplane_error("sheet default", 1e3),
                                               inplane_error("sheet coarse plane", 1e3))

@@ -116,13 +116,12 @@ def test_toughness_uses_the_sheet_map_at_any_nu_in_its_range():
 @pytest.mark.unit
 def test_sheet_choice_serves_what_its_measurements_hold_within_10_gib():
     """Where a measured row meets 1e-3 at the problem's Pe (3 times the larger of its error and its
-    plane's in-plane error there), the choice is such a row within 10 GiB: the inner lever from
-    t/l_ss = 2 to 1e3 at Pe 10 to 1e4, the thick lever (its 5 layers) from 1e3 to 1e4, within 8 GiB.
-    Where none does (t/l_ss = 200-1000, whose band rests on the
-    inner lever's 1.4e-3 at t/h = 0.05, and every default-plane row at Pe = 4000), the default, and
-    its refusal where it needs more than 10 GiB: with the estimate and the --tol the table serves
-    there at this Pe (and that --tol is served); beyond the measured t/l_ss with the range the table
-    covers."""
+    plane's in-plane error there) and was measured on a sheet no thinner, the choice is such a row
+    within 10 GiB; from t/l_ss = 1e3 to 1e4 the thick lever (its 5 layers) within 8 GiB; the thin sheet
+    at t/l_ss = 200 (t/h = 0.05) the fine lever.  Where none does (t/h = 0.02 at t/l_ss = 200, where
+    the fine lever's neighbouring mesh moves it by 3.7e-4), the default, and its refusal where it needs
+    more than 10 GiB: with the estimate and the --tol the table serves there at this Pe (and that --tol
+    is served); beyond the measured t/l_ss with the range the table covers."""
     from ngcrack.models.sheet_choice import SAFETY, row_error, sheet_choice, table_rows
 
     for t, pe, faces in ((0.2, 10.0, "immersed"), (0.1, 1e3, "not-immersed"), (1.0, 1e3, "immersed"),
@@ -132,21 +131,43 @@ def test_sheet_choice_serves_what_its_measurements_hold_within_10_gib():
         assert choice.source == "table" and choice.memory_gib <= 10.0
         assert SAFETY * max(abs(choice.measured_error), choice.inplane_error) <= 1e-3 * (1 + 1e-9)
         assert choice.band[0] <= problem.t_over_lss <= choice.band[1]
+        row = next(r for r in table_rows() if r["variant"] == choice.variant and
+                   (r["t_over_lss_low"], r["t_over_lss_high"]) == choice.band and SAFETY * row_error(r, pe) <= 1e-3)
+        assert t >= row["t_over_h_low"]  # measured on a sheet no thicker than this one
         if problem.t_over_lss >= 1e3:  # fewer dofs on 5 layers, measured there: within 8 GiB
             assert choice.variant == "core 1 + inner 4/5 + 5 layers" and choice.memory_gib <= 8.0
-        else:
-            assert choice.variant == "core 1 + inner 4/5"
-    thick = nc.SheetProblem(peclet=4000.0, thickness=0.05)
-    here = [r for r in table_rows() if r["t_over_lss_low"] <= 200 <= r["t_over_lss_high"]]
-    loosest = min(SAFETY * row_error(r, thick.peclet) for r in here)
+    served = sheet_choice(nc.SheetProblem(peclet=4000.0, thickness=0.05), 1e-3, limit_gib=10.0)
+    assert served.variant == "core 1 + inner 4/5 + maxh 0.5"  # the thin sheet refused before: elements of 0.5 h
+    thin = nc.SheetProblem(peclet=1e4, thickness=0.02)  # t/l_ss = 200 on the thinnest sheet measured
+    here = [r for r in table_rows() if r["t_over_lss_low"] <= 200 <= r["t_over_lss_high"] and r["t_over_h_low"] <= 0.02]
+    loosest = min(SAFETY * row_error(r, thin.peclet) for r in here)
     assert loosest > 1e-3
-    with pytest.raises(MemoryError, match=rf"hold for --tol {loosest:.2g} and looser.*at Pe = 4000.*against the "
+    with pytest.raises(MemoryError, match=rf"hold for --tol {loosest:.2g} and looser.*at Pe = 10000.*against the "
                                           r"limit 10 GiB"):
-        sheet_choice(thick, 1e-3, limit_gib=10.0)
-    served = sheet_choice(thick, 1.01 * loosest, limit_gib=10.0)
+        sheet_choice(thin, 1e-3, limit_gib=10.0)
+    served = sheet_choice(thin, 1.01 * loosest, limit_gib=10.0)
     assert served.source == "table" and served.memory_gib <= 10.0
     with pytest.raises(MemoryError, match=r"t/l_ss = 100000, its rows cover t/l_ss in \[0.02, 10000\]"):
         sheet_choice(nc.SheetProblem(peclet=1e4, thickness=10.0), 1e-3, limit_gib=10.0)
+
+
+@pytest.mark.unit
+def test_a_sheet_thinner_than_a_row_was_measured_on_is_not_served_by_it():
+    """Each lever's rows hold from the thinnest sheet measured for them (t_over_h_low): at t/h = 0.05 the
+    elements of size h are 20 t across, and there the levers on them scatter by 7.5e-4 at t/l_ss = 1e3.
+    The thick lever, measured at t/h = 0.1 and 1, serves t/h = 0.1 at t/l_ss = 2000 and not 0.05, whose
+    refusal names the thinnest sheet or the --tol the rows there hold for."""
+    from ngcrack.models.sheet_choice import sheet_choice, table_rows
+
+    thick = [r for r in table_rows() if r["variant"] == "core 1 + inner 4/5 + 5 layers"]
+    assert thick and min(r["t_over_h_low"] for r in thick) == 0.1
+    assert sheet_choice(nc.SheetProblem(peclet=2e4, thickness=0.1), 1e-3, limit_gib=10.0).variant == thick[0]["variant"]
+    try:
+        choice = sheet_choice(nc.SheetProblem(peclet=4e4, thickness=0.05), 1e-3, limit_gib=10.0)
+    except MemoryError as exc:
+        assert "t/h >=" in str(exc) or "hold for --tol" in str(exc)
+    else:
+        assert choice.variant != thick[0]["variant"]
 
 
 @pytest.mark.unit

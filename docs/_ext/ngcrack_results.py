@@ -75,9 +75,10 @@ def _choice_table() -> str:
         ok = [pe for pe in measured if SAFETY * row_error(row, pe) <= 1e-3]
         return "none of " + ", ".join(f"{pe:g}" for pe in measured) if not ok else ", ".join(f"{pe:g}" for pe in ok)
 
-    body = [[r["variant"], f"{r['t_over_lss_low']:g}-{r['t_over_lss_high']:g}", f"{r['error']:.1e}",
-             row_plane(r["settings"]), holds(r), str(r["ndof"]), f"{r['memory_factor']:.2f}"] for r in table_rows()]
-    return (md_table(["variant", "t/l_ss band", "largest error at its points", "in-plane mesh",
+    body = [[r["variant"], f"{r['t_over_lss_low']:g}-{r['t_over_lss_high']:g}", f"{r['t_over_h_low']:g}",
+             f"{r['error']:.1e}", row_plane(r["settings"]), holds(r), str(r["ndof"]), f"{r['memory_factor']:.2f}"]
+            for r in table_rows()]
+    return (md_table(["variant", "t/l_ss band", "t/h from", "largest error at its points", "in-plane mesh",
                       "holds for 1e-3 at Pe", "ndof (largest)", "memory factor"], body)
             + "\n(From `ngcrack/models/sheet_choice_table.csv`, written by `benchmarks/sheet_choice.py --table`, and "
               "`ngcrack/models/sheet_inplane_table.csv`, by `benchmarks/sheet_inplane.py`.)\n")

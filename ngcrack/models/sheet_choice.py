@@ -44,7 +44,9 @@ INPLANE_TABLE = "sheet_inplane_table.csv"
 def table_rows() -> tuple[dict, ...]:
     """The table's rows: variant, t_over_lss_low, t_over_lss_high, error, ndof and
     memory_factor (the peak memory found over :func:`ngcrack.models.sheet.memory_estimate`; at
-    the band's ends, the larger of each) and the settings of :data:`CHOICE_KNOBS` (only those it
+    the band's ends, the larger of each), t_over_h_low (the thinnest sheet measured at its ends, 0
+    where not given: a row holds for t/h at least that, since elements of a given size are more
+    thicknesses across in a thinner sheet) and the settings of :data:`CHOICE_KNOBS` (only those it
     sets)."""
     text = resources.files(__package__).joinpath(TABLE).read_text()
     rows = []
@@ -56,6 +58,7 @@ def table_rows() -> tuple[dict, ...]:
                 settings[knob] = int(value) if knob in ("order", "max_layers", "outer_order", "inner_order") else value
         rows.append({"variant": row["variant"], "t_over_lss_low": float(row["t_over_lss_low"]),
                      "t_over_lss_high": float(row["t_over_lss_high"]), "error": float(row["error"]),
+                     "t_over_h_low": float(row.get("t_over_h_low") or 0.0),
                      "ndof": int(row["ndof"]), "memory_factor": float(row["memory_factor"]),
                      "settings": settings})
     return tuple(rows)
@@ -77,11 +80,15 @@ def inplane_peclets() -> tuple[float, ...]:
 
 def row_plane(settings: dict) -> str:
     """The in-plane discretisation of a row's settings, as ``sheet_inplane_table.csv`` names it:
-    ``inner lever`` (an inner tier), ``sheet order 2`` (order 2/3 on the default's mesh), ``sheet
-    coarse plane`` (maxh 1, tip_maxh 0.1), ``sheet default`` (the default's in-plane mesh), or
-    ``other`` (any other: the larger of the default's and the coarse plane's errors)."""
+    ``inner lever`` (an inner tier from l_ss, maxh 1, tip_maxh 0.1), ``thick lever`` (the tier from
+    0.1 l_ss), ``fine lever`` (the tier from 0.1 l_ss, maxh 0.5),
+    ``sheet order 2`` (order 2/3 on the default's mesh), ``sheet coarse plane`` (maxh 1, tip_maxh
+    0.1), ``sheet default`` (the default's in-plane mesh), or ``other`` (any other: the larger of the
+    default's and the coarse plane's errors)."""
     if settings.get("inner_radius") is not None:
-        return "inner lever"
+        levers = {(1.0, 0.1, 1.0): "inner lever", (1.0, 0.1, 0.1): "thick lever", (0.5, 0.1, 0.1): "fine lever"}
+        key = (settings.get("maxh", 0.5), settings.get("tip_maxh", 0.05), settings.get("inner_from", 1.0))
+        return levers.get(key, "other")
     if settings.get("order", 3) == 2:
         return "sheet order 2" if "maxh" not in settings and "tip_maxh" not in settings else "other"
     plane = (settings.get("maxh", 0.5), settings.get("tip_maxh", 0.05))
@@ -111,6 +118,14 @@ def row_error(row: dict, peclet: float) -> float:
     """A row's error at a problem's Pe: its table error, or the in-plane error of its plane at that
     Pe (:func:`inplane_error`) where that is larger."""
     return max(abs(row["error"]), inplane_error(row_plane(row["settings"]), peclet))
+
+
+def _covers(row: dict, problem) -> bool:
+    """Whether ``row`` was measured for ``problem``: its t/l_ss within the row's band, its t/h no less
+    than the thinnest sheet measured for the row."""
+    x = problem.t_over_lss
+    return (row["t_over_lss_low"] * (1 - 1e-9) <= x <= row["t_over_lss_high"] * (1 + 1e-9)
+            and problem.thickness >= row["t_over_h_low"] * (1 - 1e-9))
 
 
 @dataclass(frozen=True)
@@ -158,8 +173,8 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
     base = base or SheetDiscretization()
     limit = min(base.memory_limit_gib, available_gib()) if limit_gib is None else limit_gib
     x = problem.t_over_lss
-    holding = [r for r in table_rows() if r["t_over_lss_low"] * (1 - 1e-9) <= x <= r["t_over_lss_high"] * (1 + 1e-9)
-               and SAFETY * row_error(r, problem.peclet) <= tol * (1 + 1e-9)]
+    holding = [r for r in table_rows()
+               if _covers(r, problem) and SAFETY * row_error(r, problem.peclet) <= tol * (1 + 1e-9)]
     candidates: list[tuple[dict | None, SheetDiscretization]] = [(r, replace(base, **r["settings"])) for r in holding]
     candidates = candidates or [(None, base)]
     tried = []
@@ -179,11 +194,16 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
             what = (f"the default: the choice table has no row for tol = {tol:g} at t/l_ss = {x:g}, its rows cover "
                     f"t/l_ss in [{min(r['t_over_lss_low'] for r in rows):g}, "
                     f"{max(r['t_over_lss_high'] for r in rows):g}]")
-            here = [r for r in rows if r["t_over_lss_low"] * (1 - 1e-9) <= x <= r["t_over_lss_high"] * (1 + 1e-9)]
+            here = [r for r in rows if _covers(r, problem)]
+            band = [r for r in rows if r["t_over_lss_low"] * (1 - 1e-9) <= x <= r["t_over_lss_high"] * (1 + 1e-9)]
             if here:
                 best = min(here, key=lambda r: row_error(r, problem.peclet))
                 what += (f"; there the table's rows hold for --tol {SAFETY * row_error(best, problem.peclet):.2g} "
                          f"and looser ({best['variant']!r} at Pe = {problem.peclet:g})")
+            elif band:
+                what += (f"; there its rows were measured on sheets of t/h >= "
+                         f"{min(r['t_over_h_low'] for r in band):g}, not on one as thin as t/h = "
+                         f"{problem.thickness:g}")
         else:
             what = f"{row['variant']!r}: the cheapest discretisation verified for tol = {tol:g} at t/l_ss = {x:g}"
         raise MemoryError(
