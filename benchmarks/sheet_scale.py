@@ -21,7 +21,7 @@ Parts (``--part``):
   tip's star fixed by a circle) at t/l_ss = 2 ... 1e4 (:data:`INNER_CASES`), each with its richer solve
   on the same mesh and neighbouring meshes, which make its bar;
 - ``thick``: the thick lever (:data:`THICK`: the inner lever on 5 x3 layers, raised from 0.1 l_ss) at
-  t/l_ss = 1e3 and 1e4 (:data:`THICK_CASES`), with its richer solve on the same mesh, a neighbouring
+  t/l_ss = 2 ... 1e4 (:data:`THICK_CASES`), with its richer solve on the same mesh, a neighbouring
   mesh and 7 layers;
 - ``fine``: the fine lever (:data:`FINE`: the inner lever on in-plane elements of at most 0.5 h) at
   t/l_ss = 100 ... 1e3 (:data:`FINE_CASES`, thin sheets among them), with its richer solve on the same
@@ -117,10 +117,13 @@ inner lever's plane is 3.6e-4 off at Pe = 1e3 in plane strain, 2.5e-4 from 0.1 l
 about 200 the 7 layers allowed are not all used; above it the layers given up are the thick
 interior's, where J*(x3) is flat (at t/l_ss = 1e4, t/h = 1 the peak falls from 9.6 to 6.5 GiB)."""
 THICK_CASES = [(1.0, 1000.0, "immersed"), (1.0, 10000.0, "immersed"), (0.1, 10000.0, "immersed"),
-               (0.1, 100000.0, "immersed"), (1.0, 10000.0, "not-immersed")]
+               (0.1, 100000.0, "immersed"), (1.0, 10000.0, "not-immersed"),
+               (0.2, 10.0, "immersed"), (0.1, 100.0, "immersed"), (1.0, 20.0, "immersed"), (0.1, 1000.0, "immersed")]
 """Where the thick lever is checked: t/l_ss = 1e3 and 1e4 at t/h = 0.1 and 1, so that it holds for t/h
 in [0.1, 1] (at t/h = 0.05 its elements of size h are 20 t across, and there the inner lever scatters
-by 7.5e-4 between neighbouring meshes at t/l_ss = 1e3: the fine lever's case)."""
+by 7.5e-4 between neighbouring meshes at t/l_ss = 1e3: the fine lever's case); and the inner lever's
+cases at t/l_ss = 2, 10, 20 and 100, where its 5 layers are all the layers there are, so that it
+serves where the inner lever's plane, raised from l_ss only, is over tol/3 (Pe ~ 1e3)."""
 THICK_PARTS = [("thick lever", THICK), ("thick lever, tip_maxh 0.08", {**THICK, "tip_maxh": 0.08}),
                ("thick lever, band 5/6", {**THICK, "inner_order": 5, "memory_limit": 21.0}),
                ("thick lever, 7 layers", {**THICK, "max_layers": 7, "memory_limit": 21.0})]
