@@ -26,6 +26,8 @@ Parts (``--part``):
 - ``fine``: the fine lever (:data:`FINE`: the inner lever on in-plane elements of at most 0.5 h) at
   t/l_ss = 100 ... 1e3 (:data:`FINE_CASES`, thin sheets among them), with its richer solve on the same
   mesh and a neighbouring mesh;
+- ``fine thick``: the fine lever on 5 layers (:data:`FINE_THICK`) at t/l_ss = 1e3 ... 1e4
+  (:data:`FINE_THICK_CASES`, thin sheets among them), its checks as the thick lever's;
 - ``law``: the inner lever's points at t/l_ss = 1e3 ... 1e4 (t/h = 1 and 0.1, both face cases), from
   which ``--write`` fits the law of 1 - f; ``old law``: the same points of the lever on the default
   plane, whose in-plane error put f above 1.
@@ -141,6 +143,15 @@ FINE_LIMITS = {(0.1, 10000.0): 12.0, (0.05, 20000.0): 12.0}
 t/l_ss = 1e3 on elements of 0.5 h it needs about 9 GiB (the default limit of a solve is 10)."""
 FINE_PARTS = [("fine lever", FINE), ("fine lever, tip_maxh 0.08", {**FINE, "tip_maxh": 0.08}),
               ("fine lever, band 5/6", {**FINE, "inner_order": 5, "memory_limit": 21.0})]
+FINE_THICK = {**FINE, "max_layers": 5}
+"""The fine lever on the thick lever's 5 layers: thin sheets (t/h < 0.1) at t/l_ss = 1e3 and beyond, where
+the fine lever on 7 layers needs more than 9 GiB."""
+FINE_THICK_CASES = [(0.05, 20000.0), (0.05, 100000.0), (0.1, 100000.0), (1.0, 10000.0)]
+"""Where the fine thick lever is checked: t/l_ss = 1e3 and 5e3 at t/h = 0.05, 1e4 at t/h = 0.1 and 1."""
+FINE_THICK_PARTS = [("fine thick lever", FINE_THICK),
+                    ("fine thick lever, tip_maxh 0.08", {**FINE_THICK, "tip_maxh": 0.08}),
+                    ("fine thick lever, band 5/6", {**FINE_THICK, "inner_order": 5, "memory_limit": 21.0}),
+                    ("fine thick lever, 7 layers", {**FINE_THICK, "max_layers": 7, "memory_limit": 21.0})]
 LAW = [(t, pe, faces) for faces in ("immersed", "not-immersed") for t, pe in  # the ends of each curve first
        ((1.0, 1000.0), (1.0, 10000.0), (0.1, 10000.0), (0.1, 100000.0), (1.0, 3000.0), (0.1, 30000.0))]
 
@@ -217,6 +228,9 @@ def cases(part: str) -> list[tuple[str, dict]]:
                          **({"memory_limit": FINE_LIMITS[(t, pe)]} if (t, pe) in FINE_LIMITS and
                             "memory_limit" not in opts else {})})
                 for t, pe in FINE_CASES for label, opts in FINE_PARTS]
+    if part == "fine thick":
+        return [(label, {"thickness": t, "Pe": pe, "faces": "immersed", **opts})
+                for t, pe in FINE_THICK_CASES for label, opts in FINE_THICK_PARTS]
     if part == "thick":
         return [(label, {"thickness": t, "Pe": pe, "faces": faces, **opts})
                 for t, pe, faces in THICK_CASES for label, opts in THICK_PARTS]
@@ -245,7 +259,8 @@ def solve_part(part: str, only: str | None = None) -> None:
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--one", default=None, help=argparse.SUPPRESS)
-    parser.add_argument("--part", choices=("lever", "inner", "thick", "fine", "law", "old law"), default=None)
+    parser.add_argument("--part", default=None,
+                        choices=("lever", "inner", "thick", "fine", "fine thick", "law", "old law"))
     parser.add_argument("--only", default=None, help="only the cases of this label or face case")
     parser.add_argument("--write", action="store_true", help="write the CSV files and the page's tables")
     args = parser.parse_args()

@@ -66,30 +66,37 @@ def recovery_depth(row: dict, fraction: float = 0.5) -> float:
 
 
 REFERENCE_LABELS = ("all-3D", "inner reference", "inner reference, band 5/6", "thick lever, band 5/6",
-                    "fine lever, band 5/6")
+                    "fine lever, band 5/6", "fine thick lever, band 5/6")
 """The references of the lever table, in order of preference: the all-3D solve (the lever part), the
 inner lever's richer solves (the inner part: order 4/5 with 5/6 in the inner tier; 3/4 with 5/6 where
 that does not fit the machine), the thick and fine levers' (their parts: 5/6 in the inner tier)."""
 
 
+def lever_bar_table(runs: dict[str, dict]) -> dict[str, dict[tuple, float]]:
+    """Each lever's bars by case, {label: {(faces, t/h, Pe): bar}}: :func:`inner_bars`, and
+    :func:`layered_bars` or :func:`lever_bars` for the levers of :data:`CHOICE_VARIANTS` after it."""
+    return {"inner lever": inner_bars(runs), "thick lever": layered_bars(runs, "thick", "thick lever"),
+            "fine lever": lever_bars(runs, "fine", "fine lever"),
+            "fine thick lever": layered_bars(runs, "fine thick", "fine thick lever")}
+
+
 def lever_rows(runs: dict[str, dict]) -> list[dict]:
     """The lever table: each run of the lever, inner, thick and fine parts with its error against the
     reference of its case (:data:`REFERENCE_LABELS`, the first that ran; else the richest run, named)
-    and, for the levers themselves, their bar (:func:`inner_bars`, :func:`thick_bars`, :func:`lever_bars`).  The
+    and, for the levers themselves, their bar (:func:`lever_bar_table`).  The
     lever part's, the inner part's, the thick and the fine part's runs are compared within their own
     part: their meshes differ."""
     from sheet_scale import cases
 
     rows = []
     by_case: dict[tuple, list[tuple[str, dict]]] = {}
-    for part in ("lever", "inner", "thick", "fine"):
+    for part in ("lever", "inner", "thick", "fine", "fine thick"):
         for label, options in cases(part):
             key = json.dumps(options, sort_keys=True)
             if key in runs:
                 by_case.setdefault((part, options["thickness"], options["Pe"], options["faces"]), []).append(
                     (label, runs[key]))
-    bars = {"inner lever": inner_bars(runs), "thick lever": thick_bars(runs),
-            "fine lever": lever_bars(runs, "fine", "fine lever")}
+    bars = lever_bar_table(runs)
     for (_, t, pe, faces), items in by_case.items():
         solved = [(label, r) for label, r in items if "error" not in r]
         if not solved:
@@ -179,39 +186,40 @@ def lever_bars(runs: dict[str, dict], part: str, label: str, *, apart: tuple[str
             if label in js and any(name != label and name not in apart for name in js)}
 
 
-def thick_bars(runs: dict[str, dict]) -> dict[tuple, float]:
-    """The thick lever's bar at each case where it was checked, {(faces, t/h, Pe): bar}: its own
+def layered_bars(runs: dict[str, dict], part: str, label: str) -> dict[tuple, float]:
+    """A 5-layer lever's bar at each case where it was checked, {(faces, t/h, Pe): bar}: its own
     (:func:`lever_bars`: its richer solve on the same mesh, the neighbouring mesh) plus the x3 check,
-    its difference from the same settings on 7 layers (a different error, so added, where it ran)."""
-    seven = "thick lever, 7 layers"
-    own, values = lever_bars(runs, "thick", "thick lever", apart=(seven,)), _case_values(runs, "thick")
-    return {key: bar + abs(values[key]["thick lever"] - values[key][seven])
+    its difference from the same settings on 7 layers (``label + ", 7 layers"``: a different error, so
+    added, where it ran)."""
+    seven = f"{label}, 7 layers"
+    own, values = lever_bars(runs, part, label, apart=(seven,)), _case_values(runs, part)
+    return {key: bar + abs(values[key][label] - values[key][seven])
             for key, bar in own.items() if seven in values[key]}
 
 
 CHOICE_VARIANTS = {"inner lever": ("core 1 + inner 4/5", "inner"),
                    "thick lever": ("core 1 + inner 4/5 + 5 layers", "thick"),
-                   "fine lever": ("core 1 + inner 4/5 + maxh 0.5", "fine")}
+                   "fine lever": ("core 1 + inner 4/5 + maxh 0.5", "fine"),
+                   "fine thick lever": ("core 1 + inner 4/5 + maxh 0.5 + 5 layers", "fine thick")}
 """The levers of benchmarks/sheet_scale.py in the choice table: label -> (the table's variant, the part)."""
 
 
 def choice_rows(runs: dict[str, dict]) -> list[dict]:
-    """The choice table's rows of the inner, thick and fine levers (ngcrack/models/sheet_choice_table.csv,
+    """The choice table's rows of the levers of :data:`CHOICE_VARIANTS` (ngcrack/models/sheet_choice_table.csv,
     written by benchmarks/sheet_choice.py --table): for each two neighbouring t/l_ss where a lever was
     checked against its references, the band between them with the larger 3D bar (:func:`inner_bars`,
-    :func:`thick_bars`, :func:`lever_bars`), dofs and memory factor (peak over the memory estimate) of its
+    :func:`layered_bars`, :func:`lever_bars`), dofs and memory factor (peak over the memory estimate) of its
     ends, one row for each thinnest sheet (``t_over_h_low``: the row holds from it up) with the points
     no thinner than it, so that a lever that fails on the thinnest sheet measured still serves the
     thicker ones.  Its
     in-plane error is not in it: the choice takes it at the problem's Pe
     (ngcrack.models.sheet_choice.row_error)."""
-    from sheet_scale import FINE, INNER, THICK, cases
+    from sheet_scale import FINE, FINE_THICK, INNER, THICK, cases
 
     rows = []
     for label, (variant, part) in CHOICE_VARIANTS.items():
-        bars = {"inner": inner_bars, "thick": thick_bars,
-                "fine": lambda r: lever_bars(r, "fine", "fine lever")}[part](runs)
-        settings = dict({"inner": INNER, "thick": THICK, "fine": FINE}[part])
+        bars = lever_bar_table(runs)[label]
+        settings = dict({"inner": INNER, "thick": THICK, "fine": FINE, "fine thick": FINE_THICK}[part])
         at: dict[float, list[dict]] = {}
         for name, options in cases(part):
             run = runs.get(json.dumps(options, sort_keys=True))

@@ -155,19 +155,18 @@ def test_sheet_choice_serves_what_its_measurements_hold_within_10_gib():
 def test_a_sheet_thinner_than_a_row_was_measured_on_is_not_served_by_it():
     """Each lever's rows hold from the thinnest sheet measured for them (t_over_h_low): at t/h = 0.05 the
     elements of size h are 20 t across, and there the levers on them scatter by 7.5e-4 at t/l_ss = 1e3.
-    The thick lever, measured at t/h = 0.1 and 1, serves t/h = 0.1 at t/l_ss = 2000 and not 0.05, whose
-    refusal names the thinnest sheet or the --tol the rows there hold for."""
+    The thick lever, measured at t/h = 0.1 and 1, serves t/h = 0.1 at t/l_ss = 2000 and not 0.05, which
+    the fine lever on 5 layers (measured at t/h = 0.05) serves; t/h = 0.02 there is refused, naming the
+    thinnest sheet measured."""
     from ngcrack.models.sheet_choice import sheet_choice, table_rows
 
     thick = [r for r in table_rows() if r["variant"] == "core 1 + inner 4/5 + 5 layers"]
     assert thick and min(r["t_over_h_low"] for r in thick) == 0.1
     assert sheet_choice(nc.SheetProblem(peclet=2e4, thickness=0.1), 1e-3, limit_gib=10.0).variant == thick[0]["variant"]
-    try:
-        choice = sheet_choice(nc.SheetProblem(peclet=4e4, thickness=0.05), 1e-3, limit_gib=10.0)
-    except MemoryError as exc:
-        assert "t/h >=" in str(exc) or "hold for --tol" in str(exc)
-    else:
-        assert choice.variant != thick[0]["variant"]
+    thin = sheet_choice(nc.SheetProblem(peclet=4e4, thickness=0.05), 1e-3, limit_gib=10.0)
+    assert thin.variant == "core 1 + inner 4/5 + maxh 0.5 + 5 layers"  # measured down to t/h = 0.05
+    with pytest.raises(MemoryError, match=r"t/l_ss = 2000.*(t/h >= 0.05, not on one as thin as t/h = 0.02|--tol)"):
+        sheet_choice(nc.SheetProblem(peclet=1e5, thickness=0.02), 1e-3, limit_gib=10.0)
 
 
 @pytest.mark.unit
