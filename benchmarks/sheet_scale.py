@@ -24,7 +24,7 @@ Parts (``--part``):
   t/l_ss = 2 ... 1e4 (:data:`THICK_CASES`), with its richer solve on the same mesh, a neighbouring
   mesh and 7 layers;
 - ``fine``: the fine lever (:data:`FINE`: the inner lever on in-plane elements of at most 0.5 h) at
-  t/l_ss = 100 ... 1e3 (:data:`FINE_CASES`, thin sheets among them), with its richer solve on the same
+  t/l_ss = 2 ... 1e3 (:data:`FINE_CASES`, thin sheets among them), with its richer solve on the same
   mesh and a neighbouring mesh;
 - ``fine thick``: the fine lever on 5 layers (:data:`FINE_THICK`) at t/l_ss = 1e3 ... 1e4
   (:data:`FINE_THICK_CASES`, thin sheets among them), its checks as the thick lever's;
@@ -135,9 +135,11 @@ raised from 0.1 l_ss.  In a thin sheet the elements of size h beyond the tip gra
 (t/h = 0.05): there the inner lever scatters by 1.3e-3 between neighbouring meshes and is 1.0e-3 from
 its richer solve, while on elements of 0.5 h it moves by 2e-6 between them and is 7e-5 from that
 richer solve (t/l_ss = 200)."""
-FINE_CASES = [(0.1, 1000.0), (0.05, 4000.0), (0.02, 10000.0), (0.1, 10000.0), (1.0, 1000.0), (0.05, 20000.0)]
+FINE_CASES = [(0.1, 1000.0), (0.05, 4000.0), (0.02, 10000.0), (0.1, 10000.0), (1.0, 1000.0), (0.05, 20000.0),
+              (0.05, 40.0), (0.05, 200.0), (0.05, 400.0), (0.05, 2000.0)]
 """Where the fine lever is checked: t/l_ss = 100, 200 (t/h = 0.05 and 0.02) and 1e3 (t/h = 0.1, 1 and 0.05),
-the ends of the bands 100-200 and 200-1000."""
+the ends of the bands 100-200 and 200-1000; and thin sheets (t/h = 0.05) at t/l_ss = 2, 10, 20 and 100,
+where the inner and thick levers are measured from t/h = 0.1 only."""
 FINE_LIMITS = {(0.1, 10000.0): 12.0, (0.05, 20000.0): 12.0}
 """The fine lever's memory limit (GiB) where its estimate is over the 8 GiB of :data:`MEMORY_LIMIT`: at
 t/l_ss = 1e3 on elements of 0.5 h it needs about 9 GiB (the default limit of a solve is 10)."""
