@@ -165,6 +165,9 @@ def test_a_sheet_thinner_than_a_row_was_measured_on_is_not_served_by_it():
     assert sheet_choice(nc.SheetProblem(peclet=2e4, thickness=0.1), 1e-3, limit_gib=10.0).variant == thick[0]["variant"]
     thin = sheet_choice(nc.SheetProblem(peclet=4e4, thickness=0.05), 1e-3, limit_gib=10.0)
     assert thin.variant == "core 1 + inner 4/5 + maxh 0.5 + 5 layers"  # measured down to t/h = 0.05
+    for pe in (100.0, 1000.0):  # t/l_ss = 5 and 50: the fine lever, measured on t/h = 0.05 there too
+        small = sheet_choice(nc.SheetProblem(peclet=pe, thickness=0.05), 1e-3, limit_gib=10.0)
+        assert small.variant == "core 1 + inner 4/5 + maxh 0.5" and small.memory_gib <= 8.0
     with pytest.raises(MemoryError, match=r"t/l_ss = 2000.*(t/h >= 0.05, not on one as thin as t/h = 0.02|--tol)"):
         sheet_choice(nc.SheetProblem(peclet=1e5, thickness=0.02), 1e-3, limit_gib=10.0)
 
