@@ -21,7 +21,7 @@ __all__ = ["PROG", "SUBCOMMAND_HELP", "InputError", "Parser", "values_joined", "
            "option_message",
            "finite_or_none", "DISCRETISATION_OPTIONS", "add_discretisation_options", "discretisation_kwargs",
            "add_tolerance_option", "table_used", "strip_discretization", "tolerance_keys", "unverified_tolerance",
-           "check_writable_option", "check_vtk_and_plot", "plot_file",
+           "check_writable_option", "check_solver_and_output", "check_vtk_and_plot", "plot_file",
            "logger", "stdout_to_stderr", "TERMINATED", "on_sigterm"]
 
 PROG = "ngcrack"
@@ -287,6 +287,21 @@ def check_writable_option(option: str, given, path=None) -> None:
         check_writable(given if path is None else path)
     except ValueError as exc:
         raise InputError(f"{option} = {given!r} cannot be written: {exc}") from None
+
+def check_solver_and_output(args, disc) -> None:
+    """Resolve ``disc.inverse`` now, outside any TaskManager (an unavailable pardiso is an input
+    error, and the cached availability probe is far slower inside NGSolve's TaskManager), and
+    check ``--output``, ``--vtk`` and ``--plot`` (:func:`check_vtk_and_plot`) before a solve."""
+    from ..fem.solver import choose_inverse
+
+    try:
+        choose_inverse(disc.inverse)
+    except ValueError as exc:
+        raise InputError(option_message(exc)) from None
+    if getattr(args, "output", None) is not None:
+        check_writable_option("--output", args.output)
+    check_vtk_and_plot(args)
+
 
 def check_vtk_and_plot(args) -> None:
     """``InputError`` naming ``--vtk`` or ``--plot`` when the file it names cannot be written (its

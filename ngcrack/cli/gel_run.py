@@ -16,8 +16,7 @@ from typing import Any
 from .common import (
     PROG,
     InputError,
-    check_vtk_and_plot,
-    check_writable_option,
+    check_solver_and_output,
     finite_or_none,
     logger,
     number,
@@ -180,13 +179,7 @@ def build_gel(args) -> tuple[Any, Any]:
     if disc.order < 2:
         raise InputError(f"--order {disc.order}: the gel's error estimate needs order >= 2 (order - 1 on the "
                          "same mesh)")
-    from ..fem.solver import choose_inverse
-
-    try:  # now, not after the mesh: an unavailable pardiso is an input error
-        choose_inverse(disc.inverse)
-    except ValueError as exc:
-        raise InputError(option_message(exc)) from None
-    check_vtk_and_plot(args)  # before the solve: a folder that does not exist is refused
+    check_solver_and_output(args, disc)  # before the mesh: pardiso, --output, --vtk, --plot
     return problem, disc
 
 
@@ -240,8 +233,6 @@ def run_gel(args) -> int:
     log = logger(args)
     with stdout_to_stderr():
         problem, disc = build_gel(args)
-        if args.output is not None:
-            check_writable_option("--output", args.output)
         from ..errors import SolveError
         from ..models.gel_strip import solve_gel_problem
 

@@ -23,8 +23,7 @@ from .common import (
     InputError,
     add_discretisation_options,
     add_tolerance_option,
-    check_vtk_and_plot,
-    check_writable_option,
+    check_solver_and_output,
     finite_or_none,
     logger,
     number,
@@ -199,23 +198,8 @@ def build_strip(args):
         disc = strip_discretization(args, problem)
     except (ValueError, TypeError) as exc:
         raise InputError(option_message(exc)) from None
-    _check_solver_and_output(args, disc)
+    check_solver_and_output(args, disc)
     return problem, disc
-
-
-def _check_solver_and_output(args, disc) -> None:
-    """Resolve the solver now, outside any TaskManager (an unavailable pardiso is an input
-    error, and the cached availability probe is far slower inside NGSolve's TaskManager), and
-    check the output path."""
-    from ..fem.solver import choose_inverse
-
-    try:
-        choose_inverse(disc.inverse)
-    except ValueError as exc:
-        raise InputError(option_message(exc)) from None
-    if args.output is not None:
-        check_writable_option("--output", args.output)
-    check_vtk_and_plot(args)
 
 
 def build_sheet(args):
@@ -226,7 +210,7 @@ def build_sheet(args):
     from .sheet import choose
 
     problem, disc, given = sheet_arguments(args)
-    _check_solver_and_output(args, disc)
+    check_solver_and_output(args, disc)
     if getattr(args, "sheet_choice", False):  # run, not convergence
         disc = choose(args, problem, disc, given)
     return problem, disc
@@ -253,7 +237,7 @@ def build_tip(args):
         disc = TipDiscretization(**{k: v for k, v in given.items() if v is not None})
     except (ValueError, TypeError) as exc:
         raise InputError(option_message(exc)) from None
-    _check_solver_and_output(args, disc)
+    check_solver_and_output(args, disc)
     return problem, disc
 
 
