@@ -120,12 +120,15 @@ def row_error(row: dict, peclet: float) -> float:
     return max(abs(row["error"]), inplane_error(row_plane(row["settings"]), peclet))
 
 
+def _in_band(row: dict, problem) -> bool:
+    """Whether ``problem``'s t/l_ss lies within ``row``'s band."""
+    return row["t_over_lss_low"] * (1 - 1e-9) <= problem.t_over_lss <= row["t_over_lss_high"] * (1 + 1e-9)
+
+
 def _covers(row: dict, problem) -> bool:
     """Whether ``row`` was measured for ``problem``: its t/l_ss within the row's band, its t/h no less
     than the thinnest sheet measured for the row."""
-    x = problem.t_over_lss
-    return (row["t_over_lss_low"] * (1 - 1e-9) <= x <= row["t_over_lss_high"] * (1 + 1e-9)
-            and problem.thickness >= row["t_over_h_low"] * (1 - 1e-9))
+    return _in_band(row, problem) and problem.thickness >= row["t_over_h_low"] * (1 - 1e-9)
 
 
 @dataclass(frozen=True)
@@ -195,7 +198,7 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
                     f"t/l_ss in [{min(r['t_over_lss_low'] for r in rows):g}, "
                     f"{max(r['t_over_lss_high'] for r in rows):g}]")
             here = [r for r in rows if _covers(r, problem)]
-            band = [r for r in rows if r["t_over_lss_low"] * (1 - 1e-9) <= x <= r["t_over_lss_high"] * (1 + 1e-9)]
+            band = [r for r in rows if _in_band(r, problem)]
             if here:
                 best = min(here, key=lambda r: row_error(r, problem.peclet))
                 what += (f"; there the table's rows hold for --tol {SAFETY * row_error(best, problem.peclet):.2g} "
