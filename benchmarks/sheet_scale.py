@@ -50,6 +50,7 @@ import json
 import os
 import sys
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from results_io import last_line, run_measured  # benchmarks/ is on sys.path
@@ -126,9 +127,6 @@ in [0.1, 1] (at t/h = 0.05 its elements of size h are 20 t across, and there the
 by 7.5e-4 between neighbouring meshes at t/l_ss = 1e3: the fine lever's case); and the inner lever's
 cases at t/l_ss = 2, 10, 20 and 100, where its 5 layers are all the layers there are, so that it
 serves where the inner lever's plane, raised from l_ss only, is over tol/3 (Pe ~ 1e3)."""
-THICK_PARTS = [("thick lever", THICK), ("thick lever, tip_maxh 0.08", {**THICK, "tip_maxh": 0.08}),
-               ("thick lever, band 5/6", {**THICK, "inner_order": 5, "memory_limit": 21.0}),
-               ("thick lever, 7 layers", {**THICK, "max_layers": 7, "memory_limit": 21.0})]
 FINE = {**INNER, "maxh": 0.5, "inner_from": 0.1}
 """The fine lever: the inner lever with in-plane elements of at most 0.5 h instead of h, its orders
 raised from 0.1 l_ss.  In a thin sheet the elements of size h beyond the tip grading are 20 t across
@@ -143,17 +141,61 @@ where the inner and thick levers are measured from t/h = 0.1 only."""
 FINE_LIMITS = {(0.1, 10000.0): 12.0, (0.05, 20000.0): 12.0}
 """The fine lever's memory limit (GiB) where its estimate is over the 8 GiB of :data:`MEMORY_LIMIT`: at
 t/l_ss = 1e3 on elements of 0.5 h it needs about 9 GiB (the default limit of a solve is 10)."""
-FINE_PARTS = [("fine lever", FINE), ("fine lever, tip_maxh 0.08", {**FINE, "tip_maxh": 0.08}),
-              ("fine lever, band 5/6", {**FINE, "inner_order": 5, "memory_limit": 21.0})]
 FINE_THICK = {**FINE, "max_layers": 5}
 """The fine lever on the thick lever's 5 layers: thin sheets (t/h < 0.1) at t/l_ss = 1e3 and beyond, where
 the fine lever on 7 layers needs more than 9 GiB."""
 FINE_THICK_CASES = [(0.05, 20000.0), (0.05, 100000.0), (0.1, 100000.0), (1.0, 10000.0)]
 """Where the fine thick lever is checked: t/l_ss = 1e3 and 5e3 at t/h = 0.05, 1e4 at t/h = 0.1 and 1."""
-FINE_THICK_PARTS = [("fine thick lever", FINE_THICK),
-                    ("fine thick lever, tip_maxh 0.08", {**FINE_THICK, "tip_maxh": 0.08}),
-                    ("fine thick lever, band 5/6", {**FINE_THICK, "inner_order": 5, "memory_limit": 21.0}),
-                    ("fine thick lever, 7 layers", {**FINE_THICK, "max_layers": 7, "memory_limit": 21.0})]
+TIP_CHECK = {"tip_maxh 0.08": {"tip_maxh": 0.08}}
+"""A lever's neighbouring mesh."""
+BAND_CHECK = {"band 5/6": {"inner_order": 5, "memory_limit": 21.0}}
+"""A lever's richer solve on the same mesh: its inner tier one order up."""
+LAYERS_CHECK = {"7 layers": {"max_layers": 7, "memory_limit": 21.0}}
+"""A 5-layer lever's x3 check: the same settings on 7 layers."""
+
+
+@dataclass(frozen=True)
+class Lever:
+    """A lever of the choice table checked by a part of this benchmark: the runs' ``label``, the
+    table's ``variant``, its ``settings``, its ``cases`` ((t/h, Pe, faces)) and its ``checks`` (label
+    suffix: options over the settings); ``limits``, the memory limit (GiB) of its solves at a case
+    (t/h, Pe) where its estimate is over :data:`MEMORY_LIMIT` (a check's own limit wins)."""
+
+    label: str
+    variant: str
+    settings: dict
+    cases: list
+    checks: dict
+    limits: dict = field(default_factory=dict)
+
+    @property
+    def layered(self) -> bool:
+        """Whether its x3 layers are checked (:data:`LAYERS_CHECK`)."""
+        return set(LAYERS_CHECK) <= set(self.checks)
+
+    def runs(self) -> list[tuple[str, dict]]:
+        """(label, options) of every run: at each case the lever, then its checks."""
+        out = []
+        for t, pe, faces in self.cases:
+            limit = {"memory_limit": self.limits[(t, pe)]} if (t, pe) in self.limits else {}
+            for name, extra in {"": {}, **self.checks}.items():
+                out.append((f"{self.label}, {name}" if name else self.label,
+                            {"thickness": t, "Pe": pe, "faces": faces, **limit, **self.settings, **extra}))
+        return out
+
+
+LEVERS = {
+    "thick": Lever("thick lever", "core 1 + inner 4/5 + 5 layers", THICK, THICK_CASES,
+                   {**TIP_CHECK, **BAND_CHECK, **LAYERS_CHECK}),
+    "fine": Lever("fine lever", "core 1 + inner 4/5 + maxh 0.5", FINE,
+                  [(t, pe, "immersed") for t, pe in FINE_CASES], {**TIP_CHECK, **BAND_CHECK}, limits=FINE_LIMITS),
+    "fine thick": Lever("fine thick lever", "core 1 + inner 4/5 + maxh 0.5 + 5 layers", FINE_THICK,
+                        [(t, pe, "immersed") for t, pe in FINE_THICK_CASES],
+                        {**TIP_CHECK, **BAND_CHECK, **LAYERS_CHECK}),
+}
+"""The levers after the inner lever, by part (``--part``): each checked at its cases against its richer
+solve, its neighbouring mesh and (5 layers) 7 layers; benchmarks/sheet_scale_report.py makes their
+bars and choice-table rows from these."""
 LAW = [(t, pe, faces) for faces in ("immersed", "not-immersed") for t, pe in  # the ends of each curve first
        ((1.0, 1000.0), (1.0, 10000.0), (0.1, 10000.0), (0.1, 100000.0), (1.0, 3000.0), (0.1, 30000.0))]
 
@@ -225,17 +267,8 @@ def cases(part: str) -> list[tuple[str, dict]]:
                  {"thickness": 1.0, "Pe": 1000.0, "faces": "immersed", **INNER, "outer_order": 1, "tip_maxh": size})
                 for size in (0.1, 0.08)]
         return out
-    if part == "fine":
-        return [(label, {"thickness": t, "Pe": pe, "faces": "immersed", **opts,
-                         **({"memory_limit": FINE_LIMITS[(t, pe)]} if (t, pe) in FINE_LIMITS and
-                            "memory_limit" not in opts else {})})
-                for t, pe in FINE_CASES for label, opts in FINE_PARTS]
-    if part == "fine thick":
-        return [(label, {"thickness": t, "Pe": pe, "faces": "immersed", **opts})
-                for t, pe in FINE_THICK_CASES for label, opts in FINE_THICK_PARTS]
-    if part == "thick":
-        return [(label, {"thickness": t, "Pe": pe, "faces": faces, **opts})
-                for t, pe, faces in THICK_CASES for label, opts in THICK_PARTS]
+    if part in LEVERS:
+        return LEVERS[part].runs()
     if part == "old law":
         return [("lever", {"thickness": t, "Pe": pe, "faces": faces, **LAW_LEVER}) for t, pe, faces in LAW]
     return [("inner lever", {"thickness": t, "Pe": pe, "faces": faces, **INNER}) for t, pe, faces in LAW]
@@ -262,7 +295,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--one", default=None, help=argparse.SUPPRESS)
     parser.add_argument("--part", default=None,
-                        choices=("lever", "inner", "thick", "fine", "fine thick", "law", "old law"))
+                        choices=("lever", "inner", *LEVERS, "law", "old law"))
     parser.add_argument("--only", default=None, help="only the cases of this label or face case")
     parser.add_argument("--write", action="store_true", help="write the CSV files and the page's tables")
     args = parser.parse_args()

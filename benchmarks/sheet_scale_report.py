@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
+from sheet_scale import INNER, LEVERS, cases
 
 HERE = Path(__file__).parent
 RESULTS = HERE / "results"
@@ -65,32 +66,30 @@ def recovery_depth(row: dict, fraction: float = 0.5) -> float:
     return math.nan
 
 
-REFERENCE_LABELS = ("all-3D", "inner reference", "inner reference, band 5/6", "thick lever, band 5/6",
-                    "fine lever, band 5/6", "fine thick lever, band 5/6")
+REFERENCE_LABELS = ("all-3D", "inner reference", "inner reference, band 5/6",
+                    *(f"{lever.label}, band 5/6" for lever in LEVERS.values()))
 """The references of the lever table, in order of preference: the all-3D solve (the lever part), the
 inner lever's richer solves (the inner part: order 4/5 with 5/6 in the inner tier; 3/4 with 5/6 where
-that does not fit the machine), the thick and fine levers' (their parts: 5/6 in the inner tier)."""
+that does not fit the machine), the other levers' (their parts: 5/6 in the inner tier)."""
 
 
 def lever_bar_table(runs: dict[str, dict]) -> dict[str, dict[tuple, float]]:
-    """Each lever's bars by case, {label: {(faces, t/h, Pe): bar}}: :func:`inner_bars`, and
-    :func:`layered_bars` or :func:`lever_bars` for the levers of :data:`CHOICE_VARIANTS` after it."""
-    return {"inner lever": inner_bars(runs), "thick lever": layered_bars(runs, "thick", "thick lever"),
-            "fine lever": lever_bars(runs, "fine", "fine lever"),
-            "fine thick lever": layered_bars(runs, "fine thick", "fine thick lever")}
+    """Each lever's bars by case, {label: {(faces, t/h, Pe): bar}}: :func:`inner_bars`, and for the
+    levers of ``sheet_scale.LEVERS`` :func:`layered_bars` (their x3 layers checked) or
+    :func:`lever_bars`."""
+    return {"inner lever": inner_bars(runs),
+            **{lever.label: (layered_bars if lever.layered else lever_bars)(runs, part, lever.label)
+               for part, lever in LEVERS.items()}}
 
 
 def lever_rows(runs: dict[str, dict]) -> list[dict]:
-    """The lever table: each run of the lever, inner, thick and fine parts with its error against the
+    """The lever table: each run of the lever, inner and ``sheet_scale.LEVERS`` parts with its error against the
     reference of its case (:data:`REFERENCE_LABELS`, the first that ran; else the richest run, named)
     and, for the levers themselves, their bar (:func:`lever_bar_table`).  The
-    lever part's, the inner part's, the thick and the fine part's runs are compared within their own
-    part: their meshes differ."""
-    from sheet_scale import cases
-
+    runs of each part are compared within their part: their meshes differ."""
     rows = []
     by_case: dict[tuple, list[tuple[str, dict]]] = {}
-    for part in ("lever", "inner", "thick", "fine", "fine thick"):
+    for part in ("lever", "inner", *LEVERS):
         for label, options in cases(part):
             key = json.dumps(options, sort_keys=True)
             if key in runs:
@@ -119,8 +118,6 @@ def inner_bars(runs: dict[str, dict]) -> dict[tuple, float]:
     """The inner lever's discretisation bar at each case where it was checked, {(faces, t/h, Pe): bar}:
     the larger of its difference from the case's reference (the richer orders on its mesh) and its
     change on the neighbouring mesh (tip_maxh 0.08 for 0.1), where each ran."""
-    from sheet_scale import INNER, cases
-
     lever_key = {"thickness", "Pe", "faces", *INNER}
     by_case: dict[tuple, dict[str, float]] = {}
     for label, options in cases("inner"):
@@ -167,8 +164,6 @@ def point_bar(bars: dict[tuple, float], faces: str, t: float, pe: float) -> tupl
 
 def _case_values(runs: dict[str, dict], part: str) -> dict[tuple, dict[str, float]]:
     """J*/J_e of the runs of ``part`` by case and label, {(faces, t/h, Pe): {label: J}}."""
-    from sheet_scale import cases
-
     by_case: dict[tuple, dict[str, float]] = {}
     for name, options in cases(part):
         run = runs.get(json.dumps(options, sort_keys=True))
@@ -198,9 +193,7 @@ def layered_bars(runs: dict[str, dict], part: str, label: str) -> dict[tuple, fl
 
 
 CHOICE_VARIANTS = {"inner lever": ("core 1 + inner 4/5", "inner"),
-                   "thick lever": ("core 1 + inner 4/5 + 5 layers", "thick"),
-                   "fine lever": ("core 1 + inner 4/5 + maxh 0.5", "fine"),
-                   "fine thick lever": ("core 1 + inner 4/5 + maxh 0.5 + 5 layers", "fine thick")}
+                   **{lever.label: (lever.variant, part) for part, lever in LEVERS.items()}}
 """The levers of benchmarks/sheet_scale.py in the choice table: label -> (the table's variant, the part)."""
 
 
@@ -214,12 +207,11 @@ def choice_rows(runs: dict[str, dict]) -> list[dict]:
     thicker ones.  Its
     in-plane error is not in it: the choice takes it at the problem's Pe
     (ngcrack.models.sheet_choice.row_error)."""
-    from sheet_scale import FINE, FINE_THICK, INNER, THICK, cases
-
     rows = []
+    table = lever_bar_table(runs)
     for label, (variant, part) in CHOICE_VARIANTS.items():
-        bars = lever_bar_table(runs)[label]
-        settings = dict({"inner": INNER, "thick": THICK, "fine": FINE, "fine thick": FINE_THICK}[part])
+        bars = table[label]
+        settings = dict(INNER if part == "inner" else LEVERS[part].settings)
         at: dict[float, list[dict]] = {}
         for name, options in cases(part):
             run = runs.get(json.dumps(options, sort_keys=True))
@@ -248,8 +240,6 @@ def choice_rows(runs: dict[str, dict]) -> list[dict]:
 def law_rows(runs: dict[str, dict]) -> list[dict]:
     """The law's points: the lever's runs of the law part, with f of the mean and of the mid-plane
     against the 2D strips, and the surface layer's widths."""
-    from sheet_scale import cases
-
     points = [runs[json.dumps(o, sort_keys=True)] for _, o in cases("law") if json.dumps(o, sort_keys=True) in runs]
     points = [p for p in points if "error" not in p]
     strips = strip_values(sorted({(p["options"]["faces"], p["options"]["Pe"]) for p in points}))
