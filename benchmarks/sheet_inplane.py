@@ -18,9 +18,9 @@ For each Pe and plane condition (``variant``):
 - ``inner lever``: the plane of benchmarks/sheet_scale.py's INNER: order 3/4 with 4/5 from l_ss to
   r = 0.1 h (the sheet's ``inner_radius``) and 2/3 beyond r = h (``core_radius``, ``outer_order``),
   maxh 1, tip_maxh 0.1, tip_patch 0.1, tip_depth 1e-2;
-- ``thick lever``: the inner lever's plane with its orders raised from 0.1 l_ss (sheet_scale.py's THICK;
-  its 5 x3 layers are not in a 2D proxy);
-- ``fine lever``: that plane with elements of at most 0.5 h (sheet_scale.py's FINE);
+- ``thick lever``, ``fine lever``: the planes of sheet_scale.py's other levers (:func:`lever_plane` of
+  their settings, one for each plane): the orders raised from 0.1 l_ss, and for the fine lever
+  elements of at most 0.5 h (their x3 layers are not in a 2D proxy);
 - ``strip default``: the strip's own default (order 5/6, tip_maxh 0.05, no circle), and with the tip's
   star fixed by a circle of r = 0.06 (``tip_patch``);
 
@@ -45,21 +45,47 @@ import os
 import time
 from pathlib import Path
 
+from sheet_scale import INNER, LEVERS  # benchmarks/ is on sys.path
+
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 RESULTS = Path(__file__).parent / "results"
 PACKAGE = Path(__file__).parent.parent / "ngcrack" / "models" / "sheet_inplane_table.csv"
 PECLET = (1.0, 10.0, 100.0, 300.0, 1000.0, 3000.0, 10000.0, 100000.0)
 NU = 0.2414
 REFERENCE = {"order": 6, "tip_patch": 0.06, "tip_maxh": 0.025}
-INNER_PLANE = {"order": 3, "wake": "off", "maxh": 1.0, "tip_maxh": 0.1, "tip_patch": 0.1, "tip_depth": 1e-2}
-INNER = {"radius": 0.1, "from": 1.0, "order": 4, "core": 1.0, "outer_order": 2}
-VARIANTS = {  # name: (Discretization settings, inner tier or None)
+
+
+def lever_plane(settings: dict) -> tuple[dict, dict]:
+    """The 2D proxy of a sheet lever's ``settings`` (benchmarks/sheet_scale.py): the strip's
+    Discretization of its in-plane mesh and orders, and its order tiers for :func:`inner_tier` (its
+    x3 layers have no 2D counterpart)."""
+    from ngcrack.inputs.sheet import SheetDiscretization
+
+    disc = SheetDiscretization(**settings)
+    plane = {"order": disc.order, "wake": "off", "maxh": disc.maxh, "tip_maxh": disc.tip_maxh,
+             "tip_patch": disc.tip_patch, "tip_depth": disc.tip_depth}
+    tier = {"radius": disc.inner_radius, "from": disc.inner_from, "order": disc.inner_order,
+            "core": disc.core_radius, "outer_order": disc.outer_order}
+    return plane, tier
+
+
+def _lever_planes() -> dict[str, tuple[dict, dict]]:
+    """The proxies of ``sheet_scale.LEVERS`` by label, one for each plane (a lever whose plane an
+    earlier one has, as the fine lever on 5 layers the fine lever's, is left out)."""
+    out: dict[str, tuple[dict, dict]] = {}
+    for lever in LEVERS.values():
+        plane = lever_plane(lever.settings)
+        if plane not in [lever_plane(INNER), *out.values()]:
+            out[lever.label] = plane
+    return out
+
+
+VARIANTS = {  # name: (Discretization settings, order tiers or None)
     "sheet default": ({"order": 3, "wake": "off", "tip_patch": "off"}, None),
     "sheet coarse plane": ({"order": 3, "wake": "off", "tip_patch": "off", "maxh": 1.0, "tip_maxh": 0.1}, None),
     "sheet order 2": ({"order": 2, "wake": "off", "tip_patch": "off"}, None),
-    "inner lever": (INNER_PLANE, INNER),
-    "thick lever": (INNER_PLANE, {**INNER, "from": 0.1}),
-    "fine lever": ({**INNER_PLANE, "maxh": 0.5}, {**INNER, "from": 0.1}),
+    "inner lever": lever_plane(INNER),
+    **_lever_planes(),
     "strip default": ({}, None),
     "strip default, circle 0.06": ({"tip_patch": 0.06}, None),
 }
