@@ -20,7 +20,7 @@ import math
 from pathlib import Path
 
 from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
-from sheet_nu_runs import MAP_VARIANT, RUNS, VARIANTS, done_runs
+from sheet_nu_runs import MAP_VARIANT, RUNS, SHIFT_VARIANT, VARIANTS, done_runs
 
 RESULTS = Path(__file__).parent / "results"
 RELATIVE = 0.01
@@ -62,11 +62,11 @@ def prefer_inner(rows: list[dict]) -> None:
     at nu = 0.45 and Pe = 1e3 (:func:`shift_checks`)."""
     solved: dict[tuple, dict[str, set]] = {}
     for r in rows:
-        if r["status"] == "ok" and r["variant"] in (MAP_VARIANT, "inner lever"):
+        if r["status"] == "ok" and r["variant"] in (MAP_VARIANT, SHIFT_VARIANT):
             solved.setdefault((r["faces"], r["thickness"], r["Pe"]), {}).setdefault(r["variant"], set()).add(r["nu"])
-    inner = {k for k, v in solved.items() if v.get(MAP_VARIANT, set()) <= v.get("inner lever", set())}
+    inner = {k for k, v in solved.items() if v.get(MAP_VARIANT, set()) <= v.get(SHIFT_VARIANT, set())}
     for r in rows:
-        chosen = "inner lever" if (r["faces"], r["thickness"], r["Pe"]) in inner else MAP_VARIANT
+        chosen = SHIFT_VARIANT if (r["faces"], r["thickness"], r["Pe"]) in inner else MAP_VARIANT
         r["in_map"] = r["variant"] == chosen
 
 
@@ -181,7 +181,7 @@ def shift_checks(by_point: dict) -> list[dict]:
     out = []
     for (nu, faces, t, pe), v in sorted(by_point.items()):
         ref = by_point.get((0.2414, faces, t, pe), {})
-        names = (MAP_VARIANT, "inner lever")
+        names = (MAP_VARIANT, SHIFT_VARIANT)
         if abs(nu - 0.2414) < 1e-9 or not all(n in v and n in ref for n in names):
             continue
         if any(r[n]["status"] != "ok" for r in (v, ref) for n in names):
@@ -190,9 +190,9 @@ def shift_checks(by_point: dict) -> list[dict]:
         _, bar, _ = shipped(faces, t * pe, t, nu)
         out.append({"check": "the shift in nu, inner lever against the map's variant", "nu": nu, "faces": faces,
                     "thickness": t, "t_over_lss": t * pe, "shift_map": shift[MAP_VARIANT],
-                    "shift_inner": shift["inner lever"], "difference": shift[MAP_VARIANT] - shift["inner lever"],
-                    "f_map_0.2414": ref[MAP_VARIANT]["f_mean"], "f_inner_0.2414": ref["inner lever"]["f_mean"],
-                    "f_bar": bar, "within_bar": abs(shift[MAP_VARIANT] - shift["inner lever"]) <= bar})
+                    "shift_inner": shift[SHIFT_VARIANT], "difference": shift[MAP_VARIANT] - shift[SHIFT_VARIANT],
+                    "f_map_0.2414": ref[MAP_VARIANT]["f_mean"], "f_inner_0.2414": ref[SHIFT_VARIANT]["f_mean"],
+                    "f_bar": bar, "within_bar": abs(shift[MAP_VARIANT] - shift[SHIFT_VARIANT]) <= bar})
     return out
 
 

@@ -33,7 +33,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 RESULTS = Path(__file__).parent / "results"
 RUNS = RESULTS / "sheet_nu_runs.jsonl"
 MEMORY_LIMIT = 8.0  # GiB of one solve on this shared machine
-VARIANTS = {**CHOICE_VARIANTS, "default": {}, "inner lever": INNER}
+SHIFT_VARIANT = "inner lever"
+"""The variant of the shift check (:data:`SHIFT_CHECK`): benchmarks/sheet_scale.py's inner lever."""
+VARIANTS = {**CHOICE_VARIANTS, "default": {}, SHIFT_VARIANT: INNER}
 """The choice table's variants (benchmarks/sheet_choice.py) by name, the default, and the inner lever
 (benchmarks/sheet_scale.py: the shift check)."""
 MAP_VARIANT = "plane coarse + 5 layers"
@@ -84,9 +86,9 @@ def points() -> list[dict]:
                 for nu in NUS for faces in FACES]
         out += [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": MAP_VARIANT}]
     for t, pe in SHIFT_CHECK:  # point by point, with nu = 0.3 (immersed) as the map has it
-        out += [{"nu": nu, "faces": faces, "thickness": t, "Pe": pe, "variant": "inner lever"}
+        out += [{"nu": nu, "faces": faces, "thickness": t, "Pe": pe, "variant": SHIFT_VARIANT}
                 for nu in NUS for faces in FACES]
-        out += [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": "inner lever"}]
+        out += [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": SHIFT_VARIANT}]
     seen: set = set()
     return [p for p in out if not (key(p) in seen or seen.add(key(p)))]
 
