@@ -44,7 +44,7 @@ INPLANE_TABLE = "sheet_inplane_table.csv"
 def table_rows() -> tuple[dict, ...]:
     """The table's rows: variant, t_over_lss_low, t_over_lss_high, error, ndof and
     memory_factor (the peak memory found over :func:`ngcrack.models.sheet.memory_estimate`; at
-    the band's ends, the larger of each), t_over_h_low (the thinnest sheet measured at its ends, 0
+    the band's ends, the larger of each), t_over_h_low (the thinnest sheet checked at its ends, 0
     where not given: a row holds for t/h at least that, since elements of a given size are more
     thicknesses across in a thinner sheet) and the settings of :data:`CHOICE_KNOBS` (only those it
     sets)."""
@@ -126,8 +126,8 @@ def _in_band(row: dict, problem) -> bool:
 
 
 def _covers(row: dict, problem) -> bool:
-    """Whether ``row`` was measured for ``problem``: its t/l_ss within the row's band, its t/h no less
-    than the thinnest sheet measured for the row."""
+    """Whether ``row`` covers ``problem``: its t/l_ss within the row's band, its t/h no less than the
+    thinnest sheet the row was checked on."""
     return _in_band(row, problem) and problem.thickness >= row["t_over_h_low"] * (1 - 1e-9)
 
 
