@@ -33,6 +33,10 @@ CONDITIONS = ("stress", "strain")
 FACES = ("immersed", "not-immersed")
 """Crack faces in equilibrium with a solution (mu = 0) or impermeable (zero flux)."""
 
+SUPG_CAPS = ("element", "in-plane")
+"""The extents that may cap SUPG's tau by its diffusive limit: an element's smallest in any
+direction, or in x1, x2 alone (the 3D sheet's x3 layers left out)."""
+
 ZONES = ("permeable", "impermeable")
 """Cohesive zones of Section 5: solvent-permeable (sigma_c = k delta - mu/Omega, solvent
 stored and diffusing in the zone; nonlinear) or impermeable (sigma_c = k delta; linear)."""

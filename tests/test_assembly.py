@@ -75,6 +75,8 @@ def test_element_extents_are_those_of_each_elements_vertices(model):
     assert len({len(el.vertices) for el in mesh.Elements(ngs.VOL)}) >= (1 if model == "sheet" else 2)
     np.testing.assert_array_equal(along.vec.FV().NumPy(), expected[:, 0])
     np.testing.assert_array_equal(across.vec.FV().NumPy(), expected[:, :mesh.dim].min(axis=1))
+    _, in_plane = element_extents(mesh, 2)
+    np.testing.assert_array_equal(in_plane.vec.FV().NumPy(), expected[:, :2].min(axis=1))
 
 
 @pytest.mark.unit

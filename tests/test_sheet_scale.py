@@ -27,10 +27,40 @@ CORE2 = nc.SheetDiscretization(order=2, core_radius=1.0, outer_order=1)
     ({"inner_radius": 0.1, "inner_order": 2}, r"inner_order = 2 must be at least order = 3"),
     ({"inner_from": -1.0}, r"inner_from = -1.0 is outside the allowed range"),
     ({"inner_radius": 0.0}, r"inner_radius = 0.0 is outside the allowed range"),
+    ({"supg_cap": "layers"}, r"supg_cap = 'layers' is not one of 'element', 'in-plane'"),
 ])
 def test_core_and_inner_settings_are_checked(options, message):
     with pytest.raises(ValueError, match=message):
         nc.SheetDiscretization(**options)
+
+
+@pytest.mark.unit
+def test_the_in_plane_cap_keeps_supg_on_a_thin_sheet_whose_layers_cap_it_to_nothing():
+    """SUPG's tau is capped by its diffusive limit (l/p^2)^2/12: with ``supg_cap="element"`` l is
+    the element's smallest extent, on the sheet its x3 layer, so that on a thin sheet at a high Pe
+    tau falls below 1 % of its streamline value h/(2 Pe) on most elements; with ``"in-plane"`` l
+    is the smallest extent in x1, x2 and tau keeps most of its streamline value on most of them.
+    On the strip (2D) the two are the same."""
+    from ngcrack.fem.sampling import element_extents
+    from ngcrack.physics.forms import supg_tau
+
+    problem = nc.SheetProblem(peclet=1e4, thickness=0.05)
+    mesh = sheet.build_mesh(problem, nc.SheetDiscretization(order=2, maxh=1.0, tip_maxh=0.1))
+    streamline = supg_tau(problem.peclet, *element_extents(mesh, 2), 2)  # the cap by x1, x2
+    capped = supg_tau(problem.peclet, *element_extents(mesh), 2)
+    along = element_extents(mesh)[0]
+    space = ngs.L2(mesh, order=0)
+    values = {}
+    for name, tau in (("in-plane", streamline), ("element", capped), ("free", along / 4 / (2 * problem.peclet))):
+        gf = ngs.GridFunction(space)
+        gf.Set(tau)
+        values[name] = gf.vec.FV().NumPy().copy()
+    free = values["free"]  # tau's streamline value, saturated: h / (2 Pe), h = L / p^2
+    assert np.mean(values["element"] < 1e-2 * free) > 0.75  # below 1 % of it on 80 % of the elements
+    assert np.mean(values["in-plane"] > 0.5 * free) > 0.7  # over half of it on 78 %
+    strip_mesh = sheet.strip.build_mesh(problem, nc.SheetDiscretization(order=2).plane())
+    np.testing.assert_array_equal(element_extents(strip_mesh)[1].vec.FV().NumPy(),
+                                  element_extents(strip_mesh, 2)[1].vec.FV().NumPy())
 
 
 @pytest.mark.unit

@@ -36,6 +36,7 @@ from ..errors import SolveError
 from ..physics.cohesive import ZONES, traction_work, zone_diffusion
 from ..physics.forms import supg_tau
 from ..physics.formulation import Formulation, Unknown
+from ..validation import SUPG_CAPS
 from . import newton
 from .newton import BoundaryJacobian, LoadPath, continuation, solve_newton
 from .sampling import element_extents
@@ -65,6 +66,12 @@ class CoupledProblem:
         The boundary names where mu is prescribed.
     supg
         Whether the SUPG term of (A.2) is added.
+    supg_cap
+        The extent that caps SUPG's tau by its diffusive limit (:func:`ngcrack.physics.forms.supg_tau`):
+        ``"element"``, each element's smallest extent in any direction; ``"in-plane"``, its smallest
+        in x1 and x2 (on the 3D sheet, whose x3 layers are far thinner than its elements are wide:
+        capped by them, tau all but vanishes there; :class:`ngcrack.SheetDiscretization`).  The same
+        on a 2D mesh.
     zone, cohesive_length
         The cohesive zone (``"permeable"``, ``"impermeable"`` or ``None``) on the boundary
         ``interface`` and its l_c (units of the mesh).
@@ -87,6 +94,7 @@ class CoupledProblem:
     zone: str | None = None
     cohesive_length: float | None = None
     interface: str = "ligament"
+    supg_cap: str = "element"
     outer_elements: frozenset[int] = frozenset()
     outer_orders: tuple[int, int] | None = None
     inner_elements: frozenset[int] = frozenset()
@@ -98,6 +106,8 @@ class CoupledProblem:
                              f"displacement component, {self.formulation.dim} for this law")
         if self.zone is not None and self.zone not in ZONES:
             raise ValueError(f"zone = {self.zone!r} is not one of None, {', '.join(map(repr, ZONES))}")
+        if self.supg_cap not in SUPG_CAPS:
+            raise ValueError(f"supg_cap = {self.supg_cap!r} is not one of {', '.join(map(repr, SUPG_CAPS))}")
         if self.zone is not None and not (self.cohesive_length and self.cohesive_length > 0):
             raise ValueError(f"cohesive_length = {self.cohesive_length!r}: a cohesive zone needs l_c > 0")
         if self.outer_elements and self.outer_orders is None:
@@ -208,7 +218,8 @@ def bilinear_form(mesh, fes, problem: CoupledProblem, functions) -> ngs.Bilinear
     for term in formulation.residual(trial, test, adot):
         a += term.Compile() * ngs.dx
     if problem.supg:
-        tau = supg_tau(adot, *element_extents(mesh), problem.potential_order)
+        directions = 2 if problem.supg_cap == "in-plane" else None
+        tau = supg_tau(adot, *element_extents(mesh, directions), problem.potential_order)
         stabilisation = formulation.stabilisation(trial, test, adot, tau)
         if stabilisation is not None:
             a += stabilisation.Compile() * ngs.dx

@@ -25,14 +25,15 @@ def tip_element_size(mesh) -> float:
     return float(d[d > 0].min())
 
 
-def element_extents(mesh) -> tuple[ngs.GridFunction, ngs.GridFunction]:
+def element_extents(mesh, directions: int | None = None) -> tuple[ngs.GridFunction, ngs.GridFunction]:
     """Piecewise-constant extents of each element along x1 (the flow) and its smallest
-    extent in any direction (x1, x2, and x3 on a 3D mesh)."""
+    extent over the first ``directions`` directions (default every one: x1, x2, and x3 on a 3D
+    mesh; 2: in the plane alone)."""
     extents = np.ptp(_element_corners(mesh), axis=1)
     space = ngs.L2(mesh, order=0)
     along, across = ngs.GridFunction(space), ngs.GridFunction(space)
     along.vec.FV().NumPy()[:] = extents[:, 0]
-    across.vec.FV().NumPy()[:] = extents[:, :mesh.dim].min(axis=1)
+    across.vec.FV().NumPy()[:] = extents[:, :directions or mesh.dim].min(axis=1)
     return along, across
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Any
 
-from ..validation import check, check_bool, check_choice
+from ..validation import SUPG_CAPS, check, check_bool, check_choice
 from .discretization import INVERSES, Discretization
 from .strip import StripLengths, StripProblem, check_faces, check_no_law
 
@@ -126,6 +126,13 @@ class SheetDiscretization:
         benchmarks/sheet_zone.py --part patch (docs/notes/reliability.md).
     supg, inverse
         As for :class:`~ngcrack.inputs.discretization.Discretization`.
+    supg_cap
+        What caps SUPG's tau by its diffusive limit (:attr:`ngcrack.fem.assembly.CoupledProblem.supg_cap`):
+        ``"element"``, each element's smallest extent, which on the sheet is its x3 layer, so that
+        tau all but vanishes wherever the layers are far thinner than the elements are wide (a thin
+        sheet: at t/h = 0.05, t/l_ss = 200 the mean then moves by 7.3e-4 between neighbouring
+        in-plane meshes); ``"in-plane"``, its smallest extent in x1, x2, as on the strip (4.2e-5
+        there; benchmarks/sheet_scale.py, docs/guide/sheet.md, "Real sheets").
     core_radius, outer_order
         With ``core_radius`` (units of h) the full orders only in the core, the elements with a
         vertex closer than it to the front (the line x1 = x2 = 0); the elements wholly outside
@@ -172,6 +179,7 @@ class SheetDiscretization:
     inner_radius: float | None = None
     inner_from: float = 1.0
     inner_order: int = 4
+    supg_cap: str = "element"
 
     def __post_init__(self):
         check("order", self.order)
@@ -199,6 +207,7 @@ class SheetDiscretization:
             if self.inner_order < self.order:
                 raise ValueError(f"inner_order = {self.inner_order!r} must be at least order = {self.order}")
         check_bool("supg", self.supg)
+        check_choice("supg_cap", self.supg_cap, SUPG_CAPS)
         check_choice("inverse", self.inverse, INVERSES)
 
     def plane(self) -> Discretization:

@@ -163,7 +163,8 @@ def coupled_problem(problem: SheetProblem, disc: SheetDiscretization, mesh=None)
         displacement_order=disc.order + disc.displacement_offset, potential_order=disc.order,
         displacement_dirichlet=("left|top|right", "top|ligament" if zone is None else "top", "mid"),
         potential_dirichlet="left|right|crack" if problem.immersed else "left|right",
-        supg=disc.supg, zone=zone, cohesive_length=problem.cohesive_length, outer_elements=outer,
+        supg=disc.supg, supg_cap=disc.supg_cap, zone=zone, cohesive_length=problem.cohesive_length,
+        outer_elements=outer,
         outer_orders=(disc.outer_order + disc.displacement_offset, disc.outer_order) if outer else None,
         inner_elements=inner, inner_orders=inner_orders if inner else None)
 
