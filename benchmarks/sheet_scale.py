@@ -28,6 +28,10 @@ Parts (``--part``):
   mesh and a neighbouring mesh;
 - ``fine thick``: the fine lever on 5 layers (:data:`FINE_THICK`) at t/l_ss = 1e3 ... 1e4
   (:data:`FINE_THICK_CASES`, thin sheets among them), its checks as the thick lever's;
+- ``supg``: the SUPG lever (:data:`SUPG`: the thick lever with SUPG's tau capped in the plane, not by
+  the x3 layers) at t/l_ss = 2 ... 1e4 (:data:`SUPG_CASES`, thin sheets down to t/h = 0.02), its
+  checks as the thick lever's; and the default discretisation with both caps at the map's thinnest
+  sheets (:data:`SUPG_DEFAULT_CASES`);
 - ``law``: the inner lever's points at t/l_ss = 1e3 ... 1e4 (t/h = 1 and 0.1, both face cases), from
   which ``--write`` fits the law of 1 - f; ``old law``: the same points of the lever on the default
   plane, whose in-plane error put f above 1.
@@ -146,6 +150,30 @@ FINE_THICK = {**FINE, "max_layers": 5}
 the fine lever on 7 layers needs more than 9 GiB."""
 FINE_THICK_CASES = [(0.05, 20000.0), (0.05, 100000.0), (0.1, 100000.0), (1.0, 10000.0)]
 """Where the fine thick lever is checked: t/l_ss = 1e3 and 5e3 at t/h = 0.05, 1e4 at t/h = 0.1 and 1."""
+SUPG = {**THICK, "supg_cap": "in-plane"}
+"""The SUPG lever: the thick lever with SUPG's tau capped by each element's smallest in-plane extent
+(``supg_cap="in-plane"``), not by its x3 layer.  Capped by its layers, tau all but vanishes wherever the
+layers are far thinner than the elements are wide, in a thin sheet nearly everywhere, and the transport
+there is Galerkin's on elements of mesh Peclet number up to ~1e4: the mean then moves by 7.3e-4 between
+neighbouring in-plane meshes at t/h = 0.05, t/l_ss = 200 (the scatter that the fine lever's elements of
+0.5 h damp), by 4.2e-5 with the in-plane cap.  The 2D proxies do not see it (in 2D both caps are the
+same), so its plane is the thick lever's."""
+SUPG_CASES = [(0.05, 4000.0), (0.02, 10000.0), (0.05, 20000.0), (0.05, 100000.0), (0.02, 50000.0),
+              (0.02, 100000.0), (0.1, 100000.0), (1.0, 10000.0), (0.02, 100.0), (0.02, 1000.0), (0.05, 2000.0),
+              (0.2, 10.0), (1.0, 20.0), (0.1, 1000.0)]
+"""Where the SUPG lever is checked: thin sheets (t/h = 0.05 and 0.02) from t/l_ss = 2 to the end of the Pe
+range (5e3 and 2e3), t/l_ss = 1e4 at t/h = 0.1 and 1, the far end of the bands, and the thick lever's
+cases at t/l_ss = 2, 20 and 100 (t/h = 0.2, 1 and 0.1), where the in-plane cap leaves tau larger on the
+free face's thin layers of a thick sheet."""
+SUPG_SEALED = [(1.0, 10000.0), (0.05, 20000.0)]
+"""Where the SUPG lever is checked with not-immersed faces too: t/l_ss = 1e4 (t/h = 1, as the thick lever)
+and a thin sheet at 1e3."""
+SUPG_CAP_CASES = [(0.05, 4000.0), (0.02, 10000.0)]
+"""Where the SUPG lever's mesh is also solved with the layer cap and its neighbouring mesh (not in its bar):
+the scatter the cap makes."""
+SUPG_DEFAULT_CASES = [(0.01, 100.0), (0.01, 1000.0), (0.03, 1000.0)]
+"""Where the default discretisation (the map's) is solved with both SUPG caps: the map's thin sheets at
+its largest Pe, where the layers cap tau most."""
 TIP_CHECK = {"tip_maxh 0.08": {"tip_maxh": 0.08}}
 """A lever's neighbouring mesh."""
 BAND_CHECK = {"band 5/6": {"inner_order": 5, "memory_limit": 21.0}}
@@ -192,6 +220,9 @@ LEVERS = {
     "fine thick": Lever("fine thick lever", "core 1 + inner 4/5 + maxh 0.5 + 5 layers", FINE_THICK,
                         [(t, pe, "immersed") for t, pe in FINE_THICK_CASES],
                         {**TIP_CHECK, **BAND_CHECK, **LAYERS_CHECK}),
+    "supg": Lever("supg lever", "core 1 + inner 4/5 + 5 layers + in-plane SUPG", SUPG,
+                  [(t, pe, "immersed") for t, pe in SUPG_CASES] + [(t, pe, "not-immersed") for t, pe in SUPG_SEALED],
+                  {**TIP_CHECK, **BAND_CHECK, **LAYERS_CHECK}),
 }
 """The levers after the inner lever, by part (``--part``): each checked at its cases against its richer
 solve, its neighbouring mesh and (5 layers) 7 layers; benchmarks/sheet_scale_report.py makes their
@@ -267,6 +298,15 @@ def cases(part: str) -> list[tuple[str, dict]]:
                  {"thickness": 1.0, "Pe": 1000.0, "faces": "immersed", **INNER, "outer_order": 1, "tip_maxh": size})
                 for size in (0.1, 0.08)]
         return out
+    if part == "supg":  # the lever; at two thin cases its mesh with the layer cap; the default with both caps
+        return LEVERS[part].runs() + [
+            (f"supg lever, layer cap{name}", {"thickness": t, "Pe": pe, "faces": "immersed", **SUPG,
+                                              "supg_cap": "element", **extra})
+            for t, pe in SUPG_CAP_CASES
+            for name, extra in (("", {}), *((f", {check}", more) for check, more in TIP_CHECK.items()))] + [
+            (label, {"thickness": t, "Pe": pe, "faces": "immersed", "memory_limit": 12.0, **extra})
+            for t, pe in SUPG_DEFAULT_CASES
+            for label, extra in (("default", {}), ("default, in-plane SUPG", {"supg_cap": "in-plane"}))]
     if part in LEVERS:
         return LEVERS[part].runs()
     if part == "old law":

@@ -67,18 +67,21 @@ def recovery_depth(row: dict, fraction: float = 0.5) -> float:
 
 
 REFERENCE_LABELS = ("all-3D", "inner reference", "inner reference, band 5/6",
-                    *(f"{lever.label}, band 5/6" for lever in LEVERS.values()))
+                    *(f"{lever.label}, band 5/6" for lever in LEVERS.values()), "default")
 """The references of the lever table, in order of preference: the all-3D solve (the lever part), the
 inner lever's richer solves (the inner part: order 4/5 with 5/6 in the inner tier; 3/4 with 5/6 where
-that does not fit the machine), the other levers' (their parts: 5/6 in the inner tier)."""
+that does not fit the machine), the other levers' (their parts: 5/6 in the inner tier), the default
+(the supg part's cases of the default with both SUPG caps: the in-plane cap's change)."""
 
 
 def lever_bar_table(runs: dict[str, dict]) -> dict[str, dict[tuple, float]]:
     """Each lever's bars by case, {label: {(faces, t/h, Pe): bar}}: :func:`inner_bars`, and for the
     levers of ``sheet_scale.LEVERS`` :func:`layered_bars` (their x3 layers checked) or
-    :func:`lever_bars`."""
+    :func:`lever_bars`, from their own checks (other runs of a part at a case, as the SUPG lever's
+    comparison with the layer cap, are not in a bar)."""
     return {"inner lever": inner_bars(runs),
-            **{lever.label: (layered_bars if lever.layered else lever_bars)(runs, part, lever.label)
+            **{lever.label: (layered_bars if lever.layered else lever_bars)(runs, part, lever.label,
+                                                                            tuple(lever.checks))
                for part, lever in LEVERS.items()}}
 
 
@@ -172,22 +175,30 @@ def _case_values(runs: dict[str, dict], part: str) -> dict[tuple, dict[str, floa
     return by_case
 
 
-def lever_bars(runs: dict[str, dict], part: str, label: str, *, apart: tuple[str, ...] = ()) -> dict[tuple, float]:
+def lever_bars(runs: dict[str, dict], part: str, label: str, checks: tuple[str, ...] | None = None,
+               *, apart: tuple[str, ...] = ()) -> dict[tuple, float]:
     """A lever's bar at each case of ``part`` where it was checked, {(faces, t/h, Pe): bar}: the largest
-    of its changes to the part's other runs of that case (its richer solve on the same mesh, the
+    of its changes to its checks of that case (the runs labelled ``label + ", " + check`` for each of
+    ``checks``, default every other run of the part there: its richer solve on the same mesh, the
     neighbouring mesh), but those labelled in ``apart``."""
-    return {key: max(abs(js[name] - js[label]) for name in js if name != label and name not in apart)
+    mine = None if checks is None else {f"{label}, {check}" for check in checks}
+
+    def counted(name: str) -> bool:
+        return name != label and name not in apart and (mine is None or name in mine)
+
+    return {key: max(abs(js[name] - js[label]) for name in js if counted(name))
             for key, js in _case_values(runs, part).items()
-            if label in js and any(name != label and name not in apart for name in js)}
+            if label in js and any(counted(name) for name in js)}
 
 
-def layered_bars(runs: dict[str, dict], part: str, label: str) -> dict[tuple, float]:
+def layered_bars(runs: dict[str, dict], part: str, label: str,
+                 checks: tuple[str, ...] | None = None) -> dict[tuple, float]:
     """A 5-layer lever's bar at each case where it was checked, {(faces, t/h, Pe): bar}: its own
     (:func:`lever_bars`: its richer solve on the same mesh, the neighbouring mesh) plus the x3 check,
     its difference from the same settings on 7 layers (``label + ", 7 layers"``: a different error, so
     added, where it ran)."""
     seven = f"{label}, 7 layers"
-    own, values = lever_bars(runs, part, label, apart=(seven,)), _case_values(runs, part)
+    own, values = lever_bars(runs, part, label, checks, apart=(seven,)), _case_values(runs, part)
     return {key: bar + abs(values[key][label] - values[key][seven])
             for key, bar in own.items() if seven in values[key]}
 
