@@ -113,15 +113,20 @@ def test_toughness_uses_the_sheet_map_at_any_nu_in_its_range():
     assert at[0.05]["toughness_sheet"] is None and "nu in [0.1, 0.45]" in at[0.05]["sheet_source"]
 
 
+FIVE_LAYERS = ("core 1 + inner 4/5 + 5 layers", "core 1 + inner 4/5 + 5 layers + in-plane SUPG")
+"""The thick and SUPG levers: the same dofs, SUPG's tau capped by the x3 layers or in the plane."""
+
+
 @pytest.mark.unit
 def test_sheet_choice_serves_what_its_measurements_hold_within_10_gib():
     """Where a measured row meets 1e-3 at the problem's Pe (3 times the larger of its error and its
     plane's in-plane error there) and was measured on a sheet no thinner, the choice is such a row
-    within 10 GiB; from t/l_ss = 1e3 to 1e4 the thick lever (its 5 layers) within 8 GiB; the thin sheet
-    at t/l_ss = 200 (t/h = 0.05) the fine lever.  Where none does (t/h = 0.02 at t/l_ss = 200, where
-    the fine lever's neighbouring mesh moves it by 3.7e-4), the default, and its refusal where it needs
-    more than 10 GiB: with the estimate and the --tol the table serves there at this Pe (and that --tol
-    is served); beyond the measured t/l_ss with the range the table covers."""
+    within 10 GiB; from t/l_ss = 1e3 to 1e4 a lever on 5 layers within 8 GiB; the thin sheet at
+    t/l_ss = 200 (t/h = 0.05) the SUPG lever.  Where none does (t/h = 0.01 at t/l_ss = 200, thinner than
+    any lever was measured on), the default, and its refusal where it needs more than 10 GiB naming the
+    thinnest sheet measured; where rows cover the sheet but none holds for the --tol asked (1e-4), the
+    refusal with the estimate and the --tol the table serves there at this Pe (and that --tol is
+    served); beyond the measured t/l_ss with the range the table covers."""
     from ngcrack.models.sheet_choice import SAFETY, row_error, sheet_choice, table_rows
 
     for t, pe, faces in ((0.2, 10.0, "immersed"), (0.1, 1e3, "not-immersed"), (1.0, 1e3, "immersed"),
@@ -135,18 +140,20 @@ def test_sheet_choice_serves_what_its_measurements_hold_within_10_gib():
                    (r["t_over_lss_low"], r["t_over_lss_high"]) == choice.band and SAFETY * row_error(r, pe) <= 1e-3)
         assert t >= row["t_over_h_low"]  # measured on a sheet no thicker than this one
         if problem.t_over_lss >= 1e3:  # fewer dofs on 5 layers, measured there: within 8 GiB
-            assert choice.variant == "core 1 + inner 4/5 + 5 layers" and choice.memory_gib <= 8.0
+            assert choice.variant in FIVE_LAYERS and choice.memory_gib <= 8.0
     served = sheet_choice(nc.SheetProblem(peclet=4000.0, thickness=0.05), 1e-3, limit_gib=10.0)
-    assert served.variant == "core 1 + inner 4/5 + maxh 0.5"  # the thin sheet refused before: elements of 0.5 h
+    assert served.variant == FIVE_LAYERS[1] and served.memory_gib <= 8.0  # the thin sheet refused before
     thin = nc.SheetProblem(peclet=1e4, thickness=0.02)  # t/l_ss = 200 on the thinnest sheet measured
     here = [r for r in table_rows() if r["t_over_lss_low"] <= 200 <= r["t_over_lss_high"] and r["t_over_h_low"] <= 0.02]
     loosest = min(SAFETY * row_error(r, thin.peclet) for r in here)
-    assert loosest > 1e-3
+    assert 1e-4 < loosest < 1e-3
     with pytest.raises(MemoryError, match=rf"hold for --tol {loosest:.2g} and looser.*at Pe = 10000.*against the "
                                           r"limit 10 GiB"):
-        sheet_choice(thin, 1e-3, limit_gib=10.0)
+        sheet_choice(thin, 1e-4, limit_gib=10.0)
     served = sheet_choice(thin, 1.01 * loosest, limit_gib=10.0)
     assert served.source == "table" and served.memory_gib <= 10.0
+    with pytest.raises(MemoryError, match=r"t/l_ss = 200.*measured on sheets of t/h >= 0.02, not on one as thin"):
+        sheet_choice(nc.SheetProblem(peclet=2e4, thickness=0.01), 1e-3, limit_gib=10.0)
     with pytest.raises(MemoryError, match=r"t/l_ss = 100000, its rows cover t/l_ss in \[0.02, 10000\]"):
         sheet_choice(nc.SheetProblem(peclet=1e4, thickness=10.0), 1e-3, limit_gib=10.0)
 
@@ -154,22 +161,25 @@ def test_sheet_choice_serves_what_its_measurements_hold_within_10_gib():
 @pytest.mark.unit
 def test_a_sheet_thinner_than_a_row_was_measured_on_is_not_served_by_it():
     """Each lever's rows hold from the thinnest sheet measured for them (t_over_h_low): at t/h = 0.05 the
-    elements of size h are 20 t across, and there the levers on them scatter by 7.5e-4 at t/l_ss = 1e3.
-    The thick lever, measured at t/h = 0.1 and 1, serves t/h = 0.1 at t/l_ss = 2000 and not 0.05, which
-    the fine lever on 5 layers (measured at t/h = 0.05) serves; t/h = 0.02 there is refused, naming the
-    thinnest sheet measured."""
+    levers with SUPG's tau capped by the x3 layers scatter by 7.5e-4 at t/l_ss = 1e3 on elements of size
+    h, so the thick lever, measured at t/h = 0.1 and 1, does not serve t/h = 0.05, while the SUPG lever
+    (tau capped in the plane), measured down to t/h = 0.02, serves thin sheets to the end of the Pe range
+    within 8 GiB; t/h = 0.01 is refused, naming the thinnest sheet measured."""
+    from ngcrack.cli.sheet import sheet_choice_text
     from ngcrack.models.sheet_choice import sheet_choice, table_rows
 
     thick = [r for r in table_rows() if r["variant"] == "core 1 + inner 4/5 + 5 layers"]
     assert thick and min(r["t_over_h_low"] for r in thick) == 0.1
-    assert sheet_choice(nc.SheetProblem(peclet=2e4, thickness=0.1), 1e-3, limit_gib=10.0).variant == thick[0]["variant"]
-    thin = sheet_choice(nc.SheetProblem(peclet=4e4, thickness=0.05), 1e-3, limit_gib=10.0)
-    assert thin.variant == "core 1 + inner 4/5 + maxh 0.5 + 5 layers"  # measured down to t/h = 0.05
-    for pe in (100.0, 1000.0):  # t/l_ss = 5 and 50: the fine lever, measured on t/h = 0.05 there too
-        small = sheet_choice(nc.SheetProblem(peclet=pe, thickness=0.05), 1e-3, limit_gib=10.0)
-        assert small.variant == "core 1 + inner 4/5 + maxh 0.5" and small.memory_gib <= 8.0
-    with pytest.raises(MemoryError, match=r"t/l_ss = 2000.*(t/h >= 0.05, not on one as thin as t/h = 0.02|--tol)"):
-        sheet_choice(nc.SheetProblem(peclet=1e5, thickness=0.02), 1e-3, limit_gib=10.0)
+    supg = [r for r in table_rows() if r["variant"] == "core 1 + inner 4/5 + 5 layers + in-plane SUPG"]
+    assert supg and min(r["t_over_h_low"] for r in supg) == 0.02
+    assert all(r["settings"]["supg_cap"] == "in-plane" for r in supg)
+    for t, pe in ((0.05, 4000.0), (0.05, 4e4), (0.05, 1e5), (0.02, 1e4), (0.02, 1e5), (0.02, 100.0)):
+        thin = sheet_choice(nc.SheetProblem(peclet=pe, thickness=t), 1e-3, limit_gib=10.0)
+        assert thin.variant == supg[0]["variant"] and thin.settings["supg_cap"] == "in-plane", (t, pe)
+        assert thin.memory_gib <= 8.0, (t, pe, thin.memory_gib)
+    assert "supg_cap in-plane" in sheet_choice_text(thin.summary())  # the progress line names the cap
+    with pytest.raises(MemoryError, match=r"t/l_ss = 1000.*(t/h >= 0.02, not on one as thin as t/h = 0.01|--tol)"):
+        sheet_choice(nc.SheetProblem(peclet=1e5, thickness=0.01), 1e-3, limit_gib=10.0)
 
 
 @pytest.mark.unit

@@ -107,7 +107,8 @@ def sheet_choice_text(c: dict) -> str:
         return c.get("note", c["source"])
     from ..models.sheet_choice import CHOICE_KNOBS
 
-    knobs = ", ".join(f"{k} {c[k]:g}" for k in CHOICE_KNOBS if k in c)
+    knobs = ", ".join(f"{k} {c[k]:g}" if isinstance(c[k], (int, float)) else f"{k} {c[k]}"
+                      for k in CHOICE_KNOBS if k in c)
     inplane = f", in-plane error {c['inplane_error']:.1e} at this Pe" if c.get("inplane_error") is not None else ""
     return (f"the table's {c['variant']!r} ({knobs or 'the default'}), {c['ndof']} dofs, about "
             f"{c['memory_estimate_gib']:.1f} GiB; measured error {c['measured_error']:.1e} over t/l_ss in "

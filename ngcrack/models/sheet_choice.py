@@ -14,7 +14,8 @@ proxies (the plane-stress and plane-strain strips on the sheet's in-plane mesh a
 a converged reference).  Among the rows that hold for the
 problem's t/l_ss and ``tol``, the choice is the one of fewest estimated dofs for this problem
 (:func:`ngcrack.models.sheet.sheet_ndof`) whose memory estimate
-(:func:`ngcrack.models.sheet.memory_estimate`) fits the limit; where no row holds, the default
+(:func:`ngcrack.models.sheet.memory_estimate`) fits the limit (of equal dofs, the one of smaller
+error); where no row holds, the default
 ``SheetDiscretization()``; a refusal (``MemoryError``, the estimates and what to change) only
 where neither fits.
 """
@@ -35,8 +36,10 @@ SHEET_TOLERANCE = 1e-3
 SAFETY = 3.0
 """A row holds for ``tol`` when this times its error against the reference is at most ``tol``."""
 CHOICE_KNOBS = ("order", "maxh", "tip_maxh", "tip_depth", "tip_patch", "surface_layer", "layer_ratio", "max_layers",
-                "core_radius", "outer_order", "inner_radius", "inner_from", "inner_order")
+                "core_radius", "outer_order", "inner_radius", "inner_from", "inner_order", "supg_cap")
 """The SheetDiscretization fields a row of the table sets (empty: the default's)."""
+_INTEGER_KNOBS = ("order", "max_layers", "outer_order", "inner_order")
+_TEXT_KNOBS = ("supg_cap",)
 TABLE = "sheet_choice_table.csv"
 INPLANE_TABLE = "sheet_inplane_table.csv"
 
@@ -54,8 +57,11 @@ def table_rows() -> tuple[dict, ...]:
         settings = {}
         for knob in CHOICE_KNOBS:
             if row.get(knob, "") != "":
+                if knob in _TEXT_KNOBS:
+                    settings[knob] = row[knob]
+                    continue
                 value = float(row[knob])
-                settings[knob] = int(value) if knob in ("order", "max_layers", "outer_order", "inner_order") else value
+                settings[knob] = int(value) if knob in _INTEGER_KNOBS else value
         rows.append({"variant": row["variant"], "t_over_lss_low": float(row["t_over_lss_low"]),
                      "t_over_lss_high": float(row["t_over_lss_high"]), "error": float(row["error"]),
                      "t_over_h_low": float(row.get("t_over_h_low") or 0.0),
@@ -84,7 +90,8 @@ def row_plane(settings: dict) -> str:
     0.1 l_ss), ``fine lever`` (the tier from 0.1 l_ss, maxh 0.5),
     ``sheet order 2`` (order 2/3 on the default's mesh), ``sheet coarse plane`` (maxh 1, tip_maxh
     0.1), ``sheet default`` (the default's in-plane mesh), or ``other`` (any other: the larger of the
-    default's and the coarse plane's errors)."""
+    default's and the coarse plane's errors).  ``supg_cap`` is not a setting of the plane: on a 2D
+    proxy both caps are the same."""
     if settings.get("inner_radius") is not None:
         levers = {(1.0, 0.1, 1.0): "inner lever", (1.0, 0.1, 0.1): "thick lever", (0.5, 0.1, 0.1): "fine lever"}
         key = (settings.get("maxh", 0.5), settings.get("tip_maxh", 0.05), settings.get("inner_from", 1.0))
@@ -215,7 +222,7 @@ def sheet_choice(problem, tol: float = SHEET_TOLERANCE, *, base=None, limit_gib:
             f"(memory_limit_gib = {base.memory_limit_gib:g}, available {available_gib():.1f} GiB): raise the "
             "limit (--memory-limit) on a machine that has the memory, loosen --tol, lower Pe, or give the "
             "discretisation yourself (--order, --maxh, --surface-layer, --layer-ratio)")
-    row, disc, ndof, gib = min(fits, key=lambda t: t[2])
+    row, disc, ndof, gib = min(fits, key=lambda t: (t[2], 0.0 if t[0] is None else row_error(t[0], problem.peclet)))
     if row is None:
         why = (f"t/l_ss = {x:g} is outside the bands the sheet choice table holds for tol = {tol:g}" if not holding
                else "")
