@@ -634,7 +634,11 @@ def _inner(t: str, pe: str) -> CsvRow:
 
 
 def _thick(t: str, pe: str) -> CsvRow:
-    return CsvRow(SHEET_SCALE, (("thickness", t), ("Pe", pe), ("faces", "immersed"), ("variant", "thick lever")))
+    return _lever("thick lever", t, pe)
+
+
+def _lever(variant: str, t: str, pe: str) -> CsvRow:
+    return CsvRow(SHEET_SCALE, (("thickness", t), ("Pe", pe), ("faces", "immersed"), ("variant", variant)))
 
 
 def _law(faces: str, t: str, pe: str) -> CsvRow:
@@ -659,13 +663,21 @@ QUOTES += [
           "(Pe $= 10^5$) {ndof:.0f} dofs, {peak_rss_gib:.2f} GiB and {cpu_s:.0f} s CPU, with a bar of ${bar!tex}$",
           _thick("0.1", "100000.0"), file=SHEET),
     Quote("sheet: the fine thick lever at t/h = 0.05, t/l_ss = 1e3",
-          "At $t/h = 0.05$ it takes {ndof:.0f} dofs and {peak_rss_gib:.2f} GiB at",
-          CsvRow(SHEET_SCALE, (("thickness", "0.05"), ("Pe", "20000.0"), ("faces", "immersed"),
-                               ("variant", "fine thick lever"))), file=SHEET),
+          "on 5 layers (`--part fine thick`, the rows `fine thick ...`) {peak_rss_gib:.2f} GiB there",
+          _lever("fine thick lever", "0.05", "20000.0"), file=SHEET),
     Quote("sheet: the fine thick lever at t/h = 0.05, t/l_ss = 5e3",
-          "and {ndof:.0f} dofs and {peak_rss_gib:.2f} GiB at $5\\cdot10^3$ (Pe $= 10^5$, bar ${bar!tex}$)",
-          CsvRow(SHEET_SCALE, (("thickness", "0.05"), ("Pe", "100000.0"), ("faces", "immersed"),
-                               ("variant", "fine thick lever"))), file=SHEET),
+          "(the fine lever on 5 layers: {ndof:.0f} dofs, {peak_rss_gib:.2f} GiB)",
+          _lever("fine thick lever", "0.05", "100000.0"), file=SHEET),
+    Quote("sheet: the SUPG lever at t/h = 0.05, t/l_ss = 5e3",
+          "(Pe $= 10^5$) it takes {ndof:.0f} dofs and {peak_rss_gib:.2f} GiB, with a bar of\n  ${bar!tex}$",
+          _lever("supg lever", "0.05", "100000.0"), file=SHEET),
+    Quote("sheet: the SUPG lever at t/h = 0.02, t/l_ss = 2e3",
+          "(Pe $= 10^5$) {ndof:.0f} dofs and {peak_rss_gib:.2f} GiB, with a bar of ${bar!tex}$.",
+          _lever("supg lever", "0.02", "100000.0"), file=SHEET),
+    Quote("sheet: the in-plane cap on the default at the map's thinnest sheets",
+          "in-plane cap moves the default by ${a_error!tex}$ and ${b_error!tex}$ ($t/h$ = 0.01 and 0.03",
+          Merged(tuple((k, _lever("default, in-plane SUPG", t, "1000.0")) for k, t in (("a", "0.01"), ("b", "0.03")))),
+          file=SHEET),
     Quote("sheet: the inner tier on the plane-strain proxy at Pe = 1e4",
           "Pe $= 10^4$ from ${a_error!tex}$ to ${b_error!tex}$ of the reference",
           Merged(tuple((k, CsvRow(SHEET_INPLANE, (("condition", "strain"), ("Pe_sheet", "10000.0"), ("variant", v))))
