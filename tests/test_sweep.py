@@ -713,7 +713,8 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path, how):
 def test_sigint_stops_cleanly_exit_130(tmp_path, workers):
     path = tmp_path / "s.h5"
     extra = ["--workers", workers] if workers else []
-    proc = _cli("sweep", "--Pe", "1e-2:1e2:2", "--order", "1", "--store", path, "--json",
+    # 33 points (0.2 s each at order 1): the 9 of before all finished once before the signal came
+    proc = _cli("sweep", "--Pe", "1e-2:1e2:8", "--order", "1", "--store", path, "--json",
                 *extra, cwd=tmp_path)
     _wait_until(lambda: _committed(path) >= 2, proc, what="2 committed points")
     proc.send_signal(signal.SIGINT)
@@ -721,7 +722,7 @@ def test_sigint_stops_cleanly_exit_130(tmp_path, workers):
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
     rows = load_sweep(path)
-    assert 2 <= len(rows) < 9
+    assert 2 <= len(rows) < 33
     assert _beside(path) == []  # closed: the log folded in, the lock removed
     printed = json.loads(out)  # the finished points, still one JSON list
     assert {r["key"] for r in printed} <= {r["key"] for r in rows}
