@@ -203,3 +203,25 @@ def test_sweep_takes_the_choice_of_run_point_by_point():
     given = SheetDiscretization(order=2)
     assert [d for _, d in sweep_choices(Namespace(tol=1e-4, tol_given=False), problems, given, {"order": 2})] \
         == [given, given]
+
+
+@pytest.mark.unit
+def test_the_in_plane_cap_moves_the_maps_thinnest_sheets_within_their_bars():
+    """The map is solved with SUPG's tau capped by the x3 layers; at its thinnest sheets at its largest
+    Pe the in-plane cap moves the default by -4.4e-4 and -4.8e-4 in J*/J_e (benchmarks/sheet_scale.py
+    --part supg, rows 'default, in-plane SUPG'): in f, within the bars the map gives those points."""
+    import csv
+
+    from ngcrack.io.tables import sheet_fraction
+
+    results = Path(__file__).resolve().parent.parent / "benchmarks" / "results"
+    with open(results / "sheet_scale.csv", newline="") as fh:
+        shifts = {float(r["thickness"]): float(r["error"]) for r in csv.DictReader(fh)
+                  if r["variant"] == "default, in-plane SUPG" and float(r["Pe"]) == 1000.0}
+    with open(results / "sheet_map.csv", newline="") as fh:
+        gaps = {float(r["thickness"]): float(r["J_plane_stress"]) - float(r["J_plane_strain"])
+                for r in csv.DictReader(fh) if r["faces"] == "immersed" and float(r["Pe"]) == 1000.0}
+    assert set(shifts) == {0.01, 0.03}
+    for t, shift in shifts.items():
+        _, bar, source = sheet_fraction()("immersed", t * 1000.0, t)
+        assert source == "map" and 1e-4 < abs(shift / gaps[t]) < bar, (t, shift / gaps[t], bar)
