@@ -279,3 +279,38 @@ def test_impermeable_faces_on_the_command_line(tmp_path, capsys, monkeypatch):
     assert main(["sweep", "--Pe", "1", "--faces", "impermeable", "--order", "1", "--store", str(path),
                  "--json", "--quiet"]) == 0
     assert [row["faces"] for row in json.loads(capsys.readouterr().out)] == ["not-immersed"]
+
+
+@pytest.mark.unit
+def test_a_pool_left_waiting_on_a_killed_workers_result_is_recorded():
+    """After Ctrl-C our pool's workers are killed; one killed while it wrote its result leaves the
+    pool's manager thread waiting for the rest of the message for ever, and the interpreter's exit
+    would join it (the command line then ends the process at once: ngcrack.cli.main.console).
+    shut_down records such a thread while it lives; a pool whose manager ends is not recorded."""
+    import threading
+
+    from ngcrack.studies.executors import WorkerPool, pool_left_stuck, shut_down
+
+    release = threading.Event()
+
+    class Pool(WorkerPool):  # a pool's shape without processes: its manager thread given
+        def __init__(self, manager):
+            self._executor_manager_thread = manager
+
+        def shutdown(self, wait=True, *, cancel_futures=False):
+            self._executor_manager_thread = None  # as ProcessPoolExecutor.shutdown does
+
+        def processes(self):
+            return []
+
+    ending = threading.Thread(target=lambda: None)
+    ending.start()
+    shut_down(Pool(ending), interrupted=True)
+    assert not pool_left_stuck()
+    waiting = threading.Thread(target=release.wait, daemon=True)
+    waiting.start()
+    shut_down(Pool(waiting), interrupted=True)
+    assert pool_left_stuck()
+    release.set()
+    waiting.join(5)
+    assert not pool_left_stuck()

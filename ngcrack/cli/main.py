@@ -12,6 +12,7 @@ finished points first).
 """
 
 import argparse
+import contextlib
 import os
 import sys
 import threading
@@ -111,7 +112,10 @@ reports for a program that the signal ends."""
 def console() -> NoReturn:
     """The ``ngcrack`` console script and ``python -m ngcrack.cli``: :func:`main`, then the
     process ends with its status.  A reader of stdout that went away after :func:`main` returned
-    (``ngcrack sweep ... | head``) ends it with 141 (128 + SIGPIPE) and no traceback."""
+    (``ngcrack sweep ... | head``) ends it with 141 (128 + SIGPIPE) and no traceback.  After a
+    sweep interrupted on a process pool whose manager thread is left waiting on a killed worker's
+    result (:func:`ngcrack.studies.executors.pool_left_stuck`: the store is closed by then), the
+    process ends at once, without the interpreter's exit, which would join that thread for ever."""
     status = main()
     try:
         sys.stdout.flush()
@@ -119,6 +123,11 @@ def console() -> NoReturn:
         status = BROKEN_PIPE
     if status == BROKEN_PIPE:  # what is left in stdout's buffer goes nowhere, without a second error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    executors = sys.modules.get("ngcrack.studies.executors")  # loaded if a sweep ran
+    if executors is not None and executors.pool_left_stuck():
+        with contextlib.suppress(Exception):
+            sys.stderr.flush()
+        os._exit(status)
     sys.exit(status)
 
 

@@ -24,7 +24,10 @@ import threading
 import time
 
 __all__ = ["InlineExecutor", "process_pool", "dask_executor", "sigint_blocked", "tasks_in_flight",
-           "shut_down", "unguarded_main", "WorkerPool"]
+           "shut_down", "unguarded_main", "WorkerPool", "pool_left_stuck"]
+
+_STUCK: list[threading.Thread] = []
+"""The manager threads of pools :func:`shut_down` abandoned that were still waiting on a result."""
 
 
 class InlineExecutor(cf.Executor):
@@ -219,16 +222,34 @@ def tasks_in_flight(executor, client=None) -> int:
 
 
 def shut_down(executor, *, interrupted: bool) -> None:
-    """Shut down an executor this module made; after Ctrl-C without waiting for running points."""
+    """Shut down an executor this module made; after Ctrl-C without waiting for running points.
+
+    The workers of our own pool are then killed.  One killed while it was writing its result
+    leaves part of a message in the pool's result pipe, and the pool's manager thread (CPython's
+    ``concurrent.futures.process``) waits for the rest of it for ever; the interpreter joins that
+    thread at exit, so the process would never end.  Such a thread, still alive a moment after
+    the kill, is recorded (:func:`pool_left_stuck`), so that the command line can end the
+    process without joining it (:func:`ngcrack.cli.main.console`)."""
     if not interrupted:
         executor.shutdown(wait=True)
         return
+    own = isinstance(executor, WorkerPool)
+    manager = getattr(executor, "_executor_manager_thread", None) if own else None  # shutdown drops it
     executor.shutdown(wait=False, cancel_futures=True)
-    processes = executor.processes() if isinstance(executor, WorkerPool) else []
+    processes = executor.processes() if own else []
     for proc in processes:  # our own pool: its running points are abandoned
         with contextlib.suppress(Exception):
             proc.kill()  # the workers ignore SIGTERM (_init_worker)
     for proc in processes:
         with contextlib.suppress(Exception):
             proc.join(5)
+    if isinstance(manager, threading.Thread):
+        manager.join(2.0)
+        if manager.is_alive():
+            _STUCK.append(manager)
 
+
+def pool_left_stuck() -> bool:
+    """Whether :func:`shut_down` left a pool's manager thread waiting on a killed worker's result
+    (the interpreter's exit would then wait for it for ever)."""
+    return any(thread.is_alive() for thread in _STUCK)
