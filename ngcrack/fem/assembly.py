@@ -36,7 +36,7 @@ from ..errors import SolveError
 from ..physics.cohesive import ZONES, traction_work, zone_diffusion
 from ..physics.forms import supg_tau
 from ..physics.formulation import Formulation, Unknown
-from ..validation import SUPG_CAPS
+from ..validation import SUPG_CAPS, check_choice
 from . import newton
 from .newton import BoundaryJacobian, LoadPath, continuation, solve_newton
 from .sampling import element_extents
@@ -106,8 +106,7 @@ class CoupledProblem:
                              f"displacement component, {self.formulation.dim} for this law")
         if self.zone is not None and self.zone not in ZONES:
             raise ValueError(f"zone = {self.zone!r} is not one of None, {', '.join(map(repr, ZONES))}")
-        if self.supg_cap not in SUPG_CAPS:
-            raise ValueError(f"supg_cap = {self.supg_cap!r} is not one of {', '.join(map(repr, SUPG_CAPS))}")
+        check_choice("supg_cap", self.supg_cap, SUPG_CAPS)
         if self.zone is not None and not (self.cohesive_length and self.cohesive_length > 0):
             raise ValueError(f"cohesive_length = {self.cohesive_length!r}: a cohesive zone needs l_c > 0")
         if self.outer_elements and self.outer_orders is None:
