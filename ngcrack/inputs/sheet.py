@@ -130,9 +130,8 @@ class SheetDiscretization:
         What caps SUPG's tau by its diffusive limit (:attr:`ngcrack.fem.assembly.CoupledProblem.supg_cap`):
         ``"element"``, each element's smallest extent, which on the sheet is its x3 layer, so that
         tau all but vanishes wherever the layers are far thinner than the elements are wide (a thin
-        sheet: at t/h = 0.05, t/l_ss = 200 the mean then moves by 7.3e-4 between neighbouring
-        in-plane meshes); ``"in-plane"``, its smallest extent in x1, x2, as on the strip (4.2e-5
-        there; benchmarks/sheet_scale.py, docs/guide/sheet.md, "Real sheets").
+        sheet's, whose mean then moves with the in-plane mesh); ``"in-plane"``, its smallest extent
+        in x1, x2, as on the strip (the SUPG lever: docs/guide/sheet.md, "Real sheets").
     core_radius, outer_order
         With ``core_radius`` (units of h) the full orders only in the core, the elements with a
         vertex closer than it to the front (the line x1 = x2 = 0); the elements wholly outside
