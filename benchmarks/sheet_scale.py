@@ -187,7 +187,8 @@ class Lever:
     """A lever of the choice table checked by a part of this benchmark: the runs' ``label``, the
     table's ``variant``, its ``settings``, its ``cases`` ((t/h, Pe, faces)) and its ``checks`` (label
     suffix: options over the settings); ``limits``, the memory limit (GiB) of its solves at a case
-    (t/h, Pe) where its estimate is over :data:`MEMORY_LIMIT` (a check's own limit wins)."""
+    (t/h, Pe) where its estimate is over :data:`MEMORY_LIMIT` (a check's own limit wins); ``beside``,
+    runs of its part that are not its checks ((label, options), not in its bar)."""
 
     label: str
     variant: str
@@ -195,6 +196,7 @@ class Lever:
     cases: list
     checks: dict
     limits: dict = field(default_factory=dict)
+    beside: list = field(default_factory=list)
 
     @property
     def layered(self) -> bool:
@@ -202,14 +204,27 @@ class Lever:
         return set(LAYERS_CHECK) <= set(self.checks)
 
     def runs(self) -> list[tuple[str, dict]]:
-        """(label, options) of every run: at each case the lever, then its checks."""
+        """(label, options) of every run: at each case the lever, then its checks; then ``beside``."""
         out = []
         for t, pe, faces in self.cases:
             limit = {"memory_limit": self.limits[(t, pe)]} if (t, pe) in self.limits else {}
             for name, extra in {"": {}, **self.checks}.items():
                 out.append((f"{self.label}, {name}" if name else self.label,
                             {"thickness": t, "Pe": pe, "faces": faces, **limit, **self.settings, **extra}))
-        return out
+        return out + self.beside
+
+
+def _supg_beside() -> list[tuple[str, dict]]:
+    """The SUPG lever's runs beside its checks: at :data:`SUPG_CAP_CASES` its mesh with the layer cap
+    and that on the neighbouring mesh (the scatter the cap makes), and the default with both caps at
+    :data:`SUPG_DEFAULT_CASES`."""
+    layer_cap = {"": {}, **{f", {name}": extra for name, extra in TIP_CHECK.items()}}
+    out = [(f"supg lever, layer cap{name}", {"thickness": t, "Pe": pe, "faces": "immersed", **SUPG,
+                                              "supg_cap": "element", **extra})
+           for t, pe in SUPG_CAP_CASES for name, extra in layer_cap.items()]
+    return out + [(label, {"thickness": t, "Pe": pe, "faces": "immersed", "memory_limit": 12.0, **extra})
+                  for t, pe in SUPG_DEFAULT_CASES
+                  for label, extra in (("default", {}), ("default, in-plane SUPG", {"supg_cap": "in-plane"}))]
 
 
 LEVERS = {
@@ -222,7 +237,7 @@ LEVERS = {
                         {**TIP_CHECK, **BAND_CHECK, **LAYERS_CHECK}),
     "supg": Lever("supg lever", "core 1 + inner 4/5 + 5 layers + in-plane SUPG", SUPG,
                   [(t, pe, "immersed") for t, pe in SUPG_CASES] + [(t, pe, "not-immersed") for t, pe in SUPG_SEALED],
-                  {**TIP_CHECK, **BAND_CHECK, **LAYERS_CHECK}),
+                  {**TIP_CHECK, **BAND_CHECK, **LAYERS_CHECK}, beside=_supg_beside()),
 }
 """The levers after the inner lever, by part (``--part``): each checked at its cases against its richer
 solve, its neighbouring mesh and (5 layers) 7 layers; benchmarks/sheet_scale_report.py makes their
@@ -298,15 +313,6 @@ def cases(part: str) -> list[tuple[str, dict]]:
                  {"thickness": 1.0, "Pe": 1000.0, "faces": "immersed", **INNER, "outer_order": 1, "tip_maxh": size})
                 for size in (0.1, 0.08)]
         return out
-    if part == "supg":  # the lever; at two thin cases its mesh with the layer cap; the default with both caps
-        return LEVERS[part].runs() + [
-            (f"supg lever, layer cap{name}", {"thickness": t, "Pe": pe, "faces": "immersed", **SUPG,
-                                              "supg_cap": "element", **extra})
-            for t, pe in SUPG_CAP_CASES
-            for name, extra in (("", {}), *((f", {check}", more) for check, more in TIP_CHECK.items()))] + [
-            (label, {"thickness": t, "Pe": pe, "faces": "immersed", "memory_limit": 12.0, **extra})
-            for t, pe in SUPG_DEFAULT_CASES
-            for label, extra in (("default", {}), ("default, in-plane SUPG", {"supg_cap": "in-plane"}))]
     if part in LEVERS:
         return LEVERS[part].runs()
     if part == "old law":
