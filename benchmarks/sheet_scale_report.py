@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from results_io import machine_info, write_rows  # benchmarks/ is on sys.path
-from sheet_scale import INNER, LEVERS, cases
+from sheet_scale import INNER, LAYERS_CHECK, LEVERS, cases
 
 HERE = Path(__file__).parent
 RESULTS = HERE / "results"
@@ -175,30 +175,23 @@ def _case_values(runs: dict[str, dict], part: str) -> dict[tuple, dict[str, floa
     return by_case
 
 
-def lever_bars(runs: dict[str, dict], part: str, label: str, checks: tuple[str, ...] | None = None,
-               *, apart: tuple[str, ...] = ()) -> dict[tuple, float]:
+def lever_bars(runs: dict[str, dict], part: str, label: str, checks: tuple[str, ...]) -> dict[tuple, float]:
     """A lever's bar at each case of ``part`` where it was checked, {(faces, t/h, Pe): bar}: the largest
     of its changes to its checks of that case (the runs labelled ``label + ", " + check`` for each of
-    ``checks``, default every other run of the part there: its richer solve on the same mesh, the
-    neighbouring mesh), but those labelled in ``apart``."""
-    mine = None if checks is None else {f"{label}, {check}" for check in checks}
-
-    def counted(name: str) -> bool:
-        return name != label and name not in apart and (mine is None or name in mine)
-
-    return {key: max(abs(js[name] - js[label]) for name in js if counted(name))
-            for key, js in _case_values(runs, part).items()
-            if label in js and any(counted(name) for name in js)}
+    ``checks``: its richer solve on the same mesh, the neighbouring mesh)."""
+    mine = {f"{label}, {check}" for check in checks}
+    return {key: max(abs(js[name] - js[label]) for name in js if name in mine)
+            for key, js in _case_values(runs, part).items() if label in js and mine & set(js)}
 
 
-def layered_bars(runs: dict[str, dict], part: str, label: str,
-                 checks: tuple[str, ...] | None = None) -> dict[tuple, float]:
+def layered_bars(runs: dict[str, dict], part: str, label: str, checks: tuple[str, ...]) -> dict[tuple, float]:
     """A 5-layer lever's bar at each case where it was checked, {(faces, t/h, Pe): bar}: its own
-    (:func:`lever_bars`: its richer solve on the same mesh, the neighbouring mesh) plus the x3 check,
-    its difference from the same settings on 7 layers (``label + ", 7 layers"``: a different error, so
-    added, where it ran)."""
+    (:func:`lever_bars` of its checks but the x3 one: its richer solve on the same mesh, the neighbouring
+    mesh) plus the x3 check, its difference from the same settings on 7 layers (``label + ", 7 layers"``:
+    a different error, so added, where it ran)."""
     seven = f"{label}, 7 layers"
-    own, values = lever_bars(runs, part, label, checks, apart=(seven,)), _case_values(runs, part)
+    own = lever_bars(runs, part, label, tuple(check for check in checks if check not in LAYERS_CHECK))
+    values = _case_values(runs, part)
     return {key: bar + abs(values[key][label] - values[key][seven])
             for key, bar in own.items() if seven in values[key]}
 
