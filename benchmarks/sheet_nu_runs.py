@@ -82,15 +82,18 @@ def points() -> list[dict]:
     out += [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": MAP_VARIANT} for t, pe in GRID]
     out += [{"nu": 0.45, "faces": "immersed", "thickness": 0.1, "Pe": 10.0, "variant": "default"}]
     for t, pe in GRID_MORE:  # point by point over every nu: a run cut short leaves whole points
-        out += [{"nu": nu, "faces": faces, "thickness": t, "Pe": pe, "variant": MAP_VARIANT}
-                for nu in NUS for faces in FACES]
-        out += [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": MAP_VARIANT}]
-    for t, pe in SHIFT_CHECK:  # point by point, with nu = 0.3 (immersed) as the map has it
-        out += [{"nu": nu, "faces": faces, "thickness": t, "Pe": pe, "variant": SHIFT_VARIANT}
-                for nu in NUS for faces in FACES]
-        out += [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": SHIFT_VARIANT}]
+        out += _every_nu(t, pe, MAP_VARIANT)
+    for t, pe in SHIFT_CHECK:
+        out += _every_nu(t, pe, SHIFT_VARIANT)
     seen: set = set()
     return [p for p in out if not (key(p) in seen or seen.add(key(p)))]
+
+
+def _every_nu(t: float, pe: float, variant: str) -> list[dict]:
+    """One point (t/h, Pe) of ``variant`` at every nu and both faces, and at nu = 0.3 (immersed), as the
+    map has it."""
+    return [{"nu": nu, "faces": faces, "thickness": t, "Pe": pe, "variant": variant} for nu in NUS for faces in FACES] \
+        + [{"nu": 0.3, "faces": "immersed", "thickness": t, "Pe": pe, "variant": variant}]
 
 
 def key(point: dict) -> str:
